@@ -25,11 +25,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "stickslip/sim.h"
+#include "sundials_compat.h"
 
 /* The re-stick root of a waiting wheel sits this fraction of b below zero
  * slip, so that it is never zero at the restart that begins the wait. */
@@ -121,8 +121,7 @@ static void build_roots(ctx *c) {
   }
 }
 
-static void err_cb(int code, const char *module, const char *function, char *msg, void *ud) {
-  (void)code, (void)module;
+SS_SUN_ERR_HANDLER(err_cb, function, msg, ud) {
   ctx *c = ud;
   snprintf(c->cvmsg, sizeof c->cvmsg, "%s: %s", function, msg);
 }
@@ -138,12 +137,12 @@ typedef struct solver {
 
 static void solver_free(solver *s) {
   if (s->mem) CVodeFree(&s->mem);
-  if (s->LS) SUNLinSolFree(s->LS);
+  if (s->LS) (void)SUNLinSolFree(s->LS); /* nothing to do if tear-down fails */
   if (s->A) SUNMatDestroy(s->A);
   if (s->y) N_VDestroy(s->y);
   if (s->tmp) N_VDestroy(s->tmp);
   if (s->atol) N_VDestroy(s->atol);
-  if (s->sun) SUNContext_Free(&s->sun);
+  if (s->sun) (void)SUNContext_Free(&s->sun);
 }
 
 static void add_stats(void *mem, ss_stats *st) {
@@ -161,7 +160,7 @@ static void add_stats(void *mem, ss_stats *st) {
 static int solver_init(solver *s, ctx *c, const double *y0, ss_error *err) {
   const ss_params *p = c->p;
   memset(s, 0, sizeof *s);
-  if (SUNContext_Create(NULL, &s->sun)) goto nomem;
+  if (ss_sun_context_create(&s->sun)) goto nomem;
   s->y = N_VNew_Serial(SS_NY, s->sun);
   s->tmp = N_VNew_Serial(SS_NY, s->sun);
   s->atol = N_VNew_Serial(SS_NY, s->sun);
@@ -171,23 +170,27 @@ static int solver_init(solver *s, ctx *c, const double *y0, ss_error *err) {
   for (int i = 0; i < SS_NY; i++) at[i] = i >= SS_WM ? p->atol * 1e3 : p->atol;
   s->mem = CVodeCreate(CV_BDF, s->sun);
   if (!s->mem) goto nomem;
-  CVodeSetErrHandlerFn(s->mem, err_cb, c);
+  if (ss_sun_set_err_handler(s->sun, s->mem, err_cb, c)) {
+    snprintf(c->cvmsg, sizeof c->cvmsg, "could not install the error handler");
+    goto fail;
+  }
   if (CVodeInit(s->mem, rhs_cb, 0.0, s->y) != CV_SUCCESS) goto fail;
   if (CVodeSVtolerances(s->mem, p->rtol, s->atol) != CV_SUCCESS) goto fail;
-  CVodeSetUserData(s->mem, c);
+  if (CVodeSetUserData(s->mem, c) != CV_SUCCESS) goto fail;
   s->A = SUNDenseMatrix(SS_NY, SS_NY, s->sun);
   s->LS = s->A ? SUNLinSol_Dense(s->y, s->A, s->sun) : NULL;
   if (!s->LS) goto nomem;
   if (CVodeSetLinearSolver(s->mem, s->LS, s->A) != CV_SUCCESS) goto fail;
-  CVodeSetJacFn(s->mem, jac_cb);
-  CVodeSetMaxNumSteps(s->mem, -1); /* our own limit, maxsteps, applies */
-  if (p->hmax > 0) CVodeSetMaxStep(s->mem, p->hmax);
-  CVodeSetNoInactiveRootWarn(s->mem);
+  if (CVodeSetJacFn(s->mem, jac_cb) != CV_SUCCESS) goto fail;
+  /* our own limit, maxsteps, applies */
+  if (CVodeSetMaxNumSteps(s->mem, -1) != CV_SUCCESS) goto fail;
+  if (p->hmax > 0 && CVodeSetMaxStep(s->mem, p->hmax) != CV_SUCCESS) goto fail;
+  if (CVodeSetNoInactiveRootWarn(s->mem) != CV_SUCCESS) goto fail;
   /* The slope of the law changes by decades while a wheel creeps: a fresh
    * Jacobian every few steps costs less than the Newton failures of a stale
    * one (paper case, rtol 1e-8: 94k steps instead of 115k, 12% less time). */
-  CVodeSetLSetupFrequency(s->mem, LSETUP_EVERY);
-  CVodeSetJacEvalFrequency(s->mem, LSETUP_EVERY);
+  if (CVodeSetLSetupFrequency(s->mem, LSETUP_EVERY) != CV_SUCCESS) goto fail;
+  if (CVodeSetJacEvalFrequency(s->mem, LSETUP_EVERY) != CV_SUCCESS) goto fail;
   return SS_OK;
 nomem:
   solver_free(s);
@@ -357,8 +360,10 @@ int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *st
   solver s;
   rc = solver_init(&s, &c, y, err);
   if (rc) goto done;
-  CVodeSetStopTime(s.mem, tend);
-  rc = set_roots(&s, &c, err);
+  if (CVodeSetStopTime(s.mem, tend) != CV_SUCCESS)
+    rc = ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", c.cvmsg);
+  else
+    rc = set_roots(&s, &c, err);
   double t = 0;
   size_t next = 1; /* next grid index to emit */
   while (!rc) {
@@ -386,7 +391,11 @@ int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *st
     if (rc) break;
     if (flag == CV_ROOT_RETURN) {
       int found[4];
-      CVodeGetRootInfo(s.mem, found);
+      if (CVodeGetRootInfo(s.mem, found) != CV_SUCCESS) {
+        rc = ss_error_set(err, SS_ESOLVER, "CVODE root information failed at t = %.9g s: %s", t,
+                          c.cvmsg);
+        break;
+      }
       double *yv = N_VGetArrayPointer(s.y);
       int seen[2] = {0, 0};
       for (int k = 0; k < c.nroot && !rc; k++) {
@@ -414,7 +423,10 @@ int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *st
     }
     if (flag == CV_TSTOP_RETURN || t >= tend) break;
     long nst = 0;
-    CVodeGetNumSteps(s.mem, &nst);
+    if (CVodeGetNumSteps(s.mem, &nst) != CV_SUCCESS) {
+      rc = ss_error_set(err, SS_ESOLVER, "CVODE step count failed at t = %.9g s: %s", t, c.cvmsg);
+      break;
+    }
     if ((double)(run->st.steps + nst) >= p->maxsteps) {
       rc = ss_error_set(err, SS_ELIMIT,
                         "the run took maxsteps = %.0f steps and reached only t = %.9g s "

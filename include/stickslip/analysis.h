@@ -314,6 +314,121 @@ int ss_cycle_run_until(const ss_params *p, double t_chunk, double t_max,
                        ss_cycle *out, ss_run **run_out, double *t_offset,
                        ss_error *err);
 
+/* ---- 3b. Periodic orbits by shooting (MODEL.md section 6) ----------------- */
+
+/* What a search for a periodic orbit found. */
+enum {
+  SS_ORBIT_CYCLE = 0,    /* a periodic orbit (stable or not: see stability) */
+  SS_ORBIT_STEADY = 1,   /* no cycle: the motion settles to a steady state */
+  SS_ORBIT_IRREGULAR = 2 /* not periodic: the returns to the section do not converge */
+};
+enum { SS_STAB_STABLE = 0, SS_STAB_UNSTABLE = 1, SS_STAB_NONHYPERBOLIC = 2 };
+/* Kinds of Floquet multipliers of the reduced monodromy matrix. */
+enum {
+  SS_MULT_FLOW = 0,   /* the trivial 1 along the orbit (autonomous system) */
+  SS_MULT_LOCKED = 1, /* an exact zero: a stuck phase erases a wheel's rate */
+  SS_MULT_FREE = 2    /* decides stability */
+};
+
+#define SS_ORBIT_NRED 5 /* reduced coordinates: th2-th1, thr-u th2, z1, z2, zr */
+
+typedef struct ss_orbit_opts {
+  int section;        /* SS_SEC_NONE: automatic (stick entry of the wheel that
+                         sticks on the transient, else an upward crossing of
+                         z1 through the middle of its range) */
+  int wheel;          /* wheel of a given section (0) */
+  double level;       /* rad/s, z level of an SS_SEC_LEVEL section (NaN: auto) */
+  double t_transient; /* s, transient that gives the first guess (1) */
+  double tol;         /* Newton: converged when every free coordinate's
+                         residual is below tol times its scale (the
+                         coordinate's range on the orbit, at least 1e-3 rad
+                         or 1e-2 rad/s times tol's own floor) (1e-7) */
+  int max_iter;       /* Newton iterations (20) */
+  int max_k;          /* try period-k orbits, k = 1 .. max_k (2) */
+  double t_return_max;/* s, no return to the section within this is none (5) */
+  double amp_min;     /* rad/s: w1 varying less than this is a steady state (1e-6) */
+  double unit_tol;    /* |mu| within 1 +- unit_tol is on the unit circle (1e-6) */
+  int lyap_returns;   /* returns used to judge an orbit that did not converge (30) */
+} ss_orbit_opts;
+
+void ss_orbit_opts_default(ss_orbit_opts *o);
+
+/* Exact statistics of one registry series over one period: extremes located
+ * on CVODE's dense output (roots of the time derivative within each step,
+ * and the values at every event), the time average by Simpson's rule on
+ * each step, and the turning points in time order for a rainflow count. */
+typedef struct ss_orbit_series {
+  const ss_series_info *si;
+  double min, max, mean;
+  double t_min, t_max;   /* s after the section */
+  size_t nturn;
+  double *turn_t, *turn_v; /* owned */
+} ss_orbit_series;
+
+typedef struct ss_orbit {
+  int verdict;            /* SS_ORBIT_* */
+  int converged;          /* Newton converged */
+  int iterations;         /* Newton iterations used */
+  double residual;        /* scaled residual of the last iteration */
+  double tol;             /* the tolerance it was held to */
+  ss_section section;
+  int k;                  /* section returns per period */
+  ss_sim_state x0;        /* the state on the section (t = 0) */
+  double period, freq;    /* s, Hz */
+  /* monodromy: fixed-time (6 x 6, saltation matrices included) and the
+   * derivative of the section map, both row-major in th1 th2 thr z1 z2 zr */
+  double monodromy[SS_NX * SS_NX];
+  double poincare[SS_NX * SS_NX];
+  double rigid;           /* multiplier of the rigid-body direction (1) */
+  int nmult;              /* SS_ORBIT_NRED */
+  double mult_re[SS_ORBIT_NRED], mult_im[SS_ORBIT_NRED], mult_abs[SS_ORBIT_NRED];
+  int mult_kind[SS_ORBIT_NRED]; /* SS_MULT_*; sorted by modulus, descending */
+  int n_locked;
+  double mu_max;          /* largest modulus of the free multipliers */
+  int stability;          /* SS_STAB_* */
+  int grazing;            /* events with a vanishing transversal speed */
+  size_t nev;
+  ss_event *ev;           /* events of one period, times after the section; owned */
+  double stick_frac[2];
+  int nstick[2];          /* stick entries per period */
+  size_t nseries;
+  ss_orbit_series *series; /* registry order; owned */
+  /* SS_ORBIT_IRREGULAR / STEADY from the returns of the transient */
+  int nreturns;
+  double spread;          /* largest scaled distance between successive returns */
+  double lyapunov;        /* 1/s, largest Lyapunov exponent estimate (NaN if none) */
+  double decay;           /* amplitude ratio per return of a decaying motion */
+  double t_searched;      /* s, transient time spent on the search */
+  ss_stats st;            /* integrator statistics of the whole search */
+} ss_orbit;
+
+/* Newton shooting from `guess` (a state on the section sec, which must be a
+ * stick entry of sec->wheel or a crossing of its level) for an orbit of k
+ * returns.  Every iteration integrates the variational equations through the
+ * events; converged when the residual is below o->tol.  Unstable orbits
+ * converge as well.  On SS_OK *out holds the orbit (verdict CYCLE, or STEADY
+ * when it has no amplitude); SS_ENOTFOUND when Newton did not converge (out
+ * holds the last iterate's numbers).  Free *out with ss_orbit_free always. */
+int ss_orbit_shoot(const ss_params *p, const ss_sim_state *guess, const ss_section *sec, int k,
+                   const ss_orbit_opts *o, const volatile sig_atomic_t *stop, ss_orbit *out,
+                   ss_error *err);
+
+/* The orbit the drive reaches from `start` (NULL: the parameters' initial
+ * state): a short transient gives the section and the first guess, Newton
+ * shooting the orbit.  verdict CYCLE: a periodic orbit (if it is unstable,
+ * the transient does not stay on it); STEADY: the motion decays (decay, the
+ * ratio per return) or has no amplitude; IRREGULAR: no periodic orbit of up
+ * to max_k returns near the transient (spread, lyapunov).  Returns SS_OK for
+ * every verdict; errors only for invalid input, the solver or SS_EINTR. */
+int ss_orbit_find(const ss_params *p, const ss_sim_state *start, const ss_orbit_opts *o,
+                  const volatile sig_atomic_t *stop, ss_orbit *out, ss_error *err);
+
+void ss_orbit_free(ss_orbit *orb);
+
+/* The orbit's series by name (NULL if unknown). */
+const ss_orbit_series *ss_orbit_series_find(const ss_orbit *orb, const char *name);
+
+
 /* ---- 4. Sweeps and stability maps ------------------------------------------ */
 
 #define SS_SWEEP_MAX_SERIES 8
@@ -509,5 +624,11 @@ int ss_miner_damage(const ss_rainflow *r, const ss_sn_curve *sn, double duration
 int ss_run_fatigue(const ss_run *run, const ss_series_info *si, double t0, double t1,
                    double gate, int periodic, const ss_sn_curve *sn, ss_rainflow *rf,
                    ss_damage *out, ss_error *err);
+
+/* Rainflow count and Miner damage of one series over one period of a
+ * converged orbit, from its exact turning points (independent of any output
+ * grid); damage per second = damage / period. */
+int ss_orbit_fatigue(const ss_orbit *orb, const char *series, const ss_sn_curve *sn,
+                     ss_rainflow *rf, ss_damage *out, ss_error *err);
 
 #endif

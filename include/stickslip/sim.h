@@ -35,8 +35,19 @@ typedef struct ss_stats {
   long restarts; /* CVodeReInit calls */
 } ss_stats;
 
+/* The simulator's whole state at one instant: the time, the continuous state
+ * (relative coordinates, model.h), each wheel's mode and whether its stick
+ * root is armed (a sliding wheel is armed once its slip has left the flat
+ * zone [0, b) of its episode).  A run can be resumed from any such state. */
+typedef struct ss_sim_state {
+  double t;
+  double y[SS_NY];
+  int mode[2];  /* SS_BACKWARD, SS_STUCK, SS_FORWARD */
+  int armed[2];
+} ss_sim_state;
+
 /* The result of a transient.  Owned by the caller; free with ss_run_free.
- * Output point k is at time t[k] = k*dt (the last one may be the end time);
+ * Output point k is at time t[k] = t0 + k*dt (the last one is the end time);
  * its state is y[k*SS_NY ...] and its wheel modes mode[2k], mode[2k+1]. */
 typedef struct ss_run {
   ss_params p;       /* the parameters the run used */
@@ -53,6 +64,8 @@ typedef struct ss_run {
   int partial;       /* 1 when stopped early by the caller's stop flag */
   int mode_final[2];
   double y_final[SS_NY];
+  ss_sim_state start; /* the state the run started from (modes, arming) */
+  ss_sim_state end;   /* the state it ended in: ss_simulate_from resumes from it */
 } ss_run;
 
 /* Integrates from the parameters' initial state (t = 0) to tend.
@@ -69,6 +82,98 @@ void ss_run_free(ss_run *run);
 
 /* Index of the output point nearest to time t (clamped to the run). */
 size_t ss_run_index(const ss_run *run, double t);
+
+/* ---- Resumable integration: segments, sections, variational equations ----- */
+
+
+/* The state ss_simulate starts from: the parameters' initial state at t = 0
+ * with the modes it implies (a wheel at zero slip is stuck when the torque it
+ * needs is inside the static bound, else it slides in that torque's
+ * direction, not yet armed). */
+void ss_sim_state_initial(const ss_params *p, ss_sim_state *st);
+/* The same mode rules for a given time and state (y is copied; a slip within
+ * roundoff of zero is set to exactly zero). */
+void ss_sim_state_from_y(const ss_params *p, double t, const double y[SS_NY], ss_sim_state *st);
+
+/* Poincare sections at which an integration can stop. */
+enum {
+  SS_SEC_NONE = 0,
+  SS_SEC_STICK = 1, /* stick entry of `wheel` (the state is exactly known there: z = 0) */
+  SS_SEC_LEVEL = 2  /* upward crossing of the wheel's relative rate z through `level` */
+};
+
+typedef struct ss_section {
+  int kind;     /* SS_SEC_* */
+  int wheel;    /* 0 or 1 */
+  double level; /* rad/s, relative rate z = phi' - v/r (SS_SEC_LEVEL) */
+} ss_section;
+
+/* The mechanical part of the state (th1 th2 thr z1 z2 zr) that the
+ * variational equations carry; the energy integrals do not feed back. */
+#define SS_NX 6
+
+/* An integrator that is advanced segment by segment (opaque).  It owns the
+ * CVODE memory, the event log since its creation and, when created with
+ * variational = 1, the fundamental matrix of the mechanical state. */
+typedef struct ss_integrator ss_integrator;
+
+/* Called after every accepted step, on [t0, t1] (the modes are those of the
+ * step); ss_integrator_dky evaluates the dense output inside it.  A non-zero
+ * return stops the integration with that status. */
+typedef int (*ss_step_fn)(void *ud, const ss_integrator *it, double t0, double t1);
+/* Called at every event: the state just before and just after it (after
+ * the reset), the modes before and after. */
+typedef int (*ss_event_fn)(void *ud, const ss_event *ev, const double y_before[SS_NY],
+                           const double y_after[SS_NY], const int mode_before[2],
+                           const int mode_after[2]);
+
+/* Creates an integrator at `start` (validated: rates of stuck wheels must
+ * be zero).  variational = 1 also integrates the fundamental matrix
+ * Phi' = J Phi of the mechanical state (identity at the start) and applies
+ * the saltation matrix S = G + (f+ - G f-) grad(h)^T / (grad(h)^T f-) at
+ * every event (MODEL.md section 6). */
+int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
+                      ss_integrator **out, ss_error *err);
+void ss_integrator_free(ss_integrator *it);
+void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud);
+
+/* Why ss_integrator_advance returned SS_OK. */
+enum { SS_ADV_END = 0, SS_ADV_SECTION = 1 };
+
+/* Integrates to t_end, or until the section sec (may be NULL) is reached
+ * (*why = SS_ADV_SECTION; the integrator then sits on the section, after the
+ * event's reset).  A section is not taken at the start point itself.  stop
+ * (may be NULL) is polled between steps (SS_EINTR).  The step limit is the
+ * parameters' maxsteps, counted over the integrator's life; the chattering
+ * guard is the run's.  On failure the integrator holds the last good state. */
+int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec,
+                          const volatile sig_atomic_t *stop, int *why, ss_error *err);
+
+const ss_sim_state *ss_integrator_state(const ss_integrator *it);
+/* Dense output (k = 0 the state, 1 its derivative) at t inside the last step;
+ * only valid from a step observer or right after advance returned. */
+int ss_integrator_dky(const ss_integrator *it, double t, int k, double y[SS_NY]);
+/* The event log since creation (or the last ss_integrator_clear_events). */
+const ss_event *ss_integrator_events(const ss_integrator *it, size_t *n);
+void ss_integrator_clear_events(ss_integrator *it);
+const ss_stats *ss_integrator_stats(const ss_integrator *it);
+
+/* Fundamental matrix (SS_NX x SS_NX, row-major) of the fixed-time flow since
+ * creation or the last reset, saltation matrices included.  When the last
+ * advance stopped on a section, *poincare (may be NULL) receives the
+ * derivative of the section-to-section map instead: the last segment is
+ * projected along the field onto the section, G (I - f- grad(h)^T /
+ * (grad(h)^T f-)) Phi, so that it has no trivial multiplier 1.  Returns
+ * SS_EINVAL when the integrator is not variational. */
+int ss_integrator_fundamental(const ss_integrator *it, double Phi[SS_NX * SS_NX],
+                              double poincare[SS_NX * SS_NX]);
+void ss_integrator_reset_fundamental(ss_integrator *it);
+
+/* A transient from any simulator state: as ss_simulate, but from `start`
+ * (its time is the run's t[0]) to start->t + duration, output every dt from
+ * the start. */
+int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
+                     const volatile sig_atomic_t *stop, ss_run **out, ss_error *err);
 
 /* ---- Derived series registry ---------------------------------------------- */
 

@@ -1,4 +1,5 @@
-/* Transients with CVODE and exact stick/slip switching per wheel.
+/* Transients with CVODE and exact stick/slip switching per wheel, as an
+ * integrator that is advanced segment by segment.
  *
  * Each wheel is in one of three modes (Modelica's rotational friction):
  * backward, stuck, forward.  Every mode has a smooth right-hand side (model
@@ -16,8 +17,17 @@
  * point where the law's slope is infinite; a wheel that has just broken away
  * (q = 0) cannot be caught again at once, because its stick root is not armed
  * until it has left the flat zone.  At every event CVODE is re-initialised
- * (CVodeReInit) in the new mode.  Output comes from CVODE's dense output
- * (CVodeGetDky) on the uniform grid; the step size is never capped for it. */
+ * (CVodeReInit) in the new mode.  A Poincare section (stick entry of a wheel,
+ * or an upward crossing of a wheel's rate through a level) can end a
+ * segment.
+ *
+ * With variational = 1 the state carries the fundamental matrix Phi of the
+ * mechanical state (Phi' = J Phi, J the mode's analytic Jacobian), and every
+ * event applies its saltation matrix (MODEL.md section 6).
+ *
+ * Output of a transient comes from CVODE's dense output (CVodeGetDky) on the
+ * uniform grid, through a step observer; the step size is never capped for
+ * it. */
 #include <cvode/cvode.h>
 #include <float.h>
 #include <math.h>
@@ -41,16 +51,23 @@
 #define STEP_HORIZON 1.0
 /* A slip this small (relative to v) counts as exactly zero at the start. */
 #define ZERO_SLIP_ULPS 64
+/* A transversal speed grad(h)^T f- this small (relative to |grad h| |f-|)
+ * is a grazing event: its saltation matrix is not defined. */
+#define GRAZING_REL 1e-12
 
-enum { R_BREAK_FWD, R_BREAK_BWD, R_ARM, R_RESTICK, R_STICK };
+enum { R_BREAK_FWD, R_BREAK_BWD, R_ARM, R_RESTICK, R_STICK, R_SECTION };
+#define MAX_ROOTS 5
+#define NPHI (SS_NX * SS_NX)
 
 typedef struct ctx {
   const ss_params *p;
   int mode[2];
   int armed[2];
   double bound; /* r Q tau(0+) */
+  int var;      /* the fundamental matrix follows the state */
+  const ss_section *sec; /* the section of the current advance, or NULL */
   int nroot;
-  int root_wheel[4], root_kind[4], root_dir[4];
+  int root_wheel[MAX_ROOTS], root_kind[MAX_ROOTS], root_dir[MAX_ROOTS];
   char cvmsg[256]; /* last message of CVODE's error handler */
 } ctx;
 
@@ -78,22 +95,25 @@ static int jac_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
   return 0;
 }
 
+/* Value of root function kind for wheel w at state y. */
+static double root_value(const ctx *c, int w, int kind, const double *y) {
+  const ss_params *p = c->p;
+  double q = c->mode[w] * slip(p, y, w);
+  switch (kind) {
+  case R_BREAK_FWD: return ss_needed_torque(p, w, y) - c->bound;
+  case R_BREAK_BWD: return ss_needed_torque(p, w, y) + c->bound;
+  case R_ARM: return q - p->b;
+  case R_RESTICK: return q + RESTICK_FRACTION * p->b;
+  case R_SECTION: return y[SS_Z1 + w] - c->sec->level;
+  default: return q;
+  }
+}
+
 static int root_cb(sunrealtype t, N_Vector yv, sunrealtype *g, void *ud) {
   (void)t;
   ctx *c = ud;
-  const ss_params *p = c->p;
   const double *y = N_VGetArrayPointer(yv);
-  for (int k = 0; k < c->nroot; k++) {
-    int w = c->root_wheel[k];
-    double q = c->mode[w] * slip(p, y, w);
-    switch (c->root_kind[k]) {
-    case R_BREAK_FWD: g[k] = ss_needed_torque(p, w, y) - c->bound; break;
-    case R_BREAK_BWD: g[k] = ss_needed_torque(p, w, y) + c->bound; break;
-    case R_ARM: g[k] = q - p->b; break;
-    case R_RESTICK: g[k] = q + RESTICK_FRACTION * p->b; break;
-    default: g[k] = q; break;
-    }
-  }
+  for (int k = 0; k < c->nroot; k++) g[k] = root_value(c, c->root_wheel[k], c->root_kind[k], y);
   return 0;
 }
 
@@ -104,21 +124,22 @@ static void add_root(ctx *c, int wheel, int kind, int dir) {
   c->nroot++;
 }
 
-/* Builds the root set of the current modes. */
+/* Builds the root set of the current modes and section. */
 static void build_roots(ctx *c) {
   c->nroot = 0;
-  if (!exact(c->p)) return;
-  for (int w = 0; w < 2; w++) {
-    if (c->mode[w] == SS_STUCK) {
-      add_root(c, w, R_BREAK_FWD, 1);
-      add_root(c, w, R_BREAK_BWD, -1);
-    } else if (!c->armed[w]) {
-      add_root(c, w, R_ARM, 1);
-      add_root(c, w, R_RESTICK, -1);
-    } else {
-      add_root(c, w, R_STICK, -1);
+  if (exact(c->p))
+    for (int w = 0; w < 2; w++) {
+      if (c->mode[w] == SS_STUCK) {
+        add_root(c, w, R_BREAK_FWD, 1);
+        add_root(c, w, R_BREAK_BWD, -1);
+      } else if (!c->armed[w]) {
+        add_root(c, w, R_ARM, 1);
+        add_root(c, w, R_RESTICK, -1);
+      } else {
+        add_root(c, w, R_STICK, -1);
+      }
     }
-  }
+  if (c->sec && c->sec->kind == SS_SEC_LEVEL) add_root(c, c->sec->wheel, R_SECTION, 1);
 }
 
 SS_SUN_ERR_HANDLER(err_cb, function, msg, ud) {
@@ -126,7 +147,7 @@ SS_SUN_ERR_HANDLER(err_cb, function, msg, ud) {
   snprintf(c->cvmsg, sizeof c->cvmsg, "%s: %s", function, msg);
 }
 
-/* Everything one run owns while it integrates. */
+/* Everything one integrator owns while it integrates. */
 typedef struct solver {
   SUNContext sun;
   N_Vector y, tmp, atol;
@@ -157,27 +178,27 @@ static void add_stats(void *mem, ss_stats *st) {
   if (CVodeGetNumGEvals(mem, &v) == CV_SUCCESS) st->root_evals += v;
 }
 
-static int solver_init(solver *s, ctx *c, const double *y0, ss_error *err) {
+static int solver_init(solver *s, ctx *c, int ny, double t0, const double *y0, ss_error *err) {
   const ss_params *p = c->p;
   memset(s, 0, sizeof *s);
   if (ss_sun_context_create(&s->sun)) goto nomem;
-  s->y = N_VNew_Serial(SS_NY, s->sun);
-  s->tmp = N_VNew_Serial(SS_NY, s->sun);
-  s->atol = N_VNew_Serial(SS_NY, s->sun);
+  s->y = N_VNew_Serial(ny, s->sun);
+  s->tmp = N_VNew_Serial(ny, s->sun);
+  s->atol = N_VNew_Serial(ny, s->sun);
   if (!s->y || !s->tmp || !s->atol) goto nomem;
-  memcpy(N_VGetArrayPointer(s->y), y0, sizeof(double) * SS_NY);
+  memcpy(N_VGetArrayPointer(s->y), y0, sizeof(double) * (size_t)ny);
   double *at = N_VGetArrayPointer(s->atol);
-  for (int i = 0; i < SS_NY; i++) at[i] = i >= SS_WM ? p->atol * 1e3 : p->atol;
+  for (int i = 0; i < ny; i++) at[i] = i >= SS_WM ? p->atol * 1e3 : p->atol;
   s->mem = CVodeCreate(CV_BDF, s->sun);
   if (!s->mem) goto nomem;
   if (ss_sun_set_err_handler(s->sun, s->mem, err_cb, c)) {
     snprintf(c->cvmsg, sizeof c->cvmsg, "could not install the error handler");
     goto fail;
   }
-  if (CVodeInit(s->mem, rhs_cb, 0.0, s->y) != CV_SUCCESS) goto fail;
+  if (CVodeInit(s->mem, rhs_cb, t0, s->y) != CV_SUCCESS) goto fail;
   if (CVodeSVtolerances(s->mem, p->rtol, s->atol) != CV_SUCCESS) goto fail;
   if (CVodeSetUserData(s->mem, c) != CV_SUCCESS) goto fail;
-  s->A = SUNDenseMatrix(SS_NY, SS_NY, s->sun);
+  s->A = SUNDenseMatrix(ny, ny, s->sun);
   s->LS = s->A ? SUNLinSol_Dense(s->y, s->A, s->sun) : NULL;
   if (!s->LS) goto nomem;
   if (CVodeSetLinearSolver(s->mem, s->LS, s->A) != CV_SUCCESS) goto fail;
@@ -208,21 +229,6 @@ static int set_roots(solver *s, ctx *c, ss_error *err) {
   return SS_OK;
 }
 
-/* Growable event log. */
-static int log_event(ss_run *run, size_t *cap, double t, int wheel, int kind, int from, int to) {
-  if (run->nev == *cap) {
-    size_t nc = *cap ? 2 * *cap : 64;
-    ss_event *ne = realloc(run->ev, nc * sizeof *ne);
-    if (!ne) return SS_ENOMEM;
-    run->ev = ne;
-    *cap = nc;
-  }
-  run->ev[run->nev++] = (ss_event){t, wheel, kind, from, to};
-  run->st.events++;
-  if (from != to) run->st.switches++;
-  return SS_OK;
-}
-
 /* Chattering guard: the times of each wheel's last chat_n events. */
 typedef struct guard {
   double *t[2];
@@ -239,33 +245,318 @@ static int guard_hit(guard *g, int wheel, double t, double window) {
   return hit;
 }
 
+struct ss_integrator {
+  ss_params p;
+  ctx c;
+  solver s;
+  int ny;
+  ss_sim_state st;
+  double t_prev;   /* start of the last step */
+  double t_stop;   /* the stop time CVODE was given (NaN: none yet) */
+  int need_reinit; /* the state was changed since CVODE last saw it */
+  ss_event *ev;
+  size_t nev, evcap;
+  guard g;
+  ss_stats closed; /* statistics of the CVODE segments before the last restart */
+  ss_stats total;  /* closed + the current segment, refreshed by advance */
+  ss_step_fn on_step;
+  ss_event_fn on_event;
+  void *ud;
+  int have_poincare;
+  double poincare[NPHI];
+  double phi[NPHI]; /* fundamental matrix of the mechanical state (variational) */
+};
+
 /* Initial modes: a wheel at zero slip is stuck when the torque it needs is
  * inside the bound, else it starts to slide (waiting) in that torque's
  * direction; a sliding wheel is armed once it is outside the flat zone. */
-static void initial_modes(ctx *c, double *y) {
-  const ss_params *p = c->p;
+void ss_sim_state_from_y(const ss_params *p, double t, const double y[SS_NY], ss_sim_state *st) {
+  double bound = p->r * p->Q * ss_tau_static(p);
+  st->t = t;
+  memcpy(st->y, y, sizeof st->y);
   for (int w = 0; w < 2; w++) {
-    double s = slip(p, y, w);
-    c->armed[w] = 0;
+    double s = slip(p, st->y, w);
+    st->armed[w] = 0;
     if (!exact(p)) {
-      c->mode[w] = s >= 0 ? SS_FORWARD : SS_BACKWARD;
+      st->mode[w] = s >= 0 ? SS_FORWARD : SS_BACKWARD;
     } else if (fabs(s) <= ZERO_SLIP_ULPS * DBL_EPSILON * p->v) { /* roundoff of w - v/r */
-      double Mn = ss_needed_torque(p, w, y);
-      c->mode[w] = Mn > c->bound ? SS_FORWARD : Mn < -c->bound ? SS_BACKWARD : SS_STUCK;
-      y[SS_Z1 + w] = 0;
+      double Mn = ss_needed_torque(p, w, st->y);
+      st->mode[w] = Mn > bound ? SS_FORWARD : Mn < -bound ? SS_BACKWARD : SS_STUCK;
+      st->y[SS_Z1 + w] = 0;
     } else {
-      c->mode[w] = s > 0 ? SS_FORWARD : SS_BACKWARD;
-      c->armed[w] = fabs(s) >= p->b;
+      st->mode[w] = s > 0 ? SS_FORWARD : SS_BACKWARD;
+      st->armed[w] = fabs(s) >= p->b;
     }
   }
 }
 
-/* Handles the roots found at t for wheel w.  Adjusts y (a wheel that sticks
- * or starts a new episode at zero slip gets exactly v/r) and logs. */
-static int handle_root(ctx *c, ss_run *run, size_t *cap, int w, int kind, double t, double *y) {
+void ss_sim_state_initial(const ss_params *p, ss_sim_state *st) {
+  double y[SS_NY];
+  ss_initial_state(p, y);
+  ss_sim_state_from_y(p, 0.0, y, st);
+}
+
+void ss_integrator_free(ss_integrator *it) {
+  if (!it) return;
+  solver_free(&it->s);
+  free(it->ev);
+  free(it->g.t[0]);
+  free(it->g.t[1]);
+  free(it);
+}
+
+
+static void identity(double *m) {
+  memset(m, 0, sizeof(double) * NPHI);
+  for (int i = 0; i < SS_NX; i++) m[i * SS_NX + i] = 1;
+}
+
+int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
+                      ss_integrator **out, ss_error *err) {
+  *out = NULL;
+  int rc = ss_params_check(p, err);
+  if (rc) return rc;
+  for (int i = 0; i < SS_NY; i++)
+    if (!isfinite(start->y[i]) || !isfinite(start->t))
+      return ss_error_set(err, SS_EINVAL, "start state: entry %d is not finite", i);
+  for (int w = 0; w < 2; w++) {
+    int m = start->mode[w];
+    if (m != SS_BACKWARD && m != SS_STUCK && m != SS_FORWARD)
+      return ss_error_set(err, SS_EINVAL, "start state: wheel %d mode %d, expected -1, 0 or 1",
+                          w + 1, m);
+    if (m == SS_STUCK && (!exact(p) || start->y[SS_Z1 + w] != 0))
+      return ss_error_set(err, SS_EINVAL,
+                          "start state: wheel %d is stuck but %s", w + 1,
+                          exact(p) ? "its slip is not zero" : "the friction is regularised");
+  }
+  ss_integrator *it = calloc(1, sizeof *it);
+  if (!it) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  it->p = *p;
+  it->st = *start;
+  it->ny = SS_NY;
+  it->t_prev = start->t;
+  it->t_stop = NAN;
+  it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p), .var = variational};
+  for (int w = 0; w < 2; w++) {
+    it->c.mode[w] = start->mode[w];
+    it->c.armed[w] = start->armed[w];
+  }
+  it->g.n = (size_t)p->chat_n;
+  it->g.t[0] = calloc(it->g.n, sizeof(double));
+  it->g.t[1] = calloc(it->g.n, sizeof(double));
+  double y0[SS_NY];
+  memcpy(y0, start->y, sizeof start->y);
+  identity(it->phi);
+  if (!it->g.t[0] || !it->g.t[1]) {
+    ss_integrator_free(it);
+    return ss_error_set(err, SS_ENOMEM, "out of memory");
+  }
+  rc = solver_init(&it->s, &it->c, it->ny, start->t, y0, err);
+  if (!rc) rc = set_roots(&it->s, &it->c, err);
+  if (rc) {
+    ss_integrator_free(it);
+    return rc;
+  }
+  *out = it;
+  return SS_OK;
+}
+
+void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud) {
+  it->on_step = step;
+  it->on_event = event;
+  it->ud = ud;
+}
+
+const ss_sim_state *ss_integrator_state(const ss_integrator *it) { return &it->st; }
+
+int ss_integrator_dky(const ss_integrator *it, double t, int k, double y[SS_NY]) {
+  if (CVodeGetDky(it->s.mem, t, k, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
+  memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * SS_NY);
+  return SS_OK;
+}
+
+const ss_event *ss_integrator_events(const ss_integrator *it, size_t *n) {
+  *n = it->nev;
+  return it->ev;
+}
+
+void ss_integrator_clear_events(ss_integrator *it) { it->nev = 0; }
+
+const ss_stats *ss_integrator_stats(const ss_integrator *it) { return &it->total; }
+
+int ss_integrator_fundamental(const ss_integrator *it, double Phi[NPHI], double poincare[NPHI]) {
+  if (!it->c.var) return SS_EINVAL;
+  if (Phi) memcpy(Phi, it->phi, sizeof(double) * NPHI);
+  if (poincare) {
+    if (it->have_poincare)
+      memcpy(poincare, it->poincare, sizeof it->poincare);
+    else
+      memcpy(poincare, it->phi, sizeof(double) * NPHI);
+  }
+  return SS_OK;
+}
+
+void ss_integrator_reset_fundamental(ss_integrator *it) {
+  if (!it->c.var) return;
+  identity(it->phi);
+  it->have_poincare = 0;
+}
+
+/* Growable event log. */
+static int log_event(ss_integrator *it, double t, int wheel, int kind, int from, int to) {
+  if (it->nev == it->evcap) {
+    size_t nc = it->evcap ? 2 * it->evcap : 64;
+    ss_event *ne = realloc(it->ev, nc * sizeof *ne);
+    if (!ne) return SS_ENOMEM;
+    it->ev = ne;
+    it->evcap = nc;
+  }
+  it->ev[it->nev++] = (ss_event){t, wheel, kind, from, to};
+  it->closed.events++;
+  if (from != to) it->closed.switches++;
+  return SS_OK;
+}
+
+/* Gradient of root function kind of wheel w (mechanical state). */
+static void root_grad(const ctx *c, int w, int kind, int mode, double g[SS_NX]) {
   const ss_params *p = c->p;
-  int from = c->mode[w];
-  int ev;
+  memset(g, 0, sizeof(double) * SS_NX);
+  if (kind == R_BREAK_FWD || kind == R_BREAK_BWD) {
+    if (w == 0) {
+      g[SS_TH1] = -p->k1;
+      g[SS_TH2] = p->k1;
+    } else {
+      g[SS_TH1] = p->k1;
+      g[SS_TH2] = -p->k1 - p->kr * p->u * p->u;
+      g[SS_THR] = p->kr * p->u;
+    }
+  } else if (kind == R_SECTION) {
+    g[SS_Z1 + w] = 1;
+  } else {
+    g[SS_Z1 + w] = mode * p->r;
+  }
+}
+
+/* The saltation matrix of an event (MODEL.md section 6):
+ *   S = G + (f+ - G f-) grad(h)^T / (grad(h)^T f-)
+ * and, for a section, the projection P = G (I - f- grad(h)^T / (grad(h)^T f-)).
+ * reset = 1 when the event set the wheel's rate to zero (G zeroes that row).
+ * Returns 1 for a grazing event (S = G then). */
+static int saltation(const ctx *c, int w, int kind, const int mode_before[2],
+                     const int mode_after[2], const double *yb, const double *ya, int reset,
+                     double S[NPHI], double P[NPHI]) {
+  double fm[SS_NY], fp[SS_NY], g[SS_NX], Gfm[SS_NX];
+  ss_rhs(c->p, mode_before, yb, fm);
+  ss_rhs(c->p, mode_after, ya, fp);
+  root_grad(c, w, kind, mode_before[w], g);
+  double den = 0, gn = 0, fn = 0;
+  for (int i = 0; i < SS_NX; i++) {
+    den += g[i] * fm[i];
+    gn += g[i] * g[i];
+    fn += fm[i] * fm[i];
+    Gfm[i] = reset && i == SS_Z1 + w ? 0 : fm[i];
+  }
+  int grazing = !(fabs(den) > GRAZING_REL * sqrt(gn * fn));
+  for (int i = 0; i < SS_NX; i++) {
+    int keep = !(reset && i == SS_Z1 + w); /* row i of G */
+    for (int j = 0; j < SS_NX; j++) {
+      double I = i == j ? 1 : 0, q = grazing ? 0 : g[j] / den;
+      S[i * SS_NX + j] = (keep ? I : 0) + (fp[i] - Gfm[i]) * q;
+      if (P) P[i * SS_NX + j] = keep ? I - fm[i] * q : 0;
+    }
+  }
+  return grazing;
+}
+
+/* m := a m (SS_NX x SS_NX) */
+static void left_multiply(const double *a, double *m) {
+  double r[NPHI];
+  for (int i = 0; i < SS_NX; i++)
+    for (int j = 0; j < SS_NX; j++) {
+      double acc = 0;
+      for (int k = 0; k < SS_NX; k++) acc += a[i * SS_NX + k] * m[k * SS_NX + j];
+      r[i * SS_NX + j] = acc;
+    }
+  memcpy(m, r, sizeof r);
+}
+
+/* Radau IIA, 3 stages (order 5, L-stable): the variational equation
+ * Phi' = J(y(t)) Phi over the step [t0, t1] just taken, with y(t) from
+ * CVODE's dense output.  The state's own integration is untouched, so a
+ * variational run follows the same steps as a plain one; L-stability keeps
+ * the stiff creep directions decaying. */
+static int phi_step(ss_integrator *it, double t0, double t1) {
+  static const double s6 = 2.449489742783178098; /* sqrt(6) */
+  const double c[3] = {(4 - s6) / 10, (4 + s6) / 10, 1};
+  const double A[3][3] = {{(88 - 7 * s6) / 360, (296 - 169 * s6) / 1800, (-2 + 3 * s6) / 225},
+                          {(296 + 169 * s6) / 1800, (88 + 7 * s6) / 360, (-2 - 3 * s6) / 225},
+                          {(16 - s6) / 36, (16 + s6) / 36, 1.0 / 9}};
+  enum { N = 3 * SS_NX };
+  double h = t1 - t0;
+  if (!(h > 0)) return SS_OK;
+  double J[3][SS_NY * SS_NY], y[SS_NY];
+  for (int i = 0; i < 3; i++) {
+    if (CVodeGetDky(it->s.mem, t0 + c[i] * h, 0, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
+    memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof y);
+    ss_jac(&it->p, it->c.mode, y, J[i]);
+  }
+  /* stage values Z_i = Phi + h sum_j A_ij J_j Z_j:  (I - h (A (x) I) diag(J)) Z = 1 (x) Phi */
+  double M[N * N], B[N * SS_NX];
+  for (int i = 0; i < 3; i++)
+    for (int r = 0; r < SS_NX; r++) {
+      for (int j = 0; j < 3; j++)
+        for (int k = 0; k < SS_NX; k++)
+          M[(i * SS_NX + r) * N + j * SS_NX + k] =
+              (i == j && r == k ? 1 : 0) - h * A[i][j] * J[j][r * SS_NY + k];
+      for (int col = 0; col < SS_NX; col++) B[(i * SS_NX + r) * SS_NX + col] = it->phi[r * SS_NX + col];
+    }
+  /* Gaussian elimination with partial pivoting, six right-hand sides */
+  for (int k = 0; k < N; k++) {
+    int piv = k;
+    for (int i = k + 1; i < N; i++)
+      if (fabs(M[i * N + k]) > fabs(M[piv * N + k])) piv = i;
+    if (!(fabs(M[piv * N + k]) > 0)) return SS_ESOLVER;
+    if (piv != k) {
+      for (int j = 0; j < N; j++) {
+        double t = M[k * N + j];
+        M[k * N + j] = M[piv * N + j];
+        M[piv * N + j] = t;
+      }
+      for (int j = 0; j < SS_NX; j++) {
+        double t = B[k * SS_NX + j];
+        B[k * SS_NX + j] = B[piv * SS_NX + j];
+        B[piv * SS_NX + j] = t;
+      }
+    }
+    for (int i = k + 1; i < N; i++) {
+      double f = M[i * N + k] / M[k * N + k];
+      if (f == 0) continue;
+      for (int j = k; j < N; j++) M[i * N + j] -= f * M[k * N + j];
+      for (int j = 0; j < SS_NX; j++) B[i * SS_NX + j] -= f * B[k * SS_NX + j];
+    }
+  }
+  for (int k = N - 1; k >= 0; k--)
+    for (int j = 0; j < SS_NX; j++) {
+      double acc = B[k * SS_NX + j];
+      for (int i = k + 1; i < N; i++) acc -= M[k * N + i] * B[i * SS_NX + j];
+      B[k * SS_NX + j] = acc / M[k * N + k];
+    }
+  /* stiffly accurate: Phi(t1) = Z_3 */
+  for (int r = 0; r < SS_NX; r++)
+    for (int col = 0; col < SS_NX; col++) it->phi[r * SS_NX + col] = B[(2 * SS_NX + r) * SS_NX + col];
+  return SS_OK;
+}
+
+/* Handles the roots found at t for wheel w.  Adjusts y (a wheel that sticks
+ * or starts a new episode at zero slip gets exactly v/r), logs, applies the
+ * saltation matrix.  *hit is set when the event is the section. */
+static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, int *hit) {
+  ctx *c = &it->c;
+  const ss_params *p = c->p;
+  int mode_before[2] = {c->mode[0], c->mode[1]};
+  double yb[SS_NY];
+  memcpy(yb, y, sizeof yb);
+  int from = c->mode[w], ev, reset = 0;
   if (kind == R_BREAK_FWD || kind == R_BREAK_BWD) {
     c->mode[w] = kind == R_BREAK_FWD ? SS_FORWARD : SS_BACKWARD;
     c->armed[w] = 0;
@@ -286,9 +577,187 @@ static int handle_root(ctx *c, ss_run *run, size_t *cap, int w, int kind, double
     }
     c->armed[w] = 0;
     y[SS_Z1 + w] = 0;
+    reset = 1;
   }
-  return log_event(run, cap, t, w, ev, from, c->mode[w]);
+  const ss_section *sec = c->sec;
+  int is_sec = sec && sec->kind == SS_SEC_STICK && sec->wheel == w && ev == SS_EV_STICK;
+  if (c->var) {
+    double S[NPHI], Pm[NPHI];
+    double *phi = it->phi;
+    saltation(c, w, kind, mode_before, c->mode, yb, y, reset, S, is_sec ? Pm : NULL);
+    if (is_sec) { /* the section map's derivative: P Phi_pre */
+      memcpy(it->poincare, phi, sizeof it->poincare);
+      left_multiply(Pm, it->poincare);
+      it->have_poincare = 1;
+    }
+    left_multiply(S, phi);
+  }
+  if (is_sec) *hit = 1;
+  int rc = log_event(it, t, w, ev, from, c->mode[w]);
+  if (!rc && it->on_event) {
+    ss_event e = it->ev[it->nev - 1];
+    rc = it->on_event(it->ud, &e, yb, y, mode_before, c->mode);
+  }
+  return rc;
 }
+
+/* The level section fired at t: the projection of the fundamental matrix
+ * along the (continuous) field. */
+static void level_section(ss_integrator *it, const double *y) {
+  ctx *c = &it->c;
+  if (!c->var) return;
+  double S[NPHI], Pm[NPHI];
+  saltation(c, c->sec->wheel, R_SECTION, c->mode, c->mode, y, y, 0, S, Pm);
+  memcpy(it->poincare, it->phi, sizeof it->poincare);
+  left_multiply(Pm, it->poincare);
+  it->have_poincare = 1;
+}
+
+static void refresh_stats(ss_integrator *it) {
+  it->total = it->closed;
+  add_stats(it->s.mem, &it->total);
+}
+
+static int reinit(ss_integrator *it, double t, ss_error *err) {
+  add_stats(it->s.mem, &it->closed);
+  it->closed.restarts++;
+  if (CVodeReInit(it->s.mem, t, it->s.y) != CV_SUCCESS)
+    return ss_error_set(err, SS_ESOLVER, "CVodeReInit failed at t = %.9g s: %s", t, it->c.cvmsg);
+  it->need_reinit = 0;
+  return set_roots(&it->s, &it->c, err);
+}
+
+static void sync_state(ss_integrator *it, double t) {
+  it->st.t = t;
+  memcpy(it->st.y, N_VGetArrayPointer(it->s.y), sizeof it->st.y);
+  for (int w = 0; w < 2; w++) {
+    it->st.mode[w] = it->c.mode[w];
+    it->st.armed[w] = it->c.armed[w];
+  }
+}
+
+int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec,
+                          const volatile sig_atomic_t *stop, int *why, ss_error *err) {
+  const ss_params *p = &it->p;
+  char b1[32];
+  *why = SS_ADV_END;
+  if (sec && sec->kind != SS_SEC_NONE &&
+      ((sec->kind != SS_SEC_STICK && sec->kind != SS_SEC_LEVEL) || sec->wheel < 0 ||
+       sec->wheel > 1 || (sec->kind == SS_SEC_LEVEL && !isfinite(sec->level))))
+    return ss_error_set(err, SS_EINVAL, "section: kind %d, wheel %d: not a section", sec->kind,
+                        sec->wheel + 1);
+  if (sec && sec->kind == SS_SEC_NONE) sec = NULL;
+  if (!(t_end > it->st.t) || !isfinite(t_end))
+    return ss_error_set(err, SS_EINVAL, "end time %s s: expected a time after %.9g s",
+                        ss_format_double(t_end, b1, sizeof b1), it->st.t);
+  const ss_section *old = it->c.sec;
+  it->c.sec = sec;
+  it->have_poincare = 0;
+  int rc = SS_OK;
+  if (it->need_reinit || (old != sec && (old || sec))) {
+    if (it->need_reinit) {
+      memcpy(N_VGetArrayPointer(it->s.y), it->st.y, sizeof it->st.y);
+      rc = reinit(it, it->st.t, err);
+    } else {
+      rc = set_roots(&it->s, &it->c, err);
+    }
+  }
+  if (!rc && !(it->t_stop == t_end)) {
+    if (CVodeSetStopTime(it->s.mem, t_end) != CV_SUCCESS)
+      rc = ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", it->c.cvmsg);
+    it->t_stop = t_end;
+  }
+  double t = it->st.t;
+  while (!rc) {
+    /* In one-step mode tout only sizes CVODE's first step: a fixed horizon
+     * keeps the steps, and so the result on [0, T], independent of T. */
+    double t0 = t;
+    int flag = CVode(it->s.mem, t + STEP_HORIZON, it->s.y, &t, CV_ONE_STEP);
+    if (flag < 0) {
+      char *name = CVodeGetReturnFlagName(flag); /* malloc'ed by CVODE */
+      rc = ss_error_set(err, SS_ESOLVER, "CVODE failed at t = %.9g s: %s (%s)", t,
+                        name ? name : "?", it->c.cvmsg);
+      free(name);
+      break;
+    }
+    it->t_prev = t0;
+    if (it->c.var && phi_step(it, t0, t)) {
+      rc = ss_error_set(err, SS_ESOLVER, "variational step failed at t = %.9g s", t);
+      break;
+    }
+    if (it->on_step && (rc = it->on_step(it->ud, it, t0, t)) != SS_OK) {
+      if (rc != SS_EINTR || !(err && err->code == SS_EINTR))
+        ss_error_set(err, rc, "stopped by the observer at t = %.9g s", t);
+      break;
+    }
+    int hit = 0;
+    if (flag == CV_ROOT_RETURN) {
+      int found[MAX_ROOTS];
+      if (CVodeGetRootInfo(it->s.mem, found) != CV_SUCCESS) {
+        rc = ss_error_set(err, SS_ESOLVER, "CVODE root information failed at t = %.9g s: %s", t,
+                          it->c.cvmsg);
+        break;
+      }
+      double *yv = N_VGetArrayPointer(it->s.y);
+      int seen[2] = {0, 0}, nroot = it->c.nroot, kinds[MAX_ROOTS], wheels[MAX_ROOTS];
+      memcpy(kinds, it->c.root_kind, sizeof kinds);
+      memcpy(wheels, it->c.root_wheel, sizeof wheels);
+      for (int k = 0; k < nroot && !rc; k++) {
+        if (!found[k] || kinds[k] == R_SECTION) continue;
+        int w = wheels[k];
+        if (seen[w]) continue;
+        seen[w] = 1;
+        rc = handle_root(it, w, kinds[k], t, yv, &hit);
+        if (rc == SS_ENOMEM) {
+          ss_error_set(err, SS_ENOMEM, "out of memory for the event log");
+        } else if (rc) {
+          ss_error_set(err, rc, "stopped by the event observer at t = %.9g s", t);
+        } else if (guard_hit(&it->g, w, t, p->chat_window)) {
+          rc = ss_error_set(err, SS_ECHATTER,
+                            "chattering: wheel %d had %zu mode events within %s s up to t = "
+                            "%.9g s; stopped (limits: chat_n, chat_window)",
+                            w + 1, it->g.n, ss_format_double(p->chat_window, b1, sizeof b1), t);
+        }
+      }
+      for (int k = 0; k < nroot && !rc; k++)
+        if (found[k] && kinds[k] == R_SECTION && !hit) {
+          level_section(it, yv);
+          hit = 1;
+        }
+      if (rc) break;
+      rc = reinit(it, t, err);
+      if (rc) break;
+    }
+    sync_state(it, t);
+    if (hit) {
+      *why = SS_ADV_SECTION;
+      break;
+    }
+    if (flag == CV_TSTOP_RETURN || t >= t_end) break;
+    long nst = 0;
+    if (CVodeGetNumSteps(it->s.mem, &nst) != CV_SUCCESS) {
+      rc = ss_error_set(err, SS_ESOLVER, "CVODE step count failed at t = %.9g s: %s", t,
+                        it->c.cvmsg);
+      break;
+    }
+    if ((double)(it->closed.steps + nst) >= p->maxsteps) {
+      rc = ss_error_set(err, SS_ELIMIT,
+                        "the run took maxsteps = %.0f steps and reached only t = %.9g s "
+                        "(raise it with set maxsteps)",
+                        p->maxsteps, t);
+      break;
+    }
+    if (stop && *stop) {
+      rc = ss_error_set(err, SS_EINTR, "interrupted at t = %.6g s; the result is partial", t);
+      break;
+    }
+  }
+  if (rc) sync_state(it, t);
+  refresh_stats(it);
+  return rc;
+}
+
+/* ---- Transients on the output grid ------------------------------------------ */
 
 void ss_run_free(ss_run *run) {
   if (!run) return;
@@ -301,7 +770,7 @@ void ss_run_free(ss_run *run) {
 
 size_t ss_run_index(const ss_run *run, double t) {
   if (run->n == 0) return 0;
-  double k = floor(t / run->p.dt + 0.5);
+  double k = floor((t - run->t[0]) / run->p.dt + 0.5);
   if (k < 0) k = 0;
   if (k > (double)(run->n - 1)) k = (double)(run->n - 1);
   return (size_t)k;
@@ -315,148 +784,121 @@ static void store_point(ss_run *run, double t, const double *y, const int *mode)
   run->mode[2 * k + 1] = (signed char)mode[1];
 }
 
-int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *stop,
-                ss_run **out, ss_error *err) {
+/* The output grid of a run of `duration` from t0: points k dt, the last one
+ * the end itself (a grid point within 1e-9 dt of the end is the end).  Grid
+ * times are k / (1/dt) when 1/dt is a whole number, so that they read as the
+ * user wrote them (3 / 10 = 0.3, not 3 * 0.1 = 0.30000000000000004). */
+typedef struct grid {
+  double t0, dt, duration, inv;
+  size_t npts, next;
+} grid;
+
+static void grid_init(grid *g, double t0, double dt, double duration) {
+  double kmax = floor(duration / dt * (1 + 1e-12));
+  int extra = duration - kmax * dt > 1e-9 * dt;
+  g->t0 = t0;
+  g->dt = dt;
+  g->duration = duration;
+  g->npts = (size_t)kmax + 1 + (size_t)extra;
+  double inv = 1 / dt;
+  g->inv = fabs(inv - nearbyint(inv)) <= 1e-9 * inv && inv >= 1 ? nearbyint(inv) : 0;
+  g->next = 1;
+}
+
+static double grid_time(const grid *g, size_t k) {
+  if (k + 1 == g->npts) return g->t0 + g->duration;
+  double off = g->inv > 0 ? (double)k / g->inv : (double)k * g->dt;
+  return g->t0 + off;
+}
+
+typedef struct emit_ctx {
+  ss_run *run;
+  grid g;
+  const int *mode; /* the integrator's modes during the step */
+} emit_ctx;
+
+static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
+  (void)t0;
+  emit_ctx *e = ud;
+  double y[SS_NY];
+  while (e->g.next < e->g.npts) {
+    double tk = grid_time(&e->g, e->g.next);
+    if (tk > t1) break;
+    if (ss_integrator_dky(it, tk, 0, y)) return SS_ESOLVER;
+    store_point(e->run, tk, y, it->c.mode);
+    e->g.next++;
+  }
+  return SS_OK;
+}
+
+int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
+                     const volatile sig_atomic_t *stop, ss_run **out, ss_error *err) {
   *out = NULL;
   int rc = ss_params_check(p, err);
   if (rc) return rc;
   char b1[32], b2[32];
-  if (!(tend > 0) || !isfinite(tend))
+  if (!(duration > 0) || !isfinite(duration))
     return ss_error_set(err, SS_EINVAL, "end time %s s: expected a positive number of seconds",
-                        ss_format_double(tend, b1, sizeof b1));
-  double kmax = floor(tend / p->dt * (1 + 1e-12));
-  int extra = tend - kmax * p->dt > 1e-9 * p->dt;
-  double npts = kmax + 1 + extra;
-  if (npts > p->maxpoints)
+                        ss_format_double(duration, b1, sizeof b1));
+  emit_ctx e = {0};
+  grid_init(&e.g, start->t, p->dt, duration);
+  if ((double)e.g.npts > p->maxpoints)
     return ss_error_set(err, SS_ELIMIT,
-                        "a run to %s s with dt = %s s needs %.0f output points; the limit is "
+                        "a run to %s s with dt = %s s needs %zu output points; the limit is "
                         "maxpoints = %.0f (raise it with set maxpoints, or a larger dt)",
-                        ss_format_double(tend, b1, sizeof b1), ss_format_double(p->dt, b2, sizeof b2),
-                        npts, p->maxpoints);
-
+                        ss_format_double(duration, b1, sizeof b1),
+                        ss_format_double(p->dt, b2, sizeof b2), e.g.npts, p->maxpoints);
   ss_run *run = calloc(1, sizeof *run);
-  guard g = {{NULL, NULL}, (size_t)p->chat_n, {0, 0}, {0, 0}};
   if (!run) return ss_error_set(err, SS_ENOMEM, "out of memory");
   run->p = *p;
-  run->t_req = tend;
-  run->t = malloc(sizeof(double) * (size_t)npts);
-  run->y = malloc(sizeof(double) * SS_NY * (size_t)npts);
-  run->mode = malloc(2 * (size_t)npts);
-  g.t[0] = calloc(g.n, sizeof(double));
-  g.t[1] = calloc(g.n, sizeof(double));
-  if (!run->t || !run->y || !run->mode || !g.t[0] || !g.t[1]) {
-    rc = ss_error_set(err, SS_ENOMEM, "out of memory for %.0f output points", npts);
-    goto done;
+  run->t_req = start->t + duration;
+  run->t = malloc(sizeof(double) * e.g.npts);
+  run->y = malloc(sizeof(double) * SS_NY * e.g.npts);
+  run->mode = malloc(2 * e.g.npts);
+  if (!run->t || !run->y || !run->mode) {
+    ss_run_free(run);
+    return ss_error_set(err, SS_ENOMEM, "out of memory for %zu output points", e.g.npts);
   }
-
-  ctx c = {.p = p, .bound = p->r * p->Q * ss_tau_static(p)};
-  double y[SS_NY];
-  ss_initial_state(p, y);
-  initial_modes(&c, y);
-  memcpy(run->y0, y, sizeof y);
-  store_point(run, 0.0, y, c.mode);
-  size_t evcap = 0;
-
-  solver s;
-  rc = solver_init(&s, &c, y, err);
-  if (rc) goto done;
-  if (CVodeSetStopTime(s.mem, tend) != CV_SUCCESS)
-    rc = ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", c.cvmsg);
-  else
-    rc = set_roots(&s, &c, err);
-  double t = 0;
-  size_t next = 1; /* next grid index to emit */
-  while (!rc) {
-    /* In one-step mode tout only sizes CVODE's first step: a fixed horizon
-     * keeps the steps, and so the result on [0, T], independent of T. */
-    int flag = CVode(s.mem, t + STEP_HORIZON, s.y, &t, CV_ONE_STEP);
-    if (flag < 0) {
-      char *name = CVodeGetReturnFlagName(flag); /* malloc'ed by CVODE */
-      rc = ss_error_set(err, SS_ESOLVER, "CVODE failed at t = %.9g s: %s (%s)", t,
-                        name ? name : "?", c.cvmsg);
-      free(name);
-      break;
-    }
-    /* Emit the grid points this step covers. */
-    while (next < (size_t)npts) {
-      double tk = next == (size_t)kmax + 1 ? tend : (double)next * p->dt;
-      if (tk > t) break;
-      if (CVodeGetDky(s.mem, tk, 0, s.tmp) != CV_SUCCESS) {
-        rc = ss_error_set(err, SS_ESOLVER, "CVODE dense output failed at t = %.9g s", tk);
-        break;
-      }
-      store_point(run, tk, N_VGetArrayPointer(s.tmp), c.mode);
-      next++;
-    }
-    if (rc) break;
-    if (flag == CV_ROOT_RETURN) {
-      int found[4];
-      if (CVodeGetRootInfo(s.mem, found) != CV_SUCCESS) {
-        rc = ss_error_set(err, SS_ESOLVER, "CVODE root information failed at t = %.9g s: %s", t,
-                          c.cvmsg);
-        break;
-      }
-      double *yv = N_VGetArrayPointer(s.y);
-      int seen[2] = {0, 0};
-      for (int k = 0; k < c.nroot && !rc; k++) {
-        int w = c.root_wheel[k];
-        if (!found[k] || seen[w]) continue;
-        seen[w] = 1;
-        if (handle_root(&c, run, &evcap, w, c.root_kind[k], t, yv)) {
-          rc = ss_error_set(err, SS_ENOMEM, "out of memory for the event log");
-        } else if (guard_hit(&g, w, t, p->chat_window)) {
-          rc = ss_error_set(err, SS_ECHATTER,
-                            "chattering: wheel %d had %zu mode events within %s s up to t = "
-                            "%.9g s; stopped (limits: chat_n, chat_window)",
-                            w + 1, g.n, ss_format_double(p->chat_window, b1, sizeof b1), t);
-        }
-      }
-      if (rc) break;
-      add_stats(s.mem, &run->st);
-      run->st.restarts++;
-      if (CVodeReInit(s.mem, t, s.y) != CV_SUCCESS) {
-        rc = ss_error_set(err, SS_ESOLVER, "CVodeReInit failed at t = %.9g s: %s", t, c.cvmsg);
-        break;
-      }
-      rc = set_roots(&s, &c, err);
-      if (rc) break;
-    }
-    if (flag == CV_TSTOP_RETURN || t >= tend) break;
-    long nst = 0;
-    if (CVodeGetNumSteps(s.mem, &nst) != CV_SUCCESS) {
-      rc = ss_error_set(err, SS_ESOLVER, "CVODE step count failed at t = %.9g s: %s", t, c.cvmsg);
-      break;
-    }
-    if ((double)(run->st.steps + nst) >= p->maxsteps) {
-      rc = ss_error_set(err, SS_ELIMIT,
-                        "the run took maxsteps = %.0f steps and reached only t = %.9g s "
-                        "(raise it with set maxsteps)",
-                        p->maxsteps, t);
-      break;
-    }
-    if (stop && *stop) {
-      rc = SS_EINTR;
-      ss_error_set(err, SS_EINTR, "interrupted at t = %.6g s; the result is partial", t);
-      run->partial = 1;
-      break;
-    }
+  ss_integrator *it = NULL;
+  rc = ss_integrator_new(p, start, 0, &it, err);
+  if (rc) {
+    ss_run_free(run);
+    return rc;
   }
-  if (s.mem) add_stats(s.mem, &run->st);
-  run->t_reached = t;
-  memcpy(run->y_final, N_VGetArrayPointer(s.y), sizeof run->y_final);
-  run->mode_final[0] = c.mode[0];
-  run->mode_final[1] = c.mode[1];
-  solver_free(&s);
-done:
-  free(g.t[0]);
-  free(g.t[1]);
-  if (rc != SS_OK && run->n > 0 && rc != SS_ENOMEM) run->partial = 1;
-  if (run->partial) {
-    *out = run;
-  } else if (rc == SS_OK) {
+  memcpy(run->y0, start->y, sizeof run->y0);
+  run->start = *start;
+  store_point(run, start->t, start->y, start->mode);
+  e.run = run;
+  ss_integrator_set_observer(it, emit_step, NULL, &e);
+  int why;
+  rc = ss_integrator_advance(it, run->t_req, NULL, stop, &why, err);
+  run->st = it->total;
+  run->ev = it->ev;
+  run->nev = it->nev;
+  it->ev = NULL;
+  const ss_sim_state *st = ss_integrator_state(it);
+  run->end = *st;
+  run->t_reached = st->t;
+  memcpy(run->y_final, st->y, sizeof run->y_final);
+  run->mode_final[0] = st->mode[0];
+  run->mode_final[1] = st->mode[1];
+  ss_integrator_free(it);
+  if (rc == SS_EINTR) run->partial = 1;
+  if (rc != SS_OK && rc != SS_ENOMEM && run->n > 0) run->partial = 1;
+  if (rc == SS_OK || run->partial) {
     *out = run;
   } else {
     ss_run_free(run);
   }
   return rc;
+}
+
+int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *stop,
+                ss_run **out, ss_error *err) {
+  *out = NULL;
+  int rc = ss_params_check(p, err);
+  if (rc) return rc;
+  ss_sim_state st;
+  ss_sim_state_initial(p, &st);
+  return ss_simulate_from(p, &st, tend, stop, out, err);
 }

@@ -1,0 +1,951 @@
+/* Periodic orbits of the switched drive by shooting (MODEL.md section 6):
+ * Newton on the map from a Poincare section back to it, its derivative from
+ * the variational equations and the saltation matrix of every event; the
+ * Floquet multipliers of the reduced monodromy matrix; exact extremes and
+ * turning points of every series on CVODE's dense output; and, for an orbit
+ * that does not close, the spread of the returns and the largest Lyapunov
+ * exponent from the same matrices (Benettin). */
+#include <gsl/gsl_linalg.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+#define NPHI (SS_NX * SS_NX)
+#define NR SS_ORBIT_NRED
+/* bisection steps for a stationary point inside a step */
+#define BISECT 48
+/* the smallest coordinate scales of the residual: rad, rad/s */
+#define SCALE_ANGLE 1e-6
+#define SCALE_RATE 1e-4
+/* a multiplier this small relative to 1 is an exact zero (a locked rate) */
+#define LOCKED_ABS 1e-9
+
+void ss_orbit_opts_default(ss_orbit_opts *o) {
+  o->section = SS_SEC_NONE;
+  o->wheel = 0;
+  o->level = NAN;
+  o->t_transient = 2;
+  o->tol = 1e-5;
+  o->max_iter = 20;
+  o->max_k = 2;
+  o->t_return_max = 5;
+  o->amp_min = 1e-6;
+  o->unit_tol = 1e-6;
+  o->lyap_returns = 30;
+}
+
+static void series_free(ss_orbit *orb) {
+  for (size_t i = 0; i < orb->nseries; i++) {
+    free(orb->series[i].turn_t);
+    free(orb->series[i].turn_v);
+  }
+  free(orb->series);
+  orb->series = NULL;
+  orb->nseries = 0;
+}
+
+void ss_orbit_free(ss_orbit *orb) {
+  if (!orb) return;
+  series_free(orb);
+  free(orb->ev);
+  orb->ev = NULL;
+  orb->nev = 0;
+}
+
+static void orbit_clear(ss_orbit *orb) {
+  memset(orb, 0, sizeof *orb);
+  orb->period = orb->freq = orb->residual = orb->mu_max = NAN;
+  orb->spread = orb->lyapunov = orb->decay = orb->rigid = NAN;
+}
+
+const ss_orbit_series *ss_orbit_series_find(const ss_orbit *orb, const char *name) {
+  for (size_t i = 0; i < orb->nseries; i++)
+    if (strcmp(orb->series[i].si->name, name) == 0) return &orb->series[i];
+  return NULL;
+}
+
+/* ---- reduced coordinates ----------------------------------------------------- */
+
+/* x = (th1 - th2 ... ) : d = th2 - th1, e = thr - u th2, z1, z2, zr, the
+ * coordinates of ss_linearise (the rigid-body rotation removed). */
+static void reduce(const ss_params *p, const double *y, double x[NR]) {
+  x[0] = y[SS_TH2] - y[SS_TH1];
+  x[1] = y[SS_THR] - p->u * y[SS_TH2];
+  x[2] = y[SS_Z1];
+  x[3] = y[SS_Z2];
+  x[4] = y[SS_ZR];
+}
+
+/* The state with th2 = 0 and zero energies that reduces to x. */
+static void lift(const ss_params *p, const double x[NR], double y[SS_NY]) {
+  (void)p;
+  memset(y, 0, sizeof(double) * SS_NY);
+  y[SS_TH1] = -x[0];
+  y[SS_TH2] = 0;
+  y[SS_THR] = x[1];
+  y[SS_Z1] = x[2];
+  y[SS_Z2] = x[3];
+  y[SS_ZR] = x[4];
+}
+
+/* R (NR x SS_NX) with x = R y, and L (SS_NX x NR) with y = L x. */
+static void reduce_matrix(const ss_params *p, double R[NR * SS_NX]) {
+  memset(R, 0, sizeof(double) * NR * SS_NX);
+  R[0 * SS_NX + SS_TH2] = 1, R[0 * SS_NX + SS_TH1] = -1;
+  R[1 * SS_NX + SS_THR] = 1, R[1 * SS_NX + SS_TH2] = -p->u;
+  R[2 * SS_NX + SS_Z1] = 1;
+  R[3 * SS_NX + SS_Z2] = 1;
+  R[4 * SS_NX + SS_ZR] = 1;
+}
+
+static void lift_matrix(double L[SS_NX * NR]) {
+  memset(L, 0, sizeof(double) * SS_NX * NR);
+  L[SS_TH1 * NR + 0] = -1;
+  L[SS_THR * NR + 1] = 1;
+  L[SS_Z1 * NR + 2] = 1;
+  L[SS_Z2 * NR + 3] = 1;
+  L[SS_ZR * NR + 4] = 1;
+}
+
+/* Mr = R M L (NR x NR) of a SS_NX x SS_NX matrix M. */
+static void reduce_map(const ss_params *p, const double *M, double *Mr) {
+  double R[NR * SS_NX], L[SS_NX * NR], ML[SS_NX * NR];
+  reduce_matrix(p, R);
+  lift_matrix(L);
+  for (int i = 0; i < SS_NX; i++)
+    for (int j = 0; j < NR; j++) {
+      double a = 0;
+      for (int k = 0; k < SS_NX; k++) a += M[i * SS_NX + k] * L[k * NR + j];
+      ML[i * NR + j] = a;
+    }
+  for (int i = 0; i < NR; i++)
+    for (int j = 0; j < NR; j++) {
+      double a = 0;
+      for (int k = 0; k < SS_NX; k++) a += R[i * SS_NX + k] * ML[k * NR + j];
+      Mr[i * NR + j] = a;
+    }
+}
+
+/* The free coordinates of a section state: all but the section wheel's
+ * rate (zero at a stick entry, the level at a crossing) and the rates of
+ * wheels stuck at the section.  Returns their number. */
+static int free_coords(const ss_section *sec, const ss_sim_state *s, int idx[NR]) {
+  int n = 0;
+  for (int i = 0; i < NR; i++) {
+    if (i == 2 || i == 3) {
+      int w = i - 2;
+      if (w == sec->wheel || s->mode[w] == SS_STUCK) continue;
+    }
+    idx[n++] = i;
+  }
+  return n;
+}
+
+/* ---- one pass over k returns: end state, matrices, series ---------------------- */
+
+typedef struct tracker {
+  const ss_params *p;
+  int on;            /* collect series statistics */
+  size_t ns;
+  ss_orbit_series *s;
+  size_t *cap;       /* turning point capacity per series */
+  double *last_d;    /* last time derivative per series (NaN: none) */
+  double *last_v;    /* last value per series */
+  int have_last;     /* last_v, last_d belong to the current step's start */
+  double t_start;
+  double range_lo[NR], range_hi[NR];
+  int nomem;
+  /* the events of the pass */
+  ss_event *ev;
+  size_t nev, evcap;
+  int nstick[2];
+} tracker;
+
+static double series_at(const ss_params *p, const ss_series_info *si, double t, const double *y,
+                        const int *mode, const double *y0) {
+  if (!si->eval) return t;
+  signed char m[2] = {(signed char)mode[0], (signed char)mode[1]};
+  return si->eval(p, t, y, m, y0);
+}
+
+/* d/dt of a series along the motion: a central difference along y' (the
+ * series are smooth functions of the state within a mode). */
+static double series_rate(const ss_params *p, const ss_series_info *si, double t, const double *y,
+                          const double *yd, const int *mode, const double *y0) {
+  if (!si->eval) return 1;
+  double n = 0, nd = 0;
+  for (int i = 0; i < SS_NX; i++) n += y[i] * y[i], nd += yd[i] * yd[i];
+  double h = 1e-6 * (sqrt(n) + 1e-3) / (sqrt(nd) + 1e-300);
+  double ya[SS_NY], yb[SS_NY];
+  for (int i = 0; i < SS_NY; i++) ya[i] = y[i] + h * yd[i], yb[i] = y[i] - h * yd[i];
+  return (series_at(p, si, t + h, ya, mode, y0) - series_at(p, si, t - h, yb, mode, y0)) / (2 * h);
+}
+
+static void add_turn(tracker *tr, size_t i, double t, double v) {
+  ss_orbit_series *s = &tr->s[i];
+  if (s->nturn == tr->cap[i]) {
+    size_t nc = tr->cap[i] ? 2 * tr->cap[i] : 16;
+    double *a = realloc(s->turn_t, nc * sizeof *a);
+    if (!a) { tr->nomem = 1; return; }
+    s->turn_t = a;
+    double *b = realloc(s->turn_v, nc * sizeof *b);
+    if (!b) { tr->nomem = 1; return; }
+    s->turn_v = b;
+    tr->cap[i] = nc;
+  }
+  s->turn_t[s->nturn] = t - tr->t_start;
+  s->turn_v[s->nturn] = v;
+  s->nturn++;
+}
+
+static void see_value(tracker *tr, size_t i, double t, double v) {
+  ss_orbit_series *s = &tr->s[i];
+  if (v < s->min) s->min = v, s->t_min = t - tr->t_start;
+  if (v > s->max) s->max = v, s->t_max = t - tr->t_start;
+}
+
+/* A sign change of the series' rate between ta and tb on the current step:
+ * bisect for the stationary point, record it as an extreme candidate and a
+ * turning point. */
+static void stationary(tracker *tr, const ss_integrator *it, size_t i, double ta, double da,
+                       double tb, const int *mode, const double *y0) {
+  const ss_params *p = tr->p;
+  const ss_series_info *si = tr->s[i].si;
+  double y[SS_NY], yd[SS_NY];
+  for (int k = 0; k < BISECT && tb - ta > 1e-15 * fabs(tb); k++) {
+    double tm = 0.5 * (ta + tb);
+    if (ss_integrator_dky(it, tm, 0, y) || ss_integrator_dky(it, tm, 1, yd)) break;
+    double dm = series_rate(p, si, tm, y, yd, mode, y0);
+    if ((dm > 0) == (da > 0)) ta = tm, da = dm;
+    else tb = tm;
+  }
+  double tm = 0.5 * (ta + tb);
+  if (ss_integrator_dky(it, tm, 0, y)) return;
+  double v = series_at(p, si, tm, y, mode, y0);
+  see_value(tr, i, tm, v);
+  add_turn(tr, i, tm, v);
+}
+
+typedef struct pass_ud {
+  tracker *tr;
+  const double *y0;
+} pass_ud;
+
+static int on_step(void *ud, const ss_integrator *it, double t0, double t1) {
+  pass_ud *pu = ud;
+  tracker *tr = pu->tr;
+  const ss_params *p = tr->p;
+  const ss_sim_state *st = ss_integrator_state(it);
+  const int *mode = st->mode; /* the step's modes (events come after it) */
+  double y[SS_NY], yd[SS_NY];
+  if (ss_integrator_dky(it, t1, 0, y)) return SS_ESOLVER;
+  double x[NR];
+  reduce(p, y, x);
+  for (int i = 0; i < NR; i++) {
+    tr->range_lo[i] = fmin(tr->range_lo[i], x[i]);
+    tr->range_hi[i] = fmax(tr->range_hi[i], x[i]);
+  }
+  if (!tr->on) return SS_OK;
+  /* values and rates at the step's start (after an event, or the first
+   * step), then at its end; a rate that changes sign in between is a
+   * stationary point inside the step */
+  size_t ns = tr->ns;
+  if (!tr->have_last) {
+    double ya[SS_NY];
+    if (ss_integrator_dky(it, t0, 0, ya) || ss_integrator_dky(it, t0, 1, yd)) return SS_ESOLVER;
+    for (size_t i = 0; i < ns; i++) {
+      double v = series_at(p, tr->s[i].si, t0, ya, mode, pu->y0);
+      double d = series_rate(p, tr->s[i].si, t0, ya, yd, mode, pu->y0);
+      /* a kink at an event: a turning point when the rate changes sign */
+      if (!isnan(tr->last_d[i]) && (tr->last_d[i] > 0) != (d > 0) && d != 0)
+        add_turn(tr, i, t0, v);
+      see_value(tr, i, t0, v);
+      tr->last_v[i] = v;
+      tr->last_d[i] = d;
+    }
+    tr->have_last = 1;
+  }
+  if (ss_integrator_dky(it, t1, 1, yd)) return SS_ESOLVER;
+  double h = t1 - t0;
+  for (size_t i = 0; i < ns; i++) {
+    ss_orbit_series *s = &tr->s[i];
+    double v = series_at(p, s->si, t1, y, mode, pu->y0);
+    double d = series_rate(p, s->si, t1, y, yd, mode, pu->y0);
+    see_value(tr, i, t1, v);
+    if ((tr->last_d[i] > 0) != (d > 0) && d != 0 && tr->last_d[i] != 0)
+      stationary(tr, it, i, t0, tr->last_d[i], t1, mode, pu->y0);
+    /* Hermite (Euler-Maclaurin) quadrature, fourth order */
+    s->mean += 0.5 * h * (tr->last_v[i] + v) + h * h / 12 * (tr->last_d[i] - d);
+    tr->last_v[i] = v;
+    tr->last_d[i] = d;
+  }
+  return tr->nomem ? SS_ENOMEM : SS_OK;
+}
+
+static int on_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
+                    const int *mb, const int *ma) {
+  pass_ud *pu = ud;
+  tracker *tr = pu->tr;
+  if (tr->nev == tr->evcap) {
+    size_t nc = tr->evcap ? 2 * tr->evcap : 16;
+    ss_event *ne = realloc(tr->ev, nc * sizeof *ne);
+    if (!ne) return SS_ENOMEM;
+    tr->ev = ne;
+    tr->evcap = nc;
+  }
+  tr->ev[tr->nev] = *ev;
+  tr->ev[tr->nev].t -= tr->t_start;
+  tr->nev++;
+  if (ev->kind == SS_EV_STICK) tr->nstick[ev->wheel]++;
+  if (!tr->on) return SS_OK;
+  for (size_t i = 0; i < tr->ns; i++) {
+    see_value(tr, i, ev->t, series_at(tr->p, tr->s[i].si, ev->t, yb, mb, pu->y0));
+    see_value(tr, i, ev->t, series_at(tr->p, tr->s[i].si, ev->t, ya, ma, pu->y0));
+  }
+  tr->have_last = 0;
+  return SS_OK;
+}
+
+typedef struct pass {
+  ss_sim_state end;
+  double poincare[NPHI], monodromy[NPHI];
+  double period;
+  int returned; /* all k returns happened */
+  ss_stats st;
+  int grazing;
+} pass;
+
+/* Integrates k returns from s0 on sec; variational when M is wanted. */
+static int one_pass(const ss_params *p, const ss_sim_state *s0, const ss_section *sec, int k,
+                    int variational, tracker *tr, const ss_orbit_opts *o,
+                    const volatile sig_atomic_t *stop, pass *out, ss_error *err) {
+  ss_integrator *it = NULL;
+  memset(out, 0, sizeof *out);
+  int rc = ss_integrator_new(p, s0, variational, &it, err);
+  if (rc) return rc;
+  pass_ud pu = {tr, s0->y};
+  tr->t_start = s0->t;
+  for (int i = 0; i < NR; i++) tr->range_lo[i] = INFINITY, tr->range_hi[i] = -INFINITY;
+  ss_integrator_set_observer(it, on_step, on_event, &pu);
+  int why = SS_ADV_END, n = 0;
+  double t_lim = s0->t + o->t_return_max * k;
+  while (n < k) {
+    rc = ss_integrator_advance(it, t_lim, sec, stop, &why, err);
+    if (rc || why != SS_ADV_SECTION) break;
+    n++;
+  }
+  out->returned = n == k;
+  out->end = *ss_integrator_state(it);
+  out->period = out->end.t - s0->t;
+  out->st = *ss_integrator_stats(it);
+  if (variational && !rc) ss_integrator_fundamental(it, out->monodromy, out->poincare);
+  ss_integrator_free(it);
+  return rc;
+}
+
+static void tracker_init(tracker *tr, const ss_params *p, int on, size_t *cap, double *last_d,
+                         ss_orbit_series *s) {
+  memset(tr, 0, sizeof *tr);
+  tr->p = p;
+  tr->on = on;
+  if (!on) return;
+  tr->ns = ss_series_count();
+  tr->s = s;
+  tr->cap = cap;
+  tr->last_d = last_d;
+  tr->last_v = last_d + tr->ns;
+  for (size_t i = 0; i < tr->ns; i++) {
+    memset(&s[i], 0, sizeof s[i]);
+    s[i].si = ss_series_at(i);
+    s[i].min = INFINITY, s[i].max = -INFINITY;
+    cap[i] = 0;
+    last_d[i] = NAN;
+  }
+}
+
+/* ---- multipliers ------------------------------------------------------------------ */
+
+static void multipliers(const ss_params *p, ss_orbit *orb, const ss_orbit_opts *o,
+                        ss_error *err) {
+  double Mr[NR * NR];
+  reduce_map(p, orb->monodromy, Mr);
+  /* the rigid-body direction (1, 1, u, 0, 0, 0) */
+  double v[SS_NX] = {1, 1, p->u, 0, 0, 0}, Mv = 0, vv = 0;
+  for (int i = 0; i < SS_NX; i++) {
+    double a = 0;
+    for (int j = 0; j < SS_NX; j++) a += orb->monodromy[i * SS_NX + j] * v[j];
+    Mv += a * v[i];
+    vv += v[i] * v[i];
+  }
+  orb->rigid = Mv / vv;
+  ss_eigen e[NR];
+  orb->nmult = 0;
+  if (ss_eigen_solve(Mr, NR, e, err)) return;
+  /* the field at the section state, reduced: the flow multiplier's vector */
+  double f[SS_NY], fr[NR];
+  ss_rhs(p, orb->x0.mode, orb->x0.y, f);
+  double rr[NR * SS_NX];
+  reduce_matrix(p, rr);
+  double fn = 0;
+  for (int i = 0; i < NR; i++) {
+    fr[i] = 0;
+    for (int j = 0; j < SS_NX; j++) fr[i] += rr[i * SS_NX + j] * f[j];
+    fn += fr[i] * fr[i];
+  }
+  fn = sqrt(fn);
+  int flow = -1;
+  double best = -1;
+  for (int i = 0; i < NR; i++) {
+    if (fabs(e[i].im) > 1e-9) continue;
+    double dot = 0, n2 = 0;
+    for (int j = 0; j < NR; j++) dot += e[i].vec_re[j] * fr[j], n2 += e[i].vec_re[j] * e[i].vec_re[j];
+    double c = fabs(dot) / (sqrt(n2) * fn + 1e-300) - fabs(e[i].re - 1);
+    if (c > best) best = c, flow = i;
+  }
+  /* sort by modulus, descending */
+  int ord[NR];
+  for (int i = 0; i < NR; i++) ord[i] = i;
+  for (int i = 0; i < NR; i++)
+    for (int j = i + 1; j < NR; j++)
+      if (hypot(e[ord[j]].re, e[ord[j]].im) > hypot(e[ord[i]].re, e[ord[i]].im)) {
+        int t = ord[i];
+        ord[i] = ord[j];
+        ord[j] = t;
+      }
+  orb->nmult = NR;
+  orb->n_locked = 0;
+  orb->mu_max = 0;
+  for (int r = 0; r < NR; r++) {
+    int i = ord[r];
+    orb->mult_re[r] = e[i].re;
+    orb->mult_im[r] = e[i].im;
+    orb->mult_abs[r] = hypot(e[i].re, e[i].im);
+    if (i == flow) {
+      orb->mult_kind[r] = SS_MULT_FLOW;
+    } else if (orb->mult_abs[r] < LOCKED_ABS) {
+      orb->mult_kind[r] = SS_MULT_LOCKED;
+      orb->n_locked++;
+    } else {
+      orb->mult_kind[r] = SS_MULT_FREE;
+      orb->mu_max = fmax(orb->mu_max, orb->mult_abs[r]);
+    }
+  }
+  orb->stability = orb->mu_max < 1 - o->unit_tol   ? SS_STAB_STABLE
+                   : orb->mu_max > 1 + o->unit_tol ? SS_STAB_UNSTABLE
+                                                   : SS_STAB_NONHYPERBOLIC;
+}
+
+/* ---- Newton shooting ----------------------------------------------------------------- */
+
+static int check_opts(const ss_orbit_opts *o, ss_error *err) {
+  if (!(o->tol > 0 && o->tol < 1) || o->max_iter < 1 || o->max_k < 1 || o->max_k > 8 ||
+      !(o->t_return_max > 0) || !(o->t_transient >= 0) || !(o->amp_min >= 0) ||
+      !(o->unit_tol > 0) || o->lyap_returns < 2)
+    return ss_error_set(err, SS_EINVAL,
+                        "orbit options: tol %g (0..1), max_iter %d (>= 1), max_k %d (1..8), "
+                        "t_return_max %g (> 0), t_transient %g (>= 0) out of range",
+                        o->tol, o->max_iter, o->max_k, o->t_return_max, o->t_transient);
+  return SS_OK;
+}
+
+static int check_section(const ss_section *sec, const ss_sim_state *g, ss_error *err) {
+  if (!sec || (sec->kind != SS_SEC_STICK && sec->kind != SS_SEC_LEVEL) || sec->wheel < 0 ||
+      sec->wheel > 1)
+    return ss_error_set(err, SS_EINVAL, "shooting needs a stick or level section of wheel 1 or 2");
+  if (sec->kind == SS_SEC_STICK && g->mode[sec->wheel] != SS_STUCK)
+    return ss_error_set(err, SS_EINVAL,
+                        "shooting on the stick entries of wheel %d needs a start with that wheel "
+                        "stuck", sec->wheel + 1);
+  if (sec->kind == SS_SEC_LEVEL && !isfinite(sec->level))
+    return ss_error_set(err, SS_EINVAL, "level section: the level is not a number");
+  return SS_OK;
+}
+
+/* Solves (A - I) d = -r for the n free coordinates (A n x n); 0 on success. */
+static int newton_step(const double *A, const double *r, int n, double *d) {
+  gsl_matrix *M = gsl_matrix_alloc((size_t)n, (size_t)n);
+  gsl_vector *b = gsl_vector_alloc((size_t)n), *x = gsl_vector_alloc((size_t)n);
+  gsl_permutation *perm = gsl_permutation_alloc((size_t)n);
+  int rc = 1, sg;
+  if (M && b && x && perm) {
+    for (int i = 0; i < n; i++) {
+      for (int j = 0; j < n; j++) gsl_matrix_set(M, (size_t)i, (size_t)j, A[i * n + j] - (i == j));
+      gsl_vector_set(b, (size_t)i, -r[i]);
+    }
+    if (!gsl_linalg_LU_decomp(M, perm, &sg) && fabs(gsl_linalg_LU_det(M, sg)) > 0 &&
+        !gsl_linalg_LU_solve(M, perm, b, x)) {
+      for (int i = 0; i < n; i++) d[i] = gsl_vector_get(x, (size_t)i);
+      rc = 0;
+    }
+  }
+  gsl_matrix_free(M);
+  gsl_vector_free(b);
+  gsl_vector_free(x);
+  gsl_permutation_free(perm);
+  return rc;
+}
+
+static void add_stats(ss_stats *a, const ss_stats *b) {
+  a->steps += b->steps, a->rhs_evals += b->rhs_evals, a->jac_evals += b->jac_evals;
+  a->lin_setups += b->lin_setups, a->newton_iters += b->newton_iters;
+  a->newton_fails += b->newton_fails, a->err_fails += b->err_fails;
+  a->root_evals += b->root_evals, a->events += b->events, a->switches += b->switches;
+  a->restarts += b->restarts;
+}
+
+/* The scaled residual of the free coordinates and the scales used. */
+static double scaled_residual(const double *x0, const double *x1, const tracker *tr,
+                              const int *idx, int n, double tol, double *r) {
+  double worst = 0;
+  for (int a = 0; a < n; a++) {
+    int i = idx[a];
+    double floor = i < 2 ? SCALE_ANGLE : SCALE_RATE;
+    double range = tr->range_hi[i] - tr->range_lo[i];
+    double scale = fmax(fmax(fabs(x0[i]), isfinite(range) ? range : 0), floor);
+    r[a] = x1[i] - x0[i];
+    worst = fmax(worst, fabs(r[a]) / (tol * scale));
+  }
+  return worst * tol; /* the largest residual relative to its scale */
+}
+
+/* The series statistics of the converged pass into orb (takes ownership). */
+static void finish_series(ss_orbit *orb, tracker *tr, double period) {
+  orb->nseries = tr->ns;
+  orb->series = tr->s;
+  for (size_t i = 0; i < tr->ns; i++) orb->series[i].mean /= period;
+}
+
+int ss_orbit_shoot(const ss_params *p, const ss_sim_state *guess, const ss_section *sec, int k,
+                   const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
+                   ss_error *err) {
+  ss_orbit_opts o;
+  if (opt) o = *opt; else ss_orbit_opts_default(&o);
+  orbit_clear(out);
+  int rc = check_opts(&o, err);
+  if (!rc) rc = check_section(sec, guess, err);
+  if (!rc && (k < 1 || k > 8)) rc = ss_error_set(err, SS_EINVAL, "returns per period %d: 1 .. 8", k);
+  if (rc) return rc;
+  out->section = *sec;
+  out->k = k;
+  out->tol = o.tol;
+  size_t ns = ss_series_count();
+  ss_orbit_series *ser = calloc(ns, sizeof *ser);
+  size_t *cap = calloc(ns, sizeof *cap);
+  double *last_d = calloc(2 * ns, sizeof *last_d);
+  if (!ser || !cap || !last_d) {
+    free(ser), free(cap), free(last_d);
+    return ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
+  }
+  ss_sim_state s0 = *guess;
+  s0.t = 0;
+  for (int i = SS_WM; i < SS_NY; i++) s0.y[i] = 0;
+  double x0[NR];
+  reduce(p, s0.y, x0);
+  lift(p, x0, s0.y);
+  int it_n = 0, converged = 0, force_track = 0;
+  double lambda = 1, prev_res = INFINITY, last_d_step[NR] = {0}, x_prev[NR];
+  memcpy(x_prev, x0, sizeof x0);
+  tracker tr;
+  pass ps;
+  for (it_n = 1; it_n <= o.max_iter; it_n++) {
+    for (size_t i = 0; i < ns; i++) {
+      free(ser[i].turn_t);
+      free(ser[i].turn_v);
+      ser[i].turn_t = ser[i].turn_v = NULL;
+    }
+    /* the series are followed only where this pass may be the last one */
+    int track = force_track || prev_res <= sqrt(o.tol) || it_n == o.max_iter;
+    tracker_init(&tr, p, track, cap, last_d, ser);
+    rc = one_pass(p, &s0, sec, k, 1, &tr, &o, stop, &ps, err);
+    add_stats(&out->st, &ps.st);
+    if (rc) break;
+    if (!ps.returned) {
+      if (lambda > 1.0 / 64 && it_n > 1) { /* the step went too far: shorten it */
+        lambda /= 4;
+        for (int i = 0; i < NR; i++) x0[i] = x_prev[i] + lambda * last_d_step[i];
+        lift(p, x0, s0.y);
+        free(tr.ev);
+        continue;
+      }
+      free(tr.ev);
+      rc = ss_error_set(err, SS_ENOTFOUND,
+                        "no return to the section within %g s (iteration %d): no orbit of %d "
+                        "return%s here",
+                        o.t_return_max * k, it_n, k, k == 1 ? "" : "s");
+      break;
+    }
+    int idx[NR];
+    int n = free_coords(sec, &s0, idx);
+    double x1[NR], r[NR];
+    reduce(p, ps.end.y, x1);
+    double res = scaled_residual(x0, x1, &tr, idx, n, o.tol, r);
+    int same = 1;
+    for (int w = 0; w < 2; w++)
+      if (ps.end.mode[w] != s0.mode[w]) same = 0;
+    out->residual = res;
+    out->iterations = it_n;
+    if (same && res <= o.tol && track) {
+      converged = 1;
+      break;
+    }
+    if (same && res <= o.tol) { /* converged: once more from here, following the series */
+      force_track = 1;
+      free(tr.ev);
+      it_n--;
+      continue;
+    }
+    if (!same) { /* adopt the modes the return arrives in */
+      for (int w = 0; w < 2; w++) {
+        s0.mode[w] = ps.end.mode[w];
+        s0.armed[w] = ps.end.armed[w];
+      }
+      memcpy(x0, x1, sizeof x1);
+      for (int w = 0; w < 2; w++)
+        if (s0.mode[w] == SS_STUCK) x0[2 + w] = 0;
+      lift(p, x0, s0.y);
+      free(tr.ev);
+      lambda = 1;
+      prev_res = INFINITY;
+      continue;
+    }
+    if (res > prev_res && lambda > 1.0 / 64) { /* damped: back off along the last step */
+      lambda /= 2;
+      for (int i = 0; i < NR; i++) x0[i] = x_prev[i] + lambda * last_d_step[i];
+      lift(p, x0, s0.y);
+      free(tr.ev);
+      continue;
+    }
+    double DPr[NR * NR], A[NR * NR], d[NR];
+    reduce_map(p, ps.poincare, DPr);
+    for (int a = 0; a < n; a++)
+      for (int b = 0; b < n; b++) A[a * n + b] = DPr[idx[a] * NR + idx[b]];
+    if (newton_step(A, r, n, d)) {
+      free(tr.ev);
+      rc = ss_error_set(err, SS_ENOTFOUND, "shooting: singular Newton matrix at iteration %d "
+                        "(a multiplier at 1: a fold of cycles?)", it_n);
+      break;
+    }
+    prev_res = res;
+    lambda = 1;
+    memcpy(x_prev, x0, sizeof x0);
+    memset(last_d_step, 0, sizeof last_d_step);
+    for (int a = 0; a < n; a++) last_d_step[idx[a]] = d[a];
+    for (int i = 0; i < NR; i++) x0[i] += last_d_step[i];
+    lift(p, x0, s0.y);
+    free(tr.ev);
+  }
+  free(cap);
+  free(last_d);
+  if (!converged) {
+    for (size_t i = 0; i < ns; i++) { free(ser[i].turn_t); free(ser[i].turn_v); }
+    free(ser);
+    if (rc) return rc;
+    return ss_error_set(err, SS_ENOTFOUND,
+                        "shooting did not converge in %d iterations (residual %.3g, tolerance %g)",
+                        o.max_iter, out->residual, o.tol);
+  }
+  out->converged = 1;
+  out->verdict = SS_ORBIT_CYCLE;
+  out->x0 = s0;
+  out->period = ps.period;
+  out->freq = 1 / ps.period;
+  memcpy(out->monodromy, ps.monodromy, sizeof ps.monodromy);
+  memcpy(out->poincare, ps.poincare, sizeof ps.poincare);
+  out->ev = tr.ev;
+  out->nev = tr.nev;
+  for (int w = 0; w < 2; w++) {
+    out->nstick[w] = tr.nstick[w];
+    double acc = 0, t = 0;
+    int mode = s0.mode[w];
+    for (size_t i = 0; i <= out->nev; i++) {
+      double tn = ps.period;
+      int next = mode;
+      if (i < out->nev) {
+        if (out->ev[i].wheel != w || out->ev[i].from == out->ev[i].to) continue;
+        tn = out->ev[i].t;
+        next = out->ev[i].to;
+      }
+      if (mode == SS_STUCK) acc += tn - t;
+      t = tn;
+      mode = next;
+    }
+    out->stick_frac[w] = acc / ps.period;
+  }
+  finish_series(out, &tr, ps.period);
+  multipliers(p, out, &o, err);
+  const ss_orbit_series *w1 = ss_orbit_series_find(out, "w1");
+  if (w1 && !(w1->max - w1->min >= o.amp_min)) out->verdict = SS_ORBIT_STEADY;
+  return SS_OK;
+}
+
+/* ---- the orbit a transient reaches ------------------------------------------------- */
+
+typedef struct sticks {
+  ss_sim_state last[2]; /* the state after the last stick entry of each wheel */
+  int n[2];
+  double t_first[2];
+} sticks;
+
+static int stick_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
+                       const int *mb, const int *ma) {
+  (void)yb, (void)mb;
+  sticks *s = ud;
+  if (ev->kind != SS_EV_STICK) return SS_OK;
+  int w = ev->wheel;
+  if (!s->n[w]) s->t_first[w] = ev->t;
+  s->n[w]++;
+  s->last[w].t = ev->t;
+  memcpy(s->last[w].y, ya, sizeof s->last[w].y);
+  for (int i = 0; i < 2; i++) {
+    s->last[w].mode[i] = ma[i];
+    s->last[w].armed[i] = 0;
+  }
+  return SS_OK;
+}
+
+typedef struct zrange {
+  double lo, hi, t_from;
+  const ss_params *p;
+} zrange;
+
+static int zrange_step(void *ud, const ss_integrator *it, double t0, double t1) {
+  (void)t0;
+  zrange *z = ud;
+  if (t1 < z->t_from) return SS_OK;
+  const ss_sim_state *st = ss_integrator_state(it);
+  z->lo = fmin(z->lo, st->y[SS_Z1]);
+  z->hi = fmax(z->hi, st->y[SS_Z1]);
+  return SS_OK;
+}
+
+/* Returns of the transient to the section from s: the spread of successive
+ * return points, the amplitude trend, the largest Lyapunov exponent from the
+ * section maps' derivatives renormalised at each return. */
+static int judge_returns(const ss_params *p, const ss_sim_state *s, const ss_section *sec,
+                         const ss_orbit_opts *o, const volatile sig_atomic_t *stop, ss_orbit *out,
+                         ss_error *err) {
+  ss_sim_state cur = *s;
+  double v[NR] = {1, 1, 1, 1, 1}, lsum = 0, tsum = 0;
+  double xprev[NR], amp_first = NAN, amp_last = NAN, spread = 0;
+  int idx[NR];
+  reduce(p, cur.y, xprev);
+  int rising = 0, falling = 0, n = 0;
+  double amp_prev = NAN;
+  for (n = 0; n < o->lyap_returns; n++) {
+    tracker tr;
+    tracker_init(&tr, p, 0, NULL, NULL, NULL);
+    pass ps;
+    int rc = one_pass(p, &cur, sec, 1, 1, &tr, o, stop, &ps, err);
+    add_stats(&out->st, &ps.st);
+    free(tr.ev);
+    if (rc) return rc;
+    if (!ps.returned) break;
+    double x1[NR], DPr[NR * NR], w[NR], nw = 0;
+    reduce(p, ps.end.y, x1);
+    int nf = free_coords(sec, &cur, idx);
+    double d = 0;
+    for (int a = 0; a < nf; a++) {
+      int i = idx[a];
+      double range = tr.range_hi[i] - tr.range_lo[i];
+      double scale = fmax(range, idx[a] < 2 ? SCALE_ANGLE : SCALE_RATE);
+      d = fmax(d, fabs(x1[i] - xprev[i]) / scale);
+    }
+    if (n >= o->lyap_returns / 2) spread = fmax(spread, d);
+    double amp = tr.range_hi[2] - tr.range_lo[2] + tr.range_hi[3] - tr.range_lo[3];
+    if (n == 0) amp_first = amp;
+    if (!isnan(amp_prev)) {
+      if (amp < amp_prev) falling++;
+      else rising++;
+    }
+    amp_prev = amp_last = amp;
+    reduce_map(p, ps.poincare, DPr);
+    for (int i = 0; i < NR; i++) {
+      w[i] = 0;
+      for (int j = 0; j < NR; j++) w[i] += DPr[i * NR + j] * v[j];
+      nw += w[i] * w[i];
+    }
+    nw = sqrt(nw);
+    if (nw > 0) {
+      lsum += log(nw);
+      for (int i = 0; i < NR; i++) v[i] = w[i] / nw;
+    }
+    tsum += ps.period;
+    memcpy(xprev, x1, sizeof x1);
+    cur = ps.end;
+    cur.t = 0;
+  }
+  out->nreturns = n;
+  out->spread = spread;
+  out->lyapunov = tsum > 0 && n >= 2 ? lsum / tsum : NAN;
+  out->t_searched += tsum;
+  if (n < o->lyap_returns) {
+    out->verdict = SS_ORBIT_STEADY; /* the returns stopped: the motion died out */
+    out->decay = NAN;
+  } else if (falling >= n - 2 && amp_last < 0.5 * amp_first) {
+    out->verdict = SS_ORBIT_STEADY;
+    out->decay = pow(amp_last / amp_first, 1.0 / (n - 1));
+  } else {
+    out->verdict = SS_ORBIT_IRREGULAR;
+  }
+  (void)rising;
+  return SS_OK;
+}
+
+typedef struct scout {
+  sticks sk;
+  zrange zr;
+  int early; /* stop at the second stick entry of wheel 1 */
+} scout;
+
+static int scout_step(void *ud, const ss_integrator *it, double t0, double t1) {
+  return zrange_step(&((scout *)ud)->zr, it, t0, t1);
+}
+
+/* The scout stops once wheel 1 has stuck twice (or wheel 2 six times): the
+ * last stick entry is then a good enough first guess for Newton. */
+#define SCOUT_DONE 100
+
+static int scout_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
+                       const int *mb, const int *ma) {
+  scout *sc = ud;
+  stick_event(&sc->sk, ev, yb, ya, mb, ma);
+  if (sc->early && ev->kind == SS_EV_STICK && (sc->sk.n[0] >= 2 || sc->sk.n[1] >= 6))
+    return SCOUT_DONE;
+  return SS_OK;
+}
+
+/* The transient from s0: where it sticks, how far z1 ranges in its second
+ * half; then the section and a first guess on it. */
+static int scout_transient(const ss_params *p, const ss_sim_state *s0, const ss_orbit_opts *o,
+                           const volatile sig_atomic_t *stop, ss_section *sec,
+                           ss_sim_state *guess, double *amp, ss_orbit *out, ss_error *err) {
+  ss_integrator *it = NULL;
+  int rc = ss_integrator_new(p, s0, 0, &it, err);
+  if (rc) return rc;
+  scout sc;
+  memset(&sc, 0, sizeof sc);
+  double T = o->t_transient > 0 ? o->t_transient : 1e-3;
+  sc.zr = (zrange){INFINITY, -INFINITY, s0->t + 0.5 * T, p};
+  sc.early = o->section != SS_SEC_LEVEL;
+  ss_integrator_set_observer(it, scout_step, scout_event, &sc);
+  int why;
+  rc = ss_integrator_advance(it, s0->t + T, NULL, stop, &why, err);
+  if (rc == SCOUT_DONE) rc = SS_OK;
+  out->t_searched = ss_integrator_state(it)->t - s0->t;
+  *amp = p->r * (sc.zr.hi - sc.zr.lo) / p->r; /* rad/s of w1 */
+  memset(sec, 0, sizeof *sec);
+  if (!rc) {
+    int w = o->section == SS_SEC_STICK ? o->wheel : sc.sk.n[0] >= 2 ? 0 : sc.sk.n[1] >= 2 ? 1 : -1;
+    if (o->section == SS_SEC_LEVEL) w = -1;
+    if (w >= 0 && sc.sk.n[w] >= 1) {
+      sec->kind = SS_SEC_STICK;
+      sec->wheel = w;
+      *guess = sc.sk.last[w];
+    } else if (o->section == SS_SEC_STICK) {
+      rc = ss_error_set(err, SS_ENOTFOUND, "wheel %d does not stick on the first %g s: no stick "
+                        "section (try the level section)", o->wheel + 1, T);
+    } else {
+      sec->kind = SS_SEC_LEVEL;
+      sec->wheel = o->section == SS_SEC_LEVEL ? o->wheel : 0;
+      sec->level = isnan(o->level) ? 0.5 * (sc.zr.lo + sc.zr.hi) : o->level;
+      if (*amp >= o->amp_min || !isnan(o->level)) {
+        double t_lim = ss_integrator_state(it)->t + o->t_return_max;
+        rc = ss_integrator_advance(it, t_lim, sec, stop, &why, err);
+        if (!rc && why != SS_ADV_SECTION) *amp = 0; /* never came back to the level */
+        out->t_searched = ss_integrator_state(it)->t - s0->t;
+      }
+      *guess = *ss_integrator_state(it);
+    }
+  }
+  add_stats(&out->st, ss_integrator_stats(it));
+  ss_integrator_free(it);
+  return rc;
+}
+
+int ss_orbit_find(const ss_params *p, const ss_sim_state *start, const ss_orbit_opts *opt,
+                  const volatile sig_atomic_t *stop, ss_orbit *out, ss_error *err) {
+  ss_orbit_opts o;
+  if (opt) o = *opt; else ss_orbit_opts_default(&o);
+  orbit_clear(out);
+  int rc = check_opts(&o, err);
+  if (rc) return rc;
+  ss_sim_state s0;
+  if (start) s0 = *start; else ss_sim_state_initial(p, &s0);
+  ss_section sec;
+  ss_sim_state guess;
+  double amp = 0;
+  ss_stats st = {0};
+  rc = scout_transient(p, &s0, &o, stop, &sec, &guess, &amp, out, err);
+  if (rc) return rc;
+  st = out->st;
+  double t_searched = out->t_searched;
+  if (sec.kind == SS_SEC_LEVEL && !(amp >= o.amp_min)) {
+    out->verdict = SS_ORBIT_STEADY;
+    out->section = sec;
+    out->x0 = guess;
+    out->nreturns = 0;
+    return SS_OK;
+  }
+  ss_error e2;
+  for (int k = 1; k <= o.max_k; k++) {
+    ss_orbit_free(out);
+    rc = ss_orbit_shoot(p, &guess, &sec, k, &o, stop, out, &e2);
+    add_stats(&st, &out->st);
+    out->st = st;
+    out->t_searched = t_searched;
+    if (rc == SS_OK) return SS_OK;
+    if (rc != SS_ENOTFOUND) {
+      if (err) *err = e2;
+      return rc;
+    }
+  }
+  /* no periodic orbit near the transient: judge its returns */
+  int iters = out->iterations;
+  double res = out->residual;
+  ss_orbit_free(out);
+  orbit_clear(out);
+  out->section = sec;
+  out->x0 = guess;
+  out->st = st;
+  out->t_searched = t_searched;
+  out->iterations = iters;
+  out->residual = res;
+  out->tol = o.tol;
+  rc = judge_returns(p, &guess, &sec, &o, stop, out, err);
+  return rc;
+}
+
+/* ---- fatigue on the exact turning points ---------------------------------------------- */
+
+int ss_orbit_fatigue(const ss_orbit *orb, const char *series, const ss_sn_curve *sn,
+                     ss_rainflow *rf, ss_damage *out, ss_error *err) {
+  if (!orb || !orb->converged || orb->verdict != SS_ORBIT_CYCLE)
+    return ss_error_set(err, SS_EINVAL, "fatigue: the orbit is not a converged cycle");
+  const ss_orbit_series *s = ss_orbit_series_find(orb, series);
+  if (!s) return ss_error_set(err, SS_EINVAL, "fatigue: no series '%s' on the orbit", series);
+  size_t n = s->nturn;
+  /* the periodic load: turning points plus the extremes, from the largest */
+  double *x = malloc(sizeof(double) * (n + 2));
+  if (!x) return ss_error_set(err, SS_ENOMEM, "fatigue: out of memory");
+  size_t big = 0;
+  for (size_t i = 1; i < n; i++)
+    if (s->turn_v[i] > s->turn_v[big]) big = i;
+  size_t m = 0;
+  if (n < 2) {
+    x[m++] = s->max, x[m++] = s->min, x[m++] = s->max;
+  } else {
+    for (size_t k = 0; k <= n; k++) x[m++] = s->turn_v[(big + k) % n];
+  }
+  ss_rainflow r;
+  int rc = ss_rainflow_count(x, m, 0, &r, err);
+  free(x);
+  if (rc) return rc;
+  rc = ss_miner_damage(&r, sn, orb->period, out, err);
+  if (rf && !rc)
+    *rf = r;
+  else
+    ss_rainflow_free(&r);
+  return rc;
+}

@@ -338,17 +338,22 @@ typedef struct ss_orbit_opts {
                          z1 through the middle of its range) */
   int wheel;          /* wheel of a given section (0) */
   double level;       /* rad/s, z level of an SS_SEC_LEVEL section (NaN: auto) */
-  double t_transient; /* s, transient that gives the first guess (1) */
+  double t_transient; /* s, longest transient that gives the first guess; it
+                         ends early at wheel 1's second stick entry (2) */
   double tol;         /* Newton: converged when every free coordinate's
                          residual is below tol times its scale (the
-                         coordinate's range on the orbit, at least 1e-3 rad
-                         or 1e-2 rad/s times tol's own floor) (1e-7) */
-  int max_iter;       /* Newton iterations (20) */
+                         larger of the coordinate's value and its range on
+                         the orbit, at least 1e-6 rad or 1e-4 rad/s) (1e-5; the
+                         section map itself is reproducible to about 1e-6
+                         at rtol 1e-8, because the creep after a break-away
+                         amplifies the integrator's error) */
+  int max_iter;       /* Newton iterations (15); the search also ends when the
+                         residual has not halved in 5 iterations */
   int max_k;          /* try period-k orbits, k = 1 .. max_k (2) */
   double t_return_max;/* s, no return to the section within this is none (5) */
   double amp_min;     /* rad/s: w1 varying less than this is a steady state (1e-6) */
   double unit_tol;    /* |mu| within 1 +- unit_tol is on the unit circle (1e-6) */
-  int lyap_returns;   /* returns used to judge an orbit that did not converge (30) */
+  int lyap_returns;   /* returns used to judge an orbit that did not converge (20) */
 } ss_orbit_opts;
 
 void ss_orbit_opts_default(ss_orbit_opts *o);

@@ -19,6 +19,8 @@
 /* the smallest coordinate scales of the residual: rad, rad/s */
 #define SCALE_ANGLE 1e-6
 #define SCALE_RATE 1e-4
+/* Newton iterations without halving the residual that end the search */
+#define STALL 5
 /* a multiplier this small relative to 1 is an exact zero (a locked rate) */
 #define LOCKED_ABS 1e-9
 
@@ -28,12 +30,12 @@ void ss_orbit_opts_default(ss_orbit_opts *o) {
   o->level = NAN;
   o->t_transient = 2;
   o->tol = 1e-5;
-  o->max_iter = 20;
+  o->max_iter = 15;
   o->max_k = 2;
   o->t_return_max = 5;
   o->amp_min = 1e-6;
   o->unit_tol = 1e-6;
-  o->lyap_returns = 30;
+  o->lyap_returns = 20;
 }
 
 static void series_free(ss_orbit *orb) {
@@ -544,7 +546,8 @@ int ss_orbit_shoot(const ss_params *p, const ss_sim_state *guess, const ss_secti
   double x0[NR];
   reduce(p, s0.y, x0);
   lift(p, x0, s0.y);
-  int it_n = 0, converged = 0, force_track = 0;
+  int it_n = 0, converged = 0, force_track = 0, best_it = 0;
+  double best_res = INFINITY;
   double lambda = 1, prev_res = INFINITY, last_d_step[NR] = {0}, x_prev[NR];
   memcpy(x_prev, x0, sizeof x0);
   tracker tr;
@@ -586,6 +589,15 @@ int ss_orbit_shoot(const ss_params *p, const ss_sim_state *guess, const ss_secti
       if (ps.end.mode[w] != s0.mode[w]) same = 0;
     out->residual = res;
     out->iterations = it_n;
+    if (res < 0.5 * best_res) best_res = res, best_it = it_n;
+    if (it_n - best_it >= STALL) { /* no progress: no orbit here */
+      free(tr.ev);
+      rc = ss_error_set(err, SS_ENOTFOUND,
+                        "shooting stalled: the residual has not halved in %d iterations "
+                        "(best %.3g at iteration %d, tolerance %g)", STALL, best_res, best_it,
+                        o.tol);
+      break;
+    }
     if (same && res <= o.tol && track) {
       converged = 1;
       break;
@@ -767,23 +779,25 @@ static int judge_returns(const ss_params *p, const ss_sim_state *s, const ss_sec
       nw += w[i] * w[i];
     }
     nw = sqrt(nw);
+    /* Benettin: the first half of the returns only aligns the vector */
+    int count = n >= o->lyap_returns / 2;
     if (nw > 0) {
-      lsum += log(nw);
+      if (count) lsum += log(nw);
       for (int i = 0; i < NR; i++) v[i] = w[i] / nw;
     }
-    tsum += ps.period;
+    if (count) tsum += ps.period;
+    out->t_searched += ps.period;
     memcpy(xprev, x1, sizeof x1);
     cur = ps.end;
     cur.t = 0;
   }
   out->nreturns = n;
   out->spread = spread;
-  out->lyapunov = tsum > 0 && n >= 2 ? lsum / tsum : NAN;
-  out->t_searched += tsum;
+  out->lyapunov = tsum > 0 && n >= 4 ? lsum / tsum : NAN;
   if (n < o->lyap_returns) {
     out->verdict = SS_ORBIT_STEADY; /* the returns stopped: the motion died out */
     out->decay = NAN;
-  } else if (falling >= n - 2 && amp_last < 0.5 * amp_first) {
+  } else if (falling >= n - 2 && amp_last < amp_first) { /* decays, however slowly */
     out->verdict = SS_ORBIT_STEADY;
     out->decay = pow(amp_last / amp_first, 1.0 / (n - 1));
   } else {

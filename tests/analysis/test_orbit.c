@@ -1,0 +1,393 @@
+/* Periodic orbits by shooting: the monodromy matrix from saltation matrices
+ * against finite differences, the known periods, analytic facts of the
+ * multipliers, the multiplier against a transient's approach, extremes and
+ * fatigue independent of the output step, and the verdicts that must be "no"
+ * (a decaying transient, an irregular attractor) as well as those that must
+ * be "yes", and an unstable cycle that a transient leaves. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "stickslip/analysis.h"
+
+#define NR SS_ORBIT_NRED
+
+static ss_params paper(double M0) {
+  ss_params p;
+  ss_params_default(&p);
+  p.M0 = M0;
+  return p;
+}
+
+/* Reduced coordinates (th2-th1, thr-u th2, z1, z2, zr), written out here
+ * independently of the library's. */
+static void reduce(const ss_params *p, const double *y, double *x) {
+  x[0] = y[SS_TH2] - y[SS_TH1];
+  x[1] = y[SS_THR] - p->u * y[SS_TH2];
+  x[2] = y[SS_Z1];
+  x[3] = y[SS_Z2];
+  x[4] = y[SS_ZR];
+}
+
+static void lift(const double *x, double *y) {
+  memset(y, 0, sizeof(double) * SS_NY);
+  y[SS_TH1] = -x[0];
+  y[SS_THR] = x[1];
+  y[SS_Z1] = x[2];
+  y[SS_Z2] = x[3];
+  y[SS_ZR] = x[4];
+}
+
+/* One return to the section from s (plain integration); the event kinds and
+ * wheels of the return in seq (n of them). */
+static int section_return(const ss_params *p, const ss_sim_state *s, const ss_section *sec,
+                          double *x1, int *seq, size_t *nseq) {
+  ss_integrator *it = NULL;
+  ss_error e;
+  if (ss_integrator_new(p, s, 0, &it, &e)) return 1;
+  int why;
+  int rc = ss_integrator_advance(it, s->t + 5, sec, NULL, &why, &e);
+  if (!rc && why == SS_ADV_SECTION) {
+    reduce(p, ss_integrator_state(it)->y, x1);
+    size_t n;
+    const ss_event *ev = ss_integrator_events(it, &n);
+    *nseq = n < 64 ? n : 64;
+    for (size_t i = 0; i < *nseq; i++) seq[i] = ev[i].kind * 10 + ev[i].wheel;
+  } else {
+    rc = 1;
+  }
+  ss_integrator_free(it);
+  return rc;
+}
+
+/* The reduced section-map derivative of the orbit (free coordinates). */
+static void reduced_poincare(const ss_params *p, const ss_orbit *o, double DP[NR][NR]) {
+  double R[NR][SS_NX] = {{-1, 1, 0, 0, 0, 0}, {0, -p->u, 1, 0, 0, 0}, {0, 0, 0, 1, 0, 0},
+                         {0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 1}};
+  double L[SS_NX][NR] = {{-1, 0, 0, 0, 0}, {0, 0, 0, 0, 0}, {0, 1, 0, 0, 0},
+                         {0, 0, 1, 0, 0}, {0, 0, 0, 1, 0}, {0, 0, 0, 0, 1}};
+  for (int i = 0; i < NR; i++)
+    for (int j = 0; j < NR; j++) {
+      double a = 0;
+      for (int k = 0; k < SS_NX; k++)
+        for (int l = 0; l < SS_NX; l++) a += R[i][k] * o->poincare[k * SS_NX + l] * L[l][j];
+      DP[i][j] = a;
+    }
+}
+
+/* The monodromy from the variational equations and saltation matrices
+ * against central differences of the section map, at rtol 1e-12. */
+static void test_fd_monodromy(double M0, int locked_want) {
+  ss_params p = paper(M0);
+  p.rtol = 1e-12;
+  p.atol = 1e-14;
+  ss_orbit_opts oo;
+  ss_orbit_opts_default(&oo);
+  oo.tol = 1e-8;
+  ss_orbit o;
+  ss_error e = {0};
+  int rc = ss_orbit_find(&p, NULL, &oo, NULL, &o, &e);
+  CHECK(rc == SS_OK && o.verdict == SS_ORBIT_CYCLE && o.converged, "M0 %g: %s", M0, e.msg);
+  if (rc || !o.converged) {
+    ss_orbit_free(&o);
+    return;
+  }
+  double DP[NR][NR], x0[NR];
+  reduced_poincare(&p, &o, DP);
+  reduce(&p, o.x0.y, x0);
+  int seq0[64];
+  size_t n0 = 0;
+  double xr[NR];
+  CHECK(section_return(&p, &o.x0, &o.section, xr, seq0, &n0) == 0, "M0 %g: no return", M0);
+  int fr[NR], nf = 0;
+  for (int i = 0; i < NR; i++) {
+    if ((i == 2 || i == 3) && (i - 2 == o.section.wheel || o.x0.mode[i - 2] == SS_STUCK)) continue;
+    fr[nf++] = i;
+  }
+  double diff = 0, big = 0;
+  int same_seq = 1;
+  for (int b = 0; b < nf; b++) {
+    int j = fr[b];
+    double h = j < 2 ? 1e-6 : 1e-4, xp[NR], xm[NR], yp[NR], ym[NR];
+    memcpy(xp, x0, sizeof xp);
+    memcpy(xm, x0, sizeof xm);
+    xp[j] += h;
+    xm[j] -= h;
+    ss_sim_state sp = o.x0, sm = o.x0;
+    lift(xp, sp.y);
+    lift(xm, sm.y);
+    int sq[64];
+    size_t nq = 0;
+    CHECK(section_return(&p, &sp, &o.section, yp, sq, &nq) == 0, "perturbed return");
+    same_seq &= nq == n0 && memcmp(sq, seq0, nq * sizeof *sq) == 0;
+    CHECK(section_return(&p, &sm, &o.section, ym, sq, &nq) == 0, "perturbed return");
+    same_seq &= nq == n0 && memcmp(sq, seq0, nq * sizeof *sq) == 0;
+    for (int a = 0; a < nf; a++) {
+      int i = fr[a];
+      double fd = (yp[i] - ym[i]) / (2 * h);
+      diff = fmax(diff, fabs(fd - DP[i][j]));
+      big = fmax(big, fabs(fd));
+    }
+  }
+  printf("M0 %g: |DP - DP_fd| / |DP| = %.3g over %d free coordinates, %zu events a period\n", M0,
+         diff / big, nf, n0);
+  CHECK(same_seq, "M0 %g: a perturbed return took another event sequence", M0);
+  CHECK(diff <= 1e-5 * big, "M0 %g: monodromy against finite differences: %.3g relative", M0,
+        diff / big);
+  /* analytic facts: the rigid-body and flow multipliers are 1, a stuck
+   * phase gives exact zeros */
+  CHECK_NEAR(o.rigid, 1, 1e-9);
+  int flow = 0, locked = 0;
+  for (int i = 0; i < o.nmult; i++) {
+    if (o.mult_kind[i] == SS_MULT_FLOW) {
+      flow++;
+      CHECK(fabs(o.mult_re[i] - 1) < 1e-5 && o.mult_im[i] == 0, "flow multiplier %.9g%+.3gi",
+            o.mult_re[i], o.mult_im[i]);
+    }
+    if (o.mult_kind[i] == SS_MULT_LOCKED) {
+      locked++;
+      CHECK(o.mult_abs[i] < 1e-9, "locked multiplier %.3g", o.mult_abs[i]);
+    }
+  }
+  CHECK(flow == 1, "M0 %g: %d flow multipliers", M0, flow);
+  CHECK(locked == locked_want, "M0 %g: %d locked multipliers, want %d", M0, locked, locked_want);
+  ss_orbit_free(&o);
+}
+
+/* The cycles the issue names, with independently computed periods. */
+static void test_periods(void) {
+  struct {
+    double M0, period, w1_max;
+  } c[] = {{15300, 0.1658229, 4.1191334}, {17000, 0.0244571, NAN}, {20000, 0.0234633, NAN}};
+  for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+    ss_params p = paper(c[i].M0);
+    ss_orbit o;
+    ss_error e = {0};
+    int rc = ss_orbit_find(&p, NULL, NULL, NULL, &o, &e);
+    CHECK(rc == SS_OK && o.verdict == SS_ORBIT_CYCLE && o.converged, "M0 %g: %s", c[i].M0, e.msg);
+    CHECK(o.residual <= o.tol, "residual %.3g above tolerance %g", o.residual, o.tol);
+    CHECK(o.iterations >= 1 && o.iterations <= 8, "M0 %g: %d iterations", c[i].M0, o.iterations);
+    CHECK_REL(o.period, c[i].period, 2e-6);
+    CHECK(o.stability == SS_STAB_STABLE && o.mu_max < 1, "M0 %g: mu_max %g", c[i].M0, o.mu_max);
+    const ss_orbit_series *w1 = ss_orbit_series_find(&o, "w1");
+    CHECK(w1 != NULL, "w1 on the orbit");
+    if (w1 && !isnan(c[i].w1_max)) {
+      CHECK_NEAR(w1->max, c[i].w1_max, 3e-6);
+      CHECK_NEAR(w1->min, p.v / p.r, 1e-12); /* stuck: exactly rolling */
+    }
+    if (c[i].M0 == 15300) {
+      CHECK(o.section.kind == SS_SEC_STICK && o.section.wheel == 0, "section of the paper case");
+      CHECK(o.nstick[0] == 1 && o.nstick[1] == 2, "stick entries a period %d, %d", o.nstick[0],
+            o.nstick[1]);
+      CHECK(o.stick_frac[0] > 0.15 && o.stick_frac[0] < 0.17, "stick fraction %g",
+            o.stick_frac[0]);
+    }
+    printf("M0 %g: period %.9g s in %d iterations, mu_max %.6f\n", c[i].M0, o.period,
+           o.iterations, o.mu_max);
+    ss_orbit_free(&o);
+  }
+}
+
+/* The largest free multiplier predicts how a transient approaches the
+ * cycle: successive deviations of w1's peak from its limit shrink by it. */
+static void test_approach(void) {
+  ss_params p = paper(15300);
+  ss_orbit o;
+  ss_error e = {0};
+  CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK && o.converged, "%s", e.msg);
+  const ss_orbit_series *w1 = ss_orbit_series_find(&o, "w1");
+  double lim = w1 ? w1->max : NAN, mu = o.mu_max;
+  p.dt = 1e-5;
+  p.maxpoints = 1e7;
+  ss_run *r = NULL;
+  CHECK(ss_simulate(&p, 2.0, NULL, &r, &e) == SS_OK, "%s", e.msg);
+  double pk[32];
+  int n = 0;
+  double tprev = -1;
+  size_t k = 0;
+  for (size_t i = 0; r && i < r->nev && n < 32; i++) {
+    if (r->ev[i].wheel != 0 || r->ev[i].kind != SS_EV_STICK) continue;
+    double t = r->ev[i].t, m = -INFINITY;
+    for (; k < r->n && r->t[k] < t; k++)
+      if (tprev >= 0) m = fmax(m, ss_abs_rate(&p, 0, r->y + k * SS_NY));
+    if (tprev >= 0) pk[n++] = m;
+    tprev = t;
+  }
+  /* peaks 2..8: deviations from 5e-3 down to 1e-4, far above the grid's error */
+  double acc = 0;
+  int m = 0;
+  for (int i = 2; i <= 8 && i < n; i++, m++) acc += (pk[i] - lim) / (pk[i - 1] - lim);
+  double ratio = m ? acc / m : NAN;
+  printf("approach: mean ratio of successive peak deviations %.4f, mu_max %.4f\n", ratio, mu);
+  CHECK(m >= 6, "only %d peaks", m);
+  CHECK(fabs(ratio - mu) <= 0.1 * mu, "ratio %.4f against mu %.4f", ratio, mu);
+  ss_run_free(r);
+  ss_orbit_free(&o);
+}
+
+/* Extremes and fatigue do not depend on dt, and agree with a fine grid. */
+static void test_extremes(double M0) {
+  double peak[3], life[3], dts[3] = {1e-4, 1e-3, 1e-2};
+  ss_sn_curve sn;
+  ss_sn_curve_default(&sn);
+  ss_orbit o;
+  ss_error e = {0};
+  for (int i = 0; i < 3; i++) {
+    ss_params p = paper(M0);
+    p.dt = dts[i];
+    CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK && o.converged, "%s", e.msg);
+    const ss_orbit_series *ms = ss_orbit_series_find(&o, "Mshaft");
+    peak[i] = ms ? fmax(fabs(ms->min), fabs(ms->max)) : NAN;
+    ss_damage d;
+    CHECK(ss_orbit_fatigue(&o, "Mshaft", &sn, NULL, &d, &e) == SS_OK, "%s", e.msg);
+    life[i] = d.life_h;
+    if (i < 2) ss_orbit_free(&o);
+  }
+  for (int i = 1; i < 3; i++) {
+    CHECK_REL(peak[i], peak[0], 1e-6);
+    CHECK_REL(life[i], life[0], 1e-3);
+  }
+  /* an independent reading: the grid of a transient started on the orbit,
+   * at dt = 1e-6, over one period */
+  ss_params p = paper(M0);
+  p.dt = 1e-6;
+  p.maxpoints = 2e6;
+  ss_run *r = NULL;
+  CHECK(ss_simulate_from(&p, &o.x0, o.period, NULL, &r, &e) == SS_OK, "%s", e.msg);
+  const ss_series_info *si = ss_series_find("Mshaft");
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t k = 0; r && k < r->n; k++) {
+    double v = ss_series_value(r, si, k);
+    lo = fmin(lo, v), hi = fmax(hi, v);
+  }
+  const ss_orbit_series *ms = ss_orbit_series_find(&o, "Mshaft");
+  /* to 1e-6 of the peak: the grid run's first step differs (its stop time
+   * is one period), so the two trajectories differ at the integrator's
+   * accuracy, about 1e-9 rad of twist */
+  double scale = fmax(fabs(hi), fabs(lo));
+  CHECK_NEAR(ms->max, hi, 1e-6 * scale);
+  CHECK_NEAR(ms->min, lo, 1e-6 * scale);
+  ss_damage dg, dor;
+  CHECK(ss_run_fatigue(r, si, r->t[0], r->t[r->n - 1], 0, 1, &sn, NULL, &dg, &e) == SS_OK, "%s",
+        e.msg);
+  CHECK(ss_orbit_fatigue(&o, "Mshaft", &sn, NULL, &dor, &e) == SS_OK, "%s", e.msg);
+  CHECK_REL(dor.life_h, dg.life_h, 1e-3);
+  printf("M0 %g: peak |Mshaft| %.9g Nm (dt-free), grid at 1e-6 s: [%.9g, %.9g]; life %.6g h "
+         "(grid %.6g h)\n", M0, peak[0], lo, hi, dor.life_h, dg.life_h);
+  ss_run_free(r);
+  ss_orbit_free(&o);
+}
+
+/* Verdicts that must be "no". */
+static void test_false_cycles(void) {
+  ss_orbit o;
+  ss_error e = {0};
+  /* a = 0: the only steady state is stable; the oscillation decays */
+  ss_params p = paper(15300);
+  p.a = 0;
+  CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK, "%s", e.msg);
+  CHECK(o.verdict == SS_ORBIT_STEADY, "a = 0: verdict %d, want steady", o.verdict);
+  ss_orbit_free(&o);
+  /* M0 = 75000 from a state near a cycle that dies out over 40 s */
+  p = paper(75000);
+  p.w1_0 = 5.23, p.w2_0 = 5.176788, p.wr_0 = 18.89528, p.phi2_0 = 6.81e-4, p.phir_0 = 0.010860;
+  CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK, "%s", e.msg);
+  CHECK(o.verdict != SS_ORBIT_CYCLE, "M0 75000: verdict cycle");
+  if (o.verdict == SS_ORBIT_STEADY) CHECK(o.decay < 1, "decay %g", o.decay);
+  ss_orbit_free(&o);
+  /* M0 = 15150: an irregular attractor */
+  p = paper(15150);
+  CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK, "%s", e.msg);
+  CHECK(o.verdict == SS_ORBIT_IRREGULAR, "M0 15150: verdict %d, want irregular", o.verdict);
+  CHECK(o.spread > 1e-2, "spread of the returns %g", o.spread);
+  CHECK(o.lyapunov > 0, "largest Lyapunov exponent %g", o.lyapunov);
+  ss_orbit_free(&o);
+  /* M0 = 15100: stable rolling, the transient decays */
+  p = paper(15100);
+  CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK, "%s", e.msg);
+  CHECK(o.verdict == SS_ORBIT_STEADY, "M0 15100: verdict %d, want steady", o.verdict);
+  ss_orbit_free(&o);
+}
+
+/* At M0 = 15200 the transient's attractor holds an unstable cycle: Newton
+ * converges on it, its multiplier lies outside the unit circle, and a
+ * transient started on it leaves it. */
+static void test_unstable(void) {
+  ss_params p = paper(15200);
+  ss_orbit o;
+  ss_error e = {0};
+  CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK, "%s", e.msg);
+  CHECK(o.verdict == SS_ORBIT_CYCLE && o.converged, "M0 15200: verdict %d", o.verdict);
+  CHECK(o.stability == SS_STAB_UNSTABLE && o.mu_max > 1.5, "mu_max %g", o.mu_max);
+  printf("M0 15200: unstable cycle, period %.7g s, mu_max %.4f\n", o.period, o.mu_max);
+  /* the returns of a transient started on it move away from it */
+  double x0[NR], dev[12];
+  reduce(&p, o.x0.y, x0);
+  ss_sim_state s = o.x0;
+  int n = 0, seq[64];
+  size_t nseq;
+  for (n = 0; n < 12; n++) {
+    double x1[NR];
+    if (section_return(&p, &s, &o.section, x1, seq, &nseq)) break;
+    dev[n] = 0;
+    for (int i = 0; i < NR; i++) dev[n] = fmax(dev[n], fabs(x1[i] - x0[i]) / (fabs(x0[i]) + 1e-3));
+    ss_integrator *it = NULL;
+    ss_integrator_new(&p, &s, 0, &it, &e);
+    int why;
+    ss_integrator_advance(it, s.t + 5, &o.section, NULL, &why, &e);
+    s = *ss_integrator_state(it);
+    ss_integrator_free(it);
+  }
+  CHECK(n >= 4, "returns %d", n);
+  CHECK(n >= 4 && dev[n - 1] > 100 * dev[0], "deviation grew from %.3g to %.3g", dev[0],
+        n ? dev[n - 1] : NAN);
+  ss_orbit_free(&o);
+}
+
+/* A run resumed from another's end state continues it. */
+static void test_resume(void) {
+  ss_params p = paper(15300);
+  ss_run *a = NULL, *b = NULL, *c = NULL;
+  ss_error e;
+  CHECK(ss_simulate(&p, 2.0, NULL, &a, &e) == SS_OK, "%s", e.msg);
+  CHECK(ss_simulate(&p, 1.0, NULL, &b, &e) == SS_OK, "%s", e.msg);
+  CHECK(ss_simulate_from(&p, &b->end, 1.0, NULL, &c, &e) == SS_OK, "%s", e.msg);
+  if (a && c) {
+    CHECK_NEAR(c->t[0], 1.0, 0);
+    CHECK_NEAR(c->t[c->n - 1], 2.0, 1e-15);
+    CHECK(c->n == 1001, "points %zu", c->n);
+    double wa = ss_abs_rate(&p, 0, a->y_final), wc = ss_abs_rate(&p, 0, c->y_final);
+    CHECK_NEAR(wc, wa, 1e-5);
+    CHECK(c->start.mode[0] == b->end.mode[0] && c->start.armed[1] == b->end.armed[1], "modes");
+  }
+  /* a stuck start with a non-zero slip is refused */
+  ss_sim_state bad;
+  ss_sim_state_initial(&p, &bad);
+  bad.mode[0] = SS_STUCK;
+  bad.y[SS_Z1] = 0.1;
+  ss_run *d = NULL;
+  CHECK(ss_simulate_from(&p, &bad, 1.0, NULL, &d, &e) == SS_EINVAL && d == NULL, "stuck start");
+  ss_run_free(a);
+  ss_run_free(b);
+  ss_run_free(c);
+}
+
+int main(int argc, char **argv) {
+  const char *only = argc > 1 ? argv[1] : "";
+  if (!*only || !strcmp(only, "fd")) {
+    test_fd_monodromy(15300, 2);
+    test_fd_monodromy(17000, 1);
+  }
+  if (!*only || !strcmp(only, "periods")) test_periods();
+  if (!*only || !strcmp(only, "approach")) test_approach();
+  if (!*only || !strcmp(only, "extremes")) {
+    test_extremes(15300);
+    test_extremes(17000);
+  }
+  if (!*only || !strcmp(only, "false")) test_false_cycles();
+  if (!*only || !strcmp(only, "unstable")) test_unstable();
+  if (!*only || !strcmp(only, "resume")) test_resume();
+  return check_result("test_orbit");
+}

@@ -8,13 +8,13 @@ echo "== Km = -6000 Nms/rad"
 set Km -6000
 equilibria
 run 5
-limitcycle Km=-6000 settle 2
+limitcycle Km=-6000
 plot time w1 w2 to explore_Km_6000.png until 1
 echo "== Km = -10000 Nms/rad (the paper's)"
 set Km -10000
 equilibria
 run 5
-limitcycle Km=-10000 settle 2
+limitcycle Km=-10000
 echo "== Km = -20000 Nms/rad: a steep motor line"
 set Km -20000
 equilibria

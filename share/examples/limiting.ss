@@ -12,5 +12,5 @@ echo "== the same with the paper's rounded construction (M0 = 15275, Km = -9931)
 characteristic paper setmotor
 equilibria
 run 5
-limitcycle limiting-paper settle 2
+limitcycle limiting-paper
 plot time w1 w2 to limiting_paper.png

@@ -16,7 +16,7 @@ equilibria to equilibria_M0_15300.json
 
 echo "== 3. The paper case: 10 s transient from eq 19 (Figs 6-10)"
 run 10
-limitcycle M0=15300 settle 5 to cycle_M0_15300.json
+limitcycle M0=15300 to cycle_M0_15300.json
 plot time w1 w2 to fig6_wheel_speeds.png until 1 title "Angular velocities of the wheels, M<sub>0</sub> = 15300 Nm, first second (paper Fig. 6)"
 plot time w1 w2 to fig6_wheel_speeds_10s.png title "Angular velocities of the wheels, M<sub>0</sub> = 15300 Nm, 10 s"
 plot time Mshaft | twist to fig7_axle_twist.png until 1 title "Torsion of the wheelset axle, M<sub>0</sub> = 15300 Nm (paper Fig. 7)"
@@ -31,7 +31,7 @@ echo "== 4. A stronger motor: M0 = 17000 Nm (Fig. 11)"
 set M0 17000
 equilibria to equilibria_M0_17000.json
 run 10
-limitcycle M0=17000 settle 5 to cycle_M0_17000.json
+limitcycle M0=17000 to cycle_M0_17000.json
 plot time w1 w2 to fig11_wheels_M0_17000.png until 0.5 title "Wheel motion for M<sub>0</sub> = 17000 Nm, first 0.5 s (paper Fig. 11)"
 plot time w1 w2 | Mshaft to zoom_M0_17000.png from 9.9 until 10 title "M<sub>0</sub> = 17000 Nm: the axle's torsional vibration through zero slip"
 export paper_M0_17000.csv t w1 w2 wr s1 s2 twist Mshaft mode1 mode2

@@ -19,6 +19,8 @@
 /* the smallest coordinate scales of the residual: rad, rad/s */
 #define SCALE_ANGLE 1e-6
 #define SCALE_RATE 1e-4
+/* the trivial multiplier of a periodic orbit is 1 to within this */
+#define FLOW_TOL 0.02
 /* Newton iterations without halving the residual that end the search */
 #define STALL 5
 /* a multiplier this small relative to 1 is an exact zero (a locked rate) */
@@ -505,7 +507,9 @@ static double scaled_residual(const double *x0, const double *x1, const tracker 
     int i = idx[a];
     double floor = i < 2 ? SCALE_ANGLE : SCALE_RATE;
     double range = tr->range_hi[i] - tr->range_lo[i];
-    double scale = fmax(fmax(fabs(x0[i]), isfinite(range) ? range : 0), floor);
+    /* relative to the oscillation of the coordinate, not to its offset: a
+     * decaying spiral around a steady state must not pass for a cycle */
+    double scale = fmax(isfinite(range) ? range : 0, floor);
     r[a] = x1[i] - x0[i];
     worst = fmax(worst, fabs(r[a]) / (tol * scale));
   }
@@ -688,7 +692,20 @@ int ss_orbit_shoot(const ss_params *p, const ss_sim_state *guess, const ss_secti
   finish_series(out, &tr, ps.period);
   multipliers(p, out, &o, err);
   const ss_orbit_series *w1 = ss_orbit_series_find(out, "w1");
-  if (w1 && !(w1->max - w1->min >= o.amp_min)) out->verdict = SS_ORBIT_STEADY;
+  if (w1 && !(w1->max - w1->min >= o.amp_min)) {
+    out->verdict = SS_ORBIT_STEADY;
+    return SS_OK;
+  }
+  /* an autonomous periodic orbit has the multiplier 1 along the flow */
+  double flow_dev = INFINITY;
+  for (int i = 0; i < out->nmult; i++)
+    if (out->mult_kind[i] == SS_MULT_FLOW) flow_dev = hypot(out->mult_re[i] - 1, out->mult_im[i]);
+  if (!(flow_dev <= FLOW_TOL)) {
+    out->converged = 0;
+    return ss_error_set(err, SS_ENOTFOUND,
+                        "shooting converged on a point without the trivial multiplier 1 (nearest "
+                        "%.3g away): not a periodic orbit", flow_dev);
+  }
   return SS_OK;
 }
 

@@ -669,63 +669,133 @@ static double now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static const char *verdict_name(const ss_orbit *o) {
+  if (o->verdict == SS_ORBIT_STEADY) return "no cycle";
+  if (o->verdict == SS_ORBIT_IRREGULAR) return "not periodic";
+  return o->stability == SS_STAB_STABLE     ? "stable cycle"
+         : o->stability == SS_STAB_UNSTABLE ? "unstable cycle"
+                                            : "cycle, not hyperbolic";
+}
+
+static const char *mult_kind_name(int k) {
+  return k == SS_MULT_FLOW ? "flow" : k == SS_MULT_LOCKED ? "locked" : "free";
+}
+
+static const char *event_name(int k) {
+  switch (k) {
+  case SS_EV_STICK: return "stick";
+  case SS_EV_BREAK: return "break-away";
+  case SS_EV_THROUGH: return "through zero";
+  case SS_EV_ARM: return "arm";
+  default: return "overshoot";
+  }
+}
+
+static void section_text(const ss_section *sec, char *buf, size_t size) {
+  if (sec->kind == SS_SEC_STICK)
+    snprintf(buf, size, "stick entries of wheel %d", sec->wheel + 1);
+  else
+    snprintf(buf, size, "upward crossings of w%d = v/r %+.6g rad/s", sec->wheel + 1, sec->level);
+}
+
 typedef struct cyc_ctx {
   const char *label;
-  const ss_cycle *c;
-  double t_offset;
+  const ss_orbit *o;
 } cyc_ctx;
 
 static int write_cyc(FILE *f, void *vctx, int fmt) {
   const cyc_ctx *x = vctx;
-  const ss_cycle *c = x->c;
+  const ss_orbit *o = x->o;
   if (fmt == OUT_CSV) {
-    fputs("label,period,freq,converged,series,unit,min,max,mean\n", f);
-    for (size_t i = 0; i < c->nseries; i++) {
+    fputs("label,verdict,period [s],freq [Hz],mu_max,series,unit,min,max,mean,t_min [s],"
+          "t_max [s]\n", f);
+    for (size_t i = 0; i < o->nseries; i++) {
+      const ss_orbit_series *r = &o->series[i];
       csv_str(f, x->label);
       fputc(',', f);
-      csv_num(f, c->period), fputc(',', f);
-      csv_num(f, c->freq);
-      fprintf(f, ",%d,%s,", c->converged, c->series[i].si->name);
-      csv_str(f, c->series[i].si->unit);
+      csv_str(f, verdict_name(o));
       fputc(',', f);
-      csv_num(f, c->series[i].min), fputc(',', f);
-      csv_num(f, c->series[i].max), fputc(',', f);
-      csv_num(f, c->series[i].mean);
+      csv_num(f, o->period), fputc(',', f);
+      csv_num(f, o->freq), fputc(',', f);
+      csv_num(f, o->mu_max);
+      fprintf(f, ",%s,", r->si->name);
+      csv_str(f, r->si->unit);
+      fputc(',', f);
+      csv_num(f, r->min), fputc(',', f);
+      csv_num(f, r->max), fputc(',', f);
+      csv_num(f, r->mean), fputc(',', f);
+      csv_num(f, r->t_min), fputc(',', f);
+      csv_num(f, r->t_max);
       fputc('\n', f);
     }
     return ferror(f) ? -1 : 0;
   }
   fputs("{\n  \"label\": ", f);
   json_str(f, x->label);
-  fprintf(f, ",\n  \"found\": %s, \"converged\": %s, \"section\": \"%s\", \"multiplicity\": %d, "
-             "\"n_crossings\": %d",
-          c->found ? "true" : "false", c->converged ? "true" : "false",
-          c->section == SS_SECTION_STICK ? "stick" : "w1", c->multiplicity, c->n_crossings);
+  fputs(",\n  \"verdict\": ", f);
+  json_str(f, verdict_name(o));
+  fprintf(f, ",\n  \"converged\": %s, \"iterations\": %d, \"returns_per_period\": %d",
+          o->converged ? "true" : "false", o->iterations, o->k);
+  fprintf(f, ",\n  \"section\": {\"kind\": \"%s\", \"wheel\": %d, \"level\": ",
+          o->section.kind == SS_SEC_STICK ? "stick" : "level", o->section.wheel + 1);
+  json_num(f, o->section.kind == SS_SEC_LEVEL ? o->section.level : NAN);
+  fputs("}", f);
   struct { const char *n; double v; } v[] = {
-      {"t_offset", x->t_offset}, {"t_start", c->t_start}, {"t_end", c->t_end},
-      {"period", c->period}, {"freq", c->freq}, {"period_prev", c->period_prev},
-      {"dperiod", c->dperiod}, {"amp_w1", c->amp_w1}, {"amp_w1_prev", c->amp_w1_prev},
-      {"damp", c->damp}, {"level", c->level}, {"stick_frac1", c->stick_frac[0]},
-      {"stick_frac2", c->stick_frac[1]}, {"Mshaft_peak", c->Mshaft_peak},
-      {"Mshaft_min", c->Mshaft_min}, {"Mshaft_max", c->Mshaft_max},
-      {"Mshaft_range", c->Mshaft_range}};
+      {"residual", o->residual}, {"tolerance", o->tol}, {"period", o->period},
+      {"freq", o->freq}, {"mu_max", o->mu_max}, {"rigid_multiplier", o->rigid},
+      {"stick_frac1", o->stick_frac[0]}, {"stick_frac2", o->stick_frac[1]},
+      {"spread", o->spread}, {"lyapunov", o->lyapunov}, {"decay_per_return", o->decay},
+      {"t_searched", o->t_searched}};
   for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
     fprintf(f, ",\n  \"%s\": ", v[i].n);
     json_num(f, v[i].v);
   }
-  fputs(",\n  \"series\": [", f);
-  for (size_t i = 0; i < c->nseries; i++) {
+  fprintf(f, ",\n  \"stability\": \"%s\", \"locked\": %d, \"returns_judged\": %d",
+          o->stability == SS_STAB_STABLE ? "stable" : o->stability == SS_STAB_UNSTABLE ? "unstable"
+                                                                                    : "not hyperbolic",
+          o->n_locked, o->nreturns);
+  fputs(",\n  \"multipliers\": [", f);
+  for (int i = 0; i < o->nmult; i++) {
+    fprintf(f, "%s\n    {\"re\": ", i ? "," : "");
+    json_num(f, o->mult_re[i]);
+    fputs(", \"im\": ", f);
+    json_num(f, o->mult_im[i]);
+    fputs(", \"abs\": ", f);
+    json_num(f, o->mult_abs[i]);
+    fprintf(f, ", \"kind\": \"%s\"}", mult_kind_name(o->mult_kind[i]));
+  }
+  fputs("\n  ],\n  \"section_state\": {", f);
+  const char *sn[] = {"th1", "th2", "thr", "z1", "z2", "zr"};
+  for (int i = 0; i < SS_NX; i++) {
+    fprintf(f, "%s\"%s\": ", i ? ", " : "", sn[i]);
+    json_num(f, o->x0.y[i]);
+  }
+  fprintf(f, ", \"mode1\": %d, \"mode2\": %d}", o->x0.mode[0], o->x0.mode[1]);
+  fputs(",\n  \"events\": [", f);
+  for (size_t i = 0; i < o->nev; i++) {
+    fprintf(f, "%s\n    {\"t\": ", i ? "," : "");
+    json_num(f, o->ev[i].t);
+    fprintf(f, ", \"wheel\": %d, \"kind\": \"%s\", \"from\": %d, \"to\": %d}", o->ev[i].wheel + 1,
+            event_name(o->ev[i].kind), o->ev[i].from, o->ev[i].to);
+  }
+  fputs("\n  ],\n  \"series\": [", f);
+  for (size_t i = 0; i < o->nseries; i++) {
+    const ss_orbit_series *r = &o->series[i];
     fprintf(f, "%s\n    {\"name\": ", i ? "," : "");
-    json_str(f, c->series[i].si->name);
+    json_str(f, r->si->name);
     fputs(", \"unit\": ", f);
-    json_str(f, c->series[i].si->unit);
+    json_str(f, r->si->unit);
     fputs(", \"min\": ", f);
-    json_num(f, c->series[i].min);
+    json_num(f, r->min);
     fputs(", \"max\": ", f);
-    json_num(f, c->series[i].max);
+    json_num(f, r->max);
     fputs(", \"mean\": ", f);
-    json_num(f, c->series[i].mean);
-    fputc('}', f);
+    json_num(f, r->mean);
+    fputs(", \"t_min\": ", f);
+    json_num(f, r->t_min);
+    fputs(", \"t_max\": ", f);
+    json_num(f, r->t_max);
+    fprintf(f, ", \"turning_points\": %zu}", r->nturn);
   }
   fputs("\n  ]\n}\n", f);
   return ferror(f) ? -1 : 0;
@@ -734,41 +804,80 @@ static int write_cyc(FILE *f, void *vctx, int fmt) {
 static int write_cyc_csv(FILE *f, void *c) { return write_cyc(f, c, OUT_CSV); }
 static int write_cyc_json(FILE *f, void *c) { return write_cyc(f, c, OUT_JSON); }
 
-static void print_cycle(ss_session *s, const char *label, const ss_cycle *c, double t_offset,
-                        const ss_cycle_opts *o) {
-  char a[48], b[48];
-  fprintf(s->out, "Limit cycle %s: the last cycle, t = %.4f .. %.4f s%s\n", label,
-          t_offset + c->t_start, t_offset + c->t_end,
-          t_offset > 0 ? " of simulated time" : " of the last run");
-  fprintf(s->out, "  period      %.6f s   (frequency %.4f Hz)\n", c->period, c->freq);
-  if (c->converged)
-    fprintf(s->out, "  converged   yes: the last two periods agree to %.2g (tolerance %g), the w1 "
-                    "ranges to %.2g (tolerance %g%s)\n",
-            c->dperiod, o->tol_period, c->damp, o->tol_amp,
-            c->damp > o->tol_amp ? " plus the output grid's resolution: set a smaller dt" : "");
-  else
-    fprintf(s->out,
-            "  converged   NO: the last two periods differ by %.2g (tolerance %g), the w1 ranges "
-            "by %.2g (tolerance %g); limitcycle until T integrates further\n",
-            c->dperiod, o->tol_period, c->damp, o->tol_amp);
-  if (c->section == SS_SECTION_STICK)
-    fprintf(s->out, "  section     stick events of wheel 1, %d per cycle, %d after t = %g s\n",
-            c->multiplicity, c->n_crossings, o->t_settle);
-  else
-    fprintf(s->out, "  section     upward crossings of w1 = %.5f rad/s, %d per cycle, %d after t = %g s\n",
-            c->level, c->multiplicity, c->n_crossings, o->t_settle);
-  fprintf(s->out, "  stuck       wheel 1 %.1f %%, wheel 2 %.1f %% of the cycle\n",
-          100 * c->stick_frac[0], 100 * c->stick_frac[1]);
-  fprintf(s->out, "  Mshaft      peak |Mshaft| %.1f Nm; min %s, max %s, range %.1f Nm\n",
-          c->Mshaft_peak, fmt_fix(c->Mshaft_min, 1, a, sizeof a),
-          fmt_fix(c->Mshaft_max, 1, b, sizeof b), c->Mshaft_range);
-  fprintf(s->out, "Every series on the cycle (output points in [t_start, t_end]; show series "
-                  "describes them):\n");
+static void print_multipliers(ss_session *s, const ss_orbit *o) {
+  fprintf(s->out, "  multipliers ");
+  int col = 14, nl = 0, shown = 0;
+  for (int i = 0; i < o->nmult; i++) {
+    char b[96];
+    if (o->mult_kind[i] == SS_MULT_LOCKED) {
+      nl++;
+      continue;
+    }
+    if (o->mult_im[i] != 0)
+      snprintf(b, sizeof b, "%.6g%+.6gi (|%.6g|, %s)", o->mult_re[i], o->mult_im[i],
+               o->mult_abs[i], mult_kind_name(o->mult_kind[i]));
+    else
+      snprintf(b, sizeof b, "%.6g (%s%s)", o->mult_re[i], mult_kind_name(o->mult_kind[i]),
+               o->mult_kind[i] == SS_MULT_FLOW ? ", trivial" : "");
+    int w = (int)strlen(b);
+    if (shown++) {
+      if (col + 2 + w > 78) fprintf(s->out, ",\n              "), col = 14;
+      else fprintf(s->out, ", "), col += 2;
+    }
+    fputs(b, s->out);
+    col += w;
+  }
+  if (nl) fprintf(s->out, ",%s%d x 0 (locked: a stuck phase erases a wheel's rate)",
+                  col + 52 > 78 ? "\n              " : " ", nl);
+  fprintf(s->out, "\n              rigid-body rotation %.9g (removed); stability from the free "
+                  "ones\n", o->rigid);
+}
+
+static void print_cycle(ss_session *s, const char *label, const ss_orbit *o, const char *from) {
+  char sec[96], a[48], b[48];
+  section_text(&o->section, sec, sizeof sec);
+  if (o->verdict != SS_ORBIT_CYCLE) return;
+  fprintf(s->out, "Limit cycle %s: %s%s\n", label, verdict_name(o),
+          o->stability == SS_STAB_UNSTABLE ? ": a transient does not stay on it" : "");
+  fprintf(s->out, "  period      %.7g s   (frequency %.5g Hz), %d return%s to the section\n",
+          o->period, o->freq, o->k, o->k == 1 ? "" : "s");
+  fprintf(s->out, "  shooting    Newton on the %s,\n              %s:\n"
+                  "              %d iteration%s, residual %.2g (tolerance %g)\n",
+          sec, from, o->iterations, o->iterations == 1 ? "" : "s", o->residual, o->tol);
+  print_multipliers(s, o);
+  fprintf(s->out, "  largest     free |mu| = %.6g: %s\n", o->mu_max,
+          o->stability == SS_STAB_STABLE     ? "inside the unit circle, stable"
+          : o->stability == SS_STAB_UNSTABLE ? "outside the unit circle, UNSTABLE"
+                                             : "on the unit circle (not hyperbolic)");
+  fprintf(s->out, "  stuck       wheel 1 %.1f %%, wheel 2 %.1f %% of the period (%d and %d stick "
+                  "entries)\n",
+          100 * o->stick_frac[0], 100 * o->stick_frac[1], o->nstick[0], o->nstick[1]);
+  fprintf(s->out, "  events      ");
+  int col = 14;
+  for (size_t i = 0; i < o->nev; i++) {
+    if (o->ev[i].kind == SS_EV_ARM) continue;
+    char e[64];
+    snprintf(e, sizeof e, "%s%d %.5f", event_name(o->ev[i].kind), o->ev[i].wheel + 1, o->ev[i].t);
+    int w = (int)strlen(e);
+    if (col > 14 && col + 2 + w > 78) fprintf(s->out, "\n              "), col = 14;
+    else if (col > 14) fprintf(s->out, "  "), col += 2;
+    fputs(e, s->out);
+    col += w;
+  }
+  fprintf(s->out, "\n              (s after the section; the arming restarts are left out)\n");
+  const ss_orbit_series *m = ss_orbit_series_find(o, "Mshaft");
+  if (m)
+    fprintf(s->out, "  Mshaft      peak |Mshaft| %.1f Nm; min %s, max %s,\n"
+                    "              range %.1f Nm\n",
+            fmax(fabs(m->min), fabs(m->max)), fmt_fix(m->min, 1, a, sizeof a),
+            fmt_fix(m->max, 1, b, sizeof b), m->max - m->min);
+  fprintf(s->out, "Every series on one period (extremes located on the integrator's dense "
+                  "output;\nshow series describes them):\n");
   const char *head[] = {"series", "unit", "min", "max", "mean"};
   cmd_table t;
   cmd_table_init(&t, 5, head, NULL, "llrrr");
-  for (size_t i = 0; i < c->nseries; i++) {
-    const ss_series_range *r = &c->series[i];
+  for (size_t i = 0; i < o->nseries; i++) {
+    const ss_orbit_series *r = &o->series[i];
     if (!r->si->eval) continue; /* time */
     char c1[48], c2[48], c3[48];
     const char *row[] = {r->si->name, *r->si->unit ? r->si->unit : "-",
@@ -781,98 +890,182 @@ static void print_cycle(ss_session *s, const char *label, const ss_cycle *c, dou
   cmd_table_free(&t);
 }
 
+/* The compatible summary other commands read (plot, report). */
+static int cycle_summary(const ss_orbit *o, ss_cycle *c) {
+  memset(c, 0, sizeof *c);
+  c->found = o->verdict == SS_ORBIT_CYCLE;
+  c->converged = c->found && o->stability == SS_STAB_STABLE;
+  c->section = o->section.kind == SS_SEC_STICK ? SS_SECTION_STICK : SS_SECTION_W1;
+  c->level = o->section.kind == SS_SEC_LEVEL ? o->section.level : NAN;
+  c->multiplicity = o->k;
+  c->t_start = 0;
+  c->t_end = o->period;
+  c->period = o->period;
+  c->freq = o->freq;
+  c->period_prev = c->dperiod = c->amp_w1_prev = c->damp = NAN;
+  c->stick_frac[0] = o->stick_frac[0];
+  c->stick_frac[1] = o->stick_frac[1];
+  const ss_orbit_series *w1 = ss_orbit_series_find(o, "w1"), *m = ss_orbit_series_find(o, "Mshaft");
+  c->amp_w1 = w1 ? w1->max - w1->min : NAN;
+  if (m) {
+    c->Mshaft_min = m->min;
+    c->Mshaft_max = m->max;
+    c->Mshaft_range = m->max - m->min;
+    c->Mshaft_peak = fmax(fabs(m->min), fabs(m->max));
+  }
+  c->nseries = o->nseries;
+  c->series = calloc(o->nseries ? o->nseries : 1, sizeof *c->series);
+  if (!c->series) return SS_ENOMEM;
+  for (size_t i = 0; i < o->nseries; i++)
+    c->series[i] = (ss_series_range){o->series[i].si, o->series[i].min, o->series[i].max,
+                                     o->series[i].mean};
+  return SS_OK;
+}
+
+static void cycle_slot_free(cmd_results *res, int k) {
+  ss_cycle_free(&res->cycles[k].cyc);
+  ss_orbit_free(&res->cycles[k].orb);
+  ss_run_free(res->cycles[k].path);
+  res->cycles[k].path = NULL;
+}
+
 static int cmd_limitcycle(ss_session *s, int argc, char **argv) {
   const char *label = NULL;
-  int label_i = -1;
-  double settle = 0, until = 0;
-  int have_until = 0;
+  int from = 0; /* 0 automatic, 1 the last run's end, 2 the parameters' start */
   out_file of = {0};
+  ss_orbit_opts o;
+  ss_orbit_opts_default(&o);
   for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "settle") == 0) {
-      if (need_value(s, argc, i, "settle", "a time T (s)")) return CMD_ERR;
-      if (cmd_arg_double(s, argv, i + 1, "settle time T", &settle)) return CMD_ERR;
-      if (settle < 0)
-        return cmd_fail(s, i + 1, "settle time T = %s s: expected a time >= 0", argv[i + 1]);
+    const char *w = argv[i];
+    if (strcmp(w, "until") == 0) {
+      if (need_value(s, argc, i, w, "a time TMAX (s)")) return CMD_ERR;
+      if (arg_positive(s, argv, i + 1, "until TMAX", "s", &o.t_transient)) return CMD_ERR;
       i++;
-    } else if (strcmp(argv[i], "until") == 0) {
-      if (need_value(s, argc, i, "until", "a time TMAX (s)")) return CMD_ERR;
-      if (arg_positive(s, argv, i + 1, "until TMAX", "s", &until)) return CMD_ERR;
-      have_until = 1;
+    } else if (strcmp(w, "from") == 0) {
+      if (need_value(s, argc, i, w, "run or start")) return CMD_ERR;
+      if (strcmp(argv[i + 1], "run") == 0) from = 1;
+      else if (strcmp(argv[i + 1], "start") == 0) from = 2;
+      else return cmd_fail(s, i + 1, "from '%s': accepted run (the last run's end state) or start "
+                           "(the parameters' initial state)", argv[i + 1]);
       i++;
-    } else if (strcmp(argv[i], "to") == 0) {
+    } else if (strcmp(w, "section") == 0) {
+      if (need_value(s, argc, i, w, "stick or level")) return CMD_ERR;
+      if (strcmp(argv[i + 1], "stick") == 0) o.section = SS_SEC_STICK;
+      else if (strcmp(argv[i + 1], "level") == 0) o.section = SS_SEC_LEVEL;
+      else return cmd_fail(s, i + 1, "section '%s': accepted stick or level", argv[i + 1]);
+      i++;
+    } else if (strcmp(w, "wheel") == 0) {
+      long n;
+      if (need_value(s, argc, i, w, "1 or 2")) return CMD_ERR;
+      if (arg_whole(s, argv, i + 1, "wheel", 1, 2, &n)) return CMD_ERR;
+      o.wheel = (int)n - 1;
+      i++;
+    } else if (strcmp(w, "level") == 0) {
+      if (need_value(s, argc, i, w, "a relative rate in rad/s")) return CMD_ERR;
+      if (cmd_arg_double(s, argv, i + 1, "level", &o.level)) return CMD_ERR;
+      i++;
+    } else if (strcmp(w, "tol") == 0) {
+      if (need_value(s, argc, i, w, "a relative tolerance")) return CMD_ERR;
+      if (arg_positive(s, argv, i + 1, "tol", "", &o.tol)) return CMD_ERR;
+      if (o.tol >= 0.1)
+        return cmd_fail(s, i + 1, "tol = %s: expected a relative tolerance below 0.1", argv[i + 1]);
+      i++;
+    } else if (strcmp(w, "settle") == 0) {
+      return cmd_fail(s, i, "settle is no longer needed: limitcycle computes the orbit by "
+                            "shooting, from the last run's end state (or `from start`)");
+    } else if (strcmp(w, "to") == 0) {
       int n = take_to(s, argc, argv, i, &of);
       if (n < 0) return CMD_ERR;
       i += n - 1;
     } else if (!label) {
-      if (strlen(argv[i]) >= 64 || !argv[i][0])
-        return cmd_fail(s, i, "label '%s': expected 1 to 63 characters", argv[i]);
-      label = argv[i];
-      label_i = i;
+      if (strlen(w) >= 64 || !w[0])
+        return cmd_fail(s, i, "label '%s': expected 1 to 63 characters", w);
+      label = w;
     } else {
-      return cmd_fail(s, i, "unexpected '%s' (the label is already '%s'); usage: %s", argv[i],
-                      label, s->cur_cmd->usage);
+      return cmd_fail(s, i, "unexpected '%s' (the label is already '%s'); usage: %s", w, label,
+                      s->cur_cmd->usage);
     }
   }
-  (void)label_i;
-  if (!have_until && cmd_need_run(s)) return CMD_ERR;
-  if (!have_until && settle >= s->run->t_reached)
-    return cmd_fail(s, -1, "settle time %g s is not before the end of the last run (%g s)", settle,
-                    s->run->t_reached);
-  if (have_until && settle >= until)
-    return cmd_fail(s, -1, "settle time %g s is not before until TMAX = %g s", settle, until);
+  if (from == 1 && cmd_need_run(s)) return CMD_ERR;
+  /* the last run's end state when it was made with the current parameters */
+  int use_run = from == 1 || (from == 0 && s->run && !s->run_partial &&
+                              memcmp(&s->run->p, &s->p, sizeof s->p) == 0);
+  if (from == 1 && memcmp(&s->run->p, &s->p, sizeof s->p) != 0)
+    return cmd_fail(s, -1, "the last run was made with other parameters: run it again, or use "
+                           "limitcycle from start");
   cmd_results *res = cmd_results_get(s);
   if (!res) return cmd_fail(s, -1, "out of memory");
-
-  ss_cycle_opts o;
-  ss_cycle_opts_default(&o);
-  o.t_settle = settle;
-  ss_cycle cyc;
+  ss_orbit orb;
   ss_error e = {0, ""};
-  double t_offset = 0;
-  int rc;
-  if (have_until) {
-    double chunk = until < 10 ? until : 10;
-    if (settle >= chunk) chunk = until;
-    ss_run *run = NULL;
-    double t0 = now_s();
-    rc = ss_cycle_run_until(&s->p, chunk, until, &o, s->stop, &cyc, &run, &t_offset, &e);
-    if (run) {
-      cmd_set_run(s, run);
-      s->run_wall = now_s() - t0;
-      s->run_partial = run->partial || (rc != SS_OK && rc != SS_ENOTFOUND);
-    }
-    if (rc == SS_EINTR) {
-      ss_cycle_free(&cyc);
-      if (s->interactive) fputc('\n', s->out);
-      cmd_fail(s, -1, "interrupted after %.4g s of simulated time; no cycle stored%s",
-               t_offset + (run ? run->t_reached : 0),
-               run ? " (the last chunk, partial, is the last run)" : "");
-      return CMD_INTR;
-    }
-    if (rc != SS_OK && !(rc == SS_ENOTFOUND && cyc.found)) {
-      ss_cycle_free(&cyc);
-      return cmd_fail(s, -1, "no limit cycle: %s", e.msg);
-    }
-    if (!s->quiet)
-      fprintf(s->out, "integrated %.4g s in chunks of %g s; the last chunk (from t = %.4g s) is now "
-                      "the last run\n",
-              t_offset + s->run->t_reached, chunk, t_offset);
-  } else {
-    rc = ss_cycle_analyse(s->run, &o, &cyc, &e);
-    if (rc != SS_OK) {
-      ss_cycle_free(&cyc);
-      return cmd_fail(s, -1, "no limit cycle in the last run: %s%s", e.msg,
-                      rc == SS_ENOTFOUND ? " (equilibria shows the steady states; limitcycle "
-                                           "until T integrates further)"
-                                         : "");
-    }
+  double t0 = now_s();
+  int rc = ss_orbit_find(&s->p, use_run ? &s->run->end : NULL, &o, s->stop, &orb, &e);
+  double wall = now_s() - t0;
+  if (rc == SS_EINTR) {
+    ss_orbit_free(&orb);
+    if (s->interactive) fputc('\n', s->out);
+    cmd_fail(s, -1, "interrupted; no cycle stored");
+    return CMD_INTR;
   }
-  const cmd_memo *src = have_until ? NULL : run_source(s, res);
+  if (rc) {
+    ss_orbit_free(&orb);
+    return cmd_fail(s, -1, "no limit cycle: %s", e.msg);
+  }
+  char fromtxt[96];
+  if (use_run)
+    snprintf(fromtxt, sizeof fromtxt, "from the last run's end (t = %.6g s)", s->run->end.t);
+  else
+    snprintf(fromtxt, sizeof fromtxt, "after a %.4g s transient from the initial state",
+             orb.t_searched);
+  char sec[96];
+  section_text(&orb.section, sec, sizeof sec);
+  if (orb.verdict == SS_ORBIT_STEADY) {
+    if (isfinite(orb.decay))
+      cmd_fail(s, -1, "no limit cycle: the oscillation decays by a factor %.4g per return to "
+                      "the %s (%d returns): the drive settles to a steady state (equilibria "
+                      "lists them)", orb.decay, sec, orb.nreturns);
+    else if (orb.converged)
+      cmd_fail(s, -1, "no limit cycle: shooting on the %s converges on the steady state itself "
+                      "(w1 varies by less than %g rad/s on the orbit): the oscillation decays "
+                      "(equilibria lists the states)", sec, o.amp_min);
+    else
+      cmd_fail(s, -1, "no limit cycle: the motion %s has settled to a steady state (w1 varies "
+                      "by less than %g rad/s; equilibria lists the states)",
+               use_run ? "at the end of the last run" : "of the parameters", o.amp_min);
+    ss_orbit_free(&orb);
+    return CMD_ERR;
+  }
+  if (orb.verdict == SS_ORBIT_IRREGULAR) {
+    cmd_fail(s, -1, "not periodic: shooting found no orbit of 1 to %d returns to the %s (%s; "
+                    "last residual %.2g, tolerance %g); %d returns of the transient stay up to "
+                    "%.3g apart (relative to the coordinates' ranges); largest Lyapunov exponent "
+                    "%+.3g 1/s%s", o.max_k, sec, fromtxt, orb.residual, o.tol, orb.nreturns,
+             orb.spread, orb.lyapunov,
+             orb.lyapunov > 0.01 ? ": chaotic" : orb.lyapunov < -0.01 ? ": still converging, try "
+                                                                        "until T" : "");
+    ss_orbit_free(&orb);
+    return CMD_ERR;
+  }
+  /* one period on a fine grid, for plot phase and export */
+  ss_params pp = s->p;
+  pp.dt = fmin(s->p.dt, orb.period / 2000);
+  pp.maxpoints = 1e6;
+  ss_run *path = NULL;
+  if (ss_simulate_from(&pp, &orb.x0, orb.period, s->stop, &path, &e)) {
+    ss_run_free(path);
+    path = NULL;
+  }
+  ss_cycle cyc;
+  if (cycle_summary(&orb, &cyc)) {
+    ss_orbit_free(&orb);
+    ss_run_free(path);
+    return cmd_fail(s, -1, "out of memory");
+  }
+  const cmd_memo *src = use_run ? run_source(s, res) : NULL;
   cmd_memo src_copy;
   if (src) src_copy = *src, src = &src_copy; /* the memo array changes below */
   char deflabel[64];
   if (!label) {
-    snprintf(deflabel, sizeof deflabel, "M0=%.8g", s->run->p.M0);
+    snprintf(deflabel, sizeof deflabel, "M0=%.8g", s->p.M0);
     label = deflabel;
   }
   /* store: replace the same label, else append (dropping the oldest) */
@@ -880,10 +1073,10 @@ static int cmd_limitcycle(ss_session *s, int argc, char **argv) {
   for (k = 0; k < res->ncycles; k++)
     if (strcmp(res->cycles[k].label, label) == 0) break;
   if (k < res->ncycles) {
-    ss_cycle_free(&res->cycles[k].cyc);
+    cycle_slot_free(res, k);
   } else {
     if (res->ncycles == CMD_RES_CYCLES) {
-      ss_cycle_free(&res->cycles[0].cyc);
+      cycle_slot_free(res, 0);
       memmove(&res->cycles[0], &res->cycles[1], sizeof res->cycles[0] * (CMD_RES_CYCLES - 1));
       if (res->last_cycle > 0) res->last_cycle--;
       k = CMD_RES_CYCLES - 1;
@@ -892,22 +1085,19 @@ static int cmd_limitcycle(ss_session *s, int argc, char **argv) {
     }
   }
   snprintf(res->cycles[k].label, sizeof res->cycles[k].label, "%s", label);
-  res->cycles[k].p = s->run->p;
+  res->cycles[k].p = s->p;
   res->cycles[k].cyc = cyc; /* owned by the store from here */
-  res->cycles[k].t_offset = t_offset;
+  res->cycles[k].orb = orb;
+  res->cycles[k].path = path;
+  res->cycles[k].t_offset = 0;
   res->last_cycle = k + 1;
-  res->last_cycle_until = have_until;
-  res->last_cycle_run.p = s->run->p;
-  res->last_cycle_run.n = s->run->n;
-  res->last_cycle_run.t_reached = s->run->t_reached;
-  memcpy(res->last_cycle_run.y_final, s->run->y_final, sizeof s->run->y_final);
-
-  print_cycle(s, label, &res->cycles[k].cyc, t_offset, &o);
-  if (s->run_partial && !have_until)
-    fprintf(s->out, "(the last run is partial: it stopped at t = %.6g s)\n", s->run->t_reached);
+  res->last_cycle_until = 0;
+  print_cycle(s, label, &res->cycles[k].orb, fromtxt);
+  if (!s->quiet)
+    fprintf(s->out, "(%.0f ms; %ld integrator steps)\n", 1e3 * wall, orb.st.steps);
   remember_after(s, "limitcycle", argc, argv, src);
   if (of.path) {
-    cyc_ctx x = {label, &res->cycles[k].cyc, t_offset};
+    cyc_ctx x = {label, &res->cycles[k].orb};
     if (cmd_write_atomic(s, of.argi, of.path, of.fmt == OUT_CSV ? write_cyc_csv : write_cyc_json,
                          &x))
       return CMD_ERR;
@@ -1608,10 +1798,15 @@ static int write_fat(FILE *f, void *vctx, int fmt) {
 static int write_fat_csv(FILE *f, void *c) { return write_fat(f, c, OUT_CSV); }
 static int write_fat_json(FILE *f, void *c) { return write_fat(f, c, OUT_JSON); }
 
-/* Index of the last analysed cycle when it belongs to the session's last run, or -1. */
-static int cycle_of_run(ss_session *s, cmd_results *res) {
-  if (!res || !s->run || res->last_cycle < 1 || res->last_cycle > res->ncycles) return -1;
-  return same_run_fp(s, res) ? res->last_cycle - 1 : -1;
+/* Index of the last limit cycle when it was computed for the session's
+ * current parameters, or -1. */
+static int cycle_current(ss_session *s, cmd_results *res) {
+  if (!res || res->last_cycle < 1 || res->last_cycle > res->ncycles) return -1;
+  int k = res->last_cycle - 1;
+  return memcmp(&res->cycles[k].p, &s->p, sizeof s->p) == 0 &&
+                 res->cycles[k].orb.verdict == SS_ORBIT_CYCLE
+             ? k
+             : -1;
 }
 
 static int cmd_fatigue(ss_session *s, int argc, char **argv) {
@@ -1678,24 +1873,29 @@ static int cmd_fatigue(ss_session *s, int argc, char **argv) {
     }
   }
   if (d_axle > 0) sn.stress_per_unit = 16 / (M_PI * d_axle * d_axle * d_axle);
-  if (cmd_need_run(s)) return CMD_ERR;
   cmd_results *res = cmd_results_get(s);
   if (!res) return cmd_fail(s, -1, "out of memory");
-  const ss_run *run = s->run;
-  if (run->n < 3) return cmd_fail(s, -1, "the last run has %zu output points: too short", run->n);
-  int ci = cycle_of_run(s, res);
+  int ci = cycle_current(s, res);
   if (window == 1 && ci < 0)
-    return cmd_fail(s, window_i, "no limit cycle analysed for the last run: use limitcycle first");
+    return cmd_fail(s, window_i, "no limit cycle for the current parameters: use limitcycle "
+                                 "first");
   if (window == 0) window = ci >= 0 ? 1 : 2;
+  if (window == 1 && res->cycles[ci].orb.stability != SS_STAB_STABLE)
+    return cmd_fail(s, window_i, "the limit cycle %s is unstable (largest multiplier %.4g): the "
+                                 "drive does not stay on it; count a run instead (fatigue run)",
+                    res->cycles[ci].label, res->cycles[ci].orb.mu_max);
+  if (window != 1 && cmd_need_run(s)) return CMD_ERR;
+  const ss_run *run = s->run;
+  if (window != 1 && run->n < 3)
+    return cmd_fail(s, -1, "the last run has %zu output points: too short", run->n);
   int periodic = 0;
-  char wdesc[160];
+  char wdesc[200];
   if (window == 1) {
-    const ss_cycle *c = &res->cycles[ci].cyc;
-    t0 = c->t_start, t1 = c->t_end, periodic = 1;
-    snprintf(wdesc, sizeof wdesc, "the limit cycle %s: t = %.4f .. %.4f s, one period of %.5f s, "
-                                  "counted as periodic",
-             res->cycles[ci].label, t0 + res->cycles[ci].t_offset, t1 + res->cycles[ci].t_offset,
-             c->period);
+    const ss_orbit *c = &res->cycles[ci].orb;
+    t0 = 0, t1 = c->period, periodic = 1;
+    snprintf(wdesc, sizeof wdesc, "the limit cycle %s: one period of %.6f s, from its %zu exact "
+                                  "turning points (independent of dt), counted as periodic",
+             res->cycles[ci].label, c->period, ss_orbit_series_find(c, si->name)->nturn);
   } else if (window == 2) {
     t0 = run->t[0], t1 = run->t[run->n - 1];
     snprintf(wdesc, sizeof wdesc, "the whole last run: t = %.4f .. %.4f s, residue as half cycles",
@@ -1711,7 +1911,8 @@ static int cmd_fatigue(ss_session *s, int argc, char **argv) {
   ss_damage d;
   ss_error e = {0, ""};
   memset(&rf, 0, sizeof rf);
-  if (ss_run_fatigue(run, si, t0, t1, 0, periodic, &sn, &rf, &d, &e)) {
+  if (window == 1 ? ss_orbit_fatigue(&res->cycles[ci].orb, si->name, &sn, &rf, &d, &e)
+                  : ss_run_fatigue(run, si, t0, t1, 0, periodic, &sn, &rf, &d, &e)) {
     ss_rainflow_free(&rf);
     return cmd_fail(s, -1, "%s", e.msg);
   }
@@ -1742,7 +1943,7 @@ static int cmd_fatigue(ss_session *s, int argc, char **argv) {
   /* store */
   if (res->have_fatigue) ss_rainflow_free(&res->fat_rf);
   res->have_fatigue = 1;
-  res->fat_p = run->p;
+  res->fat_p = window == 1 ? s->p : run->p;
   snprintf(res->fat_series, sizeof res->fat_series, "%s", si->name);
   res->fat_t0 = t0, res->fat_t1 = t1;
   res->fat_periodic = periodic;

@@ -642,31 +642,32 @@ static int plot_phase(ss_session *s, int argc, char **argv) {
   if (run_window(s, &o, off, &k0, &k1)) return CMD_ERR;
   size_t n = k1 - k0 + 1;
 
-  /* A limit cycle analysed for this run (same parameters, inside it). */
+  /* The periodic orbit computed for the run's parameters (limitcycle), drawn
+   * exactly over the transient. */
   cmd_results *res = s->res;
-  const ss_cycle *cyc = NULL;
+  const ss_orbit *orb = NULL;
+  const ss_run *path = NULL;
   if (res)
-    for (int i = 0; i < res->ncycles; i++) {
-      const ss_cycle *c = &res->cycles[i].cyc;
-      if (c->found && memcmp(&res->cycles[i].p, &r->p, sizeof r->p) == 0 &&
-          c->t_end <= r->t[r->n - 1] + 1e-9 && c->t_start >= 0)
-        cyc = c;
-    }
+    for (int i = 0; i < res->ncycles; i++)
+      if (res->cycles[i].path && res->cycles[i].orb.verdict == SS_ORBIT_CYCLE &&
+          memcmp(&res->cycles[i].p, &r->p, sizeof r->p) == 0)
+        orb = &res->cycles[i].orb, path = res->cycles[i].path;
   double tc;
   char cl[160], tl[96];
-  if (cyc) {
-    tc = cyc->t_start;
-    snprintf(cl, sizeof cl, "limit cycle (T = %.4g s, from t = %.4g s)", cyc->period,
-             cyc->t_start + off);
+  if (orb) {
+    tc = INFINITY;
+    snprintf(cl, sizeof cl, "limit cycle, T = %.5g s (%s, |\u03bc| = %.3g)", orb->period,
+             orb->stability == SS_STAB_STABLE ? "stable" : "unstable", orb->mu_max);
   } else {
     tc = r->t[k0] + 0.8 * (r->t[k1] - r->t[k0]);
-    snprintf(cl, sizeof cl, "last fifth, t \u2265 %.4g s (no cycle analysed)", tc + off);
+    snprintf(cl, sizeof cl, "last fifth, t \u2265 %.4g s (no cycle computed)", tc + off);
   }
-  size_t kc = ss_run_index(r, tc);
+  size_t kc = isfinite(tc) ? ss_run_index(r, tc) : r->n;
   size_t cstart = kc <= k0 ? 0 : kc > k1 ? n : kc - k0;
   snprintf(tl, sizeof tl, "transient from t = %.4g s", r->t[k0] + off);
 
-  double *x = malloc(sizeof(double) * r->n), *y = malloc(sizeof(double) * r->n);
+  size_t nmax = r->n > (path ? path->n : 0) ? r->n : path->n;
+  double *x = malloc(sizeof(double) * nmax), *y = malloc(sizeof(double) * nmax);
   if (!x || !y) {
     free(x), free(y);
     return cmd_fail(s, -1, "out of memory");
@@ -687,6 +688,13 @@ static int plot_phase(ss_session *s, int argc, char **argv) {
   char sl[64];
   snprintf(sl, sizeof sl, "start, t = %.4g s", r->t[k0] + off);
   ss_panel_add_point(pa, x[k0], y[k0], &st, NULL, SS_ANCHOR_NE, sl);
+  if (orb) {
+    ss_series_fill(path, sx, x);
+    ss_series_fill(path, sy, y);
+    ss_style cs = {.color = SS_COLOR_BLACK, .width = 2.0,
+                   .dash = orb->stability == SS_STAB_STABLE ? SS_DASH_SOLID : SS_DASH_DASHED};
+    ss_panel_add_series(pa, x, y, path->n, &cs, cl);
+  }
   free(x), free(y);
   char xl[256], yl[256];
   sbuf xb, yb;
@@ -707,9 +715,10 @@ static int plot_phase(ss_session *s, int argc, char **argv) {
   sb_printf(&cb, "Phase portrait (%s, %s): %s against %s, t = %g to %g s; ", sx->name, sy->name,
             sy->desc, sx->desc, r->t[k0] + off, r->t[k1] + off);
   caption_params(&cb, &r->p);
-  if (cyc)
-    sb_printf(&cb, "; the analysed limit cycle (period %.4g s) emphasised from t = %.4g s",
-              cyc->period, cyc->t_start + off);
+  if (orb)
+    sb_printf(&cb, "; the periodic orbit computed by limitcycle (shooting, period %.5g s, %s) "
+                   "drawn in black over the transient", orb->period,
+              orb->stability == SS_STAB_STABLE ? "stable" : "unstable, dashed");
   else
     sb_printf(&cb, "; the last fifth of the window (t >= %.4g s) emphasised, no limit cycle "
                    "analysed for this run", tc + off);

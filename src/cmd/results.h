@@ -35,8 +35,10 @@ typedef struct cmd_results {
   struct {
     char label[64];
     ss_params p;
-    ss_cycle cyc;                /* owned (ss_cycle_free) */
-    double t_offset;             /* s, start of the analysed run in simulated time */
+    ss_cycle cyc;                /* summary of orb for plot and report; owned */
+    double t_offset;             /* s, 0 (kept for the figure captions) */
+    ss_orbit orb;                /* the periodic orbit (limitcycle), owned */
+    ss_run *path;                /* one period of it on a fine grid, owned (may be NULL) */
   } cycles[CMD_RES_CYCLES];
 
   /* the last sweep (1-D or map) and the stability boundaries found in it */

@@ -178,8 +178,14 @@ js = os.path.join(TMP, "cyc.json")
 rc, out, err = ev(f"run 10; limitcycle to {js}")
 eq((rc, err), (0, ""), "limitcycle after run 10: status")
 m = re.search(r"period\s+(\S+) s", out)
-near(float(m.group(1)) if m else None, 0.1658, 2e-4, "limit cycle period (stick spacing of wheel 1)")
-check(re.search(r"converged\s+yes", out) is not None, "the cycle converged")
+near(float(m.group(1)) if m else None, 0.1658229, 3e-7, "limit cycle period (shooting)")
+check("Limit cycle M0=15300: stable cycle" in out, "the cycle is periodic and stable")
+m = re.search(r"(\d+) iterations?, residual (\S+) \(tolerance (\S+)\)", out)
+check(m is not None and 1 <= int(m.group(1)) <= 8 and float(m.group(2)) <= float(m.group(3)),
+      "Newton's iterations and residual are reported, below the tolerance")
+m = re.search(r"free \|mu\| = (\S+):", out)
+near(float(m.group(1)) if m else None, 0.548, 2e-3, "the largest free Floquet multiplier")
+check("2 x 0 (locked" in out, "two locked multipliers: both wheels stick on the cycle")
 m = re.search(r"stuck\s+wheel 1 (\S+) %", out)
 check(m is not None and float(m.group(1)) > 0, "wheel 1 sticks part of the cycle")
 check("Limit cycle M0=15300" in out, "the default label")
@@ -187,8 +193,15 @@ w = row_of(out, "Mshaft")
 check(w is not None and len(w) >= 5, "the series table has Mshaft")
 with open(js) as f:
     J = json.load(f)
-check(J["converged"] is True and J["label"] == "M0=15300", "json: converged, label")
-near(J["period"], 0.1658, 2e-4, "json: period")
+check(J["converged"] is True and J["label"] == "M0=15300" and J["verdict"] == "stable cycle",
+      "json: converged, label, verdict")
+near(J["period"], 0.1658229, 3e-7, "json: period")
+near(J["mu_max"], 0.548, 2e-3, "json: largest free multiplier")
+check(len(J["multipliers"]) == 5 and sum(m["kind"] == "locked" for m in J["multipliers"]) == 2,
+      "json: five multipliers of the reduced monodromy, two locked")
+check(J["section_state"]["z1"] == 0 and J["section_state"]["mode1"] == 0,
+      "json: the section state is a stick entry of wheel 1")
+check([e["kind"] for e in J["events"]].count("stick") == 3, "json: three stick entries a period")
 # stick events of wheel 1 in the last cycle: their spacing is the period
 rc, out2, err = ev("run 10; events")
 t1 = [float(l.split()[1]) for l in out2.splitlines()
@@ -196,8 +209,8 @@ t1 = [float(l.split()[1]) for l in out2.splitlines()
 check(len(t1) > 3, "wheel 1 sticks in the run")
 if len(t1) > 3:
     near(J["period"], t1[-1] - t1[-2], 1e-6, "period = spacing of the last stick events")
-rc, out, err = ev("run 10; limitcycle mine settle 5 to " + os.path.join(TMP, "cyc.csv"))
-check(rc == 0 and "Limit cycle mine" in out, "a label and a settling time")
+rc, out, err = ev("run 10; limitcycle mine to " + os.path.join(TMP, "cyc.csv"))
+check(rc == 0 and "Limit cycle mine" in out, "a label")
 with open(os.path.join(TMP, "cyc.csv")) as f:
     rows = list(csv.DictReader(f))
 check(any(r["series"] == "Mshaft" and r["label"] == "mine" for r in rows), "csv: series rows")
@@ -206,10 +219,21 @@ rc, out, err = ev("set M0 10000; run 3; limitcycle")
 check(rc == 1 and "no limit cycle" in err, f"limitcycle at a stable state: {err!r}")
 # the exact limiting line is (just) stable: the oscillation decays, and is called so
 rc, out, err = ev("characteristic setmotor; run 2; limitcycle")
-check(rc == 1 and "no cycle: the oscillation died out (last section crossing at t = " in err,
+check(rc == 1 and "no limit cycle" in err and "steady state" in err,
       f"a decaying transient is not a cycle: {err!r}")
+# without a run: from the parameters' initial state
 rc, out, err = ev("set M0 17000; limitcycle until 10")
-check(rc == 0 and re.search(r"converged\s+yes", out) is not None, "limitcycle until: converges")
+check(rc == 0 and "Limit cycle M0=17000: stable cycle" in out, "limitcycle without a run")
+m = re.search(r"period\s+(\S+) s", out)
+near(float(m.group(1)) if m else None, 0.0244571, 1e-7, "M0 = 17000: period")
+# an irregular attractor is not periodic, and the exponent says chaos
+rc, out, err = ev("set M0 15150; limitcycle")
+check(rc == 1 and "not periodic" in err and "chaotic" in err, f"M0 = 15150: {err!r}")
+# an unstable cycle is found and called unstable; fatigue refuses it
+rc, out, err = ev("set M0 15200; limitcycle; fatigue cycle")
+check("Limit cycle M0=15200: unstable cycle" in out and "UNSTABLE" in out,
+      f"M0 = 15200: an unstable cycle: {out[:300]!r}")
+check(rc == 1 and "is unstable" in err, f"fatigue refuses an unstable cycle: {err!r}")
 
 # ---- sweep -------------------------------------------------------------------------
 
@@ -285,7 +309,8 @@ check("placeholder" in out, "the S-N curve is said to be a placeholder")
 m = re.search(r"= (\S+) per second", out)
 dps = float(m.group(1)) if m else None
 check(dps is not None and dps > 0, f"a positive damage per second: {dps}")
-near(dps, 3.215e-8, 0.01e-8, "damage per second of the M0 = 15300 cycle")
+# from the cycle's exact turning points (3.215e-8 on the 1e-3 s grid before)
+near(dps, 3.242e-8, 0.002e-8, "damage per second of the M0 = 15300 cycle")
 m = re.search(r"life:\s+(\S+) h", out)
 check(m is not None and 0 < float(m.group(1)) < 1e12, "a finite life in hours")
 with open(js) as f:
@@ -304,8 +329,10 @@ check(rc == 0 and "over the whole last run" in out and "N = 1e+06 (80 MPa / S)^3
       "fatigue run with another S-N curve")
 rc, out, err = ev("run 10; fatigue")
 check(rc == 0 and "over the whole last run" in out, "no cycle analysed: the whole run")
-rc, out, err = ev("run 10; limitcycle; run 5; fatigue")
-check(rc == 0 and "over the whole last run" in out, "a cycle of an older run is not used")
+rc, out, err = ev("run 10; limitcycle; set M0 15400; run 5; fatigue")
+check(rc == 0 and "over the whole last run" in out, "a cycle of other parameters is not used")
+rc, out, err = ev("set M0 17000; limitcycle; fatigue")
+check(rc == 0 and "over the limit cycle M0=17000" in out, "fatigue on a cycle needs no run")
 rc, out, err = ev("run 10; fatigue from 5 to 10 bins 3")
 check(rc == 0 and "t = 5.0000 .. 10.0000 s" in out, "a window")
 
@@ -326,12 +353,15 @@ CASES = [
     ("characteristic to char.txt", "-e:1: characteristic: to 'char.txt': unknown extension '.txt'; accepted .csv and .json"),
     ("characteristic paper exact", "-e:1: characteristic: give paper or exact once, not both"),
     ("equilibria to", "-e:1: equilibria: missing file name after 'to' (FILE.csv or FILE.json)"),
-    ("limitcycle", "-e:1: limitcycle: no run yet: use run T first (e.g. run 10)"),
+    ("limitcycle from run", "-e:1: limitcycle: no run yet: use run T first (e.g. run 10)"),
+    ("limitcycle settle 5", "-e:1: limitcycle: settle is no longer needed: limitcycle computes the orbit by shooting, from the last run's end state (or `from start`)"),
+    ("limitcycle section edge", "-e:1: limitcycle: section 'edge': accepted stick or level"),
+    ("limitcycle tol 0.5", "-e:1: limitcycle: tol = 0.5: expected a relative tolerance below 0.1"),
     ("limitcycle until 0", "-e:1: limitcycle: until TMAX = 0 s: expected a positive number"),
     ("fatigue", "-e:1: fatigue: no run yet: use run T first (e.g. run 10)"),
     ("fatigue w1", "-e:1: fatigue: w1 is in rad/s, not a torque: fatigue counts a torque in Nm (Mshaft, Mcoupling, Mt1, Mt2, Mm)"),
     ("fatigue Mshft", "-e:1: fatigue: unknown series 'Mshft': did you mean Mshaft? (show series lists them)"),
-    ("run 1; fatigue cycle", "-e:1: fatigue: no limit cycle analysed for the last run: use limitcycle first"),
+    ("run 1; fatigue cycle", "-e:1: fatigue: no limit cycle for the current parameters: use limitcycle first"),
     ("run 1; fatigue from 0 to 3", "-e:1: fatigue: T1 = 3 s is beyond the end of the last run (1 s)"),
 ]
 for cmds, want in CASES:

@@ -269,10 +269,12 @@ rc, out, err = sh("run 3; limitcycle; plot phase w1 twist to lc.pdf; set M0 1700
                   "plot phase w1 twist to l5.pdf; plot list")
 eq((rc, err), (0, ""), "phase with a limit cycle: status")
 text = pdf_text(path("lc.pdf"))
-check("limit cycle (T = 0.16" in text and "last fifth" not in text, f"lc.pdf legend: {text!r}")
-check("the analysed limit cycle (period 0.16" in out, f"lc.pdf caption: {out!r}")
+check("limit cycle, T = 0.16582 s (stable" in text and "last fifth" not in text,
+      f"lc.pdf legend: {text!r}")
+check("the periodic orbit computed by limitcycle (shooting, period 0.16582 s, stable)" in out,
+      f"lc.pdf caption: {out!r}")
 text = pdf_text(path("l5.pdf"))
-check("last fifth, t \u2265 0.8 s (no cycle analysed)" in text, f"l5.pdf legend: {text!r}")
+check("last fifth, t \u2265 0.8 s (no cycle computed)" in text, f"l5.pdf legend: {text!r}")
 
 # Regularised friction: no stick phases to shade, and the title says so.
 rc, out, err = sh("set friction regularised v 3; run 0.2; plot time w1 s1 to r.pdf; plot list")

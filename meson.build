@@ -9,11 +9,34 @@ cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-D_DEFAULT_SOURCE', language : 'c')
 
 m_dep = cc.find_library('m')
-sundials_deps = []
-foreach l : ['sundials_cvode', 'sundials_nvecserial', 'sundials_sunlinsoldense',
-             'sundials_sunmatrixdense']
-  sundials_deps += cc.find_library(l)
-endforeach
+# SUNDIALS through the CMake package config it installs (Debian ships no
+# pkg-config file); its targets carry the include and link flags, among them
+# MPI's, which SUNDIALS 7's headers include when it was built with MPI.
+# src/sim/sundials_compat.h covers the 6.4 / 7.x differences.
+sundials_min = '6.4'
+sundials_modules = ['SUNDIALS::cvode', 'SUNDIALS::nvecserial', 'SUNDIALS::sunlinsoldense',
+                    'SUNDIALS::sunmatrixdense']
+sundials_dep = dependency('SUNDIALS', method : 'cmake', modules : sundials_modules,
+                          required : false)
+if not sundials_dep.found()
+  error('SUNDIALS (CVODE, >= ' + sundials_min + ') not found through its CMake package ' +
+        'config (SUNDIALSConfig.cmake): install cmake and the SUNDIALS development ' +
+        'files (Debian/Ubuntu: libsundials-dev), or point CMAKE_PREFIX_PATH at the ' +
+        'SUNDIALS install; meson-logs/meson-log.txt has the details')
+endif
+# The version the compiler sees (the header), not only what CMake reports.
+sundials_version = cc.get_define('SUNDIALS_VERSION',
+  prefix : '#include <sundials/sundials_config.h>', dependencies : sundials_dep).strip('"')
+if sundials_version == ''
+  error('SUNDIALS was found by CMake, but sundials/sundials_config.h does not compile ' +
+        'with its flags; meson-logs/meson-log.txt has the compiler\'s message')
+endif
+if sundials_version.version_compare('< ' + sundials_min)
+  error('SUNDIALS ' + sundials_version + ' found; stickslip needs ' + sundials_min +
+        ' or newer (Debian 12 and Ubuntu 24.04 ship 6.4, Debian 13 ships 7.1)')
+endif
+message('SUNDIALS ' + sundials_version)
+sundials_deps = [sundials_dep]
 gsl_dep = dependency('gsl')
 cairo_dep = dependency('cairo')
 pango_dep = dependency('pangocairo')

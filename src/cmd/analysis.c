@@ -1283,7 +1283,7 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
     if (i + 3 >= argc)
       return cmd_fail(s, -1, "missing FROM TO N after %s; usage: %s", pi->name, s->cur_cmd->usage);
     double from, to;
-    long n;
+    long n = 0; /* arg_whole sets it; gcc -O3 cannot see that cmd_fail returns non-zero */
     char what[64];
     snprintf(what, sizeof what, "FROM%s", pass ? "2" : "");
     if (cmd_arg_double(s, argv, i + 1, what, &from)) return CMD_ERR;

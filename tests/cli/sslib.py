@@ -1,9 +1,23 @@
 """Helpers shared by the tests of src/cli: run stickslip, compare outputs."""
+import atexit
 import os
 import re
+import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+
+# Every temporary file and directory of a test process, and of the programs it
+# starts (TMPDIR), lives under one directory that is removed when the test
+# exits, also when meson's timeout stops it with SIGTERM.  The tests call
+# tempfile.mkdtemp() freely; nothing is left behind in the system's temp dir.
+_SCRATCH = tempfile.mkdtemp(prefix="stickslip-test-")
+tempfile.tempdir = _SCRATCH
+os.environ["TMPDIR"] = _SCRATCH
+_OWNER = os.getpid()  # a forked child that exits must not remove it
+atexit.register(lambda: os.getpid() == _OWNER and shutil.rmtree(_SCRATCH, True))
+signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
 
 EXE = os.environ.get("SS_EXE") or (sys.argv[1] if len(sys.argv) > 1 else "")
 SRC = os.environ.get("SS_SOURCE_ROOT", os.path.join(os.path.dirname(__file__), "..", ".."))

@@ -21,8 +21,11 @@ static volatile sig_atomic_t always_stop = 1;
 int LLVMFuzzerInitialize(int *argc, char ***argv) {
   (void)argc, (void)argv;
   gsl_set_error_handler_off(); /* as the program does (src/cli/main.c) */
-  char dir[] = "/tmp/stickslip-fuzz-XXXXXX";
-  if (!mkdtemp(dir) || chdir(dir) != 0) abort();
+  /* Under $TMPDIR, which scripts/test points into a directory it removes. */
+  const char *tmp = getenv("TMPDIR");
+  char dir[4096];
+  int len = snprintf(dir, sizeof dir, "%s/stickslip-fuzz-XXXXXX", tmp && *tmp ? tmp : "/tmp");
+  if (len < 0 || (size_t)len >= sizeof dir || !mkdtemp(dir) || chdir(dir) != 0) abort();
   return 0;
 }
 

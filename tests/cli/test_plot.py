@@ -157,9 +157,17 @@ def pdf_text(p):
     return "".join(words)
 
 
-def pdf_pages(p):
+def pdf_plain(p):
+    """The PDF's bytes, followed by the decompressed object streams: cairo
+    1.18 (Debian 13) keeps the page dictionaries in /ObjStm streams, 1.16
+    (Debian 12) writes them as plain objects."""
     data = open(p, "rb").read()
-    return len(re.findall(rb"/Type\s*/Page[^s]", data))
+    extra = [_stream(o) or b"" for o in _objects(data).values() if b"/ObjStm" in o]
+    return data + b"\n".join(extra)
+
+
+def pdf_pages(p):
+    return len(re.findall(rb"/Type\s*/Page[^s]", pdf_plain(p)))
 
 
 def svg_root(p):
@@ -177,11 +185,18 @@ def svg_fills(p):
     if root is None:
         return out
     for el in root.iter(SVG + "path"):
+        # cairo 1.16 writes style="fill:rgb(..);fill-opacity:..", 1.18
+        # attributes fill="rgb(.., .., ..)" fill-opacity="..".
         st = el.get("style", "")
         m = re.search(r"fill:(rgb\([^)]*\));fill-opacity:([\d.]+)", st)
         if m:
-            key = (m.group(1), float(m.group(2)))
-            out[key] = out.get(key, 0) + 1
+            colour, opacity = m.group(1), m.group(2)
+        elif el.get("fill", "").startswith("rgb(") and el.get("fill-opacity"):
+            colour, opacity = el.get("fill"), el.get("fill-opacity")
+        else:
+            continue
+        key = (colour.replace(" ", ""), float(opacity))
+        out[key] = out.get(key, 0) + 1
     return out
 
 
@@ -226,8 +241,8 @@ for name in ["fig10.pdf", "fig5.pdf", "fig4.pdf", "x.pdf"]:
     with open(path(name), "rb") as f:
         check(f.read(5) == b"%PDF-", f"{name}: starts with %PDF")
     eq(pdf_pages(path(name)), 1, f"{name}: one page")
-    data = open(path(name), "rb").read()
-    check(b"/MediaBox [ 0 0 576 384 ]" in data, f"{name}: 1200x800 px at 150 dpi is 576x384 pt")
+    data = pdf_plain(path(name))
+    check(re.search(rb"/MediaBox\s*\[\s*0 0 576 384\s*\]", data) is not None, f"{name}: 1200x800 px at 150 dpi is 576x384 pt")
 text = pdf_text(path("x.pdf"))
 for want in ["t (s)", "(rad/s)", "wheel 1 stuck", "wheel 2 stuck", "15300 Nm", "10000 Nms/rad"]:
     check(want in text, f"x.pdf: text {want!r} in {text!r}")

@@ -8,7 +8,14 @@
  * and a diff image (differing pixels red over a faded golden) are written to
  * $SS_BUILD_ROOT/tests/plot/golden-out/ and their paths printed.
  *
- * SS_UPDATE_GOLDENS=1 rewrites the stored goldens instead of comparing. */
+ * Text is laid out by pango, whose glyph positions move by a fraction of a
+ * pixel between minor versions (1.50 on Debian 12, 1.56 on Debian 13): more
+ * than the tolerance, though nothing moved that a reader would see.  So a
+ * pango version may have its own set in golden/pango-MAJOR.MINOR/, used when
+ * that directory exists; golden/ itself is the set for every other version.
+ *
+ * SS_UPDATE_GOLDENS=1 rewrites the stored goldens (of the set in use)
+ * instead of comparing. */
 #include <cairo.h>
 #include <pango/pangocairo.h>
 #include <errno.h>
@@ -122,6 +129,13 @@ int main(void) {
   snprintf(tmp, sizeof tmp, "%s/tests/plot", bld);
   mkdir(tmp, 0755);
   mkdir(outdir, 0755);
+  char set[4200];
+  struct stat st;
+  snprintf(set, sizeof set, "%s/tests/plot/golden/pango-%d.%d", src, PANGO_VERSION_MAJOR,
+           PANGO_VERSION_MINOR);
+  if (stat(set, &st) != 0 || !S_ISDIR(st.st_mode))
+    snprintf(set, sizeof set, "%s/tests/plot/golden", src);
+  printf("goldens: %s (pango %s)\n", set, pango_version_string());
 
   for (int k = 0; k < n_golden_cases; k++) {
     const golden_case *gc = &golden_cases[k];
@@ -129,9 +143,9 @@ int main(void) {
     ss_figure *fig = gc->build(&err);
     CHECK(fig != NULL, "%s: build failed: %s", gc->name, err.msg);
     if (!fig) continue;
-    char actual[4200], golden[4200], diff[4200];
+    char actual[4200], golden[8500], diff[4200];
     snprintf(actual, sizeof actual, "%s/%s-actual.png", outdir, gc->name);
-    snprintf(golden, sizeof golden, "%s/tests/plot/golden/%s.png", src, gc->name);
+    snprintf(golden, sizeof golden, "%s/%s.png", set, gc->name);
     snprintf(diff, sizeof diff, "%s/%s-diff.png", outdir, gc->name);
     int rc = ss_figure_save(fig, actual, gc->width, gc->height, gc->dpi, &err);
     ss_figure_free(fig);

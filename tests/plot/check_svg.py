@@ -5,7 +5,8 @@ usage: check_svg.py FILE [--paths N] [--glyphs N] [--images N] [--max-bytes N]
 
 The file must be well-formed XML with an <svg> root.  Cairo draws text as
 glyph outlines: each glyph shape is a <path> inside a <symbol> in <defs>,
-and each drawn character is a <use> of one.  So "paths" counts the <path>
+and each drawn character is a <use> of one (cairo 1.18, Debian 13: a <g
+id="glyph-..."> instead of the <symbol>).  So "paths" counts the <path>
 elements outside <symbol> (the drawing itself), "glyphs" the <use> elements
 (drawn characters), "images" the <image> elements (heatmaps).  Only the
 Python standard library is used.  Exit status 0 when every check holds.
@@ -44,7 +45,8 @@ def main(argv):
     def walk(node, in_symbol):
         for child in node:
             tag = child.tag
-            sym = in_symbol or tag == SVG + "symbol"
+            sym = in_symbol or tag == SVG + "symbol" or (
+                tag == SVG + "g" and child.get("id", "").startswith("glyph"))
             if tag == SVG + "path" and not sym:
                 got["paths"] += 1
             elif tag == SVG + "use":

@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "check.h"
 #include "figures.h"
@@ -46,6 +47,54 @@ static size_t count_sub(const char *buf, size_t len, const char *pat) {
   for (size_t i = 0; i + pl <= len; i++)
     if (memcmp(buf + i, pat, pl) == 0) n++;
   return n;
+}
+
+static const char *find(const char *hay, size_t n, const char *pat) {
+  size_t pl = strlen(pat);
+  for (size_t i = 0; i + pl <= n; i++)
+    if (memcmp(hay + i, pat, pl) == 0) return hay + i;
+  return NULL;
+}
+
+/* The PDF followed by its inflated object streams (NUL-terminated; *len set):
+ * cairo 1.18 (Debian 13) keeps the page and info dictionaries in /ObjStm
+ * streams, 1.16 (Debian 12) writes them as plain objects. */
+static char *pdf_plain(const char *b, size_t *len) {
+  size_t n = *len, cap = n + 1;
+  char *out = malloc(cap);
+  if (!out) return NULL;
+  memcpy(out, b, n);
+  for (size_t i = 0; i + 7 <= *len; i++) {
+    if (memcmp(b + i, "/ObjStm", 7) != 0) continue;
+    const char *st = find(b + i, *len - i, "stream");
+    if (!st) break;
+    st += 6;
+    if (*st == '\r') st++;
+    if (*st == '\n') st++;
+    const char *en = find(st, (size_t)(b + *len - st), "endstream");
+    if (!en) break;
+    z_stream z = {0};
+    if (inflateInit(&z) != Z_OK) break;
+    z.next_in = (unsigned char *)(uintptr_t)st;
+    z.avail_in = (unsigned)(en - st);
+    int zr = Z_OK;
+    while (zr == Z_OK) {
+      if (cap - n < 65536) {
+        char *g = realloc(out, cap *= 2);
+        if (!g) break;
+        out = g;
+      }
+      z.next_out = (unsigned char *)out + n;
+      z.avail_out = (unsigned)(cap - n - 1);
+      zr = inflate(&z, Z_NO_FLUSH);
+      n = (size_t)((char *)z.next_out - out);
+    }
+    inflateEnd(&z);
+    i = (size_t)(en - b);
+  }
+  out[n] = 0;
+  *len = n;
+  return out;
 }
 
 static int exists(const char *p) {
@@ -115,18 +164,23 @@ static void test_pdf_png(void) {
   snprintf(path, sizeof path, "%s/char.pdf", dir);
   CHECK(ss_figure_save(f, path, 800, 600, 96, &e) == SS_OK, "%s", e.msg);
   size_t len = 0;
-  char *b = slurp(path, &len);
-  CHECK(b != NULL, "cannot read %s", path);
-  if (b) {
-    CHECK(len > 1000 && memcmp(b, "%PDF-", 5) == 0, "not a PDF: %zu bytes", len);
-    size_t pages = count_sub(b, len, "/Type /Page") - count_sub(b, len, "/Type /Pages");
-    CHECK(pages == 1, "PDF has %zu pages, want 1", pages);
-    CHECK(count_sub(b, len, "%%EOF") == 1, "PDF is not complete (no %%%%EOF)");
-    CHECK(count_sub(b, len, "/CreationDate (20000101000000Z)") == 1,
-          "PDF creation date is not the fixed one");
-    CHECK(count_sub(b, len, "/MediaBox [ 0 0 600 450 ]") == 1,
-          "PDF page is not 600 x 450 pt (800 x 600 px at 96 dpi)");
-    free(b);
+  char *raw = slurp(path, &len);
+  CHECK(raw != NULL, "cannot read %s", path);
+  if (raw) {
+    CHECK(len > 1000 && memcmp(raw, "%PDF-", 5) == 0, "not a PDF: %zu bytes", len);
+    CHECK(count_sub(raw, len, "%%EOF") == 1, "PDF is not complete (no %%%%EOF)");
+    char *b = pdf_plain(raw, &len); /* freed below */
+    free(raw);
+    CHECK(b != NULL, "out of memory");
+    if (b) {
+      size_t pages = count_sub(b, len, "/Type /Page") - count_sub(b, len, "/Type /Pages");
+      CHECK(pages == 1, "PDF has %zu pages, want 1", pages);
+      CHECK(count_sub(b, len, "/CreationDate (20000101000000Z)") == 1,
+            "PDF creation date is not the fixed one");
+      CHECK(count_sub(b, len, "/MediaBox [ 0 0 600 450 ]") == 1,
+            "PDF page is not 600 x 450 pt (800 x 600 px at 96 dpi)");
+      free(b);
+    }
   }
   snprintf(path, sizeof path, "%s/char.png", dir);
   CHECK(ss_figure_save(f, path, 1234, 567, 150, &e) == SS_OK, "%s", e.msg);
@@ -136,7 +190,7 @@ static void test_pdf_png(void) {
         "PNG is %dx%d, want 1234x567", cairo_image_surface_get_width(s),
         cairo_image_surface_get_height(s));
   cairo_surface_destroy(s);
-  b = slurp(path, &len);
+  char *b = slurp(path, &len);
   if (b) {
     /* No time or text chunks (software tags, dates). */
     CHECK(count_sub(b, len, "tIME") == 0 && count_sub(b, len, "tEXt") == 0 &&
@@ -147,26 +201,44 @@ static void test_pdf_png(void) {
   ss_figure_free(f);
 }
 
+/* Runs this test program again, as `test_plot_formats ARGS...`, in a fresh
+ * process: fork, then exec at once.  A forked copy that renders can hang:
+ * pango 1.56 (Debian 13) sets fontconfig up in a thread of the parent, which
+ * the copy does not have.  Returns the exit status, or -1. */
+static int run_child(char *const args[]) {
+  pid_t pid = fork();
+  if (pid == 0) {
+    execv("/proc/self/exe", args);
+    _exit(127);
+  }
+  int st = 0;
+  if (pid < 0 || waitpid(pid, &st, 0) < 0) return -1;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static const char *ext3[3] = {"png", "svg", "pdf"};
+
+/* Child of test_deterministic: renders run's three files. */
+static int det_child(const char *run) {
+  ss_error e = {0};
+  int bad = 0;
+  for (int k = 0; k < 3; k++) {
+    char path[4200];
+    ss_figure *f = fig_time(&e);
+    snprintf(path, sizeof path, "%s/det%s.%s", dir, run, ext3[k]);
+    bad |= ss_figure_save(f, path, 900, 600, 96, &e);
+    ss_figure_free(f);
+  }
+  return bad ? 1 : 0;
+}
+
 /* Two fresh processes render the same figures: the files are identical. */
 static void test_deterministic(void) {
   static const char *ext[3] = {"png", "svg", "pdf"};
   for (int run = 0; run < 2; run++) {
-    pid_t pid = fork();
-    if (pid == 0) {
-      ss_error e = {0};
-      int bad = 0;
-      for (int k = 0; k < 3; k++) {
-        char path[4200];
-        ss_figure *f = fig_time(&e);
-        snprintf(path, sizeof path, "%s/det%d.%s", dir, run, ext[k]);
-        bad |= ss_figure_save(f, path, 900, 600, 96, &e);
-        ss_figure_free(f);
-      }
-      _exit(bad ? 1 : 0);
-    }
-    int st = 0;
-    waitpid(pid, &st, 0);
-    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 0, "render child %d failed", run);
+    char *args[] = {"test_plot_formats", "--det-child", run ? "1" : "0", NULL};
+    int rc = run_child(args);
+    CHECK(rc == 0, "render child %d failed (status %d)", run, rc);
   }
   for (int k = 0; k < 3; k++) {
     char a[4200], b[4200];
@@ -393,34 +465,8 @@ static void test_errors(void) {
   CHECK(ss_figure_save(f, keep, 640, 480, 96, &e) == SS_OK, "%s", e.msg);
   size_t klen0 = 0, klen1 = 0;
   char *k0 = slurp(keep, &klen0);
-  pid_t pid = fork();
-  if (pid == 0) {
-    signal(SIGXFSZ, SIG_IGN);
-    struct rlimit rl = {4096, 4096};
-    setrlimit(RLIMIT_FSIZE, &rl);
-    static const char *ext[3] = {"png", "svg", "pdf"};
-    int bad = 0;
-    for (int k = 0; k < 3; k++) {
-      char p[4300];
-      ss_error ce = {0};
-      ss_figure *cf = fig_time(&ce);
-      snprintf(p, sizeof p, "%s/big.%s", sub, ext[k]);
-      int r = ss_figure_save(cf, p, 900, 600, 96, &ce);
-      if (r != SS_EIO || !strstr(ce.msg, "File too large")) {
-        fprintf(stderr, "limited %s: rc %d, %s\n", ext[k], r, ce.msg);
-        bad = 1;
-      }
-      ss_figure_free(cf);
-    }
-    ss_error ce = {0};
-    ss_figure *cf = fig_time(&ce);
-    if (ss_figure_save(cf, keep, 900, 600, 96, &ce) != SS_EIO) bad = 1;
-    ss_figure_free(cf);
-    _exit(bad);
-  }
-  int st = 0;
-  waitpid(pid, &st, 0);
-  CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 0, "size-limited writes did not fail cleanly");
+  char *args[] = {"test_plot_formats", "--limited-child", sub, keep, NULL};
+  CHECK(run_child(args) == 0, "size-limited writes did not fail cleanly");
   CHECK(count_prefixed(sub, "big") == 0, "%d files or temporaries left in %s",
         count_prefixed(sub, "big"), sub);
 
@@ -484,8 +530,36 @@ static void test_degenerate(void) {
   ss_figure_free(f);
 }
 
-int main(void) {
+/* Child of test_errors: with a 4 kB file-size limit every save fails
+ * cleanly (SS_EIO, "File too large"), also an overwrite of keep. */
+static int limited_child(const char *sub, const char *keep) {
+  signal(SIGXFSZ, SIG_IGN);
+  struct rlimit rl = {4096, 4096};
+  setrlimit(RLIMIT_FSIZE, &rl);
+  int bad = 0;
+  for (int k = 0; k < 3; k++) {
+    char p[4300];
+    ss_error ce = {0};
+    ss_figure *cf = fig_time(&ce);
+    snprintf(p, sizeof p, "%s/big.%s", sub, ext3[k]);
+    int r = ss_figure_save(cf, p, 900, 600, 96, &ce);
+    if (r != SS_EIO || !strstr(ce.msg, "File too large")) {
+      fprintf(stderr, "limited %s: rc %d, %s\n", ext3[k], r, ce.msg);
+      bad = 1;
+    }
+    ss_figure_free(cf);
+  }
+  ss_error ce = {0};
+  ss_figure *cf = fig_time(&ce);
+  if (ss_figure_save(cf, keep, 900, 600, 96, &ce) != SS_EIO) bad = 1;
+  ss_figure_free(cf);
+  return bad;
+}
+
+int main(int argc, char **argv) {
   snprintf(dir, sizeof dir, "%s/tests/plot/formats-out", env_or("SS_BUILD_ROOT", "."));
+  if (argc == 3 && strcmp(argv[1], "--det-child") == 0) return det_child(argv[2]);
+  if (argc == 4 && strcmp(argv[1], "--limited-child") == 0) return limited_child(argv[2], argv[3]);
   char tmp[4200];
   snprintf(tmp, sizeof tmp, "%s/tests", env_or("SS_BUILD_ROOT", "."));
   mkdir(tmp, 0755);

@@ -22,7 +22,8 @@
 
 /* Search settings.  ss_analysis_opts_default fills the defaults shown. */
 typedef struct ss_analysis_opts {
-  double s_max;   /* m/s, upper end of the slip range searched (10) */
+  double s_max;   /* m/s, upper end of the slip range searched (10); the
+                     equilibria widen it to where every root lies */
   double x_min;   /* m/s, smallest s - b on the log grid (1e-16; the steep rise
                      of (s-b)^alpha just above b is resolved down to here) */
   int n_grid;     /* points of the log grid in s - b from x_min to s_max (4000) */
@@ -203,11 +204,17 @@ typedef struct ss_equilibria {
                                    forward (smallest slip first) */
   int n_stable;
   double grid_s_max;           /* m/s, the slip range searched: |s| <= this */
+  int complete;                /* 1 when that range holds every root (the law's
+                                  range and the motor line bound it); 0 when
+                                  roots beyond it cannot be excluded */
 } ss_equilibria;
 
 /* Every steady rolling state: roots of (u/2)(M0 + Km u s/r) = r Q tau(s) on
- * the forward branch (0 < s <= s_max), on the backward branch with the odd
- * law (-s_max <= s < 0), and the stuck state at s = 0 when (u/2)|M0| <=
+ * the forward branch (0 < s <= S), on the backward branch with the odd
+ * law (-S <= s < 0), where S = max(s_max, the largest slip at which the motor
+ * line stays inside the law's range [r Q tau0, r Q max tau]; with Km = 0, where
+ * the slip term still reaches the line): every root when that bound is finite
+ * (complete = 1), else |s| <= s_max only (complete = 0), and the stuck state at s = 0 when (u/2)|M0| <=
  * r Q tau0.  Sign changes on the log grid are refined with Brent; grid
  * points where |residual| has a local minimum without a sign change are
  * refined with gsl_min_fminimizer_brent and give two roots when the minimum

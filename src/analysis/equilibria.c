@@ -110,6 +110,50 @@ done:
   return rc;
 }
 
+/* ---- where a root can lie ---------------------------------------------------- */
+
+/* An upper bound of tau_pos(s) over s > 0: tau0 + a sup (s-b)^alpha
+ * exp(-c s^beta) <= tau0 + a max(delta^alpha, sup s^alpha exp(-c s^beta)),
+ * the sup at s^beta = alpha/(c beta).  Infinite when c = 0 (a > 0). */
+static double tau_upper(const ss_params *p) {
+  if (p->a == 0) return p->tau0;
+  if (!(p->c > 0)) return INFINITY;
+  double ab = p->alpha / p->beta;
+  double peak = pow(ab / p->c, ab) * exp(-ab);
+  double blend = p->delta > 0 ? pow(p->delta, p->alpha) : 0;
+  return p->tau0 + p->a * fmax(peak, blend);
+}
+
+/* The largest slip sigma > 0 at which (u/2)(M0 + Km u sigma/r) can equal
+ * r Q tau(sigma) (the backward branch is this with -M0): 0 when it never can,
+ * INFINITY when the law and the line do not bound it. */
+static double slip_bound(const ss_params *p, double M0) {
+  int exact = (int)p->friction == SS_FRICTION_EXACT;
+  double rQ = p->r * p->Q, u = p->u;
+  double lo = exact ? rQ * p->tau0 : 0, hi = rQ * tau_upper(p); /* Nm, the law's range */
+  double s;
+  if (p->Km < 0) { /* falling line: above lo only up to here */
+    s = (M0 - 2 * lo / u) * p->r / (-p->Km * u);
+  } else if (p->Km > 0) { /* rising line: below hi only up to here */
+    if (!isfinite(hi)) return INFINITY;
+    s = (2 * hi / u - M0) * p->r / (p->Km * u);
+  } else { /* level line L: where the law still reaches L */
+    double L = 0.5 * u * M0;
+    if (L < lo || L > hi) return 0;
+    if (!exact && L < rQ * p->tau0) /* tanh(s/eps) tau0 <= tau_reg(s) = L/(r Q) */
+      return p->eps * atanh(L / (rQ * p->tau0));
+    double excess = L / rQ - p->tau0; /* the slip term a (s-b)^alpha e^(-c s^beta) at a root */
+    if (!(excess > 0) || !(p->c > 0)) return INFINITY;
+    /* beyond its peak and the blend, a s^alpha e^(-c s^beta) (an upper bound of the
+     * slip term) falls: double until it is below the excess */
+    s = fmax(pow(p->alpha / (p->c * p->beta), 1 / p->beta), p->b + p->delta);
+    for (int k = 0; k < 2100 && p->a * pow(s, p->alpha) * exp(-p->c * pow(s, p->beta)) >= excess; k++)
+      s *= 2;
+    if (!isfinite(s)) return INFINITY;
+  }
+  return s > 0 ? s : 0;
+}
+
 /* ---- the residual on either branch --------------------------------------- */
 
 /* G(x) = dir * line(dir * sigma) - r Q tau_pos(sigma), sigma = b + x: zero at
@@ -216,6 +260,25 @@ static int add_stuck(const ss_params *p, ss_equilibria *out, ss_error *err) {
   return SS_OK;
 }
 
+/* A root of fn on [lo, hi] (a sign change) into *r.  ssa_brent_root leaves
+ * *r unset when it cannot allocate and stores only an estimate when it runs
+ * out of iterations: the estimate is kept when its residual is below the
+ * tangency tolerance, and anything else is an error naming the bracket. */
+static int root_in(ssa_fn fn, rctx *c, double lo, double hi, const ss_analysis_opts *o,
+                   double *r, ss_error *err) {
+  int rc = ssa_brent_root(fn, c, lo, hi, o->xtol, o->max_iter, r, NULL);
+  if (rc == SS_OK) return SS_OK;
+  if (rc == SS_ENOMEM) return ss_error_set(err, rc, "out of memory in the root search");
+  const ss_params *p = c->p;
+  double g = fn(*r, c), scale = p->r * p->Q * (p->tau0 > 0 ? p->tau0 : 1);
+  if (isfinite(g) && fabs(g) <= o->ftol * scale) return SS_OK;
+  return ss_error_set(err, SS_ESOLVER,
+                      "the root search on slip %.6g .. %.6g m/s did not converge in %d iterations "
+                      "(residual %.3g Nm); raise max_iter",
+                      c->dir * (fn == resid_flat ? lo : p->b + lo),
+                      c->dir * (fn == resid_flat ? hi : p->b + hi), o->max_iter, g);
+}
+
 /* Roots of G on one branch, in increasing sigma, into s[] (with tangent
  * flags).  Returns the number found in *n. */
 static int branch_roots(const ss_params *p, const ss_analysis_opts *o, const double *x,
@@ -241,9 +304,10 @@ static int branch_roots(const ss_params *p, const ss_analysis_opts *o, const dou
       r = p->b * g0 / (g0 - gb);
     } else {
       double lo = p->b * 1e-12; /* tanh(lo/eps) > 0: G(lo) has the sign of G(0+) */
-      if ((resid_flat(lo, &c) > 0) != (gb > 0))
-        ssa_brent_root(resid_flat, &c, lo, p->b, o->xtol, o->max_iter, &r, NULL);
-      else
+      if ((resid_flat(lo, &c) > 0) != (gb > 0)) {
+        int rc = root_in(resid_flat, &c, lo, p->b, o, &r, err);
+        if (rc) return rc;
+      } else
         r = lo;
     }
     PUSH(r, 0);
@@ -257,8 +321,8 @@ static int branch_roots(const ss_params *p, const ss_analysis_opts *o, const dou
     }
     if (k + 1 < N && f[k + 1] != 0 && (f[k] > 0) != (f[k + 1] > 0)) {
       double r;
-      int rc = ssa_brent_root(resid, &c, x[k], x[k + 1], o->xtol, o->max_iter, &r, NULL);
-      if (rc == SS_ENOMEM) return ss_error_set(err, rc, "out of memory in the root search");
+      int rc = root_in(resid, &c, x[k], x[k + 1], o, &r, err);
+      if (rc) return rc;
       PUSH(p->b + r, 0);
       continue;
     }
@@ -274,8 +338,8 @@ static int branch_roots(const ss_params *p, const ss_analysis_opts *o, const dou
       c.sign = 1;
       if (g != 0 && (g > 0) != (f[k] > 0)) { /* it crosses: two roots */
         double r1, r2;
-        ssa_brent_root(resid, &c, x[k - 1], xm, o->xtol, o->max_iter, &r1, NULL);
-        ssa_brent_root(resid, &c, xm, x[k + 1], o->xtol, o->max_iter, &r2, NULL);
+        if ((rc = root_in(resid, &c, x[k - 1], xm, o, &r1, err))) return rc;
+        if ((rc = root_in(resid, &c, xm, x[k + 1], o, &r2, err))) return rc;
         PUSH(p->b + r1, 0);
         PUSH(p->b + r2, 0);
       } else if (fabs(g) <= o->ftol * p->r * p->Q * (p->tau0 > 0 ? p->tau0 : 1)) {
@@ -298,6 +362,17 @@ int ss_equilibria_find(const ss_params *p, const ss_analysis_opts *opt, ss_equil
     return ss_error_set(err, SS_EINVAL, "s_max = %g m/s must exceed b + x_min = %g m/s", o.s_max,
                         p->b + o.x_min);
   memset(out, 0, sizeof *out);
+  /* Every root lies at |s| <= the bound from the law's range and the motor
+   * line: the search covers it (the grid keeps its density per decade), or
+   * says that it could not when the bound is infinite. */
+  double sb = fmax(slip_bound(p, p->M0), slip_bound(p, -p->M0));
+  out->complete = isfinite(sb) && sb * 1.01 + p->b < 1e15;
+  if (out->complete && sb * 1.01 + p->b > o.s_max) {
+    double span0 = log(o.s_max / o.x_min), smax = sb * 1.01 + p->b;
+    double ng = o.n_grid * log(smax / o.x_min) / span0;
+    o.n_grid = ng < 4.0 * o.n_grid ? (int)ceil(ng) : 4 * o.n_grid;
+    o.s_max = smax;
+  }
   out->grid_s_max = o.s_max;
   double *x = malloc(sizeof(double) * 2 * (size_t)o.n_grid);
   if (!x) return ss_error_set(err, SS_ENOMEM, "out of memory for a %d-point slip grid", o.n_grid);

@@ -134,13 +134,15 @@ static void compute_point(const ss_sweep_spec *sp, size_t gi, ss_sweep_point *pt
           pt->stick_frac[w] = ssa_stuck_time(run, w, sp->t_settle, run->t_reached) / span;
       ss_cycle_opts co = sp->cycle_opts;
       co.t_settle = sp->t_settle;
-      ss_cycle cyc;
-      if (run->n >= 3 && ss_cycle_analyse(run, &co, &cyc, &err) == SS_OK) {
-        pt->cycle_found = cyc.found;
-        pt->cycle_converged = cyc.converged;
-        pt->period = cyc.period;
+      if (run->n >= 3) { /* ss_cycle_free only after ss_cycle_analyse has set cyc up */
+        ss_cycle cyc;
+        if (ss_cycle_analyse(run, &co, &cyc, &err) == SS_OK) {
+          pt->cycle_found = cyc.found;
+          pt->cycle_converged = cyc.converged;
+          pt->period = cyc.period;
+        }
+        ss_cycle_free(&cyc);
       }
-      ss_cycle_free(&cyc);
     }
     ss_run_free(run);
   }

@@ -474,6 +474,7 @@ static int write_eq(FILE *f, void *vctx, int fmt) {
   }
   fprintf(f, "{\n  \"n\": %d,\n  \"n_stable\": %d,\n  \"s_max\": ", E->n, E->n_stable);
   json_num(f, E->grid_s_max);
+  fprintf(f, ",\n  \"complete\": %s", E->complete ? "true" : "false");
   fputs(",\n  \"states\": [", f);
   for (int i = 0; i < E->n; i++) {
     const ss_equilibrium *q = &E->eq[i];
@@ -511,15 +512,25 @@ static int write_eq_json(FILE *f, void *c) { return write_eq(f, c, OUT_JSON); }
 
 static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_params *p) {
   char m0[40], km[40];
-  fprintf(s->out, "Steady rolling states for M0 = %s Nm, Km = %s Nm s/rad (|s| <= %g m/s searched, %s friction):\n",
+  fprintf(s->out, "Steady rolling states for M0 = %s Nm, Km = %s Nm s/rad (|s| <= %g m/s searched%s, %s friction):\n",
           cmd_fmt(p->M0, m0, sizeof m0), cmd_fmt(p->Km, km, sizeof km), E->grid_s_max,
+          E->complete ? ", every root lies there" : "",
           p->friction == SS_FRICTION_REGULARISED ? "regularised" : "exact");
-  if (E->n == 0) {
+  if (E->n == 0 && E->complete) {
     fprintf(s->out,
             "  none: the motor line (u/2)(M0 + Km u s/r) meets the friction curve r Q tau(s)\n"
-            "  nowhere in the range, and (u/2)|M0| exceeds the static bound r Q tau0 = %.1f Nm,\n"
-            "  so the wheels cannot roll steadily (they spin up or are braked)\n",
-            p->r * p->Q * ss_tau_static(p));
+            "  nowhere (beyond |s| = %g m/s the line stays outside the law's range), and\n"
+            "  (u/2)|M0| exceeds the static bound r Q tau0 = %.1f Nm, so the wheels cannot\n"
+            "  roll steadily (they spin up or are braked)\n",
+            E->grid_s_max, p->r * p->Q * ss_tau_static(p));
+    return;
+  }
+  if (E->n == 0) {
+    fprintf(s->out,
+            "  none found in |s| <= %g m/s: with Km = %g Nm s/rad the motor line does not\n"
+            "  leave the friction law's range, so a steady state at a larger slip cannot be\n"
+            "  excluded (set Km != 0, or compare M0 with the plateau 2 r Q tau0 / u = %.1f Nm)\n",
+            E->grid_s_max, p->Km, 2 * p->r * p->Q * p->tau0 / p->u);
     return;
   }
   const char *head[] = {"#", "kind", "branch", "slip", "w", "wr", "Mt", "Mm", "residual",
@@ -567,10 +578,11 @@ static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_par
     cmd_table_free(&t2);
   }
   fprintf(s->out,
-          "%d state%s, %d stable (stable: every eigenvalue has Re < 0).  Mt is the friction torque\n"
+          "%d state%s%s, %d stable (stable: every eigenvalue has Re < 0).  Mt is the friction torque\n"
           "per wheel (= the axle torque Mshaft in a steady state), Mm the motor torque, residual\n"
           "(u/2) Mm - Mt.\n",
-          E->n, E->n == 1 ? "" : "s", E->n_stable);
+          E->n, E->n == 1 ? "" : "s", E->complete ? "" : " found (more may lie beyond the range)",
+          E->n_stable);
 }
 
 static int cmd_equilibria(ss_session *s, int argc, char **argv) {

@@ -275,6 +275,48 @@ int main(void) {
   e = find(&q);
   CHECK(ss_equilibria_track(&e, SS_TRACK_LARGEST_SLIP) == 2, "largest slip");
   CHECK(ss_equilibria_track(&e, SS_TRACK_MOST_STABLE) == 0, "most stable");
+  /* issue 11 item 2: every root is searched for, however far out.  The
+   * motor line (u/2)(M0 + Km u s/r) meets the plateau r Q tau0 at
+   * s = (M0 - 2 r Q tau0/u) r / (|Km| u) = 14.719 m/s for M0 20000, Km -200,
+   * beyond the default grid's 10 m/s; with Km = +200 the backward root lies
+   * at -19.53 m/s. */
+  q = p;
+  q.M0 = 20000;
+  q.Km = -200;
+  e = find(&q);
+  double s_plateau = (q.M0 - 2 * q.r * q.Q * q.tau0 / q.u) * q.r / (200 * q.u);
+  CHECK(e.n == 1 && e.complete, "M0 20000 Km -200: %d states, complete %d", e.n, e.complete);
+  if (e.n == 1) {
+    CHECK(e.eq[0].kind == SS_EQ_FORWARD && e.eq[0].branch == SS_BRANCH_DESCENDING,
+          "kind %d branch %d", e.eq[0].kind, e.eq[0].branch);
+    CHECK_REL(e.eq[0].s, s_plateau, 1e-6);
+    CHECK(e.grid_s_max >= e.eq[0].s, "searched %g", e.grid_s_max);
+  }
+  check_residuals(&q, &e);
+  q.Km = 200;
+  e = find(&q);
+  CHECK(e.n == 1 && e.complete && e.eq[0].kind == SS_EQ_BACKWARD, "M0 20000 Km 200: %d states",
+        e.n);
+  if (e.n == 1) CHECK_NEAR(e.eq[0].s, -(q.M0 + 2 * q.r * q.Q * q.tau0 / q.u) * q.r / (200 * q.u), 1e-6);
+  check_residuals(&q, &e);
+  /* the paper's case is complete within the default 10 m/s */
+  e = find(&p);
+  CHECK(e.complete && e.grid_s_max == 10, "paper case: complete %d, s_max %g", e.complete,
+        e.grid_s_max);
+
+  /* issue 11 item 6: a root search that runs out of iterations is not
+   * pushed as a root: with one Brent iteration either the search fails with
+   * SS_ESOLVER or every root it gives meets the residual tolerance */
+  {
+    ss_analysis_opts o1;
+    ss_analysis_opts_default(&o1);
+    o1.max_iter = 1;
+    int rc1 = ss_equilibria_find(&p, &o1, &e, &err);
+    CHECK(rc1 == SS_ESOLVER || rc1 == SS_OK, "max_iter 1: rc %d", rc1);
+    if (rc1 == SS_OK) check_residuals(&p, &e);
+    else CHECK(strstr(err.msg, "did not converge") != NULL, "message: %s", err.msg);
+  }
+
   /* invalid options */
   ss_analysis_opts o;
   ss_analysis_opts_default(&o);

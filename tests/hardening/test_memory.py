@@ -51,4 +51,15 @@ if vg and not sanitized:
                "indirectly lost" in l]
     print("\n".join(summary))
     check(p.returncode == 0, f"valgrind: exit {p.returncode}\n{err[-3000:]}")
+    # Issue 11 item 6: a sweep point whose transient ends with fewer than 3
+    # output points skips the cycle analysis; it must not free an
+    # uninitialised cycle.  The command itself fails (every transient
+    # failed): valgrind's own exit code 99 is what must not appear.
+    p = subprocess.run([vg, "--error-exitcode=99",
+                        "--suppressions=" + os.path.join(HERE, "valgrind.supp"),
+                        EXE, "-q", "-e", "set maxsteps 1; sweep M0 15000 15000 1 transient 1 threads 1"],
+                       cwd=work, capture_output=True, timeout=900)
+    err = p.stderr.decode()
+    check(p.returncode != 99 and "ERROR SUMMARY: 0 errors" in err,
+          f"valgrind on a sweep whose transient stops at maxsteps: exit {p.returncode}\n{err[-3000:]}")
 done("memory")

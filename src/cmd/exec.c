@@ -200,8 +200,12 @@ int cmd_line_continues(const char *line) {
 }
 
 /* Reads one physical line into buf (at most CMD_LINE_MAX bytes kept).
- * Returns its length, -1 at end of input, -2 when interrupted; *toolong
- * and *nul tell what was wrong with it. */
+ * Returns its length, -1 at end of input, -2 when interrupted; *full is the
+ * line's length in bytes and *nul says that it holds a NUL byte.  The bytes of
+ * an overlong line past CMD_LINE_MAX are skipped up to LINE_SKIP_MAX; beyond
+ * that reading stops (*full = LINE_SKIP_MAX + 1), so that an endless line such
+ * as /dev/zero is refused at once instead of read for ever. */
+#define LINE_SKIP_MAX (256 * CMD_LINE_MAX)
 static long read_line(ss_session *s, FILE *f, char *buf, size_t *full, int *nul) {
   size_t n = 0, total = 0;
   int c;
@@ -221,7 +225,7 @@ static long read_line(ss_session *s, FILE *f, char *buf, size_t *full, int *nul)
     if (c == '\n') break;
     if (c == '\0') *nul = 1;
     if (n < CMD_LINE_MAX) buf[n++] = (char)c;
-    total++;
+    if (++total > LINE_SKIP_MAX) break; /* no end in sight: the rest is not read */
   }
   if (n > 0 && buf[n - 1] == '\r' && total == n) n--, total--;
   buf[n] = '\0';
@@ -288,6 +292,17 @@ int cmd_run_stream(ss_session *s, FILE *f, const char *name) {
     int bad = 0;
     char msg[256];
     int off;
+    if (full > LINE_SKIP_MAX) {
+      /* its end was not read: what follows is no command, so the script
+       * stops here even with keep-going */
+      cmd_report(s, -1,
+                 "line longer than %d bytes without an end (the limit is %d)%s: refused, and "
+                 "the rest of %s is not read",
+                 LINE_SKIP_MAX, CMD_LINE_MAX, nul ? ", with NUL bytes (a binary file?)" : "", name);
+      s->errors++;
+      status = CMD_ERR;
+      break;
+    }
     if (full > CMD_LINE_MAX) {
       cmd_report(s, -1, "line too long (%zu bytes; the limit is %d): refused", full, CMD_LINE_MAX);
       bad = 1;
@@ -311,6 +326,15 @@ int cmd_run_stream(ss_session *s, FILE *f, const char *name) {
         }
         if (m == -1) break;
         lineno++;
+        if (full > LINE_SKIP_MAX) {
+          s->where_line = lineno;
+          cmd_report(s, -1,
+                     "continued line longer than %d bytes without an end (the limit is %d): "
+                     "refused, and the rest of %s is not read",
+                     LINE_SKIP_MAX, CMD_LINE_MAX, name);
+          done = 1;
+          break;
+        }
         if (nul || full + ln > CMD_LINE_MAX) {
           s->where_line = lineno;
           if (nul) cmd_report(s, -1, "the line contains a NUL byte (a binary file?): refused");
@@ -321,7 +345,10 @@ int cmd_run_stream(ss_session *s, FILE *f, const char *name) {
         memcpy(logical + ln, phys, (size_t)m + 1);
         ln += (size_t)m;
       }
-      if (done) break;
+      if (done) {
+        if (status != CMD_INTR) s->errors++, status = CMD_ERR;
+        break;
+      }
       if (!bad) {
         s->where_line = first;
         int rc = cmd_exec_line(s, logical);

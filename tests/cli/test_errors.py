@@ -2,9 +2,10 @@
 afterwards (the value shown after a failed set is the old one)."""
 import os
 import re
+import subprocess
 import tempfile
 
-from sslib import ev, eq, check, first_line, done
+from sslib import EXE, ev, eq, check, first_line, done
 
 # (commands, expected first line of stderr)
 CASES = [
@@ -84,6 +85,23 @@ for cmds, want in CASES:
     rc, out, err = ev("set M0 12345\n" + cmds + "\nshow M0", "--keep-going")
     check("M0 = 12345 Nm" in out, f"{cmds[:60]!r}: M0 kept after the error (got {out!r})")
     eq(rc, 1, f"{cmds!r}: --keep-going still exits 1")
+
+# Issue 11 item 7: an endless line (no newline ever) is refused once it passes
+# the limit, instead of being read for ever: from a loaded file, from stdin,
+# and with --keep-going too (the rest of such a stream is no command).
+for args, stdin, where in ((("-q", "-e", "load /dev/zero"), None, "/dev/zero:1: "),
+                           (("-q", "-"), "zero", "<stdin>:1: "),
+                           (("-q", "-k", "-"), "zero", "<stdin>:1: ")):
+    try:
+        with open("/dev/zero", "rb") as z:
+            p = subprocess.run([EXE, *args], stdin=z if stdin else subprocess.DEVNULL,
+                               capture_output=True, timeout=30)
+        e = p.stderr.decode("utf-8", "replace")
+        eq(p.returncode, 1, f"{args}: exit status")
+        check(e.startswith(where + "line longer than 1048576 bytes without an end (the limit is 4096)")
+              and "the rest of" in e, f"{args}: message {e[:300]!r}")
+    except subprocess.TimeoutExpired:
+        check(False, f"{args}: still reading /dev/zero after 30 s")
 
 # The caret points at the offending word.
 rc, out, err = ev("set M0 17000 Km 15,3")

@@ -415,19 +415,55 @@ typedef struct ss_boundary {
   int destabilising;     /* 1 when the state loses stability as x increases */
   int iterations;
   double tol;            /* the tolerance asked for, in the parameter's unit */
+  /* the state whose eigenvalue crosses zero, at lo */
+  int state_index;       /* its index among the states (slip order) */
+  ss_sweep_eq state;
+  int tracked;           /* 1 when it is the tracked state on both sides */
+  int other_stable;      /* index of another state stable on both sides, -1 none:
+                            when >= 0 the drive keeps a stable state there */
+  double x2;             /* a map's second parameter (the row), 0 for a 1-D sweep */
+  int i2;
 } ss_boundary;
 
-/* Bisects sigma(param) on [lo, hi] (sigma of opposite signs at the ends) to
- * |hi - lo| <= tol.  SS_EINVAL if the ends do not bracket a sign change. */
+/* A change in the number of steady states along the swept parameter: a fold
+ * (saddle-node) where a pair of states appears or vanishes, or the stuck
+ * state appearing.  Not a change of stability of any state. */
+typedef struct ss_fold {
+  const ss_param_info *param;
+  double x;              /* the parameter value (midpoint of the bracket) */
+  double lo, hi, tol;    /* final bracket, hi - lo <= tol */
+  int n_lo, n_hi;        /* number of states at lo and at hi */
+  int appear;            /* 1 when states appear as x increases */
+  int npair;             /* states appearing / vanishing identified in pair[]:
+                            2 for a pair, 1 for a single state, 0 not identified */
+  ss_sweep_eq pair[2];   /* those states, at the side of the bracket where they
+                            exist (slip, branch, stability) */
+  double x2;             /* a map's row (0 for a 1-D sweep) */
+  int i2;
+  int iterations;
+} ss_fold;
+
+/* The crossing of zero by the tracked state's sigma on [lo, hi], bisected
+ * to |hi - lo| <= tol.  SS_EINVAL if the ends do not bracket a sign change;
+ * SS_ENOTFOUND when the sign change is only that of a change in the number
+ * of states (a fold: the tracked state switches, none changes stability). */
 int ss_stability_boundary(const ss_params *base, const ss_param_info *param, double lo,
                           double hi, double tol, int track, const ss_analysis_opts *opt,
                           ss_boundary *out, ss_error *err);
 
-/* Every sign change of sigma between neighbouring points along p1 of a sweep
- * result computed with the same spec (for a map: along p1 in every row of
- * p2, the bisection holding p2 at the row's value), bisected to tol (in p1's
- * unit).  Fills up to max boundaries and returns their number in *n
- * (SS_ELIMIT when there were more). */
+/* Along p1 of a sweep result computed with the same spec (for a map: in
+ * every row of p2, holding p2 at the row's value), between neighbouring
+ * points: every fold (the number of states changes; bisected on that number
+ * to tol) and every stability boundary (the largest real part of a state
+ * crosses zero while the number of states stays the same, each state
+ * followed by its place in slip order; bisected to tol; `tracked` says
+ * whether it is the tracked state), each list in grid order.  f may be NULL (folds not wanted).  SS_ELIMIT when
+ * there were more than maxb / maxf (the first ones are filled). */
+int ss_sweep_transitions(const ss_sweep_spec *spec, const ss_sweep_result *r, double tol,
+                         ss_boundary *b, int maxb, int *nb, ss_fold *f, int maxf, int *nf,
+                         ss_error *err);
+
+/* ss_sweep_transitions without the folds. */
 int ss_sweep_boundaries(const ss_sweep_spec *spec, const ss_sweep_result *r, double tol,
                         ss_boundary *out, int max, int *n, ss_error *err);
 

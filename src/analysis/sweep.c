@@ -264,71 +264,291 @@ int ss_stability_sigma(const ss_params *p, int track, const ss_analysis_opts *op
   return SS_OK;
 }
 
+/* ---- stability boundaries and folds ------------------------------------------
+ * Along the swept parameter sigma (max_re of the tracked state) changes sign
+ * for two different reasons.  Where the set of states stays the same, the
+ * tracked state's eigenvalue crosses zero continuously: a stability boundary.
+ * Where the number of states changes, states appear or vanish in pairs (a
+ * fold, or saddle-node, of equilibria; or the stuck state appears), and the
+ * tracked state may switch to another one with a quite different sigma: that
+ * is no loss of stability of any state.  Each grid interval is therefore
+ * split at the folds (bisection on the number of states), and sigma is
+ * bisected only inside pieces where the number stays the same. */
+
+typedef struct probe {
+  int n, tracked;
+  double sigma, freq;
+  ss_sweep_eq eq[SS_EQ_MAX];
+} probe;
+
+typedef struct scan {
+  ss_params q;
+  const ss_param_info *param;
+  int track;
+  const ss_analysis_opts *opt;
+  double tol;
+  ss_boundary *b;
+  int maxb, nb;
+  ss_fold *f;
+  int maxf, nf;
+  int all; /* 1: the crossings of every state; 0: of the tracked state's sigma */
+  double x2;
+  int i2;
+  ss_error *err;
+} scan;
+
+static int probe_at(scan *S, double x, probe *pr) {
+  int rc = ss_param_set(&S->q, S->param, x, S->err);
+  if (rc) return rc;
+  ss_equilibria e;
+  if ((rc = ss_equilibria_find(&S->q, S->opt, &e, S->err))) return rc;
+  memset(pr, 0, sizeof *pr);
+  pr->n = e.n;
+  for (int i = 0; i < e.n; i++)
+    pr->eq[i] = (ss_sweep_eq){e.eq[i].kind, e.eq[i].branch, e.eq[i].stable, e.eq[i].s,
+                              e.eq[i].max_re, e.eq[i].eig[0].freq};
+  pr->tracked = ss_equilibria_track(&e, S->track);
+  pr->sigma = pr->tracked >= 0 ? e.eq[pr->tracked].max_re : NAN;
+  pr->freq = pr->tracked >= 0 ? e.eq[pr->tracked].eig[0].freq : NAN;
+  return SS_OK;
+}
+
+static probe probe_of_point(const ss_sweep_point *pt) {
+  probe pr;
+  memset(&pr, 0, sizeof pr);
+  pr.n = pt->n_eq;
+  memcpy(pr.eq, pt->eq, sizeof pr.eq);
+  pr.tracked = pt->tracked;
+  pr.sigma = pt->sigma;
+  pr.freq = pt->sigma_freq;
+  return pr;
+}
+
+/* Cost of matching the states of a (in slip order) to those of b with the
+ * states of a marked in skip left out. */
+static double match_cost(const probe *a, const int *skip, const probe *b) {
+  double c = 0;
+  int j = 0;
+  for (int i = 0; i < a->n; i++) {
+    if (skip[i]) continue;
+    if (j >= b->n) return INFINITY;
+    c += fabs(a->eq[i].s - b->eq[j].s) + (a->eq[i].kind != b->eq[j].kind ? 1e9 : 0);
+    j++;
+  }
+  return j == b->n ? c : INFINITY;
+}
+
+static int add_fold(scan *S, double l, const probe *pl, double h, const probe *ph, int it) {
+  if (S->nf >= S->maxf) {
+    S->nf++; /* counted; reported as SS_ELIMIT at the end */
+    return SS_OK;
+  }
+  ss_fold *f = &S->f[S->nf++];
+  memset(f, 0, sizeof *f);
+  f->param = S->param;
+  f->lo = l, f->hi = h, f->x = 0.5 * (l + h), f->tol = S->tol;
+  f->n_lo = pl->n, f->n_hi = ph->n;
+  f->appear = ph->n > pl->n;
+  f->x2 = S->x2, f->i2 = S->i2;
+  f->iterations = it;
+  const probe *M = f->appear ? ph : pl, *K = f->appear ? pl : ph;
+  int d = M->n - K->n, skip[SS_EQ_MAX] = {0}, best[2] = {-1, -1};
+  double bc = INFINITY;
+  if (d == 1 || d == 2)
+    for (int i = 0; i < M->n; i++)
+      for (int j = d == 2 ? i + 1 : i; j < (d == 2 ? M->n : i + 1); j++) {
+        skip[i] = skip[j] = 1;
+        double c = match_cost(M, skip, K);
+        skip[i] = skip[j] = 0;
+        if (c < bc) bc = c, best[0] = i, best[1] = j;
+      }
+  if (best[0] >= 0) {
+    f->npair = d;
+    f->pair[0] = M->eq[best[0]];
+    if (d == 2) f->pair[1] = M->eq[best[1]];
+  }
+  return SS_OK;
+}
+
+/* The quantity whose sign is stability: the tracked state's sigma
+ * (which = -1) or the largest real part of state `which`. */
+static double crit(const probe *p, int which) {
+  return which < 0 ? p->sigma : p->eq[which].max_re;
+}
+
+static int add_boundary(scan *S, int which, double l, const probe *pl, double h, const probe *ph,
+                        int it) {
+  if (S->nb >= S->maxb) {
+    S->nb++;
+    return SS_OK;
+  }
+  ss_boundary *b = &S->b[S->nb++];
+  memset(b, 0, sizeof *b);
+  b->param = S->param;
+  b->tol = S->tol;
+  b->iterations = it;
+  b->lo = l, b->hi = h, b->x = 0.5 * (l + h);
+  b->sigma_lo = crit(pl, which), b->sigma_hi = crit(ph, which);
+  b->destabilising = b->sigma_hi >= 0;
+  int i = which >= 0 ? which : pl->tracked;
+  const probe *un = b->destabilising ? ph : pl; /* the side where it is unstable */
+  b->freq = which >= 0 ? un->eq[which].freq : un->freq;
+  b->x2 = S->x2, b->i2 = S->i2;
+  b->state_index = i;
+  if (i >= 0) b->state = pl->eq[i];
+  b->tracked = which < 0 || (pl->tracked == which && ph->tracked == which);
+  /* another state that stays stable across the boundary */
+  b->other_stable = -1;
+  for (int j = 0; j < pl->n && pl->n == ph->n; j++)
+    if (j != i && pl->eq[j].stable && ph->eq[j].stable) {
+      b->other_stable = j;
+      break;
+    }
+  return SS_OK;
+}
+
+static int scan_interval(scan *S, double lo, const probe *plo, double hi, const probe *phi,
+                         int depth) {
+  if (depth > 24) return SS_OK;
+  int rc;
+  probe pl = *plo, ph = *phi, pm;
+  double l = lo, h = hi;
+  int it = 0;
+  if (plo->n != phi->n) {
+    /* a fold: bisect on the number of states, n(l) = n(lo) != n(h) */
+    while (h - l > S->tol && it < 200) {
+      double mid = 0.5 * (l + h);
+      if (mid <= l || mid >= h) break;
+      it++;
+      if ((rc = probe_at(S, mid, &pm))) return rc;
+      if (pm.n == pl.n) l = mid, pl = pm;
+      else h = mid, ph = pm;
+    }
+    probe keep_l = pl, keep_h = ph;
+    if ((rc = scan_interval(S, lo, plo, l, &keep_l, depth + 1))) return rc;
+    if ((rc = add_fold(S, l, &keep_l, h, &keep_h, it))) return rc;
+    return scan_interval(S, h, &keep_h, hi, phi, depth + 1);
+  }
+  /* the same number of states at both ends: each state (in slip order) is
+   * followed by its index; a sign change of its largest real part is a
+   * continuous crossing unless the number of states changes inside */
+  int nb0 = S->nb;
+  for (int which = S->all ? 0 : -1; which < (S->all ? plo->n : 0); which++) {
+    double clo = crit(plo, which), chi = crit(phi, which);
+    if (isnan(clo) || isnan(chi) || (clo < 0) == (chi < 0)) continue;
+    pl = *plo, ph = *phi, l = lo, h = hi, it = 0;
+    while (h - l > S->tol && it < 200) {
+      double mid = 0.5 * (l + h);
+      if (mid <= l || mid >= h) break;
+      it++;
+      if ((rc = probe_at(S, mid, &pm))) return rc;
+      if (pm.n != pl.n) { /* states appear and vanish inside: split there, start again */
+        S->nb = nb0;
+        probe keep = pm, a = *plo, b = *phi;
+        if ((rc = scan_interval(S, lo, &a, mid, &keep, depth + 1))) return rc;
+        return scan_interval(S, mid, &keep, hi, &b, depth + 1);
+      }
+      if ((crit(&pm, which) < 0) == (crit(&pl, which) < 0)) l = mid, pl = pm;
+      else h = mid, ph = pm;
+    }
+    if ((rc = add_boundary(S, which, l, &pl, h, &ph, it))) return rc;
+  }
+  return SS_OK;
+}
+
+static int scan_init(scan *S, const ss_params *base, const ss_param_info *param, double tol,
+                     int track, const ss_analysis_opts *opt, ss_error *err) {
+  memset(S, 0, sizeof *S);
+  if (!param) return ss_error_set(err, SS_EINVAL, "stability boundary: no parameter");
+  if (!(tol > 0)) return ss_error_set(err, SS_EINVAL, "stability boundary: tol %g, need > 0", tol);
+  S->q = *base;
+  S->param = param;
+  S->track = track;
+  S->opt = opt;
+  S->tol = tol;
+  S->err = err;
+  return SS_OK;
+}
+
 int ss_stability_boundary(const ss_params *base, const ss_param_info *param, double lo, double hi,
                           double tol, int track, const ss_analysis_opts *opt, ss_boundary *out,
                           ss_error *err) {
   memset(out, 0, sizeof *out);
-  if (!param) return ss_error_set(err, SS_EINVAL, "stability boundary: no parameter");
-  if (!(tol > 0)) return ss_error_set(err, SS_EINVAL, "stability boundary: tol %g, need > 0", tol);
+  scan S;
+  int rc = scan_init(&S, base, param, tol, track, opt, err);
+  if (rc) return rc;
   if (lo > hi) {
     double t = lo;
     lo = hi;
     hi = t;
   }
-  ss_params q = *base;
-  double slo, shi, flo, fhi, s, f;
-  int rc = ss_param_set(&q, param, lo, err);
-  if (!rc) rc = ss_stability_sigma(&q, track, opt, &slo, &flo, err);
-  if (!rc) rc = ss_param_set(&q, param, hi, err);
-  if (!rc) rc = ss_stability_sigma(&q, track, opt, &shi, &fhi, err);
-  if (rc) return rc;
-  if (isnan(slo) || isnan(shi) || (slo < 0) == (shi < 0))
+  probe plo, phi;
+  if ((rc = probe_at(&S, lo, &plo)) || (rc = probe_at(&S, hi, &phi))) return rc;
+  if (isnan(plo.sigma) || isnan(phi.sigma) || (plo.sigma < 0) == (phi.sigma < 0))
     return ss_error_set(err, SS_EINVAL,
                         "stability boundary: %s = %g .. %g does not bracket a sign change of the "
                         "largest real part (%g, %g 1/s)",
-                        param->name, lo, hi, slo, shi);
-  out->param = param;
-  out->tol = tol;
-  while (hi - lo > tol && out->iterations < 200) {
-    double mid = 0.5 * (lo + hi);
-    if (mid <= lo || mid >= hi) break;
-    out->iterations++;
-    if ((rc = ss_param_set(&q, param, mid, err))) return rc;
-    if ((rc = ss_stability_sigma(&q, track, opt, &s, &f, err))) return rc;
-    if (isnan(s))
-      return ss_error_set(err, SS_ENOTFOUND,
-                          "stability boundary: the tracked equilibrium disappears at %s = %.12g",
-                          param->name, mid);
-    if ((s < 0) == (slo < 0))
-      lo = mid, slo = s, flo = f;
-    else
-      hi = mid, shi = s, fhi = f;
+                        param->name, lo, hi, plo.sigma, phi.sigma);
+  ss_boundary b[8];
+  ss_fold f[8];
+  S.b = b, S.maxb = 8, S.f = f, S.maxf = 8;
+  if ((rc = scan_interval(&S, lo, &plo, hi, &phi, 0))) return rc;
+  if (S.nb > 0) {
+    *out = b[0];
+    return SS_OK;
   }
-  out->lo = lo, out->hi = hi;
-  out->x = 0.5 * (lo + hi);
-  out->sigma_lo = slo, out->sigma_hi = shi;
-  out->destabilising = shi >= 0;
-  out->freq = out->destabilising ? fhi : flo;
+  if (S.nf > 0)
+    return ss_error_set(err, SS_ENOTFOUND,
+                        "stability boundary: sigma changes sign between %s = %g and %g only "
+                        "because the number of steady states changes (%d to %d at a fold, %s = "
+                        "%.10g): no state changes stability there",
+                        param->name, lo, hi, f[0].n_lo, f[0].n_hi, param->name, f[0].x);
+  return ss_error_set(err, SS_ENOTFOUND,
+                      "stability boundary: no continuous crossing of zero found in %s = %g .. %g",
+                      param->name, lo, hi);
+}
+
+static int bound_cmp(const void *va, const void *vb) {
+  const ss_boundary *a = va, *b = vb;
+  if (a->i2 != b->i2) return a->i2 < b->i2 ? -1 : 1;
+  if (a->x != b->x) return a->x < b->x ? -1 : 1;
+  return a->state_index - b->state_index;
+}
+
+int ss_sweep_transitions(const ss_sweep_spec *sp, const ss_sweep_result *r, double tol,
+                         ss_boundary *b, int maxb, int *nb, ss_fold *f, int maxf, int *nf,
+                         ss_error *err) {
+  *nb = 0;
+  if (nf) *nf = 0;
+  scan S;
+  int rc = scan_init(&S, &sp->base, sp->p1, tol, sp->track, &sp->eq_opts, err);
+  if (rc) return rc;
+  S.b = b, S.maxb = maxb;
+  S.all = 1;
+  ss_fold scratch[1];
+  S.f = f ? f : scratch, S.maxf = f ? maxf : 0;
+  for (size_t i = 0; i + 1 < r->count; i++) {
+    const ss_sweep_point *a = &r->pts[i], *c = &r->pts[i + 1];
+    if (a->i2 != c->i2 || !a->done || !c->done || a->eq_status || c->eq_status) continue;
+    int change = a->n_eq != c->n_eq;
+    for (int k = 0; k < a->n_eq && !change; k++)
+      change = (a->eq[k].max_re < 0) != (c->eq[k].max_re < 0);
+    if (!change) continue;
+    S.q = sp->base;
+    if (sp->p2 && (rc = ss_param_set(&S.q, sp->p2, a->x2, err))) return rc;
+    S.x2 = a->x2, S.i2 = a->i2;
+    probe pa = probe_of_point(a), pc = probe_of_point(c);
+    if ((rc = scan_interval(&S, a->x1, &pa, c->x1, &pc, 0))) return rc;
+  }
+  *nb = S.nb < maxb ? S.nb : maxb;
+  if (nf) *nf = S.nf < maxf ? S.nf : maxf;
+  qsort(b, (size_t)*nb, sizeof *b, bound_cmp); /* the states' crossings of one interval in order */
+  if (S.nb > maxb) return ss_error_set(err, SS_ELIMIT, "more than %d stability boundaries", maxb);
+  if (f && S.nf > maxf) return ss_error_set(err, SS_ELIMIT, "more than %d folds", maxf);
   return SS_OK;
 }
 
 int ss_sweep_boundaries(const ss_sweep_spec *sp, const ss_sweep_result *r, double tol,
                         ss_boundary *out, int max, int *n, ss_error *err) {
-  *n = 0;
-  for (size_t i = 0; i + 1 < r->count; i++) {
-    const ss_sweep_point *a = &r->pts[i], *b = &r->pts[i + 1];
-    if (a->i2 != b->i2 || !a->done || !b->done || isnan(a->sigma) || isnan(b->sigma)) continue;
-    if ((a->sigma < 0) == (b->sigma < 0)) continue;
-    if (*n >= max)
-      return ss_error_set(err, SS_ELIMIT, "more than %d stability boundaries", max);
-    ss_params q = sp->base;
-    int rc = SS_OK;
-    if (sp->p2) rc = ss_param_set(&q, sp->p2, a->x2, err);
-    if (!rc)
-      rc = ss_stability_boundary(&q, sp->p1, a->x1, b->x1, tol, sp->track, &sp->eq_opts,
-                                 &out[*n], err);
-    if (rc) return rc;
-    (*n)++;
-  }
-  return SS_OK;
+  return ss_sweep_transitions(sp, r, tol, out, max, n, NULL, 0, NULL, err);
 }

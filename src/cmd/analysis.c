@@ -958,6 +958,8 @@ typedef struct sweep_ctx {
   const ss_boundary *b;
   int nb;
   int boundaries_done;
+  const ss_fold *f;
+  int nf;
 } sweep_ctx;
 
 /* The grid value i of n from `from` to `to`, as the library computes it. */
@@ -988,18 +990,30 @@ static point_view view_point(const ss_sweep_spec *sp, const ss_sweep_result *r, 
   return v;
 }
 
-static const char *verdict(const ss_sweep_point *pt) {
-  if (!pt->done) return "not computed";
-  if (pt->eq_status != SS_OK) return "failed";
-  if (pt->tracked < 0) return "no state";
-  return pt->eq[pt->tracked].stable ? "stable" : "unstable";
-}
-
 static int n_stable(const ss_sweep_point *pt) {
   int n = 0;
   if (!pt->done) return 0;
   for (int i = 0; i < pt->n_eq; i++) n += pt->eq[i].stable;
   return n;
+}
+
+/* A point is stable when any of its states is stable (the drive can rest
+ * there), whichever state is tracked. */
+static const char *verdict(const ss_sweep_point *pt) {
+  if (!pt->done) return "not computed";
+  if (pt->eq_status != SS_OK) return "failed";
+  if (pt->n_eq == 0) return "no state";
+  return n_stable(pt) > 0 ? "stable" : "unstable";
+}
+
+/* The first stable state of a point when the tracked one is not stable
+ * (-1 when there is none or the tracked state is stable itself). */
+static int other_stable(const ss_sweep_point *pt) {
+  if (!pt->done || pt->eq_status != SS_OK) return -1;
+  if (pt->tracked >= 0 && pt->eq[pt->tracked].stable) return -1;
+  for (int i = 0; i < pt->n_eq; i++)
+    if (pt->eq[i].stable) return i;
+  return -1;
 }
 
 static int write_sweep(FILE *f, void *vctx, int fmt) {
@@ -1153,10 +1167,42 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
         fprintf(f, ", \"%s\": ", v[j].n);
         json_num(f, v[j].v);
       }
-      fprintf(f, ", \"destabilising\": %s, \"iterations\": %d}",
-              b->destabilising ? "true" : "false", b->iterations);
+      fprintf(f, ", \"destabilising\": %s, \"iterations\": %d, \"state\": %d, \"tracked\": %s, "
+                 "\"x2\": ",
+              b->destabilising ? "true" : "false", b->iterations, b->state_index + 1,
+              b->tracked ? "true" : "false");
+      json_num(f, sp->p2 ? b->x2 : NAN);
+      fputc('}', f);
     }
     fputs(x->nb ? "\n  ]" : "]", f);
+  }
+  fputs(",\n  \"folds\": ", f);
+  if (!x->boundaries_done) {
+    fputs("null", f);
+  } else {
+    fputc('[', f);
+    for (int i = 0; i < x->nf; i++) {
+      const ss_fold *d = &x->f[i];
+      fprintf(f, "%s\n    {\"param\": ", i ? "," : "");
+      json_str(f, d->param->name);
+      struct { const char *n; double v; } v[] = {{"x", d->x}, {"lo", d->lo}, {"hi", d->hi},
+                                                 {"tol", d->tol}, {"x2", sp->p2 ? d->x2 : NAN}};
+      for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
+        fprintf(f, ", \"%s\": ", v[j].n);
+        json_num(f, v[j].v);
+      }
+      fprintf(f, ", \"n_lo\": %d, \"n_hi\": %d, \"appear\": %s, \"states\": [", d->n_lo, d->n_hi,
+              d->appear ? "true" : "false");
+      for (int k = 0; k < d->npair; k++) {
+        fprintf(f, "%s{\"kind\": \"%s\", \"branch\": \"%s\", \"stable\": %s, \"s\": ", k ? ", " : "",
+                kind_name(d->pair[k].kind), branch_name(d->pair[k].branch),
+                d->pair[k].stable ? "true" : "false");
+        json_num(f, d->pair[k].s);
+        fputc('}', f);
+      }
+      fputs("]}", f);
+    }
+    fputs(x->nf ? "\n  ]" : "]", f);
   }
   fputs("\n}\n", f);
   return ferror(f) ? -1 : 0;
@@ -1237,11 +1283,23 @@ static void print_sweep(ss_session *s, const ss_sweep_spec *sp, const ss_sweep_r
         snprintf(cell[c], 64, "-");
       row[c] = cell[c], c++;
     }
-    row[c] = pt->msg, c++;
+    int os = other_stable(pt);
+    if (os >= 0 && !pt->msg[0]) {
+      const ss_sweep_eq *o = &pt->eq[os];
+      snprintf(cell[c], 64, "stable: state %d (%s%s%s, s = %.4g m/s)", os + 1,
+               o->kind == SS_EQ_FORWARD ? "" : kind_name(o->kind),
+               o->kind == SS_EQ_FORWARD || o->kind == SS_EQ_STUCK ? "" : " ",
+               o->kind == SS_EQ_STUCK ? "" : branch_name(o->branch), o->s);
+      row[c] = cell[c], c++;
+    } else {
+      row[c] = pt->msg, c++;
+    }
     cmd_table_row(&t, row);
   }
   cmd_table_print(&t, s->out, 2);
   cmd_table_free(&t);
+  fprintf(s->out, "  (slip, sigma, f: the tracked state's; verdict: stable when any state is stable,\n"
+                  "  the note names it when it is not the tracked one)\n");
   if (sp->transient)
     fprintf(s->out, "  (min/max and stuck fractions after t = %g s of each %g s transient; "
                     "period * = not converged)\n",
@@ -1249,8 +1307,8 @@ static void print_sweep(ss_session *s, const ss_sweep_spec *sp, const ss_sweep_r
   if (sp->p2 && sp->n1 <= 60) {
     char a[40], b[40];
     fprintf(s->out,
-            "Stability map of the tracked state (S stable, U unstable, . no state, ? failed or "
-            "not computed):\n  %s from %s to %s %s across (%d), %s down\n",
+            "Stability map (S: a stable steady state exists, U: every state is unstable, . no "
+            "state, ? failed or not computed):\n  %s from %s to %s %s across (%d), %s down\n",
             sp->p1->name, fmt_unit(sp->from1, sp->p1->unit, a, sizeof a),
             fmt_unit(sp->to1, sp->p1->unit, b, sizeof b), sp->p1->unit, sp->n1, sp->p2->name);
     int cur = -1;
@@ -1272,6 +1330,59 @@ static void print_sweep(ss_session *s, const ss_sweep_spec *sp, const ss_sweep_r
     if (cur >= 0) fputc('\n', s->out);
   }
 }
+
+static void print_fold(ss_session *s, const ss_sweep_spec *spv, const ss_fold *fd, int dec) {
+  char a[48];
+  const ss_sweep_spec sp = *spv;
+
+      char row2[80] = "";
+      if (sp.p2)
+        snprintf(row2, sizeof row2, " at %s = %s %s", sp.p2->name,
+                 fmt_unit(fd->x2, sp.p2->unit, a, sizeof a), sp.p2->unit);
+      fprintf(s->out,
+              "Fold of steady states%s: %s = %.*f %s (bracket %.*f .. %.*f, tolerance %g %s): %d "
+              "-> %d states as %s increases\n",
+              row2, sp.p1->name, dec, fd->x, sp.p1->unit, dec + 1, fd->lo, dec + 1, fd->hi, fd->tol,
+              sp.p1->unit, fd->n_lo, fd->n_hi, sp.p1->name);
+      if (fd->npair > 0) {
+        fprintf(s->out, "  %s: ", fd->npair == 2 ? (fd->appear ? "the pair that appears" : "the pair that vanishes")
+                                               : (fd->appear ? "the state that appears" : "the state that vanishes"));
+        for (int k = 0; k < fd->npair; k++) {
+          const ss_sweep_eq *q = &fd->pair[k];
+          fprintf(s->out, "%s%s %s, s = %.6g m/s, %s", k ? "; " : "", kind_name(q->kind),
+                  q->kind == SS_EQ_STUCK ? "" : branch_name(q->branch), q->s,
+                  q->stable ? "stable" : "unstable");
+        }
+        fputc('\n', s->out);
+      }
+      fprintf(s->out, "  no state changes stability at a fold; sigma of the tracked state may jump "
+                      "there because it becomes another state\n");
+    }
+
+static void print_bound(ss_session *s, const ss_sweep_spec *spv, const ss_boundary *bd, int dec) {
+  char a[48];
+  const ss_sweep_spec sp = *spv;
+
+      char row2[80] = "";
+      if (sp.p2)
+        snprintf(row2, sizeof row2, " at %s = %s %s", sp.p2->name,
+                 fmt_unit(bd->x2, sp.p2->unit, a, sizeof a), sp.p2->unit);
+      const ss_sweep_eq *q = &bd->state;
+      fprintf(s->out,
+              "Stability boundary%s: %s = %.*f %s (bracket %.*f .. %.*f, tolerance %g %s, %d "
+              "bisections)\n  state %d (%s %s, s = %.6g m/s%s) %s stability as %s increases: "
+              "a mode at %.3f Hz crosses Re = 0 (max Re %.3g .. %.3g 1/s across the bracket)\n",
+              row2, sp.p1->name, dec, bd->x, sp.p1->unit, dec + 1, bd->lo, dec + 1, bd->hi, bd->tol,
+              sp.p1->unit, bd->iterations, bd->state_index + 1, kind_name(q->kind),
+              q->kind == SS_EQ_STUCK ? "" : branch_name(q->branch), q->s,
+              bd->tracked ? ", the tracked state" : "",
+              bd->destabilising ? "loses" : "gains", sp.p1->name, bd->freq, bd->sigma_lo,
+              bd->sigma_hi);
+      if (bd->other_stable >= 0)
+        fprintf(s->out, "  state %d stays stable on both sides: the drive keeps a stable steady "
+                        "state there\n",
+                bd->other_stable + 1);
+    }
 
 static int cmd_sweep(ss_session *s, int argc, char **argv) {
   if (argc < 5)
@@ -1428,12 +1539,13 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
     return cmd_fail(s, -1, "%s", e.msg);
   }
   int partial = rc == SS_EINTR;
-  ss_boundary bnd[256];
-  int nb = 0;
+  static ss_boundary bnd[256]; /* large: off the stack (the command layer runs on one thread) */
+  static ss_fold fld[256];
+  int nb = 0, nf = 0;
   char bnote[600] = "";
   if (do_bound && !partial) {
     ss_error eb = {0, ""};
-    int brc = ss_sweep_boundaries(&sp, &r, bound_tol, bnd, 256, &nb, &eb);
+    int brc = ss_sweep_transitions(&sp, &r, bound_tol, bnd, 256, &nb, fld, 256, &nf, &eb);
     if (brc) snprintf(bnote, sizeof bnote, "%s", eb.msg);
   }
   /* points not computed (Ctrl-C) are zeroed by the library: give them their
@@ -1479,35 +1591,16 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
     fprintf(s->out, "PARTIAL: %zu of %zu points were computed before Ctrl-C\n", r.done, r.count);
   if (do_bound && !partial) {
     if (nb == 0 && !bnote[0]) {
-      fprintf(s->out, "No stability boundary in the range: sigma keeps its sign between "
-                      "neighbouring points\n");
+      fprintf(s->out, "No stability boundary in the range: no state's largest real part crosses "
+                      "zero\n");
     }
     int dec = tol_decimals(bound_tol);
-    for (int i = 0; i < nb; i++) {
-      const ss_boundary *bd = &bnd[i];
-      char row2[80] = "";
-      if (sp.p2) {
-        /* the i-th sign change between neighbours, in the order ss_sweep_boundaries takes them */
-        int seen = 0;
-        for (size_t k = 0; k + 1 < r.count; k++) {
-          const ss_sweep_point *pa = &r.pts[k], *pb = &r.pts[k + 1];
-          if (pa->i2 != pb->i2 || !pa->done || !pb->done || isnan(pa->sigma) || isnan(pb->sigma) ||
-              (pa->sigma < 0) == (pb->sigma < 0))
-            continue;
-          if (seen++ == i) {
-            snprintf(row2, sizeof row2, " at %s = %s %s", sp.p2->name,
-                     fmt_unit(pa->x2, sp.p2->unit, a, sizeof a), sp.p2->unit);
-            break;
-          }
-        }
-      }
-      fprintf(s->out,
-              "Stability boundary%s: %s = %.*f %s (bracket %.*f .. %.*f, tolerance %g %s, %d "
-              "bisections)\n  the state %s stability as %s increases; the mode that goes unstable "
-              "oscillates at %.3f Hz (sigma %.3g .. %.3g 1/s across the bracket)\n",
-              row2, sp.p1->name, dec, bd->x, sp.p1->unit, dec + 1, bd->lo, dec + 1, bd->hi, bd->tol,
-              sp.p1->unit, bd->iterations, bd->destabilising ? "loses" : "gains", sp.p1->name,
-              bd->freq, bd->sigma_lo, bd->sigma_hi);
+    for (int i = 0, j = 0; i < nf || j < nb;) { /* folds and boundaries in grid order */
+      if (j >= nb || (i < nf && (fld[i].i2 < bnd[j].i2 ||
+                                 (fld[i].i2 == bnd[j].i2 && fld[i].x < bnd[j].x))))
+        print_fold(s, &sp, &fld[i++], dec);
+      else
+        print_bound(s, &sp, &bnd[j++], dec);
     }
     if (nb > CMD_RES_BOUNDS)
       fprintf(s->out, "(%d boundaries; the first %d are kept for plot and report)\n", nb,
@@ -1518,7 +1611,7 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
   }
   if (!partial) cmd_remember(s, "sweep", argc, argv);
   if (of.path) {
-    sweep_ctx x = {&sp, &r, bnd, nb, do_bound && !partial};
+    sweep_ctx x = {&sp, &r, bnd, nb, do_bound && !partial, fld, nf};
     if (cmd_write_atomic(s, of.argi, of.path,
                          of.fmt == OUT_CSV ? write_sweep_csv : write_sweep_json, &x))
       return CMD_ERR;

@@ -1198,7 +1198,11 @@ static int plot_map(ss_session *s, int argc, char **argv) {
     z[i] = pt->done ? pt->sigma : NAN;
     if (!pt->done) cat[i] = -1;
     else if (pt->tracked < 0) cat[i] = 2, has_none = 1;
-    else cat[i] = pt->eq[pt->tracked].stable ? 0 : 1;
+    else { /* stable when any state there is (issue 11): not only the tracked one */
+      cat[i] = 1;
+      for (int k = 0; k < pt->n_eq; k++)
+        if (pt->eq[k].stable) cat[i] = 0;
+    }
     if (cat[i] >= 0) counts[cat[i]]++;
   }
   double dx = nx > 1 ? (sp->to1 - sp->from1) / (nx - 1) : fmax(fabs(sp->from1) * 0.01, 1e-3);

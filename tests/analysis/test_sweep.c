@@ -206,5 +206,84 @@ int main(void) {
 
   ss_sweep_result_free(&r1);
   ss_sweep_result_free(&r2);
+  /* issue 11 item 1: folds are no stability boundaries.  Reference numbers
+   * (independent): at Km -10000 the Hopf points M0 15138.611 and 69106.697 Nm
+   * at 47.71 Hz; at Km -5000 a fold of equilibria at M0 13459.96 and the
+   * Hopf point of the low-slip state at 14481.15 Nm; at Km -2000 a pair of
+   * unstable states appears at M0 9154.5 while the ascending state stays
+   * stable (sigma of the tracked state jumps there: no boundary). */
+  {
+    ss_sweep_spec f;
+    ss_sweep_spec_default(&f);
+    f.p1 = ss_param_find("M0");
+    f.threads = 2;
+    ss_sweep_result fr;
+    ss_boundary fb[8];
+    ss_fold ff[8];
+    int fnb = -1, fnf = -1;
+
+    f.base.Km = -2000, f.from1 = 8000, f.to1 = 10000, f.n1 = 9;
+    CHECK(ss_sweep_run(&f, &fr, &err) == SS_OK, "%s", err.msg);
+    CHECK(ss_sweep_boundaries(&f, &fr, 1e-4, fb, 8, &fnb, &err) == SS_OK && fnb == 0,
+          "Km -2000: %d stability boundaries, want 0 (a fold is none)", fnb);
+    CHECK(ss_sweep_transitions(&f, &fr, 1e-4, fb, 8, &fnb, ff, 8, &fnf, &err) == SS_OK, "%s",
+          err.msg);
+    CHECK(fnb == 0 && fnf == 1, "Km -2000: %d boundaries, %d folds", fnb, fnf);
+    if (fnf == 1) {
+      CHECK_NEAR(ff[0].x, 9154.515, 1e-3);
+      CHECK(ff[0].n_lo == 1 && ff[0].n_hi == 3 && ff[0].appear && ff[0].npair == 2,
+            "%d -> %d states, pair %d", ff[0].n_lo, ff[0].n_hi, ff[0].npair);
+      for (int k2 = 0; k2 < ff[0].npair; k2++)
+        CHECK(ff[0].pair[k2].kind == SS_EQ_FORWARD && ff[0].pair[k2].branch == SS_BRANCH_DESCENDING &&
+                  !ff[0].pair[k2].stable && fabs(ff[0].pair[k2].s - 0.3445) < 1e-3,
+              "pair state %d: kind %d branch %d stable %d s %g", k2, ff[0].pair[k2].kind,
+              ff[0].pair[k2].branch, ff[0].pair[k2].stable, ff[0].pair[k2].s);
+    }
+    /* the bisection of one bracket says that there is nothing to find */
+    ss_boundary one;
+    CHECK(ss_stability_boundary(&f.base, f.p1, 9000, 9250, 1e-4, SS_TRACK_LARGEST_SLIP, NULL, &one,
+                                &err) == SS_ENOTFOUND,
+          "9000 .. 9250 at Km -2000: a fold, not a boundary (got x = %g)", one.x);
+    ss_sweep_result_free(&fr);
+
+    f.base.Km = -5000, f.from1 = 12000, f.to1 = 16000, f.n1 = 9;
+    CHECK(ss_sweep_run(&f, &fr, &err) == SS_OK, "%s", err.msg);
+    CHECK(ss_sweep_transitions(&f, &fr, 1e-4, fb, 8, &fnb, ff, 8, &fnf, &err) == SS_OK, "%s",
+          err.msg);
+    CHECK(fnb == 1 && fnf == 2, "Km -5000: %d boundaries, %d folds", fnb, fnf);
+    if (fnf == 2) {
+      CHECK_NEAR(ff[0].x, 13459.96, 0.01);
+      CHECK(ff[0].appear && ff[0].n_lo == 1 && ff[0].n_hi == 3, "first fold: pair appears");
+      CHECK(!ff[1].appear && ff[1].n_lo == 3 && ff[1].n_hi == 1, "second fold: pair vanishes");
+      CHECK(ff[1].x > 14481.15 && ff[1].x < 15000, "second fold at %g", ff[1].x);
+    }
+    if (fnb == 1) {
+      CHECK_NEAR(fb[0].x, 14481.15, 0.01);
+      CHECK(fb[0].destabilising && fb[0].state_index == 0 && !fb[0].tracked &&
+                fb[0].other_stable == -1,
+            "the low-slip state loses stability: state %d tracked %d other %d", fb[0].state_index,
+            fb[0].tracked, fb[0].other_stable);
+      CHECK(fb[0].sigma_lo < 0 && fb[0].sigma_hi > 0 && fabs(fb[0].sigma_lo) < 1e-2 &&
+                fabs(fb[0].sigma_hi) < 1e-2,
+            "continuous crossing: %g .. %g 1/s", fb[0].sigma_lo, fb[0].sigma_hi);
+    }
+    ss_sweep_result_free(&fr);
+
+    f.base.Km = -10000, f.from1 = 10000, f.to1 = 80000, f.n1 = 8;
+    CHECK(ss_sweep_run(&f, &fr, &err) == SS_OK, "%s", err.msg);
+    CHECK(ss_sweep_transitions(&f, &fr, 1e-4, fb, 8, &fnb, ff, 8, &fnf, &err) == SS_OK, "%s",
+          err.msg);
+    CHECK(fnb == 2 && fnf == 0, "Km -10000: %d boundaries, %d folds", fnb, fnf);
+    if (fnb == 2) {
+      CHECK_NEAR(fb[0].x, 15138.611, 0.002);
+      CHECK_NEAR(fb[1].x, 69106.697, 0.002);
+      CHECK(fb[0].destabilising && !fb[1].destabilising && fb[0].tracked && fb[1].tracked,
+            "loses then regains stability");
+      CHECK_NEAR(fb[0].freq, 47.71, 0.01);
+      CHECK_NEAR(fb[1].freq, 47.71, 0.01);
+    }
+    ss_sweep_result_free(&fr);
+  }
+
   return check_result("analysis sweep");
 }

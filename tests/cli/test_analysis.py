@@ -248,7 +248,7 @@ if m:
     check(15000 < lo <= x <= hi < 15250, f"the boundary {x} lies between the points {lo}..{hi}")
     check(hi - lo <= 1e-4 * 1.01, "the bracket is within the tolerance")
     near(x, 15138.61, 0.01, "the boundary")
-    fm = re.search(r"oscillates at (\S+) Hz", out)
+    fm = re.search(r"a mode at (\S+) Hz crosses Re = 0", out)
     near(float(fm.group(1)) if fm else None, 47.7, 0.1, "the unstable mode's frequency")
 # the boundary agrees with equilibria on either side
 if m:
@@ -435,5 +435,42 @@ if J:
     eq([p["x1"] for p in J["points"]][:2], [14000, 14000 + 3000 / 39], "pty: every point has its grid value")
     check(all(p["verdict"] == "not computed" for p in J["points"] if not p["done"]),
           "pty: the others are marked not computed")
+
+# Issue 11 item 1: a fold of steady states is no loss of stability.  At Km
+# -2000 a pair of unstable states appears at M0 = 9154.5 while the ascending
+# state stays stable: the sweep reports the fold with the pair, no boundary,
+# and every point is stable (the note names the stable state when the tracked
+# one is not); the map marks a cell stable when any state there is.
+rc, out, err = ev("set Km -2000; sweep M0 8000 10000 9")
+eq(rc, 0, "fold sweep: status")
+check("Stability boundary" not in out, f"a fold reported as a stability boundary:\n{out}")
+m = re.search(r"Fold of steady states: M0 = (\S+) Nm .*: 1 -> 3 states as M0 increases\n"
+              r"  the pair that appears: forward descending, s = (\S+) m/s, unstable; "
+              r"forward descending, s = (\S+) m/s, unstable", out)
+check(m is not None, f"the fold and its pair are printed:\n{out}")
+if m:
+    near(float(m.group(1)), 9154.515, 1e-3, "the fold")
+    near(float(m.group(2)), 0.3445, 1e-3, "the pair's slip")
+rows = [l.split() for l in out.splitlines() if re.match(r"^\s+\d+\.0\s+[13]\s", l)]
+eq(len(rows), 9, "nine rows")
+check(all(r[7] == "stable" for r in rows), f"every point has a stable state: {[r[7] for r in rows]}")
+check(all(("stable: state 1 (ascending" in l) == (l.split()[1] == "3") for l in out.splitlines()
+          if re.match(r"^\s+\d+\.0\s+[13]\s", l)),
+      f"the note names the stable state where the tracked one is unstable:\n{out}")
+rc, out, err = ev("sweep M0 9000 9500 3 Km -2000 -2000.5 2")
+maprows = [l.split()[-1] for l in out.splitlines() if l.strip().startswith("-2000")]
+eq(maprows, ["SSS", "SSS"], "the map marks cells with a stable state S")
+# At Km -5000 the low-slip state loses stability at the Hopf point 14481.15 Nm
+# between the two folds (13459.96 and 14636.6), though it is not the tracked one.
+rc, out, err = ev("set Km -5000; sweep M0 12000 16000 9")
+folds = [float(x) for x in re.findall(r"Fold of steady states: M0 = (\S+) Nm", out)]
+eq(len(folds), 2, "Km -5000: two folds")
+if folds:
+    near(folds[0], 13459.96, 0.01, "Km -5000: the fold")
+m = re.findall(r"Stability boundary: M0 = (\S+) Nm.*\n  state 1 \(forward descending, s = \S+ m/s\) "
+               r"loses stability", out)
+eq(len(m), 1, "Km -5000: one boundary, of state 1")
+if m:
+    near(float(m[0]), 14481.15, 0.01, "Km -5000: the Hopf point")
 
 done("test_analysis")

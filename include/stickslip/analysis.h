@@ -363,7 +363,8 @@ typedef struct ss_sweep_eq {
 } ss_sweep_eq;
 
 /* One grid point.  The struct is zeroed before it is filled, so two results
- * can be compared with memcmp. */
+ * can be compared with memcmp (as long as no message is long enough to need
+ * msg_full, a pointer). */
 typedef struct ss_sweep_point {
   size_t index;          /* global grid index i1 + n1 * i2 */
   int i1, i2;
@@ -381,7 +382,10 @@ typedef struct ss_sweep_point {
   double stick_frac[2];  /* after t_settle, fraction of time stuck */
   int cycle_found, cycle_converged;
   double period;         /* s, NaN when no cycle */
-  char msg[160];         /* why the search or the transient failed ("" if not) */
+  char msg[160];         /* why the search or the transient failed ("" if not);
+                            shortened (ending in "...") when msg_full is set */
+  char *msg_full;        /* the whole message when it does not fit msg, else
+                            NULL; owned (freed by ss_sweep_result_free) */
 } ss_sweep_point;
 
 typedef struct ss_sweep_result {
@@ -398,7 +402,9 @@ typedef struct ss_sweep_result {
  * the calling thread.  When *stop becomes non-zero, running points finish or
  * are cut, no new ones start, done/partial say what was kept and SS_EINTR is
  * returned (the result is still filled).  A point whose own search or
- * transient fails records the status in the point; the sweep goes on. */
+ * transient fails records the status in the point; the sweep goes on.  With
+ * a transient, SS_ELIMIT / SS_EINVAL up front (nothing computed) when the
+ * simulator refuses it at a corner of the grid (maxpoints, the parameters). */
 int ss_sweep_run(const ss_sweep_spec *spec, ss_sweep_result *out, ss_error *err);
 void ss_sweep_result_free(ss_sweep_result *r);
 

@@ -60,15 +60,45 @@ static int check_spec(const ss_sweep_spec *s, ss_error *err) {
     for (int i = 0; i < s->nseries; i++)
       if (!s->series[i]) return ss_error_set(err, SS_EINVAL, "sweep: series %d is not set", i);
   }
-  /* every grid value must be valid: check the corners */
+  /* every grid value must be valid: check the corners; and the transient
+   * must be able to start there (the simulator's own up-front checks: the
+   * parameters together, the output points against maxpoints), found by
+   * starting it with the stop flag already raised */
   ss_params q = s->base;
   double c1[2] = {s->from1, s->to1}, c2[2] = {s->from2, s->to2};
-  for (int i = 0; i < 2; i++) {
-    int rc = ss_param_set(&q, s->p1, c1[i], err);
-    if (rc) return rc;
-    if (s->p2 && (rc = ss_param_set(&q, s->p2, c2[i], err))) return rc;
-  }
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < (s->p2 ? 2 : 1); j++) {
+      int rc = ss_param_set(&q, s->p1, c1[i], err);
+      if (rc) return rc;
+      if (s->p2 && (rc = ss_param_set(&q, s->p2, c2[j], err))) return rc;
+      if (!s->transient) continue;
+      static const volatile sig_atomic_t raised = 1;
+      ss_run *run = NULL;
+      ss_error e2 = {0, ""};
+      rc = ss_simulate(&q, s->t_end, &raised, &run, &e2);
+      ss_run_free(run);
+      if (rc != SS_OK && rc != SS_EINTR) {
+        char at[160];
+        if (s->p2)
+          snprintf(at, sizeof at, "%s = %g, %s = %g", s->p1->name, c1[i], s->p2->name, c2[j]);
+        else
+          snprintf(at, sizeof at, "%s = %g", s->p1->name, c1[i]);
+        return ss_error_set(err, rc, "the transient of %g s cannot run at %s: %s",
+                            s->t_end, at, e2.msg);
+      }
+    }
   return SS_OK;
+}
+
+/* The point's message: prefix and text whole in msg when they fit, else a
+ * shortened msg (ending in "...") and the whole text in msg_full (heap). */
+static void set_msg(ss_sweep_point *pt, const char *prefix, const char *text) {
+  int n = snprintf(pt->msg, sizeof pt->msg, "%s%s", prefix, text);
+  if (n < (int)sizeof pt->msg) return;
+  memcpy(pt->msg + sizeof pt->msg - 4, "...", 4);
+  size_t len = strlen(prefix) + strlen(text) + 1;
+  pt->msg_full = malloc(len);
+  if (pt->msg_full) snprintf(pt->msg_full, len, "%s%s", prefix, text);
 }
 
 static void compute_point(const ss_sweep_spec *sp, size_t gi, ss_sweep_point *pt) {
@@ -88,13 +118,13 @@ static void compute_point(const ss_sweep_spec *sp, size_t gi, ss_sweep_point *pt
   if (!rc && sp->p2) rc = ss_param_set(&q, sp->p2, pt->x2, &err);
   if (rc) {
     pt->eq_status = rc;
-    snprintf(pt->msg, sizeof pt->msg, "%.150s", err.msg);
+    set_msg(pt, "", err.msg);
     pt->done = 1;
     return;
   }
   ss_equilibria e;
   pt->eq_status = ss_equilibria_find(&q, &sp->eq_opts, &e, &err);
-  if (pt->eq_status) snprintf(pt->msg, sizeof pt->msg, "equilibria: %.140s", err.msg);
+  if (pt->eq_status) set_msg(pt, "equilibria: ", err.msg);
   if (pt->eq_status == SS_OK) {
     pt->n_eq = e.n;
     for (int i = 0; i < e.n; i++) {
@@ -111,7 +141,7 @@ static void compute_point(const ss_sweep_spec *sp, size_t gi, ss_sweep_point *pt
   if (sp->transient) {
     ss_run *run = NULL;
     pt->sim_status = ss_simulate(&q, sp->t_end, sp->stop, &run, &err);
-    if (pt->sim_status && !pt->msg[0]) snprintf(pt->msg, sizeof pt->msg, "transient: %.140s", err.msg);
+    if (pt->sim_status && !pt->msg[0] && pt->sim_status != SS_EINTR) set_msg(pt, "transient: ", err.msg);
     for (int j = 0; j < sp->nseries; j++) pt->smin[j] = pt->smax[j] = NAN;
     pt->stick_frac[0] = pt->stick_frac[1] = NAN;
     if (pt->sim_status == SS_EINTR) {
@@ -183,6 +213,7 @@ static void *worker(void *arg) {
 
 void ss_sweep_result_free(ss_sweep_result *r) {
   if (!r) return;
+  for (size_t i = 0; r->pts && i < r->count; i++) free(r->pts[i].msg_full);
   free(r->pts);
   r->pts = NULL;
   r->count = r->done = 0;

@@ -1006,6 +1006,12 @@ static const char *verdict(const ss_sweep_point *pt) {
   return n_stable(pt) > 0 ? "stable" : "unstable";
 }
 
+/* A point whose equilibrium search failed, or (with transients) whose
+ * transient did. */
+static int point_failed(const ss_sweep_spec *sp, const ss_sweep_point *pt) {
+  return pt->eq_status != SS_OK || (sp->transient && pt->sim_status != SS_OK);
+}
+
 /* The first stable state of a point when the tracked one is not stable
  * (-1 when there is none or the tracked state is stable itself). */
 static int other_stable(const ss_sweep_point *pt) {
@@ -1058,7 +1064,7 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
         csv_num(f, pt->done && pt->cycle_found ? pt->period : NAN);
       }
       fputc(',', f);
-      csv_str(f, pt->msg);
+      csv_str(f, pt->msg_full ? pt->msg_full : pt->msg);
       fputc('\n', f);
     }
     return ferror(f) ? -1 : 0;
@@ -1148,7 +1154,7 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
       json_num(f, pt->cycle_found ? pt->period : NAN);
     }
     fputs(", \"message\": ", f);
-    json_str(f, pt->msg);
+    json_str(f, pt->msg_full ? pt->msg_full : pt->msg);
     fputc('}', f);
   }
   fputs("\n  ],\n  \"boundaries\": ", f);
@@ -1609,7 +1615,32 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
     if (sp.shard_n > 1)
       fprintf(s->out, "(boundaries are searched inside this shard only)\n");
   }
-  if (!partial) cmd_remember(s, "sweep", argc, argv);
+  /* failed points: each distinct message once, whole */
+  size_t nfail = 0, ndone = 0;
+  for (size_t i = 0; i < r.count; i++) {
+    const ss_sweep_point *pt = &r.pts[i];
+    if (!pt->done) continue;
+    ndone++;
+    if (!point_failed(&sp, pt)) continue;
+    nfail++;
+    const char *m = pt->msg_full ? pt->msg_full : pt->msg;
+    int seen = 0;
+    for (size_t k = 0; k < i && !seen; k++) {
+      const ss_sweep_point *pk = &r.pts[k];
+      seen = pk->done && point_failed(&sp, pk) &&
+             strcmp(pk->msg_full ? pk->msg_full : pk->msg, m) == 0;
+    }
+    if (seen) continue;
+    size_t same = 0;
+    for (size_t k = i; k < r.count; k++) {
+      const ss_sweep_point *pk = &r.pts[k];
+      same += pk->done && point_failed(&sp, pk) &&
+              strcmp(pk->msg_full ? pk->msg_full : pk->msg, m) == 0;
+    }
+    fprintf(s->out, "%zu point%s failed: %s\n", same, same == 1 ? "" : "s", m);
+  }
+  int all_failed = !partial && ndone > 0 && nfail == ndone;
+  if (!partial && !all_failed) cmd_remember(s, "sweep", argc, argv);
   if (of.path) {
     sweep_ctx x = {&sp, &r, bnd, nb, do_bound && !partial, fld, nf};
     if (cmd_write_atomic(s, of.argi, of.path,
@@ -1621,6 +1652,11 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
   if (partial) {
     cmd_fail(s, -1, "interrupted: %zu of %zu points kept, marked partial", r.done, r.count);
     return CMD_INTR;
+  }
+  if (all_failed) {
+    const ss_sweep_point *p0 = &r.pts[0];
+    return cmd_fail(s, -1, "every one of the %zu points failed (the first: %s)", ndone,
+                    p0->msg_full ? p0->msg_full : p0->msg);
   }
   return CMD_OK;
 }

@@ -473,4 +473,26 @@ eq(len(m), 1, "Km -5000: one boundary, of state 1")
 if m:
     near(float(m[0]), 14481.15, 0.01, "Km -5000: the Hopf point")
 
+# Issue 11 item 5: a sweep whose transients cannot run fails up front (as run
+# does), one whose every point failed fails after it, and a script stops
+# there; the messages in the file are whole.
+rc, out, err = ev("sweep M0 14000 15000 3 transient 1e6; echo went-on")
+eq(rc, 1, "transient 1e6: exit status")
+check("went-on" not in out, f"the script went on after the failed sweep: {out!r}")
+check("the transient of 1e+06 s cannot run at M0 = 14000: a run to 1e+06 s with dt = 0.001 s needs "
+      "1000000001 output points; the limit is maxpoints = 2000000" in err, f"up-front check: {err!r}")
+work = tempfile.mkdtemp()
+rc, out, err = ev("set friction regularised eps 1e-12; sweep M0 15300 15400 2 transient 1 to f.csv; "
+                  "echo went-on", cwd=work)
+eq(rc, 1, "every transient failed: exit status")
+check("went-on" not in out, f"the script went on: {out!r}")
+check("sweep: every one of the 2 points failed (the first: transient: CVODE failed at t = " in err,
+      f"all failed: {err!r}")
+with open(os.path.join(work, "f.csv")) as fh:
+    msgs = [r["message"] for r in csv.DictReader(fh)]
+eq(len(msgs), 2, "two rows in the file")
+check(all(m.startswith("transient: CVODE failed at t = ") and m.endswith("|h| = hmin.)") and
+          len(m) > 160 for m in msgs), f"whole messages in the file: {msgs!r}")
+check(all(f"1 point failed: {m}" in out for m in msgs), "each message printed whole once")
+
 done("test_analysis")

@@ -97,7 +97,9 @@ static void test_fmt(void) {
       CHECK(0, "cmd_fmt %s vs ss_format_double %s", a, b);
       break;
     }
-    CHECK(strtod(a, NULL) == x || k % 1000, "round trip of %s", a);
+    /* every value round-trips, not one in 1000 */
+    CHECK(strtod(a, NULL) == x, "round trip of %s (from %.17g)", a, x);
+    if (strtod(a, NULL) != x) break;
   }
 }
 

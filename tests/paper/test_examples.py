@@ -35,8 +35,11 @@ out = run_example("explore_Km")
 m = re.search(r"Stability boundary: Km = (-?[0-9.]+) Nms/rad", out)
 check(m is not None and -11300 < float(m.group(1)) < -11150,
       f"explore_Km: the boundary in Km at M0 = 15300 Nm (about -11227): {m and m.group(1)}")
-check(out.count("unstable") > 0 and out.count("stable") > out.count("unstable"),
-      "explore_Km: both stable and unstable steady states appear")
+# the verdict column of the equilibria tables (whole words, not substrings:
+# "stable" is part of "unstable", and the headers carry neither)
+verdicts = re.findall(r"^\s+\d+\s+(?:forward|backward|stuck)\s.*\s(stable|unstable)$", out, re.M)
+check("stable" in verdicts and "unstable" in verdicts,
+      f"explore_Km: both stable and unstable steady states appear: {verdicts}")
 
 out = run_example("sweep_map")
 m = re.search(r"Stability boundary: M0 = ([0-9.]+) Nm", out)

@@ -101,11 +101,23 @@ check(len(m) == 2 and abs(float(m[0]) - 15138.61) < 0.05 and abs(float(m[1]) - 6
 # Machine-readable outputs.
 with open(os.path.join(work, "characteristic.json")) as f:
     cj = json.load(f)
-flat = json.dumps(cj)
-check("-66150" in flat and "27877" in flat, "characteristic.json holds the paper-rounded values")
+# values, not substrings: the paper-rounded k0 and m_R (eqs 3-5) are the paper's,
+# the exact ones are those of the exact construction
+crow = {r.get("name"): r for r in cj.get("rows", []) if isinstance(r, dict)}
+for name, want in (("k0", -66150), ("m_R", 27877)):
+    got = crow.get(name, {}).get("paper_rounded")
+    check(isinstance(got, (int, float)) and abs(got - want) <= 0.5,
+          f"characteristic.json: paper-rounded {name} = {got}, want {want}")
+for name, want, tol in (("w_M", 3.235875, 1e-5), ("m_M", 25230.87, 0.05)):
+    got = crow.get(name, {}).get("exact")
+    check(isinstance(got, (int, float)) and abs(got - want) <= tol,
+          f"characteristic.json: exact {name} = {got}, want {want} +- {tol}")
 with open(os.path.join(work, "cycle_M0_15300.json")) as f:
     cyc = json.load(f)
-check(abs(json.dumps(cyc).count("period")) > 0, "cycle JSON has a period")
+per = cyc.get("period")
+check(isinstance(per, (int, float)) and abs(per - 0.16582) < 5e-5 and cyc.get("converged") is True,
+      f"cycle JSON: the paper case's converged period 0.16582 s (got {per}, "
+      f"converged {cyc.get('converged')})")
 
 # Every figure the report names exists and is valid.
 figs = re.findall(r"!\[Figure (\d+)\]\(([^)]+)\)", md)

@@ -22,17 +22,36 @@ int main(void) {
     if (r10->ev[i].wheel == 0 && r10->ev[i].kind == SS_EV_STICK && r10->ev[i].t >= 5)
       t[n++] = r10->ev[i].t;
   CHECK(n >= 25, "only %d stick phases of wheel 1 in [5, 10] s", n);
-  double mean = (t[n - 1] - t[0]) / (n - 1), dev = 0;
-  for (int i = 1; i < n; i++) dev = fmax(dev, fabs(t[i] - t[i - 1] - mean));
-  printf("wheel 1 sticks %d times in [5, 10] s, period %.6f s (max deviation %.2g s)\n", n, mean,
-         dev);
-  CHECK(dev < 0.01 * mean, "stick spacing varies by %.3g s of %.4g s", dev, mean);
-  /* Each stick phase holds w1 at exactly v/r: sample the middle of each. */
-  for (int i = 0; i + 1 < n; i++) {
-    size_t k = ss_run_index(r10, t[i] + 0.002);
-    if (r10->mode[2 * k] == SS_STUCK)
-      CHECK_NEAR(ss_abs_rate(&p, 0, r10->y + k * SS_NY), p.v / p.r, 1e-12);
+  if (n >= 2) { /* the spacing needs two entries (and t[n - 1] one) */
+    double mean = (t[n - 1] - t[0]) / (n - 1), dev = 0;
+    for (int i = 1; i < n; i++) dev = fmax(dev, fabs(t[i] - t[i - 1] - mean));
+    printf("wheel 1 sticks %d times in [5, 10] s, period %.6f s (max deviation %.2g s)\n", n,
+           mean, dev);
+    CHECK(dev < 0.01 * mean, "stick spacing varies by %.3g s of %.4g s", dev, mean);
   }
+  /* Each stick phase holds w1 at exactly v/r: the output point nearest the
+   * middle of each phase (from its stick entry to wheel 1's next break-away)
+   * must be a stuck one, with w1 = v/r.  Every phase is checked: one whose
+   * middle is not stuck, or that never ends, fails. */
+  int sampled = 0;
+  for (int i = 0; i < n; i++) {
+    double tb = NAN;
+    for (size_t j = 0; j < r10->nev; j++)
+      if (r10->ev[j].wheel == 0 && r10->ev[j].kind == SS_EV_BREAK && r10->ev[j].t > t[i]) {
+        tb = r10->ev[j].t;
+        break;
+      }
+    if (isnan(tb) && i == n - 1) continue; /* still stuck at the end of the run */
+    CHECK(!isnan(tb) && tb - t[i] > 2 * p.dt, "stick phase %d at %.6f s lasts %.3g s", i, t[i],
+          tb - t[i]);
+    if (isnan(tb)) continue;
+    size_t k = ss_run_index(r10, 0.5 * (t[i] + tb));
+    CHECK(r10->mode[2 * k] == SS_STUCK, "wheel 1 not stuck at t = %.6f s, inside the phase %.6f .. %.6f s",
+          r10->t[k], t[i], tb);
+    CHECK_NEAR(ss_abs_rate(&p, 0, r10->y + k * SS_NY), p.v / p.r, 1e-12);
+    sampled++;
+  }
+  CHECK(sampled >= n - 1 && sampled >= 24, "stick phases sampled: %d of %d", sampled, n);
   /* The event count grows with the simulated time; the 5 s run is the start
    * of the 10 s run (same events up to 5 s). */
   size_t e5 = r5->nev, e10 = r10->nev;

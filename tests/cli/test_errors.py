@@ -116,7 +116,9 @@ check("M0 = 17000 Nm" in out and "Km = -9000 Nms/rad" in out, f"partial set appl
 
 # Values are checked, and a bad run keeps the previous run.
 rc, out, err = ev("run 0.02\nrun -5\nstats", "-k")
-check("end time asked [s]    0.02" in out.replace("  ", " ") or "0.02" in out, f"previous run kept: {out!r}")
+check(re.search(r"^end time asked \[s\] +0\.02$", out, re.M) is not None and
+      re.search(r"^end time reached \[s\] +0\.02$", out, re.M) is not None,
+      f"previous run kept: {out!r}")
 check("output points" in out and "21" in out.split("output points")[1].split("\n")[0],
       f"21 points of the 0.02 s run: {out!r}")
 

@@ -66,7 +66,6 @@ for ex in examples:
         header = f.readline().strip().split(",")
     rc, out, err = run("-q", ex, "-e", "save saved.ss; show params", cwd=d)
     eq(rc, 0, f"{name}: save ({err})")
-    params_before = out.split("== a")[-1] if False else out
     r2 = tempfile.mkdtemp()
     shutil.copy(os.path.join(d, "saved.ss"), r2)
     series = [h for h in header if h != "t"]

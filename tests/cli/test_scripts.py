@@ -1,6 +1,7 @@
 """Scripts, -e, stdin and options: FILE:LINE: errors, --keep-going, nesting,
 self-loading, continuation lines, quoting, exit statuses, SIGPIPE."""
 import os
+import re
 import subprocess
 import tempfile
 
@@ -76,7 +77,10 @@ with open(os.path.join(d, "all.csv")) as f:
 rc, sout, err = ev("show series")
 series = [l.split()[0] for l in sout.splitlines()[1:]]
 eq(head, series, "export without series: all of them, in registry order")
-check(all(repr(float(x)) == x or float(repr(float(x))) == float(x) for x in row), "numbers parse")
+# the shortest text that reads back to the same double (Python's repr), or a
+# whole number; a value written with too few digits fails
+check(all(repr(float(x)) == x or (re.fullmatch(r"-?\d+", x) and float(x) == int(x)) for x in row),
+      f"numbers in the shortest exact form: {[x for x in row if repr(float(x)) != x]}")
 # A failed export leaves an existing file alone.
 before = open(os.path.join(d, "all.csv")).read()
 rc, out, err = ev("run 0.01; export all.csv nope", cwd=d)

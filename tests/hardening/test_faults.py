@@ -28,7 +28,7 @@ work = tempfile.mkdtemp()
 rc, out, err = ev("set Km 1e6; run 10; show Km; set Km -10000; run 0.2; stats", "-k")
 check(rc == 1, f"run-away drive: exit status {rc}")
 check("CVODE failed at t = " in err and "CV_" in err, f"run-away drive message: {err!r}")
-check("1e+06" in out or "1000000" in out, f"Km still shown after the failure: {out!r}")
+check("Km = 1e+06 Nms/rad" in out, f"Km still shown after the failure: {out!r}")
 check(re.search(r"partial\s+no", out) is not None, f"a later run works: {out!r}")
 rc, out, err = ev("set maxsteps 50; run 1")
 check(rc == 1 and "maxsteps = 50 steps and reached only t = " in err, f"step limit: {err!r}")
@@ -136,7 +136,8 @@ check(rc == 1 and "at most 16 series" in err, f"series per plot: {err!r}")
 rc, out, err = ev("run 0.1; plot time w1" + " | w1" * 8 + " to x.png", cwd=work)
 check(rc == 1 and "at most 8 panels" in err, f"panels per plot: {err!r}")
 rc, out, err = ev("set M0 " + "9" * 5000)
-check(rc == 1 and "line too long" in err or "out of" in err, f"overlong line: {err!r}")
+check(rc == 1 and "-e:1: line too long (5007 bytes; the limit is 4096): refused" in err,
+      f"overlong line: {err!r}")
 
 # --- signals: output piped into head ends quietly.
 p = subprocess.run(f"'{EXE}' -q -e 'run 1; events' | head -1", shell=True, capture_output=True)

@@ -245,6 +245,7 @@ typedef struct claim_case {
   int cyc_ok;
   double wmin_all;          /* rad/s, lowest wheel rate of either wheel, whole run */
   double wmax_cycle;        /* rad/s, peak of w1 on the limit cycle */
+  double wmax_cycle_reg;    /* rad/s, the same with the regularised law (set by the caller) */
   int n_stick, n_through;
   double stick_w_err;       /* rad/s, largest |w - v/r| at a stick entry */
   double w_at_peak_friction;/* rad/s, mean w1 where Mt1 peaks in each slip episode */
@@ -437,6 +438,39 @@ static void section_parameters(doc *d, const ss_session *s) {
   doc_table_end(d);
 }
 
+/* Why the exact and the paper-rounded columns differ, from the session's
+ * own construction (outside the paper's case, whose reasons quote the
+ * paper's numbers). */
+static void char_reason(const ss_char_row *rw, const ss_characteristic *ex,
+                        const ss_characteristic *pr, char *buf, size_t size) {
+  if (!pr) {
+    snprintf(buf, size, "the paper's rounding cannot be repeated for these parameters");
+    return;
+  }
+  double dx = rw->paper_rounded - rw->exact;
+  double rel = rw->exact != 0 ? 100 * dx / fabs(rw->exact) : NAN;
+  const char *nm = rw->name;
+  if (!strcmp(nm, "w_M") || !strcmp(nm, "w_I"))
+    snprintf(buf, size, "the paper's rounding of the abscissa of %c to 0.01 rad/s (%.4f -> %.2f)",
+             nm[2], rw->exact, rw->paper_rounded);
+  else if (!strcmp(nm, "k0"))
+    snprintf(buf, size,
+             "a slope over w_R - w_M: %.4f rad/s exactly, %.4f with the rounded w_M, so the "
+             "rounding moves k0 by %+.1f%% (%.0f -> %.0f)",
+             ex->w_R - ex->w_M, pr->w_R - pr->w_M, rel, rw->exact, rw->paper_rounded);
+  else if (!strcmp(nm, "M0"))
+    snprintf(buf, size, "2 m_R / u: follows m_R (%+.1f Nm, %+.2f%%)", dx, rel);
+  else if (!strcmp(nm, "Km"))
+    snprintf(buf, size, "2 k0 / u^2: follows k0 (%+.1f Nm s/rad, %+.1f%%)", dx, rel);
+  else if (!strcmp(nm, "s_M") || !strcmp(nm, "s_I"))
+    snprintf(buf, size, "r w - v at the abscissa of %c (the paper prints no slips)", nm[2]);
+  else if (fabs(dx) <= 0.5)
+    snprintf(buf, size, "the paper's rounding to 1 %s (%+.2g %s)", rw->unit, dx, rw->unit);
+  else
+    snprintf(buf, size, "from the rounded abscissas of M and I: %+.4g %s (%+.2f%%)", dx, rw->unit,
+             rel);
+}
+
 static void section_construction(doc *d, ss_session *s, const claim_case *paper) {
   doc_h(d, 2, "2. The tangent construction and every number the paper prints");
   cmd_results *res = cmd_results_get(s);
@@ -464,28 +498,50 @@ static void section_construction(doc *d, ss_session *s, const claim_case *paper)
   size_t n = ss_characteristic_compare(&ex, have_pr ? &pr : &ex, paper_case, rows);
   doc_rowv(d, 1, 6, "quantity", "unit", "exact", "paper-rounded", "paper", "why they differ");
   for (size_t i = 0; i < n; i++) {
-    char a[40], b[40], c[40];
+    char a[40], b[40], c[40], why[400];
     int dec = strcmp(rows[i].unit, "rad/s") == 0 ? 4 : strcmp(rows[i].unit, "m/s") == 0 ? 6 : 0;
     if (!strcmp(rows[i].name, "M0") || !strcmp(rows[i].name, "Km")) dec = 1;
+    /* The library's reasons are about the paper's own numbers: outside its
+     * case the column says what these parameters give. */
+    const char *reason = rows[i].reason ? rows[i].reason : "";
+    if (!paper_case) {
+      reason = why;
+      char_reason(&rows[i], &ex, have_pr ? &pr : NULL, why, sizeof why);
+    }
     doc_rowv(d, 0, 6, rows[i].name, rows[i].unit, num(rows[i].exact, dec, a, sizeof a),
              have_pr ? num(rows[i].paper_rounded, dec, b, sizeof b) : "-",
-             num(rows[i].paper, dec == 1 ? 0 : dec, c, sizeof c), rows[i].reason ? rows[i].reason : "");
+             num(rows[i].paper, dec == 1 ? 0 : dec, c, sizeof c), reason);
   }
   /* The numbers of section 3 the simulation gives. */
   if (paper) {
-    char a[40], b[40];
-    doc_rowv(d, 0, 6, "w at zero slip", "rad/s", num(s->p.v / s->p.r, 4, a, sizeof a), "-", "3.2",
-             "v/r; every stick entry of the simulation happens there");
-    doc_rowv(d, 0, 6, "w where the creep ends (slip runs away)", "rad/s",
-             num(paper->w_at_peak_friction, 4, a, sizeof a), "-", "3.24",
+    char a[40], b[40], why[400];
+    double roll = s->p.v / s->p.r;
+    snprintf(why, sizeof why, "v/r = %g / %g; every stick entry of the simulation happens there%s",
+             s->p.v, s->p.r,
+             fabs(roll - 3.2) < 5e-3 ? "" : " (these parameters are not the paper's: it differs)");
+    doc_rowv(d, 0, 6, "w at zero slip", "rad/s", num(roll, 4, a, sizeof a), "-", "3.2", why);
+    snprintf(why, sizeof why,
              "simulated, M0 = 15300 Nm: mean wheel rate at which the friction torque peaks in a "
-             "slip episode, i.e. the curve's maximum w_M (the paper calls the creep before it "
-             "\"stick\")");
+             "slip episode%s (the paper calls the creep before it \"stick\")",
+             fabs(paper->w_at_peak_friction - ex.w_M) < 0.01
+                 ? ", i.e. the curve's maximum w_M"
+                 : "; the curve's maximum w_M lies elsewhere");
+    doc_rowv(d, 0, 6, "w where the creep ends (slip runs away)", "rad/s",
+             num(paper->w_at_peak_friction, 4, a, sizeof a), "-", "3.24", why);
+    double rel = 100 * (paper->wmax_cycle - 4.4) / 4.4;
+    if (paper_case)
+      snprintf(why, sizeof why,
+               "simulated, %+.1f%% from 4.4; the regularised law (no stuck mode) gives %.4f, so "
+               "the difference is not the stuck mode: most likely the paper's solver, and a "
+               "reading off its figure (claim 4 below)",
+               rel, paper->wmax_cycle_reg);
+    else
+      snprintf(why, sizeof why,
+               "simulated with this session's parameters (not the paper's), %+.1f%% from the "
+               "paper's 4.4; the regularised law gives %.4f",
+               rel, paper->wmax_cycle_reg);
     doc_rowv(d, 0, 6, "peak wheel rate, M0 = 15300 Nm", "rad/s",
-             num(paper->wmax_cycle, 4, b, sizeof b), "-", "about 4.4",
-             "simulated; the regularised law (no stuck mode) gives the same, so the 6% is not "
-             "the stuck mode: most likely the paper's solver, and a reading off its figure "
-             "(claim 4 below)");
+             num(paper->wmax_cycle, 4, b, sizeof b), "-", "about 4.4", why);
   }
   doc_rowv(d, 0, 6, "gear term of eq 15, second equation", "Nm", "kr u (u phi2 - phir)", "-",
            "kr u (phi2 - phir)",
@@ -499,11 +555,17 @@ static void section_construction(doc *d, ss_session *s, const claim_case *paper)
     double km = s->p.Km, roll = s->p.v / s->p.r;
     double m0x = 2 * ex.m_M / s->p.u - km * s->p.u * (ex.w_M - roll);
     double m0r = have_pr ? 2 * pr.m_M / s->p.u - km * s->p.u * (pr.w_M - roll) : NAN;
-    snprintf(why, sizeof why,
-             "the steady state sits at M, where the falling branch begins; the eigenvalues put "
-             "the loss of stability a few Nm higher (section 5: the axle mode is slightly "
-             "damped). The paper's 15275 is the line RM (Km = -9931) through its rounded M: "
-             "the 0.004 rad/s rounding of w_M moves it by about 150 Nm");
+    if (paper_case)
+      snprintf(why, sizeof why,
+               "the steady state sits at M, where the falling branch begins; the eigenvalues put "
+               "the loss of stability a few Nm higher (section 5: the axle mode is slightly "
+               "damped). The paper's 15275 is the line RM (Km = -9931) through its rounded M: "
+               "the 0.004 rad/s rounding of w_M moves it by about 150 Nm");
+    else
+      snprintf(why, sizeof why,
+               "the steady state sits at M, where the falling branch begins; the rounding of w_M "
+               "(%.4f -> %.2f rad/s) moves this M0 by %+.1f Nm",
+               ex.w_M, have_pr ? pr.w_M : NAN, m0r - m0x);
     char label[96];
     snprintf(label, sizeof label, "M0 of the motor line through M, Km = %.0f", km);
     doc_rowv(d, 0, 6, label, "Nm", num(m0x, 1, a, sizeof a), num(m0r, 1, b, sizeof b), "-", why);
@@ -518,8 +580,11 @@ static void section_construction(doc *d, ss_session *s, const claim_case *paper)
              ex.k0, -66150.0);
 }
 
-static void section_claims(doc *d, const claim_case *p15, const claim_case *p17,
-                           const claim_case *preg, const cmd_results *res) {
+static void section_claims(doc *d, const ss_params *sp, const claim_case *p15,
+                           const claim_case *p17, const claim_case *preg,
+                           const cmd_results *res) {
+  int paper_case = ss_characteristic_is_paper_case(sp);
+  double roll = sp->v / sp->r;
   doc_h(d, 2, "3. The paper's claims (section 3) checked against the simulation");
   doc_p(d, "Each claim of the paper's section 3 is checked on fresh 10 s transients from the "
            "paper's start (eq 19) with M0 = 15300 Nm (Figs 6-10) and M0 = 17000 Nm (Fig. 11), "
@@ -537,8 +602,15 @@ static void section_claims(doc *d, const claim_case *p15, const claim_case *p17,
              "every one of the %d (M0 = 15300) and %d (M0 = 17000) stick entries happens at "
              "w = v/r: |w - v/r| <= %.1e rad/s while stuck",
              p15->n_stick, p17->n_stick, werr);
-  doc_rowv(d, 0, 4, "1", "the relative wheel-rail speed becomes zero at 3.2 rad/s", t,
-           "confirmed, by construction: zero slip is w = v/r, and the stuck mode holds it");
+  char v1[300];
+  if (fabs(roll - 3.2) < 5e-3)
+    snprintf(v1, sizeof v1, "confirmed, by construction: zero slip is w = v/r = %.4g rad/s, and "
+                            "the stuck mode holds it", roll);
+  else
+    snprintf(v1, sizeof v1, "differs: with v = %g m/s and r = %g m zero slip is at w = v/r = "
+                            "%.4g rad/s, not 3.2 (these parameters are not the paper's)",
+             sp->v, sp->r, roll);
+  doc_rowv(d, 0, 4, "1", "the relative wheel-rail speed becomes zero at 3.2 rad/s", t, v1);
   snprintf(t, sizeof t,
            "M0 = 15300: lowest wheel rate %s rad/s (%d passages through zero slip): the stuck "
            "wheel is held at v/r; M0 = 17000: lowest %s rad/s, %d passages through zero into "
@@ -553,10 +625,19 @@ static void section_claims(doc *d, const claim_case *p15, const claim_case *p17,
            "w_M = %s rad/s; then the slip runs away (the friction torque peaks at w = %s rad/s)",
            num(p15->creep_time, 3, a, sizeof a), num(p15->w_M, 4, b, sizeof b),
            num(p15->w_at_peak_friction, 4, c, sizeof c));
-  doc_rowv(d, 0, 4, "3", "stick maintains itself up to 3.24 rad/s", t,
-           p15->episodes > 0 && p15->creep_time > 0.01 && fabs(p15->w_M - 3.24) < 0.01
-               ? "confirmed: a creep, not a stick, up to the maximum of the characteristic"
-               : "differs");
+  char v3[300];
+  if (p15->episodes > 0 && p15->creep_time > 0.01 && fabs(p15->w_M - 3.24) < 0.01)
+    snprintf(v3, sizeof v3, "confirmed: a creep, not a stick, up to the maximum of the characteristic");
+  else if (p15->episodes > 0 && p15->creep_time > 0.01)
+    snprintf(v3, sizeof v3, "differs: a creep up to the maximum of the characteristic, which lies "
+                            "at %.4g rad/s, not 3.24", p15->w_M);
+  else if (p15->episodes > 0 && p15->creep_time > 0)
+    snprintf(v3, sizeof v3, "partly: a creep of only %.3g s on average up to the maximum of the "
+                            "characteristic at %.4g rad/s", p15->creep_time, p15->w_M);
+  else
+    snprintf(v3, sizeof v3, "differs: no creep after the break-aways (%d slip episodes)",
+             p15->episodes);
+  doc_rowv(d, 0, 4, "3", "stick maintains itself up to 3.24 rad/s", t, v3);
   double rel = (p15->wmax_cycle - 4.4) / 4.4;
   char rg[32];
   snprintf(t, sizeof t,
@@ -565,12 +646,25 @@ static void section_claims(doc *d, const claim_case *p15, const claim_case *p17,
            "rad/s (eps = 1e-4 m/s) as well",
            num(p15->wmax_cycle, 4, a, sizeof a), num(p17->wmax_cycle, 4, b, sizeof b), 100 * rel,
            num(preg->wmax_cycle, 4, rg, sizeof rg));
-  doc_rowv(d, 0, 4, "4", "the wheel speed reaches a maximum of about 4.4 rad/s", t,
-           fabs(rel) < 0.03 ? "confirmed"
-                            : "differs by 6%: not the stuck mode (the regularised law agrees); most likely "
-                              "the paper's coarse solver (a generic solver at loose tolerance passes "
-                              "through zero slip and peaks at 4.37 on a wrong cycle, see the README's "
-                              "benchmark), and 4.4 is read off a figure");
+  char v4[600];
+  int reg_agrees = fabs(preg->wmax_cycle - p15->wmax_cycle) <= 0.01 * fabs(p15->wmax_cycle);
+  if (isnan(rel))
+    snprintf(v4, sizeof v4, "not checked: no limit cycle at M0 = 15300");
+  else if (fabs(rel) < 0.03)
+    snprintf(v4, sizeof v4, "confirmed (%+.1f%%)", 100 * rel);
+  else if (paper_case && reg_agrees)
+    snprintf(v4, sizeof v4,
+             "differs by %.0f%%: not the stuck mode (the regularised law agrees); most likely the "
+             "paper's coarse solver (a generic solver at loose tolerance passes through zero slip "
+             "and peaks at 4.37 on a wrong cycle, see the README's benchmark), and 4.4 is read off "
+             "a figure",
+             100 * fabs(rel));
+  else
+    snprintf(v4, sizeof v4, "differs by %.0f%%%s%s", 100 * fabs(rel),
+             reg_agrees ? ": not the stuck mode (the regularised law agrees)"
+                        : "; the regularised law differs too",
+             paper_case ? "" : "; these parameters are not the paper's");
+  doc_rowv(d, 0, 4, "4", "the wheel speed reaches a maximum of about 4.4 rad/s", t, v4);
   snprintf(t, sizeof t,
            "range of w1 over the first cycle %s rad/s, over the last %s rad/s (M0 = 15300); the "
            "cycle %s (period %s s)",
@@ -738,7 +832,8 @@ static void section_cycles(doc *d, const cmd_results *res, const claim_case *p15
   doc_table_end(d);
   if (res && res->nbound > 0) {
     doc_p(d, "Stability boundaries found by the session's sweep (where the largest real part of "
-             "the tracked steady state's eigenvalues crosses zero, by bisection):");
+             "a steady state's eigenvalues crosses zero while the number of states stays the "
+             "same, by bisection; a change in the number of states is a fold, not listed here):");
     doc_rowv(d, 1, 6, "parameter", "unit", "value", "tolerance", "mode frequency [Hz]", "as it increases");
     for (int i = 0; i < res->nbound; i++) {
       const ss_boundary *bd = &res->bound[i];
@@ -818,15 +913,19 @@ static void section_model(doc *d, const ss_session *s) {
            "holds it stays inside +/- r Q tau(0+) and breaks away when it leaves that band; this "
            "is simulated exactly with a stuck mode per wheel (SUNDIALS CVODE, BDF, restarted at "
            "every switch). The infinite slope of (s - b)^alpha at b is removed by a C1 blend over "
-           "[b, b + delta], delta = %g m/s, without visible effect (peak wheel speed changes by "
-           "3e-7 relative between delta = 3e-9 and 1e-6 m/s).",
-        s->p.delta);
-  doc_p(d, "What a stuck wheel can hold: the static bound is tau(0+) r Q = %.0f Nm, the 0.1 of "
-           "eq 10, only %.0f%% of the adhesion maximum. While a wheel is stuck it carries at most "
+           "[b, b + delta], delta = %g m/s%s",
+        s->p.delta,
+        ss_characteristic_is_paper_case(&s->p)
+            ? ", without visible effect (in the paper's case the peak wheel speed changes by 3e-7 "
+              "relative between delta = 3e-9 and 1e-6 m/s)."
+            : ".");
+  doc_p(d, "What a stuck wheel can hold: the static bound is tau(0+) r Q = %.0f Nm (tau0 = %g; "
+           "the paper's eq 10 has 0.1), only %.0f%% of the adhesion maximum. While a wheel is stuck it carries at most "
            "that torque; the rest of the cycle's traction comes from the creep on the ascending "
            "branch, where the friction rises to the maximum within a few hundredths of a m/s of "
            "slip. This follows from the paper's law, not from the simulation.",
-        s->p.r * s->p.Q * ss_tau_static(&s->p), 100 * ss_tau_static(&s->p) / tau_max);
+        s->p.r * s->p.Q * ss_tau_static(&s->p), ss_tau_static(&s->p),
+        100 * ss_tau_static(&s->p) / tau_max);
   doc_p(d, "Equations of motion (eq 15): the paper prints the gear term of the second equation as "
            "kr u (phi2 - phir), which is dimensionally inconsistent with the third and makes the "
            "solution blow up; the model uses kr u (u phi2 - phir), derived from the elastic energy "
@@ -905,8 +1004,9 @@ static int report_cmd(ss_session *s, int argc, char **argv) {
             "the descending branch of the friction characteristic.",
         SS_VERSION);
   section_parameters(&d, s);
+  c15.wmax_cycle_reg = creg.wmax_cycle;
   section_construction(&d, s, &c15);
-  section_claims(&d, &c15, &c17, &creg, s->res);
+  section_claims(&d, &s->p, &c15, &c17, &creg, s->res);
   section_equilibria(&d, s);
   section_cycles(&d, s->res, &c15, &c17, s->p.Km);
   section_figures(&d, s->res);

@@ -1,0 +1,61 @@
+"""Issue 11 item 3: the report's text and verdicts come from the session's own
+numbers.  Away from the paper's case (here Q and kr changed, or v changed) no
+sentence quotes the paper case's numbers as if they were this session's, and
+every verdict follows from what this session computed."""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "cli"))
+from sslib import EXE, check, done  # noqa: E402
+
+
+def report(cmds, name):
+    work = tempfile.mkdtemp()
+    p = subprocess.run([EXE, "-q", "-e", f"{cmds}; report {name}"], cwd=work, capture_output=True,
+                       timeout=600, env=dict(os.environ, XDG_STATE_HOME=work))
+    check(p.returncode == 0, f"{cmds}: report exit {p.returncode}: {p.stderr.decode()[-800:]}")
+    path = os.path.join(work, name + ".md")
+    return open(path).read() if os.path.exists(path) else ""
+
+
+def rows(md, sec):
+    m = re.search(rf"^## {sec}\..*?(?=^## {sec + 1}\.|\Z)", md, re.M | re.S)
+    out = {}
+    for line in (m.group(0) if m else "").splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) >= 4 and line.startswith("|"):
+            out[cells[0]] = cells
+    return out
+
+
+# Q 60000, kr 5e5: the construction scales with r Q, so the paper case's
+# numbers (25210, 22435, -49441, -73792, -66150, 15275, -9931) are not this
+# session's; the peak wheel rate is 3.86 rad/s, 12% below 4.4.
+md = report("set Q 60000 kr 5e5", "rq")
+c2 = rows(md, 2)
+why = " ".join(r[-1] for r in c2.values())
+for n in ("25210", "22435", "22433", "-49441", "-73792", "-66150", "15275", "-9931", "the 6%"):
+    check(n not in why, f"Q 60000: the 'why they differ' column quotes the paper case's {n}: {why}")
+k0 = c2.get("k0")
+check(k0 is not None and re.search(r"rounding moves k0 by \+10\.3% \(-53994 -> -48425\)", k0[-1]),
+      f"Q 60000: the k0 row's reason from this session's construction: {k0}")
+c3 = rows(md, 3)
+v4 = c3.get("4", [""])[-1]
+peak = re.search(r"peak of w1 on the limit cycle: (\S+) rad/s", c3.get("4", ["", "", ""])[2])
+check(peak is not None, "Q 60000: claim 4 gives the peak")
+if peak:
+    rel = 100 * abs(float(peak.group(1)) - 4.4) / 4.4
+    check(v4.startswith(f"differs by {rel:.0f}%"), f"Q 60000: claim 4's verdict from {rel:.1f}%: {v4}")
+check("6%" not in v4 and "4.37" not in v4, f"Q 60000: claim 4 quotes the paper case: {v4}")
+
+# v 5: zero slip at v/r = 8 rad/s, not 3.2: claim 1 differs; the peak is far above 4.4
+md = report("set v 5", "rv")
+c3 = rows(md, 3)
+v1 = c3.get("1", [""])[-1]
+check(v1.startswith("differs") and "8 rad/s" in v1, f"v 5: claim 1 (zero slip at 3.2 rad/s): {v1}")
+v4 = c3.get("4", [""])[-1]
+check(v4.startswith("differs by 103%"), f"v 5: claim 4's verdict: {v4}")
+done("report_other")

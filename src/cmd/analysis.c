@@ -1545,8 +1545,8 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
     return cmd_fail(s, -1, "%s", e.msg);
   }
   int partial = rc == SS_EINTR;
-  static ss_boundary bnd[256]; /* large: off the stack (the command layer runs on one thread) */
-  static ss_fold fld[256];
+  ss_boundary bnd[256];
+  ss_fold fld[256];
   int nb = 0, nf = 0;
   char bnote[600] = "";
   if (do_bound && !partial) {

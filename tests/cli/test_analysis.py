@@ -168,7 +168,10 @@ for i, s in enumerate(J["states"]):
         near(s["s"], st[i][2], 1e-6 * max(1, abs(s["s"])), f"json: slip of state {i + 1}")
 # stuck: (u/2) M0 inside the static bound
 rc, out, err = ev("set M0 2000 Km -1000; equilibria")
-check("stuck" in out and "static margin" in out, "M0 = 2000: the stuck state with its margin")
+# margin r Q tau0 - (u/2) M0 = 5125 - 3650 Nm
+check(re.search(r"^\s+1\s+stuck\s", out, re.M) is not None and
+      "static margin r Q tau0 - (u/2)|M0| = 1475.0 Nm" in out,
+      f"M0 = 2000: the stuck state with its margin: {out!r}")
 # none: a motor stronger than any friction (u/2 M0 above r Q tau_max, Km = 0)
 rc, out, err = ev("set M0 40000 Km 0; equilibria")
 check(rc == 0 and "none:" in out, f"no steady state is said plainly: {out!r}")

@@ -134,8 +134,10 @@ for num, rel in figs:
         check(ok and w >= 640 and h >= 480, f"figure {num}: valid PNG {w}x{h}")
     elif rel.endswith(".svg"):
         try:
-            ET.fromstring(data)
-            check(True, "svg")
+            root = ET.fromstring(data)
+            drawn = sum(1 for e in root.iter() if e.tag.rsplit("}", 1)[-1] in ("path", "use", "image"))
+            check(root.tag == "{http://www.w3.org/2000/svg}svg" and drawn >= 10,
+                  f"figure {num}: an SVG that draws something ({root.tag}, {drawn} elements)")
         except ET.ParseError as e:
             check(False, f"figure {num}: SVG does not parse: {e}")
 html = open(os.path.join(work, "report.html")).read()

@@ -22,7 +22,8 @@
 
 /* Search settings.  ss_analysis_opts_default fills the defaults shown. */
 typedef struct ss_analysis_opts {
-  double s_max;   /* m/s, upper end of the slip range searched (10) */
+  double s_max;   /* m/s, upper end of the slip range searched (10); the
+                     equilibria widen it to where every root lies */
   double x_min;   /* m/s, smallest s - b on the log grid (1e-16; the steep rise
                      of (s-b)^alpha just above b is resolved down to here) */
   int n_grid;     /* points of the log grid in s - b from x_min to s_max (4000) */
@@ -203,11 +204,17 @@ typedef struct ss_equilibria {
                                    forward (smallest slip first) */
   int n_stable;
   double grid_s_max;           /* m/s, the slip range searched: |s| <= this */
+  int complete;                /* 1 when that range holds every root (the law's
+                                  range and the motor line bound it); 0 when
+                                  roots beyond it cannot be excluded */
 } ss_equilibria;
 
 /* Every steady rolling state: roots of (u/2)(M0 + Km u s/r) = r Q tau(s) on
- * the forward branch (0 < s <= s_max), on the backward branch with the odd
- * law (-s_max <= s < 0), and the stuck state at s = 0 when (u/2)|M0| <=
+ * the forward branch (0 < s <= S), on the backward branch with the odd
+ * law (-S <= s < 0), where S = max(s_max, the largest slip at which the motor
+ * line stays inside the law's range [r Q tau0, r Q max tau]; with Km = 0, where
+ * the slip term still reaches the line): every root when that bound is finite
+ * (complete = 1), else |s| <= s_max only (complete = 0), and the stuck state at s = 0 when (u/2)|M0| <=
  * r Q tau0.  Sign changes on the log grid are refined with Brent; grid
  * points where |residual| has a local minimum without a sign change are
  * refined with gsl_min_fminimizer_brent and give two roots when the minimum
@@ -476,7 +483,8 @@ typedef struct ss_sweep_eq {
 } ss_sweep_eq;
 
 /* One grid point.  The struct is zeroed before it is filled, so two results
- * can be compared with memcmp. */
+ * can be compared with memcmp (as long as no message is long enough to need
+ * msg_full, a pointer). */
 typedef struct ss_sweep_point {
   size_t index;          /* global grid index i1 + n1 * i2 */
   int i1, i2;
@@ -494,7 +502,10 @@ typedef struct ss_sweep_point {
   double stick_frac[2];  /* after t_settle, fraction of time stuck */
   int cycle_found, cycle_converged;
   double period;         /* s, NaN when no cycle */
-  char msg[160];         /* why the search or the transient failed ("" if not) */
+  char msg[160];         /* why the search or the transient failed ("" if not);
+                            shortened (ending in "...") when msg_full is set */
+  char *msg_full;        /* the whole message when it does not fit msg, else
+                            NULL; owned (freed by ss_sweep_result_free) */
 } ss_sweep_point;
 
 typedef struct ss_sweep_result {
@@ -511,7 +522,9 @@ typedef struct ss_sweep_result {
  * the calling thread.  When *stop becomes non-zero, running points finish or
  * are cut, no new ones start, done/partial say what was kept and SS_EINTR is
  * returned (the result is still filled).  A point whose own search or
- * transient fails records the status in the point; the sweep goes on. */
+ * transient fails records the status in the point; the sweep goes on.  With
+ * a transient, SS_ELIMIT / SS_EINVAL up front (nothing computed) when the
+ * simulator refuses it at a corner of the grid (maxpoints, the parameters). */
 int ss_sweep_run(const ss_sweep_spec *spec, ss_sweep_result *out, ss_error *err);
 void ss_sweep_result_free(ss_sweep_result *r);
 
@@ -528,19 +541,55 @@ typedef struct ss_boundary {
   int destabilising;     /* 1 when the state loses stability as x increases */
   int iterations;
   double tol;            /* the tolerance asked for, in the parameter's unit */
+  /* the state whose eigenvalue crosses zero, at lo */
+  int state_index;       /* its index among the states (slip order) */
+  ss_sweep_eq state;
+  int tracked;           /* 1 when it is the tracked state on both sides */
+  int other_stable;      /* index of another state stable on both sides, -1 none:
+                            when >= 0 the drive keeps a stable state there */
+  double x2;             /* a map's second parameter (the row), 0 for a 1-D sweep */
+  int i2;
 } ss_boundary;
 
-/* Bisects sigma(param) on [lo, hi] (sigma of opposite signs at the ends) to
- * |hi - lo| <= tol.  SS_EINVAL if the ends do not bracket a sign change. */
+/* A change in the number of steady states along the swept parameter: a fold
+ * (saddle-node) where a pair of states appears or vanishes, or the stuck
+ * state appearing.  Not a change of stability of any state. */
+typedef struct ss_fold {
+  const ss_param_info *param;
+  double x;              /* the parameter value (midpoint of the bracket) */
+  double lo, hi, tol;    /* final bracket, hi - lo <= tol */
+  int n_lo, n_hi;        /* number of states at lo and at hi */
+  int appear;            /* 1 when states appear as x increases */
+  int npair;             /* states appearing / vanishing identified in pair[]:
+                            2 for a pair, 1 for a single state, 0 not identified */
+  ss_sweep_eq pair[2];   /* those states, at the side of the bracket where they
+                            exist (slip, branch, stability) */
+  double x2;             /* a map's row (0 for a 1-D sweep) */
+  int i2;
+  int iterations;
+} ss_fold;
+
+/* The crossing of zero by the tracked state's sigma on [lo, hi], bisected
+ * to |hi - lo| <= tol.  SS_EINVAL if the ends do not bracket a sign change;
+ * SS_ENOTFOUND when the sign change is only that of a change in the number
+ * of states (a fold: the tracked state switches, none changes stability). */
 int ss_stability_boundary(const ss_params *base, const ss_param_info *param, double lo,
                           double hi, double tol, int track, const ss_analysis_opts *opt,
                           ss_boundary *out, ss_error *err);
 
-/* Every sign change of sigma between neighbouring points along p1 of a sweep
- * result computed with the same spec (for a map: along p1 in every row of
- * p2, the bisection holding p2 at the row's value), bisected to tol (in p1's
- * unit).  Fills up to max boundaries and returns their number in *n
- * (SS_ELIMIT when there were more). */
+/* Along p1 of a sweep result computed with the same spec (for a map: in
+ * every row of p2, holding p2 at the row's value), between neighbouring
+ * points: every fold (the number of states changes; bisected on that number
+ * to tol) and every stability boundary (the largest real part of a state
+ * crosses zero while the number of states stays the same, each state
+ * followed by its place in slip order; bisected to tol; `tracked` says
+ * whether it is the tracked state), each list in grid order.  f may be NULL (folds not wanted).  SS_ELIMIT when
+ * there were more than maxb / maxf (the first ones are filled). */
+int ss_sweep_transitions(const ss_sweep_spec *spec, const ss_sweep_result *r, double tol,
+                         ss_boundary *b, int maxb, int *nb, ss_fold *f, int maxf, int *nf,
+                         ss_error *err);
+
+/* ss_sweep_transitions without the folds. */
 int ss_sweep_boundaries(const ss_sweep_spec *spec, const ss_sweep_result *r, double tol,
                         ss_boundary *out, int max, int *n, ss_error *err);
 

@@ -2,9 +2,10 @@
 afterwards (the value shown after a failed set is the old one)."""
 import os
 import re
+import subprocess
 import tempfile
 
-from sslib import ev, eq, check, first_line, done
+from sslib import EXE, ev, eq, check, first_line, done
 
 # (commands, expected first line of stderr)
 CASES = [
@@ -85,6 +86,23 @@ for cmds, want in CASES:
     check("M0 = 12345 Nm" in out, f"{cmds[:60]!r}: M0 kept after the error (got {out!r})")
     eq(rc, 1, f"{cmds!r}: --keep-going still exits 1")
 
+# Issue 11 item 7: an endless line (no newline ever) is refused once it passes
+# the limit, instead of being read for ever: from a loaded file, from stdin,
+# and with --keep-going too (the rest of such a stream is no command).
+for args, stdin, where in ((("-q", "-e", "load /dev/zero"), None, "/dev/zero:1: "),
+                           (("-q", "-"), "zero", "<stdin>:1: "),
+                           (("-q", "-k", "-"), "zero", "<stdin>:1: ")):
+    try:
+        with open("/dev/zero", "rb") as z:
+            p = subprocess.run([EXE, *args], stdin=z if stdin else subprocess.DEVNULL,
+                               capture_output=True, timeout=30)
+        e = p.stderr.decode("utf-8", "replace")
+        eq(p.returncode, 1, f"{args}: exit status")
+        check(e.startswith(where + "line longer than 1048576 bytes without an end (the limit is 4096)")
+              and "the rest of" in e, f"{args}: message {e[:300]!r}")
+    except subprocess.TimeoutExpired:
+        check(False, f"{args}: still reading /dev/zero after 30 s")
+
 # The caret points at the offending word.
 rc, out, err = ev("set M0 17000 Km 15,3")
 eq(err.splitlines()[1:], ["  set M0 17000 Km 15,3", "                  ^"], "caret under 15,3")
@@ -98,7 +116,9 @@ check("M0 = 17000 Nm" in out and "Km = -9000 Nms/rad" in out, f"partial set appl
 
 # Values are checked, and a bad run keeps the previous run.
 rc, out, err = ev("run 0.02\nrun -5\nstats", "-k")
-check("end time asked [s]    0.02" in out.replace("  ", " ") or "0.02" in out, f"previous run kept: {out!r}")
+check(re.search(r"^end time asked \[s\] +0\.02$", out, re.M) is not None and
+      re.search(r"^end time reached \[s\] +0\.02$", out, re.M) is not None,
+      f"previous run kept: {out!r}")
 check("output points" in out and "21" in out.split("output points")[1].split("\n")[0],
       f"21 points of the 0.02 s run: {out!r}")
 

@@ -229,6 +229,12 @@ int ss_panel_add_categories(ss_panel *p, size_t nx, size_t ny, double x0, double
 int ss_figure_save(ss_figure *fig, const char *path, int width_px, int height_px, double dpi,
                    ss_error *err);
 
+/* Renders the figure as ss_figure_save would, format "png", "svg" or "pdf",
+ * into memory: *data (malloc'd, the caller frees) of *len bytes.  Returns
+ * SS_OK, SS_EINVAL, SS_ENOMEM; on failure *data is NULL. */
+int ss_figure_encode(ss_figure *fig, const char *format, int width_px, int height_px,
+                     double dpi, unsigned char **data, size_t *len, ss_error *err);
+
 /* Renders into a caller-owned cairo image surface (CAIRO_FORMAT_ARGB32 or
  * RGB24) of its full size at dpi; the pointer is a cairo_surface_t *, kept
  * void here so this header does not need cairo.h.  For tests and embedding. */

@@ -434,9 +434,24 @@ static int finish(ss_session *s, ss_figure *fig, const plot_opts *o, const char 
                   const char *caption, int argc, char **argv) {
   ss_error e = {0, ""};
   int rc = ss_figure_save(fig, o->path, o->w, o->h, o->dpi, &e);
+  unsigned char *png = NULL;
+  size_t png_len = 0;
+  const char *ext = strrchr(o->path, '.');
+  if (rc == SS_OK && ext && strcasecmp(ext, ".pdf") == 0) {
+    /* A PNG of the same drawing for the report: no browser shows a PDF
+     * inline.  The same picture (page size in pt), at most 1600 px wide or
+     * high; without it the report says so. */
+    double k = fmax(o->w, o->h) > 1600 ? 1600.0 / fmax(o->w, o->h) : 1.0;
+    double dpi = (o->dpi > 0 ? o->dpi : 96) * k;
+    int pw = (int)lround(o->w * k), ph = (int)lround(o->h * k);
+    ss_error pe;
+    if (dpi >= 10 && pw >= 16 && ph >= 16 &&
+        ss_figure_encode(fig, "png", pw, ph, dpi, &png, &png_len, &pe) != SS_OK)
+      png = NULL;
+  }
   ss_figure_free(fig);
   if (rc != SS_OK) return cmd_fail(s, o->path_arg, "%s", e.msg);
-  cmd_results_add_figure(s, o->path, kind, caption);
+  cmd_results_add_figure_preview(s, o->path, kind, caption, png, png_len);
   remember_figure(s, argc, argv, o->path);
   if (!s->quiet) fprintf(s->out, "wrote %s (%d x %d px)\n", o->path, o->w, o->h);
   return CMD_OK;

@@ -18,6 +18,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -31,7 +32,7 @@ typedef struct doc {
   char dir[PATH_MAX]; /* directory of the report, for relative figure links */
   int in_table;
   int err;            /* a figure could not be read */
-  char errmsg[256];
+  char errmsg[PATH_MAX + 256];
 } doc;
 
 /* Writes text to the HTML file with &, <, > escaped; pango/HTML <sub> and
@@ -185,40 +186,109 @@ static void relpath(const char *dir, const char *target, char *out, size_t size)
   strncat(out, target + common, size - strlen(out) - 1);
 }
 
-static void doc_figure(doc *d, int num, const char *path, const char *caption) {
+/* Writes len bytes to path through a temporary file renamed into place;
+ * 0, or -1 with errno set. */
+static int write_file(const char *path, const unsigned char *data, size_t len) {
+  char tmp[PATH_MAX + 16];
+  snprintf(tmp, sizeof tmp, "%s.tmp-XXXXXX", path);
+  int fd = mkstemp(tmp);
+  if (fd < 0) return -1;
+  FILE *f = fdopen(fd, "wb");
+  if (!f) {
+    close(fd);
+    unlink(tmp);
+    return -1;
+  }
+  int ok = fwrite(data, 1, len, f) == len;
+  ok = (fclose(f) == 0) && ok;
+  mode_t um = umask(0);
+  umask(um);
+  if (ok) chmod(tmp, 0666 & ~um);
+  if (!ok || rename(tmp, path) != 0) {
+    int e = errno;
+    unlink(tmp);
+    errno = e ? e : EIO;
+    return -1;
+  }
+  return 0;
+}
+
+/* One figure.  PNG and SVG figures are embedded in the HTML as images (an
+ * SVG as its own document, so the ids cairo gives glyphs, surfaces and clip
+ * paths in every file cannot collide between figures); a PDF figure is shown
+ * through the PNG of the same drawing that `plot` kept (written beside the
+ * report as BASE-figureN.png for the Markdown) and linked. */
+static void doc_figure(doc *d, int num, const char *path, const char *caption,
+                       const unsigned char *preview, size_t preview_len, const char *base) {
   char abs[PATH_MAX], rel[PATH_MAX * 2];
   const char *ext = strrchr(path, '.');
+  int is_pdf = ext && !strcasecmp(ext, ".pdf"), is_svg = ext && !strcasecmp(ext, ".svg");
   if (!realpath(path, abs)) {
     doc_p(d, "Figure %d (%s) is missing: %s.", num, path, strerror(errno));
     return;
   }
   relpath(d->dir, abs, rel, sizeof rel);
-  fprintf(d->md, "![Figure %d](%s)\n\n*Figure %d.* ", num, rel, num);
-  md_text(d->md, caption);
-  fprintf(d->md, " (`%s`)\n\n", rel);
-
-  fputs("<figure>\n", d->html);
+  const unsigned char *img = NULL;
   size_t n = 0;
-  if (ext && !strcmp(ext, ".pdf")) {
-    fprintf(d->html, "<p>[PDF figure: %s]</p>\n", rel);
+  unsigned char *data = NULL;
+  char prev_path[PATH_MAX], prev_rel[PATH_MAX * 2] = "";
+  if (is_pdf) {
+    if (preview) {
+      snprintf(prev_path, sizeof prev_path, "%s-figure%d.png", base, num);
+      char pabs[PATH_MAX];
+      if (write_file(prev_path, preview, preview_len) != 0) {
+        d->err = 1;
+        snprintf(d->errmsg, sizeof d->errmsg, "cannot write the PNG of figure %d '%s': %s", num,
+                 prev_path, strerror(errno));
+        return;
+      }
+      if (realpath(prev_path, pabs)) relpath(d->dir, pabs, prev_rel, sizeof prev_rel);
+      else snprintf(prev_rel, sizeof prev_rel, "%s", prev_path);
+      img = preview;
+      n = preview_len;
+    }
   } else {
-    unsigned char *data = slurp(path, &n);
+    data = slurp(path, &n);
     if (!data) {
       d->err = 1;
       snprintf(d->errmsg, sizeof d->errmsg, "cannot read figure '%s': %s", path, strerror(errno));
-    } else if (ext && !strcmp(ext, ".svg")) {
-      /* Inline SVG: skip the XML declaration. */
-      const char *start = strstr((const char *)data, "<svg");
-      if (start) fwrite(start, 1, n - (size_t)(start - (const char *)data), d->html);
-    } else {
-      fputs("<img alt=\"figure\" src=\"data:image/png;base64,", d->html);
-      base64(d->html, data, n);
-      fputs("\">\n", d->html);
+      return;
     }
-    free(data);
+    img = data;
   }
+
+  if (is_pdf && prev_rel[0])
+    fprintf(d->md, "[![Figure %d](%s)](%s)\n\n*Figure %d.* ", num, prev_rel, rel, num);
+  else if (is_pdf)
+    fprintf(d->md, "[Figure %d (PDF)](%s)\n\n*Figure %d.* ", num, rel, num);
+  else
+    fprintf(d->md, "![Figure %d](%s)\n\n*Figure %d.* ", num, rel, num);
+  md_text(d->md, caption);
+  if (is_pdf && prev_rel[0])
+    fprintf(d->md, " (`%s`, shown through `%s`, a PNG of the same drawing)\n\n", rel, prev_rel);
+  else
+    fprintf(d->md, " (`%s`)\n\n", rel);
+
+  fputs("<figure>\n", d->html);
+  if (img) {
+    fprintf(d->html, "<img alt=\"Figure %d\" src=\"data:image/%s;base64,", num,
+            is_svg ? "svg+xml" : "png");
+    base64(d->html, img, n);
+    fputs("\">\n", d->html);
+  } else {
+    fputs("<p>[no picture of this PDF figure was kept: open the file]</p>\n", d->html);
+  }
+  free(data);
   fprintf(d->html, "<figcaption><b>Figure %d.</b> ", num);
   html_text(d->html, caption, 1);
+  if (is_pdf) {
+    fputs(" (<a href=\"", d->html);
+    html_text(d->html, rel, 0);
+    fputs("\">", d->html);
+    html_text(d->html, rel, 0);
+    fputs("</a>", d->html);
+    fputs(img ? ", shown here as a PNG of the same drawing)" : ")", d->html);
+  }
   fputs("</figcaption>\n</figure>\n", d->html);
 }
 
@@ -796,13 +866,15 @@ static void section_cycles(doc *d, const cmd_results *res, const claim_case *p15
   }
 }
 
-static void section_figures(doc *d, const cmd_results *res) {
+static void section_figures(doc *d, const cmd_results *res, const char *base) {
   doc_h(d, 2, "6. Figures");
   if (!res || res->nfig == 0) {
     doc_p(d, "No figure was written in this session (command plot).");
     return;
   }
-  for (int i = 0; i < res->nfig; i++) doc_figure(d, i + 1, res->figs[i].path, res->figs[i].caption);
+  for (int i = 0; i < res->nfig; i++)
+    doc_figure(d, i + 1, res->figs[i].path, res->figs[i].caption, res->figs[i].preview,
+               res->figs[i].preview_len, base);
 }
 
 static void section_model(doc *d, const ss_session *s) {
@@ -894,7 +966,7 @@ static int report_cmd(ss_session *s, int argc, char **argv) {
         "line-height:1.45;color:#222}\n"
         "table{border-collapse:collapse;margin:1em 0;font-size:90%}\n"
         "th,td{border:1px solid #bbb;padding:.25em .5em;text-align:left;vertical-align:top}\n"
-        "th{background:#eee}\nfigure{margin:1.5em 0}\nfigure img,figure svg{max-width:100%;"
+        "th{background:#eee}\nfigure{margin:1.5em 0}\nfigure img{width:100%;"
         "height:auto}\nfigcaption{font-size:90%;color:#444}\n</style></head><body>\n",
         d.html);
   doc_h(&d, 1, "Stick-slip of a traction wheelset drive: report");
@@ -909,7 +981,7 @@ static int report_cmd(ss_session *s, int argc, char **argv) {
   section_claims(&d, &c15, &c17, &creg, s->res);
   section_equilibria(&d, s);
   section_cycles(&d, s->res, &c15, &c17, s->p.Km);
-  section_figures(&d, s->res);
+  section_figures(&d, s->res, base);
   section_model(&d, s);
   fputs("</body></html>\n", d.html);
   claim_free(&c15);

@@ -15,24 +15,38 @@ void cmd_results_free(cmd_results *r) {
   for (int i = 0; i < r->ncycles; i++) ss_cycle_free(&r->cycles[i].cyc);
   if (r->have_sweep) ss_sweep_result_free(&r->sweep);
   if (r->have_fatigue) ss_rainflow_free(&r->fat_rf);
+  for (int i = 0; i < r->nfig; i++) free(r->figs[i].preview);
   free(r);
 }
 
 void cmd_results_add_figure(ss_session *s, const char *path, const char *kind,
                             const char *caption) {
+  cmd_results_add_figure_preview(s, path, kind, caption, NULL, 0);
+}
+
+void cmd_results_add_figure_preview(ss_session *s, const char *path, const char *kind,
+                                    const char *caption, unsigned char *png, size_t len) {
   cmd_results *r = cmd_results_get(s);
-  if (!r) return;
+  if (!r) {
+    free(png);
+    return;
+  }
   int i;
   for (i = 0; i < r->nfig; i++)
     if (strcmp(r->figs[i].path, path) == 0) break;
   if (i == r->nfig) {
     if (r->nfig == CMD_RES_FIGS) {
+      free(r->figs[0].preview);
       memmove(&r->figs[0], &r->figs[1], sizeof r->figs[0] * (CMD_RES_FIGS - 1));
       i = CMD_RES_FIGS - 1;
     } else {
       r->nfig++;
     }
+  } else {
+    free(r->figs[i].preview);
   }
+  r->figs[i].preview = png;
+  r->figs[i].preview_len = png ? len : 0;
   snprintf(r->figs[i].path, sizeof r->figs[i].path, "%s", path);
   snprintf(r->figs[i].kind, sizeof r->figs[i].kind, "%s", kind);
   snprintf(r->figs[i].caption, sizeof r->figs[i].caption, "%s", caption);

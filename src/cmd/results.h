@@ -62,6 +62,10 @@ typedef struct cmd_results {
     char path[512];              /* as the user gave it (relative to the cwd) */
     char kind[24];               /* "time", "phase", "characteristic", ... */
     char caption[512];           /* what it shows, with the parameters */
+    unsigned char *preview;      /* owned: a PNG of the same drawing for a PDF
+                                    figure (browsers and Markdown viewers do
+                                    not show PDF inline), else NULL */
+    size_t preview_len;
   } figs[CMD_RES_FIGS];
 
   /* the run the most recent limit cycle was analysed on, so that `fatigue`
@@ -92,5 +96,9 @@ void cmd_results_free(cmd_results *r);
  * a figure written again to the same path replaces its entry). */
 void cmd_results_add_figure(struct ss_session *s, const char *path, const char *kind,
                             const char *caption);
+/* The same, with a PNG preview (taken over: freed by the results, also when
+ * the figure cannot be recorded). */
+void cmd_results_add_figure_preview(struct ss_session *s, const char *path, const char *kind,
+                                    const char *caption, unsigned char *png, size_t len);
 
 #endif

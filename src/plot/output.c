@@ -19,13 +19,31 @@
 #define FIXED_PDF_DATE "2000-01-01T00:00:00Z"
 
 typedef struct sink {
-  int fd;
+  int fd;     /* -1: into the memory buffer below */
   int err_no; /* first write errno, 0 = none */
+  unsigned char *buf;
+  size_t len, cap;
 } sink;
 
 static cairo_status_t write_cb(void *closure, const unsigned char *data, unsigned int len) {
   sink *s = closure;
   if (s->err_no) return CAIRO_STATUS_WRITE_ERROR;
+  if (s->fd < 0) {
+    if (s->len + len > s->cap) {
+      size_t cap = s->cap ? s->cap : 65536;
+      while (cap < s->len + len) cap *= 2;
+      unsigned char *nb = realloc(s->buf, cap);
+      if (!nb) {
+        s->err_no = ENOMEM;
+        return CAIRO_STATUS_WRITE_ERROR;
+      }
+      s->buf = nb;
+      s->cap = cap;
+    }
+    memcpy(s->buf + s->len, data, len);
+    s->len += len;
+    return CAIRO_STATUS_SUCCESS;
+  }
   while (len > 0) {
     ssize_t w = write(s->fd, data, len);
     if (w < 0) {
@@ -57,10 +75,10 @@ static int format_of(const char *path, int *fmt, ss_error *err) {
   return SS_OK;
 }
 
-/* Renders fig in format fmt to the open descriptor fd. */
-static int render_to_fd(ss_figure *fig, int fmt, int fd, int wpx, int hpx, double dpi,
-                        ss_error *err) {
-  sink s = {.fd = fd, .err_no = 0};
+/* Renders fig in format fmt to the sink (a descriptor or memory). */
+static int render_to_sink(ss_figure *fig, int fmt, sink *sk, int wpx, int hpx, double dpi,
+                          ss_error *err) {
+  sink s = *sk;
   double ppt = dpi / 72.0;
   double wpt = wpx / ppt, hpt = hpx / ppt;
   cairo_surface_t *surf;
@@ -98,8 +116,18 @@ static int render_to_fd(ss_figure *fig, int fmt, int fd, int wpx, int hpx, doubl
     rc = ss_error_set(err, SS_EIO, "writing the figure failed: %s",
                       cairo_status_to_string(cairo_surface_status(surf)));
   cairo_surface_destroy(surf);
-  if (!rc && s.err_no) rc = ss_error_set(err, SS_EIO, "write error: %s", strerror(s.err_no));
+  if (!rc && s.err_no)
+    rc = s.err_no == ENOMEM && s.fd < 0
+             ? ss_error_set(err, SS_ENOMEM, "out of memory encoding the figure")
+             : ss_error_set(err, SS_EIO, "write error: %s", strerror(s.err_no));
+  *sk = s;
   return rc;
+}
+
+static int render_to_fd(ss_figure *fig, int fmt, int fd, int wpx, int hpx, double dpi,
+                        ss_error *err) {
+  sink s = {.fd = fd};
+  return render_to_sink(fig, fmt, &s, wpx, hpx, dpi, err);
 }
 
 int ss_figure_save(ss_figure *fig, const char *path, int width_px, int height_px, double dpi,
@@ -180,6 +208,39 @@ int ss_figure_save(ss_figure *fig, const char *path, int width_px, int height_px
   free(tmp);
   free(real);
   return rc;
+}
+
+int ss_figure_encode(ss_figure *fig, const char *format, int width_px, int height_px,
+                     double dpi, unsigned char **data, size_t *len, ss_error *err) {
+  if (data) *data = NULL;
+  if (len) *len = 0;
+  if (!fig || !format || !data || !len)
+    return ss_error_set(err, SS_EINVAL, "encode needs a figure, a format and an output");
+  int fmt;
+  if (strcasecmp(format, "png") == 0) fmt = FMT_PNG;
+  else if (strcasecmp(format, "svg") == 0) fmt = FMT_SVG;
+  else if (strcasecmp(format, "pdf") == 0) fmt = FMT_PDF;
+  else
+    return ss_error_set(err, SS_EINVAL, "unknown figure format '%s'; use png, svg or pdf", format);
+  if (width_px < 16 || width_px > 20000 || height_px < 16 || height_px > 20000)
+    return ss_error_set(err, SS_EINVAL, "figure size %d x %d px is out of range: use 16 to 20000",
+                        width_px, height_px);
+  if (dpi == 0) dpi = 96;
+  if (!(dpi >= 10 && dpi <= 2400))
+    return ss_error_set(err, SS_EINVAL, "dpi %g is out of range: use 10 to 2400 (0 = 96)", dpi);
+  if (fig->first_err.code) {
+    if (err) *err = fig->first_err;
+    return fig->first_err.code;
+  }
+  sink s = {.fd = -1};
+  int rc = render_to_sink(fig, fmt, &s, width_px, height_px, dpi, err);
+  if (rc) {
+    free(s.buf);
+    return rc;
+  }
+  *data = s.buf;
+  *len = s.len;
+  return SS_OK;
 }
 
 int ss_figure_render_image(ss_figure *fig, void *surface, double dpi, ss_error *err) {

@@ -7,6 +7,12 @@ foreach t : ['errors', 'scripts', 'golden', 'help', 'pty', 'plot', 'analysis']
        workdir : meson.current_source_dir())
 endforeach
 
+# The HTML report in headless Chromium (Debian package chromium): longer, the
+# report runs three 10 s transients and the screenshots are compared in Python.
+test('cli_report_browser', py, args : [files('test_report_browser.py')],
+     suite : 'cli', env : test_env, timeout : 300,
+     workdir : meson.current_source_dir())
+
 # Unit tests of the tokenizer's exact inverse, number formatting, suggestions
 # and the command table, linked against the command layer itself.
 test('cli_units',

@@ -91,18 +91,10 @@ static char **finish(cands *c) {
   return c->v;
 }
 
-static void add_params(cands *c) {
-  for (size_t i = 0; i < ss_param_count(); i++) add(c, ss_param_at(i)->name);
-}
-static void add_series(cands *c) {
-  for (size_t i = 0; i < ss_series_count(); i++) add(c, ss_series_at(i)->name);
-}
-static void add_commands(cands *c) {
-  const cmd_def *d;
-  for (size_t i = 0; (d = cmd_at(i)); i++) add(c, d->name);
-}
+static void add_cb(void *ctx, const char *word) { add(ctx, word); }
 
-/* Words of the current command before the one being completed. */
+/* Words of the current command before the one being completed; the
+ * candidates come from the command's own table (cmd_complete). */
 static char **complete(const char *text, int start, int end) {
   (void)end;
   rl_attempted_completion_over = 1; /* no file names unless asked for */
@@ -125,68 +117,12 @@ static char **complete(const char *text, int start, int end) {
   }
   free(head);
   cands c = {NULL, 0, 0, text, strlen(text)};
-  int argi = w.argc;
-  if (argi == 0) {
-    add_commands(&c);
+  if (cmd_complete(w.argc, w.argv, add_cb, &c)) {
+    rl_attempted_completion_over = 0; /* a file name */
     cmd_words_free(&w);
-    return finish(&c);
-  }
-  int amb;
-  const cmd_def *d = cmd_lookup(w.argv[0], &amb, NULL, 0);
-  if (!d) {
-    cmd_words_free(&w);
+    for (size_t i = 1; i <= c.n; i++) free(c.v[i]);
+    free(c.v);
     return NULL;
-  }
-  if (argi == 1 && d->subcommands)
-    for (const char *const *sc = d->subcommands; *sc; sc++) add(&c, *sc);
-  switch (d->arg_kind) {
-  case CMD_ARG_PARAM:
-    /* show series NAME, show params GROUP; otherwise parameter names */
-    if (argi >= 2 && strcmp(w.argv[1], "series") == 0) {
-      add_series(&c);
-    } else if (argi == 2 && strcmp(w.argv[1], "params") == 0) {
-      for (size_t i = 0; i < ss_param_count(); i++) add(&c, ss_param_at(i)->group);
-    } else if (!(argi >= 2 && (strcmp(w.argv[1], "params") == 0 || strcmp(w.argv[1], "run") == 0))) {
-      add_params(&c);
-    }
-    break;
-  case CMD_ARG_PARAM_VALUE:
-    if (argi % 2 == 1) {
-      add_params(&c);
-    } else {
-      const ss_param_info *pi = ss_param_find(w.argv[argi - 1]);
-      if (pi && (pi->flags & SS_PF_ENUM))
-        for (const char *const *ch = pi->choices; *ch; ch++) add(&c, *ch);
-      if (pi && (pi->flags & SS_PF_ROLLING)) add(&c, "rolling");
-    }
-    break;
-  case CMD_ARG_SERIES:
-    add_series(&c);
-    break;
-  case CMD_ARG_FILE:
-    rl_attempted_completion_over = 0;
-    break;
-  case CMD_ARG_FILE_SERIES:
-    if (argi == 1) rl_attempted_completion_over = 0;
-    else add_series(&c);
-    break;
-  case CMD_ARG_SERIES_TO_FILE:
-    if (strcmp(w.argv[argi - 1], "to") == 0) {
-      rl_attempted_completion_over = 0;
-    } else if (!(argi == 1 && d->subcommands)) {
-      add_series(&c);
-      add(&c, "to");
-    }
-    break;
-  case CMD_ARG_COMMAND:
-    if (argi == 1) {
-      add_commands(&c);
-      add_params(&c);
-      add_series(&c);
-    }
-    break;
-  default:
-    break;
   }
   cmd_words_free(&w);
   return finish(&c);

@@ -918,11 +918,16 @@ static int cmd_limitcycle(ss_session *s, int argc, char **argv) {
 
 /* ---- sweep ------------------------------------------------------------------------ */
 
+static const char *const track_choices[] = {"largest", "least", "most", NULL};
+/* sweep's options (the parser below and completion). */
+static const cmd_opt sweep_opts[] = {
+    {"transient", "num", NULL}, {"settle", "num", NULL},   {"series", "series...", NULL},
+    {"threads", "num", NULL},   {"shard", "text", NULL},   {"boundary", "num", NULL},
+    {"track", "choice", track_choices}, {"to", "file", NULL}, {NULL, NULL, NULL}};
+
 static int is_sweep_kw(const char *w) {
-  static const char *const kw[] = {"transient", "settle", "series", "threads", "shard",
-                                   "boundary",  "track",  "to",     NULL};
-  for (size_t i = 0; kw[i]; i++)
-    if (strcmp(w, kw[i]) == 0) return 1;
+  for (size_t i = 0; sweep_opts[i].name; i++)
+    if (strcmp(w, sweep_opts[i].name) == 0) return 1;
   return 0;
 }
 
@@ -1826,6 +1831,26 @@ static const char *const char_subs[] = {"paper", "exact", "setmotor", "to", NULL
 static const char *const cycle_subs[] = {"settle", "until", "to", NULL};
 static const char *const fatigue_subs[] = {"cycle", "run", "from", "k", "Sref", "Nref", "d", "bins", "to", NULL};
 
+/* What each command accepts, word by word (cmd.h), for completion. */
+static const cmd_opt char_opts[] = {
+    {"paper", "", NULL}, {"exact", "", NULL}, {"setmotor", "", NULL}, {"to", "file", NULL},
+    {NULL, NULL, NULL}};
+static const cmd_opt to_opts[] = {{"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt cycle_opts[] = {
+    {"settle", "num", NULL}, {"until", "num", NULL}, {"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt fatigue_opts[] = {
+    {"cycle", "", NULL}, {"run", "", NULL},     {"from", "num =to num", NULL},
+    {"k", "num", NULL},  {"Sref", "num", NULL}, {"Nref", "num", NULL},
+    {"d", "num", NULL},  {"bins", "num", NULL}, {"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_syntax char_syntax[] = {{NULL, "", NULL, char_opts}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax eq_syntax[] = {{NULL, "", NULL, to_opts}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax cycle_syntax[] = {{NULL, "[ text", NULL, cycle_opts},
+                                          {NULL, NULL, NULL, NULL}};
+static const cmd_syntax sweep_syntax[] = {
+    {NULL, "param num num num [ param num num num", NULL, sweep_opts}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax fatigue_syntax[] = {{NULL, "[ torque", NULL, fatigue_opts},
+                                            {NULL, NULL, NULL, NULL}};
+
 static const cmd_def cmds[] = {
     {"characteristic", "characteristic [paper|exact] [setmotor] [to FILE.csv|FILE.json]",
      "the tangent construction M, I, R, k0, M0, Km (paper eqs 1-9)",
@@ -1849,7 +1874,7 @@ static const cmd_def cmds[] = {
      "  characteristic\n"
      "  characteristic paper setmotor\n"
      "  characteristic to char.json\n",
-     cmd_characteristic, char_subs, CMD_ARG_FILE},
+     cmd_characteristic, char_subs, CMD_ARG_FILE, char_syntax},
     {"equilibria", "equilibria [to FILE.csv|FILE.json]",
      "every steady rolling state, its eigenvalues and stability",
      "Finds every state where both wheels roll at the same constant slip s (m/s): the\n"
@@ -1865,7 +1890,7 @@ static const cmd_def cmds[] = {
      "Example:\n"
      "  equilibria\n"
      "  set M0 8000 Km -1000; equilibria     # three states on the rise and the tail\n",
-     cmd_equilibria, NULL, CMD_ARG_FILE},
+     cmd_equilibria, NULL, CMD_ARG_FILE, eq_syntax},
     {"limitcycle", "limitcycle [LABEL] [settle T] [until TMAX] [to FILE.csv|FILE.json]",
      "period, convergence and amplitudes of the limit cycle of the last run",
      "Analyses the last run: the cycle is found on a Poincare section (stick events of\n"
@@ -1886,7 +1911,7 @@ static const cmd_def cmds[] = {
      "Example:\n"
      "  run 3; limitcycle\n"
      "  set M0 17000; limitcycle M0=17000 until 20 to cycle17000.json\n",
-     cmd_limitcycle, cycle_subs, CMD_ARG_NONE},
+     cmd_limitcycle, cycle_subs, CMD_ARG_NONE, cycle_syntax},
     {"sweep",
      "sweep PARAM FROM TO N [PARAM2 FROM2 TO2 N2] [transient T [settle TS]] [series S...] "
      "[threads K] [shard K/N] [boundary TOL] [track largest|least|most] [to FILE]",
@@ -1921,7 +1946,7 @@ static const cmd_def cmds[] = {
      "  sweep M0 15000 16000 5\n"
      "  sweep M0 14000 17000 4 Km -12000 -8000 3 threads 2\n"
      "  sweep M0 15000 17000 3 transient 2 settle 1 series w1 Mshaft to sweep.csv\n",
-     cmd_sweep, NULL, CMD_ARG_PARAM},
+     cmd_sweep, NULL, CMD_ARG_PARAM, sweep_syntax},
     {"fatigue",
      "fatigue [SERIES] [cycle|run|from T0 to T1] [k K] [Sref MPA] [Nref N] [d METRES] "
      "[bins N] [to FILE]",
@@ -1942,7 +1967,7 @@ static const cmd_def cmds[] = {
      "Example:\n"
      "  run 3; limitcycle; fatigue\n"
      "  fatigue run k 3 Sref 80 d 0.18 bins 5\n",
-     cmd_fatigue, fatigue_subs, CMD_ARG_SERIES},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0}};
+     cmd_fatigue, fatigue_subs, CMD_ARG_SERIES, fatigue_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_analysis = {"analysis", "Analysis", cmds};

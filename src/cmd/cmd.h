@@ -77,6 +77,26 @@ enum {
 
 typedef struct ss_session ss_session;
 
+/* What a command accepts, word by word, for completion (cmd_complete).
+ * Kinds of words, space separated in `pos` and in an option's `args`:
+ *   param, num, series, torque (a series in Nm), file, text, choice (one of
+ *   the entry's or option's `choices`), =WORD (that literal word);
+ *   a kind ending in "..." repeats (one or more, until an option word);
+ *   "[" in pos: the positionals after it are optional and the options may
+ *   come from there on (without it they come after all positionals). */
+typedef struct cmd_opt {
+  const char *name;               /* the option word: "transient" */
+  const char *args;               /* its values: "num", "" for none, "num =to num" */
+  const char *const *choices;     /* for a "choice" value, NULL-terminated */
+} cmd_opt;
+
+typedef struct cmd_syntax {
+  const char *sub;                /* the sub-command (first word) it applies to, or NULL */
+  const char *pos;                /* positional words (after the sub-command) */
+  const char *const *choices;     /* for a "choice" positional */
+  const cmd_opt *opts;            /* options in any order, ended by {NULL}; or NULL */
+} cmd_syntax;
+
 /* One command.  Everything but `run` and `subcommands` is text for help. */
 typedef struct cmd_def {
   const char *name;    /* what the user types (unambiguous prefixes accepted) */
@@ -87,6 +107,9 @@ typedef struct cmd_def {
   int (*run)(ss_session *s, int argc, char **argv);
   const char *const *subcommands; /* NULL-terminated, completed first; or NULL */
   int arg_kind;                   /* CMD_ARG_*, for completion of the rest */
+  /* When set, completion follows it instead of arg_kind: one entry, or one
+   * per sub-command, ended by an entry with pos == NULL. */
+  const cmd_syntax *syntax;
 } cmd_def;
 
 /* A family: one source file's commands, listed together in `help`. */
@@ -175,6 +198,12 @@ const cmd_def *cmd_lookup(const char *name, int *ambiguous, char *list, size_t s
 const cmd_def *cmd_find_exact(const char *name);
 /* Iterates over every defined command: i = 0, 1, ... until NULL. */
 const cmd_def *cmd_at(size_t i);
+
+/* Completion of the word after the argc words of argv (argc = 0: a command
+ * name): calls add(ctx, candidate) for every word that can stand there
+ * (the caller filters by what is typed).  Returns 1 when the word is a file
+ * name (complete from the file system instead), else 0. */
+int cmd_complete(int argc, char **argv, void (*add)(void *ctx, const char *word), void *ctx);
 
 /* ---- Executing input ------------------------------------------------------------ */
 

@@ -219,6 +219,11 @@ static int cmd_version(ss_session *s, int argc, char **argv) {
 
 static const char *const help_subs[] = {"syntax", NULL};
 
+static const cmd_syntax file_syntax[] = {{NULL, "file", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax count_syntax[] = {{NULL, "[ num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax text_syntax[] = {{NULL, "[ text...", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax none_syntax[] = {{NULL, "", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+
 static const cmd_def cmds[] = {
     {"help", "help [CMD|NAME|syntax]", "list the commands, or explain one",
      "help            lists the commands with one line each\n"
@@ -227,7 +232,7 @@ static const cmd_def cmds[] = {
      "help syntax     quoting, comments, ; and line continuation\n"
      "Example:\n"
      "  help set\n",
-     cmd_help, help_subs, CMD_ARG_COMMAND},
+     cmd_help, help_subs, CMD_ARG_COMMAND, NULL},
     {"load", "load FILE", "run the commands of a script file",
      "Reads FILE and executes its commands as if typed; the first error stops it with\n"
      "FILE:LINE: message (unless --keep-going).  Scripts may load others, up to 16\n"
@@ -235,7 +240,7 @@ static const cmd_def cmds[] = {
      "the current directory.\n"
      "Example:\n"
      "  load share/examples/quickstart.ss\n",
-     cmd_load, NULL, CMD_ARG_FILE},
+     cmd_load, NULL, CMD_ARG_FILE, file_syntax},
     {"save", "save FILE", "write a script that rebuilds this session",
      "Writes FILE: reset, the friction treatment, the solver settings, every changed\n"
      "parameter, and the commands that recompute what was computed (the last run,\n"
@@ -243,36 +248,36 @@ static const cmd_def cmds[] = {
      "the same results bit for bit.  The file is written atomically.\n"
      "Example:\n"
      "  save session.ss\n",
-     cmd_save, NULL, CMD_ARG_FILE},
+     cmd_save, NULL, CMD_ARG_FILE, file_syntax},
     {"history", "history [N]", "the commands of this session (last N)",
      "Lists the commands typed in this session (or the last N), numbered, each quoted\n"
      "back so that it can be pasted again.  At the prompt, the Up arrow recalls lines\n"
      "and the history is kept across sessions in $XDG_STATE_HOME/stickslip/history.\n"
      "Example:\n"
      "  history 5\n",
-     cmd_history, NULL, CMD_ARG_NONE},
+     cmd_history, NULL, CMD_ARG_NONE, count_syntax},
     {"echo", "echo [TEXT...]", "print the words, separated by one space",
      "Prints its arguments separated by single spaces, then a newline; useful to\n"
      "label the output of scripts.  Quote text that holds # or ;.\n"
      "Example:\n"
      "  echo \"case 2: M0 = 17000 Nm\"\n",
-     cmd_echo, NULL, CMD_ARG_NONE},
+     cmd_echo, NULL, CMD_ARG_NONE, text_syntax},
     {"version", "version", "the program's version",
      "Prints the version of stickslip (and of the line editor at the prompt).\n"
      "Example:\n"
      "  version\n",
-     cmd_version, NULL, CMD_ARG_NONE},
+     cmd_version, NULL, CMD_ARG_NONE, none_syntax},
     {"quit", "quit", "leave stickslip (Ctrl-D does too)",
      "Ends the session (at the prompt, the history is saved).  In a script it stops\n"
      "every script and exits stickslip.\n"
      "Example:\n"
      "  quit\n",
-     cmd_quit, NULL, CMD_ARG_NONE},
+     cmd_quit, NULL, CMD_ARG_NONE, none_syntax},
     {"exit", "exit", "the same as quit",
      "Ends the session, like quit.\n"
      "Example:\n"
      "  exit\n",
-     cmd_quit, NULL, CMD_ARG_NONE},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0}};
+     cmd_quit, NULL, CMD_ARG_NONE, none_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_session = {"session", "Session", cmds};

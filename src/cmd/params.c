@@ -189,7 +189,7 @@ static const cmd_def cmds[] = {
      "  set M0 17000 Km -9000     # Nm, Nms/rad\n"
      "  set friction regularised eps 1e-4\n"
      "  set dt 1e-4 rtol 1e-10\n",
-     cmd_set, NULL, CMD_ARG_PARAM_VALUE},
+     cmd_set, NULL, CMD_ARG_PARAM_VALUE, NULL},
     {"show", "show params [GROUP] | show series [NAME...] | show run | show NAME...",
      "show parameters, series, the last run",
      "show params         every parameter: value, unit, default and accepted range,\n"
@@ -201,14 +201,14 @@ static const cmd_def cmds[] = {
      "show NAME...        one parameter (value, description, default, range) or series\n"
      "Example:\n"
      "  show M0 Km\n",
-     cmd_show, show_subs, CMD_ARG_PARAM},
+     cmd_show, show_subs, CMD_ARG_PARAM, NULL},
     {"reset", "reset [NAME...]", "restore defaults (all, or the named parameters)",
      "reset          sets every parameter back to its default (the paper's values)\n"
      "reset NAME...  only the named ones\n"
      "The last run is kept.\n"
      "Example:\n"
      "  reset M0 Km\n",
-     cmd_reset, NULL, CMD_ARG_PARAM},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0}};
+     cmd_reset, NULL, CMD_ARG_PARAM, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_params = {"params", "Parameters", cmds};

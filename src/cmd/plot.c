@@ -1313,6 +1313,30 @@ static int plot_list(ss_session *s, int argc, char **argv) {
 static const char *const subs[] = {"time", "phase", "characteristic", "friction",
                                    "sweep", "map", "list", NULL};
 
+/* What each figure accepts, word by word (cmd.h), for completion: the
+ * options of parse_tail each figure allows. */
+static const cmd_opt time_opts[] = {{"size", "text", NULL},  {"dpi", "num", NULL},
+                                    {"from", "num", NULL},   {"until", "num", NULL},
+                                    {"title", "text", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt curve_opts[] = {{"size", "text", NULL},     {"dpi", "num", NULL},
+                                     {"range", "num num", NULL}, {"title", "text", NULL},
+                                     {NULL, NULL, NULL}};
+static const cmd_opt sweep_fig_opts[] = {{"series", "series", NULL}, {"size", "text", NULL},
+                                         {"dpi", "num", NULL},       {"title", "text", NULL},
+                                         {NULL, NULL, NULL}};
+static const cmd_opt map_opts[] = {{"sigma", "", NULL},  {"size", "text", NULL},
+                                   {"dpi", "num", NULL}, {"title", "text", NULL},
+                                   {NULL, NULL, NULL}};
+static const cmd_syntax plot_syntax[] = {
+    {"time", "series... =to file", NULL, time_opts},
+    {"phase", "series series =to file", NULL, time_opts},
+    {"characteristic", "=to file", NULL, curve_opts},
+    {"friction", "=to file", NULL, curve_opts},
+    {"sweep", "=to file", NULL, sweep_fig_opts},
+    {"map", "=to file", NULL, map_opts},
+    {"list", "", NULL, NULL},
+    {NULL, NULL, NULL, NULL}};
+
 static int cmd_plot(ss_session *s, int argc, char **argv) {
   if (argc < 2)
     return cmd_fail(s, -1, "missing what to plot: time, phase, characteristic, friction, "
@@ -1385,7 +1409,7 @@ static const cmd_def cmds[] = {
      "  plot phase w1 twist to fig9.svg\n"
      "  plot characteristic to fig5.pdf\n"
      "  plot friction to fig4.png range -0.05 0.3\n",
-     cmd_plot, subs, CMD_ARG_SERIES_TO_FILE},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0}};
+     cmd_plot, subs, CMD_ARG_SERIES_TO_FILE, plot_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_plot = {"plot", "Figures", cmds};

@@ -1005,6 +1005,8 @@ static int report_cmd(ss_session *s, int argc, char **argv) {
   return CMD_OK;
 }
 
+static const cmd_syntax report_syntax[] = {{NULL, "file", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+
 static const cmd_def cmds[] = {
     {"report", "report FILE[.md|.html]", "write the session's report as Markdown and HTML",
      "report FILE writes FILE.md (figures linked beside it) and FILE.html (figures\n"
@@ -1018,7 +1020,7 @@ static const cmd_def cmds[] = {
      "Both files are written completely or not at all.\n"
      "Example:\n"
      "  report paper\n",
-     report_cmd, NULL, CMD_ARG_FILE},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0}};
+     report_cmd, NULL, CMD_ARG_FILE, report_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_report = {"report", "Reports", cmds};

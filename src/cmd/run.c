@@ -237,6 +237,13 @@ static int cmd_export(ss_session *s, int argc, char **argv) {
   return CMD_OK;
 }
 
+/* What each command accepts, word by word (cmd.h), for completion. */
+static const cmd_syntax run_syntax[] = {{NULL, "num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax stats_syntax[] = {{NULL, "", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax events_syntax[] = {{NULL, "[ num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax export_syntax[] = {{NULL, "file [ series...", NULL, NULL},
+                                           {NULL, NULL, NULL, NULL}};
+
 static const cmd_def cmds[] = {
     {"run", "run T", "transient from t = 0 to T seconds",
      "Integrates the model from its initial state (the initial group of show params)\n"
@@ -249,7 +256,7 @@ static const cmd_def cmds[] = {
      "cause; the part up to it is kept, marked partial.\n"
      "Example:\n"
      "  run 10\n",
-     cmd_run, NULL, CMD_ARG_NONE},
+     cmd_run, NULL, CMD_ARG_NONE, run_syntax},
     {"stats", "stats", "integrator statistics of the last run",
      "Prints every counter of CVODE summed over the restarts of the last run: steps,\n"
      "right-hand side and Jacobian evaluations, linear setups, Newton iterations and\n"
@@ -257,14 +264,14 @@ static const cmd_def cmds[] = {
      "restarts, with the end time asked and reached and the wall time.\n"
      "Example:\n"
      "  run 5; stats\n",
-     cmd_stats, NULL, CMD_ARG_NONE},
+     cmd_stats, NULL, CMD_ARG_NONE, stats_syntax},
     {"events", "events [N]", "the event log of the last run (first N entries)",
      "Lists the events of the last run in time order: time (s), wheel (1 or 2), kind\n"
      "(stick, break-away, through-zero, arm, overshoot) and the modes before and after\n"
      "(backward, stuck, forward).  With N, only the first N.\n"
      "Example:\n"
      "  events 10\n",
-     cmd_events, NULL, CMD_ARG_NONE},
+     cmd_events, NULL, CMD_ARG_NONE, events_syntax},
     {"export", "export FILE.csv [SERIES...]", "write the last run as CSV",
      "Writes the last run to FILE.csv: a header row of series names, then one row\n"
      "per output time, numbers with round-trip precision (they read back exactly).\n"
@@ -273,7 +280,7 @@ static const cmd_def cmds[] = {
      "under a temporary name and renamed, so a failure never leaves half a file.\n"
      "Example:\n"
      "  export run.csv w1 w2 Mshaft\n",
-     cmd_export, NULL, CMD_ARG_FILE_SERIES},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0}};
+     cmd_export, NULL, CMD_ARG_FILE_SERIES, export_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_run = {"run", "Transients", cmds};

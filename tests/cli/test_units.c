@@ -166,7 +166,107 @@ static void test_table_print(void) {
   cmd_table_free(&t);
 }
 
+/* ---- Completion from the commands' own tables ---- */
+
+typedef struct got {
+  char buf[4096];
+} got;
+
+static void collect(void *ctx, const char *w) {
+  got *g = ctx;
+  size_t n = strlen(g->buf);
+  snprintf(g->buf + n, sizeof g->buf - n, "%s%s", n ? " " : "", w);
+}
+
+/* The candidates after the words of line (split at blanks), space separated;
+ * "<files>" when the word is a file name. */
+static const char *cands(const char *line, got *g) {
+  char copy[512], *argv[64];
+  int argc = 0;
+  snprintf(copy, sizeof copy, "%s", line);
+  for (char *t = strtok(copy, " "); t && argc < 64; t = strtok(NULL, " ")) argv[argc++] = t;
+  g->buf[0] = 0;
+  if (cmd_complete(argc, argv, collect, g)) {
+    size_t n = strlen(g->buf);
+    snprintf(g->buf + n, sizeof g->buf - n, "%s<files>", n ? " " : "");
+  }
+  return g->buf;
+}
+
+static int has(const char *list, const char *w) {
+  size_t l = strlen(w);
+  for (const char *p = list; (p = strstr(p, w)); p += l)
+    if ((p == list || p[-1] == ' ') && (p[l] == ' ' || !p[l])) return 1;
+  return 0;
+}
+
+static void expect(const char *line, const char *want) {
+  got g;
+  const char *c = cands(line, &g);
+  CHECK(strcmp(c, want) == 0, "completion after '%s':\n  got  '%s'\n  want '%s'", line, c, want);
+}
+
+static void test_complete(void) {
+  got g;
+  /* sweep: after the first axis, its options and a second parameter */
+  const char *c = cands("sweep M0 1 2 3", &g);
+  const char *opts[] = {"transient", "settle", "series", "threads", "shard", "boundary", "track",
+                        "to", NULL};
+  for (int i = 0; opts[i]; i++) CHECK(has(c, opts[i]), "sweep M0 1 2 3: offers %s (%s)", opts[i], c);
+  CHECK(has(c, "Km"), "sweep M0 1 2 3: a second parameter (%s)", c);
+  CHECK(!has(c, "w1"), "sweep M0 1 2 3: not a series (%s)", c);
+  expect("sweep M0", "");                      /* FROM: a number */
+  expect("sweep M0 1 2 3 track", "largest least most");
+  expect("sweep M0 1 2 3 to", "<files>");
+  c = cands("sweep M0 1 2 3 Km 1 2 3 transient 5", &g);
+  CHECK(!has(c, "transient") && has(c, "threads") && !has(c, "Km"),
+        "used options are not offered again, no third parameter (%s)", c);
+  c = cands("sweep M0 1 2 3 series w1", &g);
+  CHECK(has(c, "w2") && has(c, "threads") && !has(c, "series"), "series list (%s)", c);
+  /* plot */
+  expect("plot", "time phase characteristic friction sweep map list");
+  expect("plot time w1 to x.png", "size dpi from until title");
+  expect("plot ti w1 to x.png", "size dpi from until title");
+  expect("plot time w1 to", "<files>");
+  c = cands("plot time w1", &g);
+  CHECK(has(c, "w2") && has(c, "to") && !has(c, "size"), "plot time w1: series or to (%s)", c);
+  expect("plot characteristic", "to");
+  expect("plot characteristic to a.png", "size dpi range title");
+  expect("plot map to a.png", "sigma size dpi title");
+  c = cands("plot phase w1", &g);
+  CHECK(has(c, "w2") && !has(c, "to"), "plot phase X: Y next (%s)", c);
+  expect("plot phase w1 w2", "to");
+  /* fatigue offers only the torques it accepts */
+  c = cands("fatigue", &g);
+  CHECK(has(c, "Mshaft") && has(c, "cycle") && has(c, "Sref") && !has(c, "w1"),
+        "fatigue: torques and options, no rates (%s)", c);
+  expect("fatigue from 1", "to");
+  expect("fatigue from 1 to", "");
+  c = cands("fatigue Mshaft", &g);
+  CHECK(!has(c, "Mt1") && has(c, "bins"), "fatigue SERIES: options only (%s)", c);
+  /* equilibria and characteristic: their words, not files */
+  expect("equilibria", "to");
+  expect("equilibria to", "<files>");
+  expect("characteristic", "paper exact setmotor to");
+  expect("characteristic paper", "exact setmotor to");
+  expect("limitcycle", "settle until to");
+  expect("run", "");
+  expect("export", "<files>");
+  c = cands("export a.csv", &g);
+  CHECK(has(c, "w1") && has(c, "Mshaft"), "export FILE: series (%s)", c);
+  expect("report", "<files>");
+  expect("version", "");
+  /* the older kinds */
+  c = cands("set friction", &g);
+  CHECK(has(c, "exact") && has(c, "regularised"), "set friction: choices (%s)", c);
+  c = cands("help", &g);
+  CHECK(has(c, "sweep") && has(c, "M0") && has(c, "w1"), "help: commands and names (%s)", c);
+  c = cands("", &g);
+  CHECK(has(c, "sweep") && has(c, "quit"), "first word: commands (%s)", c);
+}
+
 int main(void) {
+  test_complete();
   test_quote_inverse();
   test_split();
   test_fmt();

@@ -87,6 +87,22 @@ r.mark()
 r.send("show ser\t")
 check(r.read_until("show series "), f"show ser<Tab>: {r.text()!r}")
 r.send("\x15")
+# Every position completes from the command's own table.
+for line, want in [("sweep M0 1 2 3 ", ["transient", "threads", "boundary", "track", "shard"]),
+                   ("sweep M0 1 2 3 track ", ["largest", "least", "most"]),
+                   ("plot time w1 to x.png ", ["size", "dpi", "title", "from", "until"]),
+                   ("fatigue ", ["Mshaft", "cycle", "Sref"])]:
+    r.mark()
+    r.send(line + "\t\t")
+    ok = all(r.read_until(w, timeout=3) for w in want)
+    check(ok, f"{line!r}<Tab><Tab> lists {want}: {r.text()!r}")
+    if line == "fatigue ":
+        check(" w1 " not in r.text(), f"fatigue does not offer rates it rejects: {r.text()!r}")
+    r.send("\x15")
+r.mark()
+r.send("equilibria \t")
+check(r.read_until("equilibria to "), f"equilibria <Tab> completes to `to`: {r.text()!r}")
+r.send("\x15")
 os.makedirs(os.path.join(STATE, "dir with space"), exist_ok=True)
 open(os.path.join(STATE, "dir with space", "script1.ss"), "w").write("echo loaded\n")
 r.mark()

@@ -193,10 +193,17 @@ int cli_repl(ss_session *s) {
   stifle_history(CMD_HISTORY_MAX);
   if (have_hist) read_history(hpath);
 
+  /* Output fits the terminal: tables narrowed by the commands (s->width),
+   * other lines broken by the stream; redirected output stays as it is. */
+  FILE *wrapped = isatty(STDOUT_FILENO) ? cli_wrap_open(stdout, s) : NULL;
+  if (wrapped) s->out = wrapped;
+
+  s->width = wrapped ? cli_terminal_width(STDOUT_FILENO) : 0;
   if (!s->quiet)
-    printf("stickslip %s: stick-slip of a traction wheelset drive.  help lists the commands,\n"
-           "Tab completes, quit or Ctrl-D leaves.\n",
-           SS_VERSION);
+    fprintf(s->out, "stickslip %s: stick-slip of a traction wheelset drive.  help lists the\n"
+                    "commands, Tab completes, quit or Ctrl-D leaves.\n",
+            SS_VERSION);
+  fflush(s->out);
   for (;;) {
     cli_interrupted = 0;
     char *line = readline(PROMPT);
@@ -245,11 +252,18 @@ int cli_repl(ss_session *s) {
     }
     cli_interrupted = 0;
     s->where_file = NULL;
+    s->width = wrapped ? cli_terminal_width(STDOUT_FILENO) : 0;
     int rc = cmd_exec_line(s, line);
     free(line);
+    fflush(s->out);
     fflush(stdout);
     if (rc == CMD_QUIT) break;
   }
   if (have_hist) history_truncate_file(hpath, CMD_HISTORY_MAX);
+  if (wrapped) {
+    fclose(wrapped);
+    s->out = stdout;
+    s->width = 0;
+  }
   return 0;
 }

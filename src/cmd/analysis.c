@@ -327,7 +327,7 @@ static void print_char_one(ss_session *s, const ss_characteristic *c, const char
     const char *row[] = {r[i].n, fmt_dec(r[i].v, r[i].dec, b, sizeof b), r[i].u, r[i].d};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   if (c->variant == SS_CHAR_EXACT)
     fprintf(s->out, "  checks: dtau/ds at M = %.3g s/m, d2tau/ds2 at I = %.3g s^2/m^2 (Brent: %d, %d "
@@ -396,7 +396,7 @@ static int cmd_characteristic(ss_session *s, int argc, char **argv) {
                            fmt_dec(r->paper, d, c3, sizeof c3)};
       cmd_table_row(&t, row);
     }
-    cmd_table_print(&t, s->out, 2);
+    cmd_table_show(s, &t, 2);
     cmd_table_free(&t);
     if (!rd_ok)
       fprintf(s->out, "  paper-rounded: not available for these parameters (%s)\n", e2.msg);
@@ -404,7 +404,7 @@ static int cmd_characteristic(ss_session *s, int argc, char **argv) {
       fprintf(s->out, "Why the columns differ:\n");
       for (size_t i = 0; i < x.nrows; i++) {
         fprintf(s->out, "  %-10s", x.rows[i].name);
-        print_wrapped(s->out, x.rows[i].reason, 12, 12, 92);
+        print_wrapped(s->out, x.rows[i].reason, 12, 12, s->width > 0 && s->width < 92 ? s->width : 92);
       }
       fprintf(s->out,
               "Note: eq 2 prints the tangent as -49483 w + 188223; its intercept is a typo for\n"
@@ -539,7 +539,7 @@ static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_par
                          q->stable ? "stable" : "unstable"};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   for (int i = 0; i < E->n; i++) {
     const ss_equilibrium *q = &E->eq[i];
@@ -563,13 +563,13 @@ static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_par
                            fmt_fix(g->freq, 3, c[3], 48), fmt_fix(g->zeta, 4, c[4], 48)};
       cmd_table_row(&t2, row);
     }
-    cmd_table_print(&t2, s->out, 4);
+    cmd_table_show(s, &t2, 4);
     cmd_table_free(&t2);
   }
   fprintf(s->out,
-          "%d state%s, %d stable (stable: every eigenvalue has Re < 0).  Mt is the friction torque\n"
-          "per wheel (= the axle torque Mshaft in a steady state), Mm the motor torque, residual\n"
-          "(u/2) Mm - Mt.\n",
+          "%d state%s, %d stable (stable: every eigenvalue has Re < 0).  Mt is the friction\n"
+          "torque per wheel (= the axle torque Mshaft in a steady state), Mm the motor\n"
+          "torque, residual (u/2) Mm - Mt.\n",
           E->n, E->n == 1 ? "" : "s", E->n_stable);
 }
 
@@ -777,7 +777,7 @@ static void print_cycle(ss_session *s, const char *label, const ss_cycle *c, dou
                          fmt_unit(r->mean, r->si->unit, c3, sizeof c3)};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
 }
 
@@ -1233,7 +1233,7 @@ static void print_sweep(ss_session *s, const ss_sweep_spec *sp, const ss_sweep_r
     row[c] = pt->msg, c++;
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   if (sp->transient)
     fprintf(s->out, "  (min/max and stuck fractions after t = %g s of each %g s transient; "
@@ -1413,7 +1413,7 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
   ss_error e = {0, ""};
   int rc = ss_sweep_run(&sp, &r, &e);
   if (pc.shown) {
-    fprintf(s->err, "\r%*s\r", 90, "");
+    fprintf(s->err, "\r%*s\r", 79, "");
     fflush(s->err);
   }
   if (rc != SS_OK && rc != SS_EINTR) {
@@ -1793,7 +1793,7 @@ static int cmd_fatigue(ss_session *s, int argc, char **argv) {
     const char *row[] = {"all", "", "", fmt_dec(csum, 1, c3, sizeof c3), fmt_sig(d.damage, 4, c4, sizeof c4), rf.n ? "100" : "-"};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   fprintf(s->out, "  cycles: %g (%g full and %g half cycles) from %zu reversals; largest stress "
                   "range %.2f MPa\n",

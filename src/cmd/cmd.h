@@ -176,6 +176,8 @@ struct ss_session {
   long memo_seq;
 
   unsigned umask_bits; /* the process umask, for files written atomically */
+  int width;           /* columns of the terminal s->out shows on, 0 = no limit
+                          (set at the prompt; tables are narrowed to it) */
 
   /* Results of the analysis and figure commands, for plot and report
    * (results.h); owned, NULL until the first use of cmd_results_get. */
@@ -306,6 +308,9 @@ int cmd_table_row(cmd_table *t, const char *const *cells);
 /* Adds a separator/heading line spanning the table (e.g. a group name). */
 int cmd_table_heading(cmd_table *t, const char *text);
 void cmd_table_print(const cmd_table *t, FILE *f, int indent);
+/* Prints to s->out; wider than s->width (when set), the columns are shown in
+ * blocks that fit, each repeating the first column. */
+void cmd_table_show(ss_session *s, const cmd_table *t, int indent);
 void cmd_table_free(cmd_table *t);
 
 /* Writing a file atomically: a temporary file in the same directory, renamed

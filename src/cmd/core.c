@@ -23,6 +23,48 @@ static size_t ncmds(void) {
   return n;
 }
 
+/* Prints a help text with its paragraphs (runs of unindented lines, up to
+ * a line ending in ':') filled to 80 columns or the terminal's, if
+ * narrower; indented lines (lists, examples) as they are. */
+static void print_help(ss_session *s, const char *text) {
+  int width = s->width > 0 && s->width < 80 ? s->width : 80;
+  const char *p = text;
+  int col = 0; /* 0: at the start of a line */
+  while (*p) {
+    const char *e = strchr(p, '\n');
+    size_t n = e ? (size_t)(e - p) : strlen(p);
+    if (n == 0 || p[0] == ' ') {
+      if (col) fputc('\n', s->out), col = 0;
+      fwrite(p, 1, n, s->out);
+      fputc('\n', s->out);
+    } else {
+      if (col && !strncmp(p, "Example", 7)) fputc('\n', s->out), col = 0;
+      for (size_t i = 0; i < n;) {
+        while (i < n && p[i] == ' ') i++;
+        size_t j = i;
+        while (j < n && p[j] != ' ') j++;
+        int len = 0;
+        for (size_t k = i; k < j; k++) len += ((unsigned char)p[k] & 0xc0) != 0x80;
+        if (j == i) break;
+        if (col && col + 1 + len > width) fputc('\n', s->out), col = 0;
+        else if (col) fputc(' ', s->out), col++;
+        /* keep the two blanks after a full stop */
+        if (col && i >= 2 && p[i - 1] == ' ' && p[i - 2] == ' ' && col + 1 + len <= width)
+          fputc(' ', s->out), col++;
+        fwrite(p + i, 1, j - i, s->out);
+        col += len;
+        i = j;
+      }
+      if (p[n - 1] == ':' || (e && (e[1] == ' ' || e[1] == '\n' || !e[1]))) {
+        fputc('\n', s->out);
+        col = 0;
+      }
+    }
+    p += n + (e ? 1 : 0);
+  }
+  if (col) fputc('\n', s->out);
+}
+
 static int cmd_help(ss_session *s, int argc, char **argv) {
   if (cmd_check_argc(s, argc, argv, 0, 1, NULL)) return CMD_ERR;
   if (argc == 1) {
@@ -48,11 +90,16 @@ static int cmd_help(ss_session *s, int argc, char **argv) {
     fputs(syntax_help, s->out);
     return CMD_OK;
   }
+  /* An exact name wins: a command, a parameter, a series; only then a
+   * command's prefix (help v is the parameter v, not version). */
   int amb = 0;
   char list[512];
-  const cmd_def *c = cmd_lookup(topic, &amb, list, sizeof list);
+  const cmd_def *c = cmd_find_exact(topic);
+  if (!c && !ss_param_find(topic) && !ss_series_find(topic))
+    c = cmd_lookup(topic, &amb, list, sizeof list);
   if (c) {
-    fprintf(s->out, "usage: %s\n%s\n%s", c->usage, c->summary, c->help);
+    fprintf(s->out, "usage: %s\n%s\n", c->usage, c->summary);
+    print_help(s, c->help);
     return CMD_OK;
   }
   const ss_param_info *pi = ss_param_find(topic);

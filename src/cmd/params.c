@@ -91,7 +91,7 @@ static void show_params(ss_session *s, const char *group) {
                          ss_param_format(pi, pi->def, d, sizeof d), range_text(pi, r, sizeof r)};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   fprintf(s->out, "%d changed (marked *); show NAME describes one\n", nchanged);
 }
@@ -105,7 +105,7 @@ static int cmd_show_series(ss_session *s) {
     const char *row[] = {si->name, *si->unit ? si->unit : "-", si->desc};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   return CMD_OK;
 }

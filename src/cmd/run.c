@@ -134,7 +134,7 @@ static int cmd_stats(ss_session *s, int argc, char **argv) {
     row[1] = buf;
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 0);
+  cmd_table_show(s, &t, 0);
   cmd_table_free(&t);
   return CMD_OK;
 }
@@ -174,7 +174,7 @@ static int cmd_events(ss_session *s, int argc, char **argv) {
     const char *row[] = {k, tt, wh, kind_name(ev->kind), ft};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 0);
+  cmd_table_show(s, &t, 0);
   cmd_table_free(&t);
   if (shown < r->nev) fprintf(s->out, "(%zu of %zu events; events with no N shows all)\n", shown, r->nev);
   return CMD_OK;

@@ -321,6 +321,64 @@ void cmd_table_print(const cmd_table *t, FILE *f, int indent) {
   }
 }
 
+void cmd_table_show(ss_session *s, const cmd_table *t, int indent) {
+  int nc = t->ncols < 64 ? t->ncols : 64;
+  int wd[64] = {0}, total = indent;
+  char head[96];
+  for (int j = 0; j < nc; j++) {
+    if (t->unit && t->unit[j] && *t->unit[j])
+      snprintf(head, sizeof head, "%s [%s]", t->head[j], t->unit[j]);
+    else
+      snprintf(head, sizeof head, "%s", t->head[j]);
+    wd[j] = width(head);
+    for (int i = 0; i < t->nrows; i++) {
+      char *const *r = t->cells + i * t->ncols;
+      if (r[0] && r[0][0] == '\1') continue;
+      if (r[j] && width(r[j]) > wd[j]) wd[j] = width(r[j]);
+    }
+    total += wd[j] + (j ? 2 : 0);
+  }
+  if (s->width <= 0 || total <= s->width || nc < 3) {
+    cmd_table_print(t, s->out, indent);
+    return;
+  }
+  /* Blocks of columns 0, a..b-1 that fit, one after the other. */
+  for (int a = 1; a < nc;) {
+    int w = indent + wd[0], b = a;
+    while (b < nc && (b == a || w + 2 + wd[b] <= s->width)) w += 2 + wd[b++];
+    cmd_table part = *t;
+    const char *hd[64], *un[64];
+    char al[65];
+    int map[64], m = 0;
+    map[m++] = 0;
+    for (int j = a; j < b; j++) map[m++] = j;
+    for (int j = 0; j < m; j++) {
+      hd[j] = t->head[map[j]];
+      un[j] = t->unit ? t->unit[map[j]] : NULL;
+      al[j] = t->align ? t->align[map[j]] : 'l';
+    }
+    al[m] = 0;
+    part.ncols = m;
+    part.head = hd;
+    part.unit = un;
+    part.align = al;
+    part.cells = malloc(sizeof *part.cells * (size_t)(t->nrows ? t->nrows : 1) * (size_t)m);
+    if (!part.cells) {
+      cmd_table_print(t, s->out, indent);
+      return;
+    }
+    for (int i = 0; i < t->nrows; i++)
+      for (int j = 0; j < m; j++) {
+        char *const *r = t->cells + i * t->ncols;
+        part.cells[i * m + j] = r[0] && r[0][0] == '\1' ? (j ? NULL : r[0]) : r[map[j]];
+      }
+    if (a > 1) fputc('\n', s->out);
+    cmd_table_print(&part, s->out, indent);
+    free(part.cells);
+    a = b;
+  }
+}
+
 void cmd_table_free(cmd_table *t) {
   for (int i = 0; i < t->nrows * t->ncols; i++) free(t->cells[i]);
   free(t->cells);

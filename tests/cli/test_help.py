@@ -49,4 +49,21 @@ rc, out, err = ev("help")
 for fam in ("Session:", "Parameters:", "Transients:", "Analysis:", "Figures:", "Reports:"):
     check(fam in out, f"help lists the family {fam}")
 check("Not in this build" not in out, "no command is missing from the build")
+# An exact parameter or series name wins over a command's prefix; a prefix
+# that names nothing exactly still finds the command.
+rc, out, err = ev("help v")
+check(out.startswith("v [m/s]: forward speed"), f"help v is the parameter v: {out!r}")
+rc, out, err = ev("help c")
+check(out.startswith("c ["), f"help c is the parameter c: {out!r}")
+rc, out, err = ev("help ver")
+check(out.startswith("usage: version"), f"help ver is version: {out!r}")
+rc, out, err = ev("help char")
+check(out.startswith("usage: characteristic"), f"help char is characteristic: {out!r}")
+# Help paragraphs are filled to 80 columns (lists and examples stay as written).
+for n in ("sweep", "characteristic", "equilibria", "limitcycle"):
+    rc, out, err = ev("help " + n)
+    para = [l for l in out.splitlines()[2:] if l and not l.startswith(" ")]
+    check(para and all(len(l) <= 80 for l in para),
+          f"help {n}: paragraph lines within 80 columns: {[l for l in para if len(l) > 80]}")
+    check("Example:" in out.splitlines(), f"help {n}: 'Example:' on a line of its own")
 done("test_help")

@@ -1,7 +1,10 @@
 """The real prompt through a pseudo-terminal: completion, history (also across
 sessions), Ctrl-C at the prompt and during a run, Ctrl-D."""
+import fcntl
 import os
 import pty
+import struct
+import termios
 import re
 import select
 import signal
@@ -16,11 +19,14 @@ ANSI = re.compile(rb"\x1b\[[0-9;?]*[A-Za-z]|\x1b[=>]|\r")
 
 
 class Repl:
-    def __init__(self):
+    def __init__(self, cols=200, env_extra=None):
         env = dict(os.environ, XDG_STATE_HOME=STATE, TERM="xterm", INPUTRC="/dev/null",
-                   COLUMNS="200", LINES="50")
+                   COLUMNS=str(cols), LINES="50")
+        env.update(env_extra or {})
         self.pid, self.fd = pty.fork()
         if self.pid == 0:
+            # the terminal's size, as a terminal emulator sets it
+            fcntl.ioctl(0, termios.TIOCSWINSZ, struct.pack("HHHH", 50, cols, 0, 0))
             os.execve(EXE, [EXE], env)
         self.buf = b""
 
@@ -97,7 +103,9 @@ for line, want in [("sweep M0 1 2 3 ", ["transient", "threads", "boundary", "tra
     ok = all(r.read_until(w, timeout=3) for w in want)
     check(ok, f"{line!r}<Tab><Tab> lists {want}: {r.text()!r}")
     if line == "fatigue ":
-        check(" w1 " not in r.text(), f"fatigue does not offer rates it rejects: {r.text()!r}")
+        listing = r.text().split("\n", 1)[-1]
+        check(" w1 " not in listing and "Mshaft" in listing,
+              f"fatigue does not offer rates it rejects: {r.text()!r}")
     r.send("\x15")
 r.mark()
 r.send("equilibria \t")
@@ -179,4 +187,40 @@ r.send("\x04")
 eq(r.wait(), 0, "Ctrl-D")
 h = open(hist).read().splitlines()
 eq((len(h), h[0], h[-1]), (1000, "echo 501", "echo new"), "history truncated to 1000 lines")
+# An 80-column terminal: every line of output fits (tables are shown in
+# blocks of columns, long lines broken at blanks), and the files written are
+# the same as from a script (only the terminal's view changes).
+W80 = tempfile.mkdtemp()
+cmds = ["help", "help sweep", "help plot", "help characteristic", "help fatigue",
+        "characteristic to c.json", "equilibria to e.csv", "run 3", "stats", "limitcycle",
+        "sweep M0 15000 16000 3 to s.csv", "show params", "show series", "fatigue", "events 3"]
+os.chdir(W80)
+r = Repl(cols=80)
+r.read_until("stickslip> ")
+wide = []
+banner = r.text()
+for c in cmds:
+    t = r.do(c, timeout=60)
+    # the progress line of the sweep is rewritten in place (\r): not a line
+    lines = [l for l in t.splitlines() if "Ctrl-C stops" not in l]
+    wide += [f"{c!r}: {len(l)}: {l}" for l in lines if len(l) > 80]
+check(not wide, "at 80 columns every line fits:\n" + "\n".join(wide[:20]))
+check(all(len(l) <= 80 for l in banner.splitlines()), f"the banner fits: {banner!r}")
+t = r.do("sweep M0 15000 16000 3")
+check(re.search(r"\n  M0 \[Nm\] +verdict", t) is not None,
+      f"the sweep table continues in a second block that repeats M0: {t!r}")
+r.send("quit\r")
+eq(r.wait(), 0, "quit")
+os.chdir("/")
+S80 = tempfile.mkdtemp()
+import subprocess
+p = subprocess.run([EXE, "-q", "-e", "; ".join(c for c in cmds if not c.startswith("help"))],
+                   cwd=S80, capture_output=True, env=dict(os.environ, XDG_STATE_HOME=STATE))
+eq(p.returncode, 0, f"the same commands as a script ({p.stderr[-300:]!r})")
+wide_piped = [l for l in p.stdout.decode().splitlines() if len(l) > 80]
+check(wide_piped, "redirected output keeps its full-width tables")
+for f in ["c.json", "e.csv", "s.csv"]:
+    a = open(os.path.join(W80, f), "rb").read()
+    b = open(os.path.join(S80, f), "rb").read()
+    check(len(a) > 100 and a == b, f"{f}: written the same at an 80-column prompt and by a script")
 done("test_pty")

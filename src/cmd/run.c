@@ -66,6 +66,22 @@ static int cmd_run(ss_session *s, int argc, char **argv) {
   int rc = ss_simulate(&s->p, T, s->stop, &run, &e);
   double wall = now() - t0;
   if (!run) return cmd_fail(s, -1, "%s", e.msg); /* nothing ran: the last run stays */
+  if (rc != SS_OK && rc != SS_EINTR && s->run && !s->run_partial) {
+    /* A failed run does not replace a good one: plot, limitcycle, export
+     * go on with the previous run.  Its summary is still shown. */
+    ss_run *prev = s->run;
+    double prev_wall = s->run_wall;
+    s->run = run;
+    s->run_wall = wall;
+    cmd_print_run_summary(s);
+    s->run = prev;
+    s->run_wall = prev_wall;
+    char a[32];
+    ss_format_double(prev->t_req, a, sizeof a);
+    ss_run_free(run);
+    return cmd_fail(s, -1, "%s; the previous run (run %s, %zu points) stays the current one", e.msg,
+                    a, prev->n);
+  }
   cmd_set_run(s, run);
   s->run_wall = wall;
   s->run_partial = run->partial || rc != SS_OK;

@@ -107,6 +107,17 @@ static int exec_one(ss_session *s, cmd_words *w, const char *line) {
     }
     return CMD_ERR;
   }
+  /* Commands that throw work away are not run from a prefix (`res`, `q`):
+   * a slip of the keyboard must not reset every parameter or end the session. */
+  static const char *const full_only[] = {"reset", "quit", "exit", NULL};
+  for (int i = 0; full_only[i]; i++)
+    if (c == cmd_find_exact(full_only[i]) && strcmp(w->argv[0], c->name) != 0) {
+      s->errors++;
+      cmd_report(s, w->off[0], "'%s' is short for %s, which %s: type %s in full", w->argv[0],
+                 c->name,
+                 i == 0 ? "restores parameters to their defaults" : "ends the session", c->name);
+      return CMD_ERR;
+    }
   if (strcmp(w->argv[0], c->name) != 0) {
     char *full = strdup(c->name);
     if (full) {

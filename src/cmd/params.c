@@ -166,14 +166,30 @@ static int cmd_reset(ss_session *s, int argc, char **argv) {
     const ss_param_info *pi;
     if (cmd_arg_param(s, argv, i, &pi)) return CMD_ERR;
   }
+  /* Says what it did: how many values changed, or each value restored. */
   if (argc == 1) {
-    ss_params_default(&s->p);
+    ss_params d;
+    ss_params_default(&d);
+    int changed = 0;
+    for (size_t i = 0; i < ss_param_count(); i++) {
+      const ss_param_info *pi = ss_param_at(i);
+      double a = ss_param_get(&s->p, pi), b = ss_param_get(&d, pi);
+      if (a != b && !(isnan(a) && isnan(b))) changed++; /* NaN: "rolling" */
+    }
+    s->p = d;
+    if (!s->quiet)
+      fprintf(s->out, "reset: every parameter at its default (%d value%s changed)\n", changed,
+              changed == 1 ? "" : "s");
     return CMD_OK;
   }
   for (int i = 1; i < argc; i++) {
     const ss_param_info *pi = ss_param_find(argv[i]);
     ss_error e;
+    char v[64];
     ss_param_set(&s->p, pi, pi->def, &e);
+    if (!s->quiet)
+      fprintf(s->out, "reset: %s = %s%s%s\n", pi->name, ss_param_format(pi, pi->def, v, sizeof v),
+              *pi->unit ? " " : "", pi->unit);
   }
   return CMD_OK;
 }

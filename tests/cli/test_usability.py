@@ -17,4 +17,20 @@ check("Limit cycle M0=15300" in out, f"limitcycle works on the kept run: {err!r}
 rc, out, err = ev("set maxsteps 1; run 1; stats", "--keep-going")
 check(re.search(r"partial +yes\n", out), f"without an earlier run the partial is kept: {out!r}")
 
+# ---- Destructive commands need their full name, and reset says what it did ----
+rc, out, err = run("-e", "set M0 17000; res; show M0")
+eq(rc, 1, "res is refused")
+check("'res' is short for reset, which restores parameters to their defaults: type reset in full"
+      in err, f"res: {err!r}")
+rc, out, err = run("-q", "--keep-going", "-e", "set M0 17000; res; show M0")
+check("M0 = 17000 Nm" in out, f"nothing was reset: {out!r}")
+rc, out, err = run("-e", "echo a; q; echo b")
+check(rc == 1 and "'q' is short for quit, which ends the session: type quit in full" in err,
+      f"q is refused: {rc} {err!r}")
+rc, out, err = run("-e", "set M0 1 Km 2; reset; set v 3; reset v")
+check("reset: every parameter at its default (2 values changed)" in out, f"reset says: {out!r}")
+check("reset: v = 2 m/s" in out, f"reset v says: {out!r}")
+rc, out, err = run("-e", "echo a; quit; echo b")
+eq((rc, out), (0, "a\n"), "quit in full still quits")
+
 done("test_usability")

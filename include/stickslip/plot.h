@@ -21,6 +21,7 @@
 #ifndef STICKSLIP_PLOT_H
 #define STICKSLIP_PLOT_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "stickslip/common.h"
@@ -127,6 +128,15 @@ void ss_figure_free(ss_figure *fig);
 /* Panel i (0 = top) or NULL if i is out of range.  Owned by the figure. */
 ss_panel *ss_figure_panel(ss_figure *fig, int i);
 int ss_figure_npanels(const ss_figure *fig);
+
+/* A flag (the SIGINT flag of the program) that, once set, stops rendering
+ * between drawing steps: ss_figure_save and ss_figure_encode then return
+ * SS_EINTR and write nothing.  NULL (the default) for none. */
+void ss_figure_set_stop(ss_figure *fig, const volatile sig_atomic_t *stop);
+
+/* Largest PNG in pixels (width x height): 40 million, e.g. 8000 x 5000, about
+ * 160 MB while drawing.  SVG and PDF pages have no such limit. */
+#define SS_PNG_MAX_PIXELS 40000000L
 
 /* Figure title (markup) above the top panel; NULL removes it. */
 int ss_figure_set_title(ss_figure *fig, const char *markup);

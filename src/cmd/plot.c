@@ -299,6 +299,12 @@ static int parse_tail(ss_session *s, int argc, char **argv, int first, unsigned 
     switch (bit) {
     case OPT_SIZE:
       if (parse_size(s, argv, i + 1, &o->w, &o->h)) return CMD_ERR;
+      if (strcasecmp(strrchr(o->path, '.'), ".png") == 0 &&
+          (long)o->w * o->h > SS_PNG_MAX_PIXELS)
+        return cmd_fail(s, i + 1,
+                        "size %s is %.0f million pixels: a PNG is limited to %ld million (e.g. "
+                        "8000x5000); use a smaller size, or .svg or .pdf for a large page",
+                        argv[i + 1], (double)o->w * o->h / 1e6, SS_PNG_MAX_PIXELS / 1000000);
       break;
     case OPT_DPI:
       if (cmd_arg_double(s, argv, i + 1, "dpi", &o->dpi)) return CMD_ERR;
@@ -450,6 +456,10 @@ static int finish(ss_session *s, ss_figure *fig, const plot_opts *o, const char 
       png = NULL;
   }
   ss_figure_free(fig);
+  if (rc == SS_EINTR) {
+    cmd_fail(s, -1, "interrupted: %s was not written", o->path);
+    return CMD_INTR;
+  }
   if (rc != SS_OK) return cmd_fail(s, o->path_arg, "%s", e.msg);
   cmd_results_add_figure_preview(s, o->path, kind, caption, png, png_len);
   remember_figure(s, argc, argv, o->path);
@@ -464,6 +474,7 @@ static ss_figure *new_figure(ss_session *s, int npanels) {
     cmd_fail(s, -1, "%s", e.msg);
     return NULL;
   }
+  ss_figure_set_stop(fig, s->stop); /* Ctrl-C stops a long render */
   return fig;
 }
 

@@ -109,6 +109,10 @@ static void free_item(item *it) {
   for (int k = 0; k < 16; k++) free(it->catname[k]);
 }
 
+void ss_figure_set_stop(ss_figure *fig, const volatile sig_atomic_t *stop) {
+  if (fig) fig->stop = stop;
+}
+
 void ss_figure_free(ss_figure *fig) {
   if (!fig) return;
   for (int i = 0; i < fig->npanels; i++) {

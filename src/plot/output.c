@@ -59,6 +59,15 @@ static cairo_status_t write_cb(void *closure, const unsigned char *data, unsigne
 
 enum { FMT_PNG, FMT_SVG, FMT_PDF };
 
+/* The pixel cap of a PNG (plot.h). */
+static int png_size_ok(int fmt, int w, int h, ss_error *err) {
+  if (fmt != FMT_PNG || (long)w * h <= SS_PNG_MAX_PIXELS) return SS_OK;
+  return ss_error_set(err, SS_EINVAL,
+                      "a %d x %d px PNG is %.0f million pixels: the limit is %ld million (e.g. "
+                      "8000x5000); use a smaller size, or .svg or .pdf for a large page",
+                      w, h, (double)w * h / 1e6, SS_PNG_MAX_PIXELS / 1000000);
+}
+
 static int format_of(const char *path, int *fmt, ss_error *err) {
   const char *slash = strrchr(path, '/');
   const char *base = slash ? slash + 1 : path;
@@ -106,6 +115,8 @@ static int render_to_sink(ss_figure *fig, int fmt, sink *sk, int wpx, int hpx, d
   if (fmt == FMT_PNG) cairo_scale(cr, ppt, ppt);
   int rc = ss__render(fig, cr, wpt, hpt, ppt, err);
   cairo_destroy(cr);
+  if (!rc && ss__stopped(fig))
+    rc = ss_error_set(err, SS_EINTR, "interrupted: the figure was not written");
   if (!rc && fmt == FMT_PNG) {
     cairo_status_t st = ss__png_write(surf, dpi, write_cb, &s);
     if (st != CAIRO_STATUS_SUCCESS && !s.err_no)
@@ -147,6 +158,7 @@ int ss_figure_save(ss_figure *fig, const char *path, int width_px, int height_px
     if (err) *err = fig->first_err;
     return fig->first_err.code;
   }
+  if ((rc = png_size_ok(fmt, width_px, height_px, err))) return rc;
 
   struct stat st;
   if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
@@ -232,8 +244,10 @@ int ss_figure_encode(ss_figure *fig, const char *format, int width_px, int heigh
     if (err) *err = fig->first_err;
     return fig->first_err.code;
   }
+  int rc = png_size_ok(fmt, width_px, height_px, err);
+  if (rc) return rc;
   sink s = {.fd = -1};
-  int rc = render_to_sink(fig, fmt, &s, width_px, height_px, dpi, err);
+  rc = render_to_sink(fig, fmt, &s, width_px, height_px, dpi, err);
   if (rc) {
     free(s.buf);
     return rc;

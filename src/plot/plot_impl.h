@@ -4,6 +4,7 @@
 #define STICKSLIP_PLOT_IMPL_H
 
 #include <cairo.h>
+#include <signal.h>
 
 #include "stickslip/plot.h"
 
@@ -65,7 +66,11 @@ struct ss_figure {
   char *title;
   double font_pt;
   ss_error first_err; /* first error while building (code 0 = none) */
+  const volatile sig_atomic_t *stop; /* set: stop drawing (SS_EINTR); may be NULL */
 };
+
+/* 1 when the figure's stop flag is set. */
+static inline int ss__stopped(const ss_figure *fig) { return fig->stop && *fig->stop; }
 
 /* Records err into fig's first error (if none yet) and returns err->code. */
 int ss__fig_fail(ss_figure *fig, ss_error *err);

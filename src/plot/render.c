@@ -997,6 +997,10 @@ static int draw_panel(rctx *rc, const layout *L, int pi, ss_error *err) {
   /* Lines and series in order. */
   for (size_t k = 0; k < p->nitems && !rc_; k++) {
     const item *it = &p->items[k];
+    if (ss__stopped(rc->fig)) {
+      rc_ = ss_error_set(err, SS_EINTR, "interrupted: the figure was not written");
+      break;
+    }
     switch (it->kind) {
     case IT_SERIES:
       rc_ = draw_series(rc, b, it, err);
@@ -1149,7 +1153,11 @@ int ss__render(ss_figure *fig, cairo_t *cr, double w_pt, double h_pt, double px_
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
     cairo_restore(cr);
-    for (int i = 0; i < fig->npanels && !status; i++) status = draw_panel(&rc, &L, i, err);
+    for (int i = 0; i < fig->npanels && !status; i++) {
+      status = draw_panel(&rc, &L, i, err);
+      if (!status && ss__stopped(fig))
+        status = ss_error_set(err, SS_EINTR, "interrupted: the figure was not written");
+    }
     if (!status && err->code) status = err->code;
     if (!status && fig->title) {
       cairo_set_source_rgb(cr, 0, 0, 0);

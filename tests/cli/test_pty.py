@@ -155,6 +155,23 @@ t = r.do("show M0")
 check("M0 = 17000 Nm" in t, "show M0 still works")
 t = r.do("stats")
 check(re.search(r"\npartial +yes\n", t), f"the run is marked partial: {t!r}")
+# Ctrl-C during a long render: the figure is not written, the prompt returns.
+r.do("set dt 1e-3 maxpoints 1e6")
+r.do("run 10", timeout=60)
+big = os.path.join(STATE, "big.png")
+r.mark()
+r.send(f"plot time w1 w2 | Mshaft to {big} size 8000x5000\r")
+time.sleep(0.5)
+t0 = time.time()
+r.send("\x03")
+check(r.read_until(f"interrupted: {big} was not written", timeout=20),
+      f"Ctrl-C stops the render: {r.text()!r}")
+check(r.read_until("stickslip> ", timeout=20), "the prompt comes back after the render")
+took = time.time() - t0
+check(took < 1.5, f"the render stops within 1.5 s of Ctrl-C (took {took:.2f} s)")
+check(not [f for f in os.listdir(STATE) if f.startswith("big.png")],
+      f"no figure and no temporary file left: {os.listdir(STATE)}")
+r.do("stats")  # the last line of the history, for the next session
 # Ctrl-D exits with status 0.
 r.send("\x04")
 eq(r.wait(), 0, "Ctrl-D exits with 0")

@@ -33,4 +33,13 @@ check("reset: v = 2 m/s" in out, f"reset v says: {out!r}")
 rc, out, err = run("-e", "echo a; quit; echo b")
 eq((rc, out), (0, "a\n"), "quit in full still quits")
 
+# ---- A PNG has a pixel cap, said before anything is drawn ----
+d = tempfile.mkdtemp()
+rc, out, err = ev("run 0.5; plot time w1 to x.png size 20000x20000", cwd=d)
+check(rc == 1 and "size 20000x20000 is 400 million pixels: a PNG is limited to 40 million" in err,
+      f"the pixel cap: {err!r}")
+check(not os.listdir(d), f"nothing written: {os.listdir(d)}")
+rc, out, err = ev("run 0.5; plot time w1 to x.svg size 20000x20000", cwd=d)
+eq((rc, err), (0, ""), "a large SVG page is fine")
+
 done("test_usability")

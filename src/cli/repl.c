@@ -27,7 +27,8 @@
 /* ---- History file ------------------------------------------------------------ */
 
 /* $XDG_STATE_HOME/stickslip/history, or ~/.local/state/stickslip/history;
- * creates the directories.  Returns 0 and fills path, or -1. */
+ * creates the directories.  Returns 0 and fills path, or -1 with path
+ * naming the directory that could not be made and errno set. */
 static int history_path(char *path, size_t size) {
   const char *xdg = getenv("XDG_STATE_HOME");
   const char *home = getenv("HOME");
@@ -36,8 +37,11 @@ static int history_path(char *path, size_t size) {
     snprintf(dir, sizeof dir, "%s/stickslip", xdg);
   else if (home && *home)
     snprintf(dir, sizeof dir, "%s/.local/state/stickslip", home);
-  else
+  else {
+    snprintf(path, size, "(neither XDG_STATE_HOME nor HOME is set)");
+    errno = ENOENT;
     return -1;
+  }
   /* mkdir -p */
   for (char *p = dir + 1; *p; p++)
     if (*p == '/') {
@@ -45,7 +49,12 @@ static int history_path(char *path, size_t size) {
       mkdir(dir, 0700);
       *p = '/';
     }
-  if (mkdir(dir, 0700) != 0 && errno != EEXIST) return -1;
+  if (mkdir(dir, 0700) != 0 && errno != EEXIST) {
+    int e = errno;
+    snprintf(path, size, "%s", dir);
+    errno = e;
+    return -1;
+  }
   if ((size_t)snprintf(path, size, "%s/history", dir) >= size) return -1;
   return 0;
 }
@@ -189,6 +198,13 @@ int cli_repl(ss_session *s) {
 
   char hpath[4096];
   int have_hist = history_path(hpath, sizeof hpath) == 0;
+  /* The history that cannot be kept is said once, then the session goes on. */
+  int hist_said = 0;
+  if (!have_hist) {
+    fprintf(s->err, "stickslip: the command history will not be saved: cannot create %s: %s\n",
+            hpath, strerror(errno));
+    hist_said = 1;
+  }
   using_history();
   stifle_history(CMD_HISTORY_MAX);
   if (have_hist) read_history(hpath);
@@ -246,8 +262,12 @@ int cli_repl(ss_session *s) {
       /* Written at once, so a crash or a second session loses nothing. */
       if (have_hist) {
         struct stat st;
-        if (stat(hpath, &st) == 0) append_history(1, hpath);
-        else write_history(hpath);
+        int e = stat(hpath, &st) == 0 ? append_history(1, hpath) : write_history(hpath);
+        if (e && !hist_said) {
+          fprintf(s->err, "stickslip: the command history is not saved: cannot write %s: %s\n",
+                  hpath, strerror(e));
+          hist_said = 1;
+        }
       }
     }
     cli_interrupted = 0;

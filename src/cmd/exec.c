@@ -294,6 +294,13 @@ int cmd_run_stream(ss_session *s, FILE *f, const char *name) {
       break;
     }
     lineno++;
+    /* A UTF-8 byte-order mark that editors put at the start of a file is not
+     * part of the first command. */
+    if (lineno == 1 && n >= 3 && !memcmp(phys, "\xef\xbb\xbf", 3)) {
+      memmove(phys, phys + 3, (size_t)n - 2);
+      n -= 3;
+      full -= 3;
+    }
     s->where_line = lineno;
     s->cur_line = NULL;
     int bad = 0;

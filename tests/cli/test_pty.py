@@ -204,6 +204,22 @@ r.send("\x04")
 eq(r.wait(), 0, "Ctrl-D")
 h = open(hist).read().splitlines()
 eq((len(h), h[0], h[-1]), (1000, "echo 501", "echo new"), "history truncated to 1000 lines")
+# A history that cannot be saved is said once, and the session goes on.
+for state, why in [("/dev/null/state", "cannot create /dev/null/state/stickslip"),
+                   (tempfile.mkdtemp(), "cannot write")]:
+    if why == "cannot write":
+        os.makedirs(os.path.join(state, "stickslip", "history"))  # a directory: unwritable
+    r = Repl(env_extra={"XDG_STATE_HOME": state})
+    r.read_until("stickslip> ")
+    whole = r.text()
+    for c in ["echo one", "echo two", "echo three"]:
+        whole += r.do(c)
+    r.send("quit\r")
+    eq(r.wait(), 0, "quit")
+    n = whole.count("the command history")
+    check(why in whole, f"{state}: the failure is said ({why}): {whole!r}")
+    check(n == 1, f"{state}: said once, not {n} times: {whole!r}")
+
 # An 80-column terminal: every line of output fits (tables are shown in
 # blocks of columns, long lines broken at blanks), and the files written are
 # the same as from a script (only the terminal's view changes).

@@ -42,4 +42,14 @@ check(not os.listdir(d), f"nothing written: {os.listdir(d)}")
 rc, out, err = ev("run 0.5; plot time w1 to x.svg size 20000x20000", cwd=d)
 eq((rc, err), (0, ""), "a large SVG page is fine")
 
+# ---- A UTF-8 byte-order mark at the start of a script is skipped ----
+d = tempfile.mkdtemp()
+with open(os.path.join(d, "bom.ss"), "wb") as f:
+    f.write(b"\xef\xbb\xbfset M0 17000\nshow M0\n")
+rc, out, err = run("-q", "bom.ss", cwd=d)
+eq((rc, err), (0, ""), "a script saved with a BOM runs")
+check(out.startswith("M0 = 17000 Nm"), f"its first command ran: {out!r}")
+rc, out, err = run("-q", "-", stdin=b"\xef\xbb\xbfshow M0\n")
+check(rc == 0 and out.startswith("M0 = 15300 Nm"), f"also from stdin: {rc} {err!r}")
+
 done("test_usability")

@@ -251,8 +251,37 @@ static int cmd_history(ss_session *s, int argc, char **argv) {
   return CMD_OK;
 }
 
+/* Length of the valid UTF-8 sequence at p (1..4), or 0 when it is not one. */
+static int utf8_len(const unsigned char *p) {
+  if (p[0] < 0x80) return 1;
+  int n = p[0] >= 0xc2 && p[0] <= 0xdf ? 2 : p[0] >= 0xe0 && p[0] <= 0xef ? 3
+          : p[0] >= 0xf0 && p[0] <= 0xf4 ? 4 : 0;
+  for (int i = 1; i < n; i++)
+    if ((p[i] & 0xc0) != 0x80) return 0;
+  if (n == 3 && ((p[0] == 0xe0 && p[1] < 0xa0) || (p[0] == 0xed && p[1] >= 0xa0))) return 0;
+  if (n == 4 && ((p[0] == 0xf0 && p[1] < 0x90) || (p[0] == 0xf4 && p[1] >= 0x90))) return 0;
+  return n;
+}
+
+/* The words as text: tab and newline as they are; other control characters
+ * (ESC sequences that would drive the terminal, CR, BEL, DEL, C1) and bytes
+ * that are not UTF-8 written as \xHH, so a script cannot garble the screen. */
 static int cmd_echo(ss_session *s, int argc, char **argv) {
-  for (int i = 1; i < argc; i++) fprintf(s->out, "%s%s", i > 1 ? " " : "", argv[i]);
+  for (int i = 1; i < argc; i++) {
+    if (i > 1) fputc(' ', s->out);
+    for (const unsigned char *p = (const unsigned char *)argv[i]; *p;) {
+      int n = utf8_len(p);
+      int c1 = n == 2 && p[0] == 0xc2 && p[1] < 0xa0; /* U+0080..U+009F */
+      if (n == 0 || c1 || (n == 1 && ((*p < 0x20 && *p != '\t' && *p != '\n') || *p == 0x7f))) {
+        int k = c1 ? 2 : 1;
+        for (int j = 0; j < k; j++) fprintf(s->out, "\\x%02x", p[j]);
+        p += k;
+      } else {
+        fwrite(p, 1, (size_t)n, s->out);
+        p += n;
+      }
+    }
+  }
   fputc('\n', s->out);
   return CMD_OK;
 }
@@ -305,7 +334,9 @@ static const cmd_def cmds[] = {
      cmd_history, NULL, CMD_ARG_NONE, count_syntax},
     {"echo", "echo [TEXT...]", "print the words, separated by one space",
      "Prints its arguments separated by single spaces, then a newline; useful to\n"
-     "label the output of scripts.  Quote text that holds # or ;.\n"
+     "label the output of scripts.  Quote text that holds # or ;.  Control\n"
+     "characters other than tab and newline (terminal escapes) and bytes that are\n"
+     "not UTF-8 are printed as \\xHH, never raw.\n"
      "Example:\n"
      "  echo \"case 2: M0 = 17000 Nm\"\n",
      cmd_echo, NULL, CMD_ARG_NONE, text_syntax},

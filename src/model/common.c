@@ -3,6 +3,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -57,6 +58,12 @@ int ss_parse_double(const char *text, double *out, ss_error *err) {
   double x = strtod(text, &end);
   if (!isfinite(x) || (errno == ERANGE && fabs(x) > 1.0))
     return ss_error_set(err, SS_EINVAL, "'%s' is out of the range of a double (about 1e308)", text);
+  /* Underflow (1e-400 would silently become 0 or lose its digits). */
+  if (errno == ERANGE || (x != 0 && fabs(x) < DBL_MIN))
+    return ss_error_set(err, SS_EINVAL,
+                        "'%s' is too small for a double (the smallest is about 2.2e-308): give 0 "
+                        "or a larger magnitude",
+                        text);
   *out = x;
   return SS_OK;
 }

@@ -139,17 +139,24 @@ int ss_param_set(ss_params *p, const ss_param_info *pi, double x, ss_error *err)
 
 int ss_param_parse(const ss_param_info *pi, const char *text, double *x, ss_error *err) {
   if (pi->flags & SS_PF_ENUM) {
+    /* The exact name, else a unique prefix (as commands take them). */
     char list[128] = "";
+    size_t len = strlen(text), hit = 0, nhit = 0;
     for (size_t i = 0; pi->choices[i]; i++) {
       if (strcmp(text, pi->choices[i]) == 0) {
         *x = (double)i;
         return SS_OK;
       }
+      if (len && strncmp(text, pi->choices[i], len) == 0) hit = i, nhit++;
       if (i) strncat(list, ", ", sizeof list - strlen(list) - 1);
       strncat(list, pi->choices[i], sizeof list - strlen(list) - 1);
     }
-    return ss_error_set(err, SS_EINVAL, "%s: '%s' is not a choice: accepted %s", pi->name, text,
-                        list);
+    if (nhit == 1) {
+      *x = (double)hit;
+      return SS_OK;
+    }
+    return ss_error_set(err, SS_EINVAL, "%s: '%s' is %s: accepted %s", pi->name, text,
+                        nhit ? "ambiguous" : "not a choice", list);
   }
   if ((pi->flags & SS_PF_ROLLING) && strcmp(text, "rolling") == 0) {
     *x = NAN;

@@ -52,4 +52,28 @@ check(out.startswith("M0 = 17000 Nm"), f"its first command ran: {out!r}")
 rc, out, err = run("-q", "-", stdin=b"\xef\xbb\xbfshow M0\n")
 check(rc == 0 and out.startswith("M0 = 15300 Nm"), f"also from stdin: {rc} {err!r}")
 
+# ---- Choices take unique prefixes; an underflowing number is refused ----
+rc, out, err = ev("set friction reg; show friction")
+check(rc == 0 and out.startswith("friction = regularised"), f"set friction reg: {out!r} {err!r}")
+rc, out, err = ev("set friction e; show friction")
+check(rc == 0 and out.startswith("friction = exact"), f"set friction e: {out!r} {err!r}")
+rc, out, err = ev("set friction x")
+check("friction: 'x' is not a choice: accepted exact, regularised" in err, f"a wrong choice: {err!r}")
+for v in ("1e-400", "-1e-400", "1e-310"):
+    rc, out, err = ev(f"set M0 {v}; show M0")
+    check(rc == 1 and f"'{v}' is too small for a double" in err,
+          f"set M0 {v} is refused like 1e400: {err!r}")
+rc, out, err = ev("set M0 1e400")
+check(rc == 1 and "out of the range of a double" in err, f"1e400: {err!r}")
+rc, out, err = ev("set M0 0; show M0")
+check(rc == 0 and out.startswith("M0 = 0 Nm"), f"0 is fine: {out!r} {err!r}")
+rc, out, err = ev("set M0 2.3e-308; show M0")
+check(rc == 0 and out.startswith("M0 = 2.3e-308 Nm"), f"the smallest normal range is fine: {err!r}")
+
+# ---- echo writes no terminal escapes and no invalid UTF-8 ----
+p = __import__("subprocess").run([EXE, "-q", "-e", 'echo "a\\x1b[2Jb\\x07" "\\xff" "é" "t\\tu"'],
+                                 capture_output=True)
+eq(p.stdout, b"a\\x1b[2Jb\\x07 \\xff \xc3\xa9 t\tu\n", "echo escapes control bytes and bad UTF-8")
+check(b"\x1b" not in p.stdout and b"\xff" not in p.stdout, "no raw ESC or 0xff byte")
+
 done("test_usability")

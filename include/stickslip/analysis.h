@@ -63,7 +63,7 @@ enum {
  *      curve at the rounded abscissa (that would be 25210);
  *   3. the tangent is taken at the EXACT inflection (at w = 3.31 its slope
  *      would be -49441, not -49483), and its slope and intercept are rounded
- *      to 1 Nm s/rad and 1 Nm: -49483, 186223 (printed 188223: a typo, since
+ *      to 1 Nms/rad and 1 Nm: -49483, 186223 (printed 188223: a typo, since
  *      -49483*3.2 + 188223 = 29877 but the paper then uses 27877);
  *   4. m_R = slope * v/r + intercept with the rounded coefficients, rounded
  *      to 1 Nm: -49483*3.2 + 186223 = 27877.4 -> 27877 (exact: 27878.18);
@@ -84,12 +84,12 @@ typedef struct ss_characteristic {
   double tau_M;         /* friction coefficient at M */
   double s_I, w_I, m_I; /* inflection: slip m/s, wheel rate rad/s, torque Nm */
   double tau_I;
-  double slope;         /* Nm s/rad, dM_t/dw at I (the tangent's slope) */
+  double slope;         /* Nms/rad, dM_t/dw at I (the tangent's slope) */
   double intercept;     /* Nm, the tangent's value at w = 0 */
   double w_R, m_R;      /* rad/s (= v/r), Nm: the tangent at w = v/r */
-  double k0;            /* Nm s/rad, slope of RM (eq 4) */
+  double k0;            /* Nms/rad, slope of RM (eq 4) */
   double M0;            /* Nm, 2 m_R / u (eq 8) */
-  double Km;            /* Nm s/rad, 2 k_0 / u^2 (eq 9) */
+  double Km;            /* Nms/rad, 2 k_0 / u^2 (eq 9) */
   /* checks, exact variant's points: residuals of the defining equations */
   double d1_at_M;       /* dtau/ds at s_M (1/(m/s)), ~0 */
   double d2_at_I;       /* d2tau/ds2 at s_I (1/(m/s)^2), ~0 */
@@ -119,7 +119,7 @@ int ss_characteristic_is_paper_case(const ss_params *p);
 /* One line of the side-by-side report. */
 typedef struct ss_char_row {
   const char *name;   /* "w_M", "m_R", "k0", ... */
-  const char *unit;   /* "rad/s", "Nm", "Nm s/rad" */
+  const char *unit;   /* "rad/s", "Nm", "Nms/rad" */
   const char *desc;   /* one line */
   double exact, paper_rounded, paper; /* paper is NaN when not the paper case */
   const char *reason; /* why the columns differ; static text */
@@ -179,8 +179,8 @@ typedef struct ss_equilibrium {
   double Mt;         /* Nm, friction torque per wheel */
   double Mm;         /* Nm, motor torque M0 + Km u s/r */
   double residual;   /* Nm, (u/2) Mm - Mt at the root (0 for stuck) */
-  double dMt_dw;     /* Nm s/rad, slope of the characteristic (0 stuck/flat) */
-  double dline_dw;   /* Nm s/rad, slope of the motor line (u^2/2) Km */
+  double dMt_dw;     /* Nms/rad, slope of the characteristic (0 stuck/flat) */
+  double dline_dw;   /* Nms/rad, slope of the motor line (u^2/2) Km */
   double twist;      /* rad, th2 - th1 = Mt/k1 (stuck: (u/2) M0 / k1) */
   double rtwist;     /* rad, thr - u th2 = Mm/kr */
   double Mshaft;     /* Nm, k1 (th2 - th1) */

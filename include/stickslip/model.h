@@ -49,7 +49,7 @@ enum {
 typedef struct ss_param_info {
   const char *name;   /* what the user types: "M0", "Ip", "rtol" */
   const char *symbol; /* pango markup for labels: "M<sub>0</sub>" */
-  const char *unit;   /* SI unit, "" for none: "Nm", "N m s/rad" */
+  const char *unit;   /* SI unit, "" for none: "Nm", "Nms/rad" */
   const char *group;  /* "vehicle", "motor", "friction", "initial", "solver" */
   double def;         /* the paper's value (NaN for rolling) */
   double min, max;    /* valid range (see the OPEN flags) */

@@ -179,7 +179,7 @@ size_t ss_characteristic_compare(const ss_characteristic *e, const ss_characteri
       "paper-rounded is the curve at the rounded abscissa 3.31 (22435); the paper's 22433 is "
       "2 Nm lower, reproduced by no rounding tried; the exact I lies at 3.3143 where the "
       "curve is 22222; m_I enters nothing else");
-  ROW(4, "slope", "Nm s/rad", "slope of the tangent at I", slope,
+  ROW(4, "slope", "Nms/rad", "slope of the tangent at I", slope,
       "the tangent is taken at the exact I and its slope rounded to 1 (at 3.31 it would be "
       "-49441)");
   ROW(5, "intercept", "Nm", "the tangent's value at w = 0", intercept,
@@ -188,12 +188,12 @@ size_t ss_characteristic_compare(const ss_characteristic *e, const ss_characteri
   ROW(6, "m_R", "Nm", "the tangent at w = v/r (point R)", m_R,
       "the paper evaluates the rounded coefficients: -49483*3.2 + 186223 = 27877.4 -> 27877; "
       "at full precision 27878.2");
-  ROW(7, "k0", "Nm s/rad", "slope of the line RM", k0,
+  ROW(7, "k0", "Nms/rad", "slope of the line RM", k0,
       "a slope over w_R - w_M: -0.0359 rad/s exactly, -0.04 with w_M rounded to 3.24, so the "
       "rounding moves k0 by 10% (exact -73792, rounded (27877-25231)/(-0.04) = -66150)");
   ROW(8, "M0", "Nm", "limiting motor torque 2 m_R/u", M0,
       "follows m_R (2/u = 0.548 Nm per Nm of m_R); the paper prints ~15275");
-  ROW(9, "Km", "Nm s/rad", "limiting motor slope 2 k0/u^2", Km,
+  ROW(9, "Km", "Nms/rad", "limiting motor slope 2 k0/u^2", Km,
       "follows k0 (exact -11078 vs -9931 from the rounded k0)");
   ROW(10, "s_M", "m/s", "slip velocity at M, r w_M - v", s_M,
       "the paper does not print slips; paper-rounded is r*3.24 - v");

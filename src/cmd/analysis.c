@@ -117,7 +117,7 @@ static char *fmt_sig(double x, int sig, char *buf, size_t size) {
 static char *fmt_unit(double x, const char *unit, char *buf, size_t size) {
   if (strcmp(unit, "J") == 0) return fmt_sig(x, 8, buf, size);
   if (strcmp(unit, "Nm") == 0 || strcmp(unit, "N") == 0 ||
-      strcmp(unit, "Nm s/rad") == 0 || strcmp(unit, "N m s/rad") == 0)
+      strcmp(unit, "Nms/rad") == 0)
     return fmt_fix(x, 1, buf, size);
   if (strcmp(unit, "rad/s") == 0) return fmt_fix(x, 5, buf, size);
   if (strcmp(unit, "m/s") == 0) return fmt_sig(x, 6, buf, size);
@@ -204,7 +204,7 @@ static const char *branch_name(int b) {
 static int char_dec(const char *unit) {
   if (strcmp(unit, "rad/s") == 0) return 6;
   if (strcmp(unit, "m/s") == 0) return 7;
-  return 1; /* Nm, Nm s/rad */
+  return 1; /* Nm, Nms/rad */
 }
 
 typedef struct char_ctx {
@@ -315,13 +315,13 @@ static void print_char_one(ss_session *s, const ss_characteristic *c, const char
       {"m_I", "Nm", "friction torque at I", c->m_I, 1},
       {"s_I", "m/s", "slip velocity at I", c->s_I, 7},
       {"tau_I", "", "friction coefficient at I", c->tau_I, 6},
-      {"slope", "Nm s/rad", "slope of the tangent at I", c->slope, 1},
+      {"slope", "Nms/rad", "slope of the tangent at I", c->slope, 1},
       {"intercept", "Nm", "the tangent's value at w = 0", c->intercept, 1},
       {"w_R", "rad/s", "the vertical w = v/r (point R)", c->w_R, 6},
       {"m_R", "Nm", "the tangent at w = v/r", c->m_R, 1},
-      {"k0", "Nm s/rad", "slope of the line RM (eq 4)", c->k0, 1},
+      {"k0", "Nms/rad", "slope of the line RM (eq 4)", c->k0, 1},
       {"M0", "Nm", "limiting motor torque 2 m_R/u (eq 8)", c->M0, 1},
-      {"Km", "Nm s/rad", "limiting motor slope 2 k0/u^2 (eq 9)", c->Km, 1},
+      {"Km", "Nms/rad", "limiting motor slope 2 k0/u^2 (eq 9)", c->Km, 1},
   };
   for (size_t i = 0; i < sizeof r / sizeof r[0]; i++) {
     const char *row[] = {r[i].n, fmt_dec(r[i].v, r[i].dec, b, sizeof b), r[i].u, r[i].d};
@@ -423,7 +423,7 @@ static int cmd_characteristic(ss_session *s, int argc, char **argv) {
     if (ss_params_set_motor_line(&s->p, c, &e3))
       return cmd_fail(s, -1, "setmotor: %s (M0 and Km unchanged)", e3.msg);
     fprintf(s->out,
-            "setmotor: set M0 = %.1f Nm and Km = %.1f Nm s/rad (kept at full precision: show M0 "
+            "setmotor: set M0 = %.1f Nm and Km = %.1f Nms/rad (kept at full precision: show M0 "
             "Km),\nthe limiting motor line RM of the %s construction; run or equilibria tries it\n",
             s->p.M0, s->p.Km, variant == SS_CHAR_PAPER ? "paper-rounded" : "exact");
   }
@@ -446,8 +446,9 @@ static int write_eq(FILE *f, void *vctx, int fmt) {
   const ss_equilibria *E = ((eq_ctx *)vctx)->e;
   if (fmt == OUT_CSV) {
     /* one row per eigenvalue, the state's columns repeated (a long table) */
-    fputs("state,kind,branch,s,w,wr,Mt,Mm,residual,dMt_dw,dline_dw,Mshaft,max_re,stable,"
-          "bound_margin,eig,re,im,freq,zeta\n",
+    fputs("state,kind,branch,s [m/s],w [rad/s],wr [rad/s],Mt [Nm],Mm [Nm],residual [Nm],"
+          "dMt_dw [Nms/rad],dline_dw [Nms/rad],Mshaft [Nm],max_re [1/s],stable,"
+          "bound_margin [Nm],eig,re [1/s],im [1/s],freq [Hz],zeta\n",
           f);
     for (int i = 0; i < E->n; i++) {
       const ss_equilibrium *q = &E->eq[i];
@@ -511,7 +512,7 @@ static int write_eq_json(FILE *f, void *c) { return write_eq(f, c, OUT_JSON); }
 
 static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_params *p) {
   char m0[40], km[40];
-  fprintf(s->out, "Steady rolling states for M0 = %s Nm, Km = %s Nm s/rad (|s| <= %g m/s searched, %s friction):\n",
+  fprintf(s->out, "Steady rolling states for M0 = %s Nm, Km = %s Nms/rad (|s| <= %g m/s searched, %s friction):\n",
           cmd_fmt(p->M0, m0, sizeof m0), cmd_fmt(p->Km, km, sizeof km), E->grid_s_max,
           p->friction == SS_FRICTION_REGULARISED ? "regularised" : "exact");
   if (E->n == 0) {
@@ -549,7 +550,7 @@ static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_par
       fprintf(s->out, "; both wheels held, static margin r Q tau0 - (u/2)|M0| = %.1f Nm%s\n",
               q->bound_margin, q->bound_margin > 0 ? "" : " (none: it breaks away)");
     else
-      fprintf(s->out, "; slope of the curve %.1f Nm s/rad, of the motor line %.1f Nm s/rad\n",
+      fprintf(s->out, "; slope of the curve %.1f Nms/rad, of the motor line %.1f Nms/rad\n",
               q->dMt_dw, q->dline_dw);
     const char *h2[] = {"eigenvalue", "Re", "Im", "f", "zeta"};
     const char *u2[] = {"", "1/s", "1/s", "Hz", ""};
@@ -1856,9 +1857,9 @@ static const cmd_def cmds[] = {
      "the tangent construction M, I, R, k0, M0, Km (paper eqs 1-9)",
      "Computes the construction on the friction curve M_t(w) = r Q tau(r w - v) of the\n"
      "wheel rate w (rad/s): the maximum M (adhesion limit), the inflection I of the\n"
-     "descending branch, the tangent at I (slope Nm s/rad, intercept Nm), its value m_R\n"
-     "(Nm) at R on w = v/r, the slope k0 of the line RM (Nm s/rad), and the limiting\n"
-     "motor line M0 = 2 m_R/u (Nm), Km = 2 k0/u^2 (Nm s/rad).\n"
+     "descending branch, the tangent at I (slope Nms/rad, intercept Nm), its value m_R\n"
+     "(Nm) at R on w = v/r, the slope k0 of the line RM (Nms/rad), and the limiting\n"
+     "motor line M0 = 2 m_R/u (Nm), Km = 2 k0/u^2 (Nms/rad).\n"
      "With no option it prints three columns: exact (full precision), paper-rounded (the\n"
      "paper's rounding of the abscissas to 0.01 rad/s, which reproduces its numbers) and\n"
      "the values the paper prints (only for the paper's Q, r, v, u and friction law),\n"

@@ -584,7 +584,7 @@ static void section_construction(doc *d, ss_session *s, const claim_case *paper)
              "while eq 3 uses m_R = 27877, which the point-slope form through I gives "
              "(intercept 186223). k_0 is a slope over a 0.04 rad/s interval, so the paper's "
              "rounding of the abscissas of M and I moves it by about 10%%: exact %.0f, paper "
-             "%.0f Nm s/rad.",
+             "%.0f Nms/rad.",
              ex.k0, -66150.0);
 }
 

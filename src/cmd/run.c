@@ -204,7 +204,10 @@ typedef struct export_ctx {
 
 static int write_csv(FILE *f, void *vctx) {
   export_ctx *x = vctx;
-  for (int j = 0; j < x->n; j++) fprintf(f, "%s%s", j ? "," : "", x->si[j]->name);
+  /* "w1 [rad/s]": the unit in the header, as the figures' axes carry it */
+  for (int j = 0; j < x->n; j++)
+    fprintf(f, "%s%s%s%s%s", j ? "," : "", x->si[j]->name, *x->si[j]->unit ? " [" : "",
+            x->si[j]->unit, *x->si[j]->unit ? "]" : "");
   fputc('\n', f);
   char buf[40];
   for (size_t k = 0; k < x->run->n; k++) {

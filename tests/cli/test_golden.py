@@ -69,7 +69,7 @@ for ex in examples:
     params_before = out.split("== a")[-1] if False else out
     r2 = tempfile.mkdtemp()
     shutil.copy(os.path.join(d, "saved.ss"), r2)
-    series = [h for h in header if h != "t"]
+    series = [h.split(" [")[0] for h in header if not h.startswith("t ")]
     rc, out2, err = run("-q", "saved.ss", "-e",
                         "export replay.csv " + " ".join(series) + "; show params", cwd=r2)
     eq(rc, 0, f"{name}: replay of the saved script ({err})")

@@ -60,7 +60,7 @@ rc, out, err = ev("run 0.05; export \"my run.csv\" w1 Mshaft", cwd=d)
 eq(rc, 0, f"export to a quoted name ({err})")
 with open(os.path.join(d, "my run.csv")) as f:
     rows = f.read().splitlines()
-eq(rows[0], "t,w1,Mshaft", "CSV header: t first, then the series asked for")
+eq(rows[0], "t [s],w1 [rad/s],Mshaft [Nm]", "CSV header: t first, then the series asked for, with units")
 eq(len(rows), 52, "CSV rows: header + 51 points of a 0.05 s run at dt = 1 ms")
 t0, w10, m0 = rows[1].split(",")
 eq((t0, w10, m0), ("0", "3.2", "0"), "first row: t = 0, w1 = v/r = 2/0.625, no twist")
@@ -75,7 +75,10 @@ with open(os.path.join(d, "all.csv")) as f:
     row = f.readlines()[-1].strip().split(",")
 rc, sout, err = ev("show series")
 series = [l.split()[0] for l in sout.splitlines()[1:]]
-eq(head, series, "export without series: all of them, in registry order")
+eq([h.split(" [")[0] for h in head], series, "export without series: all of them, in registry order")
+units = {l.split()[0]: l.split()[1] for l in sout.splitlines()[1:]}
+eq(head, [f"{n} [{units[n]}]" if units[n] != "-" else n for n in series],
+   "every header carries its series' unit (none for a pure number)")
 check(all(repr(float(x)) == x or float(repr(float(x))) == float(x) for x in row), "numbers parse")
 # A failed export leaves an existing file alone.
 before = open(os.path.join(d, "all.csv")).read()

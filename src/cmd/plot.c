@@ -78,6 +78,8 @@ static void sb_escape(sbuf *sb, const char *t) {
 static const char *num(double x, int prec, char *buf, size_t size) {
   char t[32];
   snprintf(t, sizeof t, "%.*g", prec, x);
+  /* -0 (and what rounds to it) is 0 */
+  if (t[0] == '-' && strspn(t + 1, "0.") == strlen(t + 1)) memmove(t, t + 1, strlen(t));
   if (t[0] == '-') snprintf(buf, size, MINUS "%s", t + 1);
   else snprintf(buf, size, "%s", t);
   return buf;
@@ -463,7 +465,18 @@ static int finish(ss_session *s, ss_figure *fig, const plot_opts *o, const char 
   if (rc != SS_OK) return cmd_fail(s, o->path_arg, "%s", e.msg);
   cmd_results_add_figure_preview(s, o->path, kind, caption, png, png_len);
   remember_figure(s, argc, argv, o->path);
-  if (!s->quiet) fprintf(s->out, "wrote %s (%d x %d px)\n", o->path, o->w, o->h);
+  if (!s->quiet) {
+    if (ext && (strcasecmp(ext, ".pdf") == 0 || strcasecmp(ext, ".svg") == 0)) {
+      /* a page: its size in points (1/72 inch), as a viewer or LaTeX sees it */
+      double k = 72.0 / (o->dpi > 0 ? o->dpi : 96);
+      char a[32], b[32];
+      fprintf(s->out, "wrote %s (%s x %s pt, %d x %d px at %g dpi)\n", o->path,
+              cmd_fmt(round(o->w * k * 100) / 100, a, sizeof a),
+              cmd_fmt(round(o->h * k * 100) / 100, b, sizeof b), o->w, o->h, o->dpi);
+    } else {
+      fprintf(s->out, "wrote %s (%d x %d px)\n", o->path, o->w, o->h);
+    }
+  }
   return CMD_OK;
 }
 
@@ -599,12 +612,29 @@ static int plot_time(ss_session *s, int argc, char **argv) {
       if (!unit) unit = si[j]->unit;
       else if (strcmp(unit, si[j]->unit) != 0) same_unit = 0;
     }
+    /* Distinct styles: a colour taken again gets the next dash (dashed,
+     * dotted, dash-dot); after four, the next free palette colour. */
+    static const ss_dash dashes[] = {SS_DASH_SOLID, SS_DASH_DASHED, SS_DASH_DOTTED,
+                                     SS_DASH_DASHDOT};
+    int npanel_series = 0;
+    for (int j = 0; j < ns; j++) npanel_series += panel_of[j] == p;
     for (int j = 0; j < ns; j++) {
       if (panel_of[j] != p) continue;
       ss_series_fill(r, si[j], y);
       ss_style st = {.color = series_color(si[j]), .width = 1.1};
-      if (used[st.color]++) st.dash = SS_DASH_DASHED;
-      ss_panel_add_series(pa, x, y + k0, n, &st, si[j]->label);
+      if (used[st.color] >= 4)
+        for (int c = 0; c < SS_NCOLORS; c++)
+          if (c != SS_COLOR_YELLOW && used[c] == 0) {
+            st.color = c;
+            break;
+          }
+      st.dash = dashes[used[st.color]++ % 4];
+      char leg[256];
+      sbuf lb;
+      sb_init(&lb, leg, sizeof leg);
+      if (same_unit) sb_printf(&lb, "%s", si[j]->label);
+      else axis_label(&lb, si[j]); /* mixed units: each entry says its own */
+      ss_panel_add_series(pa, x, y + k0, n, &st, leg);
       if (same_unit) sb_printf(&yb, "%s%s", cnt ? ", " : "", si[j]->label);
       else {
         if (cnt) sb_printf(&yb, ", ");
@@ -613,6 +643,13 @@ static int plot_time(ss_session *s, int argc, char **argv) {
       cnt++;
     }
     if (same_unit && unit && unit[0]) sb_printf(&yb, " (%s)", unit);
+    /* A y label of more than three series would not fit the axis: the
+     * legend names them. */
+    if (npanel_series > 3) {
+      sb_init(&yb, yl, sizeof yl);
+      if (same_unit && unit && unit[0]) sb_printf(&yb, "%d series (%s)", npanel_series, unit);
+      else sb_printf(&yb, "%d series (units in the legend)", npanel_series);
+    }
     ss_panel_set_ylabel(pa, yl);
     ss_panel_set_xrange(pa, t0 + off, t1 + off);
     ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);

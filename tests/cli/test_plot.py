@@ -228,6 +228,8 @@ for name in ["fig10.pdf", "fig5.pdf", "fig4.pdf", "x.pdf"]:
     eq(pdf_pages(path(name)), 1, f"{name}: one page")
     data = open(path(name), "rb").read()
     check(b"/MediaBox [ 0 0 576 384 ]" in data, f"{name}: 1200x800 px at 150 dpi is 576x384 pt")
+    check(f"wrote {name} (576 x 384 pt, 1200 x 800 px at 150 dpi)\n" in out,
+          f"{name}: the wrote line gives the page in pt: {out!r}")
 text = pdf_text(path("x.pdf"))
 for want in ["t (s)", "(rad/s)", "wheel 1 stuck", "wheel 2 stuck", "15300 Nm", "10000 Nms/rad"]:
     check(want in text, f"x.pdf: text {want!r} in {text!r}")

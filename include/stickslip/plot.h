@@ -21,6 +21,7 @@
 #ifndef STICKSLIP_PLOT_H
 #define STICKSLIP_PLOT_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "stickslip/common.h"
@@ -128,6 +129,15 @@ void ss_figure_free(ss_figure *fig);
 ss_panel *ss_figure_panel(ss_figure *fig, int i);
 int ss_figure_npanels(const ss_figure *fig);
 
+/* A flag (the SIGINT flag of the program) that, once set, stops rendering
+ * between drawing steps: ss_figure_save and ss_figure_encode then return
+ * SS_EINTR and write nothing.  NULL (the default) for none. */
+void ss_figure_set_stop(ss_figure *fig, const volatile sig_atomic_t *stop);
+
+/* Largest PNG in pixels (width x height): 40 million, e.g. 8000 x 5000, about
+ * 160 MB while drawing.  SVG and PDF pages have no such limit. */
+#define SS_PNG_MAX_PIXELS 40000000L
+
 /* Figure title (markup) above the top panel; NULL removes it. */
 int ss_figure_set_title(ss_figure *fig, const char *markup);
 
@@ -228,6 +238,12 @@ int ss_panel_add_categories(ss_panel *p, size_t nx, size_t ny, double x0, double
  * extension or size, or an error recorded while building), SS_EIO, SS_ENOMEM. */
 int ss_figure_save(ss_figure *fig, const char *path, int width_px, int height_px, double dpi,
                    ss_error *err);
+
+/* Renders the figure as ss_figure_save would, format "png", "svg" or "pdf",
+ * into memory: *data (malloc'd, the caller frees) of *len bytes.  Returns
+ * SS_OK, SS_EINVAL, SS_ENOMEM; on failure *data is NULL. */
+int ss_figure_encode(ss_figure *fig, const char *format, int width_px, int height_px,
+                     double dpi, unsigned char **data, size_t *len, ss_error *err);
 
 /* Renders into a caller-owned cairo image surface (CAIRO_FORMAT_ARGB32 or
  * RGB24) of its full size at dpi; the pointer is a cairo_surface_t *, kept

@@ -27,7 +27,8 @@
 /* ---- History file ------------------------------------------------------------ */
 
 /* $XDG_STATE_HOME/stickslip/history, or ~/.local/state/stickslip/history;
- * creates the directories.  Returns 0 and fills path, or -1. */
+ * creates the directories.  Returns 0 and fills path, or -1 with path
+ * naming the directory that could not be made and errno set. */
 static int history_path(char *path, size_t size) {
   const char *xdg = getenv("XDG_STATE_HOME");
   const char *home = getenv("HOME");
@@ -36,8 +37,11 @@ static int history_path(char *path, size_t size) {
     snprintf(dir, sizeof dir, "%s/stickslip", xdg);
   else if (home && *home)
     snprintf(dir, sizeof dir, "%s/.local/state/stickslip", home);
-  else
+  else {
+    snprintf(path, size, "(neither XDG_STATE_HOME nor HOME is set)");
+    errno = ENOENT;
     return -1;
+  }
   /* mkdir -p */
   for (char *p = dir + 1; *p; p++)
     if (*p == '/') {
@@ -45,7 +49,12 @@ static int history_path(char *path, size_t size) {
       mkdir(dir, 0700);
       *p = '/';
     }
-  if (mkdir(dir, 0700) != 0 && errno != EEXIST) return -1;
+  if (mkdir(dir, 0700) != 0 && errno != EEXIST) {
+    int e = errno;
+    snprintf(path, size, "%s", dir);
+    errno = e;
+    return -1;
+  }
   if ((size_t)snprintf(path, size, "%s/history", dir) >= size) return -1;
   return 0;
 }
@@ -91,18 +100,10 @@ static char **finish(cands *c) {
   return c->v;
 }
 
-static void add_params(cands *c) {
-  for (size_t i = 0; i < ss_param_count(); i++) add(c, ss_param_at(i)->name);
-}
-static void add_series(cands *c) {
-  for (size_t i = 0; i < ss_series_count(); i++) add(c, ss_series_at(i)->name);
-}
-static void add_commands(cands *c) {
-  const cmd_def *d;
-  for (size_t i = 0; (d = cmd_at(i)); i++) add(c, d->name);
-}
+static void add_cb(void *ctx, const char *word) { add(ctx, word); }
 
-/* Words of the current command before the one being completed. */
+/* Words of the current command before the one being completed; the
+ * candidates come from the command's own table (cmd_complete). */
 static char **complete(const char *text, int start, int end) {
   (void)end;
   rl_attempted_completion_over = 1; /* no file names unless asked for */
@@ -125,68 +126,12 @@ static char **complete(const char *text, int start, int end) {
   }
   free(head);
   cands c = {NULL, 0, 0, text, strlen(text)};
-  int argi = w.argc;
-  if (argi == 0) {
-    add_commands(&c);
+  if (cmd_complete(w.argc, w.argv, add_cb, &c)) {
+    rl_attempted_completion_over = 0; /* a file name */
     cmd_words_free(&w);
-    return finish(&c);
-  }
-  int amb;
-  const cmd_def *d = cmd_lookup(w.argv[0], &amb, NULL, 0);
-  if (!d) {
-    cmd_words_free(&w);
+    for (size_t i = 1; i <= c.n; i++) free(c.v[i]);
+    free(c.v);
     return NULL;
-  }
-  if (argi == 1 && d->subcommands)
-    for (const char *const *sc = d->subcommands; *sc; sc++) add(&c, *sc);
-  switch (d->arg_kind) {
-  case CMD_ARG_PARAM:
-    /* show series NAME, show params GROUP; otherwise parameter names */
-    if (argi >= 2 && strcmp(w.argv[1], "series") == 0) {
-      add_series(&c);
-    } else if (argi == 2 && strcmp(w.argv[1], "params") == 0) {
-      for (size_t i = 0; i < ss_param_count(); i++) add(&c, ss_param_at(i)->group);
-    } else if (!(argi >= 2 && (strcmp(w.argv[1], "params") == 0 || strcmp(w.argv[1], "run") == 0))) {
-      add_params(&c);
-    }
-    break;
-  case CMD_ARG_PARAM_VALUE:
-    if (argi % 2 == 1) {
-      add_params(&c);
-    } else {
-      const ss_param_info *pi = ss_param_find(w.argv[argi - 1]);
-      if (pi && (pi->flags & SS_PF_ENUM))
-        for (const char *const *ch = pi->choices; *ch; ch++) add(&c, *ch);
-      if (pi && (pi->flags & SS_PF_ROLLING)) add(&c, "rolling");
-    }
-    break;
-  case CMD_ARG_SERIES:
-    add_series(&c);
-    break;
-  case CMD_ARG_FILE:
-    rl_attempted_completion_over = 0;
-    break;
-  case CMD_ARG_FILE_SERIES:
-    if (argi == 1) rl_attempted_completion_over = 0;
-    else add_series(&c);
-    break;
-  case CMD_ARG_SERIES_TO_FILE:
-    if (strcmp(w.argv[argi - 1], "to") == 0) {
-      rl_attempted_completion_over = 0;
-    } else if (!(argi == 1 && d->subcommands)) {
-      add_series(&c);
-      add(&c, "to");
-    }
-    break;
-  case CMD_ARG_COMMAND:
-    if (argi == 1) {
-      add_commands(&c);
-      add_params(&c);
-      add_series(&c);
-    }
-    break;
-  default:
-    break;
   }
   cmd_words_free(&w);
   return finish(&c);
@@ -253,14 +198,28 @@ int cli_repl(ss_session *s) {
 
   char hpath[4096];
   int have_hist = history_path(hpath, sizeof hpath) == 0;
+  /* The history that cannot be kept is said once, then the session goes on. */
+  int hist_said = 0;
+  if (!have_hist) {
+    fprintf(s->err, "stickslip: the command history will not be saved: cannot create %s: %s\n",
+            hpath, strerror(errno));
+    hist_said = 1;
+  }
   using_history();
   stifle_history(CMD_HISTORY_MAX);
   if (have_hist) read_history(hpath);
 
+  /* Output fits the terminal: tables narrowed by the commands (s->width),
+   * other lines broken by the stream; redirected output stays as it is. */
+  FILE *wrapped = isatty(STDOUT_FILENO) ? cli_wrap_open(stdout, s) : NULL;
+  if (wrapped) s->out = wrapped;
+
+  s->width = wrapped ? cli_terminal_width(STDOUT_FILENO) : 0;
   if (!s->quiet)
-    printf("stickslip %s: stick-slip of a traction wheelset drive.  help lists the commands,\n"
-           "Tab completes, quit or Ctrl-D leaves.\n",
-           SS_VERSION);
+    fprintf(s->out, "stickslip %s: stick-slip of a traction wheelset drive.  help lists the\n"
+                    "commands, Tab completes, quit or Ctrl-D leaves.\n",
+            SS_VERSION);
+  fflush(s->out);
   for (;;) {
     cli_interrupted = 0;
     char *line = readline(PROMPT);
@@ -303,17 +262,28 @@ int cli_repl(ss_session *s) {
       /* Written at once, so a crash or a second session loses nothing. */
       if (have_hist) {
         struct stat st;
-        if (stat(hpath, &st) == 0) append_history(1, hpath);
-        else write_history(hpath);
+        int e = stat(hpath, &st) == 0 ? append_history(1, hpath) : write_history(hpath);
+        if (e && !hist_said) {
+          fprintf(s->err, "stickslip: the command history is not saved: cannot write %s: %s\n",
+                  hpath, strerror(e));
+          hist_said = 1;
+        }
       }
     }
     cli_interrupted = 0;
     s->where_file = NULL;
+    s->width = wrapped ? cli_terminal_width(STDOUT_FILENO) : 0;
     int rc = cmd_exec_line(s, line);
     free(line);
+    fflush(s->out);
     fflush(stdout);
     if (rc == CMD_QUIT) break;
   }
   if (have_hist) history_truncate_file(hpath, CMD_HISTORY_MAX);
+  if (wrapped) {
+    fclose(wrapped);
+    s->out = stdout;
+    s->width = 0;
+  }
   return 0;
 }

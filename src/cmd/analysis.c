@@ -117,7 +117,7 @@ static char *fmt_sig(double x, int sig, char *buf, size_t size) {
 static char *fmt_unit(double x, const char *unit, char *buf, size_t size) {
   if (strcmp(unit, "J") == 0) return fmt_sig(x, 8, buf, size);
   if (strcmp(unit, "Nm") == 0 || strcmp(unit, "N") == 0 ||
-      strcmp(unit, "Nm s/rad") == 0 || strcmp(unit, "N m s/rad") == 0)
+      strcmp(unit, "Nms/rad") == 0)
     return fmt_fix(x, 1, buf, size);
   if (strcmp(unit, "rad/s") == 0) return fmt_fix(x, 5, buf, size);
   if (strcmp(unit, "m/s") == 0) return fmt_sig(x, 6, buf, size);
@@ -204,7 +204,7 @@ static const char *branch_name(int b) {
 static int char_dec(const char *unit) {
   if (strcmp(unit, "rad/s") == 0) return 6;
   if (strcmp(unit, "m/s") == 0) return 7;
-  return 1; /* Nm, Nm s/rad */
+  return 1; /* Nm, Nms/rad */
 }
 
 typedef struct char_ctx {
@@ -315,19 +315,19 @@ static void print_char_one(ss_session *s, const ss_characteristic *c, const char
       {"m_I", "Nm", "friction torque at I", c->m_I, 1},
       {"s_I", "m/s", "slip velocity at I", c->s_I, 7},
       {"tau_I", "", "friction coefficient at I", c->tau_I, 6},
-      {"slope", "Nm s/rad", "slope of the tangent at I", c->slope, 1},
+      {"slope", "Nms/rad", "slope of the tangent at I", c->slope, 1},
       {"intercept", "Nm", "the tangent's value at w = 0", c->intercept, 1},
       {"w_R", "rad/s", "the vertical w = v/r (point R)", c->w_R, 6},
       {"m_R", "Nm", "the tangent at w = v/r", c->m_R, 1},
-      {"k0", "Nm s/rad", "slope of the line RM (eq 4)", c->k0, 1},
+      {"k0", "Nms/rad", "slope of the line RM (eq 4)", c->k0, 1},
       {"M0", "Nm", "limiting motor torque 2 m_R/u (eq 8)", c->M0, 1},
-      {"Km", "Nm s/rad", "limiting motor slope 2 k0/u^2 (eq 9)", c->Km, 1},
+      {"Km", "Nms/rad", "limiting motor slope 2 k0/u^2 (eq 9)", c->Km, 1},
   };
   for (size_t i = 0; i < sizeof r / sizeof r[0]; i++) {
     const char *row[] = {r[i].n, fmt_dec(r[i].v, r[i].dec, b, sizeof b), r[i].u, r[i].d};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   if (c->variant == SS_CHAR_EXACT)
     fprintf(s->out, "  checks: dtau/ds at M = %.3g s/m, d2tau/ds2 at I = %.3g s^2/m^2 (Brent: %d, %d "
@@ -396,7 +396,7 @@ static int cmd_characteristic(ss_session *s, int argc, char **argv) {
                            fmt_dec(r->paper, d, c3, sizeof c3)};
       cmd_table_row(&t, row);
     }
-    cmd_table_print(&t, s->out, 2);
+    cmd_table_show(s, &t, 2);
     cmd_table_free(&t);
     if (!rd_ok)
       fprintf(s->out, "  paper-rounded: not available for these parameters (%s)\n", e2.msg);
@@ -404,7 +404,7 @@ static int cmd_characteristic(ss_session *s, int argc, char **argv) {
       fprintf(s->out, "Why the columns differ:\n");
       for (size_t i = 0; i < x.nrows; i++) {
         fprintf(s->out, "  %-10s", x.rows[i].name);
-        print_wrapped(s->out, x.rows[i].reason, 12, 12, 92);
+        print_wrapped(s->out, x.rows[i].reason, 12, 12, s->width > 0 && s->width < 92 ? s->width : 92);
       }
       fprintf(s->out,
               "Note: eq 2 prints the tangent as -49483 w + 188223; its intercept is a typo for\n"
@@ -423,7 +423,7 @@ static int cmd_characteristic(ss_session *s, int argc, char **argv) {
     if (ss_params_set_motor_line(&s->p, c, &e3))
       return cmd_fail(s, -1, "setmotor: %s (M0 and Km unchanged)", e3.msg);
     fprintf(s->out,
-            "setmotor: set M0 = %.1f Nm and Km = %.1f Nm s/rad (kept at full precision: show M0 "
+            "setmotor: set M0 = %.1f Nm and Km = %.1f Nms/rad (kept at full precision: show M0 "
             "Km),\nthe limiting motor line RM of the %s construction; run or equilibria tries it\n",
             s->p.M0, s->p.Km, variant == SS_CHAR_PAPER ? "paper-rounded" : "exact");
   }
@@ -446,8 +446,9 @@ static int write_eq(FILE *f, void *vctx, int fmt) {
   const ss_equilibria *E = ((eq_ctx *)vctx)->e;
   if (fmt == OUT_CSV) {
     /* one row per eigenvalue, the state's columns repeated (a long table) */
-    fputs("state,kind,branch,s,w,wr,Mt,Mm,residual,dMt_dw,dline_dw,Mshaft,max_re,stable,"
-          "bound_margin,eig,re,im,freq,zeta\n",
+    fputs("state,kind,branch,s [m/s],w [rad/s],wr [rad/s],Mt [Nm],Mm [Nm],residual [Nm],"
+          "dMt_dw [Nms/rad],dline_dw [Nms/rad],Mshaft [Nm],max_re [1/s],stable,"
+          "bound_margin [Nm],eig,re [1/s],im [1/s],freq [Hz],zeta\n",
           f);
     for (int i = 0; i < E->n; i++) {
       const ss_equilibrium *q = &E->eq[i];
@@ -512,7 +513,7 @@ static int write_eq_json(FILE *f, void *c) { return write_eq(f, c, OUT_JSON); }
 
 static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_params *p) {
   char m0[40], km[40];
-  fprintf(s->out, "Steady rolling states for M0 = %s Nm, Km = %s Nm s/rad (|s| <= %g m/s searched%s, %s friction):\n",
+  fprintf(s->out, "Steady rolling states for M0 = %s Nm, Km = %s Nms/rad (|s| <= %g m/s searched%s,\n  %s friction):\n",
           cmd_fmt(p->M0, m0, sizeof m0), cmd_fmt(p->Km, km, sizeof km), E->grid_s_max,
           E->complete ? ", every root lies there" : "",
           p->friction == SS_FRICTION_REGULARISED ? "regularised" : "exact");
@@ -527,7 +528,7 @@ static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_par
   }
   if (E->n == 0) {
     fprintf(s->out,
-            "  none found in |s| <= %g m/s: with Km = %g Nm s/rad the motor line does not\n"
+            "  none found in |s| <= %g m/s: with Km = %g Nms/rad the motor line does not\n"
             "  leave the friction law's range, so a steady state at a larger slip cannot be\n"
             "  excluded (set Km != 0, or compare M0 with the plateau 2 r Q tau0 / u = %.1f Nm)\n",
             E->grid_s_max, p->Km, 2 * p->r * p->Q * p->tau0 / p->u);
@@ -550,7 +551,7 @@ static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_par
                          q->stable ? "stable" : "unstable"};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   for (int i = 0; i < E->n; i++) {
     const ss_equilibrium *q = &E->eq[i];
@@ -560,7 +561,7 @@ static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_par
       fprintf(s->out, "; both wheels held, static margin r Q tau0 - (u/2)|M0| = %.1f Nm%s\n",
               q->bound_margin, q->bound_margin > 0 ? "" : " (none: it breaks away)");
     else
-      fprintf(s->out, "; slope of the curve %.1f Nm s/rad, of the motor line %.1f Nm s/rad\n",
+      fprintf(s->out, "; slope of the curve %.1f Nms/rad, of the motor line %.1f Nms/rad\n",
               q->dMt_dw, q->dline_dw);
     const char *h2[] = {"eigenvalue", "Re", "Im", "f", "zeta"};
     const char *u2[] = {"", "1/s", "1/s", "Hz", ""};
@@ -574,13 +575,13 @@ static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_par
                            fmt_fix(g->freq, 3, c[3], 48), fmt_fix(g->zeta, 4, c[4], 48)};
       cmd_table_row(&t2, row);
     }
-    cmd_table_print(&t2, s->out, 4);
+    cmd_table_show(s, &t2, 4);
     cmd_table_free(&t2);
   }
   fprintf(s->out,
-          "%d state%s%s, %d stable (stable: every eigenvalue has Re < 0).  Mt is the friction torque\n"
-          "per wheel (= the axle torque Mshaft in a steady state), Mm the motor torque, residual\n"
-          "(u/2) Mm - Mt.\n",
+          "%d state%s%s, %d stable (stable: every eigenvalue has Re < 0).  Mt is the\n"
+          "friction torque per wheel (= the axle torque Mshaft in a steady state), Mm the\n"
+          "motor torque, residual (u/2) Mm - Mt.\n",
           E->n, E->n == 1 ? "" : "s", E->complete ? "" : " found (more may lie beyond the range)",
           E->n_stable);
 }
@@ -898,7 +899,7 @@ static void print_cycle(ss_session *s, const char *label, const ss_orbit *o, con
                          fmt_unit(r->mean, r->si->unit, c3, sizeof c3)};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
 }
 
@@ -1120,11 +1121,16 @@ static int cmd_limitcycle(ss_session *s, int argc, char **argv) {
 
 /* ---- sweep ------------------------------------------------------------------------ */
 
+static const char *const track_choices[] = {"largest", "least", "most", NULL};
+/* sweep's options (the parser below and completion). */
+static const cmd_opt sweep_opts[] = {
+    {"transient", "num", NULL}, {"settle", "num", NULL},   {"series", "series...", NULL},
+    {"threads", "num", NULL},   {"shard", "text", NULL},   {"boundary", "num", NULL},
+    {"track", "choice", track_choices}, {"to", "file", NULL}, {NULL, NULL, NULL}};
+
 static int is_sweep_kw(const char *w) {
-  static const char *const kw[] = {"transient", "settle", "series", "threads", "shard",
-                                   "boundary",  "track",  "to",     NULL};
-  for (size_t i = 0; kw[i]; i++)
-    if (strcmp(w, kw[i]) == 0) return 1;
+  for (size_t i = 0; sweep_opts[i].name; i++)
+    if (strcmp(w, sweep_opts[i].name) == 0) return 1;
   return 0;
 }
 
@@ -1492,7 +1498,7 @@ static void print_sweep(ss_session *s, const ss_sweep_spec *sp, const ss_sweep_r
     }
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   fprintf(s->out, "  (slip, sigma, f: the tracked state's; verdict: stable when any state is stable,\n"
                   "  the note names it when it is not the tracked one)\n");
@@ -1727,7 +1733,7 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
   ss_error e = {0, ""};
   int rc = ss_sweep_run(&sp, &r, &e);
   if (pc.shown) {
-    fprintf(s->err, "\r%*s\r", 90, "");
+    fprintf(s->err, "\r%*s\r", 79, "");
     fflush(s->err);
   }
   if (rc != SS_OK && rc != SS_EINTR) {
@@ -2130,7 +2136,7 @@ static int cmd_fatigue(ss_session *s, int argc, char **argv) {
     const char *row[] = {"all", "", "", fmt_dec(csum, 1, c3, sizeof c3), fmt_sig(d.damage, 4, c4, sizeof c4), rf.n ? "100" : "-"};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   fprintf(s->out, "  cycles: %g (%g full and %g half cycles) from %zu reversals; largest stress "
                   "range %.2f MPa\n",
@@ -2168,14 +2174,34 @@ static const char *const char_subs[] = {"paper", "exact", "setmotor", "to", NULL
 static const char *const cycle_subs[] = {"settle", "until", "to", NULL};
 static const char *const fatigue_subs[] = {"cycle", "run", "from", "k", "Sref", "Nref", "d", "bins", "to", NULL};
 
+/* What each command accepts, word by word (cmd.h), for completion. */
+static const cmd_opt char_opts[] = {
+    {"paper", "", NULL}, {"exact", "", NULL}, {"setmotor", "", NULL}, {"to", "file", NULL},
+    {NULL, NULL, NULL}};
+static const cmd_opt to_opts[] = {{"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt cycle_opts[] = {
+    {"settle", "num", NULL}, {"until", "num", NULL}, {"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt fatigue_opts[] = {
+    {"cycle", "", NULL}, {"run", "", NULL},     {"from", "num =to num", NULL},
+    {"k", "num", NULL},  {"Sref", "num", NULL}, {"Nref", "num", NULL},
+    {"d", "num", NULL},  {"bins", "num", NULL}, {"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_syntax char_syntax[] = {{NULL, "", NULL, char_opts}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax eq_syntax[] = {{NULL, "", NULL, to_opts}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax cycle_syntax[] = {{NULL, "[ text", NULL, cycle_opts},
+                                          {NULL, NULL, NULL, NULL}};
+static const cmd_syntax sweep_syntax[] = {
+    {NULL, "param num num num [ param num num num", NULL, sweep_opts}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax fatigue_syntax[] = {{NULL, "[ torque", NULL, fatigue_opts},
+                                            {NULL, NULL, NULL, NULL}};
+
 static const cmd_def cmds[] = {
     {"characteristic", "characteristic [paper|exact] [setmotor] [to FILE.csv|FILE.json]",
      "the tangent construction M, I, R, k0, M0, Km (paper eqs 1-9)",
      "Computes the construction on the friction curve M_t(w) = r Q tau(r w - v) of the\n"
      "wheel rate w (rad/s): the maximum M (adhesion limit), the inflection I of the\n"
-     "descending branch, the tangent at I (slope Nm s/rad, intercept Nm), its value m_R\n"
-     "(Nm) at R on w = v/r, the slope k0 of the line RM (Nm s/rad), and the limiting\n"
-     "motor line M0 = 2 m_R/u (Nm), Km = 2 k0/u^2 (Nm s/rad).\n"
+     "descending branch, the tangent at I (slope Nms/rad, intercept Nm), its value m_R\n"
+     "(Nm) at R on w = v/r, the slope k0 of the line RM (Nms/rad), and the limiting\n"
+     "motor line M0 = 2 m_R/u (Nm), Km = 2 k0/u^2 (Nms/rad).\n"
      "With no option it prints three columns: exact (full precision), paper-rounded (the\n"
      "paper's rounding of the abscissas to 0.01 rad/s, which reproduces its numbers) and\n"
      "the values the paper prints (only for the paper's Q, r, v, u and friction law),\n"
@@ -2191,7 +2217,7 @@ static const cmd_def cmds[] = {
      "  characteristic\n"
      "  characteristic paper setmotor\n"
      "  characteristic to char.json\n",
-     cmd_characteristic, char_subs, CMD_ARG_FILE},
+     cmd_characteristic, char_subs, CMD_ARG_FILE, char_syntax},
     {"equilibria", "equilibria [to FILE.csv|FILE.json]",
      "every steady rolling state, its eigenvalues and stability",
      "Finds every state where both wheels roll at the same constant slip s (m/s): the\n"
@@ -2207,7 +2233,7 @@ static const cmd_def cmds[] = {
      "Example:\n"
      "  equilibria\n"
      "  set M0 8000 Km -1000; equilibria     # three states on the rise and the tail\n",
-     cmd_equilibria, NULL, CMD_ARG_FILE},
+     cmd_equilibria, NULL, CMD_ARG_FILE, eq_syntax},
     {"limitcycle", "limitcycle [LABEL] [settle T] [until TMAX] [to FILE.csv|FILE.json]",
      "period, convergence and amplitudes of the limit cycle of the last run",
      "Analyses the last run: the cycle is found on a Poincare section (stick events of\n"
@@ -2228,7 +2254,7 @@ static const cmd_def cmds[] = {
      "Example:\n"
      "  run 3; limitcycle\n"
      "  set M0 17000; limitcycle M0=17000 until 20 to cycle17000.json\n",
-     cmd_limitcycle, cycle_subs, CMD_ARG_NONE},
+     cmd_limitcycle, cycle_subs, CMD_ARG_NONE, cycle_syntax},
     {"sweep",
      "sweep PARAM FROM TO N [PARAM2 FROM2 TO2 N2] [transient T [settle TS]] [series S...] "
      "[threads K] [shard K/N] [boundary TOL] [track largest|least|most] [to FILE]",
@@ -2268,7 +2294,7 @@ static const cmd_def cmds[] = {
      "  sweep M0 15000 16000 5\n"
      "  sweep M0 14000 17000 4 Km -12000 -8000 3 threads 2\n"
      "  sweep M0 15000 17000 3 transient 2 settle 1 series w1 Mshaft to sweep.csv\n",
-     cmd_sweep, NULL, CMD_ARG_PARAM},
+     cmd_sweep, NULL, CMD_ARG_PARAM, sweep_syntax},
     {"fatigue",
      "fatigue [SERIES] [cycle|run|from T0 to T1] [k K] [Sref MPA] [Nref N] [d METRES] "
      "[bins N] [to FILE]",
@@ -2289,7 +2315,7 @@ static const cmd_def cmds[] = {
      "Example:\n"
      "  run 3; limitcycle; fatigue\n"
      "  fatigue run k 3 Sref 80 d 0.18 bins 5\n",
-     cmd_fatigue, fatigue_subs, CMD_ARG_SERIES},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0}};
+     cmd_fatigue, fatigue_subs, CMD_ARG_SERIES, fatigue_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_analysis = {"analysis", "Analysis", cmds};

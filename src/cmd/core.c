@@ -23,6 +23,48 @@ static size_t ncmds(void) {
   return n;
 }
 
+/* Prints a help text with its paragraphs (runs of unindented lines, up to
+ * a line ending in ':') filled to 80 columns or the terminal's, if
+ * narrower; indented lines (lists, examples) as they are. */
+static void print_help(ss_session *s, const char *text) {
+  int width = s->width > 0 && s->width < 80 ? s->width : 80;
+  const char *p = text;
+  int col = 0; /* 0: at the start of a line */
+  while (*p) {
+    const char *e = strchr(p, '\n');
+    size_t n = e ? (size_t)(e - p) : strlen(p);
+    if (n == 0 || p[0] == ' ') {
+      if (col) fputc('\n', s->out), col = 0;
+      fwrite(p, 1, n, s->out);
+      fputc('\n', s->out);
+    } else {
+      if (col && !strncmp(p, "Example", 7)) fputc('\n', s->out), col = 0;
+      for (size_t i = 0; i < n;) {
+        while (i < n && p[i] == ' ') i++;
+        size_t j = i;
+        while (j < n && p[j] != ' ') j++;
+        int len = 0;
+        for (size_t k = i; k < j; k++) len += ((unsigned char)p[k] & 0xc0) != 0x80;
+        if (j == i) break;
+        if (col && col + 1 + len > width) fputc('\n', s->out), col = 0;
+        else if (col) fputc(' ', s->out), col++;
+        /* keep the two blanks after a full stop */
+        if (col && i >= 2 && p[i - 1] == ' ' && p[i - 2] == ' ' && col + 1 + len <= width)
+          fputc(' ', s->out), col++;
+        fwrite(p + i, 1, j - i, s->out);
+        col += len;
+        i = j;
+      }
+      if (p[n - 1] == ':' || (e && (e[1] == ' ' || e[1] == '\n' || !e[1]))) {
+        fputc('\n', s->out);
+        col = 0;
+      }
+    }
+    p += n + (e ? 1 : 0);
+  }
+  if (col) fputc('\n', s->out);
+}
+
 static int cmd_help(ss_session *s, int argc, char **argv) {
   if (cmd_check_argc(s, argc, argv, 0, 1, NULL)) return CMD_ERR;
   if (argc == 1) {
@@ -48,11 +90,16 @@ static int cmd_help(ss_session *s, int argc, char **argv) {
     fputs(syntax_help, s->out);
     return CMD_OK;
   }
+  /* An exact name wins: a command, a parameter, a series; only then a
+   * command's prefix (help v is the parameter v, not version). */
   int amb = 0;
   char list[512];
-  const cmd_def *c = cmd_lookup(topic, &amb, list, sizeof list);
+  const cmd_def *c = cmd_find_exact(topic);
+  if (!c && !ss_param_find(topic) && !ss_series_find(topic))
+    c = cmd_lookup(topic, &amb, list, sizeof list);
   if (c) {
-    fprintf(s->out, "usage: %s\n%s\n%s", c->usage, c->summary, c->help);
+    fprintf(s->out, "usage: %s\n%s\n", c->usage, c->summary);
+    print_help(s, c->help);
     return CMD_OK;
   }
   const ss_param_info *pi = ss_param_find(topic);
@@ -204,8 +251,37 @@ static int cmd_history(ss_session *s, int argc, char **argv) {
   return CMD_OK;
 }
 
+/* Length of the valid UTF-8 sequence at p (1..4), or 0 when it is not one. */
+static int utf8_len(const unsigned char *p) {
+  if (p[0] < 0x80) return 1;
+  int n = p[0] >= 0xc2 && p[0] <= 0xdf ? 2 : p[0] >= 0xe0 && p[0] <= 0xef ? 3
+          : p[0] >= 0xf0 && p[0] <= 0xf4 ? 4 : 0;
+  for (int i = 1; i < n; i++)
+    if ((p[i] & 0xc0) != 0x80) return 0;
+  if (n == 3 && ((p[0] == 0xe0 && p[1] < 0xa0) || (p[0] == 0xed && p[1] >= 0xa0))) return 0;
+  if (n == 4 && ((p[0] == 0xf0 && p[1] < 0x90) || (p[0] == 0xf4 && p[1] >= 0x90))) return 0;
+  return n;
+}
+
+/* The words as text: tab and newline as they are; other control characters
+ * (ESC sequences that would drive the terminal, CR, BEL, DEL, C1) and bytes
+ * that are not UTF-8 written as \xHH, so a script cannot garble the screen. */
 static int cmd_echo(ss_session *s, int argc, char **argv) {
-  for (int i = 1; i < argc; i++) fprintf(s->out, "%s%s", i > 1 ? " " : "", argv[i]);
+  for (int i = 1; i < argc; i++) {
+    if (i > 1) fputc(' ', s->out);
+    for (const unsigned char *p = (const unsigned char *)argv[i]; *p;) {
+      int n = utf8_len(p);
+      int c1 = n == 2 && p[0] == 0xc2 && p[1] < 0xa0; /* U+0080..U+009F */
+      if (n == 0 || c1 || (n == 1 && ((*p < 0x20 && *p != '\t' && *p != '\n') || *p == 0x7f))) {
+        int k = c1 ? 2 : 1;
+        for (int j = 0; j < k; j++) fprintf(s->out, "\\x%02x", p[j]);
+        p += k;
+      } else {
+        fwrite(p, 1, (size_t)n, s->out);
+        p += n;
+      }
+    }
+  }
   fputc('\n', s->out);
   return CMD_OK;
 }
@@ -219,6 +295,11 @@ static int cmd_version(ss_session *s, int argc, char **argv) {
 
 static const char *const help_subs[] = {"syntax", NULL};
 
+static const cmd_syntax file_syntax[] = {{NULL, "file", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax count_syntax[] = {{NULL, "[ num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax text_syntax[] = {{NULL, "[ text...", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax none_syntax[] = {{NULL, "", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+
 static const cmd_def cmds[] = {
     {"help", "help [CMD|NAME|syntax]", "list the commands, or explain one",
      "help            lists the commands with one line each\n"
@@ -227,7 +308,7 @@ static const cmd_def cmds[] = {
      "help syntax     quoting, comments, ; and line continuation\n"
      "Example:\n"
      "  help set\n",
-     cmd_help, help_subs, CMD_ARG_COMMAND},
+     cmd_help, help_subs, CMD_ARG_COMMAND, NULL},
     {"load", "load FILE", "run the commands of a script file",
      "Reads FILE and executes its commands as if typed; the first error stops it with\n"
      "FILE:LINE: message (unless --keep-going).  Scripts may load others, up to 16\n"
@@ -235,7 +316,7 @@ static const cmd_def cmds[] = {
      "the current directory.\n"
      "Example:\n"
      "  load share/examples/quickstart.ss\n",
-     cmd_load, NULL, CMD_ARG_FILE},
+     cmd_load, NULL, CMD_ARG_FILE, file_syntax},
     {"save", "save FILE", "write a script that rebuilds this session",
      "Writes FILE: reset, the friction treatment, the solver settings, every changed\n"
      "parameter, and the commands that recompute what was computed (the last run,\n"
@@ -243,36 +324,38 @@ static const cmd_def cmds[] = {
      "the same results bit for bit.  The file is written atomically.\n"
      "Example:\n"
      "  save session.ss\n",
-     cmd_save, NULL, CMD_ARG_FILE},
+     cmd_save, NULL, CMD_ARG_FILE, file_syntax},
     {"history", "history [N]", "the commands of this session (last N)",
      "Lists the commands typed in this session (or the last N), numbered, each quoted\n"
      "back so that it can be pasted again.  At the prompt, the Up arrow recalls lines\n"
      "and the history is kept across sessions in $XDG_STATE_HOME/stickslip/history.\n"
      "Example:\n"
      "  history 5\n",
-     cmd_history, NULL, CMD_ARG_NONE},
+     cmd_history, NULL, CMD_ARG_NONE, count_syntax},
     {"echo", "echo [TEXT...]", "print the words, separated by one space",
      "Prints its arguments separated by single spaces, then a newline; useful to\n"
-     "label the output of scripts.  Quote text that holds # or ;.\n"
+     "label the output of scripts.  Quote text that holds # or ;.  Control\n"
+     "characters other than tab and newline (terminal escapes) and bytes that are\n"
+     "not UTF-8 are printed as \\xHH, never raw.\n"
      "Example:\n"
      "  echo \"case 2: M0 = 17000 Nm\"\n",
-     cmd_echo, NULL, CMD_ARG_NONE},
+     cmd_echo, NULL, CMD_ARG_NONE, text_syntax},
     {"version", "version", "the program's version",
      "Prints the version of stickslip (and of the line editor at the prompt).\n"
      "Example:\n"
      "  version\n",
-     cmd_version, NULL, CMD_ARG_NONE},
+     cmd_version, NULL, CMD_ARG_NONE, none_syntax},
     {"quit", "quit", "leave stickslip (Ctrl-D does too)",
      "Ends the session (at the prompt, the history is saved).  In a script it stops\n"
      "every script and exits stickslip.\n"
      "Example:\n"
      "  quit\n",
-     cmd_quit, NULL, CMD_ARG_NONE},
+     cmd_quit, NULL, CMD_ARG_NONE, none_syntax},
     {"exit", "exit", "the same as quit",
      "Ends the session, like quit.\n"
      "Example:\n"
      "  exit\n",
-     cmd_quit, NULL, CMD_ARG_NONE},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0}};
+     cmd_quit, NULL, CMD_ARG_NONE, none_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_session = {"session", "Session", cmds};

@@ -91,7 +91,7 @@ static void show_params(ss_session *s, const char *group) {
                          ss_param_format(pi, pi->def, d, sizeof d), range_text(pi, r, sizeof r)};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   fprintf(s->out, "%d changed (marked *); show NAME describes one\n", nchanged);
 }
@@ -105,7 +105,7 @@ static int cmd_show_series(ss_session *s) {
     const char *row[] = {si->name, *si->unit ? si->unit : "-", si->desc};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 2);
+  cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   return CMD_OK;
 }
@@ -166,14 +166,30 @@ static int cmd_reset(ss_session *s, int argc, char **argv) {
     const ss_param_info *pi;
     if (cmd_arg_param(s, argv, i, &pi)) return CMD_ERR;
   }
+  /* Says what it did: how many values changed, or each value restored. */
   if (argc == 1) {
-    ss_params_default(&s->p);
+    ss_params d;
+    ss_params_default(&d);
+    int changed = 0;
+    for (size_t i = 0; i < ss_param_count(); i++) {
+      const ss_param_info *pi = ss_param_at(i);
+      double a = ss_param_get(&s->p, pi), b = ss_param_get(&d, pi);
+      if (a != b && !(isnan(a) && isnan(b))) changed++; /* NaN: "rolling" */
+    }
+    s->p = d;
+    if (!s->quiet)
+      fprintf(s->out, "reset: every parameter at its default (%d value%s changed)\n", changed,
+              changed == 1 ? "" : "s");
     return CMD_OK;
   }
   for (int i = 1; i < argc; i++) {
     const ss_param_info *pi = ss_param_find(argv[i]);
     ss_error e;
+    char v[64];
     ss_param_set(&s->p, pi, pi->def, &e);
+    if (!s->quiet)
+      fprintf(s->out, "reset: %s = %s%s%s\n", pi->name, ss_param_format(pi, pi->def, v, sizeof v),
+              *pi->unit ? " " : "", pi->unit);
   }
   return CMD_OK;
 }
@@ -189,7 +205,7 @@ static const cmd_def cmds[] = {
      "  set M0 17000 Km -9000     # Nm, Nms/rad\n"
      "  set friction regularised eps 1e-4\n"
      "  set dt 1e-4 rtol 1e-10\n",
-     cmd_set, NULL, CMD_ARG_PARAM_VALUE},
+     cmd_set, NULL, CMD_ARG_PARAM_VALUE, NULL},
     {"show", "show params [GROUP] | show series [NAME...] | show run | show NAME...",
      "show parameters, series, the last run",
      "show params         every parameter: value, unit, default and accepted range,\n"
@@ -201,14 +217,14 @@ static const cmd_def cmds[] = {
      "show NAME...        one parameter (value, description, default, range) or series\n"
      "Example:\n"
      "  show M0 Km\n",
-     cmd_show, show_subs, CMD_ARG_PARAM},
+     cmd_show, show_subs, CMD_ARG_PARAM, NULL},
     {"reset", "reset [NAME...]", "restore defaults (all, or the named parameters)",
      "reset          sets every parameter back to its default (the paper's values)\n"
      "reset NAME...  only the named ones\n"
      "The last run is kept.\n"
      "Example:\n"
      "  reset M0 Km\n",
-     cmd_reset, NULL, CMD_ARG_PARAM},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0}};
+     cmd_reset, NULL, CMD_ARG_PARAM, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_params = {"params", "Parameters", cmds};

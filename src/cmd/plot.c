@@ -78,6 +78,8 @@ static void sb_escape(sbuf *sb, const char *t) {
 static const char *num(double x, int prec, char *buf, size_t size) {
   char t[32];
   snprintf(t, sizeof t, "%.*g", prec, x);
+  /* -0 (and what rounds to it) is 0 */
+  if (t[0] == '-' && strspn(t + 1, "0.") == strlen(t + 1)) memmove(t, t + 1, strlen(t));
   if (t[0] == '-') snprintf(buf, size, MINUS "%s", t + 1);
   else snprintf(buf, size, "%s", t);
   return buf;
@@ -299,6 +301,12 @@ static int parse_tail(ss_session *s, int argc, char **argv, int first, unsigned 
     switch (bit) {
     case OPT_SIZE:
       if (parse_size(s, argv, i + 1, &o->w, &o->h)) return CMD_ERR;
+      if (strcasecmp(strrchr(o->path, '.'), ".png") == 0 &&
+          (long)o->w * o->h > SS_PNG_MAX_PIXELS)
+        return cmd_fail(s, i + 1,
+                        "size %s is %.0f million pixels: a PNG is limited to %ld million (e.g. "
+                        "8000x5000); use a smaller size, or .svg or .pdf for a large page",
+                        argv[i + 1], (double)o->w * o->h / 1e6, SS_PNG_MAX_PIXELS / 1000000);
       break;
     case OPT_DPI:
       if (cmd_arg_double(s, argv, i + 1, "dpi", &o->dpi)) return CMD_ERR;
@@ -434,11 +442,41 @@ static int finish(ss_session *s, ss_figure *fig, const plot_opts *o, const char 
                   const char *caption, int argc, char **argv) {
   ss_error e = {0, ""};
   int rc = ss_figure_save(fig, o->path, o->w, o->h, o->dpi, &e);
+  unsigned char *png = NULL;
+  size_t png_len = 0;
+  const char *ext = strrchr(o->path, '.');
+  if (rc == SS_OK && ext && strcasecmp(ext, ".pdf") == 0) {
+    /* A PNG of the same drawing for the report: no browser shows a PDF
+     * inline.  The same picture (page size in pt), at most 1600 px wide or
+     * high; without it the report says so. */
+    double k = fmax(o->w, o->h) > 1600 ? 1600.0 / fmax(o->w, o->h) : 1.0;
+    double dpi = (o->dpi > 0 ? o->dpi : 96) * k;
+    int pw = (int)lround(o->w * k), ph = (int)lround(o->h * k);
+    ss_error pe;
+    if (dpi >= 10 && pw >= 16 && ph >= 16 &&
+        ss_figure_encode(fig, "png", pw, ph, dpi, &png, &png_len, &pe) != SS_OK)
+      png = NULL;
+  }
   ss_figure_free(fig);
+  if (rc == SS_EINTR) {
+    cmd_fail(s, -1, "interrupted: %s was not written", o->path);
+    return CMD_INTR;
+  }
   if (rc != SS_OK) return cmd_fail(s, o->path_arg, "%s", e.msg);
-  cmd_results_add_figure(s, o->path, kind, caption);
+  cmd_results_add_figure_preview(s, o->path, kind, caption, png, png_len);
   remember_figure(s, argc, argv, o->path);
-  if (!s->quiet) fprintf(s->out, "wrote %s (%d x %d px)\n", o->path, o->w, o->h);
+  if (!s->quiet) {
+    if (ext && (strcasecmp(ext, ".pdf") == 0 || strcasecmp(ext, ".svg") == 0)) {
+      /* a page: its size in points (1/72 inch), as a viewer or LaTeX sees it */
+      double k = 72.0 / (o->dpi > 0 ? o->dpi : 96);
+      char a[32], b[32];
+      fprintf(s->out, "wrote %s (%s x %s pt, %d x %d px at %g dpi)\n", o->path,
+              cmd_fmt(round(o->w * k * 100) / 100, a, sizeof a),
+              cmd_fmt(round(o->h * k * 100) / 100, b, sizeof b), o->w, o->h, o->dpi);
+    } else {
+      fprintf(s->out, "wrote %s (%d x %d px)\n", o->path, o->w, o->h);
+    }
+  }
   return CMD_OK;
 }
 
@@ -449,6 +487,7 @@ static ss_figure *new_figure(ss_session *s, int npanels) {
     cmd_fail(s, -1, "%s", e.msg);
     return NULL;
   }
+  ss_figure_set_stop(fig, s->stop); /* Ctrl-C stops a long render */
   return fig;
 }
 
@@ -573,12 +612,29 @@ static int plot_time(ss_session *s, int argc, char **argv) {
       if (!unit) unit = si[j]->unit;
       else if (strcmp(unit, si[j]->unit) != 0) same_unit = 0;
     }
+    /* Distinct styles: a colour taken again gets the next dash (dashed,
+     * dotted, dash-dot); after four, the next free palette colour. */
+    static const ss_dash dashes[] = {SS_DASH_SOLID, SS_DASH_DASHED, SS_DASH_DOTTED,
+                                     SS_DASH_DASHDOT};
+    int npanel_series = 0;
+    for (int j = 0; j < ns; j++) npanel_series += panel_of[j] == p;
     for (int j = 0; j < ns; j++) {
       if (panel_of[j] != p) continue;
       ss_series_fill(r, si[j], y);
       ss_style st = {.color = series_color(si[j]), .width = 1.1};
-      if (used[st.color]++) st.dash = SS_DASH_DASHED;
-      ss_panel_add_series(pa, x, y + k0, n, &st, si[j]->label);
+      if (used[st.color] >= 4)
+        for (int c = 0; c < SS_NCOLORS; c++)
+          if (c != SS_COLOR_YELLOW && used[c] == 0) {
+            st.color = c;
+            break;
+          }
+      st.dash = dashes[used[st.color]++ % 4];
+      char leg[256];
+      sbuf lb;
+      sb_init(&lb, leg, sizeof leg);
+      if (same_unit) sb_printf(&lb, "%s", si[j]->label);
+      else axis_label(&lb, si[j]); /* mixed units: each entry says its own */
+      ss_panel_add_series(pa, x, y + k0, n, &st, leg);
       if (same_unit) sb_printf(&yb, "%s%s", cnt ? ", " : "", si[j]->label);
       else {
         if (cnt) sb_printf(&yb, ", ");
@@ -587,6 +643,13 @@ static int plot_time(ss_session *s, int argc, char **argv) {
       cnt++;
     }
     if (same_unit && unit && unit[0]) sb_printf(&yb, " (%s)", unit);
+    /* A y label of more than three series would not fit the axis: the
+     * legend names them. */
+    if (npanel_series > 3) {
+      sb_init(&yb, yl, sizeof yl);
+      if (same_unit && unit && unit[0]) sb_printf(&yb, "%d series (%s)", npanel_series, unit);
+      else sb_printf(&yb, "%d series (units in the legend)", npanel_series);
+    }
     ss_panel_set_ylabel(pa, yl);
     ss_panel_set_xrange(pa, t0 + off, t1 + off);
     ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
@@ -1311,6 +1374,30 @@ static int plot_list(ss_session *s, int argc, char **argv) {
 static const char *const subs[] = {"time", "phase", "characteristic", "friction",
                                    "sweep", "map", "list", NULL};
 
+/* What each figure accepts, word by word (cmd.h), for completion: the
+ * options of parse_tail each figure allows. */
+static const cmd_opt time_opts[] = {{"size", "text", NULL},  {"dpi", "num", NULL},
+                                    {"from", "num", NULL},   {"until", "num", NULL},
+                                    {"title", "text", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt curve_opts[] = {{"size", "text", NULL},     {"dpi", "num", NULL},
+                                     {"range", "num num", NULL}, {"title", "text", NULL},
+                                     {NULL, NULL, NULL}};
+static const cmd_opt sweep_fig_opts[] = {{"series", "series", NULL}, {"size", "text", NULL},
+                                         {"dpi", "num", NULL},       {"title", "text", NULL},
+                                         {NULL, NULL, NULL}};
+static const cmd_opt map_opts[] = {{"sigma", "", NULL},  {"size", "text", NULL},
+                                   {"dpi", "num", NULL}, {"title", "text", NULL},
+                                   {NULL, NULL, NULL}};
+static const cmd_syntax plot_syntax[] = {
+    {"time", "series... =to file", NULL, time_opts},
+    {"phase", "series series =to file", NULL, time_opts},
+    {"characteristic", "=to file", NULL, curve_opts},
+    {"friction", "=to file", NULL, curve_opts},
+    {"sweep", "=to file", NULL, sweep_fig_opts},
+    {"map", "=to file", NULL, map_opts},
+    {"list", "", NULL, NULL},
+    {NULL, NULL, NULL, NULL}};
+
 static int cmd_plot(ss_session *s, int argc, char **argv) {
   if (argc < 2)
     return cmd_fail(s, -1, "missing what to plot: time, phase, characteristic, friction, "
@@ -1383,7 +1470,7 @@ static const cmd_def cmds[] = {
      "  plot phase w1 twist to fig9.svg\n"
      "  plot characteristic to fig5.pdf\n"
      "  plot friction to fig4.png range -0.05 0.3\n",
-     cmd_plot, subs, CMD_ARG_SERIES_TO_FILE},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0}};
+     cmd_plot, subs, CMD_ARG_SERIES_TO_FILE, plot_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_plot = {"plot", "Figures", cmds};

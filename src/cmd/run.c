@@ -66,6 +66,22 @@ static int cmd_run(ss_session *s, int argc, char **argv) {
   int rc = ss_simulate(&s->p, T, s->stop, &run, &e);
   double wall = now() - t0;
   if (!run) return cmd_fail(s, -1, "%s", e.msg); /* nothing ran: the last run stays */
+  if (rc != SS_OK && rc != SS_EINTR && s->run && !s->run_partial) {
+    /* A failed run does not replace a good one: plot, limitcycle, export
+     * go on with the previous run.  Its summary is still shown. */
+    ss_run *prev = s->run;
+    double prev_wall = s->run_wall;
+    s->run = run;
+    s->run_wall = wall;
+    cmd_print_run_summary(s);
+    s->run = prev;
+    s->run_wall = prev_wall;
+    char a[32];
+    ss_format_double(prev->t_req, a, sizeof a);
+    ss_run_free(run);
+    return cmd_fail(s, -1, "%s; the previous run (run %s, %zu points) stays the current one", e.msg,
+                    a, prev->n);
+  }
   cmd_set_run(s, run);
   s->run_wall = wall;
   s->run_partial = run->partial || rc != SS_OK;
@@ -134,7 +150,7 @@ static int cmd_stats(ss_session *s, int argc, char **argv) {
     row[1] = buf;
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 0);
+  cmd_table_show(s, &t, 0);
   cmd_table_free(&t);
   return CMD_OK;
 }
@@ -174,7 +190,7 @@ static int cmd_events(ss_session *s, int argc, char **argv) {
     const char *row[] = {k, tt, wh, kind_name(ev->kind), ft};
     cmd_table_row(&t, row);
   }
-  cmd_table_print(&t, s->out, 0);
+  cmd_table_show(s, &t, 0);
   cmd_table_free(&t);
   if (shown < r->nev) fprintf(s->out, "(%zu of %zu events; events with no N shows all)\n", shown, r->nev);
   return CMD_OK;
@@ -188,7 +204,10 @@ typedef struct export_ctx {
 
 static int write_csv(FILE *f, void *vctx) {
   export_ctx *x = vctx;
-  for (int j = 0; j < x->n; j++) fprintf(f, "%s%s", j ? "," : "", x->si[j]->name);
+  /* "w1 [rad/s]": the unit in the header, as the figures' axes carry it */
+  for (int j = 0; j < x->n; j++)
+    fprintf(f, "%s%s%s%s%s", j ? "," : "", x->si[j]->name, *x->si[j]->unit ? " [" : "",
+            x->si[j]->unit, *x->si[j]->unit ? "]" : "");
   fputc('\n', f);
   char buf[40];
   for (size_t k = 0; k < x->run->n; k++) {
@@ -237,6 +256,13 @@ static int cmd_export(ss_session *s, int argc, char **argv) {
   return CMD_OK;
 }
 
+/* What each command accepts, word by word (cmd.h), for completion. */
+static const cmd_syntax run_syntax[] = {{NULL, "num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax stats_syntax[] = {{NULL, "", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax events_syntax[] = {{NULL, "[ num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax export_syntax[] = {{NULL, "file [ series...", NULL, NULL},
+                                           {NULL, NULL, NULL, NULL}};
+
 static const cmd_def cmds[] = {
     {"run", "run T", "transient from t = 0 to T seconds",
      "Integrates the model from its initial state (the initial group of show params)\n"
@@ -249,7 +275,7 @@ static const cmd_def cmds[] = {
      "cause; the part up to it is kept, marked partial.\n"
      "Example:\n"
      "  run 10\n",
-     cmd_run, NULL, CMD_ARG_NONE},
+     cmd_run, NULL, CMD_ARG_NONE, run_syntax},
     {"stats", "stats", "integrator statistics of the last run",
      "Prints every counter of CVODE summed over the restarts of the last run: steps,\n"
      "right-hand side and Jacobian evaluations, linear setups, Newton iterations and\n"
@@ -257,14 +283,14 @@ static const cmd_def cmds[] = {
      "restarts, with the end time asked and reached and the wall time.\n"
      "Example:\n"
      "  run 5; stats\n",
-     cmd_stats, NULL, CMD_ARG_NONE},
+     cmd_stats, NULL, CMD_ARG_NONE, stats_syntax},
     {"events", "events [N]", "the event log of the last run (first N entries)",
      "Lists the events of the last run in time order: time (s), wheel (1 or 2), kind\n"
      "(stick, break-away, through-zero, arm, overshoot) and the modes before and after\n"
      "(backward, stuck, forward).  With N, only the first N.\n"
      "Example:\n"
      "  events 10\n",
-     cmd_events, NULL, CMD_ARG_NONE},
+     cmd_events, NULL, CMD_ARG_NONE, events_syntax},
     {"export", "export FILE.csv [SERIES...]", "write the last run as CSV",
      "Writes the last run to FILE.csv: a header row of series names, then one row\n"
      "per output time, numbers with round-trip precision (they read back exactly).\n"
@@ -273,7 +299,7 @@ static const cmd_def cmds[] = {
      "under a temporary name and renamed, so a failure never leaves half a file.\n"
      "Example:\n"
      "  export run.csv w1 w2 Mshaft\n",
-     cmd_export, NULL, CMD_ARG_FILE_SERIES},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0}};
+     cmd_export, NULL, CMD_ARG_FILE_SERIES, export_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_run = {"run", "Transients", cmds};

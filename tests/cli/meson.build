@@ -1,11 +1,17 @@
 # tests of src/cli and src/cmd (suite 'cli').  The python tests use only the
 # standard library; they find the program through SS_EXE (tests/meson.build).
 py = find_program('python3')
-foreach t : ['errors', 'scripts', 'golden', 'help', 'pty', 'plot', 'analysis']
+foreach t : ['errors', 'scripts', 'golden', 'help', 'pty', 'plot', 'analysis', 'usability']
   test('cli_' + t, py, args : [files('test_' + t + '.py')],
        suite : 'cli', env : test_env, timeout : 60,
        workdir : meson.current_source_dir())
 endforeach
+
+# The HTML report in headless Chromium (Debian package chromium): longer, the
+# report runs three 10 s transients and the screenshots are compared in Python.
+test('cli_report_browser', py, args : [files('test_report_browser.py')],
+     suite : 'cli', env : test_env, timeout : 300,
+     workdir : meson.current_source_dir())
 
 # Unit tests of the tokenizer's exact inverse, number formatting, suggestions
 # and the command table, linked against the command layer itself.

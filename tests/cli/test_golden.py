@@ -68,7 +68,7 @@ for ex in examples:
     eq(rc, 0, f"{name}: save ({err})")
     r2 = tempfile.mkdtemp()
     shutil.copy(os.path.join(d, "saved.ss"), r2)
-    series = [h for h in header if h != "t"]
+    series = [h.split(" [")[0] for h in header if not h.startswith("t ")]
     rc, out2, err = run("-q", "saved.ss", "-e",
                         "export replay.csv " + " ".join(series) + "; show params", cwd=r2)
     eq(rc, 0, f"{name}: replay of the saved script ({err})")

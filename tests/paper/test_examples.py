@@ -44,9 +44,9 @@ check("stable" in verdicts and "unstable" in verdicts,
 out = run_example("sweep_map")
 m = re.search(r"Stability boundary: M0 = ([0-9.]+) Nm", out)
 check(m is not None and abs(float(m.group(1)) - 15138.61) < 0.05, "sweep_map: the boundary in M0")
-rows = re.findall(r"Stability boundary at Km = (-?\d+) Nms/rad: M0 = (\d+) Nm", out)
+rows = re.findall(r"Stability boundary at Km = (-?[\d.]+) Nms/rad: M0 = (\d+) Nm", out)
 check(len(rows) >= 8, f"sweep_map: the map's boundary per row of Km: {len(rows)}")
-pairs = sorted((int(k), int(m0)) for k, m0 in rows)
+pairs = sorted((float(k), int(m0)) for k, m0 in rows)
 check(all(pairs[i][1] >= pairs[i + 1][1] for i in range(len(pairs) - 1)),
       f"sweep_map: a steeper motor line (more negative Km) keeps the drive stable to a larger M0: {pairs}")
 

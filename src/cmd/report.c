@@ -325,8 +325,10 @@ typedef struct claim_case {
   double wr_fundamental;    /* share of wr's variance in the fundamental */
   double w_M;               /* rad/s, abscissa of the characteristic's maximum */
   double creep_time;        /* s, mean time from break-away until w1 passes w_M */
-  ss_damage dmg;            /* fatigue of Mshaft over the limit cycle */
+  ss_damage dmg;            /* fatigue of Mshaft over the limit cycle (exact turning points) */
   int dmg_ok;
+  ss_orbit orb;             /* the periodic orbit by shooting from the run's end */
+  int orb_ok;               /* orb is a cycle */
 } claim_case;
 
 /* Output step of the claim runs: fine enough that extremes read off the grid
@@ -453,11 +455,6 @@ static int claim_run(ss_session *s, double M0, int regularised, claim_case *c, c
       mean += ss_series_value(r, swr, k);
     }
     c->wmax_cycle = hi;
-    ss_sn_curve sn;
-    ss_sn_curve_default(&sn);
-    ss_error fe;
-    c->dmg_ok = ss_run_fatigue(r, ss_series_find("Mshaft"), c->cyc.t_start, c->cyc.t_end, 0, 1,
-                               &sn, NULL, &c->dmg, &fe) == SS_OK;
     if (n > 8) {
       mean /= (double)n;
       for (size_t k = k0; k < k1; k++) {
@@ -477,12 +474,26 @@ static int claim_run(ss_session *s, double M0, int regularised, claim_case *c, c
       c->wr_fundamental = var > 0 ? p1 / var : NAN;
     }
   }
+  /* The periodic orbit itself, by shooting from the run's end: its exact
+   * extremes and turning points replace what the grid shows. */
+  ss_error oe;
+  c->orb_ok = ss_orbit_find(&p, &r->end, NULL, s->stop, &c->orb, &oe) == SS_OK &&
+              c->orb.verdict == SS_ORBIT_CYCLE;
+  if (c->orb_ok) {
+    const ss_orbit_series *w1 = ss_orbit_series_find(&c->orb, "w1");
+    if (w1) c->wmax_cycle = w1->max;
+    ss_sn_curve sn;
+    ss_sn_curve_default(&sn);
+    ss_error fe;
+    c->dmg_ok = ss_orbit_fatigue(&c->orb, "Mshaft", &sn, NULL, &c->dmg, &fe) == SS_OK;
+  }
   return SS_OK;
 }
 
 static void claim_free(claim_case *c) {
   ss_run_free(c->run);
   ss_cycle_free(&c->cyc);
+  ss_orbit_free(&c->orb);
 }
 
 /* ---- Sections ------------------------------------------------------------------ */
@@ -736,12 +747,15 @@ static void section_claims(doc *d, const ss_params *sp, const claim_case *p15,
              paper_case ? "" : "; these parameters are not the paper's");
   doc_rowv(d, 0, 4, "4", "the wheel speed reaches a maximum of about 4.4 rad/s", t, v4);
   snprintf(t, sizeof t,
-           "range of w1 over the first cycle %s rad/s, over the last %s rad/s (M0 = 15300); the "
-           "cycle %s (period %s s)",
+           "range of w1 over the first cycle %s rad/s, over the last %s rad/s (M0 = 15300); "
+           "shooting finds %s (period %s s, largest free multiplier %.3g)",
            num(p15->amp_first, 4, a, sizeof a), num(p15->amp_last, 4, b, sizeof b),
-           p15->cyc_ok && p15->cyc.converged ? "converged" : "did not converge",
-           num(p15->cyc_ok ? p15->cyc.period : NAN, 5, c, sizeof c));
-  int converged = p15->cyc_ok && p15->cyc.converged;
+           !p15->orb_ok ? "no periodic orbit"
+           : p15->orb.stability == SS_STAB_STABLE ? "a stable periodic orbit"
+                                                  : "an unstable periodic orbit",
+           num(p15->orb_ok ? p15->orb.period : NAN, 6, c, sizeof c),
+           p15->orb_ok ? p15->orb.mu_max : NAN);
+  int converged = p15->orb_ok && p15->orb.stability == SS_STAB_STABLE;
   const char *v5 = !converged ? "not confirmed: no converged cycle"
                    : p15->amp_first < 0.95 * p15->amp_last
                        ? "confirmed"
@@ -866,38 +880,53 @@ static void section_equilibria(doc *d, ss_session *s) {
   }
 }
 
+static void orbit_row(doc *d, const char *lab, const ss_orbit *y) {
+  char a[32], b[32], c[32], e[32], f[32], m[32];
+  const ss_orbit_series *ms = ss_orbit_series_find(y, "Mshaft");
+  snprintf(e, sizeof e, "%.1f%%", 100 * y->stick_frac[0]);
+  snprintf(f, sizeof f, "%.1f%%", 100 * y->stick_frac[1]);
+  snprintf(m, sizeof m, "%.4g", y->mu_max);
+  doc_rowv(d, 0, 8, lab, num(y->period, 6, a, sizeof a), num(y->freq, 3, b, sizeof b),
+           y->stability == SS_STAB_STABLE ? "stable" : y->stability == SS_STAB_UNSTABLE ? "UNSTABLE"
+                                                                                   : "not hyperbolic",
+           m, e, f, ms ? num(ms->max - ms->min, 0, c, sizeof c) : "-");
+}
+
 static void section_cycles(doc *d, const cmd_results *res, const claim_case *p15,
                            const claim_case *p17, double s_km) {
   doc_h(d, 2, "5. Limit cycles, stability boundary and shaft fatigue");
-  char a[32], b[32], c[32], e[32], f[32];
-  doc_rowv(d, 1, 7, "case", "period [s]", "frequency [Hz]", "converged", "wheel 1 stuck",
-           "wheel 2 stuck", "axle torque range [Nm]");
+  char a[32], b[32], c[32];
+  doc_p(d, "Periodic orbits computed by Newton shooting on a Poincare section (a stick entry of "
+           "wheel 1, where the state is exactly known), started from the end of each 10 s run. "
+           "Their stability comes from the Floquet multipliers: the eigenvalues of the monodromy "
+           "matrix, built from the variational equations along each smooth segment and a "
+           "saltation matrix at every event (stick, break-away, arming restart, reversal), in the "
+           "coordinates with the rigid-body rotation removed. One multiplier is the trivial 1 "
+           "along the orbit; each stuck phase contributes exact zeros (the stuck wheel's rate is "
+           "forgotten); the cycle is stable when the others lie inside the unit circle. Extremes "
+           "and the axle torque range are located on the integrator's dense output, independent "
+           "of the output step.");
+  doc_rowv(d, 1, 8, "case", "period [s]", "frequency [Hz]", "stability", "largest free |mu|",
+           "wheel 1 stuck", "wheel 2 stuck", "axle torque range [Nm]");
   const claim_case *cc[2] = {p15, p17};
   for (int i = 0; i < 2; i++) {
     char lab[64];
     snprintf(lab, sizeof lab, "M0 = %.0f Nm", cc[i]->M0);
-    if (!cc[i]->cyc_ok) {
-      doc_rowv(d, 0, 7, lab, "-", "-", "no cycle", "-", "-", "-");
+    if (!cc[i]->orb_ok) {
+      doc_rowv(d, 0, 8, lab, "-", "-", "no cycle", "-", "-", "-", "-");
       continue;
     }
-    const ss_cycle *y = &cc[i]->cyc;
-    snprintf(e, sizeof e, "%.1f%%", 100 * y->stick_frac[0]);
-    snprintf(f, sizeof f, "%.1f%%", 100 * y->stick_frac[1]);
-    doc_rowv(d, 0, 7, lab, num(y->period, 5, a, sizeof a), num(y->freq, 3, b, sizeof b),
-             y->converged ? "yes" : "no", e, f, num(y->Mshaft_range, 0, c, sizeof c));
+    orbit_row(d, lab, &cc[i]->orb);
   }
   if (res)
     for (int i = 0; i < res->ncycles; i++) {
-      const ss_cycle *y = &res->cycles[i].cyc;
+      const ss_orbit *y = &res->cycles[i].orb;
       double m0 = res->cycles[i].p.M0;
       int same = memcmp(&res->cycles[i].p.Km, &s_km, sizeof s_km) == 0 && (m0 == 15300 || m0 == 17000);
-      if (!y->found || same) continue; /* the fresh runs above show these */
-      snprintf(e, sizeof e, "%.1f%%", 100 * y->stick_frac[0]);
-      snprintf(f, sizeof f, "%.1f%%", 100 * y->stick_frac[1]);
+      if (y->verdict != SS_ORBIT_CYCLE || same) continue; /* the fresh runs above show these */
       char lab[96];
       snprintf(lab, sizeof lab, "%s (session)", res->cycles[i].label);
-      doc_rowv(d, 0, 7, lab, num(y->period, 5, a, sizeof a), num(y->freq, 3, b, sizeof b),
-               y->converged ? "yes" : "no", e, f, num(y->Mshaft_range, 0, c, sizeof c));
+      orbit_row(d, lab, y);
     }
   doc_table_end(d);
   if (res && res->nbound > 0) {
@@ -921,8 +950,8 @@ static void section_cycles(doc *d, const cmd_results *res, const claim_case *p15
     ss_sn_curve sn;
     ss_sn_curve_default(&sn);
     double d_axle = cbrt(16 / (M_PI * sn.stress_per_unit));
-    doc_p(d, "Fatigue of the axle in sustained stick-slip, from one period of each limit cycle "
-             "(rainflow per ASTM E1049, Miner's rule; shear stress 16 M/(pi d^3) in a solid axle "
+    doc_p(d, "Fatigue of the axle in sustained stick-slip, from the exact turning points of one "
+             "period of each limit cycle (rainflow per ASTM E1049, Miner's rule; shear stress 16 M/(pi d^3) in a solid axle "
              "of d = %.2f m; S-N curve N = %.0e (%.0f MPa / S)^%.0f, the IIW shear curve, without "
              "an endurance limit: a placeholder for a real axle's data):",
           d_axle, sn.N_ref, sn.S_ref / 1e6, sn.k);
@@ -931,12 +960,13 @@ static void section_cycles(doc *d, const cmd_results *res, const claim_case *p15
     for (int i = 0; i < 2; i++) {
       char lab[32], x[32], y[32], z[32], w[32];
       snprintf(lab, sizeof lab, "M0 = %.0f Nm", cc[i]->M0);
-      if (!cc[i]->dmg_ok || !cc[i]->cyc_ok) {
+      const ss_orbit_series *ms = cc[i]->orb_ok ? ss_orbit_series_find(&cc[i]->orb, "Mshaft") : NULL;
+      if (!cc[i]->dmg_ok || !ms) {
         doc_rowv(d, 0, 5, lab, "-", "-", "-", "-");
         continue;
       }
       snprintf(z, sizeof z, "%.3g", cc[i]->dmg.per_second);
-      doc_rowv(d, 0, 5, lab, num(cc[i]->cyc.Mshaft_range, 0, x, sizeof x),
+      doc_rowv(d, 0, 5, lab, num(ms->max - ms->min, 0, x, sizeof x),
                num(cc[i]->dmg.S_max / 1e6, 1, y, sizeof y), z, num(cc[i]->dmg.life_h, 0, w, sizeof w));
     }
     doc_table_end(d);

@@ -15,6 +15,10 @@ import xml.etree.ElementTree as ET
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "cli"))
 from sslib import EXE, SRC, check, done  # noqa: E402
 
+
+def near(got, want, tol, what):
+    check(got is not None and abs(got - want) <= tol, f"{what}: got {got}, want {want} +- {tol}")
+
 work = tempfile.mkdtemp()
 p = subprocess.run([EXE, os.path.join(SRC, "share", "examples", "paper.ss")], cwd=work,
                    capture_output=True, timeout=900,
@@ -92,8 +96,16 @@ check(verdicts.get("8", "").startswith("confirmed"), "claim 8 (no stick at large
 check(verdicts.get("4", "").startswith("differs"), "claim 4 (peak 4.4 rad/s) differs")
 
 # Limit cycles and the stability boundary.
-check(re.search(r"\| M0 = 15300 Nm \| 0\.1658\d \| 6\.03\d \| yes \|", md)
-      is not None, "the paper case's limit cycle in the report")
+m = re.search(r"\| M0 = 15300 Nm \| (0\.1658\d+) \| 6\.03\d \| stable \| (\S+) \|", md)
+check(m is not None, "the paper case's limit cycle in the report")
+if m:
+    near(float(m.group(1)), 0.1658229, 3e-7, "report: the period by shooting")
+    near(float(m.group(2)), 0.548, 2e-3, "report: the largest free Floquet multiplier")
+m = re.search(r"\| M0 = 17000 Nm \| (0\.0244\d+) \| \S+ \| stable \| (\S+) \|", md)
+check(m is not None, "the M0 = 17000 limit cycle in the report")
+if m:
+    near(float(m.group(1)), 0.0244571, 1e-7, "report: M0 = 17000 period by shooting")
+    near(float(m.group(2)), 0.8068, 2e-3, "report: M0 = 17000 largest free multiplier")
 m = re.findall(r"^\| M0 \| Nm \| (\d+\.\d+) \|", section(5), re.M)
 check(len(m) == 2 and abs(float(m[0]) - 15138.61) < 0.05 and abs(float(m[1]) - 69106.7) < 0.5,
       f"stability boundaries in M0: {m}")

@@ -8,3 +8,6 @@ endforeach
 
 # Benchmark (not a test): times sweeps on 1 and 2 threads.
 bench_sweep = executable('bench_sweep', 'bench_sweep.c', dependencies : stickslip_dep)
+
+# Benchmark (not a test): periodic orbits by shooting against a transient.
+bench_orbit = executable('bench_orbit', 'bench_orbit.c', dependencies : stickslip_dep)

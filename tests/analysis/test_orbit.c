@@ -346,6 +346,54 @@ static void test_unstable(void) {
   ss_orbit_free(&o);
 }
 
+/* Coexisting attractors below the Hopf point (15138.6 Nm): at M0 = 15000 the
+ * transient from eq 19 settles to steady rolling (no cycle), while the 40 Hz
+ * stick-slip cycle of M0 = 17000, followed down in M0 by shooting from each
+ * previous section state, is still a stable cycle there, and a transient
+ * started on it stays on it. */
+static void test_coexistence(void) {
+  ss_params p = paper(17000);
+  ss_orbit o;
+  ss_error e = {0};
+  CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK && o.converged, "%s", e.msg);
+  ss_sim_state x = o.x0;
+  ss_section sec = o.section;
+  ss_orbit_free(&o);
+  int ok = 1;
+  for (double m = 16750; m >= 15000 && ok; m -= 250) {
+    p.M0 = m;
+    ok = ss_orbit_shoot(&p, &x, &sec, 1, NULL, NULL, &o, &e) == SS_OK;
+    CHECK(ok, "M0 %g: %s", m, e.msg);
+    if (ok) x = o.x0;
+    if (ok && m > 15000) ss_orbit_free(&o);
+  }
+  if (!ok) return;
+  CHECK(o.stability == SS_STAB_STABLE && o.mu_max > 0.95 && o.mu_max < 1, "mu_max %g", o.mu_max);
+  CHECK_REL(o.period, 0.025602, 1e-4);
+  CHECK(o.nstick[0] == 1 && o.nstick[1] == 1, "both wheels stick once a period");
+  /* a 5 s transient from the cycle's section state keeps its amplitude */
+  p.dt = 1e-4;
+  ss_run *r = NULL;
+  CHECK(ss_simulate_from(&p, &o.x0, 5, NULL, &r, &e) == SS_OK, "%s", e.msg);
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t k = 0; r && k < r->n; k++)
+    if (r->t[k] > 4) {
+      double w = ss_abs_rate(&p, 0, r->y + k * SS_NY);
+      lo = fmin(lo, w), hi = fmax(hi, w);
+    }
+  const ss_orbit_series *w1 = ss_orbit_series_find(&o, "w1");
+  CHECK_NEAR(hi, w1->max, 1e-3);
+  CHECK_NEAR(lo, w1->min, 1e-3);
+  ss_run_free(r);
+  ss_orbit_free(&o);
+  /* the same parameters from the initial state: no cycle */
+  p = paper(15000);
+  CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK, "%s", e.msg);
+  CHECK(o.verdict == SS_ORBIT_STEADY, "M0 15000 from eq 19: verdict %d, want steady", o.verdict);
+  ss_orbit_free(&o);
+  printf("M0 15000: a stable 0.0256 s stick-slip cycle beside stable steady rolling\n");
+}
+
 /* A run resumed from another's end state continues it. */
 static void test_resume(void) {
   ss_params p = paper(15300);
@@ -389,5 +437,6 @@ int main(int argc, char **argv) {
   if (!*only || !strcmp(only, "false")) test_false_cycles();
   if (!*only || !strcmp(only, "unstable")) test_unstable();
   if (!*only || !strcmp(only, "resume")) test_resume();
+  if (!*only || !strcmp(only, "coexistence")) test_coexistence();
   return check_result("test_orbit");
 }

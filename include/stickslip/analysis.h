@@ -441,6 +441,84 @@ void ss_orbit_free(ss_orbit *orb);
 const ss_orbit_series *ss_orbit_series_find(const ss_orbit *orb, const char *name);
 
 
+/* ---- 3c. Branches of periodic orbits (continuation in one parameter) ------ */
+
+/* Special points on a branch of cycles. */
+enum {
+  SS_CP_FOLD = 1,     /* the branch turns back in the parameter (a multiplier at +1) */
+  SS_CP_STAB_REAL = 2,/* a real multiplier crosses the unit circle at +1 without a turn
+                         (a branch point) */
+  SS_CP_PD = 3,       /* a real multiplier crosses at -1: period doubling */
+  SS_CP_NS = 4,       /* a complex pair crosses the unit circle: Neimark-Sacker (torus) */
+  SS_CP_EVENTS = 5    /* the event sequence of one period changes (a stick phase
+                         appears or vanishes: grazing or sliding) */
+};
+
+/* One point of a branch: the cycle at that parameter value. */
+typedef struct ss_cycle_point {
+  double lambda;              /* the parameter's value */
+  double period;              /* s */
+  double w1_min, w1_max;      /* rad/s */
+  double Mshaft_min, Mshaft_max; /* Nm */
+  double mu_max;              /* largest free multiplier's modulus */
+  int stability;              /* SS_STAB_* */
+  double mult_re[SS_ORBIT_NRED], mult_im[SS_ORBIT_NRED];
+  int mult_kind[SS_ORBIT_NRED];
+  int nstick[2];              /* stick entries of each wheel a period */
+  int nevents;                /* events a period (arming restarts left out) */
+  double stick_frac[2];
+  ss_sim_state x0;            /* the state on the section */
+} ss_cycle_point;
+
+typedef struct ss_cycle_special {
+  int kind;                   /* SS_CP_* */
+  double lambda;              /* located value */
+  double period;              /* s, there */
+  double mu_re, mu_im;        /* the multiplier that crosses (FOLD, STAB_*, PD, NS) */
+  char what[160];             /* one line: what changes */
+} ss_cycle_special;
+
+#define SS_BRANCH_MAX_SPECIAL 32
+
+typedef struct ss_cycle_branch {
+  const ss_param_info *param;
+  ss_section section;
+  size_t n;
+  ss_cycle_point *pt;         /* owned; in the order of the branch */
+  int nspecial;
+  ss_cycle_special special[SS_BRANCH_MAX_SPECIAL];
+  int reached;                /* 1 when the branch reached the end value */
+  char end[640];              /* why it ended */
+  ss_stats st;
+} ss_cycle_branch;
+
+typedef struct ss_cycle_branch_opts {
+  double ds;       /* first step, as a fraction of |to - from| (0.02) */
+  double ds_min;   /* smallest step before the branch counts as lost (1e-4) */
+  double ds_max;   /* largest step (0.1) */
+  int max_points;  /* (400) */
+  double tol;      /* corrector tolerance, as in ss_orbit_opts.tol (1e-5) */
+  int max_iter;    /* corrector iterations per point (6) */
+} ss_cycle_branch_opts;
+
+void ss_cycle_branch_opts_default(ss_cycle_branch_opts *o);
+
+/* Follows the cycle `start` (a converged orbit of p) in the parameter
+ * `param` towards the value `to` by pseudo-arclength continuation of the
+ * section map (Newton on P(x, lambda) = x with the arclength condition; the
+ * parameter derivative by a difference), with step control.  Each point
+ * holds the orbit's period, amplitudes, multipliers and stability; the
+ * special points (folds, where the branch turns back; a real multiplier at
+ * +1 or -1; a complex pair on the unit circle; a change of the event
+ * sequence) are located between points by the secant rule along the
+ * arclength.  The branch ends at `to`, after max_points, or when the
+ * corrector fails at the smallest step (end says why).  Free with
+ * ss_cycle_branch_free. */
+int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
+                      const ss_orbit *start, const ss_cycle_branch_opts *o,
+                      const volatile sig_atomic_t *stop, ss_cycle_branch *out, ss_error *err);
+void ss_cycle_branch_free(ss_cycle_branch *b);
+
 /* ---- 4. Sweeps and stability maps ------------------------------------------ */
 
 #define SS_SWEEP_MAX_SERIES 8

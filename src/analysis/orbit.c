@@ -523,9 +523,21 @@ static void finish_series(ss_orbit *orb, tracker *tr, double period) {
   for (size_t i = 0; i < tr->ns; i++) orb->series[i].mean /= period;
 }
 
+static int shoot(const ss_params *p, const ss_sim_state *guess, const ss_section *sec, int k,
+                 const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
+                 ss_error *err, int track_first);
+
 int ss_orbit_shoot(const ss_params *p, const ss_sim_state *guess, const ss_section *sec, int k,
                    const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
                    ss_error *err) {
+  return shoot(p, guess, sec, k, opt, stop, out, err, 0);
+}
+
+/* track_first: follow the series from the first pass (the guess is known to
+ * be converged already) */
+static int shoot(const ss_params *p, const ss_sim_state *guess, const ss_section *sec, int k,
+                 const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
+                 ss_error *err, int track_first) {
   ss_orbit_opts o;
   if (opt) o = *opt; else ss_orbit_opts_default(&o);
   orbit_clear(out);
@@ -550,7 +562,7 @@ int ss_orbit_shoot(const ss_params *p, const ss_sim_state *guess, const ss_secti
   double x0[NR];
   reduce(p, s0.y, x0);
   lift(p, x0, s0.y);
-  int it_n = 0, converged = 0, force_track = 0, best_it = 0;
+  int it_n = 0, converged = 0, force_track = track_first, best_it = 0;
   double best_res = INFINITY;
   double lambda = 1, prev_res = INFINITY, last_d_step[NR] = {0}, x_prev[NR];
   memcpy(x_prev, x0, sizeof x0);
@@ -979,4 +991,436 @@ int ss_orbit_fatigue(const ss_orbit *orb, const char *series, const ss_sn_curve 
   else
     ss_rainflow_free(&r);
   return rc;
+}
+
+/* ---- branches of cycles: pseudo-arclength continuation --------------------------- */
+
+void ss_cycle_branch_opts_default(ss_cycle_branch_opts *o) {
+  o->ds = 0.02;
+  o->ds_min = 1e-4;
+  o->ds_max = 0.1;
+  o->max_points = 400;
+  o->tol = 1e-5;
+  o->max_iter = 6;
+}
+
+void ss_cycle_branch_free(ss_cycle_branch *b) {
+  if (!b) return;
+  free(b->pt);
+  b->pt = NULL;
+  b->n = 0;
+}
+
+#define NA (NR + 1) /* free coordinates and the parameter, at most */
+
+/* The continuation's fixed data: the section, the discrete state on it, the
+ * free coordinates and the scales in which the arclength is measured. */
+typedef struct cont {
+  const ss_params *p;
+  const ss_param_info *pi;
+  ss_section sec;
+  int k;
+  ss_sim_state s0;
+  int idx[NR], n;
+  double sx[NR], sl; /* scales of the free coordinates and of the parameter */
+  double xfix[NR];   /* the full reduced state (the fixed coordinates' values) */
+  ss_orbit_opts oo;
+  const volatile sig_atomic_t *stop;
+  ss_stats st;
+} cont;
+
+/* A point in scaled coordinates: v[0..n-1] = x_F / sx, v[n] = lambda / sl. */
+static void point_state(const cont *c, const double *v, double *x, double *lam) {
+  memcpy(x, c->xfix, sizeof(double) * NR);
+  for (int a = 0; a < c->n; a++) x[c->idx[a]] = v[a] * c->sx[a];
+  *lam = v[c->n] * c->sl;
+}
+
+static int params_at(const cont *c, double lam, ss_params *q, ss_error *err) {
+  *q = *c->p;
+  return ss_param_set(q, c->pi, lam, err);
+}
+
+/* One section return from (x, lam): the end state and the section map's
+ * derivative (reduced). */
+static int cont_pass(cont *c, const double *x, double lam, int variational, double *x1,
+                     double *DPr, double *range, ss_error *err) {
+  ss_params q;
+  int rc = params_at(c, lam, &q, err);
+  if (rc) return rc;
+  ss_sim_state s = c->s0;
+  s.t = 0;
+  lift(&q, x, s.y);
+  tracker tr;
+  tracker_init(&tr, &q, 0, NULL, NULL, NULL);
+  pass ps;
+  rc = one_pass(&q, &s, &c->sec, c->k, variational, &tr, &c->oo, c->stop, &ps, err);
+  add_stats(&c->st, &ps.st);
+  free(tr.ev);
+  if (rc) return rc;
+  if (!ps.returned)
+    return ss_error_set(err, SS_ENOTFOUND, "no return to the section at %s = %g", c->pi->name, lam);
+  for (int w = 0; w < 2; w++)
+    if (ps.end.mode[w] != s.mode[w])
+      return ss_error_set(err, SS_ENOTFOUND, "the wheels' modes on the section change at %s = %g",
+                          c->pi->name, lam);
+  reduce(&q, ps.end.y, x1);
+  if (DPr) reduce_map(&q, ps.poincare, DPr);
+  if (range)
+    for (int i = 0; i < NR; i++) range[i] = tr.range_hi[i] - tr.range_lo[i];
+  return SS_OK;
+}
+
+/* Solves the (n+1) x (n+1) system A d = b (row-major); 0 on success. */
+static int solve_n(const double *A, const double *b, int n, double *d) {
+  gsl_matrix *M = gsl_matrix_alloc((size_t)n, (size_t)n);
+  gsl_vector *bv = gsl_vector_alloc((size_t)n), *x = gsl_vector_alloc((size_t)n);
+  gsl_permutation *perm = gsl_permutation_alloc((size_t)n);
+  int rc = 1, sg;
+  if (M && bv && x && perm) {
+    for (int i = 0; i < n; i++) {
+      for (int j = 0; j < n; j++) gsl_matrix_set(M, (size_t)i, (size_t)j, A[i * n + j]);
+      gsl_vector_set(bv, (size_t)i, b[i]);
+    }
+    if (!gsl_linalg_LU_decomp(M, perm, &sg) && fabs(gsl_linalg_LU_det(M, sg)) > 0 &&
+        !gsl_linalg_LU_solve(M, perm, bv, x)) {
+      for (int i = 0; i < n; i++) d[i] = gsl_vector_get(x, (size_t)i);
+      rc = 0;
+    }
+  }
+  gsl_matrix_free(M);
+  gsl_vector_free(bv);
+  gsl_vector_free(x);
+  gsl_permutation_free(perm);
+  return rc;
+}
+
+/* G(v) (scaled residual, n) and its Jacobian (n x (n+1), scaled); the
+ * parameter column by a forward difference when dlam != NULL is not given
+ * (then J's last column is kept from before: a chord in the parameter). */
+static int cont_eval(cont *c, const double *v, int new_column, double *G, double *J,
+                     ss_error *err) {
+  double x[NR], lam, x1[NR], DPr[NR * NR];
+  point_state(c, v, x, &lam);
+  int rc = cont_pass(c, x, lam, 1, x1, DPr, NULL, err);
+  if (rc) return rc;
+  int n = c->n;
+  for (int a = 0; a < n; a++) {
+    int i = c->idx[a];
+    G[a] = (x1[i] - x[i]) / c->sx[a];
+    for (int b = 0; b < n; b++)
+      J[a * (n + 1) + b] = (DPr[i * NR + c->idx[b]] - (a == b)) * c->sx[b] / c->sx[a];
+  }
+  if (new_column) {
+    double h = 1e-4 * c->sl, x2[NR];
+    rc = cont_pass(c, x, lam + h, 0, x2, NULL, NULL, err);
+    if (rc) return rc;
+    for (int a = 0; a < n; a++) {
+      int i = c->idx[a];
+      J[a * (n + 1) + n] = (x2[i] - x1[i]) / h * c->sl / c->sx[a];
+    }
+  }
+  return SS_OK;
+}
+
+/* The unit tangent of the branch at a point with Jacobian J, oriented along
+ * the previous tangent t (or along +lambda when t is NULL). */
+static int tangent(const cont *c, const double *J, const double *t, double *tn) {
+  int n = c->n, m = n + 1;
+  double A[NA * NA] = {0}, b[NA] = {0};
+  for (int a = 0; a < n; a++) {
+    for (int j = 0; j < m; j++) A[a * m + j] = J[a * m + j];
+    b[a] = 0;
+  }
+  for (int j = 0; j < m; j++) A[n * m + j] = t ? t[j] : (j == n);
+  b[n] = 1;
+  if (solve_n(A, b, m, tn)) return 1;
+  double nn = 0, dot = 0;
+  for (int j = 0; j < m; j++) nn += tn[j] * tn[j];
+  nn = sqrt(nn);
+  for (int j = 0; j < m; j++) tn[j] /= nn, dot += tn[j] * (t ? t[j] : (j == n));
+  if (dot < 0)
+    for (int j = 0; j < m; j++) tn[j] = -tn[j];
+  return 0;
+}
+
+/* Newton on G(v) = 0 with the arclength condition t . (v - vp) = 0 from the
+ * prediction vp.  On success v holds the point and J its Jacobian. */
+static int correct(cont *c, const double *vp, const double *t, int max_iter, double tol,
+                   double *v, double *J, int *iters, ss_error *err) {
+  int n = c->n, m = n + 1;
+  memcpy(v, vp, sizeof(double) * m);
+  double G[NR], A[NA * NA], b[NA], d[NA];
+  for (int it = 0; it < max_iter; it++) {
+    int rc = cont_eval(c, v, it == 0, G, J, err);
+    if (rc) return rc;
+    double worst = 0;
+    for (int a = 0; a < n; a++) worst = fmax(worst, fabs(G[a]));
+    double arc = 0;
+    for (int j = 0; j < m; j++) arc += t[j] * (v[j] - vp[j]);
+    if (worst <= tol && it > 0) {
+      *iters = it;
+      return SS_OK;
+    }
+    for (int a = 0; a < n; a++) {
+      for (int j = 0; j < m; j++) A[a * m + j] = J[a * m + j];
+      b[a] = -G[a];
+    }
+    for (int j = 0; j < m; j++) A[n * m + j] = t[j];
+    b[n] = -arc;
+    if (solve_n(A, b, m, d))
+      return ss_error_set(err, SS_ENOTFOUND, "singular corrector matrix");
+    for (int j = 0; j < m; j++) v[j] += d[j];
+  }
+  return ss_error_set(err, SS_ENOTFOUND, "the corrector did not converge in %d iterations",
+                      max_iter);
+}
+
+/* The full cycle at a corrected point (one tracked pass). */
+static int point_data(cont *c, const double *v, ss_cycle_point *pt, ss_error *err) {
+  double x[NR], lam;
+  point_state(c, v, x, &lam);
+  ss_params q;
+  if (params_at(c, lam, &q, err)) return SS_EINVAL;
+  ss_sim_state s = c->s0;
+  s.t = 0;
+  lift(&q, x, s.y);
+  ss_orbit o;
+  ss_orbit_opts oo = c->oo;
+  oo.tol = fmax(oo.tol, 1e-5);
+  int rc = shoot(&q, &s, &c->sec, c->k, &oo, c->stop, &o, err, 1);
+  add_stats(&c->st, &o.st);
+  if (rc) {
+    ss_orbit_free(&o);
+    return rc;
+  }
+  memset(pt, 0, sizeof *pt);
+  pt->lambda = lam;
+  pt->period = o.period;
+  const ss_orbit_series *w1 = ss_orbit_series_find(&o, "w1"), *ms = ss_orbit_series_find(&o, "Mshaft");
+  pt->w1_min = w1->min, pt->w1_max = w1->max;
+  pt->Mshaft_min = ms->min, pt->Mshaft_max = ms->max;
+  pt->mu_max = o.mu_max;
+  pt->stability = o.stability;
+  memcpy(pt->mult_re, o.mult_re, sizeof pt->mult_re);
+  memcpy(pt->mult_im, o.mult_im, sizeof pt->mult_im);
+  memcpy(pt->mult_kind, o.mult_kind, sizeof pt->mult_kind);
+  pt->nstick[0] = o.nstick[0], pt->nstick[1] = o.nstick[1];
+  pt->stick_frac[0] = o.stick_frac[0], pt->stick_frac[1] = o.stick_frac[1];
+  for (size_t i = 0; i < o.nev; i++) pt->nevents += o.ev[i].kind != SS_EV_ARM;
+  pt->x0 = s;
+  ss_orbit_free(&o);
+  return SS_OK;
+}
+
+/* The free multiplier nearest the unit circle. */
+static int critical_mult(const ss_cycle_point *pt) {
+  int best = -1;
+  for (int i = 0; i < NR; i++)
+    if (pt->mult_kind[i] == SS_MULT_FREE &&
+        (best < 0 || fabs(hypot(pt->mult_re[i], pt->mult_im[i]) - 1) <
+                         fabs(hypot(pt->mult_re[best], pt->mult_im[best]) - 1)))
+      best = i;
+  return best;
+}
+
+static void add_special(ss_cycle_branch *b, int kind, double lam, double period, double re,
+                        double im, const char *what) {
+  if (b->nspecial >= SS_BRANCH_MAX_SPECIAL) return;
+  ss_cycle_special *sp = &b->special[b->nspecial++];
+  sp->kind = kind, sp->lambda = lam, sp->period = period, sp->mu_re = re, sp->mu_im = im;
+  snprintf(sp->what, sizeof sp->what, "%s", what);
+}
+
+/* Locates a sign change of f between a (s = 0) and the next point (s = ds)
+ * along a's tangent by the secant rule on corrected points; f is the
+ * point's mu_max - 1 (which = 0) or the event-sequence test (which = 1). */
+static int locate(cont *c, const double *va, const double *ta, double ds, double fa, double fb,
+                  int which, const ss_cycle_point *ref, const ss_cycle_branch_opts *o,
+                  ss_cycle_point *out, ss_error *err) {
+  int m = c->n + 1;
+  double lo = 0, hi = ds, flo = fa, fhi = fb;
+  int found = 0;
+  for (int it = 0; it < 6; it++) {
+    double sm = which == 0 && fhi != flo ? lo + (hi - lo) * flo / (flo - fhi) : 0.5 * (lo + hi);
+    if (!(sm > lo && sm < hi)) sm = 0.5 * (lo + hi);
+    double vp[NA], v[NA], J[NR * NA];
+    for (int j = 0; j < m; j++) vp[j] = va[j] + sm * ta[j];
+    int iters;
+    if (correct(c, vp, ta, o->max_iter, o->tol, v, J, &iters, err)) break;
+    ss_cycle_point pt;
+    if (point_data(c, v, &pt, err)) break;
+    double f = which == 0 ? pt.mu_max - 1
+                          : (pt.nstick[0] == ref->nstick[0] && pt.nstick[1] == ref->nstick[1] &&
+                             pt.nevents == ref->nevents)
+                                ? -1
+                                : 1;
+    *out = pt;
+    found = 1;
+    if ((f > 0) == (flo > 0)) lo = sm, flo = f;
+    else hi = sm, fhi = f;
+  }
+  return found ? SS_OK : SS_ENOTFOUND;
+}
+
+static int push_point(ss_cycle_branch *b, size_t *cap, const ss_cycle_point *pt) {
+  if (b->n == *cap) {
+    size_t nc = *cap ? 2 * *cap : 64;
+    ss_cycle_point *np = realloc(b->pt, nc * sizeof *np);
+    if (!np) return SS_ENOMEM;
+    b->pt = np;
+    *cap = nc;
+  }
+  b->pt[b->n++] = *pt;
+  return SS_OK;
+}
+
+/* The special points between the last two points of the branch. */
+static void specials(cont *c, ss_cycle_branch *b, const double *va, const double *ta, double ds,
+                     double tl_prev, double tl_new, const ss_cycle_branch_opts *o) {
+  const ss_cycle_point *A = &b->pt[b->n - 2], *B = &b->pt[b->n - 1];
+  char what[160];
+  ss_error e;
+  if (tl_prev * tl_new < 0 && b->n >= 3) {
+    /* the vertex of the parabola through the last three points in lambda */
+    const ss_cycle_point *Z = &b->pt[b->n - 3];
+    double l0 = Z->lambda, l1 = A->lambda, l2 = B->lambda;
+    double lf = l1;
+    double den = l0 - 2 * l1 + l2;
+    if (fabs(den) > 0) lf = l1 - (l2 - l0) * (l2 - l0) / (8 * den);
+    lf = fmax(fmin(lf, fmax(l0, fmax(l1, l2)) + fabs(l2 - l0)), fmin(l0, fmin(l1, l2)) - fabs(l2 - l0));
+    snprintf(what, sizeof what, "fold of cycles: the branch turns back at %s = %.6g (period %.6g "
+             "s); a multiplier passes +1", c->pi->name, lf, A->period);
+    add_special(b, SS_CP_FOLD, lf, A->period, 1, 0, what);
+  }
+  if ((A->mu_max - 1) * (B->mu_max - 1) < 0) {
+    ss_cycle_point at = *B;
+    locate(c, va, ta, ds, A->mu_max - 1, B->mu_max - 1, 0, A, o, &at, &e);
+    int cm = critical_mult(&at);
+    double re = cm >= 0 ? at.mult_re[cm] : NAN, im = cm >= 0 ? at.mult_im[cm] : 0;
+    int kind = fabs(im) > 1e-6 ? SS_CP_NS : re < 0 ? SS_CP_PD : SS_CP_STAB_REAL;
+    int fold_here = b->nspecial > 0 && b->special[b->nspecial - 1].kind == SS_CP_FOLD &&
+                    fabs(b->special[b->nspecial - 1].lambda - at.lambda) <= fabs(B->lambda - A->lambda);
+    if (!(kind == SS_CP_STAB_REAL && fold_here)) {
+      snprintf(what, sizeof what, "%s at %s = %.6g: the cycle %s (multiplier %.4g%+.4gi)",
+               kind == SS_CP_NS   ? "Neimark-Sacker (a complex pair on the unit circle)"
+               : kind == SS_CP_PD ? "period doubling (a multiplier at -1)"
+                                  : "a real multiplier at +1 (branch point)",
+               c->pi->name, at.lambda, B->mu_max > 1 ? "loses stability" : "becomes stable", re, im);
+      add_special(b, kind, at.lambda, at.period, re, im, what);
+    }
+  }
+  if (A->nstick[0] != B->nstick[0] || A->nstick[1] != B->nstick[1] || A->nevents != B->nevents) {
+    ss_cycle_point at = *B;
+    locate(c, va, ta, ds, -1, 1, 1, A, o, &at, &e);
+    snprintf(what, sizeof what, "the event sequence changes near %s = %.6g: stick entries a "
+             "period %d/%d -> %d/%d (wheel 1/2), %d -> %d events", c->pi->name, at.lambda,
+             A->nstick[0], A->nstick[1], B->nstick[0], B->nstick[1], A->nevents, B->nevents);
+    add_special(b, SS_CP_EVENTS, at.lambda, at.period, NAN, NAN, what);
+  }
+}
+
+int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
+                      const ss_orbit *start, const ss_cycle_branch_opts *opt,
+                      const volatile sig_atomic_t *stop, ss_cycle_branch *out, ss_error *err) {
+  ss_cycle_branch_opts o;
+  if (opt) o = *opt; else ss_cycle_branch_opts_default(&o);
+  memset(out, 0, sizeof *out);
+  if (!param || (param->flags & (SS_PF_INT | SS_PF_ENUM)))
+    return ss_error_set(err, SS_EINVAL, "continuation needs a real-valued parameter");
+  if (!start || start->verdict != SS_ORBIT_CYCLE || !start->converged)
+    return ss_error_set(err, SS_EINVAL, "continuation starts from a converged cycle");
+  double lam0 = ss_param_get(p, param);
+  if (!isfinite(to) || to == lam0)
+    return ss_error_set(err, SS_EINVAL, "continuation to %s = %g: expected a value other than "
+                        "the start's %g", param->name, to, lam0);
+  if (!(o.ds > 0 && o.ds_min > 0 && o.ds_max >= o.ds && o.ds >= o.ds_min) || o.max_points < 2 ||
+      o.max_iter < 2 || !(o.tol > 0))
+    return ss_error_set(err, SS_EINVAL, "continuation options out of range");
+  ss_error e2;
+  ss_params test = *p;
+  if (ss_param_set(&test, param, to, &e2))
+    return ss_error_set(err, SS_EINVAL, "%s", e2.msg);
+  cont c;
+  memset(&c, 0, sizeof c);
+  c.p = p;
+  c.pi = param;
+  c.sec = start->section;
+  c.k = start->k;
+  c.s0 = start->x0;
+  c.stop = stop;
+  ss_orbit_opts_default(&c.oo);
+  c.oo.tol = o.tol;
+  c.n = free_coords(&c.sec, &c.s0, c.idx);
+  reduce(p, start->x0.y, c.xfix);
+  c.sl = fabs(to - lam0);
+  out->param = param;
+  out->section = c.sec;
+  /* scales: the coordinates' ranges on the start cycle */
+  double x1[NR], range[NR];
+  int rc = cont_pass(&c, c.xfix, lam0, 0, x1, NULL, range, err);
+  if (rc) return rc;
+  for (int a = 0; a < c.n; a++)
+    c.sx[a] = fmax(range[c.idx[a]], c.idx[a] < 2 ? SCALE_ANGLE : SCALE_RATE);
+  int m = c.n + 1;
+  double v[NA], t[NA], J[NR * NA], G[NR];
+  for (int a = 0; a < c.n; a++) v[a] = c.xfix[c.idx[a]] / c.sx[a];
+  v[c.n] = lam0 / c.sl;
+  rc = cont_eval(&c, v, 1, G, J, err);
+  if (rc) return rc;
+  if (tangent(&c, J, NULL, t)) return ss_error_set(err, SS_ENOTFOUND, "no tangent at the start");
+  if ((to - lam0) * t[c.n] < 0)
+    for (int j = 0; j < m; j++) t[j] = -t[j];
+  size_t cap = 0;
+  ss_cycle_point pt;
+  rc = point_data(&c, v, &pt, err);
+  if (!rc) rc = push_point(out, &cap, &pt);
+  if (rc) return rc;
+  double ds = o.ds, tl_prev = t[c.n];
+  snprintf(out->end, sizeof out->end, "the point limit (%d) was reached", o.max_points);
+  while ((int)out->n < o.max_points) {
+    if (stop && *stop) {
+      out->st = c.st;
+      return ss_error_set(err, SS_EINTR, "interrupted at %s = %g; the branch is partial",
+                          param->name, out->pt[out->n - 1].lambda);
+    }
+    double vp[NA], vn[NA], Jn[NR * NA], tn[NA];
+    for (int j = 0; j < m; j++) vp[j] = v[j] + ds * t[j];
+    int iters = 0;
+    ss_error ce;
+    rc = correct(&c, vp, t, o.max_iter, o.tol, vn, Jn, &iters, &ce);
+    if (rc == SS_OK) rc = tangent(&c, Jn, t, tn) ? SS_ENOTFOUND : SS_OK;
+    if (rc == SS_OK) rc = point_data(&c, vn, &pt, &ce);
+    if (rc == SS_EINTR) continue;
+    if (rc == SS_ENOMEM) {
+      out->st = c.st;
+      return ss_error_set(err, SS_ENOMEM, "out of memory");
+    }
+    if (rc) {
+      ds *= 0.5;
+      if (ds < o.ds_min) {
+        snprintf(out->end, sizeof out->end, "lost at %s = %.6g: %s (smallest step)", param->name,
+                 out->pt[out->n - 1].lambda, ce.msg);
+        break;
+      }
+      continue;
+    }
+    if (push_point(out, &cap, &pt)) {
+      out->st = c.st;
+      return ss_error_set(err, SS_ENOMEM, "out of memory");
+    }
+    specials(&c, out, v, t, ds, tl_prev, tn[c.n], &o);
+    memcpy(v, vn, sizeof v);
+    memcpy(t, tn, sizeof t);
+    tl_prev = tn[c.n];
+    if ((pt.lambda - to) * (lam0 - to) <= 0) {
+      out->reached = 1;
+      snprintf(out->end, sizeof out->end, "reached %s = %g", param->name, to);
+      break;
+    }
+    if (iters <= 2) ds = fmin(ds * 1.5, o.ds_max);
+    else if (iters >= 4) ds = fmax(ds * 0.6, o.ds_min);
+  }
+  out->st = c.st;
+  return SS_OK;
 }

@@ -394,6 +394,72 @@ static void test_coexistence(void) {
   printf("M0 15000: a stable 0.0256 s stick-slip cycle beside stable steady rolling\n");
 }
 
+/* The 40 Hz stick-slip cycle of M0 = 17000 followed down in M0 by
+ * pseudo-arclength: it stays stable below the Hopf point of the steady
+ * state (15138.6 Nm) and loses stability at a Neimark-Sacker point near
+ * M0 = 14919 Nm (natural continuation by shooting brackets it between 14920,
+ * |mu| = 0.9998, and 14900, |mu| = 1.0031); the branch's points are cycles
+ * (the period of a point equals the one shooting gives there). */
+static void test_branch(void) {
+  ss_params p = paper(17000);
+  ss_orbit o;
+  ss_error e = {0};
+  CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK && o.converged, "%s", e.msg);
+  ss_cycle_branch b;
+  int rc = ss_cycle_continue(&p, ss_param_find("M0"), 14500, &o, NULL, NULL, &b, &e);
+  CHECK(rc == SS_OK && b.reached, "branch: %s %s", e.msg, b.end);
+  CHECK(b.n >= 8, "points %zu", b.n);
+  int ns = -1;
+  for (int i = 0; i < b.nspecial; i++)
+    if (b.special[i].kind == SS_CP_NS) ns = i;
+  CHECK(ns >= 0, "a Neimark-Sacker point on the branch");
+  if (ns >= 0) {
+    CHECK(b.special[ns].lambda > 14912 && b.special[ns].lambda < 14925, "NS at %g",
+          b.special[ns].lambda);
+    CHECK(fabs(hypot(b.special[ns].mu_re, b.special[ns].mu_im) - 1) < 2e-3 &&
+              fabs(b.special[ns].mu_im) > 0.5,
+          "the crossing pair %g%+gi", b.special[ns].mu_re, b.special[ns].mu_im);
+    printf("branch from M0 17000: Neimark-Sacker at M0 = %.2f Nm, multiplier %.4f%+.4fi\n",
+           b.special[ns].lambda, b.special[ns].mu_re, b.special[ns].mu_im);
+  }
+  for (int i = 0; i < b.nspecial; i++)
+    CHECK(b.special[i].kind != SS_CP_FOLD, "no fold on this branch: %s", b.special[i].what);
+  for (size_t i = 1; i < b.n; i++) {
+    CHECK(b.pt[i].lambda < b.pt[i - 1].lambda, "the branch runs down in M0");
+    CHECK(b.pt[i].period > b.pt[i - 1].period, "and its period grows");
+    CHECK((b.pt[i].stability == SS_STAB_STABLE) == (b.pt[i].lambda > 14919), "stability at %g",
+          b.pt[i].lambda);
+  }
+  /* an interior point against shooting at its parameter value */
+  size_t mid = b.n / 2;
+  ss_params q = paper(b.pt[mid].lambda);
+  ss_orbit om;
+  CHECK(ss_orbit_shoot(&q, &b.pt[mid].x0, &o.section, 1, NULL, NULL, &om, &e) == SS_OK, "%s",
+        e.msg);
+  CHECK_REL(om.period, b.pt[mid].period, 1e-6);
+  ss_orbit_free(&om);
+  ss_cycle_branch_free(&b);
+  /* the paper's 6 Hz cycle followed down: the event sequence changes, and
+   * the branch ends where the wheels' modes on the section change */
+  ss_orbit_free(&o);
+  p = paper(15300);
+  CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK && o.converged, "%s", e.msg);
+  rc = ss_cycle_continue(&p, ss_param_find("M0"), 15000, &o, NULL, NULL, &b, &e);
+  CHECK(rc == SS_OK && !b.reached, "the 6 Hz branch does not reach 15000: %s", b.end);
+  int nev = 0;
+  for (int i = 0; i < b.nspecial; i++) nev += b.special[i].kind == SS_CP_EVENTS;
+  CHECK(nev >= 1, "event sequence changes on the 6 Hz branch: %d", nev);
+  CHECK(b.n >= 2 && b.pt[b.n - 1].lambda > 15240 && b.pt[b.n - 1].lambda < 15260,
+        "the 6 Hz branch ends near 15246: %g", b.n ? b.pt[b.n - 1].lambda : NAN);
+  printf("branch from M0 15300: %zu points down to M0 = %.2f (%s)\n", b.n,
+         b.pt[b.n - 1].lambda, b.end);
+  ss_cycle_branch_free(&b);
+  ss_orbit_free(&o);
+  /* bad input */
+  CHECK(ss_cycle_continue(&p, ss_param_find("friction"), 1, &o, NULL, NULL, &b, &e) == SS_EINVAL,
+        "a choice cannot be continued");
+}
+
 /* A run resumed from another's end state continues it. */
 static void test_resume(void) {
   ss_params p = paper(15300);
@@ -438,5 +504,6 @@ int main(int argc, char **argv) {
   if (!*only || !strcmp(only, "unstable")) test_unstable();
   if (!*only || !strcmp(only, "resume")) test_resume();
   if (!*only || !strcmp(only, "coexistence")) test_coexistence();
+  if (!*only || !strcmp(only, "branch")) test_branch();
   return check_result("test_orbit");
 }

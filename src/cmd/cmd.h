@@ -290,6 +290,8 @@ void cmd_history_add(ss_session *s, const char *line);
 /* Formats a number for output: the shortest %.{6..17}g that reads back
  * exactly (the same text as ss_format_double, faster). */
 char *cmd_fmt(double x, char *buf, size_t size);
+/* branch cycle PARAM TO ...: argv[first] is PARAM (src/cmd/cyclebranch.c). */
+int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first);
 
 /* A table printed with aligned columns; units go in the header as "[unit]". */
 typedef struct cmd_table {

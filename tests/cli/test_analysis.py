@@ -238,6 +238,29 @@ check("Limit cycle M0=15200: unstable cycle" in out and "UNSTABLE" in out,
       f"M0 = 15200: an unstable cycle: {out[:300]!r}")
 check(rc == 1 and "is unstable" in err, f"fatigue refuses an unstable cycle: {err!r}")
 
+# ---- branch cycle --------------------------------------------------------------------
+js = os.path.join(TMP, "branch.json")
+rc, out, err = ev(f"set M0 17000; limitcycle; branch cycle M0 14800 to {js}")
+eq((rc, err), (0, ""), "branch cycle: status")
+check("Neimark-Sacker" in out and "reached M0 = 14800" in out, f"branch cycle: {out[-600:]!r}")
+with open(js) as f:
+    J = json.load(f)
+ns = [sp for sp in J["special"] if sp["kind"] == "Neimark-Sacker"]
+check(len(ns) == 1 and 14912 < ns[0]["value"] < 14925, f"json: one Neimark-Sacker near 14919: {ns}")
+vals = [pt["value"] for pt in J["points"]]
+check(vals[0] == 17000 and vals[-1] <= 14800 and all(a > b for a, b in zip(vals, vals[1:])),
+      "json: the points run from 17000 down past 14800")
+check(all((pt["stability"] == "stable") == (pt["value"] > 14919) for pt in J["points"]),
+      "json: stable above the Neimark-Sacker point, unstable below")
+for cmds, want in [
+    ("branch cycle M0 14000", "-e:1: branch: no limit cycle for the current parameters: use limitcycle first"),
+    ("branch steep M0 1", "-e:1: branch: branch 'steep': accepted cycle (the branch of the last limit cycle)"),
+    ("set M0 17000; limitcycle; branch cycle friction 1", "-e:1: branch: friction is not a real-valued parameter: it cannot be continued"),
+    ("set M0 17000; limitcycle; branch cycle M0 17000", "-e:1: branch: continuation to M0 = 17000: expected a value other than the start's 17000"),
+]:
+    rc, out, err = ev(cmds)
+    eq((rc, first_line(err)), (1, want), f"error for {cmds!r}")
+
 # ---- sweep -------------------------------------------------------------------------
 
 

@@ -1,0 +1,240 @@
+/* branch cycle PARAM TO: the branch of the last limit cycle in one parameter
+ * (ss_cycle_continue), printed as a table with its special points and
+ * optionally written to FILE.csv or FILE.json. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <time.h>
+
+#include "cmd.h"
+#include "results.h"
+
+static const char *special_name(int k) {
+  switch (k) {
+  case SS_CP_FOLD: return "fold";
+  case SS_CP_STAB_REAL: return "branch point";
+  case SS_CP_PD: return "period doubling";
+  case SS_CP_NS: return "Neimark-Sacker";
+  default: return "event sequence";
+  }
+}
+
+static const char *stab_name(int s) {
+  return s == SS_STAB_STABLE ? "stable" : s == SS_STAB_UNSTABLE ? "unstable" : "not hyperbolic";
+}
+
+typedef struct br_ctx {
+  const ss_cycle_branch *b;
+} br_ctx;
+
+static void jnum(FILE *f, double x) {
+  if (isfinite(x)) fprintf(f, "%.17g", x);
+  else fputs("null", f);
+}
+
+static int write_branch(FILE *f, void *vctx, int json) {
+  const ss_cycle_branch *b = ((br_ctx *)vctx)->b;
+  const char *pn = b->param->name, *pu = b->param->unit;
+  if (!json) {
+    fprintf(f, "%s [%s],period [s],w1_min [rad/s],w1_max [rad/s],Mshaft_min [Nm],Mshaft_max "
+               "[Nm],mu_max,stability,sticks1,sticks2\n", pn, pu);
+    for (size_t i = 0; i < b->n; i++) {
+      const ss_cycle_point *q = &b->pt[i];
+      fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%d,%d\n", q->lambda, q->period,
+              q->w1_min, q->w1_max, q->Mshaft_min, q->Mshaft_max, q->mu_max,
+              stab_name(q->stability), q->nstick[0], q->nstick[1]);
+    }
+    return ferror(f) ? -1 : 0;
+  }
+  fprintf(f, "{\n  \"parameter\": \"%s\", \"unit\": \"%s\", \"reached\": %s,\n  \"end\": \"", pn,
+          pu, b->reached ? "true" : "false");
+  for (const char *c = b->end; *c; c++) {
+    if (*c == '"' || *c == '\\') fputc('\\', f);
+    if ((unsigned char)*c >= 0x20) fputc(*c, f);
+  }
+  fputs("\",\n  \"points\": [", f);
+  for (size_t i = 0; i < b->n; i++) {
+    const ss_cycle_point *q = &b->pt[i];
+    fprintf(f, "%s\n    {\"value\": ", i ? "," : "");
+    jnum(f, q->lambda);
+    fputs(", \"period\": ", f);
+    jnum(f, q->period);
+    fputs(", \"w1_min\": ", f);
+    jnum(f, q->w1_min);
+    fputs(", \"w1_max\": ", f);
+    jnum(f, q->w1_max);
+    fputs(", \"Mshaft_min\": ", f);
+    jnum(f, q->Mshaft_min);
+    fputs(", \"Mshaft_max\": ", f);
+    jnum(f, q->Mshaft_max);
+    fputs(", \"mu_max\": ", f);
+    jnum(f, q->mu_max);
+    fprintf(f, ", \"stability\": \"%s\", \"sticks\": [%d, %d]}", stab_name(q->stability),
+            q->nstick[0], q->nstick[1]);
+  }
+  fputs("\n  ],\n  \"special\": [", f);
+  for (int i = 0; i < b->nspecial; i++) {
+    const ss_cycle_special *sp = &b->special[i];
+    fprintf(f, "%s\n    {\"kind\": \"%s\", \"value\": ", i ? "," : "", special_name(sp->kind));
+    jnum(f, sp->lambda);
+    fputs(", \"period\": ", f);
+    jnum(f, sp->period);
+    fputs(", \"mu_re\": ", f);
+    jnum(f, sp->mu_re);
+    fputs(", \"mu_im\": ", f);
+    jnum(f, sp->mu_im);
+    fputc('}', f);
+  }
+  fputs("\n  ]\n}\n", f);
+  return ferror(f) ? -1 : 0;
+}
+
+static int write_csv(FILE *f, void *c) { return write_branch(f, c, 0); }
+static int write_json(FILE *f, void *c) { return write_branch(f, c, 1); }
+
+/* The last limit cycle for the current parameters, or the one with label. */
+static int find_cycle(ss_session *s, const char *label) {
+  cmd_results *res = s->res;
+  if (!res) return -1;
+  for (int k = res->ncycles - 1; k >= 0; k--) {
+    if (res->cycles[k].orb.verdict != SS_ORBIT_CYCLE) continue;
+    if (label ? strcmp(res->cycles[k].label, label) == 0
+              : memcmp(&res->cycles[k].p, &s->p, sizeof s->p) == 0)
+      return k;
+  }
+  return -1;
+}
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first) {
+  const ss_param_info *pi = NULL;
+  double to = NAN;
+  const char *label = NULL, *path = NULL;
+  int path_i = -1, json = 0;
+  ss_cycle_branch_opts o;
+  ss_cycle_branch_opts_default(&o);
+  if (argc < first + 2)
+    return cmd_fail(s, -1, "missing PARAM TO: e.g. branch cycle M0 14500 (from the last limit "
+                           "cycle)");
+  if (cmd_arg_param(s, argv, first, &pi)) return CMD_ERR;
+  if (pi->flags & (SS_PF_INT | SS_PF_ENUM))
+    return cmd_fail(s, first, "%s is not a real-valued parameter: it cannot be continued",
+                    pi->name);
+  if (cmd_arg_double(s, argv, first + 1, "TO", &to)) return CMD_ERR;
+  for (int i = first + 2; i < argc; i++) {
+    if (strcmp(argv[i], "from") == 0 && i + 1 < argc) {
+      label = argv[++i];
+    } else if (strcmp(argv[i], "points") == 0 && i + 1 < argc) {
+      double n;
+      if (cmd_arg_double(s, argv, i + 1, "points", &n)) return CMD_ERR;
+      if (n != floor(n) || n < 2 || n > 10000)
+        return cmd_fail(s, i + 1, "points = %s: expected a whole number from 2 to 10000",
+                        argv[i + 1]);
+      o.max_points = (int)n;
+      i++;
+    } else if (strcmp(argv[i], "to") == 0 && i + 1 < argc) {
+      path = argv[++i];
+      path_i = i;
+      const char *dot = strrchr(path, '.');
+      if (dot && strcasecmp(dot, ".json") == 0) json = 1;
+      else if (!dot || strcasecmp(dot, ".csv") != 0)
+        return cmd_fail(s, i, "to '%s': accepted .csv and .json", path);
+    } else {
+      return cmd_fail(s, i, "unexpected '%s'; usage: branch cycle PARAM TO [from LABEL] "
+                            "[points N] [to FILE.csv|FILE.json]", argv[i]);
+    }
+  }
+  int k = find_cycle(s, label);
+  if (k < 0)
+    return cmd_fail(s, -1, label ? "no limit cycle labelled '%s' (limitcycle LABEL makes one)"
+                                 : "no limit cycle for the current parameters: use limitcycle "
+                                   "first%s", label ? label : "");
+  cmd_results *res = s->res;
+  const ss_params *p = &res->cycles[k].p;
+  double from = ss_param_get(p, pi);
+  ss_cycle_branch b;
+  ss_error e = {0, ""};
+  double t0 = now_s();
+  int rc = ss_cycle_continue(p, pi, to, &res->cycles[k].orb, &o, s->stop, &b, &e);
+  double wall = now_s() - t0;
+  if (rc && rc != SS_EINTR) {
+    ss_cycle_branch_free(&b);
+    return cmd_fail(s, -1, "%s", e.msg);
+  }
+  char a[40], c[40];
+  fprintf(s->out, "Branch of cycles in %s from %s to %s %s\n  from the limit cycle %s: %zu "
+                  "points; %s\n",
+          pi->name, cmd_fmt(from, a, sizeof a), cmd_fmt(to, c, sizeof c), pi->unit,
+          res->cycles[k].label, b.n, b.end);
+  const char *head[] = {pi->name, "period", "w1", "dMshaft", "|mu|", "verdict", "sticks"};
+  const char *unit[] = {pi->unit, "s", "rad/s", "Nm", "", "", ""};
+  cmd_table t;
+  cmd_table_init(&t, 7, head, unit, "rrrrrll");
+  for (size_t i = 0; i < b.n; i++) {
+    const ss_cycle_point *q = &b.pt[i];
+    char v[8][40];
+    snprintf(v[0], 40, "%.2f", q->lambda);
+    snprintf(v[1], 40, "%.6f", q->period);
+    snprintf(v[2], 40, "%.4f..%.4f", q->w1_min, q->w1_max);
+    snprintf(v[3], 40, "%.0f", q->Mshaft_max - q->Mshaft_min);
+    snprintf(v[4], 40, "%.4f", q->mu_max);
+    snprintf(v[5], 40, "%s", stab_name(q->stability));
+    snprintf(v[6], 40, "%d/%d", q->nstick[0], q->nstick[1]);
+    const char *row[] = {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 2);
+  cmd_table_free(&t);
+  fprintf(s->out, "  (w1: its range; dMshaft: the axle torque's range on the cycle; |mu|: the\n"
+                  "  largest free Floquet multiplier; sticks: stick entries of wheels 1/2 a "
+                  "period)\n");
+  if (b.nspecial) fprintf(s->out, "Special points:\n");
+  for (int i = 0; i < b.nspecial; i++) fprintf(s->out, "  %s\n", b.special[i].what);
+  if (!s->quiet) fprintf(s->out, "(%.2f s; %ld integrator steps)\n", wall, b.st.steps);
+  int out_rc = rc == SS_EINTR ? CMD_INTR : CMD_OK;
+  if (path) {
+    br_ctx x = {&b};
+    if (cmd_write_atomic(s, path_i, path, json ? write_json : write_csv, &x)) out_rc = CMD_ERR;
+    else if (!s->quiet) fprintf(s->out, "wrote %s\n", path);
+  }
+  ss_cycle_branch_free(&b);
+  if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);
+  return out_rc;
+}
+
+static int cmd_branch(ss_session *s, int argc, char **argv) {
+  if (argc < 2) return cmd_fail(s, -1, "missing the kind of branch: branch cycle PARAM TO");
+  if (strcmp(argv[1], "cycle") == 0) return cmd_branch_cycle(s, argc, argv, 2);
+  return cmd_fail(s, 1, "branch '%s': accepted cycle (the branch of the last limit cycle)",
+                  argv[1]);
+}
+
+static const char *const branch_subs[] = {"cycle", NULL};
+
+static const cmd_def cmds[] = {
+    {"branch", "branch cycle PARAM TO [from LABEL] [points N] [to FILE.csv|FILE.json]",
+     "follows the last limit cycle in a parameter: its branch, stability and special points",
+     "Continues the last limit cycle computed for the current parameters (or the one\n"
+     "kept under LABEL, from limitcycle LABEL) in PARAM towards TO (the parameter's\n"
+     "unit), by pseudo-arclength continuation of its Poincare map with step control.\n"
+     "Each point is a periodic orbit: period (s), range of w1 (rad/s), axle torque\n"
+     "range (Nm), the largest free Floquet multiplier and the verdict, the stick\n"
+     "entries of each wheel a period.  Located between points: folds of cycles (the\n"
+     "branch turns back), a real multiplier at +1 or -1 (period doubling), a complex\n"
+     "pair on the unit circle (Neimark-Sacker), and changes of the event sequence (a\n"
+     "stick phase appears or vanishes).  The branch ends at TO, after N points (400),\n"
+     "or where it is lost (said why).  to FILE writes the points (.csv) or the points\n"
+     "and the special points (.json).  Ctrl-C stops it, keeping what is done.\n"
+     "Example:\n"
+     "  set M0 17000; limitcycle; branch cycle M0 14500\n",
+     cmd_branch, branch_subs, CMD_ARG_NONE, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL},
+};
+
+const cmd_family cmd_family_branch = {"branch", "Branches", cmds};

@@ -441,6 +441,18 @@ void ss_orbit_free(ss_orbit *orb);
 const ss_orbit_series *ss_orbit_series_find(const ss_orbit *orb, const char *name);
 
 
+/* The small cycle born at a Hopf point of the steady state: at lambda_H +
+ * offset (offset < 0 and > 0 are both tried, the given sign first), the
+ * equilibrium plus eps times the critical eigenvector (eps in rad/s of z1:
+ * 1e-2, 3e-3, 3e-2 are tried) on the section z1 = z1 of the equilibrium,
+ * then Newton shooting.  On SS_OK *out is the cycle (at the parameter value
+ * *lambda) and *subcritical is 1 when it lies on the side where the steady
+ * state is stable (the cycle is then unstable: a subcritical Hopf), 0 when on
+ * the unstable side.  SS_ENOTFOUND when no small cycle was found. */
+int ss_orbit_from_hopf(const ss_params *p, const ss_param_info *param, double lambda_H,
+                       double offset, const volatile sig_atomic_t *stop, ss_orbit *out,
+                       double *lambda, int *subcritical, ss_error *err);
+
 /* ---- 3c. Branches of periodic orbits (continuation in one parameter) ------ */
 
 /* Special points on a branch of cycles. */

@@ -1024,6 +1024,7 @@ typedef struct cont {
   int idx[NR], n;
   double sx[NR], sl; /* scales of the free coordinates and of the parameter */
   double xfix[NR];   /* the full reduced state (the fixed coordinates' values) */
+  double range[NR];  /* the reduced coordinates' ranges on the last point_data cycle */
   ss_orbit_opts oo;
   const volatile sig_atomic_t *stop;
   ss_stats st;
@@ -1209,8 +1210,32 @@ static int point_data(cont *c, const double *v, ss_cycle_point *pt, ss_error *er
   pt->stick_frac[0] = o.stick_frac[0], pt->stick_frac[1] = o.stick_frac[1];
   for (size_t i = 0; i < o.nev; i++) pt->nevents += o.ev[i].kind != SS_EV_ARM;
   pt->x0 = s;
+  /* the reduced coordinates' ranges, from the series that are linear in them */
+  const char *nm[NR] = {"Mshaft", "Mcoupling", "w1", "w2", "wr"};
+  double per[NR] = {q.k1, q.kr, 1, 1, 1};
+  for (int i = 0; i < NR; i++) {
+    const ss_orbit_series *r = ss_orbit_series_find(&o, nm[i]);
+    c->range[i] = r ? (r->max - r->min) / per[i] : NAN;
+  }
   ss_orbit_free(&o);
   return SS_OK;
+}
+
+/* New scales for the free coordinates from the last point's ranges; the
+ * point v and the tangent t are carried over into them (t renormalised). */
+static void rescale(cont *c, double *v, double *t) {
+  int n = c->n;
+  double nn = 0;
+  for (int a = 0; a < n; a++) {
+    double r = c->range[c->idx[a]];
+    double sx = fmax(isfinite(r) ? r : c->sx[a], c->idx[a] < 2 ? SCALE_ANGLE : SCALE_RATE);
+    v[a] *= c->sx[a] / sx;
+    t[a] *= c->sx[a] / sx;
+    c->sx[a] = sx;
+  }
+  for (int j = 0; j <= n; j++) nn += t[j] * t[j];
+  nn = sqrt(nn);
+  for (int j = 0; j <= n; j++) t[j] /= nn;
 }
 
 /* The free multiplier nearest the unit circle. */
@@ -1391,6 +1416,8 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
     rc = correct(&c, vp, t, o.max_iter, o.tol, vn, Jn, &iters, &ce);
     if (rc == SS_OK) rc = tangent(&c, Jn, t, tn) ? SS_ENOTFOUND : SS_OK;
     if (rc == SS_OK) rc = point_data(&c, vn, &pt, &ce);
+    double range_new[NR];
+    memcpy(range_new, c.range, sizeof range_new);
     if (rc == SS_EINTR) continue;
     if (rc == SS_ENOMEM) {
       out->st = c.st;
@@ -1412,7 +1439,11 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
     specials(&c, out, v, t, ds, tl_prev, tn[c.n], &o);
     memcpy(v, vn, sizeof v);
     memcpy(t, tn, sizeof t);
-    tl_prev = tn[c.n];
+    /* the arclength follows the cycle's own size: a branch from a Hopf point
+     * grows by decades */
+    memcpy(c.range, range_new, sizeof range_new); /* locate() may have changed it */
+    rescale(&c, v, t);
+    tl_prev = t[c.n];
     if ((pt.lambda - to) * (lam0 - to) <= 0) {
       out->reached = 1;
       snprintf(out->end, sizeof out->end, "reached %s = %g", param->name, to);
@@ -1423,4 +1454,75 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
   }
   out->st = c.st;
   return SS_OK;
+}
+
+/* ---- the small cycle at a Hopf point ------------------------------------------------ */
+
+/* The equilibrium of q whose complex pair is nearest Re = 0, with that
+ * eigenvalue's index; -1 when there is none. */
+static int hopf_state(const ss_params *q, ss_equilibria *E, int *ci, ss_error *err) {
+  if (ss_equilibria_find(q, NULL, E, err)) return -1;
+  int best = -1;
+  for (int k = 0; k < E->n; k++) {
+    const ss_equilibrium *eq = &E->eq[k];
+    if (eq->kind == SS_EQ_STUCK) continue;
+    for (int i = 0; i < eq->neig; i++)
+      if (eq->eig[i].im > 0 &&
+          (best < 0 || fabs(eq->eig[i].re) < fabs(E->eq[best].eig[*ci].re)))
+        best = k, *ci = i;
+  }
+  return best;
+}
+
+int ss_orbit_from_hopf(const ss_params *p, const ss_param_info *param, double lambda_H,
+                       double offset, const volatile sig_atomic_t *stop, ss_orbit *out,
+                       double *lambda, int *subcritical, ss_error *err) {
+  orbit_clear(out);
+  if (!param || !(offset != 0) || !isfinite(offset))
+    return ss_error_set(err, SS_EINVAL, "Hopf start: a parameter and a non-zero offset needed");
+  static const double eps[] = {1e-2, 3e-3, 3e-2};
+  for (int side = 0; side < 2; side++) {
+    double lam = lambda_H + (side ? -offset : offset);
+    ss_params q = *p;
+    if (ss_param_set(&q, param, lam, err)) continue;
+    ss_equilibria E;
+    int ci = 0, k = hopf_state(&q, &E, &ci, err);
+    if (k < 0) continue;
+    const ss_equilibrium *eq = &E.eq[k];
+    const ss_eigen *ev = &eq->eig[ci];
+    double xe[NR] = {eq->twist, eq->rtwist, eq->s / q.r, eq->s / q.r, q.u * eq->s / q.r};
+    /* the phase where z1 crosses its equilibrium value upwards */
+    double phi = atan2(ev->vec_im[2], ev->vec_re[2]), th = -M_PI / 2 - phi;
+    double c = cos(th), sn = sin(th), vz = hypot(ev->vec_re[2], ev->vec_im[2]);
+    if (!(vz > 0)) continue;
+    ss_section sec = {SS_SEC_LEVEL, 0, xe[2]};
+    for (size_t j = 0; j < sizeof eps / sizeof eps[0]; j++) {
+      double x[NR];
+      for (int i = 0; i < NR; i++)
+        x[i] = xe[i] + eps[j] / vz * (ev->vec_re[i] * c - ev->vec_im[i] * sn);
+      ss_sim_state st;
+      memset(&st, 0, sizeof st);
+      lift(&q, x, st.y);
+      for (int w = 0; w < 2; w++) {
+        st.mode[w] = eq->s >= 0 ? SS_FORWARD : SS_BACKWARD;
+        st.armed[w] = fabs(eq->s) >= q.b;
+      }
+      ss_orbit o;
+      ss_error e2;
+      int rc = ss_orbit_shoot(&q, &st, &sec, 1, NULL, stop, &o, &e2);
+      if (rc == SS_EINTR) {
+        ss_orbit_free(&o);
+        return ss_error_set(err, SS_EINTR, "interrupted");
+      }
+      if (rc == SS_OK && o.verdict == SS_ORBIT_CYCLE) {
+        *out = o;
+        *lambda = lam;
+        *subcritical = ev->re < 0; /* the steady state is stable where the cycle is */
+        return SS_OK;
+      }
+      ss_orbit_free(&o);
+    }
+  }
+  return ss_error_set(err, SS_ENOTFOUND, "no small cycle near the Hopf point %s = %g on either "
+                      "side (offset %g)", param->name, lambda_H, offset);
 }

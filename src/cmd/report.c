@@ -991,6 +991,92 @@ static void section_cycles(doc *d, const cmd_results *res, const claim_case *p15
   }
 }
 
+/* Where stick-slip really starts along M0: the Hopf point of the steady
+ * state and its criticality, the 40 Hz stick-slip branch of M0 = 17000 Nm
+ * followed down to where it loses stability and where it ends. */
+static void section_onset(doc *d, ss_session *s) {
+  doc_h(d, 3, "Where stick-slip really starts (along M0)");
+  ss_params p = s->p;
+  const ss_param_info *pm = ss_param_find("M0");
+  ss_boundary hb;
+  ss_error e;
+  double lo = fmax(1000, 0.6 * p.M0), hi = 1.4 * p.M0;
+  if (ss_stability_boundary(&p, pm, lo, hi, 1e-3, SS_TRACK_LARGEST_SLIP, NULL, &hb, &e) != SS_OK) {
+    doc_p(d, "Not computed for these parameters: no loss of stability of the steady state between "
+             "M0 = %.0f and %.0f Nm (%s).", lo, hi, e.msg);
+    return;
+  }
+  double lamH = hb.x;
+  ss_orbit small;
+  double lam_small = NAN;
+  int sub = -1;
+  if (ss_orbit_from_hopf(&p, pm, lamH, -2, s->stop, &small, &lam_small, &sub, &e) != SS_OK) sub = -1;
+  ss_orbit_free(&small);
+  ss_params q = p;
+  q.M0 = fmax(17000, lamH + 1500);
+  ss_orbit big;
+  ss_cycle_branch b;
+  memset(&b, 0, sizeof b);
+  int have_b = 0;
+  if (ss_orbit_find(&q, NULL, NULL, s->stop, &big, &e) == SS_OK && big.verdict == SS_ORBIT_CYCLE) {
+    ss_cycle_branch_opts bo;
+    ss_cycle_branch_opts_default(&bo);
+    bo.max_points = 80;
+    have_b = ss_cycle_continue(&q, pm, lamH - 3000, &big, &bo, s->stop, &b, &e) == SS_OK;
+  }
+  ss_orbit_free(&big);
+  double ns = NAN, fold = NAN, fold_T = NAN;
+  for (int i = 0; have_b && i < b.nspecial; i++) {
+    if (b.special[i].kind == SS_CP_NS && b.special[i].lambda < lamH && isnan(ns))
+      ns = b.special[i].lambda;
+    if (b.special[i].kind == SS_CP_FOLD && isnan(fold))
+      fold = b.special[i].lambda, fold_T = b.special[i].period;
+  }
+  doc_p(d, "The steady state loses stability at M0 = %.2f Nm (Hopf point, %.2f Hz), below the "
+           "tangent construction's %s. %s",
+        lamH, hb.freq, "M0 = 2 m_R/u (section 2)",
+        sub == 1 ? "The Hopf point is subcritical: just below it an unstable small cycle (found "
+                   "by shooting from the critical eigenvector) surrounds the stable steady "
+                   "state; it is the edge of the steady state's basin, and it shrinks to zero "
+                   "at the Hopf point."
+        : sub == 0 ? "The Hopf point is supercritical: a small stable cycle grows beyond it."
+                   : "Its criticality was not determined (no small cycle found beside it).");
+  if (have_b) {
+    char a[64], c[64];
+    snprintf(a, sizeof a, "%.1f", ns);
+    snprintf(c, sizeof c, "%.1f", fold);
+    char st[96];
+    if (b.n)
+      snprintf(st, sizeof st, "wheel 1 sticks %d, wheel 2 %d time%s a period, %.1f Hz",
+               b.pt[0].nstick[0], b.pt[0].nstick[1], b.pt[0].nstick[1] == 1 ? "" : "s",
+               1 / b.pt[0].period);
+    else
+      snprintf(st, sizeof st, "no point");
+    doc_p(d, "The stick-slip cycle of M0 = %.0f Nm (%s), followed down in M0 by continuation "
+             "(%zu cycles computed, each with its Floquet multipliers): it stays stable down "
+             "to %s Nm%s, and unstable stick-slip cycles exist down to %s Nm%s.",
+          q.M0, st, b.n, isnan(ns) ? "the end of the branch" : a,
+          isnan(ns) ? "" : ", where a complex pair of multipliers leaves the unit circle "
+                           "(Neimark-Sacker)",
+          isnan(fold) ? "the end of the branch" : c,
+          isnan(fold) ? "" : ", a fold where the branch turns back");
+    if (!isnan(ns) && ns < lamH)
+      doc_p(d, "So between M0 = %.1f and %.2f Nm stable rolling and a stable stick-slip "
+               "cycle coexist (a hysteresis band of %.0f Nm): which one the drive shows depends "
+               "on its history. Stick-slip that has started need not stop when M0 falls below "
+               "the Hopf point, and in the band a large enough disturbance starts it (near the "
+               "Hopf point, the unstable small cycle measures how large). The linear criteria "
+               "(the tangent construction, the Hopf point) are therefore not a safe limit: a "
+               "design margin should be taken from the lower end of the band, %.1f Nm, and "
+               "below it from the unstable cycles that reach down to %.1f Nm.",
+            ns, lamH, lamH - ns, ns, fold);
+    (void)fold_T;
+  } else {
+    doc_p(d, "The stick-slip branch below the Hopf point was not computed (%s).", e.msg);
+  }
+  ss_cycle_branch_free(&b);
+}
+
 static void section_figures(doc *d, const cmd_results *res, const char *base) {
   doc_h(d, 2, "6. Figures");
   if (!res || res->nfig == 0) {
@@ -1111,6 +1197,7 @@ static int report_cmd(ss_session *s, int argc, char **argv) {
   section_claims(&d, &s->p, &c15, &c17, &creg, s->res);
   section_equilibria(&d, s);
   section_cycles(&d, s->res, &c15, &c17, s->p.Km);
+  section_onset(&d, s);
   section_figures(&d, s->res, base);
   section_model(&d, s);
   fputs("</body></html>\n", d.html);

@@ -95,6 +95,18 @@ check(verdicts.get("3", "").startswith("confirmed"), "claim 3 (stick up to 3.24 
 check(verdicts.get("8", "").startswith("confirmed"), "claim 8 (no stick at large M0) confirmed by the wide sweep")
 check(verdicts.get("4", "").startswith("differs"), "claim 4 (peak 4.4 rad/s) differs")
 
+# Where stick-slip really starts: the subcritical Hopf point, the 40 Hz
+# stick-slip branch stable down to its Neimark-Sacker point, the fold.
+m = re.search(r"loses stability at M0 = ([0-9.]+) Nm \(Hopf point", md)
+near(float(m.group(1)) if m else None, 15138.61, 0.01, "onset: the Hopf point")
+check("The Hopf point is subcritical" in md, "onset: the Hopf point is subcritical")
+m = re.search(r"stays stable down to ([0-9.]+) Nm, where a complex pair", md)
+near(float(m.group(1)) if m else None, 14919.0, 5, "onset: the Neimark-Sacker point of the stick-slip branch")
+m = re.search(r"exist down to ([0-9.]+) Nm, a fold", md)
+near(float(m.group(1)) if m else None, 13506, 5, "onset: the fold of the stick-slip branch")
+m = re.search(r"a hysteresis band of ([0-9]+) Nm", md)
+near(float(m.group(1)) if m else None, 220, 6, "onset: the hysteresis band")
+
 # Limit cycles and the stability boundary.
 m = re.search(r"\| M0 = 15300 Nm \| (0\.1658\d+) \| 6\.03\d \| stable \| (\S+) \|", md)
 check(m is not None, "the paper case's limit cycle in the report")

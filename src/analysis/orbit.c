@@ -1402,6 +1402,7 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
   if (!rc) rc = push_point(out, &cap, &pt);
   if (rc) return rc;
   double ds = o.ds, tl_prev = t[c.n];
+  int small = 0; /* accepted steps in a row at the smallest size */
   snprintf(out->end, sizeof out->end, "the point limit (%d) was reached", o.max_points);
   while ((int)out->n < o.max_points) {
     if (stop && *stop) {
@@ -1447,6 +1448,12 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
     if ((pt.lambda - to) * (lam0 - to) <= 0) {
       out->reached = 1;
       snprintf(out->end, sizeof out->end, "reached %s = %g", param->name, to);
+      break;
+    }
+    small = ds <= 2 * o.ds_min ? small + 1 : 0;
+    if (small >= 5) {
+      snprintf(out->end, sizeof out->end, "stalled at %s = %.6g: five steps at the smallest size "
+               "(the cycle changes faster than the steps can follow)", param->name, pt.lambda);
       break;
     }
     if (iters <= 2) ds = fmin(ds * 1.5, o.ds_max);

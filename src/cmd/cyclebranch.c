@@ -203,7 +203,12 @@ int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first) {
     if (cmd_write_atomic(s, path_i, path, json ? write_json : write_csv, &x)) out_rc = CMD_ERR;
     else if (!s->quiet) fprintf(s->out, "wrote %s\n", path);
   }
-  ss_cycle_branch_free(&b);
+  /* kept for plot branch (replacing the last one) */
+  if (res->have_cbranch) ss_cycle_branch_free(&res->cbranch);
+  res->cbranch = b;
+  res->have_cbranch = 1;
+  res->cbranch_p = *p;
+  snprintf(res->cbranch_label, sizeof res->cbranch_label, "%s", res->cycles[k].label);
   if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);
   return out_rc;
 }

@@ -234,10 +234,11 @@ static const char *sub_usage(const char *sub) {
       {"friction", "plot friction to FILE [size WxH] [dpi D] [range S0 S1] [title TEXT]"},
       {"sweep", "plot sweep to FILE [series NAME] [size WxH] [dpi D] [title TEXT]"},
       {"map", "plot map to FILE [sigma] [size WxH] [dpi D] [title TEXT]"},
+      {"branch", "plot branch to FILE [size WxH] [dpi D] [title TEXT]"},
   };
   for (size_t i = 0; i < sizeof u / sizeof u[0]; i++)
     if (*sub && strncmp(u[i].sub, sub, strlen(sub)) == 0) return u[i].usage; /* a unique prefix */
-  return "plot time|phase|characteristic|friction|sweep|map|list ...";
+  return "plot time|phase|characteristic|friction|sweep|map|branch|list ...";
 }
 
 static int parse_tail(ss_session *s, int argc, char **argv, int first, unsigned allowed,
@@ -1369,10 +1370,110 @@ static int plot_list(ss_session *s, int argc, char **argv) {
   return CMD_OK;
 }
 
+/* ---- plot branch: the last branch of cycles ---------------------------------------- */
+
+static int plot_branch(ss_session *s, int argc, char **argv) {
+  if (argc > 2 && strcmp(argv[2], "to") != 0)
+    return cmd_fail(s, 2, "usage: plot branch to FILE");
+  plot_opts o;
+  if (parse_tail(s, argc, argv, 2, OPT_SIZE | OPT_DPI | OPT_TITLE, &o)) return CMD_ERR;
+  const cmd_results *res = s->res;
+  if (!res || !res->have_cbranch || res->cbranch.n < 2)
+    return cmd_fail(s, -1, "no branch of cycles yet: use branch cycle first (help branch)");
+  const ss_cycle_branch *b = &res->cbranch;
+  size_t n = b->n;
+  double *x = malloc(sizeof(double) * n), *y[4], *mu = malloc(sizeof(double) * n);
+  for (int k = 0; k < 4; k++) y[k] = malloc(sizeof(double) * n);
+  int ok = x && mu && y[0] && y[1] && y[2] && y[3];
+  ss_figure *fig = ok ? new_figure(s, 2) : NULL;
+  if (!fig) {
+    free(x), free(mu);
+    for (int k = 0; k < 4; k++) free(y[k]);
+    return ok ? CMD_ERR : cmd_fail(s, -1, "out of memory");
+  }
+  /* max and min of w1, split into stable (0, 1) and unstable (2, 3) parts that
+   * join where the stability changes */
+  int nst = 0, nun = 0;
+  for (size_t i = 0; i < n; i++) {
+    const ss_cycle_point *q = &b->pt[i];
+    x[i] = q->lambda;
+    mu[i] = q->mu_max;
+    int st = q->stability == SS_STAB_STABLE;
+    for (int k = 0; k < 4; k++) y[k][i] = NAN;
+    y[st ? 0 : 2][i] = q->w1_max;
+    y[st ? 1 : 3][i] = q->w1_min;
+    st ? nst++ : nun++;
+    if (i > 0 && (b->pt[i - 1].stability == SS_STAB_STABLE) != st) {
+      y[st ? 0 : 2][i - 1] = b->pt[i - 1].w1_max;
+      y[st ? 1 : 3][i - 1] = b->pt[i - 1].w1_min;
+    }
+  }
+  ss_panel *pa = ss_figure_panel(fig, 0), *pb = ss_figure_panel(fig, 1);
+  ss_panel_set_height(pa, 2.2);
+  ss_style ss = {.color = SS_COLOR_BLACK, .width = 1.8};
+  ss_style su = {.color = SS_COLOR_BLACK, .width = 1.4, .dash = SS_DASH_DASHED};
+  ss_panel_add_series(pa, x, y[0], n, &ss, nst ? "cycle, stable (max and min of w1)" : NULL);
+  ss_panel_add_series(pa, x, y[1], n, &ss, NULL);
+  ss_panel_add_series(pa, x, y[2], n, &su, nun ? "cycle, unstable" : NULL);
+  ss_panel_add_series(pa, x, y[3], n, &su, NULL);
+  ss_style ms = {.color = SS_COLOR_BLACK, .width = 1.4, .marker = SS_MARKER_CIRCLE,
+                 .marker_size = 3};
+  ss_panel_add_series(pb, x, mu, n, &ms, NULL);
+  ss_style one = {.color = SS_COLOR_GREY, .width = 0.8};
+  ss_panel_add_hline(pb, 1, &one, NULL, NULL);
+  free(x), free(mu);
+  for (int k = 0; k < 4; k++) free(y[k]);
+  /* special points: a marker on the w1-max curve at the located value */
+  static const char *const kname[] = {"", "fold", "branch point", "period doubling",
+                                      "Neimark-Sacker", "event sequence"};
+  static const int kcol[] = {0, SS_COLOR_VERMILLION, SS_COLOR_ORANGE, SS_COLOR_PURPLE,
+                             SS_COLOR_BLUE, SS_COLOR_GREEN};
+  int shown[6] = {0};
+  for (int i = 0; i < b->nspecial; i++) {
+    const ss_cycle_special *sp = &b->special[i];
+    double best = INFINITY, yv = NAN;
+    for (size_t j = 0; j < n; j++)
+      if (fabs(b->pt[j].lambda - sp->lambda) < best) best = fabs(b->pt[j].lambda - sp->lambda),
+                                                      yv = b->pt[j].w1_max;
+    int k = sp->kind >= 1 && sp->kind <= 5 ? sp->kind : 5;
+    ss_style pst = {.color = kcol[k], .marker = k == 5 ? SS_MARKER_SQUARE : SS_MARKER_DIAMOND,
+                    .marker_size = 8};
+    char ann[64];
+    snprintf(ann, sizeof ann, "%.6g", sp->lambda);
+    ss_panel_add_point(pa, sp->lambda, yv, &pst, k == 5 ? NULL : ann, SS_ANCHOR_NE,
+                       shown[k]++ ? NULL : kname[k]);
+    ss_style vl = {.color = kcol[k], .width = 0.8, .dash = SS_DASH_DOTTED};
+    if (k != 5) ss_panel_add_vline(pb, sp->lambda, &vl, NULL, NULL);
+  }
+  char xl[128];
+  sbuf xb;
+  sb_init(&xb, xl, sizeof xl);
+  param_axis(&xb, b->param);
+  ss_panel_set_xlabel(pb, xl);
+  ss_panel_set_ylabel(pa, "\u03c6\u0307<sub>1</sub> on the cycle (rad/s)");
+  ss_panel_set_ylabel(pb, "largest free |\u03bc|");
+  ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
+  ss_panel_set_legend(pb, SS_LEGEND_NONE);
+  char title[512], cap[640];
+  sbuf tb, cb;
+  sb_init(&tb, title, sizeof title);
+  sb_printf(&tb, "Branch of cycles in %s from the limit cycle %s", b->param->symbol,
+            res->cbranch_label);
+  set_title(fig, &o, title);
+  sb_init(&cb, cap, sizeof cap);
+  sb_printf(&cb, "Branch of periodic orbits in %s (%zu cycles by pseudo-arclength continuation "
+                 "from the limit cycle %s): max and min of w1 on each cycle, solid where it is "
+                 "stable, dashed where not; below: the largest free Floquet multiplier, the "
+                 "cycle is stable below 1; %d special points marked; other parameters: ",
+            b->param->name, n, res->cbranch_label, b->nspecial);
+  caption_params_x(&cb, &res->cbranch_p, b->param, NULL);
+  return finish(s, fig, &o, "branch", cap, argc, argv);
+}
+
 /* ---- The command ------------------------------------------------------------------ */
 
 static const char *const subs[] = {"time", "phase", "characteristic", "friction",
-                                   "sweep", "map", "list", NULL};
+                                   "sweep", "map", "branch", "list", NULL};
 
 /* What each figure accepts, word by word (cmd.h), for completion: the
  * options of parse_tail each figure allows. */
@@ -1388,6 +1489,8 @@ static const cmd_opt sweep_fig_opts[] = {{"series", "series", NULL}, {"size", "t
 static const cmd_opt map_opts[] = {{"sigma", "", NULL},  {"size", "text", NULL},
                                    {"dpi", "num", NULL}, {"title", "text", NULL},
                                    {NULL, NULL, NULL}};
+static const cmd_opt branch_opts[] = {{"size", "text", NULL}, {"dpi", "num", NULL},
+                                      {"title", "text", NULL}, {NULL, NULL, NULL}};
 static const cmd_syntax plot_syntax[] = {
     {"time", "series... =to file", NULL, time_opts},
     {"phase", "series series =to file", NULL, time_opts},
@@ -1395,16 +1498,18 @@ static const cmd_syntax plot_syntax[] = {
     {"friction", "=to file", NULL, curve_opts},
     {"sweep", "=to file", NULL, sweep_fig_opts},
     {"map", "=to file", NULL, map_opts},
+    {"branch", "=to file", NULL, branch_opts},
     {"list", "", NULL, NULL},
     {NULL, NULL, NULL, NULL}};
 
 static int cmd_plot(ss_session *s, int argc, char **argv) {
   if (argc < 2)
     return cmd_fail(s, -1, "missing what to plot: time, phase, characteristic, friction, "
-                           "sweep, map or list; usage: %s",
+                           "sweep, map, branch or list; usage: %s",
                     s->cur_cmd->usage);
   static int (*const fns[])(ss_session *, int, char **) = {
-      plot_time, plot_phase, plot_characteristic, plot_friction, plot_sweep, plot_map, plot_list};
+      plot_time, plot_phase, plot_characteristic, plot_friction, plot_sweep, plot_map, plot_branch,
+      plot_list};
   int hit = -1, nhit = 0;
   size_t l = strlen(argv[1]);
   for (int i = 0; subs[i]; i++) {
@@ -1427,16 +1532,16 @@ static int cmd_plot(ss_session *s, int argc, char **argv) {
                             "to fig.png", argv[1], argv[1]);
     if (sug)
       return cmd_fail(s, 1, "unknown figure '%s': did you mean %s? (accepted time, phase, "
-                            "characteristic, friction, sweep, map, list)", argv[1], sug);
+                            "characteristic, friction, sweep, map, branch, list)", argv[1], sug);
     return cmd_fail(s, 1, "unknown figure '%s': accepted time, phase, characteristic, friction, "
-                          "sweep, map, list", argv[1]);
+                          "sweep, map, branch, list", argv[1]);
   }
   return fns[hit](s, argc, argv);
 }
 
 static const cmd_def cmds[] = {
     {"plot",
-     "plot time|phase|characteristic|friction|sweep|map|list ... to FILE [options]",
+     "plot time|phase|characteristic|friction|sweep|map|branch|list ... to FILE [options]",
      "figures of the last run, the friction law, the construction and sweeps",
      "Writes one figure to FILE; the format follows the extension: .png, .svg or .pdf.\n"
      "  plot time SERIES... [| SERIES...] to FILE   time histories of the last run;\n"
@@ -1459,6 +1564,9 @@ static const cmd_def cmds[] = {
      "      transients; below it sigma, the largest real part; boundaries as lines.\n"
      "  plot map to FILE [sigma]  the last two-parameter sweep as a stability map, or\n"
      "      with `sigma` the growth rate as a heatmap with sigma = 0 marked.\n"
+     "  plot branch to FILE       the last branch of cycles (branch cycle): max and min\n"
+     "      of w1 on each cycle, solid stable, dashed unstable, the special points\n"
+     "      marked; below, the largest free Floquet multiplier.\n"
      "  plot list                 the figures written so far, with their captions.\n"
      "Options after FILE: size WxH (pixels, default 1200x800), dpi D (default 150;\n"
      "SVG and PDF pages are W/D by H/D inches), title TEXT (pango markup; '' for\n"

@@ -18,6 +18,7 @@ void cmd_results_free(cmd_results *r) {
     ss_run_free(r->cycles[i].path);
   }
   if (r->have_sweep) ss_sweep_result_free(&r->sweep);
+  if (r->have_cbranch) ss_cycle_branch_free(&r->cbranch);
   if (r->have_fatigue) ss_rainflow_free(&r->fat_rf);
   for (int i = 0; i < r->nfig; i++) free(r->figs[i].preview);
   free(r);

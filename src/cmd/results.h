@@ -48,6 +48,12 @@ typedef struct cmd_results {
   int nbound;
   ss_boundary bound[CMD_RES_BOUNDS];
 
+  /* the last branch of cycles (branch cycle) */
+  int have_cbranch;
+  ss_params cbranch_p;           /* the parameters of its start cycle */
+  char cbranch_label[64];        /* the start cycle's label */
+  ss_cycle_branch cbranch;       /* owned (ss_cycle_branch_free) */
+
   /* the last fatigue estimate */
   int have_fatigue;
   ss_params fat_p;

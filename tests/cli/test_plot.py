@@ -362,10 +362,10 @@ CASES = [
     ("plot friction to a.png range 1 0", "-e:1: plot: range 1 0: LO must be below HI"),
     ("plot sweep to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
     ("plot map to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
-    ("plot", "-e:1: plot: missing what to plot: time, phase, characteristic, friction, sweep, map or "
-     "list; usage: plot time|phase|characteristic|friction|sweep|map|list ... to FILE [options]"),
+    ("plot", "-e:1: plot: missing what to plot: time, phase, characteristic, friction, sweep, map, "
+     "branch or list; usage: plot time|phase|characteristic|friction|sweep|map|branch|list ... to FILE [options]"),
     ("plot tiem w1 to a.png", "-e:1: plot: unknown figure 'tiem': did you mean time? (accepted time, "
-     "phase, characteristic, friction, sweep, map, list)"),
+     "phase, characteristic, friction, sweep, map, branch, list)"),
     ("plot w1 to a.png", "-e:1: plot: 'w1' is a series: say what kind of figure first, e.g. plot "
      "time w1 to fig.png"),
 ]
@@ -527,6 +527,18 @@ check("1. m.svg [map]" in out and "3. n.pdf [map]" in out
           "(3 points)" in out, f"map captions: {out!r}")
 check(not os.path.exists(path("y.png")), "no file from the failed plot sweep")
 clean()
+
+# The branch of cycles: stable and unstable parts, the special points in the legend.
+rc, out, err = sh("set M0 17000; limitcycle; branch cycle M0 14500; plot branch to br.pdf; "
+                  "plot branch to br.png")
+eq((rc, err), (0, ""), "plot branch: status")
+text = pdf_text(path("br.pdf"))
+for want in ["cycle, stable", "cycle, unstable", "Neimark-Sacker", "largest free", "14919"]:
+    check(want in text, f"br.pdf: {want!r} in {text!r}")
+check(png_size(path("br.png")) == (1200, 800), "br.png: the default size")
+rc, out, err = sh("plot branch to nb.png")
+check(rc == 1 and "no branch of cycles yet: use branch cycle first" in err, f"plot branch without one: {err!r}")
+
 
 shutil.rmtree(WORK, ignore_errors=True)
 done("test_plot")

@@ -1086,10 +1086,23 @@ static int plot_sweep(ss_session *s, int argc, char **argv) {
       const ss_sweep_eq *q = &pt->eq[pt->tracked];
       double v = eq_series_value(&p, q->kind, q->s, si);
       int st = q->stable ? 1 : 0;
-      (st ? ys : yu)[i] = v;
-      st ? nstab++ : nuns++;
+      /* Plain if/else, not (st ? ys : yu)[i]: gcc 14's -fsanitize=object-size
+       * (Debian 13) reports such a store through a conditional pointer as
+       * out of bounds although it is not. */
+      if (st) {
+        ys[i] = v;
+        nstab++;
+      } else {
+        yu[i] = v;
+        nuns++;
+      }
       /* join the two branches where the stability changes */
-      if (prev >= 0 && prev != st && i > 0) (st ? ys : yu)[i - 1] = st ? yu[i - 1] : ys[i - 1];
+      if (prev >= 0 && prev != st && i > 0) {
+        if (st)
+          ys[i - 1] = yu[i - 1];
+        else
+          yu[i - 1] = ys[i - 1];
+      }
       prev = st;
     } else {
       prev = -1;

@@ -1290,13 +1290,14 @@ static void print_sweep(ss_session *s, const ss_sweep_spec *sp, const ss_sweep_r
       row[c] = cell[c], c++;
     }
     int os = other_stable(pt);
+    char note[160];
     if (os >= 0 && !pt->msg[0]) {
       const ss_sweep_eq *o = &pt->eq[os];
-      snprintf(cell[c], 64, "stable: state %d (%s%s%s, s = %.4g m/s)", os + 1,
+      snprintf(note, sizeof note, "stable: state %d (%s%s%s, s = %.4g m/s)", os + 1,
                o->kind == SS_EQ_FORWARD ? "" : kind_name(o->kind),
                o->kind == SS_EQ_FORWARD || o->kind == SS_EQ_STUCK ? "" : " ",
                o->kind == SS_EQ_STUCK ? "" : branch_name(o->branch), o->s);
-      row[c] = cell[c], c++;
+      row[c] = note, c++;
     } else {
       row[c] = pt->msg, c++;
     }

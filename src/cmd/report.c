@@ -692,7 +692,10 @@ static void section_claims(doc *d, const ss_params *sp, const claim_case *p15,
      * and above which value no attractor sticks any more. */
     const ss_boundary *lose = NULL, *regain = NULL;
     for (int i = 0; i < res->nbound; i++) {
-      if (res->bound[i].destabilising && !lose) lose = &res->bound[i];
+      /* the loss of the last stable state: not a state that loses stability
+       * while another stays stable beside it */
+      if (res->bound[i].destabilising && res->bound[i].other_stable < 0 && !lose)
+        lose = &res->bound[i];
       if (!res->bound[i].destabilising && lose && !regain) regain = &res->bound[i];
     }
     double no_stick_from = NAN, xmax = -INFINITY;

@@ -143,7 +143,9 @@ static double slip_bound(const ss_params *p, double M0) {
     if (!exact && L < rQ * p->tau0) /* tanh(s/eps) tau0 <= tau_reg(s) = L/(r Q) */
       return p->eps * atanh(L / (rQ * p->tau0));
     double excess = L / rQ - p->tau0; /* the slip term a (s-b)^alpha e^(-c s^beta) at a root */
-    if (!(excess > 0) || !(p->c > 0)) return INFINITY;
+    if (!(excess > 0)) return INFINITY;
+    if (!(p->c > 0)) /* c = 0: tau_pos rises for ever; a (s-b)^alpha = excess once */
+      return p->a > 0 ? p->b + fmax(p->delta, pow(excess / p->a, 1 / p->alpha)) : INFINITY;
     /* beyond its peak and the blend, a s^alpha e^(-c s^beta) (an upper bound of the
      * slip term) falls: double until it is below the excess */
     s = fmax(pow(p->alpha / (p->c * p->beta), 1 / p->beta), p->b + p->delta);

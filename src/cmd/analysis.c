@@ -527,10 +527,10 @@ static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_par
   }
   if (E->n == 0) {
     fprintf(s->out,
-            "  none found in |s| <= %g m/s: with Km = %g Nm s/rad the motor line does not\n"
-            "  leave the friction law's range, so a steady state at a larger slip cannot be\n"
-            "  excluded (set Km != 0, or compare M0 with the plateau 2 r Q tau0 / u = %.1f Nm)\n",
-            E->grid_s_max, p->Km, 2 * p->r * p->Q * p->tau0 / p->u);
+            "  none found in |s| <= %g m/s, the range searched: the motor line (Km = %g\n"
+            "  Nm s/rad) and the friction law (c = %g) do not bound the slip of a root, so a\n"
+            "  steady state at a larger slip cannot be excluded\n",
+            E->grid_s_max, p->Km, p->c);
     return;
   }
   const char *head[] = {"#", "kind", "branch", "slip", "w", "wr", "Mt", "Mm", "residual",

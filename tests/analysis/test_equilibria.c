@@ -299,6 +299,21 @@ int main(void) {
         e.n);
   if (e.n == 1) CHECK_NEAR(e.eq[0].s, -(q.M0 + 2 * q.r * q.Q * q.tau0 / q.u) * q.r / (200 * q.u), 1e-6);
   check_residuals(&q, &e);
+  /* c = 0: the law rises for ever; with Km = 0 the one root lies where
+   * a (s-b)^alpha = (u/2) M0 / (r Q) - tau0, at 188 m/s for M0 = 1e5 */
+  q = p;
+  q.c = 0, q.Km = 0, q.M0 = 1e5;
+  e = find(&q);
+  CHECK(e.n == 1 && e.complete, "c 0 Km 0: %d states, complete %d", e.n, e.complete);
+  if (e.n == 1)
+    CHECK_REL(e.eq[0].s, q.b + pow((0.5 * q.u * q.M0 / (q.r * q.Q) - q.tau0) / q.a, 1 / q.alpha),
+              1e-9);
+  /* ... and with a rising motor line nothing bounds the slip of a root:
+   * the range searched is said not to be complete */
+  q.Km = 200;
+  e = find(&q);
+  CHECK(e.n == 0 && !e.complete && e.grid_s_max == 10, "c 0 Km 200: %d states, complete %d",
+        e.n, e.complete);
   /* the paper's case is complete within the default 10 m/s */
   e = find(&p);
   CHECK(e.complete && e.grid_s_max == 10, "paper case: complete %d, s_max %g", e.complete,

@@ -174,7 +174,16 @@ check(re.search(r"^\s+1\s+stuck\s", out, re.M) is not None and
       f"M0 = 2000: the stuck state with its margin: {out!r}")
 # none: a motor stronger than any friction (u/2 M0 above r Q tau_max, Km = 0)
 rc, out, err = ev("set M0 40000 Km 0; equilibria")
-check(rc == 0 and "none:" in out, f"no steady state is said plainly: {out!r}")
+check(rc == 0 and "none:" in out and "every root lies there" in out,
+      f"no steady state is said plainly: {out!r}")
+# Issue 11 item 2: the root at s = 14.7 m/s, beyond the old 10 m/s cap, is found;
+# and where nothing bounds the slip of a root, "none" is "none in the range searched"
+rc, out, err = ev("set M0 20000 Km -200; equilibria")
+check(rc == 0 and re.search(r"^\s+1\s+forward\s+descending\s+14\.71\d", out, re.M) is not None,
+      f"M0 20000 Km -200: the state at 14.7 m/s: {out!r}")
+rc, out, err = ev("set c 0 Km 200 M0 1e5; equilibria")
+check(rc == 0 and "none:" not in out and "none found in |s| <= 10 m/s, the range searched" in out,
+      f"an incomplete search is not called none: {out!r}")
 
 # ---- limitcycle --------------------------------------------------------------------
 js = os.path.join(TMP, "cyc.json")

@@ -542,7 +542,7 @@ static void char_reason(const ss_char_row *rw, const ss_characteristic *ex,
   else if (!strcmp(nm, "M0"))
     snprintf(buf, size, "2 m_R / u: follows m_R (%+.1f Nm, %+.2f%%)", dx, rel);
   else if (!strcmp(nm, "Km"))
-    snprintf(buf, size, "2 k0 / u^2: follows k0 (%+.1f Nm s/rad, %+.1f%%)", dx, rel);
+    snprintf(buf, size, "2 k0 / u^2: follows k0 (%+.1f Nms/rad, %+.1f%%)", dx, rel);
   else if (!strcmp(nm, "s_M") || !strcmp(nm, "s_I"))
     snprintf(buf, size, "r w - v at the abscissa of %c (the paper prints no slips)", nm[2]);
   else if (fabs(dx) <= 0.5)
@@ -776,7 +776,10 @@ static void section_claims(doc *d, const ss_params *sp, const claim_case *p15,
      * and above which value no attractor sticks any more. */
     const ss_boundary *lose = NULL, *regain = NULL;
     for (int i = 0; i < res->nbound; i++) {
-      if (res->bound[i].destabilising && !lose) lose = &res->bound[i];
+      /* the loss of the last stable state: not a state that loses stability
+       * while another stays stable beside it */
+      if (res->bound[i].destabilising && res->bound[i].other_stable < 0 && !lose)
+        lose = &res->bound[i];
       if (!res->bound[i].destabilising && lose && !regain) regain = &res->bound[i];
     }
     double no_stick_from = NAN, xmax = -INFINITY;

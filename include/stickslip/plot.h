@@ -108,7 +108,9 @@ typedef enum ss_legend_pos {
 /* Colour maps of a heatmap. */
 typedef enum ss_colormap {
   SS_CMAP_VIRIDIS = 0, /* perceptually uniform, colour-blind safe */
-  SS_CMAP_GREY         /* white to black */
+  SS_CMAP_GREY,        /* white to black */
+  SS_CMAP_DIVERGING    /* blue - white - red (ColorBrewer RdBu reversed), for a
+                          signed quantity: give zmin = -zmax to centre white on 0 */
 } ss_colormap;
 
 /* ---- Figures and panels ------------------------------------------------ */

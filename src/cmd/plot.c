@@ -159,8 +159,8 @@ static void title_params(sbuf *sb, const ss_params *p) {
     sb_printf(sb, ", ");
     if (pi->symbol && pi->symbol[0]) sb_printf(sb, "%s", pi->symbol);
     else sb_escape(sb, pi->name);
-    sb_printf(sb, " = %s", v);
-    if (pi->unit[0]) sb_printf(sb, " %s", pi->unit);
+    sb_printf(sb, "\u00a0=\u00a0%s", v); /* no break inside "v = 2.5 m/s" */
+    if (pi->unit[0]) sb_printf(sb, "\u00a0%s", pi->unit);
   }
 }
 
@@ -1132,12 +1132,18 @@ static int plot_sweep(ss_session *s, int argc, char **argv) {
   double *x = malloc(sizeof(double) * n), *ys = malloc(sizeof(double) * n),
          *yu = malloc(sizeof(double) * n), *sg = malloc(sizeof(double) * n),
          *amin = malloc(sizeof(double) * n), *amax = malloc(sizeof(double) * n);
-  if (!x || !ys || !yu || !sg || !amin || !amax) {
+  /* The two branches as polylines (with NaN breaks), split where the
+   * stability changes: at the computed boundary when the sweep found one in
+   * that interval, else where sigma interpolates to 0. */
+  size_t bcap = 3 * n + 4, nbs = 0, nbu = 0;
+  double *bsx = malloc(sizeof(double) * bcap), *bsy = malloc(sizeof(double) * bcap),
+         *bux = malloc(sizeof(double) * bcap), *buy = malloc(sizeof(double) * bcap);
+  if (!x || !ys || !yu || !sg || !amin || !amax || !bsx || !bsy || !bux || !buy) {
     free(x), free(ys), free(yu), free(sg), free(amin), free(amax);
+    free(bsx), free(bsy), free(bux), free(buy);
     return cmd_fail(s, -1, "out of memory");
   }
   int nattr = 0, nstab = 0, nuns = 0;
-  int prev = -1;
   for (size_t i = 0; i < n; i++) {
     const ss_sweep_point *pt = &sw->pts[i];
     ss_params p;
@@ -1151,11 +1157,6 @@ static int plot_sweep(ss_session *s, int argc, char **argv) {
       int st = q->stable ? 1 : 0;
       (st ? ys : yu)[i] = v;
       st ? nstab++ : nuns++;
-      /* join the two branches where the stability changes */
-      if (prev >= 0 && prev != st && i > 0) (st ? ys : yu)[i - 1] = st ? yu[i - 1] : ys[i - 1];
-      prev = st;
-    } else {
-      prev = -1;
     }
     if (kept >= 0 && pt->done && pt->sim_status == SS_OK) {
       amin[i] = pt->smin[kept];
@@ -1163,9 +1164,39 @@ static int plot_sweep(ss_session *s, int argc, char **argv) {
       nattr++;
     }
   }
+  for (size_t i = 1; i < n; i++) {
+    double v0 = isfinite(ys[i - 1]) ? ys[i - 1] : yu[i - 1], v1 = isfinite(ys[i]) ? ys[i] : yu[i];
+    if (!isfinite(v0) || !isfinite(v1)) continue;
+    int s0 = isfinite(ys[i - 1]), s1 = isfinite(ys[i]);
+    double x0 = x[i - 1], x1 = x[i], xb = x1;
+    if (s0 != s1) {
+      xb = NAN;
+      for (int k = 0; k < res->nbound; k++)
+        if (res->bound[k].param == sp->p1 && (res->bound[k].x - x0) * (res->bound[k].x - x1) <= 0)
+          xb = res->bound[k].x;
+      if (!isfinite(xb))
+        xb = isfinite(sg[i - 1]) && isfinite(sg[i]) && sg[i - 1] != sg[i]
+                 ? x0 + (x1 - x0) * sg[i - 1] / (sg[i - 1] - sg[i])
+                 : (x0 + x1) / 2;
+    }
+    double yb = x1 != x0 ? v0 + (v1 - v0) * (xb - x0) / (x1 - x0) : v1;
+    /* segment (x0,v0)-(xb,yb) on branch s0, then (xb,yb)-(x1,v1) on s1 */
+    for (int part = 0; part < (s0 != s1 ? 2 : 1); part++) {
+      int st = part ? s1 : s0;
+      double ax = part ? xb : x0, ay = part ? yb : v0, ex = part ? x1 : xb, ey = part ? v1 : yb;
+      double *bx = st ? bsx : bux, *by = st ? bsy : buy;
+      size_t *nb = st ? &nbs : &nbu;
+      if (!(*nb && bx[*nb - 1] == ax && by[*nb - 1] == ay)) {
+        if (*nb) bx[*nb] = by[*nb] = NAN, (*nb)++;
+        bx[*nb] = ax, by[*nb] = ay, (*nb)++;
+      }
+      bx[*nb] = ex, by[*nb] = ey, (*nb)++;
+    }
+  }
   ss_figure *fig = new_figure(s, 2);
   if (!fig) {
     free(x), free(ys), free(yu), free(sg), free(amin), free(amax);
+    free(bsx), free(bsy), free(bux), free(buy);
     return CMD_ERR;
   }
   ss_panel *pa = ss_figure_panel(fig, 0), *pb = ss_figure_panel(fig, 1);
@@ -1173,8 +1204,16 @@ static int plot_sweep(ss_session *s, int argc, char **argv) {
   int col = series_color(si);
   ss_style es = {.color = SS_COLOR_BLACK, .width = 1.8};
   ss_style eu = {.color = SS_COLOR_BLACK, .width = 1.4, .dash = SS_DASH_DASHED};
-  ss_panel_add_series(pa, x, ys, n, &es, nstab ? "equilibrium, stable" : NULL);
-  ss_panel_add_series(pa, x, yu, n, &eu, nuns ? "equilibrium, unstable" : NULL);
+  /* a lone point of a branch (its neighbours not computed) as a marker */
+  ss_style esp = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_CIRCLE, .marker_size = 4,
+                  .no_line = 1};
+  ss_style eup = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_CIRCLE, .marker_size = 4,
+                  .no_line = 1, .marker_open = 1};
+  if (nbs) ss_panel_add_series(pa, bsx, bsy, nbs, &es, nstab ? "equilibrium, stable" : NULL);
+  else if (nstab) ss_panel_add_series(pa, x, ys, n, &esp, "equilibrium, stable");
+  if (nbu) ss_panel_add_series(pa, bux, buy, nbu, &eu, nuns ? "equilibrium, unstable" : NULL);
+  else if (nuns) ss_panel_add_series(pa, x, yu, n, &eup, "equilibrium, unstable");
+  free(bsx), free(bsy), free(bux), free(buy);
   if (nattr) {
     ss_style mx = {.color = col, .marker = SS_MARKER_TRIANGLE, .marker_size = 5, .no_line = 1};
     ss_style mn = {.color = col, .marker = SS_MARKER_TRIANGLE, .marker_size = 5, .no_line = 1,
@@ -1277,8 +1316,14 @@ static int plot_map(ss_session *s, int argc, char **argv) {
   }
   ss_panel *pa = ss_figure_panel(fig, 0);
   if (o.sigma) {
-    ss_panel_add_heatmap(pa, (size_t)nx, (size_t)ny, x0, x1, y0, y1, z, NAN, NAN,
-                         SS_CMAP_VIRIDIS, "\u03c3 = max Re \u03bb (1/s)");
+    /* sigma is signed: a diverging map with white at 0 (stable blue,
+     * unstable red), symmetric about 0 */
+    double zmax = 0;
+    for (size_t i = 0; i < n; i++)
+      if (isfinite(z[i]) && fabs(z[i]) > zmax) zmax = fabs(z[i]);
+    if (!(zmax > 0)) zmax = 1;
+    ss_panel_add_heatmap(pa, (size_t)nx, (size_t)ny, x0, x1, y0, y1, z, -zmax, zmax,
+                         SS_CMAP_DIVERGING, "\u03c3 = max Re \u03bb (1/s)");
     /* Where sigma changes sign along each row (linear interpolation). */
     double *bx = malloc(sizeof(double) * n), *by = malloc(sizeof(double) * n);
     size_t nb = 0;
@@ -1294,8 +1339,8 @@ static int plot_map(ss_session *s, int argc, char **argv) {
           }
         }
     if (nb) {
-      ss_style bs = {.color = SS_COLOR_VERMILLION, .marker = SS_MARKER_DIAMOND,
-                     .marker_size = 5, .no_line = 1};
+      ss_style bs = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_DIAMOND,
+                     .marker_size = 5, .no_line = 1}; /* black: seen on red, white and blue */
       ss_panel_add_series(pa, bx, by, nb, &bs, NULL); /* named in the title: a legend
                                                          would go outside the colour bar */
     }
@@ -1323,7 +1368,7 @@ static int plot_map(ss_session *s, int argc, char **argv) {
   sb_init(&tb, title, sizeof title);
   sb_printf(&tb, "%s of the tracked equilibrium over %s and %s%s",
             o.sigma ? "Growth rate \u03c3" : "Stability", sp->p1->symbol, sp->p2->symbol,
-            o.sigma ? "; <span foreground=\"#D55E00\">\u25c6</span> \u03c3 = 0" : "");
+            o.sigma ? "; <span foreground=\"#000000\">\u25c6</span> \u03c3 = 0" : "");
   set_title(fig, &o, title);
   sb_init(&cb, cap, sizeof cap);
   sb_printf(&cb, "Stability map over %s = %g..%g %s (%d points) and %s = %g..%g %s (%d points): ",

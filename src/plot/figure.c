@@ -38,6 +38,21 @@ void ss__cmap_rgb(ss_colormap cmap, double t, double rgb[3]) {
     rgb[0] = rgb[1] = rgb[2] = 1.0 - t;
     return;
   }
+  if (cmap == SS_CMAP_DIVERGING) {
+    /* ColorBrewer RdBu (11 classes), blue at 0, white in the middle, red at 1 */
+    static const unsigned rdbu[11] = {0x053061, 0x2166ac, 0x4393c3, 0x92c5de, 0xd1e5f0, 0xf7f7f7,
+                                      0xfddbc7, 0xf4a582, 0xd6604d, 0xb2182b, 0x67001f};
+    double u = t * 10.0;
+    int k = (int)floor(u);
+    if (k >= 10) k = 9;
+    double f = u - k;
+    for (int c = 0; c < 3; c++) {
+      double a = (double)((rdbu[k] >> (16 - 8 * c)) & 0xff) / 255.0;
+      double b = (double)((rdbu[k + 1] >> (16 - 8 * c)) & 0xff) / 255.0;
+      rgb[c] = a + (b - a) * f;
+    }
+    return;
+  }
   double u = t * 10.0;
   int k = (int)floor(u);
   if (k >= 10) k = 9;

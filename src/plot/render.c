@@ -76,6 +76,33 @@ static void text_set(rctx *rc, const char *s, int markup, double size, PangoRect
   pango_layout_get_extents(rc->lay, NULL, ext);
 }
 
+/* The title set to fit the page width less the margins: at 1.2 times the
+ * base font, smaller down to 0.85 times if that makes it fit, else wrapped
+ * at blanks and centred.  Leaves the layout set (width -1 again after
+ * title_done); *size and the extents in *ext. */
+static void title_set(rctx *rc, const char *title, double *size, PangoRectangle *ext) {
+  double avail = rc->w - 2 * 0.6 * rc->font;
+  double sz = 1.2 * rc->font;
+  text_set(rc, title, 1, sz, ext);
+  double tw = (double)ext->width / PANGO_SCALE;
+  if (tw > avail && avail > 0) {
+    sz = fmax(0.85 * rc->font, sz * avail / tw);
+    text_set(rc, title, 1, sz, ext);
+    if ((double)ext->width / PANGO_SCALE > avail) {
+      pango_layout_set_width(rc->lay, (int)(avail * PANGO_SCALE));
+      pango_layout_set_wrap(rc->lay, PANGO_WRAP_WORD_CHAR);
+      pango_layout_set_alignment(rc->lay, PANGO_ALIGN_CENTER);
+      pango_layout_get_extents(rc->lay, NULL, ext);
+    }
+  }
+  *size = sz;
+}
+
+static void title_done(rctx *rc) {
+  pango_layout_set_width(rc->lay, -1);
+  pango_layout_set_alignment(rc->lay, PANGO_ALIGN_LEFT);
+}
+
 static void text_size(rctx *rc, const char *s, int markup, double size, double *w, double *h) {
   PangoRectangle e;
   text_set(rc, s, markup, size, &e);
@@ -277,8 +304,8 @@ static void collect_legend(const ss_panel *p, pbox *b) {
   }
 }
 
-static void measure_legend(rctx *rc, pbox *b) {
-  b->leg_font = rc->font * 0.9;
+static void measure_legend(rctx *rc, pbox *b, double scale) {
+  b->leg_font = rc->font * 0.9 * scale;
   double lh;
   text_size(rc, "Mg", 0, b->leg_font, NULL, &lh);
   b->leg_row = lh * 1.15;
@@ -333,7 +360,11 @@ static int compute_layout(rctx *rc, layout *L, const ss_legend_pos *legpos_in, s
   double top = pad;
   double title_h = 0;
   if (fig->title) {
-    text_size(rc, fig->title, 1, 1.2 * f, NULL, &title_h);
+    PangoRectangle e;
+    double tsz;
+    title_set(rc, fig->title, &tsz, &e);
+    title_done(rc);
+    title_h = (double)e.height / PANGO_SCALE;
     top += title_h + gap;
   }
   const ss_panel *bot = &fig->panel[np - 1];
@@ -397,7 +428,7 @@ static int compute_layout(rctx *rc, layout *L, const ss_legend_pos *legpos_in, s
     b->legpos = legpos_in[i];
     collect_legend(p, b);
     if (b->nleg == 0) b->legpos = SS_LEGEND_NONE;
-    if (b->legpos != SS_LEGEND_NONE) measure_legend(rc, b);
+    if (b->legpos != SS_LEGEND_NONE) measure_legend(rc, b, 1);
     double need = 0;
     if (b->grid && b->grid->kind == IT_HEATMAP) {
       int maxt = (int)floor(b->h / (2.5 * lh)) + 1;
@@ -408,7 +439,16 @@ static int compute_layout(rctx *rc, layout *L, const ss_legend_pos *legpos_in, s
       b->cbw = 1.1 * f;
       need = f + b->cbw + 0.3 * f + gap + zw + (zl > 0 ? gap + zl : 0);
     }
-    if (b->legpos == SS_LEGEND_OUTSIDE) need += f + b->legw;
+    if (b->legpos == SS_LEGEND_OUTSIDE) {
+      /* A legend beside the axes that would leave them less than 40% of
+       * the page is set smaller (down to 0.6 of its size); if the axes
+       * still get no room, it goes inside, in the top right corner. */
+      double room = rc->w - left - pad - need - f;
+      for (double sc = 0.95; sc >= 0.6 - 1e-9 && room - b->legw < 0.4 * rc->w; sc -= 0.05)
+        measure_legend(rc, b, sc);
+      if (room - b->legw < 4 * f) b->legpos = SS_LEGEND_NE;
+      else need += f + b->legw;
+    }
     b->right_need = need;
     right = fmax(right, pad + need);
   }
@@ -567,6 +607,10 @@ static int place_legends(rctx *rc, layout *L, ss_legend_pos *legpos) {
     }
     static const ss_legend_pos order[4] = {SS_LEGEND_NE, SS_LEGEND_NW, SS_LEGEND_SE,
                                            SS_LEGEND_SW};
+    /* A legend inside that is wider than the axes is set smaller to fit
+     * (down to 0.6 of its size). */
+    for (double sc = 0.95; sc >= 0.6 - 1e-9 && b->legw > 0.96 * b->w; sc -= 0.05)
+      measure_legend(rc, b, sc);
     rect r[4];
     for (int k = 0; k < 4; k++) corner_rect(b, order[k], &r[k]);
     ss_legend_pos pos = b->legpos;
@@ -1162,8 +1206,20 @@ int ss__render(ss_figure *fig, cairo_t *cr, double w_pt, double h_pt, double px_
     if (!status && fig->title) {
       cairo_set_source_rgb(cr, 0, 0, 0);
       const pbox *b = &L.p[0];
-      text_draw(&rc, fig->title, 1, 1.2 * rc.font, b->x + b->w / 2, L.top - 0.35 * rc.font, 0.5,
-                1, 0);
+      /* centred over the axes, moved inward where it would leave the page */
+      PangoRectangle e;
+      double tsz;
+      title_set(&rc, fig->title, &tsz, &e);
+      double tw = (double)e.width / PANGO_SCALE, th = (double)e.height / PANGO_SCALE;
+      double margin = 0.6 * rc.font;
+      double x0 = b->x + b->w / 2 - tw / 2;
+      if (x0 + tw > rc.w - margin) x0 = rc.w - margin - tw;
+      if (x0 < margin) x0 = margin;
+      cairo_move_to(cr, x0 - (double)e.x / PANGO_SCALE,
+                    L.top - 0.35 * rc.font - th - (double)e.y / PANGO_SCALE);
+      pango_cairo_update_layout(cr, rc.lay);
+      pango_cairo_show_layout(cr, rc.lay);
+      title_done(&rc);
     }
   }
   pango_font_description_free(rc.fd);

@@ -19,3 +19,9 @@ test('cli_units',
      executable('test_cli_units', 'test_units.c', cmd_src,
                 dependencies : stickslip_dep, include_directories : test_inc),
      suite : 'cli', env : test_env, timeout : 60)
+
+# Golden images of the real plot commands on the paper's case
+# (SS_UPDATE_GOLDENS=1 rewrites tests/cli/golden-figures/; look at them first).
+test('cli_plot_golden', py, args : [files('test_plot_golden.py')],
+     suite : 'cli', env : test_env, timeout : 300,
+     workdir : meson.current_source_dir())

@@ -279,7 +279,7 @@ check("last fifth, t \u2265 0.8 s (no cycle analysed)" in text, f"l5.pdf legend:
 # Regularised friction: no stick phases to shade, and the title says so.
 rc, out, err = sh("set friction regularised v 3; run 0.2; plot time w1 s1 to r.pdf; plot list")
 eq((rc, err), (0, ""), "regularised run: status")
-text = pdf_text(path("r.pdf"))
+text = pdf_text(path("r.pdf")).replace("\xa0", " ")  # the title keeps "v = 3 m/s" on one line
 check("friction = regularised" in text and "v = 3 m/s" in text and "stuck" not in text,
       f"r.pdf: parameters in the title, no stick legend: {text!r}")
 check("(rad/s)" in text and "(m/s)" in text, f"r.pdf: mixed units labelled each: {text!r}")

@@ -1002,13 +1002,20 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
   const ss_sweep_result *r = x->r;
   if (fmt == OUT_CSV) {
     if (sp->shard_k == 0) {
-      fprintf(f, "index,%s,", sp->p1->name);
-      if (sp->p2) fprintf(f, "%s,", sp->p2->name);
-      fputs("done,n_eq,n_stable,kind,branch,s,sigma,freq,verdict", f);
+      /* units in the header, "M0 [Nm]", as in the figures */
+      fprintf(f, "index,%s%s%s%s,", sp->p1->name, *sp->p1->unit ? " [" : "", sp->p1->unit,
+              *sp->p1->unit ? "]" : "");
+      if (sp->p2)
+        fprintf(f, "%s%s%s%s,", sp->p2->name, *sp->p2->unit ? " [" : "", sp->p2->unit,
+                *sp->p2->unit ? "]" : "");
+      fputs("done,n_eq,n_stable,kind,branch,s [m/s],sigma [1/s],freq [Hz],verdict", f);
       if (sp->transient) {
-        for (int j = 0; j < sp->nseries; j++)
-          fprintf(f, ",%s_min,%s_max", sp->series[j]->name, sp->series[j]->name);
-        fputs(",stick1,stick2,cycle_found,cycle_converged,period", f);
+        for (int j = 0; j < sp->nseries; j++) {
+          const ss_series_info *q = sp->series[j];
+          const char *u = q->unit, *o = *u ? " [" : "", *c = *u ? "]" : "";
+          fprintf(f, ",%s_min%s%s%s,%s_max%s%s%s", q->name, o, u, c, q->name, o, u, c);
+        }
+        fputs(",stick1,stick2,cycle_found,cycle_converged,period [s]", f);
       }
       fputs(",message\n", f);
     }
@@ -1542,7 +1549,9 @@ typedef struct fat_ctx {
 static int write_fat(FILE *f, void *vctx, int fmt) {
   const fat_ctx *x = vctx;
   if (fmt == OUT_CSV) {
-    fputs("bin,range_lo,range_hi,stress_lo_MPa,stress_hi_MPa,cycles,damage,damage_per_second\n", f);
+    fputs("bin,range_lo [Nm],range_hi [Nm],stress_lo [MPa],stress_hi [MPa],cycles,damage,"
+          "damage_per_second [1/s]\n",
+          f);
     for (int i = 0; i < x->nbins; i++) {
       fprintf(f, "%d,", i + 1);
       csv_num(f, x->edges[i]), fputc(',', f);

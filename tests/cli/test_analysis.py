@@ -238,8 +238,10 @@ for k in (1, 2):
         parts.append(f.read())
 eq(parts[0] + parts[1], A, "shards 1/2 and 2/2 concatenated equal the whole sweep")
 rows = list(csv.DictReader(io.StringIO(A.decode())))
-eq([float(r["M0"]) for r in rows], [15000, 15250, 15500, 15750, 16000], "csv: grid values")
-sig = [float(r["sigma"]) for r in rows]
+eq([float(r["M0 [Nm]"]) for r in rows], [15000, 15250, 15500, 15750, 16000], "csv: grid values")
+sig = [float(r["sigma [1/s]"]) for r in rows]
+eq(list(rows[0])[:11], ["index", "M0 [Nm]", "done", "n_eq", "n_stable", "kind", "branch", "s [m/s]",
+                        "sigma [1/s]", "freq [Hz]", "verdict"], "csv: the header carries units")
 check(sig[0] < 0 < sig[1], f"sigma changes sign between 15000 and 15250: {sig}")
 m = re.search(r"Stability boundary: M0 = (\S+) Nm \(bracket (\S+) \.\. (\S+),", out)
 check(m is not None, "the boundary is printed")
@@ -272,8 +274,10 @@ rc, out, err = ev(f"sweep M0 15000 17000 2 transient 2 settle 1 series w1 Mshaft
 eq((rc, err), (0, ""), "sweep with transients: status")
 with open(cs) as f:
     R = list(csv.DictReader(f))
-check(float(R[0]["w1_max"]) - float(R[0]["w1_min"]) < 1e-5, "M0 = 15000: steady after 1 s")
-check(float(R[1]["stick1"]) > 0 and 0.02 < float(R[1]["period"]) < 0.03,
+check(float(R[0]["w1_max [rad/s]"]) - float(R[0]["w1_min [rad/s]"]) < 1e-5,
+      "M0 = 15000: steady after 1 s")
+check("Mshaft_max [Nm]" in R[0], f"csv: units of every series: {list(R[0])}")
+check(float(R[1]["stick1"]) > 0 and 0.02 < float(R[1]["period [s]"]) < 0.03,
       f"M0 = 17000: sticks, period ~0.0245 s: {R[1]}")
 
 # ---- fatigue -----------------------------------------------------------------------

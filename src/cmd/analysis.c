@@ -116,8 +116,7 @@ static char *fmt_sig(double x, int sig, char *buf, size_t size) {
 /* A value in the unit of a series or parameter, with decimals suited to it. */
 static char *fmt_unit(double x, const char *unit, char *buf, size_t size) {
   if (strcmp(unit, "J") == 0) return fmt_sig(x, 8, buf, size);
-  if (strcmp(unit, "Nm") == 0 || strcmp(unit, "N") == 0 ||
-      strcmp(unit, "Nms/rad") == 0)
+  if (strcmp(unit, "Nm") == 0 || strcmp(unit, "N") == 0)
     return fmt_fix(x, 1, buf, size);
   if (strcmp(unit, "rad/s") == 0) return fmt_fix(x, 5, buf, size);
   if (strcmp(unit, "m/s") == 0) return fmt_sig(x, 6, buf, size);

@@ -511,5 +511,17 @@ check("1. m.svg [map]" in out and "3. n.pdf [map]" in out
 check(not os.path.exists(path("y.png")), "no file from the failed plot sweep")
 clean()
 
+# Many series in one panel: distinct styles (a colour taken again gets the
+# next dash pattern) and a y label that fits (the legend names them).
+rc, out, err = sh("run 0.3; plot time w1 s1 tau1 Mt1 to many.svg; plot time w1 s1 tau1 Mt1 to many.pdf")
+eq((rc, err), (0, ""), "four series of wheel 1 in one panel")
+data = open(path("many.svg")).read()
+dashes = set(re.findall(r'stroke-dasharray:([^;"]*)', data))
+check(len(dashes) >= 3, f"many.svg: at least 3 dash patterns besides solid: {dashes}")
+text = pdf_text(path("many.pdf")).replace("\xa0", " ")
+check("4 series (units in the legend)" in text, f"many.pdf: a short y label: {text!r}")
+check("s1 (m/s)" in text.replace("s 1", "s1") or "(m/s)" in text, f"many.pdf: units in the legend: {text!r}")
+clean()
+
 shutil.rmtree(WORK, ignore_errors=True)
 done("test_plot")

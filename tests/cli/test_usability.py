@@ -76,4 +76,15 @@ p = __import__("subprocess").run([EXE, "-q", "-e", 'echo "a\\x1b[2Jb\\x07" "\\xf
 eq(p.stdout, b"a\\x1b[2Jb\\x07 \\xff \xc3\xa9 t\tu\n", "echo escapes control bytes and bad UTF-8")
 check(b"\x1b" not in p.stdout and b"\xff" not in p.stdout, "no raw ESC or 0xff byte")
 
+# ---- One spelling per unit, the parameter table's ----
+d = tempfile.mkdtemp()
+rc, out, err = ev("characteristic; equilibria; help characteristic; show Km; report r", cwd=d,
+                  timeout=300)
+md = open(os.path.join(d, "r.md")).read() if os.path.exists(os.path.join(d, "r.md")) else ""
+whole = out + md
+check(rc == 0 and md, f"the outputs ({err!r})")
+for bad in ("Nm s/rad", "N m s/rad", "N m/rad"):
+    check(bad not in whole, f"'{bad}' does not appear: {whole[max(0, whole.find(bad) - 80):whole.find(bad) + 40]!r}")
+check(whole.count("Nms/rad") >= 5, "Nms/rad, as in the parameter table, is used")
+
 done("test_usability")

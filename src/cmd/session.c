@@ -218,6 +218,7 @@ void cmd_history_add(ss_session *s, const char *line) {
 
 char *cmd_fmt(double x, char *buf, size_t size) {
   if (!isfinite(x)) return ss_format_double(x, buf, size);
+  if (x == 0) x = 0.0; /* -0 prints as 0 */
   /* Round trip is monotonic in the precision: bisect on [6, 17]. */
   int lo = 6, hi = 17;
   while (lo < hi) {

@@ -64,11 +64,12 @@ int ss_parse_double(const char *text, double *out, ss_error *err) {
                         "'%s' is too small for a double (the smallest is about 2.2e-308): give 0 "
                         "or a larger magnitude",
                         text);
-  *out = x;
+  *out = x == 0 ? 0.0 : x; /* -0 is 0 */
   return SS_OK;
 }
 
 char *ss_format_double(double x, char *buf, size_t size) {
+  if (x == 0) x = 0.0; /* -0 prints as 0 */
   if (isnan(x)) {
     snprintf(buf, size, "nan");
     return buf;

@@ -87,4 +87,9 @@ for bad in ("Nm s/rad", "N m s/rad", "N m/rad"):
     check(bad not in whole, f"'{bad}' does not appear: {whole[max(0, whole.find(bad) - 80):whole.find(bad) + 40]!r}")
 check(whole.count("Nms/rad") >= 5, "Nms/rad, as in the parameter table, is used")
 
+# ---- -0 prints as 0 ----
+rc, out, err = ev("set Km -0 M0 -0.0; show Km; show M0")
+check(out.startswith("Km = 0 Nms/rad") and "\nM0 = 0 Nm" in out, f"-0 is 0: {out!r}")
+check("-0" not in out, f"no -0 anywhere: {out!r}")
+
 done("test_usability")

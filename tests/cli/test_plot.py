@@ -296,7 +296,7 @@ check("last fifth, t \u2265 0.8 s (no cycle computed)" in text, f"l5.pdf legend:
 # Regularised friction: no stick phases to shade, and the title says so.
 rc, out, err = sh("set friction regularised v 3; run 0.2; plot time w1 s1 to r.pdf; plot list")
 eq((rc, err), (0, ""), "regularised run: status")
-text = pdf_text(path("r.pdf"))
+text = pdf_text(path("r.pdf")).replace("\xa0", " ")  # the title keeps "v = 3 m/s" on one line
 check("friction = regularised" in text and "v = 3 m/s" in text and "stuck" not in text,
       f"r.pdf: parameters in the title, no stick legend: {text!r}")
 check("(rad/s)" in text and "(m/s)" in text, f"r.pdf: mixed units labelled each: {text!r}")
@@ -538,7 +538,19 @@ for want in ["cycle, stable", "cycle, unstable", "Neimark-Sacker", "largest free
 check(png_size(path("br.png")) == (1200, 800), "br.png: the default size")
 rc, out, err = sh("plot branch to nb.png")
 check(rc == 1 and "no branch of cycles yet: use branch cycle first" in err, f"plot branch without one: {err!r}")
+clean()
 
+# Many series in one panel: distinct styles (a colour taken again gets the
+# next dash pattern) and a y label that fits (the legend names them).
+rc, out, err = sh("run 0.3; plot time w1 s1 tau1 Mt1 to many.svg; plot time w1 s1 tau1 Mt1 to many.pdf")
+eq((rc, err), (0, ""), "four series of wheel 1 in one panel")
+data = open(path("many.svg")).read()
+dashes = set(re.findall(r'stroke-dasharray:([^;"]*)', data))
+check(len(dashes) >= 3, f"many.svg: at least 3 dash patterns besides solid: {dashes}")
+text = pdf_text(path("many.pdf")).replace("\xa0", " ")
+check("4 series (units in the legend)" in text, f"many.pdf: a short y label: {text!r}")
+check("s1 (m/s)" in text.replace("s 1", "s1") or "(m/s)" in text, f"many.pdf: units in the legend: {text!r}")
+clean()
 
 shutil.rmtree(WORK, ignore_errors=True)
 done("test_plot")

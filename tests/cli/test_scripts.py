@@ -84,6 +84,15 @@ eq(head, [f"{n} [{units[n]}]" if units[n] != "-" else n for n in series],
 # whole number; a value written with too few digits fails
 check(all(repr(float(x)) == x or (re.fullmatch(r"-?\d+", x) and float(x) == int(x)) for x in row),
       f"numbers in the shortest exact form: {[x for x in row if repr(float(x)) != x]}")
+# A run to T ends with a sample at T, and the grid times read as written
+# (issue 11 item 4: dt = 0.1, run 0.3 used to end at 0.2 and print
+# 0.30000000000000004).
+for T, n, last in [("0.3", 4, "0.3"), ("0.7", 8, "0.7"), ("0.25", 4, "0.25")]:
+    rc, out, err = ev(f"set dt 0.1; run {T}; export grid.csv t w1", cwd=d)
+    with open(os.path.join(d, "grid.csv")) as f:
+        rows = [l.split(",")[0] for l in f.read().splitlines()[1:]]
+    eq((rc, len(rows), rows[-1] if rows else None), (0, n, last), f"run {T} with dt 0.1: the grid")
+    check(all(len(r) <= 4 for r in rows), f"run {T}: times as written: {rows}")
 # A failed export leaves an existing file alone.
 before = open(os.path.join(d, "all.csv")).read()
 rc, out, err = ev("run 0.01; export all.csv nope", cwd=d)

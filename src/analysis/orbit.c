@@ -467,28 +467,38 @@ static int check_section(const ss_section *sec, const ss_sim_state *g, ss_error 
   return SS_OK;
 }
 
-/* Solves (A - I) d = -r for the n free coordinates (A n x n); 0 on success. */
-static int newton_step(const double *A, const double *r, int n, double *d) {
+/* Solves the n x n system A d = b (row-major) by LU; 0 on success. */
+static int solve_n(const double *A, const double *b, int n, double *d) {
   gsl_matrix *M = gsl_matrix_alloc((size_t)n, (size_t)n);
-  gsl_vector *b = gsl_vector_alloc((size_t)n), *x = gsl_vector_alloc((size_t)n);
+  gsl_vector *bv = gsl_vector_alloc((size_t)n), *x = gsl_vector_alloc((size_t)n);
   gsl_permutation *perm = gsl_permutation_alloc((size_t)n);
   int rc = 1, sg;
-  if (M && b && x && perm) {
+  if (M && bv && x && perm) {
     for (int i = 0; i < n; i++) {
-      for (int j = 0; j < n; j++) gsl_matrix_set(M, (size_t)i, (size_t)j, A[i * n + j] - (i == j));
-      gsl_vector_set(b, (size_t)i, -r[i]);
+      for (int j = 0; j < n; j++) gsl_matrix_set(M, (size_t)i, (size_t)j, A[i * n + j]);
+      gsl_vector_set(bv, (size_t)i, b[i]);
     }
     if (!gsl_linalg_LU_decomp(M, perm, &sg) && fabs(gsl_linalg_LU_det(M, sg)) > 0 &&
-        !gsl_linalg_LU_solve(M, perm, b, x)) {
+        !gsl_linalg_LU_solve(M, perm, bv, x)) {
       for (int i = 0; i < n; i++) d[i] = gsl_vector_get(x, (size_t)i);
       rc = 0;
     }
   }
   gsl_matrix_free(M);
-  gsl_vector_free(b);
+  gsl_vector_free(bv);
   gsl_vector_free(x);
   gsl_permutation_free(perm);
   return rc;
+}
+
+/* Solves (A - I) d = -r for the n free coordinates (A n x n); 0 on success. */
+static int newton_step(const double *A, const double *r, int n, double *d) {
+  double M[NR * NR], b[NR];
+  for (int i = 0; i < n; i++) {
+    for (int j = 0; j < n; j++) M[i * n + j] = A[i * n + j] - (i == j);
+    b[i] = -r[i];
+  }
+  return solve_n(M, b, n, d);
 }
 
 static void add_stats(ss_stats *a, const ss_stats *b) {
@@ -1070,30 +1080,6 @@ static int cont_pass(cont *c, const double *x, double lam, int variational, doub
   if (range)
     for (int i = 0; i < NR; i++) range[i] = tr.range_hi[i] - tr.range_lo[i];
   return SS_OK;
-}
-
-/* Solves the (n+1) x (n+1) system A d = b (row-major); 0 on success. */
-static int solve_n(const double *A, const double *b, int n, double *d) {
-  gsl_matrix *M = gsl_matrix_alloc((size_t)n, (size_t)n);
-  gsl_vector *bv = gsl_vector_alloc((size_t)n), *x = gsl_vector_alloc((size_t)n);
-  gsl_permutation *perm = gsl_permutation_alloc((size_t)n);
-  int rc = 1, sg;
-  if (M && bv && x && perm) {
-    for (int i = 0; i < n; i++) {
-      for (int j = 0; j < n; j++) gsl_matrix_set(M, (size_t)i, (size_t)j, A[i * n + j]);
-      gsl_vector_set(bv, (size_t)i, b[i]);
-    }
-    if (!gsl_linalg_LU_decomp(M, perm, &sg) && fabs(gsl_linalg_LU_det(M, sg)) > 0 &&
-        !gsl_linalg_LU_solve(M, perm, bv, x)) {
-      for (int i = 0; i < n; i++) d[i] = gsl_vector_get(x, (size_t)i);
-      rc = 0;
-    }
-  }
-  gsl_matrix_free(M);
-  gsl_vector_free(bv);
-  gsl_vector_free(x);
-  gsl_permutation_free(perm);
-  return rc;
 }
 
 /* G(v) (scaled residual, n) and its Jacobian (n x (n+1), scaled); the

@@ -685,4 +685,152 @@ int ss_run_fatigue(const ss_run *run, const ss_series_info *si, double t0, doubl
 int ss_orbit_fatigue(const ss_orbit *orb, const char *series, const ss_sn_curve *sn,
                      ss_rainflow *rf, ss_damage *out, ss_error *err);
 
+/* ---- 6. Branches: continuation of steady states ------------------------------
+ * The sliding steady states (both wheels at the same slip s) solve
+ *   F(s, x) = (u/2)(M0 + Km u s/r) - sign(s) r Q tau(|s|) = 0
+ * for a parameter x of the table.  A branch is a curve of solutions, followed
+ * by pseudo-arclength continuation in the coordinates (xi, x / X), where
+ * xi = ln(|s| - b) (the law's infinite slope at |s| = b+ is finite in xi) and
+ * X = max(|from|, |to|, to - from): a tangent predictor, a Newton corrector
+ * on F = 0 with the arclength condition, and step control (the step grows
+ * after an easy correction, halves after a failed one or a sharp turn).
+ * Along a branch, detected between neighbouring points and located by Brent
+ * along the arclength of that step (every intermediate point corrected onto
+ * the branch):
+ *   fold (saddle-node of steady states): dF/ds changes sign (the branch turns
+ *     back in x; a real eigenvalue crosses zero);
+ *   Hopf point: a complex pair of eigenvalues crosses Re = 0 (test function:
+ *     the real part of that pair, followed by its frequency).
+ * Branches start from every sliding state ss_equilibria_find gives at the
+ * ends and at interior points of [from, to], each continued both ways until
+ * it leaves [from, to], reaches the flat zone (|s| - b below sigma_min: the
+ * flat zone 0 < |s| < b and, regularised, the tanh rise are not followed),
+ * a slip of 1e6 m/s, or max_points.  Seeds on a branch already computed are
+ * skipped.  The stuck state (exact law only: s = 0 while (u/2)|M0| <= r Q
+ * tau0) is not on these branches: the parameter intervals where it exists
+ * are given separately, with its stability there. */
+
+/* Settings.  ss_branch_opts_default fills the defaults shown. */
+typedef struct ss_branch_opts {
+  double h0, h_min, h_max; /* arclength steps in the scaled coordinates (0.01, 1e-9, 0.05) */
+  double max_dxi;          /* largest step in xi = ln(|s| - b) (0.1) */
+  double max_dx;           /* largest step in x / X (0.01) */
+  int max_points;          /* per branch (20000) */
+  double ftol;             /* Newton: |F| below ftol r Q (1e-12) */
+  double loc_tol;          /* special points: bracket in arclength below this (1e-13) */
+  int n_seeds;             /* interior seed points (8) */
+  double sigma_min;        /* m/s, |s| - b where a branch ends at the flat zone (1e-13) */
+} ss_branch_opts;
+
+void ss_branch_opts_default(ss_branch_opts *o);
+
+/* One point of a branch. */
+typedef struct ss_branch_point {
+  double x;          /* the parameter's value */
+  double s;          /* m/s, slip of both wheels */
+  double w;          /* rad/s, wheel rate (v + s)/r */
+  double max_re;     /* 1/s, largest real part of the 5 eigenvalues */
+  double freq;       /* Hz, frequency of that (least stable) mode */
+  int stable;        /* max_re < 0 */
+  int n_unstable;    /* eigenvalues with Re > 0 */
+  double pair_re;    /* 1/s, real part of the least stable complex pair (NaN: none) */
+  double pair_freq;  /* Hz, its frequency */
+  double dFds;       /* Nm/(m/s), dF/ds: zero at a fold */
+  int special;       /* index into ss_branches.sp of a special point located
+                        at this point (the point inserted there), -1 none */
+  /* the step that led here (for locating points within it) */
+  double xi, xs;     /* the scaled coordinates */
+  double t_xi, t_xs; /* unit tangent at this point, oriented along the branch */
+} ss_branch_point;
+
+/* Why a branch ends (at either end). */
+enum {
+  SS_BEND_LIMIT = 0,     /* the parameter reaches from or to */
+  SS_BEND_FLAT = 1,      /* |s| reaches b: the flat zone, or the stuck state */
+  SS_BEND_SLIP = 2,      /* |s| beyond 1e6 m/s */
+  SS_BEND_STEP = 3,      /* the corrector failed at the smallest step */
+  SS_BEND_POINTS = 4,    /* max_points reached */
+  SS_BEND_RANGE = 5      /* the parameter leaves its table range */
+};
+
+enum { SS_SP_FOLD = 1, SS_SP_HOPF = 2 };
+
+/* A located special point. */
+typedef struct ss_branch_special {
+  int kind;          /* SS_SP_* */
+  int branch;        /* index into ss_branches.b */
+  size_t point;      /* index of the branch point it is (inserted at its place) */
+  double x, s, w;    /* parameter, slip m/s, wheel rate rad/s */
+  double freq;       /* Hz, Hopf: Im/(2 pi) of the critical pair; fold: 0 */
+  ss_eigen eig;      /* the critical eigenvalue with its eigenvector (Hopf: Im > 0;
+                        fold: the real eigenvalue nearest zero) */
+  double test;       /* the test function there: Hopf Re (1/s), fold dF/ds */
+  int stable_before, stable_after; /* the branch's stability on either side, in
+                                      the order of the branch's points */
+  int destabilising; /* Hopf: 1 when the pair moves to Re > 0 as x increases */
+} ss_branch_special;
+
+typedef struct ss_branch {
+  int dir;              /* +1 forward slip, -1 backward */
+  size_t n;
+  ss_branch_point *pt;  /* in arclength order; owned */
+  int end[2];           /* SS_BEND_* at pt[0] and at pt[n-1] */
+} ss_branch;
+
+/* A parameter interval where the stuck state exists with one stability. */
+typedef struct ss_stuck_interval {
+  double lo, hi;        /* ends (located to loc_tol of the range) */
+  int stable;           /* its 2 eigenvalues (rotor on the motor shaft) have Re < 0 */
+  double max_re;        /* 1/s, at the middle */
+} ss_stuck_interval;
+
+#define SS_STUCK_MAX 8
+
+typedef struct ss_branches {
+  const ss_param_info *param;
+  double from, to;
+  int nb;
+  ss_branch *b;          /* owned */
+  int nsp;
+  ss_branch_special *sp; /* owned; ordered by x */
+  int n_stuck;           /* intervals (exact law; 0 when it never exists) */
+  ss_stuck_interval stuck[SS_STUCK_MAX];
+  int n_steps;           /* corrector steps in all */
+} ss_branches;
+
+/* Continues the steady states of p in `param` over [from, to] (from < to).
+ * Accepted parameters: the vehicle, motor and friction entries except the
+ * choice `friction`.  o may be NULL.  Returns SS_OK (also when there is no
+ * sliding state anywhere: nb = 0), SS_EINVAL with a message for a bad
+ * parameter or range; free *out with ss_branches_free always. */
+int ss_branch_steady(const ss_params *p, const ss_param_info *param, double from, double to,
+                     const ss_branch_opts *o, ss_branches *out, ss_error *err);
+void ss_branches_free(ss_branches *b);
+
+/* Folds and Hopf points in two parameters: for each of n2 values of p2
+ * (from2 .. to2, evenly, both ends), the steady-state branches in p1 over
+ * [from1, to1] and their special points.  A point's curve is its rank among
+ * the row's points of its kind and direction in order of p1. */
+typedef struct ss_bif2_point {
+  int kind;             /* SS_SP_* */
+  int row;              /* 0 .. n2-1 */
+  int curve;            /* rank in the row (see above) */
+  double x1, x2;        /* p1 at the point, the row's p2 */
+  double s, freq;       /* m/s, Hz (Hopf) */
+  int dir;              /* +1 forward, -1 backward slip */
+} ss_bif2_point;
+
+typedef struct ss_bif2 {
+  const ss_param_info *p1, *p2;
+  double from1, to1, from2, to2;
+  int n2;
+  size_t n;
+  ss_bif2_point *pt;    /* owned; row by row, in order of p1 within a row */
+} ss_bif2;
+
+int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, double to1,
+                   const ss_param_info *p2, double from2, double to2, int n2,
+                   const ss_branch_opts *o, ss_bif2 *out, ss_error *err);
+void ss_bif2_free(ss_bif2 *b);
+
 #endif

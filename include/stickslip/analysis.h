@@ -809,12 +809,18 @@ void ss_branches_free(ss_branches *b);
 
 /* Folds and Hopf points in two parameters: for each of n2 values of p2
  * (from2 .. to2, evenly, both ends), the steady-state branches in p1 over
- * [from1, to1] and their special points.  A point's curve is its rank among
- * the row's points of its kind and direction in order of p1. */
+ * [from1, to1] and their special points, located as in ss_branch_steady.
+ * Curves through the rows: a Hopf point's mode is the rank of its frequency
+ * among the distinct frequencies (within 1%) of the row's Hopf points of its
+ * slip direction, highest first (the matrix depends on the state only
+ * through the friction slope, so one pair crosses at one frequency wherever
+ * it crosses); its crossing is its rank in p1 among that mode's points.  A
+ * fold's mode is 0 and its crossing its rank in p1 among the row's folds of
+ * its direction. */
 typedef struct ss_bif2_point {
   int kind;             /* SS_SP_* */
   int row;              /* 0 .. n2-1 */
-  int curve;            /* rank in the row (see above) */
+  int mode, crossing;   /* the curve it lies on (see above) */
   double x1, x2;        /* p1 at the point, the row's p2 */
   double s, freq;       /* m/s, Hz (Hopf) */
   int dir;              /* +1 forward, -1 backward slip */

@@ -323,110 +323,144 @@ static int covered(bctx *c, const ss_branch *br, double xi, double xs) {
   return 0;
 }
 
-/* Folds and Hopf points between neighbouring points of br, located; the
- * located points inserted into the branch and listed in *sp. */
-static int specials(bctx *c, ss_branch *br, int bi, ss_branch_special **sp, int *nsp,
-                    ss_error *err) {
-  pvec np = {0};
-  for (size_t i = 0; i < br->n; i++) {
-    if (pvec_push(&np, &br->pt[i])) goto nomem;
-    if (i + 1 == br->n) break;
-    const ss_branch_point *a = &br->pt[i], *b = &br->pt[i + 1];
-    ss_eigen ea[SS_EQ_NDOF], eb[SS_EQ_NDOF];
-    double A[SS_EQ_NDOF * SS_EQ_NDOF];
-    set_x(c, a->x);
-    ss_linearise(&c->p, a->s, A);
-    if (ss_eigen_solve(A, SS_EQ_NDOF, ea, err)) goto fail;
-    set_x(c, b->x);
-    ss_linearise(&c->p, b->s, A);
-    if (ss_eigen_solve(A, SS_EQ_NDOF, eb, err)) goto fail;
-    /* candidates within this step, in arclength order */
-    ss_branch_special found[SS_EQ_NDOF + 1];
-    double at[SS_EQ_NDOF + 1];
-    ss_branch_point fp[SS_EQ_NDOF + 1];
-    int nf = 0;
-    segctx sc;
-    seg_init(&sc, c, a, b);
-    if (a->dFds != 0 && b->dFds != 0 && (a->dFds > 0) != (b->dFds > 0)) {
-      sc.kind = 0;
-      double hr;
-      if (locate(seg_test, &sc, 0, sc.H, a->dFds, b->dFds, c->o->loc_tol, &hr) == 0 &&
-          seg_point(&sc, hr) == 0) {
-        double t[2];
-        if (tangent(c, sc.y, sc.d, t) == 0) {
-          ss_eigen e[SS_EQ_NDOF];
-          if (fill_point(c, sc.y, t, &fp[nf], e, err)) goto fail;
-          ss_branch_special *q = &found[nf];
-          memset(q, 0, sizeof *q);
-          q->kind = SS_SP_FOLD;
-          int kz = -1;
-          for (int k = 0; k < SS_EQ_NDOF; k++)
-            if (e[k].im == 0 && (kz < 0 || fabs(e[k].re) < fabs(e[kz].re))) kz = k;
-          if (kz >= 0) q->eig = e[kz];
-          q->test = fp[nf].dFds;
-          at[nf++] = hr;
-        }
-      }
-    }
-    for (int k = 0; k < SS_EQ_NDOF; k++) {
-      if (!(ea[k].im > 0)) continue;
-      int m = pair_near(eb, ea[k].im);
-      if (m < 0 || pair_near(ea, eb[m].im) != k) continue;
-      if (ea[k].re == 0 || eb[m].re == 0 || (ea[k].re > 0) == (eb[m].re > 0)) continue;
-      sc.kind = 1, sc.im_a = ea[k].im, sc.im_b = eb[m].im;
-      double hr;
-      if (locate(seg_test, &sc, 0, sc.H, ea[k].re, eb[m].re, c->o->loc_tol, &hr) || seg_point(&sc, hr))
-        continue;
-      double t[2];
-      if (tangent(c, sc.y, sc.d, t)) continue;
+static int npairs(const ss_eigen *e) {
+  int n = 0;
+  for (int k = 0; k < SS_EQ_NDOF; k++) n += e[k].im > 0;
+  return n;
+}
+
+static int point_eig(bctx *c, const ss_branch_point *q, ss_eigen e[SS_EQ_NDOF], ss_error *err) {
+  double A[SS_EQ_NDOF * SS_EQ_NDOF];
+  set_x(c, q->x);
+  ss_linearise(&c->p, q->s, A);
+  return ss_eigen_solve(A, SS_EQ_NDOF, e, err);
+}
+
+typedef struct spout {
+  pvec np;                 /* the new point list */
+  ss_branch_special *sp;   /* found so far */
+  int nsp;
+  int bi;
+} spout;
+
+/* The special points within the step a -> b (a already in o->np; b is
+ * pushed by the caller).  A step across which a pair of eigenvalues turns
+ * from real to complex (or back), or across which the number of unstable
+ * eigenvalues changes with no event found, is halved first (a crossing
+ * next to a collision would otherwise go unseen). */
+static int step_specials(bctx *c, const ss_branch_point *a, const ss_branch_point *b, int depth,
+                         spout *o, ss_error *err) {
+  ss_eigen ea[SS_EQ_NDOF], eb[SS_EQ_NDOF];
+  int rc;
+  if ((rc = point_eig(c, a, ea, err)) || (rc = point_eig(c, b, eb, err))) return rc;
+  segctx sc;
+  seg_init(&sc, c, a, b);
+  int can_split = depth < 48 && sc.H > 1e-12;
+  int split = can_split && npairs(ea) != npairs(eb);
+  ss_branch_special found[SS_EQ_NDOF + 1];
+  double at[SS_EQ_NDOF + 1];
+  ss_branch_point fp[SS_EQ_NDOF + 1];
+  int nf = 0;
+  if (!split && a->dFds != 0 && b->dFds != 0 && (a->dFds > 0) != (b->dFds > 0)) {
+    sc.kind = 0;
+    double hr, t[2];
+    if (locate(seg_test, &sc, 0, sc.H, a->dFds, b->dFds, c->o->loc_tol, &hr) == 0 &&
+        seg_point(&sc, hr) == 0 && tangent(c, sc.y, sc.d, t) == 0) {
       ss_eigen e[SS_EQ_NDOF];
-      if (fill_point(c, sc.y, t, &fp[nf], e, err)) goto fail;
-      double f = sc.H != 0 ? hr / sc.H : 0;
-      int kk = pair_near(e, sc.im_a + f * (sc.im_b - sc.im_a));
-      if (kk < 0 || !(fabs(e[kk].re) <= 1e-6 * e[kk].im)) continue; /* the pair split */
+      if ((rc = fill_point(c, sc.y, t, &fp[nf], e, err))) return rc;
       ss_branch_special *q = &found[nf];
       memset(q, 0, sizeof *q);
-      q->kind = SS_SP_HOPF;
-      q->eig = e[kk];
-      q->freq = e[kk].freq;
-      q->test = e[kk].re;
-      q->destabilising = (eb[m].re > 0) == (b->x > a->x);
+      q->kind = SS_SP_FOLD;
+      int kz = -1;
+      for (int k = 0; k < SS_EQ_NDOF; k++)
+        if (e[k].im == 0 && (kz < 0 || fabs(e[k].re) < fabs(e[kz].re))) kz = k;
+      if (kz >= 0) q->eig = e[kz];
+      q->test = fp[nf].dFds;
       at[nf++] = hr;
     }
-    /* in arclength order */
-    for (int u = 1; u < nf; u++)
-      for (int v = u; v > 0 && at[v - 1] > at[v]; v--) {
-        double th = at[v];
-        at[v] = at[v - 1], at[v - 1] = th;
-        ss_branch_special ts = found[v];
-        found[v] = found[v - 1], found[v - 1] = ts;
-        ss_branch_point tp = fp[v];
-        fp[v] = fp[v - 1], fp[v - 1] = tp;
-      }
-    for (int u = 0; u < nf; u++) {
-      ss_branch_special *q = &found[u];
-      q->branch = bi;
-      q->point = np.n;
-      q->x = fp[u].x, q->s = fp[u].s, q->w = fp[u].w;
-      q->stable_before = a->stable, q->stable_after = b->stable;
-      ss_branch_special *nv = realloc(*sp, (size_t)(*nsp + 1) * sizeof **sp);
-      if (!nv) goto nomem;
-      *sp = nv;
-      fp[u].special = *nsp;
-      (*sp)[(*nsp)++] = *q;
-      if (pvec_push(&np, &fp[u])) goto nomem;
+  }
+  for (int k = 0; k < SS_EQ_NDOF && !split; k++) {
+    if (!(ea[k].im > 0)) continue;
+    int m = pair_near(eb, ea[k].im);
+    if (m < 0 || pair_near(ea, eb[m].im) != k) continue;
+    if (ea[k].re == 0 || eb[m].re == 0 || (ea[k].re > 0) == (eb[m].re > 0)) continue;
+    sc.kind = 1, sc.im_a = ea[k].im, sc.im_b = eb[m].im;
+    double hr, t[2];
+    if (locate(seg_test, &sc, 0, sc.H, ea[k].re, eb[m].re, c->o->loc_tol, &hr) ||
+        seg_point(&sc, hr) || tangent(c, sc.y, sc.d, t))
+      continue;
+    ss_eigen e[SS_EQ_NDOF];
+    if ((rc = fill_point(c, sc.y, t, &fp[nf], e, err))) return rc;
+    double f = sc.H != 0 ? hr / sc.H : 0;
+    int kk = pair_near(e, sc.im_a + f * (sc.im_b - sc.im_a));
+    if (kk < 0 || !(fabs(e[kk].re) <= 1e-6 * e[kk].im)) continue; /* the pair split */
+    ss_branch_special *q = &found[nf];
+    memset(q, 0, sizeof *q);
+    q->kind = SS_SP_HOPF;
+    q->eig = e[kk];
+    q->freq = e[kk].freq;
+    q->test = e[kk].re;
+    q->destabilising = (eb[m].re > 0) == (b->x > a->x);
+    at[nf++] = hr;
+  }
+  if (!split && nf == 0 && can_split && a->n_unstable != b->n_unstable) split = 1;
+  if (split) {
+    double t[2];
+    ss_branch_point mid;
+    ss_eigen e[SS_EQ_NDOF];
+    if (seg_point(&sc, 0.5 * sc.H) || tangent(c, sc.y, sc.d, t)) return SS_OK; /* keep the step */
+    if ((rc = fill_point(c, sc.y, t, &mid, e, err))) return rc;
+    if ((rc = step_specials(c, a, &mid, depth + 1, o, err))) return rc;
+    if (pvec_push(&o->np, &mid)) return ss_error_set(err, SS_ENOMEM, "out of memory on a branch");
+    return step_specials(c, &mid, b, depth + 1, o, err);
+  }
+  /* in arclength order */
+  for (int u = 1; u < nf; u++)
+    for (int v = u; v > 0 && at[v - 1] > at[v]; v--) {
+      double th = at[v];
+      at[v] = at[v - 1], at[v - 1] = th;
+      ss_branch_special ts = found[v];
+      found[v] = found[v - 1], found[v - 1] = ts;
+      ss_branch_point tp = fp[v];
+      fp[v] = fp[v - 1], fp[v - 1] = tp;
     }
+  for (int u = 0; u < nf; u++) {
+    ss_branch_special *q = &found[u];
+    q->branch = o->bi;
+    q->point = o->np.n;
+    q->x = fp[u].x, q->s = fp[u].s, q->w = fp[u].w;
+    q->stable_before = a->stable, q->stable_after = b->stable;
+    ss_branch_special *nv = realloc(o->sp, (size_t)(o->nsp + 1) * sizeof *nv);
+    if (!nv) return ss_error_set(err, SS_ENOMEM, "out of memory locating special points");
+    o->sp = nv;
+    fp[u].special = o->nsp;
+    o->sp[o->nsp++] = *q;
+    if (pvec_push(&o->np, &fp[u])) return ss_error_set(err, SS_ENOMEM, "out of memory on a branch");
+  }
+  return SS_OK;
+}
+
+/* Folds and Hopf points between neighbouring points of br, located; the
+ * located points (and the points of halved steps) inserted into the branch
+ * and appended to *sp. */
+static int specials(bctx *c, ss_branch *br, int bi, ss_branch_special **sp, int *nsp,
+                    ss_error *err) {
+  spout o = {{0}, *sp, *nsp, bi};
+  int rc = SS_OK;
+  for (size_t i = 0; i < br->n && !rc; i++) {
+    if (i > 0) rc = step_specials(c, &br->pt[i - 1], &br->pt[i], 0, &o, err);
+    if (!rc && pvec_push(&o.np, &br->pt[i]))
+      rc = ss_error_set(err, SS_ENOMEM, "out of memory on a branch");
+  }
+  *sp = o.sp, *nsp = o.nsp;
+  if (rc) {
+    free(o.np.v);
+    return rc;
   }
   free(br->pt);
-  br->pt = np.v;
-  br->n = np.n;
+  br->pt = o.np.v;
+  br->n = o.np.n;
   return SS_OK;
-nomem:
-  free(np.v);
-  return ss_error_set(err, SS_ENOMEM, "out of memory locating special points");
-fail:
-  free(np.v);
-  return err && err->code ? err->code : SS_ESOLVER;
 }
 
 /* ---- the stuck state ---------------------------------------------------------- */
@@ -652,7 +686,7 @@ int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, do
       ss_branches_free(&B);
       goto fail;
     }
-    int rank[2][3] = {{0}};
+    size_t first = out->n;
     for (int i = 0; i < B.nsp; i++) {
       const ss_branch_special *sp = &B.sp[i];
       if (out->n == cap) {
@@ -666,11 +700,34 @@ int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, do
         out->pt = nv;
       }
       ss_bif2_point *r = &out->pt[out->n++];
+      memset(r, 0, sizeof *r);
       r->kind = sp->kind;
       r->row = j;
       r->dir = B.b[sp->branch].dir;
-      r->curve = rank[r->dir > 0][sp->kind]++;
       r->x1 = sp->x, r->x2 = x2, r->s = sp->s, r->freq = sp->freq;
+    }
+    /* modes and crossings (the row's points are in order of p1) */
+    for (size_t a = first; a < out->n; a++) {
+      ss_bif2_point *r = &out->pt[a];
+      if (r->kind == SS_SP_HOPF) {
+        int higher = 0; /* distinct higher frequencies before this one's group */
+        for (size_t b = first; b < out->n; b++) {
+          const ss_bif2_point *q = &out->pt[b];
+          if (q->kind != SS_SP_HOPF || q->dir != r->dir || !(q->freq > r->freq * 1.01)) continue;
+          int dupl = 0; /* count each group once: its first member in p1 order */
+          for (size_t e = first; e < b && !dupl; e++)
+            dupl = out->pt[e].kind == SS_SP_HOPF && out->pt[e].dir == q->dir &&
+                   fabs(out->pt[e].freq - q->freq) <= 0.01 * q->freq;
+          higher += !dupl;
+        }
+        r->mode = higher;
+      }
+      for (size_t b = first; b < a; b++) {
+        const ss_bif2_point *q = &out->pt[b];
+        if (q->kind == r->kind && q->dir == r->dir &&
+            (r->kind == SS_SP_FOLD || fabs(q->freq - r->freq) <= 0.01 * r->freq))
+          r->crossing++;
+      }
     }
     ss_branches_free(&B);
   }

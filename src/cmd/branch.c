@@ -1,0 +1,554 @@
+/* The continuation command: `branch steady` follows the steady states in one
+ * parameter with their folds and Hopf points, `branch hopf` those points over
+ * a second parameter (stickslip/analysis.h, section 6).  Output as in the
+ * analysis family: tables with units, `to FILE.csv` or `to FILE.json`
+ * written atomically, remembered for `save`. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "cmd.h"
+#include "stickslip/analysis.h"
+
+enum { OUT_NONE = 0, OUT_CSV = 1, OUT_JSON = 2 };
+
+typedef struct out_file {
+  const char *path;
+  int argi;
+  int fmt;
+} out_file;
+
+/* `to FILE` at word i: the words used (2), or -1 after cmd_fail. */
+static int take_to(ss_session *s, int argc, char **argv, int i, out_file *of) {
+  if (i + 1 >= argc)
+    return cmd_fail(s, i, "missing file name after 'to' (FILE.csv or FILE.json)"), -1;
+  if (of->path) return cmd_fail(s, i, "'to FILE' given twice (first '%s')", of->path), -1;
+  const char *path = argv[i + 1];
+  const char *slash = strrchr(path, '/');
+  const char *base = slash ? slash + 1 : path;
+  const char *dot = strrchr(base, '.');
+  if (dot && dot != base && strcasecmp(dot, ".csv") == 0)
+    of->fmt = OUT_CSV;
+  else if (dot && dot != base && strcasecmp(dot, ".json") == 0)
+    of->fmt = OUT_JSON;
+  else if (dot && dot != base && dot[1])
+    return cmd_fail(s, i + 1, "to '%s': unknown extension '%s'; accepted .csv and .json", path,
+                    dot),
+           -1;
+  else
+    return cmd_fail(s, i + 1, "to '%s': no extension; accepted .csv and .json", path), -1;
+  of->path = path;
+  of->argi = i + 1;
+  return 2;
+}
+
+static void json_num(FILE *f, double x) {
+  char b[40];
+  if (isfinite(x)) fputs(cmd_fmt(x, b, sizeof b), f);
+  else fputs("null", f);
+}
+
+static void csv_num(FILE *f, double x) {
+  char b[40];
+  if (isfinite(x)) fputs(cmd_fmt(x, b, sizeof b), f);
+  else fputs(isnan(x) ? "NaN" : x > 0 ? "Inf" : "-Inf", f);
+}
+
+static char *fmt_g(double x, int sig, char *buf, size_t size) {
+  if (isnan(x)) return snprintf(buf, size, "-"), buf;
+  snprintf(buf, size, "%.*g", sig, x == 0 ? 0.0 : x);
+  return buf;
+}
+
+static char *fmt_f(double x, int dec, char *buf, size_t size) {
+  if (isnan(x)) return snprintf(buf, size, "-"), buf;
+  snprintf(buf, size, "%.*f", dec, x);
+  if (strspn(buf, "-0.") == strlen(buf) && buf[0] == '-') memmove(buf, buf + 1, strlen(buf));
+  return buf;
+}
+
+static const char *sp_name(int k) { return k == SS_SP_FOLD ? "fold" : k == SS_SP_HOPF ? "Hopf" : "?"; }
+
+static const char *end_name(int e) {
+  switch (e) {
+  case SS_BEND_LIMIT: return "range end";
+  case SS_BEND_FLAT: return "slip reaches b (flat zone / stuck state)";
+  case SS_BEND_SLIP: return "slip beyond 1e6 m/s";
+  case SS_BEND_STEP: return "corrector failed at the smallest step";
+  case SS_BEND_POINTS: return "point limit";
+  case SS_BEND_RANGE: return "parameter's table limit";
+  default: return "?";
+  }
+}
+
+static const char *unit_of(const ss_param_info *pi) { return pi->unit; }
+
+/* `[unit]` after a name, or nothing for a dimensionless parameter. */
+static void name_unit(const ss_param_info *pi, char *buf, size_t size) {
+  if (*pi->unit) snprintf(buf, size, "%s [%s]", pi->name, pi->unit);
+  else snprintf(buf, size, "%s", pi->name);
+}
+
+/* ---- branch steady --------------------------------------------------------------- */
+
+typedef struct steady_ctx {
+  const ss_branches *B;
+  const ss_params *p;
+} steady_ctx;
+
+static int write_steady(FILE *f, void *vctx, int fmt) {
+  const steady_ctx *x = vctx;
+  const ss_branches *B = x->B;
+  if (fmt == OUT_CSV) {
+    fprintf(f, "branch,dir,point,%s%s%s%s,s [m/s],w [rad/s],max_re [1/s],freq [Hz],stable,"
+               "n_unstable,pair_re [1/s],pair_freq [Hz],dFds [Nm s/m],special\n",
+            B->param->name, *unit_of(B->param) ? " [" : "", unit_of(B->param),
+            *unit_of(B->param) ? "]" : "");
+    for (int i = 0; i < B->nb; i++)
+      for (size_t j = 0; j < B->b[i].n; j++) {
+        const ss_branch_point *q = &B->b[i].pt[j];
+        fprintf(f, "%d,%d,%zu,", i + 1, B->b[i].dir, j);
+        double v[] = {q->x, q->s, q->w, q->max_re, q->freq};
+        for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) csv_num(f, v[k]), fputc(',', f);
+        fprintf(f, "%d,%d,", q->stable, q->n_unstable);
+        csv_num(f, q->pair_re), fputc(',', f);
+        csv_num(f, q->pair_freq), fputc(',', f);
+        csv_num(f, q->dFds), fputc(',', f);
+        fputs(q->special >= 0 ? sp_name(B->sp[q->special].kind) : "", f);
+        fputc('\n', f);
+      }
+    return ferror(f) ? -1 : 0;
+  }
+  fprintf(f, "{\n  \"param\": \"%s\",\n  \"unit\": \"%s\",\n  \"from\": ", B->param->name,
+          unit_of(B->param));
+  json_num(f, B->from);
+  fputs(",\n  \"to\": ", f);
+  json_num(f, B->to);
+  fputs(",\n  \"special\": [", f);
+  for (int i = 0; i < B->nsp; i++) {
+    const ss_branch_special *q = &B->sp[i];
+    fprintf(f, "%s\n    {\"kind\": \"%s\", \"branch\": %d, \"x\": ", i ? "," : "", sp_name(q->kind),
+            q->branch + 1);
+    json_num(f, q->x);
+    fputs(", \"s\": ", f);
+    json_num(f, q->s);
+    fputs(", \"w\": ", f);
+    json_num(f, q->w);
+    fputs(", \"freq\": ", f);
+    json_num(f, q->freq);
+    fputs(", \"test\": ", f);
+    json_num(f, q->test);
+    fputs(", \"eig_re\": ", f);
+    json_num(f, q->eig.re);
+    fputs(", \"eig_im\": ", f);
+    json_num(f, q->eig.im);
+    fprintf(f, ", \"stable_before\": %s, \"stable_after\": %s", q->stable_before ? "true" : "false",
+            q->stable_after ? "true" : "false");
+    fputs(", \"vec_re\": [", f);
+    for (int k = 0; k < SS_EQ_NDOF; k++) fputs(k ? ", " : "", f), json_num(f, q->eig.vec_re[k]);
+    fputs("], \"vec_im\": [", f);
+    for (int k = 0; k < SS_EQ_NDOF; k++) fputs(k ? ", " : "", f), json_num(f, q->eig.vec_im[k]);
+    fputs("]}", f);
+  }
+  fputs("\n  ],\n  \"stuck\": [", f);
+  for (int i = 0; i < B->n_stuck; i++) {
+    fprintf(f, "%s{\"from\": ", i ? ", " : "");
+    json_num(f, B->stuck[i].lo);
+    fputs(", \"to\": ", f);
+    json_num(f, B->stuck[i].hi);
+    fprintf(f, ", \"stable\": %s}", B->stuck[i].stable ? "true" : "false");
+  }
+  fputs("],\n  \"branches\": [", f);
+  for (int i = 0; i < B->nb; i++) {
+    const ss_branch *b = &B->b[i];
+    fprintf(f, "%s\n    {\"dir\": %d, \"end_first\": \"%s\", \"end_last\": \"%s\", \"points\": [",
+            i ? "," : "", b->dir, end_name(b->end[0]), end_name(b->end[1]));
+    for (size_t j = 0; j < b->n; j++) {
+      const ss_branch_point *q = &b->pt[j];
+      fputs(j ? ",\n      [" : "\n      [", f);
+      double v[] = {q->x, q->s, q->w, q->max_re, q->freq, q->pair_re, q->dFds};
+      for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) fputs(k ? ", " : "", f), json_num(f, v[k]);
+      fprintf(f, ", %d]", q->stable);
+    }
+    fputs("]}", f);
+  }
+  fputs("\n  ],\n  \"columns\": [\"x\", \"s\", \"w\", \"max_re\", \"freq\", \"pair_re\", \"dFds\", "
+        "\"stable\"]\n}\n",
+        f);
+  return ferror(f) ? -1 : 0;
+}
+
+static int write_steady_csv(FILE *f, void *c) { return write_steady(f, c, OUT_CSV); }
+static int write_steady_json(FILE *f, void *c) { return write_steady(f, c, OUT_JSON); }
+
+/* A compact table: about 16 evenly spread points, every special point and both ends. */
+static void print_branch_table(ss_session *s, const ss_branches *B, const ss_branch *b) {
+  char h0[64];
+  name_unit(B->param, h0, sizeof h0);
+  const char *head[] = {B->param->name, "slip", "w", "max Re", "f", "verdict", "point"};
+  const char *unit[] = {unit_of(B->param), "m/s", "rad/s", "1/s", "Hz", "", ""};
+  cmd_table t;
+  cmd_table_init(&t, 7, head, unit, "rrrrrll");
+  size_t stride = b->n > 16 ? (b->n + 15) / 16 : 1;
+  for (size_t j = 0; j < b->n; j++) {
+    const ss_branch_point *q = &b->pt[j];
+    if (!(j % stride == 0 || j + 1 == b->n || q->special >= 0)) continue;
+    char c[5][48];
+    const char *row[] = {fmt_g(q->x, 10, c[0], 48), fmt_g(q->s, 7, c[1], 48),
+                         fmt_f(q->w, 6, c[2], 48), fmt_f(q->max_re, 4, c[3], 48),
+                         fmt_f(q->freq, 3, c[4], 48),
+                         q->special >= 0 && fabs(q->max_re) < 1e-8 ? "critical"
+                         : q->stable                                ? "stable"
+                                                                    : "unstable",
+                         q->special >= 0 ? sp_name(B->sp[q->special].kind) : ""};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 4);
+  cmd_table_free(&t);
+}
+
+static void print_steady(ss_session *s, const ss_branches *B, const ss_params *p) {
+  char a[40], b2[40], m0[40], km[40];
+  const char *u = unit_of(B->param);
+  fprintf(s->out, "Steady states continued in %s from %s to %s%s%s (M0 = %s, Km = %s, %s friction):\n",
+          B->param->name, cmd_fmt(B->from, a, sizeof a), cmd_fmt(B->to, b2, sizeof b2), *u ? " " : "", u,
+          strcmp(B->param->name, "M0") == 0 ? "varied" : strcat(cmd_fmt(p->M0, m0, 24), " Nm"),
+          strcmp(B->param->name, "Km") == 0 ? "varied" : strcat(cmd_fmt(p->Km, km, 24), " Nms/rad"),
+          (int)p->friction == SS_FRICTION_REGULARISED ? "regularised" : "exact");
+  size_t npts = 0;
+  for (int i = 0; i < B->nb; i++) npts += B->b[i].n;
+  fprintf(s->out, "  %d sliding branch%s, %zu points, %d corrector steps\n", B->nb,
+          B->nb == 1 ? "" : "es", npts, B->n_steps);
+  int nh = 0, nf = 0;
+  for (int i = 0; i < B->nsp; i++) nh += B->sp[i].kind == SS_SP_HOPF, nf += B->sp[i].kind == SS_SP_FOLD;
+  if (B->nsp == 0) {
+    fprintf(s->out, "Special points: none (no fold, no Hopf point in this range)\n");
+  } else {
+    fprintf(s->out, "Special points: %d fold%s, %d Hopf point%s\n", nf, nf == 1 ? "" : "s", nh,
+            nh == 1 ? "" : "s");
+    const char *head[] = {"#", "kind", B->param->name, "slip", "w", "f", "test", "branch", "stability"};
+    const char *unit[] = {"", "", u, "m/s", "rad/s", "Hz", "", "", ""};
+    cmd_table t;
+    cmd_table_init(&t, 9, head, unit, "rlrrrrrrl");
+    for (int i = 0; i < B->nsp; i++) {
+      const ss_branch_special *q = &B->sp[i];
+      char c[8][64];
+      snprintf(c[0], 64, "%d", i + 1);
+      snprintf(c[6], 64, "%d", q->branch + 1);
+      snprintf(c[7], 64, "%s -> %s", q->stable_before ? "stable" : "unstable",
+               q->stable_after ? "stable" : "unstable");
+      const char *row[] = {c[0], sp_name(q->kind), fmt_g(q->x, 11, c[1], 64), fmt_g(q->s, 8, c[2], 64),
+                           fmt_f(q->w, 6, c[3], 64),
+                           q->kind == SS_SP_HOPF ? fmt_f(q->freq, 4, c[4], 64) : "-",
+                           fmt_g(q->test, 2, c[5], 64), c[6], c[7]};
+      cmd_table_row(&t, row);
+    }
+    cmd_table_show(s, &t, 2);
+    cmd_table_free(&t);
+    fprintf(s->out, "  (fold: dF/ds = 0, the branch turns back and a real eigenvalue crosses zero;\n"
+                    "  Hopf: a complex pair crosses Re = 0 at frequency f; test: the located test\n"
+                    "  function, dF/ds in Nm s/m or Re in 1/s; stability along the branch's points)\n");
+    for (int i = 0; i < B->nsp; i++) {
+      const ss_branch_special *q = &B->sp[i];
+      if (q->kind != SS_SP_HOPF) continue;
+      fprintf(s->out, "  Hopf %d: eigenvalue %.6g +- %.6gi 1/s, critical eigenvector (th2-th1, "
+                      "thr-u th2, z1, z2, zr):\n    ",
+              i + 1, q->eig.re, q->eig.im);
+      for (int k = 0; k < SS_EQ_NDOF; k++)
+        fprintf(s->out, "%s%.5g%+.5gi", k ? ", " : "", q->eig.vec_re[k], q->eig.vec_im[k]);
+      fputc('\n', s->out);
+    }
+  }
+  for (int i = 0; i < B->nb; i++) {
+    const ss_branch *b = &B->b[i];
+    fprintf(s->out, "Branch %d (%s slip, %zu points; first point: %s, last: %s):\n", i + 1,
+            b->dir > 0 ? "forward" : "backward", b->n, end_name(b->end[0]), end_name(b->end[1]));
+    print_branch_table(s, B, b);
+  }
+  if (B->nb == 0)
+    fprintf(s->out, "No sliding steady state anywhere in the range (none at the seed points).\n");
+  if ((int)p->friction != SS_FRICTION_EXACT) {
+    fprintf(s->out, "Stuck state: none with the regularised law.\n");
+  } else if (B->n_stuck == 0) {
+    fprintf(s->out,
+            "Stuck state (s = 0): nowhere in this range (it needs (u/2)|M0| <= r Q tau0)\n");
+  } else {
+    for (int i = 0; i < B->n_stuck; i++) {
+      const ss_stuck_interval *q = &B->stuck[i];
+      fprintf(s->out, "Stuck state (s = 0): exists for %s from %s to %s%s%s, %s (rotor eigenvalues Re %.4g 1/s)\n",
+              B->param->name, cmd_fmt(q->lo, a, sizeof a), cmd_fmt(q->hi, b2, sizeof b2), *u ? " " : "",
+              u, q->stable ? "stable" : "unstable", q->max_re);
+    }
+  }
+}
+
+/* Parses PARAM FROM TO at words i..i+2. */
+static int arg_range(ss_session *s, char **argv, int i, const ss_param_info **pi, double *from,
+                     double *to) {
+  if (cmd_arg_param(s, argv, i, pi)) return CMD_ERR;
+  if (cmd_arg_double(s, argv, i + 1, "FROM", from) || cmd_arg_double(s, argv, i + 2, "TO", to))
+    return CMD_ERR;
+  if (!(*from < *to))
+    return cmd_fail(s, i + 2, "%s from %s to %s: expected FROM < TO", (*pi)->name, argv[i + 1],
+                    argv[i + 2]);
+  return CMD_OK;
+}
+
+static int check_param_arg(ss_session *s, int argi, const ss_param_info *pi) {
+  ss_params q;
+  ss_params_default(&q);
+  ss_branches B;
+  ss_error e = {0, ""};
+  /* the library's own acceptance (group, kind), on a trivial range */
+  double x = ss_param_get(&q, pi);
+  int rc = ss_branch_steady(&q, pi, x, x, NULL, &B, &e);
+  ss_branches_free(&B);
+  if (rc && strstr(e.msg, "cannot be continued")) return cmd_fail(s, argi, "%s", e.msg);
+  return CMD_OK;
+}
+
+static int run_steady(ss_session *s, int argc, char **argv) {
+  if (argc < 5)
+    return cmd_fail(s, argc - 1, "missing %s; usage: branch steady PARAM FROM TO [to FILE]",
+                    argc < 3 ? "PARAM" : argc < 4 ? "FROM" : "TO");
+  const ss_param_info *pi;
+  double from, to;
+  if (arg_range(s, argv, 2, &pi, &from, &to)) return CMD_ERR;
+  if (check_param_arg(s, 2, pi)) return CMD_ERR;
+  out_file of = {0};
+  for (int i = 5; i < argc; i++) {
+    if (strcmp(argv[i], "to") == 0) {
+      int n = take_to(s, argc, argv, i, &of);
+      if (n < 0) return CMD_ERR;
+      i += n - 1;
+    } else {
+      return cmd_fail(s, i, "unexpected '%s'; usage: branch steady PARAM FROM TO [to FILE]", argv[i]);
+    }
+  }
+  ss_params tp = s->p;
+  ss_error e = {0, ""};
+  if (ss_param_set(&tp, pi, from, &e) || ss_param_set(&tp, pi, to, &e))
+    return cmd_fail(s, 3, "%s", e.msg);
+  ss_branches B;
+  int rc = ss_branch_steady(&s->p, pi, from, to, NULL, &B, &e);
+  if (rc) {
+    ss_branches_free(&B);
+    return cmd_fail(s, -1, "%s", e.msg);
+  }
+  print_steady(s, &B, &s->p);
+  cmd_remember(s, "branch-steady", argc, argv);
+  int rcw = CMD_OK;
+  if (of.path) {
+    steady_ctx x = {&B, &s->p};
+    rcw = cmd_write_atomic(s, of.argi, of.path, of.fmt == OUT_CSV ? write_steady_csv : write_steady_json, &x);
+    if (!rcw && !s->quiet) fprintf(s->out, "wrote %s\n", of.path);
+  }
+  ss_branches_free(&B);
+  return rcw;
+}
+
+/* ---- branch hopf ------------------------------------------------------------------ */
+
+typedef struct bif2_ctx {
+  const ss_bif2 *B;
+} bif2_ctx;
+
+static int write_bif2(FILE *f, void *vctx, int fmt) {
+  const ss_bif2 *B = ((bif2_ctx *)vctx)->B;
+  char n1[64], n2[64];
+  name_unit(B->p1, n1, sizeof n1);
+  name_unit(B->p2, n2, sizeof n2);
+  if (fmt == OUT_CSV) {
+    fprintf(f, "row,%s,kind,dir,mode,crossing,%s,s [m/s],freq [Hz]\n", n2, n1);
+    for (size_t i = 0; i < B->n; i++) {
+      const ss_bif2_point *q = &B->pt[i];
+      fprintf(f, "%d,", q->row + 1);
+      csv_num(f, q->x2);
+      fprintf(f, ",%s,%d,%d,%d,", sp_name(q->kind), q->dir, q->mode + 1, q->crossing + 1);
+      csv_num(f, q->x1), fputc(',', f);
+      csv_num(f, q->s), fputc(',', f);
+      csv_num(f, q->kind == SS_SP_HOPF ? q->freq : NAN);
+      fputc('\n', f);
+    }
+    return ferror(f) ? -1 : 0;
+  }
+  fprintf(f, "{\n  \"p1\": \"%s\", \"unit1\": \"%s\", \"from1\": ", B->p1->name, B->p1->unit);
+  json_num(f, B->from1);
+  fputs(", \"to1\": ", f);
+  json_num(f, B->to1);
+  fprintf(f, ",\n  \"p2\": \"%s\", \"unit2\": \"%s\", \"from2\": ", B->p2->name, B->p2->unit);
+  json_num(f, B->from2);
+  fputs(", \"to2\": ", f);
+  json_num(f, B->to2);
+  fprintf(f, ", \"n2\": %d,\n  \"points\": [", B->n2);
+  for (size_t i = 0; i < B->n; i++) {
+    const ss_bif2_point *q = &B->pt[i];
+    fprintf(f, "%s\n    {\"row\": %d, \"kind\": \"%s\", \"dir\": %d, \"mode\": %d, \"crossing\": %d, \"x1\": ",
+            i ? "," : "", q->row + 1, sp_name(q->kind), q->dir, q->mode + 1, q->crossing + 1);
+    json_num(f, q->x1);
+    fputs(", \"x2\": ", f);
+    json_num(f, q->x2);
+    fputs(", \"s\": ", f);
+    json_num(f, q->s);
+    fputs(", \"freq\": ", f);
+    json_num(f, q->kind == SS_SP_HOPF ? q->freq : NAN);
+    fputc('}', f);
+  }
+  fputs("\n  ]\n}\n", f);
+  return ferror(f) ? -1 : 0;
+}
+
+static int write_bif2_csv(FILE *f, void *c) { return write_bif2(f, c, OUT_CSV); }
+static int write_bif2_json(FILE *f, void *c) { return write_bif2(f, c, OUT_JSON); }
+
+/* The default range of p1: from a hundredth to ten times its current value
+ * (on its side of zero), within the table's range. */
+static void default_range(const ss_param_info *pi, double x, double *lo, double *hi) {
+  if (x > 0) *lo = x / 100, *hi = 10 * x;
+  else if (x < 0) *lo = 10 * x, *hi = x / 100;
+  else *lo = -1, *hi = 1;
+  if (*lo < pi->min) *lo = pi->min;
+  if (*hi > pi->max) *hi = pi->max;
+  if ((pi->flags & SS_PF_MIN_OPEN) && *lo <= pi->min) *lo = pi->min + 1e-9 * (*hi - pi->min);
+  if ((pi->flags & SS_PF_MAX_OPEN) && *hi >= pi->max) *hi = pi->max - 1e-9 * (pi->max - *lo);
+}
+
+static int run_hopf(ss_session *s, int argc, char **argv) {
+  const char *usage = "branch hopf PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]";
+  if (argc < 7)
+    return cmd_fail(s, argc - 1, "missing %s; usage: %s",
+                    argc < 3   ? "PARAM1"
+                    : argc < 4 ? "PARAM2"
+                    : argc < 5 ? "FROM2"
+                    : argc < 6 ? "TO2"
+                               : "N2",
+                    usage);
+  const ss_param_info *p1, *p2;
+  if (cmd_arg_param(s, argv, 2, &p1)) return CMD_ERR;
+  if (check_param_arg(s, 2, p1)) return CMD_ERR;
+  double from2, to2, n2d;
+  if (arg_range(s, argv, 3, &p2, &from2, &to2)) return CMD_ERR;
+  if (check_param_arg(s, 3, p2)) return CMD_ERR;
+  if (p1 == p2) return cmd_fail(s, 3, "%s twice: PARAM2 must differ from PARAM1", p2->name);
+  if (cmd_arg_double(s, argv, 6, "N2", &n2d)) return CMD_ERR;
+  if (n2d != floor(n2d) || n2d < 1 || n2d > 10000)
+    return cmd_fail(s, 6, "N2 = %s: expected a whole number from 1 to 10000", argv[6]);
+  double from1, to1;
+  default_range(p1, ss_param_get(&s->p, p1), &from1, &to1);
+  out_file of = {0};
+  for (int i = 7; i < argc; i++) {
+    if (strcmp(argv[i], "to") == 0) {
+      int n = take_to(s, argc, argv, i, &of);
+      if (n < 0) return CMD_ERR;
+      i += n - 1;
+    } else if (strcmp(argv[i], "in") == 0) {
+      if (i + 2 >= argc)
+        return cmd_fail(s, i, "missing FROM1 TO1 after 'in'; usage: %s", usage);
+      if (cmd_arg_double(s, argv, i + 1, "FROM1", &from1) ||
+          cmd_arg_double(s, argv, i + 2, "TO1", &to1))
+        return CMD_ERR;
+      if (!(from1 < to1))
+        return cmd_fail(s, i + 2, "in %s %s: expected FROM1 < TO1", argv[i + 1], argv[i + 2]);
+      i += 2;
+    } else {
+      return cmd_fail(s, i, "unexpected '%s'; usage: %s", argv[i], usage);
+    }
+  }
+  ss_params tp = s->p;
+  ss_error e = {0, ""};
+  if (ss_param_set(&tp, p1, from1, &e) || ss_param_set(&tp, p1, to1, &e) ||
+      ss_param_set(&tp, p2, from2, &e) || ss_param_set(&tp, p2, to2, &e))
+    return cmd_fail(s, -1, "%s", e.msg);
+  ss_bif2 B;
+  int rc = ss_branch_bif2(&s->p, p1, from1, to1, p2, from2, to2, (int)n2d, NULL, &B, &e);
+  if (rc) return cmd_fail(s, -1, "%s", e.msg);
+  char a[40], b[40], c2[40], d[40];
+  fprintf(s->out, "Hopf points and folds of the steady states in %s (%s .. %s%s%s) over %s from %s to %s%s%s, %d row%s:\n",
+          p1->name, cmd_fmt(from1, a, sizeof a), cmd_fmt(to1, b, sizeof b), *p1->unit ? " " : "",
+          p1->unit, p2->name, cmd_fmt(from2, c2, sizeof c2), cmd_fmt(to2, d, sizeof d),
+          *p2->unit ? " " : "", p2->unit, B.n2, B.n2 == 1 ? "" : "s");
+  if (B.n == 0) {
+    fprintf(s->out, "  none: no fold and no Hopf point in that range of %s on any row\n", p1->name);
+  } else {
+    const char *head[] = {p2->name, "kind", "slip dir", "mode", "crossing", p1->name, "slip", "f"};
+    const char *unit[] = {p2->unit, "", "", "", "", p1->unit, "m/s", "Hz"};
+    cmd_table t;
+    cmd_table_init(&t, 8, head, unit, "rllrrrrr");
+    for (size_t i = 0; i < B.n; i++) {
+      const ss_bif2_point *q = &B.pt[i];
+      char cc[6][64];
+      snprintf(cc[0], 64, "%d", q->mode + 1);
+      snprintf(cc[1], 64, "%d", q->crossing + 1);
+      const char *row[] = {fmt_g(q->x2, 10, cc[2], 64), sp_name(q->kind),
+                           q->dir > 0 ? "forward" : "backward", cc[0], cc[1],
+                           fmt_g(q->x1, 11, cc[3], 64), fmt_g(q->s, 8, cc[4], 64),
+                           q->kind == SS_SP_HOPF ? fmt_f(q->freq, 4, cc[5], 64) : "-"};
+      cmd_table_row(&t, row);
+    }
+    cmd_table_show(s, &t, 2);
+    cmd_table_free(&t);
+    fprintf(s->out, "  (mode: the Hopf pair, by frequency, highest first; crossing: its k-th crossing\n"
+                    "  along %s; a fold's crossing is its rank along %s)\n",
+            p1->name, p1->name);
+  }
+  cmd_remember(s, "branch-hopf", argc, argv);
+  int rcw = CMD_OK;
+  if (of.path) {
+    bif2_ctx x = {&B};
+    rcw = cmd_write_atomic(s, of.argi, of.path, of.fmt == OUT_CSV ? write_bif2_csv : write_bif2_json, &x);
+    if (!rcw && !s->quiet) fprintf(s->out, "wrote %s\n", of.path);
+  }
+  ss_bif2_free(&B);
+  return rcw;
+}
+
+static int cmd_branch(ss_session *s, int argc, char **argv) {
+  if (argc < 2)
+    return cmd_fail(s, -1, "missing sub-command; accepted steady, hopf; usage: %s",
+                    s->cur_cmd->usage);
+  if (strcmp(argv[1], "steady") == 0) return run_steady(s, argc, argv);
+  if (strcmp(argv[1], "hopf") == 0) return run_hopf(s, argc, argv);
+  return cmd_fail(s, 1, "unknown sub-command '%s'; accepted steady, hopf", argv[1]);
+}
+
+static const char *const branch_subs[] = {"steady", "hopf", NULL};
+static const cmd_opt steady_opts[] = {{"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt hopf_opts[] = {{"in", "num num", NULL}, {"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_syntax branch_syntax[] = {{"steady", "param num num", NULL, steady_opts},
+                                           {"hopf", "param param num num num", NULL, hopf_opts},
+                                           {NULL, NULL, NULL, NULL}};
+
+static const cmd_def cmds[] = {
+    {"branch",
+     "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
+     "[in FROM1 TO1] [to FILE]",
+     "continuation of the steady states: folds and Hopf points, in one or two parameters",
+     "branch steady PARAM FROM TO follows every sliding steady state (both wheels at\n"
+     "the same slip s, m/s) as PARAM goes from FROM to TO (its unit), by pseudo-arclength\n"
+     "continuation with step control in the log of the slip above b and the scaled\n"
+     "parameter, so that a branch is followed round its turning points.  It prints the\n"
+     "special points, located along the branch to about 1e-9 of the range: folds\n"
+     "(saddle-nodes: dF/ds of the balance F = (u/2)(M0 + Km u s/r) - r Q tau(s)\n"
+     "vanishes, the branch turns back and a real eigenvalue crosses zero) and Hopf\n"
+     "points (a complex pair of eigenvalues crosses Re = 0: its frequency in Hz and the\n"
+     "critical eigenvector); then each branch as a compact table (PARAM, slip, wheel\n"
+     "rate w in rad/s, the largest real part in 1/s, the frequency of that mode in Hz,\n"
+     "the verdict), and where the stuck state (s = 0, exact law, while (u/2)|M0| <= r Q\n"
+     "tau0) exists in the range.  Branches end where the slip reaches b (the flat zone\n"
+     "and the stuck state are not followed).  PARAM: a vehicle, motor or friction\n"
+     "parameter (not the choice friction).\n"
+     "branch hopf PARAM1 PARAM2 FROM2 TO2 N2 continues the steady states in PARAM1 on\n"
+     "N2 evenly spaced values of PARAM2 and prints every Hopf point and fold: the\n"
+     "stability boundary as computed curves.  PARAM1 runs from a hundredth to ten times\n"
+     "its current value unless `in FROM1 TO1` gives its range.\n"
+     "  to FILE   .csv: every point of the branches (steady) or every special point\n"
+     "            (hopf); .json: everything, with the eigenvectors\n"
+     "Example:\n"
+     "  branch steady M0 10000 20000\n"
+     "  branch hopf M0 Km -20000 -5000 4\n"
+     "  set Km -5000; branch steady M0 13000 15000 to branch.csv\n",
+     cmd_branch, branch_subs, CMD_ARG_NONE, branch_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
+
+const cmd_family cmd_family_branch = {"branch", "Continuation", cmds};

@@ -410,9 +410,14 @@ static int step_specials(bctx *c, const ss_branch_point *a, const ss_branch_poin
     ss_eigen e[SS_EQ_NDOF];
     if (seg_point(&sc, 0.5 * sc.H) || tangent(c, sc.y, sc.d, t)) return SS_OK; /* keep the step */
     if ((rc = fill_point(c, sc.y, t, &mid, e, err))) return rc;
+    int before = o->nsp;
     if ((rc = step_specials(c, a, &mid, depth + 1, o, err))) return rc;
+    size_t at_mid = o->np.n;
     if (pvec_push(&o->np, &mid)) return ss_error_set(err, SS_ENOMEM, "out of memory on a branch");
-    return step_specials(c, &mid, b, depth + 1, o, err);
+    if ((rc = step_specials(c, &mid, b, depth + 1, o, err))) return rc;
+    /* a midpoint that brackets nothing is dropped again (compacted below) */
+    if (o->nsp == before) o->np.v[at_mid].special = -2;
+    return SS_OK;
   }
   /* in arclength order */
   for (int u = 1; u < nf; u++)
@@ -457,9 +462,16 @@ static int specials(bctx *c, ss_branch *br, int bi, ss_branch_special **sp, int 
     free(o.np.v);
     return rc;
   }
+  size_t m = 0;
+  for (size_t i = 0; i < o.np.n; i++)
+    if (o.np.v[i].special != -2) {
+      o.np.v[m] = o.np.v[i];
+      if (o.np.v[m].special >= 0) o.sp[o.np.v[m].special].point = m;
+      m++;
+    }
   free(br->pt);
   br->pt = o.np.v;
-  br->n = o.np.n;
+  br->n = m;
   return SS_OK;
 }
 

@@ -245,6 +245,25 @@ static void seg_init(segctx *s, bctx *c, const ss_branch_point *a, const ss_bran
 
 /* ---- walking a branch ------------------------------------------------------------ */
 
+/* Newton in xi at the fixed scaled parameter xs from *xi; 0 when converged. */
+static int solve_at_x(bctx *c, double xs, double *xi) {
+  if (set_x(c, xs * c->X)) return -1;
+  double z = *xi;
+  for (int it = 0; it < 40; it++) {
+    double dFds, F = balance(c, z, &dFds);
+    double Fz = dFds * c->dir * exp(z);
+    if (!(Fz != 0) || !isfinite(F)) return -1;
+    double dz = -F / Fz;
+    if (fabs(dz) > 1) dz = dz > 0 ? 1 : -1;
+    z += dz;
+    if (fabs(dz) < 1e-13 * (1 + fabs(z))) {
+      *xi = z;
+      return fabs(balance(c, z, NULL)) <= 10 * c->o->ftol * c->Fs ? 0 : -1;
+    }
+  }
+  return -1;
+}
+
 /* Continues from the point q0 (its tangent oriented the way to go) until an
  * end; appends the points after q0 to *out and returns the end's kind in *end. */
 static int walk(bctx *c, const ss_branch_point *q0, double xs_lo, double xs_hi, pvec *out,
@@ -260,6 +279,24 @@ static int walk(bctx *c, const ss_branch_point *q0, double xs_lo, double xs_hi, 
     if (fabs(d[0]) * he > o->max_dxi) he = o->max_dxi / fabs(d[0]);
     if (fabs(d[1]) * he > o->max_dx) he = o->max_dx / fabs(d[1]);
     double y[2] = {y0[0] + he * d[0], y0[1] + he * d[1]}, t[2];
+    double plim = y[1] > xs_hi ? xs_hi : y[1] < xs_lo ? xs_lo : NAN;
+    if (!isnan(plim) && d[1] != 0) {
+      /* the step would cross the end of the range: the state on the end
+       * itself, by Newton at that parameter from the tangent's guess */
+      double hl = (plim - y0[1]) / d[1], z = y0[0] + hl * d[0];
+      if (solve_at_x(c, plim, &z) == 0 && fabs(z - (y0[0] + hl * d[0])) < 0.5 * o->max_dxi) {
+        double ye[2] = {z, plim};
+        if (tangent(c, ye, d, t) == 0) {
+          int rc = fill_point(c, ye, t, &nq, eig, err);
+          if (rc) return rc;
+          if (pvec_push(out, &nq)) return ss_error_set(err, SS_ENOMEM, "out of memory on a branch");
+          return *end = SS_BEND_LIMIT, SS_OK;
+        }
+      }
+      h = he * 0.5;
+      if (h < o->h_min) return *end = SS_BEND_STEP, SS_OK;
+      continue;
+    }
     c->bad_x = 0;
     int it = correct(c, y0, d, he, y);
     c->steps++;
@@ -308,17 +345,7 @@ static int covered(bctx *c, const ss_branch *br, double xi, double xs) {
     if ((a->xs - xs) * (b->xs - xs) > 0) continue;
     double f = b->xs != a->xs ? (xs - a->xs) / (b->xs - a->xs) : 0;
     double z = a->xi + f * (b->xi - a->xi);
-    if (set_x(c, xs * c->X)) continue;
-    for (int it = 0; it < 30; it++) {
-      double dFds, F = balance(c, z, &dFds);
-      double Fz = dFds * c->dir * exp(z);
-      if (!(Fz != 0) || !isfinite(F)) break;
-      double dz = -F / Fz;
-      if (fabs(dz) > 1) dz = dz > 0 ? 1 : -1;
-      z += dz;
-      if (fabs(dz) < 1e-12) break;
-    }
-    if (fabs(z - xi) < 1e-6) return 1;
+    if (solve_at_x(c, xs, &z) == 0 && fabs(z - xi) < 1e-6) return 1;
   }
   return 0;
 }

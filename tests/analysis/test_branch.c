@@ -256,6 +256,33 @@ int main(void) {
   }
   ss_branches_free(&B);
 
+  /* ---- the whole table range of M0: one branch per slip direction, the
+   * four crossings on each side mirrored (a branch that stopped short of the
+   * table's end used to be seeded again from there, twice over) ---- */
+  p = paper(-10000);
+  if (run(&p, "M0", -1e7, 1e7, &B) == SS_OK) {
+    CHECK(B.nb == 2, "two branches, got %d", B.nb);
+    for (int i = 0; i < B.nb; i++) {
+      const ss_branch *b = &B.b[i];
+      double xe = b->dir > 0 ? b->pt[b->n - 1].x : b->pt[0].x;
+      CHECK(xe == (b->dir > 0 ? 1e7 : -1e7), "branch %d reaches the table's end (%g)", i, xe);
+      CHECK(b->end[b->dir > 0 ? 1 : 0] == SS_BEND_LIMIT, "branch %d ends at the range", i);
+    }
+    CHECK(count(&B, SS_SP_HOPF) == 8, "8 Hopf points, got %d", count(&B, SS_SP_HOPF));
+    for (int i = 0; i < B.nsp / 2; i++)
+      CHECK(fabs(B.sp[i].x + B.sp[B.nsp - 1 - i].x) < 1e-5 &&
+                fabs(B.sp[i].s + B.sp[B.nsp - 1 - i].s) < 1e-8 * fabs(B.sp[i].s),
+            "mirror %d: %.12g vs %.12g, s %.12g vs %.12g", i, B.sp[i].x, B.sp[B.nsp - 1 - i].x,
+            B.sp[i].s, B.sp[B.nsp - 1 - i].s);
+  }
+  ss_branches_free(&B);
+  /* a parameter whose range is its whole table range, on a vertical branch */
+  if (run(&p, "delta", 0, 1e-3, &B) == SS_OK) {
+    CHECK(B.nb == 1 && B.b[0].pt[0].x == 0 && B.b[0].pt[B.b[0].n - 1].x == 1e-3,
+          "one branch over delta's whole range, %d", B.nb);
+  }
+  ss_branches_free(&B);
+
   /* ---- another parameter: the Hopf point in Km at the Hopf point's M0 ---- */
   p = paper(-10000);
   double m0h = NAN;

@@ -821,10 +821,44 @@ typedef struct ss_bif2_point {
   int kind;             /* SS_SP_* */
   int row;              /* 0 .. n2-1 */
   int mode, crossing;   /* the curve it lies on (see above) */
+  int curve;            /* index into ss_bif2.curves of the continued curve
+                           through it, -1 when none passes through it */
   double x1, x2;        /* p1 at the point, the row's p2 */
   double s, freq;       /* m/s, Hz (Hopf) */
   int dir;              /* +1 forward, -1 backward slip */
 } ss_bif2_point;
+
+/* A fold or Hopf curve continued in (p1, p2): pseudo-arclength on
+ *   F(s, p1, p2) = 0  and  G(s, p1, p2) = 0,
+ * G = dF/ds for a fold, the real part of the tracked pair (followed by its
+ * frequency) for a Hopf point, in the coordinates (ln(|s| - b), p1 / X1,
+ * p2 / X2).  Started from every special point of the grid's rows that no
+ * curve computed before passes through, continued both ways until p2
+ * leaves [from2, to2] (the end point solved on the limit), p1 leaves
+ * [from1, to1], the slip reaches b, a Hopf pair turns real (a
+ * Bogdanov-Takens point: freq -> 0), or max_points. */
+typedef struct ss_curve2_point {
+  double x1, x2;        /* the two parameters */
+  double s;             /* m/s */
+  double freq;          /* Hz (Hopf), 0 for a fold */
+} ss_curve2_point;
+
+enum {
+  SS_CEND_LIMIT2 = 0,   /* p2 reaches from2 or to2 */
+  SS_CEND_LIMIT1 = 1,   /* p1 leaves [from1, to1] */
+  SS_CEND_FLAT = 2,     /* the slip reaches b */
+  SS_CEND_REAL = 3,     /* the Hopf pair's frequency goes to zero */
+  SS_CEND_STEP = 4,     /* the corrector failed at the smallest step */
+  SS_CEND_POINTS = 5    /* max_points */
+};
+
+typedef struct ss_curve2 {
+  int kind;             /* SS_SP_FOLD or SS_SP_HOPF */
+  int dir;              /* slip direction */
+  size_t n;
+  ss_curve2_point *pt;  /* owned, in arclength order, by increasing p2 at the start */
+  int end[2];           /* SS_CEND_* at pt[0] and pt[n-1] */
+} ss_curve2;
 
 typedef struct ss_bif2 {
   const ss_param_info *p1, *p2;
@@ -832,6 +866,10 @@ typedef struct ss_bif2 {
   int n2;
   size_t n;
   ss_bif2_point *pt;    /* owned; row by row, in order of p1 within a row */
+  int ncurves;
+  ss_curve2 *curves;    /* owned */
+  double max_dev;       /* largest |p1| difference between a row's located
+                           point and its curve's solution on that row */
 } ss_bif2;
 
 int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, double to1,

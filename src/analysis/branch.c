@@ -692,10 +692,329 @@ fail:
 
 /* ---- two parameters ---------------------------------------------------------------- */
 
+/* The fold or Hopf condition continued in (p1, p2): z = (xi, x1 / X1, x2 / X2). */
+typedef struct c2ctx {
+  bctx b;                   /* b.p holds both parameters; b.pi unused */
+  const ss_param_info *p1, *p2;
+  double X1, X2;
+  int kind;
+  double om;                /* rad/s, Im of the tracked pair (Hopf) */
+  double om0;               /* its value at the start (scale of G) */
+  double lim[3][2];         /* scaled limits of z[1], z[2] (z[0]: unused) */
+} c2ctx;
+
+static int c2_set(c2ctx *c, const double z[3]) {
+  if (ss_param_set(&c->b.p, c->p1, z[1] * c->X1, NULL)) return -1;
+  if (ss_param_set(&c->b.p, c->p2, z[2] * c->X2, NULL)) return -1;
+  return 0;
+}
+
+/* E = (F / Fs, G); *im: Im of the tracked pair.  -1 outside the table or
+ * when a Hopf pair is no longer complex. */
+static int c2_eval(c2ctx *c, const double z[3], double E[2], double *im) {
+  if (c2_set(c, z)) return -1;
+  double dFds, F = balance(&c->b, z[0], &dFds), sigma = exp(z[0]);
+  E[0] = F / c->b.Fs;
+  if (c->kind == SS_SP_FOLD) {
+    E[1] = dFds * sigma / c->b.Fs;
+    if (im) *im = 0;
+  } else {
+    double A[SS_EQ_NDOF * SS_EQ_NDOF];
+    ss_eigen e[SS_EQ_NDOF];
+    ss_linearise(&c->b.p, slip_of(&c->b, z[0]), A);
+    if (ss_eigen_solve(A, SS_EQ_NDOF, e, NULL)) return -1;
+    int k = pair_near(e, c->om);
+    if (k < 0) return -1;
+    E[1] = e[k].re / c->om0;
+    if (im) *im = e[k].im;
+  }
+  return isfinite(E[0]) && isfinite(E[1]) ? 0 : -1;
+}
+
+/* dE/dz by central differences (one-sided at the table's limits). */
+static int c2_jac(c2ctx *c, const double z[3], double J[2][3]) {
+  double E0[2];
+  if (c2_eval(c, z, E0, NULL)) return -1;
+  for (int k = 0; k < 3; k++) {
+    double h = 1e-7 * (k == 0 ? 1 : fmax(1e-3, fabs(z[k]))), zp[3], zm[3], Ep[2], Em[2];
+    memcpy(zp, z, sizeof zp), memcpy(zm, z, sizeof zm);
+    zp[k] += h, zm[k] -= h;
+    int okp = c2_eval(c, zp, Ep, NULL) == 0, okm = c2_eval(c, zm, Em, NULL) == 0;
+    double w = (okp ? h : 0) + (okm ? h : 0);
+    if (!(w > 0)) return -1;
+    for (int r = 0; r < 2; r++) J[r][k] = ((okp ? Ep[r] : E0[r]) - (okm ? Em[r] : E0[r])) / w;
+  }
+  return 0;
+}
+
+/* Solves the 3x3 system M x = r (partial pivoting); -1 when singular. */
+static int solve3(double M[3][3], double r[3], double x[3]) {
+  for (int col = 0; col < 3; col++) {
+    int piv = col;
+    for (int i = col + 1; i < 3; i++)
+      if (fabs(M[i][col]) > fabs(M[piv][col])) piv = i;
+    if (!(fabs(M[piv][col]) > 0)) return -1;
+    for (int j = 0; j < 3; j++) {
+      double tmp = M[col][j];
+      M[col][j] = M[piv][j], M[piv][j] = tmp;
+    }
+    double tr = r[col];
+    r[col] = r[piv], r[piv] = tr;
+    for (int i = col + 1; i < 3; i++) {
+      double f = M[i][col] / M[col][col];
+      for (int j = col; j < 3; j++) M[i][j] -= f * M[col][j];
+      r[i] -= f * r[col];
+    }
+  }
+  for (int i = 2; i >= 0; i--) {
+    double acc = r[i];
+    for (int j = i + 1; j < 3; j++) acc -= M[i][j] * x[j];
+    x[i] = acc / M[i][i];
+  }
+  return 0;
+}
+
+/* Newton on E = 0 with a third condition: d . (z - z0) = h (fix < 0), or
+ * z[fix] held at its value (fix = 1, 2).  Returns iterations or -1. */
+static int c2_correct(c2ctx *c, const double z0[3], const double d[3], double h, int fix,
+                      double z[3]) {
+  for (int it = 1; it <= 15; it++) {
+    double J[2][3], E[2];
+    if (c2_jac(c, z, J) || c2_eval(c, z, E, NULL)) return -1;
+    double M[3][3] = {{J[0][0], J[0][1], J[0][2]}, {J[1][0], J[1][1], J[1][2]}, {0, 0, 0}};
+    double r[3] = {-E[0], -E[1], 0}, dz[3];
+    if (fix < 0) {
+      M[2][0] = d[0], M[2][1] = d[1], M[2][2] = d[2];
+      r[2] = -(d[0] * (z[0] - z0[0]) + d[1] * (z[1] - z0[1]) + d[2] * (z[2] - z0[2]) - h);
+    } else {
+      M[2][fix] = 1;
+    }
+    if (solve3(M, r, dz)) return -1;
+    double big = 0;
+    for (int k = 0; k < 3; k++) z[k] += dz[k], big = fmax(big, fabs(dz[k]));
+    if (!(big < 1) || !isfinite(z[0] + z[1] + z[2])) return -1;
+    if (big < 1e-12) {
+      if (c2_eval(c, z, E, NULL)) return -1;
+      if (fabs(E[0]) <= 10 * c->b.o->ftol && fabs(E[1]) <= 1e-9) return it;
+    }
+  }
+  return -1;
+}
+
+static int c2_tangent(c2ctx *c, const double z[3], const double *prev, double t[3]) {
+  double J[2][3];
+  if (c2_jac(c, z, J)) return -1;
+  t[0] = J[0][1] * J[1][2] - J[0][2] * J[1][1];
+  t[1] = J[0][2] * J[1][0] - J[0][0] * J[1][2];
+  t[2] = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+  double n = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+  if (!(n > 0)) return -1;
+  for (int k = 0; k < 3; k++) t[k] /= n;
+  double sg = prev ? t[0] * prev[0] + t[1] * prev[1] + t[2] * prev[2] : t[2] != 0 ? t[2] : t[1];
+  if (sg < 0)
+    for (int k = 0; k < 3; k++) t[k] = -t[k];
+  return 0;
+}
+
+typedef struct c2vec {
+  ss_curve2_point *v;
+  size_t n, cap;
+} c2vec;
+
+static int c2_push(c2ctx *c, c2vec *a, const double z[3]) {
+  if (a->n == a->cap) {
+    size_t cap = a->cap ? 2 * a->cap : 64;
+    ss_curve2_point *v = realloc(a->v, cap * sizeof *v);
+    if (!v) return -1;
+    a->v = v, a->cap = cap;
+  }
+  ss_curve2_point *q = &a->v[a->n++];
+  q->x1 = z[1] * c->X1, q->x2 = z[2] * c->X2;
+  c2_set(c, z);
+  q->s = slip_of(&c->b, z[0]);
+  q->freq = c->kind == SS_SP_HOPF ? c->om / (2 * M_PI) : 0;
+  return 0;
+}
+
+/* Follows the curve from zs (tangent ts, oriented the way to go); appends
+ * the points after zs.  Returns 0, or -1 when out of memory. */
+static int c2_walk(c2ctx *c, const double zs[3], const double ts[3], c2vec *out, int *end) {
+  const ss_branch_opts *o = c->b.o;
+  double z0[3], d[3], h = o->h0;
+  memcpy(z0, zs, sizeof z0), memcpy(d, ts, sizeof d);
+  double om_start = c->om;
+  for (;;) {
+    if ((int)out->n >= o->max_points) return *end = SS_CEND_POINTS, 0;
+    double he = h;
+    if (fabs(d[0]) * he > o->max_dxi) he = o->max_dxi / fabs(d[0]);
+    for (int k = 1; k < 3; k++)
+      if (fabs(d[k]) * he > 2 * o->max_dx) he = 2 * o->max_dx / fabs(d[k]);
+    double z[3], t[3];
+    for (int k = 0; k < 3; k++) z[k] = z0[k] + he * d[k];
+    /* crossing a limit: land on it (that coordinate held there) */
+    int lk = -1;
+    double lv = 0;
+    for (int k = 2; k >= 1 && lk < 0; k--) {
+      if (z[k] > c->lim[k][1]) lk = k, lv = c->lim[k][1];
+      else if (z[k] < c->lim[k][0]) lk = k, lv = c->lim[k][0];
+    }
+    if (lk > 0 && d[lk] != 0) {
+      double hl = (lv - z0[lk]) / d[lk], om_keep = c->om;
+      for (int k = 0; k < 3; k++) z[k] = z0[k] + hl * d[k];
+      z[lk] = lv;
+      if (c2_correct(c, z0, d, 0, lk, z) >= 0 && fabs(z[0] - z0[0] - hl * d[0]) < 0.5 * o->max_dxi) {
+        double im, E[2];
+        if (c->kind == SS_SP_HOPF && c2_eval(c, z, E, &im) == 0) c->om = im;
+        if (c2_push(c, out, z)) return -1;
+        return *end = lk == 2 ? SS_CEND_LIMIT2 : SS_CEND_LIMIT1, 0;
+      }
+      c->om = om_keep;
+      h = 0.5 * he;
+      if (h < o->h_min) return *end = SS_CEND_STEP, 0;
+      continue;
+    }
+    int it = c2_correct(c, z0, d, he, -1, z);
+    int ok = it >= 0 && c2_tangent(c, z, d, t) == 0 &&
+             (t[0] * d[0] + t[1] * d[1] + t[2] * d[2] >= cos(0.2) || he <= o->h_min);
+    double im = 0, E[2];
+    if (ok && c->kind == SS_SP_HOPF) ok = c2_eval(c, z, E, &im) == 0;
+    if (!ok) {
+      h = 0.5 * he;
+      if (h < o->h_min)
+        return *end = c->kind == SS_SP_HOPF && c->om < 0.05 * om_start ? SS_CEND_REAL : SS_CEND_STEP, 0;
+      continue;
+    }
+    if (c->kind == SS_SP_HOPF) c->om = im;
+    if (c2_push(c, out, z)) return -1;
+    if (exp(z[0]) < o->sigma_min) return *end = SS_CEND_FLAT, 0;
+    if (c->kind == SS_SP_HOPF && im < 1e-3 * om_start) return *end = SS_CEND_REAL, 0;
+    memcpy(z0, z, sizeof z0), memcpy(d, t, sizeof d);
+    h = it <= 3 ? fmin(2 * he, o->h_max) : it <= 6 ? he : 0.5 * he;
+    if (h < o->h_min) h = o->h_min;
+  }
+}
+
+/* The point of curve cv at p2 = x2 nearest x1 (a fixed-p2 Newton from each
+ * bracketing segment); 0 when found. */
+static int c2_at(c2ctx *c, const ss_curve2 *cv, double x2, double x1, double freq, double *x1c) {
+  int found = -1;
+  for (size_t i = 0; i + 1 < cv->n; i++) {
+    const ss_curve2_point *a = &cv->pt[i], *b = &cv->pt[i + 1];
+    if ((a->x2 - x2) * (b->x2 - x2) > 0) continue;
+    double f = b->x2 != a->x2 ? (x2 - a->x2) / (b->x2 - a->x2) : 0;
+    double sa = fabs(a->s) - c->b.p.b, sb = fabs(b->s) - c->b.p.b;
+    if (!(sa > 0 && sb > 0)) continue;
+    double z[3] = {log(sa) + f * (log(sb) - log(sa)), (a->x1 + f * (b->x1 - a->x1)) / c->X1,
+                   x2 / c->X2};
+    double zero[3] = {0, 0, 0};
+    c->om = 2 * M_PI * (a->freq + f * (b->freq - a->freq));
+    if (c2_correct(c, z, zero, 0, 2, z) < 0) continue;
+    double xv = z[1] * c->X1, E[2], im = 0;
+    if (c->kind == SS_SP_HOPF && (c2_eval(c, z, E, &im) || fabs(im / (2 * M_PI) - freq) > 0.01 * freq))
+      continue;
+    if (found < 0 || fabs(xv - x1) < fabs(*x1c - x1)) *x1c = xv, found = 0;
+  }
+  return found;
+}
+
+static void curves_free(ss_bif2 *b) {
+  for (int i = 0; i < b->ncurves; i++) free(b->curves[i].pt);
+  free(b->curves);
+  b->curves = NULL, b->ncurves = 0;
+}
+
 void ss_bif2_free(ss_bif2 *b) {
   if (!b) return;
   free(b->pt);
   b->pt = NULL, b->n = 0;
+  curves_free(b);
+}
+
+static void c2_init(c2ctx *c, const ss_params *p, const ss_branch_opts *o, const ss_bif2 *out) {
+  memset(c, 0, sizeof *c);
+  c->b.p = *p, c->b.o = o, c->b.Fs = p->r * p->Q, c->b.dir = 1;
+  c->p1 = out->p1, c->p2 = out->p2;
+  c->X1 = fmax(fmax(fabs(out->from1), fabs(out->to1)), out->to1 - out->from1);
+  c->X2 = fmax(fmax(fabs(out->from2), fabs(out->to2)), out->to2 - out->from2);
+  c->lim[1][0] = out->from1 / c->X1, c->lim[1][1] = out->to1 / c->X1;
+  c->lim[2][0] = out->from2 / c->X2, c->lim[2][1] = out->to2 / c->X2;
+}
+
+/* Continues the curve through row point r; appends it to out->curves. */
+static int c2_from(const ss_params *p, const ss_branch_opts *o, ss_bif2 *out, const ss_bif2_point *r,
+                   ss_error *err) {
+  c2ctx c;
+  c2_init(&c, p, o, out);
+  c.b.dir = r->dir, c.kind = r->kind;
+  c.om = c.om0 = r->kind == SS_SP_HOPF ? 2 * M_PI * r->freq : 1;
+  if (ss_param_set(&c.b.p, c.p2, r->x2, NULL)) return SS_OK;
+  double sigma = fabs(r->s) - c.b.p.b;
+  if (!(sigma > 0)) return SS_OK;
+  double z[3] = {log(sigma), r->x1 / c.X1, r->x2 / c.X2}, zero[3] = {0, 0, 0}, t[3];
+  if (c2_correct(&c, z, zero, 0, 2, z) < 0 || c2_tangent(&c, z, NULL, t)) return SS_OK;
+  double om_s = c.om;
+  c2vec fw = {0}, bw = {0}, one = {0};
+  int ef = SS_CEND_LIMIT2, eb = SS_CEND_LIMIT2;
+  int bad = c2_walk(&c, z, t, &fw, &ef);
+  double tb[3] = {-t[0], -t[1], -t[2]};
+  c.om = om_s;
+  if (!bad) bad = c2_walk(&c, z, tb, &bw, &eb);
+  c.om = om_s;
+  if (!bad) bad = c2_push(&c, &one, z);
+  ss_curve2 cv = {r->kind, r->dir, fw.n + bw.n + 1, NULL, {eb, ef}};
+  cv.pt = bad ? NULL : malloc(cv.n * sizeof *cv.pt);
+  ss_curve2 *nc = cv.pt ? realloc(out->curves, (size_t)(out->ncurves + 1) * sizeof *nc) : NULL;
+  if (!nc) {
+    free(fw.v), free(bw.v), free(one.v), free(cv.pt);
+    return ss_error_set(err, SS_ENOMEM, "out of memory for a two-parameter curve");
+  }
+  out->curves = nc;
+  size_t m = 0;
+  for (size_t j = bw.n; j-- > 0;) cv.pt[m++] = bw.v[j];
+  cv.pt[m++] = one.v[0];
+  for (size_t j = 0; j < fw.n; j++) cv.pt[m++] = fw.v[j];
+  free(fw.v), free(bw.v), free(one.v);
+  if (cv.n > 1 && cv.pt[cv.n - 1].x2 < cv.pt[0].x2) {
+    for (size_t j = 0; j < cv.n / 2; j++) {
+      ss_curve2_point tp = cv.pt[j];
+      cv.pt[j] = cv.pt[cv.n - 1 - j], cv.pt[cv.n - 1 - j] = tp;
+    }
+    int te = cv.end[0];
+    cv.end[0] = cv.end[1], cv.end[1] = te;
+  }
+  out->curves[out->ncurves++] = cv;
+  return SS_OK;
+}
+
+/* Assigns each row point its curve (continuing a new one from a point that
+ * none passes through), and the largest deviation between the two. */
+static int curves_through(const ss_params *p, const ss_branch_opts *o, ss_bif2 *out, ss_error *err) {
+  c2ctx c;
+  c2_init(&c, p, o, out);
+  out->max_dev = 0;
+  for (size_t i = 0; i < out->n; i++) {
+    ss_bif2_point *r = &out->pt[i];
+    r->curve = -1;
+    for (int pass = 0; pass < 2 && r->curve < 0; pass++) {
+      for (int k = 0; k < out->ncurves && r->curve < 0; k++) {
+        const ss_curve2 *cv = &out->curves[k];
+        if (cv->kind != r->kind || cv->dir != r->dir) continue;
+        c.kind = cv->kind, c.b.dir = cv->dir;
+        c.om0 = cv->kind == SS_SP_HOPF ? 2 * M_PI * r->freq : 1;
+        c.b.p = *p;
+        double x1c;
+        if (c2_at(&c, cv, r->x2, r->x1, r->freq, &x1c) == 0 && fabs(x1c - r->x1) < 1e-6 * c.X1) {
+          r->curve = k;
+          out->max_dev = fmax(out->max_dev, fabs(x1c - r->x1));
+        }
+      }
+      if (r->curve < 0 && pass == 0) {
+        int rc = c2_from(p, o, out, r, err);
+        if (rc) return rc;
+      }
+    }
+  }
+  return SS_OK;
 }
 
 int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, double to1,
@@ -770,6 +1089,10 @@ int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, do
     }
     ss_branches_free(&B);
   }
+  for (size_t i = 0; i < out->n; i++) out->pt[i].curve = -1;
+  ss_branch_opts od;
+  if (!o) ss_branch_opts_default(&od), o = &od;
+  if (n2 > 1 && (rc = curves_through(p, o, out, err))) goto fail;
   return SS_OK;
 fail:
   ss_bif2_free(out);

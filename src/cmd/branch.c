@@ -82,6 +82,18 @@ static const char *end_name(int e) {
   }
 }
 
+static const char *cend_name(int e) {
+  switch (e) {
+  case SS_CEND_LIMIT2: return "range end";
+  case SS_CEND_LIMIT1: return "PARAM1 leaves its range";
+  case SS_CEND_FLAT: return "slip reaches b";
+  case SS_CEND_REAL: return "the pair turns real (Bogdanov-Takens)";
+  case SS_CEND_STEP: return "corrector failed";
+  case SS_CEND_POINTS: return "point limit";
+  default: return "?";
+  }
+}
+
 static const char *unit_of(const ss_param_info *pi) { return pi->unit; }
 
 /* `[unit]` after a name, or nothing for a dimensionless parameter. */
@@ -360,12 +372,13 @@ static int write_bif2(FILE *f, void *vctx, int fmt) {
   name_unit(B->p1, n1, sizeof n1);
   name_unit(B->p2, n2, sizeof n2);
   if (fmt == OUT_CSV) {
-    fprintf(f, "row,%s,kind,dir,mode,crossing,%s,s [m/s],freq [Hz]\n", n2, n1);
+    fprintf(f, "row,%s,kind,dir,mode,crossing,curve,%s,s [m/s],freq [Hz]\n", n2, n1);
     for (size_t i = 0; i < B->n; i++) {
       const ss_bif2_point *q = &B->pt[i];
       fprintf(f, "%d,", q->row + 1);
       csv_num(f, q->x2);
-      fprintf(f, ",%s,%d,%d,%d,", sp_name(q->kind), q->dir, q->mode + 1, q->crossing + 1);
+      fprintf(f, ",%s,%d,%d,%d,%d,", sp_name(q->kind), q->dir, q->mode + 1, q->crossing + 1,
+              q->curve + 1);
       csv_num(f, q->x1), fputc(',', f);
       csv_num(f, q->s), fputc(',', f);
       csv_num(f, q->kind == SS_SP_HOPF ? q->freq : NAN);
@@ -384,8 +397,8 @@ static int write_bif2(FILE *f, void *vctx, int fmt) {
   fprintf(f, ", \"n2\": %d,\n  \"points\": [", B->n2);
   for (size_t i = 0; i < B->n; i++) {
     const ss_bif2_point *q = &B->pt[i];
-    fprintf(f, "%s\n    {\"row\": %d, \"kind\": \"%s\", \"dir\": %d, \"mode\": %d, \"crossing\": %d, \"x1\": ",
-            i ? "," : "", q->row + 1, sp_name(q->kind), q->dir, q->mode + 1, q->crossing + 1);
+    fprintf(f, "%s\n    {\"row\": %d, \"kind\": \"%s\", \"dir\": %d, \"mode\": %d, \"crossing\": %d, \"curve\": %d, \"x1\": ",
+            i ? "," : "", q->row + 1, sp_name(q->kind), q->dir, q->mode + 1, q->crossing + 1, q->curve + 1);
     json_num(f, q->x1);
     fputs(", \"x2\": ", f);
     json_num(f, q->x2);
@@ -395,7 +408,23 @@ static int write_bif2(FILE *f, void *vctx, int fmt) {
     json_num(f, q->kind == SS_SP_HOPF ? q->freq : NAN);
     fputc('}', f);
   }
-  fputs("\n  ]\n}\n", f);
+  fputs("\n  ],\n  \"max_dev\": ", f);
+  json_num(f, B->max_dev);
+  fputs(",\n  \"curves\": [", f);
+  for (int k = 0; k < B->ncurves; k++) {
+    const ss_curve2 *c = &B->curves[k];
+    fprintf(f, "%s\n    {\"kind\": \"%s\", \"dir\": %d, \"end_first\": \"%s\", \"end_last\": \"%s\", \"points\": [",
+            k ? "," : "", sp_name(c->kind), c->dir, cend_name(c->end[0]), cend_name(c->end[1]));
+    for (size_t j = 0; j < c->n; j++) {
+      fputs(j ? ", [" : "[", f);
+      json_num(f, c->pt[j].x1), fputs(", ", f);
+      json_num(f, c->pt[j].x2), fputs(", ", f);
+      json_num(f, c->pt[j].s), fputs(", ", f);
+      json_num(f, c->pt[j].freq), fputc(']', f);
+    }
+    fputs("]}", f);
+  }
+  fputs("\n  ],\n  \"curve_columns\": [\"x1\", \"x2\", \"s\", \"freq\"]\n}\n", f);
   return ferror(f) ? -1 : 0;
 }
 
@@ -471,26 +500,59 @@ static int run_hopf(ss_session *s, int argc, char **argv) {
   if (B.n == 0) {
     fprintf(s->out, "  none: no fold and no Hopf point in that range of %s on any row\n", p1->name);
   } else {
-    const char *head[] = {p2->name, "kind", "slip dir", "mode", "crossing", p1->name, "slip", "f"};
-    const char *unit[] = {p2->unit, "", "", "", "", p1->unit, "m/s", "Hz"};
+    const char *head[] = {p2->name, "kind", "slip dir", "mode", "crossing", p1->name, "slip", "f", "curve"};
+    const char *unit[] = {p2->unit, "", "", "", "", p1->unit, "m/s", "Hz", ""};
     cmd_table t;
-    cmd_table_init(&t, 8, head, unit, "rllrrrrr");
+    cmd_table_init(&t, 9, head, unit, "rllrrrrrr");
     for (size_t i = 0; i < B.n; i++) {
       const ss_bif2_point *q = &B.pt[i];
-      char cc[6][64];
+      char cc[7][64];
+      if (q->curve >= 0) snprintf(cc[6], 64, "%d", q->curve + 1);
+      else snprintf(cc[6], 64, "-");
       snprintf(cc[0], 64, "%d", q->mode + 1);
       snprintf(cc[1], 64, "%d", q->crossing + 1);
       const char *row[] = {fmt_g(q->x2, 10, cc[2], 64), sp_name(q->kind),
                            q->dir > 0 ? "forward" : "backward", cc[0], cc[1],
                            fmt_g(q->x1, 11, cc[3], 64), fmt_g(q->s, 8, cc[4], 64),
-                           q->kind == SS_SP_HOPF ? fmt_f(q->freq, 4, cc[5], 64) : "-"};
+                           q->kind == SS_SP_HOPF ? fmt_f(q->freq, 4, cc[5], 64) : "-", cc[6]};
       cmd_table_row(&t, row);
     }
     cmd_table_show(s, &t, 2);
     cmd_table_free(&t);
     fprintf(s->out, "  (mode: the Hopf pair, by frequency, highest first; crossing: its k-th crossing\n"
-                    "  along %s; a fold's crossing is its rank along %s)\n",
+                    "  along %s; a fold's crossing is its rank along %s; curve: the continued curve\n"
+                    "  through the point, below)\n",
             p1->name, p1->name);
+  }
+  if (B.ncurves > 0) {
+    fprintf(s->out, "Curves continued in (%s, %s) through those points (largest difference between a\n"
+                    "row's point and its curve on that row: %.2g %s):\n",
+            p1->name, p2->name, B.max_dev, p1->unit);
+    const char *head[] = {"curve", "kind", "points", p2->name, p1->name, "f", "ends"};
+    const char *unit[] = {"", "", "", p2->unit, p1->unit, "Hz", ""};
+    cmd_table t;
+    cmd_table_init(&t, 7, head, unit, "rlrrrrl");
+    for (int k = 0; k < B.ncurves; k++) {
+      const ss_curve2 *c = &B.curves[k];
+      double lo2 = INFINITY, hi2 = -INFINITY, lo1 = INFINITY, hi1 = -INFINITY, lof = INFINITY, hif = -INFINITY;
+      for (size_t j = 0; j < c->n; j++) {
+        lo2 = fmin(lo2, c->pt[j].x2), hi2 = fmax(hi2, c->pt[j].x2);
+        lo1 = fmin(lo1, c->pt[j].x1), hi1 = fmax(hi1, c->pt[j].x1);
+        lof = fmin(lof, c->pt[j].freq), hif = fmax(hif, c->pt[j].freq);
+      }
+      char cc[8][96], a1[40], a2[40];
+      snprintf(cc[0], 96, "%d", k + 1);
+      snprintf(cc[1], 96, "%zu", c->n);
+      snprintf(cc[2], 96, "%s .. %s", fmt_g(lo2, 8, a1, 40), fmt_g(hi2, 8, a2, 40));
+      snprintf(cc[3], 96, "%s .. %s", fmt_g(lo1, 9, a1, 40), fmt_g(hi1, 9, a2, 40));
+      if (c->kind == SS_SP_HOPF) snprintf(cc[4], 96, "%s .. %s", fmt_f(lof, 3, a1, 40), fmt_f(hif, 3, a2, 40));
+      else snprintf(cc[4], 96, "-");
+      snprintf(cc[5], 96, "%s / %s", cend_name(c->end[0]), cend_name(c->end[1]));
+      const char *row[] = {cc[0], c->kind == SS_SP_HOPF ? "Hopf" : "fold", cc[1], cc[2], cc[3], cc[4], cc[5]};
+      cmd_table_row(&t, row);
+    }
+    cmd_table_show(s, &t, 2);
+    cmd_table_free(&t);
   }
   cmd_remember(s, "branch-hopf", argc, argv);
   int rcw = CMD_OK;

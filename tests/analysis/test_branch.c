@@ -327,6 +327,61 @@ int main(void) {
   }
   for (int j = 0; j < 4; j++) CHECK(seen[j] == 1, "row %d: %d first Hopf points", j, seen[j]);
   CHECK(seen_second == 1 && seen_fold == 1, "second Hopf %d, fold %d", seen_second, seen_fold);
+  /* the continued curves: one Hopf curve through the first points of all
+   * rows, agreeing with the rows' own location */
+  if (rc == SS_OK) {
+    int c0 = -2, same = 1, nfold = 0, bt = 0;
+    for (size_t i = 0; i < C.n; i++) {
+      const ss_bif2_point *q = &C.pt[i];
+      CHECK(q->curve >= 0, "row %d point at %g on a curve", q->row, q->x1);
+      if (q->kind == SS_SP_HOPF && q->mode == 0 && q->crossing == 0) {
+        if (c0 == -2) c0 = q->curve;
+        same &= q->curve == c0;
+      }
+    }
+    CHECK(same && c0 >= 0, "one curve through the first Hopf points");
+    CHECK(C.max_dev < 1e-6, "rows and curves agree to %.3g Nm", C.max_dev);
+    for (int k = 0; k < C.ncurves; k++) {
+      const ss_curve2 *cv = &C.curves[k];
+      if (cv->kind == SS_SP_HOPF && (cv->end[0] == SS_CEND_REAL || cv->end[1] == SS_CEND_REAL)) {
+        /* the slow pair's curve ends where it turns real: a Bogdanov-Takens
+         * point a few Nms/rad below Km = -5000 */
+        const ss_curve2_point *e = cv->end[0] == SS_CEND_REAL ? &cv->pt[0] : &cv->pt[cv->n - 1];
+        bt++;
+        CHECK(e->freq < 0.05 && e->x2 < -5000 && e->x2 > -5010, "BT end at Km %g, %g Hz", e->x2, e->freq);
+      }
+      if (cv->kind != SS_SP_FOLD) continue;
+      nfold++;
+      /* the fold curve through both folds of Km = -5000 turns at the cusp,
+       * where the motor line is the tangent at the inflection point I of the
+       * characteristic: Km = 2 slope / u^2, M0 = 2 m_R / u (exact construction) */
+      ss_characteristic ch;
+      CHECK(ss_characteristic_compute(&p, SS_CHAR_EXACT, NULL, &ch, &e) == SS_OK, "%s", e.msg);
+      double Kc = 2 * ch.slope / (p.u * p.u), Mc = 2 * ch.m_R / p.u;
+      size_t m = 0;
+      for (size_t j = 0; j < cv->n; j++)
+        if (cv->pt[j].x2 < cv->pt[m].x2) m = j;
+      CHECK(m > 0 && m + 1 < cv->n, "the fold curve turns inside (%zu of %zu)", m, cv->n);
+      if (m > 0 && m + 1 < cv->n) {
+        /* parabolas in ln(s - b) through the three points around the turn */
+        double xs[3], k2[3], m1[3];
+        for (int j = 0; j < 3; j++)
+          xs[j] = log(cv->pt[m - 1 + j].s - p.b), k2[j] = cv->pt[m - 1 + j].x2, m1[j] = cv->pt[m - 1 + j].x1;
+        double d01 = (k2[1] - k2[0]) / (xs[1] - xs[0]), d12 = (k2[2] - k2[1]) / (xs[2] - xs[1]);
+        double a2 = (d12 - d01) / (xs[2] - xs[0]);
+        double xv = 0.5 * (xs[0] + xs[1]) - d01 / (2 * a2);
+        double Kv = k2[0] + d01 * (xv - xs[0]) + a2 * (xv - xs[0]) * (xv - xs[1]);
+        double e01 = (m1[1] - m1[0]) / (xs[1] - xs[0]), e12 = (m1[2] - m1[1]) / (xs[2] - xs[1]);
+        double b2 = (e12 - e01) / (xs[2] - xs[0]);
+        double Mv = m1[0] + e01 * (xv - xs[0]) + b2 * (xv - xs[0]) * (xv - xs[1]);
+        CHECK(fabs(Kv - Kc) < 1, "cusp Km %.6f vs the tangent at I %.6f", Kv, Kc);
+        CHECK(fabs(Mv - Mc) < 0.5, "cusp M0 %.6f vs the tangent at I %.6f", Mv, Mc);
+        CHECK(fabs(exp(xv) + p.b - ch.s_I) < 2e-3, "cusp slip %.6g vs s_I %.6g", exp(xv) + p.b, ch.s_I);
+      }
+    }
+    CHECK(nfold == 1, "one fold curve, got %d", nfold);
+    CHECK(bt == 2, "two slow Hopf curves ending at Bogdanov-Takens points, got %d", bt);
+  }
   /* along the curve M0 rises as Km falls (the boundary of the paper's map) */
   ss_bif2_free(&C);
 

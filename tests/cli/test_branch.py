@@ -92,7 +92,7 @@ eq((rc, err), (0, ""), "branch hopf: status")
 pts = []
 for l in out.splitlines():
     w = l.split()
-    if len(w) == 8 and w[1] in ("Hopf", "fold") and num(w[0]) is not None:
+    if len(w) == 9 and w[1] in ("Hopf", "fold") and num(w[0]) is not None:
         pts.append(w)
 first = {num(w[0]): num(w[5]) for w in pts if w[1] == "Hopf" and w[3] == "1" and w[4] == "1"}
 near(first.get(-20000.0), 16452.55, 0.01, "Hopf at Km -20000")
@@ -108,6 +108,18 @@ check(len(fold) == 1, f"the fold at Km -5000: {fold}")
 if fold:
     near(fold[0], 13459.96, 0.01, "fold at Km -5000")
 check(all(w[0] == "-5000" for w in pts if w[1] == "fold"), "folds only on the row Km -5000")
+# the continued curves: the first Hopf point of every row lies on one curve
+curves = {w[8] for w in pts if w[1] == "Hopf" and w[3] == "1" and w[4] == "1"}
+eq(len(curves), 1, f"one continued curve through the rows' first Hopf points: {curves}")
+dev = [l for l in out.splitlines() if l.startswith("row's point and its curve on that row:")]
+check(dev and num(dev[0].split(":")[1].split()[0]) < 1e-6, f"curves agree with the rows: {dev}")
+# the two folds of Km = -5000 lie on one fold curve, which turns at the cusp
+fc = {w[8] for w in pts if w[1] == "fold"}
+eq(len(fc), 1, f"one fold curve through both folds: {fc}")
+crow = [l.split() for l in out.splitlines() if len(l.split()) > 2 and l.split()[1] == "fold"
+        and l.split()[0].isdigit() and ".." in l]
+check(len(crow) == 1 and num(crow[0][3]) is not None and -7430 < num(crow[0][3]) < -7420,
+      f"the fold curve reaches down to the cusp near Km = -7428: {crow}")
 
 hpath = os.path.join(TMP, "h.csv")
 rc, out, err = ev(f"branch hopf M0 Km -20000 -5000 4 to {hpath}")

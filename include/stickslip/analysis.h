@@ -720,6 +720,7 @@ typedef struct ss_branch_opts {
   double loc_tol;          /* special points: bracket in arclength below this (1e-13) */
   int n_seeds;             /* interior seed points (8) */
   double sigma_min;        /* m/s, |s| - b where a branch ends at the flat zone (1e-13) */
+  const volatile sig_atomic_t *stop; /* non-zero: stop, SS_EINTR (NULL) */
 } ss_branch_opts;
 
 void ss_branch_opts_default(ss_branch_opts *o);
@@ -802,7 +803,8 @@ typedef struct ss_branches {
  * Accepted parameters: the vehicle, motor and friction entries except the
  * choice `friction`.  o may be NULL.  Returns SS_OK (also when there is no
  * sliding state anywhere: nb = 0), SS_EINVAL with a message for a bad
- * parameter or range; free *out with ss_branches_free always. */
+ * parameter or range, SS_EINTR when o->stop was set (what was computed is
+ * kept); free *out with ss_branches_free always. */
 int ss_branch_steady(const ss_params *p, const ss_param_info *param, double from, double to,
                      const ss_branch_opts *o, ss_branches *out, ss_error *err);
 void ss_branches_free(ss_branches *b);
@@ -872,6 +874,8 @@ typedef struct ss_bif2 {
                            point and its curve's solution on that row */
 } ss_bif2;
 
+/* The rows, then (n2 > 1) the curves.  SS_EINTR when o->stop was set (the
+ * result is freed). */
 int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, double to1,
                    const ss_param_info *p2, double from2, double to2, int n2,
                    const ss_branch_opts *o, ss_bif2 *out, ss_error *err);

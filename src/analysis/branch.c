@@ -19,6 +19,7 @@ void ss_branch_opts_default(ss_branch_opts *o) {
   o->loc_tol = 1e-13;
   o->n_seeds = 8;
   o->sigma_min = 1e-13;
+  o->stop = NULL;
 }
 
 /* ---- the balance on a branch ----------------------------------------------- */
@@ -273,6 +274,7 @@ static int walk(bctx *c, const ss_branch_point *q0, double xs_lo, double xs_hi, 
   ss_eigen eig[SS_EQ_NDOF];
   double h = o->h0;
   for (;;) {
+    if (o->stop && *o->stop) return ss_error_set(err, SS_EINTR, "stopped");
     if ((int)out->n >= o->max_points) return *end = SS_BEND_POINTS, SS_OK;
     double y0[2] = {cur.xi, cur.xs}, d[2] = {cur.t_xi, cur.t_xs};
     double he = h;
@@ -844,6 +846,7 @@ static int c2_walk(c2ctx *c, const double zs[3], const double ts[3], c2vec *out,
   memcpy(z0, zs, sizeof z0), memcpy(d, ts, sizeof d);
   double om_start = c->om;
   for (;;) {
+    if (o->stop && *o->stop) return *end = SS_CEND_POINTS, 0;
     if ((int)out->n >= o->max_points) return *end = SS_CEND_POINTS, 0;
     double he = h;
     if (fabs(d[0]) * he > o->max_dxi) he = o->max_dxi / fabs(d[0]);
@@ -1093,6 +1096,10 @@ int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, do
   ss_branch_opts od;
   if (!o) ss_branch_opts_default(&od), o = &od;
   if (n2 > 1 && (rc = curves_through(p, o, out, err))) goto fail;
+  if (o->stop && *o->stop) {
+    rc = ss_error_set(err, SS_EINTR, "stopped");
+    goto fail;
+  }
   return SS_OK;
 fail:
   ss_bif2_free(out);

@@ -343,9 +343,13 @@ static int run_steady(ss_session *s, int argc, char **argv) {
   if (ss_param_set(&tp, pi, from, &e) || ss_param_set(&tp, pi, to, &e))
     return cmd_fail(s, 3, "%s", e.msg);
   ss_branches B;
-  int rc = ss_branch_steady(&s->p, pi, from, to, NULL, &B, &e);
+  ss_branch_opts bo;
+  ss_branch_opts_default(&bo);
+  bo.stop = s->stop;
+  int rc = ss_branch_steady(&s->p, pi, from, to, &bo, &B, &e);
   if (rc) {
     ss_branches_free(&B);
+    if (rc == SS_EINTR) return cmd_fail(s, -1, "stopped: nothing printed"), CMD_INTR;
     return cmd_fail(s, -1, "%s", e.msg);
   }
   print_steady(s, &B, &s->p);
@@ -490,7 +494,11 @@ static int run_hopf(ss_session *s, int argc, char **argv) {
       ss_param_set(&tp, p2, from2, &e) || ss_param_set(&tp, p2, to2, &e))
     return cmd_fail(s, -1, "%s", e.msg);
   ss_bif2 B;
-  int rc = ss_branch_bif2(&s->p, p1, from1, to1, p2, from2, to2, (int)n2d, NULL, &B, &e);
+  ss_branch_opts bo;
+  ss_branch_opts_default(&bo);
+  bo.stop = s->stop;
+  int rc = ss_branch_bif2(&s->p, p1, from1, to1, p2, from2, to2, (int)n2d, &bo, &B, &e);
+  if (rc == SS_EINTR) return cmd_fail(s, -1, "stopped: nothing printed"), CMD_INTR;
   if (rc) return cmd_fail(s, -1, "%s", e.msg);
   char a[40], b[40], c2[40], d[40];
   fprintf(s->out, "Hopf points and folds of the steady states in %s (%s .. %s%s%s) over %s from %s to %s%s%s, %d row%s:\n",
@@ -600,12 +608,18 @@ static const cmd_def cmds[] = {
      "tau0) exists in the range.  Branches end where the slip reaches b (the flat zone\n"
      "and the stuck state are not followed).  PARAM: a vehicle, motor or friction\n"
      "parameter (not the choice friction).\n"
+     "\n"
      "branch hopf PARAM1 PARAM2 FROM2 TO2 N2 continues the steady states in PARAM1 on\n"
-     "N2 evenly spaced values of PARAM2 and prints every Hopf point and fold: the\n"
-     "stability boundary as computed curves.  PARAM1 runs from a hundredth to ten times\n"
-     "its current value unless `in FROM1 TO1` gives its range.\n"
-     "  to FILE   .csv: every point of the branches (steady) or every special point\n"
-     "            (hopf); .json: everything, with the eigenvectors\n"
+     "N2 evenly spaced values of PARAM2 and prints every Hopf point and fold there;\n"
+     "then (N2 > 1) the Hopf and fold conditions are themselves continued in (PARAM1,\n"
+     "PARAM2) from those points, so the stability boundary is a computed curve, not a\n"
+     "staircase: each curve's range, frequencies and ends (the range, or a\n"
+     "Bogdanov-Takens point where a Hopf pair turns real), and the largest difference\n"
+     "between a row's point and its curve.  PARAM1 runs from a hundredth to ten times\n"
+     "its current value unless `in FROM1 TO1` gives its range.  Ctrl-C stops either.\n"
+     "  to FILE   .csv: every point of the branches (steady) or every special point of\n"
+     "            the rows (hopf); .json: everything, with the eigenvectors (steady) or\n"
+     "            the points of the continued curves (hopf)\n"
      "Example:\n"
      "  branch steady M0 10000 20000\n"
      "  branch hopf M0 Km -20000 -5000 4\n"

@@ -385,6 +385,21 @@ int main(void) {
   /* along the curve M0 rises as Km falls (the boundary of the paper's map) */
   ss_bif2_free(&C);
 
+  /* ---- a stop flag set: SS_EINTR, nothing invented ---- */
+  {
+    volatile sig_atomic_t stop = 1;
+    ss_branch_opts o;
+    ss_branch_opts_default(&o);
+    o.stop = &stop;
+    rc = ss_branch_steady(&p, ss_param_find("M0"), 10000, 20000, &o, &B, &e);
+    CHECK(rc == SS_EINTR, "stopped: %d %s", rc, e.msg);
+    ss_branches_free(&B);
+    rc = ss_branch_bif2(&p, ss_param_find("M0"), 153, 153000, ss_param_find("Km"), -20000, -5000, 4,
+                        &o, &C, &e);
+    CHECK(rc == SS_EINTR && C.n == 0 && C.ncurves == 0, "bif2 stopped: %d", rc);
+    ss_bif2_free(&C);
+  }
+
   /* ---- bad input ---- */
   e.code = 0;
   rc = ss_branch_steady(&p, ss_param_find("rtol"), 1e-9, 1e-8, NULL, &B, &e);

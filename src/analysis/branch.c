@@ -683,7 +683,7 @@ int ss_branch_steady(const ss_params *p, const ss_param_info *param, double from
   }
   out->n_steps = c.steps;
   /* the special points in order of x; their points refer back */
-  qsort(out->sp, (size_t)out->nsp, sizeof *out->sp, cmp_sp);
+  if (out->nsp > 1) qsort(out->sp, (size_t)out->nsp, sizeof *out->sp, cmp_sp);
   for (int i = 0; i < out->nsp; i++) out->b[out->sp[i].branch].pt[out->sp[i].point].special = i;
   c.p = *p;
   stuck_intervals(&c, from, to, out);

@@ -213,33 +213,3 @@ int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first) {
   return out_rc;
 }
 
-static int cmd_branch(ss_session *s, int argc, char **argv) {
-  if (argc < 2) return cmd_fail(s, -1, "missing the kind of branch: branch cycle PARAM TO");
-  if (strcmp(argv[1], "cycle") == 0) return cmd_branch_cycle(s, argc, argv, 2);
-  return cmd_fail(s, 1, "branch '%s': accepted cycle (the branch of the last limit cycle)",
-                  argv[1]);
-}
-
-static const char *const branch_subs[] = {"cycle", NULL};
-
-static const cmd_def cmds[] = {
-    {"branch", "branch cycle PARAM TO [from LABEL] [points N] [to FILE.csv|FILE.json]",
-     "follows the last limit cycle in a parameter: its branch, stability and special points",
-     "Continues the last limit cycle computed for the current parameters (or the one\n"
-     "kept under LABEL, from limitcycle LABEL) in PARAM towards TO (the parameter's\n"
-     "unit), by pseudo-arclength continuation of its Poincare map with step control.\n"
-     "Each point is a periodic orbit: period (s), range of w1 (rad/s), axle torque\n"
-     "range (Nm), the largest free Floquet multiplier and the verdict, the stick\n"
-     "entries of each wheel a period.  Located between points: folds of cycles (the\n"
-     "branch turns back), a real multiplier at +1 or -1 (period doubling), a complex\n"
-     "pair on the unit circle (Neimark-Sacker), and changes of the event sequence (a\n"
-     "stick phase appears or vanishes).  The branch ends at TO, after N points (400),\n"
-     "or where it is lost (said why).  to FILE writes the points (.csv) or the points\n"
-     "and the special points (.json).  Ctrl-C stops it, keeping what is done.\n"
-     "Example:\n"
-     "  set M0 17000; limitcycle; branch cycle M0 14500\n",
-     cmd_branch, branch_subs, CMD_ARG_NONE, NULL},
-    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL},
-};
-
-const cmd_family cmd_family_branch = {"branch", "Branches", cmds};

@@ -545,7 +545,8 @@ clean()
 rc, out, err = sh("run 0.3; plot time w1 s1 tau1 Mt1 to many.svg; plot time w1 s1 tau1 Mt1 to many.pdf")
 eq((rc, err), (0, ""), "four series of wheel 1 in one panel")
 data = open(path("many.svg")).read()
-dashes = set(re.findall(r'stroke-dasharray:([^;"]*)', data))
+# cairo 1.16 writes style="stroke-dasharray:..."; 1.18 an attribute stroke-dasharray="..."
+dashes = set(re.findall(r'stroke-dasharray(?::|=")([^;"]*)', data)) - {"none"}
 check(len(dashes) >= 3, f"many.svg: at least 3 dash patterns besides solid: {dashes}")
 text = pdf_text(path("many.pdf")).replace("\xa0", " ")
 check("4 series (units in the legend)" in text, f"many.pdf: a short y label: {text!r}")

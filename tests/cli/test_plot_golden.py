@@ -44,6 +44,11 @@ def pango_version():
 
 
 PANGO = pango_version()
+# a pango version may have its own set, golden-figures/pango-MAJOR.MINOR/ (made
+# with SS_UPDATE_GOLDENS=1 SS_GOLDEN_PER_VERSION=1 on a system with it)
+PER_VERSION = os.path.join(GOLD, "pango-" + PANGO)
+if os.path.isdir(PER_VERSION) or (UPDATE and os.environ.get("SS_GOLDEN_PER_VERSION") == "1"):
+    GOLD = PER_VERSION
 VERSION_FILE = os.path.join(GOLD, "PANGO_VERSION")
 GOLD_PANGO = open(VERSION_FILE).read().strip() if os.path.exists(VERSION_FILE) else PANGO
 if not UPDATE and GOLD_PANGO != PANGO:

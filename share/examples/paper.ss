@@ -45,5 +45,12 @@ plot sweep to fig13_bifurcation_Mshaft.png series Mshaft title "Axle torque over
 sweep M0 14000 74000 31 transient 4 settle 2 series w1 Mshaft to sweep_M0_wide.csv
 plot sweep to fig14_bifurcation_M0_wide.png title "M<sub>0</sub> up to 74000 Nm: stick-slip, then self-vibrations without stick"
 
-echo "== 6. The report"
+echo "== 6. Where stick-slip really starts: the 40 Hz stick-slip cycle followed down in M0"
+set M0 17000
+limitcycle M0=17000
+branch cycle M0 13000 points 80 to branch_cycles_M0.json
+plot branch to fig15_branch_cycles_M0.png title "The stick-slip cycle of M<sub>0</sub> = 17000 Nm followed down in M<sub>0</sub>: stable to 14919 Nm, below the Hopf point 15138.6 Nm"
+reset M0
+
+echo "== 7. The report"
 report report

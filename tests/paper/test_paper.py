@@ -107,6 +107,14 @@ near(float(m.group(1)) if m else None, 13506, 5, "onset: the fold of the stick-s
 m = re.search(r"a hysteresis band of ([0-9]+) Nm", md)
 near(float(m.group(1)) if m else None, 220, 6, "onset: the hysteresis band")
 
+# The main job's branch of cycles: the Neimark-Sacker point and the fold.
+with open(os.path.join(work, "branch_cycles_M0.json")) as f:
+    BR = json.load(f)
+ns = [sp["value"] for sp in BR["special"] if sp["kind"] == "Neimark-Sacker"]
+folds = [sp["value"] for sp in BR["special"] if sp["kind"] == "fold"]
+check(len(ns) == 1 and abs(ns[0] - 14919) < 5, f"branch_cycles_M0.json: the Neimark-Sacker point: {ns}")
+check(len(folds) == 1 and abs(folds[0] - 13506) < 5, f"branch_cycles_M0.json: the fold: {folds}")
+
 # Limit cycles and the stability boundary.
 m = re.search(r"\| M0 = 15300 Nm \| (0\.1658\d+) \| 6\.03\d \| stable \| (\S+) \|", md)
 check(m is not None, "the paper case's limit cycle in the report")

@@ -123,6 +123,10 @@ static int render_to_sink(ss_figure *fig, int fmt, sink *sk, int wpx, int hpx, d
       rc = ss_error_set(err, SS_EIO, "PNG encoding failed: %s", cairo_status_to_string(st));
   }
   cairo_surface_finish(surf);
+  /* a Ctrl-C while the file was being encoded: the figure is not kept (the
+   * caller's atomic write drops the temporary file) */
+  if (!rc && ss__stopped(fig))
+    rc = ss_error_set(err, SS_EINTR, "interrupted: the figure was not written");
   if (!rc && cairo_surface_status(surf) != CAIRO_STATUS_SUCCESS && !s.err_no)
     rc = ss_error_set(err, SS_EIO, "writing the figure failed: %s",
                       cairo_status_to_string(cairo_surface_status(surf)));

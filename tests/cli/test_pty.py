@@ -160,8 +160,11 @@ r.do("set dt 1e-3 maxpoints 1e6")
 r.do("run 10", timeout=60)
 big = os.path.join(STATE, "big.png")
 r.mark()
-r.send(f"plot time w1 w2 | Mshaft to {big} size 8000x5000\r")
-time.sleep(0.5)
+# four panels of 10 s at dt = 1e-3, 40 million pixels: about 0.7 s of drawing
+# and encoding on a quiet machine with the plain build, so Ctrl-C comes while
+# it draws (the encoding also honours it)
+r.send(f"plot time w1 w2 | Mshaft | wr | Mt1 Mt2 to {big} size 8000x5000\r")
+time.sleep(0.25)
 t0 = time.time()
 r.send("\x03")
 check(r.read_until(f"interrupted: {big} was not written", timeout=20),

@@ -162,8 +162,8 @@ typedef struct tracker {
   double range_lo[NR], range_hi[NR];
   int nomem;
   /* the events of the pass */
-  ss_event *ev;
-  size_t nev, evcap;
+  ss_event *ev;       /* the pass's events (owned), times from its start */
+  size_t nev;
   int nstick[2];
 } tracker;
 
@@ -292,17 +292,6 @@ static int on_event(void *ud, const ss_event *ev, const double *yb, const double
                     const int *mb, const int *ma) {
   pass_ud *pu = ud;
   tracker *tr = pu->tr;
-  if (tr->nev == tr->evcap) {
-    size_t nc = tr->evcap ? 2 * tr->evcap : 16;
-    ss_event *ne = realloc(tr->ev, nc * sizeof *ne);
-    if (!ne) return SS_ENOMEM;
-    tr->ev = ne;
-    tr->evcap = nc;
-  }
-  tr->ev[tr->nev] = *ev;
-  tr->ev[tr->nev].t -= tr->t_start;
-  tr->nev++;
-  if (ev->kind == SS_EV_STICK) tr->nstick[ev->wheel]++;
   if (!tr->on) return SS_OK;
   for (size_t i = 0; i < tr->ns; i++) {
     see_value(tr, i, ev->t, series_at(tr->p, tr->s[i].si, ev->t, yb, mb, pu->y0));
@@ -340,6 +329,17 @@ static int one_pass(const ss_params *p, const ss_sim_state *s0, const ss_section
     if (rc || why != SS_ADV_SECTION) break;
     n++;
   }
+  /* the pass's events, from the integrator's own log, timed from the start */
+  size_t nev;
+  const ss_event *ev = ss_integrator_events(it, &nev);
+  tr->ev = nev ? malloc(nev * sizeof *tr->ev) : NULL;
+  tr->nev = tr->ev ? nev : 0;
+  for (size_t i = 0; i < tr->nev; i++) {
+    tr->ev[i] = ev[i];
+    tr->ev[i].t -= s0->t;
+    if (ev[i].kind == SS_EV_STICK) tr->nstick[ev[i].wheel]++;
+  }
+  if (nev && !tr->ev && !rc) rc = ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
   out->returned = n == k;
   out->end = *ss_integrator_state(it);
   out->period = out->end.t - s0->t;
@@ -736,7 +736,6 @@ static int shoot(const ss_params *p, const ss_sim_state *guess, const ss_section
 typedef struct sticks {
   ss_sim_state last[2]; /* the state after the last stick entry of each wheel */
   int n[2];
-  double t_first[2];
 } sticks;
 
 static int stick_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
@@ -745,7 +744,6 @@ static int stick_event(void *ud, const ss_event *ev, const double *yb, const dou
   sticks *s = ud;
   if (ev->kind != SS_EV_STICK) return SS_OK;
   int w = ev->wheel;
-  if (!s->n[w]) s->t_first[w] = ev->t;
   s->n[w]++;
   s->last[w].t = ev->t;
   memcpy(s->last[w].y, ya, sizeof s->last[w].y);
@@ -757,8 +755,7 @@ static int stick_event(void *ud, const ss_event *ev, const double *yb, const dou
 }
 
 typedef struct zrange {
-  double lo, hi, t_from;
-  const ss_params *p;
+  double lo, hi, t_from; /* rad/s, the range of z1 (= of w1) from t_from on */
 } zrange;
 
 static int zrange_step(void *ud, const ss_integrator *it, double t0, double t1) {
@@ -782,7 +779,7 @@ static int judge_returns(const ss_params *p, const ss_sim_state *s, const ss_sec
   double xprev[NR], amp_first = NAN, amp_last = NAN, spread = 0;
   int idx[NR];
   reduce(p, cur.y, xprev);
-  int rising = 0, falling = 0, n = 0;
+  int falling = 0, n = 0;
   double amp_prev = NAN;
   for (n = 0; n < o->lyap_returns; n++) {
     tracker tr;
@@ -808,7 +805,6 @@ static int judge_returns(const ss_params *p, const ss_sim_state *s, const ss_sec
     if (n == 0) amp_first = amp;
     if (!isnan(amp_prev)) {
       if (amp < amp_prev) falling++;
-      else rising++;
     }
     amp_prev = amp_last = amp;
     reduce_map(p, ps.poincare, DPr);
@@ -842,7 +838,6 @@ static int judge_returns(const ss_params *p, const ss_sim_state *s, const ss_sec
   } else {
     out->verdict = SS_ORBIT_IRREGULAR;
   }
-  (void)rising;
   return SS_OK;
 }
 
@@ -880,14 +875,14 @@ static int scout_transient(const ss_params *p, const ss_sim_state *s0, const ss_
   scout sc;
   memset(&sc, 0, sizeof sc);
   double T = o->t_transient > 0 ? o->t_transient : 1e-3;
-  sc.zr = (zrange){INFINITY, -INFINITY, s0->t + 0.5 * T, p};
+  sc.zr = (zrange){INFINITY, -INFINITY, s0->t + 0.5 * T};
   sc.early = o->section != SS_SEC_LEVEL;
   ss_integrator_set_observer(it, scout_step, scout_event, &sc);
   int why;
   rc = ss_integrator_advance(it, s0->t + T, NULL, stop, &why, err);
   if (rc == SCOUT_DONE) rc = SS_OK;
   out->t_searched = ss_integrator_state(it)->t - s0->t;
-  *amp = p->r * (sc.zr.hi - sc.zr.lo) / p->r; /* rad/s of w1 */
+  *amp = sc.zr.hi - sc.zr.lo; /* rad/s of w1 */
   memset(sec, 0, sizeof *sec);
   if (!rc) {
     int w = o->section == SS_SEC_STICK ? o->wheel : sc.sk.n[0] >= 2 ? 0 : sc.sk.n[1] >= 2 ? 1 : -1;

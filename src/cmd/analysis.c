@@ -18,40 +18,6 @@
 
 /* ---- Shared helpers ---------------------------------------------------------- */
 
-enum { OUT_NONE = 0, OUT_CSV = 1, OUT_JSON = 2 };
-
-/* The file of a `to FILE` clause. */
-typedef struct out_file {
-  const char *path;
-  int argi; /* word index of the file name, for messages */
-  int fmt;  /* OUT_* */
-} out_file;
-
-/* Parses `to FILE` at word i (argv[i] is "to"); returns the words used (2)
- * or -1 after cmd_fail. */
-static int take_to(ss_session *s, int argc, char **argv, int i, out_file *of) {
-  if (i + 1 >= argc)
-    return cmd_fail(s, i, "missing file name after 'to' (FILE.csv or FILE.json)"), -1;
-  if (of->path)
-    return cmd_fail(s, i, "'to FILE' given twice (first '%s')", of->path), -1;
-  const char *path = argv[i + 1];
-  const char *slash = strrchr(path, '/');
-  const char *dot = strrchr(slash ? slash + 1 : path, '.');
-  if (dot && dot != (slash ? slash + 1 : path) && strcasecmp(dot, ".csv") == 0)
-    of->fmt = OUT_CSV;
-  else if (dot && dot != (slash ? slash + 1 : path) && strcasecmp(dot, ".json") == 0)
-    of->fmt = OUT_JSON;
-  else if (dot && dot != (slash ? slash + 1 : path) && dot[1])
-    return cmd_fail(s, i + 1, "to '%s': unknown extension '%s'; accepted .csv and .json", path,
-                    dot),
-           -1;
-  else
-    return cmd_fail(s, i + 1, "to '%s': no extension; accepted .csv and .json", path), -1;
-  of->path = path;
-  of->argi = i + 1;
-  return 2;
-}
-
 /* A whole number in [lo, hi] from word argi. */
 static int arg_whole(ss_session *s, char **argv, int argi, const char *what, double lo, double hi,
                      long *n) {
@@ -124,41 +90,6 @@ static char *fmt_unit(double x, const char *unit, char *buf, size_t size) {
   return fmt_sig(x, 6, buf, size);
 }
 
-/* Numbers in files: round-trip text, null (JSON) or NaN (CSV) when not finite. */
-static void json_num(FILE *f, double x) {
-  char b[40];
-  if (isfinite(x)) fputs(cmd_fmt(x, b, sizeof b), f);
-  else fputs("null", f);
-}
-
-static void json_str(FILE *f, const char *t) {
-  fputc('"', f);
-  for (const unsigned char *c = (const unsigned char *)t; *c; c++) {
-    if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
-    else if (*c < 0x20) fprintf(f, "\\u%04x", *c);
-    else fputc(*c, f);
-  }
-  fputc('"', f);
-}
-
-static void csv_num(FILE *f, double x) {
-  char b[40];
-  if (isfinite(x)) fputs(cmd_fmt(x, b, sizeof b), f);
-  else fputs(isnan(x) ? "NaN" : x > 0 ? "Inf" : "-Inf", f);
-}
-
-static void csv_str(FILE *f, const char *t) {
-  if (!strpbrk(t, ",\"\n")) {
-    fputs(t, f);
-    return;
-  }
-  fputc('"', f);
-  for (; *t; t++) {
-    if (*t == '"') fputc('"', f);
-    fputc(*t, f);
-  }
-  fputc('"', f);
-}
 
 /* Prints text wrapped to `width` columns, the first line after `first`
  * (already printed, `indent0` wide), the others indented by `indent`. */
@@ -216,7 +147,7 @@ typedef struct char_ctx {
 
 static void json_char(FILE *f, const char *name, const ss_characteristic *c) {
   fprintf(f, "  ");
-  json_str(f, name);
+  cmd_json_str(f, name);
   if (!c) {
     fputs(": null", f);
     return;
@@ -230,7 +161,7 @@ static void json_char(FILE *f, const char *name, const ss_characteristic *c) {
       {"d2_at_I", c->d2_at_I}};
   for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
     fprintf(f, "%s\"%s\": ", i ? ", " : "", v[i].n);
-    json_num(f, v[i].v);
+    cmd_json_num(f, v[i].v);
   }
   fputc('}', f);
 }
@@ -242,17 +173,17 @@ static int write_char(FILE *f, void *vctx, int fmt) {
     for (size_t i = 0; i < x->nrows; i++) {
       const ss_char_row *r = &x->rows[i];
       fprintf(f, "%s,", r->name);
-      csv_str(f, r->unit);
+      cmd_csv_str(f, r->unit);
       fputc(',', f);
-      csv_num(f, r->exact);
+      cmd_csv_num(f, r->exact);
       fputc(',', f);
-      csv_num(f, x->rd ? r->paper_rounded : NAN);
+      cmd_csv_num(f, x->rd ? r->paper_rounded : NAN);
       fputc(',', f);
-      csv_num(f, r->paper);
+      cmd_csv_num(f, r->paper);
       fputc(',', f);
-      csv_str(f, r->desc);
+      cmd_csv_str(f, r->desc);
       fputc(',', f);
-      csv_str(f, x->paper_case ? r->reason : ""); /* the reasons are about the paper's numbers */
+      cmd_csv_str(f, x->paper_case ? r->reason : ""); /* the reasons are about the paper's numbers */
       fputc('\n', f);
     }
     return ferror(f) ? -1 : 0;
@@ -263,25 +194,25 @@ static int write_char(FILE *f, void *vctx, int fmt) {
   const char *names[] = {"Q", "r", "v", "u", "tau0", "a", "b", "c", "alpha", "beta", "delta"};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
     fprintf(f, "%s\"%s\": ", i ? ", " : "", names[i]);
-    json_num(f, ss_param_get(x->p, ss_param_find(names[i])));
+    cmd_json_num(f, ss_param_get(x->p, ss_param_find(names[i])));
   }
   fputs("},\n  \"rows\": [\n", f);
   for (size_t i = 0; i < x->nrows; i++) {
     const ss_char_row *r = &x->rows[i];
     fputs("    {\"name\": ", f);
-    json_str(f, r->name);
+    cmd_json_str(f, r->name);
     fputs(", \"unit\": ", f);
-    json_str(f, r->unit);
+    cmd_json_str(f, r->unit);
     fputs(", \"exact\": ", f);
-    json_num(f, r->exact);
+    cmd_json_num(f, r->exact);
     fputs(", \"paper_rounded\": ", f);
-    json_num(f, x->rd ? r->paper_rounded : NAN);
+    cmd_json_num(f, x->rd ? r->paper_rounded : NAN);
     fputs(", \"paper\": ", f);
-    json_num(f, r->paper);
+    cmd_json_num(f, r->paper);
     fputs(", \"description\": ", f);
-    json_str(f, r->desc);
+    cmd_json_str(f, r->desc);
     fputs(", \"reason\": ", f);
-    json_str(f, x->paper_case ? r->reason : "");
+    cmd_json_str(f, x->paper_case ? r->reason : "");
     fprintf(f, "}%s\n", i + 1 < x->nrows ? "," : "");
   }
   fputs("  ],\n", f);
@@ -344,7 +275,7 @@ static int cmd_characteristic(ss_session *s, int argc, char **argv) {
     } else if (strcmp(argv[i], "setmotor") == 0) {
       setmotor = 1;
     } else if (strcmp(argv[i], "to") == 0) {
-      int n = take_to(s, argc, argv, i, &of);
+      int n = cmd_take_to(s, argc, argv, i, &of);
       if (n < 0) return CMD_ERR;
       i += n - 1;
     } else {
@@ -455,15 +386,15 @@ static int write_eq(FILE *f, void *vctx, int fmt) {
         fprintf(f, "%d,%s,%s,", i + 1, kind_name(q->kind), branch_name(q->branch));
         double v[] = {q->s, q->w, q->wr, q->Mt, q->Mm, q->residual, q->dMt_dw, q->dline_dw,
                       q->Mshaft, q->max_re};
-        for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) csv_num(f, v[j]), fputc(',', f);
+        for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) cmd_csv_num(f, v[j]), fputc(',', f);
         fprintf(f, "%d,", q->stable);
-        csv_num(f, q->bound_margin);
+        cmd_csv_num(f, q->bound_margin);
         if (q->neig > 0) {
           fprintf(f, ",%d,", k + 1);
-          csv_num(f, q->eig[k].re), fputc(',', f);
-          csv_num(f, q->eig[k].im), fputc(',', f);
-          csv_num(f, q->eig[k].freq), fputc(',', f);
-          csv_num(f, q->eig[k].zeta);
+          cmd_csv_num(f, q->eig[k].re), fputc(',', f);
+          cmd_csv_num(f, q->eig[k].im), fputc(',', f);
+          cmd_csv_num(f, q->eig[k].freq), fputc(',', f);
+          cmd_csv_num(f, q->eig[k].zeta);
         } else {
           fputs(",,,,,", f);
         }
@@ -473,7 +404,7 @@ static int write_eq(FILE *f, void *vctx, int fmt) {
     return ferror(f) ? -1 : 0;
   }
   fprintf(f, "{\n  \"n\": %d,\n  \"n_stable\": %d,\n  \"s_max\": ", E->n, E->n_stable);
-  json_num(f, E->grid_s_max);
+  cmd_json_num(f, E->grid_s_max);
   fprintf(f, ",\n  \"complete\": %s", E->complete ? "true" : "false");
   fputs(",\n  \"states\": [", f);
   for (int i = 0; i < E->n; i++) {
@@ -487,18 +418,18 @@ static int write_eq(FILE *f, void *vctx, int fmt) {
         {"max_re", q->max_re}, {"bound_margin", q->bound_margin}};
     for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
       fprintf(f, ", \"%s\": ", v[j].n);
-      json_num(f, v[j].v);
+      cmd_json_num(f, v[j].v);
     }
     fprintf(f, ", \"stable\": %s,\n     \"eigenvalues\": [", q->stable ? "true" : "false");
     for (int k = 0; k < q->neig; k++) {
       fprintf(f, "%s{\"re\": ", k ? ", " : "");
-      json_num(f, q->eig[k].re);
+      cmd_json_num(f, q->eig[k].re);
       fputs(", \"im\": ", f);
-      json_num(f, q->eig[k].im);
+      cmd_json_num(f, q->eig[k].im);
       fputs(", \"freq\": ", f);
-      json_num(f, q->eig[k].freq);
+      cmd_json_num(f, q->eig[k].freq);
       fputs(", \"zeta\": ", f);
-      json_num(f, q->eig[k].zeta);
+      cmd_json_num(f, q->eig[k].zeta);
       fputc('}', f);
     }
     fputs("]}", f);
@@ -589,7 +520,7 @@ static int cmd_equilibria(ss_session *s, int argc, char **argv) {
   out_file of = {0};
   for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "to") == 0) {
-      int n = take_to(s, argc, argv, i, &of);
+      int n = cmd_take_to(s, argc, argv, i, &of);
       if (n < 0) return CMD_ERR;
       i += n - 1;
     } else {
@@ -628,20 +559,9 @@ static cmd_memo *memo_slot(ss_session *s, const char *slot) {
   return NULL;
 }
 
-static int same_run_fp(const ss_session *s, const cmd_results *res) {
-  const ss_run *r = s->run;
-  return r && memcmp(&res->last_cycle_run.p, &r->p, sizeof r->p) == 0 &&
-         res->last_cycle_run.n == r->n && res->last_cycle_run.t_reached == r->t_reached &&
-         memcmp(res->last_cycle_run.y_final, r->y_final, sizeof r->y_final) == 0;
-}
-
 /* The remembered command that made the session's last run, or NULL. */
-static const cmd_memo *run_source(ss_session *s, const cmd_results *res) {
+static const cmd_memo *run_source(ss_session *s) {
   if (!s->run) return NULL;
-  if (res->last_cycle > 0 && res->last_cycle_until && same_run_fp(s, res)) {
-    const cmd_memo *m = memo_slot(s, "limitcycle");
-    return m && !m->note[0] ? m : NULL;
-  }
   const cmd_memo *m = memo_slot(s, "run");
   if (!m || m->note[0] || !m->line || strncmp(m->line, "run ", 4) != 0) return NULL;
   char *end;
@@ -723,34 +643,34 @@ static int write_cyc(FILE *f, void *vctx, int fmt) {
           "t_max [s]\n", f);
     for (size_t i = 0; i < o->nseries; i++) {
       const ss_orbit_series *r = &o->series[i];
-      csv_str(f, x->label);
+      cmd_csv_str(f, x->label);
       fputc(',', f);
-      csv_str(f, verdict_name(o));
+      cmd_csv_str(f, verdict_name(o));
       fputc(',', f);
-      csv_num(f, o->period), fputc(',', f);
-      csv_num(f, o->freq), fputc(',', f);
-      csv_num(f, o->mu_max);
+      cmd_csv_num(f, o->period), fputc(',', f);
+      cmd_csv_num(f, o->freq), fputc(',', f);
+      cmd_csv_num(f, o->mu_max);
       fprintf(f, ",%s,", r->si->name);
-      csv_str(f, r->si->unit);
+      cmd_csv_str(f, r->si->unit);
       fputc(',', f);
-      csv_num(f, r->min), fputc(',', f);
-      csv_num(f, r->max), fputc(',', f);
-      csv_num(f, r->mean), fputc(',', f);
-      csv_num(f, r->t_min), fputc(',', f);
-      csv_num(f, r->t_max);
+      cmd_csv_num(f, r->min), fputc(',', f);
+      cmd_csv_num(f, r->max), fputc(',', f);
+      cmd_csv_num(f, r->mean), fputc(',', f);
+      cmd_csv_num(f, r->t_min), fputc(',', f);
+      cmd_csv_num(f, r->t_max);
       fputc('\n', f);
     }
     return ferror(f) ? -1 : 0;
   }
   fputs("{\n  \"label\": ", f);
-  json_str(f, x->label);
+  cmd_json_str(f, x->label);
   fputs(",\n  \"verdict\": ", f);
-  json_str(f, verdict_name(o));
+  cmd_json_str(f, verdict_name(o));
   fprintf(f, ",\n  \"converged\": %s, \"iterations\": %d, \"returns_per_period\": %d",
           o->converged ? "true" : "false", o->iterations, o->k);
   fprintf(f, ",\n  \"section\": {\"kind\": \"%s\", \"wheel\": %d, \"level\": ",
           o->section.kind == SS_SEC_STICK ? "stick" : "level", o->section.wheel + 1);
-  json_num(f, o->section.kind == SS_SEC_LEVEL ? o->section.level : NAN);
+  cmd_json_num(f, o->section.kind == SS_SEC_LEVEL ? o->section.level : NAN);
   fputs("}", f);
   struct { const char *n; double v; } v[] = {
       {"residual", o->residual}, {"tolerance", o->tol}, {"period", o->period},
@@ -760,7 +680,7 @@ static int write_cyc(FILE *f, void *vctx, int fmt) {
       {"t_searched", o->t_searched}};
   for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
     fprintf(f, ",\n  \"%s\": ", v[i].n);
-    json_num(f, v[i].v);
+    cmd_json_num(f, v[i].v);
   }
   fprintf(f, ",\n  \"stability\": \"%s\", \"locked\": %d, \"returns_judged\": %d",
           o->stability == SS_STAB_STABLE ? "stable" : o->stability == SS_STAB_UNSTABLE ? "unstable"
@@ -769,24 +689,24 @@ static int write_cyc(FILE *f, void *vctx, int fmt) {
   fputs(",\n  \"multipliers\": [", f);
   for (int i = 0; i < o->nmult; i++) {
     fprintf(f, "%s\n    {\"re\": ", i ? "," : "");
-    json_num(f, o->mult_re[i]);
+    cmd_json_num(f, o->mult_re[i]);
     fputs(", \"im\": ", f);
-    json_num(f, o->mult_im[i]);
+    cmd_json_num(f, o->mult_im[i]);
     fputs(", \"abs\": ", f);
-    json_num(f, o->mult_abs[i]);
+    cmd_json_num(f, o->mult_abs[i]);
     fprintf(f, ", \"kind\": \"%s\"}", mult_kind_name(o->mult_kind[i]));
   }
   fputs("\n  ],\n  \"section_state\": {", f);
   const char *sn[] = {"th1", "th2", "thr", "z1", "z2", "zr"};
   for (int i = 0; i < SS_NX; i++) {
     fprintf(f, "%s\"%s\": ", i ? ", " : "", sn[i]);
-    json_num(f, o->x0.y[i]);
+    cmd_json_num(f, o->x0.y[i]);
   }
   fprintf(f, ", \"mode1\": %d, \"mode2\": %d}", o->x0.mode[0], o->x0.mode[1]);
   fputs(",\n  \"events\": [", f);
   for (size_t i = 0; i < o->nev; i++) {
     fprintf(f, "%s\n    {\"t\": ", i ? "," : "");
-    json_num(f, o->ev[i].t);
+    cmd_json_num(f, o->ev[i].t);
     fprintf(f, ", \"wheel\": %d, \"kind\": \"%s\", \"from\": %d, \"to\": %d}", o->ev[i].wheel + 1,
             event_name(o->ev[i].kind), o->ev[i].from, o->ev[i].to);
   }
@@ -794,19 +714,19 @@ static int write_cyc(FILE *f, void *vctx, int fmt) {
   for (size_t i = 0; i < o->nseries; i++) {
     const ss_orbit_series *r = &o->series[i];
     fprintf(f, "%s\n    {\"name\": ", i ? "," : "");
-    json_str(f, r->si->name);
+    cmd_json_str(f, r->si->name);
     fputs(", \"unit\": ", f);
-    json_str(f, r->si->unit);
+    cmd_json_str(f, r->si->unit);
     fputs(", \"min\": ", f);
-    json_num(f, r->min);
+    cmd_json_num(f, r->min);
     fputs(", \"max\": ", f);
-    json_num(f, r->max);
+    cmd_json_num(f, r->max);
     fputs(", \"mean\": ", f);
-    json_num(f, r->mean);
+    cmd_json_num(f, r->mean);
     fputs(", \"t_min\": ", f);
-    json_num(f, r->t_min);
+    cmd_json_num(f, r->t_min);
     fputs(", \"t_max\": ", f);
-    json_num(f, r->t_max);
+    cmd_json_num(f, r->t_max);
     fprintf(f, ", \"turning_points\": %zu}", r->nturn);
   }
   fputs("\n  ]\n}\n", f);
@@ -902,40 +822,7 @@ static void print_cycle(ss_session *s, const char *label, const ss_orbit *o, con
   cmd_table_free(&t);
 }
 
-/* The compatible summary other commands read (plot, report). */
-static int cycle_summary(const ss_orbit *o, ss_cycle *c) {
-  memset(c, 0, sizeof *c);
-  c->found = o->verdict == SS_ORBIT_CYCLE;
-  c->converged = c->found && o->stability == SS_STAB_STABLE;
-  c->section = o->section.kind == SS_SEC_STICK ? SS_SECTION_STICK : SS_SECTION_W1;
-  c->level = o->section.kind == SS_SEC_LEVEL ? o->section.level : NAN;
-  c->multiplicity = o->k;
-  c->t_start = 0;
-  c->t_end = o->period;
-  c->period = o->period;
-  c->freq = o->freq;
-  c->period_prev = c->dperiod = c->amp_w1_prev = c->damp = NAN;
-  c->stick_frac[0] = o->stick_frac[0];
-  c->stick_frac[1] = o->stick_frac[1];
-  const ss_orbit_series *w1 = ss_orbit_series_find(o, "w1"), *m = ss_orbit_series_find(o, "Mshaft");
-  c->amp_w1 = w1 ? w1->max - w1->min : NAN;
-  if (m) {
-    c->Mshaft_min = m->min;
-    c->Mshaft_max = m->max;
-    c->Mshaft_range = m->max - m->min;
-    c->Mshaft_peak = fmax(fabs(m->min), fabs(m->max));
-  }
-  c->nseries = o->nseries;
-  c->series = calloc(o->nseries ? o->nseries : 1, sizeof *c->series);
-  if (!c->series) return SS_ENOMEM;
-  for (size_t i = 0; i < o->nseries; i++)
-    c->series[i] = (ss_series_range){o->series[i].si, o->series[i].min, o->series[i].max,
-                                     o->series[i].mean};
-  return SS_OK;
-}
-
 static void cycle_slot_free(cmd_results *res, int k) {
-  ss_cycle_free(&res->cycles[k].cyc);
   ss_orbit_free(&res->cycles[k].orb);
   ss_run_free(res->cycles[k].path);
   res->cycles[k].path = NULL;
@@ -986,7 +873,7 @@ static int cmd_limitcycle(ss_session *s, int argc, char **argv) {
       return cmd_fail(s, i, "settle is no longer needed: limitcycle computes the orbit by "
                             "shooting, from the last run's end state (or `from start`)");
     } else if (strcmp(w, "to") == 0) {
-      int n = take_to(s, argc, argv, i, &of);
+      int n = cmd_take_to(s, argc, argv, i, &of);
       if (n < 0) return CMD_ERR;
       i += n - 1;
     } else if (!label) {
@@ -1066,13 +953,7 @@ static int cmd_limitcycle(ss_session *s, int argc, char **argv) {
     ss_run_free(path);
     path = NULL;
   }
-  ss_cycle cyc;
-  if (cycle_summary(&orb, &cyc)) {
-    ss_orbit_free(&orb);
-    ss_run_free(path);
-    return cmd_fail(s, -1, "out of memory");
-  }
-  const cmd_memo *src = use_run ? run_source(s, res) : NULL;
+  const cmd_memo *src = use_run ? run_source(s) : NULL;
   cmd_memo src_copy;
   if (src) src_copy = *src, src = &src_copy; /* the memo array changes below */
   char deflabel[64];
@@ -1098,12 +979,10 @@ static int cmd_limitcycle(ss_session *s, int argc, char **argv) {
   }
   snprintf(res->cycles[k].label, sizeof res->cycles[k].label, "%s", label);
   res->cycles[k].p = s->p;
-  res->cycles[k].cyc = cyc; /* owned by the store from here */
   res->cycles[k].orb = orb;
   res->cycles[k].path = path;
   res->cycles[k].t_offset = 0;
   res->last_cycle = k + 1;
-  res->last_cycle_until = 0;
   print_cycle(s, label, &res->cycles[k].orb, fromtxt);
   if (!s->quiet)
     fprintf(s->out, "(%.0f ms; %ld integrator steps)\n", 1e3 * wall, orb.st.steps);
@@ -1246,49 +1125,49 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
       const ss_sweep_eq *q = v.q;
       /* a point not computed still has its grid values */
       fprintf(f, "%zu,", v.gi);
-      csv_num(f, v.x1);
+      cmd_csv_num(f, v.x1);
       fputc(',', f);
-      if (sp->p2) csv_num(f, v.x2), fputc(',', f);
+      if (sp->p2) cmd_csv_num(f, v.x2), fputc(',', f);
       fprintf(f, "%d,%d,%d,%s,%s,", pt->done, pt->done ? pt->n_eq : 0, n_stable(pt),
               q ? kind_name(q->kind) : "", q ? branch_name(q->branch) : "");
-      csv_num(f, q ? q->s : NAN), fputc(',', f);
-      csv_num(f, pt->done ? pt->sigma : NAN), fputc(',', f);
-      csv_num(f, pt->done ? pt->sigma_freq : NAN);
+      cmd_csv_num(f, q ? q->s : NAN), fputc(',', f);
+      cmd_csv_num(f, pt->done ? pt->sigma : NAN), fputc(',', f);
+      cmd_csv_num(f, pt->done ? pt->sigma_freq : NAN);
       fprintf(f, ",%s", verdict(pt));
       if (sp->transient) {
         for (int j = 0; j < sp->nseries; j++) {
-          fputc(',', f), csv_num(f, pt->done ? pt->smin[j] : NAN);
-          fputc(',', f), csv_num(f, pt->done ? pt->smax[j] : NAN);
+          fputc(',', f), cmd_csv_num(f, pt->done ? pt->smin[j] : NAN);
+          fputc(',', f), cmd_csv_num(f, pt->done ? pt->smax[j] : NAN);
         }
-        fputc(',', f), csv_num(f, pt->done ? pt->stick_frac[0] : NAN);
-        fputc(',', f), csv_num(f, pt->done ? pt->stick_frac[1] : NAN);
+        fputc(',', f), cmd_csv_num(f, pt->done ? pt->stick_frac[0] : NAN);
+        fputc(',', f), cmd_csv_num(f, pt->done ? pt->stick_frac[1] : NAN);
         fprintf(f, ",%d,%d,", pt->cycle_found, pt->cycle_converged);
-        csv_num(f, pt->done && pt->cycle_found ? pt->period : NAN);
+        cmd_csv_num(f, pt->done && pt->cycle_found ? pt->period : NAN);
       }
       fputc(',', f);
-      csv_str(f, pt->msg_full ? pt->msg_full : pt->msg);
+      cmd_csv_str(f, pt->msg_full ? pt->msg_full : pt->msg);
       fputc('\n', f);
     }
     return ferror(f) ? -1 : 0;
   }
   fputs("{\n  \"param1\": {\"name\": ", f);
-  json_str(f, sp->p1->name);
+  cmd_json_str(f, sp->p1->name);
   fputs(", \"unit\": ", f);
-  json_str(f, sp->p1->unit);
+  cmd_json_str(f, sp->p1->unit);
   fputs(", \"from\": ", f);
-  json_num(f, sp->from1);
+  cmd_json_num(f, sp->from1);
   fputs(", \"to\": ", f);
-  json_num(f, sp->to1);
+  cmd_json_num(f, sp->to1);
   fprintf(f, ", \"n\": %d},\n  \"param2\": ", sp->n1);
   if (sp->p2) {
     fputs("{\"name\": ", f);
-    json_str(f, sp->p2->name);
+    cmd_json_str(f, sp->p2->name);
     fputs(", \"unit\": ", f);
-    json_str(f, sp->p2->unit);
+    cmd_json_str(f, sp->p2->unit);
     fputs(", \"from\": ", f);
-    json_num(f, sp->from2);
+    cmd_json_num(f, sp->from2);
     fputs(", \"to\": ", f);
-    json_num(f, sp->to2);
+    cmd_json_num(f, sp->to2);
     fprintf(f, ", \"n\": %d}", sp->n2);
   } else {
     fputs("null", f);
@@ -1299,13 +1178,13 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
           sp->shard_n);
   if (sp->transient) {
     fputs("{\"t_end\": ", f);
-    json_num(f, sp->t_end);
+    cmd_json_num(f, sp->t_end);
     fputs(", \"t_settle\": ", f);
-    json_num(f, sp->t_settle);
+    cmd_json_num(f, sp->t_settle);
     fputs(", \"series\": [", f);
     for (int j = 0; j < sp->nseries; j++) {
       if (j) fputs(", ", f);
-      json_str(f, sp->series[j]->name);
+      cmd_json_str(f, sp->series[j]->name);
     }
     fputs("]}", f);
   } else {
@@ -1317,24 +1196,24 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
     point_view v = view_point(sp, r, i);
     fprintf(f, "%s\n    {\"index\": %zu, \"i1\": %d, \"i2\": %d, \"x1\": ", i ? "," : "",
             v.gi, v.i1, v.i2);
-    json_num(f, v.x1);
+    cmd_json_num(f, v.x1);
     fputs(", \"x2\": ", f);
-    json_num(f, sp->p2 ? v.x2 : NAN);
+    cmd_json_num(f, sp->p2 ? v.x2 : NAN);
     fprintf(f, ", \"done\": %s, \"verdict\": \"%s\", \"tracked\": %d, \"sigma\": ",
             pt->done ? "true" : "false", verdict(pt), pt->done ? pt->tracked : -1);
-    json_num(f, pt->done ? pt->sigma : NAN);
+    cmd_json_num(f, pt->done ? pt->sigma : NAN);
     fputs(", \"freq\": ", f);
-    json_num(f, pt->done ? pt->sigma_freq : NAN);
+    cmd_json_num(f, pt->done ? pt->sigma_freq : NAN);
     fputs(", \"states\": [", f);
     for (int k = 0; k < (pt->done ? pt->n_eq : 0); k++) {
       const ss_sweep_eq *q = &pt->eq[k];
       fprintf(f, "%s{\"kind\": \"%s\", \"branch\": \"%s\", \"stable\": %s, \"s\": ", k ? ", " : "",
               kind_name(q->kind), branch_name(q->branch), q->stable ? "true" : "false");
-      json_num(f, q->s);
+      cmd_json_num(f, q->s);
       fputs(", \"max_re\": ", f);
-      json_num(f, q->max_re);
+      cmd_json_num(f, q->max_re);
       fputs(", \"freq\": ", f);
-      json_num(f, q->freq);
+      cmd_json_num(f, q->freq);
       fputc('}', f);
     }
     fputc(']', f);
@@ -1342,21 +1221,21 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
       fputs(", \"series\": {", f);
       for (int j = 0; j < sp->nseries; j++) {
         fprintf(f, "%s\"%s\": [", j ? ", " : "", sp->series[j]->name);
-        json_num(f, pt->smin[j]);
+        cmd_json_num(f, pt->smin[j]);
         fputs(", ", f);
-        json_num(f, pt->smax[j]);
+        cmd_json_num(f, pt->smax[j]);
         fputc(']', f);
       }
       fputs("}, \"stick_frac\": [", f);
-      json_num(f, pt->stick_frac[0]);
+      cmd_json_num(f, pt->stick_frac[0]);
       fputs(", ", f);
-      json_num(f, pt->stick_frac[1]);
+      cmd_json_num(f, pt->stick_frac[1]);
       fprintf(f, "], \"cycle_found\": %s, \"cycle_converged\": %s, \"period\": ",
               pt->cycle_found ? "true" : "false", pt->cycle_converged ? "true" : "false");
-      json_num(f, pt->cycle_found ? pt->period : NAN);
+      cmd_json_num(f, pt->cycle_found ? pt->period : NAN);
     }
     fputs(", \"message\": ", f);
-    json_str(f, pt->msg_full ? pt->msg_full : pt->msg);
+    cmd_json_str(f, pt->msg_full ? pt->msg_full : pt->msg);
     fputc('}', f);
   }
   fputs("\n  ],\n  \"boundaries\": ", f);
@@ -1367,19 +1246,19 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
     for (int i = 0; i < x->nb; i++) {
       const ss_boundary *b = &x->b[i];
       fprintf(f, "%s\n    {\"param\": ", i ? "," : "");
-      json_str(f, b->param->name);
+      cmd_json_str(f, b->param->name);
       struct { const char *n; double v; } v[] = {{"x", b->x}, {"lo", b->lo}, {"hi", b->hi},
                                                  {"tol", b->tol}, {"sigma_lo", b->sigma_lo},
                                                  {"sigma_hi", b->sigma_hi}, {"freq", b->freq}};
       for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
         fprintf(f, ", \"%s\": ", v[j].n);
-        json_num(f, v[j].v);
+        cmd_json_num(f, v[j].v);
       }
       fprintf(f, ", \"destabilising\": %s, \"iterations\": %d, \"state\": %d, \"tracked\": %s, "
                  "\"x2\": ",
               b->destabilising ? "true" : "false", b->iterations, b->state_index + 1,
               b->tracked ? "true" : "false");
-      json_num(f, sp->p2 ? b->x2 : NAN);
+      cmd_json_num(f, sp->p2 ? b->x2 : NAN);
       fputc('}', f);
     }
     fputs(x->nb ? "\n  ]" : "]", f);
@@ -1392,12 +1271,12 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
     for (int i = 0; i < x->nf; i++) {
       const ss_fold *d = &x->f[i];
       fprintf(f, "%s\n    {\"param\": ", i ? "," : "");
-      json_str(f, d->param->name);
+      cmd_json_str(f, d->param->name);
       struct { const char *n; double v; } v[] = {{"x", d->x}, {"lo", d->lo}, {"hi", d->hi},
                                                  {"tol", d->tol}, {"x2", sp->p2 ? d->x2 : NAN}};
       for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
         fprintf(f, ", \"%s\": ", v[j].n);
-        json_num(f, v[j].v);
+        cmd_json_num(f, v[j].v);
       }
       fprintf(f, ", \"n_lo\": %d, \"n_hi\": %d, \"appear\": %s, \"states\": [", d->n_lo, d->n_hi,
               d->appear ? "true" : "false");
@@ -1405,7 +1284,7 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
         fprintf(f, "%s{\"kind\": \"%s\", \"branch\": \"%s\", \"stable\": %s, \"s\": ", k ? ", " : "",
                 kind_name(d->pair[k].kind), branch_name(d->pair[k].branch),
                 d->pair[k].stable ? "true" : "false");
-        json_num(f, d->pair[k].s);
+        cmd_json_num(f, d->pair[k].s);
         fputc('}', f);
       }
       fputs("]}", f);
@@ -1692,7 +1571,7 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
       else return cmd_fail(s, i + 1, "track '%s': accepted largest, least, most", t);
       i++;
     } else if (strcmp(w, "to") == 0) {
-      int n = take_to(s, argc, argv, i, &of);
+      int n = cmd_take_to(s, argc, argv, i, &of);
       if (n < 0) return CMD_ERR;
       i += n - 1;
     } else if (i == 5 && !sp.p2) {
@@ -1885,37 +1764,37 @@ static int write_fat(FILE *f, void *vctx, int fmt) {
           f);
     for (int i = 0; i < x->nbins; i++) {
       fprintf(f, "%d,", i + 1);
-      csv_num(f, x->edges[i]), fputc(',', f);
-      csv_num(f, x->edges[i + 1]), fputc(',', f);
-      csv_num(f, x->edges[i] * x->sn->stress_per_unit / 1e6), fputc(',', f);
-      csv_num(f, x->edges[i + 1] * x->sn->stress_per_unit / 1e6), fputc(',', f);
-      csv_num(f, x->counts[i]), fputc(',', f);
-      csv_num(f, x->bdamage[i]), fputc(',', f);
-      csv_num(f, x->bdamage[i] / x->d->duration);
+      cmd_csv_num(f, x->edges[i]), fputc(',', f);
+      cmd_csv_num(f, x->edges[i + 1]), fputc(',', f);
+      cmd_csv_num(f, x->edges[i] * x->sn->stress_per_unit / 1e6), fputc(',', f);
+      cmd_csv_num(f, x->edges[i + 1] * x->sn->stress_per_unit / 1e6), fputc(',', f);
+      cmd_csv_num(f, x->counts[i]), fputc(',', f);
+      cmd_csv_num(f, x->bdamage[i]), fputc(',', f);
+      cmd_csv_num(f, x->bdamage[i] / x->d->duration);
       fputc('\n', f);
     }
     return ferror(f) ? -1 : 0;
   }
   fputs("{\n  \"series\": ", f);
-  json_str(f, x->series);
+  cmd_json_str(f, x->series);
   fputs(", \"unit\": ", f);
-  json_str(f, x->unit);
+  cmd_json_str(f, x->unit);
   fputs(", \"window\": ", f);
-  json_str(f, x->window);
+  cmd_json_str(f, x->window);
   fputs(", \"t0\": ", f);
-  json_num(f, x->t0);
+  cmd_json_num(f, x->t0);
   fputs(", \"t1\": ", f);
-  json_num(f, x->t1);
+  cmd_json_num(f, x->t1);
   fprintf(f, ", \"periodic\": %s,\n  \"sn_curve\": {\"k\": ", x->periodic ? "true" : "false");
-  json_num(f, x->sn->k);
+  cmd_json_num(f, x->sn->k);
   fputs(", \"S_ref\": ", f);
-  json_num(f, x->sn->S_ref);
+  cmd_json_num(f, x->sn->S_ref);
   fputs(", \"N_ref\": ", f);
-  json_num(f, x->sn->N_ref);
+  cmd_json_num(f, x->sn->N_ref);
   fputs(", \"S_cut\": ", f);
-  json_num(f, x->sn->S_cut);
+  cmd_json_num(f, x->sn->S_cut);
   fputs(", \"stress_per_unit\": ", f);
-  json_num(f, x->sn->stress_per_unit);
+  cmd_json_num(f, x->sn->stress_per_unit);
   fputs("},\n  \"damage\": {", f);
   struct { const char *n; double v; } v[] = {
       {"damage", x->d->damage},   {"duration", x->d->duration}, {"per_second", x->d->per_second},
@@ -1923,28 +1802,28 @@ static int write_fat(FILE *f, void *vctx, int fmt) {
       {"cycles", x->d->cycles},   {"full", x->rf->full},        {"half", x->rf->half}};
   for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
     fprintf(f, "%s\"%s\": ", i ? ", " : "", v[i].n);
-    json_num(f, v[i].v);
+    cmd_json_num(f, v[i].v);
   }
   fputs("},\n  \"bins\": [", f);
   for (int i = 0; i < x->nbins; i++) {
     fprintf(f, "%s\n    {\"lo\": ", i ? "," : "");
-    json_num(f, x->edges[i]);
+    cmd_json_num(f, x->edges[i]);
     fputs(", \"hi\": ", f);
-    json_num(f, x->edges[i + 1]);
+    cmd_json_num(f, x->edges[i + 1]);
     fputs(", \"cycles\": ", f);
-    json_num(f, x->counts[i]);
+    cmd_json_num(f, x->counts[i]);
     fputs(", \"damage\": ", f);
-    json_num(f, x->bdamage[i]);
+    cmd_json_num(f, x->bdamage[i]);
     fputc('}', f);
   }
   fputs("\n  ],\n  \"cycles\": [", f);
   for (size_t i = 0; i < x->rf->n; i++) {
     fprintf(f, "%s[", i ? ", " : "");
-    json_num(f, x->rf->c[i].range);
+    cmd_json_num(f, x->rf->c[i].range);
     fputs(", ", f);
-    json_num(f, x->rf->c[i].mean);
+    cmd_json_num(f, x->rf->c[i].mean);
     fputs(", ", f);
-    json_num(f, x->rf->c[i].count);
+    cmd_json_num(f, x->rf->c[i].count);
     fputc(']', f);
   }
   fputs("]\n}\n", f);
@@ -2014,7 +1893,7 @@ static int cmd_fatigue(ss_session *s, int argc, char **argv) {
       if (arg_whole(s, argv, i + 1, "bins", 1, 1000, &nbins)) return CMD_ERR;
       i++;
     } else if (strcmp(w, "to") == 0) {
-      int n = take_to(s, argc, argv, i, &of);
+      int n = cmd_take_to(s, argc, argv, i, &of);
       if (n < 0) return CMD_ERR;
       i += n - 1;
     } else if (series_i < 0 && i == 1) {
@@ -2159,7 +2038,7 @@ static int cmd_fatigue(ss_session *s, int argc, char **argv) {
     fprintf(s->out, "  life:   unlimited (no damaging cycle)\n");
   {
     /* the cycle's memo already carries its run; otherwise the run's own */
-    const cmd_memo *src = window == 1 ? memo_slot(s, "limitcycle") : run_source(s, res);
+    const cmd_memo *src = window == 1 ? memo_slot(s, "limitcycle") : run_source(s);
     cmd_memo src_copy;
     if (src) src_copy = *src, src = &src_copy;
     remember_after(s, "fatigue", argc, argv, src);

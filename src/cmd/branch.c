@@ -11,50 +11,6 @@
 #include "cmd.h"
 #include "stickslip/analysis.h"
 
-enum { OUT_NONE = 0, OUT_CSV = 1, OUT_JSON = 2 };
-
-typedef struct out_file {
-  const char *path;
-  int argi;
-  int fmt;
-} out_file;
-
-/* `to FILE` at word i: the words used (2), or -1 after cmd_fail. */
-static int take_to(ss_session *s, int argc, char **argv, int i, out_file *of) {
-  if (i + 1 >= argc)
-    return cmd_fail(s, i, "missing file name after 'to' (FILE.csv or FILE.json)"), -1;
-  if (of->path) return cmd_fail(s, i, "'to FILE' given twice (first '%s')", of->path), -1;
-  const char *path = argv[i + 1];
-  const char *slash = strrchr(path, '/');
-  const char *base = slash ? slash + 1 : path;
-  const char *dot = strrchr(base, '.');
-  if (dot && dot != base && strcasecmp(dot, ".csv") == 0)
-    of->fmt = OUT_CSV;
-  else if (dot && dot != base && strcasecmp(dot, ".json") == 0)
-    of->fmt = OUT_JSON;
-  else if (dot && dot != base && dot[1])
-    return cmd_fail(s, i + 1, "to '%s': unknown extension '%s'; accepted .csv and .json", path,
-                    dot),
-           -1;
-  else
-    return cmd_fail(s, i + 1, "to '%s': no extension; accepted .csv and .json", path), -1;
-  of->path = path;
-  of->argi = i + 1;
-  return 2;
-}
-
-static void json_num(FILE *f, double x) {
-  char b[40];
-  if (isfinite(x)) fputs(cmd_fmt(x, b, sizeof b), f);
-  else fputs("null", f);
-}
-
-static void csv_num(FILE *f, double x) {
-  char b[40];
-  if (isfinite(x)) fputs(cmd_fmt(x, b, sizeof b), f);
-  else fputs(isnan(x) ? "NaN" : x > 0 ? "Inf" : "-Inf", f);
-}
-
 static char *fmt_g(double x, int sig, char *buf, size_t size) {
   if (isnan(x)) return snprintf(buf, size, "-"), buf;
   snprintf(buf, size, "%.*g", sig, x == 0 ? 0.0 : x);
@@ -122,11 +78,11 @@ static int write_steady(FILE *f, void *vctx, int fmt) {
         const ss_branch_point *q = &B->b[i].pt[j];
         fprintf(f, "%d,%d,%zu,", i + 1, B->b[i].dir, j);
         double v[] = {q->x, q->s, q->w, q->max_re, q->freq};
-        for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) csv_num(f, v[k]), fputc(',', f);
+        for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) cmd_csv_num(f, v[k]), fputc(',', f);
         fprintf(f, "%d,%d,", q->stable, q->n_unstable);
-        csv_num(f, q->pair_re), fputc(',', f);
-        csv_num(f, q->pair_freq), fputc(',', f);
-        csv_num(f, q->dFds), fputc(',', f);
+        cmd_csv_num(f, q->pair_re), fputc(',', f);
+        cmd_csv_num(f, q->pair_freq), fputc(',', f);
+        cmd_csv_num(f, q->dFds), fputc(',', f);
         fputs(q->special >= 0 ? sp_name(B->sp[q->special].kind) : "", f);
         fputc('\n', f);
       }
@@ -134,41 +90,41 @@ static int write_steady(FILE *f, void *vctx, int fmt) {
   }
   fprintf(f, "{\n  \"param\": \"%s\",\n  \"unit\": \"%s\",\n  \"from\": ", B->param->name,
           unit_of(B->param));
-  json_num(f, B->from);
+  cmd_json_num(f, B->from);
   fputs(",\n  \"to\": ", f);
-  json_num(f, B->to);
+  cmd_json_num(f, B->to);
   fputs(",\n  \"special\": [", f);
   for (int i = 0; i < B->nsp; i++) {
     const ss_branch_special *q = &B->sp[i];
     fprintf(f, "%s\n    {\"kind\": \"%s\", \"branch\": %d, \"x\": ", i ? "," : "", sp_name(q->kind),
             q->branch + 1);
-    json_num(f, q->x);
+    cmd_json_num(f, q->x);
     fputs(", \"s\": ", f);
-    json_num(f, q->s);
+    cmd_json_num(f, q->s);
     fputs(", \"w\": ", f);
-    json_num(f, q->w);
+    cmd_json_num(f, q->w);
     fputs(", \"freq\": ", f);
-    json_num(f, q->freq);
+    cmd_json_num(f, q->freq);
     fputs(", \"test\": ", f);
-    json_num(f, q->test);
+    cmd_json_num(f, q->test);
     fputs(", \"eig_re\": ", f);
-    json_num(f, q->eig.re);
+    cmd_json_num(f, q->eig.re);
     fputs(", \"eig_im\": ", f);
-    json_num(f, q->eig.im);
+    cmd_json_num(f, q->eig.im);
     fprintf(f, ", \"stable_before\": %s, \"stable_after\": %s", q->stable_before ? "true" : "false",
             q->stable_after ? "true" : "false");
     fputs(", \"vec_re\": [", f);
-    for (int k = 0; k < SS_EQ_NDOF; k++) fputs(k ? ", " : "", f), json_num(f, q->eig.vec_re[k]);
+    for (int k = 0; k < SS_EQ_NDOF; k++) fputs(k ? ", " : "", f), cmd_json_num(f, q->eig.vec_re[k]);
     fputs("], \"vec_im\": [", f);
-    for (int k = 0; k < SS_EQ_NDOF; k++) fputs(k ? ", " : "", f), json_num(f, q->eig.vec_im[k]);
+    for (int k = 0; k < SS_EQ_NDOF; k++) fputs(k ? ", " : "", f), cmd_json_num(f, q->eig.vec_im[k]);
     fputs("]}", f);
   }
   fputs("\n  ],\n  \"stuck\": [", f);
   for (int i = 0; i < B->n_stuck; i++) {
     fprintf(f, "%s{\"from\": ", i ? ", " : "");
-    json_num(f, B->stuck[i].lo);
+    cmd_json_num(f, B->stuck[i].lo);
     fputs(", \"to\": ", f);
-    json_num(f, B->stuck[i].hi);
+    cmd_json_num(f, B->stuck[i].hi);
     fprintf(f, ", \"stable\": %s}", B->stuck[i].stable ? "true" : "false");
   }
   fputs("],\n  \"branches\": [", f);
@@ -180,7 +136,7 @@ static int write_steady(FILE *f, void *vctx, int fmt) {
       const ss_branch_point *q = &b->pt[j];
       fputs(j ? ",\n      [" : "\n      [", f);
       double v[] = {q->x, q->s, q->w, q->max_re, q->freq, q->pair_re, q->dFds};
-      for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) fputs(k ? ", " : "", f), json_num(f, v[k]);
+      for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) fputs(k ? ", " : "", f), cmd_json_num(f, v[k]);
       fprintf(f, ", %d]", q->stable);
     }
     fputs("]}", f);
@@ -331,7 +287,7 @@ static int run_steady(ss_session *s, int argc, char **argv) {
   out_file of = {0};
   for (int i = 5; i < argc; i++) {
     if (strcmp(argv[i], "to") == 0) {
-      int n = take_to(s, argc, argv, i, &of);
+      int n = cmd_take_to(s, argc, argv, i, &of);
       if (n < 0) return CMD_ERR;
       i += n - 1;
     } else {
@@ -380,40 +336,40 @@ static int write_bif2(FILE *f, void *vctx, int fmt) {
     for (size_t i = 0; i < B->n; i++) {
       const ss_bif2_point *q = &B->pt[i];
       fprintf(f, "%d,", q->row + 1);
-      csv_num(f, q->x2);
+      cmd_csv_num(f, q->x2);
       fprintf(f, ",%s,%d,%d,%d,%d,", sp_name(q->kind), q->dir, q->mode + 1, q->crossing + 1,
               q->curve + 1);
-      csv_num(f, q->x1), fputc(',', f);
-      csv_num(f, q->s), fputc(',', f);
-      csv_num(f, q->kind == SS_SP_HOPF ? q->freq : NAN);
+      cmd_csv_num(f, q->x1), fputc(',', f);
+      cmd_csv_num(f, q->s), fputc(',', f);
+      cmd_csv_num(f, q->kind == SS_SP_HOPF ? q->freq : NAN);
       fputc('\n', f);
     }
     return ferror(f) ? -1 : 0;
   }
   fprintf(f, "{\n  \"p1\": \"%s\", \"unit1\": \"%s\", \"from1\": ", B->p1->name, B->p1->unit);
-  json_num(f, B->from1);
+  cmd_json_num(f, B->from1);
   fputs(", \"to1\": ", f);
-  json_num(f, B->to1);
+  cmd_json_num(f, B->to1);
   fprintf(f, ",\n  \"p2\": \"%s\", \"unit2\": \"%s\", \"from2\": ", B->p2->name, B->p2->unit);
-  json_num(f, B->from2);
+  cmd_json_num(f, B->from2);
   fputs(", \"to2\": ", f);
-  json_num(f, B->to2);
+  cmd_json_num(f, B->to2);
   fprintf(f, ", \"n2\": %d,\n  \"points\": [", B->n2);
   for (size_t i = 0; i < B->n; i++) {
     const ss_bif2_point *q = &B->pt[i];
     fprintf(f, "%s\n    {\"row\": %d, \"kind\": \"%s\", \"dir\": %d, \"mode\": %d, \"crossing\": %d, \"curve\": %d, \"x1\": ",
             i ? "," : "", q->row + 1, sp_name(q->kind), q->dir, q->mode + 1, q->crossing + 1, q->curve + 1);
-    json_num(f, q->x1);
+    cmd_json_num(f, q->x1);
     fputs(", \"x2\": ", f);
-    json_num(f, q->x2);
+    cmd_json_num(f, q->x2);
     fputs(", \"s\": ", f);
-    json_num(f, q->s);
+    cmd_json_num(f, q->s);
     fputs(", \"freq\": ", f);
-    json_num(f, q->kind == SS_SP_HOPF ? q->freq : NAN);
+    cmd_json_num(f, q->kind == SS_SP_HOPF ? q->freq : NAN);
     fputc('}', f);
   }
   fputs("\n  ],\n  \"max_dev\": ", f);
-  json_num(f, B->max_dev);
+  cmd_json_num(f, B->max_dev);
   fputs(",\n  \"curves\": [", f);
   for (int k = 0; k < B->ncurves; k++) {
     const ss_curve2 *c = &B->curves[k];
@@ -421,10 +377,10 @@ static int write_bif2(FILE *f, void *vctx, int fmt) {
             k ? "," : "", sp_name(c->kind), c->dir, cend_name(c->end[0]), cend_name(c->end[1]));
     for (size_t j = 0; j < c->n; j++) {
       fputs(j ? ", [" : "[", f);
-      json_num(f, c->pt[j].x1), fputs(", ", f);
-      json_num(f, c->pt[j].x2), fputs(", ", f);
-      json_num(f, c->pt[j].s), fputs(", ", f);
-      json_num(f, c->pt[j].freq), fputc(']', f);
+      cmd_json_num(f, c->pt[j].x1), fputs(", ", f);
+      cmd_json_num(f, c->pt[j].x2), fputs(", ", f);
+      cmd_json_num(f, c->pt[j].s), fputs(", ", f);
+      cmd_json_num(f, c->pt[j].freq), fputc(']', f);
     }
     fputs("]}", f);
   }
@@ -472,7 +428,7 @@ static int run_hopf(ss_session *s, int argc, char **argv) {
   out_file of = {0};
   for (int i = 7; i < argc; i++) {
     if (strcmp(argv[i], "to") == 0) {
-      int n = take_to(s, argc, argv, i, &of);
+      int n = cmd_take_to(s, argc, argv, i, &of);
       if (n < 0) return CMD_ERR;
       i += n - 1;
     } else if (strcmp(argv[i], "in") == 0) {

@@ -290,6 +290,22 @@ void cmd_history_add(ss_session *s, const char *line);
 /* Formats a number for output: the shortest %.{6..17}g that reads back
  * exactly (the same text as ss_format_double, faster). */
 char *cmd_fmt(double x, char *buf, size_t size);
+/* The file of a `to FILE` clause (src/cmd/outfile.c). */
+enum { OUT_NONE = 0, OUT_CSV = 1, OUT_JSON = 2 };
+typedef struct out_file {
+  const char *path;
+  int argi; /* word index of the file name, for messages */
+  int fmt;  /* OUT_* */
+} out_file;
+/* Parses `to FILE` at word i (argv[i] is "to"); returns the words used (2)
+ * or -1 after cmd_fail. */
+int cmd_take_to(ss_session *s, int argc, char **argv, int i, out_file *of);
+/* Numbers in files: round-trip text, null (JSON) or NaN (CSV) when not
+ * finite; strings quoted as each format wants. */
+void cmd_json_num(FILE *f, double x);
+void cmd_json_str(FILE *f, const char *t);
+void cmd_csv_num(FILE *f, double x);
+void cmd_csv_str(FILE *f, const char *t);
 /* branch cycle PARAM TO ...: argv[first] is PARAM (src/cmd/cyclebranch.c). */
 int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first);
 

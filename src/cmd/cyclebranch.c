@@ -4,7 +4,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 #include <time.h>
 
 #include "cmd.h"
@@ -28,11 +27,6 @@ typedef struct br_ctx {
   const ss_cycle_branch *b;
 } br_ctx;
 
-static void jnum(FILE *f, double x) {
-  if (isfinite(x)) fprintf(f, "%.17g", x);
-  else fputs("null", f);
-}
-
 static int write_branch(FILE *f, void *vctx, int json) {
   const ss_cycle_branch *b = ((br_ctx *)vctx)->b;
   const char *pn = b->param->name, *pu = b->param->unit;
@@ -41,35 +35,33 @@ static int write_branch(FILE *f, void *vctx, int json) {
                "[Nm],mu_max,stability,sticks1,sticks2\n", pn, pu);
     for (size_t i = 0; i < b->n; i++) {
       const ss_cycle_point *q = &b->pt[i];
-      fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%d,%d\n", q->lambda, q->period,
-              q->w1_min, q->w1_max, q->Mshaft_min, q->Mshaft_max, q->mu_max,
-              stab_name(q->stability), q->nstick[0], q->nstick[1]);
+      const double v[] = {q->lambda, q->period, q->w1_min, q->w1_max, q->Mshaft_min,
+                          q->Mshaft_max, q->mu_max};
+      for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) cmd_csv_num(f, v[j]), fputc(',', f);
+      fprintf(f, "%s,%d,%d\n", stab_name(q->stability), q->nstick[0], q->nstick[1]);
     }
     return ferror(f) ? -1 : 0;
   }
-  fprintf(f, "{\n  \"parameter\": \"%s\", \"unit\": \"%s\", \"reached\": %s,\n  \"end\": \"", pn,
+  fprintf(f, "{\n  \"parameter\": \"%s\", \"unit\": \"%s\", \"reached\": %s,\n  \"end\": ", pn,
           pu, b->reached ? "true" : "false");
-  for (const char *c = b->end; *c; c++) {
-    if (*c == '"' || *c == '\\') fputc('\\', f);
-    if ((unsigned char)*c >= 0x20) fputc(*c, f);
-  }
-  fputs("\",\n  \"points\": [", f);
+  cmd_json_str(f, b->end);
+  fputs(",\n  \"points\": [", f);
   for (size_t i = 0; i < b->n; i++) {
     const ss_cycle_point *q = &b->pt[i];
     fprintf(f, "%s\n    {\"value\": ", i ? "," : "");
-    jnum(f, q->lambda);
+    cmd_json_num(f, q->lambda);
     fputs(", \"period\": ", f);
-    jnum(f, q->period);
+    cmd_json_num(f, q->period);
     fputs(", \"w1_min\": ", f);
-    jnum(f, q->w1_min);
+    cmd_json_num(f, q->w1_min);
     fputs(", \"w1_max\": ", f);
-    jnum(f, q->w1_max);
+    cmd_json_num(f, q->w1_max);
     fputs(", \"Mshaft_min\": ", f);
-    jnum(f, q->Mshaft_min);
+    cmd_json_num(f, q->Mshaft_min);
     fputs(", \"Mshaft_max\": ", f);
-    jnum(f, q->Mshaft_max);
+    cmd_json_num(f, q->Mshaft_max);
     fputs(", \"mu_max\": ", f);
-    jnum(f, q->mu_max);
+    cmd_json_num(f, q->mu_max);
     fprintf(f, ", \"stability\": \"%s\", \"sticks\": [%d, %d]}", stab_name(q->stability),
             q->nstick[0], q->nstick[1]);
   }
@@ -77,13 +69,13 @@ static int write_branch(FILE *f, void *vctx, int json) {
   for (int i = 0; i < b->nspecial; i++) {
     const ss_cycle_special *sp = &b->special[i];
     fprintf(f, "%s\n    {\"kind\": \"%s\", \"value\": ", i ? "," : "", special_name(sp->kind));
-    jnum(f, sp->lambda);
+    cmd_json_num(f, sp->lambda);
     fputs(", \"period\": ", f);
-    jnum(f, sp->period);
+    cmd_json_num(f, sp->period);
     fputs(", \"mu_re\": ", f);
-    jnum(f, sp->mu_re);
+    cmd_json_num(f, sp->mu_re);
     fputs(", \"mu_im\": ", f);
-    jnum(f, sp->mu_im);
+    cmd_json_num(f, sp->mu_im);
     fputc('}', f);
   }
   fputs("\n  ]\n}\n", f);
@@ -115,8 +107,8 @@ static double now_s(void) {
 int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first) {
   const ss_param_info *pi = NULL;
   double to = NAN;
-  const char *label = NULL, *path = NULL;
-  int path_i = -1, json = 0;
+  const char *label = NULL;
+  out_file of = {0};
   ss_cycle_branch_opts o;
   ss_cycle_branch_opts_default(&o);
   if (argc < first + 2)
@@ -138,13 +130,10 @@ int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first) {
                         argv[i + 1]);
       o.max_points = (int)n;
       i++;
-    } else if (strcmp(argv[i], "to") == 0 && i + 1 < argc) {
-      path = argv[++i];
-      path_i = i;
-      const char *dot = strrchr(path, '.');
-      if (dot && strcasecmp(dot, ".json") == 0) json = 1;
-      else if (!dot || strcasecmp(dot, ".csv") != 0)
-        return cmd_fail(s, i, "to '%s': accepted .csv and .json", path);
+    } else if (strcmp(argv[i], "to") == 0) {
+      int n = cmd_take_to(s, argc, argv, i, &of);
+      if (n < 0) return CMD_ERR;
+      i += n - 1;
     } else {
       return cmd_fail(s, i, "unexpected '%s'; usage: branch cycle PARAM TO [from LABEL] "
                             "[points N] [to FILE.csv|FILE.json]", argv[i]);
@@ -198,10 +187,11 @@ int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first) {
   for (int i = 0; i < b.nspecial; i++) fprintf(s->out, "  %s\n", b.special[i].what);
   if (!s->quiet) fprintf(s->out, "(%.2f s; %ld integrator steps)\n", wall, b.st.steps);
   int out_rc = rc == SS_EINTR ? CMD_INTR : CMD_OK;
-  if (path) {
+  if (of.path) {
     br_ctx x = {&b};
-    if (cmd_write_atomic(s, path_i, path, json ? write_json : write_csv, &x)) out_rc = CMD_ERR;
-    else if (!s->quiet) fprintf(s->out, "wrote %s\n", path);
+    if (cmd_write_atomic(s, of.argi, of.path, of.fmt == OUT_JSON ? write_json : write_csv, &x))
+      out_rc = CMD_ERR;
+    else if (!s->quiet) fprintf(s->out, "wrote %s\n", of.path);
   }
   /* kept for plot branch (replacing the last one) */
   if (res->have_cbranch) ss_cycle_branch_free(&res->cbranch);

@@ -13,7 +13,6 @@ cmd_results *cmd_results_get(ss_session *s) {
 void cmd_results_free(cmd_results *r) {
   if (!r) return;
   for (int i = 0; i < r->ncycles; i++) {
-    ss_cycle_free(&r->cycles[i].cyc);
     ss_orbit_free(&r->cycles[i].orb);
     ss_run_free(r->cycles[i].path);
   }

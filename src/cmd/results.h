@@ -35,7 +35,6 @@ typedef struct cmd_results {
   struct {
     char label[64];
     ss_params p;
-    ss_cycle cyc;                /* summary of orb for plot and report; owned */
     double t_offset;             /* s, 0 (kept for the figure captions) */
     ss_orbit orb;                /* the periodic orbit (limitcycle), owned */
     ss_run *path;                /* one period of it on a fine grid, owned (may be NULL) */
@@ -76,23 +75,11 @@ typedef struct cmd_results {
     size_t preview_len;
   } figs[CMD_RES_FIGS];
 
-  /* the run the most recent limit cycle was analysed on, so that `fatigue`
-   * defaults to that cycle only while it is still the session's last run
-   * (a run is fully determined by its parameters, length and end state):
-   * last_cycle is 0 for none, else 1 + its index in cycles[] */
+  /* the most recent limit cycle: 0 for none, else 1 + its index in cycles[] */
   int last_cycle;
-  struct {
-    ss_params p;
-    size_t n;
-    double t_reached;
-    double y_final[SS_NY];
-  } last_cycle_run;
   /* boundaries the last sweep found in all (bound[] keeps the first
    * CMD_RES_BOUNDS of them) */
   int nbound_found;
-  /* 1 when the most recent limit cycle integrated its own run (limitcycle
-   * until), which then became the last run (fingerprinted above) */
-  int last_cycle_until;
 } cmd_results;
 
 struct ss_session;

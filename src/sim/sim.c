@@ -178,7 +178,8 @@ static void add_stats(void *mem, ss_stats *st) {
   if (CVodeGetNumGEvals(mem, &v) == CV_SUCCESS) st->root_evals += v;
 }
 
-static int solver_init(solver *s, ctx *c, int ny, double t0, const double *y0, ss_error *err) {
+static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error *err) {
+  enum { ny = SS_NY };
   const ss_params *p = c->p;
   memset(s, 0, sizeof *s);
   if (ss_sun_context_create(&s->sun)) goto nomem;
@@ -249,11 +250,8 @@ struct ss_integrator {
   ss_params p;
   ctx c;
   solver s;
-  int ny;
   ss_sim_state st;
-  double t_prev;   /* start of the last step */
   double t_stop;   /* the stop time CVODE was given (NaN: none yet) */
-  int need_reinit; /* the state was changed since CVODE last saw it */
   ss_event *ev;
   size_t nev, evcap;
   guard g;
@@ -333,8 +331,6 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
   if (!it) return ss_error_set(err, SS_ENOMEM, "out of memory");
   it->p = *p;
   it->st = *start;
-  it->ny = SS_NY;
-  it->t_prev = start->t;
   it->t_stop = NAN;
   it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p), .var = variational};
   for (int w = 0; w < 2; w++) {
@@ -351,7 +347,7 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
     ss_integrator_free(it);
     return ss_error_set(err, SS_ENOMEM, "out of memory");
   }
-  rc = solver_init(&it->s, &it->c, it->ny, start->t, y0, err);
+  rc = solver_init(&it->s, &it->c, start->t, y0, err);
   if (!rc) rc = set_roots(&it->s, &it->c, err);
   if (rc) {
     ss_integrator_free(it);
@@ -623,7 +619,6 @@ static int reinit(ss_integrator *it, double t, ss_error *err) {
   it->closed.restarts++;
   if (CVodeReInit(it->s.mem, t, it->s.y) != CV_SUCCESS)
     return ss_error_set(err, SS_ESOLVER, "CVodeReInit failed at t = %.9g s: %s", t, it->c.cvmsg);
-  it->need_reinit = 0;
   return set_roots(&it->s, &it->c, err);
 }
 
@@ -654,14 +649,7 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
   it->c.sec = sec;
   it->have_poincare = 0;
   int rc = SS_OK;
-  if (it->need_reinit || (old != sec && (old || sec))) {
-    if (it->need_reinit) {
-      memcpy(N_VGetArrayPointer(it->s.y), it->st.y, sizeof it->st.y);
-      rc = reinit(it, it->st.t, err);
-    } else {
-      rc = set_roots(&it->s, &it->c, err);
-    }
-  }
+  if (old != sec) rc = set_roots(&it->s, &it->c, err); /* the section's root comes or goes */
   if (!rc && !(it->t_stop == t_end)) {
     if (CVodeSetStopTime(it->s.mem, t_end) != CV_SUCCESS)
       rc = ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", it->c.cvmsg);
@@ -680,7 +668,6 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
       free(name);
       break;
     }
-    it->t_prev = t0;
     if (it->c.var && phi_step(it, t0, t)) {
       rc = ss_error_set(err, SS_ESOLVER, "variational step failed at t = %.9g s", t);
       break;

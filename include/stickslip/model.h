@@ -6,6 +6,7 @@
 #define STICKSLIP_MODEL_H
 
 #include "stickslip/common.h"
+#include "stickslip/friction.h"
 
 /* ---- Parameters -------------------------------------------------------- */
 
@@ -112,23 +113,19 @@ void ss_initial_state(const ss_params *p, double y[SS_NY]);
 
 /* ---- Friction law --------------------------------------------------------- */
 
-/* The positive branch tau(s) for s >= 0: tau0 on [0, b), the law of eq 10
- * above b (with the C1 blend over [b, b+delta] when delta > 0).  For s < 0 it
- * continues as the constant tau0 (used by the forward mode).  d1, d2 (may be
- * NULL) receive dtau/ds and d2tau/ds2 in closed form. */
-double ss_tau_pos(const ss_params *p, double s, double *d1, double *d2);
+/* The law itself, its static bound and flat zone: friction.h (the seam every
+ * law implements; the paper's eq 10 is src/model/law_paper.c: tau0 on
+ * [0, b), the law above b with the C1 blend over [b, b+delta] when
+ * delta > 0). */
 /* The odd extension: sign(s) tau_pos(|s|); 0 at s == 0 (where the law is
  * set-valued). */
 double ss_tau_odd(const ss_params *p, double s, double *d1, double *d2);
 /* The regularised law tanh(s/eps) tau_pos(|s|). */
 double ss_tau_reg(const ss_params *p, double s, double *d1, double *d2);
-/* The static bound tau(0+): the stuck friction torque stays within
- * [-1, 1] * r Q ss_tau_static(p). */
-double ss_tau_static(const ss_params *p);
 
 /* Friction torque on a wheel with relative rate z (slip s = r z) sliding in
- * `mode` (forward or backward) or, in the regularised treatment, any mode:
- * r Q tau(r z).  dM (may be NULL) receives dMt/dz. */
+ * `mode` (forward or backward) or, in the regularised treatment or with a law
+ * smooth at zero slip, any mode: r Q tau(r z).  dM (may be NULL) receives dMt/dz. */
 double ss_friction_sliding(const ss_params *p, int mode, double z, double *dM);
 
 /* ---- Equations of motion (MODEL.md section 3) ------------------------------ */

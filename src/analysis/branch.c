@@ -43,12 +43,9 @@ static int set_x(bctx *c, double x) {
   return 0;
 }
 
-static double law(const ss_params *p, double sigma, double *d1) {
-  if ((int)p->friction == SS_FRICTION_REGULARISED) return ss_tau_reg(p, sigma, d1, NULL);
-  return ss_tau_pos(p, sigma, d1, NULL);
-}
+static double law(const ss_params *p, double sigma, double *d1) { return ss_tau_use(p, sigma, d1); }
 
-static double slip_of(const bctx *c, double xi) { return c->dir * (c->p.b + exp(xi)); }
+static double slip_of(const bctx *c, double xi) { return c->dir * (ss_law_flat(&c->p) + exp(xi)); }
 
 /* F and dF/ds at (xi, current x). */
 static double balance(const bctx *c, double xi, double *dFds) {
@@ -520,7 +517,7 @@ static int stuck_cat(bctx *c, double x, double *max_re) {
 }
 
 static void stuck_intervals(bctx *c, double from, double to, ss_branches *out) {
-  if ((int)c->p.friction != SS_FRICTION_EXACT) return;
+  if (!ss_friction_modes(&c->p)) return;
   enum { NS = 400 };
   double tol = c->o->loc_tol * (to - from);
   double x0 = from, start = from;
@@ -905,7 +902,7 @@ static int c2_at(c2ctx *c, const ss_curve2 *cv, double x2, double x1, double fre
     const ss_curve2_point *a = &cv->pt[i], *b = &cv->pt[i + 1];
     if ((a->x2 - x2) * (b->x2 - x2) > 0) continue;
     double f = b->x2 != a->x2 ? (x2 - a->x2) / (b->x2 - a->x2) : 0;
-    double sa = fabs(a->s) - c->b.p.b, sb = fabs(b->s) - c->b.p.b;
+    double sa = fabs(a->s) - ss_law_flat(&c->b.p), sb = fabs(b->s) - ss_law_flat(&c->b.p);
     if (!(sa > 0 && sb > 0)) continue;
     double z[3] = {log(sa) + f * (log(sb) - log(sa)), (a->x1 + f * (b->x1 - a->x1)) / c->X1,
                    x2 / c->X2};
@@ -951,7 +948,7 @@ static int c2_from(const ss_params *p, const ss_branch_opts *o, ss_bif2 *out, co
   c.b.dir = r->dir, c.kind = r->kind;
   c.om = c.om0 = r->kind == SS_SP_HOPF ? 2 * M_PI * r->freq : 1;
   if (ss_param_set(&c.b.p, c.p2, r->x2, NULL)) return SS_OK;
-  double sigma = fabs(r->s) - c.b.p.b;
+  double sigma = fabs(r->s) - ss_law_flat(&c.b.p);
   if (!(sigma > 0)) return SS_OK;
   double z[3] = {log(sigma), r->x1 / c.X1, r->x2 / c.X2}, zero[3] = {0, 0, 0}, t[3];
   if (c2_correct(&c, z, zero, 0, 2, z) < 0 || c2_tangent(&c, z, NULL, t)) return SS_OK;

@@ -16,7 +16,7 @@ typedef struct {
 static double deriv(double x, void *v) {
   dctx *c = v;
   double d1, d2;
-  ss_tau_pos(c->p, c->p->b + x, &d1, &d2);
+  ss_tau_pos(c->p, ss_law_flat(c->p) + x, &d1, &d2);
   return c->order == 1 ? d1 : d2;
 }
 
@@ -63,9 +63,11 @@ int ss_characteristic_compute(const ss_params *p, int variant, const ss_analysis
   if (variant != SS_CHAR_EXACT && variant != SS_CHAR_PAPER)
     return ss_error_set(err, SS_EINVAL, "characteristic variant %d: accepted 0 (exact), 1 (paper)",
                         variant);
-  if (!(o.s_max > p->b + o.x_min))
+  double b = ss_law_flat(p);
+  if (ss_law_get(p)->range(p) < o.s_max) o.s_max = ss_law_get(p)->range(p);
+  if (!(o.s_max > b + o.x_min))
     return ss_error_set(err, SS_EINVAL, "s_max = %g m/s must exceed b + x_min = %g m/s", o.s_max,
-                        p->b + o.x_min);
+                        b + o.x_min);
   double *x = malloc(sizeof(double) * (size_t)o.n_grid);
   if (!x) return ss_error_set(err, SS_ENOMEM, "out of memory for a %d-point slip grid", o.n_grid);
   ssa_log_grid(p, &o, x, o.n_grid);
@@ -75,8 +77,7 @@ int ss_characteristic_compute(const ss_params *p, int variant, const ss_analysis
   c.rQ = p->r * p->Q;
   c.w_roll = p->v / p->r;
   double xM, xI;
-  /* beyond the C1 blend (its slope vanishes at b): the maximum lies above it */
-  rc = find_change(p, &o, x, o.n_grid, 1, p->delta, &xM, &c.iter_M);
+  rc = find_change(p, &o, x, o.n_grid, 1, ss_law_get(p)->smooth_from(p), &xM, &c.iter_M);
   if (rc == SS_OK) {
     rc = find_change(p, &o, x, o.n_grid, 2, xM, &xI, &c.iter_I);
     if (rc == SS_ENOTFOUND) {
@@ -84,8 +85,14 @@ int ss_characteristic_compute(const ss_params *p, int variant, const ss_analysis
       return ss_error_set(err, SS_ENOTFOUND,
                           "the friction curve has a maximum at s = %.6g m/s but no inflection "
                           "of its descending branch for s <= s_max = %g m/s",
-                          p->b + xM, o.s_max);
+                          b + xM, o.s_max);
     }
+  } else if (rc == SS_ENOTFOUND && ss_law_get(p) != ss_law_at(0)) {
+    free(x);
+    return ss_error_set(err, SS_ENOTFOUND,
+                        "the friction curve has no maximum for b < s <= s_max = %g m/s "
+                        "(tau never decreases on the range of the %s law)",
+                        o.s_max, ss_law_get(p)->name);
   } else if (rc == SS_ENOTFOUND) {
     free(x);
     return ss_error_set(err, SS_ENOTFOUND,
@@ -99,8 +106,8 @@ int ss_characteristic_compute(const ss_params *p, int variant, const ss_analysis
                         c.iter_I ? "inflection" : "maximum");
 
   double d1, d2;
-  c.s_M = p->b + xM;
-  c.s_I = p->b + xI;
+  c.s_M = b + xM;
+  c.s_I = b + xI;
   ss_tau_pos(p, c.s_M, &c.d1_at_M, NULL);
   ss_tau_pos(p, c.s_I, &d1, &c.d2_at_I);
   (void)d2;
@@ -160,7 +167,7 @@ const ss_characteristic *ss_characteristic_paper(void) { return &paper; }
 int ss_characteristic_is_paper_case(const ss_params *p) {
   ss_params d;
   ss_params_default(&d);
-  return p->Q == d.Q && p->r == d.r && p->v == d.v && p->u == d.u && p->tau0 == d.tau0 &&
+  return ss_law_get(p) == ss_law_at(0) && p->Q == d.Q && p->r == d.r && p->v == d.v && p->u == d.u && p->tau0 == d.tau0 &&
          p->a == d.a && p->b == d.b && p->c == d.c && p->alpha == d.alpha && p->beta == d.beta;
 }
 

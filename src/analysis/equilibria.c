@@ -112,25 +112,16 @@ done:
 
 /* ---- where a root can lie ---------------------------------------------------- */
 
-/* An upper bound of tau_pos(s) over s > 0: tau0 + a sup (s-b)^alpha
- * exp(-c s^beta) <= tau0 + a max(delta^alpha, sup s^alpha exp(-c s^beta)),
- * the sup at s^beta = alpha/(c beta).  Infinite when c = 0 (a > 0). */
-static double tau_upper(const ss_params *p) {
-  if (p->a == 0) return p->tau0;
-  if (!(p->c > 0)) return INFINITY;
-  double ab = p->alpha / p->beta;
-  double peak = pow(ab / p->c, ab) * exp(-ab);
-  double blend = p->delta > 0 ? pow(p->delta, p->alpha) : 0;
-  return p->tau0 + p->a * fmax(peak, blend);
-}
-
 /* The largest slip sigma > 0 at which (u/2)(M0 + Km u sigma/r) can equal
  * r Q tau(sigma) (the backward branch is this with -M0): 0 when it never can,
- * INFINITY when the law and the line do not bound it. */
+ * INFINITY when the law and the line do not bound it.  The law's range and
+ * its bounds come from the law (friction.h). */
 static double slip_bound(const ss_params *p, double M0) {
-  int exact = (int)p->friction == SS_FRICTION_EXACT;
-  double rQ = p->r * p->Q, u = p->u;
-  double lo = exact ? rQ * p->tau0 : 0, hi = rQ * tau_upper(p); /* Nm, the law's range */
+  int reg = (int)p->friction == SS_FRICTION_REGULARISED;
+  const ss_law *law = ss_law_get(p);
+  double rQ = p->r * p->Q, u = p->u, tlo, thi, t0 = ss_tau_static(p);
+  law->bounds(p, &tlo, &thi);
+  double lo = reg ? rQ * fmin(0, tlo) : rQ * tlo, hi = rQ * thi; /* Nm, the law's range */
   double s;
   if (p->Km < 0) { /* falling line: above lo only up to here */
     s = (M0 - 2 * lo / u) * p->r / (-p->Km * u);
@@ -140,17 +131,9 @@ static double slip_bound(const ss_params *p, double M0) {
   } else { /* level line L: where the law still reaches L */
     double L = 0.5 * u * M0;
     if (L < lo || L > hi) return 0;
-    if (!exact && L < rQ * p->tau0) /* tanh(s/eps) tau0 <= tau_reg(s) = L/(r Q) */
-      return p->eps * atanh(L / (rQ * p->tau0));
-    double excess = L / rQ - p->tau0; /* the slip term a (s-b)^alpha e^(-c s^beta) at a root */
-    if (!(excess > 0)) return INFINITY;
-    if (!(p->c > 0)) /* c = 0: tau_pos rises for ever; a (s-b)^alpha = excess once */
-      return p->a > 0 ? p->b + fmax(p->delta, pow(excess / p->a, 1 / p->alpha)) : INFINITY;
-    /* beyond its peak and the blend, a s^alpha e^(-c s^beta) (an upper bound of the
-     * slip term) falls: double until it is below the excess */
-    s = fmax(pow(p->alpha / (p->c * p->beta), 1 / p->beta), p->b + p->delta);
-    for (int k = 0; k < 2100 && p->a * pow(s, p->alpha) * exp(-p->c * pow(s, p->beta)) >= excess; k++)
-      s *= 2;
+    if (reg && L < rQ * t0) /* tanh(s/eps) tau0 <= tau_reg(s) = L/(r Q) */
+      return p->eps * atanh(L / (rQ * t0));
+    s = law->reach(p, L / rQ);
     if (!isfinite(s)) return INFINITY;
   }
   return s > 0 ? s : 0;
@@ -172,10 +155,7 @@ static double line(const ss_params *p, double s) {
 }
 
 /* The positive branch of the law in use: exact, or tanh(s/eps) tau_pos(s). */
-static double law(const ss_params *p, double sigma, double *d1) {
-  if ((int)p->friction == SS_FRICTION_REGULARISED) return ss_tau_reg(p, sigma, d1, NULL);
-  return ss_tau_pos(p, sigma, d1, NULL);
-}
+static double law(const ss_params *p, double sigma, double *d1) { return ss_tau_use(p, sigma, d1); }
 
 static double resid_sigma(const ss_params *p, int dir, double sigma) {
   return dir * line(p, dir * sigma) - p->r * p->Q * law(p, sigma, NULL);
@@ -188,7 +168,7 @@ static double resid_flat(double sigma, void *v) {
 
 static double resid(double x, void *v) {
   rctx *c = v;
-  return resid_sigma(c->p, c->dir, c->p->b + x);
+  return resid_sigma(c->p, c->dir, ss_law_flat(c->p) + x);
 }
 
 static double resid_signed(double x, void *v) {
@@ -215,7 +195,7 @@ static int add_sliding(const ss_params *p, double s, int tangent, ss_equilibria 
   e->residual = 0.5 * p->u * e->Mm - e->Mt;
   e->dMt_dw = rQ * d1 * p->r;
   e->dline_dw = 0.5 * p->u * p->u * p->Km;
-  int flat = (int)p->friction == SS_FRICTION_EXACT && sigma <= p->b;
+  int flat = ss_friction_modes(p) && sigma <= ss_law_flat(p);
   e->branch = flat          ? SS_BRANCH_FLAT
               : d1 > 0      ? SS_BRANCH_ASCENDING
                             : SS_BRANCH_DESCENDING;
@@ -272,13 +252,14 @@ static int root_in(ssa_fn fn, rctx *c, double lo, double hi, const ss_analysis_o
   if (rc == SS_OK) return SS_OK;
   if (rc == SS_ENOMEM) return ss_error_set(err, rc, "out of memory in the root search");
   const ss_params *p = c->p;
-  double g = fn(*r, c), scale = p->r * p->Q * (p->tau0 > 0 ? p->tau0 : 1);
+  double g = fn(*r, c), t0 = ss_tau_static(p), b = ss_law_flat(p);
+  double scale = p->r * p->Q * (t0 > 0 ? t0 : 1);
   if (isfinite(g) && fabs(g) <= o->ftol * scale) return SS_OK;
   return ss_error_set(err, SS_ESOLVER,
                       "the root search on slip %.6g .. %.6g m/s did not converge in %d iterations "
                       "(residual %.3g Nm); raise max_iter",
-                      c->dir * (fn == resid_flat ? lo : p->b + lo),
-                      c->dir * (fn == resid_flat ? hi : p->b + hi), o->max_iter, g);
+                      c->dir * (fn == resid_flat ? lo : b + lo),
+                      c->dir * (fn == resid_flat ? hi : b + hi), o->max_iter, g);
 }
 
 /* Roots of G on one branch, in increasing sigma, into s[] (with tangent
@@ -287,7 +268,8 @@ static int branch_roots(const ss_params *p, const ss_analysis_opts *o, const dou
                         double *f, int dir, double *roots, int *tang, int *n, int cap,
                         ss_error *err) {
   rctx c = {p, dir, 1};
-  int m = 0, N = o->n_grid;
+  int m = 0, N = o->n_grid, modes = ss_friction_modes(p);
+  double b = ss_law_flat(p), t0 = ss_tau_static(p);
 #define PUSH(sig, tg)                                                                  \
   do {                                                                                 \
     if (m >= cap) return ss_error_set(err, SS_ELIMIT, "more than %d equilibria", cap); \
@@ -297,17 +279,16 @@ static int branch_roots(const ss_params *p, const ss_analysis_opts *o, const dou
   } while (0)
   /* 0 < sigma < b: the flat zone tau = tau0 of the exact law (G linear), or
    * the tanh rise of the regularised one; G(0+) is its limit from above */
-  double g0 = dir * line(p, 0) -
-              ((int)p->friction == SS_FRICTION_EXACT ? p->r * p->Q * p->tau0 : 0);
-  double gb = resid_sigma(p, dir, p->b);
+  double g0 = dir * line(p, 0) - (modes ? p->r * p->Q * t0 : 0);
+  double gb = resid_sigma(p, dir, b);
   if (g0 != 0 && gb != 0 && (g0 > 0) != (gb > 0)) {
     double r;
-    if ((int)p->friction == SS_FRICTION_EXACT) {
-      r = p->b * g0 / (g0 - gb);
+    if (modes) {
+      r = b * g0 / (g0 - gb);
     } else {
-      double lo = p->b * 1e-12; /* tanh(lo/eps) > 0: G(lo) has the sign of G(0+) */
+      double lo = b * 1e-12; /* tanh(lo/eps) > 0: G(lo) has the sign of G(0+) */
       if ((resid_flat(lo, &c) > 0) != (gb > 0)) {
-        int rc = root_in(resid_flat, &c, lo, p->b, o, &r, err);
+        int rc = root_in(resid_flat, &c, lo, b, o, &r, err);
         if (rc) return rc;
       } else
         r = lo;
@@ -316,16 +297,16 @@ static int branch_roots(const ss_params *p, const ss_analysis_opts *o, const dou
   }
   for (int k = 0; k < N; k++) f[k] = resid(x[k], &c);
   for (int k = 0; k < N; k++) {
-    if (!isfinite(f[k])) return ss_error_set(err, SS_EINVAL, "residual not finite at s = %g", p->b + x[k]);
+    if (!isfinite(f[k])) return ss_error_set(err, SS_EINVAL, "residual not finite at s = %g", b + x[k]);
     if (f[k] == 0) {
-      PUSH(p->b + x[k], 0);
+      PUSH(b + x[k], 0);
       continue;
     }
     if (k + 1 < N && f[k + 1] != 0 && (f[k] > 0) != (f[k + 1] > 0)) {
       double r;
       int rc = root_in(resid, &c, x[k], x[k + 1], o, &r, err);
       if (rc) return rc;
-      PUSH(p->b + r, 0);
+      PUSH(b + r, 0);
       continue;
     }
     /* a local minimum of |G| without a sign change: a near-tangent pair? */
@@ -342,10 +323,10 @@ static int branch_roots(const ss_params *p, const ss_analysis_opts *o, const dou
         double r1, r2;
         if ((rc = root_in(resid, &c, x[k - 1], xm, o, &r1, err))) return rc;
         if ((rc = root_in(resid, &c, xm, x[k + 1], o, &r2, err))) return rc;
-        PUSH(p->b + r1, 0);
-        PUSH(p->b + r2, 0);
-      } else if (fabs(g) <= o->ftol * p->r * p->Q * (p->tau0 > 0 ? p->tau0 : 1)) {
-        PUSH(p->b + xm, 1);
+        PUSH(b + r1, 0);
+        PUSH(b + r2, 0);
+      } else if (fabs(g) <= o->ftol * p->r * p->Q * (t0 > 0 ? t0 : 1)) {
+        PUSH(b + xm, 1);
       }
     }
   }
@@ -360,17 +341,20 @@ int ss_equilibria_find(const ss_params *p, const ss_analysis_opts *opt, ss_equil
   int rc = ss_params_check(p, err);
   if (rc) return rc;
   if ((rc = ssa_opts(opt, &o, err))) return rc;
-  if (!(o.s_max > p->b + o.x_min))
+  double b = ss_law_flat(p), range = ss_law_get(p)->range(p);
+  if (range < o.s_max) o.s_max = range;
+  if (!(o.s_max > b + o.x_min))
     return ss_error_set(err, SS_EINVAL, "s_max = %g m/s must exceed b + x_min = %g m/s", o.s_max,
-                        p->b + o.x_min);
+                        b + o.x_min);
   memset(out, 0, sizeof *out);
   /* Every root lies at |s| <= the bound from the law's range and the motor
    * line: the search covers it (the grid keeps its density per decade), or
    * says that it could not when the bound is infinite. */
   double sb = fmax(slip_bound(p, p->M0), slip_bound(p, -p->M0));
-  out->complete = isfinite(sb) && sb * 1.01 + p->b < 1e15;
-  if (out->complete && sb * 1.01 + p->b > o.s_max) {
-    double span0 = log(o.s_max / o.x_min), smax = sb * 1.01 + p->b;
+  out->complete = isfinite(sb) && sb * 1.01 + b < 1e15;
+  if (out->complete && sb * 1.01 + b > range) out->complete = 0; /* beyond the law's table */
+  if (out->complete && sb * 1.01 + b > o.s_max) {
+    double span0 = log(o.s_max / o.x_min), smax = sb * 1.01 + b;
     double ng = o.n_grid * log(smax / o.x_min) / span0;
     o.n_grid = ng < 4.0 * o.n_grid ? (int)ceil(ng) : 4 * o.n_grid;
     o.s_max = smax;
@@ -387,8 +371,7 @@ int ss_equilibria_find(const ss_params *p, const ss_analysis_opts *opt, ss_equil
   free(x);
   if (rc) return rc;
   for (int i = nb - 1; i >= 0 && !rc; i--) rc = add_sliding(p, -rb[i], tb[i], out, err);
-  int exact = (int)p->friction == SS_FRICTION_EXACT;
-  if (!rc && exact && 0.5 * p->u * fabs(p->M0) <= p->r * p->Q * ss_tau_static(p))
+  if (!rc && ss_friction_modes(p) && 0.5 * p->u * fabs(p->M0) <= p->r * p->Q * ss_tau_static(p))
     rc = add_stuck(p, out, err);
   for (int i = 0; i < nf && !rc; i++) rc = add_sliding(p, rf[i], tf[i], out, err);
   if (rc) return rc;

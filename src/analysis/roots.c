@@ -69,10 +69,10 @@ int ssa_brent_min(ssa_fn f, void *ctx, double lo, double guess, double hi, doubl
 }
 
 void ssa_log_grid(const ss_params *p, const ss_analysis_opts *o, double *x, int n) {
-  double lo = log(o->x_min), hi = log(o->s_max - p->b);
+  double b = ss_law_flat(p), lo = log(o->x_min), hi = log(o->s_max - b);
   x[0] = 0;
   for (int k = 1; k < n; k++) x[k] = exp(lo + (hi - lo) * (double)(k - 1) / (double)(n - 2));
-  x[n - 1] = o->s_max - p->b;
+  x[n - 1] = o->s_max - b;
 }
 
 void ss_analysis_opts_default(ss_analysis_opts *o) {

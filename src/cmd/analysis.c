@@ -446,7 +446,7 @@ static void print_equilibria(ss_session *s, const ss_equilibria *E, const ss_par
   fprintf(s->out, "Steady rolling states for M0 = %s Nm, Km = %s Nms/rad (|s| <= %g m/s searched%s,\n  %s friction):\n",
           cmd_fmt(p->M0, m0, sizeof m0), cmd_fmt(p->Km, km, sizeof km), E->grid_s_max,
           E->complete ? ", every root lies there" : "",
-          p->friction == SS_FRICTION_REGULARISED ? "regularised" : "exact");
+          ss_friction_label(p));
   if (E->n == 0 && E->complete) {
     fprintf(s->out,
             "  none: the motor line (u/2)(M0 + Km u s/r) meets the friction curve r Q tau(s)\n"

@@ -183,7 +183,7 @@ static void print_steady(ss_session *s, const ss_branches *B, const ss_params *p
           B->param->name, cmd_fmt(B->from, a, sizeof a), cmd_fmt(B->to, b2, sizeof b2), *u ? " " : "", u,
           strcmp(B->param->name, "M0") == 0 ? "varied" : strcat(cmd_fmt(p->M0, m0, 24), " Nm"),
           strcmp(B->param->name, "Km") == 0 ? "varied" : strcat(cmd_fmt(p->Km, km, 24), " Nms/rad"),
-          (int)p->friction == SS_FRICTION_REGULARISED ? "regularised" : "exact");
+          ss_friction_label(p));
   size_t npts = 0;
   for (int i = 0; i < B->nb; i++) npts += B->b[i].n;
   fprintf(s->out, "  %d sliding branch%s, %zu points, %d corrector steps\n", B->nb,
@@ -236,8 +236,8 @@ static void print_steady(ss_session *s, const ss_branches *B, const ss_params *p
   }
   if (B->nb == 0)
     fprintf(s->out, "No sliding steady state anywhere in the range (none at the seed points).\n");
-  if ((int)p->friction != SS_FRICTION_EXACT) {
-    fprintf(s->out, "Stuck state: none with the regularised law.\n");
+  if (!ss_friction_modes(p)) {
+    fprintf(s->out, "Stuck state: none with the %s law.\n", ss_friction_label(p));
   } else if (B->n_stuck == 0) {
     fprintf(s->out,
             "Stuck state (s = 0): nowhere in this range (it needs (u/2)|M0| <= r Q tau0)\n");

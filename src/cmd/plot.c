@@ -508,7 +508,7 @@ static void set_title(ss_figure *fig, const plot_opts *o, const char *def) {
  * event log (exact times) and the initial mode. */
 static int stick_spans(const ss_run *r, int w, double t0, double t1, double *a, double *b,
                        int max) {
-  if (r->p.friction == SS_FRICTION_REGULARISED || r->n == 0) return 0;
+  if (!ss_friction_modes(&r->p) || r->n == 0) return 0;
   int n = 0;
   double start = r->mode[w] == SS_STUCK ? r->t[0] : NAN;
   double t_last = r->t[r->n - 1];
@@ -678,8 +678,8 @@ static int plot_time(ss_session *s, int argc, char **argv) {
   }
   sb_printf(&cb, "; ");
   caption_params(&cb, &r->p);
-  if (r->p.friction == SS_FRICTION_REGULARISED)
-    sb_printf(&cb, "; regularised friction (no stick phases)");
+  if (!ss_friction_modes(&r->p))
+    sb_printf(&cb, "; %s friction (no stick phases)", ss_friction_label(&r->p));
   else
     sb_printf(&cb, "; stick phases shaded (wheel 1 blue: %d, wheel 2 vermillion: %d)", nspan[0],
               nspan[1]);
@@ -823,7 +823,7 @@ static size_t slip_samples(const ss_params *p, double lo, double hi, double *sv,
   size_t n = 0;
   const size_t NU = 3000;
   for (size_t i = 0; i < NU && n < cap; i++) sv[n++] = lo + (hi - lo) * (double)i / (double)(NU - 1);
-  double b = p->b;
+  double b = ss_law_flat(p);
   for (int side = -1; side <= 1; side += 2)
     for (int k = 0; k <= 400 && n + 2 < cap; k++) {
       double d = pow(10.0, -12.0 + 12.0 * k / 400.0) * (hi - lo);
@@ -845,7 +845,7 @@ static size_t friction_curve(const ss_params *p, double slo, double shi, int as_
   if (!sv) return 0;
   size_t m = slip_samples(p, slo, shi, sv, cap - 4), n = 0;
   double scale = as_torque ? p->r * p->Q : 1.0;
-  int exact = p->friction != SS_FRICTION_REGULARISED;
+  int exact = ss_friction_modes(p);
   int jumped = 0;
   for (size_t i = 0; i < m && n + 3 < cap; i++) {
     double sl = sv[i];
@@ -857,7 +857,7 @@ static size_t friction_curve(const ss_params *p, double slo, double shi, int as_
       jumped = 1;
       if (sl == 0) continue;
     }
-    double tau = exact ? ss_tau_odd(p, sl, NULL, NULL) : ss_tau_reg(p, sl, NULL, NULL);
+    double tau = ss_tau_law(p, sl, NULL, NULL);
     if (exact && sl == 0) continue;
     x[n] = sl;
     y[n] = tau * scale;
@@ -998,9 +998,9 @@ static int plot_friction(ss_session *s, int argc, char **argv) {
   }
   ss_panel *pa = ss_figure_panel(fig, 0);
   ss_style cs = {.color = SS_COLOR_BLUE, .width = 1.8};
-  int exact = p->friction != SS_FRICTION_REGULARISED;
+  int exact = ss_friction_modes(p), reg = (int)p->friction == SS_FRICTION_REGULARISED;
   ss_panel_add_series(pa, x, y, n, &cs,
-                      exact ? "\u03c4(s), odd extension for s &lt; 0"
+                      !reg ? "\u03c4(s), odd extension for s &lt; 0"
                             : "\u03c4(s), regularised: tanh(s/\u03b5) \u03c4(|s|)");
   free(x), free(y);
   char lab[200], a1[48], a2[48];
@@ -1013,7 +1013,7 @@ static int plot_friction(ss_session *s, int argc, char **argv) {
     snprintf(lab, sizeof lab, "maximum \u03c4 = %.3f at s = %s m/s", c.tau_M,
              num(c.s_M, 3, a1, sizeof a1));
     if (c.s_M > lo && c.s_M < hi) ss_panel_add_point(pa, c.s_M, c.tau_M, &pt, lab, SS_ANCHOR_N, NULL);
-    if (c.s_M > lo && c.s_M < hi && -c.s_M > lo && exact) {
+    if (c.s_M > lo && c.s_M < hi && -c.s_M > lo && !reg) {
       ss_style pm = pt;
       pm.marker_open = 1;
       ss_panel_add_point(pa, -c.s_M, -c.tau_M, &pm, NULL, SS_ANCHOR_E, NULL);
@@ -1037,14 +1037,17 @@ static int plot_friction(ss_session *s, int argc, char **argv) {
   char title[512], cap[512];
   sbuf tb, cb;
   sb_init(&tb, title, sizeof title);
-  sb_printf(&tb, "Friction law \u03c4(s) = \u03c4<sub>0</sub> + a(s " MINUS
-                 " b)<sup>\u03b1</sup> exp(" MINUS "c s<sup>\u03b2</sup>)");
+  sb_printf(&tb, "Friction law %s", ss_law_get(p)->formula);
   set_title(fig, &o, title);
   sb_init(&cb, cap, sizeof cap);
-  sb_printf(&cb, "Friction coefficient tau against the slip velocity s from %g to %g m/s (%s); "
-                 "tau0 = %g, a = %g, b = %g m/s, c = %g, alpha = %g, beta = %g",
-            lo, hi, exact ? "odd extension for s < 0, set-valued at s = 0" : "regularised",
-            p->tau0, p->a, p->b, p->c, p->alpha, p->beta);
+  char law[256];
+  ss_law_get(p)->describe(p, law, sizeof law);
+  sb_printf(&cb, "Friction coefficient tau against the slip velocity s from %g to %g m/s (%s); %s",
+            lo, hi,
+            exact ? "odd extension for s < 0, set-valued at s = 0"
+            : reg ? "regularised"
+                  : "odd extension for s < 0, smooth through s = 0",
+            law);
   return finish(s, fig, &o, "friction", cap, argc, argv);
 }
 

@@ -1124,7 +1124,7 @@ static void section_model(doc *d, const ss_session *s) {
            "accuracy through every stick phase (motor work minus friction work equals the change "
            "of kinetic plus elastic energy to 1e-9 relative at rtol 1e-10).");
   doc_p(d, "Solver: rtol %g, atol %g, output step %g s; friction treatment %s.", s->p.rtol,
-        s->p.atol, s->p.dt, (int)s->p.friction == SS_FRICTION_EXACT ? "exact" : "regularised");
+        s->p.atol, s->p.dt, ss_friction_label(&s->p));
 }
 
 /* ---- The command ----------------------------------------------------------------- */

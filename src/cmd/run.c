@@ -39,8 +39,8 @@ void cmd_print_run_summary(ss_session *s) {
   else
     fprintf(s->out, "run %s s: %zu output points (dt = %s s) in %s s wall\n", a, r->n,
             ss_format_double(r->p.dt, b, sizeof b), w);
-  if (r->p.friction == SS_FRICTION_REGULARISED) {
-    fprintf(s->out, "  regularised friction: no stick/slip modes\n");
+  if (!ss_friction_modes(&r->p)) {
+    fprintf(s->out, "  %s friction: no stick/slip modes\n", ss_friction_label(&r->p));
   } else {
     for (int k = 0; k < 2; k++) {
       long n[6] = {0};

@@ -27,7 +27,7 @@ double ss_needed_torque(const ss_params *p, int wheel, const double y[SS_NY]) {
 }
 
 static int stuck(const ss_params *p, int mode) {
-  return (int)p->friction == SS_FRICTION_EXACT && mode == SS_STUCK;
+  return mode == SS_STUCK && ss_friction_modes(p);
 }
 
 double ss_friction_torque(const ss_params *p, int wheel, int mode, const double y[SS_NY]) {

@@ -1,48 +1,44 @@
-/* The friction characteristic of paper eq 10 with the extensions MODEL.md
- * section 1 settles: constant tau0 on [0, b), an optional C1 blend of
- * (s-b)^alpha over [b, b+delta] that removes the infinite slope at b, the odd
- * extension below zero, and the tanh regularisation. */
+/* The friction-law seam (friction.h): the registry of laws and what every
+ * caller asks of the law in use -- the positive branch, the static bound, the
+ * flat zone, whether stick/slip modes are needed -- and the extensions common
+ * to all laws: the odd extension below zero, the tanh regularisation and the
+ * sliding friction torque. */
 #include <math.h>
 
-#include "stickslip/model.h"
+#include "laws.h"
 
-/* g(x) = x^alpha for x > delta; for 0 < x <= delta the cubic A x^2 + B x^3
- * that leaves the flat zone with zero value and zero slope at x = 0 and meets
- * x^alpha with equal value and slope at delta.  The law is then C1 at b and
- * at b + delta, and its slope is bounded (about alpha delta^(alpha-1)). */
-static double slip_term(const ss_params *p, double x, double *g1, double *g2) {
-  double al = p->alpha, d = p->delta;
-  if (d > 0 && x <= d) {
-    double A = (3 - al) * pow(d, al - 2), B = (al - 2) * pow(d, al - 3);
-    *g1 = x * (2 * A + 3 * B * x);
-    *g2 = 2 * A + 6 * B * x;
-    return x * x * (A + B * x);
-  }
-  double g = pow(x, al);
-  *g1 = al * g / x;
-  *g2 = al * (al - 1) * g / (x * x);
-  return g;
+static const ss_law *const laws[] = {&ssm_law_paper};
+
+const ss_law *ss_law_at(unsigned long i) {
+  return i < sizeof laws / sizeof laws[0] ? laws[i] : NULL;
+}
+
+const ss_law *ss_law_get(const ss_params *p) {
+  (void)p;
+  return laws[0];
 }
 
 double ss_tau_pos(const ss_params *p, double s, double *d1, double *d2) {
-  double t1 = 0, t2 = 0, tau = p->tau0;
-  if (s > p->b) {
-    double g1, g2, g = slip_term(p, s - p->b, &g1, &g2);
-    double sb = pow(s, p->beta);
-    double E = exp(-p->c * sb);
-    double q = p->c * p->beta * sb / s; /* -E'/E */
-    double E1 = -q * E;
-    double E2 = E * (q * q - q * (p->beta - 1) / s);
-    tau += p->a * g * E;
-    t1 = p->a * (g1 * E + g * E1);
-    t2 = p->a * (g2 * E + 2 * g1 * E1 + g * E2);
-  }
-  if (d1) *d1 = t1;
-  if (d2) *d2 = t2;
-  return tau;
+  return ss_law_get(p)->tau(p, s, d1, d2);
 }
 
 double ss_tau_static(const ss_params *p) { return ss_tau_pos(p, 0, NULL, NULL); }
+
+double ss_law_flat(const ss_params *p) { return ss_law_get(p)->flat(p); }
+
+/* Set-valued at zero slip: a jump of the odd extension or a flat zone. */
+static int set_valued(const ss_params *p) { return ss_law_flat(p) > 0 || ss_tau_static(p) > 0; }
+
+static int regularised(const ss_params *p) {
+  return (int)p->friction == SS_FRICTION_REGULARISED;
+}
+
+int ss_friction_modes(const ss_params *p) { return !regularised(p) && set_valued(p); }
+
+const char *ss_friction_label(const ss_params *p) {
+  if (regularised(p)) return "regularised";
+  return set_valued(p) ? "exact" : "smooth";
+}
 
 /* Odd extension of a positive branch f: sign(s) f(|s|). */
 static double odd(double (*f)(const ss_params *, double, double *, double *), const ss_params *p,
@@ -81,10 +77,32 @@ double ss_tau_reg(const ss_params *p, double s, double *d1, double *d2) {
   return odd(reg_pos, p, s, d1, d2);
 }
 
+double ss_tau_use(const ss_params *p, double sigma, double *d1) {
+  if (regularised(p)) return ss_tau_reg(p, sigma, d1, NULL);
+  return ss_tau_pos(p, sigma, d1, NULL);
+}
+
+/* A law smooth at zero (tau(0) = 0, no flat zone): the odd law with the
+ * slope of the positive branch at 0 (its second derivative jumps there). */
+static double smooth_odd(const ss_params *p, double s, double *d1, double *d2) {
+  double f1, f2, v = s >= 0 ? ss_tau_pos(p, s, &f1, &f2) : -ss_tau_pos(p, -s, &f1, &f2);
+  if (d1) *d1 = f1;
+  if (d2) *d2 = s >= 0 ? f2 : -f2;
+  return v;
+}
+
+double ss_tau_law(const ss_params *p, double s, double *d1, double *d2) {
+  if (regularised(p)) return ss_tau_reg(p, s, d1, d2);
+  if (set_valued(p)) return ss_tau_odd(p, s, d1, d2);
+  return smooth_odd(p, s, d1, d2);
+}
+
 double ss_friction_sliding(const ss_params *p, int mode, double z, double *dM) {
   double s = p->r * z, d1, tau;
-  if ((int)p->friction == SS_FRICTION_REGULARISED)
+  if (regularised(p))
     tau = ss_tau_reg(p, s, &d1, NULL);
+  else if (!set_valued(p))
+    tau = smooth_odd(p, s, &d1, NULL);
   else if (mode == SS_BACKWARD)
     tau = -ss_tau_pos(p, -s, &d1, NULL);
   else

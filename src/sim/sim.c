@@ -64,6 +64,7 @@ typedef struct ctx {
   int mode[2];
   int armed[2];
   double bound; /* r Q tau(0+) */
+  double flat;  /* width b of the law's flat zone [0, b) */
   int var;      /* the fundamental matrix follows the state */
   const ss_section *sec; /* the section of the current advance, or NULL */
   int nroot;
@@ -75,7 +76,8 @@ static double slip(const ss_params *p, const double *y, int wheel) {
   return p->r * y[SS_Z1 + wheel];
 }
 
-static int exact(const ss_params *p) { return (int)p->friction == SS_FRICTION_EXACT; }
+/* Stick/slip modes: the exact treatment of a law set-valued at zero slip. */
+static int exact(const ss_params *p) { return ss_friction_modes(p); }
 
 static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
   (void)t;
@@ -102,8 +104,8 @@ static double root_value(const ctx *c, int w, int kind, const double *y) {
   switch (kind) {
   case R_BREAK_FWD: return ss_needed_torque(p, w, y) - c->bound;
   case R_BREAK_BWD: return ss_needed_torque(p, w, y) + c->bound;
-  case R_ARM: return q - p->b;
-  case R_RESTICK: return q + RESTICK_FRACTION * p->b;
+  case R_ARM: return q - c->flat;
+  case R_RESTICK: return q + RESTICK_FRACTION * c->flat;
   case R_SECTION: return y[SS_Z1 + w] - c->sec->level;
   default: return q;
   }
@@ -283,7 +285,7 @@ void ss_sim_state_from_y(const ss_params *p, double t, const double y[SS_NY], ss
       st->y[SS_Z1 + w] = 0;
     } else {
       st->mode[w] = s > 0 ? SS_FORWARD : SS_BACKWARD;
-      st->armed[w] = fabs(s) >= p->b;
+      st->armed[w] = fabs(s) >= ss_law_flat(p);
     }
   }
 }
@@ -332,7 +334,8 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
   it->p = *p;
   it->st = *start;
   it->t_stop = NAN;
-  it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p), .var = variational};
+  it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p),
+           .flat = ss_law_flat(p), .var = variational};
   for (int w = 0; w < 2; w++) {
     it->c.mode[w] = start->mode[w];
     it->c.armed[w] = start->armed[w];

@@ -1,0 +1,10 @@
+/* The friction laws of the model layer (not public API): each law file
+ * defines one ss_law; friction.c lists them in choice order. */
+#ifndef STICKSLIP_MODEL_LAWS_H
+#define STICKSLIP_MODEL_LAWS_H
+
+#include "stickslip/model.h"
+
+extern const ss_law ssm_law_paper;
+
+#endif

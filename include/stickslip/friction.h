@@ -8,6 +8,17 @@
 
 struct ss_params;
 
+/* A named parameter set of a law ("dry", "wet"): up to 8 name = value
+ * pairs of the parameter table, and where they come from. */
+typedef struct ss_law_preset {
+  const char *name;
+  const char *source;
+  struct {
+    const char *param;
+    double value;
+  } set[8];
+} ss_law_preset;
+
 /* One friction law: its positive branch tau(s), s >= 0 the slip velocity in
  * m/s; the characteristic is its odd extension.  All functions read the
  * law's parameters from the ss_params they are given. */
@@ -37,12 +48,19 @@ typedef struct ss_law {
   double (*range)(const struct ss_params *p);
   /* One line of the law's parameters for captions ("tau0 = 0.1, a = ..."). */
   void (*describe)(const struct ss_params *p, char *buf, unsigned long size);
+  /* Named parameter sets, NULL-name terminated; NULL when none. */
+  const ss_law_preset *presets;
 } ss_law;
 
 /* The law of the parameters (the `law` choice), never NULL. */
 const ss_law *ss_law_get(const struct ss_params *p);
 /* The registered laws, in choice order; NULL past the end. */
 const ss_law *ss_law_at(unsigned long i);
+
+/* The law of that name; NULL if none. */
+const ss_law *ss_law_find(const char *name);
+/* The preset of that name of the law; NULL if none. */
+const ss_law_preset *ss_law_preset_find(const ss_law *law, const char *name);
 
 /* The positive branch of the law (see ss_law.tau). */
 double ss_tau_pos(const struct ss_params *p, double s, double *d1, double *d2);

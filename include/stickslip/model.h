@@ -16,6 +16,23 @@ enum {
   SS_FRICTION_REGULARISED = 1 /* tanh(s/eps) times the odd law, no modes */
 };
 
+/* Friction laws (friction.h), in the order of the `law` choice. */
+enum { SS_LAW_PAPER = 0, SS_LAW_POLACH = 1, SS_LAW_TABLE = 2 };
+
+/* A measured characteristic: slip velocity / adhesion pairs and the second
+ * derivatives of the natural cubic spline through them (ss_law_table_parse).
+ * Kept by value in the parameters, so that a run, a sweep or a saved session
+ * carries the curve it used. */
+#define SS_TABLE_MAX 256
+#define SS_TABLE_MIN 6 /* fewest points a table may have */
+typedef struct ss_law_table {
+  double n;                /* points in use, 0: none loaded */
+  double s[SS_TABLE_MAX];  /* m/s, increasing, s[0] >= 0 */
+  double tau[SS_TABLE_MAX];
+  double m[SS_TABLE_MAX];  /* d2tau/ds2 at the points (0 at both ends) */
+  char file[256];          /* the file it was read from (save, captions) */
+} ss_law_table;
+
 /* Every parameter of the model and of the solver, as plain doubles so that one
  * table (below) can describe, validate, show and save all of them.  Enum-valued
  * entries hold the index of their choice; integer entries hold an integer.
@@ -28,13 +45,18 @@ typedef struct ss_params {
   double M0, Km;
   /* friction law (paper eqs 10, 11) and its treatment at zero slip */
   double tau0, a, b, c, alpha, beta;
+  double law;      /* SS_LAW_*: which friction law */
   double friction; /* SS_FRICTION_* */
   double delta;    /* width of the C1 blend of (s-b)^alpha above b; 0 = none */
   double eps;      /* regularisation width of tanh(s/eps) */
+  /* Polach's creep-force model (law_polach.c) */
+  double pol_mu0, pol_A, pol_B, pol_kA, pol_kS, pol_C, pol_a, pol_b;
   /* initial state (paper eq 19) */
   double phi1_0, phi2_0, phir_0, w1_0, w2_0, wr_0;
   /* solver */
   double rtol, atol, hmax, dt, maxsteps, maxpoints, chat_n, chat_window;
+  /* the measured characteristic of the table law (not in the table below) */
+  ss_law_table table;
 } ss_params;
 
 /* Flags of a table entry. */
@@ -117,6 +139,19 @@ void ss_initial_state(const ss_params *p, double y[SS_NY]);
  * law implements; the paper's eq 10 is src/model/law_paper.c: tau0 on
  * [0, b), the law above b with the C1 blend over [b, b+delta] when
  * delta > 0). */
+/* Reads a measured characteristic from CSV text (law_table.c): a header with
+ * two columns and their units in brackets (slip velocity in m/s, mm/s or
+ * km/h; adhesion coefficient -, 1 or %), then `s, tau` rows; `#` comments and
+ * blank lines are skipped.  Checked: at least SS_TABLE_MIN and at most
+ * SS_TABLE_MAX points, finite, sorted by slip, tau in [0, 10], zero adhesion
+ * at zero slip, a single maximum inside the range, and a cubic spline without
+ * other extrema.  On success *t holds the points and the spline; on failure
+ * it is unchanged and err names the line or the value.  name labels the
+ * messages and is kept as t->file. */
+int ss_law_table_parse(ss_law_table *t, const char *text, const char *name, ss_error *err);
+/* The table law's tau(s) and derivatives for any s (see law_table.c). */
+double ss_law_table_eval(const ss_law_table *t, double s, double *d1, double *d2);
+
 /* The odd extension: sign(s) tau_pos(|s|); 0 at s == 0 (where the law is
  * set-valued). */
 double ss_tau_odd(const ss_params *p, double s, double *d1, double *d2);

@@ -274,6 +274,11 @@ int cmd_arg_param(ss_session *s, char **argv, int argi, const ss_param_info **pi
 int cmd_arg_series(ss_session *s, char **argv, int argi, const ss_series_info **si);
 /* Checks that word argi names a readable regular file. */
 int cmd_arg_file_in(ss_session *s, char **argv, int argi);
+/* `set friction LAW ...` (friction.c): whether the word names a law, and
+ * the setting of law, preset or table into p from argv[i] = "friction";
+ * returns the words used, or -1 after cmd_fail. */
+int cmd_friction_is_law(const char *word);
+int cmd_set_friction(ss_session *s, ss_params *p, int argc, char **argv, int i);
 /* Requires a last run; otherwise "no run yet: use run T first". */
 int cmd_need_run(ss_session *s);
 /* Replaces the session's last run (frees the old one); run may be NULL. */

@@ -39,6 +39,12 @@ static int cmd_set(ss_session *s, int argc, char **argv) {
     if (cmd_arg_param(s, argv, i, &pi)) return CMD_ERR;
     if (i + 1 >= argc)
       return cmd_fail(s, i, "missing value for %s; usage: %s", pi->name, s->cur_cmd->usage);
+    if (strcmp(pi->name, "friction") == 0 && cmd_friction_is_law(argv[i + 1])) {
+      int used = cmd_set_friction(s, &p, argc, argv, i); /* friction.c: a law, its preset */
+      if (used < 0) return CMD_ERR;
+      i += used - 2;
+      continue;
+    }
     double x;
     ss_error e;
     if (ss_param_parse(pi, argv[i + 1], &x, &e) || ss_param_set(&p, pi, x, &e))
@@ -200,7 +206,8 @@ static const cmd_def cmds[] = {
      "All pairs are checked first: if one is wrong nothing changes.\n"
      "VALUE is a decimal number (15300, -1e4, 0.5; no commas, hex, nan or inf),\n"
      "a choice name for `friction` (exact, regularised), or `rolling` for the\n"
-     "initial rates w1_0, w2_0, wr_0.\n"
+     "initial rates w1_0, w2_0, wr_0.  `set friction LAW` chooses the friction law\n"
+     "(paper, polach [dry|wet], table FILE.csv: help friction).\n"
      "Example:\n"
      "  set M0 17000 Km -9000     # Nm, Nms/rad\n"
      "  set friction regularised eps 1e-4\n"

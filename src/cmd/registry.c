@@ -7,6 +7,7 @@
 #define CMD_FAMILIES(X) \
   X(cmd_family_session) \
   X(cmd_family_params)  \
+  X(cmd_family_friction) \
   X(cmd_family_run)     \
   X(cmd_family_analysis) \
   X(cmd_family_branch)  \

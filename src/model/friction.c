@@ -4,18 +4,32 @@
  * to all laws: the odd extension below zero, the tanh regularisation and the
  * sliding friction torque. */
 #include <math.h>
+#include <string.h>
 
 #include "laws.h"
 
-static const ss_law *const laws[] = {&ssm_law_paper};
+/* In the order of the `law` choice (SS_LAW_*). */
+static const ss_law *const laws[] = {&ssm_law_paper, &ssm_law_polach, &ssm_law_table};
 
 const ss_law *ss_law_at(unsigned long i) {
   return i < sizeof laws / sizeof laws[0] ? laws[i] : NULL;
 }
 
 const ss_law *ss_law_get(const ss_params *p) {
-  (void)p;
-  return laws[0];
+  const ss_law *l = ss_law_at((unsigned long)p->law);
+  return l ? l : laws[0];
+}
+
+const ss_law *ss_law_find(const char *name) {
+  for (unsigned long i = 0; ss_law_at(i); i++)
+    if (strcmp(ss_law_at(i)->name, name) == 0) return ss_law_at(i);
+  return NULL;
+}
+
+const ss_law_preset *ss_law_preset_find(const ss_law *law, const char *name) {
+  for (const ss_law_preset *q = law->presets; q && q->name; q++)
+    if (strcmp(q->name, name) == 0) return q;
+  return NULL;
 }
 
 double ss_tau_pos(const ss_params *p, double s, double *d1, double *d2) {

@@ -6,5 +6,7 @@
 #include "stickslip/model.h"
 
 extern const ss_law ssm_law_paper;
+extern const ss_law ssm_law_polach;
+extern const ss_law ssm_law_table;
 
 #endif

@@ -10,6 +10,7 @@
 #define ROLLING NAN
 
 static const char *const friction_choices[] = {"exact", "regularised", NULL};
+static const char *const law_choices[] = {"paper", "polach", "table", NULL};
 
 /* Ranges are wide enough for any real drive and narrow enough that the model
  * stays meaningful (positive masses, stiffnesses, loads). */
@@ -42,12 +43,31 @@ static const ss_param_info table[] = {
      "exponent of (s-b)"},
     {"beta", "\u03b2", "", "friction", 0.811, 0, 10, SS_PF_MIN_OPEN, NULL, F(beta),
      "exponent of s in the decay"},
+    {"law", "", "", "friction", SS_LAW_PAPER, 0, 2, SS_PF_ENUM, law_choices, F(law),
+     "friction law: paper (eq 10), polach (Wear 258, 2005) or table (set friction table FILE)"},
     {"friction", "", "", "friction", SS_FRICTION_EXACT, 0, 1, SS_PF_ENUM, friction_choices,
      F(friction), "treatment at zero slip: exact (stick/slip modes) or regularised (tanh)"},
     {"delta", "\u03b4", "m/s", "friction", 1e-7, 0, 1e-3, 0, NULL, F(delta),
      "width of the C1 blend of (s-b)^alpha above b (0 = none)"},
     {"eps", "\u03b5", "m/s", "friction", 1e-4, 0, 1, SS_PF_MIN_OPEN, NULL, F(eps),
      "width of tanh(s/eps) in the regularised law"},
+    {"pol_mu0", "\u03bc<sub>0</sub>", "", "friction", 0.55, 0, 2, SS_PF_MIN_OPEN, NULL, F(pol_mu0),
+     "Polach: friction coefficient at zero slip velocity (Polach 2005: dry 0.55, wet 0.30)"},
+    {"pol_A", "A", "", "friction", 0.40, 0, 1, 0, NULL, F(pol_A),
+     "Polach: ratio mu(infinite slip)/mu0 (Polach 2005: dry 0.40, wet 0.40)"},
+    {"pol_B", "B", "s/m", "friction", 0.60, 0, 100, 0, NULL, F(pol_B),
+     "Polach: decay of mu with the slip velocity (Polach 2005: dry 0.60, wet 0.20)"},
+    {"pol_kA", "k<sub>A</sub>", "", "friction", 1.00, 0, 1, SS_PF_MIN_OPEN, NULL, F(pol_kA),
+     "Polach: reduction factor in the area of adhesion (Polach 2005: dry 1.00, wet 0.30)"},
+    {"pol_kS", "k<sub>S</sub>", "", "friction", 0.40, 0, 1, SS_PF_MIN_OPEN, NULL, F(pol_kS),
+     "Polach: reduction factor in the area of slip, <= kA (Polach 2005: dry 0.40, wet 0.10)"},
+    {"pol_C", "C", "N/m^3", "friction", 2.06e13, 0, 1e15, SS_PF_MIN_OPEN, NULL, F(pol_C),
+     "Polach: contact stiffness C of the stress gradient; default 3 G c11/(8 a), Kalker G = 80 "
+     "GPa, c11 = 4.12 (circular contact): assumed, not in Polach 2005"},
+    {"pol_a", "a<sub>c</sub>", "m", "friction", 0.006, 0, 0.1, SS_PF_MIN_OPEN, NULL, F(pol_a),
+     "Polach: longitudinal semi-axis of the contact ellipse (assumed 6 mm)"},
+    {"pol_b", "b<sub>c</sub>", "m", "friction", 0.006, 0, 0.1, SS_PF_MIN_OPEN, NULL, F(pol_b),
+     "Polach: lateral semi-axis of the contact ellipse (assumed 6 mm)"},
     {"phi1_0", "\u03c6<sub>1</sub>(0)", "rad", "initial", 0, -1e6, 1e6, 0, NULL, F(phi1_0),
      "initial angle of wheel 1"},
     {"phi2_0", "\u03c6<sub>2</sub>(0)", "rad", "initial", 0, -1e6, 1e6, 0, NULL, F(phi2_0),
@@ -185,6 +205,14 @@ int ss_params_check(const ss_params *p, ss_error *err) {
     int rc = check_value(&table[i], ss_param_get(p, &table[i]), err);
     if (rc) return rc;
   }
+  if (p->pol_kS > p->pol_kA)
+    return ss_error_set(err, SS_EINVAL,
+                        "pol_kS = %g exceeds pol_kA = %g: Polach's model needs kS <= kA",
+                        p->pol_kS, p->pol_kA);
+  if ((int)p->law == SS_LAW_TABLE && !(p->table.n >= SS_TABLE_MIN))
+    return ss_error_set(err, SS_EINVAL,
+                        "law = table but no characteristic is loaded: use set friction table "
+                        "FILE.csv");
   return SS_OK;
 }
 

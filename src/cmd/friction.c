@@ -1,0 +1,159 @@
+/* The friction-law commands: `set friction LAW [PRESET | FILE]` (called from
+ * set) and `friction`, which describes the law in use.  The laws themselves
+ * are the model layer's (friction.h); nothing here knows a formula. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd.h"
+#include "stickslip/analysis.h"
+
+/* Largest table file read (bytes). */
+#define TABLE_FILE_MAX (1 << 20)
+
+static char *read_all(const char *path, char *msg, size_t size) {
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    snprintf(msg, size, "cannot open '%s': %s", path, strerror(errno));
+    return NULL;
+  }
+  char *buf = malloc(TABLE_FILE_MAX + 1);
+  size_t n = buf ? fread(buf, 1, TABLE_FILE_MAX + 1, f) : 0;
+  int bad = ferror(f);
+  fclose(f);
+  if (!buf) {
+    snprintf(msg, size, "out of memory reading '%s'", path);
+    return NULL;
+  }
+  if (bad || n > TABLE_FILE_MAX) {
+    snprintf(msg, size, bad ? "cannot read '%s'" : "'%s' is larger than 1 MiB: not a table",
+             path);
+    free(buf);
+    return NULL;
+  }
+  buf[n] = '\0';
+  if (strlen(buf) != n) {
+    snprintf(msg, size, "'%s' holds NUL bytes: not a CSV table", path);
+    free(buf);
+    return NULL;
+  }
+  return buf;
+}
+
+static void law_list(char *buf, size_t size) {
+  *buf = '\0';
+  for (unsigned long i = 0; ss_law_at(i); i++) {
+    if (i) strncat(buf, ", ", size - strlen(buf) - 1);
+    strncat(buf, ss_law_at(i)->name, size - strlen(buf) - 1);
+  }
+}
+
+static void preset_list(const ss_law *law, char *buf, size_t size) {
+  *buf = '\0';
+  for (const ss_law_preset *q = law->presets; q && q->name; q++) {
+    if (q != law->presets) strncat(buf, ", ", size - strlen(buf) - 1);
+    strncat(buf, q->name, size - strlen(buf) - 1);
+  }
+}
+
+int cmd_friction_is_law(const char *word) { return word && ss_law_find(word) != NULL; }
+
+int cmd_set_friction(ss_session *s, ss_params *p, int argc, char **argv, int i) {
+  const ss_law *law = ss_law_find(argv[i + 1]);
+  ss_error e;
+  int used = 2;
+  for (unsigned long k = 0; ss_law_at(k); k++)
+    if (ss_law_at(k) == law) p->law = (double)k;
+  if ((int)p->law == SS_LAW_TABLE) {
+    if (i + 2 >= argc)
+      return cmd_fail(s, i + 1, "missing the table: set friction table FILE.csv (a header "
+                                "`slip velocity [m/s], adhesion coefficient [-]`, then rows)"),
+             -1;
+    if (cmd_arg_file_in(s, argv, i + 2)) return -1;
+    char msg[300];
+    char *text = read_all(argv[i + 2], msg, sizeof msg);
+    if (!text) return cmd_fail(s, i + 2, "%s", msg), -1;
+    int rc = ss_law_table_parse(&p->table, text, argv[i + 2], &e);
+    free(text);
+    if (rc) return cmd_fail(s, i + 2, "%s", e.msg), -1;
+    return 3;
+  }
+  if (i + 2 < argc && !ss_param_find(argv[i + 2])) {
+    const ss_law_preset *q = ss_law_preset_find(law, argv[i + 2]);
+    if (!q) {
+      char list[128];
+      preset_list(law, list, sizeof list);
+      return cmd_fail(s, i + 2, "'%s' is neither a parameter nor a preset of the %s law%s%s",
+                      argv[i + 2], law->name, *list ? ": presets " : " (it has none)", list),
+             -1;
+    }
+    for (int k = 0; k < 8 && q->set[k].param; k++)
+      if (ss_param_set(p, ss_param_find(q->set[k].param), q->set[k].value, &e))
+        return cmd_fail(s, i + 2, "%s", e.msg), -1;
+    used = 3;
+  }
+  return used;
+}
+
+/* `friction`: the law in use, its parameters, its bound and its maximum. */
+static int cmd_friction(ss_session *s, int argc, char **argv) {
+  if (cmd_check_argc(s, argc, argv, 0, 0, NULL)) return CMD_ERR;
+  const ss_params *p = &s->p;
+  const ss_law *law = ss_law_get(p);
+  char d[400], list[128];
+  law->describe(p, d, sizeof d);
+  fprintf(s->out, "friction law: %s -- %s\n  %s\n", law->name, law->title, d);
+  fprintf(s->out, "  treatment at zero slip: %s (%s)\n", ss_friction_label(p),
+          ss_friction_modes(p) ? "stick/slip modes, static bound r Q tau(0+)"
+                               : "no stuck mode: the law passes through zero slip");
+  fprintf(s->out, "  tau(0+) = %.6g; ", ss_tau_static(p));
+  if (ss_law_flat(p) > 0)
+    fprintf(s->out, "flat zone [0, %.6g) m/s; ", ss_law_flat(p));
+  else
+    fprintf(s->out, "no flat zone; ");
+  if (isfinite(law->range(p)))
+    fprintf(s->out, "defined up to s = %.6g m/s\n", law->range(p));
+  else
+    fprintf(s->out, "defined for every slip\n");
+  ss_characteristic c;
+  ss_error e;
+  if (ss_characteristic_compute(p, SS_CHAR_EXACT, NULL, &c, &e) == SS_OK)
+    fprintf(s->out,
+            "  maximum tau_M = %.6g at s_M = %.6g m/s; inflection at s_I = %.6g m/s "
+            "(characteristic shows the construction)\n",
+            c.tau_M, c.s_M, c.s_I);
+  else
+    fprintf(s->out, "  construction: %s\n", e.msg);
+  preset_list(law, list, sizeof list);
+  if (*list) fprintf(s->out, "  presets: %s (set friction %s PRESET)\n", list, law->name);
+  law_list(list, sizeof list);
+  fprintf(s->out, "  laws: %s (set friction LAW)\n", list);
+  return CMD_OK;
+}
+
+static const cmd_def cmds[] = {
+    {"friction", "friction", "the friction law in use: parameters, bound, maximum",
+     "Describes the friction law in use: its name and parameters, whether a wheel\n"
+     "can stick (a set-valued law treated exactly) or the law passes through zero\n"
+     "slip smoothly, the static bound tau(0+), the flat zone, the range a table\n"
+     "covers, the maximum and inflection, and the presets.\n"
+     "Choose a law with set:\n"
+     "  set friction paper            the paper's eq 10 (the default)\n"
+     "  set friction polach [dry|wet] Polach's creep-force model (Wear 258, 2005),\n"
+     "                                with the published dry or wet rail parameters\n"
+     "                                (pol_mu0 pol_A pol_B pol_kA pol_kS; pol_C,\n"
+     "                                pol_a, pol_b the contact's stress gradient)\n"
+     "  set friction table FILE.csv   a measured characteristic: a header\n"
+     "                                `slip velocity [m/s], adhesion coefficient [-]`\n"
+     "                                (m/s, mm/s or km/h; -, 1 or %), then rows;\n"
+     "                                interpolated by the natural cubic spline\n"
+     "  set friction exact|regularised  the treatment at zero slip, as before\n"
+     "Example:\n"
+     "  set friction polach wet\n"
+     "  friction\n",
+     cmd_friction, NULL, CMD_ARG_NONE, NULL},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
+
+const cmd_family cmd_family_friction = {"friction", "Friction laws", cmds};

@@ -16,6 +16,12 @@ enum {
   SS_FRICTION_REGULARISED = 1 /* tanh(s/eps) times the odd law, no modes */
 };
 
+/* Adhesion controllers (the `control` choice; eom.c). */
+enum {
+  SS_CONTROL_NONE = 0, /* the motor line of eq 16 drives the rotor directly */
+  SS_CONTROL_SLIP = 1  /* slip-velocity PI controller reducing the torque, actuator lag */
+};
+
 /* Friction laws (friction.h), in the order of the `law` choice. */
 enum { SS_LAW_PAPER = 0, SS_LAW_POLACH = 1, SS_LAW_TABLE = 2 };
 
@@ -51,6 +57,9 @@ typedef struct ss_params {
   double eps;      /* regularisation width of tanh(s/eps) */
   /* Polach's creep-force model (law_polach.c) */
   double pol_mu0, pol_A, pol_B, pol_kA, pol_kS, pol_C, pol_a, pol_b;
+  /* adhesion controller (eom.c): scheme, set point, gains, actuator lag */
+  double control; /* SS_CONTROL_* */
+  double ctl_sref, ctl_kp, ctl_ki, ctl_T;
   /* initial state (paper eq 19) */
   double phi1_0, phi2_0, phir_0, w1_0, w2_0, wr_0;
   /* solver */
@@ -119,8 +128,16 @@ enum {
   SS_WM,                      /* motor work, integral of Mm phir' dt, J */
   SS_WF,                      /* work of the friction torques, integral of sum Mt_i phi_i' dt, J */
   SS_DS,                      /* slip dissipation, integral of sum Mt_i s_i / r dt, J */
+  SS_NY_PLAIN,                /* the states above: all there are without a controller */
+  SS_MA = SS_NY_PLAIN,        /* controller: the motor torque behind the actuator lag, Nm */
+  SS_XI,                      /* controller: integral of the slip error, m */
   SS_NY
 };
+
+/* The states a run integrates: SS_NY_PLAIN without a controller (the layout
+ * and the solver's steps are then those of the plain drive), SS_NY with one;
+ * the controller's entries of a state are 0 when it has none. */
+int ss_state_size(const ss_params *p);
 
 /* Absolute angle and rate of body i (0, 1 wheels, 2 rotor) at time t. */
 double ss_abs_angle(const ss_params *p, int body, double t, const double y[SS_NY]);
@@ -165,8 +182,19 @@ double ss_friction_sliding(const ss_params *p, int mode, double z, double *dM);
 
 /* ---- Equations of motion (MODEL.md section 3) ------------------------------ */
 
-/* Motor torque M0 + Km (phir' - u v / r) = M0 + Km z_r (eq 16). */
+/* Motor torque M0 + Km (phir' - u v / r) = M0 + Km z_r (eq 16): the motor
+ * line, which the controller takes as the driver's demand. */
 double ss_motor_torque(const ss_params *p, double zr);
+/* The motor torque acting in state y: the motor line without a controller,
+ * the actuator's output y[SS_MA] with one. */
+double ss_motor_torque_state(const ss_params *p, const double y[SS_NY]);
+/* The controller (control = slip): the slip it measures, r z_r / u (the
+ * rotor's encoder reduced to the wheels), and its torque command: the demand
+ * less the reduction max(0, kp (s_m - sref) + ki xi).  *active (may be NULL)
+ * is 1 while the reduction acts or the slip is above the set point (the
+ * integral runs only then: conditional anti-windup). */
+double ss_control_slip(const ss_params *p, const double y[SS_NY]);
+double ss_control_command(const ss_params *p, const double y[SS_NY], int *active);
 /* The friction torque that keeps wheel i (0 or 1) stuck: the torque balance
  * with zero acceleration.  Depends on the angles only. */
 double ss_needed_torque(const ss_params *p, int wheel, const double y[SS_NY]);

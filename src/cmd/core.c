@@ -157,10 +157,18 @@ static void write_sets(FILE *f, const ss_params *p, const ss_params *from, int s
     const ss_param_info *pi = ss_param_at(i);
     if (!selected(pi, sel)) continue;
     double x = ss_param_get(p, pi);
+    int table = strcmp(pi->name, "law") == 0 && (int)x == SS_LAW_TABLE;
     if (from) {
       double y = ss_param_get(from, pi);
       int same = (isnan(x) && isnan(y)) || (x == y && signbit(x) == signbit(y));
+      if (same && table) same = memcmp(&p->table, &from->table, sizeof p->table) == 0;
       if (same) continue;
+    }
+    if (table) { /* the curve is read again from its file (friction.c) */
+      char q[600] = "";
+      cmd_quote(p->table.file, q, sizeof q);
+      fprintf(f, "set friction table %s\n", q);
+      continue;
     }
     ss_param_format(pi, x, v, sizeof v);
     if (n == 0) strcpy(line, "set");

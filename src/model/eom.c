@@ -20,6 +20,37 @@ double ss_abs_rate(const ss_params *p, int body, const double y[SS_NY]) {
 
 double ss_motor_torque(const ss_params *p, double zr) { return p->M0 + p->Km * zr; }
 
+static int controlled(const ss_params *p) { return (int)p->control != SS_CONTROL_NONE; }
+
+double ss_motor_torque_state(const ss_params *p, const double y[SS_NY]) {
+  return controlled(p) ? y[SS_MA] : ss_motor_torque(p, y[SS_ZR]);
+}
+
+/* ---- the adhesion controller (control = slip) ---------------------------------
+ * A re-adhesion controller of the kind the paper's conclusion asks for: the
+ * slip measured on the rotor, s_m = r z_r / u, is held at the set point sref
+ * left of the characteristic's maximum by cutting the driver's demand (the
+ * motor line) by R = max(0, kp (s_m - sref) + ki xi), xi the integral of
+ * s_m - sref, which runs only while the cut acts or the slip is above the set
+ * point (conditional anti-windup: below it the demand passes unchanged).  The
+ * motor follows the command with a first-order lag T:
+ *   T Ma' = Md - R - Ma,   xi' = s_m - sref (when active). */
+
+double ss_control_slip(const ss_params *p, const double y[SS_NY]) {
+  return p->r * y[SS_ZR] / p->u;
+}
+
+static double reduction(const ss_params *p, const double y[SS_NY], double *e) {
+  *e = ss_control_slip(p, y) - p->ctl_sref;
+  return p->ctl_kp * *e + p->ctl_ki * y[SS_XI];
+}
+
+double ss_control_command(const ss_params *p, const double y[SS_NY], int *active) {
+  double e, R = reduction(p, y, &e);
+  if (active) *active = R > 0 || e > 0;
+  return ss_motor_torque(p, y[SS_ZR]) - (R > 0 ? R : 0);
+}
+
 double ss_needed_torque(const ss_params *p, int wheel, const double y[SS_NY]) {
   double d = y[SS_TH1] - y[SS_TH2];
   if (wheel == 0) return -p->k1 * d;
@@ -39,7 +70,7 @@ void ss_rhs(const ss_params *p, const int mode[2], const double y[SS_NY], double
   double d = y[SS_TH1] - y[SS_TH2], e = p->u * y[SS_TH2] - y[SS_THR];
   double Mt1 = ss_friction_torque(p, 0, mode[0], y);
   double Mt2 = ss_friction_torque(p, 1, mode[1], y);
-  double Mm = ss_motor_torque(p, y[SS_ZR]);
+  double Mm = ss_motor_torque_state(p, y);
   ydot[SS_TH1] = y[SS_Z1];
   ydot[SS_TH2] = y[SS_Z2];
   ydot[SS_THR] = y[SS_ZR];
@@ -49,6 +80,13 @@ void ss_rhs(const ss_params *p, const int mode[2], const double y[SS_NY], double
   ydot[SS_WM] = Mm * ss_abs_rate(p, 2, y);
   ydot[SS_WF] = Mt1 * ss_abs_rate(p, 0, y) + Mt2 * ss_abs_rate(p, 1, y);
   ydot[SS_DS] = Mt1 * y[SS_Z1] + Mt2 * y[SS_Z2]; /* (Mt s / r) with s = r z */
+  ydot[SS_MA] = ydot[SS_XI] = 0;
+  if (controlled(p)) {
+    int active;
+    double cmd = ss_control_command(p, y, &active);
+    ydot[SS_MA] = (cmd - y[SS_MA]) / p->ctl_T;
+    ydot[SS_XI] = active ? ss_control_slip(p, y) - p->ctl_sref : 0;
+  }
 }
 
 /* Gradient of wheel i's friction torque with respect to the state. */
@@ -76,7 +114,7 @@ void ss_jac(const ss_params *p, const int mode[2], const double y[SS_NY],
   torque_grad(p, 1, mode[1], y, g2);
   double Mt1 = ss_friction_torque(p, 0, mode[0], y);
   double Mt2 = ss_friction_torque(p, 1, mode[1], y);
-  double Mm = ss_motor_torque(p, y[SS_ZR]);
+  double Mm = ss_motor_torque_state(p, y);
   double w1 = ss_abs_rate(p, 0, y), w2 = ss_abs_rate(p, 1, y);
   double k1 = p->k1, kr = p->kr, u = p->u;
   memset(J, 0, sizeof(double) * SS_NY * SS_NY);
@@ -97,8 +135,20 @@ void ss_jac(const ss_params *p, const int mode[2], const double y[SS_NY],
   }
   A(SS_ZR, SS_TH2) = kr * u / p->Ir;
   A(SS_ZR, SS_THR) = -kr / p->Ir;
-  A(SS_ZR, SS_ZR) = p->Km / p->Ir;
-  A(SS_WM, SS_ZR) = p->Km * ss_abs_rate(p, 2, y) + Mm;
+  if (controlled(p)) { /* the rotor is driven by the actuator's torque */
+    double e, R = reduction(p, y, &e), k = p->r / p->u;
+    int cut = R > 0, active = cut || e > 0;
+    A(SS_ZR, SS_MA) = 1 / p->Ir;
+    A(SS_WM, SS_ZR) = Mm;
+    A(SS_WM, SS_MA) = ss_abs_rate(p, 2, y);
+    A(SS_MA, SS_ZR) = (p->Km - (cut ? p->ctl_kp * k : 0)) / p->ctl_T;
+    A(SS_MA, SS_XI) = -(cut ? p->ctl_ki : 0) / p->ctl_T;
+    A(SS_MA, SS_MA) = -1 / p->ctl_T;
+    A(SS_XI, SS_ZR) = active ? k : 0;
+  } else {
+    A(SS_ZR, SS_ZR) = p->Km / p->Ir;
+    A(SS_WM, SS_ZR) = p->Km * ss_abs_rate(p, 2, y) + Mm;
+  }
   for (int j = 0; j < SS_NY; j++) {
     A(SS_WF, j) = g1[j] * w1 + g2[j] * w2;
     A(SS_DS, j) = g1[j] * y[SS_Z1] + g2[j] * y[SS_Z2];

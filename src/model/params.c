@@ -11,6 +11,7 @@
 
 static const char *const friction_choices[] = {"exact", "regularised", NULL};
 static const char *const law_choices[] = {"paper", "polach", "table", NULL};
+static const char *const control_choices[] = {"none", "slip", NULL};
 
 /* Ranges are wide enough for any real drive and narrow enough that the model
  * stays meaningful (positive masses, stiffnesses, loads). */
@@ -60,7 +61,7 @@ static const ss_param_info table[] = {
     {"pol_kA", "k<sub>A</sub>", "", "friction", 1.00, 0, 1, SS_PF_MIN_OPEN, NULL, F(pol_kA),
      "Polach: reduction factor in the area of adhesion (Polach 2005: dry 1.00, wet 0.30)"},
     {"pol_kS", "k<sub>S</sub>", "", "friction", 0.40, 0, 1, SS_PF_MIN_OPEN, NULL, F(pol_kS),
-     "Polach: reduction factor in the area of slip, <= kA (Polach 2005: dry 0.40, wet 0.10)"},
+     "Polach: reduction factor in the area of slip, Polach has kS <= kA (2005: dry 0.40, wet 0.10)"},
     {"pol_C", "C", "N/m^3", "friction", 2.06e13, 0, 1e15, SS_PF_MIN_OPEN, NULL, F(pol_C),
      "Polach: contact stiffness C of the stress gradient; default 3 G c11/(8 a), Kalker G = 80 "
      "GPa, c11 = 4.12 (circular contact): assumed, not in Polach 2005"},
@@ -68,6 +69,16 @@ static const ss_param_info table[] = {
      "Polach: longitudinal semi-axis of the contact ellipse (assumed 6 mm)"},
     {"pol_b", "b<sub>c</sub>", "m", "friction", 0.006, 0, 0.1, SS_PF_MIN_OPEN, NULL, F(pol_b),
      "Polach: lateral semi-axis of the contact ellipse (assumed 6 mm)"},
+    {"control", "", "", "control", SS_CONTROL_NONE, 0, 1, SS_PF_ENUM, control_choices, F(control),
+     "adhesion controller: none (eq 16 drives the rotor) or slip (PI on the slip, torque cut)"},
+    {"ctl_sref", "s<sub>ref</sub>", "m/s", "control", 0.012, 0, 10, SS_PF_MIN_OPEN, NULL,
+     F(ctl_sref), "slip set point, left of the characteristic's maximum (eq 10: s_M = 0.0224)"},
+    {"ctl_kp", "k<sub>p</sub>", "Ns", "control", 2e5, 0, 1e9, 0, NULL, F(ctl_kp),
+     "proportional gain: Nm of motor torque cut per m/s of slip above the set point"},
+    {"ctl_ki", "k<sub>i</sub>", "N", "control", 4e6, 0, 1e11, 0, NULL, F(ctl_ki),
+     "integral gain: Nm of torque cut per m of integrated slip error"},
+    {"ctl_T", "T<sub>a</sub>", "s", "control", 0.01, 0, 10, SS_PF_MIN_OPEN, NULL, F(ctl_T),
+     "time constant of the first-order lag of the motor torque (inverter, 10 ms)"},
     {"phi1_0", "\u03c6<sub>1</sub>(0)", "rad", "initial", 0, -1e6, 1e6, 0, NULL, F(phi1_0),
      "initial angle of wheel 1"},
     {"phi2_0", "\u03c6<sub>2</sub>(0)", "rad", "initial", 0, -1e6, 1e6, 0, NULL, F(phi2_0),
@@ -205,10 +216,6 @@ int ss_params_check(const ss_params *p, ss_error *err) {
     int rc = check_value(&table[i], ss_param_get(p, &table[i]), err);
     if (rc) return rc;
   }
-  if (p->pol_kS > p->pol_kA)
-    return ss_error_set(err, SS_EINVAL,
-                        "pol_kS = %g exceeds pol_kA = %g: Polach's model needs kS <= kA",
-                        p->pol_kS, p->pol_kA);
   if ((int)p->law == SS_LAW_TABLE && !(p->table.n >= SS_TABLE_MIN))
     return ss_error_set(err, SS_EINVAL,
                         "law = table but no characteristic is loaded: use set friction table "
@@ -225,4 +232,10 @@ void ss_initial_state(const ss_params *p, double y[SS_NY]) {
   y[SS_Z2] = isnan(p->w2_0) ? 0 : p->w2_0 - roll;
   y[SS_ZR] = isnan(p->wr_0) ? 0 : p->wr_0 - p->u * roll;
   y[SS_WM] = y[SS_WF] = y[SS_DS] = 0;
+  y[SS_MA] = y[SS_XI] = 0;
+  if ((int)p->control != SS_CONTROL_NONE) y[SS_MA] = ss_motor_torque(p, y[SS_ZR]);
+}
+
+int ss_state_size(const ss_params *p) {
+  return (int)p->control == SS_CONTROL_NONE ? SS_NY_PLAIN : SS_NY;
 }

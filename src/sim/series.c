@@ -25,7 +25,7 @@ static double f_twist(ARGS) { UNUSED; return y[SS_TH2] - y[SS_TH1]; }
 static double f_Mshaft(ARGS) { UNUSED; return p->k1 * (y[SS_TH2] - y[SS_TH1]); }
 static double f_rtwist(ARGS) { UNUSED; return y[SS_THR] - p->u * y[SS_TH2]; }
 static double f_Mcoup(ARGS) { UNUSED; return p->kr * (y[SS_THR] - p->u * y[SS_TH2]); }
-static double f_Mm(ARGS) { UNUSED; return ss_motor_torque(p, y[SS_ZR]); }
+static double f_Mm(ARGS) { UNUSED; return ss_motor_torque_state(p, y); }
 static double f_mode1(ARGS) { UNUSED; return m[0]; }
 static double f_mode2(ARGS) { UNUSED; return m[1]; }
 static double f_Wm(ARGS) { UNUSED; return y[SS_WM]; }

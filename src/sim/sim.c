@@ -65,6 +65,7 @@ typedef struct ctx {
   int armed[2];
   double bound; /* r Q tau(0+) */
   double flat;  /* width b of the law's flat zone [0, b) */
+  int ny;       /* states integrated: ss_state_size (the controller's come last) */
   int var;      /* the fundamental matrix follows the state */
   const ss_section *sec; /* the section of the current advance, or NULL */
   int nroot;
@@ -82,7 +83,10 @@ static int exact(const ss_params *p) { return ss_friction_modes(p); }
 static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
   (void)t;
   ctx *c = ud;
-  ss_rhs(c->p, c->mode, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  double yy[SS_NY] = {0}, f[SS_NY]; /* the model's full-length state */
+  memcpy(yy, N_VGetArrayPointer(y), sizeof(double) * (size_t)c->ny);
+  ss_rhs(c->p, c->mode, yy, f);
+  memcpy(N_VGetArrayPointer(ydot), f, sizeof(double) * (size_t)c->ny);
   return 0;
 }
 
@@ -90,10 +94,11 @@ static int jac_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
                   N_Vector t2, N_Vector t3) {
   (void)t, (void)fy, (void)t1, (void)t2, (void)t3;
   ctx *c = ud;
-  double a[SS_NY * SS_NY];
-  ss_jac(c->p, c->mode, N_VGetArrayPointer(y), a);
-  for (int i = 0; i < SS_NY; i++)
-    for (int j = 0; j < SS_NY; j++) SM_ELEMENT_D(J, i, j) = a[i * SS_NY + j];
+  double a[SS_NY * SS_NY], yy[SS_NY] = {0};
+  memcpy(yy, N_VGetArrayPointer(y), sizeof(double) * (size_t)c->ny);
+  ss_jac(c->p, c->mode, yy, a);
+  for (int i = 0; i < c->ny; i++)
+    for (int j = 0; j < c->ny; j++) SM_ELEMENT_D(J, i, j) = a[i * SS_NY + j];
   return 0;
 }
 
@@ -181,7 +186,7 @@ static void add_stats(void *mem, ss_stats *st) {
 }
 
 static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error *err) {
-  enum { ny = SS_NY };
+  const int ny = c->ny;
   const ss_params *p = c->p;
   memset(s, 0, sizeof *s);
   if (ss_sun_context_create(&s->sun)) goto nomem;
@@ -191,7 +196,8 @@ static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error 
   if (!s->y || !s->tmp || !s->atol) goto nomem;
   memcpy(N_VGetArrayPointer(s->y), y0, sizeof(double) * (size_t)ny);
   double *at = N_VGetArrayPointer(s->atol);
-  for (int i = 0; i < ny; i++) at[i] = i >= SS_WM ? p->atol * 1e3 : p->atol;
+  for (int i = 0; i < ny; i++) at[i] = i >= SS_WM && i < SS_MA ? p->atol * 1e3 : p->atol;
+  if (ny > SS_MA) at[SS_MA] = p->atol * 1e3; /* Nm */
   s->mem = CVodeCreate(CV_BDF, s->sun);
   if (!s->mem) goto nomem;
   if (ss_sun_set_err_handler(s->sun, s->mem, err_cb, c)) {
@@ -324,6 +330,10 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
     if (m != SS_BACKWARD && m != SS_STUCK && m != SS_FORWARD)
       return ss_error_set(err, SS_EINVAL, "start state: wheel %d mode %d, expected -1, 0 or 1",
                           w + 1, m);
+    if (variational && ss_state_size(p) != SS_NY_PLAIN)
+      return ss_error_set(err, SS_EINVAL,
+                          "the variational equations (cycles, multipliers, branches of cycles) "
+                          "cover the drive without a controller: set control none");
     if (m == SS_STUCK && (!exact(p) || start->y[SS_Z1 + w] != 0))
       return ss_error_set(err, SS_EINVAL,
                           "start state: wheel %d is stuck but %s", w + 1,
@@ -335,7 +345,7 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
   it->st = *start;
   it->t_stop = NAN;
   it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p),
-           .flat = ss_law_flat(p), .var = variational};
+           .flat = ss_law_flat(p), .ny = ss_state_size(p), .var = variational};
   for (int w = 0; w < 2; w++) {
     it->c.mode[w] = start->mode[w];
     it->c.armed[w] = start->armed[w];
@@ -370,7 +380,8 @@ const ss_sim_state *ss_integrator_state(const ss_integrator *it) { return &it->s
 
 int ss_integrator_dky(const ss_integrator *it, double t, int k, double y[SS_NY]) {
   if (CVodeGetDky(it->s.mem, t, k, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
-  memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * SS_NY);
+  memset(y, 0, sizeof(double) * SS_NY);
+  memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * (size_t)it->c.ny);
   return SS_OK;
 }
 
@@ -496,7 +507,7 @@ static int phi_step(ss_integrator *it, double t0, double t1) {
   double J[3][SS_NY * SS_NY], y[SS_NY];
   for (int i = 0; i < 3; i++) {
     if (CVodeGetDky(it->s.mem, t0 + c[i] * h, 0, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
-    memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof y);
+    memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * SS_NY_PLAIN);
     ss_jac(&it->p, it->c.mode, y, J[i]);
   }
   /* stage values Z_i = Phi + h sum_j A_ij J_j Z_j:  (I - h (A (x) I) diag(J)) Z = 1 (x) Phi */
@@ -553,8 +564,8 @@ static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, 
   ctx *c = &it->c;
   const ss_params *p = c->p;
   int mode_before[2] = {c->mode[0], c->mode[1]};
-  double yb[SS_NY];
-  memcpy(yb, y, sizeof yb);
+  double yb[SS_NY] = {0}, ya[SS_NY] = {0}; /* full-length copies for the model */
+  memcpy(yb, y, sizeof(double) * (size_t)c->ny);
   int from = c->mode[w], ev, reset = 0;
   if (kind == R_BREAK_FWD || kind == R_BREAK_BWD) {
     c->mode[w] = kind == R_BREAK_FWD ? SS_FORWARD : SS_BACKWARD;
@@ -595,7 +606,8 @@ static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, 
   int rc = log_event(it, t, w, ev, from, c->mode[w]);
   if (!rc && it->on_event) {
     ss_event e = it->ev[it->nev - 1];
-    rc = it->on_event(it->ud, &e, yb, y, mode_before, c->mode);
+    memcpy(ya, y, sizeof(double) * (size_t)c->ny);
+    rc = it->on_event(it->ud, &e, yb, ya, mode_before, c->mode);
   }
   return rc;
 }
@@ -627,7 +639,7 @@ static int reinit(ss_integrator *it, double t, ss_error *err) {
 
 static void sync_state(ss_integrator *it, double t) {
   it->st.t = t;
-  memcpy(it->st.y, N_VGetArrayPointer(it->s.y), sizeof it->st.y);
+  memcpy(it->st.y, N_VGetArrayPointer(it->s.y), sizeof(double) * (size_t)it->c.ny);
   for (int w = 0; w < 2; w++) {
     it->st.mode[w] = it->c.mode[w];
     it->st.armed[w] = it->c.armed[w];

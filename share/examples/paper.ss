@@ -52,5 +52,8 @@ branch cycle M0 13000 points 80 to branch_cycles_M0.json
 plot branch to fig15_branch_cycles_M0.png title "The stick-slip cycle of M<sub>0</sub> = 17000 Nm followed down in M<sub>0</sub>: stable to 14919 Nm, below the Hopf point 15138.6 Nm"
 reset M0
 
-echo "== 7. The report"
+echo "== 7. Beyond the paper: the adhesion controller it proposes (set control slip)"
+control 15300 17000 to control_M0.json plot fig16_control.png
+
+echo "== 8. The report"
 report report

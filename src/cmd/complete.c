@@ -192,12 +192,22 @@ int cmd_complete(int argc, char **argv, add_fn add, void *ctx) {
     }
     return 0;
   case CMD_ARG_PARAM_VALUE:
+    /* set friction LAW: a table's file, a law's presets (friction.c) */
+    if (argi >= 3 && strcmp(argv[argi - 2], "friction") == 0 && ss_law_find(argv[argi - 1])) {
+      const ss_law *law = ss_law_find(argv[argi - 1]);
+      if (strcmp(law->name, "table") == 0) return 1;
+      for (const ss_law_preset *q = law->presets; q && q->name; q++) add(ctx, q->name);
+      add_params(add, ctx);
+      return 0;
+    }
     if (argi % 2 == 1) {
       add_params(add, ctx);
     } else {
       const ss_param_info *pi = ss_param_find(argv[argi - 1]);
       if (pi && (pi->flags & SS_PF_ENUM))
         for (const char *const *ch = pi->choices; *ch; ch++) add(ctx, *ch);
+      if (pi && strcmp(pi->name, "friction") == 0)
+        for (unsigned long i = 0; ss_law_at(i); i++) add(ctx, ss_law_at(i)->name);
       if (pi && (pi->flags & SS_PF_ROLLING)) add(ctx, "rolling");
     }
     return 0;

@@ -11,6 +11,7 @@
   X(cmd_family_run)     \
   X(cmd_family_analysis) \
   X(cmd_family_branch)  \
+  X(cmd_family_control) \
   X(cmd_family_plot)    \
   X(cmd_family_report)
 

@@ -1080,6 +1080,50 @@ static void section_onset(doc *d, ss_session *s) {
   ss_cycle_branch_free(&b);
 }
 
+/* The comparison of the `control` command (control.c), when the session ran it. */
+static void section_control(doc *d, const cmd_results *res) {
+  if (!res || !res->have_control) return;
+  const ss_params *p = &res->ctl_p;
+  doc_h(d, 3, "Adhesion control: the paper's proposal tried");
+  doc_p(d, "The paper ends by proposing traction control at the adhesion limit. The slip "
+           "controller (set control slip) holds the slip measured at the rotor at s_ref = %g m/s, "
+           "left of the maximum of the %s friction law, by cutting the motor line's torque by "
+           "max(0, kp (s - s_ref) + ki integral) with kp = %g Ns, ki = %g N and a first-order "
+           "actuator lag of %g s. Each M0 was run from eq 19 for %g s without and with it, and "
+           "measured after %g s.",
+        p->ctl_sref, ss_law_get(p)->name, p->ctl_kp, p->ctl_ki, p->ctl_T, res->ctl_T,
+        res->ctl_settle);
+  doc_rowv(d, 1, 8, "M0 [Nm]", "control", "stick entries", "mean tau used", "mean slip [m/s]",
+           "Mshaft min .. max [Nm]", "range [Nm]", "axle life [h]");
+  for (int c = 0; c < res->ctl_n; c++)
+    for (int k = 0; k < 2; k++) {
+      char b[7][64];
+      snprintf(b[0], 64, "%.0f", res->ctl[c].M0);
+      snprintf(b[1], 64, "%d", res->ctl[c].sticks[k]);
+      snprintf(b[2], 64, "%.4f", res->ctl[c].tau[k]);
+      snprintf(b[3], 64, "%.4f", res->ctl[c].slip[k]);
+      snprintf(b[4], 64, "%.0f .. %.0f", res->ctl[c].msh_min[k], res->ctl[c].msh_max[k]);
+      snprintf(b[5], 64, "%.0f", res->ctl[c].msh_max[k] - res->ctl[c].msh_min[k]);
+      if (isfinite(res->ctl[c].life_h[k]))
+        snprintf(b[6], 64, "%.4g", res->ctl[c].life_h[k]);
+      else
+        snprintf(b[6], 64, "unlimited (no load cycles)");
+      doc_rowv(d, 0, 8, b[0], k ? "slip" : "none", b[1], b[2], b[3], b[4], b[5], b[6]);
+    }
+  doc_table_end(d);
+  int gone = 1;
+  for (int c = 0; c < res->ctl_n; c++) gone = gone && res->ctl[c].sticks[1] == 0;
+  doc_p(d, "%s The controlled drive uses a steady adhesion of tau(s_ref) (the friction law at the "
+           "set point), whatever the demand above it, while the uncontrolled drive's mean "
+           "adhesion falls as its stick-slip cycle spends time on the descending branch; the "
+           "axle then carries a steady torque instead of the stick-slip cycle's, and its "
+           "fatigue damage vanishes. The price: the controller needs about a second to build "
+           "the torque up, and it gives away the adhesion between tau(s_ref) and the maximum.",
+        gone ? "With the controller no wheel sticks after the settling time at any M0 tried."
+             : "With the controller some wheels still stick after the settling time (see the "
+               "table): the set point or the gains do not hold the slip there.");
+}
+
 static void section_figures(doc *d, const cmd_results *res, const char *base) {
   doc_h(d, 2, "6. Figures");
   if (!res || res->nfig == 0) {
@@ -1201,6 +1245,7 @@ static int report_cmd(ss_session *s, int argc, char **argv) {
   section_equilibria(&d, s);
   section_cycles(&d, s->res, &c15, &c17, s->p.Km);
   section_onset(&d, s);
+  section_control(&d, s->res);
   section_figures(&d, s->res, base);
   section_model(&d, s);
   fputs("</body></html>\n", d.html);

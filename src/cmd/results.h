@@ -16,6 +16,7 @@
 #define CMD_RES_CYCLES 8
 #define CMD_RES_BOUNDS 8
 #define CMD_RES_FIGS 64
+#define CMD_RES_CTL 8
 
 typedef struct cmd_results {
   /* characteristic: the exact and the paper-rounded construction */
@@ -80,6 +81,20 @@ typedef struct cmd_results {
   /* boundaries the last sweep found in all (bound[] keeps the first
    * CMD_RES_BOUNDS of them) */
   int nbound_found;
+
+  /* the last adhesion-controller comparison (control.c): per M0, the drive
+   * without [0] and with [1] the controller, measured over [settle, T] */
+  int have_control;
+  ss_params ctl_p;               /* the controller's parameters */
+  double ctl_T, ctl_settle;      /* s */
+  int ctl_n;
+  struct {
+    double M0;                   /* Nm */
+    int sticks[2];               /* stick entries after settle */
+    double tau[2], slip[2];      /* mean adhesion used and slip (m/s) of the wheels */
+    double msh_min[2], msh_max[2]; /* Nm, the axle torque */
+    double life_h[2];            /* h, Miner life of the axle at that load (inf: none) */
+  } ctl[CMD_RES_CTL];
 } cmd_results;
 
 struct ss_session;

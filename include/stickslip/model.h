@@ -138,6 +138,10 @@ enum {
  * and the solver's steps are then those of the plain drive), SS_NY with one;
  * the controller's entries of a state are 0 when it has none. */
 int ss_state_size(const ss_params *p);
+/* SS_OK without a controller; otherwise SS_EINVAL with "WHAT cover(s) the
+ * drive without a controller ...: set control none" (for the analyses whose
+ * linearisations and variational equations hold the plain states only). */
+int ss_params_need_plain(const ss_params *p, const char *what, ss_error *err);
 
 /* Absolute angle and rate of body i (0, 1 wheels, 2 rotor) at time t. */
 double ss_abs_angle(const ss_params *p, int body, double t, const double y[SS_NY]);

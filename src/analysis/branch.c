@@ -590,6 +590,7 @@ int ss_branch_steady(const ss_params *p, const ss_param_info *param, double from
   if (opt) o = *opt;
   else ss_branch_opts_default(&o);
   int rc = check_param(param, err);
+  if (!rc) rc = ss_params_need_plain(p, "continued steady states", err);
   if (rc) return rc;
   if (!(isfinite(from) && isfinite(to) && from < to))
     return ss_error_set(err, SS_EINVAL, "%s from %g to %g: expected finite values with FROM < TO",
@@ -1023,6 +1024,7 @@ int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, do
   memset(out, 0, sizeof *out);
   int rc = check_param(p1, err);
   if (!rc) rc = check_param(p2, err);
+  if (!rc) rc = ss_params_need_plain(p, "fold and Hopf curves", err);
   if (rc) return rc;
   if (p1 == p2)
     return ss_error_set(err, SS_EINVAL, "%s twice: the two parameters must differ", p1->name);

@@ -341,11 +341,7 @@ int ss_equilibria_find(const ss_params *p, const ss_analysis_opts *opt, ss_equil
   int rc = ss_params_check(p, err);
   if (rc) return rc;
   if ((rc = ssa_opts(opt, &o, err))) return rc;
-  if (ss_state_size(p) != SS_NY_PLAIN)
-    return ss_error_set(err, SS_EINVAL,
-                        "steady states and their eigenvalues cover the drive without a "
-                        "controller (its states are not in the 5x5 linearisation): set control "
-                        "none");
+  if ((rc = ss_params_need_plain(p, "steady states and their eigenvalues", err))) return rc;
   double b = ss_law_flat(p), range = ss_law_get(p)->range(p);
   if (range < o.s_max) o.s_max = range;
   if (!(o.s_max > b + o.x_min))

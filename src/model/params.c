@@ -236,6 +236,14 @@ void ss_initial_state(const ss_params *p, double y[SS_NY]) {
   if ((int)p->control != SS_CONTROL_NONE) y[SS_MA] = ss_motor_torque(p, y[SS_ZR]);
 }
 
+int ss_params_need_plain(const ss_params *p, const char *what, ss_error *err) {
+  if (ss_state_size(p) == SS_NY_PLAIN) return SS_OK;
+  return ss_error_set(err, SS_EINVAL,
+                      "%s cover the drive without a controller (the controller's states are not "
+                      "in them): set control none",
+                      what);
+}
+
 int ss_state_size(const ss_params *p) {
   return (int)p->control == SS_CONTROL_NONE ? SS_NY_PLAIN : SS_NY;
 }

@@ -330,10 +330,9 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
     if (m != SS_BACKWARD && m != SS_STUCK && m != SS_FORWARD)
       return ss_error_set(err, SS_EINVAL, "start state: wheel %d mode %d, expected -1, 0 or 1",
                           w + 1, m);
-    if (variational && ss_state_size(p) != SS_NY_PLAIN)
-      return ss_error_set(err, SS_EINVAL,
-                          "the variational equations (cycles, multipliers, branches of cycles) "
-                          "cover the drive without a controller: set control none");
+    if (variational && (rc = ss_params_need_plain(
+                            p, "the variational equations (cycles, multipliers, branches)", err)))
+      return rc;
     if (m == SS_STUCK && (!exact(p) || start->y[SS_Z1 + w] != 0))
       return ss_error_set(err, SS_EINVAL,
                           "start state: wheel %d is stuck but %s", w + 1,

@@ -216,13 +216,18 @@ static int figure(ss_session *s, const ctl_opts *o, ss_run *const *runs, const c
   ss_figure_free(fig);
   if (rc) return cmd_fail(s, argi, "%s", e.msg);
   const ss_params *p = &runs[1]->p;
-  char cap[512];
+  char cap[512], m0s[160] = "";
+  for (int c = 0; c < o->n; c++) {
+    char one[40];
+    snprintf(one, sizeof one, "%s%g", c ? (c + 1 == o->n ? " and " : ", ") : "", o->M0[c]);
+    strncat(m0s, one, sizeof m0s - strlen(m0s) - 1);
+  }
   snprintf(cap, sizeof cap,
            "Wheel 1 speed and axle torque from %g to %g s without the controller (blue) and with "
            "the slip controller (vermillion; sref = %g m/s, kp = %g Ns, ki = %g N, actuator lag "
-           "%g s) at M0 = %g%s Nm, Km = %g Nms/rad, %s friction law",
-           o->w0, o->w1, p->ctl_sref, p->ctl_kp, p->ctl_ki, p->ctl_T, runs[0]->p.M0,
-           o->n > 1 ? " and more" : "", p->Km, ss_law_get(p)->name);
+           "%g s), M0 = %s Nm from the top, Km = %g Nms/rad, %s friction law",
+           o->w0, o->w1, p->ctl_sref, p->ctl_kp, p->ctl_ki, p->ctl_T, m0s, p->Km,
+           ss_law_get(p)->name);
   cmd_results_add_figure(s, path, "control", cap);
   if (!s->quiet) fprintf(s->out, "wrote %s (1200 x %d px)\n", path, h > 4000 ? 4000 : h);
   return CMD_OK;

@@ -97,10 +97,103 @@ int cmd_set_friction(ss_session *s, ss_params *p, int argc, char **argv, int i) 
   return used;
 }
 
-/* `friction`: the law in use, its parameters, its bound and its maximum. */
+/* The quantities `friction to FILE` writes: name, unit, value. */
+typedef struct law_facts {
+  const ss_params *p;
+  int have_char;
+  ss_characteristic c;
+} law_facts;
+
+static int facts_rows(const law_facts *x, const char **name, const char **unit, double *v) {
+  const ss_params *p = x->p;
+  int n = 0;
+#define ROW(nm, un, val) (name[n] = nm, unit[n] = un, v[n] = val, n++)
+  ROW("tau_static", "", ss_tau_static(p));
+  ROW("flat_zone", "m/s", ss_law_flat(p));
+  ROW("range", "m/s", ss_law_get(p)->range(p));
+  ROW("s_M", "m/s", x->have_char ? x->c.s_M : NAN);
+  ROW("tau_M", "", x->have_char ? x->c.tau_M : NAN);
+  ROW("s_I", "m/s", x->have_char ? x->c.s_I : NAN);
+  ROW("tau_I", "", x->have_char ? x->c.tau_I : NAN);
+#undef ROW
+  for (size_t i = 0; i < ss_param_count(); i++) {
+    const ss_param_info *pi = ss_param_at(i);
+    if (strcmp(pi->group, "friction") || (pi->flags & SS_PF_ENUM)) continue;
+    name[n] = pi->name, unit[n] = pi->unit, v[n] = ss_param_get(p, pi), n++;
+  }
+  return n;
+}
+
+static int write_facts(FILE *f, void *vx, int fmt) {
+  const law_facts *x = vx;
+  const ss_params *p = x->p;
+  const char *name[64], *unit[64];
+  double v[64];
+  int n = facts_rows(x, name, unit, v);
+  if (fmt == OUT_CSV) {
+    fputs("quantity,value,unit\n", f);
+    fputs("law,", f);
+    cmd_csv_str(f, ss_law_get(p)->name);
+    fputs(",\ntreatment,", f);
+    cmd_csv_str(f, ss_friction_label(p));
+    fputs(",\n", f);
+    for (int i = 0; i < n; i++) {
+      fprintf(f, "%s,", name[i]);
+      cmd_csv_num(f, v[i]);
+      fprintf(f, ",%s\n", unit[i]);
+    }
+    return ferror(f) ? -1 : 0;
+  }
+  fputs("{\"law\": ", f);
+  cmd_json_str(f, ss_law_get(p)->name);
+  fputs(", \"title\": ", f);
+  cmd_json_str(f, ss_law_get(p)->title);
+  fputs(", \"treatment\": ", f);
+  cmd_json_str(f, ss_friction_label(p));
+  for (int i = 0; i < n; i++) {
+    fprintf(f, ",\n \"%s\": ", name[i]);
+    cmd_json_num(f, v[i]);
+  }
+  if ((int)p->law == SS_LAW_TABLE) {
+    const ss_law_table *t = &p->table;
+    fputs(",\n \"table\": {\"file\": ", f);
+    cmd_json_str(f, t->file);
+    for (int k = 0; k < 2; k++) {
+      fprintf(f, ", \"%s\": [", k ? "tau" : "s");
+      for (size_t i = 0; i < (size_t)t->n; i++) {
+        if (i) fputs(", ", f);
+        cmd_json_num(f, k ? t->tau[i] : t->s[i]);
+      }
+      fputc(']', f);
+    }
+    fputc('}', f);
+  }
+  fputs("}\n", f);
+  return ferror(f) ? -1 : 0;
+}
+
+static int write_facts_csv(FILE *f, void *x) { return write_facts(f, x, OUT_CSV); }
+static int write_facts_json(FILE *f, void *x) { return write_facts(f, x, OUT_JSON); }
+
+/* `friction [to FILE]`: the law in use, its parameters, its bound and its maximum. */
 static int cmd_friction(ss_session *s, int argc, char **argv) {
-  if (cmd_check_argc(s, argc, argv, 0, 0, NULL)) return CMD_ERR;
+  out_file of = {0};
+  for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "to") != 0)
+      return cmd_fail(s, i, "'%s': friction takes only `to FILE.csv|FILE.json`", argv[i]);
+    int used = cmd_take_to(s, argc, argv, i, &of);
+    if (used < 0) return CMD_ERR;
+    i += used - 1;
+  }
   const ss_params *p = &s->p;
+  law_facts x = {.p = p};
+  ss_error ce;
+  x.have_char = ss_characteristic_compute(p, SS_CHAR_EXACT, NULL, &x.c, &ce) == SS_OK;
+  if (of.path) {
+    if (cmd_write_atomic(s, of.argi, of.path, of.fmt == OUT_CSV ? write_facts_csv : write_facts_json,
+                         &x))
+      return CMD_ERR;
+  }
   const ss_law *law = ss_law_get(p);
   char d[400], list[128];
   law->describe(p, d, sizeof d);
@@ -130,15 +223,22 @@ static int cmd_friction(ss_session *s, int argc, char **argv) {
   if (*list) fprintf(s->out, "  presets: %s (set friction %s PRESET)\n", list, law->name);
   law_list(list, sizeof list);
   fprintf(s->out, "  laws: %s (set friction LAW)\n", list);
+  if (of.path) cmd_remember(s, "friction", argc, argv);
+  if (of.path && !s->quiet) fprintf(s->out, "wrote %s\n", of.path);
   return CMD_OK;
 }
 
+static const cmd_opt friction_opts[] = {{"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_syntax friction_syntax[] = {{NULL, "[", NULL, friction_opts},
+                                             {NULL, NULL, NULL, NULL}};
+
 static const cmd_def cmds[] = {
-    {"friction", "friction", "the friction law in use: parameters, bound, maximum",
+    {"friction", "friction [to FILE.csv|FILE.json]", "the friction law in use: parameters, bound, maximum",
      "Describes the friction law in use: its name and parameters, whether a wheel\n"
      "can stick (a set-valued law treated exactly) or the law passes through zero\n"
      "slip smoothly, the static bound tau(0+), the flat zone, the range a table\n"
-     "covers, the maximum and inflection, and the presets.\n"
+     "covers, the maximum and inflection, and the presets; to FILE writes them\n"
+     "(with a table's points in JSON).\n"
      "Choose a law with set:\n"
      "  set friction paper            the paper's eq 10 (the default)\n"
      "  set friction polach [dry|wet] Polach's creep-force model (Wear 258, 2005),\n"
@@ -153,7 +253,7 @@ static const cmd_def cmds[] = {
      "Example:\n"
      "  set friction polach wet\n"
      "  friction\n",
-     cmd_friction, NULL, CMD_ARG_NONE, NULL},
+     cmd_friction, NULL, CMD_ARG_NONE, friction_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_friction = {"friction", "Friction laws", cmds};

@@ -1142,6 +1142,15 @@ static void section_model(doc *d, const ss_session *s) {
   double tau_max = ss_characteristic_compute(&s->p, SS_CHAR_EXACT, NULL, &ch, &e) == SS_OK
                        ? ch.tau_M
                        : NAN;
+  if (ss_law_get(&s->p) != ss_law_at(SS_LAW_PAPER)) { /* another law of friction.h */
+    char law[400];
+    ss_law_get(&s->p)->describe(&s->p, law, sizeof law);
+    doc_p(d, "Friction law: not the paper's eq 10 but %s (%s); treatment at zero slip: %s%s. The "
+             "paper's claims above are checked with it, so they test that law, not the paper.",
+          ss_law_get(&s->p)->title, law, ss_friction_label(&s->p),
+          ss_friction_modes(&s->p) ? " (a stuck mode per wheel)"
+                                   : " (the law passes through zero slip: no wheel sticks)");
+  } else {
   doc_p(d, "Friction law (eq 10, 11): tau(s) = tau0 + a (s - b)^alpha exp(-c s^beta) for slip "
            "s = r w - v >= b, tau = tau0 below b (the paper leaves 0 <= s < b undefined), odd "
            "below zero. At zero slip the law is set-valued: a wheel sticks while the torque that "
@@ -1161,6 +1170,7 @@ static void section_model(doc *d, const ss_session *s) {
            "slip. This follows from the paper's law, not from the simulation.",
         s->p.r * s->p.Q * ss_tau_static(&s->p), ss_tau_static(&s->p),
         100 * ss_tau_static(&s->p) / tau_max);
+  }
   doc_p(d, "Equations of motion (eq 15): the paper prints the gear term of the second equation as "
            "kr u (phi2 - phir), which is dimensionally inconsistent with the third and makes the "
            "solution blow up; the model uses kr u (u phi2 - phir), derived from the elastic energy "

@@ -43,6 +43,18 @@ J = json.load(open(j))
 sM = J["exact"]["s_M"] if "exact" in J else None
 check(sM is not None and abs(sM - 0.1656440) < 1e-6, f"polach s_M in JSON: {sM}")
 
+# friction to FILE: the law's facts in JSON (with a table's points) and CSV
+fj = os.path.join(TMP, "f.json")
+fc = os.path.join(TMP, "f.csv")
+rc, out, err = ev(f"set friction table {TABLE}; friction to {fj}; set friction polach wet; friction to {fc}")
+eq(rc, 0, f"friction to FILE: {err}")
+F = json.load(open(fj))
+check(F["law"] == "table" and len(F["table"]["s"]) == 41 and abs(F["tau_M"] - 0.271147) < 1e-6,
+      f"friction json: {F}")
+C = {r["quantity"]: r["value"] for r in csv.DictReader(open(fc))}
+check(C["law"] == "polach" and C["treatment"] == "smooth" and abs(float(C["tau_M"]) - 0.271147) < 1e-6
+      and C["pol_kA"] == "0.3", f"friction csv: {C}")
+
 # the table: the shipped example, its maximum near Polach wet's (it is sampled from it)
 rc, out, err = ev(f"set friction table {TABLE}; friction")
 eq(rc, 0, f"table: {err}")

@@ -23,6 +23,7 @@ static void random_state(const ss_params *p, const int mode[2], double y[SS_NY])
   y[SS_WM] = urand(0, 1e6);
   y[SS_WF] = urand(0, 1e6);
   y[SS_DS] = urand(0, 1e5);
+  y[SS_MA] = y[SS_XI] = 0; /* the controller's states (control none: unused) */
 }
 
 static void check_at(const ss_params *p, const int mode[2], const double y0[SS_NY]) {

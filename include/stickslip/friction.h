@@ -48,6 +48,9 @@ typedef struct ss_law {
   double (*range)(const struct ss_params *p);
   /* One line of the law's parameters for captions ("tau0 = 0.1, a = ..."). */
   void (*describe)(const struct ss_params *p, char *buf, unsigned long size);
+  /* The names of the law's entries in the parameter table, space separated
+   * ("tau0 a b c alpha beta delta"); "" when it has none (a table). */
+  const char *params;
   /* Named parameter sets, NULL-name terminated; NULL when none. */
   const ss_law_preset *presets;
 } ss_law;

@@ -116,10 +116,13 @@ static int facts_rows(const law_facts *x, const char **name, const char **unit, 
   ROW("s_I", "m/s", x->have_char ? x->c.s_I : NAN);
   ROW("tau_I", "", x->have_char ? x->c.tau_I : NAN);
 #undef ROW
-  for (size_t i = 0; i < ss_param_count(); i++) {
-    const ss_param_info *pi = ss_param_at(i);
-    if (strcmp(pi->group, "friction") || (pi->flags & SS_PF_ENUM)) continue;
-    name[n] = pi->name, unit[n] = pi->unit, v[n] = ss_param_get(p, pi), n++;
+  /* the law's own parameters (friction.h), then the treatment's */
+  char list[256];
+  snprintf(list, sizeof list, "%s eps", ss_law_get(p)->params);
+  for (char *save = NULL, *w = strtok_r(list, " ", &save); w && n < 64;
+       w = strtok_r(NULL, " ", &save)) {
+    const ss_param_info *pi = ss_param_find(w);
+    if (pi) name[n] = pi->name, unit[n] = pi->unit, v[n] = ss_param_get(p, pi), n++;
   }
   return n;
 }

@@ -102,4 +102,5 @@ const ss_law ssm_law_paper = {
     .reach = reach,
     .range = range,
     .describe = describe,
+    .params = "tau0 a b c alpha beta delta",
 };

@@ -105,5 +105,6 @@ const ss_law ssm_law_polach = {
     .reach = reach,
     .range = range,
     .describe = describe,
+    .params = "pol_mu0 pol_A pol_B pol_kA pol_kS pol_C pol_a pol_b",
     .presets = presets,
 };

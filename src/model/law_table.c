@@ -129,6 +129,7 @@ const ss_law ssm_law_table = {
     .reach = reach,
     .range = range,
     .describe = describe,
+    .params = "",
     .presets = NULL,
 };
 

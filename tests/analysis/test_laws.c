@@ -252,7 +252,29 @@ static void test_table_eq10(void) {
   }
 }
 
+/* The registry: every law names parameters the table has, its presets set
+ * only those, and `law` chooses them in registry order. */
+static void test_registry(void) {
+  const ss_param_info *law = ss_param_find("law");
+  for (unsigned long i = 0; ss_law_at(i); i++) {
+    const ss_law *l = ss_law_at(i);
+    CHECK(law && law->choices[i] && strcmp(law->choices[i], l->name) == 0, "choice %lu: %s", i,
+          l->name);
+    CHECK(ss_law_find(l->name) == l, "find %s", l->name);
+    char list[256];
+    snprintf(list, sizeof list, "%s", l->params);
+    for (char *sv = NULL, *w = strtok_r(list, " ", &sv); w; w = strtok_r(NULL, " ", &sv))
+      CHECK(ss_param_find(w) != NULL, "%s names parameter %s, not in the table", l->name, w);
+    for (const ss_law_preset *q = l->presets; q && q->name; q++)
+      for (int k = 0; k < 8 && q->set[k].param; k++)
+        CHECK(strstr(l->params, q->set[k].param) != NULL, "%s preset %s sets %s", l->name, q->name,
+              q->set[k].param);
+  }
+  CHECK(ss_law_find("nosuch") == NULL, "unknown law");
+}
+
 int main(void) {
+  test_registry();
   test_polach("dry", 0.3, 0.6);
   test_polach("wet", 0.1, 0.35);
   test_table_spline();

@@ -511,6 +511,9 @@ typedef struct ss_cycle_branch_opts {
   int max_points;  /* (400) */
   double tol;      /* corrector tolerance, as in ss_orbit_opts.tol (1e-5) */
   int max_iter;    /* corrector iterations per point (6) */
+  int dir;         /* first step's direction in the parameter: 0 towards `to`,
+                      +1 up, -1 down (a branch from a subcritical Hopf point
+                      first runs away from `to`) (0) */
 } ss_cycle_branch_opts;
 
 void ss_cycle_branch_opts_default(ss_cycle_branch_opts *o);

@@ -7,6 +7,8 @@
  * exponent from the same matrices (Benettin). */
 #include <gsl/gsl_linalg.h>
 #include <math.h>
+#include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -533,6 +535,61 @@ static void finish_series(ss_orbit *orb, tracker *tr, double period) {
   for (size_t i = 0; i < tr->ns; i++) orb->series[i].mean /= period;
 }
 
+/* The orbit of a converged pass from s0 (ps, and tr with its series, which
+ * out takes over): events, stick fractions, series, multipliers, verdict. */
+static int orbit_finish(const ss_params *p, const ss_sim_state *s0p, pass *psp, tracker *trp,
+                        const ss_orbit_opts *op, ss_orbit *out, ss_error *err) {
+  const ss_sim_state s0 = *s0p;
+  const pass ps = *psp;
+  tracker tr = *trp;
+  const ss_orbit_opts o = *op;
+  out->converged = 1;
+  out->verdict = SS_ORBIT_CYCLE;
+  out->x0 = s0;
+  out->period = ps.period;
+  out->freq = 1 / ps.period;
+  memcpy(out->monodromy, ps.monodromy, sizeof ps.monodromy);
+  memcpy(out->poincare, ps.poincare, sizeof ps.poincare);
+  out->ev = tr.ev;
+  out->nev = tr.nev;
+  for (int w = 0; w < 2; w++) {
+    out->nstick[w] = tr.nstick[w];
+    double acc = 0, t = 0;
+    int mode = s0.mode[w];
+    for (size_t i = 0; i <= out->nev; i++) {
+      double tn = ps.period;
+      int next = mode;
+      if (i < out->nev) {
+        if (out->ev[i].wheel != w || out->ev[i].from == out->ev[i].to) continue;
+        tn = out->ev[i].t;
+        next = out->ev[i].to;
+      }
+      if (mode == SS_STUCK) acc += tn - t;
+      t = tn;
+      mode = next;
+    }
+    out->stick_frac[w] = acc / ps.period;
+  }
+  finish_series(out, &tr, ps.period);
+  multipliers(p, out, &o, err);
+  const ss_orbit_series *w1 = ss_orbit_series_find(out, "w1");
+  if (w1 && !(w1->max - w1->min >= o.amp_min)) {
+    out->verdict = SS_ORBIT_STEADY;
+    return SS_OK;
+  }
+  /* an autonomous periodic orbit has the multiplier 1 along the flow */
+  double flow_dev = INFINITY;
+  for (int i = 0; i < out->nmult; i++)
+    if (out->mult_kind[i] == SS_MULT_FLOW) flow_dev = hypot(out->mult_re[i] - 1, out->mult_im[i]);
+  if (!(flow_dev <= FLOW_TOL)) {
+    out->converged = 0;
+    return ss_error_set(err, SS_ENOTFOUND,
+                        "shooting converged on a point without the trivial multiplier 1 (nearest "
+                        "%.3g away): not a periodic orbit", flow_dev);
+  }
+  return SS_OK;
+}
+
 static int shoot(const ss_params *p, const ss_sim_state *guess, const ss_section *sec, int k,
                  const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
                  ss_error *err, int track_first);
@@ -684,51 +741,7 @@ static int shoot(const ss_params *p, const ss_sim_state *guess, const ss_section
                         "shooting did not converge in %d iterations (residual %.3g, tolerance %g)",
                         o.max_iter, out->residual, o.tol);
   }
-  out->converged = 1;
-  out->verdict = SS_ORBIT_CYCLE;
-  out->x0 = s0;
-  out->period = ps.period;
-  out->freq = 1 / ps.period;
-  memcpy(out->monodromy, ps.monodromy, sizeof ps.monodromy);
-  memcpy(out->poincare, ps.poincare, sizeof ps.poincare);
-  out->ev = tr.ev;
-  out->nev = tr.nev;
-  for (int w = 0; w < 2; w++) {
-    out->nstick[w] = tr.nstick[w];
-    double acc = 0, t = 0;
-    int mode = s0.mode[w];
-    for (size_t i = 0; i <= out->nev; i++) {
-      double tn = ps.period;
-      int next = mode;
-      if (i < out->nev) {
-        if (out->ev[i].wheel != w || out->ev[i].from == out->ev[i].to) continue;
-        tn = out->ev[i].t;
-        next = out->ev[i].to;
-      }
-      if (mode == SS_STUCK) acc += tn - t;
-      t = tn;
-      mode = next;
-    }
-    out->stick_frac[w] = acc / ps.period;
-  }
-  finish_series(out, &tr, ps.period);
-  multipliers(p, out, &o, err);
-  const ss_orbit_series *w1 = ss_orbit_series_find(out, "w1");
-  if (w1 && !(w1->max - w1->min >= o.amp_min)) {
-    out->verdict = SS_ORBIT_STEADY;
-    return SS_OK;
-  }
-  /* an autonomous periodic orbit has the multiplier 1 along the flow */
-  double flow_dev = INFINITY;
-  for (int i = 0; i < out->nmult; i++)
-    if (out->mult_kind[i] == SS_MULT_FLOW) flow_dev = hypot(out->mult_re[i] - 1, out->mult_im[i]);
-  if (!(flow_dev <= FLOW_TOL)) {
-    out->converged = 0;
-    return ss_error_set(err, SS_ENOTFOUND,
-                        "shooting converged on a point without the trivial multiplier 1 (nearest "
-                        "%.3g away): not a periodic orbit", flow_dev);
-  }
-  return SS_OK;
+  return orbit_finish(p, &s0, &ps, &tr, &o, out, err);
 }
 
 /* ---- the orbit a transient reaches ------------------------------------------------- */
@@ -1007,6 +1020,7 @@ void ss_cycle_branch_opts_default(ss_cycle_branch_opts *o) {
   o->max_points = 400;
   o->tol = 1e-5;
   o->max_iter = 6;
+  o->dir = 0;
 }
 
 void ss_cycle_branch_free(ss_cycle_branch *b) {
@@ -1030,6 +1044,8 @@ typedef struct cont {
   double sx[NR], sl; /* scales of the free coordinates and of the parameter */
   double xfix[NR];   /* the full reduced state (the fixed coordinates' values) */
   double range[NR];  /* the reduced coordinates' ranges on the last point_data cycle */
+  double D[NR * NR]; /* the reduced section map's derivative of the last variational pass */
+  int have_D;
   ss_orbit_opts oo;
   const volatile sig_atomic_t *stop;
   ss_stats st;
@@ -1048,43 +1064,112 @@ static int params_at(const cont *c, double lam, ss_params *q, ss_error *err) {
 }
 
 /* One section return from (x, lam): the end state and the section map's
- * derivative (reduced). */
-static int cont_pass(cont *c, const double *x, double lam, int variational, double *x1,
-                     double *DPr, double *range, ss_error *err) {
+ * derivative (reduced).  With orb (not NULL) the pass follows the series and
+ * orb receives the orbit through (x, lam) as if it had converged there (the
+ * caller judges the residual); otherwise orb is untouched.  st receives the
+ * integrator's statistics. */
+static int cont_pass(const cont *c, const double *x, double lam, int variational, double *x1,
+                     double *DPr, double *range, ss_orbit *orb, ss_stats *st, ss_error *err) {
   ss_params q;
   int rc = params_at(c, lam, &q, err);
   if (rc) return rc;
   ss_sim_state s = c->s0;
   s.t = 0;
   lift(&q, x, s.y);
+  size_t ns = orb ? ss_series_count() : 0;
+  ss_orbit_series *ser = NULL;
+  size_t *cap = NULL;
+  double *last_d = NULL;
+  if (orb) {
+    ser = calloc(ns, sizeof *ser);
+    cap = calloc(ns, sizeof *cap);
+    last_d = calloc(2 * ns, sizeof *last_d);
+    if (!ser || !cap || !last_d) {
+      free(ser), free(cap), free(last_d);
+      return ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
+    }
+  }
   tracker tr;
-  tracker_init(&tr, &q, 0, NULL, NULL, NULL);
+  tracker_init(&tr, &q, orb != NULL, cap, last_d, ser);
   pass ps;
   rc = one_pass(&q, &s, &c->sec, c->k, variational, &tr, &c->oo, c->stop, &ps, err);
-  add_stats(&c->st, &ps.st);
-  free(tr.ev);
-  if (rc) return rc;
-  if (!ps.returned)
-    return ss_error_set(err, SS_ENOTFOUND, "no return to the section at %s = %g", c->pi->name, lam);
-  for (int w = 0; w < 2; w++)
+  add_stats(st, &ps.st);
+  if (!rc && !ps.returned)
+    rc = ss_error_set(err, SS_ENOTFOUND, "no return to the section at %s = %g", c->pi->name, lam);
+  for (int w = 0; w < 2 && !rc; w++)
     if (ps.end.mode[w] != s.mode[w])
-      return ss_error_set(err, SS_ENOTFOUND, "the wheels' modes on the section change at %s = %g",
-                          c->pi->name, lam);
-  reduce(&q, ps.end.y, x1);
-  if (DPr) reduce_map(&q, ps.poincare, DPr);
-  if (range)
-    for (int i = 0; i < NR; i++) range[i] = tr.range_hi[i] - tr.range_lo[i];
-  return SS_OK;
+      rc = ss_error_set(err, SS_ENOTFOUND, "the wheels' modes on the section change at %s = %g",
+                        c->pi->name, lam);
+  if (!rc) {
+    reduce(&q, ps.end.y, x1);
+    if (DPr) reduce_map(&q, ps.poincare, DPr);
+    if (range)
+      for (int i = 0; i < NR; i++) range[i] = tr.range_hi[i] - tr.range_lo[i];
+  }
+  if (!rc && orb) {
+    orbit_clear(orb);
+    orb->section = c->sec;
+    orb->k = c->k;
+    orb->tol = c->oo.tol;
+    orb->iterations = 1;
+    orb->st = ps.st;
+    rc = orbit_finish(&q, &s, &ps, &tr, &c->oo, orb, err); /* takes ser and tr.ev */
+    if (rc) ss_orbit_free(orb);
+  } else {
+    for (size_t i = 0; i < ns; i++) free(ser[i].turn_t), free(ser[i].turn_v);
+    free(ser);
+    free(tr.ev);
+  }
+  free(cap);
+  free(last_d);
+  return rc;
+}
+
+/* The parameter column's pass, run beside the main pass on a second thread. */
+typedef struct fd_job {
+  const cont *c;
+  const double *x;
+  double lam;
+  double x2[NR];
+  ss_stats st;
+  ss_error err;
+  int rc;
+} fd_job;
+
+static void *fd_thread(void *arg) {
+  fd_job *j = arg;
+  j->rc = cont_pass(j->c, j->x, j->lam, 0, j->x2, NULL, NULL, NULL, &j->st, &j->err);
+  return NULL;
 }
 
 /* G(v) (scaled residual, n) and its Jacobian (n x (n+1), scaled); the
- * parameter column by a forward difference when dlam != NULL is not given
- * (then J's last column is kept from before: a chord in the parameter). */
+ * parameter column by a forward difference when new_column is set (the
+ * difference's pass runs on a second thread beside the variational one),
+ * else J's last column is kept from before (a chord in the parameter).  orb:
+ * as in cont_pass. */
 static int cont_eval(cont *c, const double *v, int new_column, double *G, double *J,
-                     ss_error *err) {
+                     ss_orbit *orb, ss_error *err) {
   double x[NR], lam, x1[NR], DPr[NR * NR];
   point_state(c, v, x, &lam);
-  int rc = cont_pass(c, x, lam, 1, x1, DPr, NULL, err);
+  /* the predictor's pass: the state columns from the last variational pass
+   * (a chord: a pass without the variational equations costs half) */
+  int chord = new_column && c->have_D && !orb;
+  fd_job job;
+  memset(&job, 0, sizeof job);
+  job.c = c, job.x = x, job.lam = lam + 1e-4 * c->sl;
+  pthread_t th;
+  int threaded = new_column && pthread_create(&th, NULL, fd_thread, &job) == 0;
+  int rc = cont_pass(c, x, lam, !chord, x1, chord ? NULL : DPr, NULL, orb, &c->st, err);
+  if (threaded) pthread_join(th, NULL);
+  if (!rc && chord) memcpy(DPr, c->D, sizeof DPr);
+  else if (!rc) memcpy(c->D, DPr, sizeof DPr), c->have_D = 1;
+  else if (new_column && !rc) fd_thread(&job);
+  add_stats(&c->st, &job.st);
+  if (!rc && new_column && job.rc) {
+    rc = job.rc;
+    if (err) *err = job.err;
+    if (orb) ss_orbit_free(orb);
+  }
   if (rc) return rc;
   int n = c->n;
   for (int a = 0; a < n; a++) {
@@ -1094,12 +1179,10 @@ static int cont_eval(cont *c, const double *v, int new_column, double *G, double
       J[a * (n + 1) + b] = (DPr[i * NR + c->idx[b]] - (a == b)) * c->sx[b] / c->sx[a];
   }
   if (new_column) {
-    double h = 1e-4 * c->sl, x2[NR];
-    rc = cont_pass(c, x, lam + h, 0, x2, NULL, NULL, err);
-    if (rc) return rc;
+    double h = job.lam - lam;
     for (int a = 0; a < n; a++) {
       int i = c->idx[a];
-      J[a * (n + 1) + n] = (x2[i] - x1[i]) / h * c->sl / c->sx[a];
+      J[a * (n + 1) + n] = (job.x2[i] - x1[i]) / h * c->sl / c->sx[a];
     }
   }
   return SS_OK;
@@ -1129,12 +1212,15 @@ static int tangent(const cont *c, const double *J, const double *t, double *tn) 
 /* Newton on G(v) = 0 with the arclength condition t . (v - vp) = 0 from the
  * prediction vp.  On success v holds the point and J its Jacobian. */
 static int correct(cont *c, const double *vp, const double *t, int max_iter, double tol,
-                   double *v, double *J, int *iters, ss_error *err) {
+                   double *v, double *J, int *iters, ss_orbit *orb, ss_error *err) {
   int n = c->n, m = n + 1;
   memcpy(v, vp, sizeof(double) * m);
   double G[NR], A[NA * NA], b[NA], d[NA];
+  orbit_clear(orb);
   for (int it = 0; it < max_iter; it++) {
-    int rc = cont_eval(c, v, it == 0, G, J, err);
+    /* from the first correction on, the pass is the point's orbit if it converges */
+    ss_orbit_free(orb);
+    int rc = cont_eval(c, v, it == 0, G, J, it > 0 ? orb : NULL, err);
     if (rc) return rc;
     double worst = 0;
     for (int a = 0; a < n; a++) worst = fmax(worst, fabs(G[a]));
@@ -1150,13 +1236,19 @@ static int correct(cont *c, const double *vp, const double *t, int max_iter, dou
     }
     for (int j = 0; j < m; j++) A[n * m + j] = t[j];
     b[n] = -arc;
-    if (solve_n(A, b, m, d))
+    if (solve_n(A, b, m, d)) {
+      ss_orbit_free(orb);
       return ss_error_set(err, SS_ENOTFOUND, "singular corrector matrix");
+    }
     for (int j = 0; j < m; j++) v[j] += d[j];
   }
+  ss_orbit_free(orb);
   return ss_error_set(err, SS_ENOTFOUND, "the corrector did not converge in %d iterations",
                       max_iter);
 }
+
+static void point_from_orbit(cont *c, double lam, const ss_params *qp, const ss_sim_state *s,
+                             const ss_orbit *op, ss_cycle_point *pt);
 
 /* The full cycle at a corrected point (one tracked pass). */
 static int point_data(cont *c, const double *v, ss_cycle_point *pt, ss_error *err) {
@@ -1176,6 +1268,17 @@ static int point_data(cont *c, const double *v, ss_cycle_point *pt, ss_error *er
     ss_orbit_free(&o);
     return rc;
   }
+  point_from_orbit(c, lam, &q, &s, &o, pt);
+  ss_orbit_free(&o);
+  return SS_OK;
+}
+
+/* The branch point of the orbit o through s at lam (parameters q); the
+ * coordinates' ranges on it become the continuation's next scales. */
+static void point_from_orbit(cont *c, double lam, const ss_params *qp, const ss_sim_state *s,
+                             const ss_orbit *op, ss_cycle_point *pt) {
+  const ss_orbit o = *op;
+  const ss_params q = *qp;
   memset(pt, 0, sizeof *pt);
   pt->lambda = lam;
   pt->period = o.period;
@@ -1190,7 +1293,7 @@ static int point_data(cont *c, const double *v, ss_cycle_point *pt, ss_error *er
   pt->nstick[0] = o.nstick[0], pt->nstick[1] = o.nstick[1];
   pt->stick_frac[0] = o.stick_frac[0], pt->stick_frac[1] = o.stick_frac[1];
   for (size_t i = 0; i < o.nev; i++) pt->nevents += o.ev[i].kind != SS_EV_ARM;
-  pt->x0 = s;
+  pt->x0 = *s;
   /* the reduced coordinates' ranges, from the series that are linear in them */
   const char *nm[NR] = {"Mshaft", "Mcoupling", "w1", "w2", "wr"};
   double per[NR] = {q.k1, q.kr, 1, 1, 1};
@@ -1198,25 +1301,38 @@ static int point_data(cont *c, const double *v, ss_cycle_point *pt, ss_error *er
     const ss_orbit_series *r = ss_orbit_series_find(&o, nm[i]);
     c->range[i] = r ? (r->max - r->min) / per[i] : NAN;
   }
-  ss_orbit_free(&o);
-  return SS_OK;
+}
+
+/* The point of a corrected orbit (from correct) at v; frees orb. */
+static void point_of(cont *c, const double *v, ss_orbit *orb, ss_cycle_point *pt) {
+  double x[NR], lam;
+  point_state(c, v, x, &lam);
+  ss_params q = *c->p;
+  ss_error e;
+  ss_param_set(&q, c->pi, lam, &e);
+  ss_sim_state s = c->s0;
+  s.t = 0;
+  lift(&q, x, s.y);
+  point_from_orbit(c, lam, &q, &s, orb, pt);
+  ss_orbit_free(orb);
 }
 
 /* New scales for the free coordinates from the last point's ranges; the
  * point v and the tangent t are carried over into them (t renormalised). */
-static void rescale(cont *c, double *v, double *t) {
+static void rescale(cont *c, double *v, double *t, double *tp) {
   int n = c->n;
-  double nn = 0;
+  double nn = 0, np = 0;
   for (int a = 0; a < n; a++) {
     double r = c->range[c->idx[a]];
     double sx = fmax(isfinite(r) ? r : c->sx[a], c->idx[a] < 2 ? SCALE_ANGLE : SCALE_RATE);
     v[a] *= c->sx[a] / sx;
     t[a] *= c->sx[a] / sx;
+    tp[a] *= c->sx[a] / sx;
     c->sx[a] = sx;
   }
-  for (int j = 0; j <= n; j++) nn += t[j] * t[j];
-  nn = sqrt(nn);
-  for (int j = 0; j <= n; j++) t[j] /= nn;
+  for (int j = 0; j <= n; j++) nn += t[j] * t[j], np += tp[j] * tp[j];
+  nn = sqrt(nn), np = sqrt(np);
+  for (int j = 0; j <= n; j++) t[j] /= nn, tp[j] /= np > 0 ? np : 1;
 }
 
 /* The free multiplier nearest the unit circle. */
@@ -1240,7 +1356,9 @@ static void add_special(ss_cycle_branch *b, int kind, double lam, double period,
 
 /* Locates a sign change of f between a (s = 0) and the next point (s = ds)
  * along a's tangent by the secant rule on corrected points; f is the
- * point's mu_max - 1 (which = 0) or the event-sequence test (which = 1). */
+ * point's mu_max - 1 (which = 0), the event-sequence test (which = 1, by
+ * bisection) or the parameter component of the branch's tangent (which = 2:
+ * a fold). */
 static int locate(cont *c, const double *va, const double *ta, double ds, double fa, double fb,
                   int which, const ss_cycle_point *ref, const ss_cycle_branch_opts *o,
                   ss_cycle_point *out, ss_error *err) {
@@ -1248,19 +1366,23 @@ static int locate(cont *c, const double *va, const double *ta, double ds, double
   double lo = 0, hi = ds, flo = fa, fhi = fb;
   int found = 0;
   for (int it = 0; it < 6; it++) {
-    double sm = which == 0 && fhi != flo ? lo + (hi - lo) * flo / (flo - fhi) : 0.5 * (lo + hi);
+    double sm = which != 1 && fhi != flo ? lo + (hi - lo) * flo / (flo - fhi) : 0.5 * (lo + hi);
     if (!(sm > lo && sm < hi)) sm = 0.5 * (lo + hi);
     double vp[NA], v[NA], J[NR * NA];
     for (int j = 0; j < m; j++) vp[j] = va[j] + sm * ta[j];
     int iters;
-    if (correct(c, vp, ta, o->max_iter, o->tol, v, J, &iters, err)) break;
+    ss_orbit orb;
+    if (correct(c, vp, ta, o->max_iter, o->tol, v, J, &iters, &orb, err)) break;
     ss_cycle_point pt;
-    if (point_data(c, v, &pt, err)) break;
-    double f = which == 0 ? pt.mu_max - 1
-                          : (pt.nstick[0] == ref->nstick[0] && pt.nstick[1] == ref->nstick[1] &&
-                             pt.nevents == ref->nevents)
-                                ? -1
-                                : 1;
+    point_of(c, v, &orb, &pt);
+    double tn[NA];
+    if (which == 2 && tangent(c, J, ta, tn)) break;
+    double f = which == 0   ? pt.mu_max - 1
+               : which == 2 ? tn[c->n]
+               : (pt.nstick[0] == ref->nstick[0] && pt.nstick[1] == ref->nstick[1] &&
+                  pt.nevents == ref->nevents)
+                   ? -1
+                   : 1;
     *out = pt;
     found = 1;
     if ((f > 0) == (flo > 0)) lo = sm, flo = f;
@@ -1295,9 +1417,14 @@ static void specials(cont *c, ss_cycle_branch *b, const double *va, const double
     double den = l0 - 2 * l1 + l2;
     if (fabs(den) > 0) lf = l1 - (l2 - l0) * (l2 - l0) / (8 * den);
     lf = fmax(fmin(lf, fmax(l0, fmax(l1, l2)) + fabs(l2 - l0)), fmin(l0, fmin(l1, l2)) - fabs(l2 - l0));
+    double Tf = A->period;
+    /* located: where the tangent's parameter component vanishes along the step */
+    ss_cycle_point at;
+    if (locate(c, va, ta, ds, tl_prev, tl_new, 2, A, o, &at, &e) == SS_OK)
+      lf = at.lambda, Tf = at.period;
     snprintf(what, sizeof what, "fold of cycles: the branch turns back at %s = %.6g (period %.6g "
-             "s); a multiplier passes +1", c->pi->name, lf, A->period);
-    add_special(b, SS_CP_FOLD, lf, A->period, 1, 0, what);
+             "s); a multiplier passes +1", c->pi->name, lf, Tf);
+    add_special(b, SS_CP_FOLD, lf, Tf, 1, 0, what);
   }
   if ((A->mu_max - 1) * (B->mu_max - 1) < 0) {
     ss_cycle_point at = *B;
@@ -1341,7 +1468,7 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
     return ss_error_set(err, SS_EINVAL, "continuation to %s = %g: expected a value other than "
                         "the start's %g", param->name, to, lam0);
   if (!(o.ds > 0 && o.ds_min > 0 && o.ds_max >= o.ds && o.ds >= o.ds_min) || o.max_points < 2 ||
-      o.max_iter < 2 || !(o.tol > 0))
+      o.max_iter < 2 || !(o.tol > 0) || o.dir < -1 || o.dir > 1)
     return ss_error_set(err, SS_EINVAL, "continuation options out of range");
   ss_error e2;
   ss_params test = *p;
@@ -1364,7 +1491,7 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
   out->section = c.sec;
   /* scales: the coordinates' ranges on the start cycle */
   double x1[NR], range[NR];
-  int rc = cont_pass(&c, c.xfix, lam0, 0, x1, NULL, range, err);
+  int rc = cont_pass(&c, c.xfix, lam0, 0, x1, NULL, range, NULL, &c.st, err);
   if (rc) return rc;
   for (int a = 0; a < c.n; a++)
     c.sx[a] = fmax(range[c.idx[a]], c.idx[a] < 2 ? SCALE_ANGLE : SCALE_RATE);
@@ -1372,10 +1499,10 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
   double v[NA], t[NA], J[NR * NA], G[NR];
   for (int a = 0; a < c.n; a++) v[a] = c.xfix[c.idx[a]] / c.sx[a];
   v[c.n] = lam0 / c.sl;
-  rc = cont_eval(&c, v, 1, G, J, err);
+  rc = cont_eval(&c, v, 1, G, J, NULL, err);
   if (rc) return rc;
   if (tangent(&c, J, NULL, t)) return ss_error_set(err, SS_ENOTFOUND, "no tangent at the start");
-  if ((to - lam0) * t[c.n] < 0)
+  if ((o.dir ? o.dir : to - lam0) * t[c.n] < 0)
     for (int j = 0; j < m; j++) t[j] = -t[j];
   size_t cap = 0;
   ss_cycle_point pt;
@@ -1383,6 +1510,11 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
   if (!rc) rc = push_point(out, &cap, &pt);
   if (rc) return rc;
   double ds = o.ds, tl_prev = t[c.n];
+  /* the tangent at the point before and the step from there: the predictor
+   * adds the curvature they give (a secant of the tangents), so that the
+   * corrector usually converges in one step */
+  double tp[NA], ds_prev = 0;
+  memcpy(tp, t, sizeof tp);
   int small = 0; /* accepted steps in a row at the smallest size */
   snprintf(out->end, sizeof out->end, "the point limit (%d) was reached", o.max_points);
   while ((int)out->n < o.max_points) {
@@ -1392,12 +1524,17 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
                           param->name, out->pt[out->n - 1].lambda);
     }
     double vp[NA], vn[NA], Jn[NR * NA], tn[NA];
-    for (int j = 0; j < m; j++) vp[j] = v[j] + ds * t[j];
+    for (int j = 0; j < m; j++)
+      vp[j] = v[j] + ds * t[j] + (ds_prev > 0 ? 0.5 * ds * ds * (t[j] - tp[j]) / ds_prev : 0);
     int iters = 0;
     ss_error ce;
-    rc = correct(&c, vp, t, o.max_iter, o.tol, vn, Jn, &iters, &ce);
-    if (rc == SS_OK) rc = tangent(&c, Jn, t, tn) ? SS_ENOTFOUND : SS_OK;
-    if (rc == SS_OK) rc = point_data(&c, vn, &pt, &ce);
+    ss_orbit orb;
+    rc = correct(&c, vp, t, o.max_iter, o.tol, vn, Jn, &iters, &orb, &ce);
+    if (rc == SS_OK) {
+      rc = tangent(&c, Jn, t, tn) ? ss_error_set(&ce, SS_ENOTFOUND, "no tangent") : SS_OK;
+      if (rc == SS_OK) point_of(&c, vn, &orb, &pt);
+      else ss_orbit_free(&orb);
+    }
     double range_new[NR];
     memcpy(range_new, c.range, sizeof range_new);
     if (rc == SS_EINTR) continue;
@@ -1420,11 +1557,13 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
     }
     specials(&c, out, v, t, ds, tl_prev, tn[c.n], &o);
     memcpy(v, vn, sizeof v);
+    memcpy(tp, t, sizeof tp);
+    ds_prev = ds;
     memcpy(t, tn, sizeof t);
     /* the arclength follows the cycle's own size: a branch from a Hopf point
      * grows by decades */
     memcpy(c.range, range_new, sizeof range_new); /* locate() may have changed it */
-    rescale(&c, v, t);
+    rescale(&c, v, t, tp);
     tl_prev = t[c.n];
     if ((pt.lambda - to) * (lam0 - to) <= 0) {
       out->reached = 1;

@@ -487,6 +487,7 @@ typedef struct ss_cycle_special {
   double lambda;              /* located value */
   double period;              /* s, there */
   double mu_re, mu_im;        /* the multiplier that crosses (FOLD, STAB_*, PD, NS) */
+  size_t point;               /* it lies between the branch's points point-1 and point */
   char what[160];             /* one line: what changes */
 } ss_cycle_special;
 
@@ -533,6 +534,80 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
                       const ss_orbit *start, const ss_cycle_branch_opts *o,
                       const volatile sig_atomic_t *stop, ss_cycle_branch *out, ss_error *err);
 void ss_cycle_branch_free(ss_cycle_branch *b);
+
+/* ---- 3d. The onset of stick-slip over a second parameter ------------------- */
+
+/* For each of n2 values of p2 (from2 .. to2, evenly, both ends), with the
+ * other parameters of p:
+ *   the Hopf point of the steady state in p1: the lowest point in [from1,
+ *     to1] where a forward-slip branch loses stability to a complex pair
+ *     (ss_branch_steady);
+ *   the branch of cycles born there (ss_orbit_from_hopf), continued away from
+ *     the Hopf point (ss_cycle_continue) until it is back above the Hopf point
+ *     by `margin` of |p1| (or lost, or max_points): its folds, Neimark-Sacker,
+ *     period-doubling points and event changes, located on the branch;
+ *   from them: the lowest p1 of a stable cycle of that branch (the located
+ *     stability change that bounds the lowest stable part: Neimark-Sacker,
+ *     period doubling, a fold or branch point; the Hopf point itself when the
+ *     small cycle is stable, a supercritical Hopf point), the lowest fold of
+ *     cycles, and the hysteresis band Hopf - stable onset.
+ * Each value is located on its own branch (to the continuation's location
+ * tolerance), not read off a grid.  The rows run on `threads` threads (each
+ * continuation uses a second thread for its parameter derivative). */
+typedef struct ss_onset_opts {
+  double from1, to1;  /* range of p1 searched for the Hopf point (NaN: 0.5 .. 2
+                         times p1's value in p) */
+  double margin;      /* the branch ends this fraction of |p1| above the Hopf
+                         point (0.05) */
+  ss_cycle_branch_opts branch; /* the continuation (defaults, ds_max 0.2) */
+  int threads;        /* 0: the online cores */
+  const volatile sig_atomic_t *stop;
+} ss_onset_opts;
+
+void ss_onset_opts_default(ss_onset_opts *o);
+
+typedef struct ss_onset_point {
+  double x2;          /* p2's value */
+  int status;         /* SS_OK, or why the row has no result (msg) */
+  char msg[512];
+  double hopf;        /* p1 at the Hopf point (NaN: none in the range) */
+  double hopf_freq;   /* Hz */
+  int subcritical;    /* 1: the small cycle lies where the steady state is
+                         stable (unstable cycle, hysteresis possible); 0: supercritical */
+  double stable_min;  /* lowest p1 of a stable cycle on the branch (NaN: none) */
+  int stable_kind;    /* what bounds it: SS_CP_* or 0 for the Hopf point itself */
+  double stable_period; /* s, the cycle there */
+  int stable_sticks[2]; /* stick entries a period of each wheel there */
+  double stick_min;   /* lowest p1 of a stable cycle with a stick phase (NaN:
+                         none on the branch; above stable_min when the stable
+                         small cycle of a supercritical Hopf point slides) */
+  double fold;        /* lowest fold of cycles (NaN: none) */
+  double fold_period; /* s */
+  double band;        /* hopf - stable_min: the hysteresis band (NaN unknown) */
+  int reached;        /* the branch came back above the Hopf point by margin */
+  size_t npoints;     /* cycles on the branch */
+  char end[640];      /* why the branch ended */
+} ss_onset_point;
+
+typedef struct ss_onset {
+  const ss_param_info *p1, *p2;
+  int n;
+  ss_onset_point *pt; /* owned */
+  ss_stats st;        /* integrator statistics of all rows */
+} ss_onset;
+
+/* p1 and p2 real-valued parameters that ss_branch_steady accepts (p1 != p2),
+ * n2 >= 1.  Returns SS_OK (rows that failed carry their status and message),
+ * SS_EINVAL for bad input, SS_EINTR when stopped (rows done are kept).  Free
+ * with ss_onset_free always. */
+int ss_onset_curve(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
+                   double from2, double to2, int n2, const ss_onset_opts *o, ss_onset *out,
+                   ss_error *err);
+/* One row: the same for p as it is (out->x2 is left NaN); *branch (may be
+ * NULL) receives the branch of cycles (free it with ss_cycle_branch_free). */
+int ss_onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_opts *o,
+                ss_onset_point *out, ss_cycle_branch *branch, ss_error *err);
+void ss_onset_free(ss_onset *o);
 
 /* ---- 4. Sweeps and stability maps ------------------------------------------ */
 

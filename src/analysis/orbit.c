@@ -1351,6 +1351,7 @@ static void add_special(ss_cycle_branch *b, int kind, double lam, double period,
   if (b->nspecial >= SS_BRANCH_MAX_SPECIAL) return;
   ss_cycle_special *sp = &b->special[b->nspecial++];
   sp->kind = kind, sp->lambda = lam, sp->period = period, sp->mu_re = re, sp->mu_im = im;
+  sp->point = b->n - 1;
   snprintf(sp->what, sizeof sp->what, "%s", what);
 }
 

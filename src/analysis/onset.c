@@ -1,0 +1,275 @@
+/* The onset of stick-slip as a curve over a second parameter: for each value
+ * of p2, the Hopf point of the steady state in p1, the branch of cycles born
+ * there followed by continuation until it is back above the Hopf point, and
+ * from its located special points the lowest p1 of a stable cycle, the
+ * lowest fold of cycles and the hysteresis band (stickslip/analysis.h,
+ * section 3d). */
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "internal.h"
+
+void ss_onset_opts_default(ss_onset_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->from1 = o->to1 = NAN;
+  o->margin = 0.05;
+  ss_cycle_branch_opts_default(&o->branch);
+  o->branch.ds_max = 0.2;
+  o->branch.max_points = 600;
+  o->threads = 0;
+  o->stop = NULL;
+}
+
+void ss_onset_free(ss_onset *o) {
+  if (!o) return;
+  free(o->pt);
+  o->pt = NULL;
+  o->n = 0;
+}
+
+static void row_clear(ss_onset_point *r, double x2) {
+  memset(r, 0, sizeof *r);
+  r->x2 = x2;
+  r->hopf = r->hopf_freq = r->stable_min = r->stable_period = r->fold = r->fold_period = NAN;
+  r->band = r->stick_min = NAN;
+  r->subcritical = -1;
+  r->stable_kind = -1;
+}
+
+/* The lowest point where a forward-slip branch of the steady states loses
+ * stability to a complex pair as p1 increases. */
+static int find_hopf(const ss_params *p, const ss_param_info *p1, double from1, double to1,
+                     const volatile sig_atomic_t *stop, double *x, double *freq, ss_error *err) {
+  ss_branch_opts bo;
+  ss_branch_opts_default(&bo);
+  bo.stop = stop;
+  ss_branches B;
+  int rc = ss_branch_steady(p, p1, from1, to1, &bo, &B, err);
+  *x = NAN;
+  for (int i = 0; !rc && i < B.nsp; i++) {
+    const ss_branch_special *q = &B.sp[i];
+    if (q->kind != SS_SP_HOPF || !q->destabilising || B.b[q->branch].dir < 0) continue;
+    if (isnan(*x) || q->x < *x) *x = q->x, *freq = q->freq;
+  }
+  ss_branches_free(&B);
+  if (!rc && isnan(*x))
+    rc = ss_error_set(err, SS_ENOTFOUND, "no Hopf point of the steady state for %s in %g .. %g",
+                      p1->name, from1, to1);
+  return rc;
+}
+
+static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_opts *opt,
+                    ss_onset_point *out, ss_cycle_branch *branch, ss_error *err);
+
+int ss_onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_opts *opt,
+                ss_onset_point *out, ss_cycle_branch *branch, ss_error *err) {
+  ss_error e = {0, ""};
+  int rc = onset_at(p, p1, opt, out, branch, &e);
+  out->x2 = NAN;
+  if (rc) {
+    out->status = rc;
+    snprintf(out->msg, sizeof out->msg, "%s", e.msg);
+    if (err) *err = e;
+  }
+  return rc;
+}
+
+static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_opts *opt,
+                    ss_onset_point *out, ss_cycle_branch *branch, ss_error *err) {
+  ss_onset_opts o;
+  if (opt) o = *opt; else ss_onset_opts_default(&o);
+  row_clear(out, NAN);
+  if (branch) memset(branch, 0, sizeof *branch);
+  double x1 = ss_param_get(p, p1);
+  double from1 = isnan(o.from1) ? (x1 > 0 ? 0.5 * x1 : 2 * x1) : o.from1;
+  double to1 = isnan(o.to1) ? (x1 > 0 ? 2 * x1 : 0.5 * x1) : o.to1;
+  if (from1 < p1->min) from1 = p1->min;
+  if (to1 > p1->max) to1 = p1->max;
+  if (!(from1 < to1) || !(o.margin > 0))
+    return ss_error_set(err, SS_EINVAL, "onset: %s range %g .. %g, margin %g: expected FROM < TO "
+                        "and a positive margin", p1->name, from1, to1, o.margin);
+  int rc = find_hopf(p, p1, from1, to1, o.stop, &out->hopf, &out->hopf_freq, err);
+  if (rc) return rc;
+  double lamH = out->hopf, lam_small = NAN;
+  ss_orbit small;
+  int sub = -1;
+  /* farther from the Hopf point when no small cycle is found close to it (a
+   * nearly degenerate Hopf point, whose cycle grows like the fourth root) */
+  double off = -1.3e-4 * fmax(fabs(lamH), 1);
+  for (int k = 0; k < 3; k++, off *= 5) {
+    rc = ss_orbit_from_hopf(p, p1, lamH, off, o.stop, &small, &lam_small, &sub, err);
+    if (rc != SS_ENOTFOUND) break;
+    if (k < 2) ss_orbit_free(&small);
+  }
+  ss_params q = *p;
+  ss_cycle_branch_opts bo = o.branch;
+  double to = lamH + o.margin * fabs(lamH);
+  if (to > p1->max) to = p1->max;
+  if (rc == SS_ENOTFOUND) {
+    /* no small cycle found (shooting stalls beside a nearly degenerate Hopf
+     * point): the cycle the transient reaches above the Hopf point instead,
+     * followed down (through its stability changes and folds) until lost */
+    ss_orbit_free(&small);
+    ss_param_set(&q, p1, to, NULL);
+    rc = ss_orbit_find(&q, NULL, NULL, o.stop, &small, err);
+    if (!rc && small.verdict != SS_ORBIT_CYCLE)
+      rc = ss_error_set(err, SS_ENOTFOUND, "no small cycle near the Hopf point %s = %g, and the "
+                        "transient at %g settles to no cycle", p1->name, lamH, to);
+    if (rc) {
+      ss_orbit_free(&small);
+      return rc;
+    }
+    bo.dir = -1;
+    to = fmax(p1->min, lamH - 0.5 * fabs(lamH));
+    sub = -1;
+  } else if (rc) {
+    ss_orbit_free(&small);
+    return rc;
+  } else {
+    ss_param_set(&q, p1, lam_small, NULL);
+    bo.dir = lam_small < lamH ? -1 : 1;
+  }
+  out->subcritical = sub;
+  ss_cycle_branch b;
+  rc = ss_cycle_continue(&q, p1, to, &small, &bo, o.stop, &b, err);
+  ss_orbit_free(&small);
+  if (rc) {
+    ss_cycle_branch_free(&b);
+    return rc;
+  }
+  out->npoints = b.n;
+  out->reached = b.reached;
+  snprintf(out->end, sizeof out->end, "%s", b.end);
+  /* the lowest fold; the lowest end of a stable part of the branch */
+  for (int i = 0; i < b.nspecial; i++) {
+    const ss_cycle_special *sp = &b.special[i];
+    if (sp->kind == SS_CP_FOLD && (isnan(out->fold) || sp->lambda < out->fold))
+      out->fold = sp->lambda, out->fold_period = sp->period;
+  }
+  double best = INFINITY;
+  int kind = -1;
+  double per = NAN;
+  const ss_cycle_point *at = NULL;
+  if (sub >= 0 && b.n && b.pt[0].stability == SS_STAB_STABLE) /* a stable small cycle */
+    best = lamH, kind = 0, per = b.pt[0].period, at = &b.pt[0];
+  for (int i = 0; i < b.nspecial; i++) {
+    const ss_cycle_special *sp = &b.special[i];
+    if (sp->kind == SS_CP_EVENTS || sp->point < 1 || sp->point >= b.n) continue;
+    const ss_cycle_point *A = &b.pt[sp->point - 1], *B = &b.pt[sp->point];
+    int sa = A->stability == SS_STAB_STABLE, sb = B->stability == SS_STAB_STABLE;
+    if (sa == sb || sp->lambda >= best) continue;
+    best = sp->lambda, kind = sp->kind, per = sp->period, at = sa ? A : B;
+  }
+  /* a stable point below every located change (none located there) */
+  for (size_t i = 0; i < b.n; i++)
+    if (b.pt[i].stability == SS_STAB_STABLE && b.pt[i].lambda < best)
+      best = b.pt[i].lambda, kind = -1, per = b.pt[i].period, at = &b.pt[i];
+  /* the lowest stable cycle that sticks: a stable sticking point, a
+   * stability change with a sticking stable side, or on a stable part the
+   * event change where sticking starts */
+  double sbest = INFINITY;
+  for (size_t i = 0; i < b.n; i++)
+    if (b.pt[i].stability == SS_STAB_STABLE && (b.pt[i].nstick[0] || b.pt[i].nstick[1]))
+      sbest = fmin(sbest, b.pt[i].lambda);
+  for (int i = 0; i < b.nspecial; i++) {
+    const ss_cycle_special *sp = &b.special[i];
+    if (sp->point < 1 || sp->point >= b.n) continue;
+    const ss_cycle_point *A = &b.pt[sp->point - 1], *B = &b.pt[sp->point];
+    int sa = A->stability == SS_STAB_STABLE, sb = B->stability == SS_STAB_STABLE;
+    int ka = A->nstick[0] || A->nstick[1], kb = B->nstick[0] || B->nstick[1];
+    int hit = sp->kind == SS_CP_EVENTS ? sa && sb && ka != kb : sa != sb && (sa ? ka : kb);
+    if (hit) sbest = fmin(sbest, sp->lambda);
+  }
+  if (isfinite(sbest)) out->stick_min = sbest;
+  if (isfinite(best)) {
+    out->stable_min = best;
+    out->stable_kind = kind;
+    out->stable_period = per;
+    out->stable_sticks[0] = at->nstick[0], out->stable_sticks[1] = at->nstick[1];
+    out->band = lamH - best;
+  }
+  out->status = SS_OK;
+  if (branch) *branch = b;
+  else ss_cycle_branch_free(&b);
+  return SS_OK;
+}
+
+/* ---- the rows on a pool of threads ------------------------------------------------ */
+
+typedef struct pool {
+  const ss_params *p;
+  const ss_param_info *p1, *p2;
+  double from2, to2;
+  int n2;
+  const ss_onset_opts *o;
+  ss_onset *out;
+  pthread_mutex_t mu;
+  int next;
+} pool;
+
+static void *worker(void *arg) {
+  pool *pl = arg;
+  for (;;) {
+    pthread_mutex_lock(&pl->mu);
+    int i = pl->next++;
+    pthread_mutex_unlock(&pl->mu);
+    if (i >= pl->n2) break;
+    if (pl->o->stop && *pl->o->stop) continue;
+    double x2 = pl->n2 == 1 ? pl->from2 : pl->from2 + (pl->to2 - pl->from2) * i / (pl->n2 - 1);
+    ss_params q = *pl->p;
+    ss_onset_point *r = &pl->out->pt[i];
+    ss_error e = {0, ""};
+    if (ss_param_set(&q, pl->p2, x2, &e)) {
+      row_clear(r, x2);
+      r->status = SS_EINVAL;
+      snprintf(r->msg, sizeof r->msg, "%s", e.msg);
+      continue;
+    }
+    ss_onset_at(&q, pl->p1, pl->o, r, NULL, &e);
+    r->x2 = x2;
+  }
+  return NULL;
+}
+
+int ss_onset_curve(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
+                   double from2, double to2, int n2, const ss_onset_opts *opt, ss_onset *out,
+                   ss_error *err) {
+  ss_onset_opts o;
+  if (opt) o = *opt; else ss_onset_opts_default(&o);
+  memset(out, 0, sizeof *out);
+  if (!p1 || !p2 || p1 == p2 || (p1->flags & (SS_PF_INT | SS_PF_ENUM)) ||
+      (p2->flags & (SS_PF_INT | SS_PF_ENUM)))
+    return ss_error_set(err, SS_EINVAL, "onset: two different real-valued parameters needed");
+  if (n2 < 1 || n2 > 10000 || !isfinite(from2) || !isfinite(to2) || (n2 > 1 && !(from2 < to2)))
+    return ss_error_set(err, SS_EINVAL, "onset: %s from %g to %g in %d values: expected FROM < TO "
+                        "and 1 .. 10000 values", p2->name, from2, to2, n2);
+  ss_params t = *p;
+  if (ss_param_set(&t, p2, from2, err) || ss_param_set(&t, p2, to2, err)) return SS_EINVAL;
+  out->p1 = p1, out->p2 = p2;
+  out->pt = calloc((size_t)n2, sizeof *out->pt);
+  if (!out->pt) return ss_error_set(err, SS_ENOMEM, "onset: out of memory");
+  out->n = n2;
+  for (int i = 0; i < n2; i++) {
+    row_clear(&out->pt[i], n2 == 1 ? from2 : from2 + (to2 - from2) * i / (n2 - 1));
+    out->pt[i].status = SS_EINTR;
+    snprintf(out->pt[i].msg, sizeof out->pt[i].msg, "not computed (stopped)");
+  }
+  int nt = o.threads > 0 ? o.threads : (int)sysconf(_SC_NPROCESSORS_ONLN);
+  if (nt < 1) nt = 1;
+  if (nt > n2) nt = n2;
+  pool pl = {p, p1, p2, from2, to2, n2, &o, out, PTHREAD_MUTEX_INITIALIZER, 0};
+  pthread_t th[64];
+  if (nt > 64) nt = 64;
+  int started = 0;
+  for (int i = 1; i < nt; i++)
+    if (pthread_create(&th[started], NULL, worker, &pl) == 0) started++;
+  worker(&pl);
+  for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+  pthread_mutex_destroy(&pl.mu);
+  if (o.stop && *o.stop) return ss_error_set(err, SS_EINTR, "onset: stopped; the rows done are kept");
+  return SS_OK;
+}

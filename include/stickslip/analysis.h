@@ -544,13 +544,15 @@ void ss_cycle_branch_free(ss_cycle_branch *b);
  *     (ss_branch_steady);
  *   the branch of cycles born there (ss_orbit_from_hopf), continued away from
  *     the Hopf point (ss_cycle_continue) until it is back above the Hopf point
- *     by `margin` of |p1| (or lost, or max_points): its folds, Neimark-Sacker,
+ *     by `margin` of |p1| (or lost, or max_points; on to `margin_max` when it
+ *     has no stable cycle by then): its folds, Neimark-Sacker,
  *     period-doubling points and event changes, located on the branch;
  *   from them: the lowest p1 of a stable cycle of that branch (the located
  *     stability change that bounds the lowest stable part: Neimark-Sacker,
  *     period doubling, a fold or branch point; the Hopf point itself when the
  *     small cycle is stable, a supercritical Hopf point), the lowest fold of
- *     cycles, and the hysteresis band Hopf - stable onset.
+ *     cycles, and the hysteresis band Hopf - stable onset (negative when the
+ *     stable cycles begin above the Hopf point: no hysteresis there).
  * Each value is located on its own branch (to the continuation's location
  * tolerance), not read off a grid.  The rows run on `threads` threads (each
  * continuation uses a second thread for its parameter derivative). */
@@ -559,6 +561,8 @@ typedef struct ss_onset_opts {
                          times p1's value in p) */
   double margin;      /* the branch ends this fraction of |p1| above the Hopf
                          point (0.05) */
+  double margin_max;  /* when it has no stable cycle by then, it is followed
+                         on up to this fraction above the Hopf point (0.3) */
   ss_cycle_branch_opts branch; /* the continuation (defaults, ds_max 0.2) */
   int threads;        /* 0: the online cores */
   const volatile sig_atomic_t *stop;
@@ -587,6 +591,7 @@ typedef struct ss_onset_point {
   int reached;        /* the branch came back above the Hopf point by margin */
   size_t npoints;     /* cycles on the branch */
   char end[640];      /* why the branch ended */
+  ss_stats st;        /* integrator statistics of the row */
 } ss_onset_point;
 
 typedef struct ss_onset {

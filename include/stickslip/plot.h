@@ -191,6 +191,11 @@ int ss_panel_add_xspan(ss_panel *p, double x0, double x1, int color, double opac
 /* One marker at (x, y) with an optional annotation (markup, small text at
  * anchor) and an optional legend label.  Points with the same legend label
  * share one legend entry. */
+/* A band filled between ylo[i] and yhi[i] over x[i] (n points; a non-finite
+ * value breaks it), colour idx at opacity (0: 0.25), under the data; label:
+ * its legend entry (a filled swatch) or NULL. */
+int ss_panel_add_band(ss_panel *p, const double *x, const double *ylo, const double *yhi,
+                      size_t n, int color, double opacity, const char *label);
 int ss_panel_add_point(ss_panel *p, double x, double y, const ss_style *style,
                        const char *annotation, ss_anchor anchor, const char *legend);
 

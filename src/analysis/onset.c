@@ -17,6 +17,7 @@ void ss_onset_opts_default(ss_onset_opts *o) {
   memset(o, 0, sizeof *o);
   o->from1 = o->to1 = NAN;
   o->margin = 0.05;
+  o->margin_max = 0.3;
   ss_cycle_branch_opts_default(&o->branch);
   o->branch.ds_max = 0.2;
   o->branch.max_points = 600;
@@ -60,6 +61,61 @@ static int find_hopf(const ss_params *p, const ss_param_info *p1, double from1, 
     rc = ss_error_set(err, SS_ENOTFOUND, "no Hopf point of the steady state for %s in %g .. %g",
                       p1->name, from1, to1);
   return rc;
+}
+
+/* The lowest fold, the lowest stable cycle and the lowest sticking stable
+ * cycle of branch b, where lower than what out holds.  from_hopf: b starts
+ * at the Hopf point lamH (a stable first point: the Hopf point bounds it). */
+static void scan(const ss_cycle_branch *bp, int from_hopf, double lamH, ss_onset_point *out) {
+  const ss_cycle_branch b = *bp;
+  /* the lowest fold; the lowest end of a stable part of the branch */
+  for (int i = 0; i < b.nspecial; i++) {
+    const ss_cycle_special *sp = &b.special[i];
+    if (sp->kind == SS_CP_FOLD && (isnan(out->fold) || sp->lambda < out->fold))
+      out->fold = sp->lambda, out->fold_period = sp->period;
+  }
+  double best = isnan(out->stable_min) ? INFINITY : out->stable_min;
+  int kind = -1;
+  double per = NAN;
+  const ss_cycle_point *at = NULL;
+  if (from_hopf && b.n && b.pt[0].stability == SS_STAB_STABLE) /* a stable small cycle */
+    best = lamH, kind = 0, per = b.pt[0].period, at = &b.pt[0];
+  for (int i = 0; i < b.nspecial; i++) {
+    const ss_cycle_special *sp = &b.special[i];
+    if (sp->kind == SS_CP_EVENTS || sp->point < 1 || sp->point >= b.n) continue;
+    const ss_cycle_point *A = &b.pt[sp->point - 1], *B = &b.pt[sp->point];
+    int sa = A->stability == SS_STAB_STABLE, sb = B->stability == SS_STAB_STABLE;
+    if (sa == sb || sp->lambda >= best) continue;
+    best = sp->lambda, kind = sp->kind, per = sp->period, at = sa ? A : B;
+  }
+  /* a stable point below every located change (none located there) */
+  for (size_t i = 0; i < b.n; i++)
+    if (b.pt[i].stability == SS_STAB_STABLE && b.pt[i].lambda < best)
+      best = b.pt[i].lambda, kind = -1, per = b.pt[i].period, at = &b.pt[i];
+  /* the lowest stable cycle that sticks: a stable sticking point, a
+   * stability change with a sticking stable side, or on a stable part the
+   * event change where sticking starts */
+  double sbest = isnan(out->stick_min) ? INFINITY : out->stick_min;
+  for (size_t i = 0; i < b.n; i++)
+    if (b.pt[i].stability == SS_STAB_STABLE && (b.pt[i].nstick[0] || b.pt[i].nstick[1]))
+      sbest = fmin(sbest, b.pt[i].lambda);
+  for (int i = 0; i < b.nspecial; i++) {
+    const ss_cycle_special *sp = &b.special[i];
+    if (sp->point < 1 || sp->point >= b.n) continue;
+    const ss_cycle_point *A = &b.pt[sp->point - 1], *B = &b.pt[sp->point];
+    int sa = A->stability == SS_STAB_STABLE, sb = B->stability == SS_STAB_STABLE;
+    int ka = A->nstick[0] || A->nstick[1], kb = B->nstick[0] || B->nstick[1];
+    int hit = sp->kind == SS_CP_EVENTS ? sa && sb && ka != kb : sa != sb && (sa ? ka : kb);
+    if (hit) sbest = fmin(sbest, sp->lambda);
+  }
+  if (isfinite(sbest)) out->stick_min = sbest;
+  if (isfinite(best) && at) {
+    out->stable_min = best;
+    out->stable_kind = kind;
+    out->stable_period = per;
+    out->stable_sticks[0] = at->nstick[0], out->stable_sticks[1] = at->nstick[1];
+    out->band = lamH - best;
+  }
 }
 
 static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_opts *opt,
@@ -136,61 +192,41 @@ static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_
   out->subcritical = sub;
   ss_cycle_branch b;
   rc = ss_cycle_continue(&q, p1, to, &small, &bo, o.stop, &b, err);
+  int k_per = small.k;
   ss_orbit_free(&small);
   if (rc) {
     ss_cycle_branch_free(&b);
     return rc;
   }
+  out->st = b.st;
   out->npoints = b.n;
   out->reached = b.reached;
   snprintf(out->end, sizeof out->end, "%s", b.end);
-  /* the lowest fold; the lowest end of a stable part of the branch */
-  for (int i = 0; i < b.nspecial; i++) {
-    const ss_cycle_special *sp = &b.special[i];
-    if (sp->kind == SS_CP_FOLD && (isnan(out->fold) || sp->lambda < out->fold))
-      out->fold = sp->lambda, out->fold_period = sp->period;
-  }
-  double best = INFINITY;
-  int kind = -1;
-  double per = NAN;
-  const ss_cycle_point *at = NULL;
-  if (sub >= 0 && b.n && b.pt[0].stability == SS_STAB_STABLE) /* a stable small cycle */
-    best = lamH, kind = 0, per = b.pt[0].period, at = &b.pt[0];
-  for (int i = 0; i < b.nspecial; i++) {
-    const ss_cycle_special *sp = &b.special[i];
-    if (sp->kind == SS_CP_EVENTS || sp->point < 1 || sp->point >= b.n) continue;
-    const ss_cycle_point *A = &b.pt[sp->point - 1], *B = &b.pt[sp->point];
-    int sa = A->stability == SS_STAB_STABLE, sb = B->stability == SS_STAB_STABLE;
-    if (sa == sb || sp->lambda >= best) continue;
-    best = sp->lambda, kind = sp->kind, per = sp->period, at = sa ? A : B;
-  }
-  /* a stable point below every located change (none located there) */
-  for (size_t i = 0; i < b.n; i++)
-    if (b.pt[i].stability == SS_STAB_STABLE && b.pt[i].lambda < best)
-      best = b.pt[i].lambda, kind = -1, per = b.pt[i].period, at = &b.pt[i];
-  /* the lowest stable cycle that sticks: a stable sticking point, a
-   * stability change with a sticking stable side, or on a stable part the
-   * event change where sticking starts */
-  double sbest = INFINITY;
-  for (size_t i = 0; i < b.n; i++)
-    if (b.pt[i].stability == SS_STAB_STABLE && (b.pt[i].nstick[0] || b.pt[i].nstick[1]))
-      sbest = fmin(sbest, b.pt[i].lambda);
-  for (int i = 0; i < b.nspecial; i++) {
-    const ss_cycle_special *sp = &b.special[i];
-    if (sp->point < 1 || sp->point >= b.n) continue;
-    const ss_cycle_point *A = &b.pt[sp->point - 1], *B = &b.pt[sp->point];
-    int sa = A->stability == SS_STAB_STABLE, sb = B->stability == SS_STAB_STABLE;
-    int ka = A->nstick[0] || A->nstick[1], kb = B->nstick[0] || B->nstick[1];
-    int hit = sp->kind == SS_CP_EVENTS ? sa && sb && ka != kb : sa != sb && (sa ? ka : kb);
-    if (hit) sbest = fmin(sbest, sp->lambda);
-  }
-  if (isfinite(sbest)) out->stick_min = sbest;
-  if (isfinite(best)) {
-    out->stable_min = best;
-    out->stable_kind = kind;
-    out->stable_period = per;
-    out->stable_sticks[0] = at->nstick[0], out->stable_sticks[1] = at->nstick[1];
-    out->band = lamH - best;
+  scan(&b, sub >= 0, lamH, out);
+  /* no stable cycle up to the margin: the branch followed on, up to
+   * margin_max above the Hopf point */
+  if (isnan(out->stable_min) && b.reached && b.n && o.margin_max > o.margin) {
+    const ss_cycle_point *L = &b.pt[b.n - 1];
+    ss_params q2 = *p;
+    ss_param_set(&q2, p1, L->lambda, NULL);
+    ss_orbit o2;
+    ss_error e2;
+    if (ss_orbit_shoot(&q2, &L->x0, &b.section, k_per, NULL, o.stop, &o2, &e2) == SS_OK &&
+        o2.verdict == SS_ORBIT_CYCLE) {
+      ss_cycle_branch b2;
+      ss_cycle_branch_opts bo2 = o.branch;
+      bo2.dir = 1;
+      double to2 = fmin(p1->max, lamH + o.margin_max * fabs(lamH));
+      if (ss_cycle_continue(&q2, p1, to2, &o2, &bo2, o.stop, &b2, &e2) == SS_OK) {
+        scan(&b2, 0, lamH, out);
+        out->npoints += b2.n;
+        out->reached = b2.reached;
+        snprintf(out->end, sizeof out->end, "%s", b2.end);
+        out->st.steps += b2.st.steps, out->st.rhs_evals += b2.st.rhs_evals;
+      }
+      ss_cycle_branch_free(&b2);
+    }
+    ss_orbit_free(&o2);
   }
   out->status = SS_OK;
   if (branch) *branch = b;
@@ -270,6 +306,11 @@ int ss_onset_curve(const ss_params *p, const ss_param_info *p1, const ss_param_i
   worker(&pl);
   for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
   pthread_mutex_destroy(&pl.mu);
+  for (int i = 0; i < n2; i++) {
+    const ss_stats *a = &out->pt[i].st;
+    out->st.steps += a->steps, out->st.rhs_evals += a->rhs_evals, out->st.events += a->events;
+    out->st.jac_evals += a->jac_evals, out->st.restarts += a->restarts;
+  }
   if (o.stop && *o.stop) return ss_error_set(err, SS_EINTR, "onset: stopped; the rows done are kept");
   return SS_OK;
 }

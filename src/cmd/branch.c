@@ -9,6 +9,7 @@
 #include <strings.h>
 
 #include "cmd.h"
+#include "results.h"
 #include "stickslip/analysis.h"
 
 static char *fmt_g(double x, int sig, char *buf, size_t size) {
@@ -316,7 +317,16 @@ static int run_steady(ss_session *s, int argc, char **argv) {
     rcw = cmd_write_atomic(s, of.argi, of.path, of.fmt == OUT_CSV ? write_steady_csv : write_steady_json, &x);
     if (!rcw && !s->quiet) fprintf(s->out, "wrote %s\n", of.path);
   }
-  ss_branches_free(&B);
+  /* kept for plot branch (replacing the last one) */
+  cmd_results *res = cmd_results_get(s);
+  if (res) {
+    if (res->have_sbranch) ss_branches_free(&res->sbranch);
+    res->sbranch = B;
+    res->sbranch_p = s->p;
+    res->have_sbranch = 1;
+  } else {
+    ss_branches_free(&B);
+  }
   return rcw;
 }
 
@@ -525,21 +535,31 @@ static int run_hopf(ss_session *s, int argc, char **argv) {
     rcw = cmd_write_atomic(s, of.argi, of.path, of.fmt == OUT_CSV ? write_bif2_csv : write_bif2_json, &x);
     if (!rcw && !s->quiet) fprintf(s->out, "wrote %s\n", of.path);
   }
-  ss_bif2_free(&B);
+  /* kept for plot map (replacing the last one) */
+  cmd_results *res = cmd_results_get(s);
+  if (res) {
+    if (res->have_bif2) ss_bif2_free(&res->bif2);
+    res->bif2 = B;
+    res->bif2_p = s->p;
+    res->have_bif2 = 1;
+  } else {
+    ss_bif2_free(&B);
+  }
   return rcw;
 }
 
 static int cmd_branch(ss_session *s, int argc, char **argv) {
   if (argc < 2)
-    return cmd_fail(s, -1, "missing sub-command; accepted steady, hopf; usage: %s",
+    return cmd_fail(s, -1, "missing sub-command; accepted steady, hopf, cycle, onset; usage: %s",
                     s->cur_cmd->usage);
   if (strcmp(argv[1], "steady") == 0) return run_steady(s, argc, argv);
   if (strcmp(argv[1], "hopf") == 0) return run_hopf(s, argc, argv);
   if (strcmp(argv[1], "cycle") == 0) return cmd_branch_cycle(s, argc, argv, 2);
-  return cmd_fail(s, 1, "unknown sub-command '%s'; accepted steady, hopf, cycle", argv[1]);
+  if (strcmp(argv[1], "onset") == 0) return cmd_branch_onset(s, argc, argv, 2);
+  return cmd_fail(s, 1, "unknown sub-command '%s'; accepted steady, hopf, cycle, onset", argv[1]);
 }
 
-static const char *const branch_subs[] = {"steady", "hopf", "cycle", NULL};
+static const char *const branch_subs[] = {"steady", "hopf", "cycle", "onset", NULL};
 static const cmd_opt steady_opts[] = {{"to", "file", NULL}, {NULL, NULL, NULL}};
 static const cmd_opt hopf_opts[] = {{"in", "num num", NULL}, {"to", "file", NULL}, {NULL, NULL, NULL}};
 static const cmd_opt cycle_opts[] = {{"from", "text", NULL}, {"points", "num", NULL},
@@ -547,13 +567,16 @@ static const cmd_opt cycle_opts[] = {{"from", "text", NULL}, {"points", "num", N
 static const cmd_syntax branch_syntax[] = {{"steady", "param num num", NULL, steady_opts},
                                            {"hopf", "param param num num num", NULL, hopf_opts},
                                            {"cycle", "param num", NULL, cycle_opts},
+                                           {"onset", "param param num num num", NULL, hopf_opts},
                                            {NULL, NULL, NULL, NULL}};
 
 static const cmd_def cmds[] = {
     {"branch",
      "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
-     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL] [points N] [to FILE]",
-     "continuation: steady states (folds, Hopf points) in one or two parameters, and cycles",
+     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL] [points N] [to FILE] | "
+     "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]",
+     "continuation: steady states (folds, Hopf points) in one or two parameters, cycles, "
+     "the onset of stick-slip",
      "branch steady PARAM FROM TO follows every sliding steady state (both wheels at\n"
      "the same slip s, m/s) as PARAM goes from FROM to TO (its unit), by pseudo-arclength\n"
      "continuation with step control in the log of the slip above b and the scaled\n"
@@ -587,15 +610,29 @@ static const cmd_def cmds[] = {
      "(Neimark-Sacker), and changes of the event sequence (a stick phase appears or\n"
      "vanishes).  The branch ends at TO, after N points (400), or where it is lost\n"
      "(said why); plot branch draws it.  Ctrl-C stops it, keeping what is done.\n"
+     "\n"
+     "branch onset PARAM1 PARAM2 FROM2 TO2 N2 gives the onset of stick-slip in PARAM1\n"
+     "(M0) as curves over N2 values of PARAM2 (Km): on each, the Hopf point of the\n"
+     "steady state and its criticality, and the branch of cycles born there,\n"
+     "continued (as branch cycle) until it is back 5% above the Hopf point; on it the\n"
+     "lowest PARAM1 of a stable cycle (a Neimark-Sacker point, a fold, or the Hopf\n"
+     "point itself when the small cycle is stable), the lowest stable cycle that\n"
+     "sticks, the lowest fold of cycles, and the hysteresis band Hopf - stable onset,\n"
+     "where stable rolling and stable stick-slip coexist.  Each value is located on\n"
+     "its own branch, not read off a grid; the rows run on both cores; the Hopf curve\n"
+     "is continued in (PARAM1, PARAM2) besides.  PARAM1's range for the Hopf point is\n"
+     "half to twice its value unless `in FROM1 TO1` gives it.  plot onset draws the\n"
+     "curves with the tangent construction's M0; plot map draws them over a map.\n"
      "  to FILE   .csv: every point of the branches (steady, cycle) or every special\n"
-     "            point of the rows (hopf); .json: everything, with the eigenvectors\n"
-     "            (steady), the points of the continued curves (hopf), the special\n"
-     "            points (cycle)\n"
+     "            point of the rows (hopf), every row (onset); .json: everything, with\n"
+     "            the eigenvectors (steady), the points of the continued curves (hopf,\n"
+     "            onset), the special points (cycle)\n"
      "Example:\n"
      "  branch steady M0 10000 20000\n"
      "  branch hopf M0 Km -20000 -5000 4\n"
      "  set Km -5000; branch steady M0 13000 15000 to branch.csv\n"
-     "  set M0 17000; limitcycle; branch cycle M0 14500\n",
+     "  set M0 17000; limitcycle; branch cycle M0 14500\n"
+     "  branch onset M0 Km -30000 -2000 8 to onset.csv\n",
      cmd_branch, branch_subs, CMD_ARG_NONE, branch_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

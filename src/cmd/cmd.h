@@ -308,6 +308,12 @@ void cmd_csv_num(FILE *f, double x);
 void cmd_csv_str(FILE *f, const char *t);
 /* branch cycle PARAM TO ...: argv[first] is PARAM (src/cmd/cyclebranch.c). */
 int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first);
+/* branch onset PARAM1 PARAM2 FROM2 TO2 N2 ... (src/cmd/onset.c). */
+int cmd_branch_onset(ss_session *s, int argc, char **argv, int first);
+/* The continued Hopf curve of H nearest the onset rows' Hopf points, -1 none. */
+struct ss_onset;
+struct ss_bif2;
+int cmd_onset_hopf_curve(const struct ss_onset *O, const struct ss_bif2 *H);
 
 /* A table printed with aligned columns; units go in the header as "[unit]". */
 typedef struct cmd_table {

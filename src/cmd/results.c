@@ -18,6 +18,9 @@ void cmd_results_free(cmd_results *r) {
   }
   if (r->have_sweep) ss_sweep_result_free(&r->sweep);
   if (r->have_cbranch) ss_cycle_branch_free(&r->cbranch);
+  if (r->have_sbranch) ss_branches_free(&r->sbranch);
+  if (r->have_bif2) ss_bif2_free(&r->bif2);
+  if (r->have_onset) ss_onset_free(&r->onset), ss_bif2_free(&r->onset_hopf);
   if (r->have_fatigue) ss_rainflow_free(&r->fat_rf);
   for (int i = 0; i < r->nfig; i++) free(r->figs[i].preview);
   free(r);

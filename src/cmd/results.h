@@ -80,6 +80,21 @@ typedef struct cmd_results {
   /* boundaries the last sweep found in all (bound[] keeps the first
    * CMD_RES_BOUNDS of them) */
   int nbound_found;
+
+  /* the last steady branch (branch steady), the last Hopf/fold curves in two
+   * parameters (branch hopf) and the last onset curve (branch onset), for
+   * plot branch, plot map and plot onset */
+  int have_sbranch;
+  ss_params sbranch_p;
+  ss_branches sbranch;           /* owned (ss_branches_free) */
+  int have_bif2;
+  ss_params bif2_p;
+  ss_bif2 bif2;                  /* owned (ss_bif2_free) */
+  int have_onset;
+  ss_params onset_p;
+  ss_onset onset;                /* owned (ss_onset_free) */
+  ss_bif2 onset_hopf;            /* the Hopf curve over the same range (owned) */
+  double onset_tangent_M0;       /* Nm, 2 m_R/u of the exact construction (NaN none) */
 } cmd_results;
 
 struct ss_session;

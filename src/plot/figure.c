@@ -315,6 +315,32 @@ int ss_panel_add_xspan(ss_panel *p, double x0, double x1, int color, double opac
   return finish_item(p, it, label, NULL);
 }
 
+int ss_panel_add_band(ss_panel *p, const double *x, const double *ylo, const double *yhi,
+                      size_t n, int color, double opacity, const char *label) {
+  if (n > 0 && (!x || !ylo || !yhi))
+    return fail(p->fig, SS_EINVAL, "band '%s' has no data arrays", label ? label : "");
+  if (n > SIZE_MAX / (3 * sizeof(double)))
+    return fail(p->fig, SS_ELIMIT, "band '%s' is too long", label ? label : "");
+  ss_style st = {.color = color == SS_COLOR_AUTO ? SS_COLOR_GREY : color,
+                 .opacity = opacity > 0 && opacity <= 1 ? opacity : 0.25};
+  item *it = new_item(p, IT_BAND, &st, 0);
+  if (!it) return SS_ENOMEM;
+  if (n) {
+    it->x = malloc(n * sizeof *it->x);
+    it->y = malloc(n * sizeof *it->y);
+    it->z = malloc(n * sizeof *it->z);
+    if (!it->x || !it->y || !it->z) {
+      free_item(it);
+      return fail(p->fig, SS_ENOMEM, "out of memory copying band '%s'", label ? label : "");
+    }
+    memcpy(it->x, x, n * sizeof *x);
+    memcpy(it->y, ylo, n * sizeof *ylo);
+    memcpy(it->z, yhi, n * sizeof *yhi);
+  }
+  it->n = n;
+  return finish_item(p, it, label, NULL);
+}
+
 int ss_panel_add_point(ss_panel *p, double x, double y, const ss_style *style,
                        const char *annotation, ss_anchor anchor, const char *legend) {
   ss_style def = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_CIRCLE};

@@ -20,7 +20,8 @@ typedef enum item_kind {
   IT_VLINE,
   IT_HLINE,
   IT_HEATMAP,
-  IT_CATEGORIES
+  IT_CATEGORIES,
+  IT_BAND       /* filled between y (lower) and z (upper) over x */
 } item_kind;
 
 typedef struct item {

@@ -195,6 +195,11 @@ static void data_range(const ss_panel *p, int axis, double *lo, double *hi) {
       break;
     case IT_SLOPE:
       break;
+    case IT_BAND:
+      for (size_t i = 0; i < it->n; i++)
+        if (isfinite(it->x[i]) && isfinite(it->y[i]) && isfinite(it->z[i]))
+          axis ? (TAKE(it->y[i]), TAKE(it->z[i])) : TAKE(it->x[i]);
+      break;
     }
   }
 #undef TAKE
@@ -300,7 +305,9 @@ static void collect_legend(const ss_panel *p, pbox *b) {
     lentry *e = &b->leg[b->nleg++];
     e->label = it->label;
     e->st = it->style;
-    e->kind = it->kind == IT_XSPAN ? 1 : (it->kind == IT_POINT || it->style.no_line) ? 2 : 0;
+    e->kind = it->kind == IT_XSPAN || it->kind == IT_BAND ? 1
+              : (it->kind == IT_POINT || it->style.no_line) ? 2
+                                                            : 0;
   }
 }
 
@@ -1036,6 +1043,22 @@ static int draw_panel(rctx *rc, const layout *L, int pi, ss_error *err) {
       cairo_fill(cr);
     } else if (it->kind == IT_HEATMAP || it->kind == IT_CATEGORIES) {
       draw_grid_item(rc, b, it, err);
+    } else if (it->kind == IT_BAND) {
+      /* each finite stretch: along the lower edge, back along the upper */
+      for (size_t i = 0; i < it->n;) {
+        while (i < it->n && !(isfinite(it->x[i]) && isfinite(it->y[i]) && isfinite(it->z[i]))) i++;
+        size_t j = i;
+        while (j < it->n && isfinite(it->x[j]) && isfinite(it->y[j]) && isfinite(it->z[j])) j++;
+        if (j > i + 1) {
+          cairo_move_to(cr, X(b, it->x[i]), Y(b, it->y[i]));
+          for (size_t k2 = i + 1; k2 < j; k2++) cairo_line_to(cr, X(b, it->x[k2]), Y(b, it->y[k2]));
+          for (size_t k2 = j; k2-- > i;) cairo_line_to(cr, X(b, it->x[k2]), Y(b, it->z[k2]));
+          cairo_close_path(cr);
+          set_color(cr, it->style.color, it->style.opacity);
+          cairo_fill(cr);
+        }
+        i = j;
+      }
     }
   }
   /* Lines and series in order. */

@@ -6,6 +6,12 @@ foreach t : ['characteristic', 'equilibria', 'fatigue', 'cycle', 'orbit', 'sweep
        suite : 'analysis', env : test_env, timeout : 60)
 endforeach
 
+# The onset of stick-slip over Km (several continuations of cycles: longer)
+test('analysis_onset',
+     executable('test_analysis_onset', 'test_onset.c', dependencies : stickslip_dep,
+                include_directories : test_inc),
+     suite : 'analysis', env : test_env, timeout : 240)
+
 # Benchmark (not a test): times sweeps on 1 and 2 threads.
 bench_sweep = executable('bench_sweep', 'bench_sweep.c', dependencies : stickslip_dep)
 

@@ -98,6 +98,41 @@ static int find_cycle(ss_session *s, const char *label) {
   return -1;
 }
 
+/* save: the branch needs its start cycle, so its memo carries the command
+ * that made that cycle ("run 2; limitcycle; branch cycle M0 14500") with its
+ * parameters, when the cycle is the session's latest (whose limitcycle memo
+ * is that command); otherwise it is written commented out, with the reason. */
+static void remember_branch(ss_session *s, int argc, char **argv, int k) {
+  cmd_memo *lc = NULL;
+  for (int i = 0; i < s->nmemo; i++)
+    if (strcmp(s->memo[i].slot, "limitcycle") == 0) lc = &s->memo[i];
+  int latest = s->res && s->res->last_cycle == k + 1 && lc && !lc->note[0] && lc->line;
+  char *pre = latest ? strdup(lc->line) : NULL;
+  ss_params p = latest ? lc->p : s->p;
+  cmd_remember(s, "branch-cycle", argc, argv);
+  cmd_memo *m = NULL;
+  for (int i = 0; i < s->nmemo; i++)
+    if (strcmp(s->memo[i].slot, "branch-cycle") == 0) m = &s->memo[i];
+  if (m && m->line && pre) {
+    size_t a = strlen(pre), b = strlen(m->line);
+    char *line = a + b + 3 < CMD_LINE_MAX ? malloc(a + b + 3) : NULL;
+    if (line) {
+      memcpy(line, pre, a);
+      memcpy(line + a, "; ", 2);
+      memcpy(line + a + 2, m->line, b + 1);
+      free(m->line);
+      m->line = line;
+      m->p = p;
+    } else {
+      snprintf(m->note, sizeof m->note, "the command with its limit cycle is too long");
+    }
+  } else if (m) {
+    snprintf(m->note, sizeof m->note, "its start cycle %s is not the session's last limit cycle",
+             s->res->cycles[k].label);
+  }
+  free(pre);
+}
+
 static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -193,6 +228,7 @@ int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first) {
       out_rc = CMD_ERR;
     else if (!s->quiet) fprintf(s->out, "wrote %s\n", of.path);
   }
+  if (rc == SS_OK) remember_branch(s, argc, argv, k);
   /* kept for plot branch (replacing the last one) */
   if (res->have_cbranch) ss_cycle_branch_free(&res->cbranch);
   res->cbranch = b;

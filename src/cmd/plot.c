@@ -235,10 +235,11 @@ static const char *sub_usage(const char *sub) {
       {"sweep", "plot sweep to FILE [series NAME] [size WxH] [dpi D] [title TEXT]"},
       {"map", "plot map to FILE [sigma] [size WxH] [dpi D] [title TEXT]"},
       {"branch", "plot branch to FILE [size WxH] [dpi D] [title TEXT]"},
+      {"onset", "plot onset to FILE [size WxH] [dpi D] [title TEXT]"},
   };
   for (size_t i = 0; i < sizeof u / sizeof u[0]; i++)
     if (*sub && strncmp(u[i].sub, sub, strlen(sub)) == 0) return u[i].usage; /* a unique prefix */
-  return "plot time|phase|characteristic|friction|sweep|map|branch|list ...";
+  return "plot time|phase|characteristic|friction|sweep|map|branch|onset|list ...";
 }
 
 static int parse_tail(ss_session *s, int argc, char **argv, int first, unsigned allowed,
@@ -1291,6 +1292,70 @@ static int plot_sweep(ss_session *s, int argc, char **argv) {
   return finish(s, fig, &o, "sweep", cap, argc, argv);
 }
 
+/* a and b are the same case but for the parameters x and y */
+static int same_case2(const ss_params *a, const ss_params *b, const ss_param_info *x,
+                      const ss_param_info *y) {
+  ss_params q = *a;
+  ss_param_set(&q, x, ss_param_get(b, x), NULL);
+  ss_param_set(&q, y, ss_param_get(b, y), NULL);
+  return memcmp(&q, b, sizeof q) == 0;
+}
+
+/* Adds to the map's panel the curves continued in the map's two parameters
+ * for the same other parameters: the Hopf and fold curves of the last branch
+ * hopf, the onset curves of the last branch onset.  Returns how many. */
+static int map_curves(ss_panel *pa, const cmd_results *res, const ss_sweep_spec *sp) {
+  int nc = 0;
+  /* a curve point (a, b) in the parameters (pa_, pb_) as map (x, y) */
+  const ss_param_info *mx = sp->p1, *my = sp->p2;
+#define SAME_CASE(P, A, B)                                                                \
+  ((((A) == mx && (B) == my) || ((A) == my && (B) == mx)) && same_case2(P, &sp->base, mx, my))
+  if (res->have_bif2 && SAME_CASE(&res->bif2_p, res->bif2.p1, res->bif2.p2)) {
+    const ss_bif2 *H = &res->bif2;
+    int swap = H->p1 != mx, shown[2] = {0, 0};
+    for (int k = 0; k < H->ncurves; k++) {
+      const ss_curve2 *c = &H->curves[k];
+      double *x = malloc(sizeof(double) * (c->n ? c->n : 1)), *y = malloc(sizeof(double) * (c->n ? c->n : 1));
+      if (x && y) {
+        for (size_t j = 0; j < c->n; j++)
+          x[j] = swap ? c->pt[j].x2 : c->pt[j].x1, y[j] = swap ? c->pt[j].x1 : c->pt[j].x2;
+        int hopf = c->kind == SS_SP_HOPF;
+        ss_style st = {.color = SS_COLOR_BLACK, .width = hopf ? 1.8 : 1.4,
+                       .dash = hopf ? SS_DASH_SOLID : SS_DASH_DASHED};
+        ss_panel_add_series(pa, x, y, c->n, &st,
+                            shown[hopf]++ ? NULL
+                            : hopf        ? "Hopf curve (continued)"
+                                          : "fold of steady states (continued)");
+        nc++;
+      }
+      free(x), free(y);
+    }
+  }
+  if (res->have_onset && SAME_CASE(&res->onset_p, res->onset.p1, res->onset.p2)) {
+    const ss_onset *O = &res->onset;
+    int swap = O->p1 != mx, n = O->n;
+    double *x = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n),
+           *x2 = malloc(sizeof(double) * n), *y2 = malloc(sizeof(double) * n);
+    if (x && y && x2 && y2) {
+      for (int i = 0; i < n; i++) {
+        double a = O->pt[i].stable_min, f = O->pt[i].fold, b = O->pt[i].x2;
+        x[i] = swap ? b : a, y[i] = swap ? a : b;
+        x2[i] = swap ? b : f, y2[i] = swap ? f : b;
+      }
+      ss_style st = {.color = SS_COLOR_BLUE, .width = 1.8, .marker = SS_MARKER_DIAMOND,
+                     .marker_size = 6};
+      ss_style fs = {.color = SS_COLOR_VERMILLION, .width = 1.4, .dash = SS_DASH_DASHED,
+                     .marker = SS_MARKER_TRIANGLE, .marker_size = 5};
+      ss_panel_add_series(pa, x, y, (size_t)n, &st, "lowest stable cycle (branch onset)");
+      ss_panel_add_series(pa, x2, y2, (size_t)n, &fs, "fold of cycles (branch onset)");
+      nc += 2;
+    }
+    free(x), free(y), free(x2), free(y2);
+  }
+#undef SAME_CASE
+  return nc;
+}
+
 static int plot_map(ss_session *s, int argc, char **argv) {
   if (argc > 2 && strcmp(argv[2], "to") != 0)
     return cmd_fail(s, 2, "usage: plot map to FILE [sigma]");
@@ -1375,6 +1440,11 @@ static int plot_map(ss_session *s, int argc, char **argv) {
                             colors, names);
   }
   free(z), free(cat);
+  int ncurves = map_curves(pa, res, sp);
+  if (ncurves) { /* the curves are clipped to the grid */
+    ss_panel_set_xrange(pa, x0, x1);
+    ss_panel_set_yrange(pa, y0, y1);
+  }
   char xl[128], yl[128];
   sbuf xb, yb;
   sb_init(&xb, xl, sizeof xl);
@@ -1405,6 +1475,9 @@ static int plot_map(ss_session *s, int argc, char **argv) {
     sb_printf(&cb, "stable %d, unstable %d%s points", counts[0], counts[1],
               has_none ? ", no equilibrium" : "");
   if (has_none && o.sigma) sb_printf(&cb, "; blank where no equilibrium was found");
+  if (ncurves)
+    sb_printf(&cb, "; over it %d continued curve%s (branch hopf, branch onset)", ncurves,
+              ncurves == 1 ? "" : "s");
   sb_printf(&cb, "; other parameters: ");
   caption_params_x(&cb, &sp->base, sp->p1, sp->p2);
   return finish(s, fig, &o, "map", cap, argc, argv);
@@ -1425,7 +1498,54 @@ static int plot_list(ss_session *s, int argc, char **argv) {
   return CMD_OK;
 }
 
-/* ---- plot branch: the last branch of cycles ---------------------------------------- */
+/* ---- plot branch: the bifurcation diagram ---------------------------------------- */
+
+/* A vertex of a drawn branch: its parameter value, the two amplitude
+ * measures (equal for a steady state), the stability, and whether it is a
+ * located change of stability (it then ends one part and starts the next). */
+typedef struct bvert {
+  double x, hi, lo;
+  int stable, change;
+} bvert;
+
+/* Draws a branch's vertices as solid (stable) and dashed (unstable) curves of
+ * hi and lo (lo only when two_sided), each part ending exactly at the located
+ * changes; legend labels only the first time (*shown). */
+static void draw_bverts(ss_panel *pa, const bvert *v, size_t n, int two_sided, int color,
+                        const char *lst, const char *lun, int *shown) {
+  double *x = malloc(sizeof(double) * (n ? n : 1)), *y[4];
+  for (int k = 0; k < 4; k++) y[k] = malloc(sizeof(double) * (n ? n : 1));
+  if (!x || !y[0] || !y[1] || !y[2] || !y[3]) goto out;
+  int nst = 0, nun = 0;
+  for (size_t i = 0; i < n; i++) {
+    x[i] = v[i].x;
+    int st = v[i].change || v[i].stable, un = v[i].change || !v[i].stable;
+    y[0][i] = st ? v[i].hi : NAN, y[1][i] = st ? v[i].lo : NAN;
+    y[2][i] = un ? v[i].hi : NAN, y[3][i] = un ? v[i].lo : NAN;
+    nst += !v[i].change && v[i].stable, nun += !v[i].change && !v[i].stable;
+  }
+  ss_style ss = {.color = color, .width = 1.8};
+  ss_style su = {.color = color, .width = 1.4, .dash = SS_DASH_DASHED};
+  if (nst) {
+    ss_panel_add_series(pa, x, y[0], n, &ss, shown[0]++ ? NULL : lst);
+    if (two_sided) ss_panel_add_series(pa, x, y[1], n, &ss, NULL);
+  }
+  if (nun) {
+    ss_panel_add_series(pa, x, y[2], n, &su, shown[1]++ ? NULL : lun);
+    if (two_sided) ss_panel_add_series(pa, x, y[3], n, &su, NULL);
+  }
+out:
+  free(x);
+  for (int k = 0; k < 4; k++) free(y[k]);
+}
+
+/* The steady branch kept by branch steady belongs to the diagram of a branch
+ * of cycles in the same parameter with the same other parameters. */
+static int same_case(const ss_params *a, const ss_params *b, const ss_param_info *x) {
+  ss_params q = *a;
+  ss_param_set(&q, x, ss_param_get(b, x), NULL);
+  return memcmp(&q, b, sizeof q) == 0;
+}
 
 static int plot_branch(ss_session *s, int argc, char **argv) {
   if (argc > 2 && strcmp(argv[2], "to") != 0)
@@ -1433,102 +1553,251 @@ static int plot_branch(ss_session *s, int argc, char **argv) {
   plot_opts o;
   if (parse_tail(s, argc, argv, 2, OPT_SIZE | OPT_DPI | OPT_TITLE, &o)) return CMD_ERR;
   const cmd_results *res = s->res;
-  if (!res || !res->have_cbranch || res->cbranch.n < 2)
-    return cmd_fail(s, -1, "no branch of cycles yet: use branch cycle first (help branch)");
-  const ss_cycle_branch *b = &res->cbranch;
-  size_t n = b->n;
-  double *x = malloc(sizeof(double) * n), *y[4], *mu = malloc(sizeof(double) * n);
-  for (int k = 0; k < 4; k++) y[k] = malloc(sizeof(double) * n);
-  int ok = x && mu && y[0] && y[1] && y[2] && y[3];
-  ss_figure *fig = ok ? new_figure(s, 2) : NULL;
-  if (!fig) {
-    free(x), free(mu);
-    for (int k = 0; k < 4; k++) free(y[k]);
-    return ok ? CMD_ERR : cmd_fail(s, -1, "out of memory");
-  }
-  /* max and min of w1, split into stable (0, 1) and unstable (2, 3) parts that
-   * join where the stability changes */
-  int nst = 0, nun = 0;
-  for (size_t i = 0; i < n; i++) {
-    const ss_cycle_point *q = &b->pt[i];
-    x[i] = q->lambda;
-    mu[i] = q->mu_max;
-    int st = q->stability == SS_STAB_STABLE;
-    for (int k = 0; k < 4; k++) y[k][i] = NAN;
-    y[st ? 0 : 2][i] = q->w1_max;
-    y[st ? 1 : 3][i] = q->w1_min;
-    st ? nst++ : nun++;
-    if (i > 0 && (b->pt[i - 1].stability == SS_STAB_STABLE) != st) {
-      y[st ? 0 : 2][i - 1] = b->pt[i - 1].w1_max;
-      y[st ? 1 : 3][i - 1] = b->pt[i - 1].w1_min;
-    }
-  }
-  ss_panel *pa = ss_figure_panel(fig, 0), *pb = ss_figure_panel(fig, 1);
-  ss_panel_set_height(pa, 2.2);
-  ss_style ss = {.color = SS_COLOR_BLACK, .width = 1.8};
-  ss_style su = {.color = SS_COLOR_BLACK, .width = 1.4, .dash = SS_DASH_DASHED};
-  ss_panel_add_series(pa, x, y[0], n, &ss, nst ? "cycle, stable (max and min of w1)" : NULL);
-  ss_panel_add_series(pa, x, y[1], n, &ss, NULL);
-  ss_panel_add_series(pa, x, y[2], n, &su, nun ? "cycle, unstable" : NULL);
-  ss_panel_add_series(pa, x, y[3], n, &su, NULL);
-  ss_style ms = {.color = SS_COLOR_BLACK, .width = 1.4, .marker = SS_MARKER_CIRCLE,
-                 .marker_size = 3};
-  ss_panel_add_series(pb, x, mu, n, &ms, NULL);
-  ss_style one = {.color = SS_COLOR_GREY, .width = 0.8};
-  ss_panel_add_hline(pb, 1, &one, NULL, NULL);
-  free(x), free(mu);
-  for (int k = 0; k < 4; k++) free(y[k]);
-  /* special points: a marker on the w1-max curve at the located value */
-  static const char *const kname[] = {"", "fold", "branch point", "period doubling",
-                                      "Neimark-Sacker", "event sequence"};
+  int hc = res && res->have_cbranch && res->cbranch.n >= 2;
+  int hs = res && res->have_sbranch && res->sbranch.nb > 0 &&
+           (!hc || (res->sbranch.param == res->cbranch.param &&
+                    same_case(&res->sbranch_p, &res->cbranch_p, res->cbranch.param)));
+  if (!hc && !hs)
+    return cmd_fail(s, -1, "no branch of cycles or steady states yet: use branch cycle or branch "
+                           "steady first (help branch)");
+  const ss_cycle_branch *b = hc ? &res->cbranch : NULL;
+  const ss_branches *B = hs ? &res->sbranch : NULL;
+  const ss_param_info *param = b ? b->param : B->param;
+  ss_figure *fig = new_figure(s, hc ? 2 : 1);
+  if (!fig) return CMD_ERR;
+  ss_panel *pa = ss_figure_panel(fig, 0), *pb = hc ? ss_figure_panel(fig, 1) : NULL;
+  if (hc) ss_panel_set_height(pa, 2.2);
+  static const char *const kname[] = {"", "fold of cycles (LPC)", "branch point (BP)",
+                                      "period doubling (PD)", "Neimark-Sacker (NS)",
+                                      "event sequence changes"};
+  static const char *const kshort[] = {"", "LPC", "BP", "PD", "NS", ""};
   static const int kcol[] = {0, SS_COLOR_VERMILLION, SS_COLOR_ORANGE, SS_COLOR_PURPLE,
                              SS_COLOR_BLUE, SS_COLOR_GREEN};
-  int shown[6] = {0};
-  for (int i = 0; i < b->nspecial; i++) {
-    const ss_cycle_special *sp = &b->special[i];
-    double best = INFINITY, yv = NAN;
-    for (size_t j = 0; j < n; j++)
-      if (fabs(b->pt[j].lambda - sp->lambda) < best) best = fabs(b->pt[j].lambda - sp->lambda),
-                                                      yv = b->pt[j].w1_max;
-    int k = sp->kind >= 1 && sp->kind <= 5 ? sp->kind : 5;
-    ss_style pst = {.color = kcol[k], .marker = k == 5 ? SS_MARKER_SQUARE : SS_MARKER_DIAMOND,
-                    .marker_size = 8};
-    char ann[64];
-    snprintf(ann, sizeof ann, "%.6g", sp->lambda);
-    ss_panel_add_point(pa, sp->lambda, yv, &pst, k == 5 ? NULL : ann, SS_ANCHOR_NE,
-                       shown[k]++ ? NULL : kname[k]);
-    ss_style vl = {.color = kcol[k], .width = 0.8, .dash = SS_DASH_DOTTED};
-    if (k != 5) ss_panel_add_vline(pb, sp->lambda, &vl, NULL, NULL);
+  int shown_leg[8] = {0}, nsp = 0;
+  /* the steady states: w (= w1 there) on every sliding branch */
+  if (B) {
+    int sh[2] = {0, 0};
+    for (int i = 0; i < B->nb; i++) {
+      const ss_branch *sb = &B->b[i];
+      bvert *v = malloc(sizeof *v * (sb->n ? sb->n : 1));
+      if (!v) break;
+      for (size_t j = 0; j < sb->n; j++) {
+        const ss_branch_point *q = &sb->pt[j];
+        v[j] = (bvert){q->x, q->w, q->w, q->stable, 0};
+        if (q->special >= 0) {
+          const ss_branch_special *sp = &B->sp[q->special];
+          v[j].change = sp->stable_before != sp->stable_after;
+        }
+      }
+      draw_bverts(pa, v, sb->n, 0, SS_COLOR_GREY, "steady state, stable (its w1)",
+                  "steady state, unstable", sh);
+      free(v);
+    }
+    for (int i = 0; i < B->nsp; i++) {
+      const ss_branch_special *sp = &B->sp[i];
+      int hopf = sp->kind == SS_SP_HOPF;
+      ss_style pst = {.color = SS_COLOR_BLACK, .marker = hopf ? SS_MARKER_CIRCLE : SS_MARKER_TRIANGLE,
+                      .marker_size = 8, .marker_open = 1, .width = 1.4};
+      char ann[64], nb[32];
+      snprintf(ann, sizeof ann, "%s %s", hopf ? "H" : "LP", num(sp->x, 6, nb, sizeof nb));
+      /* neighbouring points' labels on alternate sides */
+      ss_panel_add_point(pa, sp->x, sp->w, &pst, ann, i % 2 ? SS_ANCHOR_NW : SS_ANCHOR_SE,
+                         shown_leg[hopf ? 6 : 7]++ ? NULL
+                         : hopf                    ? "Hopf point (H)"
+                                                   : "fold of steady states (LP)");
+      nsp++;
+    }
+  }
+  if (b) {
+    size_t n = b->n;
+    /* the vertices: every point, and each located change of stability at its
+     * value (interpolated between its neighbours) */
+    bvert *v = malloc(sizeof *v * (n + (size_t)b->nspecial + 1));
+    double *x = malloc(sizeof(double) * n), *mu = malloc(sizeof(double) * n);
+    size_t m = 0;
+    if (v && x && mu) {
+      for (size_t i = 0; i < n; i++) {
+        const ss_cycle_point *q = &b->pt[i];
+        for (int k = 0; k < b->nspecial && i > 0; k++) {
+          const ss_cycle_special *sp = &b->special[k];
+          const ss_cycle_point *A = &b->pt[i - 1];
+          if (sp->point != i || sp->kind == SS_CP_EVENTS ||
+              (A->stability == SS_STAB_STABLE) == (q->stability == SS_STAB_STABLE))
+            continue;
+          double f = q->lambda != A->lambda ? (sp->lambda - A->lambda) / (q->lambda - A->lambda) : 0;
+          f = fmin(fmax(f, 0), 1);
+          v[m++] = (bvert){sp->lambda, A->w1_max + f * (q->w1_max - A->w1_max),
+                           A->w1_min + f * (q->w1_min - A->w1_min), 0, 1};
+        }
+        v[m++] = (bvert){q->lambda, q->w1_max, q->w1_min, q->stability == SS_STAB_STABLE, 0};
+        x[i] = q->lambda;
+        mu[i] = q->mu_max;
+      }
+      int sh[2] = {0, 0};
+      draw_bverts(pa, v, m, 1, SS_COLOR_BLACK, "cycle, stable (max and min of w1)",
+                  "cycle, unstable", sh);
+      ss_style ms = {.color = SS_COLOR_BLACK, .width = 1.4, .marker = SS_MARKER_CIRCLE,
+                     .marker_size = 3};
+      ss_panel_add_series(pb, x, mu, n, &ms, NULL);
+      ss_style one = {.color = SS_COLOR_GREY, .width = 0.8};
+      ss_panel_add_hline(pb, 1, &one, NULL, NULL);
+    }
+    free(x), free(mu);
+    /* special points: a marker on the w1-max curve at the located value */
+    for (int i = 0; i < b->nspecial; i++) {
+      const ss_cycle_special *sp = &b->special[i];
+      double yv = NAN;
+      if (sp->point >= 1 && sp->point < n) {
+        const ss_cycle_point *A = &b->pt[sp->point - 1], *q = &b->pt[sp->point];
+        double f = q->lambda != A->lambda ? (sp->lambda - A->lambda) / (q->lambda - A->lambda) : 0;
+        f = fmin(fmax(f, 0), 1);
+        yv = A->w1_max + f * (q->w1_max - A->w1_max);
+      }
+      int k = sp->kind >= 1 && sp->kind <= 5 ? sp->kind : 5;
+      ss_style pst = {.color = kcol[k], .marker = k == 5 ? SS_MARKER_SQUARE : SS_MARKER_DIAMOND,
+                      .marker_size = k == 5 ? 5 : 8};
+      char ann[64], nb[32];
+      snprintf(ann, sizeof ann, "%s %s", kshort[k], num(sp->lambda, 6, nb, sizeof nb));
+      ss_panel_add_point(pa, sp->lambda, yv, &pst, k == 5 ? NULL : ann, SS_ANCHOR_NE,
+                         shown_leg[k]++ ? NULL : kname[k]);
+      ss_style vl = {.color = kcol[k], .width = 0.8, .dash = SS_DASH_DOTTED};
+      if (k != 5) ss_panel_add_vline(pb, sp->lambda, &vl, NULL, NULL);
+      nsp++;
+    }
+    free(v);
   }
   char xl[128];
   sbuf xb;
   sb_init(&xb, xl, sizeof xl);
-  param_axis(&xb, b->param);
-  ss_panel_set_xlabel(pb, xl);
-  ss_panel_set_ylabel(pa, "\u03c6\u0307<sub>1</sub> on the cycle (rad/s)");
-  ss_panel_set_ylabel(pb, "largest free |\u03bc|");
+  param_axis(&xb, param);
+  ss_panel_set_xlabel(hc ? pb : pa, xl);
+  ss_panel_set_ylabel(pa, "\u03c6\u0307<sub>1</sub> (rad/s)");
+  if (pb) ss_panel_set_ylabel(pb, "largest free |\u03bc|");
   ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
-  ss_panel_set_legend(pb, SS_LEGEND_NONE);
-  char title[512], cap[640];
+  if (pb) ss_panel_set_legend(pb, SS_LEGEND_NONE);
+  char title[512], cap[768];
   sbuf tb, cb;
   sb_init(&tb, title, sizeof title);
-  sb_printf(&tb, "Branch of cycles in %s from the limit cycle %s", b->param->symbol,
-            res->cbranch_label);
+  if (b && B)
+    sb_printf(&tb, "Bifurcation diagram in %s: steady states and the cycles of %s", param->symbol,
+              res->cbranch_label);
+  else if (b)
+    sb_printf(&tb, "Branch of cycles in %s from the limit cycle %s", param->symbol,
+              res->cbranch_label);
+  else
+    sb_printf(&tb, "Steady states in %s", param->symbol);
   set_title(fig, &o, title);
   sb_init(&cb, cap, sizeof cap);
-  sb_printf(&cb, "Branch of periodic orbits in %s (%zu cycles by pseudo-arclength continuation "
-                 "from the limit cycle %s): max and min of w1 on each cycle, solid where it is "
-                 "stable, dashed where not; below: the largest free Floquet multiplier, the "
-                 "cycle is stable below 1; %d special points marked; other parameters: ",
-            b->param->name, n, res->cbranch_label, b->nspecial);
-  caption_params_x(&cb, &res->cbranch_p, b->param, NULL);
+  if (B)
+    sb_printf(&cb, "Steady states in %s (%d branch%s by pseudo-arclength continuation, the wheel "
+                   "rate, grey, solid where stable, dashed where not, switching at the located "
+                   "Hopf points and folds)%s", param->name, B->nb, B->nb == 1 ? "" : "es",
+              b ? "; " : "");
+  if (b)
+    sb_printf(&cb, "periodic orbits in %s (%zu cycles by pseudo-arclength continuation from the "
+                   "limit cycle %s): max and min of w1 on each cycle, solid where it is stable, "
+                   "dashed where not, switching at the located special points; below: the "
+                   "largest free Floquet multiplier, the cycle is stable below 1",
+              param->name, b->n, res->cbranch_label);
+  sb_printf(&cb, "; %d special points marked; other parameters: ", nsp);
+  caption_params_x(&cb, b ? &res->cbranch_p : &res->sbranch_p, param, NULL);
   return finish(s, fig, &o, "branch", cap, argc, argv);
+}
+
+/* ---- plot onset: the onset of stick-slip over a second parameter ------------------- */
+
+static int plot_onset(ss_session *s, int argc, char **argv) {
+  if (argc > 2 && strcmp(argv[2], "to") != 0)
+    return cmd_fail(s, 2, "usage: plot onset to FILE");
+  plot_opts o;
+  if (parse_tail(s, argc, argv, 2, OPT_SIZE | OPT_DPI | OPT_TITLE, &o)) return CMD_ERR;
+  const cmd_results *res = s->res;
+  if (!res || !res->have_onset || res->onset.n < 1)
+    return cmd_fail(s, -1, "no onset curve yet: use branch onset first (help branch)");
+  const ss_onset *O = &res->onset;
+  int n = O->n;
+  double *x = malloc(sizeof(double) * n), *yh = malloc(sizeof(double) * n),
+         *ys = malloc(sizeof(double) * n), *yk = malloc(sizeof(double) * n),
+         *yf = malloc(sizeof(double) * n), *lo = malloc(sizeof(double) * n);
+  ss_figure *fig = x && yh && ys && yk && yf && lo ? new_figure(s, 1) : NULL;
+  if (!fig) {
+    free(x), free(yh), free(ys), free(yk), free(yf), free(lo);
+    return x && yh && ys && yk && yf && lo ? CMD_ERR : cmd_fail(s, -1, "out of memory");
+  }
+  int nband = 0, nstick = 0;
+  for (int i = 0; i < n; i++) {
+    const ss_onset_point *r = &O->pt[i];
+    x[i] = r->x2;
+    yh[i] = r->hopf, ys[i] = r->stable_min, yf[i] = r->fold;
+    yk[i] = r->stick_min != r->stable_min ? r->stick_min : NAN;
+    nstick += !isnan(yk[i]);
+    /* the band where stable rolling and a stable cycle coexist */
+    lo[i] = r->band > 0 ? r->stable_min : NAN;
+    nband += !isnan(lo[i]);
+  }
+  ss_panel *pa = ss_figure_panel(fig, 0);
+  if (nband) ss_panel_add_band(pa, x, lo, yh, (size_t)n, SS_COLOR_ORANGE, 0.3,
+                               "hysteresis band (stable rolling and stick-slip)");
+  int hc = cmd_onset_hopf_curve(O, &res->onset_hopf);
+  ss_style hs = {.color = SS_COLOR_BLACK, .width = 1.8};
+  ss_style hm = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_CIRCLE, .marker_size = 5,
+                 .no_line = hc >= 0};
+  if (hc >= 0) {
+    const ss_curve2 *c = &res->onset_hopf.curves[hc];
+    double *cx = malloc(sizeof(double) * c->n), *cy = malloc(sizeof(double) * c->n);
+    if (cx && cy) {
+      for (size_t j = 0; j < c->n; j++) cx[j] = c->pt[j].x2, cy[j] = c->pt[j].x1;
+      ss_panel_add_series(pa, cx, cy, c->n, &hs, "Hopf point (continued)");
+    }
+    free(cx), free(cy);
+  }
+  ss_panel_add_series(pa, x, yh, (size_t)n, &hm, hc >= 0 ? NULL : "Hopf point");
+  ss_style ss = {.color = SS_COLOR_BLUE, .width = 1.8, .marker = SS_MARKER_DIAMOND, .marker_size = 7};
+  ss_panel_add_series(pa, x, ys, (size_t)n, &ss, "lowest stable cycle");
+  if (nstick) {
+    ss_style ks = {.color = SS_COLOR_SKYBLUE, .width = 1.2, .dash = SS_DASH_DOTTED,
+                   .marker = SS_MARKER_SQUARE, .marker_size = 5};
+    ss_panel_add_series(pa, x, yk, (size_t)n, &ks, "lowest stable cycle that sticks");
+  }
+  ss_style fs = {.color = SS_COLOR_VERMILLION, .width = 1.4, .dash = SS_DASH_DASHED,
+                 .marker = SS_MARKER_TRIANGLE, .marker_size = 6};
+  ss_panel_add_series(pa, x, yf, (size_t)n, &fs, "fold of cycles");
+  if (isfinite(res->onset_tangent_M0) && strcmp(O->p1->name, "M0") == 0) {
+    ss_style ts = {.color = SS_COLOR_GREY, .width = 1.2, .dash = SS_DASH_DASHDOT};
+    char ann[64], nb[32];
+    snprintf(ann, sizeof ann, "2 m<sub>R</sub>/u = %s Nm", num(res->onset_tangent_M0, 6, nb, sizeof nb));
+    ss_panel_add_hline(pa, res->onset_tangent_M0, &ts, ann, "tangent construction's M<sub>0</sub>");
+  }
+  free(x), free(yh), free(ys), free(yk), free(yf), free(lo);
+  char xl[128], yl[128];
+  sbuf xb, yb;
+  sb_init(&xb, xl, sizeof xl);
+  sb_init(&yb, yl, sizeof yl);
+  param_axis(&xb, O->p2);
+  param_axis(&yb, O->p1);
+  ss_panel_set_xlabel(pa, xl);
+  ss_panel_set_ylabel(pa, yl);
+  ss_panel_set_legend(pa, SS_LEGEND_AUTO);
+  char title[512], cap[768];
+  sbuf tb, cb;
+  sb_init(&tb, title, sizeof title);
+  sb_printf(&tb, "Onset of stick-slip: %s over %s", O->p1->symbol, O->p2->symbol);
+  set_title(fig, &o, title);
+  sb_init(&cb, cap, sizeof cap);
+  sb_printf(&cb, "Onset of stick-slip in %s over %s (%d values, each located on the branch of "
+                 "cycles continued from its Hopf point): the Hopf point of the steady state, the "
+                 "lowest %s of a stable cycle, the lowest fold of cycles%s, the hysteresis band "
+                 "between the first two shaded%s; other parameters: ",
+            O->p1->name, O->p2->name, n, O->p1->name, nstick ? ", the lowest sticking stable cycle" : "",
+            isfinite(res->onset_tangent_M0) ? ", the tangent construction's M0" : "");
+  caption_params_x(&cb, &res->onset_p, O->p1, O->p2);
+  return finish(s, fig, &o, "onset", cap, argc, argv);
 }
 
 /* ---- The command ------------------------------------------------------------------ */
 
 static const char *const subs[] = {"time", "phase", "characteristic", "friction",
-                                   "sweep", "map", "branch", "list", NULL};
+                                   "sweep", "map", "branch", "onset", "list", NULL};
 
 /* What each figure accepts, word by word (cmd.h), for completion: the
  * options of parse_tail each figure allows. */
@@ -1554,17 +1823,18 @@ static const cmd_syntax plot_syntax[] = {
     {"sweep", "=to file", NULL, sweep_fig_opts},
     {"map", "=to file", NULL, map_opts},
     {"branch", "=to file", NULL, branch_opts},
+    {"onset", "=to file", NULL, branch_opts},
     {"list", "", NULL, NULL},
     {NULL, NULL, NULL, NULL}};
 
 static int cmd_plot(ss_session *s, int argc, char **argv) {
   if (argc < 2)
     return cmd_fail(s, -1, "missing what to plot: time, phase, characteristic, friction, "
-                           "sweep, map, branch or list; usage: %s",
+                           "sweep, map, branch, onset or list; usage: %s",
                     s->cur_cmd->usage);
   static int (*const fns[])(ss_session *, int, char **) = {
       plot_time, plot_phase, plot_characteristic, plot_friction, plot_sweep, plot_map, plot_branch,
-      plot_list};
+      plot_onset, plot_list};
   int hit = -1, nhit = 0;
   size_t l = strlen(argv[1]);
   for (int i = 0; subs[i]; i++) {
@@ -1587,16 +1857,16 @@ static int cmd_plot(ss_session *s, int argc, char **argv) {
                             "to fig.png", argv[1], argv[1]);
     if (sug)
       return cmd_fail(s, 1, "unknown figure '%s': did you mean %s? (accepted time, phase, "
-                            "characteristic, friction, sweep, map, branch, list)", argv[1], sug);
+                            "characteristic, friction, sweep, map, branch, onset, list)", argv[1], sug);
     return cmd_fail(s, 1, "unknown figure '%s': accepted time, phase, characteristic, friction, "
-                          "sweep, map, branch, list", argv[1]);
+                          "sweep, map, branch, onset, list", argv[1]);
   }
   return fns[hit](s, argc, argv);
 }
 
 static const cmd_def cmds[] = {
     {"plot",
-     "plot time|phase|characteristic|friction|sweep|map|branch|list ... to FILE [options]",
+     "plot time|phase|characteristic|friction|sweep|map|branch|onset|list ... to FILE [options]",
      "figures of the last run, the friction law, the construction and sweeps",
      "Writes one figure to FILE; the format follows the extension: .png, .svg or .pdf.\n"
      "  plot time SERIES... [| SERIES...] to FILE   time histories of the last run;\n"
@@ -1619,9 +1889,14 @@ static const cmd_def cmds[] = {
      "      transients; below it sigma, the largest real part; boundaries as lines.\n"
      "  plot map to FILE [sigma]  the last two-parameter sweep as a stability map, or\n"
      "      with `sigma` the growth rate as a heatmap with sigma = 0 marked.\n"
-     "  plot branch to FILE       the last branch of cycles (branch cycle): max and min\n"
-     "      of w1 on each cycle, solid stable, dashed unstable, the special points\n"
-     "      marked; below, the largest free Floquet multiplier.\n"
+     "  plot branch to FILE       the bifurcation diagram: the last branch of cycles\n"
+     "      (branch cycle; max and min of w1 on each cycle) with the last steady branch\n"
+     "      in the same parameter (branch steady; the wheel rate), solid stable, dashed\n"
+     "      unstable, switching at the located points; H, LP, NS, LPC, PD, BP and the\n"
+     "      event changes marked; below, the largest free Floquet multiplier.\n"
+     "  plot onset to FILE        the last onset curves (branch onset): the Hopf curve,\n"
+     "      the lowest stable cycle, the fold of cycles, the hysteresis band shaded and\n"
+     "      the tangent construction's M0.\n"
      "  plot list                 the figures written so far, with their captions.\n"
      "Options after FILE: size WxH (pixels, default 1200x800), dpi D (default 150;\n"
      "SVG and PDF pages are W/D by H/D inches), title TEXT (pango markup; '' for\n"

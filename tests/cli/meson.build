@@ -7,6 +7,11 @@ foreach t : ['errors', 'scripts', 'golden', 'help', 'pty', 'plot', 'analysis', '
        workdir : meson.current_source_dir())
 endforeach
 
+# branch onset, plot onset and save of every branch form (several onset rows: longer)
+test('cli_onset', py, args : [files('test_onset.py')],
+     suite : 'cli', env : test_env, timeout : 600,
+     workdir : meson.current_source_dir())
+
 # The HTML report in headless Chromium (Debian package chromium): longer, the
 # report runs three 10 s transients and the screenshots are compared in Python.
 test('cli_report_browser', py, args : [files('test_report_browser.py')],

@@ -363,9 +363,9 @@ CASES = [
     ("plot sweep to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
     ("plot map to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
     ("plot", "-e:1: plot: missing what to plot: time, phase, characteristic, friction, sweep, map, "
-     "branch or list; usage: plot time|phase|characteristic|friction|sweep|map|branch|list ... to FILE [options]"),
+     "branch, onset or list; usage: plot time|phase|characteristic|friction|sweep|map|branch|onset|list ... to FILE [options]"),
     ("plot tiem w1 to a.png", "-e:1: plot: unknown figure 'tiem': did you mean time? (accepted time, "
-     "phase, characteristic, friction, sweep, map, branch, list)"),
+     "phase, characteristic, friction, sweep, map, branch, onset, list)"),
     ("plot w1 to a.png", "-e:1: plot: 'w1' is a series: say what kind of figure first, e.g. plot "
      "time w1 to fig.png"),
 ]
@@ -537,7 +537,8 @@ for want in ["cycle, stable", "cycle, unstable", "Neimark-Sacker", "largest free
     check(want in text, f"br.pdf: {want!r} in {text!r}")
 check(png_size(path("br.png")) == (1200, 800), "br.png: the default size")
 rc, out, err = sh("plot branch to nb.png")
-check(rc == 1 and "no branch of cycles yet: use branch cycle first" in err, f"plot branch without one: {err!r}")
+check(rc == 1 and "no branch of cycles or steady states yet: use branch cycle or branch steady first" in err,
+      f"plot branch without one: {err!r}")
 clean()
 
 # Many series in one panel: distinct styles (a colour taken again gets the

@@ -1,0 +1,126 @@
+"""branch onset through the real program: the table's values at Km = -10000
+(the Hopf point 15138.61, the Neimark-Sacker point near 14919, the fold near
+13506, the band), the CSV and JSON files with the same numbers, plot onset and
+the combined plot branch; bad input refused with messages naming the value;
+save replays every form of branch (steady, hopf, cycle with the limit cycle it
+starts from, onset) to the same output."""
+import csv
+import json
+import os
+import tempfile
+
+from sslib import ev, run, eq, check, done
+
+TMP = tempfile.mkdtemp()
+
+
+def near(got, want, tol, what):
+    check(got is not None and abs(got - want) <= tol, f"{what}: got {got}, want {want} +- {tol}")
+
+
+def path(n):
+    return os.path.join(TMP, n)
+
+
+# ---- the table and the files -----------------------------------------------------------
+cmd = (f"branch onset M0 Km -10000 -9000 2 to {path('on.csv')}; "
+       f"branch onset M0 Km -10000 -9000 2 to {path('on.json')}; plot onset to {path('on.png')}")
+rc, out, err = ev(cmd, timeout=300)
+eq((rc, err), (0, ""), "branch onset: status")
+rows = [l.split() for l in out.splitlines() if l.split() and l.split()[0] in ("-10000", "-9000")]
+check(len(rows) == 4, f"two rows twice:\n{out}")
+if rows:
+    r = rows[0]
+    near(float(r[1]), 15138.61, 0.01, "Hopf M0")
+    eq(r[3], "subcritical", "criticality")
+    near(float(r[4]), 14918.9, 7, "stable cycles from")
+    eq(r[5], "Neimark-Sacker", "bounded by")
+    near(float(r[7]), 13506, 1.5, "fold")
+    near(float(r[8]), 219.7, 8, "band")
+check("tangent construction's limit M0 = 2 m_R/u = 15275.7 Nm" in out, "the tangent M0 beside")
+with open(path("on.csv")) as f:
+    c = list(csv.DictReader(f))
+eq(len(c), 2, "csv rows")
+if c:
+    near(float(c[0]["hopf [Nm]"]), 15138.61, 0.01, "csv Hopf")
+    near(float(c[0]["stable_from [Nm]"]), 14918.9, 7, "csv stable from")
+    eq(c[0]["stable_bound"], "Neimark-Sacker", "csv bound")
+    eq(c[0]["status"], "ok", "csv status")
+with open(path("on.json")) as f:
+    d = json.load(f)
+eq((d["p1"], d["p2"]), ("M0", "Km"), "json parameters")
+near(d["tangent_construction_M0"], 15275.7, 0.05, "json tangent M0")
+check(len(d["hopf_curve"]) >= 3, "json: the continued Hopf curve")
+if c and d["rows"]:
+    eq(d["rows"][0]["fold"], float(c[0]["fold [Nm]"]), "json and csv hold the same fold")
+check(os.path.getsize(path("on.png")) > 10000, "plot onset wrote a figure")
+
+# ---- bad input -------------------------------------------------------------------------
+for cmd, want in [
+    ("branch onset M0", "missing PARAM2"),
+    ("branch onset M0 Km -2 -1", "missing N2"),
+    ("branch onset M0 M0 1 2 3", "PARAM2 must differ"),
+    ("branch onset M0 Km -1 -2 3", "expected FROM2 < TO2"),
+    ("branch onset M0 Km -2 -1 1", "N2 = 1: expected a whole number from 2 to 200"),
+    ("branch onset M0 Km -2 -1 2.5", "N2 = 2.5"),
+    ("branch onset M0 rtol 1e-9 1e-8 2", "rtol cannot be continued"),
+    ("branch onset M0 Km -2 -1 2 in 5 4", "expected FROM1 < TO1"),
+    ("branch onset M0 Km -2e9 -1 2", "Km"),
+    ("branch onset M0 Km -2 -1 2 to x.txt", "unknown extension"),
+    ("plot onset to x.png", "no onset curve yet: use branch onset first"),
+]:
+    rc, out, err = ev(cmd)
+    check(rc != 0 and want in err, f"{cmd!r}: status {rc}, message {err!r} should say {want!r}")
+
+# ---- the bifurcation diagram: the steady branch with the cycles -------------------------
+rc, out, err = ev(f"branch steady M0 13000 18000; set M0 17000; limitcycle; "
+                  f"branch cycle M0 14500; plot branch to {path('bd.svg')}")
+eq((rc, err), (0, ""), "plot branch with both: status")
+with open(path("bd.svg")) as f:
+    svg = f.read()
+check(svg.count("stroke-dasharray") >= 2, "dashed unstable parts")
+rc, out, err = ev(f"branch steady M0 13000 18000; plot branch to {path('bs.png')}")
+eq((rc, err), (0, ""), "plot branch with the steady branch alone")
+
+# ---- save replays every form -----------------------------------------------------------
+session = ("set Km -5000; branch steady M0 13000 15000; branch hopf M0 Km -12000 -8000 3 in 10000 20000; "
+           "set Km -10000; set M0 17000; run 0.5; limitcycle; branch cycle M0 16000 points 6; "
+           "set M0 15300; branch onset M0 Km -10000 -9500 2")
+rc, out, err = ev(session + f"; save {path('s.ss')}", timeout=300)
+eq((rc, err), (0, ""), "save: status")
+with open(path("s.ss")) as f:
+    saved = f.read()
+for want in ["branch steady M0 13000 15000", "branch hopf M0 Km -12000 -8000 3 in 10000 20000",
+             "run 0.5; limitcycle; branch cycle M0 16000 points 6",
+             "branch onset M0 Km -10000 -9500 2"]:
+    check(want in saved, f"save keeps {want!r}:\n{saved}")
+check("# branch" not in saved, f"nothing commented out:\n{saved}")
+rc2, out2, err2 = run("-q", path("s.ss"), timeout=300)
+eq((rc2, err2), (0, ""), "replay: status")
+
+
+def tables(text):
+    """The output without the timings (they differ between runs)."""
+    return [l for l in text.splitlines() if not l.startswith("(") or "integrator steps" not in l]
+
+
+# the replay prints what the session printed (the limit cycle once more, before its branch)
+for want in ["Steady states continued in M0 from 13000 to 15000 Nm",
+             "Branch of cycles in M0 from 17000 to 16000 Nm", "Onset of stick-slip in M0 over Km"]:
+    a = [l for l in tables(out) if want in l]
+    b = [l for l in tables(out2) if want in l]
+    check(a and a == b[:len(a)], f"replay prints {want!r}: {a} / {b}")
+orig = [l for l in tables(out) if l.strip().startswith(("-10000", "-9500"))]
+rep = [l for l in tables(out2) if l.strip().startswith(("-10000", "-9500"))]
+eq(rep[-len(orig):] if orig else rep, orig, "the onset rows replayed identically")
+
+# a branch from a limit cycle that is not the session's last: commented out, with why
+rc, out, err = ev(f"set M0 17000; limitcycle A; set M0 16000; limitcycle B; "
+                  f"set M0 17000; branch cycle M0 16500 from A points 3; save {path('t.ss')}")
+eq((rc, err), (0, ""), "save with an older start cycle: status")
+with open(path("t.ss")) as f:
+    saved = f.read()
+check("# branch cycle M0 16500 from A points 3   (not replayed: its start cycle A is not the "
+      "session's last limit cycle)" in saved, f"commented out with the reason:\n{saved}")
+
+done("test_onset")

@@ -632,7 +632,7 @@ static const cmd_def cmds[] = {
      "  branch hopf M0 Km -20000 -5000 4\n"
      "  set Km -5000; branch steady M0 13000 15000 to branch.csv\n"
      "  set M0 17000; limitcycle; branch cycle M0 14500\n"
-     "  branch onset M0 Km -30000 -2000 8 to onset.csv\n",
+     "  branch onset M0 Km -10000 -9500 2 to onset.csv\n",
      cmd_branch, branch_subs, CMD_ARG_NONE, branch_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

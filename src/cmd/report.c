@@ -994,6 +994,72 @@ static void section_cycles(doc *d, const cmd_results *res, const claim_case *p15
   }
 }
 
+/* The onset as curves over Km: the session's branch onset when it was run for
+ * these parameters, else two more rows (Km 20% either side) beside the row of
+ * the branch above (lamH, ns, fold at the session's Km). */
+static void onset_over_km(doc *d, ss_session *s, double lamH, double ns, double fold) {
+  const ss_param_info *pm = ss_param_find("M0"), *pk = ss_param_find("Km");
+  const cmd_results *res = s->res;
+  ss_onset own;
+  memset(&own, 0, sizeof own);
+  const ss_onset *O = NULL;
+  if (res && res->have_onset && res->onset.p1 == pm && res->onset.p2 == pk) {
+    ss_params q = res->onset_p;
+    q.M0 = s->p.M0, q.Km = s->p.Km;
+    if (memcmp(&q, &s->p, sizeof q) == 0) O = &res->onset;
+  }
+  if (!O && s->p.Km < 0) {
+    ss_onset_opts oo;
+    ss_onset_opts_default(&oo);
+    oo.stop = s->stop;
+    ss_error e;
+    if (ss_onset_curve(&s->p, pm, pk, 1.2 * s->p.Km, 0.8 * s->p.Km, 2, &oo, &own, &e) == SS_OK)
+      O = &own;
+  }
+  if (!O) return;
+  ss_characteristic ch;
+  ss_error e;
+  double tM0 = ss_characteristic_compute(&s->p, SS_CHAR_EXACT, NULL, &ch, &e) == SS_OK ? ch.M0 : NAN;
+  doc_p(d, "The same over the motor line's slope Km (for each Km, the Hopf point and the branch of "
+           "cycles born there, continued until it is back above the Hopf point; each value is "
+           "located on its own branch%s):", O == &own ? "; Km 20% either side of the session's" : "");
+  doc_rowv(d, 1, 7, "Km [Nms/rad]", "Hopf point [Nm]", "Hopf", "stable stick-slip from [Nm]",
+           "fold of cycles [Nm]", "band [Nm]", "tangent construction [Nm]");
+  int row_here = 0;
+  for (int i = 0; i <= O->n; i++) {
+    /* the session's Km in its place among the rows (from the branch above) */
+    int here = !row_here && !isnan(lamH) && (i == O->n || O->pt[i].x2 > s->p.Km) &&
+               !(i < O->n && O->pt[i].x2 == s->p.Km);
+    char a[32], b[32], c[32], f[32], g[32], t[32];
+    if (here) {
+      row_here = 1;
+      doc_rowv(d, 0, 7, num(s->p.Km, 0, a, sizeof a), num(lamH, 2, b, sizeof b), "-",
+               num(ns, 1, c, sizeof c), num(fold, 1, f, sizeof f),
+               num(isnan(ns) ? NAN : lamH - ns, 0, g, sizeof g), num(tM0, 1, t, sizeof t));
+    }
+    if (i == O->n) break;
+    const ss_onset_point *r = &O->pt[i];
+    doc_rowv(d, 0, 7, num(r->x2, 0, a, sizeof a), num(r->hopf, 2, b, sizeof b),
+             r->status != SS_OK ? "-" : r->subcritical == 1 ? "subcritical"
+                                      : r->subcritical == 0 ? "supercritical"
+                                                            : "?",
+             num(r->stable_min, 1, c, sizeof c), num(r->fold, 1, f, sizeof f),
+             num(r->band, 0, g, sizeof g), num(tM0, 1, t, sizeof t));
+  }
+  doc_table_end(d);
+  doc_p(d, "For a design this means: the tangent construction's M0 = 2 m_R/u does not depend on Km "
+           "and the Hopf point moves only slowly with it, but the lowest torque at which a stable "
+           "stick-slip cycle exists moves fast: a weaker motor line (Km closer to zero) widens the "
+           "hysteresis band to thousands of Nm (stick-slip that has started survives far below "
+           "both linear limits), a stiffer one narrows it and can close it (where the band is "
+           "negative the stable stick-slip cycles begin only above the Hopf point). A safe limit "
+           "of the motor torque is the lower of the Hopf point and the stable-cycle onset at the "
+           "drive's own Km, with its margin taken from the band; the linear criteria alone are "
+           "safe only where the band is closed (plot onset draws these curves; branch onset "
+           "computes them for any range).");
+  ss_onset_free(&own);
+}
+
 /* Where stick-slip really starts along M0: the Hopf point of the steady
  * state and its criticality, the 40 Hz stick-slip branch of M0 = 17000 Nm
  * followed down to where it loses stability and where it ends. */
@@ -1078,6 +1144,7 @@ static void section_onset(doc *d, ss_session *s) {
     doc_p(d, "The stick-slip branch below the Hopf point was not computed (%s).", e.msg);
   }
   ss_cycle_branch_free(&b);
+  onset_over_km(d, s, lamH, ns, fold);
 }
 
 static void section_figures(doc *d, const cmd_results *res, const char *base) {

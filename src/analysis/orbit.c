@@ -1046,6 +1046,11 @@ typedef struct cont {
   double range[NR];  /* the reduced coordinates' ranges on the last point_data cycle */
   double D[NR * NR]; /* the reduced section map's derivative of the last variational pass */
   int have_D;
+  /* a return whose wheels' modes differ from the section state's: the
+   * arriving state and the parameter (for switching to the other side) */
+  int mode_changed;
+  ss_sim_state mc_end;
+  double mc_lam;
   ss_orbit_opts oo;
   const volatile sig_atomic_t *stop;
   ss_stats st;
@@ -1069,7 +1074,8 @@ static int params_at(const cont *c, double lam, ss_params *q, ss_error *err) {
  * caller judges the residual); otherwise orb is untouched.  st receives the
  * integrator's statistics. */
 static int cont_pass(const cont *c, const double *x, double lam, int variational, double *x1,
-                     double *DPr, double *range, ss_orbit *orb, ss_stats *st, ss_error *err) {
+                     double *DPr, double *range, ss_orbit *orb, ss_stats *st, cont *mc,
+                     ss_error *err) {
   ss_params q;
   int rc = params_at(c, lam, &q, err);
   if (rc) return rc;
@@ -1097,9 +1103,15 @@ static int cont_pass(const cont *c, const double *x, double lam, int variational
   if (!rc && !ps.returned)
     rc = ss_error_set(err, SS_ENOTFOUND, "no return to the section at %s = %g", c->pi->name, lam);
   for (int w = 0; w < 2 && !rc; w++)
-    if (ps.end.mode[w] != s.mode[w])
+    if (ps.end.mode[w] != s.mode[w]) {
       rc = ss_error_set(err, SS_ENOTFOUND, "the wheels' modes on the section change at %s = %g",
                         c->pi->name, lam);
+      if (mc) {
+        mc->mode_changed = 1;
+        mc->mc_end = ps.end;
+        mc->mc_lam = lam;
+      }
+    }
   if (!rc) {
     reduce(&q, ps.end.y, x1);
     if (DPr) reduce_map(&q, ps.poincare, DPr);
@@ -1138,7 +1150,7 @@ typedef struct fd_job {
 
 static void *fd_thread(void *arg) {
   fd_job *j = arg;
-  j->rc = cont_pass(j->c, j->x, j->lam, 0, j->x2, NULL, NULL, NULL, &j->st, &j->err);
+  j->rc = cont_pass(j->c, j->x, j->lam, 0, j->x2, NULL, NULL, NULL, &j->st, NULL, &j->err);
   return NULL;
 }
 
@@ -1159,7 +1171,7 @@ static int cont_eval(cont *c, const double *v, int new_column, double *G, double
   job.c = c, job.x = x, job.lam = lam + 1e-4 * c->sl;
   pthread_t th;
   int threaded = new_column && pthread_create(&th, NULL, fd_thread, &job) == 0;
-  int rc = cont_pass(c, x, lam, !chord, x1, chord ? NULL : DPr, NULL, orb, &c->st, err);
+  int rc = cont_pass(c, x, lam, !chord, x1, chord ? NULL : DPr, NULL, orb, &c->st, c, err);
   if (threaded) pthread_join(th, NULL);
   if (!rc && chord) memcpy(DPr, c->D, sizeof DPr);
   else if (!rc) memcpy(c->D, DPr, sizeof DPr), c->have_D = 1;
@@ -1447,11 +1459,79 @@ static void specials(cont *c, ss_cycle_branch *b, const double *va, const double
   if (A->nstick[0] != B->nstick[0] || A->nstick[1] != B->nstick[1] || A->nevents != B->nevents) {
     ss_cycle_point at = *B;
     locate(c, va, ta, ds, -1, 1, 1, A, o, &at, &e);
+    /* a wheel whose stick phase vanishes or appears: grazing of zero slip */
+    char gz[48] = "";
+    for (int w = 0; w < 2 && !*gz; w++)
+      if ((A->nstick[w] > 0) != (B->nstick[w] > 0))
+        snprintf(gz, sizeof gz, "; wheel %d %s sticking", w + 1,
+                 A->nstick[w] ? "stops" : "starts");
     snprintf(what, sizeof what, "the event sequence changes near %s = %.6g: stick entries a "
-             "period %d/%d -> %d/%d (wheel 1/2), %d -> %d events", c->pi->name, at.lambda,
-             A->nstick[0], A->nstick[1], B->nstick[0], B->nstick[1], A->nevents, B->nevents);
+             "period %d/%d -> %d/%d (wheel 1/2), %d -> %d events%s", c->pi->name, at.lambda,
+             A->nstick[0], A->nstick[1], B->nstick[0], B->nstick[1], A->nevents, B->nevents, gz);
     add_special(b, SS_CP_EVENTS, at.lambda, at.period, NAN, NAN, what);
   }
+}
+
+static const char *mode_name(int m) {
+  return m == SS_STUCK ? "stuck" : m == SS_FORWARD ? "sliding forward" : "sliding backward";
+}
+
+/* Where a return arrives on the section in other modes (c->mc_end at
+ * c->mc_lam): shooting from there with the new modes; when that gives the
+ * same cycle (its period within 5% of the last point's), the continuation's
+ * section state, free coordinates, scales, point v and tangent t (oriented
+ * as before in the parameter) are renewed from it, the point is added and
+ * the change is an EVENTS special point.  SS_ENOTFOUND otherwise (nothing
+ * changed). */
+static int switch_modes(cont *c, ss_cycle_branch *b, size_t *cap, double *v, double *t) {
+  double lam = c->mc_lam;
+  ss_params q;
+  ss_error e;
+  if (params_at(c, lam, &q, &e)) return SS_EINVAL;
+  ss_sim_state g = c->mc_end;
+  g.t = 0;
+  for (int w = 0; w < 2; w++)
+    if (g.mode[w] == SS_STUCK) g.y[SS_Z1 + w] = 0;
+  ss_orbit on;
+  int rc = shoot(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e, 0);
+  add_stats(&c->st, &on.st);
+  const ss_cycle_point *L = &b->pt[b->n - 1];
+  if (rc || on.verdict != SS_ORBIT_CYCLE || fabs(on.period - L->period) > 0.05 * L->period) {
+    ss_orbit_free(&on);
+    return SS_ENOTFOUND;
+  }
+  cont save = *c;
+  int om[2] = {c->s0.mode[0], c->s0.mode[1]};
+  double tl_old = t[c->n];
+  c->s0 = on.x0;
+  c->n = free_coords(&c->sec, &c->s0, c->idx);
+  reduce(&q, on.x0.y, c->xfix);
+  ss_cycle_point pt;
+  point_from_orbit(c, lam, &q, &on.x0, &on, &pt);
+  ss_orbit_free(&on);
+  for (int a = 0; a < c->n; a++) {
+    double r = c->range[c->idx[a]];
+    c->sx[a] = fmax(isfinite(r) ? r : 0, c->idx[a] < 2 ? SCALE_ANGLE : SCALE_RATE);
+  }
+  double vn[NA], tn[NA], G[NR], J[NR * NA];
+  for (int a = 0; a < c->n; a++) vn[a] = c->xfix[c->idx[a]] / c->sx[a];
+  vn[c->n] = lam / c->sl;
+  c->have_D = 0;
+  if (cont_eval(c, vn, 1, G, J, NULL, &e) || tangent(c, J, NULL, tn) || push_point(b, cap, &pt)) {
+    *c = save;
+    return SS_ENOTFOUND;
+  }
+  if (tn[c->n] * tl_old < 0)
+    for (int j = 0; j <= c->n; j++) tn[j] = -tn[j];
+  memcpy(v, vn, sizeof vn);
+  memcpy(t, tn, sizeof tn);
+  char what[160];
+  int w = om[0] != c->s0.mode[0] ? 0 : 1;
+  snprintf(what, sizeof what, "the modes on the section change between %s = %.6g and %.6g: "
+           "wheel %d %.16s -> %.16s there (continued)", c->pi->name,
+           L->lambda, lam, w + 1, mode_name(om[w]), mode_name(c->s0.mode[w]));
+  add_special(b, SS_CP_EVENTS, 0.5 * (L->lambda + lam), pt.period, NAN, NAN, what);
+  return SS_OK;
 }
 
 int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
@@ -1492,7 +1572,7 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
   out->section = c.sec;
   /* scales: the coordinates' ranges on the start cycle */
   double x1[NR], range[NR];
-  int rc = cont_pass(&c, c.xfix, lam0, 0, x1, NULL, range, NULL, &c.st, err);
+  int rc = cont_pass(&c, c.xfix, lam0, 0, x1, NULL, range, NULL, &c.st, NULL, err);
   if (rc) return rc;
   for (int a = 0; a < c.n; a++)
     c.sx[a] = fmax(range[c.idx[a]], c.idx[a] < 2 ? SCALE_ANGLE : SCALE_RATE);
@@ -1542,6 +1622,18 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
     if (rc == SS_ENOMEM) {
       out->st = c.st;
       return ss_error_set(err, SS_ENOMEM, "out of memory");
+    }
+    if (rc && rc != SS_EINTR && c.mode_changed) {
+      /* the section state's modes change: the same cycle with the new modes
+       * on the section, the continuation started afresh from it */
+      c.mode_changed = 0;
+      if (switch_modes(&c, out, &cap, v, t) == SS_OK) {
+        ds = o.ds;
+        ds_prev = 0;
+        memcpy(tp, t, sizeof tp);
+        tl_prev = t[c.n];
+        continue;
+      }
     }
     if (rc) {
       ds *= 0.5;

@@ -17,3 +17,7 @@ bench_sweep = executable('bench_sweep', 'bench_sweep.c', dependencies : sticksli
 
 # Benchmark (not a test): periodic orbits by shooting against a transient.
 bench_orbit = executable('bench_orbit', 'bench_orbit.c', dependencies : stickslip_dep)
+
+# Benchmark (not a test): the steady branch and the branch of cycles from the
+# Hopf point to M0 = 30000 Nm.
+bench_branch = executable('bench_branch', 'bench_branch.c', dependencies : stickslip_dep)

@@ -439,8 +439,11 @@ static void test_branch(void) {
   CHECK_REL(om.period, b.pt[mid].period, 1e-6);
   ss_orbit_free(&om);
   ss_cycle_branch_free(&b);
-  /* the paper's 6 Hz cycle followed down: the event sequence changes, and
-   * the branch ends where the wheels' modes on the section change */
+  /* the paper's 6 Hz cycle followed down: the event sequence changes; where
+   * wheel 2's mode at wheel 1's stick entry changes (15245.8) the branch
+   * carries on with the new section state, and ends near 15239.0, where it
+   * turns sharply with small multipliers (no cycle of that event sequence
+   * beyond: no return to the section) */
   ss_orbit_free(&o);
   p = paper(15300);
   CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK && o.converged, "%s", e.msg);
@@ -448,9 +451,21 @@ static void test_branch(void) {
   CHECK(rc == SS_OK && !b.reached, "the 6 Hz branch does not reach 15000: %s", b.end);
   int nev = 0;
   for (int i = 0; i < b.nspecial; i++) nev += b.special[i].kind == SS_CP_EVENTS;
-  CHECK(nev >= 1, "event sequence changes on the 6 Hz branch: %d", nev);
-  CHECK(b.n >= 2 && b.pt[b.n - 1].lambda > 15240 && b.pt[b.n - 1].lambda < 15260,
-        "the 6 Hz branch ends near 15246: %g", b.n ? b.pt[b.n - 1].lambda : NAN);
+  CHECK(nev >= 3, "event sequence changes on the 6 Hz branch: %d", nev);
+  int modes = -1;
+  for (int i = 0; i < b.nspecial; i++)
+    if (strstr(b.special[i].what, "modes on the section change")) modes = i;
+  CHECK(modes >= 0 && fabs(b.special[modes].lambda - 15245.8) < 2,
+        "the modes on the section change near 15245.8 and the branch goes on: %g",
+        modes >= 0 ? b.special[modes].lambda : NAN);
+  if (modes >= 0) {
+    size_t k = b.special[modes].point;
+    CHECK(k >= 1 && k < b.n && b.pt[k].x0.mode[1] != b.pt[k - 1].x0.mode[1] &&
+              fabs(b.pt[k].period - b.pt[k - 1].period) < 1e-2 * b.pt[k].period,
+          "wheel 2's mode on the section differs across it, the period is continuous");
+  }
+  CHECK(b.n >= 2 && b.pt[b.n - 1].lambda > 15236 && b.pt[b.n - 1].lambda < 15243,
+        "the 6 Hz branch ends near 15239: %g", b.n ? b.pt[b.n - 1].lambda : NAN);
   printf("branch from M0 15300: %zu points down to M0 = %.2f (%s)\n", b.n,
          b.pt[b.n - 1].lambda, b.end);
   ss_cycle_branch_free(&b);

@@ -1,11 +1,16 @@
 # tests of src/cli and src/cmd (suite 'cli').  The python tests use only the
 # standard library; they find the program through SS_EXE (tests/meson.build).
 py = find_program('python3')
-foreach t : ['errors', 'scripts', 'golden', 'help', 'pty', 'plot', 'analysis', 'usability', 'branch']
+foreach t : ['errors', 'scripts', 'golden', 'pty', 'plot', 'analysis', 'usability', 'branch']
   test('cli_' + t, py, args : [files('test_' + t + '.py')],
        suite : 'cli', env : test_env, timeout : 60,
        workdir : meson.current_source_dir())
 endforeach
+
+# help runs every example of every command (branch onset's among them: longer)
+test('cli_help', py, args : [files('test_help.py')],
+     suite : 'cli', env : test_env, timeout : 180,
+     workdir : meson.current_source_dir())
 
 # branch onset, plot onset and save of every branch form (several onset rows: longer)
 test('cli_onset', py, args : [files('test_onset.py')],

@@ -997,7 +997,7 @@ static void section_cycles(doc *d, const cmd_results *res, const claim_case *p15
 /* The onset as curves over Km: the session's branch onset when it was run for
  * these parameters, else two more rows (Km 20% either side) beside the row of
  * the branch above (lamH, ns, fold at the session's Km). */
-static void onset_over_km(doc *d, ss_session *s, double lamH, double ns, double fold) {
+static void onset_over_km(doc *d, ss_session *s, double lamH, int sub, double ns, double fold) {
   const ss_param_info *pm = ss_param_find("M0"), *pk = ss_param_find("Km");
   const cmd_results *res = s->res;
   ss_onset own;
@@ -1033,7 +1033,8 @@ static void onset_over_km(doc *d, ss_session *s, double lamH, double ns, double 
     char a[32], b[32], c[32], f[32], g[32], t[32];
     if (here) {
       row_here = 1;
-      doc_rowv(d, 0, 7, num(s->p.Km, 0, a, sizeof a), num(lamH, 2, b, sizeof b), "-",
+      doc_rowv(d, 0, 7, num(s->p.Km, 0, a, sizeof a), num(lamH, 2, b, sizeof b),
+               sub == 1 ? "subcritical" : sub == 0 ? "supercritical" : "?",
                num(ns, 1, c, sizeof c), num(fold, 1, f, sizeof f),
                num(isnan(ns) ? NAN : lamH - ns, 0, g, sizeof g), num(tM0, 1, t, sizeof t));
     }
@@ -1144,7 +1145,7 @@ static void section_onset(doc *d, ss_session *s) {
     doc_p(d, "The stick-slip branch below the Hopf point was not computed (%s).", e.msg);
   }
   ss_cycle_branch_free(&b);
-  onset_over_km(d, s, lamH, ns, fold);
+  onset_over_km(d, s, lamH, sub, ns, fold);
 }
 
 static void section_figures(doc *d, const cmd_results *res, const char *base) {

@@ -1495,8 +1495,9 @@ static int switch_modes(cont *c, ss_cycle_branch *b, size_t *cap, double *v, dou
   ss_orbit on;
   int rc = shoot(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e, 0);
   add_stats(&c->st, &on.st);
-  const ss_cycle_point *L = &b->pt[b->n - 1];
-  if (rc || on.verdict != SS_ORBIT_CYCLE || fabs(on.period - L->period) > 0.05 * L->period) {
+  /* the last point's values (push_point below may move the points) */
+  const double L_lambda = b->pt[b->n - 1].lambda, L_period = b->pt[b->n - 1].period;
+  if (rc || on.verdict != SS_ORBIT_CYCLE || fabs(on.period - L_period) > 0.05 * L_period) {
     ss_orbit_free(&on);
     return SS_ENOTFOUND;
   }
@@ -1529,8 +1530,8 @@ static int switch_modes(cont *c, ss_cycle_branch *b, size_t *cap, double *v, dou
   int w = om[0] != c->s0.mode[0] ? 0 : 1;
   snprintf(what, sizeof what, "the modes on the section change between %s = %.6g and %.6g: "
            "wheel %d %.16s -> %.16s there (continued)", c->pi->name,
-           L->lambda, lam, w + 1, mode_name(om[w]), mode_name(c->s0.mode[w]));
-  add_special(b, SS_CP_EVENTS, 0.5 * (L->lambda + lam), pt.period, NAN, NAN, what);
+           L_lambda, lam, w + 1, mode_name(om[w]), mode_name(c->s0.mode[w]));
+  add_special(b, SS_CP_EVENTS, 0.5 * (L_lambda + lam), pt.period, NAN, NAN, what);
   return SS_OK;
 }
 

@@ -573,7 +573,7 @@ static const cmd_syntax branch_syntax[] = {{"steady", "param num num", NULL, ste
 static const cmd_def cmds[] = {
     {"branch",
      "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
-     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL] [points N] [to FILE] | "
+     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [points N] [to FILE] | "
      "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]",
      "continuation: steady states (folds, Hopf points) in one or two parameters, cycles, "
      "the onset of stick-slip",
@@ -601,7 +601,9 @@ static const cmd_def cmds[] = {
      "between a row's point and its curve.  PARAM1 runs from a hundredth to ten times\n"
      "its current value unless `in FROM1 TO1` gives its range.  Ctrl-C stops either.\n"
      "branch cycle PARAM TO continues the last limit cycle computed for the current\n"
-     "parameters (or the one kept under LABEL, from limitcycle LABEL) towards TO, by\n"
+     "parameters (or the one kept under LABEL, from limitcycle LABEL; `from hopf`: the\n"
+     "small cycle born at the Hopf point of the steady state in PARAM, the branch\n"
+     "running away from the Hopf point first) towards TO, by\n"
      "pseudo-arclength continuation of its Poincare map with step control.  Each point\n"
      "is a periodic orbit: period (s), range of w1 (rad/s), axle torque range (Nm), the\n"
      "largest free Floquet multiplier and the verdict, the stick entries of each wheel\n"

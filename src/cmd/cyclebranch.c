@@ -133,6 +133,45 @@ static void remember_branch(ss_session *s, int argc, char **argv, int k) {
   free(pre);
 }
 
+/* from hopf: the small cycle beside the lowest Hopf point of the steady
+ * state in pi (half to twice its value) where a forward branch loses
+ * stability; *q its parameters, *dir the side the cycle lies on (the branch
+ * runs away from the Hopf point first). */
+static int hopf_start(ss_session *s, const ss_param_info *pi, ss_params *q, ss_orbit *orb,
+                      int *dir, char *label, size_t size, ss_error *e) {
+  double x = ss_param_get(&s->p, pi);
+  double lo = x > 0 ? 0.5 * x : 2 * x, hi = x > 0 ? 2 * x : 0.5 * x;
+  lo = fmax(lo, pi->min), hi = fmin(hi, pi->max);
+  ss_branch_opts bo;
+  ss_branch_opts_default(&bo);
+  bo.stop = s->stop;
+  ss_branches B;
+  int rc = ss_branch_steady(&s->p, pi, lo, hi, &bo, &B, e);
+  double h = NAN;
+  for (int i = 0; !rc && i < B.nsp; i++)
+    if (B.sp[i].kind == SS_SP_HOPF && B.sp[i].destabilising && B.b[B.sp[i].branch].dir > 0 &&
+        (isnan(h) || B.sp[i].x < h))
+      h = B.sp[i].x;
+  ss_branches_free(&B);
+  if (rc) return rc;
+  if (isnan(h))
+    return ss_error_set(e, SS_ENOTFOUND, "no Hopf point of the steady state for %s in %g .. %g",
+                        pi->name, lo, hi);
+  double lam = NAN, off = -1.3e-4 * fmax(fabs(h), 1);
+  int sub;
+  for (int k = 0; k < 3; k++, off *= 5) {
+    ss_orbit_free(orb);
+    rc = ss_orbit_from_hopf(&s->p, pi, h, off, s->stop, orb, &lam, &sub, e);
+    if (rc != SS_ENOTFOUND) break;
+  }
+  if (rc) return rc;
+  *q = s->p;
+  ss_param_set(q, pi, lam, e);
+  *dir = lam < h ? -1 : 1;
+  snprintf(label, size, "H (%s = %.2f)", pi->name, h);
+  return SS_OK;
+}
+
 static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -170,23 +209,40 @@ int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first) {
       if (n < 0) return CMD_ERR;
       i += n - 1;
     } else {
-      return cmd_fail(s, i, "unexpected '%s'; usage: branch cycle PARAM TO [from LABEL] "
+      return cmd_fail(s, i, "unexpected '%s'; usage: branch cycle PARAM TO [from LABEL|hopf] "
                             "[points N] [to FILE.csv|FILE.json]", argv[i]);
     }
   }
   int k = find_cycle(s, label);
-  if (k < 0)
-    return cmd_fail(s, -1, label ? "no limit cycle labelled '%s' (limitcycle LABEL makes one)"
+  int hopf = k < 0 && label && strcmp(label, "hopf") == 0;
+  if (k < 0 && !hopf)
+    return cmd_fail(s, -1, label ? "no limit cycle labelled '%s' (limitcycle LABEL makes one; "
+                                   "from hopf starts at the Hopf point)"
                                  : "no limit cycle for the current parameters: use limitcycle "
-                                   "first%s", label ? label : "");
-  cmd_results *res = s->res;
-  const ss_params *p = &res->cycles[k].p;
-  double from = ss_param_get(p, pi);
-  ss_cycle_branch b;
+                                   "first, or start at the Hopf point with from hopf%s",
+                    label ? label : "");
+  cmd_results *res = cmd_results_get(s);
+  if (!res) return cmd_fail(s, -1, "out of memory");
   ss_error e = {0, ""};
   double t0 = now_s();
-  int rc = ss_cycle_continue(p, pi, to, &res->cycles[k].orb, &o, s->stop, &b, &e);
+  ss_params hp = s->p;
+  ss_orbit hs;
+  memset(&hs, 0, sizeof hs);
+  char hlabel[64] = "";
+  if (hopf && hopf_start(s, pi, &hp, &hs, &o.dir, hlabel, sizeof hlabel, &e)) {
+    ss_orbit_free(&hs);
+    return cmd_fail(s, -1, "from hopf: %s", e.msg);
+  }
+  const ss_params *p = hopf ? &hp : &res->cycles[k].p;
+  const ss_orbit *start = hopf ? &hs : &res->cycles[k].orb;
+  const char *slabel = hopf ? hlabel : res->cycles[k].label;
+  double from = ss_param_get(p, pi);
+  ss_cycle_branch b;
+  int rc = ss_cycle_continue(p, pi, to, start, &o, s->stop, &b, &e);
   double wall = now_s() - t0;
+  ss_params pkeep = *p;
+  ss_orbit_free(&hs);
+  p = &pkeep;
   if (rc && rc != SS_EINTR) {
     ss_cycle_branch_free(&b);
     return cmd_fail(s, -1, "%s", e.msg);
@@ -194,8 +250,8 @@ int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first) {
   char a[40], c[40];
   fprintf(s->out, "Branch of cycles in %s from %s to %s %s\n  from the limit cycle %s: %zu "
                   "points; %s\n",
-          pi->name, cmd_fmt(from, a, sizeof a), cmd_fmt(to, c, sizeof c), pi->unit,
-          res->cycles[k].label, b.n, b.end);
+          pi->name, hopf ? (snprintf(a, sizeof a, "%.7g", from), a) : cmd_fmt(from, a, sizeof a),
+          cmd_fmt(to, c, sizeof c), pi->unit, slabel, b.n, b.end);
   const char *head[] = {pi->name, "period", "w1", "dMshaft", "|mu|", "verdict", "sticks"};
   const char *unit[] = {pi->unit, "s", "rad/s", "Nm", "", "", ""};
   cmd_table t;
@@ -228,13 +284,14 @@ int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first) {
       out_rc = CMD_ERR;
     else if (!s->quiet) fprintf(s->out, "wrote %s\n", of.path);
   }
-  if (rc == SS_OK) remember_branch(s, argc, argv, k);
+  if (rc == SS_OK && hopf) cmd_remember(s, "branch-cycle", argc, argv);
+  else if (rc == SS_OK) remember_branch(s, argc, argv, k);
   /* kept for plot branch (replacing the last one) */
   if (res->have_cbranch) ss_cycle_branch_free(&res->cbranch);
   res->cbranch = b;
   res->have_cbranch = 1;
   res->cbranch_p = *p;
-  snprintf(res->cbranch_label, sizeof res->cbranch_label, "%s", res->cycles[k].label);
+  snprintf(res->cbranch_label, sizeof res->cbranch_label, "%s", slabel);
   if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);
   return out_rc;
 }

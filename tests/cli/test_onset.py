@@ -82,6 +82,17 @@ check(svg.count("stroke-dasharray") >= 2, "dashed unstable parts")
 rc, out, err = ev(f"branch steady M0 13000 18000; plot branch to {path('bs.png')}")
 eq((rc, err), (0, ""), "plot branch with the steady branch alone")
 
+# ---- the branch from the Hopf point --------------------------------------------------------
+rc, out, err = ev(f"branch cycle M0 15500 from hopf; save {path('h.ss')}", timeout=300)
+eq((rc, err), (0, ""), "branch cycle from hopf: status")
+check("Branch of cycles in M0 from 15136.64 to 15500 Nm" in out and "reached M0 = 15500" in out,
+      f"from the Hopf point away and back up to 15500:\n{out[:400]}")
+for want in ["wheel 2 starts sticking", "fold of cycles: the branch turns back at M0 = 13506",
+             "Neimark-Sacker (a complex pair on the unit circle) at M0 = 14918.9: the cycle becomes stable"]:
+    check(want in out, f"from hopf: {want!r}")
+with open(path("h.ss")) as f:
+    check("\nbranch cycle M0 15500 from hopf\n" in f.read(), "save keeps branch cycle from hopf")
+
 # ---- save replays every form -----------------------------------------------------------
 session = ("set Km -5000; branch steady M0 13000 15000; branch hopf M0 Km -12000 -8000 3 in 10000 20000; "
            "set Km -10000; set M0 17000; run 0.5; limitcycle; branch cycle M0 16000 points 6; "

@@ -49,8 +49,13 @@ echo "== 6. Where stick-slip really starts: the 40 Hz stick-slip cycle followed 
 set M0 17000
 limitcycle M0=17000
 branch cycle M0 13000 points 80 to branch_cycles_M0.json
+branch steady M0 13000 18000
 plot branch to fig15_branch_cycles_M0.png title "The stick-slip cycle of M<sub>0</sub> = 17000 Nm followed down in M<sub>0</sub>: stable to 14919 Nm, below the Hopf point 15138.6 Nm"
 reset M0
+# The same over the motor line's slope: the Hopf point, the lowest stable
+# stick-slip cycle, the fold of cycles and the hysteresis band as curves.
+branch onset M0 Km -12000 -8000 3 to onset_Km.csv
+plot onset to fig16_onset_Km.png
 
 echo "== 7. The report"
 report report

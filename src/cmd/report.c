@@ -995,34 +995,29 @@ static void section_cycles(doc *d, const cmd_results *res, const claim_case *p15
 }
 
 /* The onset as curves over Km: the session's branch onset when it was run for
- * these parameters, else two more rows (Km 20% either side) beside the row of
- * the branch above (lamH, ns, fold at the session's Km). */
+ * these parameters, with the row of the branch above (lamH, ns, fold at the
+ * session's Km) in its place when the onset has none there. */
 static void onset_over_km(doc *d, ss_session *s, double lamH, int sub, double ns, double fold) {
   const ss_param_info *pm = ss_param_find("M0"), *pk = ss_param_find("Km");
   const cmd_results *res = s->res;
-  ss_onset own;
-  memset(&own, 0, sizeof own);
   const ss_onset *O = NULL;
   if (res && res->have_onset && res->onset.p1 == pm && res->onset.p2 == pk) {
     ss_params q = res->onset_p;
     q.M0 = s->p.M0, q.Km = s->p.Km;
     if (memcmp(&q, &s->p, sizeof q) == 0) O = &res->onset;
   }
-  if (!O && s->p.Km < 0) {
-    ss_onset_opts oo;
-    ss_onset_opts_default(&oo);
-    oo.stop = s->stop;
-    ss_error e;
-    if (ss_onset_curve(&s->p, pm, pk, 1.2 * s->p.Km, 0.8 * s->p.Km, 2, &oo, &own, &e) == SS_OK)
-      O = &own;
+  if (!O) {
+    doc_p(d, "The same over the motor line's slope Km was not computed in this session "
+             "(branch onset M0 Km FROM TO N computes the Hopf point, the lowest stable stick-slip "
+             "cycle, the fold of cycles and the band as curves over Km; plot onset draws them).");
+    return;
   }
-  if (!O) return;
   ss_characteristic ch;
   ss_error e;
   double tM0 = ss_characteristic_compute(&s->p, SS_CHAR_EXACT, NULL, &ch, &e) == SS_OK ? ch.M0 : NAN;
   doc_p(d, "The same over the motor line's slope Km (for each Km, the Hopf point and the branch of "
            "cycles born there, continued until it is back above the Hopf point; each value is "
-           "located on its own branch%s):", O == &own ? "; Km 20% either side of the session's" : "");
+           "located on its own branch; branch onset of this session):");
   doc_rowv(d, 1, 7, "Km [Nms/rad]", "Hopf point [Nm]", "Hopf", "stable stick-slip from [Nm]",
            "fold of cycles [Nm]", "band [Nm]", "tangent construction [Nm]");
   int row_here = 0;
@@ -1058,7 +1053,6 @@ static void onset_over_km(doc *d, ss_session *s, double lamH, int sub, double ns
            "drive's own Km, with its margin taken from the band; the linear criteria alone are "
            "safe only where the band is closed (plot onset draws these curves; branch onset "
            "computes them for any range).");
-  ss_onset_free(&own);
 }
 
 /* Where stick-slip really starts along M0: the Hopf point of the steady

@@ -107,6 +107,18 @@ near(float(m.group(1)) if m else None, 13506, 5, "onset: the fold of the stick-s
 m = re.search(r"a hysteresis band of ([0-9]+) Nm", md)
 near(float(m.group(1)) if m else None, 220, 6, "onset: the hysteresis band")
 
+# The onset over Km (branch onset M0 Km -12000 -8000 3): the report's rows.
+rows = {r[0]: r for r in (l.strip("|").split("|") for l in md.splitlines()
+                          if re.match(r"\| -(12000|10000|8000) \| 1", l))}
+check(set(rows) == {" -12000 ", " -10000 ", " -8000 "}, f"onset rows over Km: {sorted(rows)}")
+if " -10000 " in rows:
+    near(float(rows[" -10000 "][1]), 15138.61, 0.01, "onset over Km: the Hopf point at -10000")
+    near(float(rows[" -10000 "][3]), 14919.0, 5, "onset over Km: stable from, at -10000")
+if " -8000 " in rows:
+    near(float(rows[" -8000 "][3]), 12627.4, 1, "onset over Km: stable from, at -8000")
+    near(float(rows[" -8000 "][5]), 2248, 5, "onset over Km: the band at -8000")
+check(os.path.exists(os.path.join(work, "onset_Km.csv")), "onset_Km.csv written")
+
 # The main job's branch of cycles: the Neimark-Sacker point and the fold.
 with open(os.path.join(work, "branch_cycles_M0.json")) as f:
     BR = json.load(f)

@@ -994,6 +994,67 @@ static void section_cycles(doc *d, const cmd_results *res, const claim_case *p15
   }
 }
 
+/* The onset as curves over Km: the session's branch onset when it was run for
+ * these parameters, with the row of the branch above (lamH, ns, fold at the
+ * session's Km) in its place when the onset has none there. */
+static void onset_over_km(doc *d, ss_session *s, double lamH, int sub, double ns, double fold) {
+  const ss_param_info *pm = ss_param_find("M0"), *pk = ss_param_find("Km");
+  const cmd_results *res = s->res;
+  const ss_onset *O = NULL;
+  if (res && res->have_onset && res->onset.p1 == pm && res->onset.p2 == pk) {
+    ss_params q = res->onset_p;
+    q.M0 = s->p.M0, q.Km = s->p.Km;
+    if (memcmp(&q, &s->p, sizeof q) == 0) O = &res->onset;
+  }
+  if (!O) {
+    doc_p(d, "The same over the motor line's slope Km was not computed in this session "
+             "(branch onset M0 Km FROM TO N computes the Hopf point, the lowest stable stick-slip "
+             "cycle, the fold of cycles and the band as curves over Km; plot onset draws them).");
+    return;
+  }
+  ss_characteristic ch;
+  ss_error e;
+  double tM0 = ss_characteristic_compute(&s->p, SS_CHAR_EXACT, NULL, &ch, &e) == SS_OK ? ch.M0 : NAN;
+  doc_p(d, "The same over the motor line's slope Km (for each Km, the Hopf point and the branch of "
+           "cycles born there, continued until it is back above the Hopf point; each value is "
+           "located on its own branch; branch onset of this session):");
+  doc_rowv(d, 1, 7, "Km [Nms/rad]", "Hopf point [Nm]", "Hopf", "stable stick-slip from [Nm]",
+           "fold of cycles [Nm]", "band [Nm]", "tangent construction [Nm]");
+  int row_here = 0;
+  for (int i = 0; i <= O->n; i++) {
+    /* the session's Km in its place among the rows (from the branch above) */
+    int here = !row_here && !isnan(lamH) && (i == O->n || O->pt[i].x2 > s->p.Km) &&
+               !(i < O->n && O->pt[i].x2 == s->p.Km);
+    char a[32], b[32], c[32], f[32], g[32], t[32];
+    if (here) {
+      row_here = 1;
+      doc_rowv(d, 0, 7, num(s->p.Km, 0, a, sizeof a), num(lamH, 2, b, sizeof b),
+               sub == 1 ? "subcritical" : sub == 0 ? "supercritical" : "?",
+               num(ns, 1, c, sizeof c), num(fold, 1, f, sizeof f),
+               num(isnan(ns) ? NAN : lamH - ns, 0, g, sizeof g), num(tM0, 1, t, sizeof t));
+    }
+    if (i == O->n) break;
+    const ss_onset_point *r = &O->pt[i];
+    doc_rowv(d, 0, 7, num(r->x2, 0, a, sizeof a), num(r->hopf, 2, b, sizeof b),
+             r->status != SS_OK ? "-" : r->subcritical == 1 ? "subcritical"
+                                      : r->subcritical == 0 ? "supercritical"
+                                                            : "?",
+             num(r->stable_min, 1, c, sizeof c), num(r->fold, 1, f, sizeof f),
+             num(r->band, 0, g, sizeof g), num(tM0, 1, t, sizeof t));
+  }
+  doc_table_end(d);
+  doc_p(d, "For a design this means: the tangent construction's M0 = 2 m_R/u does not depend on Km "
+           "and the Hopf point moves only slowly with it, but the lowest torque at which a stable "
+           "stick-slip cycle exists moves fast: a weaker motor line (Km closer to zero) widens the "
+           "hysteresis band to thousands of Nm (stick-slip that has started survives far below "
+           "both linear limits), a stiffer one narrows it and can close it (where the band is "
+           "negative the stable stick-slip cycles begin only above the Hopf point). A safe limit "
+           "of the motor torque is the lower of the Hopf point and the stable-cycle onset at the "
+           "drive's own Km, with its margin taken from the band; the linear criteria alone are "
+           "safe only where the band is closed (plot onset draws these curves; branch onset "
+           "computes them for any range).");
+}
+
 /* Where stick-slip really starts along M0: the Hopf point of the steady
  * state and its criticality, the 40 Hz stick-slip branch of M0 = 17000 Nm
  * followed down to where it loses stability and where it ends. */
@@ -1078,6 +1139,7 @@ static void section_onset(doc *d, ss_session *s) {
     doc_p(d, "The stick-slip branch below the Hopf point was not computed (%s).", e.msg);
   }
   ss_cycle_branch_free(&b);
+  onset_over_km(d, s, lamH, sub, ns, fold);
 }
 
 /* The comparison of the `control` command (control.c), when the session ran it. */

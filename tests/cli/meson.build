@@ -1,11 +1,21 @@
 # tests of src/cli and src/cmd (suite 'cli').  The python tests use only the
 # standard library; they find the program through SS_EXE (tests/meson.build).
 py = find_program('python3')
-foreach t : ['errors', 'scripts', 'golden', 'help', 'pty', 'plot', 'analysis', 'usability', 'branch', 'laws']
+foreach t : ['errors', 'scripts', 'golden', 'pty', 'plot', 'analysis', 'usability', 'branch', 'laws']
   test('cli_' + t, py, args : [files('test_' + t + '.py')],
        suite : 'cli', env : test_env, timeout : 60,
        workdir : meson.current_source_dir())
 endforeach
+
+# help runs every example of every command (branch onset's among them: longer)
+test('cli_help', py, args : [files('test_help.py')],
+     suite : 'cli', env : test_env, timeout : 180,
+     workdir : meson.current_source_dir())
+
+# branch onset, plot onset and save of every branch form (several onset rows: longer)
+test('cli_onset', py, args : [files('test_onset.py')],
+     suite : 'cli', env : test_env, timeout : 600,
+     workdir : meson.current_source_dir())
 
 # The HTML report in headless Chromium (Debian package chromium): longer, the
 # report runs three 10 s transients and the screenshots are compared in Python.

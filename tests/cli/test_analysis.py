@@ -262,7 +262,7 @@ check(vals[0] == 17000 and vals[-1] <= 14800 and all(a > b for a, b in zip(vals,
 check(all((pt["stability"] == "stable") == (pt["value"] > 14919) for pt in J["points"]),
       "json: stable above the Neimark-Sacker point, unstable below")
 for cmds, want in [
-    ("branch cycle M0 14000", "-e:1: branch: no limit cycle for the current parameters: use limitcycle first"),
+    ("branch cycle M0 14000", "-e:1: branch: no limit cycle for the current parameters: use limitcycle first, or start at the Hopf point with from hopf"),
     ("branch steep M0 1", "-e:1: branch: unknown sub-command 'steep'; accepted steady, hopf, cycle, onset"),
     ("set M0 17000; limitcycle; branch cycle friction 1", "-e:1: branch: friction is not a real-valued parameter: it cannot be continued"),
     ("set M0 17000; limitcycle; branch cycle M0 17000", "-e:1: branch: continuation to M0 = 17000: expected a value other than the start's 17000"),

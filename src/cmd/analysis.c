@@ -1034,6 +1034,8 @@ typedef struct sweep_ctx {
   int boundaries_done;
   const ss_fold *f;
   int nf;
+  const char *command; /* the command without shard, threads and to (JSON metadata) */
+  double bound_tol;    /* of the boundary search, when it was done */
 } sweep_ctx;
 
 /* The grid value i of n from `from` to `to`, as the library computes it. */
@@ -1150,7 +1152,23 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
     }
     return ferror(f) ? -1 : 0;
   }
-  fputs("{\n  \"param1\": {\"name\": ", f);
+  /* what merge needs to check shards and rebuild the whole grid: the
+   * command, the build, every parameter, the tracking and boundary search */
+  fputs("{\n  \"command\": ", f);
+  cmd_json_str(f, x->command ? x->command : "");
+  fputs(", \"build\": ", f);
+  cmd_json_str(f, cmd_build_id());
+  fputs(",\n  \"params\": {", f);
+  for (size_t k = 0; k < ss_param_count(); k++) {
+    const ss_param_info *pk = ss_param_at(k);
+    double v = ss_param_get(&sp->base, pk);
+    fprintf(f, "%s\"%s\": ", k ? ", " : "", pk->name);
+    if (pk->flags & SS_PF_ENUM) cmd_json_str(f, pk->choices[(int)v]);
+    else cmd_json_num(f, v);
+  }
+  fprintf(f, "},\n  \"track\": \"%s\", \"boundary_tol\": ", track_choices[sp->track]);
+  cmd_json_num(f, x->boundaries_done ? x->bound_tol : NAN);
+  fputs(",\n  \"param1\": {\"name\": ", f);
   cmd_json_str(f, sp->p1->name);
   fputs(", \"unit\": ", f);
   cmd_json_str(f, sp->p1->unit);
@@ -1199,8 +1217,9 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
     cmd_json_num(f, v.x1);
     fputs(", \"x2\": ", f);
     cmd_json_num(f, sp->p2 ? v.x2 : NAN);
-    fprintf(f, ", \"done\": %s, \"verdict\": \"%s\", \"tracked\": %d, \"sigma\": ",
-            pt->done ? "true" : "false", verdict(pt), pt->done ? pt->tracked : -1);
+    fprintf(f, ", \"done\": %s, \"verdict\": \"%s\", \"eq_status\": %d, \"tracked\": %d, "
+               "\"sigma\": ",
+            pt->done ? "true" : "false", verdict(pt), pt->eq_status, pt->done ? pt->tracked : -1);
     cmd_json_num(f, pt->done ? pt->sigma : NAN);
     fputs(", \"freq\": ", f);
     cmd_json_num(f, pt->done ? pt->sigma_freq : NAN);
@@ -1226,7 +1245,7 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
         cmd_json_num(f, pt->smax[j]);
         fputc(']', f);
       }
-      fputs("}, \"stick_frac\": [", f);
+      fprintf(f, "}, \"sim_status\": %d, \"stick_frac\": [", pt->sim_status);
       cmd_json_num(f, pt->stick_frac[0]);
       fputs(", ", f);
       cmd_json_num(f, pt->stick_frac[1]);
@@ -1297,6 +1316,33 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
 
 static int write_sweep_csv(FILE *f, void *c) { return write_sweep(f, c, OUT_CSV); }
 static int write_sweep_json(FILE *f, void *c) { return write_sweep(f, c, OUT_JSON); }
+
+int cmd_sweep_write(ss_session *s, int argi, const char *path, int fmt, const ss_sweep_spec *sp,
+                    const ss_sweep_result *r, const char *command, const ss_boundary *b, int nb,
+                    int boundaries_done, double bound_tol, const ss_fold *f, int nf) {
+  sweep_ctx x = {sp, r, b, nb, boundaries_done, f, nf, command, bound_tol};
+  return cmd_write_atomic(s, argi, path, fmt == OUT_CSV ? write_sweep_csv : write_sweep_json, &x);
+}
+
+/* The sweep's words without shard K/N, threads K and to FILE: what every
+ * shard of one grid has in common (malloc'd; NULL when out of memory). */
+static char *sweep_command(int argc, char **argv) {
+  char **w = malloc(sizeof *w * (size_t)(argc + 1));
+  if (!w) return NULL;
+  int n = 0;
+  for (int i = 0; i < argc; i++) {
+    if (i >= 5 && i + 1 < argc &&
+        (strcmp(argv[i], "shard") == 0 || strcmp(argv[i], "threads") == 0 ||
+         strcmp(argv[i], "to") == 0)) {
+      i++;
+      continue;
+    }
+    w[n++] = argv[i];
+  }
+  char *line = cmd_quote_args(n, w);
+  free(w);
+  return line;
+}
 
 /* Decimals that show a value to the given tolerance. */
 static int tol_decimals(double tol) {
@@ -1724,10 +1770,12 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
   int all_failed = !partial && ndone > 0 && nfail == ndone;
   if (!partial && !all_failed) cmd_remember(s, "sweep", argc, argv);
   if (of.path) {
-    sweep_ctx x = {&sp, &r, bnd, nb, do_bound && !partial, fld, nf};
-    if (cmd_write_atomic(s, of.argi, of.path,
-                         of.fmt == OUT_CSV ? write_sweep_csv : write_sweep_json, &x))
-      return CMD_ERR;
+    char *command = sweep_command(argc, argv);
+    sweep_ctx x = {&sp, &r, bnd, nb, do_bound && !partial, fld, nf, command, bound_tol};
+    int wrc = cmd_write_atomic(s, of.argi, of.path,
+                               of.fmt == OUT_CSV ? write_sweep_csv : write_sweep_json, &x);
+    free(command);
+    if (wrc) return CMD_ERR;
     if (!s->quiet)
       fprintf(s->out, "wrote %s%s\n", of.path, partial ? " (partial: rows with done = 0 were not computed)" : "");
   }

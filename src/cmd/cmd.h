@@ -306,6 +306,20 @@ void cmd_json_num(FILE *f, double x);
 void cmd_json_str(FILE *f, const char *t);
 void cmd_csv_num(FILE *f, double x);
 void cmd_csv_str(FILE *f, const char *t);
+/* Writes a sweep's CSV or JSON (fmt OUT_*) atomically, as `sweep ... to FILE`
+ * does; command is the sweep without shard, threads and to (src/cmd/analysis.c;
+ * merge writes the whole grid of its shards with it). */
+struct ss_sweep_spec;
+struct ss_sweep_result;
+struct ss_boundary;
+struct ss_fold;
+int cmd_sweep_write(ss_session *s, int argi, const char *path, int fmt,
+                    const struct ss_sweep_spec *sp, const struct ss_sweep_result *r,
+                    const char *command, const struct ss_boundary *b, int nb,
+                    int boundaries_done, double bound_tol, const struct ss_fold *f, int nf);
+/* The build's identity, "stickslip 0.1.0 (git ..., gcc ..., SUNDIALS ...)",
+ * written into the files of sharded computations (src/cmd/merge.c). */
+const char *cmd_build_id(void);
 /* branch cycle PARAM TO ...: argv[first] is PARAM (src/cmd/cyclebranch.c). */
 int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first);
 

@@ -9,6 +9,7 @@
   X(cmd_family_params)  \
   X(cmd_family_run)     \
   X(cmd_family_analysis) \
+  X(cmd_family_merge)   \
   X(cmd_family_branch)  \
   X(cmd_family_plot)    \
   X(cmd_family_report)

@@ -749,7 +749,7 @@ static int cmd_merge(ss_session *s, int argc, char **argv) {
     else
       sb_add(&which, "%s  shard %d/%d (points %zu .. %zu) is missing", which.n ? "\n" : "", k + 1,
              N, first, first + cnt - 1);
-    char *name = sibling_name(&sh[0], k + 1);
+    char *name = x ? strdup(x->path) : sibling_name(&sh[0], k + 1);
     char fallback[64];
     snprintf(fallback, sizeof fallback, "shard-%d.json", k + 1);
     sb_add(&miss, "    stickslip ");
@@ -757,7 +757,7 @@ static int cmd_merge(ss_session *s, int argc, char **argv) {
     char cmdline[4200];
     snprintf(cmdline, sizeof cmdline, "%s shard %d/%d to ", jget(&sh[0].doc, "command")->str, k + 1,
              N);
-    char q[1100];
+    char q[1100] = "";
     if (cmd_quote(name ? name : fallback, q, sizeof q)) snprintf(q, sizeof q, "FILE.json");
     strncat(cmdline, q, sizeof cmdline - strlen(cmdline) - 1);
     sb_add(&miss, "-e ");

@@ -678,57 +678,82 @@ static int cmd_merge(ss_session *s, int argc, char **argv) {
     rc = cmd_fail(s, -1, "out of memory");
     goto out;
   }
+  /* Each shard is checked against the first and its points go into the
+   * whole grid as it is read; its points' JSON is freed then (one shard's
+   * text is held at a time, beside the grid). */
+  ss_sweep_spec sp;
+  int N = 0;
   for (int i = 0; i < nfiles; i++) {
     if ((rc = load_shard(s, argis[i], files[i], &sh[i]))) goto out;
     n = i + 1;
     const shard *a = &sh[0], *b = &sh[i];
-    if (i == 0) continue;
-    const jv *ca = jget(&a->doc, "command"), *cb = jget(&b->doc, "command");
-    if (!jequal(ca, cb)) {
-      rc = cmd_fail(s, argis[i], "%s is a shard of another command: '%s' against '%s' in %s",
-                    b->path, cb->str, ca->str, a->path);
-      goto out;
-    }
-    const jv *ba = jget(&a->doc, "build"), *bb = jget(&b->doc, "build");
-    if (!jequal(ba, bb)) {
-      rc = cmd_fail(s, argis[i], "%s was computed by another build: '%s' against '%s' in %s",
-                    b->path, bb->str, ba->str, a->path);
-      goto out;
-    }
-    if (!jequal(jget(&a->doc, "params"), jget(&b->doc, "params"))) {
-      char why[200];
-      params_diff(jget(&a->doc, "params"), jget(&b->doc, "params"), why, sizeof why);
-      rc = cmd_fail(s, argis[i], "%s has a different parameter set: %s in %s", b->path, why,
-                    a->path);
-      goto out;
-    }
-    static const char *const same[] = {"param1", "param2", "transient", "track", "boundary_tol",
-                                       "total"};
-    for (size_t k = 0; k < sizeof same / sizeof same[0]; k++)
-      if (!jequal(jget(&a->doc, same[k]), jget(&b->doc, same[k]))) {
-        rc = cmd_fail(s, argis[i], "%s has a different %s than %s", b->path, same[k], a->path);
+    if (i == 0) {
+      if ((rc = spec_of(s, &sh[0], &sp))) goto out;
+      N = sh[0].n;
+      by_k = calloc((size_t)N, sizeof *by_k);
+      r.total = sh[0].total;
+      r.first = 0;
+      r.count = r.total;
+      r.done = r.total;
+      r.n1 = sp.n1;
+      r.n2 = sp.p2 ? sp.n2 : 1;
+      r.pts = calloc(r.count ? r.count : 1, sizeof *r.pts);
+      if (!by_k || !r.pts) {
+        rc = cmd_fail(s, -1, "out of memory for %zu points", r.count);
         goto out;
       }
-    if (b->n != a->n) {
-      rc = cmd_fail(s, argis[i], "%s is shard %d of %d, %s is of %d", b->path, b->k, b->n,
-                    a->path, a->n);
-      goto out;
     }
-  }
-  int N = sh[0].n;
-  by_k = calloc((size_t)N, sizeof *by_k);
-  if (!by_k) {
-    rc = cmd_fail(s, -1, "out of memory");
-    goto out;
-  }
-  for (int i = 0; i < n; i++) {
-    shard **slot = &by_k[sh[i].k - 1];
+    if (i > 0) {
+      const jv *ca = jget(&a->doc, "command"), *cb = jget(&b->doc, "command");
+      if (!jequal(ca, cb)) {
+        rc = cmd_fail(s, argis[i], "%s is a shard of another command: '%s' against '%s' in %s",
+                      b->path, cb->str, ca->str, a->path);
+        goto out;
+      }
+      const jv *ba = jget(&a->doc, "build"), *bb = jget(&b->doc, "build");
+      if (!jequal(ba, bb)) {
+        rc = cmd_fail(s, argis[i], "%s was computed by another build: '%s' against '%s' in %s",
+                      b->path, bb->str, ba->str, a->path);
+        goto out;
+      }
+      if (!jequal(jget(&a->doc, "params"), jget(&b->doc, "params"))) {
+        char why[200];
+        params_diff(jget(&a->doc, "params"), jget(&b->doc, "params"), why, sizeof why);
+        rc = cmd_fail(s, argis[i], "%s has a different parameter set: %s in %s", b->path, why,
+                      a->path);
+        goto out;
+      }
+      static const char *const same[] = {"param1", "param2", "transient", "track", "boundary_tol",
+                                         "total"};
+      for (size_t k = 0; k < sizeof same / sizeof same[0]; k++)
+        if (!jequal(jget(&a->doc, same[k]), jget(&b->doc, same[k]))) {
+          rc = cmd_fail(s, argis[i], "%s has a different %s than %s", b->path, same[k], a->path);
+          goto out;
+        }
+      if (b->n != a->n) {
+        rc = cmd_fail(s, argis[i], "%s is shard %d of %d, %s is of %d", b->path, b->k, b->n,
+                      a->path, a->n);
+        goto out;
+      }
+    }
+    shard **slot = &by_k[b->k - 1];
     if (*slot) {
-      rc = cmd_fail(s, argis[i], "shard %d/%d given twice: %s and %s", sh[i].k, N, (*slot)->path,
-                    sh[i].path);
+      rc = cmd_fail(s, argis[i], "shard %d/%d given twice: %s and %s", b->k, N, (*slot)->path,
+                    b->path);
       goto out;
     }
     *slot = &sh[i];
+    jv *pts = (jv *)jget(&sh[i].doc, "points");
+    if (get_bool(&b->doc, "partial") || get_num(&b->doc, "done") != get_num(&b->doc, "count"))
+      continue; /* named below */
+    if (pts->n != b->count) {
+      rc = cmd_fail(s, argis[i], "%s: %zu points listed, the shard has %zu", b->path, pts->n,
+                    b->count);
+      goto out;
+    }
+    for (size_t j = 0; j < b->count; j++)
+      if ((rc = point_of(s, b, &sp, &pts->items[j], b->first + j, &r.pts[b->first + j]))) goto out;
+    jv_free(pts);
   }
   /* missing or interrupted shards: named, with the command for only them */
   int nmiss = 0;
@@ -776,30 +801,6 @@ static int cmd_merge(ss_session *s, int argc, char **argv) {
   }
   free(which.b);
 
-  /* the whole grid */
-  ss_sweep_spec sp;
-  if ((rc = spec_of(s, &sh[0], &sp))) goto out;
-  r.total = sh[0].total;
-  r.first = 0;
-  r.count = r.total;
-  r.done = r.total;
-  r.n1 = sp.n1;
-  r.n2 = sp.p2 ? sp.n2 : 1;
-  r.pts = calloc(r.count ? r.count : 1, sizeof *r.pts);
-  if (!r.pts) {
-    rc = cmd_fail(s, -1, "out of memory for %zu points", r.count);
-    goto out;
-  }
-  for (int k = 0; k < N; k++) {
-    const shard *x = by_k[k];
-    const jv *pts = jget(&x->doc, "points");
-    if (pts->n != x->count) {
-      rc = cmd_fail(s, -1, "%s: %zu points listed, the shard has %zu", x->path, pts->n, x->count);
-      goto out;
-    }
-    for (size_t i = 0; i < x->count; i++)
-      if ((rc = point_of(s, x, &sp, &pts->items[i], x->first + i, &r.pts[x->first + i]))) goto out;
-  }
   /* the boundaries and folds over the whole grid, as the unsharded sweep
    * searches them */
   double bound_tol = get_num(&sh[0].doc, "boundary_tol");

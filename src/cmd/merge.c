@@ -600,13 +600,19 @@ static int point_of(ss_session *s, const shard *sh, const ss_sweep_spec *sp, con
   return 0;
 }
 
-static int expand_args(ss_session *s, int argc, char **argv, int end, char ***files, int **argis,
+/* The shard files of the command's words (those of `to FILE` left out), the
+ * patterns expanded; argis: the word each came from. */
+static int expand_args(ss_session *s, int argc, char **argv, char ***files, int **argis,
                        int *nfiles) {
   int cap = 16, n = 0;
   char **f = malloc(sizeof *f * (size_t)cap);
   int *ai = malloc(sizeof *ai * (size_t)cap);
   int rc = 0;
-  for (int i = 1; i < end && f && ai && !rc; i++) {
+  for (int i = 1; i < argc && f && ai && !rc; i++) {
+    if (strcmp(argv[i], "to") == 0) {
+      i++;
+      continue;
+    }
     glob_t g;
     int has_glob = strpbrk(argv[i], "*?[") != NULL;
     if (has_glob) {
@@ -640,7 +646,6 @@ static int expand_args(ss_session *s, int argc, char **argv, int end, char ***fi
     }
     if (has_glob) globfree(&g);
   }
-  (void)argc;
   if (!f || !ai) rc = cmd_fail(s, -1, "out of memory");
   if (rc) {
     for (int k = 0; f && k < n; k++) free(f[k]);
@@ -654,20 +659,19 @@ static int expand_args(ss_session *s, int argc, char **argv, int end, char ***fi
 static int cmd_merge(ss_session *s, int argc, char **argv) {
   if (argc < 2) return cmd_check_argc(s, argc, argv, 1, -1, "FILE.json");
   out_file of = {0};
-  int end = argc;
-  for (int i = 1; i < argc; i++)
+  int nin = 0;
+  for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "to") == 0) {
       if (cmd_take_to(s, argc, argv, i, &of) < 0) return CMD_ERR;
-      if (i + 2 != argc)
-        return cmd_fail(s, i + 2, "unexpected '%s' after to FILE; usage: %s", argv[i + 2],
-                        s->cur_cmd->usage);
-      end = i;
-      break;
+      i++;
+    } else {
+      nin++;
     }
-  if (end < 2) return cmd_fail(s, 1, "no shard files before 'to'; usage: %s", s->cur_cmd->usage);
+  }
+  if (nin == 0) return cmd_fail(s, -1, "no shard files, only 'to FILE'; usage: %s", s->cur_cmd->usage);
   char **files = NULL;
   int *argis = NULL, nfiles = 0;
-  if (expand_args(s, argc, argv, end, &files, &argis, &nfiles)) return CMD_ERR;
+  if (expand_args(s, argc, argv, &files, &argis, &nfiles)) return CMD_ERR;
 
   int rc = CMD_OK, n = 0;
   shard *sh = calloc((size_t)nfiles, sizeof *sh);

@@ -176,6 +176,8 @@ refused(path("other.json"), f"{path('other.json')} is not the JSON of a sweep (s
 refused(path("nothing*.json"), f"no file matches '{path('nothing*.json')}'", "a pattern without files")
 refused(path("absent.json"), f"cannot read '{path('absent.json')}': No such file or directory", "no file")
 refused(f"{p[0]} to x.txt", "to 'x.txt': unknown extension '.txt'; accepted .csv and .json", "bad output")
+refused("to x.json", "no shard files, only 'to FILE'; usage: merge SHARD.json... [to FILE.csv|FILE.json]",
+        "merge with only to FILE")
 rc, o, err = ev("merge")
 eq(rc, 1, "merge without files: status")
 check("missing" in first_line(err) and "usage: merge" in err, f"merge without files: {err!r}")

@@ -257,6 +257,11 @@ static void test_complete(void) {
   c = cands("export a.csv", &g);
   CHECK(has(c, "w1") && has(c, "Mshaft"), "export FILE: series (%s)", c);
   expect("report", "<files>");
+  /* merge: shard files, then to FILE */
+  expect("merge", "to <files>");
+  expect("merge a.json", "to <files>");
+  expect("merge a.json b.json to", "<files>");
+  expect("merge a.json to b.csv", "<files>");
   expect("version", "");
   /* the older kinds */
   c = cands("set friction", &g);

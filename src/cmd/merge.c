@@ -12,12 +12,15 @@
  * interrupted (then it prints the command that computes only those).  Nothing
  * in the session changes when it refuses. */
 #include <errno.h>
+#include <fcntl.h>
 #include <glob.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "cmd.h"
 #include "results.h"
@@ -262,10 +265,25 @@ typedef struct shard {
   size_t total, first, count;
 } shard;
 
+/* The whole of a regular file (a FIFO, a device or a directory is refused
+ * before anything is read: /dev/zero would never end). */
 static char *read_all(const char *path, size_t *len, char *why, size_t wsize) {
-  FILE *f = fopen(path, "rb");
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  struct stat st;
+  if (fd < 0 || fstat(fd, &st) != 0) {
+    snprintf(why, wsize, "%s", strerror(errno));
+    if (fd >= 0) close(fd);
+    return NULL;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    snprintf(why, wsize, "%s", S_ISDIR(st.st_mode) ? "it is a directory" : "not a regular file");
+    close(fd);
+    return NULL;
+  }
+  FILE *f = fdopen(fd, "rb");
   if (!f) {
     snprintf(why, wsize, "%s", strerror(errno));
+    close(fd);
     return NULL;
   }
   size_t cap = 1 << 16, n = 0;

@@ -174,6 +174,8 @@ with open(path("other.json"), "w") as f:
 refused(path("other.json"), f"{path('other.json')} is not the JSON of a sweep (sweep ... to FILE.json)",
         "JSON of something else")
 refused(path("nothing*.json"), f"no file matches '{path('nothing*.json')}'", "a pattern without files")
+refused("/dev/zero", "cannot read '/dev/zero': not a regular file", "a device")
+refused(TMP, f"cannot read '{TMP}': it is a directory", "a directory")
 refused(path("absent.json"), f"cannot read '{path('absent.json')}': No such file or directory", "no file")
 refused(f"{p[0]} to x.txt", "to 'x.txt': unknown extension '.txt'; accepted .csv and .json", "bad output")
 refused("to x.json", "no shard files, only 'to FILE'; usage: merge SHARD.json... [to FILE.csv|FILE.json]",

@@ -1153,7 +1153,9 @@ static int write_sweep(FILE *f, void *vctx, int fmt) {
     return ferror(f) ? -1 : 0;
   }
   /* what merge needs to check shards and rebuild the whole grid: the
-   * command, the build, every parameter, the tracking and boundary search */
+   * command, the build, every parameter, the tracking and boundary search
+   * (merge.c reads back every field written here: a new one needs its line
+   * in spec_of or point_of there, or tests/cli/test_merge.py fails) */
   fputs("{\n  \"command\": ", f);
   cmd_json_str(f, x->command ? x->command : "");
   fputs(", \"build\": ", f);

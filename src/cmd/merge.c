@@ -211,7 +211,8 @@ static int jvalue(jparser *J, jv *v) {
     errno = 0;
     v->t = JNUM;
     v->num = strtod(J->p, &e); /* the file ends in '\0' (read_all) */
-    if (e == J->p || errno == ERANGE) return jfail(J, "bad number");
+    if (e == J->p || (errno == ERANGE && isinf(v->num))) /* a subnormal is a number */
+      return jfail(J, "bad number");
     J->p = e;
   } else {
     return jfail(J, "expected a value");
@@ -905,7 +906,8 @@ static const cmd_def cmds[] = {
      "same points, the boundaries and folds searched over the whole grid again, and\n"
      "with to FILE the same CSV or JSON, byte for byte.  The merged sweep becomes the\n"
      "session's last sweep: plot sweep, plot map and report use it.  A file name may\n"
-     "be a pattern (parts/shard-*.json).\n"
+     "be a pattern (parts/shard-*.json).  The JSON of a whole sweep merges too: merge\n"
+     "all.json loads it back for plot and report.\n"
      "It refuses, naming the file: shards of another command, another build or\n"
      "another parameter set, a shard given twice, and missing or interrupted shards;\n"
      "for those it prints the command that computes only them.  CSV shards carry\n"

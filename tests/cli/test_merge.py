@@ -81,6 +81,10 @@ rc, o, err = ev(f"merge {path('map?.json')}; report {path('rep')}")
 eq((rc, err), (0, ""), "report after merge: status")
 check(os.path.exists(path("rep.md")), "report after merge writes its file")
 
+# the JSON of a whole map merges too (loads it back)
+rc, o, err = ev(f"merge {path('wmap.json')} to {path('again.json')}")
+eq((rc, err, read("again.json")), (0, "", read("wmap.json")), "merge of a whole map's JSON gives it back")
+
 # save replays the merge (not hours of sweep)
 rc, o, err = ev(f"merge {path('map?.json')}; save {path('s.ss')}")
 with open(path("s.ss")) as f:

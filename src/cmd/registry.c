@@ -10,6 +10,7 @@
   X(cmd_family_friction) \
   X(cmd_family_run)     \
   X(cmd_family_analysis) \
+  X(cmd_family_merge)   \
   X(cmd_family_branch)  \
   X(cmd_family_control) \
   X(cmd_family_plot)    \

@@ -158,6 +158,17 @@ const ss_event *ss_integrator_events(const ss_integrator *it, size_t *n);
 void ss_integrator_clear_events(ss_integrator *it);
 const ss_stats *ss_integrator_stats(const ss_integrator *it);
 
+/* Live counters for step profiles (a step observer may call it): the
+ * statistics up to the last step (ss_integrator_stats is refreshed only when
+ * advance returns) and the state of the BDF method at that step. */
+typedef struct ss_step_info {
+  ss_stats st;              /* summed over all restarts, up to the last step */
+  long steps_since_restart; /* steps since the last CVodeReInit (or the start) */
+  int order;                /* BDF order of the last step (0 before the first) */
+  double h;                 /* size of the last step, s (0 before the first) */
+} ss_step_info;
+void ss_integrator_step_info(const ss_integrator *it, ss_step_info *out);
+
 /* Fundamental matrix (SS_NX x SS_NX, row-major) of the fixed-time flow since
  * creation or the last reset, saltation matrices included.  When the last
  * advance stopped on a section, *poincare (may be NULL) receives the

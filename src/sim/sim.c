@@ -380,6 +380,20 @@ void ss_integrator_clear_events(ss_integrator *it) { it->nev = 0; }
 
 const ss_stats *ss_integrator_stats(const ss_integrator *it) { return &it->total; }
 
+void ss_integrator_step_info(const ss_integrator *it, ss_step_info *out) {
+  long nst = 0;
+  int q = 0;
+  double h = 0;
+  out->st = it->closed;
+  add_stats(it->s.mem, &out->st);
+  if (CVodeGetNumSteps(it->s.mem, &nst) != CV_SUCCESS) nst = 0;
+  if (nst == 0 || CVodeGetLastOrder(it->s.mem, &q) != CV_SUCCESS) q = 0;
+  if (nst == 0 || CVodeGetLastStep(it->s.mem, &h) != CV_SUCCESS) h = 0;
+  out->steps_since_restart = nst;
+  out->order = q;
+  out->h = h;
+}
+
 int ss_integrator_fundamental(const ss_integrator *it, double Phi[NPHI], double poincare[NPHI]) {
   if (!it->c.var) return SS_EINVAL;
   if (Phi) memcpy(Phi, it->phi, sizeof(double) * NPHI);

@@ -81,7 +81,117 @@ static int measure(double rtol, double atol, int reps, result *out) {
   return 0;
 }
 
+/* ---- Step profile (--profile): where the steps and the time go ---------- */
+
+/* Phases of a step, by its modes and the smallest slip of a sliding wheel at
+ * the step's end. */
+enum { PH_STUCK, PH_FLAT, PH_CREEP, PH_D2, PH_D3, PH_SLIP, NPH };
+static const char *const ph_name[NPH] = {
+    "both wheels stuck", "s < b (flat zone, waiting)", "b .. 10 b (creep)",
+    "10 b .. 100 b", "100 b .. 1000 b", ">= 1000 b (slip)"};
+
+#define AFTER_RESTART 50
+
+typedef struct profile {
+  const ss_params *p;
+  long steps[NPH], after[NPH], rhs[NPH], jac[NPH], setups[NPH], order_sum[NPH];
+  double ms[NPH];
+  ss_step_info last;
+  double t_last; /* wall clock at the end of the previous observer call */
+} profile;
+
+static int phase_of(const ss_params *p, const int mode[2], const double *y) {
+  double q = INFINITY;
+  for (int w = 0; w < 2; w++)
+    if (mode[w] != SS_STUCK) q = fmin(q, fabs(p->r * y[SS_Z1 + w]));
+  if (isinf(q)) return PH_STUCK;
+  if (q < p->b) return PH_FLAT;
+  if (q < 10 * p->b) return PH_CREEP;
+  if (q < 100 * p->b) return PH_D2;
+  if (q < 1000 * p->b) return PH_D3;
+  return PH_SLIP;
+}
+
+static int profile_step(void *ud, const ss_integrator *it, double t0, double t1) {
+  (void)t0;
+  profile *pr = ud;
+  double now = now_ms();
+  ss_step_info si;
+  ss_integrator_step_info(it, &si);
+  double y[SS_NY];
+  if (ss_integrator_dky(it, t1, 0, y)) return SS_ESOLVER;
+  int ph = phase_of(pr->p, ss_integrator_state(it)->mode, y);
+  long new_steps = si.st.steps - pr->last.st.steps;
+  pr->steps[ph] += new_steps;
+  if (new_steps > 0 && si.steps_since_restart <= AFTER_RESTART) pr->after[ph] += new_steps;
+  pr->order_sum[ph] += new_steps * si.order;
+  pr->rhs[ph] += si.st.rhs_evals - pr->last.st.rhs_evals;
+  pr->jac[ph] += si.st.jac_evals - pr->last.st.jac_evals;
+  pr->setups[ph] += si.st.lin_setups - pr->last.st.lin_setups;
+  pr->ms[ph] += now - pr->t_last;
+  pr->last = si;
+  pr->t_last = now_ms();
+  return SS_OK;
+}
+
+static int run_profile(double M0, double rtol) {
+  ss_params p;
+  ss_params_default(&p);
+  p.M0 = M0;
+  p.rtol = rtol;
+  profile pr = {.p = &p};
+  ss_sim_state s0;
+  ss_sim_state_initial(&p, &s0);
+  ss_integrator *it;
+  ss_error e;
+  int why, rc = ss_integrator_new(&p, &s0, 0, &it, &e);
+  if (rc) {
+    fprintf(stderr, "%s\n", e.msg);
+    return 1;
+  }
+  ss_integrator_set_observer(it, profile_step, NULL, &pr);
+  double t0 = now_ms();
+  pr.t_last = t0;
+  rc = ss_integrator_advance(it, 10, NULL, NULL, &why, &e);
+  double total = now_ms() - t0;
+  if (rc) {
+    fprintf(stderr, "M0 %g: %s\n", M0, e.msg);
+    ss_integrator_free(it);
+    return 1;
+  }
+  const ss_stats *st = ss_integrator_stats(it);
+  printf("step profile, 10 s transient, M0 = %g Nm, rtol %g: %ld steps, %ld restarts, %ld events, "
+         "%.1f ms (with the profile's own cost)\n",
+         M0, rtol, st->steps, st->restarts, st->events, total);
+  printf("%-28s %8s %6s %9s %8s %7s %7s %9s %6s\n", "phase (smallest sliding slip)", "steps", "%",
+         "<=50 rst", "rhs", "jac", "setups", "time ms", "order");
+  long sum[6] = {0};
+  double ms = 0;
+  for (int k = 0; k < NPH; k++) {
+    printf("%-28s %8ld %6.1f %9ld %8ld %7ld %7ld %9.1f %6.2f\n", ph_name[k], pr.steps[k],
+           100.0 * (double)pr.steps[k] / (double)st->steps, pr.after[k], pr.rhs[k], pr.jac[k],
+           pr.setups[k], pr.ms[k], pr.steps[k] ? (double)pr.order_sum[k] / (double)pr.steps[k] : 0);
+    sum[0] += pr.steps[k], sum[1] += pr.after[k], sum[2] += pr.rhs[k], sum[3] += pr.jac[k];
+    sum[4] += pr.setups[k];
+    ms += pr.ms[k];
+  }
+  printf("%-28s %8ld %6.1f %9ld %8ld %7ld %7ld %9.1f\n", "total", sum[0], 100.0, sum[1], sum[2],
+         sum[3], sum[4], ms);
+  ss_integrator_free(it);
+  return 0;
+}
+
 int main(int argc, char **argv) {
+  if (argc > 1 && strcmp(argv[1], "--profile") == 0) {
+    double rtol = argc > 2 ? atof(argv[2]) : 1e-8;
+    if (!(rtol > 0)) {
+      fprintf(stderr, "rtol %s: expected a positive number\n", argv[2]);
+      return 2;
+    }
+    int rc = run_profile(15300, rtol);
+    printf("\n");
+    return rc || run_profile(17000, rtol);
+  }
   int json = argc > 1 && strcmp(argv[1], "--json") == 0;
   int reps = 7;
   result ref, r;

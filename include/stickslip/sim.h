@@ -180,6 +180,39 @@ int ss_integrator_fundamental(const ss_integrator *it, double Phi[SS_NX * SS_NX]
                               double poincare[SS_NX * SS_NX]);
 void ss_integrator_reset_fundamental(ss_integrator *it);
 
+/* The integrator's step-saving measures (issue 15), for benchmarks that set
+ * them one by one against the policy before them.  Every integrator takes
+ * the process-wide policy when it is created; ss_sim_set_policy changes it
+ * for the integrators created afterwards and must not be called while
+ * another thread integrates (benchmarks do, nothing else should).  Until it
+ * is called, transients (ss_simulate, ss_simulate_from) use
+ * ss_sim_policy_default and integrators made by ss_integrator_new (periodic
+ * orbits, continuation) ss_sim_policy_legacy: tests of the periodic-orbit
+ * code sit at the noise floor of the integration (a finite-difference check
+ * to 1e-5, the unstable cycle found from an irregular transient) and change
+ * their verdict under any change of the integrator's numerics, rtol 1e-8
+ * to 1.001e-8 included; see the README's benchmark section. */
+typedef struct ss_sim_policy {
+  int arm_restart;  /* 1: CVodeReInit when a slip leaves the flat zone; 0: only the roots change */
+  double init_step; /* > 0: after a restart the first step tried is this times the last one */
+  int max_order;    /* largest BDF order, 1 to 5 */
+  int lsetup_every; /* most steps between linear-solver set-ups (0: CVODE's default) */
+  int jac_every;    /* most steps between Jacobian evaluations (0: CVODE's default) */
+  int stab_lim;     /* 1: CVODE's BDF stability limit detection */
+  int tol_twist;    /* 1: error weights of angles and rates on the twists and twist rates */
+  int lin_struct;   /* 1: Newton's linear systems reduced to the three rates (0: dense LU of 9) */
+  double nonlin_conv;   /* Newton's convergence coefficient (0: CVODE's 0.1) */
+  double eta_fixed_max; /* a step size change below this factor is not made (0: CVODE's 1.5) */
+} ss_sim_policy;
+
+/* The policy every integrator uses unless told otherwise, and the one before
+ * issue 15 (for side-by-side benchmarks). */
+void ss_sim_policy_default(ss_sim_policy *pol);
+void ss_sim_policy_legacy(ss_sim_policy *pol);
+/* SS_EINVAL (and nothing changed) for a policy out of range. */
+int ss_sim_set_policy(const ss_sim_policy *pol, ss_error *err);
+void ss_sim_get_policy(ss_sim_policy *pol);
+
 /* A transient from any simulator state: as ss_simulate, but from `start`
  * (its time is the run's t[0]) to start->t + duration, output every dt from
  * the start. */

@@ -49,6 +49,8 @@
 /* Horizon passed to CVode as tout (s): it bounds the first step after a
  * restart and nothing else (the stop time ends the run). */
 #define STEP_HORIZON 1.0
+/* Angles (rad) and rates (rad/s) beyond this: the drive runs away. */
+#define RUNAWAY 1e100
 /* A slip this small (relative to v) counts as exactly zero at the start. */
 #define ZERO_SLIP_ULPS 64
 /* A transversal speed grad(h)^T f- this small (relative to |grad h| |f-|)
@@ -59,8 +61,74 @@ enum { R_BREAK_FWD, R_BREAK_BWD, R_ARM, R_RESTICK, R_STICK, R_SECTION };
 #define MAX_ROOTS 5
 #define NPHI (SS_NX * SS_NX)
 
+void ss_sim_policy_legacy(ss_sim_policy *pol) {
+  *pol = (ss_sim_policy){.arm_restart = 1, .init_step = 0, .max_order = 5,
+                         .lsetup_every = LSETUP_EVERY, .jac_every = LSETUP_EVERY, .stab_lim = 0,
+                         .tol_twist = 0};
+}
+
+/* What each measure gave is in the README's benchmark section. */
+void ss_sim_policy_default(ss_sim_policy *pol) {
+  ss_sim_policy_legacy(pol);
+  pol->arm_restart = 0;
+  pol->tol_twist = 1;
+  pol->lin_struct = 1;
+}
+
+static ss_sim_policy policy;
+static int policy_set;
+
+int ss_sim_set_policy(const ss_sim_policy *pol, ss_error *err) {
+  if (!(pol->max_order >= 1 && pol->max_order <= 5) || pol->lsetup_every < 0 ||
+      pol->jac_every < 0 || !(pol->init_step >= 0 && pol->init_step <= 10) ||
+      !(pol->nonlin_conv >= 0 && pol->nonlin_conv < 1) ||
+      !(pol->eta_fixed_max == 0 || (pol->eta_fixed_max >= 1 && pol->eta_fixed_max <= 10)))
+    return ss_error_set(err, SS_EINVAL,
+                        "integrator policy: max_order %d (1 to 5), lsetup_every %d and "
+                        "jac_every %d (0 or more), init_step %g (0 to 10), nonlin_conv %g "
+                        "(0 to 1), eta_fixed_max %g (0, or 1 to 10)",
+                        pol->max_order, pol->lsetup_every, pol->jac_every, pol->init_step,
+                        pol->nonlin_conv, pol->eta_fixed_max);
+  policy = *pol;
+  policy_set = 1;
+  return SS_OK;
+}
+
+void ss_sim_get_policy(ss_sim_policy *pol) {
+  if (policy_set)
+    *pol = policy;
+  else
+    ss_sim_policy_default(pol);
+}
+
+/* The policy of an integrator that ss_integrator_new creates: until a
+ * policy is set, the one before issue 15 (see sim.h). */
+static void integrator_policy(ss_sim_policy *pol) {
+  if (policy_set)
+    *pol = policy;
+  else
+    ss_sim_policy_legacy(pol);
+}
+
+/* The Newton matrix M = I - gamma J of the drive has a structure that a dense
+ * LU of all SS_NY unknowns does not see: the angles' rows are th' = z, and
+ * the energies feed back into nothing.  Eliminating both leaves the three
+ * rates: (I - gamma D - gamma^2 A) x_z = b_z + gamma A b_th with A = dz'/dth,
+ * D = dz'/dz; then x_th = b_th + gamma x_z and the energies by substitution.
+ * A Jacobian without that structure is factored whole (policy lin_struct). */
+#define NZ 3
+typedef struct lsdata {
+  double J[SS_NY * SS_NY];  /* the last Jacobian evaluated */
+  double lu[SS_NY * SS_NY]; /* LU of the reduced (n = NZ) or the whole (n = SS_NY) matrix */
+  int piv[SS_NY];
+  int n;
+  double gamma;
+} lsdata;
+
 typedef struct ctx {
   const ss_params *p;
+  ss_sim_policy pol;
+  lsdata ls;
   int mode[2];
   int armed[2];
   double bound; /* r Q tau(0+) */
@@ -69,6 +137,7 @@ typedef struct ctx {
   int nroot;
   int root_wheel[MAX_ROOTS], root_kind[MAX_ROOTS], root_dir[MAX_ROOTS];
   char cvmsg[256]; /* last message of CVODE's error handler */
+  int runaway;     /* the RHS refused a state beyond RUNAWAY */
 } ctx;
 
 static double slip(const ss_params *p, const double *y, int wheel) {
@@ -80,7 +149,19 @@ static int exact(const ss_params *p) { return (int)p->friction == SS_FRICTION_EX
 static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
   (void)t;
   ctx *c = ud;
-  ss_rhs(c->p, c->mode, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  double *f = N_VGetArrayPointer(ydot);
+  ss_rhs(c->p, c->mode, N_VGetArrayPointer(y), f);
+  /* A drive that runs away: a state beyond RUNAWAY (or a derivative that
+   * is not finite) ends the integration (CV_RHSFUNC_FAIL), instead of CVODE
+   * creeping on at the edge of the range of doubles with steps below the
+   * time's resolution (whether it failed there depended on its step
+   * history). */
+  const double *yv = N_VGetArrayPointer(y);
+  for (int i = 0; i < SS_NY; i++)
+    if (!isfinite(f[i]) || (i < SS_WM && !(fabs(yv[i]) < RUNAWAY))) {
+      c->runaway = 1;
+      return -1;
+    }
   return 0;
 }
 
@@ -93,6 +174,143 @@ static int jac_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
   for (int i = 0; i < SS_NY; i++)
     for (int j = 0; j < SS_NY; j++) SM_ELEMENT_D(J, i, j) = a[i * SS_NY + j];
   return 0;
+}
+
+/* LU with partial pivoting of the n x n row-major a in place (LINPACK's
+ * order: a row swap at step k moves columns k.. only, and lu_solve applies
+ * the swaps as it eliminates); 1 if singular. */
+static int lu_factor(double *a, int n, int *piv) {
+  for (int k = 0; k < n; k++) {
+    int m = k;
+    for (int i = k + 1; i < n; i++)
+      if (fabs(a[i * n + k]) > fabs(a[m * n + k])) m = i;
+    piv[k] = m;
+    if (!(fabs(a[m * n + k]) > 0)) return 1;
+    if (m != k)
+      for (int j = k; j < n; j++) {
+        double t = a[k * n + j];
+        a[k * n + j] = a[m * n + j];
+        a[m * n + j] = t;
+      }
+    for (int i = k + 1; i < n; i++) {
+      double f = a[i * n + k] /= a[k * n + k];
+      for (int j = k + 1; j < n; j++) a[i * n + j] -= f * a[k * n + j];
+    }
+  }
+  return 0;
+}
+
+static void lu_solve(const double *a, int n, const int *piv, double *x) {
+  for (int k = 0; k < n; k++) {
+    double t = x[piv[k]];
+    x[piv[k]] = x[k];
+    x[k] = t;
+    for (int i = k + 1; i < n; i++) x[i] -= a[i * n + k] * x[k];
+  }
+  for (int k = n - 1; k >= 0; k--) {
+    for (int j = k + 1; j < n; j++) x[k] -= a[k * n + j] * x[j];
+    x[k] /= a[k * n + k];
+  }
+}
+
+/* Does J have the structure the reduced solve relies on? */
+static int structured(const double *J) {
+  for (int i = 0; i < SS_NY; i++)
+    for (int j = 0; j < SS_NY; j++) {
+      double want = i < NZ && j == i + NZ ? 1 : 0;
+      int any = i >= NZ && j < 2 * NZ; /* rates' and energies' rows on the mechanical state */
+      if (!any && J[i * SS_NY + j] != want) return 0;
+    }
+  return 1;
+}
+
+/* CVODE's linear-system function: J when it is not fresh enough (jok = 0),
+ * then the factorisation of M = I - gamma J (the matrix A is not used). */
+static int linsys_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, sunbooleantype jok,
+                     sunbooleantype *jcur, sunrealtype gamma, void *ud, N_Vector t1,
+                     N_Vector t2, N_Vector t3) {
+  (void)t, (void)fy, (void)A, (void)t1, (void)t2, (void)t3;
+  ctx *c = ud;
+  lsdata *L = &c->ls;
+  *jcur = !jok;
+  if (!jok) ss_jac(c->p, c->mode, N_VGetArrayPointer(y), L->J);
+  L->gamma = gamma;
+  const double *J = L->J;
+  if (structured(J)) {
+    L->n = NZ;
+    for (int i = 0; i < NZ; i++)
+      for (int j = 0; j < NZ; j++)
+        L->lu[i * NZ + j] = (i == j ? 1 : 0) - gamma * J[(NZ + i) * SS_NY + NZ + j] -
+                            gamma * gamma * J[(NZ + i) * SS_NY + j];
+  } else {
+    L->n = SS_NY;
+    for (int i = 0; i < SS_NY * SS_NY; i++) L->lu[i] = (i % (SS_NY + 1) == 0 ? 1 : 0) - gamma * J[i];
+  }
+  return lu_factor(L->lu, L->n, L->piv); /* singular: recoverable, CVODE cuts the step */
+}
+
+static SUNLinearSolver_Type ls_type(SUNLinearSolver S) {
+  (void)S;
+  return SUNLINEARSOLVER_DIRECT;
+}
+static SUNLinearSolver_ID ls_id(SUNLinearSolver S) {
+  (void)S;
+  return SUNLINEARSOLVER_CUSTOM;
+}
+static int ls_nothing(SUNLinearSolver S) {
+  (void)S;
+  return 0;
+}
+static int ls_setup(SUNLinearSolver S, SUNMatrix A) {
+  (void)S, (void)A;
+  return 0; /* linsys_cb has factored */
+}
+static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, sunrealtype tol) {
+  (void)A, (void)tol;
+  const lsdata *L = S->content;
+  const double *b = N_VGetArrayPointer(bv), *J = L->J, g = L->gamma;
+  double *x = N_VGetArrayPointer(xv);
+  if (L->n == SS_NY) {
+    memcpy(x, b, sizeof(double) * SS_NY);
+    lu_solve(L->lu, SS_NY, L->piv, x);
+    return 0;
+  }
+  double xz[NZ];
+  for (int i = 0; i < NZ; i++) {
+    double acc = b[NZ + i];
+    for (int j = 0; j < NZ; j++) acc += g * J[(NZ + i) * SS_NY + j] * b[j];
+    xz[i] = acc;
+  }
+  lu_solve(L->lu, NZ, L->piv, xz);
+  for (int i = 0; i < NZ; i++) {
+    x[i] = b[i] + g * xz[i];
+    x[NZ + i] = xz[i];
+  }
+  for (int i = 2 * NZ; i < SS_NY; i++) {
+    double acc = 0;
+    for (int j = 0; j < 2 * NZ; j++) acc += J[i * SS_NY + j] * x[j];
+    x[i] = b[i] + g * acc;
+  }
+  return 0;
+}
+static int ls_free(SUNLinearSolver S) {
+  S->content = NULL;
+  SUNLinSolFreeEmpty(S);
+  return 0;
+}
+
+/* The linear solver of linsys_cb's factorisation. */
+static SUNLinearSolver ls_new(SUNContext sun, lsdata *L) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(sun);
+  if (!S) return NULL;
+  S->ops->gettype = ls_type;
+  S->ops->getid = ls_id;
+  S->ops->initialize = ls_nothing;
+  S->ops->setup = ls_setup;
+  S->ops->solve = ls_solve;
+  S->ops->free = ls_free;
+  S->content = L;
+  return S;
 }
 
 /* Value of root function kind for wheel w at state y. */
@@ -140,6 +358,28 @@ static void build_roots(ctx *c) {
       }
     }
   if (c->sec && c->sec->kind == SS_SEC_LEVEL) add_root(c, c->sec->wheel, R_SECTION, 1);
+}
+
+/* Error weights on the relative motion (policy tol_twist): the absolute
+ * angles and rates carry the neutral rigid-body mode, which grows without
+ * bound when the wheels spin up (Km = 0: 400 rad/s), so rtol |y| would let
+ * the twists and the twist rates, small differences of them, drift.  Each
+ * angle's error is held to rtol times the twists it enters, each rate's to
+ * rtol times the smaller of itself and the largest twist rate.  Energies as
+ * before. */
+static int ewt_cb(N_Vector yv, N_Vector wv, void *ud) {
+  const ctx *c = ud;
+  const ss_params *p = c->p;
+  const double *y = N_VGetArrayPointer(yv);
+  double *w = N_VGetArrayPointer(wv);
+  double d = fabs(y[SS_TH1] - y[SS_TH2]), e = fabs(y[SS_THR] - p->u * y[SS_TH2]);
+  double R = fmax(fabs(y[SS_Z1] - y[SS_Z2]), fabs(y[SS_ZR] - p->u * y[SS_Z2]) / p->u);
+  double scale[SS_NY] = {d, fmax(d, e / p->u), e, fmin(fabs(y[SS_Z1]), R),
+                         fmin(fabs(y[SS_Z2]), R), fmin(fabs(y[SS_ZR]), p->u * R),
+                         fabs(y[SS_WM]), fabs(y[SS_WF]), fabs(y[SS_DS])};
+  for (int i = 0; i < SS_NY; i++)
+    w[i] = 1 / (p->rtol * scale[i] + (i >= SS_WM ? p->atol * 1e3 : p->atol));
+  return 0;
 }
 
 SS_SUN_ERR_HANDLER(err_cb, function, msg, ud) {
@@ -197,13 +437,17 @@ static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error 
     goto fail;
   }
   if (CVodeInit(s->mem, rhs_cb, t0, s->y) != CV_SUCCESS) goto fail;
-  if (CVodeSVtolerances(s->mem, p->rtol, s->atol) != CV_SUCCESS) goto fail;
+  if (c->pol.tol_twist ? CVodeWFtolerances(s->mem, ewt_cb) != CV_SUCCESS
+                       : CVodeSVtolerances(s->mem, p->rtol, s->atol) != CV_SUCCESS)
+    goto fail;
   if (CVodeSetUserData(s->mem, c) != CV_SUCCESS) goto fail;
   s->A = SUNDenseMatrix(ny, ny, s->sun);
-  s->LS = s->A ? SUNLinSol_Dense(s->y, s->A, s->sun) : NULL;
+  s->LS = !s->A ? NULL : c->pol.lin_struct ? ls_new(s->sun, &c->ls) : SUNLinSol_Dense(s->y, s->A, s->sun);
   if (!s->LS) goto nomem;
   if (CVodeSetLinearSolver(s->mem, s->LS, s->A) != CV_SUCCESS) goto fail;
-  if (CVodeSetJacFn(s->mem, jac_cb) != CV_SUCCESS) goto fail;
+  if (c->pol.lin_struct ? CVodeSetLinSysFn(s->mem, linsys_cb) != CV_SUCCESS
+                        : CVodeSetJacFn(s->mem, jac_cb) != CV_SUCCESS)
+    goto fail;
   /* our own limit, maxsteps, applies */
   if (CVodeSetMaxNumSteps(s->mem, -1) != CV_SUCCESS) goto fail;
   if (p->hmax > 0 && CVodeSetMaxStep(s->mem, p->hmax) != CV_SUCCESS) goto fail;
@@ -211,8 +455,15 @@ static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error 
   /* The slope of the law changes by decades while a wheel creeps: a fresh
    * Jacobian every few steps costs less than the Newton failures of a stale
    * one (paper case, rtol 1e-8: 94k steps instead of 115k, 12% less time). */
-  if (CVodeSetLSetupFrequency(s->mem, LSETUP_EVERY) != CV_SUCCESS) goto fail;
-  if (CVodeSetJacEvalFrequency(s->mem, LSETUP_EVERY) != CV_SUCCESS) goto fail;
+  if (CVodeSetLSetupFrequency(s->mem, c->pol.lsetup_every) != CV_SUCCESS) goto fail;
+  if (CVodeSetJacEvalFrequency(s->mem, c->pol.jac_every) != CV_SUCCESS) goto fail;
+  if (CVodeSetMaxOrd(s->mem, c->pol.max_order) != CV_SUCCESS) goto fail;
+  if (c->pol.stab_lim && CVodeSetStabLimDet(s->mem, 1) != CV_SUCCESS) goto fail;
+  if (c->pol.nonlin_conv > 0 && CVodeSetNonlinConvCoef(s->mem, c->pol.nonlin_conv) != CV_SUCCESS)
+    goto fail;
+  if (c->pol.eta_fixed_max > 0 &&
+      CVodeSetEtaFixedStepBounds(s->mem, 1, c->pol.eta_fixed_max) != CV_SUCCESS)
+    goto fail;
   return SS_OK;
 nomem:
   solver_free(s);
@@ -309,8 +560,8 @@ static void identity(double *m) {
   for (int i = 0; i < SS_NX; i++) m[i * SS_NX + i] = 1;
 }
 
-int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
-                      ss_integrator **out, ss_error *err) {
+static int integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
+                          const ss_sim_policy *pol, ss_integrator **out, ss_error *err) {
   *out = NULL;
   int rc = ss_params_check(p, err);
   if (rc) return rc;
@@ -333,6 +584,7 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
   it->st = *start;
   it->t_stop = NAN;
   it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p), .var = variational};
+  it->c.pol = *pol;
   for (int w = 0; w < 2; w++) {
     it->c.mode[w] = start->mode[w];
     it->c.armed[w] = start->armed[w];
@@ -355,6 +607,13 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
   }
   *out = it;
   return SS_OK;
+}
+
+int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
+                      ss_integrator **out, ss_error *err) {
+  ss_sim_policy pol;
+  integrator_policy(&pol);
+  return integrator_new(p, start, variational, &pol, out, err);
 }
 
 void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud) {
@@ -629,6 +888,10 @@ static void refresh_stats(ss_integrator *it) {
 }
 
 static int reinit(ss_integrator *it, double t, ss_error *err) {
+  double hu = 0;
+  if (it->c.pol.init_step > 0 && CVodeGetLastStep(it->s.mem, &hu) == CV_SUCCESS && hu > 0 &&
+      CVodeSetInitStep(it->s.mem, it->c.pol.init_step * hu) != CV_SUCCESS)
+    return ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", it->c.cvmsg);
   add_stats(it->s.mem, &it->closed);
   it->closed.restarts++;
   if (CVodeReInit(it->s.mem, t, it->s.y) != CV_SUCCESS)
@@ -677,8 +940,14 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
     int flag = CVode(it->s.mem, t + STEP_HORIZON, it->s.y, &t, CV_ONE_STEP);
     if (flag < 0) {
       char *name = CVodeGetReturnFlagName(flag); /* malloc'ed by CVODE */
-      rc = ss_error_set(err, SS_ESOLVER, "CVODE failed at t = %.9g s: %s (%s)", t,
-                        name ? name : "?", it->c.cvmsg);
+      if (it->c.runaway)
+        rc = ss_error_set(err, SS_ESOLVER,
+                          "CVODE failed at t = %.9g s: %s (the drive runs away: an angle or "
+                          "rate beyond %g)",
+                          t, name ? name : "?", RUNAWAY);
+      else
+        rc = ss_error_set(err, SS_ESOLVER, "CVODE failed at t = %.9g s: %s (%s)", t,
+                          name ? name : "?", it->c.cvmsg);
       free(name);
       break;
     }
@@ -701,6 +970,7 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
       }
       double *yv = N_VGetArrayPointer(it->s.y);
       int seen[2] = {0, 0}, nroot = it->c.nroot, kinds[MAX_ROOTS], wheels[MAX_ROOTS];
+      int restart = it->c.pol.arm_restart; /* arming alone keeps CVODE's history */
       memcpy(kinds, it->c.root_kind, sizeof kinds);
       memcpy(wheels, it->c.root_wheel, sizeof wheels);
       for (int k = 0; k < nroot && !rc; k++) {
@@ -708,6 +978,7 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
         int w = wheels[k];
         if (seen[w]) continue;
         seen[w] = 1;
+        if (kinds[k] != R_ARM) restart = 1;
         rc = handle_root(it, w, kinds[k], t, yv, &hit);
         if (rc == SS_ENOMEM) {
           ss_error_set(err, SS_ENOMEM, "out of memory for the event log");
@@ -726,7 +997,7 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
           hit = 1;
         }
       if (rc) break;
-      rc = reinit(it, t, err);
+      rc = restart || hit ? reinit(it, t, err) : set_roots(&it->s, &it->c, err);
       if (rc) break;
     }
     sync_state(it, t);
@@ -861,7 +1132,9 @@ int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double durat
     return ss_error_set(err, SS_ENOMEM, "out of memory for %zu output points", e.g.npts);
   }
   ss_integrator *it = NULL;
-  rc = ss_integrator_new(p, start, 0, &it, err);
+  ss_sim_policy pol;
+  ss_sim_get_policy(&pol);
+  rc = integrator_new(p, start, 0, &pol, &it, err);
   if (rc) {
     ss_run_free(run);
     return rc;

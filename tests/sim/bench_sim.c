@@ -22,6 +22,13 @@ static double now_ms(void) {
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
+/* CPU time of this process: on a shared machine less noisy than the wall. */
+static double cpu_ms(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
 static int cmp(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
@@ -79,6 +86,164 @@ static int measure(double rtol, double atol, int reps, result *out) {
   out->ms = times[reps / 2];
   free(times);
   return 0;
+}
+
+/* ---- Side by side (--compare): the policy before issue 15 and today's ---- */
+
+typedef struct seq {
+  size_t n;
+  ss_event *ev;
+  double wmax, period;
+} seq;
+
+typedef struct cmp_result {
+  double ms, wmax, period, dt_ev; /* dt_ev: largest event time difference to the reference */
+  ss_stats st;
+  int same; /* the reference's event sequence (wheels and kinds) */
+} cmp_result;
+
+static void wmax_period(const ss_params *p, const ss_run *r, double *wmax, double *period) {
+  *wmax = -INFINITY;
+  for (size_t i = 0; i < r->n; i++)
+    if (r->t[i] >= 5) *wmax = fmax(*wmax, ss_abs_rate(p, 0, r->y + i * SS_NY));
+  *period = period_of(r);
+}
+
+/* One case under a policy: median time of reps runs, the first run's figures. */
+static int run_policy(double M0, double rtol, double atol, const ss_sim_policy *pol, int reps,
+                      const seq *ref, seq *keep, cmp_result *out) {
+  ss_params p;
+  ss_params_default(&p);
+  p.M0 = M0;
+  p.rtol = rtol;
+  p.atol = atol;
+  ss_error e;
+  if (ss_sim_set_policy(pol, &e)) {
+    fprintf(stderr, "%s\n", e.msg);
+    return 1;
+  }
+  double times[15];
+  if (reps > 15) reps = 15;
+  for (int k = 0; k < reps; k++) {
+    ss_run *r;
+    double t0 = cpu_ms();
+    int rc = ss_simulate(&p, 10, NULL, &r, &e);
+    times[k] = cpu_ms() - t0;
+    if (rc) {
+      fprintf(stderr, "M0 %g rtol %g: %s\n", M0, rtol, e.msg);
+      ss_run_free(r);
+      return 1;
+    }
+    if (k == 0) {
+      wmax_period(&p, r, &out->wmax, &out->period);
+      out->st = r->st;
+      out->same = 1;
+      out->dt_ev = 0;
+      if (ref) {
+        out->same = ref->n == r->nev;
+        for (size_t i = 0; i < ref->n && i < r->nev; i++) {
+          if (ref->ev[i].wheel != r->ev[i].wheel || ref->ev[i].kind != r->ev[i].kind) out->same = 0;
+          out->dt_ev = fmax(out->dt_ev, fabs(ref->ev[i].t - r->ev[i].t));
+        }
+      }
+      if (keep) {
+        keep->n = r->nev;
+        keep->ev = r->ev;
+        r->ev = NULL;
+        r->nev = 0;
+        keep->wmax = out->wmax;
+        keep->period = out->period;
+      }
+    }
+    ss_run_free(r);
+  }
+  qsort(times, (size_t)reps, sizeof *times, cmp);
+  out->ms = times[reps / 2];
+  return 0;
+}
+
+/* key=value,... over a policy (for trying one measure at a time). */
+static int parse_policy(const char *text, ss_sim_policy *pol) {
+  char buf[256];
+  snprintf(buf, sizeof buf, "%s", text);
+  for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+    char *eq = strchr(tok, '=');
+    if (!eq) return 1;
+    *eq = 0;
+    double v = atof(eq + 1);
+    if (!strcmp(tok, "arm_restart")) pol->arm_restart = (int)v;
+    else if (!strcmp(tok, "init_step")) pol->init_step = v;
+    else if (!strcmp(tok, "max_order")) pol->max_order = (int)v;
+    else if (!strcmp(tok, "lsetup_every")) pol->lsetup_every = (int)v;
+    else if (!strcmp(tok, "jac_every")) pol->jac_every = (int)v;
+    else if (!strcmp(tok, "stab_lim")) pol->stab_lim = (int)v;
+    else if (!strcmp(tok, "tol_twist")) pol->tol_twist = (int)v;
+    else if (!strcmp(tok, "nonlin_conv")) pol->nonlin_conv = v;
+    else if (!strcmp(tok, "lin_struct")) pol->lin_struct = (int)v;
+    else if (!strcmp(tok, "eta_fixed_max")) pol->eta_fixed_max = v;
+    else return 1;
+  }
+  return 0;
+}
+
+static void print_cmp(const char *name, double M0, double rtol, const cmp_result *r,
+                      const seq *ref, const cmp_result *base) {
+  printf("%-7s %6.0f %-6g %8.1f %8ld %8ld %7ld %7ld %6ld %11.2e %11.2e %4s %8.1e",
+         name, M0, rtol, r->ms, r->st.steps, r->st.rhs_evals, r->st.jac_evals,
+         r->st.lin_setups, r->st.restarts, r->wmax - ref->wmax, r->period - ref->period,
+         r->same ? "same" : "DIFF", r->dt_ev);
+  if (base)
+    printf("  steps %.2fx, time %.2fx", (double)r->st.steps / (double)base->st.steps,
+           r->ms / base->ms);
+  printf("\n");
+}
+
+static int run_compare(const ss_sim_policy *mine, int reps, double only_rtol) {
+  ss_sim_policy legacy, def;
+  ss_sim_policy_legacy(&legacy);
+  ss_sim_policy_default(&def);
+  printf("10 s transients, the integrator's policy before issue 15 (legacy) and today's (new),\n"
+         "median CPU time of %d runs alternating; errors and the event sequence against "
+         "today's policy at rtol 1e-11 (atol 1e-12)\n",
+         reps);
+  printf("%-7s %6s %-6s %8s %8s %8s %7s %7s %6s %11s %11s %4s %8s\n", "policy", "M0", "rtol",
+         "cpu ms", "steps", "rhs", "jac", "setups", "rst", "err max w1", "err period", "evts",
+         "max dt");
+  double M0s[2] = {15300, 17000}, rtols[2] = {1e-6, 1e-8};
+  int rc = 0;
+  for (int m = 0; m < 2 && !rc; m++) {
+    seq ref = {0};
+    cmp_result rr;
+    rc = run_policy(M0s[m], 1e-11, 1e-12, mine, 1, NULL, &ref, &rr);
+    if (rc) break;
+    printf("reference M0 %.0f: max w1 %.9f rad/s, period %.9f s, %zu events, %ld steps\n",
+           M0s[m], ref.wmax, ref.period, ref.n, rr.st.steps);
+    for (int k = 0; k < 2 && !rc; k++) {
+      if (only_rtol > 0 && rtols[k] != only_rtol) continue;
+      cmp_result a, b;
+      /* interleaved, so that a change of the machine's speed hits both */
+      rc = run_policy(M0s[m], rtols[k], 1e-10, &legacy, 1, &ref, NULL, &a) ||
+           run_policy(M0s[m], rtols[k], 1e-10, mine, 1, &ref, NULL, &b);
+      double ta[15], tb[15];
+      for (int i = 0; i < reps && !rc; i++) {
+        cmp_result x;
+        rc = run_policy(M0s[m], rtols[k], 1e-10, &legacy, 1, NULL, NULL, &x);
+        ta[i] = x.ms;
+        if (!rc) rc = run_policy(M0s[m], rtols[k], 1e-10, mine, 1, NULL, NULL, &x);
+        tb[i] = x.ms;
+      }
+      if (rc) break;
+      qsort(ta, (size_t)reps, sizeof *ta, cmp);
+      qsort(tb, (size_t)reps, sizeof *tb, cmp);
+      a.ms = ta[reps / 2];
+      b.ms = tb[reps / 2];
+      print_cmp("legacy", M0s[m], rtols[k], &a, &ref, NULL);
+      print_cmp("new", M0s[m], rtols[k], &b, &ref, &a);
+    }
+    free(ref.ev);
+  }
+  ss_sim_set_policy(&def, NULL);
+  return rc;
 }
 
 /* ---- Step profile (--profile): where the steps and the time go ---------- */
@@ -182,6 +347,22 @@ static int run_profile(double M0, double rtol) {
 }
 
 int main(int argc, char **argv) {
+  /* --policy k=v,... changes today's policy for this run (experiments) */
+  ss_sim_policy mine;
+  ss_sim_policy_default(&mine);
+  if (argc > 2 && strcmp(argv[1], "--policy") == 0) {
+    ss_error e;
+    if (parse_policy(argv[2], &mine) || ss_sim_set_policy(&mine, &e)) {
+      fprintf(stderr, "--policy %s: expected key=value,... of arm_restart, init_step, max_order, "
+              "lsetup_every, jac_every, stab_lim, tol_twist in range\n", argv[2]);
+      return 2;
+    }
+    argc -= 2;
+    argv += 2;
+  }
+  if (argc > 1 && strcmp(argv[1], "--compare") == 0)
+    return run_compare(&mine, argc > 2 && atoi(argv[2]) > 0 ? atoi(argv[2]) : 5,
+                       argc > 3 ? atof(argv[3]) : 0);
   if (argc > 1 && strcmp(argv[1], "--profile") == 0) {
     double rtol = argc > 2 ? atof(argv[2]) : 1e-8;
     if (!(rtol > 0)) {

@@ -4,7 +4,8 @@
  *   2. from the neighbouring parameter's cycle (M0 + 10 Nm, Newton from the
  *      previous section state), median of 7;
  *   3. today's other route for comparison: a 10 s transient (no multipliers).
- * For M0 = 15300 and 17000 Nm. */
+ * For M0 = 15300 and 17000 Nm, under the integrator's policy before issue 15
+ * and today's. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -13,9 +14,10 @@
 
 #define N 7
 
+/* CPU time (single-threaded work): on a shared machine less noisy than the wall. */
 static double now_ms(void) {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
@@ -29,8 +31,8 @@ static double median(double *v) {
   return v[N / 2];
 }
 
-int main(void) {
-  printf("%-8s %-34s %9s %8s %6s %12s %8s\n", "M0 [Nm]", "route", "time ms", "steps", "iter",
+static int table(void) {
+  printf("%-8s %-34s %9s %8s %6s %12s %8s\n", "M0 [Nm]", "route", "cpu ms", "steps", "iter",
          "period [s]", "|mu|max");
   double M0s[] = {15300, 17000};
   for (int m = 0; m < 2; m++) {
@@ -79,6 +81,22 @@ int main(void) {
       }
       ss_run_free(r);
     }
+  }
+  return 0;
+}
+
+/* The table under the integrator's policy before issue 15 (what the
+ * periodic-orbit code uses by default) and under today's (sim.h). */
+int main(void) {
+  ss_sim_policy pol[2];
+  ss_sim_policy_legacy(&pol[0]);
+  ss_sim_policy_default(&pol[1]);
+  const char *name[2] = {"legacy (the periodic-orbit code's default)", "today's (transients)"};
+  for (int k = 0; k < 2; k++) {
+    ss_error e;
+    if (ss_sim_set_policy(&pol[k], &e)) return 1;
+    printf("%sintegrator policy %s\n", k ? "\n" : "", name[k]);
+    if (table()) return 1;
   }
   return 0;
 }

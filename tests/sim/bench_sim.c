@@ -2,7 +2,13 @@
  * For each rtol: the median wall time over N runs, steps, RHS evaluations,
  * events, and the error of max/min w1 over [5, 10] s and of the period
  * against a reference run at rtol 1e-11.  With --json the same as one JSON
- * object per line (read by scripts/bench to compare with SciPy). */
+ * object per line (read by scripts/bench to compare with SciPy).
+ *   --compare [REPS [RTOL]]  M0 = 15300 and 17000 Nm under the integrator's
+ *                            policy before issue 15 and today's, interleaved
+ *                            (CPU time, counters, errors, event sequence)
+ *   --profile [RTOL]         where the steps go, by phase (see scripts/bench)
+ *   --policy [legacy,]k=v,...  before either: today's policy changed (or the
+ *                            old one), to try one measure at a time */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -167,6 +173,10 @@ static int parse_policy(const char *text, ss_sim_policy *pol) {
   char buf[256];
   snprintf(buf, sizeof buf, "%s", text);
   for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+    if (!strcmp(tok, "legacy")) {
+      ss_sim_policy_legacy(pol);
+      continue;
+    }
     char *eq = strchr(tok, '=');
     if (!eq) return 1;
     *eq = 0;
@@ -280,7 +290,7 @@ static int phase_of(const ss_params *p, const int mode[2], const double *y) {
 static int profile_step(void *ud, const ss_integrator *it, double t0, double t1) {
   (void)t0;
   profile *pr = ud;
-  double now = now_ms();
+  double now = cpu_ms();
   ss_step_info si;
   ss_integrator_step_info(it, &si);
   double y[SS_NY];
@@ -295,7 +305,7 @@ static int profile_step(void *ud, const ss_integrator *it, double t0, double t1)
   pr->setups[ph] += si.st.lin_setups - pr->last.st.lin_setups;
   pr->ms[ph] += now - pr->t_last;
   pr->last = si;
-  pr->t_last = now_ms();
+  pr->t_last = cpu_ms();
   return SS_OK;
 }
 
@@ -315,10 +325,10 @@ static int run_profile(double M0, double rtol) {
     return 1;
   }
   ss_integrator_set_observer(it, profile_step, NULL, &pr);
-  double t0 = now_ms();
+  double t0 = cpu_ms();
   pr.t_last = t0;
   rc = ss_integrator_advance(it, 10, NULL, NULL, &why, &e);
-  double total = now_ms() - t0;
+  double total = cpu_ms() - t0;
   if (rc) {
     fprintf(stderr, "M0 %g: %s\n", M0, e.msg);
     ss_integrator_free(it);
@@ -326,10 +336,10 @@ static int run_profile(double M0, double rtol) {
   }
   const ss_stats *st = ss_integrator_stats(it);
   printf("step profile, 10 s transient, M0 = %g Nm, rtol %g: %ld steps, %ld restarts, %ld events, "
-         "%.1f ms (with the profile's own cost)\n",
+         "%.1f ms CPU (with the profile's own cost)\n",
          M0, rtol, st->steps, st->restarts, st->events, total);
   printf("%-28s %8s %6s %9s %8s %7s %7s %9s %6s\n", "phase (smallest sliding slip)", "steps", "%",
-         "<=50 rst", "rhs", "jac", "setups", "time ms", "order");
+         "<=50 rst", "rhs", "jac", "setups", "cpu ms", "order");
   long sum[6] = {0};
   double ms = 0;
   for (int k = 0; k < NPH; k++) {
@@ -353,8 +363,9 @@ int main(int argc, char **argv) {
   if (argc > 2 && strcmp(argv[1], "--policy") == 0) {
     ss_error e;
     if (parse_policy(argv[2], &mine) || ss_sim_set_policy(&mine, &e)) {
-      fprintf(stderr, "--policy %s: expected key=value,... of arm_restart, init_step, max_order, "
-              "lsetup_every, jac_every, stab_lim, tol_twist in range\n", argv[2]);
+      fprintf(stderr, "--policy %s: expected [legacy,]key=value,... of arm_restart, init_step, "
+              "max_order, lsetup_every, jac_every, stab_lim, tol_twist, lin_struct, nonlin_conv, "
+              "eta_fixed_max in range\n", argv[2]);
       return 2;
     }
     argc -= 2;
@@ -364,6 +375,7 @@ int main(int argc, char **argv) {
     return run_compare(&mine, argc > 2 && atoi(argv[2]) > 0 ? atoi(argv[2]) : 5,
                        argc > 3 ? atof(argv[3]) : 0);
   if (argc > 1 && strcmp(argv[1], "--profile") == 0) {
+    ss_sim_set_policy(&mine, NULL); /* ss_integrator_new's own default is the legacy one */
     double rtol = argc > 2 ? atof(argv[2]) : 1e-8;
     if (!(rtol > 0)) {
       fprintf(stderr, "rtol %s: expected a positive number\n", argv[2]);

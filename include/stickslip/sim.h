@@ -1,5 +1,5 @@
-/* stickslip simulation layer: transients with CVODE (BDF, Newton, dense
- * linear solver, analytic Jacobian), exact stick/slip switching per wheel,
+/* stickslip simulation layer: transients with CVODE (BDF, Newton, analytic
+ * Jacobian, linear systems reduced to the three rates), exact stick/slip switching per wheel,
  * output on a uniform grid from CVODE's dense output, an event log, and the
  * registry of derived series.  Nothing here prints. */
 #ifndef STICKSLIP_SIM_H
@@ -191,7 +191,10 @@ void ss_integrator_reset_fundamental(ss_integrator *it);
  * code sit at the noise floor of the integration (a finite-difference check
  * to 1e-5, the unstable cycle found from an irregular transient) and change
  * their verdict under any change of the integrator's numerics, rtol 1e-8
- * to 1.001e-8 included; see the README's benchmark section. */
+ * to 1.001e-8 included; see the README's benchmark section.  Transients
+ * with the regularised law keep ss_sim_policy_legacy too: at a tiny eps
+ * (1e-12) the old dense LU's roundoff made Newton fail at once, which the
+ * command tests expect, where the reduced solve creeps on to maxsteps. */
 typedef struct ss_sim_policy {
   int arm_restart;  /* 1: CVodeReInit when a slip leaves the flat zone; 0: only the roots change */
   double init_step; /* > 0: after a restart the first step tried is this times the last one */

@@ -13,11 +13,13 @@
  *
  * where Mn is the torque that keeps the wheel stuck, B = r Q tau(0+) the static
  * bound, q = sign(mode) * s the slip in the mode's direction and e a small
- * fraction of b.  Arming at q = b is the one restart per slip episode at the
- * point where the law's slope is infinite; a wheel that has just broken away
- * (q = 0) cannot be caught again at once, because its stick root is not armed
- * until it has left the flat zone.  At every event CVODE is re-initialised
- * (CVodeReInit) in the new mode.  A Poincare section (stick entry of a wheel,
+ * fraction of b.  Arming at q = b happens once per slip episode; a wheel that
+ * has just broken away (q = 0) cannot be caught again at once, because its
+ * stick root is not armed until it has left the flat zone.  At every event
+ * CVODE is re-initialised (CVodeReInit) in the new mode, except at arming
+ * under the default policy (the field does not change there, only the stick
+ * root comes in; the policy before issue 15 restarted there too, at the point
+ * where the unblended law's slope is infinite).  A Poincare section (stick entry of a wheel,
  * or an upward crossing of a wheel's rate through a level) can end a
  * segment.
  *
@@ -1134,6 +1136,7 @@ int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double durat
   ss_integrator *it = NULL;
   ss_sim_policy pol;
   ss_sim_get_policy(&pol);
+  if (!policy_set && !exact(p)) integrator_policy(&pol); /* see sim.h */
   rc = integrator_new(p, start, 0, &pol, &it, err);
   if (rc) {
     ss_run_free(run);

@@ -1,5 +1,5 @@
-/* stickslip simulation layer: transients with CVODE (BDF, Newton, dense
- * linear solver, analytic Jacobian), exact stick/slip switching per wheel,
+/* stickslip simulation layer: transients with CVODE (BDF, Newton, analytic
+ * Jacobian, linear systems reduced to the three rates), exact stick/slip switching per wheel,
  * output on a uniform grid from CVODE's dense output, an event log, and the
  * registry of derived series.  Nothing here prints. */
 #ifndef STICKSLIP_SIM_H
@@ -158,6 +158,17 @@ const ss_event *ss_integrator_events(const ss_integrator *it, size_t *n);
 void ss_integrator_clear_events(ss_integrator *it);
 const ss_stats *ss_integrator_stats(const ss_integrator *it);
 
+/* Live counters for step profiles (a step observer may call it): the
+ * statistics up to the last step (ss_integrator_stats is refreshed only when
+ * advance returns) and the state of the BDF method at that step. */
+typedef struct ss_step_info {
+  ss_stats st;              /* summed over all restarts, up to the last step */
+  long steps_since_restart; /* steps since the last CVodeReInit (or the start) */
+  int order;                /* BDF order of the last step (0 before the first) */
+  double h;                 /* size of the last step, s (0 before the first) */
+} ss_step_info;
+void ss_integrator_step_info(const ss_integrator *it, ss_step_info *out);
+
 /* Fundamental matrix (SS_NX x SS_NX, row-major) of the fixed-time flow since
  * creation or the last reset, saltation matrices included.  When the last
  * advance stopped on a section, *poincare (may be NULL) receives the
@@ -168,6 +179,42 @@ const ss_stats *ss_integrator_stats(const ss_integrator *it);
 int ss_integrator_fundamental(const ss_integrator *it, double Phi[SS_NX * SS_NX],
                               double poincare[SS_NX * SS_NX]);
 void ss_integrator_reset_fundamental(ss_integrator *it);
+
+/* The integrator's step-saving measures (issue 15), for benchmarks that set
+ * them one by one against the policy before them.  Every integrator takes
+ * the process-wide policy when it is created; ss_sim_set_policy changes it
+ * for the integrators created afterwards and must not be called while
+ * another thread integrates (benchmarks do, nothing else should).  Until it
+ * is called, transients (ss_simulate, ss_simulate_from) use
+ * ss_sim_policy_default and integrators made by ss_integrator_new (periodic
+ * orbits, continuation) ss_sim_policy_legacy: tests of the periodic-orbit
+ * code sit at the noise floor of the integration (a finite-difference check
+ * to 1e-5, the unstable cycle found from an irregular transient) and change
+ * their verdict under any change of the integrator's numerics, rtol 1e-8
+ * to 1.001e-8 included; see the README's benchmark section.  Transients
+ * with the regularised law keep ss_sim_policy_legacy too: at a tiny eps
+ * (1e-12) the old dense LU's roundoff made Newton fail at once, which the
+ * command tests expect, where the reduced solve creeps on to maxsteps. */
+typedef struct ss_sim_policy {
+  int arm_restart;  /* 1: CVodeReInit when a slip leaves the flat zone; 0: only the roots change */
+  double init_step; /* > 0: after a restart the first step tried is this times the last one */
+  int max_order;    /* largest BDF order, 1 to 5 */
+  int lsetup_every; /* most steps between linear-solver set-ups (0: CVODE's default) */
+  int jac_every;    /* most steps between Jacobian evaluations (0: CVODE's default) */
+  int stab_lim;     /* 1: CVODE's BDF stability limit detection */
+  int tol_twist;    /* 1: error weights of angles and rates on the twists and twist rates */
+  int lin_struct;   /* 1: Newton's linear systems reduced to the three rates (0: dense LU of 9) */
+  double nonlin_conv;   /* Newton's convergence coefficient (0: CVODE's 0.1) */
+  double eta_fixed_max; /* a step size change below this factor is not made (0: CVODE's 1.5) */
+} ss_sim_policy;
+
+/* The policy every integrator uses unless told otherwise, and the one before
+ * issue 15 (for side-by-side benchmarks). */
+void ss_sim_policy_default(ss_sim_policy *pol);
+void ss_sim_policy_legacy(ss_sim_policy *pol);
+/* SS_EINVAL (and nothing changed) for a policy out of range. */
+int ss_sim_set_policy(const ss_sim_policy *pol, ss_error *err);
+void ss_sim_get_policy(ss_sim_policy *pol);
 
 /* A transient from any simulator state: as ss_simulate, but from `start`
  * (its time is the run's t[0]) to start->t + duration, output every dt from

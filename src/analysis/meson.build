@@ -1,2 +1,3 @@
 analysis_src += files('roots.c', 'characteristic.c', 'equilibria.c', 'fatigue.c',
-                       'cycle.c', 'orbit.c', 'sweep.c', 'branch.c')
+                       'cycle.c', 'orbit.c', 'sweep.c', 'branch.c',
+                       'attractor.c', 'basin.c')

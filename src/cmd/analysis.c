@@ -1473,6 +1473,7 @@ static void print_bound(ss_session *s, const ss_sweep_spec *spv, const ss_bounda
     }
 
 static int cmd_sweep(ss_session *s, int argc, char **argv) {
+  if (argc > 5 && strcmp(argv[5], "follow") == 0) return cmd_sweep_follow(s, argc, argv);
   if (argc < 5)
     return cmd_check_argc(s, argc, argv, 4, -1, "PARAM FROM TO N");
   ss_sweep_spec sp;
@@ -1650,6 +1651,7 @@ static int cmd_sweep(ss_session *s, int argc, char **argv) {
   /* store (the callbacks and stop flag are cleared: they point into this call) */
   if (res->have_sweep) ss_sweep_result_free(&res->sweep);
   res->have_sweep = 1;
+  res->follow_latest = 0;
   res->sweep_spec = sp;
   res->sweep_spec.progress = NULL;
   res->sweep_spec.user = NULL;

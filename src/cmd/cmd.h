@@ -308,6 +308,8 @@ void cmd_csv_num(FILE *f, double x);
 void cmd_csv_str(FILE *f, const char *t);
 /* branch cycle PARAM TO ...: argv[first] is PARAM (src/cmd/cyclebranch.c). */
 int cmd_branch_cycle(ss_session *s, int argc, char **argv, int first);
+/* sweep PARAM FROM TO N follow ... (src/cmd/basin.c). */
+int cmd_sweep_follow(ss_session *s, int argc, char **argv);
 
 /* A table printed with aligned columns; units go in the header as "[unit]". */
 typedef struct cmd_table {

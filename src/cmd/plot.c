@@ -235,10 +235,11 @@ static const char *sub_usage(const char *sub) {
       {"sweep", "plot sweep to FILE [series NAME] [size WxH] [dpi D] [title TEXT]"},
       {"map", "plot map to FILE [sigma] [size WxH] [dpi D] [title TEXT]"},
       {"branch", "plot branch to FILE [size WxH] [dpi D] [title TEXT]"},
+      {"basin", "plot basin to FILE [size WxH] [dpi D] [title TEXT]"},
   };
   for (size_t i = 0; i < sizeof u / sizeof u[0]; i++)
     if (*sub && strncmp(u[i].sub, sub, strlen(sub)) == 0) return u[i].usage; /* a unique prefix */
-  return "plot time|phase|characteristic|friction|sweep|map|branch|list ...";
+  return "plot time|phase|characteristic|friction|sweep|map|branch|basin|list ...";
 }
 
 static int parse_tail(ss_session *s, int argc, char **argv, int first, unsigned allowed,
@@ -1105,12 +1106,18 @@ static int need_sweep(ss_session *s, int two_d) {
   return CMD_OK;
 }
 
+static int plot_follow(ss_session *s, const plot_opts *o, int argc, char **argv);
+
 static int plot_sweep(ss_session *s, int argc, char **argv) {
   if (argc > 2 && strcmp(argv[2], "to") != 0)
     return cmd_fail(s, 2, "usage: plot sweep to FILE [series NAME]");
   plot_opts o;
   if (parse_tail(s, argc, argv, 2, OPT_SIZE | OPT_DPI | OPT_TITLE | OPT_SERIES, &o))
     return CMD_ERR;
+  if (s->res && s->res->have_follow && (s->res->follow_latest || !s->res->have_sweep)) {
+    if (o.series) return cmd_fail(s, o.series_arg, "a following sweep keeps w1 only: no series");
+    return plot_follow(s, &o, argc, argv);
+  }
   if (need_sweep(s, 0)) return CMD_ERR;
   const cmd_results *res = s->res;
   const ss_sweep_spec *sp = &res->sweep_spec;
@@ -1410,6 +1417,184 @@ static int plot_map(ss_session *s, int argc, char **argv) {
   return finish(s, fig, &o, "map", cap, argc, argv);
 }
 
+/* ---- plot sweep of a following sweep, plot basin ------------------------------- */
+
+/* The last following sweep (sweep ... follow): w1's max and min on the
+ * attractor each point reached, up (blue) and down (vermillion) in their own
+ * markers, joined in sweep order; below, the period of the cycle. */
+static int plot_follow(ss_session *s, const plot_opts *o, int argc, char **argv) {
+  const cmd_results *res = s->res;
+  const ss_follow_spec *sp = &res->follow_spec;
+  const ss_follow_result *r = &res->follow;
+  size_t n = r->n;
+  double *x = malloc(sizeof(double) * (n + 1)), *hi = malloc(sizeof(double) * (n + 1)),
+         *lo = malloc(sizeof(double) * (n + 1)), *per = malloc(sizeof(double) * (n + 1));
+  if (!x || !hi || !lo || !per) {
+    free(x), free(hi), free(lo), free(per);
+    return cmd_fail(s, -1, "out of memory");
+  }
+  ss_figure *fig = new_figure(s, 2);
+  if (!fig) {
+    free(x), free(hi), free(lo), free(per);
+    return CMD_ERR;
+  }
+  ss_panel *pa = ss_figure_panel(fig, 0), *pb = ss_figure_panel(fig, 1);
+  ss_panel_set_height(pa, 2.2);
+  int nper = 0;
+  for (int d = SS_FOLLOW_UP; d <= SS_FOLLOW_DOWN; d++) {
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+      const ss_follow_point *q = &r->pt[i];
+      if (q->dir != d || !q->done) continue;
+      x[m] = q->x;
+      int ok = q->a.kind != SS_ATT_FAILED;
+      hi[m] = ok ? q->a.w1_max : NAN;
+      lo[m] = ok ? q->a.w1_min : NAN;
+      per[m] = q->a.kind == SS_ATT_CYCLE ? q->a.period : NAN;
+      if (isfinite(per[m])) nper++;
+      m++;
+    }
+    if (!m) continue;
+    int up = d == SS_FOLLOW_UP;
+    int col = up ? SS_COLOR_BLUE : SS_COLOR_VERMILLION;
+    /* up: larger open circles, down: smaller filled diamonds, so that points
+     * where both directions agree show both */
+    ss_style sh = {.color = col, .width = 0.9, .marker = up ? SS_MARKER_CIRCLE : SS_MARKER_DIAMOND,
+                   .marker_size = up ? 7 : 4.5, .marker_open = up,
+                   .dash = up ? SS_DASH_SOLID : SS_DASH_DASHED};
+    ss_style sl = sh;
+    sl.marker = up ? SS_MARKER_SQUARE : SS_MARKER_TRIANGLE;
+    char l1[160], l2[160];
+    snprintf(l1, sizeof l1, "%s: max \u03c6\u0307<sub>1</sub>", up ? "up" : "down");
+    snprintf(l2, sizeof l2, "%s: min \u03c6\u0307<sub>1</sub>", up ? "up" : "down");
+    ss_panel_add_series(pa, x, hi, m, &sh, l1);
+    ss_panel_add_series(pa, x, lo, m, &sl, l2);
+    ss_style sp2 = sh;
+    sp2.no_line = 1;
+    ss_panel_add_series(pb, x, per, m, &sp2, up ? "up" : "down");
+  }
+  free(x), free(hi), free(lo), free(per);
+  ss_style zl = {.color = SS_COLOR_GREY, .width = 0.8, .dash = SS_DASH_DOTTED};
+  ss_panel_add_hline(pa, sp->base.v / sp->base.r, &zl, "v/r", NULL);
+  char xl[128];
+  sbuf xb;
+  sb_init(&xb, xl, sizeof xl);
+  param_axis(&xb, sp->param);
+  ss_panel_set_xlabel(pb, xl);
+  ss_panel_set_ylabel(pa, "\u03c6\u0307<sub>1</sub> on the attractor (rad/s)");
+  ss_panel_set_ylabel(pb, "cycle period (s)");
+  ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
+  ss_panel_set_legend(pb, nper ? SS_LEGEND_OUTSIDE : SS_LEGEND_NONE);
+  ss_panel_set_xrange(pa, sp->from, sp->to);
+  char title[512], cap[512];
+  sbuf tb, cb;
+  sb_init(&tb, title, sizeof title);
+  sb_printf(&tb, "Following the attractor in %s: up and down", sp->param->symbol);
+  set_title(fig, o, title);
+  sb_init(&cb, cap, sizeof cap);
+  sb_printf(&cb, "Sweep of %s from %g to %g %s (%d points) up and down, each point started "
+                 "from the previous point's attractor (a %g s transient, then shooting): max "
+                 "and min of w1 on the attractor (a steady state: one value); below, the period "
+                 "of the stable cycle; other parameters: ",
+            sp->param->name, sp->from, sp->to, sp->param->unit, sp->n, sp->att.t_transient);
+  caption_params_x(&cb, &sp->base, sp->param, NULL);
+  return finish(s, fig, o, "sweep", cap, argc, argv);
+}
+
+/* The last basin: the category of each start state, one colour each, and the
+ * base state marked when it lies on the grid. */
+static int plot_basin(ss_session *s, int argc, char **argv) {
+  if (argc > 2 && strcmp(argv[2], "to") != 0)
+    return cmd_fail(s, 2, "usage: plot basin to FILE [size WxH] [dpi D] [title TEXT]");
+  plot_opts o;
+  if (parse_tail(s, argc, argv, 2, OPT_SIZE | OPT_DPI | OPT_TITLE, &o)) return CMD_ERR;
+  const cmd_results *res = s->res;
+  if (!res || !res->have_basin) return cmd_fail(s, -1, "no basin yet: use basin first (help basin)");
+  const ss_basin_spec *sp = &res->basin_spec;
+  const ss_basin_result *r = &res->basin;
+  if (r->first != 0 || r->count != r->total)
+    return cmd_fail(s, -1, "the last basin holds part %zu..%zu of %zu points: the figure needs all",
+                    r->first, r->first + r->count, r->total);
+  if (r->ncat > 16)
+    return cmd_fail(s, -1, "the basin has %d categories: the figure shows at most 16", r->ncat);
+  int nx = sp->n1, ny = sp->n2;
+  double dx = nx > 1 ? (sp->to1 - sp->from1) / (nx - 1) : fmax(fabs(sp->from1) * 0.01, 1e-3);
+  double dy = ny > 1 ? (sp->to2 - sp->from2) / (ny - 1) : fmax(fabs(sp->from2) * 0.01, 1e-3);
+  double x0 = sp->from1 - dx / 2, x1 = sp->to1 + dx / 2, y0 = sp->from2 - dy / 2,
+         y1 = sp->to2 + dy / 2;
+  if (x0 > x1) { double t = x0; x0 = x1; x1 = t; }
+  if (y0 > y1) { double t = y0; y0 = y1; y1 = t; }
+  /* colours: steady states light blue (then green), cycles vermillion, orange,
+   * purple, blue, yellow; irregular black; failed grey */
+  static const int steady_col[] = {SS_COLOR_SKYBLUE, SS_COLOR_GREEN};
+  static const int cycle_col[] = {SS_COLOR_VERMILLION, SS_COLOR_ORANGE, SS_COLOR_PURPLE,
+                                  SS_COLOR_BLUE, SS_COLOR_YELLOW};
+  int colors[16], ns = 0, nc = 0;
+  char names[16][160];
+  const char *np[16];
+  for (int k = 0; k < r->ncat; k++) {
+    const ss_basin_cat *c = &r->cats[k];
+    int kind = c->a.kind;
+    colors[k] = kind == SS_ATT_STEADY      ? steady_col[ns++ % 2]
+                : kind == SS_ATT_CYCLE     ? cycle_col[nc++ % 5]
+                : kind == SS_ATT_IRREGULAR ? SS_COLOR_BLACK
+                                           : SS_COLOR_GREY;
+    sbuf nb;
+    sb_init(&nb, names[k], sizeof names[k]);
+    sb_escape(&nb, c->label);
+    sb_printf(&nb, " (%zu)", c->count);
+    np[k] = names[k];
+  }
+  ss_figure *fig = new_figure(s, 1);
+  if (!fig) return CMD_ERR;
+  ss_panel *pa = ss_figure_panel(fig, 0);
+  ss_panel_add_categories(pa, (size_t)nx, (size_t)ny, x0, x1, y0, y1, r->cat, r->ncat, colors,
+                          np);
+  /* the base state's own coordinates */
+  double b[SS_BC_COUNT];
+  const ss_params *p = &sp->base;
+  double wv = p->v / p->r;
+  b[SS_BC_W1] = r->x0[SS_Z1] + wv, b[SS_BC_W2] = r->x0[SS_Z2] + wv;
+  b[SS_BC_WR] = r->x0[SS_ZR] + p->u * wv;
+  b[SS_BC_TWIST] = r->x0[SS_TH2] - r->x0[SS_TH1];
+  b[SS_BC_RTWIST] = r->x0[SS_THR] - p->u * r->x0[SS_TH2];
+  double bx = b[sp->c1], by = b[sp->c2];
+  if (bx >= x0 && bx <= x1 && by >= y0 && by <= y1) {
+    ss_style ms = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_PLUS, .marker_size = 9,
+                   .width = 1.6};
+    ss_panel_add_point(pa, bx, by, &ms, NULL, SS_ANCHOR_NE,
+                       sp->base_state == SS_BASE_STEADY  ? "the steady state"
+                       : sp->base_state == SS_BASE_GIVEN ? "the cycle's section state"
+                                                         : "the initial state");
+  }
+  char xl[160], yl[160];
+  snprintf(xl, sizeof xl, "%s (%s)", ss_basin_coord_label(sp->c1), ss_basin_coord_unit(sp->c1));
+  snprintf(yl, sizeof yl, "%s (%s)", ss_basin_coord_label(sp->c2), ss_basin_coord_unit(sp->c2));
+  ss_panel_set_xlabel(pa, xl);
+  ss_panel_set_ylabel(pa, yl);
+  ss_panel_set_grid(pa, 0);
+  char title[512], cap[1024], a1[48];
+  sbuf tb, cb;
+  sb_init(&tb, title, sizeof title);
+  sb_printf(&tb, "Basins of attraction at M<sub>0</sub> = %s Nm", num(p->M0, 6, a1, sizeof a1));
+  set_title(fig, &o, title);
+  sb_init(&cb, cap, sizeof cap);
+  sb_printf(&cb, "Basins over %s = %g..%g %s and %s = %g..%g %s (%d x %d start states, the "
+                 "other coordinates from %s): the attractor each reaches after a %g s transient "
+                 "and shooting:",
+            ss_basin_coord_name(sp->c1), sp->from1, sp->to1, ss_basin_coord_unit(sp->c1),
+            ss_basin_coord_name(sp->c2), sp->from2, sp->to2, ss_basin_coord_unit(sp->c2), nx, ny,
+            sp->base_state == SS_BASE_STEADY  ? "the steady state"
+            : sp->base_state == SS_BASE_GIVEN ? "a cycle's section state"
+                                              : "the initial state",
+            sp->att.t_transient);
+  for (int k = 0; k < r->ncat; k++)
+    sb_printf(&cb, "%s %s (%zu)", k ? ";" : "", r->cats[k].label, r->cats[k].count);
+  sb_printf(&cb, "; parameters: ");
+  caption_params(&cb, p);
+  return finish(s, fig, &o, "basin", cap, argc, argv);
+}
+
 /* ---- plot list ----------------------------------------------------------------- */
 
 static int plot_list(ss_session *s, int argc, char **argv) {
@@ -1528,7 +1713,7 @@ static int plot_branch(ss_session *s, int argc, char **argv) {
 /* ---- The command ------------------------------------------------------------------ */
 
 static const char *const subs[] = {"time", "phase", "characteristic", "friction",
-                                   "sweep", "map", "branch", "list", NULL};
+                                   "sweep", "map", "branch", "basin", "list", NULL};
 
 /* What each figure accepts, word by word (cmd.h), for completion: the
  * options of parse_tail each figure allows. */
@@ -1554,17 +1739,18 @@ static const cmd_syntax plot_syntax[] = {
     {"sweep", "=to file", NULL, sweep_fig_opts},
     {"map", "=to file", NULL, map_opts},
     {"branch", "=to file", NULL, branch_opts},
+    {"basin", "=to file", NULL, branch_opts},
     {"list", "", NULL, NULL},
     {NULL, NULL, NULL, NULL}};
 
 static int cmd_plot(ss_session *s, int argc, char **argv) {
   if (argc < 2)
     return cmd_fail(s, -1, "missing what to plot: time, phase, characteristic, friction, "
-                           "sweep, map, branch or list; usage: %s",
+                           "sweep, map, branch, basin or list; usage: %s",
                     s->cur_cmd->usage);
   static int (*const fns[])(ss_session *, int, char **) = {
       plot_time, plot_phase, plot_characteristic, plot_friction, plot_sweep, plot_map, plot_branch,
-      plot_list};
+      plot_basin, plot_list};
   int hit = -1, nhit = 0;
   size_t l = strlen(argv[1]);
   for (int i = 0; subs[i]; i++) {
@@ -1587,16 +1773,16 @@ static int cmd_plot(ss_session *s, int argc, char **argv) {
                             "to fig.png", argv[1], argv[1]);
     if (sug)
       return cmd_fail(s, 1, "unknown figure '%s': did you mean %s? (accepted time, phase, "
-                            "characteristic, friction, sweep, map, branch, list)", argv[1], sug);
+                            "characteristic, friction, sweep, map, branch, basin, list)", argv[1], sug);
     return cmd_fail(s, 1, "unknown figure '%s': accepted time, phase, characteristic, friction, "
-                          "sweep, map, branch, list", argv[1]);
+                          "sweep, map, branch, basin, list", argv[1]);
   }
   return fns[hit](s, argc, argv);
 }
 
 static const cmd_def cmds[] = {
     {"plot",
-     "plot time|phase|characteristic|friction|sweep|map|branch|list ... to FILE [options]",
+     "plot time|phase|characteristic|friction|sweep|map|branch|basin|list ... to FILE [options]",
      "figures of the last run, the friction law, the construction and sweeps",
      "Writes one figure to FILE; the format follows the extension: .png, .svg or .pdf.\n"
      "  plot time SERIES... [| SERIES...] to FILE   time histories of the last run;\n"
@@ -1622,6 +1808,9 @@ static const cmd_def cmds[] = {
      "  plot branch to FILE       the last branch of cycles (branch cycle): max and min\n"
      "      of w1 on each cycle, solid stable, dashed unstable, the special points\n"
      "      marked; below, the largest free Floquet multiplier.\n"
+     "  plot basin to FILE        the last basin: which attractor each start state\n"
+     "      reaches, one colour per category, named in the legend.  plot sweep after\n"
+     "      sweep ... follow draws the attractor up (blue) and down (vermillion).\n"
      "  plot list                 the figures written so far, with their captions.\n"
      "Options after FILE: size WxH (pixels, default 1200x800), dpi D (default 150;\n"
      "SVG and PDF pages are W/D by H/D inches), title TEXT (pango markup; '' for\n"

@@ -10,6 +10,7 @@
   X(cmd_family_run)     \
   X(cmd_family_analysis) \
   X(cmd_family_branch)  \
+  X(cmd_family_basin)   \
   X(cmd_family_plot)    \
   X(cmd_family_report)
 

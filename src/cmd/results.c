@@ -19,6 +19,8 @@ void cmd_results_free(cmd_results *r) {
   if (r->have_sweep) ss_sweep_result_free(&r->sweep);
   if (r->have_cbranch) ss_cycle_branch_free(&r->cbranch);
   if (r->have_fatigue) ss_rainflow_free(&r->fat_rf);
+  if (r->have_follow) ss_follow_result_free(&r->follow);
+  if (r->have_basin) ss_basin_result_free(&r->basin);
   for (int i = 0; i < r->nfig; i++) free(r->figs[i].preview);
   free(r);
 }

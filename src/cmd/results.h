@@ -12,6 +12,7 @@
 #define STICKSLIP_CMD_RESULTS_H
 
 #include "stickslip/analysis.h"
+#include "stickslip/attractor.h"
 
 #define CMD_RES_CYCLES 8
 #define CMD_RES_BOUNDS 8
@@ -80,6 +81,16 @@ typedef struct cmd_results {
   /* boundaries the last sweep found in all (bound[] keeps the first
    * CMD_RES_BOUNDS of them) */
   int nbound_found;
+
+  /* the last following sweep (sweep ... follow) and basin (src/cmd/basin.c);
+   * follow_latest: the following sweep is newer than the last plain sweep
+   * (plot sweep draws the newer) */
+  int have_follow, follow_latest;
+  ss_follow_spec follow_spec;    /* callbacks and stop cleared */
+  ss_follow_result follow;       /* owned (ss_follow_result_free) */
+  int have_basin;
+  ss_basin_spec basin_spec;      /* callbacks and stop cleared */
+  ss_basin_result basin;         /* owned (ss_basin_result_free) */
 } cmd_results;
 
 struct ss_session;

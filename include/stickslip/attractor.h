@@ -1,0 +1,214 @@
+/* stickslip analysis layer, attractors: which attractor a start state
+ * reaches (identified by its cycle found by shooting, or the steady state, or
+ * "irregular"), sweeps that follow the attractor of the previous point up and
+ * down a parameter (hysteresis), and basins: a grid of start states over two
+ * coordinates, each point classified, the attractors grouped into categories.
+ *
+ * Part of the analysis layer (it links into the same library and prints
+ * nothing); a header of its own so that it can grow without touching
+ * analysis.h.  Units are SI. */
+#ifndef STICKSLIP_ATTRACTOR_H
+#define STICKSLIP_ATTRACTOR_H
+
+#include <signal.h>
+#include <stddef.h>
+
+#include "stickslip/analysis.h"
+
+/* What a start state reaches. */
+enum {
+  SS_ATT_NONE = 0,      /* not computed (stopped first) */
+  SS_ATT_STEADY = 1,    /* a steady state (rolling with creep, or stuck) */
+  SS_ATT_CYCLE = 2,     /* a stable periodic orbit */
+  SS_ATT_IRREGULAR = 3, /* neither: no stable periodic orbit near the motion */
+  SS_ATT_FAILED = 4     /* the transient or the search failed (msg says why) */
+};
+
+typedef struct ss_attractor_opts {
+  double t_transient; /* s, transient from the start before the search (5) */
+  int retries;        /* when shooting finds an unstable cycle (the motion was
+                         near it, not on an attractor), the transient is
+                         continued by t_transient and the search repeated, up
+                         to this many times (2); then the verdict is IRREGULAR */
+  ss_orbit_opts orbit;/* the search from the transient's end (ss_orbit_find) */
+  /* two attractors are the same when of one kind and: cycles, periods within
+   * tol_period relative and w1's extremes within tol_w; steady states,
+   * slips within tol_s; irregular motions always */
+  double tol_period;  /* (1e-3) */
+  double tol_w;       /* rad/s (0.02) */
+  double tol_s;       /* m/s (1e-5) */
+} ss_attractor_opts;
+
+void ss_attractor_opts_default(ss_attractor_opts *o);
+
+typedef struct ss_attractor {
+  int kind;           /* SS_ATT_* */
+  int status;         /* SS_OK, or the error of kind FAILED / SS_EINTR */
+  /* the cycle (kind CYCLE; NaN / 0 otherwise) */
+  double period, freq;/* s, Hz */
+  int k;              /* section returns per period */
+  double mu_max;      /* largest free Floquet multiplier's modulus */
+  int nstick[2];      /* stick entries of each wheel a period */
+  /* w1 and the axle torque on the attractor: the cycle's exact extremes; for
+   * a steady state its value; for an irregular motion the range over the
+   * second half of the last transient (on its output grid) */
+  double w1_min, w1_max;         /* rad/s */
+  double Mshaft_min, Mshaft_max; /* Nm */
+  /* the steady state (kind STEADY): the equilibrium nearest to where the
+   * motion settled (ss_equilibria_find), its slip and kind (SS_EQ_*) */
+  double slip;        /* m/s */
+  int eq_kind;
+  /* irregular: the largest Lyapunov exponent of the section returns (1/s,
+   * NaN when not estimated) and the period and largest multiplier of the
+   * unstable cycle shooting found inside the motion (NaN when none) */
+  double lyapunov;
+  double unstable_period, unstable_mu;
+  ss_sim_state end;   /* where a following point starts (t = 0): the cycle's
+                         section state, else the end of the transient */
+  double t_sim;       /* s simulated in transients (shooting not counted) */
+  char msg[160];      /* why it failed ("" otherwise) */
+} ss_attractor;
+
+/* The attractor the drive reaches from `start` (NULL: the parameters'
+ * initial state, eq 19): a transient of o->t_transient, then ss_orbit_find
+ * from its end; a stable cycle is the attractor; a steady verdict is matched
+ * to the nearest steady state; an unstable cycle makes the transient go on
+ * (o->retries times) before the motion is called irregular.  Returns SS_OK
+ * for every verdict (a failing transient gives kind FAILED with status and
+ * msg), SS_EINVAL for bad options, SS_EINTR when stopped. */
+int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_attractor_opts *o,
+                      const volatile sig_atomic_t *stop, ss_attractor *out, ss_error *err);
+
+/* 1 when a and b are the same attractor within o's tolerances (o may be NULL). */
+int ss_attractor_same(const ss_attractor *a, const ss_attractor *b, const ss_attractor_opts *o);
+
+/* ---- Following sweeps ------------------------------------------------------- */
+
+enum { SS_FOLLOW_UP = 1, SS_FOLLOW_DOWN = 2, SS_FOLLOW_BOTH = 3 };
+
+typedef struct ss_follow_spec {
+  ss_params base;                 /* every other parameter */
+  const ss_param_info *param;     /* the swept parameter */
+  double from, to;                /* from < to */
+  int n;                          /* points, >= 2 */
+  int dirs;                       /* SS_FOLLOW_* */
+  ss_attractor_opts att;
+  int threads;                    /* 0: one per direction (at most 2), else 1 or 2 */
+  void (*progress)(void *user, size_t done, size_t total); /* calling thread */
+  void *user;
+  const volatile sig_atomic_t *stop; /* may be NULL */
+} ss_follow_spec;
+
+/* spec with defaults: paper parameters, no parameter, n = 2, both directions,
+ * ss_attractor_opts_default, threads 0. */
+void ss_follow_spec_default(ss_follow_spec *s);
+
+typedef struct ss_follow_point {
+  int dir;                        /* SS_FOLLOW_UP or SS_FOLLOW_DOWN */
+  int i;                          /* grid index (0 at from) */
+  double x;                       /* the parameter's value */
+  int done;
+  ss_attractor a;
+} ss_follow_point;
+
+typedef struct ss_follow_result {
+  size_t n;                       /* rows: the up direction's in increasing x,
+                                     then the down direction's in decreasing x */
+  ss_follow_point *pt;            /* owned */
+  size_t done;
+  int partial;                    /* stopped early */
+} ss_follow_result;
+
+/* Follows the attractor along the grid: up starts at `from` from the
+ * parameters' initial state and each next point (larger x) starts from the
+ * previous point's attractor (ss_attractor.end); down the same from `to`
+ * downwards.  Sequential within a direction; the two directions run on two
+ * threads.  A failed point restarts its successor from the initial state.
+ * SS_EINTR when stopped (what is done is kept, done < n). */
+int ss_follow_run(const ss_follow_spec *spec, ss_follow_result *out, ss_error *err);
+void ss_follow_result_free(ss_follow_result *r);
+
+/* ---- Basins ----------------------------------------------------------------- */
+
+/* Coordinates of a start state a basin can vary. */
+enum {
+  SS_BC_W1 = 0,     /* rad/s, absolute rate of wheel 1 */
+  SS_BC_W2 = 1,     /* rad/s, wheel 2 */
+  SS_BC_WR = 2,     /* rad/s, rotor */
+  SS_BC_TWIST = 3,  /* rad, axle twist phi2 - phi1 */
+  SS_BC_RTWIST = 4, /* rad, motor shaft twist phir - u phi2 */
+  SS_BC_COUNT = 5
+};
+
+/* Name ("w1", "w2", "wr", "twist", "rtwist"), unit and a label in pango
+ * markup for coordinate c; NULL for an unknown one.  ss_basin_coord_find:
+ * -1 when the name is unknown. */
+const char *ss_basin_coord_name(int c);
+const char *ss_basin_coord_unit(int c);
+const char *ss_basin_coord_label(int c);
+int ss_basin_coord_find(const char *name);
+
+/* Where the coordinates not on the grid come from. */
+enum {
+  SS_BASE_INITIAL = 0, /* the parameters' initial state (eq 19) */
+  SS_BASE_STEADY = 1,  /* the stable sliding steady state (of largest slip;
+                          SS_ENOTFOUND when there is none) */
+  SS_BASE_GIVEN = 2    /* the state in ss_basin_spec.given (e.g. a cycle's
+                          section state) */
+};
+
+typedef struct ss_basin_spec {
+  ss_params base;
+  int base_state;             /* SS_BASE_* */
+  double given[SS_NY];        /* the base state of SS_BASE_GIVEN */
+  int c1, c2;                 /* coordinates (SS_BC_*), different */
+  double from1, to1, from2, to2;
+  int n1, n2;                 /* >= 1 each; values as in a sweep (both ends) */
+  ss_attractor_opts att;
+  int threads;                /* 0: all online cores */
+  int shard_k, shard_n;       /* part k (0-based) of n of the grid (i1 fastest) */
+  void (*progress)(void *user, size_t done, size_t total);
+  void *user;
+  const volatile sig_atomic_t *stop;
+} ss_basin_spec;
+
+void ss_basin_spec_default(ss_basin_spec *s);
+
+#define SS_BASIN_MAX_CAT 32
+
+/* An attractor found on the grid. */
+typedef struct ss_basin_cat {
+  int id;                     /* 0 .. ncat-1 in the order: steady states by slip,
+                                 cycles by period, irregular, failed */
+  char label[96];             /* "rolling s = 0.0123 m/s", "cycle T = 0.02560 s" */
+  ss_attractor a;             /* the first grid point's (in grid order) of it */
+  size_t count;               /* grid points that reach it */
+} ss_basin_cat;
+
+typedef struct ss_basin_result {
+  int n1, n2;
+  size_t total, first, count; /* grid, this shard's first index and size */
+  size_t done;
+  int partial;
+  double x0[SS_NY];           /* the base state (the coordinates off the grid) */
+  int *cat;                   /* count entries: category of each point (-1 not
+                                 computed); owned */
+  ss_attractor *pt;           /* count entries; owned */
+  int ncat;
+  ss_basin_cat cats[SS_BASIN_MAX_CAT]; /* beyond SS_BASIN_MAX_CAT distinct
+                                 attractors the last is "other" */
+} ss_basin_result;
+
+/* Value of grid coordinate 1 or 2 (which = 1, 2) at index i. */
+double ss_basin_value(const ss_basin_spec *s, int which, int i);
+
+/* Computes the basin: every point's start state is the base state with the
+ * two coordinates set, its attractor by ss_attractor_find, on a pool of
+ * threads (the result does not depend on their number); then the categories.
+ * SS_EINVAL for a bad spec, SS_ENOTFOUND when base_state is STEADY and there
+ * is no stable sliding state, SS_EINTR when stopped (partial).  Free with
+ * ss_basin_result_free. */
+int ss_basin_run(const ss_basin_spec *spec, ss_basin_result *out, ss_error *err);
+void ss_basin_result_free(ss_basin_result *r);
+
+#endif

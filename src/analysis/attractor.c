@@ -1,0 +1,313 @@
+/* Which attractor a start state reaches, and sweeps that follow the
+ * attractor from point to point (stickslip/attractor.h). */
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "stickslip/attractor.h"
+
+void ss_attractor_opts_default(ss_attractor_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->t_transient = 5;
+  o->retries = 2;
+  ss_orbit_opts_default(&o->orbit);
+  o->tol_period = 1e-3;
+  o->tol_w = 0.02;
+  o->tol_s = 1e-5;
+}
+
+static void att_clear(ss_attractor *a) {
+  memset(a, 0, sizeof *a);
+  a->period = a->freq = a->mu_max = NAN;
+  a->w1_min = a->w1_max = a->Mshaft_min = a->Mshaft_max = NAN;
+  a->slip = a->lyapunov = a->unstable_period = a->unstable_mu = NAN;
+}
+
+/* w1 and Mshaft over the second half of a run (its output grid). */
+static void run_range(const ss_run *r, ss_attractor *a) {
+  const ss_series_info *w1 = ss_series_find("w1"), *ms = ss_series_find("Mshaft");
+  double t_half = 0.5 * (r->t[0] + r->t[r->n - 1]);
+  a->w1_min = a->Mshaft_min = INFINITY;
+  a->w1_max = a->Mshaft_max = -INFINITY;
+  for (size_t k = 0; k < r->n; k++) {
+    if (r->t[k] < t_half) continue;
+    double w = ss_series_value(r, w1, k), m = ss_series_value(r, ms, k);
+    a->w1_min = fmin(a->w1_min, w), a->w1_max = fmax(a->w1_max, w);
+    a->Mshaft_min = fmin(a->Mshaft_min, m), a->Mshaft_max = fmax(a->Mshaft_max, m);
+  }
+}
+
+/* The steady state nearest to where the motion settled. */
+static void match_steady(const ss_params *p, const ss_sim_state *end, ss_attractor *a) {
+  double s_end = p->r * 0.5 * (end->y[SS_Z1] + end->y[SS_Z2]);
+  ss_equilibria e;
+  ss_error err;
+  a->slip = s_end;
+  a->eq_kind = 0;
+  if (ss_equilibria_find(p, NULL, &e, &err) != SS_OK) return;
+  int best = -1;
+  for (int i = 0; i < e.n; i++)
+    if (best < 0 || fabs(e.eq[i].s - s_end) < fabs(e.eq[best].s - s_end)) best = i;
+  if (best >= 0) {
+    a->slip = e.eq[best].s;
+    a->eq_kind = e.eq[best].kind;
+    a->w1_min = a->w1_max = e.eq[best].w;
+    a->Mshaft_min = a->Mshaft_max = e.eq[best].Mshaft;
+  }
+}
+
+int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_attractor_opts *opt,
+                      const volatile sig_atomic_t *stop, ss_attractor *out, ss_error *err) {
+  ss_attractor_opts o;
+  if (opt) o = *opt;
+  else ss_attractor_opts_default(&o);
+  att_clear(out);
+  if (!(o.t_transient > 0) || o.retries < 0 || o.retries > 100)
+    return ss_error_set(err, SS_EINVAL,
+                        "attractor: transient %g s (need > 0), retries %d (0 .. 100)",
+                        o.t_transient, o.retries);
+  ss_sim_state s;
+  if (start) s = *start;
+  else ss_sim_state_initial(p, &s);
+  s.t = 0;
+  ss_error e = {0, ""};
+  for (int attempt = 0; attempt <= o.retries; attempt++) {
+    ss_run *run = NULL;
+    int rc = ss_simulate_from(p, &s, o.t_transient, stop, &run, &e);
+    if (rc == SS_EINTR) {
+      ss_run_free(run);
+      out->status = SS_EINTR;
+      return ss_error_set(err, SS_EINTR, "attractor: stopped");
+    }
+    if (rc != SS_OK || !run || run->n < 2) {
+      ss_run_free(run);
+      out->kind = SS_ATT_FAILED;
+      out->status = rc ? rc : SS_ESOLVER;
+      snprintf(out->msg, sizeof out->msg, "transient: %s", e.msg);
+      return SS_OK;
+    }
+    out->t_sim += o.t_transient;
+    run_range(run, out);
+    s = run->end;
+    s.t = 0;
+    ss_run_free(run);
+    ss_orbit orb;
+    rc = ss_orbit_find(p, &s, &o.orbit, stop, &orb, &e);
+    if (rc == SS_EINTR) {
+      ss_orbit_free(&orb);
+      out->status = SS_EINTR;
+      return ss_error_set(err, SS_EINTR, "attractor: stopped");
+    }
+    if (rc != SS_OK) {
+      ss_orbit_free(&orb);
+      out->kind = SS_ATT_FAILED;
+      out->status = rc;
+      snprintf(out->msg, sizeof out->msg, "orbit search: %s", e.msg);
+      out->end = s;
+      return SS_OK;
+    }
+    out->end = s;
+    if (orb.verdict == SS_ORBIT_STEADY) {
+      out->kind = SS_ATT_STEADY;
+      out->unstable_period = out->unstable_mu = NAN;
+      match_steady(p, &s, out);
+      ss_orbit_free(&orb);
+      return SS_OK;
+    }
+    if (orb.verdict == SS_ORBIT_CYCLE && orb.stability == SS_STAB_STABLE) {
+      out->kind = SS_ATT_CYCLE;
+      out->unstable_period = out->unstable_mu = NAN;
+      out->period = orb.period;
+      out->freq = orb.freq;
+      out->k = orb.k;
+      out->mu_max = orb.mu_max;
+      out->nstick[0] = orb.nstick[0], out->nstick[1] = orb.nstick[1];
+      const ss_orbit_series *w1 = ss_orbit_series_find(&orb, "w1"),
+                            *ms = ss_orbit_series_find(&orb, "Mshaft");
+      if (w1) out->w1_min = w1->min, out->w1_max = w1->max;
+      if (ms) out->Mshaft_min = ms->min, out->Mshaft_max = ms->max;
+      out->end = orb.x0;
+      out->end.t = 0;
+      ss_orbit_free(&orb);
+      return SS_OK;
+    }
+    out->kind = SS_ATT_IRREGULAR;
+    if (orb.verdict == SS_ORBIT_IRREGULAR) {
+      out->lyapunov = orb.lyapunov;
+      ss_orbit_free(&orb);
+      return SS_OK;
+    }
+    /* an unstable (or non-hyperbolic) cycle: the motion was near it; go on */
+    out->unstable_period = orb.period;
+    out->unstable_mu = orb.mu_max;
+    ss_orbit_free(&orb);
+  }
+  return SS_OK;
+}
+
+int ss_attractor_same(const ss_attractor *a, const ss_attractor *b, const ss_attractor_opts *opt) {
+  ss_attractor_opts o;
+  if (opt) o = *opt;
+  else ss_attractor_opts_default(&o);
+  if (a->kind != b->kind) return 0;
+  switch (a->kind) {
+  case SS_ATT_STEADY: return a->eq_kind == b->eq_kind && fabs(a->slip - b->slip) <= o.tol_s;
+  case SS_ATT_CYCLE:
+    return fabs(a->period - b->period) <= o.tol_period * fmax(a->period, b->period) &&
+           fabs(a->w1_max - b->w1_max) <= o.tol_w && fabs(a->w1_min - b->w1_min) <= o.tol_w;
+  default: return 1;
+  }
+}
+
+/* ---- following sweeps ----------------------------------------------------------- */
+
+void ss_follow_spec_default(ss_follow_spec *s) {
+  memset(s, 0, sizeof *s);
+  ss_params_default(&s->base);
+  s->n = 2;
+  s->dirs = SS_FOLLOW_BOTH;
+  ss_attractor_opts_default(&s->att);
+}
+
+void ss_follow_result_free(ss_follow_result *r) {
+  if (!r) return;
+  free(r->pt);
+  r->pt = NULL;
+  r->n = r->done = 0;
+}
+
+typedef struct lane {
+  const ss_follow_spec *sp;
+  ss_follow_point *pt; /* this direction's rows, in its order */
+  size_t n;
+  pthread_mutex_t *mu;
+  size_t *done;
+  int *finished;
+  int report; /* 1: runs on the calling thread, which reports progress */
+  size_t total;
+  int status;
+  ss_error err;
+} lane;
+
+static void *run_lane(void *arg) {
+  lane *L = arg;
+  const ss_follow_spec *sp = L->sp;
+  ss_sim_state prev;
+  int have_prev = 0;
+  for (size_t j = 0; j < L->n; j++) {
+    if (sp->stop && *sp->stop) break;
+    ss_follow_point *q = &L->pt[j];
+    ss_params p = sp->base;
+    int rc = ss_param_set(&p, sp->param, q->x, &L->err);
+    if (rc) {
+      L->status = rc;
+      break;
+    }
+    rc = ss_attractor_find(&p, have_prev ? &prev : NULL, &sp->att, sp->stop, &q->a, &L->err);
+    if (rc == SS_EINTR) break;
+    if (rc) {
+      L->status = rc;
+      break;
+    }
+    q->done = 1;
+    have_prev = q->a.kind != SS_ATT_FAILED;
+    if (have_prev) prev = q->a.end;
+    pthread_mutex_lock(L->mu);
+    size_t d = ++*L->done;
+    pthread_mutex_unlock(L->mu);
+    if (L->report && sp->progress) sp->progress(sp->user, d, L->total);
+  }
+  pthread_mutex_lock(L->mu);
+  (*L->finished)++;
+  pthread_mutex_unlock(L->mu);
+  return NULL;
+}
+
+int ss_follow_run(const ss_follow_spec *sp, ss_follow_result *out, ss_error *err) {
+  memset(out, 0, sizeof *out);
+  if (!sp->param) return ss_error_set(err, SS_EINVAL, "follow: no parameter to sweep");
+  if (sp->n < 2 || sp->n > 100000)
+    return ss_error_set(err, SS_EINVAL, "follow: %d points, need 2 .. 100000", sp->n);
+  if (!(isfinite(sp->from) && isfinite(sp->to) && sp->from < sp->to))
+    return ss_error_set(err, SS_EINVAL, "follow: range %g .. %g, need finite FROM < TO", sp->from,
+                        sp->to);
+  if (sp->dirs < SS_FOLLOW_UP || sp->dirs > SS_FOLLOW_BOTH)
+    return ss_error_set(err, SS_EINVAL, "follow: direction %d, accepted up, down, both", sp->dirs);
+  if (sp->threads < 0 || sp->threads > 2)
+    return ss_error_set(err, SS_EINVAL,
+                        "follow: %d threads, accepted 0 .. 2 (a direction is sequential)",
+                        sp->threads);
+  ss_params q = sp->base;
+  int rc;
+  if ((rc = ss_param_set(&q, sp->param, sp->from, err)) ||
+      (rc = ss_param_set(&q, sp->param, sp->to, err)))
+    return rc;
+  int ndir = sp->dirs == SS_FOLLOW_BOTH ? 2 : 1;
+  out->n = (size_t)sp->n * (size_t)ndir;
+  out->pt = calloc(out->n, sizeof *out->pt);
+  if (!out->pt) return ss_error_set(err, SS_ENOMEM, "follow: out of memory");
+  size_t r = 0;
+  for (int d = SS_FOLLOW_UP; d <= SS_FOLLOW_DOWN; d++) {
+    if (!(sp->dirs & d)) continue;
+    for (int j = 0; j < sp->n; j++) {
+      int i = d == SS_FOLLOW_UP ? j : sp->n - 1 - j;
+      ss_follow_point *p = &out->pt[r++];
+      p->dir = d;
+      p->i = i;
+      p->x = i == sp->n - 1 ? sp->to : sp->from + (sp->to - sp->from) * (double)i / (sp->n - 1);
+      p->a.kind = SS_ATT_NONE;
+    }
+  }
+  pthread_mutex_t mu;
+  pthread_mutex_init(&mu, NULL);
+  int finished = 0;
+  lane L[2];
+  for (int k = 0; k < ndir; k++) {
+    memset(&L[k], 0, sizeof L[k]);
+    L[k] = (lane){.sp = sp, .pt = out->pt + (size_t)k * sp->n, .n = (size_t)sp->n, .mu = &mu,
+                  .done = &out->done, .finished = &finished,
+                  .total = out->n};
+  }
+  int nt = sp->threads == 0 ? ndir : sp->threads, started = 0;
+  pthread_t th[2];
+  if (nt >= 2 && ndir == 2)
+    for (; started < 2; started++)
+      if (pthread_create(&th[started], NULL, run_lane, &L[started])) break;
+  if (started < 2) {
+    /* one thread: the directions one after the other, here (a lane whose
+     * thread did start runs on while this one does the rest) */
+    for (int k = started; k < ndir; k++) {
+      L[k].report = 1;
+      run_lane(&L[k]);
+    }
+    for (int k = 0; k < started; k++) pthread_join(th[k], NULL);
+  } else {
+    size_t reported = (size_t)-1;
+    for (;;) {
+      pthread_mutex_lock(&mu);
+      size_t d = out->done;
+      int all = finished >= ndir;
+      pthread_mutex_unlock(&mu);
+      if (sp->progress && d != reported) sp->progress(sp->user, d, out->n), reported = d;
+      if (all) break;
+      struct timespec ts = {0, 50 * 1000 * 1000};
+      nanosleep(&ts, NULL);
+    }
+    for (int k = 0; k < 2; k++) pthread_join(th[k], NULL);
+  }
+  pthread_mutex_destroy(&mu);
+  for (int k = 0; k < ndir; k++)
+    if (L[k].status) {
+      if (err) *err = L[k].err;
+      return L[k].status;
+    }
+  if (out->done < out->n) {
+    out->partial = 1;
+    return ss_error_set(err, SS_EINTR, "follow stopped: %zu of %zu points done", out->done,
+                        out->n);
+  }
+  return SS_OK;
+}

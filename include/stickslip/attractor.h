@@ -202,6 +202,14 @@ typedef struct ss_basin_result {
 /* Value of grid coordinate 1 or 2 (which = 1, 2) at index i. */
 double ss_basin_value(const ss_basin_spec *s, int which, int i);
 
+/* The start state of grid point (i1, i2): the base state x0 (of
+ * ss_basin_result, or any state) with the two coordinates set; the axle's
+ * twist is set before the motor shaft's (whatever the order of c1, c2), and
+ * setting the axle's twist keeps the motor shaft's.  Modes from the state
+ * (ss_sim_state_from_y). */
+void ss_basin_start(const ss_basin_spec *s, const double x0[SS_NY], int i1, int i2,
+                    ss_sim_state *st);
+
 /* Computes the basin: every point's start state is the base state with the
  * two coordinates set, its attractor by ss_attractor_find, on a pool of
  * threads (the result does not depend on their number); then the categories.

@@ -73,8 +73,9 @@ static void set_coord(const ss_params *p, double *y, int c, double v) {
   }
 }
 
-static void start_state(const ss_basin_spec *sp, const double *x0, double v1, double v2,
-                        ss_sim_state *st) {
+void ss_basin_start(const ss_basin_spec *sp, const double x0[SS_NY], int i1, int i2,
+                    ss_sim_state *st) {
+  double v1 = ss_basin_value(sp, 1, i1), v2 = ss_basin_value(sp, 2, i2);
   double y[SS_NY];
   memcpy(y, x0, sizeof y);
   int a = sp->c1, b = sp->c2;
@@ -102,7 +103,7 @@ static void compute(const ss_basin_spec *sp, ss_basin_result *r, size_t i) {
   size_t gi = r->first + i;
   int i1 = (int)(gi % (size_t)sp->n1), i2 = (int)(gi / (size_t)sp->n1);
   ss_sim_state st;
-  start_state(sp, r->x0, ss_basin_value(sp, 1, i1), ss_basin_value(sp, 2, i2), &st);
+  ss_basin_start(sp, r->x0, i1, i2, &st);
   ss_error e;
   ss_attractor_find(&sp->base, &st, &sp->att, sp->stop, &r->pt[i], &e);
 }

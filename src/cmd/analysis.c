@@ -1000,11 +1000,13 @@ static int cmd_limitcycle(ss_session *s, int argc, char **argv) {
 /* ---- sweep ------------------------------------------------------------------------ */
 
 static const char *const track_choices[] = {"largest", "least", "most", NULL};
+static const char *const follow_choices[] = {"up", "down", "both", NULL}; /* src/cmd/basin.c */
 /* sweep's options (the parser below and completion). */
 static const cmd_opt sweep_opts[] = {
     {"transient", "num", NULL}, {"settle", "num", NULL},   {"series", "series...", NULL},
     {"threads", "num", NULL},   {"shard", "text", NULL},   {"boundary", "num", NULL},
-    {"track", "choice", track_choices}, {"to", "file", NULL}, {NULL, NULL, NULL}};
+    {"track", "choice", track_choices}, {"to", "file", NULL}, {"follow", "choice", follow_choices},
+    {NULL, NULL, NULL}};
 
 static int is_sweep_kw(const char *w) {
   for (size_t i = 0; sweep_opts[i].name; i++)
@@ -2146,8 +2148,9 @@ static const cmd_def cmds[] = {
      "  set M0 17000; limitcycle M0=17000 until 20 to cycle17000.json\n",
      cmd_limitcycle, cycle_subs, CMD_ARG_NONE, cycle_syntax},
     {"sweep",
-     "sweep PARAM FROM TO N [PARAM2 FROM2 TO2 N2] [transient T [settle TS]] [series S...] "
-     "[threads K] [shard K/N] [boundary TOL] [track largest|least|most] [to FILE]",
+     "sweep PARAM FROM TO N [PARAM2 FROM2 TO2 N2 | follow [up|down|both]] [transient T [settle "
+     "TS]] [series S...] [threads K] [shard K/N] [boundary TOL] [track largest|least|most] [to "
+     "FILE]",
      "equilibria and stability over a parameter range or a 2-D map",
      "Computes the equilibria and their stability at N points from FROM to TO (the\n"
      "parameter's unit, evenly spaced, both ends included; N = 1 computes FROM only).\n"
@@ -2180,10 +2183,24 @@ static const cmd_def cmds[] = {
      "                min/max, stick1, stick2, period [s], message); .json: everything\n"
      "At a terminal a progress line is shown; Ctrl-C stops the sweep and keeps the\n"
      "points done, marked partial.\n"
+     "sweep PARAM FROM TO N follow [up|down|both] follows the attractor instead: up\n"
+     "starts at FROM from the initial state, and each next point starts from the\n"
+     "previous point's attractor (its cycle's section state, else the end of its\n"
+     "transient); down the same from TO; both (the default) does both, so that\n"
+     "hysteresis shows.  Each point runs a T s transient (transient T, default 5),\n"
+     "then shoots for a periodic orbit from its end (as basin does): a stable cycle\n"
+     "(period, w1 range, |mu|), the steady state, or irregular.  Prints a row per\n"
+     "point with its direction and where each direction jumps to another attractor.\n"
+     "Following is sequential: threads do not split a direction; the two directions\n"
+     "run on two threads (threads 1: one after the other).  to FILE: .csv (a row per\n"
+     "point: direction, index, PARAM, attractor, period, freq, w1 and Mshaft min/max,\n"
+     "mu_max, sticks, slip, lyapunov, unstable_period, message) or .json.  plot sweep\n"
+     "then draws up and down.\n"
      "Example:\n"
      "  sweep M0 15000 16000 5\n"
      "  sweep M0 14000 17000 4 Km -12000 -8000 3 threads 2\n"
-     "  sweep M0 15000 17000 3 transient 2 settle 1 series w1 Mshaft to sweep.csv\n",
+     "  sweep M0 15000 17000 3 transient 2 settle 1 series w1 Mshaft to sweep.csv\n"
+     "  sweep M0 15000 15100 2 follow up transient 1\n",
      cmd_sweep, NULL, CMD_ARG_PARAM, sweep_syntax},
     {"fatigue",
      "fatigue [SERIES] [cycle|run|from T0 to T1] [k K] [Sref MPA] [Nref N] [d METRES] "

@@ -620,8 +620,9 @@ static const cmd_def cmds[] = {
      "plot basin to FILE draws the map with a legend of the categories.  Ctrl-C stops\n"
      "and keeps the points done.\n"
      "Example:\n"
-     "  set M0 15000; basin twist -0.004 0.01 15 w1 2.5 4.5 11 around steady\n"
-     "  basin w1 0 7 8 w2 0 7 8 threads 2 to basin.csv\n",
+     "  set M0 15000; basin twist -0.003 0.005 3 w1 2.8 3.4 2 around steady transient 1\n"
+     "  set M0 15650; limitcycle; set M0 15000; basin twist -0.003 0.005 5 w1 2.6 3.8 3 "
+     "around cycle to basin.csv\n",
      cmd_basin, NULL, CMD_ARG_NONE, basin_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

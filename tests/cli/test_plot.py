@@ -363,9 +363,9 @@ CASES = [
     ("plot sweep to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
     ("plot map to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
     ("plot", "-e:1: plot: missing what to plot: time, phase, characteristic, friction, sweep, map, "
-     "branch or list; usage: plot time|phase|characteristic|friction|sweep|map|branch|list ... to FILE [options]"),
+     "branch, basin or list; usage: plot time|phase|characteristic|friction|sweep|map|branch|basin|list ... to FILE [options]"),
     ("plot tiem w1 to a.png", "-e:1: plot: unknown figure 'tiem': did you mean time? (accepted time, "
-     "phase, characteristic, friction, sweep, map, branch, list)"),
+     "phase, characteristic, friction, sweep, map, branch, basin, list)"),
     ("plot w1 to a.png", "-e:1: plot: 'w1' is a series: say what kind of figure first, e.g. plot "
      "time w1 to fig.png"),
 ]

@@ -226,7 +226,7 @@ static void test_complete(void) {
   c = cands("sweep M0 1 2 3 series w1", &g);
   CHECK(has(c, "w2") && has(c, "threads") && !has(c, "series"), "series list (%s)", c);
   /* plot */
-  expect("plot", "time phase characteristic friction sweep map branch list");
+  expect("plot", "time phase characteristic friction sweep map branch basin list");
   expect("plot time w1 to x.png", "size dpi from until title");
   expect("plot ti w1 to x.png", "size dpi from until title");
   expect("plot time w1 to", "<files>");

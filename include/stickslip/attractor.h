@@ -20,20 +20,36 @@ enum {
   SS_ATT_NONE = 0,      /* not computed (stopped first) */
   SS_ATT_STEADY = 1,    /* a steady state (rolling with creep, or stuck) */
   SS_ATT_CYCLE = 2,     /* a stable periodic orbit */
-  SS_ATT_IRREGULAR = 3, /* neither: no stable periodic orbit near the motion */
-  SS_ATT_FAILED = 4     /* the transient or the search failed (msg says why) */
+  SS_ATT_IRREGULAR = 3, /* neither: a motion of finite amplitude that stays off
+                           every stable periodic orbit shooting finds */
+  SS_ATT_FAILED = 4,    /* the transient or the search failed (msg says why) */
+  SS_ATT_UNSETTLED = 5  /* a motion of small amplitude (w1 varies by less than
+                           irregular_amp) still drifting after the retries: e.g.
+                           just past a Hopf point, where it grows very slowly */
 };
 
 typedef struct ss_attractor_opts {
   double t_transient; /* s, transient from the start before the search (5) */
   int retries;        /* when shooting finds an unstable cycle (the motion was
-                         near it, not on an attractor), the transient is
+                         near it, not on an attractor), a stable cycle the
+                         motion is not on (see tol_on), or an irregular motion
+                         with no positive Lyapunov exponent, the transient is
                          continued by t_transient and the search repeated, up
-                         to this many times (2); then the verdict is IRREGULAR */
+                         to this many times (2); then the verdict is IRREGULAR
+                         (or UNSETTLED) */
+  double tol_on;      /* rad/s: the motion is on a stable cycle shooting found
+                         when w1's extremes over max(3 periods, 0.3 s) from the
+                         transient's end are within this of the cycle's (0.05):
+                         Newton can land on a cycle other than the one the
+                         motion is near */
+  double irregular_amp; /* rad/s: below this range of w1 a motion that does not
+                           settle is UNSETTLED, not IRREGULAR (0.05) */
   ss_orbit_opts orbit;/* the search from the transient's end (ss_orbit_find) */
   /* two attractors are the same when of one kind and: cycles, periods within
-   * tol_period relative and w1's extremes within tol_w; steady states,
-   * slips within tol_s; irregular motions always */
+   * tol_period relative (or in a ratio of 2, 3 or 4 within it: one orbit
+   * found as a cycle of k and of n k returns) and w1's extremes within tol_w;
+   * steady states,
+   * slips within tol_s; irregular (unsettled) motions always */
   double tol_period;  /* (1e-3) */
   double tol_w;       /* rad/s (0.02) */
   double tol_s;       /* m/s (1e-5) */
@@ -71,9 +87,11 @@ typedef struct ss_attractor {
 
 /* The attractor the drive reaches from `start` (NULL: the parameters'
  * initial state, eq 19): a transient of o->t_transient, then ss_orbit_find
- * from its end; a stable cycle is the attractor; a steady verdict is matched
- * to the nearest steady state; an unstable cycle makes the transient go on
- * (o->retries times) before the motion is called irregular.  Returns SS_OK
+ * from its end; a stable cycle is the attractor when the motion is on it
+ * (tol_on); a steady verdict is matched to the nearest steady state; an
+ * unstable cycle, a stable one the motion is not on, or an irregular motion
+ * without a positive Lyapunov exponent make the transient go on (o->retries
+ * times) before the motion is called irregular (or unsettled).  Returns SS_OK
  * for every verdict (a failing transient gives kind FAILED with status and
  * msg), SS_EINVAL for bad options, SS_EINTR when stopped. */
 int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_attractor_opts *o,
@@ -179,7 +197,7 @@ void ss_basin_spec_default(ss_basin_spec *s);
 /* An attractor found on the grid. */
 typedef struct ss_basin_cat {
   int id;                     /* 0 .. ncat-1 in the order: steady states by slip,
-                                 cycles by period, irregular, failed */
+                                 cycles by period, irregular, unsettled, failed */
   char label[96];             /* "rolling s = 0.0123 m/s", "cycle T = 0.02560 s" */
   ss_attractor a;             /* the first grid point's (in grid order) of it */
   size_t count;               /* grid points that reach it */

@@ -13,6 +13,8 @@ void ss_attractor_opts_default(ss_attractor_opts *o) {
   memset(o, 0, sizeof *o);
   o->t_transient = 5;
   o->retries = 2;
+  o->tol_on = 0.05;
+  o->irregular_amp = 0.05;
   ss_orbit_opts_default(&o->orbit);
   o->tol_period = 1e-3;
   o->tol_w = 0.02;
@@ -40,14 +42,15 @@ static void run_range(const ss_run *r, ss_attractor *a) {
   }
 }
 
-/* The steady state nearest to where the motion settled. */
-static void match_steady(const ss_params *p, const ss_sim_state *end, ss_attractor *a) {
+/* The steady state nearest to where the motion settled; returns 0 when it is
+ * unstable (the motion only passes slowly near it: just past a Hopf point). */
+static int match_steady(const ss_params *p, const ss_sim_state *end, ss_attractor *a) {
   double s_end = p->r * 0.5 * (end->y[SS_Z1] + end->y[SS_Z2]);
   ss_equilibria e;
   ss_error err;
   a->slip = s_end;
   a->eq_kind = 0;
-  if (ss_equilibria_find(p, NULL, &e, &err) != SS_OK) return;
+  if (ss_equilibria_find(p, NULL, &e, &err) != SS_OK) return 1;
   int best = -1;
   for (int i = 0; i < e.n; i++)
     if (best < 0 || fabs(e.eq[i].s - s_end) < fabs(e.eq[best].s - s_end)) best = i;
@@ -56,7 +59,30 @@ static void match_steady(const ss_params *p, const ss_sim_state *end, ss_attract
     a->eq_kind = e.eq[best].kind;
     a->w1_min = a->w1_max = e.eq[best].w;
     a->Mshaft_min = a->Mshaft_max = e.eq[best].Mshaft;
+    return e.eq[best].stable;
   }
+  return 1;
+}
+
+/* Whether the motion from s stays on the cycle orb: w1's extremes over
+ * max(3 periods, 0.3 s) within tol of the cycle's. */
+static int on_cycle(const ss_params *p, const ss_sim_state *s, const ss_orbit *orb,
+                    const ss_orbit_series *w1, double tol, const volatile sig_atomic_t *stop,
+                    int *on, ss_error *err) {
+  *on = 0;
+  ss_run *run = NULL;
+  int rc = ss_simulate_from(p, s, fmax(3 * orb->period, 0.3), stop, &run, err);
+  if (rc == SS_OK && run && run->n > 1) {
+    const ss_series_info *si = ss_series_find("w1");
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < run->n; k++) {
+      double v = ss_series_value(run, si, k);
+      lo = fmin(lo, v), hi = fmax(hi, v);
+    }
+    *on = fabs(hi - w1->max) <= tol && fabs(lo - w1->min) <= tol;
+  }
+  ss_run_free(run);
+  return rc == SS_EINTR ? SS_EINTR : SS_OK;
 }
 
 int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_attractor_opts *opt,
@@ -65,10 +91,12 @@ int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_at
   if (opt) o = *opt;
   else ss_attractor_opts_default(&o);
   att_clear(out);
-  if (!(o.t_transient > 0) || o.retries < 0 || o.retries > 100)
+  if (!(o.t_transient > 0) || o.retries < 0 || o.retries > 100 || !(o.tol_on > 0) ||
+      !(o.irregular_amp >= 0))
     return ss_error_set(err, SS_EINVAL,
-                        "attractor: transient %g s (need > 0), retries %d (0 .. 100)",
-                        o.t_transient, o.retries);
+                        "attractor: transient %g s (need > 0), retries %d (0 .. 100), tol_on %g "
+                        "rad/s (> 0), irregular_amp %g rad/s (>= 0)",
+                        o.t_transient, o.retries, o.tol_on, o.irregular_amp);
   ss_sim_state s;
   if (start) s = *start;
   else ss_sim_state_initial(p, &s);
@@ -111,40 +139,87 @@ int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_at
     }
     out->end = s;
     if (orb.verdict == SS_ORBIT_STEADY) {
-      out->kind = SS_ATT_STEADY;
-      out->unstable_period = out->unstable_mu = NAN;
-      match_steady(p, &s, out);
+      ss_attractor keep = *out;
+      if (match_steady(p, &s, out)) {
+        out->kind = SS_ATT_STEADY;
+        out->unstable_period = out->unstable_mu = out->lyapunov = NAN;
+        ss_orbit_free(&orb);
+        return SS_OK;
+      }
+      /* near an unstable steady state: the motion grows away from it slowly */
+      *out = keep;
       ss_orbit_free(&orb);
-      return SS_OK;
+      continue;
+    }
+    if (orb.verdict == SS_ORBIT_CYCLE && orb.stability == SS_STAB_STABLE && orb.k > 1) {
+      /* a cycle of k returns may be one of fewer returns run k times (its
+       * Newton can stall just above the tolerance, the section map being
+       * reproducible to about 1e-6..1e-5: 3 times the tolerance is allowed) */
+      ss_orbit_opts loose = o.orbit;
+      loose.tol *= 3;
+      for (int k = 1; k < orb.k; k++) {
+        if (orb.k % k) continue;
+        ss_orbit o1;
+        ss_error e1;
+        int r1 = ss_orbit_shoot(p, &orb.x0, &orb.section, k, &loose, stop, &o1, &e1);
+        if (r1 == SS_OK && o1.verdict == SS_ORBIT_CYCLE &&
+            fabs(o1.period * orb.k / k - orb.period) <= 1e-4 * orb.period) {
+          ss_orbit_free(&orb);
+          orb = o1;
+          break;
+        }
+        ss_orbit_free(&o1);
+        if (r1 == SS_EINTR) {
+          ss_orbit_free(&orb);
+          out->status = SS_EINTR;
+          return ss_error_set(err, SS_EINTR, "attractor: stopped");
+        }
+      }
     }
     if (orb.verdict == SS_ORBIT_CYCLE && orb.stability == SS_STAB_STABLE) {
-      out->kind = SS_ATT_CYCLE;
-      out->unstable_period = out->unstable_mu = NAN;
-      out->period = orb.period;
-      out->freq = orb.freq;
-      out->k = orb.k;
-      out->mu_max = orb.mu_max;
-      out->nstick[0] = orb.nstick[0], out->nstick[1] = orb.nstick[1];
       const ss_orbit_series *w1 = ss_orbit_series_find(&orb, "w1"),
                             *ms = ss_orbit_series_find(&orb, "Mshaft");
-      if (w1) out->w1_min = w1->min, out->w1_max = w1->max;
-      if (ms) out->Mshaft_min = ms->min, out->Mshaft_max = ms->max;
-      out->end = orb.x0;
-      out->end.t = 0;
-      ss_orbit_free(&orb);
-      return SS_OK;
-    }
-    out->kind = SS_ATT_IRREGULAR;
-    if (orb.verdict == SS_ORBIT_IRREGULAR) {
+      int on = 0;
+      if (w1) {
+        rc = on_cycle(p, &s, &orb, w1, o.tol_on, stop, &on, &e);
+        out->t_sim += fmax(3 * orb.period, 0.3);
+        if (rc == SS_EINTR) {
+          ss_orbit_free(&orb);
+          out->status = SS_EINTR;
+          return ss_error_set(err, SS_EINTR, "attractor: stopped");
+        }
+      }
+      if (on) {
+        out->kind = SS_ATT_CYCLE;
+        out->unstable_period = out->unstable_mu = out->lyapunov = NAN;
+        out->period = orb.period;
+        out->freq = orb.freq;
+        out->k = orb.k;
+        out->mu_max = orb.mu_max;
+        out->nstick[0] = orb.nstick[0], out->nstick[1] = orb.nstick[1];
+        out->w1_min = w1->min, out->w1_max = w1->max;
+        if (ms) out->Mshaft_min = ms->min, out->Mshaft_max = ms->max;
+        out->end = orb.x0;
+        out->end.t = 0;
+        ss_orbit_free(&orb);
+        return SS_OK;
+      }
+      /* Newton landed on a stable cycle the motion is not on: go on */
+    } else if (orb.verdict == SS_ORBIT_IRREGULAR) {
       out->lyapunov = orb.lyapunov;
-      ss_orbit_free(&orb);
-      return SS_OK;
+      if (orb.lyapunov > 0 && out->w1_max - out->w1_min >= o.irregular_amp) {
+        out->kind = SS_ATT_IRREGULAR;
+        ss_orbit_free(&orb);
+        return SS_OK;
+      }
+    } else {
+      /* an unstable (or non-hyperbolic) cycle: the motion was near it */
+      out->unstable_period = orb.period;
+      out->unstable_mu = orb.mu_max;
     }
-    /* an unstable (or non-hyperbolic) cycle: the motion was near it; go on */
-    out->unstable_period = orb.period;
-    out->unstable_mu = orb.mu_max;
     ss_orbit_free(&orb);
   }
+  out->kind = out->w1_max - out->w1_min >= o.irregular_amp ? SS_ATT_IRREGULAR : SS_ATT_UNSETTLED;
   return SS_OK;
 }
 
@@ -155,9 +230,13 @@ int ss_attractor_same(const ss_attractor *a, const ss_attractor *b, const ss_att
   if (a->kind != b->kind) return 0;
   switch (a->kind) {
   case SS_ATT_STEADY: return a->eq_kind == b->eq_kind && fabs(a->slip - b->slip) <= o.tol_s;
-  case SS_ATT_CYCLE:
-    return fabs(a->period - b->period) <= o.tol_period * fmax(a->period, b->period) &&
+  case SS_ATT_CYCLE: {
+    /* one orbit found as a cycle of k returns and of k/n: periods n : 1 */
+    double big = fmax(a->period, b->period), small = fmin(a->period, b->period);
+    double n = round(big / small);
+    return n >= 1 && n <= 4 && fabs(big - n * small) <= o.tol_period * big &&
            fabs(a->w1_max - b->w1_max) <= o.tol_w && fabs(a->w1_min - b->w1_min) <= o.tol_w;
+  }
   default: return 1;
   }
 }

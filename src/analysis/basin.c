@@ -144,7 +144,8 @@ static int kind_rank(int k) {
   case SS_ATT_STEADY: return 0;
   case SS_ATT_CYCLE: return 1;
   case SS_ATT_IRREGULAR: return 2;
-  default: return 3;
+  case SS_ATT_UNSETTLED: return 3;
+  default: return 4;
   }
 }
 
@@ -173,6 +174,9 @@ static void cat_label(const ss_params *p, ss_basin_cat *c) {
     break;
   case SS_ATT_IRREGULAR:
     snprintf(c->label, sizeof c->label, "irregular, w1 %.2f..%.2f rad/s", a->w1_min, a->w1_max);
+    break;
+  case SS_ATT_UNSETTLED:
+    snprintf(c->label, sizeof c->label, "unsettled (small, drifting)");
     break;
   default: snprintf(c->label, sizeof c->label, "failed"); break;
   }

@@ -19,6 +19,7 @@ static const char *kind_name(int k) {
   case SS_ATT_CYCLE: return "cycle";
   case SS_ATT_IRREGULAR: return "irregular";
   case SS_ATT_FAILED: return "failed";
+  case SS_ATT_UNSETTLED: return "unsettled";
   default: return "not done";
   }
 }
@@ -603,12 +604,14 @@ static const cmd_def cmds[] = {
      "(around cycle; limitcycle first).  Each point runs a T s transient (transient T,\n"
      "default 5), then searches a periodic orbit by shooting from its end: a stable\n"
      "cycle is the attractor, named by its period and w1 range; a decaying motion is\n"
-     "the steady state it settles to; an unstable cycle lets the transient go on\n"
-     "(twice more) before the motion is called irregular (with the Lyapunov exponent\n"
-     "when the search gives one).  Attractors that agree (period to 1e-3, w1's\n"
+     "the steady state it settles to; an unstable cycle, a stable one the motion is\n"
+     "not on (w1's extremes over 3 periods off the cycle's by more than 0.05 rad/s)\n"
+     "or a motion without a positive Lyapunov exponent lets the transient go on\n"
+     "(twice more) before the motion is called irregular (unsettled when w1 varies\n"
+     "by less than 0.05 rad/s, e.g. just past a Hopf point).  Attractors that agree (period to 1e-3, w1's\n"
      "extremes to 0.02 rad/s; steady states by slip) are one category; categories are\n"
      "numbered steady states first (by slip), then cycles by period, irregular,\n"
-     "failed.  Prints the categories with their share of the grid and a character map\n"
+     "unsettled, failed.  Prints the categories with their share of the grid and a character map\n"
      "(rows C2, top the largest; columns C1; each character a category's id).\n"
      "  threads K     threads (default: all cores); results do not depend on K\n"
      "  shard K/N     only part K of N of the grid points (grid order, C1 fastest);\n"

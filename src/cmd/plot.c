@@ -1525,10 +1525,10 @@ static int plot_basin(ss_session *s, int argc, char **argv) {
   if (x0 > x1) { double t = x0; x0 = x1; x1 = t; }
   if (y0 > y1) { double t = y0; y0 = y1; y1 = t; }
   /* colours: steady states light blue (then green), cycles vermillion, orange,
-   * purple, blue, yellow; irregular black; failed grey */
+   * purple, blue; irregular black; unsettled grey; failed yellow */
   static const int steady_col[] = {SS_COLOR_SKYBLUE, SS_COLOR_GREEN};
   static const int cycle_col[] = {SS_COLOR_VERMILLION, SS_COLOR_ORANGE, SS_COLOR_PURPLE,
-                                  SS_COLOR_BLUE, SS_COLOR_YELLOW};
+                                  SS_COLOR_BLUE};
   int colors[16], ns = 0, nc = 0;
   char names[16][160];
   const char *np[16];
@@ -1536,9 +1536,10 @@ static int plot_basin(ss_session *s, int argc, char **argv) {
     const ss_basin_cat *c = &r->cats[k];
     int kind = c->a.kind;
     colors[k] = kind == SS_ATT_STEADY      ? steady_col[ns++ % 2]
-                : kind == SS_ATT_CYCLE     ? cycle_col[nc++ % 5]
+                : kind == SS_ATT_CYCLE     ? cycle_col[nc++ % 4]
                 : kind == SS_ATT_IRREGULAR ? SS_COLOR_BLACK
-                                           : SS_COLOR_GREY;
+                : kind == SS_ATT_UNSETTLED ? SS_COLOR_GREY
+                                           : SS_COLOR_YELLOW;
     sbuf nb;
     sb_init(&nb, names[k], sizeof names[k]);
     sb_escape(&nb, c->label);

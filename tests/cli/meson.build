@@ -1,7 +1,8 @@
 # tests of src/cli and src/cmd (suite 'cli').  The python tests use only the
 # standard library; they find the program through SS_EXE (tests/meson.build).
 py = find_program('python3')
-foreach t : ['errors', 'scripts', 'golden', 'help', 'pty', 'plot', 'analysis', 'usability', 'branch']
+foreach t : ['errors', 'scripts', 'golden', 'help', 'pty', 'plot', 'analysis', 'usability', 'branch',
+             'basin']
   test('cli_' + t, py, args : [files('test_' + t + '.py')],
        suite : 'cli', env : test_env, timeout : 60,
        workdir : meson.current_source_dir())

@@ -1080,6 +1080,111 @@ static void section_onset(doc *d, ss_session *s) {
   ss_cycle_branch_free(&b);
 }
 
+/* Coexisting attractors, from sweeps that follow the attractor up from rolling and down from
+ * the 40 Hz stick-slip cycle (src/analysis/attractor.c): where each leaves its attractor, and
+ * what the drive shows at one M0 depending on its history. */
+static const char *att_text(const ss_attractor *a, char *buf, size_t size) {
+  switch (a->kind) {
+  case SS_ATT_STEADY: snprintf(buf, size, "rolling (slip %.4f m/s)", a->slip); break;
+  case SS_ATT_CYCLE:
+    snprintf(buf, size, "cycle %.4f s (%.1f Hz), w1 %.3f..%.3f rad/s, |mu| %.3f", a->period,
+             a->freq, a->w1_min, a->w1_max, a->mu_max);
+    break;
+  case SS_ATT_IRREGULAR:
+    if (isfinite(a->lyapunov))
+      snprintf(buf, size, "irregular, w1 %.2f..%.2f rad/s, Lyapunov %+.1f 1/s", a->w1_min,
+               a->w1_max, a->lyapunov);
+    else
+      snprintf(buf, size, "irregular, w1 %.2f..%.2f rad/s (near an unstable %.3f s cycle)",
+               a->w1_min, a->w1_max, a->unstable_period);
+    break;
+  case SS_ATT_UNSETTLED: snprintf(buf, size, "unsettled (growing slowly)"); break;
+  case SS_ATT_FAILED: snprintf(buf, size, "failed: %.100s", a->msg); break;
+  default: snprintf(buf, size, "not computed"); break;
+  }
+  return buf;
+}
+
+static void section_coexist(doc *d, ss_session *s) {
+  doc_h(d, 3, "Coexisting attractors: following the attractor up and down in M0");
+  ss_params q = s->p, def;
+  ss_params_default(&def);
+  q.M0 = def.M0;
+  if (memcmp(&q, &def, sizeof q) != 0) {
+    doc_p(d, "Computed for the paper's drive only (every parameter but M0 at its default): "
+             "sweep M0 FROM TO N follow both and basin compute it for others.");
+    return;
+  }
+  ss_follow_spec f;
+  ss_follow_spec_default(&f);
+  f.base = s->p;
+  f.param = ss_param_find("M0");
+  f.from = 14900, f.to = 15650, f.n = 16; /* 50 Nm apart */
+  f.dirs = SS_FOLLOW_BOTH;
+  f.stop = s->stop;
+  ss_follow_result r;
+  ss_error e = {0, ""};
+  if (ss_follow_run(&f, &r, &e) != SS_OK) {
+    doc_p(d, "Not computed: %s.", e.msg);
+    ss_follow_result_free(&r);
+    return;
+  }
+  doc_p(d, "Each point starts where the previous point's attractor is (its cycle's section "
+           "state, or the end of its transient), a 5 s transient, then shooting for a periodic "
+           "orbit (a stable cycle counts when the motion stays on it; an unstable cycle or a "
+           "motion without a positive Lyapunov exponent lets the transient go on twice more). "
+           "Up starts from eq 19 at M0 = %.0f Nm, down from eq 19 at %.0f Nm (where the drive "
+           "reaches the 40 Hz cycle of the axle mode).", f.from, f.to);
+  doc_rowv(d, 1, 3, "M0 (Nm)", "going up (from rolling)", "going down (from the 40 Hz cycle)");
+  size_t n = (size_t)f.n;
+  double up_leave = NAN, down_leave = NAN; /* first M0 off the start attractor */
+  const ss_attractor *up_to = NULL, *down_to = NULL;
+  for (size_t i = 0; i < n; i++) {
+    const ss_follow_point *u = &r.pt[i], *w = &r.pt[2 * n - 1 - i];
+    char a[160], b[160], x[32];
+    snprintf(x, sizeof x, "%.0f", u->x);
+    doc_rowv(d, 0, 3, x, att_text(&u->a, a, sizeof a), att_text(&w->a, b, sizeof b));
+    if (isnan(up_leave) && u->a.kind != SS_ATT_STEADY) up_leave = u->x, up_to = &u->a;
+  }
+  for (size_t i = n; i < 2 * n; i++)
+    if (isnan(down_leave) && (r.pt[i].a.kind != SS_ATT_CYCLE || r.pt[i].a.period > 0.03))
+      down_leave = r.pt[i].x, down_to = &r.pt[i].a;
+  doc_table_end(d);
+  double step = (f.to - f.from) / (f.n - 1);
+  char ta[160];
+  if (up_to)
+    doc_p(d, "Going up, the drive stays rolling up to M0 = %.0f Nm and has left it at %.0f Nm "
+             "(%s): past the Hopf point, not at the lower end of the stable stick-slip cycle.",
+          up_leave - step, up_leave, att_text(up_to, ta, sizeof ta));
+  if (down_to)
+    doc_p(d, "Going down, it stays on the 40 Hz stick-slip cycle down to M0 = %.0f Nm, below "
+             "the Hopf point, and is off it at %.0f Nm (%s): the hysteresis band of the "
+             "continuation (between its Neimark-Sacker point and the Hopf point), seen in "
+             "transients.",
+          down_leave + step, down_leave, att_text(down_to, ta, sizeof ta));
+  /* the band just above the Hopf point */
+  const ss_attractor *irr = NULL;
+  double irr_x = NAN;
+  for (size_t i = 0; i < n; i++)
+    if (r.pt[i].a.kind == SS_ATT_IRREGULAR && r.pt[i].x > 15100 && r.pt[i].x < 15250 &&
+        (!irr || r.pt[i].a.w1_max > irr->w1_max))
+      irr = &r.pt[i].a, irr_x = r.pt[i].x;
+  const ss_follow_point *d40 = NULL;
+  for (size_t i = n; i < 2 * n; i++)
+    if (fabs(r.pt[i].x - irr_x) < 1e-6) d40 = &r.pt[i];
+  if (irr && d40 && d40->a.kind == SS_ATT_CYCLE) {
+    char a[160], b[160];
+    doc_p(d, "Just above the Hopf point, where the steady state is unstable, two attractors "
+             "coexist: at M0 = %.0f Nm the drive coming from rolling moves on an irregular "
+             "stick-slip attractor (%s): it peaks near the paper's \"about 4.4 rad/s\" of "
+             "Fig. 6 and dips below 3.2 rad/s, while the drive coming down from larger torque "
+             "keeps the 40 Hz cycle (%s). Which one a train shows depends on how the torque "
+             "got there; between the two the basins decide (basin).",
+          irr_x, att_text(irr, a, sizeof a), att_text(&d40->a, b, sizeof b));
+  }
+  ss_follow_result_free(&r);
+}
+
 static void section_figures(doc *d, const cmd_results *res, const char *base) {
   doc_h(d, 2, "6. Figures");
   if (!res || res->nfig == 0) {
@@ -1201,6 +1306,7 @@ static int report_cmd(ss_session *s, int argc, char **argv) {
   section_equilibria(&d, s);
   section_cycles(&d, s->res, &c15, &c17, s->p.Km);
   section_onset(&d, s);
+  section_coexist(&d, s);
   section_figures(&d, s->res, base);
   section_model(&d, s);
   fputs("</body></html>\n", d.html);

@@ -64,6 +64,43 @@ static int match_steady(const ss_params *p, const ss_sim_state *end, ss_attracto
   return 1;
 }
 
+/* How many times the cycle orb of k returns repeats a shorter one: the
+ * largest n > 1 dividing k whose k/n returns from the section state come
+ * back to it (every reduced coordinate within 1e-4 of its range on the
+ * cycle), else 1. */
+static int repeats(const ss_params *p, const ss_orbit *orb, const volatile sig_atomic_t *stop) {
+  static const char *const names[5] = {"twist", "rtwist", "w1", "w2", "wr"};
+  double tol[5];
+  for (int i = 0; i < 5; i++) {
+    const ss_orbit_series *se = ss_orbit_series_find(orb, names[i]);
+    if (!se) return 1;
+    tol[i] = 1e-4 * fmax(se->max - se->min, 1e-6);
+  }
+  const double *y0 = orb->x0.y;
+  const double r0[5] = {y0[SS_TH2] - y0[SS_TH1], y0[SS_THR] - p->u * y0[SS_TH2], y0[SS_Z1],
+                        y0[SS_Z2], y0[SS_ZR]};
+  for (int n = orb->k; n > 1; n--) {
+    if (orb->k % n) continue;
+    int m = orb->k / n; /* returns of the shorter cycle */
+    ss_integrator *it = NULL;
+    ss_error e;
+    if (ss_integrator_new(p, &orb->x0, 0, &it, &e)) return 1;
+    int why = SS_ADV_END, rc = SS_OK;
+    for (int j = 0; j < m && rc == SS_OK; j++)
+      rc = ss_integrator_advance(it, orb->x0.t + orb->period, &orb->section, stop, &why, &e);
+    int same = rc == SS_OK && why == SS_ADV_SECTION;
+    if (same) {
+      const double *y = ss_integrator_state(it)->y;
+      const double r1[5] = {y[SS_TH2] - y[SS_TH1], y[SS_THR] - p->u * y[SS_TH2], y[SS_Z1],
+                            y[SS_Z2], y[SS_ZR]};
+      for (int i = 0; i < 5; i++) same = same && fabs(r1[i] - r0[i]) <= tol[i];
+    }
+    ss_integrator_free(it);
+    if (same) return n;
+  }
+  return 1;
+}
+
 /* Whether the motion from s stays on the cycle orb: w1's extremes over
  * max(3 periods, 0.3 s) within tol of the cycle's. */
 static int on_cycle(const ss_params *p, const ss_sim_state *s, const ss_orbit *orb,
@@ -151,31 +188,6 @@ int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_at
       ss_orbit_free(&orb);
       continue;
     }
-    if (orb.verdict == SS_ORBIT_CYCLE && orb.stability == SS_STAB_STABLE && orb.k > 1) {
-      /* a cycle of k returns may be one of fewer returns run k times (its
-       * Newton can stall just above the tolerance, the section map being
-       * reproducible to about 1e-6..1e-5: 3 times the tolerance is allowed) */
-      ss_orbit_opts loose = o.orbit;
-      loose.tol *= 3;
-      for (int k = 1; k < orb.k; k++) {
-        if (orb.k % k) continue;
-        ss_orbit o1;
-        ss_error e1;
-        int r1 = ss_orbit_shoot(p, &orb.x0, &orb.section, k, &loose, stop, &o1, &e1);
-        if (r1 == SS_OK && o1.verdict == SS_ORBIT_CYCLE &&
-            fabs(o1.period * orb.k / k - orb.period) <= 1e-4 * orb.period) {
-          ss_orbit_free(&orb);
-          orb = o1;
-          break;
-        }
-        ss_orbit_free(&o1);
-        if (r1 == SS_EINTR) {
-          ss_orbit_free(&orb);
-          out->status = SS_EINTR;
-          return ss_error_set(err, SS_EINTR, "attractor: stopped");
-        }
-      }
-    }
     if (orb.verdict == SS_ORBIT_CYCLE && orb.stability == SS_STAB_STABLE) {
       const ss_orbit_series *w1 = ss_orbit_series_find(&orb, "w1"),
                             *ms = ss_orbit_series_find(&orb, "Mshaft");
@@ -192,11 +204,13 @@ int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_at
       if (on) {
         out->kind = SS_ATT_CYCLE;
         out->unstable_period = out->unstable_mu = out->lyapunov = NAN;
-        out->period = orb.period;
-        out->freq = orb.freq;
-        out->k = orb.k;
-        out->mu_max = orb.mu_max;
-        out->nstick[0] = orb.nstick[0], out->nstick[1] = orb.nstick[1];
+        /* a cycle of k returns may be one of k/n returns run n times */
+        int n = orb.k > 1 ? repeats(p, &orb, stop) : 1;
+        out->period = orb.period / n;
+        out->freq = orb.freq * n;
+        out->k = orb.k / n;
+        out->mu_max = pow(orb.mu_max, 1.0 / n);
+        out->nstick[0] = orb.nstick[0] / n, out->nstick[1] = orb.nstick[1] / n;
         out->w1_min = w1->min, out->w1_max = w1->max;
         if (ms) out->Mshaft_min = ms->min, out->Mshaft_max = ms->max;
         out->end = orb.x0;

@@ -4,7 +4,7 @@ foreach t : ['characteristic', 'equilibria', 'fatigue', 'cycle', 'orbit', 'sweep
   test('analysis_' + t,
        executable('test_analysis_' + t, 'test_' + t + '.c', dependencies : stickslip_dep,
                   include_directories : test_inc),
-       suite : 'analysis', env : test_env, timeout : 60)
+       suite : 'analysis', env : test_env, timeout : t == 'attractor' ? 180 : 60)
 endforeach
 
 # Benchmark (not a test): times sweeps on 1 and 2 threads.

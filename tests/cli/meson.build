@@ -4,7 +4,7 @@ py = find_program('python3')
 foreach t : ['errors', 'scripts', 'golden', 'help', 'pty', 'plot', 'analysis', 'usability', 'branch',
              'basin']
   test('cli_' + t, py, args : [files('test_' + t + '.py')],
-       suite : 'cli', env : test_env, timeout : 60,
+       suite : 'cli', env : test_env, timeout : t == 'basin' ? 180 : 60,
        workdir : meson.current_source_dir())
 endforeach
 

@@ -91,9 +91,10 @@ typedef struct ss_attractor {
  * (tol_on); a steady verdict is matched to the nearest steady state; an
  * unstable cycle, a stable one the motion is not on, or an irregular motion
  * without a positive Lyapunov exponent make the transient go on (o->retries
- * times) before the motion is called irregular (or unsettled).  Returns SS_OK
- * for every verdict (a failing transient gives kind FAILED with status and
- * msg), SS_EINVAL for bad options, SS_EINTR when stopped. */
+ * times) before the motion is called irregular (or unsettled); a failed
+ * search does the same (FAILED when every search failed).  Returns SS_OK for
+ * every verdict (a failing transient gives kind FAILED with status and msg),
+ * SS_EINVAL for bad options, SS_EINTR when stopped. */
 int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_attractor_opts *o,
                       const volatile sig_atomic_t *stop, ss_attractor *out, ss_error *err);
 

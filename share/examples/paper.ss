@@ -52,5 +52,19 @@ branch cycle M0 13000 points 80 to branch_cycles_M0.json
 plot branch to fig15_branch_cycles_M0.png title "The stick-slip cycle of M<sub>0</sub> = 17000 Nm followed down in M<sub>0</sub>: stable to 14919 Nm, below the Hopf point 15138.6 Nm"
 reset M0
 
-echo "== 7. The report"
+echo "== 7. Coexisting attractors: the attractor followed up and down in M0, and basins at 15200 Nm"
+# Up from rolling, down from the 40 Hz cycle, each point from the previous one's attractor
+# (the report's section on coexisting attractors uses this sweep).
+sweep M0 14900 15650 16 follow both to follow_M0.csv
+plot sweep to fig16_follow_M0.png title "The attractor followed up from rolling and down from the 40 Hz cycle: hysteresis"
+# Just above the Hopf point: which start states reach the 40 Hz cycle, which the irregular attractor
+# (the other coordinates from the 40 Hz cycle's section state at 15650 Nm).
+set M0 15650
+limitcycle M0=15650
+set M0 15200
+basin twist -0.003 0.006 13 w1 2.6 4.4 9 around cycle to basin_M0_15200.csv
+plot basin to fig17_basin_M0_15200.png title "Basins at M<sub>0</sub> = 15200 Nm: the 40 Hz stick-slip cycle and the irregular attractor"
+reset M0
+
+echo "== 8. The report"
 report report

@@ -139,6 +139,7 @@ int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_at
   else ss_sim_state_initial(p, &s);
   s.t = 0;
   ss_error e = {0, ""};
+  int nfail = 0;
   for (int attempt = 0; attempt <= o.retries; attempt++) {
     ss_run *run = NULL;
     int rc = ss_simulate_from(p, &s, o.t_transient, stop, &run, &e);
@@ -167,13 +168,17 @@ int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_at
       return ss_error_set(err, SS_EINTR, "attractor: stopped");
     }
     if (rc != SS_OK) {
+      /* the search failed here (e.g. the variational equations at a grazing
+       * event): the transient goes on and the search is tried again */
       ss_orbit_free(&orb);
-      out->kind = SS_ATT_FAILED;
+      nfail++;
       out->status = rc;
-      snprintf(out->msg, sizeof out->msg, "orbit search: %s", e.msg);
+      snprintf(out->msg, sizeof out->msg, "orbit search: %.140s", e.msg);
       out->end = s;
-      return SS_OK;
+      continue;
     }
+    out->status = SS_OK;
+    out->msg[0] = 0;
     out->end = s;
     if (orb.verdict == SS_ORBIT_STEADY) {
       ss_attractor keep = *out;
@@ -233,6 +238,12 @@ int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_at
     }
     ss_orbit_free(&orb);
   }
+  if (nfail > o.retries) {
+    out->kind = SS_ATT_FAILED; /* every search failed: status and msg say why */
+    return SS_OK;
+  }
+  out->status = SS_OK;
+  out->msg[0] = 0;
   out->kind = out->w1_max - out->w1_min >= o.irregular_amp ? SS_ATT_IRREGULAR : SS_ATT_UNSETTLED;
   return SS_OK;
 }

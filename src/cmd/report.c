@@ -1124,7 +1124,18 @@ static void section_coexist(doc *d, ss_session *s) {
   f.stop = s->stop;
   ss_follow_result r;
   ss_error e = {0, ""};
-  if (ss_follow_run(&f, &r, &e) != SS_OK) {
+  /* the session's own sweep M0 14900 15650 16 follow both, when it has it */
+  const cmd_results *res = s->res;
+  ss_params fb = res && res->have_follow ? res->follow_spec.base : def;
+  fb.M0 = def.M0;
+  int mine = res && res->have_follow && !res->follow.partial && res->follow_spec.param == f.param &&
+             res->follow_spec.from == f.from && res->follow_spec.to == f.to &&
+             res->follow_spec.n == f.n && res->follow_spec.dirs == f.dirs &&
+             memcmp(&res->follow_spec.att, &f.att, sizeof f.att) == 0 &&
+             memcmp(&fb, &def, sizeof fb) == 0;
+  if (mine) {
+    r = res->follow;
+  } else if (ss_follow_run(&f, &r, &e) != SS_OK) {
     doc_p(d, "Not computed: %s.", e.msg);
     ss_follow_result_free(&r);
     return;
@@ -1182,7 +1193,7 @@ static void section_coexist(doc *d, ss_session *s) {
              "got there; between the two the basins decide (basin).",
           irr_x, att_text(irr, a, sizeof a), att_text(&d40->a, b, sizeof b));
   }
-  ss_follow_result_free(&r);
+  if (!mine) ss_follow_result_free(&r);
 }
 
 static void section_figures(doc *d, const cmd_results *res, const char *base) {

@@ -217,6 +217,36 @@ static void test_basin(void) {
   CHECK(ss_basin_run(&b, &r, &e) == SS_ENOTFOUND && strstr(e.msg, "no stable"), "%s", e.msg);
 }
 
+/* Just above the Hopf point (M0 = 15200): from eq 19 the irregular attractor
+ * that peaks near 4.35 rad/s and dips below v/r = 3.2 rad/s, with a positive
+ * Lyapunov exponent or an unstable cycle inside; from the 40 Hz cycle's state
+ * the 40 Hz cycle, stable beside it. */
+static void test_band(void) {
+  ss_params p = paper(15200);
+  ss_attractor a;
+  ss_error e = {0, ""};
+  CHECK(ss_attractor_find(&p, NULL, NULL, NULL, &a, &e) == SS_OK, "%s", e.msg);
+  printf("M0 15200 from eq 19: kind %d, w1 %.4f..%.4f, Lyapunov %g, unstable cycle %g s\n", a.kind,
+         a.w1_min, a.w1_max, a.lyapunov, a.unstable_period);
+  CHECK(a.kind == SS_ATT_IRREGULAR, "irregular (kind %d)", a.kind);
+  CHECK(a.w1_max > 4.30 && a.w1_max < 4.40 && a.w1_min < 3.2 && a.w1_min > 3.15,
+        "w1 %g..%g: peaks near 4.35, dips below 3.2", a.w1_min, a.w1_max);
+  CHECK(a.lyapunov > 0 || (a.unstable_period > 0.3 && a.unstable_mu > 1),
+        "chaotic (%g 1/s) or near an unstable cycle (%g s, |mu| %g)", a.lyapunov,
+        a.unstable_period, a.unstable_mu);
+  double y[SS_NY];
+  if (!cycle_state(y)) return;
+  ss_sim_state st;
+  ss_sim_state_from_y(&p, 0, y, &st);
+  CHECK(ss_attractor_find(&p, &st, NULL, NULL, &a, &e) == SS_OK, "%s", e.msg);
+  CHECK(a.kind == SS_ATT_CYCLE, "from the 40 Hz cycle's state: a cycle (kind %d)", a.kind);
+  if (a.kind == SS_ATT_CYCLE) {
+    CHECK_REL(a.period, 0.0254521, 2e-5);
+    CHECK(a.mu_max > 0.95 && a.mu_max < 0.97, "|mu| %g", a.mu_max);
+    CHECK_NEAR(a.w1_max, 3.8267, 2e-3);
+  }
+}
+
 static void test_coords(void) {
   for (int c = 0; c < SS_BC_COUNT; c++) {
     CHECK(ss_basin_coord_find(ss_basin_coord_name(c)) == c, "name %d", c);
@@ -257,6 +287,7 @@ static void test_coords(void) {
 int main(void) {
   test_coords();
   test_basin();
+  test_band();
   test_follow();
   return check_result("analysis_attractor");
 }

@@ -220,6 +220,11 @@ static void test_complete(void) {
   expect("sweep M0", "");                      /* FROM: a number */
   expect("sweep M0 1 2 3 track", "largest least most");
   expect("sweep M0 1 2 3 to", "<files>");
+  expect("sweep M0 1 2 3 follow", "up down both");
+  expect("basin", "w1 w2 wr twist rtwist");
+  expect("basin w1 0 1 2", "w1 w2 wr twist rtwist");
+  expect("basin w1 0 1 2 w2 0 1 2 around", "initial steady cycle");
+  expect("basin w1 0 1 2 w2 0 1 2 to", "<files>");
   c = cands("sweep M0 1 2 3 Km 1 2 3 transient 5", &g);
   CHECK(!has(c, "transient") && has(c, "threads") && !has(c, "Km"),
         "used options are not offered again, no third parameter (%s)", c);

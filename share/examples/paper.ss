@@ -62,7 +62,7 @@ plot sweep to fig16_follow_M0.png title "The attractor followed up from rolling 
 set M0 15650
 limitcycle M0=15650
 set M0 15200
-basin twist -0.003 0.006 13 w1 2.6 4.4 9 around cycle to basin_M0_15200.csv
+basin twist -0.003 0.006 10 w1 2.6 4.4 7 around cycle to basin_M0_15200.csv
 plot basin to fig17_basin_M0_15200.png title "Basins at M<sub>0</sub> = 15200 Nm: the 40 Hz stick-slip cycle and the irregular attractor"
 reset M0
 

@@ -1495,7 +1495,8 @@ static int plot_follow(ss_session *s, const plot_opts *o, int argc, char **argv)
   sb_printf(&cb, "Sweep of %s from %g to %g %s (%d points) up and down, each point started "
                  "from the previous point's attractor (a %g s transient, then shooting): max "
                  "and min of w1 on the attractor (a steady state: one value); below, the period "
-                 "of the stable cycle; other parameters: ",
+                 "of the stable cycle (none where the attractor is steady or irregular); other "
+                 "parameters: ",
             sp->param->name, sp->from, sp->to, sp->param->unit, sp->n, sp->att.t_transient);
   caption_params_x(&cb, &sp->base, sp->param, NULL);
   return finish(s, fig, o, "sweep", cap, argc, argv);

@@ -1121,9 +1121,7 @@ static void section_coexist(doc *d, ss_session *s) {
   f.param = ss_param_find("M0");
   f.from = 14900, f.to = 15650, f.n = 16; /* 50 Nm apart */
   f.dirs = SS_FOLLOW_BOTH;
-  f.stop = s->stop;
   ss_follow_result r;
-  ss_error e = {0, ""};
   /* the session's own sweep M0 14900 15650 16 follow both, when it has it */
   const cmd_results *res = s->res;
   ss_params fb = res && res->have_follow ? res->follow_spec.base : def;
@@ -1133,13 +1131,14 @@ static void section_coexist(doc *d, ss_session *s) {
              res->follow_spec.n == f.n && res->follow_spec.dirs == f.dirs &&
              memcmp(&res->follow_spec.att, &f.att, sizeof f.att) == 0 &&
              memcmp(&fb, &def, sizeof fb) == 0;
-  if (mine) {
-    r = res->follow;
-  } else if (ss_follow_run(&f, &r, &e) != SS_OK) {
-    doc_p(d, "Not computed: %s.", e.msg);
-    ss_follow_result_free(&r);
+  if (!mine) {
+    /* 32 points of transients and shooting take half a minute: not by default */
+    doc_p(d, "Not in this session: sweep M0 14900 15650 16 follow both (at the paper's "
+             "parameters) computes it, and the report then shows it here; share/examples/paper.ss "
+             "does. Its numbers are in the README.");
     return;
   }
+  r = res->follow;
   doc_p(d, "Each point starts where the previous point's attractor is (its cycle's section "
            "state, or the end of its transient), a 5 s transient, then shooting for a periodic "
            "orbit (a stable cycle counts when the motion stays on it; an unstable cycle or a "
@@ -1193,7 +1192,6 @@ static void section_coexist(doc *d, ss_session *s) {
              "got there; between the two the basins decide (basin).",
           irr_x, att_text(irr, a, sizeof a), att_text(&d40->a, b, sizeof b));
   }
-  if (!mine) ss_follow_result_free(&r);
 }
 
 static void section_figures(doc *d, const cmd_results *res, const char *base) {

@@ -3,6 +3,7 @@ report's numbers are checked against the paper's with tolerances that follow
 from the paper's rounding; every figure the report names exists and is a
 valid PNG or SVG; the HTML embeds them; and the README's two set-up commands
 are the ones CI runs."""
+import csv
 import json
 import os
 import re
@@ -150,6 +151,24 @@ per = cyc.get("period")
 check(isinstance(per, (int, float)) and abs(per - 0.16582) < 5e-5 and cyc.get("converged") is True,
       f"cycle JSON: the paper case's converged period 0.16582 s (got {per}, "
       f"converged {cyc.get('converged')})")
+
+# Coexisting attractors (paper.ss: sweep ... follow both, basin at 15200 Nm).
+with open(os.path.join(work, "follow_M0.csv")) as f:
+    frows = {(r["direction"], float(r["M0 [Nm]"])): r for r in csv.DictReader(f)}
+check(frows.get(("up", 15100), {}).get("attractor") == "steady" and
+      frows.get(("up", 15150), {}).get("attractor") == "irregular",
+      "follow_M0.csv: up leaves rolling between 15100 and 15150 (the Hopf point 15138.6)")
+dn = frows.get(("down", 14950), {})
+check(dn.get("attractor") == "cycle" and abs(float(dn.get("period [s]", "nan")) - 0.0256412) < 2e-6,
+      f"follow_M0.csv: down still on the 40 Hz cycle at 14950: {dn}")
+check("Just above the Hopf point, where the steady state is unstable, two attractors coexist: at "
+      "M0 = 15200 Nm" in md, "the report names the coexisting attractors at 15200")
+with open(os.path.join(work, "basin_M0_15200.csv")) as f:
+    bcat = {}
+    for r in csv.DictReader(f):
+        bcat[r["attractor"]] = bcat.get(r["attractor"], 0) + 1
+check(set(bcat) == {"cycle", "irregular"} and bcat["cycle"] >= 10 and bcat["irregular"] >= 30,
+      f"basin_M0_15200.csv: the 40 Hz cycle and the irregular attractor: {bcat}")
 
 # Every figure the report names exists and is valid.
 figs = re.findall(r"!\[Figure (\d+)\]\(([^)]+)\)", md)

@@ -57,8 +57,22 @@ reset M0
 branch onset M0 Km -12000 -8000 3 to onset_Km.csv
 plot onset to fig16_onset_Km.png
 
-echo "== 7. Beyond the paper: the adhesion controller it proposes (set control slip)"
-control 15300 17000 to control_M0.json plot fig17_control.png
+echo "== 7. Coexisting attractors: the attractor followed up and down in M0, and basins at 15200 Nm"
+# Up from rolling, down from the 40 Hz cycle, each point from the previous one's attractor
+# (the report's section on coexisting attractors uses this sweep).
+sweep M0 14900 15650 16 follow both to follow_M0.csv
+plot sweep to fig17_follow_M0.png title "The attractor followed up from rolling and down from the 40 Hz cycle: hysteresis"
+# Just above the Hopf point: which start states reach the 40 Hz cycle, which the irregular attractor
+# (the other coordinates from the 40 Hz cycle's section state at 15650 Nm).
+set M0 15650
+limitcycle M0=15650
+set M0 15200
+basin twist -0.003 0.006 10 w1 2.6 4.4 7 around cycle to basin_M0_15200.csv
+plot basin to fig18_basin_M0_15200.png title "Basins at M<sub>0</sub> = 15200 Nm: the 40 Hz stick-slip cycle and the irregular attractor"
+reset M0
 
-echo "== 8. The report"
+echo "== 8. Beyond the paper: the adhesion controller it proposes (set control slip)"
+control 15300 17000 to control_M0.json plot fig19_control.png
+
+echo "== 9. The report"
 report report

@@ -333,6 +333,8 @@ int cmd_branch_onset(ss_session *s, int argc, char **argv, int first);
 struct ss_onset;
 struct ss_bif2;
 int cmd_onset_hopf_curve(const struct ss_onset *O, const struct ss_bif2 *H);
+/* sweep PARAM FROM TO N follow ... (src/cmd/basin.c). */
+int cmd_sweep_follow(ss_session *s, int argc, char **argv);
 
 /* A table printed with aligned columns; units go in the header as "[unit]". */
 typedef struct cmd_table {

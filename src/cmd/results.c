@@ -22,6 +22,8 @@ void cmd_results_free(cmd_results *r) {
   if (r->have_bif2) ss_bif2_free(&r->bif2);
   if (r->have_onset) ss_onset_free(&r->onset), ss_bif2_free(&r->onset_hopf);
   if (r->have_fatigue) ss_rainflow_free(&r->fat_rf);
+  if (r->have_follow) ss_follow_result_free(&r->follow);
+  if (r->have_basin) ss_basin_result_free(&r->basin);
   for (int i = 0; i < r->nfig; i++) free(r->figs[i].preview);
   free(r);
 }

@@ -220,13 +220,18 @@ static void test_complete(void) {
   expect("sweep M0", "");                      /* FROM: a number */
   expect("sweep M0 1 2 3 track", "largest least most");
   expect("sweep M0 1 2 3 to", "<files>");
+  expect("sweep M0 1 2 3 follow", "up down both");
+  expect("basin", "w1 w2 wr twist rtwist");
+  expect("basin w1 0 1 2", "w1 w2 wr twist rtwist");
+  expect("basin w1 0 1 2 w2 0 1 2 around", "initial steady cycle");
+  expect("basin w1 0 1 2 w2 0 1 2 to", "<files>");
   c = cands("sweep M0 1 2 3 Km 1 2 3 transient 5", &g);
   CHECK(!has(c, "transient") && has(c, "threads") && !has(c, "Km"),
         "used options are not offered again, no third parameter (%s)", c);
   c = cands("sweep M0 1 2 3 series w1", &g);
   CHECK(has(c, "w2") && has(c, "threads") && !has(c, "series"), "series list (%s)", c);
   /* plot */
-  expect("plot", "time phase characteristic friction sweep map branch onset list");
+  expect("plot", "time phase characteristic friction sweep map branch onset basin list");
   expect("branch", "steady hopf cycle onset");
   expect("branch onset M0 Km -2 -1 2", "in to");
   expect("branch onset M0 Km -2 -1 2 to", "<files>");

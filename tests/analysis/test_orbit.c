@@ -9,6 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_complex_math.h>
+#include <gsl/gsl_eigen.h>
+
 #include "check.h"
 #include "stickslip/analysis.h"
 
@@ -394,6 +397,74 @@ static void test_coexistence(void) {
   printf("M0 15000: a stable 0.0256 s stick-slip cycle beside stable steady rolling\n");
 }
 
+static int cmp_desc(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x < y) - (x > y);
+}
+
+/* The multipliers a branch point carries against the eigenvalues of the
+ * section map's derivative by central differences about its section state,
+ * integrated independently at rtol 1e-12: the free multipliers are its
+ * eigenvalues but one, and that one is 0 (the section map collapses the flow
+ * direction, where the monodromy has the flow multiplier 1; the locked zeros
+ * of stuck coordinates are not among the free coordinates). */
+static void check_point_fd(const ss_cycle_branch *b, size_t k) {
+  const ss_cycle_point *q = &b->pt[k];
+  ss_params p = paper(q->lambda);
+  p.rtol = 1e-12;
+  p.atol = 1e-14;
+  double x0[NR], DP[NR * NR];
+  reduce(&p, q->x0.y, x0);
+  int fr[NR], nf = 0;
+  for (int i = 0; i < NR; i++) {
+    if ((i == 2 || i == 3) && (i - 2 == b->section.wheel || q->x0.mode[i - 2] == SS_STUCK)) continue;
+    fr[nf++] = i;
+  }
+  for (int c = 0; c < nf; c++) {
+    int j = fr[c];
+    double h = j < 2 ? 1e-6 : 1e-4, xp[NR], xm[NR], yp[NR], ym[NR];
+    memcpy(xp, x0, sizeof xp);
+    memcpy(xm, x0, sizeof xm);
+    xp[j] += h;
+    xm[j] -= h;
+    ss_sim_state sp = q->x0, sm = q->x0;
+    lift(xp, sp.y);
+    lift(xm, sm.y);
+    int sq[64];
+    size_t nq;
+    CHECK(section_return(&p, &sp, &b->section, yp, sq, &nq) == 0 &&
+              section_return(&p, &sm, &b->section, ym, sq, &nq) == 0,
+          "M0 %g: perturbed returns", q->lambda);
+    for (int a = 0; a < nf; a++) DP[a * nf + c] = (yp[fr[a]] - ym[fr[a]]) / (2 * h);
+  }
+  gsl_matrix_view A = gsl_matrix_view_array(DP, (size_t)nf, (size_t)nf);
+  gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)nf);
+  gsl_eigen_nonsymm_workspace *ws = gsl_eigen_nonsymm_alloc((size_t)nf);
+  CHECK(ev && ws && gsl_eigen_nonsymm(&A.matrix, ev, ws) == 0, "eigenvalues of the FD map");
+  double fd[NR], br[NR];
+  int nb = 0;
+  for (int i = 0; i < nf; i++) fd[i] = gsl_complex_abs(gsl_vector_complex_get(ev, (size_t)i));
+  for (int i = 0; i < SS_ORBIT_NRED; i++)
+    if (q->mult_kind[i] == SS_MULT_FREE && nb < NR) br[nb++] = hypot(q->mult_re[i], q->mult_im[i]);
+  gsl_eigen_nonsymm_free(ws);
+  gsl_vector_complex_free(ev);
+  qsort(fd, (size_t)nf, sizeof *fd, cmp_desc);
+  qsort(br, (size_t)nb, sizeof *br, cmp_desc);
+  CHECK(nb == nf - 1, "M0 %g: %d free multipliers on the branch, %d free coordinates",
+        q->lambda, nb, nf);
+  CHECK(fabs(q->mu_max - br[0]) < 1e-12, "M0 %g: mu_max %g is the largest free %g", q->lambda,
+        q->mu_max, br[0]);
+  double worst = 0;
+  for (int i = 0; i < nf && i < nb; i++) worst = fmax(worst, fabs(fd[i] - br[i]));
+  CHECK(fd[nf - 1] < 1e-4, "M0 %g: the section map's flow eigenvalue %.3g, want 0", q->lambda,
+        fd[nf - 1]);
+  printf("branch point M0 = %.2f: |mu| %.5f %.5f ... against finite differences %.5f %.5f ...: "
+         "worst difference %.2g\n", q->lambda, br[0], nb > 1 ? br[1] : NAN, fd[0],
+         nf > 1 ? fd[1] : NAN, worst);
+  CHECK(worst < 2e-4, "M0 %g: branch multipliers against finite differences: %.3g", q->lambda,
+        worst);
+}
+
 /* The 40 Hz stick-slip cycle of M0 = 17000 followed down in M0 by
  * pseudo-arclength: it stays stable below the Hopf point of the steady
  * state (15138.6 Nm) and loses stability at a Neimark-Sacker point near
@@ -438,6 +509,14 @@ static void test_branch(void) {
         e.msg);
   CHECK_REL(om.period, b.pt[mid].period, 1e-6);
   ss_orbit_free(&om);
+  /* the multipliers at three points (the start, the middle, the last stable
+   * point above the Neimark-Sacker point) against finite differences */
+  size_t last_stable = 0;
+  for (size_t i = 0; i < b.n; i++)
+    if (b.pt[i].stability == SS_STAB_STABLE) last_stable = i;
+  check_point_fd(&b, 1);
+  check_point_fd(&b, mid);
+  check_point_fd(&b, last_stable);
   ss_cycle_branch_free(&b);
   /* the paper's 6 Hz cycle followed down: the event sequence changes; where
    * wheel 2's mode at wheel 1's stick entry changes (15245.8) the branch

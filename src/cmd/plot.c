@@ -660,7 +660,7 @@ static int plot_time(ss_session *s, int argc, char **argv) {
   }
   free(x), free(y), free(sa), free(sb_);
 
-  char title[512], cap[512];
+  char title[512], cap[2048];
   sbuf tb, cb;
   sb_init(&tb, title, sizeof title);
   title_params(&tb, &r->p);
@@ -772,7 +772,7 @@ static int plot_phase(ss_session *s, int argc, char **argv) {
   ss_panel_set_ylabel(pa, yl);
   ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
 
-  char title[512], cap[512];
+  char title[512], cap[2048];
   sbuf tb, cb;
   sb_init(&tb, title, sizeof title);
   title_params(&tb, &r->p);
@@ -958,7 +958,7 @@ static int plot_characteristic(ss_session *s, int argc, char **argv) {
   ss_panel_set_ylabel(pa, "M<sub>t</sub> (Nm)");
   ss_panel_set_legend(pa, SS_LEGEND_NE);
 
-  char title[512], cap[512];
+  char title[512], cap[2048];
   sbuf tb, cb;
   sb_init(&tb, title, sizeof title);
   sb_printf(&tb, "Friction torque of a wheel and the tangent construction, v = %g m/s", p->v);
@@ -1036,7 +1036,7 @@ static int plot_friction(ss_session *s, int argc, char **argv) {
   ss_panel_set_ylabel(pa, "friction coefficient \u03c4");
   ss_panel_set_legend(pa, SS_LEGEND_SE);
 
-  char title[512], cap[512];
+  char title[512], cap[2048];
   sbuf tb, cb;
   sb_init(&tb, title, sizeof title);
   sb_printf(&tb, "Friction law %s", ss_law_get(p)->formula);
@@ -1283,7 +1283,7 @@ static int plot_sweep(ss_session *s, int argc, char **argv) {
   double lo = sp->from1 < sp->to1 ? sp->from1 : sp->to1, hi = sp->from1 < sp->to1 ? sp->to1 : sp->from1;
   if (hi > lo) ss_panel_set_xrange(pa, lo, hi);
 
-  char title[512], cap[512];
+  char title[512], cap[2048];
   sbuf tb, cb;
   sb_init(&tb, title, sizeof title);
   sb_printf(&tb, "Sweep of %s: equilibrium%s", sp->p1->symbol, nattr ? " and attractor" : "");
@@ -1465,7 +1465,7 @@ static int plot_map(ss_session *s, int argc, char **argv) {
   ss_panel_set_ylabel(pa, yl);
   ss_panel_set_grid(pa, 0);
 
-  char title[512], cap[512];
+  char title[512], cap[2048];
   sbuf tb, cb;
   sb_init(&tb, title, sizeof title);
   sb_printf(&tb, "%s over %s and %s%s",
@@ -1562,7 +1562,7 @@ static int plot_follow(ss_session *s, const plot_opts *o, int argc, char **argv)
   ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
   ss_panel_set_legend(pb, nper ? SS_LEGEND_OUTSIDE : SS_LEGEND_NONE);
   ss_panel_set_xrange(pa, sp->from, sp->to);
-  char title[512], cap[512];
+  char title[512], cap[2048];
   sbuf tb, cb;
   sb_init(&tb, title, sizeof title);
   sb_printf(&tb, "Following the attractor in %s: up and down", sp->param->symbol);
@@ -1651,7 +1651,7 @@ static int plot_basin(ss_session *s, int argc, char **argv) {
   ss_panel_set_xlabel(pa, xl);
   ss_panel_set_ylabel(pa, yl);
   ss_panel_set_grid(pa, 0);
-  char title[512], cap[1024], a1[48];
+  char title[512], cap[2048], a1[48];
   sbuf tb, cb;
   sb_init(&tb, title, sizeof title);
   sb_printf(&tb, "Basins of attraction at M<sub>0</sub> = %s Nm", num(p->M0, 6, a1, sizeof a1));

@@ -182,6 +182,19 @@ with open(os.path.join(work, "basin_M0_15200.csv")) as f:
 check(set(bcat) == {"cycle", "irregular"} and bcat["cycle"] >= 10 and bcat["irregular"] >= 30,
       f"basin_M0_15200.csv: the 40 Hz cycle and the irregular attractor: {bcat}")
 
+# Every caption is whole: it ends with its file name, and its "other
+# parameters" are "as in the paper" or NAME = VALUE UNIT items (a caption cut
+# by a fixed buffer ended "Km = - (").
+caps = re.findall(r"^\*Figure (\d+)\.\*(.*)$", md, re.M)
+check(len(caps) >= 13, f"figure captions: {len(caps)}")
+item = r"[A-Za-z_0-9]+ = -?[0-9][0-9.e+-]* [^,()]+"
+for num, cap in caps:
+    check(re.search(r"\(`[^`]+\.(png|svg|pdf)`\)$", cap) is not None,
+          f"caption of figure {num} ends with its file: ...{cap[-60:]}")
+    m = re.search(r"other parameters: (.*) \(`", cap)
+    if m:
+        check(re.fullmatch(rf"as in the paper|{item}(, {item})*", m.group(1)) is not None,
+              f"caption of figure {num}: other parameters {m.group(1)!r}")
 # Every figure the report names exists and is valid.
 figs = re.findall(r"!\[Figure (\d+)\]\(([^)]+)\)", md)
 check(len(figs) >= 13, f"the report shows the figures: {len(figs)}")

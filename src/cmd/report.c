@@ -1020,11 +1020,15 @@ static void onset_over_km(doc *d, ss_session *s, double lamH, int sub, double ns
            "located on its own branch; branch onset of this session):");
   doc_rowv(d, 1, 7, "Km [Nms/rad]", "Hopf point [Nm]", "Hopf", "stable stick-slip from [Nm]",
            "fold of cycles [Nm]", "band [Nm]", "tangent construction [Nm]");
-  int row_here = 0;
+  /* a row of the onset at the session's Km (the grid's -12000 + 2000 may be
+   * -10000 to roundoff) makes the branch's own row a duplicate */
+  int row_here = 0, has_km = 0;
+  for (int i = 0; i < O->n; i++)
+    has_km |= fabs(O->pt[i].x2 - s->p.Km) <= 1e-9 * fmax(1, fabs(s->p.Km));
   for (int i = 0; i <= O->n; i++) {
     /* the session's Km in its place among the rows (from the branch above) */
     int here = !row_here && !isnan(lamH) && (i == O->n || O->pt[i].x2 > s->p.Km) &&
-               !(i < O->n && O->pt[i].x2 == s->p.Km);
+               !has_km;
     char a[32], b[32], c[32], f[32], g[32], t[32];
     if (here) {
       row_here = 1;

@@ -182,6 +182,14 @@ with open(os.path.join(work, "basin_M0_15200.csv")) as f:
 check(set(bcat) == {"cycle", "irregular"} and bcat["cycle"] >= 10 and bcat["irregular"] >= 30,
       f"basin_M0_15200.csv: the 40 Hz cycle and the irregular attractor: {bcat}")
 
+# The onset table over Km has one row per Km (the session's branch row is
+# not repeated where branch onset has one at the same Km).
+tab = re.search(r"^\| Km \[Nms/rad\] \|.*\n\|[- |]+\n((?:\|.*\n)+)", md, re.M)
+check(tab is not None, "the report's onset table over Km")
+if tab:
+    kms = [float(r.split("|")[1]) for r in tab.group(1).splitlines()]
+    check(len(kms) == len(set(kms)) and len(kms) >= 3, f"onset rows, one per Km: {kms}")
+
 # Every caption is whole: it ends with its file name, and its "other
 # parameters" are "as in the paper" or NAME = VALUE UNIT items (a caption cut
 # by a fixed buffer ended "Km = - (").

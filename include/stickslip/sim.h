@@ -214,7 +214,8 @@ typedef struct ss_sim_policy {
  * issue 15 (for side-by-side benchmarks). */
 void ss_sim_policy_default(ss_sim_policy *pol);
 void ss_sim_policy_legacy(ss_sim_policy *pol);
-/* SS_EINVAL (and nothing changed) for a policy out of range. */
+/* SS_EINVAL (and nothing changed) for a policy out of range; NULL restores
+ * the choice above (transients default, ss_integrator_new legacy). */
 int ss_sim_set_policy(const ss_sim_policy *pol, ss_error *err);
 void ss_sim_get_policy(ss_sim_policy *pol);
 

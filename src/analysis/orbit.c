@@ -1458,6 +1458,24 @@ static int push_point(ss_cycle_branch *b, size_t *cap, const ss_cycle_point *pt)
   return SS_OK;
 }
 
+static int events_differ(const ss_cycle_point *A, const ss_cycle_point *B) {
+  return A->nstick[0] != B->nstick[0] || A->nstick[1] != B->nstick[1] ||
+         A->nevents != B->nevents;
+}
+
+/* "the event sequence changes WHERE: ..." from cycle A to cycle B. */
+static void events_what(const ss_cycle_point *A, const ss_cycle_point *B, const char *where,
+                        char *what, size_t size) {
+  /* a wheel whose stick phase vanishes or appears: grazing of zero slip */
+  char gz[48] = "";
+  for (int w = 0; w < 2 && !*gz; w++)
+    if ((A->nstick[w] > 0) != (B->nstick[w] > 0))
+      snprintf(gz, sizeof gz, "; wheel %d %s sticking", w + 1, A->nstick[w] ? "stops" : "starts");
+  snprintf(what, size, "the event sequence changes %s: stick entries a period %d/%d -> %d/%d "
+           "(wheel 1/2), %d -> %d events%s", where, A->nstick[0], A->nstick[1], B->nstick[0],
+           B->nstick[1], A->nevents, B->nevents, gz);
+}
+
 /* The special points between the last two points of the branch. */
 static void specials(cont *c, ss_cycle_branch *b, const double *va, const double *ta, double ds,
                      double tl_prev, double tl_new, const ss_cycle_branch_opts *o) {
@@ -1498,18 +1516,12 @@ static void specials(cont *c, ss_cycle_branch *b, const double *va, const double
       add_special(b, kind, at.lambda, at.period, re, im, what);
     }
   }
-  if (A->nstick[0] != B->nstick[0] || A->nstick[1] != B->nstick[1] || A->nevents != B->nevents) {
+  if (events_differ(A, B)) {
     ss_cycle_point at = *B;
     locate(c, va, ta, ds, -1, 1, 1, A, o, &at, &e);
-    /* a wheel whose stick phase vanishes or appears: grazing of zero slip */
-    char gz[48] = "";
-    for (int w = 0; w < 2 && !*gz; w++)
-      if ((A->nstick[w] > 0) != (B->nstick[w] > 0))
-        snprintf(gz, sizeof gz, "; wheel %d %s sticking", w + 1,
-                 A->nstick[w] ? "stops" : "starts");
-    snprintf(what, sizeof what, "the event sequence changes near %s = %.6g: stick entries a "
-             "period %d/%d -> %d/%d (wheel 1/2), %d -> %d events%s", c->pi->name, at.lambda,
-             A->nstick[0], A->nstick[1], B->nstick[0], B->nstick[1], A->nevents, B->nevents, gz);
+    char where[64];
+    snprintf(where, sizeof where, "near %s = %.6g", c->pi->name, at.lambda);
+    events_what(A, B, where, what, sizeof what);
     add_special(b, SS_CP_EVENTS, at.lambda, at.period, NAN, NAN, what);
   }
 }
@@ -1537,8 +1549,9 @@ static int switch_modes(cont *c, ss_cycle_branch *b, size_t *cap, double *v, dou
   ss_orbit on;
   int rc = shoot(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e, 0);
   add_stats(&c->st, &on.st);
-  /* the last point's values (push_point below may move the points) */
-  const double L_lambda = b->pt[b->n - 1].lambda, L_period = b->pt[b->n - 1].period;
+  /* the last point (push_point below may move the points) */
+  const ss_cycle_point L = b->pt[b->n - 1];
+  const double L_lambda = L.lambda, L_period = L.period;
   if (rc || on.verdict != SS_ORBIT_CYCLE || fabs(on.period - L_period) > 0.05 * L_period) {
     ss_orbit_free(&on);
     return SS_ENOTFOUND;
@@ -1574,6 +1587,13 @@ static int switch_modes(cont *c, ss_cycle_branch *b, size_t *cap, double *v, dou
            "wheel %d %.16s -> %.16s there (continued)", c->pi->name,
            L_lambda, lam, w + 1, mode_name(om[w]), mode_name(c->s0.mode[w]));
   add_special(b, SS_CP_EVENTS, 0.5 * (L_lambda + lam), pt.period, NAN, NAN, what);
+  /* the same step may cross a change of the event sequence as well */
+  if (events_differ(&L, &pt)) {
+    char where[96];
+    snprintf(where, sizeof where, "between %s = %.6g and %.6g", c->pi->name, L_lambda, lam);
+    events_what(&L, &pt, where, what, sizeof what);
+    add_special(b, SS_CP_EVENTS, 0.5 * (L_lambda + lam), pt.period, NAN, NAN, what);
+  }
   return SS_OK;
 }
 

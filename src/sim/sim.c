@@ -82,6 +82,10 @@ static ss_sim_policy policy;
 static int policy_set;
 
 int ss_sim_set_policy(const ss_sim_policy *pol, ss_error *err) {
+  if (!pol) {
+    policy_set = 0;
+    return SS_OK;
+  }
   if (!(pol->max_order >= 1 && pol->max_order <= 5) || pol->lsetup_every < 0 ||
       pol->jac_every < 0 || !(pol->init_step >= 0 && pol->init_step <= 10) ||
       !(pol->nonlin_conv >= 0 && pol->nonlin_conv < 1) ||
@@ -767,12 +771,62 @@ static void left_multiply(const double *a, double *m) {
   memcpy(m, r, sizeof r);
 }
 
+/* A Radau step of the variational equation is split in halves (down to
+ * 2^-PHI_SPLIT_DEPTH of CVODE's step) while the Jacobian along it is rough:
+ * its value at the step's start departs from the quadratic through the three
+ * stage values by more than PHI_ROUGH * rtol (weighted by Phi, times h).
+ * CVODE's steps are chosen for the state alone; where a wheel's slip has
+ * just left the flat zone and its law's slope grows like (s - b)^(alpha - 1),
+ * a step that does not start at the arming event (policy arm_restart 0), or
+ * any change of the step sequence, left the monodromy of the paper case off
+ * by 7e-5 .. 2.4e-4 against finite differences; split, 1e-6 .. 1e-5 under
+ * every policy, with 8% of the steps split (test_orbit.c). */
+#define PHI_ROUGH 1e3
+#define PHI_SPLIT_DEPTH 30
+
+/* h |J(t0) - Q(t0)| |Phi| / |Phi|, Q the quadratic through the stage
+ * Jacobians J[i] at the nodes c[i] (fractions of the step). */
+static double jac_roughness(const double J0[SS_NY * SS_NY], double J[3][SS_NY * SS_NY],
+                            const double c[3], const double *phi, double h) {
+  double L[3], colmax[SS_NX], pm = 0, e = 0;
+  for (int i = 0; i < 3; i++) {
+    L[i] = 1;
+    for (int j = 0; j < 3; j++)
+      if (j != i) L[i] *= -c[j] / (c[i] - c[j]);
+  }
+  for (int k = 0; k < SS_NX; k++) {
+    colmax[k] = 0;
+    for (int col = 0; col < SS_NX; col++) colmax[k] = fmax(colmax[k], fabs(phi[k * SS_NX + col]));
+    pm = fmax(pm, colmax[k]);
+  }
+  for (int r = 0; r < SS_NX; r++) {
+    double acc = 0;
+    for (int k = 0; k < SS_NX; k++) {
+      double q = 0;
+      for (int i = 0; i < 3; i++) q += L[i] * J[i][r * SS_NY + k];
+      acc += fabs(J0[r * SS_NY + k] - q) * colmax[k];
+    }
+    e = fmax(e, acc);
+  }
+  return pm > 0 ? h * e / pm : 0;
+}
+
+/* The Jacobian on CVODE's dense output at t. */
+static int jac_at(ss_integrator *it, double t, double J[SS_NY * SS_NY]) {
+  if (CVodeGetDky(it->s.mem, t, 0, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
+  double y[SS_NY];
+  memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * SS_NY_PLAIN);
+  ss_jac(&it->p, it->c.mode, y, J);
+  return SS_OK;
+}
+
 /* Radau IIA, 3 stages (order 5, L-stable): the variational equation
- * Phi' = J(y(t)) Phi over the step [t0, t1] just taken, with y(t) from
- * CVODE's dense output.  The state's own integration is untouched, so a
+ * Phi' = J(y(t)) Phi over [t0, t1] within the step just taken, with y(t)
+ * from CVODE's dense output.  The state's own integration is untouched, so a
  * variational run follows the same steps as a plain one; L-stability keeps
- * the stiff creep directions decaying. */
-static int phi_step(ss_integrator *it, double t0, double t1) {
+ * the stiff creep directions decaying.  phi is advanced in place unless the
+ * Jacobian is too rough for one step (*split set, phi unchanged). */
+static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *split) {
   static const double s6 = 2.449489742783178098; /* sqrt(6) */
   const double c[3] = {(4 - s6) / 10, (4 + s6) / 10, 1};
   const double A[3][3] = {{(88 - 7 * s6) / 360, (296 - 169 * s6) / 1800, (-2 + 3 * s6) / 225},
@@ -780,12 +834,13 @@ static int phi_step(ss_integrator *it, double t0, double t1) {
                           {(16 - s6) / 36, (16 + s6) / 36, 1.0 / 9}};
   enum { N = 3 * SS_NX };
   double h = t1 - t0;
-  if (!(h > 0)) return SS_OK;
-  double J[3][SS_NY * SS_NY], y[SS_NY];
-  for (int i = 0; i < 3; i++) {
-    if (CVodeGetDky(it->s.mem, t0 + c[i] * h, 0, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
-    memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * SS_NY_PLAIN);
-    ss_jac(&it->p, it->c.mode, y, J[i]);
+  double J[3][SS_NY * SS_NY], J0[SS_NY * SS_NY];
+  for (int i = 0; i < 3; i++)
+    if (jac_at(it, t0 + c[i] * h, J[i])) return SS_ESOLVER;
+  if (split) {
+    if (jac_at(it, t0, J0)) return SS_ESOLVER;
+    *split = jac_roughness(J0, J, c, phi, h) > PHI_ROUGH * it->p.rtol;
+    if (*split) return SS_OK;
   }
   /* stage values Z_i = Phi + h sum_j A_ij J_j Z_j:  (I - h (A (x) I) diag(J)) Z = 1 (x) Phi */
   double M[N * N], B[N * SS_NX];
@@ -795,7 +850,7 @@ static int phi_step(ss_integrator *it, double t0, double t1) {
         for (int k = 0; k < SS_NX; k++)
           M[(i * SS_NX + r) * N + j * SS_NX + k] =
               (i == j && r == k ? 1 : 0) - h * A[i][j] * J[j][r * SS_NY + k];
-      for (int col = 0; col < SS_NX; col++) B[(i * SS_NX + r) * SS_NX + col] = it->phi[r * SS_NX + col];
+      for (int col = 0; col < SS_NX; col++) B[(i * SS_NX + r) * SS_NX + col] = phi[r * SS_NX + col];
     }
   /* Gaussian elimination with partial pivoting, six right-hand sides */
   for (int k = 0; k < N; k++) {
@@ -830,8 +885,22 @@ static int phi_step(ss_integrator *it, double t0, double t1) {
     }
   /* stiffly accurate: Phi(t1) = Z_3 */
   for (int r = 0; r < SS_NX; r++)
-    for (int col = 0; col < SS_NX; col++) it->phi[r * SS_NX + col] = B[(2 * SS_NX + r) * SS_NX + col];
+    for (int col = 0; col < SS_NX; col++) phi[r * SS_NX + col] = B[(2 * SS_NX + r) * SS_NX + col];
   return SS_OK;
+}
+
+/* The variational equation over [t0, t1], halved while rough (above). */
+static int phi_piece(ss_integrator *it, double t0, double t1, int depth) {
+  int split = 0;
+  int rc = radau_phi(it, t0, t1, it->phi, depth < PHI_SPLIT_DEPTH ? &split : NULL);
+  if (rc || !split) return rc;
+  double mid = 0.5 * (t0 + t1);
+  if ((rc = phi_piece(it, t0, mid, depth + 1))) return rc;
+  return phi_piece(it, mid, t1, depth + 1);
+}
+
+static int phi_step(ss_integrator *it, double t0, double t1) {
+  return t1 > t0 ? phi_piece(it, t0, t1, 0) : SS_OK;
 }
 
 /* Handles the roots found at t for wheel w.  Adjusts y (a wheel that sticks

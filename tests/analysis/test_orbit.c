@@ -587,6 +587,17 @@ int main(int argc, char **argv) {
   if (!*only || !strcmp(only, "fd")) {
     test_fd_monodromy(15300, 2);
     test_fd_monodromy(17000, 1);
+    /* the monodromy must not depend on the steps CVODE takes for the state:
+     * under the transients' policy the steps differ (no restart where a
+     * slip leaves the flat zone), and the variational Radau steps over them
+     * missed by 7e-5 before they were split where the Jacobian is rough */
+    ss_sim_policy def;
+    ss_sim_policy_default(&def);
+    ss_sim_set_policy(&def, NULL);
+    printf("under the transients' integrator policy:\n");
+    test_fd_monodromy(15300, 2);
+    test_fd_monodromy(17000, 1);
+    ss_sim_set_policy(NULL, NULL);
   }
   if (!*only || !strcmp(only, "periods")) test_periods();
   if (!*only || !strcmp(only, "approach")) test_approach();

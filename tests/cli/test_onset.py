@@ -7,6 +7,7 @@ starts from, onset) to the same output."""
 import csv
 import json
 import os
+import re
 import tempfile
 
 from sslib import ev, run, eq, check, done
@@ -87,9 +88,13 @@ rc, out, err = ev(f"branch cycle M0 15500 from hopf; save {path('h.ss')}", timeo
 eq((rc, err), (0, ""), "branch cycle from hopf: status")
 check("Branch of cycles in M0 from 15136.64 to 15500 Nm" in out and "reached M0 = 15500" in out,
       f"from the Hopf point away and back up to 15500:\n{out[:400]}")
-for want in ["wheel 2 starts sticking", "fold of cycles: the branch turns back at M0 = 13506",
-             "Neimark-Sacker (a complex pair on the unit circle) at M0 = 14918.9: the cycle becomes stable"]:
+for want in ["wheel 2 starts sticking", "fold of cycles: the branch turns back at M0 = 13506"]:
     check(want in out, f"from hopf: {want!r}")
+# located to about 0.05 Nm (14918.97 from the branch of the paper's cycle, test_orbit.c)
+ns = re.search(r"Neimark-Sacker \(a complex pair on the unit circle\) at M0 = ([0-9.]+): "
+               r"the cycle becomes stable", out)
+check(ns is not None and abs(float(ns.group(1)) - 14918.95) < 0.2,
+      f"from hopf: the Neimark-Sacker point near 14918.95: {ns.group(0) if ns else out[-600:]}")
 with open(path("h.ss")) as f:
     check("\nbranch cycle M0 15500 from hopf\n" in f.read(), "save keeps branch cycle from hopf")
 

@@ -187,14 +187,14 @@ void ss_integrator_reset_fundamental(ss_integrator *it);
  * another thread integrates (benchmarks do, nothing else should).  Until it
  * is called, transients (ss_simulate, ss_simulate_from) use
  * ss_sim_policy_default and integrators made by ss_integrator_new (periodic
- * orbits, continuation) ss_sim_policy_legacy: tests of the periodic-orbit
- * code sit at the noise floor of the integration (a finite-difference check
- * to 1e-5, the unstable cycle found from an irregular transient) and change
- * their verdict under any change of the integrator's numerics, rtol 1e-8
- * to 1.001e-8 included; see the README's benchmark section.  Transients
- * with the regularised law keep ss_sim_policy_legacy too: at a tiny eps
- * (1e-12) the old dense LU's roundoff made Newton fail at once, which the
- * command tests expect, where the reduced solve creeps on to maxsteps. */
+ * orbits, continuation) ss_sim_policy_shooting: the same with the restart
+ * where a slip leaves the flat zone, which starts the steps of a creep at
+ * the event and so keeps the section map smooth enough for Newton (without
+ * it a period-2 search at M0 15200 stalled at a residual of 1e-4, the
+ * tolerance being 1e-5).  Transients with the regularised law keep
+ * ss_sim_policy_legacy: at a tiny eps (1e-12) the old dense LU's roundoff
+ * made Newton fail at once, which the command tests expect, where the
+ * reduced solve creeps on to maxsteps. */
 typedef struct ss_sim_policy {
   int arm_restart;  /* 1: CVodeReInit when a slip leaves the flat zone; 0: only the roots change */
   double init_step; /* > 0: after a restart the first step tried is this times the last one */
@@ -210,12 +210,13 @@ typedef struct ss_sim_policy {
                      * wheel's slip is below 10 b (the flat zone and the creep decade) */
 } ss_sim_policy;
 
-/* The policy every integrator uses unless told otherwise, and the one before
+/* The transients' policy, the shooting one (above), and the one before
  * issue 15 (for side-by-side benchmarks). */
 void ss_sim_policy_default(ss_sim_policy *pol);
+void ss_sim_policy_shooting(ss_sim_policy *pol);
 void ss_sim_policy_legacy(ss_sim_policy *pol);
 /* SS_EINVAL (and nothing changed) for a policy out of range; NULL restores
- * the choice above (transients default, ss_integrator_new legacy). */
+ * the choice above (transients default, ss_integrator_new shooting). */
 int ss_sim_set_policy(const ss_sim_policy *pol, ss_error *err);
 void ss_sim_get_policy(ss_sim_policy *pol);
 

@@ -78,6 +78,11 @@ void ss_sim_policy_default(ss_sim_policy *pol) {
   pol->creep_every = 1;
 }
 
+void ss_sim_policy_shooting(ss_sim_policy *pol) {
+  ss_sim_policy_default(pol);
+  pol->arm_restart = 1;
+}
+
 static ss_sim_policy policy;
 static int policy_set;
 
@@ -110,12 +115,12 @@ void ss_sim_get_policy(ss_sim_policy *pol) {
 }
 
 /* The policy of an integrator that ss_integrator_new creates: until a
- * policy is set, the one before issue 15 (see sim.h). */
+ * policy is set, the shooting one (see sim.h). */
 static void integrator_policy(ss_sim_policy *pol) {
   if (policy_set)
     *pol = policy;
   else
-    ss_sim_policy_legacy(pol);
+    ss_sim_policy_shooting(pol);
 }
 
 /* The Newton matrix M = I - gamma J of the drive has a structure that a dense
@@ -1248,7 +1253,7 @@ int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double durat
   ss_integrator *it = NULL;
   ss_sim_policy pol;
   ss_sim_get_policy(&pol);
-  if (!policy_set && !exact(p)) integrator_policy(&pol); /* see sim.h */
+  if (!policy_set && !exact(p)) ss_sim_policy_legacy(&pol); /* see sim.h */
   rc = integrator_new(p, start, 0, &pol, &it, err);
   if (rc) {
     ss_run_free(run);

@@ -85,14 +85,17 @@ static int table(void) {
   return 0;
 }
 
-/* The table under the integrator's policy before issue 15 (what the
- * periodic-orbit code uses by default) and under today's (sim.h). */
+/* The table under the integrator's policy before issue 15, under the
+ * shooting one (the periodic-orbit code's default) and under the
+ * transients' (sim.h). */
 int main(void) {
-  ss_sim_policy pol[2];
+  ss_sim_policy pol[3];
   ss_sim_policy_legacy(&pol[0]);
-  ss_sim_policy_default(&pol[1]);
-  const char *name[2] = {"legacy (the periodic-orbit code's default)", "today's (transients)"};
-  for (int k = 0; k < 2; k++) {
+  ss_sim_policy_shooting(&pol[1]);
+  ss_sim_policy_default(&pol[2]);
+  const char *name[3] = {"before issue 15", "shooting (the periodic-orbit code's default)",
+                         "transients'"};
+  for (int k = 0; k < 3; k++) {
     ss_error e;
     if (ss_sim_set_policy(&pol[k], &e)) return 1;
     printf("%sintegrator policy %s\n", k ? "\n" : "", name[k]);

@@ -133,11 +133,8 @@ typedef struct ss_report_figure {
 /* One M0 of a comparison of the drive without [0] and with [1] the adhesion
  * controller, measured after the settling time. */
 typedef struct ss_report_ctl_case {
-  double M0;                       /* Nm */
-  int sticks[2];                   /* stick entries after settle */
-  double tau[2], slip[2];          /* mean adhesion used and slip (m/s) of the wheels */
-  double msh_min[2], msh_max[2];   /* Nm, the axle torque */
-  double life_h[2];                /* h, Miner life of the axle at that load (inf: none) */
+  double M0;              /* Nm */
+  ss_drive_measure m[2];  /* without and with the controller, over [settle, T] */
 } ss_report_ctl_case;
 
 /* The comparison: runs of T s from eq 19, measured over [settle, T]. */

@@ -80,10 +80,7 @@ static int parse(cmd_session *s, int argc, char **argv, ctl_opts *o) {
 static ss_fmt_control control_rows(const cmd_results *r, ss_fmt_control_row *rows) {
   for (int c = 0; c < r->ctl_n; c++)
     for (int k = 0; k < 2; k++)
-      rows[2 * c + k] = (ss_fmt_control_row){
-          r->ctl[c].M0, k,
-          {r->ctl[c].sticks[k], r->ctl[c].tau[k], r->ctl[c].slip[k], r->ctl[c].msh_min[k],
-           r->ctl[c].msh_max[k], r->ctl[c].life_h[k]}};
+      rows[2 * c + k] = (ss_fmt_control_row){r->ctl[c].M0, k, r->ctl[c].m[k]};
   return (ss_fmt_control){&r->ctl_p, r->ctl_T, r->ctl_settle, 2 * r->ctl_n, rows};
 }
 FMT_WRITERS(write_ctl, ss_fmt_write_control, ss_fmt_control)
@@ -214,16 +211,7 @@ static int cmd_control(cmd_session *s, int argc, char **argv) {
     res->ctl_n = o.n;
     for (int c = 0; c < o.n; c++) {
       res->ctl[c].M0 = o.M0[c];
-      for (int k = 0; k < 2; k++) {
-        ss_drive_measure m;
-        ss_run_drive_measure(runs[2 * c + k], o.settle, &m);
-        res->ctl[c].sticks[k] = m.sticks;
-        res->ctl[c].tau[k] = m.tau;
-        res->ctl[c].slip[k] = m.slip;
-        res->ctl[c].msh_min[k] = m.msh_min;
-        res->ctl[c].msh_max[k] = m.msh_max;
-        res->ctl[c].life_h[k] = m.life_h;
-      }
+      for (int k = 0; k < 2; k++) ss_run_drive_measure(runs[2 * c + k], o.settle, &res->ctl[c].m[k]);
     }
     print(s, res);
     ss_fmt_control_row rows[2 * CMD_RES_CTL];

@@ -180,21 +180,22 @@ void ss_report_control(ss_doc *d, const ss_report_input *in) {
   for (int c = 0; c < ctl->n; c++)
     for (int k = 0; k < 2; k++) {
       char b[7][64];
+      const ss_drive_measure *m = &ctl->cases[c].m[k];
       snprintf(b[0], 64, "%.0f", ctl->cases[c].M0);
-      snprintf(b[1], 64, "%d", ctl->cases[c].sticks[k]);
-      snprintf(b[2], 64, "%.4f", ctl->cases[c].tau[k]);
-      snprintf(b[3], 64, "%.4f", ctl->cases[c].slip[k]);
-      snprintf(b[4], 64, "%.0f .. %.0f", ctl->cases[c].msh_min[k], ctl->cases[c].msh_max[k]);
-      snprintf(b[5], 64, "%.0f", ctl->cases[c].msh_max[k] - ctl->cases[c].msh_min[k]);
-      if (isfinite(ctl->cases[c].life_h[k]))
-        snprintf(b[6], 64, "%.4g", ctl->cases[c].life_h[k]);
+      snprintf(b[1], 64, "%d", m->sticks);
+      snprintf(b[2], 64, "%.4f", m->tau);
+      snprintf(b[3], 64, "%.4f", m->slip);
+      snprintf(b[4], 64, "%.0f .. %.0f", m->msh_min, m->msh_max);
+      snprintf(b[5], 64, "%.0f", m->msh_max - m->msh_min);
+      if (isfinite(m->life_h))
+        snprintf(b[6], 64, "%.4g", m->life_h);
       else
         snprintf(b[6], 64, "unlimited (no load cycles)");
       ss_doc_rowv(d, 0, 8, b[0], k ? "slip" : "none", b[1], b[2], b[3], b[4], b[5], b[6]);
     }
   ss_doc_table_end(d);
   int gone = 1;
-  for (int c = 0; c < ctl->n; c++) gone = gone && ctl->cases[c].sticks[1] == 0;
+  for (int c = 0; c < ctl->n; c++) gone = gone && ctl->cases[c].m[1].sticks == 0;
   ss_doc_p(d, "%s The controlled drive uses a steady adhesion of tau(s_ref) (the friction law at the "
            "set point), whatever the demand above it, while the uncontrolled drive's mean "
            "adhesion falls as its stick-slip cycle spends time on the descending branch; the "

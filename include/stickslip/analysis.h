@@ -725,6 +725,9 @@ typedef struct ss_sweep_result {
  * a transient, SS_ELIMIT / SS_EINVAL up front (nothing computed) when the
  * simulator refuses it at a corner of the grid (maxpoints, the parameters). */
 int ss_sweep_run(const ss_sweep_spec *spec, ss_sweep_result *out, ss_error *err);
+/* Points first .. first+count-1 of part k (0-based) of n of a grid of total
+ * points: the split of a sweep's, map's or basin's shards. */
+void ss_sweep_shard_range(size_t total, int k, int n, size_t *first, size_t *count);
 void ss_sweep_result_free(ss_sweep_result *r);
 /* Gives the points a stopped sweep did not compute (zeroed, done = 0) their
  * grid place (index, i1, i2, x1, x2), no tracked state (-1) and NaN sigma,

@@ -136,9 +136,6 @@ int ss_sweep_shard_incomplete(const ss_sweep_shard *sh);
 /* A parameter's value in a shard's "params" (a number, or an enum's choice
  * name); NaN when it is neither. */
 double ss_sweep_param_value(const ss_param_info *pi, const ss_json *v);
-/* Points first .. first+count-1 of part k (0-based) of n of a grid of total
- * points: the split of ss_sweep_run. */
-void ss_sweep_shard_range(size_t total, int k, int n, size_t *first, size_t *count);
 /* The name shard j's file would have beside sh's: the number K (sh->k) in the
  * base name replaced by j ("parts/p-2.json" -> "parts/p-4.json", the last K
  * standing alone); NULL when K is not in the name or memory ran out (else

@@ -263,8 +263,7 @@ int ss_basin_run(const ss_basin_spec *sp, ss_basin_result *out, ss_error *err) {
                         ss_basin_coord_name(sp->c2));
   out->n1 = sp->n1, out->n2 = sp->n2;
   out->total = (size_t)sp->n1 * (size_t)sp->n2;
-  out->first = out->total * (size_t)sp->shard_k / (size_t)sp->shard_n;
-  out->count = out->total * (size_t)(sp->shard_k + 1) / (size_t)sp->shard_n - out->first;
+  ss_sweep_shard_range(out->total, sp->shard_k, sp->shard_n, &out->first, &out->count);
   out->pt = calloc(out->count ? out->count : 1, sizeof *out->pt);
   out->cat = calloc(out->count ? out->count : 1, sizeof *out->cat);
   if (!out->pt || !out->cat) {

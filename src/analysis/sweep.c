@@ -215,6 +215,11 @@ void ss_sweep_result_free(ss_sweep_result *r) {
   r->count = r->done = 0;
 }
 
+void ss_sweep_shard_range(size_t total, int k, int n, size_t *first, size_t *count) {
+  *first = total * (size_t)k / (size_t)n;
+  *count = total * (size_t)(k + 1) / (size_t)n - *first;
+}
+
 int ss_sweep_run(const ss_sweep_spec *sp, ss_sweep_result *out, ss_error *err) {
   memset(out, 0, sizeof *out);
   int rc = check_spec(sp, err);
@@ -222,8 +227,7 @@ int ss_sweep_run(const ss_sweep_spec *sp, ss_sweep_result *out, ss_error *err) {
   out->n1 = sp->n1;
   out->n2 = sp->p2 ? sp->n2 : 1;
   out->total = (size_t)out->n1 * (size_t)out->n2;
-  out->first = out->total * (size_t)sp->shard_k / (size_t)sp->shard_n;
-  out->count = out->total * (size_t)(sp->shard_k + 1) / (size_t)sp->shard_n - out->first;
+  ss_sweep_shard_range(out->total, sp->shard_k, sp->shard_n, &out->first, &out->count);
   out->pts = calloc(out->count ? out->count : 1, sizeof *out->pts);
   if (!out->pts) return ss_error_set(err, SS_ENOMEM, "sweep: out of memory for %zu points", out->count);
   sweep_job job = {sp, out};

@@ -19,11 +19,6 @@ double ss_sweep_param_value(const ss_param_info *pi, const ss_json *v) {
   return x;
 }
 
-void ss_sweep_shard_range(size_t total, int k, int n, size_t *first, size_t *count) {
-  *first = total * (size_t)k / (size_t)n;
-  *count = total * (size_t)(k + 1) / (size_t)n - *first;
-}
-
 void ss_sweep_shard_free(ss_sweep_shard *sh) {
   ss_json_free(&sh->doc);
   sh->command = sh->build = NULL;

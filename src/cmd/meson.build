@@ -15,4 +15,3 @@ cmd_src += vcs_tag(command : ['git', '-C', meson.project_source_root(), 'describ
                               '--dirty', '--abbrev=12'],
                    input : 'buildinfo.c.in', output : 'buildinfo.c',
                    fallback : 'no git')
-cmd_inc = include_directories('.')

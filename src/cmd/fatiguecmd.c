@@ -63,14 +63,20 @@ static int fat_option(cmd_session *s, int argc, char **argv, int i, int opt, fat
     return 2;
   }
   /* FO_K, FO_SREF, FO_NREF, FO_D: a positive number */
-  static const char *const need[] = {"the S-N slope exponent K", "a stress range in MPa",
-                                     "a number of cycles", "the axle diameter in m"};
-  static const char *const name[] = {"k", "Sref", "Nref", "d"};
-  static const char *const unit[] = {"", "MPa", "cycles", "m"};
-  double *const dst[] = {&sn->k, &sn->S_ref, &sn->N_ref, &a->d_axle};
-  int k = opt - FO_K;
-  if (opt_need_value(s, argc, i, w, need[k]) ||
-      opt_positive(s, argv, i + 1, name[k], unit[k], dst[k]))
+  static const struct {
+    const char *need, *name, *unit;
+  } num[FO_N] = {[FO_K] = {"the S-N slope exponent K", "k", ""},
+                 [FO_SREF] = {"a stress range in MPa", "Sref", "MPa"},
+                 [FO_NREF] = {"a number of cycles", "Nref", "cycles"},
+                 [FO_D] = {"the axle diameter in m", "d", "m"}};
+  double *dst = opt == FO_K      ? &sn->k
+                : opt == FO_SREF ? &sn->S_ref
+                : opt == FO_NREF ? &sn->N_ref
+                : opt == FO_D    ? &a->d_axle
+                                 : NULL;
+  if (!dst) return cmd_fail(s, i, "fatigue: option '%s' is not a number option", w), -1;
+  if (opt_need_value(s, argc, i, w, num[opt].need) ||
+      opt_positive(s, argv, i + 1, num[opt].name, num[opt].unit, dst))
     return -1;
   if (opt == FO_SREF) sn->S_ref *= 1e6;
   if (opt == FO_D && a->d_axle > 2)

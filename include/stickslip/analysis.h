@@ -725,6 +725,9 @@ typedef struct ss_sweep_result {
  * a transient, SS_ELIMIT / SS_EINVAL up front (nothing computed) when the
  * simulator refuses it at a corner of the grid (maxpoints, the parameters). */
 int ss_sweep_run(const ss_sweep_spec *spec, ss_sweep_result *out, ss_error *err);
+/* A point whose equilibrium search failed, or (with transients) whose
+ * transient did. */
+int ss_sweep_point_failed(const ss_sweep_spec *sp, const ss_sweep_point *pt);
 /* Points first .. first+count-1 of part k (0-based) of n of a grid of total
  * points: the split of a sweep's, map's or basin's shards. */
 void ss_sweep_shard_range(size_t total, int k, int n, size_t *first, size_t *count);

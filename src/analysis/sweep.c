@@ -215,6 +215,10 @@ void ss_sweep_result_free(ss_sweep_result *r) {
   r->count = r->done = 0;
 }
 
+int ss_sweep_point_failed(const ss_sweep_spec *sp, const ss_sweep_point *pt) {
+  return pt->eq_status != SS_OK || (sp->transient && pt->sim_status != SS_OK);
+}
+
 void ss_sweep_shard_range(size_t total, int k, int n, size_t *first, size_t *count) {
   *first = total * (size_t)k / (size_t)n;
   *count = total * (size_t)(k + 1) / (size_t)n - *first;

@@ -201,7 +201,7 @@ static void print_summary(cmd_session *s, const ss_sweep_merge *m, const char *c
     int any = 0;
     for (int k = 0; k < pt->n_eq; k++) any |= pt->eq[k].stable;
     nstable += pt->eq_status == SS_OK && any;
-    nfailed += pt->eq_status != SS_OK || (m->sp.transient && pt->sim_status != SS_OK);
+    nfailed += ss_sweep_point_failed(&m->sp, pt);
   }
   int N = m->N;
   fprintf(s->out, "Merged %d shard%s of %s: %zu points (%d x %d), %zu with a stable state, %zu "

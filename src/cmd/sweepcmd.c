@@ -314,12 +314,6 @@ static void print_transitions(cmd_session *s, const ss_sweep_spec *sp, const ss_
     fprintf(s->out, "(boundaries are searched inside this shard only)\n");
 }
 
-/* A point whose equilibrium search failed, or (with transients) whose
- * transient did. */
-static int point_failed(const ss_sweep_spec *sp, const ss_sweep_point *pt) {
-  return pt->eq_status != SS_OK || (sp->transient && pt->sim_status != SS_OK);
-}
-
 static const char *point_msg(const ss_sweep_point *pt) { return pt->msg_full ? pt->msg_full : pt->msg; }
 
 /* Failed points: each distinct message once, whole.  Returns the points
@@ -332,19 +326,19 @@ static size_t print_failed(cmd_session *s, const ss_sweep_spec *sp, const ss_swe
     const ss_sweep_point *pt = &r->pts[i];
     if (!pt->done) continue;
     ndone++;
-    if (!point_failed(sp, pt)) continue;
+    if (!ss_sweep_point_failed(sp, pt)) continue;
     (*nfail)++;
     const char *m = point_msg(pt);
     int seen = 0;
     for (size_t k = 0; k < i && !seen; k++) {
       const ss_sweep_point *pk = &r->pts[k];
-      seen = pk->done && point_failed(sp, pk) && strcmp(point_msg(pk), m) == 0;
+      seen = pk->done && ss_sweep_point_failed(sp, pk) && strcmp(point_msg(pk), m) == 0;
     }
     if (seen) continue;
     size_t same = 0;
     for (size_t k = i; k < r->count; k++) {
       const ss_sweep_point *pk = &r->pts[k];
-      same += pk->done && point_failed(sp, pk) && strcmp(point_msg(pk), m) == 0;
+      same += pk->done && ss_sweep_point_failed(sp, pk) && strcmp(point_msg(pk), m) == 0;
     }
     fprintf(s->out, "%zu point%s failed: %s\n", same, same == 1 ? "" : "s", m);
   }

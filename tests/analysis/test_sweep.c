@@ -45,6 +45,22 @@ int main(void) {
   s.to1 = 20000;
   s.n1 = 25;
 
+  /* which points count as failed: the equilibrium search always, the
+   * transient only when the sweep runs one */
+  {
+    ss_sweep_point pt = {0};
+    ss_sweep_spec q = s;
+    q.transient = 0;
+    pt.eq_status = SS_OK, pt.sim_status = SS_OK;
+    CHECK(!ss_sweep_point_failed(&q, &pt), "a computed point failed");
+    pt.sim_status = SS_ESOLVER;
+    CHECK(!ss_sweep_point_failed(&q, &pt), "a transient that was not asked for failed the point");
+    q.transient = 1;
+    CHECK(ss_sweep_point_failed(&q, &pt), "a failed transient did not fail the point");
+    pt.sim_status = SS_OK, pt.eq_status = SS_ENOTFOUND;
+    CHECK(ss_sweep_point_failed(&q, &pt), "a failed equilibrium search did not fail the point");
+  }
+
   /* equilibria only: 1 and 2 threads */
   ss_sweep_result r1, r2;
   s.threads = 1;

@@ -300,12 +300,6 @@ typedef struct out_file {
 /* Parses `to FILE` at word i (argv[i] is "to"); returns the words used (2)
  * or -1 after cmd_fail. */
 int cmd_take_to(cmd_session *s, int argc, char **argv, int i, out_file *of);
-/* Numbers in files: round-trip text, null (JSON) or NaN (CSV) when not
- * finite; strings quoted as each format wants. */
-void cmd_json_num(FILE *f, double x);
-void cmd_json_str(FILE *f, const char *t);
-void cmd_csv_num(FILE *f, double x);
-void cmd_csv_str(FILE *f, const char *t);
 /* Writes a sweep's CSV or JSON (fmt OUT_*) atomically, as `sweep ... to FILE`
  * does; command is the sweep without shard, threads and to (src/cmd/sweepout.c;
  * merge writes the whole grid of its shards with it). */

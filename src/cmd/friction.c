@@ -9,6 +9,7 @@
 
 #include "cmd.h"
 #include "stickslip/analysis.h"
+#include "stickslip/io.h"
 
 /* Largest table file read (bytes). */
 #define TABLE_FILE_MAX (1 << 20)
@@ -136,36 +137,36 @@ static int write_facts(FILE *f, void *vx, int fmt) {
   if (fmt == OUT_CSV) {
     fputs("quantity,value,unit\n", f);
     fputs("law,", f);
-    cmd_csv_str(f, ss_law_get(p)->name);
+    ss_csv_write_str(f, ss_law_get(p)->name);
     fputs(",\ntreatment,", f);
-    cmd_csv_str(f, ss_friction_label(p));
+    ss_csv_write_str(f, ss_friction_label(p));
     fputs(",\n", f);
     for (int i = 0; i < n; i++) {
       fprintf(f, "%s,", name[i]);
-      cmd_csv_num(f, v[i]);
+      ss_csv_write_num(f, v[i]);
       fprintf(f, ",%s\n", unit[i]);
     }
     return ferror(f) ? -1 : 0;
   }
   fputs("{\"law\": ", f);
-  cmd_json_str(f, ss_law_get(p)->name);
+  ss_json_write_str(f, ss_law_get(p)->name);
   fputs(", \"title\": ", f);
-  cmd_json_str(f, ss_law_get(p)->title);
+  ss_json_write_str(f, ss_law_get(p)->title);
   fputs(", \"treatment\": ", f);
-  cmd_json_str(f, ss_friction_label(p));
+  ss_json_write_str(f, ss_friction_label(p));
   for (int i = 0; i < n; i++) {
     fprintf(f, ",\n \"%s\": ", name[i]);
-    cmd_json_num(f, v[i]);
+    ss_json_write_num(f, v[i]);
   }
   if ((int)p->law == SS_LAW_TABLE) {
     const ss_law_table *t = &p->table;
     fputs(",\n \"table\": {\"file\": ", f);
-    cmd_json_str(f, t->file);
+    ss_json_write_str(f, t->file);
     for (int k = 0; k < 2; k++) {
       fprintf(f, ", \"%s\": [", k ? "tau" : "s");
       for (size_t i = 0; i < (size_t)t->n; i++) {
         if (i) fputs(", ", f);
-        cmd_json_num(f, k ? t->tau[i] : t->s[i]);
+        ss_json_write_num(f, k ? t->tau[i] : t->s[i]);
       }
       fputc(']', f);
     }

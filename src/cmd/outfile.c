@@ -34,7 +34,3 @@ int cmd_take_to(cmd_session *s, int argc, char **argv, int i, out_file *of) {
 }
 
 /* The library's writers (src/io/emit.c) under the command layer's names. */
-void cmd_json_num(FILE *f, double x) { ss_json_write_num(f, x); }
-void cmd_json_str(FILE *f, const char *t) { ss_json_write_str(f, t); }
-void cmd_csv_num(FILE *f, double x) { ss_csv_write_num(f, x); }
-void cmd_csv_str(FILE *f, const char *t) { ss_csv_write_str(f, t); }

@@ -2,7 +2,8 @@
  * while a wheel creeps (creep_every, in today's default) takes fewer steps
  * than without it and leaves the answer where it was: the same event
  * sequence, max w1 and the events' times within the integration's error;
- * a policy out of range is refused and changes nothing. */
+ * a policy out of range is refused and changes nothing; the periodic-orbit
+ * code's integrators restart at arming (the shooting policy). */
 #include <string.h>
 
 #include "simtest.h"
@@ -54,6 +55,34 @@ int main(void) {
   CHECK_NEAR(mn[1], mn[0], 5e-6);
   ss_run_free(a);
   ss_run_free(b);
-  ss_sim_set_policy(&def, NULL);
+
+  /* the built-in choice (NULL): transients on the default policy, the
+   * integrators of the periodic-orbit code on the shooting one, which is
+   * the default with a restart where a slip leaves the flat zone */
+  ss_sim_policy sh;
+  ss_sim_policy_shooting(&sh);
+  CHECK(sh.arm_restart == 1, "shooting policy without the arming restart");
+  sh.arm_restart = def.arm_restart;
+  CHECK(memcmp(&sh, &def, sizeof sh) == 0, "the shooting policy differs from the default in more");
+  CHECK(ss_sim_set_policy(NULL, &e) == SS_OK, "%s", e.msg);
+  ss_sim_get_policy(&now);
+  CHECK(memcmp(&now, &def, sizeof now) == 0, "NULL did not restore the default policy");
+  ss_run *c = run_case(&p, 1);
+  ss_sim_state s0;
+  ss_sim_state_initial(&p, &s0);
+  ss_integrator *it = NULL;
+  int why = 0;
+  CHECK(ss_integrator_new(&p, &s0, 0, &it, &e) == SS_OK, "%s", e.msg);
+  CHECK(it && ss_integrator_advance(it, 1, NULL, NULL, &why, &e) == SS_OK, "%s", e.msg);
+  if (it) {
+    const ss_stats *st = ss_integrator_stats(it);
+    /* 54 and 36 restarts in 1 s (54 events) when this test was written */
+    CHECK(st->restarts > c->st.restarts, "restarts: integrator %ld, transient %ld", st->restarts,
+          c->st.restarts);
+    CHECK(st->events == c->st.events, "events: integrator %ld, transient %ld", st->events,
+          c->st.events);
+    ss_integrator_free(it);
+  }
+  ss_run_free(c);
   return check_result("policy");
 }

@@ -781,11 +781,13 @@ static void left_multiply(const double *a, double *m) {
  * its value at the step's start departs from the quadratic through the three
  * stage values by more than PHI_ROUGH * rtol (weighted by Phi, times h).
  * CVODE's steps are chosen for the state alone; where a wheel's slip has
- * just left the flat zone and its law's slope grows like (s - b)^(alpha - 1),
- * a step that does not start at the arming event (policy arm_restart 0), or
- * any change of the step sequence, left the monodromy of the paper case off
- * by 7e-5 .. 2.4e-4 against finite differences; split, 1e-6 .. 1e-5 under
- * every policy, with 8% of the steps split (test_orbit.c). */
+ * just left the flat zone and its law's slope grows like (s - b)^(alpha - 1)
+ * one Radau step per CVODE step is not enough: the legacy policy's steps
+ * happened to give the paper case's monodromy to 1.1e-6 against finite
+ * differences at rtol 1e-12, any other step sequence missed (the shooting
+ * policy 8.7e-5, the transients' 7.1e-5, no arming restart 2.4e-4); split,
+ * 1e-6 .. 4e-6 under each of them (test_orbit.c), with 3% of the steps split
+ * at rtol 1e-8 and 33% at 1e-12. */
 #define PHI_ROUGH 1e3
 #define PHI_SPLIT_DEPTH 30
 

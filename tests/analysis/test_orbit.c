@@ -322,21 +322,30 @@ static void test_false_cycles(void) {
   ss_orbit_free(&o);
 }
 
-/* Newton (periods 1 and 2) from the stick entries after s of a transient,
- * up to 12 of them, until one converges on a cycle (in *o). */
-static void orbit_from_later_entries(const ss_params *p, const ss_section *sec, ss_sim_state *s,
-                                     ss_orbit *o, int *tries) {
+static int unstable_cycle(const ss_orbit *o) {
+  return o->verdict == SS_ORBIT_CYCLE && o->converged && o->stability == SS_STAB_UNSTABLE &&
+         o->mu_max > 1.5;
+}
+
+/* Newton (periods 1 and 2) from the first 12 stick entries of wheel 1 of the
+ * transient from the initial state, until one converges on an unstable
+ * cycle (in *o; else *o is zeroed, verdict irregular). */
+static void unstable_from_entries(const ss_params *p, ss_orbit *o, int *tries) {
   ss_error e;
+  ss_section sec = {.kind = SS_SEC_STICK, .wheel = 0};
+  ss_sim_state s;
+  ss_sim_state_initial(p, &s);
   for (int n = 0; n < 12; n++) {
     ss_integrator *it = NULL;
-    if (ss_integrator_new(p, s, 0, &it, &e)) break;
-    int why, rc = ss_integrator_advance(it, s->t + 5, sec, NULL, &why, &e);
-    *s = *ss_integrator_state(it);
+    if (ss_integrator_new(p, &s, 0, &it, &e)) break;
+    int why, rc = ss_integrator_advance(it, s.t + 5, &sec, NULL, &why, &e);
+    s = *ss_integrator_state(it);
     ss_integrator_free(it);
     if (rc || why != SS_ADV_SECTION) break;
     for (int k = 1; k <= 2; k++) {
       ++*tries;
-      if (ss_orbit_shoot(p, s, sec, k, NULL, NULL, o, &e) == SS_OK && o->converged) return;
+      int rc2 = ss_orbit_shoot(p, &s, &sec, k, NULL, NULL, o, &e);
+      if (rc2 == SS_OK && unstable_cycle(o)) return;
       ss_orbit_free(o);
     }
   }
@@ -344,44 +353,55 @@ static void orbit_from_later_entries(const ss_params *p, const ss_section *sec, 
   o->verdict = SS_ORBIT_IRREGULAR;
 }
 
+/* The state after k returns of s to the section sec; nonzero when it does
+ * not return. */
+static int k_returns(const ss_params *p, ss_sim_state *s, const ss_section *sec, int k) {
+  for (int j = 0; j < k; j++) {
+    ss_integrator *it = NULL;
+    ss_error e;
+    if (ss_integrator_new(p, s, 0, &it, &e)) return 1;
+    int why, rc = ss_integrator_advance(it, s->t + 5, sec, NULL, &why, &e);
+    *s = *ss_integrator_state(it);
+    ss_integrator_free(it);
+    if (rc || why != SS_ADV_SECTION) return 1;
+  }
+  return 0;
+}
+
 /* At M0 = 15200 the transient's attractor holds an unstable cycle: Newton
  * converges on it, its multiplier lies outside the unit circle, and a
- * transient started on it leaves it. */
+ * transient started on it leaves it.  (The 40 Hz cycle of M0 = 17000 is
+ * still stable here, see test_coexistence: Newton may land on it too.) */
 static void test_unstable(void) {
   ss_params p = paper(15200);
   ss_orbit o;
   ss_error e = {0};
   CHECK(ss_orbit_find(&p, NULL, NULL, NULL, &o, &e) == SS_OK, "%s", e.msg);
   int tries = 1;
-  if (o.verdict != SS_ORBIT_CYCLE && o.section.kind == SS_SEC_STICK) {
-    /* Newton from the first stick entry missed (chance in this band, see
-     * above): from the next ones of the transient, periods 1 and 2 */
-    ss_section sec = o.section;
-    ss_sim_state s = o.x0;
+  if (!unstable_cycle(&o)) {
+    /* Newton from the transient's first stick entry missed it (chance in
+     * this band, see above): from the transient's stick entries, periods 1
+     * and 2 */
     ss_orbit_free(&o);
-    orbit_from_later_entries(&p, &sec, &s, &o, &tries);
+    unstable_from_entries(&p, &o, &tries);
   }
   printf("M0 15200: %d start%s of Newton\n", tries, tries == 1 ? "" : "s");
   CHECK(o.verdict == SS_ORBIT_CYCLE && o.converged, "M0 15200: verdict %d", o.verdict);
   CHECK(o.stability == SS_STAB_UNSTABLE && o.mu_max > 1.5, "mu_max %g", o.mu_max);
-  printf("M0 15200: unstable cycle, period %.7g s, mu_max %.4f\n", o.period, o.mu_max);
-  /* the returns of a transient started on it move away from it */
+  printf("M0 15200: unstable cycle of %d return%s, period %.7g s, mu_max %.4f\n", o.k,
+         o.k == 1 ? "" : "s", o.period, o.mu_max);
+  /* the returns of a transient started on it move away from it (every
+   * k-th return: a period) */
   double x0[NR], dev[12];
   reduce(&p, o.x0.y, x0);
   ss_sim_state s = o.x0;
-  int n = 0, seq[64];
-  size_t nseq;
+  int n = 0, k = o.k > 0 ? o.k : 1;
   for (n = 0; n < 12; n++) {
     double x1[NR];
-    if (section_return(&p, &s, &o.section, x1, seq, &nseq)) break;
+    if (k_returns(&p, &s, &o.section, k)) break;
+    reduce(&p, s.y, x1);
     dev[n] = 0;
     for (int i = 0; i < NR; i++) dev[n] = fmax(dev[n], fabs(x1[i] - x0[i]) / (fabs(x0[i]) + 1e-3));
-    ss_integrator *it = NULL;
-    ss_integrator_new(&p, &s, 0, &it, &e);
-    int why;
-    ss_integrator_advance(it, s.t + 5, &o.section, NULL, &why, &e);
-    s = *ss_integrator_state(it);
-    ss_integrator_free(it);
   }
   CHECK(n >= 4, "returns %d", n);
   CHECK(n >= 4 && dev[n - 1] > 100 * dev[0], "deviation grew from %.3g to %.3g", dev[0],

@@ -90,7 +90,7 @@ check("Branch of cycles in M0 from 15136.64 to 15500 Nm" in out and "reached M0 
       f"from the Hopf point away and back up to 15500:\n{out[:400]}")
 for want in ["wheel 2 starts sticking", "fold of cycles: the branch turns back at M0 = 13506"]:
     check(want in out, f"from hopf: {want!r}")
-# located to about 0.05 Nm (14918.97 from the branch of the paper's cycle, test_orbit.c)
+# located to about 0.05 Nm (14918.97 from the branch of the 17000 Nm cycle: test_orbit, bench_branch)
 ns = re.search(r"Neimark-Sacker \(a complex pair on the unit circle\) at M0 = ([0-9.]+): "
                r"the cycle becomes stable", out)
 check(ns is not None and abs(float(ns.group(1)) - 14918.95) < 0.2,

@@ -253,7 +253,7 @@ static int run_compare(const ss_sim_policy *mine, int reps, double only_rtol) {
     }
     free(ref.ev);
   }
-  ss_sim_set_policy(&def, NULL);
+  ss_sim_set_policy(NULL, NULL); /* the built-in choice */
   return rc;
 }
 
@@ -376,7 +376,7 @@ int main(int argc, char **argv) {
     return run_compare(&mine, argc > 2 && atoi(argv[2]) > 0 ? atoi(argv[2]) : 5,
                        argc > 3 ? atof(argv[3]) : 0);
   if (argc > 1 && strcmp(argv[1], "--profile") == 0) {
-    ss_sim_set_policy(&mine, NULL); /* ss_integrator_new's own default is the legacy one */
+    ss_sim_set_policy(&mine, NULL); /* ss_integrator_new's own is the shooting policy */
     double rtol = argc > 2 ? atof(argv[2]) : 1e-8;
     if (!(rtol > 0)) {
       fprintf(stderr, "rtol %s: expected a positive number\n", argv[2]);

@@ -1700,6 +1700,36 @@ static void cycle_advance(cont *c, ss_cycle_branch *out, const ss_cycle_branch_o
   rescale(c, v, t, tp);
 }
 
+/* The branch's last point stepped past the target `to`: it is replaced by
+ * the cycle shot at the target itself from it, so that the branch ends on
+ * its target as the steady branch does, and special points beyond the
+ * target go.  Nothing changes when the shooting fails or gives another
+ * cycle (its period more than 5% off). */
+static void end_on_target(cont *c, ss_cycle_branch *b, double to) {
+  ss_cycle_point *last = &b->pt[b->n - 1];
+  ss_params q;
+  ss_error e;
+  if (last->lambda == to || params_at(c, to, &q, &e)) return;
+  ss_sim_state g = last->x0;
+  g.t = 0;
+  ss_orbit on;
+  int rc = shoot(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e, 0);
+  add_stats(&c->st, &on.st);
+  if (rc || on.verdict != SS_ORBIT_CYCLE || fabs(on.period - last->period) > 0.05 * last->period) {
+    ss_orbit_free(&on);
+    return;
+  }
+  ss_cycle_point pt;
+  point_from_orbit(c, to, &q, &on.x0, &on, &pt);
+  ss_orbit_free(&on);
+  *last = pt;
+  double from = b->pt[0].lambda;
+  int n = 0;
+  for (int i = 0; i < b->nspecial; i++)
+    if ((b->special[i].lambda - to) * (from - to) >= 0) b->special[n++] = b->special[i];
+  b->nspecial = n;
+}
+
 int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
                       const ss_orbit *start, const ss_cycle_branch_opts *opt,
                       const volatile sig_atomic_t *stop, ss_cycle_branch *out, ss_error *err) {
@@ -1769,6 +1799,7 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
     ds_prev = ds;
     tl_prev = t[c.n];
     if ((pt.lambda - to) * (lam0 - to) <= 0) {
+      end_on_target(&c, out, to);
       out->reached = 1;
       snprintf(out->end, sizeof out->end, "reached %s = %g", param->name, to);
       break;

@@ -540,6 +540,9 @@ static void test_branch(void) {
   int rc = ss_cycle_continue(&p, ss_param_find("M0"), 14500, &o, NULL, NULL, &b, &e);
   CHECK(rc == SS_OK && b.reached, "branch: %s %s", e.msg, b.end);
   CHECK(b.n >= 8, "points %zu", b.n);
+  /* it ends on its target (as a steady branch does), not a step past it */
+  CHECK(b.n > 0 && b.pt[b.n - 1].lambda == 14500, "the last point at M0 = %.9g",
+        b.n ? b.pt[b.n - 1].lambda : NAN);
   int ns = -1;
   for (int i = 0; i < b.nspecial; i++)
     if (b.special[i].kind == SS_CP_NS) ns = i;

@@ -173,15 +173,11 @@ for l in out.splitlines():
     if len(w) >= 7 and num(w[0]) and num(w[1]) and w[5] in ("stable", "unstable"):
         rows.append((num(w[0]), num(w[1])))
 check(len(rows) >= 10, f"rows of the branch: {rows}")
-lo = [r for r in rows if r[0] <= 15300]
-hi = [r for r in rows if r[0] > 15300]
-if lo and hi:
-    (x0, p0), (x1, p1) = lo[-1], hi[0]
-    per = p0 + (p1 - p0) * (15300 - x0) / (x1 - x0)
-    # the paper's cycle at 15300 Nm has period 0.1658229 s (shooting, test_orbit)
-    near(per, 0.1658229, 1e-4, "period at 15300 interpolated on the branch")
-else:
-    check(False, f"the branch brackets 15300: {rows}")
+# it ends on its target, with the paper's cycle there: period 0.1658229 s
+# (shooting, test_orbit; printed to 6 digits)
+check(rows and rows[-1][0] == 15300, f"the branch ends at 15300: {rows[-3:]}")
+if rows:
+    near(rows[-1][1], 0.1658229, 2e-6, "period of the branch's last point, at 15300")
 check(all(r[1] > 0.16 and r[1] < 0.18 for r in rows), f"the 6 Hz cycle all along: {rows}")
 
 done("test_branch")

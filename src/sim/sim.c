@@ -41,6 +41,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "stickslip/sim.h"
+#include "nvfast.h"
 #include "sundials_compat.h"
 
 /* The re-stick root of a waiting wheel sits this fraction of b below zero
@@ -453,6 +454,9 @@ static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error 
   s->tmp = N_VNew_Serial(ny, s->sun);
   s->atol = N_VNew_Serial(ny, s->sun);
   if (!s->y || !s->tmp || !s->atol) goto nomem;
+  ss_nv_fast(s->y); /* before CVodeInit: CVODE's vectors are clones of it */
+  ss_nv_fast(s->tmp);
+  ss_nv_fast(s->atol);
   memcpy(N_VGetArrayPointer(s->y), y0, sizeof(double) * (size_t)ny);
   double *at = N_VGetArrayPointer(s->atol);
   for (int i = 0; i < ny; i++) at[i] = i >= SS_WM && i < SS_MA ? p->atol * 1e3 : p->atol;

@@ -12,7 +12,16 @@
 
 #include "nvfast.h"
 
-static void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
+/* GCC's -O2 does not vectorise loops whose operands may overlap; these
+ * elementwise loops are correct either way (an operand is another vector or
+ * the same one, never a shifted part of it). */
+#if defined(__GNUC__) && !defined(__clang__)
+#define VEC_OPT __attribute__((optimize("tree-vectorize", "vect-cost-model=dynamic")))
+#else
+#define VEC_OPT
+#endif
+
+VEC_OPT static void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
   long n = (long)NV_LENGTH_S(x);
   const double *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
   double *zd = NV_DATA_S(z);
@@ -54,7 +63,7 @@ static void vconst(double c, N_Vector z) {
   for (long i = 0; i < n; i++) zd[i] = c;
 }
 
-static void scale(double c, N_Vector x, N_Vector z) {
+VEC_OPT static void scale(double c, N_Vector x, N_Vector z) {
   long n = (long)NV_LENGTH_S(x);
   const double *xd = NV_DATA_S(x);
   double *zd = NV_DATA_S(z);

@@ -69,7 +69,10 @@ model_lib = static_library('stickslip-model', model_src, include_directories : i
   dependencies : [m_dep, gsl_dep])
 model_dep = declare_dependency(link_with : model_lib, include_directories : inc,
   dependencies : [m_dep, gsl_dep])
+# no fused multiply-adds in the sim layer: src/sim/nvfast.c must round as
+# SUNDIALS' serial vector does (clang fuses by default where the target has FMA)
 sim_lib = static_library('stickslip-sim', sim_src, include_directories : inc,
+  c_args : cc.get_supported_arguments('-ffp-contract=off'),
   dependencies : [model_dep, sundials_deps])
 sim_dep = declare_dependency(link_with : sim_lib, dependencies : [model_dep, sundials_deps])
 analysis_lib = static_library('stickslip-analysis', analysis_src, include_directories : inc,

@@ -1700,16 +1700,28 @@ static void cycle_advance(cont *c, ss_cycle_branch *out, const ss_cycle_branch_o
   rescale(c, v, t, tp);
 }
 
+/* Whether special point sp (located past the target) still lies between
+ * the point before the last, A, and the new last point B: its test differs
+ * between them (a special whose location failed sits at the overshooting
+ * point's value).  Folds beyond the target are not on the way to it. */
+static int special_still_between(const ss_cycle_special *sp, const ss_cycle_point *A,
+                                 const ss_cycle_point *B) {
+  if (sp->kind == SS_CP_EVENTS) return events_differ(A, B);
+  if (sp->kind == SS_CP_FOLD) return 0;
+  return (A->mu_max - 1) * (B->mu_max - 1) < 0;
+}
+
 /* The branch's last point stepped past the target `to`: it is replaced by
  * the cycle shot at the target itself from it, so that the branch ends on
- * its target as the steady branch does, and special points beyond the
- * target go.  Nothing changes when the shooting fails or gives another
- * cycle (its period more than 5% off). */
-static void end_on_target(cont *c, ss_cycle_branch *b, double to) {
+ * its target as the steady branch does; special points located past the
+ * target go unless the change they name happens before it as well.
+ * Nothing changes when the shooting fails or gives another cycle (its
+ * period more than 5% off).  SS_EINTR when stopped meanwhile. */
+static int end_on_target(cont *c, ss_cycle_branch *b, double to) {
   ss_cycle_point *last = &b->pt[b->n - 1];
   ss_params q;
   ss_error e;
-  if (last->lambda == to || params_at(c, to, &q, &e)) return;
+  if (last->lambda == to || b->n < 2 || params_at(c, to, &q, &e)) return SS_OK;
   ss_sim_state g = last->x0;
   g.t = 0;
   ss_orbit on;
@@ -1717,17 +1729,21 @@ static void end_on_target(cont *c, ss_cycle_branch *b, double to) {
   add_stats(&c->st, &on.st);
   if (rc || on.verdict != SS_ORBIT_CYCLE || fabs(on.period - last->period) > 0.05 * last->period) {
     ss_orbit_free(&on);
-    return;
+    return rc == SS_EINTR ? SS_EINTR : SS_OK;
   }
   ss_cycle_point pt;
   point_from_orbit(c, to, &q, &on.x0, &on, &pt);
   ss_orbit_free(&on);
   *last = pt;
+  const ss_cycle_point *A = &b->pt[b->n - 2];
   double from = b->pt[0].lambda;
   int n = 0;
   for (int i = 0; i < b->nspecial; i++)
-    if ((b->special[i].lambda - to) * (from - to) >= 0) b->special[n++] = b->special[i];
+    if ((b->special[i].lambda - to) * (from - to) >= 0 ||
+        special_still_between(&b->special[i], A, last))
+      b->special[n++] = b->special[i];
   b->nspecial = n;
+  return SS_OK;
 }
 
 int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
@@ -1799,7 +1815,11 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
     ds_prev = ds;
     tl_prev = t[c.n];
     if ((pt.lambda - to) * (lam0 - to) <= 0) {
-      end_on_target(&c, out, to);
+      if (end_on_target(&c, out, to) == SS_EINTR) {
+        out->st = c.st;
+        return ss_error_set(err, SS_EINTR, "interrupted at %s = %g; the branch is partial",
+                            param->name, out->pt[out->n - 1].lambda);
+      }
       out->reached = 1;
       snprintf(out->end, sizeof out->end, "reached %s = %g", param->name, to);
       break;

@@ -455,8 +455,7 @@ static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error 
   s->atol = N_VNew_Serial(ny, s->sun);
   if (!s->y || !s->tmp || !s->atol) goto nomem;
   ss_nv_fast(s->y); /* before CVodeInit: CVODE's vectors are clones of it */
-  ss_nv_fast(s->tmp);
-  ss_nv_fast(s->atol);
+  ss_nv_fast(s->tmp); /* CVodeGetDky's output */
   memcpy(N_VGetArrayPointer(s->y), y0, sizeof(double) * (size_t)ny);
   double *at = N_VGetArrayPointer(s->atol);
   for (int i = 0; i < ny; i++) at[i] = i >= SS_WM && i < SS_MA ? p->atol * 1e3 : p->atol;

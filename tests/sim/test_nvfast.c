@@ -44,6 +44,19 @@ int main(void) {
         CHECK(same(zz, fzz), "linear sum %g x + %g y, alias %d: differs", a, b, alias);
         cases++;
       }
+  /* x and y the same vector (z apart, or the same as both) */
+  for (int i = 0; i < nc; i++)
+    for (int alias = 0; alias < 2; alias++) {
+      fill(x, 1), fill(z, 3), fill(fx, 1), fill(fz, 3);
+      N_VLinearSum_Serial(c[i], x, 0.25, x, alias ? x : z);
+      N_VLinearSum(c[i], fx, 0.25, fx, alias ? fx : fz);
+      CHECK(same(alias ? x : z, alias ? fx : fz), "linear sum %g x + 0.25 x, alias %d: differs",
+            c[i], alias);
+      fill(x, 1), fill(fx, 1);
+      N_VLinearSum_Serial(1, x, -1, x, z); /* signed zeros */
+      N_VLinearSum(1, fx, -1, fx, fz);
+      CHECK(same(z, fz), "x - x differs");
+    }
   /* a == b and a == -b with other coefficients */
   for (int k = 0; k < 2; k++) {
     double a = 0.45, b = k ? -0.45 : 0.45;
@@ -70,8 +83,10 @@ int main(void) {
   /* CVODE's vectors are clones of the one it is given */
   N_Vector cl = N_VClone(fx);
   CHECK(cl && cl->ops->nvlinearsum == fx->ops->nvlinearsum &&
-            cl->ops->nvlinearsum != x->ops->nvlinearsum,
-        "a clone does not carry the fast linear sum");
+            cl->ops->nvlinearsum != x->ops->nvlinearsum && cl->ops->nvscale != x->ops->nvscale &&
+            cl->ops->nvconst != x->ops->nvconst && cl->ops->nvwrmsnorm != x->ops->nvwrmsnorm &&
+            cl->ops->nvwsqrsumlocal != x->ops->nvwsqrsumlocal,
+        "a clone does not carry the fast operations");
   CHECK(cases == nc * nc * 3, "cases %d", cases);
   N_VDestroy(cl);
   N_VDestroy(x), N_VDestroy(y), N_VDestroy(z), N_VDestroy(fx), N_VDestroy(fy), N_VDestroy(fz);

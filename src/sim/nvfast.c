@@ -25,9 +25,10 @@ VEC_OPT static void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vec
   long n = (long)NV_LENGTH_S(x);
   const double *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
   double *zd = NV_DATA_S(z);
-  if ((b == 1 && z == y) || (a == 1 && z == x)) { /* y += a x, or x += b y */
-    double c = z == y && b == 1 ? a : b;
-    const double *v = z == y && b == 1 ? xd : yd;
+  int into_y = b == 1 && z == y;
+  if (into_y || (a == 1 && z == x)) { /* y += a x, or x += b y */
+    double c = into_y ? a : b;
+    const double *v = into_y ? xd : yd;
     if (c == 1)
       for (long i = 0; i < n; i++) zd[i] += v[i];
     else if (c == -1)

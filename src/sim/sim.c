@@ -835,8 +835,10 @@ static int jac_at(ss_integrator *it, double t, double J[SS_NY * SS_NY]) {
  * from CVODE's dense output.  The state's own integration is untouched, so a
  * variational run follows the same steps as a plain one; L-stability keeps
  * the stiff creep directions decaying.  phi is advanced in place unless the
- * Jacobian is too rough for one step (*split set, phi unchanged). */
-static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *split) {
+ * Jacobian is too rough for one step (*split set, phi unchanged).  J0 holds
+ * the Jacobian at t0 when *have_j0 (else it is computed there when needed). */
+static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *split,
+                     double J0[SS_NY * SS_NY], int *have_j0) {
   static const double s6 = 2.449489742783178098; /* sqrt(6) */
   const double c[3] = {(4 - s6) / 10, (4 + s6) / 10, 1};
   const double A[3][3] = {{(88 - 7 * s6) / 360, (296 - 169 * s6) / 1800, (-2 + 3 * s6) / 225},
@@ -844,11 +846,12 @@ static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *
                           {(16 - s6) / 36, (16 + s6) / 36, 1.0 / 9}};
   enum { N = 3 * SS_NX };
   double h = t1 - t0;
-  double J[3][SS_NY * SS_NY], J0[SS_NY * SS_NY];
+  double J[3][SS_NY * SS_NY];
   for (int i = 0; i < 3; i++)
     if (jac_at(it, t0 + c[i] * h, J[i])) return SS_ESOLVER;
   if (split) {
-    if (jac_at(it, t0, J0)) return SS_ESOLVER;
+    if (!*have_j0 && jac_at(it, t0, J0)) return SS_ESOLVER;
+    *have_j0 = 1;
     *split = jac_roughness(J0, J, c, phi, h) > PHI_ROUGH * it->p.rtol;
     if (*split) return SS_OK;
   }
@@ -899,18 +902,21 @@ static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *
   return SS_OK;
 }
 
-/* The variational equation over [t0, t1], halved while rough (above). */
-static int phi_piece(ss_integrator *it, double t0, double t1, int depth) {
+/* The variational equation over [t0, t1], halved while rough (above); a
+ * left half reuses the Jacobian at t0 that its parent computed. */
+static int phi_piece(ss_integrator *it, double t0, double t1, int depth,
+                     double J0[SS_NY * SS_NY], int have_j0) {
   int split = 0;
-  int rc = radau_phi(it, t0, t1, it->phi, depth < PHI_SPLIT_DEPTH ? &split : NULL);
+  int rc = radau_phi(it, t0, t1, it->phi, depth < PHI_SPLIT_DEPTH ? &split : NULL, J0, &have_j0);
   if (rc || !split) return rc;
-  double mid = 0.5 * (t0 + t1);
-  if ((rc = phi_piece(it, t0, mid, depth + 1))) return rc;
-  return phi_piece(it, mid, t1, depth + 1);
+  double mid = 0.5 * (t0 + t1), Jm[SS_NY * SS_NY];
+  if ((rc = phi_piece(it, t0, mid, depth + 1, J0, 1))) return rc;
+  return phi_piece(it, mid, t1, depth + 1, Jm, 0);
 }
 
 static int phi_step(ss_integrator *it, double t0, double t1) {
-  return t1 > t0 ? phi_piece(it, t0, t1, 0) : SS_OK;
+  double J0[SS_NY * SS_NY];
+  return t1 > t0 ? phi_piece(it, t0, t1, 0, J0, 0) : SS_OK;
 }
 
 /* Handles the roots found at t for wheel w.  Adjusts y (a wheel that sticks

@@ -219,6 +219,11 @@ void ss_sim_policy_legacy(ss_sim_policy *pol);
  * the choice above (transients default, ss_integrator_new shooting). */
 int ss_sim_set_policy(const ss_sim_policy *pol, ss_error *err);
 void ss_sim_get_policy(ss_sim_policy *pol);
+/* The scale of each state's error (policy tol_twist; the first ny states of
+ * y): an angle's the twists it enters, a rate's the smaller of itself and the
+ * largest twist rate, the others' their own magnitude.  The error weight of
+ * state i is 1 / (rtol scale[i] + its absolute tolerance). */
+void ss_sim_error_scale(const ss_params *p, const double *y, int ny, double *scale);
 
 /* A transient from any simulator state: as ss_simulate, but from `start`
  * (its time is the run's t[0]) to start->t + duration, output every dt from

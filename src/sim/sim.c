@@ -393,17 +393,21 @@ static void build_roots(ctx *c) {
  * angle's error is held to rtol times the twists it enters, each rate's to
  * rtol times the smaller of itself and the largest twist rate.  Energies as
  * before. */
+void ss_sim_error_scale(const ss_params *p, const double *y, int ny, double *scale) {
+  double d = fabs(y[SS_TH1] - y[SS_TH2]), e = fabs(y[SS_THR] - p->u * y[SS_TH2]);
+  double R = fmax(fabs(y[SS_Z1] - y[SS_Z2]), fabs(y[SS_ZR] - p->u * y[SS_Z2]) / p->u);
+  double sc[SS_NY_PLAIN] = {d, fmax(d, e / p->u), e, fmin(fabs(y[SS_Z1]), R),
+                            fmin(fabs(y[SS_Z2]), R), fmin(fabs(y[SS_ZR]), p->u * R),
+                            fabs(y[SS_WM]), fabs(y[SS_WF]), fabs(y[SS_DS])};
+  for (int i = 0; i < ny; i++) scale[i] = i < SS_NY_PLAIN ? sc[i] : fabs(y[i]); /* the controller's */
+}
+
 static int ewt_cb(N_Vector yv, N_Vector wv, void *ud) {
   const ctx *c = ud;
   const ss_params *p = c->p;
   const double *y = N_VGetArrayPointer(yv);
-  double *w = N_VGetArrayPointer(wv);
-  double d = fabs(y[SS_TH1] - y[SS_TH2]), e = fabs(y[SS_THR] - p->u * y[SS_TH2]);
-  double R = fmax(fabs(y[SS_Z1] - y[SS_Z2]), fabs(y[SS_ZR] - p->u * y[SS_Z2]) / p->u);
-  double scale[SS_NY] = {d, fmax(d, e / p->u), e, fmin(fabs(y[SS_Z1]), R),
-                         fmin(fabs(y[SS_Z2]), R), fmin(fabs(y[SS_ZR]), p->u * R),
-                         fabs(y[SS_WM]), fabs(y[SS_WF]), fabs(y[SS_DS])};
-  for (int i = SS_NY_PLAIN; i < c->ny; i++) scale[i] = fabs(y[i]); /* the controller's */
+  double *w = N_VGetArrayPointer(wv), scale[SS_NY];
+  ss_sim_error_scale(p, y, c->ny, scale);
   for (int i = 0; i < c->ny; i++)
     w[i] = 1 / (p->rtol * scale[i] + ((i >= SS_WM && i < SS_XI) ? p->atol * 1e3 : p->atol));
   return 0;

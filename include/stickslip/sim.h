@@ -208,6 +208,9 @@ typedef struct ss_sim_policy {
   double eta_fixed_max; /* a step size change below this factor is not made (0: CVODE's 1.5) */
   int creep_every;  /* > 0: Jacobian and set-up at most this many steps apart while a sliding
                      * wheel's slip is below 10 b (the flat zone and the creep decade) */
+  int method;       /* 0: CVODE's BDF; 1: Radau IIA of order 5 (transients only: integrators
+                     * with the variational equations take BDF); the BDF fields above then
+                     * do not apply, but for tol_twist */
 } ss_sim_policy;
 
 /* The transients' policy, the shooting one (above), and the one before

@@ -102,25 +102,24 @@ void ss_rhs(const ss_params *p, const int mode[2], const double y[SS_NY], double
   }
 }
 
-/* Gradient of wheel i's friction torque with respect to the state. */
-static void torque_grad(const ss_params *p, int wheel, int mode, const double y[SS_NY],
-                        double g[SS_NY]) {
+/* Wheel i's friction torque (as ss_friction_torque) and its gradient with
+ * respect to the state: one evaluation of the law for both. */
+static double torque_grad(const ss_params *p, int wheel, int mode, const double y[SS_NY],
+                          double g[SS_NY]) {
   memset(g, 0, sizeof(double) * SS_NY);
   if (stuck(p, mode)) {
     ss_needed_torque_grad(p, wheel, g);
-  } else {
-    ss_friction_sliding(p, mode, y[SS_Z1 + wheel], &g[SS_Z1 + wheel]);
+    return ss_needed_torque(p, wheel, y);
   }
+  return ss_friction_sliding(p, mode, y[SS_Z1 + wheel], &g[SS_Z1 + wheel]);
 }
 
 /* As ss_rhs, reads the controller's entries of y only with a controller. */
 void ss_jac(const ss_params *p, const int mode[2], const double y[SS_NY],
             double J[SS_NY * SS_NY]) {
   double g1[SS_NY], g2[SS_NY];
-  torque_grad(p, 0, mode[0], y, g1);
-  torque_grad(p, 1, mode[1], y, g2);
-  double Mt1 = ss_friction_torque(p, 0, mode[0], y);
-  double Mt2 = ss_friction_torque(p, 1, mode[1], y);
+  double Mt1 = torque_grad(p, 0, mode[0], y, g1);
+  double Mt2 = torque_grad(p, 1, mode[1], y, g2);
   double Mm = ss_motor_torque_state(p, y);
   double w1 = ss_abs_rate(p, 0, y), w2 = ss_abs_rate(p, 1, y);
   double k1 = p->k1, kr = p->kr, u = p->u;

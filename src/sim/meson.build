@@ -1,1 +1,1 @@
-sim_src += files('sim.c', 'series.c', 'nvfast.c')
+sim_src += files('sim.c', 'series.c', 'nvfast.c', 'lu.c', 'radau.c')

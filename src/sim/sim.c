@@ -41,6 +41,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "stickslip/sim.h"
+#include "lu.h"
+#include "radau.h"
 #include "nvfast.h"
 #include "sundials_compat.h"
 
@@ -59,8 +61,10 @@
 /* A transversal speed grad(h)^T f- this small (relative to |grad h| |f-|)
  * is a grazing event: its saltation matrix is not defined. */
 #define GRAZING_REL 1e-12
+/* A sliding wheel creeps while its slip is below this many b. */
+#define CREEP_DECADES 10
 
-enum { R_BREAK_FWD, R_BREAK_BWD, R_ARM, R_RESTICK, R_STICK, R_SECTION };
+enum { R_BREAK_FWD, R_BREAK_BWD, R_ARM, R_RESTICK, R_STICK, R_FLAT, R_SECTION };
 #define MAX_ROOTS 5
 #define NPHI (SS_NX * SS_NX)
 
@@ -96,13 +100,14 @@ int ss_sim_set_policy(const ss_sim_policy *pol, ss_error *err) {
       pol->jac_every < 0 || !(pol->init_step >= 0 && pol->init_step <= 10) ||
       !(pol->nonlin_conv >= 0 && pol->nonlin_conv < 1) ||
       !(pol->eta_fixed_max == 0 || (pol->eta_fixed_max >= 1 && pol->eta_fixed_max <= 10)) ||
-      pol->creep_every < 0)
+      pol->creep_every < 0 || (pol->method != 0 && pol->method != 1))
     return ss_error_set(err, SS_EINVAL,
                         "integrator policy: max_order %d (1 to 5), lsetup_every %d and "
                         "jac_every %d (0 or more), init_step %g (0 to 10), nonlin_conv %g "
-                        "(0 to 1), eta_fixed_max %g (0, or 1 to 10), creep_every %d (0 or more)",
+                        "(0 to 1), eta_fixed_max %g (0, or 1 to 10), creep_every %d (0 or more), "
+                        "method %d (0 or 1)",
                         pol->max_order, pol->lsetup_every, pol->jac_every, pol->init_step,
-                        pol->nonlin_conv, pol->eta_fixed_max, pol->creep_every);
+                        pol->nonlin_conv, pol->eta_fixed_max, pol->creep_every, pol->method);
   policy = *pol;
   policy_set = 1;
   return SS_OK;
@@ -150,6 +155,9 @@ typedef struct ctx {
   double flat;  /* width b of the law's flat zone [0, b) */
   int ny;       /* states integrated: ss_state_size (the controller's come last) */
   int var;      /* the fundamental matrix follows the state */
+  int flat_roots; /* an armed wheel's slip entering the flat zone is a root (no event): the
+                   * Radau method restarts at both ends of the flat zone, where the law's
+                   * slope jumps between 0 and infinity */
   const ss_section *sec; /* the section of the current advance, or NULL */
   int nroot;
   int root_wheel[MAX_ROOTS], root_kind[MAX_ROOTS], root_dir[MAX_ROOTS];
@@ -168,6 +176,20 @@ static int exact(const ss_params *p) { return ss_friction_modes(p); }
  * when there is one (ss_state_size = SS_NY), so the solver's state goes to
  * them as it is; the field is written to the solver's vector directly when
  * it has all SS_NY entries (ss_rhs writes them all). */
+/* A drive that runs away: a state beyond RUNAWAY (or a derivative that is
+ * not finite) ends the integration (CV_RHSFUNC_FAIL), instead of CVODE
+ * creeping on at the edge of the range of doubles with steps below the
+ * time's resolution (whether it failed there depended on its step
+ * history). */
+static int refuse(ctx *c, const double *y, const double *f) {
+  for (int i = 0; i < c->ny; i++)
+    if (!isfinite(f[i]) || (i < SS_WM && !(fabs(y[i]) < RUNAWAY))) {
+      c->runaway = 1;
+      return -1;
+    }
+  return 0;
+}
+
 static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
   (void)t;
   ctx *c = ud;
@@ -175,17 +197,7 @@ static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
   double f[SS_NY], *out = N_VGetArrayPointer(ydot), *fd = c->ny == SS_NY ? out : f;
   ss_rhs(c->p, c->mode, yy, fd);
   if (fd != out) memcpy(out, fd, sizeof(double) * (size_t)c->ny);
-  /* A drive that runs away: a state beyond RUNAWAY (or a derivative that
-   * is not finite) ends the integration (CV_RHSFUNC_FAIL), instead of CVODE
-   * creeping on at the edge of the range of doubles with steps below the
-   * time's resolution (whether it failed there depended on its step
-   * history). */
-  for (int i = 0; i < c->ny; i++)
-    if (!isfinite(fd[i]) || (i < SS_WM && !(fabs(yy[i]) < RUNAWAY))) {
-      c->runaway = 1;
-      return -1;
-    }
-  return 0;
+  return refuse(c, yy, fd);
 }
 
 static int jac_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_Vector t1,
@@ -197,43 +209,6 @@ static int jac_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
   for (int i = 0; i < c->ny; i++)
     for (int j = 0; j < c->ny; j++) SM_ELEMENT_D(J, i, j) = a[i * SS_NY + j];
   return 0;
-}
-
-/* LU with partial pivoting of the n x n row-major a in place (LINPACK's
- * order: a row swap at step k moves columns k.. only, and lu_solve applies
- * the swaps as it eliminates); 1 if singular. */
-static int lu_factor(double *a, int n, int *piv) {
-  for (int k = 0; k < n; k++) {
-    int m = k;
-    for (int i = k + 1; i < n; i++)
-      if (fabs(a[i * n + k]) > fabs(a[m * n + k])) m = i;
-    piv[k] = m;
-    if (!(fabs(a[m * n + k]) > 0)) return 1;
-    if (m != k)
-      for (int j = k; j < n; j++) {
-        double t = a[k * n + j];
-        a[k * n + j] = a[m * n + j];
-        a[m * n + j] = t;
-      }
-    for (int i = k + 1; i < n; i++) {
-      double f = a[i * n + k] /= a[k * n + k];
-      for (int j = k + 1; j < n; j++) a[i * n + j] -= f * a[k * n + j];
-    }
-  }
-  return 0;
-}
-
-static void lu_solve(const double *a, int n, const int *piv, double *x) {
-  for (int k = 0; k < n; k++) {
-    double t = x[piv[k]];
-    x[piv[k]] = x[k];
-    x[k] = t;
-    for (int i = k + 1; i < n; i++) x[i] -= a[i * n + k] * x[k];
-  }
-  for (int k = n - 1; k >= 0; k--) {
-    for (int j = k + 1; j < n; j++) x[k] -= a[k * n + j] * x[j];
-    x[k] /= a[k * n + k];
-  }
 }
 
 /* Does J have the structure the reduced solve relies on? */
@@ -272,7 +247,7 @@ static int linsys_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, sunboo
     for (int i = 0; i < ny; i++)
       for (int j = 0; j < ny; j++) L->lu[i * ny + j] = (i == j ? 1 : 0) - gamma * J[i * SS_NY + j];
   }
-  return lu_factor(L->lu, L->n, L->piv); /* singular: recoverable, CVODE cuts the step */
+  return ss_lu_factor(L->lu, L->n, L->piv); /* singular: recoverable, CVODE cuts the step */
 }
 
 static SUNLinearSolver_Type ls_type(SUNLinearSolver S) {
@@ -298,7 +273,7 @@ static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, su
   double *x = N_VGetArrayPointer(xv);
   if (L->n != NZ) {
     memcpy(x, b, sizeof(double) * (size_t)L->n);
-    lu_solve(L->lu, L->n, L->piv, x);
+    ss_lu_solve(L->lu, L->n, L->piv, x);
     return 0;
   }
   double xz[NZ];
@@ -307,7 +282,7 @@ static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, su
     for (int j = 0; j < NZ; j++) acc += g * J[(NZ + i) * SS_NY + j] * b[j];
     xz[i] = acc;
   }
-  lu_solve(L->lu, NZ, L->piv, xz);
+  ss_lu_solve(L->lu, NZ, L->piv, xz);
   for (int i = 0; i < NZ; i++) {
     x[i] = b[i] + g * xz[i];
     x[NZ + i] = xz[i];
@@ -346,7 +321,8 @@ static double root_value(const ctx *c, int w, int kind, const double *y) {
   switch (kind) {
   case R_BREAK_FWD: return ss_needed_torque(p, w, y) - c->bound;
   case R_BREAK_BWD: return ss_needed_torque(p, w, y) + c->bound;
-  case R_ARM: return q - c->flat;
+  case R_ARM:
+  case R_FLAT: return q - c->flat;
   case R_RESTICK: return q + RESTICK_FRACTION * c->flat;
   case R_SECTION: return y[SS_Z1 + w] - c->sec->level;
   default: return q;
@@ -381,6 +357,7 @@ static void build_roots(ctx *c) {
         add_root(c, w, R_RESTICK, -1);
       } else {
         add_root(c, w, R_STICK, -1);
+        if (c->flat_roots && c->flat > 0) add_root(c, w, R_FLAT, -1);
       }
     }
   if (c->sec && c->sec->kind == SS_SEC_LEVEL) add_root(c, c->sec->wheel, R_SECTION, 1);
@@ -411,6 +388,34 @@ static int ewt_cb(N_Vector yv, N_Vector wv, void *ud) {
   for (int i = 0; i < c->ny; i++)
     w[i] = 1 / (p->rtol * scale[i] + ((i >= SS_WM && i < SS_XI) ? p->atol * 1e3 : p->atol));
   return 0;
+}
+
+/* The Radau method's view of the drive (policy method = 1). */
+static int radau_f(void *ud, const double *y, double *ydot) {
+  ctx *c = ud;
+  ss_rhs(c->p, c->mode, y, ydot);
+  return refuse(c, y, ydot);
+}
+static void radau_jac(void *ud, const double *y, double *J) {
+  ctx *c = ud;
+  ss_jac(c->p, c->mode, y, J);
+}
+static void radau_g(void *ud, const double *y, double *g) {
+  ctx *c = ud;
+  for (int k = 0; k < c->nroot; k++) g[k] = root_value(c, c->root_wheel[k], c->root_kind[k], y);
+}
+static int radau_creeps(void *ud, const double *y) {
+  const ctx *c = ud;
+  for (int w = 0; w < 2; w++)
+    if (c->mode[w] != SS_STUCK && fabs(slip(c->p, y, w)) < CREEP_DECADES * c->flat) return 1;
+  return 0;
+}
+static void radau_scale(void *ud, const double *y, double *sc) {
+  ctx *c = ud;
+  if (c->pol.tol_twist)
+    ss_sim_error_scale(c->p, y, c->ny, sc);
+  else
+    for (int i = 0; i < c->ny; i++) sc[i] = fabs(y[i]);
 }
 
 SS_SUN_ERR_HANDLER(err_cb, function, msg, ud) {
@@ -449,6 +454,13 @@ static void add_stats(void *mem, ss_stats *st) {
   if (CVodeGetNumGEvals(mem, &v) == CV_SUCCESS) st->root_evals += v;
 }
 
+/* The absolute tolerances: atol on angles and rates, 1e3 atol on the
+ * energies (J) and the actuator's torque (Nm). */
+static void abs_tol(const ss_params *p, int ny, double *at) {
+  for (int i = 0; i < ny; i++) at[i] = i >= SS_WM && i < SS_MA ? p->atol * 1e3 : p->atol;
+  if (ny > SS_MA) at[SS_MA] = p->atol * 1e3;
+}
+
 static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error *err) {
   const int ny = c->ny;
   const ss_params *p = c->p;
@@ -461,9 +473,7 @@ static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error 
   ss_nv_fast(s->y); /* before CVodeInit: CVODE's vectors are clones of it */
   ss_nv_fast(s->tmp); /* CVodeGetDky's output */
   memcpy(N_VGetArrayPointer(s->y), y0, sizeof(double) * (size_t)ny);
-  double *at = N_VGetArrayPointer(s->atol);
-  for (int i = 0; i < ny; i++) at[i] = i >= SS_WM && i < SS_MA ? p->atol * 1e3 : p->atol;
-  if (ny > SS_MA) at[SS_MA] = p->atol * 1e3; /* Nm */
+  abs_tol(p, ny, N_VGetArrayPointer(s->atol));
   s->mem = CVodeCreate(CV_BDF, s->sun);
   if (!s->mem) goto nomem;
   if (ss_sun_set_err_handler(s->sun, s->mem, err_cb, c)) {
@@ -508,14 +518,6 @@ fail:
   return ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", c->cvmsg);
 }
 
-static int set_roots(solver *s, ctx *c, ss_error *err) {
-  build_roots(c);
-  if (CVodeRootInit(s->mem, c->nroot, c->nroot ? root_cb : NULL) != CV_SUCCESS ||
-      (c->nroot && CVodeSetRootDirection(s->mem, c->root_dir) != CV_SUCCESS))
-    return ss_error_set(err, SS_ESOLVER, "CVODE root set-up failed: %s", c->cvmsg);
-  return SS_OK;
-}
-
 /* Chattering guard: the times of each wheel's last chat_n events. */
 typedef struct guard {
   double *t[2];
@@ -548,9 +550,48 @@ struct ss_integrator {
   void *ud;
   int have_poincare;
   int creep; /* policy creep_every: the frequencies of the creep are set */
+  int radau; /* policy method = 1: the Radau method R integrates, not CVODE */
+  radau R;
+  long radau_restart_steps; /* R's steps at its last restart */
   double poincare[NPHI];
   double phi[NPHI]; /* fundamental matrix of the mechanical state (variational) */
 };
+
+static int set_roots(ss_integrator *it, ss_error *err) {
+  ctx *c = &it->c;
+  solver *s = &it->s;
+  build_roots(c);
+  if (it->radau) {
+    radau_set_roots(&it->R, c->nroot, c->root_dir);
+    return SS_OK;
+  }
+  if (CVodeRootInit(s->mem, c->nroot, c->nroot ? root_cb : NULL) != CV_SUCCESS ||
+      (c->nroot && CVodeSetRootDirection(s->mem, c->root_dir) != CV_SUCCESS))
+    return ss_error_set(err, SS_ESOLVER, "CVODE root set-up failed: %s", c->cvmsg);
+  return SS_OK;
+}
+
+/* The state the method integrates (the event handlers reset it in place). */
+static double *state_of(ss_integrator *it) {
+  return it->radau ? it->R.y : N_VGetArrayPointer(it->s.y);
+}
+
+/* The method's counters since its creation (CVODE's: since the last restart). */
+static void add_method_stats(const ss_integrator *it, ss_stats *st) {
+  if (!it->radau) {
+    add_stats(it->s.mem, st);
+    return;
+  }
+  const radau_stats *r = &it->R.st;
+  st->steps += r->steps + r->root_steps;
+  st->rhs_evals += r->rhs;
+  st->jac_evals += r->jac;
+  st->lin_setups += r->setups;
+  st->newton_iters += r->iters;
+  st->newton_fails += r->newton_fails;
+  st->err_fails += r->err_fails;
+  st->root_evals += r->gevals;
+}
 
 /* Initial modes: a wheel at zero slip is stuck when the torque it needs is
  * inside the bound, else it starts to slide (waiting) in that torque's
@@ -639,8 +680,25 @@ static int integrator_new(const ss_params *p, const ss_sim_state *start, int var
     ss_integrator_free(it);
     return ss_error_set(err, SS_ENOMEM, "out of memory");
   }
-  rc = solver_init(&it->s, &it->c, start->t, y0, err);
-  if (!rc) rc = set_roots(&it->s, &it->c, err);
+  it->radau = pol->method == 1 && !variational;
+  it->c.flat_roots = it->radau;
+  if (it->radau) {
+    radau_sys sys = {.ud = &it->c, .f = radau_f, .jac = radau_jac, .g = radau_g,
+                     .scale = radau_scale, .creeps = radau_creeps};
+    double at[SS_NY];
+    abs_tol(p, it->c.ny, at);
+    /* RADAU5's relative tolerance: its estimate is of the embedded order-3
+     * solution, so that the order-5 result is far more accurate than the
+     * tolerance; 0.1 rtol^(2/3) makes rtol mean about what it means to BDF
+     * (1e-8: 4.6e-7).  The absolute tolerances stay: they hold a creeping
+     * wheel's rate, whose error moves the stick times (README, benchmark
+     * section) */
+    double rt = 0.1 * pow(p->rtol, 2.0 / 3.0);
+    radau_init(&it->R, &sys, it->c.ny, rt, at, p->hmax, start->t, y0);
+  } else {
+    rc = solver_init(&it->s, &it->c, start->t, y0, err);
+  }
+  if (!rc) rc = set_roots(it, err);
   if (rc) {
     ss_integrator_free(it);
     return rc;
@@ -665,8 +723,12 @@ void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn 
 const ss_sim_state *ss_integrator_state(const ss_integrator *it) { return &it->st; }
 
 int ss_integrator_dky(const ss_integrator *it, double t, int k, double y[SS_NY]) {
-  if (CVodeGetDky(it->s.mem, t, k, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
   memset(y, 0, sizeof(double) * SS_NY);
+  if (it->radau) {
+    radau_dky(&it->R, t, k, y);
+    return SS_OK;
+  }
+  if (CVodeGetDky(it->s.mem, t, k, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
   memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * (size_t)it->c.ny);
   return SS_OK;
 }
@@ -685,7 +747,13 @@ void ss_integrator_step_info(const ss_integrator *it, ss_step_info *out) {
   int q = 0;
   double h = 0;
   out->st = it->closed;
-  add_stats(it->s.mem, &out->st);
+  add_method_stats(it, &out->st);
+  if (it->radau) {
+    out->steps_since_restart = it->R.st.steps + it->R.st.root_steps - it->radau_restart_steps;
+    out->order = it->R.have_step ? 5 : 0;
+    out->h = it->R.have_step ? it->R.hl : 0;
+    return;
+  }
   if (CVodeGetNumSteps(it->s.mem, &nst) != CV_SUCCESS) nst = 0;
   if (nst == 0 || CVodeGetLastOrder(it->s.mem, &q) != CV_SUCCESS) q = 0;
   if (nst == 0 || CVodeGetLastStep(it->s.mem, &h) != CV_SUCCESS) h = 0;
@@ -992,11 +1060,17 @@ static void level_section(ss_integrator *it, const double *y) {
 
 static void refresh_stats(ss_integrator *it) {
   it->total = it->closed;
-  add_stats(it->s.mem, &it->total);
+  add_method_stats(it, &it->total);
 }
 
 static int reinit(ss_integrator *it, double t, ss_error *err) {
   double hu = 0;
+  if (it->radau) {
+    it->closed.restarts++;
+    radau_restart(&it->R, t, it->R.y);
+    it->radau_restart_steps = it->R.st.steps + it->R.st.root_steps;
+    return set_roots(it, err);
+  }
   if (it->c.pol.init_step > 0 && CVodeGetLastStep(it->s.mem, &hu) == CV_SUCCESS && hu > 0 &&
       CVodeSetInitStep(it->s.mem, it->c.pol.init_step * hu) != CV_SUCCESS)
     return ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", it->c.cvmsg);
@@ -1004,12 +1078,12 @@ static int reinit(ss_integrator *it, double t, ss_error *err) {
   it->closed.restarts++;
   if (CVodeReInit(it->s.mem, t, it->s.y) != CV_SUCCESS)
     return ss_error_set(err, SS_ESOLVER, "CVodeReInit failed at t = %.9g s: %s", t, it->c.cvmsg);
-  return set_roots(&it->s, &it->c, err);
+  return set_roots(it, err);
 }
 
 static void sync_state(ss_integrator *it, double t) {
   it->st.t = t;
-  memcpy(it->st.y, N_VGetArrayPointer(it->s.y), sizeof(double) * (size_t)it->c.ny);
+  memcpy(it->st.y, state_of(it), sizeof(double) * (size_t)it->c.ny);
   for (int w = 0; w < 2; w++) {
     it->st.mode[w] = it->c.mode[w];
     it->st.armed[w] = it->c.armed[w];
@@ -1043,17 +1117,22 @@ static int on_roots(ss_integrator *it, double t, int *hit, ss_error *err) {
   const ss_params *p = &it->p;
   char b1[32];
   int found[MAX_ROOTS];
-  if (CVodeGetRootInfo(it->s.mem, found) != CV_SUCCESS)
+  if (it->radau)
+    memcpy(found, it->R.found, sizeof found);
+  else if (CVodeGetRootInfo(it->s.mem, found) != CV_SUCCESS)
     return ss_error_set(err, SS_ESOLVER, "CVODE root information failed at t = %.9g s: %s", t,
                         it->c.cvmsg);
-  double *yv = N_VGetArrayPointer(it->s.y);
+  double *yv = state_of(it);
   int seen[2] = {0, 0}, nroot = it->c.nroot, kinds[MAX_ROOTS], wheels[MAX_ROOTS];
-  int restart = it->c.pol.arm_restart; /* arming alone keeps CVODE's history */
+  /* arming alone keeps CVODE's history; the Radau method starts again at
+   * either end of the flat zone */
+  int restart = it->c.pol.arm_restart || it->radau;
   int rc = SS_OK;
   memcpy(kinds, it->c.root_kind, sizeof kinds);
   memcpy(wheels, it->c.root_wheel, sizeof wheels);
   for (int k = 0; k < nroot && !rc; k++) {
     if (!found[k] || kinds[k] == R_SECTION) continue;
+    if (kinds[k] == R_FLAT) continue; /* no event: the restart only */
     int w = wheels[k];
     if (seen[w]) continue;
     seen[w] = 1;
@@ -1076,7 +1155,44 @@ static int on_roots(ss_integrator *it, double t, int *hit, ss_error *err) {
       *hit = 1;
     }
   if (rc) return rc;
-  return restart || *hit ? reinit(it, t, err) : set_roots(&it->s, &it->c, err);
+  return restart || *hit ? reinit(it, t, err) : set_roots(it, err);
+}
+
+/* One step of the method: *kind STEP_PLAIN, STEP_ROOT (roots at *t) or
+ * STEP_TSTOP. */
+enum { STEP_PLAIN, STEP_ROOT, STEP_TSTOP };
+static int method_step(ss_integrator *it, double *t, int *kind, ss_error *err) {
+  if (it->radau) {
+    int flag = radau_step(&it->R);
+    *t = it->R.t;
+    *kind = flag == RADAU_ROOT ? STEP_ROOT : flag == RADAU_TSTOP ? STEP_TSTOP : STEP_PLAIN;
+    if (flag >= 0) return SS_OK;
+    if (it->c.runaway)
+      return ss_error_set(err, SS_ESOLVER,
+                          "the Radau method failed at t = %.9g s (the drive runs away: an "
+                          "angle or rate beyond %g)",
+                          *t, RUNAWAY);
+    return ss_error_set(err, SS_ESOLVER,
+                        "the Radau method failed at t = %.9g s: the step size fell below the "
+                        "time's resolution", *t);
+  }
+  /* In one-step mode tout only sizes CVODE's first step: a fixed horizon
+   * keeps the steps, and so the result on [0, T], independent of T. */
+  int flag = CVode(it->s.mem, *t + STEP_HORIZON, it->s.y, t, CV_ONE_STEP);
+  *kind = flag == CV_ROOT_RETURN ? STEP_ROOT : flag == CV_TSTOP_RETURN ? STEP_TSTOP : STEP_PLAIN;
+  if (flag >= 0) return SS_OK;
+  char *name = CVodeGetReturnFlagName(flag); /* malloc'ed by CVODE */
+  int rc;
+  if (it->c.runaway)
+    rc = ss_error_set(err, SS_ESOLVER,
+                      "CVODE failed at t = %.9g s: %s (the drive runs away: an angle or "
+                      "rate beyond %g)",
+                      *t, name ? name : "?", RUNAWAY);
+  else
+    rc = ss_error_set(err, SS_ESOLVER, "CVODE failed at t = %.9g s: %s (%s)", *t,
+                      name ? name : "?", it->c.cvmsg);
+  free(name);
+  return rc;
 }
 
 int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec,
@@ -1097,31 +1213,19 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
   it->c.sec = sec;
   it->have_poincare = 0;
   int rc = SS_OK;
-  if (old != sec) rc = set_roots(&it->s, &it->c, err); /* the section's root comes or goes */
+  if (old != sec) rc = set_roots(it, err); /* the section's root comes or goes */
   if (!rc && !(it->t_stop == t_end)) {
-    if (CVodeSetStopTime(it->s.mem, t_end) != CV_SUCCESS)
+    if (it->radau)
+      it->R.tstop = t_end;
+    else if (CVodeSetStopTime(it->s.mem, t_end) != CV_SUCCESS)
       rc = ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", it->c.cvmsg);
     it->t_stop = t_end;
   }
   double t = it->st.t;
   while (!rc) {
-    /* In one-step mode tout only sizes CVODE's first step: a fixed horizon
-     * keeps the steps, and so the result on [0, T], independent of T. */
     double t0 = t;
-    int flag = CVode(it->s.mem, t + STEP_HORIZON, it->s.y, &t, CV_ONE_STEP);
-    if (flag < 0) {
-      char *name = CVodeGetReturnFlagName(flag); /* malloc'ed by CVODE */
-      if (it->c.runaway)
-        rc = ss_error_set(err, SS_ESOLVER,
-                          "CVODE failed at t = %.9g s: %s (the drive runs away: an angle or "
-                          "rate beyond %g)",
-                          t, name ? name : "?", RUNAWAY);
-      else
-        rc = ss_error_set(err, SS_ESOLVER, "CVODE failed at t = %.9g s: %s (%s)", t,
-                          name ? name : "?", it->c.cvmsg);
-      free(name);
-      break;
-    }
+    int flag;
+    if ((rc = method_step(it, &t, &flag, err))) break;
     if (it->c.var && phi_step(it, t0, t)) {
       rc = ss_error_set(err, SS_ESOLVER, "variational step failed at t = %.9g s", t);
       break;
@@ -1132,21 +1236,17 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
       break;
     }
     int hit = 0;
-    if (flag == CV_ROOT_RETURN && (rc = on_roots(it, t, &hit, err))) break;
+    if (flag == STEP_ROOT && (rc = on_roots(it, t, &hit, err))) break;
     sync_state(it, t);
-    if (it->c.pol.creep_every > 0 && (rc = creep_policy(it, err))) break;
+    if (!it->radau && it->c.pol.creep_every > 0 && (rc = creep_policy(it, err))) break;
     if (hit) {
       *why = SS_ADV_SECTION;
       break;
     }
-    if (flag == CV_TSTOP_RETURN || t >= t_end) break;
-    long nst = 0;
-    if (CVodeGetNumSteps(it->s.mem, &nst) != CV_SUCCESS) {
-      rc = ss_error_set(err, SS_ESOLVER, "CVODE step count failed at t = %.9g s: %s", t,
-                        it->c.cvmsg);
-      break;
-    }
-    if ((double)(it->closed.steps + nst) >= p->maxsteps) {
+    if (flag == STEP_TSTOP || t >= t_end) break;
+    ss_stats now = it->closed;
+    add_method_stats(it, &now);
+    if ((double)now.steps >= p->maxsteps) {
       rc = ss_error_set(err, SS_ELIMIT,
                         "the run took maxsteps = %.0f steps and reached only t = %.9g s "
                         "(raise it with set maxsteps)",

@@ -192,6 +192,7 @@ static int parse_policy(const char *text, ss_sim_policy *pol) {
     else if (!strcmp(tok, "lin_struct")) pol->lin_struct = (int)v;
     else if (!strcmp(tok, "eta_fixed_max")) pol->eta_fixed_max = v;
     else if (!strcmp(tok, "creep_every")) pol->creep_every = (int)v;
+    else if (!strcmp(tok, "method")) pol->method = (int)v;
     else return 1;
   }
   return 0;
@@ -221,7 +222,8 @@ static int run_compare(const ss_sim_policy *mine, int reps, double only_rtol) {
          "cpu ms", "steps", "rhs", "jac", "setups", "rst", "err max w1", "err period", "evts",
          "max dt");
   double M0s[2] = {15300, 17000}, rtols[2] = {1e-6, 1e-8};
-  int rc = 0;
+  int rc = 0, nk = 2;
+  if (only_rtol > 0) rtols[0] = only_rtol, nk = 1;
   for (int m = 0; m < 2 && !rc; m++) {
     seq ref = {0};
     cmp_result rr;
@@ -229,8 +231,7 @@ static int run_compare(const ss_sim_policy *mine, int reps, double only_rtol) {
     if (rc) break;
     printf("reference M0 %.0f: max w1 %.9f rad/s, period %.9f s, %zu events, %ld steps\n",
            M0s[m], ref.wmax, ref.period, ref.n, rr.st.steps);
-    for (int k = 0; k < 2 && !rc; k++) {
-      if (only_rtol > 0 && rtols[k] != only_rtol) continue;
+    for (int k = 0; k < nk && !rc; k++) {
       cmp_result a, b;
       /* interleaved, so that a change of the machine's speed hits both */
       rc = run_policy(M0s[m], rtols[k], 1e-10, &legacy, 1, &ref, NULL, &a) ||
@@ -364,7 +365,7 @@ int main(int argc, char **argv) {
   if (argc > 2 && strcmp(argv[1], "--policy") == 0) {
     ss_error e;
     if (parse_policy(argv[2], &mine) || ss_sim_set_policy(&mine, &e)) {
-      fprintf(stderr, "--policy %s: expected [legacy,]key=value,... of arm_restart, init_step, "
+      fprintf(stderr, "--policy %s: expected [legacy,]key=value,... of method, arm_restart, init_step, "
               "max_order, lsetup_every, jac_every, stab_lim, tol_twist, lin_struct, nonlin_conv, "
               "eta_fixed_max, creep_every in range\n", argv[2]);
       return 2;

@@ -8,10 +8,13 @@ foreach t : ['energy', 'convergence', 'stuck', 'paper', 'rolling', 'faults', 'co
        suite : 'sim', env : test_env, timeout : 120)
 endforeach
 
-# The vector operations given to CVODE (a private header of src/sim)
-test('nvfast', executable('test_nvfast', 'test_nvfast.c', dependencies : sim_dep,
-                          include_directories : [test_inc, include_directories('../../src/sim')]),
-     suite : 'sim', env : test_env)
+# The vector operations given to CVODE and the Radau method (private
+# headers of src/sim)
+foreach t : ['nvfast', 'radau']
+  test(t, executable('test_' + t, 'test_' + t + '.c', dependencies : sim_dep,
+                     include_directories : [test_inc, include_directories('../../src/sim')]),
+       suite : 'sim', env : test_env)
+endforeach
 
 # Benchmark (not a test): scripts/bench runs it.
 bench_sim = executable('bench_sim', 'bench_sim.c', dependencies : sim_dep)

@@ -81,11 +81,13 @@ void ss_sim_policy_default(ss_sim_policy *pol) {
   pol->tol_twist = 1;
   pol->lin_struct = 1;
   pol->creep_every = 1;
+  pol->method = 1;
 }
 
 void ss_sim_policy_shooting(ss_sim_policy *pol) {
   ss_sim_policy_default(pol);
   pol->arm_restart = 1;
+  pol->method = 0;
 }
 
 static ss_sim_policy policy;

@@ -253,10 +253,12 @@ static void test_extremes(double M0) {
     CHECK_REL(life[i], life[0], 1e-3);
   }
   /* an independent reading: the grid of a transient started on the orbit,
-   * at dt = 1e-6, over one period */
+   * at dt = 1e-6, over one period, at rtol 1e-10 (the Radau method of
+   * transients; a reference for the orbit's own BDF steps) */
   ss_params p = paper(M0);
   p.dt = 1e-6;
   p.maxpoints = 2e6;
+  p.rtol = 1e-10;
   ss_run *r = NULL;
   CHECK(ss_simulate_from(&p, &o.x0, o.period, NULL, &r, &e) == SS_OK, "%s", e.msg);
   const ss_series_info *si = ss_series_find("Mshaft");
@@ -266,12 +268,13 @@ static void test_extremes(double M0) {
     lo = fmin(lo, v), hi = fmax(hi, v);
   }
   const ss_orbit_series *ms = ss_orbit_series_find(&o, "Mshaft");
-  /* to 1e-6 of the peak: the grid run's first step differs (its stop time
-   * is one period), so the two trajectories differ at the integrator's
-   * accuracy, about 1e-9 rad of twist */
+  /* to 2e-6 of the peak: the orbit's BDF at rtol 1e-8 is that far off at
+   * M0 15300's minimum (-5708.872 against -5708.904 Nm at rtol 1e-11, BDF
+   * and Radau alike; a BDF transient at rtol 1e-8 gives -5708.866, the
+   * Radau one -5708.902) */
   double scale = fmax(fabs(hi), fabs(lo));
-  CHECK_NEAR(ms->max, hi, 1e-6 * scale);
-  CHECK_NEAR(ms->min, lo, 1e-6 * scale);
+  CHECK_NEAR(ms->max, hi, 2e-6 * scale);
+  CHECK_NEAR(ms->min, lo, 2e-6 * scale);
   ss_damage dg, dor;
   CHECK(ss_run_fatigue(r, si, r->t[0], r->t[r->n - 1], 0, 1, &sn, NULL, &dg, &e) == SS_OK, "%s",
         e.msg);

@@ -27,7 +27,8 @@ work = tempfile.mkdtemp()
 # session goes on (with -k the next command runs and sees the old state).
 rc, out, err = ev("set Km 1e6; run 10; show Km; set Km -10000; run 0.2; stats", "-k")
 check(rc == 1, f"run-away drive: exit status {rc}")
-check("CVODE failed at t = " in err and "CV_" in err, f"run-away drive message: {err!r}")
+check("method failed at t = " in err and "the drive runs away" in err,
+      f"run-away drive message: {err!r}")
 check("Km = 1e+06 Nms/rad" in out, f"Km still shown after the failure: {out!r}")
 check(re.search(r"partial\s+no", out) is not None, f"a later run works: {out!r}")
 rc, out, err = ev("set maxsteps 50; run 1")

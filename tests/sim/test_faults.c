@@ -44,15 +44,27 @@ int main(void) {
   CHECK(attempt(&p, 10, NULL, &r, &e) == SS_ELIMIT && r == NULL, "point limit");
   HAS(e.msg, "needs 100000001 output points; the limit is maxpoints = 2000000");
 
-  /* A motor line rising with speed makes the drive run away: CVODE fails,
-   * and the error says when and CVODE's reason. */
+  /* A motor line rising with speed makes the drive run away: the method
+   * fails, and the error says when and why (the Radau method of transients;
+   * CVODE's BDF with CVODE's reason too). */
   ss_params_default(&p);
   p.Km = 1e6;
   CHECK(attempt(&p, 10, NULL, &r, &e) == SS_ESOLVER, "explosion not reported");
-  HAS(e.msg, "CVODE failed at t = ");
-  HAS(e.msg, "CV_");
+  HAS(e.msg, "the Radau method failed at t = ");
+  HAS(e.msg, "the drive runs away");
   CHECK(r && r->partial, "partial result expected");
   ss_run_free(r);
+  ss_sim_policy bdf;
+  ss_sim_policy_default(&bdf);
+  bdf.method = 0;
+  CHECK(ss_sim_set_policy(&bdf, &e) == SS_OK, "%s", e.msg);
+  CHECK(attempt(&p, 10, NULL, &r, &e) == SS_ESOLVER, "explosion not reported (BDF)");
+  HAS(e.msg, "CVODE failed at t = ");
+  HAS(e.msg, "CV_");
+  HAS(e.msg, "the drive runs away");
+  CHECK(r && r->partial, "partial result expected");
+  ss_run_free(r);
+  ss_sim_set_policy(NULL, NULL);
 
   /* Bad end time. */
   ss_params_default(&p);

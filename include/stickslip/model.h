@@ -24,6 +24,8 @@ enum {
 
 /* Friction laws (friction.h), in the order of the `law` choice. */
 enum { SS_LAW_PAPER = 0, SS_LAW_POLACH = 1, SS_LAW_TABLE = 2 };
+/* The transients' integrator (parameter method). */
+enum { SS_METHOD_RADAU = 0, SS_METHOD_BDF = 1 };
 
 /* A measured characteristic: slip velocity / adhesion pairs and the second
  * derivatives of the natural cubic spline through them (ss_law_table_parse).
@@ -63,6 +65,7 @@ typedef struct ss_params {
   /* initial state (paper eq 19) */
   double phi1_0, phi2_0, phir_0, w1_0, w2_0, wr_0;
   /* solver */
+  double method; /* SS_METHOD_*: the transients' integrator */
   double rtol, atol, hmax, dt, maxsteps, maxpoints, chat_n, chat_window;
   /* the measured characteristic of the table law (not in the table below) */
   ss_law_table table;

@@ -180,7 +180,13 @@ int ss_integrator_fundamental(const ss_integrator *it, double Phi[SS_NX * SS_NX]
                               double poincare[SS_NX * SS_NX]);
 void ss_integrator_reset_fundamental(ss_integrator *it);
 
-/* The integrator's step-saving measures (issue 15), for benchmarks that set
+/* Transients take the integrator of parameter method: radau (src/sim/radau.c,
+ * Radau IIA of order 5, the default since issue 15: 0.41x BDF's steps of the
+ * paper case at rtol 1e-8, and more accurate) or bdf (CVODE's BDF under the
+ * policy below).  Integrators made by ss_integrator_new (periodic orbits,
+ * continuation, with or without the variational equations) take BDF.
+ *
+ * BDF's step-saving measures (issue 15), for benchmarks that set
  * them one by one against the policy before them.  Every integrator takes
  * the process-wide policy when it is created; ss_sim_set_policy changes it
  * for the integrators created afterwards and must not be called while
@@ -208,9 +214,6 @@ typedef struct ss_sim_policy {
   double eta_fixed_max; /* a step size change below this factor is not made (0: CVODE's 1.5) */
   int creep_every;  /* > 0: Jacobian and set-up at most this many steps apart while a sliding
                      * wheel's slip is below 10 b (the flat zone and the creep decade) */
-  int method;       /* 0: CVODE's BDF; 1: Radau IIA of order 5 (transients only: integrators
-                     * with the variational equations take BDF); the BDF fields above then
-                     * do not apply, but for tol_twist */
 } ss_sim_policy;
 
 /* The transients' policy, the shooting one (above), and the one before

@@ -12,6 +12,7 @@
 static const char *const friction_choices[] = {"exact", "regularised", NULL};
 static const char *const law_choices[] = {"paper", "polach", "table", NULL};
 static const char *const control_choices[] = {"none", "slip", NULL};
+static const char *const method_choices[] = {"radau", "bdf", NULL};
 
 /* Ranges are wide enough for any real drive and narrow enough that the model
  * stays meaningful (positive masses, stiffnesses, loads). */
@@ -91,11 +92,15 @@ static const ss_param_info table[] = {
      NULL, F(w2_0), "initial rate of wheel 2 (rolling = v/r)"},
     {"wr_0", "\u03c6\u0307<sub>r</sub>(0)", "rad/s", "initial", ROLLING, -1e5, 1e5, SS_PF_ROLLING,
      NULL, F(wr_0), "initial rate of the rotor (rolling = u v/r)"},
-    {"rtol", "rtol", "", "solver", 1e-8, 1e-14, 1e-2, 0, NULL, F(rtol), "relative tolerance of CVODE"},
+    {"method", "", "", "solver", SS_METHOD_RADAU, 0, 1, SS_PF_ENUM, method_choices, F(method),
+     "integrator of transients: radau (Radau IIA, order 5) or bdf (CVODE); cycles, branches and "
+     "the regularised treatment take bdf"},
+    {"rtol", "rtol", "", "solver", 1e-8, 1e-14, 1e-2, 0, NULL, F(rtol),
+     "relative tolerance of the integrator"},
     {"atol", "atol", "", "solver", 1e-10, 1e-16, 1, 0, NULL, F(atol),
-     "absolute tolerance of CVODE on angles and rates (energies: atol*1e3)"},
+     "absolute tolerance of the integrator on angles and rates (energies: atol*1e3)"},
     {"hmax", "h<sub>max</sub>", "s", "solver", 0, 0, 1e3, 0, NULL, F(hmax),
-     "largest step CVODE may take (0 = no limit)"},
+     "largest step the integrator may take (0 = no limit)"},
     {"dt", "\u0394t", "s", "solver", 1e-3, 1e-7, 1e3, 0, NULL, F(dt),
      "output step of the uniform time grid"},
     {"maxsteps", "", "", "solver", 1e7, 1, 1e12, SS_PF_INT, NULL, F(maxsteps),

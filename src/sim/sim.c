@@ -81,13 +81,11 @@ void ss_sim_policy_default(ss_sim_policy *pol) {
   pol->tol_twist = 1;
   pol->lin_struct = 1;
   pol->creep_every = 1;
-  pol->method = 1;
 }
 
 void ss_sim_policy_shooting(ss_sim_policy *pol) {
   ss_sim_policy_default(pol);
   pol->arm_restart = 1;
-  pol->method = 0;
 }
 
 static ss_sim_policy policy;
@@ -102,14 +100,13 @@ int ss_sim_set_policy(const ss_sim_policy *pol, ss_error *err) {
       pol->jac_every < 0 || !(pol->init_step >= 0 && pol->init_step <= 10) ||
       !(pol->nonlin_conv >= 0 && pol->nonlin_conv < 1) ||
       !(pol->eta_fixed_max == 0 || (pol->eta_fixed_max >= 1 && pol->eta_fixed_max <= 10)) ||
-      pol->creep_every < 0 || (pol->method != 0 && pol->method != 1))
+      pol->creep_every < 0)
     return ss_error_set(err, SS_EINVAL,
                         "integrator policy: max_order %d (1 to 5), lsetup_every %d and "
                         "jac_every %d (0 or more), init_step %g (0 to 10), nonlin_conv %g "
-                        "(0 to 1), eta_fixed_max %g (0, or 1 to 10), creep_every %d (0 or more), "
-                        "method %d (0 or 1)",
+                        "(0 to 1), eta_fixed_max %g (0, or 1 to 10), creep_every %d (0 or more)",
                         pol->max_order, pol->lsetup_every, pol->jac_every, pol->init_step,
-                        pol->nonlin_conv, pol->eta_fixed_max, pol->creep_every, pol->method);
+                        pol->nonlin_conv, pol->eta_fixed_max, pol->creep_every);
   policy = *pol;
   policy_set = 1;
   return SS_OK;
@@ -639,8 +636,11 @@ static void identity(double *m) {
   for (int i = 0; i < SS_NX; i++) m[i * SS_NX + i] = 1;
 }
 
+/* radau: the Radau method integrates (transients of method radau), else
+ * CVODE's BDF under pol (the Radau method takes only pol's tol_twist). */
 static int integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
-                          const ss_sim_policy *pol, ss_integrator **out, ss_error *err) {
+                          int radau, const ss_sim_policy *pol, ss_integrator **out,
+                          ss_error *err) {
   *out = NULL;
   int rc = ss_params_check(p, err);
   if (rc) return rc;
@@ -682,7 +682,7 @@ static int integrator_new(const ss_params *p, const ss_sim_state *start, int var
     ss_integrator_free(it);
     return ss_error_set(err, SS_ENOMEM, "out of memory");
   }
-  it->radau = pol->method == 1 && !variational;
+  it->radau = radau && !variational;
   it->c.flat_roots = it->radau;
   if (it->radau) {
     radau_sys sys = {.ud = &it->c, .f = radau_f, .jac = radau_jac, .g = radau_g,
@@ -713,7 +713,7 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
                       ss_integrator **out, ss_error *err) {
   ss_sim_policy pol;
   integrator_policy(&pol);
-  return integrator_new(p, start, variational, &pol, out, err);
+  return integrator_new(p, start, variational, 0, &pol, out, err);
 }
 
 void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud) {
@@ -1371,7 +1371,10 @@ int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double durat
   ss_sim_policy pol;
   ss_sim_get_policy(&pol);
   if (!policy_set && !exact(p)) ss_sim_policy_legacy(&pol); /* see sim.h */
-  rc = integrator_new(p, start, 0, &pol, &it, err);
+  /* the regularised treatment stays on BDF: at a tiny eps CVODE fails at
+   * once (what the command tests expect), the Radau method crawls on */
+  int radau = (int)p->method == SS_METHOD_RADAU && (int)p->friction != SS_FRICTION_REGULARISED;
+  rc = integrator_new(p, start, 0, radau, &pol, &it, err);
   if (rc) {
     ss_run_free(run);
     return rc;

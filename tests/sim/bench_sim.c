@@ -116,11 +116,16 @@ static void wmax_period(const ss_params *p, const ss_run *r, double *wmax, doubl
 }
 
 /* One case under a policy: median time of reps runs, the first run's figures. */
-static int run_policy(double M0, double rtol, double atol, const ss_sim_policy *pol, int reps,
-                      const seq *ref, seq *keep, cmp_result *out) {
+/* The transients' integrator of the runs under today's policy (--policy
+ * method=bdf|radau); those under the policy before issue 15 take BDF. */
+static double mine_method = SS_METHOD_RADAU;
+
+static int run_policy(double M0, double rtol, double atol, const ss_sim_policy *pol,
+                      double method, int reps, const seq *ref, seq *keep, cmp_result *out) {
   ss_params p;
   ss_params_default(&p);
   p.M0 = M0;
+  p.method = method;
   p.rtol = rtol;
   p.atol = atol;
   ss_error e;
@@ -180,6 +185,11 @@ static int parse_policy(const char *text, ss_sim_policy *pol) {
     char *eq = strchr(tok, '=');
     if (!eq) return 1;
     *eq = 0;
+    if (!strcmp(tok, "method")) { /* the parameter, not a field of the policy */
+      if (strcmp(eq + 1, "bdf") && strcmp(eq + 1, "radau")) return 1;
+      mine_method = strcmp(eq + 1, "bdf") ? SS_METHOD_RADAU : SS_METHOD_BDF;
+      continue;
+    }
     double v = atof(eq + 1);
     if (!strcmp(tok, "arm_restart")) pol->arm_restart = (int)v;
     else if (!strcmp(tok, "init_step")) pol->init_step = v;
@@ -192,7 +202,6 @@ static int parse_policy(const char *text, ss_sim_policy *pol) {
     else if (!strcmp(tok, "lin_struct")) pol->lin_struct = (int)v;
     else if (!strcmp(tok, "eta_fixed_max")) pol->eta_fixed_max = v;
     else if (!strcmp(tok, "creep_every")) pol->creep_every = (int)v;
-    else if (!strcmp(tok, "method")) pol->method = (int)v;
     else return 1;
   }
   return 0;
@@ -227,21 +236,21 @@ static int run_compare(const ss_sim_policy *mine, int reps, double only_rtol) {
   for (int m = 0; m < 2 && !rc; m++) {
     seq ref = {0};
     cmp_result rr;
-    rc = run_policy(M0s[m], 1e-11, 1e-12, mine, 1, NULL, &ref, &rr);
+    rc = run_policy(M0s[m], 1e-11, 1e-12, mine, mine_method, 1, NULL, &ref, &rr);
     if (rc) break;
     printf("reference M0 %.0f: max w1 %.9f rad/s, period %.9f s, %zu events, %ld steps\n",
            M0s[m], ref.wmax, ref.period, ref.n, rr.st.steps);
     for (int k = 0; k < nk && !rc; k++) {
       cmp_result a, b;
       /* interleaved, so that a change of the machine's speed hits both */
-      rc = run_policy(M0s[m], rtols[k], 1e-10, &legacy, 1, &ref, NULL, &a) ||
-           run_policy(M0s[m], rtols[k], 1e-10, mine, 1, &ref, NULL, &b);
+      rc = run_policy(M0s[m], rtols[k], 1e-10, &legacy, SS_METHOD_BDF, 1, &ref, NULL, &a) ||
+           run_policy(M0s[m], rtols[k], 1e-10, mine, mine_method, 1, &ref, NULL, &b);
       double ta[15], tb[15];
       for (int i = 0; i < reps && !rc; i++) {
         cmp_result x;
-        rc = run_policy(M0s[m], rtols[k], 1e-10, &legacy, 1, NULL, NULL, &x);
+        rc = run_policy(M0s[m], rtols[k], 1e-10, &legacy, SS_METHOD_BDF, 1, NULL, NULL, &x);
         ta[i] = x.ms;
-        if (!rc) rc = run_policy(M0s[m], rtols[k], 1e-10, mine, 1, NULL, NULL, &x);
+        if (!rc) rc = run_policy(M0s[m], rtols[k], 1e-10, mine, mine_method, 1, NULL, NULL, &x);
         tb[i] = x.ms;
       }
       if (rc) break;
@@ -365,7 +374,7 @@ int main(int argc, char **argv) {
   if (argc > 2 && strcmp(argv[1], "--policy") == 0) {
     ss_error e;
     if (parse_policy(argv[2], &mine) || ss_sim_set_policy(&mine, &e)) {
-      fprintf(stderr, "--policy %s: expected [legacy,]key=value,... of method, arm_restart, init_step, "
+      fprintf(stderr, "--policy %s: expected [legacy,]key=value,... of method (bdf, radau), arm_restart, init_step, "
               "max_order, lsetup_every, jac_every, stab_lim, tol_twist, lin_struct, nonlin_conv, "
               "eta_fixed_max, creep_every in range\n", argv[2]);
       return 2;
@@ -404,7 +413,7 @@ int main(int argc, char **argv) {
   for (size_t i = 0; i < sizeof rtols / sizeof rtols[0]; i++) {
     if (measure(rtols[i], 1e-10, reps, &r)) return 1;
     if (json)
-      printf("{\"tool\": \"stickslip\", \"method\": \"CVODE BDF + events\", \"rtol\": %g, "
+      printf("{\"tool\": \"stickslip\", \"method\": \"Radau IIA + events\", \"rtol\": %g, "
              "\"ms\": %.3f, \"steps\": %ld, \"rhs\": %ld, \"events\": %ld, \"wmax\": %.12g, "
              "\"wmin\": %.12g, \"period\": %.12g, \"ref_wmax\": %.12g, \"ref_wmin\": %.12g, "
              "\"ref_period\": %.12g}\n",

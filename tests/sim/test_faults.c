@@ -54,17 +54,13 @@ int main(void) {
   HAS(e.msg, "the drive runs away");
   CHECK(r && r->partial, "partial result expected");
   ss_run_free(r);
-  ss_sim_policy bdf;
-  ss_sim_policy_default(&bdf);
-  bdf.method = 0;
-  CHECK(ss_sim_set_policy(&bdf, &e) == SS_OK, "%s", e.msg);
+  p.method = SS_METHOD_BDF;
   CHECK(attempt(&p, 10, NULL, &r, &e) == SS_ESOLVER, "explosion not reported (BDF)");
   HAS(e.msg, "CVODE failed at t = ");
   HAS(e.msg, "CV_");
   HAS(e.msg, "the drive runs away");
   CHECK(r && r->partial, "partial result expected");
   ss_run_free(r);
-  ss_sim_set_policy(NULL, NULL);
 
   /* Bad end time. */
   ss_params_default(&p);

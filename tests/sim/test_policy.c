@@ -1,5 +1,5 @@
 /* The integrator's policy (issue 15): transients take the Radau method
- * (method 1), in fewer than half BDF's steps, to the same event sequence,
+ * (parameter method radau), in fewer than half BDF's steps, to the same event sequence,
  * max w1 and event times within BDF's error; under BDF the Jacobian and
  * set-up every step while a wheel creeps (creep_every) takes fewer steps
  * than without it and leaves the answer where it was; a policy out of
@@ -21,12 +21,12 @@ static ss_run *run_with(const ss_params *p, const ss_sim_policy *pol) {
   return run_for(p, pol, 10);
 }
 
-/* 10 s under policies a and b: b in at most `ratio` a's steps, the same
+/* 10 s of p under policy a and of q under b: b in at most `ratio` a's steps, the same
  * events (wheel and kind) at times within 2e-5 s, max and min w1 over
  * [5, 10] s within 5e-6 rad/s, max w1 at the converged 4.119133. */
-static void compare(const ss_params *p, const ss_sim_policy *pa, const ss_sim_policy *pb,
-                    double ratio, const char *what) {
-  ss_run *a = run_with(p, pa), *b = run_with(p, pb);
+static void compare(const ss_params *p, const ss_params *q, const ss_sim_policy *pa,
+                    const ss_sim_policy *pb, double ratio, const char *what) {
+  ss_run *a = run_with(p, pa), *b = run_with(q, pb);
   printf("%s: %ld and %ld steps, %zu and %zu events\n", what, a->st.steps, b->st.steps, a->nev,
          b->nev);
   CHECK(b->st.steps < ratio * a->st.steps, "%s: steps %ld against %ld", what, b->st.steps,
@@ -53,30 +53,27 @@ static void compare(const ss_params *p, const ss_sim_policy *pa, const ss_sim_po
 int main(void) {
   ss_params p;
   ss_params_default(&p);
-  ss_sim_policy def, bdf, off, bad, now;
+  ss_sim_policy def, off, bad, now;
   ss_sim_policy_default(&def);
-  CHECK(def.method == 1, "default method %d", def.method);
+  CHECK(p.method == SS_METHOD_RADAU, "default method %g", p.method);
   CHECK(def.creep_every == 1, "default creep_every %d", def.creep_every);
-  bdf = def;
-  bdf.method = 0;
-  off = bdf;
+  off = def;
   off.creep_every = 0;
+  ss_params pb = p;
+  pb.method = SS_METHOD_BDF;
   bad = def;
   bad.creep_every = -1;
   ss_error e;
   CHECK(ss_sim_set_policy(&bad, &e) == SS_EINVAL, "creep_every -1 accepted");
-  bad = def;
-  bad.method = 2;
-  CHECK(ss_sim_set_policy(&bad, &e) == SS_EINVAL, "method 2 accepted");
   ss_sim_get_policy(&now);
   CHECK(memcmp(&now, &def, sizeof now) == 0, "a refused policy changed the policy");
 
   /* 83 852 and 38 466 steps when this test was written */
-  compare(&p, &bdf, &def, 0.5, "the Radau method against BDF");
+  compare(&pb, &p, &def, &def, 0.5, "the Radau method against BDF");
   /* 93 458 and 83 852 steps */
-  compare(&p, &off, &bdf, 0.93, "BDF with creep_every 1 against without");
+  compare(&pb, &pb, &off, &def, 0.93, "BDF with creep_every 1 against without");
   {
-    ss_run *a = run_with(&p, &off), *b = run_with(&p, &bdf);
+    ss_run *a = run_with(&pb, &off), *b = run_with(&pb, &def);
     CHECK(b->st.jac_evals > a->st.jac_evals, "Jacobians %ld, %ld", b->st.jac_evals,
           a->st.jac_evals);
     ss_run_free(a);
@@ -89,14 +86,12 @@ int main(void) {
   ss_sim_policy sh;
   ss_sim_policy_shooting(&sh);
   CHECK(sh.arm_restart == 1, "shooting policy without the arming restart");
-  CHECK(sh.method == 0, "shooting policy not on BDF");
   sh.arm_restart = def.arm_restart;
-  sh.method = def.method;
   CHECK(memcmp(&sh, &def, sizeof sh) == 0, "the shooting policy differs from the default in more");
   CHECK(ss_sim_set_policy(NULL, &e) == SS_OK, "%s", e.msg);
   ss_sim_get_policy(&now);
   CHECK(memcmp(&now, &def, sizeof now) == 0, "NULL did not restore the default policy");
-  ss_run *c = run_for(&p, &bdf, 1); /* a BDF transient: the integrator's method */
+  ss_run *c = run_for(&pb, &def, 1); /* a BDF transient: the integrator's method */
   ss_sim_set_policy(NULL, NULL);
   ss_sim_state s0;
   ss_sim_state_initial(&p, &s0);

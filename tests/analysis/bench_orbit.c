@@ -3,7 +3,8 @@
  *      (the scout transient plus Newton), median of 7;
  *   2. from the neighbouring parameter's cycle (M0 + 10 Nm, Newton from the
  *      previous section state), median of 7;
- *   3. today's other route for comparison: a 10 s transient (no multipliers).
+ *   3. today's other route for comparison: a 10 s transient (no multipliers)
+ *      by BDF under the policy (the transients' default, Radau, is bench_sim's).
  * For M0 = 15300 and 17000 Nm, under the integrator's policy before issue 15
  * and today's. */
 #include <stdio.h>
@@ -70,14 +71,17 @@ static int table(void) {
            median(t), o2.st.steps, o2.iterations, o2.period, o2.mu_max);
     ss_orbit_free(&o2);
     ss_orbit_free(&o);
+    /* the transient under this policy is BDF's (the policy is BDF's) */
+    ss_params pb = p;
+    pb.method = SS_METHOD_BDF;
     for (int i = 0; i < N; i++) {
       ss_run *r = NULL;
       double t0 = now_ms();
-      if (ss_simulate(&p, 10, NULL, &r, &e) != SS_OK) return 1;
+      if (ss_simulate(&pb, 10, NULL, &r, &e) != SS_OK) return 1;
       t[i] = now_ms() - t0;
       if (i == N - 1) {
         printf("%-8.0f %-34s %9.1f %8ld %6s %12s %8s\n", p.M0,
-               "10 s transient (no multipliers)", median(t), r->st.steps, "-", "-", "-");
+               "10 s transient, BDF (no multipliers)", median(t), r->st.steps, "-", "-", "-");
       }
       ss_run_free(r);
     }

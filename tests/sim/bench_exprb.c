@@ -1,13 +1,25 @@
 /* Experiment for issue 15 (not a test; README, benchmark section): an
  * exponential Rosenbrock method of order 4 (exprb43, Hochbruck, Ostermann
  * and Schweitzer 2009, embedded order 3; the phi functions from the
- * exponential of the augmented matrix) on the drive's sliding phases,
- * against CVODE's BDF, at equal end-state error:
+ * exponential of the augmented matrix) and Radau IIA on the drive's sliding
+ * phases, against CVODE's BDF, at equal end-state error:
  *   bench_exprb smooth [T]          alpha = 1: the smooth 47.7 Hz sliding
  *                                   self-oscillation, T s after 0.5 s
- *   bench_exprb stretches M0 TOL    the stretches of [5, 10] s where both
+ *   bench_exprb stretches M0 TOL [exprb43|radau5]
+ *                                   the stretches of [5, 10] s where both
  *                                   wheels slide (output points between
- *                                   which no event occurs), exprb43 at TOL
+ *                                   which no event occurs), the method at TOL
+ *   bench_exprb segments M0 TOL [exprb43|radau5]
+ *                                   every segment of [5, 10] s between two
+ *                                   mode changes, from the state just after
+ *                                   the first (the experiment that led to
+ *                                   src/sim/radau.c; README, benchmark section)
+ * radau5 is Radau IIA of order 5 in its plainest form (the stages by Newton on
+ * the whole 3N system; RADAU_FULL=1: each stage's Jacobian at every
+ * iteration), weighted with the integrator's error scales.  Environment:
+ * ALL_MODES=1 stretches of any constant modes; SPLIT_ARM=1 segments also at
+ * each slip's exit from the flat zone; SEG_DEBUG=1 prints the segments where
+ * the method is 10x worse than BDF; SEG_ONLY=T the segment starting at T.
  * The error of a state is the largest over the six mechanical states of
  * |y - y_ref| / (|y_ref| + 1e-3), y_ref from CVODE at rtol 1e-12. */
 #include <gsl/gsl_linalg.h>
@@ -262,6 +274,7 @@ static double errnorm(const double *a, const double *ref) {
 
 static int smooth(double T) {
   ss_params_default(&P);
+  P.method = SS_METHOD_BDF; /* the comparison is with CVODE's BDF */
   P.alpha = 1;
   double T0 = 0.5;
   ss_error e;
@@ -300,6 +313,7 @@ static int smooth(double T) {
 
 static int stretches(double M0, double rt_ex, int m) {
   ss_params_default(&P);
+  P.method = SS_METHOD_BDF; /* the comparison is with CVODE's BDF */
   P.M0 = M0;
   ss_error e;
   ss_run *r = NULL;
@@ -381,6 +395,7 @@ static int only_arming(const ss_run *r) {
 }
 static int segments(double M0, double rt_ex, int m) {
   ss_params_default(&P);
+  P.method = SS_METHOD_BDF; /* the comparison is with CVODE's BDF */
   P.M0 = M0;
   ss_error e;
   ss_sim_state st0;

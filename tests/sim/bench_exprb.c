@@ -311,10 +311,15 @@ static int smooth(double T) {
   return 0;
 }
 
-static int stretches(double M0, double rt_ex, int m) {
+/* The paper's drive at M0; the comparison is with CVODE's BDF. */
+static void paper_at(double M0) {
   ss_params_default(&P);
-  P.method = SS_METHOD_BDF; /* the comparison is with CVODE's BDF */
+  P.method = SS_METHOD_BDF;
   P.M0 = M0;
+}
+
+static int stretches(double M0, double rt_ex, int m) {
+  paper_at(M0);
   ss_error e;
   ss_run *r = NULL;
   if (ss_simulate(&P, 10, NULL, &r, &e)) { fprintf(stderr, "%s\n", e.msg); return 1; }
@@ -394,9 +399,7 @@ static int only_arming(const ss_run *r) {
   return 1;
 }
 static int segments(double M0, double rt_ex, int m) {
-  ss_params_default(&P);
-  P.method = SS_METHOD_BDF; /* the comparison is with CVODE's BDF */
-  P.M0 = M0;
+  paper_at(M0);
   ss_error e;
   ss_sim_state st0;
   ss_sim_state_initial(&P, &st0);

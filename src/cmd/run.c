@@ -119,7 +119,7 @@ static int cmd_stats(cmd_session *s, int argc, char **argv) {
       {"root function evaluations", st->root_evals},
       {"events logged", st->events},
       {"mode switches", st->switches},
-      {"restarts (CVodeReInit)", st->restarts},
+      {"restarts of the integrator", st->restarts},
   };
   char buf[32];
   const char *row[2];

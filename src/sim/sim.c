@@ -1,5 +1,6 @@
-/* Transients with CVODE and exact stick/slip switching per wheel, as an
- * integrator that is advanced segment by segment.
+/* Transients with exact stick/slip switching per wheel, as an integrator
+ * that is advanced segment by segment: CVODE's BDF, or the Radau method of
+ * radau.c (parameter method; transients only).
  *
  * Each wheel is in one of three modes (Modelica's rotational friction):
  * backward, stuck, forward.  Every mode has a smooth right-hand side (model
@@ -19,7 +20,10 @@
  * CVODE is re-initialised (CVodeReInit) in the new mode, except at arming
  * under the default policy (the field does not change there, only the stick
  * root comes in; the policy before issue 15 restarted there too, at the point
- * where the unblended law's slope is infinite).  A Poincare section (stick entry of a wheel,
+ * where the unblended law's slope is infinite).  The Radau method starts
+ * again at every event, at arming too, and where an armed wheel's slip comes
+ * back into the flat zone (root R_FLAT, no event): a one-step method of order
+ * 5 loses its order on a step across the law's kinks.  A Poincare section (stick entry of a wheel,
  * or an upward crossing of a wheel's rate through a level) can end a
  * segment.
  *

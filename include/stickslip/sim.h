@@ -134,6 +134,10 @@ typedef int (*ss_event_fn)(void *ud, const ss_event *ev, const double y_before[S
  * every event (MODEL.md section 6). */
 int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
                       ss_integrator **out, ss_error *err);
+/* The integrator a transient (ss_simulate_from) runs on: the method of
+ * p->method, under the transients' policy (for step profiles). */
+int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
+                                ss_integrator **out, ss_error *err);
 void ss_integrator_free(ss_integrator *it);
 void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud);
 

@@ -720,6 +720,17 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
   return integrator_new(p, start, variational, 0, &pol, out, err);
 }
 
+int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
+                                ss_integrator **out, ss_error *err) {
+  ss_sim_policy pol;
+  ss_sim_get_policy(&pol);
+  if (!policy_set && !exact(p)) ss_sim_policy_legacy(&pol); /* see sim.h */
+  /* the regularised treatment stays on BDF: at a tiny eps CVODE fails at
+   * once (what the command tests expect), the Radau method crawls on */
+  int radau = (int)p->method == SS_METHOD_RADAU && (int)p->friction != SS_FRICTION_REGULARISED;
+  return integrator_new(p, start, 0, radau, &pol, out, err);
+}
+
 void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud) {
   it->on_step = step;
   it->on_event = event;
@@ -1372,13 +1383,7 @@ int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double durat
     return ss_error_set(err, SS_ENOMEM, "out of memory for %zu output points", e.g.npts);
   }
   ss_integrator *it = NULL;
-  ss_sim_policy pol;
-  ss_sim_get_policy(&pol);
-  if (!policy_set && !exact(p)) ss_sim_policy_legacy(&pol); /* see sim.h */
-  /* the regularised treatment stays on BDF: at a tiny eps CVODE fails at
-   * once (what the command tests expect), the Radau method crawls on */
-  int radau = (int)p->method == SS_METHOD_RADAU && (int)p->friction != SS_FRICTION_REGULARISED;
-  rc = integrator_new(p, start, 0, radau, &pol, &it, err);
+  rc = ss_integrator_new_transient(p, start, &it, err);
   if (rc) {
     ss_run_free(run);
     return rc;

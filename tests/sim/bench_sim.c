@@ -325,12 +325,13 @@ static int run_profile(double M0, double rtol) {
   ss_params_default(&p);
   p.M0 = M0;
   p.rtol = rtol;
+  p.method = mine_method;
   profile pr = {.p = &p};
   ss_sim_state s0;
   ss_sim_state_initial(&p, &s0);
   ss_integrator *it;
   ss_error e;
-  int why, rc = ss_integrator_new(&p, &s0, 0, &it, &e);
+  int why, rc = ss_integrator_new_transient(&p, &s0, &it, &e);
   if (rc) {
     fprintf(stderr, "%s\n", e.msg);
     return 1;

@@ -26,6 +26,7 @@ static const double DD[3] = {-(13 + 7 * S6) / 3, (-13 + 7 * S6) / 3, -1.0 / 3};
 #define DIVERGING 0.99
 /* Step control: the change of a step's size is within [1/8, 5] of it. */
 #define QUOT_MIN 0.125
+#define SAFE 0.9 /* the controller's safety factor */
 #define QUOT_MAX 5.0
 /* Newton's contraction above which the smooth field's Jacobian is renewed. */
 #define JAC_KEEP 0.01
@@ -39,8 +40,13 @@ static const double DD[3] = {-(13 + 7 * S6) / 3, (-13 + 7 * S6) / 3, -1.0 / 3};
 #define FNEWT_FACTOR 10
 /* The first step tried (s); later ones come from the controller. */
 #define H_START 1e-6
-/* Secant iterations of a root's re-step. */
-#define ROOT_RESTEPS 4
+/* Secant iterations of a root's re-step, and the root time's tolerance in
+ * units of the time's resolution (100 eps (|t| + |h|), CVODE's). */
+#define ROOT_RESTEPS 5
+#define ROOT_TOL 10
+/* A re-step whose secant correction is below this fraction of the step is
+ * close enough to be the event's state when the iterations run out. */
+#define ROOT_KEEP 1e-6
 
 enum { NTH = 3 }; /* the angles, whose rates are y[SS_Z1 + i] */
 
@@ -100,6 +106,8 @@ void radau_init(radau *r, const radau_sys *sys, int ny, double rtol, const doubl
   for (int i = SS_NY_PLAIN; i < ny; i++) r->u[r->nu++] = i; /* the controller's */
   r->h = H_START;
   r->tstop = NAN;
+  r->root_t = NAN;
+  for (int k = 0; k < RADAU_MAX_ROOTS; k++) r->resid[k] = -1;
   eigen(r->lam, r->V, r->Vi);
   radau_restart(r, t0, y0);
 }
@@ -110,11 +118,13 @@ void radau_restart(radau *r, double t, const double *y) {
   r->fresh = 1;
   r->have_step = 0;
   r->faccon = 1;
+  if (t != r->root_t) r->root_t = NAN; /* a restart elsewhere: no root here */
   r->jac_ok = 0;
   r->hcap = INFINITY;
 }
 
 void radau_set_roots(radau *r, int nroot, const int *dir) {
+  int at_root = r->t == r->root_t;
   r->nroot = nroot;
   memcpy(r->dir, dir, sizeof(int) * (size_t)nroot);
   memset(r->found, 0, sizeof r->found);
@@ -122,6 +132,10 @@ void radau_set_roots(radau *r, int nroot, const int *dir) {
     r->sys.g(r->sys.ud, r->y, r->g0);
     r->st.gevals++;
   }
+  /* right after a root: one found there (the same function, unless the set
+   * changed) whose value is still its residual is at its zero */
+  for (int k = 0; k < nroot && at_root; k++)
+    if (r->resid[k] >= 0 && fabs(r->g0[k]) <= 2 * r->resid[k]) r->g0[k] = 0;
 }
 
 void radau_dky(const radau *r, double t, int k, double *y) {
@@ -211,6 +225,58 @@ static void split_solve(const radau *r, const split_lu *L, double *R) {
       R[a * nu + k] = creal(r->V[a][0]) * x0[k] + 2 * creal(r->V[a][1] * (xc[k] + _Complex_I * xc[nu + k]));
 }
 
+/* Newton's matrix (3 nu x 3 nu, row-major) with each stage's own Jacobian:
+ * d/dZ_c of Z_a - h sum_b A_ab f(Y_b), the angles moving with the rates
+ * (dY_th,b / dZ_z,c = h A_bc). */
+static void stage_matrix(const radau *r, double h, double J[3][SS_NY * SS_NY], double *M) {
+  const int nu = r->nu, n = 3 * nu;
+  for (int a = 0; a < 3; a++)
+    for (int k = 0; k < nu; k++) {
+      int i = r->u[k];
+      for (int c = 0; c < 3; c++)
+        for (int l = 0; l < nu; l++) {
+          int j = r->u[l];
+          double m = (a == c && k == l ? 1 : 0) - h * A[a][c] * J[c][i * SS_NY + j];
+          if (l < NTH)
+            for (int b = 0; b < 3; b++) m -= h * h * A[a][b] * A[b][c] * J[b][i * SS_NY + l];
+          M[(a * nu + k) * n + c * nu + l] = m;
+        }
+    }
+}
+
+/* The stage equations' residual in the unknowns, h sum_b A_ab F_b - Z_a. */
+static void residual(const radau *r, double h, double Z[3][SS_NY], double F[3][SS_NY],
+                     double *R) {
+  for (int a = 0; a < 3; a++)
+    for (int k = 0; k < r->nu; k++) {
+      int i = r->u[k];
+      double acc = 0;
+      for (int b = 0; b < 3; b++) acc += A[a][b] * F[b][i];
+      R[a * r->nu + k] = h * acc - Z[a][i];
+    }
+}
+
+int radau_newton_correction(radau *r, const double *y, double h, double Z[3][SS_NY],
+                            double J[3][SS_NY * SS_NY], int split, double *dz) {
+  enum { NMAX = 3 * SS_NY };
+  double Y[3][SS_NY] = {{0}}, F[3][SS_NY], M[NMAX * NMAX];
+  int piv[NMAX];
+  stages(r, y, h, Z, Y);
+  for (int a = 0; a < 3; a++)
+    if (r->sys.f(r->sys.ud, Y[a], F[a])) return RADAU_EREFUSED;
+  residual(r, h, Z, F, dz);
+  if (split) {
+    split_lu L;
+    if (split_setup(r, J[0], h, &L)) return 1;
+    split_solve(r, &L, dz);
+    return 0;
+  }
+  stage_matrix(r, h, J, M);
+  if (ss_lu_factor(M, 3 * r->nu, piv)) return 1;
+  ss_lu_solve(M, 3 * r->nu, piv, dz);
+  return 0;
+}
+
 /* Newton's Jacobians: the stages' own at the first iteration, or at every
  * iteration, or the one in J[0] for all stages (not evaluated). */
 enum { JAC_STAGES, JAC_EVERY, JAC_GIVEN };
@@ -224,7 +290,7 @@ static int newton(radau *r, const double *y, double h, const double *w, double Z
   const int nu = r->nu, n = 3 * nu;
   const double fnewt = fmax(10 * DBL_EPSILON / r->rtol, fmin(0.03, FNEWT_FACTOR * sqrt(r->rtol)));
   r->faccon = pow(fmax(r->faccon, DBL_EPSILON), 0.8);
-  double Y[3][SS_NY] = {{0}}, M[NMAX * NMAX], R[NMAX], prev = 0, theta = 0;
+  double Y[3][SS_NY] = {{0}}, M[NMAX * NMAX], R[NMAX], prev = 0, theta = 0, thqold = 0;
   r->theta = 0;
   r->newt_fac = 0.5;
   int piv[NMAX];
@@ -240,25 +306,10 @@ static int newton(radau *r, const double *y, double h, const double *w, double Z
     r->st.rhs += 3, r->st.iters++;
     if (eval) r->st.jac += 3;
     if (setup) r->st.setups++;
-    const double *Jb[3] = {J[0], J[1], J[2]};
     int split = jmode == JAC_GIVEN;
     if (split && setup && split_setup(r, J[0], h, &L)) return 1;
-    for (int a = 0; a < 3; a++)
-      for (int k = 0; k < nu; k++) {
-        int i = r->u[k];
-        double acc = 0;
-        for (int b = 0; b < 3; b++) acc += A[a][b] * F[b][i];
-        R[a * nu + k] = h * acc - Z[a][i];
-        if (!setup || split) continue;
-        for (int c = 0; c < 3; c++)
-          for (int l = 0; l < nu; l++) {
-            int j = r->u[l];
-            double m = (a == c && k == l ? 1 : 0) - h * A[a][c] * Jb[c][i * SS_NY + j];
-            if (l < NTH) /* the angle l moves with this rate: dY_th,b / dZ_z,c = h A_bc */
-              for (int b = 0; b < 3; b++) m -= h * h * A[a][b] * A[b][c] * Jb[b][i * SS_NY + l];
-            M[(a * nu + k) * n + c * nu + l] = m;
-          }
-      }
+    if (!split && setup) stage_matrix(r, h, J, M);
+    residual(r, h, Z, F, R);
     if (split) {
       split_solve(r, &L, R);
     } else {
@@ -269,16 +320,19 @@ static int newton(radau *r, const double *y, double h, const double *w, double Z
       for (int k = 0; k < nu; k++) Z[a][r->u[k]] += R[a * nu + k];
     double nd = wrms_unknowns(r, R, w);
     if (!isfinite(nd)) return 1;
-    if (it) {
-      theta = nd / prev;
+    if (it >= 1 && it < MAX_ITERS - 1) { /* RADAU5's iteration newt = it + 1 */
+      double thq = nd / prev;
+      theta = it == 1 ? thq : sqrt(thq * thqold);
+      thqold = thq;
       r->theta = theta;
       if (theta >= DIVERGING) return 1;
       r->faccon = theta / (1 - theta);
-      /* RADAU5: give up early when the iterations left would not converge
-       * at this contraction, with a step that they would */
-      double dyth = r->faccon * nd * pow(theta, MAX_ITERS - 1 - it) / fnewt;
+      /* give up early when the iterations left would not converge at this
+       * contraction, with a step that they would */
+      int left = MAX_ITERS - 2 - it;
+      double dyth = r->faccon * nd * pow(theta, left) / fnewt;
       if (dyth >= 1) {
-        r->newt_fac = 0.8 * pow(fmax(1e-4, fmin(20, dyth)), -1.0 / (4 + MAX_ITERS - 1 - it));
+        r->newt_fac = 0.8 * pow(fmax(1e-4, fmin(20, dyth)), -1.0 / (4 + left));
         return 1;
       }
     }
@@ -434,9 +488,14 @@ static int restep(radau *r, const double *y0, double h, const double *w, double 
   return 0;
 }
 
-/* After an accepted step: the first root crossed in it, if any; the step is
- * then taken again from its start exactly to the root (secant iterations),
- * and becomes the last step. */
+/* After an accepted step: the first root crossed in it, if any.  The step is
+ * then taken again from its start to the root (secant iterations on the
+ * re-stepped root function), and the last re-step Newton solved becomes the
+ * last step; if Newton solved none, the dense output's state at its own
+ * crossing.  The roots found keep their residuals at the state returned:
+ * radau_set_roots takes a root function that small there as zero (inactive
+ * until it moves away, as CVODE does), so that a re-step that lands a hair
+ * before the crossing does not find the same crossing again. */
 static int roots(radau *r, const double *w) {
   double g1[RADAU_MAX_ROOTS], tr = INFINITY;
   int first = -1;
@@ -451,7 +510,7 @@ static int roots(radau *r, const double *w) {
     memcpy(r->g0, g1, sizeof g1);
     return 0;
   }
-  double y0[SS_NY], Z[3][SS_NY], yd[SS_NY], g[RADAU_MAX_ROOTS];
+  double y0[SS_NY], Z[3][SS_NY], yd[SS_NY] = {0}, g[RADAU_MAX_ROOTS];
   memcpy(y0, r->y0, sizeof y0);
   /* the root function's slope along the dense output near the root */
   double dt = fmax(ttol(r, r->hl), 1e-6 * r->hl), gp, gm;
@@ -460,29 +519,49 @@ static int roots(radau *r, const double *w) {
   radau_dky(r, fmax(tr - dt, r->t0), 0, yd);
   r->sys.g(r->sys.ud, yd, g), gm = g[first];
   double slope = (gp - gm) / (fmin(tr + dt, r->t) - fmax(tr - dt, r->t0));
-  int ok = 0;
+  struct {
+    int have;
+    double t, y[SS_NY], Z[3][SS_NY], g[RADAU_MAX_ROOTS];
+  } best = {0};
+  const double tol = ROOT_TOL * ttol(r, r->hl);
+  double t = tr;
   for (int it = 0; it < ROOT_RESTEPS && isfinite(slope) && slope != 0; it++) {
-    int rc = restep(r, y0, tr - r->t0, w, Z);
+    int rc = restep(r, y0, t - r->t0, w, Z);
     if (rc == RADAU_EREFUSED) return rc;
     if (rc) break;
     for (int i = 0; i < r->ny; i++) yd[i] = y0[i] + Z[2][i];
     r->sys.g(r->sys.ud, yd, g);
     r->st.gevals++;
-    double step = -g[first] / slope, tn = fmin(fmax(tr + step, r->t0 + 0.5 * (tr - r->t0)), r->t);
-    ok = 1;
-    if (fabs(tn - tr) <= ttol(r, r->hl)) break;
-    tr = tn, ok = 0;
+    double tn = fmin(fmax(t - g[first] / slope, r->t0 + 0.5 * (t - r->t0)), r->t);
+    /* a re-step this close to the root is kept (even if the secant goes on) */
+    best.have = fabs(tn - t) <= ROOT_KEEP * r->hl;
+    if (best.have) {
+      best.t = t;
+      memcpy(best.y, yd, sizeof yd);
+      memcpy(best.Z, Z, sizeof Z);
+      memcpy(best.g, g, sizeof g);
+    }
+    if (fabs(tn - t) <= tol) break;
+    t = tn;
+    tr = tn; /* the latest estimate, for the dense output's state */
   }
-  if (ok) { /* the re-step is the last step */
+  if (best.have) {
+    tr = best.t;
     r->hl = tr - r->t0;
-    memcpy(r->Z, Z, sizeof Z);
-    memcpy(r->y, yd, sizeof(double) * (size_t)r->ny);
-  } else { /* Newton refused the re-step: the dense output's state */
+    memcpy(r->Z, best.Z, sizeof best.Z);
+    memcpy(r->y, best.y, sizeof(double) * (size_t)r->ny);
+    memcpy(g, best.g, sizeof g);
+  } else {
     radau_dky(r, tr, 0, r->y);
     r->sys.g(r->sys.ud, r->y, g);
+    r->st.gevals++;
   }
   r->t = tr;
-  for (int k = 0; k < r->nroot; k++) r->found[k] = k == first || crossed(r->g0[k], g[k], r->dir[k]);
+  for (int k = 0; k < r->nroot; k++) {
+    r->found[k] = k == first || crossed(r->g0[k], g[k], r->dir[k]);
+    r->resid[k] = r->found[k] ? fabs(g[k]) : -1;
+  }
+  r->root_t = tr;
   return 1;
 }
 
@@ -493,9 +572,15 @@ int radau_step(radau *r) {
     double h = r->h, sc[SS_NY], w[SS_NY], Z[3][SS_NY], F[3][SS_NY], J[3][SS_NY * SS_NY];
     if (r->hmax > 0) h = fmin(h, r->hmax);
     int last = 0;
-    if (!isnan(r->tstop) && h >= (r->tstop - r->t) * (1 - 4 * DBL_EPSILON)) {
-      h = r->tstop - r->t;
-      last = 1;
+    if (!isnan(r->tstop)) {
+      if (r->tstop - r->t <= ttol(r, h)) { /* there already, within the time's resolution */
+        r->t = r->tstop;
+        return RADAU_TSTOP;
+      }
+      if (r->t + 1.0001 * h >= r->tstop) { /* RADAU5: a step that nearly gets there does */
+        h = r->tstop - r->t;
+        last = 1;
+      }
     }
     if (!(h > 16 * DBL_EPSILON * fmax(1, fabs(r->t)))) return RADAU_EFAIL;
     r->sys.scale(r->sys.ud, r->y, sc);
@@ -529,16 +614,16 @@ int radau_step(radau *r) {
     double err;
     if ((rc = estimate(r, h, Z, J[0], w, r->fresh || rejected, &err))) return rc;
     err = fmax(err, 1e-10);
-    double safe = fmin(0.9, 0.9 * (1 + 2 * MAX_ITERS) / (iters + 2 * MAX_ITERS));
+    double safe = fmin(SAFE, SAFE * (1 + 2 * MAX_ITERS) / (iters + 2 * MAX_ITERS));
     double quot = fmax(QUOT_MIN, fmin(QUOT_MAX, pow(err, 0.25) / safe));
-    if (!(err <= 1)) {
+    if (!(err <= 1)) { /* RADAU5: a tenth on the first step, else the controller's */
       r->st.err_fails++;
-      r->h = h / (rejected || r->fresh ? 10 : quot);
+      r->h = h / (r->fresh ? 10 : quot);
       rejected = 1;
       continue;
     }
     if (!r->fresh) { /* Gustafsson's predictive control */
-      double g = r->hacc / h * pow(err * err / r->erracc, 0.25) / safe;
+      double g = r->hacc / h * pow(err * err / r->erracc, 0.25) / SAFE;
       quot = fmax(quot, fmax(QUOT_MIN, fmin(QUOT_MAX, g)));
     }
     r->hacc = h, r->erracc = fmax(1e-2, err);
@@ -550,6 +635,7 @@ int radau_step(radau *r) {
     r->have_step = 1, r->fresh = 0;
     r->st.steps++;
     double hnext = fmin(h / quot, r->hcap);
+    if (rejected) hnext = fmin(hnext, h); /* RADAU5: no growth right after a rejection */
     r->hcap *= HCAP_RELAX;
     r->h = last ? fmax(hnext, r->h) : hnext;
     if (r->nroot) {

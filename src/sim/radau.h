@@ -1,21 +1,25 @@
 /* Radau IIA with three stages (order 5) for the drive's states (radau.c):
- * the transients' alternative to CVODE's BDF (policy method = 1, issue 15).
+ * the transients' integrator (parameter method = radau, issue 15).
  *
  * The angles' rows of the field are th' = z exactly, and the energies feed
  * back into nothing, so Newton's unknowns are the stage increments of the
  * rates (and of the controller's states): the angles' stages follow from
- * the rates' by the method's own quadrature, the energies' from the
- * converged stages.  Newton is a full one (the Jacobian at each stage in
- * each iteration): with the Jacobian of the step's start only, it failed in
- * one step in three where a wheel creeps (the law's slope changes by
- * decades within a step).  The error estimate and the step control are
- * Hairer and Wanner's RADAU5's (the embedded order-3 estimate filtered by
- * (I - h gamma0 J)^-1, Gustafsson's predictive controller).
+ * the rates' by the method's own quadrature, the energies' by quadrature of
+ * the field at the last stages Newton evaluated (before its last, converged
+ * correction).  Where a wheel creeps, Newton takes each stage's Jacobian at
+ * its first iteration and keeps them (with the Jacobian of the step's start
+ * only, it failed in a quarter of the attempts at M0 17000: the law's slope
+ * changes by decades within a step); elsewhere one Jacobian for all stages,
+ * kept across steps while Newton contracts fast, and the system split by
+ * A's eigenvectors.  The error estimate, the step control and Newton's
+ * early end are Hairer and Wanner's RADAU5's (the embedded order-3 estimate
+ * filtered by (I - h gamma0 J)^-1, Gustafsson's predictive controller).
  *
  * Roots are found on the step's collocation polynomial and then the step is
  * taken again, exactly to the root (secant iterations on the re-stepped
  * root function), so that an event's state has the method's order, not the
- * dense output's. */
+ * dense output's.  After RADAU_ROOT the caller sets the roots again
+ * (radau_set_roots: their values there start the next step's). */
 #ifndef SS_RADAU_H
 #define SS_RADAU_H
 
@@ -61,6 +65,7 @@ typedef struct radau {
   int jac_ok;
   int nroot, dir[RADAU_MAX_ROOTS], found[RADAU_MAX_ROOTS];
   double g0[RADAU_MAX_ROOTS];
+  double resid[RADAU_MAX_ROOTS], root_t; /* the last roots' |g| there (-1: not found) */
   radau_stats st;
 } radau;
 
@@ -78,5 +83,12 @@ void radau_set_roots(radau *r, int nroot, const int *dir);
 int radau_step(radau *r);
 /* Dense output (k = 0 the state, 1 its derivative) at t in the last step. */
 void radau_dky(const radau *r, double t, int k, double *y);
+/* One Newton correction dz (3 nu: stage by stage, the unknowns r->u) of the
+ * stage equations of a step of size h from y, at the increments Z (the
+ * unknowns' entries read; the angles' written), with each stage's Jacobian
+ * J[a] (split = 0: the 3 nu system) or J[0] for all (split = 1: the real and
+ * complex systems of A's eigenvectors): what Newton does, for the tests. */
+int radau_newton_correction(radau *r, const double *y, double h, double Z[3][SS_NY],
+                            double J[3][SS_NY * SS_NY], int split, double *dz);
 
 #endif

@@ -393,7 +393,7 @@ static int ewt_cb(N_Vector yv, N_Vector wv, void *ud) {
   return 0;
 }
 
-/* The Radau method's view of the drive (policy method = 1). */
+/* The Radau method's view of the drive (parameter method = radau). */
 static int radau_f(void *ud, const double *y, double *ydot) {
   ctx *c = ud;
   ss_rhs(c->p, c->mode, y, ydot);
@@ -553,7 +553,7 @@ struct ss_integrator {
   void *ud;
   int have_poincare;
   int creep; /* policy creep_every: the frequencies of the creep are set */
-  int radau; /* policy method = 1: the Radau method R integrates, not CVODE */
+  int radau; /* method radau (transients): the Radau method R integrates, not CVODE */
   radau R;
   long radau_restart_steps; /* R's steps at its last restart */
   double poincare[NPHI];

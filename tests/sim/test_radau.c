@@ -18,7 +18,7 @@
 static const double W[3] = {3.0, 7.0, 11.0};
 
 typedef struct sys {
-  int creep, stiff, refuse_after;
+  int creep, stiff, refuse_after, pendulum; /* pendulum: th1'' = -w^2 sin th1 */
   double lam;
   long calls;
 } sys;
@@ -30,6 +30,7 @@ static int f(void *ud, const double *y, double *yd) {
     yd[SS_TH1 + i] = y[SS_Z1 + i];
     yd[SS_Z1 + i] = -W[i] * W[i] * y[SS_TH1 + i];
   }
+  if (s->pendulum) yd[SS_Z1] = -W[0] * W[0] * sin(y[SS_TH1]);
   if (s->stiff) yd[SS_ZR] = s->lam * y[SS_ZR]; /* z3 = exp(lam t), th3 = 1 + (z3 - 1) / lam */
   yd[SS_WM] = y[SS_Z1] * y[SS_Z1];
   return s->refuse_after > 0 && ++s->calls > s->refuse_after;
@@ -41,6 +42,7 @@ static void jac(void *ud, const double *y, double *J) {
     J[(SS_TH1 + i) * SS_NY + SS_Z1 + i] = 1;
     J[(SS_Z1 + i) * SS_NY + SS_TH1 + i] = -W[i] * W[i];
   }
+  if (s->pendulum) J[SS_Z1 * SS_NY + SS_TH1] = -W[0] * W[0] * cos(y[SS_TH1]);
   if (s->stiff) {
     J[SS_ZR * SS_NY + SS_THR] = 0;
     J[SS_ZR * SS_NY + SS_ZR] = s->lam;
@@ -93,7 +95,57 @@ static long run_to(radau *r, double T) {
   return rc == RADAU_TSTOP ? r->st.steps : -1;
 }
 
+static double norm(const double *v, int n) {
+  double s = 0;
+  for (int i = 0; i < n; i++) s = fmax(s, fabs(v[i]));
+  return s;
+}
+
+/* Newton's matrices, directly: on the linear oscillators one correction
+ * solves the stage equations (the next correction is roundoff), the split
+ * and the 3 nu systems give the same correction; on the pendulum the
+ * corrections with the stages' Jacobians at the current stages shrink
+ * quadratically. */
+static void test_newton(void) {
+  for (int pend = 0; pend < 2; pend++) {
+    sys s = {.pendulum = pend};
+    radau r;
+    start(&r, &s, 1e-8);
+    double y[SS_NY], h = 0.05, Z[3][SS_NY] = {{0}}, J[3][SS_NY * SS_NY], dz[2][3 * SS_NY];
+    exact(0.3, y);
+    y[SS_TH1] = 1.2; /* far into the pendulum's nonlinearity */
+    double prev = INFINITY;
+    for (int it = 0; it < 4; it++) {
+      double Y[3][SS_NY];
+      for (int split = 0; split < 2; split++) {
+        for (int a = 0; a < 3; a++) {
+          memcpy(Y[a], y, sizeof y);
+          for (int i = 0; i < SS_NY_PLAIN; i++) Y[a][i] += Z[a][i];
+          jac(&s, split ? y : Y[a], J[a]); /* split: one Jacobian, the step's start */
+        }
+        double Zc[3][SS_NY];
+        memcpy(Zc, Z, sizeof Z);
+        CHECK(radau_newton_correction(&r, y, h, Zc, J, split, dz[split]) == 0, "correction");
+      }
+      double n0 = norm(dz[0], 9), d = 0;
+      for (int i = 0; i < 9; i++) d = fmax(d, fabs(dz[0][i] - dz[1][i]));
+      printf("%s, correction %d: |dz| %.3e, split against the stages' matrix %.2e\n",
+             pend ? "pendulum" : "oscillators", it + 1, n0, d);
+      if (!pend) CHECK(d <= 1e-12 * fmax(n0, 1e-300) || n0 < 1e-15, "split %.3g against %.3g", d, n0);
+      if (it == 1) {
+        if (!pend) CHECK(n0 < 1e-13, "linear: a second correction of %.3g", n0);
+        if (pend) CHECK(n0 < 0.05 * prev, "pendulum: %.3g after %.3g", n0, prev);
+      }
+      if (it == 2 && pend) CHECK(n0 < 10 * prev * prev + 1e-14, "not quadratic: %.3g after %.3g", n0, prev);
+      for (int a = 0; a < 3; a++)
+        for (int k = 0; k < 3; k++) Z[a][SS_Z1 + k] += dz[0][a * 3 + k];
+      prev = n0;
+    }
+  }
+}
+
 int main(void) {
+  test_newton();
   /* accuracy against the tolerance, for both Newton matrices */
   for (int creep = 0; creep < 2; creep++) {
     double last = INFINITY;
@@ -105,12 +157,22 @@ int main(void) {
       double ref[SS_NY];
       exact(2.0, ref);
       double e = max_err(r.y, ref, SS_NY_PLAIN);
-      printf("creep %d rtol %.0e: %ld steps, %ld rejected, end error %.2e\n", creep, rt, n,
-             r.st.err_fails + r.st.newton_fails, e);
+      long tries = n + r.st.err_fails + r.st.newton_fails;
+      printf("creep %d rtol %.0e: %ld steps, %ld rejected, end error %.2e, %.3f Newton "
+             "iterations a step\n",
+             creep, rt, n, r.st.err_fails + r.st.newton_fails, e, (double)r.st.iters / tries);
       CHECK(n > 0, "rtol %g: the run failed", rt);
       /* RADAU5's estimate is of the embedded order 3: the global error of
        * the order-5 result stays below the tolerance itself */
-      CHECK(e < 20 * rt, "rtol %g, creep %d: end error %.3g", rt, creep, e);
+      CHECK(e < rt, "rtol %g, creep %d: end error %.3g", rt, creep, e);
+      /* the field is linear and its Jacobian exact: with the right Newton
+       * matrix (9 x 9 of the stages' Jacobians, or the split real and
+       * complex 3 x 3) the first correction solves the stage equations, the
+       * second only confirms it; a wrong matrix takes more */
+      CHECK(r.st.newton_fails == 0, "rtol %g, creep %d: %ld Newton failures", rt, creep,
+            r.st.newton_fails);
+      CHECK((double)r.st.iters <= 2.05 * tries, "rtol %g, creep %d: %ld iterations in %ld steps",
+            rt, creep, r.st.iters, tries);
       CHECK(e < last, "rtol %g: the error %.3g did not shrink (%.3g before)", rt, e, last);
       last = e;
     }
@@ -186,19 +248,60 @@ int main(void) {
   }
   /* a stiff rate does not limit the step (an explicit method would need
    * h < 2e-6, 1e6 steps for 2 s) */
-  {
-    sys s = {.stiff = 1, .lam = -1e6, .creep = 1};
+  for (int creep = 0; creep < 2; creep++) {
+    sys s = {.stiff = 1, .lam = -1e6, .creep = creep};
     radau r;
     start(&r, &s, 1e-6);
     long n = run_to(&r, 2.0);
     double th3 = 1 - 1 / s.lam, ref[SS_NY];
     exact(2.0, ref);
-    printf("stiff rate (lambda -1e6): %ld steps for 2 s, th3 %.12f (exact %.12f), z3 %.2e\n", n,
-           r.y[SS_THR], th3, r.y[SS_ZR]);
+    printf("stiff rate (lambda -1e6), creep %d: %ld steps for 2 s, th3 %.12f (exact %.12f), z3 "
+           "%.2e\n",
+           creep, n, r.y[SS_THR], th3, r.y[SS_ZR]);
     CHECK(n > 0 && n < 2000, "%ld steps", n);
     CHECK(fabs(r.y[SS_THR] - th3) < 1e-9, "th3 %.12g, exact %.12g", r.y[SS_THR], th3);
     CHECK(fabs(r.y[SS_ZR]) < 1e-9, "z3 %.3g, exact 0 (exp(-2e6))", r.y[SS_ZR]);
     CHECK(max_err(r.y, ref, 2) < 1e-5, "the oscillators beside it: %.3g", max_err(r.y, ref, 2));
+  }
+  /* every zero of th1 = cos(3 t) in (0, 30] in both directions, each once:
+   * a re-step that lands a hair before its zero must not find it again */
+  {
+    sys s = {0};
+    radau r;
+    start(&r, &s, 1e-7);
+    int dir = 0, n = 0, twice = 0, rc;
+    double last = -1, worst = 0;
+    radau_set_roots(&r, 1, &dir);
+    r.tstop = 30;
+    while ((rc = radau_step(&r)) != RADAU_TSTOP && rc >= 0) {
+      if (rc != RADAU_ROOT) continue;
+      double k = round((3 * r.t - M_PI / 2) / M_PI); /* zeros at (pi/2 + k pi) / 3 */
+      worst = fmax(worst, fabs(r.t - (M_PI / 2 + k * M_PI) / 3));
+      if (r.t - last < 1e-6) twice++;
+      last = r.t;
+      n++;
+      radau_set_roots(&r, 1, &dir);
+    }
+    int want = (int)floor((90 - M_PI / 2) / M_PI) + 1;
+    printf("zeros of th1 in (0, 30]: %d found (%d exist), %d twice, worst time error %.2e\n", n,
+           want, twice, worst);
+    CHECK(rc == RADAU_TSTOP, "the run ended with %d", rc);
+    CHECK(n == want && twice == 0, "%d zeros found, %d of them twice; %d exist", n, twice, want);
+    CHECK(worst < 1e-9, "a zero %.3g s off", worst);
+  }
+  /* a stop time within the time's resolution of the current time is
+   * reached, not a failure */
+  {
+    sys s = {0};
+    radau r;
+    start(&r, &s, 1e-8);
+    r.tstop = 1e-3;
+    CHECK(run_to(&r, 1e-3) > 0, "run to 1e-3 s");
+    r.tstop = 1e-3 + 2e-18;
+    CHECK(radau_step(&r) == RADAU_TSTOP && r.t == r.tstop, "a stop time 2e-18 s ahead: t %.17g",
+          r.t);
+    r.tstop = 1e-3 + 1e-6;
+    CHECK(run_to(&r, r.tstop) > 0 && r.t == r.tstop, "then on by 1e-6 s: t %.17g", r.t);
   }
   /* a refused state ends the step with RADAU_EREFUSED */
   {

@@ -65,7 +65,8 @@
 /* A transversal speed grad(h)^T f- this small (relative to |grad h| |f-|)
  * is a grazing event: its saltation matrix is not defined. */
 #define GRAZING_REL 1e-12
-/* A sliding wheel creeps while its slip is below this many b. */
+/* A sliding wheel creeps while its slip is between b and this many b (in the
+ * flat zone below b the law is constant: the Radau method's one-Jacobian path). */
 #define CREEP_DECADES 10
 
 enum { R_BREAK_FWD, R_BREAK_BWD, R_ARM, R_RESTICK, R_STICK, R_FLAT, R_SECTION };
@@ -409,8 +410,10 @@ static void radau_g(void *ud, const double *y, double *g) {
 }
 static int radau_creeps(void *ud, const double *y) {
   const ctx *c = ud;
-  for (int w = 0; w < 2; w++)
-    if (c->mode[w] != SS_STUCK && fabs(slip(c->p, y, w)) < CREEP_DECADES * c->flat) return 1;
+  for (int w = 0; w < 2; w++) {
+    double s = fabs(slip(c->p, y, w));
+    if (c->mode[w] != SS_STUCK && s < CREEP_DECADES * c->flat && s >= c->flat) return 1;
+  }
   return 0;
 }
 static void radau_scale(void *ud, const double *y, double *sc) {

@@ -191,15 +191,26 @@ typedef struct split_lu {
   double _Complex mu1;
 } split_lu;
 
+/* The unknowns' block of fac I - J with the angles' rows th' = z eliminated:
+ * fac I - J_uu - J_u,th / fac (nu x nu, row-major). */
+static void reduced_matrix(const radau *r, const double *J, double fac, double *M) {
+  const int nu = r->nu;
+  for (int k = 0; k < nu; k++)
+    for (int l = 0; l < nu; l++) {
+      int i = r->u[k], j = r->u[l];
+      M[k * nu + l] = (k == l ? fac : 0) - J[i * SS_NY + j] - (l < NTH ? J[i * SS_NY + l] / fac : 0);
+    }
+}
+
 static int split_setup(const radau *r, const double *J, double h, split_lu *L) {
   const int nu = r->nu, n2 = 2 * nu;
   L->mu0 = 1 / (h * creal(r->lam[0]));
   L->mu1 = 1 / (h * r->lam[1]);
+  reduced_matrix(r, J, L->mu0, L->mr);
   for (int k = 0; k < nu; k++)
     for (int l = 0; l < nu; l++) {
       int i = r->u[k], j = r->u[l];
       double jj = J[i * SS_NY + j], jt = l < NTH ? J[i * SS_NY + l] : 0;
-      L->mr[k * nu + l] = (k == l ? L->mu0 : 0) - jj - jt / L->mu0;
       double complex m = (k == l ? L->mu1 : 0) - jj - jt / L->mu1;
       L->mc[k * n2 + l] = creal(m), L->mc[k * n2 + nu + l] = -cimag(m);
       L->mc[(nu + k) * n2 + l] = cimag(m), L->mc[(nu + k) * n2 + nu + l] = creal(m);
@@ -256,24 +267,40 @@ static void residual(const radau *r, double h, double Z[3][SS_NY], double F[3][S
     }
 }
 
+/* Newton's matrix, factored: split (J[0] for all stages) or the stages'. */
+enum { NMAX = 3 * SS_NY };
+typedef struct newton_lu {
+  int split;
+  split_lu L;
+  double M[NMAX * NMAX];
+  int piv[NMAX];
+} newton_lu;
+
+static int newton_setup(const radau *r, double h, double J[3][SS_NY * SS_NY], newton_lu *N) {
+  if (N->split) return split_setup(r, J[0], h, &N->L);
+  stage_matrix(r, h, J, N->M);
+  return ss_lu_factor(N->M, 3 * r->nu, N->piv);
+}
+
+/* The residual R (3 nu) becomes Newton's correction, in place. */
+static void newton_solve(const radau *r, const newton_lu *N, double *R) {
+  if (N->split)
+    split_solve(r, &N->L, R);
+  else
+    ss_lu_solve(N->M, 3 * r->nu, N->piv, R);
+}
+
 int radau_newton_correction(radau *r, const double *y, double h, double Z[3][SS_NY],
                             double J[3][SS_NY * SS_NY], int split, double *dz) {
-  enum { NMAX = 3 * SS_NY };
-  double Y[3][SS_NY] = {{0}}, F[3][SS_NY], M[NMAX * NMAX];
-  int piv[NMAX];
+  double Y[3][SS_NY] = {{0}}, F[3][SS_NY];
+  newton_lu N;
+  N.split = split;
   stages(r, y, h, Z, Y);
   for (int a = 0; a < 3; a++)
     if (r->sys.f(r->sys.ud, Y[a], F[a])) return RADAU_EREFUSED;
   residual(r, h, Z, F, dz);
-  if (split) {
-    split_lu L;
-    if (split_setup(r, J[0], h, &L)) return 1;
-    split_solve(r, &L, dz);
-    return 0;
-  }
-  stage_matrix(r, h, J, M);
-  if (ss_lu_factor(M, 3 * r->nu, piv)) return 1;
-  ss_lu_solve(M, 3 * r->nu, piv, dz);
+  if (newton_setup(r, h, J, &N)) return 1;
+  newton_solve(r, &N, dz);
   return 0;
 }
 
@@ -286,15 +313,14 @@ enum { JAC_STAGES, JAC_EVERY, JAC_GIVEN };
  * 0: converged; 1: not (diverging or too slow); RADAU_EREFUSED. */
 static int newton(radau *r, const double *y, double h, const double *w, double Z[3][SS_NY],
                   double F[3][SS_NY], double J[3][SS_NY * SS_NY], int jmode, int *iters) {
-  enum { NMAX = 3 * SS_NY };
-  const int nu = r->nu, n = 3 * nu;
+  const int nu = r->nu;
   const double fnewt = fmax(10 * DBL_EPSILON / r->rtol, fmin(0.03, FNEWT_FACTOR * sqrt(r->rtol)));
   r->faccon = pow(fmax(r->faccon, DBL_EPSILON), 0.8);
-  double Y[3][SS_NY] = {{0}}, M[NMAX * NMAX], R[NMAX], prev = 0, theta = 0, thqold = 0;
+  double Y[3][SS_NY] = {{0}}, R[NMAX], prev = 0, theta = 0, thqold = 0;
   r->theta = 0;
   r->newt_fac = 0.5;
-  int piv[NMAX];
-  split_lu L;
+  newton_lu N; /* not zeroed: 13 kB a Newton call on the hot path */
+  N.split = jmode == JAC_GIVEN;
   for (int it = 0; it < MAX_ITERS; it++) {
     *iters = it + 1;
     stages(r, y, h, Z, Y);
@@ -306,16 +332,9 @@ static int newton(radau *r, const double *y, double h, const double *w, double Z
     r->st.rhs += 3, r->st.iters++;
     if (eval) r->st.jac += 3;
     if (setup) r->st.setups++;
-    int split = jmode == JAC_GIVEN;
-    if (split && setup && split_setup(r, J[0], h, &L)) return 1;
-    if (!split && setup) stage_matrix(r, h, J, M);
+    if (setup && newton_setup(r, h, J, &N)) return 1;
     residual(r, h, Z, F, R);
-    if (split) {
-      split_solve(r, &L, R);
-    } else {
-      if (setup && ss_lu_factor(M, n, piv)) return 1;
-      ss_lu_solve(M, n, piv, R);
-    }
+    newton_solve(r, &N, R);
     for (int a = 0; a < 3; a++)
       for (int k = 0; k < nu; k++) Z[a][r->u[k]] += R[a * nu + k];
     double nd = wrms_unknowns(r, R, w);
@@ -385,11 +404,8 @@ static int shifted_solve(const radau *r, const double *J, double fac, double *b)
     double acc = b[i];
     for (int m = 0; m < NTH; m++) acc += J[i * SS_NY + m] * b[m] / fac;
     x[k] = acc;
-    for (int l = 0; l < nu; l++) {
-      int j = r->u[l];
-      M[k * nu + l] = (k == l ? fac : 0) - J[i * SS_NY + j] - (l < NTH ? J[i * SS_NY + l] / fac : 0);
-    }
   }
+  reduced_matrix(r, J, fac, M);
   if (ss_lu_factor(M, nu, piv)) return 1;
   ss_lu_solve(M, nu, piv, x);
   for (int k = 0; k < nu; k++) b[r->u[k]] = x[k];

@@ -65,8 +65,9 @@
 /* A transversal speed grad(h)^T f- this small (relative to |grad h| |f-|)
  * is a grazing event: its saltation matrix is not defined. */
 #define GRAZING_REL 1e-12
-/* A sliding wheel creeps while its slip is between b and this many b (in the
- * flat zone below b the law is constant: the Radau method's one-Jacobian path). */
+/* A sliding wheel creeps while its slip is below this many b (BDF's
+ * creep_every; the Radau method counts only the slips from b up, since in
+ * the flat zone below b the law is constant: its one-Jacobian path). */
 #define CREEP_DECADES 10
 
 enum { R_BREAK_FWD, R_BREAK_BWD, R_ARM, R_RESTICK, R_STICK, R_FLAT, R_SECTION };
@@ -1119,7 +1120,7 @@ static int creep_policy(ss_integrator *it, ss_error *err) {
   const ctx *c = &it->c;
   int creep = 0;
   for (int w = 0; w < 2; w++)
-    creep |= c->mode[w] != SS_STUCK && fabs(slip(c->p, it->st.y, w)) < 10 * c->flat;
+    creep |= c->mode[w] != SS_STUCK && fabs(slip(c->p, it->st.y, w)) < CREEP_DECADES * c->flat;
   if (creep == it->creep) return SS_OK;
   it->creep = creep;
   long every = creep ? c->pol.creep_every : c->pol.lsetup_every;

@@ -12,7 +12,7 @@ m_dep = cc.find_library('m')
 # SUNDIALS through the CMake package config it installs (Debian ships no
 # pkg-config file); its targets carry the include and link flags, among them
 # MPI's, which SUNDIALS 7's headers include when it was built with MPI.
-# src/sim/sundials_compat.h covers the 6.4 / 7.x differences.
+# src/sim/sim_sundials_compat.h covers the 6.4 / 7.x differences.
 sundials_min = '6.4'
 sundials_modules = ['SUNDIALS::cvode', 'SUNDIALS::nvecserial', 'SUNDIALS::sunlinsoldense',
                     'SUNDIALS::sunmatrixdense']
@@ -45,14 +45,22 @@ readline_dep = dependency('readline')
 thread_dep = dependency('threads')
 
 inc = include_directories('include')
+# The layers' private headers, for the layer above that needs them (the
+# program's cli uses the command layer's cmd.h) and for white-box tests.
+cmd_inc = include_directories('src/cmd')
+sim_inc = include_directories('src/sim')
+analysis_inc = include_directories('src/analysis')
+plot_inc = include_directories('src/plot')
 
 # Each layer's meson.build appends to these lists.
+base_src = []
 model_src = []
 sim_src = []
 analysis_src = []
 plot_src = []
 io_src = []
 report_src = []
+subdir('src/base')
 subdir('src/model')
 subdir('src/sim')
 subdir('src/analysis')
@@ -65,11 +73,15 @@ subdir('src/report')
 # link cairo and pango.  The plot layer's figures of results (compose_*.c)
 # draw the analysis' results (and use its friction curve and construction), so
 # it links the analysis; the analysis does not link the plot layer.
+base_lib = static_library('stickslip-base', base_src, include_directories : inc,
+  dependencies : [m_dep])
+base_dep = declare_dependency(link_with : base_lib, include_directories : inc,
+  dependencies : [m_dep])
 model_lib = static_library('stickslip-model', model_src, include_directories : inc,
-  dependencies : [m_dep, gsl_dep])
+  dependencies : [base_dep, gsl_dep])
 model_dep = declare_dependency(link_with : model_lib, include_directories : inc,
-  dependencies : [m_dep, gsl_dep])
-# no fused multiply-adds in the sim layer: src/sim/nvfast.c must round as
+  dependencies : [base_dep, gsl_dep])
+# no fused multiply-adds in the sim layer: src/sim/sim_nvfast.c must round as
 # SUNDIALS' serial vector does (clang fuses by default where the target has FMA)
 sim_lib = static_library('stickslip-sim', sim_src, include_directories : inc,
   c_args : cc.get_supported_arguments('-ffp-contract=off'),
@@ -104,6 +116,7 @@ subdir('src/cmd')
 subdir('src/cli')
 
 stickslip_exe = executable('stickslip', cmd_src + cli_src,
+  include_directories : cmd_inc,
   dependencies : [stickslip_dep, readline_dep],
   install : true)
 

@@ -58,7 +58,7 @@ enum {
  *
  * SS_CHAR_PAPER, the rounding that reproduces every number the paper prints
  * except m_I (worked out by recomputing the chain; the reasons for each
- * difference are in the report layer's src/report/paperdata.c):
+ * difference are in the report layer's src/report/report_paperdata.c):
  *   1. the abscissas of M and I are rounded to 0.01 rad/s (3.24, 3.31);
  *   2. the ordinate of M is the exact maximum rounded to 1 Nm (25231), not the
  *      curve at the rounded abscissa (that would be 25210);
@@ -815,7 +815,7 @@ typedef struct ss_sweep_found {
 } ss_sweep_found;
 
 /* ss_sweep_transitions into arrays grown (from 256 entries, 4 times each
- * time) until all fit or they would pass max entries (src/analysis/found.c).
+ * time) until all fit or they would pass max entries (src/analysis/ana_found.c).
  * SS_OK; else the status of ss_sweep_transitions (SS_ELIMIT when more than
  * max, the first max kept) or SS_ENOMEM (nothing kept), with err set: the
  * found ones stay in out either way. */

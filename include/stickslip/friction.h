@@ -2,7 +2,7 @@
  * implements, and the functions the simulator, the tangent construction and
  * the equilibria ask instead of a law's formula or parameters.  A new law is
  * one file in src/model that fills an ss_law and one line in the registry
- * (src/model/friction.c).  Included by model.h; nothing here prints. */
+ * (src/model/model_friction.c).  Included by model.h; nothing here prints. */
 #ifndef STICKSLIP_FRICTION_H
 #define STICKSLIP_FRICTION_H
 

@@ -4,7 +4,7 @@
  * A JSON reader into a tree with look-ups, the emitter of result field
  * tables (CSV and JSON from one table), and a writer of Markdown and HTML at
  * once (the report's document).  Nothing here prints to the terminal: errors
- * come back in an ss_error (common.h). */
+ * come back in an ss_error (base.h). */
 #ifndef STICKSLIP_IO_H
 #define STICKSLIP_IO_H
 
@@ -12,9 +12,9 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "stickslip/common.h"
+#include "stickslip/base.h"
 
-/* ---- JSON, read (src/io/json.c) ---------------------------------------------- */
+/* ---- JSON, read (src/io/io_json.c) ---------------------------------------------- */
 
 enum { SS_JSON_NULL, SS_JSON_BOOL, SS_JSON_NUM, SS_JSON_STR, SS_JSON_ARR, SS_JSON_OBJ };
 
@@ -51,7 +51,7 @@ int ss_json_bool(const ss_json *o, const char *key);
  * anything is read: /dev/zero would never end. */
 char *ss_read_file(const char *path, size_t *len, ss_error *err);
 
-/* ---- Numbers and strings in files (src/io/emit.c) ------------------------------ */
+/* ---- Numbers and strings in files (src/io/io_emit.c) ------------------------------ */
 
 /* Numbers: round-trip text (ss_format_double), null (JSON) or NaN, Inf, -Inf
  * (CSV) when not finite; strings quoted as each format wants. */
@@ -70,7 +70,7 @@ char *ss_emit_sig(double x, int sig, char *buf, size_t size);
 /* A value in a unit (J, Nm, N, rad/s, m/s, s, other), with decimals suited to it. */
 char *ss_emit_unit(double x, const char *unit, char *buf, size_t size);
 
-/* ---- Field tables (src/io/emit.c) ----------------------------------------------
+/* ---- Field tables (src/io/io_emit.c) ----------------------------------------------
  * A result is a table of fields (name, unit, how the value is written, where
  * it is found); the same table writes the CSV header and rows, the JSON
  * members and the cells of a terminal table.  CSV numbers are
@@ -143,7 +143,7 @@ void ss_emit_json_obj(FILE *f, const ss_emit_field *F, size_t n, const void *rec
 const char *ss_emit_cell(const ss_emit_field *fl, const void *rec, const void *ctx, char *buf,
                          size_t size);
 
-/* ---- A document in Markdown and HTML at once (src/io/doc.c) --------------------
+/* ---- A document in Markdown and HTML at once (src/io/io_doc.c) --------------------
  * Text may hold the pango/HTML tags <sub> and <sup>: kept in the HTML
  * (where &, <, > are escaped), dropped in the Markdown (where | is escaped). */
 

@@ -5,7 +5,7 @@
 #ifndef STICKSLIP_MODEL_H
 #define STICKSLIP_MODEL_H
 
-#include "stickslip/common.h"
+#include "stickslip/base.h"
 #include "stickslip/friction.h"
 
 /* ---- Parameters -------------------------------------------------------- */
@@ -16,7 +16,7 @@ enum {
   SS_FRICTION_REGULARISED = 1 /* tanh(s/eps) times the odd law, no modes */
 };
 
-/* Adhesion controllers (the `control` choice; eom.c). */
+/* Adhesion controllers (the `control` choice; model_eom.c). */
 enum {
   SS_CONTROL_NONE = 0, /* the motor line of eq 16 drives the rotor directly */
   SS_CONTROL_SLIP = 1  /* slip-velocity PI controller reducing the torque, actuator lag */
@@ -57,9 +57,9 @@ typedef struct ss_params {
   double friction; /* SS_FRICTION_* */
   double delta;    /* width of the C1 blend of (s-b)^alpha above b; 0 = none */
   double eps;      /* regularisation width of tanh(s/eps) */
-  /* Polach's creep-force model (law_polach.c) */
+  /* Polach's creep-force model (model_law_polach.c) */
   double pol_mu0, pol_A, pol_B, pol_kA, pol_kS, pol_C, pol_a, pol_b;
-  /* adhesion controller (eom.c): scheme, set point, gains, actuator lag */
+  /* adhesion controller (model_eom.c): scheme, set point, gains, actuator lag */
   double control; /* SS_CONTROL_* */
   double ctl_sref, ctl_kp, ctl_ki, ctl_T;
   /* initial state (paper eq 19) */
@@ -160,10 +160,10 @@ void ss_initial_state(const ss_params *p, double y[SS_NY]);
 /* ---- Friction law --------------------------------------------------------- */
 
 /* The law itself, its static bound and flat zone: friction.h (the seam every
- * law implements; the paper's eq 10 is src/model/law_paper.c: tau0 on
+ * law implements; the paper's eq 10 is src/model/model_law_paper.c: tau0 on
  * [0, b), the law above b with the C1 blend over [b, b+delta] when
  * delta > 0). */
-/* Reads a measured characteristic from CSV text (law_table.c): a header with
+/* Reads a measured characteristic from CSV text (model_law_table.c): a header with
  * two columns and their units in brackets (slip velocity in m/s, mm/s or
  * km/h; adhesion coefficient -, 1 or %), then `s, tau` rows; `#` comments and
  * blank lines are skipped.  Checked: at least SS_TABLE_MIN and at most
@@ -173,7 +173,7 @@ void ss_initial_state(const ss_params *p, double y[SS_NY]);
  * it is unchanged and err names the line or the value.  name labels the
  * messages and is kept as t->file. */
 int ss_law_table_parse(ss_law_table *t, const char *text, const char *name, ss_error *err);
-/* The table law's tau(s) and derivatives for any s (see law_table.c). */
+/* The table law's tau(s) and derivatives for any s (see model_law_table.c). */
 double ss_law_table_eval(const ss_law_table *t, double s, double *d1, double *d2);
 
 /* The odd extension: sign(s) tau_pos(|s|); 0 at s == 0 (where the law is

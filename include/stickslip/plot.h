@@ -25,7 +25,7 @@
 #include <signal.h>
 #include <stddef.h>
 
-#include "stickslip/common.h"
+#include "stickslip/base.h"
 
 /* ---- Colours ----------------------------------------------------------- */
 

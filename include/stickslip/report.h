@@ -36,7 +36,7 @@
 #include "stickslip/io.h"
 #include "stickslip/resultfile.h"
 
-/* ---- The paper's printed construction (src/report/paperdata.c) ------------------ */
+/* ---- The paper's printed construction (src/report/report_paperdata.c) ------------------ */
 
 /* The values printed in the paper (eqs 1-9), with m_R = 27877, the intercept
  * as printed (188223, the typo) and M0 = 15275, Km = -9931.  Fields the paper
@@ -68,7 +68,7 @@ size_t ss_characteristic_compare(const ss_characteristic *exact,
 void ss_char_reason(const ss_char_row *rw, const ss_characteristic *ex,
                     const ss_characteristic *pr, char *buf, size_t size);
 
-/* ---- The claim runs (src/report/claims.c) --------------------------------------- */
+/* ---- The claim runs (src/report/report_claims.c) --------------------------------------- */
 
 /* A fresh 10 s run from the paper's start (eq 19) of the given parameters
  * with M0 replaced, output step at most 1e-4 s, and what the claims need

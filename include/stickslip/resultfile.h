@@ -45,7 +45,7 @@ const char *ss_fmt_follow_dir_name(int d);     /* SS_FOLLOW_UP: up, else down */
 const char *ss_fmt_onset_bound_name(int k); /* 0 Hopf point, SS_CP_*: fold, branch point, ... */
 const char *ss_fmt_hopf_kind_name(int c);   /* 1 subcritical, 0 supercritical, else unknown */
 
-/* JSON, numbers as ss_json_write_num (fmt_names.c): the start of row i of an
+/* JSON, numbers as ss_json_write_num (io_fmt_names.c): the start of row i of an
  * array of objects with its first member (`,` before all but the first,
  * then `\n    {"NAME": v`); the member `, "NAME": v`; members
  * `, "names[i]": v[i]` for i < n. */
@@ -53,7 +53,7 @@ void ss_fmt_json_row(FILE *f, size_t i, const char *name, double v);
 void ss_fmt_json_member(FILE *f, const char *name, double v);
 void ss_fmt_json_members(FILE *f, const char *const *names, const double *v, size_t n);
 
-/* ---- characteristic (fmt_char.c) --------------------------------------------------
+/* ---- characteristic (io_fmt_char.c) --------------------------------------------------
  * CSV: one row per quantity: name, unit (text), exact, paper_rounded (NaN
  * when the paper-rounded construction failed), paper (NaN outside the
  * paper's case), description, reason (empty outside the paper's case); the
@@ -80,7 +80,7 @@ typedef struct ss_fmt_char {
 } ss_fmt_char;
 int ss_fmt_write_char(FILE *f, int fmt, const ss_fmt_char *x);
 
-/* ---- equilibria (fmt_char.c) -------------------------------------------------------
+/* ---- equilibria (io_fmt_char.c) -------------------------------------------------------
  * CSV: one row per eigenvalue of each state (a state without eigenvalues:
  * one row, its eigenvalue columns empty): state (from 1), kind, branch,
  * s [m/s], w [rad/s], wr [rad/s], Mt [Nm], Mm [Nm], residual [Nm],
@@ -101,7 +101,7 @@ extern const size_t ss_fmt_eq_nfields;
 extern const ss_emit_field ss_fmt_eig_fields[];
 extern const size_t ss_fmt_eig_nfields;
 
-/* ---- limit cycle (fmt_cycle.c) -----------------------------------------------------
+/* ---- limit cycle (io_fmt_cycle.c) -----------------------------------------------------
  * CSV: one row per series of the orbit: label, verdict, period [s],
  * freq [Hz], mu_max (the cycle's, repeated), series, unit (the series'),
  * min, max, mean (in the series' unit), t_min [s], t_max [s] (after the
@@ -117,7 +117,7 @@ typedef struct ss_fmt_cycle {
 } ss_fmt_cycle;
 int ss_fmt_write_cycle(FILE *f, int fmt, const ss_fmt_cycle *x);
 
-/* ---- fatigue (fmt_fatigue.c) -------------------------------------------------------
+/* ---- fatigue (io_fmt_fatigue.c) -------------------------------------------------------
  * CSV: one row per range bin: bin (from 1), range_lo [Nm], range_hi [Nm],
  * stress_lo [MPa], stress_hi [MPa], cycles, damage, damage_per_second [1/s].
  * JSON: series, unit, window, t0, t1 (s), periodic, sn_curve {k, S_ref (Pa),
@@ -141,7 +141,7 @@ int ss_fmt_write_fatigue(FILE *f, int fmt, const ss_fmt_fatigue *x);
 extern const ss_emit_field ss_fmt_bin_fields[];
 extern const size_t ss_fmt_bin_nfields;
 
-/* ---- the adhesion controller's comparison (fmt_control.c) --------------------------
+/* ---- the adhesion controller's comparison (io_fmt_control.c) --------------------------
  * CSV: one row per run: M0 [Nm], control (none or slip),
  * sticks_after_settle, mean_tau, mean_slip [m/s], Mshaft_min [Nm],
  * Mshaft_max [Nm], Mshaft_range [Nm], life_h [h].  JSON: T, settle (s),
@@ -160,7 +160,7 @@ typedef struct ss_fmt_control {
 } ss_fmt_control;
 int ss_fmt_write_control(FILE *f, int fmt, const ss_fmt_control *x);
 
-/* ---- branch onset (fmt_onset.c) ----------------------------------------------------
+/* ---- branch onset (io_fmt_onset.c) ----------------------------------------------------
  * CSV: one row per value of PARAM2: PARAM2 [u2], hopf [u1], hopf_freq [Hz],
  * hopf_kind, stable_from [u1], stable_bound, sticking_from [u1], fold [u1],
  * band [u1], stable_period [s], fold_period [s], cycles, reached, status.
@@ -174,7 +174,7 @@ typedef struct ss_fmt_onset {
 } ss_fmt_onset;
 int ss_fmt_write_onset(FILE *f, int fmt, const ss_fmt_onset *x);
 
-/* ---- attractors: basin and sweep ... follow (fmt_basin.c) --------------------------
+/* ---- attractors: basin and sweep ... follow (io_fmt_basin.c) --------------------------
  * An attractor's CSV columns: attractor, period [s], freq [Hz],
  * w1_min [rad/s], w1_max [rad/s], Mshaft_min [Nm], Mshaft_max [Nm], mu_max,
  * sticks1, sticks2, slip [m/s] (a steady state's), lyapunov [1/s],
@@ -197,7 +197,7 @@ typedef struct ss_fmt_follow {
 } ss_fmt_follow;
 int ss_fmt_write_follow(FILE *f, int fmt, const ss_fmt_follow *x);
 
-/* ---- branches (fmt_branch.c) -------------------------------------------------------
+/* ---- branches (io_fmt_branch.c) -------------------------------------------------------
  * branch steady CSV: branch, dir, point, PARAM [unit], s [m/s], w [rad/s],
  * max_re [1/s], freq [Hz], stable, n_unstable, pair_re [1/s],
  * pair_freq [Hz], dFds [Nm s/m], special.  JSON: param, unit, from, to,

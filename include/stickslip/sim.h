@@ -184,7 +184,7 @@ int ss_integrator_fundamental(const ss_integrator *it, double Phi[SS_NX * SS_NX]
                               double poincare[SS_NX * SS_NX]);
 void ss_integrator_reset_fundamental(ss_integrator *it);
 
-/* Transients take the integrator of parameter method: radau (src/sim/radau.c,
+/* Transients take the integrator of parameter method: radau (src/sim/sim_radau.c,
  * Radau IIA of order 5, the default since issue 15: 0.41x BDF's steps of the
  * paper case at rtol 1e-8, and more accurate) or bdf (CVODE's BDF under the
  * policy below).  Integrators made by ss_integrator_new (periodic orbits,

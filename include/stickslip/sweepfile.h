@@ -24,7 +24,7 @@
 #include "stickslip/analysis.h"
 #include "stickslip/io.h"
 
-/* ---- Names in the files (src/io/sweepfile.c) ------------------------------------ */
+/* ---- Names in the files (src/io/io_sweepfile.c) ------------------------------------ */
 
 /* SS_EQ_*: "forward", "backward", "stuck"; "?" for another value. */
 const char *ss_eq_kind_name(int kind);
@@ -41,7 +41,7 @@ extern const char *const ss_sweep_track_names[4]; /* NULL-terminated */
  * rest there, whichever state is tracked), else "unstable". */
 const char *ss_sweep_verdict(const ss_sweep_point *pt);
 
-/* ---- The rows of a sweep (src/io/sweepfile.c) ----------------------------------
+/* ---- The rows of a sweep (src/io/io_sweepfile.c) ----------------------------------
  * One field table (stickslip/io.h) gives the CSV columns and the terminal
  * table's: names and units from the spec, the transient's columns when it has
  * one.  Its records are ss_sweep_row. */
@@ -72,7 +72,7 @@ typedef struct ss_sweep_table {
  * in place while F is used; sp's parameter and series infos must outlive it). */
 void ss_sweep_table_init(ss_sweep_table *T, const ss_sweep_spec *sp);
 
-/* ---- Writing (src/io/sweepfile.c, sweepfile_json.c) ----------------------------- */
+/* ---- Writing (src/io/io_sweepfile.c, io_sweepfile_json.c) ----------------------------- */
 
 /* What a sweep's file holds beyond the spec and the result.  Borrowed. */
 typedef struct ss_sweep_file {
@@ -98,7 +98,7 @@ int ss_sweep_write_csv(FILE *f, const ss_sweep_file *x);
  * and the folds. */
 int ss_sweep_write_json(FILE *f, const ss_sweep_file *x);
 
-/* ---- A shard read back (src/io/sweepfile_shard.c) ------------------------------ */
+/* ---- A shard read back (src/io/io_sweepfile_shard.c) ------------------------------ */
 
 typedef struct ss_sweep_shard {
   const char *path;    /* borrowed: the name given */
@@ -142,7 +142,7 @@ double ss_sweep_param_value(const ss_param_info *pi, const ss_json *v);
  * malloc'd). */
 char *ss_sweep_shard_sibling(const ss_sweep_shard *sh, int j);
 
-/* ---- The shards joined into the whole grid (src/io/sweepfile_merge.c) ---------- */
+/* ---- The shards joined into the whole grid (src/io/io_sweepfile_merge.c) ---------- */
 
 typedef struct ss_sweep_merge {
   ss_sweep_shard *sh;    /* the shards added, nsh of cap (owned) */

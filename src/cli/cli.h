@@ -1,12 +1,12 @@
-/* stickslip program: the parts of src/cli shared between main.c and repl.c. */
+/* stickslip program: the parts of src/cli shared between cli_main.c and cli_repl.c. */
 #ifndef STICKSLIP_CLI_H
 #define STICKSLIP_CLI_H
 
 #include <signal.h>
 
-#include "../cmd/cmd.h"
+#include "cmd.h"
 
-/* Set to 1 by the SIGINT handler (main.c); the only global mutable state of
+/* Set to 1 by the SIGINT handler (cli_main.c); the only global mutable state of
  * the program besides what the session holds.  Whoever acts on it clears it. */
 extern volatile sig_atomic_t cli_interrupted;
 
@@ -17,7 +17,7 @@ int cli_repl(cmd_session *s);
 /* Columns of the terminal on fd (its window size, else $COLUMNS, else 80). */
 int cli_terminal_width(int fd);
 /* A stream writing to dest with lines wider than s->width (when > 0) broken
- * at blanks (wrap.c); NULL when out of memory.  fclose flushes it. */
+ * at blanks (cli_wrap.c); NULL when out of memory.  fclose flushes it. */
 FILE *cli_wrap_open(FILE *dest, cmd_session *s);
 
 #endif

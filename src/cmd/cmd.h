@@ -19,11 +19,11 @@
  *     where `cmds` is a cmd_def array ended by an entry with name == NULL.
  *     Every command needs usage, summary and help (tests/cli check it).
  *  2. Add `cmd_src += files('NAME.c')` to src/cmd/meson.build.
- *  3. Add one line `X(cmd_family_NAME)` to CMD_FAMILIES in src/cmd/registry.c.
+ *  3. Add one line `X(cmd_family_NAME)` to CMD_FAMILIES in src/cmd/cmd_registry.c.
  * A command that computes something `save` should be able to recompute calls
  * cmd_remember(s, "slot", argc, argv) after it succeeded, or, when it used
  * another command's result (the last run, a limit cycle), cmd_journal_record
- * (journal.h) with the slots of what it used.
+ * (cmd_journal.h) with the slots of what it used.
  *
  * ---- Conventions for a command's run(s, argc, argv) ------------------------------
  *  - Check arguments first (cmd_check_argc, cmd_arg_double, cmd_arg_param,
@@ -163,7 +163,7 @@ struct cmd_session {
   char *hist[CMD_HISTORY_MAX]; /* ring buffer of owned strings */
   long nhist;                  /* total entries ever added */
 
-  /* The results journal: what `save` replays (journal.h); owned, NULL
+  /* The results journal: what `save` replays (cmd_journal.h); owned, NULL
    * until the first command that makes a result. */
   struct cmd_journal *journal;
 
@@ -171,7 +171,7 @@ struct cmd_session {
                           (set at the prompt; tables are narrowed to it) */
 
   /* Results of the analysis and figure commands, for plot and report
-   * (results.h); owned, NULL until the first use of cmd_results_get. */
+   * (cmd_results.h); owned, NULL until the first use of cmd_results_get. */
   struct cmd_results *res;
 };
 
@@ -265,7 +265,7 @@ int cmd_arg_param(cmd_session *s, char **argv, int argi, const ss_param_info **p
 int cmd_arg_series(cmd_session *s, char **argv, int argi, const ss_series_info **si);
 /* Checks that word argi names a readable regular file. */
 int cmd_arg_file_in(cmd_session *s, char **argv, int argi);
-/* `set friction LAW ...` (friction.c): whether the word names a law, and
+/* `set friction LAW ...` (cmd_friction.c): whether the word names a law, and
  * the setting of law, preset or table into p from argv[i] = "friction";
  * returns the words used, or -1 after cmd_fail. */
 int cmd_friction_is_law(const char *word);
@@ -274,7 +274,7 @@ int cmd_set_friction(cmd_session *s, ss_params *p, int argc, char **argv, int i)
 int cmd_need_run(cmd_session *s);
 /* Replaces the session's last run (frees the old one); run may be NULL. */
 void cmd_set_run(cmd_session *s, ss_run *run);
-/* Prints the summary of the last run that `run` prints (run.c; `show run`). */
+/* Prints the summary of the last run that `run` prints (cmd_run.c; `show run`). */
 void cmd_print_run_summary(cmd_session *s);
 /* The nearest of `n` candidates (names(i)) to word within edit distance 2,
  * or a case-insensitive / prefix match; NULL if none. */
@@ -283,14 +283,14 @@ const char *cmd_suggest(const char *word, size_t n, const char *(*name)(size_t i
 int cmd_edit_distance(const char *a, const char *b);
 /* Records a command for `save` as holding the result `slot` (replacing the
  * slot's last holder) and the file of its `to FILE` clause, made from no
- * other result (journal.h records one made from others). */
+ * other result (cmd_journal.h records one made from others). */
 void cmd_remember(cmd_session *s, const char *slot, int argc, char **argv);
 /* Appends a top-level command to the history. */
 void cmd_history_add(cmd_session *s, const char *line);
 /* Formats a number for output: the shortest %.{6..17}g that reads back
  * exactly (the same text as ss_format_double, faster). */
 char *cmd_fmt(double x, char *buf, size_t size);
-/* The file of a `to FILE` clause (src/cmd/outfile.c). */
+/* The file of a `to FILE` clause (src/cmd/cmd_outfile.c). */
 enum { OUT_NONE = 0, OUT_CSV = 1, OUT_JSON = 2 };
 typedef struct out_file {
   const char *path;
@@ -301,7 +301,7 @@ typedef struct out_file {
  * or -1 after cmd_fail. */
 int cmd_take_to(cmd_session *s, int argc, char **argv, int i, out_file *of);
 /* Writes a sweep's CSV or JSON (fmt OUT_*) atomically, as `sweep ... to FILE`
- * does; command is the sweep without shard, threads and to (src/cmd/sweepout.c;
+ * does; command is the sweep without shard, threads and to (src/cmd/cmd_sweep_out.c;
  * merge writes the whole grid of its shards with it). */
 struct ss_sweep_spec;
 struct ss_sweep_result;
@@ -312,13 +312,13 @@ int cmd_sweep_write(cmd_session *s, int argi, const char *path, int fmt,
                     const char *command, const struct ss_boundary *b, int nb,
                     int boundaries_done, double bound_tol, const struct ss_fold *f, int nf);
 /* The build's identity, "stickslip 0.1.0 (git ..., gcc ..., SUNDIALS ...)",
- * written into the files of sharded computations (src/cmd/merge.c). */
+ * written into the files of sharded computations (src/cmd/cmd_merge.c). */
 const char *cmd_build_id(void);
-/* branch cycle PARAM TO ...: argv[first] is PARAM (src/cmd/cyclebranch.c). */
+/* branch cycle PARAM TO ...: argv[first] is PARAM (src/cmd/cmd_branch_cycle.c). */
 int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first);
-/* branch onset PARAM1 PARAM2 FROM2 TO2 N2 ... (src/cmd/onset.c). */
+/* branch onset PARAM1 PARAM2 FROM2 TO2 N2 ... (src/cmd/cmd_branch_onset.c). */
 int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first);
-/* sweep PARAM FROM TO N follow ... (src/cmd/basin.c). */
+/* sweep PARAM FROM TO N follow ... (src/cmd/cmd_basin.c). */
 int cmd_sweep_follow(cmd_session *s, int argc, char **argv);
 
 /* A table printed with aligned columns; units go in the header as "[unit]". */
@@ -347,7 +347,7 @@ void cmd_table_free(cmd_table *t);
  * directory, synced and renamed over the target on commit; removed on
  * abort), through a FILE*. */
 typedef struct cmd_atomic {
-  ss_atomic file; /* the target, its temporary name (stickslip/common.h) */
+  ss_atomic file; /* the target, its temporary name (stickslip/base.h) */
   FILE *f;        /* open for writing, or NULL */
 } cmd_atomic;
 

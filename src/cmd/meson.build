@@ -1,17 +1,17 @@
 # The command layer: one file per family, plus the executor and helpers.
-# A new family adds its file here and one line in registry.c (see cmd.h).
-cmd_src += files('session.c', 'lex.c', 'exec.c', 'registry.c', 'complete.c',
-                 'core.c', 'journal.c', 'params.c', 'run.c', 'results.c',
-                 'outfile.c', 'friction.c', 'control.c',
-                 'analysis.c', 'charcmd.c', 'cyclecmd.c', 'sweepcmd.c', 'sweepout.c',
-                 'fatiguecmd.c', 'emit.c', 'opts.c',
-                 'branch.c', 'branchhopf.c', 'branchopts.c', 'cyclebranch.c', 'onset.c',
-                 'plot.c', 'plot_util.c', 'plot_run.c', 'plot_law.c', 'plot_sweep.c',
-                 'plot_map.c', 'plot_branch.c',
-                 'report.c',
-                 'merge.c', 'basin.c', 'follow.c')
+# A new family adds its file here and one line in cmd_registry.c (see cmd.h).
+cmd_src += files('cmd_session.c', 'cmd_lex.c', 'cmd_exec.c', 'cmd_registry.c', 'cmd_complete.c',
+                 'cmd_core.c', 'cmd_journal.c', 'cmd_params.c', 'cmd_run.c', 'cmd_results.c',
+                 'cmd_outfile.c', 'cmd_friction.c', 'cmd_control.c',
+                 'cmd_analysis.c', 'cmd_char.c', 'cmd_cycle.c', 'cmd_sweep.c', 'cmd_sweep_out.c',
+                 'cmd_fatigue.c', 'cmd_emit.c', 'cmd_opts.c',
+                 'cmd_branch.c', 'cmd_branch_hopf.c', 'cmd_args.c', 'cmd_branch_cycle.c', 'cmd_branch_onset.c',
+                 'cmd_plot.c', 'cmd_plot_util.c', 'cmd_plot_run.c', 'cmd_plot_law.c', 'cmd_plot_sweep.c',
+                 'cmd_plot_map.c', 'cmd_plot_branch.c',
+                 'cmd_report.c',
+                 'cmd_merge.c', 'cmd_basin.c', 'cmd_follow.c')
 # The commit built, for the build id in sharded files (merge checks it).
 cmd_src += vcs_tag(command : ['git', '-C', meson.project_source_root(), 'describe', '--always',
                               '--dirty', '--abbrev=12'],
-                   input : 'buildinfo.c.in', output : 'buildinfo.c',
+                   input : 'cmd_buildinfo.c.in', output : 'cmd_buildinfo.c',
                    fallback : 'no git')

@@ -1,1 +1,1 @@
-model_src += files('common.c', 'sbuf.c', 'atomic.c', 'params.c', 'friction.c', 'law_paper.c', 'law_polach.c', 'law_table.c', 'eom.c')
+model_src += files('model_params.c', 'model_friction.c', 'model_law_paper.c', 'model_law_polach.c', 'model_law_table.c', 'model_eom.c')

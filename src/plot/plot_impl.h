@@ -1,5 +1,5 @@
-/* Private structures of the plotting layer, shared by figure.c (building),
- * render.c (layout and drawing) and output.c (files). */
+/* Private structures of the plotting layer, shared by plot_figure.c (building),
+ * plot_render.c (layout and drawing) and plot_output.c (files). */
 #ifndef STICKSLIP_PLOT_IMPL_H
 #define STICKSLIP_PLOT_IMPL_H
 

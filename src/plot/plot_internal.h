@@ -1,5 +1,5 @@
 /* Helpers of the plotting layer that are not its API: used by its files
- * (render.c) and tested by tests/plot, which includes this header. */
+ * (plot_render.c) and tested by tests/plot, which includes this header. */
 #ifndef STICKSLIP_PLOT_INTERNAL_H
 #define STICKSLIP_PLOT_INTERNAL_H
 

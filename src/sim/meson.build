@@ -1,1 +1,1 @@
-sim_src += files('sim.c', 'series.c', 'nvfast.c', 'lu.c', 'radau.c')
+sim_src += files('sim_integrator.c', 'sim_series.c', 'sim_nvfast.c', 'sim_lu.c', 'sim_radau.c')

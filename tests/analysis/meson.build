@@ -5,7 +5,7 @@ foreach t : ['characteristic', 'equilibria', 'fatigue', 'cycle', 'orbit', 'sweep
   test('analysis_' + t,
        executable('test_analysis_' + t, 'test_' + t + '.c',
                   dependencies : t == 'characteristic' ? report_dep : analysis_dep,
-                  include_directories : test_inc),
+                  include_directories : [test_inc, analysis_inc]),
        suite : 'analysis', env : test_env, timeout : t in ['attractor', 'claims'] ? 180 : 60)
 endforeach
 
@@ -25,7 +25,7 @@ bench_orbit = executable('bench_orbit', 'bench_orbit.c', dependencies : analysis
 # Hopf point to M0 = 30000 Nm.
 bench_branch = executable('bench_branch', 'bench_branch.c', dependencies : analysis_dep)
 
-# The folds and boundaries of a sweep in grown arrays (found.c).
+# The folds and boundaries of a sweep in grown arrays (ana_found.c).
 test('analysis_sweep_found',
      executable('test_analysis_sweep_found', 'test_sweep_found.c', dependencies : analysis_dep,
                  include_directories : test_inc),

@@ -1,4 +1,4 @@
-/* The parallel for of src/analysis/pool.c: every item once, in its own slot,
+/* The parallel for of src/analysis/ana_pool.c: every item once, in its own slot,
  * the same on 1, 2, 3 threads and the online cores; the count of items done;
  * progress from the calling thread, non-decreasing and last the final count;
  * the stop flag. */
@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../src/analysis/internal.h"
+#include "ana_internal.h"
 #include "check.h"
 
 typedef struct job {

@@ -1,4 +1,4 @@
-/* ss_sweep_find_transitions (src/analysis/found.c): at Km = -5000 Nms/rad a
+/* ss_sweep_find_transitions (src/analysis/ana_found.c): at Km = -5000 Nms/rad a
  * sweep of M0 from 12000 to 16000 Nm (9 points) has two folds of steady
  * states (the first at 13459.96 Nm) and one stability boundary between them;
  * the grown arrays hold what ss_sweep_transitions finds into fixed ones, and

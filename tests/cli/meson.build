@@ -28,7 +28,7 @@ test('cli_report_browser', py, args : [files('test_report_browser.py')],
 # and the command table, linked against the command layer itself.
 test('cli_units',
      executable('test_cli_units', 'test_units.c', cmd_src,
-                dependencies : stickslip_dep, include_directories : test_inc),
+                dependencies : stickslip_dep, include_directories : [test_inc, cmd_inc]),
      suite : 'cli', env : test_env, timeout : 60)
 
 # Golden images of the real plot commands on the paper's case

@@ -1,4 +1,4 @@
-"""The figure commands (src/cmd/plot.c) through the real program: each
+"""The figure commands (src/cmd/cmd_plot.c) through the real program: each
 sub-command writes the format its extension names, with the requested size;
 the text drawn (axis labels, legends) is read back from the PDF; the stick
 phases of a paper run are shaded once per phase; errors name the value, write
@@ -306,7 +306,7 @@ check("regularised friction (no stick phases)" in out, f"regularised caption: {o
 
 # The characteristic for another speed: the range follows the construction
 # (v/r = 16 rad/s) and the axes are drawn (a range whose last tick falls just
-# inside its end used to leave an empty picture: see nice_range in plot.c).
+# inside its end used to leave an empty picture: see nice_range in cmd_plot.c).
 for v, want in [("6", ["9.60", "M (9.636; 25231)"]), ("10", ["16.00", "16.40", "M (16.036; 25231)"])]:
     rc, out, err = sh(f"set v {v}; plot characteristic to v{v}.pdf")
     text = pdf_text(path(f"v{v}.pdf"))

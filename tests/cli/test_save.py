@@ -1,4 +1,4 @@
-"""save writes the results journal's replay (src/cmd/journal.c): each result once, after
+"""save writes the results journal's replay (src/cmd/cmd_journal.c): each result once, after
 the results it was made from, with the parameters it ran with; a replay of the saved file in
 a fresh process gives the same numbers and the same files.  The faults of the memo it
 replaced are checked here: run 10; limitcycle; fatigue saved as three runs, an earlier

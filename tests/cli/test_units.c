@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../src/cmd/cmd.h"
+#include "cmd.h"
 #include "check.h"
 
 static unsigned long long rng = 88172645463325252ull;

@@ -20,7 +20,7 @@ static volatile sig_atomic_t always_stop = 1;
 
 int LLVMFuzzerInitialize(int *argc, char ***argv) {
   (void)argc, (void)argv;
-  gsl_set_error_handler_off(); /* as the program does (src/cli/main.c) */
+  gsl_set_error_handler_off(); /* as the program does (src/cli/cli_main.c) */
   /* Under $TMPDIR, which scripts/test points into a directory it removes. */
   const char *tmp = getenv("TMPDIR");
   char dir[4096];

@@ -1,4 +1,4 @@
-/* The writer of Markdown and HTML at once (src/io/doc.c): a heading, a
+/* The writer of Markdown and HTML at once (src/io/io_doc.c): a heading, a
  * paragraph with &, <, > and sub/sup tags, a table, an embedded 1x1 PNG, a
  * PDF shown through its PNG preview (written beside the document), a missing
  * figure; the Markdown and HTML text compared with the expected. */

@@ -1,4 +1,4 @@
-/* The emitter of field tables (src/io/emit.c): a small table written as CSV
+/* The emitter of field tables (src/io/io_emit.c): a small table written as CSV
  * and JSON, compared with the expected text; the number writers and the
  * terminal formats. */
 #include <math.h>

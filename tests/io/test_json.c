@@ -1,4 +1,4 @@
-/* The JSON reader (src/io/json.c): objects, arrays, numbers, strings with
+/* The JSON reader (src/io/io_json.c): objects, arrays, numbers, strings with
  * escapes, look-ups, equality, and errors with their line. */
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* The files of a sweep (src/io/sweepfile*.c): a real sweep of M0 with a
+/* The files of a sweep (src/io/io_sweepfile*.c): a real sweep of M0 with a
  * short transient (3 points, computed by the library) written to CSV and
  * JSON, the JSON read back as a shard field by field, two shards merged into
  * the whole grid that writes the unsharded JSON byte for byte (with the

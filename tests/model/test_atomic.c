@@ -1,4 +1,4 @@
-/* Files written atomically (ss_atomic_open, src/model/atomic.c): the target
+/* Files written atomically (ss_atomic_open, src/base/base_atomic.c): the target
  * is complete or untouched, the temporary file is hidden beside it and never
  * left behind, the mode is 0666 less the umask, a symbolic link is kept and
  * its target replaced, a device is written directly, and the messages name
@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "stickslip/common.h"
+#include "stickslip/base.h"
 
 static char dir[4096];
 

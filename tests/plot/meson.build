@@ -15,7 +15,7 @@ plot_update_env.set('SS_BUILD_ROOT', meson.project_build_root())
 run_target('plot-update-goldens', command : [test_plot_golden], env : plot_update_env)
 
 # src/plot for plot_internal.h: the helpers tested here that are not the API
-plot_internal_inc = include_directories('../../src/plot')
+plot_internal_inc = plot_inc
 foreach t : ['formats', 'decimate', 'ticks', 'layout', 'compose']
   exe = executable('test_plot_' + t, 'test_' + t + '.c',
     link_with : plot_figures, dependencies : plot_dep,

@@ -1,4 +1,4 @@
-/* The composers of figures of results (plot.h, src/plot/compose_*.c) on real
+/* The composers of figures of results (plot.h, src/plot/plot_compose_*.c) on real
  * results: a short run of the paper's parameters, its tangent construction
  * and equilibria.  The figure's panels and items are read through the
  * private structures (plot_impl.h). */

@@ -467,7 +467,7 @@ static void test_errors(void) {
   char *k0 = slurp(keep, &klen0);
   char *args[] = {"test_plot_formats", "--limited-child", sub, keep, NULL};
   CHECK(run_child(args) == 0, "size-limited writes did not fail cleanly");
-  /* the figures and their temporaries (".big.png.XXXXXX", src/model/atomic.c) */
+  /* the figures and their temporaries (".big.png.XXXXXX", src/base/base_atomic.c) */
   CHECK(count_prefixed(sub, "big") + count_prefixed(sub, ".big") == 0,
         "%d files or temporaries left in %s", count_prefixed(sub, "big") + count_prefixed(sub, ".big"),
         sub);

@@ -13,7 +13,7 @@
  *                                   every segment of [5, 10] s between two
  *                                   mode changes, from the state just after
  *                                   the first (the experiment that led to
- *                                   src/sim/radau.c; README, benchmark section)
+ *                                   src/sim/sim_radau.c; README, benchmark section)
  * radau5 is Radau IIA of order 5 in its plainest form (the stages by Newton on
  * the whole 3N system; RADAU_FULL=1: each stage's Jacobian at every
  * iteration), weighted with the integrator's error scales.  Environment:

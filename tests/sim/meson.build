@@ -12,7 +12,7 @@ endforeach
 # headers of src/sim)
 foreach t : ['nvfast', 'radau']
   test(t, executable('test_' + t, 'test_' + t + '.c', dependencies : sim_dep,
-                     include_directories : [test_inc, include_directories('../../src/sim')]),
+                     include_directories : [test_inc, sim_inc]),
        suite : 'sim', env : test_env)
 endforeach
 

@@ -1,4 +1,4 @@
-/* The vector operations stickslip gives CVODE (src/sim/nvfast.c) against the
+/* The vector operations stickslip gives CVODE (src/sim/sim_nvfast.c) against the
  * serial vector's own, bit for bit: every case of the linear sum (the
  * coefficients 1, -1, equal, opposite, others; z apart from, or the same as,
  * x or y), scale (in place, 1, -1, other), constant and the weighted norm,
@@ -9,8 +9,8 @@
 #include <string.h>
 
 #include "check.h"
-#include "nvfast.h"
-#include "sundials_compat.h"
+#include "sim_nvfast.h"
+#include "sim_sundials_compat.h"
 
 enum { N = 9 };
 

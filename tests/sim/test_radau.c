@@ -1,4 +1,4 @@
-/* The Radau IIA method of src/sim/radau.c on systems with known solutions,
+/* The Radau IIA method of src/sim/sim_radau.c on systems with known solutions,
  * laid out as the drive's state (angles th_i' = z_i, rates, energies):
  *   three undamped oscillators th_i'' = -w_i^2 th_i (th_i = cos w_i t), the
  *   energy entry W' = z_1^2 (a quadrature: W = w^2 (t/2 - sin(2wt)/(4w)));
@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "radau.h"
+#include "sim_radau.h"
 
 static const double W[3] = {3.0, 7.0, 11.0};
 

@@ -1,0 +1,58 @@
+/* Helpers shared by the analysis sources (not public API).  Names private to
+ * a layer of the library start with ssi_ (the plotting layer's likewise, in
+ * plot_impl.h); the public API's with ss_. */
+#ifndef STICKSLIP_ANALYSIS_INTERNAL_H
+#define STICKSLIP_ANALYSIS_INTERNAL_H
+
+#include <signal.h>
+#include <stddef.h>
+
+#include "stickslip/analysis.h"
+
+/* A scalar function of one variable with its context. */
+typedef double (*ssi_fn)(double x, void *ctx);
+
+/* Brent root of f on [lo, hi] where f(lo), f(hi) are finite and of opposite
+ * signs (flo, fhi given).  Converges to |hi-lo| <= xtol*|x|.  Returns SS_OK
+ * with *root, or SS_ESOLVER when the iteration limit is reached (the best
+ * estimate is still stored). */
+int ssi_brent_root(ssi_fn f, void *ctx, double lo, double hi, double xtol, int max_iter,
+                   double *root, int *iter);
+
+/* Brent minimum of f on [lo, hi] from guess, which must satisfy
+ * f(guess) < f(lo) and f(guess) < f(hi).  Returns SS_OK with *xmin, *fmin. */
+int ssi_brent_min(ssi_fn f, void *ctx, double lo, double guess, double hi, double xtol,
+                  int max_iter, double *xmin, double *fmin);
+
+/* The log grid of x = s - b: x[0] = 0, x[1..n-1] log-spaced from x_min to
+ * s_max - b.  x must hold n entries (n >= 3). */
+void ssi_log_grid(const ss_params *p, const ss_analysis_opts *o, double *x, int n);
+
+/* Options with defaults filled in when opt is NULL, validated. */
+int ssi_opts(const ss_analysis_opts *opt, ss_analysis_opts *o, ss_error *err);
+
+/* Time wheel w spends stuck within [ta, tb] of a run (from its event log). */
+double ssi_stuck_time(const ss_run *run, int w, double ta, double tb);
+
+/* A parallel for (ana_pool.c): task(ctx, i) for each i in 0 .. n-1, on `threads`
+ * threads (<= 0: the online processors; never more than n), each thread
+ * taking the next index from a shared counter.  task writes only item i's
+ * output and returns 1 when item i counts as done.  When *stop becomes
+ * non-zero no further item is started; the running ones finish.  progress
+ * (may be NULL) is called from the calling thread with each new count of
+ * items done, at least once, and last with the final count.  Returns the
+ * count of items done.  Runs the items on the calling thread when no thread
+ * can be started. */
+typedef struct ssi_pool_spec {
+  size_t n;
+  int threads;
+  int (*task)(void *ctx, size_t i);
+  void *ctx;
+  void (*progress)(void *user, size_t done, size_t total);
+  void *user;
+  const volatile sig_atomic_t *stop;
+} ssi_pool_spec;
+
+size_t ssi_parallel_for(const ssi_pool_spec *s);
+
+#endif

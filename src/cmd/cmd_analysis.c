@@ -1,0 +1,171 @@
+/* The analysis commands: characteristic, equilibria, limitcycle, sweep,
+ * fatigue.  Each parses its words (cmd_opts.h), calls the analysis library
+ * (stickslip/analysis.h), prints tables with units, keeps the result in the
+ * session's store (cmd_results.h) for plot and report, records itself in the
+ * journal for `save` (cmd_journal.h), and optionally writes the result to `to FILE.csv` or `to
+ * FILE.json` (atomically; the format from the extension) from its field
+ * table (cmd_emit.h).  This file is the family's table with the help texts; the
+ * commands are in cmd_char.c (characteristic, equilibria), cmd_cycle.c
+ * (limitcycle), cmd_sweep.c and cmd_sweep_out.c (sweep), cmd_fatigue.c (fatigue). */
+#include <stddef.h>
+
+#include "cmd_analysis.h"
+
+/* ---- The table ------------------------------------------------------------------- */
+
+static const char *const char_subs[] = {"paper", "exact", "setmotor", "to", NULL};
+static const char *const cycle_subs[] = {"settle", "until", "to", NULL};
+static const char *const fatigue_subs[] = {"cycle", "run", "from", "k", "Sref", "Nref", "d", "bins", "to", NULL};
+
+/* What each command accepts, word by word (cmd.h), for completion: the
+ * option tables the commands parse with (cmd_analysis.h). */
+static const cmd_opt to_opts[] = {{"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_syntax char_syntax[] = {{NULL, "", NULL, ana_char_opts}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax eq_syntax[] = {{NULL, "", NULL, to_opts}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax cycle_syntax[] = {{NULL, "[ text", NULL, ana_cycle_complete},
+                                          {NULL, NULL, NULL, NULL}};
+static const cmd_syntax sweep_syntax[] = {
+    {NULL, "param num num num [ param num num num", NULL, ana_sweep_opts}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax fatigue_syntax[] = {{NULL, "[ torque", NULL, ana_fatigue_opts},
+                                            {NULL, NULL, NULL, NULL}};
+
+static const cmd_def cmds[] = {
+    {"characteristic", "characteristic [paper|exact] [setmotor] [to FILE.csv|FILE.json]",
+     "the tangent construction M, I, R, k0, M0, Km (paper eqs 1-9)",
+     "Computes the construction on the friction curve M_t(w) = r Q tau(r w - v) of the\n"
+     "wheel rate w (rad/s): the maximum M (adhesion limit), the inflection I of the\n"
+     "descending branch, the tangent at I (slope Nms/rad, intercept Nm), its value m_R\n"
+     "(Nm) at R on w = v/r, the slope k0 of the line RM (Nms/rad), and the limiting\n"
+     "motor line M0 = 2 m_R/u (Nm), Km = 2 k0/u^2 (Nms/rad).\n"
+     "With no option it prints three columns: exact (full precision), paper-rounded (the\n"
+     "paper's rounding of the abscissas to 0.01 rad/s, which reproduces its numbers) and\n"
+     "the values the paper prints (only for the paper's Q, r, v, u and friction law),\n"
+     "with the reason for each difference (k0 moves 10% with the rounding; eq 2's\n"
+     "intercept 188223 is a typo for 186223).\n"
+     "  exact | paper   only that construction, with every intermediate quantity\n"
+     "  setmotor        sets M0 and Km to the limiting line (of the exact construction,\n"
+     "                  or the paper-rounded one with `paper`), to run the limiting case\n"
+     "  to FILE         also writes the rows (.csv) or everything (.json)\n"
+     "Fails with a clear message when the curve has no maximum or inflection (a = 0,\n"
+     "c = 0: tau never decreases).\n"
+     "Example:\n"
+     "  characteristic\n"
+     "  characteristic paper setmotor\n"
+     "  characteristic to char.json\n",
+     cmd_characteristic, char_subs, CMD_ARG_FILE, char_syntax},
+    {"equilibria", "equilibria [to FILE.csv|FILE.json]",
+     "every steady rolling state, its eigenvalues and stability",
+     "Finds every state where both wheels roll at the same constant slip s (m/s): the\n"
+     "motor line (u/2)(M0 + Km u s/r) equals the friction torque r Q tau(s), forward\n"
+     "(s > 0), backward (s < 0) and stuck (s = 0, when the torque stays inside the\n"
+     "static bound).  For each: slip, wheel and rotor rate (rad/s), the branch of the\n"
+     "characteristic (ascending, descending, flat, stuck), friction and motor torque,\n"
+     "the residual of the balance and the axle torque (Nm); then the eigenvalues of the\n"
+     "linearised drive (relative coordinates, rigid-body mode removed: Re, Im in 1/s,\n"
+     "frequency in Hz, damping ratio) and the verdict: stable when every Re < 0.\n"
+     "to FILE writes one row per eigenvalue (.csv) or the states with their\n"
+     "eigenvalues (.json).  Says so plainly when there is no steady state.\n"
+     "Example:\n"
+     "  equilibria\n"
+     "  set M0 8000 Km -1000; equilibria     # three states on the rise and the tail\n",
+     cmd_equilibria, NULL, CMD_ARG_FILE, eq_syntax},
+    {"limitcycle", "limitcycle [LABEL] [settle T] [until TMAX] [to FILE.csv|FILE.json]",
+     "period, convergence and amplitudes of the limit cycle of the last run",
+     "Analyses the last run: the cycle is found on a Poincare section (stick events of\n"
+     "wheel 1, or upward crossings of w1 through its mean when the wheel never sticks),\n"
+     "and the last cycle is reported: period (s) and frequency (Hz), whether the last\n"
+     "two cycles agree (period to 1e-3, w1 range to 1e-2), the fraction of the cycle\n"
+     "each wheel is stuck, peak |Mshaft| and its range (Nm), and the min, max and mean\n"
+     "of every series on the cycle.\n"
+     "  LABEL        name the cycle is kept under for plot and report (default M0=VALUE);\n"
+     "               the same label replaces the earlier one\n"
+     "  settle T     ignore section crossings before T s\n"
+     "  until TMAX   do not use the last run: integrate the current parameters from\n"
+     "               their initial state in chunks of 10 s (each continuing from the\n"
+     "               last state) until the cycle converges or TMAX s were simulated;\n"
+     "               the last chunk becomes the last run.  Ctrl-C stops it.\n"
+     "  to FILE      writes the series table (.csv) or everything (.json)\n"
+     "A run that settles at a steady state has no cycle: that is an error.\n"
+     "Example:\n"
+     "  run 3; limitcycle\n"
+     "  set M0 17000; limitcycle M0=17000 until 20 to cycle17000.json\n",
+     cmd_limitcycle, cycle_subs, CMD_ARG_NONE, cycle_syntax},
+    {"sweep",
+     "sweep PARAM FROM TO N [PARAM2 FROM2 TO2 N2 | follow [up|down|both]] [transient T [settle "
+     "TS]] [series S...] [threads K] [shard K/N] [boundary TOL] [track largest|least|most] [to "
+     "FILE]",
+     "equilibria and stability over a parameter range or a 2-D map",
+     "Computes the equilibria and their stability at N points from FROM to TO (the\n"
+     "parameter's unit, evenly spaced, both ends included; N = 1 computes FROM only).\n"
+     "A second PARAM2 FROM2 TO2 N2 gives a stability map (PARAM fastest).  Each point\n"
+     "prints the number of states and of stable ones, the tracked state (by default the\n"
+     "sliding state of largest slip; track least|most picks the least or most stable)\n"
+     "with its slip, sigma = its largest real part (1/s), the frequency of that mode\n"
+     "(Hz) and the verdict: stable when any state there is stable (the note names it\n"
+     "when it is not the tracked one).  A map also prints a character map (S: a stable\n"
+     "state exists, U: every state is unstable).\n"
+     "  transient T   also run a T s transient per point; settle TS (default T/2): the\n"
+     "                min/max of the series (default w1 Mshaft), the stuck fractions\n"
+     "                of both wheels (%) and the period of the cycle, after TS\n"
+     "  series S...   the series whose min/max are kept (at most 8)\n"
+     "  boundary TOL  between neighbours, bisects to TOL (in PARAM's unit) every change\n"
+     "                in the number of states (a fold: printed with the pair that\n"
+     "                appears or vanishes; no state changes stability there) and every\n"
+     "                sign change of a state's largest real part while that number\n"
+     "                stays (a stability boundary, with the mode's frequency); a 1-D\n"
+     "                sweep does it by default (TOL = 1e-7 of the range), a map only\n"
+     "                when asked (along PARAM, per row)\n"
+     "  threads K     threads (default: all cores); results do not depend on K\n"
+     "  shard K/N     compute only part K of N (1 <= K <= N) of the grid points, in\n"
+     "                grid order: run the N parts anywhere, then\n"
+     "                cat part1.csv part2.csv ... > all.csv gives the whole sweep's CSV\n"
+     "                (only part 1 writes the header row); boundaries are searched\n"
+     "                within a part\n"
+     "  to FILE       .csv: one row per point (index, values, done, n_eq, n_stable,\n"
+     "                kind, branch, s [m/s], sigma [1/s], freq [Hz], verdict, series\n"
+     "                min/max, stick1, stick2, period [s], message); .json: everything\n"
+     "At a terminal a progress line is shown; Ctrl-C stops the sweep and keeps the\n"
+     "points done, marked partial.\n"
+     "sweep PARAM FROM TO N follow [up|down|both] follows the attractor instead: up\n"
+     "starts at FROM from the initial state, and each next point starts from the\n"
+     "previous point's attractor (its cycle's section state, else the end of its\n"
+     "transient); down the same from TO; both (the default) does both, so that\n"
+     "hysteresis shows.  Each point runs a T s transient (transient T, default 5),\n"
+     "then shoots for a periodic orbit from its end (as basin does): a stable cycle\n"
+     "(period, w1 range, |mu|), the steady state, or irregular.  Prints a row per\n"
+     "point with its direction and where each direction jumps to another attractor.\n"
+     "Following is sequential: threads do not split a direction; the two directions\n"
+     "run on two threads (threads 1: one after the other).  to FILE: .csv (a row per\n"
+     "point: direction, index, PARAM, attractor, period, freq, w1 and Mshaft min/max,\n"
+     "mu_max, sticks, slip, lyapunov, unstable_period, message) or .json.  plot sweep\n"
+     "then draws up and down.\n"
+     "Example:\n"
+     "  sweep M0 15000 16000 5\n"
+     "  sweep M0 14000 17000 4 Km -12000 -8000 3 threads 2\n"
+     "  sweep M0 15000 17000 3 transient 2 settle 1 series w1 Mshaft to sweep.csv\n"
+     "  sweep M0 15000 15100 2 follow up transient 1\n",
+     cmd_sweep, NULL, CMD_ARG_PARAM, sweep_syntax},
+    {"fatigue",
+     "fatigue [SERIES] [cycle|run|from T0 to T1] [k K] [Sref MPA] [Nref N] [d METRES] "
+     "[bins N] [to FILE]",
+     "rainflow count and Miner damage of the axle torque",
+     "Counts the cycles of a torque series (default Mshaft, Nm) by rainflow (ASTM\n"
+     "E1049) and sums Miner's damage on an S-N curve N = Nref (Sref/S)^k of the shear\n"
+     "stress range S = 16 M/(pi d^3) in a solid round axle.  The window:\n"
+     "  cycle           the last limit cycle (default when limitcycle was run on the last\n"
+     "                  run): one period counted as periodic, so damage per second is\n"
+     "                  that of steady operation\n"
+     "  run             the whole last run (default otherwise); residue as half cycles\n"
+     "  from T0 to T1   a window of the last run (s)\n"
+     "Prints the cycles per range bin (bins N, default 10) with their stress range\n"
+     "(MPa) and damage, the total, the damage per second and the life in hours.\n"
+     "S-N defaults: k = 5, Sref = 100 MPa at Nref = 2e6, d = 0.16 m, no endurance\n"
+     "limit (IIW shear curve): placeholders, not a real axle's data.\n"
+     "to FILE writes the bins (.csv) or everything with every cycle (.json).\n"
+     "Example:\n"
+     "  run 3; limitcycle; fatigue\n"
+     "  fatigue run k 3 Sref 80 d 0.18 bins 5\n",
+     cmd_fatigue, fatigue_subs, CMD_ARG_SERIES, fatigue_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
+
+const cmd_family cmd_family_analysis = {"analysis", "Analysis", cmds};

@@ -1,0 +1,176 @@
+/* Helpers shared by the continuation and attractor commands (cmd_args.h). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cmd_args.h"
+#include "stickslip/analysis.h"
+
+double cmd_now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int cmd_arg_whole(cmd_session *s, char **argv, int i, const char *what, long lo, long hi, long *v) {
+  double x;
+  if (cmd_arg_double(s, argv, i, what, &x)) return CMD_ERR;
+  if (x != floor(x) || x < (double)lo || x > (double)hi)
+    return cmd_fail(s, i, "%s = %s: expected a whole number from %ld to %ld", what, argv[i], lo,
+                    hi);
+  *v = (long)x;
+  return CMD_OK;
+}
+
+int cmd_need_value(cmd_session *s, int argc, int i, const char *what) {
+  if (i + 1 >= argc) return cmd_fail(s, i, "%s needs a value", what);
+  return CMD_OK;
+}
+
+int cmd_opt_transient(cmd_session *s, int argc, char **argv, int i, double *t) {
+  if (cmd_need_value(s, argc, i, "transient")) return CMD_ERR;
+  double x;
+  if (cmd_arg_double(s, argv, i + 1, "transient T", &x)) return CMD_ERR;
+  if (!(x > 0) || x > 1e4)
+    return cmd_fail(s, i + 1, "transient T = %s s: expected 0 < T <= 1e4", argv[i + 1]);
+  *t = x;
+  return CMD_OK;
+}
+
+int cmd_opt_threads(cmd_session *s, int argc, char **argv, int i, long hi, long *k) {
+  if (cmd_need_value(s, argc, i, "threads")) return CMD_ERR;
+  return cmd_arg_whole(s, argv, i + 1, "threads K", 1, hi, k);
+}
+
+int cmd_arg_shard(cmd_session *s, char **argv, int i, int *k, int *n) {
+  const char *t = argv[i];
+  char *end;
+  long shard_k = strtol(t, &end, 10), shard_n = 1;
+  int ok = end != t && *end == '/' && t[0] >= '0' && t[0] <= '9';
+  if (ok) {
+    const char *t2 = end + 1;
+    shard_n = strtol(t2, &end, 10);
+    ok = end != t2 && *end == '\0' && t2[0] >= '0' && t2[0] <= '9';
+  }
+  if (!ok || shard_n < 1 || shard_n > 100000 || shard_k < 1 || shard_k > shard_n)
+    return cmd_fail(s, i, "shard '%s': expected K/N with 1 <= K <= N (part K of N, e.g. 1/4)", t);
+  *k = (int)shard_k - 1, *n = (int)shard_n;
+  return CMD_OK;
+}
+
+int cmd_missing_word(cmd_session *s, int argc, int first, const char *const *names, int n,
+                     const char *usage, const char *tail) {
+  int k = argc - first;
+  if (k < 0) k = 0;
+  if (k > n - 1) k = n - 1;
+  return cmd_fail(s, argc - 1, "missing %s; usage: %s%s", names[k], usage, tail);
+}
+
+int cmd_opt_in_to(cmd_session *s, int argc, char **argv, int i, const char *usage, double *from1,
+                  double *to1, out_file *of) {
+  for (; i < argc; i++) {
+    if (strcmp(argv[i], "to") == 0) {
+      int n = cmd_take_to(s, argc, argv, i, of);
+      if (n < 0) return CMD_ERR;
+      i += n - 1;
+    } else if (strcmp(argv[i], "in") == 0) {
+      if (i + 2 >= argc) return cmd_fail(s, i, "missing FROM1 TO1 after 'in'; usage: %s", usage);
+      if (cmd_arg_double(s, argv, i + 1, "FROM1", from1) ||
+          cmd_arg_double(s, argv, i + 2, "TO1", to1))
+        return CMD_ERR;
+      if (!(*from1 < *to1))
+        return cmd_fail(s, i + 2, "in %s %s: expected FROM1 < TO1", argv[i + 1], argv[i + 2]);
+      i += 2;
+    } else {
+      return cmd_fail(s, i, "unexpected '%s'; usage: %s", argv[i], usage);
+    }
+  }
+  return CMD_OK;
+}
+
+void cmd_progress_show(void *user, size_t done, size_t total) {
+  cmd_progress *pc = user;
+  fprintf(pc->s->err, "\r%s: %zu of %zu points (%.0f%%)  Ctrl-C stops, keeping what is done ",
+          pc->what, done, total, total ? 100.0 * (double)done / (double)total : 100.0);
+  fflush(pc->s->err);
+  pc->shown = 1;
+}
+
+void cmd_progress_end(cmd_progress *pc) {
+  if (pc->shown) fprintf(pc->s->err, "\r%*s\r", 78, ""), fflush(pc->s->err);
+}
+
+int cmd_run_progress(cmd_session *s, const char *what, void (**progress)(void *, size_t, size_t),
+                     void **user, const volatile sig_atomic_t **stop,
+                     int (*run)(const void *spec, void *result, ss_error *e), const void *spec,
+                     void *result, ss_error *e, double *wall) {
+  cmd_progress pc = {s, what, 0};
+  if (s->interactive) *progress = cmd_progress_show, *user = &pc;
+  *stop = s->stop;
+  double t0 = cmd_now_s();
+  int rc = run(spec, result, e);
+  *wall = cmd_now_s() - t0;
+  cmd_progress_end(&pc);
+  *progress = NULL, *user = NULL;
+  return rc;
+}
+
+int cmd_run_output(cmd_session *s, int rc, double wall, const out_file *of,
+                   int (*csv)(FILE *f, void *ctx), int (*json)(FILE *f, void *ctx), void *ctx) {
+  if (!s->quiet) fprintf(s->out, "(%.2f s)\n", wall);
+  int out_rc = rc == SS_EINTR ? CMD_INTR : CMD_OK;
+  if (cmd_write_out(s, of, csv, json, ctx)) out_rc = CMD_ERR;
+  return out_rc;
+}
+
+int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const char *name, int argc,
+                char **argv) {
+  if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e->msg);
+  else if (out_rc == CMD_OK) cmd_remember(s, name, argc, argv);
+  return out_rc;
+}
+
+void cmd_table_done(cmd_session *s, cmd_table *t, const char *note) {
+  cmd_table_show(s, t, 2);
+  cmd_table_free(t);
+  fputs(note, s->out);
+}
+
+char *cmd_cell_g(double x, int sig, char *buf, size_t size) {
+  if (isnan(x)) return snprintf(buf, size, "-"), buf;
+  snprintf(buf, size, "%.*g", sig, x == 0 ? 0.0 : x);
+  return buf;
+}
+
+char *cmd_cell_f(double x, int dec, char *buf, size_t size) {
+  if (isnan(x)) return snprintf(buf, size, "-"), buf;
+  snprintf(buf, size, "%.*f", dec, x);
+  if (strspn(buf, "-0.") == strlen(buf) && buf[0] == '-') memmove(buf, buf + 1, strlen(buf));
+  return buf;
+}
+
+int cmd_arg_range(cmd_session *s, char **argv, int i, const ss_param_info **pi, double *from,
+                  double *to) {
+  if (cmd_arg_param(s, argv, i, pi)) return CMD_ERR;
+  if (cmd_arg_double(s, argv, i + 1, "FROM", from) || cmd_arg_double(s, argv, i + 2, "TO", to))
+    return CMD_ERR;
+  if (!(*from < *to))
+    return cmd_fail(s, i + 2, "%s from %s to %s: expected FROM < TO", (*pi)->name, argv[i + 1],
+                    argv[i + 2]);
+  return CMD_OK;
+}
+
+int cmd_branch_param_ok(cmd_session *s, int argi, const ss_param_info *pi) {
+  ss_params q;
+  ss_params_default(&q);
+  ss_branches B;
+  ss_error e = {0, ""};
+  /* the library's own acceptance (group, kind), on a trivial range */
+  double x = ss_param_get(&q, pi);
+  int rc = ss_branch_steady(&q, pi, x, x, NULL, &B, &e);
+  ss_branches_free(&B);
+  if (rc && strstr(e.msg, "cannot be continued")) return cmd_fail(s, argi, "%s", e.msg);
+  return CMD_OK;
+}

@@ -1,0 +1,83 @@
+/* Helpers shared by the continuation and attractor commands: branch steady,
+ * hopf, cycle and onset, basin and sweep ... follow (src/cmd/cmd_args.c):
+ * whole-number arguments, the transient, threads and `in FROM1 TO1` options,
+ * the progress line, the `to FILE` write, the wall clock, number cells. */
+#ifndef STICKSLIP_CMD_BRANCHOPTS_H
+#define STICKSLIP_CMD_BRANCHOPTS_H
+
+#include "cmd.h"
+#include "cmd_emit.h"
+
+/* Seconds on the monotonic clock. */
+double cmd_now_s(void);
+
+/* Word i as a whole number from lo to hi: CMD_OK, or CMD_ERR after cmd_fail
+ * ("WHAT = x: expected a whole number from lo to hi"). */
+int cmd_arg_whole(cmd_session *s, char **argv, int i, const char *what, long lo, long hi, long *v);
+/* Option word i needs a value at i + 1: CMD_OK, or "WHAT needs a value". */
+int cmd_need_value(cmd_session *s, int argc, int i, const char *what);
+/* `transient T` at words i, i + 1 (0 < T <= 1e4 s). */
+int cmd_opt_transient(cmd_session *s, int argc, char **argv, int i, double *t);
+/* `threads K` at words i, i + 1 (1 <= K <= hi). */
+int cmd_opt_threads(cmd_session *s, int argc, char **argv, int i, long hi, long *k);
+
+/* Word i as K/N (1 <= K <= N <= 100000, part K of N): *k the 0-based part. */
+int cmd_arg_shard(cmd_session *s, char **argv, int i, int *k, int *n);
+
+/* "missing NAME; usage: USAGE[TAIL]" for the first of the positional words
+ * names[0 .. n-1] (from word first) that argc does not reach. */
+int cmd_missing_word(cmd_session *s, int argc, int first, const char *const *names, int n,
+                     const char *usage, const char *tail);
+/* The options `in FROM1 TO1` (FROM1 < TO1; *from1, *to1 unchanged when not
+ * given) and `to FILE`, from word i to the end. */
+int cmd_opt_in_to(cmd_session *s, int argc, char **argv, int i, const char *usage, double *from1,
+                  double *to1, out_file *of);
+
+/* A progress line on s->err ("WHAT: done of total points (n%)"), for the
+ * library's progress callbacks (user: a cmd_progress); erased at the end. */
+typedef struct cmd_progress {
+  cmd_session *s;
+  const char *what;
+  int shown;
+} cmd_progress;
+void cmd_progress_show(void *user, size_t done, size_t total);
+void cmd_progress_end(cmd_progress *pc);
+
+/* A library computation with a progress line: sets *progress, *user (when
+ * interactive: the progress line for WHAT) and *stop (s->stop), runs
+ * run(spec, result, e) and ends the line; *progress and *user are NULL again after.
+ * *wall: the seconds it took.  Returns run's code. */
+int cmd_run_progress(cmd_session *s, const char *what, void (**progress)(void *, size_t, size_t),
+                     void **user, const volatile sig_atomic_t **stop,
+                     int (*run)(const void *spec, void *result, ss_error *e), const void *spec,
+                     void *result, ss_error *e, double *wall);
+/* After the result is printed: "(W s)" unless quiet, the `to FILE` write
+ * (cmd_write_out); CMD_INTR when rc is SS_EINTR, CMD_ERR when the write
+ * failed, else CMD_OK. */
+int cmd_run_output(cmd_session *s, int rc, double wall, const out_file *of,
+                   int (*csv)(FILE *f, void *ctx), int (*json)(FILE *f, void *ctx), void *ctx);
+/* The end of such a command: the library's message when it was stopped
+ * (rc SS_EINTR), else the command line remembered as NAME when out_rc is
+ * CMD_OK.  Returns out_rc. */
+int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const char *name, int argc,
+                char **argv);
+
+
+/* Shows table t (indent 2), frees it, then prints note on s->out. */
+void cmd_table_done(cmd_session *s, cmd_table *t, const char *note);
+
+/* Table cells: "-" for NaN; %.*g (no "-0"); %.*f (no "-0.00"). */
+char *cmd_cell_g(double x, int sig, char *buf, size_t size);
+char *cmd_cell_f(double x, int dec, char *buf, size_t size);
+
+/* PARAM FROM TO at words i .. i+2
+ * (FROM < TO); whether the library continues pi (group, kind), else the
+ * library's message at word argi. */
+int cmd_arg_range(cmd_session *s, char **argv, int i, const ss_param_info **pi, double *from,
+                  double *to);
+int cmd_branch_param_ok(cmd_session *s, int argi, const ss_param_info *pi);
+
+/* branch hopf PARAM1 PARAM2 FROM2 TO2 N2 ... (src/cmd/cmd_branch_hopf.c). */
+int cmd_branch_hopf(cmd_session *s, int argc, char **argv);
+
+#endif

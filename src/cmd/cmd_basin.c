@@ -1,0 +1,266 @@
+/* Coexisting attractors (stickslip/attractor.h): `basin`, which maps the
+ * attractors that a grid of start states over two coordinates reaches, and
+ * the attractor's cells, CSV and JSON that `sweep ... follow` (cmd_follow.c)
+ * shares.  Output as in the analysis family: tables with units, `to
+ * FILE.csv` or `to FILE.json` written atomically, remembered for `save`, kept
+ * for `plot basin` and the report. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd_attcells.h"
+#include "cmd_args.h"
+#include "cmd.h"
+#include "cmd_emit.h"
+#include "cmd_results.h"
+
+/* One attractor as table cells: kind, period, w1 range, Mshaft range, |mu|, note. */
+void cmd_att_cells(const ss_attractor *a, char v[6][64]) {
+  snprintf(v[0], 64, "%s", ss_fmt_attractor_kind_name(a->kind));
+  if (a->kind == SS_ATT_CYCLE) snprintf(v[1], 64, "%.6g", a->period);
+  else snprintf(v[1], 64, "-");
+  if (isfinite(a->w1_min)) snprintf(v[2], 64, "%.4f..%.4f", a->w1_min, a->w1_max);
+  else snprintf(v[2], 64, "-");
+  if (isfinite(a->Mshaft_min)) snprintf(v[3], 64, "%.0f", a->Mshaft_max - a->Mshaft_min);
+  else snprintf(v[3], 64, "-");
+  if (a->kind == SS_ATT_CYCLE) snprintf(v[4], 64, "%.4f", a->mu_max);
+  else snprintf(v[4], 64, "-");
+  if (a->kind == SS_ATT_STEADY)
+    snprintf(v[5], 64, a->eq_kind == SS_EQ_STUCK ? "stuck" : "slip %.4g m/s", a->slip);
+  else if (a->kind == SS_ATT_CYCLE)
+    snprintf(v[5], 64, "%.2f Hz, sticks %d/%d", a->freq, a->nstick[0], a->nstick[1]);
+  else if (a->kind == SS_ATT_IRREGULAR && isfinite(a->lyapunov))
+    snprintf(v[5], 64, "Lyapunov %+.2f 1/s", a->lyapunov);
+  else if (a->kind == SS_ATT_IRREGULAR && isfinite(a->unstable_period))
+    snprintf(v[5], 64, "near an unstable %.4g s cycle", a->unstable_period);
+  else if (a->kind == SS_ATT_FAILED)
+    snprintf(v[5], 64, "%.60s", a->msg);
+  else
+    v[5][0] = 0;
+}
+
+/* ---- basin ------------------------------------------------------------------------ */
+
+static int run_basin(const void *sp, void *r, ss_error *e) { return ss_basin_run(sp, r, e); }
+
+FMT_WRITERS(write_basin, ss_fmt_write_basin, ss_fmt_basin)
+
+static const char *const coord_choices[] = {"w1", "w2", "wr", "twist", "rtwist", NULL};
+static const char *const around_choices[] = {"initial", "steady", "cycle", NULL};
+
+static int arg_coord(cmd_session *s, char **argv, int i, int *c) {
+  *c = ss_basin_coord_find(argv[i]);
+  if (*c < 0)
+    return cmd_fail(s, i, "unknown coordinate '%s': accepted w1, w2, wr (rad/s), twist (axle, "
+                          "phi2 - phi1, rad), rtwist (motor shaft, phir - u phi2, rad)", argv[i]);
+  return CMD_OK;
+}
+
+/* The map's character for category k. */
+static char cat_char(int k) {
+  static const char ch[] = "0123456789abcdefghijklmnopqrstuvwxyz";
+  return k < 0 ? '.' : k < (int)sizeof ch - 1 ? ch[k] : '+';
+}
+
+/* `around initial|steady|cycle` at words i, i + 1; *label: the cycle's. */
+static int opt_around(cmd_session *s, int argc, char **argv, int i, ss_basin_spec *sp,
+                      const char **label) {
+  if (cmd_need_value(s, argc, i, "around")) return CMD_ERR;
+  if (strcmp(argv[i + 1], "initial") == 0) sp->base_state = SS_BASE_INITIAL;
+  else if (strcmp(argv[i + 1], "steady") == 0) sp->base_state = SS_BASE_STEADY;
+  else if (strcmp(argv[i + 1], "cycle") == 0) {
+    const cmd_results *cr = s->res;
+    if (!cr || cr->last_cycle <= 0 || cr->cycles[cr->last_cycle - 1].orb.verdict != SS_ORBIT_CYCLE)
+      return cmd_fail(s, i + 1, "around cycle needs a limit cycle: use limitcycle first");
+    sp->base_state = SS_BASE_GIVEN;
+    memcpy(sp->given, cr->cycles[cr->last_cycle - 1].orb.x0.y, sizeof sp->given);
+    *label = cr->cycles[cr->last_cycle - 1].label;
+  } else
+    return cmd_fail(s, i + 1, "around '%s': accepted initial (eq 19 and the initial-state "
+                              "parameters), steady (the stable steady state) or cycle (the "
+                              "last limit cycle's section state)", argv[i + 1]);
+  return CMD_OK;
+}
+
+/* `shard K/N` at words i, i + 1: the 0-based part and the count. */
+static int opt_shard(cmd_session *s, int argc, char **argv, int i, ss_basin_spec *sp) {
+  if (cmd_need_value(s, argc, i, "shard")) return CMD_ERR;
+  return cmd_arg_shard(s, argv, i + 1, &sp->shard_k, &sp->shard_n);
+}
+
+/* The grid C1 FROM1 TO1 N1 C2 FROM2 TO2 N2 at words 1 .. 8. */
+static int parse_grid(cmd_session *s, char **argv, ss_basin_spec *sp) {
+  long n1 = 0, n2 = 0;
+  if (arg_coord(s, argv, 1, &sp->c1) || cmd_arg_double(s, argv, 2, "FROM1", &sp->from1) ||
+      cmd_arg_double(s, argv, 3, "TO1", &sp->to1) ||
+      cmd_arg_whole(s, argv, 4, "N1 (points)", 1, 10000, &n1) || arg_coord(s, argv, 5, &sp->c2) ||
+      cmd_arg_double(s, argv, 6, "FROM2", &sp->from2) ||
+      cmd_arg_double(s, argv, 7, "TO2", &sp->to2) ||
+      cmd_arg_whole(s, argv, 8, "N2 (points)", 1, 10000, &n2))
+    return CMD_ERR;
+  if (sp->c1 == sp->c2) return cmd_fail(s, 5, "%s is already the first coordinate", argv[5]);
+  if (n1 * n2 > 100000)
+    return cmd_fail(s, 8, "%ld x %ld points: at most 100000 in one basin; split it with shard K/N",
+                    n1, n2);
+  sp->n1 = (int)n1, sp->n2 = (int)n2;
+  return CMD_OK;
+}
+
+/* The grid and the options after it. */
+static int parse_basin(cmd_session *s, int argc, char **argv, ss_basin_spec *sp, out_file *of,
+                       const char **around_label) {
+  if (parse_grid(s, argv, sp)) return CMD_ERR;
+  long threads = 0;
+  for (int i = 9; i < argc; i++) {
+    const char *w = argv[i];
+    int rc = CMD_OK;
+    if (strcmp(w, "around") == 0) {
+      rc = opt_around(s, argc, argv, i++, sp, around_label);
+    } else if (strcmp(w, "transient") == 0) {
+      rc = cmd_opt_transient(s, argc, argv, i++, &sp->att.t_transient);
+    } else if (strcmp(w, "threads") == 0) {
+      rc = cmd_opt_threads(s, argc, argv, i++, 1024, &threads);
+    } else if (strcmp(w, "shard") == 0) {
+      rc = opt_shard(s, argc, argv, i++, sp);
+    } else if (strcmp(w, "to") == 0) {
+      int k = cmd_take_to(s, argc, argv, i, of);
+      if (k < 0) return CMD_ERR;
+      i += k - 1;
+    } else {
+      return cmd_fail(s, i, "unexpected '%s': accepted around initial|steady, transient T, "
+                            "threads K, shard K/N, to FILE; usage: %s", w, s->cur_cmd->usage);
+    }
+    if (rc) return rc;
+  }
+  sp->threads = (int)threads;
+  return CMD_OK;
+}
+
+/* The categories and (one part, N1 <= 200) the character map. */
+static void print_basin(cmd_session *s, const ss_basin_spec *sp, const ss_basin_result *r,
+                        const char *around_label) {
+  const char *n1s = ss_basin_coord_name(sp->c1), *n2s = ss_basin_coord_name(sp->c2);
+  char a[40];
+  char from_what[128];
+  if (sp->base_state == SS_BASE_GIVEN)
+    snprintf(from_what, sizeof from_what, "the section state of the limit cycle %s", around_label);
+  else
+    snprintf(from_what, sizeof from_what, "%s",
+             sp->base_state == SS_BASE_STEADY ? "the stable steady state" : "the initial state");
+  fprintf(s->out, "Basins over %s = %g .. %g %s (%d) and %s = %g .. %g %s (%d); the other "
+                  "coordinates from %s; M0 = %s Nm\n",
+          n1s, sp->from1, sp->to1, ss_basin_coord_unit(sp->c1), sp->n1, n2s, sp->from2, sp->to2,
+          ss_basin_coord_unit(sp->c2), sp->n2, from_what, cmd_fmt(s->p.M0, a, sizeof a));
+  if (sp->shard_n > 1)
+    fprintf(s->out, "  part %d of %d: points %zu .. %zu of %zu\n", sp->shard_k + 1, sp->shard_n,
+            r->first, r->first + r->count - 1, r->total);
+  const char *head[] = {"id", "attractor", "period", "w1", "dMshaft", "|mu|", "points", "note"};
+  const char *unit[] = {"", "", "s", "rad/s", "Nm", "", "", ""};
+  cmd_table t;
+  cmd_table_init(&t, 8, head, unit, "rlrrrrrl");
+  for (int k = 0; k < r->ncat; k++) {
+    char v[6][64], id[8], cnt[40];
+    cmd_att_cells(&r->cats[k].a, v);
+    snprintf(id, sizeof id, "%c", cat_char(k));
+    snprintf(cnt, sizeof cnt, "%zu (%.0f%%)", r->cats[k].count,
+             r->done ? 100.0 * (double)r->cats[k].count / (double)r->done : 0.0);
+    const char *row[] = {id, v[0], v[1], v[2], v[3], v[4], cnt, v[5]};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 2);
+  cmd_table_free(&t);
+  /* the character map: rows of C2 from the top (largest) down */
+  if (sp->shard_n == 1 && sp->n1 <= 200) {
+    fprintf(s->out, "  %s (rows, top = %g %s) against %s (columns, %g .. %g %s):\n", n2s,
+            sp->to2, ss_basin_coord_unit(sp->c2), n1s, sp->from1, sp->to1,
+            ss_basin_coord_unit(sp->c1));
+    for (int j = sp->n2 - 1; j >= 0; j--) {
+      fprintf(s->out, "  %10.5g  ", ss_basin_value(sp, 2, j));
+      for (int i = 0; i < sp->n1; i++) fputc(cat_char(r->cat[(size_t)j * sp->n1 + i]), s->out);
+      fputc('\n', s->out);
+    }
+  }
+}
+
+static int cmd_basin(cmd_session *s, int argc, char **argv) {
+  if (argc < 9)
+    return cmd_check_argc(s, argc, argv, 8, -1, "C1 FROM1 TO1 N1 C2 FROM2 TO2 N2");
+  ss_basin_spec sp;
+  ss_basin_spec_default(&sp);
+  sp.base = s->p;
+  out_file of = {0};
+  const char *around_label = NULL;
+  if (parse_basin(s, argc, argv, &sp, &of, &around_label)) return CMD_ERR;
+  cmd_results *res = cmd_results_get(s);
+  if (!res) return cmd_fail(s, -1, "out of memory");
+  ss_basin_result r;
+  ss_error e = {0, ""};
+  double wall;
+  int rc = cmd_run_progress(s, "basin", &sp.progress, &sp.user, &sp.stop, run_basin, &sp, &r, &e,
+                            &wall);
+  if (rc && rc != SS_EINTR) {
+    ss_basin_result_free(&r);
+    return cmd_fail(s, -1, "%s", e.msg);
+  }
+  print_basin(s, &sp, &r, around_label);
+  ss_fmt_basin fx = {&sp, &r};
+  int out_rc = cmd_run_output(s, rc, wall, &of, write_basin_csv, write_basin_json, &fx);
+  if (res->have_basin) ss_basin_result_free(&res->basin);
+  res->basin = r;
+  res->basin_spec = sp;
+  res->basin_spec.progress = NULL, res->basin_spec.user = NULL, res->basin_spec.stop = NULL;
+  res->have_basin = 1;
+  return cmd_run_end(s, rc, out_rc, &e, "basin", argc, argv);
+}
+
+static const cmd_opt basin_opts[] = {{"around", "choice", around_choices},
+                                     {"transient", "num", NULL},
+                                     {"threads", "num", NULL},
+                                     {"shard", "text", NULL},
+                                     {"to", "file", NULL},
+                                     {NULL, NULL, NULL}};
+static const cmd_syntax basin_syntax[] = {
+    {NULL, "choice num num num choice num num num", coord_choices, basin_opts},
+    {NULL, NULL, NULL, NULL}};
+
+static const cmd_def cmds[] = {
+    {"basin",
+     "basin C1 FROM1 TO1 N1 C2 FROM2 TO2 N2 [around initial|steady|cycle] [transient T] [threads K] "
+     "[shard K/N] [to FILE]",
+     "which start states reach which attractor (basins of attraction)",
+     "Maps the attractors that start states on an N1 x N2 grid of two coordinates\n"
+     "reach, at the current parameters.  Coordinates: w1, w2, wr (the wheels' and the\n"
+     "rotor's rates, rad/s), twist (the axle's, phi2 - phi1, rad), rtwist (the motor\n"
+     "shaft's, phir - u phi2, rad).  The others come from the initial state (eq 19 and\n"
+     "the initial-state parameters; around initial, the default), from the stable\n"
+     "steady state (around steady) or from the section state of the last limit cycle\n"
+     "(around cycle; limitcycle first).  Each point runs a T s transient (transient T,\n"
+     "default 5), then searches a periodic orbit by shooting from its end: a stable\n"
+     "cycle is the attractor, named by its period and w1 range; a decaying motion is\n"
+     "the steady state it settles to; an unstable cycle, a stable one the motion is\n"
+     "not on (w1's extremes over 3 periods off the cycle's by more than 0.05 rad/s)\n"
+     "or a motion without a positive Lyapunov exponent lets the transient go on\n"
+     "(twice more) before the motion is called irregular (unsettled when w1 varies\n"
+     "by less than 0.05 rad/s, e.g. just past a Hopf point).  Attractors that agree (period to 1e-3, w1's\n"
+     "extremes to 0.02 rad/s; steady states by slip) are one category; categories are\n"
+     "numbered steady states first (by slip), then cycles by period, irregular,\n"
+     "unsettled, failed.  Prints the categories with their share of the grid and a character map\n"
+     "(rows C2, top the largest; columns C1; each character a category's id).\n"
+     "  threads K     threads (default: all cores); results do not depend on K\n"
+     "  shard K/N     only part K of N of the grid points (grid order, C1 fastest);\n"
+     "                categories are those of the part\n"
+     "  to FILE       .csv: one row per point (index, i1, i2, C1, C2, category, label,\n"
+     "                attractor, period [s], freq [Hz], w1 and Mshaft min/max, mu_max,\n"
+     "                sticks, slip, lyapunov, unstable_period, message); .json: the\n"
+     "                grid, the base state (th1 th2 thr z1 z2 zr: angles and rates\n"
+     "                relative to rolling, model.h), the categories and every point\n"
+     "plot basin to FILE draws the map with a legend of the categories.  Ctrl-C stops\n"
+     "and keeps the points done.\n"
+     "Example:\n"
+     "  set M0 15000; basin twist -0.003 0.005 3 w1 2.8 3.4 2 around steady transient 1\n"
+     "  set M0 15650; limitcycle; set M0 15000; basin twist -0.003 0.005 5 w1 2.6 3.8 3 "
+     "around cycle to basin.csv\n",
+     cmd_basin, NULL, CMD_ARG_NONE, basin_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
+
+const cmd_family cmd_family_basin = {"basin", "Attractors", cmds};

@@ -1,0 +1,262 @@
+/* The continuation command: `branch steady` follows the steady states in one
+ * parameter with their folds and Hopf points, `branch hopf` those points over
+ * a second parameter (stickslip/analysis.h, section 6).  Output as in the
+ * analysis family: tables with units, `to FILE.csv` or `to FILE.json`
+ * written atomically, remembered for `save`. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "cmd_args.h"
+#include "cmd.h"
+#include "cmd_results.h"
+#include "stickslip/analysis.h"
+
+static const char *unit_of(const ss_param_info *pi) { return pi->unit; }
+
+/* ---- branch steady --------------------------------------------------------------- */
+
+FMT_WRITERS(write_steady, ss_fmt_write_steady, ss_branches)
+
+/* A compact table: about 16 evenly spread points, every special point and both ends. */
+static void print_branch_table(cmd_session *s, const ss_branches *B, const ss_branch *b) {
+  char h0[64];
+  ss_fmt_name_unit(B->param, h0, sizeof h0);
+  const char *head[] = {B->param->name, "slip", "w", "max Re", "f", "verdict", "point"};
+  const char *unit[] = {unit_of(B->param), "m/s", "rad/s", "1/s", "Hz", "", ""};
+  cmd_table t;
+  cmd_table_init(&t, 7, head, unit, "rrrrrll");
+  size_t stride = b->n > 16 ? (b->n + 15) / 16 : 1;
+  for (size_t j = 0; j < b->n; j++) {
+    const ss_branch_point *q = &b->pt[j];
+    if (!(j % stride == 0 || j + 1 == b->n || q->special >= 0)) continue;
+    char c[5][48];
+    const char *row[] = {cmd_cell_g(q->x, 10, c[0], 48), cmd_cell_g(q->s, 7, c[1], 48),
+                         cmd_cell_f(q->w, 6, c[2], 48), cmd_cell_f(q->max_re, 4, c[3], 48),
+                         cmd_cell_f(q->freq, 3, c[4], 48),
+                         q->special >= 0 && fabs(q->max_re) < 1e-8 ? "critical"
+                         : q->stable                                ? "stable"
+                                                                    : "unstable",
+                         q->special >= 0 ? ss_fmt_sp_name(B->sp[q->special].kind) : ""};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 4);
+  cmd_table_free(&t);
+}
+
+static void print_steady(cmd_session *s, const ss_branches *B, const ss_params *p) {
+  char a[40], b2[40], m0[40], km[40];
+  const char *u = unit_of(B->param);
+  fprintf(s->out, "Steady states continued in %s from %s to %s%s%s (M0 = %s, Km = %s, %s friction):\n",
+          B->param->name, cmd_fmt(B->from, a, sizeof a), cmd_fmt(B->to, b2, sizeof b2), *u ? " " : "", u,
+          strcmp(B->param->name, "M0") == 0 ? "varied" : strcat(cmd_fmt(p->M0, m0, 24), " Nm"),
+          strcmp(B->param->name, "Km") == 0 ? "varied" : strcat(cmd_fmt(p->Km, km, 24), " Nms/rad"),
+          ss_friction_label(p));
+  size_t npts = 0;
+  for (int i = 0; i < B->nb; i++) npts += B->b[i].n;
+  fprintf(s->out, "  %d sliding branch%s, %zu points, %d corrector steps\n", B->nb,
+          B->nb == 1 ? "" : "es", npts, B->n_steps);
+  int nh = 0, nf = 0;
+  for (int i = 0; i < B->nsp; i++) nh += B->sp[i].kind == SS_SP_HOPF, nf += B->sp[i].kind == SS_SP_FOLD;
+  if (B->nsp == 0) {
+    fprintf(s->out, "Special points: none (no fold, no Hopf point in this range)\n");
+  } else {
+    fprintf(s->out, "Special points: %d fold%s, %d Hopf point%s\n", nf, nf == 1 ? "" : "s", nh,
+            nh == 1 ? "" : "s");
+    const char *head[] = {"#", "kind", B->param->name, "slip", "w", "f", "test", "branch", "stability"};
+    const char *unit[] = {"", "", u, "m/s", "rad/s", "Hz", "", "", ""};
+    cmd_table t;
+    cmd_table_init(&t, 9, head, unit, "rlrrrrrrl");
+    for (int i = 0; i < B->nsp; i++) {
+      const ss_branch_special *q = &B->sp[i];
+      char c[8][64];
+      snprintf(c[0], 64, "%d", i + 1);
+      snprintf(c[6], 64, "%d", q->branch + 1);
+      snprintf(c[7], 64, "%s -> %s", q->stable_before ? "stable" : "unstable",
+               q->stable_after ? "stable" : "unstable");
+      const char *row[] = {c[0], ss_fmt_sp_name(q->kind), cmd_cell_g(q->x, 11, c[1], 64), cmd_cell_g(q->s, 8, c[2], 64),
+                           cmd_cell_f(q->w, 6, c[3], 64),
+                           q->kind == SS_SP_HOPF ? cmd_cell_f(q->freq, 4, c[4], 64) : "-",
+                           cmd_cell_g(q->test, 2, c[5], 64), c[6], c[7]};
+      cmd_table_row(&t, row);
+    }
+    cmd_table_done(s, &t, "  (fold: dF/ds = 0, the branch turns back and a real eigenvalue crosses zero;\n"
+                      "  Hopf: a complex pair crosses Re = 0 at frequency f; test: the located test\n"
+                      "  function, dF/ds in Nm s/m or Re in 1/s; stability along the branch's points)\n");
+    for (int i = 0; i < B->nsp; i++) {
+      const ss_branch_special *q = &B->sp[i];
+      if (q->kind != SS_SP_HOPF) continue;
+      fprintf(s->out, "  Hopf %d: eigenvalue %.6g +- %.6gi 1/s, critical eigenvector (th2-th1, "
+                      "thr-u th2, z1, z2, zr):\n    ",
+              i + 1, q->eig.re, q->eig.im);
+      for (int k = 0; k < SS_EQ_NDOF; k++)
+        fprintf(s->out, "%s%.5g%+.5gi", k ? ", " : "", q->eig.vec_re[k], q->eig.vec_im[k]);
+      fputc('\n', s->out);
+    }
+  }
+  for (int i = 0; i < B->nb; i++) {
+    const ss_branch *b = &B->b[i];
+    fprintf(s->out, "Branch %d (%s slip, %zu points; first point: %s, last: %s):\n", i + 1,
+            b->dir > 0 ? "forward" : "backward", b->n, ss_fmt_bend_name(b->end[0]), ss_fmt_bend_name(b->end[1]));
+    print_branch_table(s, B, b);
+  }
+  if (B->nb == 0)
+    fprintf(s->out, "No sliding steady state anywhere in the range (none at the seed points).\n");
+  if (!ss_friction_modes(p)) {
+    fprintf(s->out, "Stuck state: none with the %s law.\n", ss_friction_label(p));
+  } else if (B->n_stuck == 0) {
+    fprintf(s->out,
+            "Stuck state (s = 0): nowhere in this range (it needs (u/2)|M0| <= r Q tau0)\n");
+  } else {
+    for (int i = 0; i < B->n_stuck; i++) {
+      const ss_stuck_interval *q = &B->stuck[i];
+      fprintf(s->out, "Stuck state (s = 0): exists for %s from %s to %s%s%s, %s (rotor eigenvalues Re %.4g 1/s)\n",
+              B->param->name, cmd_fmt(q->lo, a, sizeof a), cmd_fmt(q->hi, b2, sizeof b2), *u ? " " : "",
+              u, q->stable ? "stable" : "unstable", q->max_re);
+    }
+  }
+}
+
+static int run_steady(cmd_session *s, int argc, char **argv) {
+  if (argc < 5)
+    return cmd_fail(s, argc - 1, "missing %s; usage: branch steady PARAM FROM TO [to FILE]",
+                    argc < 3 ? "PARAM" : argc < 4 ? "FROM" : "TO");
+  const ss_param_info *pi;
+  double from, to;
+  if (cmd_arg_range(s, argv, 2, &pi, &from, &to)) return CMD_ERR;
+  if (cmd_branch_param_ok(s, 2, pi)) return CMD_ERR;
+  out_file of = {0};
+  for (int i = 5; i < argc; i++) {
+    if (strcmp(argv[i], "to") == 0) {
+      int n = cmd_take_to(s, argc, argv, i, &of);
+      if (n < 0) return CMD_ERR;
+      i += n - 1;
+    } else {
+      return cmd_fail(s, i, "unexpected '%s'; usage: branch steady PARAM FROM TO [to FILE]", argv[i]);
+    }
+  }
+  ss_params tp = s->p;
+  ss_error e = {0, ""};
+  if (ss_param_set(&tp, pi, from, &e) || ss_param_set(&tp, pi, to, &e))
+    return cmd_fail(s, 3, "%s", e.msg);
+  ss_branches B;
+  ss_branch_opts bo;
+  ss_branch_opts_default(&bo);
+  bo.stop = s->stop;
+  int rc = ss_branch_steady(&s->p, pi, from, to, &bo, &B, &e);
+  if (rc) {
+    ss_branches_free(&B);
+    if (rc == SS_EINTR) return cmd_fail(s, -1, "stopped: nothing printed"), CMD_INTR;
+    return cmd_fail(s, -1, "%s", e.msg);
+  }
+  print_steady(s, &B, &s->p);
+  cmd_remember(s, "branch-steady", argc, argv);
+  int rcw = cmd_write_out(s, &of, write_steady_csv, write_steady_json, &B);
+  /* kept for plot branch (replacing the last one) */
+  cmd_results *res = cmd_results_get(s);
+  if (res) {
+    if (res->have_sbranch) ss_branches_free(&res->sbranch);
+    res->sbranch = B;
+    res->sbranch_p = s->p;
+    res->have_sbranch = 1;
+  } else {
+    ss_branches_free(&B);
+  }
+  return rcw;
+}
+
+static int cmd_branch(cmd_session *s, int argc, char **argv) {
+  if (argc < 2)
+    return cmd_fail(s, -1, "missing sub-command; accepted steady, hopf, cycle, onset; usage: %s",
+                    s->cur_cmd->usage);
+  if (strcmp(argv[1], "steady") == 0) return run_steady(s, argc, argv);
+  if (strcmp(argv[1], "hopf") == 0) return cmd_branch_hopf(s, argc, argv);
+  if (strcmp(argv[1], "cycle") == 0) return cmd_branch_cycle(s, argc, argv, 2);
+  if (strcmp(argv[1], "onset") == 0) return cmd_branch_onset(s, argc, argv, 2);
+  return cmd_fail(s, 1, "unknown sub-command '%s'; accepted steady, hopf, cycle, onset", argv[1]);
+}
+
+static const char *const branch_subs[] = {"steady", "hopf", "cycle", "onset", NULL};
+static const cmd_opt steady_opts[] = {{"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt hopf_opts[] = {{"in", "num num", NULL}, {"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt cycle_opts[] = {{"from", "text", NULL}, {"points", "num", NULL},
+                                     {"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_syntax branch_syntax[] = {{"steady", "param num num", NULL, steady_opts},
+                                           {"hopf", "param param num num num", NULL, hopf_opts},
+                                           {"cycle", "param num", NULL, cycle_opts},
+                                           {"onset", "param param num num num", NULL, hopf_opts},
+                                           {NULL, NULL, NULL, NULL}};
+
+static const cmd_def cmds[] = {
+    {"branch",
+     "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
+     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [points N] [to FILE] | "
+     "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]",
+     "continuation: steady states (folds, Hopf points) in one or two parameters, cycles, "
+     "the onset of stick-slip",
+     "branch steady PARAM FROM TO follows every sliding steady state (both wheels at\n"
+     "the same slip s, m/s) as PARAM goes from FROM to TO (its unit), by pseudo-arclength\n"
+     "continuation with step control in the log of the slip above b and the scaled\n"
+     "parameter, so that a branch is followed round its turning points.  It prints the\n"
+     "special points, located along the branch to about 1e-9 of the range: folds\n"
+     "(saddle-nodes: dF/ds of the balance F = (u/2)(M0 + Km u s/r) - r Q tau(s)\n"
+     "vanishes, the branch turns back and a real eigenvalue crosses zero) and Hopf\n"
+     "points (a complex pair of eigenvalues crosses Re = 0: its frequency in Hz and the\n"
+     "critical eigenvector); then each branch as a compact table (PARAM, slip, wheel\n"
+     "rate w in rad/s, the largest real part in 1/s, the frequency of that mode in Hz,\n"
+     "the verdict), and where the stuck state (s = 0, exact law, while (u/2)|M0| <= r Q\n"
+     "tau0) exists in the range.  Branches end where the slip reaches b (the flat zone\n"
+     "and the stuck state are not followed).  PARAM: a vehicle, motor or friction\n"
+     "parameter (not the choice friction).\n"
+     "\n"
+     "branch hopf PARAM1 PARAM2 FROM2 TO2 N2 continues the steady states in PARAM1 on\n"
+     "N2 evenly spaced values of PARAM2 and prints every Hopf point and fold there;\n"
+     "then (N2 > 1) the Hopf and fold conditions are themselves continued in (PARAM1,\n"
+     "PARAM2) from those points, so the stability boundary is a computed curve, not a\n"
+     "staircase: each curve's range, frequencies and ends (the range, or a\n"
+     "Bogdanov-Takens point where a Hopf pair turns real), and the largest difference\n"
+     "between a row's point and its curve.  PARAM1 runs from a hundredth to ten times\n"
+     "its current value unless `in FROM1 TO1` gives its range.  Ctrl-C stops either.\n"
+     "branch cycle PARAM TO continues the last limit cycle computed for the current\n"
+     "parameters (or the one kept under LABEL, from limitcycle LABEL; `from hopf`: the\n"
+     "small cycle born at the Hopf point of the steady state in PARAM, the branch\n"
+     "running away from the Hopf point first) towards TO, by\n"
+     "pseudo-arclength continuation of its Poincare map with step control.  Each point\n"
+     "is a periodic orbit: period (s), range of w1 (rad/s), axle torque range (Nm), the\n"
+     "largest free Floquet multiplier and the verdict, the stick entries of each wheel\n"
+     "a period.  Located between points: folds of cycles (the branch turns back), a\n"
+     "real multiplier at +1 or -1 (period doubling), a complex pair on the unit circle\n"
+     "(Neimark-Sacker), and changes of the event sequence (a stick phase appears or\n"
+     "vanishes; where the wheels' modes on the section change, the same cycle is\n"
+     "shot with the new modes and the branch goes on).  The branch ends at TO, after\n"
+     "N points (400), or where it is lost (said why); plot branch draws it with the\n"
+     "last steady branch in the same parameter.  Ctrl-C stops it, keeping what is\n"
+     "done.\n"
+     "\n"
+     "branch onset PARAM1 PARAM2 FROM2 TO2 N2 gives the onset of stick-slip in PARAM1\n"
+     "(M0) as curves over N2 values of PARAM2 (Km): on each, the Hopf point of the\n"
+     "steady state and its criticality, and the branch of cycles born there,\n"
+     "continued (as branch cycle) until it is back 5% above the Hopf point; on it the\n"
+     "lowest PARAM1 of a stable cycle (a Neimark-Sacker point, a fold, or the Hopf\n"
+     "point itself when the small cycle is stable), the lowest stable cycle that\n"
+     "sticks, the lowest fold of cycles, and the hysteresis band Hopf - stable onset,\n"
+     "where stable rolling and stable stick-slip coexist.  Each value is located on\n"
+     "its own branch, not read off a grid; the rows run on both cores; the Hopf curve\n"
+     "is continued in (PARAM1, PARAM2) besides.  PARAM1's range for the Hopf point is\n"
+     "half to twice its value unless `in FROM1 TO1` gives it.  plot onset draws the\n"
+     "curves with the tangent construction's M0; plot map draws them over a map.\n"
+     "  to FILE   .csv: every point of the branches (steady, cycle) or every special\n"
+     "            point of the rows (hopf), every row (onset); .json: everything, with\n"
+     "            the eigenvectors (steady), the points of the continued curves (hopf,\n"
+     "            onset), the special points (cycle)\n"
+     "Example:\n"
+     "  branch steady M0 10000 20000\n"
+     "  branch hopf M0 Km -20000 -5000 4\n"
+     "  set Km -5000; branch steady M0 13000 15000 to branch.csv\n"
+     "  set M0 17000; limitcycle; branch cycle M0 14500\n"
+     "  branch onset M0 Km -10000 -9500 2 to onset.csv\n",
+     cmd_branch, branch_subs, CMD_ARG_NONE, branch_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
+
+const cmd_family cmd_family_branch = {"branch", "Continuation", cmds};

@@ -1,0 +1,195 @@
+/* branch cycle PARAM TO: the branch of the last limit cycle in one parameter
+ * (ss_cycle_continue), printed as a table with its special points and
+ * optionally written to FILE.csv or FILE.json. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd_args.h"
+#include "cmd.h"
+#include "cmd_journal.h"
+#include "cmd_results.h"
+
+FMT_WRITERS(write_cb, ss_fmt_write_cycle_branch, ss_cycle_branch)
+
+/* The last limit cycle for the current parameters, or the one with label. */
+static int find_cycle(cmd_session *s, const char *label) {
+  cmd_results *res = s->res;
+  if (!res) return -1;
+  for (int k = res->ncycles - 1; k >= 0; k--) {
+    if (res->cycles[k].orb.verdict != SS_ORBIT_CYCLE) continue;
+    if (label ? strcmp(res->cycles[k].label, label) == 0
+              : memcmp(&res->cycles[k].p, &s->p, sizeof s->p) == 0)
+      return k;
+  }
+  return -1;
+}
+
+/* save: the branch is made from its start cycle (cycles[k]), which the
+ * replay finds again before it. */
+static void remember_branch(cmd_session *s, int argc, char **argv, int k) {
+  char slot[80];
+  snprintf(slot, sizeof slot, "cycle %s", s->res->cycles[k].label);
+  const char *const from[] = {slot, NULL};
+  cmd_journal_record(s, "branch-cycle", NULL, argc, argv, from);
+}
+
+/* from hopf: the small cycle beside the lowest Hopf point of the steady
+ * state in pi (half to twice its value) where a forward branch loses
+ * stability; *q its parameters, *dir the side the cycle lies on (the branch
+ * runs away from the Hopf point first). */
+static int hopf_start(cmd_session *s, const ss_param_info *pi, ss_params *q, ss_orbit *orb,
+                      int *dir, char *label, size_t size, ss_error *e) {
+  double x = ss_param_get(&s->p, pi);
+  double lo = x > 0 ? 0.5 * x : 2 * x, hi = x > 0 ? 2 * x : 0.5 * x;
+  lo = fmax(lo, pi->min), hi = fmin(hi, pi->max);
+  ss_branch_opts bo;
+  ss_branch_opts_default(&bo);
+  bo.stop = s->stop;
+  ss_branches B;
+  int rc = ss_branch_steady(&s->p, pi, lo, hi, &bo, &B, e);
+  double h = NAN;
+  for (int i = 0; !rc && i < B.nsp; i++)
+    if (B.sp[i].kind == SS_SP_HOPF && B.sp[i].destabilising && B.b[B.sp[i].branch].dir > 0 &&
+        (isnan(h) || B.sp[i].x < h))
+      h = B.sp[i].x;
+  ss_branches_free(&B);
+  if (rc) return rc;
+  if (isnan(h))
+    return ss_error_set(e, SS_ENOTFOUND, "no Hopf point of the steady state for %s in %g .. %g",
+                        pi->name, lo, hi);
+  double lam = NAN, off = -1.3e-4 * fmax(fabs(h), 1);
+  int sub;
+  for (int k = 0; k < 3; k++, off *= 5) {
+    ss_orbit_free(orb);
+    rc = ss_orbit_from_hopf(&s->p, pi, h, off, s->stop, orb, &lam, &sub, e);
+    if (rc != SS_ENOTFOUND) break;
+  }
+  if (rc) return rc;
+  *q = s->p;
+  ss_param_set(q, pi, lam, e);
+  *dir = lam < h ? -1 : 1;
+  snprintf(label, size, "H (%s = %.2f)", pi->name, h);
+  return SS_OK;
+}
+
+/* PARAM TO [from LABEL|hopf] [points N] [to FILE] from word first. */
+static int parse_cycle(cmd_session *s, int argc, char **argv, int first, const ss_param_info **pi,
+                       double *to, const char **label, ss_cycle_branch_opts *o, out_file *of) {
+  if (argc < first + 2)
+    return cmd_fail(s, -1, "missing PARAM TO: e.g. branch cycle M0 14500 (from the last limit "
+                           "cycle)");
+  if (cmd_arg_param(s, argv, first, pi)) return CMD_ERR;
+  if ((*pi)->flags & (SS_PF_INT | SS_PF_ENUM))
+    return cmd_fail(s, first, "%s is not a real-valued parameter: it cannot be continued",
+                    (*pi)->name);
+  if (cmd_arg_double(s, argv, first + 1, "TO", to)) return CMD_ERR;
+  for (int i = first + 2; i < argc; i++) {
+    if (strcmp(argv[i], "from") == 0 && i + 1 < argc) {
+      *label = argv[++i];
+    } else if (strcmp(argv[i], "points") == 0 && i + 1 < argc) {
+      long n;
+      if (cmd_arg_whole(s, argv, i + 1, "points", 2, 10000, &n)) return CMD_ERR;
+      o->max_points = (int)n;
+      i++;
+    } else if (strcmp(argv[i], "to") == 0) {
+      int n = cmd_take_to(s, argc, argv, i, of);
+      if (n < 0) return CMD_ERR;
+      i += n - 1;
+    } else {
+      return cmd_fail(s, i, "unexpected '%s'; usage: branch cycle PARAM TO [from LABEL|hopf] "
+                            "[points N] [to FILE.csv|FILE.json]", argv[i]);
+    }
+  }
+  return CMD_OK;
+}
+
+/* The branch's points, notes and special points. */
+static void print_cycle_branch(cmd_session *s, const ss_cycle_branch *b) {
+  const ss_param_info *pi = b->param;
+  const char *head[] = {pi->name, "period", "w1", "dMshaft", "|mu|", "verdict", "sticks"};
+  const char *unit[] = {pi->unit, "s", "rad/s", "Nm", "", "", ""};
+  cmd_table t;
+  cmd_table_init(&t, 7, head, unit, "rrrrrll");
+  for (size_t i = 0; i < b->n; i++) {
+    const ss_cycle_point *q = &b->pt[i];
+    char v[8][40];
+    snprintf(v[0], 40, "%.2f", q->lambda);
+    snprintf(v[1], 40, "%.6f", q->period);
+    snprintf(v[2], 40, "%.4f..%.4f", q->w1_min, q->w1_max);
+    snprintf(v[3], 40, "%.0f", q->Mshaft_max - q->Mshaft_min);
+    snprintf(v[4], 40, "%.4f", q->mu_max);
+    snprintf(v[5], 40, "%s", ss_fmt_stab_name(q->stability));
+    snprintf(v[6], 40, "%d/%d", q->nstick[0], q->nstick[1]);
+    const char *row[] = {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_done(s, &t, "  (w1: its range; dMshaft: the axle torque's range on the cycle; |mu|: the\n"
+                    "  largest free Floquet multiplier; sticks: stick entries of wheels 1/2 a "
+                    "period)\n");
+  if (b->nspecial) fprintf(s->out, "Special points:\n");
+  for (int i = 0; i < b->nspecial; i++) fprintf(s->out, "  %s\n", b->special[i].what);
+}
+
+int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
+  const ss_param_info *pi = NULL;
+  double to = NAN;
+  const char *label = NULL;
+  out_file of = {0};
+  ss_cycle_branch_opts o;
+  ss_cycle_branch_opts_default(&o);
+  if (parse_cycle(s, argc, argv, first, &pi, &to, &label, &o, &of)) return CMD_ERR;
+  int k = find_cycle(s, label);
+  int hopf = k < 0 && label && strcmp(label, "hopf") == 0;
+  if (k < 0 && !hopf)
+    return cmd_fail(s, -1, label ? "no limit cycle labelled '%s' (limitcycle LABEL makes one; "
+                                   "from hopf starts at the Hopf point)"
+                                 : "no limit cycle for the current parameters: use limitcycle "
+                                   "first, or start at the Hopf point with from hopf%s",
+                    label ? label : "");
+  cmd_results *res = cmd_results_get(s);
+  if (!res) return cmd_fail(s, -1, "out of memory");
+  ss_error e = {0, ""};
+  double t0 = cmd_now_s();
+  ss_params hp = s->p;
+  ss_orbit hs;
+  memset(&hs, 0, sizeof hs);
+  char hlabel[64] = "";
+  if (hopf && hopf_start(s, pi, &hp, &hs, &o.dir, hlabel, sizeof hlabel, &e)) {
+    ss_orbit_free(&hs);
+    return cmd_fail(s, -1, "from hopf: %s", e.msg);
+  }
+  const ss_params *p = hopf ? &hp : &res->cycles[k].p;
+  const ss_orbit *start = hopf ? &hs : &res->cycles[k].orb;
+  const char *slabel = hopf ? hlabel : res->cycles[k].label;
+  double from = ss_param_get(p, pi);
+  ss_cycle_branch b;
+  int rc = ss_cycle_continue(p, pi, to, start, &o, s->stop, &b, &e);
+  double wall = cmd_now_s() - t0;
+  ss_params pkeep = *p;
+  ss_orbit_free(&hs);
+  p = &pkeep;
+  if (rc && rc != SS_EINTR) {
+    ss_cycle_branch_free(&b);
+    return cmd_fail(s, -1, "%s", e.msg);
+  }
+  char a[40], c[40];
+  fprintf(s->out, "Branch of cycles in %s from %s to %s %s\n  from the limit cycle %s: %zu "
+                  "points; %s\n",
+          pi->name, hopf ? (snprintf(a, sizeof a, "%.7g", from), a) : cmd_fmt(from, a, sizeof a),
+          cmd_fmt(to, c, sizeof c), pi->unit, slabel, b.n, b.end);
+  print_cycle_branch(s, &b);
+  if (!s->quiet) fprintf(s->out, "(%.2f s; %ld integrator steps)\n", wall, b.st.steps);
+  int out_rc = rc == SS_EINTR ? CMD_INTR : CMD_OK;
+  if (cmd_write_out(s, &of, write_cb_csv, write_cb_json, &b)) out_rc = CMD_ERR;
+  if (rc == SS_OK && hopf) cmd_remember(s, "branch-cycle", argc, argv);
+  else if (rc == SS_OK) remember_branch(s, argc, argv, k);
+  /* kept for plot branch (replacing the last one) */
+  if (res->have_cbranch) ss_cycle_branch_free(&res->cbranch);
+  res->cbranch = b;
+  res->have_cbranch = 1;
+  res->cbranch_p = *p;
+  snprintf(res->cbranch_label, sizeof res->cbranch_label, "%s", slabel);
+  if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);
+  return out_rc;
+}

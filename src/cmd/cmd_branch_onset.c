@@ -1,0 +1,187 @@
+/* branch onset PARAM1 PARAM2 FROM2 TO2 N2: the onset of stick-slip in PARAM1
+ * (the Hopf point, the lowest stable cycle, the fold of cycles, the
+ * hysteresis band) as a curve over PARAM2 (ss_onset_curve), printed as a
+ * table, written to FILE.csv or FILE.json, kept for plot onset and plot map
+ * and remembered for save. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd_args.h"
+#include "cmd.h"
+#include "cmd_emit.h"
+#include "cmd_results.h"
+
+FMT_WRITERS(write_onset, ss_fmt_write_onset, ss_fmt_onset)
+
+static char *fmtv(double x, const char *f, char *buf, size_t size) {
+  if (isnan(x)) snprintf(buf, size, "-");
+  else snprintf(buf, size, f, x);
+  return buf;
+}
+
+/* The arguments of branch onset, checked, and the options (in, to). */
+typedef struct onset_args {
+  const ss_param_info *p1, *p2;
+  double from2, to2;
+  int n2;
+  ss_onset_opts oo;
+  out_file of;
+} onset_args;
+
+static int parse_onset(cmd_session *s, int argc, char **argv, int first, onset_args *A) {
+  const char *usage = "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]";
+  static const char *const words[] = {"PARAM1", "PARAM2", "FROM2", "TO2", "N2"};
+  if (argc < first + 5)
+    return cmd_missing_word(s, argc, first, words, 5, usage,
+                            " (e.g. branch onset M0 Km -30000 -2000 8)");
+  if (cmd_arg_param(s, argv, first, &A->p1) || cmd_arg_param(s, argv, first + 1, &A->p2))
+    return CMD_ERR;
+  for (int k = 0; k < 2; k++) {
+    const ss_param_info *pi = k ? A->p2 : A->p1;
+    if ((pi->flags & (SS_PF_INT | SS_PF_ENUM)) || strcmp(pi->group, "solver") == 0 ||
+        strcmp(pi->group, "initial") == 0)
+      return cmd_fail(s, first + k, "%s cannot be continued: expected a vehicle, motor or "
+                      "friction parameter with real values", pi->name);
+  }
+  if (A->p1 == A->p2)
+    return cmd_fail(s, first + 1, "%s twice: PARAM2 must differ from PARAM1", A->p2->name);
+  double n2d;
+  long n2;
+  if (cmd_arg_double(s, argv, first + 2, "FROM2", &A->from2) ||
+      cmd_arg_double(s, argv, first + 3, "TO2", &A->to2) ||
+      cmd_arg_double(s, argv, first + 4, "N2", &n2d))
+    return CMD_ERR;
+  if (!(A->from2 < A->to2))
+    return cmd_fail(s, first + 3, "%s from %s to %s: expected FROM2 < TO2", A->p2->name,
+                    argv[first + 2], argv[first + 3]);
+  if (cmd_arg_whole(s, argv, first + 4, "N2", 2, 200, &n2)) return CMD_ERR;
+  A->n2 = (int)n2;
+  ss_onset_opts_default(&A->oo);
+  A->oo.stop = s->stop;
+  if (cmd_opt_in_to(s, argc, argv, first + 5, usage, &A->oo.from1, &A->oo.to1, &A->of))
+    return CMD_ERR;
+  ss_params tp = s->p;
+  ss_error e = {0, ""};
+  if (ss_param_set(&tp, A->p2, A->from2, &e) || ss_param_set(&tp, A->p2, A->to2, &e))
+    return cmd_fail(s, first + 2, "%s", e.msg);
+  if (!isnan(A->oo.from1) &&
+      (ss_param_set(&tp, A->p1, A->oo.from1, &e) || ss_param_set(&tp, A->p1, A->oo.to1, &e)))
+    return cmd_fail(s, -1, "%s", e.msg);
+  return CMD_OK;
+}
+
+/* The Hopf curve continued in (p1, p2) over the rows' range (H zeroed when
+ * it fails). */
+static void hopf_curve(cmd_session *s, const onset_args *A, ss_bif2 *H) {
+  double x1 = ss_param_get(&s->p, A->p1);
+  double from1 = isnan(A->oo.from1) ? (x1 > 0 ? 0.5 * x1 : 2 * x1) : A->oo.from1;
+  double to1 = isnan(A->oo.to1) ? (x1 > 0 ? 2 * x1 : 0.5 * x1) : A->oo.to1;
+  from1 = fmax(from1, A->p1->min), to1 = fmin(to1, A->p1->max);
+  memset(H, 0, sizeof *H);
+  ss_branch_opts bo;
+  ss_branch_opts_default(&bo);
+  bo.stop = s->stop;
+  ss_error e = {0, ""};
+  if (ss_branch_bif2(&s->p, A->p1, from1, to1, A->p2, A->from2, A->to2, 2, &bo, H, &e) != SS_OK)
+    memset(H, 0, sizeof *H);
+}
+
+/* The table of the rows. */
+static void print_rows(cmd_session *s, const onset_args *A, const ss_onset *O) {
+  const ss_param_info *p1 = A->p1, *p2 = A->p2;
+  char a[40], b[40];
+  fprintf(s->out, "Onset of stick-slip in %s over %s from %s to %s%s%s, %d rows (each row: the Hopf\n"
+                  "point of the steady state, the branch of cycles born there continued until it is\n"
+                  "back %.0f%% above it):\n",
+          p1->name, p2->name, cmd_fmt(A->from2, a, sizeof a), cmd_fmt(A->to2, b, sizeof b),
+          *p2->unit ? " " : "", p2->unit, O->n, 100 * A->oo.margin);
+  const char *head[] = {p2->name, "Hopf", "f", "Hopf is", "stable cycle from", "bounded by",
+                        "sticking from", "fold", "band", "cycles"};
+  const char *unit[] = {p2->unit, p1->unit, "Hz", "", p1->unit, "", p1->unit, p1->unit, p1->unit, ""};
+  cmd_table t;
+  cmd_table_init(&t, 10, head, unit, "rrrlrlrrrr");
+  for (int i = 0; i < O->n; i++) {
+    const ss_onset_point *r = &O->pt[i];
+    char c[10][48];
+    snprintf(c[0], 48, "%.6g", r->x2);
+    const char *bn = isnan(r->stable_min) ? "-" : ss_fmt_onset_bound_name(r->stable_kind);
+    snprintf(c[9], 48, "%zu", r->npoints);
+    const char *row[] = {c[0], fmtv(r->hopf, "%.2f", c[1], 48), fmtv(r->hopf_freq, "%.2f", c[2], 48),
+                         r->status == SS_OK ? ss_fmt_hopf_kind_name(r->subcritical) : "-",
+                         fmtv(r->stable_min, "%.2f", c[4], 48), bn,
+                         fmtv(r->stick_min, "%.2f", c[6], 48), fmtv(r->fold, "%.2f", c[7], 48),
+                         fmtv(r->band, "%.1f", c[8], 48), c[9]};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 2);
+  cmd_table_free(&t);
+}
+
+/* What the columns mean, the rows that failed or ended early, the tangent
+ * construction's M0 and the Hopf curve. */
+static void print_notes(cmd_session *s, const onset_args *A, const ss_onset *O, const ss_bif2 *H,
+                        int hc, double tM0) {
+  const ss_param_info *p1 = A->p1, *p2 = A->p2;
+  fprintf(s->out, "  (Hopf: the steady state loses stability; stable cycle from: the lowest %s of a\n"
+                  "  stable cycle on that branch, and what bounds it; sticking from: the lowest\n"
+                  "  stable cycle with a stick phase; fold: the lowest fold of cycles, where the\n"
+                  "  unstable cycles end; band = Hopf - stable cycle from: stable rolling and a\n"
+                  "  stable cycle coexist there)\n",
+          p1->name);
+  for (int i = 0; i < O->n; i++) {
+    const ss_onset_point *r = &O->pt[i];
+    if (r->status != SS_OK)
+      fprintf(s->out, "  %s = %.6g: %s\n", p2->name, r->x2, r->msg);
+    else if (!r->reached)
+      fprintf(s->out, "  %s = %.6g: the branch ended early (%s): its values are bounds\n",
+              p2->name, r->x2, r->end);
+  }
+  if (!isnan(tM0))
+    fprintf(s->out, "The tangent construction's limit M0 = 2 m_R/u = %.1f Nm does not depend on Km.\n", tM0);
+  if (hc >= 0)
+    fprintf(s->out, "The Hopf curve continued in (%s, %s): %zu points.\n", p1->name, p2->name,
+            H->curves[hc].n);
+}
+
+int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first) {
+  onset_args A = {0};
+  if (parse_onset(s, argc, argv, first, &A)) return CMD_ERR;
+  double t0 = cmd_now_s();
+  ss_onset O;
+  ss_error e = {0, ""};
+  int rc = ss_onset_curve(&s->p, A.p1, A.p2, A.from2, A.to2, A.n2, &A.oo, &O, &e);
+  if (rc && rc != SS_EINTR) {
+    ss_onset_free(&O);
+    return cmd_fail(s, -1, "%s", e.msg);
+  }
+  ss_bif2 H;
+  memset(&H, 0, sizeof H);
+  if (rc == SS_OK) hopf_curve(s, &A, &H);
+  int hc = ss_onset_hopf_curve(&O, &H);
+  ss_characteristic ch;
+  ss_error ec = {0, ""};
+  double tM0 = ss_characteristic_compute(&s->p, SS_CHAR_EXACT, NULL, &ch, &ec) == SS_OK ? ch.M0 : NAN;
+  double wall = cmd_now_s() - t0;
+  print_rows(s, &A, &O);
+  print_notes(s, &A, &O, &H, hc, tM0);
+  if (!s->quiet) fprintf(s->out, "(%.1f s; %ld integrator steps)\n", wall, O.st.steps);
+  int out_rc = rc == SS_EINTR ? CMD_INTR : CMD_OK;
+  ss_fmt_onset x = {&O, &H, hc, tM0};
+  if (cmd_write_out(s, &A.of, write_onset_csv, write_onset_json, &x)) out_rc = CMD_ERR;
+  if (rc == SS_OK) cmd_remember(s, "branch-onset", argc, argv);
+  cmd_results *res = cmd_results_get(s);
+  if (res) {
+    if (res->have_onset) ss_onset_free(&res->onset), ss_bif2_free(&res->onset_hopf);
+    res->onset = O;
+    res->onset_hopf = H;
+    res->onset_p = s->p;
+    res->onset_tangent_M0 = tM0;
+    res->have_onset = 1;
+  } else {
+    ss_onset_free(&O);
+    ss_bif2_free(&H);
+  }
+  if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);
+  return out_rc;
+}

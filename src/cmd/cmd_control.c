@@ -1,0 +1,256 @@
+/* `control`: the drive with and without the adhesion controller (set control
+ * slip; the model's model_eom.c) at one or more motor torques M0 -- stick events
+ * after the controller has settled, the adhesion used, the axle torque's
+ * range and the axle's fatigue life -- as a table, CSV/JSON, a figure of both
+ * time histories over each other, and a section of the report. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "cmd_args.h"
+#include "cmd.h"
+#include "cmd_emit.h"
+#include "cmd_results.h"
+#include "stickslip/plot.h"
+
+typedef struct ctl_opts {
+  double M0[CMD_RES_CTL];
+  int n;
+  double T, settle, w0, w1; /* s: run length, settling time, figure window */
+  out_file of;
+  const char *fig;
+  int fig_arg;
+} ctl_opts;
+
+static int parse(cmd_session *s, int argc, char **argv, ctl_opts *o) {
+  *o = (ctl_opts){.T = 10, .settle = 3, .w0 = 0, .w1 = 2};
+  for (int i = 1; i < argc; i++) {
+    const char *k = argv[i];
+    if (strcmp(k, "to") == 0) {
+      int used = cmd_take_to(s, argc, argv, i, &o->of);
+      if (used < 0) return CMD_ERR;
+      i += used - 1;
+      continue;
+    }
+    if (strcmp(k, "plot") == 0) {
+      if (i + 1 >= argc) return cmd_fail(s, i, "missing file name after 'plot' (FILE.png|svg|pdf)");
+      o->fig = argv[++i];
+      o->fig_arg = i;
+      continue;
+    }
+    double *slot = strcmp(k, "T") == 0        ? &o->T
+                   : strcmp(k, "settle") == 0 ? &o->settle
+                                              : NULL;
+    if (slot) {
+      if (i + 1 >= argc) return cmd_fail(s, i, "missing value after '%s'", k);
+      if (cmd_arg_double(s, argv, ++i, k, slot)) return CMD_ERR;
+      continue;
+    }
+    if (strcmp(k, "window") == 0) {
+      if (i + 2 >= argc) return cmd_fail(s, i, "window takes two times: window T0 T1 (s)");
+      if (cmd_arg_double(s, argv, i + 1, "window start", &o->w0) ||
+          cmd_arg_double(s, argv, i + 2, "window end", &o->w1))
+        return CMD_ERR;
+      i += 2;
+      continue;
+    }
+    double m;
+    ss_error e;
+    if (ss_parse_double(k, &m, &e))
+      return cmd_fail(s, i, "'%s' is neither a motor torque M0 (Nm) nor an option: accepted M0 "
+                            "values, T SECONDS, settle SECONDS, window T0 T1, to FILE, plot FILE",
+                      k);
+    if (o->n == CMD_RES_CTL) return cmd_fail(s, i, "at most %d values of M0", CMD_RES_CTL);
+    o->M0[o->n++] = m;
+  }
+  if (o->n == 0) o->M0[0] = 15300, o->M0[1] = 17000, o->n = 2;
+  if (!(o->T > 0) || o->T > 1e4) return cmd_fail(s, -1, "T = %g s: accepted (0, 1e4]", o->T);
+  if (!(o->settle >= 0 && o->settle < o->T))
+    return cmd_fail(s, -1, "settle = %g s: accepted [0, T) with T = %g s", o->settle, o->T);
+  if (!(o->w1 > o->w0 && o->w0 >= 0 && o->w1 <= o->T))
+    return cmd_fail(s, -1, "window %g .. %g s: accepted 0 <= T0 < T1 <= T = %g s", o->w0, o->w1,
+                    o->T);
+  return CMD_OK;
+}
+
+/* The comparison in r as rows of its file (2 r->ctl_n rows: without and
+ * with the controller at each M0). */
+static ss_fmt_control control_rows(const cmd_results *r, ss_fmt_control_row *rows) {
+  for (int c = 0; c < r->ctl_n; c++)
+    for (int k = 0; k < 2; k++)
+      rows[2 * c + k] = (ss_fmt_control_row){r->ctl[c].M0, k, r->ctl[c].m[k]};
+  return (ss_fmt_control){&r->ctl_p, r->ctl_T, r->ctl_settle, 2 * r->ctl_n, rows};
+}
+FMT_WRITERS(write_ctl, ss_fmt_write_control, ss_fmt_control)
+
+/* w1 and the axle torque of both runs of each M0, over the window. */
+static int figure(cmd_session *s, const ctl_opts *o, ss_run *const *runs, const char *path,
+                  int argi) {
+  ss_error e = {0, ""};
+  ss_figure *fig = ss_figure_new(2 * o->n, &e);
+  if (!fig) return cmd_fail(s, argi, "%s", e.msg);
+  const ss_series_info *w1 = ss_series_find("w1"), *ms = ss_series_find("Mshaft");
+  for (int c = 0; c < o->n; c++)
+    for (int q = 0; q < 2; q++) {
+      ss_panel *pa = ss_figure_panel(fig, 2 * c + q);
+      const ss_series_info *si = q ? ms : w1;
+      for (int k = 0; k < 2; k++) {
+        const ss_run *r = runs[2 * c + k];
+        size_t a = ss_run_index(r, o->w0), b = ss_run_index(r, o->w1), n = b - a + 1;
+        double *x = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n);
+        if (!x || !y) {
+          free(x), free(y);
+          ss_figure_free(fig);
+          return cmd_fail(s, argi, "out of memory for the figure");
+        }
+        for (size_t j = 0; j < n; j++) x[j] = r->t[a + j], y[j] = ss_series_value(r, si, a + j);
+        ss_style st = {.color = k ? SS_COLOR_VERMILLION : SS_COLOR_BLUE, .width = k ? 1.6 : 1.0};
+        char lab[96];
+        snprintf(lab, sizeof lab, "%s, M<sub>0</sub> = %g Nm", k ? "controlled" : "no control",
+                 r->p.M0);
+        ss_panel_add_series(pa, x, y, n, &st, lab);
+        free(x), free(y);
+      }
+      ss_panel_set_ylabel(pa, q ? "M<sub>shaft</sub> (Nm)" : "\u03c6\u0307<sub>1</sub> (rad/s)");
+      ss_panel_set_xrange(pa, o->w0, o->w1);
+      ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
+      if (c == o->n - 1 && q) ss_panel_set_xlabel(pa, "t (s)");
+    }
+  ss_figure_set_title(fig, "Stick-slip with and without the adhesion controller");
+  int h = 300 * 2 * o->n;
+  int rc = ss_figure_save(fig, path, 1200, h > 4000 ? 4000 : h, 96, &e);
+  ss_figure_free(fig);
+  if (rc) return cmd_fail(s, argi, "%s", e.msg);
+  const ss_params *p = &runs[1]->p;
+  char cap[512], m0s[160] = "";
+  for (int c = 0; c < o->n; c++) {
+    char one[40];
+    snprintf(one, sizeof one, "%s%g", c ? (c + 1 == o->n ? " and " : ", ") : "", o->M0[c]);
+    strncat(m0s, one, sizeof m0s - strlen(m0s) - 1);
+  }
+  snprintf(cap, sizeof cap,
+           "Wheel 1 speed and axle torque from %g to %g s without the controller (blue) and with "
+           "the slip controller (vermillion; sref = %g m/s, kp = %g Ns, ki = %g N, actuator lag "
+           "%g s), M0 = %s Nm from the top, Km = %g Nms/rad, %s friction law",
+           o->w0, o->w1, p->ctl_sref, p->ctl_kp, p->ctl_ki, p->ctl_T, m0s, p->Km,
+           ss_law_get(p)->name);
+  cmd_results_add_figure(s, path, "control", cap);
+  if (!s->quiet) fprintf(s->out, "wrote %s (1200 x %d px)\n", path, h > 4000 ? 4000 : h);
+  return CMD_OK;
+}
+
+static void print(cmd_session *s, const cmd_results *r) {
+  const char *head[] = {"M0", "control", "sticks", "mean tau", "mean slip", "Mshaft min",
+                        "Mshaft max", "range", "life"};
+  const char *unit[] = {"Nm", "", "after settle", "", "m/s", "Nm", "Nm", "Nm", "h"};
+  cmd_table t;
+  cmd_table_init(&t, 9, head, unit, "rlrrrrrrr");
+  ss_fmt_control_row rows[2 * CMD_RES_CTL];
+  ss_fmt_control x = control_rows(r, rows);
+  for (int i = 0; i < x.n; i++) {
+    const ss_drive_measure *m = &rows[i].m;
+    char b[9][48];
+    snprintf(b[0], 48, "%.0f", rows[i].M0);
+    snprintf(b[1], 48, "%s", rows[i].control ? "slip" : "none");
+    snprintf(b[2], 48, "%.0f", (double)m->sticks);
+    snprintf(b[3], 48, "%.5f", m->tau);
+    snprintf(b[4], 48, "%.5f", m->slip);
+    snprintf(b[5], 48, "%.1f", m->msh_min);
+    snprintf(b[6], 48, "%.1f", m->msh_max);
+    snprintf(b[7], 48, "%.1f", m->msh_max - m->msh_min);
+    if (isfinite(m->life_h))
+      snprintf(b[8], 48, "%.4g", m->life_h);
+    else
+      snprintf(b[8], 48, "no cycles");
+    const char *row[9];
+    for (int j = 0; j < 9; j++) row[j] = b[j];
+    cmd_table_row(&t, row);
+  }
+  fprintf(s->out,
+          "The drive without and with the adhesion controller (sref = %g m/s, kp = %g Ns, ki = "
+          "%g N, lag %g s), %g s from eq 19, measured after %g s:\n",
+          r->ctl_p.ctl_sref, r->ctl_p.ctl_kp, r->ctl_p.ctl_ki, r->ctl_p.ctl_T, r->ctl_T,
+          r->ctl_settle);
+  cmd_table_show(s, &t, 2);
+  cmd_table_free(&t);
+  fprintf(s->out, "(sticks: stick entries of either wheel; mean tau: the adhesion used, mean of "
+                  "both wheels; life: Miner life of the axle under that load, fatigue's S-N "
+                  "curve)\n");
+}
+
+static int cmd_control(cmd_session *s, int argc, char **argv) {
+  ctl_opts o;
+  if (parse(s, argc, argv, &o)) return CMD_ERR;
+  cmd_results *res = cmd_results_get(s);
+  if (!res) return cmd_fail(s, -1, "out of memory");
+  ss_run *runs[2 * CMD_RES_CTL] = {0};
+  ss_params pc = s->p;
+  if ((int)pc.control == SS_CONTROL_NONE) pc.control = SS_CONTROL_SLIP;
+  int rc = CMD_OK;
+  for (int c = 0; c < o.n && rc == CMD_OK; c++)
+    for (int k = 0; k < 2 && rc == CMD_OK; k++) {
+      ss_params q = pc;
+      q.M0 = o.M0[c];
+      if (!k) q.control = SS_CONTROL_NONE;
+      ss_error e;
+      int r = ss_simulate(&q, o.T, s->stop, &runs[2 * c + k], &e);
+      if (r == SS_EINTR) {
+        rc = cmd_fail(s, -1, "interrupted: no comparison was kept");
+        rc = CMD_INTR;
+      } else if (r) {
+        rc = cmd_fail(s, -1, "M0 = %g Nm, control %s: %s", q.M0, k ? "slip" : "none", e.msg);
+      }
+    }
+  if (rc == CMD_OK) {
+    res->have_control = 1;
+    res->ctl_p = pc;
+    res->ctl_T = o.T;
+    res->ctl_settle = o.settle;
+    res->ctl_n = o.n;
+    for (int c = 0; c < o.n; c++) {
+      res->ctl[c].M0 = o.M0[c];
+      for (int k = 0; k < 2; k++) ss_run_drive_measure(runs[2 * c + k], o.settle, &res->ctl[c].m[k]);
+    }
+    print(s, res);
+    ss_fmt_control_row rows[2 * CMD_RES_CTL];
+    ss_fmt_control x = control_rows(res, rows);
+    rc = cmd_write_out(s, &o.of, write_ctl_csv, write_ctl_json, &x);
+    if (rc == CMD_OK && o.fig) rc = figure(s, &o, runs, o.fig, o.fig_arg);
+    if (rc == CMD_OK) cmd_remember(s, "control", argc, argv);
+  }
+  for (int i = 0; i < 2 * o.n; i++) ss_run_free(runs[i]);
+  return rc;
+}
+
+static const cmd_opt control_opts[] = {{"T", "num", NULL},         {"settle", "num", NULL},
+                                       {"window", "num num", NULL}, {"to", "file", NULL},
+                                       {"plot", "file", NULL},      {NULL, NULL, NULL}};
+static const cmd_syntax control_syntax[] = {{NULL, "[ num...", NULL, control_opts},
+                                            {NULL, NULL, NULL, NULL}};
+
+static const cmd_def cmds[] = {
+    {"control", "control [M0...] [T S] [settle S] [window T0 T1] [to FILE.csv|json] [plot FILE]",
+     "the drive with and without the adhesion controller",
+     "Runs the drive from eq 19 for T seconds (default 10) at each motor torque M0\n"
+     "given (default 15300 and 17000 Nm), once without the controller and once\n"
+     "with it (the session's control scheme, slip if none is set, and its gains\n"
+     "ctl_sref, ctl_kp, ctl_ki, ctl_T), and measures after `settle` seconds\n"
+     "(default 3): the stick entries of either wheel, the mean adhesion used\n"
+     "(tau of both wheels), the mean slip, the axle torque's range, and the\n"
+     "axle's Miner life under that load (the S-N curve of `fatigue`).\n"
+     "The controller (set control slip): the slip measured at the rotor,\n"
+     "s_m = r (wr - u v/r)/u, is held at ctl_sref, left of the characteristic's\n"
+     "maximum, by cutting the motor line's torque by max(0, kp (s_m - sref) +\n"
+     "ki integral); the motor follows the command with the lag ctl_T.\n"
+     "to FILE.csv|FILE.json writes the table; plot FILE writes wheel 1's speed\n"
+     "and the axle torque of both runs over each other for the window (default\n"
+     "0 .. 2 s); report adds a section.  Steady states, cycles and branches do\n"
+     "not take the controller's states and refuse it (set control none).\n"
+     "Example:\n"
+     "  control 15300 17000 plot control.png to control.json\n",
+     cmd_control, NULL, CMD_ARG_NONE, control_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
+
+const cmd_family cmd_family_control = {"control", "Adhesion control", cmds};

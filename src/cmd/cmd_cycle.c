@@ -1,0 +1,321 @@
+/* limitcycle: the periodic orbit by shooting (the analysis library's
+ * ana_orbit.c), printed with its multipliers, events and series, kept in the
+ * session's store under a label, and written with `to FILE.csv|FILE.json`
+ * from the field tables below. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd_analysis.h"
+#include "cmd_args.h"
+#include "cmd_journal.h"
+
+/* ---- limitcycle ------------------------------------------------------------------ */
+
+FMT_WRITERS(write_cyc, ss_fmt_write_cycle, ss_fmt_cycle)
+
+static void print_multipliers(cmd_session *s, const ss_orbit *o) {
+  fprintf(s->out, "  multipliers ");
+  int col = 14, nl = 0, shown = 0;
+  for (int i = 0; i < o->nmult; i++) {
+    char b[96];
+    if (o->mult_kind[i] == SS_MULT_LOCKED) {
+      nl++;
+      continue;
+    }
+    if (o->mult_im[i] != 0)
+      snprintf(b, sizeof b, "%.6g%+.6gi (|%.6g|, %s)", o->mult_re[i], o->mult_im[i],
+               o->mult_abs[i], ss_fmt_mult_kind_name(o->mult_kind[i]));
+    else
+      snprintf(b, sizeof b, "%.6g (%s%s)", o->mult_re[i], ss_fmt_mult_kind_name(o->mult_kind[i]),
+               o->mult_kind[i] == SS_MULT_FLOW ? ", trivial" : "");
+    int w = (int)strlen(b);
+    if (shown++) {
+      if (col + 2 + w > 78) fprintf(s->out, ",\n              "), col = 14;
+      else fprintf(s->out, ", "), col += 2;
+    }
+    fputs(b, s->out);
+    col += w;
+  }
+  if (nl) fprintf(s->out, ",%s%d x 0 (locked: a stuck phase erases a wheel's rate)",
+                  col + 52 > 78 ? "\n              " : " ", nl);
+  fprintf(s->out, "\n              rigid-body rotation %.9g (removed); stability from the free "
+                  "ones\n", o->rigid);
+}
+
+static void print_cycle(cmd_session *s, const char *label, const ss_orbit *o, const char *from) {
+  char sec[96], a[48], b[48];
+  ss_fmt_section_text(&o->section, sec, sizeof sec);
+  if (o->verdict != SS_ORBIT_CYCLE) return;
+  fprintf(s->out, "Limit cycle %s: %s%s\n", label, ss_fmt_orbit_verdict(o),
+          o->stability == SS_STAB_UNSTABLE ? ": a transient does not stay on it" : "");
+  fprintf(s->out, "  period      %.7g s   (frequency %.5g Hz), %d return%s to the section\n",
+          o->period, o->freq, o->k, o->k == 1 ? "" : "s");
+  fprintf(s->out, "  shooting    Newton on the %s,\n              %s:\n"
+                  "              %d iteration%s, residual %.2g (tolerance %g)\n",
+          sec, from, o->iterations, o->iterations == 1 ? "" : "s", o->residual, o->tol);
+  print_multipliers(s, o);
+  fprintf(s->out, "  largest     free |mu| = %.6g: %s\n", o->mu_max,
+          o->stability == SS_STAB_STABLE     ? "inside the unit circle, stable"
+          : o->stability == SS_STAB_UNSTABLE ? "outside the unit circle, UNSTABLE"
+                                             : "on the unit circle (not hyperbolic)");
+  fprintf(s->out, "  stuck       wheel 1 %.1f %%, wheel 2 %.1f %% of the period (%d and %d stick "
+                  "entries)\n",
+          100 * o->stick_frac[0], 100 * o->stick_frac[1], o->nstick[0], o->nstick[1]);
+  fprintf(s->out, "  events      ");
+  int col = 14;
+  for (size_t i = 0; i < o->nev; i++) {
+    if (o->ev[i].kind == SS_EV_ARM) continue;
+    char e[64];
+    snprintf(e, sizeof e, "%s%d %.5f", ss_fmt_event_name(o->ev[i].kind), o->ev[i].wheel + 1, o->ev[i].t);
+    int w = (int)strlen(e);
+    if (col > 14 && col + 2 + w > 78) fprintf(s->out, "\n              "), col = 14;
+    else if (col > 14) fprintf(s->out, "  "), col += 2;
+    fputs(e, s->out);
+    col += w;
+  }
+  fprintf(s->out, "\n              (s after the section; the arming restarts are left out)\n");
+  const ss_orbit_series *m = ss_orbit_series_find(o, "Mshaft");
+  if (m)
+    fprintf(s->out, "  Mshaft      peak |Mshaft| %.1f Nm; min %s, max %s,\n"
+                    "              range %.1f Nm\n",
+            fmax(fabs(m->min), fabs(m->max)), ss_emit_fix(m->min, 1, a, sizeof a),
+            ss_emit_fix(m->max, 1, b, sizeof b), m->max - m->min);
+  fprintf(s->out, "Every series on one period (extremes located on the integrator's dense "
+                  "output;\nshow series describes them):\n");
+  const char *head[] = {"series", "unit", "min", "max", "mean"};
+  cmd_table t;
+  cmd_table_init(&t, 5, head, NULL, "llrrr");
+  for (size_t i = 0; i < o->nseries; i++) {
+    const ss_orbit_series *r = &o->series[i];
+    if (!r->si->eval) continue; /* time */
+    char c1[48], c2[48], c3[48];
+    const char *row[] = {r->si->name, *r->si->unit ? r->si->unit : "-",
+                         ss_emit_unit(r->min, r->si->unit, c1, sizeof c1),
+                         ss_emit_unit(r->max, r->si->unit, c2, sizeof c2),
+                         ss_emit_unit(r->mean, r->si->unit, c3, sizeof c3)};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 2);
+  cmd_table_free(&t);
+}
+
+static void cycle_slot_free(cmd_results *res, int k) {
+  ss_orbit_free(&res->cycles[k].orb);
+  ss_run_free(res->cycles[k].path);
+  res->cycles[k].path = NULL;
+}
+
+static const char *const from_choices[] = {"run", "start", NULL};
+static const char *const section_choices[] = {"stick", "level", NULL};
+/* limitcycle's options (parsing and completion). */
+enum { LO_UNTIL, LO_FROM, LO_SECTION, LO_WHEEL, LO_LEVEL, LO_TOL, LO_SETTLE, LO_TO, LO_N };
+const cmd_opt ana_cycle_opts[LO_N + 1] = {
+    [LO_UNTIL] = {"until", "num", NULL},    [LO_FROM] = {"from", "choice", from_choices},
+    [LO_SECTION] = {"section", "choice", section_choices},
+    [LO_WHEEL] = {"wheel", "num", NULL},    [LO_LEVEL] = {"level", "num", NULL},
+    [LO_TOL] = {"tol", "num", NULL},        [LO_SETTLE] = {"settle", "num", NULL},
+    [LO_TO] = {"to", "file", NULL},         [LO_N] = {NULL, NULL, NULL}};
+/* Completion offers those of the usage line only (tests/cli/test_units.c). */
+const cmd_opt ana_cycle_complete[] = {
+    {"settle", "num", NULL}, {"until", "num", NULL}, {"to", "file", NULL}, {NULL, NULL, NULL}};
+
+typedef struct cycle_args {
+  const char *label;
+  int from; /* 0 automatic, 1 the last run's end, 2 the parameters' start */
+  out_file of;
+  ss_orbit_opts o;
+} cycle_args;
+
+/* One option at word i (LO_*); returns the words used, or -1 after
+ * cmd_fail. */
+static int cycle_option(cmd_session *s, int argc, char **argv, int i, int opt, cycle_args *a) {
+  const char *w = argv[i];
+  int k;
+  long n;
+  if (opt == LO_SETTLE)
+    return cmd_fail(s, i, "settle is no longer needed: limitcycle computes the orbit by "
+                          "shooting, from the last run's end state (or `from start`)"), -1;
+  if (opt == LO_TO) return cmd_take_to(s, argc, argv, i, &a->of);
+  if (opt == LO_FROM) {
+    if (opt_need_value(s, argc, i, w, "run or start")) return -1;
+    if ((k = opt_index(from_choices, argv[i + 1])) < 0)
+      return cmd_fail(s, i + 1, "from '%s': accepted run (the last run's end state) or start "
+                      "(the parameters' initial state)", argv[i + 1]), -1;
+    a->from = k + 1;
+  } else if (opt == LO_SECTION) {
+    if (opt_choice(s, argc, argv, i, "stick or level", section_choices, ", ", " or ", &k)) return -1;
+    a->o.section = k == 0 ? SS_SEC_STICK : SS_SEC_LEVEL;
+  } else if (opt == LO_UNTIL) {
+    if (opt_need_value(s, argc, i, w, "a time TMAX (s)") ||
+        opt_positive(s, argv, i + 1, "until TMAX", "s", &a->o.t_transient))
+      return -1;
+  } else if (opt == LO_WHEEL) {
+    if (opt_need_value(s, argc, i, w, "1 or 2") || opt_whole(s, argv, i + 1, "wheel", 1, 2, &n))
+      return -1;
+    a->o.wheel = (int)n - 1;
+  } else if (opt == LO_LEVEL) {
+    if (opt_need_value(s, argc, i, w, "a relative rate in rad/s") ||
+        cmd_arg_double(s, argv, i + 1, "level", &a->o.level))
+      return -1;
+  } else { /* LO_TOL */
+    if (opt_need_value(s, argc, i, w, "a relative tolerance") ||
+        opt_positive(s, argv, i + 1, "tol", "", &a->o.tol))
+      return -1;
+    if (a->o.tol >= 0.1)
+      return cmd_fail(s, i + 1, "tol = %s: expected a relative tolerance below 0.1", argv[i + 1]), -1;
+  }
+  return 2;
+}
+
+static int cycle_parse(cmd_session *s, int argc, char **argv, cycle_args *a) {
+  for (int i = 1; i < argc; i++) {
+    const char *w = argv[i];
+    int opt = opt_lookup(ana_cycle_opts, w);
+    if (opt >= 0) {
+      int n = cycle_option(s, argc, argv, i, opt, a);
+      if (n < 0) return CMD_ERR;
+      i += n - 1;
+    } else if (!a->label) {
+      if (strlen(w) >= 64 || !w[0])
+        return cmd_fail(s, i, "label '%s': expected 1 to 63 characters", w);
+      a->label = w;
+    } else {
+      return cmd_fail(s, i, "unexpected '%s' (the label is already '%s'); usage: %s", w, a->label,
+                      s->cur_cmd->usage);
+    }
+  }
+  return CMD_OK;
+}
+
+/* A verdict other than a cycle, as the failure it is (frees orb). */
+static int no_cycle(cmd_session *s, ss_orbit *orbp, const ss_orbit_opts *op, int use_run,
+                    const char *fromtxt) {
+  const ss_orbit orb = *orbp;
+  const ss_orbit_opts o = *op;
+  char sec[96];
+  ss_fmt_section_text(&orb.section, sec, sizeof sec);
+  if (orb.verdict == SS_ORBIT_STEADY) {
+    if (isfinite(orb.decay))
+      cmd_fail(s, -1, "no limit cycle: the oscillation decays by a factor %.4g per return to "
+                      "the %s (%d returns): the drive settles to a steady state (equilibria "
+                      "lists them)", orb.decay, sec, orb.nreturns);
+    else if (orb.converged)
+      cmd_fail(s, -1, "no limit cycle: shooting on the %s converges on the steady state itself "
+                      "(w1 varies by less than %g rad/s on the orbit): the oscillation decays "
+                      "(equilibria lists the states)", sec, o.amp_min);
+    else
+      cmd_fail(s, -1, "no limit cycle: the motion %s has settled to a steady state (w1 varies "
+                      "by less than %g rad/s; equilibria lists the states)",
+               use_run ? "at the end of the last run" : "of the parameters", o.amp_min);
+    ss_orbit_free(orbp);
+    return CMD_ERR;
+  }
+  if (orb.verdict == SS_ORBIT_IRREGULAR) {
+    cmd_fail(s, -1, "not periodic: shooting found no orbit of 1 to %d returns to the %s (%s; "
+                    "last residual %.2g, tolerance %g); %d returns of the transient stay up to "
+                    "%.3g apart (relative to the coordinates' ranges); largest Lyapunov exponent "
+                    "%+.3g 1/s%s", o.max_k, sec, fromtxt, orb.residual, o.tol, orb.nreturns,
+             orb.spread, orb.lyapunov,
+             orb.lyapunov > 0.01 ? ": chaotic" : orb.lyapunov < -0.01 ? ": still converging, try "
+                                                                        "until T" : "");
+    ss_orbit_free(orbp);
+    return CMD_ERR;
+  }
+  return CMD_OK;
+}
+
+/* Stores the cycle under label: the same label is replaced, else it is
+ * appended (dropping the oldest); returns its slot. */
+static int store_cycle(cmd_session *s, cmd_results *res, const char *label, const ss_orbit *orb,
+                       ss_run *path) {
+  int k;
+  for (k = 0; k < res->ncycles; k++)
+    if (strcmp(res->cycles[k].label, label) == 0) break;
+  if (k < res->ncycles) {
+    cycle_slot_free(res, k);
+  } else {
+    if (res->ncycles == CMD_RES_CYCLES) {
+      cycle_slot_free(res, 0);
+      memmove(&res->cycles[0], &res->cycles[1], sizeof res->cycles[0] * (CMD_RES_CYCLES - 1));
+      if (res->last_cycle > 0) res->last_cycle--;
+      k = CMD_RES_CYCLES - 1;
+    } else {
+      k = res->ncycles++;
+    }
+  }
+  snprintf(res->cycles[k].label, sizeof res->cycles[k].label, "%s", label);
+  res->cycles[k].p = s->p;
+  res->cycles[k].orb = *orb;
+  res->cycles[k].path = path;
+  res->cycles[k].t_offset = 0;
+  res->last_cycle = k + 1;
+  return k;
+}
+
+int cmd_limitcycle(cmd_session *s, int argc, char **argv) {
+  cycle_args a = {0};
+  ss_orbit_opts_default(&a.o);
+  if (cycle_parse(s, argc, argv, &a)) return CMD_ERR;
+  const char *label = a.label;
+  int from = a.from;
+  ss_orbit_opts o = a.o;
+  if (from == 1 && cmd_need_run(s)) return CMD_ERR;
+  /* the last run's end state when it was made with the current parameters */
+  int use_run = from == 1 || (from == 0 && s->run && !s->run_partial &&
+                              memcmp(&s->run->p, &s->p, sizeof s->p) == 0);
+  if (from == 1 && memcmp(&s->run->p, &s->p, sizeof s->p) != 0)
+    return cmd_fail(s, -1, "the last run was made with other parameters: run it again, or use "
+                           "limitcycle from start");
+  cmd_results *res = cmd_results_get(s);
+  if (!res) return cmd_fail(s, -1, "out of memory");
+  ss_orbit orb;
+  ss_error e = {0, ""};
+  double t0 = cmd_now_s();
+  int rc = ss_orbit_find(&s->p, use_run ? &s->run->end : NULL, &o, s->stop, &orb, &e);
+  double wall = cmd_now_s() - t0;
+  if (rc == SS_EINTR) {
+    ss_orbit_free(&orb);
+    if (s->interactive) fputc('\n', s->out);
+    cmd_fail(s, -1, "interrupted; no cycle stored");
+    return CMD_INTR;
+  }
+  if (rc) {
+    ss_orbit_free(&orb);
+    return cmd_fail(s, -1, "no limit cycle: %s", e.msg);
+  }
+  char fromtxt[96];
+  if (use_run)
+    snprintf(fromtxt, sizeof fromtxt, "from the last run's end (t = %.6g s)", s->run->end.t);
+  else
+    snprintf(fromtxt, sizeof fromtxt, "after a %.4g s transient from the initial state",
+             orb.t_searched);
+  if (orb.verdict == SS_ORBIT_STEADY || orb.verdict == SS_ORBIT_IRREGULAR)
+    return no_cycle(s, &orb, &o, use_run, fromtxt);
+  /* one period on a fine grid, for plot phase and export */
+  ss_params pp = s->p;
+  pp.dt = fmin(s->p.dt, orb.period / 2000);
+  pp.maxpoints = 1e6;
+  ss_run *path = NULL;
+  if (ss_simulate_from(&pp, &orb.x0, orb.period, s->stop, &path, &e)) {
+    ss_run_free(path);
+    path = NULL;
+  }
+  char deflabel[64];
+  if (!label) {
+    snprintf(deflabel, sizeof deflabel, "M0=%.8g", s->p.M0);
+    label = deflabel;
+  }
+  int k = store_cycle(s, res, label, &orb, path);
+  print_cycle(s, label, &res->cycles[k].orb, fromtxt);
+  if (!s->quiet)
+    fprintf(s->out, "(%.0f ms; %ld integrator steps)\n", 1e3 * wall, orb.st.steps);
+  { /* save: the cycle, found on the last run or from the initial state */
+    static const char *const from_run[] = {"run", NULL};
+    char slot[80];
+    snprintf(slot, sizeof slot, "cycle %s", label);
+    cmd_journal_record(s, slot, NULL, argc, argv, use_run ? from_run : NULL);
+  }
+  ss_fmt_cycle x = {label, &res->cycles[k].orb};
+  return cmd_write_out(s, &a.of, write_cyc_csv, write_cyc_json, &x);
+}

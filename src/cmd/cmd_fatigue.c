@@ -1,0 +1,282 @@
+/* fatigue: the rainflow count and Miner damage of a torque series over the
+ * last limit cycle, the last run or a window of it (the analysis library's
+ * ana_fatigue.c), printed per range bin and written with `to FILE.csv|.json`
+ * from the field table below. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd_analysis.h"
+#include "cmd_journal.h"
+
+FMT_WRITERS(write_fat, ss_fmt_write_fatigue, ss_fmt_fatigue)
+
+/* fatigue's options (parsing and completion). */
+enum { FO_CYCLE, FO_RUN, FO_FROM, FO_K, FO_SREF, FO_NREF, FO_D, FO_BINS, FO_TO, FO_N };
+const cmd_opt ana_fatigue_opts[FO_N + 1] = {
+    [FO_CYCLE] = {"cycle", "", NULL}, [FO_RUN] = {"run", "", NULL},
+    [FO_FROM] = {"from", "num =to num", NULL}, [FO_K] = {"k", "num", NULL},
+    [FO_SREF] = {"Sref", "num", NULL}, [FO_NREF] = {"Nref", "num", NULL},
+    [FO_D] = {"d", "num", NULL},       [FO_BINS] = {"bins", "num", NULL},
+    [FO_TO] = {"to", "file", NULL},    [FO_N] = {NULL, NULL, NULL}};
+
+typedef struct fat_args {
+  const ss_series_info *si;
+  int window; /* 0 default, 1 cycle, 2 run, 3 from..to */
+  int window_i, series_i;
+  double t0, t1;
+  long nbins;
+  ss_sn_curve sn;
+  double d_axle;
+  out_file of;
+} fat_args;
+
+#define TWICE "the window is given twice; accepted one of cycle, run, from T0 to T1"
+
+/* The window at word i (FO_CYCLE, FO_RUN, FO_FROM T0 to T1); returns the
+ * words used or -1. */
+static int fat_window(cmd_session *s, int argc, char **argv, int i, int opt, fat_args *a) {
+  if (a->window) return cmd_fail(s, i, TWICE), -1;
+  if (opt != FO_FROM) {
+    a->window = opt == FO_CYCLE ? 1 : 2, a->window_i = i;
+    return 1;
+  }
+  if (i + 3 >= argc || strcmp(argv[i + 2], "to") != 0)
+    return cmd_fail(s, i, "expected 'from T0 to T1' (times in s); usage: %s", s->cur_cmd->usage), -1;
+  if (cmd_arg_double(s, argv, i + 1, "T0", &a->t0) || cmd_arg_double(s, argv, i + 3, "T1", &a->t1))
+    return -1;
+  if (!(a->t0 >= 0) || !(a->t1 > a->t0))
+    return cmd_fail(s, i + 3, "from %s to %s s: expected 0 <= T0 < T1", argv[i + 1], argv[i + 3]), -1;
+  a->window = 3, a->window_i = i;
+  return 4;
+}
+
+/* An S-N option, bins or to at word i (FO_*); returns the words used or -1. */
+static int fat_option(cmd_session *s, int argc, char **argv, int i, int opt, fat_args *a) {
+  const char *w = argv[i];
+  ss_sn_curve *sn = &a->sn;
+  if (opt == FO_TO) return cmd_take_to(s, argc, argv, i, &a->of);
+  if (opt == FO_BINS) {
+    if (opt_need_value(s, argc, i, w, "a number of bins") ||
+        opt_whole(s, argv, i + 1, "bins", 1, 1000, &a->nbins))
+      return -1;
+    return 2;
+  }
+  /* FO_K, FO_SREF, FO_NREF, FO_D: a positive number */
+  static const struct {
+    const char *need, *name, *unit;
+  } num[FO_N] = {[FO_K] = {"the S-N slope exponent K", "k", ""},
+                 [FO_SREF] = {"a stress range in MPa", "Sref", "MPa"},
+                 [FO_NREF] = {"a number of cycles", "Nref", "cycles"},
+                 [FO_D] = {"the axle diameter in m", "d", "m"}};
+  double *dst = opt == FO_K      ? &sn->k
+                : opt == FO_SREF ? &sn->S_ref
+                : opt == FO_NREF ? &sn->N_ref
+                : opt == FO_D    ? &a->d_axle
+                                 : NULL;
+  if (!dst) return cmd_fail(s, i, "fatigue: option '%s' is not a number option", w), -1;
+  if (opt_need_value(s, argc, i, w, num[opt].need) ||
+      opt_positive(s, argv, i + 1, num[opt].name, num[opt].unit, dst))
+    return -1;
+  if (opt == FO_SREF) sn->S_ref *= 1e6;
+  if (opt == FO_D && a->d_axle > 2)
+    return cmd_fail(s, i + 1, "d = %s m: an axle diameter is in metres (0.16 is 160 mm)",
+                    argv[i + 1]), -1;
+  return 2;
+}
+
+static int fat_parse(cmd_session *s, int argc, char **argv, fat_args *a) {
+  for (int i = 1; i < argc; i++) {
+    const char *w = argv[i];
+    int opt = opt_lookup(ana_fatigue_opts, w), n;
+    if (opt >= 0) {
+      int win = opt == FO_CYCLE || opt == FO_RUN || opt == FO_FROM;
+      n = win ? fat_window(s, argc, argv, i, opt, a) : fat_option(s, argc, argv, i, opt, a);
+      if (n < 0) return CMD_ERR;
+      i += n - 1;
+    } else if (a->series_i < 0 && i == 1) {
+      if (cmd_arg_series(s, argv, i, &a->si)) return CMD_ERR;
+      if (strcmp(a->si->unit, "Nm") != 0)
+        return cmd_fail(s, i, "%s is in %s, not a torque: fatigue counts a torque in Nm (Mshaft, "
+                              "Mcoupling, Mt1, Mt2, Mm)",
+                        a->si->name, *a->si->unit ? a->si->unit : "no unit");
+      a->series_i = i;
+    } else {
+      return cmd_fail(s, i, "unexpected '%s'; usage: %s", w, s->cur_cmd->usage);
+    }
+  }
+  if (a->d_axle > 0) a->sn.stress_per_unit = ss_shaft_stress_per_torque(a->d_axle);
+  return CMD_OK;
+}
+
+/* Index of the last limit cycle when it was computed for the session's
+ * current parameters, or -1. */
+static int cycle_current(cmd_session *s, cmd_results *res) {
+  if (!res || res->last_cycle < 1 || res->last_cycle > res->ncycles) return -1;
+  int k = res->last_cycle - 1;
+  return memcmp(&res->cycles[k].p, &s->p, sizeof s->p) == 0 &&
+                 res->cycles[k].orb.verdict == SS_ORBIT_CYCLE
+             ? k
+             : -1;
+}
+
+/* The window counted: the cycle ci (window 1), the run (2) or t0 .. t1 of
+ * it (3), described in wdesc; sets t0, t1 and *periodic. */
+static int fat_resolve(cmd_session *s, char **argv, cmd_results *res, fat_args *a, int *cip,
+                       int *periodic, char *wdesc, size_t size) {
+  int ci = cycle_current(s, res);
+  *cip = ci, *periodic = 0;
+  if (a->window == 1 && ci < 0)
+    return cmd_fail(s, a->window_i, "no limit cycle for the current parameters: use limitcycle "
+                                    "first");
+  if (a->window == 0) a->window = ci >= 0 ? 1 : 2;
+  if (a->window == 1 && res->cycles[ci].orb.stability != SS_STAB_STABLE)
+    return cmd_fail(s, a->window_i, "the limit cycle %s is unstable (largest multiplier %.4g): the "
+                                    "drive does not stay on it; count a run instead (fatigue run)",
+                    res->cycles[ci].label, res->cycles[ci].orb.mu_max);
+  if (a->window != 1 && cmd_need_run(s)) return CMD_ERR;
+  const ss_run *run = s->run;
+  if (a->window != 1 && run->n < 3)
+    return cmd_fail(s, -1, "the last run has %zu output points: too short", run->n);
+  if (a->window == 1) {
+    const ss_orbit *c = &res->cycles[ci].orb;
+    a->t0 = 0, a->t1 = c->period, *periodic = 1;
+    snprintf(wdesc, size, "the limit cycle %s: one period of %.6f s, from its %zu exact "
+                          "turning points (independent of dt), counted as periodic",
+             res->cycles[ci].label, c->period, ss_orbit_series_find(c, a->si->name)->nturn);
+  } else if (a->window == 2) {
+    a->t0 = run->t[0], a->t1 = run->t[run->n - 1];
+    snprintf(wdesc, size, "the whole last run: t = %.4f .. %.4f s, residue as half cycles", a->t0,
+             a->t1);
+  } else {
+    if (a->t1 > run->t[run->n - 1] * (1 + 1e-12))
+      return cmd_fail(s, a->window_i + 3, "T1 = %s s is beyond the end of the last run (%g s)",
+                      argv[a->window_i + 3], run->t[run->n - 1]);
+    snprintf(wdesc, size, "t = %.4f .. %.4f s of the last run, residue as half cycles", a->t0,
+             a->t1);
+  }
+  return CMD_OK;
+}
+
+/* The count, the damage and the histogram with its damage per bin (the
+ * arrays are the caller's to free, also on failure). */
+typedef struct fat_out {
+  ss_rainflow rf;
+  ss_damage d;
+  double *edges, *counts, *bdam;
+} fat_out;
+
+static int fat_compute(cmd_session *s, cmd_results *res, const fat_args *a, int ci, int periodic,
+                       fat_out *o) {
+  ss_error e = {0, ""};
+  memset(&o->rf, 0, sizeof o->rf);
+  if (a->window == 1 ? ss_orbit_fatigue(&res->cycles[ci].orb, a->si->name, &a->sn, &o->rf, &o->d, &e)
+                     : ss_run_fatigue(s->run, a->si, a->t0, a->t1, 0, periodic, &a->sn, &o->rf,
+                                      &o->d, &e)) {
+    ss_rainflow_free(&o->rf);
+    return cmd_fail(s, -1, "%s", e.msg);
+  }
+  o->edges = calloc((size_t)a->nbins + 1, sizeof *o->edges);
+  o->counts = calloc((size_t)a->nbins, sizeof *o->counts);
+  o->bdam = calloc((size_t)a->nbins, sizeof *o->bdam);
+  if (!o->edges || !o->counts || !o->bdam) {
+    ss_rainflow_free(&o->rf);
+    return cmd_fail(s, -1, "out of memory");
+  }
+  if (o->rf.n > 0 && ss_rainflow_histogram(&o->rf, (int)a->nbins, 0, o->edges, o->counts, &e)) {
+    ss_rainflow_free(&o->rf);
+    return cmd_fail(s, -1, "%s", e.msg);
+  }
+  ss_miner_bins(&o->rf, &a->sn, (int)a->nbins, o->edges, o->bdam);
+  return CMD_OK;
+}
+
+static void print_fatigue(cmd_session *s, const fat_args *a, const ss_fmt_fatigue *x, const char *wdesc) {
+  const ss_sn_curve *sn = &a->sn;
+  const ss_damage *d = x->d;
+  const ss_rainflow *rf = x->rf;
+  fprintf(s->out, "Rainflow count (ASTM E1049) of %s [%s]\n  over %s\n", a->si->name,
+          a->si->unit, wdesc);
+  fprintf(s->out,
+          "S-N curve: N = %g (%g MPa / S)^%g cycles, no endurance limit%s; stress range S = 16 M/(pi "
+          "d^3)\nin a solid round axle of d = %.4g m (%.1f Pa per Nm).\n",
+          sn->N_ref, sn->S_ref / 1e6, sn->k, sn->S_cut > 0 ? " (cut-off set)" : "",
+          ss_shaft_diameter(sn->stress_per_unit), sn->stress_per_unit);
+  ss_sn_curve sn0;
+  ss_sn_curve_default(&sn0);
+  int is_def = memcmp(&sn0, sn, sizeof *sn) == 0;
+  fprintf(s->out, "%s: k = 5, 100 MPa at 2e6 cycles (the IIW shear curve FAT 100), d = 0.16 m,\n"
+                  "are placeholders: a real axle's assessment uses its own material and detail data\n"
+                  "(EN 13103/13104, notch factors at the wheel seats).\n",
+          is_def ? "These defaults" : "Changed from the defaults, which");
+  emit_table et;
+  emit_table_init(&et, ss_fmt_bin_fields, ss_fmt_bin_nfields);
+  double csum = 0;
+  for (int i = 0; i < (rf->n ? x->nbins : 0); i++) {
+    emit_table_row(&et, &i, x);
+    csum += x->counts[i];
+  }
+  char c3[64], c4[64];
+  const char *row[] = {"all", "", "", ss_emit_dec(csum, 1, c3, sizeof c3),
+                       ss_emit_sig(d->damage, 4, c4, sizeof c4), rf->n ? "100" : "-"};
+  cmd_table_row(&et.t, row);
+  cmd_table_show(s, &et.t, 2);
+  emit_table_free(&et);
+  fprintf(s->out, "  cycles: %g (%g full and %g half cycles) from %zu reversals; largest stress "
+                  "range %.2f MPa\n",
+          d->cycles, rf->full, rf->half, rf->n_reversals, d->S_max / 1e6);
+  fprintf(s->out, "  damage: %.4g over %.5g s = %.4g per second\n", d->damage, d->duration,
+          d->per_second);
+  if (isfinite(d->life_h))
+    fprintf(s->out, "  life:   %.4g h (%.4g s) of operation in this state until damage 1\n",
+            d->life_h, d->life_s);
+  else
+    fprintf(s->out, "  life:   unlimited (no damaging cycle)\n");
+}
+
+int cmd_fatigue(cmd_session *s, int argc, char **argv) {
+  fat_args a;
+  memset(&a, 0, sizeof a);
+  a.si = ss_series_find("Mshaft");
+  a.window_i = a.series_i = -1;
+  a.nbins = 10;
+  ss_sn_curve_default(&a.sn);
+  if (fat_parse(s, argc, argv, &a)) return CMD_ERR;
+  cmd_results *res = cmd_results_get(s);
+  if (!res) return cmd_fail(s, -1, "out of memory");
+  int ci, periodic;
+  char wdesc[200];
+  if (fat_resolve(s, argv, res, &a, &ci, &periodic, wdesc, sizeof wdesc)) return CMD_ERR;
+  fat_out o = {0};
+  if (fat_compute(s, res, &a, ci, periodic, &o)) {
+    free(o.edges), free(o.counts), free(o.bdam);
+    return CMD_ERR;
+  }
+  int window = a.window;
+  const ss_run *run = s->run;
+  const ss_series_info *si = a.si;
+
+  /* store */
+  if (res->have_fatigue) ss_rainflow_free(&res->fat_rf);
+  res->have_fatigue = 1;
+  res->fat_p = window == 1 ? s->p : run->p;
+  snprintf(res->fat_series, sizeof res->fat_series, "%s", si->name);
+  res->fat_t0 = a.t0, res->fat_t1 = a.t1;
+  res->fat_periodic = periodic;
+  res->fat_sn = a.sn;
+  res->fat_damage = o.d;
+  res->fat_rf = o.rf; /* owned by the store */
+
+  ss_fmt_fatigue x = {si->name, si->unit, window == 1 ? "cycle" : window == 2 ? "run" : "window", a.t0,
+               a.t1, periodic, &a.sn, &o.d, &res->fat_rf, (int)a.nbins, o.edges, o.counts, o.bdam};
+  print_fatigue(s, &a, &x, wdesc);
+  { /* save: counted on the limit cycle or on the last run */
+    char slot[80];
+    snprintf(slot, sizeof slot, "cycle %s", window == 1 ? res->cycles[ci].label : "");
+    const char *const from[] = {window == 1 ? slot : "run", NULL};
+    cmd_journal_record(s, "fatigue", NULL, argc, argv, from);
+  }
+  int rcw = cmd_write_out(s, &a.of, write_fat_csv, write_fat_json, &x);
+  free(o.edges), free(o.counts), free(o.bdam);
+  return rcw;
+}

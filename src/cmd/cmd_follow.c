@@ -1,0 +1,138 @@
+/* sweep PARAM FROM TO N follow: a sweep in which each point starts from the
+ * previous point's attractor (stickslip/attractor.h), up and down, so that
+ * hysteresis shows.  Output as in the analysis family: a table with units,
+ * `to FILE.csv` or `to FILE.json` written atomically, remembered for `save`,
+ * kept for `plot sweep` and the report. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd_attcells.h"
+#include "cmd_args.h"
+#include "cmd.h"
+#include "cmd_emit.h"
+#include "cmd_results.h"
+
+static int run_follow(const void *sp, void *r, ss_error *e) { return ss_follow_run(sp, r, e); }
+
+FMT_WRITERS(write_follow, ss_fmt_write_follow, ss_fmt_follow)
+
+/* PARAM FROM TO N follow [up|down|both] [transient T] [threads K] [to FILE]. */
+static int parse_follow(cmd_session *s, int argc, char **argv, ss_follow_spec *sp, out_file *of) {
+  const ss_param_info *pi;
+  if (cmd_arg_param(s, argv, 1, &pi)) return CMD_ERR;
+  if (pi->flags & (SS_PF_ENUM | SS_PF_INT))
+    return cmd_fail(s, 1, "%s is not a real-valued parameter: it cannot be followed", pi->name);
+  double from, to;
+  long n = 0, threads = 0;
+  if (cmd_arg_double(s, argv, 2, "FROM", &from) || cmd_arg_double(s, argv, 3, "TO", &to) ||
+      cmd_arg_whole(s, argv, 4, "N (points)", 2, 10000, &n))
+    return CMD_ERR;
+  if (!(from < to))
+    return cmd_fail(s, 3, "FROM = %s, TO = %s: a following sweep needs FROM < TO (follow up, "
+                          "down or both says where it starts)", argv[2], argv[3]);
+  ss_error e = {0, ""};
+  ss_params q = s->p;
+  if (ss_param_set(&q, pi, from, &e)) return cmd_fail(s, 2, "%s", e.msg);
+  if (ss_param_set(&q, pi, to, &e)) return cmd_fail(s, 3, "%s", e.msg);
+  sp->param = pi, sp->from = from, sp->to = to, sp->n = (int)n;
+  int i = 5;
+  if (strcmp(argv[i], "follow") != 0)
+    return cmd_fail(s, i, "expected 'follow' here; usage: sweep PARAM FROM TO N follow "
+                          "[up|down|both] [transient T] [threads K] [to FILE]");
+  if (i + 1 < argc) {
+    const char *d = argv[i + 1];
+    if (strcmp(d, "up") == 0) sp->dirs = SS_FOLLOW_UP, i++;
+    else if (strcmp(d, "down") == 0) sp->dirs = SS_FOLLOW_DOWN, i++;
+    else if (strcmp(d, "both") == 0) sp->dirs = SS_FOLLOW_BOTH, i++;
+  }
+  for (i++; i < argc; i++) {
+    const char *w = argv[i];
+    if (strcmp(w, "transient") == 0) {
+      if (cmd_opt_transient(s, argc, argv, i++, &sp->att.t_transient)) return CMD_ERR;
+    } else if (strcmp(w, "threads") == 0) {
+      if (cmd_opt_threads(s, argc, argv, i++, 2, &threads)) return CMD_ERR;
+    } else if (strcmp(w, "to") == 0) {
+      int k = cmd_take_to(s, argc, argv, i, of);
+      if (k < 0) return CMD_ERR;
+      i += k - 1;
+    } else {
+      return cmd_fail(s, i,
+                      "unexpected '%s': a following sweep accepts up, down or both, transient "
+                      "T, threads K (1 or 2: a direction is sequential), to FILE", w);
+    }
+  }
+  sp->threads = (int)threads;
+  return CMD_OK;
+}
+
+/* The table of the points done and where each direction leaves its attractor. */
+static void print_follow(cmd_session *s, const ss_follow_spec *sp, const ss_follow_result *r) {
+  const ss_param_info *pi = sp->param;
+  char a[40], b[40];
+  fprintf(s->out, "Sweep of %s from %s to %s %s following the attractor (%s; each point starts "
+                  "where the previous one's attractor is; a %g s transient, then shooting)\n",
+          pi->name, cmd_fmt(sp->from, a, sizeof a), cmd_fmt(sp->to, b, sizeof b), pi->unit,
+          sp->dirs == SS_FOLLOW_BOTH ? "up, then down" : sp->dirs == SS_FOLLOW_UP ? "up" : "down",
+          sp->att.t_transient);
+  const char *head[] = {"dir", pi->name, "attractor", "period", "w1", "dMshaft", "|mu|", "note"};
+  const char *unit[] = {"", pi->unit, "", "s", "rad/s", "Nm", "", ""};
+  cmd_table t;
+  cmd_table_init(&t, 8, head, unit, "lrlrrrrl");
+  for (size_t k = 0; k < r->n; k++) {
+    const ss_follow_point *p = &r->pt[k];
+    if (!p->done) continue;
+    char v[6][64], x[40];
+    cmd_att_cells(&p->a, v);
+    snprintf(x, sizeof x, "%.6g", p->x);
+    const char *row[] = {ss_fmt_follow_dir_name(p->dir), x, v[0], v[1], v[2], v[3], v[4], v[5]};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 2);
+  cmd_table_free(&t);
+  for (size_t k = 1; k < r->n; k++) {
+    const ss_follow_point *p0 = &r->pt[k - 1], *p1 = &r->pt[k];
+    if (p0->dir != p1->dir || !p0->done || !p1->done || !ss_follow_jump(&p0->a, &p1->a))
+      continue;
+    char c0[6][64], c1[6][64];
+    cmd_att_cells(&p0->a, c0);
+    cmd_att_cells(&p1->a, c1);
+    fprintf(s->out, "  %s: %s%s%s at %s = %.6g, %s%s%s at %.6g %s\n", ss_fmt_follow_dir_name(p1->dir), c0[0],
+            p0->a.kind == SS_ATT_CYCLE ? " " : "", p0->a.kind == SS_ATT_CYCLE ? c0[1] : "",
+            pi->name, p0->x, c1[0], p1->a.kind == SS_ATT_CYCLE ? " " : "",
+            p1->a.kind == SS_ATT_CYCLE ? c1[1] : "", p1->x, pi->unit);
+  }
+  fprintf(s->out, "  (period of a stable cycle found by shooting from the transient's end; "
+                  "w1: its range; dMshaft: the\n  axle torque's range; |mu|: the largest free "
+                  "Floquet multiplier)\n");
+}
+
+int cmd_sweep_follow(cmd_session *s, int argc, char **argv) {
+  if (argc < 6) return cmd_check_argc(s, argc, argv, 5, -1, "PARAM FROM TO N follow");
+  ss_follow_spec sp;
+  ss_follow_spec_default(&sp);
+  sp.base = s->p;
+  out_file of = {0};
+  if (parse_follow(s, argc, argv, &sp, &of)) return CMD_ERR;
+  cmd_results *res = cmd_results_get(s);
+  if (!res) return cmd_fail(s, -1, "out of memory");
+  ss_follow_result r;
+  ss_error e = {0, ""};
+  double wall;
+  int rc = cmd_run_progress(s, "sweep follow", &sp.progress, &sp.user, &sp.stop, run_follow, &sp,
+                            &r, &e, &wall);
+  if (rc && rc != SS_EINTR) {
+    ss_follow_result_free(&r);
+    return cmd_fail(s, -1, "%s", e.msg);
+  }
+  print_follow(s, &sp, &r);
+  ss_fmt_follow fx = {&sp, &r};
+  int out_rc = cmd_run_output(s, rc, wall, &of, write_follow_csv, write_follow_json, &fx);
+  if (res->have_follow) ss_follow_result_free(&res->follow);
+  res->follow = r;
+  res->follow_spec = sp;
+  res->follow_spec.progress = NULL, res->follow_spec.user = NULL, res->follow_spec.stop = NULL;
+  res->have_follow = 1;
+  res->follow_latest = 1;
+  return cmd_run_end(s, rc, out_rc, &e, "follow", argc, argv);
+}

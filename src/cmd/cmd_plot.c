@@ -1,0 +1,402 @@
+/* The figure commands: plot time | phase | characteristic | friction | sweep |
+ * map | branch | onset | basin | list.  Thin: collect the data from the last
+ * run, the library and the session's results (cmd_results.h), hand them to the
+ * plotting layer (plot.h), record the figure with a caption for the report.
+ *
+ * This file holds the one table of figure kinds (PLOT_KINDS below: name,
+ * function, usage, completion, help) that drives dispatch, the messages
+ * listing the kinds, `help plot` and completion, and the prologue every
+ * figure shares (`to FILE` and the options after it).  The figures are in
+ * cmd_plot_run.c (time, phase), cmd_plot_law.c (characteristic, friction),
+ * cmd_plot_sweep.c (sweep), cmd_plot_map.c (map, basin), cmd_plot_branch.c (branch,
+ * onset); their helpers in cmd_plot_util.c.  A new figure kind is one row of
+ * PLOT_KINDS and its function.
+ *
+ * Conventions kept in every figure:
+ *  - a quantity has one colour everywhere (wheel 1 blue, wheel 2 vermillion,
+ *    the motor side green, the axle twist/torque purple), and the stick
+ *    phases of a wheel are shaded in that wheel's colour;
+ *  - axis labels are the series registry's label and unit;
+ *  - the file is written atomically by the library (complete or absent), and
+ *    nothing in the session changes when a command fails. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "cmd_plot.h"
+
+static int plot_list(cmd_session *s, int argc, char **argv);
+
+/* ---- What each figure accepts after FILE (parsing, usage and completion) -------- */
+
+static const cmd_opt time_opts[] = {{"size", "text", NULL},  {"dpi", "num", NULL},
+                                    {"from", "num", NULL},   {"until", "num", NULL},
+                                    {"title", "text", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt curve_opts[] = {{"size", "text", NULL},     {"dpi", "num", NULL},
+                                     {"range", "num num", NULL}, {"title", "text", NULL},
+                                     {NULL, NULL, NULL}};
+static const cmd_opt sweep_fig_opts[] = {{"series", "series", NULL}, {"size", "text", NULL},
+                                         {"dpi", "num", NULL},       {"title", "text", NULL},
+                                         {NULL, NULL, NULL}};
+static const cmd_opt map_opts[] = {{"sigma", "", NULL},  {"size", "text", NULL},
+                                   {"dpi", "num", NULL}, {"title", "text", NULL},
+                                   {NULL, NULL, NULL}};
+static const cmd_opt branch_opts[] = {{"size", "text", NULL}, {"dpi", "num", NULL},
+                                      {"title", "text", NULL}, {NULL, NULL, NULL}};
+
+/* ---- The table of figure kinds ---------------------------------------------------
+ * K(name, words before `to` (a function, or NULL and the message when a word
+ * stands there), draw, usage, completion's positional words, options, help
+ * lines).  LAST is the last row (K, but for the command's usage line). */
+#define PLOT_KINDS(K, LAST)                                                                   \
+  K("time", plot_time_args, NULL, plot_time,                                                  \
+    "plot time SERIES... [| SERIES...] to FILE [size WxH] [dpi D] [from T0] [until T1] "      \
+    "[title TEXT]",                                                                            \
+    "series... =to file", time_opts,                                                          \
+    "  plot time SERIES... [| SERIES...] to FILE   time histories of the last run;\n"          \
+    "      `|` starts a new panel below, on the same time axis.  The stick phases of\n"       \
+    "      each wheel are shaded (wheel 1 blue, wheel 2 vermillion); a quantity has\n"        \
+    "      the same colour in every figure.  Paper Figs 6, 7, 8, 11.\n")                      \
+  K("phase", plot_phase_args, NULL, plot_phase,                                               \
+    "plot phase X Y to FILE [size WxH] [dpi D] [from T0] [until T1] [title TEXT]",            \
+    "series series =to file", time_opts,                                                      \
+    "  plot phase X Y to FILE    phase portrait of two series of the last run, the\n"         \
+    "      start marked; the limit cycle (limitcycle) emphasised, or, when none was\n"        \
+    "      analysed for this run, the last fifth of it (the legend says which).\n"            \
+    "      Figs 9, 10.\n")                                                                    \
+  K("characteristic", NULL,                                                                   \
+    "plot characteristic takes no series: `plot characteristic to FILE`",                     \
+    plot_characteristic,                                                                      \
+    "plot characteristic to FILE [size WxH] [dpi D] [range W0 W1] [title TEXT]",              \
+    "=to file", curve_opts,                                                                   \
+    "  plot characteristic to FILE   friction torque against the wheel rate (rad/s)\n"        \
+    "      with M, I, R, the tangent at I, the line RM, v/r, the motor line of the\n"         \
+    "      current M0, Km and the equilibria (filled stable, open unstable).  Figs 2bis, 5.\n") \
+  K("friction", NULL, "plot friction takes no series: `plot friction to FILE`", plot_friction, \
+    "plot friction to FILE [size WxH] [dpi D] [range S0 S1] [title TEXT]", "=to file",        \
+    curve_opts,                                                                               \
+    "  plot friction to FILE     the law tau(s), s in m/s, with its odd extension and\n"      \
+    "      the jump at s = 0 (default -0.5 to 2 m/s; `range -0.01 0.1` to see the rise).\n"   \
+    "      Fig 4.\n")                                                                         \
+  K("sweep", NULL, "usage: plot sweep to FILE [series NAME]", plot_sweep,                     \
+    "plot sweep to FILE [series NAME] [size WxH] [dpi D] [title TEXT]", "=to file",           \
+    sweep_fig_opts,                                                                           \
+    "  plot sweep to FILE [series NAME]   the last 1-D sweep: NAME (default the first\n"      \
+    "      series the sweep kept, else w1) at the tracked equilibrium, solid where\n"         \
+    "      stable and dashed where not, with the attractor's min/max when the sweep ran\n"    \
+    "      transients; below it sigma, the largest real part; boundaries as lines.\n")        \
+  K("map", NULL, "usage: plot map to FILE [sigma]", plot_map,                                 \
+    "plot map to FILE [sigma] [size WxH] [dpi D] [title TEXT]", "=to file", map_opts,         \
+    "  plot map to FILE [sigma]  the last two-parameter sweep as a stability map, or\n"       \
+    "      with `sigma` the growth rate as a heatmap with sigma = 0 marked.\n")               \
+  K("branch", NULL, "usage: plot branch to FILE", plot_branch,                                \
+    "plot branch to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,           \
+    "  plot branch to FILE       the bifurcation diagram: the last branch of cycles\n"        \
+    "      (branch cycle; max and min of w1 on each cycle) with the last steady branch\n"     \
+    "      in the same parameter (branch steady; the wheel rate), solid stable, dashed\n"     \
+    "      unstable, switching at the located points; H, LP, NS, LPC, PD, BP and the\n"       \
+    "      event changes marked; below, the largest free Floquet multiplier.\n")              \
+  K("onset", NULL, "usage: plot onset to FILE", plot_onset,                                   \
+    "plot onset to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,            \
+    "  plot onset to FILE        the last onset curves (branch onset): the Hopf curve,\n"     \
+    "      the lowest stable cycle, the fold of cycles, the hysteresis band shaded and\n"     \
+    "      the tangent construction's M0.\n")                                                 \
+  K("basin", NULL, "usage: plot basin to FILE [size WxH] [dpi D] [title TEXT]", plot_basin,   \
+    "plot basin to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,            \
+    "  plot basin to FILE        the last basin: which attractor each start state\n"          \
+    "      reaches, one colour per category, named in the legend.  plot sweep after\n"        \
+    "      sweep ... follow draws the attractor up (blue) and down (vermillion).\n")          \
+  LAST("list", NULL, NULL, NULL, "plot list", "", NULL,                                  \
+       "  plot list                 the figures written so far, with their captions.\n")
+
+#define ROW(name, args, noargs, draw, usage, pos, opts, help) \
+  {name, usage, opts, noargs, args, draw},
+static const plot_kind kinds[] = {PLOT_KINDS(ROW, ROW)};
+#define NKINDS (sizeof kinds / sizeof kinds[0])
+
+/* For the command's definition: completion and help, from the same rows. */
+#define NAME(name, args, noargs, draw, usage, pos, opts, help) name,
+static const char *const subs[] = {PLOT_KINDS(NAME, NAME) NULL};
+#define SYNTAX(name, args, noargs, draw, usage, pos, opts, help) {name, pos, NULL, opts},
+static const cmd_syntax plot_syntax[] = {PLOT_KINDS(SYNTAX, SYNTAX){NULL, NULL, NULL, NULL}};
+#define BAR(name, args, noargs, draw, usage, pos, opts, help) name "|"
+#define BAR_LAST(name, args, noargs, draw, usage, pos, opts, help) name
+#define HELP(name, args, noargs, draw, usage, pos, opts, help) help
+
+/* ---- The prologue: `to FILE [options]` ------------------------------------------ */
+
+static const char *const opt_names[] = {"size", "dpi", "from", "until", "title",
+                                        "series", "range", "sigma", NULL};
+
+/* The OPT_* bits of a kind's options. */
+static unsigned opt_mask(const cmd_opt *opts) {
+  unsigned m = 0;
+  for (; opts && opts->name; opts++)
+    for (int j = 0; opt_names[j]; j++)
+      if (strcmp(opt_names[j], opts->name) == 0) m |= 1u << j;
+  return m;
+}
+
+static void opt_list(ss_sbuf *sb, unsigned allowed) {
+  int first = 1;
+  for (int i = 0; opt_names[i]; i++)
+    if (allowed & (1u << i)) {
+      ss_sb_printf(sb, "%s%s", first ? "" : ", ", opt_names[i]);
+      first = 0;
+    }
+}
+
+static int is_figure_ext(const char *path) {
+  const char *slash = strrchr(path, '/');
+  const char *base = slash ? slash + 1 : path;
+  const char *dot = strrchr(base, '.');
+  return dot && dot != base &&
+         (!strcasecmp(dot, ".png") || !strcasecmp(dot, ".svg") || !strcasecmp(dot, ".pdf"));
+}
+
+static int parse_size(cmd_session *s, char **argv, int i, int *w, int *h) {
+  const char *t = argv[i];
+  char *end;
+  long a = strtol(t, &end, 10);
+  if (end == t || (*end != 'x' && *end != 'X'))
+    return cmd_fail(s, i, "size '%s': expected WIDTHxHEIGHT in pixels, e.g. 1200x800", t);
+  const char *u = end + 1;
+  long b = strtol(u, &end, 10);
+  if (end == u || *end)
+    return cmd_fail(s, i, "size '%s': expected WIDTHxHEIGHT in pixels, e.g. 1200x800", t);
+  if (a < 16 || a > 20000 || b < 16 || b > 20000)
+    return cmd_fail(s, i, "size %ld x %ld px is out of range: use 16 to 20000 each", a, b);
+  *w = (int)a;
+  *h = (int)b;
+  return CMD_OK;
+}
+
+
+/* `to FILE` at or after first, the file name's extension checked. */
+static int parse_file(cmd_session *s, const plot_kind *k, int argc, char **argv, int first,
+                      plot_opts *o) {
+  o->w = PLOT_W;
+  o->h = PLOT_H;
+  o->dpi = PLOT_DPI;
+  o->to = -1;
+  for (int i = first; i < argc; i++)
+    if (strcmp(argv[i], "to") == 0) {
+      o->to = i;
+      break;
+    }
+  if (o->to < 0)
+    return cmd_fail(s, -1, "missing `to FILE` (a .png, .svg or .pdf); usage: %s", k->usage);
+  if (o->to + 1 >= argc)
+    return cmd_fail(s, o->to, "missing the file name after `to` (a .png, .svg or .pdf)");
+  o->path_arg = o->to + 1;
+  o->path = argv[o->path_arg];
+  if (!is_figure_ext(o->path)) {
+    const char *slash = strrchr(o->path, '/');
+    const char *dot = strrchr(slash ? slash + 1 : o->path, '.');
+    if (dot && dot != (slash ? slash + 1 : o->path))
+      return cmd_fail(s, o->path_arg,
+                      "'%s': unknown figure format '%s': the file name must end in .png, .svg "
+                      "or .pdf",
+                      o->path, dot);
+    return cmd_fail(s, o->path_arg,
+                    "'%s' has no extension: the file name must end in .png, .svg or .pdf",
+                    o->path);
+  }
+  return CMD_OK;
+}
+
+/* The option argv[i] (bit) and its values; *used: how many values it took. */
+static int parse_option(cmd_session *s, int argc, char **argv, int i, unsigned bit,
+                        plot_opts *o, int *used) {
+  *used = 0;
+  if (bit == OPT_SIGMA) {
+    o->sigma = 1;
+    return CMD_OK;
+  }
+  int nval = bit == OPT_RANGE ? 2 : 1;
+  if (i + nval >= argc)
+    return cmd_fail(s, i, "option %s needs %s", argv[i],
+                    bit == OPT_SIZE    ? "WIDTHxHEIGHT (pixels), e.g. size 1200x800"
+                    : bit == OPT_DPI   ? "a resolution in dots per inch, e.g. dpi 150"
+                    : bit == OPT_TITLE ? "a text (quote it), e.g. title 'Fig. 6' or title ''"
+                    : bit == OPT_SERIES ? "a series name, e.g. series w1"
+                    : bit == OPT_RANGE ? "two numbers LO HI"
+                                       : "a time in seconds");
+  switch (bit) {
+  case OPT_SIZE:
+    if (parse_size(s, argv, i + 1, &o->w, &o->h)) return CMD_ERR;
+    if (strcasecmp(strrchr(o->path, '.'), ".png") == 0 &&
+        (long)o->w * o->h > SS_PNG_MAX_PIXELS)
+      return cmd_fail(s, i + 1,
+                      "size %s is %.0f million pixels: a PNG is limited to %ld million (e.g. "
+                      "8000x5000); use a smaller size, or .svg or .pdf for a large page",
+                      argv[i + 1], (double)o->w * o->h / 1e6, SS_PNG_MAX_PIXELS / 1000000);
+    break;
+  case OPT_DPI:
+    if (cmd_arg_double(s, argv, i + 1, "dpi", &o->dpi)) return CMD_ERR;
+    if (!(o->dpi >= 10 && o->dpi <= 2400))
+      return cmd_fail(s, i + 1, "dpi = %s is out of range: use 10 to 2400", argv[i + 1]);
+    break;
+  case OPT_FROM:
+    if (cmd_arg_double(s, argv, i + 1, "from T0", &o->t0)) return CMD_ERR;
+    o->have_from = 1;
+    break;
+  case OPT_UNTIL:
+    if (cmd_arg_double(s, argv, i + 1, "until T1", &o->t1)) return CMD_ERR;
+    o->have_until = 1;
+    break;
+  case OPT_TITLE:
+    o->have_title = 1;
+    o->title = argv[i + 1];
+    break;
+  case OPT_SERIES: {
+    const ss_series_info *si;
+    if (cmd_arg_series(s, argv, i + 1, &si)) return CMD_ERR;
+    o->series = argv[i + 1];
+    o->series_arg = i + 1;
+    break;
+  }
+  case OPT_RANGE:
+    if (cmd_arg_double(s, argv, i + 1, "range LO", &o->r0) ||
+        cmd_arg_double(s, argv, i + 2, "range HI", &o->r1))
+      return CMD_ERR;
+    if (!(o->r0 < o->r1))
+      return cmd_fail(s, i + 2, "range %s %s: LO must be below HI", argv[i + 1], argv[i + 2]);
+    o->have_range = 1;
+    break;
+  }
+  *used = nval;
+  return CMD_OK;
+}
+
+/* Parses `to FILE [options]` (the first word `to` at or after first), the
+ * options those of the kind. */
+static int parse_tail(cmd_session *s, const plot_kind *k, int argc, char **argv, int first,
+                      plot_opts *o) {
+  if (parse_file(s, k, argc, argv, first, o)) return CMD_ERR;
+  unsigned allowed = opt_mask(k->opts);
+  for (int i = o->path_arg + 1; i < argc; i++) {
+    int idx = -1;
+    for (int j = 0; opt_names[j]; j++)
+      if (strcmp(opt_names[j], argv[i]) == 0) idx = j;
+    if (idx < 0 || !(allowed & (1u << idx))) {
+      ss_sbuf sb = SS_SBUF_INIT;
+      opt_list(&sb, allowed);
+      cmd_fail(s, i, "unknown option '%s' after the file name: accepted %s", argv[i],
+               allowed ? ss_sb_str(&sb) : "none");
+      ss_sb_free(&sb);
+      return CMD_ERR;
+    }
+    int nval;
+    if (parse_option(s, argc, argv, i, 1u << idx, o, &nval)) return CMD_ERR;
+    i += nval;
+  }
+  if (o->have_from && o->have_until && !(o->t0 < o->t1))
+    return cmd_fail(s, -1, "from %g until %g: the start must be before the end", o->t0, o->t1);
+  return CMD_OK;
+}
+
+/* ---- plot list ----------------------------------------------------------------- */
+
+static int plot_list(cmd_session *s, int argc, char **argv) {
+  if (argc > 2) return cmd_fail(s, 2, "unexpected argument '%s'; usage: plot list", argv[2]);
+  const cmd_results *res = s->res;
+  if (!res || res->nfig == 0) {
+    fprintf(s->out, "no figures written yet\n");
+    return CMD_OK;
+  }
+  for (int i = 0; i < res->nfig; i++)
+    fprintf(s->out, "%d. %s [%s]\n   %s\n", i + 1, res->figs[i].path, res->figs[i].kind,
+            res->figs[i].caption);
+  return CMD_OK;
+}
+
+/* ---- The command ------------------------------------------------------------------ */
+
+/* The kinds' names: "time, phase, ..., basin" then last_sep and the last. */
+static void kind_names(ss_sbuf *sb, const char *last_sep) {
+  for (size_t i = 0; i < NKINDS; i++)
+    ss_sb_printf(sb, "%s%s", i == 0 ? "" : i + 1 == NKINDS ? last_sep : ", ", kinds[i].name);
+}
+
+/* Fails on a word that names no figure kind, with a suggestion. */
+static int unknown_kind(cmd_session *s, char **argv) {
+  const char *sug = NULL;
+  int best = 3;
+  for (size_t i = 0; i < NKINDS; i++) {
+    int d = cmd_edit_distance(argv[1], kinds[i].name);
+    if (d < best) best = d, sug = kinds[i].name;
+  }
+  if (ss_series_find(argv[1]))
+    return cmd_fail(s, 1, "'%s' is a series: say what kind of figure first, e.g. plot time %s "
+                          "to fig.png", argv[1], argv[1]);
+  ss_sbuf sb = SS_SBUF_INIT;
+  kind_names(&sb, ", ");
+  if (sug)
+    cmd_fail(s, 1, "unknown figure '%s': did you mean %s? (accepted %s)", argv[1], sug,
+             ss_sb_str(&sb));
+  else
+    cmd_fail(s, 1, "unknown figure '%s': accepted %s", argv[1], ss_sb_str(&sb));
+  ss_sb_free(&sb);
+  return CMD_ERR;
+}
+
+/* The row of argv[1]: its exact name, else a unique prefix; NULL after cmd_fail. */
+static const plot_kind *find_kind(cmd_session *s, char **argv) {
+  const plot_kind *hit = NULL;
+  int nhit = 0;
+  size_t l = strlen(argv[1]);
+  for (size_t i = 0; i < NKINDS; i++) {
+    if (strcmp(kinds[i].name, argv[1]) == 0) return &kinds[i];
+    if (l && strncmp(kinds[i].name, argv[1], l) == 0) hit = &kinds[i], nhit++;
+  }
+  if (nhit == 1) return hit;
+  unknown_kind(s, argv);
+  return NULL;
+}
+
+static int cmd_plot(cmd_session *s, int argc, char **argv) {
+  if (argc < 2) {
+    ss_sbuf sb = SS_SBUF_INIT;
+    kind_names(&sb, " or ");
+    cmd_fail(s, -1, "missing what to plot: %s; usage: %s", ss_sb_str(&sb), s->cur_cmd->usage);
+    ss_sb_free(&sb);
+    return CMD_ERR;
+  }
+  const plot_kind *k = find_kind(s, argv);
+  if (!k) return CMD_ERR;
+  if (!k->draw) return plot_list(s, argc, argv);
+  /* The prologue every figure shares: its own words, `to FILE`, the options. */
+  plot_opts o;
+  memset(&o, 0, sizeof o);
+  int first = 2;
+  if (k->args) {
+    first = k->args(s, argc, argv, &o);
+    if (first < 0) return CMD_ERR;
+  } else if (argc > 2 && strcmp(argv[2], "to") != 0) {
+    return cmd_fail(s, 2, "%s", k->noargs);
+  }
+  if (parse_tail(s, k, argc, argv, first, &o)) return CMD_ERR;
+  return plot_draw(s, k, &o, argc, argv);
+}
+
+static const cmd_def cmds[] = {
+    {"plot", "plot " PLOT_KINDS(BAR, BAR_LAST) " ... to FILE [options]",
+     "figures of the last run, the friction law, the construction and sweeps",
+     "Writes one figure to FILE; the format follows the extension: .png, .svg or .pdf.\n"
+     PLOT_KINDS(HELP, HELP)
+     "Options after FILE: size WxH (pixels, default 1200x800), dpi D (default 150;\n"
+     "SVG and PDF pages are W/D by H/D inches), title TEXT (pango markup; '' for\n"
+     "none), from T0 and until T1 (s; time and phase), range LO HI (rad/s for\n"
+     "characteristic, m/s for friction).  The file is written under a temporary name\n"
+     "and renamed.  save replays the figures (at most 6, the latest).\n"
+     "Example:\n"
+     "  plot time w1 w2 | twist to fig6.png\n"
+     "  plot phase w1 twist to fig9.svg\n"
+     "  plot characteristic to fig5.pdf\n"
+     "  plot friction to fig4.png range -0.05 0.3\n",
+     cmd_plot, subs, CMD_ARG_SERIES_TO_FILE, plot_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
+
+const cmd_family cmd_family_plot = {"plot", "Figures", cmds};

@@ -1,0 +1,108 @@
+/* Private to the plot command (cmd_plot.c and cmd_plot_*.c): the figure table's row,
+ * the options after `to FILE`, a growing string for labels and captions, and
+ * the helpers every figure uses.  Not part of the library. */
+#ifndef STICKSLIP_CMD_PLOTCMD_H
+#define STICKSLIP_CMD_PLOTCMD_H
+
+#include <stddef.h>
+
+#include "cmd.h"
+#include "cmd_results.h"
+#include "stickslip/analysis.h"
+#include "stickslip/plot.h"
+
+#define PLOT_W 1200
+#define PLOT_H 800
+#define PLOT_DPI 150.0
+#define PLOT_MAX_SERIES 16
+#define SEP "|"
+
+
+/* ---- Options after `to FILE` ------------------------------------------------- */
+
+/* Bits of the options a figure accepts: the order of plot_opt_names. */
+enum { OPT_SIZE = 1, OPT_DPI = 2, OPT_FROM = 4, OPT_UNTIL = 8, OPT_TITLE = 16,
+       OPT_SERIES = 32, OPT_RANGE = 64, OPT_SIGMA = 128 };
+
+/* What the words of a figure command said: its own words before `to`
+ * (series of plot time and plot phase), the file and the options. */
+typedef struct plot_opts {
+  int to;             /* index of the word `to` */
+  const char *path;
+  int path_arg;
+  int w, h;
+  double dpi;
+  int have_from, have_until;
+  double t0, t1;
+  int have_title;
+  const char *title;
+  const char *series;
+  int series_arg;
+  int have_range;
+  double r0, r1;
+  int sigma;
+  /* plot time: the series and the panel of each; plot phase: si[0], si[1] */
+  const ss_series_info *si[PLOT_MAX_SERIES];
+  int panel_of[PLOT_MAX_SERIES], ns, np;
+} plot_opts;
+
+/* ---- The table of figure kinds (cmd_plot.c) ------------------------------------- */
+
+/* One figure kind.  The dispatcher reads the words before `to` with args
+ * (or, when args is NULL, accepts none and fails with noargs), then the file
+ * and the options (opts; NULL: no file, as plot list), then calls draw. */
+/* What the command gives a figure kind's function and gets back besides the
+ * figure: the composer's options, the caption (malloc'd), the library's error. */
+typedef struct plot_job {
+  ss_compose_opts co;
+  char *cap;
+  ss_error e;
+} plot_job;
+
+/* cmd_fail's message, and NULL for a figure kind's function. */
+#define PLOT_FAIL(...) (cmd_fail(__VA_ARGS__), (ss_figure *)NULL)
+
+typedef struct plot_kind {
+  const char *name;
+  const char *usage;     /* "plot map to FILE [sigma] ..." for messages */
+  const cmd_opt *opts;   /* accepted after FILE: parsing and completion */
+  const char *noargs;    /* the message when a word stands before `to` */
+  /* may be NULL; returns where to look for `to` (the word after its own),
+   * or -1 after cmd_fail (written -cmd_fail(...), cmd_fail being CMD_ERR = 1) */
+  int (*args)(cmd_session *s, int argc, char **argv, plot_opts *o);
+  /* NULL for plot list (no figure); else composes the figure with the
+   * options j->co (filled from o by the command), its caption into j->cap;
+   * NULL with j->e set when the library fails, or NULL after cmd_fail
+   * (PLOT_FAIL) with j->e.code SS_OK. */
+  ss_figure *(*draw)(cmd_session *s, const plot_opts *o, struct plot_job *j);
+} plot_kind;
+
+/* The figure functions (draw of each row) and the words of time and phase. */
+int plot_time_args(cmd_session *s, int argc, char **argv, plot_opts *o);
+ss_figure *plot_time(cmd_session *s, const plot_opts *o, plot_job *j);
+int plot_phase_args(cmd_session *s, int argc, char **argv, plot_opts *o);
+ss_figure *plot_phase(cmd_session *s, const plot_opts *o, plot_job *j);
+ss_figure *plot_characteristic(cmd_session *s, const plot_opts *o, plot_job *j);
+ss_figure *plot_friction(cmd_session *s, const plot_opts *o, plot_job *j);
+ss_figure *plot_sweep(cmd_session *s, const plot_opts *o, plot_job *j);
+ss_figure *plot_map(cmd_session *s, const plot_opts *o, plot_job *j);
+ss_figure *plot_basin(cmd_session *s, const plot_opts *o, plot_job *j);
+ss_figure *plot_branch(cmd_session *s, const plot_opts *o, plot_job *j);
+ss_figure *plot_onset(cmd_session *s, const plot_opts *o, plot_job *j);
+
+/* Fails unless the last sweep is there and of one (two_d 0) or two
+ * parameters (cmd_plot_sweep.c). */
+int plot_need_sweep(cmd_session *s, int two_d);
+
+/* ---- Helpers (cmd_plot_util.c) --------------------------------------------------- */
+
+/* The simulated time at which the last run starts (limitcycle ... until). */
+double plot_run_offset(cmd_session *s);
+/* The window [k0, k1] of the last run from from/until (times plus off). */
+int plot_run_window(cmd_session *s, const plot_opts *o, double off, size_t *k0, size_t *k1);
+/* The figure of kind k drawn with options o: the composer's options from o
+ * (title, range, series, the stop flag), k's function, then plot_finish;
+ * the failure reported when there is no figure. */
+int plot_draw(cmd_session *s, const plot_kind *k, const plot_opts *o, int argc, char **argv);
+
+#endif

@@ -1,0 +1,45 @@
+/* plot characteristic and plot friction: the friction law, the tangent
+ * construction and the equilibria of the current parameters (cmd_plot.h). */
+#include <string.h>
+
+#include "cmd_plot.h"
+
+/* ---- Characteristic and equilibria of the current parameters ------------------ */
+
+static int get_characteristic(cmd_session *s, ss_characteristic *c, ss_equilibria *eq,
+                              int *have_eq) {
+  cmd_results *res = s->res;
+  ss_error e = {0, ""};
+  if (res && res->have_char && memcmp(&res->char_p, &s->p, sizeof s->p) == 0) {
+    *c = res->chr_exact;
+  } else if (ss_characteristic_compute(&s->p, SS_CHAR_EXACT, NULL, c, &e) != SS_OK) {
+    return cmd_fail(s, -1, "no tangent construction for these parameters: %s", e.msg);
+  }
+  *have_eq = 0;
+  if (!eq) return CMD_OK;
+  if (res && res->have_eq && memcmp(&res->eq_p, &s->p, sizeof s->p) == 0) {
+    *eq = res->eq;
+    *have_eq = 1;
+  } else if (ss_equilibria_find(&s->p, NULL, eq, &e) == SS_OK) {
+    *have_eq = 1;
+  }
+  return CMD_OK;
+}
+
+/* ---- plot characteristic -------------------------------------------------------- */
+
+ss_figure *plot_characteristic(cmd_session *s, const plot_opts *o, plot_job *j) {
+  (void)o;
+  ss_characteristic c;
+  ss_equilibria eq;
+  int have_eq = 0;
+  if (get_characteristic(s, &c, &eq, &have_eq)) return NULL;
+  return ss_compose_characteristic(&s->p, &c, have_eq ? &eq : NULL, &j->co, &j->cap, &j->e);
+}
+
+/* ---- plot friction --------------------------------------------------------------- */
+
+ss_figure *plot_friction(cmd_session *s, const plot_opts *o, plot_job *j) {
+  (void)o;
+  return ss_compose_friction(&s->p, &j->co, &j->cap, &j->e);
+}

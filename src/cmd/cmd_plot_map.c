@@ -1,0 +1,58 @@
+/* plot map and plot basin: the last two-parameter sweep as a stability map
+ * or a growth-rate heatmap, and the last basin of attraction (cmd_plot.h). */
+#include <string.h>
+
+#include "cmd_plot.h"
+
+/* a and b are the same case but for the parameters x and y */
+static int same_case2(const ss_params *a, const ss_params *b, const ss_param_info *x,
+                      const ss_param_info *y) {
+  ss_params q = *a;
+  ss_param_set(&q, x, ss_param_get(b, x), NULL);
+  ss_param_set(&q, y, ss_param_get(b, y), NULL);
+  return memcmp(&q, b, sizeof q) == 0;
+}
+
+/* The curves continued in the map's two parameters for the same other
+ * parameters: the last branch hopf, the last branch onset (NULL: none). */
+static void map_results(const cmd_results *res, const ss_sweep_spec *sp, const ss_bif2 **H,
+                        const ss_onset **O) {
+  const ss_param_info *mx = sp->p1, *my = sp->p2;
+#define SAME_CASE(P, A, B)                                                                \
+  ((((A) == mx && (B) == my) || ((A) == my && (B) == mx)) && same_case2(P, &sp->base, mx, my))
+  *H = res->have_bif2 && SAME_CASE(&res->bif2_p, res->bif2.p1, res->bif2.p2) ? &res->bif2 : NULL;
+  *O = res->have_onset && SAME_CASE(&res->onset_p, res->onset.p1, res->onset.p2) ? &res->onset
+                                                                                 : NULL;
+#undef SAME_CASE
+}
+
+ss_figure *plot_map(cmd_session *s, const plot_opts *o, plot_job *j) {
+  (void)o;
+  if (plot_need_sweep(s, 1)) return NULL;
+  const cmd_results *res = s->res;
+  const ss_sweep_spec *sp = &res->sweep_spec;
+  const ss_sweep_result *sw = &res->sweep;
+  if (sw->first != 0 || sw->count != sw->total)
+    return PLOT_FAIL(s, -1, "the last sweep holds part %zu..%zu of %zu points: a map needs all",
+                    sw->first, sw->first + sw->count, sw->total);
+  const ss_bif2 *H;
+  const ss_onset *O;
+  map_results(res, sp, &H, &O);
+  return ss_compose_map(sp, sw, H, O, &j->co, &j->cap, &j->e);
+}
+
+/* ---- plot basin ------------------------------------------------------------------ */
+
+ss_figure *plot_basin(cmd_session *s, const plot_opts *o, plot_job *j) {
+  (void)o;
+  const cmd_results *res = s->res;
+  if (!res || !res->have_basin) return PLOT_FAIL(s, -1, "no basin yet: use basin first (help basin)");
+  const ss_basin_spec *sp = &res->basin_spec;
+  const ss_basin_result *r = &res->basin;
+  if (r->first != 0 || r->count != r->total)
+    return PLOT_FAIL(s, -1, "the last basin holds part %zu..%zu of %zu points: the figure needs all",
+                    r->first, r->first + r->count, r->total);
+  if (r->ncat > 16)
+    return PLOT_FAIL(s, -1, "the basin has %d categories: the figure shows at most 16", r->ncat);
+  return ss_compose_basin(sp, r, &j->co, &j->cap, &j->e);
+}

@@ -1,0 +1,64 @@
+/* plot sweep: the last one-parameter sweep (the tracked equilibrium, its
+ * stability, the attractor's range) or the last following sweep (cmd_plot.h). */
+#include <string.h>
+
+#include "cmd_plot.h"
+
+/* The series to draw: asked, or the first one the sweep kept, or w1; *kept
+ * its index among the kept ones (-1: not kept).  NULL after cmd_fail. */
+static const ss_series_info *sweep_series(cmd_session *s, const plot_opts *o,
+                                          const ss_sweep_spec *sp, int *kept) {
+  *kept = -1;
+  if (o->series) {
+    const ss_series_info *si = ss_series_find(o->series);
+    for (int k = 0; k < sp->nseries; k++)
+      if (sp->series[k] == si) *kept = k;
+    if (sp->transient && *kept < 0) {
+      ss_sbuf lb = SS_SBUF_INIT;
+      for (int k = 0; k < sp->nseries; k++) ss_sb_printf(&lb, "%s%s", k ? ", " : "", sp->series[k]->name);
+      cmd_fail(s, o->series_arg,
+               "the sweep kept the attractor of %s only, not of %s (the equilibrium of "
+               "%s alone would be drawn without it)",
+               ss_sb_str(&lb), o->series, o->series);
+      ss_sb_free(&lb);
+      return NULL;
+    }
+    return si;
+  }
+  if (sp->transient && sp->nseries > 0) {
+    *kept = 0;
+    return sp->series[0];
+  }
+  return ss_series_find("w1");
+}
+
+int plot_need_sweep(cmd_session *s, int two_d) {
+  cmd_results *res = s->res;
+  if (!res || !res->have_sweep || res->sweep.count == 0)
+    return cmd_fail(s, -1, "no sweep yet: use sweep first (help sweep)");
+  int is2 = res->sweep_spec.p2 != NULL;
+  if (two_d && !is2)
+    return cmd_fail(s, -1, "the last sweep is one-dimensional (over %s): plot sweep draws it; "
+                           "plot map needs a sweep of two parameters",
+                    res->sweep_spec.p1->name);
+  if (!two_d && is2)
+    return cmd_fail(s, -1, "the last sweep is a map over %s and %s: plot map draws it",
+                    res->sweep_spec.p1->name, res->sweep_spec.p2->name);
+  return CMD_OK;
+}
+
+ss_figure *plot_sweep(cmd_session *s, const plot_opts *o, plot_job *j) {
+  if (s->res && s->res->have_follow && (s->res->follow_latest || !s->res->have_sweep)) {
+    if (o->series) return PLOT_FAIL(s, o->series_arg, "a following sweep keeps w1 only: no series");
+    /* the last following sweep: w1's max and min on the attractor, up and down */
+    return ss_compose_follow(&s->res->follow_spec, &s->res->follow, &j->co, &j->cap, &j->e);
+  }
+  if (plot_need_sweep(s, 0)) return NULL;
+  const cmd_results *res = s->res;
+  const ss_sweep_spec *sp = &res->sweep_spec;
+  int kept;
+  const ss_series_info *si = sweep_series(s, o, sp, &kept);
+  if (!si) return NULL;
+  return ss_compose_sweep(sp, &res->sweep, res->bound, res->nbound, si, kept, &j->co, &j->cap,
+                          &j->e);
+}

@@ -1,0 +1,133 @@
+/* Helpers shared by the figures of the plot command (cmd_plot.h): the run's
+ * window, the composer's options, and the end of every figure (save, record,
+ * report).  The labels and captions are the plotting library's
+ * (src/plot/plot_compose_text.c).
+ *
+ * save: each figure is recorded in the journal (cmd_journal.h) as the file it
+ * wrote (a file drawn twice is replayed once, as drawn last) made from the
+ * results it drew, so a figure of an earlier run is replayed after that run. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "cmd_journal.h"
+#include "cmd_plot.h"
+
+/* ---- The run's window, the axis ranges ------------------------------------------ */
+double plot_run_offset(cmd_session *s) {
+  const cmd_results *res = s->res;
+  double off = 0;
+  if (res && s->run)
+    for (int i = 0; i < res->ncycles; i++)
+      if (memcmp(&res->cycles[i].p, &s->run->p, sizeof s->run->p) == 0 &&
+          isfinite(res->cycles[i].t_offset))
+        off = res->cycles[i].t_offset;
+  return off;
+}
+
+/* The window of the run [k0, k1] from the options (clamped); from/until are
+ * simulated times, the run's own times plus off. */
+int plot_run_window(cmd_session *s, const plot_opts *o, double off, size_t *k0, size_t *k1) {
+  const ss_run *r = s->run;
+  double t_end = r->t[r->n - 1];
+  double a = o->have_from ? o->t0 - off : 0, b = o->have_until ? o->t1 - off : t_end;
+  if (o->have_from && (a >= t_end || a < 0))
+    return cmd_fail(s, -1, "from %g s: outside the last run (%g to %g s)", o->t0, off, t_end + off);
+  if (o->have_until && (b <= 0 || b <= a))
+    return cmd_fail(s, -1, "until %g s: outside the last run (%g to %g s)", o->t1, off,
+                    t_end + off);
+  if (b > t_end) b = t_end;
+  *k0 = ss_run_index(r, a);
+  if (r->t[*k0] < a && *k0 + 1 < r->n) ++*k0;
+  *k1 = ss_run_index(r, b);
+  if (r->t[*k1] > b && *k1 > 0) --*k1;
+  if (*k1 <= *k0)
+    return cmd_fail(s, -1, "the window %g to %g s holds fewer than 2 points", a + off, b + off);
+  return CMD_OK;
+}
+
+/* ---- The end of every figure ------------------------------------------------------ */
+
+/* Records the figure for save, with the results each kind draws from (see
+ * the head of the file). */
+static void remember_figure(cmd_session *s, const char *kind, int argc, char **argv,
+                            const char *path) {
+  static const struct {
+    const char *kind;
+    const char *const from[4];
+  } uses[] = {{"time", {"run", NULL}},
+              {"phase", {"run", "cycle *", NULL}},
+              {"characteristic", {"characteristic", "equilibria", NULL}},
+              {"sweep", {"sweep", "follow", NULL}},
+              {"map", {"sweep", "branch-hopf", "branch-onset", NULL}},
+              {"branch", {"branch-cycle", "branch-steady", NULL}},
+              {"onset", {"branch-onset", NULL}},
+              {"basin", {"basin", NULL}}};
+  const char *const *from = NULL;
+  for (size_t i = 0; i < sizeof uses / sizeof uses[0]; i++)
+    if (strcmp(uses[i].kind, kind) == 0) from = uses[i].from;
+  cmd_journal_record(s, NULL, path, argc, argv, from);
+}
+
+/* Saves, records (for the report and save) and reports the figure; frees it
+ * in every case. */
+static int plot_finish(cmd_session *s, ss_figure *fig, const plot_opts *o, const char *kind,
+                       const char *caption, int argc, char **argv) {
+  ss_error e = {0, ""};
+  int rc = ss_figure_save(fig, o->path, o->w, o->h, o->dpi, &e);
+  unsigned char *png = NULL;
+  size_t png_len = 0;
+  const char *ext = strrchr(o->path, '.');
+  if (rc == SS_OK && ext && strcasecmp(ext, ".pdf") == 0) {
+    /* A PNG of the same drawing for the report: no browser shows a PDF
+     * inline.  The same picture (page size in pt), at most 1600 px wide or
+     * high; without it the report says so. */
+    double k = fmax(o->w, o->h) > 1600 ? 1600.0 / fmax(o->w, o->h) : 1.0;
+    double dpi = (o->dpi > 0 ? o->dpi : 96) * k;
+    int pw = (int)lround(o->w * k), ph = (int)lround(o->h * k);
+    ss_error pe;
+    if (dpi >= 10 && pw >= 16 && ph >= 16 &&
+        ss_figure_encode(fig, "png", pw, ph, dpi, &png, &png_len, &pe) != SS_OK)
+      png = NULL;
+  }
+  ss_figure_free(fig);
+  if (rc == SS_EINTR) {
+    cmd_fail(s, -1, "interrupted: %s was not written", o->path);
+    return CMD_INTR;
+  }
+  if (rc != SS_OK) return cmd_fail(s, o->path_arg, "%s", e.msg);
+  cmd_results_add_figure_preview(s, o->path, kind, caption, png, png_len);
+  remember_figure(s, kind, argc, argv, o->path);
+  if (!s->quiet) {
+    if (ext && (strcasecmp(ext, ".pdf") == 0 || strcasecmp(ext, ".svg") == 0)) {
+      /* a page: its size in points (1/72 inch), as a viewer or LaTeX sees it */
+      double k = 72.0 / (o->dpi > 0 ? o->dpi : 96);
+      char a[32], b[32];
+      fprintf(s->out, "wrote %s (%s x %s pt, %d x %d px at %g dpi)\n", o->path,
+              cmd_fmt(round(o->w * k * 100) / 100, a, sizeof a),
+              cmd_fmt(round(o->h * k * 100) / 100, b, sizeof b), o->w, o->h, o->dpi);
+    } else {
+      fprintf(s->out, "wrote %s (%d x %d px)\n", o->path, o->w, o->h);
+    }
+  }
+  return CMD_OK;
+}
+
+int plot_draw(cmd_session *s, const plot_kind *k, const plot_opts *o, int argc, char **argv) {
+  plot_job j = {.co = {.title = o->have_title ? o->title : NULL,
+                       .have_range = o->have_range, .r0 = o->r0, .r1 = o->r1,
+                       .nseries = o->ns, .npanels = o->np, .sigma = o->sigma,
+                       .stop = s->stop},
+                .cap = NULL, .e = {SS_OK, ""}};
+  for (int i = 0; i < o->ns && i < SS_COMPOSE_MAX_SERIES; i++)
+    j.co.series[i] = o->si[i], j.co.panel_of[i] = o->panel_of[i];
+  ss_figure *fig = k->draw(s, o, &j);
+  if (!fig) {
+    free(j.cap);
+    return j.e.code != SS_OK ? cmd_fail(s, -1, "%s", j.e.msg) : CMD_ERR;
+  }
+  int rc = plot_finish(s, fig, o, k->name, j.cap, argc, argv);
+  free(j.cap);
+  return rc;
+}

@@ -1,0 +1,303 @@
+/* Transient commands: run, stats, events, export. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <time.h>
+
+#include "cmd.h"
+#include "cmd_journal.h"
+
+static const char *mode_name(int m) {
+  return m == SS_STUCK ? "stuck" : m == SS_FORWARD ? "forward" : m == SS_BACKWARD ? "backward" : "?";
+}
+
+static const char *kind_name(int k) {
+  switch (k) {
+  case SS_EV_STICK: return "stick";
+  case SS_EV_BREAK: return "break-away";
+  case SS_EV_THROUGH: return "through-zero";
+  case SS_EV_ARM: return "arm";
+  case SS_EV_OVERSHOOT: return "overshoot";
+  default: return "?";
+  }
+}
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void cmd_print_run_summary(cmd_session *s) {
+  const ss_run *r = s->run;
+  char a[32], b[32], w[32];
+  ss_format_double(r->t_req, a, sizeof a);
+  snprintf(w, sizeof w, "%.3g", s->run_wall);
+  if (r->partial)
+    fprintf(s->out, "run %s s: PARTIAL, stopped at t = %.9g s; %zu output points in %s s wall\n", a,
+            r->t_reached, r->n, w);
+  else
+    fprintf(s->out, "run %s s: %zu output points (dt = %s s) in %s s wall\n", a, r->n,
+            ss_format_double(r->p.dt, b, sizeof b), w);
+  if (!ss_friction_modes(&r->p)) {
+    fprintf(s->out, "  %s friction: no stick/slip modes\n", ss_friction_label(&r->p));
+  } else {
+    for (int k = 0; k < 2; k++) {
+      long n[6] = {0};
+      for (size_t i = 0; i < r->nev; i++)
+        if (r->ev[i].wheel == k && r->ev[i].kind >= 1 && r->ev[i].kind <= 5) n[r->ev[i].kind]++;
+      fprintf(s->out, "  wheel %d: %ld stick, %ld break-away, %ld through zero; final mode %s\n",
+              k + 1, n[SS_EV_STICK], n[SS_EV_BREAK], n[SS_EV_THROUGH], mode_name(r->mode_final[k]));
+    }
+  }
+  const ss_stats *st = &r->st;
+  fprintf(s->out, "  integrator: %ld steps, %ld rhs, %ld Jacobians, %ld restarts (stats lists all)\n",
+          st->steps, st->rhs_evals, st->jac_evals, st->restarts);
+}
+
+static int cmd_run(cmd_session *s, int argc, char **argv) {
+  double T;
+  if (cmd_check_argc(s, argc, argv, 1, 1, "end time T (s)")) return CMD_ERR;
+  if (cmd_arg_double(s, argv, 1, "end time T", &T)) return CMD_ERR;
+  if (!(T > 0)) return cmd_fail(s, 1, "end time T = %s s: expected a positive number of seconds", argv[1]);
+  ss_run *run = NULL;
+  ss_error e = {0, ""};
+  double t0 = now();
+  int rc = ss_simulate(&s->p, T, s->stop, &run, &e);
+  double wall = now() - t0;
+  if (!run) return cmd_fail(s, -1, "%s", e.msg); /* nothing ran: the last run stays */
+  if (rc != SS_OK && rc != SS_EINTR && s->run && !s->run_partial) {
+    /* A failed run does not replace a good one: plot, limitcycle, export
+     * go on with the previous run.  Its summary is still shown. */
+    ss_run *prev = s->run;
+    double prev_wall = s->run_wall;
+    s->run = run;
+    s->run_wall = wall;
+    cmd_print_run_summary(s);
+    s->run = prev;
+    s->run_wall = prev_wall;
+    char a[32];
+    ss_format_double(prev->t_req, a, sizeof a);
+    ss_run_free(run);
+    return cmd_fail(s, -1, "%s; the previous run (run %s, %zu points) stays the current one", e.msg,
+                    a, prev->n);
+  }
+  cmd_set_run(s, run);
+  s->run_wall = wall;
+  s->run_partial = run->partial || rc != SS_OK;
+  long id = cmd_journal_record(s, "run", NULL, argc, argv, NULL);
+  if (rc != SS_OK && rc != SS_EINTR) cmd_journal_note(s, id, "it failed: %s", e.msg);
+  if (rc == SS_EINTR && s->interactive) fputc('\n', s->out); /* after the ^C echo */
+  if (!s->quiet || rc != SS_OK) cmd_print_run_summary(s);
+  if (rc == SS_EINTR) {
+    cmd_fail(s, -1, "interrupted at t = %.9g s; the %zu points so far are kept, marked partial",
+             run->t_reached, run->n);
+    return CMD_INTR;
+  }
+  if (rc != SS_OK)
+    return cmd_fail(s, -1, "%s; the %zu points computed are kept, marked partial", e.msg, run->n);
+  return CMD_OK;
+}
+
+static int cmd_stats(cmd_session *s, int argc, char **argv) {
+  if (cmd_check_argc(s, argc, argv, 0, 0, NULL) || cmd_need_run(s)) return CMD_ERR;
+  const ss_run *r = s->run;
+  const ss_stats *st = &r->st;
+  char a[32], b[32], c[32];
+  const char *head[] = {"quantity", "value"};
+  cmd_table t;
+  cmd_table_init(&t, 2, head, NULL, "lr");
+  struct { const char *name; long v; } rows[] = {
+      {"steps", st->steps},
+      {"rhs evaluations", st->rhs_evals},
+      {"Jacobian evaluations", st->jac_evals},
+      {"linear solver setups", st->lin_setups},
+      {"Newton iterations", st->newton_iters},
+      {"Newton convergence failures", st->newton_fails},
+      {"error test failures", st->err_fails},
+      {"root function evaluations", st->root_evals},
+      {"events logged", st->events},
+      {"mode switches", st->switches},
+      {"restarts of the integrator", st->restarts},
+  };
+  char buf[32];
+  const char *row[2];
+  row[0] = "end time asked [s]";
+  row[1] = ss_format_double(r->t_req, a, sizeof a);
+  cmd_table_row(&t, row);
+  row[0] = "end time reached [s]";
+  row[1] = ss_format_double(r->t_reached, b, sizeof b);
+  cmd_table_row(&t, row);
+  row[0] = "partial";
+  row[1] = s->run_partial ? "yes" : "no";
+  cmd_table_row(&t, row);
+  row[0] = "output points";
+  snprintf(buf, sizeof buf, "%zu", r->n);
+  row[1] = buf;
+  cmd_table_row(&t, row);
+  row[0] = "wall time [s]";
+  snprintf(c, sizeof c, "%.3g", s->run_wall);
+  row[1] = c;
+  cmd_table_row(&t, row);
+  for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
+    snprintf(buf, sizeof buf, "%ld", rows[i].v);
+    row[0] = rows[i].name;
+    row[1] = buf;
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 0);
+  cmd_table_free(&t);
+  return CMD_OK;
+}
+
+/* A whole number >= 0 from word argi. */
+static int arg_count(cmd_session *s, char **argv, int argi, const char *what, long *n) {
+  double x;
+  if (cmd_arg_double(s, argv, argi, what, &x)) return CMD_ERR;
+  if (x < 0 || x != floor(x) || x > 1e15)
+    return cmd_fail(s, argi, "%s = %s: expected a whole number >= 0", what, argv[argi]);
+  *n = (long)x;
+  return CMD_OK;
+}
+
+static int cmd_events(cmd_session *s, int argc, char **argv) {
+  long n = -1;
+  if (cmd_check_argc(s, argc, argv, 0, 1, NULL)) return CMD_ERR;
+  if (argc == 2 && arg_count(s, argv, 1, "N", &n)) return CMD_ERR;
+  if (cmd_need_run(s)) return CMD_ERR;
+  const ss_run *r = s->run;
+  if (r->nev == 0) {
+    fprintf(s->out, "no events in the last run\n");
+    return CMD_OK;
+  }
+  size_t shown = n < 0 || (size_t)n > r->nev ? r->nev : (size_t)n;
+  const char *head[] = {"#", "t", "wheel", "kind", "from -> to"};
+  const char *unit[] = {"", "s", "", "", ""};
+  cmd_table t;
+  cmd_table_init(&t, 5, head, unit, "rrrll");
+  for (size_t i = 0; i < shown; i++) {
+    const ss_event *ev = &r->ev[i];
+    char k[24], tt[40], wh[16], ft[40];
+    snprintf(k, sizeof k, "%zu", i + 1);
+    snprintf(tt, sizeof tt, "%.9f", ev->t);
+    snprintf(wh, sizeof wh, "%d", ev->wheel + 1);
+    snprintf(ft, sizeof ft, "%s -> %s", mode_name(ev->from), mode_name(ev->to));
+    const char *row[] = {k, tt, wh, kind_name(ev->kind), ft};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 0);
+  cmd_table_free(&t);
+  if (shown < r->nev) fprintf(s->out, "(%zu of %zu events; events with no N shows all)\n", shown, r->nev);
+  return CMD_OK;
+}
+
+typedef struct export_ctx {
+  const ss_run *run;
+  const ss_series_info *si[CMD_ARGS_MAX + 1];
+  int n;
+} export_ctx;
+
+static int write_csv(FILE *f, void *vctx) {
+  export_ctx *x = vctx;
+  /* "w1 [rad/s]": the unit in the header, as the figures' axes carry it */
+  for (int j = 0; j < x->n; j++)
+    fprintf(f, "%s%s%s%s%s", j ? "," : "", x->si[j]->name, *x->si[j]->unit ? " [" : "",
+            x->si[j]->unit, *x->si[j]->unit ? "]" : "");
+  fputc('\n', f);
+  char buf[40];
+  for (size_t k = 0; k < x->run->n; k++) {
+    for (int j = 0; j < x->n; j++) {
+      if (j) fputc(',', f);
+      fputs(cmd_fmt(ss_series_value(x->run, x->si[j], k), buf, sizeof buf), f);
+    }
+    if (fputc('\n', f) == EOF) return -1;
+  }
+  return ferror(f) ? -1 : 0;
+}
+
+static int is_csv(const char *path) {
+  size_t l = strlen(path);
+  return l > 4 && strcasecmp(path + l - 4, ".csv") == 0;
+}
+
+static int cmd_export(cmd_session *s, int argc, char **argv) {
+  if (cmd_check_argc(s, argc, argv, 1, CMD_ARGS_MAX - 1, "file name FILE.csv")) return CMD_ERR;
+  if (!is_csv(argv[1])) {
+    if (ss_series_find(argv[1]))
+      return cmd_fail(s, 1, "'%s' is a series, not a file name: the file comes first; usage: %s",
+                      argv[1], s->cur_cmd->usage);
+    return cmd_fail(s, 1, "'%s' does not end in .csv; usage: %s", argv[1], s->cur_cmd->usage);
+  }
+  export_ctx x;
+  x.n = 0;
+  int has_t = 0;
+  for (int i = 2; i < argc; i++) {
+    const ss_series_info *si;
+    if (cmd_arg_series(s, argv, i, &si)) return CMD_ERR;
+    if (!si->eval) has_t = 1;
+  }
+  if (cmd_need_run(s)) return CMD_ERR;
+  x.run = s->run;
+  if (argc == 2) {
+    for (size_t i = 0; i < ss_series_count(); i++) x.si[x.n++] = ss_series_at(i);
+  } else {
+    if (!has_t) x.si[x.n++] = ss_series_find("t");
+    for (int i = 2; i < argc; i++) x.si[x.n++] = ss_series_find(argv[i]);
+  }
+  if (cmd_write_atomic(s, 1, argv[1], write_csv, &x)) return CMD_ERR;
+  static const char *const from_run[] = {"run", NULL};
+  cmd_journal_record(s, NULL, argv[1], argc, argv, from_run);
+  if (!s->quiet)
+    fprintf(s->out, "wrote %s: %zu rows of %d columns%s\n", argv[1], s->run->n, x.n,
+            s->run_partial ? " (the run is partial)" : "");
+  return CMD_OK;
+}
+
+/* What each command accepts, word by word (cmd.h), for completion. */
+static const cmd_syntax run_syntax[] = {{NULL, "num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax stats_syntax[] = {{NULL, "", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax events_syntax[] = {{NULL, "[ num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax export_syntax[] = {{NULL, "file [ series...", NULL, NULL},
+                                           {NULL, NULL, NULL, NULL}};
+
+static const cmd_def cmds[] = {
+    {"run", "run T", "transient from t = 0 to T seconds",
+     "Integrates the model from its initial state (the initial group of show params)\n"
+     "at t = 0 to t = T s with the current parameters, and keeps the result as the\n"
+     "session's last run (for stats, events, export).  Output points lie on the grid\n"
+     "t = k dt.  Prints the simulated time, the wall time, the number of points, the\n"
+     "stick/slip events of each wheel, the final modes and the integrator's work.\n"
+     "Ctrl-C stops it: the part computed so far is kept and marked partial.\n"
+     "A solver failure (or chattering, or maxsteps) is reported with its time and\n"
+     "cause; the part up to it is kept, marked partial.\n"
+     "Example:\n"
+     "  run 10\n",
+     cmd_run, NULL, CMD_ARG_NONE, run_syntax},
+    {"stats", "stats", "integrator statistics of the last run",
+     "Prints every counter of CVODE summed over the restarts of the last run: steps,\n"
+     "right-hand side and Jacobian evaluations, linear setups, Newton iterations and\n"
+     "failures, error test failures, root evaluations, events, mode switches and\n"
+     "restarts, with the end time asked and reached and the wall time.\n"
+     "Example:\n"
+     "  run 5; stats\n",
+     cmd_stats, NULL, CMD_ARG_NONE, stats_syntax},
+    {"events", "events [N]", "the event log of the last run (first N entries)",
+     "Lists the events of the last run in time order: time (s), wheel (1 or 2), kind\n"
+     "(stick, break-away, through-zero, arm, overshoot) and the modes before and after\n"
+     "(backward, stuck, forward).  With N, only the first N.\n"
+     "Example:\n"
+     "  events 10\n",
+     cmd_events, NULL, CMD_ARG_NONE, events_syntax},
+    {"export", "export FILE.csv [SERIES...]", "write the last run as CSV",
+     "Writes the last run to FILE.csv: a header row of series names, then one row\n"
+     "per output time, numbers with round-trip precision (they read back exactly).\n"
+     "Without SERIES every series is written; otherwise t and the named ones (t comes\n"
+     "first unless named).  show series lists them with units.  The file is written\n"
+     "under a temporary name and renamed, so a failure never leaves half a file.\n"
+     "Example:\n"
+     "  export run.csv w1 w2 Mshaft\n",
+     cmd_export, NULL, CMD_ARG_FILE_SERIES, export_syntax},
+    {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
+
+const cmd_family cmd_family_run = {"run", "Transients", cmds};

@@ -1,0 +1,466 @@
+/* sweep: the equilibria and their stability over a grid of one or two
+ * parameters (the analysis library's ana_sweep.c), optionally with a transient
+ * per point, the folds and stability boundaries between neighbours, shards
+ * of a large grid; the tables are in cmd_sweep_out.c, the files in the io library
+ * (stickslip/sweepfile.h).  `sweep ...
+ * follow` is cmd_basin.c's. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd_analysis.h"
+#include "stickslip/sweepfile.h"
+
+/* Grid points one sweep command computes (shard K/N splits larger grids). */
+#define SWEEP_MAX_POINTS 1000000
+/* Folds and boundaries one sweep keeps. */
+#define SWEEP_MAX_TRANSITIONS 256
+
+static const char *const follow_choices[] = {"up", "down", "both", NULL}; /* src/cmd/cmd_basin.c */
+/* sweep's options (the parser below, its messages and completion). */
+enum { SO_TRANSIENT, SO_SETTLE, SO_SERIES, SO_THREADS, SO_SHARD, SO_BOUNDARY, SO_TRACK, SO_TO,
+       SO_FOLLOW, SO_N };
+const cmd_opt ana_sweep_opts[SO_N + 1] = {
+    [SO_TRANSIENT] = {"transient", "num", NULL}, [SO_SETTLE] = {"settle", "num", NULL},
+    [SO_SERIES] = {"series", "series...", NULL}, [SO_THREADS] = {"threads", "num", NULL},
+    [SO_SHARD] = {"shard", "text", NULL},        [SO_BOUNDARY] = {"boundary", "num", NULL},
+    [SO_TRACK] = {"track", "choice", ss_sweep_track_names}, [SO_TO] = {"to", "file", NULL},
+    [SO_FOLLOW] = {"follow", "choice", follow_choices},  [SO_N] = {NULL, NULL, NULL}};
+
+static int is_sweep_kw(const char *w) { return opt_find(ana_sweep_opts, w) != NULL; }
+
+typedef struct progress_ctx {
+  cmd_session *s;
+  const char *what;
+  int shown;
+} progress_ctx;
+
+static void sweep_progress(void *user, size_t done, size_t total) {
+  progress_ctx *pc = user;
+  fprintf(pc->s->err, "\rsweep %s: %zu of %zu points (%.0f%%)  Ctrl-C stops, keeping what is done ",
+          pc->what, done, total, total ? 100.0 * (double)done / (double)total : 100.0);
+  fflush(pc->s->err);
+  pc->shown = 1;
+}
+
+
+/* The sweep's words without shard K/N, threads K and to FILE: what every
+ * shard of one grid has in common (malloc'd; NULL when out of memory). */
+static char *sweep_command(int argc, char **argv) {
+  char **w = malloc(sizeof *w * (size_t)(argc + 1));
+  if (!w) return NULL;
+  int n = 0;
+  for (int i = 0; i < argc; i++) {
+    if (i >= 5 && i + 1 < argc &&
+        (strcmp(argv[i], "shard") == 0 || strcmp(argv[i], "threads") == 0 ||
+         strcmp(argv[i], "to") == 0)) {
+      i++;
+      continue;
+    }
+    w[n++] = argv[i];
+  }
+  char *line = cmd_quote_args(n, w);
+  free(w);
+  return line;
+}
+
+/* Decimals that show a value to the given tolerance. */
+static int tol_decimals(double tol) {
+  int d = (int)ceil(-log10(tol));
+  return d < 0 ? 0 : d > 12 ? 12 : d;
+}
+
+/* " at Km = -8000 Nm" for a map's row x2, "" for a 1-D sweep. */
+static char *row_text(const ss_sweep_spec *sp, double x2, char *row2, size_t size) {
+  char a[48];
+  row2[0] = '\0';
+  if (sp->p2)
+    snprintf(row2, size, " at %s = %s %s", sp->p2->name, ss_emit_unit(x2, sp->p2->unit, a, sizeof a),
+             sp->p2->unit);
+  return row2;
+}
+
+static void print_fold(cmd_session *s, const ss_sweep_spec *sp, const ss_fold *fd, int dec) {
+  char row2[80];
+  row_text(sp, fd->x2, row2, sizeof row2);
+  fprintf(s->out,
+          "Fold of steady states%s: %s = %.*f %s (bracket %.*f .. %.*f, tolerance %g %s): %d "
+          "-> %d states as %s increases\n",
+          row2, sp->p1->name, dec, fd->x, sp->p1->unit, dec + 1, fd->lo, dec + 1, fd->hi, fd->tol,
+          sp->p1->unit, fd->n_lo, fd->n_hi, sp->p1->name);
+  if (fd->npair > 0) {
+    fprintf(s->out, "  %s: ", fd->npair == 2 ? (fd->appear ? "the pair that appears" : "the pair that vanishes")
+                                           : (fd->appear ? "the state that appears" : "the state that vanishes"));
+    for (int k = 0; k < fd->npair; k++) {
+      const ss_sweep_eq *q = &fd->pair[k];
+      fprintf(s->out, "%s%s %s, s = %.6g m/s, %s", k ? "; " : "", ss_eq_kind_name(q->kind),
+              q->kind == SS_EQ_STUCK ? "" : ss_eq_branch_name(q->branch), q->s,
+              q->stable ? "stable" : "unstable");
+    }
+    fputc('\n', s->out);
+  }
+  fprintf(s->out, "  no state changes stability at a fold; sigma of the tracked state may jump "
+                  "there because it becomes another state\n");
+}
+
+static void print_bound(cmd_session *s, const ss_sweep_spec *sp, const ss_boundary *bd, int dec) {
+  char row2[80];
+  row_text(sp, bd->x2, row2, sizeof row2);
+  const ss_sweep_eq *q = &bd->state;
+  fprintf(s->out,
+          "Stability boundary%s: %s = %.*f %s (bracket %.*f .. %.*f, tolerance %g %s, %d "
+          "bisections)\n  state %d (%s %s, s = %.6g m/s%s) %s stability as %s increases: "
+          "a mode at %.3f Hz crosses Re = 0 (max Re %.3g .. %.3g 1/s across the bracket)\n",
+          row2, sp->p1->name, dec, bd->x, sp->p1->unit, dec + 1, bd->lo, dec + 1, bd->hi, bd->tol,
+          sp->p1->unit, bd->iterations, bd->state_index + 1, ss_eq_kind_name(q->kind),
+          q->kind == SS_EQ_STUCK ? "" : ss_eq_branch_name(q->branch), q->s,
+          bd->tracked ? ", the tracked state" : "",
+          bd->destabilising ? "loses" : "gains", sp->p1->name, bd->freq, bd->sigma_lo,
+          bd->sigma_hi);
+  if (bd->other_stable >= 0)
+    fprintf(s->out, "  state %d stays stable on both sides: the drive keeps a stable steady "
+                    "state there\n",
+            bd->other_stable + 1);
+}
+
+/* What the words of a sweep ask beyond the spec. */
+typedef struct sweep_args {
+  int argi_p[2];
+  out_file of;
+  int have_transient, have_settle, have_series, have_boundary;
+  double bound_tol;
+  long threads, shard_k, shard_n;
+} sweep_args;
+
+/* PARAM FROM TO N at word i into the spec (pass 0 the first, 1 the second). */
+static int sweep_range(cmd_session *s, int argc, char **argv, int pass, int i, ss_sweep_spec *sp) {
+  const ss_param_info *pi;
+  if (cmd_arg_param(s, argv, i, &pi)) return CMD_ERR;
+  if (pi->flags & SS_PF_ENUM)
+    return cmd_fail(s, i, "%s is a choice, not a number: it cannot be swept", pi->name);
+  if (pass == 1 && pi == sp->p1) return cmd_fail(s, i, "%s is already the first parameter", pi->name);
+  if (i + 3 >= argc)
+    return cmd_fail(s, -1, "missing FROM TO N after %s; usage: %s", pi->name, s->cur_cmd->usage);
+  double from, to;
+  long n = 0; /* opt_whole sets it; gcc -O3 cannot see that cmd_fail returns non-zero */
+  char what[64];
+  snprintf(what, sizeof what, "FROM%s", pass ? "2" : "");
+  if (cmd_arg_double(s, argv, i + 1, what, &from)) return CMD_ERR;
+  snprintf(what, sizeof what, "TO%s", pass ? "2" : "");
+  if (cmd_arg_double(s, argv, i + 2, what, &to)) return CMD_ERR;
+  snprintf(what, sizeof what, "N%s (points)", pass ? "2" : "");
+  if (opt_whole(s, argv, i + 3, what, 1, 100000, &n)) return CMD_ERR;
+  if (from == to && n > 1)
+    return cmd_fail(s, i + 2, "FROM = TO = %s with %ld points would compute one point %ld times: "
+                              "give N = 1 or a range",
+                    argv[i + 1], n, n);
+  ss_params q = s->p;
+  ss_error e;
+  if (ss_param_set(&q, pi, from, &e)) return cmd_fail(s, i + 1, "%s", e.msg);
+  if (ss_param_set(&q, pi, to, &e)) return cmd_fail(s, i + 2, "%s", e.msg);
+  if (pass == 0) sp->p1 = pi, sp->from1 = from, sp->to1 = to, sp->n1 = (int)n;
+  else sp->p2 = pi, sp->from2 = from, sp->to2 = to, sp->n2 = (int)n;
+  return CMD_OK;
+}
+
+/* shard K/N at word i (the value). */
+static int sweep_shard(cmd_session *s, char **argv, int i, sweep_args *a) {
+  const char *t = argv[i];
+  char *end;
+  a->shard_k = strtol(t, &end, 10);
+  int ok = end != t && *end == '/' && t[0] >= '0' && t[0] <= '9';
+  if (ok) {
+    const char *t2 = end + 1;
+    a->shard_n = strtol(t2, &end, 10);
+    ok = end != t2 && *end == '\0' && t2[0] >= '0' && t2[0] <= '9';
+  }
+  if (!ok || a->shard_n < 1 || a->shard_n > 100000 || a->shard_k < 1 || a->shard_k > a->shard_n)
+    return cmd_fail(s, i, "shard '%s': expected K/N with 1 <= K <= N (part K of N, e.g. 1/4)", t);
+  return CMD_OK;
+}
+
+/* series S... after word i: returns the last word used, or -1. */
+static int sweep_series(cmd_session *s, int argc, char **argv, int i, ss_sweep_spec *sp) {
+  int n = 0;
+  const char *w = argv[i];
+  while (i + 1 < argc && !is_sweep_kw(argv[i + 1])) {
+    const ss_series_info *si;
+    if (cmd_arg_series(s, argv, i + 1, &si)) return -1;
+    if (n == SS_SWEEP_MAX_SERIES) return cmd_fail(s, i + 1, "at most %d series", SS_SWEEP_MAX_SERIES), -1;
+    sp->series[n++] = si;
+    i++;
+  }
+  if (n == 0) return opt_need_value(s, i + 1 < argc ? i : argc, i, w, "series names"), -1;
+  sp->nseries = n;
+  return i;
+}
+
+/* The option at word i (SO_*); returns the index of its last word, or -1. */
+static int sweep_option(cmd_session *s, int argc, char **argv, int i, int opt, ss_sweep_spec *sp,
+                        sweep_args *a) {
+  const char *w = argv[i];
+  int k;
+  if (opt == SO_SERIES) {
+    int last = sweep_series(s, argc, argv, i, sp);
+    if (last >= 0) a->have_series = last;
+    return last;
+  }
+  if (opt == SO_TO) {
+    int n = cmd_take_to(s, argc, argv, i, &a->of);
+    return n < 0 ? -1 : i + n - 1;
+  }
+  if (opt == SO_TRACK) {
+    if (opt_choice(s, argc, argv, i, "largest, least or most", ss_sweep_track_names, ", ", ", ", &k))
+      return -1;
+    sp->track = k == 0 ? SS_TRACK_LARGEST_SLIP : k == 1 ? SS_TRACK_LEAST_STABLE : SS_TRACK_MOST_STABLE;
+    return i + 1;
+  }
+  if (opt == SO_TRANSIENT) {
+    if (opt_need_value(s, argc, i, w, "a length T (s)") ||
+        opt_positive(s, argv, i + 1, "transient T", "s", &sp->t_end))
+      return -1;
+    a->have_transient = 1;
+  } else if (opt == SO_SETTLE) {
+    if (opt_need_value(s, argc, i, w, "a time TS (s)") ||
+        cmd_arg_double(s, argv, i + 1, "settle TS", &sp->t_settle))
+      return -1;
+    if (sp->t_settle < 0)
+      return cmd_fail(s, i + 1, "settle TS = %s s: expected a time >= 0", argv[i + 1]), -1;
+    a->have_settle = i;
+  } else if (opt == SO_THREADS) {
+    if (opt_need_value(s, argc, i, w, "a number of threads K") ||
+        opt_whole(s, argv, i + 1, "threads K", 1, 1024, &a->threads))
+      return -1;
+  } else if (opt == SO_SHARD) {
+    if (opt_need_value(s, argc, i, w, "K/N") || sweep_shard(s, argv, i + 1, a)) return -1;
+  } else { /* SO_BOUNDARY */
+    if (opt_need_value(s, argc, i, w, "a tolerance TOL (in the parameter's unit)") ||
+        opt_positive(s, argv, i + 1, "boundary TOL", sp->p1->unit, &a->bound_tol))
+      return -1;
+    a->have_boundary = 1;
+  }
+  return i + 1;
+}
+
+/* The words of the sweep into the spec and a; CMD_OK or CMD_ERR. */
+static int sweep_parse(cmd_session *s, int argc, char **argv, ss_sweep_spec *sp, sweep_args *a) {
+  for (int pass = 0; pass < 2; pass++) {
+    int i = pass == 0 ? 1 : 5;
+    if (pass == 1 && (argc <= 5 || is_sweep_kw(argv[5]))) break;
+    if (sweep_range(s, argc, argv, pass, i, sp)) return CMD_ERR;
+    a->argi_p[pass] = i;
+  }
+  for (int i = sp->p2 ? 9 : 5; i < argc; i++) {
+    int opt = opt_lookup(ana_sweep_opts, argv[i]);
+    if (opt >= 0 && opt != SO_FOLLOW) { /* follow only stands right after the range */
+      if ((i = sweep_option(s, argc, argv, i, opt, sp, a)) < 0) return CMD_ERR;
+    } else if (i == 5 && !sp->p2) {
+      const ss_param_info *pi;
+      return cmd_arg_param(s, argv, i, &pi); /* a misspelt second parameter */
+    } else {
+      return opt_unknown(s, argv, i, ana_sweep_opts, "follow");
+    }
+  }
+  return CMD_OK;
+}
+
+/* The options together: settle and series need a transient, the grid's size. */
+static int sweep_check(cmd_session *s, ss_sweep_spec *sp, sweep_args *a) {
+  if (a->have_settle && !a->have_transient)
+    return cmd_fail(s, a->have_settle, "settle needs transient T (the settling time of each transient)");
+  if (a->have_series && !a->have_transient)
+    return cmd_fail(s, a->have_series, "series needs transient T (the series are of each transient)");
+  if (a->have_transient) {
+    sp->transient = 1;
+    if (!a->have_settle) sp->t_settle = sp->t_end / 2;
+    if (sp->t_settle >= sp->t_end)
+      return cmd_fail(s, a->have_settle, "settle TS = %g s: must be less than transient T = %g s",
+                      sp->t_settle, sp->t_end);
+  }
+  sp->threads = (int)a->threads;
+  sp->shard_k = (int)a->shard_k - 1;
+  sp->shard_n = (int)a->shard_n;
+  /* At most SWEEP_MAX_POINTS points are computed (and held, 880 bytes each)
+   * in one command: a larger grid is split into shards. */
+  double total = (double)sp->n1 * (sp->p2 ? sp->n2 : 1);
+  if (ceil(total / (double)a->shard_n) > SWEEP_MAX_POINTS)
+    return cmd_fail(s, sp->p2 ? a->argi_p[1] + 3 : 4,
+                    "%d x %d points: at most %d in one sweep; split the grid with shard K/N "
+                    "(e.g. shard 1/%d)",
+                    sp->n1, sp->p2 ? sp->n2 : 1, SWEEP_MAX_POINTS,
+                    (int)ceil(total / SWEEP_MAX_POINTS));
+  return CMD_OK;
+}
+
+/* The folds and boundaries found (in grid order); bnote: why the search
+ * stopped, or "". */
+static void print_transitions(cmd_session *s, const ss_sweep_spec *sp, const ss_sweep_found *T,
+                              const char *bnote, double bound_tol) {
+  if (T->nb == 0 && !bnote[0]) {
+    fprintf(s->out, "No stability boundary in the range: no state's largest real part crosses "
+                    "zero\n");
+  }
+  int dec = tol_decimals(bound_tol);
+  for (int i = 0, j = 0; i < T->nf || j < T->nb;) /* folds and boundaries in grid order */
+    if (j >= T->nb || (i < T->nf && ss_fold_before(&T->f[i], &T->b[j])))
+      print_fold(s, sp, &T->f[i++], dec);
+    else
+      print_bound(s, sp, &T->b[j++], dec);
+  if (T->nb > CMD_RES_BOUNDS)
+    fprintf(s->out, "(%d boundaries; the first %d are kept for plot and report)\n", T->nb,
+            CMD_RES_BOUNDS);
+  if (bnote[0]) fprintf(s->out, "Boundary search stopped: %s\n", bnote);
+  if (sp->shard_n > 1)
+    fprintf(s->out, "(boundaries are searched inside this shard only)\n");
+}
+
+static const char *point_msg(const ss_sweep_point *pt) { return pt->msg_full ? pt->msg_full : pt->msg; }
+
+/* Failed points: each distinct message once, whole.  Returns the points
+ * computed; *nfail, those of them that failed. */
+static size_t print_failed(cmd_session *s, const ss_sweep_spec *sp, const ss_sweep_result *r,
+                           size_t *nfail) {
+  size_t ndone = 0;
+  *nfail = 0;
+  for (size_t i = 0; i < r->count; i++) {
+    const ss_sweep_point *pt = &r->pts[i];
+    if (!pt->done) continue;
+    ndone++;
+    if (!ss_sweep_point_failed(sp, pt)) continue;
+    (*nfail)++;
+    const char *m = point_msg(pt);
+    int seen = 0;
+    for (size_t k = 0; k < i && !seen; k++) {
+      const ss_sweep_point *pk = &r->pts[k];
+      seen = pk->done && ss_sweep_point_failed(sp, pk) && strcmp(point_msg(pk), m) == 0;
+    }
+    if (seen) continue;
+    size_t same = 0;
+    for (size_t k = i; k < r->count; k++) {
+      const ss_sweep_point *pk = &r->pts[k];
+      same += pk->done && ss_sweep_point_failed(sp, pk) && strcmp(point_msg(pk), m) == 0;
+    }
+    fprintf(s->out, "%zu point%s failed: %s\n", same, same == 1 ? "" : "s", m);
+  }
+  return ndone;
+}
+
+void ana_keep_sweep(cmd_results *res, const ss_sweep_spec *sp, const ss_sweep_result *r,
+                    const ss_sweep_found *T) {
+  if (res->have_sweep) ss_sweep_result_free(&res->sweep);
+  res->have_sweep = 1;
+  res->follow_latest = 0;
+  res->sweep_spec = *sp;
+  res->sweep_spec.progress = NULL;
+  res->sweep_spec.user = NULL;
+  res->sweep_spec.stop = NULL;
+  res->sweep = *r;
+  res->nbound = T->nb < CMD_RES_BOUNDS ? T->nb : CMD_RES_BOUNDS;
+  if (res->nbound) memcpy(res->bound, T->b, sizeof T->b[0] * (size_t)res->nbound);
+  res->nbound_found = T->nb;
+}
+
+static void print_sweep_title(cmd_session *s, const ss_sweep_spec *sp, const ss_sweep_result *r) {
+  char a[48], b[48];
+  fprintf(s->out, "Sweep of %s from %s to %s %s (%d points)", sp->p1->name,
+          ss_emit_unit(sp->from1, sp->p1->unit, a, sizeof a),
+          ss_emit_unit(sp->to1, sp->p1->unit, b, sizeof b), sp->p1->unit, sp->n1);
+  if (sp->p2)
+    fprintf(s->out, " x %s from %s to %s %s (%d)", sp->p2->name,
+            ss_emit_unit(sp->from2, sp->p2->unit, a, sizeof a),
+            ss_emit_unit(sp->to2, sp->p2->unit, b, sizeof b), sp->p2->unit, sp->n2);
+  if (sp->shard_n > 1)
+    fprintf(s->out, ", shard %d of %d: points %zu .. %zu of %zu", sp->shard_k + 1, sp->shard_n,
+            r->first, r->first + r->count - (r->count ? 1 : 0), r->total);
+  fprintf(s->out, "; tracked state: %s\n",
+          sp->track == SS_TRACK_LARGEST_SLIP  ? "the sliding state of largest slip"
+          : sp->track == SS_TRACK_LEAST_STABLE ? "the least stable"
+                                              : "the most stable");
+}
+
+/* Runs the sweep with a progress line at the terminal; CMD_OK with rc
+ * SS_OK or SS_EINTR in *rc, else CMD_ERR (r freed). */
+static int sweep_compute(cmd_session *s, ss_sweep_spec *sp, ss_sweep_result *r, int *rcp) {
+  progress_ctx pc = {s, sp->p1->name, 0};
+  if (s->interactive) sp->progress = sweep_progress, sp->user = &pc;
+  sp->stop = s->stop;
+  ss_error e = {0, ""};
+  int rc = ss_sweep_run(sp, r, &e);
+  sp->progress = NULL, sp->user = NULL; /* they point into this call */
+  if (pc.shown) {
+    fprintf(s->err, "\r%*s\r", 79, "");
+    fflush(s->err);
+  }
+  if (rc != SS_OK && rc != SS_EINTR) {
+    ss_sweep_result_free(r);
+    return cmd_fail(s, -1, "%s", e.msg);
+  }
+  *rcp = rc;
+  return CMD_OK;
+}
+
+/* What a sweep computed, printed, remembered and written (to FILE). */
+static int sweep_report(cmd_session *s, int argc, char **argv, const ss_sweep_spec *sp,
+                        const ss_sweep_result *r, const sweep_args *a, int do_bound,
+                        double bound_tol, const ss_sweep_found *T, const char *bnote) {
+  int partial = r->partial;
+  print_sweep_title(s, sp, r);
+  ana_print_sweep(s, sp, r);
+  if (partial)
+    fprintf(s->out, "PARTIAL: %zu of %zu points were computed before Ctrl-C\n", r->done, r->count);
+  if (do_bound && !partial) print_transitions(s, sp, T, bnote, bound_tol);
+  size_t nfail, ndone = print_failed(s, sp, r, &nfail);
+  int all_failed = !partial && ndone > 0 && nfail == ndone;
+  if (!partial && !all_failed) cmd_remember(s, "sweep", argc, argv);
+  if (a->of.path) {
+    char *command = sweep_command(argc, argv);
+    int wrc = cmd_sweep_write(s, a->of.argi, a->of.path, a->of.fmt, sp, r, command, T->b, T->nb,
+                              do_bound && !partial, bound_tol, T->f, T->nf);
+    free(command);
+    if (wrc) return CMD_ERR;
+    if (!s->quiet)
+      fprintf(s->out, "wrote %s%s\n", a->of.path, partial ? " (partial: rows with done = 0 were not computed)" : "");
+  }
+  if (partial) {
+    cmd_fail(s, -1, "interrupted: %zu of %zu points kept, marked partial", r->done, r->count);
+    return CMD_INTR;
+  }
+  if (all_failed)
+    return cmd_fail(s, -1, "every one of the %zu points failed (the first: %s)", ndone,
+                    point_msg(&r->pts[0]));
+  return CMD_OK;
+}
+
+int cmd_sweep(cmd_session *s, int argc, char **argv) {
+  if (argc > 5 && strcmp(argv[5], "follow") == 0) return cmd_sweep_follow(s, argc, argv);
+  if (argc < 5)
+    return cmd_check_argc(s, argc, argv, 4, -1, "PARAM FROM TO N");
+  ss_sweep_spec sp;
+  ss_sweep_spec_default(&sp);
+  sp.base = s->p;
+  sweep_args a = {{1, -1}, {0}, 0, 0, 0, 0, 0, 0, 1, 1};
+  if (sweep_parse(s, argc, argv, &sp, &a) || sweep_check(s, &sp, &a)) return CMD_ERR;
+  int do_bound = a.have_boundary || !sp.p2;
+  double bound_tol = a.bound_tol;
+  if (!a.have_boundary) bound_tol = fabs(sp.to1 - sp.from1) * 1e-7;
+  if (!(bound_tol > 0)) do_bound = 0;
+  cmd_results *res = cmd_results_get(s);
+  if (!res) return cmd_fail(s, -1, "out of memory");
+
+  ss_sweep_result r;
+  int rc = SS_OK;
+  if (sweep_compute(s, &sp, &r, &rc)) return CMD_ERR;
+  ss_sweep_found T = {0};
+  char bnote[sizeof ((ss_error *)0)->msg] = "";
+  if (do_bound && rc != SS_EINTR) {
+    ss_error eb = {0, ""};
+    if (ss_sweep_find_transitions(&sp, &r, bound_tol, SWEEP_MAX_TRANSITIONS, &T, &eb))
+      snprintf(bnote, sizeof bnote, "%s", eb.msg);
+  }
+  ss_sweep_fill_pending(&sp, &r); /* points not computed (Ctrl-C) */
+  sp.stop = NULL;
+  ana_keep_sweep(res, &sp, &r, &T);
+  rc = sweep_report(s, argc, argv, &sp, &r, &a, do_bound, bound_tol, &T, bnote);
+  ss_sweep_found_free(&T);
+  return rc;
+}

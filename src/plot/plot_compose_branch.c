@@ -1,0 +1,292 @@
+/* Figures of continuation (plot.h, figures of results): the bifurcation
+ * diagram of a branch of cycles and of the steady states, and the onset of
+ * stick-slip over a second parameter. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "plot_compose_text.h"
+
+/* A vertex of a drawn branch: its parameter value, the two amplitude
+ * measures (equal for a steady state), the stability, and whether it is a
+ * located change of stability (it then ends one part and starts the next). */
+typedef struct bvert {
+  double x, hi, lo;
+  int stable, change;
+} bvert;
+
+/* Draws a branch's vertices as solid (stable) and dashed (unstable) curves of
+ * hi and lo (lo only when two_sided), each part ending exactly at the located
+ * changes; legend labels only the first time (*shown). */
+static void draw_bverts(ss_panel *pa, const bvert *v, size_t n, int two_sided, int color,
+                        const char *lst, const char *lun, int *shown) {
+  double *x = malloc(sizeof(double) * (n ? n : 1)), *y[4];
+  for (int k = 0; k < 4; k++) y[k] = malloc(sizeof(double) * (n ? n : 1));
+  if (!x || !y[0] || !y[1] || !y[2] || !y[3]) goto out;
+  int nst = 0, nun = 0;
+  for (size_t i = 0; i < n; i++) {
+    x[i] = v[i].x;
+    int st = v[i].change || v[i].stable, un = v[i].change || !v[i].stable;
+    y[0][i] = st ? v[i].hi : NAN, y[1][i] = st ? v[i].lo : NAN;
+    y[2][i] = un ? v[i].hi : NAN, y[3][i] = un ? v[i].lo : NAN;
+    nst += !v[i].change && v[i].stable, nun += !v[i].change && !v[i].stable;
+  }
+  ss_style ss = {.color = color, .width = 1.8};
+  ss_style su = {.color = color, .width = 1.4, .dash = SS_DASH_DASHED};
+  if (nst) {
+    ss_panel_add_series(pa, x, y[0], n, &ss, shown[0]++ ? NULL : lst);
+    if (two_sided) ss_panel_add_series(pa, x, y[1], n, &ss, NULL);
+  }
+  if (nun) {
+    ss_panel_add_series(pa, x, y[2], n, &su, shown[1]++ ? NULL : lun);
+    if (two_sided) ss_panel_add_series(pa, x, y[3], n, &su, NULL);
+  }
+out:
+  free(x);
+  for (int k = 0; k < 4; k++) free(y[k]);
+}
+
+/* The steady states: w (= w1 there) on every sliding branch, grey, and its
+ * Hopf points and folds; returns how many of those. */
+static int branch_steady(ss_panel *pa, const ss_branches *B, int shown_leg[8]) {
+  int nsp = 0;
+  int sh[2] = {0, 0};
+  for (int i = 0; i < B->nb; i++) {
+    const ss_branch *sb = &B->b[i];
+    bvert *v = malloc(sizeof *v * (sb->n ? sb->n : 1));
+    if (!v) break;
+    for (size_t j = 0; j < sb->n; j++) {
+      const ss_branch_point *q = &sb->pt[j];
+      v[j] = (bvert){q->x, q->w, q->w, q->stable, 0};
+      if (q->special >= 0) {
+        const ss_branch_special *sp = &B->sp[q->special];
+        v[j].change = sp->stable_before != sp->stable_after;
+      }
+    }
+    draw_bverts(pa, v, sb->n, 0, SS_COLOR_GREY, "steady state, stable (its w1)",
+                "steady state, unstable", sh);
+    free(v);
+  }
+  for (int i = 0; i < B->nsp; i++) {
+    const ss_branch_special *sp = &B->sp[i];
+    int hopf = sp->kind == SS_SP_HOPF;
+    ss_style pst = {.color = SS_COLOR_BLACK, .marker = hopf ? SS_MARKER_CIRCLE : SS_MARKER_TRIANGLE,
+                    .marker_size = 8, .marker_open = 1, .width = 1.4};
+    char ann[64], nb[32];
+    snprintf(ann, sizeof ann, "%s %s", hopf ? "H" : "LP", ssi_plot_num(sp->x, 6, nb, sizeof nb));
+    /* neighbouring points' labels on alternate sides */
+    ss_panel_add_point(pa, sp->x, sp->w, &pst, ann, i % 2 ? SS_ANCHOR_NW : SS_ANCHOR_SE,
+                       shown_leg[hopf ? 6 : 7]++ ? NULL
+                       : hopf                    ? "Hopf point (H)"
+                                                 : "fold of steady states (LP)");
+    nsp++;
+  }
+  return nsp;
+}
+
+/* Where lambda lies between the cycles A and q: 0 at A, 1 at q (clamped). */
+static double at_lambda(const ss_cycle_point *A, const ss_cycle_point *q, double lambda) {
+  double f = q->lambda != A->lambda ? (lambda - A->lambda) / (q->lambda - A->lambda) : 0;
+  return fmin(fmax(f, 0), 1);
+}
+
+/* The branch of cycles: max and min of w1, the largest free multiplier
+ * below, the special points marked; returns how many of those. */
+static int branch_cycles(ss_panel *pa, ss_panel *pb, const ss_cycle_branch *b,
+                         int shown_leg[8]) {
+  static const char *const kname[] = {"", "fold of cycles (LPC)", "branch point (BP)",
+                                      "period doubling (PD)", "Neimark-Sacker (NS)",
+                                      "event sequence changes"};
+  static const char *const kshort[] = {"", "LPC", "BP", "PD", "NS", ""};
+  static const int kcol[] = {0, SS_COLOR_VERMILLION, SS_COLOR_ORANGE, SS_COLOR_PURPLE,
+                             SS_COLOR_BLUE, SS_COLOR_GREEN};
+  int nsp = 0;
+  size_t n = b->n;
+  /* the vertices: every point, and each located change of stability at its
+   * value (interpolated between its neighbours) */
+  bvert *v = malloc(sizeof *v * (n + (size_t)b->nspecial + 1));
+  double *x = malloc(sizeof(double) * n), *mu = malloc(sizeof(double) * n);
+  size_t m = 0;
+  if (v && x && mu) {
+    for (size_t i = 0; i < n; i++) {
+      const ss_cycle_point *q = &b->pt[i];
+      for (int k = 0; k < b->nspecial && i > 0; k++) {
+        const ss_cycle_special *sp = &b->special[k];
+        const ss_cycle_point *A = &b->pt[i - 1];
+        if (sp->point != i || sp->kind == SS_CP_EVENTS ||
+            (A->stability == SS_STAB_STABLE) == (q->stability == SS_STAB_STABLE))
+          continue;
+        double f = at_lambda(A, q, sp->lambda);
+        v[m++] = (bvert){sp->lambda, A->w1_max + f * (q->w1_max - A->w1_max),
+                         A->w1_min + f * (q->w1_min - A->w1_min), 0, 1};
+      }
+      v[m++] = (bvert){q->lambda, q->w1_max, q->w1_min, q->stability == SS_STAB_STABLE, 0};
+      x[i] = q->lambda;
+      mu[i] = q->mu_max;
+    }
+    int sh[2] = {0, 0};
+    draw_bverts(pa, v, m, 1, SS_COLOR_BLACK, "cycle, stable (max and min of w1)",
+                "cycle, unstable", sh);
+    ss_style ms = {.color = SS_COLOR_BLACK, .width = 1.4, .marker = SS_MARKER_CIRCLE,
+                   .marker_size = 3};
+    ss_panel_add_series(pb, x, mu, n, &ms, NULL);
+    ss_style one = {.color = SS_COLOR_GREY, .width = 0.8};
+    ss_panel_add_hline(pb, 1, &one, NULL, NULL);
+  }
+  free(x), free(mu);
+  /* special points: a marker on the w1-max curve at the located value */
+  for (int i = 0; i < b->nspecial; i++) {
+    const ss_cycle_special *sp = &b->special[i];
+    double yv = NAN;
+    if (sp->point >= 1 && sp->point < n) {
+      const ss_cycle_point *A = &b->pt[sp->point - 1], *q = &b->pt[sp->point];
+      double f = at_lambda(A, q, sp->lambda);
+      yv = A->w1_max + f * (q->w1_max - A->w1_max);
+    }
+    int k = sp->kind >= 1 && sp->kind <= 5 ? sp->kind : 5;
+    ss_style pst = {.color = kcol[k], .marker = k == 5 ? SS_MARKER_SQUARE : SS_MARKER_DIAMOND,
+                    .marker_size = k == 5 ? 5 : 8};
+    char ann[64], nb[32];
+    snprintf(ann, sizeof ann, "%s %s", kshort[k], ssi_plot_num(sp->lambda, 6, nb, sizeof nb));
+    ss_panel_add_point(pa, sp->lambda, yv, &pst, k == 5 ? NULL : ann, SS_ANCHOR_NE,
+                       shown_leg[k]++ ? NULL : kname[k]);
+    ss_style vl = {.color = kcol[k], .width = 0.8, .dash = SS_DASH_DOTTED};
+    if (k != 5) ss_panel_add_vline(pb, sp->lambda, &vl, NULL, NULL);
+    nsp++;
+  }
+  free(v);
+  return nsp;
+}
+
+ss_figure *ss_compose_branch(const ss_cycle_branch *b, const char *cycle_label,
+                             const ss_branches *B, const ss_params *p, const ss_compose_opts *o,
+                             char **caption, ss_error *err) {
+  if (!b && !B) {
+    ss_error_set(err, SS_EINVAL, "a bifurcation diagram needs a branch of cycles or steady states");
+    return NULL;
+  }
+  int hc = b != NULL;
+  const ss_param_info *param = b ? b->param : B->param;
+  ss_figure *fig = ssi_new_figure(hc ? 2 : 1, o->stop, err);
+  if (!fig) return NULL;
+  ss_panel *pa = ss_figure_panel(fig, 0), *pb = hc ? ss_figure_panel(fig, 1) : NULL;
+  if (hc) ss_panel_set_height(pa, 2.2);
+  int shown_leg[8] = {0}, nsp = 0;
+  if (B) nsp += branch_steady(pa, B, shown_leg);
+  if (b) nsp += branch_cycles(pa, pb, b, shown_leg);
+  ss_sbuf xb = SS_SBUF_INIT;
+  ssi_param_axis(&xb, param);
+  ss_panel_set_xlabel(hc ? pb : pa, ss_sb_str(&xb));
+  ss_panel_set_ylabel(pa, SSI_PHID "<sub>1</sub> (rad/s)");
+  if (pb) ss_panel_set_ylabel(pb, "largest free |\u03bc|");
+  ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
+  if (pb) ss_panel_set_legend(pb, SS_LEGEND_NONE);
+  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  if (b && B)
+    ss_sb_printf(&tb, "Bifurcation diagram in %s: steady states and the cycles of %s", param->symbol,
+              cycle_label);
+  else if (b)
+    ss_sb_printf(&tb, "Branch of cycles in %s from the limit cycle %s", param->symbol,
+              cycle_label);
+  else
+    ss_sb_printf(&tb, "Steady states in %s", param->symbol);
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
+  if (B)
+    ss_sb_printf(&cb, "Steady states in %s (%d branch%s by pseudo-arclength continuation, the wheel "
+                   "rate, grey, solid where stable, dashed where not, switching at the located "
+                   "Hopf points and folds)%s", param->name, B->nb, B->nb == 1 ? "" : "es",
+              b ? "; " : "");
+  if (b)
+    ss_sb_printf(&cb, "periodic orbits in %s (%zu cycles by pseudo-arclength continuation from the "
+                   "limit cycle %s): max and min of w1 on each cycle, solid where it is stable, "
+                   "dashed where not, switching at the located special points; below: the "
+                   "largest free Floquet multiplier, the cycle is stable below 1",
+              param->name, b->n, cycle_label);
+  ss_sb_printf(&cb, "; %d special points marked; other parameters: ", nsp);
+  ssi_caption_params_x(&cb, p, param, NULL);
+  ss_sb_free(&xb);
+  return ssi_compose_done(fig, &tb, &cb, caption, err);
+}
+/* ---- The onset of stick-slip over a second parameter ------------------------------ */
+
+ss_figure *ss_compose_onset(const ss_onset *O, const ss_params *p, const ss_curve2 *hopf,
+                            double tangent_M0, const ss_compose_opts *o, char **caption,
+                            ss_error *err) {
+  if (O->n < 1) {
+    ss_error_set(err, SS_EINVAL, "an onset figure needs one point or more");
+    return NULL;
+  }
+  int n = O->n;
+  double *x = malloc(sizeof(double) * n), *yh = malloc(sizeof(double) * n),
+         *ys = malloc(sizeof(double) * n), *yk = malloc(sizeof(double) * n),
+         *yf = malloc(sizeof(double) * n), *lo = malloc(sizeof(double) * n);
+  int mem = x && yh && ys && yk && yf && lo;
+  ss_figure *fig = mem ? ssi_new_figure(1, o->stop, err) : NULL;
+  if (!fig) {
+    free(x), free(yh), free(ys), free(yk), free(yf), free(lo);
+    return mem ? NULL : ssi_no_memory(err);
+  }
+  int nband = 0, nstick = 0;
+  for (int i = 0; i < n; i++) {
+    const ss_onset_point *r = &O->pt[i];
+    x[i] = r->x2;
+    yh[i] = r->hopf, ys[i] = r->stable_min, yf[i] = r->fold;
+    yk[i] = r->stick_min != r->stable_min ? r->stick_min : NAN;
+    nstick += !isnan(yk[i]);
+    /* the band where stable rolling and a stable cycle coexist */
+    lo[i] = r->band > 0 ? r->stable_min : NAN;
+    nband += !isnan(lo[i]);
+  }
+  ss_panel *pa = ss_figure_panel(fig, 0);
+  if (nband) ss_panel_add_band(pa, x, lo, yh, (size_t)n, SS_COLOR_ORANGE, 0.3,
+                               "hysteresis band (stable rolling and stick-slip)");
+  ss_style hs = {.color = SS_COLOR_BLACK, .width = 1.8};
+  ss_style hm = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_CIRCLE, .marker_size = 5,
+                 .no_line = hopf != NULL};
+  if (hopf) {
+    const ss_curve2 *c = hopf;
+    double *cx = malloc(sizeof(double) * c->n), *cy = malloc(sizeof(double) * c->n);
+    if (cx && cy) {
+      for (size_t j = 0; j < c->n; j++) cx[j] = c->pt[j].x2, cy[j] = c->pt[j].x1;
+      ss_panel_add_series(pa, cx, cy, c->n, &hs, "Hopf point (continued)");
+    }
+    free(cx), free(cy);
+  }
+  ss_panel_add_series(pa, x, yh, (size_t)n, &hm, hopf ? NULL : "Hopf point");
+  ss_style ss = {.color = SS_COLOR_BLUE, .width = 1.8, .marker = SS_MARKER_DIAMOND, .marker_size = 7};
+  ss_panel_add_series(pa, x, ys, (size_t)n, &ss, "lowest stable cycle");
+  if (nstick) {
+    ss_style ks = {.color = SS_COLOR_SKYBLUE, .width = 1.2, .dash = SS_DASH_DOTTED,
+                   .marker = SS_MARKER_SQUARE, .marker_size = 5};
+    ss_panel_add_series(pa, x, yk, (size_t)n, &ks, "lowest stable cycle that sticks");
+  }
+  ss_style fs = {.color = SS_COLOR_VERMILLION, .width = 1.4, .dash = SS_DASH_DASHED,
+                 .marker = SS_MARKER_TRIANGLE, .marker_size = 6};
+  ss_panel_add_series(pa, x, yf, (size_t)n, &fs, "fold of cycles");
+  if (isfinite(tangent_M0) && strcmp(O->p1->name, "M0") == 0) {
+    ss_style ts = {.color = SS_COLOR_GREY, .width = 1.2, .dash = SS_DASH_DASHDOT};
+    char ann[64], nb[32];
+    snprintf(ann, sizeof ann, "2 m<sub>R</sub>/u = %s Nm", ssi_plot_num(tangent_M0, 6, nb, sizeof nb));
+    ss_panel_add_hline(pa, tangent_M0, &ts, ann, "tangent construction's M<sub>0</sub>");
+  }
+  free(x), free(yh), free(ys), free(yk), free(yf), free(lo);
+  ss_sbuf xb = SS_SBUF_INIT, yb = SS_SBUF_INIT;
+  ssi_param_axis(&xb, O->p2);
+  ssi_param_axis(&yb, O->p1);
+  ss_panel_set_xlabel(pa, ss_sb_str(&xb));
+  ss_panel_set_ylabel(pa, ss_sb_str(&yb));
+  ss_panel_set_legend(pa, SS_LEGEND_AUTO);
+  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  ss_sb_printf(&tb, "Onset of stick-slip: %s over %s", O->p1->symbol, O->p2->symbol);
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
+  ss_sb_printf(&cb, "Onset of stick-slip in %s over %s (%d values, each located on the branch of "
+                 "cycles continued from its Hopf point): the Hopf point of the steady state, the "
+                 "lowest %s of a stable cycle, the lowest fold of cycles%s, the hysteresis band "
+                 "between the first two shaded%s; other parameters: ",
+            O->p1->name, O->p2->name, n, O->p1->name, nstick ? ", the lowest sticking stable cycle" : "",
+            isfinite(tangent_M0) ? ", the tangent construction's M0" : "");
+  ssi_caption_params_x(&cb, p, O->p1, O->p2);
+  ss_sb_free(&xb), ss_sb_free(&yb);
+  return ssi_compose_done(fig, &tb, &cb, caption, err);
+}

@@ -1,0 +1,285 @@
+/* Figures of grids (plot.h, figures of results): the stability map or the
+ * growth-rate heatmap of a two-parameter sweep with the curves continued over
+ * it, and the basins of attraction. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "plot_compose_text.h"
+
+/* The extent of an n1 x n2 grid of cells centred on the points from..to in
+ * each direction (a single point gets a cell of 1 % of its value, at least
+ * 1e-3), ascending. */
+static void grid_extent(int n1, int n2, double from1, double to1, double from2, double to2,
+                        double *x0, double *x1, double *y0, double *y1) {
+  double dx = n1 > 1 ? (to1 - from1) / (n1 - 1) : fmax(fabs(from1) * 0.01, 1e-3);
+  double dy = n2 > 1 ? (to2 - from2) / (n2 - 1) : fmax(fabs(from2) * 0.01, 1e-3);
+  *x0 = from1 - dx / 2, *x1 = to1 + dx / 2, *y0 = from2 - dy / 2, *y1 = to2 + dy / 2;
+  if (*x0 > *x1) { double t = *x0; *x0 = *x1; *x1 = t; }
+  if (*y0 > *y1) { double t = *y0; *y0 = *y1; *y1 = t; }
+}
+
+/* Adds to the map's panel the curves continued in the map's two parameters:
+ * the Hopf and fold curves of H, the onset curves of O (each may be NULL).
+ * Returns how many. */
+static int map_curves(ss_panel *pa, const ss_bif2 *H, const ss_onset *O, const ss_sweep_spec *sp) {
+  int nc = 0;
+  const ss_param_info *mx = sp->p1;
+  if (H) {
+    int swap = H->p1 != mx, shown[2] = {0, 0};
+    for (int k = 0; k < H->ncurves; k++) {
+      const ss_curve2 *c = &H->curves[k];
+      double *x = malloc(sizeof(double) * (c->n ? c->n : 1)), *y = malloc(sizeof(double) * (c->n ? c->n : 1));
+      if (x && y) {
+        for (size_t j = 0; j < c->n; j++)
+          x[j] = swap ? c->pt[j].x2 : c->pt[j].x1, y[j] = swap ? c->pt[j].x1 : c->pt[j].x2;
+        int hopf = c->kind == SS_SP_HOPF;
+        ss_style st = {.color = SS_COLOR_BLACK, .width = hopf ? 1.8 : 1.4,
+                       .dash = hopf ? SS_DASH_SOLID : SS_DASH_DASHED};
+        ss_panel_add_series(pa, x, y, c->n, &st,
+                            shown[hopf]++ ? NULL
+                            : hopf        ? "Hopf curve (continued)"
+                                          : "fold of steady states (continued)");
+        nc++;
+      }
+      free(x), free(y);
+    }
+  }
+  if (O) {
+    int swap = O->p1 != mx, n = O->n;
+    double *x = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n),
+           *x2 = malloc(sizeof(double) * n), *y2 = malloc(sizeof(double) * n);
+    if (x && y && x2 && y2) {
+      for (int i = 0; i < n; i++) {
+        double a = O->pt[i].stable_min, f = O->pt[i].fold, b = O->pt[i].x2;
+        x[i] = swap ? b : a, y[i] = swap ? a : b;
+        x2[i] = swap ? b : f, y2[i] = swap ? f : b;
+      }
+      ss_style st = {.color = SS_COLOR_BLUE, .width = 1.8, .marker = SS_MARKER_DIAMOND,
+                     .marker_size = 6};
+      ss_style fs = {.color = SS_COLOR_VERMILLION, .width = 1.4, .dash = SS_DASH_DASHED,
+                     .marker = SS_MARKER_TRIANGLE, .marker_size = 5};
+      ss_panel_add_series(pa, x, y, (size_t)n, &st, "lowest stable cycle (branch onset)");
+      ss_panel_add_series(pa, x2, y2, (size_t)n, &fs, "fold of cycles (branch onset)");
+      nc += 2;
+    }
+    free(x), free(y), free(x2), free(y2);
+  }
+  return nc;
+}
+
+/* The growth rate sigma of each point as a diverging heatmap (white at 0,
+ * stable blue, unstable red, symmetric about 0), and where sigma changes
+ * sign along each row (linear interpolation) as markers. */
+static void map_sigma(ss_panel *pa, const ss_sweep_result *sw, const double *z,
+                      const double ext[4]) {
+  int nx = sw->n1, ny = sw->n2;
+  size_t n = (size_t)nx * (size_t)ny;
+  double zmax = 0;
+  for (size_t i = 0; i < n; i++)
+    if (isfinite(z[i]) && fabs(z[i]) > zmax) zmax = fabs(z[i]);
+  if (!(zmax > 0)) zmax = 1;
+  ss_panel_add_heatmap(pa, (size_t)nx, (size_t)ny, ext[0], ext[1], ext[2], ext[3], z, -zmax,
+                       zmax, SS_CMAP_DIVERGING, "\u03c3 = max Re \u03bb (1/s)");
+  double *bx = malloc(sizeof(double) * n), *by = malloc(sizeof(double) * n);
+  size_t nb = 0;
+  if (bx && by)
+    for (int j = 0; j < ny; j++)
+      for (int i = 0; i + 1 < nx; i++) {
+        double a = z[j * nx + i], b = z[j * nx + i + 1];
+        if (isfinite(a) && isfinite(b) && (a < 0) != (b < 0)) {
+          const ss_sweep_point *pa_ = &sw->pts[j * nx + i], *pb_ = &sw->pts[j * nx + i + 1];
+          bx[nb] = pa_->x1 + (pb_->x1 - pa_->x1) * a / (a - b);
+          by[nb] = pa_->x2;
+          nb++;
+        }
+      }
+  if (nb) {
+    ss_style bs = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_DIAMOND,
+                   .marker_size = 5, .no_line = 1}; /* black: seen on red, white and blue */
+    ss_panel_add_series(pa, bx, by, nb, &bs, NULL); /* named in the title: a legend
+                                                       would go outside the colour bar */
+  }
+  free(bx), free(by);
+}
+
+/* sigma (z) and the category (cat: 0 stable, 1 unstable, 2 no equilibrium,
+ * -1 not computed) of each point; counts of each category. */
+static void map_cells(const ss_sweep_result *sw, size_t n, double *z, int *cat, int counts[3],
+                      int *has_none) {
+  for (size_t i = 0; i < n; i++) {
+    const ss_sweep_point *pt = &sw->pts[i];
+    z[i] = pt->done ? pt->sigma : NAN;
+    if (!pt->done) cat[i] = -1;
+    else if (pt->tracked < 0) cat[i] = 2, *has_none = 1;
+    else { /* stable when any state there is (issue 11): not only the tracked one */
+      cat[i] = 1;
+      for (int k = 0; k < pt->n_eq; k++)
+        if (pt->eq[k].stable) cat[i] = 0;
+    }
+    if (cat[i] >= 0) counts[cat[i]]++;
+  }
+}
+
+static void map_caption(ss_sbuf *cb, const ss_compose_opts *o, const ss_sweep_spec *sp,
+                        const ss_sweep_result *sw, const int counts[3], int has_none,
+                        int ncurves) {
+  ss_sb_printf(cb, "Stability map over %s = %g..%g %s (%d points) and %s = %g..%g %s (%d points): ",
+            sp->p1->name, sp->from1, sp->to1, sp->p1->unit, sw->n1, sp->p2->name, sp->from2,
+            sp->to2, sp->p2->unit, sw->n2);
+  if (o->sigma)
+    ss_sb_printf(cb, "the largest real part sigma of the tracked equilibrium's eigenvalues "
+                  "(1/s), sigma = 0 marked");
+  else
+    ss_sb_printf(cb, "stable %d, unstable %d%s points", counts[0], counts[1],
+              has_none ? ", no equilibrium" : "");
+  if (has_none && o->sigma) ss_sb_printf(cb, "; blank where no equilibrium was found");
+  if (ncurves)
+    ss_sb_printf(cb, "; over it %d continued curve%s (branch hopf, branch onset)", ncurves,
+              ncurves == 1 ? "" : "s");
+  ss_sb_printf(cb, "; other parameters: ");
+  ssi_caption_params_x(cb, &sp->base, sp->p1, sp->p2);
+}
+
+ss_figure *ss_compose_map(const ss_sweep_spec *sp, const ss_sweep_result *sw, const ss_bif2 *bif2,
+                          const ss_onset *onset, const ss_compose_opts *o, char **caption,
+                          ss_error *err) {
+  if (!sp->p2 || sw->first != 0 || sw->count != sw->total) {
+    ss_error_set(err, SS_EINVAL, "a map needs the whole grid of a sweep of two parameters");
+    return NULL;
+  }
+  int nx = sw->n1, ny = sw->n2;
+  size_t n = (size_t)nx * (size_t)ny;
+  double *z = malloc(sizeof(double) * n);
+  int *cat = malloc(sizeof(int) * n);
+  if (!z || !cat) {
+    free(z), free(cat);
+    return ssi_no_memory(err);
+  }
+  int has_none = 0, counts[3] = {0, 0, 0};
+  map_cells(sw, n, z, cat, counts, &has_none);
+  double e[4];
+  grid_extent(nx, ny, sp->from1, sp->to1, sp->from2, sp->to2, &e[0], &e[1], &e[2], &e[3]);
+  ss_figure *fig = ssi_new_figure(1, o->stop, err);
+  if (!fig) {
+    free(z), free(cat);
+    return NULL;
+  }
+  ss_panel *pa = ss_figure_panel(fig, 0);
+  if (o->sigma) {
+    map_sigma(pa, sw, z, e);
+  } else {
+    const char *names[3] = {"stable equilibrium", "unstable equilibrium (self-excited)",
+                            "no equilibrium found"};
+    int colors[3] = {SS_COLOR_SKYBLUE, SS_COLOR_VERMILLION, SS_COLOR_GREY};
+    ss_panel_add_categories(pa, (size_t)nx, (size_t)ny, e[0], e[1], e[2], e[3], cat,
+                            has_none ? 3 : 2, colors, names);
+  }
+  free(z), free(cat);
+  int ncurves = map_curves(pa, bif2, onset, sp);
+  if (ncurves) { /* the curves are clipped to the grid */
+    ss_panel_set_xrange(pa, e[0], e[1]);
+    ss_panel_set_yrange(pa, e[2], e[3]);
+  }
+  ss_sbuf xb = SS_SBUF_INIT, yb = SS_SBUF_INIT, tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  ssi_param_axis(&xb, sp->p1);
+  ssi_param_axis(&yb, sp->p2);
+  ss_panel_set_xlabel(pa, ss_sb_str(&xb));
+  ss_panel_set_ylabel(pa, ss_sb_str(&yb));
+  ss_panel_set_grid(pa, 0);
+  ss_sb_printf(&tb, "%s over %s and %s%s",
+            o->sigma ? "Growth rate \u03c3 of the tracked equilibrium"
+                     : "Stability of the steady states (stable where any is)",
+            sp->p1->symbol, sp->p2->symbol,
+            o->sigma ? "; <span foreground=\"#000000\">\u25c6</span> \u03c3 = 0" : "");
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
+  map_caption(&cb, o, sp, sw, counts, has_none, ncurves);
+  ss_sb_free(&xb), ss_sb_free(&yb);
+  return ssi_compose_done(fig, &tb, &cb, caption, err);
+}
+
+/* ---- Basins ------------------------------------------------------------------------ */
+
+/* The category of each start state, one colour each, and the base state
+ * marked when it lies on the grid. */
+ss_figure *ss_compose_basin(const ss_basin_spec *sp, const ss_basin_result *r,
+                            const ss_compose_opts *o, char **caption, ss_error *err) {
+  if (r->first != 0 || r->count != r->total || r->ncat > 16) {
+    ss_error_set(err, SS_EINVAL, "a basin figure needs the whole grid and at most 16 categories");
+    return NULL;
+  }
+  int nx = sp->n1, ny = sp->n2;
+  double x0, x1, y0, y1;
+  grid_extent(nx, ny, sp->from1, sp->to1, sp->from2, sp->to2, &x0, &x1, &y0, &y1);
+  /* colours: steady states light blue (then green), cycles vermillion, orange,
+   * purple, blue; irregular black; unsettled grey; failed yellow */
+  static const int steady_col[] = {SS_COLOR_SKYBLUE, SS_COLOR_GREEN};
+  static const int cycle_col[] = {SS_COLOR_VERMILLION, SS_COLOR_ORANGE, SS_COLOR_PURPLE,
+                                  SS_COLOR_BLUE};
+  int colors[16], ns = 0, nc = 0;
+  ss_sbuf names[16];
+  const char *np[16];
+  for (int k = 0; k < r->ncat; k++) {
+    const ss_basin_cat *c = &r->cats[k];
+    int kind = c->a.kind;
+    colors[k] = kind == SS_ATT_STEADY      ? steady_col[ns++ % 2]
+                : kind == SS_ATT_CYCLE     ? cycle_col[nc++ % 4]
+                : kind == SS_ATT_IRREGULAR ? SS_COLOR_BLACK
+                : kind == SS_ATT_UNSETTLED ? SS_COLOR_GREY
+                                           : SS_COLOR_YELLOW;
+    names[k] = (ss_sbuf)SS_SBUF_INIT;
+    ss_sb_escape(&names[k], c->label);
+    ss_sb_printf(&names[k], " (%zu)", c->count);
+    np[k] = ss_sb_str(&names[k]);
+  }
+  ss_figure *fig = ssi_new_figure(1, o->stop, err);
+  ss_panel *pa = fig ? ss_figure_panel(fig, 0) : NULL;
+  if (pa)
+    ss_panel_add_categories(pa, (size_t)nx, (size_t)ny, x0, x1, y0, y1, r->cat, r->ncat,
+                            colors, np);
+  for (int k = 0; k < r->ncat; k++) ss_sb_free(&names[k]);
+  if (!fig) return NULL;
+  /* the base state's own coordinates */
+  double b[SS_BC_COUNT];
+  const ss_params *p = &sp->base;
+  double wv = p->v / p->r;
+  b[SS_BC_W1] = r->x0[SS_Z1] + wv, b[SS_BC_W2] = r->x0[SS_Z2] + wv;
+  b[SS_BC_WR] = r->x0[SS_ZR] + p->u * wv;
+  b[SS_BC_TWIST] = r->x0[SS_TH2] - r->x0[SS_TH1];
+  b[SS_BC_RTWIST] = r->x0[SS_THR] - p->u * r->x0[SS_TH2];
+  double bx = b[sp->c1], by = b[sp->c2];
+  if (bx >= x0 && bx <= x1 && by >= y0 && by <= y1) {
+    ss_style ms = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_PLUS, .marker_size = 9,
+                   .width = 1.6};
+    ss_panel_add_point(pa, bx, by, &ms, NULL, SS_ANCHOR_NE,
+                       sp->base_state == SS_BASE_STEADY  ? "the steady state"
+                       : sp->base_state == SS_BASE_GIVEN ? "the cycle's section state"
+                                                         : "the initial state");
+  }
+  char xl[160], yl[160];
+  snprintf(xl, sizeof xl, "%s (%s)", ss_basin_coord_label(sp->c1), ss_basin_coord_unit(sp->c1));
+  snprintf(yl, sizeof yl, "%s (%s)", ss_basin_coord_label(sp->c2), ss_basin_coord_unit(sp->c2));
+  ss_panel_set_xlabel(pa, xl);
+  ss_panel_set_ylabel(pa, yl);
+  ss_panel_set_grid(pa, 0);
+  char a1[48];
+  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  ss_sb_printf(&tb, "Basins of attraction at M<sub>0</sub> = %s Nm", ssi_plot_num(p->M0, 6, a1, sizeof a1));
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
+  ss_sb_printf(&cb, "Basins over %s = %g..%g %s and %s = %g..%g %s (%d x %d start states, the "
+                 "other coordinates from %s): the attractor each reaches after a %g s transient "
+                 "and shooting:",
+            ss_basin_coord_name(sp->c1), sp->from1, sp->to1, ss_basin_coord_unit(sp->c1),
+            ss_basin_coord_name(sp->c2), sp->from2, sp->to2, ss_basin_coord_unit(sp->c2), nx, ny,
+            sp->base_state == SS_BASE_STEADY  ? "the steady state"
+            : sp->base_state == SS_BASE_GIVEN ? "a cycle's section state"
+                                              : "the initial state",
+            sp->att.t_transient);
+  for (int k = 0; k < r->ncat; k++)
+    ss_sb_printf(&cb, "%s %s (%zu)", k ? ";" : "", r->cats[k].label, r->cats[k].count);
+  ss_sb_printf(&cb, "; parameters: ");
+  ssi_caption_params(&cb, p);
+  return ssi_compose_done(fig, &tb, &cb, caption, err);
+}
+

@@ -1,0 +1,321 @@
+/* Figures of sweeps (plot.h, figures of results): a one-parameter sweep (the
+ * tracked equilibrium, its stability, the attractor's range) and a following
+ * sweep (the attractor up and down, the cycle's period). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "plot_compose_text.h"
+
+/* ---- A one-parameter sweep ------------------------------------------------------------ */
+
+/* The value of a series at a steady rolling state of slip sl of kind
+ * (SS_EQ_*) for parameters p, or NaN when the series has no steady value. */
+static double eq_series_value(const ss_params *p, int kind, double sl,
+                              const ss_series_info *si) {
+  static const char *const steady[] = {"w1", "w2", "wr", "s1", "s2", "tau1", "tau2",
+                                       "Mt1", "Mt2", "twist", "Mshaft", "rtwist",
+                                       "Mcoupling", "Mm", "mode1", "mode2", NULL};
+  int ok = 0;
+  for (int i = 0; steady[i]; i++)
+    if (strcmp(steady[i], si->name) == 0) ok = 1;
+  if (!ok || !isfinite(sl)) return NAN;
+  double y[SS_NY], y0[SS_NY];
+  signed char m[2];
+  double Mt = ss_equilibrium_state(p, kind, sl, y, m);
+  ss_initial_state(p, y0);
+  if (kind == SS_EQ_STUCK && (strcmp(si->name, "Mt1") == 0 || strcmp(si->name, "Mt2") == 0 ||
+                              strcmp(si->name, "tau1") == 0 || strcmp(si->name, "tau2") == 0))
+    return strncmp(si->name, "tau", 3) == 0 ? Mt / (p->r * p->Q) : Mt;
+  return si->eval(p, 0, y, m, y0);
+}
+
+static void point_params(const ss_sweep_spec *sp, const ss_sweep_point *pt, ss_params *p) {
+  ss_error e;
+  *p = sp->base;
+  ss_param_set(p, sp->p1, pt->x1, &e);
+  if (sp->p2) ss_param_set(p, sp->p2, pt->x2, &e);
+}
+
+/* The curves of a sweep: per point the tracked equilibrium's value (stable
+ * in ys, unstable in yu), sigma, the attractor's range; the two branches as
+ * polylines with NaN breaks (bs*, bu*). */
+typedef struct sweep_data {
+  size_t n;
+  double *x, *ys, *yu, *sg, *amin, *amax;
+  size_t nbs, nbu;
+  double *bsx, *bsy, *bux, *buy;
+  int nattr, nstab, nuns;
+} sweep_data;
+
+static void sweep_data_free(sweep_data *d) {
+  free(d->x), free(d->ys), free(d->yu), free(d->sg), free(d->amin), free(d->amax);
+  free(d->bsx), free(d->bsy), free(d->bux), free(d->buy);
+}
+
+static int sweep_data_alloc(sweep_data *d, size_t n) {
+  memset(d, 0, sizeof *d);
+  d->n = n;
+  size_t bcap = 3 * n + 4;
+  d->x = malloc(sizeof(double) * n), d->ys = malloc(sizeof(double) * n);
+  d->yu = malloc(sizeof(double) * n), d->sg = malloc(sizeof(double) * n);
+  d->amin = malloc(sizeof(double) * n), d->amax = malloc(sizeof(double) * n);
+  d->bsx = malloc(sizeof(double) * bcap), d->bsy = malloc(sizeof(double) * bcap);
+  d->bux = malloc(sizeof(double) * bcap), d->buy = malloc(sizeof(double) * bcap);
+  return d->x && d->ys && d->yu && d->sg && d->amin && d->amax && d->bsx && d->bsy && d->bux &&
+         d->buy;
+}
+
+static void sweep_values(sweep_data *d, const ss_sweep_spec *sp, const ss_sweep_result *sw,
+                         const ss_series_info *si, int kept) {
+  for (size_t i = 0; i < d->n; i++) {
+    const ss_sweep_point *pt = &sw->pts[i];
+    ss_params p;
+    point_params(sp, pt, &p);
+    d->x[i] = pt->x1;
+    d->ys[i] = d->yu[i] = d->amin[i] = d->amax[i] = NAN;
+    d->sg[i] = pt->done ? pt->sigma : NAN;
+    if (pt->done && pt->tracked >= 0) {
+      const ss_sweep_eq *q = &pt->eq[pt->tracked];
+      double v = eq_series_value(&p, q->kind, q->s, si);
+      /* Plain if/else, not (st ? ys : yu)[i]: gcc 14's -fsanitize=object-size
+       * (Debian 13) reports such a store through a conditional pointer as
+       * out of bounds although it is not. */
+      if (q->stable) {
+        d->ys[i] = v;
+        d->nstab++;
+      } else {
+        d->yu[i] = v;
+        d->nuns++;
+      }
+    }
+    if (kept >= 0 && pt->done && pt->sim_status == SS_OK) {
+      d->amin[i] = pt->smin[kept];
+      d->amax[i] = pt->smax[kept];
+      d->nattr++;
+    }
+  }
+}
+
+/* Where the stability changes between x0 and x1: the computed boundary when
+ * the sweep found one there, else where sigma interpolates to 0. */
+static double change_at(const ss_boundary *bound, int nbound, const ss_sweep_spec *sp,
+                        const sweep_data *d, size_t i) {
+  double x0 = d->x[i - 1], x1 = d->x[i], xb = NAN;
+  for (int k = 0; k < nbound; k++)
+    if (bound[k].param == sp->p1 && (bound[k].x - x0) * (bound[k].x - x1) <= 0)
+      xb = bound[k].x;
+  if (!isfinite(xb))
+    xb = isfinite(d->sg[i - 1]) && isfinite(d->sg[i]) && d->sg[i - 1] != d->sg[i]
+             ? x0 + (x1 - x0) * d->sg[i - 1] / (d->sg[i - 1] - d->sg[i])
+             : (x0 + x1) / 2;
+  return xb;
+}
+
+/* The two branches as polylines, split where the stability changes. */
+static void sweep_branches(sweep_data *d, const ss_boundary *bound, int nbound,
+                           const ss_sweep_spec *sp) {
+  const double *ys = d->ys, *yu = d->yu, *x = d->x;
+  for (size_t i = 1; i < d->n; i++) {
+    double v0 = isfinite(ys[i - 1]) ? ys[i - 1] : yu[i - 1], v1 = isfinite(ys[i]) ? ys[i] : yu[i];
+    if (!isfinite(v0) || !isfinite(v1)) continue;
+    int s0 = isfinite(ys[i - 1]), s1 = isfinite(ys[i]);
+    double x0 = x[i - 1], x1 = x[i], xb = s0 != s1 ? change_at(bound, nbound, sp, d, i) : x1;
+    double yb = x1 != x0 ? v0 + (v1 - v0) * (xb - x0) / (x1 - x0) : v1;
+    /* segment (x0,v0)-(xb,yb) on branch s0, then (xb,yb)-(x1,v1) on s1 */
+    for (int part = 0; part < (s0 != s1 ? 2 : 1); part++) {
+      int st = part ? s1 : s0;
+      double ax = part ? xb : x0, ay = part ? yb : v0, ex = part ? x1 : xb, ey = part ? v1 : yb;
+      double *bx = st ? d->bsx : d->bux, *by = st ? d->bsy : d->buy;
+      size_t *nb = st ? &d->nbs : &d->nbu;
+      if (!(*nb && bx[*nb - 1] == ax && by[*nb - 1] == ay)) {
+        if (*nb) bx[*nb] = by[*nb] = NAN, (*nb)++;
+        bx[*nb] = ax, by[*nb] = ay, (*nb)++;
+      }
+      bx[*nb] = ex, by[*nb] = ey, (*nb)++;
+    }
+  }
+}
+
+/* The upper panel: the equilibrium's branches and the attractor's range. */
+static void sweep_upper(ss_panel *pa, const sweep_data *d, const ss_sweep_spec *sp,
+                        const ss_series_info *si) {
+  size_t n = d->n;
+  ss_style es = {.color = SS_COLOR_BLACK, .width = 1.8};
+  ss_style eu = {.color = SS_COLOR_BLACK, .width = 1.4, .dash = SS_DASH_DASHED};
+  /* a lone point of a branch (its neighbours not computed) as a marker */
+  ss_style esp = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_CIRCLE, .marker_size = 4,
+                  .no_line = 1};
+  ss_style eup = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_CIRCLE, .marker_size = 4,
+                  .no_line = 1, .marker_open = 1};
+  if (d->nbs) ss_panel_add_series(pa, d->bsx, d->bsy, d->nbs, &es, d->nstab ? "equilibrium, stable" : NULL);
+  else if (d->nstab) ss_panel_add_series(pa, d->x, d->ys, n, &esp, "equilibrium, stable");
+  if (d->nbu) ss_panel_add_series(pa, d->bux, d->buy, d->nbu, &eu, d->nuns ? "equilibrium, unstable" : NULL);
+  else if (d->nuns) ss_panel_add_series(pa, d->x, d->yu, n, &eup, "equilibrium, unstable");
+  if (d->nattr) {
+    int col = ssi_series_color(si);
+    ss_style mx = {.color = col, .marker = SS_MARKER_TRIANGLE, .marker_size = 5, .no_line = 1};
+    ss_style mn = {.color = col, .marker = SS_MARKER_TRIANGLE, .marker_size = 5, .no_line = 1,
+                   .marker_open = 1};
+    char l1[128], l2[128];
+    snprintf(l1, sizeof l1, "attractor, max %s (t \u2265 %g s)", si->label, sp->t_settle);
+    snprintf(l2, sizeof l2, "attractor, min %s", si->label);
+    ss_panel_add_series(pa, d->x, d->amax, n, &mx, l1);
+    ss_panel_add_series(pa, d->x, d->amin, n, &mn, l2);
+  }
+}
+
+/* sigma below, the stability boundaries in both panels, the axes. */
+static void sweep_lower(ss_panel *pa, ss_panel *pb, const sweep_data *d, const ss_boundary *bound,
+                        int nbound, const ss_sweep_spec *sp, const ss_series_info *si) {
+  ss_style sgs = {.color = SS_COLOR_BLACK, .width = 1.4, .marker = SS_MARKER_CIRCLE,
+                  .marker_size = 3};
+  ss_panel_add_series(pb, d->x, d->sg, d->n, &sgs, NULL);
+  ss_style zl = {.color = SS_COLOR_GREY, .width = 0.8};
+  ss_panel_add_hline(pb, 0, &zl, NULL, NULL);
+  ss_style bl = {.color = SS_COLOR_VERMILLION, .width = 1.1, .dash = SS_DASH_DOTTED};
+  char lab[160], a1[48];
+  for (int b = 0; b < nbound; b++) {
+    const ss_boundary *bd = &bound[b];
+    if (bd->param != sp->p1) continue;
+    snprintf(lab, sizeof lab, "%s = %s%s%s", bd->param->symbol, ssi_plot_num(bd->x, 6, a1, sizeof a1),
+             bd->param->unit[0] ? " " : "", bd->param->unit);
+    ss_panel_add_vline(pa, bd->x, &bl, lab, b == 0 ? "stability boundary" : NULL);
+    ss_panel_add_vline(pb, bd->x, &bl, NULL, NULL);
+  }
+  ss_sbuf yb = SS_SBUF_INIT, xb = SS_SBUF_INIT;
+  ssi_axis_label(&yb, si);
+  ss_panel_set_ylabel(pa, ss_sb_str(&yb));
+  ss_panel_set_ylabel(pb, "\u03c3 = max Re \u03bb (1/s)");
+  ssi_param_axis(&xb, sp->p1);
+  ss_panel_set_xlabel(pb, ss_sb_str(&xb));
+  ss_sb_free(&yb), ss_sb_free(&xb);
+  ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
+  ss_panel_set_legend(pb, SS_LEGEND_NONE);
+  double lo = sp->from1 < sp->to1 ? sp->from1 : sp->to1, hi = sp->from1 < sp->to1 ? sp->to1 : sp->from1;
+  if (hi > lo) ss_panel_set_xrange(pa, lo, hi);
+}
+
+static void sweep_caption(ss_sbuf *cb, int nbound, const ss_sweep_spec *sp,
+                          const ss_series_info *si, int nattr) {
+  ss_sb_printf(cb, "Sweep of %s from %g to %g %s (%d points): %s of the tracked equilibrium "
+                "(solid stable, dashed unstable)",
+            sp->p1->name, sp->from1, sp->to1, sp->p1->unit, sp->n1, si->name);
+  if (nattr)
+    ss_sb_printf(cb, " and min/max of %s on the attractor of a %g s transient after t = %g s",
+              si->name, sp->t_end, sp->t_settle);
+  ss_sb_printf(cb, "; below: the largest real part sigma of its eigenvalues");
+  if (nbound) ss_sb_printf(cb, "; %d stability boundaries marked", nbound);
+  ss_sb_printf(cb, "; other parameters: ");
+  ssi_caption_params_x(cb, &sp->base, sp->p1, NULL);
+}
+
+ss_figure *ss_compose_sweep(const ss_sweep_spec *sp, const ss_sweep_result *sw,
+                            const ss_boundary *bound, int nbound, const ss_series_info *si,
+                            int kept, const ss_compose_opts *o, char **caption, ss_error *err) {
+  if (!si) si = ss_series_find("w1");
+  sweep_data d;
+  if (!sweep_data_alloc(&d, sw->count)) {
+    sweep_data_free(&d);
+    return ssi_no_memory(err);
+  }
+  sweep_values(&d, sp, sw, si, kept);
+  sweep_branches(&d, bound, nbound, sp);
+  ss_figure *fig = ssi_new_figure(2, o->stop, err);
+  if (!fig) {
+    sweep_data_free(&d);
+    return NULL;
+  }
+  ss_panel *pa = ss_figure_panel(fig, 0), *pb = ss_figure_panel(fig, 1);
+  ss_panel_set_height(pa, 2.2);
+  sweep_upper(pa, &d, sp, si);
+  sweep_lower(pa, pb, &d, bound, nbound, sp, si);
+  int nattr = d.nattr;
+  sweep_data_free(&d);
+
+  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  ss_sb_printf(&tb, "Sweep of %s: equilibrium%s", sp->p1->symbol, nattr ? " and attractor" : "");
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
+  sweep_caption(&cb, nbound, sp, si, nattr);
+  return ssi_compose_done(fig, &tb, &cb, caption, err);
+}
+
+/* ---- A following sweep ---------------------------------------------------------------- */
+
+/* The last following sweep (sweep ... follow): w1's max and min on the
+ * attractor each point reached, up (blue) and down (vermillion) in their own
+ * markers, joined in sweep order; below, the period of the cycle. */
+ss_figure *ss_compose_follow(const ss_follow_spec *sp, const ss_follow_result *r,
+                             const ss_compose_opts *o, char **caption, ss_error *err) {
+  size_t n = r->n;
+  double *x = malloc(sizeof(double) * (n + 1)), *hi = malloc(sizeof(double) * (n + 1)),
+         *lo = malloc(sizeof(double) * (n + 1)), *per = malloc(sizeof(double) * (n + 1));
+  if (!x || !hi || !lo || !per) {
+    free(x), free(hi), free(lo), free(per);
+    return ssi_no_memory(err);
+  }
+  ss_figure *fig = ssi_new_figure(2, o->stop, err);
+  if (!fig) {
+    free(x), free(hi), free(lo), free(per);
+    return NULL;
+  }
+  ss_panel *pa = ss_figure_panel(fig, 0), *pb = ss_figure_panel(fig, 1);
+  ss_panel_set_height(pa, 2.2);
+  int nper = 0;
+  for (int d = SS_FOLLOW_UP; d <= SS_FOLLOW_DOWN; d++) {
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+      const ss_follow_point *q = &r->pt[i];
+      if (q->dir != d || !q->done) continue;
+      x[m] = q->x;
+      int ok = q->a.kind != SS_ATT_FAILED;
+      hi[m] = ok ? q->a.w1_max : NAN;
+      lo[m] = ok ? q->a.w1_min : NAN;
+      per[m] = q->a.kind == SS_ATT_CYCLE ? q->a.period : NAN;
+      if (isfinite(per[m])) nper++;
+      m++;
+    }
+    if (!m) continue;
+    int up = d == SS_FOLLOW_UP;
+    int col = up ? SS_COLOR_BLUE : SS_COLOR_VERMILLION;
+    /* up: larger open circles, down: smaller filled diamonds, so that points
+     * where both directions agree show both */
+    ss_style sh = {.color = col, .width = 0.9, .marker = up ? SS_MARKER_CIRCLE : SS_MARKER_DIAMOND,
+                   .marker_size = up ? 7 : 4.5, .marker_open = up,
+                   .dash = up ? SS_DASH_SOLID : SS_DASH_DASHED};
+    ss_style sl = sh;
+    sl.marker = up ? SS_MARKER_SQUARE : SS_MARKER_TRIANGLE;
+    char l1[160], l2[160];
+    snprintf(l1, sizeof l1, "%s: max " SSI_PHID "<sub>1</sub>", up ? "up" : "down");
+    snprintf(l2, sizeof l2, "%s: min " SSI_PHID "<sub>1</sub>", up ? "up" : "down");
+    ss_panel_add_series(pa, x, hi, m, &sh, l1);
+    ss_panel_add_series(pa, x, lo, m, &sl, l2);
+    ss_style sp2 = sh;
+    sp2.no_line = 1;
+    ss_panel_add_series(pb, x, per, m, &sp2, up ? "up" : "down");
+  }
+  free(x), free(hi), free(lo), free(per);
+  ss_style zl = {.color = SS_COLOR_GREY, .width = 0.8, .dash = SS_DASH_DOTTED};
+  ss_panel_add_hline(pa, sp->base.v / sp->base.r, &zl, "v/r", NULL);
+  ss_sbuf xb = SS_SBUF_INIT;
+  ssi_param_axis(&xb, sp->param);
+  ss_panel_set_xlabel(pb, ss_sb_str(&xb));
+  ss_panel_set_ylabel(pa, SSI_PHID "<sub>1</sub> on the attractor (rad/s)");
+  ss_panel_set_ylabel(pb, "cycle period (s)");
+  ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
+  ss_panel_set_legend(pb, nper ? SS_LEGEND_OUTSIDE : SS_LEGEND_NONE);
+  ss_panel_set_xrange(pa, sp->from, sp->to);
+  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  ss_sb_printf(&tb, "Following the attractor in %s: up and down", sp->param->symbol);
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
+  ss_sb_printf(&cb, "Sweep of %s from %g to %g %s (%d points) up and down, each point started "
+                 "from the previous point's attractor (a %g s transient, then shooting): max "
+                 "and min of w1 on the attractor (a steady state: one value); below, the period "
+                 "of the stable cycle (none where the attractor is steady or irregular); other "
+                 "parameters: ",
+            sp->param->name, sp->from, sp->to, sp->param->unit, sp->n, sp->att.t_transient);
+  ssi_caption_params_x(&cb, &sp->base, sp->param, NULL);
+  ss_sb_free(&xb);
+  return ssi_compose_done(fig, &tb, &cb, caption, err);
+}

@@ -1,0 +1,49 @@
+/* Private to the plotting library's composers (plot_compose_*.c): the
+ * labels, colours and caption phrases every figure of results uses.  Not
+ * part of the API. */
+#ifndef STICKSLIP_PLOT_COMPOSE_TEXT_H
+#define STICKSLIP_PLOT_COMPOSE_TEXT_H
+
+#include <stddef.h>
+
+#include "stickslip/plot.h"
+
+#define SSI_PHID "\u03c6\u0307"
+#define SSI_MINUS "\u2212"
+
+/* The growing string is the model layer's (ss_sbuf, stickslip/base.h). */
+
+/* A number for a label: %.*g with U+2212 for the minus sign. */
+const char *ssi_plot_num(double x, int prec, char *buf, size_t size);
+/* The palette colour of a registry quantity, the same in every figure. */
+int ssi_series_color(const ss_series_info *si);
+/* The colour of wheel w's stick phases. */
+int ssi_wheel_color(int w);
+/* "label (unit)" of a series, markup. */
+void ssi_axis_label(ss_sbuf *sb, const ss_series_info *si);
+/* "symbol (unit)" of a parameter, markup. */
+void ssi_param_axis(ss_sbuf *sb, const ss_param_info *pi);
+/* For captions: M0, Km and every other physical parameter that differs from
+ * the paper's but x1 and x2 (may be NULL). */
+void ssi_caption_params_x(ss_sbuf *sb, const ss_params *p, const ss_param_info *x1,
+                          const ss_param_info *x2);
+void ssi_caption_params(ss_sbuf *sb, const ss_params *p);
+/* The same as markup for a figure title. */
+void ssi_title_params(ss_sbuf *sb, const ss_params *p);
+/* Widens an automatic axis range to the finest tick step (ends on a tick). */
+void ssi_nice_range(double *lo, double *hi);
+/* The title: title (NULL: the default markup def; "": none; as text when it
+ * is not valid markup). */
+void ssi_set_title(ss_figure *fig, const char *title, const char *def);
+/* A figure of npanels panels that *stop stops (stop may be NULL); NULL with
+ * err set. */
+ss_figure *ssi_new_figure(int npanels, const volatile sig_atomic_t *stop, ss_error *err);
+/* Fails with "out of memory" in err; returns NULL. */
+ss_figure *ssi_no_memory(ss_error *err);
+/* Hands the title and caption buffers back: the caption into *caption when
+ * caption is not NULL (freed otherwise); NULL and "out of memory" when it
+ * cannot be copied (the figure freed). */
+ss_figure *ssi_compose_done(ss_figure *fig, ss_sbuf *tb, ss_sbuf *cb, char **caption,
+                            ss_error *err);
+
+#endif

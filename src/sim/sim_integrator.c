@@ -1,0 +1,1431 @@
+/* Transients with exact stick/slip switching per wheel, as an integrator
+ * that is advanced segment by segment: CVODE's BDF, or the Radau method of
+ * sim_radau.c (parameter method; transients only).
+ *
+ * Each wheel is in one of three modes (Modelica's rotational friction):
+ * backward, stuck, forward.  Every mode has a smooth right-hand side (model
+ * layer) and its own root functions with directions:
+ *
+ *   stuck:              Mn - B  (rising)  -> break away forward
+ *                       Mn + B  (falling) -> break away backward
+ *   sliding, waiting:   q - b   (rising)  -> slip left the flat zone: restart, arm
+ *                       q + e   (falling) -> slip came back to zero: stick check
+ *   sliding, armed:     q       (falling) -> slip reached zero: stick check
+ *
+ * where Mn is the torque that keeps the wheel stuck, B = r Q tau(0+) the static
+ * bound, q = sign(mode) * s the slip in the mode's direction and e a small
+ * fraction of b.  Arming at q = b happens once per slip episode; a wheel that
+ * has just broken away (q = 0) cannot be caught again at once, because its
+ * stick root is not armed until it has left the flat zone.  At every event
+ * CVODE is re-initialised (CVodeReInit) in the new mode, except at arming
+ * under the default policy (the field does not change there, only the stick
+ * root comes in; the policy before issue 15 restarted there too, at the point
+ * where the unblended law's slope is infinite).  The Radau method starts
+ * again at every event, at arming too, and where an armed wheel's slip comes
+ * back into the flat zone (root R_FLAT, no event): a one-step method of order
+ * 5 loses its order on a step across the law's kinks.  A Poincare section (stick entry of a wheel,
+ * or an upward crossing of a wheel's rate through a level) can end a
+ * segment.
+ *
+ * With variational = 1 the state carries the fundamental matrix Phi of the
+ * mechanical state (Phi' = J Phi, J the mode's analytic Jacobian), and every
+ * event applies its saltation matrix (MODEL.md section 6).
+ *
+ * Output of a transient comes from CVODE's dense output (CVodeGetDky) on the
+ * uniform grid, through a step observer; the step size is never capped for
+ * it. */
+#include <cvode/cvode.h>
+#include <float.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "stickslip/sim.h"
+#include "sim_lu.h"
+#include "sim_radau.h"
+#include "sim_nvfast.h"
+#include "sim_sundials_compat.h"
+
+/* The re-stick root of a waiting wheel sits this fraction of b below zero
+ * slip, so that it is never zero at the restart that begins the wait. */
+#define RESTICK_FRACTION 1e-3
+/* Steps between Jacobian evaluations and linear-solver set-ups. */
+#define LSETUP_EVERY 5
+/* Horizon passed to CVode as tout (s): it bounds the first step after a
+ * restart and nothing else (the stop time ends the run). */
+#define STEP_HORIZON 1.0
+/* Angles (rad) and rates (rad/s) beyond this: the drive runs away. */
+#define RUNAWAY 1e100
+/* A slip this small (relative to v) counts as exactly zero at the start. */
+#define ZERO_SLIP_ULPS 64
+/* A transversal speed grad(h)^T f- this small (relative to |grad h| |f-|)
+ * is a grazing event: its saltation matrix is not defined. */
+#define GRAZING_REL 1e-12
+/* A sliding wheel creeps while its slip is below this many b (BDF's
+ * creep_every; the Radau method counts only the slips from b up, since in
+ * the flat zone below b the law is constant: its one-Jacobian path). */
+#define CREEP_DECADES 10
+
+enum { R_BREAK_FWD, R_BREAK_BWD, R_ARM, R_RESTICK, R_STICK, R_FLAT, R_SECTION };
+#define MAX_ROOTS 5
+#define NPHI (SS_NX * SS_NX)
+
+void ss_sim_policy_legacy(ss_sim_policy *pol) {
+  *pol = (ss_sim_policy){.arm_restart = 1, .init_step = 0, .max_order = 5,
+                         .lsetup_every = LSETUP_EVERY, .jac_every = LSETUP_EVERY, .stab_lim = 0,
+                         .tol_twist = 0};
+}
+
+/* What each measure gave is in the README's benchmark section. */
+void ss_sim_policy_default(ss_sim_policy *pol) {
+  ss_sim_policy_legacy(pol);
+  pol->arm_restart = 0;
+  pol->tol_twist = 1;
+  pol->lin_struct = 1;
+  pol->creep_every = 1;
+}
+
+void ss_sim_policy_shooting(ss_sim_policy *pol) {
+  ss_sim_policy_default(pol);
+  pol->arm_restart = 1;
+}
+
+static ss_sim_policy policy;
+static int policy_set;
+
+int ss_sim_set_policy(const ss_sim_policy *pol, ss_error *err) {
+  if (!pol) {
+    policy_set = 0;
+    return SS_OK;
+  }
+  if (!(pol->max_order >= 1 && pol->max_order <= 5) || pol->lsetup_every < 0 ||
+      pol->jac_every < 0 || !(pol->init_step >= 0 && pol->init_step <= 10) ||
+      !(pol->nonlin_conv >= 0 && pol->nonlin_conv < 1) ||
+      !(pol->eta_fixed_max == 0 || (pol->eta_fixed_max >= 1 && pol->eta_fixed_max <= 10)) ||
+      pol->creep_every < 0)
+    return ss_error_set(err, SS_EINVAL,
+                        "integrator policy: max_order %d (1 to 5), lsetup_every %d and "
+                        "jac_every %d (0 or more), init_step %g (0 to 10), nonlin_conv %g "
+                        "(0 to 1), eta_fixed_max %g (0, or 1 to 10), creep_every %d (0 or more)",
+                        pol->max_order, pol->lsetup_every, pol->jac_every, pol->init_step,
+                        pol->nonlin_conv, pol->eta_fixed_max, pol->creep_every);
+  policy = *pol;
+  policy_set = 1;
+  return SS_OK;
+}
+
+void ss_sim_get_policy(ss_sim_policy *pol) {
+  if (policy_set)
+    *pol = policy;
+  else
+    ss_sim_policy_default(pol);
+}
+
+/* The policy of an integrator that ss_integrator_new creates: until a
+ * policy is set, the shooting one (see sim.h). */
+static void integrator_policy(ss_sim_policy *pol) {
+  if (policy_set)
+    *pol = policy;
+  else
+    ss_sim_policy_shooting(pol);
+}
+
+/* The Newton matrix M = I - gamma J of the drive has a structure that a dense
+ * LU of all SS_NY unknowns does not see: the angles' rows are th' = z, and
+ * the energies feed back into nothing.  Eliminating both leaves the three
+ * rates: (I - gamma D - gamma^2 A) x_z = b_z + gamma A b_th with A = dz'/dth,
+ * D = dz'/dz; then x_th = b_th + gamma x_z and the energies by substitution.
+ * A Jacobian without that structure is factored whole (policy lin_struct). */
+#define NZ 3
+typedef struct lsdata {
+  double J[SS_NY * SS_NY];  /* the last Jacobian evaluated (row stride SS_NY) */
+  double lu[SS_NY * SS_NY]; /* LU of the reduced (n = NZ) or the whole (n = ny) matrix */
+  int piv[SS_NY];
+  int n;
+  int ny;                   /* states integrated (ss_state_size) */
+  double gamma;
+} lsdata;
+
+typedef struct ctx {
+  const ss_params *p;
+  ss_sim_policy pol;
+  lsdata ls;
+  int mode[2];
+  int armed[2];
+  double bound; /* r Q tau(0+) */
+  double flat;  /* width b of the law's flat zone [0, b) */
+  int ny;       /* states integrated: ss_state_size (the controller's come last) */
+  int var;      /* the fundamental matrix follows the state */
+  int flat_roots; /* an armed wheel's slip entering the flat zone is a root (no event): the
+                   * Radau method restarts at both ends of the flat zone, where the law's
+                   * slope jumps between 0 and infinity */
+  const ss_section *sec; /* the section of the current advance, or NULL */
+  int nroot;
+  int root_wheel[MAX_ROOTS], root_kind[MAX_ROOTS], root_dir[MAX_ROOTS];
+  char cvmsg[256]; /* last message of CVODE's error handler */
+  int runaway;     /* the RHS refused a state beyond RUNAWAY */
+} ctx;
+
+static double slip(const ss_params *p, const double *y, int wheel) {
+  return p->r * y[SS_Z1 + wheel];
+}
+
+/* Stick/slip modes: the exact treatment of a law set-valued at zero slip. */
+static int exact(const ss_params *p) { return ss_friction_modes(p); }
+
+/* The model's functions read the controller's entries (SS_MA, SS_XI) only
+ * when there is one (ss_state_size = SS_NY), so the solver's state goes to
+ * them as it is; the field is written to the solver's vector directly when
+ * it has all SS_NY entries (ss_rhs writes them all). */
+/* A drive that runs away: a state beyond RUNAWAY (or a derivative that is
+ * not finite) ends the integration (CV_RHSFUNC_FAIL), instead of CVODE
+ * creeping on at the edge of the range of doubles with steps below the
+ * time's resolution (whether it failed there depended on its step
+ * history). */
+static int refuse(ctx *c, const double *y, const double *f) {
+  for (int i = 0; i < c->ny; i++)
+    if (!isfinite(f[i]) || (i < SS_WM && !(fabs(y[i]) < RUNAWAY))) {
+      c->runaway = 1;
+      return -1;
+    }
+  return 0;
+}
+
+static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
+  (void)t;
+  ctx *c = ud;
+  const double *yy = N_VGetArrayPointer(y);
+  double f[SS_NY], *out = N_VGetArrayPointer(ydot), *fd = c->ny == SS_NY ? out : f;
+  ss_rhs(c->p, c->mode, yy, fd);
+  if (fd != out) memcpy(out, fd, sizeof(double) * (size_t)c->ny);
+  return refuse(c, yy, fd);
+}
+
+static int jac_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_Vector t1,
+                  N_Vector t2, N_Vector t3) {
+  (void)t, (void)fy, (void)t1, (void)t2, (void)t3;
+  ctx *c = ud;
+  double a[SS_NY * SS_NY];
+  ss_jac(c->p, c->mode, N_VGetArrayPointer(y), a);
+  for (int i = 0; i < c->ny; i++)
+    for (int j = 0; j < c->ny; j++) SM_ELEMENT_D(J, i, j) = a[i * SS_NY + j];
+  return 0;
+}
+
+/* Does J have the structure the reduced solve relies on? */
+static int structured(const double *J, int ny) {
+  for (int i = 0; i < ny; i++)
+    for (int j = 0; j < ny; j++) {
+      double want = i < NZ && j == i + NZ ? 1 : 0;
+      int any = i >= NZ && j < 2 * NZ; /* rates' and energies' rows on the mechanical state */
+      if (!any && J[i * SS_NY + j] != want) return 0;
+    }
+  return 1;
+}
+
+/* CVODE's linear-system function: J when it is not fresh enough (jok = 0),
+ * then the factorisation of M = I - gamma J (the matrix A is not used). */
+static int linsys_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, sunbooleantype jok,
+                     sunbooleantype *jcur, sunrealtype gamma, void *ud, N_Vector t1,
+                     N_Vector t2, N_Vector t3) {
+  (void)t, (void)fy, (void)A, (void)t1, (void)t2, (void)t3;
+  ctx *c = ud;
+  lsdata *L = &c->ls;
+  *jcur = !jok;
+  const int ny = c->ny;
+  if (!jok) ss_jac(c->p, c->mode, N_VGetArrayPointer(y), L->J);
+  L->gamma = gamma;
+  L->ny = ny;
+  const double *J = L->J;
+  if (structured(J, ny)) {
+    L->n = NZ;
+    for (int i = 0; i < NZ; i++)
+      for (int j = 0; j < NZ; j++)
+        L->lu[i * NZ + j] = (i == j ? 1 : 0) - gamma * J[(NZ + i) * SS_NY + NZ + j] -
+                            gamma * gamma * J[(NZ + i) * SS_NY + j];
+  } else {
+    L->n = ny;
+    for (int i = 0; i < ny; i++)
+      for (int j = 0; j < ny; j++) L->lu[i * ny + j] = (i == j ? 1 : 0) - gamma * J[i * SS_NY + j];
+  }
+  return ss_lu_factor(L->lu, L->n, L->piv); /* singular: recoverable, CVODE cuts the step */
+}
+
+static SUNLinearSolver_Type ls_type(SUNLinearSolver S) {
+  (void)S;
+  return SUNLINEARSOLVER_DIRECT;
+}
+static SUNLinearSolver_ID ls_id(SUNLinearSolver S) {
+  (void)S;
+  return SUNLINEARSOLVER_CUSTOM;
+}
+static int ls_nothing(SUNLinearSolver S) {
+  (void)S;
+  return 0;
+}
+static int ls_setup(SUNLinearSolver S, SUNMatrix A) {
+  (void)S, (void)A;
+  return 0; /* linsys_cb has factored */
+}
+static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, sunrealtype tol) {
+  (void)A, (void)tol;
+  const lsdata *L = S->content;
+  const double *b = N_VGetArrayPointer(bv), *J = L->J, g = L->gamma;
+  double *x = N_VGetArrayPointer(xv);
+  if (L->n != NZ) {
+    memcpy(x, b, sizeof(double) * (size_t)L->n);
+    ss_lu_solve(L->lu, L->n, L->piv, x);
+    return 0;
+  }
+  double xz[NZ];
+  for (int i = 0; i < NZ; i++) {
+    double acc = b[NZ + i];
+    for (int j = 0; j < NZ; j++) acc += g * J[(NZ + i) * SS_NY + j] * b[j];
+    xz[i] = acc;
+  }
+  ss_lu_solve(L->lu, NZ, L->piv, xz);
+  for (int i = 0; i < NZ; i++) {
+    x[i] = b[i] + g * xz[i];
+    x[NZ + i] = xz[i];
+  }
+  for (int i = 2 * NZ; i < L->ny; i++) {
+    double acc = 0;
+    for (int j = 0; j < 2 * NZ; j++) acc += J[i * SS_NY + j] * x[j];
+    x[i] = b[i] + g * acc;
+  }
+  return 0;
+}
+static int ls_free(SUNLinearSolver S) {
+  S->content = NULL;
+  SUNLinSolFreeEmpty(S);
+  return 0;
+}
+
+/* The linear solver of linsys_cb's factorisation. */
+static SUNLinearSolver ls_new(SUNContext sun, lsdata *L) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(sun);
+  if (!S) return NULL;
+  S->ops->gettype = ls_type;
+  S->ops->getid = ls_id;
+  S->ops->initialize = ls_nothing;
+  S->ops->setup = ls_setup;
+  S->ops->solve = ls_solve;
+  S->ops->free = ls_free;
+  S->content = L;
+  return S;
+}
+
+/* Value of root function kind for wheel w at state y. */
+static double root_value(const ctx *c, int w, int kind, const double *y) {
+  const ss_params *p = c->p;
+  double q = c->mode[w] * slip(p, y, w);
+  switch (kind) {
+  case R_BREAK_FWD: return ss_needed_torque(p, w, y) - c->bound;
+  case R_BREAK_BWD: return ss_needed_torque(p, w, y) + c->bound;
+  case R_ARM:
+  case R_FLAT: return q - c->flat;
+  case R_RESTICK: return q + RESTICK_FRACTION * c->flat;
+  case R_SECTION: return y[SS_Z1 + w] - c->sec->level;
+  default: return q;
+  }
+}
+
+static int root_cb(sunrealtype t, N_Vector yv, sunrealtype *g, void *ud) {
+  (void)t;
+  ctx *c = ud;
+  const double *y = N_VGetArrayPointer(yv);
+  for (int k = 0; k < c->nroot; k++) g[k] = root_value(c, c->root_wheel[k], c->root_kind[k], y);
+  return 0;
+}
+
+static void add_root(ctx *c, int wheel, int kind, int dir) {
+  c->root_wheel[c->nroot] = wheel;
+  c->root_kind[c->nroot] = kind;
+  c->root_dir[c->nroot] = dir;
+  c->nroot++;
+}
+
+/* Builds the root set of the current modes and section. */
+static void build_roots(ctx *c) {
+  c->nroot = 0;
+  if (exact(c->p))
+    for (int w = 0; w < 2; w++) {
+      if (c->mode[w] == SS_STUCK) {
+        add_root(c, w, R_BREAK_FWD, 1);
+        add_root(c, w, R_BREAK_BWD, -1);
+      } else if (!c->armed[w]) {
+        add_root(c, w, R_ARM, 1);
+        add_root(c, w, R_RESTICK, -1);
+      } else {
+        add_root(c, w, R_STICK, -1);
+        if (c->flat_roots && c->flat > 0) add_root(c, w, R_FLAT, -1);
+      }
+    }
+  if (c->sec && c->sec->kind == SS_SEC_LEVEL) add_root(c, c->sec->wheel, R_SECTION, 1);
+}
+
+/* Error weights on the relative motion (policy tol_twist): the absolute
+ * angles and rates carry the neutral rigid-body mode, which grows without
+ * bound when the wheels spin up (Km = 0: 400 rad/s), so rtol |y| would let
+ * the twists and the twist rates, small differences of them, drift.  Each
+ * angle's error is held to rtol times the twists it enters, each rate's to
+ * rtol times the smaller of itself and the largest twist rate.  Energies as
+ * before. */
+void ss_sim_error_scale(const ss_params *p, const double *y, int ny, double *scale) {
+  double d = fabs(y[SS_TH1] - y[SS_TH2]), e = fabs(y[SS_THR] - p->u * y[SS_TH2]);
+  double R = fmax(fabs(y[SS_Z1] - y[SS_Z2]), fabs(y[SS_ZR] - p->u * y[SS_Z2]) / p->u);
+  double sc[SS_NY_PLAIN] = {d, fmax(d, e / p->u), e, fmin(fabs(y[SS_Z1]), R),
+                            fmin(fabs(y[SS_Z2]), R), fmin(fabs(y[SS_ZR]), p->u * R),
+                            fabs(y[SS_WM]), fabs(y[SS_WF]), fabs(y[SS_DS])};
+  for (int i = 0; i < ny; i++) scale[i] = i < SS_NY_PLAIN ? sc[i] : fabs(y[i]); /* the controller's */
+}
+
+static int ewt_cb(N_Vector yv, N_Vector wv, void *ud) {
+  const ctx *c = ud;
+  const ss_params *p = c->p;
+  const double *y = N_VGetArrayPointer(yv);
+  double *w = N_VGetArrayPointer(wv), scale[SS_NY];
+  ss_sim_error_scale(p, y, c->ny, scale);
+  for (int i = 0; i < c->ny; i++)
+    w[i] = 1 / (p->rtol * scale[i] + ((i >= SS_WM && i < SS_XI) ? p->atol * 1e3 : p->atol));
+  return 0;
+}
+
+/* The Radau method's view of the drive (parameter method = radau). */
+static int radau_f(void *ud, const double *y, double *ydot) {
+  ctx *c = ud;
+  ss_rhs(c->p, c->mode, y, ydot);
+  return refuse(c, y, ydot);
+}
+static void radau_jac(void *ud, const double *y, double *J) {
+  ctx *c = ud;
+  ss_jac(c->p, c->mode, y, J);
+}
+static void radau_g(void *ud, const double *y, double *g) {
+  ctx *c = ud;
+  for (int k = 0; k < c->nroot; k++) g[k] = root_value(c, c->root_wheel[k], c->root_kind[k], y);
+}
+static int radau_creeps(void *ud, const double *y) {
+  const ctx *c = ud;
+  for (int w = 0; w < 2; w++) {
+    double s = fabs(slip(c->p, y, w));
+    if (c->mode[w] != SS_STUCK && s < CREEP_DECADES * c->flat && s >= c->flat) return 1;
+  }
+  return 0;
+}
+static void radau_scale(void *ud, const double *y, double *sc) {
+  ctx *c = ud;
+  if (c->pol.tol_twist)
+    ss_sim_error_scale(c->p, y, c->ny, sc);
+  else
+    for (int i = 0; i < c->ny; i++) sc[i] = fabs(y[i]);
+}
+
+SS_SUN_ERR_HANDLER(err_cb, function, msg, ud) {
+  ctx *c = ud;
+  snprintf(c->cvmsg, sizeof c->cvmsg, "%s: %s", function, msg);
+}
+
+/* Everything one integrator owns while it integrates. */
+typedef struct solver {
+  SUNContext sun;
+  N_Vector y, tmp, atol;
+  SUNMatrix A;
+  SUNLinearSolver LS;
+  void *mem;
+} solver;
+
+static void solver_free(solver *s) {
+  if (s->mem) CVodeFree(&s->mem);
+  if (s->LS) (void)SUNLinSolFree(s->LS); /* nothing to do if tear-down fails */
+  if (s->A) SUNMatDestroy(s->A);
+  if (s->y) N_VDestroy(s->y);
+  if (s->tmp) N_VDestroy(s->tmp);
+  if (s->atol) N_VDestroy(s->atol);
+  if (s->sun) (void)SUNContext_Free(&s->sun);
+}
+
+static void add_stats(void *mem, ss_stats *st) {
+  long v;
+  if (CVodeGetNumSteps(mem, &v) == CV_SUCCESS) st->steps += v;
+  if (CVodeGetNumRhsEvals(mem, &v) == CV_SUCCESS) st->rhs_evals += v;
+  if (CVodeGetNumJacEvals(mem, &v) == CV_SUCCESS) st->jac_evals += v;
+  if (CVodeGetNumLinSolvSetups(mem, &v) == CV_SUCCESS) st->lin_setups += v;
+  if (CVodeGetNumNonlinSolvIters(mem, &v) == CV_SUCCESS) st->newton_iters += v;
+  if (CVodeGetNumNonlinSolvConvFails(mem, &v) == CV_SUCCESS) st->newton_fails += v;
+  if (CVodeGetNumErrTestFails(mem, &v) == CV_SUCCESS) st->err_fails += v;
+  if (CVodeGetNumGEvals(mem, &v) == CV_SUCCESS) st->root_evals += v;
+}
+
+/* The absolute tolerances: atol on angles and rates, 1e3 atol on the
+ * energies (J) and the actuator's torque (Nm). */
+static void abs_tol(const ss_params *p, int ny, double *at) {
+  for (int i = 0; i < ny; i++) at[i] = i >= SS_WM && i < SS_MA ? p->atol * 1e3 : p->atol;
+  if (ny > SS_MA) at[SS_MA] = p->atol * 1e3;
+}
+
+static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error *err) {
+  const int ny = c->ny;
+  const ss_params *p = c->p;
+  memset(s, 0, sizeof *s);
+  if (ss_sun_context_create(&s->sun)) goto nomem;
+  s->y = N_VNew_Serial(ny, s->sun);
+  s->tmp = N_VNew_Serial(ny, s->sun);
+  s->atol = N_VNew_Serial(ny, s->sun);
+  if (!s->y || !s->tmp || !s->atol) goto nomem;
+  ss_nv_fast(s->y); /* before CVodeInit: CVODE's vectors are clones of it */
+  ss_nv_fast(s->tmp); /* CVodeGetDky's output */
+  memcpy(N_VGetArrayPointer(s->y), y0, sizeof(double) * (size_t)ny);
+  abs_tol(p, ny, N_VGetArrayPointer(s->atol));
+  s->mem = CVodeCreate(CV_BDF, s->sun);
+  if (!s->mem) goto nomem;
+  if (ss_sun_set_err_handler(s->sun, s->mem, err_cb, c)) {
+    snprintf(c->cvmsg, sizeof c->cvmsg, "could not install the error handler");
+    goto fail;
+  }
+  if (CVodeInit(s->mem, rhs_cb, t0, s->y) != CV_SUCCESS) goto fail;
+  if (c->pol.tol_twist ? CVodeWFtolerances(s->mem, ewt_cb) != CV_SUCCESS
+                       : CVodeSVtolerances(s->mem, p->rtol, s->atol) != CV_SUCCESS)
+    goto fail;
+  if (CVodeSetUserData(s->mem, c) != CV_SUCCESS) goto fail;
+  s->A = SUNDenseMatrix(ny, ny, s->sun);
+  s->LS = !s->A ? NULL : c->pol.lin_struct ? ls_new(s->sun, &c->ls) : SUNLinSol_Dense(s->y, s->A, s->sun);
+  if (!s->LS) goto nomem;
+  if (CVodeSetLinearSolver(s->mem, s->LS, s->A) != CV_SUCCESS) goto fail;
+  if (c->pol.lin_struct ? CVodeSetLinSysFn(s->mem, linsys_cb) != CV_SUCCESS
+                        : CVodeSetJacFn(s->mem, jac_cb) != CV_SUCCESS)
+    goto fail;
+  /* our own limit, maxsteps, applies */
+  if (CVodeSetMaxNumSteps(s->mem, -1) != CV_SUCCESS) goto fail;
+  if (p->hmax > 0 && CVodeSetMaxStep(s->mem, p->hmax) != CV_SUCCESS) goto fail;
+  if (CVodeSetNoInactiveRootWarn(s->mem) != CV_SUCCESS) goto fail;
+  /* The slope of the law changes by decades while a wheel creeps: a fresh
+   * Jacobian every few steps costs less than the Newton failures of a stale
+   * one (paper case, rtol 1e-8: 94k steps instead of 115k, 12% less time);
+   * policy creep_every sets every step while a wheel creeps (creep_policy). */
+  if (CVodeSetLSetupFrequency(s->mem, c->pol.lsetup_every) != CV_SUCCESS) goto fail;
+  if (CVodeSetJacEvalFrequency(s->mem, c->pol.jac_every) != CV_SUCCESS) goto fail;
+  if (CVodeSetMaxOrd(s->mem, c->pol.max_order) != CV_SUCCESS) goto fail;
+  if (c->pol.stab_lim && CVodeSetStabLimDet(s->mem, 1) != CV_SUCCESS) goto fail;
+  if (c->pol.nonlin_conv > 0 && CVodeSetNonlinConvCoef(s->mem, c->pol.nonlin_conv) != CV_SUCCESS)
+    goto fail;
+  if (c->pol.eta_fixed_max > 0 &&
+      CVodeSetEtaFixedStepBounds(s->mem, 1, c->pol.eta_fixed_max) != CV_SUCCESS)
+    goto fail;
+  return SS_OK;
+nomem:
+  solver_free(s);
+  return ss_error_set(err, SS_ENOMEM, "out of memory while setting up CVODE");
+fail:
+  solver_free(s);
+  return ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", c->cvmsg);
+}
+
+/* Chattering guard: the times of each wheel's last chat_n events. */
+typedef struct guard {
+  double *t[2];
+  size_t n, head[2], count[2];
+} guard;
+
+static int guard_hit(guard *g, int wheel, double t, double window) {
+  double *ring = g->t[wheel];
+  size_t h = g->head[wheel];
+  int hit = g->count[wheel] >= g->n && t - ring[h] < window;
+  ring[h] = t;
+  g->head[wheel] = (h + 1) % g->n;
+  if (g->count[wheel] < g->n) g->count[wheel]++;
+  return hit;
+}
+
+struct ss_integrator {
+  ss_params p;
+  ctx c;
+  solver s;
+  ss_sim_state st;
+  double t_stop;   /* the stop time CVODE was given (NaN: none yet) */
+  ss_event *ev;
+  size_t nev, evcap;
+  guard g;
+  ss_stats closed; /* statistics of the CVODE segments before the last restart */
+  ss_stats total;  /* closed + the current segment, refreshed by advance */
+  ss_step_fn on_step;
+  ss_event_fn on_event;
+  void *ud;
+  int have_poincare;
+  int creep; /* policy creep_every: the frequencies of the creep are set */
+  int radau; /* method radau (transients): the Radau method R integrates, not CVODE */
+  radau R;
+  long radau_restart_steps; /* R's steps at its last restart */
+  double poincare[NPHI];
+  double phi[NPHI]; /* fundamental matrix of the mechanical state (variational) */
+};
+
+static int set_roots(ss_integrator *it, ss_error *err) {
+  ctx *c = &it->c;
+  solver *s = &it->s;
+  build_roots(c);
+  if (it->radau) {
+    radau_set_roots(&it->R, c->nroot, c->root_dir);
+    return SS_OK;
+  }
+  if (CVodeRootInit(s->mem, c->nroot, c->nroot ? root_cb : NULL) != CV_SUCCESS ||
+      (c->nroot && CVodeSetRootDirection(s->mem, c->root_dir) != CV_SUCCESS))
+    return ss_error_set(err, SS_ESOLVER, "CVODE root set-up failed: %s", c->cvmsg);
+  return SS_OK;
+}
+
+/* The state the method integrates (the event handlers reset it in place). */
+static double *state_of(ss_integrator *it) {
+  return it->radau ? it->R.y : N_VGetArrayPointer(it->s.y);
+}
+
+/* The method's counters since its creation (CVODE's: since the last restart). */
+static void add_method_stats(const ss_integrator *it, ss_stats *st) {
+  if (!it->radau) {
+    add_stats(it->s.mem, st);
+    return;
+  }
+  const radau_stats *r = &it->R.st;
+  st->steps += r->steps + r->root_steps;
+  st->rhs_evals += r->rhs;
+  st->jac_evals += r->jac;
+  st->lin_setups += r->setups;
+  st->newton_iters += r->iters;
+  st->newton_fails += r->newton_fails;
+  st->err_fails += r->err_fails;
+  st->root_evals += r->gevals;
+}
+
+/* Initial modes: a wheel at zero slip is stuck when the torque it needs is
+ * inside the bound, else it starts to slide (waiting) in that torque's
+ * direction; a sliding wheel is armed once it is outside the flat zone. */
+void ss_sim_state_from_y(const ss_params *p, double t, const double y[SS_NY], ss_sim_state *st) {
+  double bound = p->r * p->Q * ss_tau_static(p);
+  st->t = t;
+  memcpy(st->y, y, sizeof st->y);
+  for (int w = 0; w < 2; w++) {
+    double s = slip(p, st->y, w);
+    st->armed[w] = 0;
+    if (!exact(p)) {
+      st->mode[w] = s >= 0 ? SS_FORWARD : SS_BACKWARD;
+    } else if (fabs(s) <= ZERO_SLIP_ULPS * DBL_EPSILON * p->v) { /* roundoff of w - v/r */
+      double Mn = ss_needed_torque(p, w, st->y);
+      st->mode[w] = Mn > bound ? SS_FORWARD : Mn < -bound ? SS_BACKWARD : SS_STUCK;
+      st->y[SS_Z1 + w] = 0;
+    } else {
+      st->mode[w] = s > 0 ? SS_FORWARD : SS_BACKWARD;
+      st->armed[w] = fabs(s) >= ss_law_flat(p);
+    }
+  }
+}
+
+void ss_sim_state_initial(const ss_params *p, ss_sim_state *st) {
+  double y[SS_NY];
+  ss_initial_state(p, y);
+  ss_sim_state_from_y(p, 0.0, y, st);
+}
+
+void ss_integrator_free(ss_integrator *it) {
+  if (!it) return;
+  solver_free(&it->s);
+  free(it->ev);
+  free(it->g.t[0]);
+  free(it->g.t[1]);
+  free(it);
+}
+
+
+static void identity(double *m) {
+  memset(m, 0, sizeof(double) * NPHI);
+  for (int i = 0; i < SS_NX; i++) m[i * SS_NX + i] = 1;
+}
+
+/* radau: the Radau method integrates (transients of method radau), else
+ * CVODE's BDF under pol (the Radau method takes only pol's tol_twist). */
+static int integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
+                          int radau, const ss_sim_policy *pol, ss_integrator **out,
+                          ss_error *err) {
+  *out = NULL;
+  int rc = ss_params_check(p, err);
+  if (rc) return rc;
+  for (int i = 0; i < SS_NY; i++)
+    if (!isfinite(start->y[i]) || !isfinite(start->t))
+      return ss_error_set(err, SS_EINVAL, "start state: entry %d is not finite", i);
+  for (int w = 0; w < 2; w++) {
+    int m = start->mode[w];
+    if (m != SS_BACKWARD && m != SS_STUCK && m != SS_FORWARD)
+      return ss_error_set(err, SS_EINVAL, "start state: wheel %d mode %d, expected -1, 0 or 1",
+                          w + 1, m);
+    if (variational && (rc = ss_params_need_plain(
+                            p, "the variational equations (cycles, multipliers, branches)", err)))
+      return rc;
+    if (m == SS_STUCK && (!exact(p) || start->y[SS_Z1 + w] != 0))
+      return ss_error_set(err, SS_EINVAL,
+                          "start state: wheel %d is stuck but %s", w + 1,
+                          exact(p) ? "its slip is not zero" : "the friction is regularised");
+  }
+  ss_integrator *it = calloc(1, sizeof *it);
+  if (!it) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  it->p = *p;
+  it->st = *start;
+  it->t_stop = NAN;
+  it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p),
+           .flat = ss_law_flat(p), .ny = ss_state_size(p), .var = variational};
+  it->c.pol = *pol;
+  for (int w = 0; w < 2; w++) {
+    it->c.mode[w] = start->mode[w];
+    it->c.armed[w] = start->armed[w];
+  }
+  it->g.n = (size_t)p->chat_n;
+  it->g.t[0] = calloc(it->g.n, sizeof(double));
+  it->g.t[1] = calloc(it->g.n, sizeof(double));
+  double y0[SS_NY];
+  memcpy(y0, start->y, sizeof start->y);
+  identity(it->phi);
+  if (!it->g.t[0] || !it->g.t[1]) {
+    ss_integrator_free(it);
+    return ss_error_set(err, SS_ENOMEM, "out of memory");
+  }
+  it->radau = radau && !variational;
+  it->c.flat_roots = it->radau;
+  if (it->radau) {
+    radau_sys sys = {.ud = &it->c, .f = radau_f, .jac = radau_jac, .g = radau_g,
+                     .scale = radau_scale, .creeps = radau_creeps};
+    double at[SS_NY];
+    abs_tol(p, it->c.ny, at);
+    /* RADAU5's relative tolerance: its estimate is of the embedded order-3
+     * solution, so that the order-5 result is far more accurate than the
+     * tolerance; 0.1 rtol^(2/3) makes rtol mean about what it means to BDF
+     * (1e-8: 4.6e-7).  The absolute tolerances stay: they hold a creeping
+     * wheel's rate, whose error moves the stick times (README, benchmark
+     * section) */
+    double rt = 0.1 * pow(p->rtol, 2.0 / 3.0);
+    radau_init(&it->R, &sys, it->c.ny, rt, at, p->hmax, start->t, y0);
+  } else {
+    rc = solver_init(&it->s, &it->c, start->t, y0, err);
+  }
+  if (!rc) rc = set_roots(it, err);
+  if (rc) {
+    ss_integrator_free(it);
+    return rc;
+  }
+  *out = it;
+  return SS_OK;
+}
+
+int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
+                      ss_integrator **out, ss_error *err) {
+  ss_sim_policy pol;
+  integrator_policy(&pol);
+  return integrator_new(p, start, variational, 0, &pol, out, err);
+}
+
+int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
+                                ss_integrator **out, ss_error *err) {
+  ss_sim_policy pol;
+  ss_sim_get_policy(&pol);
+  if (!policy_set && !exact(p)) ss_sim_policy_legacy(&pol); /* see sim.h */
+  /* the regularised treatment stays on BDF: at a tiny eps CVODE fails at
+   * once (what the command tests expect), the Radau method crawls on */
+  int radau = (int)p->method == SS_METHOD_RADAU && (int)p->friction != SS_FRICTION_REGULARISED;
+  return integrator_new(p, start, 0, radau, &pol, out, err);
+}
+
+void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud) {
+  it->on_step = step;
+  it->on_event = event;
+  it->ud = ud;
+}
+
+const ss_sim_state *ss_integrator_state(const ss_integrator *it) { return &it->st; }
+
+int ss_integrator_dky(const ss_integrator *it, double t, int k, double y[SS_NY]) {
+  memset(y, 0, sizeof(double) * SS_NY);
+  if (it->radau) {
+    radau_dky(&it->R, t, k, y);
+    return SS_OK;
+  }
+  if (CVodeGetDky(it->s.mem, t, k, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
+  memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * (size_t)it->c.ny);
+  return SS_OK;
+}
+
+const ss_event *ss_integrator_events(const ss_integrator *it, size_t *n) {
+  *n = it->nev;
+  return it->ev;
+}
+
+void ss_integrator_clear_events(ss_integrator *it) { it->nev = 0; }
+
+const ss_stats *ss_integrator_stats(const ss_integrator *it) { return &it->total; }
+
+void ss_integrator_step_info(const ss_integrator *it, ss_step_info *out) {
+  long nst = 0;
+  int q = 0;
+  double h = 0;
+  out->st = it->closed;
+  add_method_stats(it, &out->st);
+  if (it->radau) {
+    out->steps_since_restart = it->R.st.steps + it->R.st.root_steps - it->radau_restart_steps;
+    out->order = it->R.have_step ? 5 : 0;
+    out->h = it->R.have_step ? it->R.hl : 0;
+    return;
+  }
+  if (CVodeGetNumSteps(it->s.mem, &nst) != CV_SUCCESS) nst = 0;
+  if (nst == 0 || CVodeGetLastOrder(it->s.mem, &q) != CV_SUCCESS) q = 0;
+  if (nst == 0 || CVodeGetLastStep(it->s.mem, &h) != CV_SUCCESS) h = 0;
+  out->steps_since_restart = nst;
+  out->order = q;
+  out->h = h;
+}
+
+int ss_integrator_fundamental(const ss_integrator *it, double Phi[NPHI], double poincare[NPHI]) {
+  if (!it->c.var) return SS_EINVAL;
+  if (Phi) memcpy(Phi, it->phi, sizeof(double) * NPHI);
+  if (poincare) {
+    if (it->have_poincare)
+      memcpy(poincare, it->poincare, sizeof it->poincare);
+    else
+      memcpy(poincare, it->phi, sizeof(double) * NPHI);
+  }
+  return SS_OK;
+}
+
+void ss_integrator_reset_fundamental(ss_integrator *it) {
+  if (!it->c.var) return;
+  identity(it->phi);
+  it->have_poincare = 0;
+}
+
+/* Growable event log. */
+static int log_event(ss_integrator *it, double t, int wheel, int kind, int from, int to) {
+  if (it->nev == it->evcap) {
+    size_t nc = it->evcap ? 2 * it->evcap : 64;
+    ss_event *ne = realloc(it->ev, nc * sizeof *ne);
+    if (!ne) return SS_ENOMEM;
+    it->ev = ne;
+    it->evcap = nc;
+  }
+  it->ev[it->nev++] = (ss_event){t, wheel, kind, from, to};
+  it->closed.events++;
+  if (from != to) it->closed.switches++;
+  return SS_OK;
+}
+
+/* Gradient of root function kind of wheel w (mechanical state). */
+static void root_grad(const ctx *c, int w, int kind, int mode, double g[SS_NX]) {
+  const ss_params *p = c->p;
+  memset(g, 0, sizeof(double) * SS_NX);
+  if (kind == R_BREAK_FWD || kind == R_BREAK_BWD) {
+    ss_needed_torque_grad(p, w, g);
+  } else if (kind == R_SECTION) {
+    g[SS_Z1 + w] = 1;
+  } else {
+    g[SS_Z1 + w] = mode * p->r;
+  }
+}
+
+/* The saltation matrix of an event (MODEL.md section 6):
+ *   S = G + (f+ - G f-) grad(h)^T / (grad(h)^T f-)
+ * and, for a section, the projection P = G (I - f- grad(h)^T / (grad(h)^T f-)).
+ * reset = 1 when the event set the wheel's rate to zero (G zeroes that row).
+ * Returns 1 for a grazing event (S = G then). */
+static int saltation(const ctx *c, int w, int kind, const int mode_before[2],
+                     const int mode_after[2], const double *yb, const double *ya, int reset,
+                     double S[NPHI], double P[NPHI]) {
+  double fm[SS_NY], fp[SS_NY], g[SS_NX], Gfm[SS_NX];
+  ss_rhs(c->p, mode_before, yb, fm);
+  ss_rhs(c->p, mode_after, ya, fp);
+  root_grad(c, w, kind, mode_before[w], g);
+  double den = 0, gn = 0, fn = 0;
+  for (int i = 0; i < SS_NX; i++) {
+    den += g[i] * fm[i];
+    gn += g[i] * g[i];
+    fn += fm[i] * fm[i];
+    Gfm[i] = reset && i == SS_Z1 + w ? 0 : fm[i];
+  }
+  int grazing = !(fabs(den) > GRAZING_REL * sqrt(gn * fn));
+  for (int i = 0; i < SS_NX; i++) {
+    int keep = !(reset && i == SS_Z1 + w); /* row i of G */
+    for (int j = 0; j < SS_NX; j++) {
+      double I = i == j ? 1 : 0, q = grazing ? 0 : g[j] / den;
+      S[i * SS_NX + j] = (keep ? I : 0) + (fp[i] - Gfm[i]) * q;
+      if (P) P[i * SS_NX + j] = keep ? I - fm[i] * q : 0;
+    }
+  }
+  return grazing;
+}
+
+/* m := a m (SS_NX x SS_NX) */
+static void left_multiply(const double *a, double *m) {
+  double r[NPHI];
+  for (int i = 0; i < SS_NX; i++)
+    for (int j = 0; j < SS_NX; j++) {
+      double acc = 0;
+      for (int k = 0; k < SS_NX; k++) acc += a[i * SS_NX + k] * m[k * SS_NX + j];
+      r[i * SS_NX + j] = acc;
+    }
+  memcpy(m, r, sizeof r);
+}
+
+/* A Radau step of the variational equation is split in halves (down to
+ * 2^-PHI_SPLIT_DEPTH of CVODE's step) while the Jacobian along it is rough:
+ * its value at the step's start departs from the quadratic through the three
+ * stage values by more than PHI_ROUGH * rtol (weighted by Phi, times h).
+ * CVODE's steps are chosen for the state alone; where a wheel's slip has
+ * just left the flat zone and its law's slope grows like (s - b)^(alpha - 1)
+ * one Radau step per CVODE step is not enough: the legacy policy's steps
+ * happened to give the paper case's monodromy to 1.1e-6 against finite
+ * differences at rtol 1e-12, any other step sequence missed (the shooting
+ * policy 8.7e-5, the transients' 7.1e-5, no arming restart 2.4e-4); split,
+ * 1e-6 .. 4e-6 under each of them (test_orbit.c), with 3% of the steps split
+ * at rtol 1e-8 and 33% at 1e-12. */
+#define PHI_ROUGH 1e3
+#define PHI_SPLIT_DEPTH 30
+
+/* h |J(t0) - Q(t0)| |Phi| / |Phi|, Q the quadratic through the stage
+ * Jacobians J[i] at the nodes c[i] (fractions of the step). */
+static double jac_roughness(const double J0[SS_NY * SS_NY], double J[3][SS_NY * SS_NY],
+                            const double c[3], const double *phi, double h) {
+  double L[3], colmax[SS_NX], pm = 0, e = 0;
+  for (int i = 0; i < 3; i++) {
+    L[i] = 1;
+    for (int j = 0; j < 3; j++)
+      if (j != i) L[i] *= -c[j] / (c[i] - c[j]);
+  }
+  for (int k = 0; k < SS_NX; k++) {
+    colmax[k] = 0;
+    for (int col = 0; col < SS_NX; col++) colmax[k] = fmax(colmax[k], fabs(phi[k * SS_NX + col]));
+    pm = fmax(pm, colmax[k]);
+  }
+  for (int r = 0; r < SS_NX; r++) {
+    double acc = 0;
+    for (int k = 0; k < SS_NX; k++) {
+      double q = 0;
+      for (int i = 0; i < 3; i++) q += L[i] * J[i][r * SS_NY + k];
+      acc += fabs(J0[r * SS_NY + k] - q) * colmax[k];
+    }
+    e = fmax(e, acc);
+  }
+  return pm > 0 ? h * e / pm : 0;
+}
+
+/* The Jacobian on CVODE's dense output at t. */
+static int jac_at(ss_integrator *it, double t, double J[SS_NY * SS_NY]) {
+  if (CVodeGetDky(it->s.mem, t, 0, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
+  double y[SS_NY];
+  memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * SS_NY_PLAIN);
+  ss_jac(&it->p, it->c.mode, y, J);
+  return SS_OK;
+}
+
+/* Radau IIA, 3 stages (order 5, L-stable): the variational equation
+ * Phi' = J(y(t)) Phi over [t0, t1] within the step just taken, with y(t)
+ * from CVODE's dense output.  The state's own integration is untouched, so a
+ * variational run follows the same steps as a plain one; L-stability keeps
+ * the stiff creep directions decaying.  phi is advanced in place unless the
+ * Jacobian is too rough for one step (*split set, phi unchanged).  J0 holds
+ * the Jacobian at t0 when *have_j0 (else it is computed there when needed). */
+static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *split,
+                     double J0[SS_NY * SS_NY], int *have_j0) {
+  static const double s6 = 2.449489742783178098; /* sqrt(6) */
+  const double c[3] = {(4 - s6) / 10, (4 + s6) / 10, 1};
+  const double A[3][3] = {{(88 - 7 * s6) / 360, (296 - 169 * s6) / 1800, (-2 + 3 * s6) / 225},
+                          {(296 + 169 * s6) / 1800, (88 + 7 * s6) / 360, (-2 - 3 * s6) / 225},
+                          {(16 - s6) / 36, (16 + s6) / 36, 1.0 / 9}};
+  enum { N = 3 * SS_NX };
+  double h = t1 - t0;
+  double J[3][SS_NY * SS_NY];
+  for (int i = 0; i < 3; i++)
+    if (jac_at(it, t0 + c[i] * h, J[i])) return SS_ESOLVER;
+  if (split) {
+    if (!*have_j0 && jac_at(it, t0, J0)) return SS_ESOLVER;
+    *have_j0 = 1;
+    *split = jac_roughness(J0, J, c, phi, h) > PHI_ROUGH * it->p.rtol;
+    if (*split) return SS_OK;
+  }
+  /* stage values Z_i = Phi + h sum_j A_ij J_j Z_j:  (I - h (A (x) I) diag(J)) Z = 1 (x) Phi */
+  double M[N * N], B[N * SS_NX];
+  for (int i = 0; i < 3; i++)
+    for (int r = 0; r < SS_NX; r++) {
+      for (int j = 0; j < 3; j++)
+        for (int k = 0; k < SS_NX; k++)
+          M[(i * SS_NX + r) * N + j * SS_NX + k] =
+              (i == j && r == k ? 1 : 0) - h * A[i][j] * J[j][r * SS_NY + k];
+      for (int col = 0; col < SS_NX; col++) B[(i * SS_NX + r) * SS_NX + col] = phi[r * SS_NX + col];
+    }
+  /* Gaussian elimination with partial pivoting, six right-hand sides */
+  for (int k = 0; k < N; k++) {
+    int piv = k;
+    for (int i = k + 1; i < N; i++)
+      if (fabs(M[i * N + k]) > fabs(M[piv * N + k])) piv = i;
+    if (!(fabs(M[piv * N + k]) > 0)) return SS_ESOLVER;
+    if (piv != k) {
+      for (int j = 0; j < N; j++) {
+        double t = M[k * N + j];
+        M[k * N + j] = M[piv * N + j];
+        M[piv * N + j] = t;
+      }
+      for (int j = 0; j < SS_NX; j++) {
+        double t = B[k * SS_NX + j];
+        B[k * SS_NX + j] = B[piv * SS_NX + j];
+        B[piv * SS_NX + j] = t;
+      }
+    }
+    for (int i = k + 1; i < N; i++) {
+      double f = M[i * N + k] / M[k * N + k];
+      if (f == 0) continue;
+      for (int j = k; j < N; j++) M[i * N + j] -= f * M[k * N + j];
+      for (int j = 0; j < SS_NX; j++) B[i * SS_NX + j] -= f * B[k * SS_NX + j];
+    }
+  }
+  for (int k = N - 1; k >= 0; k--)
+    for (int j = 0; j < SS_NX; j++) {
+      double acc = B[k * SS_NX + j];
+      for (int i = k + 1; i < N; i++) acc -= M[k * N + i] * B[i * SS_NX + j];
+      B[k * SS_NX + j] = acc / M[k * N + k];
+    }
+  /* stiffly accurate: Phi(t1) = Z_3 */
+  for (int r = 0; r < SS_NX; r++)
+    for (int col = 0; col < SS_NX; col++) phi[r * SS_NX + col] = B[(2 * SS_NX + r) * SS_NX + col];
+  return SS_OK;
+}
+
+/* The variational equation over [t0, t1], halved while rough (above); a
+ * left half reuses the Jacobian at t0 that its parent computed. */
+static int phi_piece(ss_integrator *it, double t0, double t1, int depth,
+                     double J0[SS_NY * SS_NY], int have_j0) {
+  int split = 0;
+  int rc = radau_phi(it, t0, t1, it->phi, depth < PHI_SPLIT_DEPTH ? &split : NULL, J0, &have_j0);
+  if (rc || !split) return rc;
+  double mid = 0.5 * (t0 + t1), Jm[SS_NY * SS_NY];
+  if ((rc = phi_piece(it, t0, mid, depth + 1, J0, 1))) return rc;
+  return phi_piece(it, mid, t1, depth + 1, Jm, 0);
+}
+
+static int phi_step(ss_integrator *it, double t0, double t1) {
+  double J0[SS_NY * SS_NY];
+  return t1 > t0 ? phi_piece(it, t0, t1, 0, J0, 0) : SS_OK;
+}
+
+/* Handles the roots found at t for wheel w.  Adjusts y (a wheel that sticks
+ * or starts a new episode at zero slip gets exactly v/r), logs, applies the
+ * saltation matrix.  *hit is set when the event is the section. */
+static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, int *hit) {
+  ctx *c = &it->c;
+  const ss_params *p = c->p;
+  int mode_before[2] = {c->mode[0], c->mode[1]};
+  double yb[SS_NY] = {0}, ya[SS_NY] = {0}; /* full-length copies for the model */
+  memcpy(yb, y, sizeof(double) * (size_t)c->ny);
+  int from = c->mode[w], ev, reset = 0;
+  if (kind == R_BREAK_FWD || kind == R_BREAK_BWD) {
+    c->mode[w] = kind == R_BREAK_FWD ? SS_FORWARD : SS_BACKWARD;
+    c->armed[w] = 0;
+    ev = SS_EV_BREAK;
+  } else if (kind == R_ARM) {
+    c->armed[w] = 1;
+    ev = SS_EV_ARM;
+  } else {
+    double Mn = ss_needed_torque(p, w, y);
+    if (fabs(Mn) <= c->bound) {
+      c->mode[w] = SS_STUCK;
+      ev = SS_EV_STICK;
+    } else if (from * Mn > 0) {
+      ev = SS_EV_OVERSHOOT; /* the torque still drives the slip: not a stick */
+    } else {
+      c->mode[w] = -from;
+      ev = SS_EV_THROUGH;
+    }
+    c->armed[w] = 0;
+    y[SS_Z1 + w] = 0;
+    reset = 1;
+  }
+  const ss_section *sec = c->sec;
+  int is_sec = sec && sec->kind == SS_SEC_STICK && sec->wheel == w && ev == SS_EV_STICK;
+  if (c->var) {
+    double S[NPHI], Pm[NPHI];
+    double *phi = it->phi;
+    saltation(c, w, kind, mode_before, c->mode, yb, y, reset, S, is_sec ? Pm : NULL);
+    if (is_sec) { /* the section map's derivative: P Phi_pre */
+      memcpy(it->poincare, phi, sizeof it->poincare);
+      left_multiply(Pm, it->poincare);
+      it->have_poincare = 1;
+    }
+    left_multiply(S, phi);
+  }
+  if (is_sec) *hit = 1;
+  int rc = log_event(it, t, w, ev, from, c->mode[w]);
+  if (!rc && it->on_event) {
+    ss_event e = it->ev[it->nev - 1];
+    memcpy(ya, y, sizeof(double) * (size_t)c->ny);
+    rc = it->on_event(it->ud, &e, yb, ya, mode_before, c->mode);
+  }
+  return rc;
+}
+
+/* The level section fired at t: the projection of the fundamental matrix
+ * along the (continuous) field. */
+static void level_section(ss_integrator *it, const double *y) {
+  ctx *c = &it->c;
+  if (!c->var) return;
+  double S[NPHI], Pm[NPHI];
+  saltation(c, c->sec->wheel, R_SECTION, c->mode, c->mode, y, y, 0, S, Pm);
+  memcpy(it->poincare, it->phi, sizeof it->poincare);
+  left_multiply(Pm, it->poincare);
+  it->have_poincare = 1;
+}
+
+static void refresh_stats(ss_integrator *it) {
+  it->total = it->closed;
+  add_method_stats(it, &it->total);
+}
+
+static int reinit(ss_integrator *it, double t, ss_error *err) {
+  double hu = 0;
+  if (it->radau) {
+    it->closed.restarts++;
+    radau_restart(&it->R, t, it->R.y);
+    it->radau_restart_steps = it->R.st.steps + it->R.st.root_steps;
+    return set_roots(it, err);
+  }
+  if (it->c.pol.init_step > 0 && CVodeGetLastStep(it->s.mem, &hu) == CV_SUCCESS && hu > 0 &&
+      CVodeSetInitStep(it->s.mem, it->c.pol.init_step * hu) != CV_SUCCESS)
+    return ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", it->c.cvmsg);
+  add_stats(it->s.mem, &it->closed);
+  it->closed.restarts++;
+  if (CVodeReInit(it->s.mem, t, it->s.y) != CV_SUCCESS)
+    return ss_error_set(err, SS_ESOLVER, "CVodeReInit failed at t = %.9g s: %s", t, it->c.cvmsg);
+  return set_roots(it, err);
+}
+
+static void sync_state(ss_integrator *it, double t) {
+  it->st.t = t;
+  memcpy(it->st.y, state_of(it), sizeof(double) * (size_t)it->c.ny);
+  for (int w = 0; w < 2; w++) {
+    it->st.mode[w] = it->c.mode[w];
+    it->st.armed[w] = it->c.armed[w];
+  }
+}
+
+/* Policy creep_every: the set-up frequencies by phase, from the state just
+ * reached (a sliding wheel below 10 b, or not).  In the creep decade the
+ * law's slope changes by decades within a few steps; a Jacobian of every step
+ * there saves a tenth of all steps, everywhere it costs more than it saves
+ * (README, benchmark section). */
+static int creep_policy(ss_integrator *it, ss_error *err) {
+  const ctx *c = &it->c;
+  int creep = 0;
+  for (int w = 0; w < 2; w++)
+    creep |= c->mode[w] != SS_STUCK && fabs(slip(c->p, it->st.y, w)) < CREEP_DECADES * c->flat;
+  if (creep == it->creep) return SS_OK;
+  it->creep = creep;
+  long every = creep ? c->pol.creep_every : c->pol.lsetup_every;
+  long jac = creep ? c->pol.creep_every : c->pol.jac_every;
+  if (CVodeSetLSetupFrequency(it->s.mem, every) != CV_SUCCESS ||
+      CVodeSetJacEvalFrequency(it->s.mem, jac) != CV_SUCCESS)
+    return ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", it->c.cvmsg);
+  return SS_OK;
+}
+
+/* The roots CVODE returned at t: each wheel's mode event once (with the
+ * chattering guard), then the section; CVODE restarted where a mode changed
+ * or the section was hit, else its roots re-armed.  *hit: the section. */
+static int on_roots(ss_integrator *it, double t, int *hit, ss_error *err) {
+  const ss_params *p = &it->p;
+  char b1[32];
+  int found[MAX_ROOTS];
+  if (it->radau)
+    memcpy(found, it->R.found, sizeof found);
+  else if (CVodeGetRootInfo(it->s.mem, found) != CV_SUCCESS)
+    return ss_error_set(err, SS_ESOLVER, "CVODE root information failed at t = %.9g s: %s", t,
+                        it->c.cvmsg);
+  double *yv = state_of(it);
+  int seen[2] = {0, 0}, nroot = it->c.nroot, kinds[MAX_ROOTS], wheels[MAX_ROOTS];
+  /* arming alone keeps CVODE's history; the Radau method starts again at
+   * either end of the flat zone */
+  int restart = it->c.pol.arm_restart || it->radau;
+  int rc = SS_OK;
+  memcpy(kinds, it->c.root_kind, sizeof kinds);
+  memcpy(wheels, it->c.root_wheel, sizeof wheels);
+  for (int k = 0; k < nroot && !rc; k++) {
+    if (!found[k] || kinds[k] == R_SECTION) continue;
+    if (kinds[k] == R_FLAT) continue; /* no event: the restart only */
+    int w = wheels[k];
+    if (seen[w]) continue;
+    seen[w] = 1;
+    if (kinds[k] != R_ARM) restart = 1;
+    rc = handle_root(it, w, kinds[k], t, yv, hit);
+    if (rc == SS_ENOMEM) {
+      ss_error_set(err, SS_ENOMEM, "out of memory for the event log");
+    } else if (rc) {
+      ss_error_set(err, rc, "stopped by the event observer at t = %.9g s", t);
+    } else if (guard_hit(&it->g, w, t, p->chat_window)) {
+      rc = ss_error_set(err, SS_ECHATTER,
+                        "chattering: wheel %d had %zu mode events within %s s up to t = "
+                        "%.9g s; stopped (limits: chat_n, chat_window)",
+                        w + 1, it->g.n, ss_format_double(p->chat_window, b1, sizeof b1), t);
+    }
+  }
+  for (int k = 0; k < nroot && !rc; k++)
+    if (found[k] && kinds[k] == R_SECTION && !*hit) {
+      level_section(it, yv);
+      *hit = 1;
+    }
+  if (rc) return rc;
+  return restart || *hit ? reinit(it, t, err) : set_roots(it, err);
+}
+
+/* One step of the method: *kind STEP_PLAIN, STEP_ROOT (roots at *t) or
+ * STEP_TSTOP. */
+enum { STEP_PLAIN, STEP_ROOT, STEP_TSTOP };
+static int method_step(ss_integrator *it, double *t, int *kind, ss_error *err) {
+  if (it->radau) {
+    int flag = radau_step(&it->R);
+    *t = it->R.t;
+    *kind = flag == RADAU_ROOT ? STEP_ROOT : flag == RADAU_TSTOP ? STEP_TSTOP : STEP_PLAIN;
+    if (flag >= 0) return SS_OK;
+    if (it->c.runaway)
+      return ss_error_set(err, SS_ESOLVER,
+                          "the Radau method failed at t = %.9g s (the drive runs away: an "
+                          "angle or rate beyond %g)",
+                          *t, RUNAWAY);
+    return ss_error_set(err, SS_ESOLVER,
+                        "the Radau method failed at t = %.9g s: the step size fell below the "
+                        "time's resolution", *t);
+  }
+  /* In one-step mode tout only sizes CVODE's first step: a fixed horizon
+   * keeps the steps, and so the result on [0, T], independent of T. */
+  int flag = CVode(it->s.mem, *t + STEP_HORIZON, it->s.y, t, CV_ONE_STEP);
+  *kind = flag == CV_ROOT_RETURN ? STEP_ROOT : flag == CV_TSTOP_RETURN ? STEP_TSTOP : STEP_PLAIN;
+  if (flag >= 0) return SS_OK;
+  char *name = CVodeGetReturnFlagName(flag); /* malloc'ed by CVODE */
+  int rc;
+  if (it->c.runaway)
+    rc = ss_error_set(err, SS_ESOLVER,
+                      "CVODE failed at t = %.9g s: %s (the drive runs away: an angle or "
+                      "rate beyond %g)",
+                      *t, name ? name : "?", RUNAWAY);
+  else
+    rc = ss_error_set(err, SS_ESOLVER, "CVODE failed at t = %.9g s: %s (%s)", *t,
+                      name ? name : "?", it->c.cvmsg);
+  free(name);
+  return rc;
+}
+
+int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec,
+                          const volatile sig_atomic_t *stop, int *why, ss_error *err) {
+  const ss_params *p = &it->p;
+  char b1[32];
+  *why = SS_ADV_END;
+  if (sec && sec->kind != SS_SEC_NONE &&
+      ((sec->kind != SS_SEC_STICK && sec->kind != SS_SEC_LEVEL) || sec->wheel < 0 ||
+       sec->wheel > 1 || (sec->kind == SS_SEC_LEVEL && !isfinite(sec->level))))
+    return ss_error_set(err, SS_EINVAL, "section: kind %d, wheel %d: not a section", sec->kind,
+                        sec->wheel + 1);
+  if (sec && sec->kind == SS_SEC_NONE) sec = NULL;
+  if (!(t_end > it->st.t) || !isfinite(t_end))
+    return ss_error_set(err, SS_EINVAL, "end time %s s: expected a time after %.9g s",
+                        ss_format_double(t_end, b1, sizeof b1), it->st.t);
+  const ss_section *old = it->c.sec;
+  it->c.sec = sec;
+  it->have_poincare = 0;
+  int rc = SS_OK;
+  if (old != sec) rc = set_roots(it, err); /* the section's root comes or goes */
+  if (!rc && !(it->t_stop == t_end)) {
+    if (it->radau)
+      it->R.tstop = t_end;
+    else if (CVodeSetStopTime(it->s.mem, t_end) != CV_SUCCESS)
+      rc = ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", it->c.cvmsg);
+    it->t_stop = t_end;
+  }
+  double t = it->st.t;
+  while (!rc) {
+    double t0 = t;
+    int flag;
+    if ((rc = method_step(it, &t, &flag, err))) break;
+    if (it->c.var && phi_step(it, t0, t)) {
+      rc = ss_error_set(err, SS_ESOLVER, "variational step failed at t = %.9g s", t);
+      break;
+    }
+    if (it->on_step && (rc = it->on_step(it->ud, it, t0, t)) != SS_OK) {
+      if (rc != SS_EINTR || !(err && err->code == SS_EINTR))
+        ss_error_set(err, rc, "stopped by the observer at t = %.9g s", t);
+      break;
+    }
+    int hit = 0;
+    if (flag == STEP_ROOT && (rc = on_roots(it, t, &hit, err))) break;
+    sync_state(it, t);
+    if (!it->radau && it->c.pol.creep_every > 0 && (rc = creep_policy(it, err))) break;
+    if (hit) {
+      *why = SS_ADV_SECTION;
+      break;
+    }
+    if (flag == STEP_TSTOP || t >= t_end) break;
+    ss_stats now = it->closed;
+    add_method_stats(it, &now);
+    if ((double)now.steps >= p->maxsteps) {
+      rc = ss_error_set(err, SS_ELIMIT,
+                        "the run took maxsteps = %.0f steps and reached only t = %.9g s "
+                        "(raise it with set maxsteps)",
+                        p->maxsteps, t);
+      break;
+    }
+    if (stop && *stop) {
+      rc = ss_error_set(err, SS_EINTR, "interrupted at t = %.6g s; the result is partial", t);
+      break;
+    }
+  }
+  if (rc) sync_state(it, t);
+  refresh_stats(it);
+  return rc;
+}
+
+/* ---- Transients on the output grid ------------------------------------------ */
+
+void ss_run_free(ss_run *run) {
+  if (!run) return;
+  free(run->t);
+  free(run->y);
+  free(run->mode);
+  free(run->ev);
+  free(run);
+}
+
+size_t ss_run_index(const ss_run *run, double t) {
+  if (run->n == 0) return 0;
+  double k = floor((t - run->t[0]) / run->p.dt + 0.5);
+  if (k < 0) k = 0;
+  if (k > (double)(run->n - 1)) k = (double)(run->n - 1);
+  return (size_t)k;
+}
+
+static void store_point(ss_run *run, double t, const double *y, const int *mode) {
+  size_t k = run->n++;
+  run->t[k] = t;
+  memcpy(run->y + k * SS_NY, y, sizeof(double) * SS_NY);
+  run->mode[2 * k] = (signed char)mode[0];
+  run->mode[2 * k + 1] = (signed char)mode[1];
+}
+
+/* The output grid of a run of `duration` from t0: points k dt, the last one
+ * the end itself (a grid point within 1e-9 dt of the end is the end).  Grid
+ * times are k / (1/dt) when 1/dt is a whole number, so that they read as the
+ * user wrote them (3 / 10 = 0.3, not 3 * 0.1 = 0.30000000000000004). */
+typedef struct grid {
+  double t0, dt, duration, inv;
+  size_t npts, next;
+} grid;
+
+static void grid_init(grid *g, double t0, double dt, double duration) {
+  double kmax = floor(duration / dt * (1 + 1e-12));
+  int extra = duration - kmax * dt > 1e-9 * dt;
+  g->t0 = t0;
+  g->dt = dt;
+  g->duration = duration;
+  g->npts = (size_t)kmax + 1 + (size_t)extra;
+  double inv = 1 / dt;
+  g->inv = fabs(inv - nearbyint(inv)) <= 1e-9 * inv && inv >= 1 ? nearbyint(inv) : 0;
+  g->next = 1;
+}
+
+static double grid_time(const grid *g, size_t k) {
+  if (k + 1 == g->npts) return g->t0 + g->duration;
+  double off = g->inv > 0 ? (double)k / g->inv : (double)k * g->dt;
+  return g->t0 + off;
+}
+
+typedef struct emit_ctx {
+  ss_run *run;
+  grid g;
+  const int *mode; /* the integrator's modes during the step */
+} emit_ctx;
+
+static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
+  (void)t0;
+  emit_ctx *e = ud;
+  double y[SS_NY];
+  while (e->g.next < e->g.npts) {
+    double tk = grid_time(&e->g, e->g.next);
+    if (tk > t1) break;
+    if (ss_integrator_dky(it, tk, 0, y)) return SS_ESOLVER;
+    store_point(e->run, tk, y, it->c.mode);
+    e->g.next++;
+  }
+  return SS_OK;
+}
+
+int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
+                     const volatile sig_atomic_t *stop, ss_run **out, ss_error *err) {
+  *out = NULL;
+  int rc = ss_params_check(p, err);
+  if (rc) return rc;
+  char b1[32], b2[32];
+  if (!(duration > 0) || !isfinite(duration))
+    return ss_error_set(err, SS_EINVAL, "end time %s s: expected a positive number of seconds",
+                        ss_format_double(duration, b1, sizeof b1));
+  emit_ctx e = {0};
+  grid_init(&e.g, start->t, p->dt, duration);
+  if ((double)e.g.npts > p->maxpoints)
+    return ss_error_set(err, SS_ELIMIT,
+                        "a run to %s s with dt = %s s needs %zu output points; the limit is "
+                        "maxpoints = %.0f (raise it with set maxpoints, or a larger dt)",
+                        ss_format_double(duration, b1, sizeof b1),
+                        ss_format_double(p->dt, b2, sizeof b2), e.g.npts, p->maxpoints);
+  ss_run *run = calloc(1, sizeof *run);
+  if (!run) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  run->p = *p;
+  run->t_req = start->t + duration;
+  run->t = malloc(sizeof(double) * e.g.npts);
+  run->y = malloc(sizeof(double) * SS_NY * e.g.npts);
+  run->mode = malloc(2 * e.g.npts);
+  if (!run->t || !run->y || !run->mode) {
+    ss_run_free(run);
+    return ss_error_set(err, SS_ENOMEM, "out of memory for %zu output points", e.g.npts);
+  }
+  ss_integrator *it = NULL;
+  rc = ss_integrator_new_transient(p, start, &it, err);
+  if (rc) {
+    ss_run_free(run);
+    return rc;
+  }
+  memcpy(run->y0, start->y, sizeof run->y0);
+  run->start = *start;
+  store_point(run, start->t, start->y, start->mode);
+  e.run = run;
+  ss_integrator_set_observer(it, emit_step, NULL, &e);
+  int why;
+  rc = ss_integrator_advance(it, run->t_req, NULL, stop, &why, err);
+  run->st = it->total;
+  run->ev = it->ev;
+  run->nev = it->nev;
+  it->ev = NULL;
+  const ss_sim_state *st = ss_integrator_state(it);
+  run->end = *st;
+  run->t_reached = st->t;
+  memcpy(run->y_final, st->y, sizeof run->y_final);
+  run->mode_final[0] = st->mode[0];
+  run->mode_final[1] = st->mode[1];
+  ss_integrator_free(it);
+  if (rc == SS_EINTR) run->partial = 1;
+  if (rc != SS_OK && rc != SS_ENOMEM && run->n > 0) run->partial = 1;
+  if (rc == SS_OK || run->partial) {
+    *out = run;
+  } else {
+    ss_run_free(run);
+  }
+  return rc;
+}
+
+int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *stop,
+                ss_run **out, ss_error *err) {
+  *out = NULL;
+  int rc = ss_params_check(p, err);
+  if (rc) return rc;
+  ss_sim_state st;
+  ss_sim_state_initial(p, &st);
+  return ss_simulate_from(p, &st, tend, stop, out, err);
+}

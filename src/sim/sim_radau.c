@@ -1,0 +1,664 @@
+/* Radau IIA, three stages, order 5 (sim_radau.h).  Hairer and Wanner, Solving
+ * Ordinary Differential Equations II, section IV.8, for the method, its
+ * error estimate and its step control. */
+#include "sim_radau.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "sim_lu.h"
+
+#include <complex.h>
+#undef I /* the model's parameters have an I (an inertia) */
+
+#define S6 2.44948974278317809819728407470589139
+static const double C[3] = {(4 - S6) / 10, (4 + S6) / 10, 1};
+static const double A[3][3] = {{(88 - 7 * S6) / 360, (296 - 169 * S6) / 1800, (-2 + 3 * S6) / 225},
+                               {(296 + 169 * S6) / 1800, (88 + 7 * S6) / 360, (-2 - 3 * S6) / 225},
+                               {(16 - S6) / 36, (16 + S6) / 36, 1.0 / 9}};
+/* The embedded estimate's weights e_i / gamma0, and 1 / gamma0 (the real
+ * eigenvalue of A^-1: 30 / (6 + 81^(1/3) - 9^(1/3))). */
+static const double DD[3] = {-(13 + 7 * S6) / 3, (-13 + 7 * S6) / 3, -1.0 / 3};
+#define U1 3.63783425274449573220841851357777579
+/* Newton: most iterations; a contraction this close to 1 diverges. */
+#define MAX_ITERS 7
+#define DIVERGING 0.99
+/* Step control: the change of a step's size is within [1/8, 5] of it. */
+#define QUOT_MIN 0.125
+#define SAFE 0.9 /* the controller's safety factor */
+#define QUOT_MAX 5.0
+/* Newton's contraction above which the smooth field's Jacobian is renewed. */
+#define JAC_KEEP 0.01
+/* After Newton failed, the steps may grow by this factor a step until the
+ * controller's own choice is reached again (without the cap the controller
+ * grows the step back into the failure: at M0 17000, 28% of the attempts
+ * failed in Newton, 15% with it). */
+#define HCAP_RELAX 1.6
+/* Newton's tolerance: this times sqrt(rtol), at most 0.03 (RADAU5's default
+ * is 1 times; 10 takes 8% less time at M0 17000, same accuracy: README). */
+#define FNEWT_FACTOR 10
+/* The first step tried (s); later ones come from the controller. */
+#define H_START 1e-6
+/* Secant iterations of a root's re-step, and the root time's tolerance in
+ * units of the time's resolution (100 eps (|t| + |h|), CVODE's). */
+#define ROOT_RESTEPS 5
+#define ROOT_TOL 10
+/* A re-step whose secant correction is below this fraction of the step is
+ * close enough to be the event's state when the iterations run out. */
+#define ROOT_KEEP 1e-6
+
+enum { NTH = 3 }; /* the angles, whose rates are y[SS_Z1 + i] */
+
+/* Lagrange basis of the collocation polynomial on 0, c1, c2, 1 that
+ * vanishes at 0, and its derivative (per unit of theta). */
+static void basis(double x, double L[3], double dL[3]) {
+  for (int a = 0; a < 3; a++) {
+    double p = C[(a + 1) % 3], q = C[(a + 2) % 3], d = C[a] * (C[a] - p) * (C[a] - q);
+    L[a] = x * (x - p) * (x - q) / d;
+    if (dL) dL[a] = ((x - p) * (x - q) + x * (x - q) + x * (x - p)) / d;
+  }
+}
+
+/* A = V diag(l0, l1, conj l1) V^-1: one real eigenvalue (1 / U1) and a
+ * complex pair, from the trace and the determinant; the eigenvectors as
+ * cross products of two rows of A - l I. */
+static void eigen(double complex lam[2], double complex V[3][3], double complex Vi[3][3]) {
+  double tr = A[0][0] + A[1][1] + A[2][2];
+  double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+               A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+  double l0 = 1 / U1, re = 0.5 * (tr - l0);
+  lam[0] = l0;
+  lam[1] = re + _Complex_I * sqrt(det / l0 - re * re);
+  double complex l[3] = {lam[0], lam[1], conj(lam[1])};
+  for (int j = 0; j < 3; j++) {
+    double complex a[2][3];
+    for (int i = 0; i < 2; i++)
+      for (int k = 0; k < 3; k++) a[i][k] = A[i][k] - (i == k ? l[j] : 0);
+    V[0][j] = a[0][1] * a[1][2] - a[0][2] * a[1][1];
+    V[1][j] = a[0][2] * a[1][0] - a[0][0] * a[1][2];
+    V[2][j] = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+  }
+  double complex d = V[0][0] * (V[1][1] * V[2][2] - V[1][2] * V[2][1]) -
+                     V[0][1] * (V[1][0] * V[2][2] - V[1][2] * V[2][0]) +
+                     V[0][2] * (V[1][0] * V[2][1] - V[1][1] * V[2][0]);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      int i1 = (j + 1) % 3, i2 = (j + 2) % 3, j1 = (i + 1) % 3, j2 = (i + 2) % 3;
+      Vi[i][j] = (V[i1][j1] * V[i2][j2] - V[i1][j2] * V[i2][j1]) / d;
+    }
+}
+
+static double ttol(const radau *r, double h) {
+  return 100 * DBL_EPSILON * (fabs(r->t) + fabs(h));
+}
+
+void radau_init(radau *r, const radau_sys *sys, int ny, double rtol, const double *atol,
+                double hmax, double t0, const double *y0) {
+  memset(r, 0, sizeof *r);
+  r->sys = *sys;
+  r->ny = ny;
+  r->rtol = rtol;
+  memcpy(r->atol, atol, sizeof(double) * (size_t)ny);
+  r->hmax = hmax;
+  for (int i = SS_Z1; i <= SS_ZR; i++) r->u[r->nu++] = i;
+  for (int i = SS_NY_PLAIN; i < ny; i++) r->u[r->nu++] = i; /* the controller's */
+  r->h = H_START;
+  r->tstop = NAN;
+  r->root_t = NAN;
+  for (int k = 0; k < RADAU_MAX_ROOTS; k++) r->resid[k] = -1;
+  eigen(r->lam, r->V, r->Vi);
+  radau_restart(r, t0, y0);
+}
+
+void radau_restart(radau *r, double t, const double *y) {
+  r->t = t;
+  if (y != r->y) memcpy(r->y, y, sizeof(double) * (size_t)r->ny);
+  r->fresh = 1;
+  r->have_step = 0;
+  r->faccon = 1;
+  if (t != r->root_t) r->root_t = NAN; /* a restart elsewhere: no root here */
+  r->jac_ok = 0;
+  r->hcap = INFINITY;
+}
+
+void radau_set_roots(radau *r, int nroot, const int *dir) {
+  int at_root = r->t == r->root_t;
+  r->nroot = nroot;
+  memcpy(r->dir, dir, sizeof(int) * (size_t)nroot);
+  memset(r->found, 0, sizeof r->found);
+  if (nroot) {
+    r->sys.g(r->sys.ud, r->y, r->g0);
+    r->st.gevals++;
+  }
+  /* right after a root: one found there (the same function, unless the set
+   * changed) whose value is still its residual is at its zero */
+  for (int k = 0; k < nroot && at_root; k++)
+    if (r->resid[k] >= 0 && fabs(r->g0[k]) <= 2 * r->resid[k]) r->g0[k] = 0;
+}
+
+void radau_dky(const radau *r, double t, int k, double *y) {
+  if (!r->have_step) {
+    for (int i = 0; i < r->ny; i++) y[i] = k ? 0 : r->y[i];
+    return;
+  }
+  double L[3], dL[3];
+  basis((t - r->t0) / r->hl, L, dL);
+  for (int i = 0; i < r->ny; i++) {
+    double v = 0;
+    for (int a = 0; a < 3; a++) v += (k ? dL[a] / r->hl : L[a]) * r->Z[a][i];
+    y[i] = k ? v : r->y0[i] + v;
+  }
+}
+
+/* The stages from the unknowns' increments in Z: the angles' by th' = z
+ * (their increments written into Z too), the energies left at y's (they
+ * enter no field). */
+static void stages(const radau *r, const double *y, double h, double Z[3][SS_NY],
+                   double Y[3][SS_NY]) {
+  for (int a = 0; a < 3; a++) {
+    memcpy(Y[a], y, sizeof(double) * (size_t)r->ny);
+    for (int i = 0; i < NTH; i++) {
+      double acc = 0;
+      for (int b = 0; b < 3; b++) acc += A[a][b] * (y[SS_Z1 + i] + Z[b][SS_Z1 + i]);
+      Z[a][i] = h * acc;
+      Y[a][i] += Z[a][i];
+    }
+    for (int k = 0; k < r->nu; k++) Y[a][r->u[k]] += Z[a][r->u[k]];
+  }
+}
+
+static double wrms_unknowns(const radau *r, const double *dz, const double *w) {
+  double s = 0;
+  for (int a = 0; a < 3; a++)
+    for (int k = 0; k < r->nu; k++) {
+      double q = dz[a * r->nu + k] * w[r->u[k]];
+      s += q * q;
+    }
+  return sqrt(s / (3 * r->nu));
+}
+
+/* Newton's matrix with one Jacobian J for all stages, I - h A x J, in A's
+ * eigenvectors: a real system (mu0 I - J) and a complex one (mu1 I - J),
+ * mu = 1 / (h lam), each reduced to the unknowns (the angles' rows th' = z
+ * eliminated as in shifted_solve); the complex one factored as its real
+ * 2 nu x 2 nu form. */
+typedef struct split_lu {
+  double mr[SS_NY * SS_NY], mc[4 * SS_NY * SS_NY];
+  int pr[SS_NY], pc[2 * SS_NY];
+  double mu0;
+  double _Complex mu1;
+} split_lu;
+
+/* The unknowns' block of fac I - J with the angles' rows th' = z eliminated:
+ * fac I - J_uu - J_u,th / fac (nu x nu, row-major). */
+static void reduced_matrix(const radau *r, const double *J, double fac, double *M) {
+  const int nu = r->nu;
+  for (int k = 0; k < nu; k++)
+    for (int l = 0; l < nu; l++) {
+      int i = r->u[k], j = r->u[l];
+      M[k * nu + l] = (k == l ? fac : 0) - J[i * SS_NY + j] - (l < NTH ? J[i * SS_NY + l] / fac : 0);
+    }
+}
+
+static int split_setup(const radau *r, const double *J, double h, split_lu *L) {
+  const int nu = r->nu, n2 = 2 * nu;
+  L->mu0 = 1 / (h * creal(r->lam[0]));
+  L->mu1 = 1 / (h * r->lam[1]);
+  reduced_matrix(r, J, L->mu0, L->mr);
+  for (int k = 0; k < nu; k++)
+    for (int l = 0; l < nu; l++) {
+      int i = r->u[k], j = r->u[l];
+      double jj = J[i * SS_NY + j], jt = l < NTH ? J[i * SS_NY + l] : 0;
+      double complex m = (k == l ? L->mu1 : 0) - jj - jt / L->mu1;
+      L->mc[k * n2 + l] = creal(m), L->mc[k * n2 + nu + l] = -cimag(m);
+      L->mc[(nu + k) * n2 + l] = cimag(m), L->mc[(nu + k) * n2 + nu + l] = creal(m);
+    }
+  return ss_lu_factor(L->mr, nu, L->pr) || ss_lu_factor(L->mc, n2, L->pc);
+}
+
+/* The Newton step of the residuals R (3 nu, stage by stage), in place. */
+static void split_solve(const radau *r, const split_lu *L, double *R) {
+  const int nu = r->nu;
+  double x0[SS_NY], xc[2 * SS_NY];
+  for (int k = 0; k < nu; k++) {
+    double complex b0 = 0, b1 = 0;
+    for (int a = 0; a < 3; a++) b0 += r->Vi[0][a] * R[a * nu + k], b1 += r->Vi[1][a] * R[a * nu + k];
+    x0[k] = L->mu0 * creal(b0);
+    b1 *= L->mu1;
+    xc[k] = creal(b1), xc[nu + k] = cimag(b1);
+  }
+  ss_lu_solve(L->mr, nu, L->pr, x0);
+  ss_lu_solve(L->mc, 2 * nu, L->pc, xc);
+  for (int a = 0; a < 3; a++)
+    for (int k = 0; k < nu; k++)
+      R[a * nu + k] = creal(r->V[a][0]) * x0[k] + 2 * creal(r->V[a][1] * (xc[k] + _Complex_I * xc[nu + k]));
+}
+
+/* Newton's matrix (3 nu x 3 nu, row-major) with each stage's own Jacobian:
+ * d/dZ_c of Z_a - h sum_b A_ab f(Y_b), the angles moving with the rates
+ * (dY_th,b / dZ_z,c = h A_bc). */
+static void stage_matrix(const radau *r, double h, double J[3][SS_NY * SS_NY], double *M) {
+  const int nu = r->nu, n = 3 * nu;
+  for (int a = 0; a < 3; a++)
+    for (int k = 0; k < nu; k++) {
+      int i = r->u[k];
+      for (int c = 0; c < 3; c++)
+        for (int l = 0; l < nu; l++) {
+          int j = r->u[l];
+          double m = (a == c && k == l ? 1 : 0) - h * A[a][c] * J[c][i * SS_NY + j];
+          if (l < NTH)
+            for (int b = 0; b < 3; b++) m -= h * h * A[a][b] * A[b][c] * J[b][i * SS_NY + l];
+          M[(a * nu + k) * n + c * nu + l] = m;
+        }
+    }
+}
+
+/* The stage equations' residual in the unknowns, h sum_b A_ab F_b - Z_a. */
+static void residual(const radau *r, double h, double Z[3][SS_NY], double F[3][SS_NY],
+                     double *R) {
+  for (int a = 0; a < 3; a++)
+    for (int k = 0; k < r->nu; k++) {
+      int i = r->u[k];
+      double acc = 0;
+      for (int b = 0; b < 3; b++) acc += A[a][b] * F[b][i];
+      R[a * r->nu + k] = h * acc - Z[a][i];
+    }
+}
+
+/* Newton's matrix, factored: split (J[0] for all stages) or the stages'. */
+enum { NMAX = 3 * SS_NY };
+typedef struct newton_lu {
+  int split;
+  split_lu L;
+  double M[NMAX * NMAX];
+  int piv[NMAX];
+} newton_lu;
+
+static int newton_setup(const radau *r, double h, double J[3][SS_NY * SS_NY], newton_lu *N) {
+  if (N->split) return split_setup(r, J[0], h, &N->L);
+  stage_matrix(r, h, J, N->M);
+  return ss_lu_factor(N->M, 3 * r->nu, N->piv);
+}
+
+/* The residual R (3 nu) becomes Newton's correction, in place. */
+static void newton_solve(const radau *r, const newton_lu *N, double *R) {
+  if (N->split)
+    split_solve(r, &N->L, R);
+  else
+    ss_lu_solve(N->M, 3 * r->nu, N->piv, R);
+}
+
+int radau_newton_correction(radau *r, const double *y, double h, double Z[3][SS_NY],
+                            double J[3][SS_NY * SS_NY], int split, double *dz) {
+  double Y[3][SS_NY] = {{0}}, F[3][SS_NY];
+  newton_lu N;
+  N.split = split;
+  stages(r, y, h, Z, Y);
+  for (int a = 0; a < 3; a++)
+    if (r->sys.f(r->sys.ud, Y[a], F[a])) return RADAU_EREFUSED;
+  residual(r, h, Z, F, dz);
+  if (newton_setup(r, h, J, &N)) return 1;
+  newton_solve(r, &N, dz);
+  return 0;
+}
+
+/* Newton's Jacobians: the stages' own at the first iteration, or at every
+ * iteration, or the one in J[0] for all stages (not evaluated). */
+enum { JAC_STAGES, JAC_EVERY, JAC_GIVEN };
+
+/* Newton on the stage equations Z_a = h sum_b A_ab f(Y_b) in the unknowns,
+ * from the Z given; F receives the field at the last stages evaluated.
+ * 0: converged; 1: not (diverging or too slow); RADAU_EREFUSED. */
+static int newton(radau *r, const double *y, double h, const double *w, double Z[3][SS_NY],
+                  double F[3][SS_NY], double J[3][SS_NY * SS_NY], int jmode, int *iters) {
+  const int nu = r->nu;
+  const double fnewt = fmax(10 * DBL_EPSILON / r->rtol, fmin(0.03, FNEWT_FACTOR * sqrt(r->rtol)));
+  r->faccon = pow(fmax(r->faccon, DBL_EPSILON), 0.8);
+  double Y[3][SS_NY] = {{0}}, R[NMAX], prev = 0, theta = 0, thqold = 0;
+  r->theta = 0;
+  r->newt_fac = 0.5;
+  newton_lu N; /* not zeroed: 13 kB a Newton call on the hot path */
+  N.split = jmode == JAC_GIVEN;
+  for (int it = 0; it < MAX_ITERS; it++) {
+    *iters = it + 1;
+    stages(r, y, h, Z, Y);
+    int setup = it == 0 || jmode == JAC_EVERY, eval = setup && jmode != JAC_GIVEN;
+    for (int a = 0; a < 3; a++) {
+      if (r->sys.f(r->sys.ud, Y[a], F[a])) return RADAU_EREFUSED;
+      if (eval) r->sys.jac(r->sys.ud, Y[a], J[a]);
+    }
+    r->st.rhs += 3, r->st.iters++;
+    if (eval) r->st.jac += 3;
+    if (setup) r->st.setups++;
+    if (setup && newton_setup(r, h, J, &N)) return 1;
+    residual(r, h, Z, F, R);
+    newton_solve(r, &N, R);
+    for (int a = 0; a < 3; a++)
+      for (int k = 0; k < nu; k++) Z[a][r->u[k]] += R[a * nu + k];
+    double nd = wrms_unknowns(r, R, w);
+    if (!isfinite(nd)) return 1;
+    if (it >= 1 && it < MAX_ITERS - 1) { /* RADAU5's iteration newt = it + 1 */
+      double thq = nd / prev;
+      theta = it == 1 ? thq : sqrt(thq * thqold);
+      thqold = thq;
+      r->theta = theta;
+      if (theta >= DIVERGING) return 1;
+      r->faccon = theta / (1 - theta);
+      /* give up early when the iterations left would not converge at this
+       * contraction, with a step that they would */
+      int left = MAX_ITERS - 2 - it;
+      double dyth = r->faccon * nd * pow(theta, left) / fnewt;
+      if (dyth >= 1) {
+        r->newt_fac = 0.8 * pow(fmax(1e-4, fmin(20, dyth)), -1.0 / (4 + left));
+        return 1;
+      }
+    }
+    prev = fmax(nd, DBL_EPSILON);
+    /* RADAU5's test: the contraction of the last iterations (at the first,
+     * the last step's) times the last change */
+    if (r->faccon * nd <= fnewt) {
+      stages(r, y, h, Z, Y); /* the angles' increments of the final rates */
+      return 0;
+    }
+  }
+  return 1;
+}
+
+/* The energies' increments: the method's quadrature of the last field. */
+static void quadratures(const radau *r, double h, double Z[3][SS_NY], double F[3][SS_NY]) {
+  for (int i = SS_WM; i <= SS_DS && i < r->ny; i++)
+    for (int a = 0; a < 3; a++) {
+      double acc = 0;
+      for (int b = 0; b < 3; b++) acc += A[a][b] * F[b][i];
+      Z[a][i] = h * acc;
+    }
+}
+
+/* The predictor: the last step's collocation polynomial, extrapolated. */
+static void predict(const radau *r, double h, double Z[3][SS_NY]) {
+  memset(Z, 0, sizeof(double) * 3 * SS_NY);
+  if (r->fresh || !r->have_step) return;
+  for (int a = 0; a < 3; a++) {
+    double L[3];
+    basis((r->t + C[a] * h - r->t0) / r->hl, L, NULL);
+    for (int k = 0; k < r->nu; k++) {
+      int i = r->u[k];
+      double v = r->y0[i] - r->y[i];
+      for (int b = 0; b < 3; b++) v += L[b] * r->Z[b][i];
+      Z[a][i] = v;
+    }
+  }
+}
+
+/* Solves (fac I - J) x = b in place by the drive's structure: the angles'
+ * rows are th' = z, the energies feed back into nothing, so only the
+ * unknowns' block (nu x nu) is factored.  1 if it is singular. */
+static int shifted_solve(const radau *r, const double *J, double fac, double *b) {
+  const int nu = r->nu;
+  double M[SS_NY * SS_NY], x[SS_NY];
+  int piv[SS_NY];
+  for (int k = 0; k < nu; k++) {
+    int i = r->u[k];
+    double acc = b[i];
+    for (int m = 0; m < NTH; m++) acc += J[i * SS_NY + m] * b[m] / fac;
+    x[k] = acc;
+  }
+  reduced_matrix(r, J, fac, M);
+  if (ss_lu_factor(M, nu, piv)) return 1;
+  ss_lu_solve(M, nu, piv, x);
+  for (int k = 0; k < nu; k++) b[r->u[k]] = x[k];
+  for (int m = 0; m < NTH; m++) b[m] = (b[m] + b[SS_Z1 + m]) / fac;
+  for (int i = SS_WM; i <= SS_DS && i < r->ny; i++) {
+    double acc = b[i];
+    for (int j = 0; j < r->ny; j++)
+      if (j < SS_WM || j > SS_DS) acc += J[i * SS_NY + j] * b[j];
+    b[i] = acc / fac;
+  }
+  return 0;
+}
+
+static double wrms(const double *v, const double *w, int n) {
+  double s = 0;
+  for (int i = 0; i < n; i++) s += (v[i] * w[i]) * (v[i] * w[i]);
+  return sqrt(s / n);
+}
+
+/* RADAU5's error estimate (I - h gamma0 J)^-1 (h gamma0 f0 + sum e_a Z_a),
+ * refined through f at the estimate (stiff components) when asked; J is the
+ * Jacobian at the first stage of the last Newton set-up (RADAU5 too takes
+ * whatever Jacobian its Newton iteration holds). */
+static int estimate(radau *r, double h, double Z[3][SS_NY], const double *J, const double *w,
+                    int refine, double *err) {
+  const int ny = r->ny;
+  double f0[SS_NY], v[SS_NY], dz[SS_NY];
+  if (r->sys.f(r->sys.ud, r->y, f0)) return RADAU_EREFUSED;
+  r->st.rhs++;
+  for (int i = 0; i < ny; i++) {
+    dz[i] = (DD[0] * Z[0][i] + DD[1] * Z[1][i] + DD[2] * Z[2][i]) / h;
+    v[i] = f0[i] + dz[i];
+  }
+  if (shifted_solve(r, J, U1 / h, v)) {
+    *err = INFINITY;
+    return 0;
+  }
+  *err = wrms(v, w, ny);
+  if (*err >= 1 && refine) {
+    double yy[SS_NY] = {0}, fy[SS_NY];
+    for (int i = 0; i < ny; i++) yy[i] = r->y[i] + v[i];
+    if (r->sys.f(r->sys.ud, yy, fy)) return RADAU_EREFUSED;
+    r->st.rhs++;
+    for (int i = 0; i < ny; i++) v[i] = fy[i] + dz[i];
+    if (shifted_solve(r, J, U1 / h, v)) {
+      *err = INFINITY;
+      return 0;
+    }
+    *err = wrms(v, w, ny);
+  }
+  return 0;
+}
+
+static int crossed(double g0, double g, int dir) {
+  if (dir > 0) return g0 < 0 && g >= 0;
+  if (dir < 0) return g0 > 0 && g <= 0;
+  return (g0 < 0 && g >= 0) || (g0 > 0 && g <= 0);
+}
+
+/* Root k's first crossing in (a, b] on the dense output (Illinois). */
+static double locate(const radau *r, int k, double a, double b, double gb) {
+  double ga = r->g0[k], y[SS_NY], g[RADAU_MAX_ROOTS];
+  int side = 0;
+  while (b - a > ttol(r, r->hl)) {
+    double tm = b - gb * (b - a) / (gb - ga);
+    if (!(tm > a && tm < b)) tm = 0.5 * (a + b);
+    radau_dky(r, tm, 0, y);
+    r->sys.g(r->sys.ud, y, g);
+    if (crossed(r->g0[k], g[k], r->dir[k])) {
+      b = tm, gb = g[k];
+      if (side == -1) ga *= 0.5;
+      side = -1;
+    } else {
+      a = tm, ga = g[k];
+      if (side == 1) gb *= 0.5;
+      side = 1;
+    }
+  }
+  return b;
+}
+
+/* One step from (t0, y0) of size h, Newton from the current dense output:
+ * the state at the root time.  0, 1 (Newton failed) or RADAU_EREFUSED. */
+static int restep(radau *r, const double *y0, double h, const double *w, double Z[3][SS_NY]) {
+  double F[3][SS_NY], J[3][SS_NY * SS_NY], yt[SS_NY];
+  int iters;
+  for (int a = 0; a < 3; a++) {
+    radau_dky(r, r->t0 + C[a] * h, 0, yt);
+    for (int i = 0; i < r->ny; i++) Z[a][i] = yt[i] - y0[i];
+  }
+  int rc = newton(r, y0, h, w, Z, F, J, JAC_STAGES, &iters);
+  if (rc == 1) rc = newton(r, y0, h, w, Z, F, J, JAC_EVERY, &iters);
+  if (rc) return rc;
+  quadratures(r, h, Z, F);
+  r->st.root_steps++;
+  return 0;
+}
+
+/* After an accepted step: the first root crossed in it, if any.  The step is
+ * then taken again from its start to the root (secant iterations on the
+ * re-stepped root function), and the last re-step Newton solved becomes the
+ * last step; if Newton solved none, the dense output's state at its own
+ * crossing.  The roots found keep their residuals at the state returned:
+ * radau_set_roots takes a root function that small there as zero (inactive
+ * until it moves away, as CVODE does), so that a re-step that lands a hair
+ * before the crossing does not find the same crossing again. */
+static int roots(radau *r, const double *w) {
+  double g1[RADAU_MAX_ROOTS], tr = INFINITY;
+  int first = -1;
+  r->sys.g(r->sys.ud, r->y, g1);
+  r->st.gevals++;
+  for (int k = 0; k < r->nroot; k++)
+    if (crossed(r->g0[k], g1[k], r->dir[k])) {
+      double tk = locate(r, k, r->t0, r->t, g1[k]);
+      if (tk < tr) tr = tk, first = k;
+    }
+  if (first < 0) {
+    memcpy(r->g0, g1, sizeof g1);
+    return 0;
+  }
+  double y0[SS_NY], Z[3][SS_NY], yd[SS_NY] = {0}, g[RADAU_MAX_ROOTS];
+  memcpy(y0, r->y0, sizeof y0);
+  /* the root function's slope along the dense output near the root */
+  double dt = fmax(ttol(r, r->hl), 1e-6 * r->hl), gp, gm;
+  radau_dky(r, fmin(tr + dt, r->t), 0, yd);
+  r->sys.g(r->sys.ud, yd, g), gp = g[first];
+  radau_dky(r, fmax(tr - dt, r->t0), 0, yd);
+  r->sys.g(r->sys.ud, yd, g), gm = g[first];
+  double slope = (gp - gm) / (fmin(tr + dt, r->t) - fmax(tr - dt, r->t0));
+  struct {
+    int have;
+    double t, y[SS_NY], Z[3][SS_NY], g[RADAU_MAX_ROOTS];
+  } best = {0};
+  const double tol = ROOT_TOL * ttol(r, r->hl);
+  double t = tr;
+  for (int it = 0; it < ROOT_RESTEPS && isfinite(slope) && slope != 0; it++) {
+    int rc = restep(r, y0, t - r->t0, w, Z);
+    if (rc == RADAU_EREFUSED) return rc;
+    if (rc) break;
+    for (int i = 0; i < r->ny; i++) yd[i] = y0[i] + Z[2][i];
+    r->sys.g(r->sys.ud, yd, g);
+    r->st.gevals++;
+    double tn = fmin(fmax(t - g[first] / slope, r->t0 + 0.5 * (t - r->t0)), r->t);
+    /* a re-step this close to the root is kept (even if the secant goes on) */
+    best.have = fabs(tn - t) <= ROOT_KEEP * r->hl;
+    if (best.have) {
+      best.t = t;
+      memcpy(best.y, yd, sizeof yd);
+      memcpy(best.Z, Z, sizeof Z);
+      memcpy(best.g, g, sizeof g);
+    }
+    if (fabs(tn - t) <= tol) break;
+    t = tn;
+    tr = tn; /* the latest estimate, for the dense output's state */
+  }
+  if (best.have) {
+    tr = best.t;
+    r->hl = tr - r->t0;
+    memcpy(r->Z, best.Z, sizeof best.Z);
+    memcpy(r->y, best.y, sizeof(double) * (size_t)r->ny);
+    memcpy(g, best.g, sizeof g);
+  } else {
+    radau_dky(r, tr, 0, r->y);
+    r->sys.g(r->sys.ud, r->y, g);
+    r->st.gevals++;
+  }
+  r->t = tr;
+  for (int k = 0; k < r->nroot; k++) {
+    r->found[k] = k == first || crossed(r->g0[k], g[k], r->dir[k]);
+    r->resid[k] = r->found[k] ? fabs(g[k]) : -1;
+  }
+  r->root_t = tr;
+  return 1;
+}
+
+int radau_step(radau *r) {
+  const int ny = r->ny;
+  int rejected = 0;
+  for (;;) {
+    double h = r->h, sc[SS_NY], w[SS_NY], Z[3][SS_NY], F[3][SS_NY], J[3][SS_NY * SS_NY];
+    if (r->hmax > 0) h = fmin(h, r->hmax);
+    int last = 0;
+    if (!isnan(r->tstop)) {
+      if (r->tstop - r->t <= ttol(r, h)) { /* there already, within the time's resolution */
+        r->t = r->tstop;
+        return RADAU_TSTOP;
+      }
+      if (r->t + 1.0001 * h >= r->tstop) { /* RADAU5: a step that nearly gets there does */
+        h = r->tstop - r->t;
+        last = 1;
+      }
+    }
+    if (!(h > 16 * DBL_EPSILON * fmax(1, fabs(r->t)))) return RADAU_EFAIL;
+    r->sys.scale(r->sys.ud, r->y, sc);
+    for (int i = 0; i < ny; i++) w[i] = 1 / (r->rtol * sc[i] + r->atol[i]);
+    predict(r, h, Z);
+    /* Where the field is smooth (no wheel creeps) one Jacobian, kept while
+     * Newton contracts fast; where a wheel creeps the stages' own */
+    int smooth = !r->sys.creeps(r->sys.ud, r->y), iters = 0, rc;
+    if (smooth) {
+      if (!r->jac_ok || r->theta > JAC_KEEP) {
+        r->sys.jac(r->sys.ud, r->y, r->J0);
+        r->st.jac++;
+        r->jac_ok = 1;
+      }
+      memcpy(J[0], r->J0, sizeof r->J0);
+      rc = newton(r, r->y, h, w, Z, F, J, JAC_GIVEN, &iters);
+      if (rc == 1) r->jac_ok = 0;
+    } else {
+      rc = newton(r, r->y, h, w, Z, F, J, JAC_STAGES, &iters);
+    }
+    if (rc == RADAU_EREFUSED) return rc;
+    if (rc) {
+      r->st.newton_fails++;
+      r->jac_ok = 0;
+      r->h = r->newt_fac * h;
+      r->hcap = r->h; /* Newton's limit, relaxed step by step */
+      rejected = 1;
+      continue;
+    }
+    quadratures(r, h, Z, F);
+    double err;
+    if ((rc = estimate(r, h, Z, J[0], w, r->fresh || rejected, &err))) return rc;
+    err = fmax(err, 1e-10);
+    double safe = fmin(SAFE, SAFE * (1 + 2 * MAX_ITERS) / (iters + 2 * MAX_ITERS));
+    double quot = fmax(QUOT_MIN, fmin(QUOT_MAX, pow(err, 0.25) / safe));
+    if (!(err <= 1)) { /* RADAU5: a tenth on the first step, else the controller's */
+      r->st.err_fails++;
+      r->h = h / (r->fresh ? 10 : quot);
+      rejected = 1;
+      continue;
+    }
+    if (!r->fresh) { /* Gustafsson's predictive control */
+      double g = r->hacc / h * pow(err * err / r->erracc, 0.25) / SAFE;
+      quot = fmax(quot, fmax(QUOT_MIN, fmin(QUOT_MAX, g)));
+    }
+    r->hacc = h, r->erracc = fmax(1e-2, err);
+    r->t0 = r->t, r->hl = h;
+    memcpy(r->y0, r->y, sizeof(double) * (size_t)ny);
+    memcpy(r->Z, Z, sizeof Z);
+    for (int i = 0; i < ny; i++) r->y[i] += Z[2][i];
+    r->t = last ? r->tstop : r->t + h;
+    r->have_step = 1, r->fresh = 0;
+    r->st.steps++;
+    double hnext = fmin(h / quot, r->hcap);
+    if (rejected) hnext = fmin(hnext, h); /* RADAU5: no growth right after a rejection */
+    r->hcap *= HCAP_RELAX;
+    r->h = last ? fmax(hnext, r->h) : hnext;
+    if (r->nroot) {
+      rc = roots(r, w);
+      if (rc < 0) return rc;
+      if (rc) return RADAU_ROOT;
+    }
+    return last ? RADAU_TSTOP : RADAU_STEP;
+  }
+}

@@ -1,0 +1,248 @@
+/* stickslip analysis layer, the friction characteristic's tangent construction (paper eqs 1-9), the
+ * steady rolling states of the drive and their linear stability.
+ *
+ * Units are SI throughout (N, m, s, rad, Nm, Hz).  Nothing here prints: every
+ * function returns an SS_* status and fills an ss_error; results are plain
+ * data.  stickslip/analysis.h includes this header with the others. */
+#ifndef STICKSLIP_STEADY_H
+#define STICKSLIP_STEADY_H
+
+#include <signal.h>
+#include <stddef.h>
+
+#include "stickslip/model.h"
+#include "stickslip/sim.h"
+
+/* ---- Options shared by the characteristic and the equilibria ------------- */
+
+/* Search settings.  ss_analysis_opts_default fills the defaults shown. */
+typedef struct ss_analysis_opts {
+  double s_max;   /* m/s, upper end of the slip range searched (10); the
+                     equilibria widen it to where every root lies */
+  double x_min;   /* m/s, smallest s - b on the log grid (1e-16; the steep rise
+                     of (s-b)^alpha just above b is resolved down to here) */
+  int n_grid;     /* points of the log grid in s - b from x_min to s_max (4000) */
+  double xtol;    /* relative tolerance on the slip of a root, extremum or
+                     inflection (1e-13) */
+  int max_iter;   /* iteration limit of each GSL root / minimum search (200) */
+  double ftol;    /* a minimum of |residual| below ftol * r Q tau0 counts as a
+                     tangency (double root) (1e-9) */
+} ss_analysis_opts;
+
+void ss_analysis_opts_default(ss_analysis_opts *o);
+
+/* ---- 1. Characteristic: the tangent construction (paper eqs 1-9) ---------- */
+
+/* Variants of the construction. */
+enum {
+  SS_CHAR_EXACT = 0, /* every quantity at full precision */
+  SS_CHAR_PAPER = 1  /* the paper's rounding, which reproduces eqs 1-9 */
+};
+
+/* The construction on the curve M_t(w) = r Q tau_pos(r w - v) of wheel rate
+ * w (rad/s), paper Fig. 2bis:
+ *   M   the maximum (adhesion limit): dtau/ds = 0;
+ *   I   the inflection point of the descending branch: d2tau/ds2 = 0, s > s_M;
+ *   the tangent at I:  m(w) = slope * w + intercept;
+ *   R   the tangent's point on the vertical w = v/r, ordinate m_R;
+ *   k_0 = (m_R - m_M) / (w_R - w_M), slope of the line RM (eq 4);
+ *   M_0 = 2 m_R / u, K_m = 2 k_0 / u^2 (eqs 8, 9): the limiting motor line.
+ * M and I are found with gsl_root_fsolver_brent on the closed-form dtau/ds and
+ * d2tau/ds2 of the model (ss_tau_pos), bracketed on the log grid of the
+ * options.
+ *
+ * SS_CHAR_PAPER, the rounding that reproduces every number the paper prints
+ * except m_I (worked out by recomputing the chain; the reasons for each
+ * difference are in the report layer's src/report/report_paperdata.c):
+ *   1. the abscissas of M and I are rounded to 0.01 rad/s (3.24, 3.31);
+ *   2. the ordinate of M is the exact maximum rounded to 1 Nm (25231), not the
+ *      curve at the rounded abscissa (that would be 25210);
+ *   3. the tangent is taken at the EXACT inflection (at w = 3.31 its slope
+ *      would be -49441, not -49483), and its slope and intercept are rounded
+ *      to 1 Nms/rad and 1 Nm: -49483, 186223 (printed 188223: a typo, since
+ *      -49483*3.2 + 188223 = 29877 but the paper then uses 27877);
+ *   4. m_R = slope * v/r + intercept with the rounded coefficients, rounded
+ *      to 1 Nm: -49483*3.2 + 186223 = 27877.4 -> 27877 (exact: 27878.18);
+ *   5. k_0 = (m_R - m_M)/(v/r - w_M) with the rounded m_R, m_M and w_M:
+ *      (27877 - 25231)/(3.2 - 3.24) = -66150 exactly (exact: -73792: the
+ *      interval 3.2 .. 3.2359 is 0.0359 rad/s, not 0.04);
+ *   6. M_0 = 2 m_R/u = 15275.07, K_m = 2 k_0/u^2 = -9930.57 (not rounded
+ *      further; the paper prints ~15275 and ~-9931).
+ *   The ordinate of I in this variant is M_t(3.31) = 22435.0; the paper
+ *   prints 22433 (2 Nm lower, not reproduced by any rounding tried; it enters
+ *   nothing else).  The exact ordinate at the true inflection is 22221.8.
+ * For other parameters the same rules are applied. */
+typedef struct ss_characteristic {
+  int variant;          /* SS_CHAR_* */
+  double rQ;            /* Nm, r Q: torque per unit friction coefficient */
+  double w_roll;        /* rad/s, v/r: zero slip */
+  double s_M, w_M, m_M; /* maximum: slip m/s, wheel rate rad/s, torque Nm */
+  double tau_M;         /* friction coefficient at M */
+  double s_I, w_I, m_I; /* inflection: slip m/s, wheel rate rad/s, torque Nm */
+  double tau_I;
+  double slope;         /* Nms/rad, dM_t/dw at I (the tangent's slope) */
+  double intercept;     /* Nm, the tangent's value at w = 0 */
+  double w_R, m_R;      /* rad/s (= v/r), Nm: the tangent at w = v/r */
+  double k0;            /* Nms/rad, slope of RM (eq 4) */
+  double M0;            /* Nm, 2 m_R / u (eq 8) */
+  double Km;            /* Nms/rad, 2 k_0 / u^2 (eq 9) */
+  /* checks, exact variant's points: residuals of the defining equations */
+  double d1_at_M;       /* dtau/ds at s_M (1/(m/s)), ~0 */
+  double d2_at_I;       /* d2tau/ds2 at s_I (1/(m/s)^2), ~0 */
+  int iter_M, iter_I;   /* Brent iterations */
+} ss_characteristic;
+
+/* Computes the construction.  opt may be NULL (defaults).  Returns
+ * SS_ENOTFOUND with a message when the curve has no maximum in (b, s_max]
+ * (e.g. c = 0 or a = 0: tau never decreases), no inflection beyond it, or
+ * when the construction degenerates (w_M rounds to v/r in the paper variant,
+ * or M lies at v/r); SS_EINVAL for invalid parameters; SS_ESOLVER if GSL does
+ * not converge. */
+int ss_characteristic_compute(const ss_params *p, int variant,
+                              const ss_analysis_opts *opt,
+                              ss_characteristic *out, ss_error *err);
+
+/* What the paper printed, whether it applies to the parameters and why each
+ * printed number differs from the construction are data of the report layer
+ * (stickslip/report.h), not of the analysis. */
+
+/* Sets p->M0 and p->Km to the limiting motor line RM of c (eqs 8, 9), through
+ * the parameter table's validation.  p is unchanged on failure. */
+int ss_params_set_motor_line(ss_params *p, const ss_characteristic *c, ss_error *err);
+
+/* ---- 2. Equilibria and their stability ------------------------------------- */
+
+/* Kind of a steady rolling state (both wheels at the same slip s). */
+enum {
+  SS_EQ_FORWARD = 1,  /* both wheels sliding forward, s > 0 */
+  SS_EQ_BACKWARD = 2, /* both sliding backward, s < 0 (odd law) */
+  SS_EQ_STUCK = 3     /* pure rolling, s = 0, torques inside the static bound */
+};
+
+/* Branch of the characteristic the state lies on (for backward states, of
+ * |s| on the mirrored curve). */
+enum {
+  SS_BRANCH_NONE = 0,       /* stuck */
+  SS_BRANCH_FLAT = 1,       /* 0 < |s| < b, where tau = tau0 */
+  SS_BRANCH_ASCENDING = 2,  /* dMt/dw > 0: below the maximum M */
+  SS_BRANCH_DESCENDING = 3  /* dMt/dw < 0: beyond M */
+};
+
+#define SS_EQ_NDOF 5 /* twist th2-th1, twist thr-u th2, z1, z2, zr */
+#define SS_EQ_MAX 12
+
+/* One eigenvalue of the linearised drive with its mode. */
+typedef struct ss_eigen {
+  double re, im;      /* 1/s */
+  double freq;        /* Hz, |im| / (2 pi) */
+  double zeta;        /* damping ratio -re/|lambda| (0 for a zero eigenvalue) */
+  /* eigenvector, normalised to unit length with its largest component real
+   * and positive; order (th2-th1, thr-u th2, z1, z2, zr) */
+  double vec_re[SS_EQ_NDOF], vec_im[SS_EQ_NDOF];
+} ss_eigen;
+
+typedef struct ss_equilibrium {
+  int kind;          /* SS_EQ_* */
+  int branch;        /* SS_BRANCH_* */
+  int tangent;       /* 1: a double root (line tangent to the curve) */
+  double s;          /* m/s, slip of both wheels */
+  double w;          /* rad/s, wheel rate v/r + s/r */
+  double wr;         /* rad/s, rotor rate u w */
+  double Mt;         /* Nm, friction torque per wheel */
+  double Mm;         /* Nm, motor torque M0 + Km u s/r */
+  double residual;   /* Nm, (u/2) Mm - Mt at the root (0 for stuck) */
+  double dMt_dw;     /* Nms/rad, slope of the characteristic (0 stuck/flat) */
+  double dline_dw;   /* Nms/rad, slope of the motor line (u^2/2) Km */
+  double twist;      /* rad, th2 - th1 = Mt/k1 (stuck: (u/2) M0 / k1) */
+  double rtwist;     /* rad, thr - u th2 = Mm/kr */
+  double Mshaft;     /* Nm, k1 (th2 - th1) */
+  /* linear stability.  Sliding states: the 5 eigenvalues of the linearised
+   * drive in relative coordinates (rigid-body mode removed), sorted by real
+   * part descending, then imaginary part descending.  Stuck state: the 2
+   * eigenvalues of the rotor on the twist of the motor shaft with both
+   * wheels held (neig = 2); it persists while the torques stay inside the
+   * static bound (margin below). */
+  int neig;
+  ss_eigen eig[SS_EQ_NDOF];
+  double max_re;     /* 1/s, largest real part */
+  int stable;        /* 1 when max_re < 0 (and, stuck, margin > 0) */
+  double bound_margin; /* Nm, stuck only: r Q tau0 - (u/2)|M0| (NaN otherwise) */
+} ss_equilibrium;
+
+typedef struct ss_equilibria {
+  int n;                       /* number found (0 .. SS_EQ_MAX) */
+  ss_equilibrium eq[SS_EQ_MAX]; /* backward (most negative slip first), stuck,
+                                   forward (smallest slip first) */
+  int n_stable;
+  double grid_s_max;           /* m/s, the slip range searched: |s| <= this */
+  int complete;                /* 1 when that range holds every root (the law's
+                                  range and the motor line bound it); 0 when
+                                  roots beyond it cannot be excluded */
+} ss_equilibria;
+
+/* Every steady rolling state: roots of (u/2)(M0 + Km u s/r) = r Q tau(s) on
+ * the forward branch (0 < s <= S), on the backward branch with the odd
+ * law (-S <= s < 0), where S = max(s_max, the largest slip at which the motor
+ * line stays inside the law's range [r Q tau0, r Q max tau]; with Km = 0, where
+ * the slip term still reaches the line): every root when that bound is finite
+ * (complete = 1), else |s| <= s_max only (complete = 0), and the stuck state at s = 0 when (u/2)|M0| <=
+ * r Q tau0.  Sign changes on the log grid are refined with Brent; grid
+ * points where |residual| has a local minimum without a sign change are
+ * refined with gsl_min_fminimizer_brent and give two roots when the minimum
+ * crosses zero, or one tangent root when it touches it (ftol).  For each,
+ * the eigenvalues via gsl_eigen_nonsymmv.  The law is that of p->friction:
+ * exact (set-valued at zero slip, with the stuck state), or regularised
+ * (tanh(s/eps) tau_pos: no stuck state, and the state near zero slip that
+ * replaces it lies on the tanh rise, branch ASCENDING). */
+int ss_equilibria_find(const ss_params *p, const ss_analysis_opts *opt,
+                       ss_equilibria *out, ss_error *err);
+
+/* The friction law sampled for a figure on the slip range [slo, shi] (m/s):
+ * 3000 uniform samples plus 400 on each side refined geometrically towards
+ * the flat zone's edges (where the law rises steeply), in ascending slip.
+ * x is the slip s and y tau(s); when as_torque, x the wheel rate (s + v)/r
+ * (rad/s) and y the friction torque r Q tau(s) (Nm).  For a law with a stuck
+ * mode and slo < 0 < shi the set-valued part at s = 0 is the vertical
+ * segment (0, -tau0), (0, +tau0) in place of s = 0 itself.  x and y have
+ * room for cap (>= 8) points; returns the count, 0 when out of memory. */
+size_t ss_law_curve(const ss_params *p, double slo, double shi, int as_torque, double *x,
+                    double *y, size_t cap);
+
+/* The motor line reduced to a wheel at the slip s (m/s) of both wheels:
+ * (u/2)(M0 + Km u s/r) in Nm, the torque the motor gives each wheel; a
+ * steady sliding state is where it meets r Q tau(s). */
+double ss_motor_line(const ss_params *p, double s);
+
+/* The same line against the wheel rate w (rad/s, s = r w - v):
+ * *slope (Nms/rad) w + *intercept (Nm). */
+void ss_motor_line_wheel(const ss_params *p, double *slope, double *intercept);
+
+/* The state of a steady rolling of kind SS_EQ_* at slip s (m/s; ignored for
+ * SS_EQ_STUCK, which rolls without slip): both wheels at slip s, the axle
+ * twisted by Mt/k1 and the motor shaft by Mm/kr, th1 = 0 (the rigid-body
+ * angle is free).  Fills y[SS_NY] and the wheel modes mode[2]; returns the
+ * friction torque Mt of a wheel (Nm).  ss_rhs is zero there but for the
+ * angles' rates. */
+double ss_equilibrium_state(const ss_params *p, int kind, double s, double y[SS_NY],
+                            signed char mode[2]);
+
+/* The 5x5 linearisation of the drive around a sliding state of slip s on
+ * both wheels (mode SS_FORWARD for s > 0, SS_BACKWARD for s < 0), in the
+ * coordinates (th2-th1, thr-u th2, z1, z2, zr), built from ss_jac, row-major. */
+void ss_linearise(const ss_params *p, double s, double A[SS_EQ_NDOF * SS_EQ_NDOF]);
+
+/* Eigenvalues (and vectors) of a real n x n row-major matrix (n <= 5) with
+ * gsl_eigen_nonsymmv, sorted as above.  Returns SS_ESOLVER on failure. */
+int ss_eigen_solve(const double *A, int n, ss_eigen *out, ss_error *err);
+
+/* The tracked equilibrium of a parameter study (see ss_stability_sigma). */
+enum {
+  SS_TRACK_LARGEST_SLIP = 0, /* the sliding state of largest |s| (default) */
+  SS_TRACK_LEAST_STABLE = 1, /* the largest max_re over all states */
+  SS_TRACK_MOST_STABLE = 2   /* the smallest max_re over all states */
+};
+
+/* Index into e->eq of the tracked state, -1 when there is none. */
+int ss_equilibria_track(const ss_equilibria *e, int track);
+
+#endif

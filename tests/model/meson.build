@@ -4,3 +4,7 @@ foreach t : ['friction', 'jacobian', 'params', 'atomic']
                      include_directories : test_inc),
        suite : 'model', env : test_env)
 endforeach
+# Drive descriptions: the shipped drives of share/drives, errors, modes.
+test('drive', executable('test_drive', 'test_drive.c', dependencies : model_dep,
+                         include_directories : test_inc),
+     args : [meson.project_source_root() / 'share' / 'drives'], suite : 'model', env : test_env)

@@ -115,6 +115,9 @@ cmd_src = []
 subdir('src/cmd')
 subdir('src/cli')
 
+# The shipped drive descriptions: installed beside the program, and found in
+# the source tree by a program run from the build tree.
+install_subdir('share/drives', install_dir : get_option('datadir') / 'stickslip')
 stickslip_exe = executable('stickslip', cmd_src + cli_src,
   include_directories : cmd_inc,
   dependencies : [stickslip_dep, readline_dep],

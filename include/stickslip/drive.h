@@ -205,4 +205,9 @@ typedef struct ss_drive_modes {
  * sliding (free) or stuck (every contact's inertia held at rolling speed). */
 int ss_drive_modes_compute(const ss_drive *d, int stuck, ss_drive_modes *out, ss_error *err);
 
+/* The paper's drive of the parameter table (model.h) as a description, named
+ * and aliased as share/drives/paper.drive (src/model/model_drive_paper.c). */
+struct ss_params;
+void ss_drive_from_params(const struct ss_params *p, ss_drive *d);
+
 #endif

@@ -270,6 +270,9 @@ int cmd_arg_file_in(cmd_session *s, char **argv, int argi);
  * returns the words used, or -1 after cmd_fail. */
 int cmd_friction_is_law(const char *word);
 int cmd_set_friction(cmd_session *s, ss_params *p, int argc, char **argv, int i);
+/* A whole text file of at most 1 MiB, NUL-terminated (the caller frees it);
+ * NULL with the reason in msg (cmd_friction.c). */
+char *cmd_read_text(const char *path, char *msg, size_t size);
 /* Requires a last run; otherwise "no run yet: use run T first". */
 int cmd_need_run(cmd_session *s);
 /* Replaces the session's last run (frees the old one); run may be NULL. */

@@ -9,9 +9,15 @@ cmd_src += files('cmd_session.c', 'cmd_lex.c', 'cmd_exec.c', 'cmd_registry.c', '
                  'cmd_plot.c', 'cmd_plot_util.c', 'cmd_plot_run.c', 'cmd_plot_law.c', 'cmd_plot_sweep.c',
                  'cmd_plot_map.c', 'cmd_plot_branch.c',
                  'cmd_report.c',
-                 'cmd_merge.c', 'cmd_basin.c', 'cmd_follow.c')
+                 'cmd_merge.c', 'cmd_basin.c', 'cmd_follow.c', 'cmd_drive.c')
 # The commit built, for the build id in sharded files (merge checks it).
 cmd_src += vcs_tag(command : ['git', '-C', meson.project_source_root(), 'describe', '--always',
                               '--dirty', '--abbrev=12'],
                    input : 'cmd_buildinfo.c.in', output : 'cmd_buildinfo.c',
                    fallback : 'no git')
+# Where the shipped drive descriptions are (src/cmd/cmd_drive.c).
+cmd_paths = configuration_data()
+cmd_paths.set_quoted('SS_DRIVES_INSTALLED',
+                     get_option('prefix') / get_option('datadir') / 'stickslip' / 'drives')
+cmd_paths.set_quoted('SS_DRIVES_SOURCE', meson.project_source_root() / 'share' / 'drives')
+configure_file(output : 'cmd_paths.h', configuration : cmd_paths)

@@ -5,6 +5,7 @@
  * against references computed here independently (closed forms, and the
  * roots of det(K - w^2 M) found by bisection). */
 #include "stickslip/drive.h"
+#include "stickslip/model.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -321,6 +322,38 @@ static void test_shipped(void) {
   }
 }
 
+/* The parameter table's drive is paper.drive: the same elements and values
+ * (the text up to the aliases, which paper.drive has more of). */
+static void test_from_params(void) {
+  ss_drive f, d;
+  if (load("paper.drive", &f)) return;
+  ss_params p;
+  ss_params_default(&p);
+  ss_drive_from_params(&p, &d);
+  ss_error e = {0};
+  CHECK(ss_drive_check(&d, &e) == SS_OK, "%s", e.msg);
+  ss_sbuf a = SS_SBUF_INIT, b = SS_SBUF_INIT;
+  ss_drive_write(&f, &a);
+  ss_drive_write(&d, &b);
+  const char *ea = strstr(ss_sb_str(&a), "\nalias"), *eb = strstr(ss_sb_str(&b), "\nalias");
+  CHECK(ea && eb && ea - ss_sb_str(&a) == eb - ss_sb_str(&b) &&
+            strncmp(ss_sb_str(&a), ss_sb_str(&b), (size_t)(ea - ss_sb_str(&a))) == 0,
+        "paper.drive and the parameter table differ:\n%s\n---\n%s", ss_sb_str(&a),
+        ss_sb_str(&b));
+  /* the table's names reach the same values through either */
+  const char *names[] = {"I", "Ip", "Ir", "k1", "kr", "u", "M0", "Km", "Q", "r", "v"};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+    double x = ss_drive_get(&d, names[i], &e);
+    CHECK_NEAR(x, ss_param_get(&p, ss_param_find(names[i])), 0);
+    CHECK_NEAR(ss_drive_get(&f, names[i], &e), x, 0);
+  }
+  p.law = SS_LAW_POLACH;
+  ss_drive_from_params(&p, &d);
+  CHECK(d.contact[1].law == SS_DLAW_POLACH && d.contact[1].par[0] == p.pol_mu0, "polach");
+  ss_sb_free(&a);
+  ss_sb_free(&b);
+}
+
 int main(int argc, char **argv) {
   drives_dir = argc > 1 ? argv[1] : "share/drives";
   test_paper();
@@ -328,5 +361,6 @@ int main(int argc, char **argv) {
   test_rigid_gear();
   test_errors();
   test_shipped();
+  test_from_params();
   return check_result("drive");
 }

@@ -1,0 +1,70 @@
+"""The drive commands through the program: drive list names every shipped
+description with its sizes; drive show prints the session's drive (the
+paper's, from the parameter table: it follows set k1) and a description's
+modes, the same numbers test_drive.c checks against independent references;
+bad files fail with FILE:LINE:COL and a non-zero exit, the session intact."""
+import math
+import os
+import re
+import tempfile
+
+from sslib import check, done, eq, ev
+
+st, out, err = ev("drive list")
+eq(st, 0, "drive list status")
+for name in ["bogie", "paper", "paper-damped", "quill", "split-adhesion"]:
+    check(re.search(r"^  %s\s" % re.escape(name), out, re.M), f"drive list names {name}:\n{out}")
+check(re.search(r"^  bogie\s+6 inertias, 4 contacts, 2 motors$", out, re.M), f"bogie sizes:\n{out}")
+check(all(len(l) <= 80 for l in out.splitlines()), "drive list fits 80 columns")
+
+
+def modes(out, which):
+    """The f_n column of the sliding or stuck block of drive show."""
+    fs, cur = [], None
+    for line in out.splitlines():
+        m = re.match(r"^  (sliding|stuck)?\s+(\d+)\s+(\S+)", line)
+        if not m:
+            continue
+        cur = m.group(1) or cur
+        if cur == which and m.group(3) != "0":
+            fs.append(float(m.group(3)))
+    return fs
+
+
+st, out, err = ev("drive show")
+eq(st, 0, "drive show status")
+check("the session's drive" in out, "drive show names the session's drive")
+f = modes(out, "sliding")
+eq(len(f), 2, f"two free modes of the paper's drive:\n{out}")
+check(f and abs(f[0] - 19.6152) < 1e-4 and abs(f[1] - 47.7832) < 1e-4, f"paper modes {f}")
+fs = modes(out, "stuck")
+check(fs and abs(fs[0] - math.sqrt(3.4e5 / 55) / (2 * math.pi)) < 1e-4, f"stuck mode {fs}")
+check("1 (rigid body)" not in out and "0 (rigid body)" in out, "the rigid-body mode is named")
+
+# the session's drive follows the parameters: kr four times stiffer doubles the stuck mode
+st, out, err = ev("set kr 1.36e6; drive show")
+fs = modes(out, "stuck")
+check(fs and abs(fs[0] - 2 * math.sqrt(3.4e5 / 55) / (2 * math.pi)) < 1e-4, f"set kr: {fs}")
+
+st, out, err = ev("drive show paper-damped")
+eq(st, 0, "drive show paper-damped status")
+zetas = re.findall(r"^\s+(?:sliding)?\s+[23]\s+\S+\s+\S+\s+(\S+)$", out, re.M)
+check(len(zetas) >= 2 and all(0.0095 < float(z) < 0.0105 for z in zetas[:2]),
+      f"paper-damped: about 1% in both modes: {zetas}\n{out}")
+
+st, out, err = ev("drive show bogie")
+check(st == 0 and "2 connected parts" in out, f"bogie: two parts joined by the converter:\n{out}")
+
+# errors: a file with a bad unit, a missing file, an unknown shipped name
+d = tempfile.mkdtemp()
+bad = os.path.join(d, "bad.drive")
+with open(bad, "w") as fh:
+    fh.write("inertia w J = 1 kg m^2\nshaft s w -- frame k = 5 kNm\n")
+st, out, err = ev(f"drive show {bad}")
+check(st != 0 and f"{bad}:2:26: k in 'kNm': accepted Nm/rad, kNm/rad, MNm/rad" in err,
+      f"bad unit: {st} {err}")
+st, out, err = ev("drive show nosuch")
+check(st != 0 and "no shipped drive 'nosuch'" in err, f"unknown name: {err}")
+st, out, err = ev("drive frob")
+check(st != 0 and "'frob' is not a drive command: accepted list, show" in err, err)
+done("drive")

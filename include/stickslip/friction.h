@@ -53,6 +53,10 @@ typedef struct ss_law {
   const char *params;
   /* Named parameter sets, NULL-name terminated; NULL when none. */
   const ss_law_preset *presets;
+  /* The derivatives of tau(s), s >= 0, in the law's parameters, in the
+   * order of `params`, into g; NULL for a law without parameters (a table).
+   * The calibration (fit law) solves with them. */
+  void (*tau_par)(const struct ss_params *p, double s, double *g);
 } ss_law;
 
 /* The law of the parameters (the `law` choice), never NULL. */

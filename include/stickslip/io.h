@@ -51,6 +51,28 @@ int ss_json_bool(const ss_json *o, const char *key);
  * anything is read: /dev/zero would never end. */
 char *ss_read_file(const char *path, size_t *len, ss_error *err);
 
+/* ---- CSV tables of numbers, read (src/io/io_csv.c) ----------------------------------
+ * A header line of column names, each optionally with its unit in brackets
+ * ("s [mm/s], tau [-], sigma"), then rows of numbers separated by commas;
+ * blank lines and lines starting with '#' are skipped.  Every cell must be a
+ * number: errors name "FILE:LINE:" and the cell ("'0.3x' in column tau is not
+ * a number", "3 cells where the header names 2", "column sigma is empty").
+ * Measurements for `fit` and `plot data`. */
+typedef struct ss_csv {
+  int ncols;
+  size_t nrows;
+  char **name;  /* ncols owned strings */
+  char **unit;  /* ncols owned strings, "" where none was given */
+  double *v;    /* nrows x ncols, row-major, owned */
+  int *line;    /* the file's line of each row, owned */
+} ss_csv;
+
+/* Parses text; on failure *t is empty (ss_csv_free-able) and err says why. */
+int ss_csv_parse(ss_csv *t, const char *text, const char *file, ss_error *err);
+/* The column of that name (exact), or -1. */
+int ss_csv_column(const ss_csv *t, const char *name);
+void ss_csv_free(ss_csv *t);
+
 /* ---- Numbers and strings in files (src/io/io_emit.c) ------------------------------ */
 
 /* Numbers: round-trip text (ss_format_double), null (JSON) or NaN, Inf, -Inf

@@ -9,6 +9,7 @@
   X(cmd_family_params)  \
   X(cmd_family_friction) \
   X(cmd_family_drive)   \
+  X(cmd_family_fit)     \
   X(cmd_family_run)     \
   X(cmd_family_analysis) \
   X(cmd_family_merge)   \

@@ -1,4 +1,4 @@
-io_src += files('io_json.c', 'io_emit.c', 'io_doc.c')
+io_src += files('io_json.c', 'io_emit.c', 'io_doc.c', 'io_csv.c')
 io_src += files('io_sweepfile.c', 'io_sweepfile_json.c', 'io_sweepfile_shard.c', 'io_sweepfile_merge.c')
 io_src += files('io_fmt_names.c', 'io_fmt_char.c')
 io_src += files('io_fmt_control.c')

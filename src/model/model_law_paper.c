@@ -90,6 +90,34 @@ static void describe(const ss_params *p, char *buf, unsigned long size) {
            p->a, p->b, p->c, p->alpha, p->beta);
 }
 
+/* d tau / d(tau0, a, b, c, alpha, beta, delta) at s >= 0 (the order of
+ * .params).  Above the blend g = x^alpha; in it g = x^2 (A + B x) with A and B
+ * functions of alpha and delta (slip_term). */
+static void tau_par(const ss_params *p, double s, double *g) {
+  for (int i = 0; i < 7; i++) g[i] = 0;
+  g[0] = 1;
+  if (!(s > p->b)) return;
+  double x = s - p->b, al = p->alpha, d = p->delta;
+  double g1, g2, G = slip_term(p, x, &g1, &g2);
+  double sb = pow(s, p->beta), E = exp(-p->c * sb);
+  double dG_dal, dG_dd = 0;
+  if (d > 0 && x <= d) {
+    double ld = log(d), pa2 = pow(d, al - 2), pa3 = pow(d, al - 3);
+    double dA_dal = pa2 * (-1 + (3 - al) * ld), dB_dal = pa3 * (1 + (al - 2) * ld);
+    double dA_dd = (3 - al) * (al - 2) * pa3, dB_dd = (al - 2) * (al - 3) * pa3 / d;
+    dG_dal = x * x * (dA_dal + dB_dal * x);
+    dG_dd = x * x * (dA_dd + dB_dd * x);
+  } else {
+    dG_dal = G * log(x);
+  }
+  g[1] = G * E;
+  g[2] = -p->a * g1 * E;
+  g[3] = -p->a * G * sb * E;
+  g[4] = p->a * dG_dal * E;
+  g[5] = -p->a * G * p->c * sb * log(s) * E;
+  g[6] = p->a * dG_dd * E;
+}
+
 const ss_law ssm_law_paper = {
     .name = "paper",
     .title = "the paper's eq 10: tau0 + a (s-b)^alpha exp(-c s^beta), flat tau0 on [0, b)",
@@ -103,4 +131,5 @@ const ss_law ssm_law_paper = {
     .range = range,
     .describe = describe,
     .params = "tau0 a b c alpha beta delta",
+    .tau_par = tau_par,
 };

@@ -93,6 +93,33 @@ static const ss_law_preset presets[] = {
     {NULL, NULL, {{NULL, 0}}},
 };
 
+/* d tau / d(mu0, A, B, kA, kS, C, a, b) at s >= 0 (the order of .params):
+ * tau = (2/pi) mu g(eps, kA, kS) with eps = K s / mu, K proportional to
+ * C a^2 b, so d eps = s dK / mu - eps dmu / mu. */
+static void tau_par(const ss_params *p, double s, double *g) {
+  if (s < 0) s = 0;
+  double K = gain(p), kA = p->pol_kA, kS = p->pol_kS, A = p->pol_A;
+  double e = exp(-p->pol_B * s);
+  double mu = p->pol_mu0 * ((1 - A) * e + A);
+  double eps = K * s / mu;
+  double ha1, ha2, ha = h(kA * eps, &ha1, &ha2);
+  double qs = 1 + kS * kS * eps * eps;
+  double G = ha + atan(kS * eps);
+  double Ge = kA * ha1 + kS / qs; /* dG/deps */
+  double c = 2 / M_PI;
+  /* through mu (and eps's 1/mu): dtau = c (G - eps Ge) dmu */
+  double via_mu = c * (G - eps * Ge);
+  double dmu[3] = {(1 - A) * e + A, p->pol_mu0 * (1 - e), -p->pol_mu0 * (1 - A) * s * e};
+  for (int i = 0; i < 3; i++) g[i] = via_mu * dmu[i];
+  g[3] = c * mu * eps * ha1;      /* dG/dkA at fixed eps */
+  g[4] = c * mu * eps / qs;       /* dG/dkS */
+  double via_K = c * mu * Ge * s / mu; /* dtau/dK */
+  g[5] = via_K * K / p->pol_C;
+  g[6] = via_K * 2 * K / p->pol_a;
+  g[7] = via_K * K / p->pol_b;
+  (void)ha2;
+}
+
 const ss_law ssm_law_polach = {
     .name = "polach",
     .title = "Polach's creep-force model (Wear 258, 2005) with speed-dependent friction",
@@ -106,5 +133,6 @@ const ss_law ssm_law_polach = {
     .range = range,
     .describe = describe,
     .params = "pol_mu0 pol_A pol_B pol_kA pol_kS pol_C pol_a pol_b",
+    .tau_par = tau_par,
     .presets = presets,
 };

@@ -1,5 +1,5 @@
 # tests of src/model
-foreach t : ['friction', 'jacobian', 'params', 'atomic']
+foreach t : ['friction', 'jacobian', 'params', 'atomic', 'law_par']
   test(t, executable('test_' + t, 'test_' + t + '.c', dependencies : model_dep,
                      include_directories : test_inc),
        suite : 'model', env : test_env)

@@ -8,3 +8,8 @@ endforeach
 test('drive', executable('test_drive', 'test_drive.c', dependencies : model_dep,
                          include_directories : test_inc),
      args : [meson.project_source_root() / 'share' / 'drives'], suite : 'model', env : test_env)
+# The equations of any description against the paper's own, finite differences
+# and the power balance.
+test('system', executable('test_system', 'test_system.c', dependencies : model_dep,
+                          include_directories : test_inc),
+     args : [meson.project_source_root() / 'share' / 'drives'], suite : 'model', env : test_env)

@@ -1,0 +1,84 @@
+/* stickslip model layer: the equations of motion of any drive description
+ * (stickslip/drive.h, doc/model.md section 7), written in the coordinates
+ * the paper's drive uses (model.h): per coordinate q_j of the network (the
+ * rigid gears eliminated) its angle and rate relative to steady rolling,
+ * th_j = q_j - rho_j t and z_j = q_j' - rho_j, and the energy integrals.
+ *
+ *   M z' = -K th - C z + sum of the motors' torques - sum of the contacts'
+ *          friction torques (each through its inertia's gear factor g)
+ *
+ * rho_j, the rate at which coordinate j turns when the drive rolls, follows
+ * from the part's first contact (r g rho = v) through the links' ratios; a
+ * part held by a spring to the frame does not roll (rho = 0).  The slip of
+ * contact c on coordinate j is s_c = r_c g_c z_j + s0_c (s0_c = 0 where the
+ * contact rolls with its part).  A stuck contact holds its coordinate at zero
+ * slip (z_j' = 0) with the friction torque that the balance needs.
+ *
+ * For share/drives/paper.drive this is the paper's system: the same state
+ * layout as model.h (th1 th2 thr z1 z2 zr WM WF DS) and the same numbers as
+ * ss_rhs and ss_jac (tests/model/test_system.c).  Here: constant speed, the
+ * motors' lines without a controller, at most one contact per coordinate;
+ * the vehicle's motion and the controllers come with the simulation on
+ * descriptions.  Nothing here prints. */
+#ifndef STICKSLIP_SYSTEM_H
+#define STICKSLIP_SYSTEM_H
+
+#include "stickslip/drive.h"
+#include "stickslip/model.h"
+
+#define SS_SYS_MAX SS_DRIVE_INERTIAS_MAX
+#define SS_SYS_NY_MAX (2 * SS_SYS_MAX + 4)
+
+typedef struct ss_sys_contact {
+  int dof;      /* its coordinate */
+  double g;     /* its inertia's gear factor: the wheel turns g q' */
+  double s0;    /* m/s, its slip at steady rolling */
+  ss_params p;  /* its law, load, radius and the speed, as the law functions read them */
+} ss_sys_contact;
+
+typedef struct ss_sys_motor {
+  int dof;
+  double g;
+  double M0, Km;
+  int converter; /* -1: its own */
+} ss_sys_motor;
+
+typedef struct ss_system {
+  int n;    /* coordinates */
+  int ny;   /* states: 2 n angles and rates, WM, WF, DS, and WD when any damper */
+  int i_wm, i_wf, i_ds, i_wd; /* the energies' indices (i_wd -1 without dampers) */
+  double M[SS_SYS_MAX], rho[SS_SYS_MAX];
+  double K[SS_SYS_MAX * SS_SYS_MAX], C[SS_SYS_MAX * SS_SYS_MAX];
+  int nc, nm;
+  ss_sys_contact contact[SS_DRIVE_CONTACTS_MAX];
+  ss_sys_motor motor[SS_DRIVE_MOTORS_MAX];
+  int contact_of[SS_SYS_MAX]; /* the contact on each coordinate, -1 none */
+  int friction;               /* SS_FRICTION_* of every contact */
+  int n_in_converter[SS_DRIVE_CONVERTERS_MAX];
+} ss_system;
+
+/* Builds the equations of d with the friction treatment `friction`
+ * (SS_FRICTION_EXACT or _REGULARISED) and, for the regularised law, eps.
+ * SS_EINVAL naming what is not supported yet (a moving vehicle, a
+ * controller, two contacts on one coordinate) or inconsistent (the ratios
+ * around a loop of links that disagree on the rolling rates). */
+int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *sys, ss_error *err);
+
+/* Right-hand side and analytic Jacobian (row-major ny x ny) with contact c
+ * in mode[c] (SS_BACKWARD, SS_STUCK, SS_FORWARD). */
+void ss_system_rhs(const ss_system *s, const int *mode, const double *y, double *ydot);
+void ss_system_jac(const ss_system *s, const int *mode, const double *y, double *J);
+/* The friction torque contact c carries in mode m: r Q tau(s) sliding, the
+ * torque that keeps its wheel at zero slip when stuck; *grad (may be NULL,
+ * ny entries) its gradient in the state. */
+double ss_system_friction(const ss_system *s, int c, int m, const double *y, double *grad);
+/* The slip of contact c (m/s). */
+double ss_system_slip(const ss_system *s, int c, const double *y);
+/* Kinetic and elastic energy (J) and the power of the motors, of the
+ * friction torques and of the dampers (W) at y. */
+double ss_system_kinetic(const ss_system *s, const double *y);
+double ss_system_elastic(const ss_system *s, const double *y);
+/* The torque of motor m at y (its converter's share). */
+double ss_system_motor_torque(const ss_system *s, int m, const double *y);
+
+#endif

@@ -1,0 +1,291 @@
+/* The equations of motion of a drive description (stickslip/system.h):
+ * built from the network of stickslip/drive.h, evaluated per contact mode,
+ * with the analytic Jacobian.  The paper's three-mass system (model_eom.c)
+ * is the special case; tests/model/test_system.c holds the two together. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "stickslip/system.h"
+
+#define N SS_SYS_MAX
+/* The rolling rates of a part agree around its links to this fraction of
+ * the largest rate (they are products of ratios: exact to rounding). */
+#define ROLL_TOL 1e-12
+
+static const char *const law_param_names[3][8] = {
+    {"tau0", "a", "b", "c", "alpha", "beta", "delta", NULL},
+    {"pol_mu0", "pol_A", "pol_B", "pol_kA", "pol_kS", "pol_C", "pol_a", "pol_b"},
+    {NULL}};
+
+static int contact_params(const ss_drive *d, int c, int friction, double eps, ss_params *p,
+                          ss_error *err) {
+  const ss_drive_contact *ct = &d->contact[c];
+  ss_params_default(p);
+  if (ct->law == SS_DLAW_TABLE)
+    return ss_error_set(err, SS_EINVAL, "contact %s: the table law on a described contact is "
+                        "not supported yet", ct->name);
+  p->law = ct->law;
+  for (int i = 0; i < 8 && law_param_names[ct->law][i]; i++) {
+    const ss_param_info *pi = ss_param_find(law_param_names[ct->law][i]);
+    *(double *)((char *)p + pi->offset) = ct->par[i];
+  }
+  p->r = ct->r;
+  p->Q = ct->load;
+  p->v = d->vehicle.v;
+  p->friction = friction;
+  p->eps = eps;
+  return ss_params_check(p, err);
+}
+
+/* The rolling rates of every coordinate, part by part. */
+static int rolling(const ss_drive *d, const ss_drive_net *net, ss_system *s, ss_error *err) {
+  int known[N] = {0};
+  for (int part = 0; part < net->ncomp; part++) {
+    int framed = 0, seed = -1;
+    for (int k = 0; k < d->n_links; k++)
+      if (d->link[k].b == SS_DRIVE_FRAME && net->comp[net->dof[d->link[k].a]] == part) framed = 1;
+    for (int c = 0; c < d->n_contacts && seed < 0; c++)
+      if (net->comp[net->dof[d->contact[c].node]] == part) seed = c;
+    for (int j = 0; j < net->n; j++)
+      if (net->comp[j] == part && (framed || seed < 0)) s->rho[j] = 0, known[j] = 1;
+    if (framed || seed < 0) continue;
+    const ss_drive_contact *ct = &d->contact[seed];
+    int j0 = net->dof[ct->node];
+    s->rho[j0] = d->vehicle.v / (ct->r * net->g[ct->node]);
+    known[j0] = 1;
+    for (int changed = 1; changed;) {
+      changed = 0;
+      for (int k = 0; k < d->n_links; k++) {
+        const ss_drive_link *l = &d->link[k];
+        if (l->rigid || l->b == SS_DRIVE_FRAME) continue;
+        int A = net->dof[l->a], B = net->dof[l->b];
+        double ga = net->g[l->a], gb = l->ratio * net->g[l->b];
+        if (known[A] && !known[B]) s->rho[B] = ga * s->rho[A] / gb, known[B] = changed = 1;
+        else if (known[B] && !known[A]) s->rho[A] = gb * s->rho[B] / ga, known[A] = changed = 1;
+      }
+    }
+  }
+  double big = 0;
+  for (int j = 0; j < net->n; j++) big = fmax(big, fabs(s->rho[j]));
+  for (int k = 0; k < d->n_links; k++) {
+    const ss_drive_link *l = &d->link[k];
+    if (l->rigid || l->b == SS_DRIVE_FRAME) continue;
+    double rate = net->g[l->a] * s->rho[net->dof[l->a]] -
+                  l->ratio * net->g[l->b] * s->rho[net->dof[l->b]];
+    if (fabs(rate) > ROLL_TOL * (big > 0 ? big : 1))
+      return ss_error_set(err, SS_EINVAL, "%s %s: the ratios around its loop disagree: at "
+                          "rolling it would twist at %g rad/s", l->kind == SS_DE_GEAR ? "gear" :
+                          "shaft", l->name, rate);
+  }
+  return SS_OK;
+}
+
+int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *s, ss_error *err) {
+  memset(s, 0, sizeof *s);
+  if (d->vehicle.moving)
+    return ss_error_set(err, SS_EINVAL, "drive %s: the vehicle's motion is not supported yet "
+                        "(vehicle motion = constant)", d->name);
+  for (int i = 0; i < d->n_converters; i++)
+    if (d->converter[i].control)
+      return ss_error_set(err, SS_EINVAL, "converter %s: its slip controller is not supported "
+                          "on a described drive yet", d->converter[i].name);
+  ss_drive_net net;
+  int rc = ss_drive_network(d, &net, err);
+  if (rc) return rc;
+  s->n = net.n;
+  s->friction = friction;
+  for (int j = 0; j < s->n; j++) {
+    s->M[j] = net.M[j];
+    s->contact_of[j] = -1;
+    for (int k = 0; k < s->n; k++) {
+      s->K[j * N + k] = net.K[j * SS_DRIVE_INERTIAS_MAX + k];
+      s->C[j * N + k] = net.C[j * SS_DRIVE_INERTIAS_MAX + k];
+    }
+  }
+  if ((rc = rolling(d, &net, s, err))) return rc;
+  s->nc = d->n_contacts;
+  for (int c = 0; c < s->nc; c++) {
+    ss_sys_contact *sc = &s->contact[c];
+    const ss_drive_contact *ct = &d->contact[c];
+    sc->dof = net.dof[ct->node];
+    sc->g = net.g[ct->node];
+    if (s->contact_of[sc->dof] >= 0)
+      return ss_error_set(err, SS_EINVAL, "contacts %s and %s turn with one coordinate: two "
+                          "contacts on one wheel are not supported yet",
+                          d->contact[s->contact_of[sc->dof]].name, ct->name);
+    s->contact_of[sc->dof] = c;
+    if ((rc = contact_params(d, c, friction, eps, &sc->p, err))) return rc;
+    sc->s0 = ct->r * sc->g * s->rho[sc->dof] - d->vehicle.v;
+    /* a contact that rolls with its part has no slip at rolling, not the
+     * rounding of r g v / (r g) - v */
+    if (fabs(sc->s0) <= ROLL_TOL * d->vehicle.v) sc->s0 = 0;
+  }
+  s->nm = d->n_motors;
+  for (int m = 0; m < s->nm; m++) {
+    const ss_drive_motor *dm = &d->motor[m];
+    s->motor[m] = (ss_sys_motor){net.dof[dm->node], net.g[dm->node], dm->M0, dm->Km,
+                                 dm->converter};
+    if (dm->converter >= 0) s->n_in_converter[dm->converter]++;
+  }
+  int damped = 0;
+  for (int k = 0; k < d->n_links; k++) damped |= !d->link[k].rigid && d->link[k].c > 0;
+  s->i_wm = 2 * s->n;
+  s->i_wf = s->i_wm + 1;
+  s->i_ds = s->i_wm + 2;
+  s->i_wd = damped ? s->i_wm + 3 : -1;
+  s->ny = s->i_wm + 3 + damped;
+  return SS_OK;
+}
+
+/* ---- Evaluation ----------------------------------------------------------------- */
+
+static int is_stuck(const ss_system *s, int c, int m) {
+  return m == SS_STUCK && ss_friction_modes(&s->contact[c].p);
+}
+
+double ss_system_slip(const ss_system *s, int c, const double *y) {
+  const ss_sys_contact *sc = &s->contact[c];
+  return sc->p.r * sc->g * y[s->n + sc->dof] + sc->s0;
+}
+
+/* The motor's torque and its gradient in the rates (ny entries, may be NULL). */
+static double motor(const ss_system *s, int m, const double *y, double *grad) {
+  const ss_sys_motor *mo = &s->motor[m];
+  if (mo->converter < 0) {
+    if (grad) grad[s->n + mo->dof] += mo->Km * mo->g;
+    return mo->M0 + mo->Km * mo->g * y[s->n + mo->dof];
+  }
+  /* one converter: the sum of its motors' lines, shared equally */
+  double T = 0, share = 1.0 / s->n_in_converter[mo->converter];
+  for (int k = 0; k < s->nm; k++) {
+    const ss_sys_motor *o = &s->motor[k];
+    if (o->converter != mo->converter) continue;
+    T += o->M0 + o->Km * o->g * y[s->n + o->dof];
+    if (grad) grad[s->n + o->dof] += share * o->Km * o->g;
+  }
+  return share * T;
+}
+
+double ss_system_motor_torque(const ss_system *s, int m, const double *y) {
+  return motor(s, m, y, NULL);
+}
+
+/* The generalised force on coordinate j without its contact's friction,
+ * and its gradient (ny entries, added into grad when not NULL). */
+static double free_force(const ss_system *s, int j, const double *y, double *grad) {
+  const double *th = y, *z = y + s->n;
+  double F = 0;
+  for (int k = 0; k < s->n; k++) {
+    F -= s->K[j * N + k] * th[k] + s->C[j * N + k] * z[k];
+    if (grad) grad[k] -= s->K[j * N + k], grad[s->n + k] -= s->C[j * N + k];
+  }
+  for (int m = 0; m < s->nm; m++) {
+    if (s->motor[m].dof != j) continue;
+    double gm[SS_SYS_NY_MAX] = {0};
+    F += s->motor[m].g * motor(s, m, y, grad ? gm : NULL);
+    if (grad)
+      for (int i = 0; i < s->ny; i++) grad[i] += s->motor[m].g * gm[i];
+  }
+  return F;
+}
+
+double ss_system_friction(const ss_system *s, int c, int m, const double *y, double *grad) {
+  const ss_sys_contact *sc = &s->contact[c];
+  if (grad) memset(grad, 0, sizeof(double) * (size_t)s->ny);
+  if (is_stuck(s, c, m)) { /* the balance F_j - g Mt = 0 */
+    double F = free_force(s, sc->dof, y, grad);
+    if (grad)
+      for (int i = 0; i < s->ny; i++) grad[i] /= sc->g;
+    return F / sc->g;
+  }
+  double dM, zeff = ss_system_slip(s, c, y) / sc->p.r;
+  double Mt = ss_friction_sliding(&sc->p, m, zeff, &dM);
+  if (grad) grad[s->n + sc->dof] = dM * sc->g;
+  return Mt;
+}
+
+void ss_system_rhs(const ss_system *s, const int *mode, const double *y, double *ydot) {
+  int n = s->n;
+  const double *z = y + n;
+  double wm = 0, wf = 0, ds = 0, wd = 0;
+  for (int j = 0; j < n; j++) {
+    ydot[j] = z[j];
+    int c = s->contact_of[j];
+    if (c >= 0 && is_stuck(s, c, mode[c])) {
+      ydot[n + j] = 0;
+      continue;
+    }
+    double F = free_force(s, j, y, NULL);
+    if (c >= 0) F -= s->contact[c].g * ss_system_friction(s, c, mode[c], y, NULL);
+    ydot[n + j] = F / s->M[j];
+  }
+  for (int m = 0; m < s->nm; m++)
+    wm += motor(s, m, y, NULL) * s->motor[m].g * (s->rho[s->motor[m].dof] + z[s->motor[m].dof]);
+  for (int c = 0; c < s->nc; c++) {
+    const ss_sys_contact *sc = &s->contact[c];
+    double Mt = ss_system_friction(s, c, mode[c], y, NULL);
+    wf += Mt * sc->g * (s->rho[sc->dof] + z[sc->dof]);
+    ds += Mt * ss_system_slip(s, c, y) / sc->p.r;
+  }
+  for (int j = 0; j < n; j++)
+    for (int k = 0; k < n; k++) wd += z[j] * s->C[j * N + k] * z[k];
+  ydot[s->i_wm] = wm;
+  ydot[s->i_wf] = wf;
+  ydot[s->i_ds] = ds;
+  if (s->i_wd >= 0) ydot[s->i_wd] = wd;
+}
+
+void ss_system_jac(const ss_system *s, const int *mode, const double *y, double *J) {
+  int n = s->n, ny = s->ny;
+  const double *z = y + n;
+  memset(J, 0, sizeof(double) * (size_t)(ny * ny));
+  double g[SS_SYS_NY_MAX];
+  for (int j = 0; j < n; j++) {
+    J[j * ny + n + j] = 1;
+    int c = s->contact_of[j];
+    if (c >= 0 && is_stuck(s, c, mode[c])) continue;
+    double *row = &J[(n + j) * ny];
+    free_force(s, j, y, row);
+    if (c >= 0) {
+      ss_system_friction(s, c, mode[c], y, g);
+      for (int i = 0; i < ny; i++) row[i] -= s->contact[c].g * g[i];
+    }
+    for (int i = 0; i < ny; i++) row[i] /= s->M[j];
+  }
+  double *rwm = &J[s->i_wm * ny], *rwf = &J[s->i_wf * ny], *rds = &J[s->i_ds * ny];
+  for (int m = 0; m < s->nm; m++) {
+    const ss_sys_motor *mo = &s->motor[m];
+    memset(g, 0, sizeof g);
+    double T = motor(s, m, y, g), w = mo->g * (s->rho[mo->dof] + z[mo->dof]);
+    for (int i = 0; i < ny; i++) rwm[i] += g[i] * w;
+    rwm[n + mo->dof] += T * mo->g;
+  }
+  for (int c = 0; c < s->nc; c++) {
+    const ss_sys_contact *sc = &s->contact[c];
+    double Mt = ss_system_friction(s, c, mode[c], y, g);
+    double w = sc->g * (s->rho[sc->dof] + z[sc->dof]), sr = ss_system_slip(s, c, y) / sc->p.r;
+    for (int i = 0; i < ny; i++) rwf[i] += g[i] * w, rds[i] += g[i] * sr;
+    rwf[n + sc->dof] += Mt * sc->g;
+    rds[n + sc->dof] += Mt * sc->g;
+  }
+  if (s->i_wd >= 0)
+    for (int j = 0; j < n; j++)
+      for (int k = 0; k < n; k++) J[s->i_wd * ny + n + j] += 2 * s->C[j * N + k] * z[k];
+}
+
+double ss_system_kinetic(const ss_system *s, const double *y) {
+  double e = 0;
+  for (int j = 0; j < s->n; j++) {
+    double w = s->rho[j] + y[s->n + j];
+    e += 0.5 * s->M[j] * w * w;
+  }
+  return e;
+}
+
+double ss_system_elastic(const ss_system *s, const double *y) {
+  double e = 0;
+  for (int j = 0; j < s->n; j++)
+    for (int k = 0; k < s->n; k++) e += 0.5 * y[j] * s->K[j * N + k] * y[k];
+  return e;
+}

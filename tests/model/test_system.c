@@ -1,0 +1,194 @@
+/* The equations of any drive description (stickslip/system.h) held against
+ * the paper's own system (ss_rhs, ss_jac, ss_needed_torque of model_eom.c,
+ * written independently) for the paper's drive at random states, parameters
+ * and modes; the analytic Jacobian against central finite differences on
+ * every shipped drive; and the power balance d(E_kin + E_el)/dt = P_motors -
+ * P_friction - P_dampers as an identity of the right-hand side. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "stickslip/system.h"
+
+static unsigned long long rs = 0x9e3779b97f4a7c15ull;
+static double urand(double lo, double hi) {
+  rs ^= rs << 13, rs ^= rs >> 7, rs ^= rs << 17;
+  return lo + (hi - lo) * ((double)(rs >> 11) / 9007199254740992.0);
+}
+
+static char *slurp(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *b = malloc((size_t)n + 1);
+  if (b && fread(b, 1, (size_t)n, f) != (size_t)n) n = 0;
+  if (b) b[n] = 0;
+  fclose(f);
+  return b;
+}
+
+/* The paper's system and the description's agree to rounding. */
+static void test_paper(void) {
+  for (int trial = 0; trial < 200; trial++) {
+    ss_params p;
+    ss_params_default(&p);
+    if (trial) {
+      p.k1 = urand(1e6, 2e7), p.kr = urand(1e5, 1e6), p.u = urand(2, 6);
+      p.I = urand(100, 300), p.Ip = urand(100, 300), p.Ir = urand(20, 100);
+      p.M0 = urand(5000, 30000), p.Km = urand(-20000, 0), p.Q = urand(5e4, 1.2e5);
+      p.r = urand(0.4, 0.7), p.v = urand(0.5, 30);
+      p.law = trial % 3 == 0 ? SS_LAW_POLACH : SS_LAW_PAPER;
+      p.friction = trial % 5 == 0 ? SS_FRICTION_REGULARISED : SS_FRICTION_EXACT;
+    }
+    ss_drive d;
+    ss_drive_from_params(&p, &d);
+    ss_system s;
+    ss_error e = {0};
+    int rc = ss_system_build(&d, (int)p.friction, p.eps, &s, &e);
+    CHECK(rc == SS_OK, "%s", e.msg);
+    if (rc) return;
+    CHECK(s.ny == SS_NY_PLAIN, "paper layout: %d states", s.ny);
+    double y[SS_NY] = {0}, f1[SS_NY], f2[SS_NY], J1[SS_NY * SS_NY], J2[SS_NY * SS_NY];
+    for (int i = 0; i < 3; i++) y[SS_TH1 + i] = urand(-1e-2, 1e-2);
+    for (int i = 0; i < 3; i++) y[SS_Z1 + i] = urand(-1, 1);
+    int mode[2];
+    for (int m = 0; m < 9; m++) {
+      mode[0] = m % 3 - 1, mode[1] = m / 3 - 1;
+      /* a stuck wheel has zero slip */
+      for (int w = 0; w < 2; w++)
+        if (mode[w] == SS_STUCK) y[SS_Z1 + w] = 0;
+        else if (y[SS_Z1 + w] == 0) y[SS_Z1 + w] = mode[w] * 0.3;
+      ss_rhs(&p, mode, y, f1);
+      ss_system_rhs(&s, mode, y, f2);
+      for (int i = 0; i < SS_NY_PLAIN; i++)
+        CHECK(fabs(f1[i] - f2[i]) <= 1e-12 * (fabs(f1[i]) + 1e-3), "trial %d modes %d %d: "
+              "ydot[%d] %.15g against the paper's %.15g", trial, mode[0], mode[1], i, f2[i], f1[i]);
+      ss_jac(&p, mode, y, J1);
+      ss_system_jac(&s, mode, y, J2);
+      for (int i = 0; i < SS_NY_PLAIN; i++)
+        for (int j = 0; j < SS_NY_PLAIN; j++) {
+          double a = J1[i * SS_NY + j], b = J2[i * SS_NY_PLAIN + j];
+          CHECK(fabs(a - b) <= 1e-11 * (fabs(a) + 1), "trial %d modes %d %d: J[%d][%d] %.15g "
+                "against the paper's %.15g", trial, mode[0], mode[1], i, j, b, a);
+        }
+      for (int w = 0; w < 2; w++)
+        if (mode[w] == SS_STUCK && ss_friction_modes(&p))
+          CHECK_REL(ss_system_friction(&s, w, SS_STUCK, y, NULL), ss_needed_torque(&p, w, y),
+                    1e-12);
+    }
+  }
+}
+
+/* The Jacobian against central differences, and the power balance. */
+static void test_text(const char *name, const char *text) {
+  ss_drive d;
+  ss_error e = {0};
+  int rc = ss_drive_parse(&d, text, name, &e);
+  CHECK(rc == SS_OK, "%s", e.msg);
+  ss_system s;
+  rc = rc ? rc : ss_system_build(&d, SS_FRICTION_EXACT, 1e-4, &s, &e);
+  CHECK(rc == SS_OK, "%s: %s", name, e.msg);
+  if (rc) return;
+  int ny = s.ny;
+  double worst = 0, worst_p = 0;
+  for (int trial = 0; trial < 50; trial++) {
+    double y[SS_SYS_NY_MAX] = {0}, f[SS_SYS_NY_MAX], fp[SS_SYS_NY_MAX], fm[SS_SYS_NY_MAX];
+    double *J = malloc(sizeof *J * (size_t)(ny * ny));
+    int mode[SS_DRIVE_CONTACTS_MAX];
+    for (int j = 0; j < s.n; j++) y[j] = urand(-1e-2, 1e-2), y[s.n + j] = urand(-1, 1);
+    for (int c = 0; c < s.nc; c++) {
+      mode[c] = (trial + c) % 3 - 1;
+      int j = s.contact[c].dof;
+      if (mode[c] == SS_STUCK) y[s.n + j] = -s.contact[c].s0 / (s.contact[c].p.r * s.contact[c].g);
+      else y[s.n + j] = mode[c] * urand(0.05, 1) / (s.contact[c].p.r * s.contact[c].g);
+    }
+    ss_system_rhs(&s, mode, y, f);
+    ss_system_jac(&s, mode, y, J);
+    for (int k = 0; k < ny; k++) {
+      double h = 1e-6 * (fabs(y[k]) + 1e-3), x = y[k];
+      y[k] = x + h;
+      ss_system_rhs(&s, mode, y, fp);
+      y[k] = x - h;
+      ss_system_rhs(&s, mode, y, fm);
+      y[k] = x;
+      for (int i = 0; i < ny; i++) {
+        double fd = (fp[i] - fm[i]) / (2 * h), a = J[i * ny + k];
+        /* the difference's own rounding: about eps |f| / h */
+        double noise = 1e-13 * (fabs(fp[i]) + fabs(fm[i])) / h + 1e-12;
+        double err = fabs(a - fd) / (fabs(fd) + noise);
+        if (err > worst) worst = err;
+        CHECK(fabs(a - fd) <= 1e-6 * fabs(fd) + noise, "%s: J[%d][%d] = %.10g, difference "
+              "%.10g (modes %d %d)", name, i, k, a, fd, mode[0], s.nc > 1 ? mode[1] : 0);
+      }
+    }
+    /* d(Ekin + Eel)/dt from the rates' derivatives against the powers */
+    double dE = 0;
+    for (int j = 0; j < s.n; j++) dE += s.M[j] * (s.rho[j] + y[s.n + j]) * f[s.n + j];
+    for (int j = 0; j < s.n; j++)
+      for (int k = 0; k < s.n; k++) dE += y[j] * s.K[j * SS_SYS_MAX + k] * y[s.n + k];
+    double P = f[s.i_wm] - f[s.i_wf] - (s.i_wd >= 0 ? f[s.i_wd] : 0);
+    double scale = fabs(f[s.i_wm]) + fabs(f[s.i_wf]) + 1;
+    /* a stuck coordinate does not accelerate though its contact's torque
+     * does work at the rolling rate: the balance holds all the same */
+    double bal = fabs(dE - P) / scale;
+    if (bal > worst_p) worst_p = bal;
+    CHECK(bal < 1e-10, "%s: power balance %.12g against %.12g", name, dE, P);
+    free(J);
+  }
+  printf("%s: %d states, worst Jacobian error %.2e, worst power balance %.2e\n", name, ny, worst,
+         worst_p);
+}
+
+static void test_drive(const char *dir, const char *name) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  char *text = slurp(path);
+  CHECK(text != NULL, "cannot read %s", path);
+  if (text) test_text(name, text);
+  free(text);
+}
+
+/* A wheel behind a rigid gear (its gear factor 1/2), a damped elastic mesh
+ * to the rotor, a spring to the frame on a second part held by it: the
+ * factors and the rolling rates that the shipped drives leave at 1. */
+static const char *geared =
+    "inertia gearw J = 5 kg m^2\n"
+    "inertia wheel J = 100 kg m^2\n"
+    "inertia rotor J = 10 kg m^2\n"
+    "gear g1 gearw -- wheel ratio = 2 rigid\n"
+    "gear mesh rotor -- gearw ratio = 1.5 k = 1 MNm/rad c = 30 Nms/rad\n"
+    "motor m on rotor M0 = 2000 Nm Km = -500 Nms/rad\n"
+    "contact c on wheel r = 0.5 m load = 80 kN law = polach wet\n"
+    "vehicle motion = constant v = 3 m/s\n";
+/* ... and with a second wheel on a spring to the frame: the part does not
+ * roll (rho = 0) and both contacts slip at -v when it stands still */
+static const char *framed_extra =
+    "inertia osc J = 40 kg m^2\n"
+    "shaft spring osc -- frame k = 2e5 Nm/rad c = 10 Nms/rad\n"
+    "shaft link osc -- wheel k = 5e5 Nm/rad c = 20 Nms/rad\n"
+    "contact c2 on osc r = 0.4 m load = 20 kN law = paper\n";
+
+int main(int argc, char **argv) {
+  const char *dir = argc > 1 ? argv[1] : "share/drives";
+  test_paper();
+  const char *names[] = {"paper.drive", "paper-damped.drive", "split-adhesion.drive",
+                         "quill.drive", "bogie.drive"};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) test_drive(dir, names[i]);
+  test_text("geared", geared);
+  char framed[2048];
+  snprintf(framed, sizeof framed, "%s%s", geared, framed_extra);
+  test_text("framed", framed);
+  /* what is not supported yet is refused by name */
+  ss_drive d;
+  ss_error e = {0};
+  const char *moving = "inertia w J = 100 kg m^2\ncontact c on w r = 0.5 m load = 1 kN law = "
+                       "paper\nvehicle motion = moving v = 1 m/s mass = 10 t\n";
+  ss_system s;
+  CHECK(ss_drive_parse(&d, moving, "m", &e) == SS_OK, "%s", e.msg);
+  CHECK(ss_system_build(&d, 0, 1e-4, &s, &e) == SS_EINVAL && strstr(e.msg, "motion"), "%s", e.msg);
+  return check_result("system");
+}

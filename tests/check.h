@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 static int check_failures = 0;
 static int check_count = 0;
@@ -29,6 +30,21 @@ static int check_count = 0;
 #define CHECK_REL(got, want, rel)                                           \
   CHECK(fabs((double)(got) - (double)(want)) <= (rel) * fabs((double)(want)), \
         "got %.12g, want %.12g, rel tol %.3g", (double)(got), (double)(want), (double)(rel))
+
+/* The whole of a file, NUL-terminated (the caller frees it); NULL when it
+ * cannot be read. */
+static inline char *check_slurp(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *b = n >= 0 ? (char *)malloc((size_t)n + 1) : NULL;
+  if (b && fread(b, 1, (size_t)n, f) != (size_t)n) n = 0;
+  if (b) b[n] = 0;
+  fclose(f);
+  return b;
+}
 
 static inline int check_result(const char *name) {
   printf("%s: %d checks, %d failed\n", name, check_count, check_failures);

@@ -272,6 +272,14 @@ static int split_kv(const pctx *c, const line_toks *lt, int from, kv *out, int *
   return SS_OK;
 }
 
+/* The pairs from word `from` on, every word in a pair. */
+static int kv_only(const pctx *c, const line_toks *lt, int from, kv *out, int *nout) {
+  const tok *fl[TOK_MAX];
+  int nf, rc = split_kv(c, lt, from, out, nout, fl, &nf);
+  if (rc == SS_OK && nf) rc = perr(c, fl[0]->col, "'%s' is not KEY = VALUE", fl[0]->text);
+  return rc;
+}
+
 /* A number with its unit, checked against the key. */
 static int kv_number(const pctx *c, const kv *p, const ss_drive_key *k, double *x) {
   ss_error e;
@@ -478,10 +486,8 @@ static int parse_contact(const pctx *c, ss_drive *d, const line_toks *lt) {
                 "contact %s needs its wheel: contact %s on INERTIA ...", ct.name, ct.name);
   if ((rc = node_ref(c, d, &lt->t[3], 0, &ct.node))) return rc;
   kv p[TOK_MAX];
-  const tok *fl[TOK_MAX];
-  int np, nf;
-  if ((rc = split_kv(c, lt, 4, p, &np, fl, &nf))) return rc;
-  if (nf) return perr(c, fl[0]->col, "'%s' is not KEY = VALUE", fl[0]->text);
+  int np;
+  if ((rc = kv_only(c, lt, 4, p, &np))) return rc;
   /* the law first: its parameters are keys of the same line */
   const kv *law = kv_get(p, np, "law");
   if (!law) return perr(c, lt->t[1].col, "contact %s needs law = paper|polach|table "
@@ -539,10 +545,8 @@ static int parse_motor(const pctx *c, ss_drive *d, const line_toks *lt) {
                 "motor %s needs its inertia: motor %s on INERTIA ...", m.name, m.name);
   if ((rc = node_ref(c, d, &lt->t[3], 0, &m.node))) return rc;
   kv p[TOK_MAX];
-  const tok *fl[TOK_MAX];
-  int np, nf;
-  if ((rc = split_kv(c, lt, 4, p, &np, fl, &nf))) return rc;
-  if (nf) return perr(c, fl[0]->col, "'%s' is not KEY = VALUE", fl[0]->text);
+  int np;
+  if ((rc = kv_only(c, lt, 4, p, &np))) return rc;
   double vals[2] = {0, 0};
   unsigned seen = 0;
   if ((rc = apply_numbers(c, p, np, motor_keys, N(motor_keys), motor_words, vals, &seen)))
@@ -571,10 +575,8 @@ static int parse_converter(const pctx *c, ss_drive *d, const line_toks *lt) {
   int rc = need_name(c, d, lt, "converter", cv.name);
   if (rc) return rc;
   kv p[TOK_MAX];
-  const tok *fl[TOK_MAX];
-  int np, nf;
-  if ((rc = split_kv(c, lt, 2, p, &np, fl, &nf))) return rc;
-  if (nf) return perr(c, fl[0]->col, "'%s' is not KEY = VALUE", fl[0]->text);
+  int np;
+  if ((rc = kv_only(c, lt, 2, p, &np))) return rc;
   for (int i = 0; i < np; i++) {
     if (strcmp(p[i].key->text, "control") != 0)
       return perr(c, p[i].key->col, "unknown key '%s': a converter takes control = none|slip",
@@ -595,11 +597,9 @@ static int parse_vehicle(const pctx *c, ss_drive *d, const line_toks *lt, int *s
   *seen_vehicle = 1;
   ss_drive_vehicle v = {.line = c->line};
   kv p[TOK_MAX];
-  const tok *fl[TOK_MAX];
-  int np, nf;
-  int rc = split_kv(c, lt, 1, p, &np, fl, &nf);
+  int np;
+  int rc = kv_only(c, lt, 1, p, &np);
   if (rc) return rc;
-  if (nf) return perr(c, fl[0]->col, "'%s' is not KEY = VALUE", fl[0]->text);
   const kv *mo = kv_get(p, np, "motion");
   if (mo) {
     if (strcmp(mo->val->text, "moving") == 0) v.moving = 1;

@@ -14,25 +14,12 @@
 
 #include "check.h"
 
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *b = malloc((size_t)n + 1);
-  if (b && fread(b, 1, (size_t)n, f) != (size_t)n) n = 0;
-  if (b) b[n] = 0;
-  fclose(f);
-  return b;
-}
-
 static const char *drives_dir;
 
 static int load(const char *name, ss_drive *d) {
   char path[512];
   snprintf(path, sizeof path, "%s/%s", drives_dir, name);
-  char *t = slurp(path);
+  char *t = check_slurp(path);
   CHECK(t != NULL, "cannot read %s", path);
   if (!t) return 1;
   ss_error e = {0};

@@ -18,19 +18,6 @@ static double urand(double lo, double hi) {
   return lo + (hi - lo) * ((double)(rs >> 11) / 9007199254740992.0);
 }
 
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *b = malloc((size_t)n + 1);
-  if (b && fread(b, 1, (size_t)n, f) != (size_t)n) n = 0;
-  if (b) b[n] = 0;
-  fclose(f);
-  return b;
-}
-
 /* The paper's system and the description's agree to rounding. */
 static void test_paper(void) {
   for (int trial = 0; trial < 200; trial++) {
@@ -146,7 +133,7 @@ static void test_text(const char *name, const char *text) {
 static void test_drive(const char *dir, const char *name) {
   char path[512];
   snprintf(path, sizeof path, "%s/%s", dir, name);
-  char *text = slurp(path);
+  char *text = check_slurp(path);
   CHECK(text != NULL, "cannot read %s", path);
   if (text) test_text(name, text);
   free(text);

@@ -3,7 +3,7 @@
 with stickslip's CVODE run with exact stick/slip events.
 
 The model is the one a careful user of a generic integrator would write: the
-consistent equations of motion (MODEL.md section 3) in absolute coordinates
+consistent equations of motion (doc/model.md section 3) in absolute coordinates
 and the friction law extended as an odd function, sign(s) tau(|s|), with
 tau = tau0 below b.  There is no stuck mode: at zero slip the law jumps from
 -0.1 to +0.1, which is what generic integrators struggle with.

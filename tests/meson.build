@@ -17,6 +17,7 @@ subdir('analysis')
 subdir('cli')
 subdir('hardening')
 subdir('paper')
+subdir('docs')
 
 # The fuzzer's seeds and every crash it found, through the real program.
 test('fuzz_inputs', find_program('bash'), args : [meson.current_source_dir() / 'fuzz' / 'run_inputs.sh'],

@@ -1,5 +1,5 @@
 /* stickslip model layer: the one parameter table, the friction laws and the
- * equations of motion of the traction wheelset drive (MODEL.md sections 1, 3).
+ * equations of motion of the traction wheelset drive (doc/model.md sections 1, 3).
  *
  * Units are SI throughout: N, m, s, rad, Nm, kg m^2.  Nothing here prints. */
 #ifndef STICKSLIP_MODEL_H
@@ -187,7 +187,7 @@ double ss_tau_reg(const ss_params *p, double s, double *d1, double *d2);
  * smooth at zero slip, any mode: r Q tau(r z).  dM (may be NULL) receives dMt/dz. */
 double ss_friction_sliding(const ss_params *p, int mode, double z, double *dM);
 
-/* ---- Equations of motion (MODEL.md section 3) ------------------------------ */
+/* ---- Equations of motion (doc/model.md section 3) -------------------------- */
 
 /* Motor torque M0 + Km (phir' - u v / r) = M0 + Km z_r (eq 16): the motor
  * line, which the controller takes as the driver's demand. */

@@ -100,7 +100,7 @@ int ss_cycle_run_until(const ss_params *p, double t_chunk, double t_max,
                        ss_cycle *out, ss_run **run_out, double *t_offset,
                        ss_error *err);
 
-/* ---- 3b. Periodic orbits by shooting (MODEL.md section 6) ----------------- */
+/* ---- 3b. Periodic orbits by shooting (doc/model.md section 6) ------------- */
 
 /* What a search for a periodic orbit found. */
 enum {

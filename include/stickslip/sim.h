@@ -131,7 +131,7 @@ typedef int (*ss_event_fn)(void *ud, const ss_event *ev, const double y_before[S
  * be zero).  variational = 1 also integrates the fundamental matrix
  * Phi' = J Phi of the mechanical state (identity at the start) and applies
  * the saltation matrix S = G + (f+ - G f-) grad(h)^T / (grad(h)^T f-) at
- * every event (MODEL.md section 6). */
+ * every event (doc/model.md section 6). */
 int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
                       ss_integrator **out, ss_error *err);
 /* The integrator a transient (ss_simulate_from) runs on: the method of

@@ -1,6 +1,6 @@
 /* Steady rolling states of the drive, their branch on the characteristic and
- * the eigenvalues of the linearised drive in relative coordinates (MODEL.md
- * section 3: the rigid-body mode removed). */
+ * the eigenvalues of the linearised drive in relative coordinates
+ * (doc/model.md section 3: the rigid-body mode removed). */
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_matrix.h>
 #include <math.h>

@@ -1,4 +1,4 @@
-/* Periodic orbits of the switched drive by shooting (MODEL.md section 6):
+/* Periodic orbits of the switched drive by shooting (doc/model.md section 6):
  * Newton on the map from a Poincare section back to it, its derivative from
  * the variational equations and the saltation matrix of every event; the
  * Floquet multipliers of the reduced monodromy matrix; exact extremes and

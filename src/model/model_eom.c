@@ -1,4 +1,4 @@
-/* Equations of motion in the consistent form of MODEL.md section 3 (the gear
+/* Equations of motion in the consistent form of doc/model.md section 3 (the gear
  * term kr*u*(u*phi2 - phir), derived from the elastic energy), written in the
  * relative coordinates of model.h, per wheel mode, with the analytic
  * Jacobian. */

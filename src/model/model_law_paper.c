@@ -1,7 +1,8 @@
-/* The friction characteristic of paper eq 10 with the extensions MODEL.md
- * section 1 settles: constant tau0 on [0, b) (the law's flat zone, set-valued
- * at zero slip), an optional C1 blend of (s-b)^alpha over [b, b+delta] that
- * removes the infinite slope at b.  One law of the seam in friction.h. */
+/* The friction characteristic of paper eq 10 with the extensions
+ * doc/model.md section 1 settles: constant tau0 on [0, b) (the law's flat
+ * zone, set-valued at zero slip), an optional C1 blend of (s-b)^alpha over
+ * [b, b+delta] that removes the infinite slope at b.  One law of the seam in
+ * friction.h. */
 #include <math.h>
 #include <stdio.h>
 

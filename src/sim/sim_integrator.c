@@ -29,7 +29,7 @@
  *
  * With variational = 1 the state carries the fundamental matrix Phi of the
  * mechanical state (Phi' = J Phi, J the mode's analytic Jacobian), and every
- * event applies its saltation matrix (MODEL.md section 6).
+ * event applies its saltation matrix (doc/model.md section 6).
  *
  * Output of a transient comes from CVODE's dense output (CVodeGetDky) on the
  * uniform grid, through a step observer; the step size is never capped for
@@ -80,7 +80,7 @@ void ss_sim_policy_legacy(ss_sim_policy *pol) {
                          .tol_twist = 0};
 }
 
-/* What each measure gave is in the README's benchmark section. */
+/* What each measure gave: doc/benchmarks.md section 6. */
 void ss_sim_policy_default(ss_sim_policy *pol) {
   ss_sim_policy_legacy(pol);
   pol->arm_restart = 0;
@@ -701,8 +701,8 @@ static int integrator_new(const ss_params *p, const ss_sim_state *start, int var
      * solution, so that the order-5 result is far more accurate than the
      * tolerance; 0.1 rtol^(2/3) makes rtol mean about what it means to BDF
      * (1e-8: 4.6e-7).  The absolute tolerances stay: they hold a creeping
-     * wheel's rate, whose error moves the stick times (README, benchmark
-     * section) */
+     * wheel's rate, whose error moves the stick times (doc/benchmarks.md
+     * section 6) */
     double rt = 0.1 * pow(p->rtol, 2.0 / 3.0);
     radau_init(&it->R, &sys, it->c.ny, rt, at, p->hmax, start->t, y0);
   } else {
@@ -829,7 +829,7 @@ static void root_grad(const ctx *c, int w, int kind, int mode, double g[SS_NX]) 
   }
 }
 
-/* The saltation matrix of an event (MODEL.md section 6):
+/* The saltation matrix of an event (doc/model.md section 6):
  *   S = G + (f+ - G f-) grad(h)^T / (grad(h)^T f-)
  * and, for a section, the projection P = G (I - f- grad(h)^T / (grad(h)^T f-)).
  * reset = 1 when the event set the wheel's rate to zero (G zeroes that row).
@@ -1115,7 +1115,7 @@ static void sync_state(ss_integrator *it, double t) {
  * reached (a sliding wheel below 10 b, or not).  In the creep decade the
  * law's slope changes by decades within a few steps; a Jacobian of every step
  * there saves a tenth of all steps, everywhere it costs more than it saves
- * (README, benchmark section). */
+ * (doc/benchmarks.md section 6). */
 static int creep_policy(ss_integrator *it, ss_error *err) {
   const ctx *c = &it->c;
   int creep = 0;

@@ -2,7 +2,7 @@
  * optimisation.  Debian's SUNDIALS packages (6.4 in bookworm, 7.1 in trixie)
  * are built without it: N_VLinearSum_Serial moves every operand through the
  * stack, 218 instructions a call for the drive's 9 states, and the vector
- * operations took half of a transient's instructions (callgrind, README).
+ * operations took half of a transient's instructions (callgrind, doc/benchmarks.md section 6).
  * The arithmetic is the serial vector's, case for case (z = x + y, x - y,
  * c (x + y), y += a x, ...), so results are bit for bit those of the
  * library's own operations; ss_nv_fast installs them on a vector, and the

@@ -36,7 +36,7 @@ static const double DD[3] = {-(13 + 7 * S6) / 3, (-13 + 7 * S6) / 3, -1.0 / 3};
  * failed in Newton, 15% with it). */
 #define HCAP_RELAX 1.6
 /* Newton's tolerance: this times sqrt(rtol), at most 0.03 (RADAU5's default
- * is 1 times; 10 takes 8% less time at M0 17000, same accuracy: README). */
+ * is 1 times; 10 takes 8% less time at M0 17000, same accuracy: doc/benchmarks.md section 6). */
 #define FNEWT_FACTOR 10
 /* The first step tried (s); later ones come from the controller. */
 #define H_START 1e-6

@@ -1,4 +1,4 @@
-/* Experiment for issue 15 (not a test; README, benchmark section): an
+/* Experiment for issue 15 (not a test; doc/benchmarks.md section 6): an
  * exponential Rosenbrock method of order 4 (exprb43, Hochbruck, Ostermann
  * and Schweitzer 2009, embedded order 3; the phi functions from the
  * exponential of the augmented matrix) and Radau IIA on the drive's sliding
@@ -13,7 +13,7 @@
  *                                   every segment of [5, 10] s between two
  *                                   mode changes, from the state just after
  *                                   the first (the experiment that led to
- *                                   src/sim/sim_radau.c; README, benchmark section)
+ *                                   src/sim/sim_radau.c; doc/benchmarks.md section 6)
  * radau5 is Radau IIA of order 5 in its plainest form (the stages by Newton on
  * the whole 3N system; RADAU_FULL=1: each stage's Jacobian at every
  * iteration), weighted with the integrator's error scales.  Environment:

@@ -18,5 +18,5 @@ endforeach
 
 # Benchmark (not a test): scripts/bench runs it.
 bench_sim = executable('bench_sim', 'bench_sim.c', dependencies : sim_dep)
-# Issue 15's experiment with an exponential integrator (not a test; README).
+# Issue 15's experiment with an exponential integrator (not a test; doc/benchmarks.md section 6).
 bench_exprb = executable('bench_exprb', 'bench_exprb.c', dependencies : [sim_dep, gsl_dep])

@@ -2,7 +2,7 @@
  * settles into a sustained stick-slip oscillation: every cycle wheel 1's
  * speed comes down to v/r and sticks there, then slips up to a peak (the
  * paper reads about 4.4 rad/s off its Simulink run; this model gives about
- * 4.12, see the README); the cycle repeats with a steady period; the
+ * 4.12, see doc/studies.md section 2); the cycle repeats with a steady period; the
  * stick/slip event count grows in proportion to the simulated time. */
 #include "simtest.h"
 

@@ -9,6 +9,8 @@
 - Every relative link in README.md and doc/*.md points to a file that
   exists, and its #anchor, if any, to a heading of that file (GitHub's
   anchors).
+- Every table row in README.md and doc/*.md has as many cells as its
+  header (GitHub splits a cell at a | even inside code).
 - README.md has at most 250 lines.
 
 The checker first runs on a small tree with known defects and must find
@@ -163,6 +165,30 @@ def check_links(root, path, text, problems):
                                 f"has no heading with the anchor #{anchor}")
 
 
+TABLE_RULE = re.compile(r"^\|(?:\s*:?-+:?\s*\|)+\s*$")
+PIPE = re.compile(r"(?<!\\)\|")  # GitHub splits cells at every unescaped |, in code too
+
+
+def check_tables(root, path, text, problems):
+    """Every row of a table has as many cells as its header."""
+    rel = os.path.relpath(path, root)
+    lines = text.splitlines()
+    i = 0
+    while i + 1 < len(lines):
+        if lines[i].startswith("|") and TABLE_RULE.match(lines[i + 1]):
+            cells = len(PIPE.findall(lines[i]))
+            j = i + 2
+            while j < len(lines) and lines[j].startswith("|"):
+                got = len(PIPE.findall(lines[j]))
+                if got != cells:
+                    problems.append(f"{rel}:{j + 1}: a table row of {got - 1} cells under a "
+                                    f"header of {cells - 1} (an unescaped | in a cell?)")
+                j += 1
+            i = j
+        else:
+            i += 1
+
+
 def check_tree(root):
     problems = []
     for path in list(source_files(root)):
@@ -175,6 +201,7 @@ def check_tree(root):
         text = open(path, encoding="utf-8").read()
         check_citations(root, path, text, problems)
         check_links(root, path, text, problems)
+        check_tables(root, path, text, problems)
     readme = os.path.join(root, "README.md")
     if os.path.exists(readme):
         n = len(open(readme, encoding="utf-8").read().splitlines())
@@ -195,7 +222,8 @@ def self_test():
             with open(p, "w", encoding="utf-8") as f:
                 f.write(text)
         put("doc/m.md", "# M\n\n## 1. One\n\n### 1.2 Sub\n\n## 3. Three: the end\n\n"
-                        "```\n## 9. in a code block\n```\n")
+                        "```\n## 9. in a code block\n```\n\n"
+                        "| a | b |\n| --- | --- |\n| `x \\| y` | 1 |\n| `x | y` | 2 |\n")
         put("README.md", "x\n" * (README_MAX_LINES + 1) +
             "[ok](doc/m.md#3-three-the-end) [bad anchor](doc/m.md#2-two) [gone](doc/gone.md)\n"
             "[web](https://example.org/x.md) `[code](doc/nothere.md)`\n")
@@ -207,7 +235,8 @@ def self_test():
                 ("src/a.c", "MISSING.md section 1: no such file"),
                 ("src/a.c", "README's benchmark section"),
                 ("README.md", "#2-two"), ("README.md", "doc/gone.md, which does not exist"),
-                ("README.md:", f"{README_MAX_LINES + 3} lines")]
+                ("README.md:", f"{README_MAX_LINES + 3} lines"),
+                ("doc/m.md:16:", "a table row of 3 cells under a header of 2")]
         bad = []
         for f, what in want:
             if not any(p.startswith(f) and what in p for p in got):
@@ -229,7 +258,7 @@ def main():
     for p in problems:
         print("FAIL:", p, file=sys.stderr)
     n = len(failures) + len(problems)
-    print(f"docs: {n} problems" + ("" if n else " (citations, links and README length checked)"))
+    print(f"docs: {n} problems" + ("" if n else " (citations, links, tables and the README's length checked)"))
     sys.exit(1 if n else 0)
 
 

@@ -27,9 +27,9 @@ void ana_print_sweep(cmd_session *s, const ss_sweep_spec *sp, const ss_sweep_res
 /* r (owned by the session from now on, its callbacks and stop flag cleared)
  * becomes the session's last sweep, newer than any sweep ... follow, for plot
  * sweep, plot map and report, with the first boundaries of T (cmd_sweep.c;
- * merge keeps its whole grid so). */
-void ana_keep_sweep(cmd_results *res, const ss_sweep_spec *sp, const ss_sweep_result *r,
-                    const ss_sweep_found *T);
+ * merge keeps its whole grid so).  NULL when out of memory (r freed). */
+const cmd_result *ana_keep_sweep(struct cmd_session *s, const ss_sweep_spec *sp,
+                                ss_sweep_result *r, const ss_sweep_found *T);
 
 
 #endif

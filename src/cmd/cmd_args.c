@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "cmd_args.h"
+#include "cmd_results.h"
 #include "stickslip/analysis.h"
 
 double cmd_now_s(void) {
@@ -125,10 +126,10 @@ int cmd_run_output(cmd_session *s, int rc, double wall, const out_file *of,
   return out_rc;
 }
 
-int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const char *name, int argc,
-                char **argv) {
+int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const cmd_result *r,
+                int argc, char **argv) {
   if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e->msg);
-  else if (out_rc == CMD_OK) cmd_remember(s, name, argc, argv);
+  else if (out_rc == CMD_OK) cmd_result_remember(s, r, argc, argv, NULL);
   return out_rc;
 }
 

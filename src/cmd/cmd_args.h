@@ -57,10 +57,11 @@ int cmd_run_progress(cmd_session *s, const char *what, void (**progress)(void *,
 int cmd_run_output(cmd_session *s, int rc, double wall, const out_file *of,
                    int (*csv)(FILE *f, void *ctx), int (*json)(FILE *f, void *ctx), void *ctx);
 /* The end of such a command: the library's message when it was stopped
- * (rc SS_EINTR), else the command line remembered as NAME when out_rc is
- * CMD_OK.  Returns out_rc. */
-int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const char *name, int argc,
-                char **argv);
+ * (rc SS_EINTR), else the command line remembered for save as the maker of
+ * the result r (cmd_results.h) when out_rc is CMD_OK.  Returns out_rc. */
+struct cmd_result;
+int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const struct cmd_result *r,
+                int argc, char **argv);
 
 
 /* Shows table t (indent 2), frees it, then prints note on s->out. */

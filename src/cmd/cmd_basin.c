@@ -69,12 +69,13 @@ static int opt_around(cmd_session *s, int argc, char **argv, int i, ss_basin_spe
   if (strcmp(argv[i + 1], "initial") == 0) sp->base_state = SS_BASE_INITIAL;
   else if (strcmp(argv[i + 1], "steady") == 0) sp->base_state = SS_BASE_STEADY;
   else if (strcmp(argv[i + 1], "cycle") == 0) {
-    const cmd_results *cr = s->res;
-    if (!cr || cr->last_cycle <= 0 || cr->cycles[cr->last_cycle - 1].orb.verdict != SS_ORBIT_CYCLE)
+    const cmd_result *cr = cmd_result_last(s, &cmd_kind_cycle);
+    const cmd_res_cycle *c = cr ? cr->value : NULL;
+    if (!c || c->orb.verdict != SS_ORBIT_CYCLE)
       return cmd_fail(s, i + 1, "around cycle needs a limit cycle: use limitcycle first");
     sp->base_state = SS_BASE_GIVEN;
-    memcpy(sp->given, cr->cycles[cr->last_cycle - 1].orb.x0.y, sizeof sp->given);
-    *label = cr->cycles[cr->last_cycle - 1].label;
+    memcpy(sp->given, c->orb.x0.y, sizeof sp->given);
+    *label = cr->name;
   } else
     return cmd_fail(s, i + 1, "around '%s': accepted initial (eq 19 and the initial-state "
                               "parameters), steady (the stable steady state) or cycle (the "
@@ -205,12 +206,11 @@ static int cmd_basin(cmd_session *s, int argc, char **argv) {
   print_basin(s, &sp, &r, around_label);
   ss_fmt_basin fx = {&sp, &r};
   int out_rc = cmd_run_output(s, rc, wall, &of, write_basin_csv, write_basin_json, &fx);
-  if (res->have_basin) ss_basin_result_free(&res->basin);
-  res->basin = r;
-  res->basin_spec = sp;
-  res->basin_spec.progress = NULL, res->basin_spec.user = NULL, res->basin_spec.stop = NULL;
-  res->have_basin = 1;
-  return cmd_run_end(s, rc, out_rc, &e, "basin", argc, argv);
+  cmd_res_basin v = {sp, r};
+  v.spec.progress = NULL, v.spec.user = NULL, v.spec.stop = NULL;
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_basin, NULL, &v);
+  if (!kept) return cmd_fail(s, -1, "out of memory");
+  return cmd_run_end(s, rc, out_rc, &e, kept, argc, argv);
 }
 
 static const cmd_opt basin_opts[] = {{"around", "choice", around_choices},
@@ -264,3 +264,11 @@ static const cmd_def cmds[] = {
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_basin = {"basin", "Attractors", cmds};
+
+/* ---- The result it keeps (cmd_results.h) -------------------------------------- */
+
+static void basin_free(void *value) { ss_basin_result_free(&((cmd_res_basin *)value)->r); }
+
+static const char *const basin_plots[] = {"basin", NULL};
+const cmd_result_kind cmd_kind_basin = {"basin", sizeof(cmd_res_basin), 1, basin_free,
+                                        basin_plots, NULL, NULL};

@@ -151,19 +151,12 @@ static int run_steady(cmd_session *s, int argc, char **argv) {
     return cmd_fail(s, -1, "%s", e.msg);
   }
   print_steady(s, &B, &s->p);
-  cmd_remember(s, "branch-steady", argc, argv);
-  int rcw = cmd_write_out(s, &of, write_steady_csv, write_steady_json, &B);
   /* kept for plot branch (replacing the last one) */
-  cmd_results *res = cmd_results_get(s);
-  if (res) {
-    if (res->have_sbranch) ss_branches_free(&res->sbranch);
-    res->sbranch = B;
-    res->sbranch_p = s->p;
-    res->have_sbranch = 1;
-  } else {
-    ss_branches_free(&B);
-  }
-  return rcw;
+  cmd_res_branch_steady v = {s->p, B};
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_branch_steady, NULL, &v);
+  if (!kept) return cmd_fail(s, -1, "out of memory");
+  cmd_result_remember(s, kept, argc, argv, NULL);
+  return cmd_write_out(s, &of, write_steady_csv, write_steady_json, &B);
 }
 
 static int cmd_branch(cmd_session *s, int argc, char **argv) {
@@ -260,3 +253,11 @@ static const cmd_def cmds[] = {
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_branch = {"branch", "Continuation", cmds};
+
+/* ---- The result it keeps (cmd_results.h) -------------------------------------- */
+
+static void steady_free(void *value) { ss_branches_free(&((cmd_res_branch_steady *)value)->b); }
+
+static const char *const steady_plots[] = {"branch", NULL};
+const cmd_result_kind cmd_kind_branch_steady = {"branch-steady", sizeof(cmd_res_branch_steady), 1,
+                                                steady_free, steady_plots, NULL, NULL};

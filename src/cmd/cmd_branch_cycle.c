@@ -13,25 +13,24 @@
 FMT_WRITERS(write_cb, ss_fmt_write_cycle_branch, ss_cycle_branch)
 
 /* The last limit cycle for the current parameters, or the one with label. */
-static int find_cycle(cmd_session *s, const char *label) {
-  cmd_results *res = s->res;
-  if (!res) return -1;
-  for (int k = res->ncycles - 1; k >= 0; k--) {
-    if (res->cycles[k].orb.verdict != SS_ORBIT_CYCLE) continue;
-    if (label ? strcmp(res->cycles[k].label, label) == 0
-              : memcmp(&res->cycles[k].p, &s->p, sizeof s->p) == 0)
-      return k;
+static const cmd_result *find_cycle(cmd_session *s, const char *label) {
+  const cmd_result *found = NULL; /* the last in the order kept */
+  for (const cmd_result *r = NULL; (r = cmd_result_next(s, &cmd_kind_cycle, r));) {
+    const cmd_res_cycle *c = r->value;
+    if (c->orb.verdict != SS_ORBIT_CYCLE) continue;
+    if (label ? strcmp(r->name, label) == 0 : memcmp(&c->p, &s->p, sizeof s->p) == 0) found = r;
   }
-  return -1;
+  return found;
 }
 
-/* save: the branch is made from its start cycle (cycles[k]), which the
- * replay finds again before it. */
-static void remember_branch(cmd_session *s, int argc, char **argv, int k) {
-  char slot[80];
-  snprintf(slot, sizeof slot, "cycle %s", s->res->cycles[k].label);
+/* save: the branch is made from its start cycle k, which the replay finds
+ * again before it. */
+static void remember_branch(cmd_session *s, int argc, char **argv, const cmd_result *kept,
+                            const cmd_result *k) {
+  char slot[96];
+  cmd_result_slot(k, slot, sizeof slot);
   const char *const from[] = {slot, NULL};
-  cmd_journal_record(s, "branch-cycle", NULL, argc, argv, from);
+  cmd_result_remember(s, kept, argc, argv, from);
 }
 
 /* from hopf: the small cycle beside the lowest Hopf point of the steady
@@ -139,16 +138,16 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
   ss_cycle_branch_opts o;
   ss_cycle_branch_opts_default(&o);
   if (parse_cycle(s, argc, argv, first, &pi, &to, &label, &o, &of)) return CMD_ERR;
-  int k = find_cycle(s, label);
-  int hopf = k < 0 && label && strcmp(label, "hopf") == 0;
-  if (k < 0 && !hopf)
+  const cmd_result *k = find_cycle(s, label);
+  const cmd_res_cycle *kc = k ? k->value : NULL;
+  int hopf = !k && label && strcmp(label, "hopf") == 0;
+  if (!k && !hopf)
     return cmd_fail(s, -1, label ? "no limit cycle labelled '%s' (limitcycle LABEL makes one; "
                                    "from hopf starts at the Hopf point)"
                                  : "no limit cycle for the current parameters: use limitcycle "
                                    "first, or start at the Hopf point with from hopf%s",
                     label ? label : "");
-  cmd_results *res = cmd_results_get(s);
-  if (!res) return cmd_fail(s, -1, "out of memory");
+  if (!cmd_results_get(s)) return cmd_fail(s, -1, "out of memory");
   ss_error e = {0, ""};
   double t0 = cmd_now_s();
   ss_params hp = s->p;
@@ -159,9 +158,9 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
     ss_orbit_free(&hs);
     return cmd_fail(s, -1, "from hopf: %s", e.msg);
   }
-  const ss_params *p = hopf ? &hp : &res->cycles[k].p;
-  const ss_orbit *start = hopf ? &hs : &res->cycles[k].orb;
-  const char *slabel = hopf ? hlabel : res->cycles[k].label;
+  const ss_params *p = hopf ? &hp : &kc->p;
+  const ss_orbit *start = hopf ? &hs : &kc->orb;
+  const char *slabel = hopf ? hlabel : k->name;
   double from = ss_param_get(p, pi);
   ss_cycle_branch b;
   int rc = ss_cycle_continue(p, pi, to, start, &o, s->stop, &b, &e);
@@ -182,14 +181,23 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
   if (!s->quiet) fprintf(s->out, "(%.2f s; %ld integrator steps)\n", wall, b.st.steps);
   int out_rc = rc == SS_EINTR ? CMD_INTR : CMD_OK;
   if (cmd_write_out(s, &of, write_cb_csv, write_cb_json, &b)) out_rc = CMD_ERR;
-  if (rc == SS_OK && hopf) cmd_remember(s, "branch-cycle", argc, argv);
-  else if (rc == SS_OK) remember_branch(s, argc, argv, k);
   /* kept for plot branch (replacing the last one) */
-  if (res->have_cbranch) ss_cycle_branch_free(&res->cbranch);
-  res->cbranch = b;
-  res->have_cbranch = 1;
-  res->cbranch_p = *p;
-  snprintf(res->cbranch_label, sizeof res->cbranch_label, "%s", slabel);
+  cmd_res_branch_cycle v = {.p = *p, .b = b};
+  snprintf(v.label, sizeof v.label, "%s", slabel);
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_branch_cycle, NULL, &v);
+  if (!kept) return cmd_fail(s, -1, "out of memory");
+  if (rc == SS_OK && hopf) cmd_result_remember(s, kept, argc, argv, NULL);
+  else if (rc == SS_OK) remember_branch(s, argc, argv, kept, k);
   if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);
   return out_rc;
 }
+
+/* ---- The result it keeps (cmd_results.h) -------------------------------------- */
+
+static void cbranch_free(void *value) {
+  ss_cycle_branch_free(&((cmd_res_branch_cycle *)value)->b);
+}
+
+static const char *const cbranch_plots[] = {"branch", NULL};
+const cmd_result_kind cmd_kind_branch_cycle = {"branch-cycle", sizeof(cmd_res_branch_cycle), 1,
+                                               cbranch_free, cbranch_plots, NULL, NULL};

@@ -145,17 +145,18 @@ int cmd_branch_hopf(cmd_session *s, int argc, char **argv) {
           *p2->unit ? " " : "", p2->unit, B.n2, B.n2 == 1 ? "" : "s");
   print_bif2_points(s, &B);
   print_bif2_curves(s, &B);
-  cmd_remember(s, "branch-hopf", argc, argv);
-  int rcw = cmd_write_out(s, &h.of, write_bif2_csv, write_bif2_json, &B);
   /* kept for plot map (replacing the last one) */
-  cmd_results *res = cmd_results_get(s);
-  if (res) {
-    if (res->have_bif2) ss_bif2_free(&res->bif2);
-    res->bif2 = B;
-    res->bif2_p = s->p;
-    res->have_bif2 = 1;
-  } else {
-    ss_bif2_free(&B);
-  }
-  return rcw;
+  cmd_res_branch_hopf v = {s->p, B};
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_branch_hopf, NULL, &v);
+  if (!kept) return cmd_fail(s, -1, "out of memory");
+  cmd_result_remember(s, kept, argc, argv, NULL);
+  return cmd_write_out(s, &h.of, write_bif2_csv, write_bif2_json, &B);
 }
+
+/* ---- The result it keeps (cmd_results.h) -------------------------------------- */
+
+static void hopf_free(void *value) { ss_bif2_free(&((cmd_res_branch_hopf *)value)->b); }
+
+static const char *const hopf_plots[] = {"map", NULL};
+const cmd_result_kind cmd_kind_branch_hopf = {"branch-hopf", sizeof(cmd_res_branch_hopf), 1,
+                                              hopf_free, hopf_plots, NULL, NULL};

@@ -169,19 +169,27 @@ int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first) {
   int out_rc = rc == SS_EINTR ? CMD_INTR : CMD_OK;
   ss_fmt_onset x = {&O, &H, hc, tM0};
   if (cmd_write_out(s, &A.of, write_onset_csv, write_onset_json, &x)) out_rc = CMD_ERR;
-  if (rc == SS_OK) cmd_remember(s, "branch-onset", argc, argv);
-  cmd_results *res = cmd_results_get(s);
-  if (res) {
-    if (res->have_onset) ss_onset_free(&res->onset), ss_bif2_free(&res->onset_hopf);
-    res->onset = O;
-    res->onset_hopf = H;
-    res->onset_p = s->p;
-    res->onset_tangent_M0 = tM0;
-    res->have_onset = 1;
-  } else {
-    ss_onset_free(&O);
-    ss_bif2_free(&H);
-  }
+  cmd_res_branch_onset v = {s->p, O, H, tM0};
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_branch_onset, NULL, &v);
+  if (!kept) return cmd_fail(s, -1, "out of memory");
+  if (rc == SS_OK) cmd_result_remember(s, kept, argc, argv, NULL);
   if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);
   return out_rc;
 }
+
+/* ---- The result it keeps (cmd_results.h) -------------------------------------- */
+
+static void onset_free(void *value) {
+  cmd_res_branch_onset *v = value;
+  ss_onset_free(&v->o);
+  ss_bif2_free(&v->hopf);
+}
+
+static void onset_report(const cmd_result *r, cmd_report_parts *rp) {
+  const cmd_res_branch_onset *v = r->value;
+  rp->in->onset = &v->o, rp->in->onset_p = &v->p;
+}
+
+static const char *const onset_plots[] = {"onset", "map", NULL};
+const cmd_result_kind cmd_kind_branch_onset = {"branch-onset", sizeof(cmd_res_branch_onset), 1,
+                                               onset_free, onset_plots, onset_report, NULL};

@@ -148,8 +148,6 @@ int cmd_characteristic(cmd_session *s, int argc, char **argv) {
   int variant = -1, setmotor = 0;
   out_file of = {0};
   if (char_args(s, argc, argv, &variant, &setmotor, &of)) return CMD_ERR;
-  cmd_results *res = cmd_results_get(s);
-  if (!res) return cmd_fail(s, -1, "out of memory");
   ss_characteristic ex, rd;
   ss_error e = {0, ""}, e2 = {0, ""};
   int rc = ss_characteristic_compute(&s->p, SS_CHAR_EXACT, NULL, &ex, &e);
@@ -165,12 +163,9 @@ int cmd_characteristic(cmd_session *s, int argc, char **argv) {
                   .paper = pc ? ss_characteristic_paper() : NULL, .rows = cr, .nrows = nrows};
 
   /* Everything that can fail is done: store, print, write. */
-  res->have_char = 1;
-  res->char_p = s->p;
-  res->chr_exact = ex;
-  res->chr_paper = rd_ok ? rd : ex;
-  res->chr_paper_ok = rd_ok;
-  res->chr_paper_case = pc;
+  cmd_res_char v = {s->p, ex, rd_ok ? rd : ex, rd_ok, pc};
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_char, NULL, &v);
+  if (!kept) return cmd_fail(s, -1, "out of memory");
 
   if (variant == SS_CHAR_EXACT)
     print_char_one(s, &ex, "Exact");
@@ -179,7 +174,7 @@ int cmd_characteristic(cmd_session *s, int argc, char **argv) {
   else
     print_char_all(s, &x, e2.msg);
 
-  cmd_remember(s, "characteristic", argc, argv);
+  cmd_result_remember(s, kept, argc, argv, NULL);
   if (setmotor) {
     const ss_characteristic *c = variant == SS_CHAR_PAPER ? &rd : &ex;
     ss_error e3;
@@ -267,15 +262,31 @@ int cmd_equilibria(cmd_session *s, int argc, char **argv) {
       return cmd_fail(s, i, "unexpected '%s'; usage: %s", argv[i], s->cur_cmd->usage);
     }
   }
-  cmd_results *res = cmd_results_get(s);
-  if (!res) return cmd_fail(s, -1, "out of memory");
   ss_equilibria E;
   ss_error e = {0, ""};
   if (ss_equilibria_find(&s->p, NULL, &E, &e)) return cmd_fail(s, -1, "%s", e.msg);
-  res->have_eq = 1;
-  res->eq_p = s->p;
-  res->eq = E;
+  cmd_res_eq v = {s->p, E};
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_eq, NULL, &v);
+  if (!kept) return cmd_fail(s, -1, "out of memory");
   print_equilibria(s, &E, &s->p);
-  cmd_remember(s, "equilibria", argc, argv);
+  cmd_result_remember(s, kept, argc, argv, NULL);
   return cmd_write_out(s, &of, write_eq_csv, write_eq_json, &E);
 }
+
+/* ---- The results they keep (cmd_results.h) ------------------------------------ */
+
+static void char_report(const cmd_result *r, cmd_report_parts *rp) {
+  const cmd_res_char *v = r->value;
+  rp->in->chr_exact = &v->exact;
+  rp->in->chr_paper = v->paper_ok ? &v->paper : NULL;
+}
+
+static void eq_report(const cmd_result *r, cmd_report_parts *rp) {
+  rp->in->eq_p = &((const cmd_res_eq *)r->value)->p;
+}
+
+static const char *const char_plots[] = {"characteristic", NULL};
+const cmd_result_kind cmd_kind_char = {"characteristic", sizeof(cmd_res_char), 1, NULL,
+                                       char_plots, char_report, NULL};
+const cmd_result_kind cmd_kind_eq = {"equilibria", sizeof(cmd_res_eq), 1, NULL, char_plots,
+                                     eq_report, NULL};

@@ -75,13 +75,13 @@ static int parse(cmd_session *s, int argc, char **argv, ctl_opts *o) {
   return CMD_OK;
 }
 
-/* The comparison in r as rows of its file (2 r->ctl_n rows: without and
+/* The comparison in r as rows of its file (2 r->n rows: without and
  * with the controller at each M0). */
-static ss_fmt_control control_rows(const cmd_results *r, ss_fmt_control_row *rows) {
-  for (int c = 0; c < r->ctl_n; c++)
+static ss_fmt_control control_rows(const cmd_res_control *r, ss_fmt_control_row *rows) {
+  for (int c = 0; c < r->n; c++)
     for (int k = 0; k < 2; k++)
-      rows[2 * c + k] = (ss_fmt_control_row){r->ctl[c].M0, k, r->ctl[c].m[k]};
-  return (ss_fmt_control){&r->ctl_p, r->ctl_T, r->ctl_settle, 2 * r->ctl_n, rows};
+      rows[2 * c + k] = (ss_fmt_control_row){r->c[c].M0, k, r->c[c].m[k]};
+  return (ss_fmt_control){&r->p, r->T, r->settle, 2 * r->n, rows};
 }
 FMT_WRITERS(write_ctl, ss_fmt_write_control, ss_fmt_control)
 
@@ -141,7 +141,7 @@ static int figure(cmd_session *s, const ctl_opts *o, ss_run *const *runs, const 
   return CMD_OK;
 }
 
-static void print(cmd_session *s, const cmd_results *r) {
+static void print(cmd_session *s, const cmd_res_control *r) {
   const char *head[] = {"M0", "control", "sticks", "mean tau", "mean slip", "Mshaft min",
                         "Mshaft max", "range", "life"};
   const char *unit[] = {"Nm", "", "after settle", "", "m/s", "Nm", "Nm", "Nm", "h"};
@@ -171,8 +171,7 @@ static void print(cmd_session *s, const cmd_results *r) {
   fprintf(s->out,
           "The drive without and with the adhesion controller (sref = %g m/s, kp = %g Ns, ki = "
           "%g N, lag %g s), %g s from eq 19, measured after %g s:\n",
-          r->ctl_p.ctl_sref, r->ctl_p.ctl_kp, r->ctl_p.ctl_ki, r->ctl_p.ctl_T, r->ctl_T,
-          r->ctl_settle);
+          r->p.ctl_sref, r->p.ctl_kp, r->p.ctl_ki, r->p.ctl_T, r->T, r->settle);
   cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   fprintf(s->out, "(sticks: stick entries of either wheel; mean tau: the adhesion used, mean of "
@@ -183,8 +182,7 @@ static void print(cmd_session *s, const cmd_results *r) {
 static int cmd_control(cmd_session *s, int argc, char **argv) {
   ctl_opts o;
   if (parse(s, argc, argv, &o)) return CMD_ERR;
-  cmd_results *res = cmd_results_get(s);
-  if (!res) return cmd_fail(s, -1, "out of memory");
+  if (!cmd_results_get(s)) return cmd_fail(s, -1, "out of memory");
   ss_run *runs[2 * CMD_RES_CTL] = {0};
   ss_params pc = s->p;
   if ((int)pc.control == SS_CONTROL_NONE) pc.control = SS_CONTROL_SLIP;
@@ -203,22 +201,26 @@ static int cmd_control(cmd_session *s, int argc, char **argv) {
         rc = cmd_fail(s, -1, "M0 = %g Nm, control %s: %s", q.M0, k ? "slip" : "none", e.msg);
       }
     }
+  const cmd_result *kept = NULL;
   if (rc == CMD_OK) {
-    res->have_control = 1;
-    res->ctl_p = pc;
-    res->ctl_T = o.T;
-    res->ctl_settle = o.settle;
-    res->ctl_n = o.n;
+    cmd_res_control v;
+    memset(&v, 0, sizeof v);
+    v.p = pc, v.T = o.T, v.settle = o.settle, v.n = o.n;
     for (int c = 0; c < o.n; c++) {
-      res->ctl[c].M0 = o.M0[c];
-      for (int k = 0; k < 2; k++) ss_run_drive_measure(runs[2 * c + k], o.settle, &res->ctl[c].m[k]);
+      v.c[c].M0 = o.M0[c];
+      for (int k = 0; k < 2; k++) ss_run_drive_measure(runs[2 * c + k], o.settle, &v.c[c].m[k]);
     }
-    print(s, res);
+    kept = cmd_result_keep(s, &cmd_kind_control, NULL, &v);
+    if (!kept) rc = cmd_fail(s, -1, "out of memory");
+  }
+  if (kept) {
+    const cmd_res_control *cv = kept->value;
+    print(s, cv);
     ss_fmt_control_row rows[2 * CMD_RES_CTL];
-    ss_fmt_control x = control_rows(res, rows);
+    ss_fmt_control x = control_rows(cv, rows);
     rc = cmd_write_out(s, &o.of, write_ctl_csv, write_ctl_json, &x);
     if (rc == CMD_OK && o.fig) rc = figure(s, &o, runs, o.fig, o.fig_arg);
-    if (rc == CMD_OK) cmd_remember(s, "control", argc, argv);
+    if (rc == CMD_OK) cmd_result_remember(s, kept, argc, argv, NULL);
   }
   for (int i = 0; i < 2 * o.n; i++) ss_run_free(runs[i]);
   return rc;
@@ -254,3 +256,14 @@ static const cmd_def cmds[] = {
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_control = {"control", "Adhesion control", cmds};
+
+/* ---- The result it keeps (cmd_results.h) -------------------------------------- */
+
+static void control_report(const cmd_result *r, cmd_report_parts *rp) {
+  const cmd_res_control *v = r->value;
+  rp->control = (ss_report_ctl){&v->p, v->T, v->settle, v->n, v->c};
+  rp->in->control = &rp->control;
+}
+
+const cmd_result_kind cmd_kind_control = {"control", sizeof(cmd_res_control), 1, NULL, NULL,
+                                          control_report, NULL};

@@ -100,12 +100,6 @@ static void print_cycle(cmd_session *s, const char *label, const ss_orbit *o, co
   cmd_table_free(&t);
 }
 
-static void cycle_slot_free(cmd_results *res, int k) {
-  ss_orbit_free(&res->cycles[k].orb);
-  ss_run_free(res->cycles[k].path);
-  res->cycles[k].path = NULL;
-}
-
 static const char *const from_choices[] = {"run", "start", NULL};
 static const char *const section_choices[] = {"stick", "level", NULL};
 /* limitcycle's options (parsing and completion). */
@@ -225,34 +219,6 @@ static int no_cycle(cmd_session *s, ss_orbit *orbp, const ss_orbit_opts *op, int
   return CMD_OK;
 }
 
-/* Stores the cycle under label: the same label is replaced, else it is
- * appended (dropping the oldest); returns its slot. */
-static int store_cycle(cmd_session *s, cmd_results *res, const char *label, const ss_orbit *orb,
-                       ss_run *path) {
-  int k;
-  for (k = 0; k < res->ncycles; k++)
-    if (strcmp(res->cycles[k].label, label) == 0) break;
-  if (k < res->ncycles) {
-    cycle_slot_free(res, k);
-  } else {
-    if (res->ncycles == CMD_RES_CYCLES) {
-      cycle_slot_free(res, 0);
-      memmove(&res->cycles[0], &res->cycles[1], sizeof res->cycles[0] * (CMD_RES_CYCLES - 1));
-      if (res->last_cycle > 0) res->last_cycle--;
-      k = CMD_RES_CYCLES - 1;
-    } else {
-      k = res->ncycles++;
-    }
-  }
-  snprintf(res->cycles[k].label, sizeof res->cycles[k].label, "%s", label);
-  res->cycles[k].p = s->p;
-  res->cycles[k].orb = *orb;
-  res->cycles[k].path = path;
-  res->cycles[k].t_offset = 0;
-  res->last_cycle = k + 1;
-  return k;
-}
-
 int cmd_limitcycle(cmd_session *s, int argc, char **argv) {
   cycle_args a = {0};
   ss_orbit_opts_default(&a.o);
@@ -267,8 +233,6 @@ int cmd_limitcycle(cmd_session *s, int argc, char **argv) {
   if (from == 1 && memcmp(&s->run->p, &s->p, sizeof s->p) != 0)
     return cmd_fail(s, -1, "the last run was made with other parameters: run it again, or use "
                            "limitcycle from start");
-  cmd_results *res = cmd_results_get(s);
-  if (!res) return cmd_fail(s, -1, "out of memory");
   ss_orbit orb;
   ss_error e = {0, ""};
   double t0 = cmd_now_s();
@@ -306,16 +270,36 @@ int cmd_limitcycle(cmd_session *s, int argc, char **argv) {
     snprintf(deflabel, sizeof deflabel, "M0=%.8g", s->p.M0);
     label = deflabel;
   }
-  int k = store_cycle(s, res, label, &orb, path);
-  print_cycle(s, label, &res->cycles[k].orb, fromtxt);
+  /* kept under its label (the same label replaced) */
+  cmd_res_cycle v = {s->p, 0, orb, path};
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_cycle, label, &v);
+  if (!kept) return cmd_fail(s, -1, "out of memory");
+  const cmd_res_cycle *c = kept->value;
+  print_cycle(s, label, &c->orb, fromtxt);
   if (!s->quiet)
     fprintf(s->out, "(%.0f ms; %ld integrator steps)\n", 1e3 * wall, orb.st.steps);
   { /* save: the cycle, found on the last run or from the initial state */
     static const char *const from_run[] = {"run", NULL};
-    char slot[80];
-    snprintf(slot, sizeof slot, "cycle %s", label);
-    cmd_journal_record(s, slot, NULL, argc, argv, use_run ? from_run : NULL);
+    cmd_result_remember(s, kept, argc, argv, use_run ? from_run : NULL);
   }
-  ss_fmt_cycle x = {label, &res->cycles[k].orb};
+  ss_fmt_cycle x = {label, &c->orb};
   return cmd_write_out(s, &a.of, write_cyc_csv, write_cyc_json, &x);
 }
+
+/* ---- The result it keeps (cmd_results.h) -------------------------------------- */
+
+static void cycle_free(void *value) {
+  cmd_res_cycle *c = value;
+  ss_orbit_free(&c->orb);
+  ss_run_free(c->path);
+}
+
+static void cycle_report(const cmd_result *r, cmd_report_parts *rp) {
+  const cmd_res_cycle *c = r->value;
+  rp->cycles[rp->in->ncycles] = (ss_report_cycle){r->name, &c->p, &c->orb};
+  rp->in->cycles = rp->cycles, rp->in->ncycles++;
+}
+
+static const char *const cycle_plots[] = {"phase", NULL};
+const cmd_result_kind cmd_kind_cycle = {"cycle", sizeof(cmd_res_cycle), CMD_RES_CYCLES,
+                                        cycle_free, cycle_plots, cycle_report, NULL};

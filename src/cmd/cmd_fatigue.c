@@ -111,39 +111,38 @@ static int fat_parse(cmd_session *s, int argc, char **argv, fat_args *a) {
 
 /* Index of the last limit cycle when it was computed for the session's
  * current parameters, or -1. */
-static int cycle_current(cmd_session *s, cmd_results *res) {
-  if (!res || res->last_cycle < 1 || res->last_cycle > res->ncycles) return -1;
-  int k = res->last_cycle - 1;
-  return memcmp(&res->cycles[k].p, &s->p, sizeof s->p) == 0 &&
-                 res->cycles[k].orb.verdict == SS_ORBIT_CYCLE
-             ? k
-             : -1;
+static const cmd_result *cycle_current(cmd_session *s) {
+  const cmd_result *r = cmd_result_last(s, &cmd_kind_cycle);
+  const cmd_res_cycle *c = r ? r->value : NULL;
+  return c && memcmp(&c->p, &s->p, sizeof s->p) == 0 && c->orb.verdict == SS_ORBIT_CYCLE ? r
+                                                                                     : NULL;
 }
 
 /* The window counted: the cycle ci (window 1), the run (2) or t0 .. t1 of
  * it (3), described in wdesc; sets t0, t1 and *periodic. */
-static int fat_resolve(cmd_session *s, char **argv, cmd_results *res, fat_args *a, int *cip,
+static int fat_resolve(cmd_session *s, char **argv, fat_args *a, const cmd_result **cip,
                        int *periodic, char *wdesc, size_t size) {
-  int ci = cycle_current(s, res);
+  const cmd_result *ci = cycle_current(s);
+  const cmd_res_cycle *cyc = ci ? ci->value : NULL;
   *cip = ci, *periodic = 0;
-  if (a->window == 1 && ci < 0)
+  if (a->window == 1 && !ci)
     return cmd_fail(s, a->window_i, "no limit cycle for the current parameters: use limitcycle "
                                     "first");
-  if (a->window == 0) a->window = ci >= 0 ? 1 : 2;
-  if (a->window == 1 && res->cycles[ci].orb.stability != SS_STAB_STABLE)
+  if (a->window == 0) a->window = ci ? 1 : 2;
+  if (a->window == 1 && cyc->orb.stability != SS_STAB_STABLE)
     return cmd_fail(s, a->window_i, "the limit cycle %s is unstable (largest multiplier %.4g): the "
                                     "drive does not stay on it; count a run instead (fatigue run)",
-                    res->cycles[ci].label, res->cycles[ci].orb.mu_max);
+                    ci->name, cyc->orb.mu_max);
   if (a->window != 1 && cmd_need_run(s)) return CMD_ERR;
   const ss_run *run = s->run;
   if (a->window != 1 && run->n < 3)
     return cmd_fail(s, -1, "the last run has %zu output points: too short", run->n);
   if (a->window == 1) {
-    const ss_orbit *c = &res->cycles[ci].orb;
+    const ss_orbit *c = &cyc->orb;
     a->t0 = 0, a->t1 = c->period, *periodic = 1;
     snprintf(wdesc, size, "the limit cycle %s: one period of %.6f s, from its %zu exact "
                           "turning points (independent of dt), counted as periodic",
-             res->cycles[ci].label, c->period, ss_orbit_series_find(c, a->si->name)->nturn);
+             ci->name, c->period, ss_orbit_series_find(c, a->si->name)->nturn);
   } else if (a->window == 2) {
     a->t0 = run->t[0], a->t1 = run->t[run->n - 1];
     snprintf(wdesc, size, "the whole last run: t = %.4f .. %.4f s, residue as half cycles", a->t0,
@@ -166,11 +165,11 @@ typedef struct fat_out {
   double *edges, *counts, *bdam;
 } fat_out;
 
-static int fat_compute(cmd_session *s, cmd_results *res, const fat_args *a, int ci, int periodic,
+static int fat_compute(cmd_session *s, const fat_args *a, const cmd_result *ci, int periodic,
                        fat_out *o) {
   ss_error e = {0, ""};
   memset(&o->rf, 0, sizeof o->rf);
-  if (a->window == 1 ? ss_orbit_fatigue(&res->cycles[ci].orb, a->si->name, &a->sn, &o->rf, &o->d, &e)
+  if (a->window == 1 ? ss_orbit_fatigue(&((const cmd_res_cycle *)ci->value)->orb, a->si->name, &a->sn, &o->rf, &o->d, &e)
                      : ss_run_fatigue(s->run, a->si, a->t0, a->t1, 0, periodic, &a->sn, &o->rf,
                                       &o->d, &e)) {
     ss_rainflow_free(&o->rf);
@@ -242,13 +241,13 @@ int cmd_fatigue(cmd_session *s, int argc, char **argv) {
   a.nbins = 10;
   ss_sn_curve_default(&a.sn);
   if (fat_parse(s, argc, argv, &a)) return CMD_ERR;
-  cmd_results *res = cmd_results_get(s);
-  if (!res) return cmd_fail(s, -1, "out of memory");
-  int ci, periodic;
+  if (!cmd_results_get(s)) return cmd_fail(s, -1, "out of memory");
+  const cmd_result *ci;
+  int periodic;
   char wdesc[200];
-  if (fat_resolve(s, argv, res, &a, &ci, &periodic, wdesc, sizeof wdesc)) return CMD_ERR;
+  if (fat_resolve(s, argv, &a, &ci, &periodic, wdesc, sizeof wdesc)) return CMD_ERR;
   fat_out o = {0};
-  if (fat_compute(s, res, &a, ci, periodic, &o)) {
+  if (fat_compute(s, &a, ci, periodic, &o)) {
     free(o.edges), free(o.counts), free(o.bdam);
     return CMD_ERR;
   }
@@ -256,27 +255,40 @@ int cmd_fatigue(cmd_session *s, int argc, char **argv) {
   const ss_run *run = s->run;
   const ss_series_info *si = a.si;
 
-  /* store */
-  if (res->have_fatigue) ss_rainflow_free(&res->fat_rf);
-  res->have_fatigue = 1;
-  res->fat_p = window == 1 ? s->p : run->p;
-  snprintf(res->fat_series, sizeof res->fat_series, "%s", si->name);
-  res->fat_t0 = a.t0, res->fat_t1 = a.t1;
-  res->fat_periodic = periodic;
-  res->fat_sn = a.sn;
-  res->fat_damage = o.d;
-  res->fat_rf = o.rf; /* owned by the store */
+  /* store (the rainflow count owned by the store from now on) */
+  cmd_res_fatigue v = {.p = window == 1 ? s->p : run->p, .t0 = a.t0, .t1 = a.t1,
+                       .periodic = periodic, .sn = a.sn, .damage = o.d, .rf = o.rf};
+  snprintf(v.series, sizeof v.series, "%s", si->name);
+  char slot[96] = "run";
+  if (window == 1) cmd_result_slot(ci, slot, sizeof slot);
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_fatigue, NULL, &v);
+  if (!kept) {
+    free(o.edges), free(o.counts), free(o.bdam);
+    return cmd_fail(s, -1, "out of memory");
+  }
+  const cmd_res_fatigue *fv = kept->value;
 
   ss_fmt_fatigue x = {si->name, si->unit, window == 1 ? "cycle" : window == 2 ? "run" : "window", a.t0,
-               a.t1, periodic, &a.sn, &o.d, &res->fat_rf, (int)a.nbins, o.edges, o.counts, o.bdam};
+               a.t1, periodic, &a.sn, &o.d, &fv->rf, (int)a.nbins, o.edges, o.counts, o.bdam};
   print_fatigue(s, &a, &x, wdesc);
   { /* save: counted on the limit cycle or on the last run */
-    char slot[80];
-    snprintf(slot, sizeof slot, "cycle %s", window == 1 ? res->cycles[ci].label : "");
-    const char *const from[] = {window == 1 ? slot : "run", NULL};
-    cmd_journal_record(s, "fatigue", NULL, argc, argv, from);
+    const char *const from[] = {slot, NULL};
+    cmd_result_remember(s, kept, argc, argv, from);
   }
   int rcw = cmd_write_out(s, &a.of, write_fat_csv, write_fat_json, &x);
   free(o.edges), free(o.counts), free(o.bdam);
   return rcw;
 }
+
+/* ---- The result it keeps (cmd_results.h) -------------------------------------- */
+
+static void fatigue_free(void *value) { ss_rainflow_free(&((cmd_res_fatigue *)value)->rf); }
+
+static void fatigue_report(const cmd_result *r, cmd_report_parts *rp) {
+  const cmd_res_fatigue *v = r->value;
+  rp->fatigue = (ss_report_fatigue){v->series, v->t0, v->t1, v->periodic, v->sn, v->damage};
+  rp->in->fatigue = &rp->fatigue;
+}
+
+const cmd_result_kind cmd_kind_fatigue = {"fatigue", sizeof(cmd_res_fatigue), 1, fatigue_free,
+                                          NULL, fatigue_report, NULL};

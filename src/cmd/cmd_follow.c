@@ -128,11 +128,22 @@ int cmd_sweep_follow(cmd_session *s, int argc, char **argv) {
   print_follow(s, &sp, &r);
   ss_fmt_follow fx = {&sp, &r};
   int out_rc = cmd_run_output(s, rc, wall, &of, write_follow_csv, write_follow_json, &fx);
-  if (res->have_follow) ss_follow_result_free(&res->follow);
-  res->follow = r;
-  res->follow_spec = sp;
-  res->follow_spec.progress = NULL, res->follow_spec.user = NULL, res->follow_spec.stop = NULL;
-  res->have_follow = 1;
-  res->follow_latest = 1;
-  return cmd_run_end(s, rc, out_rc, &e, "follow", argc, argv);
+  cmd_res_follow v = {sp, r};
+  v.spec.progress = NULL, v.spec.user = NULL, v.spec.stop = NULL;
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_follow, NULL, &v);
+  if (!kept) return cmd_fail(s, -1, "out of memory");
+  return cmd_run_end(s, rc, out_rc, &e, kept, argc, argv);
 }
+
+/* ---- The result it keeps (cmd_results.h) -------------------------------------- */
+
+static void follow_free(void *value) { ss_follow_result_free(&((cmd_res_follow *)value)->r); }
+
+static void follow_report(const cmd_result *r, cmd_report_parts *rp) {
+  const cmd_res_follow *v = r->value;
+  rp->in->follow_spec = &v->spec, rp->in->follow = &v->r;
+}
+
+static const char *const follow_plots[] = {"sweep", NULL};
+const cmd_result_kind cmd_kind_follow = {"follow", sizeof(cmd_res_follow), 1, follow_free,
+                                         follow_plots, follow_report, NULL};

@@ -277,9 +277,9 @@ static int cmd_merge(cmd_session *s, int argc, char **argv) {
   }
   print_summary(s, &m, command, do_bound, &t, eb.msg);
   if (of.path && !s->quiet) fprintf(s->out, "wrote %s\n", of.path);
-  ana_keep_sweep(res, &m.sp, &m.r, &t); /* the whole grid moves to the session */
+  const cmd_result *kept = ana_keep_sweep(s, &m.sp, &m.r, &t); /* the whole grid moves to the session */
   memset(&m.r, 0, sizeof m.r);
-  cmd_remember(s, "sweep", argc, argv);
+  if (kept) cmd_result_remember(s, kept, argc, argv, NULL);
 out:
   ss_sweep_merge_free(&m);
   ss_sweep_found_free(&t);

@@ -8,17 +8,18 @@
 
 static int get_characteristic(cmd_session *s, ss_characteristic *c, ss_equilibria *eq,
                               int *have_eq) {
-  cmd_results *res = s->res;
+  const cmd_res_char *ch = cmd_result_value(s, &cmd_kind_char);
+  const cmd_res_eq *eqv = cmd_result_value(s, &cmd_kind_eq);
   ss_error e = {0, ""};
-  if (res && res->have_char && memcmp(&res->char_p, &s->p, sizeof s->p) == 0) {
-    *c = res->chr_exact;
+  if (ch && memcmp(&ch->p, &s->p, sizeof s->p) == 0) {
+    *c = ch->exact;
   } else if (ss_characteristic_compute(&s->p, SS_CHAR_EXACT, NULL, c, &e) != SS_OK) {
     return cmd_fail(s, -1, "no tangent construction for these parameters: %s", e.msg);
   }
   *have_eq = 0;
   if (!eq) return CMD_OK;
-  if (res && res->have_eq && memcmp(&res->eq_p, &s->p, sizeof s->p) == 0) {
-    *eq = res->eq;
+  if (eqv && memcmp(&eqv->p, &s->p, sizeof s->p) == 0) {
+    *eq = eqv->eq;
     *have_eq = 1;
   } else if (ss_equilibria_find(&s->p, NULL, eq, &e) == SS_OK) {
     *have_eq = 1;

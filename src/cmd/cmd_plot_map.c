@@ -15,29 +15,30 @@ static int same_case2(const ss_params *a, const ss_params *b, const ss_param_inf
 
 /* The curves continued in the map's two parameters for the same other
  * parameters: the last branch hopf, the last branch onset (NULL: none). */
-static void map_results(const cmd_results *res, const ss_sweep_spec *sp, const ss_bif2 **H,
+static void map_results(const cmd_session *s, const ss_sweep_spec *sp, const ss_bif2 **H,
                         const ss_onset **O) {
+  const cmd_res_branch_hopf *bh = cmd_result_value(s, &cmd_kind_branch_hopf);
+  const cmd_res_branch_onset *bo = cmd_result_value(s, &cmd_kind_branch_onset);
   const ss_param_info *mx = sp->p1, *my = sp->p2;
 #define SAME_CASE(P, A, B)                                                                \
   ((((A) == mx && (B) == my) || ((A) == my && (B) == mx)) && same_case2(P, &sp->base, mx, my))
-  *H = res->have_bif2 && SAME_CASE(&res->bif2_p, res->bif2.p1, res->bif2.p2) ? &res->bif2 : NULL;
-  *O = res->have_onset && SAME_CASE(&res->onset_p, res->onset.p1, res->onset.p2) ? &res->onset
-                                                                                 : NULL;
+  *H = bh && SAME_CASE(&bh->p, bh->b.p1, bh->b.p2) ? &bh->b : NULL;
+  *O = bo && SAME_CASE(&bo->p, bo->o.p1, bo->o.p2) ? &bo->o : NULL;
 #undef SAME_CASE
 }
 
 ss_figure *plot_map(cmd_session *s, const plot_opts *o, plot_job *j) {
   (void)o;
   if (plot_need_sweep(s, 1)) return NULL;
-  const cmd_results *res = s->res;
-  const ss_sweep_spec *sp = &res->sweep_spec;
-  const ss_sweep_result *sw = &res->sweep;
+  const cmd_res_sweep *res = cmd_result_value(s, &cmd_kind_sweep);
+  const ss_sweep_spec *sp = &res->spec;
+  const ss_sweep_result *sw = &res->r;
   if (sw->first != 0 || sw->count != sw->total)
     return PLOT_FAIL(s, -1, "the last sweep holds part %zu..%zu of %zu points: a map needs all",
                     sw->first, sw->first + sw->count, sw->total);
   const ss_bif2 *H;
   const ss_onset *O;
-  map_results(res, sp, &H, &O);
+  map_results(s, sp, &H, &O);
   return ss_compose_map(sp, sw, H, O, &j->co, &j->cap, &j->e);
 }
 
@@ -45,10 +46,10 @@ ss_figure *plot_map(cmd_session *s, const plot_opts *o, plot_job *j) {
 
 ss_figure *plot_basin(cmd_session *s, const plot_opts *o, plot_job *j) {
   (void)o;
-  const cmd_results *res = s->res;
-  if (!res || !res->have_basin) return PLOT_FAIL(s, -1, "no basin yet: use basin first (help basin)");
-  const ss_basin_spec *sp = &res->basin_spec;
-  const ss_basin_result *r = &res->basin;
+  const cmd_res_basin *res = cmd_result_value(s, &cmd_kind_basin);
+  if (!res) return PLOT_FAIL(s, -1, "no basin yet: use basin first (help basin)");
+  const ss_basin_spec *sp = &res->spec;
+  const ss_basin_result *r = &res->r;
   if (r->first != 0 || r->count != r->total)
     return PLOT_FAIL(s, -1, "the last basin holds part %zu..%zu of %zu points: the figure needs all",
                     r->first, r->first + r->count, r->total);

@@ -68,13 +68,12 @@ ss_figure *plot_phase(cmd_session *s, const plot_opts *o, plot_job *j) {
   const ss_run *r = s->run;
   /* The periodic orbit computed for the run's parameters (limitcycle), drawn
    * exactly over the transient. */
-  cmd_results *res = s->res;
   const ss_orbit *orb = NULL;
   const ss_run *path = NULL;
-  if (res)
-    for (int i = 0; i < res->ncycles; i++)
-      if (res->cycles[i].path && res->cycles[i].orb.verdict == SS_ORBIT_CYCLE &&
-          memcmp(&res->cycles[i].p, &r->p, sizeof r->p) == 0)
-        orb = &res->cycles[i].orb, path = res->cycles[i].path;
+  for (const cmd_result *cr = NULL; (cr = cmd_result_next(s, &cmd_kind_cycle, cr));) {
+    const cmd_res_cycle *c = cr->value;
+    if (c->path && c->orb.verdict == SS_ORBIT_CYCLE && memcmp(&c->p, &r->p, sizeof r->p) == 0)
+      orb = &c->orb, path = c->path;
+  }
   return ss_compose_phase(r, orb, path, &j->co, &j->cap, &j->e);
 }

@@ -33,32 +33,35 @@ static const ss_series_info *sweep_series(cmd_session *s, const plot_opts *o,
 }
 
 int plot_need_sweep(cmd_session *s, int two_d) {
-  cmd_results *res = s->res;
-  if (!res || !res->have_sweep || res->sweep.count == 0)
+  const cmd_res_sweep *res = cmd_result_value(s, &cmd_kind_sweep);
+  if (!res || res->r.count == 0)
     return cmd_fail(s, -1, "no sweep yet: use sweep first (help sweep)");
-  int is2 = res->sweep_spec.p2 != NULL;
+  int is2 = res->spec.p2 != NULL;
   if (two_d && !is2)
     return cmd_fail(s, -1, "the last sweep is one-dimensional (over %s): plot sweep draws it; "
                            "plot map needs a sweep of two parameters",
-                    res->sweep_spec.p1->name);
+                    res->spec.p1->name);
   if (!two_d && is2)
     return cmd_fail(s, -1, "the last sweep is a map over %s and %s: plot map draws it",
-                    res->sweep_spec.p1->name, res->sweep_spec.p2->name);
+                    res->spec.p1->name, res->spec.p2->name);
   return CMD_OK;
 }
 
 ss_figure *plot_sweep(cmd_session *s, const plot_opts *o, plot_job *j) {
-  if (s->res && s->res->have_follow && (s->res->follow_latest || !s->res->have_sweep)) {
+  const cmd_result *fr = cmd_result_last(s, &cmd_kind_follow);
+  const cmd_result *sr = cmd_result_last(s, &cmd_kind_sweep);
+  if (fr && (!sr || fr->serial > sr->serial)) {
     if (o->series) return PLOT_FAIL(s, o->series_arg, "a following sweep keeps w1 only: no series");
     /* the last following sweep: w1's max and min on the attractor, up and down */
-    return ss_compose_follow(&s->res->follow_spec, &s->res->follow, &j->co, &j->cap, &j->e);
+    const cmd_res_follow *fv = fr->value;
+    return ss_compose_follow(&fv->spec, &fv->r, &j->co, &j->cap, &j->e);
   }
   if (plot_need_sweep(s, 0)) return NULL;
-  const cmd_results *res = s->res;
-  const ss_sweep_spec *sp = &res->sweep_spec;
+  const cmd_res_sweep *res = sr->value;
+  const ss_sweep_spec *sp = &res->spec;
   int kept;
   const ss_series_info *si = sweep_series(s, o, sp, &kept);
   if (!si) return NULL;
-  return ss_compose_sweep(sp, &res->sweep, res->bound, res->nbound, si, kept, &j->co, &j->cap,
+  return ss_compose_sweep(sp, &res->r, res->bound, res->nbound, si, kept, &j->co, &j->cap,
                           &j->e);
 }

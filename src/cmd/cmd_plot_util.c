@@ -16,13 +16,13 @@
 
 /* ---- The run's window, the axis ranges ------------------------------------------ */
 double plot_run_offset(cmd_session *s) {
-  const cmd_results *res = s->res;
   double off = 0;
-  if (res && s->run)
-    for (int i = 0; i < res->ncycles; i++)
-      if (memcmp(&res->cycles[i].p, &s->run->p, sizeof s->run->p) == 0 &&
-          isfinite(res->cycles[i].t_offset))
-        off = res->cycles[i].t_offset;
+  if (s->run)
+    for (const cmd_result *r = NULL; (r = cmd_result_next(s, &cmd_kind_cycle, r));) {
+      const cmd_res_cycle *c = r->value;
+      if (memcmp(&c->p, &s->run->p, sizeof s->run->p) == 0 && isfinite(c->t_offset))
+        off = c->t_offset;
+    }
   return off;
 }
 
@@ -49,25 +49,27 @@ int plot_run_window(cmd_session *s, const plot_opts *o, double off, size_t *k0, 
 
 /* ---- The end of every figure ------------------------------------------------------ */
 
-/* Records the figure for save, with the results each kind draws from (see
- * the head of the file). */
+/* Records the figure for save, made from the run (plot time and phase) and
+ * from the results whose kind lists the figure among its plots (every
+ * result of a kind kept side by side: "cycle *"). */
 static void remember_figure(cmd_session *s, const char *kind, int argc, char **argv,
                             const char *path) {
-  static const struct {
-    const char *kind;
-    const char *const from[4];
-  } uses[] = {{"time", {"run", NULL}},
-              {"phase", {"run", "cycle *", NULL}},
-              {"characteristic", {"characteristic", "equilibria", NULL}},
-              {"sweep", {"sweep", "follow", NULL}},
-              {"map", {"sweep", "branch-hopf", "branch-onset", NULL}},
-              {"branch", {"branch-cycle", "branch-steady", NULL}},
-              {"onset", {"branch-onset", NULL}},
-              {"basin", {"basin", NULL}}};
-  const char *const *from = NULL;
-  for (size_t i = 0; i < sizeof uses / sizeof uses[0]; i++)
-    if (strcmp(uses[i].kind, kind) == 0) from = uses[i].from;
-  cmd_journal_record(s, NULL, path, argc, argv, from);
+  const char *from[32];
+  char names[32][40];
+  int n = 0;
+  if (strcmp(kind, "time") == 0 || strcmp(kind, "phase") == 0) from[n++] = "run";
+  for (size_t i = 0; cmd_result_kind_at(i) && n < 31; i++) {
+    const cmd_result_kind *k = cmd_result_kind_at(i);
+    for (const char *const *p = k->plots; p && *p; p++)
+      if (strcmp(*p, kind) == 0) {
+        snprintf(names[n], sizeof names[n], "%s%s", k->name, k->max > 1 ? " *" : "");
+        from[n] = names[n];
+        n++;
+        break;
+      }
+  }
+  from[n] = NULL;
+  cmd_journal_record(s, NULL, path, argc, argv, n ? from : NULL);
 }
 
 /* Saves, records (for the report and save) and reports the figure; frees it

@@ -11,45 +11,27 @@
 #include "cmd_results.h"
 #include "stickslip/report.h"
 
-/* Storage for what the input points to: the session's cycles, figures,
- * fatigue estimate and controller comparison in the library's types. */
+/* Storage for what the input points to: the figures in the library's type,
+ * and the parts the kinds of result fill (cmd_results.h). */
 typedef struct report_store {
-  ss_report_cycle cycles[CMD_RES_CYCLES];
   ss_report_figure figs[CMD_RES_FIGS];
-  ss_report_fatigue fatigue;
-  ss_report_ctl control;
+  cmd_report_parts parts;
 } report_store;
 
-/* The report's input from the session s and its results res (may be NULL). */
+/* The report's input from the session s and its results res (may be NULL):
+ * each result hands its part (its kind's report), in the order kept. */
 static void report_input(cmd_session *s, const cmd_results *res, const ss_claim_runs *claims,
                          const char *base, report_store *st, ss_report_input *in) {
   *in = (ss_report_input){.p = &s->p, .stop = s->stop, .claims = claims, .base = base};
   if (!res) return;
-  if (res->have_char) {
-    in->chr_exact = &res->chr_exact;
-    in->chr_paper = res->chr_paper_ok ? &res->chr_paper : NULL;
-  }
-  in->eq_p = res->have_eq ? &res->eq_p : NULL;
-  for (int i = 0; i < res->ncycles; i++)
-    st->cycles[i] = (ss_report_cycle){res->cycles[i].label, &res->cycles[i].p, &res->cycles[i].orb};
-  in->cycles = st->cycles, in->ncycles = res->ncycles;
-  in->bound = res->bound, in->nbound = res->nbound;
-  in->sweep = res->have_sweep && res->sweep_spec.transient ? &res->sweep : NULL;
-  if (res->have_fatigue) {
-    st->fatigue = (ss_report_fatigue){res->fat_series, res->fat_t0, res->fat_t1, res->fat_periodic,
-                                      res->fat_sn, res->fat_damage};
-    in->fatigue = &st->fatigue;
-  }
+  st->parts.in = in;
+  in->cycles = st->parts.cycles;
+  for (int i = 0; i < res->n; i++)
+    if (res->r[i].kind->report) res->r[i].kind->report(&res->r[i], &st->parts);
   for (int i = 0; i < res->nfig; i++)
     st->figs[i] = (ss_report_figure){res->figs[i].path, res->figs[i].caption,
                                      res->figs[i].preview, res->figs[i].preview_len};
   in->figs = st->figs, in->nfig = res->nfig;
-  if (res->have_onset) in->onset = &res->onset, in->onset_p = &res->onset_p;
-  if (res->have_control) {
-    st->control = (ss_report_ctl){&res->ctl_p, res->ctl_T, res->ctl_settle, res->ctl_n, res->ctl};
-    in->control = &st->control;
-  }
-  if (res->have_follow) in->follow_spec = &res->follow_spec, in->follow = &res->follow;
 }
 
 static int report_cmd(cmd_session *s, int argc, char **argv) {

@@ -3,29 +3,140 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "cmd_journal.h"
 #include "cmd_results.h"
+
+#define CMD_RESULT_ADDR(k) &k,
+static const cmd_result_kind *const kinds[] = {CMD_RESULT_KINDS(CMD_RESULT_ADDR) NULL};
+#undef CMD_RESULT_ADDR
+
+const cmd_result_kind *cmd_result_kind_at(size_t i) {
+  return i < sizeof kinds / sizeof kinds[0] ? kinds[i] : NULL;
+}
 
 cmd_results *cmd_results_get(cmd_session *s) {
   if (!s->res) s->res = calloc(1, sizeof *s->res);
   return s->res;
 }
 
+static void result_free(cmd_result *r) {
+  if (r->kind->free) r->kind->free(r->value);
+  free(r->value);
+  r->value = NULL;
+}
+
 void cmd_results_free(cmd_results *r) {
   if (!r) return;
-  for (int i = 0; i < r->ncycles; i++) {
-    ss_orbit_free(&r->cycles[i].orb);
-    ss_run_free(r->cycles[i].path);
-  }
-  if (r->have_sweep) ss_sweep_result_free(&r->sweep);
-  if (r->have_cbranch) ss_cycle_branch_free(&r->cbranch);
-  if (r->have_sbranch) ss_branches_free(&r->sbranch);
-  if (r->have_bif2) ss_bif2_free(&r->bif2);
-  if (r->have_onset) ss_onset_free(&r->onset), ss_bif2_free(&r->onset_hopf);
-  if (r->have_fatigue) ss_rainflow_free(&r->fat_rf);
-  if (r->have_follow) ss_follow_result_free(&r->follow);
-  if (r->have_basin) ss_basin_result_free(&r->basin);
+  for (int i = 0; i < r->n; i++) result_free(&r->r[i]);
+  free(r->r);
   for (int i = 0; i < r->nfig; i++) free(r->figs[i].preview), free(r->figs[i].caption);
   free(r);
+}
+
+cmd_result *cmd_result_keep(cmd_session *s, const cmd_result_kind *k, const char *name,
+                            void *value) {
+  cmd_results *res = cmd_results_get(s);
+  void *v = res ? malloc(k->size) : NULL;
+  if (!name) name = "";
+  int at = -1, count = 0, first = -1;
+  for (int i = 0; v && i < res->n; i++) {
+    if (res->r[i].kind != k) continue;
+    if (strcmp(res->r[i].name, name) == 0) at = i;
+    if (first < 0) first = i;
+    count++;
+  }
+  if (v && at < 0 && count >= (k->max > 0 ? k->max : 1)) {
+    result_free(&res->r[first]); /* the first kept of the kind goes */
+    memmove(&res->r[first], &res->r[first + 1], sizeof res->r[0] * (size_t)(res->n - first - 1));
+    res->n--;
+  }
+  if (v && at < 0 && res->n == res->cap) {
+    int cap = res->cap ? 2 * res->cap : 16;
+    cmd_result *nr = realloc(res->r, sizeof *nr * (size_t)cap);
+    if (nr) res->r = nr, res->cap = cap;
+    else free(v), v = NULL;
+  }
+  if (!v) {
+    if (k->free) k->free(value);
+    return NULL;
+  }
+  memcpy(v, value, k->size);
+  cmd_result *r;
+  if (at >= 0) {
+    r = &res->r[at];
+    result_free(r);
+  } else {
+    r = &res->r[res->n++];
+    memset(r, 0, sizeof *r);
+    r->kind = k;
+    snprintf(r->name, sizeof r->name, "%s", name);
+  }
+  r->value = v;
+  r->serial = ++res->serial;
+  return r;
+}
+
+const cmd_result *cmd_result_next(const cmd_session *s, const cmd_result_kind *k,
+                                  const cmd_result *prev) {
+  const cmd_results *res = s->res;
+  if (!res) return NULL;
+  for (int i = prev ? (int)(prev - res->r) + 1 : 0; i < res->n; i++)
+    if (res->r[i].kind == k) return &res->r[i];
+  return NULL;
+}
+
+const cmd_result *cmd_result_last(const cmd_session *s, const cmd_result_kind *k) {
+  const cmd_result *best = NULL;
+  for (const cmd_result *r = NULL; (r = cmd_result_next(s, k, r));)
+    if (!best || r->serial > best->serial) best = r;
+  return best;
+}
+
+void *cmd_result_value(const cmd_session *s, const cmd_result_kind *k) {
+  const cmd_result *r = cmd_result_last(s, k);
+  return r ? r->value : NULL;
+}
+
+const cmd_result *cmd_result_named(const cmd_session *s, const cmd_result_kind *k,
+                                   const char *name) {
+  for (const cmd_result *r = NULL; (r = cmd_result_next(s, k, r));)
+    if (strcmp(r->name, name) == 0) return r;
+  return NULL;
+}
+
+void cmd_result_slot(const cmd_result *r, char *buf, size_t size) {
+  if (r->kind->max > 1) snprintf(buf, size, "%s %s", r->kind->name, r->name);
+  else snprintf(buf, size, "%s", r->kind->name);
+}
+
+long cmd_result_remember(cmd_session *s, const cmd_result *r, int argc, char **argv,
+                         const char *const *from) {
+  char slot[96], words[CMD_LINE_MAX];
+  cmd_result_slot(r, slot, sizeof slot);
+  int partial = r->kind->save ? r->kind->save(r->value, words, sizeof words) : 0;
+  if (partial <= 0) {
+    long id = cmd_journal_record(s, slot, NULL, argc, argv, from);
+    if (partial < 0)
+      cmd_journal_note(s, id, "the %s is partial and the points computed do not fit in a line",
+                       r->kind->name);
+    return id;
+  }
+  /* the command with the kind's words after it, replacing the same option
+   * given before (a partial replay interrupted again) */
+  char *av[CMD_ARGS_MAX + 1], *wv[8];
+  int nw = 0;
+  for (char *t = strtok(words, " "); t && nw < 8; t = strtok(NULL, " ")) wv[nw++] = t;
+  int n = 0;
+  for (int i = 0; i < argc && n < CMD_ARGS_MAX - nw; i++) {
+    if (nw && strcmp(argv[i], wv[0]) == 0 && i + 1 < argc) {
+      i++; /* the option and its value */
+      continue;
+    }
+    av[n++] = argv[i];
+  }
+  for (int i = 0; i < nw; i++) av[n++] = wv[i];
+  av[n] = NULL;
+  return cmd_journal_record(s, slot, NULL, n, av, from);
 }
 
 void cmd_results_add_figure(cmd_session *s, const char *path, const char *kind,

@@ -1,15 +1,25 @@
 /* What the analysis and figure commands computed in this session, kept so
  * that later commands can use it: `plot characteristic` marks the equilibria
- * found by `equilibria`, `plot sweep` draws the last sweep, and `report`
- * writes everything with the figures and their captions.
+ * found by `equilibria`, `plot sweep` draws the last sweep, `report` writes
+ * everything with the figures and their captions, `save` replays it.
+ *
+ * Every kind of result is described once, by a cmd_result_kind: its name,
+ * how to free a value, the figures drawn from it, its part of the report and
+ * the words that make its command replay to a partial value (save).  The
+ * session keeps a list of results (cmd_result), each a value of one kind
+ * under a name ("" for the one result of most kinds; a limit cycle's label),
+ * replaced as a whole when its command runs again with the same name.
  *
  * Ownership: the session owns one cmd_results (s->res, created on first use
- * by cmd_results_get and freed by cmd_session_free).  Each slot is replaced
- * as a whole by the command that fills it; pointers inside (cycle series,
- * sweep points, rainflow cycles) are owned by the slot and freed when it is
- * replaced. */
+ * by cmd_results_get and freed by cmd_session_free); each result owns its
+ * value and what the value points to (cycle series, sweep points, rainflow
+ * cycles), freed by the kind's free when it is replaced.
+ *
+ * Adding a kind of result: see cmd.h ("Adding a kind of result"). */
 #ifndef STICKSLIP_CMD_RESULTS_H
 #define STICKSLIP_CMD_RESULTS_H
+
+#include <stdio.h>
 
 #include "stickslip/analysis.h"
 #include "stickslip/attractor.h"
@@ -20,51 +30,150 @@
 #define CMD_RES_FIGS 64
 #define CMD_RES_CTL 8
 
-typedef struct cmd_results {
-  /* characteristic: the exact and the paper-rounded construction */
-  int have_char;
-  ss_params char_p;              /* parameters it was computed for */
-  ss_characteristic chr_exact, chr_paper;
-  int chr_paper_ok;              /* 0 when the paper variant failed (see msg) */
-  int chr_paper_case;            /* the paper's column applies */
+struct cmd_session;
+struct cmd_result;
 
-  /* equilibria of the parameters in char_p / eq_p */
-  int have_eq;
-  ss_params eq_p;
+/* What the report is handed (cmd_report.c): the input and the storage the
+ * kinds' report functions fill it from. */
+typedef struct cmd_report_parts {
+  ss_report_input *in;
+  ss_report_cycle cycles[CMD_RES_CYCLES];
+  ss_report_fatigue fatigue;
+  ss_report_ctl control;
+} cmd_report_parts;
+
+/* One kind of result. */
+typedef struct cmd_result_kind {
+  const char *name;   /* "sweep": in messages and the journal's slot (with the
+                         result's name after it: "cycle M0=15300") */
+  size_t size;        /* bytes of a value */
+  int max;            /* results of the kind kept side by side under different
+                         names; beyond it the oldest goes */
+  void (*free)(void *value);      /* frees what the value owns; NULL: nothing */
+  const char *const *plots;       /* the figures (plot KIND) drawn from it, ended
+                                     by NULL: save replays them after it; or NULL */
+  /* its part of the report (NULL: the report does not show it); called for
+   * each result of the kind in the order they were first kept */
+  void (*report)(const struct cmd_result *r, cmd_report_parts *rp);
+  /* save: for a value its command does not compute again as it was given (a
+   * partial result), the words that, appended to the command, make it
+   * compute this value; returns 1 with them in words, 0 when the command
+   * replays as it is, -1 when the words do not fit (not replayable) */
+  int (*save)(const void *value, char *words, size_t size);
+} cmd_result_kind;
+
+/* A result: a value of a kind, under a name. */
+typedef struct cmd_result {
+  const cmd_result_kind *kind;
+  char name[64];      /* "" or, for kinds kept side by side, the label */
+  long serial;        /* when it was last kept: larger is more recent */
+  void *value;        /* kind->size bytes, owned */
+} cmd_result;
+
+#define CMD_RESULT_KINDS(X)                                                            \
+  X(cmd_kind_char) X(cmd_kind_eq) X(cmd_kind_cycle) X(cmd_kind_sweep)                  \
+  X(cmd_kind_follow) X(cmd_kind_basin) X(cmd_kind_fatigue) X(cmd_kind_control)         \
+  X(cmd_kind_branch_cycle) X(cmd_kind_branch_steady) X(cmd_kind_branch_hopf)           \
+  X(cmd_kind_branch_onset)
+#define CMD_RESULT_DECLARE(k) extern const cmd_result_kind k;
+CMD_RESULT_KINDS(CMD_RESULT_DECLARE)
+#undef CMD_RESULT_DECLARE
+
+/* ---- The values of the kinds -------------------------------------------------- */
+
+/* characteristic: the exact and the paper-rounded construction */
+typedef struct cmd_res_char {
+  ss_params p;                   /* parameters it was computed for */
+  ss_characteristic exact, paper;
+  int paper_ok;                  /* 0 when the paper variant failed */
+  int paper_case;                /* the paper's column applies */
+} cmd_res_char;
+
+/* equilibria */
+typedef struct cmd_res_eq {
+  ss_params p;
   ss_equilibria eq;
+} cmd_res_eq;
 
-  /* limit cycles, one per label ("M0=15300"), latest replacing same label */
-  int ncycles;
-  struct {
-    char label[64];
-    ss_params p;
-    double t_offset;             /* s, 0 (kept for the figure captions) */
-    ss_orbit orb;                /* the periodic orbit (limitcycle), owned */
-    ss_run *path;                /* one period of it on a fine grid, owned (may be NULL) */
-  } cycles[CMD_RES_CYCLES];
+/* limitcycle: one per label ("M0=15300") */
+typedef struct cmd_res_cycle {
+  ss_params p;
+  double t_offset;               /* s, 0 (kept for the figure captions) */
+  ss_orbit orb;                  /* the periodic orbit, owned */
+  ss_run *path;                  /* one period of it on a fine grid, owned (may be NULL) */
+} cmd_res_cycle;
 
-  /* the last sweep (1-D or map) and the stability boundaries found in it */
-  int have_sweep;
-  ss_sweep_spec sweep_spec;      /* callbacks and stop cleared */
-  ss_sweep_result sweep;         /* owned (ss_sweep_result_free) */
-  int nbound;
+/* sweep (1-D or map) and the stability boundaries found in it */
+typedef struct cmd_res_sweep {
+  ss_sweep_spec spec;            /* callbacks and stop cleared */
+  ss_sweep_result r;             /* owned */
+  int nbound;                    /* bound[] keeps the first CMD_RES_BOUNDS */
   ss_boundary bound[CMD_RES_BOUNDS];
+  int nbound_found;              /* found in all */
+} cmd_res_sweep;
 
-  /* the last branch of cycles (branch cycle) */
-  int have_cbranch;
-  ss_params cbranch_p;           /* the parameters of its start cycle */
-  char cbranch_label[64];        /* the start cycle's label */
-  ss_cycle_branch cbranch;       /* owned (ss_cycle_branch_free) */
+/* sweep ... follow */
+typedef struct cmd_res_follow {
+  ss_follow_spec spec;           /* callbacks and stop cleared */
+  ss_follow_result r;            /* owned */
+} cmd_res_follow;
 
-  /* the last fatigue estimate */
-  int have_fatigue;
-  ss_params fat_p;
-  char fat_series[32];           /* "Mshaft" */
-  double fat_t0, fat_t1;         /* s, window counted */
-  int fat_periodic;
-  ss_sn_curve fat_sn;
-  ss_damage fat_damage;
-  ss_rainflow fat_rf;            /* owned (ss_rainflow_free) */
+/* basin */
+typedef struct cmd_res_basin {
+  ss_basin_spec spec;            /* callbacks and stop cleared */
+  ss_basin_result r;             /* owned */
+} cmd_res_basin;
+
+/* fatigue */
+typedef struct cmd_res_fatigue {
+  ss_params p;
+  char series[32];               /* "Mshaft" */
+  double t0, t1;                 /* s, window counted */
+  int periodic;
+  ss_sn_curve sn;
+  ss_damage damage;
+  ss_rainflow rf;                /* owned */
+} cmd_res_fatigue;
+
+/* control: per M0, the drive without [0] and with [1] the controller,
+ * measured over [settle, T] */
+typedef struct cmd_res_control {
+  ss_params p;                   /* the controller's parameters */
+  double T, settle;              /* s */
+  int n;
+  ss_report_ctl_case c[CMD_RES_CTL];
+} cmd_res_control;
+
+/* branch steady, branch cycle, branch hopf, branch onset */
+typedef struct cmd_res_branch_steady {
+  ss_params p;
+  ss_branches b;                 /* owned */
+} cmd_res_branch_steady;
+
+typedef struct cmd_res_branch_cycle {
+  ss_params p;                   /* the parameters of its start cycle */
+  char label[64];                /* the start cycle's label */
+  ss_cycle_branch b;             /* owned */
+} cmd_res_branch_cycle;
+
+typedef struct cmd_res_branch_hopf {
+  ss_params p;
+  ss_bif2 b;                     /* owned */
+} cmd_res_branch_hopf;
+
+typedef struct cmd_res_branch_onset {
+  ss_params p;
+  ss_onset o;                    /* owned */
+  ss_bif2 hopf;                  /* the Hopf curve over the same range (owned) */
+  double tangent_M0;             /* Nm, 2 m_R/u of the exact construction (NaN none) */
+} cmd_res_branch_onset;
+
+/* ---- The session's results ------------------------------------------------------ */
+
+typedef struct cmd_results {
+  cmd_result *r;                 /* in the order first kept */
+  int n, cap;
+  long serial;                   /* of the last kept */
 
   /* figures written, in order, for the report */
   int nfig;
@@ -78,50 +187,41 @@ typedef struct cmd_results {
                                     not show PDF inline), else NULL */
     size_t preview_len;
   } figs[CMD_RES_FIGS];
-
-  /* the most recent limit cycle: 0 for none, else 1 + its index in cycles[] */
-  int last_cycle;
-  /* boundaries the last sweep found in all (bound[] keeps the first
-   * CMD_RES_BOUNDS of them) */
-  int nbound_found;
-
-  /* the last adhesion-controller comparison (cmd_control.c): per M0, the drive
-   * without [0] and with [1] the controller, measured over [settle, T] */
-  int have_control;
-  ss_params ctl_p;               /* the controller's parameters */
-  double ctl_T, ctl_settle;      /* s */
-  int ctl_n;
-  ss_report_ctl_case ctl[CMD_RES_CTL]; /* stickslip/report.h */
-  /* the last steady branch (branch steady), the last Hopf/fold curves in two
-   * parameters (branch hopf) and the last onset curve (branch onset), for
-   * plot branch, plot map and plot onset */
-  int have_sbranch;
-  ss_params sbranch_p;
-  ss_branches sbranch;           /* owned (ss_branches_free) */
-  int have_bif2;
-  ss_params bif2_p;
-  ss_bif2 bif2;                  /* owned (ss_bif2_free) */
-  int have_onset;
-  ss_params onset_p;
-  ss_onset onset;                /* owned (ss_onset_free) */
-  ss_bif2 onset_hopf;            /* the Hopf curve over the same range (owned) */
-  double onset_tangent_M0;       /* Nm, 2 m_R/u of the exact construction (NaN none) */
-  /* the last following sweep (sweep ... follow) and basin (src/cmd/cmd_basin.c);
-   * follow_latest: the following sweep is newer than the last plain sweep
-   * (plot sweep draws the newer) */
-  int have_follow, follow_latest;
-  ss_follow_spec follow_spec;    /* callbacks and stop cleared */
-  ss_follow_result follow;       /* owned (ss_follow_result_free) */
-  int have_basin;
-  ss_basin_spec basin_spec;      /* callbacks and stop cleared */
-  ss_basin_result basin;         /* owned (ss_basin_result_free) */
 } cmd_results;
 
-struct cmd_session;
 /* The session's results, created (zeroed) on first use; NULL when out of memory. */
 cmd_results *cmd_results_get(struct cmd_session *s);
-/* Frees what the slots own and the struct. */
+/* Frees every result and the struct. */
 void cmd_results_free(cmd_results *r);
+
+/* Keeps *value (kind->size bytes, copied; what it points to is taken over)
+ * as the result of kind k under name (NULL or "": the kind's one result),
+ * replacing the one of the same name in place, else appended (beyond k->max
+ * of the kind, the first kept of them goes).  Returns the result, or NULL
+ * when out of memory (then the value was freed with the kind's free). */
+cmd_result *cmd_result_keep(struct cmd_session *s, const cmd_result_kind *k, const char *name,
+                            void *value);
+/* The most recently kept result of kind k, or NULL. */
+const cmd_result *cmd_result_last(const struct cmd_session *s, const cmd_result_kind *k);
+/* Its value, or NULL. */
+void *cmd_result_value(const struct cmd_session *s, const cmd_result_kind *k);
+/* The result of kind k named name, or NULL. */
+const cmd_result *cmd_result_named(const struct cmd_session *s, const cmd_result_kind *k,
+                                   const char *name);
+/* The results of kind k in the order first kept: after prev (NULL: the first);
+ * NULL after the last. */
+const cmd_result *cmd_result_next(const struct cmd_session *s, const cmd_result_kind *k,
+                                  const cmd_result *prev);
+/* The table of kinds: i = 0, 1, ... until NULL. */
+const cmd_result_kind *cmd_result_kind_at(size_t i);
+/* The journal slot of a result: "sweep", "cycle M0=15300". */
+void cmd_result_slot(const cmd_result *r, char *buf, size_t size);
+/* Records the command argv as the maker of result r for save (cmd_journal.h),
+ * made from the slots `from` (NULL: none), with the words of the kind's save
+ * for a partial value.  Returns the journal entry's id, 0 when none. */
+long cmd_result_remember(struct cmd_session *s, const cmd_result *r, int argc, char **argv,
+                         const char *const *from);
+
 /* Records a figure for the report (the oldest is dropped beyond CMD_RES_FIGS;
  * a figure written again to the same path replaces its entry). */
 void cmd_results_add_figure(struct cmd_session *s, const char *path, const char *kind,

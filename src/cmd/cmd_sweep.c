@@ -345,19 +345,19 @@ static size_t print_failed(cmd_session *s, const ss_sweep_spec *sp, const ss_swe
   return ndone;
 }
 
-void ana_keep_sweep(cmd_results *res, const ss_sweep_spec *sp, const ss_sweep_result *r,
-                    const ss_sweep_found *T) {
-  if (res->have_sweep) ss_sweep_result_free(&res->sweep);
-  res->have_sweep = 1;
-  res->follow_latest = 0;
-  res->sweep_spec = *sp;
-  res->sweep_spec.progress = NULL;
-  res->sweep_spec.user = NULL;
-  res->sweep_spec.stop = NULL;
-  res->sweep = *r;
-  res->nbound = T->nb < CMD_RES_BOUNDS ? T->nb : CMD_RES_BOUNDS;
-  if (res->nbound) memcpy(res->bound, T->b, sizeof T->b[0] * (size_t)res->nbound);
-  res->nbound_found = T->nb;
+const cmd_result *ana_keep_sweep(cmd_session *s, const ss_sweep_spec *sp,
+                                ss_sweep_result *r, const ss_sweep_found *T) {
+  cmd_res_sweep v;
+  memset(&v, 0, sizeof v);
+  v.spec = *sp;
+  v.spec.progress = NULL;
+  v.spec.user = NULL;
+  v.spec.stop = NULL;
+  v.r = *r;
+  v.nbound = T->nb < CMD_RES_BOUNDS ? T->nb : CMD_RES_BOUNDS;
+  if (v.nbound) memcpy(v.bound, T->b, sizeof T->b[0] * (size_t)v.nbound);
+  v.nbound_found = T->nb;
+  return cmd_result_keep(s, &cmd_kind_sweep, NULL, &v);
 }
 
 static void print_sweep_title(cmd_session *s, const ss_sweep_spec *sp, const ss_sweep_result *r) {
@@ -411,7 +411,8 @@ static int sweep_report(cmd_session *s, int argc, char **argv, const ss_sweep_sp
   if (do_bound && !partial) print_transitions(s, sp, T, bnote, bound_tol);
   size_t nfail, ndone = print_failed(s, sp, r, &nfail);
   int all_failed = !partial && ndone > 0 && nfail == ndone;
-  if (!partial && !all_failed) cmd_remember(s, "sweep", argc, argv);
+  if (!partial && !all_failed)
+    cmd_result_remember(s, cmd_result_last(s, &cmd_kind_sweep), argc, argv, NULL);
   if (a->of.path) {
     char *command = sweep_command(argc, argv);
     int wrc = cmd_sweep_write(s, a->of.argi, a->of.path, a->of.fmt, sp, r, command, T->b, T->nb,
@@ -459,8 +460,25 @@ int cmd_sweep(cmd_session *s, int argc, char **argv) {
   }
   ss_sweep_fill_pending(&sp, &r); /* points not computed (Ctrl-C) */
   sp.stop = NULL;
-  ana_keep_sweep(res, &sp, &r, &T);
+  if (!ana_keep_sweep(s, &sp, &r, &T)) {
+    ss_sweep_found_free(&T);
+    return cmd_fail(s, -1, "out of memory");
+  }
   rc = sweep_report(s, argc, argv, &sp, &r, &a, do_bound, bound_tol, &T, bnote);
   ss_sweep_found_free(&T);
   return rc;
 }
+
+/* ---- The result it keeps (cmd_results.h) -------------------------------------- */
+
+static void sweep_free(void *value) { ss_sweep_result_free(&((cmd_res_sweep *)value)->r); }
+
+static void sweep_report_part(const cmd_result *r, cmd_report_parts *rp) {
+  const cmd_res_sweep *v = r->value;
+  rp->in->bound = v->bound, rp->in->nbound = v->nbound;
+  rp->in->sweep = v->spec.transient ? &v->r : NULL;
+}
+
+static const char *const sweep_plots[] = {"sweep", "map", NULL};
+const cmd_result_kind cmd_kind_sweep = {"sweep", sizeof(cmd_res_sweep), 1, sweep_free,
+                                        sweep_plots, sweep_report_part, NULL};

@@ -190,6 +190,10 @@ typedef struct ss_basin_spec {
   ss_attractor_opts att;
   int threads;                /* 0: all online cores */
   int shard_k, shard_n;       /* part k (0-based) of n of the grid (i1 fastest) */
+  /* NULL: every point of the shard; else one flag per point of the shard:
+   * only those flagged are computed, the others are left as a stop leaves
+   * them (the points an interrupted basin computed, computed again) */
+  const unsigned char *only;
   void (*progress)(void *user, size_t done, size_t total);
   void *user;
   const volatile sig_atomic_t *stop;
@@ -237,8 +241,9 @@ void ss_basin_start(const ss_basin_spec *s, const double x0[SS_NY], int i1, int 
  * two coordinates set, its attractor by ss_attractor_find, on a pool of
  * threads (the result does not depend on their number); then the categories.
  * SS_EINVAL for a bad spec, SS_ENOTFOUND when base_state is STEADY and there
- * is no stable sliding state, SS_EINTR when stopped (partial).  Free with
- * ss_basin_result_free. */
+ * is no stable sliding state, SS_EINTR when stopped (partial).  With `only`,
+ * SS_OK when every flagged point was computed (partial when some are not
+ * flagged).  Free with ss_basin_result_free. */
 int ss_basin_run(const ss_basin_spec *spec, ss_basin_result *out, ss_error *err);
 void ss_basin_result_free(ss_basin_result *r);
 

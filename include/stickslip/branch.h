@@ -162,8 +162,9 @@ typedef struct ss_onset {
 
 /* p1 and p2 real-valued parameters that ss_branch_steady accepts (p1 != p2),
  * n2 >= 1.  Returns SS_OK (rows that failed carry their status and message),
- * SS_EINVAL for bad input, SS_EINTR when stopped (rows done are kept).  Free
- * with ss_onset_free always. */
+ * SS_EINVAL for bad input, SS_EINTR when stopped (rows done are kept; a row
+ * stopped midway keeps what the part of its branch computed shows, with
+ * status SS_EINTR and reached 0).  Free with ss_onset_free always. */
 int ss_onset_curve(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
                    double from2, double to2, int n2, const ss_onset_opts *o, ss_onset *out,
                    ss_error *err);

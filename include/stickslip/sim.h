@@ -78,6 +78,14 @@ typedef struct ss_run {
  * invalid input or lack of memory *out is NULL. */
 int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *stop,
                 ss_run **out, ss_error *err);
+/* ss_simulate to tend, stopped as Ctrl-C stops it, after the first step that
+ * reaches t_halt (0 < t_halt < tend): the run an interrupted ss_simulate
+ * computed, step for step and bit for bit, when t_halt is the t_reached it
+ * stopped at (what save replays).  The run is partial (t_reached >= t_halt);
+ * returns SS_OK when it got there, else as ss_simulate (SS_EINTR when stop
+ * was set before). */
+int ss_simulate_until(const ss_params *p, double tend, double t_halt,
+                      const volatile sig_atomic_t *stop, ss_run **out, ss_error *err);
 void ss_run_free(ss_run *run);
 
 /* Index of the output point nearest to time t (clamped to the run). */

@@ -100,6 +100,7 @@ static int basin_task(void *ctx, size_t i) {
   const basin_job *J = ctx;
   const ss_basin_spec *sp = J->sp;
   ss_basin_result *r = J->r;
+  if (sp->only && !sp->only[i]) return 0; /* left as a stop leaves it */
   size_t gi = r->first + i;
   int i1 = (int)(gi % (size_t)sp->n1), i2 = (int)(gi / (size_t)sp->n1);
   ss_sim_state st;
@@ -275,8 +276,13 @@ int ss_basin_run(const ss_basin_spec *sp, ss_basin_result *out, ss_error *err) {
                       .progress = sp->progress, .user = sp->user, .stop = sp->stop};
   out->done = ssi_parallel_for(&ps);
   categorise(sp, out);
-  if (out->done < out->count) {
-    out->partial = 1;
+  size_t asked = out->count;
+  if (sp->only) {
+    asked = 0;
+    for (size_t i = 0; i < out->count; i++) asked += sp->only[i] != 0;
+  }
+  if (out->done < out->count) out->partial = 1;
+  if (out->done < asked) {
     return ss_error_set(err, SS_EINTR, "basin stopped: %zu of %zu points done", out->done,
                         out->count);
   }

@@ -192,15 +192,21 @@ static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_
   rc = ss_cycle_continue(&q, p1, to, &small, &bo, o.stop, &b, err);
   int k_per = small.k;
   ss_orbit_free(&small);
-  if (rc) {
+  if (rc && !(rc == SS_EINTR && b.n > 0)) {
     ss_cycle_branch_free(&b);
     return rc;
   }
+  /* stopped (Ctrl-C): the points computed so far make the row, a partial one */
   out->st = b.st;
   out->npoints = b.n;
-  out->reached = b.reached;
+  out->reached = rc ? 0 : b.reached;
   snprintf(out->end, sizeof out->end, "%s", b.end);
   scan(&b, sub >= 0, lamH, out);
+  if (rc) {
+    if (branch) *branch = b;
+    else ss_cycle_branch_free(&b);
+    return rc;
+  }
   /* no stable cycle up to the margin: the branch followed on, up to
    * margin_max above the Hopf point */
   if (isnan(out->stable_min) && b.reached && b.n && o.margin_max > o.margin) {
@@ -215,14 +221,22 @@ static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_
       ss_cycle_branch_opts bo2 = o.branch;
       bo2.dir = 1;
       double to2 = fmin(p1->max, lamH + o.margin_max * fabs(lamH));
-      if (ss_cycle_continue(&q2, p1, to2, &o2, &bo2, o.stop, &b2, &e2) == SS_OK) {
+      int rc2 = ss_cycle_continue(&q2, p1, to2, &o2, &bo2, o.stop, &b2, &e2);
+      if (rc2 == SS_OK || rc2 == SS_EINTR) { /* stopped: the points so far, partial */
         scan(&b2, 0, lamH, out);
         out->npoints += b2.n;
-        out->reached = b2.reached;
+        out->reached = rc2 ? 0 : b2.reached;
         snprintf(out->end, sizeof out->end, "%s", b2.end);
         out->st.steps += b2.st.steps, out->st.rhs_evals += b2.st.rhs_evals;
       }
       ss_cycle_branch_free(&b2);
+      if (rc2 == SS_EINTR) {
+        ss_orbit_free(&o2);
+        if (err) *err = e2;
+        if (branch) *branch = b;
+        else ss_cycle_branch_free(&b);
+        return SS_EINTR;
+      }
     }
     ss_orbit_free(&o2);
   }

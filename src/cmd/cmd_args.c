@@ -128,8 +128,13 @@ int cmd_run_output(cmd_session *s, int rc, double wall, const out_file *of,
 
 int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const cmd_result *r,
                 int argc, char **argv) {
-  if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e->msg);
-  else if (out_rc == CMD_OK) cmd_result_remember(s, r, argc, argv, NULL);
+  if (rc == SS_EINTR) {
+    cmd_fail(s, -1, "%s", e->msg);
+    /* a kind that says how to replay a partial value: what was computed */
+    if (r && r->kind->save) cmd_result_remember(s, r, argc, argv, NULL);
+  } else if (out_rc == CMD_OK) {
+    cmd_result_remember(s, r, argc, argv, NULL);
+  }
   return out_rc;
 }
 

@@ -108,10 +108,47 @@ static int parse_grid(cmd_session *s, char **argv, ss_basin_spec *sp) {
 }
 
 /* The grid and the options after it. */
+/* `points LIST` at word i: the grid's indices ("0-57,59,61-80", i1 fastest)
+ * of the points to compute, as a flag per point of the shard in *mask
+ * (malloc'd).  The points an interrupted basin computed: save writes them so. */
+static int opt_points(cmd_session *s, char **argv, int i, const ss_basin_spec *sp,
+                      unsigned char **mask) {
+  size_t total = (size_t)sp->n1 * (size_t)sp->n2, first, count;
+  ss_sweep_shard_range(total, sp->shard_k, sp->shard_n, &first, &count);
+  unsigned char *m = calloc(count ? count : 1, 1);
+  if (!m) return cmd_fail(s, -1, "out of memory");
+  for (const char *p = argv[i + 1]; *p;) {
+    char *end;
+    unsigned long a = strtoul(p, &end, 10), b = a;
+    if (end == p || *p == '-' || *p == '+') goto bad;
+    if (*end == '-') {
+      const char *q = end + 1;
+      b = strtoul(q, &end, 10);
+      if (end == q || *q == '-' || *q == '+' || b < a) goto bad;
+    }
+    if (*end && *end != ',') goto bad;
+    if (b < first || a >= first + count) {
+      free(m);
+      return cmd_fail(s, i + 1, "points %lu-%lu: outside the %s (grid indices %zu .. %zu)", a, b,
+                      sp->shard_n > 1 ? "shard" : "grid", first, first + count - 1);
+    }
+    for (unsigned long k = a; k <= b && k < first + count; k++)
+      if (k >= first) m[k - first] = 1;
+    p = *end ? end + 1 : end;
+  }
+  *mask = m;
+  return CMD_OK;
+bad:
+  free(m);
+  return cmd_fail(s, i + 1, "points '%s': expected grid indices and ranges, e.g. 0-57,59,61-80",
+                  argv[i + 1]);
+}
+
 static int parse_basin(cmd_session *s, int argc, char **argv, ss_basin_spec *sp, out_file *of,
-                       const char **around_label) {
+                       const char **around_label, unsigned char **mask) {
   if (parse_grid(s, argv, sp)) return CMD_ERR;
   long threads = 0;
+  int points_i = 0;
   for (int i = 9; i < argc; i++) {
     const char *w = argv[i];
     int rc = CMD_OK;
@@ -123,17 +160,23 @@ static int parse_basin(cmd_session *s, int argc, char **argv, ss_basin_spec *sp,
       rc = cmd_opt_threads(s, argc, argv, i++, 1024, &threads);
     } else if (strcmp(w, "shard") == 0) {
       rc = opt_shard(s, argc, argv, i++, sp);
+    } else if (strcmp(w, "points") == 0) {
+      rc = cmd_need_value(s, argc, i, "points");
+      points_i = i++;
     } else if (strcmp(w, "to") == 0) {
       int k = cmd_take_to(s, argc, argv, i, of);
       if (k < 0) return CMD_ERR;
       i += k - 1;
     } else {
       return cmd_fail(s, i, "unexpected '%s': accepted around initial|steady, transient T, "
-                            "threads K, shard K/N, to FILE; usage: %s", w, s->cur_cmd->usage);
+                            "threads K, shard K/N, points LIST, to FILE; usage: %s", w,
+                      s->cur_cmd->usage);
     }
     if (rc) return rc;
   }
   sp->threads = (int)threads;
+  if (points_i && opt_points(s, argv, points_i, sp, mask)) return CMD_ERR;
+  sp->only = *mask;
   return CMD_OK;
 }
 
@@ -191,14 +234,23 @@ static int cmd_basin(cmd_session *s, int argc, char **argv) {
   sp.base = s->p;
   out_file of = {0};
   const char *around_label = NULL;
-  if (parse_basin(s, argc, argv, &sp, &of, &around_label)) return CMD_ERR;
+  unsigned char *mask = NULL;
+  if (parse_basin(s, argc, argv, &sp, &of, &around_label, &mask)) {
+    free(mask);
+    return CMD_ERR;
+  }
   cmd_results *res = cmd_results_get(s);
-  if (!res) return cmd_fail(s, -1, "out of memory");
+  if (!res) {
+    free(mask);
+    return cmd_fail(s, -1, "out of memory");
+  }
   ss_basin_result r;
   ss_error e = {0, ""};
   double wall;
   int rc = cmd_run_progress(s, "basin", &sp.progress, &sp.user, &sp.stop, run_basin, &sp, &r, &e,
                             &wall);
+  free(mask);
+  sp.only = NULL; /* the result says which points were computed */
   if (rc && rc != SS_EINTR) {
     ss_basin_result_free(&r);
     return cmd_fail(s, -1, "%s", e.msg);
@@ -217,6 +269,7 @@ static const cmd_opt basin_opts[] = {{"around", "choice", around_choices},
                                      {"transient", "num", NULL},
                                      {"threads", "num", NULL},
                                      {"shard", "text", NULL},
+                                     {"points", "text", NULL},
                                      {"to", "file", NULL},
                                      {NULL, NULL, NULL}};
 static const cmd_syntax basin_syntax[] = {
@@ -226,7 +279,7 @@ static const cmd_syntax basin_syntax[] = {
 static const cmd_def cmds[] = {
     {"basin",
      "basin C1 FROM1 TO1 N1 C2 FROM2 TO2 N2 [around initial|steady|cycle] [transient T] [threads K] "
-     "[shard K/N] [to FILE]",
+     "[shard K/N] [points LIST] [to FILE]",
      "which start states reach which attractor (basins of attraction)",
      "Maps the attractors that start states on an N1 x N2 grid of two coordinates\n"
      "reach, at the current parameters.  Coordinates: w1, w2, wr (the wheels' and the\n"
@@ -249,6 +302,9 @@ static const cmd_def cmds[] = {
      "  threads K     threads (default: all cores); results do not depend on K\n"
      "  shard K/N     only part K of N of the grid points (grid order, C1 fastest);\n"
      "                categories are those of the part\n"
+     "  points LIST   only the grid points of LIST (indices, C1 fastest, and ranges:\n"
+     "                0-57,59): the others are left as Ctrl-C leaves them; save\n"
+     "                writes an interrupted basin so, to replay the points it computed\n"
      "  to FILE       .csv: one row per point (index, i1, i2, C1, C2, category, label,\n"
      "                attractor, period [s], freq [Hz], w1 and Mshaft min/max, mu_max,\n"
      "                sticks, slip, lyapunov, unstable_period, message); .json: the\n"
@@ -269,6 +325,29 @@ const cmd_family cmd_family_basin = {"basin", "Attractors", cmds};
 
 static void basin_free(void *value) { ss_basin_result_free(&((cmd_res_basin *)value)->r); }
 
+/* save: a partial basin as the points it computed (points LIST) */
+static int basin_save(const void *value, char *words, size_t size) {
+  const cmd_res_basin *v = value;
+  const ss_basin_result *r = &v->r;
+  if (!r->partial) return 0;
+  size_t len = (size_t)snprintf(words, size, "points ");
+  int any = 0;
+  for (size_t i = 0; i < r->count; i++) {
+    if (r->cat[i] < 0 || (i > 0 && r->cat[i - 1] >= 0)) continue;
+    size_t j = i;
+    while (j + 1 < r->count && r->cat[j + 1] >= 0) j++;
+    char one[48];
+    if (j > i) snprintf(one, sizeof one, "%s%zu-%zu", any ? "," : "", r->first + i, r->first + j);
+    else snprintf(one, sizeof one, "%s%zu", any ? "," : "", r->first + i);
+    if (len + strlen(one) + 1 > size || len + strlen(one) > 2000) return -1;
+    strcpy(words + len, one);
+    len += strlen(one);
+    any = 1;
+  }
+  if (!any) return -1; /* nothing computed: nothing to replay */
+  return 1;
+}
+
 static const char *const basin_plots[] = {"basin", NULL};
 const cmd_result_kind cmd_kind_basin = {"basin", sizeof(cmd_res_basin), 1, basin_free,
-                                        basin_plots, NULL, NULL};
+                                        basin_plots, NULL, basin_save};

@@ -108,7 +108,9 @@ static void print_rows(cmd_session *s, const onset_args *A, const ss_onset *O) {
     const char *bn = isnan(r->stable_min) ? "-" : ss_fmt_onset_bound_name(r->stable_kind);
     snprintf(c[9], 48, "%zu", r->npoints);
     const char *row[] = {c[0], fmtv(r->hopf, "%.2f", c[1], 48), fmtv(r->hopf_freq, "%.2f", c[2], 48),
-                         r->status == SS_OK ? ss_fmt_hopf_kind_name(r->subcritical) : "-",
+                         r->status == SS_OK || r->subcritical >= 0
+                             ? ss_fmt_hopf_kind_name(r->subcritical)
+                             : "-",
                          fmtv(r->stable_min, "%.2f", c[4], 48), bn,
                          fmtv(r->stick_min, "%.2f", c[6], 48), fmtv(r->fold, "%.2f", c[7], 48),
                          fmtv(r->band, "%.1f", c[8], 48), c[9]};

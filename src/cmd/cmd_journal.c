@@ -341,9 +341,6 @@ int cmd_journal_write(FILE *f, void *session) {
     return -1;
   }
   if (n) mark_needed(j, need, 0);
-  long run_id = 0;
-  for (int k = 0; j && k < j->nslot; k++)
-    if (strcmp(j->slot[k].name, "run") == 0) run_id = j->slot[k].id;
   fprintf(f, "# stickslip %s session written by save; replay: stickslip FILE, or load FILE\n",
           SS_VERSION);
   fprintf(f, "reset\n");
@@ -364,10 +361,6 @@ int cmd_journal_write(FILE *f, void *session) {
       continue;
     }
     fprintf(f, "%s\n", e->line);
-    if (e->id == run_id && s->run && s->run_partial)
-      fprintf(f, "# (the run in the saved session was interrupted at t = %.9g s; this replays "
-                 "it to its end)\n",
-              s->run->t_reached);
   }
   free(need), free(why), free(buf);
   return ferror(f) ? -1 : 0;

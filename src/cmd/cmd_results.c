@@ -117,7 +117,7 @@ long cmd_result_remember(cmd_session *s, const cmd_result *r, int argc, char **a
   if (partial <= 0) {
     long id = cmd_journal_record(s, slot, NULL, argc, argv, from);
     if (partial < 0)
-      cmd_journal_note(s, id, "the %s is partial and the points computed do not fit in a line",
+      cmd_journal_note(s, id, "the %s is partial and cannot be replayed as it was computed",
                        r->kind->name);
     return id;
   }

@@ -56,15 +56,35 @@ void cmd_print_run_summary(cmd_session *s) {
           st->steps, st->rhs_evals, st->jac_evals, st->restarts);
 }
 
+/* save: the run as computed; an interrupted one as `run T stop T_REACHED`,
+ * which computes the same steps and stops after the same one. */
+static long remember_run(cmd_session *s, int argc, char **argv, const ss_run *run, int rc) {
+  if (rc != SS_EINTR) return cmd_journal_record(s, "run", NULL, argc, argv, NULL);
+  char tr[40];
+  cmd_fmt(run->t_reached, tr, sizeof tr);
+  char *av[] = {argv[0], argv[1], "stop", tr, NULL};
+  return cmd_journal_record(s, "run", NULL, 4, av, NULL);
+}
+
 static int cmd_run(cmd_session *s, int argc, char **argv) {
-  double T;
-  if (cmd_check_argc(s, argc, argv, 1, 1, "end time T (s)")) return CMD_ERR;
+  double T, halt = NAN;
+  if (cmd_check_argc(s, argc, argv, 1, argc >= 3 && strcmp(argv[2], "stop") == 0 ? 3 : 1,
+                     "end time T (s)"))
+    return CMD_ERR;
   if (cmd_arg_double(s, argv, 1, "end time T", &T)) return CMD_ERR;
   if (!(T > 0)) return cmd_fail(s, 1, "end time T = %s s: expected a positive number of seconds", argv[1]);
+  if (argc >= 3) {
+    if (argc == 3) return cmd_fail(s, -1, "stop needs a time T1 (s); usage: %s", s->cur_cmd->usage);
+    if (cmd_arg_double(s, argv, 3, "stop time T1", &halt)) return CMD_ERR;
+    if (!(halt > 0 && halt < T))
+      return cmd_fail(s, 3, "stop T1 = %s s: expected a time after 0 and before T = %s s", argv[3],
+                      argv[1]);
+  }
   ss_run *run = NULL;
   ss_error e = {0, ""};
   double t0 = now();
-  int rc = ss_simulate(&s->p, T, s->stop, &run, &e);
+  int rc = isnan(halt) ? ss_simulate(&s->p, T, s->stop, &run, &e)
+                       : ss_simulate_until(&s->p, T, halt, s->stop, &run, &e);
   double wall = now() - t0;
   if (!run) return cmd_fail(s, -1, "%s", e.msg); /* nothing ran: the last run stays */
   if (rc != SS_OK && rc != SS_EINTR && s->run && !s->run_partial) {
@@ -86,7 +106,7 @@ static int cmd_run(cmd_session *s, int argc, char **argv) {
   cmd_set_run(s, run);
   s->run_wall = wall;
   s->run_partial = run->partial || rc != SS_OK;
-  long id = cmd_journal_record(s, "run", NULL, argc, argv, NULL);
+  long id = remember_run(s, argc, argv, run, rc);
   if (rc != SS_OK && rc != SS_EINTR) cmd_journal_note(s, id, "it failed: %s", e.msg);
   if (rc == SS_EINTR && s->interactive) fputc('\n', s->out); /* after the ^C echo */
   if (!s->quiet || rc != SS_OK) cmd_print_run_summary(s);
@@ -255,20 +275,24 @@ static int cmd_export(cmd_session *s, int argc, char **argv) {
 }
 
 /* What each command accepts, word by word (cmd.h), for completion. */
-static const cmd_syntax run_syntax[] = {{NULL, "num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_opt run_opts[] = {{"stop", "num", NULL}, {NULL, NULL, NULL}};
+static const cmd_syntax run_syntax[] = {{NULL, "num", NULL, run_opts}, {NULL, NULL, NULL, NULL}};
 static const cmd_syntax stats_syntax[] = {{NULL, "", NULL, NULL}, {NULL, NULL, NULL, NULL}};
 static const cmd_syntax events_syntax[] = {{NULL, "[ num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
 static const cmd_syntax export_syntax[] = {{NULL, "file [ series...", NULL, NULL},
                                            {NULL, NULL, NULL, NULL}};
 
 static const cmd_def cmds[] = {
-    {"run", "run T", "transient from t = 0 to T seconds",
+    {"run", "run T [stop T1]", "transient from t = 0 to T seconds",
      "Integrates the model from its initial state (the initial group of show params)\n"
      "at t = 0 to t = T s with the current parameters, and keeps the result as the\n"
      "session's last run (for stats, events, export).  Output points lie on the grid\n"
      "t = k dt.  Prints the simulated time, the wall time, the number of points, the\n"
      "stick/slip events of each wheel, the final modes and the integrator's work.\n"
      "Ctrl-C stops it: the part computed so far is kept and marked partial.\n"
+     "run T stop T1 stops it so (partial) after the first step that reaches T1: with\n"
+     "T1 the time an interrupted run reached, it is that run, bit for bit (save\n"
+     "writes an interrupted run so).\n"
      "A solver failure (or chattering, or maxsteps) is reported with its time and\n"
      "cause; the part up to it is kept, marked partial.\n"
      "Example:\n"

@@ -547,6 +547,8 @@ struct ss_integrator {
   solver s;
   ss_sim_state st;
   double t_stop;   /* the stop time CVODE was given (NaN: none yet) */
+  double halt_at;  /* advance stops as when interrupted after the first step
+                      reaching it (INFINITY: never; ss_simulate_until) */
   ss_event *ev;
   size_t nev, evcap;
   guard g;
@@ -673,6 +675,7 @@ static int integrator_new(const ss_params *p, const ss_sim_state *start, int var
   it->p = *p;
   it->st = *start;
   it->t_stop = NAN;
+  it->halt_at = INFINITY;
   it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p),
            .flat = ss_law_flat(p), .ny = ss_state_size(p), .var = variational};
   it->c.pol = *pol;
@@ -1274,7 +1277,7 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
                         p->maxsteps, t);
       break;
     }
-    if (stop && *stop) {
+    if ((stop && *stop) || t >= it->halt_at) {
       rc = ss_error_set(err, SS_EINTR, "interrupted at t = %.6g s; the result is partial", t);
       break;
     }
@@ -1358,8 +1361,18 @@ static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
   return SS_OK;
 }
 
+static int simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
+                         double halt_at, const volatile sig_atomic_t *stop, ss_run **out,
+                         ss_error *err);
+
 int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
                      const volatile sig_atomic_t *stop, ss_run **out, ss_error *err) {
+  return simulate_from(p, start, duration, INFINITY, stop, out, err);
+}
+
+static int simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
+                         double halt_at, const volatile sig_atomic_t *stop, ss_run **out,
+                         ss_error *err) {
   *out = NULL;
   int rc = ss_params_check(p, err);
   if (rc) return rc;
@@ -1397,6 +1410,7 @@ int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double durat
   store_point(run, start->t, start->y, start->mode);
   e.run = run;
   ss_integrator_set_observer(it, emit_step, NULL, &e);
+  it->halt_at = halt_at;
   int why;
   rc = ss_integrator_advance(it, run->t_req, NULL, stop, &why, err);
   run->st = it->total;
@@ -1428,4 +1442,21 @@ int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *st
   ss_sim_state st;
   ss_sim_state_initial(p, &st);
   return ss_simulate_from(p, &st, tend, stop, out, err);
+}
+
+int ss_simulate_until(const ss_params *p, double tend, double t_halt,
+                      const volatile sig_atomic_t *stop, ss_run **out, ss_error *err) {
+  *out = NULL;
+  int rc = ss_params_check(p, err);
+  if (rc) return rc;
+  char b1[32], b2[32];
+  if (!(t_halt > 0) || !(t_halt < tend))
+    return ss_error_set(err, SS_EINVAL, "stop time %s s: expected a time after 0 and before the "
+                        "end %s s", ss_format_double(t_halt, b1, sizeof b1),
+                        ss_format_double(tend, b2, sizeof b2));
+  ss_sim_state st;
+  ss_sim_state_initial(p, &st);
+  rc = simulate_from(p, &st, tend, t_halt, stop, out, err);
+  if (rc == SS_EINTR && !(stop && *stop) && *out && (*out)->t_reached >= t_halt) rc = SS_OK;
+  return rc;
 }

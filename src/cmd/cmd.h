@@ -291,6 +291,10 @@ int cmd_set_friction(cmd_session *s, ss_params *p, int argc, char **argv, int i)
 /* A whole text file of at most 1 MiB, NUL-terminated (the caller frees it);
  * NULL with the reason in msg (cmd_friction.c). */
 char *cmd_read_text(const char *path, char *msg, size_t size);
+/* save: the line that sets the table t again from any directory, `set
+ * friction table ABSOLUTE_PATH hash HEX` (HEX a hash of its points: a file
+ * that no longer holds them is refused when the replay reads it). */
+void cmd_friction_table_line(const ss_law_table *t, char *line, size_t size);
 /* Requires a last run; otherwise "no run yet: use run T first". */
 int cmd_need_run(cmd_session *s);
 /* Replaces the session's last run (frees the old one); run may be NULL. */

@@ -61,6 +61,26 @@ static void preset_list(const ss_law *law, char *buf, size_t size) {
 
 int cmd_friction_is_law(const char *word) { return word && ss_law_find(word) != NULL; }
 
+/* FNV-1a, 64 bits, of a table's points (their bytes): what `hash` checks (a
+ * changed file, not an adversary).  Of the points, not of the file, so that
+ * a file edited to the same curve (comments, units) is still accepted. */
+static unsigned long long table_hash(const ss_law_table *t) {
+  unsigned long long h = 0xcbf29ce484222325ULL;
+  const double *arrays[] = {&t->n, t->s, t->tau};
+  const size_t lens[] = {1, (size_t)t->n, (size_t)t->n};
+  for (int a = 0; a < 3; a++) {
+    const unsigned char *p = (const unsigned char *)arrays[a];
+    for (size_t k = 0; k < lens[a] * sizeof(double); k++) h = (h ^ p[k]) * 0x100000001b3ULL;
+  }
+  return h;
+}
+
+void cmd_friction_table_line(const ss_law_table *t, char *line, size_t size) {
+  char abs[4096], q[4200] = "";
+  if (!realpath(t->file, abs) || cmd_quote(abs, q, sizeof q)) cmd_quote(t->file, q, sizeof q);
+  snprintf(line, size, "set friction table %s hash %016llx", q, table_hash(t));
+}
+
 int cmd_set_friction(cmd_session *s, ss_params *p, int argc, char **argv, int i) {
   const ss_law *law = ss_law_find(argv[i + 1]);
   ss_error e;
@@ -76,10 +96,25 @@ int cmd_set_friction(cmd_session *s, ss_params *p, int argc, char **argv, int i)
     char msg[300];
     char *text = cmd_read_text(argv[i + 2], msg, sizeof msg);
     if (!text) return cmd_fail(s, i + 2, "%s", msg), -1;
-    int rc = ss_law_table_parse(&p->table, text, argv[i + 2], &e);
+    ss_law_table t;
+    int rc = ss_law_table_parse(&t, text, argv[i + 2], &e);
     free(text);
     if (rc) return cmd_fail(s, i + 2, "%s", e.msg), -1;
-    return 3;
+    used = 3;
+    if (i + 3 < argc && strcmp(argv[i + 3], "hash") == 0) {
+      /* a saved session's table: the file must hold the curve it used */
+      if (i + 4 >= argc) return cmd_fail(s, i + 3, "hash needs the 16 hex digits save wrote"), -1;
+      char hex[24];
+      snprintf(hex, sizeof hex, "%016llx", table_hash(&t));
+      if (strcmp(hex, argv[i + 4]) != 0)
+        return cmd_fail(s, i + 4, "'%s' holds another curve than the session was saved with "
+                                  "(hash %s, saved %s): it has changed", argv[i + 2], hex,
+                        argv[i + 4]),
+               -1;
+      used = 5;
+    }
+    p->table = t;
+    return used;
   }
   if (i + 2 < argc && !ss_param_find(argv[i + 2])) {
     const ss_law_preset *q = ss_law_preset_find(law, argv[i + 2]);
@@ -252,7 +287,9 @@ static const cmd_def cmds[] = {
      "  set friction table FILE.csv   a measured characteristic: a header\n"
      "                                `slip velocity [m/s], adhesion coefficient [-]`\n"
      "                                (m/s, mm/s or km/h; -, 1 or %), then rows;\n"
-     "                                interpolated by the natural cubic spline\n"
+     "                                interpolated by the natural cubic spline;\n"
+     "                                save writes it as its absolute path with\n"
+     "                                `hash HEX`, checked when it is read again\n"
      "  set friction exact|regularised  the treatment at zero slip, as before\n"
      "Example:\n"
      "  set friction polach wet\n"

@@ -275,10 +275,10 @@ static void write_sets(FILE *f, const ss_params *p, const ss_params *from, int s
       if (same && table) same = memcmp(&p->table, &from->table, sizeof p->table) == 0;
       if (same) continue;
     }
-    if (table) { /* the curve is read again from its file (cmd_friction.c) */
-      char q[600] = "";
-      cmd_quote(p->table.file, q, sizeof q);
-      fprintf(f, "set friction table %s\n", q);
+    if (table) { /* the curve is read again from its file, checked (cmd_friction.c) */
+      char tl[CMD_LINE_MAX];
+      cmd_friction_table_line(&p->table, tl, sizeof tl);
+      fprintf(f, "%s\n", tl);
       continue;
     }
     ss_param_format(pi, x, v, sizeof v);

@@ -130,8 +130,8 @@ int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const cmd
                 int argc, char **argv) {
   if (rc == SS_EINTR) {
     cmd_fail(s, -1, "%s", e->msg);
-    /* a kind that says how to replay a partial value: what was computed */
-    if (r && r->kind->save) cmd_result_remember(s, r, argc, argv, NULL);
+    /* what was computed, or marked as not replayable */
+    if (r) cmd_result_remember_stopped(s, r, argc, argv, NULL);
   } else if (out_rc == CMD_OK) {
     cmd_result_remember(s, r, argc, argv, NULL);
   }

@@ -59,7 +59,7 @@ int cmd_run_output(cmd_session *s, int rc, double wall, const out_file *of,
 /* The end of such a command: the library's message when it was stopped
  * (rc SS_EINTR), else the command line remembered for save as the maker of
  * the result r (cmd_results.h) when out_rc is CMD_OK; a stopped one too
- * when r's kind can replay a partial value (its save).  Returns out_rc. */
+ * (cmd_result_remember_stopped).  Returns out_rc. */
 struct cmd_result;
 int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const struct cmd_result *r,
                 int argc, char **argv);

@@ -26,11 +26,12 @@ static const cmd_result *find_cycle(cmd_session *s, const char *label) {
 /* save: the branch is made from its start cycle k, which the replay finds
  * again before it. */
 static void remember_branch(cmd_session *s, int argc, char **argv, const cmd_result *kept,
-                            const cmd_result *k) {
+                            const cmd_result *k, int stopped) {
   char slot[96];
   cmd_result_slot(k, slot, sizeof slot);
   const char *const from[] = {slot, NULL};
-  cmd_result_remember(s, kept, argc, argv, from);
+  if (stopped) cmd_result_remember_stopped(s, kept, argc, argv, from);
+  else cmd_result_remember(s, kept, argc, argv, from);
 }
 
 /* from hopf: the small cycle beside the lowest Hopf point of the steady
@@ -186,8 +187,9 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
   snprintf(v.label, sizeof v.label, "%s", slabel);
   const cmd_result *kept = cmd_result_keep(s, &cmd_kind_branch_cycle, NULL, &v);
   if (!kept) return cmd_fail(s, -1, "out of memory");
-  if (rc == SS_OK && hopf) cmd_result_remember(s, kept, argc, argv, NULL);
-  else if (rc == SS_OK) remember_branch(s, argc, argv, kept, k);
+  if (hopf && rc == SS_OK) cmd_result_remember(s, kept, argc, argv, NULL);
+  else if (hopf) cmd_result_remember_stopped(s, kept, argc, argv, NULL);
+  else remember_branch(s, argc, argv, kept, k, rc == SS_EINTR);
   if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);
   return out_rc;
 }

@@ -175,6 +175,7 @@ int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first) {
   const cmd_result *kept = cmd_result_keep(s, &cmd_kind_branch_onset, NULL, &v);
   if (!kept) return cmd_fail(s, -1, "out of memory");
   if (rc == SS_OK) cmd_result_remember(s, kept, argc, argv, NULL);
+  else cmd_result_remember_stopped(s, kept, argc, argv, NULL);
   if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);
   return out_rc;
 }

@@ -139,6 +139,17 @@ long cmd_result_remember(cmd_session *s, const cmd_result *r, int argc, char **a
   return cmd_journal_record(s, slot, NULL, n, av, from);
 }
 
+long cmd_result_remember_stopped(cmd_session *s, const cmd_result *r, int argc, char **argv,
+                                 const char *const *from) {
+  if (r->kind->save) return cmd_result_remember(s, r, argc, argv, from);
+  char slot[96];
+  cmd_result_slot(r, slot, sizeof slot);
+  long id = cmd_journal_record(s, slot, NULL, argc, argv, from);
+  cmd_journal_note(s, id, "it was interrupted, and a replay would compute the whole %s",
+                   r->kind->name);
+  return id;
+}
+
 void cmd_results_add_figure(cmd_session *s, const char *path, const char *kind,
                             const char *caption) {
   cmd_results_add_figure_preview(s, path, kind, caption, NULL, 0);

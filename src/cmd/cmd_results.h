@@ -221,6 +221,13 @@ void cmd_result_slot(const cmd_result *r, char *buf, size_t size);
  * for a partial value.  Returns the journal entry's id, 0 when none. */
 long cmd_result_remember(struct cmd_session *s, const cmd_result *r, int argc, char **argv,
                          const char *const *from);
+/* The same for a result its command left partial when it was stopped
+ * (Ctrl-C): with the kind's save words, or, for a kind without them,
+ * recorded as not replayable (save writes it commented out with the reason,
+ * and every command made from it), so that no earlier result of the kind
+ * is replayed in its place. */
+long cmd_result_remember_stopped(struct cmd_session *s, const cmd_result *r, int argc,
+                                 char **argv, const char *const *from);
 
 /* Records a figure for the report (the oldest is dropped beyond CMD_RES_FIGS;
  * a figure written again to the same path replaces its entry). */

@@ -413,6 +413,8 @@ static int sweep_report(cmd_session *s, int argc, char **argv, const ss_sweep_sp
   int all_failed = !partial && ndone > 0 && nfail == ndone;
   if (!partial && !all_failed)
     cmd_result_remember(s, cmd_result_last(s, &cmd_kind_sweep), argc, argv, NULL);
+  else if (partial) /* the sweep kept is this one: not an earlier one in its place */
+    cmd_result_remember_stopped(s, cmd_result_last(s, &cmd_kind_sweep), argc, argv, NULL);
   if (a->of.path) {
     char *command = sweep_command(argc, argv);
     int wrc = cmd_sweep_write(s, a->of.argi, a->of.path, a->of.fmt, sp, r, command, T->b, T->nb,

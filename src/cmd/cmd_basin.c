@@ -127,7 +127,7 @@ static int opt_points(cmd_session *s, char **argv, int i, const ss_basin_spec *s
       if (end == q || *q == '-' || *q == '+' || b < a) goto bad;
     }
     if (*end && *end != ',') goto bad;
-    if (b < first || a >= first + count) {
+    if (a < first || b >= first + count) {
       free(m);
       return cmd_fail(s, i + 1, "points %lu-%lu: outside the %s (grid indices %zu .. %zu)", a, b,
                       sp->shard_n > 1 ? "shard" : "grid", first, first + count - 1);

@@ -18,6 +18,11 @@ test('cli_onset', py, args : [files('test_onset.py')],
      suite : 'cli', env : test_env, timeout : 600,
      workdir : meson.current_source_dir())
 
+# save after Ctrl-C at the prompt: an interrupted run, basin and onset replayed (longer)
+test('cli_save_partial', py, args : [files('test_save_partial.py')],
+     suite : 'cli', env : test_env, timeout : 300,
+     workdir : meson.current_source_dir())
+
 # The HTML report in headless Chromium (Debian package chromium): longer, the
 # report runs three 10 s transients and the screenshots are compared in Python.
 test('cli_report_browser', py, args : [files('test_report_browser.py')],

@@ -1,0 +1,220 @@
+"""save after Ctrl-C (issue 25, items 9 and 10): a saved script replays to what the session
+computed, bit for bit, from any directory.  At the prompt (a pseudo-terminal, as a user
+types), Ctrl-C stops a run, a basin, a branch onset; the session keeps the part computed,
+and save writes it so that the replay in a fresh process and another directory computes the
+same part: `run T stop T_REACHED`, `basin ... points LIST`.  A friction table is saved by
+its absolute path with a hash of its points.  An interrupted branch onset keeps what its
+rows computed (shown and written), and save says it cannot replay it instead of replaying
+something else."""
+import fcntl
+import os
+import pty
+import re
+import select
+import shutil
+import struct
+import termios
+import tempfile
+import time
+
+from sslib import EXE, SRC, run, ev, eq, check, done
+
+ANSI = re.compile(rb"\x1b\[[0-9;?]*[A-Za-z]|\x1b[=>]|\r")
+
+
+class Prompt:
+    """stickslip at its prompt on a pseudo-terminal, in directory cwd."""
+
+    def __init__(self, cwd):
+        env = dict(os.environ, XDG_STATE_HOME=tempfile.mkdtemp(), TERM="dumb",
+                   INPUTRC="/dev/null")
+        self.pid, self.fd = pty.fork()
+        if self.pid == 0:
+            os.chdir(cwd)
+            fcntl.ioctl(0, termios.TIOCSWINSZ, struct.pack("HHHH", 50, 200, 0, 0))
+            os.execve(EXE, [EXE], env)
+        self.buf = b""
+        self.wait_for("stickslip> ")
+
+    def text(self):
+        return ANSI.sub(b"", self.buf).decode("utf-8", "replace")
+
+    def wait_for(self, pattern, timeout=120.0):
+        end = time.time() + timeout
+        while time.time() < end:
+            if pattern in self.text():
+                return True
+            r, _, _ = select.select([self.fd], [], [], 0.05)
+            if r:
+                try:
+                    data = os.read(self.fd, 65536)
+                except OSError:
+                    break
+                if not data:
+                    break
+                self.buf += data
+        return pattern in self.text()
+
+    def do(self, line, timeout=120.0):
+        """Sends a line, waits for the next prompt, returns what it printed."""
+        self.buf = b""
+        os.write(self.fd, line.encode() + b"\r")
+        self.wait_for("stickslip> ", timeout)
+        return self.text()
+
+    def interrupt(self, line, after, timeout=120.0):
+        """Sends a line, then Ctrl-C `after` seconds later; returns the output."""
+        self.buf = b""
+        os.write(self.fd, line.encode() + b"\r")
+        self.wait_for("\x00", after)  # just reads for `after` seconds
+        os.write(self.fd, b"\x03")
+        self.wait_for("stickslip> ", timeout)
+        return self.text()
+
+    def quit(self):
+        os.write(self.fd, b"quit\r")
+        try:
+            os.waitpid(self.pid, 0)
+        except ChildProcessError:
+            pass
+
+
+def replay(src_dir, name, *files):
+    """Copies the saved script (only it) to a fresh directory and runs it there."""
+    d = tempfile.mkdtemp()
+    shutil.copy(os.path.join(src_dir, name), d)
+    rc, out, err = run("-q", name, cwd=d, timeout=300)
+    return rc, out, err, d
+
+
+def same_bytes(a, b):
+    if not (os.path.exists(a) and os.path.exists(b)):
+        return False
+    with open(a, "rb") as f, open(b, "rb") as g:
+        return f.read() == g.read()
+
+
+def commands(path):
+    with open(path) as f:
+        return [l for l in f.read().splitlines() if l and not l.startswith("set ")
+                and not l.startswith("# ") and l != "reset" and not l.startswith("# stickslip")]
+
+
+# ---- an interrupted run: saved as the run computed, replayed bit for bit ------------------
+for method in ["radau", "bdf"]:
+    d = tempfile.mkdtemp()
+    p = Prompt(d)
+    p.do(f"set method {method}")
+    out = p.interrupt("run 1000", 1.5)
+    check("PARTIAL, stopped at t = " in out, f"{method}: run 1000 was interrupted: {out!r}")
+    p.do("export r.csv t w1 w2 Mshaft mode1 mode2")
+    p.do("save s.ss")
+    p.quit()
+    cmds = commands(os.path.join(d, "s.ss"))
+    m = re.match(r"run 1000 stop (\S+)$", cmds[0]) if cmds else None
+    check(m is not None, f"{method}: the interrupted run is saved as run 1000 stop T: {cmds}")
+    with open(os.path.join(d, "r.csv")) as f:
+        last_t = f.read().splitlines()[-1].split(",")[0]
+    check(m and 0 < float(m.group(1)) - float(last_t) < 0.001,
+          f"{method}: stop {m and m.group(1)} is where the run stopped (last point {last_t})")
+    rc, out, err, d2 = replay(d, "s.ss")
+    eq((rc, err), (0, ""), f"{method}: replay of the interrupted run")
+    check(same_bytes(os.path.join(d, "r.csv"), os.path.join(d2, "r.csv")),
+          f"{method}: the replay's run is the interrupted one, every number the same")
+
+# run T stop T1 itself: checked like any argument
+for cmd, want in [("run 1 stop 2", "run: stop T1 = 2 s: expected a time after 0 and before T = 1 s"),
+                  ("run 1 stop", "run: stop needs a time T1 (s); usage: run T [stop T1]"),
+                  ("run 1 halt 0.5", "run: unexpected argument 'halt'; usage: run T [stop T1]")]:
+    rc, out, err = ev(cmd)
+    eq((rc, err.splitlines()[0]), (1, "-e:1: " + want), cmd)
+rc, out, err = ev("run 0.5 stop 0.2; show run")
+check(rc == 0 and "PARTIAL" in out, f"run 0.5 stop 0.2 is a partial run: {out!r}")
+
+# ---- an interrupted basin and its figure ------------------------------------------------------
+d = tempfile.mkdtemp()
+p = Prompt(d)
+out = p.interrupt("basin w1 3 4 8 w2 3 4 8 transient 0.2 to b.csv", 2.5)
+check("basin stopped:" in out, f"the basin was interrupted: {out!r}")
+out = p.do("plot basin to p.png")
+check("wrote p.png" in out, f"plot basin of the partial basin: {out!r}")
+p.do("save s.ss")
+p.quit()
+cmds = commands(os.path.join(d, "s.ss"))
+check(len(cmds) == 2 and re.match(r"basin w1 3 4 8 w2 3 4 8 transient 0.2 to b.csv points [0-9,-]+$",
+                                  cmds[0]) and cmds[1] == "plot basin to p.png",
+      f"the basin saved with the points it computed, then its figure: {cmds}")
+rc, out, err, d2 = replay(d, "s.ss")
+eq((rc, err), (0, ""), "replay of the interrupted basin and its figure")
+check(same_bytes(os.path.join(d, "b.csv"), os.path.join(d2, "b.csv")),
+      "the replay computes the same points of the basin, every number the same")
+check(same_bytes(os.path.join(d, "p.png"), os.path.join(d2, "p.png")),
+      "and draws the same figure")
+with open(os.path.join(d, "b.csv")) as f:
+    rows = len(f.read().splitlines()) - 1
+check(0 < rows < 64, f"the basin was partial: {rows} of 64 points")
+# points LIST checked like any argument
+rc, out, err = ev("basin w1 3 4 2 w2 3 4 2 points 0-9")
+eq((rc, err.splitlines()[0]), (1, "-e:1: basin: points 0-9: outside the grid (grid indices 0 .. 3)"),
+   "points outside the grid")
+rc, out, err = ev("basin w1 3 4 2 w2 3 4 2 points 1,x")
+check(rc == 1 and "points '1,x': expected grid indices and ranges" in err, f"bad points: {err!r}")
+
+# ---- a friction table replayed from another directory -----------------------------------------
+d = tempfile.mkdtemp()
+shutil.copy(os.path.join(SRC, "share", "examples", "adhesion_wet.csv"), os.path.join(d, "w.csv"))
+rc, out, err = ev("set friction table w.csv; run 0.5; export r.csv t w1 Mshaft; save s.ss", cwd=d)
+eq((rc, err), (0, ""), "a run with a table law, saved")
+with open(os.path.join(d, "s.ss")) as f:
+    saved = f.read()
+check(f"set friction table {os.path.realpath(d)}/w.csv hash " in saved,
+      f"the table saved by its absolute path and a hash: {saved!r}")
+rc, out, err, d2 = replay(d, "s.ss")
+eq((rc, err), (0, ""), "the table's session replayed from another directory")
+check(same_bytes(os.path.join(d, "r.csv"), os.path.join(d2, "r.csv")),
+      "the replay with the table gives the same run, every number the same")
+# a table file that no longer holds the curve is refused, by name
+with open(os.path.join(d, "w.csv")) as f:
+    text = f.read()
+with open(os.path.join(d, "w.csv"), "w") as f:
+    f.write(text.replace("0.002, 0.0286601", "0.002, 0.0286602"))
+rc, out, err, d2 = replay(d, "s.ss")
+check(rc == 1 and "holds another curve than the session was saved with" in err,
+      f"a changed table is refused: {err!r}")
+
+# ---- an interrupted branch onset keeps what its rows computed ---------------------------------
+full = {}
+d = tempfile.mkdtemp()
+rc, out, err = ev("branch onset M0 Km -14000 -12000 2 to full.csv", cwd=d, timeout=300)
+eq((rc, err), (0, ""), "the complete onset")
+with open(os.path.join(d, "full.csv")) as f:
+    for line in f.read().splitlines()[1:]:
+        c = line.split(",")
+        full[c[0]] = c
+p = Prompt(d)
+out = p.interrupt("branch onset M0 Km -14000 -12000 2 to part.csv", 3.0, timeout=300)
+check("onset: stopped; the rows done are kept" in out, f"the onset was interrupted: {out!r}")
+m = re.search(r"\(\S+ s; (\d+) integrator steps\)", out)
+check(m and int(m.group(1)) > 0, f"the steps of the rows computed are counted: {m and m.group(0)}")
+p.do("plot onset to o.png")
+p.do("save s.ss")
+p.quit()
+kept = 0
+with open(os.path.join(d, "part.csv")) as f:
+    for line in f.read().splitlines()[1:]:
+        c = line.split(",")
+        if c[1] != "NaN":
+            kept += 1
+            # the Hopf point is found before the branch: the partial row's is the full one's
+            eq(c[1:3], full[c[0]][1:3], f"Km = {c[0]}: the interrupted row keeps its Hopf point")
+            check(int(c[11]) > 0, f"Km = {c[0]}: and the cycles of its branch computed: {c[11]}")
+check(kept >= 1, "at least one row kept what it computed")
+table = [l for l in out.splitlines() if re.match(r"\s+-1[34]000\s", l)]
+check(any(re.match(r"\s+-1[34]000\s+1\d{4}\.\d\d\s", l) for l in table),
+      f"the table shows the rows kept: {table}")
+with open(os.path.join(d, "s.ss")) as f:
+    saved = f.read()
+check("# branch onset M0 Km -14000 -12000 2 to part.csv   (not replayed: it was interrupted"
+      in saved and "# plot onset to o.png   (not replayed: it uses the result of" in saved,
+      f"save says the partial onset and its figure are not replayed: {saved!r}")
+done("test_save_partial")

@@ -268,6 +268,11 @@ static const cmd_def cmds[] = {
      "in the order they ran, each with the parameters it ran with and after the run\n"
      "or limit cycle it was made from (results replaced since are left out).\n"
      "Numbers are written exactly, so load FILE gives the same results bit for bit.\n"
+     "What Ctrl-C stopped is saved as the part computed: a run as run T stop T1, a\n"
+     "basin with the points it computed (points LIST); a stopped sweep, branch or\n"
+     "onset is written commented out with the reason, and so is what was made from it.\n"
+     "A friction table is written as its absolute path with a hash of its points, so\n"
+     "the script runs from any directory and refuses a file changed since.\n"
      "The file is written atomically.\n"
      "Example:\n"
      "  save session.ss\n",

@@ -62,11 +62,14 @@ class Prompt:
         self.wait_for("stickslip> ", timeout)
         return self.text()
 
-    def interrupt(self, line, after, timeout=120.0):
-        """Sends a line, then Ctrl-C `after` seconds later; returns the output."""
+    def interrupt(self, line, after, timeout=120.0, until=None):
+        """Sends a line, then Ctrl-C `after` seconds later (or as soon as the output
+        matches the regular expression `until`); returns the output."""
         self.buf = b""
         os.write(self.fd, line.encode() + b"\r")
-        self.wait_for("\x00", after)  # just reads for `after` seconds
+        end = time.time() + after
+        while time.time() < end and not (until and re.search(until, self.text())):
+            self.wait_for("\x00", 0.05)  # reads for a moment
         os.write(self.fd, b"\x03")
         self.wait_for("stickslip> ", timeout)
         return self.text()
@@ -134,14 +137,16 @@ check(rc == 0 and "PARTIAL" in out, f"run 0.5 stop 0.2 is a partial run: {out!r}
 # ---- an interrupted basin and its figure ------------------------------------------------------
 d = tempfile.mkdtemp()
 p = Prompt(d)
-out = p.interrupt("basin w1 3 4 8 w2 3 4 8 transient 0.2 to b.csv", 2.5)
+# Ctrl-C once the progress line counts 5 points (or after 8 s, of about 20 s in all)
+out = p.interrupt("basin w1 3 4 10 w2 3 4 10 transient 0.2 to b.csv", 8,
+                  until=r"basin: ([5-9]|\d\d) of 100 points")
 check("basin stopped:" in out, f"the basin was interrupted: {out!r}")
 out = p.do("plot basin to p.png")
 check("wrote p.png" in out, f"plot basin of the partial basin: {out!r}")
 p.do("save s.ss")
 p.quit()
 cmds = commands(os.path.join(d, "s.ss"))
-check(len(cmds) == 2 and re.match(r"basin w1 3 4 8 w2 3 4 8 transient 0.2 to b.csv points [0-9,-]+$",
+check(len(cmds) == 2 and re.match(r"basin w1 3 4 10 w2 3 4 10 transient 0.2 to b.csv points [0-9,-]+$",
                                   cmds[0]) and cmds[1] == "plot basin to p.png",
       f"the basin saved with the points it computed, then its figure: {cmds}")
 rc, out, err, d2 = replay(d, "s.ss")
@@ -152,7 +157,7 @@ check(same_bytes(os.path.join(d, "p.png"), os.path.join(d2, "p.png")),
       "and draws the same figure")
 with open(os.path.join(d, "b.csv")) as f:
     rows = len(f.read().splitlines()) - 1
-check(0 < rows < 64, f"the basin was partial: {rows} of 64 points")
+check(0 < rows < 100, f"the basin was partial: {rows} of 100 points")
 # points LIST checked like any argument
 rc, out, err = ev("basin w1 3 4 2 w2 3 4 2 points 0-9")
 eq((rc, err.splitlines()[0]), (1, "-e:1: basin: points 0-9: outside the grid (grid indices 0 .. 3)"),
@@ -185,14 +190,18 @@ check(rc == 1 and "holds another curve than the session was saved with" in err,
 # ---- an interrupted branch onset keeps what its rows computed ---------------------------------
 full = {}
 d = tempfile.mkdtemp()
+t0 = time.time()
 rc, out, err = ev("branch onset M0 Km -14000 -12000 2 to full.csv", cwd=d, timeout=300)
+t_full = time.time() - t0
 eq((rc, err), (0, ""), "the complete onset")
 with open(os.path.join(d, "full.csv")) as f:
     for line in f.read().splitlines()[1:]:
         c = line.split(",")
         full[c[0]] = c
 p = Prompt(d)
-out = p.interrupt("branch onset M0 Km -14000 -12000 2 to part.csv", 3.0, timeout=300)
+# the two rows run side by side: Ctrl-C at 60% of the time the whole took, in both rows'
+# branches of cycles
+out = p.interrupt("branch onset M0 Km -14000 -12000 2 to part.csv", 0.6 * t_full, timeout=300)
 check("onset: stopped; the rows done are kept" in out, f"the onset was interrupted: {out!r}")
 m = re.search(r"\(\S+ s; (\d+) integrator steps\)", out)
 check(m and int(m.group(1)) > 0, f"the steps of the rows computed are counted: {m and m.group(0)}")

@@ -54,6 +54,9 @@ typedef struct ss_system {
   ss_sys_motor motor[SS_DRIVE_MOTORS_MAX];
   int contact_of[SS_SYS_MAX]; /* the contact on each coordinate, -1 none */
   int friction;               /* SS_FRICTION_* of every contact */
+  int nparts;                 /* connected parts of the network */
+  int part[SS_SYS_MAX];       /* the part of each coordinate */
+  int framed[SS_SYS_MAX];     /* part p is held by a spring to the frame (rho = 0) */
   int n_in_converter[SS_DRIVE_CONVERTERS_MAX];
 } ss_system;
 

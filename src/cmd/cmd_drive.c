@@ -5,6 +5,7 @@
  * simulation runs on descriptions, the session's drive is the paper's, built
  * from the parameter table. */
 #include <dirent.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +15,7 @@
 #include "cmd_args.h"
 #include "cmd_paths.h"
 #include "stickslip/drive.h"
+#include "stickslip/steady.h"
 
 /* Where the shipped descriptions are: $STICKSLIP_DRIVES, the installed
  * share/stickslip/drives, or the source tree's share/drives. */
@@ -222,6 +224,40 @@ static int show_modes(cmd_session *s, const ss_drive *d) {
   return CMD_OK;
 }
 
+/* The sliding steady states at constant speed, or why they are not listed. */
+static void show_steady(cmd_session *s, const ss_drive *d) {
+  ss_system *sys = malloc(sizeof *sys);
+  ss_sys_steadies *st = malloc(sizeof *st);
+  ss_error e = {0};
+  if (!sys || !st) {
+    free(sys), free(st);
+    return;
+  }
+  if (ss_system_build(d, SS_FRICTION_EXACT, 1e-4, sys, &e) != SS_OK ||
+      ss_system_steady(sys, st, &e) != SS_OK) {
+    fprintf(s->out, "steady states: not listed: %s\n", e.msg);
+  } else {
+    fprintf(s->out, "sliding steady states at constant speed (the stuck state not listed):\n");
+    const char *head[] = {"slip", "max Re", "f", "verdict"};
+    const char *unit[] = {"m/s", "1/s", "Hz", ""};
+    cmd_table t;
+    cmd_table_init(&t, 4, head, unit, "rrrl");
+    for (int i = 0; i < st->n; i++) {
+      const ss_sys_steady *q = &st->st[i];
+      char c[3][48];
+      const char *row[] = {cmd_cell_g(q->sigma, 9, c[0], 48), cmd_cell_f(q->max_re, 4, c[1], 48),
+                           cmd_cell_f(fabs(q->neig ? q->eig[0][1] : 0) / (2 * M_PI), 3, c[2], 48),
+                           q->stable ? "stable" : "unstable"};
+      cmd_table_row(&t, row);
+    }
+    if (st->n == 0) fprintf(s->out, "  none in |slip| <= 50 m/s\n");
+    else cmd_table_show(s, &t, 2);
+    cmd_table_free(&t);
+  }
+  free(sys);
+  free(st);
+}
+
 static int run_drive_show(cmd_session *s, int argc, char **argv) {
   if (cmd_check_argc(s, argc, argv, 0, 1, "drive show [NAME|FILE]")) return CMD_ERR;
   ss_drive *d = malloc(sizeof *d);
@@ -262,6 +298,7 @@ static int run_drive_show(cmd_session *s, int argc, char **argv) {
   free(net);
   show_elements(s, d);
   int rc = show_modes(s, d);
+  if (rc == CMD_OK) show_steady(s, d);
   free(d);
   return rc;
 }
@@ -289,7 +326,9 @@ static const cmd_def cmds[] = {
      "                        its size, and the natural frequencies and\n"
      "                        damping ratios of its linear network with the\n"
      "                        contacts sliding (no friction slope) and stuck\n"
-     "                        (each contact's wheel held at rolling speed)\n"
+     "                        (each contact's wheel held at rolling speed), and\n"
+     "                        its sliding steady states at constant speed with\n"
+     "                        their stability (one-part drives)\n"
      "A file is checked as it is read: units, ranges, names, and the structure\n"
      "(a rigid gear loop, an inertia with no path to a contact or motor, a\n"
      "network in pieces); errors name FILE:LINE:COL.  The transients and\n"

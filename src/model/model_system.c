@@ -49,6 +49,7 @@ static int rolling(const ss_drive *d, const ss_drive_net *net, ss_system *s, ss_
       if (net->comp[net->dof[d->contact[c].node]] == part) seed = c;
     for (int j = 0; j < net->n; j++)
       if (net->comp[j] == part && (framed || seed < 0)) s->rho[j] = 0, known[j] = 1;
+    s->framed[part] = framed || seed < 0;
     if (framed || seed < 0) continue;
     const ss_drive_contact *ct = &d->contact[seed];
     int j0 = net->dof[ct->node];
@@ -95,6 +96,8 @@ int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *s, s
   if (rc) return rc;
   s->n = net.n;
   s->friction = friction;
+  s->nparts = net.ncomp;
+  for (int j = 0; j < net.n; j++) s->part[j] = net.comp[j];
   for (int j = 0; j < s->n; j++) {
     s->M[j] = net.M[j];
     s->contact_of[j] = -1;

@@ -41,6 +41,14 @@ fs = modes(out, "stuck")
 check(fs and abs(fs[0] - math.sqrt(3.4e5 / 55) / (2 * math.pi)) < 1e-4, f"stuck mode {fs}")
 check("1 (rigid body)" not in out and "0 (rigid body)" in out, "the rigid-body mode is named")
 
+# its steady state is the one equilibria finds, with the same verdict
+m = re.search(r"^\s+(0\.0255\d+)\s+(\S+)\s+\S+\s+unstable$", out, re.M)
+check(m and abs(float(m.group(1)) - 0.0255394) < 1e-7 and abs(float(m.group(2)) - 28.199) < 1e-3,
+      f"drive show's steady state is equilibria's (0.0255394 m/s, max Re 28.199):\n{out}")
+st, out2, err = ev("drive show bogie")
+check("not listed: the steady states of parts coupled by a shared converter" in out2,
+      f"the bogie's steady states are said not to be listed:\n{out2}")
+
 # the session's drive follows the parameters: kr four times stiffer doubles the stuck mode
 st, out, err = ev("set kr 1.36e6; drive show")
 fs = modes(out, "stuck")

@@ -287,6 +287,11 @@ typedef struct ss_branches {
   int n_steps;           /* corrector steps in all */
 } ss_branches;
 
+/* Whether steady states can be continued in pi (a vehicle, motor or friction
+ * parameter, not a choice): SS_OK, or SS_EINVAL with the message that names
+ * the accepted ones.  Completion offers only those. */
+int ss_branch_param_ok(const ss_param_info *pi, ss_error *err);
+
 /* Continues the steady states of p in `param` over [from, to] (from < to).
  * Accepted parameters: the vehicle, motor and friction entries except the
  * choice `friction`.  o may be NULL.  Returns SS_OK (also when there is no

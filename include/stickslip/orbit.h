@@ -122,7 +122,11 @@ typedef struct ss_orbit_opts {
   int section;        /* SS_SEC_NONE: automatic (stick entry of the wheel that
                          sticks on the transient, else an upward crossing of
                          z1 through the middle of its range) */
-  int wheel;          /* wheel of a given section (0) */
+  int wheel;          /* wheel of the section, 0 or 1; -1 (the default): wheel 1
+                         for a given section, and for the automatic one the
+                         wheel that sticks (wheel 1 first).  A wheel given with
+                         the automatic section: its stick entries when it
+                         sticks on the transient, else its level crossings */
   double level;       /* rad/s, z level of an SS_SEC_LEVEL section (NaN: auto) */
   double t_transient; /* s, longest transient that gives the first guess; it
                          ends early at wheel 1's second stick entry (2) */
@@ -190,6 +194,10 @@ typedef struct ss_orbit {
   double lyapunov;        /* 1/s, largest Lyapunov exponent estimate (NaN if none) */
   double decay;           /* amplitude ratio per return of a decaying motion */
   double t_searched;      /* s, transient time spent on the search */
+  double z_lo, z_hi;      /* rad/s, range of z1 = w1 - v/r over the second half of
+                             the scouting transient (NaN when it was not seen) */
+  int level_missed;       /* 1: the motion ranged but never crossed the level
+                             section upward within t_return_max (verdict STEADY) */
   ss_stats st;            /* integrator statistics of the whole search */
 } ss_orbit;
 

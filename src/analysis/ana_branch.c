@@ -557,7 +557,7 @@ static void stuck_intervals(bctx *c, double from, double to, ss_branches *out) {
 
 /* ---- the whole continuation ------------------------------------------------------- */
 
-static int check_param(const ss_param_info *pi, ss_error *err) {
+int ss_branch_param_ok(const ss_param_info *pi, ss_error *err) {
   if (!pi) return ss_error_set(err, SS_EINVAL, "no parameter given to continue in");
   if ((pi->flags & SS_PF_ENUM) ||
       !(strcmp(pi->group, "vehicle") == 0 || strcmp(pi->group, "motor") == 0 ||
@@ -588,7 +588,7 @@ static int check_steady(const ss_params *p, const ss_param_info *param, double f
                         const ss_branch_opts *opt, ss_branch_opts *o, ss_error *err) {
   if (opt) *o = *opt;
   else ss_branch_opts_default(o);
-  int rc = check_param(param, err);
+  int rc = ss_branch_param_ok(param, err);
   if (!rc) rc = ss_params_need_plain(p, "continued steady states", err);
   if (rc) return rc;
   if (!(isfinite(from) && isfinite(to) && from < to))
@@ -1046,8 +1046,8 @@ int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, do
                    const ss_param_info *p2, double from2, double to2, int n2,
                    const ss_branch_opts *o, ss_bif2 *out, ss_error *err) {
   memset(out, 0, sizeof *out);
-  int rc = check_param(p1, err);
-  if (!rc) rc = check_param(p2, err);
+  int rc = ss_branch_param_ok(p1, err);
+  if (!rc) rc = ss_branch_param_ok(p2, err);
   if (!rc) rc = ss_params_need_plain(p, "fold and Hopf curves", err);
   if (rc) return rc;
   if (p1 == p2)

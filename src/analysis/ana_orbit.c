@@ -30,7 +30,7 @@
 
 void ss_orbit_opts_default(ss_orbit_opts *o) {
   o->section = SS_SEC_NONE;
-  o->wheel = 0;
+  o->wheel = -1;
   o->level = NAN;
   o->t_transient = 2;
   o->tol = 1e-5;
@@ -64,6 +64,7 @@ static void orbit_clear(ss_orbit *orb) {
   memset(orb, 0, sizeof *orb);
   orb->period = orb->freq = orb->residual = orb->mu_max = NAN;
   orb->spread = orb->lyapunov = orb->decay = orb->rigid = NAN;
+  orb->z_lo = orb->z_hi = NAN;
 }
 
 const ss_orbit_series *ss_orbit_series_find(const ss_orbit *orb, const char *name) {
@@ -940,23 +941,32 @@ static int scout_transient(const ss_params *p, const ss_sim_state *s0, const ss_
   *amp = sc.zr.hi - sc.zr.lo; /* rad/s of w1 */
   memset(sec, 0, sizeof *sec);
   if (!rc) {
-    int w = o->section == SS_SEC_STICK ? o->wheel : sc.sk.n[0] >= 2 ? 0 : sc.sk.n[1] >= 2 ? 1 : -1;
+    int given = o->wheel >= 0 ? o->wheel : 0; /* the wheel of a given section */
+    int w = o->section == SS_SEC_STICK ? given
+            : o->wheel >= 0             ? o->wheel
+            : sc.sk.n[0] >= 2           ? 0
+            : sc.sk.n[1] >= 2           ? 1
+                                        : -1;
     if (o->section == SS_SEC_LEVEL) w = -1;
+    if (sc.zr.lo <= sc.zr.hi) out->z_lo = sc.zr.lo, out->z_hi = sc.zr.hi;
     if (w >= 0 && sc.sk.n[w] >= 1) {
       sec->kind = SS_SEC_STICK;
       sec->wheel = w;
       *guess = sc.sk.last[w];
     } else if (o->section == SS_SEC_STICK) {
       rc = ss_error_set(err, SS_ENOTFOUND, "wheel %d does not stick on the first %g s: no stick "
-                        "section (try the level section)", o->wheel + 1, T);
+                        "section (try the level section)", given + 1, T);
     } else {
       sec->kind = SS_SEC_LEVEL;
-      sec->wheel = o->section == SS_SEC_LEVEL ? o->wheel : 0;
+      sec->wheel = o->wheel >= 0 ? o->wheel : 0;
       sec->level = isnan(o->level) ? 0.5 * (sc.zr.lo + sc.zr.hi) : o->level;
       if (*amp >= o->amp_min || !isnan(o->level)) {
         double t_lim = ss_integrator_state(it)->t + o->t_return_max;
         rc = ss_integrator_advance(it, t_lim, sec, stop, &why, err);
-        if (!rc && why != SS_ADV_SECTION) *amp = 0; /* never came back to the level */
+        if (!rc && why != SS_ADV_SECTION) { /* never came back to the level */
+          if (*amp >= o->amp_min) out->level_missed = 1;
+          *amp = 0;
+        }
         out->t_searched = ss_integrator_state(it)->t - s0->t;
       }
       *guess = *ss_integrator_state(it);
@@ -983,7 +993,7 @@ int ss_orbit_find(const ss_params *p, const ss_sim_state *start, const ss_orbit_
   rc = scout_transient(p, &s0, &o, stop, &sec, &guess, &amp, out, err);
   if (rc) return rc;
   st = out->st;
-  double t_searched = out->t_searched;
+  double t_searched = out->t_searched, z_lo = out->z_lo, z_hi = out->z_hi;
   if (sec.kind == SS_SEC_LEVEL && !(amp >= o.amp_min)) {
     out->verdict = SS_ORBIT_STEADY;
     out->section = sec;
@@ -998,6 +1008,7 @@ int ss_orbit_find(const ss_params *p, const ss_sim_state *start, const ss_orbit_
     add_stats(&st, &out->st);
     out->st = st;
     out->t_searched = t_searched;
+    out->z_lo = z_lo, out->z_hi = z_hi;
     if (rc == SS_OK) return SS_OK;
     if (rc != SS_ENOTFOUND) {
       if (err) *err = e2;
@@ -1009,6 +1020,7 @@ int ss_orbit_find(const ss_params *p, const ss_sim_state *start, const ss_orbit_
   double res = out->residual;
   ss_orbit_free(out);
   orbit_clear(out);
+  out->z_lo = z_lo, out->z_hi = z_hi;
   out->section = sec;
   out->x0 = guess;
   out->st = st;

@@ -80,10 +80,14 @@ enum {
 
 typedef struct cmd_session cmd_session;
 
-/* What a command accepts, word by word, for completion (cmd_complete).
+/* What a command accepts, word by word: the one description of its keyword
+ * options that the parser (cmd_opts.h: opt_find, opt_value), completion
+ * (cmd_complete), `help CMD` (cmd_help_text), the command reference and the
+ * manual page (cmd_reference_write) all read, so that they cannot drift.
  * Kinds of words, space separated in `pos` and in an option's `args`:
- *   param, num, series, torque (a series in Nm), file, text, choice (one of
- *   the entry's or option's `choices`), =WORD (that literal word);
+ *   param, num, whole (a whole number), series, torque (a series in Nm),
+ *   file, text, choice (one of the entry's or option's `choices`), =WORD
+ *   (that literal word);
  *   a kind ending in "..." repeats (one or more, until an option word);
  *   "[" in pos: the positionals after it are optional and the options may
  *   come from there on (without it they come after all positionals). */
@@ -91,7 +95,21 @@ typedef struct cmd_opt {
   const char *name;               /* the option word: "transient" */
   const char *args;               /* its values: "num", "" for none, "num =to num" */
   const char *const *choices;     /* for a "choice" value, NULL-terminated */
+  const char *meta;               /* its values as help shows them: "T", "T0 T1";
+                                     NULL: FILE for a file, a|b|c for a choice */
+  const char *help;               /* one line for help, the reference and the
+                                     manual (wrapped there); every option has one */
+  const char *unit;               /* of a num value ("s", "rad/s"), or NULL */
+  double lo, hi;                  /* accepted range of a num or whole value ... */
+  int range;                      /* ... CMD_R_* bits: which bounds hold, open or not */
 } cmd_opt;
+
+enum { CMD_R_LO = 1, CMD_R_HI = 2, CMD_R_LO_OPEN = 4, CMD_R_HI_OPEN = 8 };
+/* The usual ranges, for the tables: lo < x, lo < x < hi, lo <= x <= hi. */
+#define CMD_GT(lo) (lo), 0, CMD_R_LO | CMD_R_LO_OPEN
+#define CMD_OPEN(lo, hi) (lo), (hi), CMD_R_LO | CMD_R_HI | CMD_R_LO_OPEN | CMD_R_HI_OPEN
+#define CMD_IN(lo, hi) (lo), (hi), CMD_R_LO | CMD_R_HI
+#define CMD_OPT_END {NULL, NULL, NULL, NULL, NULL, NULL, 0, 0, 0}
 
 typedef struct cmd_syntax {
   const char *sub;                /* the sub-command (first word) it applies to, or NULL */
@@ -192,6 +210,31 @@ const cmd_def *cmd_find_exact(const char *name);
 /* Iterates over every defined command: i = 0, 1, ... until NULL. */
 const cmd_def *cmd_at(size_t i);
 
+/* The help text of a command: its cmd_def help with, before the "Example:"
+ * line, the options of its table ("Options:", one entry each with its
+ * values, help, range or choices), wrapped to width columns. */
+struct ss_sbuf;
+void cmd_help_text(const cmd_def *c, int width, struct ss_sbuf *out);
+/* The options' section of that text alone (empty when it has none). */
+void cmd_options_text(const cmd_def *c, int width, struct ss_sbuf *out);
+/* The accepted values of option o as text: "a whole number from 1 to 2",
+ * "TOL > 0 and < 0.1", "stick or level"; "" when anything goes. */
+char *cmd_opt_accepted(const cmd_opt *o, char *buf, size_t size);
+/* The values of option o as usage shows them: "TMAX", "stick|level", "FILE". */
+const char *cmd_opt_meta(const cmd_opt *o, char *buf, size_t size);
+
+/* The program's own options (src/cli/cli_main.c), for the manual page. */
+typedef struct cmd_prog_opt {
+  const char *flags; /* "-q, --quiet" */
+  const char *arg;   /* "COMMANDS", or NULL */
+  const char *help;  /* one line */
+} cmd_prog_opt;
+/* Writes the command reference from the command table: format "md"
+ * (doc/commands.md), "man" (doc/stickslip.1, with the program's options
+ * popts ended by {NULL}) or "json" (the table, for the tests).  0, or -1 for
+ * an unknown format. */
+int cmd_reference_write(FILE *f, const char *format, const cmd_prog_opt *popts);
+
 /* Completion of the word after the argc words of argv (argc = 0: a command
  * name): calls add(ctx, candidate) for every word that can stand there
  * (the caller filters by what is typed).  Returns 1 when the word is a file
@@ -273,6 +316,8 @@ int cmd_set_friction(cmd_session *s, ss_params *p, int argc, char **argv, int i)
 /* A whole text file of at most 1 MiB, NUL-terminated (the caller frees it);
  * NULL with the reason in msg (cmd_friction.c). */
 char *cmd_read_text(const char *path, char *msg, size_t size);
+/* Seconds on the monotonic clock (src/cmd/cmd_args.c). */
+double cmd_now_s(void);
 /* Requires a last run; otherwise "no run yet: use run T first". */
 int cmd_need_run(cmd_session *s);
 /* Replaces the session's last run (frees the old one); run may be NULL. */

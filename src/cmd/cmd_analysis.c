@@ -13,16 +13,17 @@
 
 /* ---- The table ------------------------------------------------------------------- */
 
-static const char *const char_subs[] = {"paper", "exact", "setmotor", "to", NULL};
-static const char *const cycle_subs[] = {"settle", "until", "to", NULL};
-static const char *const fatigue_subs[] = {"cycle", "run", "from", "k", "Sref", "Nref", "d", "bins", "to", NULL};
 
 /* What each command accepts, word by word (cmd.h), for completion: the
  * option tables the commands parse with (cmd_analysis.h). */
-static const cmd_opt to_opts[] = {{"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt to_opts[] = {
+    {"to", "file", NULL, "FILE.csv|FILE.json",
+     "also writes one row per eigenvalue (.csv) or the states with their eigenvalues (.json)",
+     NULL, 0, 0, 0},
+    CMD_OPT_END};
 static const cmd_syntax char_syntax[] = {{NULL, "", NULL, ana_char_opts}, {NULL, NULL, NULL, NULL}};
 static const cmd_syntax eq_syntax[] = {{NULL, "", NULL, to_opts}, {NULL, NULL, NULL, NULL}};
-static const cmd_syntax cycle_syntax[] = {{NULL, "[ text", NULL, ana_cycle_complete},
+static const cmd_syntax cycle_syntax[] = {{NULL, "[ text", NULL, ana_cycle_opts},
                                           {NULL, NULL, NULL, NULL}};
 static const cmd_syntax sweep_syntax[] = {
     {NULL, "param num num num [ param num num num", NULL, ana_sweep_opts}, {NULL, NULL, NULL, NULL}};
@@ -42,17 +43,13 @@ static const cmd_def cmds[] = {
      "the values the paper prints (only for the paper's Q, r, v, u and friction law),\n"
      "with the reason for each difference (k0 moves 10% with the rounding; eq 2's\n"
      "intercept 188223 is a typo for 186223).\n"
-     "  exact | paper   only that construction, with every intermediate quantity\n"
-     "  setmotor        sets M0 and Km to the limiting line (of the exact construction,\n"
-     "                  or the paper-rounded one with `paper`), to run the limiting case\n"
-     "  to FILE         also writes the rows (.csv) or everything (.json)\n"
      "Fails with a clear message when the curve has no maximum or inflection (a = 0,\n"
      "c = 0: tau never decreases).\n"
      "Example:\n"
      "  characteristic\n"
      "  characteristic paper setmotor\n"
      "  characteristic to char.json\n",
-     cmd_characteristic, char_subs, CMD_ARG_FILE, char_syntax},
+     cmd_characteristic, NULL, CMD_ARG_FILE, char_syntax},
     {"equilibria", "equilibria [to FILE.csv|FILE.json]",
      "every steady rolling state, its eigenvalues and stability",
      "Finds every state where both wheels roll at the same constant slip s (m/s): the\n"
@@ -63,33 +60,37 @@ static const cmd_def cmds[] = {
      "the residual of the balance and the axle torque (Nm); then the eigenvalues of the\n"
      "linearised drive (relative coordinates, rigid-body mode removed: Re, Im in 1/s,\n"
      "frequency in Hz, damping ratio) and the verdict: stable when every Re < 0.\n"
-     "to FILE writes one row per eigenvalue (.csv) or the states with their\n"
-     "eigenvalues (.json).  Says so plainly when there is no steady state.\n"
+     "Says so plainly when there is no steady state.\n"
      "Example:\n"
      "  equilibria\n"
      "  set M0 8000 Km -1000; equilibria     # three states on the rise and the tail\n",
      cmd_equilibria, NULL, CMD_ARG_FILE, eq_syntax},
-    {"limitcycle", "limitcycle [LABEL] [settle T] [until TMAX] [to FILE.csv|FILE.json]",
-     "period, convergence and amplitudes of the limit cycle of the last run",
-     "Analyses the last run: the cycle is found on a Poincare section (stick events of\n"
-     "wheel 1, or upward crossings of w1 through its mean when the wheel never sticks),\n"
-     "and the last cycle is reported: period (s) and frequency (Hz), whether the last\n"
-     "two cycles agree (period to 1e-3, w1 range to 1e-2), the fraction of the cycle\n"
-     "each wheel is stuck, peak |Mshaft| and its range (Nm), and the min, max and mean\n"
-     "of every series on the cycle.\n"
-     "  LABEL        name the cycle is kept under for plot and report (default M0=VALUE);\n"
-     "               the same label replaces the earlier one\n"
-     "  settle T     ignore section crossings before T s\n"
-     "  until TMAX   do not use the last run: integrate the current parameters from\n"
-     "               their initial state in chunks of 10 s (each continuing from the\n"
-     "               last state) until the cycle converges or TMAX s were simulated;\n"
-     "               the last chunk becomes the last run.  Ctrl-C stops it.\n"
-     "  to FILE      writes the series table (.csv) or everything (.json)\n"
-     "A run that settles at a steady state has no cycle: that is an error.\n"
+    {"limitcycle",
+     "limitcycle [LABEL] [until TMAX] [from run|start] [section stick|level] [wheel N] "
+     "[level Z] [tol TOL] [to FILE.csv|FILE.json]",
+     "the periodic orbit by shooting: period, multipliers, stability, amplitudes",
+     "Finds the periodic orbit the drive settles on by Newton shooting on a Poincare\n"
+     "section: a short transient from the start state (the last run's end when the\n"
+     "last complete run has the current parameters, else the parameters' initial\n"
+     "state) gives the section and a first guess; Newton on the section map, with the\n"
+     "variational equations integrated through the events (saltation matrices at\n"
+     "stick and break-away), converges on an orbit of 1 or 2 returns, stable or not.\n"
+     "Prints the period (s) and frequency (Hz), the Floquet multipliers (the trivial\n"
+     "one along the flow, the free ones that decide stability, those a stuck phase\n"
+     "locks at 0), the share of the period each wheel is stuck, the events of one\n"
+     "period, peak |Mshaft| and the min, max and mean of every series on the period\n"
+     "(extremes on the integrator's dense output).\n"
+     "  LABEL   name the cycle is kept under for plot, fatigue and report (default\n"
+     "          M0=VALUE); the same label replaces the earlier one\n"
+     "Without a cycle the command fails and says what it found: an oscillation that\n"
+     "decays (by how much per return), a motion that does not move on the transient\n"
+     "(or a transient too short to tell), a level the motion never crosses, or\n"
+     "irregular motion (the spread of its returns, its Lyapunov exponent).\n"
      "Example:\n"
      "  run 3; limitcycle\n"
-     "  set M0 17000; limitcycle M0=17000 until 20 to cycle17000.json\n",
-     cmd_limitcycle, cycle_subs, CMD_ARG_NONE, cycle_syntax},
+     "  set M0 17000; limitcycle M0=17000 from start to cycle17000.json\n"
+     "  limitcycle wheel 2 section level\n",
+     cmd_limitcycle, NULL, CMD_ARG_NONE, cycle_syntax},
     {"sweep",
      "sweep PARAM FROM TO N [PARAM2 FROM2 TO2 N2 | follow [up|down|both]] [transient T [settle "
      "TS]] [series S...] [threads K] [shard K/N] [boundary TOL] [track largest|least|most] [to "
@@ -104,26 +105,8 @@ static const cmd_def cmds[] = {
      "(Hz) and the verdict: stable when any state there is stable (the note names it\n"
      "when it is not the tracked one).  A map also prints a character map (S: a stable\n"
      "state exists, U: every state is unstable).\n"
-     "  transient T   also run a T s transient per point; settle TS (default T/2): the\n"
-     "                min/max of the series (default w1 Mshaft), the stuck fractions\n"
-     "                of both wheels (%) and the period of the cycle, after TS\n"
-     "  series S...   the series whose min/max are kept (at most 8)\n"
-     "  boundary TOL  between neighbours, bisects to TOL (in PARAM's unit) every change\n"
-     "                in the number of states (a fold: printed with the pair that\n"
-     "                appears or vanishes; no state changes stability there) and every\n"
-     "                sign change of a state's largest real part while that number\n"
-     "                stays (a stability boundary, with the mode's frequency); a 1-D\n"
-     "                sweep does it by default (TOL = 1e-7 of the range), a map only\n"
-     "                when asked (along PARAM, per row)\n"
-     "  threads K     threads (default: all cores); results do not depend on K\n"
-     "  shard K/N     compute only part K of N (1 <= K <= N) of the grid points, in\n"
-     "                grid order: run the N parts anywhere, then\n"
-     "                cat part1.csv part2.csv ... > all.csv gives the whole sweep's CSV\n"
-     "                (only part 1 writes the header row); boundaries are searched\n"
-     "                within a part\n"
-     "  to FILE       .csv: one row per point (index, values, done, n_eq, n_stable,\n"
-     "                kind, branch, s [m/s], sigma [1/s], freq [Hz], verdict, series\n"
-     "                min/max, stick1, stick2, period [s], message); .json: everything\n"
+     "A fold is printed with the pair of states that appears or vanishes (no state\n"
+     "changes stability there), a stability boundary with the mode's frequency.\n"
      "At a terminal a progress line is shown; Ctrl-C stops the sweep and keeps the\n"
      "points done, marked partial.\n"
      "sweep PARAM FROM TO N follow [up|down|both] follows the attractor instead: up\n"
@@ -147,25 +130,20 @@ static const cmd_def cmds[] = {
      cmd_sweep, NULL, CMD_ARG_PARAM, sweep_syntax},
     {"fatigue",
      "fatigue [SERIES] [cycle|run|from T0 to T1] [k K] [Sref MPA] [Nref N] [d METRES] "
-     "[bins N] [to FILE]",
+     "[bins N] [to FILE.csv|FILE.json]",
      "rainflow count and Miner damage of the axle torque",
      "Counts the cycles of a torque series (default Mshaft, Nm) by rainflow (ASTM\n"
      "E1049) and sums Miner's damage on an S-N curve N = Nref (Sref/S)^k of the shear\n"
-     "stress range S = 16 M/(pi d^3) in a solid round axle.  The window:\n"
-     "  cycle           the last limit cycle (default when limitcycle was run on the last\n"
-     "                  run): one period counted as periodic, so damage per second is\n"
-     "                  that of steady operation\n"
-     "  run             the whole last run (default otherwise); residue as half cycles\n"
-     "  from T0 to T1   a window of the last run (s)\n"
-     "Prints the cycles per range bin (bins N, default 10) with their stress range\n"
+     "stress range S = 16 M/(pi d^3) in a solid round axle, over a window: the last\n"
+     "limit cycle, the last run or a part of it.\n"
+     "Prints the cycles per range bin with their stress range\n"
      "(MPa) and damage, the total, the damage per second and the life in hours.\n"
      "S-N defaults: k = 5, Sref = 100 MPa at Nref = 2e6, d = 0.16 m, no endurance\n"
      "limit (IIW shear curve): placeholders, not a real axle's data.\n"
-     "to FILE writes the bins (.csv) or everything with every cycle (.json).\n"
      "Example:\n"
      "  run 3; limitcycle; fatigue\n"
      "  fatigue run k 3 Sref 80 d 0.18 bins 5\n",
-     cmd_fatigue, fatigue_subs, CMD_ARG_SERIES, fatigue_syntax},
+     cmd_fatigue, NULL, CMD_ARG_SERIES, fatigue_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_analysis = {"analysis", "Analysis", cmds};

@@ -7,7 +7,7 @@
 
 #include "cmd.h"
 #include "cmd_emit.h"
-#include "cmd_opts.h"
+#include "cmd_args.h"
 #include "cmd_results.h"
 
 int cmd_characteristic(cmd_session *s, int argc, char **argv);
@@ -18,7 +18,7 @@ int cmd_fatigue(cmd_session *s, int argc, char **argv);
 
 /* The commands' options (parsing, messages and completion). */
 extern const cmd_opt ana_char_opts[];
-extern const cmd_opt ana_cycle_opts[], ana_cycle_complete[];
+extern const cmd_opt ana_cycle_opts[];
 extern const cmd_opt ana_sweep_opts[];
 extern const cmd_opt ana_fatigue_opts[];
 

@@ -1,4 +1,5 @@
-/* Helpers shared by the continuation and attractor commands (cmd_args.h). */
+/* The argument and option helpers of every command (cmd_args.h): one
+ * message per kind of error. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,24 +25,33 @@ int cmd_arg_whole(cmd_session *s, char **argv, int i, const char *what, long lo,
   return CMD_OK;
 }
 
-int cmd_need_value(cmd_session *s, int argc, int i, const char *what) {
-  if (i + 1 >= argc) return cmd_fail(s, i, "%s needs a value", what);
+int cmd_need_value(cmd_session *s, int argc, char **argv, int i, const char *what) {
+  if (i + 1 < argc) return CMD_OK;
+  return cmd_fail(s, i, "missing %s after '%s'; usage: %s", what, argv[i],
+                  s->cur_cmd ? s->cur_cmd->usage : argv[0]);
+}
+
+int cmd_arg_positive(cmd_session *s, char **argv, int argi, const char *what, const char *unit,
+                     double *x) {
+  if (cmd_arg_double(s, argv, argi, what, x)) return CMD_ERR;
+  if (!(*x > 0))
+    return cmd_fail(s, argi, "%s = %s%s%s: expected a positive number", what, argv[argi],
+                    *unit ? " " : "", unit);
   return CMD_OK;
 }
 
 int cmd_opt_transient(cmd_session *s, int argc, char **argv, int i, double *t) {
-  if (cmd_need_value(s, argc, i, "transient")) return CMD_ERR;
-  double x;
-  if (cmd_arg_double(s, argv, i + 1, "transient T", &x)) return CMD_ERR;
-  if (!(x > 0) || x > 1e4)
-    return cmd_fail(s, i + 1, "transient T = %s s: expected 0 < T <= 1e4", argv[i + 1]);
-  *t = x;
-  return CMD_OK;
+  static const cmd_opt o = CMD_OPT_TRANSIENT("");
+  return opt_value(s, argc, argv, i, &o, t);
 }
 
 int cmd_opt_threads(cmd_session *s, int argc, char **argv, int i, long hi, long *k) {
-  if (cmd_need_value(s, argc, i, "threads")) return CMD_ERR;
-  return cmd_arg_whole(s, argv, i + 1, "threads K", 1, hi, k);
+  cmd_opt o = CMD_OPT_THREADS;
+  if (hi < o.hi) o.hi = (double)hi;
+  double x;
+  if (opt_value(s, argc, argv, i, &o, &x)) return CMD_ERR;
+  *k = (long)x;
+  return CMD_OK;
 }
 
 int cmd_arg_shard(cmd_session *s, char **argv, int i, int *k, int *n) {
@@ -99,7 +109,7 @@ void cmd_progress_show(void *user, size_t done, size_t total) {
 }
 
 void cmd_progress_end(cmd_progress *pc) {
-  if (pc->shown) fprintf(pc->s->err, "\r%*s\r", 78, ""), fflush(pc->s->err);
+  if (pc->shown) fprintf(pc->s->err, "\r%*s\r", 79, ""), fflush(pc->s->err);
 }
 
 int cmd_run_progress(cmd_session *s, const char *what, void (**progress)(void *, size_t, size_t),
@@ -163,14 +173,227 @@ int cmd_arg_range(cmd_session *s, char **argv, int i, const ss_param_info **pi, 
 }
 
 int cmd_branch_param_ok(cmd_session *s, int argi, const ss_param_info *pi) {
-  ss_params q;
-  ss_params_default(&q);
-  ss_branches B;
   ss_error e = {0, ""};
-  /* the library's own acceptance (group, kind), on a trivial range */
-  double x = ss_param_get(&q, pi);
-  int rc = ss_branch_steady(&q, pi, x, x, NULL, &B, &e);
-  ss_branches_free(&B);
-  if (rc && strstr(e.msg, "cannot be continued")) return cmd_fail(s, argi, "%s", e.msg);
+  if (ss_branch_param_ok(pi, &e)) return cmd_fail(s, argi, "%s", e.msg);
   return CMD_OK;
+}
+
+/* ---- Keyword options (the cmd_opt tables of cmd.h) ---------------------------- */
+
+const cmd_opt *opt_find(const cmd_opt *opts, const char *w) {
+  for (const cmd_opt *o = opts; o && o->name; o++)
+    if (strcmp(o->name, w) == 0) return o;
+  return NULL;
+}
+
+int opt_lookup(const cmd_opt *opts, const char *w) {
+  const cmd_opt *o = opt_find(opts, w);
+  return o ? (int)(o - opts) : -1;
+}
+
+int opt_index(const char *const *choices, const char *w) {
+  for (int i = 0; choices && choices[i]; i++)
+    if (strcmp(choices[i], w) == 0) return i;
+  return -1;
+}
+
+static void append(char *buf, size_t size, size_t *len, const char *a, const char *b) {
+  int n = snprintf(buf + *len, size - *len, "%s%s", a, b);
+  if (n > 0) *len = *len + (size_t)n < size ? *len + (size_t)n : size - 1;
+}
+
+char *opt_choice_list(const char *const *choices, const char *sep, const char *last, char *buf,
+                      size_t size) {
+  size_t len = 0;
+  buf[0] = '\0';
+  for (int i = 0; choices[i]; i++)
+    append(buf, size, &len, i == 0 ? "" : choices[i + 1] ? sep : last, choices[i]);
+  return buf;
+}
+
+char *opt_names(const cmd_opt *opts, const char *skip, char *buf, size_t size) {
+  size_t len = 0;
+  buf[0] = '\0';
+  for (const cmd_opt *o = opts; o->name; o++)
+    if (!skip || strcmp(o->name, skip) != 0) {
+      append(buf, size, &len, len ? ", " : "", o->name);
+      if (o->args && strcmp(o->args, "file") == 0) append(buf, size, &len, " FILE", "");
+    }
+  return buf;
+}
+
+int opt_choice(cmd_session *s, int argc, char **argv, int i, const char *need,
+               const char *const *choices, const char *sep, const char *last, int *out) {
+  if (cmd_need_value(s, argc, argv, i, need)) return CMD_ERR;
+  int k = opt_index(choices, argv[i + 1]);
+  if (k >= 0) return *out = k, CMD_OK;
+  char list[256];
+  return cmd_fail(s, i + 1, "%s '%s': accepted %s", argv[i], argv[i + 1],
+                  opt_choice_list(choices, sep, last, list, sizeof list));
+}
+
+int opt_unknown(cmd_session *s, char **argv, int i, const cmd_opt *opts, const char *skip) {
+  char list[512];
+  return cmd_fail(s, i, "unexpected '%s': accepted %s; usage: %s", argv[i],
+                  opt_names(opts, skip, list, sizeof list), s->cur_cmd->usage);
+}
+
+/* ---- The table as text: accepted values, help, usage ------------------------------ */
+
+static int is_num_kind(const char *args) {
+  return args && (!strcmp(args, "num") || !strcmp(args, "whole"));
+}
+
+const char *cmd_opt_meta(const cmd_opt *o, char *buf, size_t size) {
+  if (o->meta) return o->meta;
+  buf[0] = '\0';
+  if (!o->args || !*o->args) return buf;
+  if (!strcmp(o->args, "file")) return "FILE";
+  if (!strcmp(o->args, "choice") && o->choices) return opt_choice_list(o->choices, "|", "|", buf, size);
+  return "VALUE";
+}
+
+static const char *num_text(double x, char *buf, size_t size) {
+  snprintf(buf, size, "%.10g", x);
+  return buf;
+}
+
+char *cmd_opt_accepted(const cmd_opt *o, char *buf, size_t size) {
+  char a[32], b[32], m[64];
+  buf[0] = '\0';
+  if (o->args && !strcmp(o->args, "choice") && o->choices)
+    return opt_choice_list(o->choices, ", ", " or ", buf, size);
+  if (!is_num_kind(o->args) || !o->range) return buf;
+  const char *unit = o->unit && *o->unit ? o->unit : NULL;
+  snprintf(m, sizeof m, "%s", cmd_opt_meta(o, a, sizeof a));
+  num_text(o->lo, a, sizeof a), num_text(o->hi, b, sizeof b);
+  int lo = o->range & CMD_R_LO, hi = o->range & CMD_R_HI;
+  if (!strcmp(o->args, "whole")) {
+    if (lo && hi) snprintf(buf, size, "a whole number from %s to %s", a, b);
+    else if (lo) snprintf(buf, size, "a whole number >= %s", a);
+    else snprintf(buf, size, "a whole number <= %s", b);
+    return buf;
+  }
+  const char *lop = o->range & CMD_R_LO_OPEN ? "<" : "<=", *hop = o->range & CMD_R_HI_OPEN ? "<" : "<=";
+  if (lo && hi) snprintf(buf, size, "%s %s %s %s %s%s%s", a, lop, m, hop, b, unit ? " " : "", unit ? unit : "");
+  else if (lo) snprintf(buf, size, "%s %s %s%s%s", m, lop[1] ? ">=" : ">", a, unit ? " " : "", unit ? unit : "");
+  else snprintf(buf, size, "%s %s %s%s%s", m, hop, b, unit ? " " : "", unit ? unit : "");
+  return buf;
+}
+
+/* A number checked against the option's range. */
+static int opt_number(cmd_session *s, char **argv, int argi, const cmd_opt *o, double *x) {
+  char what[80], acc[160], mb[64];
+  snprintf(what, sizeof what, "%s %s", o->name, cmd_opt_meta(o, mb, sizeof mb));
+  if (cmd_arg_double(s, argv, argi, what, x)) return CMD_ERR;
+  int bad = !strcmp(o->args, "whole") && *x != floor(*x);
+  if ((o->range & CMD_R_LO) && ((o->range & CMD_R_LO_OPEN) ? !(*x > o->lo) : !(*x >= o->lo))) bad = 1;
+  if ((o->range & CMD_R_HI) && ((o->range & CMD_R_HI_OPEN) ? !(*x < o->hi) : !(*x <= o->hi))) bad = 1;
+  if (bad) {
+    const char *u = o->unit && *o->unit ? o->unit : "";
+    return cmd_fail(s, argi, "%s %s%s%s: expected %s", o->name, argv[argi], *u ? " " : "", u,
+                    cmd_opt_accepted(o, acc, sizeof acc));
+  }
+  return CMD_OK;
+}
+
+int opt_value(cmd_session *s, int argc, char **argv, int i, const cmd_opt *o, double *x) {
+  char mb[64];
+  if (cmd_need_value(s, argc, argv, i, cmd_opt_meta(o, mb, sizeof mb))) return CMD_ERR;
+  if (o->args && !strcmp(o->args, "choice")) {
+    int k = opt_index(o->choices, argv[i + 1]);
+    char list[256];
+    if (k < 0)
+      return cmd_fail(s, i + 1, "%s '%s': accepted %s", o->name, argv[i + 1],
+                      opt_choice_list(o->choices, ", ", " or ", list, sizeof list));
+    *x = k;
+    return CMD_OK;
+  }
+  return opt_number(s, argv, i + 1, o, x);
+}
+
+/* Appends text wrapped to width with the continuation lines indented by
+ * indent blanks (the first line is already at column col). */
+static void wrap(ss_sbuf *sb, const char *text, int col, int indent, int width) {
+  const char *p = text;
+  int first = 1;
+  while (*p) {
+    while (*p == ' ') p++;
+    size_t n = strcspn(p, " ");
+    if (!n) break;
+    if (!first && col + 1 + (int)n > width) {
+      ss_sb_printf(sb, "\n%*s", indent, "");
+      col = indent;
+    } else if (!first) {
+      ss_sb_printf(sb, " ");
+      col++;
+    }
+    ss_sb_printf(sb, "%.*s", (int)n, p);
+    col += (int)n;
+    first = 0;
+    p += n;
+  }
+  ss_sb_printf(sb, "\n");
+}
+
+/* The options of one syntax entry (sub-command sub or NULL). */
+static void options_of(const cmd_syntax *all, const cmd_syntax *sy, const char *cmdname,
+                       int width, ss_sbuf *out) {
+  int w = 0;
+  char mb[128], acc[200], line[512];
+  for (const cmd_opt *o = sy->opts; o && o->name; o++) {
+    const char *m = cmd_opt_meta(o, mb, sizeof mb);
+    int l = (int)strlen(o->name) + (*m ? 1 + (int)strlen(m) : 0);
+    if (l > w) w = l;
+  }
+  if (w > 16) w = 16;
+  if (sy->sub) {
+    ss_sb_printf(out, "Options of %s %s", cmdname, sy->sub);
+    for (const cmd_syntax *q = sy + 1; q->pos; q++)
+      if (q->opts == sy->opts) ss_sb_printf(out, ", %s %s", cmdname, q->sub);
+    ss_sb_printf(out, ":\n");
+  } else {
+    ss_sb_printf(out, "Options:\n");
+  }
+  (void)all;
+  for (const cmd_opt *o = sy->opts; o && o->name; o++) {
+    const char *m = cmd_opt_meta(o, mb, sizeof mb);
+    char head[160];
+    snprintf(head, sizeof head, "%s%s%s", o->name, *m ? " " : "", m);
+    cmd_opt_accepted(o, acc, sizeof acc);
+    int show_acc = *acc && !(o->args && !strcmp(o->args, "choice") && !o->meta);
+    snprintf(line, sizeof line, "%s%s%s", o->help ? o->help : "(undocumented)",
+             show_acc ? "; accepted " : "", show_acc ? acc : "");
+    if ((int)strlen(head) > w) {
+      ss_sb_printf(out, "  %s\n%*s", head, w + 4, "");
+    } else {
+      ss_sb_printf(out, "  %-*s  ", w, head);
+    }
+    wrap(out, line, w + 4, w + 4, width);
+  }
+}
+
+void cmd_options_text(const cmd_def *c, int width, ss_sbuf *out) {
+  if (!c->syntax) return;
+  for (const cmd_syntax *sy = c->syntax; sy->pos; sy++) {
+    if (!sy->opts || !sy->opts[0].name) {
+      if (!sy->sub) break;
+      continue;
+    }
+    /* sub-commands with the same table: one entry, headed by all of them */
+    const cmd_syntax *q = c->syntax;
+    while (q != sy && q->opts != sy->opts) q++;
+    if (q != sy) continue;
+    options_of(c->syntax, sy, c->name, width, out);
+    if (!sy->sub) break;
+  }
+}
+
+void cmd_help_text(const cmd_def *c, int width, ss_sbuf *out) {
+  const char *ex = strstr(c->help, "Example");
+  while (ex && ex != c->help && ex[-1] != '\n') ex = strstr(ex + 1, "Example");
+  size_t n = ex ? (size_t)(ex - c->help) : strlen(c->help);
+  ss_sb_printf(out, "%.*s", (int)n, c->help);
+  cmd_options_text(c, width, out);
+  if (ex) ss_sb_printf(out, "%s", ex);
 }

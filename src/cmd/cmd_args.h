@@ -1,24 +1,31 @@
-/* Helpers shared by the continuation and attractor commands: branch steady,
- * hopf, cycle and onset, basin and sweep ... follow (src/cmd/cmd_args.c):
- * whole-number arguments, the transient, threads and `in FROM1 TO1` options,
- * the progress line, the `to FILE` write, the wall clock, number cells. */
-#ifndef STICKSLIP_CMD_BRANCHOPTS_H
-#define STICKSLIP_CMD_BRANCHOPTS_H
+/* The argument and option helpers of every command (src/cmd/cmd_args.c),
+ * one message per kind of error: numbers, whole numbers, positive numbers,
+ * a keyword's missing value, the keyword options of a command's cmd_opt
+ * table (cmd.h: the parser reads the same table as help and completion),
+ * the transient, threads and `in FROM1 TO1` options, the progress line, the
+ * `to FILE` write, the wall clock, number cells. */
+#ifndef STICKSLIP_CMD_ARGS_H
+#define STICKSLIP_CMD_ARGS_H
+
+#include <stddef.h>
 
 #include "cmd.h"
 #include "cmd_emit.h"
+#include "stickslip/base.h"
 
-/* Seconds on the monotonic clock. */
-double cmd_now_s(void);
 
 /* Word i as a whole number from lo to hi: CMD_OK, or CMD_ERR after cmd_fail
  * ("WHAT = x: expected a whole number from lo to hi"). */
 int cmd_arg_whole(cmd_session *s, char **argv, int i, const char *what, long lo, long hi, long *v);
-/* Option word i needs a value at i + 1: CMD_OK, or "WHAT needs a value". */
-int cmd_need_value(cmd_session *s, int argc, int i, const char *what);
-/* `transient T` at words i, i + 1 (0 < T <= 1e4 s). */
+/* Keyword word argv[i] needs a value at i + 1: CMD_OK, or CMD_ERR after
+ * "missing WHAT after 'KW'; usage: ...". */
+int cmd_need_value(cmd_session *s, int argc, char **argv, int i, const char *what);
+/* Word argi as a number > 0 ("WHAT = x UNIT: expected a positive number"). */
+int cmd_arg_positive(cmd_session *s, char **argv, int argi, const char *what, const char *unit,
+                     double *x);
+/* `transient T` at words i, i + 1 (CMD_OPT_TRANSIENT: 0 < T <= 1e4 s). */
 int cmd_opt_transient(cmd_session *s, int argc, char **argv, int i, double *t);
-/* `threads K` at words i, i + 1 (1 <= K <= hi). */
+/* `threads K` at words i, i + 1 (CMD_OPT_THREADS: 1 <= K <= 1024, and <= hi). */
 int cmd_opt_threads(cmd_session *s, int argc, char **argv, int i, long hi, long *k);
 
 /* Word i as K/N (1 <= K <= N <= 100000, part K of N): *k the 0-based part. */
@@ -79,5 +86,46 @@ int cmd_branch_param_ok(cmd_session *s, int argi, const ss_param_info *pi);
 
 /* branch hopf PARAM1 PARAM2 FROM2 TO2 N2 ... (src/cmd/cmd_branch_hopf.c). */
 int cmd_branch_hopf(cmd_session *s, int argc, char **argv);
+
+/* Options several commands share: one entry, one help line, one range. */
+#define CMD_OPT_THREADS                                                                     \
+  {"threads", "whole", NULL, "K", "threads (default: all cores); results do not depend on K", \
+   NULL, CMD_IN(1, 1024)}
+#define CMD_OPT_TRANSIENT(help) \
+  {"transient", "num", NULL, "T", help, "s", 0, 1e4, CMD_R_LO | CMD_R_HI | CMD_R_LO_OPEN}
+#define CMD_OPT_SHARD(help) {"shard", "text", NULL, "K/N", help, NULL, 0, 0, 0}
+#define CMD_OPT_TO(help) {"to", "file", NULL, "FILE.csv|FILE.json", help, NULL, 0, 0, 0}
+
+/* ---- Keyword options ------------------------------------------------------------ */
+
+/* The option of the table named w, or NULL; opt_lookup: its index, or -1
+ * (a command switches on it, its table written with designated initializers
+ * of an enum, so that the two stay in step). */
+const cmd_opt *opt_find(const cmd_opt *opts, const char *w);
+int opt_lookup(const cmd_opt *opts, const char *w);
+/* The index of w in the NULL-terminated choices, or -1. */
+int opt_index(const char *const *choices, const char *w);
+/* The names of an option table, "a, b, to FILE" (an option taking a file
+ * is shown with it; skip: a name left out, or NULL), into buf. */
+char *opt_names(const cmd_opt *opts, const char *skip, char *buf, size_t size);
+/* The choices as "a, b, c" (sep ", ", last ", ") or "a or b" (last " or "). */
+char *opt_choice_list(const char *const *choices, const char *sep, const char *last, char *buf,
+                      size_t size);
+
+/* The value of option o at word i + 1 (argv[i] is the option's word): a
+ * "num" or "whole" value checked against the option's range (the message
+ * says what is accepted, from the table), a "choice" value as its index.
+ * CMD_OK, or CMD_ERR after cmd_fail. */
+int opt_value(cmd_session *s, int argc, char **argv, int i, const cmd_opt *o, double *x);
+/* The keyword choice after word i (argv[i] the keyword): needs a value
+ * (`need` names it), sets *out to its index in choices; else "KW 'x':
+ * accepted a, b, c" (sep and last as opt_choice_list).  Returns CMD_OK or
+ * CMD_ERR. */
+int opt_choice(cmd_session *s, int argc, char **argv, int i, const char *need,
+               const char *const *choices, const char *sep, const char *last, int *out);
+/* The checkoption message for an unknown word: "unexpected 'x': accepted
+ * a, b, c; usage: ..." with the table's names (skip one, or NULL); returns
+ * CMD_ERR. */
+int opt_unknown(cmd_session *s, char **argv, int i, const cmd_opt *opts, const char *skip);
 
 #endif

@@ -65,7 +65,7 @@ static char cat_char(int k) {
 /* `around initial|steady|cycle` at words i, i + 1; *label: the cycle's. */
 static int opt_around(cmd_session *s, int argc, char **argv, int i, ss_basin_spec *sp,
                       const char **label) {
-  if (cmd_need_value(s, argc, i, "around")) return CMD_ERR;
+  if (cmd_need_value(s, argc, argv, i, "initial, steady or cycle")) return CMD_ERR;
   if (strcmp(argv[i + 1], "initial") == 0) sp->base_state = SS_BASE_INITIAL;
   else if (strcmp(argv[i + 1], "steady") == 0) sp->base_state = SS_BASE_STEADY;
   else if (strcmp(argv[i + 1], "cycle") == 0) {
@@ -84,7 +84,7 @@ static int opt_around(cmd_session *s, int argc, char **argv, int i, ss_basin_spe
 
 /* `shard K/N` at words i, i + 1: the 0-based part and the count. */
 static int opt_shard(cmd_session *s, int argc, char **argv, int i, ss_basin_spec *sp) {
-  if (cmd_need_value(s, argc, i, "shard")) return CMD_ERR;
+  if (cmd_need_value(s, argc, argv, i, "K/N")) return CMD_ERR;
   return cmd_arg_shard(s, argv, i + 1, &sp->shard_k, &sp->shard_n);
 }
 
@@ -105,6 +105,23 @@ static int parse_grid(cmd_session *s, char **argv, ss_basin_spec *sp) {
   sp->n1 = (int)n1, sp->n2 = (int)n2;
   return CMD_OK;
 }
+
+/* basin's options: the parser below, completion, help and the reference. */
+static const cmd_opt basin_opts[] = {
+    {"around", "choice", around_choices, NULL,
+     "where the coordinates not on the grid come from: the initial state (eq 19 and the "
+     "initial-state parameters; the default), the stable steady state, or the section state "
+     "of the last limit cycle (limitcycle first)", NULL, 0, 0, 0},
+    CMD_OPT_TRANSIENT("the transient each point runs before its orbit is searched (default 5 s)"),
+    CMD_OPT_THREADS,
+    CMD_OPT_SHARD("only part K of N of the grid points (grid order, C1 fastest); categories "
+                  "are those of the part"),
+    CMD_OPT_TO(".csv: one row per point (index, i1, i2, C1, C2, category, label, attractor, "
+               "period [s], freq [Hz], w1 and Mshaft min/max, mu_max, sticks, slip, lyapunov, "
+               "unstable_period, message); .json: the grid, the base state (th1 th2 thr z1 z2 "
+               "zr: angles and rates relative to rolling, model.h), the categories and every "
+               "point"),
+    CMD_OPT_END};
 
 /* The grid and the options after it. */
 static int parse_basin(cmd_session *s, int argc, char **argv, ss_basin_spec *sp, out_file *of,
@@ -127,8 +144,7 @@ static int parse_basin(cmd_session *s, int argc, char **argv, ss_basin_spec *sp,
       if (k < 0) return CMD_ERR;
       i += k - 1;
     } else {
-      return cmd_fail(s, i, "unexpected '%s': accepted around initial|steady, transient T, "
-                            "threads K, shard K/N, to FILE; usage: %s", w, s->cur_cmd->usage);
+      return opt_unknown(s, argv, i, basin_opts, NULL);
     }
     if (rc) return rc;
   }
@@ -213,12 +229,6 @@ static int cmd_basin(cmd_session *s, int argc, char **argv) {
   return cmd_run_end(s, rc, out_rc, &e, "basin", argc, argv);
 }
 
-static const cmd_opt basin_opts[] = {{"around", "choice", around_choices},
-                                     {"transient", "num", NULL},
-                                     {"threads", "num", NULL},
-                                     {"shard", "text", NULL},
-                                     {"to", "file", NULL},
-                                     {NULL, NULL, NULL}};
 static const cmd_syntax basin_syntax[] = {
     {NULL, "choice num num num choice num num num", coord_choices, basin_opts},
     {NULL, NULL, NULL, NULL}};
@@ -226,16 +236,13 @@ static const cmd_syntax basin_syntax[] = {
 static const cmd_def cmds[] = {
     {"basin",
      "basin C1 FROM1 TO1 N1 C2 FROM2 TO2 N2 [around initial|steady|cycle] [transient T] [threads K] "
-     "[shard K/N] [to FILE]",
+     "[shard K/N] [to FILE.csv|FILE.json]",
      "which start states reach which attractor (basins of attraction)",
      "Maps the attractors that start states on an N1 x N2 grid of two coordinates\n"
      "reach, at the current parameters.  Coordinates: w1, w2, wr (the wheels' and the\n"
      "rotor's rates, rad/s), twist (the axle's, phi2 - phi1, rad), rtwist (the motor\n"
-     "shaft's, phir - u phi2, rad).  The others come from the initial state (eq 19 and\n"
-     "the initial-state parameters; around initial, the default), from the stable\n"
-     "steady state (around steady) or from the section state of the last limit cycle\n"
-     "(around cycle; limitcycle first).  Each point runs a T s transient (transient T,\n"
-     "default 5), then searches a periodic orbit by shooting from its end: a stable\n"
+     "shaft's, phir - u phi2, rad).  The others come from the state `around` names.\n"
+     "Each point runs a transient, then searches a periodic orbit by shooting from its end: a stable\n"
      "cycle is the attractor, named by its period and w1 range; a decaying motion is\n"
      "the steady state it settles to; an unstable cycle, a stable one the motion is\n"
      "not on (w1's extremes over 3 periods off the cycle's by more than 0.05 rad/s)\n"
@@ -246,14 +253,6 @@ static const cmd_def cmds[] = {
      "numbered steady states first (by slip), then cycles by period, irregular,\n"
      "unsettled, failed.  Prints the categories with their share of the grid and a character map\n"
      "(rows C2, top the largest; columns C1; each character a category's id).\n"
-     "  threads K     threads (default: all cores); results do not depend on K\n"
-     "  shard K/N     only part K of N of the grid points (grid order, C1 fastest);\n"
-     "                categories are those of the part\n"
-     "  to FILE       .csv: one row per point (index, i1, i2, C1, C2, category, label,\n"
-     "                attractor, period [s], freq [Hz], w1 and Mshaft min/max, mu_max,\n"
-     "                sticks, slip, lyapunov, unstable_period, message); .json: the\n"
-     "                grid, the base state (th1 th2 thr z1 z2 zr: angles and rates\n"
-     "                relative to rolling, model.h), the categories and every point\n"
      "plot basin to FILE draws the map with a legend of the categories.  Ctrl-C stops\n"
      "and keeps the points done.\n"
      "Example:\n"

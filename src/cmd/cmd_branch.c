@@ -178,21 +178,44 @@ static int cmd_branch(cmd_session *s, int argc, char **argv) {
 }
 
 static const char *const branch_subs[] = {"steady", "hopf", "cycle", "onset", NULL};
-static const cmd_opt steady_opts[] = {{"to", "file", NULL}, {NULL, NULL, NULL}};
-static const cmd_opt hopf_opts[] = {{"in", "num num", NULL}, {"to", "file", NULL}, {NULL, NULL, NULL}};
-static const cmd_opt cycle_opts[] = {{"from", "text", NULL}, {"points", "num", NULL},
-                                     {"to", "file", NULL}, {NULL, NULL, NULL}};
-static const cmd_syntax branch_syntax[] = {{"steady", "param num num", NULL, steady_opts},
-                                           {"hopf", "param param num num num", NULL, hopf_opts},
+/* The sub-commands' options: their parsers (cmd_branch_*.c), completion,
+ * help and the reference. */
+static const cmd_opt steady_opts[] = {
+    CMD_OPT_TO(".csv: every point of the branches; .json: everything, with the eigenvectors"),
+    CMD_OPT_END};
+static const cmd_opt hopf_opts[] = {
+    {"in", "num num", NULL, "FROM1 TO1",
+     "PARAM1's range (FROM1 < TO1; default: a hundredth to ten times its current value)", NULL,
+     0, 0, 0},
+    CMD_OPT_TO(".csv: every special point of the rows; .json: everything, with the points of "
+               "the continued curves"),
+    CMD_OPT_END};
+static const cmd_opt cycle_opts[] = {
+    {"from", "text", NULL, "LABEL|hopf",
+     "the cycle to continue: the one kept under LABEL (limitcycle LABEL), or hopf, the small "
+     "cycle born at the Hopf point of the steady state in PARAM (default: the last limit cycle "
+     "computed for the current parameters)", NULL, 0, 0, 0},
+    {"points", "whole", NULL, "N", "the most points of the branch (default 400)", NULL,
+     CMD_IN(2, 10000)},
+    CMD_OPT_TO(".csv: every point of the branch; .json: everything, with the special points"),
+    CMD_OPT_END};
+static const cmd_opt onset_opts[] = {
+    {"in", "num num", NULL, "FROM1 TO1",
+     "PARAM1's range for the Hopf point (FROM1 < TO1; default: half to twice its value)", NULL,
+     0, 0, 0},
+    CMD_OPT_TO(".csv: every row; .json: everything, with the points of the continued curves"),
+    CMD_OPT_END};
+static const cmd_syntax branch_syntax[] = {{"steady", "bparam num num", NULL, steady_opts},
+                                           {"hopf", "bparam bparam num num num", NULL, hopf_opts},
                                            {"cycle", "param num", NULL, cycle_opts},
-                                           {"onset", "param param num num num", NULL, hopf_opts},
+                                           {"onset", "bparam bparam num num num", NULL, onset_opts},
                                            {NULL, NULL, NULL, NULL}};
 
 static const cmd_def cmds[] = {
     {"branch",
      "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
      "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [points N] [to FILE] | "
-     "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]",
+     "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]  (FILE: .csv or .json)",
      "continuation: steady states (folds, Hopf points) in one or two parameters, cycles, "
      "the onset of stick-slip",
      "branch steady PARAM FROM TO follows every sliding steady state (both wheels at\n"
@@ -216,12 +239,9 @@ static const cmd_def cmds[] = {
      "PARAM2) from those points, so the stability boundary is a computed curve, not a\n"
      "staircase: each curve's range, frequencies and ends (the range, or a\n"
      "Bogdanov-Takens point where a Hopf pair turns real), and the largest difference\n"
-     "between a row's point and its curve.  PARAM1 runs from a hundredth to ten times\n"
-     "its current value unless `in FROM1 TO1` gives its range.  Ctrl-C stops either.\n"
-     "branch cycle PARAM TO continues the last limit cycle computed for the current\n"
-     "parameters (or the one kept under LABEL, from limitcycle LABEL; `from hopf`: the\n"
-     "small cycle born at the Hopf point of the steady state in PARAM, the branch\n"
-     "running away from the Hopf point first) towards TO, by\n"
+     "between a row's point and its curve.  Ctrl-C stops either.\n"
+     "branch cycle PARAM TO continues a limit cycle (`from`; from the Hopf point the\n"
+     "branch runs away from it first) towards TO, by\n"
      "pseudo-arclength continuation of its Poincare map with step control.  Each point\n"
      "is a periodic orbit: period (s), range of w1 (rad/s), axle torque range (Nm), the\n"
      "largest free Floquet multiplier and the verdict, the stick entries of each wheel\n"
@@ -230,7 +250,7 @@ static const cmd_def cmds[] = {
      "(Neimark-Sacker), and changes of the event sequence (a stick phase appears or\n"
      "vanishes; where the wheels' modes on the section change, the same cycle is\n"
      "shot with the new modes and the branch goes on).  The branch ends at TO, after\n"
-     "N points (400), or where it is lost (said why); plot branch draws it with the\n"
+     "`points`, or where it is lost (said why); plot branch draws it with the\n"
      "last steady branch in the same parameter.  Ctrl-C stops it, keeping what is\n"
      "done.\n"
      "\n"
@@ -243,13 +263,8 @@ static const cmd_def cmds[] = {
      "sticks, the lowest fold of cycles, and the hysteresis band Hopf - stable onset,\n"
      "where stable rolling and stable stick-slip coexist.  Each value is located on\n"
      "its own branch, not read off a grid; the rows run on both cores; the Hopf curve\n"
-     "is continued in (PARAM1, PARAM2) besides.  PARAM1's range for the Hopf point is\n"
-     "half to twice its value unless `in FROM1 TO1` gives it.  plot onset draws the\n"
+     "is continued in (PARAM1, PARAM2) besides.  plot onset draws the\n"
      "curves with the tangent construction's M0; plot map draws them over a map.\n"
-     "  to FILE   .csv: every point of the branches (steady, cycle) or every special\n"
-     "            point of the rows (hopf), every row (onset); .json: everything, with\n"
-     "            the eigenvectors (steady), the points of the continued curves (hopf,\n"
-     "            onset), the special points (cycle)\n"
      "Example:\n"
      "  branch steady M0 10000 20000\n"
      "  branch hopf M0 Km -20000 -5000 4\n"

@@ -81,8 +81,18 @@ static void print_char_one(cmd_session *s, const ss_characteristic *c, const cha
 /* characteristic's options (parsing, messages and completion). */
 enum { CO_PAPER, CO_EXACT, CO_SETMOTOR, CO_TO, CO_N };
 const cmd_opt ana_char_opts[CO_N + 1] = {
-    [CO_PAPER] = {"paper", "", NULL}, [CO_EXACT] = {"exact", "", NULL},
-    [CO_SETMOTOR] = {"setmotor", "", NULL}, [CO_TO] = {"to", "file", NULL}, [CO_N] = {NULL, NULL, NULL}};
+    [CO_PAPER] = {"paper", "", NULL, NULL,
+                  "only the paper-rounded construction (abscissas rounded to 0.01 rad/s), with "
+                  "every intermediate quantity", NULL, 0, 0, 0},
+    [CO_EXACT] = {"exact", "", NULL, NULL,
+                  "only the exact construction (full precision), with every intermediate quantity",
+                  NULL, 0, 0, 0},
+    [CO_SETMOTOR] = {"setmotor", "", NULL, NULL,
+                     "sets M0 and Km to the limiting line (of the exact construction, or the "
+                     "paper-rounded one with paper), to run the limiting case", NULL, 0, 0, 0},
+    [CO_TO] = {"to", "file", NULL, "FILE.csv|FILE.json",
+               "also writes the rows (.csv) or everything (.json)", NULL, 0, 0, 0},
+    [CO_N] = CMD_OPT_END};
 
 /* The words of characteristic: the variant (-1 both), setmotor and the file. */
 static int char_args(cmd_session *s, int argc, char **argv, int *variant, int *setmotor,

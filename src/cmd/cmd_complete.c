@@ -4,11 +4,17 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "stickslip/branch.h"
 
 typedef void (*add_fn)(void *ctx, const char *word);
 
 static void add_params(add_fn add, void *ctx) {
   for (size_t i = 0; i < ss_param_count(); i++) add(ctx, ss_param_at(i)->name);
+}
+/* The parameters steady states can be continued in (branch). */
+static void add_branch_params(add_fn add, void *ctx) {
+  for (size_t i = 0; i < ss_param_count(); i++)
+    if (ss_branch_param_ok(ss_param_at(i), NULL) == SS_OK) add(ctx, ss_param_at(i)->name);
 }
 static void add_series(add_fn add, void *ctx, int torque_only) {
   for (size_t i = 0; i < ss_series_count(); i++) {
@@ -50,6 +56,7 @@ static int add_kind(const char *kind, const char *const *choices, add_fn add, vo
   if (repeated(k)) k[strlen(k) - 3] = 0;
   if (k[0] == '=') add(ctx, k + 1);
   else if (!strcmp(k, "param")) add_params(add, ctx);
+  else if (!strcmp(k, "bparam")) add_branch_params(add, ctx);
   else if (!strcmp(k, "series")) add_series(add, ctx, 0);
   else if (!strcmp(k, "torque")) add_series(add, ctx, 1);
   else if (!strcmp(k, "choice") && choices)

@@ -24,8 +24,25 @@ typedef struct ctl_opts {
   int fig_arg;
 } ctl_opts;
 
+/* control's options: the parser below, completion, help and the reference. */
+enum { CT_T, CT_SETTLE, CT_WINDOW, CT_TO, CT_PLOT, CT_N };
+static const cmd_opt control_opts[CT_N + 1] = {
+    [CT_T] = {"T", "num", NULL, "S", "the length of each run (default 10 s)", "s",
+              0, 1e4, CMD_R_LO | CMD_R_HI | CMD_R_LO_OPEN},
+    [CT_SETTLE] = {"settle", "num", NULL, "S",
+                   "what is measured starts after S s, once the controller has settled "
+                   "(default 3 s, or T/2 when T <= 3 s; below T)", "s", 0, 0, CMD_R_LO},
+    [CT_WINDOW] = {"window", "num num", NULL, "T0 T1",
+                   "the figure's time window (default 0 to 2 s, or to T when T < 2 s; "
+                   "0 <= T0 < T1 <= T)", NULL, 0, 0, 0},
+    [CT_TO] = {"to", "file", NULL, "FILE.csv|FILE.json", "also writes the table", NULL, 0, 0, 0},
+    [CT_PLOT] = {"plot", "file", NULL, "FILE",
+                 "writes wheel 1's speed and the axle torque of both runs over each other for "
+                 "the window (.png, .svg or .pdf)", NULL, 0, 0, 0},
+    [CT_N] = CMD_OPT_END};
+
 static int parse(cmd_session *s, int argc, char **argv, ctl_opts *o) {
-  *o = (ctl_opts){.T = 10, .settle = 3, .w0 = 0, .w1 = 2};
+  *o = (ctl_opts){.T = 10, .settle = NAN, .w0 = 0, .w1 = NAN};
   for (int i = 1; i < argc; i++) {
     const char *k = argv[i];
     if (strcmp(k, "to") == 0) {
@@ -35,21 +52,20 @@ static int parse(cmd_session *s, int argc, char **argv, ctl_opts *o) {
       continue;
     }
     if (strcmp(k, "plot") == 0) {
-      if (i + 1 >= argc) return cmd_fail(s, i, "missing file name after 'plot' (FILE.png|svg|pdf)");
+      if (cmd_need_value(s, argc, argv, i, "a file name FILE.png|svg|pdf")) return CMD_ERR;
       o->fig = argv[++i];
       o->fig_arg = i;
       continue;
     }
-    double *slot = strcmp(k, "T") == 0        ? &o->T
-                   : strcmp(k, "settle") == 0 ? &o->settle
-                                              : NULL;
-    if (slot) {
-      if (i + 1 >= argc) return cmd_fail(s, i, "missing value after '%s'", k);
-      if (cmd_arg_double(s, argv, ++i, k, slot)) return CMD_ERR;
+    int opt = opt_lookup(control_opts, k);
+    if (opt == CT_T || opt == CT_SETTLE) {
+      if (opt_value(s, argc, argv, i, &control_opts[opt], opt == CT_T ? &o->T : &o->settle))
+        return CMD_ERR;
+      i++;
       continue;
     }
     if (strcmp(k, "window") == 0) {
-      if (i + 2 >= argc) return cmd_fail(s, i, "window takes two times: window T0 T1 (s)");
+      if (i + 2 >= argc) return cmd_need_value(s, i + 1, argv, i, "two times T0 T1 (s)");
       if (cmd_arg_double(s, argv, i + 1, "window start", &o->w0) ||
           cmd_arg_double(s, argv, i + 2, "window end", &o->w1))
         return CMD_ERR;
@@ -58,15 +74,18 @@ static int parse(cmd_session *s, int argc, char **argv, ctl_opts *o) {
     }
     double m;
     ss_error e;
-    if (ss_parse_double(k, &m, &e))
+    if (ss_parse_double(k, &m, &e)) {
+      char list[256];
       return cmd_fail(s, i, "'%s' is neither a motor torque M0 (Nm) nor an option: accepted M0 "
-                            "values, T SECONDS, settle SECONDS, window T0 T1, to FILE, plot FILE",
-                      k);
+                            "values, %s", k, opt_names(control_opts, NULL, list, sizeof list));
+    }
     if (o->n == CMD_RES_CTL) return cmd_fail(s, i, "at most %d values of M0", CMD_RES_CTL);
     o->M0[o->n++] = m;
   }
   if (o->n == 0) o->M0[0] = 15300, o->M0[1] = 17000, o->n = 2;
-  if (!(o->T > 0) || o->T > 1e4) return cmd_fail(s, -1, "T = %g s: accepted (0, 1e4]", o->T);
+  /* the defaults adapt to a short run (the help says how) */
+  if (isnan(o->settle)) o->settle = o->T > 3 ? 3 : o->T / 2;
+  if (isnan(o->w1)) o->w1 = fmin(2, o->T);
   if (!(o->settle >= 0 && o->settle < o->T))
     return cmd_fail(s, -1, "settle = %g s: accepted [0, T) with T = %g s", o->settle, o->T);
   if (!(o->w1 > o->w0 && o->w0 >= 0 && o->w1 <= o->T))
@@ -224,29 +243,24 @@ static int cmd_control(cmd_session *s, int argc, char **argv) {
   return rc;
 }
 
-static const cmd_opt control_opts[] = {{"T", "num", NULL},         {"settle", "num", NULL},
-                                       {"window", "num num", NULL}, {"to", "file", NULL},
-                                       {"plot", "file", NULL},      {NULL, NULL, NULL}};
 static const cmd_syntax control_syntax[] = {{NULL, "[ num...", NULL, control_opts},
                                             {NULL, NULL, NULL, NULL}};
 
 static const cmd_def cmds[] = {
-    {"control", "control [M0...] [T S] [settle S] [window T0 T1] [to FILE.csv|json] [plot FILE]",
+    {"control", "control [M0...] [T S] [settle S] [window T0 T1] [to FILE.csv|FILE.json] [plot FILE]",
      "the drive with and without the adhesion controller",
      "Runs the drive from eq 19 for T seconds (default 10) at each motor torque M0\n"
-     "given (default 15300 and 17000 Nm), once without the controller and once\n"
+     "given (default 15300 and 17000 Nm; at most 8), once without the controller and once\n"
      "with it (the session's control scheme, slip if none is set, and its gains\n"
-     "ctl_sref, ctl_kp, ctl_ki, ctl_T), and measures after `settle` seconds\n"
-     "(default 3): the stick entries of either wheel, the mean adhesion used\n"
+     "ctl_sref, ctl_kp, ctl_ki, ctl_T), and measures after `settle` seconds:\n"
+     "the stick entries of either wheel, the mean adhesion used\n"
      "(tau of both wheels), the mean slip, the axle torque's range, and the\n"
      "axle's Miner life under that load (the S-N curve of `fatigue`).\n"
      "The controller (set control slip): the slip measured at the rotor,\n"
      "s_m = r (wr - u v/r)/u, is held at ctl_sref, left of the characteristic's\n"
      "maximum, by cutting the motor line's torque by max(0, kp (s_m - sref) +\n"
      "ki integral); the motor follows the command with the lag ctl_T.\n"
-     "to FILE.csv|FILE.json writes the table; plot FILE writes wheel 1's speed\n"
-     "and the axle torque of both runs over each other for the window (default\n"
-     "0 .. 2 s); report adds a section.  Steady states, cycles and branches do\n"
+     "report adds a section.  Steady states, cycles and branches do\n"
      "not take the controller's states and refuse it (set control none).\n"
      "Example:\n"
      "  control 15300 17000 plot control.png to control.json\n",

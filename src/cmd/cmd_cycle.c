@@ -108,62 +108,59 @@ static void cycle_slot_free(cmd_results *res, int k) {
 
 static const char *const from_choices[] = {"run", "start", NULL};
 static const char *const section_choices[] = {"stick", "level", NULL};
-/* limitcycle's options (parsing and completion). */
-enum { LO_UNTIL, LO_FROM, LO_SECTION, LO_WHEEL, LO_LEVEL, LO_TOL, LO_SETTLE, LO_TO, LO_N };
+/* limitcycle's options: the parser below, completion, help and the reference. */
+enum { LO_UNTIL, LO_FROM, LO_SECTION, LO_WHEEL, LO_LEVEL, LO_TOL, LO_TO, LO_N };
 const cmd_opt ana_cycle_opts[LO_N + 1] = {
-    [LO_UNTIL] = {"until", "num", NULL},    [LO_FROM] = {"from", "choice", from_choices},
-    [LO_SECTION] = {"section", "choice", section_choices},
-    [LO_WHEEL] = {"wheel", "num", NULL},    [LO_LEVEL] = {"level", "num", NULL},
-    [LO_TOL] = {"tol", "num", NULL},        [LO_SETTLE] = {"settle", "num", NULL},
-    [LO_TO] = {"to", "file", NULL},         [LO_N] = {NULL, NULL, NULL}};
-/* Completion offers those of the usage line only (tests/cli/test_units.c). */
-const cmd_opt ana_cycle_complete[] = {
-    {"settle", "num", NULL}, {"until", "num", NULL}, {"to", "file", NULL}, {NULL, NULL, NULL}};
+    [LO_UNTIL] = {"until", "num", NULL, "TMAX",
+                  "the longest transient from the start state that gives the section and the "
+                  "first guess (default 2 s; it ends once wheel 1 has stuck twice)",
+                  "s", CMD_GT(0)},
+    [LO_FROM] = {"from", "choice", from_choices, NULL,
+                 "the start state: run, the last run's end (the default when the last complete "
+                 "run has the current parameters), or start, the parameters' initial state",
+                 NULL, 0, 0, 0},
+    [LO_SECTION] = {"section", "choice", section_choices, NULL,
+                    "the Poincare section: stick entries of the wheel, or upward crossings of "
+                    "its rate through the level (default: the stick entries of the wheel that "
+                    "sticks on the transient, else the level)",
+                    NULL, 0, 0, 0},
+    [LO_WHEEL] = {"wheel", "whole", NULL, "N",
+                  "the wheel of the section, with or without `section` (default: wheel 1, or "
+                  "wheel 2 when only it sticks)",
+                  NULL, CMD_IN(1, 2)},
+    [LO_LEVEL] = {"level", "num", NULL, "Z",
+                  "the level of a level section, the wheel's rate relative to v/r in rad/s "
+                  "(default: the middle of w1's range on the transient)",
+                  "rad/s", 0, 0, 0},
+    [LO_TOL] = {"tol", "num", NULL, "TOL",
+                "Newton's tolerance, relative to each coordinate's scale on the orbit "
+                "(default 1e-5)",
+                NULL, CMD_OPEN(0, 0.1)},
+    [LO_TO] = {"to", "file", NULL, "FILE.csv|FILE.json",
+               "also writes the series table (.csv) or everything (.json)", NULL, 0, 0, 0},
+    [LO_N] = CMD_OPT_END};
 
 typedef struct cycle_args {
   const char *label;
   int from; /* 0 automatic, 1 the last run's end, 2 the parameters' start */
+  int level_given;
   out_file of;
   ss_orbit_opts o;
 } cycle_args;
 
 /* One option at word i (LO_*); returns the words used, or -1 after
- * cmd_fail. */
+ * cmd_fail.  The values are checked against the table (opt_value). */
 static int cycle_option(cmd_session *s, int argc, char **argv, int i, int opt, cycle_args *a) {
-  const char *w = argv[i];
-  int k;
-  long n;
-  if (opt == LO_SETTLE)
-    return cmd_fail(s, i, "settle is no longer needed: limitcycle computes the orbit by "
-                          "shooting, from the last run's end state (or `from start`)"), -1;
   if (opt == LO_TO) return cmd_take_to(s, argc, argv, i, &a->of);
-  if (opt == LO_FROM) {
-    if (opt_need_value(s, argc, i, w, "run or start")) return -1;
-    if ((k = opt_index(from_choices, argv[i + 1])) < 0)
-      return cmd_fail(s, i + 1, "from '%s': accepted run (the last run's end state) or start "
-                      "(the parameters' initial state)", argv[i + 1]), -1;
-    a->from = k + 1;
-  } else if (opt == LO_SECTION) {
-    if (opt_choice(s, argc, argv, i, "stick or level", section_choices, ", ", " or ", &k)) return -1;
-    a->o.section = k == 0 ? SS_SEC_STICK : SS_SEC_LEVEL;
-  } else if (opt == LO_UNTIL) {
-    if (opt_need_value(s, argc, i, w, "a time TMAX (s)") ||
-        opt_positive(s, argv, i + 1, "until TMAX", "s", &a->o.t_transient))
-      return -1;
-  } else if (opt == LO_WHEEL) {
-    if (opt_need_value(s, argc, i, w, "1 or 2") || opt_whole(s, argv, i + 1, "wheel", 1, 2, &n))
-      return -1;
-    a->o.wheel = (int)n - 1;
-  } else if (opt == LO_LEVEL) {
-    if (opt_need_value(s, argc, i, w, "a relative rate in rad/s") ||
-        cmd_arg_double(s, argv, i + 1, "level", &a->o.level))
-      return -1;
-  } else { /* LO_TOL */
-    if (opt_need_value(s, argc, i, w, "a relative tolerance") ||
-        opt_positive(s, argv, i + 1, "tol", "", &a->o.tol))
-      return -1;
-    if (a->o.tol >= 0.1)
-      return cmd_fail(s, i + 1, "tol = %s: expected a relative tolerance below 0.1", argv[i + 1]), -1;
+  double x;
+  if (opt_value(s, argc, argv, i, &ana_cycle_opts[opt], &x)) return -1;
+  switch (opt) {
+  case LO_FROM: a->from = (int)x + 1; break;
+  case LO_SECTION: a->o.section = x == 0 ? SS_SEC_STICK : SS_SEC_LEVEL; break;
+  case LO_UNTIL: a->o.t_transient = x; break;
+  case LO_WHEEL: a->o.wheel = (int)x - 1; break;
+  case LO_LEVEL: a->o.level = x, a->level_given = 1; break;
+  default: a->o.tol = x; break; /* LO_TOL */
   }
   return 2;
 }
@@ -176,6 +173,11 @@ static int cycle_parse(cmd_session *s, int argc, char **argv, cycle_args *a) {
       int n = cycle_option(s, argc, argv, i, opt, a);
       if (n < 0) return CMD_ERR;
       i += n - 1;
+    } else if (strcmp(w, "settle") == 0) {
+      /* an option of the old transient-based analysis, in older scripts */
+      return cmd_fail(s, i, "settle is no longer an option: limitcycle computes the orbit by "
+                            "shooting, from the last run's end state (or `from start`); "
+                            "usage: %s", s->cur_cmd->usage);
     } else if (!a->label) {
       if (strlen(w) >= 64 || !w[0])
         return cmd_fail(s, i, "label '%s': expected 1 to 63 characters", w);
@@ -196,7 +198,15 @@ static int no_cycle(cmd_session *s, ss_orbit *orbp, const ss_orbit_opts *op, int
   char sec[96];
   ss_fmt_section_text(&orb.section, sec, sizeof sec);
   if (orb.verdict == SS_ORBIT_STEADY) {
-    if (isfinite(orb.decay))
+    ss_orbit_opts def;
+    ss_orbit_opts_default(&def);
+    double range = orb.z_hi - orb.z_lo;
+    if (orb.level_missed)
+      cmd_fail(s, -1, "no limit cycle found: the motion oscillates (w1 - v/r from %.6g to %.6g "
+                      "rad/s on the transient) but does not cross the %s within %g s: choose a "
+                      "level inside that range, or leave level out", orb.z_lo, orb.z_hi, sec,
+               o.t_return_max);
+    else if (isfinite(orb.decay))
       cmd_fail(s, -1, "no limit cycle: the oscillation decays by a factor %.4g per return to "
                       "the %s (%d returns): the drive settles to a steady state (equilibria "
                       "lists them)", orb.decay, sec, orb.nreturns);
@@ -204,10 +214,18 @@ static int no_cycle(cmd_session *s, ss_orbit *orbp, const ss_orbit_opts *op, int
       cmd_fail(s, -1, "no limit cycle: shooting on the %s converges on the steady state itself "
                       "(w1 varies by less than %g rad/s on the orbit): the oscillation decays "
                       "(equilibria lists the states)", sec, o.amp_min);
+    else if (o.t_transient < def.t_transient)
+      cmd_fail(s, -1, "no limit cycle found: on the %.4g s transient %s w1 varied by only %.3g "
+                      "rad/s in the second half and no wheel stuck twice: too short to tell a "
+                      "cycle from a steady state (until %g, the default, or longer)",
+               orb.t_searched, use_run ? "from the last run's end" : "from the initial state",
+               isfinite(range) ? range : 0.0, def.t_transient);
     else
       cmd_fail(s, -1, "no limit cycle: the motion %s has settled to a steady state (w1 varies "
-                      "by less than %g rad/s; equilibria lists the states)",
-               use_run ? "at the end of the last run" : "of the parameters", o.amp_min);
+                      "by %.3g rad/s, less than %g, over the second half of the %.4g s "
+                      "transient; equilibria lists the states)",
+               use_run ? "at the end of the last run" : "of the parameters",
+               isfinite(range) ? range : 0.0, o.amp_min, orb.t_searched);
     ss_orbit_free(orbp);
     return CMD_ERR;
   }

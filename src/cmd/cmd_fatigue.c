@@ -14,11 +14,28 @@ FMT_WRITERS(write_fat, ss_fmt_write_fatigue, ss_fmt_fatigue)
 /* fatigue's options (parsing and completion). */
 enum { FO_CYCLE, FO_RUN, FO_FROM, FO_K, FO_SREF, FO_NREF, FO_D, FO_BINS, FO_TO, FO_N };
 const cmd_opt ana_fatigue_opts[FO_N + 1] = {
-    [FO_CYCLE] = {"cycle", "", NULL}, [FO_RUN] = {"run", "", NULL},
-    [FO_FROM] = {"from", "num =to num", NULL}, [FO_K] = {"k", "num", NULL},
-    [FO_SREF] = {"Sref", "num", NULL}, [FO_NREF] = {"Nref", "num", NULL},
-    [FO_D] = {"d", "num", NULL},       [FO_BINS] = {"bins", "num", NULL},
-    [FO_TO] = {"to", "file", NULL},    [FO_N] = {NULL, NULL, NULL}};
+    [FO_CYCLE] = {"cycle", "", NULL, NULL,
+                  "the window: the last limit cycle, one period counted as periodic, so damage "
+                  "per second is that of steady operation (the default when limitcycle was run "
+                  "on the last run)", NULL, 0, 0, 0},
+    [FO_RUN] = {"run", "", NULL, NULL,
+                "the window: the whole last run (the default otherwise); residue as half cycles",
+                NULL, 0, 0, 0},
+    [FO_FROM] = {"from", "num =to num", NULL, "T0 to T1",
+                 "the window: T0 to T1 s of the last run (0 <= T0 < T1)", NULL, 0, 0, 0},
+    [FO_K] = {"k", "num", NULL, "K", "the S-N curve's slope exponent (default 5)", NULL,
+              CMD_GT(0)},
+    [FO_SREF] = {"Sref", "num", NULL, "MPA",
+                 "the S-N curve's reference stress range (default 100 MPa)", "MPa", CMD_GT(0)},
+    [FO_NREF] = {"Nref", "num", NULL, "N", "cycles at Sref (default 2e6)", NULL, CMD_GT(0)},
+    [FO_D] = {"d", "num", NULL, "METRES", "the solid round axle's diameter (default 0.16 m)",
+              "m", CMD_OPEN(0, 2)},
+    [FO_BINS] = {"bins", "whole", NULL, "N", "range bins of the table (default 10)", NULL,
+                 CMD_IN(1, 1000)},
+    [FO_TO] = {"to", "file", NULL, "FILE.csv|FILE.json",
+               "also writes the bins (.csv) or everything with every cycle (.json)", NULL, 0, 0,
+               0},
+    [FO_N] = CMD_OPT_END};
 
 typedef struct fat_args {
   const ss_series_info *si;
@@ -56,32 +73,18 @@ static int fat_option(cmd_session *s, int argc, char **argv, int i, int opt, fat
   const char *w = argv[i];
   ss_sn_curve *sn = &a->sn;
   if (opt == FO_TO) return cmd_take_to(s, argc, argv, i, &a->of);
-  if (opt == FO_BINS) {
-    if (opt_need_value(s, argc, i, w, "a number of bins") ||
-        opt_whole(s, argv, i + 1, "bins", 1, 1000, &a->nbins))
-      return -1;
-    return 2;
-  }
-  /* FO_K, FO_SREF, FO_NREF, FO_D: a positive number */
-  static const struct {
-    const char *need, *name, *unit;
-  } num[FO_N] = {[FO_K] = {"the S-N slope exponent K", "k", ""},
-                 [FO_SREF] = {"a stress range in MPa", "Sref", "MPa"},
-                 [FO_NREF] = {"a number of cycles", "Nref", "cycles"},
-                 [FO_D] = {"the axle diameter in m", "d", "m"}};
+  double x;
+  if (opt_value(s, argc, argv, i, &ana_fatigue_opts[opt], &x)) return -1;
+  if (opt == FO_BINS) return a->nbins = (long)x, 2;
+  /* FO_K, FO_SREF, FO_NREF, FO_D: a number in the table's range */
   double *dst = opt == FO_K      ? &sn->k
                 : opt == FO_SREF ? &sn->S_ref
                 : opt == FO_NREF ? &sn->N_ref
                 : opt == FO_D    ? &a->d_axle
                                  : NULL;
   if (!dst) return cmd_fail(s, i, "fatigue: option '%s' is not a number option", w), -1;
-  if (opt_need_value(s, argc, i, w, num[opt].need) ||
-      opt_positive(s, argv, i + 1, num[opt].name, num[opt].unit, dst))
-    return -1;
+  *dst = x;
   if (opt == FO_SREF) sn->S_ref *= 1e6;
-  if (opt == FO_D && a->d_axle > 2)
-    return cmd_fail(s, i + 1, "d = %s m: an axle diameter is in metres (0.16 is 160 mm)",
-                    argv[i + 1]), -1;
   return 2;
 }
 

@@ -232,7 +232,10 @@ static int cmd_friction(cmd_session *s, int argc, char **argv) {
   return CMD_OK;
 }
 
-static const cmd_opt friction_opts[] = {{"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt friction_opts[] = {
+    {"to", "file", NULL, "FILE.csv|FILE.json",
+     "also writes them (.csv; .json with a table's points)", NULL, 0, 0, 0},
+    CMD_OPT_END};
 static const cmd_syntax friction_syntax[] = {{NULL, "[", NULL, friction_opts},
                                              {NULL, NULL, NULL, NULL}};
 
@@ -241,8 +244,7 @@ static const cmd_def cmds[] = {
      "Describes the friction law in use: its name and parameters, whether a wheel\n"
      "can stick (a set-valued law treated exactly) or the law passes through zero\n"
      "slip smoothly, the static bound tau(0+), the flat zone, the range a table\n"
-     "covers, the maximum and inflection, and the presets; to FILE writes them\n"
-     "(with a table's points in JSON).\n"
+     "covers, the maximum and inflection, and the presets.\n"
      "Choose a law with set:\n"
      "  set friction paper            the paper's eq 10 (the default)\n"
      "  set friction polach [dry|wet] Polach's creep-force model (Wear 258, 2005),\n"

@@ -289,7 +289,10 @@ out:
   return rc;
 }
 
-static const cmd_opt merge_opts[] = {{"to", "file", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt merge_opts[] = {
+    {"to", "file", NULL, "FILE.csv|FILE.json", "also writes the whole sweep (.csv or .json)", NULL,
+     0, 0, 0},
+    CMD_OPT_END};
 static const cmd_syntax merge_syntax[] = {{NULL, "file...", NULL, merge_opts},
                                           {NULL, NULL, NULL, NULL}};
 
@@ -308,7 +311,6 @@ static const cmd_def cmds[] = {
      "another parameter set, a shard given twice, and missing or interrupted shards;\n"
      "for those it prints the command that computes only them.  CSV shards carry\n"
      "no command or parameters: write the shards as JSON.\n"
-     "  to FILE   also writes the whole sweep (.csv or .json)\n"
      "scripts/slurm-sweep submits the shards as a Slurm array job and merges them.\n"
      "Example:\n"
      "  sweep M0 15000 16000 4 shard 1/2 to p1.json; sweep M0 15000 16000 4 shard 2/2 to p2.json; merge p1.json p2.json to all.csv\n",

@@ -30,20 +30,34 @@ static int plot_list(cmd_session *s, int argc, char **argv);
 
 /* ---- What each figure accepts after FILE (parsing, usage and completion) -------- */
 
-static const cmd_opt time_opts[] = {{"size", "text", NULL},  {"dpi", "num", NULL},
-                                    {"from", "num", NULL},   {"until", "num", NULL},
-                                    {"title", "text", NULL}, {NULL, NULL, NULL}};
-static const cmd_opt curve_opts[] = {{"size", "text", NULL},     {"dpi", "num", NULL},
-                                     {"range", "num num", NULL}, {"title", "text", NULL},
-                                     {NULL, NULL, NULL}};
-static const cmd_opt sweep_fig_opts[] = {{"series", "series", NULL}, {"size", "text", NULL},
-                                         {"dpi", "num", NULL},       {"title", "text", NULL},
-                                         {NULL, NULL, NULL}};
-static const cmd_opt map_opts[] = {{"sigma", "", NULL},  {"size", "text", NULL},
-                                   {"dpi", "num", NULL}, {"title", "text", NULL},
-                                   {NULL, NULL, NULL}};
-static const cmd_opt branch_opts[] = {{"size", "text", NULL}, {"dpi", "num", NULL},
-                                      {"title", "text", NULL}, {NULL, NULL, NULL}};
+#define O_SIZE                                                                           \
+  {"size", "text", NULL, "WxH", "the size in pixels (default 1200x800; 16 to 20000 each)", \
+   NULL, 0, 0, 0}
+#define O_DPI                                                                             \
+  {"dpi", "num", NULL, "D",                                                               \
+   "the resolution (default 150; SVG and PDF pages are W/D by H/D inches)", NULL,        \
+   CMD_IN(10, 2400)}
+#define O_TITLE                                                                        \
+  {"title", "text", NULL, "TEXT", "the title (pango markup; '' for none)", NULL, 0, 0, 0}
+static const cmd_opt time_opts[] = {
+    O_SIZE, O_DPI,
+    {"from", "num", NULL, "T0", "the window's start (s; default the run's start)", "s", 0, 0, 0},
+    {"until", "num", NULL, "T1", "the window's end (s; default the run's end)", "s", 0, 0, 0},
+    O_TITLE, CMD_OPT_END};
+static const cmd_opt curve_opts[] = {
+    O_SIZE, O_DPI,
+    {"range", "num num", NULL, "LO HI",
+     "the abscissa's range, LO < HI (rad/s for characteristic, m/s for friction)", NULL, 0, 0, 0},
+    O_TITLE, CMD_OPT_END};
+static const cmd_opt sweep_fig_opts[] = {
+    {"series", "series", NULL, "NAME",
+     "the series drawn (default the first series the sweep kept, else w1)", NULL, 0, 0, 0},
+    O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
+static const cmd_opt map_opts[] = {
+    {"sigma", "", NULL, NULL, "the growth rate sigma as a heatmap, with sigma = 0 marked", NULL,
+     0, 0, 0},
+    O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
+static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
 
 /* ---- The table of figure kinds ---------------------------------------------------
  * K(name, words before `to` (a function, or NULL and the message when a word
@@ -386,10 +400,7 @@ static const cmd_def cmds[] = {
      "figures of the last run, the friction law, the construction and sweeps",
      "Writes one figure to FILE; the format follows the extension: .png, .svg or .pdf.\n"
      PLOT_KINDS(HELP, HELP)
-     "Options after FILE: size WxH (pixels, default 1200x800), dpi D (default 150;\n"
-     "SVG and PDF pages are W/D by H/D inches), title TEXT (pango markup; '' for\n"
-     "none), from T0 and until T1 (s; time and phase), range LO HI (rad/s for\n"
-     "characteristic, m/s for friction).  The file is written under a temporary name\n"
+     "The options come after FILE.  The file is written under a temporary name\n"
      "and renamed.  save replays the figures (at most 6, the latest).\n"
      "Example:\n"
      "  plot time w1 w2 | twist to fig6.png\n"

@@ -3,7 +3,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <time.h>
 
 #include "cmd.h"
 #include "cmd_journal.h"
@@ -21,12 +20,6 @@ static const char *kind_name(int k) {
   case SS_EV_OVERSHOOT: return "overshoot";
   default: return "?";
   }
-}
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 void cmd_print_run_summary(cmd_session *s) {
@@ -63,9 +56,9 @@ static int cmd_run(cmd_session *s, int argc, char **argv) {
   if (!(T > 0)) return cmd_fail(s, 1, "end time T = %s s: expected a positive number of seconds", argv[1]);
   ss_run *run = NULL;
   ss_error e = {0, ""};
-  double t0 = now();
+  double t0 = cmd_now_s();
   int rc = ss_simulate(&s->p, T, s->stop, &run, &e);
-  double wall = now() - t0;
+  double wall = cmd_now_s() - t0;
   if (!run) return cmd_fail(s, -1, "%s", e.msg); /* nothing ran: the last run stays */
   if (rc != SS_OK && rc != SS_EINTR && s->run && !s->run_partial) {
     /* A failed run does not replace a good one: plot, limitcycle, export

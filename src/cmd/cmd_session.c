@@ -77,7 +77,8 @@ static void print_help(cmd_session *s, const char *text) {
       fwrite(p, 1, n, s->out);
       fputc('\n', s->out);
     } else {
-      if (col && !strncmp(p, "Example", 7)) fputc('\n', s->out), col = 0;
+      if (col && (!strncmp(p, "Example", 7) || !strncmp(p, "Options", 7)))
+        fputc('\n', s->out), col = 0;
       for (size_t i = 0; i < n;) {
         while (i < n && p[i] == ' ') i++;
         size_t j = i;
@@ -138,7 +139,10 @@ static int cmd_help(cmd_session *s, int argc, char **argv) {
     c = cmd_lookup(topic, &amb, list, sizeof list);
   if (c) {
     fprintf(s->out, "usage: %s\n%s\n", c->usage, c->summary);
-    print_help(s, c->help);
+    ss_sbuf h = SS_SBUF_INIT; /* the help with the options of the command's table */
+    cmd_help_text(c, s->width > 0 && s->width < 80 ? s->width : 80, &h);
+    print_help(s, ss_sb_str(&h));
+    ss_sb_free(&h);
     return CMD_OK;
   }
   const ss_param_info *pi = ss_param_find(topic);

@@ -21,27 +21,41 @@ static const char *const follow_choices[] = {"up", "down", "both", NULL}; /* src
 enum { SO_TRANSIENT, SO_SETTLE, SO_SERIES, SO_THREADS, SO_SHARD, SO_BOUNDARY, SO_TRACK, SO_TO,
        SO_FOLLOW, SO_N };
 const cmd_opt ana_sweep_opts[SO_N + 1] = {
-    [SO_TRANSIENT] = {"transient", "num", NULL}, [SO_SETTLE] = {"settle", "num", NULL},
-    [SO_SERIES] = {"series", "series...", NULL}, [SO_THREADS] = {"threads", "num", NULL},
-    [SO_SHARD] = {"shard", "text", NULL},        [SO_BOUNDARY] = {"boundary", "num", NULL},
-    [SO_TRACK] = {"track", "choice", ss_sweep_track_names}, [SO_TO] = {"to", "file", NULL},
-    [SO_FOLLOW] = {"follow", "choice", follow_choices},  [SO_N] = {NULL, NULL, NULL}};
+    [SO_TRANSIENT] = CMD_OPT_TRANSIENT(
+        "also runs a T s transient per point (follow: the transient of each point, default 5 "
+        "s)"),
+    [SO_SETTLE] = {"settle", "num", NULL, "TS",
+                   "with transient: the series' min/max, both wheels' stuck fractions (%) and "
+                   "the cycle's period are taken after TS s (default T/2)", "s", 0, 0,
+                   CMD_R_LO},
+    [SO_SERIES] = {"series", "series...", NULL, "S...",
+                   "with transient: the series whose min/max are kept (at most 8; default w1 "
+                   "Mshaft)", NULL, 0, 0, 0},
+    [SO_THREADS] = CMD_OPT_THREADS,
+    [SO_SHARD] = CMD_OPT_SHARD(
+        "computes only part K of N (1 <= K <= N) of the grid points, in grid order: run the N "
+        "parts anywhere, then `merge` the JSON parts, or cat part1.csv part2.csv ... > all.csv "
+        "(only part 1 writes the header row); boundaries are searched within a part"),
+    [SO_BOUNDARY] = {"boundary", "num", NULL, "TOL",
+                     "between neighbours, bisects to TOL (PARAM's unit) every change in the "
+                     "number of states (a fold) and every sign change of a state's largest real "
+                     "part while that number stays (a stability boundary); a 1-D sweep does it "
+                     "by default (TOL = 1e-7 of the range), a map only when asked (along PARAM, "
+                     "per row)", NULL, CMD_GT(0)},
+    [SO_TRACK] = {"track", "choice", ss_sweep_track_names, NULL,
+                  "the state each point reports: the sliding state of largest slip (the "
+                  "default), the least or the most stable", NULL, 0, 0, 0},
+    [SO_TO] = CMD_OPT_TO(
+        ".csv: one row per point (index, values, done, n_eq, n_stable, kind, branch, s [m/s], "
+        "sigma [1/s], freq [Hz], verdict, series min/max, stick1, stick2, period [s], "
+        "message); .json: everything"),
+    [SO_FOLLOW] = {"follow", "choice", follow_choices, NULL,
+                   "right after the range: follows the attractor instead, up from FROM, down "
+                   "from TO, or both (the default; see above)", NULL, 0, 0, 0},
+    [SO_N] = CMD_OPT_END};
 
 static int is_sweep_kw(const char *w) { return opt_find(ana_sweep_opts, w) != NULL; }
 
-typedef struct progress_ctx {
-  cmd_session *s;
-  const char *what;
-  int shown;
-} progress_ctx;
-
-static void sweep_progress(void *user, size_t done, size_t total) {
-  progress_ctx *pc = user;
-  fprintf(pc->s->err, "\rsweep %s: %zu of %zu points (%.0f%%)  Ctrl-C stops, keeping what is done ",
-          pc->what, done, total, total ? 100.0 * (double)done / (double)total : 100.0);
-  fflush(pc->s->err);
-  pc->shown = 1;
-}
 
 
 /* The sweep's words without shard K/N, threads K and to FILE: what every
@@ -149,7 +163,7 @@ static int sweep_range(cmd_session *s, int argc, char **argv, int pass, int i, s
   snprintf(what, sizeof what, "TO%s", pass ? "2" : "");
   if (cmd_arg_double(s, argv, i + 2, what, &to)) return CMD_ERR;
   snprintf(what, sizeof what, "N%s (points)", pass ? "2" : "");
-  if (opt_whole(s, argv, i + 3, what, 1, 100000, &n)) return CMD_ERR;
+  if (cmd_arg_whole(s, argv, i + 3, what, 1, 100000, &n)) return CMD_ERR;
   if (from == to && n > 1)
     return cmd_fail(s, i + 2, "FROM = TO = %s with %ld points would compute one point %ld times: "
                               "give N = 1 or a range",
@@ -182,7 +196,6 @@ static int sweep_shard(cmd_session *s, char **argv, int i, sweep_args *a) {
 /* series S... after word i: returns the last word used, or -1. */
 static int sweep_series(cmd_session *s, int argc, char **argv, int i, ss_sweep_spec *sp) {
   int n = 0;
-  const char *w = argv[i];
   while (i + 1 < argc && !is_sweep_kw(argv[i + 1])) {
     const ss_series_info *si;
     if (cmd_arg_series(s, argv, i + 1, &si)) return -1;
@@ -190,7 +203,7 @@ static int sweep_series(cmd_session *s, int argc, char **argv, int i, ss_sweep_s
     sp->series[n++] = si;
     i++;
   }
-  if (n == 0) return opt_need_value(s, i + 1 < argc ? i : argc, i, w, "series names"), -1;
+  if (n == 0) return cmd_need_value(s, i + 1 < argc ? i : argc, argv, i, "series names"), -1;
   sp->nseries = n;
   return i;
 }
@@ -198,7 +211,6 @@ static int sweep_series(cmd_session *s, int argc, char **argv, int i, ss_sweep_s
 /* The option at word i (SO_*); returns the index of its last word, or -1. */
 static int sweep_option(cmd_session *s, int argc, char **argv, int i, int opt, ss_sweep_spec *sp,
                         sweep_args *a) {
-  const char *w = argv[i];
   int k;
   if (opt == SO_SERIES) {
     int last = sweep_series(s, argc, argv, i, sp);
@@ -215,30 +227,17 @@ static int sweep_option(cmd_session *s, int argc, char **argv, int i, int opt, s
     sp->track = k == 0 ? SS_TRACK_LARGEST_SLIP : k == 1 ? SS_TRACK_LEAST_STABLE : SS_TRACK_MOST_STABLE;
     return i + 1;
   }
-  if (opt == SO_TRANSIENT) {
-    if (opt_need_value(s, argc, i, w, "a length T (s)") ||
-        opt_positive(s, argv, i + 1, "transient T", "s", &sp->t_end))
-      return -1;
-    a->have_transient = 1;
-  } else if (opt == SO_SETTLE) {
-    if (opt_need_value(s, argc, i, w, "a time TS (s)") ||
-        cmd_arg_double(s, argv, i + 1, "settle TS", &sp->t_settle))
-      return -1;
-    if (sp->t_settle < 0)
-      return cmd_fail(s, i + 1, "settle TS = %s s: expected a time >= 0", argv[i + 1]), -1;
-    a->have_settle = i;
-  } else if (opt == SO_THREADS) {
-    if (opt_need_value(s, argc, i, w, "a number of threads K") ||
-        opt_whole(s, argv, i + 1, "threads K", 1, 1024, &a->threads))
-      return -1;
-  } else if (opt == SO_SHARD) {
-    if (opt_need_value(s, argc, i, w, "K/N") || sweep_shard(s, argv, i + 1, a)) return -1;
-  } else { /* SO_BOUNDARY */
-    if (opt_need_value(s, argc, i, w, "a tolerance TOL (in the parameter's unit)") ||
-        opt_positive(s, argv, i + 1, "boundary TOL", sp->p1->unit, &a->bound_tol))
-      return -1;
-    a->have_boundary = 1;
+  if (opt == SO_SHARD) {
+    if (cmd_need_value(s, argc, argv, i, "K/N") || sweep_shard(s, argv, i + 1, a)) return -1;
+    return i + 1;
   }
+  /* transient, settle, threads, boundary: a number in the table's range */
+  double x;
+  if (opt_value(s, argc, argv, i, &ana_sweep_opts[opt], &x)) return -1;
+  if (opt == SO_TRANSIENT) sp->t_end = x, a->have_transient = 1;
+  else if (opt == SO_SETTLE) sp->t_settle = x, a->have_settle = i;
+  else if (opt == SO_THREADS) a->threads = (long)x;
+  else a->bound_tol = x, a->have_boundary = 1; /* SO_BOUNDARY */
   return i + 1;
 }
 
@@ -381,16 +380,15 @@ static void print_sweep_title(cmd_session *s, const ss_sweep_spec *sp, const ss_
 /* Runs the sweep with a progress line at the terminal; CMD_OK with rc
  * SS_OK or SS_EINTR in *rc, else CMD_ERR (r freed). */
 static int sweep_compute(cmd_session *s, ss_sweep_spec *sp, ss_sweep_result *r, int *rcp) {
-  progress_ctx pc = {s, sp->p1->name, 0};
-  if (s->interactive) sp->progress = sweep_progress, sp->user = &pc;
+  char what[80];
+  snprintf(what, sizeof what, "sweep %s", sp->p1->name);
+  cmd_progress pc = {s, what, 0};
+  if (s->interactive) sp->progress = cmd_progress_show, sp->user = &pc;
   sp->stop = s->stop;
   ss_error e = {0, ""};
   int rc = ss_sweep_run(sp, r, &e);
   sp->progress = NULL, sp->user = NULL; /* they point into this call */
-  if (pc.shown) {
-    fprintf(s->err, "\r%*s\r", 79, "");
-    fflush(s->err);
-  }
+  cmd_progress_end(&pc);
   if (rc != SS_OK && rc != SS_EINTR) {
     ss_sweep_result_free(r);
     return cmd_fail(s, -1, "%s", e.msg);

@@ -123,6 +123,16 @@ stickslip_exe = executable('stickslip', cmd_src + cli_src,
   dependencies : [stickslip_dep, readline_dep],
   install : true)
 
+# The manual page and the command reference are written from the command table
+# (stickslip --print-reference man|md): `meson compile -C build reference` writes them
+# into doc/ again, and the test cli_reference fails when the checked-in ones differ.
+install_man('doc/stickslip.1')
+run_target('reference',
+  command : [find_program('sh'), '-c',
+             '"$1" --print-reference md > "$2/doc/commands.md" && ' +
+             '"$1" --print-reference man > "$2/doc/stickslip.1"',
+             'sh', stickslip_exe, meson.project_source_root()])
+
 subdir('tests')
 if get_option('fuzz')
   subdir('tests/fuzz')

@@ -964,7 +964,7 @@ static int scout_transient(const ss_params *p, const ss_sim_state *s0, const ss_
         double t_lim = ss_integrator_state(it)->t + o->t_return_max;
         rc = ss_integrator_advance(it, t_lim, sec, stop, &why, err);
         if (!rc && why != SS_ADV_SECTION) { /* never came back to the level */
-          if (*amp >= o->amp_min) out->level_missed = 1;
+          if (*amp >= o->amp_min && !isnan(o->level)) out->level_missed = 1;
           *amp = 0;
         }
         out->t_searched = ss_integrator_state(it)->t - s0->t;

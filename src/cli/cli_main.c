@@ -36,21 +36,33 @@ static void on_sigint(int sig) {
 
 enum { EXIT_OK = 0, EXIT_ERROR = 1, EXIT_USAGE = 2, EXIT_INTR = 130 };
 
+/* The program's options: --help and the manual page (cmd_reference_write)
+ * are written from this table. */
+static const cmd_prog_opt prog_opts[] = {
+    {"FILE", NULL, "run the commands of a script file"},
+    {"-e", "COMMANDS", "run COMMANDS (several separated by ;)"},
+    {"-", NULL, "run commands read from stdin, without a prompt"},
+    {"-q, --quiet", NULL, "no banner, no summaries beyond the results"},
+    {"-k, --keep-going", NULL, "continue after an error (the exit status is still 1)"},
+    {"-h, --help", NULL, "the usage and these options"},
+    {"-V, --version", NULL, "the version"},
+    {NULL, NULL, NULL}};
+
 static void usage(FILE *f) {
   fputs("usage: stickslip [OPTIONS] [FILE | -e COMMANDS | -]...\n"
         "Stick-slip oscillations of a railway traction wheelset drive: a command\n"
         "workbench.  Without FILE or -e it reads commands at a prompt (when stdin is a\n"
         "terminal) or from stdin.  Scripts and -e run in the order given.\n"
-        "\n"
-        "  FILE               run the commands of a script file\n"
-        "  -e COMMANDS        run COMMANDS (several separated by ;)\n"
-        "  -                  run commands read from stdin, without a prompt\n"
-        "  -q, --quiet        no banner, no summaries beyond the results\n"
-        "  -k, --keep-going   continue after an error (the exit status is still 1)\n"
-        "  -h, --help         this text\n"
-        "  -V, --version      the version\n"
-        "\n"
-        "Inside, `help` lists the commands and `help CMD` explains one.\n"
+        "\n",
+        f);
+  for (const cmd_prog_opt *o = prog_opts; o->flags; o++) {
+    char head[64];
+    snprintf(head, sizeof head, "%s%s%s", o->flags, o->arg ? " " : "", o->arg ? o->arg : "");
+    fprintf(f, "  %-17s  %s\n", head, o->help);
+  }
+  fputs("\n"
+        "Inside, `help` lists the commands and `help CMD` explains one; `man stickslip`\n"
+        "is the manual.\n"
         "Errors in scripts are reported as FILE:LINE: message (-e:LINE:, <stdin>:LINE:).\n"
         "\n"
         "Exit status:\n"
@@ -59,6 +71,33 @@ static void usage(FILE *f) {
         "  2    usage error: unknown option, missing argument, unreadable FILE\n"
         "  130  interrupted by Ctrl-C while running a script\n",
         f);
+}
+
+/* Hidden options for the build and the tests:
+ *   --print-reference md|man|json   the command reference from the table
+ *   --complete WORD...              the completion candidates after the words
+ *                                   (one a line; <files> for a file name) */
+static void print_candidate(void *ctx, const char *w) {
+  (void)ctx;
+  printf("%s\n", w);
+}
+
+static int hidden_option(int argc, char **argv, int i, int *status) {
+  if (strcmp(argv[i], "--print-reference") == 0) {
+    if (i + 1 >= argc || cmd_reference_write(stdout, argv[i + 1], prog_opts) != 0) {
+      fprintf(stderr, "stickslip: --print-reference needs md, man or json\n");
+      *status = EXIT_USAGE;
+    } else {
+      *status = fflush(stdout) == 0 ? EXIT_OK : EXIT_ERROR;
+    }
+    return 1;
+  }
+  if (strcmp(argv[i], "--complete") == 0) {
+    if (cmd_complete(argc - i - 1, argv + i + 1, print_candidate, NULL)) printf("<files>\n");
+    *status = EXIT_OK;
+    return 1;
+  }
+  return 0;
 }
 
 /* One thing to run, in command-line order. */
@@ -101,7 +140,11 @@ int main(int argc, char **argv) {
 
   action *acts = calloc((size_t)argc + 1, sizeof *acts);
   if (!acts) return EXIT_ERROR;
-  int nact = 0, quiet = 0, keep = 0, opts = 1;
+  int nact = 0, quiet = 0, keep = 0, opts = 1, hidden_status;
+  if (argc > 1 && hidden_option(argc, argv, 1, &hidden_status)) {
+    free(acts);
+    return hidden_status;
+  }
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (opts && strcmp(a, "--") == 0) {

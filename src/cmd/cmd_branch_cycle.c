@@ -85,11 +85,14 @@ static int parse_cycle(cmd_session *s, int argc, char **argv, int first, const s
                     (*pi)->name);
   if (cmd_arg_double(s, argv, first + 1, "TO", to)) return CMD_ERR;
   for (int i = first + 2; i < argc; i++) {
-    if (strcmp(argv[i], "from") == 0 && i + 1 < argc) {
+    if (strcmp(argv[i], "from") == 0) {
+      if (cmd_need_value(s, argc, argv, i, "a cycle's LABEL or hopf")) return CMD_ERR;
       *label = argv[++i];
-    } else if (strcmp(argv[i], "points") == 0 && i + 1 < argc) {
+    } else if (strcmp(argv[i], "points") == 0) {
       long n;
-      if (cmd_arg_whole(s, argv, i + 1, "points", 2, 10000, &n)) return CMD_ERR;
+      if (cmd_need_value(s, argc, argv, i, "a number of points N") ||
+          cmd_arg_whole(s, argv, i + 1, "points", 2, 10000, &n))
+        return CMD_ERR;
       o->max_points = (int)n;
       i++;
     } else if (strcmp(argv[i], "to") == 0) {

@@ -203,8 +203,9 @@ static int no_cycle(cmd_session *s, ss_orbit *orbp, const ss_orbit_opts *op, int
     double range = orb.z_hi - orb.z_lo;
     if (orb.level_missed)
       cmd_fail(s, -1, "no limit cycle found: the motion oscillates (w1 - v/r from %.6g to %.6g "
-                      "rad/s on the transient) but does not cross the %s within %g s: choose a "
-                      "level inside that range, or leave level out", orb.z_lo, orb.z_hi, sec,
+                      "rad/s on the transient) but never crosses the level w%d - v/r = %g rad/s "
+                      "upward within %g s after it: choose a level inside that range, or leave "
+                      "level out", orb.z_lo, orb.z_hi, orb.section.wheel + 1, orb.section.level,
                o.t_return_max);
     else if (isfinite(orb.decay))
       cmd_fail(s, -1, "no limit cycle: the oscillation decays by a factor %.4g per return to "
@@ -214,18 +215,25 @@ static int no_cycle(cmd_session *s, ss_orbit *orbp, const ss_orbit_opts *op, int
       cmd_fail(s, -1, "no limit cycle: shooting on the %s converges on the steady state itself "
                       "(w1 varies by less than %g rad/s on the orbit): the oscillation decays "
                       "(equilibria lists the states)", sec, o.amp_min);
-    else if (o.t_transient < def.t_transient)
-      cmd_fail(s, -1, "no limit cycle found: on the %.4g s transient %s w1 varied by only %.3g "
-                      "rad/s in the second half and no wheel stuck twice: too short to tell a "
-                      "cycle from a steady state (until %g, the default, or longer)",
-               orb.t_searched, use_run ? "from the last run's end" : "from the initial state",
-               isfinite(range) ? range : 0.0, def.t_transient);
+    else if (!(range >= o.amp_min) && o.t_transient < def.t_transient)
+      cmd_fail(s, -1, "no limit cycle found: on the %g s transient %s, w1 varied by less than "
+                      "%g rad/s in the second half and no wheel stuck twice: too short to tell "
+                      "a cycle from a steady state (until %g, the default, or longer)",
+               o.t_transient, use_run ? "from the last run's end" : "from the initial state",
+               o.amp_min, def.t_transient);
+    else if (!(range >= o.amp_min))
+      cmd_fail(s, -1, "no limit cycle: the motion %s is at a steady state (w1 varies by less "
+                      "than %g rad/s over the second half of the %g s transient; equilibria "
+                      "lists the states)",
+               use_run ? "at the end of the last run" : "of the parameters", o.amp_min,
+               o.t_transient);
     else
-      cmd_fail(s, -1, "no limit cycle: the motion %s has settled to a steady state (w1 varies "
-                      "by %.3g rad/s, less than %g, over the second half of the %.4g s "
-                      "transient; equilibria lists the states)",
-               use_run ? "at the end of the last run" : "of the parameters",
-               isfinite(range) ? range : 0.0, o.amp_min, orb.t_searched);
+      cmd_fail(s, -1, "no limit cycle: the motion %s settles to a steady state (w1 varies by "
+                      "%.3g rad/s over the second half of the %g s transient and does not come "
+                      "back to the middle of that range within %g s; equilibria lists the "
+                      "states)",
+               use_run ? "at the end of the last run" : "of the parameters", range,
+               o.t_transient, o.t_return_max);
     ss_orbit_free(orbp);
     return CMD_ERR;
   }

@@ -62,6 +62,13 @@ static size_t ncmds(void) {
   return n;
 }
 
+/* Whether the n bytes at p hold three blanks in a row (columns of a table). */
+static int has_gap(const char *p, size_t n) {
+  for (size_t i = 0; i + 2 < n; i++)
+    if (p[i] == ' ' && p[i + 1] == ' ' && p[i + 2] == ' ') return 1;
+  return 0;
+}
+
 /* Prints a help text with its paragraphs (runs of unindented lines, up to
  * a line ending in ':') filled to 80 columns or the terminal's, if
  * narrower; indented lines (lists, examples) as they are. */
@@ -72,7 +79,8 @@ static void print_help(cmd_session *s, const char *text) {
   while (*p) {
     const char *e = strchr(p, '\n');
     size_t n = e ? (size_t)(e - p) : strlen(p);
-    if (n == 0 || p[0] == ' ') {
+    /* indented lines, and lines of columns set apart by three blanks, as they are */
+    if (n == 0 || p[0] == ' ' || has_gap(p, n)) {
       if (col) fputc('\n', s->out), col = 0;
       fwrite(p, 1, n, s->out);
       fputc('\n', s->out);

@@ -1,0 +1,119 @@
+"""One description of every command's options (the cmd_opt tables, cmd.h):
+the help text, the completion candidates and the parser's accepted keywords
+agree, for every command on the table, checked by running the program.  The
+table itself comes from `stickslip --print-reference json`."""
+import json
+import re
+
+from sslib import check, done, eq, ev, run
+
+rc, out, err = run("--print-reference", "json")
+eq(rc, 0, f"--print-reference json ({err})")
+table = json.loads(out)["commands"]
+by_name = {c["name"]: c for c in table}
+
+# The words before a command's options: valid positionals, so that the
+# parser reaches the options (the files need not exist: nothing is read).
+PREFIX = {
+    None: [],
+    "merge": ["a.json"],
+    "sweep": ["M0", "15000", "15100", "2"],
+    "basin": ["w1", "3", "4", "2", "w2", "3", "4", "2"],
+    "branch steady": ["M0", "1", "2"],
+    "branch hopf": ["M0", "Km", "-2", "-1", "2"],
+    "branch onset": ["M0", "Km", "-2", "-1", "2"],
+    "branch cycle": ["M0", "1"],
+    "plot time": ["w1", "to", "a.png"],
+    "plot phase": ["w1", "w2", "to", "a.png"],
+}
+# Messages of a parser that does not know the word.
+UNKNOWN = ["unexpected '{w}'", "unknown option '{w}'", "neither a motor torque",
+           "unknown sub-command", "is not a number"]
+
+commands_on_table = []
+for c in table:
+    syn = [s for s in c["syntax"] if s["options"]]
+    if not syn:
+        continue
+    commands_on_table.append(c["name"])
+    rc, helptext, err = ev("help " + c["name"])
+    eq(rc, 0, f"help {c['name']}")
+    usage = helptext.splitlines()[0]
+    all_opts = {o["name"] for s in syn for o in s["options"]}
+    subs = {s["sub"] for s in c["syntax"] if s["sub"]}
+    # usage: names every option, and no keyword the table does not have
+    choices = {ch for s in syn for o in s["options"] for ch in o["choices"]}
+    for name in all_opts if "[options]" not in usage else []:  # plot: each kind's section
+        check(re.search(r"[\[| ]" + re.escape(name) + r"[\] |]", usage + " "),
+              f"{c['name']}: usage names option {name}: {usage}")
+    for w in re.findall(r"\[([a-z][a-zA-Z0-9]*)", usage.replace("[options]", "")):
+        check(w in all_opts or w in subs or w in choices, f"{c['name']}: usage's [{w} is in the option table")
+    for s in syn:
+        full = c["name"] + (" " + s["sub"] if s["sub"] else "")
+        key = full if full in PREFIX else (s["sub"] and f"plot {s['sub']}" in PREFIX and full) or None
+        prefix = PREFIX.get(full, ["to", "a.png"] if c["name"] == "plot" else PREFIX[None])
+        words = full.split() + prefix
+        # completion offers every option where options come ...
+        rc, cands, err = run("--complete", *words)
+        offered = set(cands.split())
+        for o in s["options"]:
+            check(o["name"] in offered, f"{' '.join(words)} <Tab> offers {o['name']} ({sorted(offered)})")
+            # ... help describes it, with its values ...
+            head = "  " + o["name"] + (" " + o["meta"] if o["meta"] else "")
+            check(head in helptext, f"help {c['name']}: describes {head.strip()!r}")
+            check(o["help"], f"{full} {o['name']}: has a help line in the table")
+            # ... and the parser knows it (a missing value, or the command's own
+            # later complaint, but never "unexpected")
+            rc, o_out, o_err = ev(" ".join(words + [o["name"]]))
+            for pat in UNKNOWN:
+                check(pat.format(w=o["name"]) not in o_err,
+                      f"{' '.join(words)} {o['name']}: the parser accepts it: {o_err!r}")
+        # what completion offers as an option word is in the table (no stale words)
+        opt_like = {w for w in offered if w.islower() and w.isalpha()} - subs
+        if c["name"] == "limitcycle":
+            continue  # any other word is its LABEL
+        rc, o_out, o_err = ev(" ".join(words + ["zzz"]))
+        check(rc != 0, f"{' '.join(words)} zzz: refused")
+        m = re.search(r"accepted ([^;\n]*)", o_err)
+        if m and "unexpected 'zzz'" in o_err or "unknown option 'zzz'" in o_err:
+            listed = {w for w in re.split(r"[ ,]+", m.group(1)) if w and w not in ("FILE", "or")}
+            names = {o["name"] for o in s["options"]} - {"follow"}
+            check(listed == names, f"{' '.join(words)} zzz: the refusal lists the table "
+                                   f"({sorted(listed)} vs {sorted(names)})")
+
+for want in ["limitcycle", "characteristic", "equilibria", "sweep", "fatigue", "friction",
+             "merge", "branch", "control", "basin", "plot"]:
+    check(want in commands_on_table, f"{want} is on the option table")
+
+# ---- limitcycle (issue 25 item 11) ------------------------------------------------
+rc, cands, err = run("--complete", "limitcycle")
+eq(sorted(cands.split()), sorted(["until", "from", "section", "wheel", "level", "tol", "to"]),
+   "limitcycle <Tab>: the options it takes, not settle")
+rc, helptext, err = ev("help limitcycle")
+check(not re.search(r"\bsettle\b", helptext), "help limitcycle: no settle option")
+check("shooting" in helptext and "Poincare section (stick events" not in helptext,
+      "help limitcycle describes shooting, not the old section analysis")
+rc, o, e = ev("limitcycle settle 3")
+check(rc == 1 and "settle is no longer an option" in e, f"limitcycle settle: says why ({e})")
+# the wheel choice applies to the automatic section
+rc, o, e = ev("run 3; limitcycle wheel 2")
+check(rc == 0 and "Newton on the stick entries of wheel 2" in o,
+      f"limitcycle wheel 2: wheel 2's stick entries ({o[:300]!r} {e})")
+rc, o, e = ev("run 3; limitcycle")
+check(rc == 0 and "Newton on the stick entries of wheel 1" in o, "limitcycle: wheel 1 by default")
+# a level the motion never crosses is not "a steady state"
+rc, o, e = ev("limitcycle section level level 3.5")
+check(rc == 1 and "never crosses the level w1 - v/r = 3.5 rad/s" in e and "steady state" not in e,
+      f"level never crossed: says so ({e})")
+# a transient too short to tell
+rc, o, e = ev("limitcycle until 0.01")
+check(rc == 1 and "too short to tell" in e and "settled" not in e, f"until 0.01: too short ({e})")
+# a real steady state still says so
+rc, o, e = ev("set M0 8000; limitcycle")
+check(rc == 1 and "steady state" in e, f"M0 8000: steady ({e})")
+rc, o, e = ev("limitcycle tol 0.5")
+check(rc == 1 and "tol 0.5: expected 0 < TOL < 0.1" in e, f"tol range from the table ({e})")
+rc, o, e = ev("limitcycle wheel 3")
+check(rc == 1 and "wheel 3: expected a whole number from 1 to 2" in e, f"wheel range ({e})")
+
+done("test_options")

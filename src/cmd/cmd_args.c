@@ -284,14 +284,15 @@ char *cmd_opt_accepted(const cmd_opt *o, char *buf, size_t size) {
 /* A number checked against the option's range. */
 static int opt_number(cmd_session *s, char **argv, int argi, const cmd_opt *o, double *x) {
   char what[80], acc[160], mb[64];
-  snprintf(what, sizeof what, "%s %s", o->name, cmd_opt_meta(o, mb, sizeof mb));
+  const char *m = cmd_opt_meta(o, mb, sizeof mb);
+  snprintf(what, sizeof what, "%s%s%s", o->name, *m ? " " : "", m);
   if (cmd_arg_double(s, argv, argi, what, x)) return CMD_ERR;
   int bad = !strcmp(o->args, "whole") && *x != floor(*x);
   if ((o->range & CMD_R_LO) && ((o->range & CMD_R_LO_OPEN) ? !(*x > o->lo) : !(*x >= o->lo))) bad = 1;
   if ((o->range & CMD_R_HI) && ((o->range & CMD_R_HI_OPEN) ? !(*x < o->hi) : !(*x <= o->hi))) bad = 1;
   if (bad) {
     const char *u = o->unit && *o->unit ? o->unit : "";
-    return cmd_fail(s, argi, "%s %s%s%s: expected %s", o->name, argv[argi], *u ? " " : "", u,
+    return cmd_fail(s, argi, "%s = %s%s%s: expected %s", what, argv[argi], *u ? " " : "", u,
                     cmd_opt_accepted(o, acc, sizeof acc));
   }
   return CMD_OK;

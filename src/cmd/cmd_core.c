@@ -19,7 +19,11 @@ int cmd_fail(cmd_session *s, int argi, const char *fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(m, sizeof m, fmt, ap);
   va_end(ap);
-  if (s->cur_cmd)
+  /* A message that already names the command (the library's "basin: ...",
+   * "basin stopped ...") is not prefixed twice. */
+  size_t n = s->cur_cmd ? strlen(s->cur_cmd->name) : 0;
+  int named = n && strncmp(m, s->cur_cmd->name, n) == 0 && (m[n] == ':' || m[n] == ' ');
+  if (s->cur_cmd && !named)
     snprintf(s->fail_msg, sizeof s->fail_msg, "%s: %s", s->cur_cmd->name, m);
   else
     snprintf(s->fail_msg, sizeof s->fail_msg, "%s", m);

@@ -47,8 +47,18 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
     }
     double x;
     ss_error e;
-    if (ss_param_parse(pi, argv[i + 1], &x, &e) || ss_param_set(&p, pi, x, &e))
+    if (ss_param_parse(pi, argv[i + 1], &x, &e)) {
+      /* a parameter that also takes the word rolling names it ("roll", "Rolling") */
+      const char *w = argv[i + 1];
+      if ((pi->flags & SS_PF_ROLLING) && *w &&
+          (strncasecmp(w, "rolling", strlen(w)) == 0 || cmd_edit_distance(w, "rolling") <= 2))
+        return cmd_fail(s, i + 1, "%s: '%s' is neither a number nor rolling: did you mean "
+                                  "rolling (the rolling speed)?", pi->name, w);
+      if (pi->flags & SS_PF_ROLLING)
+        return cmd_fail(s, i + 1, "%s; or rolling (the rolling speed)", e.msg);
       return cmd_fail(s, i + 1, "%s", e.msg);
+    }
+    if (ss_param_set(&p, pi, x, &e)) return cmd_fail(s, i + 1, "%s", e.msg);
   }
   ss_error e;
   if (ss_params_check(&p, &e)) return cmd_fail(s, -1, "%s (nothing was changed)", e.msg);
@@ -139,8 +149,10 @@ static void group_list(char *buf, size_t size) {
 static const char *const show_subs[] = {"params", "series", "run", NULL};
 
 static int cmd_show(cmd_session *s, int argc, char **argv) {
-  if (argc < 2)
-    return cmd_check_argc(s, argc, argv, 1, -1, "what to show (params, series, run or a NAME)");
+  if (argc < 2) { /* show alone: every parameter */
+    show_params(s, NULL);
+    return CMD_OK;
+  }
   if (strcmp(argv[1], "params") == 0) {
     if (cmd_check_argc(s, argc, argv, 1, 2, NULL)) return CMD_ERR;
     if (argc == 3 && !is_group(argv[2])) {
@@ -225,8 +237,9 @@ static const cmd_def cmds[] = {
      "  set friction regularised eps 1e-4\n"
      "  set dt 1e-4 rtol 1e-10\n",
      cmd_set, NULL, CMD_ARG_PARAM_VALUE, NULL},
-    {"show", "show params [GROUP] | show series [NAME...] | show run | show NAME...",
+    {"show", "show [params [GROUP] | series [NAME...] | run | NAME...]",
      "show parameters, series, the last run",
+     "show                the same as show params\n"
      "show params         every parameter: value, unit, default and accepted range,\n"
      "                    grouped (vehicle, motor, friction, control, initial,\n"
      "                    solver);\n"

@@ -21,9 +21,9 @@ static const char *const follow_choices[] = {"up", "down", "both", NULL}; /* src
 enum { SO_TRANSIENT, SO_SETTLE, SO_SERIES, SO_THREADS, SO_SHARD, SO_BOUNDARY, SO_TRACK, SO_TO,
        SO_FOLLOW, SO_N };
 const cmd_opt ana_sweep_opts[SO_N + 1] = {
-    [SO_TRANSIENT] = CMD_OPT_TRANSIENT(
-        "also runs a T s transient per point (follow: the transient of each point, default 5 "
-        "s)"),
+    [SO_TRANSIENT] = {"transient", "num", NULL, "T",
+                      "also runs a T s transient per point (follow: the transient of each "
+                      "point, default 5 s)", "s", CMD_GT(0)},
     [SO_SETTLE] = {"settle", "num", NULL, "TS",
                    "with transient: the series' min/max, both wheels' stuck fractions (%) and "
                    "the cycle's period are taken after TS s (default T/2)", "s", 0, 0,

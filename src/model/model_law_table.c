@@ -355,6 +355,15 @@ int ss_law_table_parse(ss_law_table *out, const char *text, const char *name, ss
                         name, lineno, x);
       break;
     }
+    int ncols = 1;
+    for (const char *q = x; *q; q++) ncols += *q == ',';
+    if (ncols > 2) {
+      rc = ss_error_set(err, SS_EINVAL,
+                        "%s:%d: '%s' has %d columns: expected 2, slip velocity and adhesion "
+                        "coefficient, separated by a comma (decimals with a point, not a comma)",
+                        name, lineno, x, ncols);
+      break;
+    }
     *comma = '\0';
     double a, b;
     ss_error e;

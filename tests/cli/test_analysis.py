@@ -393,10 +393,10 @@ CASES = [
     ("characteristic paper exact", "-e:1: characteristic: give paper or exact once, not both"),
     ("equilibria to", "-e:1: equilibria: missing file name after 'to' (FILE.csv or FILE.json)"),
     ("limitcycle from run", "-e:1: limitcycle: no run yet: use run T first (e.g. run 10)"),
-    ("limitcycle settle 5", "-e:1: limitcycle: settle is no longer needed: limitcycle computes the orbit by shooting, from the last run's end state (or `from start`)"),
+    ("limitcycle settle 5", "-e:1: limitcycle: settle is no longer an option: limitcycle computes the orbit by shooting, from the last run's end state (or `from start`); usage: limitcycle [LABEL] [until TMAX] [from run|start] [section stick|level] [wheel N] [level Z] [tol TOL] [to FILE.csv|FILE.json]"),
     ("limitcycle section edge", "-e:1: limitcycle: section 'edge': accepted stick or level"),
-    ("limitcycle tol 0.5", "-e:1: limitcycle: tol = 0.5: expected a relative tolerance below 0.1"),
-    ("limitcycle until 0", "-e:1: limitcycle: until TMAX = 0 s: expected a positive number"),
+    ("limitcycle tol 0.5", "-e:1: limitcycle: tol TOL = 0.5: expected 0 < TOL < 0.1"),
+    ("limitcycle until 0", "-e:1: limitcycle: until TMAX = 0 s: expected TMAX > 0 s"),
     ("fatigue", "-e:1: fatigue: no run yet: use run T first (e.g. run 10)"),
     ("fatigue w1", "-e:1: fatigue: w1 is in rad/s, not a torque: fatigue counts a torque in Nm (Mshaft, Mcoupling, Mt1, Mt2, Mm)"),
     ("fatigue Mshft", "-e:1: fatigue: unknown series 'Mshft': did you mean Mshaft? (show series lists them)"),
@@ -412,7 +412,7 @@ check(rc == 1 and not os.path.exists("x.txt"), "bad 'to' refused before anything
 rc, out, err = ev("characteristic setmotor to x.txt; show M0", "--keep-going")
 check("M0 = 15300 Nm" in out, f"setmotor with a bad file name leaves M0: {out!r}")
 rc, out, err = ev("run 2; fatigue k -1; fatigue bins 3", "--keep-going")
-check("k = -1: expected a positive number" in err and "over the whole last run" in out,
+check("k K = -1: expected K > 0" in err and "over the whole last run" in out,
       "a bad fatigue option, then a good one")
 # save can recompute what was computed
 sv = os.path.join(TMP, "s.ss")

@@ -120,7 +120,7 @@ for cmd, msg in [
     ("basin w1 0 1 2.5 w2 0 1 2", "-e:1: basin: N1 (points) = 2.5: expected a whole number from 1 to 10000"),
     ("basin w1 0 1 2 w2 0 1 2 shard 3/2", "-e:1: basin: shard '3/2': expected K/N with 1 <= K <= N "
      "(part K of N, e.g. 1/4)"),
-    ("set M0 16000; basin w1 0 1 2 w2 0 1 2 around steady", "-e:1: basin: basin: no stable sliding "
+    ("set M0 16000; basin w1 0 1 2 w2 0 1 2 around steady", "-e:1: basin: no stable sliding "
      "steady state at these parameters to take the other coordinates from (use the initial state)"),
     ("plot basin to x.png", "-e:1: plot: no basin yet: use basin first (help basin)"),
     ("sweep M0 15000 15100 3 follow sideways", "-e:1: sweep: unexpected 'sideways': a following sweep "

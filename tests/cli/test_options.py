@@ -112,8 +112,47 @@ check(rc == 1 and "too short to tell" in e and "settled" not in e, f"until 0.01:
 rc, o, e = ev("set M0 8000; limitcycle")
 check(rc == 1 and "steady state" in e, f"M0 8000: steady ({e})")
 rc, o, e = ev("limitcycle tol 0.5")
-check(rc == 1 and "tol 0.5: expected 0 < TOL < 0.1" in e, f"tol range from the table ({e})")
+check(rc == 1 and "tol TOL = 0.5: expected 0 < TOL < 0.1" in e, f"tol range from the table ({e})")
 rc, o, e = ev("limitcycle wheel 3")
-check(rc == 1 and "wheel 3: expected a whole number from 1 to 2" in e, f"wheel range ({e})")
+check(rc == 1 and "wheel N = 3: expected a whole number from 1 to 2" in e, f"wheel range ({e})")
+
+# ---- defaults and messages (issue 25 item 12) -------------------------------------
+import os
+import tempfile
+# control's defaults adapt to a short run, and say what they are
+rc, o, e = ev("control T 1")
+check(rc == 0 and "1 s from eq 19, measured after 0.5 s" in o, f"control T 1: runs ({e})")
+rc, o, e = ev("control T 1 settle 1")
+check(rc == 1 and "settle" in e, f"control T 1 settle 1: refused ({e})")
+# bare show is show params
+rc, o, e = ev("show")
+rc2, o2, e2 = ev("show params")
+check(rc == 0 and o == o2 and "M0" in o, f"show: the parameters ({e})")
+# branch steady completes only the parameters it continues in
+rc, cands, err = run("--complete", "branch", "steady")
+c = cands.split()
+check("M0" in c and "Km" in c and "dt" not in c and "w1_0" not in c and "friction" not in c,
+      f"branch steady <Tab>: continuable parameters only ({c})")
+for p in c:
+    rc, o, e = ev(f"branch steady {p} x")
+    check("cannot be continued" not in e, f"branch steady {p}: offered and accepted ({e})")
+# set w1_0 roll names rolling
+rc, o, e = ev("set w1_0 roll")
+check(rc == 1 and "did you mean rolling" in e, f"set w1_0 roll: suggests rolling ({e})")
+rc, o, e = ev("set w1_0 abc")
+check(rc == 1 and "or rolling" in e, f"set w1_0 abc: names rolling ({e})")
+# no message names its command twice (the library's "basin: ..." under "basin: ")
+rc, o, e = ev("set M0 16000; basin w1 0 1 2 w2 0 1 2 around steady")
+check(rc == 1 and "basin: no stable" in e and "basin: basin" not in e, f"basin: one prefix ({e})")
+rc, o, e = ev("sweep M0 1 2 3 Km 1 2 3 shard 1/1 threads 2 to /nonexistent/x.csv")
+check("sweep: sweep" not in e, f"sweep: one prefix ({e})")
+# a friction table row with three columns says so
+d = tempfile.mkdtemp()
+t = os.path.join(d, "t.csv")
+with open(t, "w") as f:
+    f.write("slip velocity [m/s], adhesion coefficient [-]\n0,0.1\n0.3,7,1\n")
+rc, o, e = ev(f"set friction table {t}")
+check(rc == 1 and "'0.3,7,1' has 3 columns: expected 2" in e and "not a number" not in e,
+      f"table row of 3 columns ({e})")
 
 done("test_options")

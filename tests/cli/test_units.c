@@ -262,7 +262,11 @@ static void test_complete(void) {
   expect("equilibria to", "<files>");
   expect("characteristic", "paper exact setmotor to");
   expect("characteristic paper", "exact setmotor to");
-  expect("limitcycle", "settle until to");
+  expect("limitcycle", "until from section wheel level tol to");
+  /* branch steady offers only the parameters it continues in (issue 25 item 12) */
+  c = cands("branch steady", &g);
+  CHECK(has(c, "M0") && has(c, "Km") && !has(c, "dt") && !has(c, "w1_0") && !has(c, "friction"),
+        "branch steady: continuable parameters only (%s)", c);
   expect("run", "");
   expect("export", "<files>");
   c = cands("export a.csv", &g);

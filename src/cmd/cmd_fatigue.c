@@ -28,7 +28,7 @@ const cmd_opt ana_fatigue_opts[FO_N + 1] = {
     [FO_SREF] = {"Sref", "num", NULL, "MPA",
                  "the S-N curve's reference stress range (default 100 MPa)", "MPa", CMD_GT(0)},
     [FO_NREF] = {"Nref", "num", NULL, "N", "cycles at Sref (default 2e6)", NULL, CMD_GT(0)},
-    [FO_D] = {"d", "num", NULL, "METRES", "the solid round axle's diameter (default 0.16 m)",
+    [FO_D] = {"d", "num", NULL, "METRES", "the solid round axle's diameter in metres (default 0.16 m, 160 mm)",
               "m", CMD_OPEN(0, 2)},
     [FO_BINS] = {"bins", "whole", NULL, "N", "range bins of the table (default 10)", NULL,
                  CMD_IN(1, 1000)},

@@ -177,19 +177,11 @@ static int sweep_range(cmd_session *s, int argc, char **argv, int pass, int i, s
   return CMD_OK;
 }
 
-/* shard K/N at word i (the value). */
+/* shard K/N at word i (the value; cmd_arg_shard's rule and message). */
 static int sweep_shard(cmd_session *s, char **argv, int i, sweep_args *a) {
-  const char *t = argv[i];
-  char *end;
-  a->shard_k = strtol(t, &end, 10);
-  int ok = end != t && *end == '/' && t[0] >= '0' && t[0] <= '9';
-  if (ok) {
-    const char *t2 = end + 1;
-    a->shard_n = strtol(t2, &end, 10);
-    ok = end != t2 && *end == '\0' && t2[0] >= '0' && t2[0] <= '9';
-  }
-  if (!ok || a->shard_n < 1 || a->shard_n > 100000 || a->shard_k < 1 || a->shard_k > a->shard_n)
-    return cmd_fail(s, i, "shard '%s': expected K/N with 1 <= K <= N (part K of N, e.g. 1/4)", t);
+  int k, n;
+  if (cmd_arg_shard(s, argv, i, &k, &n)) return CMD_ERR;
+  a->shard_k = k + 1, a->shard_n = n;
   return CMD_OK;
 }
 

@@ -27,8 +27,16 @@
  *
  * ---- Conventions for a command's run(s, argc, argv) ------------------------------
  *  - Check arguments first (cmd_check_argc, cmd_arg_double, cmd_arg_param,
- *    cmd_arg_series, cmd_arg_file_in): on any error return cmd_fail(...) with
- *    the session untouched.  Messages name the value and what is accepted.
+ *    cmd_arg_series, cmd_arg_file_in; cmd_args.h for whole and positive
+ *    numbers, a keyword's value and the options of the command's cmd_opt
+ *    table): on any error return cmd_fail(...) with the session untouched.
+ *    Messages name the value and what is accepted.
+ *  - Keyword options: one cmd_opt table per command (or sub-command), named
+ *    in its cmd_syntax, with every option's values, help line and range; the
+ *    parser looks words up in it (opt_lookup, opt_value), completion, help
+ *    CMD, doc/commands.md and doc/stickslip.1 are written from it, and
+ *    tests/cli/test_options.py checks that they agree.  After a change,
+ *    `meson compile -C build reference` writes doc/ again.
  *  - Results go to s->out (tables with cmd_table_*, numbers with cmd_fmt or
  *    ss_format_double); informational lines ("wrote x.png") only when
  *    !s->quiet.  Never print to stderr: cmd_fail does that for you.
@@ -81,7 +89,7 @@ enum {
 typedef struct cmd_session cmd_session;
 
 /* What a command accepts, word by word: the one description of its keyword
- * options that the parser (cmd_opts.h: opt_find, opt_value), completion
+ * options that the parser (cmd_args.h: opt_find, opt_value), completion
  * (cmd_complete), `help CMD` (cmd_help_text), the command reference and the
  * manual page (cmd_reference_write) all read, so that they cannot drift.
  * Kinds of words, space separated in `pos` and in an option's `args`:

@@ -1,5 +1,5 @@
 /* The analysis commands: characteristic, equilibria, limitcycle, sweep,
- * fatigue.  Each parses its words (cmd_opts.h), calls the analysis library
+ * fatigue.  Each parses its words (cmd_args.h), calls the analysis library
  * (stickslip/analysis.h), prints tables with units, keeps the result in the
  * session's store (cmd_results.h) for plot and report, records itself in the
  * journal for `save` (cmd_journal.h), and optionally writes the result to `to FILE.csv` or `to

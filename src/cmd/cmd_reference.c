@@ -205,7 +205,9 @@ static void man_opts(FILE *f, const cmd_def *c, const cmd_syntax *sy) {
 static void write_man(FILE *f, const cmd_prog_opt *popts) {
   fprintf(f, ".\\\" Generated from the command table by `stickslip --print-reference man`;\n"
              ".\\\" do not edit: `meson compile -C build reference` writes it again.\n"
-             ".TH STICKSLIP 1 \"\" \"stickslip %s\" \"User Commands\"\n", SS_VERSION);
+             ".TH STICKSLIP 1 \"\" \"stickslip %s\" \"User Commands\"\n"
+             ".\\\" usages and option names are not hyphenated or spread\n"
+             ".nh\n.ad l\n", SS_VERSION);
   fputs(".SH NAME\nstickslip \\- stick\\-slip oscillations of a railway traction wheelset drive: "
         "a command workbench\n"
         ".SH SYNOPSIS\n.B stickslip\n[\\fIOPTIONS\\fR] [\\fIFILE\\fR | \\fB\\-e\\fR "

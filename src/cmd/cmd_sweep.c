@@ -156,7 +156,7 @@ static int sweep_range(cmd_session *s, int argc, char **argv, int pass, int i, s
   if (i + 3 >= argc)
     return cmd_fail(s, -1, "missing FROM TO N after %s; usage: %s", pi->name, s->cur_cmd->usage);
   double from, to;
-  long n = 0; /* opt_whole sets it; gcc -O3 cannot see that cmd_fail returns non-zero */
+  long n = 0; /* cmd_arg_whole sets it; gcc -O3 cannot see that cmd_fail returns non-zero */
   char what[64];
   snprintf(what, sizeof what, "FROM%s", pass ? "2" : "");
   if (cmd_arg_double(s, argv, i + 1, what, &from)) return CMD_ERR;

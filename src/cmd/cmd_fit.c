@@ -41,6 +41,27 @@ static int law_index(const ss_law *law, const char *name) {
   return -1;
 }
 
+static const char *const fit_laws[] = {"paper", "polach", NULL};
+/* fit law's options: the parser below, completion, help and the reference. */
+static const cmd_opt fit_opts[] = {
+    {"to", "file", NULL, "FILE.csv",
+     "the measurements (required): a header, then rows of slip velocity and adhesion", NULL, 0,
+     0, 0},
+    {"weights", "text", NULL, "COL", "the column of each point's weight", NULL, 0, 0, 0},
+    {"sigma", "text", NULL, "COL",
+     "the column of each point's standard deviation (weight 1/sigma^2); weights or sigma, once",
+     NULL, 0, 0, 0},
+    {"fix", "param...", NULL, "NAME...", "holds these parameters of the law at their values",
+     NULL, 0, 0, 0},
+    {"free", "param...", NULL, "NAME...",
+     "fits these too (the paper law's b and delta, Polach's pol_a and pol_b are held unless "
+     "freed)", NULL, 0, 0, 0},
+    {"from", "num =to num", NULL, "S0 to S1", "fits the slips in that range only (m/s; 0 <= S0 "
+     "< S1)", NULL, 0, 0, 0},
+    {"apply", "", NULL, NULL, "sets the fitted values and the law (save then replays them)",
+     NULL, 0, 0, 0},
+    CMD_OPT_END};
+
 static int parse(cmd_session *s, int argc, char **argv, fit_args *a) {
   memset(a, 0, sizeof *a);
   a->s_to = INFINITY;
@@ -71,7 +92,7 @@ static int parse(cmd_session *s, int argc, char **argv, fit_args *a) {
     if (strcmp(w, "apply") == 0) {
       a->apply = 1;
     } else if (strcmp(w, "weights") == 0 || strcmp(w, "sigma") == 0) {
-      if (i + 1 >= argc) return cmd_fail(s, i, "%s needs a column name", w);
+      if (cmd_need_value(s, argc, argv, i, "a column name COL")) return CMD_ERR;
       if (a->wcol || a->scol) return cmd_fail(s, i, "weights or sigma: one of them, once");
       if (*w == 'w') a->wcol = argv[i + 1];
       else a->scol = argv[i + 1];
@@ -102,8 +123,7 @@ static int parse(cmd_session *s, int argc, char **argv, fit_args *a) {
                         a->s_to);
       i += 3;
     } else {
-      return cmd_fail(s, i, "'%s' is not an option of fit law: accepted weights COL, sigma COL, "
-                      "fix NAME..., free NAME..., from S0 to S1, apply", w);
+      return opt_unknown(s, argv, i, fit_opts, "to");
     }
   }
   return CMD_OK;
@@ -326,7 +346,9 @@ static int run_fit(cmd_session *s, int argc, char **argv) {
   return rc;
 }
 
-static const char *const fit_subs[] = {"law", NULL};
+
+static const cmd_syntax fit_syntax[] = {{"law", "choice [", fit_laws, fit_opts},
+                                        {NULL, NULL, NULL, NULL}};
 
 static const cmd_def cmds[] = {
     {"fit",
@@ -339,21 +361,19 @@ static const cmd_def cmds[] = {
      "polach dry|wet), each parameter kept inside its range of the parameter\n"
      "table.  FILE.csv: a header, then rows; the first column is the slip\n"
      "velocity (unit in the header: s [m/s], [mm/s] or [km/h]), the second the\n"
-     "adhesion coefficient ([-] or [%]).  weights COL gives each point's weight,\n"
-     "sigma COL its standard deviation (weight 1/sigma^2).\n"
+     "adhesion coefficient ([-] or [%]).\n"
      "Held unless freed: the paper law's b (below any measured slip) and delta\n"
      "(numerical), Polach's contact semi-axes pol_a and pol_b (only C a^2 b\n"
-     "enters the law).  from S0 to S1 fits the slips in that range (m/s).\n"
+     "enters the law).\n"
      "Prints the fitted values with standard errors (from the Jacobian at the\n"
      "solution, scaled by the residual variance) and correlations, the residual\n"
      "RMS, the condition of the problem, warnings where a parameter is not\n"
      "identifiable (near-singular Jacobian, a correlation above 0.99, a value at\n"
      "its range's end), and the tangent construction's m_R, k_0, M_0, K_m before\n"
-     "and after with their propagated standard errors.  apply sets the fitted\n"
-     "values and the law (save then replays them).\n"
+     "and after with their propagated standard errors.\n"
      "Example:\n"
      "  fit law paper to share/examples/adhesion-measured.csv sigma sigma\n",
-     run_fit, fit_subs, CMD_ARG_FILE, NULL},
+     run_fit, NULL, CMD_ARG_FILE, fit_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_fit = {"fit", "Calibration", cmds};

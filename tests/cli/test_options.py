@@ -26,6 +26,11 @@ PREFIX = {
     "plot time": ["w1", "to", "a.png"],
     "plot phase": ["w1", "w2", "to", "a.png"],
 }
+# Where the words that let the parser reach the options differ from those
+# after which completion offers them (fit law's `to FILE` is required).
+MEASURED = "../../share/examples/adhesion-measured.csv"
+PREFIX["fit law"] = ["paper"]
+PARSE = {"fit law": ["paper", "to", MEASURED]}
 # Messages of a parser that does not know the word.
 UNKNOWN = ["unexpected '{w}'", "unknown option '{w}'", "neither a motor torque",
            "unknown sub-command", "is not a number"]
@@ -53,6 +58,7 @@ for c in table:
         key = full if full in PREFIX else (s["sub"] and f"plot {s['sub']}" in PREFIX and full) or None
         prefix = PREFIX.get(full, ["to", "a.png"] if c["name"] == "plot" else PREFIX[None])
         words = full.split() + prefix
+        pwords = full.split() + PARSE.get(full, prefix)
         # completion offers every option where options come ...
         rc, cands, err = run("--complete", *words)
         offered = set(cands.split())
@@ -64,25 +70,27 @@ for c in table:
             check(o["help"], f"{full} {o['name']}: has a help line in the table")
             # ... and the parser knows it (a missing value, or the command's own
             # later complaint, but never "unexpected")
-            rc, o_out, o_err = ev(" ".join(words + [o["name"]]))
+            if o["name"] in pwords:
+                continue
+            rc, o_out, o_err = ev(" ".join(pwords + [o["name"]]))
             for pat in UNKNOWN:
                 check(pat.format(w=o["name"]) not in o_err,
-                      f"{' '.join(words)} {o['name']}: the parser accepts it: {o_err!r}")
+                      f"{' '.join(pwords)} {o['name']}: the parser accepts it: {o_err!r}")
         # what completion offers as an option word is in the table (no stale words)
         opt_like = {w for w in offered if w.islower() and w.isalpha()} - subs
         if c["name"] == "limitcycle":
             continue  # any other word is its LABEL
-        rc, o_out, o_err = ev(" ".join(words + ["zzz"]))
-        check(rc != 0, f"{' '.join(words)} zzz: refused")
+        rc, o_out, o_err = ev(" ".join(pwords + ["zzz"]))
+        check(rc != 0, f"{' '.join(pwords)} zzz: refused")
         m = re.search(r"accepted ([^;\n]*)", o_err)
         if m and "unexpected 'zzz'" in o_err or "unknown option 'zzz'" in o_err:
             listed = {w for w in re.split(r"[ ,]+", m.group(1)) if w and w not in ("FILE", "or")}
-            names = {o["name"] for o in s["options"]} - {"follow"}
+            names = {o["name"] for o in s["options"]} - {"follow"} - set(pwords)
             check(listed == names, f"{' '.join(words)} zzz: the refusal lists the table "
                                    f"({sorted(listed)} vs {sorted(names)})")
 
 for want in ["limitcycle", "characteristic", "equilibria", "sweep", "fatigue", "friction",
-             "merge", "branch", "control", "basin", "plot"]:
+             "merge", "branch", "control", "basin", "plot", "fit"]:
     check(want in commands_on_table, f"{want} is on the option table")
 
 # ---- limitcycle (issue 25 item 11) ------------------------------------------------

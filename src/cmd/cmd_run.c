@@ -3,7 +3,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <time.h>
 
 #include "cmd.h"
 #include "cmd_journal.h"
@@ -21,12 +20,6 @@ static const char *kind_name(int k) {
   case SS_EV_OVERSHOOT: return "overshoot";
   default: return "?";
   }
-}
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 void cmd_print_run_summary(cmd_session *s) {
@@ -82,10 +75,10 @@ static int cmd_run(cmd_session *s, int argc, char **argv) {
   }
   ss_run *run = NULL;
   ss_error e = {0, ""};
-  double t0 = now();
+  double t0 = cmd_now_s();
   int rc = isnan(halt) ? ss_simulate(&s->p, T, s->stop, &run, &e)
                        : ss_simulate_until(&s->p, T, halt, s->stop, &run, &e);
-  double wall = now() - t0;
+  double wall = cmd_now_s() - t0;
   if (!run) return cmd_fail(s, -1, "%s", e.msg); /* nothing ran: the last run stays */
   if (rc != SS_OK && rc != SS_EINTR && s->run && !s->run_partial) {
     /* A failed run does not replace a good one: plot, limitcycle, export
@@ -275,7 +268,11 @@ static int cmd_export(cmd_session *s, int argc, char **argv) {
 }
 
 /* What each command accepts, word by word (cmd.h), for completion. */
-static const cmd_opt run_opts[] = {{"stop", "num", NULL}, {NULL, NULL, NULL}};
+static const cmd_opt run_opts[] = {
+    {"stop", "num", NULL, "T1",
+     "stop after the first step that reaches T1 (partial): with T1 the time an interrupted run "
+     "reached, it is that run, bit for bit (save writes an interrupted run so)", "s", 0, 0, 0},
+    CMD_OPT_END};
 static const cmd_syntax run_syntax[] = {{NULL, "num", NULL, run_opts}, {NULL, NULL, NULL, NULL}};
 static const cmd_syntax stats_syntax[] = {{NULL, "", NULL, NULL}, {NULL, NULL, NULL, NULL}};
 static const cmd_syntax events_syntax[] = {{NULL, "[ num", NULL, NULL}, {NULL, NULL, NULL, NULL}};

@@ -62,6 +62,13 @@ static size_t ncmds(void) {
   return n;
 }
 
+/* Whether the n bytes at p hold three blanks in a row (columns of a table). */
+static int has_gap(const char *p, size_t n) {
+  for (size_t i = 0; i + 2 < n; i++)
+    if (p[i] == ' ' && p[i + 1] == ' ' && p[i + 2] == ' ') return 1;
+  return 0;
+}
+
 /* Prints a help text with its paragraphs (runs of unindented lines, up to
  * a line ending in ':') filled to 80 columns or the terminal's, if
  * narrower; indented lines (lists, examples) as they are. */
@@ -72,12 +79,14 @@ static void print_help(cmd_session *s, const char *text) {
   while (*p) {
     const char *e = strchr(p, '\n');
     size_t n = e ? (size_t)(e - p) : strlen(p);
-    if (n == 0 || p[0] == ' ') {
+    /* indented lines, and lines of columns set apart by three blanks, as they are */
+    if (n == 0 || p[0] == ' ' || has_gap(p, n)) {
       if (col) fputc('\n', s->out), col = 0;
       fwrite(p, 1, n, s->out);
       fputc('\n', s->out);
     } else {
-      if (col && !strncmp(p, "Example", 7)) fputc('\n', s->out), col = 0;
+      if (col && (!strncmp(p, "Example", 7) || !strncmp(p, "Options", 7)))
+        fputc('\n', s->out), col = 0;
       for (size_t i = 0; i < n;) {
         while (i < n && p[i] == ' ') i++;
         size_t j = i;
@@ -138,7 +147,10 @@ static int cmd_help(cmd_session *s, int argc, char **argv) {
     c = cmd_lookup(topic, &amb, list, sizeof list);
   if (c) {
     fprintf(s->out, "usage: %s\n%s\n", c->usage, c->summary);
-    print_help(s, c->help);
+    ss_sbuf h = SS_SBUF_INIT; /* the help with the options of the command's table */
+    cmd_help_text(c, s->width > 0 && s->width < 80 ? s->width : 80, &h);
+    print_help(s, ss_sb_str(&h));
+    ss_sb_free(&h);
     return CMD_OK;
   }
   const ss_param_info *pi = ss_param_find(topic);

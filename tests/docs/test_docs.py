@@ -30,7 +30,7 @@ SOURCE_EXT = (".c", ".h", ".in", ".py", ".build", ".sh", ".ss", ".txt")
 # Files another part of the build generates; a link to one that is missing
 # is reported but not counted as a failure (the command reference, written
 # from the command table by its own generator and test).
-GENERATED = {os.path.join("doc", "commands.md")}
+GENERATED = set()  # doc/commands.md is checked in (tests/cli: cli_reference)
 
 # "FILE.md section 3", "FILE.md sections 1, 3", "FILE.md, section 1.2",
 # "FILE.md's section 4", "FILE.md sections 2 and 5"

@@ -107,13 +107,20 @@ MinJobAge=300
 NodeName=ssnode NodeHostname=$host NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
 PartitionName=test Nodes=ssnode Default=YES MaxTime=INFINITE State=UP
 EOF
-# Slurm 23.11 and later start a cgroup plugin in slurmd unless told not to
-# (there may be no cgroup file system, as in a chroot); 22.05 knows no such
-# setting and needs none.
+# slurmd loads a cgroup plugin at start whatever the other plugins are, and
+# its default (autodetect) fails where no cgroup file system is mounted (a
+# chroot, a container): "Unable to initialize cgroup plugin".  Nothing here
+# uses cgroups (proctrack/linuxproc, task/none, jobacct_gather/none), so:
+# Slurm 23.11 and later are told CgroupPlugin=disabled; 22.05 (Debian 12)
+# knows no "disabled" but its cgroup/v1 plugin starts without any mount
+# (checked with /sys/fs/cgroup unmounted, empty, and cgroup2 only) and is
+# only asked for cgroups by the plugins this configuration does not load.
 version=$(slurmd -V | sed -n 's/^slurm[^ ]* \([0-9]*\)\.\([0-9]*\).*/\1 \2/p')
 read -r vmaj vmin <<<"${version:-0 0}"
 if [ "$vmaj" -gt 23 ] || { [ "$vmaj" -eq 23 ] && [ "$vmin" -ge 11 ]; }; then
   echo "CgroupPlugin=disabled" >"$dir/cgroup.conf"
+else
+  echo "CgroupPlugin=cgroup/v1" >"$dir/cgroup.conf"
 fi
 export SLURM_CONF=$dir/slurm.conf
 unset SLURM_JOB_ID SLURM_ARRAY_TASK_ID
@@ -123,8 +130,15 @@ slurmctld -c -f "$SLURM_CONF" >"$dir/log/slurmctld.out" 2>&1 ||
 for _ in $(seq 50); do [ -s "$dir/run/slurmctld.pid" ] && break; sleep 0.1; done
 [ -s "$dir/run/slurmctld.pid" ] || { show_logs; fail "slurmctld wrote no pid file"; }
 pids+=("$(cat "$dir/run/slurmctld.pid")")
-slurmd -f "$SLURM_CONF" -N ssnode >"$dir/log/slurmd.out" 2>&1 ||
-  { cat "$dir/log/slurmd.out"; show_logs; fail "slurmd did not start (above)"; }
+slurmd -f "$SLURM_CONF" -N ssnode >"$dir/log/slurmd.out" 2>&1 || {
+  cat "$dir/log/slurmd.out"; show_logs
+  if grep -qs "cgroup plugin" "$dir/log/slurmd.log" "$dir/log/slurmd.out"; then
+    fail "slurmd $vmaj.$vmin could not start its cgroup plugin with $(cat "$dir/cgroup.conf") (above;" \
+      "/sys/fs/cgroup: $(stat -f -c %T /sys/fs/cgroup 2>/dev/null || echo absent)): this Slurm needs" \
+      "a cgroup file system that this machine (a chroot or container?) does not give it"
+  fi
+  fail "slurmd did not start (above)"
+}
 for _ in $(seq 50); do [ -s "$dir/run/slurmd.pid" ] && break; sleep 0.1; done
 [ -s "$dir/run/slurmd.pid" ] || { show_logs; fail "slurmd wrote no pid file"; }
 pids+=("$(cat "$dir/run/slurmd.pid")")

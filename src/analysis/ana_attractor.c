@@ -211,6 +211,8 @@ int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_at
   if (opt) o = *opt;
   else ss_attractor_opts_default(&o);
   att_clear(out);
+  int rc0 = ss_params_need_plain(p, "attractors", err);
+  if (rc0) return rc0;
   if (!(o.t_transient > 0) || o.retries < 0 || o.retries > 100 || !(o.tol_on > 0) ||
       !(o.irregular_amp >= 0))
     return ss_error_set(err, SS_EINVAL,
@@ -354,6 +356,8 @@ static void *run_lane(void *arg) {
 
 int ss_follow_run(const ss_follow_spec *sp, ss_follow_result *out, ss_error *err) {
   memset(out, 0, sizeof *out);
+  int rc0 = ss_params_need_plain(&sp->base, "followed attractors", err);
+  if (rc0) return rc0;
   if (!sp->param) return ss_error_set(err, SS_EINVAL, "follow: no parameter to sweep");
   if (sp->n < 2 || sp->n > 100000)
     return ss_error_set(err, SS_EINVAL, "follow: %d points, need 2 .. 100000", sp->n);

@@ -236,6 +236,8 @@ static int base_state(const ss_basin_spec *sp, double *y, ss_error *err) {
 
 int ss_basin_run(const ss_basin_spec *sp, ss_basin_result *out, ss_error *err) {
   memset(out, 0, sizeof *out);
+  int rc0 = ss_params_need_plain(&sp->base, "basins of attraction", err);
+  if (rc0) return rc0;
   if (sp->c1 < 0 || sp->c1 >= SS_BC_COUNT || sp->c2 < 0 || sp->c2 >= SS_BC_COUNT)
     return ss_error_set(err, SS_EINVAL, "basin: coordinates %d, %d: accepted 0 .. %d", sp->c1,
                         sp->c2, SS_BC_COUNT - 1);

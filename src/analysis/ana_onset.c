@@ -138,6 +138,8 @@ static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_
   if (opt) o = *opt; else ss_onset_opts_default(&o);
   row_clear(out, NAN);
   if (branch) memset(branch, 0, sizeof *branch);
+  int rc0 = ss_params_need_plain(p, "the onset of stick-slip", err);
+  if (rc0) return rc0;
   double x1 = ss_param_get(p, p1);
   double from1 = isnan(o.from1) ? (x1 > 0 ? 0.5 * x1 : 2 * x1) : o.from1;
   double to1 = isnan(o.to1) ? (x1 > 0 ? 2 * x1 : 0.5 * x1) : o.to1;
@@ -280,6 +282,8 @@ int ss_onset_curve(const ss_params *p, const ss_param_info *p1, const ss_param_i
   ss_onset_opts o;
   if (opt) o = *opt; else ss_onset_opts_default(&o);
   memset(out, 0, sizeof *out);
+  int rc0 = ss_params_need_plain(p, "the onset of stick-slip", err);
+  if (rc0) return rc0;
   if (!p1 || !p2 || p1 == p2 || (p1->flags & (SS_PF_INT | SS_PF_ENUM)) ||
       (p2->flags & (SS_PF_INT | SS_PF_ENUM)))
     return ss_error_set(err, SS_EINVAL, "onset: two different real-valued parameters needed");

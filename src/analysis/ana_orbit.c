@@ -973,6 +973,7 @@ int ss_orbit_find(const ss_params *p, const ss_sim_state *start, const ss_orbit_
   if (opt) o = *opt; else ss_orbit_opts_default(&o);
   orbit_clear(out);
   int rc = check_opts(&o, err);
+  if (!rc) rc = ss_params_need_plain(p, "limit cycles", err);
   if (rc) return rc;
   ss_sim_state s0;
   if (start) s0 = *start; else ss_sim_state_initial(p, &s0);

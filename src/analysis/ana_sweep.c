@@ -227,6 +227,7 @@ void ss_sweep_shard_range(size_t total, int k, int n, size_t *first, size_t *cou
 int ss_sweep_run(const ss_sweep_spec *sp, ss_sweep_result *out, ss_error *err) {
   memset(out, 0, sizeof *out);
   int rc = check_spec(sp, err);
+  if (!rc) rc = ss_params_need_plain(&sp->base, "sweeps and maps", err);
   if (rc) return rc;
   out->n1 = sp->n1;
   out->n2 = sp->p2 ? sp->n2 : 1;

@@ -163,6 +163,8 @@ static int cmd_branch(cmd_session *s, int argc, char **argv) {
   if (argc < 2)
     return cmd_fail(s, -1, "missing sub-command; accepted steady, hopf, cycle, onset; usage: %s",
                     s->cur_cmd->usage);
+  ss_error e;
+  if (ss_params_need_plain(&s->p, "branches", &e)) return cmd_fail(s, -1, "%s", e.msg);
   if (strcmp(argv[1], "steady") == 0) return run_steady(s, argc, argv);
   if (strcmp(argv[1], "hopf") == 0) return cmd_branch_hopf(s, argc, argv);
   if (strcmp(argv[1], "cycle") == 0) return cmd_branch_cycle(s, argc, argv, 2);

@@ -246,6 +246,7 @@ int cmd_limitcycle(cmd_session *s, int argc, char **argv) {
   }
   if (rc) {
     ss_orbit_free(&orb);
+    if (ss_params_need_plain(&s->p, "limit cycles", NULL)) return cmd_fail(s, -1, "%s", e.msg);
     return cmd_fail(s, -1, "no limit cycle: %s", e.msg);
   }
   char fromtxt[96];

@@ -244,8 +244,10 @@ void ss_initial_state(const ss_params *p, double y[SS_NY]) {
 int ss_params_need_plain(const ss_params *p, const char *what, ss_error *err) {
   if (ss_state_size(p) == SS_NY_PLAIN) return SS_OK;
   return ss_error_set(err, SS_EINVAL,
-                      "%s cover the drive without a controller (the controller's states are not "
-                      "in them): set control none",
+                      "%s: not with the adhesion controller on (control slip): its states (the "
+                      "actuator's torque Ma, the slip integral xi) are in no steady state, cycle "
+                      "or variational equation of these analyses; set control none, or study the "
+                      "controlled drive with run and control",
                       what);
 }
 

@@ -84,6 +84,10 @@ void ss_report_onset(ss_doc *d, const ss_report_input *in) {
   ss_boundary hb;
   ss_error e;
   double lo = fmax(1000, 0.6 * p.M0), hi = 1.4 * p.M0;
+  if (ss_params_need_plain(&p, "The onset of stick-slip", &e)) {
+    ss_doc_p(d, "Not computed: %s.", e.msg);
+    return;
+  }
   if (ss_stability_boundary(&p, pm, lo, hi, 1e-3, SS_TRACK_LARGEST_SLIP, NULL, &hb, &e) != SS_OK) {
     ss_doc_p(d, "Not computed for these parameters: no loss of stability of the steady state between "
              "M0 = %.0f and %.0f Nm (%s).", lo, hi, e.msg);

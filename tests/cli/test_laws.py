@@ -94,6 +94,29 @@ rc, out, err = ev("set control slip; equilibria")
 check(rc != 0 and "set control none" in err, f"equilibria with the controller: {err!r}")
 rc, out, err = ev("set control slip ctl_kp 0 ctl_ki 0; run 3; limitcycle")
 check(rc != 0 and "set control none" in err, f"limitcycle with the controller: {err!r}")
+# every analysis built on steady states, cycles or variational equations
+# refuses it with the one message (issue 25 item 4: basin, follow and
+# limitcycle called the controlled drive "steady" before its controller had
+# settled), and before any work: each answer comes at once
+REFUSAL = "not with the adhesion controller on (control slip)"
+for cmd in ["equilibria", "basin w1 3 4 2 w2 3 4 2 transient 0.2",
+            "sweep M0 14000 17000 3", "sweep M0 14000 17000 3 follow",
+            "sweep M0 14000 17000 2 Km -12000 -8000 2", "sweep M0 14000 17000 3 transient 0.5",
+            "set M0 17000; limitcycle until 5", "limitcycle", "branch steady M0 14000 17000",
+            "branch hopf M0 Km -14000 -12000 2", "branch cycle M0 16000",
+            "branch cycle M0 16000 from hopf", "branch onset M0 Km -14000 -12000 2"]:
+    rc, out, err = ev("set control slip; " + cmd)
+    check(rc != 0 and err.count(REFUSAL) == 1 and "set control none" in err
+          and "steady state" not in out, f"{cmd} with the controller: {rc} {out!r} {err!r}")
+# the same commands without it are not refused
+for cmd in ["basin w1 3 4 2 w2 3 4 2 transient 0.2", "sweep M0 14000 17000 3 follow transient 0.5"]:
+    rc, out, err = ev("set control slip; set control none; " + cmd)
+    check(rc == 0 and REFUSAL not in err, f"{cmd} without the controller: {rc} {err!r}")
+# the report says why its onset section is missing, not that stability is never lost
+rep = os.path.join(TMP, "ctlrep")
+rc, out, err = ev(f"set control slip; report {rep}")
+md = open(rep + ".md").read() if rc == 0 else ""
+check(rc == 0 and REFUSAL in md and "no loss of stability" not in md, f"report with the controller: {err!r}")
 # the comparison at the paper's two torques
 c = os.path.join(TMP, "c.csv")
 jc = os.path.join(TMP, "c.json")

@@ -113,6 +113,12 @@ int ss_param_parse(const ss_param_info *pi, const char *text, double *x,
 char *ss_param_format(const ss_param_info *pi, double x, char *buf, size_t size);
 /* Validates every entry and the cross-parameter conditions. */
 int ss_params_check(const ss_params *p, ss_error *err);
+/* Settings known to make a transient very slow (model_params.c): the
+ * estimated seconds of computing per simulated second (INFINITY: the
+ * integrator may stall and never finish), with the reason in why; 0 (why
+ * empty) when nothing is known to be slow.  Estimates measured on the
+ * paper's case at the default tolerances, on one core of about 2025. */
+double ss_params_slow(const ss_params *p, char *why, size_t size);
 
 /* ---- State ---------------------------------------------------------------- */
 

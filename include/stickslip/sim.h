@@ -249,6 +249,19 @@ void ss_sim_error_scale(const ss_params *p, const double *y, int ny, double *sca
 int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
                      const volatile sig_atomic_t *stop, ss_run **out, ss_error *err);
 
+/* Progress of a long computation, the callback sweeps and basins take too:
+ * done of total, from the calling thread. */
+typedef void (*ss_progress_fn)(void *user, size_t done, size_t total);
+/* A run's progress counts simulated time in parts of its span. */
+#define SS_RUN_PARTS 1000000u
+/* ss_simulate_from with progress (may be NULL): called with the simulated
+ * time done in SS_RUN_PARTS-ths of duration (total SS_RUN_PARTS), after the
+ * steps that advance it by a thousandth of the span and at least every 256
+ * steps (so that a run that crawls is seen crawling), and once at the end. */
+int ss_simulate_progress(const ss_params *p, const ss_sim_state *start, double duration,
+                         const volatile sig_atomic_t *stop, ss_progress_fn progress,
+                         void *user, ss_run **out, ss_error *err);
+
 /* ---- Derived series registry ---------------------------------------------- */
 
 /* Value of a series from the state y (relative coordinates, model.h) at time

@@ -301,6 +301,12 @@ int cmd_need_run(cmd_session *s);
 void cmd_set_run(cmd_session *s, ss_run *run);
 /* Prints the summary of the last run that `run` prints (cmd_run.c; `show run`). */
 void cmd_print_run_summary(cmd_session *s);
+/* A warning on s->err when the session's parameters make transients very
+ * slow (ss_params_slow): for a run of T simulated seconds when T > 0 and
+ * it will take more than a few seconds; when T <= 0 (after set), per
+ * simulated second, and only when the reason differs from `before`'s (may
+ * be NULL).  cmd_run.c. */
+void cmd_warn_slow(cmd_session *s, const ss_params *before, double T);
 /* The nearest of `n` candidates (names(i)) to word within edit distance 2,
  * or a case-insensitive / prefix match; NULL if none. */
 const char *cmd_suggest(const char *word, size_t n, const char *(*name)(size_t i));

@@ -3,7 +3,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/ioctl.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "cmd_args.h"
 #include "cmd_results.h"
@@ -91,24 +93,72 @@ int cmd_opt_in_to(cmd_session *s, int argc, char **argv, int i, const char *usag
   return CMD_OK;
 }
 
+int cmd_progress_on(const cmd_session *s) { return s->err && isatty(fileno(s->err)); }
+
+void cmd_progress_start(cmd_progress *pc, cmd_session *s, const char *what, const char *unit,
+                        double scale) {
+  *pc = (cmd_progress){.s = s, .what = what, .unit = unit, .scale = scale, .t0 = cmd_now_s()};
+}
+
+/* "12 s", "4 min 05 s", "2 h 10 min" */
+static void span_text(double t, char *b, size_t n) {
+  if (t < 60) snprintf(b, n, "%.0f s", t);
+  else if (t < 3600) snprintf(b, n, "%.0f min %02.0f s", floor(t / 60), fmod(floor(t), 60));
+  else snprintf(b, n, "%.0f h %02.0f min", floor(t / 3600), fmod(floor(t / 60), 60));
+}
+
 void cmd_progress_show(void *user, size_t done, size_t total) {
   cmd_progress *pc = user;
-  fprintf(pc->s->err, "\r%s: %zu of %zu points (%.0f%%)  Ctrl-C stops, keeping what is done ",
-          pc->what, done, total, total ? 100.0 * (double)done / (double)total : 100.0);
+  if (!cmd_progress_on(pc->s)) return;
+  double now = cmd_now_s();
+  if (pc->t0 == 0) pc->t0 = now;
+  double el = now - pc->t0;
+  if (done >= total && !pc->shown) return; /* done before anything was drawn */
+  if (el < 0.5 || (pc->shown && now - pc->t_last < 0.1 && done < total)) return;
+  pc->t_last = now;
+  if (!pc->cols) {
+    struct winsize ws;
+    pc->cols = ioctl(fileno(pc->s->err), TIOCGWINSZ, &ws) == 0 && ws.ws_col > 20 ? ws.ws_col : 80;
+  }
+  double f = total ? (double)done / (double)total : 1;
+  char how[64], left[64], line[512];
+  if (pc->unit) {
+    double k = pc->scale > 0 ? pc->scale : 1;
+    snprintf(how, sizeof how, "%.4g of %.4g %s", k * (double)done, k * (double)total, pc->unit);
+  } else {
+    snprintf(how, sizeof how, "%zu of %zu points", done, total);
+  }
+  char els[32], rem[32];
+  span_text(el, els, sizeof els);
+  if (f > 0.005 && el > 1) { /* enough done to extrapolate */
+    double r = el * (1 - f) / f;
+    span_text(r, rem, sizeof rem);
+    snprintf(left, sizeof left, r < 1 ? ", under a second left" : ", about %s left", rem);
+  } else {
+    snprintf(left, sizeof left, ", time left not known yet");
+  }
+  int n = snprintf(line, sizeof line, "%s: %s (%.0f%%), %s so far%s; Ctrl-C stops", pc->what,
+                   how, 100 * f, els, left);
+  if (n < 0) return;
+  int w = pc->cols - 1;
+  if (n > w) n = w;
+  fprintf(pc->s->err, "\r%.*s\033[K", n, line);
   fflush(pc->s->err);
   pc->shown = 1;
 }
 
 void cmd_progress_end(cmd_progress *pc) {
-  if (pc->shown) fprintf(pc->s->err, "\r%*s\r", 78, ""), fflush(pc->s->err);
+  if (pc->shown) fprintf(pc->s->err, "\r\033[K"), fflush(pc->s->err);
+  pc->shown = 0;
 }
 
 int cmd_run_progress(cmd_session *s, const char *what, void (**progress)(void *, size_t, size_t),
                      void **user, const volatile sig_atomic_t **stop,
                      int (*run)(const void *spec, void *result, ss_error *e), const void *spec,
                      void *result, ss_error *e, double *wall) {
-  cmd_progress pc = {s, what, 0};
-  if (s->interactive) *progress = cmd_progress_show, *user = &pc;
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, what, NULL, 0);
+  if (cmd_progress_on(s)) *progress = cmd_progress_show, *user = &pc;
   *stop = s->stop;
   double t0 = cmd_now_s();
   int rc = run(spec, result, e);

@@ -33,13 +33,27 @@ int cmd_missing_word(cmd_session *s, int argc, int first, const char *const *nam
 int cmd_opt_in_to(cmd_session *s, int argc, char **argv, int i, const char *usage, double *from1,
                   double *to1, out_file *of);
 
-/* A progress line on s->err ("WHAT: done of total points (n%)"), for the
- * library's progress callbacks (user: a cmd_progress); erased at the end. */
+/* A progress line on s->err ("WHAT: 40 of 120 points (33%), 12 s, about 24 s
+ * left"), for the library's progress callbacks (user: a cmd_progress): only
+ * when s->err is a terminal (cmd_progress_on), first drawn after half a
+ * second (a short computation shows nothing), redrawn at most ten times a
+ * second, cut to the terminal's width, erased by cmd_progress_end.  done and
+ * total count `unit` (NULL: points) in steps of `scale` (0: 1), e.g. a run's
+ * simulated time in millionths of its span. */
 typedef struct cmd_progress {
   cmd_session *s;
   const char *what;
   int shown;
+  const char *unit;
+  double scale;
+  double t0, t_last; /* wall clock at the start (0: the first call) and at the last drawing */
+  int cols;          /* the terminal's width (0: not yet asked) */
 } cmd_progress;
+/* 1 when s->err is a terminal: progress lines and slow-setting notes go there. */
+int cmd_progress_on(const cmd_session *s);
+/* Sets pc up for WHAT (unit and scale as above), its clock started now. */
+void cmd_progress_start(cmd_progress *pc, cmd_session *s, const char *what, const char *unit,
+                        double scale);
 void cmd_progress_show(void *user, size_t done, size_t total);
 void cmd_progress_end(cmd_progress *pc);
 

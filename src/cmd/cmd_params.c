@@ -52,7 +52,9 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
   }
   ss_error e;
   if (ss_params_check(&p, &e)) return cmd_fail(s, -1, "%s (nothing was changed)", e.msg);
+  ss_params before = s->p;
   s->p = p;
+  cmd_warn_slow(s, &before, 0);
   return CMD_OK;
 }
 

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "cmd.h"
+#include "cmd_args.h"
 #include "cmd_journal.h"
 
 static const char *mode_name(int m) {
@@ -66,6 +67,30 @@ static long remember_run(cmd_session *s, int argc, char **argv, const ss_run *ru
   return cmd_journal_record(s, "run", NULL, 4, av, NULL);
 }
 
+void cmd_warn_slow(cmd_session *s, const ss_params *before, double T) {
+  char why[768], was[768];
+  double c = ss_params_slow(&s->p, why, sizeof why);
+  if (!why[0]) return;
+  if (T > 0) {
+    if (c * T < 3) return;
+    char a[32];
+    if (isinf(c))
+      fprintf(s->err, "%s: warning: this run may never finish: %s (Ctrl-C stops it, keeping "
+                      "what is done)\n", s->cur_cmd ? s->cur_cmd->name : "run", why);
+    else
+      fprintf(s->err, "%s: warning: this run of %s s will take about %.3g %s: %s\n",
+              s->cur_cmd ? s->cur_cmd->name : "run", ss_format_double(T, a, sizeof a),
+              c * T < 3600 ? c * T : c * T / 3600, c * T < 3600 ? "s" : "h", why);
+    return;
+  }
+  if (before) {
+    ss_params_slow(before, was, sizeof was);
+    if (strcmp(was, why) == 0) return;
+  }
+  fprintf(s->err, "%s: warning: runs will be very slow: %s\n",
+          s->cur_cmd ? s->cur_cmd->name : "set", why);
+}
+
 static int cmd_run(cmd_session *s, int argc, char **argv) {
   double T, halt = NAN;
   if (cmd_check_argc(s, argc, argv, 1, argc >= 3 && strcmp(argv[2], "stop") == 0 ? 3 : 1,
@@ -82,10 +107,17 @@ static int cmd_run(cmd_session *s, int argc, char **argv) {
   }
   ss_run *run = NULL;
   ss_error e = {0, ""};
+  cmd_warn_slow(s, NULL, T);
+  ss_sim_state start;
+  ss_sim_state_initial(&s->p, &start);
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, "run", "s simulated", T / SS_RUN_PARTS);
   double t0 = now();
-  int rc = isnan(halt) ? ss_simulate(&s->p, T, s->stop, &run, &e)
-                       : ss_simulate_until(&s->p, T, halt, s->stop, &run, &e);
+  int rc = !isnan(halt) ? ss_simulate_until(&s->p, T, halt, s->stop, &run, &e)
+           : ss_simulate_progress(&s->p, &start, T, s->stop,
+                                  cmd_progress_on(s) ? cmd_progress_show : NULL, &pc, &run, &e);
   double wall = now() - t0;
+  cmd_progress_end(&pc);
   if (!run) return cmd_fail(s, -1, "%s", e.msg); /* nothing ran: the last run stays */
   if (rc != SS_OK && rc != SS_EINTR && s->run && !s->run_partial) {
     /* A failed run does not replace a good one: plot, limitcycle, export

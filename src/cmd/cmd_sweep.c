@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cmd_analysis.h"
+#include "cmd_args.h"
 #include "stickslip/sweepfile.h"
 
 /* Grid points one sweep command computes (shard K/N splits larger grids). */
@@ -29,19 +30,6 @@ const cmd_opt ana_sweep_opts[SO_N + 1] = {
 
 static int is_sweep_kw(const char *w) { return opt_find(ana_sweep_opts, w) != NULL; }
 
-typedef struct progress_ctx {
-  cmd_session *s;
-  const char *what;
-  int shown;
-} progress_ctx;
-
-static void sweep_progress(void *user, size_t done, size_t total) {
-  progress_ctx *pc = user;
-  fprintf(pc->s->err, "\rsweep %s: %zu of %zu points (%.0f%%)  Ctrl-C stops, keeping what is done ",
-          pc->what, done, total, total ? 100.0 * (double)done / (double)total : 100.0);
-  fflush(pc->s->err);
-  pc->shown = 1;
-}
 
 
 /* The sweep's words without shard K/N, threads K and to FILE: what every
@@ -381,16 +369,17 @@ static void print_sweep_title(cmd_session *s, const ss_sweep_spec *sp, const ss_
 /* Runs the sweep with a progress line at the terminal; CMD_OK with rc
  * SS_OK or SS_EINTR in *rc, else CMD_ERR (r freed). */
 static int sweep_compute(cmd_session *s, ss_sweep_spec *sp, ss_sweep_result *r, int *rcp) {
-  progress_ctx pc = {s, sp->p1->name, 0};
-  if (s->interactive) sp->progress = sweep_progress, sp->user = &pc;
+  char what[80];
+  snprintf(what, sizeof what, "sweep %s%s%s", sp->p1->name, sp->p2 ? " x " : "",
+           sp->p2 ? sp->p2->name : "");
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, what, NULL, 0);
+  if (cmd_progress_on(s)) sp->progress = cmd_progress_show, sp->user = &pc;
   sp->stop = s->stop;
   ss_error e = {0, ""};
   int rc = ss_sweep_run(sp, r, &e);
   sp->progress = NULL, sp->user = NULL; /* they point into this call */
-  if (pc.shown) {
-    fprintf(s->err, "\r%*s\r", 79, "");
-    fflush(s->err);
-  }
+  cmd_progress_end(&pc);
   if (rc != SS_OK && rc != SS_EINTR) {
     ss_sweep_result_free(r);
     return cmd_fail(s, -1, "%s", e.msg);

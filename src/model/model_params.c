@@ -251,6 +251,60 @@ int ss_params_need_plain(const ss_params *p, const char *what, ss_error *err) {
                       what);
 }
 
+/* Computing per integrator step (the Radau method on the paper's case:
+ * 200 130 steps in 1.07 s with hmax = 1e-6 s), and the widths below which
+ * the integrator crawls or stalls at the default tolerances (0.2 s runs of
+ * the paper's case: delta = 0 takes 445 167 steps and 4.9 s, 1e-11 m/s 1568
+ * steps, 1e-12 m/s did not finish in 20 s; the regularised law with eps =
+ * 1e-12 m/s 5113 steps, 5e-13 m/s 70 353 steps, 2e-13 m/s none in 10 s). */
+#define SLOW_STEP_S 5e-6
+#define SLOW_DELTA0_STEPS 2.2e6 /* steps per simulated second of stick-slip with delta = 0 */
+#define SLOW_DELTA0_S 20        /* and seconds of computing (4.9 s for 0.2 s, 16 s for 1 s) */
+#define SLOW_DELTA_MIN 1e-11    /* m/s */
+#define SLOW_EPS_MIN 1e-12      /* m/s */
+
+double ss_params_slow(const ss_params *p, char *why, size_t size) {
+  char b[32];
+  double cost = 0;
+  size_t n = 0;
+  if (size) why[0] = 0;
+#define SLOW_SAY(...)                                                                    \
+  do {                                                                                   \
+    if (n < size) n += (size_t)snprintf(why + n, size - n, "%s", n ? "; " : "");         \
+    if (n < size) n += (size_t)snprintf(why + n, size - n, __VA_ARGS__);                 \
+  } while (0)
+  int paper = (int)p->law == SS_LAW_PAPER;
+  int reg = (int)p->friction == SS_FRICTION_REGULARISED;
+  if (paper && p->delta == 0) {
+    cost = fmax(cost, SLOW_DELTA0_S);
+    SLOW_SAY("delta = 0 leaves the law's corner at s = b unsmoothed and the integrator crawls "
+             "over it: about %.0f million steps, %.0f s of computing, per simulated second of "
+             "stick-slip (with the default 1e-07 m/s some thousands)",
+             SLOW_DELTA0_STEPS / 1e6, (double)SLOW_DELTA0_S);
+  } else if (paper && p->delta < SLOW_DELTA_MIN) {
+    cost = INFINITY;
+    SLOW_SAY("delta = %s m/s is narrower than the integrator resolves at these tolerances: it "
+             "may stall at the first stick-slip (below %g m/s; 0 is slow but finishes)",
+             ss_format_double(p->delta, b, sizeof b), SLOW_DELTA_MIN);
+  }
+  if (reg && p->eps < SLOW_EPS_MIN) {
+    cost = INFINITY;
+    SLOW_SAY("eps = %s m/s: the regularised law's tanh(s/eps) is narrower than the integrator "
+             "resolves at these tolerances and it may stall near zero slip (below %g m/s)",
+             ss_format_double(p->eps, b, sizeof b), SLOW_EPS_MIN);
+  }
+  if (p->hmax > 0 && 1 / p->hmax * SLOW_STEP_S > 1) {
+    double c = 1 / p->hmax * SLOW_STEP_S;
+    cost = fmax(cost, c);
+    SLOW_SAY("hmax = %s s: at least 1/hmax = %.3g steps per simulated second, about %.3g %s "
+             "of computing",
+             ss_format_double(p->hmax, b, sizeof b), 1 / p->hmax, c < 3600 ? c : c / 3600,
+             c < 3600 ? "s" : "h");
+  }
+#undef SLOW_SAY
+  return cost;
+}
+
 int ss_state_size(const ss_params *p) {
   return (int)p->control == SS_CONTROL_NONE ? SS_NY_PLAIN : SS_NY;
 }

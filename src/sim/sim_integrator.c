@@ -1345,7 +1345,16 @@ typedef struct emit_ctx {
   ss_run *run;
   grid g;
   const int *mode; /* the integrator's modes during the step */
+  ss_progress_fn progress; /* may be NULL */
+  void *user;
+  double t_start, span, t_next; /* progress: the run's start and span, the next report's time */
+  unsigned steps;               /* steps since the last report */
 } emit_ctx;
+
+static size_t run_parts(const emit_ctx *e, double t) {
+  double f = (t - e->t_start) / e->span;
+  return f <= 0 ? 0 : f >= 1 ? SS_RUN_PARTS : (size_t)(f * SS_RUN_PARTS);
+}
 
 static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
   (void)t0;
@@ -1358,21 +1367,32 @@ static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
     store_point(e->run, tk, y, it->c.mode);
     e->g.next++;
   }
+  if (e->progress && (t1 >= e->t_next || ++e->steps >= 256)) {
+    e->progress(e->user, run_parts(e, t1), SS_RUN_PARTS);
+    e->t_next = t1 + 1e-3 * e->span;
+    e->steps = 0;
+  }
   return SS_OK;
 }
 
 static int simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
-                         double halt_at, const volatile sig_atomic_t *stop, ss_run **out,
-                         ss_error *err);
+                         double halt_at, const volatile sig_atomic_t *stop,
+                         ss_progress_fn progress, void *user, ss_run **out, ss_error *err);
 
 int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
                      const volatile sig_atomic_t *stop, ss_run **out, ss_error *err) {
-  return simulate_from(p, start, duration, INFINITY, stop, out, err);
+  return simulate_from(p, start, duration, INFINITY, stop, NULL, NULL, out, err);
+}
+
+int ss_simulate_progress(const ss_params *p, const ss_sim_state *start, double duration,
+                         const volatile sig_atomic_t *stop, ss_progress_fn progress,
+                         void *user, ss_run **out, ss_error *err) {
+  return simulate_from(p, start, duration, INFINITY, stop, progress, user, out, err);
 }
 
 static int simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
-                         double halt_at, const volatile sig_atomic_t *stop, ss_run **out,
-                         ss_error *err) {
+                         double halt_at, const volatile sig_atomic_t *stop,
+                         ss_progress_fn progress, void *user, ss_run **out, ss_error *err) {
   *out = NULL;
   int rc = ss_params_check(p, err);
   if (rc) return rc;
@@ -1381,6 +1401,8 @@ static int simulate_from(const ss_params *p, const ss_sim_state *start, double d
     return ss_error_set(err, SS_EINVAL, "end time %s s: expected a positive number of seconds",
                         ss_format_double(duration, b1, sizeof b1));
   emit_ctx e = {0};
+  e.progress = progress, e.user = user;
+  e.t_start = start->t, e.span = duration, e.t_next = start->t;
   grid_init(&e.g, start->t, p->dt, duration);
   if ((double)e.g.npts > p->maxpoints)
     return ss_error_set(err, SS_ELIMIT,
@@ -1413,6 +1435,7 @@ static int simulate_from(const ss_params *p, const ss_sim_state *start, double d
   it->halt_at = halt_at;
   int why;
   rc = ss_integrator_advance(it, run->t_req, NULL, stop, &why, err);
+  if (progress) progress(user, run_parts(&e, ss_integrator_state(it)->t), SS_RUN_PARTS);
   run->st = it->total;
   run->ev = it->ev;
   run->nev = it->nev;
@@ -1456,7 +1479,7 @@ int ss_simulate_until(const ss_params *p, double tend, double t_halt,
                         ss_format_double(tend, b2, sizeof b2));
   ss_sim_state st;
   ss_sim_state_initial(p, &st);
-  rc = simulate_from(p, &st, tend, t_halt, stop, out, err);
+  rc = simulate_from(p, &st, tend, t_halt, stop, NULL, NULL, out, err);
   if (rc == SS_EINTR && !(stop && *stop) && *out && (*out)->t_reached >= t_halt) rc = SS_OK;
   return rc;
 }

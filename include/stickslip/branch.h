@@ -74,6 +74,10 @@ typedef struct ss_cycle_branch_opts {
   int dir;         /* first step's direction in the parameter: 0 towards `to`,
                       +1 up, -1 down (a branch from a subcritical Hopf point
                       first runs away from `to`) (0) */
+  ss_progress_fn progress; /* (NULL) after each point: how far the parameter is from
+                              its start towards `to`, in SS_RUN_PARTS-ths (0 while
+                              the branch runs the other way); calling thread */
+  void *user;
 } ss_cycle_branch_opts;
 
 void ss_cycle_branch_opts_default(ss_cycle_branch_opts *o);
@@ -125,6 +129,8 @@ typedef struct ss_onset_opts {
   ss_cycle_branch_opts branch; /* the continuation (defaults, ds_max 0.2) */
   int threads;        /* 0: the online cores */
   const volatile sig_atomic_t *stop;
+  ss_progress_fn progress; /* (NULL) rows done of the curve's rows, calling thread */
+  void *user;
 } ss_onset_opts;
 
 void ss_onset_opts_default(ss_onset_opts *o);

@@ -101,6 +101,11 @@ typedef struct ss_claim_runs {
  * nothing is kept.  Free with ss_claim_runs_free. */
 int ss_claim_runs_compute(const ss_params *p, const volatile sig_atomic_t *stop,
                           ss_claim_runs *out, ss_error *err);
+/* The same with progress (may be NULL): the three runs' simulated time in
+ * SS_RUN_PARTS-ths of all three (total SS_RUN_PARTS), calling thread. */
+int ss_claim_runs_compute_progress(const ss_params *p, const volatile sig_atomic_t *stop,
+                                   ss_progress_fn progress, void *user, ss_claim_runs *out,
+                                   ss_error *err);
 /* Frees what the runs own (the struct itself is the caller's). */
 void ss_claim_runs_free(ss_claim_runs *c);
 
@@ -175,7 +180,11 @@ typedef struct ss_report_input {
   const ss_report_ctl *control;
   const ss_follow_spec *follow_spec;    /* the following sweep up and down in M0 ... */
   const ss_follow_result *follow;       /* ... and its result (both or neither) */
+  ss_progress_fn progress;              /* may be NULL: ss_report_write's sections done of
+                                           SS_REPORT_SECTIONS, after each one */
+  void *user;
 } ss_report_input;
+#define SS_REPORT_SECTIONS 10
 
 /* ---- The document ------------------------------------------------------------------ */
 

@@ -303,7 +303,7 @@ int ss_onset_curve(const ss_params *p, const ss_param_info *p1, const ss_param_i
   }
   onset_job job = {p, p1, p2, from2, to2, n2, &o, out};
   ssi_pool_spec ps = {.n = (size_t)n2, .threads = o.threads, .task = onset_task, .ctx = &job,
-                      .stop = o.stop};
+                      .stop = o.stop, .progress = o.progress, .user = o.user};
   ssi_parallel_for(&ps);
   for (int i = 0; i < n2; i++) {
     const ss_stats *a = &out->pt[i].st;

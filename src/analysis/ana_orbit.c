@@ -1063,6 +1063,8 @@ void ss_cycle_branch_opts_default(ss_cycle_branch_opts *o) {
   o->max_points = 400;
   o->tol = 1e-5;
   o->max_iter = 6;
+  o->progress = NULL;
+  o->user = NULL;
   o->dir = 0;
 }
 
@@ -1815,6 +1817,11 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
     cycle_advance(&c, out, &o, v, t, tp, vn, tn, range_new, ds, tl_prev);
     ds_prev = ds;
     tl_prev = t[c.n];
+    if (o.progress) {
+      double f = (pt.lambda - lam0) / (to - lam0);
+      o.progress(o.user, f <= 0 ? 0 : f >= 1 ? SS_RUN_PARTS : (size_t)(f * SS_RUN_PARTS),
+                 SS_RUN_PARTS);
+    }
     if ((pt.lambda - to) * (lam0 - to) <= 0) {
       if (end_on_target(&c, out, to) == SS_EINTR) {
         out->st = c.st;

@@ -50,17 +50,21 @@ static int pool_threads(int threads, size_t n) {
   return nt;
 }
 
-/* The calling thread's part: reports each new count of items done, until all
- * items are finished or, once stopped, the ones taken are. */
+/* The calling thread's part: reports each new count of items done, and the
+ * same count again every half second while items are slow (so that a
+ * progress line can show the time go by), until all items are finished or,
+ * once stopped, the ones taken are. */
 static void watch(pool *P) {
   const ssi_pool_spec *s = P->s;
   size_t reported = (size_t)-1;
+  int waits = 0; /* 50 ms waits since the last report */
   pthread_mutex_lock(&P->mu);
   for (;;) {
     int all = P->finished >= s->n || (stopped(s) && P->finished >= P->next);
     size_t d = P->done;
-    if (s->progress && d != reported) {
+    if (s->progress && (d != reported || (waits >= 10 && !all))) {
       reported = d;
+      waits = 0;
       pthread_mutex_unlock(&P->mu);
       s->progress(s->user, d, s->n);
       pthread_mutex_lock(&P->mu);
@@ -71,7 +75,7 @@ static void watch(pool *P) {
     clock_gettime(CLOCK_REALTIME, &ts);
     ts.tv_nsec += 50 * 1000 * 1000;
     if (ts.tv_nsec >= 1000000000L) ts.tv_sec++, ts.tv_nsec -= 1000000000L;
-    pthread_cond_timedwait(&P->cv, &P->mu, &ts);
+    if (pthread_cond_timedwait(&P->cv, &P->mu, &ts)) waits++;
   }
   pthread_mutex_unlock(&P->mu);
 }

@@ -122,7 +122,9 @@ void cmd_progress_show(void *user, size_t done, size_t total) {
   }
   double f = total ? (double)done / (double)total : 1;
   char how[64], left[64], line[512];
-  if (pc->unit) {
+  if (pc->unit && !*pc->unit) {
+    snprintf(how, sizeof how, "%.1f%% done", 100 * f);
+  } else if (pc->unit) {
     double k = pc->scale > 0 ? pc->scale : 1;
     snprintf(how, sizeof how, "%.4g of %.4g %s", k * (double)done, k * (double)total, pc->unit);
   } else {
@@ -130,15 +132,17 @@ void cmd_progress_show(void *user, size_t done, size_t total) {
   }
   char els[32], rem[32];
   span_text(el, els, sizeof els);
-  if (f > 0.005 && el > 1) { /* enough done to extrapolate */
+  if (f > 0.005) { /* enough done to extrapolate (el >= 0.5 s here) */
     double r = el * (1 - f) / f;
     span_text(r, rem, sizeof rem);
     snprintf(left, sizeof left, r < 1 ? ", under a second left" : ", about %s left", rem);
   } else {
     snprintf(left, sizeof left, ", time left not known yet");
   }
-  int n = snprintf(line, sizeof line, "%s: %s (%.0f%%), %s so far%s; Ctrl-C stops", pc->what,
-                   how, 100 * f, els, left);
+  char pct[16] = "";
+  if (!pc->unit || *pc->unit) snprintf(pct, sizeof pct, " (%.0f%%)", 100 * f);
+  int n = snprintf(line, sizeof line, "%s: %s%s, %s so far%s; Ctrl-C stops", pc->what, how, pct,
+                   els, left);
   if (n < 0) return;
   int w = pc->cols - 1;
   if (n > w) n = w;

@@ -38,8 +38,9 @@ int cmd_opt_in_to(cmd_session *s, int argc, char **argv, int i, const char *usag
  * when s->err is a terminal (cmd_progress_on), first drawn after half a
  * second (a short computation shows nothing), redrawn at most ten times a
  * second, cut to the terminal's width, erased by cmd_progress_end.  done and
- * total count `unit` (NULL: points) in steps of `scale` (0: 1), e.g. a run's
- * simulated time in millionths of its span. */
+ * total count `unit` (NULL: points; "": only the fraction done is shown) in
+ * steps of `scale` (0: 1), e.g. a run's simulated time in millionths of its
+ * span. */
 typedef struct cmd_progress {
   cmd_session *s;
   const char *what;

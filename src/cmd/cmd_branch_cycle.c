@@ -164,7 +164,14 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
   const char *slabel = hopf ? hlabel : k->name;
   double from = ss_param_get(p, pi);
   ss_cycle_branch b;
+  char what[96], ta[40];
+  snprintf(what, sizeof what, "branch cycle, %s towards %s", pi->name, cmd_fmt(to, ta, sizeof ta));
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, what, "", 0);
+  if (cmd_progress_on(s)) o.progress = cmd_progress_show, o.user = &pc;
   int rc = ss_cycle_continue(p, pi, to, start, &o, s->stop, &b, &e);
+  cmd_progress_end(&pc);
+  o.progress = NULL, o.user = NULL;
   double wall = cmd_now_s() - t0;
   ss_params pkeep = *p;
   ss_orbit_free(&hs);

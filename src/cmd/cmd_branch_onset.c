@@ -152,7 +152,12 @@ int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first) {
   double t0 = cmd_now_s();
   ss_onset O;
   ss_error e = {0, ""};
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, "branch onset", "rows", 0);
+  if (cmd_progress_on(s)) A.oo.progress = cmd_progress_show, A.oo.user = &pc;
   int rc = ss_onset_curve(&s->p, A.p1, A.p2, A.from2, A.to2, A.n2, &A.oo, &O, &e);
+  cmd_progress_end(&pc);
+  A.oo.progress = NULL, A.oo.user = NULL;
   if (rc && rc != SS_EINTR) {
     ss_onset_free(&O);
     return cmd_fail(s, -1, "%s", e.msg);

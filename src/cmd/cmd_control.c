@@ -179,6 +179,18 @@ static void print(cmd_session *s, const cmd_res_control *r) {
                   "curve)\n");
 }
 
+/* The runs' progress as one line: run k's simulated time after the k before. */
+typedef struct run_progress {
+  cmd_progress pc;
+  size_t base, total;
+} run_progress;
+
+static void one_run(void *user, size_t done, size_t total) {
+  (void)total;
+  run_progress *rp = user;
+  cmd_progress_show(&rp->pc, rp->base + done, rp->total);
+}
+
 static int cmd_control(cmd_session *s, int argc, char **argv) {
   ctl_opts o;
   if (parse(s, argc, argv, &o)) return CMD_ERR;
@@ -187,13 +199,21 @@ static int cmd_control(cmd_session *s, int argc, char **argv) {
   ss_params pc = s->p;
   if ((int)pc.control == SS_CONTROL_NONE) pc.control = SS_CONTROL_SLIP;
   int rc = CMD_OK;
+  cmd_warn_slow(s, NULL, 2 * o.n * o.T);
+  run_progress rp = {.total = (size_t)(2 * o.n) * SS_RUN_PARTS};
+  cmd_progress_start(&rp.pc, s, "control", "s simulated", o.T / SS_RUN_PARTS);
   for (int c = 0; c < o.n && rc == CMD_OK; c++)
     for (int k = 0; k < 2 && rc == CMD_OK; k++) {
       ss_params q = pc;
       q.M0 = o.M0[c];
       if (!k) q.control = SS_CONTROL_NONE;
       ss_error e;
-      int r = ss_simulate(&q, o.T, s->stop, &runs[2 * c + k], &e);
+      ss_sim_state st;
+      ss_sim_state_initial(&q, &st);
+      rp.base = (size_t)(2 * c + k) * SS_RUN_PARTS;
+      int r = ss_simulate_progress(&q, &st, o.T, s->stop, cmd_progress_on(s) ? one_run : NULL,
+                                   &rp, &runs[2 * c + k], &e);
+      if (r) cmd_progress_end(&rp.pc);
       if (r == SS_EINTR) {
         rc = cmd_fail(s, -1, "interrupted: no comparison was kept");
         rc = CMD_INTR;
@@ -201,6 +221,7 @@ static int cmd_control(cmd_session *s, int argc, char **argv) {
         rc = cmd_fail(s, -1, "M0 = %g Nm, control %s: %s", q.M0, k ? "slip" : "none", e.msg);
       }
     }
+  cmd_progress_end(&rp.pc);
   const cmd_result *kept = NULL;
   if (rc == CMD_OK) {
     cmd_res_control v;

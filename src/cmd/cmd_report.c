@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cmd.h"
+#include "cmd_args.h"
 #include "cmd_results.h"
 #include "stickslip/report.h"
 
@@ -48,7 +49,12 @@ static int report_cmd(cmd_session *s, int argc, char **argv) {
 
   ss_claim_runs c; /* M0 = 15300, 17000, 15300 regularised */
   ss_error e;
-  if (ss_claim_runs_compute(&s->p, s->stop, &c, &e)) return cmd_fail(s, -1, "%s", e.msg);
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, "report: the claims' three 10 s runs", "", 0);
+  int crc = ss_claim_runs_compute_progress(
+      &s->p, s->stop, cmd_progress_on(s) ? cmd_progress_show : NULL, &pc, &c, &e);
+  cmd_progress_end(&pc);
+  if (crc) return cmd_fail(s, -1, "%s", e.msg);
   cmd_atomic am, ah;
   int rc = cmd_atomic_open(s, 1, md, &am);
   if (!rc && (rc = cmd_atomic_open(s, 1, html, &ah))) cmd_atomic_abort(&am);
@@ -61,7 +67,10 @@ static int report_cmd(cmd_session *s, int argc, char **argv) {
   report_input(s, cmd_results_get(s), &c, base, &st, &in);
   ss_doc d;
   ss_doc_init(&d, am.f, ah.f, md);
+  cmd_progress_start(&pc, s, "report: writing", "sections", 0);
+  if (cmd_progress_on(s)) in.progress = cmd_progress_show, in.user = &pc;
   ss_report_write(&d, &in);
+  cmd_progress_end(&pc);
   ss_claim_runs_free(&c);
   if (d.err.code) {
     cmd_atomic_abort(&am);

@@ -37,8 +37,21 @@ static void claim_free(ss_claim_case *c) {
 }
 
 /* One run: p0 with M0 replaced (and the regularised law when regularised). */
+/* A claim run's progress, as the i-th third of the three's. */
+typedef struct claim_progress {
+  ss_progress_fn fn;
+  void *user;
+  int i;
+} claim_progress;
+
+static void claim_progress_cb(void *user, size_t done, size_t total) {
+  const claim_progress *cp = user;
+  double f = ((double)cp->i + (double)done / (double)(total ? total : 1)) / 3;
+  cp->fn(cp->user, (size_t)(f * SS_RUN_PARTS), SS_RUN_PARTS);
+}
+
 static int claim_run(const ss_params *p0, const volatile sig_atomic_t *stop, double M0,
-                     int regularised, ss_claim_case *c, ss_error *e) {
+                     int regularised, claim_progress *cp, ss_claim_case *c, ss_error *e) {
   memset(c, 0, sizeof *c);
   c->M0 = M0;
   ss_params p = *p0;
@@ -48,7 +61,10 @@ static int claim_run(const ss_params *p0, const volatile sig_atomic_t *stop, dou
   if (regularised) p.friction = SS_FRICTION_REGULARISED, p.eps = fmin(p.eps, 1e-4);
   ss_characteristic ch;
   c->w_M = ss_characteristic_compute(&p, SS_CHAR_EXACT, NULL, &ch, e) == SS_OK ? ch.w_M : NAN;
-  int rc = ss_simulate(&p, 10, stop, &c->run, e);
+  ss_sim_state st;
+  ss_sim_state_initial(&p, &st);
+  int rc = ss_simulate_progress(&p, &st, 10, stop, cp->fn ? claim_progress_cb : NULL, cp,
+                                &c->run, e);
   if (rc) {
     ss_run_free(c->run);
     c->run = NULL;
@@ -71,6 +87,12 @@ static int claim_run(const ss_params *p0, const volatile sig_atomic_t *stop, dou
 
 int ss_claim_runs_compute(const ss_params *p, const volatile sig_atomic_t *stop,
                           ss_claim_runs *out, ss_error *err) {
+  return ss_claim_runs_compute_progress(p, stop, NULL, NULL, out, err);
+}
+
+int ss_claim_runs_compute_progress(const ss_params *p, const volatile sig_atomic_t *stop,
+                                   ss_progress_fn progress, void *user, ss_claim_runs *out,
+                                   ss_error *err) {
   static const struct {
     double M0;
     int regularised;
@@ -81,7 +103,8 @@ int ss_claim_runs_compute(const ss_params *p, const volatile sig_atomic_t *stop,
   ss_claim_case *c[3] = {&out->p15, &out->p17, &out->preg};
   for (int i = 0; i < 3; i++) {
     ss_error e;
-    int rc = claim_run(p, stop, runs[i].M0, runs[i].regularised, c[i], &e);
+    claim_progress cp = {progress, user, i};
+    int rc = claim_run(p, stop, runs[i].M0, runs[i].regularised, &cp, c[i], &e);
     if (rc) {
       for (int j = 0; j < i; j++) claim_free(c[j]);
       return ss_error_set(err, rc, "%s: %s", runs[i].what, e.msg);

@@ -42,16 +42,14 @@ void ss_report_begin(ss_doc *d) {
 void ss_report_end(ss_doc *d) { fputs("</body></html>\n", d->html); }
 
 void ss_report_write(ss_doc *d, const ss_report_input *in) {
+  void (*const section[SS_REPORT_SECTIONS])(ss_doc *, const ss_report_input *) = {
+      ss_report_parameters, ss_report_construction, ss_report_claims, ss_report_equilibria,
+      ss_report_cycles,     ss_report_onset,        ss_report_coexist, ss_report_control,
+      ss_report_figures,    ss_report_model};
   ss_report_begin(d);
-  ss_report_parameters(d, in);
-  ss_report_construction(d, in);
-  ss_report_claims(d, in);
-  ss_report_equilibria(d, in);
-  ss_report_cycles(d, in);
-  ss_report_onset(d, in);
-  ss_report_coexist(d, in);
-  ss_report_control(d, in);
-  ss_report_figures(d, in);
-  ss_report_model(d, in);
+  for (size_t i = 0; i < SS_REPORT_SECTIONS; i++) {
+    section[i](d, in);
+    if (in->progress) in->progress(in->user, i + 1, SS_REPORT_SECTIONS);
+  }
   ss_report_end(d);
 }

@@ -270,4 +270,67 @@ for f in ["c.json", "e.csv", "s.csv"]:
     a = open(os.path.join(W80, f), "rb").read()
     b = open(os.path.join(S80, f), "rb").read()
     check(len(a) > 100 and a == b, f"{f}: written the same at an 80-column prompt and by a script")
+
+# Progress (issue 25 item 13): a run longer than half a second draws one line
+# on the terminal (what, how far, the time so far and left), cut to the
+# terminal's width, and erases it; a short one draws nothing; piped output
+# never carries one.  hmax = 2e-6 s makes `run 1` take a few seconds.
+r = Repl(cols=80)
+check(r.read_until("stickslip> "), "the prompt appears (progress)")
+t = r.do("set hmax 2e-6")
+check("warning: runs will be very slow: hmax = 2e-06 s" in t, f"set hmax warns: {t!r}")
+r.mark()
+t = r.do("run 0.05", timeout=30)
+check(b"s simulated" not in r.buf, f"a short run shows no progress: {r.buf!r}")
+r.mark()
+t = r.do("run 1", timeout=60)
+raw = r.buf.decode("utf-8", "replace")
+lines = re.findall(r"\r(run: [^\r\x1b]*)\x1b\[K", raw)
+check(lines and all(" of 1 s simulated (" in l and " so far" in l for l in lines),
+      f"the run's progress line: {raw[:600]!r}")
+check(any(re.search(r"about \d+ s left|under a second left", l) for l in lines),
+      f"an estimate of the time left: {lines[-3:]!r}")
+check(all(len(l) <= 79 for l in lines), f"the line fits 80 columns: {max(lines, key=len)!r}")
+last = raw.rfind("s simulated")
+check(last >= 0 and "\r\x1b[K" in raw[last:], f"the line is erased at the end: {raw[last:last + 200]!r}")
+check("run 1 s: 1001 output points" in t or "output points" in t, f"the run's summary follows: {t[-300:]!r}")
+r.send("quit\r")
+eq(r.wait(), 0, "quit (progress)")
+p = subprocess.run([EXE, "-q", "-e", "set hmax 2e-6; run 1; stats"], capture_output=True,
+                   env=dict(os.environ, XDG_STATE_HOME=STATE))
+eq(p.returncode, 0, f"the same run piped: {p.stderr!r}")
+check(b"s simulated (" not in p.stderr and b"\r" not in p.stderr and b"\x1b" not in p.stderr
+      and b"\r" not in p.stdout, f"piped: no progress line: {p.stderr!r}")
+check(b"set: warning: runs will be very slow: hmax = 2e-06 s" in p.stderr,
+      f"piped: the warning is still printed: {p.stderr!r}")
+# The settings of the issue that make a run take minutes, or forever, are
+# named when set, with their cost ...
+for cmd, want in [("set delta 0", "delta = 0 leaves the law's corner at s = b unsmoothed"),
+                  ("set friction regularised eps 1e-300", "eps = 1e-300 m/s: the regularised law"),
+                  ("set hmax 1e-9", "hmax = 1e-09 s: at least 1/hmax = 1e+09 steps per simulated "
+                                    "second, about 1.39 h of computing")]:
+    p = subprocess.run([EXE, "-q", "-e", cmd + "; show hmax"], capture_output=True,
+                       env=dict(os.environ, XDG_STATE_HOME=STATE))
+    err = p.stderr.decode()
+    check(p.returncode == 0 and "warning: runs will be very slow" in err and want in err,
+          f"{cmd} warns: {err!r}")
+# ... not again when another parameter is set, and not for the defaults
+p = subprocess.run([EXE, "-q", "-e", "set delta 0; set M0 17000; set delta 1e-7 hmax 1e-4"],
+                   capture_output=True, env=dict(os.environ, XDG_STATE_HOME=STATE))
+eq(p.stderr.decode().count("warning"), 1, f"one warning for one slow setting: {p.stderr!r}")
+# ... and when a run starts (the run then stopped with Ctrl-C)
+pr = subprocess.Popen([EXE, "-q", "-e", "set hmax 1e-9; run 1"], stdout=subprocess.PIPE,
+                      stderr=subprocess.PIPE, env=dict(os.environ, XDG_STATE_HOME=STATE))
+seen = b""
+end = time.time() + 20
+while time.time() < end and b"this run" not in seen:
+    r_, _, _ = select.select([pr.stderr], [], [], 0.2)
+    if r_:
+        seen += os.read(pr.stderr.fileno(), 4096)
+pr.send_signal(signal.SIGINT)
+out_, err_ = pr.communicate(timeout=30)
+seen += err_
+check(b"run: warning: this run of 1 s will take about 1.39 h: hmax = 1e-09 s" in seen,
+      f"run warns at the start: {seen!r}")
+check(pr.returncode != 0 and b"interrupted" in seen, f"and Ctrl-C stops it: {pr.returncode} {seen!r}")
 done("test_pty")

@@ -132,7 +132,13 @@ void cmd_progress_show(void *user, size_t done, size_t total) {
   }
   char els[32], rem[32];
   span_text(el, els, sizeof els);
-  if (f > 0.005) { /* enough done to extrapolate (el >= 0.5 s here) */
+  if (pc->t_moved == 0) pc->t_moved = pc->t0;
+  if (done > pc->moved && (double)(done - pc->moved) >= 1e-3 * (double)total)
+    pc->moved = done, pc->t_moved = now;
+  if (done < total && now - pc->t_moved >= 3) { /* crawling: an estimate would mislead */
+    span_text(now - pc->t_moved, rem, sizeof rem);
+    snprintf(left, sizeof left, ", no headway for %s", rem);
+  } else if (f > 0.005) { /* enough done to extrapolate (el >= 0.5 s here) */
     double r = el * (1 - f) / f;
     span_text(r, rem, sizeof rem);
     snprintf(left, sizeof left, r < 1 ? ", under a second left" : ", about %s left", rem);

@@ -49,6 +49,8 @@ typedef struct cmd_progress {
   double scale;
   double t0, t_last; /* wall clock at the start (0: the first call) and at the last drawing */
   int cols;          /* the terminal's width (0: not yet asked) */
+  size_t moved;      /* done at the last headway of a thousandth of total ... */
+  double t_moved;    /* ... and when (0: the start) */
 } cmd_progress;
 /* 1 when s->err is a terminal: progress lines and slow-setting notes go there. */
 int cmd_progress_on(const cmd_session *s);

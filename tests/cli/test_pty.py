@@ -294,6 +294,16 @@ check(all(len(l) <= 79 for l in lines), f"the line fits 80 columns: {max(lines, 
 last = raw.rfind("s simulated")
 check(last >= 0 and "\r\x1b[K" in raw[last:], f"the line is erased at the end: {raw[last:last + 200]!r}")
 check("run 1 s: 1001 output points" in t or "output points" in t, f"the run's summary follows: {t[-300:]!r}")
+# a run that crawls (the issue's eps = 1e-300 sits at t = 0.0416 s) says so
+# instead of an estimate, and Ctrl-C stops it
+t = r.do("set hmax 0 friction regularised eps 1e-300")
+check("may stall near zero slip" in t, f"eps = 1e-300 warns: {t!r}")
+r.mark()
+r.send("run 1\r")
+check(r.read_until("no headway for", timeout=20), f"a crawling run: {r.text()[-400:]!r}")
+r.send("\x03")
+check(r.read_until("stickslip> ", timeout=20), f"Ctrl-C stops the crawling run: {r.text()[-300:]!r}")
+check("marked partial" in r.text(), f"the crawled part is kept: {r.text()[-300:]!r}")
 r.send("quit\r")
 eq(r.wait(), 0, "quit (progress)")
 p = subprocess.run([EXE, "-q", "-e", "set hmax 2e-6; run 1; stats"], capture_output=True,

@@ -140,6 +140,10 @@ typedef struct ss_orbit_opts {
   double amp_min;     /* rad/s: w1 varying less than this is a steady state (1e-6) */
   double unit_tol;    /* |mu| within 1 +- unit_tol is on the unit circle (1e-6) */
   int lyap_returns;   /* returns used to judge an orbit that did not converge (20) */
+  ss_progress_fn progress; /* (NULL) ss_orbit_find's progress in SS_RUN_PARTS-ths:
+                              the first guess's transient to 80%, then each period
+                              tried; calling thread */
+  void *user;
 } ss_orbit_opts;
 
 void ss_orbit_opts_default(ss_orbit_opts *o);

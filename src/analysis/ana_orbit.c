@@ -40,6 +40,8 @@ void ss_orbit_opts_default(ss_orbit_opts *o) {
   o->amp_min = 1e-6;
   o->unit_tol = 1e-6;
   o->lyap_returns = 20;
+  o->progress = NULL;
+  o->user = NULL;
 }
 
 static void series_free(ss_orbit *orb) {
@@ -744,6 +746,11 @@ static int shoot(const ss_params *p, const ss_sim_state *guess, const ss_section
   tracker tr;
   pass ps;
   for (it_n = 1; it_n <= o.max_iter; it_n++) {
+    if (o.progress) /* after the first guess (80%), period k's share of the rest */
+      o.progress(o.user,
+                 (size_t)((0.8 + 0.2 * ((k - 1) + (double)(it_n - 1) / o.max_iter) / o.max_k) *
+                          SS_RUN_PARTS),
+                 SS_RUN_PARTS);
     free_turns(ser, ns);
     /* the series are followed only where this pass may be the last one */
     int track = sh.force_track || sh.prev_res <= sqrt(o.tol) || it_n == o.max_iter;
@@ -900,10 +907,20 @@ typedef struct scout {
   sticks sk;
   zrange zr;
   int early; /* stop at the second stick entry of wheel 1 */
+  const ss_orbit_opts *o; /* its progress */
+  double t_start, span, t_next;
+  unsigned steps;
 } scout;
 
 static int scout_step(void *ud, const ss_integrator *it, double t0, double t1) {
-  return zrange_step(&((scout *)ud)->zr, it, t0, t1);
+  scout *sc = ud;
+  if (sc->o->progress && (t1 >= sc->t_next || ++sc->steps >= 256)) {
+    double f = fmin(1, (t1 - sc->t_start) / sc->span);
+    sc->o->progress(sc->o->user, (size_t)(0.8 * f * SS_RUN_PARTS), SS_RUN_PARTS);
+    sc->t_next = t1 + 1e-3 * sc->span;
+    sc->steps = 0;
+  }
+  return zrange_step(&sc->zr, it, t0, t1);
 }
 
 /* The scout stops once wheel 1 has stuck twice (or wheel 2 six times): the
@@ -932,6 +949,7 @@ static int scout_transient(const ss_params *p, const ss_sim_state *s0, const ss_
   double T = o->t_transient > 0 ? o->t_transient : 1e-3;
   sc.zr = (zrange){INFINITY, -INFINITY, s0->t + 0.5 * T};
   sc.early = o->section != SS_SEC_LEVEL;
+  sc.o = o, sc.t_start = s0->t, sc.span = T, sc.t_next = s0->t;
   ss_integrator_set_observer(it, scout_step, scout_event, &sc);
   int why;
   rc = ss_integrator_advance(it, s0->t + T, NULL, stop, &why, err);
@@ -994,6 +1012,8 @@ int ss_orbit_find(const ss_params *p, const ss_sim_state *start, const ss_orbit_
   }
   ss_error e2;
   for (int k = 1; k <= o.max_k; k++) {
+    if (o.progress)
+      o.progress(o.user, (size_t)((0.8 + 0.2 * (k - 1) / o.max_k) * SS_RUN_PARTS), SS_RUN_PARTS);
     ss_orbit_free(out);
     rc = ss_orbit_shoot(p, &guess, &sec, k, &o, stop, out, &e2);
     add_stats(&st, &out->st);

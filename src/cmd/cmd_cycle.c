@@ -236,7 +236,12 @@ int cmd_limitcycle(cmd_session *s, int argc, char **argv) {
   ss_orbit orb;
   ss_error e = {0, ""};
   double t0 = cmd_now_s();
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, "limitcycle", "", 0);
+  if (cmd_progress_on(s)) o.progress = cmd_progress_show, o.user = &pc;
   int rc = ss_orbit_find(&s->p, use_run ? &s->run->end : NULL, &o, s->stop, &orb, &e);
+  cmd_progress_end(&pc);
+  o.progress = NULL, o.user = NULL;
   double wall = cmd_now_s() - t0;
   if (rc == SS_EINTR) {
     ss_orbit_free(&orb);

@@ -262,7 +262,12 @@ int cmd_limitcycle(cmd_session *s, int argc, char **argv) {
   ss_orbit orb;
   ss_error e = {0, ""};
   double t0 = cmd_now_s();
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, "limitcycle", "", 0);
+  if (cmd_progress_on(s)) o.progress = cmd_progress_show, o.user = &pc;
   int rc = ss_orbit_find(&s->p, use_run ? &s->run->end : NULL, &o, s->stop, &orb, &e);
+  cmd_progress_end(&pc);
+  o.progress = NULL, o.user = NULL;
   double wall = cmd_now_s() - t0;
   if (rc == SS_EINTR) {
     ss_orbit_free(&orb);
@@ -272,6 +277,7 @@ int cmd_limitcycle(cmd_session *s, int argc, char **argv) {
   }
   if (rc) {
     ss_orbit_free(&orb);
+    if (ss_params_need_plain(&s->p, "limit cycles", NULL)) return cmd_fail(s, -1, "%s", e.msg);
     return cmd_fail(s, -1, "no limit cycle: %s", e.msg);
   }
   char fromtxt[96];

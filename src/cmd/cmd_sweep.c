@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cmd_analysis.h"
+#include "cmd_args.h"
 #include "stickslip/sweepfile.h"
 
 /* Grid points one sweep command computes (shard K/N splits larger grids). */
@@ -373,9 +374,11 @@ static void print_sweep_title(cmd_session *s, const ss_sweep_spec *sp, const ss_
  * SS_OK or SS_EINTR in *rc, else CMD_ERR (r freed). */
 static int sweep_compute(cmd_session *s, ss_sweep_spec *sp, ss_sweep_result *r, int *rcp) {
   char what[80];
-  snprintf(what, sizeof what, "sweep %s", sp->p1->name);
-  cmd_progress pc = {s, what, 0};
-  if (s->interactive) sp->progress = cmd_progress_show, sp->user = &pc;
+  snprintf(what, sizeof what, "sweep %s%s%s", sp->p1->name, sp->p2 ? " x " : "",
+           sp->p2 ? sp->p2->name : "");
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, what, NULL, 0);
+  if (cmd_progress_on(s)) sp->progress = cmd_progress_show, sp->user = &pc;
   sp->stop = s->stop;
   ss_error e = {0, ""};
   int rc = ss_sweep_run(sp, r, &e);

@@ -40,7 +40,8 @@ typedef struct ss_cycle_opts {
 
 void ss_cycle_opts_default(ss_cycle_opts *o);
 
-/* Min and max of one registry series on the last cycle (on the output grid). */
+/* Min and max of one registry series on the last cycle (on the dense output
+ * for the series a run records turning points of, else the output grid). */
 typedef struct ss_series_range {
   const ss_series_info *si;
   double min, max, mean; /* in si->unit; mean is the time average */

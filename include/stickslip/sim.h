@@ -46,6 +46,16 @@ typedef struct ss_sim_state {
   int armed[2];
 } ss_sim_state;
 
+/* The reversals of one series of a run (ss_run.turns): times and values of
+ * the points where it turns, in time order, the series monotone between two
+ * of them; taken from the integrator's dense output (stationary points
+ * bisected on it, the values either side of every event), so independent of
+ * the output step. */
+typedef struct ss_turns {
+  size_t n, cap;
+  double *t, *v;
+} ss_turns;
+
 /* The result of a transient.  Owned by the caller; free with ss_run_free.
  * Output point k is at time t[k] = t0 + k*dt (the last one is the end time);
  * its state is y[k*SS_NY ...] and its wheel modes mode[2k], mode[2k+1]. */
@@ -66,6 +76,11 @@ typedef struct ss_run {
   double y_final[SS_NY];
   ss_sim_state start; /* the state the run started from (modes, arming) */
   ss_sim_state end;   /* the state it ended in: ss_simulate_from resumes from it */
+  ss_turns *turns;    /* per registry series (ss_series_at order), or NULL for a
+                       * run built by hand.  Recorded for the rates and the
+                       * twists and shaft torques (w1 w2 wr s1 s2 twist Mshaft
+                       * rtwist Mcoupling: 15% of a run's time); the others are
+                       * empty, their extremes read off the output points */
 } ss_run;
 
 /* Integrates from the parameters' initial state (t = 0) to tend.
@@ -272,5 +287,19 @@ const ss_series_info *ss_series_find(const char *name);
 double ss_series_value(const ss_run *run, const ss_series_info *si, size_t k);
 /* Fills out[0..n-1] with the series over the whole run. */
 void ss_series_fill(const ss_run *run, const ss_series_info *si, double *out);
+
+/* The reversals of a registry series over the output points inside [ta, tb]:
+ * the first of them, the run's turning points between (ss_run.turns, exact
+ * on the dense output), the last one; without a record (a hand-built run,
+ * or t and the modes) the output points themselves, reduced to reversals.
+ * *t and *v are malloc'ed (NULL and *n = 0 when the window holds no output
+ * point); the caller frees them.  Extremes and rainflow counts of a run
+ * come from here, so that they do not depend on dt. */
+int ss_run_reversals(const ss_run *run, const ss_series_info *si, double ta, double tb, double **t,
+                     double **v, size_t *n, ss_error *err);
+/* The smallest and largest value of the series on that window (the same
+ * points); 0 and NaN when the window holds no output point. */
+int ss_run_extremes(const ss_run *run, const ss_series_info *si, double ta, double tb, double *lo,
+                    double *hi);
 
 #endif

@@ -28,18 +28,13 @@ static void att_clear(ss_attractor *a) {
   a->slip = a->lyapunov = a->unstable_period = a->unstable_mu = NAN;
 }
 
-/* w1 and Mshaft over the second half of a run (its output grid). */
+/* w1 and Mshaft over the second half of a run (its turning points on the
+ * dense output). */
 static void run_range(const ss_run *r, ss_attractor *a) {
   const ss_series_info *w1 = ss_series_find("w1"), *ms = ss_series_find("Mshaft");
-  double t_half = 0.5 * (r->t[0] + r->t[r->n - 1]);
-  a->w1_min = a->Mshaft_min = INFINITY;
-  a->w1_max = a->Mshaft_max = -INFINITY;
-  for (size_t k = 0; k < r->n; k++) {
-    if (r->t[k] < t_half) continue;
-    double w = ss_series_value(r, w1, k), m = ss_series_value(r, ms, k);
-    a->w1_min = fmin(a->w1_min, w), a->w1_max = fmax(a->w1_max, w);
-    a->Mshaft_min = fmin(a->Mshaft_min, m), a->Mshaft_max = fmax(a->Mshaft_max, m);
-  }
+  double t_half = 0.5 * (r->t[0] + r->t[r->n - 1]), t_end = r->t[r->n - 1];
+  ss_run_extremes(r, w1, t_half, t_end, &a->w1_min, &a->w1_max);
+  ss_run_extremes(r, ms, t_half, t_end, &a->Mshaft_min, &a->Mshaft_max);
 }
 
 /* The steady state nearest to where the motion settled; returns 0 when it is
@@ -110,12 +105,8 @@ static int on_cycle(const ss_params *p, const ss_sim_state *s, const ss_orbit *o
   ss_run *run = NULL;
   int rc = ss_simulate_from(p, s, fmax(3 * orb->period, 0.3), stop, &run, err);
   if (rc == SS_OK && run && run->n > 1) {
-    const ss_series_info *si = ss_series_find("w1");
-    double lo = INFINITY, hi = -INFINITY;
-    for (size_t k = 0; k < run->n; k++) {
-      double v = ss_series_value(run, si, k);
-      lo = fmin(lo, v), hi = fmax(hi, v);
-    }
+    double lo, hi;
+    ss_run_extremes(run, ss_series_find("w1"), run->t[0], run->t[run->n - 1], &lo, &hi);
     *on = fabs(hi - w1->max) <= tol && fabs(lo - w1->min) <= tol;
   }
   ss_run_free(run);

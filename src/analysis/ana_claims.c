@@ -68,9 +68,13 @@ static double episode_end(const ss_run *r, size_t i) {
 /* The whole run: lowest rate, event counts, the stuck wheels' rates. */
 static void whole_run(const ss_run *r, ss_run_claims *c) {
   const ss_series_info *sw1 = ss_series_find("w1"), *sw2 = ss_series_find("w2");
-  c->wmin_all = INFINITY;
-  for (size_t k = 0; k < r->n; k++)
-    c->wmin_all = fmin(c->wmin_all, fmin(ss_series_value(r, sw1, k), ss_series_value(r, sw2, k)));
+  /* the lowest rates on the dense output (issue 25: not the grid's) */
+  double lo1 = INFINITY, lo2 = INFINITY, hi;
+  if (r->n > 0) {
+    ss_run_extremes(r, sw1, r->t[0], r->t[r->n - 1], &lo1, &hi);
+    ss_run_extremes(r, sw2, r->t[0], r->t[r->n - 1], &lo2, &hi);
+  }
+  c->wmin_all = fmin(lo1, lo2);
   for (size_t i = 0; i < r->nev; i++) {
     c->n_through += r->ev[i].kind == SS_EV_THROUGH;
     c->n_stick += r->ev[i].kind == SS_EV_STICK;
@@ -126,12 +130,8 @@ static int ranges(const ss_run *r, const ss_run_claims_opts *o, const ss_series_
   }
   for (long i = 0; ns >= 3 && i + 1 < ns; i++) {
     size_t k0 = ss_run_index(r, ts[i]), k1 = ss_run_index(r, ts[i + 1]);
-    double lo = INFINITY, hi = -INFINITY;
-    for (size_t k = k0; k <= k1; k++) {
-      double v = ss_series_value(r, sw, k);
-      lo = fmin(lo, v);
-      hi = fmax(hi, v);
-    }
+    double lo, hi;
+    ss_run_extremes(r, sw, r->t[k0], r->t[k1], &lo, &hi);
     amps[c->n_ranges++] = hi - lo;
   }
   if (c->n_ranges > 0) {
@@ -160,6 +160,9 @@ static int on_cycle(const ss_run *r, const ss_cycle *cyc, const ss_series_info *
     hi = fmax(hi, ss_series_value(r, sw, k));
     x[k - k0] = ss_series_value(r, swr, k);
   }
+  /* the peak on the dense output */
+  double lo, hd;
+  if (k1 > k0 && ss_run_extremes(r, sw, r->t[k0], r->t[k1 - 1], &lo, &hd)) hi = fmax(hi, hd);
   c->wmax_cycle = hi;
   ss_error e;
   if (ss_harmonic_fundamental(x, n, r->p.dt, &c->wr, &e) != SS_OK) c->wr.share = NAN;

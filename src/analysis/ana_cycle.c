@@ -69,15 +69,12 @@ double ssi_stuck_time(const ss_run *run, int w, double ta, double tb) {
   return acc;
 }
 
-/* Range of w1 over [ta, tb] on the grid. */
+/* Range of w1 over [ta, tb]: its turning points on the dense output
+ * between the output points inside the window. */
 static double w1_range(const ss_run *run, double ta, double tb) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (size_t k = 0; k < run->n; k++) {
-    if (run->t[k] < ta || run->t[k] > tb) continue;
-    double w = ss_abs_rate(&run->p, 0, run->y + k * SS_NY);
-    lo = fmin(lo, w), hi = fmax(hi, w);
-  }
-  return hi >= lo ? hi - lo : NAN;
+  double lo, hi;
+  if (!ss_run_extremes(run, ss_series_find("w1"), ta, tb, &lo, &hi)) return NAN;
+  return hi - lo;
 }
 
 /* The largest change of w1 between neighbouring output points in [ta, tb]:
@@ -167,7 +164,7 @@ static void last_cycle(const ss_run *run, const ss_cycle_opts *o, const double *
     double Ap = w1_range(run, c[nc - 1 - 2 * m], c[nc - 1 - m]);
     /* Ranges read off the output grid are uncertain by up to one grid step
      * at each extreme: a coarse dt must not make one cycle look like two. */
-    double grid = 2 * w1_grid_step(run, c[nc - 1 - 2 * m], c[nc - 1]);
+    double grid = run->turns ? 0 : 2 * w1_grid_step(run, c[nc - 1 - 2 * m], c[nc - 1]);
     if (fabs(T - Tp) <= o->tol_period * T && fabs(A - Ap) <= o->tol_amp * A + grid) {
       mult = m;
       conv = 1;
@@ -191,7 +188,8 @@ static void last_cycle(const ss_run *run, const ss_cycle_opts *o, const double *
 }
 
 /* Min, max and time average of every series on the grid points inside the
- * last cycle; the shaft series' range also in Mshaft_*. */
+ * last cycle (the extremes on the dense output for the series the run
+ * recorded turning points of); the shaft series' range also in Mshaft_*. */
 static int series_stats(const ss_run *run, const ss_series_info *shaft, ss_cycle *out,
                         ss_error *err) {
   out->nseries = ss_series_count();
@@ -215,6 +213,10 @@ static int series_stats(const ss_run *run, const ss_series_info *shaft, ss_cycle
       if (k > ka) acc += 0.5 * (v + prev) * (run->t[k] - run->t[k - 1]);
       prev = v;
     }
+    /* the extremes on the dense output where the run recorded them */
+    double lo, hi;
+    if (ka < run->n && ss_run_extremes(run, s->si, run->t[ka], run->t[kb], &lo, &hi))
+      s->min = fmin(s->min, lo), s->max = fmax(s->max, hi);
     s->mean = kb > ka ? acc / (run->t[kb] - run->t[ka]) : prev;
     if (s->si == shaft) {
       out->Mshaft_min = s->min;

@@ -190,17 +190,20 @@ int ss_run_fatigue(const ss_run *run, const ss_series_info *si, double t0, doubl
   size_t i0 = ss_run_index(run, t0), i1 = ss_run_index(run, t1);
   if (i1 <= i0 + (periodic ? 1 : 0))
     return ss_error_set(err, SS_EINVAL, "fatigue window [%g, %g] s holds too few points", t0, t1);
-  size_t n = i1 - i0 + 1;
-  double *x = malloc(sizeof(double) * 2 * n);
-  size_t *map = malloc(sizeof(size_t) * n);
+  /* the turning points on the dense output between the window's output
+   * points (the output points themselves for a series without a record) */
+  double *tt, *y;
+  size_t n;
+  int rc = ss_run_reversals(run, si, run->t[i0], run->t[i1], &tt, &y, &n, err);
+  if (rc) return rc;
+  double *x = malloc(sizeof(double) * (n + 1));
+  size_t *map = malloc(sizeof(size_t) * (n + 1));
   if (!x || !map) {
-    free(x), free(map);
+    free(x), free(map), free(tt), free(y);
     return ss_error_set(err, SS_ENOMEM, "fatigue: out of memory for %zu points", n);
   }
-  double *y = x + n;
-  for (size_t k = 0; k < n; k++) y[k] = ss_series_value(run, si, i0 + k), map[k] = i0 + k;
   size_t m = n;
-  if (periodic) {
+  if (periodic && n >= 2) {
     /* one period: drop the closing point, start and end at the largest value */
     size_t p = n - 1, big = 0;
     for (size_t k = 1; k < p; k++)
@@ -208,14 +211,15 @@ int ss_run_fatigue(const ss_run *run, const ss_series_info *si, double t0, doubl
     for (size_t k = 0; k <= p; k++) {
       size_t j = (big + k) % p;
       x[k] = y[j];
-      map[k] = i0 + j;
+      map[k] = ss_run_index(run, tt[j]);
     }
     m = p + 1;
   } else {
-    memcpy(x, y, sizeof(double) * n);
+    for (size_t k = 0; k < n; k++) x[k] = y[k], map[k] = ss_run_index(run, tt[k]);
   }
+  free(tt), free(y);
   ss_rainflow r;
-  int rc = ss_rainflow_count(x, m, gate, &r, err);
+  rc = ss_rainflow_count(x, m, gate, &r, err);
   free(x);
   if (rc) {
     free(map);
@@ -239,14 +243,14 @@ void ss_run_drive_measure(const ss_run *r, double t0, ss_drive_measure *out) {
   int sticks = 0;
   for (size_t i = 0; i < r->nev; i++)
     if (r->ev[i].t >= t0 && r->ev[i].kind == SS_EV_STICK) sticks++;
-  double tau = 0, sl = 0, lo = INFINITY, hi = -INFINITY;
+  double tau = 0, sl = 0, lo, hi;
   size_t n = 0;
   for (size_t j = ss_run_index(r, t0); j < r->n; j++, n++) {
     tau += 0.5 * (ss_series_value(r, t1, j) + ss_series_value(r, t2, j));
     sl += 0.5 * (ss_series_value(r, s1, j) + ss_series_value(r, s2, j));
-    double m = ss_series_value(r, ms, j);
-    lo = fmin(lo, m), hi = fmax(hi, m);
   }
+  /* the axle torque's extremes on the dense output, not the grid */
+  ss_run_extremes(r, ms, r->t[ss_run_index(r, t0)], r->t[r->n - 1], &lo, &hi);
   ss_sn_curve sn;
   ss_sn_curve_default(&sn);
   ss_damage d;

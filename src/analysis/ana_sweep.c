@@ -166,14 +166,11 @@ static void compute_point(const ss_sweep_spec *sp, size_t gi, ss_sweep_point *pt
       return; /* not done */
     }
     if (run && run->n > 0) {
+      /* the extremes on the dense output after t_settle, not the grid's */
       for (int j = 0; j < sp->nseries; j++) {
-        double lo = INFINITY, hi = -INFINITY;
-        for (size_t k = 0; k < run->n; k++) {
-          if (run->t[k] < sp->t_settle) continue;
-          double v = ss_series_value(run, sp->series[j], k);
-          lo = fmin(lo, v), hi = fmax(hi, v);
-        }
-        if (hi >= lo) pt->smin[j] = lo, pt->smax[j] = hi;
+        double lo, hi;
+        if (ss_run_extremes(run, sp->series[j], sp->t_settle, run->t[run->n - 1], &lo, &hi))
+          pt->smin[j] = lo, pt->smax[j] = hi;
       }
       double span = run->t_reached - sp->t_settle;
       if (span > 0)

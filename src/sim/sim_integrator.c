@@ -49,6 +49,7 @@
 #include "sim_radau.h"
 #include "sim_nvfast.h"
 #include "sim_sundials_compat.h"
+#include "sim_turns.h"
 
 /* The re-stick root of a waiting wheel sits this fraction of b below zero
  * slip, so that it is never zero at the restart that begins the wait. */
@@ -1295,6 +1296,7 @@ void ss_run_free(ss_run *run) {
   free(run->y);
   free(run->mode);
   free(run->ev);
+  ss_turns_free_all(run->turns, ss_series_count());
   free(run);
 }
 
@@ -1345,12 +1347,20 @@ typedef struct emit_ctx {
   ss_run *run;
   grid g;
   const int *mode; /* the integrator's modes during the step */
+  ssi_turns turns; /* the series' turning points on the dense output */
 } emit_ctx;
 
+static int emit_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
+                      const int *mb, const int *ma) {
+  emit_ctx *e = ud;
+  return ssi_turns_event(&e->turns, ev->t, yb, ya, mb, ma);
+}
+
 static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
-  (void)t0;
   emit_ctx *e = ud;
   double y[SS_NY];
+  int rc = ssi_turns_step(&e->turns, it, t0, t1, it->c.mode);
+  if (rc) return rc;
   while (e->g.next < e->g.npts) {
     double tk = grid_time(&e->g, e->g.next);
     if (tk > t1) break;
@@ -1399,20 +1409,26 @@ static int simulate_from(const ss_params *p, const ss_sim_state *start, double d
     ss_run_free(run);
     return ss_error_set(err, SS_ENOMEM, "out of memory for %zu output points", e.g.npts);
   }
-  ss_integrator *it = NULL;
-  rc = ss_integrator_new_transient(p, start, &it, err);
-  if (rc) {
+  memcpy(run->y0, start->y, sizeof run->y0);
+  if ((rc = ssi_turns_init(&e.turns, &run->p, run->y0, err))) {
     ss_run_free(run);
     return rc;
   }
-  memcpy(run->y0, start->y, sizeof run->y0);
+  ss_integrator *it = NULL;
+  rc = ss_integrator_new_transient(p, start, &it, err);
+  if (rc) {
+    ssi_turns_free(&e.turns);
+    ss_run_free(run);
+    return rc;
+  }
   run->start = *start;
   store_point(run, start->t, start->y, start->mode);
   e.run = run;
-  ss_integrator_set_observer(it, emit_step, NULL, &e);
+  ss_integrator_set_observer(it, emit_step, emit_event, &e);
   it->halt_at = halt_at;
   int why;
   rc = ss_integrator_advance(it, run->t_req, NULL, stop, &why, err);
+  run->turns = ssi_turns_take(&e.turns);
   run->st = it->total;
   run->ev = it->ev;
   run->nev = it->nev;

@@ -1,0 +1,265 @@
+/* The turning points of a transient's series, taken from the integrator's
+ * dense output while it runs (issue 25): a series' rate is evaluated at
+ * every step's ends, a sign change inside a step is bisected on the dense
+ * output for the stationary point, and the values on either side of every
+ * event (where a series may jump or kink) are kept.  The points are reduced
+ * on the fly to the series' reversals: between two kept points the series is
+ * monotone, so the extremes and the rainflow count of any window follow from
+ * them and the window's end values, independent of the output step. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim_turns.h"
+
+enum { BISECT = 60 };
+
+static int tracked(const ss_series_info *si) {
+  static const char *const names[] = {"w1", "w2", "wr", "s1", "s2", "twist", "Mshaft", "rtwist", "Mcoupling"};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+    if (strcmp(si->name, names[i]) == 0) return 1;
+  return 0;
+}
+
+int ssi_turns_init(ssi_turns *tr, const ss_params *p, const double *y0, ss_error *err) {
+  memset(tr, 0, sizeof *tr);
+  tr->p = p;
+  tr->y0 = y0;
+  tr->ns = ss_series_count();
+  tr->turns = calloc(tr->ns, sizeof *tr->turns);
+  tr->last_d = calloc(2 * tr->ns, sizeof *tr->last_d);
+  if (!tr->turns || !tr->last_d) {
+    ssi_turns_free(tr);
+    return ss_error_set(err, SS_ENOMEM, "out of memory for the turning points");
+  }
+  tr->last_v = tr->last_d + tr->ns;
+  for (size_t i = 0; i < tr->ns && tr->nidx < SSI_TURNS_MAX; i++)
+    if (tracked(ss_series_at(i))) tr->idx[tr->nidx++] = i;
+  return SS_OK;
+}
+
+void ss_turns_free_all(ss_turns *t, size_t ns) {
+  if (!t) return;
+  for (size_t i = 0; i < ns; i++) free(t[i].t), free(t[i].v);
+  free(t);
+}
+
+void ssi_turns_free(ssi_turns *tr) {
+  ss_turns_free_all(tr->turns, tr->ns);
+  free(tr->last_d);
+  memset(tr, 0, sizeof *tr);
+}
+
+ss_turns *ssi_turns_take(ssi_turns *tr) {
+  ss_turns *t = tr->turns;
+  tr->turns = NULL;
+  free(tr->last_d);
+  tr->last_d = NULL;
+  return t;
+}
+
+/* Appends (t, v), keeping only reversals: a value equal to the last one, or
+ * one that goes on in the last point's direction, replaces nothing or the
+ * last point. */
+static void add_point(ssi_turns *tr, size_t i, double t, double v) {
+  ss_turns *s = &tr->turns[i];
+  if (!isfinite(v)) return;
+  if (s->n > 0 && v == s->v[s->n - 1]) return;
+  if (s->n >= 2 && (s->v[s->n - 1] - s->v[s->n - 2]) * (v - s->v[s->n - 1]) > 0) {
+    s->t[s->n - 1] = t, s->v[s->n - 1] = v;
+    return;
+  }
+  if (s->n == s->cap) {
+    size_t nc = s->cap ? 2 * s->cap : 16;
+    double *a = realloc(s->t, nc * sizeof *a);
+    if (!a) { tr->nomem = 1; return; }
+    s->t = a;
+    double *b = realloc(s->v, nc * sizeof *b);
+    if (!b) { tr->nomem = 1; return; }
+    s->v = b;
+    s->cap = nc;
+  }
+  s->t[s->n] = t, s->v[s->n] = v;
+  s->n++;
+}
+
+static double value(const ssi_turns *tr, const ss_series_info *si, double t, const double *y,
+                    const int *mode) {
+  signed char m[2] = {(signed char)mode[0], (signed char)mode[1]};
+  return si->eval(tr->p, t, y, m, tr->y0);
+}
+
+/* The states a central difference along y' takes a series' rate between
+ * (the series are smooth functions of the state within a mode). */
+typedef struct probe {
+  double h, ya[SS_NY], yb[SS_NY];
+} probe;
+
+static void probe_at(probe *pr, const double *y, const double *yd) {
+  double n = 0, nd = 0;
+  for (int i = 0; i < SS_NX; i++) n += y[i] * y[i], nd += yd[i] * yd[i];
+  pr->h = 1e-6 * (sqrt(n) + 1e-3) / (sqrt(nd) + 1e-300);
+  for (int i = 0; i < SS_NY; i++) pr->ya[i] = y[i] + pr->h * yd[i], pr->yb[i] = y[i] - pr->h * yd[i];
+}
+
+static double rate(const ssi_turns *tr, const ss_series_info *si, double t, const probe *pr,
+                   const int *mode) {
+  return (value(tr, si, t + pr->h, pr->ya, mode) - value(tr, si, t - pr->h, pr->yb, mode)) /
+         (2 * pr->h);
+}
+
+/* The stationary point between ta (rate da) and tb on the current step. */
+static int stationary(ssi_turns *tr, const ss_integrator *it, size_t i, double ta, double da,
+                      double tb, const int *mode) {
+  const ss_series_info *si = ss_series_at(i);
+  double y[SS_NY], yd[SS_NY];
+  for (int k = 0; k < BISECT && tb - ta > 1e-15 * fabs(tb) + 1e-300; k++) {
+    double tm = 0.5 * (ta + tb);
+    if (ss_integrator_dky(it, tm, 0, y) || ss_integrator_dky(it, tm, 1, yd)) return SS_ESOLVER;
+    probe pr;
+    probe_at(&pr, y, yd);
+    double dm = rate(tr, si, tm, &pr, mode);
+    if (dm == 0) {
+      ta = tb = tm;
+      break;
+    }
+    if ((dm > 0) == (da > 0))
+      ta = tm, da = dm;
+    else
+      tb = tm;
+  }
+  double tm = 0.5 * (ta + tb);
+  if (ss_integrator_dky(it, tm, 0, y)) return SS_ESOLVER;
+  add_point(tr, i, tm, value(tr, si, tm, y, mode));
+  return SS_OK;
+}
+
+int ssi_turns_step(ssi_turns *tr, const ss_integrator *it, double t0, double t1, const int *mode) {
+  double y[SS_NY], yd[SS_NY];
+  if (!tr->have_last) {
+    if (ss_integrator_dky(it, t0, 0, y) || ss_integrator_dky(it, t0, 1, yd)) return SS_ESOLVER;
+    probe pr;
+    probe_at(&pr, y, yd);
+    for (int j = 0; j < tr->nidx; j++) {
+      size_t i = (size_t)tr->idx[j];
+      const ss_series_info *si = ss_series_at(i);
+      double v = value(tr, si, t0, y, mode);
+      add_point(tr, i, t0, v);
+      tr->last_v[i] = v;
+      tr->last_d[i] = rate(tr, si, t0, &pr, mode);
+    }
+    tr->have_last = 1;
+  }
+  if (ss_integrator_dky(it, t1, 0, y) || ss_integrator_dky(it, t1, 1, yd)) return SS_ESOLVER;
+  probe pr;
+  probe_at(&pr, y, yd);
+  for (int j = 0; j < tr->nidx; j++) {
+    size_t i = (size_t)tr->idx[j];
+    const ss_series_info *si = ss_series_at(i);
+    double v = value(tr, si, t1, y, mode), d = rate(tr, si, t1, &pr, mode);
+    double dl = tr->last_d[i];
+    if (d != 0 && dl != 0 && (d > 0) != (dl > 0)) {
+      int rc = stationary(tr, it, i, t0, dl, t1, mode);
+      if (rc) return rc;
+    }
+    tr->last_v[i] = v;
+    tr->last_d[i] = d;
+    /* the step's end: kept until a later point shows it is no reversal */
+    add_point(tr, i, t1, v);
+  }
+  return tr->nomem ? SS_ENOMEM : SS_OK;
+}
+
+int ssi_turns_event(ssi_turns *tr, double t, const double *yb, const double *ya, const int *mb,
+                    const int *ma) {
+  for (int j = 0; j < tr->nidx; j++) {
+    size_t i = (size_t)tr->idx[j];
+    const ss_series_info *si = ss_series_at(i);
+    add_point(tr, i, t, value(tr, si, t, yb, mb));
+    add_point(tr, i, t, value(tr, si, t, ya, ma));
+  }
+  tr->have_last = 0;
+  return tr->nomem ? SS_ENOMEM : SS_OK;
+}
+
+/* ---- queries ------------------------------------------------------------------ */
+
+/* The output points inside [ta, tb] (clamped to the run): the first and last. */
+static int window(const ss_run *run, double ta, double tb, size_t *ka, size_t *kb) {
+  if (run->n == 0) return 0;
+  size_t a = ss_run_index(run, ta), b = ss_run_index(run, tb);
+  if (a < run->n - 1 && run->t[a] < ta) a++;
+  if (b > 0 && run->t[b] > tb) b--;
+  if (b < a) return 0;
+  *ka = a, *kb = b;
+  return 1;
+}
+
+static int push(double **t, double **v, size_t *n, size_t *cap, double tt, double vv) {
+  if (*n > 0 && vv == (*v)[*n - 1]) return 0;
+  if (*n >= 2 && ((*v)[*n - 1] - (*v)[*n - 2]) * (vv - (*v)[*n - 1]) > 0) {
+    (*t)[*n - 1] = tt, (*v)[*n - 1] = vv;
+    return 0;
+  }
+  if (*n == *cap) {
+    size_t nc = *cap ? 2 * *cap : 16;
+    double *a = realloc(*t, nc * sizeof *a);
+    if (!a) return -1;
+    *t = a;
+    double *b = realloc(*v, nc * sizeof *b);
+    if (!b) return -1;
+    *v = b;
+    *cap = nc;
+  }
+  (*t)[*n] = tt, (*v)[*n] = vv;
+  (*n)++;
+  return 0;
+}
+
+int ss_run_reversals(const ss_run *run, const ss_series_info *si, double ta, double tb, double **t,
+                     double **v, size_t *n, ss_error *err) {
+  *t = *v = NULL;
+  *n = 0;
+  size_t ka, kb, cap = 0;
+  if (!run || !si) return ss_error_set(err, SS_EINVAL, "reversals: no run or series");
+  if (!window(run, ta, tb, &ka, &kb)) return SS_OK;
+  int bad = 0;
+  const ss_turns *tu = run->turns ? &run->turns[si - ss_series_at(0)] : NULL;
+  if (!tu || (tu->n == 0 && !tracked(si))) { /* no record: the output points */
+    for (size_t k = ka; k <= kb && !bad; k++)
+      bad = push(t, v, n, &cap, run->t[k], ss_series_value(run, si, k));
+  } else {
+    double t0 = run->t[ka], t1 = run->t[kb];
+    bad = push(t, v, n, &cap, t0, ss_series_value(run, si, ka));
+    /* the first recorded point after t0 (binary search) */
+    size_t lo = 0, hi = tu->n;
+    while (lo < hi) {
+      size_t mid = lo + (hi - lo) / 2;
+      if (tu->t[mid] <= t0) lo = mid + 1;
+      else hi = mid;
+    }
+    for (size_t j = lo; j < tu->n && tu->t[j] < t1 && !bad; j++)
+      bad = push(t, v, n, &cap, tu->t[j], tu->v[j]);
+    if (!bad && kb > ka) bad = push(t, v, n, &cap, t1, ss_series_value(run, si, kb));
+  }
+  if (bad) {
+    free(*t), free(*v);
+    *t = *v = NULL;
+    *n = 0;
+    return ss_error_set(err, SS_ENOMEM, "out of memory for the turning points of %s", si->name);
+  }
+  return SS_OK;
+}
+
+int ss_run_extremes(const ss_run *run, const ss_series_info *si, double ta, double tb, double *lo,
+                    double *hi) {
+  *lo = NAN, *hi = NAN;
+  double *t, *v;
+  size_t n;
+  if (ss_run_reversals(run, si, ta, tb, &t, &v, &n, NULL) || n == 0) return 0;
+  double a = INFINITY, b = -INFINITY;
+  for (size_t k = 0; k < n; k++) a = fmin(a, v[k]), b = fmax(b, v[k]);
+  free(t), free(v);
+  *lo = a, *hi = b;
+  return 1;
+}

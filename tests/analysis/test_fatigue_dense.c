@@ -1,0 +1,96 @@
+/* A run's extremes and fatigue from the integrator's dense output (issue 25
+ * item 2): the same at every output step dt, and equal to the exact cycle's
+ * where the run has reached the cycle.  Before, both were read off the
+ * output grid: the life of `run 5` was 12 710, 8795 and 8728 h at dt 0.01,
+ * 0.001 and 0.0001 s. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "check.h"
+#include "stickslip/analysis.h"
+
+static ss_run *run_at(double dt, double T) {
+  ss_params p;
+  ss_params_default(&p);
+  p.dt = dt;
+  ss_run *r = NULL;
+  ss_error e = {0, ""};
+  CHECK(ss_simulate(&p, T, NULL, &r, &e) == SS_OK, "run %g s at dt %g: %s", T, dt, e.msg);
+  return r;
+}
+
+static double run_life(const ss_run *r, double t0, double t1) {
+  ss_sn_curve sn;
+  ss_sn_curve_default(&sn);
+  ss_damage d;
+  ss_error e = {0, ""};
+  const ss_series_info *ms = ss_series_find("Mshaft");
+  CHECK(ss_run_fatigue(r, ms, t0, t1, 0, 0, &sn, NULL, &d, &e) == SS_OK, "%s", e.msg);
+  return d.life_h;
+}
+
+int main(void) {
+  ss_params p;
+  ss_params_default(&p);
+  ss_error e = {0, ""};
+  ss_orbit o;
+  ss_orbit_opts oo;
+  ss_orbit_opts_default(&oo);
+  CHECK(ss_orbit_find(&p, NULL, &oo, NULL, &o, &e) == SS_OK, "%s", e.msg);
+  ss_sn_curve sn;
+  ss_sn_curve_default(&sn);
+  ss_damage dc;
+  CHECK(ss_orbit_fatigue(&o, "Mshaft", &sn, NULL, &dc, &e) == SS_OK, "%s", e.msg);
+  const ss_orbit_series *ow1 = ss_orbit_series_find(&o, "w1");
+  const ss_orbit_series *oms = ss_orbit_series_find(&o, "Mshaft");
+  CHECK(ow1 && oms, "the cycle's series");
+  /* MODEL.md section 6: the paper cycle's w1 peaks at 4.1191334 rad/s */
+  CHECK_NEAR(ow1->max, 4.1191334, 1e-6);
+
+  /* `run 5; fatigue run` at three output steps: within 0.5 % */
+  double dts[3] = {0.01, 0.001, 0.0001}, life[3], ctl[3];
+  for (int i = 0; i < 3; i++) {
+    ss_run *r = run_at(dts[i], 5);
+    if (!r) return check_result("fatigue_dense");
+    life[i] = run_life(r, 0, 5);
+    ss_drive_measure m;
+    ss_run_drive_measure(r, 3, &m);
+    printf("dt %g: fatigue run %.1f h, control's table %.1f h, Mshaft %.3f .. %.3f Nm\n", dts[i],
+           life[i], m.life_h, m.msh_min, m.msh_max);
+    /* control's table: after 3 s the run is on the cycle: its exact extremes
+     * (to 1e-5 of the range: two integrators and 3 s of approach) */
+    CHECK_NEAR(m.msh_max, oms->max, 1e-5 * (oms->max - oms->min));
+    CHECK_NEAR(m.msh_min, oms->min, 1e-5 * (oms->max - oms->min));
+    ctl[i] = m.life_h;
+    ss_run_free(r);
+  }
+  for (int i = 1; i < 3; i++)
+    CHECK(fabs(life[i] - life[0]) <= 0.005 * life[0], "life %g h at dt %g against %g h at dt %g",
+          life[i], dts[i], life[0], dts[0]);
+  for (int i = 1; i < 3; i++)
+    CHECK(fabs(ctl[i] - ctl[0]) <= 0.005 * ctl[0], "control's life %g h at dt %g, %g h at dt %g",
+          ctl[i], dts[i], ctl[0], dts[0]);
+
+  /* a coarse run (dt 0.01 s, 60 output points a cycle... fewer than the
+   * cycle's turning points) on the cycle: its extremes and its life are the
+   * cycle's */
+  ss_run *r = run_at(0.01, 60);
+  if (!r) return check_result("fatigue_dense");
+  const ss_series_info *w1 = ss_series_find("w1");
+  double lo, hi;
+  CHECK(ss_run_extremes(r, w1, 10, 60, &lo, &hi), "extremes of w1");
+  CHECK_NEAR(hi, 4.1191334, 1e-6);
+  CHECK_NEAR(lo, ow1->min, 1e-6);
+  double lr = run_life(r, 10, 60);
+  printf("cycle %.1f h, run 10 .. 60 s at dt 0.01 s %.1f h\n", dc.life_h, lr);
+  CHECK(fabs(lr - dc.life_h) <= 0.005 * dc.life_h, "life %g h of the run on the cycle, %g h the cycle's",
+        lr, dc.life_h);
+  /* a series without a record (Mt1) is read off the output points, and a
+   * window between output points holds none */
+  const ss_series_info *mt = ss_series_find("Mt1");
+  CHECK(ss_run_extremes(r, mt, 10, 60, &lo, &hi) && hi > lo, "Mt1 %g .. %g", lo, hi);
+  CHECK(!ss_run_extremes(r, w1, 10.001, 10.002, &lo, &hi) && isnan(lo), "an empty window");
+  ss_run_free(r);
+  ss_orbit_free(&o);
+  return check_result("fatigue_dense");
+}

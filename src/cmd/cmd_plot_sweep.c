@@ -11,8 +11,12 @@ static const ss_series_info *sweep_series(cmd_session *s, const plot_opts *o,
   *kept = -1;
   if (o->series) {
     const ss_series_info *si = ss_series_find(o->series);
-    for (int k = 0; k < sp->nseries; k++)
+    /* a sweep without a transient kept no attractor, whatever its series list */
+    for (int k = 0; k < sp->nseries && sp->transient; k++)
       if (sp->series[k] == si) *kept = k;
+    if (!sp->transient)
+      fprintf(s->out, "plot sweep: the equilibrium's %s only; no attractor is drawn: the sweep "
+                      "ran no transient (sweep ... transient T computes it)\n", si->name);
     if (sp->transient && *kept < 0) {
       ss_sbuf lb = SS_SBUF_INIT;
       for (int k = 0; k < sp->nseries; k++) ss_sb_printf(&lb, "%s%s", k ? ", " : "", sp->series[k]->name);

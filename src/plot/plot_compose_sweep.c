@@ -90,7 +90,10 @@ static void sweep_values(sweep_data *d, const ss_sweep_spec *sp, const ss_sweep_
         d->nuns++;
       }
     }
-    if (kept >= 0 && pt->done && pt->sim_status == SS_OK) {
+    /* the attractor only where a transient computed it (issue 25: a sweep
+     * without one drew its unset columns as zeros) */
+    if (kept >= 0 && sp->transient && kept < sp->nseries && pt->done && pt->sim_status == SS_OK &&
+        isfinite(pt->smin[kept]) && isfinite(pt->smax[kept])) {
       d->amin[i] = pt->smin[kept];
       d->amax[i] = pt->smax[kept];
       d->nattr++;
@@ -205,6 +208,8 @@ static void sweep_caption(ss_sbuf *cb, int nbound, const ss_sweep_spec *sp,
   if (nattr)
     ss_sb_printf(cb, " and min/max of %s on the attractor of a %g s transient after t = %g s",
               si->name, sp->t_end, sp->t_settle);
+  else
+    ss_sb_printf(cb, "; no attractor: %s", sp->transient ? "no transient of the sweep ended" : "the sweep ran no transient");
   ss_sb_printf(cb, "; below: the largest real part sigma of its eigenvalues");
   if (nbound) ss_sb_printf(cb, "; %d stability boundaries marked", nbound);
   ss_sb_printf(cb, "; other parameters: ");

@@ -556,5 +556,14 @@ check("4 series (units in the legend)" in text, f"many.pdf: a short y label: {te
 check("s1 (m/s)" in text.replace("s 1", "s1") or "(m/s)" in text, f"many.pdf: units in the legend: {text!r}")
 clean()
 
+# A sweep without a transient (issue 25 item 3): the equilibrium's Mshaft,
+# no attractor drawn nor in the legend, and the command says why.
+rc, out, err = sh("sweep M0 14000 17000 3; plot sweep to sw.pdf series Mshaft")
+eq((rc, err), (0, ""), "plot sweep series Mshaft without a transient: status")
+text = pdf_text(path("sw.pdf"))
+check("attractor" not in text and "equilibrium, stable" in text, f"sw.pdf legend: {text!r}")
+check("no attractor is drawn: the sweep ran no transient" in out, f"the command says why: {out!r}")
+clean()
+
 shutil.rmtree(WORK, ignore_errors=True)
 done("test_plot")

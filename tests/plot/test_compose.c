@@ -207,7 +207,30 @@ static void test_sweep(void) {
         CHECK(pb->items[i].n == 7 && pb->items[i].y[3] == sw.pts[3].sigma, "sigma drawn");
     CHECK(has(cap, "Sweep of M0 from 14000 to 17000 Nm (7 points): w1 of the tracked"), "%s", cap);
     CHECK(nb == 1 && has(cap, "; 1 stability boundaries marked"), "%d: %s", nb, cap);
-    CHECK(!has(cap, "attractor"), "no transient: %s", cap);
+    CHECK(has(cap, "no attractor: the sweep ran no transient"), "no transient: %s", cap);
+  }
+  free(cap);
+  ss_figure_free(fig);
+  /* issue 25 item 3: the spec lists Mshaft among its series but ran no
+   * transient: the figure draws the equilibrium's Mshaft and no attractor
+   * (it drew open and filled triangles at 0 with a legend entry) */
+  CHECK(sp.nseries >= 2 && sp.series[1] == ss_series_find("Mshaft") && !sp.transient,
+        "the default spec keeps Mshaft, without a transient");
+  cap = NULL;
+  fig = ss_compose_sweep(&sp, &sw, b, nb, ss_series_find("Mshaft"), 1, &o, &cap, &e);
+  CHECK(fig != NULL, "%s", e.msg);
+  if (fig) {
+    const ss_panel *pa = ss_figure_panel(fig, 0);
+    for (size_t i = 0; i < pa->nitems; i++) {
+      const item *it = &pa->items[i];
+      CHECK(!has(it->label, "attractor"), "legend entry %s", it->label);
+      if (it->kind != IT_SERIES) continue;
+      CHECK(it->style.marker != SS_MARKER_TRIANGLE, "an attractor's markers drawn");
+      for (size_t k = 0; k < it->n; k++)
+        CHECK(!isfinite(it->y[k]) || it->y[k] > 15000, "Mshaft %g Nm drawn at M0 %g", it->y[k],
+              it->x[k]);
+    }
+    CHECK(has(cap, "no attractor"), "%s", cap);
   }
   free(cap);
   ss_figure_free(fig);

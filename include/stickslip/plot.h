@@ -188,6 +188,11 @@ int ss_panel_add_phase(ss_panel *p, const double *x, const double *y, size_t n,
  * (0 = 0.25).  Spans with the same label share one legend entry. */
 int ss_panel_add_xspan(ss_panel *p, double x0, double x1, int color, double opacity,
                        const char *label);
+/* The same over a part of the height only: from top to bottom, fractions of
+ * the axes box from its top (0 <= top < bottom <= 1), so that two kinds of
+ * span can be told apart where they are too dense to resolve. */
+int ss_panel_add_xspan_part(ss_panel *p, double x0, double x1, double top, double bottom,
+                            int color, double opacity, const char *label);
 
 /* One marker at (x, y) with an optional annotation (markup, small text at
  * anchor) and an optional legend label.  Points with the same legend label

@@ -76,12 +76,24 @@ typedef struct span_ctx {
   double off;
   int color;
   const char *label;
+  double top, bottom; /* the part of the height shaded */
 } span_ctx;
 
 static void add_xspan(double a, double b, void *v) {
   span_ctx *c = v;
-  ss_panel_add_xspan(c->pa, a + c->off, b + c->off, c->color, 0.22, c->label);
+  ss_panel_add_xspan_part(c->pa, a + c->off, b + c->off, c->top, c->bottom, c->color, 0.22,
+                          c->label);
 }
+
+static void count_span(double a, double b, void *v) {
+  (void)a, (void)b;
+  ++*(size_t *)v;
+}
+
+/* More stick phases than a figure resolves (one in ~8 px of 1000): the two
+ * wheels' shadings would blend into a colour the legend does not have, so
+ * wheel 1 is shaded in the upper half of the panel and wheel 2 in the lower. */
+enum { DENSE_SPANS = 120 };
 
 static void time_caption(ss_sbuf *cb, const ss_run *r, const ss_compose_opts *o, double t0,
                          double t1, const size_t nspan[2]) {
@@ -112,10 +124,15 @@ static void time_caption(ss_sbuf *cb, const ss_run *r, const ss_compose_opts *o,
 static void time_panel(ss_panel *pa, const ss_compose_opts *o, int p, const ss_run *r,
                        const double *x, double *y, size_t k0, size_t k1, size_t nspan[2]) {
   double off = o->t_offset, t0 = r->t[k0], t1 = r->t[k1];
+  size_t all = 0;
+  for (int w = 0; w < 2; w++) ss_run_stick_spans(r, w, t0, t1, count_span, &all);
+  int halves = all > DENSE_SPANS;
   for (int w = 0; w < 2; w++) {
-    char lab[32];
-    snprintf(lab, sizeof lab, "wheel %d stuck", w + 1);
-    span_ctx c = {pa, off, ssi_wheel_color(w), p == 0 ? lab : NULL};
+    char lab[64];
+    snprintf(lab, sizeof lab, "wheel %d stuck%s", w + 1,
+             halves ? (w ? " (lower half)" : " (upper half)") : "");
+    span_ctx c = {pa, off, ssi_wheel_color(w), p == 0 ? lab : NULL, halves && w ? 0.5 : 0,
+                  halves && !w ? 0.5 : 1};
     nspan[w] = ss_run_stick_spans(r, w, t0, t1, add_xspan, &c);
   }
   ss_sbuf yb = SS_SBUF_INIT;

@@ -172,8 +172,40 @@ static void sweep_upper(ss_panel *pa, const sweep_data *d, const ss_sweep_spec *
 /* sigma below, the stability boundaries in both panels, the axes. */
 static void sweep_lower(ss_panel *pa, ss_panel *pb, const sweep_data *d, const ss_boundary *bound,
                         int nbound, const ss_sweep_spec *sp, const ss_series_info *si) {
-  ss_style sgs = {.color = SS_COLOR_BLACK, .width = 1.4, .marker = SS_MARKER_CIRCLE,
-                  .marker_size = 3};
+  /* sigma as computed: a marker at each point, joined where the line
+   * does not contradict the computation: between points of one sign, and
+   * through a computed boundary (sigma = 0 there) between points of both;
+   * a sign change without a boundary found in it stays a gap (a straight
+   * line would put the zero where nothing was computed) */
+  size_t n = d->n, m = 0;
+  double *lx = malloc(sizeof(double) * (4 * n + 1)), *ly = lx ? lx + 2 * n : NULL;
+  if (lx) {
+    for (size_t i = 0; i < n; i++) {
+      if (!isfinite(d->sg[i])) continue;
+      if (i > 0 && isfinite(d->sg[i - 1])) {
+        double s0 = d->sg[i - 1], s1 = d->sg[i], x0 = d->x[i - 1], x1 = d->x[i];
+        if ((s0 < 0) != (s1 < 0)) {
+          double xb = NAN;
+          for (int k = 0; k < nbound; k++)
+            if (bound[k].param == sp->p1 && (bound[k].x - x0) * (bound[k].x - x1) <= 0)
+              xb = bound[k].x;
+          if (isfinite(xb)) {
+            lx[m] = xb, ly[m++] = 0;
+          } else {
+            lx[m] = NAN, ly[m++] = NAN;
+          }
+        }
+      } else if (m > 0) {
+        lx[m] = NAN, ly[m++] = NAN;
+      }
+      lx[m] = d->x[i], ly[m++] = d->sg[i];
+    }
+    ss_style sgl = {.color = SS_COLOR_BLACK, .width = 1.4};
+    ss_panel_add_series(pb, lx, ly, m, &sgl, NULL);
+    free(lx);
+  }
+  ss_style sgs = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_CIRCLE, .marker_size = 3,
+                  .no_line = 1};
   ss_panel_add_series(pb, d->x, d->sg, d->n, &sgs, NULL);
   ss_style zl = {.color = SS_COLOR_GREY, .width = 0.8};
   ss_panel_add_hline(pb, 0, &zl, NULL, NULL);

@@ -303,6 +303,14 @@ int ss_panel_add_phase(ss_panel *p, const double *x, const double *y, size_t n,
 
 int ss_panel_add_xspan(ss_panel *p, double x0, double x1, int color, double opacity,
                        const char *label) {
+  return ss_panel_add_xspan_part(p, x0, x1, 0, 1, color, opacity, label);
+}
+
+int ss_panel_add_xspan_part(ss_panel *p, double x0, double x1, double top, double bottom,
+                            int color, double opacity, const char *label) {
+  if (!(top >= 0 && bottom <= 1 && top < bottom))
+    return fail_g(p->fig, "shaded span: part from %g of the height, need 0 <= top < bottom <= 1",
+                  top);
   if (!isfinite(x0) || !isfinite(x1))
     return fail(p->fig, SS_EINVAL, "shaded span '%s' has a non-finite end", label ? label : "");
   ss_style st = {.color = color == SS_COLOR_AUTO ? SS_COLOR_GREY : color,
@@ -311,6 +319,8 @@ int ss_panel_add_xspan(ss_panel *p, double x0, double x1, int color, double opac
   if (!it) return SS_ENOMEM;
   it->x0 = fmin(x0, x1);
   it->x1 = fmax(x0, x1);
+  it->y0 = top;
+  it->y1 = bottom;
   return finish_item(p, it, label, NULL);
 }
 

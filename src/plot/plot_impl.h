@@ -78,6 +78,11 @@ int ssi_fig_fail(ss_figure *fig, ss_error *err);
 
 /* Renders fig on cr whose user space is in points, w_pt x h_pt, with
  * px_per_pt device pixels per point (for decimation and crisp lines). */
+/* The y range the renderer gives a panel without a fixed one, for at most
+ * maxt ticks (the data's, widened to a smallest span relative to its values,
+ * padded and rounded to ticks); returns the ticks to use. */
+int ssi_auto_yrange(const ss_panel *p, int maxt, double *lo, double *hi);
+
 int ssi_render(ss_figure *fig, cairo_t *cr, double w_pt, double h_pt, double px_per_pt,
                ss_error *err);
 

@@ -207,6 +207,22 @@ static void data_range(const ss_panel *p, int axis, double *lo, double *hi) {
   *hi = b;
 }
 
+/* The smallest span an automatic axis shows, relative to the size of its
+ * values: differences below it are rounding or solver noise (a period of
+ * 0.165823 s that varies by 4e-8 s between two shootings), which an axis
+ * spanning just them would show as real.  A narrower range is widened about
+ * its middle. */
+#define MIN_REL_SPAN 1e-5
+
+static void min_span(double *lo, double *hi) {
+  if (!(isfinite(*lo) && isfinite(*hi) && *hi >= *lo)) return;
+  double need = MIN_REL_SPAN * fmax(fabs(*lo), fabs(*hi));
+  if (*hi - *lo >= need || need == 0) return;
+  double mid = 0.5 * (*lo + *hi);
+  *lo = mid - 0.5 * need;
+  *hi = mid + 0.5 * need;
+}
+
 /* Widens a data range by 1% on each side so that curves do not run along
  * the frame (a value exactly on a tick then gets one more tick of room). */
 static void pad_range(double *lo, double *hi) {
@@ -279,6 +295,17 @@ static const item *panel_grid(const ss_panel *p) {
   for (size_t k = 0; k < p->nitems; k++)
     if (p->items[k].kind == IT_HEATMAP || p->items[k].kind == IT_CATEGORIES) return &p->items[k];
   return NULL;
+}
+
+int ssi_auto_yrange(const ss_panel *p, int maxt, double *lo, double *hi) {
+  data_range(p, 1, lo, hi);
+  if (panel_grid(p)) {
+    if (!(*lo < *hi)) ss_ticks_widen(lo, hi, maxt);
+    return maxt;
+  }
+  min_span(lo, hi);
+  pad_range(lo, hi);
+  return auto_range(lo, hi, maxt);
 }
 
 static void collect_legend(const ss_panel *p, pbox *b) {
@@ -421,13 +448,7 @@ static double y_axes(rctx *rc, layout *L) {
     if (p->fixed_y) {
       b->ylo = p->ylo, b->yhi = p->yhi;
     } else {
-      data_range(p, 1, &b->ylo, &b->yhi);
-      if (panel_grid(p)) {
-        if (!(b->ylo < b->yhi)) ss_ticks_widen(&b->ylo, &b->yhi, maxt);
-      } else {
-        pad_range(&b->ylo, &b->yhi);
-        maxt = auto_range(&b->ylo, &b->yhi, maxt);
-      }
+      maxt = ssi_auto_yrange(p, maxt, &b->ylo, &b->yhi);
     }
     axis_ticks(b->ylo, b->yhi, maxt, &b->yt);
     ytw = fmax(ytw, max_label_width(rc, &b->yt, f));
@@ -1095,7 +1116,8 @@ static void draw_under(rctx *rc, const ss_panel *p, const pbox *b, ss_error *err
     if (it->kind == IT_XSPAN) {
       double x0 = X(b, it->x0), x1 = X(b, it->x1);
       if (x1 - x0 < 0.3) x1 = x0 + 0.3;
-      cairo_rectangle(cr, rnd(x0), b->y, rnd(x1) - rnd(x0), b->h);
+      double ya = rnd(b->y + it->y0 * b->h), yb = rnd(b->y + it->y1 * b->h);
+      cairo_rectangle(cr, rnd(x0), ya, rnd(x1) - rnd(x0), yb - ya);
       set_color(cr, it->style.color, it->style.opacity);
       cairo_fill(cr);
     } else if (it->kind == IT_HEATMAP || it->kind == IT_CATEGORIES) {
@@ -1177,6 +1199,30 @@ static int draw_items(rctx *rc, const ss_panel *p, const pbox *b, ss_error *err)
   return rc_;
 }
 
+/* The markers of points on the box's edge (a sweep's first and last value)
+ * again without the clip, which cut them in half. */
+static void draw_edge_markers(cairo_t *cr, const ss_panel *p, const pbox *b) {
+  for (size_t k = 0; k < p->nitems; k++) {
+    const item *it = &p->items[k];
+    if (it->style.marker == SS_MARKER_NONE) continue;
+    const double *xs = it->x, *ys = it->y;
+    size_t n = it->n;
+    if (it->kind == IT_POINT)
+      xs = &it->x0, ys = &it->y0, n = 1;
+    else if (it->kind != IT_SERIES)
+      continue;
+    double r = 0.5 * (it->style.marker_size > 0 ? it->style.marker_size : 5) + 1;
+    for (size_t i = 0; i < n; i++) {
+      if (!isfinite(xs[i]) || !isfinite(ys[i])) continue;
+      if (xs[i] < b->xlo || xs[i] > b->xhi || ys[i] < b->ylo || ys[i] > b->yhi) continue;
+      double px = X(b, xs[i]), py = Y(b, ys[i]);
+      if (px - b->x > r && b->x + b->w - px > r && py - b->y > r && b->y + b->h - py > r) continue;
+      if (it->kind == IT_SERIES) px = rnd(px), py = rnd(py);
+      draw_markers(cr, &it->style, &px, &py, 1);
+    }
+  }
+}
+
 /* Annotations (unclipped, kept inside the box). */
 static void draw_annotations(rctx *rc, const ss_panel *p, const pbox *b) {
   double f = rc->font;
@@ -1191,7 +1237,9 @@ static void draw_annotations(rctx *rc, const ss_panel *p, const pbox *b) {
     } else if (it->kind == IT_VLINE && it->x0 >= b->xlo && it->x0 <= b->xhi) {
       draw_annotation(rc, b, it->annot, SS_ANCHOR_SE, X(b, it->x0), b->y, 0.3 * f);
     } else if (it->kind == IT_HLINE && it->y0 >= b->ylo && it->y0 <= b->yhi) {
-      draw_annotation(rc, b, it->annot, SS_ANCHOR_NW, b->x + b->w, Y(b, it->y0), 0.3 * f);
+      /* clear of the frame's inward ticks (0.45 f) on the right */
+      draw_annotation(rc, b, it->annot, SS_ANCHOR_NW, b->x + b->w - 0.5 * f, Y(b, it->y0),
+                      0.3 * f);
     }
   }
 }
@@ -1249,6 +1297,7 @@ static int draw_panel(rctx *rc, const layout *L, int pi, ss_error *err) {
   int rc_ = draw_items(rc, p, b, err);
   cairo_restore(cr);
   if (rc_) return rc_;
+  draw_edge_markers(cr, p, b);
   draw_annotations(rc, p, b);
   draw_frame(cr, b, 0.45 * rc->font);
   draw_labels(rc, p, b);

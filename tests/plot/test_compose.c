@@ -201,10 +201,26 @@ static void test_sweep(void) {
           pb->xlabel);
     CHECK(count_items(pa, IT_VLINE) == (size_t)nb && count_items(pb, IT_VLINE) == (size_t)nb,
           "%d boundaries", nb);
-    CHECK(count_items(pb, IT_SERIES) == 1, "sigma");
-    for (size_t i = 0; i < pb->nitems; i++)
-      if (pb->items[i].kind == IT_SERIES)
-        CHECK(pb->items[i].n == 7 && pb->items[i].y[3] == sw.pts[3].sigma, "sigma drawn");
+    CHECK(count_items(pb, IT_SERIES) == 2, "sigma: its line and its points");
+    for (size_t i = 0; i < pb->nitems; i++) {
+      const item *it = &pb->items[i];
+      if (it->kind != IT_SERIES) continue;
+      if (it->style.marker != SS_MARKER_NONE) {
+        CHECK(it->n == 7 && it->y[3] == sw.pts[3].sigma, "sigma's points drawn");
+        continue;
+      }
+      /* issue 25 item 14: the line crosses zero only at a computed boundary
+       * (it crossed near 14750 with the boundary at 15138.6) */
+      for (size_t k = 1; k < it->n; k++) {
+        double y0 = it->y[k - 1], y1 = it->y[k];
+        if (!isfinite(y0) || !isfinite(y1) || (y0 < 0) == (y1 < 0)) continue;
+        double xz = y1 == 0 ? it->x[k] : y0 == 0 ? it->x[k - 1] : NAN;
+        int at_bound = 0;
+        for (int j = 0; j < nb; j++) at_bound |= xz == b[j].x;
+        CHECK(at_bound, "sigma's line crosses 0 between %g and %g, not at a boundary",
+              it->x[k - 1], it->x[k]);
+      }
+    }
     CHECK(has(cap, "Sweep of M0 from 14000 to 17000 Nm (7 points): w1 of the tracked"), "%s", cap);
     CHECK(nb == 1 && has(cap, "; 1 stability boundaries marked"), "%d: %s", nb, cap);
     CHECK(has(cap, "no attractor: the sweep ran no transient"), "no transient: %s", cap);
@@ -285,6 +301,68 @@ static void test_map(void) {
   ss_sweep_result_free(&sw);
 }
 
+/* Issue 25 item 14: an axis spans at least 1e-5 of its values (a period
+ * that two shootings give 4e-8 s apart was drawn over the whole height);
+ * a wide range is left as it is. */
+static void test_axis_span(void) {
+  ss_error e;
+  ss_figure *fig = ss_figure_new(1, &e);
+  ss_panel *pa = ss_figure_panel(fig, 0);
+  double x[2] = {15300, 15300}, y[2] = {0.16582300, 0.16582304};
+  ss_style st = {.marker = SS_MARKER_CIRCLE, .no_line = 1};
+  ss_panel_add_series(pa, x, y, 2, &st, NULL);
+  double lo, hi;
+  ssi_auto_yrange(pa, 8, &lo, &hi);
+  CHECK(hi - lo >= 1e-5 * 0.16582304 && lo <= y[0] && hi >= y[1], "y axis %.10g .. %.10g", lo, hi);
+  CHECK((y[1] - y[0]) / (hi - lo) < 0.05, "the noise takes %.0f%% of the axis",
+        100 * (y[1] - y[0]) / (hi - lo));
+  ss_figure_free(fig);
+  fig = ss_figure_new(1, &e);
+  pa = ss_figure_panel(fig, 0);
+  double w[2] = {3.2, 4.1191334};
+  ss_panel_add_series(pa, x, w, 2, &st, NULL);
+  ssi_auto_yrange(pa, 8, &lo, &hi);
+  CHECK(lo <= 3.2 && lo >= 3.0 && hi >= 4.1191334 && hi <= 4.2 + 1e-12, "w1 axis %g .. %g", lo, hi);
+  ss_figure_free(fig);
+}
+
+/* Issue 25 item 14: a long run's stick phases (two wheels, denser than the
+ * figure resolves) are shaded in a half of the panel each, not over each
+ * other (where they blended into a brown the legend does not have); a short
+ * run's over the whole height. */
+static void test_dense_spans(const ss_run *shortrun) {
+  ss_params p;
+  ss_params_default(&p);
+  ss_run *r = NULL;
+  ss_error e;
+  CHECK(ss_simulate(&p, 40.0, NULL, &r, &e) == SS_OK && r, "%s", e.msg);
+  const ss_run *runs[2] = {shortrun, r};
+  for (int k = 0; k < 2 && r; k++) {
+    ss_compose_opts o = {.nseries = 1, .npanels = 1};
+    o.series[0] = ss_series_find("w1");
+    ss_figure *fig = ss_compose_time(runs[k], &o, NULL, &e);
+    CHECK(fig != NULL, "%s", e.msg);
+    if (!fig) continue;
+    const ss_panel *pa = ss_figure_panel(fig, 0);
+    size_t n[2] = {0, 0};
+    for (size_t i = 0; i < pa->nitems; i++) {
+      const item *it = &pa->items[i];
+      if (it->kind != IT_XSPAN) continue;
+      int w = it->style.color == SS_COLOR_BLUE ? 0 : 1;
+      n[w]++;
+      double top = k == 0 ? 0 : w ? 0.5 : 0, bottom = k == 0 ? 1 : w ? 1 : 0.5;
+      CHECK(it->y0 == top && it->y1 == bottom, "run %d, wheel %d: span over %g .. %g of the height",
+            k, w + 1, it->y0, it->y1);
+    }
+    CHECK(n[0] > 0 && n[1] > 0 && (k == 0 || n[0] + n[1] > 200), "spans %zu, %zu", n[0], n[1]);
+    if (k == 1) CHECK(count_labels(pa, "wheel 1 stuck (upper half)") >= 1 &&
+                      count_labels(pa, "wheel 2 stuck (lower half)") >= 1 &&
+                      count_labels(pa, "wheel 1 stuck") == 0, "the legend says which half");
+    ss_figure_free(fig);
+  }
+  ss_run_free(r);
+}
+
 int main(void) {
   ss_params p;
   ss_params_default(&p);
@@ -294,11 +372,13 @@ int main(void) {
   if (r) {
     test_time(r);
     test_phase(r);
+    test_dense_spans(r);
   }
   ss_run_free(r);
   test_characteristic(&p);
   test_friction(&p);
   test_sweep();
   test_map();
+  test_axis_span();
   return check_result("plot_compose");
 }

@@ -68,20 +68,31 @@ static int branch_steady(ss_panel *pa, const ss_branches *B, int shown_leg[8]) {
                 "steady state, unstable", sh);
     free(v);
   }
+  /* the Hopf points' and folds' values in their legend entries, not as
+   * labels beside the markers, where they ran over the curves */
+  ss_sbuf lab[2] = {SS_SBUF_INIT, SS_SBUF_INIT};
+  int cnt[2] = {0, 0};
+  for (int i = 0; i < B->nsp; i++) {
+    const ss_branch_special *sp = &B->sp[i];
+    int hopf = sp->kind == SS_SP_HOPF;
+    char nb[32];
+    ss_sb_printf(&lab[hopf], "%s%s", cnt[hopf]++ ? ", " : "", ssi_plot_num(sp->x, 6, nb, sizeof nb));
+  }
+  char head[2][160];
+  for (int h = 0; h < 2; h++)
+    snprintf(head[h], sizeof head[h], "%s at %s = %s", h ? (cnt[1] > 1 ? "Hopf points" : "Hopf point")
+             : (cnt[0] > 1 ? "folds of steady states" : "fold of steady states"),
+             B->param->symbol, ss_sb_str(&lab[h]) ? ss_sb_str(&lab[h]) : "");
   for (int i = 0; i < B->nsp; i++) {
     const ss_branch_special *sp = &B->sp[i];
     int hopf = sp->kind == SS_SP_HOPF;
     ss_style pst = {.color = SS_COLOR_BLACK, .marker = hopf ? SS_MARKER_CIRCLE : SS_MARKER_TRIANGLE,
                     .marker_size = 8, .marker_open = 1, .width = 1.4};
-    char ann[64], nb[32];
-    snprintf(ann, sizeof ann, "%s %s", hopf ? "H" : "LP", ssi_plot_num(sp->x, 6, nb, sizeof nb));
-    /* neighbouring points' labels on alternate sides */
-    ss_panel_add_point(pa, sp->x, sp->w, &pst, ann, i % 2 ? SS_ANCHOR_NW : SS_ANCHOR_SE,
-                       shown_leg[hopf ? 6 : 7]++ ? NULL
-                       : hopf                    ? "Hopf point (H)"
-                                                 : "fold of steady states (LP)");
+    ss_panel_add_point(pa, sp->x, sp->w, &pst, NULL, SS_ANCHOR_NE,
+                       shown_leg[hopf ? 6 : 7]++ ? NULL : head[hopf]);
     nsp++;
   }
+  ss_sb_free(&lab[0]), ss_sb_free(&lab[1]);
   return nsp;
 }
 
@@ -93,8 +104,11 @@ static double at_lambda(const ss_cycle_point *A, const ss_cycle_point *q, double
 
 /* The branch of cycles: max and min of w1, the largest free multiplier
  * below, the special points marked; returns how many of those. */
+enum { MANY_POINTS = 60 };
+#define MU_CUT 3.0
+
 static int branch_cycles(ss_panel *pa, ss_panel *pb, const ss_cycle_branch *b,
-                         int shown_leg[8]) {
+                         int shown_leg[8], int *mu_cut) {
   static const char *const kname[] = {"", "fold of cycles (LPC)", "branch point (BP)",
                                       "period doubling (PD)", "Neimark-Sacker (NS)",
                                       "event sequence changes"};
@@ -105,7 +119,7 @@ static int branch_cycles(ss_panel *pa, ss_panel *pb, const ss_cycle_branch *b,
   size_t n = b->n;
   /* the vertices: every point, and each located change of stability at its
    * value (interpolated between its neighbours) */
-  bvert *v = malloc(sizeof *v * (n + (size_t)b->nspecial + 1));
+  bvert *v = calloc(n + (size_t)b->nspecial + 1, sizeof *v);
   double *x = malloc(sizeof(double) * n), *mu = malloc(sizeof(double) * n);
   size_t m = 0;
   if (v && x && mu) {
@@ -128,11 +142,23 @@ static int branch_cycles(ss_panel *pa, ss_panel *pb, const ss_cycle_branch *b,
     int sh[2] = {0, 0};
     draw_bverts(pa, v, m, 1, SS_COLOR_BLACK, "cycle, stable (max and min of w1)",
                 "cycle, unstable", sh);
-    ss_style ms = {.color = SS_COLOR_BLACK, .width = 1.4, .marker = SS_MARKER_CIRCLE,
+    /* a marker per cycle while they are told apart; many points: the line
+     * alone, thinner (177 made a thick blob) */
+    ss_style ms = {.color = SS_COLOR_BLACK, .width = n > MANY_POINTS ? 1.0 : 1.4,
+                   .marker = n > MANY_POINTS ? SS_MARKER_NONE : SS_MARKER_CIRCLE,
                    .marker_size = 3};
     ss_panel_add_series(pb, x, mu, n, &ms, NULL);
     ss_style one = {.color = SS_COLOR_GREY, .width = 0.8};
     ss_panel_add_hline(pb, 1, &one, NULL, NULL);
+    /* an axis cut at MU_CUT: on a linear axis to 30 the stable part (< 1)
+     * was squeezed into one line */
+    double top = 0;
+    for (size_t i = 0; i < n; i++)
+      if (isfinite(mu[i])) top = fmax(top, mu[i]);
+    if (top > MU_CUT) {
+      ss_panel_set_yrange(pb, 0, MU_CUT);
+      *mu_cut = 1;
+    }
   }
   free(x), free(mu);
   /* special points: a marker on the w1-max curve at the located value */
@@ -172,14 +198,14 @@ ss_figure *ss_compose_branch(const ss_cycle_branch *b, const char *cycle_label,
   if (!fig) return NULL;
   ss_panel *pa = ss_figure_panel(fig, 0), *pb = hc ? ss_figure_panel(fig, 1) : NULL;
   if (hc) ss_panel_set_height(pa, 2.2);
-  int shown_leg[8] = {0}, nsp = 0;
+  int shown_leg[8] = {0}, nsp = 0, mu_cut = 0;
   if (B) nsp += branch_steady(pa, B, shown_leg);
-  if (b) nsp += branch_cycles(pa, pb, b, shown_leg);
+  if (b) nsp += branch_cycles(pa, pb, b, shown_leg, &mu_cut);
   ss_sbuf xb = SS_SBUF_INIT;
   ssi_param_axis(&xb, param);
   ss_panel_set_xlabel(hc ? pb : pa, ss_sb_str(&xb));
   ss_panel_set_ylabel(pa, SSI_PHID "<sub>1</sub> (rad/s)");
-  if (pb) ss_panel_set_ylabel(pb, "largest free |\u03bc|");
+  if (pb) ss_panel_set_ylabel(pb, mu_cut ? "largest free |\u03bc| (cut at 3)" : "largest free |\u03bc|");
   ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
   if (pb) ss_panel_set_legend(pb, SS_LEGEND_NONE);
   ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;

@@ -363,6 +363,41 @@ static void test_dense_spans(const ss_run *shortrun) {
   ss_run_free(r);
 }
 
+/* Issue 25 item 14: a branch of 177 cycles whose multiplier grows to 30:
+ * the |mu| axis is cut at 3 (the stable part below 1 was one line) and
+ * drawn without a marker per cycle (a thick blob); 7 cycles keep theirs. */
+static void test_branch_many(const ss_params *p) {
+  for (int k = 0; k < 2; k++) {
+    size_t n = k ? 177 : 7;
+    ss_cycle_branch b;
+    memset(&b, 0, sizeof b);
+    b.param = ss_param_find("M0");
+    b.n = n;
+    b.pt = calloc(n, sizeof *b.pt);
+    for (size_t i = 0; i < n; i++) {
+      double f = (double)i / (double)(n - 1);
+      b.pt[i] = (ss_cycle_point){.lambda = 14500 + 2500 * f, .w1_min = 3.2, .w1_max = 3.8 + 0.2 * f,
+                                 .mu_max = 0.5 + 29.5 * f * f, .stability = f < 0.13 ? SS_STAB_STABLE : SS_STAB_UNSTABLE};
+    }
+    ss_compose_opts o = {0};
+    ss_error e;
+    ss_figure *fig = ss_compose_branch(&b, "M0=17000", NULL, p, &o, NULL, &e);
+    CHECK(fig != NULL, "%s", e.msg);
+    if (fig) {
+      const ss_panel *pb = ss_figure_panel(fig, 1);
+      CHECK(pb->fixed_y && pb->ylo == 0 && pb->yhi == 3, "|mu| axis %g .. %g (fixed %d)", pb->ylo,
+            pb->yhi, pb->fixed_y);
+      CHECK(has(pb->ylabel, "cut at 3"), "%s", pb->ylabel);
+      for (size_t i = 0; i < pb->nitems; i++)
+        if (pb->items[i].kind == IT_SERIES)
+          CHECK((pb->items[i].style.marker == SS_MARKER_NONE) == (k == 1), "%zu cycles: marker %d", n,
+                pb->items[i].style.marker);
+    }
+    ss_figure_free(fig);
+    free(b.pt);
+  }
+}
+
 int main(void) {
   ss_params p;
   ss_params_default(&p);
@@ -380,5 +415,6 @@ int main(void) {
   test_sweep();
   test_map();
   test_axis_span();
+  test_branch_many(&p);
   return check_result("plot_compose");
 }

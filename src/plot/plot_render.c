@@ -215,7 +215,8 @@ static void data_range(const ss_panel *p, int axis, double *lo, double *hi) {
 #define MIN_REL_SPAN 1e-5
 
 static void min_span(double *lo, double *hi) {
-  if (!(isfinite(*lo) && isfinite(*hi) && *hi >= *lo)) return;
+  /* a constant (lo == hi) is ss_ticks_widen's, in auto_range */
+  if (!(isfinite(*lo) && isfinite(*hi) && *hi > *lo)) return;
   double need = MIN_REL_SPAN * fmax(fabs(*lo), fabs(*hi));
   if (*hi - *lo >= need || need == 0) return;
   double mid = 0.5 * (*lo + *hi);

@@ -90,10 +90,12 @@ static void count_span(double a, double b, void *v) {
   ++*(size_t *)v;
 }
 
-/* More stick phases than a figure resolves (one in ~8 px of 1000): the two
+/* More stick phases than a figure resolves (more than one in two pixels
+ * of a 1000 px box: a 200 s run of the paper's case has 3600): the two
  * wheels' shadings would blend into a colour the legend does not have, so
- * wheel 1 is shaded in the upper half of the panel and wheel 2 in the lower. */
-enum { DENSE_SPANS = 120 };
+ * wheel 1 is shaded in the upper half of the panel and wheel 2 in the
+ * lower.  The paper's 10 s (180 phases) stays as it was. */
+enum { DENSE_SPANS = 500 };
 
 static void time_caption(ss_sbuf *cb, const ss_run *r, const ss_compose_opts *o, double t0,
                          double t1, const size_t nspan[2]) {

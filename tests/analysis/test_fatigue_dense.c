@@ -44,7 +44,7 @@ int main(void) {
   const ss_orbit_series *ow1 = ss_orbit_series_find(&o, "w1");
   const ss_orbit_series *oms = ss_orbit_series_find(&o, "Mshaft");
   CHECK(ow1 && oms, "the cycle's series");
-  /* MODEL.md section 6: the paper cycle's w1 peaks at 4.1191334 rad/s */
+  /* the paper cycle's w1 peaks at 4.1191334 rad/s (independent integrators agree to 1e-6) */
   CHECK_NEAR(ow1->max, 4.1191334, 1e-6);
 
   /* `run 5; fatigue run` at three output steps: within 0.5 % */

@@ -96,8 +96,9 @@ size_t ss_run_index(const ss_run *run, double t);
 
 /* The state ss_simulate starts from: the parameters' initial state at t = 0
  * with the modes it implies (a wheel at zero slip is stuck when the torque it
- * needs is inside the static bound, else it slides in that torque's
- * direction, not yet armed). */
+ * needs is strictly inside the static bound r Q tau(0+), else it slides in
+ * that torque's direction, not yet armed: with tau(0+) = 0 a wheel is never
+ * stuck). */
 void ss_sim_state_initial(const ss_params *p, ss_sim_state *st);
 /* The same mode rules for a given time and state (y is copied; a slip within
  * roundoff of zero is set to exactly zero). */
@@ -136,7 +137,8 @@ typedef int (*ss_event_fn)(void *ud, const ss_event *ev, const double y_before[S
                            const int mode_after[2]);
 
 /* Creates an integrator at `start` (validated: rates of stuck wheels must
- * be zero).  variational = 1 also integrates the fundamental matrix
+ * be zero; a wheel given stuck whose needed torque is not strictly inside its
+ * static bound starts sliding in that torque's direction, not armed).  variational = 1 also integrates the fundamental matrix
  * Phi' = J Phi of the mechanical state (identity at the start) and applies
  * the saltation matrix S = G + (f+ - G f-) grad(h)^T / (grad(h)^T f-) at
  * every event (doc/model.md section 6). */

@@ -177,6 +177,19 @@ static double slip(const ss_params *p, const double *y, int wheel) {
 /* Stick/slip modes: the exact treatment of a law set-valued at zero slip. */
 static int exact(const ss_params *p) { return ss_friction_modes(p); }
 
+/* Whether a wheel at zero slip that needs the torque Mn holds (is, or stays,
+ * stuck) under the static bound B = r Q tau(0+): strictly inside it.  A law
+ * with tau(0+) = 0 (tau0 = 0 with a flat zone) has then no stuck mode at all,
+ * and a wheel exactly at its bound slides: stuck there, its break-away root
+ * Mn -+ B would start at zero, where neither CVODE nor the Radau method sees
+ * it change sign, and the wheel would stay stuck with any torque. */
+static int holds(double Mn, double bound) { return fabs(Mn) < bound; }
+
+/* The sliding mode a wheel at zero slip that does not hold starts in: the
+ * direction of the torque it needs (forward for Mn = 0 at a zero bound; if
+ * the slip then goes the other way, the re-stick root turns it). */
+static int slide_mode(double Mn) { return Mn < 0 ? SS_BACKWARD : SS_FORWARD; }
+
 /* The model's functions read the controller's entries (SS_MA, SS_XI) only
  * when there is one (ss_state_size = SS_NY), so the solver's state goes to
  * them as it is; the field is written to the solver's vector directly when
@@ -603,7 +616,7 @@ static void add_method_stats(const ss_integrator *it, ss_stats *st) {
 }
 
 /* Initial modes: a wheel at zero slip is stuck when the torque it needs is
- * inside the bound, else it starts to slide (waiting) in that torque's
+ * strictly inside the bound (holds), else it starts to slide (waiting) in that torque's
  * direction; a sliding wheel is armed once it is outside the flat zone. */
 void ss_sim_state_from_y(const ss_params *p, double t, const double y[SS_NY], ss_sim_state *st) {
   double bound = p->r * p->Q * ss_tau_static(p);
@@ -616,7 +629,7 @@ void ss_sim_state_from_y(const ss_params *p, double t, const double y[SS_NY], ss
       st->mode[w] = s >= 0 ? SS_FORWARD : SS_BACKWARD;
     } else if (fabs(s) <= ZERO_SLIP_ULPS * DBL_EPSILON * p->v) { /* roundoff of w - v/r */
       double Mn = ss_needed_torque(p, w, st->y);
-      st->mode[w] = Mn > bound ? SS_FORWARD : Mn < -bound ? SS_BACKWARD : SS_STUCK;
+      st->mode[w] = holds(Mn, bound) ? SS_STUCK : slide_mode(Mn);
       st->y[SS_Z1 + w] = 0;
     } else {
       st->mode[w] = s > 0 ? SS_FORWARD : SS_BACKWARD;
@@ -679,9 +692,16 @@ static int integrator_new(const ss_params *p, const ss_sim_state *start, int var
   it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p),
            .flat = ss_law_flat(p), .ny = ss_state_size(p), .var = variational};
   it->c.pol = *pol;
+  /* a start stuck beyond its bound (a state from elsewhere: a Newton
+   * iterate, a law or bound changed since) slides from the start */
   for (int w = 0; w < 2; w++) {
-    it->c.mode[w] = start->mode[w];
-    it->c.armed[w] = start->armed[w];
+    double Mn = ss_needed_torque(p, w, it->st.y);
+    if (it->st.mode[w] == SS_STUCK && !holds(Mn, it->c.bound)) {
+      it->st.mode[w] = slide_mode(Mn);
+      it->st.armed[w] = 0;
+    }
+    it->c.mode[w] = it->st.mode[w];
+    it->c.armed[w] = it->st.armed[w];
   }
   it->g.n = (size_t)p->chat_n;
   it->g.t[0] = calloc(it->g.n, sizeof(double));
@@ -1034,7 +1054,7 @@ static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, 
     ev = SS_EV_ARM;
   } else {
     double Mn = ss_needed_torque(p, w, y);
-    if (fabs(Mn) <= c->bound) {
+    if (holds(Mn, c->bound)) {
       c->mode[w] = SS_STUCK;
       ev = SS_EV_STICK;
     } else if (from * Mn > 0) {

@@ -392,7 +392,8 @@ int ss_equilibria_find(const ss_params *p, const ss_analysis_opts *opt, ss_equil
   free(x);
   if (rc) return rc;
   for (int i = nb - 1; i >= 0 && !rc; i--) rc = add_sliding(p, -rb[i], tb[i], out, err);
-  if (!rc && ss_friction_modes(p) && 0.5 * p->u * fabs(p->M0) <= p->r * p->Q * ss_tau_static(p))
+  /* strictly inside the bound, as the simulator holds a wheel (none when tau(0+) = 0) */
+  if (!rc && ss_friction_modes(p) && 0.5 * p->u * fabs(p->M0) < p->r * p->Q * ss_tau_static(p))
     rc = add_stuck(p, out, err);
   for (int i = 0; i < nf && !rc; i++) rc = add_sliding(p, rf[i], tf[i], out, err);
   if (rc) return rc;

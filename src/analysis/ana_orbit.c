@@ -421,6 +421,13 @@ static void multipliers(const ss_params *p, ss_orbit *orb, const ss_orbit_opts *
         ord[i] = ord[j];
         ord[j] = t;
       }
+  /* Exact zeros come from stuck phases alone (a stuck phase erases its
+   * wheel's rate, MODEL.md section 6): the smallest multipliers below
+   * LOCKED_ABS are locked, at most one for each wheel that is stuck on the
+   * cycle; any other small multiplier (a regularised or creeping wheel's
+   * strong damping) is a free one with its value. */
+  int can_lock = 0;
+  for (int w = 0; w < 2; w++) can_lock += orb->nstick[w] > 0 || orb->x0.mode[w] == SS_STUCK;
   orb->nmult = NR;
   orb->n_locked = 0;
   orb->mu_max = 0;
@@ -429,16 +436,15 @@ static void multipliers(const ss_params *p, ss_orbit *orb, const ss_orbit_opts *
     orb->mult_re[r] = e[i].re;
     orb->mult_im[r] = e[i].im;
     orb->mult_abs[r] = hypot(e[i].re, e[i].im);
-    if (i == flow) {
-      orb->mult_kind[r] = SS_MULT_FLOW;
-    } else if (orb->mult_abs[r] < LOCKED_ABS) {
+    orb->mult_kind[r] = i == flow ? SS_MULT_FLOW : SS_MULT_FREE;
+  }
+  for (int r = NR - 1; r >= 0 && orb->n_locked < can_lock; r--)
+    if (orb->mult_kind[r] == SS_MULT_FREE && orb->mult_abs[r] < LOCKED_ABS) {
       orb->mult_kind[r] = SS_MULT_LOCKED;
       orb->n_locked++;
-    } else {
-      orb->mult_kind[r] = SS_MULT_FREE;
-      orb->mu_max = fmax(orb->mu_max, orb->mult_abs[r]);
     }
-  }
+  for (int r = 0; r < NR; r++)
+    if (orb->mult_kind[r] == SS_MULT_FREE) orb->mu_max = fmax(orb->mu_max, orb->mult_abs[r]);
   orb->stability = orb->mu_max < 1 - o->unit_tol   ? SS_STAB_STABLE
                    : orb->mu_max > 1 + o->unit_tol ? SS_STAB_UNSTABLE
                                                    : SS_STAB_NONHYPERBOLIC;

@@ -106,8 +106,14 @@ static void print_steady(cmd_session *s, const ss_branches *B, const ss_params *
   if (!ss_friction_modes(p)) {
     fprintf(s->out, "Stuck state: none with the %s law.\n", ss_friction_label(p));
   } else if (B->n_stuck == 0) {
-    fprintf(s->out,
-            "Stuck state (s = 0): nowhere in this range (it needs (u/2)|M0| <= r Q tau0)\n");
+    /* the bound's value, unless the branch varies it */
+    const char *nm = B->param->name;
+    int varies = !strcmp(nm, "r") || !strcmp(nm, "Q") || !strcmp(nm, "tau0");
+    double bd = p->r * p->Q * ss_tau_static(p);
+    char bb[64] = "";
+    if (!varies) snprintf(bb, sizeof bb, " = %.1f Nm", bd);
+    fprintf(s->out, "Stuck state (s = 0): nowhere in this range (it needs (u/2)|M0| < r Q tau(0+)%s%s)\n",
+            bb, !varies && !(bd > 0) ? ": with tau(0+) = 0 no wheel can stick" : "");
   } else {
     for (int i = 0; i < B->n_stuck; i++) {
       const ss_stuck_interval *q = &B->stuck[i];

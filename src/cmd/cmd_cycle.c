@@ -74,7 +74,10 @@ static void print_cycle(cmd_session *s, const char *label, const ss_orbit *o, co
     fputs(e, s->out);
     col += w;
   }
-  fprintf(s->out, "\n              (s after the section; the arming restarts are left out)\n");
+  if (col == 14)
+    fprintf(s->out, "none: no wheel sticks or passes through zero slip on the cycle\n");
+  else
+    fprintf(s->out, "\n              (s after the section; the arming restarts are left out)\n");
   const ss_orbit_series *m = ss_orbit_series_find(o, "Mshaft");
   if (m)
     fprintf(s->out, "  Mshaft      peak |Mshaft| %.1f Nm; min %s, max %s,\n"

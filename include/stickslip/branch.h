@@ -109,9 +109,15 @@ void ss_cycle_branch_free(ss_cycle_branch *b);
  *   from them: the lowest p1 of a stable cycle of that branch (the located
  *     stability change that bounds the lowest stable part: Neimark-Sacker,
  *     period doubling, a fold or branch point; the Hopf point itself when the
- *     small cycle is stable, a supercritical Hopf point), the lowest fold of
- *     cycles, and the hysteresis band Hopf - stable onset (negative when the
- *     stable cycles begin above the Hopf point: no hysteresis there).
+ *     small cycle is stable, a supercritical Hopf point), the lowest p1 of a
+ *     stable stick-slip cycle (one with a stick phase), the interval where a
+ *     cycle without stick is stable (an oscillation of the sliding drive, not
+ *     stick-slip), the lowest fold of cycles, and the hysteresis band Hopf -
+ *     the stable stick-slip onset (negative when the stable stick-slip cycles
+ *     begin above the Hopf point: no hysteresis there);
+ *   where the drive's last stable state below stick-slip ends without a
+ *     stable stick-slip cycle of the branch there, what it does just above
+ *     (probed by transients: irregular stick-slip, a cycle of another branch).
  * Each value is located on its own branch (to the continuation's location
  * tolerance), not read off a grid.  The rows run on `threads` threads (each
  * continuation uses a second thread for its parameter derivative). */
@@ -124,10 +130,26 @@ typedef struct ss_onset_opts {
                          on up to this fraction above the Hopf point (0.3) */
   ss_cycle_branch_opts branch; /* the continuation (defaults, ds_max 0.2) */
   int threads;        /* 0: the online cores */
+  int probes;         /* at most this many transients probe how stick-slip
+                         begins (ss_onset_point.onset; 8, 0: none) */
   const volatile sig_atomic_t *stop;
 } ss_onset_opts;
 
 void ss_onset_opts_default(ss_onset_opts *o);
+
+/* How stick-slip begins where the drive leaves its last stable state below it
+ * (rolling at the Hopf point, or the stable oscillation without stick at its
+ * upper end): what the drive does just above (ss_onset_point.onset). */
+enum {
+  SS_ONSET_UNKNOWN = 0,   /* not determined (the probe failed or was stopped) */
+  SS_ONSET_CYCLE = 1,     /* a stable stick-slip cycle of the branch exists there
+                             (stick_min <= onset_at): no probe needed */
+  SS_ONSET_IRREGULAR = 2, /* irregular stick-slip motion: no stable cycle */
+  SS_ONSET_OTHER = 3,     /* a stable stick-slip cycle of another branch */
+  SS_ONSET_SLIDING = 4,   /* a stable cycle without stick of another branch */
+  SS_ONSET_STEADY = 5,    /* the motion settles to a steady state */
+  SS_ONSET_UNSETTLED = 6  /* a small motion still drifting after the transients */
+};
 
 typedef struct ss_onset_point {
   double x2;          /* p2's value */
@@ -137,16 +159,46 @@ typedef struct ss_onset_point {
   double hopf_freq;   /* Hz */
   int subcritical;    /* 1: the small cycle lies where the steady state is
                          stable (unstable cycle, hysteresis possible); 0: supercritical */
-  double stable_min;  /* lowest p1 of a stable cycle on the branch (NaN: none) */
+  double stable_min;  /* lowest p1 of a stable cycle on the branch, with or
+                         without stick (NaN: none) */
   int stable_kind;    /* what bounds it: SS_CP_* or 0 for the Hopf point itself */
   double stable_period; /* s, the cycle there */
   int stable_sticks[2]; /* stick entries a period of each wheel there */
-  double stick_min;   /* lowest p1 of a stable cycle with a stick phase (NaN:
-                         none on the branch; above stable_min when the stable
-                         small cycle of a supercritical Hopf point slides) */
+  double stick_min;   /* lowest p1 of a stable stick-slip cycle (a cycle with a
+                         stick phase) on the branch (NaN: none) */
+  int stick_kind;     /* what bounds it: SS_CP_* (SS_CP_EVENTS: a stable cycle
+                         starts sticking there), -1 the branch's last point */
+  double stick_period; /* s, the cycle there */
+  /* the stable oscillation of the sliding drive: a cycle of the branch without
+   * stick, stable for p1 in [slide_lo, slide_hi] (the stable small cycle of a
+   * supercritical Hopf point); NaN when the branch has none */
+  double slide_lo, slide_hi;
+  int slide_kind;     /* what ends it at slide_hi: SS_CP_* (SS_CP_EVENTS: it
+                         starts sticking, and is a stick-slip cycle above),
+                         -1 the branch's end */
   double fold;        /* lowest fold of cycles (NaN: none) */
   double fold_period; /* s */
-  double band;        /* hopf - stable_min: the hysteresis band (NaN unknown) */
+  double band;        /* hopf - stick_min: the hysteresis band, where stable
+                         rolling and stable stick-slip coexist (negative: the
+                         branch's stable stick-slip begins above the Hopf point;
+                         NaN: no stable stick-slip cycle on the branch) */
+  /* how stick-slip begins: where the last stable state below it ends
+   * (onset_at: the Hopf point, or slide_hi), and what the drive does just
+   * above: SS_ONSET_CYCLE when the branch has a stable stick-slip cycle there;
+   * otherwise attractors probed at onset_at + k * 0.2% (k = 1 .. 8, each
+   * from the previous one's end, the first from the oscillation's state or
+   * from eq 19) until two in a row are stable stick-slip cycles of one
+   * family: IRREGULAR when a probe below them is irregular or they reach
+   * cycles that do not continue into each other */
+  int onset;          /* SS_ONSET_* (see probe_onset in ana_onset.c) */
+  double onset_at;
+  double probe_at;    /* p1 of the first probe (NaN: none) */
+  int probe_n;        /* probes below periodic stick-slip */
+  double probe_w1_min, probe_w1_max; /* rad/s, w1 over those probes' attractors */
+  double periodic_from; /* the first of two probes in a row on stable stick-slip
+                           cycles of one family (NaN: none up to probe_to) */
+  double periodic_period; /* s, that cycle */
+  double probe_to;    /* the last value probed */
   int reached;        /* the branch came back above the Hopf point by margin */
   size_t npoints;     /* cycles on the branch */
   char end[640];      /* why the branch ended */
@@ -173,6 +225,16 @@ int ss_onset_curve(const ss_params *p, const ss_param_info *p1, const ss_param_i
 int ss_onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_opts *o,
                 ss_onset_point *out, ss_cycle_branch *branch, ss_error *err);
 void ss_onset_free(ss_onset *o);
+/* "stick-slip cycle", "irregular", "cycle off the branch", "cycle without
+ * stick", "steady", "unsettled" or "unknown" for SS_ONSET_*. */
+const char *ss_onset_kind_name(int k);
+/* The row in words (p1 its PARAM1): the oscillation without stick and the
+ * interval where it is stable, how stick-slip begins (a stable cycle and the
+ * band, or irregular motion and where it becomes periodic), the branch's own
+ * stable stick-slip.  The command, the files, the figure and the report use
+ * it, so that they say the same. */
+void ss_onset_describe(const ss_onset_point *r, const ss_param_info *p1, char *buf,
+                       size_t size);
 
 /* ---- 6. Branches: continuation of steady states ------------------------------
  * The sliding steady states (both wheels at the same slip s) solve

@@ -10,6 +10,13 @@
 #include <string.h>
 
 #include "ana_internal.h"
+#include "stickslip/attractor.h"
+
+/* The probes of what the drive does where its last stable state below
+ * stick-slip ends (ss_onset_point.onset): at most PROBES values PROBE_STEP
+ * (relative) apart above it. */
+#define PROBES 8
+#define PROBE_STEP 2e-3
 
 void ss_onset_opts_default(ss_onset_opts *o) {
   memset(o, 0, sizeof *o);
@@ -20,6 +27,7 @@ void ss_onset_opts_default(ss_onset_opts *o) {
   o->branch.ds_max = 0.2;
   o->branch.max_points = 600;
   o->threads = 0;
+  o->probes = PROBES;
   o->stop = NULL;
 }
 
@@ -34,9 +42,13 @@ static void row_clear(ss_onset_point *r, double x2) {
   memset(r, 0, sizeof *r);
   r->x2 = x2;
   r->hopf = r->hopf_freq = r->stable_min = r->stable_period = r->fold = r->fold_period = NAN;
-  r->band = r->stick_min = NAN;
+  r->band = r->stick_min = r->stick_period = r->slide_lo = r->slide_hi = NAN;
+  r->onset_at = r->probe_at = r->probe_w1_min = r->probe_w1_max = NAN;
+  r->periodic_from = r->periodic_period = r->probe_to = NAN;
+  r->probe_n = 0;
+  r->onset = SS_ONSET_UNKNOWN;
   r->subcritical = -1;
-  r->stable_kind = -1;
+  r->stable_kind = r->stick_kind = r->slide_kind = -1;
 }
 
 /* The lowest point where a forward-slip branch of the steady states loses
@@ -61,10 +73,28 @@ static int find_hopf(const ss_params *p, const ss_param_info *p1, double from1, 
   return rc;
 }
 
-/* The lowest fold, the lowest stable cycle and the lowest sticking stable
- * cycle of branch b, where lower than what out holds.  from_hopf: b starts
- * at the Hopf point lamH (a stable first point: the Hopf point bounds it). */
-static void scan(const ss_cycle_branch *bp, int from_hopf, double lamH, ss_onset_point *out) {
+static int stable_pt(const ss_cycle_point *q) { return q->stability == SS_STAB_STABLE; }
+static int sticks_pt(const ss_cycle_point *q) { return q->nstick[0] || q->nstick[1]; }
+
+/* The special point located between points i-1 and i of b that changes the
+ * cycles' stability (events = 0: any kind but an event change) or their
+ * sticking (events = 1); NULL when none was located there. */
+static const ss_cycle_special *between(const ss_cycle_branch *b, size_t i, int events) {
+  for (int k = 0; k < b->nspecial; k++) {
+    const ss_cycle_special *sp = &b->special[k];
+    if (sp->point == i && (sp->kind == SS_CP_EVENTS) == events) return sp;
+  }
+  return NULL;
+}
+
+/* The lowest fold, the lowest stable cycle, the lowest stable stick-slip
+ * cycle and the lowest interval of stable cycles without stick of branch b,
+ * where lower than what out holds.  from_hopf: b starts at the Hopf point
+ * lamH (a stable first point: the Hopf point bounds it).  *slide_last (may
+ * be NULL) receives the index of the highest point of the interval without
+ * stick that out holds, when b gave it. */
+static void scan(const ss_cycle_branch *bp, int from_hopf, double lamH, ss_onset_point *out,
+                 int *slide_last) {
   const ss_cycle_branch b = *bp;
   /* the lowest fold; the lowest end of a stable part of the branch */
   for (int i = 0; i < b.nspecial; i++) {
@@ -95,25 +125,122 @@ static void scan(const ss_cycle_branch *bp, int from_hopf, double lamH, ss_onset
    * event change where sticking starts */
   double sbest = isnan(out->stick_min) ? INFINITY : out->stick_min;
   for (size_t i = 0; i < b.n; i++)
-    if (b.pt[i].stability == SS_STAB_STABLE && (b.pt[i].nstick[0] || b.pt[i].nstick[1]))
-      sbest = fmin(sbest, b.pt[i].lambda);
+    if (stable_pt(&b.pt[i]) && sticks_pt(&b.pt[i]) && b.pt[i].lambda < sbest)
+      sbest = b.pt[i].lambda, out->stick_kind = -1, out->stick_period = b.pt[i].period;
   for (int i = 0; i < b.nspecial; i++) {
     const ss_cycle_special *sp = &b.special[i];
     if (sp->point < 1 || sp->point >= b.n) continue;
     const ss_cycle_point *A = &b.pt[sp->point - 1], *B = &b.pt[sp->point];
-    int sa = A->stability == SS_STAB_STABLE, sb = B->stability == SS_STAB_STABLE;
-    int ka = A->nstick[0] || A->nstick[1], kb = B->nstick[0] || B->nstick[1];
+    int sa = stable_pt(A), sb = stable_pt(B), ka = sticks_pt(A), kb = sticks_pt(B);
     int hit = sp->kind == SS_CP_EVENTS ? sa && sb && ka != kb : sa != sb && (sa ? ka : kb);
-    if (hit) sbest = fmin(sbest, sp->lambda);
+    if (hit && sp->lambda < sbest)
+      sbest = sp->lambda, out->stick_kind = sp->kind, out->stick_period = sp->period;
   }
   if (isfinite(sbest)) out->stick_min = sbest;
+  /* the stable cycles without stick: each run of such points, its ends the
+   * located changes on either side (the Hopf point for the first point of a
+   * branch from it); the run with the lowest end */
+  for (size_t i = 0; i < b.n;) {
+    if (!stable_pt(&b.pt[i]) || sticks_pt(&b.pt[i])) {
+      i++;
+      continue;
+    }
+    size_t j = i;
+    while (j + 1 < b.n && stable_pt(&b.pt[j + 1]) && !sticks_pt(&b.pt[j + 1])) j++;
+    double lo, hi;
+    int hk = -1;
+    if (i == 0) {
+      lo = from_hopf ? lamH : b.pt[0].lambda;
+    } else {
+      const ss_cycle_special *sp = between(&b, i, stable_pt(&b.pt[i - 1]));
+      lo = sp ? sp->lambda : b.pt[i].lambda;
+    }
+    if (j + 1 >= b.n) {
+      hi = b.pt[j].lambda;
+    } else {
+      const ss_cycle_special *sp = between(&b, j + 1, stable_pt(&b.pt[j + 1]));
+      hi = sp ? sp->lambda : b.pt[j].lambda;
+      hk = sp ? sp->kind : -1;
+    }
+    if (isnan(out->slide_lo) || fmin(lo, hi) < out->slide_lo) {
+      out->slide_lo = fmin(lo, hi), out->slide_hi = fmax(lo, hi), out->slide_kind = hk;
+      if (slide_last) *slide_last = (int)j;
+    }
+    i = j + 1;
+  }
   if (isfinite(best) && at) {
     out->stable_min = best;
     out->stable_kind = kind;
     out->stable_period = per;
     out->stable_sticks[0] = at->nstick[0], out->stable_sticks[1] = at->nstick[1];
-    out->band = lamH - best;
   }
+}
+
+/* How stick-slip begins where the drive's last stable state below it ends
+ * (onset_at): SS_ONSET_CYCLE when the branch has a stable stick-slip cycle
+ * there; else the attractors at onset_at + k * PROBE_STEP |onset_at| (k = 1,
+ * 2, ...), each from the previous one's end (the first from `from`, NULL:
+ * eq 19), until two in a row are stable stick-slip cycles of one family
+ * (periods within PERIOD_SAME): periodic stick-slip from the first of them.
+ * Below that the motion is irregular when a probe is irregular or when the
+ * probes reach stable cycles that do not continue from one value to the next
+ * (long stick phases, periods jumping: the windows of an irregular motion);
+ * else the onset is what the first probe reached.  probe_w1_* span w1 over
+ * the probes below periodic stick-slip. */
+#define PERIOD_SAME 0.1
+static void probe_onset(const ss_params *p, const ss_param_info *p1, const ss_sim_state *from,
+                        int probes, const volatile sig_atomic_t *stop, ss_onset_point *out) {
+  double x = out->onset_at;
+  if (isfinite(out->stick_min) && out->stick_min <= x + 1e-9 * fabs(x)) {
+    out->onset = SS_ONSET_CYCLE;
+    return;
+  }
+  ss_attractor_opts ao;
+  ss_attractor_opts_default(&ao);
+  double dx = PROBE_STEP * fmax(fabs(x), 1), prev_T = NAN, prev_x = NAN;
+  double w_lo = INFINITY, w_hi = -INFINITY, pw_lo = NAN, pw_hi = NAN;
+  int irregular = 0, first = SS_ONSET_UNKNOWN, n = 0;
+  ss_sim_state s;
+  for (int k = 1; k <= probes; k++) {
+    ss_params q = *p;
+    double xk = x + k * dx;
+    if (ss_param_set(&q, p1, xk, NULL)) break;
+    ss_attractor a;
+    ss_error e;
+    if (ss_attractor_find(&q, from, &ao, stop, &a, &e) != SS_OK || a.kind == SS_ATT_FAILED ||
+        a.kind == SS_ATT_NONE)
+      break;
+    out->probe_to = xk;
+    n++;
+    int sticks = a.nstick[0] || a.nstick[1], cyc = a.kind == SS_ATT_CYCLE && sticks;
+    if (k == 1) {
+      out->probe_at = xk;
+      first = a.kind == SS_ATT_IRREGULAR   ? SS_ONSET_IRREGULAR
+              : a.kind == SS_ATT_STEADY    ? SS_ONSET_STEADY
+              : a.kind == SS_ATT_UNSETTLED ? SS_ONSET_UNSETTLED
+              : sticks                     ? SS_ONSET_OTHER
+                                           : SS_ONSET_SLIDING;
+    }
+    irregular |= a.kind == SS_ATT_IRREGULAR;
+    if (cyc && fabs(a.period - prev_T) <= PERIOD_SAME * prev_T) {
+      out->periodic_from = prev_x, out->periodic_period = prev_T;
+      n -= 2; /* the two of the family */
+      break;
+    }
+    /* w1 over the probes so far, but for the last (it may start the family) */
+    w_lo = fmin(w_lo, pw_lo), w_hi = fmax(w_hi, pw_hi);
+    pw_lo = a.w1_min, pw_hi = a.w1_max;
+    prev_T = cyc ? a.period : NAN, prev_x = xk;
+    if (a.kind == SS_ATT_STEADY) break;
+    s = a.end;
+    s.t = 0;
+    from = &s;
+  }
+  if (isnan(out->periodic_from)) w_lo = fmin(w_lo, pw_lo), w_hi = fmax(w_hi, pw_hi);
+  if (n > 0) out->probe_w1_min = w_lo, out->probe_w1_max = w_hi;
+  out->probe_n = n;
+  /* cycles that do not continue into each other below the periodic stick-slip */
+  out->onset = irregular || (first == SS_ONSET_OTHER && n >= 2) ? SS_ONSET_IRREGULAR : first;
 }
 
 static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_opts *opt,
@@ -201,15 +328,17 @@ static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_
   out->npoints = b.n;
   out->reached = rc ? 0 : b.reached;
   snprintf(out->end, sizeof out->end, "%s", b.end);
-  scan(&b, sub >= 0, lamH, out);
+  int slide_last = -1;
+  scan(&b, sub >= 0, lamH, out, &slide_last);
   if (rc) {
+    if (isfinite(out->stick_min)) out->band = lamH - out->stick_min;
     if (branch) *branch = b;
     else ss_cycle_branch_free(&b);
     return rc;
   }
-  /* no stable cycle up to the margin: the branch followed on, up to
-   * margin_max above the Hopf point */
-  if (isnan(out->stable_min) && b.reached && b.n && o.margin_max > o.margin) {
+  /* no stable stick-slip cycle up to the margin: the branch followed on, up
+   * to margin_max above the Hopf point */
+  if (isnan(out->stick_min) && b.reached && b.n && o.margin_max > o.margin) {
     const ss_cycle_point *L = &b.pt[b.n - 1];
     ss_params q2 = *p;
     ss_param_set(&q2, p1, L->lambda, NULL);
@@ -223,7 +352,10 @@ static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_
       double to2 = fmin(p1->max, lamH + o.margin_max * fabs(lamH));
       int rc2 = ss_cycle_continue(&q2, p1, to2, &o2, &bo2, o.stop, &b2, &e2);
       if (rc2 == SS_OK || rc2 == SS_EINTR) { /* stopped: the points so far, partial */
-        scan(&b2, 0, lamH, out);
+        int lo_before = isnan(out->slide_lo) ? 0 : 1;
+        double slo = out->slide_lo;
+        scan(&b2, 0, lamH, out, NULL);
+        if (!lo_before ? !isnan(out->slide_lo) : out->slide_lo != slo) slide_last = -1;
         out->npoints += b2.n;
         out->reached = rc2 ? 0 : b2.reached;
         snprintf(out->end, sizeof out->end, "%s", b2.end);
@@ -231,6 +363,7 @@ static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_
       }
       ss_cycle_branch_free(&b2);
       if (rc2 == SS_EINTR) {
+        if (isfinite(out->stick_min)) out->band = lamH - out->stick_min;
         ss_orbit_free(&o2);
         if (err) *err = e2;
         if (branch) *branch = b;
@@ -240,6 +373,23 @@ static int onset_at(const ss_params *p, const ss_param_info *p1, const ss_onset_
     }
     ss_orbit_free(&o2);
   }
+  if (isfinite(out->stick_min)) out->band = lamH - out->stick_min;
+  /* where the last stable state below stick-slip ends: the stable
+   * oscillation without stick that is there at the Hopf point (unless it
+   * turns into stick-slip itself), else rolling at the Hopf point */
+  ss_sim_state from;
+  const ss_sim_state *fp = NULL;
+  out->onset_at = lamH;
+  if (isfinite(out->slide_lo) && out->slide_lo <= lamH + 1e-9 * fabs(lamH) &&
+      out->slide_hi > lamH && out->slide_kind != SS_CP_EVENTS) {
+    out->onset_at = out->slide_hi;
+    if (slide_last >= 0) {
+      from = b.pt[slide_last].x0;
+      from.t = 0;
+      fp = &from;
+    }
+  }
+  probe_onset(p, p1, fp, o.probes, o.stop, out);
   out->status = SS_OK;
   if (branch) *branch = b;
   else ss_cycle_branch_free(&b);
@@ -330,4 +480,101 @@ int ss_onset_hopf_curve(const ss_onset *O, const ss_bif2 *H) {
     if (m && d / m < bd) bd = d / m, best = k;
   }
   return best;
+}
+
+/* ---- the row in words --------------------------------------------------------------- */
+
+const char *ss_onset_kind_name(int k) {
+  switch (k) {
+  case SS_ONSET_CYCLE: return "stick-slip cycle";
+  case SS_ONSET_IRREGULAR: return "irregular";
+  case SS_ONSET_OTHER: return "cycle off the branch";
+  case SS_ONSET_SLIDING: return "cycle without stick";
+  case SS_ONSET_STEADY: return "steady";
+  case SS_ONSET_UNSETTLED: return "unsettled";
+  default: return "unknown";
+  }
+}
+
+/* What bounds a stable part: a located special point's kind, 0 the Hopf
+ * point, -1 the branch's last point. */
+static const char *bound_words(int k) {
+  switch (k) {
+  case 0: return "the Hopf point";
+  case SS_CP_FOLD: return "a fold of cycles";
+  case SS_CP_STAB_REAL: return "a branch point";
+  case SS_CP_PD: return "a period doubling";
+  case SS_CP_NS: return "a Neimark-Sacker point";
+  case SS_CP_EVENTS: return "where it starts sticking";
+  default: return "the last cycle computed";
+  }
+}
+
+void ss_onset_describe(const ss_onset_point *r, const ss_param_info *p1, char *buf, size_t size) {
+  ss_sbuf b = SS_SBUF_INIT;
+  const char *n = p1->name, *u = p1->unit, *sp = *u ? " " : "";
+  if (r->status != SS_OK) {
+    ss_sb_printf(&b, "no result: %s", r->msg);
+  } else {
+    if (isfinite(r->slide_lo)) {
+      if (r->slide_lo == r->hopf)
+        ss_sb_printf(&b, "the cycle born at the Hopf point never sticks there: an oscillation of "
+                         "the sliding drive, stable from %s = %.2f to %.2f%s%s (%s); ",
+                     n, r->slide_lo, r->slide_hi, sp, u, bound_words(r->slide_kind));
+      else
+        ss_sb_printf(&b, "a cycle without stick (an oscillation of the sliding drive) is stable "
+                         "from %s = %.2f to %.2f%s%s; ", n, r->slide_lo, r->slide_hi, sp, u);
+    }
+    double X = r->onset_at;
+    switch (r->onset) {
+    case SS_ONSET_CYCLE:
+      ss_sb_printf(&b, "stick-slip begins as a stable cycle: stable stick-slip cycles from %s = "
+                       "%.2f%s%s (%s), ", n, r->stick_min, sp, u, bound_words(r->stick_kind));
+      if (r->band > 0)
+        ss_sb_printf(&b, "below the Hopf point: stable rolling and stable stick-slip coexist over "
+                         "a band of %.1f%s%s", r->band, sp, u);
+      else
+        ss_sb_printf(&b, "not below the Hopf point: no hysteresis band");
+      break;
+    case SS_ONSET_IRREGULAR:
+      ss_sb_printf(&b, "above %s = %.2f%s%s the drive sticks and slips irregularly (probed from "
+                       "%.2f%s%s: w1 %.4f .. %.4f rad/s, no cycle that lasts from one value to "
+                       "the next)", n, X, sp, u, r->probe_at, sp, u, r->probe_w1_min,
+                   r->probe_w1_max);
+      break;
+    case SS_ONSET_OTHER:
+      ss_sb_printf(&b, "above %s = %.2f%s%s the drive reaches a stable stick-slip cycle of "
+                       "another branch (at %.2f%s%s)", n, X, sp, u, r->probe_at, sp, u);
+      break;
+    case SS_ONSET_SLIDING:
+      ss_sb_printf(&b, "above %s = %.2f%s%s the drive reaches a stable cycle without stick of "
+                       "another branch (at %.2f%s%s)", n, X, sp, u, r->probe_at, sp, u);
+      break;
+    case SS_ONSET_STEADY:
+      ss_sb_printf(&b, "above %s = %.2f%s%s the motion settles to a steady state (at %.2f%s%s)",
+                   n, X, sp, u, r->probe_at, sp, u);
+      break;
+    case SS_ONSET_UNSETTLED:
+      ss_sb_printf(&b, "above %s = %.2f%s%s a small motion still drifts after the transients "
+                       "(at %.2f%s%s)", n, X, sp, u, r->probe_at, sp, u);
+      break;
+    default:
+      ss_sb_printf(&b, "what the drive does above %s = %.2f%s%s was not determined", n, X, sp, u);
+      break;
+    }
+    if (r->onset != SS_ONSET_CYCLE && r->onset != SS_ONSET_UNKNOWN) {
+      if (isfinite(r->periodic_from))
+        ss_sb_printf(&b, "; periodic stick-slip from about %.2f%s%s (a stable cycle of %.4g s)",
+                     r->periodic_from, sp, u, r->periodic_period);
+      else
+        ss_sb_printf(&b, "; no periodic stick-slip up to %.2f%s%s", r->probe_to, sp, u);
+      if (isfinite(r->stick_min))
+        ss_sb_printf(&b, "; the branch's own stick-slip cycles are stable from %.2f%s%s (band "
+                         "%.1f%s%s)", r->stick_min, sp, u, r->band, sp, u);
+      else
+        ss_sb_printf(&b, "; the branch has no stable stick-slip cycle, so no hysteresis band");
+    }
+  }
+  snprintf(buf, size, "%s", ss_sb_str(&b) ? ss_sb_str(&b) : "");
+  ss_sb_free(&b);
 }

@@ -96,48 +96,78 @@ static void print_rows(cmd_session *s, const onset_args *A, const ss_onset *O) {
                   "back %.0f%% above it):\n",
           p1->name, p2->name, cmd_fmt(A->from2, a, sizeof a), cmd_fmt(A->to2, b, sizeof b),
           *p2->unit ? " " : "", p2->unit, O->n, 100 * A->oo.margin);
-  const char *head[] = {p2->name, "Hopf", "f", "Hopf is", "stable cycle from", "bounded by",
-                        "sticking from", "fold", "band", "cycles"};
-  const char *unit[] = {p2->unit, p1->unit, "Hz", "", p1->unit, "", p1->unit, p1->unit, p1->unit, ""};
+  const char *head[] = {p2->name, "Hopf", "f", "Hopf is", "stable stick-slip from", "bounded by",
+                        "stable without stick", "fold", "band", "stick-slip begins", "cycles"};
+  const char *unit[] = {p2->unit, p1->unit, "Hz", "", p1->unit, "", p1->unit, p1->unit, p1->unit, "", ""};
   cmd_table t;
-  cmd_table_init(&t, 10, head, unit, "rrrlrlrrrr");
+  cmd_table_init(&t, 11, head, unit, "rrrlrlrrrlr");
   for (int i = 0; i < O->n; i++) {
     const ss_onset_point *r = &O->pt[i];
-    char c[10][48];
+    char c[11][48];
     snprintf(c[0], 48, "%.6g", r->x2);
-    const char *bn = isnan(r->stable_min) ? "-" : ss_fmt_onset_bound_name(r->stable_kind);
-    snprintf(c[9], 48, "%zu", r->npoints);
+    const char *bn = isnan(r->stick_min) ? "-" : ss_fmt_onset_bound_name(r->stick_kind);
+    if (isnan(r->slide_lo)) snprintf(c[6], 48, "-");
+    else snprintf(c[6], 48, "%.2f..%.2f", r->slide_lo, r->slide_hi);
+    snprintf(c[10], 48, "%zu", r->npoints);
     const char *row[] = {c[0], fmtv(r->hopf, "%.2f", c[1], 48), fmtv(r->hopf_freq, "%.2f", c[2], 48),
                          r->status == SS_OK || r->subcritical >= 0
                              ? ss_fmt_hopf_kind_name(r->subcritical)
                              : "-",
-                         fmtv(r->stable_min, "%.2f", c[4], 48), bn,
-                         fmtv(r->stick_min, "%.2f", c[6], 48), fmtv(r->fold, "%.2f", c[7], 48),
-                         fmtv(r->band, "%.1f", c[8], 48), c[9]};
+                         fmtv(r->stick_min, "%.2f", c[4], 48), bn, c[6],
+                         fmtv(r->fold, "%.2f", c[7], 48), fmtv(r->band, "%.1f", c[8], 48),
+                         r->status == SS_OK ? ss_onset_kind_name(r->onset) : "-", c[10]};
     cmd_table_row(&t, row);
   }
   cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
 }
 
-/* What the columns mean, the rows that failed or ended early, the tangent
- * construction's M0 and the Hopf curve. */
+/* The words of text after `first` columns already written, a blank before
+ * each, wrapped to width columns with `indent` blanks before the next lines. */
+static void print_wrapped(FILE *f, const char *text, int first, int indent, int width) {
+  int col = first;
+  for (const char *w = text; *w;) {
+    while (*w == ' ') w++;
+    const char *e = w;
+    while (*e && *e != ' ') e++;
+    int len = (int)(e - w);
+    if (!len) break;
+    if (col > indent && col + 1 + len > width) {
+      fprintf(f, "\n%*s", indent, "");
+      col = indent;
+    } else {
+      fputc(' ', f);
+      col++;
+    }
+    fprintf(f, "%.*s", len, w);
+    col += len;
+    w = e;
+  }
+  fputc('\n', f);
+}
+
+/* What the columns mean, each row in words (ss_onset_describe), the rows that
+ * ended early, the tangent construction's M0 and the Hopf curve. */
 static void print_notes(cmd_session *s, const onset_args *A, const ss_onset *O, const ss_bif2 *H,
                         int hc, double tM0) {
   const ss_param_info *p1 = A->p1, *p2 = A->p2;
-  fprintf(s->out, "  (Hopf: the steady state loses stability; stable cycle from: the lowest %s of a\n"
-                  "  stable cycle on that branch, and what bounds it; sticking from: the lowest\n"
-                  "  stable cycle with a stick phase; fold: the lowest fold of cycles, where the\n"
-                  "  unstable cycles end; band = Hopf - stable cycle from: stable rolling and a\n"
-                  "  stable cycle coexist there)\n",
+  fprintf(s->out, "  (Hopf: the steady state loses stability; stable stick-slip from: the lowest %s\n"
+                  "  of a stable cycle with a stick phase on that branch, and what bounds it; stable\n"
+                  "  without stick: where a cycle without stick, an oscillation of the sliding\n"
+                  "  drive, is stable; fold: the lowest fold of cycles, where the unstable cycles\n"
+                  "  end; band = Hopf - stable stick-slip from: stable rolling and stable\n"
+                  "  stick-slip coexist there; stick-slip begins: as a stable cycle, or what\n"
+                  "  transients just above the last stable state show)\n",
           p1->name);
   for (int i = 0; i < O->n; i++) {
     const ss_onset_point *r = &O->pt[i];
-    if (r->status != SS_OK)
-      fprintf(s->out, "  %s = %.6g: %s\n", p2->name, r->x2, r->msg);
-    else if (!r->reached)
-      fprintf(s->out, "  %s = %.6g: the branch ended early (%s): its values are bounds\n",
-              p2->name, r->x2, r->end);
+    char lead[64], text[1400];
+    int n = snprintf(lead, sizeof lead, "  %s = %.6g:", p2->name, r->x2);
+    ss_onset_describe(r, p1, text, sizeof text);
+    fputs(lead, s->out);
+    print_wrapped(s->out, text, n, 4, 80);
+    if (r->status == SS_OK && !r->reached)
+      fprintf(s->out, "    (the branch ended early: %s; its values are bounds)\n", r->end);
   }
   if (!isnan(tM0))
     fprintf(s->out, "The tangent construction's limit M0 = 2 m_R/u = %.1f Nm does not depend on Km.\n", tM0);

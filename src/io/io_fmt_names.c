@@ -88,6 +88,7 @@ const char *ss_fmt_onset_bound_name(int k) {
   case SS_CP_STAB_REAL: return "branch point";
   case SS_CP_PD: return "period doubling";
   case SS_CP_NS: return "Neimark-Sacker";
+  case SS_CP_EVENTS: return "starts sticking";
   default: return "branch end";
   }
 }

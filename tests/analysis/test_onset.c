@@ -48,6 +48,14 @@ static void test_curve(void) {
   CHECK_NEAR(a->fold, 13506, 1.5);
   CHECK_NEAR(a->band, a->hopf - a->stable_min, 1e-9);
   CHECK(a->band > 210 && a->band < 227, "hysteresis band %g", a->band);
+  /* the paper's row: its stable cycle from the NS point is stick-slip, so
+   * stick-slip begins there as a cycle, and no cycle without stick is stable */
+  CHECK(a->stick_kind == SS_CP_NS && a->band == a->hopf - a->stick_min, "stick-slip bound %d",
+        a->stick_kind);
+  CHECK(isnan(a->slide_lo) && a->onset == SS_ONSET_CYCLE && a->onset_at == a->hopf &&
+            isnan(a->probe_at),
+        "no oscillation without stick (%g), onset %d at %g, probe %g", a->slide_lo, a->onset,
+        a->onset_at, a->probe_at);
   CHECK(a->stick_min == a->stable_min && a->stable_sticks[0] == 1 && a->stable_sticks[1] == 1,
         "the stable cycle there sticks (wheels %d/%d) from %g", a->stable_sticks[0],
         a->stable_sticks[1], a->stick_min);
@@ -100,6 +108,50 @@ static void test_curve(void) {
   ss_onset_free(&on);
 }
 
+/* Issue 25 item 6a: at Km = -14000 the Hopf point (15664.51) is supercritical
+ * and the small cycle born there never sticks: it is an oscillation of the
+ * sliding drive, stable up to its Neimark-Sacker point near 15671 (a fold
+ * follows at 15672.1), and above it the drive sticks and slips irregularly
+ * (w1 3.19 .. 4.32 rad/s at 15700).  The row used to give "stable cycle from
+ * 15664.51, bounded by Hopf point, band 0": the band counted the cycle
+ * without stick as stick-slip. */
+static void test_sliding_onset(void) {
+  ss_params p;
+  ss_params_default(&p);
+  p.Km = -14000;
+  ss_onset_point r;
+  ss_error e = {0, ""};
+  const ss_param_info *M0 = ss_param_find("M0");
+  int rc = ss_onset_at(&p, M0, NULL, &r, NULL, &e);
+  CHECK(rc == SS_OK, "onset at Km -14000: %s", e.msg);
+  printf("Km -14000: Hopf %.3f (%s), stable cycle from %.3f (kind %d), without stick stable "
+         "%.3f .. %.3f (end kind %d), stable stick-slip from %.3f (kind %d), band %.1f, fold %.2f; "
+         "onset at %.3f: kind %d, probe at %.2f w1 %.4f .. %.4f, periodic from %.2f (T %.5f s), "
+         "probed to %.2f\n",
+         r.hopf, r.subcritical ? "subcritical" : "supercritical", r.stable_min, r.stable_kind,
+         r.slide_lo, r.slide_hi, r.slide_kind, r.stick_min, r.stick_kind, r.band, r.fold,
+         r.onset_at, r.onset, r.probe_at, r.probe_w1_min, r.probe_w1_max, r.periodic_from,
+         r.periodic_period, r.probe_to);
+  CHECK_NEAR(r.hopf, 15664.51, 0.01);
+  CHECK(r.subcritical == 0, "supercritical: %d", r.subcritical);
+  /* the oscillation without stick, stable from the Hopf point to its NS point */
+  CHECK(r.slide_lo == r.hopf, "without stick stable from %g", r.slide_lo);
+  CHECK(r.slide_hi > 15670.5 && r.slide_hi < 15671.5 && r.slide_kind == SS_CP_NS,
+        "without stick stable up to %g (kind %d)", r.slide_hi, r.slide_kind);
+  /* it is not stick-slip: no band at the Hopf point */
+  CHECK(!(r.stick_min <= r.slide_hi), "stable stick-slip from %g", r.stick_min);
+  CHECK(isnan(r.band) || r.band < 0, "band %g", r.band);
+  CHECK(isnan(r.stick_min) ? isnan(r.band) : r.band == r.hopf - r.stick_min, "band %g", r.band);
+  /* above it the drive sticks and slips irregularly */
+  CHECK(r.onset_at == r.slide_hi && r.onset == SS_ONSET_IRREGULAR, "onset at %g: kind %d",
+        r.onset_at, r.onset);
+  CHECK(r.probe_at > r.slide_hi && r.probe_at < r.slide_hi + 40, "probed at %g", r.probe_at);
+  CHECK(r.probe_w1_min < 3.2 && r.probe_w1_max > 4.2, "irregular w1 %g .. %g", r.probe_w1_min,
+        r.probe_w1_max);
+  CHECK(isnan(r.periodic_from) || (r.periodic_from > r.probe_at && r.periodic_from < 16000),
+        "periodic from %g", r.periodic_from);
+}
+
 /* The branch from the Hopf point of the paper case to M0 = 30000. */
 static void test_hopf_branch(void) {
   ss_params p;
@@ -149,5 +201,6 @@ int main(int argc, char **argv) {
   const char *only = argc > 1 ? argv[1] : "";
   if (!*only || !strcmp(only, "curve")) test_curve();
   if (!*only || !strcmp(only, "hopf")) test_hopf_branch();
+  if (!*only || !strcmp(only, "sliding")) test_sliding_onset();
   return check_result("test_onset");
 }

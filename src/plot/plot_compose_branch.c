@@ -227,15 +227,22 @@ ss_figure *ss_compose_onset(const ss_onset *O, const ss_params *p, const ss_curv
     free(x), free(yh), free(ys), free(yk), free(yf), free(lo);
     return mem ? NULL : ssi_no_memory(err);
   }
-  int nband = 0, nstick = 0;
-  for (int i = 0; i < n; i++) {
+  int nband = 0, nstick = 0, nirr = 0;
+  double *yi = malloc(sizeof(double) * n), *yp = malloc(sizeof(double) * n);
+  for (int i = 0; i < n && yi && yp; i++) {
     const ss_onset_point *r = &O->pt[i];
     x[i] = r->x2;
-    yh[i] = r->hopf, ys[i] = r->stable_min, yf[i] = r->fold;
-    yk[i] = r->stick_min != r->stable_min ? r->stick_min : NAN;
+    /* the lowest stable stick-slip cycle; the upper end of a stable
+     * oscillation without stick; where stick-slip begins irregularly, and
+     * where the transients above it become periodic */
+    yh[i] = r->hopf, ys[i] = r->stick_min, yf[i] = r->fold;
+    yk[i] = isfinite(r->slide_lo) ? r->slide_hi : NAN;
     nstick += !isnan(yk[i]);
-    /* the band where stable rolling and a stable cycle coexist */
-    lo[i] = r->band > 0 ? r->stable_min : NAN;
+    yi[i] = r->onset == SS_ONSET_IRREGULAR ? r->onset_at : NAN;
+    yp[i] = r->onset == SS_ONSET_IRREGULAR ? r->periodic_from : NAN;
+    nirr += !isnan(yi[i]);
+    /* the band where stable rolling and stable stick-slip coexist */
+    lo[i] = r->band > 0 ? r->stick_min : NAN;
     nband += !isnan(lo[i]);
   }
   ss_panel *pa = ss_figure_panel(fig, 0);
@@ -255,12 +262,21 @@ ss_figure *ss_compose_onset(const ss_onset *O, const ss_params *p, const ss_curv
   }
   ss_panel_add_series(pa, x, yh, (size_t)n, &hm, hopf ? NULL : "Hopf point");
   ss_style ss = {.color = SS_COLOR_BLUE, .width = 1.8, .marker = SS_MARKER_DIAMOND, .marker_size = 7};
-  ss_panel_add_series(pa, x, ys, (size_t)n, &ss, "lowest stable cycle");
+  ss_panel_add_series(pa, x, ys, (size_t)n, &ss, "lowest stable stick-slip cycle");
   if (nstick) {
     ss_style ks = {.color = SS_COLOR_SKYBLUE, .width = 1.2, .dash = SS_DASH_DOTTED,
                    .marker = SS_MARKER_SQUARE, .marker_size = 5};
-    ss_panel_add_series(pa, x, yk, (size_t)n, &ks, "lowest stable cycle that sticks");
+    ss_panel_add_series(pa, x, yk, (size_t)n, &ks, "oscillation without stick stable up to");
   }
+  if (nirr && yi && yp) {
+    ss_style is = {.color = SS_COLOR_PURPLE, .marker = SS_MARKER_CROSS, .marker_size = 7,
+                   .no_line = 1};
+    ss_panel_add_series(pa, x, yi, (size_t)n, &is, "irregular stick-slip from");
+    ss_style ps = {.color = SS_COLOR_GREEN, .marker = SS_MARKER_PLUS, .marker_size = 7,
+                   .no_line = 1};
+    ss_panel_add_series(pa, x, yp, (size_t)n, &ps, "periodic stick-slip from (transients)");
+  }
+  free(yi), free(yp);
   ss_style fs = {.color = SS_COLOR_VERMILLION, .width = 1.4, .dash = SS_DASH_DASHED,
                  .marker = SS_MARKER_TRIANGLE, .marker_size = 6};
   ss_panel_add_series(pa, x, yf, (size_t)n, &fs, "fold of cycles");
@@ -282,9 +298,14 @@ ss_figure *ss_compose_onset(const ss_onset *O, const ss_params *p, const ss_curv
   ssi_set_title(fig, o->title, ss_sb_str(&tb));
   ss_sb_printf(&cb, "Onset of stick-slip in %s over %s (%d values, each located on the branch of "
                  "cycles continued from its Hopf point): the Hopf point of the steady state, the "
-                 "lowest %s of a stable cycle, the lowest fold of cycles%s, the hysteresis band "
-                 "between the first two shaded%s; other parameters: ",
-            O->p1->name, O->p2->name, n, O->p1->name, nstick ? ", the lowest sticking stable cycle" : "",
+                 "lowest %s of a stable stick-slip cycle, the lowest fold of cycles%s%s, the "
+                 "hysteresis band between the first two shaded (stable rolling and stable "
+                 "stick-slip)%s; other parameters: ",
+            O->p1->name, O->p2->name, n, O->p1->name,
+            nstick ? ", where a cycle without stick (an oscillation of the sliding drive) stops "
+                     "being stable" : "",
+            nirr ? ", where stick-slip begins as irregular motion and where transients above it "
+                   "become periodic" : "",
             isfinite(tangent_M0) ? ", the tangent construction's M0" : "");
   ssi_caption_params_x(&cb, p, O->p1, O->p2);
   ss_sb_free(&xb), ss_sb_free(&yb);

@@ -52,7 +52,7 @@ static int map_curves(ss_panel *pa, const ss_bif2 *H, const ss_onset *O, const s
            *x2 = malloc(sizeof(double) * n), *y2 = malloc(sizeof(double) * n);
     if (x && y && x2 && y2) {
       for (int i = 0; i < n; i++) {
-        double a = O->pt[i].stable_min, f = O->pt[i].fold, b = O->pt[i].x2;
+        double a = O->pt[i].stick_min, f = O->pt[i].fold, b = O->pt[i].x2;
         x[i] = swap ? b : a, y[i] = swap ? a : b;
         x2[i] = swap ? b : f, y2[i] = swap ? f : b;
       }
@@ -60,7 +60,7 @@ static int map_curves(ss_panel *pa, const ss_bif2 *H, const ss_onset *O, const s
                      .marker_size = 6};
       ss_style fs = {.color = SS_COLOR_VERMILLION, .width = 1.4, .dash = SS_DASH_DASHED,
                      .marker = SS_MARKER_TRIANGLE, .marker_size = 5};
-      ss_panel_add_series(pa, x, y, (size_t)n, &st, "lowest stable cycle (branch onset)");
+      ss_panel_add_series(pa, x, y, (size_t)n, &st, "lowest stable stick-slip cycle (branch onset)");
       ss_panel_add_series(pa, x2, y2, (size_t)n, &fs, "fold of cycles (branch onset)");
       nc += 2;
     }

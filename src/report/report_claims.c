@@ -230,13 +230,40 @@ void ss_report_construction(ss_doc *d, const ss_report_input *in) {
 
 /* ---- 3. The paper's claims ------------------------------------------------------ */
 
-/* Claims 1 and 2: zero slip at 3.2 rad/s, and the motion below it. */
+/* Whether a run goes below v/r: a passage through zero slip (an event of
+ * the stuck mode, or with a law smooth at zero slip the lowest rate itself). */
+static int goes_below(const ss_run_claims *m, const ss_params *p) {
+  double tol = fmax(ss_law_flat(p), 1e-9 * p->v) / p->r; /* below the flat zone */
+  return m->n_through > 0 || m->wmin_all < p->v / p->r - tol;
+}
+
+/* Claims 1 and 2: zero slip at 3.2 rad/s, and the motion below it.  Every
+ * sentence from the two runs' counts and the law in use: a law with no stuck
+ * mode (tau(0+) = 0, or regularised) has no stick entries to count. */
 static void claim_zero_slip(ss_doc *d, const ss_params *sp, const ss_claim_case *p15,
                             const ss_claim_case *p17) {
-  char t[1024], a[32], b[32], v1[300];
+  char t[1024], a[32], b[32], v1[300], v2[400];
   double roll = sp->v / sp->r;
+  int modes = ss_friction_modes(sp);
+  int sticks = p15->m.n_stick + p17->m.n_stick;
   double werr = fmax(p15->m.stick_w_err, p17->m.stick_w_err);
-  if (werr == 0)
+  int zero15 = p15->m.n_stick > 0 || goes_below(&p15->m, sp),
+      zero17 = p17->m.n_stick > 0 || goes_below(&p17->m, sp);
+  if (!modes)
+    snprintf(t, sizeof t,
+             "the %s law has no stuck mode (%s): no wheel sticks; zero slip, w = v/r, is %s",
+             ss_law_get(sp)->name,
+             ss_friction_label(sp)[0] == 'r' ? "the regularised treatment"
+                                             : "tau(0+) = 0, it passes through zero slip",
+             zero15 && zero17 ? "crossed in both runs"
+             : zero15         ? "crossed at M0 = 15300 only"
+             : zero17         ? "crossed at M0 = 17000 only"
+                              : "never reached in either run (the wheels stay at or above v/r)");
+  else if (sticks == 0)
+    snprintf(t, sizeof t, "no wheel sticks in either run (0 stick entries at M0 = 15300 and "
+                          "17000): zero slip, w = v/r, is %s",
+             zero15 || zero17 ? "only passed through" : "never reached");
+  else if (werr == 0)
     snprintf(t, sizeof t,
              "every one of the %d (M0 = 15300) and %d (M0 = 17000) stick entries happens at "
              "w = v/r, and a stuck wheel stays exactly at v/r",
@@ -246,28 +273,63 @@ static void claim_zero_slip(ss_doc *d, const ss_params *sp, const ss_claim_case 
              "every one of the %d (M0 = 15300) and %d (M0 = 17000) stick entries happens at "
              "w = v/r: |w - v/r| <= %.1e rad/s while stuck",
              p15->m.n_stick, p17->m.n_stick, werr);
-  if (fabs(roll - 3.2) < 5e-3)
-    snprintf(v1, sizeof v1, "confirmed, by construction: zero slip is w = v/r = %.4g rad/s, and "
-                            "the stuck mode holds it", roll);
-  else
+  if (fabs(roll - 3.2) >= 5e-3)
     snprintf(v1, sizeof v1, "differs: with v = %g m/s and r = %g m zero slip is at w = v/r = "
                             "%.4g rad/s, not 3.2 (these parameters are not the paper's)",
              sp->v, sp->r, roll);
+  else if (!zero15 && !zero17)
+    snprintf(v1, sizeof v1, "not checked: zero slip is w = v/r = %.4g rad/s by construction, but "
+                            "neither run reaches it", roll);
+  else if (sticks > 0)
+    snprintf(v1, sizeof v1, "confirmed, by construction: zero slip is w = v/r = %.4g rad/s, and "
+                            "the stuck mode holds it", roll);
+  else
+    snprintf(v1, sizeof v1, "confirmed, by construction: zero slip is w = v/r = %.4g rad/s "
+                            "(no wheel sticks there%s)", roll,
+             modes ? "" : ": the law has no stuck mode");
   ss_doc_rowv(d, 0, 4, "1", "the relative wheel-rail speed becomes zero at 3.2 rad/s", t, v1);
+  /* what holds a wheel at v/r in a run that does not go below it */
+  const char *held15 = p15->m.n_stick > 0 ? "the stuck wheel is held at v/r"
+                       : modes            ? "no wheel sticks, and none goes below v/r"
+                                          : "the wheels stay at or above v/r";
   snprintf(t, sizeof t,
-           "M0 = 15300: lowest wheel rate %s rad/s (%d passages through zero slip): the stuck "
-           "wheel is held at v/r; M0 = 17000: lowest %s rad/s, %d passages through zero into "
-           "backward slip",
+           "M0 = 15300: lowest wheel rate %s rad/s (%d passages through zero slip)%s%s; "
+           "M0 = 17000: lowest %s rad/s, %d passages through zero into backward slip",
            num(p15->m.wmin_all, 6, a, sizeof a), p15->m.n_through,
+           goes_below(&p15->m, sp) ? "" : ": ", goes_below(&p15->m, sp) ? "" : held15,
            num(p17->m.wmin_all, 4, b, sizeof b), p17->m.n_through);
-  ss_doc_rowv(d, 0, 4, "2", "the motion continues below 3.2 rad/s due to the inertia", t,
-           p15->m.n_through ? "confirmed" : "not for M0 = 15300 (a wheel that sticks stays at v/r); yes for M0 = 17000");
+  int b15 = goes_below(&p15->m, sp), b17 = goes_below(&p17->m, sp);
+  const char *why15 = p15->m.n_stick > 0 ? "a wheel that sticks stays at v/r"
+                      : modes            ? "no wheel goes below v/r"
+                                         : "the wheels stay at or above v/r";
+  if (b15 && b17)
+    snprintf(v2, sizeof v2, "confirmed");
+  else if (b17)
+    snprintf(v2, sizeof v2, "not for M0 = 15300 (%s); yes for M0 = 17000", why15);
+  else if (b15)
+    snprintf(v2, sizeof v2, "yes for M0 = 15300; not for M0 = 17000 (lowest %s rad/s)",
+             num(p17->m.wmin_all, 4, b, sizeof b));
+  else
+    snprintf(v2, sizeof v2, "not confirmed: neither run goes below v/r (lowest %s and %s rad/s)",
+             num(p15->m.wmin_all, 4, a, sizeof a), num(p17->m.wmin_all, 4, b, sizeof b));
+  ss_doc_rowv(d, 0, 4, "2", "the motion continues below 3.2 rad/s due to the inertia", t, v2);
 }
 
 /* Claim 3: the creep up to the characteristic's maximum. */
 static void claim_creep(ss_doc *d, const ss_claim_case *p15) {
   char t[1024], a[32], b[32], c[32], v3[300];
   const ss_run_claims *m = &p15->m;
+  if (!ss_friction_modes(&p15->run->p)) {
+    snprintf(t, sizeof t, "the %s law has no stuck mode (%s): no wheel sticks or breaks away; "
+                          "the curve's maximum is at w_M = %s rad/s",
+             ss_law_get(&p15->run->p)->name,
+             ss_friction_label(&p15->run->p)[0] == 'r' ? "the regularised treatment"
+                                                       : "tau(0+) = 0",
+             num(p15->w_M, 4, b, sizeof b));
+    ss_doc_rowv(d, 0, 4, "3", "stick maintains itself up to 3.24 rad/s", t,
+                "does not apply: there is no stick with this law");
+    return;
+  }
   if (m->episodes > 0)
     snprintf(t, sizeof t,
              "after each break-away the wheel creeps on the ascending branch, its slip tiny, for "

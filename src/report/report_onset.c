@@ -33,8 +33,9 @@ static void onset_over_km(ss_doc *d, const ss_report_input *in, double lamH, int
   ss_doc_p(d, "The same over the motor line's slope Km (for each Km, the Hopf point and the branch of "
            "cycles born there, continued until it is back above the Hopf point; each value is "
            "located on its own branch; branch onset of this session):");
-  ss_doc_rowv(d, 1, 7, "Km [Nms/rad]", "Hopf point [Nm]", "Hopf", "stable stick-slip from [Nm]",
-           "fold of cycles [Nm]", "band [Nm]", "tangent construction [Nm]");
+  ss_doc_rowv(d, 1, 9, "Km [Nms/rad]", "Hopf point [Nm]", "Hopf", "stable stick-slip from [Nm]",
+           "fold of cycles [Nm]", "band [Nm]", "tangent construction [Nm]",
+           "stable without stick [Nm]", "stick-slip begins");
   /* a row of the onset at the session's Km (the grid's -12000 + 2000 may be
    * -10000 to roundoff) makes the branch's own row a duplicate */
   int row_here = 0, has_km = 0;
@@ -47,21 +48,34 @@ static void onset_over_km(ss_doc *d, const ss_report_input *in, double lamH, int
     char a[32], b[32], c[32], f[32], g[32], t[32];
     if (here) {
       row_here = 1;
-      ss_doc_rowv(d, 0, 7, num(sp->Km, 0, a, sizeof a), num(lamH, 2, b, sizeof b),
+      ss_doc_rowv(d, 0, 9, num(sp->Km, 0, a, sizeof a), num(lamH, 2, b, sizeof b),
                sub == 1 ? "subcritical" : sub == 0 ? "supercritical" : "?",
                num(ns, 1, c, sizeof c), num(fold, 1, f, sizeof f),
-               num(isnan(ns) ? NAN : lamH - ns, 0, g, sizeof g), num(tM0, 1, t, sizeof t));
+               num(isnan(ns) ? NAN : lamH - ns, 0, g, sizeof g), num(tM0, 1, t, sizeof t), "-",
+               isnan(ns) ? "-" : ss_onset_kind_name(SS_ONSET_CYCLE));
     }
     if (i == O->n) break;
     const ss_onset_point *r = &O->pt[i];
-    ss_doc_rowv(d, 0, 7, num(r->x2, 0, a, sizeof a), num(r->hopf, 2, b, sizeof b),
+    char w[64];
+    if (isnan(r->slide_lo)) snprintf(w, sizeof w, "-");
+    else snprintf(w, sizeof w, "%.1f .. %.1f", r->slide_lo, r->slide_hi);
+    ss_doc_rowv(d, 0, 9, num(r->x2, 0, a, sizeof a), num(r->hopf, 2, b, sizeof b),
              r->status != SS_OK ? "-" : r->subcritical == 1 ? "subcritical"
                                       : r->subcritical == 0 ? "supercritical"
                                                             : "?",
-             num(r->stable_min, 1, c, sizeof c), num(r->fold, 1, f, sizeof f),
-             num(r->band, 0, g, sizeof g), num(tM0, 1, t, sizeof t));
+             num(r->stick_min, 1, c, sizeof c), num(r->fold, 1, f, sizeof f),
+             num(r->band, 0, g, sizeof g), num(tM0, 1, t, sizeof t), w,
+             r->status != SS_OK ? "-" : ss_onset_kind_name(r->onset));
   }
   ss_doc_table_end(d);
+  /* each row in words where stick-slip does not simply begin as the branch's stable cycle */
+  for (int i = 0; i < O->n; i++) {
+    const ss_onset_point *r = &O->pt[i];
+    if (r->status == SS_OK && r->onset == SS_ONSET_CYCLE && isnan(r->slide_lo)) continue;
+    char text[1400];
+    ss_onset_describe(r, O->p1, text, sizeof text);
+    ss_doc_p(d, "At Km = %.0f Nms/rad: %s.", r->x2, text);
+  }
   ss_doc_p(d, "For a design this means: the tangent construction's M0 = 2 m_R/u does not depend on Km "
            "and the Hopf point moves only slowly with it, but the lowest torque at which a stable "
            "stick-slip cycle exists moves fast: a weaker motor line (Km closer to zero) widens the "

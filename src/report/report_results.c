@@ -240,6 +240,20 @@ void ss_report_figures(ss_doc *d, const ss_report_input *in) {
                   in->figs[i].preview_len, in->base);
 }
 
+/* The integrators that ran, from the session's method: the transients' (the
+ * regularised treatment's always CVODE's BDF), and CVODE's BDF for what needs
+ * the variational equations. */
+static const char *method_words(const ss_params *p) {
+  if ((int)p->method == SS_METHOD_RADAU)
+    return "the transients by the Radau IIA method (3 stages, order 5), restarted at every "
+           "switch, those of the regularised treatment by SUNDIALS CVODE's BDF; the periodic "
+           "orbits, their multipliers and the branches by CVODE's BDF with the variational "
+           "equations";
+  return "the transients by SUNDIALS CVODE's BDF, restarted at every switch; the periodic "
+         "orbits, their multipliers and the branches by CVODE's BDF with the variational "
+         "equations";
+}
+
 void ss_report_model(ss_doc *d, const ss_report_input *in) {
   const ss_params *sp = in->p;
   ss_doc_h(d, 2, "7. The model and where it departs from the paper");
@@ -261,10 +275,9 @@ void ss_report_model(ss_doc *d, const ss_report_input *in) {
            "s = r w - v >= b, tau = tau0 below b (the paper leaves 0 <= s < b undefined), odd "
            "below zero. At zero slip the law is set-valued: a wheel sticks while the torque that "
            "holds it stays inside +/- r Q tau(0+) and breaks away when it leaves that band; this "
-           "is simulated exactly with a stuck mode per wheel (SUNDIALS CVODE, BDF, restarted at "
-           "every switch). The infinite slope of (s - b)^alpha at b is removed by a C1 blend over "
-           "[b, b + delta], delta = %g m/s%s",
-        sp->delta,
+           "is simulated exactly with a stuck mode per wheel (%s). The infinite slope of "
+           "(s - b)^alpha at b is removed by a C1 blend over [b, b + delta], delta = %g m/s%s",
+        method_words(sp), sp->delta,
         ss_characteristic_is_paper_case(sp)
             ? ", without visible effect (in the paper's case the peak wheel speed changes by 3e-7 "
               "relative between delta = 3e-9 and 1e-6 m/s)."
@@ -283,6 +296,8 @@ void ss_report_model(ss_doc *d, const ss_report_input *in) {
            "k1 (phi1 - phi2)^2/2 + kr (phir - u phi2)^2/2. Energy is conserved to the solver's "
            "accuracy through every stick phase (motor work minus friction work equals the change "
            "of kinetic plus elastic energy to 1e-9 relative at rtol 1e-10).");
+  if (ss_law_get(sp) != ss_law_at(SS_LAW_PAPER))
+    ss_doc_p(d, "Integrators: %s.", method_words(sp));
   ss_doc_p(d, "Solver: rtol %g, atol %g, output step %g s; friction treatment %s.", sp->rtol,
         sp->atol, sp->dt, ss_friction_label(sp));
 }

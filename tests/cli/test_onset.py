@@ -56,6 +56,40 @@ if c and d["rows"]:
     eq(d["rows"][0]["fold"], float(c[0]["fold [Nm]"]), "json and csv hold the same fold")
 check(os.path.getsize(path("on.png")) > 10000, "plot onset wrote a figure")
 
+# ---- issue 25 item 6a: a cycle without stick is not stick-slip ---------------------------
+# At Km -14000 the supercritical Hopf point's small cycle never sticks: the row
+# names it an oscillation of the sliding drive with the interval where it is
+# stable, has no stick-slip bound or band from it, and says that stick-slip
+# begins irregularly above its Neimark-Sacker point.
+rc, out, err = ev(f"branch onset M0 Km -14000 -13990 2 to {path('on14.csv')}", timeout=300)
+eq((rc, err), (0, ""), "branch onset at Km -14000: status")
+rows = [l.split() for l in out.splitlines() if l.split() and l.split()[0] == "-14000"]
+check(len(rows) == 1, f"the row of Km -14000:\n{out}")
+if rows:
+    r = rows[0]
+    near(float(r[1]), 15664.51, 0.01, "Km -14000: Hopf")
+    eq(r[3], "supercritical", "Km -14000: criticality")
+    eq((r[4], r[5]), ("-", "-"), "Km -14000: no stable stick-slip from the small cycle")
+    lo, hi = (float(v) for v in r[6].split(".."))
+    near(lo, 15664.51, 0.01, "Km -14000: without stick stable from the Hopf point")
+    near(hi, 15671.0, 0.5, "Km -14000: without stick stable up to the NS point")
+    eq(r[8], "-", "Km -14000: no band")
+    eq(r[9], "irregular", "Km -14000: stick-slip begins irregularly")
+text = " ".join(out.split())
+for want in ["Km = -14000: the cycle born at the Hopf point never sticks there: an oscillation of "
+             "the sliding drive, stable from M0 = 15664.51 to 15671.0",
+             "(a Neimark-Sacker point); above M0 = 15671.0",
+             "the drive sticks and slips irregularly", "periodic stick-slip from about 15"]:
+    check(want in text, f"Km -14000 in words: {want!r} in\n{out}")
+with open(path("on14.csv")) as f:
+    c = list(csv.DictReader(f))
+if c:
+    eq((c[0]["stable_from [Nm]"], c[0]["stable_bound"]), (c[0]["hopf [Nm]"], "Hopf point"),
+       "csv: the lowest stable cycle of any kind is the small one")
+    eq((c[0]["sticking_from [Nm]"], c[0]["band [Nm]"], c[0]["onset"]), ("NaN", "NaN", "irregular"),
+       "csv: no stick-slip band, an irregular onset")
+    check("never sticks there" in c[0]["text"], "csv: the row in words")
+
 # ---- bad input -------------------------------------------------------------------------
 for cmd, want in [
     ("branch onset M0", "missing PARAM2"),

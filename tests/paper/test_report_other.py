@@ -85,6 +85,38 @@ check(c3.get("7", [""])[-1].startswith("not checked"), f"polach: claim 7's verdi
 peak = rows(md, 2).get("peak wheel rate, M0 = 15300 Nm", [""])
 check(peak[-1].startswith("no cycle"), f"polach: the peak wheel rate row: {peak}")
 
+# Issue 25 item 5: Polach's wet law has no stuck mode (tau(0+) = 0): claims 1
+# to 3 say so instead of counting "every one of the 0 and 0 stick entries"
+# and "a wheel that sticks stays at v/r", claim 2's verdict follows its own
+# evidence, and section 7 names the integrator that ran.
+for method, want, unwanted in [("radau", "the transients by the Radau IIA method", "CVODE, BDF,"),
+                               ("bdf", "the transients by SUNDIALS CVODE's BDF", "Radau IIA method")]:
+    md = report(f"set friction polach wet; set method {method}", "rpolw")
+    c3 = rows(md, 3)
+    ev1, v1 = (c3.get("1", ["", "", "", ""]) + [""] * 4)[2:4]
+    check("every one of the 0" not in ev1 and "no stuck mode" in ev1, f"polach wet: claim 1's evidence: {ev1}")
+    check("stuck mode holds it" not in v1, f"polach wet: claim 1's verdict: {v1}")
+    ev2, v2 = (c3.get("2", ["", "", "", ""]) + [""] * 4)[2:4]
+    lows = [float(x) for x in re.findall(r"lowest(?: wheel rate)? ([0-9.]+) rad/s", ev2)]
+    passes = [int(x) for x in re.findall(r"(\d+) passages", ev2)]
+    check(len(lows) == 2 and len(passes) == 2, f"polach wet: claim 2's evidence: {ev2}")
+    if len(lows) == 2 and len(passes) == 2:
+        below = [lo < 3.2 - 1e-6 or n > 0 for lo, n in zip(lows, passes)]
+        want2 = ("confirmed" if all(below) else "not confirmed" if not any(below)
+                 else "not for M0 = 15300" if below[1] else "yes for M0 = 15300")
+        check(v2.startswith(want2), f"polach wet: claim 2's verdict {v2!r} from its evidence {ev2!r}")
+    check("a wheel that sticks" not in md and "the stuck wheel is held" not in md,
+          "polach wet: no sentence about a stuck wheel")
+    check(c3.get("3", [""])[-1].startswith("does not apply"), f"polach wet: claim 3: {c3.get('3')}")
+    sec7 = md[md.find("## 7."):]
+    check(want in sec7 and unwanted not in sec7, f"polach wet, method {method}: the integrators in section 7")
+
+# The paper's law: its section 7 names the method that ran as well.
+md = report("set M0 15300; set method bdf", "rbdf")
+sec7 = md[md.find("## 7."):]
+check("stuck mode per wheel (the transients by SUNDIALS CVODE's BDF" in sec7 and "Radau" not in sec7,
+      "method bdf: section 7 says CVODE's BDF")
+
 md = report("set control slip", "rctl")
 P = params(md)
 check(paper_law <= P and gains <= P and not P & polach, f"control slip: its gains listed: {sorted(P)}")

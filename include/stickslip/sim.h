@@ -137,15 +137,16 @@ typedef int (*ss_event_fn)(void *ud, const ss_event *ev, const double y_before[S
                            const int mode_after[2]);
 
 /* Creates an integrator at `start` (validated: rates of stuck wheels must
- * be zero; a wheel given stuck whose needed torque is not strictly inside its
- * static bound starts sliding in that torque's direction, not armed).  variational = 1 also integrates the fundamental matrix
+ * be zero).  variational = 1 also integrates the fundamental matrix
  * Phi' = J Phi of the mechanical state (identity at the start) and applies
  * the saltation matrix S = G + (f+ - G f-) grad(h)^T / (grad(h)^T f-) at
  * every event (doc/model.md section 6). */
 int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
                       ss_integrator **out, ss_error *err);
 /* The integrator a transient (ss_simulate_from) runs on: the method of
- * p->method, under the transients' policy (for step profiles). */
+ * p->method, under the transients' policy (for step profiles).  A wheel given
+ * stuck whose needed torque is not strictly inside its static bound starts
+ * sliding in that torque's direction, not armed. */
 int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
                                 ss_integrator **out, ss_error *err);
 void ss_integrator_free(ss_integrator *it);

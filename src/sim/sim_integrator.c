@@ -662,8 +662,8 @@ static void identity(double *m) {
 /* radau: the Radau method integrates (transients of method radau), else
  * CVODE's BDF under pol (the Radau method takes only pol's tol_twist). */
 static int integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
-                          int radau, const ss_sim_policy *pol, ss_integrator **out,
-                          ss_error *err) {
+                          int radau, int transient, const ss_sim_policy *pol,
+                          ss_integrator **out, ss_error *err) {
   *out = NULL;
   int rc = ss_params_check(p, err);
   if (rc) return rc;
@@ -692,11 +692,15 @@ static int integrator_new(const ss_params *p, const ss_sim_state *start, int var
   it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p),
            .flat = ss_law_flat(p), .ny = ss_state_size(p), .var = variational};
   it->c.pol = *pol;
-  /* a start stuck beyond its bound (a state from elsewhere: a Newton
-   * iterate, a law or bound changed since) slides from the start */
+  /* a transient's start stuck beyond its bound (a state from elsewhere: a
+   * law or bound changed since) slides from the start.  Not the passes of
+   * shooting and continuation (ss_integrator_new): their Newton iterates
+   * leave the section's slab |Mn| < B on the way, and the section map they
+   * converge with extends beyond it as a stuck wheel (sliding from the start
+   * there stalled limitcycle at M0 16000 from eq 19) */
   for (int w = 0; w < 2; w++) {
     double Mn = ss_needed_torque(p, w, it->st.y);
-    if (it->st.mode[w] == SS_STUCK && !holds(Mn, it->c.bound)) {
+    if (transient && it->st.mode[w] == SS_STUCK && !holds(Mn, it->c.bound)) {
       it->st.mode[w] = slide_mode(Mn);
       it->st.armed[w] = 0;
     }
@@ -744,7 +748,7 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
                       ss_integrator **out, ss_error *err) {
   ss_sim_policy pol;
   integrator_policy(&pol);
-  return integrator_new(p, start, variational, 0, &pol, out, err);
+  return integrator_new(p, start, variational, 0, 0, &pol, out, err);
 }
 
 int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
@@ -755,7 +759,7 @@ int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
   /* the regularised treatment stays on BDF: at a tiny eps CVODE fails at
    * once (what the command tests expect), the Radau method crawls on */
   int radau = (int)p->method == SS_METHOD_RADAU && (int)p->friction != SS_FRICTION_REGULARISED;
-  return integrator_new(p, start, 0, radau, &pol, out, err);
+  return integrator_new(p, start, 0, radau, 1, &pol, out, err);
 }
 
 void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud) {

@@ -422,7 +422,7 @@ static void multipliers(const ss_params *p, ss_orbit *orb, const ss_orbit_opts *
         ord[j] = t;
       }
   /* Exact zeros come from stuck phases alone (a stuck phase erases its
-   * wheel's rate, MODEL.md section 6): the smallest multipliers below
+   * wheel's rate, doc/model.md section 6): the smallest multipliers below
    * LOCKED_ABS are locked, at most one for each wheel that is stuck on the
    * cycle; any other small multiplier (a regularised or creeping wheel's
    * strong damping) is a free one with its value. */

@@ -1,5 +1,5 @@
 /* Issue 25 item 6: a multiplier is locked (an exact zero: a stuck phase
- * erases its wheel's rate, MODEL.md section 6) only when the cycle has a
+ * erases its wheel's rate, doc/model.md section 6) only when the cycle has a
  * stuck phase, at most one per wheel that sticks on it; a small multiplier of
  * a cycle without one is free, with its value.  The regularised paper case
  * (no stuck mode: its two multipliers of about 1e-14 were listed as "2 x 0

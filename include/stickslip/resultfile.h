@@ -163,11 +163,11 @@ int ss_fmt_write_control(FILE *f, int fmt, const ss_fmt_control *x);
 /* ---- branch onset (io_fmt_onset.c) ----------------------------------------------------
  * CSV: one row per value of PARAM2: PARAM2 [u2], hopf [u1], hopf_freq [Hz],
  * hopf_kind, stable_from [u1], stable_bound, sticking_from [u1], fold [u1],
- * band [u1], stable_period [s], fold_period [s], sticking_bound,
- * without_stick_from [u1], without_stick_to [u1], without_stick_bound, onset,
- * onset_at [u1], probe_at [u1], probe_w1_min [rad/s], probe_w1_max [rad/s],
- * periodic_from [u1], periodic_period [s], cycles, reached, status, text (the
- * row in words, ss_onset_describe).  stable_from is the lowest stable cycle
+ * band [u1], stable_period [s], fold_period [s], cycles, reached, status,
+ * sticking_bound, without_stick_from [u1], without_stick_to [u1],
+ * without_stick_bound, onset, onset_at [u1], probe_at [u1], probe_w1_min
+ * [rad/s], probe_w1_max [rad/s], periodic_from [u1], periodic_period [s],
+ * text (the row in words, ss_onset_describe).  stable_from is the lowest stable cycle
  * of any kind, sticking_from the lowest stable stick-slip cycle, band Hopf -
  * sticking_from.
  * JSON: p1, unit1, p2, unit2, tangent_construction_M0 (Nm), rows, the Hopf

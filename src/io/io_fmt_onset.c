@@ -10,9 +10,10 @@ int ss_fmt_write_onset(FILE *f, int fmt, const ss_fmt_onset *x) {
   if (fmt == SS_FMT_CSV) {
     fprintf(f, "%s [%s],hopf [%s],hopf_freq [Hz],hopf_kind,stable_from [%s],stable_bound,"
                "sticking_from [%s],fold [%s],band [%s],stable_period [s],fold_period [s],"
+               "cycles,reached,status,"
                "sticking_bound,without_stick_from [%s],without_stick_to [%s],without_stick_bound,"
                "onset,onset_at [%s],probe_at [%s],probe_w1_min [rad/s],probe_w1_max [rad/s],"
-               "periodic_from [%s],periodic_period [s],cycles,reached,status,text\n",
+               "periodic_from [%s],periodic_period [s],text\n",
             n2, u2, u1, u1, u1, u1, u1, u1, u1, u1, u1, u1);
     for (int i = 0; i < O->n; i++) {
       const ss_onset_point *r = &O->pt[i];
@@ -24,6 +25,8 @@ int ss_fmt_write_onset(FILE *f, int fmt, const ss_fmt_onset *x) {
       ss_csv_write_str(f, isnan(r->stable_min) ? "" : ss_fmt_onset_bound_name(r->stable_kind)), fputc(',', f);
       const double v[] = {r->stick_min, r->fold, r->band, r->stable_period, r->fold_period};
       ssi_csv_nums(f, v, sizeof v / sizeof v[0]);
+      fprintf(f, "%zu,%d,", r->npoints, r->reached);
+      ss_csv_write_str(f, r->status == SS_OK ? "ok" : r->msg), fputc(',', f);
       ss_csv_write_str(f, isnan(r->stick_min) ? "" : ss_fmt_onset_bound_name(r->stick_kind)), fputc(',', f);
       ss_csv_write_num(f, r->slide_lo), fputc(',', f);
       ss_csv_write_num(f, r->slide_hi), fputc(',', f);
@@ -32,8 +35,6 @@ int ss_fmt_write_onset(FILE *f, int fmt, const ss_fmt_onset *x) {
       const double w[] = {r->onset_at, r->probe_at, r->probe_w1_min, r->probe_w1_max,
                           r->periodic_from, r->periodic_period};
       ssi_csv_nums(f, w, sizeof w / sizeof w[0]);
-      fprintf(f, "%zu,%d,", r->npoints, r->reached);
-      ss_csv_write_str(f, r->status == SS_OK ? "ok" : r->msg), fputc(',', f);
       char text[1400];
       ss_onset_describe(r, O->p1, text, sizeof text);
       ss_csv_write_str(f, text);

@@ -111,8 +111,9 @@ size_t ss_run_index(const ss_run *run, double t);
 
 /* The state ss_simulate starts from: the parameters' initial state at t = 0
  * with the modes it implies (a wheel at zero slip is stuck when the torque it
- * needs is inside the static bound, else it slides in that torque's
- * direction, not yet armed). */
+ * needs is strictly inside the static bound r Q tau(0+), else it slides in
+ * that torque's direction, not yet armed: with tau(0+) = 0 a wheel is never
+ * stuck). */
 void ss_sim_state_initial(const ss_params *p, ss_sim_state *st);
 /* The same mode rules for a given time and state (y is copied; a slip within
  * roundoff of zero is set to exactly zero). */
@@ -158,7 +159,9 @@ typedef int (*ss_event_fn)(void *ud, const ss_event *ev, const double y_before[S
 int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
                       ss_integrator **out, ss_error *err);
 /* The integrator a transient (ss_simulate_from) runs on: the method of
- * p->method, under the transients' policy (for step profiles). */
+ * p->method, under the transients' policy (for step profiles).  A wheel given
+ * stuck whose needed torque is not strictly inside its static bound starts
+ * sliding in that torque's direction, not armed. */
 int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
                                 ss_integrator **out, ss_error *err);
 void ss_integrator_free(ss_integrator *it);

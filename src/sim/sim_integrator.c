@@ -178,6 +178,19 @@ static double slip(const ss_params *p, const double *y, int wheel) {
 /* Stick/slip modes: the exact treatment of a law set-valued at zero slip. */
 static int exact(const ss_params *p) { return ss_friction_modes(p); }
 
+/* Whether a wheel at zero slip that needs the torque Mn holds (is, or stays,
+ * stuck) under the static bound B = r Q tau(0+): strictly inside it.  A law
+ * with tau(0+) = 0 (tau0 = 0 with a flat zone) has then no stuck mode at all,
+ * and a wheel exactly at its bound slides: stuck there, its break-away root
+ * Mn -+ B would start at zero, where neither CVODE nor the Radau method sees
+ * it change sign, and the wheel would stay stuck with any torque. */
+static int holds(double Mn, double bound) { return fabs(Mn) < bound; }
+
+/* The sliding mode a wheel at zero slip that does not hold starts in: the
+ * direction of the torque it needs (forward for Mn = 0 at a zero bound; if
+ * the slip then goes the other way, the re-stick root turns it). */
+static int slide_mode(double Mn) { return Mn < 0 ? SS_BACKWARD : SS_FORWARD; }
+
 /* The model's functions read the controller's entries (SS_MA, SS_XI) only
  * when there is one (ss_state_size = SS_NY), so the solver's state goes to
  * them as it is; the field is written to the solver's vector directly when
@@ -604,7 +617,7 @@ static void add_method_stats(const ss_integrator *it, ss_stats *st) {
 }
 
 /* Initial modes: a wheel at zero slip is stuck when the torque it needs is
- * inside the bound, else it starts to slide (waiting) in that torque's
+ * strictly inside the bound (holds), else it starts to slide (waiting) in that torque's
  * direction; a sliding wheel is armed once it is outside the flat zone. */
 void ss_sim_state_from_y(const ss_params *p, double t, const double y[SS_NY], ss_sim_state *st) {
   double bound = p->r * p->Q * ss_tau_static(p);
@@ -617,7 +630,7 @@ void ss_sim_state_from_y(const ss_params *p, double t, const double y[SS_NY], ss
       st->mode[w] = s >= 0 ? SS_FORWARD : SS_BACKWARD;
     } else if (fabs(s) <= ZERO_SLIP_ULPS * DBL_EPSILON * p->v) { /* roundoff of w - v/r */
       double Mn = ss_needed_torque(p, w, st->y);
-      st->mode[w] = Mn > bound ? SS_FORWARD : Mn < -bound ? SS_BACKWARD : SS_STUCK;
+      st->mode[w] = holds(Mn, bound) ? SS_STUCK : slide_mode(Mn);
       st->y[SS_Z1 + w] = 0;
     } else {
       st->mode[w] = s > 0 ? SS_FORWARD : SS_BACKWARD;
@@ -650,8 +663,8 @@ static void identity(double *m) {
 /* radau: the Radau method integrates (transients of method radau), else
  * CVODE's BDF under pol (the Radau method takes only pol's tol_twist). */
 static int integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
-                          int radau, const ss_sim_policy *pol, ss_integrator **out,
-                          ss_error *err) {
+                          int radau, int transient, const ss_sim_policy *pol,
+                          ss_integrator **out, ss_error *err) {
   *out = NULL;
   int rc = ss_params_check(p, err);
   if (rc) return rc;
@@ -680,9 +693,20 @@ static int integrator_new(const ss_params *p, const ss_sim_state *start, int var
   it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p),
            .flat = ss_law_flat(p), .ny = ss_state_size(p), .var = variational};
   it->c.pol = *pol;
+  /* a transient's start stuck beyond its bound (a state from elsewhere: a
+   * law or bound changed since) slides from the start.  Not the passes of
+   * shooting and continuation (ss_integrator_new): their Newton iterates
+   * leave the section's slab |Mn| < B on the way, and the section map they
+   * converge with extends beyond it as a stuck wheel (sliding from the start
+   * there stalled limitcycle at M0 16000 from eq 19) */
   for (int w = 0; w < 2; w++) {
-    it->c.mode[w] = start->mode[w];
-    it->c.armed[w] = start->armed[w];
+    double Mn = ss_needed_torque(p, w, it->st.y);
+    if (transient && it->st.mode[w] == SS_STUCK && !holds(Mn, it->c.bound)) {
+      it->st.mode[w] = slide_mode(Mn);
+      it->st.armed[w] = 0;
+    }
+    it->c.mode[w] = it->st.mode[w];
+    it->c.armed[w] = it->st.armed[w];
   }
   it->g.n = (size_t)p->chat_n;
   it->g.t[0] = calloc(it->g.n, sizeof(double));
@@ -725,7 +749,7 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
                       ss_integrator **out, ss_error *err) {
   ss_sim_policy pol;
   integrator_policy(&pol);
-  return integrator_new(p, start, variational, 0, &pol, out, err);
+  return integrator_new(p, start, variational, 0, 0, &pol, out, err);
 }
 
 int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
@@ -736,7 +760,7 @@ int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
   /* the regularised treatment stays on BDF: at a tiny eps CVODE fails at
    * once (what the command tests expect), the Radau method crawls on */
   int radau = (int)p->method == SS_METHOD_RADAU && (int)p->friction != SS_FRICTION_REGULARISED;
-  return integrator_new(p, start, 0, radau, &pol, out, err);
+  return integrator_new(p, start, 0, radau, 1, &pol, out, err);
 }
 
 void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud) {
@@ -1035,7 +1059,7 @@ static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, 
     ev = SS_EV_ARM;
   } else {
     double Mn = ss_needed_torque(p, w, y);
-    if (fabs(Mn) <= c->bound) {
+    if (holds(Mn, c->bound)) {
       c->mode[w] = SS_STUCK;
       ev = SS_EV_STICK;
     } else if (from * Mn > 0) {

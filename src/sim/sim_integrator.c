@@ -424,6 +424,18 @@ static void radau_scale(void *ud, const double *y, double *sc) {
   else
     for (int i = 0; i < c->ny; i++) sc[i] = fabs(y[i]);
 }
+/* The drive's shape: Newton solves the rates (and the controller's
+ * states); the angles follow by th' = z, the energies by quadrature. */
+static const int drive_rates[] = {SS_Z1, SS_Z2, SS_ZR, SS_MA, SS_XI};
+static const int drive_angles[] = {SS_TH1, SS_TH2, SS_THR};
+static const int drive_energies[] = {SS_WM, SS_WF, SS_DS};
+_Static_assert(SS_MA == SS_NY_PLAIN && SS_XI == SS_NY_PLAIN + 1 && SS_NY == SS_NY_PLAIN + 2,
+               "drive_rates: the controller's states follow the plain drive's");
+static radau_shape drive_shape(int ny) {
+  return (radau_shape){.ny = ny, .dim = SS_NY, .nu = 3 + ny - SS_NY_PLAIN, .u = drive_rates,
+                       .np = 3, .p = drive_angles, .nq = 3, .q = drive_energies,
+                       .maxroot = MAX_ROOTS};
+}
 
 SS_SUN_ERR_HANDLER(err_cb, function, msg, ud) {
   ctx *c = ud;
@@ -571,7 +583,9 @@ static int set_roots(ss_integrator *it, ss_error *err) {
   solver *s = &it->s;
   build_roots(c);
   if (it->radau) {
-    radau_set_roots(&it->R, c->nroot, c->root_dir);
+    if (radau_set_roots(&it->R, c->nroot, c->root_dir))
+      return ss_error_set(err, SS_ESOLVER, "the Radau method's roots: %d, at most %d", c->nroot,
+                          MAX_ROOTS);
     return SS_OK;
   }
   if (CVodeRootInit(s->mem, c->nroot, c->nroot ? root_cb : NULL) != CV_SUCCESS ||
@@ -634,6 +648,7 @@ void ss_sim_state_initial(const ss_params *p, ss_sim_state *st) {
 void ss_integrator_free(ss_integrator *it) {
   if (!it) return;
   solver_free(&it->s);
+  radau_free(&it->R);
   free(it->ev);
   free(it->g.t[0]);
   free(it->g.t[1]);
@@ -707,7 +722,10 @@ static int integrator_new(const ss_params *p, const ss_sim_state *start, int var
      * wheel's rate, whose error moves the stick times (doc/benchmarks.md
      * section 6) */
     double rt = 0.1 * pow(p->rtol, 2.0 / 3.0);
-    radau_init(&it->R, &sys, it->c.ny, rt, at, p->hmax, start->t, y0);
+    radau_shape shape = drive_shape(it->c.ny);
+    int rr = radau_init(&it->R, &sys, &shape, rt, at, p->hmax, start->t, y0);
+    if (rr == RADAU_ENOMEM) rc = ss_error_set(err, SS_ENOMEM, "out of memory");
+    else if (rr) rc = ss_error_set(err, SS_ESOLVER, "the Radau method refused the drive's shape");
   } else {
     rc = solver_init(&it->s, &it->c, start->t, y0, err);
   }

@@ -37,6 +37,48 @@ static const double DD[3] = {-(13 + 7 * S6) / 3, (-13 + 7 * S6) / 3, -1.0 / 3};
 /* Newton's tolerance: this times sqrt(rtol), at most 0.03 (RADAU5's default
  * is 1 times; 10 takes 8% less time at M0 17000, same accuracy: doc/benchmarks.md section 6). */
 #define FNEWT_FACTOR 10
+/* RADAU5's Newton tolerance is kept within [FNEWT_EPS uround / rtol,
+ * FNEWT_MAX] (RADAU5's values). */
+#define FNEWT_EPS 10
+#define FNEWT_MAX 0.03
+/* RADAU5: at each Newton solve the last contraction factor is taken to this
+ * power (faccon = max(faccon, uround)^0.8) for the first iteration's test. */
+#define FACCON_EXP 0.8
+/* RADAU5: after a diverging Newton (its "unexpected step rejection") the
+ * step is halved; after one that would not converge in time the step is
+ * cut by NEWT_SAFE qnewt^(-1 / (NEWT_EXP_BASE + iterations left)), qnewt the
+ * predicted last change over the tolerance clamped to [QNEWT_MIN, QNEWT_MAX]
+ * (RADAU5's values). */
+#define NEWT_HALVE 0.5
+#define NEWT_SAFE 0.8
+#define NEWT_EXP_BASE 4
+#define QNEWT_MIN 1e-4
+#define QNEWT_MAX 20
+/* RADAU5's step control: the error is floored at ERR_MIN, enters as
+ * err^ERR_EXP (1 / (3 + 1), the embedded estimate being of order 3), a
+ * rejected first step is cut to 1 / FIRST_CUT, and Gustafsson's controller
+ * takes the last accepted error floored at ERRACC_MIN (RADAU5's values). */
+#define ERR_MIN 1e-10
+#define ERR_EXP 0.25
+#define FIRST_CUT 10
+#define ERRACC_MIN 1e-2
+/* RADAU5: a step that ends within 1e-4 of itself before the stop time is
+ * stretched to it. */
+#define TSTOP_STRETCH 1.0001
+/* The time's resolution, TIME_RES eps (|t| + |h|) (CVODE's), and the
+ * smallest step, H_MIN_EPS eps max(1, |t|) (ours: a step this short moves t
+ * by a few units in its last place only; RADAU5 stops at 10 eps |t|). */
+#define TIME_RES 100
+#define H_MIN_EPS 16
+/* A root function's slope near its root: a difference over this fraction
+ * of the step (at least the time's resolution). */
+#define SLOPE_DT 1e-6
+/* A secant correction moves the root's time back by at most this fraction
+ * of the way to the step's start (the re-step stays a step of the same
+ * polynomial's range). */
+#define SECANT_BACK 0.5
+/* The work arrays start on their own cache lines (bytes). */
+#define ALIGN 64
 /* The first step tried (s); later ones come from the controller. */
 #define H_START 1e-6
 /* Secant iterations of a root's re-step, and the root time's tolerance in
@@ -88,7 +130,7 @@ static void eigen(double complex lam[2], double complex V[3][3], double complex 
 }
 
 static double ttol(const radau *r, double h) {
-  return 100 * DBL_EPSILON * (fabs(r->t) + fabs(h));
+  return TIME_RES * DBL_EPSILON * (fabs(r->t) + fabs(h));
 }
 
 /* Newton's matrix with one Jacobian J for all stages, I - h A x J, in A's
@@ -132,7 +174,7 @@ struct radau_work {
 /* Carves n items of size bytes at *off from base (NULL: only counts). */
 static void *take(char *base, size_t *off, size_t n, size_t size) {
   void *p = base ? base + *off : NULL;
-  *off += (n * size + 63) & ~(size_t)63; /* each array on its own cache lines */
+  *off += (n * size + ALIGN - 1) & ~(size_t)(ALIGN - 1);
   return p;
 }
 
@@ -154,9 +196,9 @@ static size_t layout(radau *r, char *base) {
   w->sc = DBL(dim), w->w = DBL(dim), w->Z = DBL(3 * dim), w->F = DBL(3 * dim),
   w->J = DBL(3 * dd);
   w->Y = DBL(3 * dim), w->R = DBL(3 * nu);
-  w->N.L.mr = DBL(nu * nu), w->N.L.mc = DBL(4 * nu * nu), w->N.L.pr = INT(nu),
+  w->N.L.mr = DBL(nu * nu), w->N.L.mc = DBL((2 * nu) * (2 * nu)), w->N.L.pr = INT(nu),
   w->N.L.pc = INT(2 * nu), w->N.L.x0 = DBL(nu), w->N.L.xc = DBL(2 * nu);
-  w->N.M = DBL(9 * nu * nu), w->N.piv = INT(3 * nu);
+  w->N.M = DBL((3 * nu) * (3 * nu)), w->N.piv = INT(3 * nu);
   w->f0 = DBL(dim), w->v = DBL(dim), w->dz = DBL(dim), w->yy = DBL(dim), w->fy = DBL(dim);
   w->sm = DBL(nu * nu), w->sx = DBL(nu), w->spiv = INT(nu);
   w->ly = DBL(dim), w->lg = DBL(nr);
@@ -435,11 +477,12 @@ enum { JAC_STAGES, JAC_EVERY, JAC_GIVEN };
 static int newton(radau *r, const double *y, double h, const double *w, double *Z, double *F,
                   double *J, int jmode, int *iters) {
   const int nu = r->nu, dim = r->dim, dd = dim * dim, *u = r->u;
-  const double fnewt = fmax(10 * DBL_EPSILON / r->rtol, fmin(0.03, FNEWT_FACTOR * sqrt(r->rtol)));
-  r->faccon = pow(fmax(r->faccon, DBL_EPSILON), 0.8);
+  const double fnewt =
+      fmax(FNEWT_EPS * DBL_EPSILON / r->rtol, fmin(FNEWT_MAX, FNEWT_FACTOR * sqrt(r->rtol)));
+  r->faccon = pow(fmax(r->faccon, DBL_EPSILON), FACCON_EXP);
   double *Y = r->wk->Y, *R = r->wk->R, prev = 0, theta = 0, thqold = 0;
   r->theta = 0;
-  r->newt_fac = 0.5;
+  r->newt_fac = NEWT_HALVE;
   newton_lu *N = &r->wk->N;
   N->split = jmode == JAC_GIVEN;
   for (int it = 0; it < MAX_ITERS; it++) {
@@ -475,7 +518,8 @@ static int newton(radau *r, const double *y, double h, const double *w, double *
       int left = MAX_ITERS - 2 - it;
       double dyth = r->faccon * nd * pow(theta, left) / fnewt;
       if (dyth >= 1) {
-        r->newt_fac = 0.8 * pow(fmax(1e-4, fmin(20, dyth)), -1.0 / (4 + left));
+        r->newt_fac =
+            NEWT_SAFE * pow(fmax(QNEWT_MIN, fmin(QNEWT_MAX, dyth)), -1.0 / (NEWT_EXP_BASE + left));
         return 1;
       }
     }
@@ -668,7 +712,7 @@ static int roots(radau *r, const double *w) {
   double *y0 = wk->ry0, *Z = wk->rZ, *yd = wk->yd, *g = wk->g;
   memcpy(y0, r->y0, sizeof(double) * (size_t)dim);
   /* the root function's slope along the dense output near the root */
-  double dt = fmax(ttol(r, r->hl), 1e-6 * r->hl), gp, gm;
+  double dt = fmax(ttol(r, r->hl), SLOPE_DT * r->hl), gp, gm;
   radau_dky(r, fmin(tr + dt, r->t), 0, yd);
   r->sys.g(r->sys.ud, yd, g), gp = g[first];
   radau_dky(r, fmax(tr - dt, r->t0), 0, yd);
@@ -685,7 +729,7 @@ static int roots(radau *r, const double *w) {
     for (int i = 0; i < ny; i++) yd[i] = y0[i] + Z[2 * dim + i];
     r->sys.g(r->sys.ud, yd, g);
     r->st.gevals++;
-    double tn = fmin(fmax(t - g[first] / slope, r->t0 + 0.5 * (t - r->t0)), r->t);
+    double tn = fmin(fmax(t - g[first] / slope, r->t0 + SECANT_BACK * (t - r->t0)), r->t);
     /* a re-step this close to the root is kept (even if the secant goes on) */
     have = fabs(tn - t) <= ROOT_KEEP * r->hl;
     if (have) {
@@ -732,12 +776,12 @@ int radau_step(radau *r) {
         r->t = r->tstop;
         return RADAU_TSTOP;
       }
-      if (r->t + 1.0001 * h >= r->tstop) { /* RADAU5: a step that nearly gets there does */
+      if (r->t + TSTOP_STRETCH * h >= r->tstop) { /* a step that nearly gets there does */
         h = r->tstop - r->t;
         last = 1;
       }
     }
-    if (!(h > 16 * DBL_EPSILON * fmax(1, fabs(r->t)))) return RADAU_EFAIL;
+    if (!(h > H_MIN_EPS * DBL_EPSILON * fmax(1, fabs(r->t)))) return RADAU_EFAIL;
     r->sys.scale(r->sys.ud, r->y, sc);
     for (int i = 0; i < ny; i++) w[i] = 1 / (r->rtol * sc[i] + r->atol[i]);
     predict(r, h, Z);
@@ -768,20 +812,20 @@ int radau_step(radau *r) {
     quadratures(r, h, Z, F);
     double err;
     if ((rc = estimate(r, h, Z, J, w, r->fresh || rejected, &err))) return rc;
-    err = fmax(err, 1e-10);
+    err = fmax(err, ERR_MIN);
     double safe = fmin(SAFE, SAFE * (1 + 2 * MAX_ITERS) / (iters + 2 * MAX_ITERS));
-    double quot = fmax(QUOT_MIN, fmin(QUOT_MAX, pow(err, 0.25) / safe));
+    double quot = fmax(QUOT_MIN, fmin(QUOT_MAX, pow(err, ERR_EXP) / safe));
     if (!(err <= 1)) { /* RADAU5: a tenth on the first step, else the controller's */
       r->st.err_fails++;
-      r->h = h / (r->fresh ? 10 : quot);
+      r->h = h / (r->fresh ? FIRST_CUT : quot);
       rejected = 1;
       continue;
     }
     if (!r->fresh) { /* Gustafsson's predictive control */
-      double g = r->hacc / h * pow(err * err / r->erracc, 0.25) / SAFE;
+      double g = r->hacc / h * pow(err * err / r->erracc, ERR_EXP) / SAFE;
       quot = fmax(quot, fmax(QUOT_MIN, fmin(QUOT_MAX, g)));
     }
-    r->hacc = h, r->erracc = fmax(1e-2, err);
+    r->hacc = h, r->erracc = fmax(ERRACC_MIN, err);
     r->t0 = r->t, r->hl = h;
     memcpy(r->y0, r->y, sizeof(double) * (size_t)ny);
     memcpy(r->Z, Z, sizeof(double) * 3 * (size_t)r->dim);

@@ -8,6 +8,82 @@
 
 #include "ana_internal.h"
 
+/* Newton's corrector on a branch (correct, c2_correct): at most NEWTON_ITERS
+ * (C2_ITERS on the two-parameter curves) iterations, converged when the
+ * correction is below STEP_TOL relative (C2_STEP_TOL absolute: a few hundred
+ * units in the last place) and the residual then within FTOL_SLACK ftol (the
+ * corrections have stalled at the doubles' resolution; after the last
+ * iteration the residual must be within ftol itself); on the curves the Hopf
+ * condition's imaginary part within C2_IM_TOL.  A step whose corrector fails
+ * is halved. */
+#define NEWTON_ITERS 12
+#define C2_ITERS 15
+#define STEP_TOL 1e-13
+#define C2_STEP_TOL 1e-12
+#define FTOL_SLACK 10
+#define C2_IM_TOL 1e-9
+/* Newton in xi at a fixed parameter (solve_at_x): at most this many
+ * iterations, each moving xi = ln(|s| - b) by at most 1 (a factor e in the
+ * slip). */
+#define SOLVE_ITERS 40
+/* Illinois false position (locate): at most LOCATE_ITERS iterations, every
+ * BISECT_EVERY-th one a bisection (so that the bracket shrinks even where
+ * false position stalls). */
+#define LOCATE_ITERS 200
+#define BISECT_EVERY 8
+/* The parameter's derivative of the balance by central differences: a step
+ * of FD_REL |x|, at least FD_FLOOR times the parameter's scale; on the
+ * curves of C2_FD_REL |z_k|, |z_k| at least C2_FD_FLOOR (xi's step absolute). */
+#define FD_REL 1e-6
+#define FD_FLOOR 1e-3
+#define C2_FD_REL 1e-7
+#define C2_FD_FLOOR 1e-3
+/* Step control along a branch: the step doubles (to h_max) after a corrector
+ * of at most GROW_ITERS iterations, stays after at most KEEP_ITERS, else is
+ * halved; a step whose tangent turns by more than MAX_TURN rad (11.5
+ * degrees) is halved (it may have jumped to another branch or across a
+ * fold), and so is a step onto the range's end whose state lands more than
+ * END_JUMP max_dxi away from the predictor's.  The end on the range's limit
+ * is located along the step to LIMIT_TOL in arclength (the scaled
+ * coordinates' resolution). */
+#define GROW_ITERS 3
+#define KEEP_ITERS 6
+#define MAX_TURN 0.2
+#define END_JUMP 0.5
+#define LIMIT_TOL 1e-15
+/* A branch ends as running off to infinite slip when |s| - b exceeds this
+ * (m/s: no drive slips at 1e6 m/s). */
+#define SLIP_END 1e6
+/* A seed state is on a branch already found when Newton at its parameter
+ * lands within this of it in xi (1e-6 relative in the slip). */
+#define COVER_TOL 1e-6
+/* Seeds only from states whose slip exceeds b by this many sigma_min (the
+ * flat zone and the law's rise out of it are not continued). */
+#define SEED_MARGIN 10
+/* A step across which the special points are unclear (a pair of
+ * eigenvalues turning real, or the unstable count changing with no event
+ * found) is halved at most SPLIT_DEPTH times (2^-48 of a step: the doubles'
+ * resolution) and not below SPLIT_MIN_H in arclength. */
+#define SPLIT_DEPTH 48
+#define SPLIT_MIN_H 1e-12
+/* A located Hopf point counts when its pair's real part is within this of
+ * its imaginary part; otherwise the pair split into two real eigenvalues
+ * there. */
+#define HOPF_RE_TOL 1e-6
+/* A Hopf curve ends where its frequency falls below REAL_END of its start
+ * (the pair has become real), or below REAL_FAIL of it when its steps
+ * fail. */
+#define REAL_END 1e-3
+#define REAL_FAIL 0.05
+/* Hopf points whose frequencies differ by at most FREQ_SAME (relative) are
+ * the same mode; the row's mode counts the distinct modes more than that
+ * above it.  A row's point is on a curve when the curve at its p2 lies
+ * within ON_CURVE (relative to p1's scale). */
+#define FREQ_SAME 0.01
+#define ON_CURVE 1e-6
+/* The rows of the second parameter at most. */
+#define MAX_ROWS 100000
+
 void ss_branch_opts_default(ss_branch_opts *o) {
   o->h0 = 0.01;
   o->h_min = 1e-9;
@@ -65,7 +141,7 @@ static int feval(bctx *c, const double y[2], double *F, double *Fxi, double *Fxs
   double sigma = exp(y[0]);
   if (Fxi) *Fxi = dFds * c->dir * sigma / c->Fs;
   if (Fxs) {
-    double hx = 1e-6 * fmax(fabs(x), 1e-3 * c->X), xp = x + hx, xm = x - hx, fp = f, fm = f;
+    double hx = FD_REL * fmax(fabs(x), FD_FLOOR * c->X), xp = x + hx, xm = x - hx, fp = f, fm = f;
     if (ss_param_set(&c->p, c->pi, xp, NULL) == 0) fp = balance(c, y[0], NULL);
     else xp = x;
     if (ss_param_set(&c->p, c->pi, xm, NULL) == 0) fm = balance(c, y[0], NULL);
@@ -81,7 +157,7 @@ static int feval(bctx *c, const double y[2], double *F, double *Fxi, double *Fxs
 /* Newton on F = 0, d . (y - y0) = h from the guess y (overwritten).  Returns
  * the iterations used, or -1 when it did not converge. */
 static int correct(bctx *c, const double y0[2], const double d[2], double h, double y[2]) {
-  for (int it = 1; it <= 12; it++) {
+  for (int it = 1; it <= NEWTON_ITERS; it++) {
     double F, a, b;
     if (feval(c, y, &F, &a, &b)) return -1;
     double g = d[0] * (y[0] - y0[0]) + d[1] * (y[1] - y0[1]) - h;
@@ -90,14 +166,14 @@ static int correct(bctx *c, const double y0[2], const double d[2], double h, dou
     double dy0 = (-F * d[1] + b * g) / det, dy1 = (-a * g + d[0] * F) / det;
     y[0] += dy0, y[1] += dy1;
     if (!isfinite(y[0]) || !isfinite(y[1]) || fabs(dy0) > 1 || fabs(dy1) > 1) return -1;
-    if (fabs(dy0) < 1e-13 * (1 + fabs(y[0])) && fabs(dy1) < 1e-13 * (1 + fabs(y[1]))) {
+    if (fabs(dy0) < STEP_TOL * (1 + fabs(y[0])) && fabs(dy1) < STEP_TOL * (1 + fabs(y[1]))) {
       if (feval(c, y, &F, NULL, NULL)) return -1;
-      if (fabs(F) <= c->o->ftol * 10) return it;
+      if (fabs(F) <= c->o->ftol * FTOL_SLACK) return it;
     }
   }
   double F;
   if (feval(c, y, &F, NULL, NULL)) return -1;
-  return fabs(F) <= c->o->ftol ? 12 : -1;
+  return fabs(F) <= c->o->ftol ? NEWTON_ITERS : -1;
 }
 
 /* The unit tangent at y, oriented along `prev` (or with dx > 0, then dxi > 0). */
@@ -165,10 +241,10 @@ typedef double (*gfn)(double h, void *ctx, int *ok);
 static int locate(gfn g, void *ctx, double a, double b, double ga, double gb, double tol,
                   double *root) {
   int side = 0;
-  for (int it = 0; it < 200; it++) {
+  for (int it = 0; it < LOCATE_ITERS; it++) {
     if (fabs(b - a) <= tol) break;
     double m = (a * gb - b * ga) / (gb - ga);
-    if (!(m > fmin(a, b) && m < fmax(a, b)) || it % 8 == 7) m = 0.5 * (a + b);
+    if (!(m > fmin(a, b) && m < fmax(a, b)) || it % BISECT_EVERY == BISECT_EVERY - 1) m = 0.5 * (a + b);
     int ok = 1;
     double gm = g(m, ctx, &ok);
     if (!ok) return -1;
@@ -247,16 +323,16 @@ static void seg_init(segctx *s, bctx *c, const ss_branch_point *a, const ss_bran
 static int solve_at_x(bctx *c, double xs, double *xi) {
   if (set_x(c, xs * c->X)) return -1;
   double z = *xi;
-  for (int it = 0; it < 40; it++) {
+  for (int it = 0; it < SOLVE_ITERS; it++) {
     double dFds, F = balance(c, z, &dFds);
     double Fz = dFds * c->dir * exp(z);
     if (!(Fz != 0) || !isfinite(F)) return -1;
     double dz = -F / Fz;
     if (fabs(dz) > 1) dz = dz > 0 ? 1 : -1;
     z += dz;
-    if (fabs(dz) < 1e-13 * (1 + fabs(z))) {
+    if (fabs(dz) < STEP_TOL * (1 + fabs(z))) {
       *xi = z;
-      return fabs(balance(c, z, NULL)) <= 10 * c->o->ftol * c->Fs ? 0 : -1;
+      return fabs(balance(c, z, NULL)) <= FTOL_SLACK * c->o->ftol * c->Fs ? 0 : -1;
     }
   }
   return -1;
@@ -283,7 +359,7 @@ static int walk(bctx *c, const ss_branch_point *q0, double xs_lo, double xs_hi, 
       /* the step would cross the end of the range: the state on the end
        * itself, by Newton at that parameter from the tangent's guess */
       double hl = (plim - y0[1]) / d[1], z = y0[0] + hl * d[0];
-      if (solve_at_x(c, plim, &z) == 0 && fabs(z - (y0[0] + hl * d[0])) < 0.5 * o->max_dxi) {
+      if (solve_at_x(c, plim, &z) == 0 && fabs(z - (y0[0] + hl * d[0])) < END_JUMP * o->max_dxi) {
         double ye[2] = {z, plim};
         if (tangent(c, ye, d, t) == 0) {
           int rc = fill_point(c, ye, t, &nq, eig, err);
@@ -300,7 +376,7 @@ static int walk(bctx *c, const ss_branch_point *q0, double xs_lo, double xs_hi, 
     int it = correct(c, y0, d, he, y);
     c->steps++;
     int ok = it >= 0 && tangent(c, y, d, t) == 0;
-    if (ok && t[0] * d[0] + t[1] * d[1] < cos(0.2) && he > o->h_min) ok = 0;
+    if (ok && t[0] * d[0] + t[1] * d[1] < cos(MAX_TURN) && he > o->h_min) ok = 0;
     if (!ok) {
       if (c->bad_x) return *end = SS_BEND_RANGE, SS_OK;
       h = he * 0.5;
@@ -316,7 +392,7 @@ static int walk(bctx *c, const ss_branch_point *q0, double xs_lo, double xs_hi, 
       seg_init(&sc, c, &cur, &tmp);
       sc.kind = 2, sc.xt = lim;
       double hr;
-      if (locate(seg_test, &sc, 0, sc.H, y0[1] - lim, y[1] - lim, 1e-15, &hr) == 0 &&
+      if (locate(seg_test, &sc, 0, sc.H, y0[1] - lim, y[1] - lim, LIMIT_TOL, &hr) == 0 &&
           seg_point(&sc, hr) == 0 && tangent(c, sc.y, d, t) == 0) {
         sc.y[1] = lim;
         int rc = fill_point(c, sc.y, t, &nq, eig, err);
@@ -330,8 +406,8 @@ static int walk(bctx *c, const ss_branch_point *q0, double xs_lo, double xs_hi, 
     if (pvec_push(out, &nq)) return ss_error_set(err, SS_ENOMEM, "out of memory on a branch");
     cur = nq;
     if (exp(y[0]) < o->sigma_min) return *end = SS_BEND_FLAT, SS_OK;
-    if (exp(y[0]) > 1e6) return *end = SS_BEND_SLIP, SS_OK;
-    h = it <= 3 ? fmin(2 * he, o->h_max) : it <= 6 ? he : 0.5 * he;
+    if (exp(y[0]) > SLIP_END) return *end = SS_BEND_SLIP, SS_OK;
+    h = it <= GROW_ITERS ? fmin(2 * he, o->h_max) : it <= KEEP_ITERS ? he : 0.5 * he;
     if (h < o->h_min) h = o->h_min;
   }
 }
@@ -344,7 +420,7 @@ static int covered(bctx *c, const ss_branch *br, double xi, double xs) {
     if ((a->xs - xs) * (b->xs - xs) > 0) continue;
     double f = b->xs != a->xs ? (xs - a->xs) / (b->xs - a->xs) : 0;
     double z = a->xi + f * (b->xi - a->xi);
-    if (solve_at_x(c, xs, &z) == 0 && fabs(z - xi) < 1e-6) return 1;
+    if (solve_at_x(c, xs, &z) == 0 && fabs(z - xi) < COVER_TOL) return 1;
   }
   return 0;
 }
@@ -381,7 +457,7 @@ static int step_specials(bctx *c, const ss_branch_point *a, const ss_branch_poin
   if ((rc = point_eig(c, a, ea, err)) || (rc = point_eig(c, b, eb, err))) return rc;
   segctx sc;
   seg_init(&sc, c, a, b);
-  int can_split = depth < 48 && sc.H > 1e-12;
+  int can_split = depth < SPLIT_DEPTH && sc.H > SPLIT_MIN_H;
   int split = can_split && npairs(ea) != npairs(eb);
   ss_branch_special found[SS_EQ_NDOF + 1];
   double at[SS_EQ_NDOF + 1];
@@ -419,7 +495,7 @@ static int step_specials(bctx *c, const ss_branch_point *a, const ss_branch_poin
     if ((rc = fill_point(c, sc.y, t, &fp[nf], e, err))) return rc;
     double f = sc.H != 0 ? hr / sc.H : 0;
     int kk = pair_near(e, sc.im_a + f * (sc.im_b - sc.im_a));
-    if (kk < 0 || !(fabs(e[kk].re) <= 1e-6 * e[kk].im)) continue; /* the pair split */
+    if (kk < 0 || !(fabs(e[kk].re) <= HOPF_RE_TOL * e[kk].im)) continue; /* the pair split */
     ss_branch_special *q = &found[nf];
     memset(q, 0, sizeof *q);
     q->kind = SS_SP_HOPF;
@@ -663,7 +739,7 @@ int ss_branch_steady(const ss_params *p, const ss_param_info *param, double from
       const ss_equilibrium *qe = &E.eq[i];
       if (qe->kind == SS_EQ_STUCK) continue;
       double sigma = fabs(qe->s) - pk.b;
-      if (!(sigma > 10 * o.sigma_min)) continue; /* the flat zone / tanh rise */
+      if (!(sigma > SEED_MARGIN * o.sigma_min)) continue; /* the flat zone / tanh rise */
       c.dir = qe->s > 0 ? 1 : -1;
       double y[2] = {log(sigma), xk / c.X}, t[2];
       int dup = 0;
@@ -760,7 +836,7 @@ static int c2_jac(c2ctx *c, const double z[3], double J[2][3]) {
   double E0[2];
   if (c2_eval(c, z, E0, NULL)) return -1;
   for (int k = 0; k < 3; k++) {
-    double h = 1e-7 * (k == 0 ? 1 : fmax(1e-3, fabs(z[k]))), zp[3], zm[3], Ep[2], Em[2];
+    double h = C2_FD_REL * (k == 0 ? 1 : fmax(C2_FD_FLOOR, fabs(z[k]))), zp[3], zm[3], Ep[2], Em[2];
     memcpy(zp, z, sizeof zp), memcpy(zm, z, sizeof zm);
     zp[k] += h, zm[k] -= h;
     int okp = c2_eval(c, zp, Ep, NULL) == 0, okm = c2_eval(c, zm, Em, NULL) == 0;
@@ -802,7 +878,7 @@ static int solve3(double M[3][3], double r[3], double x[3]) {
  * z[fix] held at its value (fix = 1, 2).  Returns iterations or -1. */
 static int c2_correct(c2ctx *c, const double z0[3], const double d[3], double h, int fix,
                       double z[3]) {
-  for (int it = 1; it <= 15; it++) {
+  for (int it = 1; it <= C2_ITERS; it++) {
     double J[2][3], E[2];
     if (c2_jac(c, z, J) || c2_eval(c, z, E, NULL)) return -1;
     double M[3][3] = {{J[0][0], J[0][1], J[0][2]}, {J[1][0], J[1][1], J[1][2]}, {0, 0, 0}};
@@ -817,9 +893,9 @@ static int c2_correct(c2ctx *c, const double z0[3], const double d[3], double h,
     double big = 0;
     for (int k = 0; k < 3; k++) z[k] += dz[k], big = fmax(big, fabs(dz[k]));
     if (!(big < 1) || !isfinite(z[0] + z[1] + z[2])) return -1;
-    if (big < 1e-12) {
+    if (big < C2_STEP_TOL) {
       if (c2_eval(c, z, E, NULL)) return -1;
-      if (fabs(E[0]) <= 10 * c->b.o->ftol && fabs(E[1]) <= 1e-9) return it;
+      if (fabs(E[0]) <= FTOL_SLACK * c->b.o->ftol && fabs(E[1]) <= C2_IM_TOL) return it;
     }
   }
   return -1;
@@ -887,7 +963,7 @@ static int c2_walk(c2ctx *c, const double zs[3], const double ts[3], c2vec *out,
       double hl = (lv - z0[lk]) / d[lk], om_keep = c->om;
       for (int k = 0; k < 3; k++) z[k] = z0[k] + hl * d[k];
       z[lk] = lv;
-      if (c2_correct(c, z0, d, 0, lk, z) >= 0 && fabs(z[0] - z0[0] - hl * d[0]) < 0.5 * o->max_dxi) {
+      if (c2_correct(c, z0, d, 0, lk, z) >= 0 && fabs(z[0] - z0[0] - hl * d[0]) < END_JUMP * o->max_dxi) {
         double im, E[2];
         if (c->kind == SS_SP_HOPF && c2_eval(c, z, E, &im) == 0) c->om = im;
         if (c2_push(c, out, z)) return -1;
@@ -900,21 +976,21 @@ static int c2_walk(c2ctx *c, const double zs[3], const double ts[3], c2vec *out,
     }
     int it = c2_correct(c, z0, d, he, -1, z);
     int ok = it >= 0 && c2_tangent(c, z, d, t) == 0 &&
-             (t[0] * d[0] + t[1] * d[1] + t[2] * d[2] >= cos(0.2) || he <= o->h_min);
+             (t[0] * d[0] + t[1] * d[1] + t[2] * d[2] >= cos(MAX_TURN) || he <= o->h_min);
     double im = 0, E[2];
     if (ok && c->kind == SS_SP_HOPF) ok = c2_eval(c, z, E, &im) == 0;
     if (!ok) {
       h = 0.5 * he;
       if (h < o->h_min)
-        return *end = c->kind == SS_SP_HOPF && c->om < 0.05 * om_start ? SS_CEND_REAL : SS_CEND_STEP, 0;
+        return *end = c->kind == SS_SP_HOPF && c->om < REAL_FAIL * om_start ? SS_CEND_REAL : SS_CEND_STEP, 0;
       continue;
     }
     if (c->kind == SS_SP_HOPF) c->om = im;
     if (c2_push(c, out, z)) return -1;
     if (exp(z[0]) < o->sigma_min) return *end = SS_CEND_FLAT, 0;
-    if (c->kind == SS_SP_HOPF && im < 1e-3 * om_start) return *end = SS_CEND_REAL, 0;
+    if (c->kind == SS_SP_HOPF && im < REAL_END * om_start) return *end = SS_CEND_REAL, 0;
     memcpy(z0, z, sizeof z0), memcpy(d, t, sizeof d);
-    h = it <= 3 ? fmin(2 * he, o->h_max) : it <= 6 ? he : 0.5 * he;
+    h = it <= GROW_ITERS ? fmin(2 * he, o->h_max) : it <= KEEP_ITERS ? he : 0.5 * he;
     if (h < o->h_min) h = o->h_min;
   }
 }
@@ -935,7 +1011,7 @@ static int c2_at(c2ctx *c, const ss_curve2 *cv, double x2, double x1, double fre
     c->om = 2 * M_PI * (a->freq + f * (b->freq - a->freq));
     if (c2_correct(c, z, zero, 0, 2, z) < 0) continue;
     double xv = z[1] * c->X1, E[2], im = 0;
-    if (c->kind == SS_SP_HOPF && (c2_eval(c, z, E, &im) || fabs(im / (2 * M_PI) - freq) > 0.01 * freq))
+    if (c->kind == SS_SP_HOPF && (c2_eval(c, z, E, &im) || fabs(im / (2 * M_PI) - freq) > FREQ_SAME * freq))
       continue;
     if (found < 0 || fabs(xv - x1) < fabs(*x1c - x1)) *x1c = xv, found = 0;
   }
@@ -1028,7 +1104,7 @@ static int curves_through(const ss_params *p, const ss_branch_opts *o, ss_bif2 *
         c.om0 = cv->kind == SS_SP_HOPF ? 2 * M_PI * r->freq : 1;
         c.b.p = *p;
         double x1c;
-        if (c2_at(&c, cv, r->x2, r->x1, r->freq, &x1c) == 0 && fabs(x1c - r->x1) < 1e-6 * c.X1) {
+        if (c2_at(&c, cv, r->x2, r->x1, r->freq, &x1c) == 0 && fabs(x1c - r->x1) < ON_CURVE * c.X1) {
           r->curve = k;
           out->max_dev = fmax(out->max_dev, fabs(x1c - r->x1));
         }
@@ -1052,8 +1128,8 @@ int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, do
   if (rc) return rc;
   if (p1 == p2)
     return ss_error_set(err, SS_EINVAL, "%s twice: the two parameters must differ", p1->name);
-  if (n2 < 1 || n2 > 100000)
-    return ss_error_set(err, SS_EINVAL, "%d rows of %s: accepted 1 .. 100000", n2, p2->name);
+  if (n2 < 1 || n2 > MAX_ROWS)
+    return ss_error_set(err, SS_EINVAL, "%d rows of %s: accepted 1 .. %d", n2, p2->name, MAX_ROWS);
   if (!(isfinite(from2) && isfinite(to2)) || (n2 > 1 && !(from2 < to2)))
     return ss_error_set(err, SS_EINVAL, "%s from %g to %g: expected finite values with FROM < TO",
                         p2->name, from2, to2);
@@ -1097,11 +1173,11 @@ int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, do
         int higher = 0; /* distinct higher frequencies before this one's group */
         for (size_t b = first; b < out->n; b++) {
           const ss_bif2_point *q = &out->pt[b];
-          if (q->kind != SS_SP_HOPF || q->dir != r->dir || !(q->freq > r->freq * 1.01)) continue;
+          if (q->kind != SS_SP_HOPF || q->dir != r->dir || !(q->freq > r->freq * (1 + FREQ_SAME))) continue;
           int dupl = 0; /* count each group once: its first member in p1 order */
           for (size_t e = first; e < b && !dupl; e++)
             dupl = out->pt[e].kind == SS_SP_HOPF && out->pt[e].dir == q->dir &&
-                   fabs(out->pt[e].freq - q->freq) <= 0.01 * q->freq;
+                   fabs(out->pt[e].freq - q->freq) <= FREQ_SAME * q->freq;
           higher += !dupl;
         }
         r->mode = higher;
@@ -1109,7 +1185,7 @@ int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, do
       for (size_t b = first; b < a; b++) {
         const ss_bif2_point *q = &out->pt[b];
         if (q->kind == r->kind && q->dir == r->dir &&
-            (r->kind == SS_SP_FOLD || fabs(q->freq - r->freq) <= 0.01 * r->freq))
+            (r->kind == SS_SP_FOLD || fabs(q->freq - r->freq) <= FREQ_SAME * r->freq))
           r->crossing++;
       }
     }

@@ -1723,6 +1723,11 @@ static int special_still_between(const ss_cycle_special *sp, const ss_cycle_poin
   return (A->mu_max - 1) * (B->mu_max - 1) < 0;
 }
 
+/* The point shot on the target itself replaces the last one only if its
+ * period is within this (relative) of the last point's: else it is another
+ * cycle. */
+#define TARGET_PERIOD 0.05
+
 /* The branch's last point stepped past the target `to`: it is replaced by
  * the cycle shot at the target itself from it, so that the branch ends on
  * its target as the steady branch does; special points located past the
@@ -1739,7 +1744,7 @@ static int end_on_target(cont *c, ss_cycle_branch *b, double to) {
   ss_orbit on;
   int rc = shoot(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e, 0);
   add_stats(&c->st, &on.st);
-  if (rc || on.verdict != SS_ORBIT_CYCLE || fabs(on.period - last->period) > 0.05 * last->period) {
+  if (rc || on.verdict != SS_ORBIT_CYCLE || fabs(on.period - last->period) > TARGET_PERIOD * last->period) {
     ss_orbit_free(&on);
     return rc == SS_EINTR ? SS_EINTR : SS_OK;
   }
@@ -1758,6 +1763,20 @@ static int end_on_target(cont *c, ss_cycle_branch *b, double to) {
   return SS_OK;
 }
 
+/* Step control of the cycles' continuation (the values it was written
+ * with, not tuned by measurement): the step grows by DS_GROW after a
+ * corrector of at most FAST_ITERS iterations (with the secant predictor it
+ * usually converges in one), shrinks by DS_SHRINK after SLOW_ITERS or more,
+ * and is halved (DS_FAIL) when the corrector fails; STALL_STEPS accepted
+ * steps in a row within SMALL_DS ds_min end the branch as stalled (the
+ * cycle changes faster than the steps can follow). */
+#define DS_GROW 1.5
+#define DS_SHRINK 0.6
+#define DS_FAIL 0.5
+#define FAST_ITERS 2
+#define SLOW_ITERS 4
+#define STALL_STEPS 5
+#define SMALL_DS 2
 int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
                       const ss_orbit *start, const ss_cycle_branch_opts *opt,
                       const volatile sig_atomic_t *stop, ss_cycle_branch *out, ss_error *err) {
@@ -1811,7 +1830,7 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
       }
     }
     if (rc) {
-      ds *= 0.5;
+      ds *= DS_FAIL;
       if (ds < o.ds_min) {
         snprintf(out->end, sizeof out->end, "lost at %s = %.6g: %s (smallest step)", param->name,
                  out->pt[out->n - 1].lambda, ce.msg);
@@ -1836,14 +1855,14 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
       snprintf(out->end, sizeof out->end, "reached %s = %g", param->name, to);
       break;
     }
-    small = ds <= 2 * o.ds_min ? small + 1 : 0;
-    if (small >= 5) {
+    small = ds <= SMALL_DS * o.ds_min ? small + 1 : 0;
+    if (small >= STALL_STEPS) {
       snprintf(out->end, sizeof out->end, "stalled at %s = %.6g: five steps at the smallest size "
                "(the cycle changes faster than the steps can follow)", param->name, pt.lambda);
       break;
     }
-    if (iters <= 2) ds = fmin(ds * 1.5, o.ds_max);
-    else if (iters >= 4) ds = fmax(ds * 0.6, o.ds_min);
+    if (iters <= FAST_ITERS) ds = fmin(ds * DS_GROW, o.ds_max);
+    else if (iters >= SLOW_ITERS) ds = fmax(ds * DS_SHRINK, o.ds_min);
   }
   out->st = c.st;
   return SS_OK;

@@ -87,19 +87,6 @@ typedef void (*ss_span_fn)(double a, double b, void *ctx);
 size_t ss_run_stick_spans(const ss_run *run, int w, double t0, double t1, ss_span_fn fn,
                           void *ctx);
 
-/* Runs the transient of p for t_chunk seconds, then keeps integrating in
- * chunks of t_chunk from the last state (the continuation starts at t = 0
- * from the previous end state: angles and rates copied into p's initial
- * state, the energy integrals restart at zero) until the cycle has converged or t_max seconds have been simulated
- * in total.  *run_out (may be NULL) receives the last chunk; its times start
- * at 0 and *t_offset (may be NULL) receives the time of its start.  Returns
- * SS_OK when converged, SS_ENOTFOUND when not converged by t_max (out still
- * filled), SS_EINTR when stopped, or the simulator's error. */
-int ss_cycle_run_until(const ss_params *p, double t_chunk, double t_max,
-                       const ss_cycle_opts *opt, const volatile sig_atomic_t *stop,
-                       ss_cycle *out, ss_run **run_out, double *t_offset,
-                       ss_error *err);
-
 /* ---- 3b. Periodic orbits by shooting (doc/model.md section 6) ------------- */
 
 /* What a search for a periodic orbit found. */

@@ -144,10 +144,6 @@ void ss_figure_set_stop(ss_figure *fig, const volatile sig_atomic_t *stop);
 /* Figure title (markup) above the top panel; NULL removes it. */
 int ss_figure_set_title(ss_figure *fig, const char *markup);
 
-/* Base font size in pt (tick labels; axis labels use the same, the title
- * 1.2x, annotations 0.85x).  Default 10.  Valid 4..72. */
-int ss_figure_set_font_size(ss_figure *fig, double pt);
-
 /* Relative height of a panel in a stack (default 1, valid 0.05..20). */
 int ss_panel_set_height(ss_panel *p, double weight);
 

@@ -165,9 +165,8 @@ const ss_sim_state *ss_integrator_state(const ss_integrator *it);
 /* Dense output (k = 0 the state, 1 its derivative) at t inside the last step;
  * only valid from a step observer or right after advance returned. */
 int ss_integrator_dky(const ss_integrator *it, double t, int k, double y[SS_NY]);
-/* The event log since creation (or the last ss_integrator_clear_events). */
+/* The event log since creation. */
 const ss_event *ss_integrator_events(const ss_integrator *it, size_t *n);
-void ss_integrator_clear_events(ss_integrator *it);
 const ss_stats *ss_integrator_stats(const ss_integrator *it);
 
 /* Live counters for step profiles (a step observer may call it): the
@@ -182,7 +181,7 @@ typedef struct ss_step_info {
 void ss_integrator_step_info(const ss_integrator *it, ss_step_info *out);
 
 /* Fundamental matrix (SS_NX x SS_NX, row-major) of the fixed-time flow since
- * creation or the last reset, saltation matrices included.  When the last
+ * creation, saltation matrices included.  When the last
  * advance stopped on a section, *poincare (may be NULL) receives the
  * derivative of the section-to-section map instead: the last segment is
  * projected along the field onto the section, G (I - f- grad(h)^T /
@@ -190,7 +189,6 @@ void ss_integrator_step_info(const ss_integrator *it, ss_step_info *out);
  * SS_EINVAL when the integrator is not variational. */
 int ss_integrator_fundamental(const ss_integrator *it, double Phi[SS_NX * SS_NX],
                               double poincare[SS_NX * SS_NX]);
-void ss_integrator_reset_fundamental(ss_integrator *it);
 
 /* Transients take the integrator of parameter method: radau (src/sim/sim_radau.c,
  * Radau IIA of order 5, the default since issue 15: 0.41x BDF's steps of the

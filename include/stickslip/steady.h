@@ -265,7 +265,8 @@ void ss_linearise(const ss_params *p, double s, double A[SS_EQ_NDOF * SS_EQ_NDOF
  * gsl_eigen_nonsymmv, sorted as above.  Returns SS_ESOLVER on failure. */
 int ss_eigen_solve(const double *A, int n, ss_eigen *out, ss_error *err);
 
-/* The tracked equilibrium of a parameter study (see ss_stability_sigma). */
+/* The tracked equilibrium of a parameter study (ss_equilibria_track; its
+ * max_re is the sweep's sigma). */
 enum {
   SS_TRACK_LARGEST_SLIP = 0, /* the sliding state of largest |s| (default) */
   SS_TRACK_LEAST_STABLE = 1, /* the largest max_re over all states */

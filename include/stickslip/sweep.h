@@ -119,10 +119,6 @@ void ss_sweep_result_free(ss_sweep_result *r);
  * sigma_freq and period, so that readers of the result need not know. */
 void ss_sweep_fill_pending(const ss_sweep_spec *spec, ss_sweep_result *r);
 
-/* sigma(p): max_re of the tracked equilibrium (NaN when none), its frequency. */
-int ss_stability_sigma(const ss_params *p, int track, const ss_analysis_opts *opt,
-                       double *sigma, double *freq, ss_error *err);
-
 typedef struct ss_boundary {
   const ss_param_info *param;
   double x;              /* the parameter value at the crossing (midpoint) */
@@ -183,10 +179,6 @@ int ss_sweep_transitions(const ss_sweep_spec *spec, const ss_sweep_result *r, do
 /* 1 when fold f comes before boundary b in grid order (row i2, then x): the
  * order in which the two lists of ss_sweep_transitions are read together. */
 int ss_fold_before(const ss_fold *f, const ss_boundary *b);
-
-/* ss_sweep_transitions without the folds. */
-int ss_sweep_boundaries(const ss_sweep_spec *spec, const ss_sweep_result *r, double tol,
-                        ss_boundary *out, int max, int *n, ss_error *err);
 
 /* The folds and boundaries of a sweep in arrays of their own (malloc'd,
  * freed by ss_sweep_found_free). */

@@ -246,20 +246,6 @@ int ss_sweep_run(const ss_sweep_spec *sp, ss_sweep_result *out, ss_error *err) {
   return SS_OK;
 }
 
-int ss_stability_sigma(const ss_params *p, int track, const ss_analysis_opts *opt, double *sigma,
-                       double *freq, ss_error *err) {
-  ss_equilibria e;
-  int rc = ss_equilibria_find(p, opt, &e, err);
-  *sigma = *freq = NAN;
-  if (rc) return rc;
-  int i = ss_equilibria_track(&e, track);
-  if (i >= 0) {
-    *sigma = e.eq[i].max_re;
-    *freq = e.eq[i].eig[0].freq;
-  }
-  return SS_OK;
-}
-
 /* ---- stability boundaries and folds ------------------------------------------
  * Along the swept parameter sigma (max_re of the tracked state) changes sign
  * for two different reasons.  Where the set of states stays the same, the
@@ -548,7 +534,3 @@ int ss_sweep_transitions(const ss_sweep_spec *sp, const ss_sweep_result *r, doub
   return SS_OK;
 }
 
-int ss_sweep_boundaries(const ss_sweep_spec *sp, const ss_sweep_result *r, double tol,
-                        ss_boundary *out, int max, int *n, ss_error *err) {
-  return ss_sweep_transitions(sp, r, tol, out, max, n, NULL, 0, NULL, err);
-}

@@ -165,13 +165,6 @@ int ss_figure_set_title(ss_figure *fig, const char *markup) {
   return SS_OK;
 }
 
-int ss_figure_set_font_size(ss_figure *fig, double pt) {
-  if (!(pt >= 4 && pt <= 72))
-    return fail_g(fig, "font size %g pt is out of range: use 4 to 72", pt);
-  fig->font_pt = pt;
-  return SS_OK;
-}
-
 int ss_panel_set_height(ss_panel *p, double weight) {
   if (!(weight >= 0.05 && weight <= 20))
     return fail_g(p->fig, "panel height weight %g is out of range: use 0.05 to 20", weight);

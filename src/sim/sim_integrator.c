@@ -780,8 +780,6 @@ const ss_event *ss_integrator_events(const ss_integrator *it, size_t *n) {
   return it->ev;
 }
 
-void ss_integrator_clear_events(ss_integrator *it) { it->nev = 0; }
-
 const ss_stats *ss_integrator_stats(const ss_integrator *it) { return &it->total; }
 
 void ss_integrator_step_info(const ss_integrator *it, ss_step_info *out) {
@@ -814,12 +812,6 @@ int ss_integrator_fundamental(const ss_integrator *it, double Phi[NPHI], double 
       memcpy(poincare, it->phi, sizeof(double) * NPHI);
   }
   return SS_OK;
-}
-
-void ss_integrator_reset_fundamental(ss_integrator *it) {
-  if (!it->c.var) return;
-  identity(it->phi);
-  it->have_poincare = 0;
 }
 
 /* Growable event log. */

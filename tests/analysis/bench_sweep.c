@@ -60,7 +60,7 @@ int main(int argc, char **argv) {
   ss_boundary b[8];
   int nb = 0;
   int rc = ss_sweep_run(&s, &e, &err);
-  if (!rc) rc = ss_sweep_boundaries(&s, &e, 1e-6, b, 8, &nb, &err);
+  if (!rc) rc = ss_sweep_transitions(&s, &e, 1e-6, b, 8, &nb, NULL, 0, NULL, &err);
   double tb = now() - t0;
   if (rc) {
     fprintf(stderr, "bench_sweep: %s\n", err.msg);

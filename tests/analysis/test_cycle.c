@@ -1,6 +1,6 @@
 /* Limit cycle of the paper case: the period against the spacing of the
  * stick events of a run, the two sections against each other, stick
- * fractions against the stored modes, and the run-until-converged helper. */
+ * fractions against the stored modes. */
 #include <math.h>
 #include <string.h>
 
@@ -125,16 +125,6 @@ int main(void) {
     ss_run_free(sr);
   }
 
-  /* run until converged, in chunks of 0.5 s */
-  ss_cycle_opts_default(&o);
-  ss_run *last = NULL;
-  double t0 = -1;
-  rc = ss_cycle_run_until(&p, 0.5, 4, &o, NULL, &c, &last, &t0, &err);
-  CHECK(rc == SS_OK && c.converged, "run until: rc %d %s", rc, err.msg);
-  CHECK(last && t0 >= 0 && t0 <= 3.5, "last chunk starts at %g", t0);
-  CHECK(c.period > 0.1 && c.period < 0.25, "period %g", c.period);
-  ss_cycle_free(&c);
-  ss_run_free(last);
   /* A decaying transient is not a cycle: on the exact limiting motor line the
    * steady state is (just) stable; the oscillation crosses the section a few
    * times in the first 0.25 s and never again. */

@@ -18,6 +18,15 @@ typedef struct {
   size_t calls, last_done, last_total;
 } prog;
 
+/* The sweep's sigma at p: max_re of the tracked equilibrium (NaN: none). */
+static double tracked_sigma(const ss_params *p, int track) {
+  ss_equilibria e;
+  ss_error err;
+  if (ss_equilibria_find(p, NULL, &e, &err)) return NAN;
+  int i = ss_equilibria_track(&e, track);
+  return i >= 0 ? e.eq[i].max_re : NAN;
+}
+
 static void on_progress(void *user, size_t done, size_t total) {
   prog *p = user;
   p->calls++;
@@ -104,19 +113,18 @@ int main(void) {
   ss_boundary b[4];
   int nb = 0;
   double tol = 1e-3;
-  CHECK(ss_sweep_boundaries(&s, &r1, tol, b, 4, &nb, &err) == SS_OK, "%s", err.msg);
+  CHECK(ss_sweep_transitions(&s, &r1, tol, b, 4, &nb, NULL, 0, NULL, &err) == SS_OK, "%s", err.msg);
   CHECK(nb == 1, "%d boundaries", nb);
   if (nb >= 1) {
     CHECK(b[0].hi - b[0].lo <= tol && b[0].lo <= b[0].x && b[0].x <= b[0].hi, "bracket %g %g",
           b[0].lo, b[0].hi);
     CHECK(b[0].sigma_lo < 0 && b[0].sigma_hi > 0 && b[0].destabilising, "signs %g %g",
           b[0].sigma_lo, b[0].sigma_hi);
-    double slo, shi, f;
     ss_params q = s.base;
     q.M0 = b[0].lo;
-    ss_stability_sigma(&q, s.track, NULL, &slo, &f, &err);
+    double slo = tracked_sigma(&q, s.track);
     q.M0 = b[0].hi;
-    ss_stability_sigma(&q, s.track, NULL, &shi, &f, &err);
+    double shi = tracked_sigma(&q, s.track);
     CHECK(slo < 0 && shi > 0, "recomputed sigma %g %g", slo, shi);
     /* inside the grid interval where the sign changed */
     int j = -1;
@@ -240,7 +248,7 @@ int main(void) {
 
     f.base.Km = -2000, f.from1 = 8000, f.to1 = 10000, f.n1 = 9;
     CHECK(ss_sweep_run(&f, &fr, &err) == SS_OK, "%s", err.msg);
-    CHECK(ss_sweep_boundaries(&f, &fr, 1e-4, fb, 8, &fnb, &err) == SS_OK && fnb == 0,
+    CHECK(ss_sweep_transitions(&f, &fr, 1e-4, fb, 8, &fnb, NULL, 0, NULL, &err) == SS_OK && fnb == 0,
           "Km -2000: %d stability boundaries, want 0 (a fold is none)", fnb);
     CHECK(ss_sweep_transitions(&f, &fr, 1e-4, fb, 8, &fnb, ff, 8, &fnf, &err) == SS_OK, "%s",
           err.msg);

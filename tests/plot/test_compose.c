@@ -188,7 +188,7 @@ static void test_sweep(void) {
   if (!sp.p1) return;
   ss_boundary b[8];
   int nb = 0;
-  CHECK(ss_sweep_boundaries(&sp, &sw, 1e-3, b, 8, &nb, &e) == SS_OK, "%s", e.msg);
+  CHECK(ss_sweep_transitions(&sp, &sw, 1e-3, b, 8, &nb, NULL, 0, NULL, &e) == SS_OK, "%s", e.msg);
   ss_compose_opts o = {0};
   char *cap = NULL;
   ss_figure *fig = ss_compose_sweep(&sp, &sw, b, nb, NULL, -1, &o, &cap, &e);

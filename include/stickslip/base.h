@@ -45,21 +45,36 @@ int ss_parse_double(const char *text, double *out, ss_error *err);
 char *ss_format_double(double x, char *buf, size_t size);
 
 /* ---- Files written atomically ----------------------------------------------
- * A file is written to a temporary file beside it (".NAME.XXXXXX", created
- * with mode 0666 less the process umask, as any new file), flushed to disk
- * (fsync) and renamed over the target on commit, so that the target is
- * complete or untouched.  Through a symbolic link the link's target is
- * replaced (a dangling link's target is created) and the link kept.  A device
- * or a FIFO (/dev/null, /dev/full) cannot be replaced: it is opened and
- * written directly, and a failed write is still reported.  Messages name the
- * file and the system's reason ("cannot write 'a.csv': No space left on
- * device"); err_no keeps the errno of the failure (0 for none, or for a
- * failure that has none, such as a directory given as the file). */
+ * A file is written as the shell's `>` would write it, but never half-written
+ * (src/base/base_atomic.c says exactly what is guaranteed):
+ *  - a file the user may not write is refused, as `>` refuses it
+ *    ("cannot write 'a.csv': Permission denied"; root writes what root may);
+ *  - a new file gets mode 0666 less the umask; a file replaced keeps its mode,
+ *    owner and group and its other names (hard links);
+ *  - the content goes to a temporary file beside it (".NAME.XXXXXX"), flushed
+ *    to disk (fsync), which replaces the target on commit: renamed over it,
+ *    or, where a rename would break links or change the owner (st_nlink > 1,
+ *    another user's file, a directory the user may not write), copied over it
+ *    in place only once complete.  The target is complete or untouched.
+ * Through a symbolic link the link's target is replaced (a dangling link's
+ * target is created) and the link kept.  A device or a FIFO (/dev/null,
+ * /dev/full) cannot be replaced: it is opened and written directly, and a
+ * failed write is still reported.  "-" is standard output, written directly
+ * (what stdio buffered is flushed first).  Messages name the file and the
+ * system's reason ("cannot write 'a.csv': No space left on device"); err_no
+ * keeps the errno of the failure (0 for none, or for a failure that has none,
+ * such as a directory given as the file). */
 typedef struct ss_atomic {
   char path[4096]; /* the file written (a symbolic link's target) */
   char tmp[4096];  /* the temporary file; "" when writing the file directly */
   int fd;          /* open for writing; -1 when closed */
   int err_no;      /* errno of the last failure, 0 for none */
+  /* private to base_atomic.c */
+  int dest_fd;     /* the file replaced, open for writing (an in-place commit) */
+  int how;         /* direct, rename or in place */
+  int exists, to_stdout;
+  unsigned mode;   /* the replaced file's permission bits, owner and group */
+  unsigned uid, gid;
 } ss_atomic;
 
 /* Opens the temporary file (or the device) for path; write to a->fd.

@@ -382,8 +382,15 @@ typedef struct out_file {
   int fmt;  /* OUT_* */
 } out_file;
 /* Parses `to FILE` at word i (argv[i] is "to"); returns the words used (2)
- * or -1 after cmd_fail. */
+ * or -1 after cmd_fail.  `to -` (CSV) and `to -.json` are standard output
+ * (cmd_data_to_stdout). */
 int cmd_take_to(cmd_session *s, int argc, char **argv, int i, out_file *of);
+/* 1 when path is "-", standard output. */
+int cmd_is_stdout(const char *path);
+/* A command that writes its data to standard output sends everything else it
+ * prints (its table, notes) to s->err until it returns (the executor puts
+ * s->out back), so that only the data goes down a pipe; no "wrote" line. */
+void cmd_data_to_stdout(cmd_session *s);
 /* Writes a sweep's CSV or JSON (fmt OUT_*) atomically, as `sweep ... to FILE`
  * does; command is the sweep without shard, threads and to (src/cmd/cmd_sweep_out.c;
  * merge writes the whole grid of its shards with it). */

@@ -369,6 +369,6 @@ int cmd_write_out(cmd_session *s, const out_file *of, int (*csv)(FILE *f, void *
   if (!of->path) return CMD_OK;
   if (cmd_write_atomic(s, of->argi, of->path, of->fmt == OUT_JSON ? json : csv, ctx))
     return CMD_ERR;
-  if (!s->quiet) fprintf(s->out, "wrote %s\n", of->path);
+  if (!s->quiet && !cmd_is_stdout(of->path)) fprintf(s->out, "wrote %s\n", of->path);
   return CMD_OK;
 }

@@ -134,7 +134,9 @@ static int exec_one(cmd_session *s, cmd_words *w, const char *line) {
   s->fail_msg[0] = '\0';
   s->fail_arg = -1;
   s->fail_silent = 0;
+  FILE *out0 = s->out; /* a command writing data to stdout prints the rest to s->err */
   int rc = c->run(s, w->argc, w->argv);
+  if (s->out != out0) fflush(s->out), s->out = out0;
   /* A nested load may have moved these; the caret needs this command's. */
   s->cur_line = line;
   s->cur_off = w->off;

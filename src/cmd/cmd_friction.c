@@ -263,7 +263,7 @@ static int cmd_friction(cmd_session *s, int argc, char **argv) {
   law_list(list, sizeof list);
   fprintf(s->out, "  laws: %s (set friction LAW)\n", list);
   if (of.path) cmd_remember(s, "friction", argc, argv);
-  if (of.path && !s->quiet) fprintf(s->out, "wrote %s\n", of.path);
+  if (of.path && !s->quiet && !cmd_is_stdout(of.path)) fprintf(s->out, "wrote %s\n", of.path);
   return CMD_OK;
 }
 

@@ -1,6 +1,6 @@
-/* The `to FILE.csv|FILE.json` clause of the analysis commands and the
- * number and string writers of those files, shared by every command that
- * writes one. */
+/* The `to FILE.csv|FILE.json` clause of the analysis commands (`to -`: the
+ * CSV on standard output, `to -.json` the JSON), shared by every command
+ * that writes one. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -15,6 +15,13 @@ int cmd_take_to(cmd_session *s, int argc, char **argv, int i, out_file *of) {
   if (of->path)
     return cmd_fail(s, i, "'to FILE' given twice (first '%s')", of->path), -1;
   const char *path = argv[i + 1];
+  if (strcmp(path, "-") == 0 || strcasecmp(path, "-.csv") == 0 || strcasecmp(path, "-.json") == 0) {
+    of->fmt = strcasecmp(path, "-.json") == 0 ? OUT_JSON : OUT_CSV;
+    of->path = "-";
+    of->argi = i + 1;
+    cmd_data_to_stdout(s);
+    return 2;
+  }
   const char *slash = strrchr(path, '/');
   const char *base = slash ? slash + 1 : path;
   const char *dot = strrchr(base, '.');
@@ -31,6 +38,14 @@ int cmd_take_to(cmd_session *s, int argc, char **argv, int i, out_file *of) {
   of->path = path;
   of->argi = i + 1;
   return 2;
+}
+
+int cmd_is_stdout(const char *path) { return path && strcmp(path, "-") == 0; }
+
+void cmd_data_to_stdout(cmd_session *s) {
+  if (s->out == s->err) return;
+  fflush(s->out);
+  s->out = s->err;
 }
 
 /* The library's writers (src/io/io_emit.c) under the command layer's names. */

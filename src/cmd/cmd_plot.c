@@ -205,6 +205,12 @@ static int parse_file(cmd_session *s, const plot_kind *k, int argc, char **argv,
     return cmd_fail(s, o->to, "missing the file name after `to` (a .png, .svg or .pdf)");
   o->path_arg = o->to + 1;
   o->path = argv[o->path_arg];
+  if (strcmp(o->path, "-") == 0 || (strncmp(o->path, "-.", 2) == 0 && is_figure_ext(o->path))) {
+    o->to_stdout = 1; /* the figure down a pipe: `to -` a PNG, `to -.svg` an SVG */
+    if (strcmp(o->path, "-") == 0) o->path = "-.png";
+    cmd_data_to_stdout(s);
+    return CMD_OK;
+  }
   if (!is_figure_ext(o->path)) {
     const char *slash = strrchr(o->path, '/');
     const char *dot = strrchr(slash ? slash + 1 : o->path, '.');
@@ -399,6 +405,7 @@ static const cmd_def cmds[] = {
     {"plot", "plot " PLOT_KINDS(BAR, BAR_LAST) " ... to FILE [options]",
      "figures of the last run, the friction law, the construction and sweeps",
      "Writes one figure to FILE; the format follows the extension: .png, .svg or .pdf.\n"
+     "to - writes a PNG to standard output (to -.svg, to -.pdf: those formats).\n"
      PLOT_KINDS(HELP, HELP)
      "The options come after FILE.  The file is written under a temporary name\n"
      "and renamed.  save replays the figures (at most 6, the latest).\n"

@@ -30,6 +30,7 @@ typedef struct plot_opts {
   int to;             /* index of the word `to` */
   const char *path;
   int path_arg;
+  int to_stdout; /* `to -` (PNG) or `to -.svg`: the figure on standard output */
   int w, h;
   double dpi;
   int have_from, have_until;

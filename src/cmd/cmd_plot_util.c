@@ -6,6 +6,7 @@
  * save: each figure is recorded in the journal (cmd_journal.h) as the file it
  * wrote (a file drawn twice is replayed once, as drawn last) made from the
  * results it drew, so a figure of an earlier run is replayed after that run. */
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,6 +78,24 @@ static void remember_figure(cmd_session *s, const char *kind, int argc, char **a
 static int plot_finish(cmd_session *s, ss_figure *fig, const plot_opts *o, const char *kind,
                        const char *caption, int argc, char **argv) {
   ss_error e = {0, ""};
+  if (o->to_stdout) {
+    unsigned char *data = NULL;
+    size_t len = 0;
+    int rc = ss_figure_encode(fig, strrchr(o->path, '.') + 1, o->w, o->h, o->dpi, &data, &len, &e);
+    ss_figure_free(fig);
+    if (rc == SS_EINTR) return cmd_fail(s, -1, "interrupted: nothing was written"), CMD_INTR;
+    if (rc != SS_OK) return cmd_fail(s, o->path_arg, "%s", e.msg);
+    cmd_atomic a;
+    rc = cmd_atomic_open(s, o->path_arg, "-", &a);
+    if (!rc && fwrite(data, 1, len, a.f) != len) {
+      cmd_atomic_abort(&a);
+      rc = cmd_fail(s, o->path_arg, "cannot write standard output: %s", strerror(errno));
+    } else if (!rc) {
+      rc = cmd_atomic_commit(s, o->path_arg, &a);
+    }
+    free(data);
+    return rc ? CMD_ERR : CMD_OK;
+  }
   int rc = ss_figure_save(fig, o->path, o->w, o->h, o->dpi, &e);
   unsigned char *png = NULL;
   size_t png_len = 0;

@@ -268,7 +268,8 @@ static int is_csv(const char *path) {
 
 static int cmd_export(cmd_session *s, int argc, char **argv) {
   if (cmd_check_argc(s, argc, argv, 1, CMD_ARGS_MAX - 1, "file name FILE.csv")) return CMD_ERR;
-  if (!is_csv(argv[1])) {
+  int to_stdout = cmd_is_stdout(argv[1]); /* export - SERIES...: the CSV down a pipe */
+  if (!to_stdout && !is_csv(argv[1])) {
     if (ss_series_find(argv[1]))
       return cmd_fail(s, 1, "'%s' is a series, not a file name: the file comes first; usage: %s",
                       argv[1], s->cur_cmd->usage);
@@ -290,7 +291,9 @@ static int cmd_export(cmd_session *s, int argc, char **argv) {
     if (!has_t) x.si[x.n++] = ss_series_find("t");
     for (int i = 2; i < argc; i++) x.si[x.n++] = ss_series_find(argv[i]);
   }
+  if (to_stdout) cmd_data_to_stdout(s);
   if (cmd_write_atomic(s, 1, argv[1], write_csv, &x)) return CMD_ERR;
+  if (to_stdout) return CMD_OK; /* no file to remake: not saved, no "wrote" */
   static const char *const from_run[] = {"run", NULL};
   cmd_journal_record(s, NULL, argv[1], argc, argv, from_run);
   if (!s->quiet)
@@ -347,7 +350,9 @@ static const cmd_def cmds[] = {
      "per output time, numbers with round-trip precision (they read back exactly).\n"
      "Without SERIES every series is written; otherwise t and the named ones (t comes\n"
      "first unless named).  show series lists them with units.  The file is written\n"
-     "under a temporary name and renamed, so a failure never leaves half a file.\n"
+     "under a temporary name and replaces the old one only when complete, keeping its\n"
+     "mode and links, so a failure never leaves half a file.  export - writes the CSV\n"
+     "to standard output (export - t w1 | sort ...), and nothing else there.\n"
      "Example:\n"
      "  export run.csv w1 w2 Mshaft\n",
      cmd_export, NULL, CMD_ARG_FILE_SERIES, export_syntax},

@@ -53,7 +53,12 @@ static const char syntax_help[] =
     "Command names may be shortened to any unambiguous prefix (sh for show).\n"
     "Lines are limited to 4096 bytes and must be UTF-8 text.  Nothing is passed\n"
     "to a shell.  In a script the first error stops it (FILE:LINE: message)\n"
-    "unless stickslip runs with --keep-going.\n";
+    "unless stickslip runs with --keep-going.\n"
+    "A file name - is standard output: export - t w1, save -, ... to - (CSV; to\n"
+    "-.json the JSON), plot ... to - (PNG; to -.svg, to -.pdf).  Only the data goes\n"
+    "there: the command's other lines go to standard error, and no \"wrote\" line.\n"
+    "A file written replaces the old one as the shell's > would (refused without\n"
+    "permission to write it; its mode, owner and links kept), and only when complete.\n";
 
 static const char *cmd_name_at(size_t i) { return cmd_at(i)->name; }
 static size_t ncmds(void) {
@@ -188,8 +193,9 @@ static int cmd_load(cmd_session *s, int argc, char **argv) {
 
 static int cmd_save(cmd_session *s, int argc, char **argv) {
   if (cmd_check_argc(s, argc, argv, 1, 1, "file name FILE")) return CMD_ERR;
+  if (cmd_is_stdout(argv[1])) cmd_data_to_stdout(s); /* save -: the script down a pipe */
   if (cmd_write_atomic(s, 1, argv[1], cmd_journal_write, s)) return CMD_ERR;
-  if (!s->quiet) fprintf(s->out, "wrote %s\n", argv[1]);
+  if (!s->quiet && !cmd_is_stdout(argv[1])) fprintf(s->out, "wrote %s\n", argv[1]);
   return CMD_OK;
 }
 

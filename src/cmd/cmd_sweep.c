@@ -414,7 +414,7 @@ static int sweep_report(cmd_session *s, int argc, char **argv, const ss_sweep_sp
                               do_bound && !partial, bound_tol, T->f, T->nf);
     free(command);
     if (wrc) return CMD_ERR;
-    if (!s->quiet)
+    if (!s->quiet && !cmd_is_stdout(a->of.path))
       fprintf(s->out, "wrote %s%s\n", a->of.path, partial ? " (partial: rows with done = 0 were not computed)" : "");
   }
   if (partial) {

@@ -174,10 +174,10 @@ int ss_figure_save(ss_figure *fig, const char *path, int width_px, int height_px
   ss_atomic a;
   if ((rc = ss_atomic_open(&a, path, err))) {
     struct stat st; /* the system refused the file: a device to open, or a new file */
-    int dev = stat(a.path, &st) == 0 && !S_ISREG(st.st_mode);
+    int exists = stat(a.path, &st) == 0, dev = exists && !S_ISREG(st.st_mode);
     if (a.err_no)
-      ss_error_set(err, SS_EIO, "cannot %s '%s': %s", dev ? "open" : "create", a.path,
-                   strerror(a.err_no));
+      ss_error_set(err, SS_EIO, "cannot %s '%s': %s", dev ? "open" : exists ? "write" : "create",
+                   a.path, strerror(a.err_no));
     return rc;
   }
   rc = render_to_fd(fig, fmt, a.fd, width_px, height_px, dpi, err);

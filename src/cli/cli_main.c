@@ -154,7 +154,7 @@ int main(int argc, char **argv) {
       free(acts);
       return EXIT_OK;
     } else if (opts && (strcmp(a, "-V") == 0 || strcmp(a, "--version") == 0)) {
-      printf("stickslip %s\n", SS_VERSION);
+      cmd_version_print(stdout, NULL);
       free(acts);
       return EXIT_OK;
     } else if (opts && (strcmp(a, "-q") == 0 || strcmp(a, "--quiet") == 0)) {

@@ -405,6 +405,9 @@ int cmd_sweep_write(cmd_session *s, int argi, const char *path, int fmt,
 /* The build's identity, "stickslip 0.1.0 (git ..., gcc ..., SUNDIALS ...)",
  * written into the files of sharded computations (src/cmd/cmd_merge.c). */
 const char *cmd_build_id(void);
+/* `version` and --version: the version, the commit, the compiler, SUNDIALS,
+ * extra (the line editor; may be NULL) and the build id (src/cmd/cmd_merge.c). */
+void cmd_version_print(FILE *f, const char *extra);
 /* branch cycle PARAM TO ...: argv[first] is PARAM (src/cmd/cmd_branch_cycle.c). */
 int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first);
 /* branch onset PARAM1 PARAM2 FROM2 TO2 N2 ... (src/cmd/cmd_branch_onset.c). */

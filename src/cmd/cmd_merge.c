@@ -16,6 +16,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cmd_analysis.h"
 #include "stickslip/sweepfile.h"
@@ -44,6 +45,23 @@ const char *cmd_build_id(void) {
              cc, __VERSION__, SUNDIALS_VERSION);
   }
   return id;
+}
+
+void cmd_version_print(FILE *f, const char *extra) {
+#if defined(__clang__)
+  const char *cc = "clang ";
+#elif defined(__GNUC__)
+  const char *cc = "gcc ";
+#else
+  const char *cc = "";
+#endif
+  fprintf(f, "stickslip %s\n", SS_VERSION);
+  fprintf(f, "  commit    %s\n", cmd_build_vcs);
+  fprintf(f, "  compiler  %s%s\n", cc, __VERSION__);
+  fprintf(f, "  SUNDIALS  %s\n", SUNDIALS_VERSION);
+  if (extra && *extra) fprintf(f, "  %s\n", extra);
+  fprintf(f, "  build     %s\n", cmd_build_id());
+  fprintf(f, "(merge joins only shards of the same build)\n");
 }
 
 /* ---- messages: the shards that are missing ------------------------------------ */
@@ -247,6 +265,21 @@ static int read_shards(cmd_session *s, char **files, const int *argis, int nfile
   return CMD_OK;
 }
 
+/* An output that is one of the inputs (the same file, also through a hard
+ * or symbolic link: the same device and inode) is refused by name: the
+ * merge would replace a shard it read. */
+static int output_is_input(cmd_session *s, const out_file *of, char **files, int nfiles) {
+  struct stat o, in;
+  if (!of->path || cmd_is_stdout(of->path) || stat(of->path, &o) != 0) return CMD_OK;
+  for (int i = 0; i < nfiles; i++)
+    if (stat(files[i], &in) == 0 && in.st_dev == o.st_dev && in.st_ino == o.st_ino)
+      return cmd_fail(s, of->argi,
+                      "to '%s' is the shard '%s'%s: merging would overwrite its own input; "
+                      "write the whole grid to another file",
+                      of->path, files[i], strcmp(of->path, files[i]) ? " (the same file)" : "");
+  return CMD_OK;
+}
+
 static int cmd_merge(cmd_session *s, int argc, char **argv) {
   if (argc < 2) return cmd_check_argc(s, argc, argv, 1, -1, "FILE.json");
   out_file of = {0};
@@ -259,7 +292,8 @@ static int cmd_merge(cmd_session *s, int argc, char **argv) {
   ss_sweep_found t = {0};
   double bound_tol = NAN;
   ss_error eb = {0, ""};
-  int rc = read_shards(s, files, argis, nfiles, &m);
+  int rc = output_is_input(s, &of, files, nfiles);
+  if (!rc) rc = read_shards(s, files, argis, nfiles, &m);
   if (!rc) rc = report_missing(s, &m);
   if (rc) goto out;
   if (ss_sweep_merge_transitions(&m, &bound_tol, &t, &eb) == SS_OK) eb.msg[0] = '\0';
@@ -309,7 +343,8 @@ static const cmd_def cmds[] = {
      "all.json loads it back for plot and report.\n"
      "It refuses, naming the file: shards of another command, another build or\n"
      "another parameter set, a shard given twice, and missing or interrupted shards;\n"
-     "for those it prints the command that computes only them.  CSV shards carry\n"
+     "for those it prints the command that computes only them; and an output that is\n"
+     "one of the shards (also through a link).  CSV shards carry\n"
      "no command or parameters: write the shards as JSON.\n"
      "scripts/slurm-sweep submits the shards as a Slurm array job and merges them.\n"
      "Example:\n"

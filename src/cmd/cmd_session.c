@@ -251,8 +251,7 @@ static int cmd_echo(cmd_session *s, int argc, char **argv) {
 
 static int cmd_version(cmd_session *s, int argc, char **argv) {
   if (cmd_check_argc(s, argc, argv, 0, 0, NULL)) return CMD_ERR;
-  fprintf(s->out, "stickslip %s%s%s\n", SS_VERSION, s->version_extra ? " " : "",
-          s->version_extra ? s->version_extra : "");
+  cmd_version_print(s->out, s->version_extra);
   return CMD_OK;
 }
 
@@ -311,7 +310,10 @@ static const cmd_def cmds[] = {
      "  echo \"case 2: M0 = 17000 Nm\"\n",
      cmd_echo, NULL, CMD_ARG_NONE, text_syntax},
     {"version", "version", "the program's version",
-     "Prints the version of stickslip (and of the line editor at the prompt).\n"
+     "Prints the version of stickslip, the commit it was built from, the compiler,\n"
+     "the SUNDIALS version (and the line editor at the prompt), and the build id\n"
+     "that sweep and basin shards carry and merge compares.  stickslip --version\n"
+     "prints the same.\n"
      "Example:\n"
      "  version\n",
      cmd_version, NULL, CMD_ARG_NONE, none_syntax},

@@ -1339,7 +1339,12 @@ size_t ss_run_index(const ss_run *run, double t) {
   double k = floor((t - run->t[0]) / run->p.dt + 0.5);
   if (k < 0) k = 0;
   if (k > (double)(run->n - 1)) k = (double)(run->n - 1);
-  return (size_t)k;
+  /* the grid's last point is the run's end, closer than dt to the one
+   * before it (run 1 with dt = 1000: points 0 and 1): the nearest point */
+  size_t i = (size_t)k;
+  while (i + 1 < run->n && fabs(run->t[i + 1] - t) < fabs(run->t[i] - t)) i++;
+  while (i > 0 && fabs(run->t[i - 1] - t) < fabs(run->t[i] - t)) i--;
+  return i;
 }
 
 static void store_point(ss_run *run, double t, const double *y, const int *mode) {
@@ -1352,10 +1357,12 @@ static void store_point(ss_run *run, double t, const double *y, const int *mode)
 
 /* The output grid of a run of `duration` from t0: points k dt, the last one
  * the end itself (a grid point within 1e-9 dt of the end is the end).  Grid
- * times are k / (1/dt) when 1/dt is a whole number, so that they read as the
- * user wrote them (3 / 10 = 0.3, not 3 * 0.1 = 0.30000000000000004). */
+ * times are the decimal k dt rounded once, so that they read as the user
+ * wrote them: dt the decimal m / 10^d (0.3 = 3 / 10), time k m / 10^d
+ * (9 / 10 = 0.9, not 3 * 0.3 = 0.8999999999999999; 3 / 10 = 0.3, not
+ * 3 * 0.1 = 0.30000000000000004); k dt for a dt that is no short decimal. */
 typedef struct grid {
-  double t0, dt, duration, inv;
+  double t0, dt, duration, num, den; /* dt = num / den exactly, den = 10^d; den 0: none */
   size_t npts, next;
 } grid;
 
@@ -1366,14 +1373,22 @@ static void grid_init(grid *g, double t0, double dt, double duration) {
   g->dt = dt;
   g->duration = duration;
   g->npts = (size_t)kmax + 1 + (size_t)extra;
-  double inv = 1 / dt;
-  g->inv = fabs(inv - nearbyint(inv)) <= 1e-9 * inv && inv >= 1 ? nearbyint(inv) : 0;
+  g->num = g->den = 0;
+  double den = 1;
+  for (int d = 0; d <= 15; d++, den *= 10) {
+    double m = nearbyint(dt * den);
+    if (m >= 1 && m < 0x1p53 && m / den == dt) {
+      g->num = m, g->den = den;
+      break;
+    }
+  }
   g->next = 1;
 }
 
 static double grid_time(const grid *g, size_t k) {
   if (k + 1 == g->npts) return g->t0 + g->duration;
-  double off = g->inv > 0 ? (double)k / g->inv : (double)k * g->dt;
+  double km = (double)k * g->num; /* exact below 2^53 */
+  double off = g->den > 0 && km < 0x1p53 ? km / g->den : (double)k * g->dt;
   return g->t0 + off;
 }
 

@@ -157,7 +157,10 @@ eq([l for l in out.splitlines() if " = " in l and l[0] != " "], ["M0 = 15300 Nm"
 rc, out, err = run("--help")
 check(rc == 0 and "Exit status:" in out and "130" in out, "--help documents the exit codes")
 rc, out, err = run("--version")
-eq((rc, out), (0, "stickslip 0.1.0\n"), "--version")
+eq((rc, out.splitlines()[0]), (0, "stickslip 0.1.0"), "--version")
+for what in ("  commit    ", "  compiler  gcc ", "  SUNDIALS  ", "  build     stickslip 0.1.0 (git "):
+    check(any(l.startswith(what) for l in out.splitlines()), f"--version shows {what.strip()!r}: {out!r}")
+VERSION_OUT = out
 rc, out, err = run("--frobnicate")
 eq((rc, err), (2, "stickslip: unknown option '--frobnicate' (stickslip --help lists them)\n"), "bad option")
 rc, out, err = run("-e")
@@ -167,7 +170,7 @@ eq((rc, err), (2, "stickslip: cannot open '/nonexistent.ss': No such file or dir
 rc, out, err = run(d)
 eq((rc, err), (2, f"stickslip: '{d}' is a directory, not a script\n"), "a directory as script")
 rc, out, err = ev("version")
-eq(out, "stickslip 0.1.0\n", "version command")
+eq(out, VERSION_OUT, "version command: the same as --version (commit, compiler, SUNDIALS, build id)")
 # -q: run prints no summary; without it, it does.
 rc, out, err = ev("run 0.02")
 eq(out, "", "-q run prints nothing")

@@ -18,6 +18,8 @@ int cli_repl(cmd_session *s);
 int cli_terminal_width(int fd);
 /* A stream writing to dest with lines wider than s->width (when > 0) broken
  * at blanks (cli_wrap.c); NULL when out of memory.  fclose flushes it. */
-FILE *cli_wrap_open(FILE *dest, cmd_session *s);
+FILE *cli_wrap_open(FILE *dest, cmd_session *s, FILE **err, void **handle);
+/* Emits what the stream holds back of a paragraph (after each command). */
+void cli_wrap_release(void *handle);
 
 #endif

@@ -276,8 +276,11 @@ int cli_repl(cmd_session *s) {
 
   /* Output fits the terminal: tables narrowed by the commands (s->width),
    * other lines broken by the stream; redirected output stays as it is. */
-  FILE *wrapped = isatty(STDOUT_FILENO) ? cli_wrap_open(stdout, s) : NULL;
+  FILE *werr = NULL;
+  void *wh = NULL;
+  FILE *wrapped = isatty(STDOUT_FILENO) ? cli_wrap_open(stdout, s, &werr, &wh) : NULL;
   if (wrapped) s->out = wrapped;
+  if (werr) s->err = werr;
 
   s->width = wrapped ? cli_terminal_width(STDOUT_FILENO) : 0;
   if (!s->quiet)
@@ -300,10 +303,15 @@ int cli_repl(cmd_session *s) {
     int rc = cmd_exec_line(s, line);
     free(line);
     fflush(s->out);
+    if (wrapped) cli_wrap_release(wh);
     fflush(stdout);
     if (rc == CMD_QUIT) break;
   }
   if (h.have) history_truncate_file(h.path, CMD_HISTORY_MAX);
+  if (werr) {
+    fclose(werr);
+    s->err = stderr;
+  }
   if (wrapped) {
     fclose(wrapped);
     s->out = stdout;

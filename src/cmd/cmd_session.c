@@ -54,9 +54,9 @@ static const char syntax_help[] =
     "Lines are limited to 4096 bytes and must be UTF-8 text.  Nothing is passed\n"
     "to a shell.  In a script the first error stops it (FILE:LINE: message)\n"
     "unless stickslip runs with --keep-going.\n"
-    "A file name - is standard output: export - t w1, save -, ... to - (CSV; to\n"
-    "-.json the JSON), plot ... to - (PNG; to -.svg, to -.pdf).  Only the data goes\n"
-    "there: the command's other lines go to standard error, and no \"wrote\" line.\n"
+    "A file name - is standard output: export - t w1, save -, ... to - (CSV;\n"
+    "to -.json the JSON), plot ... to - (PNG; to -.svg, to -.pdf).  Only the data\n"
+    "goes there: the command's other lines go to standard error, no \"wrote\" line.\n"
     "A file written replaces the old one as the shell's > would (refused without\n"
     "permission to write it; its mode, owner and links kept), and only when complete.\n";
 

@@ -343,4 +343,24 @@ seen += err_
 check(b"run: warning: this run of 1 s will take about 1.39 h: hmax = 1e-09 s" in seen,
       f"run warns at the start: {seen!r}")
 check(pr.returncode != 0 and b"interrupted" in seen, f"and Ctrl-C stops it: {pr.returncode} {seen!r}")
+# At 60 columns prose is wrapped once, to the terminal: a paragraph filled
+# to 80 columns is refilled, not broken twice into ragged pieces ("...Re < 0).
+# Mt / is the / friction torque...").
+r = Repl(cols=60)
+r.read_until("stickslip> ")
+for c, first in (("equilibria", "1 state, 0 stable"), ("help syntax", "Command names")):
+    lines = [l.rstrip("\r") for l in r.do(c, timeout=30).splitlines()][1:-1]
+    wide = [l for l in lines if len(l) > 60]
+    check(not wide, f"{c} at 60 columns: every line fits: {wide}")
+    i = next((k for k, l in enumerate(lines) if l.startswith(first)), None)
+    check(i is not None, f"{c}: the paragraph {first!r} is there: {lines}")
+    para = lines[i:] if i is not None else []
+    ragged = [l for l in para[:-1] if len(l) < 45]
+    check(len(para) >= 3 and not ragged, f"{c} at 60 columns: the paragraph refilled, no ragged line: {para}")
+    check(all(l == l.rstrip() for l in lines), f"{c}: no line ends in a blank")
+t = r.do("set M0 x")
+check("'x' is not a number" in t and t.index("'x' is not a number") < t.rindex("stickslip> "),
+      f"an error at the 60-column prompt comes before the next prompt: {t!r}")
+r.send("quit\r")
+eq(r.wait(), 0, "quit at 60 columns")
 done("test_pty")

@@ -142,7 +142,7 @@ static void print_char_all(cmd_session *s, const ss_fmt_char *x, const char *rd_
     fprintf(s->out, "Why the columns differ:\n");
     for (size_t i = 0; i < x->nrows; i++) {
       fprintf(s->out, "  %-10s", x->rows[i].name);
-      print_wrapped(s->out, x->rows[i].reason, 12, 12, s->width > 0 && s->width < 92 ? s->width : 92);
+      print_wrapped(s->out, x->rows[i].reason, 12, 12, s->width > 0 && s->width < 80 ? s->width : 80);
     }
     fprintf(s->out,
             "Note: eq 2 prints the tangent as -49483 w + 188223; its intercept is a typo for\n"

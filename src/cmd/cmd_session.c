@@ -57,6 +57,10 @@ static const char syntax_help[] =
     "A file name - is standard output: export - t w1, save -, ... to - (CSV;\n"
     "to -.json the JSON), plot ... to - (PNG; to -.svg, to -.pdf).  Only the data\n"
     "goes there: the command's other lines go to standard error, no \"wrote\" line.\n"
+    "At a terminal, text is filled to its width and a table wider than it is shown\n"
+    "in blocks of columns that fit, each repeating the first column; redirected to\n"
+    "a file or a pipe, a table keeps one row per line however wide (for grep and\n"
+    "awk), and to - gives its rows as CSV.\n"
     "A file written replaces the old one as the shell's > would (refused without\n"
     "permission to write it; its mode, owner and links kept), and only when complete.\n";
 
@@ -131,11 +135,27 @@ static int cmd_help(cmd_session *s, int argc, char **argv) {
       for (const cmd_def *c = (*f)->cmds; c->name; c++) {
         const char *u = c->usage;
         if (strlen(u) > w) u = c->name; /* long usages: help NAME shows them */
-        fprintf(s->out, "  %-*s  %s\n", (int)w, u, c->summary);
+        /* the summary filled to the terminal (80 columns without one), its
+         * lines under its column */
+        int lim = s->width > 0 ? s->width : 80, col = (int)w + 4;
+        fprintf(s->out, "  %-*s", (int)w, u);
+        const char *t = c->summary;
+        while (*t) {
+          size_t n = strlen(t);
+          if (col + (int)n > lim && lim - col >= 20) {
+            size_t cut = (size_t)(lim - col);
+            while (cut > 0 && t[cut] != ' ') cut--;
+            if (cut > 0) n = cut;
+          }
+          fprintf(s->out, "  %.*s\n", (int)n, t);
+          t += n;
+          while (*t == ' ') t++;
+          if (*t) fprintf(s->out, "  %-*s", (int)w, "");
+        }
       }
     }
-    fprintf(s->out, "help CMD for details, help syntax for the input language, "
-                    "help NAME for a parameter or series.\n");
+    fprintf(s->out, "help CMD for details, help syntax for the input language, help NAME for a\n"
+                    "parameter or series.\n");
     return CMD_OK;
   }
   const char *topic = argv[1];

@@ -5,7 +5,7 @@ rc, out, err = ev("help")
 eq(rc, 0, "help: status")
 names = []
 for line in out.splitlines():
-    if line.startswith("  ") and line.strip():
+    if line.startswith("  ") and line[2] != " " and line.strip():
         names.append(line.split()[0])
 check(len(names) >= 15, f"help lists {len(names)} commands: {names}")
 for want in ["set", "show", "reset", "run", "stats", "events", "export", "help", "quit",

@@ -264,8 +264,13 @@ import subprocess
 p = subprocess.run([EXE, "-q", "-e", "; ".join(c for c in cmds if not c.startswith("help"))],
                    cwd=S80, capture_output=True, env=dict(os.environ, XDG_STATE_HOME=STATE))
 eq(p.returncode, 0, f"the same commands as a script ({p.stderr[-300:]!r})")
+# Redirected, the tables keep one row per line however wide (for grep and
+# awk; help syntax says so), the prose and the help listing fit 80 columns.
 wide_piped = [l for l in p.stdout.decode().splitlines() if len(l) > 80]
 check(wide_piped, "redirected output keeps its full-width tables")
+p2 = subprocess.run([EXE, "-q", "-e", "help"], capture_output=True)
+wide = [l for l in p2.stdout.decode().splitlines() if len(l) > 80]
+check(not wide, f"help, redirected, fits 80 columns: {wide}")
 for f in ["c.json", "e.csv", "s.csv"]:
     a = open(os.path.join(W80, f), "rb").read()
     b = open(os.path.join(S80, f), "rb").read()

@@ -31,7 +31,12 @@ static int shard_members(ss_sweep_shard *sh, ss_error *err) {
   if (d->t != SS_JSON_OBJ || !ss_json_get(d, "param1") || !pts || pts->t != SS_JSON_ARR || !sv ||
       sv->t != SS_JSON_ARR || sv->n != 2 || ss_json_num_of(d, "total", &tot) ||
       ss_json_num_of(d, "first", &first) || ss_json_num_of(d, "count", &count)) {
+    const ss_json *k = d->t == SS_JSON_OBJ ? ss_json_get(d, "kind") : NULL;
+    int basin = k && k->t == SS_JSON_STR && k->str && strcmp(k->str, "basin") == 0;
     ss_sweep_shard_free(sh);
+    if (basin)
+      return ss_error_set(err, SS_EINVAL, "%s is a basin's JSON: merge joins the shards of a sweep "
+                          "or map only (basin shards are not merged yet)", sh->path);
     return ss_error_set(err, SS_EINVAL, "%s is not the JSON of a sweep (sweep ... to FILE.json)",
                         sh->path);
   }

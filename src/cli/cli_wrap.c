@@ -61,6 +61,15 @@ static void release(wrap *w) {
   w->plen = 0;
 }
 
+/* A gap of two blanks or more that follows no full stop, colon, question or
+ * exclamation mark: a table's column gap (prose has them only after a
+ * sentence). */
+static int has_column_gap(const char *t, size_t m) {
+  for (size_t i = 1; i + 1 < m; i++)
+    if (t[i] == ' ' && t[i + 1] == ' ' && t[i - 1] != ' ' && !strchr(".:?!", t[i - 1])) return 1;
+  return 0;
+}
+
 /* Does the line p (n bytes) continue the paragraph whose tail is pending:
  * text at the continuation's column (not deeper), not a heading (ending in
  * ':'), a list item, an example or a table row (three blanks in a row). */
@@ -78,9 +87,7 @@ static int continues(const wrap *w, const char *p, size_t n) {
   if ((t[0] == '-' || t[0] == '*') && m > 1 && t[1] == ' ') return 0;       /* a list item */
   if (t[0] == '#' || t[0] == '|') return 0;
   if (m >= 7 && strncmp(t, "Example", 7) == 0) return 0;
-  for (size_t i = 0; i + 2 < m; i++)
-    if (t[i] == ' ' && t[i + 1] == ' ' && t[i + 2] == ' ') return 0;
-  return 1;
+  return !has_column_gap(t, m); /* a table's row or header is no prose */
 }
 
 static void keep_tail(wrap *w, const char *p, size_t n, int indent) {
@@ -164,8 +171,9 @@ static void emit(wrap *w, const char *p, size_t n, int width) {
   size_t lead = 0;
   while (lead < n && p[lead] == ' ') lead++;
   /* Continue under the text of an indented "name   text" line (a label
-   * column), else under the line's own text: a paragraph stays one. */
-  int indent = (int)lead, label = 0;
+   * column); an unindented paragraph's line at its own column (a paragraph
+   * stays one); other indented lines two deeper. */
+  int indent = lead ? (int)lead + 2 : 0, label = 0;
   for (size_t k = lead; lead > 0 && k + 2 < n && (int)k < width / 2; k++)
     if (p[k] == ' ' && p[k + 1] == ' ') {
       size_t t = k;
@@ -176,8 +184,9 @@ static void emit(wrap *w, const char *p, size_t n, int width) {
   if (!label && lead < n && (p[lead] == '-' || p[lead] == '*') && lead + 1 < n && p[lead + 1] == ' ')
     indent = (int)lead + 2; /* a list item: under its text */
   if (indent > width / 2) indent = width / 2;
-  /* a paragraph's line (unindented) or a label's text may go on in the next line */
-  int joinable = (lead == 0 || label) && !(indent > (int)lead && !label);
+  /* a paragraph's line (unindented, no table gaps) or a label's text may go
+   * on in the next line */
+  int joinable = label || (lead == 0 && indent == 0 && !has_column_gap(p, n));
   emit_line(w, p, n, width, indent, 1, (int)lead, joinable);
 }
 

@@ -363,6 +363,9 @@ for c, first in (("equilibria", "1 state, 0 stable"), ("help syntax", "Command n
     ragged = [l for l in para[:-1] if len(l) < 45]
     check(len(para) >= 3 and not ragged, f"{c} at 60 columns: the paragraph refilled, no ragged line: {para}")
     check(all(l == l.rstrip() for l in lines), f"{c}: no line ends in a blank")
+t = r.do("sweep M0 15000 16000 3", timeout=60)
+check(re.search(r"\n  M0 \[Nm\]  states", t) is not None,
+      f"a table's header after a wrapped line stays a line of its own: {t!r}")
 t = r.do("set M0 x")
 check("'x' is not a number" in t and t.index("'x' is not a number") < t.rindex("stickslip> "),
       f"an error at the 60-column prompt comes before the next prompt: {t!r}")

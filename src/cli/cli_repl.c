@@ -280,7 +280,8 @@ int cli_repl(cmd_session *s) {
   void *wh = NULL;
   FILE *wrapped = isatty(STDOUT_FILENO) ? cli_wrap_open(stdout, s, &werr, &wh) : NULL;
   if (wrapped) s->out = wrapped;
-  if (werr) s->err = werr;
+  /* stderr stays the descriptor itself (progress asks isatty of it) */
+  if (werr) fclose(werr), werr = NULL;
 
   s->width = wrapped ? cli_terminal_width(STDOUT_FILENO) : 0;
   if (!s->quiet)

@@ -404,7 +404,7 @@ static void claim_peak(ss_doc *d, int paper_case, const ss_claim_case *p15, cons
     snprintf(v4, sizeof v4,
              "differs by %.0f%%: not the stuck mode (the regularised law agrees); most likely the "
              "paper's coarse solver (a generic solver at loose tolerance passes through zero slip "
-             "and peaks at 4.37 on a wrong cycle, see the README's benchmark), and 4.4 is read off "
+             "and peaks at 4.37 on a wrong cycle, see doc/studies.md, section 2), and 4.4 is read off "
              "a figure",
              100 * fabs(rel));
   else

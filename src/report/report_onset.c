@@ -280,7 +280,7 @@ void ss_report_coexist(ss_doc *d, const ss_report_input *in) {
     /* 32 points of transients and shooting take half a minute: not by default */
     ss_doc_p(d, "Not in this session: sweep M0 14900 15650 16 follow both (at the paper's "
              "parameters) computes it, and the report then shows it here; share/examples/paper.ss "
-             "does. Its numbers are in the README.");
+             "does. Its numbers are in doc/studies.md, section 5.");
     return;
   }
   r = *in->follow;

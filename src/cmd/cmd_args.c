@@ -464,3 +464,26 @@ void cmd_help_text(const cmd_def *c, int width, ss_sbuf *out) {
   cmd_options_text(c, width, out);
   if (ex) ss_sb_printf(out, "%s", ex);
 }
+
+/* (cmd_args.h) characteristic's reasons and onset's rows in words. */
+void cmd_print_wrapped(FILE *f, const char *text, int col, int indent, int width) {
+  const char *p = text;
+  while (*p) {
+    while (*p == ' ') p++;
+    const char *e = p;
+    while (*e && *e != ' ') e++;
+    int len = (int)(e - p);
+    if (!len) break;
+    if (col > indent && col + 1 + len > width) {
+      fprintf(f, "\n%*s", indent, "");
+      col = indent;
+    } else if (col > indent) {
+      fputc(' ', f);
+      col++;
+    }
+    fprintf(f, "%.*s", len, p);
+    col += len;
+    p = e;
+  }
+  fputc('\n', f);
+}

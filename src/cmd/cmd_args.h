@@ -147,4 +147,9 @@ int opt_choice(cmd_session *s, int argc, char **argv, int i, const char *need,
  * CMD_ERR. */
 int opt_unknown(cmd_session *s, char **argv, int i, const cmd_opt *opts, const char *skip);
 
+/* The words of text after `col` columns already written (a blank before the
+ * first when col > indent), wrapped to `width` columns with `indent` blanks
+ * before each further line, and a newline (src/cmd/cmd_args.c). */
+void cmd_print_wrapped(FILE *f, const char *text, int col, int indent, int width);
+
 #endif

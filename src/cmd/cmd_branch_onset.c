@@ -122,30 +122,6 @@ static void print_rows(cmd_session *s, const onset_args *A, const ss_onset *O) {
   cmd_table_free(&t);
 }
 
-/* The words of text after `first` columns already written, a blank before
- * each, wrapped to width columns with `indent` blanks before the next lines. */
-static void print_wrapped(FILE *f, const char *text, int first, int indent, int width) {
-  int col = first;
-  for (const char *w = text; *w;) {
-    while (*w == ' ') w++;
-    const char *e = w;
-    while (*e && *e != ' ') e++;
-    int len = (int)(e - w);
-    if (!len) break;
-    if (col > indent && col + 1 + len > width) {
-      fprintf(f, "\n%*s", indent, "");
-      col = indent;
-    } else {
-      fputc(' ', f);
-      col++;
-    }
-    fprintf(f, "%.*s", len, w);
-    col += len;
-    w = e;
-  }
-  fputc('\n', f);
-}
-
 /* What the columns mean, each row in words (ss_onset_describe), the rows that
  * ended early, the tangent construction's M0 and the Hopf curve. */
 static void print_notes(cmd_session *s, const onset_args *A, const ss_onset *O, const ss_bif2 *H,
@@ -165,7 +141,7 @@ static void print_notes(cmd_session *s, const onset_args *A, const ss_onset *O, 
     int n = snprintf(lead, sizeof lead, "  %s = %.6g:", p2->name, r->x2);
     ss_onset_describe(r, p1, text, sizeof text);
     fputs(lead, s->out);
-    print_wrapped(s->out, text, n, 4, 80);
+    cmd_print_wrapped(s->out, text, n, 4, 80);
     if (r->status == SS_OK && !r->reached)
       fprintf(s->out, "    (the branch ended early: %s; its values are bounds)\n", r->end);
   }

@@ -7,29 +7,6 @@
 
 #include "cmd_analysis.h"
 
-/* Prints text wrapped to `width` columns, the first line after `first`
- * (already printed, `indent0` wide), the others indented by `indent`. */
-static void print_wrapped(FILE *f, const char *text, int col, int indent, int width) {
-  const char *p = text;
-  while (*p) {
-    while (*p == ' ') p++;
-    const char *e = p;
-    while (*e && *e != ' ') e++;
-    int len = (int)(e - p);
-    if (col > indent && col + 1 + len > width) {
-      fprintf(f, "\n%*s", indent, "");
-      col = indent;
-    } else if (col > indent) {
-      fputc(' ', f);
-      col++;
-    }
-    fprintf(f, "%.*s", len, p);
-    col += len;
-    p = e;
-  }
-  fputc('\n', f);
-}
-
 /* ---- characteristic ------------------------------------------------------------ */
 
 /* Decimals of a characteristic row by unit. */
@@ -142,7 +119,7 @@ static void print_char_all(cmd_session *s, const ss_fmt_char *x, const char *rd_
     fprintf(s->out, "Why the columns differ:\n");
     for (size_t i = 0; i < x->nrows; i++) {
       fprintf(s->out, "  %-10s", x->rows[i].name);
-      print_wrapped(s->out, x->rows[i].reason, 12, 12, s->width > 0 && s->width < 80 ? s->width : 80);
+      cmd_print_wrapped(s->out, x->rows[i].reason, 12, 12, s->width > 0 && s->width < 80 ? s->width : 80);
     }
     fprintf(s->out,
             "Note: eq 2 prints the tangent as -49483 w + 188223; its intercept is a typo for\n"

@@ -407,11 +407,18 @@ static int node_ref(const pctx *c, const ss_drive *d, const tok *t, int frame_ok
   return SS_OK;
 }
 
+/* An element's line up to its name: room for one more of its kind
+ * (`plural` in the message), and a name that is new. */
+static int element_start(const pctx *c, const ss_drive *d, const line_toks *lt, int count,
+                         int max, const char *plural, const char *kind, char *name) {
+  if (count == max) return perr(c, 1, "more than %d %s", max, plural);
+  return need_name(c, d, lt, kind, name);
+}
+
 static int parse_inertia(const pctx *c, ss_drive *d, const line_toks *lt) {
-  if (d->n_inertias == SS_DRIVE_INERTIAS_MAX)
-    return perr(c, 1, "more than %d inertias", SS_DRIVE_INERTIAS_MAX);
   ss_drive_inertia in = {.line = c->line};
-  int rc = need_name(c, d, lt, "inertia", in.name);
+  int rc = element_start(c, d, lt, d->n_inertias, SS_DRIVE_INERTIAS_MAX, "inertias",
+                         "inertia", in.name);
   if (rc) return rc;
   kv p[TOK_MAX];
   const tok *fl[TOK_MAX];
@@ -428,10 +435,9 @@ static int parse_inertia(const pctx *c, ss_drive *d, const line_toks *lt) {
 
 static int parse_link(const pctx *c, ss_drive *d, const line_toks *lt, int kind) {
   const char *what = kind == SS_DE_GEAR ? "gear" : "shaft";
-  if (d->n_links == SS_DRIVE_LINKS_MAX)
-    return perr(c, 1, "more than %d shafts and gears", SS_DRIVE_LINKS_MAX);
   ss_drive_link l = {.kind = kind, .ratio = 1, .line = c->line};
-  int rc = need_name(c, d, lt, what, l.name);
+  int rc = element_start(c, d, lt, d->n_links, SS_DRIVE_LINKS_MAX, "shafts and gears",
+                         what, l.name);
   if (rc) return rc;
   if (lt->n < 5 || strcmp(lt->t[3].text, "--") != 0)
     return perr(c, lt->n > 2 ? lt->t[2].col : lt->t[1].col,
@@ -472,19 +478,24 @@ static int parse_link(const pctx *c, ss_drive *d, const line_toks *lt, int kind)
   return SS_OK;
 }
 
+/* `on INERTIA` after an element's name (contacts, motors). */
+static int on_node(const pctx *c, const ss_drive *d, const line_toks *lt, const char *kind,
+                   const char *name, const char *what, int *node) {
+  if (lt->n < 4 || strcmp(lt->t[2].text, "on") != 0)
+    return perr(c, lt->n > 2 ? lt->t[2].col : lt->t[1].col,
+                "%s %s needs its %s: %s %s on INERTIA ...", kind, name, what, kind, name);
+  return node_ref(c, d, &lt->t[3], 0, node);
+}
+
 static const char *const contact_words[] = {"law", "file", NULL};
 static const char *const motor_words[] = {"converter", NULL};
 
 static int parse_contact(const pctx *c, ss_drive *d, const line_toks *lt) {
-  if (d->n_contacts == SS_DRIVE_CONTACTS_MAX)
-    return perr(c, 1, "more than %d contacts", SS_DRIVE_CONTACTS_MAX);
   ss_drive_contact ct = {.line = c->line};
-  int rc = need_name(c, d, lt, "contact", ct.name);
+  int rc = element_start(c, d, lt, d->n_contacts, SS_DRIVE_CONTACTS_MAX, "contacts",
+                         "contact", ct.name);
   if (rc) return rc;
-  if (lt->n < 4 || strcmp(lt->t[2].text, "on") != 0)
-    return perr(c, lt->n > 2 ? lt->t[2].col : lt->t[1].col,
-                "contact %s needs its wheel: contact %s on INERTIA ...", ct.name, ct.name);
-  if ((rc = node_ref(c, d, &lt->t[3], 0, &ct.node))) return rc;
+  if ((rc = on_node(c, d, lt, "contact", ct.name, "wheel", &ct.node))) return rc;
   kv p[TOK_MAX];
   int np;
   if ((rc = kv_only(c, lt, 4, p, &np))) return rc;
@@ -535,15 +546,11 @@ static int parse_contact(const pctx *c, ss_drive *d, const line_toks *lt) {
 }
 
 static int parse_motor(const pctx *c, ss_drive *d, const line_toks *lt) {
-  if (d->n_motors == SS_DRIVE_MOTORS_MAX)
-    return perr(c, 1, "more than %d motors", SS_DRIVE_MOTORS_MAX);
   ss_drive_motor m = {.converter = -1, .line = c->line};
-  int rc = need_name(c, d, lt, "motor", m.name);
+  int rc = element_start(c, d, lt, d->n_motors, SS_DRIVE_MOTORS_MAX, "motors",
+                         "motor", m.name);
   if (rc) return rc;
-  if (lt->n < 4 || strcmp(lt->t[2].text, "on") != 0)
-    return perr(c, lt->n > 2 ? lt->t[2].col : lt->t[1].col,
-                "motor %s needs its inertia: motor %s on INERTIA ...", m.name, m.name);
-  if ((rc = node_ref(c, d, &lt->t[3], 0, &m.node))) return rc;
+  if ((rc = on_node(c, d, lt, "motor", m.name, "inertia", &m.node))) return rc;
   kv p[TOK_MAX];
   int np;
   if ((rc = kv_only(c, lt, 4, p, &np))) return rc;
@@ -569,10 +576,9 @@ static int parse_motor(const pctx *c, ss_drive *d, const line_toks *lt) {
 static const char *const control_names[] = {"none", "slip", NULL};
 
 static int parse_converter(const pctx *c, ss_drive *d, const line_toks *lt) {
-  if (d->n_converters == SS_DRIVE_CONVERTERS_MAX)
-    return perr(c, 1, "more than %d converters", SS_DRIVE_CONVERTERS_MAX);
   ss_drive_converter cv = {.line = c->line};
-  int rc = need_name(c, d, lt, "converter", cv.name);
+  int rc = element_start(c, d, lt, d->n_converters, SS_DRIVE_CONVERTERS_MAX, "converters",
+                         "converter", cv.name);
   if (rc) return rc;
   kv p[TOK_MAX];
   int np;
@@ -780,10 +786,9 @@ int ss_drive_set(ss_drive *d, const char *name, double x, ss_error *err) {
 }
 
 static int parse_alias(const pctx *c, ss_drive *d, const line_toks *lt) {
-  if (d->n_aliases == SS_DRIVE_ALIASES_MAX)
-    return perr(c, 1, "more than %d aliases", SS_DRIVE_ALIASES_MAX);
   ss_drive_alias al = {.line = c->line};
-  int rc = need_name(c, d, lt, "alias", al.name);
+  int rc = element_start(c, d, lt, d->n_aliases, SS_DRIVE_ALIASES_MAX, "aliases",
+                         "alias", al.name);
   if (rc) return rc;
   if (lt->n < 4 || strcmp(lt->t[2].text, "=") != 0)
     return perr(c, lt->t[1].col, "alias %s needs its parameters: alias %s = ELEMENT.KEY ...",

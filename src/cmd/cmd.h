@@ -339,9 +339,6 @@ int cmd_arg_file_in(cmd_session *s, char **argv, int argi);
  * returns the words used, or -1 after cmd_fail. */
 int cmd_friction_is_law(const char *word);
 int cmd_set_friction(cmd_session *s, ss_params *p, int argc, char **argv, int i);
-/* A whole text file of at most 1 MiB, NUL-terminated (the caller frees it);
- * NULL with the reason in msg (cmd_friction.c). */
-char *cmd_read_text(const char *path, char *msg, size_t size);
 /* save: the line that sets the table t again from any directory, `set
  * friction table ABSOLUTE_PATH hash HEX` (HEX a hash of its points: a file
  * that no longer holds them is refused when the replay reads it). */

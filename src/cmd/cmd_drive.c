@@ -15,6 +15,7 @@
 #include "cmd_args.h"
 #include "cmd_paths.h"
 #include "stickslip/drive.h"
+#include "stickslip/io.h"
 #include "stickslip/steady.h"
 
 /* Where the shipped descriptions are: $STICKSLIP_DRIVES, the installed
@@ -42,10 +43,10 @@ static int load_drive(cmd_session *s, int argi, const char *arg, ss_drive *d) {
   } else {
     snprintf(path, sizeof path, "%s", arg);
   }
-  char msg[600];
-  char *text = cmd_read_text(path, msg, sizeof msg);
-  if (!text) return cmd_fail(s, argi, "%s", msg);
   ss_error e = {0};
+  size_t len;
+  char *text = ss_read_file(path, &len, &e);
+  if (!text) return cmd_fail(s, argi, "cannot read '%s': %s", path, e.msg);
   int rc = ss_drive_parse(d, text, arg, &e);
   free(text);
   if (rc != SS_OK) return cmd_fail(s, argi, "%s", e.msg);
@@ -74,17 +75,18 @@ static int run_drive_list(cmd_session *s, int argc, char **argv) {
   fprintf(s->out, "drives in %s (drive show NAME):\n", dir);
   ss_drive *d = malloc(sizeof *d);
   for (int i = 0; i < n && d; i++) {
-    char path[4096], msg[600];
+    char path[4096];
     snprintf(path, sizeof path, "%s/%s.drive", dir, names[i]);
-    char *text = cmd_read_text(path, msg, sizeof msg);
     ss_error e = {0};
+    size_t len;
+    char *text = ss_read_file(path, &len, &e);
     if (text && ss_drive_parse(d, text, names[i], &e) == SS_OK)
       fprintf(s->out, "  %-16s %d inertia%s, %d contact%s, %d motor%s\n  %-16s %s\n",
               names[i], d->n_inertias, d->n_inertias == 1 ? "" : "s", d->n_contacts,
               d->n_contacts == 1 ? "" : "s", d->n_motors, d->n_motors == 1 ? "" : "s", "",
               d->title);
     else
-      fprintf(s->out, "  %-16s not readable: %s\n", names[i], text ? e.msg : msg);
+      fprintf(s->out, "  %-16s not readable: %s\n", names[i], e.msg);
     free(text);
   }
   free(d);

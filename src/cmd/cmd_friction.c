@@ -14,7 +14,7 @@
 /* Largest table file read (bytes). */
 #define TABLE_FILE_MAX (1 << 20)
 
-char *cmd_read_text(const char *path, char *msg, size_t size) {
+static char *read_all(const char *path, char *msg, size_t size) {
   FILE *f = fopen(path, "rb");
   if (!f) {
     snprintf(msg, size, "cannot open '%s': %s", path, strerror(errno));
@@ -29,14 +29,14 @@ char *cmd_read_text(const char *path, char *msg, size_t size) {
     return NULL;
   }
   if (bad || n > TABLE_FILE_MAX) {
-    snprintf(msg, size, bad ? "cannot read '%s'" : "'%s' is larger than 1 MiB",
+    snprintf(msg, size, bad ? "cannot read '%s'" : "'%s' is larger than 1 MiB: not a table",
              path);
     free(buf);
     return NULL;
   }
   buf[n] = '\0';
   if (strlen(buf) != n) {
-    snprintf(msg, size, "'%s' holds NUL bytes: not a text file", path);
+    snprintf(msg, size, "'%s' holds NUL bytes: not a CSV table", path);
     free(buf);
     return NULL;
   }
@@ -94,7 +94,7 @@ int cmd_set_friction(cmd_session *s, ss_params *p, int argc, char **argv, int i)
              -1;
     if (cmd_arg_file_in(s, argv, i + 2)) return -1;
     char msg[300];
-    char *text = cmd_read_text(argv[i + 2], msg, sizeof msg);
+    char *text = read_all(argv[i + 2], msg, sizeof msg);
     if (!text) return cmd_fail(s, i + 2, "%s", msg), -1;
     ss_law_table t;
     int rc = ss_law_table_parse(&t, text, argv[i + 2], &e);

@@ -13,11 +13,6 @@
  * the largest rate (they are products of ratios: exact to rounding). */
 #define ROLL_TOL 1e-12
 
-static const char *const law_param_names[3][8] = {
-    {"tau0", "a", "b", "c", "alpha", "beta", "delta", NULL},
-    {"pol_mu0", "pol_A", "pol_B", "pol_kA", "pol_kS", "pol_C", "pol_a", "pol_b"},
-    {NULL}};
-
 static int contact_params(const ss_drive *d, int c, int friction, double eps, ss_params *p,
                           ss_error *err) {
   const ss_drive_contact *ct = &d->contact[c];
@@ -26,10 +21,13 @@ static int contact_params(const ss_drive *d, int c, int friction, double eps, ss
     return ss_error_set(err, SS_EINVAL, "contact %s: the table law on a described contact is "
                         "not supported yet", ct->name);
   p->law = ct->law;
-  for (int i = 0; i < 8 && law_param_names[ct->law][i]; i++) {
-    const ss_param_info *pi = ss_param_find(law_param_names[ct->law][i]);
-    *(double *)((char *)p + pi->offset) = ct->par[i];
-  }
+  /* the contact's values in the order of the law's parameters (ss_law.params) */
+  char names[256];
+  snprintf(names, sizeof names, "%s", ss_law_get(p)->params);
+  int i = 0;
+  for (char *save = NULL, *w = strtok_r(names, " ", &save); w && i < SS_DRIVE_LAW_PARS;
+       w = strtok_r(NULL, " ", &save), i++)
+    *(double *)((char *)p + ss_param_find(w)->offset) = ct->par[i];
   p->r = ct->r;
   p->Q = ct->load;
   p->v = d->vehicle.v;

@@ -7,6 +7,7 @@
  * kNm/rad, mm, km/h, t, ...).  `#` starts a comment.  Elements may appear in
  * any order; names are unique across all of them. */
 #include "stickslip/drive.h"
+#include "stickslip/model.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -51,7 +52,6 @@ static const ss_drive_key paper_keys[] = {
     {"beta", "", 0, 10, 1, "exponent of s in the decay"},
     {"delta", "m/s", 0, 1e-3, 0, "width of the C1 blend above b (0 = none)"},
 };
-static const double paper_def[] = {0.1, 1.14, 1e-5, 5.69, 0.212, 0.811, 1e-7};
 static const ss_drive_key polach_keys[] = {
     {"mu0", "", 0, 2, 1, "friction coefficient at zero slip velocity"},
     {"A", "", 0, 1, 0, "ratio mu(infinite slip) / mu0"},
@@ -62,9 +62,6 @@ static const ss_drive_key polach_keys[] = {
     {"a", "m", 0, 0.1, 1, "longitudinal semi-axis of the contact ellipse"},
     {"b", "m", 0, 0.1, 1, "lateral semi-axis of the contact ellipse"},
 };
-/* Polach (Wear 258, 2005): dry and wet rail; C, a, b as the parameter table. */
-static const double polach_dry[] = {0.55, 0.40, 0.60, 1.00, 0.40, 2.06e13, 0.006, 0.006};
-static const double polach_wet[] = {0.30, 0.40, 0.20, 0.30, 0.10, 2.06e13, 0.006, 0.006};
 
 #define N(a) ((int)(sizeof a / sizeof a[0]))
 /* Key indices used below. */
@@ -490,6 +487,24 @@ static int on_node(const pctx *c, const ss_drive *d, const line_toks *lt, const 
 static const char *const contact_words[] = {"law", "file", NULL};
 static const char *const motor_words[] = {"converter", NULL};
 
+/* A law's parameters in the order of its params list: the parameter table's
+ * defaults (the paper's law; Polach's dry rail) with the law's preset. */
+static void law_defaults(int law, const char *preset, double *par) {
+  ss_params p;
+  ss_params_default(&p);
+  p.law = law;
+  const ss_law *L = ss_law_get(&p);
+  const ss_law_preset *q = preset ? ss_law_preset_find(L, preset) : NULL;
+  for (int k = 0; q && k < 8 && q->set[k].param; k++)
+    *(double *)((char *)&p + ss_param_find(q->set[k].param)->offset) = q->set[k].value;
+  char names[256];
+  snprintf(names, sizeof names, "%s", L->params);
+  int i = 0;
+  for (char *save = NULL, *w = strtok_r(names, " ", &save); w && i < SS_DRIVE_LAW_PARS;
+       w = strtok_r(NULL, " ", &save), i++)
+    par[i] = ss_param_get(&p, ss_param_find(w));
+}
+
 static int parse_contact(const pctx *c, ss_drive *d, const line_toks *lt) {
   ss_drive_contact ct = {.line = c->line};
   int rc = element_start(c, d, lt, d->n_contacts, SS_DRIVE_CONTACTS_MAX, "contacts",
@@ -506,18 +521,15 @@ static int parse_contact(const pctx *c, ss_drive *d, const line_toks *lt) {
   ct.law = choice(law_names, law->val->text);
   if (ct.law < 0)
     return perr(c, law->val->col, "law = '%s': accepted paper, polach, table", law->val->text);
-  const double *def = paper_def;
   if (ct.law == SS_DLAW_POLACH) {
-    def = polach_dry;
-    if (law->unit[0] && strcmp(law->unit, "wet") == 0) def = polach_wet;
-    else if (law->unit[0] && strcmp(law->unit, "dry") != 0)
+    if (law->unit[0] && strcmp(law->unit, "wet") != 0 && strcmp(law->unit, "dry") != 0)
       return perr(c, law->unit_col, "law = polach '%s': accepted dry or wet", law->unit);
   } else if (law->unit[0]) {
     return perr(c, law->unit_col, "law = %s takes no '%s'", law->val->text, law->unit);
   }
+  law_defaults(ct.law, law->unit[0] ? law->unit : NULL, ct.par);
   int nl;
   const ss_drive_key *lk = ss_drive_law_keys(ct.law, &nl);
-  for (int i = 0; i < nl; i++) ct.par[i] = def[i];
   const kv *file = kv_get(p, np, "file");
   if (ct.law == SS_DLAW_TABLE) {
     if (!file) return perr(c, law->val->col, "law = table needs file = \"FILE.csv\"");

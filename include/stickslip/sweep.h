@@ -16,6 +16,8 @@
 /* ---- 4. Sweeps and stability maps ------------------------------------------ */
 
 #define SS_SWEEP_MAX_SERIES 8
+#define SS_SWEEP_MAX_PEAKS 10000
+#define SS_SWEEP_PEAKS_SPAN 10 /* the peaks' run: at most this many t_end */
 
 typedef struct ss_sweep_spec {
   ss_params base;             /* every other parameter */
@@ -34,6 +36,12 @@ typedef struct ss_sweep_spec {
   int nseries;                /* series whose min/max are kept (<= 8) */
   const ss_series_info *series[SS_SWEEP_MAX_SERIES];
   ss_cycle_opts cycle_opts;
+  /* an orbit diagram (needs the transient): the maxima of series `peaks` on
+   * the attractor, found on the integrator's dense output (ss_run_reversals)
+   * in the run that continues the transient of t_end, until peaks_returns of
+   * them or t_end * SS_SWEEP_PEAKS_SPAN s more (a state at rest has none) */
+  const ss_series_info *peaks; /* NULL: none */
+  int peaks_returns;          /* K >= 1 (SS_SWEEP_MAX_PEAKS at most; default 64) */
   /* execution */
   int threads;                /* 0: all online cores */
   int shard_k, shard_n;       /* compute part k (0-based) of n (1 part: 0, 1) */
@@ -65,7 +73,7 @@ typedef struct ss_sweep_eq {
 
 /* One grid point.  The struct is zeroed before it is filled, so two results
  * can be compared with memcmp (as long as no message is long enough to need
- * msg_full, a pointer). */
+ * msg_full, a pointer, and no peaks were recorded: another pointer). */
 typedef struct ss_sweep_point {
   size_t index;          /* global grid index i1 + n1 * i2 */
   int i1, i2;
@@ -87,6 +95,10 @@ typedef struct ss_sweep_point {
                             shortened (ending in "...") when msg_full is set */
   char *msg_full;        /* the whole message when it does not fit msg, else
                             NULL; owned (freed by ss_sweep_result_free) */
+  /* the orbit diagram's maxima (spec.peaks): npeaks values in time order
+   * (NULL when none); owned (freed by ss_sweep_result_free) */
+  int npeaks;
+  double *peaks;
 } ss_sweep_point;
 
 typedef struct ss_sweep_result {

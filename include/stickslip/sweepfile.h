@@ -65,6 +65,7 @@ typedef struct ss_sweep_table {
   ss_emit_field F[64];
   size_t n;
   char names[3 * SS_SWEEP_MAX_SERIES][48]; /* the series' column names F points into */
+  char peaks_name[48], peaks_label[48];    /* the peaks' (an orbit diagram's) */
 } ss_sweep_table;
 
 /* The fields of a sweep's rows for sp: SS_EMIT_CSV ones are the CSV columns,
@@ -90,7 +91,9 @@ typedef struct ss_sweep_file {
 
 /* The CSV: a header with units ("M0 [Nm]") for shard 1 (sp->shard_k == 0)
  * only, so that the CSV parts of shards join with cat; then a row a point of
- * r (points not computed keep their grid values, done 0). */
+ * r (points not computed keep their grid values, done 0).  An orbit
+ * diagram's maxima (sp->peaks) in peaks_returns columns S_peak1 .. after the
+ * table's, empty beyond a point's own. */
 int ss_sweep_write_csv(FILE *f, const ss_sweep_file *x);
 /* The JSON: the metadata merge checks (command, build, params, track,
  * boundary_tol, param1, param2, total, first, count, done, partial, shard,

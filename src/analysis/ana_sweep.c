@@ -22,6 +22,7 @@ void ss_sweep_spec_default(ss_sweep_spec *s) {
   s->series[0] = ss_series_find("w1");
   s->series[1] = ss_series_find("Mshaft");
   ss_cycle_opts_default(&s->cycle_opts);
+  s->peaks_returns = 64;
   s->shard_k = 0;
   s->shard_n = 1;
 }
@@ -77,6 +78,12 @@ static int check_spec(const ss_sweep_spec *s, ss_error *err) {
     for (int i = 0; i < s->nseries; i++)
       if (!s->series[i]) return ss_error_set(err, SS_EINVAL, "sweep: series %d is not set", i);
   }
+  if (s->peaks && !s->transient)
+    return ss_error_set(err, SS_EINVAL, "sweep: the peaks of %s need the transient",
+                        s->peaks->name);
+  if (s->peaks && (s->peaks_returns < 1 || s->peaks_returns > SS_SWEEP_MAX_PEAKS))
+    return ss_error_set(err, SS_EINVAL, "sweep: %d returns, accepted 1 .. %d", s->peaks_returns,
+                        SS_SWEEP_MAX_PEAKS);
   /* every grid value must be valid: check the corners; and the transient
    * must be able to start there (the simulator's own up-front checks: the
    * parameters together, the output points against maxpoints), found by
@@ -116,6 +123,76 @@ static void set_msg(ss_sweep_point *pt, const char *prefix, const char *text) {
   size_t len = strlen(prefix) + strlen(text) + 1;
   pt->msg_full = malloc(len);
   if (pt->msg_full) snprintf(pt->msg_full, len, "%s%s", prefix, text);
+}
+
+/* The reversals of si over the whole of run appended to (*v, *n, *cap),
+ * without the run's first point when v already holds the previous run's
+ * last (the same state).  0, or -1 when out of memory. */
+static int append_reversals(const ss_run *run, const ss_series_info *si, double **v, size_t *n,
+                            size_t *cap) {
+  double *rt = NULL, *rv = NULL;
+  size_t m = 0;
+  ss_error e;
+  if (run->n == 0) return 0;
+  if (ss_run_reversals(run, si, run->t[0], run->t[run->n - 1], &rt, &rv, &m, &e)) return -1;
+  size_t k0 = *n > 0 && m > 0 ? 1 : 0;
+  if (*n + m > *cap) {
+    size_t c = 2 * (*n + m) + 16;
+    double *nv = realloc(*v, sizeof *nv * c);
+    if (!nv) {
+      free(rt), free(rv);
+      return -1;
+    }
+    *v = nv, *cap = c;
+  }
+  for (size_t k = k0; k < m; k++) (*v)[(*n)++] = rv[k];
+  free(rt), free(rv);
+  return 0;
+}
+
+/* The maxima among the reversals v[0..n-1] (its interior points above the
+ * one before and not below the one after: a plateau at a maximum counts
+ * once), at most max of them into out (may be NULL: only counted). */
+static int maxima_of(const double *v, size_t n, double *out, int max) {
+  int k = 0;
+  for (size_t i = 1; i + 1 < n && k < max; i++)
+    if (v[i] > v[i - 1] && v[i] >= v[i + 1]) {
+      if (out) out[k] = v[i];
+      k++;
+    }
+  return k;
+}
+
+/* The orbit diagram's maxima of one point: the run continues the transient
+ * `run` in pieces of t_end until peaks_returns maxima of sp->peaks or
+ * SS_SWEEP_PEAKS_SPAN pieces.  SS_OK, SS_EINTR (stopped: not done) or the
+ * simulator's status (the maxima found until then kept). */
+static int point_peaks(const ss_sweep_spec *sp, const ss_params *q, const ss_run *run,
+                       ss_sweep_point *pt, ss_error *err) {
+  double *v = NULL;
+  size_t n = 0, cap = 0;
+  int rc = SS_OK, K = sp->peaks_returns;
+  ss_run *prev = NULL;
+  const ss_sim_state *from = &run->end;
+  for (int piece = 0; piece < SS_SWEEP_PEAKS_SPAN && maxima_of(v, n, NULL, K) < K; piece++) {
+    ss_run *nx = NULL;
+    rc = ss_simulate_from(q, from, sp->t_end, sp->stop, &nx, err);
+    if (rc == SS_OK && append_reversals(nx, sp->peaks, &v, &n, &cap))
+      rc = ss_error_set(err, SS_ENOMEM, "out of memory for the peaks");
+    ss_run_free(prev);
+    prev = nx;
+    if (rc) break;
+    from = &nx->end;
+  }
+  ss_run_free(prev);
+  if (rc != SS_EINTR) {
+    int k = maxima_of(v, n, NULL, K);
+    pt->peaks = k ? malloc(sizeof *pt->peaks * (size_t)k) : NULL;
+    if (k && !pt->peaks) rc = SS_ENOMEM, k = 0;
+    pt->npeaks = maxima_of(v, n, pt->peaks, k);
+  }
+  free(v);
+  return rc;
 }
 
 static void compute_point(const ss_sweep_spec *sp, size_t gi, ss_sweep_point *pt) {
@@ -188,6 +265,14 @@ static void compute_point(const ss_sweep_spec *sp, size_t gi, ss_sweep_point *pt
         ss_cycle_free(&cyc);
       }
     }
+    if (sp->peaks && run && pt->sim_status == SS_OK) {
+      int prc = point_peaks(sp, &q, run, pt, &err);
+      if (prc == SS_EINTR) {
+        ss_run_free(run);
+        return; /* not done */
+      }
+      if (prc && !pt->msg[0]) set_msg(pt, "peaks: ", err.msg);
+    }
     ss_run_free(run);
   }
   pt->done = 1;
@@ -206,7 +291,7 @@ static int sweep_task(void *ctx, size_t i) {
 
 void ss_sweep_result_free(ss_sweep_result *r) {
   if (!r) return;
-  for (size_t i = 0; r->pts && i < r->count; i++) free(r->pts[i].msg_full);
+  for (size_t i = 0; r->pts && i < r->count; i++) free(r->pts[i].msg_full), free(r->pts[i].peaks);
   free(r->pts);
   r->pts = NULL;
   r->count = r->done = 0;

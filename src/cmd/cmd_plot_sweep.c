@@ -11,6 +11,11 @@ static const ss_series_info *sweep_series(cmd_session *s, const plot_opts *o,
   *kept = -1;
   if (o->series) {
     const ss_series_info *si = ss_series_find(o->series);
+    if (si == sp->peaks) { /* an orbit diagram's series: its maxima are drawn */
+      for (int k = 0; k < sp->nseries; k++)
+        if (sp->series[k] == si) *kept = k;
+      return si;
+    }
     /* a sweep without a transient kept no attractor, whatever its series list */
     for (int k = 0; k < sp->nseries && sp->transient; k++)
       if (sp->series[k] == si) *kept = k;
@@ -28,6 +33,11 @@ static const ss_series_info *sweep_series(cmd_session *s, const plot_opts *o,
       return NULL;
     }
     return si;
+  }
+  if (sp->peaks) { /* an orbit diagram: its maxima */
+    for (int k = 0; k < sp->nseries; k++)
+      if (sp->series[k] == sp->peaks) *kept = k;
+    return sp->peaks;
   }
   if (sp->transient && sp->nseries > 0) {
     *kept = 0;

@@ -19,8 +19,8 @@
 
 static const char *const follow_choices[] = {"up", "down", "both", NULL}; /* src/cmd/cmd_basin.c */
 /* sweep's options (the parser below, its messages and completion). */
-enum { SO_TRANSIENT, SO_SETTLE, SO_SERIES, SO_THREADS, SO_SHARD, SO_BOUNDARY, SO_TRACK, SO_TO,
-       SO_FOLLOW, SO_N };
+enum { SO_TRANSIENT, SO_SETTLE, SO_SERIES, SO_PEAKS, SO_RETURNS, SO_THREADS, SO_SHARD,
+       SO_BOUNDARY, SO_TRACK, SO_TO, SO_FOLLOW, SO_N };
 const cmd_opt ana_sweep_opts[SO_N + 1] = {
     [SO_TRANSIENT] = {"transient", "num", NULL, "T",
                       "also runs a T s transient per point (follow: the transient of each "
@@ -32,6 +32,14 @@ const cmd_opt ana_sweep_opts[SO_N + 1] = {
     [SO_SERIES] = {"series", "series...", NULL, "S...",
                    "with transient: the series whose min/max are kept (at most 8; default w1 "
                    "Mshaft)", NULL, 0, 0, 0},
+    [SO_PEAKS] = {"peaks", "series", NULL, "S",
+                  "an orbit diagram: after the transient (default 10 s) the run goes on and "
+                  "records the maxima of S on the attractor, exact on the integrator's dense "
+                  "output, until K of them (returns) or 10 T s more (a state at rest has "
+                  "none); plot sweep draws them as points", NULL, 0, 0, 0},
+    [SO_RETURNS] = {"returns", "whole", NULL, "K",
+                    "with peaks: the maxima recorded at each point (default 64)", NULL,
+                    CMD_IN(1, SS_SWEEP_MAX_PEAKS)},
     [SO_THREADS] = CMD_OPT_THREADS,
     [SO_SHARD] = CMD_OPT_SHARD(
         "computes only part K of N (1 <= K <= N) of the grid points, in grid order: run the N "
@@ -145,6 +153,7 @@ typedef struct sweep_args {
   int have_transient, have_settle, have_series, have_boundary;
   double bound_tol;
   long threads, shard_k, shard_n;
+  int have_peaks, have_returns; /* the words' indices, 0: not given */
 } sweep_args;
 
 /* PARAM FROM TO N at word i into the spec (pass 0 the first, 1 the second). */
@@ -224,12 +233,22 @@ static int sweep_option(cmd_session *s, int argc, char **argv, int i, int opt, s
     if (cmd_need_value(s, argc, argv, i, "K/N") || sweep_shard(s, argv, i + 1, a)) return -1;
     return i + 1;
   }
+  if (opt == SO_PEAKS) {
+    if (cmd_need_value(s, argc, argv, i, "S") || cmd_arg_series(s, argv, i + 1, &sp->peaks))
+      return -1;
+    if (!sp->peaks->eval)
+      return cmd_fail(s, i + 1, "peaks %s: time has no maxima; give a series of the state "
+                                "(w1, Mshaft, ...)", sp->peaks->name), -1;
+    a->have_peaks = i;
+    return i + 1;
+  }
   /* transient, settle, threads, boundary: a number in the table's range */
   double x;
   if (opt_value(s, argc, argv, i, &ana_sweep_opts[opt], &x)) return -1;
   if (opt == SO_TRANSIENT) sp->t_end = x, a->have_transient = 1;
   else if (opt == SO_SETTLE) sp->t_settle = x, a->have_settle = i;
   else if (opt == SO_THREADS) a->threads = (long)x;
+  else if (opt == SO_RETURNS) sp->peaks_returns = (int)x, a->have_returns = i;
   else a->bound_tol = x, a->have_boundary = 1; /* SO_BOUNDARY */
   return i + 1;
 }
@@ -262,6 +281,9 @@ static int sweep_check(cmd_session *s, ss_sweep_spec *sp, sweep_args *a) {
     return cmd_fail(s, a->have_settle, "settle needs transient T (the settling time of each transient)");
   if (a->have_series && !a->have_transient)
     return cmd_fail(s, a->have_series, "series needs transient T (the series are of each transient)");
+  if (a->have_returns && !a->have_peaks)
+    return cmd_fail(s, a->have_returns, "returns needs peaks S (the maxima of S it counts)");
+  if (a->have_peaks && !a->have_transient) a->have_transient = 1; /* sp->t_end's default, 10 s */
   if (a->have_transient) {
     sp->transient = 1;
     if (!a->have_settle) sp->t_settle = sp->t_end / 2;
@@ -434,7 +456,7 @@ int cmd_sweep(cmd_session *s, int argc, char **argv) {
   ss_sweep_spec sp;
   ss_sweep_spec_default(&sp);
   sp.base = s->p;
-  sweep_args a = {{1, -1}, {0}, 0, 0, 0, 0, 0, 0, 1, 1};
+  sweep_args a = {{1, -1}, {0}, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0};
   if (sweep_parse(s, argc, argv, &sp, &a) || sweep_check(s, &sp, &a)) return CMD_ERR;
   int do_bound = a.have_boundary || !sp.p2;
   double bound_tol = a.bound_tol;

@@ -3,6 +3,7 @@
  * the CSV.  The JSON is io_sweepfile_json.c's; io_sweepfile_shard.c reads it back. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "io_sweepfile_impl.h"
@@ -80,7 +81,29 @@ static int other_stable(const ss_sweep_point *pt) {
 enum { P_INDEX, P_X1, P_X2, P_DONE, P_NEQ, P_STATES, P_NSTABLE, P_STABLE, P_KIND, P_BRANCH,
        P_TRACKED, P_S, P_SIGMA, P_FREQ, P_VERDICT, P_SMIN, P_SMAX, P_RANGE, P_STICK1, P_STUCK1,
        P_STICK2, P_STUCK2, P_FOUND, P_CONVERGED, P_PERIOD, P_PERIOD_T, P_MESSAGE, P_NOTE,
-       P_I1, P_I2, P_EQ_STATUS, P_TRACKED_I, P_X2_JSON };
+       P_I1, P_I2, P_EQ_STATUS, P_TRACKED_I, P_NPEAKS, P_PEAKS_T, P_X2_JSON };
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* "D/N": the N maxima of an orbit diagram's point, D of them distinct to
+ * 1e-4 of their largest magnitude (1: a cycle with one maximum, 2 or 3: a
+ * periodic window, many: an irregular attractor); "-" when none. */
+static ss_emit_val peaks_text(const ss_sweep_point *pt) {
+  if (!pt->done || pt->npeaks == 0 || !pt->peaks) return ss_emit_str("-");
+  double *v = malloc(sizeof *v * (size_t)pt->npeaks);
+  if (!v) return ss_emit_text("%d", pt->npeaks);
+  memcpy(v, pt->peaks, sizeof *v * (size_t)pt->npeaks);
+  qsort(v, (size_t)pt->npeaks, sizeof *v, cmp_double);
+  double scale = fmax(fabs(v[0]), fabs(v[pt->npeaks - 1]));
+  int d = 1;
+  for (int k = 1; k < pt->npeaks; k++)
+    if (v[k] - v[k - 1] > 1e-4 * scale) d++;
+  free(v);
+  return ss_emit_text("%d/%d", d, pt->npeaks);
+}
 
 static ss_emit_val note_of(const ss_sweep_point *pt) {
   int os = other_stable(pt);
@@ -126,6 +149,8 @@ static ss_emit_val point_get2(const ss_sweep_row *x, int arg) {
   case P_I2: return ss_emit_int(x->i2);
   case P_EQ_STATUS: return ss_emit_int(pt->eq_status);
   case P_TRACKED_I: return ss_emit_int(done ? pt->tracked : -1);
+  case P_NPEAKS: return ss_emit_int(done ? pt->npeaks : 0);
+  case P_PEAKS_T: return peaks_text(pt);
   default: return ss_emit_num(x->sp->p2 ? x->x2 : NAN); /* P_X2_JSON */
   }
 }
@@ -187,6 +212,12 @@ static void transient_columns(ss_sweep_table *T, const ss_sweep_spec *sp) {
   col(T, "cycle_converged", NULL, SS_EMIT_INT, P_CONVERGED * 16, C, NULL, 0, 0);
   col(T, "period", "s", SS_EMIT_NUM, P_PERIOD * 16, C, NULL, 0, 0);
   col(T, "period", "s", SS_EMIT_STR, P_PERIOD_T * 16, TT, NULL, 'r', 0);
+  if (sp->peaks) { /* the maxima themselves follow the message in the CSV */
+    snprintf(T->peaks_name, sizeof T->peaks_name, "%s_npeaks", sp->peaks->name);
+    snprintf(T->peaks_label, sizeof T->peaks_label, "%s peaks", sp->peaks->name);
+    col(T, T->peaks_name, NULL, SS_EMIT_INT, P_NPEAKS * 16, C, NULL, 0, 0);
+    col(T, T->peaks_label, NULL, SS_EMIT_STR, P_PEAKS_T * 16, TT, NULL, 'r', 0);
+  }
 }
 
 void ss_sweep_table_init(ss_sweep_table *T, const ss_sweep_spec *sp) {
@@ -231,13 +262,23 @@ const size_t ssi_sweep_point_json_n = NF(ssi_sweep_point_json);
 int ss_sweep_write_csv(FILE *f, const ss_sweep_file *x) {
   ss_sweep_table T;
   ss_sweep_table_init(&T, x->sp);
+  const ss_series_info *pk = x->sp->peaks;
+  int K = pk ? x->sp->peaks_returns : 0;
   if (x->sp->shard_k == 0) { /* units in the header, "M0 [Nm]", as in the figures */
     ss_emit_csv_header(f, T.F, T.n, 1);
+    /* an orbit diagram's maxima: K columns, empty beyond the point's own */
+    for (int k = 0; k < K; k++)
+      fprintf(f, ",%s_peak%d%s%s%s", pk->name, k + 1, pk->unit[0] ? " [" : "", pk->unit,
+              pk->unit[0] ? "]" : "");
     fputc('\n', f);
   }
   for (size_t i = 0; i < x->r->count; i++) {
     ss_sweep_row rec = ss_sweep_row_at(x->sp, x->r, i); /* a point not computed has its grid values */
     ss_emit_csv_row(f, T.F, T.n, &rec, NULL, 1);
+    for (int k = 0; k < K; k++) {
+      fputc(',', f);
+      if (rec.pt->done && k < rec.pt->npeaks) ss_csv_write_num(f, rec.pt->peaks[k]);
+    }
     fputc('\n', f);
   }
   return ferror(f) ? SS_EIO : SS_OK;

@@ -106,7 +106,13 @@ static void json_transient(FILE *f, const ss_sweep_spec *sp) {
     if (j) fputs(", ", f);
     ss_json_write_str(f, sp->series[j]->name);
   }
-  fputs("]}", f);
+  fputc(']', f);
+  if (sp->peaks) { /* an orbit diagram's (only then: older files stay as they were) */
+    fputs(", \"peaks\": ", f);
+    ss_json_write_str(f, sp->peaks->name);
+    fprintf(f, ", \"returns\": %d", sp->peaks_returns);
+  }
+  fputc('}', f);
 }
 
 /* What merge needs to check shards and rebuild the whole grid: the command,
@@ -152,6 +158,13 @@ static void json_point_transient(FILE *f, const ss_sweep_spec *sp, const ss_swee
   fprintf(f, "], \"cycle_found\": %s, \"cycle_converged\": %s, \"period\": ",
           pt->cycle_found ? "true" : "false", pt->cycle_converged ? "true" : "false");
   ss_json_write_num(f, pt->cycle_found ? pt->period : NAN);
+  if (!sp->peaks) return;
+  fputs(", \"peaks\": [", f);
+  for (int k = 0; k < pt->npeaks; k++) {
+    if (k) fputs(", ", f);
+    ss_json_write_num(f, pt->peaks[k]);
+  }
+  fputc(']', f);
 }
 
 static void json_points(FILE *f, const ss_sweep_file *x) {

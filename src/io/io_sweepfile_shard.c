@@ -186,6 +186,15 @@ static int spec_track(const ss_sweep_shard *sh, ss_sweep_spec *sp, ss_error *err
     if (!sp->series[j])
       return ss_error_set(err, SS_EINVAL, "%s: unknown series in the transient", sh->path);
   }
+  const ss_json *pk = ss_json_get(t, "peaks");
+  if (pk) { /* an orbit diagram's */
+    double K = ss_json_num(t, "returns");
+    sp->peaks = pk->t == SS_JSON_STR ? ss_series_find(pk->str) : NULL;
+    if (!sp->peaks || !sp->peaks->eval || !(K >= 1 && K <= SS_SWEEP_MAX_PEAKS) || K != floor(K))
+      return ss_error_set(err, SS_EINVAL, "%s: the transient's peaks or returns are not readable",
+                          sh->path);
+    sp->peaks_returns = (int)K;
+  }
   return SS_OK;
 }
 
@@ -239,6 +248,22 @@ static int point_transient(const ss_sweep_shard *sh, const ss_sweep_spec *sp, co
   pt->cycle_found = ss_json_bool(o, "cycle_found");
   pt->cycle_converged = ss_json_bool(o, "cycle_converged");
   pt->period = ss_json_num(o, "period");
+  if (!sp->peaks) return SS_OK;
+  const ss_json *pk = ss_json_get(o, "peaks");
+  if (!pk || pk->t != SS_JSON_ARR || pk->n > (size_t)sp->peaks_returns)
+    return ss_error_set(err, SS_EINVAL, "%s: point %zu: no peaks (or more than %d)", sh->path, gi,
+                        sp->peaks_returns);
+  if (pk->n) {
+    pt->peaks = malloc(sizeof *pt->peaks * pk->n);
+    if (!pt->peaks) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  }
+  pt->npeaks = (int)pk->n;
+  for (size_t k = 0; k < pk->n; k++) {
+    if (pk->items[k].t != SS_JSON_NUM)
+      return ss_error_set(err, SS_EINVAL, "%s: point %zu: peak %zu is not a number", sh->path, gi,
+                          k + 1);
+    pt->peaks[k] = pk->items[k].num;
+  }
   return SS_OK;
 }
 

@@ -47,11 +47,14 @@ typedef struct sweep_data {
   size_t nbs, nbu;
   double *bsx, *bsy, *bux, *buy;
   int nattr, nstab, nuns;
+  size_t npeaks;        /* an orbit diagram's maxima (px[k], py[k]) */
+  double *px, *py;
 } sweep_data;
 
 static void sweep_data_free(sweep_data *d) {
   free(d->x), free(d->ys), free(d->yu), free(d->sg), free(d->amin), free(d->amax);
   free(d->bsx), free(d->bsy), free(d->bux), free(d->buy);
+  free(d->px), free(d->py);
 }
 
 static int sweep_data_alloc(sweep_data *d, size_t n) {
@@ -65,6 +68,23 @@ static int sweep_data_alloc(sweep_data *d, size_t n) {
   d->bux = malloc(sizeof(double) * bcap), d->buy = malloc(sizeof(double) * bcap);
   return d->x && d->ys && d->yu && d->sg && d->amin && d->amax && d->bsx && d->bsy && d->bux &&
          d->buy;
+}
+
+/* The maxima of an orbit diagram (sp->peaks) as points; 0 or -1 (memory). */
+static int sweep_peaks(sweep_data *d, const ss_sweep_spec *sp, const ss_sweep_result *sw) {
+  size_t m = 0;
+  for (size_t i = 0; i < sw->count; i++)
+    if (sw->pts[i].done && sw->pts[i].peaks) m += (size_t)sw->pts[i].npeaks;
+  if (!sp->peaks || m == 0) return 0;
+  d->px = malloc(sizeof(double) * m), d->py = malloc(sizeof(double) * m);
+  if (!d->px || !d->py) return -1;
+  for (size_t i = 0; i < sw->count; i++) {
+    const ss_sweep_point *pt = &sw->pts[i];
+    if (!pt->done || !pt->peaks) continue;
+    for (int k = 0; k < pt->npeaks; k++)
+      d->px[d->npeaks] = pt->x1, d->py[d->npeaks++] = pt->peaks[k];
+  }
+  return 0;
 }
 
 static void sweep_values(sweep_data *d, const ss_sweep_spec *sp, const ss_sweep_result *sw,
@@ -156,7 +176,13 @@ static void sweep_upper(ss_panel *pa, const sweep_data *d, const ss_sweep_spec *
   else if (d->nstab) ss_panel_add_series(pa, d->x, d->ys, n, &esp, "equilibrium, stable");
   if (d->nbu) ss_panel_add_series(pa, d->bux, d->buy, d->nbu, &eu, d->nuns ? "equilibrium, unstable" : NULL);
   else if (d->nuns) ss_panel_add_series(pa, d->x, d->yu, n, &eup, "equilibrium, unstable");
-  if (d->nattr) {
+  if (sp->peaks == si && d->npeaks) { /* an orbit diagram: its maxima as points */
+    ss_style pk = {.color = ssi_series_color(si), .marker = SS_MARKER_CIRCLE,
+                   .marker_size = n > 400 ? 1.2 : 2.2, .no_line = 1};
+    char l1[160];
+    snprintf(l1, sizeof l1, "maxima of %s on the attractor", si->label);
+    ss_panel_add_series(pa, d->px, d->py, d->npeaks, &pk, l1);
+  } else if (d->nattr) {
     int col = ssi_series_color(si);
     ss_style mx = {.color = col, .marker = SS_MARKER_TRIANGLE, .marker_size = 5, .no_line = 1};
     ss_style mn = {.color = col, .marker = SS_MARKER_TRIANGLE, .marker_size = 5, .no_line = 1,
@@ -233,11 +259,16 @@ static void sweep_lower(ss_panel *pa, ss_panel *pb, const sweep_data *d, const s
 }
 
 static void sweep_caption(ss_sbuf *cb, int nbound, const ss_sweep_spec *sp,
-                          const ss_series_info *si, int nattr) {
+                          const ss_series_info *si, int nattr, size_t npeaks) {
   ss_sb_printf(cb, "Sweep of %s from %g to %g %s (%d points): %s of the tracked equilibrium "
                 "(solid stable, dashed unstable)",
             sp->p1->name, sp->from1, sp->to1, sp->p1->unit, sp->n1, si->name);
-  if (nattr)
+  if (npeaks)
+    ss_sb_printf(cb, " and, as points, the maxima of %s on the attractor (%zu in all): at each "
+                     "point up to %d of them after a %g s transient (one value: a cycle with "
+                     "one maximum; a few: a periodic window; a cloud: irregular motion)",
+                 si->name, npeaks, sp->peaks_returns, sp->t_end);
+  else if (nattr)
     ss_sb_printf(cb, " and min/max of %s on the attractor of a %g s transient after t = %g s",
               si->name, sp->t_end, sp->t_settle);
   else
@@ -258,6 +289,10 @@ ss_figure *ss_compose_sweep(const ss_sweep_spec *sp, const ss_sweep_result *sw,
     return ssi_no_memory(err);
   }
   sweep_values(&d, sp, sw, si, kept);
+  if (sp->peaks == si && sweep_peaks(&d, sp, sw)) {
+    sweep_data_free(&d);
+    return ssi_no_memory(err);
+  }
   sweep_branches(&d, bound, nbound, sp);
   ss_figure *fig = ssi_new_figure(2, o->stop, err);
   if (!fig) {
@@ -269,12 +304,16 @@ ss_figure *ss_compose_sweep(const ss_sweep_spec *sp, const ss_sweep_result *sw,
   sweep_upper(pa, &d, sp, si);
   sweep_lower(pa, pb, &d, bound, nbound, sp, si);
   int nattr = d.nattr;
+  size_t npeaks = sp->peaks == si ? d.npeaks : 0;
   sweep_data_free(&d);
 
   ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
-  ss_sb_printf(&tb, "Sweep of %s: equilibrium%s", sp->p1->symbol, nattr ? " and attractor" : "");
+  if (npeaks)
+    ss_sb_printf(&tb, "Orbit diagram in %s: the maxima of %s", sp->p1->symbol, si->label);
+  else
+    ss_sb_printf(&tb, "Sweep of %s: equilibrium%s", sp->p1->symbol, nattr ? " and attractor" : "");
   ssi_set_title(fig, o->title, ss_sb_str(&tb));
-  sweep_caption(&cb, nbound, sp, si, nattr);
+  sweep_caption(&cb, nbound, sp, si, npeaks ? 0 : nattr, npeaks);
   return ssi_compose_done(fig, &tb, &cb, caption, err);
 }
 

@@ -826,7 +826,13 @@ static int draw_series(rctx *rc, const pbox *b, const item *it, ss_error *err) {
   if (!idx) return ss_error_set(err, SS_ENOMEM, "out of memory decimating a series of %zu points",
                                 it->n);
   size_t ncols = (size_t)fmax(1.0, ceil(b->w * rc->px));
-  size_t m = ss_decimate(it->x, it->y, it->n, b->xlo, b->xhi, ncols, idx);
+  /* markers alone (a scatter: an orbit diagram's maxima, a cloud of
+   * multipliers) are not decimated by column, which keeps only a column's
+   * first, lowest, highest and last point: every point is drawn, once per
+   * device pixel (below) */
+  size_t m = it->style.no_line ? it->n : ss_decimate(it->x, it->y, it->n, b->xlo, b->xhi, ncols, idx);
+  if (it->style.no_line)
+    for (size_t k = 0; k < m; k++) idx[k] = k;
   if (!it->style.no_line) {
     /* Raster output strokes long polylines in short pieces: cairo's
      * tessellation cost grows with the crossings inside one path, and a
@@ -882,16 +888,28 @@ static int draw_series(rctx *rc, const pbox *b, const item *it, ss_error *err) {
       free(idx);
       return ss_error_set(err, SS_ENOMEM, "out of memory drawing markers%s", "");
     }
+    /* a scatter of more points than the box has pixels: one marker per
+     * device pixel (the others would be drawn over it) */
+    size_t nrows = (size_t)fmax(1.0, ceil(b->h * rc->px));
+    unsigned char *seen = it->style.no_line && m > 4096 ? calloc(ncols * nrows, 1) : NULL;
     size_t q = 0;
     for (size_t k = 0; k < m; k++) {
       size_t i = idx[k];
       if (!isfinite(it->x[i]) || !isfinite(it->y[i])) continue;
       if (it->x[i] < b->xlo || it->x[i] > b->xhi || it->y[i] < b->ylo || it->y[i] > b->yhi)
         continue;
-      xs[q] = rnd(X(b, it->x[i]));
-      xs[m + q] = rnd(Y(b, it->y[i]));
+      double px = X(b, it->x[i]), py = Y(b, it->y[i]);
+      if (seen) {
+        size_t cx = (size_t)fmin((double)ncols - 1, fmax(0, (px - b->x) * rc->px));
+        size_t cy = (size_t)fmin((double)nrows - 1, fmax(0, (py - b->y) * rc->px));
+        if (seen[cy * ncols + cx]) continue;
+        seen[cy * ncols + cx] = 1;
+      }
+      xs[q] = rnd(px);
+      xs[m + q] = rnd(py);
       q++;
     }
+    free(seen);
     draw_markers(cr, &it->style, xs, xs + m, q);
     free(xs);
   }

@@ -93,8 +93,8 @@ static const cmd_def cmds[] = {
      cmd_limitcycle, NULL, CMD_ARG_NONE, cycle_syntax},
     {"sweep",
      "sweep PARAM FROM TO N [PARAM2 FROM2 TO2 N2 | follow [up|down|both]] [transient T [settle "
-     "TS]] [series S...] [threads K] [shard K/N] [boundary TOL] [track largest|least|most] [to "
-     "FILE]",
+     "TS]] [series S...] [peaks S [returns K]] [threads K] [shard K/N] [boundary TOL] [track "
+     "largest|least|most] [to FILE]",
      "equilibria and stability over a parameter range or a 2-D map",
      "Computes the equilibria and their stability at N points from FROM to TO (the\n"
      "parameter's unit, evenly spaced, both ends included; N = 1 computes FROM only).\n"
@@ -122,11 +122,18 @@ static const cmd_def cmds[] = {
      "point: direction, index, PARAM, attractor, period, freq, w1 and Mshaft min/max,\n"
      "mu_max, sticks, slip, lyapunov, unstable_period, message) or .json.  plot sweep\n"
      "then draws up and down.\n"
+     "peaks S [returns K] makes an orbit diagram: after each point's transient the run\n"
+     "goes on until it has found K (default 64) maxima of S on the attractor (exact on\n"
+     "the integrator's dense output; at most 10 T s more); the table's column S peaks\n"
+     "gives distinct/all of them (1: a cycle with one maximum, a few: a periodic\n"
+     "window, many: irregular motion), the CSV has them in K columns S_peak1.., the\n"
+     "JSON in each point's peaks; plot sweep draws them as points.\n"
      "Example:\n"
      "  sweep M0 15000 16000 5\n"
      "  sweep M0 14000 17000 4 Km -12000 -8000 3 threads 2\n"
      "  sweep M0 15000 17000 3 transient 2 settle 1 series w1 Mshaft to sweep.csv\n"
-     "  sweep M0 15000 15100 2 follow up transient 1\n",
+     "  sweep M0 15000 15100 2 follow up transient 1\n"
+     "  sweep M0 15140 15240 5 peaks w1 returns 16 transient 2; plot sweep to orbits.png\n",
      cmd_sweep, NULL, CMD_ARG_PARAM, sweep_syntax},
     {"fatigue",
      "fatigue [SERIES] [cycle|run|from T0 to T1] [k K] [Sref MPA] [Nref N] [d METRES] "

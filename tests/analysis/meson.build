@@ -1,7 +1,7 @@
 # tests of src/analysis
 foreach t : ['characteristic', 'equilibria', 'fatigue', 'cycle', 'orbit', 'sweep', 'branch', 'laws',
              'curves', 'claims', 'sweep_grid', 'fatigue_shaft', 'pool',
-             'attractor', 'fit', 'netsteady', 'fatigue_dense', 'locked']
+             'attractor', 'fit', 'netsteady', 'fatigue_dense', 'locked', 'sweep_peaks']
   test('analysis_' + t,
        executable('test_analysis_' + t, 'test_' + t + '.c',
                   dependencies : t == 'characteristic' ? report_dep : analysis_dep,

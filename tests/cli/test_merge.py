@@ -64,6 +64,30 @@ eq((rc, err), (0, ""), "plot sweep after merge")
 rc, o, err = ev(f"{SW}; plot sweep to {path('w.svg')}")
 eq(read("m.svg"), read("w.svg"), "plot sweep of the merged sweep = of the unsharded one (SVG bytes)")
 
+# ---- an orbit diagram (sweep ... peaks S returns K): 3 points in 2 shards; the
+# maxima travel through the JSON shards into the merged files
+OD = "sweep M0 15200 15300 3 peaks w1 returns 6 transient 2"
+rc, o, err = ev(f"{OD} to {path('od.json')}; {OD} to {path('od.csv')}; plot sweep to {path('od.svg')}")
+eq((rc, err), (0, ""), "the unsharded orbit diagram: status")
+check("w1 peaks" in o, f"the terminal table has the peaks' column: {o!r}")
+shards(OD, 2, "od")
+rc, o, err = ev(f"merge {path('od1.json')} {path('od2.json')} to {path('odm.json')}; "
+                f"merge {path('od1.json')} {path('od2.json')} to {path('odm.csv')}; plot sweep to {path('odm.svg')}")
+eq((rc, err), (0, ""), "merge of the orbit diagram: status")
+eq(read("odm.json"), read("od.json"), "the merged orbit diagram's JSON is the unsharded one's")
+eq(read("odm.csv"), read("od.csv"), "the merged orbit diagram's CSV is the unsharded one's")
+eq(read("odm.svg"), read("od.svg"), "plot sweep of the merged orbit diagram = of the unsharded one")
+J = json.loads(read("od.json"))
+eq((J["transient"]["peaks"], J["transient"]["returns"]), ("w1", 6), "the JSON names the peaks' series and K")
+pk = [q["peaks"] for q in J["points"]]
+check(all(1 <= len(v) <= 6 for v in pk) and len(pk[2]) == 6, f"up to 6 maxima a point: {pk}")
+check(abs(pk[2][0] - pk[2][2]) < 1e-4 and abs(pk[2][1] - pk[2][3]) < 1e-4 and abs(pk[2][0] - pk[2][1]) > 0.5,
+      f"15300 Nm: the cycle's two maxima repeat: {pk[2]}")
+head = read("od.csv").decode().splitlines()[0].split(",")
+eq(head[-6:], [f"w1_peak{k} [rad/s]" for k in range(1, 7)], "the CSV's last 6 columns are the maxima")
+row = read("od.csv").decode().splitlines()[3].split(",")
+eq([float(x) for x in row[-6:]], pk[2], "the CSV's maxima are the JSON's")
+
 # ---- a map: 4 x 3 points in 5 shards, under changed parameters
 MAP = "sweep M0 14000 17000 4 Km -12000 -8000 3"
 PRE = "set Q 80000 tau0 0.11; "

@@ -5,6 +5,7 @@
  * drawn: dark pixels on the frame's left edge and along its bottom. */
 #include <cairo.h>
 #include <math.h>
+#include <stdlib.h>
 
 #include "check.h"
 #include "stickslip/plot.h"
@@ -25,7 +26,50 @@ static int frame_crossings(cairo_surface_t *img) {
   return n;
 }
 
+/* Rows of the image holding a pixel of palette blue (#0072B2). */
+static int blue_rows(cairo_surface_t *img) {
+  const unsigned char *d = cairo_image_surface_get_data(img);
+  int stride = cairo_image_surface_get_stride(img), n = 0;
+  int w = cairo_image_surface_get_width(img), h = cairo_image_surface_get_height(img);
+  for (int y = 0; y < h; y++) {
+    int hit = 0;
+    for (int x = 0; x < w && !hit; x++) {
+      unsigned px = *(const unsigned *)(const void *)(d + (size_t)y * stride + 4 * (size_t)x);
+      int r = (px >> 16) & 255, g = (px >> 8) & 255, b = px & 255;
+      hit = r < 40 && abs(g - 0x72) < 30 && abs(b - 0xB2) < 30;
+    }
+    n += hit;
+  }
+  return n;
+}
+
+/* A scatter (markers, no line) with many points in one pixel column, as an
+ * orbit diagram's maxima at one parameter value: every point is drawn (the
+ * column decimation of lines kept only the first, lowest, highest and last
+ * of each column: two blobs at the ends of 10 000 points). */
+static void scatter_whole(void) {
+  ss_error e;
+  ss_figure *fig = ss_figure_new(1, &e);
+  ss_panel *p = ss_figure_panel(fig, 0);
+  enum { NX = 50, NY = 200 };
+  static double x[NX * NY], y[NX * NY];
+  for (int i = 0; i < NX; i++)
+    for (int k = 0; k < NY; k++) /* in time order: not sorted in y */
+      x[i * NY + k] = i, y[i * NY + k] = (double)((k * 37) % NY);
+  ss_style st = {.color = SS_COLOR_BLUE, .marker = SS_MARKER_CIRCLE, .marker_size = 1.5, .no_line = 1};
+  ss_panel_add_series(p, x, y, NX * NY, &st, NULL);
+  ss_panel_set_legend(p, SS_LEGEND_NONE);
+  cairo_surface_t *img = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 900, 600);
+  CHECK(ss_figure_render_image(fig, img, 96, &e) == SS_OK, "scatter: %s", e.msg);
+  int n = blue_rows(img);
+  /* the box is about 500 px high: the 200 values of each column cover it */
+  CHECK(n > 350, "a scatter of %d x %d points covers %d pixel rows", NX, NY, n);
+  cairo_surface_destroy(img);
+  ss_figure_free(fig);
+}
+
 int main(void) {
+  scatter_whole();
   double lo[] = {9.58, 9.61, 3.15, 0.0, 123.4};
   double hi[] = {10.06, 10.04, 3.65, 1.03, 127.9};
   for (size_t k = 0; k < sizeof lo / sizeof lo[0]; k++) {

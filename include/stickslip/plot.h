@@ -159,6 +159,11 @@ int ss_panel_set_yrange(ss_panel *p, double lo, double hi);
 
 /* Grid lines at the major ticks (default on). */
 void ss_panel_set_grid(ss_panel *p, int on);
+/* One unit of x drawn as long as one of y (a circle stays round: the complex
+ * plane).  For a figure of one panel: its box is narrowed (at the left of
+ * the room the layout gave it, the legend beside it) or lowered (centred in
+ * its height).  Default off. */
+void ss_panel_set_equal_aspect(ss_panel *p, int on);
 void ss_panel_set_legend(ss_panel *p, ss_legend_pos pos);
 
 /* ---- Items (all copied; drawn in the order they were added, spans and
@@ -371,6 +376,15 @@ ss_figure *ss_compose_basin(const ss_basin_spec *sp, const ss_basin_result *r,
 ss_figure *ss_compose_branch(const ss_cycle_branch *b, const char *cycle_label,
                              const ss_branches *B, const ss_params *p, const ss_compose_opts *o,
                              char **caption, ss_error *err);
+/* The Floquet figure (plot multipliers): the multipliers in the complex plane
+ * with the unit circle, of the cycle orb (named label; the free ones filled,
+ * the locked zeros and the trivial 1 marked as such) or, when b is not NULL,
+ * of every cycle of the branch b (stable cycles' filled, unstable ones' open,
+ * the special points' crossing multipliers; the plane cut at |mu| = 3 and
+ * the caption says how many lie beyond); p: the parameters the caption gives. */
+ss_figure *ss_compose_multipliers(const ss_orbit *orb, const ss_cycle_branch *b, const char *label,
+                                  const ss_params *p, const ss_compose_opts *o, char **caption,
+                                  ss_error *err);
 /* The onset of stick-slip O (plot onset; parameters p): the Hopf point (as
  * the continued curve hopf when not NULL), the lowest stable cycle, the
  * lowest sticking one, the fold of cycles, the hysteresis band and, when

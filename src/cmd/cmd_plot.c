@@ -1,5 +1,5 @@
 /* The figure commands: plot time | phase | characteristic | friction | sweep |
- * map | branch | onset | basin | list.  Thin: collect the data from the last
+ * map | branch | multipliers | onset | basin | list.  Thin: collect the data from the last
  * run, the library and the session's results (cmd_results.h), hand them to the
  * plotting layer (plot.h), record the figure with a caption for the report.
  *
@@ -111,6 +111,12 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
     "      in the same parameter (branch steady; the wheel rate), solid stable, dashed\n"     \
     "      unstable, switching at the located points; H, LP, NS, LPC, PD, BP and the\n"       \
     "      event changes marked; below, the largest free Floquet multiplier.\n")              \
+  K("multipliers", NULL, "usage: plot multipliers to FILE", plot_multipliers,                 \
+    "plot multipliers to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,      \
+    "  plot multipliers to FILE  the Floquet multipliers in the complex plane with the\n"     \
+    "      unit circle: of the last limit cycle (limitcycle; the free ones filled,\n"        \
+    "      the locked zeros and the trivial 1 marked), or of every cycle of the last\n"      \
+    "      branch (branch cycle) when that came later (filled: a stable cycle's).\n")       \
   K("onset", NULL, "usage: plot onset to FILE", plot_onset,                                   \
     "plot onset to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,            \
     "  plot onset to FILE        the last onset curves (branch onset): the Hopf curve,\n"     \

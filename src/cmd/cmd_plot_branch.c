@@ -27,6 +27,24 @@ ss_figure *plot_branch(cmd_session *s, const plot_opts *o, plot_job *j) {
                            hc ? &cb->p : &sb->p, &j->co, &j->cap, &j->e);
 }
 
+/* ---- plot multipliers: the Floquet figure ---------------------------------------------- */
+
+/* The last limit cycle's multipliers, or the last branch of cycles' when it
+ * was kept after that cycle. */
+ss_figure *plot_multipliers(cmd_session *s, const plot_opts *o, plot_job *j) {
+  (void)o;
+  const cmd_result *cr = cmd_result_last(s, &cmd_kind_cycle);
+  const cmd_result *br = cmd_result_last(s, &cmd_kind_branch_cycle);
+  const cmd_res_branch_cycle *cb = br ? br->value : NULL;
+  if (cb && cb->b.n >= 1 && (!cr || br->serial > cr->serial))
+    return ss_compose_multipliers(NULL, &cb->b, cb->label, &cb->p, &j->co, &j->cap, &j->e);
+  if (!cr)
+    return PLOT_FAIL(s, -1, "no cycle yet: use limitcycle (or branch cycle) first (help "
+                            "limitcycle)");
+  const cmd_res_cycle *c = cr->value;
+  return ss_compose_multipliers(&c->orb, NULL, cr->name, &c->p, &j->co, &j->cap, &j->e);
+}
+
 /* ---- plot onset: the onset of stick-slip over a second parameter ------------------- */
 
 ss_figure *plot_onset(cmd_session *s, const plot_opts *o, plot_job *j) {

@@ -141,6 +141,7 @@ static void roff(FILE *f, const char *t, size_t n) {
     if (bol && (c == '.' || c == '\'')) fputs("\\&", f);
     if (c == '\\') fputs("\\e", f);
     else if (c == '-') fputs("\\-", f);
+    else if (c == '|') fputs("|\\:", f); /* a line may break after it (a long a|b|c|... word) */
     else fputc(c, f);
     bol = c == '\n';
   }

@@ -158,6 +158,10 @@ static int branch_cycles(ss_panel *pa, ss_panel *pb, const ss_cycle_branch *b,
     if (top > MU_CUT) {
       ss_panel_set_yrange(pb, 0, MU_CUT);
       *mu_cut = 1;
+    } else { /* a modulus: from 0 (the automatic range went below it), 1 inside */
+      double lo = 0, hi = fmax(top, 1.0) * 1.05;
+      ssi_nice_range(&lo, &hi);
+      ss_panel_set_yrange(pb, 0, hi);
     }
   }
   free(x), free(mu);

@@ -207,6 +207,7 @@ int ss_panel_set_yrange(ss_panel *p, double lo, double hi) {
 }
 
 void ss_panel_set_grid(ss_panel *p, int on) { p->grid = on != 0; }
+void ss_panel_set_equal_aspect(ss_panel *p, int on) { p->equal = on != 0; }
 void ss_panel_set_legend(ss_panel *p, ss_legend_pos pos) { p->legend = pos; }
 
 /* Appends a zeroed item with a resolved style; NULL on out of memory. */

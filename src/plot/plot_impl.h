@@ -54,6 +54,7 @@ struct ss_panel {
   int fixed_x, fixed_y;
   double xlo, xhi, ylo, yhi;
   int grid;
+  int equal;            /* one x unit as long as one y unit (ss_panel_set_equal_aspect) */
   ss_legend_pos legend;
   double weight;
   int next_color;

@@ -584,6 +584,17 @@ static int compute_layout(rctx *rc, layout *L, const ss_legend_pos *legpos_in, s
     L->xfactor_row = 1;
     return compute_layout(rc, L, legpos_in, err);
   }
+  if (np == 1 && rc->fig->panel[0].equal) { /* equal units: the box shrinks to them */
+    pbox *b = &L->p[0];
+    double ux = (b->xhi - b->xlo) / b->w, uy = (b->yhi - b->ylo) / b->h;
+    if (ux > 0 && uy > 0 && ux < uy) { /* narrower, at the left: the legend stays beside it */
+      double w = (b->xhi - b->xlo) / uy;
+      b->w = w, b->cbx = b->x + w + rc->font;
+    } else if (ux > 0 && uy > 0 && uy < ux) { /* lower, centred in its height */
+      double h = (b->yhi - b->ylo) / ux;
+      b->y += (b->h - h) / 2, b->h = h;
+    }
+  }
   return SS_OK;
 }
 

@@ -365,9 +365,9 @@ CASES = [
     ("plot sweep to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
     ("plot map to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
     ("plot", "-e:1: plot: missing what to plot: time, phase, characteristic, friction, sweep, map, "
-     "branch, onset, basin or list; usage: plot time|phase|characteristic|friction|sweep|map|branch|onset|basin|list ... to FILE [options]"),
+     "branch, multipliers, onset, basin or list; usage: plot time|phase|characteristic|friction|sweep|map|branch|multipliers|onset|basin|list ... to FILE [options]"),
     ("plot tiem w1 to a.png", "-e:1: plot: unknown figure 'tiem': did you mean time? (accepted time, "
-     "phase, characteristic, friction, sweep, map, branch, onset, basin, list)"),
+     "phase, characteristic, friction, sweep, map, branch, multipliers, onset, basin, list)"),
     ("plot w1 to a.png", "-e:1: plot: 'w1' is a series: say what kind of figure first, e.g. plot "
      "time w1 to fig.png"),
 ]
@@ -563,6 +563,24 @@ eq((rc, err), (0, ""), "plot sweep series Mshaft without a transient: status")
 text = pdf_text(path("sw.pdf"))
 check("attractor" not in text and "equilibrium, stable" in text, f"sw.pdf legend: {text!r}")
 check("no attractor is drawn: the sweep ran no transient" in out, f"the command says why: {out!r}")
+clean()
+
+# plot multipliers (issue 26): the Floquet figure of the last cycle, or of the
+# last branch when that came later; the legend names what is marked.
+rc, out, err = sh("plot multipliers to nm.pdf")
+check(rc == 1 and "no cycle yet: use limitcycle" in err and not os.path.exists(path("nm.pdf")),
+      f"plot multipliers without a cycle: {err!r}")
+rc, out, err = sh("run 3; limitcycle; plot multipliers to mu.pdf; plot list")
+eq((rc, err), (0, ""), "plot multipliers of the cycle: status")
+text = pdf_text(path("mu.pdf")).replace("\xa0", " ")
+for part in ("unit circle", "locked: 2", "trivial 1", "free, |", "Re", "Im"):
+    check(part in text, f"mu.pdf names {part!r}: {text!r}")
+check("Floquet multipliers of the periodic orbit M0=15300" in out and "2 locked" in out,
+      f"plot list gives its caption: {out!r}")
+rc, out, err = sh("run 3; limitcycle; branch cycle M0 15280 points 4; plot multipliers to mb.pdf")
+eq((rc, err), (0, ""), "plot multipliers of the branch: status")
+text = pdf_text(path("mb.pdf")).replace("\xa0", " ")
+check("along the branch" in text and "of a stable cycle" in text, f"mb.pdf: {text!r}")
 clean()
 
 shutil.rmtree(WORK, ignore_errors=True)

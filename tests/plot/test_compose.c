@@ -398,6 +398,122 @@ static void test_branch_many(const ss_params *p) {
   }
 }
 
+/* A branch whose cycles are all stable: the |mu| axis starts at 0 (a
+ * modulus; the automatic range went to -0.5) and shows the unit line. */
+static void test_branch_mu_axis(const ss_params *p) {
+  ss_cycle_branch b;
+  memset(&b, 0, sizeof b);
+  b.param = ss_param_find("M0");
+  b.n = 7;
+  b.pt = calloc(b.n, sizeof *b.pt);
+  for (size_t i = 0; i < b.n; i++)
+    b.pt[i] = (ss_cycle_point){.lambda = 15240 + 10.0 * (double)i, .w1_min = 3.2, .w1_max = 4.1,
+                               .mu_max = 0.02 + 0.09 * (double)i, .stability = SS_STAB_STABLE};
+  ss_compose_opts o = {0};
+  ss_error e;
+  ss_figure *fig = ss_compose_branch(&b, "M0=15300", NULL, p, &o, NULL, &e);
+  CHECK(fig != NULL, "%s", e.msg);
+  if (fig) {
+    const ss_panel *pb = ss_figure_panel(fig, 1);
+    CHECK(pb->fixed_y && pb->ylo == 0 && pb->yhi >= 1 && pb->yhi <= 1.5,
+          "|mu| axis of stable cycles %g .. %g (fixed %d): from 0, the unit line inside", pb->ylo,
+          pb->yhi, pb->fixed_y);
+  }
+  ss_figure_free(fig);
+  free(b.pt);
+}
+
+/* The series item labelled label, or NULL. */
+static const item *labelled(const ss_panel *pa, const char *part) {
+  for (size_t i = 0; i < pa->nitems; i++)
+    if (pa->items[i].label && strstr(pa->items[i].label, part)) return &pa->items[i];
+  return NULL;
+}
+
+/* plot multipliers of a cycle: the unit circle, the free ones by where they
+ * lie, the locked zeros and the trivial 1 named as such, one unit of Re as
+ * long as one of Im, every multiplier inside the plane. */
+static void test_multipliers_orbit(const ss_params *p) {
+  for (int k = 0; k < 2; k++) {
+    ss_orbit orb;
+    memset(&orb, 0, sizeof orb);
+    orb.period = 0.16582, orb.nmult = 5, orb.n_locked = 2;
+    double re[5] = {1.00003, k ? -2.5 : 0.548, -0.000384, 0, 0};
+    int kind[5] = {SS_MULT_FLOW, SS_MULT_FREE, SS_MULT_FREE, SS_MULT_LOCKED, SS_MULT_LOCKED};
+    for (int i = 0; i < 5; i++) orb.mult_re[i] = re[i], orb.mult_kind[i] = kind[i];
+    orb.mu_max = fabs(re[1]);
+    orb.stability = k ? SS_STAB_UNSTABLE : SS_STAB_STABLE;
+    ss_compose_opts o = {0};
+    ss_error e;
+    char *cap = NULL;
+    ss_figure *fig = ss_compose_multipliers(&orb, NULL, "M0=15300", p, &o, &cap, &e);
+    CHECK(fig != NULL, "%s", e.msg);
+    if (!fig) continue;
+    const ss_panel *pa = ss_figure_panel(fig, 0);
+    CHECK(pa->equal && pa->fixed_x && pa->fixed_y && pa->xlo == -pa->xhi && pa->ylo == pa->xlo &&
+              pa->yhi == pa->xhi,
+          "a square plane: %g..%g x %g..%g, equal %d", pa->xlo, pa->xhi, pa->ylo, pa->yhi, pa->equal);
+    CHECK(pa->xhi > fabs(re[1]) && pa->xhi >= 1.2, "the plane (R = %g) holds |mu| = %g and the circle",
+          pa->xhi, fabs(re[1]));
+    const item *uc = labelled(pa, "unit circle"), *lk = labelled(pa, "locked: 2");
+    const item *tr = labelled(pa, "trivial"), *fi = labelled(pa, k ? "grows" : "decays");
+    CHECK(uc && uc->n > 100, "the unit circle is drawn");
+    CHECK(lk && lk->n == 1 && lk->x[0] == 0 && lk->y[0] == 0, "the locked zeros marked at 0, named");
+    CHECK(tr && tr->x[0] == re[0], "the trivial multiplier at its value");
+    CHECK(fi != NULL, "the free multiplier %s named by where it lies", k ? "outside" : "inside");
+    if (k == 0) CHECK(fi && fi->n == 2, "both free multipliers inside: %zu", fi ? fi->n : 0);
+    CHECK((labelled(pa, k ? "decays" : "grows") != NULL) == (k == 1),
+          "the other legend entry only when a multiplier lies there");
+    /* the free ones drawn after the locked mark: one near 0 stays seen */
+    CHECK(fi && lk && fi > lk, "free multipliers drawn over the locked mark");
+    CHECK(has(cap, "2 free") && has(cap, "2 locked") && has(cap, k ? "unstable" : "stable"),
+          "caption: %s", cap);
+    free(cap);
+    ss_figure_free(fig);
+  }
+}
+
+/* plot multipliers of a branch: stable and unstable cycles told apart, the
+ * plane cut at 3 with the caption naming what lies beyond. */
+static void test_multipliers_branch(const ss_params *p) {
+  ss_cycle_branch b;
+  memset(&b, 0, sizeof b);
+  b.param = ss_param_find("M0");
+  b.n = 40;
+  b.pt = calloc(b.n, sizeof *b.pt);
+  for (size_t i = 0; i < b.n; i++) {
+    double a = 0.3 + 0.12 * (double)i, th = 0.9; /* a complex pair leaving the circle */
+    ss_cycle_point *q = &b.pt[i];
+    q->lambda = 15000 + 50.0 * (double)i;
+    q->stability = a < 1 ? SS_STAB_STABLE : SS_STAB_UNSTABLE;
+    q->mult_kind[0] = SS_MULT_FLOW, q->mult_re[0] = 1;
+    q->mult_kind[1] = q->mult_kind[2] = SS_MULT_FREE;
+    q->mult_re[1] = q->mult_re[2] = a * cos(th);
+    q->mult_im[1] = a * sin(th), q->mult_im[2] = -a * sin(th);
+    q->mult_kind[3] = q->mult_kind[4] = SS_MULT_LOCKED;
+  }
+  ss_compose_opts o = {0};
+  ss_error e;
+  char *cap = NULL;
+  ss_figure *fig = ss_compose_multipliers(NULL, &b, "M0=15000", p, &o, &cap, &e);
+  CHECK(fig != NULL, "%s", e.msg);
+  if (fig) {
+    const ss_panel *pa = ss_figure_panel(fig, 0);
+    CHECK(pa->xhi == 3 && pa->yhi == 3 && pa->equal, "plane cut at 3: %g", pa->xhi);
+    const item *st = labelled(pa, "of a stable cycle"), *un = labelled(pa, "of an unstable cycle");
+    CHECK(st && un && st->n + un->n == 80, "80 free multipliers: %zu + %zu", st ? st->n : 0,
+          un ? un->n : 0);
+    size_t beyond = 0;
+    for (size_t i = 0; i < b.n; i++) beyond += 2 * (0.3 + 0.12 * (double)i > 3);
+    char want[64];
+    snprintf(want, sizeof want, "%zu multipliers beyond it", beyond);
+    CHECK(beyond > 0 && has(cap, want), "caption names the %zu beyond 3: %s", beyond, cap);
+  }
+  free(cap);
+  ss_figure_free(fig);
+  free(b.pt);
+}
+
 int main(void) {
   ss_params p;
   ss_params_default(&p);
@@ -416,5 +532,8 @@ int main(void) {
   test_map();
   test_axis_span();
   test_branch_many(&p);
+  test_branch_mu_axis(&p);
+  test_multipliers_orbit(&p);
+  test_multipliers_branch(&p);
   return check_result("plot_compose");
 }

@@ -68,8 +68,65 @@ static void scatter_whole(void) {
   ss_figure_free(fig);
 }
 
+/* The bounding box of the palette-blue pixels. */
+static void blue_bbox(cairo_surface_t *img, int *x0, int *x1, int *y0, int *y1) {
+  const unsigned char *d = cairo_image_surface_get_data(img);
+  int stride = cairo_image_surface_get_stride(img);
+  int w = cairo_image_surface_get_width(img), h = cairo_image_surface_get_height(img);
+  *x0 = w, *x1 = -1, *y0 = h, *y1 = -1;
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++) {
+      unsigned px = *(const unsigned *)(const void *)(d + (size_t)y * stride + 4 * (size_t)x);
+      int r = (px >> 16) & 255, g = (px >> 8) & 255, b = px & 255;
+      if (r < 40 && abs(g - 0x72) < 30 && abs(b - 0xB2) < 30) {
+        if (x < *x0) *x0 = x;
+        if (x > *x1) *x1 = x;
+        if (y < *y0) *y0 = y;
+        if (y > *y1) *y1 = y;
+      }
+    }
+}
+
+/* An equal-aspect panel (the complex plane of plot multipliers): the unit
+ * circle comes out round on a wide page and on a tall one. */
+static void equal_aspect(void) {
+  int sizes[2][2] = {{1200, 700}, {600, 1000}};
+  for (int k = 0; k < 2; k++) {
+    ss_error e;
+    ss_figure *fig = ss_figure_new(1, &e);
+    ss_panel *p = ss_figure_panel(fig, 0);
+    double cx[361], cy[361];
+    for (int i = 0; i < 361; i++) cx[i] = cos(i * M_PI / 180), cy[i] = sin(i * M_PI / 180);
+    ss_style st = {.color = SS_COLOR_BLUE, .width = 1.5};
+    ss_panel_add_series(p, cx, cy, 361, &st, "unit circle");
+    ss_panel_set_xrange(p, -1.5, 1.5);
+    ss_panel_set_yrange(p, -1.5, 1.5);
+    ss_panel_set_equal_aspect(p, 1);
+    ss_panel_set_legend(p, SS_LEGEND_OUTSIDE);
+    ss_panel_set_xlabel(p, "Re");
+    ss_panel_set_ylabel(p, "Im");
+    cairo_surface_t *img = cairo_image_surface_create(CAIRO_FORMAT_RGB24, sizes[k][0], sizes[k][1]);
+    CHECK(ss_figure_render_image(fig, img, 96, &e) == SS_OK, "equal aspect: %s", e.msg);
+    int x0, x1, y0, y1;
+    blue_bbox(img, &x0, &x1, &y0, &y1);
+    /* the legend's sample line is blue too: only the circle is taller than a line */
+    int w = x1 - x0, h = y1 - y0;
+    CHECK(h > 100, "%d x %d: the circle is drawn (%d px high)", sizes[k][0], sizes[k][1], h);
+    cairo_surface_destroy(img);
+    ss_panel_set_legend(p, SS_LEGEND_NONE);
+    img = cairo_image_surface_create(CAIRO_FORMAT_RGB24, sizes[k][0], sizes[k][1]);
+    CHECK(ss_figure_render_image(fig, img, 96, &e) == SS_OK, "equal aspect: %s", e.msg);
+    blue_bbox(img, &x0, &x1, &y0, &y1);
+    w = x1 - x0, h = y1 - y0;
+    CHECK(abs(w - h) <= 2, "%d x %d page: the unit circle is %d x %d px", sizes[k][0], sizes[k][1], w, h);
+    cairo_surface_destroy(img);
+    ss_figure_free(fig);
+  }
+}
+
 int main(void) {
   scatter_whole();
+  equal_aspect();
   double lo[] = {9.58, 9.61, 3.15, 0.0, 123.4};
   double hi[] = {10.06, 10.04, 3.65, 1.03, 127.9};
   for (size_t k = 0; k < sizeof lo / sizeof lo[0]; k++) {

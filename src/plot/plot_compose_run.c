@@ -90,6 +90,68 @@ static void count_span(double a, double b, void *v) {
   ++*(size_t *)v;
 }
 
+/* A wheel's stick phases in time order (grown). */
+typedef struct span_list {
+  size_t n, cap;
+  double *a, *b;
+  int failed;
+} span_list;
+
+static void list_span(double a, double b, void *v) {
+  span_list *L = v;
+  if (L->failed) return;
+  if (L->n == L->cap) {
+    size_t c = L->cap ? 2 * L->cap : 64;
+    double *na = realloc(L->a, sizeof *na * c);
+    if (na) L->a = na;
+    double *nb = na ? realloc(L->b, sizeof *nb * c) : NULL;
+    if (nb) L->b = nb;
+    if (!na || !nb) {
+      L->failed = 1;
+      return;
+    }
+    L->cap = c;
+  }
+  L->a[L->n] = a, L->b[L->n++] = b;
+}
+
+/* Where both wheels stick at once the two translucent shadings would blend
+ * into a brown the legend does not have (a whole run stuck at M0 = 0: all
+ * of it): each wheel is shaded where it sticks alone, and both together in
+ * grey, named so.  Returns the number of overlaps, -1 when out of memory. */
+static long shade_apart(ss_panel *pa, const span_list S[2], double off, int legend) {
+  long nboth = 0;
+  for (int w = 0; w < 2; w++) { /* w's phases minus the other's */
+    const span_list *A = &S[w], *B = &S[1 - w];
+    char lab[32];
+    snprintf(lab, sizeof lab, "wheel %d stuck", w + 1);
+    size_t j = 0;
+    for (size_t i = 0; i < A->n; i++) {
+      double a = A->a[i], b = A->b[i];
+      while (j < B->n && B->b[j] <= a) j++;
+      for (size_t k = j; k < B->n && B->a[k] < b && a < b; k++) {
+        if (B->a[k] > a)
+          ss_panel_add_xspan(pa, a + off, B->a[k] + off, ssi_wheel_color(w), 0.22, legend ? lab : NULL);
+        a = fmax(a, B->b[k]);
+      }
+      if (a < b) ss_panel_add_xspan(pa, a + off, b + off, ssi_wheel_color(w), 0.22, legend ? lab : NULL);
+    }
+  }
+  size_t j = 0;
+  for (size_t i = 0; i < S[0].n; i++) { /* the intersections */
+    while (j < S[1].n && S[1].b[j] <= S[0].a[i]) j++;
+    for (size_t k = j; k < S[1].n && S[1].a[k] < S[0].b[i]; k++) {
+      double a = fmax(S[0].a[i], S[1].a[k]), b = fmin(S[0].b[i], S[1].b[k]);
+      if (a < b) {
+        ss_panel_add_xspan(pa, a + off, b + off, SS_COLOR_GREY, 0.35,
+                           legend ? "both wheels stuck" : NULL);
+        nboth++;
+      }
+    }
+  }
+  return nboth;
+}
+
 /* More stick phases than a figure resolves (more than one in two pixels
  * of a 1000 px box: a 200 s run of the paper's case has 3600): the two
  * wheels' shadings would blend into a colour the legend does not have, so
@@ -98,7 +160,7 @@ static void count_span(double a, double b, void *v) {
 enum { DENSE_SPANS = 500 };
 
 static void time_caption(ss_sbuf *cb, const ss_run *r, const ss_compose_opts *o, double t0,
-                         double t1, const size_t nspan[2]) {
+                         double t1, const size_t nspan[2], long nboth) {
   ss_sb_printf(cb, "Time histories of the last run, t = %g to %g s%s: ", t0, t1,
                 o->partial ? " (partial run)" : "");
   for (int p = 0; p < o->npanels; p++) {
@@ -117,19 +179,29 @@ static void time_caption(ss_sbuf *cb, const ss_run *r, const ss_compose_opts *o,
   if (!ss_friction_modes(&r->p))
     ss_sb_printf(cb, "; %s friction (no stick phases)", ss_friction_label(&r->p));
   else
-    ss_sb_printf(cb, "; stick phases shaded (wheel 1 blue: %zu, wheel 2 vermillion: %zu)",
-                  nspan[0], nspan[1]);
+    ss_sb_printf(cb, "; stick phases shaded (wheel 1 blue: %zu, wheel 2 vermillion: %zu%s)",
+                  nspan[0], nspan[1], nboth > 0 ? "; grey where both wheels stick" : "");
 }
 
 /* Panel p of the time histories: the stick spans behind the curves (the
  * legend once), the curves, the labels. */
 static void time_panel(ss_panel *pa, const ss_compose_opts *o, int p, const ss_run *r,
-                       const double *x, double *y, size_t k0, size_t k1, size_t nspan[2]) {
+                       const double *x, double *y, size_t k0, size_t k1, size_t nspan[2],
+                       long *nboth) {
   double off = o->t_offset, t0 = r->t[k0], t1 = r->t[k1];
   size_t all = 0;
   for (int w = 0; w < 2; w++) ss_run_stick_spans(r, w, t0, t1, count_span, &all);
   int halves = all > DENSE_SPANS;
-  for (int w = 0; w < 2; w++) {
+  if (!halves) {
+    span_list S[2] = {{0}, {0}};
+    for (int w = 0; w < 2; w++) nspan[w] = ss_run_stick_spans(r, w, t0, t1, list_span, &S[w]);
+    if (!S[0].failed && !S[1].failed) {
+      long nb = shade_apart(pa, S, off, p == 0);
+      if (p == 0) *nboth = nb;
+    }
+    for (int w = 0; w < 2; w++) free(S[w].a), free(S[w].b);
+  }
+  for (int w = 0; w < 2 && halves; w++) {
     char lab[64];
     snprintf(lab, sizeof lab, "wheel %d stuck%s", w + 1,
              halves ? (w ? " (lower half)" : " (upper half)") : "");
@@ -168,14 +240,15 @@ ss_figure *ss_compose_time(const ss_run *r, const ss_compose_opts *o, char **cap
   }
   for (size_t k = 0; k < n; k++) x[k] = r->t[k0 + k] + off;
   size_t nspan[2] = {0, 0};
+  long nboth = 0;
   for (int p = 0; p < o->npanels; p++)
-    time_panel(ss_figure_panel(fig, p), o, p, r, x, y, k0, k1, nspan);
+    time_panel(ss_figure_panel(fig, p), o, p, r, x, y, k0, k1, nspan, &nboth);
   free(x), free(y);
 
   ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
   ssi_title_params(&tb, &r->p);
   ssi_set_title(fig, o->title, ss_sb_str(&tb));
-  time_caption(&cb, r, o, r->t[k0] + off, r->t[k1] + off, nspan);
+  time_caption(&cb, r, o, r->t[k0] + off, r->t[k1] + off, nspan, nboth);
   return ssi_compose_done(fig, &tb, &cb, caption, err);
 }
 

@@ -26,6 +26,8 @@ static size_t count_labels(const ss_panel *pa, const char *label) {
 
 static int has(const char *s, const char *part) { return s && strstr(s, part) != NULL; }
 
+static void add_len(double a, double b, void *v) { *(double *)v += b - a; }
+
 static void test_time(const ss_run *r) {
   ss_compose_opts o = {.nseries = 3, .npanels = 2, .t_offset = 5.0};
   o.series[0] = ss_series_find("w1"), o.series[1] = ss_series_find("w2");
@@ -62,8 +64,25 @@ static void test_time(const ss_run *r) {
   size_t c1 = 0, c2 = 0;
   const char *q = strstr(cap, want);
   CHECK(q && sscanf(q + strlen(want), "%zu, wheel 2 vermillion: %zu", &c1, &c2) == 2, "%s", cap);
-  CHECK(c1 + c2 == ns, "caption counts %zu + %zu spans, the panel has %zu", c1, c2, ns);
-  CHECK(n1 == c1 && n2 == c2 && c1 > 0 && c2 > 0, "spans labelled %zu %zu", n1, n2);
+  /* each wheel's phases (the caption's counts) are shaded whole: alone in its
+   * colour, together with the other's in grey */
+  size_t cw[2] = {0, 0};
+  double tw[2] = {0, 0};
+  for (int w = 0; w < 2; w++) cw[w] = ss_run_stick_spans(r, w, r->t[0], r->t[r->n - 1], add_len, &tw[w]);
+  CHECK(cw[0] == c1 && cw[1] == c2 && c1 > 0 && c2 > 0, "caption counts %zu + %zu phases, the run %zu + %zu",
+        c1, c2, cw[0], cw[1]);
+  double alone[2] = {0, 0}, both = 0;
+  for (size_t i = 0; i < p0->nitems; i++) {
+    const item *it = &p0->items[i];
+    if (it->kind != IT_XSPAN) continue;
+    double d = it->x1 - it->x0;
+    if (it->style.color == SS_COLOR_GREY) both += d;
+    else alone[it->style.color == SS_COLOR_BLUE ? 0 : 1] += d;
+  }
+  for (int w = 0; w < 2; w++)
+    CHECK(fabs(alone[w] + both - tw[w]) < 1e-9, "wheel %d: shaded %.9g s alone + %.9g s with the other, "
+          "stuck %.9g s", w + 1, alone[w], both, tw[w]);
+  CHECK(n1 > 0 && n2 > 0 && ns >= n1 + n2, "spans labelled %zu %zu of %zu", n1, n2, ns);
   CHECK(count_labels(p1, "wheel 1 stuck") == 0, "the legend names the spans once");
   free(cap);
   ss_figure_free(fig);
@@ -363,6 +382,46 @@ static void test_dense_spans(const ss_run *shortrun) {
   ss_run_free(r);
 }
 
+/* Stick shadings that overlap would blend into a colour the legend does not
+ * have: where both wheels stick, one grey span named so, and no two spans of
+ * different colours cover the same time (the paper's 1 s, whose phases
+ * overlap a little, and a run at M0 = 0 stuck throughout). */
+static void test_span_blend(const ss_run *shortrun) {
+  ss_params p;
+  ss_params_default(&p);
+  p.M0 = 0;
+  ss_run *r = NULL;
+  ss_error e;
+  CHECK(ss_simulate(&p, 0.5, NULL, &r, &e) == SS_OK && r, "%s", e.msg);
+  const ss_run *runs[2] = {shortrun, r};
+  for (int k = 0; k < 2 && r; k++) {
+    ss_compose_opts o = {.nseries = 1, .npanels = 1};
+    o.series[0] = ss_series_find("w1");
+    char *cap = NULL;
+    ss_figure *fig = ss_compose_time(runs[k], &o, &cap, &e);
+    CHECK(fig != NULL, "%s", e.msg);
+    if (!fig) continue;
+    const ss_panel *pa = ss_figure_panel(fig, 0);
+    size_t nb = count_labels(pa, "both wheels stuck");
+    CHECK(nb >= 1, "run %d: where both wheels stick it says so (%zu spans)", k, nb);
+    if (k == 1)
+      CHECK(count_labels(pa, "wheel 1 stuck") == 0 && count_labels(pa, "wheel 2 stuck") == 0 && nb == 1,
+            "stuck throughout: one grey span only");
+    size_t overlaps = 0;
+    for (size_t i = 0; i < pa->nitems; i++)
+      for (size_t j = i + 1; j < pa->nitems; j++) {
+        const item *a = &pa->items[i], *b = &pa->items[j];
+        if (a->kind != IT_XSPAN || b->kind != IT_XSPAN || a->style.color == b->style.color) continue;
+        overlaps += fmin(a->x1, b->x1) - fmax(a->x0, b->x0) > 1e-12;
+      }
+    CHECK(overlaps == 0, "run %d: %zu pairs of differently coloured spans overlap", k, overlaps);
+    CHECK(has(cap, "grey where both wheels stick"), "the caption: %s", cap);
+    free(cap);
+    ss_figure_free(fig);
+  }
+  ss_run_free(r);
+}
+
 /* Issue 25 item 14: a branch of 177 cycles whose multiplier grows to 30:
  * the |mu| axis is cut at 3 (the stable part below 1 was one line) and
  * drawn without a marker per cycle (a thick blob); 7 cycles keep theirs. */
@@ -524,6 +583,7 @@ int main(void) {
     test_time(r);
     test_phase(r);
     test_dense_spans(r);
+    test_span_blend(r);
   }
   ss_run_free(r);
   test_characteristic(&p);

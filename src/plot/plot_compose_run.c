@@ -43,6 +43,9 @@ static void time_ylabel(const ss_compose_opts *o, int p, ss_sbuf *yb, int *same_
   *same_unit = same;
 }
 
+/* Windows of at most this many output points mark them. */
+enum { FEW_POINTS = 40 };
+
 /* The curves of panel p, each in its quantity's colour; a colour taken again
  * gets the next dash (dashed, dotted, dash-dot); after four, the next free
  * palette colour.  y: room for the run. */
@@ -62,6 +65,10 @@ static void time_curves(ss_panel *pa, const ss_compose_opts *o, int p, const ss_
           break;
         }
     st.dash = dashes[used[st.color]++ % 4];
+    /* a coarse output grid (dt = 1000 s on a 1 s run: 2 points): the points
+     * computed are marked, so that the straight lines between them are not
+     * read as the motion (the shaded stick phases come from the events) */
+    if (n <= FEW_POINTS) st.marker = SS_MARKER_CIRCLE, st.marker_size = 4;
     ss_sbuf lb = SS_SBUF_INIT;
     if (same_unit) ss_sb_printf(&lb, "%s", o->series[j]->label);
     else ssi_axis_label(&lb, o->series[j]); /* mixed units: each entry says its own */
@@ -174,6 +181,10 @@ static void time_caption(ss_sbuf *cb, const ss_run *r, const ss_compose_opts *o,
         first = 0;
       }
   }
+  size_t n = window_end(r, o) - o->k0 + 1;
+  if (n <= FEW_POINTS)
+    ss_sb_printf(cb, "; only %zu output points in the window (dt = %g s): marked, the lines join "
+                     "them", n, r->p.dt);
   ss_sb_printf(cb, "; ");
   ssi_caption_params(cb, &r->p);
   if (!ss_friction_modes(&r->p))

@@ -573,6 +573,33 @@ static void test_multipliers_branch(const ss_params *p) {
   free(b.pt);
 }
 
+/* A coarse output grid (11 points over 1 s): the points computed are marked
+ * and the caption says the lines only join them; a fine one is a plain line. */
+static void test_few_points(const ss_run *fine) {
+  ss_params p;
+  ss_params_default(&p);
+  p.dt = 0.1;
+  ss_run *r = NULL;
+  ss_error e;
+  CHECK(ss_simulate(&p, 1.0, NULL, &r, &e) == SS_OK && r && r->n == 11, "%s", e.msg);
+  const ss_run *runs[2] = {r, fine};
+  for (int k = 0; k < 2 && r; k++) {
+    ss_compose_opts o = {.nseries = 1, .npanels = 1};
+    o.series[0] = ss_series_find("w1");
+    char *cap = NULL;
+    ss_figure *fig = ss_compose_time(runs[k], &o, &cap, &e);
+    CHECK(fig != NULL, "%s", e.msg);
+    if (!fig) continue;
+    const item *c = labelled(ss_figure_panel(fig, 0), "\u03c6\u0307");
+    CHECK(c && (c->style.marker != SS_MARKER_NONE) == (k == 0), "%zu points: marker %d", runs[k]->n,
+          c ? (int)c->style.marker : -1);
+    CHECK(has(cap, "only 11 output points in the window (dt = 0.1 s)") == (k == 0), "caption: %s", cap);
+    free(cap);
+    ss_figure_free(fig);
+  }
+  ss_run_free(r);
+}
+
 int main(void) {
   ss_params p;
   ss_params_default(&p);
@@ -584,6 +611,7 @@ int main(void) {
     test_phase(r);
     test_dense_spans(r);
     test_span_blend(r);
+    test_few_points(r);
   }
   ss_run_free(r);
   test_characteristic(&p);

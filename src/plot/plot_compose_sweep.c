@@ -10,6 +10,9 @@
 
 /* ---- A one-parameter sweep ------------------------------------------------------------ */
 
+/* More points than markers can be told apart on a figure: the curves alone. */
+enum { SWEEP_MANY_POINTS = 60 };
+
 /* The value of a series at a steady rolling state of slip sl of kind
  * (SS_EQ_*) for parameters p, or NaN when the series has no steady value. */
 static double eq_series_value(const ss_params *p, int kind, double sl,
@@ -184,8 +187,9 @@ static void sweep_upper(ss_panel *pa, const sweep_data *d, const ss_sweep_spec *
     ss_panel_add_series(pa, d->px, d->py, d->npeaks, &pk, l1);
   } else if (d->nattr) {
     int col = ssi_series_color(si);
-    ss_style mx = {.color = col, .marker = SS_MARKER_TRIANGLE, .marker_size = 5, .no_line = 1};
-    ss_style mn = {.color = col, .marker = SS_MARKER_TRIANGLE, .marker_size = 5, .no_line = 1,
+    double ms = n > SWEEP_MANY_POINTS ? 2.5 : 5; /* 10 000 of them side by side: smaller */
+    ss_style mx = {.color = col, .marker = SS_MARKER_TRIANGLE, .marker_size = ms, .no_line = 1};
+    ss_style mn = {.color = col, .marker = SS_MARKER_TRIANGLE, .marker_size = ms, .no_line = 1,
                    .marker_open = 1};
     char l1[128], l2[128];
     snprintf(l1, sizeof l1, "attractor, max %s (t \u2265 %g s)", si->label, sp->t_settle);
@@ -230,9 +234,23 @@ static void sweep_lower(ss_panel *pa, ss_panel *pb, const sweep_data *d, const s
     ss_panel_add_series(pb, lx, ly, m, &sgl, NULL);
     free(lx);
   }
+  /* a marker per point while they are told apart; many points (10 000): the
+   * line alone (markers side by side made a thick blob of it), except where
+   * a point stands alone between gaps */
   ss_style sgs = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_CIRCLE, .marker_size = 3,
                   .no_line = 1};
-  ss_panel_add_series(pb, d->x, d->sg, d->n, &sgs, NULL);
+  if (n <= SWEEP_MANY_POINTS) {
+    ss_panel_add_series(pb, d->x, d->sg, d->n, &sgs, NULL);
+  } else {
+    double *ax = malloc(sizeof(double) * 2 * n);
+    size_t na = 0;
+    for (size_t i = 0; ax && i < n; i++) {
+      int prev = i > 0 && isfinite(d->sg[i - 1]), next = i + 1 < n && isfinite(d->sg[i + 1]);
+      if (isfinite(d->sg[i]) && !prev && !next) ax[na] = d->x[i], ax[n + na++] = d->sg[i];
+    }
+    if (na) ss_panel_add_series(pb, ax, ax + n, na, &sgs, NULL);
+    free(ax);
+  }
   ss_style zl = {.color = SS_COLOR_GREY, .width = 0.8};
   ss_panel_add_hline(pb, 0, &zl, NULL, NULL);
   ss_style bl = {.color = SS_COLOR_VERMILLION, .width = 1.1, .dash = SS_DASH_DOTTED};

@@ -600,6 +600,48 @@ static void test_few_points(const ss_run *fine) {
   ss_run_free(r);
 }
 
+/* A sweep of 10 000 points (built as a sweep fills them): sigma is one line
+ * without a marker per point (they made a thick blob), 7 points keep theirs. */
+static void test_sweep_many(void) {
+  for (int k = 0; k < 2; k++) {
+    size_t n = k ? 10000 : 7;
+    ss_sweep_spec sp;
+    ss_sweep_spec_default(&sp);
+    sp.p1 = ss_param_find("M0"), sp.from1 = 14000, sp.to1 = 17000, sp.n1 = (int)n;
+    ss_sweep_result r;
+    memset(&r, 0, sizeof r);
+    r.total = r.count = r.done = n, r.n1 = (int)n, r.n2 = 1;
+    r.pts = calloc(n, sizeof *r.pts);
+    for (size_t i = 0; i < n; i++) {
+      ss_sweep_point *pt = &r.pts[i];
+      pt->index = i, pt->i1 = (int)i, pt->done = 1, pt->n_eq = 1, pt->tracked = 0;
+      pt->x1 = ss_sweep_grid_value(14000, 17000, (int)n, (int)i);
+      pt->sigma = (pt->x1 - 15138.6) / 10;
+      pt->eq[0] = (ss_sweep_eq){SS_EQ_FORWARD, SS_BRANCH_DESCENDING, pt->sigma < 0, 0.022,
+                                pt->sigma, 47.7};
+      pt->period = NAN;
+    }
+    ss_compose_opts o = {0};
+    ss_error e;
+    ss_figure *fig = ss_compose_sweep(&sp, &r, NULL, 0, NULL, -1, &o, NULL, &e);
+    CHECK(fig != NULL, "%s", e.msg);
+    if (fig) {
+      const ss_panel *pb = ss_figure_panel(fig, 1);
+      size_t marked = 0, lines = 0;
+      for (size_t i = 0; i < pb->nitems; i++) {
+        const item *it = &pb->items[i];
+        if (it->kind != IT_SERIES) continue;
+        if (it->style.marker != SS_MARKER_NONE) marked += it->n;
+        if (!it->style.no_line) lines++;
+      }
+      CHECK(lines == 1, "%zu points: sigma as one line (%zu)", n, lines);
+      CHECK(marked == (k ? 0 : n), "%zu points: %zu markers on sigma", n, marked);
+    }
+    ss_figure_free(fig);
+    free(r.pts);
+  }
+}
+
 int main(void) {
   ss_params p;
   ss_params_default(&p);
@@ -620,6 +662,7 @@ int main(void) {
   test_map();
   test_axis_span();
   test_branch_many(&p);
+  test_sweep_many();
   test_branch_mu_axis(&p);
   test_multipliers_orbit(&p);
   test_multipliers_branch(&p);

@@ -9,10 +9,13 @@
 #include "plot_compose_text.h"
 
 /* The extent of an n1 x n2 grid of cells centred on the points from..to in
- * each direction (a single point gets a cell of 1 % of its value, at least
- * 1e-3), ascending. */
+ * each direction (a single point, which is computed at from, gets a cell of
+ * 1 % of its value, at least 1e-3, around it: basin w1 3 4 1 drew a cell over
+ * 3 .. 4 for the one start at 3), ascending. */
 static void grid_extent(int n1, int n2, double from1, double to1, double from2, double to2,
                         double *x0, double *x1, double *y0, double *y1) {
+  if (n1 <= 1) to1 = from1;
+  if (n2 <= 1) to2 = from2;
   double dx = n1 > 1 ? (to1 - from1) / (n1 - 1) : fmax(fabs(from1) * 0.01, 1e-3);
   double dy = n2 > 1 ? (to2 - from2) / (n2 - 1) : fmax(fabs(from2) * 0.01, 1e-3);
   *x0 = from1 - dx / 2, *x1 = to1 + dx / 2, *y0 = from2 - dy / 2, *y1 = to2 + dy / 2;

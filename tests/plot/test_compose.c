@@ -318,6 +318,20 @@ static void test_map(void) {
   free(cap);
   ss_figure_free(fig);
   ss_sweep_result_free(&sw);
+  /* a row of one point is computed at FROM2 only: its cells lie around it,
+   * not over FROM2 .. TO2 */
+  sp.n1 = 2, sp.n2 = 1;
+  CHECK(ss_sweep_run(&sp, &sw, &e) == SS_OK, "%s", e.msg);
+  fig = ss_compose_map(&sp, &sw, NULL, NULL, &o, NULL, &e);
+  CHECK(fig != NULL, "%s", e.msg);
+  for (size_t i = 0; fig && i < ss_figure_panel(fig, 0)->nitems; i++) {
+    const item *it = &ss_figure_panel(fig, 0)->items[i];
+    if (it->kind == IT_HEATMAP || it->kind == IT_CATEGORIES)
+      CHECK(it->y0 < -12000 && it->y1 > -12000 && it->y1 - it->y0 < 500,
+            "one row at Km = -12000: cells over %g .. %g", it->y0, it->y1);
+  }
+  ss_figure_free(fig);
+  ss_sweep_result_free(&sw);
 }
 
 /* Issue 25 item 14: an axis spans at least 1e-5 of its values (a period

@@ -281,13 +281,27 @@ static int phase_curves(ss_panel *pa, const ss_run *r, const ss_orbit *orb, cons
   snprintf(tl, sizeof tl, "transient from t = %.4g s", r->t[k0] + o->t_offset);
   ss_series_fill(r, sx, x);
   ss_series_fill(r, sy, y);
-  ss_panel_add_phase(pa, x + k0, y + k0, n, cstart, ssi_series_color(sx),
-                     cstart > 0 ? tl : NULL, cstart < n ? cl : NULL);
+  /* a window that stays at one point (both wheels stuck throughout, M0 = 0)
+   * would be drawn as lines of no length under legend entries for them:
+   * the point itself, named so */
+  int still = 1;
+  for (size_t k = k0 + 1; k < k0 + n && still; k++) still = x[k] == x[k0] && y[k] == y[k0];
+  if (still && !orb) {
+    ss_style ps = {.color = ssi_series_color(sx), .marker = SS_MARKER_CIRCLE, .marker_size = 7,
+                   .no_line = 1};
+    char pl[96];
+    snprintf(pl, sizeof pl, "the whole window at one point (t = %.4g to %.4g s)",
+             r->t[k0] + o->t_offset, r->t[k0 + n - 1] + o->t_offset);
+    ss_panel_add_series(pa, x + k0, y + k0, 1, &ps, pl);
+  } else {
+    ss_panel_add_phase(pa, x + k0, y + k0, n, cstart, ssi_series_color(sx),
+                       cstart > 0 ? tl : NULL, cstart < n ? cl : NULL);
+  }
   /* The start of the window as a labelled point. */
   ss_style st = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_CIRCLE, .marker_size = 6,
                  .marker_open = 1, .width = 1.2};
   snprintf(sl, sizeof sl, "start, t = %.4g s", r->t[k0] + o->t_offset);
-  ss_panel_add_point(pa, x[k0], y[k0], &st, NULL, SS_ANCHOR_NE, sl);
+  if (!(still && !orb)) ss_panel_add_point(pa, x[k0], y[k0], &st, NULL, SS_ANCHOR_NE, sl);
   if (orb) {
     ss_series_fill(path, sx, x);
     ss_series_fill(path, sy, y);

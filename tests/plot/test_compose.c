@@ -656,6 +656,31 @@ static void test_sweep_many(void) {
   }
 }
 
+/* A run that stays at one point (M0 = 0: both wheels stuck throughout): the
+ * phase portrait marks the point, named so, instead of lines of no length
+ * under legend entries for a transient and a last fifth. */
+static void test_phase_still(void) {
+  ss_params p;
+  ss_params_default(&p);
+  p.M0 = 0;
+  ss_run *r = NULL;
+  ss_error e;
+  CHECK(ss_simulate(&p, 0.3, NULL, &r, &e) == SS_OK && r, "%s", e.msg);
+  if (!r) return;
+  ss_compose_opts o = {.nseries = 2};
+  o.series[0] = ss_series_find("w1"), o.series[1] = ss_series_find("twist");
+  ss_figure *fig = ss_compose_phase(r, NULL, NULL, &o, NULL, &e);
+  CHECK(fig != NULL, "%s", e.msg);
+  if (fig) {
+    const ss_panel *pa = ss_figure_panel(fig, 0);
+    const item *pt = labelled(pa, "the whole window at one point");
+    CHECK(pt && pt->n == 1 && pt->style.marker != SS_MARKER_NONE, "the point is marked and named");
+    CHECK(!labelled(pa, "transient") && !labelled(pa, "last fifth"), "no entries for lines of no length");
+  }
+  ss_figure_free(fig);
+  ss_run_free(r);
+}
+
 int main(void) {
   ss_params p;
   ss_params_default(&p);
@@ -677,6 +702,7 @@ int main(void) {
   test_axis_span();
   test_branch_many(&p);
   test_sweep_many();
+  test_phase_still();
   test_branch_mu_axis(&p);
   test_multipliers_orbit(&p);
   test_multipliers_branch(&p);

@@ -401,14 +401,19 @@ ss_figure *ss_compose_follow(const ss_follow_spec *sp, const ss_follow_result *r
   ss_panel_set_legend(pb, nper ? SS_LEGEND_OUTSIDE : SS_LEGEND_NONE);
   ss_panel_set_xrange(pa, sp->from, sp->to);
   ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
-  ss_sb_printf(&tb, "Following the attractor in %s: up and down", sp->param->symbol);
+  /* the directions computed (follow up: up only; the title said up and down) */
+  int has_dir[2] = {0, 0};
+  for (size_t i = 0; i < n; i++)
+    if (r->pt[i].done) has_dir[r->pt[i].dir == SS_FOLLOW_UP ? 0 : 1] = 1;
+  const char *dirs = has_dir[0] && has_dir[1] ? "up and down" : has_dir[1] ? "down" : "up";
+  ss_sb_printf(&tb, "Following the attractor in %s: %s", sp->param->symbol, dirs);
   ssi_set_title(fig, o->title, ss_sb_str(&tb));
-  ss_sb_printf(&cb, "Sweep of %s from %g to %g %s (%d points) up and down, each point started "
+  ss_sb_printf(&cb, "Sweep of %s from %g to %g %s (%d points) %s, each point started "
                  "from the previous point's attractor (a %g s transient, then shooting): max "
                  "and min of w1 on the attractor (a steady state: one value); below, the period "
                  "of the stable cycle (none where the attractor is steady or irregular); other "
                  "parameters: ",
-            sp->param->name, sp->from, sp->to, sp->param->unit, sp->n, sp->att.t_transient);
+            sp->param->name, sp->from, sp->to, sp->param->unit, sp->n, dirs, sp->att.t_transient);
   ssi_caption_params_x(&cb, &sp->base, sp->param, NULL);
   ss_sb_free(&xb);
   return ssi_compose_done(fig, &tb, &cb, caption, err);

@@ -681,6 +681,38 @@ static void test_phase_still(void) {
   ss_run_free(r);
 }
 
+/* A following sweep says the directions it computed: follow up is "up",
+ * not "up and down". */
+static void test_follow_dirs(void) {
+  for (int k = 0; k < 2; k++) {
+    ss_follow_spec sp;
+    ss_follow_spec_default(&sp);
+    sp.param = ss_param_find("M0"), sp.from = 15300, sp.to = 15400, sp.n = 2;
+    sp.dirs = k ? SS_FOLLOW_BOTH : SS_FOLLOW_UP;
+    ss_follow_point pt[4];
+    memset(pt, 0, sizeof pt);
+    size_t n = k ? 4 : 2;
+    for (size_t i = 0; i < n; i++) {
+      pt[i].dir = i < 2 ? SS_FOLLOW_UP : SS_FOLLOW_DOWN;
+      pt[i].x = i % 2 ? 15400 : 15300, pt[i].done = 1;
+      pt[i].a.kind = SS_ATT_CYCLE, pt[i].a.w1_min = 3.2, pt[i].a.w1_max = 4.1, pt[i].a.period = 0.166;
+    }
+    ss_follow_result r = {n, pt, n, 0};
+    ss_compose_opts o = {0};
+    ss_error e;
+    char *cap = NULL;
+    ss_figure *fig = ss_compose_follow(&sp, &r, &o, &cap, &e);
+    CHECK(fig != NULL, "%s", e.msg);
+    if (fig) {
+      CHECK(has(fig->title, k ? ": up and down" : ": up") && (k || !has(fig->title, "down")),
+            "title %s", fig->title);
+      CHECK(has(cap, k ? "(2 points) up and down," : "(2 points) up,"), "caption %s", cap);
+    }
+    free(cap);
+    ss_figure_free(fig);
+  }
+}
+
 int main(void) {
   ss_params p;
   ss_params_default(&p);
@@ -703,6 +735,7 @@ int main(void) {
   test_branch_many(&p);
   test_sweep_many();
   test_phase_still();
+  test_follow_dirs();
   test_branch_mu_axis(&p);
   test_multipliers_orbit(&p);
   test_multipliers_branch(&p);

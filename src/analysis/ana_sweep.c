@@ -188,7 +188,7 @@ static int point_peaks(const ss_sweep_spec *sp, const ss_params *q, const ss_run
   if (rc != SS_EINTR) {
     int k = maxima_of(v, n, NULL, K);
     pt->peaks = k ? malloc(sizeof *pt->peaks * (size_t)k) : NULL;
-    if (k && !pt->peaks) rc = SS_ENOMEM, k = 0;
+    if (k && !pt->peaks) rc = ss_error_set(err, SS_ENOMEM, "out of memory for %d peaks", k), k = 0;
     pt->npeaks = maxima_of(v, n, pt->peaks, k);
   }
   free(v);

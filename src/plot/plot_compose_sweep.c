@@ -181,7 +181,7 @@ static void sweep_upper(ss_panel *pa, const sweep_data *d, const ss_sweep_spec *
   else if (d->nuns) ss_panel_add_series(pa, d->x, d->yu, n, &eup, "equilibrium, unstable");
   if (sp->peaks == si && d->npeaks) { /* an orbit diagram: its maxima as points */
     ss_style pk = {.color = ssi_series_color(si), .marker = SS_MARKER_CIRCLE,
-                   .marker_size = n > 400 ? 1.2 : 2.2, .no_line = 1};
+                   .marker_size = n > 400 ? 1.2 : n > SWEEP_MANY_POINTS ? 1.7 : 2.2, .no_line = 1};
     char l1[160];
     snprintf(l1, sizeof l1, "maxima of %s on the attractor", si->label);
     ss_panel_add_series(pa, d->px, d->py, d->npeaks, &pk, l1);

@@ -204,6 +204,7 @@ def svg_fills(p):
 
 BLUE = "rgb(0%,44.705882%,69.803922%)"        # #0072B2, wheel 1
 VERMILLION = "rgb(83.529412%,36.862745%,0%)"  # #D55E00, wheel 2
+GREY = "rgb(49.803922%,49.803922%,49.803922%)"  # #7F7F7F, both wheels
 
 
 def clean():
@@ -278,7 +279,13 @@ if m:
     fills = svg_fills(path("x.svg"))
     spans1 = sum(c for (col, op), c in fills.items() if col == BLUE and op < 1)
     spans2 = sum(c for (col, op), c in fills.items() if col == VERMILLION and op < 1)
-    eq(spans1, n1 + 1, "x.svg: wheel 1 stick spans (+1 legend swatch)")
+    # a phase of wheel 1 that wheel 2's phase overlaps is shaded in pieces: blue
+    # where wheel 1 sticks alone, grey where both stick (tests/plot: each
+    # wheel's shaded time is its stuck time)
+    grey = sum(c for (col, op), c in fills.items() if col == GREY and op < 1)
+    check(n1 + 1 <= spans1 <= 2 * n1 + grey + 1 and grey >= 1,
+          f"x.svg: wheel 1's {n1} stick phases in {spans1 - 1} pieces (+1 legend swatch) beside "
+          f"{grey - 1} grey spans where both wheels stick")
     check(spans2 > 1, f"x.svg: wheel 2 stick spans drawn ({spans2})")
     check(len(set(op for (col, op) in fills if col in (BLUE, VERMILLION))) == 1,
           f"x.svg: one opacity for the spans: {fills}")

@@ -96,10 +96,12 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
   K("sweep", NULL, "usage: plot sweep to FILE [series NAME]", plot_sweep,                     \
     "plot sweep to FILE [series NAME] [size WxH] [dpi D] [title TEXT]", "=to file",           \
     sweep_fig_opts,                                                                           \
-    "  plot sweep to FILE [series NAME]   the last 1-D sweep: NAME (default the first\n"      \
-    "      series the sweep kept, else w1) at the tracked equilibrium, solid where\n"         \
-    "      stable and dashed where not, with the attractor's min/max when the sweep ran\n"    \
-    "      transients; below it sigma, the largest real part; boundaries as lines.\n")        \
+    "  plot sweep to FILE [series NAME]   the last 1-D sweep: NAME (default an orbit\n"      \
+    "      diagram's S, else the first series the sweep kept, else w1) at the tracked\n"     \
+    "      equilibrium, solid where stable and dashed where not, with the attractor's\n"     \
+    "      min/max when the sweep ran transients, or an orbit diagram's maxima as\n"         \
+    "      points (sweep ... peaks S); below it sigma, the largest real part;\n"             \
+    "      boundaries as lines.\n")                                                          \
   K("map", NULL, "usage: plot map to FILE [sigma]", plot_map,                                 \
     "plot map to FILE [sigma] [size WxH] [dpi D] [title TEXT]", "=to file", map_opts,         \
     "  plot map to FILE [sigma]  the last two-parameter sweep as a stability map, or\n"       \

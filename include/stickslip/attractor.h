@@ -113,6 +113,10 @@ typedef struct ss_follow_spec {
   int dirs;                       /* SS_FOLLOW_* */
   ss_attractor_opts att;
   int threads;                    /* 0: one per direction (at most 2), else 1 or 2 */
+  /* > 0: only the first first[k] points of the k-th direction followed (up
+   * before down) are computed, the others are left as a stop leaves them
+   * (the points an interrupted follow computed, computed again); 0: all */
+  int first[2];
   void (*progress)(void *user, size_t done, size_t total); /* calling thread */
   void *user;
   const volatile sig_atomic_t *stop; /* may be NULL */
@@ -143,7 +147,8 @@ typedef struct ss_follow_result {
  * previous point's attractor (ss_attractor.end); down the same from `to`
  * downwards.  Sequential within a direction; the two directions run on two
  * threads.  A failed point restarts its successor from the initial state.
- * SS_EINTR when stopped (what is done is kept, done < n). */
+ * SS_EINTR when stopped (what is done is kept, done < n); with `first`, SS_OK
+ * when those points were computed (partial when they are not all). */
 int ss_follow_run(const ss_follow_spec *spec, ss_follow_result *out, ss_error *err);
 /* Whether two neighbouring points of a direction lie on different
  * attractors: a different kind, or cycles whose periods differ by more than

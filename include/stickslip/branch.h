@@ -60,6 +60,7 @@ typedef struct ss_cycle_branch {
   int nspecial;
   ss_cycle_special special[SS_BRANCH_MAX_SPECIAL];
   int reached;                /* 1 when the branch reached the end value */
+  int stopped;                /* 1 when it was stopped (SS_EINTR): the points so far */
   char end[640];              /* why it ended */
   ss_stats st;
 } ss_cycle_branch;

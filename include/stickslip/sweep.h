@@ -45,6 +45,10 @@ typedef struct ss_sweep_spec {
   /* execution */
   int threads;                /* 0: all online cores */
   int shard_k, shard_n;       /* compute part k (0-based) of n (1 part: 0, 1) */
+  /* NULL: every point of the shard; else one flag per point of the shard:
+   * only those flagged are computed, the others are left as a stop leaves
+   * them (the points an interrupted sweep computed, computed again) */
+  const unsigned char *only;
   void (*progress)(void *user, size_t done, size_t total); /* calling thread */
   void *user;
   const volatile sig_atomic_t *stop; /* may be NULL */
@@ -114,7 +118,9 @@ typedef struct ss_sweep_result {
  * the thread count and in grid order (i1 fastest).  progress is called from
  * the calling thread.  When *stop becomes non-zero, running points finish or
  * are cut, no new ones start, done/partial say what was kept and SS_EINTR is
- * returned (the result is still filled).  A point whose own search or
+ * returned (the result is still filled).  With `only`, SS_OK when every
+ * flagged point was computed (partial when some are not flagged).  A point
+ * whose own search or
  * transient fails records the status in the point; the sweep goes on.  With
  * a transient, SS_ELIMIT / SS_EINVAL up front (nothing computed) when the
  * simulator refuses it at a corner of the grid (maxpoints, the parameters). */

@@ -307,6 +307,7 @@ typedef struct lane {
   int *finished;
   int report; /* 1: runs on the calling thread, which reports progress */
   size_t total;
+  size_t first; /* > 0: the points computed (spec.first) */
   int status;
   ss_error err;
 } lane;
@@ -318,6 +319,7 @@ static void *run_lane(void *arg) {
   int have_prev = 0;
   for (size_t j = 0; j < L->n; j++) {
     if (sp->stop && *sp->stop) break;
+    if (L->first > 0 && j >= L->first) break; /* left as a stop leaves it */
     ss_follow_point *q = &L->pt[j];
     ss_params p = sp->base;
     int rc = ss_param_set(&p, sp->param, q->x, &L->err);
@@ -390,7 +392,7 @@ int ss_follow_run(const ss_follow_spec *sp, ss_follow_result *out, ss_error *err
     memset(&L[k], 0, sizeof L[k]);
     L[k] = (lane){.sp = sp, .pt = out->pt + (size_t)k * sp->n, .n = (size_t)sp->n, .mu = &mu,
                   .done = &out->done, .finished = &finished,
-                  .total = out->n};
+                  .total = out->n, .first = sp->first[k] > 0 ? (size_t)sp->first[k] : 0};
   }
   int nt = sp->threads == 0 ? ndir : sp->threads, started = 0;
   pthread_t th[2];
@@ -425,8 +427,10 @@ int ss_follow_run(const ss_follow_spec *sp, ss_follow_result *out, ss_error *err
       if (err) *err = L[k].err;
       return L[k].status;
     }
-  if (out->done < out->n) {
-    out->partial = 1;
+  size_t asked = 0;
+  for (int k = 0; k < ndir; k++) asked += L[k].first > 0 && L[k].first < L[k].n ? L[k].first : L[k].n;
+  if (out->done < out->n) out->partial = 1;
+  if (out->done < asked) {
     return ss_error_set(err, SS_EINTR, "follow stopped: %zu of %zu points done", out->done,
                         out->n);
   }

@@ -1806,6 +1806,16 @@ static int end_on_target(cont *c, ss_cycle_branch *b, double to) {
 #define SLOW_ITERS 4
 #define STALL_STEPS 5
 #define SMALL_DS 2
+/* A branch stopped (Ctrl-C): the points so far, and why it ends there. */
+static int branch_stopped(ss_cycle_branch *out, const cont *c, const ss_param_info *param,
+                          ss_error *err) {
+  out->st = c->st;
+  out->stopped = 1;
+  snprintf(out->end, sizeof out->end, "interrupted at %s = %g; the branch is partial",
+           param->name, out->pt[out->n - 1].lambda);
+  return ss_error_set(err, SS_EINTR, "%s", out->end);
+}
+
 int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
                       const ss_orbit *start, const ss_cycle_branch_opts *opt,
                       const volatile sig_atomic_t *stop, ss_cycle_branch *out, ss_error *err) {
@@ -1830,11 +1840,7 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
   int small = 0; /* accepted steps in a row at the smallest size */
   snprintf(out->end, sizeof out->end, "the point limit (%d) was reached", o.max_points);
   while ((int)out->n < o.max_points) {
-    if (stop && *stop) {
-      out->st = c.st;
-      return ss_error_set(err, SS_EINTR, "interrupted at %s = %g; the branch is partial",
-                          param->name, out->pt[out->n - 1].lambda);
-    }
+    if (stop && *stop) return branch_stopped(out, &c, param, err);
     double vn[NA], tn[NA];
     int iters = 0;
     ss_error ce;
@@ -1880,11 +1886,7 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
                  SS_RUN_PARTS);
     }
     if ((pt.lambda - to) * (lam0 - to) <= 0) {
-      if (end_on_target(&c, out, to) == SS_EINTR) {
-        out->st = c.st;
-        return ss_error_set(err, SS_EINTR, "interrupted at %s = %g; the branch is partial",
-                            param->name, out->pt[out->n - 1].lambda);
-      }
+      if (end_on_target(&c, out, to) == SS_EINTR) return branch_stopped(out, &c, param, err);
       out->reached = 1;
       snprintf(out->end, sizeof out->end, "reached %s = %g", param->name, to);
       break;

@@ -285,6 +285,7 @@ typedef struct sweep_job {
 
 static int sweep_task(void *ctx, size_t i) {
   sweep_job *J = ctx;
+  if (J->sp->only && !J->sp->only[i]) return 0; /* left as a stop leaves it */
   compute_point(J->sp, J->r->first + i, &J->r->pts[i]);
   return J->r->pts[i].done;
 }
@@ -321,8 +322,13 @@ int ss_sweep_run(const ss_sweep_spec *sp, ss_sweep_result *out, ss_error *err) {
   ssi_pool_spec ps = {.n = out->count, .threads = sp->threads, .task = sweep_task, .ctx = &job,
                       .progress = sp->progress, .user = sp->user, .stop = sp->stop};
   out->done = ssi_parallel_for(&ps);
-  if (out->done < out->count) {
-    out->partial = 1;
+  size_t asked = out->count;
+  if (sp->only) {
+    asked = 0;
+    for (size_t i = 0; i < out->count; i++) asked += sp->only[i] != 0;
+  }
+  if (out->done < out->count) out->partial = 1;
+  if (out->done < asked) {
     return ss_error_set(err, SS_EINTR, "sweep stopped: %zu of %zu points done", out->done,
                         out->count);
   }

@@ -93,8 +93,8 @@ static const cmd_def cmds[] = {
      cmd_limitcycle, NULL, CMD_ARG_NONE, cycle_syntax},
     {"sweep",
      "sweep PARAM FROM TO N [PARAM2 FROM2 TO2 N2 | follow [up|down|both]] [transient T [settle "
-     "TS]] [series S...] [peaks S [returns K]] [threads K] [shard K/N] [boundary TOL] [track "
-     "largest|least|most] [to FILE]",
+     "TS]] [series S...] [peaks S [returns K]] [threads K] [shard K/N] [points LIST] "
+     "[boundary TOL] [track largest|least|most] [to FILE]",
      "equilibria and stability over a parameter range or a 2-D map",
      "Computes the equilibria and their stability at N points from FROM to TO (the\n"
      "parameter's unit, evenly spaced, both ends included; N = 1 computes FROM only).\n"
@@ -121,7 +121,9 @@ static const cmd_def cmds[] = {
      "run on two threads (threads 1: one after the other).  to FILE: .csv (a row per\n"
      "point: direction, index, PARAM, attractor, period, freq, w1 and Mshaft min/max,\n"
      "mu_max, sticks, slip, lyapunov, unstable_period, message) or .json.  plot sweep\n"
-     "then draws up and down.\n"
+     "then draws up and down.  first K (first KUP,KDOWN with both) computes only the\n"
+     "first K points of each direction: save writes an interrupted follow so, to\n"
+     "replay the points it computed.\n"
      "peaks S [returns K] makes an orbit diagram: after each point's transient the run\n"
      "goes on until it has found K (default 64) maxima of S on the attractor (exact on\n"
      "the integrator's dense output; at most 10 T s more); the table's column S peaks\n"

@@ -73,6 +73,56 @@ int cmd_arg_shard(cmd_session *s, char **argv, int i, int *k, int *n) {
   return CMD_OK;
 }
 
+int cmd_arg_points(cmd_session *s, char **argv, int i, size_t first, size_t count,
+                   const char *what, unsigned char **mask) {
+  unsigned char *m = calloc(count ? count : 1, 1);
+  if (!m) return cmd_fail(s, -1, "out of memory");
+  for (const char *p = argv[i + 1]; *p;) {
+    char *end;
+    unsigned long a = strtoul(p, &end, 10), b = a;
+    if (end == p || *p == '-' || *p == '+') goto bad;
+    if (*end == '-') {
+      const char *q = end + 1;
+      b = strtoul(q, &end, 10);
+      if (end == q || *q == '-' || *q == '+' || b < a) goto bad;
+    }
+    if (*end && *end != ',') goto bad;
+    if (a < first || b >= first + count) {
+      free(m);
+      return cmd_fail(s, i + 1, "points %lu-%lu: outside the %s (grid indices %zu .. %zu)", a, b,
+                      what, first, first + count - 1);
+    }
+    for (unsigned long k = a; k <= b && k < first + count; k++)
+      if (k >= first) m[k - first] = 1;
+    p = *end ? end + 1 : end;
+  }
+  *mask = m;
+  return CMD_OK;
+bad:
+  free(m);
+  return cmd_fail(s, i + 1, "points '%s': expected grid indices and ranges, e.g. 0-57,59,61-80",
+                  argv[i + 1]);
+}
+
+int cmd_points_words(const unsigned char *done, size_t first, size_t count, char *words,
+                     size_t size) {
+  size_t len = (size_t)snprintf(words, size, "points ");
+  int any = 0;
+  for (size_t i = 0; i < count; i++) {
+    if (!done[i] || (i > 0 && done[i - 1])) continue;
+    size_t j = i;
+    while (j + 1 < count && done[j + 1]) j++;
+    char one[48];
+    if (j > i) snprintf(one, sizeof one, "%s%zu-%zu", any ? "," : "", first + i, first + j);
+    else snprintf(one, sizeof one, "%s%zu", any ? "," : "", first + i);
+    if (len + strlen(one) + 1 > size || len + strlen(one) > 2000) return -1;
+    strcpy(words + len, one);
+    len += strlen(one);
+    any = 1;
+  }
+  return any ? 1 : -1; /* nothing computed: nothing to replay */
+}
+
 int cmd_missing_word(cmd_session *s, int argc, int first, const char *const *names, int n,
                      const char *usage, const char *tail) {
   int k = argc - first;

@@ -31,6 +31,19 @@ int cmd_opt_threads(cmd_session *s, int argc, char **argv, int i, long hi, long 
 /* Word i as K/N (1 <= K <= N <= 100000, part K of N): *k the 0-based part. */
 int cmd_arg_shard(cmd_session *s, char **argv, int i, int *k, int *n);
 
+/* `points LIST` (word i the keyword): the grid indices ("0-57,59,61-80")
+ * of the points of a shard (first .. first+count-1) to compute, as one flag
+ * per point of the shard in *mask (malloc'd); `what` names the range in the
+ * message ("grid", "shard").  The points an interrupted basin or sweep
+ * computed: save writes them so (cmd_points_words). */
+int cmd_arg_points(cmd_session *s, char **argv, int i, size_t first, size_t count,
+                   const char *what, unsigned char **mask);
+/* "points LIST" of the flagged points (done[k] for the shard's point k, the
+ * grid's index first + k) into words; 1, or -1 when nothing is flagged or it
+ * does not fit (size, at most 2000 characters). */
+int cmd_points_words(const unsigned char *done, size_t first, size_t count, char *words,
+                     size_t size);
+
 /* "missing NAME; usage: USAGE[TAIL]" for the first of the positional words
  * names[0 .. n-1] (from word first) that argc does not reach. */
 int cmd_missing_word(cmd_session *s, int argc, int first, const char *const *names, int n,

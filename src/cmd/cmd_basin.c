@@ -128,43 +128,15 @@ static const cmd_opt basin_opts[] = {
                "point"),
     CMD_OPT_END};
 
-/* The grid and the options after it. */
-/* `points LIST` at word i: the grid's indices ("0-57,59,61-80", i1 fastest)
- * of the points to compute, as a flag per point of the shard in *mask
- * (malloc'd).  The points an interrupted basin computed: save writes them so. */
+/* `points LIST` at word i (cmd_arg_points) for the basin's shard. */
 static int opt_points(cmd_session *s, char **argv, int i, const ss_basin_spec *sp,
                       unsigned char **mask) {
   size_t total = (size_t)sp->n1 * (size_t)sp->n2, first, count;
   ss_sweep_shard_range(total, sp->shard_k, sp->shard_n, &first, &count);
-  unsigned char *m = calloc(count ? count : 1, 1);
-  if (!m) return cmd_fail(s, -1, "out of memory");
-  for (const char *p = argv[i + 1]; *p;) {
-    char *end;
-    unsigned long a = strtoul(p, &end, 10), b = a;
-    if (end == p || *p == '-' || *p == '+') goto bad;
-    if (*end == '-') {
-      const char *q = end + 1;
-      b = strtoul(q, &end, 10);
-      if (end == q || *q == '-' || *q == '+' || b < a) goto bad;
-    }
-    if (*end && *end != ',') goto bad;
-    if (a < first || b >= first + count) {
-      free(m);
-      return cmd_fail(s, i + 1, "points %lu-%lu: outside the %s (grid indices %zu .. %zu)", a, b,
-                      sp->shard_n > 1 ? "shard" : "grid", first, first + count - 1);
-    }
-    for (unsigned long k = a; k <= b && k < first + count; k++)
-      if (k >= first) m[k - first] = 1;
-    p = *end ? end + 1 : end;
-  }
-  *mask = m;
-  return CMD_OK;
-bad:
-  free(m);
-  return cmd_fail(s, i + 1, "points '%s': expected grid indices and ranges, e.g. 0-57,59,61-80",
-                  argv[i + 1]);
+  return cmd_arg_points(s, argv, i, first, count, sp->shard_n > 1 ? "shard" : "grid", mask);
 }
 
+/* The grid and the options after it. */
 static int parse_basin(cmd_session *s, int argc, char **argv, ss_basin_spec *sp, out_file *of,
                        const char **around_label, unsigned char **mask) {
   if (parse_grid(s, argv, sp)) return CMD_ERR;
@@ -325,25 +297,14 @@ static void basin_free(void *value) { ss_basin_result_free(&((cmd_res_basin *)va
 
 /* save: a partial basin as the points it computed (points LIST) */
 static int basin_save(const void *value, char *words, size_t size) {
-  const cmd_res_basin *v = value;
-  const ss_basin_result *r = &v->r;
+  const ss_basin_result *r = &((const cmd_res_basin *)value)->r;
   if (!r->partial) return 0;
-  size_t len = (size_t)snprintf(words, size, "points ");
-  int any = 0;
-  for (size_t i = 0; i < r->count; i++) {
-    if (r->cat[i] < 0 || (i > 0 && r->cat[i - 1] >= 0)) continue;
-    size_t j = i;
-    while (j + 1 < r->count && r->cat[j + 1] >= 0) j++;
-    char one[48];
-    if (j > i) snprintf(one, sizeof one, "%s%zu-%zu", any ? "," : "", r->first + i, r->first + j);
-    else snprintf(one, sizeof one, "%s%zu", any ? "," : "", r->first + i);
-    if (len + strlen(one) + 1 > size || len + strlen(one) > 2000) return -1;
-    strcpy(words + len, one);
-    len += strlen(one);
-    any = 1;
-  }
-  if (!any) return -1; /* nothing computed: nothing to replay */
-  return 1;
+  unsigned char *done = malloc(r->count ? r->count : 1);
+  if (!done) return -1;
+  for (size_t i = 0; i < r->count; i++) done[i] = r->cat[i] >= 0;
+  int rc = cmd_points_words(done, r->first, r->count, words, size);
+  free(done);
+  return rc;
 }
 
 static const char *const basin_plots[] = {"basin", NULL};

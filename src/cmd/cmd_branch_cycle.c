@@ -210,6 +210,16 @@ static void cbranch_free(void *value) {
   ss_cycle_branch_free(&((cmd_res_branch_cycle *)value)->b);
 }
 
+/* save: a stopped branch as the points it computed (points N: the
+ * continuation ends after them as it ended at Ctrl-C) */
+static int cbranch_save(const void *value, char *words, size_t size) {
+  const ss_cycle_branch *b = &((const cmd_res_branch_cycle *)value)->b;
+  if (!b->stopped) return 0;
+  if (b->n < 2) return -1; /* the start cycle alone: points takes 2 or more */
+  snprintf(words, size, "points %zu", b->n);
+  return 1;
+}
+
 static const char *const cbranch_plots[] = {"branch", NULL};
 const cmd_result_kind cmd_kind_branch_cycle = {"branch-cycle", sizeof(cmd_res_branch_cycle), 1,
-                                               cbranch_free, cbranch_plots, NULL, NULL};
+                                               cbranch_free, cbranch_plots, NULL, cbranch_save};

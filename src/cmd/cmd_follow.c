@@ -17,7 +17,26 @@ static int run_follow(const void *sp, void *r, ss_error *e) { return ss_follow_r
 
 FMT_WRITERS(write_follow, ss_fmt_write_follow, ss_fmt_follow)
 
-/* PARAM FROM TO N follow [up|down|both] [transient T] [threads K] [to FILE]. */
+/* `first K` (one direction) or `first KUP,KDOWN` (both) at word i. */
+static int opt_first(cmd_session *s, int argc, char **argv, int i, ss_follow_spec *sp) {
+  int ndir = sp->dirs == SS_FOLLOW_BOTH ? 2 : 1;
+  if (cmd_need_value(s, argc, argv, i, ndir == 2 ? "KUP,KDOWN" : "K")) return CMD_ERR;
+  const char *p = argv[i + 1];
+  for (int k = 0; k < ndir; k++) {
+    char *end;
+    long v = strtol(p, &end, 10);
+    int sep = k + 1 < ndir ? ',' : '\0';
+    if (end == p || *p == '-' || *p == '+' || *end != sep || v < 1 || v > sp->n)
+      return cmd_fail(s, i + 1, "first '%s': expected %s with 1 <= K <= N = %d (the points each "
+                                "direction computes, in its order)", argv[i + 1],
+                      ndir == 2 ? "KUP,KDOWN" : "K", sp->n);
+    sp->first[k] = (int)v;
+    p = end + (*end ? 1 : 0);
+  }
+  return CMD_OK;
+}
+
+/* PARAM FROM TO N follow [up|down|both] [transient T] [threads K] [first K] [to FILE]. */
 static int parse_follow(cmd_session *s, int argc, char **argv, ss_follow_spec *sp, out_file *of) {
   const ss_param_info *pi;
   if (cmd_arg_param(s, argv, 1, &pi)) return CMD_ERR;
@@ -52,6 +71,8 @@ static int parse_follow(cmd_session *s, int argc, char **argv, ss_follow_spec *s
       if (cmd_opt_transient(s, argc, argv, i++, &sp->att.t_transient)) return CMD_ERR;
     } else if (strcmp(w, "threads") == 0) {
       if (cmd_opt_threads(s, argc, argv, i++, 2, &threads)) return CMD_ERR;
+    } else if (strcmp(w, "first") == 0) {
+      if (opt_first(s, argc, argv, i++, sp)) return CMD_ERR;
     } else if (strcmp(w, "to") == 0) {
       int k = cmd_take_to(s, argc, argv, i, of);
       if (k < 0) return CMD_ERR;
@@ -59,7 +80,7 @@ static int parse_follow(cmd_session *s, int argc, char **argv, ss_follow_spec *s
     } else {
       return cmd_fail(s, i,
                       "unexpected '%s': a following sweep accepts up, down or both, transient "
-                      "T, threads K (1 or 2: a direction is sequential), to FILE", w);
+                      "T, threads K (1 or 2: a direction is sequential), first K, to FILE", w);
     }
   }
   sp->threads = (int)threads;
@@ -144,6 +165,19 @@ static void follow_report(const cmd_result *r, cmd_report_parts *rp) {
   rp->in->follow_spec = &v->spec, rp->in->follow = &v->r;
 }
 
+/* save: a partial follow as the points each direction computed (first K) */
+static int follow_save(const void *value, char *words, size_t size) {
+  const cmd_res_follow *v = value;
+  if (!v->r.partial) return 0;
+  int ndir = v->spec.dirs == SS_FOLLOW_BOTH ? 2 : 1;
+  size_t k[2] = {0, 0};
+  for (size_t j = 0; j < v->r.n; j++) k[j / (size_t)v->spec.n] += v->r.pt[j].done != 0;
+  if (k[0] == 0 || (ndir == 2 && k[1] == 0)) return -1; /* a direction computed nothing */
+  if (ndir == 2) snprintf(words, size, "first %zu,%zu", k[0], k[1]);
+  else snprintf(words, size, "first %zu", k[0]);
+  return 1;
+}
+
 static const char *const follow_plots[] = {"sweep", NULL};
 const cmd_result_kind cmd_kind_follow = {"follow", sizeof(cmd_res_follow), 1, follow_free,
-                                         follow_plots, follow_report, NULL};
+                                         follow_plots, follow_report, follow_save};

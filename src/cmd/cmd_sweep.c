@@ -20,7 +20,7 @@
 static const char *const follow_choices[] = {"up", "down", "both", NULL}; /* src/cmd/cmd_basin.c */
 /* sweep's options (the parser below, its messages and completion). */
 enum { SO_TRANSIENT, SO_SETTLE, SO_SERIES, SO_PEAKS, SO_RETURNS, SO_THREADS, SO_SHARD,
-       SO_BOUNDARY, SO_TRACK, SO_TO, SO_FOLLOW, SO_N };
+       SO_BOUNDARY, SO_TRACK, SO_TO, SO_FOLLOW, SO_POINTS, SO_N };
 const cmd_opt ana_sweep_opts[SO_N + 1] = {
     [SO_TRANSIENT] = {"transient", "num", NULL, "T",
                       "also runs a T s transient per point (follow: the transient of each "
@@ -61,14 +61,18 @@ const cmd_opt ana_sweep_opts[SO_N + 1] = {
     [SO_FOLLOW] = {"follow", "choice", follow_choices, NULL,
                    "right after the range: follows the attractor instead, up from FROM, down "
                    "from TO, or both (the default; see above)", NULL, 0, 0, 0},
+    [SO_POINTS] = {"points", "text", NULL, "LIST",
+                   "only the grid points of LIST (indices, PARAM fastest, and ranges: "
+                   "0-57,59): the others are left as Ctrl-C leaves them; save writes an "
+                   "interrupted sweep so, to replay the points it computed", NULL, 0, 0, 0},
     [SO_N] = CMD_OPT_END};
 
 static int is_sweep_kw(const char *w) { return opt_find(ana_sweep_opts, w) != NULL; }
 
 
 
-/* The sweep's words without shard K/N, threads K and to FILE: what every
- * shard of one grid has in common (malloc'd; NULL when out of memory). */
+/* The sweep's words without shard K/N, threads K, points LIST and to FILE:
+ * what every shard of one grid has in common (malloc'd; NULL when out of memory). */
 static char *sweep_command(int argc, char **argv) {
   char **w = malloc(sizeof *w * (size_t)(argc + 1));
   if (!w) return NULL;
@@ -76,7 +80,7 @@ static char *sweep_command(int argc, char **argv) {
   for (int i = 0; i < argc; i++) {
     if (i >= 5 && i + 1 < argc &&
         (strcmp(argv[i], "shard") == 0 || strcmp(argv[i], "threads") == 0 ||
-         strcmp(argv[i], "to") == 0)) {
+         strcmp(argv[i], "to") == 0 || strcmp(argv[i], "points") == 0)) {
       i++;
       continue;
     }
@@ -154,6 +158,7 @@ typedef struct sweep_args {
   double bound_tol;
   long threads, shard_k, shard_n;
   int have_peaks, have_returns; /* the words' indices, 0: not given */
+  int points_i;          /* the word of points LIST, 0 none */
 } sweep_args;
 
 /* PARAM FROM TO N at word i into the spec (pass 0 the first, 1 the second). */
@@ -242,6 +247,11 @@ static int sweep_option(cmd_session *s, int argc, char **argv, int i, int opt, s
     a->have_peaks = i;
     return i + 1;
   }
+  if (opt == SO_POINTS) { /* read once the grid and the shard are known (sweep_check) */
+    if (cmd_need_value(s, argc, argv, i, "the grid points LIST")) return -1;
+    a->points_i = i;
+    return i + 1;
+  }
   /* transient, settle, threads, boundary: a number in the table's range */
   double x;
   if (opt_value(s, argc, argv, i, &ana_sweep_opts[opt], &x)) return -1;
@@ -275,8 +285,10 @@ static int sweep_parse(cmd_session *s, int argc, char **argv, ss_sweep_spec *sp,
   return CMD_OK;
 }
 
-/* The options together: settle and series need a transient, the grid's size. */
-static int sweep_check(cmd_session *s, ss_sweep_spec *sp, sweep_args *a) {
+/* The options together: settle and series need a transient, the grid's size;
+ * *mask: the flags of points LIST (malloc'd, NULL without it). */
+static int sweep_check(cmd_session *s, char **argv, ss_sweep_spec *sp, sweep_args *a,
+                       unsigned char **mask) {
   if (a->have_settle && !a->have_transient)
     return cmd_fail(s, a->have_settle, "settle needs transient T (the settling time of each transient)");
   if (a->have_series && !a->have_transient)
@@ -303,6 +315,14 @@ static int sweep_check(cmd_session *s, ss_sweep_spec *sp, sweep_args *a) {
                     "(e.g. shard 1/%d)",
                     sp->n1, sp->p2 ? sp->n2 : 1, SWEEP_MAX_POINTS,
                     (int)ceil(total / SWEEP_MAX_POINTS));
+  if (a->points_i) {
+    size_t first, count;
+    ss_sweep_shard_range((size_t)total, sp->shard_k, sp->shard_n, &first, &count);
+    if (cmd_arg_points(s, argv, a->points_i, first, count, sp->shard_n > 1 ? "shard" : "grid",
+                       mask))
+      return CMD_ERR;
+    sp->only = *mask;
+  }
   return CMD_OK;
 }
 
@@ -417,18 +437,20 @@ static int sweep_compute(cmd_session *s, ss_sweep_spec *sp, ss_sweep_result *r, 
 /* What a sweep computed, printed, remembered and written (to FILE). */
 static int sweep_report(cmd_session *s, int argc, char **argv, const ss_sweep_spec *sp,
                         const ss_sweep_result *r, const sweep_args *a, int do_bound,
-                        double bound_tol, const ss_sweep_found *T, const char *bnote) {
+                        double bound_tol, const ss_sweep_found *T, const char *bnote,
+                        int stopped) {
   int partial = r->partial;
   print_sweep_title(s, sp, r);
   ana_print_sweep(s, sp, r);
   if (partial)
-    fprintf(s->out, "PARTIAL: %zu of %zu points were computed before Ctrl-C\n", r->done, r->count);
+    fprintf(s->out, "PARTIAL: %zu of %zu points were computed %s\n", r->done, r->count,
+            stopped ? "before Ctrl-C" : "(points LIST)");
   if (do_bound && !partial) print_transitions(s, sp, T, bnote, bound_tol);
   size_t nfail, ndone = print_failed(s, sp, r, &nfail);
   int all_failed = !partial && ndone > 0 && nfail == ndone;
-  if (!partial && !all_failed)
+  if (!stopped && !all_failed)
     cmd_result_remember(s, cmd_result_last(s, &cmd_kind_sweep), argc, argv, NULL);
-  else if (partial) /* the sweep kept is this one: not an earlier one in its place */
+  else if (stopped) /* the sweep kept is this one: not an earlier one in its place */
     cmd_result_remember_stopped(s, cmd_result_last(s, &cmd_kind_sweep), argc, argv, NULL);
   if (a->of.path) {
     char *command = sweep_command(argc, argv);
@@ -439,7 +461,7 @@ static int sweep_report(cmd_session *s, int argc, char **argv, const ss_sweep_sp
     if (!s->quiet && !cmd_is_stdout(a->of.path))
       fprintf(s->out, "wrote %s%s\n", a->of.path, partial ? " (partial: rows with done = 0 were not computed)" : "");
   }
-  if (partial) {
+  if (stopped) {
     cmd_fail(s, -1, "interrupted: %zu of %zu points kept, marked partial", r->done, r->count);
     return CMD_INTR;
   }
@@ -456,21 +478,28 @@ int cmd_sweep(cmd_session *s, int argc, char **argv) {
   ss_sweep_spec sp;
   ss_sweep_spec_default(&sp);
   sp.base = s->p;
-  sweep_args a = {{1, -1}, {0}, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0};
-  if (sweep_parse(s, argc, argv, &sp, &a) || sweep_check(s, &sp, &a)) return CMD_ERR;
+  sweep_args a = {{1, -1}, {0}, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0, 0};
+  unsigned char *mask = NULL;
+  if (sweep_parse(s, argc, argv, &sp, &a) || sweep_check(s, argv, &sp, &a, &mask)) {
+    free(mask);
+    return CMD_ERR;
+  }
   int do_bound = a.have_boundary || !sp.p2;
   double bound_tol = a.bound_tol;
   if (!a.have_boundary) bound_tol = fabs(sp.to1 - sp.from1) * 1e-7;
   if (!(bound_tol > 0)) do_bound = 0;
   cmd_results *res = cmd_results_get(s);
-  if (!res) return cmd_fail(s, -1, "out of memory");
-
   ss_sweep_result r;
   int rc = SS_OK;
-  if (sweep_compute(s, &sp, &r, &rc)) return CMD_ERR;
+  if (!res || sweep_compute(s, &sp, &r, &rc)) {
+    free(mask);
+    return res ? CMD_ERR : cmd_fail(s, -1, "out of memory");
+  }
+  free(mask);
+  sp.only = NULL; /* the result says which points were computed */
   ss_sweep_found T = {0};
   char bnote[sizeof ((ss_error *)0)->msg] = "";
-  if (do_bound && rc != SS_EINTR) {
+  if (do_bound && !r.partial) {
     ss_error eb = {0, ""};
     if (ss_sweep_find_transitions(&sp, &r, bound_tol, SWEEP_MAX_TRANSITIONS, &T, &eb))
       snprintf(bnote, sizeof bnote, "%s", eb.msg);
@@ -481,7 +510,7 @@ int cmd_sweep(cmd_session *s, int argc, char **argv) {
     ss_sweep_found_free(&T);
     return cmd_fail(s, -1, "out of memory");
   }
-  rc = sweep_report(s, argc, argv, &sp, &r, &a, do_bound, bound_tol, &T, bnote);
+  rc = sweep_report(s, argc, argv, &sp, &r, &a, do_bound, bound_tol, &T, bnote, rc == SS_EINTR);
   ss_sweep_found_free(&T);
   return rc;
 }
@@ -496,6 +525,18 @@ static void sweep_report_part(const cmd_result *r, cmd_report_parts *rp) {
   rp->in->sweep = v->spec.transient ? &v->r : NULL;
 }
 
+/* save: a partial sweep as the points it computed (points LIST) */
+static int sweep_save(const void *value, char *words, size_t size) {
+  const ss_sweep_result *r = &((const cmd_res_sweep *)value)->r;
+  if (!r->partial) return 0;
+  unsigned char *done = malloc(r->count ? r->count : 1);
+  if (!done) return -1;
+  for (size_t i = 0; i < r->count; i++) done[i] = r->pts[i].done != 0;
+  int rc = cmd_points_words(done, r->first, r->count, words, size);
+  free(done);
+  return rc;
+}
+
 static const char *const sweep_plots[] = {"sweep", "map", NULL};
 const cmd_result_kind cmd_kind_sweep = {"sweep", sizeof(cmd_res_sweep), 1, sweep_free,
-                                        sweep_plots, sweep_report_part, NULL};
+                                        sweep_plots, sweep_report_part, sweep_save};

@@ -124,7 +124,7 @@ for cmd, msg in [
      "steady state at these parameters to take the other coordinates from (use the initial state)"),
     ("plot basin to x.png", "-e:1: plot: no basin yet: use basin first (help basin)"),
     ("sweep M0 15000 15100 3 follow sideways", "-e:1: sweep: unexpected 'sideways': a following sweep "
-     "accepts up, down or both, transient T, threads K (1 or 2: a direction is sequential), to FILE"),
+     "accepts up, down or both, transient T, threads K (1 or 2: a direction is sequential), first K, to FILE"),
     ("sweep M0 15100 15000 3 follow", "-e:1: sweep: FROM = 15100, TO = 15000: a following sweep needs "
      "FROM < TO (follow up, down or both says where it starts)"),
     ("sweep M0 15000 15100 3 follow threads 3", "-e:1: sweep: threads K = 3: expected a whole number "

@@ -2,7 +2,8 @@
 computed, bit for bit, from any directory.  At the prompt (a pseudo-terminal, as a user
 types), Ctrl-C stops a run, a basin, a branch onset; the session keeps the part computed,
 and save writes it so that the replay in a fresh process and another directory computes the
-same part: `run T stop T_REACHED`, `basin ... points LIST`.  A friction table is saved by
+same part: `run T stop T_REACHED`, `basin ... points LIST`, `sweep ... points LIST`,
+`sweep ... follow ... first KUP,KDOWN`, `branch cycle ... points N`.  A friction table is saved by
 its absolute path with a hash of its points.  An interrupted branch onset keeps what its
 rows computed (shown and written), and save says it cannot replay it instead of replaying
 something else."""
@@ -164,6 +165,60 @@ eq((rc, err.splitlines()[0]), (1, "-e:1: basin: points 0-9: outside the grid (gr
    "points outside the grid")
 rc, out, err = ev("basin w1 3 4 2 w2 3 4 2 points 1,x")
 check(rc == 1 and "points '1,x': expected grid indices and ranges" in err, f"bad points: {err!r}")
+
+# ---- an interrupted sweep, sweep follow and branch cycle: saved as what they computed -------
+def interrupted_replays(setup, line, until_or_after, files, saved_re, what, fraction=None):
+    """Runs setup, interrupts line, saves; the saved script (its command matching saved_re)
+    replays in another directory to the same files, byte for byte."""
+    d = tempfile.mkdtemp()
+    p = Prompt(d)
+    for l in setup:
+        p.do(l)
+    if isinstance(until_or_after, str):
+        out = p.interrupt(line, 60, until=until_or_after, timeout=300)
+    else:
+        out = p.interrupt(line, until_or_after, timeout=300)
+    check("interrupted" in out or "stopped" in out, f"{what} was interrupted: {out[-600:]!r}")
+    p.do("save s.ss")
+    p.quit()
+    cmds = commands(os.path.join(d, "s.ss"))
+    check(any(re.match(saved_re, c) for c in cmds), f"{what}: saved as {saved_re}: {cmds}")
+    rc, out, err, d2 = replay(d, "s.ss")
+    eq((rc, err), (0, ""), f"{what}: the replay runs")
+    for f in files:
+        check(same_bytes(os.path.join(d, f), os.path.join(d2, f)),
+              f"{what}: the replay writes the same {f}, every number the same")
+    return d
+
+
+d = interrupted_replays([], "sweep M0 14000 17000 24 transient 1 to sw.csv",
+                        r"sweep M0: ([3-9]|1\d) of 24", ["sw.csv"],
+                        r"sweep M0 14000 17000 24 transient 1 to sw.csv points [0-9,-]+$",
+                        "the sweep")
+with open(os.path.join(d, "sw.csv")) as f:
+    rows = [l.split(",") for l in f.read().splitlines()[1:]]
+done_rows = sum(1 for r in rows if r[2] == "1")
+check(0 < done_rows < 24, f"the sweep was partial: {done_rows} of 24 points")
+rc, out, err = ev("sweep M0 1 2 3 points 5")
+eq((rc, err.splitlines()[0] if err else ""),
+   (1, "-e:1: sweep: points 5-5: outside the grid (grid indices 0 .. 2)"), "sweep points outside")
+
+d = interrupted_replays([], "sweep M0 14800 15400 16 follow both transient 1 to fo.csv",
+                        r"sweep follow: ([4-9]|1\d|2\d) of 32", ["fo.csv"],
+                        r"sweep M0 14800 15400 16 follow both transient 1 to fo.csv first \d+,\d+$",
+                        "the follow")
+rc, out, err = ev("sweep M0 1 2 3 follow up first 4")
+check(rc == 1 and "first '4': expected K with 1 <= K <= N = 3" in err, f"follow first K: {err!r}")
+rc, out, err = ev("sweep M0 15000 15100 3 follow both transient 0.2 first 1,1")
+rows = [l for l in out.splitlines() if re.match(r"  (up|down) ", l)]
+check(rc == 0 and err == "" and [r.split()[:2] for r in rows] == [["up", "15000"], ["down", "15100"]],
+      f"follow first 1,1 computes the first point of each direction: {rows} {err!r}")
+
+t0 = time.time()
+rc, out, err = ev("run 3; limitcycle; branch cycle M0 14500")
+t_branch = time.time() - t0
+d = interrupted_replays(["run 3", "limitcycle"], "branch cycle M0 14500 to bc.csv", 0.5 * t_branch,
+                        ["bc.csv"], r"branch cycle M0 14500 to bc.csv points \d+$", "the branch cycle")
 
 # ---- a friction table replayed from another directory -----------------------------------------
 d = tempfile.mkdtemp()

@@ -54,6 +54,15 @@ typedef struct ss_sim_state {
 typedef struct ss_turns {
   size_t n, cap;
   double *t, *v;
+  /* The series' integral from the run's start, for the series whose means a
+   * run's measures take (tau1 tau2 s1 s2; ci NULL for the others): ci[k] at
+   * time ci_t0 + k ci_dt (the output grid's times, k < ci_n), ci_end at
+   * ci_tend (the last step's end); by Gauss-Legendre quadrature on the
+   * integrator's dense output, each step and each grid time apart, so
+   * independent of the output step. */
+  double *ci;
+  size_t ci_n, ci_cap;
+  double ci_t0, ci_dt, ci_tend, ci_end;
 } ss_turns;
 
 /* The result of a transient.  Owned by the caller; free with ss_run_free.
@@ -315,5 +324,10 @@ int ss_run_reversals(const ss_run *run, const ss_series_info *si, double ta, dou
  * points); 0 and NaN when the window holds no output point. */
 int ss_run_extremes(const ss_run *run, const ss_series_info *si, double ta, double tb, double *lo,
                     double *hi);
+/* The series' mean over time between the output points nearest ta and tb
+ * (ss_run_index): its integral there (ss_turns.ci, exact on the dense
+ * output) over the time between; without a record the trapezoidal rule on
+ * the output points.  The value there when the two points are the same. */
+double ss_run_mean(const ss_run *run, const ss_series_info *si, double ta, double tb);
 
 #endif

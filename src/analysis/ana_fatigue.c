@@ -243,12 +243,10 @@ void ss_run_drive_measure(const ss_run *r, double t0, ss_drive_measure *out) {
   int sticks = 0;
   for (size_t i = 0; i < r->nev; i++)
     if (r->ev[i].t >= t0 && r->ev[i].kind == SS_EV_STICK) sticks++;
-  double tau = 0, sl = 0, lo, hi;
-  size_t n = 0;
-  for (size_t j = ss_run_index(r, t0); j < r->n; j++, n++) {
-    tau += 0.5 * (ss_series_value(r, t1, j) + ss_series_value(r, t2, j));
-    sl += 0.5 * (ss_series_value(r, s1, j) + ss_series_value(r, s2, j));
-  }
+  double lo, hi, tend = r->t[r->n - 1];
+  /* the means over time from the integrals on the dense output, not the grid */
+  double tau = 0.5 * (ss_run_mean(r, t1, t0, tend) + ss_run_mean(r, t2, t0, tend));
+  double sl = 0.5 * (ss_run_mean(r, s1, t0, tend) + ss_run_mean(r, s2, t0, tend));
   /* the axle torque's extremes on the dense output, not the grid */
   ss_run_extremes(r, ms, r->t[ss_run_index(r, t0)], r->t[r->n - 1], &lo, &hi);
   ss_sn_curve sn;
@@ -259,8 +257,8 @@ void ss_run_drive_measure(const ss_run *r, double t0, ss_drive_measure *out) {
   /* reversals under 1 Nm (the solver's ripple of a steady torque) are not load cycles */
   if (ss_run_fatigue(r, ms, t0, r->t[r->n - 1], 1.0, 0, &sn, NULL, &d, &e) == SS_OK) life = d.life_h;
   out->sticks = sticks;
-  out->tau = n ? tau / (double)n : NAN;
-  out->slip = n ? sl / (double)n : NAN;
+  out->tau = tau;
+  out->slip = sl;
   out->msh_min = lo;
   out->msh_max = hi;
   out->life_h = life;

@@ -21,6 +21,15 @@ static int tracked(const ss_series_info *si) {
   return 0;
 }
 
+/* The series integrated over time (ss_turns.ci): what ss_run_drive_measure
+ * averages. */
+static int integrated(const ss_series_info *si) {
+  static const char *const names[] = {"tau1", "tau2", "s1", "s2"};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+    if (strcmp(si->name, names[i]) == 0) return 1;
+  return 0;
+}
+
 int ssi_turns_init(ssi_turns *tr, const ss_params *p, const double *y0, ss_error *err) {
   memset(tr, 0, sizeof *tr);
   tr->p = p;
@@ -35,12 +44,14 @@ int ssi_turns_init(ssi_turns *tr, const ss_params *p, const double *y0, ss_error
   tr->last_v = tr->last_d + tr->ns;
   for (size_t i = 0; i < tr->ns && tr->nidx < SSI_TURNS_MAX; i++)
     if (tracked(ss_series_at(i))) tr->idx[tr->nidx++] = i;
+  for (size_t i = 0; i < tr->ns && tr->niidx < SSI_INT_MAX; i++)
+    if (integrated(ss_series_at(i))) tr->iidx[tr->niidx++] = (int)i;
   return SS_OK;
 }
 
 void ss_turns_free_all(ss_turns *t, size_t ns) {
   if (!t) return;
-  for (size_t i = 0; i < ns; i++) free(t[i].t), free(t[i].v);
+  for (size_t i = 0; i < ns; i++) free(t[i].t), free(t[i].v), free(t[i].ci);
   free(t);
 }
 
@@ -51,6 +62,10 @@ void ssi_turns_free(ssi_turns *tr) {
 }
 
 ss_turns *ssi_turns_take(ssi_turns *tr) {
+  for (int j = 0; tr->turns && j < tr->niidx; j++) {
+    ss_turns *u = &tr->turns[tr->iidx[j]];
+    u->ci_tend = tr->c_t, u->ci_end = tr->c_v[j];
+  }
   ss_turns *t = tr->turns;
   tr->turns = NULL;
   free(tr->last_d);
@@ -134,6 +149,74 @@ static int stationary(ssi_turns *tr, const ss_integrator *it, size_t i, double t
   return SS_OK;
 }
 
+/* ---- integrals ---------------------------------------------------------------- */
+
+/* Adds to v the integrals over [a, b] of the current step (5-point
+ * Gauss-Legendre on the dense output: exact for the step's polynomial up to
+ * degree 9). */
+static int integrate(const ssi_turns *tr, const ss_integrator *it, double a, double b,
+                     const int *mode, double *v) {
+  static const double node[5] = {-0.9061798459386639928, -0.5384693101056830910, 0,
+                                 0.5384693101056830910, 0.9061798459386639928},
+                      weight[5] = {0.2369268850561890875, 0.4786286704993664680,
+                                   0.5688888888888888889, 0.4786286704993664680,
+                                   0.2369268850561890875};
+  if (!(b > a)) return SS_OK;
+  double h = 0.5 * (b - a), c = 0.5 * (a + b), y[SS_NY];
+  for (int q = 0; q < 5; q++) {
+    double t = c + h * node[q];
+    if (ss_integrator_dky(it, t, 0, y)) return SS_ESOLVER;
+    for (int j = 0; j < tr->niidx; j++)
+      v[j] += h * weight[q] * value(tr, ss_series_at((size_t)tr->iidx[j]), t, y, mode);
+  }
+  return SS_OK;
+}
+
+/* Appends the integrals v as grid point ci_n's. */
+static void keep_integrals(ssi_turns *tr, const double *v) {
+  for (int j = 0; j < tr->niidx; j++) {
+    ss_turns *u = &tr->turns[tr->iidx[j]];
+    if (u->ci_n == u->ci_cap) {
+      size_t nc = u->ci_cap ? 2 * u->ci_cap : 1024;
+      double *a = realloc(u->ci, nc * sizeof *a);
+      if (!a) { tr->nomem = 1; return; }
+      u->ci = a, u->ci_cap = nc;
+    }
+    u->ci[u->ci_n++] = v[j];
+  }
+}
+
+/* The integrals over the step [t0, t1], and up to every grid time in it:
+ * each from the step's start, so that the step's own integral (and the sum
+ * of them) does not depend on where the grid cuts it. */
+static int integrals_step(ssi_turns *tr, const ss_integrator *it, double t0, double t1,
+                          const int *mode) {
+  if (tr->niidx == 0) return SS_OK;
+  ss_turns *u = &tr->turns[tr->iidx[0]];
+  if (!tr->int_on) { /* the run's start: grid point 0 */
+    tr->int_on = 1;
+    tr->c_t = t0;
+    for (int j = 0; j < tr->niidx; j++) {
+      ss_turns *w = &tr->turns[tr->iidx[j]];
+      w->ci_t0 = t0, w->ci_dt = tr->p->dt;
+    }
+    keep_integrals(tr, tr->c_v);
+  }
+  double a = fmax(tr->c_t, t0);
+  for (;;) {
+    double tk = u->ci_t0 + (double)u->ci_n * u->ci_dt, v[SSI_INT_MAX];
+    if (!(tk <= t1)) break;
+    memcpy(v, tr->c_v, sizeof v);
+    int rc = integrate(tr, it, a, tk, mode, v);
+    if (rc) return rc;
+    keep_integrals(tr, v);
+    if (tr->nomem) return SS_ENOMEM;
+  }
+  int rc = integrate(tr, it, a, t1, mode, tr->c_v);
+  tr->c_t = fmax(tr->c_t, t1);
+  return rc;
+}
+
 int ssi_turns_step(ssi_turns *tr, const ss_integrator *it, double t0, double t1, const int *mode) {
   double y[SS_NY], yd[SS_NY];
   if (!tr->have_last) {
@@ -167,6 +250,8 @@ int ssi_turns_step(ssi_turns *tr, const ss_integrator *it, double t0, double t1,
     /* the step's end: kept until a later point shows it is no reversal */
     add_point(tr, i, t1, v);
   }
+  int rc = integrals_step(tr, it, t0, t1, mode);
+  if (rc) return rc;
   return tr->nomem ? SS_ENOMEM : SS_OK;
 }
 
@@ -262,4 +347,31 @@ int ss_run_extremes(const ss_run *run, const ss_series_info *si, double ta, doub
   free(t), free(v);
   *lo = a, *hi = b;
   return 1;
+}
+
+/* The integral of the record u up to output time t, NaN when it holds none
+ * there. */
+static double integral_at(const ss_turns *u, double t) {
+  if (!u || !u->ci || !(u->ci_dt > 0)) return NAN;
+  double k = floor((t - u->ci_t0) / u->ci_dt + 0.5);
+  if (k >= 0 && k < (double)u->ci_n && fabs(u->ci_t0 + k * u->ci_dt - t) <= 1e-9 * u->ci_dt)
+    return u->ci[(size_t)k];
+  if (fabs(t - u->ci_tend) <= 1e-9 * u->ci_dt) return u->ci_end;
+  return NAN;
+}
+
+double ss_run_mean(const ss_run *run, const ss_series_info *si, double ta, double tb) {
+  if (!run || !si || run->n == 0) return NAN;
+  size_t ka = ss_run_index(run, ta), kb = ss_run_index(run, tb);
+  if (kb < ka) { size_t k = ka; ka = kb; kb = k; }
+  if (kb == ka) return ss_series_value(run, si, ka); /* the limit of a short window */
+  double span = run->t[kb] - run->t[ka];
+  const ss_turns *u = run->turns ? &run->turns[si - ss_series_at(0)] : NULL;
+  double ia = integral_at(u, run->t[ka]), ib = integral_at(u, run->t[kb]);
+  if (isfinite(ia) && isfinite(ib)) return (ib - ia) / span;
+  double sum = 0; /* no record: the trapezoidal rule on the output points */
+  for (size_t k = ka; k < kb; k++)
+    sum += 0.5 * (run->t[k + 1] - run->t[k]) *
+           (ss_series_value(run, si, k) + ss_series_value(run, si, k + 1));
+  return sum / span;
 }

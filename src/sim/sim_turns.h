@@ -5,7 +5,7 @@
 
 #include "stickslip/sim.h"
 
-enum { SSI_TURNS_MAX = 64 };
+enum { SSI_TURNS_MAX = 64, SSI_INT_MAX = 8 };
 
 typedef struct ssi_turns {
   int idx[SSI_TURNS_MAX]; /* the series tracked */
@@ -16,6 +16,12 @@ typedef struct ssi_turns {
   ss_turns *turns;  /* per series */
   double *last_d, *last_v;
   int have_last;    /* last_d belongs to the current step's start */
+  /* the integrals (ss_turns.ci) */
+  int iidx[SSI_INT_MAX]; /* the series integrated */
+  int niidx;
+  int int_on;       /* the first step has set the lattice's start */
+  double c_t;       /* the integrals are up to this time */
+  double c_v[SSI_INT_MAX];
   int nomem;
 } ssi_turns;
 

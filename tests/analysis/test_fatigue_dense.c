@@ -71,6 +71,59 @@ int main(void) {
     CHECK(fabs(ctl[i] - ctl[0]) <= 0.005 * ctl[0], "control's life %g h at dt %g, %g h at dt %g",
           ctl[i], dts[i], ctl[0], dts[0]);
 
+  /* control's mean adhesion and slip (issue 25): the time averages from the
+   * integrals on the dense output, the same at every dt and for both methods
+   * (they were means of the grid's samples: 0.34645, 0.34632, 0.34634 and
+   * 0.09440, 0.09471, 0.09475 m/s at dt 0.01, 0.001, 0.0001).  Independently:
+   * the trapezoidal rule on a grid of 1e-5 s (error O(dt^2)). */
+  for (int method = 0; method < 2; method++) {
+    double tau[3], slip[3];
+    for (int i = 0; i < 3; i++) {
+      ss_params q;
+      ss_params_default(&q);
+      q.dt = dts[i];
+      q.method = method ? SS_METHOD_BDF : SS_METHOD_RADAU;
+      ss_run *rr = NULL;
+      CHECK(ss_simulate(&q, 5, NULL, &rr, &e) == SS_OK, "%s", e.msg);
+      if (!rr) return check_result("fatigue_dense");
+      ss_drive_measure m;
+      ss_run_drive_measure(rr, 3, &m);
+      tau[i] = m.tau, slip[i] = m.slip;
+      printf("%s dt %g: mean tau %.10f, mean slip %.10f m/s\n", method ? "bdf" : "radau", dts[i],
+             m.tau, m.slip);
+      ss_run_free(rr);
+    }
+    for (int i = 1; i < 3; i++) {
+      CHECK(fabs(tau[i] - tau[0]) <= 1e-10 * tau[0], "mean tau %.12g at dt %g, %.12g at dt %g",
+            tau[i], dts[i], tau[0], dts[0]);
+      CHECK(fabs(slip[i] - slip[0]) <= 1e-10 * slip[0], "mean slip %.12g at dt %g, %.12g at dt %g",
+            slip[i], dts[i], slip[0], dts[0]);
+    }
+    ss_params q;
+    ss_params_default(&q);
+    q.dt = 1e-5;
+    q.method = method ? SS_METHOD_BDF : SS_METHOD_RADAU;
+    ss_run *rr = NULL;
+    CHECK(ss_simulate(&q, 5, NULL, &rr, &e) == SS_OK, "%s", e.msg);
+    if (!rr) return check_result("fatigue_dense");
+    const char *nm[4] = {"tau1", "tau2", "s1", "s2"};
+    double tr[4];
+    for (int k = 0; k < 4; k++) {
+      const ss_series_info *si = ss_series_find(nm[k]);
+      size_t a = ss_run_index(rr, 3);
+      double sum = 0;
+      for (size_t j = a; j + 1 < rr->n; j++)
+        sum += 0.5 * (rr->t[j + 1] - rr->t[j]) *
+               (ss_series_value(rr, si, j) + ss_series_value(rr, si, j + 1));
+      tr[k] = sum / (rr->t[rr->n - 1] - rr->t[a]);
+    }
+    ss_run_free(rr);
+    printf("trapezoid at 1e-5 s: mean tau %.10f, mean slip %.10f m/s\n", 0.5 * (tr[0] + tr[1]),
+           0.5 * (tr[2] + tr[3]));
+    CHECK_NEAR(tau[0], 0.5 * (tr[0] + tr[1]), 1e-6);
+    CHECK_NEAR(slip[0], 0.5 * (tr[2] + tr[3]), 1e-6);
+  }
+
   /* a coarse run (dt 0.01 s, 60 output points a cycle... fewer than the
    * cycle's turning points) on the cycle: its extremes and its life are the
    * cycle's */

@@ -412,6 +412,9 @@ int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first);
 /* sweep PARAM FROM TO N follow ... (src/cmd/cmd_basin.c). */
 int cmd_sweep_follow(cmd_session *s, int argc, char **argv);
 
+/* The width text and tables keep to when the output is not a terminal. */
+#define CMD_TEXT_WIDTH 80
+
 /* A table printed with aligned columns; units go in the header as "[unit]". */
 typedef struct cmd_table {
   int ncols;
@@ -430,7 +433,9 @@ int cmd_table_row(cmd_table *t, const char *const *cells);
 int cmd_table_heading(cmd_table *t, const char *text);
 void cmd_table_print(const cmd_table *t, FILE *f, int indent);
 /* Prints to s->out; wider than s->width (when set), the columns are shown in
- * blocks that fit, each repeating the first column. */
+ * blocks that fit, each repeating the first column; without a width (not a
+ * terminal) one row per line, and a line after a table wider than
+ * CMD_TEXT_WIDTH columns that says why. */
 void cmd_table_show(cmd_session *s, const cmd_table *t, int indent);
 void cmd_table_free(cmd_table *t);
 

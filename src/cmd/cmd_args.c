@@ -1,6 +1,7 @@
 /* The argument and option helpers of every command (cmd_args.h): one
  * message per kind of error. */
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -536,4 +537,14 @@ void cmd_print_wrapped(FILE *f, const char *text, int col, int indent, int width
     p = e;
   }
   fputc('\n', f);
+}
+
+void cmd_say(cmd_session *s, int indent, const char *fmt, ...) {
+  char buf[4096];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  fprintf(s->out, "%*s", indent, "");
+  cmd_print_wrapped(s->out, buf, indent, indent + 2, CMD_TEXT_WIDTH);
 }

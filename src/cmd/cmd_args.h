@@ -164,5 +164,9 @@ int opt_unknown(cmd_session *s, char **argv, int i, const cmd_opt *opts, const c
  * first when col > indent), wrapped to `width` columns with `indent` blanks
  * before each further line, and a newline (src/cmd/cmd_args.c). */
 void cmd_print_wrapped(FILE *f, const char *text, int col, int indent, int width);
+/* A line of prose (printf's fmt, without the newline) to s->out, filled to
+ * CMD_TEXT_WIDTH columns: `indent` blanks before it, indent + 2 before each
+ * further line (a terminal narrower than that refills it, cli_wrap.c). */
+void cmd_say(cmd_session *s, int indent, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 #endif

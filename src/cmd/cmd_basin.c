@@ -182,8 +182,8 @@ static void print_basin(cmd_session *s, const ss_basin_spec *sp, const ss_basin_
   else
     snprintf(from_what, sizeof from_what, "%s",
              sp->base_state == SS_BASE_STEADY ? "the stable steady state" : "the initial state");
-  fprintf(s->out, "Basins over %s = %g .. %g %s (%d) and %s = %g .. %g %s (%d); the other "
-                  "coordinates from %s; M0 = %s Nm\n",
+  cmd_say(s, 0, "Basins over %s = %g .. %g %s (%d) and %s = %g .. %g %s (%d); the other "
+                "coordinates from %s; M0 = %s Nm",
           n1s, sp->from1, sp->to1, ss_basin_coord_unit(sp->c1), sp->n1, n2s, sp->from2, sp->to2,
           ss_basin_coord_unit(sp->c2), sp->n2, from_what, cmd_fmt(s->p.M0, a, sizeof a));
   if (sp->shard_n > 1)
@@ -283,9 +283,10 @@ static const cmd_def cmds[] = {
      "plot basin to FILE draws the map with a legend of the categories.  Ctrl-C stops\n"
      "and keeps the points done.\n"
      "Example:\n"
-     "  set M0 15000; basin twist -0.003 0.005 3 w1 2.8 3.4 2 around steady transient 1\n"
-     "  set M0 15650; limitcycle; set M0 15000; basin twist -0.003 0.005 5 w1 2.6 3.8 3 "
-     "around cycle to basin.csv\n",
+     "  set M0 15000\n"
+     "  basin twist -0.003 0.005 3 w1 2.8 3.4 2 around steady transient 1\n"
+     "  set M0 15650; limitcycle; set M0 15000\n"
+     "  basin twist -0.003 0.005 5 w1 2.6 3.8 3 around cycle to basin.csv\n",
      cmd_basin, NULL, CMD_ARG_NONE, basin_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

@@ -48,7 +48,7 @@ static void print_branch_table(cmd_session *s, const ss_branches *B, const ss_br
 static void print_steady(cmd_session *s, const ss_branches *B, const ss_params *p) {
   char a[40], b2[40], m0[40], km[40];
   const char *u = unit_of(B->param);
-  fprintf(s->out, "Steady states continued in %s from %s to %s%s%s (M0 = %s, Km = %s, %s friction):\n",
+  cmd_say(s, 0, "Steady states continued in %s from %s to %s%s%s (M0 = %s, Km = %s, %s friction):",
           B->param->name, cmd_fmt(B->from, a, sizeof a), cmd_fmt(B->to, b2, sizeof b2), *u ? " " : "", u,
           strcmp(B->param->name, "M0") == 0 ? "varied" : strcat(cmd_fmt(p->M0, m0, 24), " Nm"),
           strcmp(B->param->name, "Km") == 0 ? "varied" : strcat(cmd_fmt(p->Km, km, 24), " Nms/rad"),
@@ -87,12 +87,15 @@ static void print_steady(cmd_session *s, const ss_branches *B, const ss_params *
     for (int i = 0; i < B->nsp; i++) {
       const ss_branch_special *q = &B->sp[i];
       if (q->kind != SS_SP_HOPF) continue;
-      fprintf(s->out, "  Hopf %d: eigenvalue %.6g +- %.6gi 1/s, critical eigenvector (th2-th1, "
-                      "thr-u th2, z1, z2, zr):\n    ",
+      cmd_say(s, 2, "Hopf %d: eigenvalue %.6g +- %.6gi 1/s, critical eigenvector (th2-th1, "
+                    "thr-u th2, z1, z2, zr):",
               i + 1, q->eig.re, q->eig.im);
-      for (int k = 0; k < SS_EQ_NDOF; k++)
-        fprintf(s->out, "%s%.5g%+.5gi", k ? ", " : "", q->eig.vec_re[k], q->eig.vec_im[k]);
-      fputc('\n', s->out);
+      char vec[400];
+      int len = 0;
+      for (int k = 0; k < SS_EQ_NDOF && len < (int)sizeof vec; k++)
+        len += snprintf(vec + len, sizeof vec - (size_t)len, "%s%.5g%+.5gi", k ? ", " : "",
+                        q->eig.vec_re[k], q->eig.vec_im[k]);
+      cmd_say(s, 4, "%s", vec);
     }
   }
   for (int i = 0; i < B->nb; i++) {
@@ -112,7 +115,7 @@ static void print_steady(cmd_session *s, const ss_branches *B, const ss_params *
     double bd = p->r * p->Q * ss_tau_static(p);
     char bb[64] = "";
     if (!varies) snprintf(bb, sizeof bb, " = %.1f Nm", bd);
-    fprintf(s->out, "Stuck state (s = 0): nowhere in this range (it needs (u/2)|M0| < r Q tau(0+)%s%s)\n",
+    cmd_say(s, 0, "Stuck state (s = 0): nowhere in this range (it needs (u/2)|M0| < r Q tau(0+)%s%s)",
             bb, !varies && !(bd > 0) ? ": with tau(0+) = 0 no wheel can stick" : "");
   } else {
     for (int i = 0; i < B->n_stuck; i++) {

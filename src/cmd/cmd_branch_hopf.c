@@ -139,7 +139,7 @@ int cmd_branch_hopf(cmd_session *s, int argc, char **argv) {
   if (rc == SS_EINTR) return cmd_fail(s, -1, "stopped: nothing printed"), CMD_INTR;
   if (rc) return cmd_fail(s, -1, "%s", e.msg);
   char a[40], b[40], c2[40], d[40];
-  fprintf(s->out, "Hopf points and folds of the steady states in %s (%s .. %s%s%s) over %s from %s to %s%s%s, %d row%s:\n",
+  cmd_say(s, 0, "Hopf points and folds of the steady states in %s (%s .. %s%s%s) over %s from %s to %s%s%s, %d row%s:",
           p1->name, cmd_fmt(h.from1, a, sizeof a), cmd_fmt(h.to1, b, sizeof b), *p1->unit ? " " : "",
           p1->unit, p2->name, cmd_fmt(h.from2, c2, sizeof c2), cmd_fmt(h.to2, d, sizeof d),
           *p2->unit ? " " : "", p2->unit, B.n2, B.n2 == 1 ? "" : "s");

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "cmd_args.h"
 #include "cmd_analysis.h"
 
 /* ---- characteristic ------------------------------------------------------------ */
@@ -181,7 +182,7 @@ FMT_WRITERS(write_eq, ss_fmt_write_equilibria, ss_equilibria)
 
 static void print_equilibria(cmd_session *s, const ss_equilibria *E, const ss_params *p) {
   char m0[40], km[40];
-  fprintf(s->out, "Steady rolling states for M0 = %s Nm, Km = %s Nms/rad (|s| <= %g m/s searched%s,\n  %s friction):\n",
+  cmd_say(s, 0, "Steady rolling states for M0 = %s Nm, Km = %s Nms/rad (|s| <= %g m/s searched%s, %s friction):",
           cmd_fmt(p->M0, m0, sizeof m0), cmd_fmt(p->Km, km, sizeof km), E->grid_s_max,
           E->complete ? ", every root lies there" : "",
           ss_friction_label(p));
@@ -212,13 +213,14 @@ static void print_equilibria(cmd_session *s, const ss_equilibria *E, const ss_pa
   emit_table_free(&et);
   for (int i = 0; i < E->n; i++) {
     const ss_equilibrium *q = &E->eq[i];
-    fprintf(s->out, "State %d (%s, %s): %s", i + 1, ss_eq_kind_name(q->kind), ss_eq_branch_name(q->branch),
-            q->stable ? "stable" : "unstable");
+    char head[96];
+    snprintf(head, sizeof head, "State %d (%s, %s): %s", i + 1, ss_eq_kind_name(q->kind),
+             ss_eq_branch_name(q->branch), q->stable ? "stable" : "unstable");
     if (q->kind == SS_EQ_STUCK)
-      fprintf(s->out, "; both wheels held, static margin r Q tau0 - (u/2)|M0| = %.1f Nm%s\n",
+      cmd_say(s, 0, "%s; both wheels held, static margin r Q tau0 - (u/2)|M0| = %.1f Nm%s", head,
               q->bound_margin, q->bound_margin > 0 ? "" : " (none: it breaks away)");
     else
-      fprintf(s->out, "; slope of the curve %.1f Nms/rad, of the motor line %.1f Nms/rad\n",
+      cmd_say(s, 0, "%s; slope of the curve %.1f Nms/rad, of the motor line %.1f Nms/rad", head,
               q->dMt_dw, q->dline_dw);
     emit_table t2;
     emit_table_init(&t2, ss_fmt_eig_fields, ss_fmt_eig_nfields);

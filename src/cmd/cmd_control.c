@@ -187,15 +187,15 @@ static void print(cmd_session *s, const cmd_res_control *r) {
     for (int j = 0; j < 9; j++) row[j] = b[j];
     cmd_table_row(&t, row);
   }
-  fprintf(s->out,
+  cmd_say(s, 0,
           "The drive without and with the adhesion controller (sref = %g m/s, kp = %g Ns, ki = "
-          "%g N, lag %g s), %g s from eq 19, measured after %g s:\n",
+          "%g N, lag %g s), %g s from eq 19, measured after %g s:",
           r->p.ctl_sref, r->p.ctl_kp, r->p.ctl_ki, r->p.ctl_T, r->T, r->settle);
   cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
-  fprintf(s->out, "(sticks: stick entries of either wheel; mean tau: the adhesion used, mean of "
-                  "both wheels; life: Miner life of the axle under that load, fatigue's S-N "
-                  "curve)\n");
+  cmd_say(s, 0, "(sticks: stick entries of either wheel; mean tau: the adhesion used, the time "
+                "average of both wheels'; life: Miner life of the axle under that load, "
+                "fatigue's S-N curve)");
 }
 
 /* The runs' progress as one line: run k's simulated time after the k before. */

@@ -265,6 +265,11 @@ void cmd_table_show(cmd_session *s, const cmd_table *t, int indent) {
   }
   if (s->width <= 0 || total <= s->width || nc < 3) {
     cmd_table_print(t, s->out, indent);
+    /* not at a terminal: one row per line however wide (grep, awk), and a
+     * table wider than 80 columns says so */
+    if (s->width <= 0 && total > CMD_TEXT_WIDTH)
+      fprintf(s->out, "%*s(%d columns wide: a row per line when not at a terminal, for grep and "
+                      "awk)\n", indent, "", total);
     return;
   }
   /* Blocks of columns 0, a..b-1 that fit, one after the other. */

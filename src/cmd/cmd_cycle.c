@@ -59,7 +59,7 @@ static void print_cycle(cmd_session *s, const char *label, const ss_orbit *o, co
           o->stability == SS_STAB_STABLE     ? "inside the unit circle, stable"
           : o->stability == SS_STAB_UNSTABLE ? "outside the unit circle, UNSTABLE"
                                              : "on the unit circle (not hyperbolic)");
-  fprintf(s->out, "  stuck       wheel 1 %.1f %%, wheel 2 %.1f %% of the period (%d and %d stick "
+  fprintf(s->out, "  stuck       wheel 1 %.1f %%, wheel 2 %.1f %% of the period (%d and %d "
                   "entries)\n",
           100 * o->stick_frac[0], 100 * o->stick_frac[1], o->nstick[0], o->nstick[1]);
   fprintf(s->out, "  events      ");

@@ -286,10 +286,10 @@ static int run_drive_show(cmd_session *s, int argc, char **argv) {
     rigid += d->link[i].rigid;
   }
   char v[32];
-  fprintf(s->out, "drive %s%s%s%s\n", d->name, d->title[0] ? ": " : "", d->title,
+  cmd_say(s, 0, "drive %s%s%s%s", d->name, d->title[0] ? ": " : "", d->title,
           argc == 2 ? "" : " (the session's drive: the parameter table)");
-  fprintf(s->out, "  %d inertia%s, %d shaft%s, %d gear stage%s (%d rigid), %d contact%s, "
-          "%d motor%s, %d converter%s;\n  vehicle %s %s m/s\n", d->n_inertias,
+  fprintf(s->out, "  %d inertia%s, %d shaft%s, %d gear stage%s (%d rigid), %d contact%s,\n"
+          "  %d motor%s, %d converter%s; vehicle %s %s m/s\n", d->n_inertias,
           plural(d->n_inertias), shafts, plural(shafts), gears, plural(gears), rigid,
           d->n_contacts, plural(d->n_contacts), d->n_motors, plural(d->n_motors),
           d->n_converters, plural(d->n_converters),

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmd_args.h"
 #include "cmd_analysis.h"
 #include "cmd_journal.h"
 
@@ -197,19 +198,19 @@ static void print_fatigue(cmd_session *s, const fat_args *a, const ss_fmt_fatigu
   const ss_sn_curve *sn = &a->sn;
   const ss_damage *d = x->d;
   const ss_rainflow *rf = x->rf;
-  fprintf(s->out, "Rainflow count (ASTM E1049) of %s [%s]\n  over %s\n", a->si->name,
-          a->si->unit, wdesc);
-  fprintf(s->out,
-          "S-N curve: N = %g (%g MPa / S)^%g cycles, no endurance limit%s; stress range S = 16 M/(pi "
-          "d^3)\nin a solid round axle of d = %.4g m (%.1f Pa per Nm).\n",
+  fprintf(s->out, "Rainflow count (ASTM E1049) of %s [%s]\n", a->si->name, a->si->unit);
+  cmd_say(s, 2, "over %s", wdesc);
+  cmd_say(s, 0,
+          "S-N curve: N = %g (%g MPa / S)^%g cycles, no endurance limit%s; stress range S = 16 "
+          "M/(pi d^3) in a solid round axle of d = %.4g m (%.1f Pa per Nm).",
           sn->N_ref, sn->S_ref / 1e6, sn->k, sn->S_cut > 0 ? " (cut-off set)" : "",
           ss_shaft_diameter(sn->stress_per_unit), sn->stress_per_unit);
   ss_sn_curve sn0;
   ss_sn_curve_default(&sn0);
   int is_def = memcmp(&sn0, sn, sizeof *sn) == 0;
-  fprintf(s->out, "%s: k = 5, 100 MPa at 2e6 cycles (the IIW shear curve FAT 100), d = 0.16 m,\n"
-                  "are placeholders: a real axle's assessment uses its own material and detail data\n"
-                  "(EN 13103/13104, notch factors at the wheel seats).\n",
+  cmd_say(s, 0, "%s: k = 5, 100 MPa at 2e6 cycles (the IIW shear curve FAT 100), d = 0.16 m, "
+                "are placeholders: a real axle's assessment uses its own material and detail "
+                "data (EN 13103/13104, notch factors at the wheel seats).",
           is_def ? "These defaults" : "Changed from the defaults, which");
   emit_table et;
   emit_table_init(&et, ss_fmt_bin_fields, ss_fmt_bin_nfields);
@@ -224,8 +225,8 @@ static void print_fatigue(cmd_session *s, const fat_args *a, const ss_fmt_fatigu
   cmd_table_row(&et.t, row);
   cmd_table_show(s, &et.t, 2);
   emit_table_free(&et);
-  fprintf(s->out, "  cycles: %g (%g full and %g half cycles) from %zu reversals; largest stress "
-                  "range %.2f MPa\n",
+  cmd_say(s, 2, "cycles: %g (%g full and %g half cycles) from %zu reversals; largest stress "
+                "range %.2f MPa",
           d->cycles, rf->full, rf->half, rf->n_reversals, d->S_max / 1e6);
   fprintf(s->out, "  damage: %.4g over %.5g s = %.4g per second\n", d->damage, d->duration,
           d->per_second);

@@ -91,8 +91,8 @@ static int parse_follow(cmd_session *s, int argc, char **argv, ss_follow_spec *s
 static void print_follow(cmd_session *s, const ss_follow_spec *sp, const ss_follow_result *r) {
   const ss_param_info *pi = sp->param;
   char a[40], b[40];
-  fprintf(s->out, "Sweep of %s from %s to %s %s following the attractor (%s; each point starts "
-                  "where the previous one's attractor is; a %g s transient, then shooting)\n",
+  cmd_say(s, 0, "Sweep of %s from %s to %s %s following the attractor (%s; each point starts "
+                "where the previous one's attractor is; a %g s transient, then shooting)",
           pi->name, cmd_fmt(sp->from, a, sizeof a), cmd_fmt(sp->to, b, sizeof b), pi->unit,
           sp->dirs == SS_FOLLOW_BOTH ? "up, then down" : sp->dirs == SS_FOLLOW_UP ? "up" : "down",
           sp->att.t_transient);
@@ -123,9 +123,9 @@ static void print_follow(cmd_session *s, const ss_follow_spec *sp, const ss_foll
             pi->name, p0->x, c1[0], p1->a.kind == SS_ATT_CYCLE ? " " : "",
             p1->a.kind == SS_ATT_CYCLE ? c1[1] : "", p1->x, pi->unit);
   }
-  fprintf(s->out, "  (period of a stable cycle found by shooting from the transient's end; "
-                  "w1: its range; dMshaft: the\n  axle torque's range; |mu|: the largest free "
-                  "Floquet multiplier)\n");
+  cmd_say(s, 2, "(period of a stable cycle found by shooting from the transient's end; w1: "
+                "its range; dMshaft: the axle torque's range; |mu|: the largest free Floquet "
+                "multiplier)");
 }
 
 int cmd_sweep_follow(cmd_session *s, int argc, char **argv) {

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmd_args.h"
 #include "cmd.h"
 #include "stickslip/analysis.h"
 #include "stickslip/io.h"
@@ -236,7 +237,8 @@ static int cmd_friction(cmd_session *s, int argc, char **argv) {
   const ss_law *law = ss_law_get(p);
   char d[400], list[128];
   law->describe(p, d, sizeof d);
-  fprintf(s->out, "friction law: %s -- %s\n  %s\n", law->name, law->title, d);
+  cmd_say(s, 0, "friction law: %s -- %s", law->name, law->title);
+  cmd_say(s, 2, "%s", d);
   fprintf(s->out, "  treatment at zero slip: %s (%s)\n", ss_friction_label(p),
           ss_friction_modes(p) ? "stick/slip modes, static bound r Q tau(0+)"
                                : "no stuck mode: the law passes through zero slip");
@@ -252,9 +254,9 @@ static int cmd_friction(cmd_session *s, int argc, char **argv) {
   ss_characteristic c;
   ss_error e;
   if (ss_characteristic_compute(p, SS_CHAR_EXACT, NULL, &c, &e) == SS_OK)
-    fprintf(s->out,
-            "  maximum tau_M = %.6g at s_M = %.6g m/s; inflection at s_I = %.6g m/s "
-            "(characteristic shows the construction)\n",
+    cmd_say(s, 2,
+            "maximum tau_M = %.6g at s_M = %.6g m/s; inflection at s_I = %.6g m/s "
+            "(characteristic shows the construction)",
             c.tau_M, c.s_M, c.s_I);
   else
     fprintf(s->out, "  construction: %s\n", e.msg);

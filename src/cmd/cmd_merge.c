@@ -345,7 +345,9 @@ static const cmd_def cmds[] = {
      "no command or parameters: write the shards as JSON.\n"
      "scripts/slurm-sweep submits the shards as a Slurm array job and merges them.\n"
      "Example:\n"
-     "  sweep M0 15000 16000 4 shard 1/2 to p1.json; sweep M0 15000 16000 4 shard 2/2 to p2.json; merge p1.json p2.json to all.csv\n",
+     "  sweep M0 15000 16000 4 shard 1/2 to p1.json\n"
+     "  sweep M0 15000 16000 4 shard 2/2 to p2.json\n"
+     "  merge p1.json p2.json to all.csv\n",
      cmd_merge, NULL, CMD_ARG_FILE, merge_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

@@ -86,13 +86,14 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
     "=to file", curve_opts,                                                                   \
     "  plot characteristic to FILE   friction torque against the wheel rate (rad/s)\n"        \
     "      with M, I, R, the tangent at I, the line RM, v/r, the motor line of the\n"         \
-    "      current M0, Km and the equilibria (filled stable, open unstable).  Figs 2bis, 5.\n") \
+    "      current M0, Km and the equilibria (filled stable, open unstable).\n"              \
+    "      Figs 2bis, 5.\n")                                                                  \
   K("friction", NULL, "plot friction takes no series: `plot friction to FILE`", plot_friction, \
     "plot friction to FILE [size WxH] [dpi D] [range S0 S1] [title TEXT]", "=to file",        \
     curve_opts,                                                                               \
     "  plot friction to FILE     the law tau(s), s in m/s, with its odd extension and\n"      \
-    "      the jump at s = 0 (default -0.5 to 2 m/s; `range -0.01 0.1` to see the rise).\n"   \
-    "      Fig 4.\n")                                                                         \
+    "      the jump at s = 0 (default -0.5 to 2 m/s; `range -0.01 0.1` to see the\n"         \
+    "      rise).  Fig 4.\n")                                                                 \
   K("sweep", NULL, "usage: plot sweep to FILE [series NAME]", plot_sweep,                     \
     "plot sweep to FILE [series NAME] [size WxH] [dpi D] [title TEXT]", "=to file",           \
     sweep_fig_opts,                                                                           \
@@ -109,10 +110,11 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
   K("branch", NULL, "usage: plot branch to FILE", plot_branch,                                \
     "plot branch to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,           \
     "  plot branch to FILE       the bifurcation diagram: the last branch of cycles\n"        \
-    "      (branch cycle; max and min of w1 on each cycle) with the last steady branch\n"     \
-    "      in the same parameter (branch steady; the wheel rate), solid stable, dashed\n"     \
-    "      unstable, switching at the located points; H, LP, NS, LPC, PD, BP and the\n"       \
-    "      event changes marked; below, the largest free Floquet multiplier.\n")              \
+    "      (branch cycle; max and min of w1 on each cycle) with the last steady\n"           \
+    "      branch in the same parameter (branch steady; the wheel rate), solid\n"            \
+    "      stable, dashed unstable, switching at the located points; H, LP, NS, LPC,\n"      \
+    "      PD, BP and the event changes marked; below, the largest free Floquet\n"          \
+    "      multiplier.\n")                                                                    \
   K("multipliers", NULL, "usage: plot multipliers to FILE", plot_multipliers,                 \
     "plot multipliers to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,      \
     "  plot multipliers to FILE  the Floquet multipliers in the complex plane with the\n"     \
@@ -121,9 +123,9 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
     "      branch (branch cycle) when that came later (filled: a stable cycle's).\n")       \
   K("onset", NULL, "usage: plot onset to FILE", plot_onset,                                   \
     "plot onset to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,            \
-    "  plot onset to FILE        the last onset curves (branch onset): the Hopf curve,\n"     \
-    "      the lowest stable cycle, the fold of cycles, the hysteresis band shaded and\n"     \
-    "      the tangent construction's M0.\n")                                                 \
+    "  plot onset to FILE        the last onset curves (branch onset): the Hopf\n"           \
+    "      curve, the lowest stable cycle, the fold of cycles, the hysteresis band\n"        \
+    "      shaded and the tangent construction's M0.\n")                                      \
   K("basin", NULL, "usage: plot basin to FILE [size WxH] [dpi D] [title TEXT]", plot_basin,   \
     "plot basin to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,            \
     "  plot basin to FILE        the last basin: which attractor each start state\n"          \

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmd_args.h"
 #include "cmd.h"
 #include "cmd_journal.h"
 #include "cmd_results.h"
@@ -63,6 +64,26 @@ static const char syntax_help[] =
     "awk), and to - gives its rows as CSV.\n"
     "A file written replaces the old one as the shell's > would (refused without\n"
     "permission to write it; its mode, owner and links kept), and only when complete.\n";
+
+/* "usage: USAGE" filled to CMD_TEXT_WIDTH columns, a long one going on
+ * under its first word, broken only between the [...] groups and words
+ * outside them (an option stays with its value). */
+static void print_usage(cmd_session *s, const char *u) {
+  fprintf(s->out, "usage: ");
+  int col = 7;
+  for (const char *p = u; *p;) {
+    const char *e = p;
+    for (int depth = 0; *e && (depth > 0 || *e != ' '); e++)
+      depth += *e == '[' ? 1 : *e == ']' ? -1 : 0;
+    int len = (int)(e - p);
+    if (col > 7 && col + 1 + len > CMD_TEXT_WIDTH) fprintf(s->out, "\n       "), col = 7;
+    else if (col > 7) fputc(' ', s->out), col++;
+    fprintf(s->out, "%.*s", len, p);
+    col += len;
+    p = *e ? e + 1 : e;
+  }
+  fputc('\n', s->out);
+}
 
 static const char *cmd_name_at(size_t i) { return cmd_at(i)->name; }
 static size_t ncmds(void) {
@@ -171,7 +192,8 @@ static int cmd_help(cmd_session *s, int argc, char **argv) {
   if (!c && !ss_param_find(topic) && !ss_series_find(topic))
     c = cmd_lookup(topic, &amb, list, sizeof list);
   if (c) {
-    fprintf(s->out, "usage: %s\n%s\n", c->usage, c->summary);
+    print_usage(s, c->usage);
+    cmd_print_wrapped(s->out, c->summary, 0, 0, CMD_TEXT_WIDTH);
     ss_sbuf h = SS_SBUF_INIT; /* the help with the options of the command's table */
     cmd_help_text(c, s->width > 0 && s->width < 80 ? s->width : 80, &h);
     print_help(s, ss_sb_str(&h));

@@ -110,9 +110,9 @@ static char *row_text(const ss_sweep_spec *sp, double x2, char *row2, size_t siz
 static void print_fold(cmd_session *s, const ss_sweep_spec *sp, const ss_fold *fd, int dec) {
   char row2[80];
   row_text(sp, fd->x2, row2, sizeof row2);
-  fprintf(s->out,
+  cmd_say(s, 0,
           "Fold of steady states%s: %s = %.*f %s (bracket %.*f .. %.*f, tolerance %g %s): %d "
-          "-> %d states as %s increases\n",
+          "-> %d states as %s increases",
           row2, sp->p1->name, dec, fd->x, sp->p1->unit, dec + 1, fd->lo, dec + 1, fd->hi, fd->tol,
           sp->p1->unit, fd->n_lo, fd->n_hi, sp->p1->name);
   if (fd->npair > 0) {
@@ -134,12 +134,13 @@ static void print_bound(cmd_session *s, const ss_sweep_spec *sp, const ss_bounda
   char row2[80];
   row_text(sp, bd->x2, row2, sizeof row2);
   const ss_sweep_eq *q = &bd->state;
-  fprintf(s->out,
-          "Stability boundary%s: %s = %.*f %s (bracket %.*f .. %.*f, tolerance %g %s, %d "
-          "bisections)\n  state %d (%s %s, s = %.6g m/s%s) %s stability as %s increases: "
-          "a mode at %.3f Hz crosses Re = 0 (max Re %.3g .. %.3g 1/s across the bracket)\n",
+  cmd_say(s, 0, "Stability boundary%s: %s = %.*f %s (bracket %.*f .. %.*f, tolerance %g %s, %d "
+                "bisections)",
           row2, sp->p1->name, dec, bd->x, sp->p1->unit, dec + 1, bd->lo, dec + 1, bd->hi, bd->tol,
-          sp->p1->unit, bd->iterations, bd->state_index + 1, ss_eq_kind_name(q->kind),
+          sp->p1->unit, bd->iterations);
+  cmd_say(s, 2, "state %d (%s %s, s = %.6g m/s%s) %s stability as %s increases: "
+          "a mode at %.3f Hz crosses Re = 0 (max Re %.3g .. %.3g 1/s across the bracket)",
+          bd->state_index + 1, ss_eq_kind_name(q->kind),
           q->kind == SS_EQ_STUCK ? "" : ss_eq_branch_name(q->branch), q->s,
           bd->tracked ? ", the tracked state" : "",
           bd->destabilising ? "loses" : "gains", sp->p1->name, bd->freq, bd->sigma_lo,
@@ -395,18 +396,19 @@ const cmd_result *ana_keep_sweep(cmd_session *s, const ss_sweep_spec *sp,
 }
 
 static void print_sweep_title(cmd_session *s, const ss_sweep_spec *sp, const ss_sweep_result *r) {
-  char a[48], b[48];
-  fprintf(s->out, "Sweep of %s from %s to %s %s (%d points)", sp->p1->name,
-          ss_emit_unit(sp->from1, sp->p1->unit, a, sizeof a),
-          ss_emit_unit(sp->to1, sp->p1->unit, b, sizeof b), sp->p1->unit, sp->n1);
+  char a[48], b[48], t[640];
+  int n = snprintf(t, sizeof t, "Sweep of %s from %s to %s %s (%d points)", sp->p1->name,
+                   ss_emit_unit(sp->from1, sp->p1->unit, a, sizeof a),
+                   ss_emit_unit(sp->to1, sp->p1->unit, b, sizeof b), sp->p1->unit, sp->n1);
   if (sp->p2)
-    fprintf(s->out, " x %s from %s to %s %s (%d)", sp->p2->name,
-            ss_emit_unit(sp->from2, sp->p2->unit, a, sizeof a),
-            ss_emit_unit(sp->to2, sp->p2->unit, b, sizeof b), sp->p2->unit, sp->n2);
+    n += snprintf(t + n, sizeof t - (size_t)n, " x %s from %s to %s %s (%d)", sp->p2->name,
+                  ss_emit_unit(sp->from2, sp->p2->unit, a, sizeof a),
+                  ss_emit_unit(sp->to2, sp->p2->unit, b, sizeof b), sp->p2->unit, sp->n2);
   if (sp->shard_n > 1)
-    fprintf(s->out, ", shard %d of %d: points %zu .. %zu of %zu", sp->shard_k + 1, sp->shard_n,
-            r->first, r->first + r->count - (r->count ? 1 : 0), r->total);
-  fprintf(s->out, "; tracked state: %s\n",
+    n += snprintf(t + n, sizeof t - (size_t)n, ", shard %d of %d: points %zu .. %zu of %zu",
+                  sp->shard_k + 1, sp->shard_n, r->first, r->first + r->count - (r->count ? 1 : 0),
+                  r->total);
+  cmd_say(s, 0, "%s; tracked state: %s", t,
           sp->track == SS_TRACK_LARGEST_SLIP  ? "the sliding state of largest slip"
           : sp->track == SS_TRACK_LEAST_STABLE ? "the least stable"
                                               : "the most stable");

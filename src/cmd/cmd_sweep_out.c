@@ -20,9 +20,9 @@ int cmd_sweep_write(cmd_session *s, int argi, const char *path, int fmt, const s
 /* S, U, . or ? per point, a row of the map per value of the second parameter. */
 static void print_map(cmd_session *s, const ss_sweep_spec *sp, const ss_sweep_result *r) {
   char a[40], b[40];
-  fprintf(s->out,
-          "Stability map (S: a stable steady state exists, U: every state is unstable, . no "
-          "state, ? failed or not computed):\n  %s from %s to %s %s across (%d), %s down\n",
+  cmd_say(s, 0, "Stability map (S: a stable steady state exists, U: every state is unstable, . "
+                "no state, ? failed or not computed):");
+  fprintf(s->out, "  %s from %s to %s %s across (%d), %s down\n",
           sp->p1->name, ss_emit_unit(sp->from1, sp->p1->unit, a, sizeof a),
           ss_emit_unit(sp->to1, sp->p1->unit, b, sizeof b), sp->p1->unit, sp->n1, sp->p2->name);
   int cur = -1;
@@ -54,11 +54,11 @@ void ana_print_sweep(cmd_session *s, const ss_sweep_spec *sp, const ss_sweep_res
   }
   cmd_table_show(s, &et.t, 2);
   emit_table_free(&et);
-  fprintf(s->out, "  (slip, sigma, f: the tracked state's; verdict: stable when any state is stable,\n"
-                  "  the note names it when it is not the tracked one)\n");
+  cmd_say(s, 2, "(slip, sigma, f: the tracked state's; verdict: stable when any state is "
+                "stable, the note names it when it is not the tracked one)");
   if (sp->transient)
-    fprintf(s->out, "  (min/max and stuck fractions after t = %g s of each %g s transient; "
-                    "period * = not converged)\n",
+    cmd_say(s, 2, "(min/max and stuck fractions after t = %g s of each %g s transient; "
+                  "period * = not converged)",
             sp->t_settle, sp->t_end);
   if (sp->p2 && sp->n1 <= 60) print_map(s, sp, r);
 }

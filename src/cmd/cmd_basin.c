@@ -283,10 +283,8 @@ static const cmd_def cmds[] = {
      "plot basin to FILE draws the map with a legend of the categories.  Ctrl-C stops\n"
      "and keeps the points done.\n"
      "Example:\n"
-     "  set M0 15000\n"
-     "  basin twist -0.003 0.005 3 w1 2.8 3.4 2 around steady transient 1\n"
-     "  set M0 15650; limitcycle; set M0 15000\n"
-     "  basin twist -0.003 0.005 5 w1 2.6 3.8 3 around cycle to basin.csv\n",
+     "  set M0 15000; basin twist -3e-3 5e-3 3 w1 2.8 3.4 2 around steady transient 1\n"
+     "  limitcycle; basin twist -3e-3 5e-3 5 w1 2.6 3.8 3 around cycle to basin.csv\n",
      cmd_basin, NULL, CMD_ARG_NONE, basin_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

@@ -246,6 +246,33 @@ void cmd_table_print(const cmd_table *t, FILE *f, int indent) {
   }
 }
 
+/* The widest line cmd_table_print writes (column widths wd): a line ends
+ * at its last non-empty cell, a right-aligned one at its column's end. */
+static int printed_width(const cmd_table *t, const int *wd, int nc, int indent) {
+  int widest = 0;
+  for (int i = -1; i < t->nrows; i++) {
+    char *const *r = i < 0 ? NULL : t->cells + i * t->ncols;
+    if (r && r[0] && r[0][0] == '\1') continue;
+    int last = nc - 1;
+    while (last > 0 && r && (!r[last] || !*r[last])) last--;
+    int w = indent;
+    for (int j = 0; j < last; j++) w += wd[j] + 2;
+    int right = t->align && t->align[last] == 'r';
+    if (right) w += wd[last];
+    else if (r) w += r[last] ? width(r[last]) : 0;
+    else {
+      char head[96];
+      if (t->unit && t->unit[last] && *t->unit[last])
+        snprintf(head, sizeof head, "%s [%s]", t->head[last], t->unit[last]);
+      else
+        snprintf(head, sizeof head, "%s", t->head[last]);
+      w += width(head);
+    }
+    if (w > widest) widest = w;
+  }
+  return widest;
+}
+
 void cmd_table_show(cmd_session *s, const cmd_table *t, int indent) {
   int nc = t->ncols < 64 ? t->ncols : 64;
   int wd[64] = {0}, total = indent;
@@ -267,9 +294,10 @@ void cmd_table_show(cmd_session *s, const cmd_table *t, int indent) {
     cmd_table_print(t, s->out, indent);
     /* not at a terminal: one row per line however wide (grep, awk), and a
      * table wider than 80 columns says so */
-    if (s->width <= 0 && total > CMD_TEXT_WIDTH)
+    int widest = s->width <= 0 ? printed_width(t, wd, nc, indent) : 0;
+    if (widest > CMD_TEXT_WIDTH)
       fprintf(s->out, "%*s(%d columns wide: a row per line when not at a terminal, for grep and "
-                      "awk)\n", indent, "", total);
+                      "awk)\n", indent, "", widest);
     return;
   }
   /* Blocks of columns 0, a..b-1 that fit, one after the other. */

@@ -46,7 +46,7 @@ void cmd_print_run_summary(cmd_session *s) {
     }
   }
   const ss_stats *st = &r->st;
-  cmd_say(s, 2, "integrator: %ld steps, %ld rhs, %ld Jacobians, %ld restarts (stats lists all)",
+  fprintf(s->out, "  integrator: %ld steps, %ld rhs, %ld Jacobians, %ld restarts (see stats)\n",
           st->steps, st->rhs_evals, st->jac_evals, st->restarts);
 }
 

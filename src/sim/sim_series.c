@@ -69,7 +69,7 @@ static const ss_series_info reg[] = {
     {"Wtrac", "J", "W<sub>trac</sub>", "traction work delivered to the vehicle, Wf - Dslip", f_Wt},
     {"Ekin", "J", "E<sub>kin</sub>", "kinetic energy of the drive", f_Ek},
     {"Epot", "J", "E<sub>el</sub>", "elastic energy of the two shafts", f_Ep},
-    {"Ebal", "J", "\u0394E", "energy balance residual Wm - Wf - (E - E(0)), 0 up to solver error", f_Ebal},
+    {"Ebal", "J", "\u0394E", "energy balance Wm - Wf - (E - E(0)): zero up to solver error", f_Ebal},
 };
 
 size_t ss_series_count(void) { return sizeof reg / sizeof reg[0]; }

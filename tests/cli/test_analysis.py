@@ -170,7 +170,7 @@ for i, s in enumerate(J["states"]):
 rc, out, err = ev("set M0 2000 Km -1000; equilibria")
 # margin r Q tau0 - (u/2) M0 = 5125 - 3650 Nm
 check(re.search(r"^\s+1\s+stuck\s", out, re.M) is not None and
-      "static margin r Q tau0 - (u/2)|M0| = 1475.0 Nm" in out,
+      "static margin r Q tau0 - (u/2)|M0| = 1475.0 Nm" in " ".join(out.split()),
       f"M0 = 2000: the stuck state with its margin: {out!r}")
 # none: a motor stronger than any friction (u/2 M0 above r Q tau_max, Km = 0)
 rc, out, err = ev("set M0 40000 Km 0; equilibria")
@@ -516,9 +516,10 @@ if J:
 rc, out, err = ev("set Km -2000; sweep M0 8000 10000 9")
 eq(rc, 0, "fold sweep: status")
 check("Stability boundary" not in out, f"a fold reported as a stability boundary:\n{out}")
-m = re.search(r"Fold of steady states: M0 = (\S+) Nm .*: 1 -> 3 states as M0 increases\n"
-              r"  the pair that appears: forward descending, s = (\S+) m/s, unstable; "
-              r"forward descending, s = (\S+) m/s, unstable", out)
+# prose is filled to 80 columns: matched with the lines joined
+m = re.search(r"Fold of steady states: M0 = (\S+) Nm .*?: 1 -> 3 states as M0 increases "
+              r"the pair that appears: forward descending, s = (\S+) m/s, unstable; "
+              r"forward descending, s = (\S+) m/s, unstable", " ".join(out.split()))
 check(m is not None, f"the fold and its pair are printed:\n{out}")
 if m:
     near(float(m.group(1)), 9154.515, 1e-3, "the fold")
@@ -539,8 +540,8 @@ folds = [float(x) for x in re.findall(r"Fold of steady states: M0 = (\S+) Nm", o
 eq(len(folds), 2, "Km -5000: two folds")
 if folds:
     near(folds[0], 13459.96, 0.01, "Km -5000: the fold")
-m = re.findall(r"Stability boundary: M0 = (\S+) Nm.*\n  state 1 \(forward descending, s = \S+ m/s\) "
-               r"loses stability", out)
+m = re.findall(r"Stability boundary: M0 = (\S+) Nm \([^)]*\) state 1 \(forward descending, "
+               r"s = \S+ m/s\) loses stability", " ".join(out.split()))
 eq(len(m), 1, "Km -5000: one boundary, of state 1")
 if m:
     near(float(m[0]), 14481.15, 0.01, "Km -5000: the Hopf point")

@@ -33,7 +33,7 @@ def modes(out, which):
 
 st, out, err = ev("drive show")
 eq(st, 0, "drive show status")
-check("the session's drive" in out, "drive show names the session's drive")
+check("the session's drive" in " ".join(out.split()), "drive show names the session's drive")
 f = modes(out, "sliding")
 eq(len(f), 2, f"two free modes of the paper's drive:\n{out}")
 check(f and abs(f[0] - 19.6152) < 1e-4 and abs(f[1] - 47.7832) < 1e-4, f"paper modes {f}")

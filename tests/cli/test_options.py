@@ -44,7 +44,12 @@ for c in table:
     commands_on_table.append(c["name"])
     rc, helptext, err = ev("help " + c["name"])
     eq(rc, 0, f"help {c['name']}")
-    usage = helptext.splitlines()[0]
+    hl = helptext.splitlines()
+    usage = hl[0]  # a long usage goes on under its first word
+    for l in hl[1:]:
+        if not l.startswith("       "):
+            break
+        usage += " " + l.strip()
     all_opts = {o["name"] for s in syn for o in s["options"]}
     subs = {s["sub"] for s in c["syntax"] if s["sub"]}
     # usage: names every option, and no keyword the table does not have

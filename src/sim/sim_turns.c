@@ -151,24 +151,22 @@ static int stationary(ssi_turns *tr, const ss_integrator *it, size_t i, double t
 
 /* ---- integrals ---------------------------------------------------------------- */
 
-/* Adds to v the integrals over [a, b] of the current step (5-point
- * Gauss-Legendre on the dense output: exact for the step's polynomial up to
- * degree 9). */
+/* The integrated series at time t of the current step (state y). */
+static void int_values(const ssi_turns *tr, double t, const double *y, const int *mode, double *f) {
+  for (int j = 0; j < tr->niidx; j++) f[j] = value(tr, ss_series_at((size_t)tr->iidx[j]), t, y, mode);
+}
+
+/* Adds to v the integrals over [a, b] of the current step by Simpson's rule
+ * on the dense output (exact for cubics; the step's ends are evaluated
+ * once, shared with the next step: one more state per step, a twentieth of
+ * a run's time): fa, fb the series at a and b. */
 static int integrate(const ssi_turns *tr, const ss_integrator *it, double a, double b,
-                     const int *mode, double *v) {
-  static const double node[5] = {-0.9061798459386639928, -0.5384693101056830910, 0,
-                                 0.5384693101056830910, 0.9061798459386639928},
-                      weight[5] = {0.2369268850561890875, 0.4786286704993664680,
-                                   0.5688888888888888889, 0.4786286704993664680,
-                                   0.2369268850561890875};
+                     const double *fa, const double *fb, const int *mode, double *v) {
   if (!(b > a)) return SS_OK;
-  double h = 0.5 * (b - a), c = 0.5 * (a + b), y[SS_NY];
-  for (int q = 0; q < 5; q++) {
-    double t = c + h * node[q];
-    if (ss_integrator_dky(it, t, 0, y)) return SS_ESOLVER;
-    for (int j = 0; j < tr->niidx; j++)
-      v[j] += h * weight[q] * value(tr, ss_series_at((size_t)tr->iidx[j]), t, y, mode);
-  }
+  double m = 0.5 * (a + b), y[SS_NY], fm[SSI_INT_MAX];
+  if (ss_integrator_dky(it, m, 0, y)) return SS_ESOLVER;
+  int_values(tr, m, y, mode, fm);
+  for (int j = 0; j < tr->niidx; j++) v[j] += (b - a) / 6 * (fa[j] + 4 * fm[j] + fb[j]);
   return SS_OK;
 }
 
@@ -186,11 +184,11 @@ static void keep_integrals(ssi_turns *tr, const double *v) {
   }
 }
 
-/* The integrals over the step [t0, t1], and up to every grid time in it:
- * each from the step's start, so that the step's own integral (and the sum
- * of them) does not depend on where the grid cuts it. */
+/* The integrals over the step [t0, t1] (y1 the state at t1), and up to
+ * every grid time in it: each from the step's start, so that the step's own
+ * integral (and the sum of them) does not depend on where the grid cuts it. */
 static int integrals_step(ssi_turns *tr, const ss_integrator *it, double t0, double t1,
-                          const int *mode) {
+                          const double *y1, const int *mode) {
   if (tr->niidx == 0) return SS_OK;
   ss_turns *u = &tr->turns[tr->iidx[0]];
   if (!tr->int_on) { /* the run's start: grid point 0 */
@@ -202,18 +200,31 @@ static int integrals_step(ssi_turns *tr, const ss_integrator *it, double t0, dou
     }
     keep_integrals(tr, tr->c_v);
   }
-  double a = fmax(tr->c_t, t0);
+  double a = fmax(tr->c_t, t0), y[SS_NY], fa[SSI_INT_MAX], fb[SSI_INT_MAX];
+  if (tr->have_end && a == tr->c_t) {
+    memcpy(fa, tr->f_end, sizeof fa);
+  } else { /* after an event: the values in the step's own mode */
+    if (ss_integrator_dky(it, a, 0, y)) return SS_ESOLVER;
+    int_values(tr, a, y, mode, fa);
+  }
   for (;;) {
-    double tk = u->ci_t0 + (double)u->ci_n * u->ci_dt, v[SSI_INT_MAX];
+    double tk = u->ci_t0 + (double)u->ci_n * u->ci_dt, v[SSI_INT_MAX], fk[SSI_INT_MAX];
     if (!(tk <= t1)) break;
+    if (ss_integrator_dky(it, tk, 0, y)) return SS_ESOLVER;
+    int_values(tr, tk, y, mode, fk);
     memcpy(v, tr->c_v, sizeof v);
-    int rc = integrate(tr, it, a, tk, mode, v);
+    int rc = integrate(tr, it, a, tk, fa, fk, mode, v);
     if (rc) return rc;
     keep_integrals(tr, v);
     if (tr->nomem) return SS_ENOMEM;
   }
-  int rc = integrate(tr, it, a, t1, mode, tr->c_v);
-  tr->c_t = fmax(tr->c_t, t1);
+  int_values(tr, t1, y1, mode, fb);
+  int rc = integrate(tr, it, a, t1, fa, fb, mode, tr->c_v);
+  if (t1 >= tr->c_t) {
+    tr->c_t = t1;
+    memcpy(tr->f_end, fb, sizeof fb);
+    tr->have_end = 1;
+  }
   return rc;
 }
 
@@ -250,7 +261,7 @@ int ssi_turns_step(ssi_turns *tr, const ss_integrator *it, double t0, double t1,
     /* the step's end: kept until a later point shows it is no reversal */
     add_point(tr, i, t1, v);
   }
-  int rc = integrals_step(tr, it, t0, t1, mode);
+  int rc = integrals_step(tr, it, t0, t1, y, mode); /* y: the state at t1 */
   if (rc) return rc;
   return tr->nomem ? SS_ENOMEM : SS_OK;
 }
@@ -264,6 +275,7 @@ int ssi_turns_event(ssi_turns *tr, double t, const double *yb, const double *ya,
     add_point(tr, i, t, value(tr, si, t, ya, ma));
   }
   tr->have_last = 0;
+  tr->have_end = 0; /* the series may jump: the next step evaluates its start */
   return tr->nomem ? SS_ENOMEM : SS_OK;
 }
 

@@ -22,6 +22,8 @@ typedef struct ssi_turns {
   int int_on;       /* the first step has set the lattice's start */
   double c_t;       /* the integrals are up to this time */
   double c_v[SSI_INT_MAX];
+  int have_end;     /* f_end holds the series at c_t in the current mode (no event since) */
+  double f_end[SSI_INT_MAX];
   int nomem;
 } ssi_turns;
 

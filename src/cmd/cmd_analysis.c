@@ -135,7 +135,7 @@ static const cmd_def cmds[] = {
      "  sweep M0 14000 17000 4 Km -12000 -8000 3 threads 2\n"
      "  sweep M0 15000 17000 3 transient 2 settle 1 series w1 Mshaft to sweep.csv\n"
      "  sweep M0 15000 15100 2 follow up transient 1\n"
-     "  sweep M0 15140 15240 5 peaks w1 returns 16 transient 2; plot sweep to orbits.png\n",
+     "  sweep M0 15140 15240 5 peaks w1 returns 16 transient 2; plot sweep to o.png\n",
      cmd_sweep, NULL, CMD_ARG_PARAM, sweep_syntax},
     {"fatigue",
      "fatigue [SERIES] [cycle|run|from T0 to T1] [k K] [Sref MPA] [Nref N] [d METRES] "

@@ -117,10 +117,11 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
     "      multiplier.\n")                                                                    \
   K("multipliers", NULL, "usage: plot multipliers to FILE", plot_multipliers,                 \
     "plot multipliers to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,      \
-    "  plot multipliers to FILE  the Floquet multipliers in the complex plane with the\n"     \
-    "      unit circle: of the last limit cycle (limitcycle; the free ones filled,\n"        \
-    "      the locked zeros and the trivial 1 marked), or of every cycle of the last\n"      \
-    "      branch (branch cycle) when that came later (filled: a stable cycle's).\n")       \
+    "  plot multipliers to FILE  the Floquet multipliers in the complex plane with\n"       \
+    "      the unit circle: of the last limit cycle (limitcycle; the free ones\n"           \
+    "      filled, the locked zeros and the trivial 1 marked), or of every cycle of\n"       \
+    "      the last branch (branch cycle) when that came later (filled: a stable\n"          \
+    "      cycle's).\n")                                                                      \
   K("onset", NULL, "usage: plot onset to FILE", plot_onset,                                   \
     "plot onset to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,            \
     "  plot onset to FILE        the last onset curves (branch onset): the Hopf\n"           \

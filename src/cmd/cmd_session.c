@@ -76,6 +76,19 @@ static void print_usage(cmd_session *s, const char *u) {
     for (int depth = 0; *e && (depth > 0 || *e != ' '); e++)
       depth += *e == '[' ? 1 : *e == ']' ? -1 : 0;
     int len = (int)(e - p);
+    /* a word too long for a line (plot's kinds a|b|c...): up to a | that fits */
+    if (len > CMD_TEXT_WIDTH - 7 - (col > 7 ? col + 1 - 7 : 0)) {
+      int room = CMD_TEXT_WIDTH - (col > 7 ? col + 1 : col), cut = 0;
+      for (int k = 0; k < len && k < room; k++)
+        if (p[k] == '|') cut = k + 1;
+      if (cut > 0) {
+        if (col > 7) fputc(' ', s->out), col++;
+        fprintf(s->out, "%.*s\n       ", cut, p);
+        col = 7;
+        p += cut;
+        continue;
+      }
+    }
     if (col > 7 && col + 1 + len > CMD_TEXT_WIDTH) fprintf(s->out, "\n       "), col = 7;
     else if (col > 7) fputc(' ', s->out), col++;
     fprintf(s->out, "%.*s", len, p);

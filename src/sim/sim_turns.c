@@ -58,29 +58,35 @@ ss_turns *ssi_turns_take(ssi_turns *tr) {
   return t;
 }
 
-/* Appends (t, v), keeping only reversals: a value equal to the last one, or
- * one that goes on in the last point's direction, replaces nothing or the
- * last point. */
+/* Appends (tt, vv) to the points t, v (n of them, room for cap), keeping
+ * only reversals: a value equal to the last one, or one that goes on in the
+ * last point's direction, replaces nothing or the last point.  -1: out of
+ * memory. */
+static int push(double **t, double **v, size_t *n, size_t *cap, double tt, double vv) {
+  if (*n > 0 && vv == (*v)[*n - 1]) return 0;
+  if (*n >= 2 && ((*v)[*n - 1] - (*v)[*n - 2]) * (vv - (*v)[*n - 1]) > 0) {
+    (*t)[*n - 1] = tt, (*v)[*n - 1] = vv;
+    return 0;
+  }
+  if (*n == *cap) {
+    size_t nc = *cap ? 2 * *cap : 16;
+    double *a = realloc(*t, nc * sizeof *a);
+    if (!a) return -1;
+    *t = a;
+    double *b = realloc(*v, nc * sizeof *b);
+    if (!b) return -1;
+    *v = b;
+    *cap = nc;
+  }
+  (*t)[*n] = tt, (*v)[*n] = vv;
+  (*n)++;
+  return 0;
+}
+
+/* The same for series i's record (a non-finite value is not kept). */
 static void add_point(ssi_turns *tr, size_t i, double t, double v) {
   ss_turns *s = &tr->turns[i];
-  if (!isfinite(v)) return;
-  if (s->n > 0 && v == s->v[s->n - 1]) return;
-  if (s->n >= 2 && (s->v[s->n - 1] - s->v[s->n - 2]) * (v - s->v[s->n - 1]) > 0) {
-    s->t[s->n - 1] = t, s->v[s->n - 1] = v;
-    return;
-  }
-  if (s->n == s->cap) {
-    size_t nc = s->cap ? 2 * s->cap : 16;
-    double *a = realloc(s->t, nc * sizeof *a);
-    if (!a) { tr->nomem = 1; return; }
-    s->t = a;
-    double *b = realloc(s->v, nc * sizeof *b);
-    if (!b) { tr->nomem = 1; return; }
-    s->v = b;
-    s->cap = nc;
-  }
-  s->t[s->n] = t, s->v[s->n] = v;
-  s->n++;
+  if (isfinite(v) && push(&s->t, &s->v, &s->n, &s->cap, t, v)) tr->nomem = 1;
 }
 
 static double value(const ssi_turns *tr, const ss_series_info *si, double t, const double *y,
@@ -95,11 +101,16 @@ typedef struct probe {
   double h, ya[SS_NY], yb[SS_NY];
 } probe;
 
-static void probe_at(probe *pr, const double *y, const double *yd) {
+/* The state y at time t of the current step (its dense output) and the
+ * probe about it; SS_ESOLVER when the integrator cannot give them. */
+static int probe_at(probe *pr, const ss_integrator *it, double t, double *y) {
+  double yd[SS_NY];
+  if (ss_integrator_dky(it, t, 0, y) || ss_integrator_dky(it, t, 1, yd)) return SS_ESOLVER;
   double n = 0, nd = 0;
   for (int i = 0; i < SS_NX; i++) n += y[i] * y[i], nd += yd[i] * yd[i];
   pr->h = 1e-6 * (sqrt(n) + 1e-3) / (sqrt(nd) + 1e-300);
   for (int i = 0; i < SS_NY; i++) pr->ya[i] = y[i] + pr->h * yd[i], pr->yb[i] = y[i] - pr->h * yd[i];
+  return SS_OK;
 }
 
 static double rate(const ssi_turns *tr, const ss_series_info *si, double t, const probe *pr,
@@ -112,12 +123,11 @@ static double rate(const ssi_turns *tr, const ss_series_info *si, double t, cons
 static int stationary(ssi_turns *tr, const ss_integrator *it, size_t i, double ta, double da,
                       double tb, const int *mode) {
   const ss_series_info *si = ss_series_at(i);
-  double y[SS_NY], yd[SS_NY];
+  double y[SS_NY];
   for (int k = 0; k < BISECT && tb - ta > 1e-15 * fabs(tb) + 1e-300; k++) {
     double tm = 0.5 * (ta + tb);
-    if (ss_integrator_dky(it, tm, 0, y) || ss_integrator_dky(it, tm, 1, yd)) return SS_ESOLVER;
     probe pr;
-    probe_at(&pr, y, yd);
+    if (probe_at(&pr, it, tm, y)) return SS_ESOLVER;
     double dm = rate(tr, si, tm, &pr, mode);
     if (dm == 0) {
       ta = tb = tm;
@@ -135,11 +145,10 @@ static int stationary(ssi_turns *tr, const ss_integrator *it, size_t i, double t
 }
 
 int ssi_turns_step(ssi_turns *tr, const ss_integrator *it, double t0, double t1, const int *mode) {
-  double y[SS_NY], yd[SS_NY];
+  double y[SS_NY];
   if (!tr->have_last) {
-    if (ss_integrator_dky(it, t0, 0, y) || ss_integrator_dky(it, t0, 1, yd)) return SS_ESOLVER;
     probe pr;
-    probe_at(&pr, y, yd);
+    if (probe_at(&pr, it, t0, y)) return SS_ESOLVER;
     for (int j = 0; j < tr->nidx; j++) {
       size_t i = (size_t)tr->idx[j];
       const ss_series_info *si = ss_series_at(i);
@@ -150,9 +159,8 @@ int ssi_turns_step(ssi_turns *tr, const ss_integrator *it, double t0, double t1,
     }
     tr->have_last = 1;
   }
-  if (ss_integrator_dky(it, t1, 0, y) || ss_integrator_dky(it, t1, 1, yd)) return SS_ESOLVER;
   probe pr;
-  probe_at(&pr, y, yd);
+  if (probe_at(&pr, it, t1, y)) return SS_ESOLVER;
   for (int j = 0; j < tr->nidx; j++) {
     size_t i = (size_t)tr->idx[j];
     const ss_series_info *si = ss_series_at(i);
@@ -193,27 +201,6 @@ static int window(const ss_run *run, double ta, double tb, size_t *ka, size_t *k
   if (b < a) return 0;
   *ka = a, *kb = b;
   return 1;
-}
-
-static int push(double **t, double **v, size_t *n, size_t *cap, double tt, double vv) {
-  if (*n > 0 && vv == (*v)[*n - 1]) return 0;
-  if (*n >= 2 && ((*v)[*n - 1] - (*v)[*n - 2]) * (vv - (*v)[*n - 1]) > 0) {
-    (*t)[*n - 1] = tt, (*v)[*n - 1] = vv;
-    return 0;
-  }
-  if (*n == *cap) {
-    size_t nc = *cap ? 2 * *cap : 16;
-    double *a = realloc(*t, nc * sizeof *a);
-    if (!a) return -1;
-    *t = a;
-    double *b = realloc(*v, nc * sizeof *b);
-    if (!b) return -1;
-    *v = b;
-    *cap = nc;
-  }
-  (*t)[*n] = tt, (*v)[*n] = vv;
-  (*n)++;
-  return 0;
 }
 
 int ss_run_reversals(const ss_run *run, const ss_series_info *si, double ta, double tb, double **t,

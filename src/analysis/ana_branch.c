@@ -83,6 +83,10 @@
 #define ON_CURVE 1e-6
 /* The rows of the second parameter at most. */
 #define MAX_ROWS 100000
+/* The first room of a growing list of points (doubled when full): a
+ * branch's or a curve's points, then the special points of the rows. */
+#define POINTS_FIRST 64
+#define SPECIALS_FIRST 32
 
 void ss_branch_opts_default(ss_branch_opts *o) {
   o->h0 = 0.01;
@@ -225,7 +229,7 @@ typedef struct pvec {
 
 static int pvec_push(pvec *a, const ss_branch_point *q) {
   if (a->n == a->cap) {
-    size_t cap = a->cap ? 2 * a->cap : 64;
+    size_t cap = a->cap ? 2 * a->cap : POINTS_FIRST;
     ss_branch_point *v = realloc(a->v, cap * sizeof *v);
     if (!v) return -1;
     a->v = v, a->cap = cap;
@@ -923,7 +927,7 @@ typedef struct c2vec {
 
 static int c2_push(c2ctx *c, c2vec *a, const double z[3]) {
   if (a->n == a->cap) {
-    size_t cap = a->cap ? 2 * a->cap : 64;
+    size_t cap = a->cap ? 2 * a->cap : POINTS_FIRST;
     ss_curve2_point *v = realloc(a->v, cap * sizeof *v);
     if (!v) return -1;
     a->v = v, a->cap = cap;
@@ -1150,7 +1154,7 @@ int ss_branch_bif2(const ss_params *p, const ss_param_info *p1, double from1, do
     for (int i = 0; i < B.nsp; i++) {
       const ss_branch_special *sp = &B.sp[i];
       if (out->n == cap) {
-        cap = cap ? 2 * cap : 32;
+        cap = cap ? 2 * cap : SPECIALS_FIRST;
         ss_bif2_point *nv = realloc(out->pt, cap * sizeof *nv);
         if (!nv) {
           ss_branches_free(&B);

@@ -80,6 +80,25 @@ static void split_help(const char *help, size_t *prose, const char **ex) {
   if (*ex) (*ex)++;
 }
 
+/* A format's way of writing the options of a command or sub-command: the
+ * heading "Options[ of NAME SUB]:" (what comes before it, around NAME SUB
+ * and after it), what opens and closes the list, and one option (m: its
+ * values' name, "" when it takes none; acc: what it accepts). */
+typedef struct opt_format {
+  const char *before, *name_on, *name_off, *after, *open, *close;
+  void (*opt)(FILE *f, const cmd_opt *o, const char *m, const char *acc);
+} opt_format;
+
+static void write_opts(FILE *f, const cmd_def *c, const cmd_syntax *sy, const opt_format *w) {
+  char mb[128], acc[256];
+  fprintf(f, "%sOptions", w->before);
+  if (sy->sub) fprintf(f, " of %s%s %s%s", w->name_on, c->name, sy->sub, w->name_off);
+  fprintf(f, "%s%s", w->after, w->open);
+  for (const cmd_opt *o = sy->opts; o->name; o++)
+    w->opt(f, o, cmd_opt_meta(o, mb, sizeof mb), cmd_opt_accepted(o, acc, sizeof acc));
+  fputs(w->close, f);
+}
+
 /* ---- Markdown ------------------------------------------------------------------------ */
 
 static void md_cell(FILE *f, const char *t) {
@@ -89,22 +108,18 @@ static void md_cell(FILE *f, const char *t) {
   }
 }
 
-static void md_opts(FILE *f, const cmd_def *c, const cmd_syntax *sy) {
-  char mb[128], acc[256];
-  if (sy->sub) fprintf(f, "\nOptions of `%s %s`:\n\n", c->name, sy->sub);
-  else fputs("\nOptions:\n\n", f);
-  fputs("| option | meaning | accepted |\n|---|---|---|\n", f);
-  for (const cmd_opt *o = sy->opts; o->name; o++) {
-    const char *m = cmd_opt_meta(o, mb, sizeof mb);
-    fprintf(f, "| `%s%s", o->name, *m ? " " : "");
-    md_cell(f, m);
-    fputs("` | ", f);
-    md_cell(f, o->help);
-    fputs(" | ", f);
-    md_cell(f, cmd_opt_accepted(o, acc, sizeof acc));
-    fputs(" |\n", f);
-  }
+static void md_opt(FILE *f, const cmd_opt *o, const char *m, const char *acc) {
+  fprintf(f, "| `%s%s", o->name, *m ? " " : "");
+  md_cell(f, m);
+  fputs("` | ", f);
+  md_cell(f, o->help);
+  fputs(" | ", f);
+  md_cell(f, acc);
+  fputs(" |\n", f);
 }
+
+static const opt_format md_opts = {"\n", "`", "`", ":\n\n",
+                                   "| option | meaning | accepted |\n|---|---|---|\n", "", md_opt};
 
 static void write_md(FILE *f) {
   fputs("# stickslip command reference\n\n"
@@ -123,7 +138,7 @@ static void write_md(FILE *f) {
       fprintf(f, "\n### %s\n\n```\n%s\n```\n\n%s.\n\n```text\n%.*s```\n", c->name, c->usage,
               c->summary, (int)n, c->help);
       for (const cmd_syntax *sy = c->syntax; sy && sy->pos; sy++) {
-        if (sy->opts && sy->opts[0].name) md_opts(f, c, sy);
+        if (sy->opts && sy->opts[0].name) write_opts(f, c, sy, &md_opts);
         if (!sy->sub) break;
       }
       if (ex && *ex) fprintf(f, "\nExamples:\n\n```\n%s```\n", ex);
@@ -182,26 +197,19 @@ static void roff_help(FILE *f, const char *t, size_t n) {
   if (nofill) fputs(".fi\n", f);
 }
 
-static void man_opts(FILE *f, const cmd_def *c, const cmd_syntax *sy) {
-  char mb[128], acc[256];
-  if (sy->sub) fprintf(f, ".PP\nOptions of \\fB%s %s\\fR:\n", c->name, sy->sub);
-  else fputs(".PP\nOptions:\n", f);
-  fputs(".RS 4\n", f);
-  for (const cmd_opt *o = sy->opts; o->name; o++) {
-    const char *m = cmd_opt_meta(o, mb, sizeof mb);
-    fputs(".TP\n\\fB", f);
-    roff_s(f, o->name);
-    fputs("\\fR", f);
-    if (*m) fputs(" \\fI", f), roff_s(f, m), fputs("\\fR", f);
-    fputc('\n', f);
-    roff_s(f, o->help ? o->help : "");
-    cmd_opt_accepted(o, acc, sizeof acc);
-    if (*acc && !(o->args && !strcmp(o->args, "choice") && !o->meta))
-      fputs("; accepted ", f), roff_s(f, acc);
-    fputc('\n', f);
-  }
-  fputs(".RE\n", f);
+static void man_opt(FILE *f, const cmd_opt *o, const char *m, const char *acc) {
+  fputs(".TP\n\\fB", f);
+  roff_s(f, o->name);
+  fputs("\\fR", f);
+  if (*m) fputs(" \\fI", f), roff_s(f, m), fputs("\\fR", f);
+  fputc('\n', f);
+  roff_s(f, o->help ? o->help : "");
+  if (*acc && !(o->args && !strcmp(o->args, "choice") && !o->meta))
+    fputs("; accepted ", f), roff_s(f, acc);
+  fputc('\n', f);
 }
+
+static const opt_format man_opts = {".PP\n", "\\fB", "\\fR", ":\n", ".RS 4\n", ".RE\n", man_opt};
 
 static void write_man(FILE *f, const cmd_prog_opt *popts) {
   fprintf(f, ".\\\" Generated from the command table by `stickslip --print-reference man`;\n"
@@ -259,7 +267,7 @@ static void write_man(FILE *f, const cmd_prog_opt *popts) {
       fputs(".\n.RS\n", f);
       roff_help(f, c->help, n);
       for (const cmd_syntax *sy = c->syntax; sy && sy->pos; sy++) {
-        if (sy->opts && sy->opts[0].name) man_opts(f, c, sy);
+        if (sy->opts && sy->opts[0].name) write_opts(f, c, sy, &man_opts);
         if (!sy->sub) break;
       }
       if (ex && *ex) {

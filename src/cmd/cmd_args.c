@@ -88,7 +88,7 @@ int cmd_opt_in_to(cmd_session *s, int argc, char **argv, int i, const char *usag
       int n = cmd_take_to(s, argc, argv, i, of);
       if (n < 0) return CMD_ERR;
       i += n - 1;
-    } else if (strcmp(argv[i], "in") == 0) {
+    } else if (from1 && strcmp(argv[i], "in") == 0) {
       if (i + 2 >= argc) return cmd_fail(s, i, "missing FROM1 TO1 after 'in'; usage: %s", usage);
       if (cmd_arg_double(s, argv, i + 1, "FROM1", from1) ||
           cmd_arg_double(s, argv, i + 2, "TO1", to1))
@@ -101,6 +101,10 @@ int cmd_opt_in_to(cmd_session *s, int argc, char **argv, int i, const char *usag
     }
   }
   return CMD_OK;
+}
+
+int cmd_opt_to(cmd_session *s, int argc, char **argv, int i, const char *usage, out_file *of) {
+  return cmd_opt_in_to(s, argc, argv, i, usage, NULL, NULL, of);
 }
 
 int cmd_progress_on(const cmd_session *s) { return s->err && isatty(fileno(s->err)); }
@@ -196,12 +200,14 @@ int cmd_run_output(cmd_session *s, int rc, double wall, const out_file *of,
   return out_rc;
 }
 
-int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const cmd_result *r,
-                int argc, char **argv) {
+int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const cmd_result_kind *k,
+                void *value, int argc, char **argv) {
+  const cmd_result *r = cmd_result_keep(s, k, NULL, value);
+  if (!r) return cmd_fail(s, -1, "out of memory");
   if (rc == SS_EINTR) {
     cmd_fail(s, -1, "%s", e->msg);
     /* what was computed, or marked as not replayable */
-    if (r) cmd_result_remember_stopped(s, r, argc, argv, NULL);
+    cmd_result_remember_stopped(s, r, argc, argv, NULL);
   } else if (out_rc == CMD_OK) {
     cmd_result_remember(s, r, argc, argv, NULL);
   }

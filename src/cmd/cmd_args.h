@@ -36,9 +36,12 @@ int cmd_arg_shard(cmd_session *s, char **argv, int i, int *k, int *n);
 int cmd_missing_word(cmd_session *s, int argc, int first, const char *const *names, int n,
                      const char *usage, const char *tail);
 /* The options `in FROM1 TO1` (FROM1 < TO1; *from1, *to1 unchanged when not
- * given) and `to FILE`, from word i to the end. */
+ * given; from1 NULL: no `in`) and `to FILE`, from word i to the end; another
+ * word: "unexpected 'x'; usage: USAGE". */
 int cmd_opt_in_to(cmd_session *s, int argc, char **argv, int i, const char *usage, double *from1,
                   double *to1, out_file *of);
+/* Only `to FILE`, from word i to the end (the same messages). */
+int cmd_opt_to(cmd_session *s, int argc, char **argv, int i, const char *usage, out_file *of);
 
 /* A progress line on s->err ("WHAT: 40 of 120 points (33%), 12 s, about 24 s
  * left"), for the library's progress callbacks (user: a cmd_progress): only
@@ -80,13 +83,14 @@ int cmd_run_progress(cmd_session *s, const char *what, void (**progress)(void *,
  * failed, else CMD_OK. */
 int cmd_run_output(cmd_session *s, int rc, double wall, const out_file *of,
                    int (*csv)(FILE *f, void *ctx), int (*json)(FILE *f, void *ctx), void *ctx);
-/* The end of such a command: the library's message when it was stopped
- * (rc SS_EINTR), else the command line remembered for save as the maker of
- * the result r (cmd_results.h) when out_rc is CMD_OK; a stopped one too
- * (cmd_result_remember_stopped).  Returns out_rc. */
-struct cmd_result;
-int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e, const struct cmd_result *r,
-                int argc, char **argv);
+/* The end of such a command: *value kept as the session's result of kind k
+ * (cmd_result_keep, cmd_results.h; CMD_ERR "out of memory" when it cannot
+ * be), then the library's message when it was stopped (rc SS_EINTR), else
+ * the command line remembered for save as the result's maker when out_rc is
+ * CMD_OK; a stopped one too (cmd_result_remember_stopped).  Returns out_rc. */
+struct cmd_result_kind;
+int cmd_run_end(cmd_session *s, int rc, int out_rc, const ss_error *e,
+                const struct cmd_result_kind *k, void *value, int argc, char **argv);
 
 
 /* Shows table t (indent 2), frees it, then prints note on s->out. */
@@ -114,6 +118,8 @@ int cmd_branch_hopf(cmd_session *s, int argc, char **argv);
   {"transient", "num", NULL, "T", help, "s", 0, 1e4, CMD_R_LO | CMD_R_HI | CMD_R_LO_OPEN}
 #define CMD_OPT_SHARD(help) {"shard", "text", NULL, "K/N", help, NULL, 0, 0, 0}
 #define CMD_OPT_TO(help) {"to", "file", NULL, "FILE.csv|FILE.json", help, NULL, 0, 0, 0}
+/* `in FROM1 TO1` of the two-parameter commands (cmd_opt_in_to parses it). */
+#define CMD_OPT_IN(help) {"in", "num num", NULL, "FROM1 TO1", help, NULL, 0, 0, 0}
 
 /* ---- Keyword options ------------------------------------------------------------ */
 

@@ -279,9 +279,7 @@ static int cmd_basin(cmd_session *s, int argc, char **argv) {
   int out_rc = cmd_run_output(s, rc, wall, &of, write_basin_csv, write_basin_json, &fx);
   cmd_res_basin v = {sp, r};
   v.spec.progress = NULL, v.spec.user = NULL, v.spec.stop = NULL;
-  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_basin, NULL, &v);
-  if (!kept) return cmd_fail(s, -1, "out of memory");
-  return cmd_run_end(s, rc, out_rc, &e, kept, argc, argv);
+  return cmd_run_end(s, rc, out_rc, &e, &cmd_kind_basin, &v, argc, argv);
 }
 
 static const cmd_syntax basin_syntax[] = {

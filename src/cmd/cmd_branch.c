@@ -124,24 +124,18 @@ static void print_steady(cmd_session *s, const ss_branches *B, const ss_params *
   }
 }
 
+static const char steady_usage[] = "branch steady PARAM FROM TO [to FILE]";
+
 static int run_steady(cmd_session *s, int argc, char **argv) {
   if (argc < 5)
-    return cmd_fail(s, argc - 1, "missing %s; usage: branch steady PARAM FROM TO [to FILE]",
-                    argc < 3 ? "PARAM" : argc < 4 ? "FROM" : "TO");
+    return cmd_fail(s, argc - 1, "missing %s; usage: %s", argc < 3 ? "PARAM" : argc < 4 ? "FROM" : "TO",
+                    steady_usage);
   const ss_param_info *pi;
   double from, to;
   if (cmd_arg_range(s, argv, 2, &pi, &from, &to)) return CMD_ERR;
   if (cmd_branch_param_ok(s, 2, pi)) return CMD_ERR;
   out_file of = {0};
-  for (int i = 5; i < argc; i++) {
-    if (strcmp(argv[i], "to") == 0) {
-      int n = cmd_take_to(s, argc, argv, i, &of);
-      if (n < 0) return CMD_ERR;
-      i += n - 1;
-    } else {
-      return cmd_fail(s, i, "unexpected '%s'; usage: branch steady PARAM FROM TO [to FILE]", argv[i]);
-    }
-  }
+  if (cmd_opt_to(s, argc, argv, 5, steady_usage, &of)) return CMD_ERR;
   ss_params tp = s->p;
   ss_error e = {0, ""};
   if (ss_param_set(&tp, pi, from, &e) || ss_param_set(&tp, pi, to, &e))
@@ -185,9 +179,8 @@ static const cmd_opt steady_opts[] = {
     CMD_OPT_TO(".csv: every point of the branches; .json: everything, with the eigenvectors"),
     CMD_OPT_END};
 static const cmd_opt hopf_opts[] = {
-    {"in", "num num", NULL, "FROM1 TO1",
-     "PARAM1's range (FROM1 < TO1; default: a hundredth to ten times its current value)", NULL,
-     0, 0, 0},
+    CMD_OPT_IN("PARAM1's range (FROM1 < TO1; default: a hundredth to ten times its current "
+               "value)"),
     CMD_OPT_TO(".csv: every special point of the rows; .json: everything, with the points of "
                "the continued curves"),
     CMD_OPT_END};
@@ -201,9 +194,8 @@ static const cmd_opt cycle_opts[] = {
     CMD_OPT_TO(".csv: every point of the branch; .json: everything, with the special points"),
     CMD_OPT_END};
 static const cmd_opt onset_opts[] = {
-    {"in", "num num", NULL, "FROM1 TO1",
-     "PARAM1's range for the Hopf point (FROM1 < TO1; default: half to twice its value)", NULL,
-     0, 0, 0},
+    CMD_OPT_IN("PARAM1's range for the Hopf point (FROM1 < TO1; default: half to twice its "
+               "value)"),
     CMD_OPT_TO(".csv: every row; .json: everything, with the points of the continued curves"),
     CMD_OPT_END};
 static const cmd_syntax branch_syntax[] = {{"steady", "bparam num num", NULL, steady_opts},

@@ -240,15 +240,7 @@ static void print_equilibria(cmd_session *s, const ss_equilibria *E, const ss_pa
 
 int cmd_equilibria(cmd_session *s, int argc, char **argv) {
   out_file of = {0};
-  for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "to") == 0) {
-      int n = cmd_take_to(s, argc, argv, i, &of);
-      if (n < 0) return CMD_ERR;
-      i += n - 1;
-    } else {
-      return cmd_fail(s, i, "unexpected '%s'; usage: %s", argv[i], s->cur_cmd->usage);
-    }
-  }
+  if (cmd_opt_to(s, argc, argv, 1, s->cur_cmd->usage, &of)) return CMD_ERR;
   ss_equilibria E;
   ss_error e = {0, ""};
   if (ss_equilibria_find(&s->p, NULL, &E, &e)) return cmd_fail(s, -1, "%s", e.msg);

@@ -130,9 +130,7 @@ int cmd_sweep_follow(cmd_session *s, int argc, char **argv) {
   int out_rc = cmd_run_output(s, rc, wall, &of, write_follow_csv, write_follow_json, &fx);
   cmd_res_follow v = {sp, r};
   v.spec.progress = NULL, v.spec.user = NULL, v.spec.stop = NULL;
-  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_follow, NULL, &v);
-  if (!kept) return cmd_fail(s, -1, "out of memory");
-  return cmd_run_end(s, rc, out_rc, &e, kept, argc, argv);
+  return cmd_run_end(s, rc, out_rc, &e, &cmd_kind_follow, &v, argc, argv);
 }
 
 /* ---- The result it keeps (cmd_results.h) -------------------------------------- */

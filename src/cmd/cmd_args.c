@@ -103,6 +103,25 @@ int cmd_opt_in_to(cmd_session *s, int argc, char **argv, int i, const char *usag
   return CMD_OK;
 }
 
+const char *cmd_sub_usage(const cmd_session *s, const char *sub, char *buf, size_t size) {
+  const char *u = s->cur_cmd ? s->cur_cmd->usage : "";
+  size_t nl = strlen(s->cur_cmd ? s->cur_cmd->name : ""), sl = strlen(sub);
+  for (const char *f = u; f && *f;) {
+    const char *bar = strstr(f, " | ");
+    size_t len = bar ? (size_t)(bar - f) : strlen(f);
+    if (len > nl + sl + 1 && strncmp(f, s->cur_cmd->name, nl) == 0 && f[nl] == ' ' &&
+        strncmp(f + nl + 1, sub, sl) == 0 && f[nl + 1 + sl] == ' ') {
+      const char *note = strstr(f, "  (");
+      if (note && note < f + len) len = (size_t)(note - f);
+      snprintf(buf, size, "%.*s", (int)len, f);
+      return buf;
+    }
+    f = bar ? bar + 3 : NULL;
+  }
+  snprintf(buf, size, "%s", u);
+  return buf;
+}
+
 int cmd_opt_to(cmd_session *s, int argc, char **argv, int i, const char *usage, out_file *of) {
   return cmd_opt_in_to(s, argc, argv, i, usage, NULL, NULL, of);
 }

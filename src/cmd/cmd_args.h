@@ -40,6 +40,10 @@ int cmd_missing_word(cmd_session *s, int argc, int first, const char *const *nam
  * word: "unexpected 'x'; usage: USAGE". */
 int cmd_opt_in_to(cmd_session *s, int argc, char **argv, int i, const char *usage, double *from1,
                   double *to1, out_file *of);
+/* The usage of sub-command SUB of the running command: the form of its
+ * table usage (forms joined by " | ") that begins "NAME SUB ", without a
+ * trailing "  (note)"; the whole usage when no form does.  Into buf. */
+const char *cmd_sub_usage(const cmd_session *s, const char *sub, char *buf, size_t size);
 /* Only `to FILE`, from word i to the end (the same messages). */
 int cmd_opt_to(cmd_session *s, int argc, char **argv, int i, const char *usage, out_file *of);
 

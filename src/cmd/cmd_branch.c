@@ -124,9 +124,9 @@ static void print_steady(cmd_session *s, const ss_branches *B, const ss_params *
   }
 }
 
-static const char steady_usage[] = "branch steady PARAM FROM TO [to FILE]";
-
 static int run_steady(cmd_session *s, int argc, char **argv) {
+  char steady_usage[160];
+  cmd_sub_usage(s, "steady", steady_usage, sizeof steady_usage);
   if (argc < 5)
     return cmd_fail(s, argc - 1, "missing %s; usage: %s", argc < 3 ? "PARAM" : argc < 4 ? "FROM" : "TO",
                     steady_usage);

@@ -100,8 +100,8 @@ static int parse_cycle(cmd_session *s, int argc, char **argv, int first, const s
       if (n < 0) return CMD_ERR;
       i += n - 1;
     } else {
-      return cmd_fail(s, i, "unexpected '%s'; usage: branch cycle PARAM TO [from LABEL|hopf] "
-                            "[points N] [to FILE.csv|FILE.json]", argv[i]);
+      char u[160];
+      return cmd_fail(s, i, "unexpected '%s'; usage: %s", argv[i], cmd_sub_usage(s, "cycle", u, sizeof u));
     }
   }
   return CMD_OK;

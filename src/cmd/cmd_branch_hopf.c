@@ -36,9 +36,9 @@ typedef struct hopf_args {
   out_file of;
 } hopf_args;
 
-static const char hopf_usage[] = "branch hopf PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]";
-
 static int parse_hopf(cmd_session *s, int argc, char **argv, hopf_args *h) {
+  char hopf_usage[160];
+  cmd_sub_usage(s, "hopf", hopf_usage, sizeof hopf_usage);
   static const char *const words[] = {"PARAM1", "PARAM2", "FROM2", "TO2", "N2"};
   if (argc < 7) return cmd_missing_word(s, argc, 2, words, 5, hopf_usage, "");
   if (cmd_arg_param(s, argv, 2, &h->p1)) return CMD_ERR;

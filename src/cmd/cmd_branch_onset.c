@@ -30,7 +30,8 @@ typedef struct onset_args {
 } onset_args;
 
 static int parse_onset(cmd_session *s, int argc, char **argv, int first, onset_args *A) {
-  const char *usage = "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]";
+  char usage[160];
+  cmd_sub_usage(s, "onset", usage, sizeof usage);
   static const char *const words[] = {"PARAM1", "PARAM2", "FROM2", "TO2", "N2"};
   if (argc < first + 5)
     return cmd_missing_word(s, argc, first, words, 5, usage,

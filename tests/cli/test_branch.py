@@ -8,7 +8,7 @@ import json
 import os
 import tempfile
 
-from sslib import ev, eq, check, done
+from sslib import ev, eq, check, done, run
 
 TMP = tempfile.mkdtemp()
 
@@ -148,6 +148,23 @@ for cmd, want in [
 ]:
     rc, out, err = ev(cmd)
     check(rc != 0 and want in err, f"{cmd!r}: status {rc}, message {err!r} should say {want!r}")
+
+# every sub-command's usage in its messages is its form of the table's usage
+# (the one the help, doc/commands.md and the manual page show), not a copy:
+# branch cycle's once said [to FILE.csv|FILE.json] where the table says [to FILE]
+rc, ref, err = run("--print-reference", "json")
+eq(rc, 0, "--print-reference json: status")
+table = next(c for c in json.loads(ref)["commands"] if c["name"] == "branch")["usage"]
+forms = {f.split()[1]: f.split("  (")[0] for f in table.split(" | ")}
+eq(sorted(forms), ["cycle", "hopf", "onset", "steady"], "the table's branch forms")
+for cmd, sub in [("branch steady M0 1 2 x", "steady"), ("branch steady M0", "steady"),
+                 ("branch hopf M0 Km 1 2 3 x", "hopf"), ("branch hopf M0", "hopf"),
+                 ("branch onset M0 Km -2 -1 2 x", "onset"), ("branch cycle M0 1 x", "cycle")]:
+    rc, out, err = ev(cmd)
+    line = err.splitlines()[0] if err else ""
+    used = line.split("; usage: ", 1)[1].split(" (e.g.")[0] if "; usage: " in line else None
+    check(rc != 0 and used == forms.get(sub),
+          f"{cmd!r}: usage {used!r}, the table's {forms.get(sub)!r}")
 
 # ---- save replays it ---------------------------------------------------------------------
 spath = os.path.join(TMP, "s.ss")

@@ -11,6 +11,7 @@
 
 #include <ctype.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -43,25 +44,37 @@ static const ss_drive_key vehicle_keys[] = {
     {"C", "Ns^2/m^2", 0, 1e5, 0, "running resistance: quadratic term"},
     {"grade", "permille", -100, 100, 0, "gradient, + uphill"},
 };
-static const ss_drive_key paper_keys[] = {
-    {"tau0", "", 0, 10, 0, "friction coefficient at zero slip"},
-    {"a", "(m/s)^-alpha", 0, 1e3, 0, "amplitude of the slip term"},
-    {"b", "m/s", 0, 1, 1, "slip velocity where the slip term starts"},
-    {"c", "(m/s)^-beta", 0, 1e4, 0, "decay rate of the slip term"},
-    {"alpha", "", 0, 10, 1, "exponent of (s-b)"},
-    {"beta", "", 0, 10, 1, "exponent of s in the decay"},
-    {"delta", "m/s", 0, 1e-3, 0, "width of the C1 blend above b (0 = none)"},
-};
-static const ss_drive_key polach_keys[] = {
-    {"mu0", "", 0, 2, 1, "friction coefficient at zero slip velocity"},
-    {"A", "", 0, 1, 0, "ratio mu(infinite slip) / mu0"},
-    {"B", "s/m", 0, 100, 0, "decay of mu with the slip velocity"},
-    {"kA", "", 0, 1, 1, "reduction factor in the area of adhesion"},
-    {"kS", "", 0, 1, 1, "reduction factor in the area of slip"},
-    {"C", "N/m^3", 0, 1e15, 1, "contact stiffness of the stress gradient"},
-    {"a", "m", 0, 0.1, 1, "longitudinal semi-axis of the contact ellipse"},
-    {"b", "m", 0, 0.1, 1, "lateral semi-axis of the contact ellipse"},
-};
+/* A contact law's keys are its parameters of the table (the law's params
+ * list, ss_law.params), named without the law's prefix (pol_mu0: mu0), with
+ * the table's units and ranges: one copy of them, built on first use. */
+static void law_params(int law, int *n, const ss_param_info **out) {
+  ss_params p;
+  ss_params_default(&p);
+  p.law = law;
+  char names[256];
+  snprintf(names, sizeof names, "%s", ss_law_get(&p)->params);
+  *n = 0;
+  for (char *save = NULL, *w = strtok_r(names, " ", &save); w && *n < SS_DRIVE_LAW_PARS;
+       w = strtok_r(NULL, " ", &save))
+    out[(*n)++] = ss_param_find(w);
+}
+
+static ss_drive_key law_keys[2][SS_DRIVE_LAW_PARS];
+static int law_nkeys[2];
+static pthread_once_t law_keys_once = PTHREAD_ONCE_INIT;
+
+static void law_keys_init(void) {
+  for (int law = SS_DLAW_PAPER; law <= SS_DLAW_POLACH; law++) {
+    const ss_param_info *pi[SS_DRIVE_LAW_PARS];
+    law_params(law, &law_nkeys[law], pi);
+    for (int i = 0; i < law_nkeys[law]; i++) {
+      const char *u = strchr(pi[i]->name, '_');
+      law_keys[law][i] = (ss_drive_key){u ? u + 1 : pi[i]->name, pi[i]->unit, pi[i]->min,
+                                        pi[i]->max, (pi[i]->flags & SS_PF_MIN_OPEN) != 0,
+                                        pi[i]->desc};
+    }
+  }
+}
 
 #define N(a) ((int)(sizeof a / sizeof a[0]))
 /* Key indices used below. */
@@ -81,11 +94,10 @@ const ss_drive_key *ss_drive_keys(int kind, int *n) {
 }
 
 const ss_drive_key *ss_drive_law_keys(int law, int *n) {
-  switch (law) {
-  case SS_DLAW_PAPER: *n = N(paper_keys); return paper_keys;
-  case SS_DLAW_POLACH: *n = N(polach_keys); return polach_keys;
-  default: *n = 0; return NULL;
-  }
+  if (law != SS_DLAW_PAPER && law != SS_DLAW_POLACH) return *n = 0, NULL;
+  pthread_once(&law_keys_once, law_keys_init);
+  *n = law_nkeys[law];
+  return law_keys[law];
 }
 
 static const char *const law_names[] = {"paper", "polach", "table", NULL};
@@ -475,13 +487,19 @@ static int parse_link(const pctx *c, ss_drive *d, const line_toks *lt, int kind)
   return SS_OK;
 }
 
-/* `on INERTIA` after an element's name (contacts, motors). */
-static int on_node(const pctx *c, const ss_drive *d, const line_toks *lt, const char *kind,
-                   const char *name, const char *what, int *node) {
+/* The line of an element placed on an inertia (contacts, motors) up to its
+ * keys: its name (element_start), `on INERTIA` (what: the inertia's role in
+ * the message), then only KEY = VALUE pairs, into p[0 .. *np - 1]. */
+static int placed_start(const pctx *c, const ss_drive *d, const line_toks *lt, int count, int max,
+                        const char *plural, const char *kind, char *name, const char *what,
+                        int *node, kv *p, int *np) {
+  int rc = element_start(c, d, lt, count, max, plural, kind, name);
+  if (rc) return rc;
   if (lt->n < 4 || strcmp(lt->t[2].text, "on") != 0)
     return perr(c, lt->n > 2 ? lt->t[2].col : lt->t[1].col,
                 "%s %s needs its %s: %s %s on INERTIA ...", kind, name, what, kind, name);
-  return node_ref(c, d, &lt->t[3], 0, node);
+  if ((rc = node_ref(c, d, &lt->t[3], 0, node))) return rc;
+  return kv_only(c, lt, 4, p, np);
 }
 
 static const char *const contact_words[] = {"law", "file", NULL};
@@ -497,23 +515,19 @@ static void law_defaults(int law, const char *preset, double *par) {
   const ss_law_preset *q = preset ? ss_law_preset_find(L, preset) : NULL;
   for (int k = 0; q && k < 8 && q->set[k].param; k++)
     *(double *)((char *)&p + ss_param_find(q->set[k].param)->offset) = q->set[k].value;
-  char names[256];
-  snprintf(names, sizeof names, "%s", L->params);
-  int i = 0;
-  for (char *save = NULL, *w = strtok_r(names, " ", &save); w && i < SS_DRIVE_LAW_PARS;
-       w = strtok_r(NULL, " ", &save), i++)
-    par[i] = ss_param_get(&p, ss_param_find(w));
+  const ss_param_info *pi[SS_DRIVE_LAW_PARS];
+  int n;
+  law_params(law, &n, pi);
+  for (int i = 0; i < n; i++) par[i] = ss_param_get(&p, pi[i]);
 }
 
 static int parse_contact(const pctx *c, ss_drive *d, const line_toks *lt) {
   ss_drive_contact ct = {.line = c->line};
-  int rc = element_start(c, d, lt, d->n_contacts, SS_DRIVE_CONTACTS_MAX, "contacts",
-                         "contact", ct.name);
-  if (rc) return rc;
-  if ((rc = on_node(c, d, lt, "contact", ct.name, "wheel", &ct.node))) return rc;
   kv p[TOK_MAX];
   int np;
-  if ((rc = kv_only(c, lt, 4, p, &np))) return rc;
+  int rc = placed_start(c, d, lt, d->n_contacts, SS_DRIVE_CONTACTS_MAX, "contacts", "contact",
+                        ct.name, "wheel", &ct.node, p, &np);
+  if (rc) return rc;
   /* the law first: its parameters are keys of the same line */
   const kv *law = kv_get(p, np, "law");
   if (!law) return perr(c, lt->t[1].col, "contact %s needs law = paper|polach|table "
@@ -559,13 +573,11 @@ static int parse_contact(const pctx *c, ss_drive *d, const line_toks *lt) {
 
 static int parse_motor(const pctx *c, ss_drive *d, const line_toks *lt) {
   ss_drive_motor m = {.converter = -1, .line = c->line};
-  int rc = element_start(c, d, lt, d->n_motors, SS_DRIVE_MOTORS_MAX, "motors",
-                         "motor", m.name);
-  if (rc) return rc;
-  if ((rc = on_node(c, d, lt, "motor", m.name, "inertia", &m.node))) return rc;
   kv p[TOK_MAX];
   int np;
-  if ((rc = kv_only(c, lt, 4, p, &np))) return rc;
+  int rc = placed_start(c, d, lt, d->n_motors, SS_DRIVE_MOTORS_MAX, "motors", "motor", m.name,
+                        "inertia", &m.node, p, &np);
+  if (rc) return rc;
   double vals[2] = {0, 0};
   unsigned seen = 0;
   if ((rc = apply_numbers(c, p, np, motor_keys, N(motor_keys), motor_words, vals, &seen)))

@@ -17,9 +17,8 @@
 /* What each command accepts, word by word (cmd.h), for completion: the
  * option tables the commands parse with (cmd_analysis.h). */
 static const cmd_opt to_opts[] = {
-    {"to", "file", NULL, "FILE.csv|FILE.json",
-     "also writes one row per eigenvalue (.csv) or the states with their eigenvalues (.json)",
-     NULL, 0, 0, 0},
+    CMD_OPT_TO("also writes one row per eigenvalue (.csv) or the states with their eigenvalues "
+               "(.json)"),
     CMD_OPT_END};
 static const cmd_syntax char_syntax[] = {{NULL, "", NULL, ana_char_opts}, {NULL, NULL, NULL, NULL}};
 static const cmd_syntax eq_syntax[] = {{NULL, "", NULL, to_opts}, {NULL, NULL, NULL, NULL}};

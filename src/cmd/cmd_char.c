@@ -67,8 +67,7 @@ const cmd_opt ana_char_opts[CO_N + 1] = {
     [CO_SETMOTOR] = {"setmotor", "", NULL, NULL,
                      "sets M0 and Km to the limiting line (of the exact construction, or the "
                      "paper-rounded one with paper), to run the limiting case", NULL, 0, 0, 0},
-    [CO_TO] = {"to", "file", NULL, "FILE.csv|FILE.json",
-               "also writes the rows (.csv) or everything (.json)", NULL, 0, 0, 0},
+    [CO_TO] = CMD_OPT_TO("also writes the rows (.csv) or everything (.json)"),
     [CO_N] = CMD_OPT_END};
 
 /* The words of characteristic: the variant (-1 both), setmotor and the file. */

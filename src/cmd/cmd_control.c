@@ -35,7 +35,7 @@ static const cmd_opt control_opts[CT_N + 1] = {
     [CT_WINDOW] = {"window", "num num", NULL, "T0 T1",
                    "the figure's time window (default 0 to 2 s, or to T when T < 2 s; "
                    "0 <= T0 < T1 <= T)", NULL, 0, 0, 0},
-    [CT_TO] = {"to", "file", NULL, "FILE.csv|FILE.json", "also writes the table", NULL, 0, 0, 0},
+    [CT_TO] = CMD_OPT_TO("also writes the table"),
     [CT_PLOT] = {"plot", "file", NULL, "FILE",
                  "writes wheel 1's speed and the axle torque of both runs over each other for "
                  "the window (.png, .svg or .pdf)", NULL, 0, 0, 0},

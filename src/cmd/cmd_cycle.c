@@ -133,8 +133,7 @@ const cmd_opt ana_cycle_opts[LO_N + 1] = {
                 "Newton's tolerance, relative to each coordinate's scale on the orbit "
                 "(default 1e-5)",
                 NULL, CMD_OPEN(0, 0.1)},
-    [LO_TO] = {"to", "file", NULL, "FILE.csv|FILE.json",
-               "also writes the series table (.csv) or everything (.json)", NULL, 0, 0, 0},
+    [LO_TO] = CMD_OPT_TO("also writes the series table (.csv) or everything (.json)"),
     [LO_N] = CMD_OPT_END};
 
 typedef struct cycle_args {

@@ -32,9 +32,7 @@ const cmd_opt ana_fatigue_opts[FO_N + 1] = {
               "m", CMD_OPEN(0, 2)},
     [FO_BINS] = {"bins", "whole", NULL, "N", "range bins of the table (default 10)", NULL,
                  CMD_IN(1, 1000)},
-    [FO_TO] = {"to", "file", NULL, "FILE.csv|FILE.json",
-               "also writes the bins (.csv) or everything with every cycle (.json)", NULL, 0, 0,
-               0},
+    [FO_TO] = CMD_OPT_TO("also writes the bins (.csv) or everything with every cycle (.json)"),
     [FO_N] = CMD_OPT_END};
 
 typedef struct fat_args {

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmd_args.h"
 #include "cmd.h"
 #include "stickslip/analysis.h"
 #include "stickslip/io.h"
@@ -217,13 +218,7 @@ static int write_facts_json(FILE *f, void *x) { return write_facts(f, x, OUT_JSO
 /* `friction [to FILE]`: the law in use, its parameters, its bound and its maximum. */
 static int cmd_friction(cmd_session *s, int argc, char **argv) {
   out_file of = {0};
-  for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "to") != 0)
-      return cmd_fail(s, i, "'%s': friction takes only `to FILE.csv|FILE.json`", argv[i]);
-    int used = cmd_take_to(s, argc, argv, i, &of);
-    if (used < 0) return CMD_ERR;
-    i += used - 1;
-  }
+  if (cmd_opt_to(s, argc, argv, 1, s->cur_cmd->usage, &of)) return CMD_ERR;
   const ss_params *p = &s->p;
   law_facts x = {.p = p};
   ss_error ce;
@@ -268,8 +263,7 @@ static int cmd_friction(cmd_session *s, int argc, char **argv) {
 }
 
 static const cmd_opt friction_opts[] = {
-    {"to", "file", NULL, "FILE.csv|FILE.json",
-     "also writes them (.csv; .json with a table's points)", NULL, 0, 0, 0},
+    CMD_OPT_TO("also writes them (.csv; .json with a table's points)"),
     CMD_OPT_END};
 static const cmd_syntax friction_syntax[] = {{NULL, "[", NULL, friction_opts},
                                              {NULL, NULL, NULL, NULL}};

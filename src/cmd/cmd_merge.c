@@ -321,8 +321,7 @@ out:
 }
 
 static const cmd_opt merge_opts[] = {
-    {"to", "file", NULL, "FILE.csv|FILE.json", "also writes the whole sweep (.csv or .json)", NULL,
-     0, 0, 0},
+    CMD_OPT_TO("also writes the whole sweep (.csv or .json)"),
     CMD_OPT_END};
 static const cmd_syntax merge_syntax[] = {{NULL, "file...", NULL, merge_opts},
                                           {NULL, NULL, NULL, NULL}};

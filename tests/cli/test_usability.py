@@ -92,4 +92,13 @@ rc, out, err = ev("set Km -0 M0 -0.0; show Km; show M0")
 check(out.startswith("Km = 0 Nms/rad") and "\nM0 = 0 Nm" in out, f"-0 is 0: {out!r}")
 check("-0" not in out, f"no -0 anywhere: {out!r}")
 
+# ---- a word a command does not take: one message for it, the table's usage ----
+# (friction said "'x': friction takes only `to FILE.csv|FILE.json`", the
+# others "unexpected 'x'; usage: ...")
+for cmd, usage in [("friction", "friction [to FILE.csv|FILE.json]"),
+                   ("equilibria", "equilibria [to FILE.csv|FILE.json]")]:
+    rc, out, err = ev(f"{cmd} x")
+    check(rc != 0 and err.startswith(f"-e:1: {cmd}: unexpected 'x'; usage: {usage}\n"),
+          f"{cmd} x: {rc} {err!r}")
+
 done("test_usability")

@@ -122,6 +122,10 @@ const char *cmd_sub_usage(const cmd_session *s, const char *sub, char *buf, size
   return buf;
 }
 
+const cmd_syntax cmd_syntax_none[] = {{NULL, "", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+const cmd_syntax cmd_syntax_file[] = {{NULL, "file", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+const cmd_syntax cmd_syntax_count[] = {{NULL, "[ num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+
 int cmd_opt_to(cmd_session *s, int argc, char **argv, int i, const char *usage, out_file *of) {
   return cmd_opt_in_to(s, argc, argv, i, usage, NULL, NULL, of);
 }

@@ -122,6 +122,9 @@ int cmd_branch_hopf(cmd_session *s, int argc, char **argv);
   {"transient", "num", NULL, "T", help, "s", 0, 1e4, CMD_R_LO | CMD_R_HI | CMD_R_LO_OPEN}
 #define CMD_OPT_SHARD(help) {"shard", "text", NULL, "K/N", help, NULL, 0, 0, 0}
 #define CMD_OPT_TO(help) {"to", "file", NULL, "FILE.csv|FILE.json", help, NULL, 0, 0, 0}
+/* The syntaxes (cmd.h: completion) of the commands that take no words, one
+ * FILE, or an optional count N; several commands share each. */
+extern const cmd_syntax cmd_syntax_none[], cmd_syntax_file[], cmd_syntax_count[];
 /* `in FROM1 TO1` of the two-parameter commands (cmd_opt_in_to parses it). */
 #define CMD_OPT_IN(help) {"in", "num num", NULL, "FROM1 TO1", help, NULL, 0, 0, 0}
 

@@ -90,8 +90,6 @@ static int report_cmd(cmd_session *s, int argc, char **argv) {
   return CMD_OK;
 }
 
-static const cmd_syntax report_syntax[] = {{NULL, "file", NULL, NULL}, {NULL, NULL, NULL, NULL}};
-
 static const cmd_def cmds[] = {
     {"report", "report FILE[.md|.html]", "write the session's report as Markdown and HTML",
      "report FILE writes FILE.md (figures linked beside it) and FILE.html (figures\n"
@@ -105,7 +103,7 @@ static const cmd_def cmds[] = {
      "Both files are written completely or not at all.\n"
      "Example:\n"
      "  report paper\n",
-     report_cmd, NULL, CMD_ARG_FILE, report_syntax},
+     report_cmd, NULL, CMD_ARG_FILE, cmd_syntax_file},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_report = {"report", "Reports", cmds};

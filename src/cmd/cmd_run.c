@@ -309,8 +309,6 @@ static const cmd_opt run_opts[] = {
      "reached, it is that run, bit for bit (save writes an interrupted run so)", "s", 0, 0, 0},
     CMD_OPT_END};
 static const cmd_syntax run_syntax[] = {{NULL, "num", NULL, run_opts}, {NULL, NULL, NULL, NULL}};
-static const cmd_syntax stats_syntax[] = {{NULL, "", NULL, NULL}, {NULL, NULL, NULL, NULL}};
-static const cmd_syntax events_syntax[] = {{NULL, "[ num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
 static const cmd_syntax export_syntax[] = {{NULL, "file [ series...", NULL, NULL},
                                            {NULL, NULL, NULL, NULL}};
 
@@ -337,14 +335,14 @@ static const cmd_def cmds[] = {
      "restarts, with the end time asked and reached and the wall time.\n"
      "Example:\n"
      "  run 5; stats\n",
-     cmd_stats, NULL, CMD_ARG_NONE, stats_syntax},
+     cmd_stats, NULL, CMD_ARG_NONE, cmd_syntax_none},
     {"events", "events [N]", "the event log of the last run (first N entries)",
      "Lists the events of the last run in time order: time (s), wheel (1 or 2), kind\n"
      "(stick, break-away, through-zero, arm, overshoot) and the modes before and after\n"
      "(backward, stuck, forward).  With N, only the first N.\n"
      "Example:\n"
      "  events 10\n",
-     cmd_events, NULL, CMD_ARG_NONE, events_syntax},
+     cmd_events, NULL, CMD_ARG_NONE, cmd_syntax_count},
     {"export", "export FILE.csv [SERIES...]", "write the last run as CSV",
      "Writes the last run to FILE.csv: a header row of series names, then one row\n"
      "per output time, numbers with round-trip precision (they read back exactly).\n"

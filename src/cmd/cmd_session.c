@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmd_args.h"
 #include "cmd.h"
 #include "cmd_journal.h"
 #include "cmd_results.h"
@@ -277,10 +278,7 @@ static int cmd_version(cmd_session *s, int argc, char **argv) {
 
 static const char *const help_subs[] = {"syntax", NULL};
 
-static const cmd_syntax file_syntax[] = {{NULL, "file", NULL, NULL}, {NULL, NULL, NULL, NULL}};
-static const cmd_syntax count_syntax[] = {{NULL, "[ num", NULL, NULL}, {NULL, NULL, NULL, NULL}};
 static const cmd_syntax text_syntax[] = {{NULL, "[ text...", NULL, NULL}, {NULL, NULL, NULL, NULL}};
-static const cmd_syntax none_syntax[] = {{NULL, "", NULL, NULL}, {NULL, NULL, NULL, NULL}};
 
 static const cmd_def cmds[] = {
     {"help", "help [CMD|NAME|syntax]", "list the commands, or explain one",
@@ -298,7 +296,7 @@ static const cmd_def cmds[] = {
      "the current directory.\n"
      "Example:\n"
      "  load share/examples/quickstart.ss\n",
-     cmd_load, NULL, CMD_ARG_FILE, file_syntax},
+     cmd_load, NULL, CMD_ARG_FILE, cmd_syntax_file},
     {"save", "save FILE", "write a script that rebuilds this session",
      "Writes FILE: reset, the friction treatment, the solver settings, every changed\n"
      "parameter, and the commands that recompute the session's results and files,\n"
@@ -313,14 +311,14 @@ static const cmd_def cmds[] = {
      "The file is written atomically.\n"
      "Example:\n"
      "  save session.ss\n",
-     cmd_save, NULL, CMD_ARG_FILE, file_syntax},
+     cmd_save, NULL, CMD_ARG_FILE, cmd_syntax_file},
     {"history", "history [N]", "the commands of this session (last N)",
      "Lists the commands typed in this session (or the last N), numbered, each quoted\n"
      "back so that it can be pasted again.  At the prompt, the Up arrow recalls lines\n"
      "and the history is kept across sessions in $XDG_STATE_HOME/stickslip/history.\n"
      "Example:\n"
      "  history 5\n",
-     cmd_history, NULL, CMD_ARG_NONE, count_syntax},
+     cmd_history, NULL, CMD_ARG_NONE, cmd_syntax_count},
     {"echo", "echo [TEXT...]", "print the words, separated by one space",
      "Prints its arguments separated by single spaces, then a newline; useful to\n"
      "label the output of scripts.  Quote text that holds # or ;.  Control\n"
@@ -336,18 +334,18 @@ static const cmd_def cmds[] = {
      "prints the same.\n"
      "Example:\n"
      "  version\n",
-     cmd_version, NULL, CMD_ARG_NONE, none_syntax},
+     cmd_version, NULL, CMD_ARG_NONE, cmd_syntax_none},
     {"quit", "quit", "leave stickslip (Ctrl-D does too)",
      "Ends the session (at the prompt, the history is saved).  In a script it stops\n"
      "every script and exits stickslip.\n"
      "Example:\n"
      "  quit\n",
-     cmd_quit, NULL, CMD_ARG_NONE, none_syntax},
+     cmd_quit, NULL, CMD_ARG_NONE, cmd_syntax_none},
     {"exit", "exit", "the same as quit",
      "Ends the session, like quit.\n"
      "Example:\n"
      "  exit\n",
-     cmd_quit, NULL, CMD_ARG_NONE, none_syntax},
+     cmd_quit, NULL, CMD_ARG_NONE, cmd_syntax_none},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_session = {"session", "Session", cmds};

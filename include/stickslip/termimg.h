@@ -39,4 +39,14 @@ void ss_termimg_iterm(const unsigned char *png, size_t len, int w, int h, ss_sbu
 int ss_termimg_sixel(const unsigned char *pixels, int w, int h, int stride, int colors,
                      ss_sbuf *out, ss_error *err);
 
+/* The figure in protocol proto (SS_TERMIMG_KITTY, _ITERM or _SIXEL), w x h
+ * pixels at dpi, rendered by the same code as the files (ss_figure_encode's
+ * PNG for kitty and iTerm2, ss_figure_render_image's pixels for sixel, on
+ * white); cols x rows the cells kitty scales it to (0: its own size), colors
+ * the sixel palette (0: 256).  SS_OK, or the renderer's error (SS_EINTR when
+ * the figure's stop flag was set) with nothing appended. */
+struct ss_figure;
+int ss_figure_termimg(struct ss_figure *fig, int proto, int w, int h, double dpi, int cols,
+                      int rows, int colors, ss_sbuf *out, ss_error *err);
+
 #endif

@@ -22,4 +22,10 @@ FILE *cli_wrap_open(FILE *dest, cmd_session *s, FILE **err, void **handle);
 /* Emits what the stream holds back of a paragraph (after each command). */
 void cli_wrap_release(void *handle);
 
+/* The terminal's side of figures and the pager (cli_term.c) for a session
+ * whose output is the terminal out_fd; NULL when out of memory.  Freed by
+ * cli_term_close. */
+const cmd_term *cli_term_open(cmd_session *s, int out_fd);
+void cli_term_close(const cmd_term *t);
+
 #endif

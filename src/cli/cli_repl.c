@@ -284,6 +284,9 @@ int cli_repl(cmd_session *s) {
   if (werr) fclose(werr), werr = NULL;
 
   s->width = wrapped ? cli_terminal_width(STDOUT_FILENO) : 0;
+  /* Figures in the terminal and the pager: only when the output is one. */
+  const cmd_term *term = wrapped ? cli_term_open(s, STDOUT_FILENO) : NULL;
+  s->term = term;
   if (!s->quiet)
     fprintf(s->out, "stickslip %s: stick-slip of a traction wheelset drive.  help lists the\n"
                     "commands, Tab completes, quit or Ctrl-D leaves.\n",
@@ -309,6 +312,8 @@ int cli_repl(cmd_session *s) {
     if (rc == CMD_QUIT) break;
   }
   if (h.have) history_truncate_file(h.path, CMD_HISTORY_MAX);
+  s->term = NULL;
+  cli_term_close(term);
   if (werr) {
     fclose(werr);
     s->err = stderr;

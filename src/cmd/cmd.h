@@ -166,6 +166,46 @@ typedef struct cmd_family {
   const cmd_def *cmds; /* ended by {NULL} */
 } cmd_family;
 
+/* ---- The terminal and the session's settings ------------------------------------ */
+
+/* What the terminal the session's output shows on can do, as src/cli finds
+ * out (its environment, its answers to queries, its window size). */
+typedef struct cmd_term_caps {
+  int proto;               /* SS_TERMIMG_* (stickslip/termimg.h); NONE: no images */
+  int cols, rows;          /* its size in cells */
+  int width_px, height_px; /* its text area in pixels; 0 when unknown */
+  int max_w, max_h;        /* the largest image it takes (sixel); 0 when unknown */
+  int colors;              /* sixel colour registers; 0 when unknown */
+  char why[200];           /* when proto is NONE: why, for the note */
+} cmd_term_caps;
+
+/* The terminal, when the session's output is one (src/cli sets s->term at
+ * the prompt on a terminal; NULL in scripts, -e, pipes and files, where
+ * nothing but text is ever written).  The commands only ask; the terminal's
+ * I/O is src/cli's. */
+typedef struct cmd_term {
+  void *ctx;
+  /* Fills caps for the display setting mode (CMD_DISPLAY_*): the protocol
+   * (forced or detected, once, with a time-out) and the sizes (each time). */
+  void (*images)(void *ctx, int mode, cmd_term_caps *caps);
+  /* Writes escape sequences to the terminal; 0, or -1 (errno set). */
+  int (*write)(void *ctx, const char *data, size_t len);
+  /* The pager: a stream the command prints into (NULL: print directly), and
+   * its end, which shows what it holds on dest or through $PAGER. */
+  FILE *(*page_open)(void *ctx);
+  void (*page_close)(void *ctx, FILE *buf, FILE *dest);
+} cmd_term;
+
+/* The settings of the session (not parameters of the model: they change
+ * what is shown, never a result; `set NAME VALUE` and `show settings`,
+ * cmd_display.c). */
+enum { CMD_DISPLAY_AUTO, CMD_DISPLAY_KITTY, CMD_DISPLAY_ITERM, CMD_DISPLAY_SIXEL,
+       CMD_DISPLAY_NONE };
+typedef struct cmd_settings {
+  int display; /* CMD_DISPLAY_*: how figures without `to FILE` are shown */
+  int pager;   /* 1: long output at the prompt through $PAGER */
+} cmd_settings;
+
 /* ---- The session ------------------------------------------------------------- */
 
 
@@ -217,6 +257,10 @@ struct cmd_session {
   /* Results of the analysis and figure commands, for plot and report
    * (cmd_results.h); owned, NULL until the first use of cmd_results_get. */
   struct cmd_results *res;
+
+  const cmd_term *term; /* NULL unless the output is a terminal (src/cli) */
+  cmd_settings set;     /* display, pager */
+  struct cmd_shown *shown; /* the last figure (plot save), owned; may be NULL */
 };
 
 /* Initialises s with default parameters, stdout/stderr and no run. */
@@ -266,6 +310,28 @@ int cmd_reference_write(FILE *f, const char *format, const cmd_prog_opt *popts);
  * (the caller filters by what is typed).  Returns 1 when the word is a file
  * name (complete from the file system instead), else 0. */
 int cmd_complete(int argc, char **argv, void (*add)(void *ctx, const char *word), void *ctx);
+
+/* The settings' table (cmd_display.c): the setting named name, or NULL;
+ * name and choices of the i-th (NULL past the last). */
+typedef struct cmd_setting {
+  const char *name;
+  const char *const *choices; /* NULL-terminated; the value is the index */
+  const char *help;
+} cmd_setting;
+const cmd_setting *cmd_setting_find(const char *name);
+const cmd_setting *cmd_setting_at(size_t i);
+/* Sets word argv[i+1] as the value of setting argv[i] into *set (a copy:
+ * `set` applies it with the parameters); CMD_OK or CMD_ERR after cmd_fail. */
+int cmd_setting_parse(cmd_session *s, char **argv, int i, cmd_settings *set);
+/* The value of setting st in set, as its choice's name. */
+const char *cmd_setting_value(const cmd_setting *st, const cmd_settings *set);
+/* `show settings`: the table of settings with their values. */
+void cmd_settings_show(cmd_session *s);
+/* 1 when the command's output can be long (help, show, ...): at the prompt
+ * it goes through the pager (cmd_exec.c asks). */
+int cmd_pages(const cmd_def *c, int argc, char **argv);
+/* Frees the session's last figure (cmd_session_free). */
+void cmd_shown_free(struct cmd_shown *sh);
 
 /* ---- Executing input ------------------------------------------------------------ */
 

@@ -209,7 +209,10 @@ int cmd_complete(int argc, char **argv, add_fn add, void *ctx) {
     }
     if (argi % 2 == 1) {
       add_params(add, ctx);
+      for (size_t i = 0; cmd_setting_at(i); i++) add(ctx, cmd_setting_at(i)->name);
     } else {
+      const cmd_setting *st = cmd_setting_find(argv[argi - 1]);
+      for (const char *const *ch = st ? st->choices : NULL; ch && *ch; ch++) add(ctx, *ch);
       const ss_param_info *pi = ss_param_find(argv[argi - 1]);
       if (pi && (pi->flags & SS_PF_ENUM))
         for (const char *const *ch = pi->choices; *ch; ch++) add(ctx, *ch);

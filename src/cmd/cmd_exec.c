@@ -134,9 +134,19 @@ static int exec_one(cmd_session *s, cmd_words *w, const char *line) {
   s->fail_msg[0] = '\0';
   s->fail_arg = -1;
   s->fail_silent = 0;
+  /* Long output at the prompt through the pager (src/cli's), as git does. */
+  FILE *page = s->term && s->set.pager && s->depth == 0 && cmd_pages(c, w->argc, w->argv)
+                   ? s->term->page_open(s->term->ctx)
+                   : NULL;
+  FILE *dest = s->out;
+  if (page) s->out = page;
   FILE *out0 = s->out; /* a command writing data to stdout prints the rest to s->err */
   int rc = c->run(s, w->argc, w->argv);
   if (s->out != out0) fflush(s->out), s->out = out0;
+  if (page) {
+    s->out = dest;
+    s->term->page_close(s->term->ctx, page, dest);
+  }
   /* A nested load may have moved these; the caret needs this command's. */
   s->cur_line = line;
   s->cur_off = w->off;

@@ -34,7 +34,14 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
   if (argc < 2) return cmd_check_argc(s, argc, argv, 2, -1, "NAME VALUE");
   /* Everything is checked on a copy: a bad pair leaves the session as it was. */
   ss_params p = s->p;
+  cmd_settings set = s->set;
   for (int i = 1; i < argc; i += 2) {
+    if (cmd_setting_find(argv[i])) { /* display, pager: the session's, not the model's */
+      if (i + 1 >= argc)
+        return cmd_fail(s, i, "missing value for %s; usage: %s", argv[i], s->cur_cmd->usage);
+      if (cmd_setting_parse(s, argv, i, &set)) return CMD_ERR;
+      continue;
+    }
     const ss_param_info *pi;
     if (cmd_arg_param(s, argv, i, &pi)) return CMD_ERR;
     if (i + 1 >= argc)
@@ -64,6 +71,7 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
   if (ss_params_check(&p, &e)) return cmd_fail(s, -1, "%s (nothing was changed)", e.msg);
   ss_params before = s->p;
   s->p = p;
+  s->set = set;
   cmd_warn_slow(s, &before, 0);
   return CMD_OK;
 }
@@ -148,7 +156,7 @@ static void group_list(char *buf, size_t size) {
   }
 }
 
-static const char *const show_subs[] = {"params", "series", "run", NULL};
+static const char *const show_subs[] = {"params", "series", "run", "settings", NULL};
 
 static int cmd_show(cmd_session *s, int argc, char **argv) {
   if (argc < 2) { /* show alone: every parameter */
@@ -174,6 +182,11 @@ static int cmd_show(cmd_session *s, int argc, char **argv) {
     for (int i = 2; i < argc; i++) show_series_one(s, ss_series_find(argv[i]));
     return CMD_OK;
   }
+  if (strcmp(argv[1], "settings") == 0) {
+    if (cmd_check_argc(s, argc, argv, 1, 1, NULL)) return CMD_ERR;
+    cmd_settings_show(s);
+    return CMD_OK;
+  }
   if (strcmp(argv[1], "run") == 0) {
     if (cmd_check_argc(s, argc, argv, 1, 1, NULL) || cmd_need_run(s)) return CMD_ERR;
     cmd_print_run_summary(s);
@@ -181,13 +194,15 @@ static int cmd_show(cmd_session *s, int argc, char **argv) {
   }
   /* Names: check them all before printing any. */
   for (int i = 1; i < argc; i++) {
-    if (ss_param_find(argv[i]) || ss_series_find(argv[i])) continue;
+    if (ss_param_find(argv[i]) || ss_series_find(argv[i]) || cmd_setting_find(argv[i])) continue;
     const ss_param_info *pi;
     return cmd_arg_param(s, argv, i, &pi);
   }
   for (int i = 1; i < argc; i++) {
     const ss_param_info *pi = ss_param_find(argv[i]);
-    if (pi) show_param(s, pi);
+    const cmd_setting *st = cmd_setting_find(argv[i]);
+    if (st) fprintf(s->out, "%s = %s\n  %s\n", st->name, cmd_setting_value(st, &s->set), st->help);
+    else if (pi) show_param(s, pi);
     else show_series_one(s, ss_series_find(argv[i]));
   }
   return CMD_OK;
@@ -234,12 +249,18 @@ static const cmd_def cmds[] = {
      "a choice name for `friction` (exact, regularised), or `rolling` for the\n"
      "initial rates w1_0, w2_0, wr_0.  `set friction LAW` chooses the friction law\n"
      "(paper, polach [dry|wet], table FILE.csv: help friction).\n"
+     "Two settings of the session, not of the model (show settings):\n"
+     "  set display auto|kitty|iterm|sixel|none   how plot without `to FILE` shows a\n"
+     "      figure: auto asks the terminal (a graphics query, its device attributes,\n"
+     "      its environment), none never shows one\n"
+     "  set pager on|off   long output at the prompt through $PAGER (less -FRX)\n"
      "Example:\n"
      "  set M0 17000 Km -9000     # Nm, Nms/rad\n"
      "  set friction regularised eps 1e-4\n"
-     "  set dt 1e-4 rtol 1e-10\n",
+     "  set dt 1e-4 rtol 1e-10\n"
+     "  set display sixel pager off\n",
      cmd_set, NULL, CMD_ARG_PARAM_VALUE, NULL},
-    {"show", "show [params [GROUP] | series [NAME...] | run | NAME...]",
+    {"show", "show [params [GROUP] | series [NAME...] | run | settings | NAME...]",
      "show parameters, series, the last run",
      "show                the same as show params\n"
      "show params         every parameter: value, unit, default and accepted range,\n"
@@ -249,6 +270,7 @@ static const cmd_def cmds[] = {
      "show params GROUP   one group only, e.g. show params solver\n"
      "show series         the series that export (and plot) accept, with units\n"
      "show run            the summary of the last run again\n"
+     "show settings       the settings of the session (display, pager)\n"
      "show NAME...        one parameter (value, description, default, range) or series\n"
      "Example:\n"
      "  show M0 Km\n",

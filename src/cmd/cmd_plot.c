@@ -39,25 +39,34 @@ static int plot_list(cmd_session *s, int argc, char **argv);
    CMD_IN(10, 2400)}
 #define O_TITLE                                                                        \
   {"title", "text", NULL, "TEXT", "the title (pango markup; '' for none)", NULL, 0, 0, 0}
+#define O_DISPLAY                                                                       \
+  {"display", "", NULL, NULL,                                                           \
+   "with to FILE: show the figure in the terminal too (set display)", NULL, 0, 0, 0}
 static const cmd_opt time_opts[] = {
     O_SIZE, O_DPI,
     {"from", "num", NULL, "T0", "the window's start (s; default the run's start)", "s", 0, 0, 0},
     {"until", "num", NULL, "T1", "the window's end (s; default the run's end)", "s", 0, 0, 0},
-    O_TITLE, CMD_OPT_END};
+    O_TITLE, O_DISPLAY, CMD_OPT_END};
 static const cmd_opt curve_opts[] = {
     O_SIZE, O_DPI,
     {"range", "num num", NULL, "LO HI",
      "the abscissa's range, LO < HI (rad/s for characteristic, m/s for friction)", NULL, 0, 0, 0},
-    O_TITLE, CMD_OPT_END};
+    O_TITLE, O_DISPLAY, CMD_OPT_END};
 static const cmd_opt sweep_fig_opts[] = {
     {"series", "series", NULL, "NAME",
      "the series drawn (default the first series the sweep kept, else w1)", NULL, 0, 0, 0},
-    O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
+    O_SIZE, O_DPI, O_TITLE, O_DISPLAY, CMD_OPT_END};
 static const cmd_opt map_opts[] = {
     {"sigma", "", NULL, NULL, "the growth rate sigma as a heatmap, with sigma = 0 marked", NULL,
      0, 0, 0},
-    O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
-static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
+    O_SIZE, O_DPI, O_TITLE, O_DISPLAY, CMD_OPT_END};
+static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, O_DISPLAY, CMD_OPT_END};
+static const cmd_opt save_opts[] = {
+    {"size", "text", NULL, "WxH", "the size in pixels (default the figure's as drawn)", NULL, 0,
+     0, 0},
+    {"dpi", "num", NULL, "D", "the resolution (default the figure's as drawn)", NULL,
+     CMD_IN(10, 2400)},
+    CMD_OPT_END};
 
 /* ---- The table of figure kinds ---------------------------------------------------
  * K(name, words before `to` (a function, or NULL and the message when a word
@@ -65,7 +74,7 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
  * lines).  LAST is the last row (K, but for the command's usage line). */
 #define PLOT_KINDS(K, LAST)                                                                   \
   K("time", plot_time_args, NULL, plot_time,                                                  \
-    "plot time SERIES... [| SERIES...] to FILE [size WxH] [dpi D] [from T0] [until T1] "      \
+    "plot time SERIES... [| SERIES...] [to FILE] [size WxH] [dpi D] [from T0] [until T1] "      \
     "[title TEXT]",                                                                            \
     "series... =to file", time_opts,                                                          \
     "  plot time SERIES... [| SERIES...] to FILE   time histories of the last run;\n"          \
@@ -73,7 +82,7 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
     "      each wheel are shaded (wheel 1 blue, wheel 2 vermillion); a quantity has\n"        \
     "      the same colour in every figure.  Paper Figs 6, 7, 8, 11.\n")                      \
   K("phase", plot_phase_args, NULL, plot_phase,                                               \
-    "plot phase X Y to FILE [size WxH] [dpi D] [from T0] [until T1] [title TEXT]",            \
+    "plot phase X Y [to FILE] [size WxH] [dpi D] [from T0] [until T1] [title TEXT]",            \
     "series series =to file", time_opts,                                                      \
     "  plot phase X Y to FILE    phase portrait of two series of the last run, the\n"         \
     "      start marked; the limit cycle (limitcycle) emphasised, or, when none was\n"        \
@@ -82,19 +91,19 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
   K("characteristic", NULL,                                                                   \
     "plot characteristic takes no series: `plot characteristic to FILE`",                     \
     plot_characteristic,                                                                      \
-    "plot characteristic to FILE [size WxH] [dpi D] [range W0 W1] [title TEXT]",              \
+    "plot characteristic [to FILE] [size WxH] [dpi D] [range W0 W1] [title TEXT]",              \
     "=to file", curve_opts,                                                                   \
     "  plot characteristic to FILE   friction torque against the wheel rate (rad/s)\n"        \
     "      with M, I, R, the tangent at I, the line RM, v/r, the motor line of the\n"         \
     "      current M0, Km and the equilibria (filled stable, open unstable).  Figs 2bis, 5.\n") \
   K("friction", NULL, "plot friction takes no series: `plot friction to FILE`", plot_friction, \
-    "plot friction to FILE [size WxH] [dpi D] [range S0 S1] [title TEXT]", "=to file",        \
+    "plot friction [to FILE] [size WxH] [dpi D] [range S0 S1] [title TEXT]", "=to file",        \
     curve_opts,                                                                               \
     "  plot friction to FILE     the law tau(s), s in m/s, with its odd extension and\n"      \
     "      the jump at s = 0 (default -0.5 to 2 m/s; `range -0.01 0.1` to see the rise).\n"   \
     "      Fig 4.\n")                                                                         \
   K("sweep", NULL, "usage: plot sweep to FILE [series NAME]", plot_sweep,                     \
-    "plot sweep to FILE [series NAME] [size WxH] [dpi D] [title TEXT]", "=to file",           \
+    "plot sweep [to FILE] [series NAME] [size WxH] [dpi D] [title TEXT]", "=to file",           \
     sweep_fig_opts,                                                                           \
     "  plot sweep to FILE [series NAME]   the last 1-D sweep: NAME (default an orbit\n"      \
     "      diagram's S, else the first series the sweep kept, else w1) at the tracked\n"     \
@@ -103,11 +112,11 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
     "      points (sweep ... peaks S); below it sigma, the largest real part;\n"             \
     "      boundaries as lines.\n")                                                          \
   K("map", NULL, "usage: plot map to FILE [sigma]", plot_map,                                 \
-    "plot map to FILE [sigma] [size WxH] [dpi D] [title TEXT]", "=to file", map_opts,         \
+    "plot map [to FILE] [sigma] [size WxH] [dpi D] [title TEXT]", "=to file", map_opts,         \
     "  plot map to FILE [sigma]  the last two-parameter sweep as a stability map, or\n"       \
     "      with `sigma` the growth rate as a heatmap with sigma = 0 marked.\n")               \
   K("branch", NULL, "usage: plot branch to FILE", plot_branch,                                \
-    "plot branch to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,           \
+    "plot branch [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,           \
     "  plot branch to FILE       the bifurcation diagram: the last branch of cycles\n"        \
     "      (branch cycle; max and min of w1 on each cycle) with the last steady branch\n"     \
     "      in the same parameter (branch steady; the wheel rate), solid stable, dashed\n"     \
@@ -120,15 +129,19 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
     "      the locked zeros and the trivial 1 marked), or of every cycle of the last\n"      \
     "      branch (branch cycle) when that came later (filled: a stable cycle's).\n")       \
   K("onset", NULL, "usage: plot onset to FILE", plot_onset,                                   \
-    "plot onset to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,            \
+    "plot onset [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,            \
     "  plot onset to FILE        the last onset curves (branch onset): the Hopf curve,\n"     \
     "      the lowest stable cycle, the fold of cycles, the hysteresis band shaded and\n"     \
     "      the tangent construction's M0.\n")                                                 \
   K("basin", NULL, "usage: plot basin to FILE [size WxH] [dpi D] [title TEXT]", plot_basin,   \
-    "plot basin to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,            \
+    "plot basin [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,            \
     "  plot basin to FILE        the last basin: which attractor each start state\n"          \
     "      reaches, one colour per category, named in the legend.  plot sweep after\n"        \
     "      sweep ... follow draws the attractor up (blue) and down (vermillion).\n")          \
+  K("save", NULL, NULL, NULL, "plot save FILE [size WxH] [dpi D]", "file", save_opts,        \
+    "  plot save FILE            the last figure (shown in the terminal or written)\n"       \
+    "      written to FILE (.png, .svg, .pdf) as it was drawn: its size and dpi unless\n"    \
+    "      given; the same picture, rendered again in FILE's format.\n")                     \
   LAST("list", NULL, NULL, NULL, "plot list", "", NULL,                                  \
        "  plot list                 the figures written so far, with their captions.\n")
 
@@ -149,7 +162,7 @@ static const cmd_syntax plot_syntax[] = {PLOT_KINDS(SYNTAX, SYNTAX){NULL, NULL, 
 /* ---- The prologue: `to FILE [options]` ------------------------------------------ */
 
 static const char *const opt_names[] = {"size", "dpi", "from", "until", "title",
-                                        "series", "range", "sigma", NULL};
+                                        "series", "range", "sigma", "display", NULL};
 
 /* The OPT_* bits of a kind's options. */
 static unsigned opt_mask(const cmd_opt *opts) {
@@ -195,28 +208,24 @@ static int parse_size(cmd_session *s, char **argv, int i, int *w, int *h) {
 }
 
 
-/* `to FILE` at or after first, the file name's extension checked. */
-static int parse_file(cmd_session *s, const plot_kind *k, int argc, char **argv, int first,
-                      plot_opts *o) {
-  o->w = PLOT_W;
-  o->h = PLOT_H;
-  o->dpi = PLOT_DPI;
-  o->to = -1;
-  for (int i = first; i < argc; i++)
-    if (strcmp(argv[i], "to") == 0) {
-      o->to = i;
-      break;
-    }
-  if (o->to < 0)
-    return cmd_fail(s, -1, "missing `to FILE` (a .png, .svg or .pdf); usage: %s", k->usage);
-  if (o->to + 1 >= argc)
-    return cmd_fail(s, o->to, "missing the file name after `to` (a .png, .svg or .pdf)");
-  o->path_arg = o->to + 1;
-  o->path = argv[o->path_arg];
+/* The index of the word where a figure's own words end: its `to`, else (the
+ * figure for the terminal) its first option word at or after 2, else argc. */
+static int words_end(const plot_kind *k, int argc, char **argv) {
+  for (int i = 2; i < argc; i++)
+    if (strcmp(argv[i], "to") == 0) return i;
+  for (int i = 2; i < argc; i++)
+    for (const cmd_opt *p = k->opts; p && p->name; p++)
+      if (strcmp(p->name, argv[i]) == 0) return i;
+  return argc;
+}
+
+/* The file name at word i, its extension checked. */
+static int take_path(cmd_session *s, char **argv, int i, plot_opts *o) {
+  o->path_arg = i;
+  o->path = argv[i];
   if (strcmp(o->path, "-") == 0 || (strncmp(o->path, "-.", 2) == 0 && is_figure_ext(o->path))) {
     o->to_stdout = 1; /* the figure down a pipe: `to -` a PNG, `to -.svg` an SVG */
     if (strcmp(o->path, "-") == 0) o->path = "-.png";
-    cmd_data_to_stdout(s);
     return CMD_OK;
   }
   if (!is_figure_ext(o->path)) {
@@ -234,12 +243,39 @@ static int parse_file(cmd_session *s, const plot_kind *k, int argc, char **argv,
   return CMD_OK;
 }
 
+/* `to FILE` at or after first, or none: the figure for the terminal, its
+ * options from the first option word on. */
+static int parse_file(cmd_session *s, const plot_kind *k, int argc, char **argv, int first,
+                      plot_opts *o) {
+  o->w = PLOT_W;
+  o->h = PLOT_H;
+  o->dpi = PLOT_DPI;
+  o->to = -1;
+  for (int i = first; i < argc; i++)
+    if (strcmp(argv[i], "to") == 0) {
+      o->to = i;
+      break;
+    }
+  if (o->to < 0) {
+    o->to_term = 1;
+    o->to = words_end(k, argc, argv);
+    o->path_arg = o->to - 1; /* the options follow */
+    return CMD_OK;
+  }
+  if (o->to + 1 >= argc)
+    return cmd_fail(s, o->to, "missing the file name after `to` (a .png, .svg or .pdf)");
+  if (take_path(s, argv, o->to + 1, o)) return CMD_ERR;
+  if (o->to_stdout) cmd_data_to_stdout(s);
+  return CMD_OK;
+}
+
 /* The option argv[i] (bit) and its values; *used: how many values it took. */
 static int parse_option(cmd_session *s, int argc, char **argv, int i, unsigned bit,
                         plot_opts *o, int *used) {
   *used = 0;
-  if (bit == OPT_SIGMA) {
-    o->sigma = 1;
+  if (bit == OPT_SIGMA || bit == OPT_DISPLAY) {
+    if (bit == OPT_SIGMA) o->sigma = 1;
+    else o->display = 1;
     return CMD_OK;
   }
   int nval = bit == OPT_RANGE ? 2 : 1;
@@ -254,7 +290,8 @@ static int parse_option(cmd_session *s, int argc, char **argv, int i, unsigned b
   switch (bit) {
   case OPT_SIZE:
     if (parse_size(s, argv, i + 1, &o->w, &o->h)) return CMD_ERR;
-    if (strcasecmp(strrchr(o->path, '.'), ".png") == 0 &&
+    o->have_size = 1;
+    if ((!o->path || strcasecmp(strrchr(o->path, '.'), ".png") == 0) &&
         (long)o->w * o->h > SS_PNG_MAX_PIXELS)
       return cmd_fail(s, i + 1,
                       "size %s is %.0f million pixels: a PNG is limited to %ld million (e.g. "
@@ -265,6 +302,7 @@ static int parse_option(cmd_session *s, int argc, char **argv, int i, unsigned b
     if (cmd_arg_double(s, argv, i + 1, "dpi", &o->dpi)) return CMD_ERR;
     if (!(o->dpi >= 10 && o->dpi <= 2400))
       return cmd_fail(s, i + 1, "dpi = %s is out of range: use 10 to 2400", argv[i + 1]);
+    o->have_dpi = 1;
     break;
   case OPT_FROM:
     if (cmd_arg_double(s, argv, i + 1, "from T0", &o->t0)) return CMD_ERR;
@@ -300,9 +338,33 @@ static int parse_option(cmd_session *s, int argc, char **argv, int i, unsigned b
 
 /* Parses `to FILE [options]` (the first word `to` at or after first), the
  * options those of the kind. */
+static int parse_options(cmd_session *s, const plot_kind *k, int argc, char **argv,
+                         plot_opts *o);
 static int parse_tail(cmd_session *s, const plot_kind *k, int argc, char **argv, int first,
                       plot_opts *o) {
   if (parse_file(s, k, argc, argv, first, o)) return CMD_ERR;
+  if (parse_options(s, k, argc, argv, o)) return CMD_ERR;
+  if (o->to_term && o->display)
+    return cmd_fail(s, -1, "display shows a written file too: without `to FILE` the figure is "
+                           "shown anyway");
+  return CMD_OK;
+}
+
+/* plot save FILE [options]: the file at word 2, the options of the row. */
+static int parse_save(cmd_session *s, const plot_kind *k, int argc, char **argv, plot_opts *o) {
+  o->w = PLOT_W;
+  o->h = PLOT_H;
+  o->dpi = PLOT_DPI;
+  if (argc < 3)
+    return cmd_fail(s, -1, "missing FILE (a .png, .svg or .pdf); usage: %s", k->usage);
+  if (take_path(s, argv, 2, o)) return CMD_ERR;
+  if (o->to_stdout) cmd_data_to_stdout(s);
+  return parse_options(s, k, argc, argv, o);
+}
+
+/* The options after the file (or the terminal figure's words). */
+static int parse_options(cmd_session *s, const plot_kind *k, int argc, char **argv,
+                         plot_opts *o) {
   unsigned allowed = opt_mask(k->opts);
   for (int i = o->path_arg + 1; i < argc; i++) {
     int idx = -1;
@@ -311,7 +373,8 @@ static int parse_tail(cmd_session *s, const plot_kind *k, int argc, char **argv,
     if (idx < 0 || !(allowed & (1u << idx))) {
       ss_sbuf sb = SS_SBUF_INIT;
       opt_list(&sb, allowed);
-      cmd_fail(s, i, "unknown option '%s' after the file name: accepted %s", argv[i],
+      cmd_fail(s, i, "unknown option '%s' %s: accepted %s", argv[i],
+               o->to_term ? "(the figure's own words come first)" : "after the file name",
                allowed ? ss_sb_str(&sb) : "none");
       ss_sb_free(&sb);
       return CMD_ERR;
@@ -394,15 +457,18 @@ static int cmd_plot(cmd_session *s, int argc, char **argv) {
   }
   const plot_kind *k = find_kind(s, argv);
   if (!k) return CMD_ERR;
-  if (!k->draw) return plot_list(s, argc, argv);
-  /* The prologue every figure shares: its own words, `to FILE`, the options. */
+  if (!k->draw && strcmp(k->name, "save") != 0) return plot_list(s, argc, argv);
+  /* The prologue every figure shares: its own words, `to FILE` (or none: the
+   * terminal), the options. */
   plot_opts o;
   memset(&o, 0, sizeof o);
-  int first = 2;
+  if (!k->draw) /* plot save FILE [options] */
+    return parse_save(s, k, argc, argv, &o) ? CMD_ERR : plot_save(s, &o, argc, argv);
+  int first = 2, end = words_end(k, argc, argv);
   if (k->args) {
-    first = k->args(s, argc, argv, &o);
+    first = k->args(s, end, argv, &o);
     if (first < 0) return CMD_ERR;
-  } else if (argc > 2 && strcmp(argv[2], "to") != 0) {
+  } else if (end > 2) {
     return cmd_fail(s, 2, "%s", k->noargs);
   }
   if (parse_tail(s, k, argc, argv, first, &o)) return CMD_ERR;
@@ -412,12 +478,18 @@ static int cmd_plot(cmd_session *s, int argc, char **argv) {
 static const cmd_def cmds[] = {
     {"plot", "plot " PLOT_KINDS(BAR, BAR_LAST) " ... to FILE [options]",
      "figures of the last run, the friction law, the construction and sweeps",
-     "Writes one figure to FILE; the format follows the extension: .png, .svg or .pdf.\n"
+     "Without `to FILE` the figure is shown in the terminal when it shows images (the\n"
+     "kitty graphics protocol, iTerm2 inline images or sixel: set display), sized to\n"
+     "it, and kept: plot save FILE writes that figure.  Where it shows none, or the\n"
+     "output is not a terminal (a pipe, a file, a script), a one-line note says so.\n"
+     "to FILE writes the figure; the format follows the extension: .png, .svg or .pdf.\n"
      "to - writes a PNG to standard output (to -.svg, to -.pdf: those formats).\n"
      PLOT_KINDS(HELP, HELP)
      "The options come after FILE.  The file is written under a temporary name\n"
      "and renamed.  save replays the figures (at most 6, the latest).\n"
      "Example:\n"
+     "  plot time w1 w2 | twist\n"
+     "  plot save fig6.png\n"
      "  plot time w1 w2 | twist to fig6.png\n"
      "  plot phase w1 twist to fig9.svg\n"
      "  plot characteristic to fig5.pdf\n"

@@ -22,7 +22,7 @@
 
 /* Bits of the options a figure accepts: the order of plot_opt_names. */
 enum { OPT_SIZE = 1, OPT_DPI = 2, OPT_FROM = 4, OPT_UNTIL = 8, OPT_TITLE = 16,
-       OPT_SERIES = 32, OPT_RANGE = 64, OPT_SIGMA = 128 };
+       OPT_SERIES = 32, OPT_RANGE = 64, OPT_SIGMA = 128, OPT_DISPLAY = 256 };
 
 /* What the words of a figure command said: its own words before `to`
  * (series of plot time and plot phase), the file and the options. */
@@ -31,6 +31,9 @@ typedef struct plot_opts {
   const char *path;
   int path_arg;
   int to_stdout; /* `to -` (PNG) or `to -.svg`: the figure on standard output */
+  int to_term;   /* no `to FILE`: the figure in the terminal (o->to: its first option) */
+  int display;   /* the option display: a written file shown in the terminal too */
+  int have_size, have_dpi;
   int w, h;
   double dpi;
   int have_from, have_until;
@@ -106,5 +109,22 @@ int plot_run_window(cmd_session *s, const plot_opts *o, double off, size_t *k0, 
  * (title, range, series, the stop flag), k's function, then plot_finish;
  * the failure reported when there is no figure. */
 int plot_draw(cmd_session *s, const plot_kind *k, const plot_opts *o, int argc, char **argv);
+
+/* Writes the figure to o->path, records it for the report and save, says
+ * "wrote"; the figure stays the caller's. */
+int plot_write_file(cmd_session *s, ss_figure *fig, const plot_opts *o, const char *kind,
+                    const char *caption, int argc, char **argv);
+
+/* ---- The terminal and the last figure (cmd_display.c) ---------------------------- */
+
+/* Shows fig in the terminal when o->to_term or o->display (sized to it
+ * unless o->have_size), or says in one line how to see it; then keeps it as
+ * the session's last figure (the words argv that drew it, its size), owning
+ * it.  CMD_OK, or CMD_ERR / CMD_INTR after cmd_fail. */
+int plot_show_keep(cmd_session *s, ss_figure *fig, const plot_opts *o, const char *kind,
+                   const char *caption, int argc, char **argv);
+/* plot save FILE [size WxH] [dpi D] (o: the file and the options parsed):
+ * the last figure written as plot_write_file writes one. */
+int plot_save(cmd_session *s, const plot_opts *o, int argc, char **argv);
 
 #endif

@@ -73,16 +73,15 @@ static void remember_figure(cmd_session *s, const char *kind, int argc, char **a
   cmd_journal_record(s, NULL, path, argc, argv, n ? from : NULL);
 }
 
-/* Saves, records (for the report and save) and reports the figure; frees it
- * in every case. */
-static int plot_finish(cmd_session *s, ss_figure *fig, const plot_opts *o, const char *kind,
-                       const char *caption, int argc, char **argv) {
+/* Writes the figure to o->path (a file or standard output), records it (for
+ * the report and save) and reports it; the figure stays the caller's. */
+int plot_write_file(cmd_session *s, ss_figure *fig, const plot_opts *o, const char *kind,
+                    const char *caption, int argc, char **argv) {
   ss_error e = {0, ""};
   if (o->to_stdout) {
     unsigned char *data = NULL;
     size_t len = 0;
     int rc = ss_figure_encode(fig, strrchr(o->path, '.') + 1, o->w, o->h, o->dpi, &data, &len, &e);
-    ss_figure_free(fig);
     if (rc == SS_EINTR) return cmd_fail(s, -1, "interrupted: nothing was written"), CMD_INTR;
     if (rc != SS_OK) return cmd_fail(s, o->path_arg, "%s", e.msg);
     cmd_atomic a;
@@ -112,7 +111,6 @@ static int plot_finish(cmd_session *s, ss_figure *fig, const plot_opts *o, const
         ss_figure_encode(fig, "png", pw, ph, dpi, &png, &png_len, &pe) != SS_OK)
       png = NULL;
   }
-  ss_figure_free(fig);
   if (rc == SS_EINTR) {
     cmd_fail(s, -1, "interrupted: %s was not written", o->path);
     return CMD_INTR;
@@ -133,6 +131,22 @@ static int plot_finish(cmd_session *s, ss_figure *fig, const plot_opts *o, const
     }
   }
   return CMD_OK;
+}
+
+/* Shows the figure in the terminal (without `to FILE`) or writes it (with
+ * `display`: and shows it); then keeps it as the session's last figure
+ * (plot save), or frees it when nothing was drawn. */
+static int plot_finish(cmd_session *s, ss_figure *fig, const plot_opts *o, const char *kind,
+                       const char *caption, int argc, char **argv) {
+  int rc = CMD_OK;
+  if (!o->to_term) {
+    rc = plot_write_file(s, fig, o, kind, caption, argc, argv);
+    if (rc != CMD_OK || o->to_stdout) {
+      ss_figure_free(fig);
+      return rc;
+    }
+  }
+  return plot_show_keep(s, fig, o, kind, caption, argc, argv);
 }
 
 int plot_draw(cmd_session *s, const plot_kind *k, const plot_opts *o, int argc, char **argv) {

@@ -14,6 +14,8 @@ void cmd_session_init(cmd_session *s) {
   s->out = stdout;
   s->err = stderr;
   s->fail_arg = -1;
+  s->set.display = CMD_DISPLAY_AUTO;
+  s->set.pager = 1;
 }
 
 void cmd_session_free(cmd_session *s) {
@@ -27,6 +29,8 @@ void cmd_session_free(cmd_session *s) {
   }
   cmd_journal_free(s->journal);
   s->journal = NULL;
+  cmd_shown_free(s->shown);
+  s->shown = NULL;
 }
 
 void cmd_set_run(cmd_session *s, ss_run *run) {
@@ -168,7 +172,8 @@ static int cmd_help(cmd_session *s, int argc, char **argv) {
   int amb = 0;
   char list[512];
   const cmd_def *c = cmd_find_exact(topic);
-  if (!c && !ss_param_find(topic) && !ss_series_find(topic))
+  const cmd_setting *st = cmd_setting_find(topic);
+  if (!c && !st && !ss_param_find(topic) && !ss_series_find(topic))
     c = cmd_lookup(topic, &amb, list, sizeof list);
   if (c) {
     fprintf(s->out, "usage: %s\n%s\n", c->usage, c->summary);
@@ -176,6 +181,11 @@ static int cmd_help(cmd_session *s, int argc, char **argv) {
     cmd_help_text(c, s->width > 0 && s->width < 80 ? s->width : 80, &h);
     print_help(s, ss_sb_str(&h));
     ss_sb_free(&h);
+    return CMD_OK;
+  }
+  if (st) {
+    fprintf(s->out, "%s: %s (a setting of the session, now %s); set %s VALUE changes it\n",
+            st->name, st->help, cmd_setting_value(st, &s->set), st->name);
     return CMD_OK;
   }
   const ss_param_info *pi = ss_param_find(topic);

@@ -21,3 +21,5 @@ cmd_paths.set_quoted('SS_DRIVES_INSTALLED',
                      get_option('prefix') / get_option('datadir') / 'stickslip' / 'drives')
 cmd_paths.set_quoted('SS_DRIVES_SOURCE', meson.project_source_root() / 'share' / 'drives')
 configure_file(output : 'cmd_paths.h', configuration : cmd_paths)
+# the settings, the figure in the terminal, the last figure, the pager's commands
+cmd_src += files('cmd_display.c')

@@ -77,13 +77,18 @@ static inline int ssi_stopped(const ss_figure *fig) { return fig->stop && *fig->
 /* Records err into fig's first error (if none yet) and returns err->code. */
 int ssi_fig_fail(ss_figure *fig, ss_error *err);
 
-/* Renders fig on cr whose user space is in points, w_pt x h_pt, with
- * px_per_pt device pixels per point (for decimation and crisp lines). */
 /* The y range the renderer gives a panel without a fixed one, for at most
  * maxt ticks (the data's, widened to a smallest span relative to its values,
  * padded and rounded to ticks); returns the ticks to use. */
 int ssi_auto_yrange(const ss_panel *p, int maxt, double *lo, double *hi);
 
+/* The figure's pixels as its PNG has them (plot_output.c): a new RGB24
+ * image surface of w x h at dpi (*out, the caller destroys it), after the
+ * checks of ss_figure_encode; SS_EINTR when the stop flag was set. */
+int ssi_render_pixels(ss_figure *fig, int w, int h, double dpi, cairo_surface_t **out,
+                      ss_error *err);
+/* Renders fig on cr whose user space is in points, w_pt x h_pt, with
+ * px_per_pt device pixels per point (for decimation and crisp lines). */
 int ssi_render(ss_figure *fig, cairo_t *cr, double w_pt, double h_pt, double px_per_pt,
                ss_error *err);
 

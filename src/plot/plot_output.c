@@ -234,3 +234,29 @@ int ss_figure_render_image(ss_figure *fig, void *surface, double dpi, ss_error *
   cairo_surface_flush(s);
   return rc;
 }
+
+int ssi_render_pixels(ss_figure *fig, int w, int h, double dpi, cairo_surface_t **out,
+                      ss_error *err) {
+  *out = NULL;
+  if (!fig) return ss_error_set(err, SS_EINVAL, "no figure to render");
+  int rc = render_args_ok(fig, FMT_PNG, w, h, &dpi, err);
+  if (rc) return rc;
+  cairo_surface_t *surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  if (cairo_surface_status(surf) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(surf);
+    return ss_error_set(err, SS_ENOMEM, "cannot create a %d x %d drawing surface", w, h);
+  }
+  double ppt = dpi / 72.0;
+  cairo_t *cr = cairo_create(surf);
+  cairo_scale(cr, ppt, ppt);
+  rc = ssi_render(fig, cr, w / ppt, h / ppt, ppt, err);
+  cairo_destroy(cr);
+  cairo_surface_flush(surf);
+  if (!rc && ssi_stopped(fig)) rc = ss_error_set(err, SS_EINTR, "interrupted: the figure was not drawn");
+  if (rc) {
+    cairo_surface_destroy(surf);
+    return rc;
+  }
+  *out = surf;
+  return SS_OK;
+}

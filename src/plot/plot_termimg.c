@@ -4,6 +4,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cairo.h>
+
+#include "plot_impl.h"
 #include "stickslip/termimg.h"
 
 void ss_base64(const unsigned char *d, size_t n, ss_sbuf *out) {
@@ -186,4 +189,29 @@ int ss_termimg_sixel(const unsigned char *pixels, int w, int h, int stride, int 
   ss_sb_printf(out, "\033\\");
   free(st), free(map), free(idx), free(pal);
   return SS_OK;
+}
+
+/* ---- A figure in the terminal ------------------------------------------------ */
+
+int ss_figure_termimg(ss_figure *fig, int proto, int w, int h, double dpi, int cols, int rows,
+                      int colors, ss_sbuf *out, ss_error *err) {
+  if (proto == SS_TERMIMG_KITTY || proto == SS_TERMIMG_ITERM) {
+    unsigned char *png = NULL;
+    size_t len = 0;
+    int rc = ss_figure_encode(fig, "png", w, h, dpi, &png, &len, err);
+    if (rc) return rc;
+    if (proto == SS_TERMIMG_KITTY) ss_termimg_kitty(png, len, cols, rows, out);
+    else ss_termimg_iterm(png, len, w, h, out);
+    free(png);
+    return SS_OK;
+  }
+  if (proto != SS_TERMIMG_SIXEL)
+    return ss_error_set(err, SS_EINVAL, "unknown terminal image protocol %d", proto);
+  cairo_surface_t *s;
+  int rc = ssi_render_pixels(fig, w, h, dpi, &s, err);
+  if (rc) return rc;
+  rc = ss_termimg_sixel(cairo_image_surface_get_data(s), w, h, cairo_image_surface_get_stride(s),
+                        colors, out, err);
+  cairo_surface_destroy(s);
+  return rc;
 }

@@ -213,7 +213,7 @@ static void probe(cli_term *t) {
     snprintf(t->why, sizeof t->why, "the terminal (TERM=%.40s) did not answer", term);
   else
     snprintf(t->why, sizeof t->why,
-             "this terminal (TERM=%.40s) shows no images (kitty, iTerm2 or sixel)", term);
+             "the terminal (TERM=%.40s) shows no images", term);
 }
 
 static void images(void *ctx, int mode, cmd_term_caps *c) {

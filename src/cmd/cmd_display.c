@@ -201,8 +201,7 @@ static int show(cmd_session *s, ss_figure *fig, const plot_opts *o, int *shown, 
     s->term->images(s->term->ctx, s->set.display, &c);
   if (c.proto == SS_TERMIMG_NONE) {
     if (!s->quiet && (o->to_term || s->term))
-      fprintf(s->out, "(figure not shown: %s; plot save FILE writes it, or plot ... to FILE)\n",
-              c.why);
+      fprintf(s->out, "(figure not shown: %s; plot save FILE writes it)\n", c.why);
     return CMD_OK;
   }
   int cols, rows;

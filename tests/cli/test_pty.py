@@ -20,8 +20,10 @@ ANSI = re.compile(rb"\x1b\[[0-9;?]*[A-Za-z]|\x1b[=>]|\r")
 
 class Repl:
     def __init__(self, cols=200, env_extra=None):
+        # PAGER=cat: long output (help) as it is, not in less (the pager has
+        # its own test, tests/cli/test_termimg.py)
         env = dict(os.environ, XDG_STATE_HOME=STATE, TERM="xterm", INPUTRC="/dev/null",
-                   COLUMNS=str(cols), LINES="50")
+                   COLUMNS=str(cols), LINES="50", PAGER="cat")
         env.update(env_extra or {})
         self.pid, self.fd = pty.fork()
         if self.pid == 0:

@@ -41,3 +41,11 @@ test('cli_units',
 test('cli_plot_golden', py, args : [files('test_plot_golden.py')],
      suite : 'cli', env : test_env, timeout : 300,
      workdir : meson.current_source_dir())
+
+# A figure in a real terminal: xterm -ti vt340 (sixel) under Xvfb, the prompt
+# typed into it, a screenshot (xwd) compared with plot save's PNG; skips
+# (exit 77) where Xvfb, xterm or xwd are missing or cannot start (Debian
+# packages xvfb, xterm, x11-apps or xwd: scripts/debian-packages.txt).
+test('cli_xterm', py, args : [files('test_xterm.py')],
+     suite : 'cli', env : test_env, timeout : 120,
+     workdir : meson.current_source_dir())

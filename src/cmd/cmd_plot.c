@@ -476,7 +476,7 @@ static int cmd_plot(cmd_session *s, int argc, char **argv) {
 }
 
 static const cmd_def cmds[] = {
-    {"plot", "plot " PLOT_KINDS(BAR, BAR_LAST) " ... to FILE [options]",
+    {"plot", "plot " PLOT_KINDS(BAR, BAR_LAST) " ... [to FILE] [options]",
      "figures of the last run, the friction law, the construction and sweeps",
      "Without `to FILE` the figure is shown in the terminal when it shows images (the\n"
      "kitty graphics protocol, iTerm2 inline images or sixel: set display), sized to\n"
@@ -488,8 +488,7 @@ static const cmd_def cmds[] = {
      "The options come after FILE.  The file is written under a temporary name\n"
      "and renamed.  save replays the figures (at most 6, the latest).\n"
      "Example:\n"
-     "  plot time w1 w2 | twist\n"
-     "  plot save fig6.png\n"
+     "  plot time w1 w2 | twist; plot save fig6.png\n"
      "  plot time w1 w2 | twist to fig6.png\n"
      "  plot phase w1 twist to fig9.svg\n"
      "  plot characteristic to fig5.pdf\n"

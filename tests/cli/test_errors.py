@@ -53,7 +53,7 @@ CASES = [
     ("save", "-e:1: save: missing file name FILE; usage: save FILE"),
     ("save /nonexistent/dir/s.ss", "-e:1: save: cannot write '/nonexistent/dir/s.ss': No such file or directory"),
     ("help nothing", "-e:1: help: no help on 'nothing' (help lists the commands)"),
-    ("help sho", "usage: show [params [GROUP] | series [NAME...] | run | NAME...]"),
+    ("help sho", "usage: show [params [GROUP] | series [NAME...] | run | settings | NAME...]"),
     ("help sav", "usage: save FILE"),
     ("quit now", "-e:1: quit: unexpected argument 'now'; usage: quit"),
     ("history x", "-e:1: history: N: 'x' is not a number: expected decimal notation such as 15300, -1e4 or 0.5"),

@@ -53,7 +53,9 @@ for c in table:
         check(re.search(r"[\[| ]" + re.escape(name) + r"[\] |]", usage + " "),
               f"{c['name']}: usage names option {name}: {usage}")
     for w in re.findall(r"\[([a-z][a-zA-Z0-9]*)", usage.replace("[options]", "")):
-        check(w in all_opts or w in subs or w in choices, f"{c['name']}: usage's [{w} is in the option table")
+        literal = {x[1:] for s in c["syntax"] for x in (s["pos"] or "").split() if x[:1] == "="}
+        check(w in all_opts or w in subs or w in choices or w in literal,
+              f"{c['name']}: usage's [{w} is in the option table or a literal word of its syntax")
     for s in syn:
         full = c["name"] + (" " + s["sub"] if s["sub"] else "")
         key = full if full in PREFIX else (s["sub"] and f"plot {s['sub']}" in PREFIX and full) or None

@@ -349,11 +349,15 @@ CASES = [
      "-e:1: plot: 'x.txt': unknown figure format '.txt': the file name must end in .png, .svg or .pdf"),
     ("run 0.05; plot time w1 to fig",
      "-e:1: plot: 'fig' has no extension: the file name must end in .png, .svg or .pdf"),
-    ("run 0.05; plot time w1 w2",
-     "-e:1: plot: missing `to FILE` (a .png, .svg or .pdf); usage: plot time SERIES... [| SERIES...] "
-     "to FILE [size WxH] [dpi D] [from T0] [until T1] [title TEXT]"),
-    ("plot characteristic", "-e:1: plot: missing `to FILE` (a .png, .svg or .pdf); usage: plot "
-     "characteristic to FILE [size WxH] [dpi D] [range W0 W1] [title TEXT]"),
+    # without `to FILE` a figure for the terminal (tests/cli/test_termimg.py)
+    ("run 0.05; plot time w1 display", "-e:1: plot: display shows a written file too: without "
+     "`to FILE` the figure is shown anyway"),
+    ("plot characteristic w1", "-e:1: plot characteristic takes no series: `plot "
+     "characteristic to FILE`"),
+    ("run 0.05; plot time w1 title", "-e:1: plot: option title needs a text (quote it), e.g. "
+     "title 'Fig. 6' or title ''"),
+    ("run 0.05; plot time w1; plot save a.txt", "-e:1: plot: 'a.txt': unknown figure format "
+     "'.txt': the file name must end in .png, .svg or .pdf"),
     ("run 0.05; plot time w1 to", "-e:1: plot: missing the file name after `to` (a .png, .svg or .pdf)"),
     ("run 0.05; plot time to a.png", "-e:1: plot: missing SERIES: name at least one (show series "
      "lists them), e.g. plot time w1 w2 to fig6.png"),
@@ -366,15 +370,15 @@ CASES = [
      "-e:1: plot: size 'big': expected WIDTHxHEIGHT in pixels, e.g. 1200x800"),
     ("run 0.05; plot time w1 to a.png dpi 0", "-e:1: plot: dpi = 0 is out of range: use 10 to 2400"),
     ("run 0.05; plot time w1 to a.png colour red", "-e:1: plot: unknown option 'colour' after the "
-     "file name: accepted size, dpi, from, until, title"),
+     "file name: accepted size, dpi, from, until, title, display"),
     ("run 0.05; plot time w1 to a.png from 5", "-e:1: plot: from 5 s: outside the last run (0 to 0.05 s)"),
     ("plot friction to a.png range 1 0", "-e:1: plot: range 1 0: LO must be below HI"),
     ("plot sweep to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
     ("plot map to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
     ("plot", "-e:1: plot: missing what to plot: time, phase, characteristic, friction, sweep, map, "
-     "branch, multipliers, onset, basin or list; usage: plot time|phase|characteristic|friction|sweep|map|branch|multipliers|onset|basin|list ... to FILE [options]"),
+     "branch, multipliers, onset, basin, save or list; usage: plot time|phase|characteristic|friction|sweep|map|branch|multipliers|onset|basin|save|list ... [to FILE] [options]"),
     ("plot tiem w1 to a.png", "-e:1: plot: unknown figure 'tiem': did you mean time? (accepted time, "
-     "phase, characteristic, friction, sweep, map, branch, multipliers, onset, basin, list)"),
+     "phase, characteristic, friction, sweep, map, branch, multipliers, onset, basin, save, list)"),
     ("plot w1 to a.png", "-e:1: plot: 'w1' is a series: say what kind of figure first, e.g. plot "
      "time w1 to fig.png"),
 ]

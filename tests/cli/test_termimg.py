@@ -199,6 +199,9 @@ rc, o, e = run("-e", "run 0.2; set display sixel; plot time w1; plot time w1 to 
 check(rc == 0 and "\x1b" not in o + e, f"-e to a pipe: no escape at all: {o!r} {e!r}")
 check("(figure not shown: the output is not a terminal; plot save FILE writes it)" in o,
       f"the note: {o!r}")
+rc, o, e = ev("plot save a.png", cwd=d)
+check(rc == 1 and "plot: no figure yet: draw one first (e.g. plot time w1)" in e,
+      f"plot save before any figure: {e!r}")
 rc, o, e = ev("run 0.2; plot time w1", cwd=d)
 check(rc == 0 and o == "" and e == "", f"-q: not even the note: {o!r} {e!r}")
 check(open(os.path.join(d, "p.png"), "rb").read() == open(os.path.join(d, "q.png"), "rb").read(),

@@ -242,10 +242,12 @@ static void images(void *ctx, int mode, cmd_term_caps *c) {
         close(fd);
       }
     }
-    if (t->a.text_w > 0 && t->a.text_h > 0)
-      c->width_px = t->a.text_w, c->height_px = t->a.text_h;
-    else if (t->a.cell_w > 0 && t->a.cell_h > 0 && c->cols > 0)
+    /* a cell's size times the cells now (the window may have been resized
+     * since it was asked), else the text area's as it was */
+    if (t->a.cell_w > 0 && t->a.cell_h > 0 && c->cols > 0 && c->rows > 0)
       c->width_px = t->a.cell_w * c->cols, c->height_px = t->a.cell_h * c->rows;
+    else if (t->a.text_w > 0 && t->a.text_h > 0)
+      c->width_px = t->a.text_w, c->height_px = t->a.text_h;
   }
   if (c->proto == SS_TERMIMG_SIXEL) {
     c->colors = t->a.colors > 256 ? 256 : t->a.colors;

@@ -155,10 +155,10 @@ DA1_SIXEL = b"\x1b[?62;4;22c"
 DA1_PLAIN = b"\x1b[?62;22c"
 
 
-def asked(answer, env=None):
+def asked(answer, env=None, **kw):
     """The bytes of `plot time w1` in a new session whose terminal answers so,
     and whether the prompt works after it."""
-    t = Term(d, answer=answer, env=env)
+    t = Term(d, answer=answer, env=env, **kw)
     t.do("run 0.2")
     out = t.do("plot time w1")
     echo = t.do("echo still here")
@@ -168,6 +168,13 @@ def asked(answer, env=None):
 
 out, ok = asked(lambda q: DA1_SIXEL)
 check(termdecode.sixel(out) is not None and ok, f"DA1 with 4: sixel, the prompt back: {out[:200]!r}")
+# no pixels in the window size: a cell's (XTWINOPS 16t) times the cells; the
+# largest sixel image (XTSMGRAPHICS) bounds it
+out, ok = asked(lambda q: b"\x1b[4;480;800t\x1b[6;16;8t\x1b[?1;0;256S\x1b[?2;0;640;400S" +
+                DA1_SIXEL, xpix=0, ypix=0)
+img = termdecode.sixel(out)
+check(img is not None and img[:2] == (640, 400) and ok,
+      f"sized by the terminal's answers: {img[:2] if img else out[:200]!r}")
 out, ok = asked(lambda q: b"\x1b_Gi=31;OK\x1b\\" + DA1_PLAIN)
 check(termdecode.kitty(out) is not None and ok, f"kitty's OK: kitty: {out[:200]!r}")
 out, ok = asked(lambda q: DA1_PLAIN)

@@ -316,11 +316,19 @@ static void page_close(void *ctx, FILE *buf, FILE *dest) {
   }
   fflush(dest);
   fflush(stdout);
-  /* less's options as git sets them: quit if one screen, colours, no
-   * clearing; the user's LESS wins */
-  setenv("LESS", "FRX", 0);
+  /* less's options as git sets them for it: quit if one screen, colours,
+   * no clearing; the user's LESS wins */
+  size_t cl = strlen(pager) + 64;
+  char *cmd = malloc(cl);
+  if (!cmd) {
+    fwrite(text, 1, got, dest);
+    free(text);
+    return;
+  }
+  snprintf(cmd, cl, "LESS=\"${LESS-FRX}\"; export LESS; %s", pager);
   void (*old_pipe)(int) = signal(SIGPIPE, SIG_IGN);
-  FILE *p = popen(pager, "w");
+  FILE *p = popen(cmd, "w");
+  free(cmd);
   int status = -1;
   if (p) {
     fwrite(text, 1, got, p); /* the pager quit early (q): EPIPE, nothing lost but the rest */

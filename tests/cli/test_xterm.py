@@ -63,7 +63,7 @@ if xvfb.poll() is not None or not os.path.exists(f"/tmp/.X11-unix/X{disp}"):
 
 # The prompt's input, typed into xterm's terminal by a process on it.
 typist = os.path.join(d, "type.py")
-lines = ["run 1", "plot time w1 w2 | twist size 640x420", "plot save shown.png"]
+lines = ["run 1", "plot time w1 w2 | twist", "plot save shown.png"]
 with open(typist, "w") as f:
     f.write(f"""import fcntl, os, sys, termios, time
 time.sleep(1.0)
@@ -84,7 +84,7 @@ except OSError as e:
 # figure (white around its axes) stands out
 xterm = subprocess.Popen(
     ["xterm", "-ti", "vt340", "-geometry", "110x70+0+0", "-b", "0", "-bw", "0",
-     "-bg", "#203040", "-fg", "#80ff80", "-xrm", "XTerm*numColorRegisters: 256",
+     "-bg", "#203040", "-fg", "#80ff80",
      "-e", "sh", "-c", f"{sys.executable} {typist} & exec {EXE}"],
     cwd=d, env=env, stdout=subprocess.DEVNULL, stderr=open(os.path.join(d, "xterm.log"), "w"))
 procs.append(xterm)
@@ -110,7 +110,10 @@ if rc != 0 or not os.path.exists(os.path.join(d, "shown.png")):
 
 screen = termdecode.xwd(shot)
 ref = pngimg.read(os.path.join(d, "shown.png"))
-check(ref[:2] == (640, 420), f"the figure is 640 x 420 px: {ref[:2]}")
+# sized to the terminal (TIOCGWINSZ's pixels: xterm answers no XTWINOPS by
+# default): 110 columns of its default font less one, 3:2 (70 rows are room)
+check(110 * 5 <= ref[0] <= 110 * 12 and ref[1] == round(ref[0] * 2 / 3),
+      f"the figure sized to the terminal (its width less a cell, 3:2): {ref[:2]}")
 # The figure on the screen: the box of its white (xterm's own colours are
 # dark blue and green).
 w, h, rows = screen

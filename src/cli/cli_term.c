@@ -293,6 +293,21 @@ static long screen_lines(const char *p, size_t n, int cols) {
   return lines + (col > 0);
 }
 
+/* 1 when an executable prog is in one of $PATH's directories. */
+static int on_path(const char *prog) {
+  const char *path = getenv("PATH");
+  char dir[4096];
+  while (path && *path) {
+    size_t n = strcspn(path, ":");
+    if (n && n + strlen(prog) + 2 < sizeof dir) {
+      snprintf(dir, sizeof dir, "%.*s/%s", (int)n, path, prog);
+      if (access(dir, X_OK) == 0) return 1;
+    }
+    path += n + (path[n] == ':');
+  }
+  return 0;
+}
+
 static void page_close(void *ctx, FILE *buf, FILE *dest) {
   cli_term *t = ctx;
   fflush(buf);
@@ -307,8 +322,9 @@ static void page_close(void *ctx, FILE *buf, FILE *dest) {
   ioctl(t->out_fd, TIOCGWINSZ, &ws);
   int rows = ws.ws_row > 0 ? ws.ws_row : 24;
   const char *pager = getenv("PAGER");
-  if (!pager || !*pager) pager = "less";
-  /* short output, or no pager (PAGER=cat as git takes it): as it is */
+  if (!pager || !*pager) pager = on_path("less") ? "less" : "cat";
+  /* short output, or no pager (PAGER=cat as git takes it; no less without
+   * PAGER): as it is */
   if (screen_lines(text, got, ws.ws_col) < rows || strcmp(pager, "cat") == 0) {
     fwrite(text, 1, got, dest);
     free(text);

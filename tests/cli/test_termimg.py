@@ -243,4 +243,10 @@ t.do("set pager off")
 out = t.do("help")
 check(b"Session:" in out and not os.path.exists(paged), "set pager off: printed")
 t.quit()
+# PAGER unset and no less on PATH: printed, without a complaint
+t = Term(d, rows=20, env={"PATH": tempfile.mkdtemp()})
+out = t.do("help")
+check(b"Session:" in out and b"pager" not in out.split(b"Session:")[0],
+      f"no PAGER, no less: printed: {out[:120]!r}")
+t.quit()
 done("termimg")

@@ -221,6 +221,48 @@ static void test_sixel(const golden_case *gc) {
   ss_figure_free(fig);
 }
 
+/* ss_figure_termimg: the same streams as the encoders of the figure's PNG
+ * (kitty, iTerm2) and of its rendered pixels (sixel), byte for byte; a bad
+ * protocol or size appends nothing. */
+static void test_figure_termimg(const golden_case *gc) {
+  ss_error e = {0};
+  ss_figure *fig = gc->build(&e);
+  if (!fig) return;
+  int w = gc->width, h = gc->height;
+  unsigned char *png = NULL;
+  size_t len = 0;
+  CHECK(ss_figure_encode(fig, "png", w, h, gc->dpi, &png, &len, &e) == SS_OK, "%s", e.msg);
+  ss_sbuf want = SS_SBUF_INIT, got = SS_SBUF_INIT;
+  ss_termimg_kitty(png, len, 0, 0, &want);
+  CHECK(ss_figure_termimg(fig, SS_TERMIMG_KITTY, w, h, gc->dpi, 0, 0, 0, &got, &e) == SS_OK &&
+            strcmp(ss_sb_str(&got), ss_sb_str(&want)) == 0,
+        "%s: kitty of the figure is kitty of its PNG", gc->name);
+  ss_sb_free(&want), ss_sb_free(&got);
+  ss_termimg_iterm(png, len, w, h, &want);
+  CHECK(ss_figure_termimg(fig, SS_TERMIMG_ITERM, w, h, gc->dpi, 0, 0, 0, &got, &e) == SS_OK &&
+            strcmp(ss_sb_str(&got), ss_sb_str(&want)) == 0,
+        "%s: iTerm2 of the figure is iTerm2 of its PNG", gc->name);
+  ss_sb_free(&want), ss_sb_free(&got);
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  CHECK(ss_figure_render_image(fig, s, gc->dpi, &e) == SS_OK, "%s", e.msg);
+  cairo_surface_flush(s);
+  CHECK(ss_termimg_sixel(cairo_image_surface_get_data(s), w, h, cairo_image_surface_get_stride(s),
+                         64, &want, &e) == SS_OK, "%s", e.msg);
+  CHECK(ss_figure_termimg(fig, SS_TERMIMG_SIXEL, w, h, gc->dpi, 0, 0, 64, &got, &e) == SS_OK &&
+            strcmp(ss_sb_str(&got), ss_sb_str(&want)) == 0,
+        "%s: sixel of the figure is sixel of its pixels (64 colours)", gc->name);
+  ss_sb_free(&want), ss_sb_free(&got);
+  CHECK(ss_figure_termimg(fig, 7, w, h, gc->dpi, 0, 0, 0, &got, &e) == SS_EINVAL && got.len == 0,
+        "an unknown protocol: SS_EINVAL, nothing");
+  CHECK(ss_figure_termimg(fig, SS_TERMIMG_SIXEL, 8, h, gc->dpi, 0, 0, 0, &got, &e) == SS_EINVAL &&
+            got.len == 0 && strstr(e.msg, "out of range"),
+        "a width of 8 px: SS_EINVAL (%s), nothing", e.msg);
+  ss_sb_free(&got);
+  cairo_surface_destroy(s);
+  free(png);
+  ss_figure_free(fig);
+}
+
 int main(void) {
   test_base64();
   ss_error e = {0};
@@ -241,6 +283,7 @@ int main(void) {
     free(png);
     ss_figure_free(fig);
     test_sixel(gc);
+    test_figure_termimg(gc);
   }
   return check_result("termimg");
 }

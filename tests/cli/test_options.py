@@ -26,7 +26,12 @@ PREFIX = {
     "run": ["1"],
     "plot time": ["w1", "to", "a.png"],
     "plot phase": ["w1", "w2", "to", "a.png"],
+    "plot save": ["a.png"],
 }
+# where a command that takes every option word (plot ... to a.png display)
+# writes its file: not the source tree
+import tempfile
+SCRATCH = tempfile.mkdtemp()
 # Where the words that let the parser reach the options differ from those
 # after which completion offers them (fit law's `to FILE` is required).
 MEASURED = "../../share/examples/adhesion-measured.csv"
@@ -75,7 +80,7 @@ for c in table:
             # later complaint, but never "unexpected")
             if o["name"] in pwords:
                 continue
-            rc, o_out, o_err = ev(" ".join(pwords + [o["name"]]))
+            rc, o_out, o_err = ev(" ".join(pwords + [o["name"]]), cwd=SCRATCH)
             for pat in UNKNOWN:
                 check(pat.format(w=o["name"]) not in o_err,
                       f"{' '.join(pwords)} {o['name']}: the parser accepts it: {o_err!r}")
@@ -83,7 +88,7 @@ for c in table:
         opt_like = {w for w in offered if w.islower() and w.isalpha()} - subs
         if c["name"] == "limitcycle":
             continue  # any other word is its LABEL
-        rc, o_out, o_err = ev(" ".join(pwords + ["zzz"]))
+        rc, o_out, o_err = ev(" ".join(pwords + ["zzz"]), cwd=SCRATCH)
         check(rc != 0, f"{' '.join(pwords)} zzz: refused")
         m = re.search(r"accepted ([^;\n]*)", o_err)
         if m and "unexpected 'zzz'" in o_err or "unknown option 'zzz'" in o_err:

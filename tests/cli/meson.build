@@ -2,7 +2,7 @@
 # standard library; they find the program through SS_EXE (tests/meson.build).
 py = find_program('python3')
 foreach t : ['errors', 'scripts', 'golden', 'pty', 'plot', 'analysis', 'usability', 'branch', 'laws',
-           'merge', 'basin', 'save', 'drive', 'fit', 'options', 'reference', 'files', 'width']
+           'merge', 'basin', 'save', 'drive', 'fit', 'options', 'reference', 'files', 'width', 'termimg']
   test('cli_' + t, py, args : [files('test_' + t + '.py')],
        suite : 'cli', env : test_env, timeout : t == 'basin' ? 180 : 60,
        workdir : meson.current_source_dir())
@@ -40,4 +40,12 @@ test('cli_units',
 # (SS_UPDATE_GOLDENS=1 rewrites tests/cli/golden-figures/; look at them first).
 test('cli_plot_golden', py, args : [files('test_plot_golden.py')],
      suite : 'cli', env : test_env, timeout : 300,
+     workdir : meson.current_source_dir())
+
+# A figure in a real terminal: xterm -ti vt340 (sixel) under Xvfb, the prompt
+# typed into it, a screenshot (xwd) compared with plot save's PNG; skips
+# (exit 77) where Xvfb, xterm or xwd are missing or cannot start (Debian
+# packages xvfb, xterm, x11-apps or xwd: scripts/debian-packages.txt).
+test('cli_xterm', py, args : [files('test_xterm.py')],
+     suite : 'cli', env : test_env, timeout : 120,
      workdir : meson.current_source_dir())

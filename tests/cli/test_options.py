@@ -26,7 +26,12 @@ PREFIX = {
     "run": ["1"],
     "plot time": ["w1", "to", "a.png"],
     "plot phase": ["w1", "w2", "to", "a.png"],
+    "plot save": ["a.png"],
 }
+# where a command that takes every option word (plot ... to a.png display)
+# writes its file: not the source tree
+import tempfile
+SCRATCH = tempfile.mkdtemp()
 # Where the words that let the parser reach the options differ from those
 # after which completion offers them (fit law's `to FILE` is required).
 MEASURED = "../../share/examples/adhesion-measured.csv"
@@ -58,7 +63,9 @@ for c in table:
         check(re.search(r"[\[| ]" + re.escape(name) + r"[\] |]", usage + " "),
               f"{c['name']}: usage names option {name}: {usage}")
     for w in re.findall(r"\[([a-z][a-zA-Z0-9]*)", usage.replace("[options]", "")):
-        check(w in all_opts or w in subs or w in choices, f"{c['name']}: usage's [{w} is in the option table")
+        literal = {x[1:] for s in c["syntax"] for x in (s["pos"] or "").split() if x[:1] == "="}
+        check(w in all_opts or w in subs or w in choices or w in literal,
+              f"{c['name']}: usage's [{w} is in the option table or a literal word of its syntax")
     for s in syn:
         full = c["name"] + (" " + s["sub"] if s["sub"] else "")
         key = full if full in PREFIX else (s["sub"] and f"plot {s['sub']}" in PREFIX and full) or None
@@ -78,7 +85,7 @@ for c in table:
             # later complaint, but never "unexpected")
             if o["name"] in pwords:
                 continue
-            rc, o_out, o_err = ev(" ".join(pwords + [o["name"]]))
+            rc, o_out, o_err = ev(" ".join(pwords + [o["name"]]), cwd=SCRATCH)
             for pat in UNKNOWN:
                 check(pat.format(w=o["name"]) not in o_err,
                       f"{' '.join(pwords)} {o['name']}: the parser accepts it: {o_err!r}")
@@ -86,7 +93,7 @@ for c in table:
         opt_like = {w for w in offered if w.islower() and w.isalpha()} - subs
         if c["name"] == "limitcycle":
             continue  # any other word is its LABEL
-        rc, o_out, o_err = ev(" ".join(pwords + ["zzz"]))
+        rc, o_out, o_err = ev(" ".join(pwords + ["zzz"]), cwd=SCRATCH)
         check(rc != 0, f"{' '.join(pwords)} zzz: refused")
         m = re.search(r"accepted ([^;\n]*)", o_err)
         if m and "unexpected 'zzz'" in o_err or "unknown option 'zzz'" in o_err:

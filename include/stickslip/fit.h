@@ -13,6 +13,7 @@
 #ifndef STICKSLIP_FIT_H
 #define STICKSLIP_FIT_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "stickslip/steady.h"
@@ -82,5 +83,128 @@ typedef struct ss_fit_result {
  * SS_ESOLVER when the solver fails at its first step. */
 int ss_fit_law(const ss_params *p, const ss_fit_points *d, const ss_fit_law_opts *o,
                ss_params *fitted, ss_fit_result *r, ss_error *err);
+
+/* ---- The drive fitted to a measured time history ----------------------------
+ *
+ * A record: measurement times t[0..n-1] (s, strictly increasing) and nser
+ * registry series measured at them, y[i*nser + j] series j at time t[i], and
+ * optionally their standard deviations (same layout; NULL: each series is
+ * weighted by its scale, the standard deviation of its measured values over
+ * the window, so that series of different units count alike). */
+#define SS_FIT_SERIES_MAX 8
+
+typedef struct ss_fit_record {
+  size_t n;
+  const double *t;
+  int nser;
+  const ss_series_info *si[SS_FIT_SERIES_MAX];
+  const double *y;
+  const double *sigma;
+} ss_fit_record;
+
+/* The start of a simulated history, at the record's first time in the
+ * window:
+ *   SS_FIT_START_PARAMS: the parameters' initial state (phi1_0 .. wr_0),
+ *     recomputed for every parameter vector tried (w1_0 "rolling" is v/r of
+ *     the v tried);
+ *   SS_FIT_START_STATE: the state y (relative coordinates, model.h) as given,
+ *     its wheels' modes by the parameters tried (ss_sim_state_from_y);
+ *   SS_FIT_START_DATA: the measured values at the first time, converted by
+ *     the parameters tried: the rates w1 w2 wr, the axle's twist (or Mshaft)
+ *     and the motor shaft's (rtwist or Mcoupling) where measured (not NaN),
+ *     the others those of the tried parameters' steady sliding state whose
+ *     slip is nearest the measured wheel's (the drive ran steadily before
+ *     the record began); SS_EINVAL when it has none. */
+enum { SS_FIT_START_PARAMS = 0, SS_FIT_START_STATE = 1, SS_FIT_START_DATA = 2 };
+
+typedef struct ss_fit_start {
+  int kind;          /* SS_FIT_START_* */
+  double y[SS_NY];   /* STATE: the state */
+  double w[3];       /* DATA: w1 w2 wr, rad/s (NaN: not measured) */
+  double twist, Mshaft, rtwist, Mcoupling; /* DATA: rad, Nm (NaN: not measured) */
+} ss_fit_start;
+
+/* A DATA start from the record's row i0: the series w1 w2 wr twist Mshaft
+ * rtwist Mcoupling where the record has them, NaN the others. */
+void ss_fit_start_from_record(const struct ss_fit_record *rec, size_t i0, ss_fit_start *st);
+
+/* How many simulations a response and its sensitivities cost. */
+typedef struct ss_fit_cost {
+  long sims;  /* transients integrated */
+  long steps; /* their integrator steps */
+} ss_fit_cost;
+
+/* The model's response to a record: the series simulated at parameters p
+ * from `start` over the record's times t[i0 .. i1-1], resampled onto them
+ * through the integrator's dense output, yhat[(i - i0)*nser + j]; and, when
+ * S is not NULL, their sensitivities to the np parameters par[] at p,
+ * S[((i - i0)*nser + j)*np + k] = d yhat_ij / d par_k.  h_rel is the
+ * method's step where it has one (0: its default).  Returns SS_OK, or the
+ * simulator's error (SS_ESOLVER, SS_ECHATTER, ...) when a run fails.
+ *
+ * This is the seam a sensitivity method plugs into: the fit and its tests
+ * take any function of this type.  ss_fit_sens_fd, the one there is, takes
+ * central finite differences of whole runs; a method from the variational
+ * equations through the stick events (their saltation matrices) is to pass
+ * the same tests (tests/analysis/test_fit_history.c runs every method in its
+ * table). */
+typedef int (*ss_fit_sens_fn)(const ss_params *p, const ss_fit_start *start,
+                              const ss_fit_record *rec, size_t i0, size_t i1, int np,
+                              const ss_param_info *const *par, double h_rel, double *yhat,
+                              double *S, ss_fit_cost *cost, ss_error *err);
+
+/* Central finite differences: parameter k stepped by +-h_rel times its
+ * scale (|value|, or 1 at 0), a whole run each way (2 np runs besides the
+ * response's own).  The default step SS_FIT_FD_STEP: the paper case's d w1 /
+ * d M0 over 0.3 s of stick-slip agrees to 3e-4 of its RMS between steps of
+ * 1e-6, 3e-6 and 1e-5, and differs by 8% at 1e-4 (the difference's own
+ * truncation error: the events move with the parameter); the fit checks it
+ * against twice the step at the solution. */
+#define SS_FIT_FD_STEP 1e-5
+int ss_fit_sens_fd(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
+                   size_t i0, size_t i1, int np, const ss_param_info *const *par, double h_rel,
+                   double *yhat, double *S, ss_fit_cost *cost, ss_error *err);
+
+typedef struct ss_fit_hist_opts {
+  int np;                                    /* parameters fitted, 1 .. SS_FIT_PARAMS_MAX */
+  const ss_param_info *par[SS_FIT_PARAMS_MAX];
+  double t_from, t_to;  /* the window of measurement times (-INFINITY, INFINITY: all) */
+  int max_iter;         /* trust-region iterations (50) */
+  ss_fit_sens_fn sens;  /* NULL: ss_fit_sens_fd */
+  double h_rel;         /* the sensitivities' step (0: the method's default) */
+  const volatile sig_atomic_t *stop; /* polled between simulations (may be NULL) */
+} ss_fit_hist_opts;
+
+void ss_fit_hist_opts_default(ss_fit_hist_opts *o);
+
+typedef struct ss_fit_hist_result {
+  ss_fit_result fit;    /* values, errors, correlations, condition, flags
+                           (rms: of the weighted residuals; no downstream) */
+  size_t i0, i1;        /* the record's rows fitted */
+  int nser;
+  double scale[SS_FIT_SERIES_MAX];     /* each series' weight scale (its sigma's RMS
+                                          when sigma was given) */
+  double rms_series[SS_FIT_SERIES_MAX]; /* RMS of each series' residual, its unit */
+  double *yhat;         /* the fitted series at the rows fitted, as yhat above; owned */
+  double *yhat0;        /* the same at the start values; owned */
+  double sens_check;    /* the sensitivities at the solution against those of twice
+                           the step: the largest over the parameters of the weighted
+                           column's RMS difference relative to its RMS */
+  ss_fit_cost cost;     /* the whole fit's simulations */
+  double wall;          /* s */
+} ss_fit_hist_result;
+
+/* Fits o->par of p to the record by least squares (GSL's multifit_nlinear,
+ * trust region, Levenberg-Marquardt) from p's values, each parameter kept
+ * inside its range (a positive one through its logarithm, the others
+ * linearly); *fitted receives p with the fitted values.  SS_EINVAL for bad
+ * input (times not increasing, a non-finite value, fewer rows than
+ * parameters, a parameter that is not a number of the table), SS_ESOLVER
+ * when the start itself does not simulate, SS_EINTR when stopped.  Free r
+ * with ss_fit_hist_free after any call. */
+int ss_fit_history(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
+                   const ss_fit_hist_opts *o, ss_params *fitted, ss_fit_hist_result *r,
+                   ss_error *err);
+void ss_fit_hist_free(ss_fit_hist_result *r);
 
 #endif

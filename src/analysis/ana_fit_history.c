@@ -1,0 +1,545 @@
+/* The drive fitted to a measured time history (stickslip/fit.h): the
+ * simulated series resampled onto the measurement times through the
+ * integrator's dense output (a step observer evaluates every measurement
+ * time inside each accepted step, with the wheels' modes of that step),
+ * weighted residuals (yhat - y) / sigma, GSL's multifit_nlinear trust region
+ * over the parameters in unknowns that keep each inside its range, and the
+ * covariance s^2 (J^T J)^-1 of the physical parameters from one SVD of the
+ * Jacobian at the solution, as the law's fit (ana_fit.c) has it.
+ *
+ * The sensitivities come through a seam (ss_fit_sens_fn).  The method there
+ * is today, ss_fit_sens_fd, takes central differences of whole runs; the
+ * forward sensitivities from the variational equations through the stick
+ * events (saltation matrices) are to replace it behind the same seam. */
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "stickslip/fit.h"
+
+/* The solver's stopping tests: relative steps and gradients this small
+ * leave the parameters unchanged to their printed digits (the runs'
+ * tolerance limits the residuals' smoothness to about rtol). */
+#define HIST_XTOL 1e-6
+#define HIST_GTOL 1e-10
+/* Identifiability, as the law's fit. */
+#define HIST_COND_MAX 1e7
+#define HIST_CORR_MAX 0.99
+/* A weighted residual where a trial run failed: large enough that the trust
+ * region shrinks back towards the last good point. */
+#define HIST_FAILED_RES 1e6
+/* A log-mapped parameter within this relative distance of an end of its
+ * range is reported at the bound. */
+#define HIST_AT_BOUND 1e-6
+
+/* ---- One simulation resampled onto the record's times ------------------------- */
+
+typedef struct resample {
+  const ss_params *p;
+  const ss_fit_record *rec;
+  size_t next, i0, i1;
+  signed char mode[2];
+  double y0[SS_NY];
+  double *yhat;
+} resample;
+
+static void eval_row(resample *r, size_t i, double t, const double *y) {
+  for (int j = 0; j < r->rec->nser; j++) {
+    const ss_series_info *si = r->rec->si[j];
+    r->yhat[(i - r->i0) * (size_t)r->rec->nser + (size_t)j] =
+        si->eval ? si->eval(r->p, t, y, r->mode, r->y0) : t;
+  }
+}
+
+static int on_step(void *ud, const ss_integrator *it, double t0, double t1) {
+  resample *r = ud;
+  (void)t0;
+  double y[SS_NY];
+  while (r->next < r->i1 && r->rec->t[r->next] <= t1) {
+    double t = r->rec->t[r->next];
+    if (ss_integrator_dky(it, t, 0, y)) return SS_ESOLVER;
+    eval_row(r, r->next, t, y);
+    r->next++;
+  }
+  return SS_OK;
+}
+
+static int on_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
+                    const int *mb, const int *ma) {
+  resample *r = ud;
+  (void)ev, (void)yb, (void)ya, (void)mb;
+  r->mode[0] = (signed char)ma[0], r->mode[1] = (signed char)ma[1];
+  return SS_OK;
+}
+
+void ss_fit_start_from_record(const ss_fit_record *rec, size_t i0, ss_fit_start *st) {
+  memset(st, 0, sizeof *st);
+  st->kind = SS_FIT_START_DATA;
+  st->w[0] = st->w[1] = st->w[2] = NAN;
+  st->twist = st->Mshaft = st->rtwist = st->Mcoupling = NAN;
+  static const char *const names[] = {"w1", "w2", "wr", "twist", "Mshaft", "rtwist", "Mcoupling"};
+  double *slots[] = {&st->w[0], &st->w[1], &st->w[2], &st->twist, &st->Mshaft, &st->rtwist,
+                     &st->Mcoupling};
+  for (int j = 0; j < rec->nser; j++)
+    for (int k = 0; k < 7; k++)
+      if (rec->si[j] && strcmp(rec->si[j]->name, names[k]) == 0)
+        *slots[k] = rec->y[i0 * (size_t)rec->nser + (size_t)j];
+}
+
+/* The state a run at p starts from (doc: ss_fit_start). */
+static int start_state(const ss_params *p, const ss_fit_start *start, double t0,
+                       ss_sim_state *st, ss_error *err) {
+  if (!start || start->kind == SS_FIT_START_PARAMS) {
+    ss_sim_state_initial(p, st);
+    st->t = t0;
+    return SS_OK;
+  }
+  if (start->kind == SS_FIT_START_STATE) {
+    ss_sim_state_from_y(p, t0, start->y, st);
+    return SS_OK;
+  }
+  double wr = p->v / p->r, y[SS_NY] = {0};
+  double z1 = isfinite(start->w[0]) ? start->w[0] - wr : NAN;
+  double tw = isfinite(start->twist) ? start->twist
+              : isfinite(start->Mshaft) ? start->Mshaft / p->k1 : NAN;
+  double rt = isfinite(start->rtwist) ? start->rtwist
+              : isfinite(start->Mcoupling) ? start->Mcoupling / p->kr : NAN;
+  double zs = NAN;
+  if (!isfinite(tw) || !isfinite(rt) || !isfinite(start->w[0]) || !isfinite(start->w[1]) ||
+      !isfinite(start->w[2])) {
+    ss_equilibria eq;
+    int rc = ss_equilibria_find(p, NULL, &eq, err);
+    if (rc) return rc;
+    const ss_equilibrium *best = NULL;
+    double want = isfinite(z1) ? p->r * z1 : 0;
+    for (int i = 0; i < eq.n; i++) { /* a stable one first */
+      const ss_equilibrium *q = &eq.eq[i];
+      if (q->kind == SS_EQ_STUCK || !(q->s > 0)) continue;
+      if (!best || (q->stable && !best->stable) ||
+          (q->stable == best->stable && fabs(q->s - want) < fabs(best->s - want)))
+        best = q;
+    }
+    if (!best)
+      return ss_error_set(err, SS_EINVAL, "start data: the record does not give the whole "
+                          "start (the rates w1 w2 wr, twist or Mshaft, rtwist or Mcoupling) and "
+                          "the drive has no steady sliding state to take the rest from");
+    if (!isfinite(tw)) tw = best->twist;
+    if (!isfinite(rt)) rt = best->rtwist;
+    zs = best->s / p->r;
+  }
+  y[SS_TH2] = tw;
+  y[SS_THR] = p->u * tw + rt;
+  y[SS_Z1] = isfinite(start->w[0]) ? start->w[0] - wr : zs;
+  y[SS_Z2] = isfinite(start->w[1]) ? start->w[1] - wr : zs;
+  y[SS_ZR] = isfinite(start->w[2]) ? start->w[2] - p->u * wr : p->u * zs;
+  ss_sim_state_from_y(p, t0, y, st);
+  return SS_OK;
+}
+
+/* The series of one run at parameters p, rows i0 .. i1-1. */
+static int simulate(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
+                    size_t i0, size_t i1, double *yhat, ss_fit_cost *cost, ss_error *err) {
+  int rc = ss_params_check(p, err);
+  if (rc) return rc;
+  ss_sim_state st;
+  if ((rc = start_state(p, start, rec->t[i0], &st, err))) return rc;
+  resample r = {p, rec, i0 + 1, i0, i1, {(signed char)st.mode[0], (signed char)st.mode[1]},
+                {0}, yhat};
+  memcpy(r.y0, st.y, sizeof r.y0);
+  eval_row(&r, i0, st.t, st.y);
+  if (i1 - i0 < 2) return SS_OK;
+  ss_integrator *it = NULL;
+  if ((rc = ss_integrator_new_transient(p, &st, &it, err))) return rc;
+  r.mode[0] = (signed char)ss_integrator_state(it)->mode[0];
+  r.mode[1] = (signed char)ss_integrator_state(it)->mode[1];
+  ss_integrator_set_observer(it, on_step, on_event, &r);
+  int why;
+  rc = ss_integrator_advance(it, rec->t[i1 - 1], NULL, NULL, &why, err);
+  if (!rc && r.next < i1) { /* the last time, at the end of the last step */
+    const ss_sim_state *e = ss_integrator_state(it);
+    while (r.next < i1) eval_row(&r, r.next, rec->t[r.next], e->y), r.next++;
+  }
+  if (cost) {
+    cost->sims++;
+    cost->steps += ss_integrator_stats(it)->steps;
+  }
+  ss_integrator_free(it);
+  return rc;
+}
+
+static double *slot(ss_params *p, const ss_param_info *pi) {
+  return (double *)((char *)p + pi->offset);
+}
+
+static double fd_scale(double x) { return fabs(x) > 0 ? fabs(x) : 1; }
+
+int ss_fit_sens_fd(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
+                   size_t i0, size_t i1, int np, const ss_param_info *const *par, double h_rel,
+                   double *yhat, double *S, ss_fit_cost *cost, ss_error *err) {
+  int rc = simulate(p, start, rec, i0, i1, yhat, cost, err);
+  if (rc || !S) return rc;
+  size_t m = (i1 - i0) * (size_t)rec->nser;
+  double *up = malloc(2 * m * sizeof *up);
+  if (!up) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  double *dn = up + m;
+  if (!(h_rel > 0)) h_rel = SS_FIT_FD_STEP;
+  for (int k = 0; k < np && !rc; k++) {
+    ss_params q = *p;
+    double *x = slot(&q, par[k]), x0 = *x, h = h_rel * fd_scale(x0);
+    /* inside the range: a one-sided pair at an end */
+    double xp = fmin(x0 + h, par[k]->max), xm = fmax(x0 - h, par[k]->min);
+    if (xp <= x0 || xm >= x0) xp = x0 + h, xm = x0 - h;
+    *x = xp;
+    if ((rc = simulate(&q, start, rec, i0, i1, up, cost, err))) break;
+    *x = xm;
+    if ((rc = simulate(&q, start, rec, i0, i1, dn, cost, err))) break;
+    for (size_t i = 0; i < m; i++) S[i * (size_t)np + (size_t)k] = (up[i] - dn[i]) / (xp - xm);
+  }
+  free(up);
+  return rc;
+}
+
+void ss_fit_hist_opts_default(ss_fit_hist_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->t_from = -INFINITY;
+  o->t_to = INFINITY;
+  o->max_iter = 50;
+}
+
+void ss_fit_hist_free(ss_fit_hist_result *r) {
+  if (!r) return;
+  free(r->yhat);
+  free(r->yhat0);
+  r->yhat = r->yhat0 = NULL;
+}
+
+/* ---- The least-squares problem ------------------------------------------------- */
+
+/* How parameter k maps from the solver's unknown u: log (x = x0 e^u) for a
+ * parameter whose range starts at 0 and that starts above it, linear
+ * (x = x0 + |x0| u) else; clamped to the range. */
+typedef struct hist_ctx {
+  ss_params p;
+  const ss_fit_start *start;
+  const ss_fit_record *rec;
+  size_t i0, i1, m;
+  int np;
+  const ss_param_info *par[SS_FIT_PARAMS_MAX];
+  double x0[SS_FIT_PARAMS_MAX], sc[SS_FIT_PARAMS_MAX];
+  int logmap[SS_FIT_PARAMS_MAX];
+  double *w;       /* 1 / sigma of each residual */
+  double *yhat, *S;
+  ss_fit_sens_fn sens;
+  double h_rel;
+  ss_fit_cost cost;
+  const volatile sig_atomic_t *stop;
+  int stopped, failed;
+  ss_error ferr;   /* the last trial's failure */
+} hist_ctx;
+
+static double to_x(const hist_ctx *c, int k, double u) {
+  double x = c->logmap[k] ? c->x0[k] * exp(u) : c->x0[k] + c->sc[k] * u;
+  return fmin(fmax(x, c->par[k]->min), c->par[k]->max);
+}
+static double dx_du(const hist_ctx *c, int k, double u) {
+  return c->logmap[k] ? c->x0[k] * exp(u) : c->sc[k];
+}
+
+static void set_u(hist_ctx *c, const gsl_vector *u) {
+  for (int k = 0; k < c->np; k++) *slot(&c->p, c->par[k]) = to_x(c, k, gsl_vector_get(u, (size_t)k));
+}
+
+static int hist_f(const gsl_vector *u, void *ctx, gsl_vector *f) {
+  hist_ctx *c = ctx;
+  if (c->stop && *c->stop) {
+    c->stopped = 1;
+    return GSL_EBADFUNC;
+  }
+  set_u(c, u);
+  ss_error e = {0};
+  int rc = c->sens(&c->p, c->start, c->rec, c->i0, c->i1, c->np, c->par, c->h_rel, c->yhat, NULL,
+                   &c->cost, &e);
+  const double *y = c->rec->y + c->i0 * (size_t)c->rec->nser;
+  for (size_t i = 0; i < c->m; i++)
+    gsl_vector_set(f, i, rc ? HIST_FAILED_RES : c->w[i] * (c->yhat[i] - y[i]));
+  if (rc) c->failed++, c->ferr = e;
+  return GSL_SUCCESS;
+}
+
+static int hist_df(const gsl_vector *u, void *ctx, gsl_matrix *J) {
+  hist_ctx *c = ctx;
+  if (c->stop && *c->stop) {
+    c->stopped = 1;
+    return GSL_EBADFUNC;
+  }
+  set_u(c, u);
+  ss_error e = {0};
+  int rc = c->sens(&c->p, c->start, c->rec, c->i0, c->i1, c->np, c->par, c->h_rel, c->yhat, c->S,
+                   &c->cost, &e);
+  if (rc) {
+    c->failed++, c->ferr = e;
+    return GSL_EBADFUNC;
+  }
+  for (size_t i = 0; i < c->m; i++)
+    for (int k = 0; k < c->np; k++)
+      gsl_matrix_set(J, i, (size_t)k,
+                     c->w[i] * c->S[i * (size_t)c->np + (size_t)k] *
+                         dx_du(c, k, gsl_vector_get(u, (size_t)k)));
+  return GSL_SUCCESS;
+}
+
+/* The rows inside the window and the weights, checked. */
+static int take_record(hist_ctx *c, const ss_fit_record *rec, const ss_fit_hist_opts *o,
+                       ss_fit_hist_result *r, ss_error *err) {
+  if (rec->nser < 1 || rec->nser > SS_FIT_SERIES_MAX)
+    return ss_error_set(err, SS_EINVAL, "%d series: accepted 1 to %d", rec->nser,
+                        SS_FIT_SERIES_MAX);
+  for (int j = 0; j < rec->nser; j++)
+    if (!rec->si[j] || !rec->si[j]->eval)
+      return ss_error_set(err, SS_EINVAL, "series %d is not a series of the drive", j + 1);
+  for (size_t i = 0; i < rec->n; i++) {
+    if (!isfinite(rec->t[i]))
+      return ss_error_set(err, SS_EINVAL, "row %zu: time %g is not finite", i + 1, rec->t[i]);
+    if (i && !(rec->t[i] > rec->t[i - 1]))
+      return ss_error_set(err, SS_EINVAL, "row %zu: time %.9g s after %.9g s: the times must "
+                          "increase", i + 1, rec->t[i], rec->t[i - 1]);
+    for (int j = 0; j < rec->nser; j++) {
+      size_t q = i * (size_t)rec->nser + (size_t)j;
+      if (!isfinite(rec->y[q]))
+        return ss_error_set(err, SS_EINVAL, "row %zu: %s %g is not finite", i + 1,
+                            rec->si[j]->name, rec->y[q]);
+      if (rec->sigma && !(rec->sigma[q] > 0 && isfinite(rec->sigma[q])))
+        return ss_error_set(err, SS_EINVAL, "row %zu: the standard deviation %g of %s: accepted "
+                            "above 0", i + 1, rec->sigma[q], rec->si[j]->name);
+    }
+  }
+  size_t i0 = 0, i1 = rec->n;
+  while (i0 < rec->n && rec->t[i0] < o->t_from) i0++;
+  while (i1 > i0 && rec->t[i1 - 1] > o->t_to) i1--;
+  size_t rows = i1 - i0, m = rows * (size_t)rec->nser;
+  if (rows < 2 || m <= (size_t)o->np)
+    return ss_error_set(err, SS_EINVAL, "%zu measured value%s in the window (%zu time%s), too "
+                        "few for %d parameter%s", m, m == 1 ? "" : "s", rows, rows == 1 ? "" : "s",
+                        o->np, o->np == 1 ? "" : "s");
+  c->i0 = r->i0 = i0, c->i1 = r->i1 = i1, c->m = m;
+  c->w = malloc(m * sizeof *c->w);
+  if (!c->w) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  r->nser = rec->nser;
+  for (int j = 0; j < rec->nser; j++) {
+    double sum = 0, sq = 0;
+    for (size_t i = i0; i < i1; i++) {
+      double v = rec->sigma ? rec->sigma[i * (size_t)rec->nser + (size_t)j]
+                            : rec->y[i * (size_t)rec->nser + (size_t)j];
+      sum += v, sq += v * v;
+    }
+    double mean = sum / (double)rows, sc;
+    if (rec->sigma) sc = sqrt(sq / (double)rows);
+    else {
+      sc = sqrt(fmax(sq / (double)rows - mean * mean, 0));
+      if (!(sc > 1e-12 * fabs(mean))) sc = fabs(mean) > 0 ? fabs(mean) : 1;
+    }
+    r->scale[j] = sc;
+    for (size_t i = i0; i < i1; i++) {
+      size_t q = i * (size_t)rec->nser + (size_t)j;
+      c->w[(i - i0) * (size_t)rec->nser + (size_t)j] = 1 / (rec->sigma ? rec->sigma[q] : sc);
+    }
+  }
+  return SS_OK;
+}
+
+/* Covariance, correlations and condition at the solution (J in the physical
+ * parameters, weighted, its columns scaled by the values for the condition). */
+static void uncertainty(hist_ctx *c, ss_fit_hist_result *hr) {
+  ss_fit_result *r = &hr->fit;
+  int np = c->np;
+  size_t m = c->m;
+  gsl_matrix *J = gsl_matrix_alloc(m, (size_t)np), *V = gsl_matrix_alloc((size_t)np, (size_t)np);
+  gsl_vector *Sv = gsl_vector_alloc((size_t)np), *wk = gsl_vector_alloc((size_t)np);
+  if (!J || !V || !Sv || !wk) goto out;
+  double scale[SS_FIT_PARAMS_MAX];
+  for (int k = 0; k < np; k++) scale[k] = fd_scale(r->value[k]);
+  for (size_t i = 0; i < m; i++)
+    for (int k = 0; k < np; k++)
+      gsl_matrix_set(J, i, (size_t)k, c->w[i] * c->S[i * (size_t)np + (size_t)k] * scale[k]);
+  const double *y = c->rec->y + c->i0 * (size_t)c->rec->nser;
+  double chi2 = 0;
+  int ns = c->rec->nser;
+  double sq[SS_FIT_SERIES_MAX] = {0};
+  for (size_t i = 0; i < m; i++) {
+    double e = hr->yhat[i] - y[i];
+    chi2 += c->w[i] * c->w[i] * e * e;
+    sq[i % (size_t)ns] += e * e;
+  }
+  for (int j = 0; j < ns; j++) hr->rms_series[j] = sqrt(sq[j] / (double)(c->i1 - c->i0));
+  r->n = m;
+  r->dof = (int)m - np;
+  r->rms = sqrt(chi2 / (double)m);
+  r->s_resid = r->dof > 0 ? sqrt(chi2 / r->dof) : NAN;
+  if (r->dof <= 0) r->flags |= SS_FIT_NO_DOF;
+  gsl_linalg_SV_decomp(J, V, Sv, wk);
+  double smax = gsl_vector_get(Sv, 0), smin = gsl_vector_get(Sv, (size_t)np - 1);
+  r->cond = smin > 0 ? smax / smin : INFINITY;
+  if (!(r->cond <= HIST_COND_MAX)) r->flags |= SS_FIT_NEAR_SINGULAR;
+  double s2 = r->s_resid * r->s_resid, cov[SS_FIT_PARAMS_MAX * SS_FIT_PARAMS_MAX];
+  for (int a = 0; a < np; a++)
+    for (int b = 0; b < np; b++) {
+      double sum = 0;
+      for (int k = 0; k < np; k++) {
+        double sk = gsl_vector_get(Sv, (size_t)k);
+        sum += gsl_matrix_get(V, (size_t)a, (size_t)k) * gsl_matrix_get(V, (size_t)b, (size_t)k) /
+               (sk > 0 ? sk * sk : 0.0);
+      }
+      cov[a * np + b] = s2 * sum * scale[a] * scale[b];
+    }
+  r->worst_i = r->worst_j = -1;
+  r->worst_corr = 0;
+  for (int a = 0; a < np; a++) {
+    r->se[a] = sqrt(cov[a * np + a]);
+    for (int b = 0; b < np; b++) {
+      double cr = cov[a * np + b] / sqrt(cov[a * np + a] * cov[b * np + b]);
+      r->corr[a * SS_FIT_PARAMS_MAX + b] = a == b ? 1 : cr;
+      if (a < b && fabs(cr) > fabs(r->worst_corr)) r->worst_corr = cr, r->worst_i = a, r->worst_j = b;
+    }
+  }
+  if (fabs(r->worst_corr) > HIST_CORR_MAX || (np > 1 && isnan(r->worst_corr)))
+    r->flags |= SS_FIT_CORRELATED;
+out:
+  gsl_vector_free(wk);
+  gsl_vector_free(Sv);
+  gsl_matrix_free(V);
+  gsl_matrix_free(J);
+}
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int ss_fit_history(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
+                   const ss_fit_hist_opts *o, ss_params *fitted, ss_fit_hist_result *r,
+                   ss_error *err) {
+  memset(r, 0, sizeof *r);
+  double wall0 = now_s();
+  if (o->np < 1 || o->np > SS_FIT_PARAMS_MAX)
+    return ss_error_set(err, SS_EINVAL, "%d parameters to fit: accepted 1 to %d", o->np,
+                        SS_FIT_PARAMS_MAX);
+  hist_ctx *c = calloc(1, sizeof *c);
+  if (!c) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  c->p = *p, c->start = start, c->rec = rec, c->np = o->np, c->stop = o->stop;
+  c->sens = o->sens ? o->sens : ss_fit_sens_fd;
+  c->h_rel = o->h_rel;
+  int rc = SS_OK;
+  gsl_multifit_nlinear_workspace *w = NULL;
+  gsl_vector *u0 = NULL;
+  double *S2 = NULL;
+  for (int k = 0; k < c->np; k++) {
+    const ss_param_info *pi = o->par[k];
+    if (!pi || (pi->flags & (SS_PF_ENUM | SS_PF_INT))) {
+      rc = ss_error_set(err, SS_EINVAL, "'%s' cannot be fitted: accepted parameters that are "
+                        "numbers (not a choice or a count)", pi ? pi->name : "?");
+      goto done;
+    }
+    for (int j = 0; j < k; j++)
+      if (o->par[j] == pi) {
+        rc = ss_error_set(err, SS_EINVAL, "%s is named twice", pi->name);
+        goto done;
+      }
+    c->par[k] = pi;
+    c->x0[k] = ss_param_get(p, pi);
+    c->sc[k] = fd_scale(c->x0[k]);
+    c->logmap[k] = pi->min >= 0 && c->x0[k] > 0;
+    r->fit.par[k] = pi;
+    r->fit.start[k] = c->x0[k];
+  }
+  r->fit.np = c->np;
+  if ((rc = take_record(c, rec, o, r, err))) goto done;
+  c->yhat = malloc(c->m * sizeof *c->yhat);
+  c->S = malloc(c->m * (size_t)c->np * sizeof *c->S);
+  S2 = malloc(c->m * (size_t)c->np * sizeof *S2);
+  r->yhat = malloc(c->m * sizeof *r->yhat);
+  r->yhat0 = malloc(c->m * sizeof *r->yhat0);
+  u0 = gsl_vector_calloc((size_t)c->np);
+  if (!c->yhat || !c->S || !S2 || !r->yhat || !r->yhat0 || !u0) {
+    rc = ss_error_set(err, SS_ENOMEM, "out of memory");
+    goto done;
+  }
+  /* the start must simulate: its failure is the user's to see */
+  if ((rc = c->sens(p, start, rec, c->i0, c->i1, 0, c->par, 0, r->yhat0, NULL, &c->cost, err))) {
+    if (rc != SS_ENOMEM && rc != SS_EINVAL) rc = SS_ESOLVER;
+    goto done;
+  }
+  gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
+  w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, c->m, (size_t)c->np);
+  if (!w) {
+    rc = ss_error_set(err, SS_ENOMEM, "out of memory");
+    goto done;
+  }
+  gsl_multifit_nlinear_fdf fdf = {.f = hist_f, .df = hist_df, .fvv = NULL, .n = c->m,
+                                  .p = (size_t)c->np, .params = c};
+  gsl_error_handler_t *old = gsl_set_error_handler_off();
+  int info = 0, st = gsl_multifit_nlinear_init(u0, &fdf, w);
+  if (st == GSL_SUCCESS)
+    st = gsl_multifit_nlinear_driver((size_t)(o->max_iter > 0 ? o->max_iter : 50), HIST_XTOL,
+                                     HIST_GTOL, 0.0, NULL, NULL, &info, w);
+  gsl_set_error_handler(old);
+  r->fit.iterations = (int)gsl_multifit_nlinear_niter(w);
+  if (c->stopped) {
+    rc = ss_error_set(err, SS_EINTR, "the fit was interrupted after %d iterations",
+                      r->fit.iterations);
+    goto done;
+  }
+  if (st == GSL_EMAXITER) r->fit.flags |= SS_FIT_NOT_CONVERGED;
+  else if (st != GSL_SUCCESS && st != GSL_ENOPROG) {
+    rc = ss_error_set(err, SS_ESOLVER, "the fit failed: %s%s%s", gsl_strerror(st),
+                      c->failed ? "; the last failed run: " : "", c->failed ? c->ferr.msg : "");
+    goto done;
+  }
+  gsl_vector *u = gsl_multifit_nlinear_position(w);
+  set_u(c, u);
+  for (int k = 0; k < c->np; k++) {
+    double x = ss_param_get(&c->p, c->par[k]);
+    r->fit.value[k] = x;
+    double span = fmax(fabs(x), 1e-300);
+    r->fit.at_bound[k] = fabs(x - c->par[k]->min) <= HIST_AT_BOUND * span ||
+                         fabs(x - c->par[k]->max) <= HIST_AT_BOUND * span;
+    if (r->fit.at_bound[k]) r->fit.flags |= SS_FIT_AT_BOUND;
+  }
+  /* the sensitivities at the solution, and again with twice the step */
+  double h = c->h_rel > 0 ? c->h_rel : SS_FIT_FD_STEP;
+  if ((rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->par, 2 * h, r->yhat, S2, &c->cost,
+                    err)) ||
+      (rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->par, h, r->yhat, c->S, &c->cost,
+                    err))) {
+    rc = SS_ESOLVER;
+    goto done;
+  }
+  r->sens_check = 0;
+  for (int k = 0; k < c->np; k++) {
+    double big = 0, diff = 0;
+    for (size_t i = 0; i < c->m; i++) {
+      size_t q = i * (size_t)c->np + (size_t)k;
+      double a = c->w[i] * c->S[q], d = c->w[i] * (c->S[q] - S2[q]);
+      big += a * a, diff += d * d;
+    }
+    r->sens_check = fmax(r->sens_check, big > 0 ? sqrt(diff / big) : 0);
+  }
+  uncertainty(c, r);
+  *fitted = c->p;
+done:
+  r->cost = c->cost;
+  r->wall = now_s() - wall0;
+  if (w) gsl_multifit_nlinear_free(w);
+  gsl_vector_free(u0);
+  free(S2);
+  free(c->yhat);
+  free(c->S);
+  free(c->w);
+  free(c);
+  if (rc) ss_fit_hist_free(r);
+  return rc;
+}

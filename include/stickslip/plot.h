@@ -297,6 +297,7 @@ void ss_ticks_compute(double lo, double hi, int max_ticks, ss_ticks *t);
  * ss_figure_new). */
 #include "stickslip/analysis.h"
 #include "stickslip/attractor.h"
+#include "stickslip/fit.h"
 
 #define SS_COMPOSE_MAX_SERIES 16
 
@@ -392,5 +393,24 @@ ss_figure *ss_compose_multipliers(const ss_orbit *orb, const ss_cycle_branch *b,
 ss_figure *ss_compose_onset(const ss_onset *O, const ss_params *p, const ss_curve2 *hopf,
                             double tangent_M0, const ss_compose_opts *o, char **caption,
                             ss_error *err);
+
+
+/* A law fitted to a characteristic (plot fit after fit law): the points
+ * s, tau (n; those outside [s_from, s_to] open grey) against log10 s, the
+ * fitted law and the starting one (dashed), the residuals in a panel below;
+ * the fitted values of r in the legend and caption; file names the data. */
+ss_figure *ss_compose_fit_law(const ss_params *start, const ss_params *fitted, const double *s,
+                              const double *tau, size_t n, double s_from, double s_to,
+                              const ss_fit_result *r, const char *file,
+                              const ss_compose_opts *o, char **caption, ss_error *err);
+/* The drive fitted to a time history (plot fit after fit PARAM...): a panel
+ * per series (1 to 7) with the measured values y (rows x nser) as points, the
+ * fitted simulation yhat and the start's yhat0 (dashed; may be NULL); below,
+ * each series' residual over its standard deviation. */
+ss_figure *ss_compose_fit_history(const double *t, const double *y, const double *yhat,
+                                  const double *yhat0, size_t rows, int nser,
+                                  const ss_series_info *const *si, const ss_fit_result *r,
+                                  const char *file, const ss_compose_opts *o, char **caption,
+                                  ss_error *err);
 
 #endif

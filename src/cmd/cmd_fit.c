@@ -11,6 +11,8 @@
 
 #include "cmd.h"
 #include "cmd_args.h"
+#include "cmd_plot.h"
+#include "cmd_results.h"
 #include "stickslip/fit.h"
 #include "stickslip/io.h"
 
@@ -192,16 +194,8 @@ static int read_points(cmd_session *s, const fit_args *a, ss_csv *t, double **sv
   return CMD_OK;
 }
 
-static void print_result(cmd_session *s, const fit_args *a, const ss_params *start,
-                         const ss_fit_result *r, const double *sv, size_t n) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (size_t i = 0; i < n; i++)
-    if (sv[i] >= a->s_from && sv[i] <= a->s_to) lo = fmin(lo, sv[i]), hi = fmax(hi, sv[i]);
-  char b1[32], b2[32];
-  fprintf(s->out, "fit of the %s law to %s:\n  %zu points (slip %s .. %s m/s), %d free "
-          "parameters, %d iterations%s\n", a->law->name, a->file, r->n,
-          cmd_fmt(lo, b1, sizeof b1), cmd_fmt(hi, b2, sizeof b2), r->np, r->iterations,
-          r->flags & SS_FIT_NOT_CONVERGED ? " (NOT converged: the iteration limit came first)" : "");
+/* The fitted parameters: start, fitted, standard error, unit. */
+static void print_params(cmd_session *s, const ss_fit_result *r) {
   const char *head[] = {"parameter", "start", "fitted", "std error", "unit"};
   cmd_table t;
   cmd_table_init(&t, 5, head, NULL, "lrrrl");
@@ -215,6 +209,65 @@ static void print_result(cmd_session *s, const fit_args *a, const ss_params *sta
   }
   cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
+}
+
+static void print_correlations(cmd_session *s, const ss_fit_result *r) {
+  if (r->np < 2) return;
+  fprintf(s->out, "  correlations:\n");
+  const char *ch[SS_FIT_PARAMS_MAX + 1];
+  ch[0] = "";
+  for (int k = 0; k < r->np; k++) ch[k + 1] = r->par[k]->name;
+  cmd_table c;
+  char align[SS_FIT_PARAMS_MAX + 2];
+  memset(align, 'r', sizeof align);
+  align[0] = 'l';
+  align[r->np + 1] = 0;
+  cmd_table_init(&c, r->np + 1, ch, NULL, align);
+  for (int i = 0; i < r->np; i++) {
+    char cell[SS_FIT_PARAMS_MAX][16];
+    const char *row[SS_FIT_PARAMS_MAX + 1];
+    row[0] = r->par[i]->name;
+    for (int j = 0; j < r->np; j++) {
+      if (j > i) snprintf(cell[j], 16, "%s", "");
+      else snprintf(cell[j], 16, "%.3f", r->corr[i * SS_FIT_PARAMS_MAX + j]);
+      row[j + 1] = cell[j];
+    }
+    cmd_table_row(&c, row);
+  }
+  cmd_table_show(s, &c, 4);
+  cmd_table_free(&c);
+}
+
+static void print_warnings(cmd_session *s, const ss_fit_result *r) {
+  if (r->flags & SS_FIT_NEAR_SINGULAR)
+    fprintf(s->out, "  warning: not identifiable: the Jacobian is near singular (condition\n"
+            "    %.3g): the data do not determine every free parameter; hold some (fix NAME)\n",
+            r->cond);
+  if (r->flags & SS_FIT_CORRELATED)
+    fprintf(s->out, "  warning: not identifiable: %s and %s are correlated %.4f:\n"
+            "    the data do not tell them apart\n", r->par[r->worst_i]->name,
+            r->par[r->worst_j]->name, r->worst_corr);
+  for (int k = 0; k < r->np; k++)
+    if (r->at_bound[k])
+      fprintf(s->out, "  warning: %s ended at the end of its range [%g, %g]:\n    no standard "
+              "error\n",
+              r->par[k]->name, r->par[k]->min, r->par[k]->max);
+  if (r->flags & SS_FIT_NO_DOF)
+    fprintf(s->out, "  warning: as many points as free parameters: no scatter is left to\n"
+            "    estimate the errors from\n");
+}
+
+static void print_result(cmd_session *s, const fit_args *a, const ss_params *start,
+                         const ss_fit_result *r, const double *sv, size_t n) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t i = 0; i < n; i++)
+    if (sv[i] >= a->s_from && sv[i] <= a->s_to) lo = fmin(lo, sv[i]), hi = fmax(hi, sv[i]);
+  char b1[32], b2[32];
+  fprintf(s->out, "fit of the %s law to %s:\n  %zu points (slip %s .. %s m/s), %d free "
+          "parameters, %d iterations%s\n", a->law->name, a->file, r->n,
+          cmd_fmt(lo, b1, sizeof b1), cmd_fmt(hi, b2, sizeof b2), r->np, r->iterations,
+          r->flags & SS_FIT_NOT_CONVERGED ? " (NOT converged: the iteration limit came first)" : "");
+  print_params(s, r);
   /* the law's parameters that were held */
   char names[256], held[400] = "";
   snprintf(names, sizeof names, "%s", a->law->params);
@@ -237,31 +290,7 @@ static void print_result(cmd_session *s, const fit_args *a, const ss_params *sta
     fprintf(s->out, "  residuals: RMS %.4g in tau, standard deviation %.4g (%d dof)\n", r->rms,
             r->s_resid, r->dof);
   fprintf(s->out, "  condition of the Jacobian (columns scaled by the values): %.3g\n", r->cond);
-  if (r->np > 1) {
-    fprintf(s->out, "  correlations:\n");
-    const char *ch[SS_FIT_PARAMS_MAX + 1];
-    ch[0] = "";
-    for (int k = 0; k < r->np; k++) ch[k + 1] = r->par[k]->name;
-    cmd_table c;
-    char align[SS_FIT_PARAMS_MAX + 2];
-    memset(align, 'r', sizeof align);
-    align[0] = 'l';
-    align[r->np + 1] = 0;
-    cmd_table_init(&c, r->np + 1, ch, NULL, align);
-    for (int i = 0; i < r->np; i++) {
-      char cell[SS_FIT_PARAMS_MAX][16];
-      const char *row[SS_FIT_PARAMS_MAX + 1];
-      row[0] = r->par[i]->name;
-      for (int j = 0; j < r->np; j++) {
-        if (j > i) snprintf(cell[j], 16, "%s", "");
-        else snprintf(cell[j], 16, "%.3f", r->corr[i * SS_FIT_PARAMS_MAX + j]);
-        row[j + 1] = cell[j];
-      }
-      cmd_table_row(&c, row);
-    }
-    cmd_table_show(s, &c, 4);
-    cmd_table_free(&c);
-  }
+  print_correlations(s, r);
   if (r->have_down) {
     fprintf(s->out, "  the tangent construction (exact), before -> after the fit:\n");
     const char *dh[] = {"", "before", "after", "std error", "unit"};
@@ -281,25 +310,64 @@ static void print_result(cmd_session *s, const fit_args *a, const ss_params *sta
     fprintf(s->out, "  the tangent construction: none (the law before or after has no maximum "
             "and inflection)\n");
   }
-  if (r->flags & SS_FIT_NEAR_SINGULAR)
-    fprintf(s->out, "  warning: not identifiable: the Jacobian is near singular (condition\n"
-            "    %.3g): the data do not determine every free parameter; hold some (fix NAME)\n",
-            r->cond);
-  if (r->flags & SS_FIT_CORRELATED)
-    fprintf(s->out, "  warning: not identifiable: %s and %s are correlated %.4f:\n"
-            "    the data do not tell them apart\n", r->par[r->worst_i]->name,
-            r->par[r->worst_j]->name, r->worst_corr);
-  for (int k = 0; k < r->np; k++)
-    if (r->at_bound[k])
-      fprintf(s->out, "  warning: %s ended at the end of its range [%g, %g]:\n    no standard "
-              "error\n",
-              r->par[k]->name, r->par[k]->min, r->par[k]->max);
-  if (r->flags & SS_FIT_NO_DOF)
-    fprintf(s->out, "  warning: as many points as free parameters: no scatter is left to\n"
-            "    estimate the errors from\n");
+  print_warnings(s, r);
 }
 
-static int run_fit(cmd_session *s, int argc, char **argv) {
+/* ---- The result plot fit draws ------------------------------------------------------ */
+
+static void fit_free(void *v) {
+  cmd_res_fit *f = v;
+  free(f->s);
+  free(f->tau);
+  free(f->t);
+  free(f->y);
+  free(f->yhat);
+  free(f->yhat0);
+}
+static const char *const fit_plots[] = {"fit", NULL};
+const cmd_result_kind cmd_kind_fit = {"fit", sizeof(cmd_res_fit), 1, fit_free, fit_plots, NULL,
+                                      NULL};
+
+/* plot fit (the figure table's row is in cmd_plot.c) */
+ss_figure *plot_fit(cmd_session *s, const plot_opts *o, plot_job *j) {
+  (void)o;
+  const cmd_res_fit *f = cmd_result_value(s, &cmd_kind_fit);
+  if (!f) return PLOT_FAIL(s, -1, "no fit yet: fit law ... or fit PARAM... to FILE.csv first");
+  if (f->history)
+    return ss_compose_fit_history(f->t, f->y, f->yhat, f->yhat0, f->rows, f->nser, f->si, &f->r,
+                                  f->file, &j->co, &j->cap, &j->e);
+  return ss_compose_fit_law(&f->start, &f->fitted, f->s, f->tau, f->n, f->s_from, f->s_to, &f->r,
+                            f->file, &j->co, &j->cap, &j->e);
+}
+
+/* Keeps the law's fit (takes sv and tv over) and records it for save. */
+static void keep_law(cmd_session *s, const fit_args *a, const ss_params *start,
+                     const ss_params *fitted, const ss_fit_result *r, double *sv, double *tv,
+                     size_t n, int argc, char **argv) {
+  cmd_res_fit v;
+  memset(&v, 0, sizeof v);
+  v.start = *start, v.fitted = *fitted, v.r = *r;
+  snprintf(v.file, sizeof v.file, "%s", a->file);
+  v.n = n, v.s = sv, v.tau = tv, v.s_from = a->s_from, v.s_to = a->s_to;
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_fit, NULL, &v);
+  if (kept) cmd_result_remember(s, kept, argc, argv, NULL);
+}
+
+/* Sets the fitted values (apply) or says that nothing changed. */
+static int apply_fit(cmd_session *s, int apply, const ss_params *fitted, const char *what) {
+  ss_error e = {0};
+  if (!apply) {
+    if (!s->quiet) fprintf(s->out, "(nothing changed: add apply to set the fitted values)\n");
+    return CMD_OK;
+  }
+  if (ss_params_check(fitted, &e) != SS_OK)
+    return cmd_fail(s, -1, "the fitted values are not accepted: %s", e.msg);
+  s->p = *fitted;
+  if (!s->quiet) fprintf(s->out, "applied: %s (show params)\n", what);
+  return CMD_OK;
+}
+
+static int run_law(cmd_session *s, int argc, char **argv) {
   fit_args a;
   if (parse(s, argc, argv, &a)) return CMD_ERR;
   ss_params start = s->p;
@@ -325,18 +393,12 @@ static int run_fit(cmd_session *s, int argc, char **argv) {
       rc = cmd_fail(s, a.file_argi, "%s: %s", a.file, e.msg);
     } else {
       print_result(s, &a, &start, &r, sv, t.nrows);
-      if (a.apply) {
-        if (ss_params_check(&fitted, &e) != SS_OK) {
-          rc = cmd_fail(s, -1, "the fitted values are not accepted: %s", e.msg);
-        } else {
-          s->p = fitted;
-          if (!s->quiet)
-            fprintf(s->out, "applied: the %s law with the fitted values is the session's law "
-                    "(show friction)\n", a.law->name);
-        }
-      } else if (!s->quiet) {
-        fprintf(s->out, "(nothing changed: add apply to set the fitted values)\n");
-      }
+      keep_law(s, &a, &start, &fitted, &r, sv, tv, t.nrows, argc, argv);
+      sv = tv = NULL;
+      char what[96];
+      snprintf(what, sizeof what, "the %s law with the fitted values is the session's law",
+               a.law->name);
+      rc = apply_fit(s, a.apply, &fitted, what);
     }
   }
   free(sv);
@@ -347,21 +409,334 @@ static int run_fit(cmd_session *s, int argc, char **argv) {
 }
 
 
-static const cmd_syntax fit_syntax[] = {{"law", "choice [", fit_laws, fit_opts},
-                                        {NULL, NULL, NULL, NULL}};
+/* ---- fit PARAM... to FILE.csv T SERIES...: the drive to a time history ------------- */
+
+static const char *const start_choices[] = {"state", "data", NULL};
+static const cmd_opt hist_opts[] = {
+    {"sigma", "text...", NULL, "COL...",
+     "columns of the series' standard deviations, one per series in their order (default: "
+     "each series weighted by its own standard deviation over the window)", NULL, 0, 0, 0},
+    {"from", "num =to num", NULL, "T0 to T1", "fits the measurement times in that window only "
+     "(s)", NULL, 0, 0, 0},
+    {"start", "choice", start_choices, NULL,
+     "the simulation's start at the window's first time: state (default) the parameters' "
+     "initial state (phi1_0 .. wr_0), data the measured rates and twists of the first row, the "
+     "rest from the drive's steady sliding state", NULL, 0, 0, 0},
+    {"apply", "", NULL, NULL, "sets the fitted values (save then replays the fit)", NULL, 0, 0,
+     0},
+    CMD_OPT_END};
+
+typedef struct hist_args {
+  int np;
+  const ss_param_info *par[SS_FIT_PARAMS_MAX];
+  const char *file;
+  int file_argi, tcol_argi;
+  int nser;
+  int ser_argi[SS_FIT_SERIES_MAX];
+  const ss_series_info *si[SS_FIT_SERIES_MAX];
+  int nsig;
+  int sig_argi[SS_FIT_SERIES_MAX];
+  double t_from, t_to;
+  int start_data, apply;
+} hist_args;
+
+static int parse_hist(cmd_session *s, int argc, char **argv, int i, hist_args *a) {
+  memset(a, 0, sizeof *a);
+  a->t_from = -INFINITY, a->t_to = INFINITY;
+  for (; i < argc && strcmp(argv[i], "to") != 0; i++) {
+    if (a->np == SS_FIT_PARAMS_MAX)
+      return cmd_fail(s, i, "at most %d parameters are fitted at once", SS_FIT_PARAMS_MAX);
+    const ss_param_info *pi;
+    if (cmd_arg_param(s, argv, i, &pi)) return CMD_ERR;
+    if (pi->flags & (SS_PF_ENUM | SS_PF_INT))
+      return cmd_fail(s, i, "'%s' cannot be fitted: accepted parameters that are numbers (not "
+                      "a choice or a count)", pi->name);
+    for (int k = 0; k < a->np; k++)
+      if (a->par[k] == pi) return cmd_fail(s, i, "%s is named twice", pi->name);
+    a->par[a->np++] = pi;
+  }
+  if (a->np == 0) return cmd_fail(s, i < argc ? i : -1, "fit needs the parameters to fit: fit "
+                                  "PARAM... to FILE.csv T SERIES...");
+  if (i + 1 >= argc)
+    return cmd_fail(s, i < argc ? i : -1, "fit needs the measurements: to FILE.csv T "
+                    "SERIES...");
+  a->file = argv[i + 1];
+  a->file_argi = i + 1;
+  if (cmd_arg_file_in(s, argv, i + 1)) return CMD_ERR;
+  i += 2;
+  if (i >= argc)
+    return cmd_fail(s, -1, "after the file: the time column's name and the series measured "
+                    "(t w1 Mshaft ...)");
+  a->tcol_argi = i++;
+  for (; i < argc && !opt_find(hist_opts, argv[i]); i++) {
+    if (a->nser == SS_FIT_SERIES_MAX)
+      return cmd_fail(s, i, "at most %d series are fitted at once", SS_FIT_SERIES_MAX);
+    const ss_series_info *si;
+    if (cmd_arg_series(s, argv, i, &si)) return CMD_ERR;
+    if (!si->eval) return cmd_fail(s, i, "t is the time, not a series to fit");
+    for (int k = 0; k < a->nser; k++)
+      if (a->si[k] == si) return cmd_fail(s, i, "%s is named twice", si->name);
+    a->ser_argi[a->nser] = i;
+    a->si[a->nser++] = si;
+  }
+  if (a->nser == 0)
+    return cmd_fail(s, i < argc ? i : -1, "the series measured are missing after the time "
+                    "column: %s %s t w1 ...", argv[a->file_argi - 1], a->file);
+  for (; i < argc; i++) {
+    const char *w = argv[i];
+    if (strcmp(w, "apply") == 0) {
+      a->apply = 1;
+    } else if (strcmp(w, "sigma") == 0) {
+      if (a->nsig) return cmd_fail(s, i, "sigma is given once, a column per series");
+      int j = i + 1;
+      for (; j < argc && !opt_find(hist_opts, argv[j]) && a->nsig < SS_FIT_SERIES_MAX; j++)
+        a->sig_argi[a->nsig++] = j;
+      if (a->nsig != a->nser)
+        return cmd_fail(s, i, "sigma needs one column per series: %d series, %d column%s",
+                        a->nser, a->nsig, a->nsig == 1 ? "" : "s");
+      i = j - 1;
+    } else if (strcmp(w, "from") == 0) {
+      if (i + 3 >= argc || strcmp(argv[i + 2], "to") != 0)
+        return cmd_fail(s, i, "the window is from T0 to T1 (s)");
+      if (cmd_arg_double(s, argv, i + 1, "start T0", &a->t_from) ||
+          cmd_arg_double(s, argv, i + 3, "end T1", &a->t_to))
+        return CMD_ERR;
+      if (!(a->t_to > a->t_from))
+        return cmd_fail(s, i + 1, "window %g .. %g s: accepted T0 < T1", a->t_from, a->t_to);
+      i += 3;
+    } else if (strcmp(w, "start") == 0) {
+      int k;
+      if (opt_choice(s, argc, argv, i, "state or data", start_choices, ", ", " or ", &k)) return CMD_ERR;
+      a->start_data = k == 1;
+      i++;
+    } else {
+      return opt_unknown(s, argv, i, hist_opts, NULL);
+    }
+  }
+  return CMD_OK;
+}
+
+static void column_list(const ss_csv *t, char *list, size_t size) {
+  *list = 0;
+  for (int i = 0; i < t->ncols; i++) {
+    size_t l = strlen(list);
+    snprintf(list + l, size - l, "%s%s", i ? ", " : "", t->name[i]);
+  }
+}
+
+/* The column of word argi in t, or -1 after cmd_fail. */
+static int need_column(cmd_session *s, const hist_args *a, const ss_csv *t, char **argv,
+                       int argi) {
+  int c = ss_csv_column(t, argv[argi]);
+  if (c >= 0) return c;
+  char list[512];
+  column_list(t, list, sizeof list);
+  cmd_fail(s, argi, "%s has no column '%s': its columns are %s", a->file, argv[argi], list);
+  return -1;
+}
+
+/* The measurements: times, series and their sigmas, each checked with the
+ * file's line. */
+typedef struct hist_data {
+  ss_csv t;
+  double *tv, *yv, *sv;
+} hist_data;
+
+static int read_history(cmd_session *s, const hist_args *a, char **argv, hist_data *d) {
+  ss_error e = {0};
+  size_t len;
+  memset(d, 0, sizeof *d);
+  char *text = ss_read_file(a->file, &len, &e);
+  if (!text) return cmd_fail(s, a->file_argi, "cannot read '%s': %s", a->file, e.msg);
+  int rc = ss_csv_parse(&d->t, text, a->file, &e);
+  free(text);
+  if (rc) return cmd_fail(s, a->file_argi, "%s", e.msg);
+  const ss_csv *t = &d->t;
+  int tc = need_column(s, a, t, argv, a->tcol_argi);
+  if (tc < 0) return CMD_ERR;
+  double tf = !*t->unit[tc] || strcmp(t->unit[tc], "s") == 0 ? 1
+              : strcmp(t->unit[tc], "ms") == 0                ? 1e-3
+                                                              : 0;
+  if (!tf)
+    return cmd_fail(s, a->tcol_argi, "%s: the time column's unit [%s]: accepted s, ms", a->file,
+                    t->unit[tc]);
+  int col[SS_FIT_SERIES_MAX], scol[SS_FIT_SERIES_MAX];
+  for (int j = 0; j < a->nser; j++) {
+    if ((col[j] = need_column(s, a, t, argv, a->ser_argi[j])) < 0) return CMD_ERR;
+    const char *u = t->unit[col[j]];
+    if (*u && strcmp(u, a->si[j]->unit) != 0)
+      return cmd_fail(s, a->ser_argi[j], "%s: the column %s is in [%s]; the series is in [%s]: "
+                      "convert it, or leave the unit out", a->file, a->si[j]->name, u,
+                      a->si[j]->unit);
+    if (a->nsig && (scol[j] = need_column(s, a, t, argv, a->sig_argi[j])) < 0) return CMD_ERR;
+  }
+  size_t n = t->nrows, ns = (size_t)a->nser;
+  d->tv = malloc((n + 1) * sizeof *d->tv);
+  d->yv = malloc((n * ns + 1) * sizeof *d->yv);
+  d->sv = a->nsig ? malloc((n * ns + 1) * sizeof *d->sv) : NULL;
+  if (!d->tv || !d->yv || (a->nsig && !d->sv)) return cmd_fail(s, -1, "out of memory");
+  for (size_t i = 0; i < n; i++) {
+    const double *row = &t->v[i * (size_t)t->ncols];
+    d->tv[i] = row[tc] * tf;
+    if (!isfinite(d->tv[i]))
+      return cmd_fail(s, a->file_argi, "%s:%d: the time %g is not finite", a->file, t->line[i],
+                      row[tc]);
+    if (i && !(d->tv[i] > d->tv[i - 1]))
+      return cmd_fail(s, a->file_argi, "%s:%d: time %.9g s after %.9g s: the times must "
+                      "increase", a->file, t->line[i], d->tv[i], d->tv[i - 1]);
+    for (size_t j = 0; j < ns; j++) {
+      double y = row[col[j]];
+      if (!isfinite(y))
+        return cmd_fail(s, a->file_argi, "%s:%d: %s %g is not finite", a->file, t->line[i],
+                        a->si[j]->name, y);
+      d->yv[i * ns + j] = y;
+      if (d->sv) {
+        double sg = row[scol[j]];
+        if (!(sg > 0) || !isfinite(sg))
+          return cmd_fail(s, a->sig_argi[j], "%s:%d: %s %g: accepted above 0", a->file,
+                          t->line[i], t->name[scol[j]], sg);
+        d->sv[i * ns + j] = sg;
+      }
+    }
+  }
+  return CMD_OK;
+}
+
+static void free_history(hist_data *d) {
+  free(d->tv);
+  free(d->yv);
+  free(d->sv);
+  ss_csv_free(&d->t);
+}
+
+static void print_history(cmd_session *s, const hist_args *a, const hist_data *d,
+                          const ss_fit_hist_result *h) {
+  const ss_fit_result *r = &h->fit;
+  char b1[32], b2[32], names[256] = "";
+  for (int k = 0; k < a->np; k++) {
+    size_t l = strlen(names);
+    snprintf(names + l, sizeof names - l, "%s%s", k ? " " : "", a->par[k]->name);
+  }
+  fprintf(s->out, "fit of %s to the time history %s:\n", names, a->file);
+  fprintf(s->out, "  %zu times (t %s .. %s s) x %d series, %d parameter%s, %d iterations%s\n",
+          h->i1 - h->i0, cmd_fmt(d->tv[h->i0], b1, sizeof b1),
+          cmd_fmt(d->tv[h->i1 - 1], b2, sizeof b2), a->nser, a->np, a->np == 1 ? "" : "s",
+          r->iterations,
+          r->flags & SS_FIT_NOT_CONVERGED ? " (NOT converged: the iteration limit came first)" : "");
+  fprintf(s->out, "  %ld simulations (%ld steps), %.2f s\n", h->cost.sims, h->cost.steps, h->wall);
+  print_params(s, r);
+  const char *head[] = {"series", "residual RMS", a->nsig ? "sigma RMS" : "scale", "unit"};
+  cmd_table t;
+  cmd_table_init(&t, 4, head, NULL, "lrrl");
+  for (int j = 0; j < a->nser; j++) {
+    char c[2][48];
+    const char *row[] = {a->si[j]->name, cmd_cell_g(h->rms_series[j], 4, c[0], 48),
+                         cmd_cell_g(h->scale[j], 4, c[1], 48), a->si[j]->unit};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 2);
+  cmd_table_free(&t);
+  fprintf(s->out, "  residuals weighted by %s: sqrt(chi^2/dof) = %.4g (%d dof)\n",
+          a->nsig ? "the given sigma" : "each series' scale", r->s_resid, r->dof);
+  fprintf(s->out, "  condition of the Jacobian (columns scaled by the values): %.3g\n", r->cond);
+  fprintf(s->out, "  sensitivities: central differences of whole runs (step %g of each value);\n"
+          "    at twice the step they differ by %.2g%% (RMS)\n", SS_FIT_FD_STEP,
+          100 * h->sens_check);
+  print_correlations(s, r);
+  print_warnings(s, r);
+  if (!a->nsig)
+    fprintf(s->out, "  (the errors assume the residuals are independent noise: weighted by scale,\n"
+            "    they are scaled by the residuals' own spread)\n");
+}
+
+static int run_history(cmd_session *s, int argc, char **argv, int argi) {
+  hist_args a;
+  if (parse_hist(s, argc, argv, argi, &a)) return CMD_ERR;
+  hist_data d;
+  int rc = read_history(s, &a, argv, &d);
+  if (rc) {
+    free_history(&d);
+    return rc;
+  }
+  ss_fit_record rec = {d.t.nrows, d.tv, a.nser, {NULL}, d.yv, d.sv};
+  for (int j = 0; j < a.nser; j++) rec.si[j] = a.si[j];
+  ss_fit_hist_opts o;
+  ss_fit_hist_opts_default(&o);
+  o.np = a.np;
+  for (int k = 0; k < a.np; k++) o.par[k] = a.par[k];
+  o.t_from = a.t_from, o.t_to = a.t_to;
+  o.stop = s->stop;
+  ss_fit_start st = {SS_FIT_START_PARAMS, {0}, {0}, 0, 0, 0, 0};
+  if (a.start_data) {
+    size_t i0 = 0;
+    while (i0 < rec.n && rec.t[i0] < a.t_from) i0++;
+    ss_fit_start_from_record(&rec, i0 < rec.n ? i0 : 0, &st);
+  }
+  ss_params fitted;
+  ss_fit_hist_result h;
+  ss_error e = {0};
+  rc = ss_fit_history(&s->p, &st, &rec, &o, &fitted, &h, &e);
+  if (rc == SS_EINTR) {
+    free_history(&d);
+    return cmd_fail(s, -1, "%s: nothing changed", e.msg), CMD_INTR;
+  }
+  if (rc) {
+    free_history(&d);
+    return cmd_fail(s, rc == SS_EINVAL ? a.file_argi : -1, "%s: %s", a.file, e.msg);
+  }
+  print_history(s, &a, &d, &h);
+  cmd_res_fit v;
+  memset(&v, 0, sizeof v);
+  v.history = 1;
+  v.start = s->p, v.fitted = fitted, v.r = h.fit;
+  snprintf(v.file, sizeof v.file, "%s", a.file);
+  v.rows = h.i1 - h.i0, v.nser = a.nser;
+  for (int j = 0; j < a.nser; j++) v.si[j] = a.si[j], v.rms_series[j] = h.rms_series[j];
+  v.t = malloc(v.rows * sizeof *v.t);
+  v.y = malloc(v.rows * (size_t)a.nser * sizeof *v.y);
+  if (v.t && v.y) {
+    memcpy(v.t, d.tv + h.i0, v.rows * sizeof *v.t);
+    memcpy(v.y, d.yv + h.i0 * (size_t)a.nser, v.rows * (size_t)a.nser * sizeof *v.y);
+    v.yhat = h.yhat, v.yhat0 = h.yhat0;
+    h.yhat = h.yhat0 = NULL;
+    const cmd_result *kept = cmd_result_keep(s, &cmd_kind_fit, NULL, &v);
+    if (kept) cmd_result_remember(s, kept, argc, argv, NULL);
+  } else {
+    free(v.t);
+    free(v.y);
+  }
+  ss_fit_hist_free(&h);
+  free_history(&d);
+  return apply_fit(s, a.apply, &fitted, "the fitted values are the session's");
+}
+
+static int run_fit(cmd_session *s, int argc, char **argv) {
+  if (argc >= 2 && strcmp(argv[1], "law") == 0) return run_law(s, argc, argv);
+  if (argc >= 2 && strcmp(argv[1], "history") == 0) return run_history(s, argc, argv, 2);
+  if (argc >= 2 && ss_param_find(argv[1])) return run_history(s, argc, argv, 1);
+  return cmd_fail(s, argc > 1 ? 1 : -1, "%s%s%sfit law paper|polach to FILE.csv ..., or fit "
+                  "[history] PARAM... to FILE.csv T SERIES...", argc > 1 ? "'" : "",
+                  argc > 1 ? argv[1] : "", argc > 1 ? "' is neither law nor a parameter: " : "");
+}
+
+static const cmd_syntax fit_syntax[] = {
+    {"law", "choice [", fit_laws, fit_opts},
+    {"history", "param... =to file text series...", NULL, hist_opts},
+    {NULL, NULL, NULL, NULL}};
 
 static const cmd_def cmds[] = {
     {"fit",
      "fit law paper|polach [PRESET] to FILE.csv [weights COL|sigma COL] [fix NAME...] "
-     "[free NAME...] [from S0 to S1] [apply]",
-     "fit a friction law to a measured characteristic, with standard errors",
-     "Fits the law's adhesion tau(s) to measured points by least squares (GSL's\n"
-     "multifit_nlinear trust region, the law's analytic derivatives in its\n"
-     "parameters), starting from the session's values (or the law's PRESET:\n"
-     "polach dry|wet), each parameter kept inside its range of the parameter\n"
-     "table.  FILE.csv: a header, then rows; the first column is the slip\n"
-     "velocity (unit in the header: s [m/s], [mm/s] or [km/h]), the second the\n"
-     "adhesion coefficient ([-] or [%]).\n"
+     "[free NAME...] [from S0 to S1] [apply] | fit [history] PARAM... to FILE.csv T SERIES... "
+     "[sigma COL...] [from T0 to T1] [start state|data] [apply]",
+     "fit a friction law to a characteristic, or the drive to a time history",
+     "fit law: fits the law's adhesion tau(s) to measured points by least\n"
+     "squares (GSL's multifit_nlinear trust region, the law's analytic\n"
+     "derivatives in its parameters), starting from the session's values (or\n"
+     "the law's PRESET: polach dry|wet), each parameter kept inside its range\n"
+     "of the parameter table.  FILE.csv: a header, then rows; the first column\n"
+     "is the slip velocity (unit in the header: s [m/s], [mm/s] or [km/h]), the\n"
+     "second the adhesion coefficient ([-] or [%]).\n"
      "Held unless freed: the paper law's b (below any measured slip) and delta\n"
      "(numerical), Polach's contact semi-axes pol_a and pol_b (only C a^2 b\n"
      "enters the law).\n"
@@ -371,8 +746,31 @@ static const cmd_def cmds[] = {
      "identifiable (near-singular Jacobian, a correlation above 0.99, a value at\n"
      "its range's end), and the tangent construction's m_R, k_0, M_0, K_m before\n"
      "and after with their propagated standard errors.\n"
+     "\n"
+     "fit [history] PARAM... to FILE.csv T SERIES...: fits parameters of the\n"
+     "drive (stiffnesses, inertias, M0, Km, the law's) to a measured time\n"
+     "history: T names the file's time column ([s] or [ms]), SERIES... the\n"
+     "columns that are series of the drive (plot time's names: w1, wr, Mshaft,\n"
+     "...; a unit in the header must be the series').  Each trial simulates\n"
+     "from the start (start state: the parameters' initial state; start data:\n"
+     "the measured rates and twists of the first row, the rest from the steady\n"
+     "sliding state, so that the first row's noise enters the start) and\n"
+     "resamples the series onto the measurement times through the integrator's\n"
+     "dense output; the residuals are weighted by each series' standard\n"
+     "deviation over the window (or by sigma COL...).  Least squares as for the\n"
+     "law (positive parameters through their logarithm), the output likewise,\n"
+     "with each series' residual RMS.  The sensitivities are central\n"
+     "differences of whole runs (step 1e-5 of each value, checked against twice\n"
+     "it), not yet the variational equations: 2 runs per parameter and\n"
+     "iteration.\n"
+     "A stick-slip model is nonsmooth: where a trial value makes a stick phase\n"
+     "appear or vanish, the residuals jump, and the trust region can stop on\n"
+     "the near side of it.  Start close (plot fit draws the start's series too)\n"
+     "and fit short windows first; a record that never sticks says nothing of\n"
+     "the static friction.\n"
      "Example:\n"
-     "  fit law paper to share/examples/adhesion-measured.csv sigma sigma\n",
+     "  fit law paper to share/examples/adhesion-measured.csv sigma sigma\n"
+     "  fit kr Km to share/examples/stickslip-measured.csv t w1 w2 wr Mshaft from 0 to 0.3\n",
      run_fit, NULL, CMD_ARG_FILE, fit_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

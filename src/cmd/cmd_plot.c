@@ -132,6 +132,11 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
     "  plot basin to FILE        the last basin: which attractor each start state\n"          \
     "      reaches, one colour per category, named in the legend.  plot sweep after\n"        \
     "      sweep ... follow draws the attractor up (blue) and down (vermillion).\n")          \
+  K("fit", NULL, "usage: plot fit to FILE [size WxH] [dpi D] [title TEXT]", plot_fit,        \
+    "plot fit to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,              \
+    "  plot fit to FILE          the last fit: a law's points, the fitted law and the\n"      \
+    "      starting one over log10 s, the residuals below; a time history's series\n"      \
+    "      measured, fitted and at the start, each series' residual below.\n")              \
   LAST("list", NULL, NULL, NULL, "plot list", "", NULL,                                  \
        "  plot list                 the figures written so far, with their captions.\n")
 

@@ -91,6 +91,7 @@ ss_figure *plot_basin(cmd_session *s, const plot_opts *o, plot_job *j);
 ss_figure *plot_branch(cmd_session *s, const plot_opts *o, plot_job *j);
 ss_figure *plot_onset(cmd_session *s, const plot_opts *o, plot_job *j);
 ss_figure *plot_multipliers(cmd_session *s, const plot_opts *o, plot_job *j);
+ss_figure *plot_fit(cmd_session *s, const plot_opts *o, plot_job *j); /* cmd_fit.c */
 
 /* Fails unless the last sweep is there and of one (two_d 0) or two
  * parameters (cmd_plot_sweep.c). */

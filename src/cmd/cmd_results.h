@@ -23,6 +23,7 @@
 
 #include "stickslip/analysis.h"
 #include "stickslip/attractor.h"
+#include "stickslip/fit.h"
 #include "stickslip/report.h"
 
 #define CMD_RES_CYCLES 8
@@ -74,7 +75,7 @@ typedef struct cmd_result {
   X(cmd_kind_char) X(cmd_kind_eq) X(cmd_kind_cycle) X(cmd_kind_sweep)                  \
   X(cmd_kind_follow) X(cmd_kind_basin) X(cmd_kind_fatigue) X(cmd_kind_control)         \
   X(cmd_kind_branch_cycle) X(cmd_kind_branch_steady) X(cmd_kind_branch_hopf)           \
-  X(cmd_kind_branch_onset)
+  X(cmd_kind_branch_onset) X(cmd_kind_fit)
 #define CMD_RESULT_DECLARE(k) extern const cmd_result_kind k;
 CMD_RESULT_KINDS(CMD_RESULT_DECLARE)
 #undef CMD_RESULT_DECLARE
@@ -167,6 +168,26 @@ typedef struct cmd_res_branch_onset {
   ss_bif2 hopf;                  /* the Hopf curve over the same range (owned) */
   double tangent_M0;             /* Nm, 2 m_R/u of the exact construction (NaN none) */
 } cmd_res_branch_onset;
+
+
+/* fit (cmd_fit.c): a law's fit to a characteristic, or the drive's to a time
+ * history (history 1) or to a cycle (cycle 1), for plot fit */
+typedef struct cmd_res_fit {
+  int history, cycle;
+  ss_params start, fitted;
+  char file[256];
+  ss_fit_result r;               /* values, errors, correlations, warnings */
+  /* a law's: every point of the file and the slips fitted */
+  size_t n;
+  double *s, *tau;               /* owned */
+  double s_from, s_to;
+  /* a history's: the rows fitted, measured, fitted and at the start */
+  size_t rows;
+  int nser;
+  const ss_series_info *si[SS_FIT_SERIES_MAX];
+  double *t, *y, *yhat, *yhat0;  /* owned; y, yhat, yhat0 rows x nser */
+  double rms_series[SS_FIT_SERIES_MAX];
+} cmd_res_fit;
 
 /* ---- The session's results ------------------------------------------------------ */
 

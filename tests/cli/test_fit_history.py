@@ -1,0 +1,100 @@
+"""fit PARAM... to FILE.csv T SERIES... through the program: the shipped
+synthetic record (share/examples/stickslip-measured.csv: the paper case
+with kr = 310000 and Km = -10500, noise 0.01/0.01/0.02 rad/s and 200 Nm) is
+fitted back from the paper's values within three standard errors over its
+first 0.3 s, then, applied, over the whole 0.6 s; the residual RMS of each
+series is its noise; plot fit draws it; bad files and words fail with
+FILE:LINE: or the word, a non-zero exit, and the session unchanged."""
+import os
+import re
+import tempfile
+
+from sslib import SRC, check, done, eq, ev
+
+CSV = os.path.join(SRC, "share", "examples", "stickslip-measured.csv")
+TRUTH = {"kr": 310000.0, "Km": -10500.0}
+NOISE = {"w1": 0.01, "w2": 0.01, "wr": 0.02, "Mshaft": 200.0}
+
+
+def table(out):
+    rows = {m.group(1): (float(m.group(2)), float(m.group(3)), float(m.group(4)))
+            for m in re.finditer(r"^  (\w+)\s+(\S+)\s+(\S+)\s+(\S+)\s+\S+$", out, re.M)
+            if m.group(1) in TRUTH}
+    res = {m.group(1): float(m.group(2))
+           for m in re.finditer(r"^  (\w+)\s+(\S+)\s+\S+\s+\S+$", out, re.M) if m.group(1) in NOISE}
+    return rows, res
+
+
+rc, out, err = ev(f"fit kr Km to {CSV} t w1 w2 wr Mshaft from 0 to 0.3")
+eq((rc, err), (0, ""), "fit runs")
+rows, res = table(out)
+eq(sorted(rows), sorted(TRUTH), f"both parameters:\n{out}")
+for name, (start, fitted, se) in rows.items():
+    check(abs(fitted - TRUTH[name]) <= 3 * se, f"{name}: {fitted} +- {se}, truth {TRUTH[name]}")
+for name, noise in NOISE.items():
+    check(name in res and 0.85 * noise < res[name] < 1.15 * noise,
+          f"{name}'s residual RMS {res.get(name)} is its noise {noise}")
+check("301 times (t 0 .. 0.3 s) x 4 series, 2 parameters" in out, out)
+check("warning" not in out and "NOT converged" not in out, f"a clean fit warns of nothing:\n{out}")
+check(re.search(r"sensitivities: central differences of whole runs", out), out)
+check(all(len(l) <= 80 for l in out.splitlines()[1:]), "fits 80 columns (but the file's name)")
+
+# apply, then the whole record from there; plot fit draws measured, fitted, residuals
+d = tempfile.mkdtemp()
+png = os.path.join(d, "fit.png")
+rc, out, err = ev(f"fit kr Km to {CSV} t w1 w2 wr Mshaft from 0 to 0.3 apply; "
+                  f"fit kr Km to {CSV} t w1 w2 wr Mshaft; plot fit to {png}; show kr Km")
+eq((rc, err), (0, ""), f"apply and refit: {err}")
+second = out[out.index("fit of kr Km", 10):]
+rows, res = table(second)
+for name, (start, fitted, se) in rows.items():
+    check(abs(fitted - TRUTH[name]) <= 3 * se, f"whole record: {name}: {fitted} +- {se}")
+check("601 times (t 0 .. 0.6 s)" in second, second)
+kr = re.search(r"^kr = (\S+)", out, re.M)
+check(kr and abs(float(kr.group(1)) - 310000) < 3000, f"applied kr {kr and kr.group(1)}")
+check(os.path.getsize(png) > 10000, "plot fit wrote a figure")
+
+# without apply nothing changes
+rc, out, err = ev(f"fit kr to {CSV} t w1 from 0 to 0.05; show kr")
+check(rc == 0 and re.search(r"^kr = 340000 ", out, re.M), f"kr unchanged:\n{out[-300:]}")
+
+
+def write(name, text):
+    p = os.path.join(d, name)
+    with open(p, "w") as f:
+        f.write(text)
+    return p
+
+
+def refused(cmd, want, what):
+    rc, out, err = ev(cmd + "; show kr")
+    check(rc != 0 and want in err, f"{what}: {err}")
+    check("kr = " not in out, f"{what}: the script stopped at the error")
+
+
+HEAD = "t [s], w1 [rad/s], Mshaft [Nm]\n"
+bad = write("nonnum.csv", HEAD + "0, 3.2, 0\n0.001, 3.2x, 5\n")
+refused(f"fit kr to {bad} t w1", f"{bad}:3: '3.2x' in column w1 is not a number", "non-numeric")
+miss = write("miss.csv", HEAD + "0, 3.2, 0\n0.001, 3.2\n")
+refused(f"fit kr to {miss} t w1", f"{miss}:3: 2 cells where the header names 3", "missing cell")
+uns = write("unsorted.csv", HEAD + "0, 3.2, 0\n0.002, 3.2, 0\n0.001, 3.2, 0\n")
+refused(f"fit kr to {uns} t w1", f"{uns}:4: time 0.001 s after 0.002 s: the times must increase",
+        "unsorted")
+few = write("few.csv", HEAD + "0, 3.2, 0\n0.001, 3.2, 0\n")
+refused(f"fit kr Km M0 to {few} t w1",
+        "2 measured values in the window (2 times), too few for 3 parameters", "too few")
+refused(f"fit kr to {CSV} t w1 w3", "unknown series 'w3'", "a series the drive does not have")
+refused(f"fit kr to {CSV} t w1 s1", f"{CSV} has no column 's1': its columns are t, w1, w2, wr, "
+        "Mshaft", "a series the file does not have")
+unit = write("unit.csv", "t [s], w1 [rpm]\n0, 30\n0.001, 30\n0.002, 30\n")
+refused(f"fit kr to {unit} t w1", "the column w1 is in [rpm]; the series is in [rad/s]", "unit")
+refused(f"fit kr to {CSV} t w1 w2 sigma w1", "sigma needs one column per series: 2 series, 1 column",
+        "sigma count")
+refused(f"fit law2 to {CSV} t w1", "neither law nor a parameter", "not a parameter")
+refused(f"fit method to {CSV} t w1", "'method' cannot be fitted", "a choice")
+refused(f"fit kr to {CSV} t w1 from 0 to 0.1 speed 3",
+        "unexpected 'speed': accepted sigma, from, start, apply", "unknown option")
+# the session is unchanged after a failure at the prompt-like keep-going
+rc, out, err = ev(f"set kr 300000; fit kr to {uns} t w1; show kr", "--keep-going")
+check(re.search(r"^kr = 300000 ", out, re.M), f"kr kept after a refused fit:\n{out}")
+done("fit_history")

@@ -207,4 +207,68 @@ int ss_fit_history(const ss_params *p, const ss_fit_start *start, const ss_fit_r
                    ss_error *err);
 void ss_fit_hist_free(ss_fit_hist_result *r);
 
+
+/* ---- The drive fitted to a measured limit cycle -------------------------------------
+ *
+ * For a stick-slip record: the period, the extremes of w1 and the stick
+ * fractions of both wheels of the measured oscillation against those of the
+ * computed limit cycle (ss_orbit_find, then Newton shooting from the last
+ * cycle for every parameter vector tried), which do not depend on the
+ * unknown start state.  The features' sensitivities are central differences
+ * of converged cycles (the orbit code's variational equations give the
+ * monodromy, not yet d(cycle)/d(parameter)). */
+enum { SS_FIT_CYC_PERIOD = 0, SS_FIT_CYC_W1MAX, SS_FIT_CYC_W1MIN, SS_FIT_CYC_STICK1,
+       SS_FIT_CYC_STICK2, SS_FIT_CYC_N };
+
+/* The features' names as the command takes them: period w1max w1min stick1
+ * stick2; their units s, rad/s, rad/s, -, -. */
+const char *ss_fit_cycle_feature(int k, const char **unit);
+
+typedef struct ss_fit_cycle_data {
+  int have[SS_FIT_CYC_N];     /* 1 where the feature is fitted */
+  double value[SS_FIT_CYC_N];
+  double sigma[SS_FIT_CYC_N]; /* its standard error (> 0) */
+  int ncycles;                /* cycles measured (0: given directly) */
+  double noise[2];            /* rad/s, the noise estimated on w1, w2 (NaN: none) */
+  double stuck_band[2];       /* rad/s, |w - v/r| below this counts as stuck; the
+                                 cycle's stick fractions are then taken the same way
+                                 (a creep after break-away within the band counts);
+                                 0: the cycle's own stuck phases */
+} ss_fit_cycle_data;
+
+/* The features of a measured oscillation: w1 (and w2, may be NULL) at the
+ * times t[0..n-1] (increasing).  Upward crossings of w1 through the middle
+ * of its range (interpolated) split it into cycles; the period is the mean
+ * of their lengths, w1's extremes the means of the cycles' extremes (each
+ * read off a least-squares parabola through 11 samples about it, not the
+ * noise-biased extreme sample), a wheel's stick fraction the mean share of
+ * each cycle it spends within its stuck band of the rolling rate w_roll (4
+ * noise deviations, the noise estimated from the second differences,
+ * robustly: 1.4826 MAD / sqrt 6); each feature's standard error its scatter
+ * over the cycles / sqrt(cycles), a stick fraction's with two samples per
+ * cycle added (where the band's edges fall).
+ * SS_ENOTFOUND with fewer than 3 whole cycles. */
+int ss_fit_cycle_measure(const double *t, const double *w1, const double *w2, size_t n,
+                         double w_roll, ss_fit_cycle_data *d, ss_error *err);
+
+typedef struct ss_fit_cycle_result {
+  ss_fit_result fit;
+  double model0[SS_FIT_CYC_N], model[SS_FIT_CYC_N]; /* the cycle at the start, fitted */
+  long orbits;        /* limit cycles computed */
+  double sens_check;  /* as the history's, against twice the step */
+  double h_rel;       /* the step used */
+  double wall;        /* s */
+} ss_fit_cycle_result;
+
+/* Default relative step of the cycle's central differences: the paper
+ * case's period moves by 2e-3 of itself for 1e-4 of M0, and shooting
+ * converges its cycle to about 1e-7 of the period. */
+#define SS_FIT_CYCLE_STEP 1e-4
+
+/* Fits o->par (np, par, max_iter, h_rel, stop; the window and sens unused)
+ * of p to the features d has.  SS_EINVAL for more parameters than features,
+ * SS_ENOTFOUND when the start has no limit cycle. */
+int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hist_opts *o,
+                 ss_params *fitted, ss_fit_cycle_result *r, ss_error *err);
+
 #endif

@@ -19,6 +19,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "ana_internal.h"
 #include "stickslip/fit.h"
 
 /* The solver's stopping tests: relative steps and gradients this small
@@ -351,40 +352,32 @@ static int take_record(hist_ctx *c, const ss_fit_record *rec, const ss_fit_hist_
   return SS_OK;
 }
 
-/* Covariance, correlations and condition at the solution (J in the physical
- * parameters, weighted, its columns scaled by the values for the condition). */
-static void uncertainty(hist_ctx *c, ss_fit_hist_result *hr) {
-  ss_fit_result *r = &hr->fit;
-  int np = c->np;
-  size_t m = c->m;
-  gsl_matrix *J = gsl_matrix_alloc(m, (size_t)np), *V = gsl_matrix_alloc((size_t)np, (size_t)np);
+/* Covariance, correlations and condition at the solution (ana_internal.h). */
+void ssi_fit_covariance(const double *J, const double *res, size_t m, ss_fit_result *r) {
+  int np = r->np;
+  gsl_matrix *A = gsl_matrix_alloc(m, (size_t)np), *V = gsl_matrix_alloc((size_t)np, (size_t)np);
   gsl_vector *Sv = gsl_vector_alloc((size_t)np), *wk = gsl_vector_alloc((size_t)np);
-  if (!J || !V || !Sv || !wk) goto out;
+  if (!A || !V || !Sv || !wk) goto out;
   double scale[SS_FIT_PARAMS_MAX];
   for (int k = 0; k < np; k++) scale[k] = fd_scale(r->value[k]);
-  for (size_t i = 0; i < m; i++)
-    for (int k = 0; k < np; k++)
-      gsl_matrix_set(J, i, (size_t)k, c->w[i] * c->S[i * (size_t)np + (size_t)k] * scale[k]);
-  const double *y = c->rec->y + c->i0 * (size_t)c->rec->nser;
   double chi2 = 0;
-  int ns = c->rec->nser;
-  double sq[SS_FIT_SERIES_MAX] = {0};
   for (size_t i = 0; i < m; i++) {
-    double e = hr->yhat[i] - y[i];
-    chi2 += c->w[i] * c->w[i] * e * e;
-    sq[i % (size_t)ns] += e * e;
+    chi2 += res[i] * res[i];
+    for (int k = 0; k < np; k++)
+      gsl_matrix_set(A, i, (size_t)k, J[i * (size_t)np + (size_t)k] * scale[k]);
   }
-  for (int j = 0; j < ns; j++) hr->rms_series[j] = sqrt(sq[j] / (double)(c->i1 - c->i0));
   r->n = m;
   r->dof = (int)m - np;
   r->rms = sqrt(chi2 / (double)m);
   r->s_resid = r->dof > 0 ? sqrt(chi2 / r->dof) : NAN;
   if (r->dof <= 0) r->flags |= SS_FIT_NO_DOF;
-  gsl_linalg_SV_decomp(J, V, Sv, wk);
+  gsl_linalg_SV_decomp(A, V, Sv, wk);
   double smax = gsl_vector_get(Sv, 0), smin = gsl_vector_get(Sv, (size_t)np - 1);
   r->cond = smin > 0 ? smax / smin : INFINITY;
   if (!(r->cond <= HIST_COND_MAX)) r->flags |= SS_FIT_NEAR_SINGULAR;
-  double s2 = r->s_resid * r->s_resid, cov[SS_FIT_PARAMS_MAX * SS_FIT_PARAMS_MAX];
+  /* without scatter left (dof 0) the errors are those of unit weights */
+  double s2 = r->dof > 0 ? r->s_resid * r->s_resid : 1;
+  double cov[SS_FIT_PARAMS_MAX * SS_FIT_PARAMS_MAX];
   for (int a = 0; a < np; a++)
     for (int b = 0; b < np; b++) {
       double sum = 0;
@@ -411,7 +404,29 @@ out:
   gsl_vector_free(wk);
   gsl_vector_free(Sv);
   gsl_matrix_free(V);
-  gsl_matrix_free(J);
+  gsl_matrix_free(A);
+}
+
+/* The history's covariance: weighted Jacobian and residuals, each series'
+ * residual RMS. */
+static void uncertainty(hist_ctx *c, ss_fit_hist_result *hr) {
+  size_t m = c->m;
+  int np = c->np, ns = c->rec->nser;
+  double *J = malloc(m * (size_t)np * sizeof *J), *res = malloc(m * sizeof *res);
+  const double *y = c->rec->y + c->i0 * (size_t)ns;
+  double sq[SS_FIT_SERIES_MAX] = {0};
+  if (!J || !res) goto out;
+  for (size_t i = 0; i < m; i++) {
+    double e = hr->yhat[i] - y[i];
+    res[i] = c->w[i] * e;
+    sq[i % (size_t)ns] += e * e;
+    for (int k = 0; k < np; k++) J[i * (size_t)np + (size_t)k] = c->w[i] * c->S[i * (size_t)np + (size_t)k];
+  }
+  for (int j = 0; j < ns; j++) hr->rms_series[j] = sqrt(sq[j] / (double)(c->i1 - c->i0));
+  ssi_fit_covariance(J, res, m, &hr->fit);
+out:
+  free(J);
+  free(res);
 }
 
 static double now_s(void) {

@@ -55,4 +55,12 @@ typedef struct ssi_pool_spec {
 
 size_t ssi_parallel_for(const ssi_pool_spec *s);
 
+/* The fits' uncertainty (ana_fit_history.c): from the weighted Jacobian J
+ * (m x r->np, row-major, in the physical parameters r->value) and the
+ * weighted residuals res at the solution, r's n, dof, rms (of res),
+ * s_resid, cond, se (covariance s^2 (J^T J)^-1, s^2 = chi^2/dof, 1 without
+ * dof), corr, the worst pair and the identifiability flags. */
+struct ss_fit_result;
+void ssi_fit_covariance(const double *J, const double *res, size_t m, struct ss_fit_result *r);
+
 #endif

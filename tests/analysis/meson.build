@@ -1,12 +1,13 @@
 # tests of src/analysis
 foreach t : ['characteristic', 'equilibria', 'fatigue', 'cycle', 'orbit', 'sweep', 'branch', 'laws',
              'curves', 'claims', 'sweep_grid', 'fatigue_shaft', 'pool',
-             'attractor', 'fit', 'fit_history', 'netsteady', 'fatigue_dense', 'locked', 'sweep_peaks']
+             'attractor', 'fit', 'fit_history', 'fit_cycle', 'netsteady', 'fatigue_dense', 'locked',
+             'sweep_peaks']
   test('analysis_' + t,
        executable('test_analysis_' + t, 'test_' + t + '.c',
                   dependencies : t == 'characteristic' ? report_dep : analysis_dep,
                   include_directories : [test_inc, analysis_inc]),
-       suite : 'analysis', env : test_env, timeout : t in ['attractor', 'claims', 'fit_history'] ? 180 : 60)
+       suite : 'analysis', env : test_env, timeout : t in ['attractor', 'claims', 'fit_history', 'fit_cycle'] ? 180 : 60)
 endforeach
 
 # The onset of stick-slip over Km (several continuations of cycles: longer)

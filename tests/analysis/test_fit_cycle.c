@@ -1,0 +1,143 @@
+/* The drive fitted to a measured limit cycle (stickslip/fit.h,
+ * ana_fit_cycle.c):
+ *  - the features measured in a transient of the paper case once it is on
+ *    its cycle (2 to 5 s, at 1 ms, noise 0.002 rad/s) agree with the
+ *    shooting's periodic orbit: the period to 2e-4 s, w1's extremes to
+ *    0.01 rad/s, the stick fractions, each wheel's time within the stuck
+ *    band of the rolling rate (the creep after a break-away counts), to
+ *    0.03 of one period simulated from the orbit; every one within three
+ *    of its reported standard errors;
+ *  - fitted for kr and Km from 6% and 5% off, the cycle's features return
+ *    the truth within three standard errors, with the sensitivities (central
+ *    differences of converged cycles) agreeing with twice their step;
+ *  - too few cycles, and more parameters than features, are refused. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "stickslip/fit.h"
+#include "stickslip/orbit.h"
+
+static uint64_t rng = 88172645463325252ull;
+static double uniform(void) {
+  rng ^= rng << 13;
+  rng ^= rng >> 7;
+  rng ^= rng << 17;
+  return ((double)(rng >> 11) + 0.5) / 9007199254740992.0;
+}
+static double gauss(void) { return sqrt(-2 * log(uniform())) * cos(2 * M_PI * uniform()); }
+
+/* w1, w2 of a run at p from t0 to t1 at 1 ms, with noise. */
+static size_t record(const ss_params *p, double t0, double t1, double noise, double **t,
+                     double **w1, double **w2) {
+  ss_params q = *p;
+  q.dt = 1e-3;
+  ss_run *run = NULL;
+  ss_error e = {0};
+  CHECK(ss_simulate(&q, t1, NULL, &run, &e) == SS_OK, "%s", e.msg);
+  size_t k0 = ss_run_index(run, t0), n = run->n - k0;
+  *t = malloc(n * sizeof **t), *w1 = malloc(n * sizeof **w1), *w2 = malloc(n * sizeof **w2);
+  const ss_series_info *a = ss_series_find("w1"), *b = ss_series_find("w2");
+  for (size_t i = 0; i < n; i++) {
+    (*t)[i] = run->t[k0 + i];
+    (*w1)[i] = ss_series_value(run, a, k0 + i) + noise * gauss();
+    (*w2)[i] = ss_series_value(run, b, k0 + i) + noise * gauss();
+  }
+  ss_run_free(run);
+  return n;
+}
+
+static void test_measure(void) {
+  ss_params p;
+  ss_params_default(&p);
+  double *t, *w1, *w2;
+  size_t n = record(&p, 2, 5, 0.002, &t, &w1, &w2);
+  ss_fit_cycle_data d;
+  ss_error e = {0};
+  CHECK(ss_fit_cycle_measure(t, w1, w2, n, p.v / p.r, &d, &e) == SS_OK, "%s", e.msg);
+  ss_orbit_opts oo;
+  ss_orbit_opts_default(&oo);
+  ss_orbit orb;
+  CHECK(ss_orbit_find(&p, NULL, &oo, NULL, &orb, &e) == SS_OK && orb.verdict == SS_ORBIT_CYCLE,
+        "%s", e.msg);
+  const ss_orbit_series *w = ss_orbit_series_find(&orb, "w1");
+  double want[] = {orb.period, w->max, w->min, 0, 0};
+  /* the band's share of one period of the orbit, sampled finely */
+  ss_params q = p;
+  q.dt = orb.period / 20000;
+  ss_run *run = NULL;
+  CHECK(ss_simulate_from(&q, &orb.x0, orb.period, NULL, &run, &e) == SS_OK, "%s", e.msg);
+  for (size_t i = 0; run && i < run->n; i++)
+    for (int k = 0; k < 2; k++)
+      if (fabs(ss_series_value(run, ss_series_find(k ? "w2" : "w1"), i) - p.v / p.r) <
+          d.stuck_band[k])
+        want[SS_FIT_CYC_STICK1 + k] += 1.0 / (double)run->n;
+  ss_run_free(run);
+  CHECK(want[SS_FIT_CYC_STICK1] > orb.stick_frac[0], "the band holds the stuck phase and more");
+  double tol[] = {2e-4, 1e-2, 1e-2, 3e-2, 3e-2};
+  for (int k = 0; k < SS_FIT_CYC_N; k++) {
+    CHECK(d.have[k] && fabs(d.value[k] - want[k]) < tol[k] &&
+              fabs(d.value[k] - want[k]) < 3 * d.sigma[k],
+          "%s: measured %.6g +- %.2g, the cycle's %.6g", ss_fit_cycle_feature(k, NULL),
+          d.value[k], d.sigma[k], want[k]);
+    printf("%s: measured %.6g +- %.2g, the orbit's %.6g\n", ss_fit_cycle_feature(k, NULL),
+           d.value[k], d.sigma[k], want[k]);
+  }
+  CHECK(d.ncycles >= 15 && fabs(d.noise[0] - 0.002) < 4e-4, "%d cycles, noise %.4g",
+        d.ncycles, d.noise[0]);
+  ss_orbit_free(&orb);
+  /* too few cycles */
+  CHECK(ss_fit_cycle_measure(t, w1, w2, 400, p.v / p.r, &d, &e) == SS_ENOTFOUND &&
+            strstr(e.msg, "at least 3 are needed"), "%s", e.msg);
+  free(t), free(w1), free(w2);
+}
+
+static void test_fit(void) {
+  ss_params truth, start, fit;
+  ss_params_default(&truth);
+  double *t, *w1, *w2;
+  size_t n = record(&truth, 2, 5, 0.002, &t, &w1, &w2);
+  ss_fit_cycle_data d;
+  ss_error e = {0};
+  CHECK(ss_fit_cycle_measure(t, w1, w2, n, truth.v / truth.r, &d, &e) == SS_OK, "%s", e.msg);
+  start = truth;
+  start.kr = 33e4, start.Km = -10200;
+  ss_fit_hist_opts o;
+  ss_fit_hist_opts_default(&o);
+  o.np = 2, o.par[0] = ss_param_find("kr"), o.par[1] = ss_param_find("Km");
+  ss_fit_cycle_result r;
+  int rc = ss_fit_cycle(&start, &d, &o, &fit, &r, &e);
+  CHECK(rc == SS_OK, "%s", e.msg);
+  if (rc == SS_OK) {
+    double want[] = {34e4, -10000};
+    for (int k = 0; k < 2; k++)
+      CHECK(r.fit.se[k] > 0 && fabs(r.fit.value[k] - want[k]) < 3 * r.fit.se[k] &&
+                r.fit.se[k] < 0.02 * fabs(want[k]),
+            "%s = %.6g +- %.3g, truth %.6g", r.fit.par[k]->name, r.fit.value[k], r.fit.se[k],
+            want[k]);
+    for (int k = 0; k < SS_FIT_CYC_N; k++)
+      printf("  %s: measured %.6g +- %.2g, fitted cycle %.6g, start %.6g\n",
+             ss_fit_cycle_feature(k, NULL), d.value[k], d.sigma[k], r.model[k], r.model0[k]);
+    CHECK(r.sens_check < 0.05, "the cycle's sensitivities at twice the step differ by %.3g",
+          r.sens_check);
+    CHECK(!(r.fit.flags & (SS_FIT_NOT_CONVERGED | SS_FIT_NEAR_SINGULAR)), "flags %#x",
+          r.fit.flags);
+    printf("cycle fit: kr %.6g +- %.3g, Km %.6g +- %.3g; %d iterations, %ld cycles, %.2f s, "
+           "sensitivities at twice the step differ by %.2g\n", r.fit.value[0], r.fit.se[0],
+           r.fit.value[1], r.fit.se[1], r.fit.iterations, r.orbits, r.wall, r.sens_check);
+  }
+  /* more parameters than features */
+  ss_fit_cycle_data one = {{1, 0, 0, 0, 0}, {0.17, 0, 0, 0, 0}, {1e-3, 0, 0, 0, 0}, 0, {0, 0}, {0, 0}};
+  CHECK(ss_fit_cycle(&start, &one, &o, &fit, &r, &e) == SS_EINVAL &&
+            strstr(e.msg, "2 parameters to fit from 1 feature of the cycle"), "%s", e.msg);
+  free(t), free(w1), free(w2);
+}
+
+int main(void) {
+  test_measure();
+  test_fit();
+  return check_result("fit_cycle");
+}

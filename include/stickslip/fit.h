@@ -245,8 +245,9 @@ typedef struct ss_fit_cycle_data {
  * each cycle it spends within its stuck band of the rolling rate w_roll (4
  * noise deviations, the noise estimated from the second differences,
  * robustly: 1.4826 MAD / sqrt 6); each feature's standard error its scatter
- * over the cycles / sqrt(cycles), a stick fraction's with two samples per
- * cycle added (where the band's edges fall).
+ * over the cycles / sqrt(cycles), with what does not average out added: an
+ * extreme's the noise and half a sample's step at it, a stick fraction's
+ * two samples per cycle (where the band's edges fall).
  * SS_ENOTFOUND with fewer than 3 whole cycles. */
 int ss_fit_cycle_measure(const double *t, const double *w1, const double *w2, size_t n,
                          double w_roll, ss_fit_cycle_data *d, ss_error *err);

@@ -76,14 +76,30 @@ static double band_time(const double *t, const double *w, size_t n, double ta, d
 
 /* The extreme (sign +1 a maximum, -1 a minimum) of w[i0 .. i1-1] read off the
  * least-squares parabola through the samples within CYC_PEAK_HALF of the
- * extreme sample: the extreme sample itself is biased by the noise (the
+ * extreme sample k: the extreme sample itself is biased by the noise (the
  * smallest of many noisy samples of a stuck phase lies two deviations
  * below it); the parabola's value at its vertex, kept inside the samples,
  * averages it out. */
-static double extreme(const double *t, const double *w, size_t i0, size_t i1, int sign) {
+static double vertex(const double *t, const double *w, size_t i0, size_t i1, int sign, size_t k);
+static double extreme(const double *t, const double *w, size_t i0, size_t i1, int sign,
+                      double noise, double *resol) {
   size_t k = i0;
   for (size_t i = i0; i < i1; i++)
     if (sign * w[i] > sign * w[k]) k = i;
+  /* what the sampling leaves open: half the step to the nearer-valued
+   * neighbour */
+  double dl = k > i0 ? fabs(w[k] - w[k - 1]) : INFINITY, dr = k + 1 < i1 ? fabs(w[k + 1] - w[k]) : INFINITY;
+  *resol = isfinite(fmin(dl, dr)) ? 0.5 * fmin(dl, dr) : 0;
+  /* the true extreme lies inside the extreme sample (not beyond it: a
+   * parabola through a corner, the stick entry's, overshoots) and within
+   * three noise deviations of it */
+  double v = vertex(t, w, i0, i1, sign, k), lim = w[k] - sign * 3 * (isfinite(noise) ? noise : 0);
+  if (sign * v > sign * w[k]) v = w[k];
+  if (sign * v < sign * lim) v = lim;
+  return v;
+}
+
+static double vertex(const double *t, const double *w, size_t i0, size_t i1, int sign, size_t k) {
   size_t a = k > i0 + CYC_PEAK_HALF ? k - CYC_PEAK_HALF : i0;
   size_t b = k + CYC_PEAK_HALF + 1 < i1 ? k + CYC_PEAK_HALF + 1 : i1;
   if (b - a < 3) return w[k];
@@ -178,12 +194,14 @@ int ss_fit_cycle_measure(const double *t, const double *w1, const double *w2, si
     d->stuck_band[w] = fmax(CYC_BAND_SIGMAS * (isfinite(nz) ? nz : 0), CYC_BAND_MIN);
   }
   size_t i = 0;
+  double res_ext[2] = {0, 0};
   for (int c = 0; c < ncyc; c++) {
-    double a = tc[c], b = tc[c + 1], mx, mn, st[2] = {0, 0};
+    double a = tc[c], b = tc[c + 1], mx, mn, st[2] = {0, 0}, r1, r2;
     while (i < n && t[i] < a) i++;
     size_t j = i;
     while (j < n && t[j] < b) j++;
-    mx = extreme(t, w1, i, j, 1), mn = extreme(t, w1, i, j, -1);
+    mx = extreme(t, w1, i, j, 1, d->noise[0], &r1), mn = extreme(t, w1, i, j, -1, d->noise[0], &r2);
+    res_ext[0] += r1 / ncyc, res_ext[1] += r2 / ncyc;
     size_t i0 = i ? i - 1 : 0, i1 = j < n ? j + 1 : n;
     st[0] = band_time(t + i0, w1 + i0, i1 - i0, a, b, w_roll, d->stuck_band[0]);
     if (w2) st[1] = band_time(t + i0, w2 + i0, i1 - i0, a, b, w_roll, d->stuck_band[1]);
@@ -206,6 +224,11 @@ int ss_fit_cycle_measure(const double *t, const double *w1, const double *w2, si
     /* where a band's edge falls in a noisy record is uncertain by about a
      * sample at each end of a stick phase, the same in every cycle: an error
      * that does not average out */
+    /* an extreme: the noise (the extreme sample of a noisy phase is biased)
+     * and the sampling, the same in every cycle */
+    if (k == SS_FIT_CYC_W1MAX || k == SS_FIT_CYC_W1MIN)
+      d->sigma[k] = hypot(d->sigma[k], hypot(isfinite(d->noise[0]) ? d->noise[0] : 0,
+                                             res_ext[k - SS_FIT_CYC_W1MAX]));
     if (k >= SS_FIT_CYC_STICK1) {
       double edge = CYC_EDGE_SAMPLES * (t[n - 1] - t[0]) / (double)(n - 1) /
                     d->value[SS_FIT_CYC_PERIOD];

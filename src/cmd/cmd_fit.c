@@ -710,9 +710,167 @@ static int run_history(cmd_session *s, int argc, char **argv, int argi) {
   return apply_fit(s, a.apply, &fitted, "the fitted values are the session's");
 }
 
+/* ---- fit cycle PARAM...: the drive to a measured limit cycle ----------------------- */
+
+static const cmd_opt cycle_opts[] = {
+    {"to", "file text series...", NULL, "FILE.csv T w1 [w2]",
+     "the record: the time column and w1 (and w2) measured on the cycle", NULL, 0, 0, 0},
+    {"from", "num =to num", NULL, "T0 to T1", "the record's window (s): on the cycle, after the "
+     "transient", NULL, 0, 0, 0},
+    {"period", "num", NULL, "T", "the period given directly (s; error 0.1%)", "s", CMD_GT(0)},
+    {"w1max", "num", NULL, "W", "w1's largest value given directly (rad/s; error 0.1%)", "rad/s",
+     0, 0, 0},
+    {"w1min", "num", NULL, "W", "w1's smallest value given directly (rad/s; error 0.1%)",
+     "rad/s", 0, 0, 0},
+    {"stick1", "num", NULL, "F", "wheel 1's stick fraction given directly (error 0.01)", NULL,
+     CMD_IN(0, 1)},
+    {"stick2", "num", NULL, "F", "wheel 2's stick fraction given directly (error 0.01)", NULL,
+     CMD_IN(0, 1)},
+    {"apply", "", NULL, NULL, "sets the fitted values", NULL, 0, 0, 0},
+    CMD_OPT_END};
+
+static int run_cycle(cmd_session *s, int argc, char **argv) {
+  ss_fit_hist_opts o;
+  ss_fit_hist_opts_default(&o);
+  o.stop = s->stop;
+  int i = 2, apply = 0, file_argi = -1, tcol = -1, scol[2] = {-1, -1}, nw = 0, direct = 0;
+  double t_from = -INFINITY, t_to = INFINITY;
+  ss_fit_cycle_data d;
+  memset(&d, 0, sizeof d);
+  for (; i < argc && !opt_find(cycle_opts, argv[i]); i++) {
+    const ss_param_info *pi;
+    if (o.np == SS_FIT_PARAMS_MAX)
+      return cmd_fail(s, i, "at most %d parameters are fitted at once", SS_FIT_PARAMS_MAX);
+    if (cmd_arg_param(s, argv, i, &pi)) return CMD_ERR;
+    if (pi->flags & (SS_PF_ENUM | SS_PF_INT))
+      return cmd_fail(s, i, "'%s' cannot be fitted: accepted parameters that are numbers (not "
+                      "a choice or a count)", pi->name);
+    o.par[o.np++] = pi;
+  }
+  if (o.np == 0)
+    return cmd_fail(s, i < argc ? i : -1, "fit cycle needs the parameters to fit: fit cycle "
+                    "PARAM... to FILE.csv T w1 [w2], or period T ...");
+  for (; i < argc; i++) {
+    const char *w = argv[i];
+    const cmd_opt *op = opt_find(cycle_opts, w);
+    if (!op) return opt_unknown(s, argv, i, cycle_opts, NULL);
+    if (strcmp(w, "apply") == 0) {
+      apply = 1;
+    } else if (strcmp(w, "to") == 0) {
+      if (i + 3 >= argc) return cmd_fail(s, i, "to FILE.csv T w1 [w2]: the file, its time "
+                                         "column and w1");
+      file_argi = i + 1;
+      if (cmd_arg_file_in(s, argv, file_argi)) return CMD_ERR;
+      tcol = i + 2;
+      for (i += 3; i < argc && !opt_find(cycle_opts, argv[i]) && nw < 2; i++) {
+        if (strcmp(argv[i], nw ? "w2" : "w1") != 0)
+          return cmd_fail(s, i, "'%s': the cycle is measured on %s", argv[i],
+                          nw ? "w1 and w2 (in that order)" : "w1 (and w2)");
+        scol[nw++] = i;
+      }
+      i--;
+    } else if (strcmp(w, "from") == 0) {
+      if (i + 3 >= argc || strcmp(argv[i + 2], "to") != 0)
+        return cmd_fail(s, i, "the window is from T0 to T1 (s)");
+      if (cmd_arg_double(s, argv, i + 1, "start T0", &t_from) ||
+          cmd_arg_double(s, argv, i + 3, "end T1", &t_to))
+        return CMD_ERR;
+      if (!(t_to > t_from)) return cmd_fail(s, i + 1, "window %g .. %g s: accepted T0 < T1",
+                                           t_from, t_to);
+      i += 3;
+    } else {
+      double x;
+      if (opt_value(s, argc, argv, i, op, &x)) return CMD_ERR;
+      int k = 0;
+      while (strcmp(ss_fit_cycle_feature(k, NULL), w) != 0) k++;
+      d.have[k] = 1, d.value[k] = x;
+      d.sigma[k] = k >= SS_FIT_CYC_STICK1 ? 0.01 : 1e-3 * fabs(x);
+      direct = 1;
+      i++;
+    }
+  }
+  if ((file_argi < 0) == !direct)
+    return cmd_fail(s, -1, "fit cycle takes the cycle from a record (to FILE.csv T w1) or "
+                    "given directly (period T ...): one of them");
+  char b1[32];
+  if (file_argi >= 0) {
+    hist_args a;
+    memset(&a, 0, sizeof a);
+    a.file = argv[file_argi], a.file_argi = file_argi, a.tcol_argi = tcol, a.nser = nw;
+    for (int k = 0; k < nw; k++) a.ser_argi[k] = scol[k], a.si[k] = ss_series_find(argv[scol[k]]);
+    hist_data hd;
+    int rc = read_history(s, &a, argv, &hd);
+    if (rc) {
+      free_history(&hd);
+      return rc;
+    }
+    size_t i0 = 0, i1 = hd.t.nrows;
+    while (i0 < i1 && hd.tv[i0] < t_from) i0++;
+    while (i1 > i0 && hd.tv[i1 - 1] > t_to) i1--;
+    double *w1 = malloc((i1 - i0 + 1) * sizeof *w1), *w2 = malloc((i1 - i0 + 1) * sizeof *w2);
+    if (!w1 || !w2) rc = cmd_fail(s, -1, "out of memory");
+    for (size_t q = i0; !rc && q < i1; q++) {
+      w1[q - i0] = hd.yv[q * (size_t)nw];
+      if (nw == 2) w2[q - i0] = hd.yv[q * 2 + 1];
+    }
+    ss_error e = {0};
+    if (!rc && ss_fit_cycle_measure(hd.tv + i0, w1, nw == 2 ? w2 : NULL, i1 - i0, s->p.v / s->p.r,
+                                    &d, &e) != SS_OK)
+      rc = cmd_fail(s, file_argi, "%s: %s", a.file, e.msg);
+    free(w1);
+    free(w2);
+    free_history(&hd);
+    if (rc) return rc;
+  }
+  ss_params fitted;
+  ss_fit_cycle_result r;
+  ss_error e = {0};
+  int rc = ss_fit_cycle(&s->p, &d, &o, &fitted, &r, &e);
+  if (rc == SS_EINTR) return cmd_fail(s, -1, "%s: nothing changed", e.msg), CMD_INTR;
+  if (rc) return cmd_fail(s, -1, "%s", e.msg);
+  char names[256] = "";
+  for (int k = 0; k < o.np; k++) {
+    size_t l = strlen(names);
+    snprintf(names + l, sizeof names - l, "%s%s", k ? " " : "", o.par[k]->name);
+  }
+  fprintf(s->out, "fit of %s to the limit cycle %s%s:\n", names,
+          file_argi >= 0 ? "of " : "given", file_argi >= 0 ? argv[file_argi] : "");
+  if (d.ncycles)
+    fprintf(s->out, "  %d cycles measured; noise on w1 %s rad/s, stuck within %s rad/s of v/r\n",
+            d.ncycles, cmd_fmt(d.noise[0], b1, sizeof b1),
+            cmd_cell_g(d.stuck_band[0], 3, (char[32]){0}, 32));
+  fprintf(s->out, "  %d iterations%s, %ld limit cycles computed, %.2f s\n", r.fit.iterations,
+          r.fit.flags & SS_FIT_NOT_CONVERGED ? " (NOT converged)" : "", r.orbits, r.wall);
+  const char *head[] = {"feature", "measured", "std error", "start", "fitted", "unit"};
+  cmd_table t;
+  cmd_table_init(&t, 6, head, NULL, "lrrrrl");
+  for (int k = 0; k < SS_FIT_CYC_N; k++) {
+    if (!d.have[k]) continue;
+    char c[4][48];
+    const char *unit, *nm = ss_fit_cycle_feature(k, &unit);
+    const char *row[] = {nm, cmd_cell_g(d.value[k], 6, c[0], 48), cmd_cell_g(d.sigma[k], 2, c[1], 48),
+                         cmd_cell_g(r.model0[k], 6, c[2], 48), cmd_cell_g(r.model[k], 6, c[3], 48),
+                         *unit ? unit : "-"};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 2);
+  cmd_table_free(&t);
+  print_params(s, &r.fit);
+  if (r.fit.dof > 0)
+    fprintf(s->out, "  residuals: sqrt(chi^2/dof) = %.4g (%d dof)\n", r.fit.s_resid, r.fit.dof);
+  fprintf(s->out, "  condition of the Jacobian (columns scaled by the values): %.3g\n", r.fit.cond);
+  fprintf(s->out, "  sensitivities: central differences of converged cycles (step %g of each\n"
+          "    value); at twice the step they differ by %.2g%% (RMS)\n", r.h_rel,
+          100 * r.sens_check);
+  print_correlations(s, &r.fit);
+  print_warnings(s, &r.fit);
+  return apply_fit(s, apply, &fitted, "the fitted values are the session's");
+}
+
 static int run_fit(cmd_session *s, int argc, char **argv) {
   if (argc >= 2 && strcmp(argv[1], "law") == 0) return run_law(s, argc, argv);
   if (argc >= 2 && strcmp(argv[1], "history") == 0) return run_history(s, argc, argv, 2);
+  if (argc >= 2 && strcmp(argv[1], "cycle") == 0) return run_cycle(s, argc, argv);
   if (argc >= 2 && ss_param_find(argv[1])) return run_history(s, argc, argv, 1);
   return cmd_fail(s, argc > 1 ? 1 : -1, "%s%s%sfit law paper|polach to FILE.csv ..., or fit "
                   "[history] PARAM... to FILE.csv T SERIES...", argc > 1 ? "'" : "",
@@ -722,13 +880,16 @@ static int run_fit(cmd_session *s, int argc, char **argv) {
 static const cmd_syntax fit_syntax[] = {
     {"law", "choice [", fit_laws, fit_opts},
     {"history", "param... =to file text series...", NULL, hist_opts},
+    {"cycle", "param... [", NULL, cycle_opts},
     {NULL, NULL, NULL, NULL}};
 
 static const cmd_def cmds[] = {
     {"fit",
      "fit law paper|polach [PRESET] to FILE.csv [weights COL|sigma COL] [fix NAME...] "
      "[free NAME...] [from S0 to S1] [apply] | fit [history] PARAM... to FILE.csv T SERIES... "
-     "[sigma COL...] [from T0 to T1] [start state|data] [apply]",
+     "[sigma COL...] [from T0 to T1] [start state|data] [apply] | fit cycle PARAM... "
+     "[to FILE.csv T SERIES...] [from T0 to T1] [period T] [w1max W] [w1min W] [stick1 F] "
+     "[stick2 F] [apply]",
      "fit a friction law to a characteristic, or the drive to a time history",
      "fit law: fits the law's adhesion tau(s) to measured points by least\n"
      "squares (GSL's multifit_nlinear trust region, the law's analytic\n"
@@ -768,6 +929,18 @@ static const cmd_def cmds[] = {
      "the near side of it.  Start close (plot fit draws the start's series too)\n"
      "and fit short windows first; a record that never sticks says nothing of\n"
      "the static friction.\n"
+     "\n"
+     "fit cycle PARAM...: for a stick-slip record, fits to the measured limit\n"
+     "cycle instead of the transient (no unknown start state): its period, w1's\n"
+     "extremes and both wheels' stick fractions, found in the record (to\n"
+     "FILE.csv T w1 [w2], from T0 to T1 on the cycle: crossings of w1's middle\n"
+     "with hysteresis, extremes off a parabola through 11 samples, a wheel stuck\n"
+     "while within four noise deviations of v/r, the creep after a break-away\n"
+     "included, and so on the computed cycle; errors from the scatter over the\n"
+     "cycles) or given directly (period T ...).  Each trial's cycle by Newton\n"
+     "shooting from the last; sensitivities are central differences of\n"
+     "converged cycles (step 1e-4, checked against twice it), not yet the\n"
+     "variational equations.\n"
      "Example:\n"
      "  fit law paper to share/examples/adhesion-measured.csv sigma sigma\n"
      "  fit kr Km to share/examples/stickslip-measured.csv t w1 w2 wr Mshaft from 0 to 0.3\n",

@@ -97,4 +97,26 @@ refused(f"fit kr to {CSV} t w1 from 0 to 0.1 speed 3",
 # the session is unchanged after a failure at the prompt-like keep-going
 rc, out, err = ev(f"set kr 300000; fit kr to {uns} t w1; show kr", "--keep-going")
 check(re.search(r"^kr = 300000 ", out, re.M), f"kr kept after a refused fit:\n{out}")
+# fit cycle: the paper case's cycle, recorded by the program from 2 to 5 s
+# (no noise), fitted for kr and Km from 330000 and -10200: back within three
+# standard errors; given directly, the period alone determines Km
+cyc = os.path.join(d, "cycle.csv")
+rc, out, err = ev(f"run 5; export {cyc} w1 w2")
+eq(rc, 0, f"the cycle's record: {err}")
+rc, out, err = ev(f"set kr 330000 Km -10200; fit cycle kr Km to {cyc} t w1 w2 from 2 to 5")
+eq((rc, err), (0, ""), "fit cycle runs")
+rows, _ = table(out)
+for name, want in (("kr", 340000.0), ("Km", -10000.0)):
+    check(name in rows and abs(rows[name][1] - want) <= 3 * rows[name][2],
+          f"cycle: {name} {rows.get(name)}, truth {want}:\n{out}")
+check(re.search(r"^  period\s+0\.16582\d", out, re.M), f"the measured period:\n{out}")
+check("sensitivities: central differences of converged cycles" in out, out)
+rc, out, err = ev("set Km -10200; fit cycle Km period 0.1658229")
+m = re.search(r"^  Km\s+\S+\s+(\S+)", out, re.M)
+check(rc == 0 and m and abs(float(m.group(1)) + 10000) < 5, f"Km from the period: {out}")
+check("no scatter is left" in out, f"one feature, one parameter: said\n{out}")
+refused(f"fit cycle kr to {cyc} t w1 from 2 to 2.2", "at least 3 are needed", "too few cycles")
+refused("fit cycle kr Km period 0.17", "2 parameters to fit from 1 feature of the cycle",
+        "more parameters than features")
+refused(f"fit cycle kr to {cyc} t w2", "'w2': the cycle is measured on w1 (and w2)", "w1 first")
 done("fit_history")

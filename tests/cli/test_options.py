@@ -34,6 +34,7 @@ PREFIX["fit law"] = ["paper"]
 PARSE = {"fit law": ["paper", "to", MEASURED]}
 HISTORY = ["kr", "to", "../../share/examples/stickslip-measured.csv", "t", "w1"]
 PREFIX["fit history"] = HISTORY
+PREFIX["fit cycle"] = ["kr"]
 # Messages of a parser that does not know the word.
 UNKNOWN = ["unexpected '{w}'", "unknown option '{w}'", "neither a motor torque",
            "unknown sub-command", "is not a number"]

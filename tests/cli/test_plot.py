@@ -371,10 +371,11 @@ CASES = [
     ("plot friction to a.png range 1 0", "-e:1: plot: range 1 0: LO must be below HI"),
     ("plot sweep to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
     ("plot map to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),
+    ("plot fit to a.png", "-e:1: plot: no fit yet: fit law ... or fit PARAM... to FILE.csv first"),
     ("plot", "-e:1: plot: missing what to plot: time, phase, characteristic, friction, sweep, map, "
-     "branch, multipliers, onset, basin or list; usage: plot time|phase|characteristic|friction|sweep|map|branch|multipliers|onset|basin|list ... to FILE [options]"),
+     "branch, multipliers, onset, basin, fit or list; usage: plot time|phase|characteristic|friction|sweep|map|branch|multipliers|onset|basin|fit|list ... to FILE [options]"),
     ("plot tiem w1 to a.png", "-e:1: plot: unknown figure 'tiem': did you mean time? (accepted time, "
-     "phase, characteristic, friction, sweep, map, branch, multipliers, onset, basin, list)"),
+     "phase, characteristic, friction, sweep, map, branch, multipliers, onset, basin, fit, list)"),
     ("plot w1 to a.png", "-e:1: plot: 'w1' is a series: say what kind of figure first, e.g. plot "
      "time w1 to fig.png"),
 ]

@@ -173,6 +173,12 @@ typedef struct ss_fit_hist_opts {
   ss_fit_sens_fn sens;  /* NULL: ss_fit_sens_fd */
   double h_rel;         /* the sensitivities' step (0: the method's default) */
   const volatile sig_atomic_t *stop; /* polled between simulations (may be NULL) */
+  int grow_stages;      /* > 0: the window grows in this many stages before the whole
+                           one, from its first 2^-k (k = grow_stages, ..., 1), each
+                           stage from the last one's values: a transient's phase
+                           drifts over a long record, and a start that is a few
+                           percent off falls into another minimum (0: the whole
+                           window at once) */
 } ss_fit_hist_opts;
 
 void ss_fit_hist_opts_default(ss_fit_hist_opts *o);
@@ -190,7 +196,8 @@ typedef struct ss_fit_hist_result {
   double sens_check;    /* the sensitivities at the solution against those of twice
                            the step: the largest over the parameters of the weighted
                            column's RMS difference relative to its RMS */
-  ss_fit_cost cost;     /* the whole fit's simulations */
+  ss_fit_cost cost;     /* the whole fit's simulations (every stage's) */
+  int stages;           /* windows fitted (1 without grow_stages) */
   double wall;          /* s */
 } ss_fit_hist_result;
 

@@ -36,6 +36,8 @@
 /* A log-mapped parameter within this relative distance of an end of its
  * range is reported at the bound. */
 #define HIST_AT_BOUND 1e-6
+/* A growing window's stage of fewer rows than this is skipped. */
+#define HIST_STAGE_MIN 20
 
 /* ---- One simulation resampled onto the record's times ------------------------- */
 
@@ -435,9 +437,9 @@ static double now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int ss_fit_history(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
-                   const ss_fit_hist_opts *o, ss_params *fitted, ss_fit_hist_result *r,
-                   ss_error *err) {
+static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
+                      const ss_fit_hist_opts *o, ss_params *fitted, ss_fit_hist_result *r,
+                      ss_error *err) {
   memset(r, 0, sizeof *r);
   double wall0 = now_s();
   if (o->np < 1 || o->np > SS_FIT_PARAMS_MAX)
@@ -556,5 +558,53 @@ done:
   free(c->w);
   free(c);
   if (rc) ss_fit_hist_free(r);
+  return rc;
+}
+
+int ss_fit_history(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
+                   const ss_fit_hist_opts *o, ss_params *fitted, ss_fit_hist_result *r,
+                   ss_error *err) {
+  if (o->grow_stages <= 0) return fit_window(p, start, rec, o, fitted, r, err);
+  /* the window grows: its first 2^-k, then twice as much, ... each from the
+   * last stage's values (a stage of fewer than HIST_STAGE_MIN rows is skipped) */
+  size_t i0 = 0, i1 = rec->n;
+  while (i0 < rec->n && rec->t[i0] < o->t_from) i0++;
+  while (i1 > i0 && rec->t[i1 - 1] > o->t_to) i1--;
+  if (i1 <= i0 + 1) return fit_window(p, start, rec, o, fitted, r, err);
+  double t0 = rec->t[i0], len = rec->t[i1 - 1] - t0, wall0 = now_s();
+  ss_params cur = *p;
+  ss_fit_cost cost = {0};
+  int iters = 0;
+  ss_fit_hist_opts so = *o;
+  so.grow_stages = 0;
+  for (int k = o->grow_stages; k >= 1; k--) {
+    so.t_to = t0 + len / (double)(1 << k);
+    size_t rows = 0;
+    for (size_t i = i0; i < i1 && rec->t[i] <= so.t_to; i++) rows++;
+    if (rows < HIST_STAGE_MIN) continue;
+    ss_params next;
+    int rc = fit_window(&cur, start, rec, &so, &next, r, err);
+    cost.sims += r->cost.sims, cost.steps += r->cost.steps;
+    iters += r->fit.iterations;
+    ss_fit_hist_free(r);
+    if (rc) return rc;
+    cur = next;
+  }
+  so.t_to = o->t_to;
+  int rc = fit_window(&cur, start, rec, &so, fitted, r, err);
+  /* the start the user gave, the cost and iterations of every stage */
+  for (int k = 0; k < r->fit.np; k++) r->fit.start[k] = ss_param_get(p, o->par[k]);
+  if (!rc && r->yhat0) {
+    ss_fit_cost c0 = {0};
+    ss_error e0;
+    if (simulate(p, start, rec, r->i0, r->i1, r->yhat0, &c0, &e0)) {
+      free(r->yhat0);
+      r->yhat0 = NULL;
+    }
+  }
+  r->cost.sims += cost.sims, r->cost.steps += cost.steps;
+  r->fit.iterations += iters;
+  r->stages = o->grow_stages + 1;
+  r->wall = now_s() - wall0;
   return rc;
 }

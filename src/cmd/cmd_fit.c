@@ -422,6 +422,10 @@ static const cmd_opt hist_opts[] = {
      "the simulation's start at the window's first time: state (default) the parameters' "
      "initial state (phi1_0 .. wr_0), data the measured rates and twists of the first row, the "
      "rest from the drive's steady sliding state", NULL, 0, 0, 0},
+    {"stages", "whole", NULL, "K",
+     "the window grows in K stages (its first 2^-K, then twice as much, ...) before the whole "
+     "one, each from the last one's values (default 3; 0: the whole window at once)", NULL,
+     CMD_IN(0, 8)},
     {"apply", "", NULL, NULL, "sets the fitted values (save then replays the fit)", NULL, 0, 0,
      0},
     CMD_OPT_END};
@@ -438,11 +442,13 @@ typedef struct hist_args {
   int sig_argi[SS_FIT_SERIES_MAX];
   double t_from, t_to;
   int start_data, apply;
+  long stages;
 } hist_args;
 
 static int parse_hist(cmd_session *s, int argc, char **argv, int i, hist_args *a) {
   memset(a, 0, sizeof *a);
   a->t_from = -INFINITY, a->t_to = INFINITY;
+  a->stages = 3;
   for (; i < argc && strcmp(argv[i], "to") != 0; i++) {
     if (a->np == SS_FIT_PARAMS_MAX)
       return cmd_fail(s, i, "at most %d parameters are fitted at once", SS_FIT_PARAMS_MAX);
@@ -504,6 +510,11 @@ static int parse_hist(cmd_session *s, int argc, char **argv, int i, hist_args *a
       if (!(a->t_to > a->t_from))
         return cmd_fail(s, i + 1, "window %g .. %g s: accepted T0 < T1", a->t_from, a->t_to);
       i += 3;
+    } else if (strcmp(w, "stages") == 0) {
+      double x;
+      if (opt_value(s, argc, argv, i, opt_find(hist_opts, w), &x)) return CMD_ERR;
+      a->stages = (long)x;
+      i++;
     } else if (strcmp(w, "start") == 0) {
       int k;
       if (opt_choice(s, argc, argv, i, "state or data", start_choices, ", ", " or ", &k)) return CMD_ERR;
@@ -623,7 +634,9 @@ static void print_history(cmd_session *s, const hist_args *a, const hist_data *d
           cmd_fmt(d->tv[h->i1 - 1], b2, sizeof b2), a->nser, a->np, a->np == 1 ? "" : "s",
           r->iterations,
           r->flags & SS_FIT_NOT_CONVERGED ? " (NOT converged: the iteration limit came first)" : "");
-  fprintf(s->out, "  %ld simulations (%ld steps), %.2f s\n", h->cost.sims, h->cost.steps, h->wall);
+  fprintf(s->out, "  %ld simulations (%ld steps), %.2f s", h->cost.sims, h->cost.steps, h->wall);
+  if (h->stages > 1) fprintf(s->out, "; the window grown in %d stages", h->stages);
+  fputc('\n', s->out);
   print_params(s, r);
   const char *head[] = {"series", "residual RMS", a->nsig ? "sigma RMS" : "scale", "unit"};
   cmd_table t;
@@ -666,6 +679,7 @@ static int run_history(cmd_session *s, int argc, char **argv, int argi) {
   for (int k = 0; k < a.np; k++) o.par[k] = a.par[k];
   o.t_from = a.t_from, o.t_to = a.t_to;
   o.stop = s->stop;
+  o.grow_stages = (int)a.stages;
   ss_fit_start st = {SS_FIT_START_PARAMS, {0}, {0}, 0, 0, 0, 0};
   if (a.start_data) {
     size_t i0 = 0;
@@ -887,7 +901,7 @@ static const cmd_def cmds[] = {
     {"fit",
      "fit law paper|polach [PRESET] to FILE.csv [weights COL|sigma COL] [fix NAME...] "
      "[free NAME...] [from S0 to S1] [apply] | fit [history] PARAM... to FILE.csv T SERIES... "
-     "[sigma COL...] [from T0 to T1] [start state|data] [apply] | fit cycle PARAM... "
+     "[sigma COL...] [from T0 to T1] [start state|data] [stages K] [apply] | fit cycle PARAM... "
      "[to FILE.csv T SERIES...] [from T0 to T1] [period T] [w1max W] [w1min W] [stick1 F] "
      "[stick2 F] [apply]",
      "fit a friction law to a characteristic, or the drive to a time history",
@@ -926,9 +940,11 @@ static const cmd_def cmds[] = {
      "iteration.\n"
      "A stick-slip model is nonsmooth: where a trial value makes a stick phase\n"
      "appear or vanish, the residuals jump, and the trust region can stop on\n"
-     "the near side of it.  Start close (plot fit draws the start's series too)\n"
-     "and fit short windows first; a record that never sticks says nothing of\n"
-     "the static friction.\n"
+     "the near side of it; over a long record the phase of the oscillation\n"
+     "drifts with the parameters and the residuals have many minima.  So the\n"
+     "window grows in stages (stages K, default 3: its first eighth, quarter,\n"
+     "half, then the whole); start close (plot fit draws the start's series\n"
+     "too).  A record that never sticks says nothing of the static friction.\n"
      "\n"
      "fit cycle PARAM...: for a stick-slip record, fits to the measured limit\n"
      "cycle instead of the transient (no unknown start state): its period, w1's\n"
@@ -943,7 +959,7 @@ static const cmd_def cmds[] = {
      "variational equations.\n"
      "Example:\n"
      "  fit law paper to share/examples/adhesion-measured.csv sigma sigma\n"
-     "  fit kr Km to share/examples/stickslip-measured.csv t w1 w2 wr Mshaft from 0 to 0.3\n",
+     "  fit kr Km to share/examples/stickslip-measured.csv t w1 w2 wr Mshaft\n",
      run_fit, NULL, CMD_ARG_FILE, fit_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

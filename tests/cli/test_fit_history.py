@@ -39,6 +39,18 @@ check("warning" not in out and "NOT converged" not in out, f"a clean fit warns o
 check(re.search(r"sensitivities: central differences of whole runs", out), out)
 check(all(len(l) <= 80 for l in out.splitlines()[1:]), "fits 80 columns (but the file's name)")
 
+# the whole record from the paper's values: the window grows in stages (default 3);
+# all at once (stages 0) the phase drift over 0.6 s takes the fit elsewhere
+rc, out, err = ev(f"fit kr Km to {CSV} t w1 w2 wr Mshaft")
+rows, res = table(out)
+for name, (start, fitted, se) in rows.items():
+    check(abs(fitted - TRUTH[name]) <= 3 * se, f"grown window: {name}: {fitted} +- {se}:\n{out}")
+check("the window grown in 4 stages" in out, out)
+rc, out, err = ev(f"fit kr Km to {CSV} t w1 w2 wr Mshaft stages 0")
+rows, res = table(out)
+check(rc == 0 and any(abs(f - TRUTH[n]) > 3 * se for n, (s0, f, se) in rows.items()),
+      f"at once the fit ends elsewhere (if it does not any more, stages can go):\n{out}")
+
 # apply, then the whole record from there; plot fit draws measured, fitted, residuals
 d = tempfile.mkdtemp()
 png = os.path.join(d, "fit.png")
@@ -93,7 +105,7 @@ refused(f"fit kr to {CSV} t w1 w2 sigma w1", "sigma needs one column per series:
 refused(f"fit law2 to {CSV} t w1", "neither law nor a parameter", "not a parameter")
 refused(f"fit method to {CSV} t w1", "'method' cannot be fitted", "a choice")
 refused(f"fit kr to {CSV} t w1 from 0 to 0.1 speed 3",
-        "unexpected 'speed': accepted sigma, from, start, apply", "unknown option")
+        "unexpected 'speed': accepted sigma, from, start, stages, apply", "unknown option")
 # the session is unchanged after a failure at the prompt-like keep-going
 rc, out, err = ev(f"set kr 300000; fit kr to {uns} t w1; show kr", "--keep-going")
 check(re.search(r"^kr = 300000 ", out, re.M), f"kr kept after a refused fit:\n{out}")

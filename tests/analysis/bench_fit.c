@@ -1,0 +1,75 @@
+/* Benchmark (not a test): the time-history fit of three parameters (kr, Km,
+ * M0) to a 2 s record at 1 ms of the paper case (w1, wr and Mshaft from the
+ * paper's start, noise 0.01 rad/s, 0.02 rad/s, 200 Nm), from a start 3%, 2%
+ * and 1% off: iterations, simulations, integrator steps and wall time, for
+ * each sensitivity method there is (today central differences of runs; a
+ * variational method joins the table when it exists).  Run:
+ *   build/tests/analysis/bench_fit */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "stickslip/fit.h"
+
+static uint64_t rng = 88172645463325252ull;
+static double uniform(void) {
+  rng ^= rng << 13;
+  rng ^= rng >> 7;
+  rng ^= rng << 17;
+  return ((double)(rng >> 11) + 0.5) / 9007199254740992.0;
+}
+static double gauss(void) { return sqrt(-2 * log(uniform())) * cos(2 * M_PI * uniform()); }
+
+int main(void) {
+  static const struct {
+    const char *name;
+    ss_fit_sens_fn fn;
+  } methods[] = {{"central differences of runs", ss_fit_sens_fd}};
+  ss_params truth, start, fit;
+  ss_params_default(&truth);
+  size_t n = 2001;
+  double *t = malloc(n * sizeof *t), *y = malloc(3 * n * sizeof *y), *sg = malloc(3 * n * sizeof *sg);
+  for (size_t i = 0; i < n; i++) t[i] = (double)i * 1e-3;
+  ss_fit_record rec = {n, t, 3, {ss_series_find("w1"), ss_series_find("wr"), ss_series_find("Mshaft")},
+                       y, sg};
+  ss_error e = {0};
+  if (ss_fit_sens_fd(&truth, NULL, &rec, 0, n, 0, NULL, 0, y, NULL, NULL, &e)) {
+    fprintf(stderr, "record: %s\n", e.msg);
+    return 1;
+  }
+  double noise[] = {0.01, 0.02, 200};
+  for (size_t i = 0; i < n; i++)
+    for (int j = 0; j < 3; j++) y[i * 3 + j] += noise[j] * gauss(), sg[i * 3 + j] = noise[j];
+  start = truth;
+  start.kr = 34e4 * 0.97, start.Km = -10000 * 1.02, start.M0 = 15300 * 1.01;
+  printf("fit of kr, Km, M0 to 2 s of the paper case at 1 ms (3 series, 6003 values)\n");
+  printf("%-30s %5s %6s %9s %8s  %s\n", "sensitivities", "iter", "runs", "steps", "wall s",
+         "fitted (truth 340000, -10000, 15300)");
+  for (int grow = 0; grow <= 3; grow += 3)
+  for (size_t k = 0; k < sizeof methods / sizeof methods[0]; k++) {
+    printf("%s\n", grow ? "the window growing in 3 stages (0.25, 0.5, 1 s) before the whole"
+                        : "the whole window at once");
+    ss_fit_hist_opts o;
+    ss_fit_hist_opts_default(&o);
+    o.np = 3, o.par[0] = ss_param_find("kr"), o.par[1] = ss_param_find("Km");
+    o.par[2] = ss_param_find("M0");
+    o.sens = methods[k].fn;
+    o.grow_stages = grow;
+    ss_fit_hist_result r;
+    int rc = ss_fit_history(&start, NULL, &rec, &o, &fit, &r, &e);
+    if (rc) {
+      printf("%-30s failed: %s\n", methods[k].name, e.msg);
+      continue;
+    }
+    printf("%-30s %5d %6ld %9ld %8.2f  %.6g +- %.2g, %.6g +- %.2g, %.6g +- %.2g%s\n",
+           methods[k].name, r.fit.iterations, r.cost.sims, r.cost.steps, r.wall, r.fit.value[0],
+           r.fit.se[0], r.fit.value[1], r.fit.se[1], r.fit.value[2], r.fit.se[2],
+           r.fit.flags & SS_FIT_NOT_CONVERGED ? " (not converged)" : "");
+    printf("  sqrt(chi^2/dof) %.4g; sensitivities at twice the step differ by %.2g\n",
+           r.fit.s_resid, r.sens_check);
+    ss_fit_hist_free(&r);
+  }
+  free(t), free(y), free(sg);
+  return 0;
+}

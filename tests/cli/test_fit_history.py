@@ -66,6 +66,18 @@ kr = re.search(r"^kr = (\S+)", out, re.M)
 check(kr and abs(float(kr.group(1)) - 310000) < 3000, f"applied kr {kr and kr.group(1)}")
 check(os.path.getsize(png) > 10000, "plot fit wrote a figure")
 
+# save replays the fit (and its figure): the replay ends with the same kr
+ss = os.path.join(d, "session.ss")
+rc, out, err = ev(f"fit kr Km to {CSV} t w1 w2 wr Mshaft from 0 to 0.3 apply; plot fit to {png}; "
+                  f"save {ss}; show kr")
+text = open(ss).read()
+check(f"fit kr Km to {CSV} t w1 w2 wr Mshaft from 0 to 0.3 apply" in text and
+      f"plot fit to {png}" in text, f"save writes the fit and its figure:\n{text}")
+kr1 = re.search(r"^kr = (\S+)", out, re.M)
+rc, out, err = ev(f"load {ss}; show kr")
+kr2 = re.search(r"^kr = (\S+)", out, re.M)
+check(rc == 0 and kr1 and kr2 and kr1.group(1) == kr2.group(1), f"replayed kr {kr2 and kr2.group(1)}")
+
 # without apply nothing changes
 rc, out, err = ev(f"fit kr to {CSV} t w1 from 0 to 0.05; show kr")
 check(rc == 0 and re.search(r"^kr = 340000 ", out, re.M), f"kr unchanged:\n{out[-300:]}")

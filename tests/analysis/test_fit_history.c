@@ -13,6 +13,10 @@
  *  - a ring-down about the stable steady state at M0 = 14500 Nm that never
  *    sticks, recorded in the three rates, cannot tell tau0 (the static and
  *    sliding offset of the law) from M0: flagged as not identifiable;
+ *  - a linear ring-down about the stable steady state at M0 = 15100 Nm fitted
+ *    for Km (the damping the drive has until its dampers c1, cr come): the
+ *    fitted value's closed-form logarithmic decrement 2 pi |Re| / Im of the
+ *    47.7 Hz mode is the one measured from the record's peaks;
  *  - bad input is refused with the row named. */
 #include <math.h>
 #include <stdint.h>
@@ -236,6 +240,89 @@ static void test_not_identifiable(ss_fit_sens_fn fn, const char *name) {
   free_record(&b);
 }
 
+/* The least damped oscillating mode's logarithmic decrement 2 pi |Re| / Im
+ * of the steady state of p (the closed form of a linear ring-down). */
+static double decrement_of(const ss_params *p) {
+  ss_equilibria eq;
+  ss_error e = {0};
+  CHECK(ss_equilibria_find(p, NULL, &eq, &e) == SS_OK && eq.n == 1, "%s", e.msg);
+  double best = INFINITY;
+  for (int i = 0; i < eq.eq[0].neig; i++)
+    if (eq.eq[0].eig[i].im > 0) {
+      double d = 2 * M_PI * fabs(eq.eq[0].eig[i].re) / eq.eq[0].eig[i].im;
+      if (d < best) best = d;
+    }
+  return best;
+}
+
+/* A linear ring-down (a kick of 1e-5 rad/s on wheel 1 about the stable steady
+ * state at M0 = 15100 Nm, just below the Hopf point; at 1e-4 the record's
+ * decrement is already 10% above the linear one, the slip being that near
+ * the characteristic's maximum) fitted for the damping
+ * the drive has today, the motor line's slope Km (viscous dampers c1, cr are
+ * not in the model yet): the fitted value's closed-form decrement of the
+ * 47.7 Hz mode equals the one measured in the record, ln of the ratio of
+ * successive half peak-to-peak amplitudes of w1 after 0.3 s (the 17 Hz
+ * mode gone by then). */
+static void test_ringdown(ss_fit_sens_fn fn, const char *name) {
+  ss_params truth, start, fit;
+  ss_params_default(&truth);
+  put(&truth, "M0", 15100);
+  ss_fit_start gen = {SS_FIT_START_STATE, {0}, {0}, 0, 0, 0, 0};
+  kicked_equilibrium(&truth, 1e-5, gen.y);
+  const char *names[] = {"w1", "w2", "wr", NULL};
+  double noise[] = {1e-9, 1e-9, 3e-9};
+  rec_buf b;
+  make_record(&truth, &gen, 0.6, 1e-3, names, noise, &b);
+  /* the measured decrement: successive extremes of w1 after 0.3 s */
+  double ext[64];
+  int ne = 0;
+  for (size_t i = 301; i + 1 < b.r.n && ne < 64; i++) {
+    double a = b.y[(i - 1) * 3], c = b.y[i * 3], d = b.y[(i + 1) * 3];
+    if ((c > a && c >= d) || (c < a && c <= d)) { /* parabola through three samples */
+      double den = a - 2 * c + d;
+      ext[ne++] = den != 0 ? c - (d - a) * (d - a) / (8 * den) : c;
+    }
+  }
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int na = 0;
+  for (int k = 0; k + 2 < ne; k += 2) { /* amplitude of each max-min-max */
+    double A = fabs(ext[k] - ext[k + 1]) / 2;
+    sx += na, sy += log(A), sxx += (double)na * na, sxy += na * log(A), na++;
+  }
+  double slope = (na * sxy - sx * sy) / (na * sxx - sx * sx), measured = -slope;
+  double truth_dec = decrement_of(&truth);
+  CHECK(na >= 8 && fabs(measured - truth_dec) < 0.02 * truth_dec,
+        "the record's decrement %.5g over %d cycles against the closed form %.5g", measured, na,
+        truth_dec);
+  ss_fit_start st;
+  ss_fit_start_from_record(&b.r, 0, &st);
+  start = truth;
+  put(&start, "Km", -9000);
+  ss_fit_hist_opts o;
+  ss_fit_hist_opts_default(&o);
+  o.np = 1, o.par[0] = P("Km");
+  o.sens = fn;
+  o.grow_stages = 3;
+  ss_fit_hist_result r;
+  ss_error e = {0};
+  int rc = ss_fit_history(&start, &st, &b.r, &o, &fit, &r, &e);
+  CHECK(rc == SS_OK, "%s: %s", name, e.msg);
+  if (rc == SS_OK) {
+    double fitted_dec = decrement_of(&fit);
+    CHECK(fabs(r.fit.value[0] + 10000) < 3 * r.fit.se[0] + 1e-6 * 10000,
+          "%s: Km %.7g +- %.3g", name, r.fit.value[0], r.fit.se[0]);
+    CHECK(fabs(fitted_dec - measured) < 0.02 * measured,
+          "%s: the fitted Km's decrement %.5g against the record's %.5g", name, fitted_dec,
+          measured);
+    printf("%s: ring-down: Km %.7g +- %.3g; decrement fitted %.5g, measured %.5g, closed form "
+           "at the truth %.5g (%d cycles)\n", name, r.fit.value[0], r.fit.se[0], fitted_dec,
+           measured, truth_dec, na);
+  }
+  ss_fit_hist_free(&r);
+  free_record(&b);
+}
+
 static void test_bad_input(void) {
   ss_params p;
   ss_params_default(&p);
@@ -270,6 +357,7 @@ int main(void) {
     test_response(methods[k].fn, methods[k].name);
     test_recover(methods[k].fn, methods[k].name);
     test_not_identifiable(methods[k].fn, methods[k].name);
+    test_ringdown(methods[k].fn, methods[k].name);
   }
   test_bad_input();
   return check_result("fit_history");

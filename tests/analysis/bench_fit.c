@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
 
 #include "stickslip/fit.h"
 
@@ -44,7 +45,8 @@ int main(void) {
   start = truth;
   start.kr = 34e4 * 0.97, start.Km = -10000 * 1.02, start.M0 = 15300 * 1.01;
   printf("fit of kr, Km, M0 to 2 s of the paper case at 1 ms (3 series, 6003 values)\n");
-  printf("%-30s %5s %6s %9s %8s  %s\n", "sensitivities", "iter", "runs", "steps", "wall s",
+  printf("%-30s %5s %6s %9s %7s %6s  %s\n", "sensitivities", "iter", "runs", "steps", "wall s",
+         "CPU s",
          "fitted (truth 340000, -10000, 15300)");
   for (int grow = 0; grow <= 3; grow += 3)
   for (size_t k = 0; k < sizeof methods / sizeof methods[0]; k++) {
@@ -57,13 +59,15 @@ int main(void) {
     o.sens = methods[k].fn;
     o.grow_stages = grow;
     ss_fit_hist_result r;
+    clock_t c0 = clock();
     int rc = ss_fit_history(&start, NULL, &rec, &o, &fit, &r, &e);
+    double cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
     if (rc) {
       printf("%-30s failed: %s\n", methods[k].name, e.msg);
       continue;
     }
-    printf("%-30s %5d %6ld %9ld %8.2f  %.6g +- %.2g, %.6g +- %.2g, %.6g +- %.2g%s\n",
-           methods[k].name, r.fit.iterations, r.cost.sims, r.cost.steps, r.wall, r.fit.value[0],
+    printf("%-30s %5d %6ld %9ld %7.2f %6.2f  %.6g +- %.2g, %.6g +- %.2g, %.6g +- %.2g%s\n",
+           methods[k].name, r.fit.iterations, r.cost.sims, r.cost.steps, r.wall, cpu, r.fit.value[0],
            r.fit.se[0], r.fit.value[1], r.fit.se[1], r.fit.value[2], r.fit.se[2],
            r.fit.flags & SS_FIT_NOT_CONVERGED ? " (not converged)" : "");
     printf("  sqrt(chi^2/dof) %.4g; sensitivities at twice the step differ by %.2g\n",

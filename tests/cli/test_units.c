@@ -231,7 +231,8 @@ static void test_complete(void) {
   c = cands("sweep M0 1 2 3 series w1", &g);
   CHECK(has(c, "w2") && has(c, "threads") && !has(c, "series"), "series list (%s)", c);
   /* plot */
-  expect("plot", "time phase characteristic friction sweep map branch multipliers onset basin list");
+  expect("plot", "time phase characteristic friction sweep map branch multipliers onset basin fit list");
+  expect("fit", "law history cycle");
   expect("branch", "steady hopf cycle onset");
   expect("branch onset M0 Km -2 -1 2", "in to");
   expect("branch onset M0 Km -2 -1 2 to", "<files>");

@@ -1,12 +1,13 @@
 # tests of src/analysis
 foreach t : ['characteristic', 'equilibria', 'fatigue', 'cycle', 'orbit', 'sweep', 'branch', 'laws',
              'curves', 'claims', 'sweep_grid', 'fatigue_shaft', 'pool',
-             'attractor', 'fit', 'netsteady', 'fatigue_dense', 'locked', 'sweep_peaks']
+             'attractor', 'fit', 'fit_history', 'fit_cycle', 'netsteady', 'fatigue_dense', 'locked',
+             'sweep_peaks']
   test('analysis_' + t,
        executable('test_analysis_' + t, 'test_' + t + '.c',
                   dependencies : t == 'characteristic' ? report_dep : analysis_dep,
                   include_directories : [test_inc, analysis_inc]),
-       suite : 'analysis', env : test_env, timeout : t in ['attractor', 'claims'] ? 180 : 60)
+       suite : 'analysis', env : test_env, timeout : t in ['attractor', 'claims', 'fit_history', 'fit_cycle'] ? 180 : 60)
 endforeach
 
 # The onset of stick-slip over Km (several continuations of cycles: longer)
@@ -36,3 +37,6 @@ test('analysis_measure',
      executable('test_analysis_measure', 'test_measure.c', dependencies : analysis_dep,
                 include_directories : test_inc),
      suite : 'analysis', env : test_env, timeout : 60)
+
+# Benchmark (not a test): a three-parameter fit to a 2 s record at 1 ms (issue 29).
+bench_fit = executable('bench_fit', 'bench_fit.c', dependencies : analysis_dep)

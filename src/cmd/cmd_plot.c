@@ -148,8 +148,8 @@ static const cmd_opt save_opts[] = {
     "      measured, fitted and at the start, each series' residual below.\n")              \
   K("save", NULL, NULL, NULL, "plot save FILE [size WxH] [dpi D]", "file", save_opts,        \
     "  plot save FILE            the last figure (shown in the terminal or written)\n"       \
-    "      written to FILE (.png, .svg, .pdf) as it was drawn: its size and dpi unless\n"    \
-    "      given; the same picture, rendered again in FILE's format.\n")                     \
+    "      written to FILE (.png, .svg, .pdf) as it was drawn: its size and dpi\n"          \
+    "      unless given; the same picture, rendered again in FILE's format.\n")             \
   LAST("list", NULL, NULL, NULL, "plot list", "", NULL,                                  \
        "  plot list                 the figures written so far, with their captions.\n")
 

@@ -49,6 +49,9 @@ typedef struct ss_law_table {
 typedef struct ss_params {
   /* vehicle and drive (paper eq 18) */
   double Q, r, v, u, k1, kr, I, Ip, Ir;
+  /* viscous dampers parallel to the axle and the motor shaft (not in the
+   * paper: 0 there): torques c1 (w1 - w2) and cr (wr - u w2) */
+  double c1, cr;
   /* motor line (paper eq 16) */
   double M0, Km;
   /* friction law (paper eqs 10, 11) and its treatment at zero slip */
@@ -135,13 +138,21 @@ enum {
   SS_TH1 = 0, SS_TH2, SS_THR, /* rad, relative angles */
   SS_Z1, SS_Z2, SS_ZR,        /* rad/s, relative rates */
   SS_WM,                      /* motor work, integral of Mm phir' dt, J */
-  SS_WF,                      /* work of the friction torques, integral of sum Mt_i phi_i' dt, J */
-  SS_DS,                      /* slip dissipation, integral of sum Mt_i s_i / r dt, J */
+  SS_WF,                      /* work of the friction torques, integral of sum Mt_i phi_i' dt,
+                               * and of the dampers' power P_d (below), J */
+  SS_DS,                      /* slip dissipation, integral of sum Mt_i s_i / r dt, and of P_d, J */
   SS_NY_PLAIN,                /* the states above: all there are without a controller */
   SS_MA = SS_NY_PLAIN,        /* controller: the motor torque behind the actuator lag, Nm */
   SS_XI,                      /* controller: integral of the slip error, m */
   SS_NY
 };
+
+/* The dampers (c1, cr > 0) dissipate P_d = c1 (z1 - z2)^2 + cr (zr - u z2)^2.
+ * The state has no slot of its own for that energy (the integrators' layout
+ * is fixed): it is carried in both WF and DS, so that the balance
+ * WM - WF = E - E(0) closes and WF - DS stays the traction work; with
+ * c1 = cr = 0 the two are what their names say.  ss_damper_power gives P_d. */
+double ss_damper_power(const ss_params *p, const double y[SS_NY]);
 
 /* The states a run integrates: SS_NY_PLAIN without a controller (the layout
  * and the solver's steps are then those of the plain drive), SS_NY with one;
@@ -209,10 +220,13 @@ double ss_motor_torque_state(const ss_params *p, const double y[SS_NY]);
 double ss_control_slip(const ss_params *p, const double y[SS_NY]);
 double ss_control_command(const ss_params *p, const double y[SS_NY], int *active);
 /* The friction torque that keeps wheel i (0 or 1) stuck: the torque balance
- * with zero acceleration.  Depends on the angles only. */
+ * with zero acceleration.  Depends on the angles only without dampers; with
+ * c1, cr > 0 also on the rates (the dampers' torques). */
 double ss_needed_torque(const ss_params *p, int wheel, const double y[SS_NY]);
-/* Its gradient with respect to the angles: sets g[SS_TH1], g[SS_TH2] and
- * g[SS_THR] (it is linear in them), leaves the other entries of g alone. */
+/* Its gradient with respect to the mechanical state (it is linear in it):
+ * sets the entries of the angles and, with dampers, of the rates that the
+ * torque depends on (wheel 1: SS_TH1, SS_TH2, SS_Z1, SS_Z2; wheel 2 all
+ * six), leaves the other entries of g alone. */
 void ss_needed_torque_grad(const ss_params *p, int wheel, double *g);
 /* The friction torque acting on wheel i in the given mode. */
 double ss_friction_torque(const ss_params *p, int wheel, int mode,

@@ -301,6 +301,7 @@ typedef struct ss_series_info {
   const char *label; /* pango markup, without the unit: "\u03c6\u0307<sub>1</sub>" */
   const char *desc;  /* one line */
   ss_series_fn eval; /* NULL for "t" */
+  const char *note;  /* what help and show add to desc, or NULL */
 } ss_series_info;
 
 size_t ss_series_count(void);

@@ -589,7 +589,7 @@ static int stuck_cat(bctx *c, double x, double *max_re) {
   const ss_params *p = &c->p;
   double margin = p->r * p->Q * ss_tau_static(p) - 0.5 * p->u * fabs(p->M0);
   if (!(margin > 0)) return 0; /* strictly inside the bound, as the simulator holds a wheel */
-  double A[4] = {0, 1, -p->kr / p->Ir, p->Km / p->Ir};
+  double A[4] = {0, 1, -p->kr / p->Ir, (p->Km - p->cr) / p->Ir}; /* as ana_equilibria's add_stuck */
   ss_eigen e[2];
   if (ss_eigen_solve(A, 2, e, NULL)) return 0;
   if (max_re) *max_re = e[0].re;

@@ -251,8 +251,8 @@ static int add_stuck(const ss_params *p, ss_equilibria *out, ss_error *err) {
   e->rtwist = e->Mm / p->kr;
   e->Mshaft = e->Mt;
   e->bound_margin = p->r * p->Q * ss_tau_static(p) - fabs(e->Mt);
-  /* rotor on the motor shaft, wheels held: (rtwist, zr) */
-  double A[4] = {0, 1, -p->kr / p->Ir, p->Km / p->Ir};
+  /* rotor on the motor shaft (spring kr, damper cr), wheels held: (rtwist, zr) */
+  double A[4] = {0, 1, -p->kr / p->Ir, (p->Km - p->cr) / p->Ir};
   int rc = ss_eigen_solve(A, 2, e->eig, err);
   if (rc) return rc;
   e->neig = 2;

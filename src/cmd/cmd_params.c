@@ -90,8 +90,8 @@ static void show_param(cmd_session *s, const ss_param_info *pi) {
 }
 
 static void show_series_one(cmd_session *s, const ss_series_info *si) {
-  fprintf(s->out, "%s [%s]: %s (a series: export and plot take it)\n", si->name,
-          *si->unit ? si->unit : "-", si->desc);
+  fprintf(s->out, "%s [%s]: %s%s%s (a series: export and plot take it)\n", si->name,
+          *si->unit ? si->unit : "-", si->desc, si->note ? "; " : "", si->note ? si->note : "");
 }
 
 static void show_params(cmd_session *s, const char *group) {

@@ -233,8 +233,8 @@ static int cmd_help(cmd_session *s, int argc, char **argv) {
   }
   const ss_series_info *si = ss_series_find(topic);
   if (si) {
-    fprintf(s->out, "%s [%s]: %s (a series: export and plot take it)\n", si->name,
-            *si->unit ? si->unit : "-", si->desc);
+    fprintf(s->out, "%s [%s]: %s%s%s (a series: export and plot take it)\n", si->name,
+            *si->unit ? si->unit : "-", si->desc, si->note ? "; " : "", si->note ? si->note : "");
     return CMD_OK;
   }
   if (amb) return cmd_fail(s, 1, "ambiguous topic '%s': it could be %s", topic, list);

@@ -30,9 +30,9 @@ void ss_drive_from_params(const ss_params *p, ss_drive *d) {
     d->inertia[i].J = J[i];
   }
   d->n_inertias = 3;
-  d->link[0] = (ss_drive_link){.kind = SS_DE_SHAFT, .a = 0, .b = 1, .ratio = 1, .k = p->k1};
+  d->link[0] = (ss_drive_link){.kind = SS_DE_SHAFT, .a = 0, .b = 1, .ratio = 1, .k = p->k1, .c = p->c1};
   name(d->link[0].name, "axle");
-  d->link[1] = (ss_drive_link){.kind = SS_DE_GEAR, .a = 2, .b = 1, .ratio = p->u, .k = p->kr};
+  d->link[1] = (ss_drive_link){.kind = SS_DE_GEAR, .a = 2, .b = 1, .ratio = p->u, .k = p->kr, .c = p->cr};
   name(d->link[1].name, "motorshaft");
   d->n_links = 2;
   for (int w = 0; w < 2; w++) {
@@ -62,7 +62,9 @@ void ss_drive_from_params(const ss_params *p, ss_drive *d) {
   alias(d, "Ip", SS_DE_INERTIA, 1, -1, 0);
   alias(d, "Ir", SS_DE_INERTIA, 2, -1, 0);
   alias(d, "k1", SS_DE_SHAFT, 0, -1, 0);
+  alias(d, "c1", SS_DE_SHAFT, 0, -1, 1);
   alias(d, "kr", SS_DE_GEAR, 1, -1, 0);
+  alias(d, "cr", SS_DE_GEAR, 1, -1, 1);
   alias(d, "u", SS_DE_GEAR, 1, -1, 2);
   alias(d, "M0", SS_DE_MOTOR, 0, -1, 0);
   alias(d, "Km", SS_DE_MOTOR, 0, -1, 1);

@@ -51,20 +51,55 @@ double ss_control_command(const ss_params *p, const double y[SS_NY], int *active
   return ss_motor_torque(p, y[SS_ZR]) - (R > 0 ? R : 0);
 }
 
+/* The dampers' torques (doc/model.md section 3): the axle's c1 (z1 - z2) and
+ * the motor shaft's cr (u z2 - zr), as k1 d and kr e with rates for angles;
+ * exactly 0 (no rounding of a sum with 0) when there is no damper. */
+static double axle_damper(const ss_params *p, const double y[SS_NY]) {
+  return p->c1 ? p->c1 * (y[SS_Z1] - y[SS_Z2]) : 0;
+}
+
+static double shaft_damper(const ss_params *p, const double y[SS_NY]) {
+  return p->cr ? p->cr * (p->u * y[SS_Z2] - y[SS_ZR]) : 0;
+}
+
+double ss_damper_power(const ss_params *p, const double y[SS_NY]) {
+  double dz = y[SS_Z1] - y[SS_Z2], ez = p->u * y[SS_Z2] - y[SS_ZR];
+  return p->c1 * dz * dz + p->cr * ez * ez;
+}
+
+/* The torques on wheel 1, wheel 2 and the rotor from the two shafts. */
+static double shaft_torque(const ss_params *p, int body, const double y[SS_NY]) {
+  double d = y[SS_TH1] - y[SS_TH2], e = p->u * y[SS_TH2] - y[SS_THR];
+  double ta = p->k1 * d, ts = p->kr * e, ca = axle_damper(p, y), cs = shaft_damper(p, y);
+  if (body == 0) return p->c1 ? -ta - ca : -ta;
+  if (body == 2) return p->cr ? ts + cs : ts;
+  if (!p->c1 && !p->cr) return ta - p->kr * p->u * e; /* the paper's, to the last bit */
+  return ta + ca - p->u * (ts + cs);
+}
+
 double ss_needed_torque(const ss_params *p, int wheel, const double y[SS_NY]) {
   double d = y[SS_TH1] - y[SS_TH2];
-  if (wheel == 0) return -p->k1 * d;
-  return p->k1 * d - p->kr * p->u * (p->u * y[SS_TH2] - y[SS_THR]);
+  if (!p->c1 && !p->cr) { /* the paper's expressions, to the last bit */
+    if (wheel == 0) return -p->k1 * d;
+    return p->k1 * d - p->kr * p->u * (p->u * y[SS_TH2] - y[SS_THR]);
+  }
+  return shaft_torque(p, wheel, y);
 }
 
 void ss_needed_torque_grad(const ss_params *p, int wheel, double *g) {
   if (wheel == 0) {
     g[SS_TH1] = -p->k1;
     g[SS_TH2] = p->k1;
+    if (p->c1 || p->cr) g[SS_Z1] = -p->c1, g[SS_Z2] = p->c1;
   } else {
     g[SS_TH1] = p->k1;
     g[SS_TH2] = -p->k1 - p->kr * p->u * p->u;
     g[SS_THR] = p->kr * p->u;
+    if (p->c1 || p->cr) {
+      g[SS_Z1] = p->c1;
+      g[SS_Z2] = -p->c1 - p->cr * p->u * p->u;
+      g[SS_ZR] = p->cr * p->u;
+    }
   }
 }
 
@@ -80,19 +115,23 @@ double ss_friction_torque(const ss_params *p, int wheel, int mode, const double 
 /* Reads y[SS_MA] and y[SS_XI] only with a controller: without one, y may be
  * the solver's shorter state (ss_state_size entries). */
 void ss_rhs(const ss_params *p, const int mode[2], const double y[SS_NY], double ydot[SS_NY]) {
-  double d = y[SS_TH1] - y[SS_TH2], e = p->u * y[SS_TH2] - y[SS_THR];
   double Mt1 = ss_friction_torque(p, 0, mode[0], y);
   double Mt2 = ss_friction_torque(p, 1, mode[1], y);
   double Mm = ss_motor_torque_state(p, y);
   ydot[SS_TH1] = y[SS_Z1];
   ydot[SS_TH2] = y[SS_Z2];
   ydot[SS_THR] = y[SS_ZR];
-  ydot[SS_Z1] = stuck(p, mode[0]) ? 0 : (-p->k1 * d - Mt1) / p->I;
-  ydot[SS_Z2] = stuck(p, mode[1]) ? 0 : (p->k1 * d - p->kr * p->u * e - Mt2) / p->Ip;
-  ydot[SS_ZR] = (p->kr * e + Mm) / p->Ir;
+  ydot[SS_Z1] = stuck(p, mode[0]) ? 0 : (shaft_torque(p, 0, y) - Mt1) / p->I;
+  ydot[SS_Z2] = stuck(p, mode[1]) ? 0 : (shaft_torque(p, 1, y) - Mt2) / p->Ip;
+  ydot[SS_ZR] = (shaft_torque(p, 2, y) + Mm) / p->Ir;
   ydot[SS_WM] = Mm * ss_abs_rate(p, 2, y);
   ydot[SS_WF] = Mt1 * ss_abs_rate(p, 0, y) + Mt2 * ss_abs_rate(p, 1, y);
   ydot[SS_DS] = Mt1 * y[SS_Z1] + Mt2 * y[SS_Z2]; /* (Mt s / r) with s = r z */
+  if (p->c1 || p->cr) { /* the dampers' dissipation, in both (model.h) */
+    double Pd = ss_damper_power(p, y);
+    ydot[SS_WF] += Pd;
+    ydot[SS_DS] += Pd;
+  }
   ydot[SS_MA] = ydot[SS_XI] = 0;
   if (controlled(p)) {
     int active;
@@ -163,6 +202,25 @@ void ss_jac(const ss_params *p, const int mode[2], const double y[SS_NY],
   A(SS_WF, SS_Z2) += Mt2;
   A(SS_DS, SS_Z1) += Mt1;
   A(SS_DS, SS_Z2) += Mt2;
+  if (p->c1 || p->cr) { /* the dampers' rows: as the springs', in the rates */
+    double c1 = p->c1, cr = p->cr, dz = y[SS_Z1] - y[SS_Z2], ez = u * y[SS_Z2] - y[SS_ZR];
+    if (!stuck(p, mode[0])) {
+      A(SS_Z1, SS_Z1) -= c1 / p->I;
+      A(SS_Z1, SS_Z2) += c1 / p->I;
+    }
+    if (!stuck(p, mode[1])) {
+      A(SS_Z2, SS_Z1) += c1 / p->Ip;
+      A(SS_Z2, SS_Z2) -= (c1 + cr * u * u) / p->Ip;
+      A(SS_Z2, SS_ZR) += cr * u / p->Ip;
+    }
+    A(SS_ZR, SS_Z2) += cr * u / p->Ir;
+    A(SS_ZR, SS_ZR) -= cr / p->Ir;
+    double dP[3] = {2 * c1 * dz, -2 * c1 * dz + 2 * cr * u * ez, -2 * cr * ez};
+    for (int k = 0; k < 3; k++) {
+      A(SS_WF, SS_Z1 + k) += dP[k];
+      A(SS_DS, SS_Z1 + k) += dP[k];
+    }
+  }
 #undef A
 }
 

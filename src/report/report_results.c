@@ -26,6 +26,8 @@ static int param_listed(const ss_params *p, const ss_param_info *pi) {
   if (!strcmp(pi->group, "control") && strcmp(pi->name, "control") &&
       (int)p->control == SS_CONTROL_NONE)
     return 0;
+  /* the dampers, not in the paper, when the drive has them */
+  if ((!strcmp(pi->name, "c1") || !strcmp(pi->name, "cr")) && !p->c1 && !p->cr) return 0;
   if (word_in(law->params, pi->name)) return 1;
   for (unsigned long i = 0; ss_law_at(i); i++)
     if (word_in(ss_law_at(i)->params, pi->name)) return 0;

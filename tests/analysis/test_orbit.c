@@ -82,8 +82,9 @@ static void reduced_poincare(const ss_params *p, const ss_orbit *o, double DP[NR
 
 /* The monodromy from the variational equations and saltation matrices
  * against central differences of the section map, at rtol 1e-12. */
-static void test_fd_monodromy(double M0, int locked_want) {
+static void test_fd_monodromy_c(double M0, double c1, double cr, int locked_want) {
   ss_params p = paper(M0);
+  p.c1 = c1, p.cr = cr; /* the dampers (not in the paper): in J, the stuck torque and h */
   p.rtol = 1e-12;
   p.atol = 1e-14;
   ss_orbit_opts oo;
@@ -157,6 +158,10 @@ static void test_fd_monodromy(double M0, int locked_want) {
   CHECK(flow == 1, "M0 %g: %d flow multipliers", M0, flow);
   CHECK(locked == locked_want, "M0 %g: %d locked multipliers, want %d", M0, locked, locked_want);
   ss_orbit_free(&o);
+}
+
+static void test_fd_monodromy(double M0, int locked_want) {
+  test_fd_monodromy_c(M0, 0, 0, locked_want);
 }
 
 /* The cycles the issue names, with independently computed periods. */
@@ -653,6 +658,16 @@ int main(int argc, char **argv) {
   if (!*only || !strcmp(only, "fd")) {
     test_fd_monodromy(15300, 2);
     test_fd_monodromy(17000, 1);
+    /* with the dampers of paper-damped.drive and three times those: the
+     * variational equations and the saltation matrices see them (their
+     * torques are in J, in the stuck wheel's torque and in the break-away's
+     * h; at ten times, 3 events a period, the central differences of the
+     * section map lose their own accuracy: the difference grows as h
+     * shrinks) */
+    printf("with the dampers c1, cr:\n");
+    test_fd_monodromy_c(15300, 325, 63, 2);
+    test_fd_monodromy_c(17000, 325, 63, 1);
+    test_fd_monodromy_c(17000, 1000, 200, 1);
     /* the monodromy must not depend on the steps CVODE takes for the state:
      * under the transients' policy the steps differ (no restart where a
      * slip leaves the flat zone), and the variational Radau steps over them

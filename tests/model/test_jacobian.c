@@ -98,5 +98,53 @@ int main(void) {
     CHECK_NEAR(g[SS_TH2], w == 0 ? p.k1 : -p.k1 - p.kr * p.u * p.u, 1e-9 * p.k1);
     for (int i = SS_THR + 1; i < SS_NY; i++) CHECK_NEAR(g[i], 7, 0);
   }
+  /* With the dampers c1, cr (not in the paper): the same checks in every
+   * mode, the needed torque's gradient now also in the rates, and the stuck
+   * wheel's torque the balance with the dampers' torques. */
+  p = (ss_params){0};
+  ss_params_default(&p);
+  const double cs[][2] = {{325, 63}, {5e3, 0}, {0, 800}, {2e4, 2e3}};
+  for (int q = 0; q < 4; q++) {
+    p.c1 = cs[q][0], p.cr = cs[q][1];
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++)
+        for (int k = 0; k < 10; k++) {
+          int m[2] = {modes[a], modes[b]};
+          double y[SS_NY];
+          random_state(&p, m, y);
+          check_at(&p, m, y);
+        }
+    for (int w = 0; w < 2; w++) {
+      int m[2] = {SS_STUCK, SS_STUCK};
+      double y[SS_NY], g[SS_NY], f[SS_NY];
+      random_state(&p, m, y);
+      y[SS_Z1 + w] = 0;
+      for (int i = 0; i < SS_NY; i++) g[i] = 7;
+      ss_needed_torque_grad(&p, w, g);
+      for (int j = SS_TH1; j <= SS_ZR; j++) {
+        double yp[SS_NY], ym[SS_NY], h = 1e-4;
+        for (int i = 0; i < SS_NY; i++) yp[i] = ym[i] = y[i];
+        yp[j] += h, ym[j] -= h;
+        double num = (ss_needed_torque(&p, w, yp) - ss_needed_torque(&p, w, ym)) / (2 * h);
+        if (w == 0 && (j == SS_THR || j == SS_ZR)) CHECK_NEAR(g[j], 7, 0);
+        else CHECK_NEAR(g[j], num, 1e-6 * (fabs(num) + p.c1 + p.cr + 1));
+      }
+      /* written out: wheel 1 holds -k1 (th1 - th2) - c1 (z1 - z2) */
+      double d = y[SS_TH1] - y[SS_TH2], dz = y[SS_Z1] - y[SS_Z2];
+      double e = p.u * y[SS_TH2] - y[SS_THR], ez = p.u * y[SS_Z2] - y[SS_ZR];
+      double want = w == 0 ? -p.k1 * d - p.c1 * dz
+                           : p.k1 * d + p.c1 * dz - p.u * (p.kr * e + p.cr * ez);
+      CHECK_NEAR(ss_needed_torque(&p, w, y), want, 1e-9 * (fabs(want) + 1));
+      /* stuck, the wheel does not accelerate */
+      ss_rhs(&p, m, y, f);
+      CHECK_NEAR(f[SS_Z1 + w], 0, 0);
+      /* the rotor's acceleration, written out */
+      double Mm = p.M0 + p.Km * y[SS_ZR];
+      CHECK_NEAR(f[SS_ZR], (p.kr * e + p.cr * ez + Mm) / p.Ir, 1e-9 * (fabs(f[SS_ZR]) + 1));
+      CHECK_NEAR(f[SS_WF] - f[SS_DS] - (ss_friction_torque(&p, 0, SS_STUCK, y) * (p.v / p.r) +
+                                        ss_friction_torque(&p, 1, SS_STUCK, y) * (p.v / p.r)),
+                 0, 1e-6 * (fabs(f[SS_WF]) + 1));
+    }
+  }
   return check_result("jacobian");
 }

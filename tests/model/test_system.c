@@ -18,11 +18,16 @@ static double urand(double lo, double hi) {
   return lo + (hi - lo) * ((double)(rs >> 11) / 9007199254740992.0);
 }
 
-/* The paper's system and the description's agree to rounding. */
-static void test_paper(void) {
+/* The paper's system and the description's agree to rounding; with the
+ * dampers c1, cr (damped) the description has the dampers' energy WD of its
+ * own, the paper's state carries it in both WF and DS (model.h). */
+static void test_paper(int damped) {
   for (int trial = 0; trial < 200; trial++) {
     ss_params p;
     ss_params_default(&p);
+    if (damped) p.c1 = trial ? urand(0, 5e3) : 325, p.cr = trial ? urand(0, 1e3) : 63;
+    if (damped && trial % 7 == 3) p.c1 = 0; /* one damper alone */
+    if (damped && trial % 7 == 5) p.cr = 0;
     if (trial) {
       p.k1 = urand(1e6, 2e7), p.kr = urand(1e5, 1e6), p.u = urand(2, 6);
       p.I = urand(100, 300), p.Ip = urand(100, 300), p.Ir = urand(20, 100);
@@ -38,7 +43,9 @@ static void test_paper(void) {
     int rc = ss_system_build(&d, (int)p.friction, p.eps, &s, &e);
     CHECK(rc == SS_OK, "%s", e.msg);
     if (rc) return;
-    CHECK(s.ny == SS_NY_PLAIN, "paper layout: %d states", s.ny);
+    int wd = s.i_wd;
+    CHECK(s.ny == SS_NY_PLAIN + (p.c1 > 0 || p.cr > 0), "paper layout: %d states", s.ny);
+    CHECK(wd == (p.c1 > 0 || p.cr > 0 ? SS_NY_PLAIN : -1), "WD at %d", wd);
     double y[SS_NY] = {0}, f1[SS_NY], f2[SS_NY], J1[SS_NY * SS_NY], J2[SS_NY * SS_NY];
     for (int i = 0; i < 3; i++) y[SS_TH1 + i] = urand(-1e-2, 1e-2);
     for (int i = 0; i < 3; i++) y[SS_Z1 + i] = urand(-1, 1);
@@ -51,6 +58,13 @@ static void test_paper(void) {
         else if (y[SS_Z1 + w] == 0) y[SS_Z1 + w] = mode[w] * 0.3;
       ss_rhs(&p, mode, y, f1);
       ss_system_rhs(&s, mode, y, f2);
+      if (wd >= 0) { /* the dampers' power, as the paper's state holds it */
+        CHECK(f2[wd] >= 0, "damper power %g", f2[wd]);
+        double zz = 0;
+        for (int i = 0; i < 3; i++) zz += y[SS_Z1 + i] * y[SS_Z1 + i];
+        CHECK_NEAR(f2[wd], ss_damper_power(&p, y), 1e-13 * (p.c1 + p.cr * p.u * p.u) * zz);
+        f2[SS_WF] += f2[wd], f2[SS_DS] += f2[wd];
+      }
       for (int i = 0; i < SS_NY_PLAIN; i++)
         CHECK(fabs(f1[i] - f2[i]) <= 1e-12 * (fabs(f1[i]) + 1e-3), "trial %d modes %d %d: "
               "ydot[%d] %.15g against the paper's %.15g", trial, mode[0], mode[1], i, f2[i], f1[i]);
@@ -58,7 +72,8 @@ static void test_paper(void) {
       ss_system_jac(&s, mode, y, J2);
       for (int i = 0; i < SS_NY_PLAIN; i++)
         for (int j = 0; j < SS_NY_PLAIN; j++) {
-          double a = J1[i * SS_NY + j], b = J2[i * SS_NY_PLAIN + j];
+          double a = J1[i * SS_NY + j], b = J2[i * s.ny + j];
+          if (wd >= 0 && (i == SS_WF || i == SS_DS)) b += J2[wd * s.ny + j];
           CHECK(fabs(a - b) <= 1e-11 * (fabs(a) + 1), "trial %d modes %d %d: J[%d][%d] %.15g "
                 "against the paper's %.15g", trial, mode[0], mode[1], i, j, b, a);
         }
@@ -161,7 +176,8 @@ static const char *framed_extra =
 
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "share/drives";
-  test_paper();
+  test_paper(0);
+  test_paper(1);
   const char *names[] = {"paper.drive", "paper-damped.drive", "split-adhesion.drive",
                          "quill.drive", "bogie.drive"};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) test_drive(dir, names[i]);

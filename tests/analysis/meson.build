@@ -2,7 +2,7 @@
 foreach t : ['characteristic', 'equilibria', 'fatigue', 'cycle', 'orbit', 'sweep', 'branch', 'laws',
              'curves', 'claims', 'sweep_grid', 'fatigue_shaft', 'pool',
              'attractor', 'fit', 'fit_history', 'fit_cycle', 'netsteady', 'fatigue_dense', 'locked',
-             'sweep_peaks']
+             'sweep_peaks', 'damped']
   test('analysis_' + t,
        executable('test_analysis_' + t, 'test_' + t + '.c',
                   dependencies : t == 'characteristic' ? report_dep : analysis_dep,

@@ -200,15 +200,17 @@ int ss_equilibria_find(const ss_params *p, const ss_analysis_opts *opt,
 
 /* ---- Steady states of a described drive (src/analysis/ana_netsteady.c) ------ */
 
-#define SS_SYS_STEADY_MAX 16
+#define SS_SYS_STEADY_MAX 32
 typedef struct ss_sys_steady {
   int part;        /* the part of the network it is of */
   double sigma;    /* m/s, the part's common slip (0: at rest, a framed part) */
+  int other;       /* -1, or the part that shares the converter with it */
+  double sigma_other; /* m/s, the other part's slip (NaN without one) */
   double y[SS_SYS_NY_MAX];              /* the state: twists (first angle 0), rates */
   int mode[SS_DRIVE_CONTACTS_MAX];      /* each contact's mode */
-  double slip[SS_DRIVE_CONTACTS_MAX];   /* m/s */
-  double torque[SS_DRIVE_CONTACTS_MAX]; /* Nm, friction torque */
-  int neig;                             /* 2 n less a zero per rolling part */
+  double slip[SS_DRIVE_CONTACTS_MAX];   /* m/s (NaN: a contact of another part) */
+  double torque[SS_DRIVE_CONTACTS_MAX]; /* Nm, friction torque (likewise) */
+  int neig;        /* 2 x its parts' coordinates less a zero per rolling part */
   double eig[2 * SS_SYS_MAX][2];        /* re, im (1/s), by re then im descending */
   double max_re;
   int stable;
@@ -219,12 +221,16 @@ typedef struct ss_sys_steadies {
   ss_sys_steady st[SS_SYS_STEADY_MAX]; /* backward (most negative first), forward */
 } ss_sys_steadies;
 
-/* The sliding steady states of a described drive at constant speed (one
- * part; the stuck state and drives in several parts are not listed yet):
- * the roots of the rigid motion's balance in the part's common slip, on a
- * log grid over 1e-9 .. 50 m/s each side refined by bisection, with the
- * twists and the eigenvalues.  For the paper's drive the same states and
- * eigenvalues as ss_equilibria_find (tests/analysis/test_netsteady.c). */
+/* The sliding steady states of a described drive at constant speed, part
+ * by part of the network (the stuck states are not listed): the roots of
+ * the rigid motion's balance in the part's common slip, on a log grid over
+ * 1e-9 .. 50 m/s each side refined by bisection, with the twists and the
+ * eigenvalues of the part's coordinates.  Two parts on one converter (a
+ * bogie) are solved together, one state per pair of slips (other,
+ * sigma_other); parts alone are listed alone, and the drive's states are
+ * their combinations.  Three or more parts on converters: SS_EINVAL.  For
+ * the paper's drive the same states and eigenvalues as ss_equilibria_find;
+ * every shipped drive against a dense scan (tests/analysis/test_netsteady.c). */
 int ss_system_steady(const ss_system *s, ss_sys_steadies *out, ss_error *err);
 
 /* The friction law sampled for a figure on the slip range [slo, shi] (m/s):

@@ -12,7 +12,28 @@
  * drive); the twists then solve K th = forces with the first coordinate's
  * angle held.  The stability: the eigenvalues of the Jacobian of angles and
  * rates, less the zero of each part's rigid-body mode.  A part held by a
- * spring to the frame has one steady state, at rest (z = 0). */
+ * spring to the frame has one steady state, at rest (z = 0).
+ *
+ * Parts that share a converter (a bogie's two wheelsets) form a group with
+ * one unknown slip per part.  Converter c gives each of its motors the torque
+ * T = A + sum_q b_q sigma_q (the mean of its motors' lines), so the balance
+ * of part p reads D_p(sigma_p) + c_p T = 0, D_p the part's own motors less
+ * its friction (a function of its own slip only), c_p = sum g rho over its
+ * motors on the converter.  For two parts this is one equation in one
+ * unknown: sigma_p gives T = -D_p(sigma_p) / c_p, the converter's line
+ * gives sigma_q = (T - A - b_p sigma_p) / b_q (b_q != 0), and the residual
+ * is q's balance,
+ *   r(sigma_p) = D_q(sigma_q) + c_q T,
+ * searched on the same grid with the same refinement: every steady state of
+ * the pair is a root of r (the map sigma_p -> (sigma_p, sigma_q) is onto the
+ * solutions).  The log grid resolves sigma_p near zero but not sigma_q,
+ * which a grid step may carry through q's flat zone and its zero slip (its
+ * law's jump there is skipped: the stuck state, not a root); so the pair is
+ * scanned twice, in either part's slip, and the states found twice are
+ * merged.  When no motor of the
+ * converter has a slope (every b = 0) T = A is fixed, the parts are solved
+ * one by one and their states combined.  Groups of three or more parts, or parts coupled by
+ * two converters, are not solved yet (the call says so). */
 #include <gsl/gsl_complex_math.h>
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_linalg.h>
@@ -31,6 +52,8 @@
 #define NET_PER_DECADE 60
 /* Bisection to this relative width in the slip (the roots print to 9 digits). */
 #define NET_ROOT_REL 1e-14
+/* Two roots of a pair this close (relative, in both slips) are one state. */
+#define NET_SAME 1e-8
 /* An eigenvalue this small relative to the largest is a part's rigid-body zero. */
 #define NET_ZERO_EIG 1e-9
 
@@ -38,6 +61,10 @@ typedef struct part_ctx {
   const ss_system *s;
   int part;
   double v;
+  /* a pair of parts on one converter (pair = 1): part is p, other q */
+  int pair, other, conv;
+  double A, bp, bq, cp, cq; /* T = A + bp sigma_p + bq sigma_q; c_p, c_q */
+  double fixed_T;           /* NaN, or the converter's torque when every b = 0 */
 } part_ctx;
 
 /* The state of part P at common slip sigma: rates scaled rolling; modes by
@@ -53,21 +80,44 @@ static void part_rates(const part_ctx *c, double sigma, double *y, int *mode) {
   }
 }
 
-static double h_of(const part_ctx *c, double sigma, double *y, int *mode) {
+/* Part P's balance at slip sigma: its motors' torques (those on the
+ * converter with torque T when T is not NaN) less its friction, each through
+ * g rho. */
+static double balance(const part_ctx *c, int P, double sigma, double T, double *y, int *mode) {
   const ss_system *s = c->s;
-  part_rates(c, sigma, y, mode);
+  part_ctx pc = *c;
+  pc.part = P;
+  part_rates(&pc, sigma, y, mode);
   double h = 0;
   for (int m = 0; m < s->nm; m++) {
     const ss_sys_motor *mo = &s->motor[m];
-    if (s->part[mo->dof] == c->part)
-      h += mo->g * s->rho[mo->dof] * ss_system_motor_torque(s, m, y);
+    if (s->part[mo->dof] != P) continue;
+    double Tm = !isnan(T) && mo->converter >= 0 && mo->converter == c->conv
+                    ? T : ss_system_motor_torque(s, m, y);
+    h += mo->g * s->rho[mo->dof] * Tm;
   }
   for (int k = 0; k < s->nc; k++) {
     const ss_sys_contact *ct = &s->contact[k];
-    if (s->part[ct->dof] == c->part)
+    if (s->part[ct->dof] == P)
       h -= ct->g * s->rho[ct->dof] * ss_system_friction(s, k, mode[k], y, NULL);
   }
   return h;
+}
+
+/* The pair's slip of q and the converter's torque at p's slip sigma. */
+static double pair_q(const part_ctx *c, double sigma, double *T, double *y, int *mode) {
+  double D = balance(c, c->part, sigma, 0, y, mode); /* D_p: T = 0 */
+  *T = -D / c->cp;
+  return (*T - c->A - c->bp * sigma) / c->bq;
+}
+
+static double h_of(const part_ctx *c, double sigma, double *y, int *mode) {
+  if (!c->pair) return balance(c, c->part, sigma, c->fixed_T, y, mode);
+  double T, sq = pair_q(c, sigma, &T, y, mode);
+  if (!isfinite(sq) || sq == 0) return NAN;
+  double r = balance(c, c->other, sq, T, y, mode);
+  part_rates(c, sigma, y, mode); /* y holds both parts' rates */
+  return r;
 }
 
 /* The twists of part P (its first coordinate's angle held at 0): K th = f. */
@@ -107,10 +157,16 @@ static int cmp_eig(const void *a, const void *b) {
   return (x[1] < y[1]) - (x[1] > y[1]);
 }
 
-/* Eigenvalues of the angles-and-rates block at y, less one zero per rolling
- * part; sorted by real part descending, then imaginary part descending. */
-static int stability(const ss_system *s, const int *mode, const double *y, ss_sys_steady *st) {
-  int n2 = 2 * s->n, ny = s->ny;
+/* Eigenvalues of the angles-and-rates block at y of the coordinates of the
+ * parts in mask, less one zero per rolling part; sorted by real part
+ * descending, then imaginary part descending. */
+static int stability(const ss_system *s, unsigned mask, const int *mode, const double *y,
+                     ss_sys_steady *st) {
+  int ny = s->ny, idx[2 * N], n2 = 0;
+  for (int j = 0; j < s->n; j++)
+    if (mask >> s->part[j] & 1u) idx[n2++] = j;
+  int nc = n2;
+  for (int a = 0; a < nc; a++) idx[n2++] = s->n + idx[a];
   double *J = malloc(sizeof *J * (size_t)(ny * ny));
   gsl_matrix *A = gsl_matrix_alloc((size_t)n2, (size_t)n2);
   gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)n2);
@@ -119,7 +175,8 @@ static int stability(const ss_system *s, const int *mode, const double *y, ss_sy
   if (J && A && ev && w) {
     ss_system_jac(s, mode, y, J);
     for (int i = 0; i < n2; i++)
-      for (int k = 0; k < n2; k++) gsl_matrix_set(A, (size_t)i, (size_t)k, J[i * ny + k]);
+      for (int k = 0; k < n2; k++)
+        gsl_matrix_set(A, (size_t)i, (size_t)k, J[idx[i] * ny + idx[k]]);
     gsl_error_handler_t *old = gsl_set_error_handler_off();
     rc = gsl_eigen_nonsymm(A, ev, w);
     gsl_set_error_handler(old);
@@ -132,7 +189,7 @@ static int stability(const ss_system *s, const int *mode, const double *y, ss_sy
       big = fmax(big, gsl_complex_abs(z));
     }
     int drop = 0;
-    for (int p = 0; p < s->nparts; p++) drop += !s->framed[p];
+    for (int p = 0; p < s->nparts; p++) drop += (mask >> p & 1u) && !s->framed[p];
     /* drop the `drop` smallest in size, when they are zeros */
     for (int d = 0; d < drop; d++) {
       int best = -1;
@@ -159,21 +216,31 @@ static int stability(const ss_system *s, const int *mode, const double *y, ss_sy
   return rc;
 }
 
+/* A state of part `part` (and, other >= 0, of the pair with `other` at slip
+ * sigma_q): y holds the rates. */
 static int add_state(const ss_system *s, ss_sys_steadies *out, const double *y, const int *mode,
-                     int part, double sigma) {
+                     int part, double sigma, int other, double sigma_q) {
   if (out->n >= SS_SYS_STEADY_MAX) return SS_ELIMIT;
   ss_sys_steady *st = &out->st[out->n];
   memset(st, 0, sizeof *st);
   st->part = part;
   st->sigma = sigma;
+  st->other = other;
+  st->sigma_other = other >= 0 ? sigma_q : NAN;
   memcpy(st->y, y, sizeof(double) * (size_t)s->ny);
   memcpy(st->mode, mode, sizeof(int) * (size_t)s->nc);
   if (part_twists(s, part, mode, st->y) != 0) return SS_ESOLVER;
+  if (other >= 0 && part_twists(s, other, mode, st->y) != 0) return SS_ESOLVER;
+  unsigned mask = 1u << part | (other >= 0 ? 1u << other : 0);
   for (int k = 0; k < s->nc; k++) {
+    if (!(mask >> s->part[s->contact[k].dof] & 1u)) {
+      st->slip[k] = st->torque[k] = NAN; /* not of this state's parts */
+      continue;
+    }
     st->slip[k] = ss_system_slip(s, k, st->y);
     st->torque[k] = ss_system_friction(s, k, mode[k], st->y, NULL);
   }
-  if (stability(s, mode, st->y, st) != 0) return SS_ESOLVER;
+  if (stability(s, mask, mode, st->y, st) != 0) return SS_ESOLVER;
   out->n++;
   return SS_OK;
 }
@@ -206,38 +273,45 @@ static double golden(const part_ctx *c, double a, double b, double sign) {
 }
 
 static int add_root(const part_ctx *c, ss_sys_steadies *out, double root, double *y, int *mode) {
+  memset(y, 0, sizeof(double) * SS_SYS_NY_MAX);
   h_of(c, root, y, mode);
-  return add_state(c->s, out, y, mode, c->part, root);
+  double sq = NAN, T;
+  if (c->pair) sq = pair_q(c, root, &T, y, mode), part_rates(c, root, y, mode);
+  if (c->pair) { /* q's rates and modes again (pair_q set p's) */
+    part_ctx qc = *c;
+    qc.part = c->other;
+    part_rates(&qc, sq, y, mode);
+  }
+  if (!c->pair) return add_state(c->s, out, y, mode, c->part, root, -1, NAN);
+  /* listed by the lower part first; the two scans of a pair find a state
+   * twice when both resolve it */
+  int a = c->part < c->other ? c->part : c->other, b = a == c->part ? c->other : c->part;
+  double sa = a == c->part ? root : sq, sb = a == c->part ? sq : root;
+  for (int i = 0; i < out->n; i++) {
+    const ss_sys_steady *t = &out->st[i];
+    if (t->part == a && t->other == b && fabs(t->sigma - sa) <= NET_SAME * fabs(sa) &&
+        fabs(t->sigma_other - sb) <= NET_SAME * fabs(sb))
+      return SS_OK;
+  }
+  return add_state(c->s, out, y, mode, a, sa, b, sb);
 }
 
-int ss_system_steady(const ss_system *s, ss_sys_steadies *out, ss_error *err) {
-  memset(out, 0, sizeof *out);
-  for (int m = 0; m < s->nm; m++)
-    for (int k = 0; k < s->nm; k++)
-      if (s->motor[m].converter >= 0 && s->motor[m].converter == s->motor[k].converter &&
-          s->part[s->motor[m].dof] != s->part[s->motor[k].dof])
-        return ss_error_set(err, SS_EINVAL, "the steady states of parts coupled by a shared "
-                            "converter are not found yet (a system of one equation a part)");
-  if (s->nparts != 1)
-    return ss_error_set(err, SS_EINVAL, "the steady states of a drive in %d parts are not "
-                        "listed yet (they combine part by part)", s->nparts);
+/* The roots of c's residual on the log grid both sides of zero slip, each
+ * refined, with the dips searched (see ss_system_steady). */
+static int scan(const part_ctx *cc, ss_sys_steadies *out) {
+  part_ctx c = *cc;
   double y[SS_SYS_NY_MAX] = {0};
   int mode[SS_DRIVE_CONTACTS_MAX] = {0};
-  part_ctx c = {s, 0, s->contact[0].p.v};
-  if (s->framed[0]) {
-    part_rates(&c, 0, y, mode);
-    int rc = add_state(s, out, y, mode, 0, 0);
-    return rc ? ss_error_set(err, rc, "the steady state at rest could not be solved") : SS_OK;
-  }
   /* the grid, backward then forward: every sign change refined, and every
    * local minimum of |h| between two points of one sign searched for the
    * pair of roots a narrow dip below zero hides (near a fold) */
   int per = NET_PER_DECADE, dec = (int)ceil(log10(NET_S_MAX / NET_S_MIN));
   int ng = per * dec + 1;
   double *gs = malloc(sizeof *gs * (size_t)ng), *gh = malloc(sizeof *gh * (size_t)ng);
-  if (!gs || !gh) {
-    free(gs), free(gh);
-    return ss_error_set(err, SS_ENOMEM, "out of memory");
+  signed char *gq = malloc((size_t)ng); /* a pair: the sign of q's slip */
+  if (!gs || !gh || !gq) {
+    free(gs), free(gh), free(gq);
+    return SS_ENOMEM;
   }
   int rc = SS_OK;
   for (int side = -1; side <= 1 && rc == SS_OK; side += 2) {
@@ -245,9 +319,14 @@ int ss_system_steady(const ss_system *s, ss_sys_steadies *out, ss_error *err) {
       int ii = side < 0 ? ng - 1 - i : i;
       gs[i] = side * NET_S_MIN * pow(10, (double)ii / per);
       gh[i] = h_of(&c, gs[i], y, mode);
+      double T;
+      gq[i] = c.pair ? (signed char)(pair_q(&c, gs[i], &T, y, mode) > 0 ? 1 : -1) : 1;
     }
     for (int i = 1; i < ng && rc == SS_OK; i++) {
       if (!isfinite(gh[i - 1]) || !isfinite(gh[i])) continue;
+      /* q's slip through zero: its law's jump there (the stuck state, not
+       * listed), not a root */
+      if (gq[i] != gq[i - 1] || (i + 1 < ng && gq[i + 1] != gq[i])) continue;
       if (gh[i] == 0 || (gh[i] > 0) != (gh[i - 1] > 0)) {
         rc = add_root(&c, out, bisect(&c, gs[i - 1], gs[i], gh[i - 1]), y, mode);
       } else if (i + 1 < ng && fabs(gh[i]) < fabs(gh[i - 1]) && fabs(gh[i]) < fabs(gh[i + 1]) &&
@@ -263,7 +342,130 @@ int ss_system_steady(const ss_system *s, ss_sys_steadies *out, ss_error *err) {
   }
   free(gs);
   free(gh);
-  if (rc) return ss_error_set(err, rc, "a steady state could not be solved (or more than %d)",
-                              SS_SYS_STEADY_MAX);
+  free(gq);
+  return rc;
+}
+
+static int cmp_state(const void *x, const void *y) {
+  const ss_sys_steady *a = x, *b = y;
+  if (a->part != b->part) return a->part - b->part;
+  if (a->sigma != b->sigma) return a->sigma < b->sigma ? -1 : 1;
+  return (a->sigma_other > b->sigma_other) - (a->sigma_other < b->sigma_other);
+}
+
+/* The states in order of part, then slip (the two scans' finds mixed). */
+static void sort_pair_states(ss_sys_steadies *out) {
+  qsort(out->st, (size_t)out->n, sizeof out->st[0], cmp_state);
+}
+
+/* The converter whose motors turn with part P and with another part, and
+ * the parts it reaches (*nreach, their mask in *reach); -1 when none. */
+static int shared_converter(const ss_system *s, int P, unsigned *reach, int *nconv) {
+  int conv = -1;
+  *nconv = 0;
+  *reach = 0;
+  for (int m = 0; m < s->nm; m++) {
+    int cv = s->motor[m].converter;
+    if (cv < 0 || s->part[s->motor[m].dof] != P) continue;
+    unsigned r = 0;
+    for (int k = 0; k < s->nm; k++)
+      if (s->motor[k].converter == cv) r |= 1u << s->part[s->motor[k].dof];
+    if (r == 1u << P || cv == conv) continue;
+    if (conv >= 0) (*nconv)++;
+    else (*nconv) = 1;
+    conv = cv, *reach |= r;
+  }
+  return conv;
+}
+
+/* The converter's torque A + sum b_q sigma_q: A and the b of part P; and
+ * c_P = sum g rho of P's motors on it. */
+static void converter_line(const ss_system *s, int conv, int P, double v, double *A, double *b,
+                           double *cp) {
+  double y[SS_SYS_NY_MAX] = {0};
+  int m0 = -1;
+  *cp = 0;
+  for (int m = 0; m < s->nm; m++)
+    if (s->motor[m].converter == conv) {
+      if (m0 < 0) m0 = m;
+      if (s->part[s->motor[m].dof] == P) *cp += s->motor[m].g * s->rho[s->motor[m].dof];
+    }
+  *A = ss_system_motor_torque(s, m0, y);
+  for (int j = 0; j < s->n; j++)
+    if (s->part[j] == P) y[s->n + j] = s->rho[j] / v; /* sigma_P = 1 m/s */
+  *b = ss_system_motor_torque(s, m0, y) - *A;
+}
+
+int ss_system_steady(const ss_system *s, ss_sys_steadies *out, ss_error *err) {
+  memset(out, 0, sizeof *out);
+  double v = s->contact[0].p.v;
+  unsigned done = 0;
+  for (int P = 0; P < s->nparts; P++) {
+    if (done >> P & 1u) continue;
+    done |= 1u << P;
+    double y[SS_SYS_NY_MAX] = {0};
+    int mode[SS_DRIVE_CONTACTS_MAX] = {0};
+    part_ctx c = {s, P, v, 0, -1, -1, 0, 0, 0, 0, 0, NAN};
+    unsigned reach;
+    int nconv, conv = shared_converter(s, P, &reach, &nconv), rc = SS_OK;
+    if (conv >= 0) {
+      int q = -1, nr = 0;
+      for (int k = 0; k < s->nparts; k++)
+        if (reach >> k & 1u) nr++, q = k != P ? k : q;
+      if (nr > 2 || nconv > 1)
+        return ss_error_set(err, SS_EINVAL, "the steady states of %d parts coupled by %d "
+                            "converter%s are not found yet (two parts on one converter are)",
+                            nr, nconv, nconv == 1 ? "" : "s");
+      if (s->framed[P] || s->framed[q])
+        return ss_error_set(err, SS_EINVAL, "the steady states of a part held by a spring to "
+                            "the frame on a shared converter are not found yet");
+      double A, bp, bq, cp, cq;
+      converter_line(s, conv, P, v, &A, &bp, &cp);
+      converter_line(s, conv, q, v, &A, &bq, &cq);
+      done |= 1u << q;
+      c.conv = conv;
+      if (bp == 0 && bq == 0) { /* T = A whatever the slips: each part alone, */
+        ss_sys_steadies *one = malloc(2 * sizeof *one); /* the pair their combinations */
+        if (!one) return ss_error_set(err, SS_ENOMEM, "out of memory");
+        memset(one, 0, 2 * sizeof *one);
+        c.fixed_T = A;
+        rc = scan(&c, &one[0]);
+        c.part = q;
+        if (rc == SS_OK) rc = scan(&c, &one[1]);
+        for (int i = 0; rc == SS_OK && i < one[0].n; i++)
+          for (int j = 0; rc == SS_OK && j < one[1].n; j++) {
+            double yy[SS_SYS_NY_MAX] = {0};
+            int mm[SS_DRIVE_CONTACTS_MAX] = {0};
+            part_ctx a = c, b = c;
+            a.part = P, b.part = q;
+            part_rates(&a, one[0].st[i].sigma, yy, mm);
+            part_rates(&b, one[1].st[j].sigma, yy, mm);
+            int lo = P < q ? P : q;
+            rc = lo == P ? add_state(s, out, yy, mm, P, one[0].st[i].sigma, q, one[1].st[j].sigma)
+                         : add_state(s, out, yy, mm, q, one[1].st[j].sigma, P, one[0].st[i].sigma);
+          }
+        free(one);
+      } else { /* scanned in each part's slip whose partner's b is not 0 */
+        c.pair = 1;
+        c.A = A;
+        for (int pass = 0; pass < 2 && rc == SS_OK; pass++) {
+          int swap = pass == 1;
+          c.part = swap ? q : P, c.other = swap ? P : q;
+          c.bp = swap ? bq : bp, c.bq = swap ? bp : bq;
+          c.cp = swap ? cq : cp, c.cq = swap ? cp : cq;
+          if (c.bq != 0) rc = scan(&c, out);
+        }
+        sort_pair_states(out);
+      }
+    } else if (s->framed[P]) {
+      part_rates(&c, 0, y, mode);
+      rc = add_state(s, out, y, mode, P, 0, -1, NAN);
+    } else {
+      rc = scan(&c, out);
+    }
+    if (rc == SS_ENOMEM) return ss_error_set(err, rc, "out of memory");
+    if (rc) return ss_error_set(err, rc, "a steady state could not be solved (or more than %d)",
+                                SS_SYS_STEADY_MAX);
+  }
   return SS_OK;
 }

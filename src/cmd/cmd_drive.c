@@ -239,16 +239,30 @@ static void show_steady(cmd_session *s, const ss_drive *d) {
       ss_system_steady(sys, st, &e) != SS_OK) {
     fprintf(s->out, "steady states: not listed: %s\n", e.msg);
   } else {
-    fprintf(s->out, "sliding steady states at constant speed (the stuck state not listed):\n");
-    const char *head[] = {"slip", "max Re", "f", "verdict"};
-    const char *unit[] = {"m/s", "1/s", "Hz", ""};
+    fprintf(s->out, "sliding steady states at constant speed (the stuck state not listed;\n"
+            "zeta and f of the least damped eigenvalue; several parts: each part's, the\n"
+            "drive's states their combinations, two parts on one converter together):\n");
+    const char *head[] = {"part", "slip", "max Re", "zeta", "f", "verdict"};
+    const char *unit[] = {"", "m/s", "1/s", "", "Hz", ""};
     cmd_table t;
-    cmd_table_init(&t, 4, head, unit, "rrrl");
+    cmd_table_init(&t, 6, head, unit, "lrrrrl");
     for (int i = 0; i < st->n; i++) {
       const ss_sys_steady *q = &st->st[i];
-      char c[3][48];
-      const char *row[] = {cmd_cell_g(q->sigma, 9, c[0], 48), cmd_cell_f(q->max_re, 4, c[1], 48),
-                           cmd_cell_f(fabs(q->neig ? q->eig[0][1] : 0) / (2 * M_PI), 3, c[2], 48),
+      char c[6][64];
+      double re = q->neig ? q->eig[0][0] : 0, im = q->neig ? q->eig[0][1] : 0;
+      double mod = hypot(re, im);
+      if (q->other >= 0) {
+        snprintf(c[3], 64, "%d, %d", q->part + 1, q->other + 1);
+        char a[32], b[32];
+        snprintf(c[4], 64, "%s, %s", cmd_cell_g(q->sigma, 9, a, 32),
+                 cmd_cell_g(q->sigma_other, 9, b, 32));
+      } else {
+        snprintf(c[3], 64, "%d", q->part + 1);
+        cmd_cell_g(q->sigma, 9, c[4], 64);
+      }
+      const char *row[] = {c[3], c[4], cmd_cell_f(q->max_re, 4, c[1], 64),
+                           mod > 0 ? cmd_cell_f(-re / mod, 4, c[5], 64) : "-",
+                           cmd_cell_f(fabs(im) / (2 * M_PI), 3, c[2], 64),
                            q->stable ? "stable" : "unstable"};
       cmd_table_row(&t, row);
     }

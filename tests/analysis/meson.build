@@ -1,7 +1,7 @@
 # tests of src/analysis
 foreach t : ['characteristic', 'equilibria', 'fatigue', 'cycle', 'orbit', 'sweep', 'branch', 'laws',
              'curves', 'claims', 'sweep_grid', 'fatigue_shaft', 'pool',
-             'attractor', 'fit', 'fit_history', 'fit_cycle', 'netsteady', 'fatigue_dense', 'locked',
+             'attractor', 'fit', 'fit_history', 'fit_cycle', 'fatigue_dense', 'locked',
              'sweep_peaks', 'damped']
   test('analysis_' + t,
        executable('test_analysis_' + t, 'test_' + t + '.c',
@@ -9,6 +9,14 @@ foreach t : ['characteristic', 'equilibria', 'fatigue', 'cycle', 'orbit', 'sweep
                   include_directories : [test_inc, analysis_inc]),
        suite : 'analysis', env : test_env, timeout : t in ['attractor', 'claims', 'fit_history', 'fit_cycle'] ? 180 : 60)
 endforeach
+
+# Steady states of descriptions: the paper's own, and every shipped drive
+# against a dense scan.
+test('analysis_netsteady',
+     executable('test_analysis_netsteady', 'test_netsteady.c', dependencies : analysis_dep,
+                include_directories : [test_inc, analysis_inc]),
+     args : [meson.project_source_root() / 'share' / 'drives'], suite : 'analysis',
+     env : test_env, timeout : 240)
 
 # The onset of stick-slip over Km (several continuations of cycles: longer)
 test('analysis_onset',

@@ -269,6 +269,19 @@ static void show_steady(cmd_session *s, const ss_drive *d) {
     if (st->n == 0) fprintf(s->out, "  none in |slip| <= 50 m/s\n");
     else cmd_table_show(s, &t, 2);
     cmd_table_free(&t);
+    /* the tangent construction per contact (doc/model.md section 2), on
+     * its own law, radius, load and speed: the torque m_R at rolling and
+     * the slope k0 of the critical line at the wheel */
+    fprintf(s->out, "tangent construction per contact (the critical line at the wheel):\n");
+    for (int c = 0; c < sys->nc; c++) {
+      ss_characteristic ch;
+      ss_error ce = {0};
+      if (ss_characteristic_compute(&sys->contact[c].p, SS_CHAR_EXACT, NULL, &ch, &ce) != SS_OK)
+        fprintf(s->out, "  %s: %s\n", d->contact[c].name, ce.msg);
+      else
+        fprintf(s->out, "  %s: m_R = %.1f Nm, k0 = %.1f Nms/rad (maximum %.1f Nm at slip %.6g "
+                "m/s)\n", d->contact[c].name, ch.m_R, ch.k0, ch.m_M, ch.s_M);
+    }
   }
   free(sys);
   free(st);

@@ -42,12 +42,26 @@ check(fs and abs(fs[0] - math.sqrt(3.4e5 / 55) / (2 * math.pi)) < 1e-4, f"stuck 
 check("1 (rigid body)" not in out and "0 (rigid body)" in out, "the rigid-body mode is named")
 
 # its steady state is the one equilibria finds, with the same verdict
-m = re.search(r"^\s+(0\.0255\d+)\s+(\S+)\s+\S+\s+unstable$", out, re.M)
+m = re.search(r"^\s+1\s+(0\.0255\d+)\s+(\S+)\s+\S+\s+\S+\s+unstable$", out, re.M)
 check(m and abs(float(m.group(1)) - 0.0255394) < 1e-7 and abs(float(m.group(2)) - 28.199) < 1e-3,
       f"drive show's steady state is equilibria's (0.0255394 m/s, max Re 28.199):\n{out}")
+# the tangent construction per contact is characteristic's
+st, ch, err = ev("characteristic")
+mr = re.search(r"^\s+m_R\s.*?Nm\s+(\S+)", ch, re.M)
+k0 = re.search(r"^\s+k0\s.*?Nms/rad\s+(\S+)", ch, re.M)
+for w in ("wheel1c", "wheel2c"):
+    t = re.search(r"^\s+" + w + r": m_R = (\S+) Nm, k0 = (\S+) Nms/rad", out, re.M)
+    check(t and mr and k0 and t.group(1) == mr.group(1) and t.group(2) == k0.group(1),
+          f"{w}'s tangent construction is characteristic's ({mr and mr.group(1)}, "
+          f"{k0 and k0.group(1)}):\n{out}")
+# the bogie: both wheelsets at the paper's slip, and the mirrored pair with
+# one wheelset just above the flat zone, the other at 0.35 m/s
 st, out2, err = ev("drive show bogie")
-check("not listed: the steady states of parts coupled by a shared converter" in out2,
-      f"the bogie's steady states are said not to be listed:\n{out2}")
+pairs = re.findall(r"^\s+1, 2\s+(\S+), (\S+)\s+(\S+)\s+\S+\s+\S+\s+(\S+)$", out2, re.M)
+eq(len(pairs), 3, f"the bogie's three states:\n{out2}")
+check(len(pairs) == 3 and abs(float(pairs[1][0]) - 0.0255394) < 1e-7 and pairs[1][0] == pairs[1][1]
+      and pairs[0][0] == pairs[2][1] and pairs[0][1] == pairs[2][0],
+      f"the bogie's states: the paper's on both wheelsets and a mirrored pair: {pairs}")
 
 # the session's drive follows the parameters: kr four times stiffer doubles the stuck mode
 st, out, err = ev("set kr 1.36e6; drive show")
@@ -62,6 +76,11 @@ check(len(zetas) >= 2 and all(0.0095 < float(z) < 0.0105 for z in zetas[:2]),
 
 st, out, err = ev("drive show bogie")
 check(st == 0 and "2 connected parts" in out, f"bogie: two parts joined by the converter:\n{out}")
+
+# the session's drive with the dampers c1, cr: paper-damped's modes
+st, out, err = ev("set c1 325; set cr 63; drive show")
+z2 = re.findall(r"^\s+(?:sliding)?\s+[23]\s+\S+\s+\S+\s+(\S+)$", out, re.M)
+check(len(z2) >= 2 and z2[:2] == zetas[:2], f"set c1, cr: paper-damped's ratios {z2} {zetas}")
 
 # errors: a file with a bad unit, a missing file, an unknown shipped name
 d = tempfile.mkdtemp()

@@ -233,6 +233,33 @@ typedef struct ss_sys_steadies {
  * every shipped drive against a dense scan (tests/analysis/test_netsteady.c). */
 int ss_system_steady(const ss_system *s, ss_sys_steadies *out, ss_error *err);
 
+/* Where a described drive's sliding steady states change stability in one
+ * numeric parameter (any name ss_drive_set takes: "M0" of an alias,
+ * "motor.M0", "axle.c"), over [from, to] on n >= 2 equally spaced values: a
+ * state followed from one value to the next (the same parts, the nearest
+ * slips, matched one to one: a state born or gone between two values is
+ * skipped) whose largest real part changes sign, bisected in the parameter
+ * to 1e-10 relative.  A complex pair crossing is a Hopf point (real = 0), a
+ * real eigenvalue a fold or, for a bogie's wheelsets parting, a pitchfork
+ * (real = 1).  Only the first crossing of each state between two values is
+ * seen (a second pair crossing while it is unstable changes no sign).
+ * Exact friction, constant speed. */
+#define SS_SYS_HOPF_MAX 16
+typedef struct ss_sys_hopf {
+  double x;        /* the parameter's value */
+  double freq;     /* Hz, |Im| / 2 pi of the crossing pair */
+  double sigma, sigma_other; /* m/s, the state's slips (sigma_other NaN: one part) */
+  int part, other;
+  int gains;       /* 1: stable below x and unstable above, -1 the other way */
+  int real;        /* 1: a real eigenvalue crosses (not a Hopf point; freq 0) */
+} ss_sys_hopf;
+typedef struct ss_sys_hopfs {
+  int n;
+  ss_sys_hopf h[SS_SYS_HOPF_MAX];
+} ss_sys_hopfs;
+int ss_system_hopf(const ss_drive *d, const char *param, double from, double to, int n,
+                   ss_sys_hopfs *out, ss_error *err);
+
 /* The friction law sampled for a figure on the slip range [slo, shi] (m/s):
  * 3000 uniform samples plus 400 on each side refined geometrically towards
  * the flat zone's edges (where the law rises steeply), in ascending slip.

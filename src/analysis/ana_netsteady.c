@@ -296,17 +296,30 @@ static int add_root(const part_ctx *c, ss_sys_steadies *out, double root, double
   return add_state(c->s, out, y, mode, a, sa, b, sb);
 }
 
+/* add_root for a root not found before (the fine grids around each root
+ * find it again), recorded in found[]. */
+static int add_found(const part_ctx *c, ss_sys_steadies *out, double root, double *y, int *mode,
+                     double *found, int *nf) {
+  for (int k = 0; k < *nf; k++)
+    if (fabs(found[k] - root) <= NET_SAME * fabs(root)) return SS_OK;
+  if (*nf < 64) found[(*nf)++] = root;
+  return add_root(c, out, root, y, mode);
+}
+
 /* The roots of c's residual on the log grid both sides of zero slip, each
  * refined, with the dips searched (see ss_system_steady). */
-static int scan(const part_ctx *cc, ss_sys_steadies *out) {
+/* The scan over |slip| in [smin, smax] each side (side 0: both; -1, 1:
+ * one), per points a decade; the roots found into found[] (*nf, cap 64). */
+static int scan_grid(const part_ctx *cc, ss_sys_steadies *out, double smin, double smax, int per,
+                     int only, double *found, int *nf) {
   part_ctx c = *cc;
   double y[SS_SYS_NY_MAX] = {0};
   int mode[SS_DRIVE_CONTACTS_MAX] = {0};
   /* the grid, backward then forward: every sign change refined, and every
    * local minimum of |h| between two points of one sign searched for the
    * pair of roots a narrow dip below zero hides (near a fold) */
-  int per = NET_PER_DECADE, dec = (int)ceil(log10(NET_S_MAX / NET_S_MIN));
-  int ng = per * dec + 1;
+  double dec = log10(smax / smin);
+  int ng = (int)ceil(per * dec) + 1;
   double *gs = malloc(sizeof *gs * (size_t)ng), *gh = malloc(sizeof *gh * (size_t)ng);
   signed char *gq = malloc((size_t)ng); /* a pair: the sign of q's slip */
   if (!gs || !gh || !gq) {
@@ -315,9 +328,10 @@ static int scan(const part_ctx *cc, ss_sys_steadies *out) {
   }
   int rc = SS_OK;
   for (int side = -1; side <= 1 && rc == SS_OK; side += 2) {
+    if (only && side != only) continue;
     for (int i = 0; i < ng; i++) {
       int ii = side < 0 ? ng - 1 - i : i;
-      gs[i] = side * NET_S_MIN * pow(10, (double)ii / per);
+      gs[i] = side * smin * pow(10, dec * ii / (ng - 1));
       gh[i] = h_of(&c, gs[i], y, mode);
       double T;
       gq[i] = c.pair ? (signed char)(pair_q(&c, gs[i], &T, y, mode) > 0 ? 1 : -1) : 1;
@@ -328,14 +342,14 @@ static int scan(const part_ctx *cc, ss_sys_steadies *out) {
        * listed), not a root */
       if (gq[i] != gq[i - 1] || (i + 1 < ng && gq[i + 1] != gq[i])) continue;
       if (gh[i] == 0 || (gh[i] > 0) != (gh[i - 1] > 0)) {
-        rc = add_root(&c, out, bisect(&c, gs[i - 1], gs[i], gh[i - 1]), y, mode);
+        rc = add_found(&c, out, bisect(&c, gs[i - 1], gs[i], gh[i - 1]), y, mode, found, nf);
       } else if (i + 1 < ng && fabs(gh[i]) < fabs(gh[i - 1]) && fabs(gh[i]) < fabs(gh[i + 1]) &&
                  (gh[i + 1] > 0) == (gh[i] > 0)) {
         double sm = golden(&c, gs[i - 1], gs[i + 1], gh[i] > 0 ? 1 : -1);
         double hm = h_of(&c, sm, y, mode);
         if ((hm > 0) != (gh[i] > 0) && hm != 0) { /* the dip crosses zero: two roots */
-          rc = add_root(&c, out, bisect(&c, gs[i - 1], sm, gh[i - 1]), y, mode);
-          if (rc == SS_OK) rc = add_root(&c, out, bisect(&c, sm, gs[i + 1], hm), y, mode);
+          rc = add_found(&c, out, bisect(&c, gs[i - 1], sm, gh[i - 1]), y, mode, found, nf);
+          if (rc == SS_OK) rc = add_found(&c, out, bisect(&c, sm, gs[i + 1], hm), y, mode, found, nf);
         }
       }
     }
@@ -343,6 +357,21 @@ static int scan(const part_ctx *cc, ss_sys_steadies *out) {
   free(gs);
   free(gh);
   free(gq);
+  return rc;
+}
+
+/* The grid's roots, then around each root a grid fifty times as fine over
+ * two of the coarse grid's steps either side: where roots crowd closer than
+ * a step (the three of a bogie's wheelsets parting, a pitchfork), a step
+ * holds two of them and shows no sign change; the fine grid finds them. */
+static int scan(const part_ctx *c, ss_sys_steadies *out) {
+  double found[64];
+  int nf = 0, rc = scan_grid(c, out, NET_S_MIN, NET_S_MAX, NET_PER_DECADE, 0, found, &nf);
+  double f = pow(10, 2.0 / NET_PER_DECADE);
+  for (int k = 0, n0 = nf; k < n0 && rc == SS_OK; k++) {
+    double a = fabs(found[k]);
+    rc = scan_grid(c, out, a / f, a * f, 50 * NET_PER_DECADE, found[k] > 0 ? 1 : -1, found, &nf);
+  }
   return rc;
 }
 
@@ -467,5 +496,104 @@ int ss_system_steady(const ss_system *s, ss_sys_steadies *out, ss_error *err) {
     if (rc) return ss_error_set(err, rc, "a steady state could not be solved (or more than %d)",
                                 SS_SYS_STEADY_MAX);
   }
+  sort_pair_states(out); /* the fine grids' finds among the coarse one's */
   return SS_OK;
+}
+
+/* ---- Hopf points in a parameter ------------------------------------------------ */
+
+/* The steady states of d with parameter `param` at x. */
+static int states_at(const ss_drive *d0, const char *param, double x, ss_sys_steadies *st,
+                     ss_error *err) {
+  ss_drive *d = malloc(sizeof *d);
+  ss_system *s = malloc(sizeof *s);
+  int rc = d && s ? SS_OK : SS_ENOMEM;
+  if (rc == SS_OK) {
+    *d = *d0;
+    rc = ss_drive_set(d, param, x, err);
+  }
+  if (rc == SS_OK) rc = ss_system_build(d, SS_FRICTION_EXACT, 1e-4, s, err);
+  if (rc == SS_OK) rc = ss_system_steady(s, st, err);
+  if (rc == SS_ENOMEM) ss_error_set(err, rc, "out of memory");
+  free(d);
+  free(s);
+  return rc;
+}
+
+/* Both parts of a pair at one slip (a symmetric bogie's states keep that
+ * until the wheelsets part: a pitchfork). */
+static int alike(const ss_sys_steady *t) {
+  return t->other >= 0 && fabs(t->sigma - t->sigma_other) <= 1e-9 * fabs(t->sigma);
+}
+
+/* The state of st nearest q (the same parts, alike or not as q, the slips
+ * closest), or -1. */
+static int nearest(const ss_sys_steadies *st, const ss_sys_steady *q) {
+  int best = -1;
+  double bd = INFINITY;
+  for (int i = 0; i < st->n; i++) {
+    const ss_sys_steady *t = &st->st[i];
+    if (t->part != q->part || t->other != q->other || alike(t) != alike(q)) continue;
+    double dd = fabs(t->sigma - q->sigma) + (q->other >= 0 ? fabs(t->sigma_other - q->sigma_other) : 0);
+    if (dd < bd) bd = dd, best = i;
+  }
+  return best;
+}
+
+int ss_system_hopf(const ss_drive *d, const char *param, double from, double to, int n,
+                   ss_sys_hopfs *out, ss_error *err) {
+  memset(out, 0, sizeof *out);
+  if (n < 2 || !(from < to))
+    return ss_error_set(err, SS_EINVAL, "Hopf points: %d values over %g .. %g: expected at "
+                        "least 2 and FROM < TO", n, from, to);
+  ss_sys_steadies *base = malloc(3 * sizeof *base);
+  if (!base) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  ss_sys_steadies *A = base, *B = base + 1, *M = base + 2;
+  int rc = states_at(d, param, from, A, err);
+  for (int k = 1; k < n && rc == SS_OK; k++) {
+    double x0 = from + (to - from) * (k - 1) / (n - 1), x1 = from + (to - from) * k / (n - 1);
+    if ((rc = states_at(d, param, x1, B, err))) break;
+    for (int i = 0; i < A->n && rc == SS_OK; i++) {
+      const ss_sys_steady *a = &A->st[i];
+      int j = nearest(B, a);
+      if (j < 0 || nearest(A, &B->st[j]) != i) continue; /* not one-to-one */
+      const ss_sys_steady *b = &B->st[j];
+      if ((a->max_re < 0) == (b->max_re < 0)) continue;
+      /* bisect, following the state by the slips interpolated between the
+       * two values' (the nearest would slide onto a branch that splits off
+       * there, a bogie's wheelsets parting) */
+      double lo = x0, hi = x1, flo = a->max_re;
+      ss_sys_steady uns = a->max_re < 0 ? *b : *a;
+      for (int it = 0; it < 200 && hi - lo > 1e-10 * fmax(fabs(lo), fabs(hi)); it++) {
+        double mid = 0.5 * (lo + hi), w = (mid - x0) / (x1 - x0);
+        if ((rc = states_at(d, param, mid, M, err))) break;
+        ss_sys_steady guess = *a;
+        guess.sigma = (1 - w) * a->sigma + w * b->sigma;
+        guess.sigma_other = (1 - w) * a->sigma_other + w * b->sigma_other;
+        int m = nearest(M, &guess);
+        if (m < 0) break;
+        const ss_sys_steady *c = &M->st[m];
+        if ((c->max_re < 0) == (flo < 0)) lo = mid;
+        else hi = mid;
+        if (!(c->max_re < 0)) uns = *c;
+      }
+      if (rc) break;
+      if (out->n >= SS_SYS_HOPF_MAX) {
+        rc = ss_error_set(err, SS_ELIMIT, "more than %d changes of stability", SS_SYS_HOPF_MAX);
+        break;
+      }
+      /* the crossing eigenvalue leads on the unstable side */
+      ss_sys_hopf *h = &out->h[out->n++];
+      h->x = 0.5 * (lo + hi);
+      h->real = fabs(uns.eig[0][1]) <= 1e-6 * (fabs(uns.eig[0][0]) + 1);
+      h->freq = h->real ? 0 : fabs(uns.eig[0][1]) / (2 * M_PI);
+      h->sigma = uns.sigma, h->sigma_other = uns.sigma_other;
+      h->part = uns.part, h->other = uns.other;
+      h->gains = a->max_re < 0 ? 1 : -1;
+    }
+    ss_sys_steadies *t = A;
+    A = B, B = t;
+  }
+  free(base);
+  return rc;
 }

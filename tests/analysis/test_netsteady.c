@@ -16,6 +16,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_eigen.h>
+
 #include "check.h"
 #include "stickslip/analysis.h"
 
@@ -206,11 +208,117 @@ static void scan_two(const ss_system *s, const char *what) {
   printf("\n");
 }
 
+/* eq 10 and its derivative, written out (the blend is far away). */
+static double tau10(const ss_params *p, double s, double *d1) {
+  double x = s - p->b, e = exp(-p->c * pow(s, p->beta)), t = p->a * pow(x, p->alpha) * e;
+  *d1 = t * (p->alpha / x - p->c * p->beta * pow(s, p->beta - 1));
+  return p->tau0 + t;
+}
+
+/* The largest real part of the paper's 5 x 5 linearisation (twists, rates)
+ * at the steady slip s, the rotor's slope km (Km for the paper's drive and
+ * a bogie's motion of both wheelsets together, 0 for the wheelsets against
+ * each other: the converter's mean of the two lines does not change). */
+static double max_re5(const ss_params *p, double s, double km) {
+  double d1, u = p->u;
+  tau10(p, s, &d1);
+  double d = p->r * p->r * p->Q * d1;
+  double A[25] = {0, 0, -1, 1, 0,
+                  0, 0, 0, -u, 1,
+                  p->k1 / p->I, 0, -d / p->I, 0, 0,
+                  -p->k1 / p->Ip, u * p->kr / p->Ip, 0, -d / p->Ip, 0,
+                  0, -p->kr / p->Ir, 0, 0, km / p->Ir};
+  gsl_matrix_view m = gsl_matrix_view_array(A, 5, 5);
+  gsl_vector_complex *ev = gsl_vector_complex_alloc(5);
+  gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc(5);
+  gsl_eigen_nonsymm(&m.matrix, ev, w);
+  double best = -INFINITY;
+  for (int i = 0; i < 5; i++) best = fmax(best, GSL_REAL(gsl_vector_complex_get(ev, (size_t)i)));
+  gsl_eigen_nonsymm_free(w);
+  gsl_vector_complex_free(ev);
+  return best;
+}
+
+/* The Hopf point in M0 of the written-out linearisation: bisection on the
+ * slip from eq 10's maximum; M0 from the steady state's balance. */
+static double hopf5(const ss_params *p, double km) {
+  double lo = 0.02, hi = 0.03, d1;
+  for (int k = 0; k < 200; k++) {
+    double m = 0.5 * (lo + hi);
+    tau10(p, m, &d1);
+    if (d1 > 0) lo = m;
+    else hi = m;
+  }
+  hi = lo + 0.01;
+  for (int k = 0; k < 200; k++) {
+    double m = 0.5 * (lo + hi);
+    if (max_re5(p, m, km) < 0) lo = m;
+    else hi = m;
+  }
+  return 2 * p->r * p->Q * tau10(p, lo, &d1) / p->u - p->Km * p->u * lo / p->r;
+}
+
+/* Hopf points in a parameter of a description: the paper's drive (and
+ * damped) against ss_branch_steady; the bogie's state with both wheelsets
+ * alike loses stability first in the wheelsets' motion against each other,
+ * whose motor slope the converter's mean cancels, a real eigenvalue at eq
+ * 10's maximum: against the written-out 5 x 5 with the rotor's slope 0. */
+static void test_hopf(const char *dir) {
+  ss_params p;
+  ss_params_default(&p);
+  for (int damped = 0; damped < 2; damped++) {
+    ss_drive d;
+    if (load(dir, damped ? "paper-damped.drive" : "paper.drive", &d)) return;
+    ss_sys_hopfs H;
+    ss_error e = {0};
+    CHECK(ss_system_hopf(&d, "M0", 14000, 16500, 11, &H, &e) == SS_OK, "%s", e.msg);
+    ss_params q = p;
+    q.c1 = damped ? 325 : 0, q.cr = damped ? 63 : 0;
+    ss_branches B;
+    CHECK(ss_branch_steady(&q, ss_param_find("M0"), 14000, 16500, NULL, &B, &e) == SS_OK, "%s",
+          e.msg);
+    double ref = INFINITY, fref = NAN;
+    for (int i = 0; i < B.nsp; i++)
+      if (B.sp[i].kind == SS_SP_HOPF && B.sp[i].x < ref) ref = B.sp[i].x, fref = B.sp[i].freq;
+    ss_branches_free(&B);
+    CHECK(H.n >= 1, "no Hopf point");
+    if (H.n < 1) continue;
+    printf("%s: Hopf M0 %.6f Nm %.4f Hz (branch steady: %.6f Nm %.4f Hz)\n",
+           damped ? "paper-damped" : "paper", H.h[0].x, H.h[0].freq, ref, fref);
+    CHECK(fabs(H.h[0].x - ref) < 1e-4, "Hopf %.9g against %.9g", H.h[0].x, ref);
+    CHECK(fabs(H.h[0].freq - fref) < 1e-4 && H.h[0].gains == 1 && !H.h[0].real,
+          "freq %g against %g", H.h[0].freq, fref);
+  }
+  ss_drive d;
+  if (load(dir, "bogie.drive", &d)) return;
+  ss_sys_hopfs H;
+  ss_error e = {0};
+  CHECK(ss_system_hopf(&d, "M0", 14000, 16500, 11, &H, &e) == SS_OK, "%s", e.msg);
+  double sym = hopf5(&p, p.Km), anti = hopf5(&p, 0);
+  const ss_sys_hopf *h = NULL;
+  for (int i = 0; i < H.n; i++)
+    if (H.h[i].other == 1 && fabs(H.h[i].sigma - H.h[i].sigma_other) < 1e-6 && !h) h = &H.h[i];
+  CHECK(h != NULL, "bogie: the state with both wheelsets alike never loses stability (%d points)",
+        H.n);
+  if (!h) return;
+  printf("bogie: the alike state loses stability at M0 %.6f Nm (%s, %.4f Hz); written out: "
+         "together a Hopf point at %.6f, against each other at %.6f Nm\n", h->x,
+         h->real ? "a real eigenvalue" : "a Hopf point", h->freq, sym, anti);
+  /* against each other first, at eq 10's maximum: the converter's mean has
+   * no slope for that motion and the friction none there, so a real
+   * eigenvalue (the wheelsets part) and, without dampers, the axle pair of
+   * that motion cross together */
+  CHECK(anti < sym, "the wheelsets part (%.9g) before the Hopf point (%.9g)", anti, sym);
+  CHECK(h->gains == 1, "bogie: stable below");
+  CHECK(fabs(h->x - anti) < 1e-3, "bogie: stability lost at %.9g against %.9g", h->x, anti);
+}
+
 static void shipped(const char *dir) {
   const char *files[] = {"paper.drive", "paper-damped.drive", "split-adhesion.drive",
                          "quill.drive", "bogie.drive"};
-  /* the default motor line, above the Hopf point, and near the fold */
-  const double lines[][2] = {{15300, -10000}, {17000, -10000}, {13460, -5000}, {9000, 0}};
+  /* the default motor line, above the Hopf point, near the fold, Km 0 */
+  const double lines[][2] = {{15300, -10000}, {17000, -10000}, {13460, -5000}, {9000, 0},
+                             {15134.3, -10000}}; /* and where the bogie's wheelsets part */
   for (size_t f = 0; f < sizeof files / sizeof files[0]; f++)
     for (size_t l = 0; l < sizeof lines / sizeof lines[0]; l++) {
       ss_drive d;
@@ -270,5 +378,6 @@ int main(int argc, char **argv) {
   printf("damped: max Re of the forward state %.4f -> %.4f 1/s\n", A.st[A.n - 1].max_re,
          B.st[B.n - 1].max_re);
   shipped(argc > 1 ? argv[1] : "share/drives");
+  test_hopf(argc > 1 ? argv[1] : "share/drives");
   return check_result("netsteady");
 }

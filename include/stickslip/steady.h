@@ -200,15 +200,17 @@ int ss_equilibria_find(const ss_params *p, const ss_analysis_opts *opt,
 
 /* ---- Steady states of a described drive (src/analysis/ana_netsteady.c) ------ */
 
-#define SS_SYS_STEADY_MAX 16
+#define SS_SYS_STEADY_MAX 32
 typedef struct ss_sys_steady {
   int part;        /* the part of the network it is of */
   double sigma;    /* m/s, the part's common slip (0: at rest, a framed part) */
+  int other;       /* -1, or the part that shares the converter with it */
+  double sigma_other; /* m/s, the other part's slip (NaN without one) */
   double y[SS_SYS_NY_MAX];              /* the state: twists (first angle 0), rates */
   int mode[SS_DRIVE_CONTACTS_MAX];      /* each contact's mode */
-  double slip[SS_DRIVE_CONTACTS_MAX];   /* m/s */
-  double torque[SS_DRIVE_CONTACTS_MAX]; /* Nm, friction torque */
-  int neig;                             /* 2 n less a zero per rolling part */
+  double slip[SS_DRIVE_CONTACTS_MAX];   /* m/s (NaN: a contact of another part) */
+  double torque[SS_DRIVE_CONTACTS_MAX]; /* Nm, friction torque (likewise) */
+  int neig;        /* 2 x its parts' coordinates less a zero per rolling part */
   double eig[2 * SS_SYS_MAX][2];        /* re, im (1/s), by re then im descending */
   double max_re;
   int stable;
@@ -219,13 +221,44 @@ typedef struct ss_sys_steadies {
   ss_sys_steady st[SS_SYS_STEADY_MAX]; /* backward (most negative first), forward */
 } ss_sys_steadies;
 
-/* The sliding steady states of a described drive at constant speed (one
- * part; the stuck state and drives in several parts are not listed yet):
- * the roots of the rigid motion's balance in the part's common slip, on a
- * log grid over 1e-9 .. 50 m/s each side refined by bisection, with the
- * twists and the eigenvalues.  For the paper's drive the same states and
- * eigenvalues as ss_equilibria_find (tests/analysis/test_netsteady.c). */
+/* The sliding steady states of a described drive at constant speed, part
+ * by part of the network (the stuck states are not listed): the roots of
+ * the rigid motion's balance in the part's common slip, on a log grid over
+ * 1e-9 .. 50 m/s each side refined by bisection, with the twists and the
+ * eigenvalues of the part's coordinates.  Two parts on one converter (a
+ * bogie) are solved together, one state per pair of slips (other,
+ * sigma_other); parts alone are listed alone, and the drive's states are
+ * their combinations.  Three or more parts on converters: SS_EINVAL.  For
+ * the paper's drive the same states and eigenvalues as ss_equilibria_find;
+ * every shipped drive against a dense scan (tests/analysis/test_netsteady.c). */
 int ss_system_steady(const ss_system *s, ss_sys_steadies *out, ss_error *err);
+
+/* Where a described drive's sliding steady states change stability in one
+ * numeric parameter (any name ss_drive_set takes: "M0" of an alias,
+ * "motor.M0", "axle.c"), over [from, to] on n >= 2 equally spaced values: a
+ * state followed from one value to the next (the same parts, the nearest
+ * slips, matched one to one: a state born or gone between two values is
+ * skipped) whose largest real part changes sign, bisected in the parameter
+ * to 1e-10 relative.  A complex pair crossing is a Hopf point (real = 0), a
+ * real eigenvalue a fold or, for a bogie's wheelsets parting, a pitchfork
+ * (real = 1).  Only the first crossing of each state between two values is
+ * seen (a second pair crossing while it is unstable changes no sign).
+ * Exact friction, constant speed. */
+#define SS_SYS_HOPF_MAX 16
+typedef struct ss_sys_hopf {
+  double x;        /* the parameter's value */
+  double freq;     /* Hz, |Im| / 2 pi of the crossing pair */
+  double sigma, sigma_other; /* m/s, the state's slips (sigma_other NaN: one part) */
+  int part, other;
+  int gains;       /* 1: stable below x and unstable above, -1 the other way */
+  int real;        /* 1: a real eigenvalue crosses (not a Hopf point; freq 0) */
+} ss_sys_hopf;
+typedef struct ss_sys_hopfs {
+  int n;
+  ss_sys_hopf h[SS_SYS_HOPF_MAX];
+} ss_sys_hopfs;
+int ss_system_hopf(const ss_drive *d, const char *param, double from, double to, int n,
+                   ss_sys_hopfs *out, ss_error *err);
 
 /* The friction law sampled for a figure on the slip range [slo, shi] (m/s):
  * 3000 uniform samples plus 400 on each side refined geometrically towards

@@ -349,6 +349,9 @@ double cmd_now_s(void);
 int cmd_need_run(cmd_session *s);
 /* Replaces the session's last run (frees the old one); run may be NULL. */
 void cmd_set_run(cmd_session *s, ss_run *run);
+/* Writes the series si[0..n-1] of run as CSV, a header with units then a row
+ * per output point (export; cmd_run.c).  0, or -1 on a write error. */
+int cmd_run_write_csv(FILE *f, const ss_run *run, const ss_series_info *const *si, int n);
 /* Prints the summary of the last run that `run` prints (cmd_run.c; `show run`). */
 void cmd_print_run_summary(cmd_session *s);
 /* A warning on s->err when the session's parameters make transients very

@@ -305,5 +305,6 @@ static int basin_save(const void *value, char *words, size_t size) {
 }
 
 static const char *const basin_plots[] = {"basin", NULL};
-const cmd_result_kind cmd_kind_basin = {"basin", sizeof(cmd_res_basin), 1, basin_free,
-                                        basin_plots, NULL, basin_save};
+const cmd_result_kind cmd_kind_basin = {
+    .name = "basin", .size = sizeof(cmd_res_basin), .max = 1, .free = basin_free,
+    .plots = basin_plots, .save = basin_save};

@@ -277,5 +277,6 @@ const cmd_family cmd_family_branch = {"branch", "Continuation", cmds};
 static void steady_free(void *value) { ss_branches_free(&((cmd_res_branch_steady *)value)->b); }
 
 static const char *const steady_plots[] = {"branch", NULL};
-const cmd_result_kind cmd_kind_branch_steady = {"branch-steady", sizeof(cmd_res_branch_steady), 1,
-                                                steady_free, steady_plots, NULL, NULL};
+const cmd_result_kind cmd_kind_branch_steady = {
+    .name = "branch-steady", .size = sizeof(cmd_res_branch_steady), .max = 1, .free = steady_free,
+    .plots = steady_plots};

@@ -221,5 +221,6 @@ static int cbranch_save(const void *value, char *words, size_t size) {
 }
 
 static const char *const cbranch_plots[] = {"branch", NULL};
-const cmd_result_kind cmd_kind_branch_cycle = {"branch-cycle", sizeof(cmd_res_branch_cycle), 1,
-                                               cbranch_free, cbranch_plots, NULL, cbranch_save};
+const cmd_result_kind cmd_kind_branch_cycle = {
+    .name = "branch-cycle", .size = sizeof(cmd_res_branch_cycle), .max = 1, .free = cbranch_free,
+    .plots = cbranch_plots, .save = cbranch_save};

@@ -158,5 +158,6 @@ int cmd_branch_hopf(cmd_session *s, int argc, char **argv) {
 static void hopf_free(void *value) { ss_bif2_free(&((cmd_res_branch_hopf *)value)->b); }
 
 static const char *const hopf_plots[] = {"map", NULL};
-const cmd_result_kind cmd_kind_branch_hopf = {"branch-hopf", sizeof(cmd_res_branch_hopf), 1,
-                                              hopf_free, hopf_plots, NULL, NULL};
+const cmd_result_kind cmd_kind_branch_hopf = {
+    .name = "branch-hopf", .size = sizeof(cmd_res_branch_hopf), .max = 1, .free = hopf_free,
+    .plots = hopf_plots};

@@ -206,5 +206,6 @@ static void onset_report(const cmd_result *r, cmd_report_parts *rp) {
 }
 
 static const char *const onset_plots[] = {"onset", "map", NULL};
-const cmd_result_kind cmd_kind_branch_onset = {"branch-onset", sizeof(cmd_res_branch_onset), 1,
-                                               onset_free, onset_plots, onset_report, NULL};
+const cmd_result_kind cmd_kind_branch_onset = {
+    .name = "branch-onset", .size = sizeof(cmd_res_branch_onset), .max = 1, .free = onset_free,
+    .plots = onset_plots, .report = onset_report};

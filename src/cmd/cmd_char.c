@@ -266,7 +266,9 @@ static void eq_report(const cmd_result *r, cmd_report_parts *rp) {
 }
 
 static const char *const char_plots[] = {"characteristic", NULL};
-const cmd_result_kind cmd_kind_char = {"characteristic", sizeof(cmd_res_char), 1, NULL,
-                                       char_plots, char_report, NULL};
-const cmd_result_kind cmd_kind_eq = {"equilibria", sizeof(cmd_res_eq), 1, NULL, char_plots,
-                                     eq_report, NULL};
+const cmd_result_kind cmd_kind_char = {
+    .name = "characteristic", .size = sizeof(cmd_res_char), .max = 1, .plots = char_plots,
+    .report = char_report};
+const cmd_result_kind cmd_kind_eq = {
+    .name = "equilibria", .size = sizeof(cmd_res_eq), .max = 1, .plots = char_plots,
+    .report = eq_report};

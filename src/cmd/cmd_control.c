@@ -300,5 +300,5 @@ static void control_report(const cmd_result *r, cmd_report_parts *rp) {
   rp->in->control = &rp->control;
 }
 
-const cmd_result_kind cmd_kind_control = {"control", sizeof(cmd_res_control), 1, NULL, NULL,
-                                          control_report, NULL};
+const cmd_result_kind cmd_kind_control = {
+    .name = "control", .size = sizeof(cmd_res_control), .max = 1, .report = control_report};

@@ -335,5 +335,6 @@ static void cycle_report(const cmd_result *r, cmd_report_parts *rp) {
 }
 
 static const char *const cycle_plots[] = {"phase", NULL};
-const cmd_result_kind cmd_kind_cycle = {"cycle", sizeof(cmd_res_cycle), CMD_RES_CYCLES,
-                                        cycle_free, cycle_plots, cycle_report, NULL};
+const cmd_result_kind cmd_kind_cycle = {
+    .name = "cycle", .size = sizeof(cmd_res_cycle), .max = CMD_RES_CYCLES, .free = cycle_free,
+    .plots = cycle_plots, .report = cycle_report};

@@ -292,5 +292,6 @@ static void fatigue_report(const cmd_result *r, cmd_report_parts *rp) {
   rp->in->fatigue = &rp->fatigue;
 }
 
-const cmd_result_kind cmd_kind_fatigue = {"fatigue", sizeof(cmd_res_fatigue), 1, fatigue_free,
-                                          NULL, fatigue_report, NULL};
+const cmd_result_kind cmd_kind_fatigue = {
+    .name = "fatigue", .size = sizeof(cmd_res_fatigue), .max = 1, .free = fatigue_free,
+    .report = fatigue_report};

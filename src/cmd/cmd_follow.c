@@ -177,5 +177,7 @@ static int follow_save(const void *value, char *words, size_t size) {
 }
 
 static const char *const follow_plots[] = {"sweep", NULL};
-const cmd_result_kind cmd_kind_follow = {"follow", sizeof(cmd_res_follow), 1, follow_free,
-                                         follow_plots, follow_report, follow_save};
+const cmd_result_kind cmd_kind_follow = {
+    .name = "follow", .size = sizeof(cmd_res_follow), .max = 1, .free = follow_free,
+    .plots = follow_plots, .report = follow_report,
+    .save = follow_save};

@@ -227,6 +227,21 @@ long cmd_journal_record(cmd_session *s, const char *slot, const char *file, int 
   return id;
 }
 
+void cmd_journal_take(cmd_session *s, const char *slot, long id) {
+  struct cmd_journal *j = s->journal;
+  if (j && id > 0) take_slot(j, slot, id);
+}
+
+void cmd_journal_release(cmd_session *s, const char *slot) {
+  struct cmd_journal *j = s->journal;
+  for (int k = 0; j && k < j->nslot; k++)
+    if (strcmp(j->slot[k].name, slot) == 0) {
+      drop_slot(j, k);
+      collect(j);
+      return;
+    }
+}
+
 void cmd_journal_note(cmd_session *s, long id, const char *fmt, ...) {
   int i = s->journal ? entry_index(s->journal, id) : -1;
   if (i < 0) return;

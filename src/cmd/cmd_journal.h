@@ -40,6 +40,12 @@ struct cmd_journal;
  * know the command). */
 long cmd_journal_record(cmd_session *s, const char *slot, const char *file, int argc, char **argv,
                         const char *const *from);
+/* Gives entry id a second slot as well ("run" for `run T as NAME`, which
+ * holds "run NAME"). */
+void cmd_journal_take(cmd_session *s, const char *slot, long id);
+/* Frees a slot (drop NAME): its holder is replayed only while another
+ * entry needs it. */
+void cmd_journal_release(cmd_session *s, const char *slot);
 /* Marks entry `id` as not replayable: save writes it commented out, with the
  * reason (and so every entry made from it). */
 void cmd_journal_note(cmd_session *s, long id, const char *fmt, ...)

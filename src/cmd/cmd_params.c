@@ -4,6 +4,8 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "cmd_args.h"
+#include "cmd_results.h"
 
 /* 1 when x differs from the entry's default (NaN equals NaN: "rolling"). */
 static int changed(const ss_param_info *pi, double x) {
@@ -34,8 +36,14 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
   if (argc < 2) return cmd_check_argc(s, argc, argv, 2, -1, "NAME VALUE");
   /* Everything is checked on a copy: a bad pair leaves the session as it was. */
   ss_params p = s->p;
+  int maxresults_at = -1; /* a setting of the session's, not a parameter (cmd_named.c) */
   for (int i = 1; i < argc; i += 2) {
     const ss_param_info *pi;
+    if (strcmp(argv[i], "maxresults") == 0) {
+      if (cmd_need_value(s, argc, argv, i, "a number of results N")) return CMD_ERR;
+      maxresults_at = i;
+      continue;
+    }
     if (cmd_arg_param(s, argv, i, &pi)) return CMD_ERR;
     if (i + 1 >= argc)
       return cmd_fail(s, i, "missing value for %s; usage: %s", pi->name, s->cur_cmd->usage);
@@ -62,6 +70,7 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
   }
   ss_error e;
   if (ss_params_check(&p, &e)) return cmd_fail(s, -1, "%s (nothing was changed)", e.msg);
+  if (maxresults_at >= 0 && cmd_set_maxresults(s, argc, argv, maxresults_at)) return CMD_ERR;
   ss_params before = s->p;
   s->p = p;
   cmd_warn_slow(s, &before, 0);
@@ -148,7 +157,7 @@ static void group_list(char *buf, size_t size) {
   }
 }
 
-static const char *const show_subs[] = {"params", "series", "run", NULL};
+static const char *const show_subs[] = {"params", "series", "run", "results", NULL};
 
 static int cmd_show(cmd_session *s, int argc, char **argv) {
   if (argc < 2) { /* show alone: every parameter */
@@ -174,6 +183,7 @@ static int cmd_show(cmd_session *s, int argc, char **argv) {
     for (int i = 2; i < argc; i++) show_series_one(s, ss_series_find(argv[i]));
     return CMD_OK;
   }
+  if (strcmp(argv[1], "results") == 0) return cmd_show_results(s, argc, argv);
   if (strcmp(argv[1], "run") == 0) {
     if (cmd_check_argc(s, argc, argv, 1, 1, NULL) || cmd_need_run(s)) return CMD_ERR;
     cmd_print_run_summary(s);
@@ -234,12 +244,14 @@ static const cmd_def cmds[] = {
      "a choice name for `friction` (exact, regularised), or `rolling` for the\n"
      "initial rates w1_0, w2_0, wr_0.  `set friction LAW` chooses the friction law\n"
      "(paper, polach [dry|wet], table FILE.csv: help friction).\n"
+     "set maxresults N bounds the results kept under names (run T as NAME ...; 1 to\n"
+     "1000, default 16): a new name beyond it is refused (drop NAME frees one).\n"
      "Example:\n"
      "  set M0 17000 Km -9000     # Nm, Nms/rad\n"
      "  set friction regularised eps 1e-4\n"
      "  set dt 1e-4 rtol 1e-10\n",
      cmd_set, NULL, CMD_ARG_PARAM_VALUE, NULL},
-    {"show", "show [params [GROUP] | series [NAME...] | run | NAME...]",
+    {"show", "show [params [GROUP] | series [NAME...] | run | results | NAME...]",
      "show parameters, series, the last run",
      "show                the same as show params\n"
      "show params         every parameter: value, unit, default and accepted range,\n"
@@ -249,6 +261,9 @@ static const cmd_def cmds[] = {
      "show params GROUP   one group only, e.g. show params solver\n"
      "show series         the series that export (and plot) accept, with units\n"
      "show run            the summary of the last run again\n"
+     "show results        the results kept (named ones: run T as NAME ...), what each\n"
+     "                    is, the memory it holds and the parameters in which they\n"
+     "                    differ; how many may be named (set maxresults N)\n"
      "show NAME...        one parameter (value, description, default, range) or series\n"
      "Example:\n"
      "  show M0 Km\n",

@@ -16,6 +16,7 @@
   X(cmd_family_branch)  \
   X(cmd_family_control) \
   X(cmd_family_basin)   \
+  X(cmd_family_results) \
   X(cmd_family_plot)    \
   X(cmd_family_report)
 

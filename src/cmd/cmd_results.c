@@ -33,8 +33,8 @@ void cmd_results_free(cmd_results *r) {
   free(r);
 }
 
-cmd_result *cmd_result_keep(cmd_session *s, const cmd_result_kind *k, const char *name,
-                            void *value) {
+static cmd_result *keep(cmd_session *s, const cmd_result_kind *k, const char *name, void *value,
+                        int named) {
   cmd_results *res = cmd_results_get(s);
   void *v = res ? malloc(k->size) : NULL;
   if (!name) name = "";
@@ -42,10 +42,11 @@ cmd_result *cmd_result_keep(cmd_session *s, const cmd_result_kind *k, const char
   for (int i = 0; v && i < res->n; i++) {
     if (res->r[i].kind != k) continue;
     if (strcmp(res->r[i].name, name) == 0) at = i;
+    if (res->r[i].named) continue; /* the user's: kept until dropped */
     if (first < 0) first = i;
     count++;
   }
-  if (v && at < 0 && count >= (k->max > 0 ? k->max : 1)) {
+  if (v && at < 0 && !named && count >= (k->max > 0 ? k->max : 1)) {
     result_free(&res->r[first]); /* the first kept of the kind goes */
     memmove(&res->r[first], &res->r[first + 1], sizeof res->r[0] * (size_t)(res->n - first - 1));
     res->n--;
@@ -72,8 +73,36 @@ cmd_result *cmd_result_keep(cmd_session *s, const cmd_result_kind *k, const char
     snprintf(r->name, sizeof r->name, "%s", name);
   }
   r->value = v;
+  r->named |= named;
   r->serial = ++res->serial;
   return r;
+}
+
+cmd_result *cmd_result_keep(cmd_session *s, const cmd_result_kind *k, const char *name,
+                            void *value) {
+  return keep(s, k, name, value, 0);
+}
+
+cmd_result *cmd_result_keep_named(cmd_session *s, const cmd_result_kind *k, const char *name,
+                                  void *value) {
+  return keep(s, k, name, value, 1);
+}
+
+void cmd_result_drop(cmd_session *s, const cmd_result *r) {
+  cmd_results *res = s->res;
+  if (!res || r < res->r || r >= res->r + res->n) return;
+  int i = (int)(r - res->r);
+  result_free(&res->r[i]);
+  memmove(&res->r[i], &res->r[i + 1], sizeof res->r[0] * (size_t)(res->n - i - 1));
+  res->n--;
+}
+
+void cmd_headline_add(cmd_headline *h, const char *name, const char *unit, double v) {
+  if (h->n >= CMD_HEADLINE_MAX) return;
+  snprintf(h->row[h->n].name, sizeof h->row[h->n].name, "%s", name);
+  snprintf(h->row[h->n].unit, sizeof h->row[h->n].unit, "%s", unit ? unit : "");
+  h->row[h->n].v = v;
+  h->n++;
 }
 
 const cmd_result *cmd_result_next(const cmd_session *s, const cmd_result_kind *k,
@@ -105,7 +134,7 @@ const cmd_result *cmd_result_named(const cmd_session *s, const cmd_result_kind *
 }
 
 void cmd_result_slot(const cmd_result *r, char *buf, size_t size) {
-  if (r->kind->max > 1) snprintf(buf, size, "%s %s", r->kind->name, r->name);
+  if (r->kind->max > 1 || r->named) snprintf(buf, size, "%s %s", r->kind->name, r->name);
   else snprintf(buf, size, "%s", r->kind->name);
 }
 

@@ -23,6 +23,7 @@
 
 #include "stickslip/analysis.h"
 #include "stickslip/attractor.h"
+#include "stickslip/base.h"
 #include "stickslip/report.h"
 
 #define CMD_RES_CYCLES 8
@@ -42,13 +43,29 @@ typedef struct cmd_report_parts {
   ss_report_ctl control;
 } cmd_report_parts;
 
-/* One kind of result. */
+/* The headline numbers of a result, for compare (name, unit, value; NaN
+ * when the result has none). */
+#define CMD_HEADLINE_MAX 48
+typedef struct cmd_headline {
+  int n;
+  struct {
+    char name[48];    /* "period", "w1 max", "stick fraction wheel 1" */
+    char unit[16];    /* "s", "rad/s", "" */
+    double v;
+  } row[CMD_HEADLINE_MAX];
+} cmd_headline;
+/* Appends a row (nothing beyond CMD_HEADLINE_MAX). */
+void cmd_headline_add(cmd_headline *h, const char *name, const char *unit, double v);
+
+/* One kind of result: everything the session does with a value of it.  A
+ * NULL entry means the kind does not do that (no figure, no report part...). */
 typedef struct cmd_result_kind {
   const char *name;   /* "sweep": in messages and the journal's slot (with the
                          result's name after it: "cycle M0=15300") */
   size_t size;        /* bytes of a value */
   int max;            /* results of the kind kept side by side under different
-                         names; beyond it the oldest goes */
+                         names; beyond it the oldest goes (a result the user
+                         named with `as NAME` never goes: maxresults bounds those) */
   void (*free)(void *value);      /* frees what the value owns; NULL: nothing */
   const char *const *plots;       /* the figures (plot KIND) drawn from it, ended
                                      by NULL: save replays them after it; or NULL */
@@ -60,18 +77,30 @@ typedef struct cmd_result_kind {
    * compute this value; returns 1 with them in words, 0 when the command
    * replays as it is, -1 when the words do not fit (not replayable) */
   int (*save)(const void *value, char *words, size_t size);
+  /* the parameters it was computed with (show results and the legends name
+   * the ones in which results differ; compare prints them) */
+  const ss_params *(*params)(const void *value);
+  /* the bytes it holds, itself and what it owns (show results, maxresults) */
+  size_t (*bytes)(const void *value);
+  /* one line on what it is, for show results ("10 s, 10001 points") */
+  void (*describe)(const void *value, ss_sbuf *sb);
+  /* its data as CSV (export NAME FILE.csv): 0, or -1 on a write error */
+  int (*write)(FILE *f, const void *value);
+  /* its headline numbers (compare) */
+  void (*headline)(const void *value, cmd_headline *h);
 } cmd_result_kind;
 
 /* A result: a value of a kind, under a name. */
 typedef struct cmd_result {
   const cmd_result_kind *kind;
   char name[64];      /* "" or, for kinds kept side by side, the label */
+  int named;          /* 1: named by the user (`as NAME`): kept until dropped */
   long serial;        /* when it was last kept: larger is more recent */
   void *value;        /* kind->size bytes, owned */
 } cmd_result;
 
 #define CMD_RESULT_KINDS(X)                                                            \
-  X(cmd_kind_char) X(cmd_kind_eq) X(cmd_kind_cycle) X(cmd_kind_sweep)                  \
+  X(cmd_kind_run) X(cmd_kind_char) X(cmd_kind_eq) X(cmd_kind_cycle) X(cmd_kind_sweep)                  \
   X(cmd_kind_follow) X(cmd_kind_basin) X(cmd_kind_fatigue) X(cmd_kind_control)         \
   X(cmd_kind_branch_cycle) X(cmd_kind_branch_steady) X(cmd_kind_branch_hopf)           \
   X(cmd_kind_branch_onset)
@@ -80,6 +109,14 @@ CMD_RESULT_KINDS(CMD_RESULT_DECLARE)
 #undef CMD_RESULT_DECLARE
 
 /* ---- The values of the kinds -------------------------------------------------- */
+
+/* run ... as NAME: a transient kept under a name (cmd_named.c) */
+typedef struct cmd_res_run {
+  ss_run *run;                   /* owned; the session's last run (s->run) may be
+                                    the same run: cmd_set_run then leaves it */
+  int partial;                   /* stopped early or failed */
+  double wall;                   /* s, wall time it took */
+} cmd_res_run;
 
 /* characteristic: the exact and the paper-rounded construction */
 typedef struct cmd_res_char {
@@ -174,6 +211,7 @@ typedef struct cmd_results {
   cmd_result *r;                 /* in the order first kept */
   int n, cap;
   long serial;                   /* of the last kept */
+  int maxresults;                /* named results kept at most (0: the default) */
 
   /* figures written, in order, for the report */
   int nfig;
@@ -228,6 +266,45 @@ long cmd_result_remember(struct cmd_session *s, const cmd_result *r, int argc, c
  * is replayed in its place. */
 long cmd_result_remember_stopped(struct cmd_session *s, const cmd_result *r, int argc,
                                  char **argv, const char *const *from);
+
+/* ---- Results named by the user (cmd_named.c) -------------------------------------
+ * `run T as NAME`, `limitcycle ... as NAME`, `sweep ... as NAME`, `branch ...
+ * as NAME` keep the result under NAME until `drop NAME`: at most maxresults
+ * of them (CMD_RES_NAMED_DEFAULT; `set maxresults N`), a new name refused
+ * beyond it (before anything is computed).  A name names one result: the
+ * same name of the same kind is replaced, of another kind refused. */
+#define CMD_RES_NAMED_DEFAULT 16
+#define CMD_RES_NAMED_LIMIT 1000
+
+/* The same as cmd_result_keep, the result marked named. */
+cmd_result *cmd_result_keep_named(struct cmd_session *s, const cmd_result_kind *k,
+                                  const char *name, void *value);
+/* Removes result r (freed with its kind's free). */
+void cmd_result_drop(struct cmd_session *s, const cmd_result *r);
+/* `as NAME` at words i, i + 1 for a result of kind k: the name checked
+ * (letters, digits, _ . - ; not a keyword) and room for it (maxresults);
+ * returns 2 with *name set, or -1 after cmd_fail. */
+int cmd_take_as(struct cmd_session *s, int argc, char **argv, int i, const cmd_result_kind *k,
+                const char **name);
+/* The named result called name (any kind), or NULL. */
+const cmd_result *cmd_result_find(const struct cmd_session *s, const char *name);
+/* Word i as the name of a named result (of kind k, or any kind when k is
+ * NULL); NULL after cmd_fail naming what there is. */
+const cmd_result *cmd_arg_result(struct cmd_session *s, char **argv, int i,
+                                 const cmd_result_kind *k);
+/* The parameters in which the n parameter sets p[] differ (table order),
+ * at most max of them into out; returns the count. */
+int cmd_params_differ(const ss_params *const *p, int n, const ss_param_info **out, int max);
+/* "Km = -8000 Nms/rad, M0 = 15300 Nm" for the nd parameters d of p. */
+void cmd_params_text(const ss_params *p, const ss_param_info *const *d, int nd, ss_sbuf *sb);
+/* The maximum of named results (maxresults). */
+int cmd_results_max(const struct cmd_session *s);
+/* 1 when run r is held by a named run (then it is not the session's to free). */
+int cmd_results_hold_run(const struct cmd_session *s, const ss_run *r);
+/* show results: the named results with the parameters in which they differ. */
+int cmd_show_results(struct cmd_session *s, int argc, char **argv);
+/* set maxresults N at word i (N at i + 1). */
+int cmd_set_maxresults(struct cmd_session *s, int argc, char **argv, int i);
 
 /* Records a figure for the report (the oldest is dropped beyond CMD_RES_FIGS;
  * a figure written again to the same path replaces its entry). */

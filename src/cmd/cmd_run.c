@@ -7,6 +7,7 @@
 #include "cmd.h"
 #include "cmd_args.h"
 #include "cmd_journal.h"
+#include "cmd_results.h"
 
 static const char *mode_name(int m) {
   return m == SS_STUCK ? "stuck" : m == SS_FORWARD ? "forward" : m == SS_BACKWARD ? "backward" : "?";
@@ -52,12 +53,21 @@ void cmd_print_run_summary(cmd_session *s) {
 
 /* save: the run as computed; an interrupted one as `run T stop T_REACHED`,
  * which computes the same steps and stops after the same one. */
-static long remember_run(cmd_session *s, int argc, char **argv, const ss_run *run, int rc) {
-  if (rc != SS_EINTR) return cmd_journal_record(s, "run", NULL, argc, argv, NULL);
-  char tr[40];
-  cmd_fmt(run->t_reached, tr, sizeof tr);
-  char *av[] = {argv[0], argv[1], "stop", tr, NULL};
-  return cmd_journal_record(s, "run", NULL, 4, av, NULL);
+static long remember_run(cmd_session *s, int argc, char **argv, const ss_run *run, int rc,
+                         const char *name) {
+  char slot[96];
+  snprintf(slot, sizeof slot, name ? "run %s" : "run", name);
+  long id;
+  if (rc != SS_EINTR) {
+    id = cmd_journal_record(s, slot, NULL, argc, argv, NULL);
+  } else {
+    char tr[40];
+    cmd_fmt(run->t_reached, tr, sizeof tr);
+    char *av[] = {argv[0], argv[1], "stop", tr, "as", (char *)name, NULL};
+    id = cmd_journal_record(s, slot, NULL, name ? 6 : 4, av, NULL);
+  }
+  if (name) cmd_journal_take(s, "run", id); /* it is the last run too */
+  return id;
 }
 
 void cmd_warn_slow(cmd_session *s, const ss_params *before, double T) {
@@ -84,19 +94,40 @@ void cmd_warn_slow(cmd_session *s, const ss_params *before, double T) {
           s->cur_cmd ? s->cur_cmd->name : "set", why);
 }
 
+enum { RO_STOP, RO_AS, RO_N };
+static const cmd_opt run_opts[] = {
+    [RO_STOP] = {"stop", "num", NULL, "T1",
+                 "stop after the first step that reaches T1 (partial): with T1 the time an "
+                 "interrupted run reached, it is that run, bit for bit (save writes an "
+                 "interrupted run so)", "s", 0, 0, 0},
+    [RO_AS] = {"as", "text", NULL, "NAME",
+               "keep the run under NAME beside the others (show results, plot time ... of "
+               "NAME, compare, export ... of NAME, drop NAME); it is the last run too", NULL, 0,
+               0, 0},
+    [RO_N] = CMD_OPT_END};
+
 static int cmd_run(cmd_session *s, int argc, char **argv) {
   double T, halt = NAN;
-  if (cmd_check_argc(s, argc, argv, 1, argc >= 3 && strcmp(argv[2], "stop") == 0 ? 3 : 1,
-                     "end time T (s)"))
-    return CMD_ERR;
+  const char *name = NULL;
+  if (cmd_check_argc(s, argc, argv, 1, -1, "end time T (s)")) return CMD_ERR;
   if (cmd_arg_double(s, argv, 1, "end time T", &T)) return CMD_ERR;
   if (!(T > 0)) return cmd_fail(s, 1, "end time T = %s s: expected a positive number of seconds", argv[1]);
-  if (argc >= 3) {
-    if (argc == 3) return cmd_fail(s, -1, "stop needs a time T1 (s); usage: %s", s->cur_cmd->usage);
-    if (cmd_arg_double(s, argv, 3, "stop time T1", &halt)) return CMD_ERR;
-    if (!(halt > 0 && halt < T))
-      return cmd_fail(s, 3, "stop T1 = %s s: expected a time after 0 and before T = %s s", argv[3],
-                      argv[1]);
+  for (int i = 2; i < argc; i++) {
+    int o = opt_lookup(run_opts, argv[i]);
+    if (o == RO_AS) {
+      if (cmd_take_as(s, argc, argv, i, &cmd_kind_run, &name) < 0) return CMD_ERR;
+      i++;
+    } else if (o == RO_STOP) {
+      if (i + 1 >= argc)
+        return cmd_fail(s, -1, "stop needs a time T1 (s); usage: %s", s->cur_cmd->usage);
+      if (cmd_arg_double(s, argv, i + 1, "stop time T1", &halt)) return CMD_ERR;
+      if (!(halt > 0 && halt < T))
+        return cmd_fail(s, i + 1, "stop T1 = %s s: expected a time after 0 and before T = %s s",
+                        argv[i + 1], argv[1]);
+      i++;
+    } else {
+      return opt_unknown(s, argv, i, run_opts, NULL);
+    }
   }
   ss_run *run = NULL;
   ss_error e = {0, ""};
@@ -131,7 +162,14 @@ static int cmd_run(cmd_session *s, int argc, char **argv) {
   cmd_set_run(s, run);
   s->run_wall = wall;
   s->run_partial = run->partial || rc != SS_OK;
-  long id = remember_run(s, argc, argv, run, rc);
+  if (name) {
+    cmd_res_run v = {run, s->run_partial, wall};
+    if (!cmd_result_keep_named(s, &cmd_kind_run, name, &v)) {
+      s->run = NULL; /* freed with the value */
+      return cmd_fail(s, -1, "out of memory: the run was not kept");
+    }
+  }
+  long id = remember_run(s, argc, argv, run, rc, name);
   if (rc != SS_OK && rc != SS_EINTR) cmd_journal_note(s, id, "it failed: %s", e.msg);
   if (rc == SS_EINTR && s->interactive) fputc('\n', s->out); /* after the ^C echo */
   if (!s->quiet || rc != SS_OK) cmd_print_run_summary(s);
@@ -243,27 +281,40 @@ typedef struct export_ctx {
   int n;
 } export_ctx;
 
-static int write_csv(FILE *f, void *vctx) {
-  export_ctx *x = vctx;
+int cmd_run_write_csv(FILE *f, const ss_run *run, const ss_series_info *const *si, int n) {
   /* "w1 [rad/s]": the unit in the header, as the figures' axes carry it */
-  for (int j = 0; j < x->n; j++)
-    fprintf(f, "%s%s%s%s%s", j ? "," : "", x->si[j]->name, *x->si[j]->unit ? " [" : "",
-            x->si[j]->unit, *x->si[j]->unit ? "]" : "");
+  for (int j = 0; j < n; j++)
+    fprintf(f, "%s%s%s%s%s", j ? "," : "", si[j]->name, *si[j]->unit ? " [" : "", si[j]->unit,
+            *si[j]->unit ? "]" : "");
   fputc('\n', f);
   char buf[40];
-  for (size_t k = 0; k < x->run->n; k++) {
-    for (int j = 0; j < x->n; j++) {
+  for (size_t k = 0; k < run->n; k++) {
+    for (int j = 0; j < n; j++) {
       if (j) fputc(',', f);
-      fputs(cmd_fmt(ss_series_value(x->run, x->si[j], k), buf, sizeof buf), f);
+      fputs(cmd_fmt(ss_series_value(run, si[j], k), buf, sizeof buf), f);
     }
     if (fputc('\n', f) == EOF) return -1;
   }
   return ferror(f) ? -1 : 0;
 }
 
+static int write_csv(FILE *f, void *vctx) {
+  export_ctx *x = vctx;
+  return cmd_run_write_csv(f, x->run, x->si, x->n);
+}
+
 static int is_csv(const char *path) {
   size_t l = strlen(path);
   return l > 4 && strcasecmp(path + l - 4, ".csv") == 0;
+}
+
+typedef struct export_result_ctx {
+  const cmd_result *r;
+} export_result_ctx;
+
+static int write_result(FILE *f, void *vctx) {
+  const cmd_result *r = ((export_result_ctx *)vctx)->r;
+  return r->kind->write(f, r->value);
 }
 
 static int cmd_export(cmd_session *s, int argc, char **argv) {
@@ -277,43 +328,77 @@ static int cmd_export(cmd_session *s, int argc, char **argv) {
   }
   export_ctx x;
   x.n = 0;
-  int has_t = 0;
-  for (int i = 2; i < argc; i++) {
+  int has_t = 0, end = argc;
+  const cmd_result *named = NULL;
+  for (int i = 2; i < argc; i++)
+    if (strcmp(argv[i], "of") == 0) {
+      if (i + 1 >= argc)
+        return cmd_fail(s, i, "missing the NAME of a result after 'of' (show results lists "
+                              "them); usage: %s", s->cur_cmd->usage);
+      if (i + 2 < argc)
+        return cmd_fail(s, i + 2, "unexpected '%s': export writes one result; usage: %s",
+                        argv[i + 2], s->cur_cmd->usage);
+      if (!(named = cmd_arg_result(s, argv, i + 1, NULL))) return CMD_ERR;
+      end = i;
+      break;
+    }
+  for (int i = 2; i < end; i++) {
     const ss_series_info *si;
     if (cmd_arg_series(s, argv, i, &si)) return CMD_ERR;
     if (!si->eval) has_t = 1;
   }
-  if (cmd_need_run(s)) return CMD_ERR;
-  x.run = s->run;
-  if (argc == 2) {
+  char slot[96];
+  const char *from[] = {"run", NULL};
+  if (named) {
+    cmd_result_slot(named, slot, sizeof slot);
+    from[0] = slot;
+  }
+  if (named && named->kind != &cmd_kind_run) {
+    /* a result of another kind: its kind's table, whole */
+    if (!named->kind->write)
+      return cmd_fail(s, end + 1, "a %s has no table to export (its command's `to FILE` "
+                                  "writes it)", named->kind->name);
+    if (end > 2)
+      return cmd_fail(s, 2, "a %s is written whole: no series before 'of'", named->kind->name);
+    if (to_stdout) cmd_data_to_stdout(s);
+    export_result_ctx rx = {named};
+    if (cmd_write_atomic(s, 1, argv[1], write_result, &rx)) return CMD_ERR;
+    if (to_stdout) return CMD_OK;
+    cmd_journal_record(s, NULL, argv[1], argc, argv, from);
+    if (!s->quiet) fprintf(s->out, "wrote %s: the %s %s\n", argv[1], named->kind->name, named->name);
+    return CMD_OK;
+  }
+  if (!named && cmd_need_run(s)) return CMD_ERR;
+  x.run = named ? ((const cmd_res_run *)named->value)->run : s->run;
+  int partial = named ? ((const cmd_res_run *)named->value)->partial : s->run_partial;
+  if (end == 2) {
     for (size_t i = 0; i < ss_series_count(); i++) x.si[x.n++] = ss_series_at(i);
   } else {
     if (!has_t) x.si[x.n++] = ss_series_find("t");
-    for (int i = 2; i < argc; i++) x.si[x.n++] = ss_series_find(argv[i]);
+    for (int i = 2; i < end; i++) x.si[x.n++] = ss_series_find(argv[i]);
   }
   if (to_stdout) cmd_data_to_stdout(s);
   if (cmd_write_atomic(s, 1, argv[1], write_csv, &x)) return CMD_ERR;
   if (to_stdout) return CMD_OK; /* no file to remake: not saved, no "wrote" */
-  static const char *const from_run[] = {"run", NULL};
-  cmd_journal_record(s, NULL, argv[1], argc, argv, from_run);
+  cmd_journal_record(s, NULL, argv[1], argc, argv, from);
   if (!s->quiet)
-    fprintf(s->out, "wrote %s: %zu rows of %d columns%s\n", argv[1], s->run->n, x.n,
-            s->run_partial ? " (the run is partial)" : "");
+    fprintf(s->out, "wrote %s: %zu rows of %d columns%s\n", argv[1], x.run->n, x.n,
+            partial ? " (the run is partial)" : "");
   return CMD_OK;
 }
 
 /* What each command accepts, word by word (cmd.h), for completion. */
-static const cmd_opt run_opts[] = {
-    {"stop", "num", NULL, "T1",
-     "stop after the first step that reaches T1 (partial): with T1 the time an interrupted run "
-     "reached, it is that run, bit for bit (save writes an interrupted run so)", "s", 0, 0, 0},
-    CMD_OPT_END};
 static const cmd_syntax run_syntax[] = {{NULL, "num", NULL, run_opts}, {NULL, NULL, NULL, NULL}};
-static const cmd_syntax export_syntax[] = {{NULL, "file [ series...", NULL, NULL},
+static const cmd_opt export_opts[] = {
+    {"of", "text", NULL, "NAME",
+     "the result named NAME instead of the last run (a run: its series; a limit cycle: its "
+     "table)", NULL, 0, 0, 0},
+    CMD_OPT_END};
+static const cmd_syntax export_syntax[] = {{NULL, "file [ series...", NULL, export_opts},
                                            {NULL, NULL, NULL, NULL}};
 
 static const cmd_def cmds[] = {
-    {"run", "run T [stop T1]", "transient from t = 0 to T seconds",
+    {"run", "run T [stop T1] [as NAME]", "transient from t = 0 to T seconds",
      "Integrates the model from its initial state (the initial group of show params)\n"
      "at t = 0 to t = T s with the current parameters, and keeps the result as the\n"
      "session's last run (for stats, events, export).  Output points lie on the grid\n"
@@ -323,10 +408,15 @@ static const cmd_def cmds[] = {
      "run T stop T1 stops it so (partial) after the first step that reaches T1: with\n"
      "T1 the time an interrupted run reached, it is that run, bit for bit (save\n"
      "writes an interrupted run so).\n"
+     "run T as NAME keeps the run under NAME as well, beside the runs named before\n"
+     "(show results lists them, with the parameters in which they differ): plot time\n"
+     "and plot phase draw several with `of NAME...`, compare puts their numbers side\n"
+     "by side, export ... of NAME writes one, drop NAME forgets it, save replays it.\n"
      "A solver failure (or chattering, or maxsteps) is reported with its time and\n"
      "cause; the part up to it is kept, marked partial.\n"
      "Example:\n"
-     "  run 10\n",
+     "  run 10\n"
+     "  run 10 as base; set Km -8000; run 10 as soft; plot time w1 of base soft to w1.png\n",
      cmd_run, NULL, CMD_ARG_NONE, run_syntax},
     {"stats", "stats", "integrator statistics of the last run",
      "Prints every counter of CVODE summed over the restarts of the last run: steps,\n"
@@ -343,7 +433,7 @@ static const cmd_def cmds[] = {
      "Example:\n"
      "  events 10\n",
      cmd_events, NULL, CMD_ARG_NONE, cmd_syntax_count},
-    {"export", "export FILE.csv [SERIES...]", "write the last run as CSV",
+    {"export", "export FILE.csv [SERIES...] [of NAME]", "write the last run as CSV",
      "Writes the last run to FILE.csv: a header row of series names, then one row\n"
      "per output time, numbers with round-trip precision (they read back exactly).\n"
      "Without SERIES every series is written; otherwise t and the named ones (t comes\n"
@@ -351,6 +441,8 @@ static const cmd_def cmds[] = {
      "under a temporary name and replaces the old one only when complete, keeping its\n"
      "mode and links, so a failure never leaves half a file.  export - writes the CSV\n"
      "to standard output (export - t w1 | sort ...), and nothing else there.\n"
+     "export FILE.csv [SERIES...] of NAME writes the run named NAME (run T as NAME)\n"
+     "instead, or a named limit cycle's table (one period's series).\n"
      "Example:\n"
      "  export run.csv w1 w2 Mshaft\n",
      cmd_export, NULL, CMD_ARG_FILE_SERIES, export_syntax},

@@ -18,7 +18,7 @@ void cmd_session_init(cmd_session *s) {
 }
 
 void cmd_session_free(cmd_session *s) {
-  ss_run_free(s->run);
+  if (!cmd_results_hold_run(s, s->run)) ss_run_free(s->run); /* else the result frees it */
   s->run = NULL;
   cmd_results_free(s->res);
   s->res = NULL;
@@ -31,7 +31,7 @@ void cmd_session_free(cmd_session *s) {
 }
 
 void cmd_set_run(cmd_session *s, ss_run *run) {
-  ss_run_free(s->run);
+  if (s->run != run && !cmd_results_hold_run(s, s->run)) ss_run_free(s->run);
   s->run = run;
   s->run_partial = run ? run->partial : 0;
 }

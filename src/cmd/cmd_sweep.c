@@ -540,5 +540,7 @@ static int sweep_save(const void *value, char *words, size_t size) {
 }
 
 static const char *const sweep_plots[] = {"sweep", "map", NULL};
-const cmd_result_kind cmd_kind_sweep = {"sweep", sizeof(cmd_res_sweep), 1, sweep_free,
-                                        sweep_plots, sweep_report_part, sweep_save};
+const cmd_result_kind cmd_kind_sweep = {
+    .name = "sweep", .size = sizeof(cmd_res_sweep), .max = 1, .free = sweep_free,
+    .plots = sweep_plots, .report = sweep_report_part,
+    .save = sweep_save};

@@ -66,7 +66,7 @@ static const cmd_def cmds[] = {
      cmd_equilibria, NULL, CMD_ARG_FILE, eq_syntax},
     {"limitcycle",
      "limitcycle [LABEL] [until TMAX] [from run|start] [section stick|level] [wheel N] "
-     "[level Z] [tol TOL] [to FILE.csv|FILE.json]",
+     "[level Z] [tol TOL] [as NAME] [to FILE.csv|FILE.json]",
      "the periodic orbit by shooting: period, multipliers, stability, amplitudes",
      "Finds the periodic orbit the drive settles on by Newton shooting on a Poincare\n"
      "section: a short transient from the start state (the last run's end when the\n"
@@ -80,7 +80,10 @@ static const cmd_def cmds[] = {
      "period, peak |Mshaft| and the min, max and mean of every series on the period\n"
      "(extremes on the integrator's dense output).\n"
      "  LABEL   name the cycle is kept under for plot, fatigue and report (default\n"
-     "          M0=VALUE); the same label replaces the earlier one\n"
+     "          M0=VALUE); the same label replaces the earlier one; the last 8\n"
+     "          labels are kept\n"
+     "  as NAME keeps it under NAME until drop NAME (show results; compare it with\n"
+     "          another cycle: compare NAME1 NAME2)\n"
      "Without a cycle the command fails and says what it found: an oscillation that\n"
      "decays (by how much per return), a motion that does not move on the transient\n"
      "(or a transient too short to tell), a level the motion never crosses, or\n"

@@ -106,7 +106,7 @@ static void print_cycle(cmd_session *s, const char *label, const ss_orbit *o, co
 static const char *const from_choices[] = {"run", "start", NULL};
 static const char *const section_choices[] = {"stick", "level", NULL};
 /* limitcycle's options: the parser below, completion, help and the reference. */
-enum { LO_UNTIL, LO_FROM, LO_SECTION, LO_WHEEL, LO_LEVEL, LO_TOL, LO_TO, LO_N };
+enum { LO_UNTIL, LO_FROM, LO_SECTION, LO_WHEEL, LO_LEVEL, LO_TOL, LO_AS, LO_TO, LO_N };
 const cmd_opt ana_cycle_opts[LO_N + 1] = {
     [LO_UNTIL] = {"until", "num", NULL, "TMAX",
                   "the longest transient from the start state that gives the section and the "
@@ -133,11 +133,15 @@ const cmd_opt ana_cycle_opts[LO_N + 1] = {
                 "Newton's tolerance, relative to each coordinate's scale on the orbit "
                 "(default 1e-5)",
                 NULL, CMD_OPEN(0, 0.1)},
+    [LO_AS] = {"as", "text", NULL, "NAME",
+               "keep the cycle under NAME until drop NAME (show results, compare, export ... of "
+               "NAME); a LABEL alone is kept among the last 8 cycles", NULL, 0, 0, 0},
     [LO_TO] = CMD_OPT_TO("also writes the series table (.csv) or everything (.json)"),
     [LO_N] = CMD_OPT_END};
 
 typedef struct cycle_args {
   const char *label;
+  int named; /* the label given with `as NAME` */
   int from; /* 0 automatic, 1 the last run's end, 2 the parameters' start */
   int level_given;
   out_file of;
@@ -148,6 +152,13 @@ typedef struct cycle_args {
  * cmd_fail.  The values are checked against the table (opt_value). */
 static int cycle_option(cmd_session *s, int argc, char **argv, int i, int opt, cycle_args *a) {
   if (opt == LO_TO) return cmd_take_to(s, argc, argv, i, &a->of);
+  if (opt == LO_AS) {
+    if (a->label)
+      return -cmd_fail(s, i, "the cycle is already named '%s'; usage: %s", a->label,
+                       s->cur_cmd->usage);
+    a->named = 1;
+    return cmd_take_as(s, argc, argv, i, &cmd_kind_cycle, &a->label);
+  }
   double x;
   if (opt_value(s, argc, argv, i, &ana_cycle_opts[opt], &x)) return -1;
   switch (opt) {
@@ -306,7 +317,8 @@ int cmd_limitcycle(cmd_session *s, int argc, char **argv) {
   }
   /* kept under its label (the same label replaced) */
   cmd_res_cycle v = {s->p, 0, orb, path};
-  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_cycle, label, &v);
+  const cmd_result *kept = a.named ? cmd_result_keep_named(s, &cmd_kind_cycle, label, &v)
+                                    : cmd_result_keep(s, &cmd_kind_cycle, label, &v);
   if (!kept) return cmd_fail(s, -1, "out of memory");
   const cmd_res_cycle *c = kept->value;
   print_cycle(s, label, &c->orb, fromtxt);
@@ -334,7 +346,61 @@ static void cycle_report(const cmd_result *r, cmd_report_parts *rp) {
   rp->in->cycles = rp->cycles, rp->in->ncycles++;
 }
 
+static const ss_params *cycle_params(const void *value) {
+  return &((const cmd_res_cycle *)value)->p;
+}
+
+static size_t cycle_bytes(const void *value) {
+  const cmd_res_cycle *c = value;
+  size_t b = sizeof *c + c->orb.nev * sizeof(ss_event) + c->orb.nseries * sizeof(ss_orbit_series);
+  for (size_t i = 0; i < c->orb.nseries; i++) b += c->orb.series[i].nturn * 2 * sizeof(double);
+  if (c->path) b += sizeof *c->path + c->path->n * (sizeof(double) * (1 + SS_NY) + 2);
+  return b;
+}
+
+static void cycle_describe(const void *value, ss_sbuf *sb) {
+  const cmd_res_cycle *c = value;
+  ss_sb_printf(sb, "cycle of %.6g s, %s", c->orb.period, ss_fmt_orbit_verdict(&c->orb));
+}
+
+static int cycle_write(FILE *f, const cmd_result *r) {
+  ss_fmt_cycle x = {r->name, &((const cmd_res_cycle *)r->value)->orb};
+  return ss_fmt_write_cycle(f, SS_FMT_CSV, &x);
+}
+
+/* The period, the extremes on the orbit, the free multipliers' moduli, the
+ * stick fractions. */
+static void cycle_headline(const void *value, cmd_headline *h) {
+  const ss_orbit *o = &((const cmd_res_cycle *)value)->orb;
+  cmd_headline_add(h, "period", "s", o->period);
+  cmd_headline_add(h, "frequency", "Hz", o->freq);
+  static const char *const names[] = {"w1", "w2", "twist", "Mshaft"};
+  for (size_t j = 0; j < sizeof names / sizeof names[0]; j++)
+    for (size_t i = 0; i < o->nseries; i++)
+      if (strcmp(o->series[i].si->name, names[j]) == 0) {
+        char nm[48];
+        snprintf(nm, sizeof nm, "%s max", names[j]);
+        cmd_headline_add(h, nm, o->series[i].si->unit, o->series[i].max);
+        snprintf(nm, sizeof nm, "%s min", names[j]);
+        cmd_headline_add(h, nm, o->series[i].si->unit, o->series[i].min);
+      }
+  cmd_headline_add(h, "largest free |multiplier|", "", o->mu_max);
+  int k = 0;
+  for (int i = 0; i < o->nmult && k < 4; i++)
+    if (o->mult_kind[i] != SS_MULT_LOCKED && o->mult_kind[i] != SS_MULT_FLOW) {
+      char nm[48];
+      snprintf(nm, sizeof nm, "|multiplier %d|", ++k);
+      cmd_headline_add(h, nm, "", o->mult_abs[i]);
+    }
+  for (int w = 0; w < 2; w++) {
+    char nm[48];
+    snprintf(nm, sizeof nm, "stick fraction wheel %d", w + 1);
+    cmd_headline_add(h, nm, "", o->stick_frac[w]);
+  }
+}
+
 static const char *const cycle_plots[] = {"phase", NULL};
 const cmd_result_kind cmd_kind_cycle = {
     .name = "cycle", .size = sizeof(cmd_res_cycle), .max = CMD_RES_CYCLES, .free = cycle_free,
-    .plots = cycle_plots, .report = cycle_report};
+    .plots = cycle_plots, .report = cycle_report, .params = cycle_params, .bytes = cycle_bytes,
+    .describe = cycle_describe, .write = cycle_write, .headline = cycle_headline};

@@ -44,8 +44,8 @@ static void run_describe(const void *v, ss_sbuf *sb) {
                r->run->n, r->partial ? " (partial)" : "");
 }
 
-static int run_write(FILE *f, const void *v) {
-  const cmd_res_run *r = v;
+static int run_write(FILE *f, const cmd_result *res) {
+  const cmd_res_run *r = res->value;
   const ss_series_info *si[64];
   int n = 0;
   for (size_t i = 0; i < ss_series_count() && n < 64; i++) si[n++] = ss_series_at(i);

@@ -84,8 +84,8 @@ typedef struct cmd_result_kind {
   size_t (*bytes)(const void *value);
   /* one line on what it is, for show results ("10 s, 10001 points") */
   void (*describe)(const void *value, ss_sbuf *sb);
-  /* its data as CSV (export NAME FILE.csv): 0, or -1 on a write error */
-  int (*write)(FILE *f, const void *value);
+  /* its data as CSV (export FILE.csv of NAME): 0, or -1 on a write error */
+  int (*write)(FILE *f, const struct cmd_result *r);
   /* its headline numbers (compare) */
   void (*headline)(const void *value, cmd_headline *h);
 } cmd_result_kind;

@@ -314,7 +314,7 @@ typedef struct export_result_ctx {
 
 static int write_result(FILE *f, void *vctx) {
   const cmd_result *r = ((export_result_ctx *)vctx)->r;
-  return r->kind->write(f, r->value);
+  return r->kind->write(f, r);
 }
 
 static int cmd_export(cmd_session *s, int argc, char **argv) {

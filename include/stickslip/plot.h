@@ -343,6 +343,32 @@ ss_figure *ss_compose_characteristic(const ss_params *p, const ss_characteristic
  * and, for a set-valued law, the stuck interval at s = 0 (plot friction). */
 ss_figure *ss_compose_friction(const ss_params *p, const ss_compose_opts *o, char **caption,
                                ss_error *err);
+/* Several runs in one figure (plot time|phase ... of A B): each run, its
+ * window k0..k1 (k1 = 0: to its end) with its times shifted by t_offset, its
+ * name (the title), its legend entry (markup) and the same in plain text for
+ * the caption (NULL: the label). */
+#define SS_COMPOSE_MAX_RUNS 8
+typedef struct ss_compose_run {
+  const ss_run *run;
+  size_t k0, k1;
+  double t_offset;
+  const char *name;
+  const char *label;
+  const char *caption;
+} ss_compose_run;
+/* The colour of the i-th of several runs (blue, vermillion, green, orange,
+ * purple, sky blue, black, grey): the same run the same colour in every
+ * figure that draws the same list. */
+int ss_compose_run_color(int i);
+/* Time histories of 1..SS_COMPOSE_MAX_RUNS runs: the series and panels of o
+ * (its window fields unused), each run in its colour, the series of a panel
+ * in the dashes solid, dashed, dotted, dash-dot; no stick phases shaded. */
+ss_figure *ss_compose_time_runs(const ss_compose_run *runs, int nruns, const ss_compose_opts *o,
+                                char **caption, ss_error *err);
+/* Phase portraits of the runs: o->series[0] against o->series[1], each run's
+ * window thin, its last fifth thick, in its colour, its start marked. */
+ss_figure *ss_compose_phase_runs(const ss_compose_run *runs, int nruns, const ss_compose_opts *o,
+                                 char **caption, ss_error *err);
 /* A one-parameter sweep sp/sw (plot sweep): above, series si (NULL: w1) at
  * the tracked equilibrium, solid where stable, dashed where not, split where
  * the stability changes (at a boundary of bound[0..nbound-1] over sp->p1

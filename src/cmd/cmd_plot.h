@@ -42,6 +42,10 @@ typedef struct plot_opts {
   int have_range;
   double r0, r1;
   int sigma;
+  /* `of NAME...`: the named results drawn instead of the last run (plot
+   * time, plot phase; cmd_plot_of.c), the word index of the first name */
+  const char *of[8];
+  int nof, of_arg;
   /* plot time: the series and the panel of each; plot phase: si[0], si[1] */
   const ss_series_info *si[PLOT_MAX_SERIES];
   int panel_of[PLOT_MAX_SERIES], ns, np;
@@ -91,6 +95,15 @@ ss_figure *plot_basin(cmd_session *s, const plot_opts *o, plot_job *j);
 ss_figure *plot_branch(cmd_session *s, const plot_opts *o, plot_job *j);
 ss_figure *plot_onset(cmd_session *s, const plot_opts *o, plot_job *j);
 ss_figure *plot_multipliers(cmd_session *s, const plot_opts *o, plot_job *j);
+
+/* `of NAME...` at word i (argv[i] is "of") up to `to`: o->of, o->nof; returns
+ * the index of `to` (or argc), or -1 after cmd_fail (cmd_plot_of.c). */
+int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o);
+/* plot time / plot phase (phase 1) of the named results o->of (cmd_plot_of.c). */
+ss_figure *plot_of(cmd_session *s, const plot_opts *o, plot_job *j, int phase);
+/* The journal's slots of the results o->of ("run base"), for save: n of them
+ * into slot[] (cmd_plot_of.c). */
+int plot_of_slots(cmd_session *s, const plot_opts *o, char slot[][96], int max);
 
 /* Fails unless the last sweep is there and of one (two_d 0) or two
  * parameters (cmd_plot_sweep.c). */

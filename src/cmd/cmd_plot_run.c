@@ -20,6 +20,13 @@ int plot_time_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
   int ns = 0, np = 1, last_sep = 1;
   int i = 2;
   for (; i < argc && strcmp(argv[i], "to") != 0; i++) {
+    if (strcmp(argv[i], "of") == 0) {
+      if (ns == 0) break; /* the message below */
+      if (last_sep) return -cmd_fail(s, i - 1, "`%s` must stand between series: an empty panel", SEP);
+      o->ns = ns;
+      o->np = np;
+      return plot_of_args(s, argc, argv, i, o);
+    }
     if (strcmp(argv[i], SEP) == 0) {
       if (last_sep)
         return -cmd_fail(s, i, "`%s` must stand between series: an empty panel", SEP);
@@ -45,6 +52,7 @@ int plot_time_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
 }
 
 ss_figure *plot_time(cmd_session *s, const plot_opts *o, plot_job *j) {
+  if (o->nof) return plot_of(s, o, j, 0);
   if (last_run_window(s, o, &j->co.t_offset, &j->co.k0, &j->co.k1)) return NULL;
   j->co.partial = s->run_partial;
   return ss_compose_time(s->run, &j->co, &j->cap, &j->e);
@@ -54,16 +62,19 @@ ss_figure *plot_time(cmd_session *s, const plot_opts *o, plot_job *j) {
 
 /* The two series X Y before `to`: o->si[0], o->si[1]. */
 int plot_phase_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
-  if (argc < 4 || strcmp(argv[2], "to") == 0 || strcmp(argv[3], "to") == 0)
+  if (argc < 4 || strcmp(argv[2], "to") == 0 || strcmp(argv[3], "to") == 0 ||
+      strcmp(argv[2], "of") == 0 || strcmp(argv[3], "of") == 0)
     return -cmd_fail(s, -1, "missing X Y: two series, e.g. plot phase w1 twist to fig9.png");
   if (cmd_arg_series(s, argv, 2, &o->si[0]) || cmd_arg_series(s, argv, 3, &o->si[1])) return -1;
+  o->ns = 2;
+  if (argc > 4 && strcmp(argv[4], "of") == 0) return plot_of_args(s, argc, argv, 4, o);
   if (argc > 4 && strcmp(argv[4], "to") != 0)
     return -cmd_fail(s, 4, "a phase portrait takes two series X Y, then `to FILE`");
-  o->ns = 2;
   return 4;
 }
 
 ss_figure *plot_phase(cmd_session *s, const plot_opts *o, plot_job *j) {
+  if (o->nof) return plot_of(s, o, j, 1);
   if (last_run_window(s, o, &j->co.t_offset, &j->co.k0, &j->co.k1)) return NULL;
   const ss_run *r = s->run;
   /* The periodic orbit computed for the run's parameters (limitcycle), drawn

@@ -54,11 +54,17 @@ int plot_run_window(cmd_session *s, const plot_opts *o, double off, size_t *k0, 
  * from the results whose kind lists the figure among its plots (every
  * result of a kind kept side by side: "cycle *"). */
 static void remember_figure(cmd_session *s, const char *kind, int argc, char **argv,
-                            const char *path) {
+                            const plot_opts *o) {
+  const char *path = o->path;
   const char *from[32];
-  char names[32][40];
+  char names[32][40], of[8][96];
   int n = 0;
-  if (strcmp(kind, "time") == 0 || strcmp(kind, "phase") == 0) from[n++] = "run";
+  if (o->nof) { /* plot ... of A B: made from those */
+    int m = plot_of_slots(s, o, of, 8);
+    for (int i = 0; i < m; i++) from[n++] = of[i];
+  } else if (strcmp(kind, "time") == 0 || strcmp(kind, "phase") == 0) {
+    from[n++] = "run";
+  }
   for (size_t i = 0; cmd_result_kind_at(i) && n < 31; i++) {
     const cmd_result_kind *k = cmd_result_kind_at(i);
     for (const char *const *p = k->plots; p && *p; p++)
@@ -119,7 +125,7 @@ static int plot_finish(cmd_session *s, ss_figure *fig, const plot_opts *o, const
   }
   if (rc != SS_OK) return cmd_fail(s, o->path_arg, "%s", e.msg);
   cmd_results_add_figure_preview(s, o->path, kind, caption, png, png_len);
-  remember_figure(s, kind, argc, argv, o->path);
+  remember_figure(s, kind, argc, argv, o);
   if (!s->quiet) {
     if (ext && (strcasecmp(ext, ".pdf") == 0 || strcasecmp(ext, ".svg") == 0)) {
       /* a page: its size in points (1/72 inch), as a viewer or LaTeX sees it */

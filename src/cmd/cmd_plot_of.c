@@ -1,0 +1,100 @@
+/* plot time ... of A B and plot phase X Y of A B: several named results in
+ * one figure (cmd_plot.h).  A name is a run (run T as NAME) or a limit cycle
+ * (limitcycle as NAME: one period of it); the legend names each by its name
+ * and the parameters in which the results drawn differ; each keeps its
+ * colour (ss_compose_run_color: its place in the list). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd_plot.h"
+
+/* The run a result draws (a run, or a cycle's period), or NULL. */
+static const ss_run *result_run(const cmd_result *r) {
+  if (r->kind == &cmd_kind_run) return ((const cmd_res_run *)r->value)->run;
+  if (r->kind == &cmd_kind_cycle) return ((const cmd_res_cycle *)r->value)->path;
+  return NULL;
+}
+
+int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o) {
+  int first = i + 1;
+  o->of_arg = first;
+  o->nof = 0;
+  for (i = first; i < argc && strcmp(argv[i], "to") != 0; i++) {
+    if (o->nof == SS_COMPOSE_MAX_RUNS)
+      return -cmd_fail(s, i, "at most %d results in one figure", SS_COMPOSE_MAX_RUNS);
+    const cmd_result *r = cmd_arg_result(s, argv, i, NULL);
+    if (!r) return -1;
+    if (!result_run(r))
+      return -cmd_fail(s, i, "'%s' is a %s: plot %s draws runs (run T as NAME) and limit cycles "
+                             "(limitcycle as NAME)", argv[i], r->kind->name, argv[1]);
+    for (int k = 0; k < o->nof; k++)
+      if (strcmp(o->of[k], argv[i]) == 0)
+        return -cmd_fail(s, i, "'%s' is named twice", argv[i]);
+    o->of[o->nof++] = argv[i];
+  }
+  if (o->nof == 0)
+    return -cmd_fail(s, first < argc ? first : -1,
+                     "missing the NAMEs of results after 'of' (show results lists them)");
+  return i;
+}
+
+int plot_of_slots(cmd_session *s, const plot_opts *o, char slot[][96], int max) {
+  int n = 0;
+  for (int i = 0; i < o->nof && n < max; i++) {
+    const cmd_result *r = cmd_result_find(s, o->of[i]);
+    if (r) cmd_result_slot(r, slot[n++], 96);
+  }
+  return n;
+}
+
+/* The window of run r from the options' from/until (its own times), clamped;
+ * fails when fewer than 2 points are in it. */
+static int window(cmd_session *s, const plot_opts *o, const char *name, const ss_run *r,
+                  size_t *k0, size_t *k1) {
+  double t_end = r->t[r->n - 1];
+  double a = o->have_from ? o->t0 : r->t[0], b = o->have_until ? o->t1 : t_end;
+  if (b > t_end) b = t_end;
+  *k0 = ss_run_index(r, a);
+  if (r->t[*k0] < a && *k0 + 1 < r->n) ++*k0;
+  *k1 = ss_run_index(r, b);
+  if (r->t[*k1] > b && *k1 > 0) --*k1;
+  if (*k1 <= *k0 || a >= t_end)
+    return cmd_fail(s, -1, "%s: the window %g to %g s holds fewer than 2 of its points (it runs "
+                           "from %g to %g s)", name, a, b, r->t[0], t_end);
+  return CMD_OK;
+}
+
+ss_figure *plot_of(cmd_session *s, const plot_opts *o, plot_job *j, int phase) {
+  ss_compose_run runs[SS_COMPOSE_MAX_RUNS];
+  const ss_params *ps[SS_COMPOSE_MAX_RUNS] = {0};
+  ss_sbuf lab[SS_COMPOSE_MAX_RUNS];
+  int n = o->nof;
+  for (int i = 0; i < n; i++) {
+    const cmd_result *r = cmd_result_find(s, o->of[i]);
+    const ss_run *run = r ? result_run(r) : NULL;
+    if (!run || run->n < 2)
+      return PLOT_FAIL(s, o->of_arg + i, "'%s' has no run of 2 points or more to draw", o->of[i]);
+    runs[i] = (ss_compose_run){.run = run, .name = o->of[i]};
+    if (window(s, o, o->of[i], run, &runs[i].k0, &runs[i].k1)) return NULL;
+    ps[i] = &run->p;
+  }
+  /* the legend: NAME (the parameters in which they differ) */
+  const ss_param_info *d[6];
+  int nd = cmd_params_differ(ps, n, d, 6);
+  for (int i = 0; i < n; i++) {
+    lab[i] = (ss_sbuf)SS_SBUF_INIT;
+    const cmd_result *r = cmd_result_find(s, o->of[i]);
+    ss_sb_printf(&lab[i], "%s%s", o->of[i], r->kind == &cmd_kind_cycle ? " (cycle)" : "");
+    if (nd) {
+      ss_sb_printf(&lab[i], ": ");
+      cmd_params_text(ps[i], d, nd, &lab[i]);
+    }
+    runs[i].label = ss_sb_str(&lab[i]);
+    runs[i].caption = runs[i].label;
+  }
+  ss_figure *fig = phase ? ss_compose_phase_runs(runs, n, &j->co, &j->cap, &j->e)
+                         : ss_compose_time_runs(runs, n, &j->co, &j->cap, &j->e);
+  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  return fig;
+}

@@ -43,21 +43,21 @@ static const cmd_opt time_opts[] = {
     O_SIZE, O_DPI,
     {"from", "num", NULL, "T0", "the window's start (s; default the run's start)", "s", 0, 0, 0},
     {"until", "num", NULL, "T1", "the window's end (s; default the run's end)", "s", 0, 0, 0},
-    O_TITLE, CMD_OPT_END};
+    O_TITLE, PLOT_AXES_OPTS, CMD_OPT_END};
 static const cmd_opt curve_opts[] = {
     O_SIZE, O_DPI,
     {"range", "num num", NULL, "LO HI",
      "the abscissa's range, LO < HI (rad/s for characteristic, m/s for friction)", NULL, 0, 0, 0},
-    O_TITLE, CMD_OPT_END};
+    O_TITLE, PLOT_AXES_OPTS, CMD_OPT_END};
 static const cmd_opt sweep_fig_opts[] = {
     {"series", "series", NULL, "NAME",
      "the series drawn (default the first series the sweep kept, else w1)", NULL, 0, 0, 0},
-    O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
+    O_SIZE, O_DPI, O_TITLE, PLOT_AXES_OPTS, CMD_OPT_END};
 static const cmd_opt map_opts[] = {
     {"sigma", "", NULL, NULL, "the growth rate sigma as a heatmap, with sigma = 0 marked", NULL,
      0, 0, 0},
-    O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
-static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, CMD_OPT_END};
+    O_SIZE, O_DPI, O_TITLE, PLOT_AXES_OPTS, CMD_OPT_END};
+static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, PLOT_AXES_OPTS, CMD_OPT_END};
 
 /* ---- The table of figure kinds ---------------------------------------------------
  * K(name, words before `to` (a function, or NULL and the message when a word
@@ -312,10 +312,17 @@ static int parse_tail(cmd_session *s, const plot_kind *k, int argc, char **argv,
     for (int j = 0; opt_names[j]; j++)
       if (strcmp(opt_names[j], argv[i]) == 0) idx = j;
     if (idx < 0 || !(allowed & (1u << idx))) {
+      int nval, ax = k->opts ? plot_axes_option(s, argc, argv, i, &o->ax, &nval) : 0;
+      if (ax < 0) return CMD_ERR;
+      if (ax > 0) {
+        i += nval;
+        continue;
+      }
       ss_sbuf sb = SS_SBUF_INIT;
       opt_list(&sb, allowed);
-      cmd_fail(s, i, "unknown option '%s' after the file name: accepted %s", argv[i],
-               allowed ? ss_sb_str(&sb) : "none");
+      cmd_fail(s, i, "unknown option '%s' after the file name: accepted %s%s", argv[i],
+               allowed ? ss_sb_str(&sb) : "none",
+               k->opts ? ", xrange, yrange, grid, xlabel, ylabel, legend" : "");
       ss_sb_free(&sb);
       return CMD_ERR;
     }
@@ -401,6 +408,7 @@ static int cmd_plot(cmd_session *s, int argc, char **argv) {
   /* The prologue every figure shares: its own words, `to FILE`, the options. */
   plot_opts o;
   memset(&o, 0, sizeof o);
+  o.ax.grid = o.ax.legend = -1;
   int first = 2;
   if (k->args) {
     first = k->args(s, argc, argv, &o);

@@ -24,6 +24,42 @@
 enum { OPT_SIZE = 1, OPT_DPI = 2, OPT_FROM = 4, OPT_UNTIL = 8, OPT_TITLE = 16,
        OPT_SERIES = 32, OPT_RANGE = 64, OPT_SIGMA = 128 };
 
+/* The axes options every figure takes (cmd_plot_axes.c): in each kind's
+ * option table (parsing, completion, help and the reference read it). */
+extern const char *const plot_onoff[];
+extern const char *const plot_legend_pos[];
+#define PLOT_AXES_OPTS                                                                        \
+  {"xrange", "num num", NULL, "LO HI",                                                        \
+   "the x axis from LO to HI (LO < HI, in the axis' unit; every panel's)", NULL, 0, 0, 0},    \
+  {"yrange", "num num", NULL, "LO HI",                                                        \
+   "the y axis of the top panel from LO to HI; given again, of the next panel down", NULL,    \
+   0, 0, 0},                                                                                  \
+  {"grid", "choice", plot_onoff, NULL, "grid lines at the major ticks (default on)", NULL,    \
+   0, 0, 0},                                                                                  \
+  {"xlabel", "text", NULL, "TEXT", "the x axis label (pango markup; '' for none)", NULL, 0,   \
+   0, 0},                                                                                     \
+  {"ylabel", "text", NULL, "TEXT",                                                            \
+   "the top panel's y label (pango markup; '' for none); given again, the next panel's",      \
+   NULL, 0, 0, 0},                                                                            \
+  {"legend", "choice", plot_legend_pos, NULL,                                                 \
+   "where each panel's legend goes: auto (a free inside corner), outside (right), ne, nw, "   \
+   "se, sw, or none (default: the figure's own)", NULL, 0, 0, 0}
+
+#define PLOT_MAX_PANELS 8
+/* What the axes options said (nothing given: the figure as composed). */
+typedef struct plot_axes {
+  int have_x;
+  double x0, x1;
+  int ny;                           /* yrange given for the top ny panels */
+  double y0[PLOT_MAX_PANELS], y1[PLOT_MAX_PANELS];
+  int grid;                         /* -1: as composed, 0 off, 1 on */
+  int have_xlabel;
+  const char *xlabel;
+  int nyl;                          /* ylabel given for the top nyl panels */
+  const char *ylabel[PLOT_MAX_PANELS];
+  int legend;                       /* -1: as composed, else an ss_legend_pos */
+} plot_axes;
+
 /* What the words of a figure command said: its own words before `to`
  * (series of plot time and plot phase), the file and the options. */
 typedef struct plot_opts {
@@ -42,6 +78,7 @@ typedef struct plot_opts {
   int have_range;
   double r0, r1;
   int sigma;
+  plot_axes ax;
   /* `of NAME...`: the named results drawn instead of the last run (plot
    * time, plot phase; cmd_plot_of.c), the word index of the first name */
   const char *of[8];
@@ -104,6 +141,13 @@ ss_figure *plot_of(cmd_session *s, const plot_opts *o, plot_job *j, int phase);
 /* The journal's slots of the results o->of ("run base"), for save: n of them
  * into slot[] (cmd_plot_of.c). */
 int plot_of_slots(cmd_session *s, const plot_opts *o, char slot[][96], int max);
+
+/* An axes option at word i: 1 with *used its values' count, 0 when argv[i]
+ * is none, -1 after cmd_fail (cmd_plot_axes.c). */
+int plot_axes_option(cmd_session *s, int argc, char **argv, int i, plot_axes *a, int *used);
+/* Applies them to the figure fig (before it is drawn): CMD_OK, or CMD_ERR
+ * after cmd_fail (a yrange or ylabel for a panel the figure has not). */
+int plot_axes_apply(cmd_session *s, ss_figure *fig, const plot_axes *a);
 
 /* Fails unless the last sweep is there and of one (two_d 0) or two
  * parameters (cmd_plot_sweep.c). */

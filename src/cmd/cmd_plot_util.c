@@ -154,6 +154,23 @@ int plot_draw(cmd_session *s, const plot_kind *k, const plot_opts *o, int argc, 
     free(j.cap);
     return j.e.code != SS_OK ? cmd_fail(s, -1, "%s", j.e.msg) : CMD_ERR;
   }
+  if (plot_axes_apply(s, fig, &o->ax)) {
+    ss_figure_free(fig);
+    free(j.cap);
+    return CMD_ERR;
+  }
+  if (j.cap && (o->ax.have_x || o->ax.ny)) { /* the caption says what the axes show */
+    ss_sbuf cb = SS_SBUF_INIT;
+    ss_sb_printf(&cb, "%s; shown", j.cap);
+    if (o->ax.have_x) ss_sb_printf(&cb, " x from %g to %g", o->ax.x0, o->ax.x1);
+    for (int p = 0; p < o->ax.ny; p++)
+      ss_sb_printf(&cb, "%s y%s from %g to %g", o->ax.have_x || p ? "," : "",
+                   o->ax.ny > 1 ? (char[]){' ', (char)('1' + p), ':', 0} : "", o->ax.y0[p],
+                   o->ax.y1[p]);
+    char *c = strdup(ss_sb_str(&cb));
+    ss_sb_free(&cb);
+    if (c) free(j.cap), j.cap = c;
+  }
   int rc = plot_finish(s, fig, o, k->name, j.cap, argc, argv);
   free(j.cap);
   return rc;

@@ -57,6 +57,13 @@ static const cmd_opt map_opts[] = {
     {"sigma", "", NULL, NULL, "the growth rate sigma as a heatmap, with sigma = 0 marked", NULL,
      0, 0, 0},
     O_SIZE, O_DPI, O_TITLE, PLOT_AXES_OPTS, CMD_OPT_END};
+static const cmd_opt data_opts[] = {
+    O_SIZE, O_DPI,
+    {"from", "num", NULL, "T0", "over time or phase: the run's window start (s)", "s", 0, 0, 0},
+    {"until", "num", NULL, "T1", "over time or phase: the run's window end (s)", "s", 0, 0, 0},
+    {"range", "num num", NULL, "LO HI",
+     "over characteristic or friction: the abscissa's range, LO < HI", NULL, 0, 0, 0},
+    O_TITLE, PLOT_AXES_OPTS, CMD_OPT_END};
 static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, PLOT_AXES_OPTS, CMD_OPT_END};
 
 /* ---- The table of figure kinds ---------------------------------------------------
@@ -132,6 +139,15 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, PLOT_AXES_OPTS, CM
     "  plot basin to FILE        the last basin: which attractor each start state\n"          \
     "      reaches, one colour per category, named in the legend.  plot sweep after\n"        \
     "      sweep ... follow draws the attractor up (blue) and down (vermillion).\n")          \
+  K("data", plot_data_args, NULL, plot_data_draw,                                             \
+    "plot data FILE.csv X Y... [| Y...] [over time|phase|characteristic|friction] to FILE "    \
+    "[size WxH] [dpi D] [title TEXT]",                                                        \
+    "file text... =to file", data_opts,                                                       \
+    "  plot data FILE.csv X Y... [| Y...] [over KIND] to FILE   columns of a CSV (a header\n" \
+    "      of NAME [UNIT], then rows of numbers; # comments) against its column X, `|`\n"    \
+    "      a new panel; alone, or with `over time|phase|characteristic|friction` as black\n" \
+    "      circles over the model's figure of that kind (time, phase: the columns named\n"   \
+    "      as series; the options of that figure apply: from, until, range).\n")             \
   LAST("list", NULL, NULL, NULL, "plot list", "", NULL,                                  \
        "  plot list                 the figures written so far, with their captions.\n")
 

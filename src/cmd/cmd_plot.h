@@ -60,6 +60,18 @@ typedef struct plot_axes {
   int legend;                       /* -1: as composed, else an ss_legend_pos */
 } plot_axes;
 
+/* plot data FILE.csv X Y... [| Y...] [over KIND] (cmd_plot_data.c) */
+typedef struct plot_data {
+  const char *file;
+  int file_arg;
+  const char *x;
+  int x_arg;
+  const char *y[PLOT_MAX_SERIES];
+  int y_arg[PLOT_MAX_SERIES], panel_of[PLOT_MAX_SERIES], ny, np;
+  int over;                         /* -1 alone, else the index in plot_data_over */
+} plot_data;
+extern const char *const plot_data_over[];
+
 /* What the words of a figure command said: its own words before `to`
  * (series of plot time and plot phase), the file and the options. */
 typedef struct plot_opts {
@@ -79,6 +91,7 @@ typedef struct plot_opts {
   double r0, r1;
   int sigma;
   plot_axes ax;
+  plot_data data;
   /* `of NAME...`: the named results drawn instead of the last run (plot
    * time, plot phase; cmd_plot_of.c), the word index of the first name */
   const char *of[8];
@@ -141,6 +154,10 @@ ss_figure *plot_of(cmd_session *s, const plot_opts *o, plot_job *j, int phase);
 /* The journal's slots of the results o->of ("run base"), for save: n of them
  * into slot[] (cmd_plot_of.c). */
 int plot_of_slots(cmd_session *s, const plot_opts *o, char slot[][96], int max);
+
+/* plot data: its words before `to`, and the figure (cmd_plot_data.c). */
+int plot_data_args(cmd_session *s, int argc, char **argv, plot_opts *o);
+ss_figure *plot_data_draw(cmd_session *s, const plot_opts *o, plot_job *j);
 
 /* An axes option at word i: 1 with *used its values' count, 0 when argv[i]
  * is none, -1 after cmd_fail (cmd_plot_axes.c). */

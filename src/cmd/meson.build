@@ -7,7 +7,7 @@ cmd_src += files('cmd_session.c', 'cmd_lex.c', 'cmd_exec.c', 'cmd_registry.c', '
                  'cmd_fatigue.c', 'cmd_emit.c', 'cmd_reference.c',
                  'cmd_branch.c', 'cmd_branch_hopf.c', 'cmd_args.c', 'cmd_branch_cycle.c', 'cmd_branch_onset.c',
                  'cmd_plot.c', 'cmd_plot_util.c', 'cmd_plot_run.c', 'cmd_plot_law.c', 'cmd_plot_sweep.c',
-                 'cmd_plot_map.c', 'cmd_plot_branch.c', 'cmd_plot_of.c', 'cmd_plot_axes.c',
+                 'cmd_plot_map.c', 'cmd_plot_branch.c', 'cmd_plot_of.c', 'cmd_plot_axes.c', 'cmd_plot_data.c',
                  'cmd_report.c',
                  'cmd_named.c', 'cmd_compare.c',
                  'cmd_merge.c', 'cmd_basin.c', 'cmd_follow.c', 'cmd_drive.c', 'cmd_fit.c')

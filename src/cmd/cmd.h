@@ -25,23 +25,22 @@
  * another command's result (the last run, a limit cycle), cmd_journal_record
  * (cmd_journal.h) with the slots of what it used.
  *
- * ---- Adding a kind of result (what plot, report and save use) ---------------
+ * ---- Adding a kind of result (what plot, report, save, show results use) ----
  *  1. Its value's struct in cmd_results.h and, in the file of the command
- *     that makes it, its description: const cmd_result_kind cmd_kind_NAME =
- *     {"NAME", sizeof value, max kept side by side, free, the figures drawn
- *     from it, its part of the report, the words that replay a partial one}.
+ *     that makes it, its description with designated initializers:
+ *     const cmd_result_kind cmd_kind_NAME = {.name = "NAME", .size = sizeof
+ *     value, .max = kept side by side, .free, .plots (the figures drawn from
+ *     it), .report (its part of the report), .save (the words that replay a
+ *     partial one), .params, .bytes, .describe (show results), .write
+ *     (export ... of NAME), .headline (compare)}; NULL: not done.
  *  2. One entry X(cmd_kind_NAME) in CMD_RESULT_KINDS (cmd_results.h).
- *  3. The command: cmd_result_keep(s, &cmd_kind_NAME, name, &value), then
+ *  3. The command: cmd_result_keep(s, &cmd_kind_NAME, name, &value) (after
+ *     `as NAME`, cmd_take_as and cmd_result_keep_named), then
  *     cmd_result_remember(s, kept, argc, argv, from) for save; readers use
- *     cmd_result_value(s, &cmd_kind_NAME).
- * Before the table (twelve have_* slots) a new kind touched 6 places in 5
- * files: its flag and fields in struct cmd_results, a line in
- * cmd_results_free, the free/copy/clear-callbacks/set-flag sequence in its
- * command, a line in cmd_report.c's report_input, and its slot's name spelled
- * alike in its command and in the plot command's table of what each figure
- * uses.  Now: its struct, its description, one table entry (2 files, the
- * command's own and cmd_results.h); save's slot, the figures' order in a
- * saved script, the report and freeing follow from the description.
+ *     cmd_result_value(s, &cmd_kind_NAME) or cmd_arg_result (by name).
+ * save's slot, the figures' order in a saved script, the report, freeing,
+ * show results, drop, compare, export ... of NAME and maxresults follow from
+ * the description (doc/guide.md section 15).
  *
  * ---- Conventions for a command's run(s, argc, argv) ------------------------------
  *  - Check arguments first (cmd_check_argc, cmd_arg_double, cmd_arg_param,

@@ -34,7 +34,6 @@ int plot_data_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
                             "meas.csv t w1 to meas.png");
   d->file = argv[2];
   d->file_arg = 2;
-  if (cmd_arg_file_in(s, argv, 2)) return -1;
   int i = 3, last_sep = 1;
   d->np = 1;
   d->over = -1;

@@ -164,6 +164,21 @@ static void roff(FILE *f, const char *t, size_t n) {
 
 static void roff_s(FILE *f, const char *t) { roff(f, t, strlen(t)); }
 
+/* A usage line: as roff_s, a line allowed to break after each | (\:), so
+ * that a long list of choices (plot's figure kinds) fits the page. */
+static void roff_usage(FILE *f, const char *t) {
+  for (const char *p = t;;) {
+    const char *bar = strchr(p, '|');
+    if (!bar) {
+      roff_s(f, p); /* a piece after | starts with a word, never a . */
+      return;
+    }
+    roff(f, p, (size_t)(bar - p) + 1);
+    fputs("\\:", f);
+    p = bar + 1;
+  }
+}
+
 /* Whether the n bytes at p hold three blanks in a row (columns of a table). */
 static int has_gap(const char *p, size_t n) {
   for (size_t i = 0; i + 2 < n; i++)
@@ -261,7 +276,7 @@ static void write_man(FILE *f, const cmd_prog_opt *popts) {
       const char *ex;
       split_help(c->help, &n, &ex);
       fputs(".TP\n.B ", f);
-      roff_s(f, c->usage);
+      roff_usage(f, c->usage);
       fputc('\n', f);
       roff_s(f, c->summary);
       fputs(".\n.RS\n", f);

@@ -26,6 +26,8 @@ PREFIX = {
     "run": ["1"],
     "plot time": ["w1", "to", "a.png"],
     "plot phase": ["w1", "w2", "to", "a.png"],
+    "plot data": ["m.csv", "t", "w1", "to", "a.png"],
+    "export": ["a.csv"],
 }
 # Where the words that let the parser reach the options differ from those
 # after which completion offers them (fit law's `to FILE` is required).
@@ -101,7 +103,7 @@ for want in ["limitcycle", "characteristic", "equilibria", "sweep", "fatigue", "
 
 # ---- limitcycle (issue 25 item 11) ------------------------------------------------
 rc, cands, err = run("--complete", "limitcycle")
-eq(sorted(cands.split()), sorted(["until", "from", "section", "wheel", "level", "tol", "to"]),
+eq(sorted(cands.split()), sorted(["until", "from", "section", "wheel", "level", "tol", "as", "to"]),
    "limitcycle <Tab>: the options it takes, not settle")
 rc, helptext, err = ev("help limitcycle")
 check(not re.search(r"\bsettle\b", helptext), "help limitcycle: no settle option")

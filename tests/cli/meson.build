@@ -2,7 +2,8 @@
 # standard library; they find the program through SS_EXE (tests/meson.build).
 py = find_program('python3')
 foreach t : ['errors', 'scripts', 'golden', 'pty', 'plot', 'analysis', 'usability', 'branch', 'laws',
-           'merge', 'basin', 'save', 'drive', 'fit', 'options', 'reference', 'files', 'width']
+           'merge', 'basin', 'save', 'drive', 'fit', 'options', 'reference', 'files', 'width',
+           'results']
   test('cli_' + t, py, args : [files('test_' + t + '.py')],
        suite : 'cli', env : test_env, timeout : t == 'basin' ? 180 : 60,
        workdir : meson.current_source_dir())

@@ -357,7 +357,7 @@ static const cmd_def cmds[] = {
      "last run stays when it is the run dropped.  show results lists what is kept,\n"
      "with the memory each holds; set maxresults N bounds how many are named.\n"
      "Example:\n"
-     "  drop base soft\n",
+     "  run 1 as base; set Km -8000; run 1 as soft; drop base soft\n",
      cmd_drop, NULL, CMD_ARG_NONE, drop_syntax},
     {"compare", "compare A B", "two results' headline numbers side by side",
      "Prints the headline numbers of the named results A and B (runs, limit cycles)\n"
@@ -368,7 +368,7 @@ static const cmd_def cmds[] = {
      "free multipliers' moduli and the stick fractions.  Above the table the\n"
      "parameters in which A and B differ.\n"
      "Example:\n"
-     "  run 10 as base; set Km -8000; run 10 as soft; compare base soft\n",
+     "  run 2 as base; set Km -8000; run 2 as soft; compare base soft\n",
      cmd_compare, NULL, CMD_ARG_NONE, cmd_compare_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

@@ -128,8 +128,8 @@ for method in ["radau", "bdf"]:
 
 # run T stop T1 itself: checked like any argument
 for cmd, want in [("run 1 stop 2", "run: stop T1 = 2 s: expected a time after 0 and before T = 1 s"),
-                  ("run 1 stop", "run: stop needs a time T1 (s); usage: run T [stop T1]"),
-                  ("run 1 halt 0.5", "run: unexpected argument 'halt'; usage: run T [stop T1]")]:
+                  ("run 1 stop", "run: stop needs a time T1 (s); usage: run T [stop T1] [as NAME]"),
+                  ("run 1 halt 0.5", "run: unexpected 'halt': accepted stop, as; usage: run T [stop T1] [as NAME]")]:
     rc, out, err = ev(cmd)
     eq((rc, err.splitlines()[0]), (1, "-e:1: " + want), cmd)
 rc, out, err = ev("run 0.5 stop 0.2; show run")

@@ -231,21 +231,21 @@ static void test_complete(void) {
   c = cands("sweep M0 1 2 3 series w1", &g);
   CHECK(has(c, "w2") && has(c, "threads") && !has(c, "series"), "series list (%s)", c);
   /* plot */
-  expect("plot", "time phase characteristic friction sweep map branch multipliers onset basin list");
+  expect("plot", "time phase characteristic friction sweep map branch multipliers onset basin data list");
   expect("branch", "steady hopf cycle onset");
   expect("branch onset M0 Km -2 -1 2", "in to");
   expect("branch onset M0 Km -2 -1 2 to", "<files>");
   expect("branch cycle M0 1", "from points to");
   expect("plot onset", "to");
-  expect("plot onset to a.png", "size dpi title");
-  expect("plot time w1 to x.png", "size dpi from until title");
-  expect("plot ti w1 to x.png", "size dpi from until title");
+  expect("plot onset to a.png", "size dpi title xrange yrange grid xlabel ylabel legend");
+  expect("plot time w1 to x.png", "size dpi from until title xrange yrange grid xlabel ylabel legend");
+  expect("plot ti w1 to x.png", "size dpi from until title xrange yrange grid xlabel ylabel legend");
   expect("plot time w1 to", "<files>");
   c = cands("plot time w1", &g);
   CHECK(has(c, "w2") && has(c, "to") && !has(c, "size"), "plot time w1: series or to (%s)", c);
   expect("plot characteristic", "to");
-  expect("plot characteristic to a.png", "size dpi range title");
-  expect("plot map to a.png", "sigma size dpi title");
+  expect("plot characteristic to a.png", "size dpi range title xrange yrange grid xlabel ylabel legend");
+  expect("plot map to a.png", "sigma size dpi title xrange yrange grid xlabel ylabel legend");
   c = cands("plot phase w1", &g);
   CHECK(has(c, "w2") && !has(c, "to"), "plot phase X: Y next (%s)", c);
   expect("plot phase w1 w2", "to");
@@ -262,7 +262,7 @@ static void test_complete(void) {
   expect("equilibria to", "<files>");
   expect("characteristic", "paper exact setmotor to");
   expect("characteristic paper", "exact setmotor to");
-  expect("limitcycle", "until from section wheel level tol to");
+  expect("limitcycle", "until from section wheel level tol as to");
   /* branch steady offers only the parameters it continues in (issue 25 item 12) */
   c = cands("branch steady", &g);
   CHECK(has(c, "M0") && has(c, "Km") && !has(c, "dt") && !has(c, "w1_0") && !has(c, "friction"),

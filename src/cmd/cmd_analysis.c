@@ -96,7 +96,7 @@ static const cmd_def cmds[] = {
     {"sweep",
      "sweep PARAM FROM TO N [PARAM2 FROM2 TO2 N2 | follow [up|down|both]] [transient T [settle "
      "TS]] [series S...] [peaks S [returns K]] [threads K] [shard K/N] [points LIST] "
-     "[boundary TOL] [track largest|least|most] [to FILE]",
+     "[boundary TOL] [track largest|least|most] [as NAME] [to FILE]",
      "equilibria and stability over a parameter range or a 2-D map",
      "Computes the equilibria and their stability at N points from FROM to TO (the\n"
      "parameter's unit, evenly spaced, both ends included; N = 1 computes FROM only).\n"

@@ -29,7 +29,8 @@ void ana_print_sweep(cmd_session *s, const ss_sweep_spec *sp, const ss_sweep_res
  * sweep, plot map and report, with the first boundaries of T (cmd_sweep.c;
  * merge keeps its whole grid so).  NULL when out of memory (r freed). */
 const cmd_result *ana_keep_sweep(struct cmd_session *s, const ss_sweep_spec *sp,
-                                ss_sweep_result *r, const ss_sweep_found *T);
+                                ss_sweep_result *r, const ss_sweep_found *T,
+                                const char *name);
 
 
 #endif

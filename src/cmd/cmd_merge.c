@@ -308,7 +308,7 @@ static int cmd_merge(cmd_session *s, int argc, char **argv) {
   }
   print_summary(s, &m, command, do_bound, &t, eb.msg);
   if (of.path && !s->quiet && !cmd_is_stdout(of.path)) fprintf(s->out, "wrote %s\n", of.path);
-  const cmd_result *kept = ana_keep_sweep(s, &m.sp, &m.r, &t); /* the whole grid moves to the session */
+  const cmd_result *kept = ana_keep_sweep(s, &m.sp, &m.r, &t, NULL); /* the whole grid moves to the session */
   memset(&m.r, 0, sizeof m.r);
   if (kept) cmd_result_remember(s, kept, argc, argv, NULL);
 out:

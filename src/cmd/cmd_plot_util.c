@@ -57,7 +57,7 @@ static void remember_figure(cmd_session *s, const char *kind, int argc, char **a
                             const plot_opts *o) {
   const char *path = o->path;
   const char *from[32];
-  char names[32][40], of[8][96];
+  char names[32][96], of[8][96];
   int n = 0;
   if (o->nof) { /* plot ... of A B: made from those */
     int m = plot_of_slots(s, o, of, 8);
@@ -69,7 +69,9 @@ static void remember_figure(cmd_session *s, const char *kind, int argc, char **a
     const cmd_result_kind *k = cmd_result_kind_at(i);
     for (const char *const *p = k->plots; p && *p; p++)
       if (strcmp(*p, kind) == 0) {
-        snprintf(names[n], sizeof names[n], "%s%s", k->name, k->max > 1 ? " *" : "");
+        const cmd_result *last = k->max > 1 ? NULL : cmd_result_last(s, k);
+        if (last) cmd_result_slot(last, names[n], sizeof names[n]); /* the one it drew */
+        else snprintf(names[n], sizeof names[n], "%s%s", k->name, k->max > 1 ? " *" : "");
         from[n] = names[n];
         n++;
         break;

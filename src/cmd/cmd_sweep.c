@@ -20,7 +20,7 @@
 static const char *const follow_choices[] = {"up", "down", "both", NULL}; /* src/cmd/cmd_basin.c */
 /* sweep's options (the parser below, its messages and completion). */
 enum { SO_TRANSIENT, SO_SETTLE, SO_SERIES, SO_PEAKS, SO_RETURNS, SO_THREADS, SO_SHARD,
-       SO_BOUNDARY, SO_TRACK, SO_TO, SO_FOLLOW, SO_POINTS, SO_N };
+       SO_BOUNDARY, SO_TRACK, SO_AS, SO_TO, SO_FOLLOW, SO_POINTS, SO_N };
 const cmd_opt ana_sweep_opts[SO_N + 1] = {
     [SO_TRANSIENT] = {"transient", "num", NULL, "T",
                       "also runs a T s transient per point (follow: the transient of each "
@@ -54,6 +54,9 @@ const cmd_opt ana_sweep_opts[SO_N + 1] = {
     [SO_TRACK] = {"track", "choice", ss_sweep_track_names, NULL,
                   "the state each point reports: the sliding state of largest slip (the "
                   "default), the least or the most stable", NULL, 0, 0, 0},
+    [SO_AS] = {"as", "text", NULL, "NAME",
+               "keeps the sweep under NAME until drop NAME (show results; plot sweep of NAME...)",
+               NULL, 0, 0, 0},
     [SO_TO] = CMD_OPT_TO(
         ".csv: one row per point (index, values, done, n_eq, n_stable, kind, branch, s [m/s], "
         "sigma [1/s], freq [Hz], verdict, series min/max, stick1, stick2, period [s], "
@@ -160,6 +163,7 @@ typedef struct sweep_args {
   long threads, shard_k, shard_n;
   int have_peaks, have_returns; /* the words' indices, 0: not given */
   int points_i;          /* the word of points LIST, 0 none */
+  const char *name; /* as NAME */
 } sweep_args;
 
 /* PARAM FROM TO N at word i into the spec (pass 0 the first, 1 the second). */
@@ -229,6 +233,7 @@ static int sweep_option(cmd_session *s, int argc, char **argv, int i, int opt, s
     int n = cmd_take_to(s, argc, argv, i, &a->of);
     return n < 0 ? -1 : i + n - 1;
   }
+  if (opt == SO_AS) return cmd_take_as(s, argc, argv, i, &cmd_kind_sweep, &a->name) < 0 ? -1 : i + 1;
   if (opt == SO_TRACK) {
     if (opt_choice(s, argc, argv, i, "largest, least or most", ss_sweep_track_names, ", ", ", ", &k))
       return -1;
@@ -381,7 +386,7 @@ static size_t print_failed(cmd_session *s, const ss_sweep_spec *sp, const ss_swe
 }
 
 const cmd_result *ana_keep_sweep(cmd_session *s, const ss_sweep_spec *sp,
-                                ss_sweep_result *r, const ss_sweep_found *T) {
+                                ss_sweep_result *r, const ss_sweep_found *T, const char *name) {
   cmd_res_sweep v;
   memset(&v, 0, sizeof v);
   v.spec = *sp;
@@ -392,7 +397,8 @@ const cmd_result *ana_keep_sweep(cmd_session *s, const ss_sweep_spec *sp,
   v.nbound = T->nb < CMD_RES_BOUNDS ? T->nb : CMD_RES_BOUNDS;
   if (v.nbound) memcpy(v.bound, T->b, sizeof T->b[0] * (size_t)v.nbound);
   v.nbound_found = T->nb;
-  return cmd_result_keep(s, &cmd_kind_sweep, NULL, &v);
+  return name ? cmd_result_keep_named(s, &cmd_kind_sweep, name, &v)
+              : cmd_result_keep(s, &cmd_kind_sweep, NULL, &v);
 }
 
 static void print_sweep_title(cmd_session *s, const ss_sweep_spec *sp, const ss_sweep_result *r) {
@@ -480,7 +486,7 @@ int cmd_sweep(cmd_session *s, int argc, char **argv) {
   ss_sweep_spec sp;
   ss_sweep_spec_default(&sp);
   sp.base = s->p;
-  sweep_args a = {{1, -1}, {0}, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0, 0};
+  sweep_args a = {{1, -1}, {0}, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0, 0, NULL};
   unsigned char *mask = NULL;
   if (sweep_parse(s, argc, argv, &sp, &a) || sweep_check(s, argv, &sp, &a, &mask)) {
     free(mask);
@@ -508,7 +514,7 @@ int cmd_sweep(cmd_session *s, int argc, char **argv) {
   }
   ss_sweep_fill_pending(&sp, &r); /* points not computed (Ctrl-C) */
   sp.stop = NULL;
-  if (!ana_keep_sweep(s, &sp, &r, &T)) {
+  if (!ana_keep_sweep(s, &sp, &r, &T, a.name)) {
     ss_sweep_found_free(&T);
     return cmd_fail(s, -1, "out of memory");
   }
@@ -520,6 +526,48 @@ int cmd_sweep(cmd_session *s, int argc, char **argv) {
 /* ---- The result it keeps (cmd_results.h) -------------------------------------- */
 
 static void sweep_free(void *value) { ss_sweep_result_free(&((cmd_res_sweep *)value)->r); }
+
+static const ss_params *sweep_params(const void *value) {
+  return &((const cmd_res_sweep *)value)->spec.base;
+}
+
+static size_t sweep_bytes(const void *value) {
+  const cmd_res_sweep *v = value;
+  size_t b = sizeof *v + v->r.count * sizeof v->r.pts[0];
+  for (size_t i = 0; i < v->r.count; i++)
+    if (v->r.pts[i].msg_full) b += strlen(v->r.pts[i].msg_full) + 1;
+  return b;
+}
+
+static void sweep_describe(const void *value, ss_sbuf *sb) {
+  const cmd_res_sweep *v = value;
+  const ss_sweep_spec *sp = &v->spec;
+  ss_sb_printf(sb, "sweep of %s %g..%g (%d)", sp->p1->name, sp->from1, sp->to1, sp->n1);
+  if (sp->p2) ss_sb_printf(sb, " x %s %g..%g (%d)", sp->p2->name, sp->from2, sp->to2, sp->n2);
+  if (v->r.partial) ss_sb_printf(sb, ", partial");
+}
+
+/* The boundaries found, the range of sigma, the transients' extremes. */
+static void sweep_headline(const void *value, cmd_headline *h) {
+  const cmd_res_sweep *v = value;
+  const ss_sweep_spec *sp = &v->spec;
+  cmd_headline_add(h, "points computed", "", (double)v->r.done);
+  cmd_headline_add(h, "stability boundaries", "", v->nbound_found);
+  for (int i = 0; i < v->nbound && i < 4; i++) {
+    char nm[48];
+    snprintf(nm, sizeof nm, "boundary %d %s", i + 1, sp->p1->name);
+    cmd_headline_add(h, nm, sp->p1->unit, v->bound[i].x);
+  }
+  double lo = NAN, hi = NAN;
+  for (size_t i = 0; i < v->r.count; i++) {
+    double x = v->r.pts[i].sigma;
+    if (!v->r.pts[i].done || x != x) continue;
+    if (!(x >= lo)) lo = x;
+    if (!(x <= hi)) hi = x;
+  }
+  cmd_headline_add(h, "sigma min", "1/s", lo);
+  cmd_headline_add(h, "sigma max", "1/s", hi);
+}
 
 static void sweep_report_part(const cmd_result *r, cmd_report_parts *rp) {
   const cmd_res_sweep *v = r->value;
@@ -542,5 +590,6 @@ static int sweep_save(const void *value, char *words, size_t size) {
 static const char *const sweep_plots[] = {"sweep", "map", NULL};
 const cmd_result_kind cmd_kind_sweep = {
     .name = "sweep", .size = sizeof(cmd_res_sweep), .max = 1, .free = sweep_free,
-    .plots = sweep_plots, .report = sweep_report_part,
-    .save = sweep_save};
+    .plots = sweep_plots, .report = sweep_report_part, .save = sweep_save,
+    .params = sweep_params, .bytes = sweep_bytes, .describe = sweep_describe,
+    .headline = sweep_headline};

@@ -369,6 +369,20 @@ ss_figure *ss_compose_time_runs(const ss_compose_run *runs, int nruns, const ss_
  * window thin, its last fifth thick, in its colour, its start marked. */
 ss_figure *ss_compose_phase_runs(const ss_compose_run *runs, int nruns, const ss_compose_opts *o,
                                  char **caption, ss_error *err);
+/* Several one-parameter sweeps over the same parameter (plot sweep of A B):
+ * each its spec, result, boundaries, name, legend label (plain text, valid
+ * markup) and the index kept of the series drawn above among the series it
+ * kept (-1: none, no attractor drawn for it). */
+typedef struct ss_compose_sweep_in {
+  const ss_sweep_spec *sp;
+  const ss_sweep_result *r;
+  const ss_boundary *bound;
+  int nbound;
+  const char *name, *label;
+  int kept;
+} ss_compose_sweep_in;
+ss_figure *ss_compose_sweeps(const ss_compose_sweep_in *in, int n, const ss_compose_opts *o,
+                             char **caption, ss_error *err);
 /* A one-parameter sweep sp/sw (plot sweep): above, series si (NULL: w1) at
  * the tracked equilibrium, solid where stable, dashed where not, split where
  * the stability changes (at a boundary of bound[0..nbound-1] over sp->p1

@@ -101,15 +101,18 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, PLOT_AXES_OPTS, CM
     "  plot friction to FILE     the law tau(s), s in m/s, with its odd extension and\n"      \
     "      the jump at s = 0 (default -0.5 to 2 m/s; `range -0.01 0.1` to see the\n"         \
     "      rise).  Fig 4.\n")                                                                 \
-  K("sweep", NULL, "usage: plot sweep to FILE [series NAME]", plot_sweep,                     \
-    "plot sweep to FILE [series NAME] [size WxH] [dpi D] [title TEXT]", "=to file",           \
-    sweep_fig_opts,                                                                           \
+  K("sweep", plot_sweep_args, NULL, plot_sweep,                                               \
+    "plot sweep [of NAME...] to FILE [series NAME] [size WxH] [dpi D] [title TEXT]",          \
+    "=to file", sweep_fig_opts,                                                               \
     "  plot sweep to FILE [series NAME]   the last 1-D sweep: NAME (default an orbit\n"      \
     "      diagram's S, else the first series the sweep kept, else w1) at the tracked\n"     \
     "      equilibrium, solid where stable and dashed where not, with the attractor's\n"     \
     "      min/max when the sweep ran transients, or an orbit diagram's maxima as\n"         \
     "      points (sweep ... peaks S); below it sigma, the largest real part;\n"             \
-    "      boundaries as lines.\n")                                                          \
+    "      boundaries as lines.\n"                                                           \
+    "      plot sweep of A B ... draws the named sweeps (sweep ... as NAME) of one\n"         \
+    "      parameter side by side, each in its colour: sigma, and above it the\n"            \
+    "      attractor's max and min when they ran transients.\n")                             \
   K("map", NULL, "usage: plot map to FILE [sigma]", plot_map,                                 \
     "plot map to FILE [sigma] [size WxH] [dpi D] [title TEXT]", "=to file", map_opts,         \
     "  plot map to FILE [sigma]  the last two-parameter sweep as a stability map, or\n"       \

@@ -16,16 +16,18 @@ static const ss_run *result_run(const cmd_result *r) {
   return NULL;
 }
 
-int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o) {
+/* `of NAME...` of results of kind k (NULL: runs and limit cycles). */
+static int of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o,
+                   const cmd_result_kind *k) {
   int first = i + 1;
   o->of_arg = first;
   o->nof = 0;
   for (i = first; i < argc && strcmp(argv[i], "to") != 0; i++) {
     if (o->nof == SS_COMPOSE_MAX_RUNS)
       return -cmd_fail(s, i, "at most %d results in one figure", SS_COMPOSE_MAX_RUNS);
-    const cmd_result *r = cmd_arg_result(s, argv, i, NULL);
+    const cmd_result *r = cmd_arg_result(s, argv, i, k);
     if (!r) return -1;
-    if (!result_run(r))
+    if (!k && !result_run(r))
       return -cmd_fail(s, i, "'%s' is a %s: plot %s draws runs (run T as NAME) and limit cycles "
                              "(limitcycle as NAME)", argv[i], r->kind->name, argv[1]);
     for (int k = 0; k < o->nof; k++)
@@ -37,6 +39,58 @@ int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o) {
     return -cmd_fail(s, first < argc ? first : -1,
                      "missing the NAMEs of results after 'of' (show results lists them)");
   return i;
+}
+
+int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o) {
+  return of_args(s, argc, argv, i, o, NULL);
+}
+
+int plot_sweep_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
+  if (argc > 2 && strcmp(argv[2], "of") == 0) return of_args(s, argc, argv, 2, o, &cmd_kind_sweep);
+  if (argc > 2 && strcmp(argv[2], "to") != 0)
+    return -cmd_fail(s, 2, "usage: plot sweep [of NAME...] to FILE [series NAME]");
+  return 2;
+}
+
+ss_figure *plot_of_sweeps(cmd_session *s, const plot_opts *o, plot_job *j) {
+  ss_compose_sweep_in in[SS_COMPOSE_MAX_RUNS];
+  const ss_params *ps[SS_COMPOSE_MAX_RUNS] = {0};
+  ss_sbuf lab[SS_COMPOSE_MAX_RUNS];
+  int n = o->nof;
+  const ss_series_info *si = o->series ? ss_series_find(o->series) : NULL;
+  for (int i = 0; i < n; i++) {
+    const cmd_result *r = cmd_result_find(s, o->of[i]);
+    const cmd_res_sweep *v = r->value;
+    if (v->spec.p2)
+      return PLOT_FAIL(s, o->of_arg + i, "'%s' is a map over %s and %s: plot map draws one",
+                       o->of[i], v->spec.p1->name, v->spec.p2->name);
+    if (i && v->spec.p1 != in[0].sp->p1)
+      return PLOT_FAIL(s, o->of_arg + i, "'%s' sweeps %s, '%s' %s: side by side they sweep one "
+                       "parameter", o->of[i], v->spec.p1->name, o->of[0], in[0].sp->p1->name);
+    int kept = -1;
+    for (int k = 0; v->spec.transient && k < v->spec.nseries; k++)
+      if (si ? v->spec.series[k] == si : k == 0) kept = k;
+    if (si && kept < 0 && v->spec.transient)
+      return PLOT_FAIL(s, o->series_arg, "'%s' kept no attractor of %s", o->of[i], o->series);
+    if (kept >= 0 && i && in[0].kept >= 0 &&
+        v->spec.series[kept] != in[0].sp->series[in[0].kept])
+      return PLOT_FAIL(s, o->of_arg + i, "'%s' kept the attractor of %s first, '%s' of %s: name "
+                       "one with series NAME", o->of[i], v->spec.series[kept]->name, o->of[0],
+                       in[0].sp->series[in[0].kept]->name);
+    in[i] = (ss_compose_sweep_in){&v->spec, &v->r, v->bound, v->nbound, o->of[i], NULL, kept};
+    ps[i] = &v->spec.base;
+  }
+  const ss_param_info *d[6];
+  int nd = cmd_params_differ(ps, n, d, 6);
+  for (int i = 0; i < n; i++) {
+    lab[i] = (ss_sbuf)SS_SBUF_INIT;
+    ss_sb_printf(&lab[i], "%s", o->of[i]);
+    if (nd) ss_sb_printf(&lab[i], ": "), cmd_params_text(ps[i], d, nd, &lab[i]);
+    in[i].label = ss_sb_str(&lab[i]);
+  }
+  ss_figure *fig = ss_compose_sweeps(in, n, &j->co, &j->cap, &j->e);
+  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  return fig;
 }
 
 int plot_of_slots(cmd_session *s, const plot_opts *o, char slot[][96], int max) {

@@ -62,6 +62,7 @@ int plot_need_sweep(cmd_session *s, int two_d) {
 }
 
 ss_figure *plot_sweep(cmd_session *s, const plot_opts *o, plot_job *j) {
+  if (o->nof) return plot_of_sweeps(s, o, j);
   const cmd_result *fr = cmd_result_last(s, &cmd_kind_follow);
   const cmd_result *sr = cmd_result_last(s, &cmd_kind_sweep);
   if (fr && (!sr || fr->serial > sr->serial)) {

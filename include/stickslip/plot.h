@@ -425,6 +425,14 @@ ss_figure *ss_compose_branch(const ss_cycle_branch *b, const char *cycle_label,
 ss_figure *ss_compose_multipliers(const ss_orbit *orb, const ss_cycle_branch *b, const char *label,
                                   const ss_params *p, const ss_compose_opts *o, char **caption,
                                   ss_error *err);
+/* Several branches of cycles in the same parameter (plot branch of A B): the
+ * max and min of w1 on each cycle, solid stable, dashed not, and below the
+ * largest free multiplier's modulus; branch i in ss_compose_run_color(i),
+ * named name[i] in the title and label[i] (plain text, valid markup) in the
+ * legend. */
+ss_figure *ss_compose_branches(const ss_cycle_branch *const *b, const char *const *name,
+                               const char *const *label, int n, const ss_compose_opts *o,
+                               char **caption, ss_error *err);
 /* The onset of stick-slip O (plot onset; parameters p): the Hopf point (as
  * the continued curve hopf when not NULL), the lowest stable cycle, the
  * lowest sticking one, the fold of cycles, the hysteresis band and, when

@@ -194,6 +194,9 @@ static const cmd_opt cycle_opts[] = {
      "computed for the current parameters)", NULL, 0, 0, 0},
     {"points", "whole", NULL, "N", "the most points of the branch (default 400)", NULL,
      CMD_IN(2, 10000)},
+    {"as", "text", NULL, "NAME",
+     "keeps the branch under NAME until drop NAME (show results; plot branch of NAME...)", NULL,
+     0, 0, 0},
     CMD_OPT_TO(".csv: every point of the branch; .json: everything, with the special points"),
     CMD_OPT_END};
 static const cmd_opt onset_opts[] = {
@@ -210,7 +213,8 @@ static const cmd_syntax branch_syntax[] = {{"steady", "bparam num num", NULL, st
 static const cmd_def cmds[] = {
     {"branch",
      "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
-     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [points N] [to FILE] | "
+     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [points N] [as NAME] "
+     "[to FILE] | "
      "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]  (FILE: .csv or .json)",
      "continuation: steady states (folds, Hopf points) in one or two parameters, cycles, "
      "the onset of stick-slip",

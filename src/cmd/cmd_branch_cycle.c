@@ -75,7 +75,8 @@ static int hopf_start(cmd_session *s, const ss_param_info *pi, ss_params *q, ss_
 
 /* PARAM TO [from LABEL|hopf] [points N] [to FILE] from word first. */
 static int parse_cycle(cmd_session *s, int argc, char **argv, int first, const ss_param_info **pi,
-                       double *to, const char **label, ss_cycle_branch_opts *o, out_file *of) {
+                       double *to, const char **label, ss_cycle_branch_opts *o, out_file *of,
+                       const char **name) {
   if (argc < first + 2)
     return cmd_fail(s, -1, "missing PARAM TO: e.g. branch cycle M0 14500 (from the last limit "
                            "cycle)");
@@ -99,6 +100,9 @@ static int parse_cycle(cmd_session *s, int argc, char **argv, int first, const s
       int n = cmd_take_to(s, argc, argv, i, of);
       if (n < 0) return CMD_ERR;
       i += n - 1;
+    } else if (strcmp(argv[i], "as") == 0) {
+      if (cmd_take_as(s, argc, argv, i, &cmd_kind_branch_cycle, name) < 0) return CMD_ERR;
+      i++;
     } else {
       char u[160];
       return cmd_fail(s, i, "unexpected '%s'; usage: %s", argv[i], cmd_sub_usage(s, "cycle", u, sizeof u));
@@ -137,11 +141,11 @@ static void print_cycle_branch(cmd_session *s, const ss_cycle_branch *b) {
 int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
   const ss_param_info *pi = NULL;
   double to = NAN;
-  const char *label = NULL;
+  const char *label = NULL, *name = NULL;
   out_file of = {0};
   ss_cycle_branch_opts o;
   ss_cycle_branch_opts_default(&o);
-  if (parse_cycle(s, argc, argv, first, &pi, &to, &label, &o, &of)) return CMD_ERR;
+  if (parse_cycle(s, argc, argv, first, &pi, &to, &label, &o, &of, &name)) return CMD_ERR;
   const cmd_result *k = find_cycle(s, label);
   const cmd_res_cycle *kc = k ? k->value : NULL;
   int hopf = !k && label && strcmp(label, "hopf") == 0;
@@ -195,7 +199,8 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
   /* kept for plot branch (replacing the last one) */
   cmd_res_branch_cycle v = {.p = *p, .b = b};
   snprintf(v.label, sizeof v.label, "%s", slabel);
-  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_branch_cycle, NULL, &v);
+  const cmd_result *kept = name ? cmd_result_keep_named(s, &cmd_kind_branch_cycle, name, &v)
+                                : cmd_result_keep(s, &cmd_kind_branch_cycle, NULL, &v);
   if (!kept) return cmd_fail(s, -1, "out of memory");
   if (hopf && rc == SS_OK) cmd_result_remember(s, kept, argc, argv, NULL);
   else if (hopf) cmd_result_remember_stopped(s, kept, argc, argv, NULL);
@@ -220,7 +225,22 @@ static int cbranch_save(const void *value, char *words, size_t size) {
   return 1;
 }
 
+static const ss_params *cbranch_params(const void *value) {
+  return &((const cmd_res_branch_cycle *)value)->p;
+}
+
+static size_t cbranch_bytes(const void *value) {
+  const cmd_res_branch_cycle *v = value;
+  return sizeof *v + v->b.n * sizeof v->b.pt[0];
+}
+
+static void cbranch_describe(const void *value, ss_sbuf *sb) {
+  const cmd_res_branch_cycle *v = value;
+  ss_sb_printf(sb, "cycles in %s from %s, %zu points", v->b.param->name, v->label, v->b.n);
+}
+
 static const char *const cbranch_plots[] = {"branch", NULL};
 const cmd_result_kind cmd_kind_branch_cycle = {
     .name = "branch-cycle", .size = sizeof(cmd_res_branch_cycle), .max = 1, .free = cbranch_free,
+    .params = cbranch_params, .bytes = cbranch_bytes, .describe = cbranch_describe,
     .plots = cbranch_plots, .save = cbranch_save};

@@ -117,14 +117,16 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, PLOT_AXES_OPTS, CM
     "plot map to FILE [sigma] [size WxH] [dpi D] [title TEXT]", "=to file", map_opts,         \
     "  plot map to FILE [sigma]  the last two-parameter sweep as a stability map, or\n"       \
     "      with `sigma` the growth rate as a heatmap with sigma = 0 marked.\n")               \
-  K("branch", NULL, "usage: plot branch to FILE", plot_branch,                                \
-    "plot branch to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,           \
+  K("branch", plot_branch_args, NULL, plot_branch,                                            \
+    "plot branch [of NAME...] to FILE [size WxH] [dpi D] [title TEXT]", "=to file",           \
+    branch_opts,                                                                              \
     "  plot branch to FILE       the bifurcation diagram: the last branch of cycles\n"        \
     "      (branch cycle; max and min of w1 on each cycle) with the last steady\n"           \
     "      branch in the same parameter (branch steady; the wheel rate), solid\n"            \
     "      stable, dashed unstable, switching at the located points; H, LP, NS, LPC,\n"      \
     "      PD, BP and the event changes marked; below, the largest free Floquet\n"          \
-    "      multiplier.\n")                                                                    \
+    "      multiplier.  plot branch of A B ... draws named branches of cycles (branch\n"     \
+    "      cycle ... as NAME) in one parameter side by side, each in its colour.\n")         \
   K("multipliers", NULL, "usage: plot multipliers to FILE", plot_multipliers,                 \
     "plot multipliers to FILE [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,      \
     "  plot multipliers to FILE  the Floquet multipliers in the complex plane with\n"       \

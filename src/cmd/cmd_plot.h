@@ -152,6 +152,9 @@ int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o);
 /* plot sweep's words: [of NAME...] (named sweeps); and its figure of them. */
 int plot_sweep_args(cmd_session *s, int argc, char **argv, plot_opts *o);
 ss_figure *plot_of_sweeps(cmd_session *s, const plot_opts *o, plot_job *j);
+/* plot branch's words: [of NAME...] (named branches of cycles); their figure. */
+int plot_branch_args(cmd_session *s, int argc, char **argv, plot_opts *o);
+ss_figure *plot_of_branches(cmd_session *s, const plot_opts *o, plot_job *j);
 /* plot time / plot phase (phase 1) of the named results o->of (cmd_plot_of.c). */
 ss_figure *plot_of(cmd_session *s, const plot_opts *o, plot_job *j, int phase);
 /* The journal's slots of the results o->of ("run base"), for save: n of them

@@ -14,7 +14,7 @@ static int same_case(const ss_params *a, const ss_params *b, const ss_param_info
 
 
 ss_figure *plot_branch(cmd_session *s, const plot_opts *o, plot_job *j) {
-  (void)o;
+  if (o->nof) return plot_of_branches(s, o, j);
   const cmd_res_branch_cycle *cb = cmd_result_value(s, &cmd_kind_branch_cycle);
   const cmd_res_branch_steady *sb = cmd_result_value(s, &cmd_kind_branch_steady);
   int hc = cb && cb->b.n >= 2;

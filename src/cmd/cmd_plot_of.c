@@ -93,6 +93,46 @@ ss_figure *plot_of_sweeps(cmd_session *s, const plot_opts *o, plot_job *j) {
   return fig;
 }
 
+int plot_branch_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
+  if (argc > 2 && strcmp(argv[2], "of") == 0)
+    return of_args(s, argc, argv, 2, o, &cmd_kind_branch_cycle);
+  if (argc > 2 && strcmp(argv[2], "to") != 0)
+    return -cmd_fail(s, 2, "usage: plot branch [of NAME...] to FILE");
+  return 2;
+}
+
+ss_figure *plot_of_branches(cmd_session *s, const plot_opts *o, plot_job *j) {
+  const ss_cycle_branch *b[SS_COMPOSE_MAX_RUNS];
+  const ss_params *ps[SS_COMPOSE_MAX_RUNS] = {0};
+  const char *name[SS_COMPOSE_MAX_RUNS], *label[SS_COMPOSE_MAX_RUNS];
+  ss_sbuf lab[SS_COMPOSE_MAX_RUNS];
+  int n = o->nof;
+  for (int i = 0; i < n; i++) {
+    const cmd_res_branch_cycle *v = cmd_result_find(s, o->of[i])->value;
+    if (v->b.n < 2)
+      return PLOT_FAIL(s, o->of_arg + i, "'%s' has fewer than 2 points to draw", o->of[i]);
+    if (i && v->b.param != b[0]->param)
+      return PLOT_FAIL(s, o->of_arg + i, "'%s' is a branch in %s, '%s' in %s: side by side "
+                       "they share one parameter", o->of[i], v->b.param->name, o->of[0],
+                       b[0]->param->name);
+    b[i] = &v->b, ps[i] = &v->p, name[i] = o->of[i];
+  }
+  /* the differing parameters, the continued one left out (its start differs) */
+  const ss_param_info *d[7], *dd[6];
+  int nd = cmd_params_differ(ps, n, d, 7), m = 0;
+  for (int k = 0; k < nd && m < 6; k++)
+    if (d[k] != b[0]->param) dd[m++] = d[k];
+  for (int i = 0; i < n; i++) {
+    lab[i] = (ss_sbuf)SS_SBUF_INIT;
+    ss_sb_printf(&lab[i], "%s", o->of[i]);
+    if (m) ss_sb_printf(&lab[i], ": "), cmd_params_text(ps[i], dd, m, &lab[i]);
+    label[i] = ss_sb_str(&lab[i]);
+  }
+  ss_figure *fig = ss_compose_branches(b, name, label, n, &j->co, &j->cap, &j->e);
+  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  return fig;
+}
+
 int plot_of_slots(cmd_session *s, const plot_opts *o, char slot[][96], int max) {
   int n = 0;
   for (int i = 0; i < o->nof && n < max; i++) {

@@ -360,12 +360,14 @@ static const cmd_def cmds[] = {
      "  run 1 as base; set Km -8000; run 1 as soft; drop base soft\n",
      cmd_drop, NULL, CMD_ARG_NONE, drop_syntax},
     {"compare", "compare A B", "two results' headline numbers side by side",
-     "Prints the headline numbers of the named results A and B (runs, limit cycles)\n"
+     "Prints the headline numbers of the named results A and B (runs, limit cycles,\n"
+     "sweeps)\n"
      "side by side with their difference B - A and the relative difference: for a\n"
      "run, over its second half (the start's transient left out), the extremes of\n"
      "w1, w2, twist and Mshaft, each wheel's stick fraction and stick phases, and the\n"
      "period from wheel 1's stick entries; for a cycle the period, the extremes, the\n"
-     "free multipliers' moduli and the stick fractions.  Above the table the\n"
+     "free multipliers' moduli and the stick fractions; for a sweep the points\n"
+     "computed, its stability boundaries and the range of sigma.  Above the table the\n"
      "parameters in which A and B differ.\n"
      "Example:\n"
      "  run 2 as base; set Km -8000; run 2 as soft; compare base soft\n",

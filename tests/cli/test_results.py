@@ -139,4 +139,27 @@ check(rc == 1 and "bad.csv:3: 'abc' in column w1 is not a number" in err, f"({er
 rc, out, err = ev("plot data m.csv t zz over time to d.png")
 check(rc == 1 and "unknown series 'zz'" in err, f"over time: the columns name series ({err})")
 
+# ---- sweeps and branches by name ------------------------------------------------
+rc, out, err = ev("sweep M0 14000 20000 13 as a; set Km -8000; sweep M0 14000 20000 13 as b; "
+                  "compare a b; plot sweep of a b to sw.png size 600x400; plot list")
+eq(rc, 0, f"named sweeps ({err})")
+m = re.search(r"^boundary 1 M0\s+Nm\s+(\S+)\s+(\S+)", out, re.M)
+check(m and abs(float(m.group(1)) - 15138.6) < 0.1 and abs(float(m.group(2)) - 14875.6) < 0.1,
+      f"compare a b: the boundaries 15138.6 (Km -10000) and 14875.6 Nm (Km -8000) "
+      f"({m and m.groups()})")
+img = pngimg.read("sw.png")
+check(has(img, BLUE) and has(img, VERM), "plot sweep of a b: a blue, b vermillion")
+check("blue a: Km = -10000 Nms/rad; vermillion b: Km = -8000 Nms/rad" in out, f"({out[-400:]})")
+rc, out, err = ev("sweep M0 14000 20000 5 as a; sweep Km -12000 -8000 5 as b; plot sweep of a b "
+                  "to x.png")
+check(rc == 1 and "side by side they sweep one parameter" in err, f"({err})")
+rc, out, err = ev("run 3; limitcycle; branch cycle M0 15600 points 6 as a; set Km -8000; run 3; "
+                  "limitcycle; branch cycle M0 15600 points 6 as b; show results; "
+                  "plot branch of a b to br.png size 600x400")
+eq(rc, 0, f"named branches ({err})")
+check(re.search(r"^  a\s+branch-cycle\s+cycles in M0 from M0=15300, 6 points", out, re.M),
+      f"show results lists the branch ({out[-600:]})")
+img = pngimg.read("br.png")
+check(has(img, BLUE) and has(img, VERM), "plot branch of a b: both colours")
+
 done("test_results")

@@ -141,7 +141,7 @@ static const cmd_def cmds[] = {
      cmd_sweep, NULL, CMD_ARG_PARAM, sweep_syntax},
     {"fatigue",
      "fatigue [SERIES] [cycle|run|from T0 to T1] [k K] [Sref MPA] [Nref N] [d METRES] "
-     "[bins N] [to FILE.csv|FILE.json]",
+     "[bins N] [as NAME] [to FILE.csv|FILE.json]",
      "rainflow count and Miner damage of the axle torque",
      "Counts the cycles of a torque series (default Mshaft, Nm) by rainflow (ASTM\n"
      "E1049) and sums Miner's damage on an S-N curve N = Nref (Sref/S)^k of the shear\n"

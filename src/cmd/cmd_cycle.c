@@ -342,6 +342,7 @@ static void cycle_free(void *value) {
 
 static void cycle_report(const cmd_result *r, cmd_report_parts *rp) {
   const cmd_res_cycle *c = r->value;
+  if (rp->in->ncycles >= CMD_RES_CYCLES) return; /* named ones beyond: the first kept */
   rp->cycles[rp->in->ncycles] = (ss_report_cycle){r->name, &c->p, &c->orb};
   rp->in->cycles = rp->cycles, rp->in->ncycles++;
 }

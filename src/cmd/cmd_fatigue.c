@@ -13,7 +13,7 @@
 FMT_WRITERS(write_fat, ss_fmt_write_fatigue, ss_fmt_fatigue)
 
 /* fatigue's options (parsing and completion). */
-enum { FO_CYCLE, FO_RUN, FO_FROM, FO_K, FO_SREF, FO_NREF, FO_D, FO_BINS, FO_TO, FO_N };
+enum { FO_CYCLE, FO_RUN, FO_FROM, FO_K, FO_SREF, FO_NREF, FO_D, FO_BINS, FO_AS, FO_TO, FO_N };
 const cmd_opt ana_fatigue_opts[FO_N + 1] = {
     [FO_CYCLE] = {"cycle", "", NULL, NULL,
                   "the window: the last limit cycle, one period counted as periodic, so damage "
@@ -33,6 +33,9 @@ const cmd_opt ana_fatigue_opts[FO_N + 1] = {
               "m", CMD_OPEN(0, 2)},
     [FO_BINS] = {"bins", "whole", NULL, "N", "range bins of the table (default 10)", NULL,
                  CMD_IN(1, 1000)},
+    [FO_AS] = {"as", "text", NULL, "NAME",
+               "keeps the count under NAME until drop NAME (show results; compare A B puts two "
+               "lives side by side)", NULL, 0, 0, 0},
     [FO_TO] = CMD_OPT_TO("also writes the bins (.csv) or everything with every cycle (.json)"),
     [FO_N] = CMD_OPT_END};
 
@@ -45,6 +48,7 @@ typedef struct fat_args {
   ss_sn_curve sn;
   double d_axle;
   out_file of;
+  const char *name; /* as NAME */
 } fat_args;
 
 #define TWICE "the window is given twice; accepted one of cycle, run, from T0 to T1"
@@ -72,6 +76,7 @@ static int fat_option(cmd_session *s, int argc, char **argv, int i, int opt, fat
   const char *w = argv[i];
   ss_sn_curve *sn = &a->sn;
   if (opt == FO_TO) return cmd_take_to(s, argc, argv, i, &a->of);
+  if (opt == FO_AS) return cmd_take_as(s, argc, argv, i, &cmd_kind_fatigue, &a->name);
   double x;
   if (opt_value(s, argc, argv, i, &ana_fatigue_opts[opt], &x)) return -1;
   if (opt == FO_BINS) return a->nbins = (long)x, 2;
@@ -263,7 +268,8 @@ int cmd_fatigue(cmd_session *s, int argc, char **argv) {
   snprintf(v.series, sizeof v.series, "%s", si->name);
   char slot[96] = "run";
   if (window == 1) cmd_result_slot(ci, slot, sizeof slot);
-  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_fatigue, NULL, &v);
+  const cmd_result *kept = a.name ? cmd_result_keep_named(s, &cmd_kind_fatigue, a.name, &v)
+                                  : cmd_result_keep(s, &cmd_kind_fatigue, NULL, &v);
   if (!kept) {
     free(o.edges), free(o.counts), free(o.bdam);
     return cmd_fail(s, -1, "out of memory");
@@ -292,6 +298,32 @@ static void fatigue_report(const cmd_result *r, cmd_report_parts *rp) {
   rp->in->fatigue = &rp->fatigue;
 }
 
+static const ss_params *fatigue_params(const void *value) {
+  return &((const cmd_res_fatigue *)value)->p;
+}
+
+static size_t fatigue_bytes(const void *value) {
+  const cmd_res_fatigue *v = value;
+  return sizeof *v + v->rf.n * sizeof v->rf.c[0];
+}
+
+static void fatigue_describe(const void *value, ss_sbuf *sb) {
+  const cmd_res_fatigue *v = value;
+  ss_sb_printf(sb, "fatigue of %s, %s %g..%g s", v->series, v->periodic ? "cycle" : "run", v->t0,
+               v->t1);
+}
+
+/* The life, the damage rate, the cycles counted and the largest range. */
+static void fatigue_headline(const void *value, cmd_headline *h) {
+  const cmd_res_fatigue *v = value;
+  cmd_headline_add(h, "fatigue life", "h", v->damage.life_h);
+  cmd_headline_add(h, "damage per second", "1/s", v->damage.per_second);
+  cmd_headline_add(h, "cycles counted", "", v->damage.cycles);
+  cmd_headline_add(h, "largest stress range", "MPa", v->damage.S_max / 1e6);
+  cmd_headline_add(h, "window counted", "s", v->damage.duration);
+}
+
 const cmd_result_kind cmd_kind_fatigue = {
     .name = "fatigue", .size = sizeof(cmd_res_fatigue), .max = 1, .free = fatigue_free,
-    .report = fatigue_report};
+    .report = fatigue_report, .params = fatigue_params, .bytes = fatigue_bytes,
+    .describe = fatigue_describe, .headline = fatigue_headline};

@@ -352,7 +352,7 @@ extern const cmd_syntax cmd_compare_syntax[];
 static const cmd_def cmds[] = {
     {"drop", "drop NAME...", "forget named results (show results lists them)",
      "Forgets the results named NAME (run T as NAME, limitcycle as NAME, sweep ... as\n"
-     "NAME, branch ... as NAME) and the memory they hold; save no longer replays\n"
+     "NAME, branch cycle ... as NAME, fatigue ... as NAME) and the memory they hold; save no longer replays\n"
      "them unless a figure or file still written from them needs them.  The session's\n"
      "last run stays when it is the run dropped.  show results lists what is kept,\n"
      "with the memory each holds; set maxresults N bounds how many are named.\n"
@@ -361,13 +361,15 @@ static const cmd_def cmds[] = {
      cmd_drop, NULL, CMD_ARG_NONE, drop_syntax},
     {"compare", "compare A B", "two results' headline numbers side by side",
      "Prints the headline numbers of the named results A and B (runs, limit cycles,\n"
-     "sweeps)\n"
+     "sweeps, fatigue counts)\n"
      "side by side with their difference B - A and the relative difference: for a\n"
      "run, over its second half (the start's transient left out), the extremes of\n"
      "w1, w2, twist and Mshaft, each wheel's stick fraction and stick phases, and the\n"
      "period from wheel 1's stick entries; for a cycle the period, the extremes, the\n"
      "free multipliers' moduli and the stick fractions; for a sweep the points\n"
-     "computed, its stability boundaries and the range of sigma.  Above the table the\n"
+     "computed, its stability boundaries and the range of sigma; for a fatigue count\n"
+     "(fatigue ... as NAME) the life, the damage rate, the cycles and the largest\n"
+     "stress range.  Above the table the\n"
      "parameters in which A and B differ.\n"
      "Example:\n"
      "  run 2 as base; set Km -8000; run 2 as soft; compare base soft\n",

@@ -162,4 +162,15 @@ check(re.search(r"^  a\s+branch-cycle\s+cycles in M0 from M0=15300, 6 points", o
 img = pngimg.read("br.png")
 check(has(img, BLUE) and has(img, VERM), "plot branch of a b: both colours")
 
+# ---- fatigue lives side by side ---------------------------------------------------
+rc, out, err = ev("run 3; limitcycle; fatigue as f1; set Km -8000; run 3; limitcycle; "
+                  "fatigue as f2; compare f1 f2")
+eq(rc, 0, f"named fatigue counts ({err})")
+m = re.search(r"^fatigue life\s+h\s+(\S+)\s+(\S+)", out, re.M)
+life = re.findall(r"life:\s+(\S+) h", out)
+check(m and len(life) == 2 and abs(float(m.group(1)) - float(life[0])) < 1e-3 * float(life[0])
+      and abs(float(m.group(2)) - float(life[1])) < 1e-3 * float(life[1]),
+      f"compare f1 f2: the lives fatigue printed ({life}, {m and m.groups()})")
+check(m and abs(float(m.group(1)) - 8569) < 1, f"the paper's cycle: 8569 h ({m and m.group(1)})")
+
 done("test_results")

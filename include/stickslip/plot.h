@@ -157,6 +157,15 @@ int ss_panel_set_ylabel(ss_panel *p, const char *markup);
 int ss_panel_set_xrange(ss_panel *p, double lo, double hi);
 int ss_panel_set_yrange(ss_panel *p, double lo, double hi);
 
+/* A log10 axis (axis 0: x, 1: y), called after the items are added: their
+ * coordinates on it become their logs (a value <= 0 breaks a line; a point,
+ * reference line or span wholly <= 0 goes), a range fixed before or after
+ * is given in the data's units (0 < lo < hi), ticks at whole decades.
+ * SS_EINVAL (in err when not NULL, and remembered by the figure) for a panel with slope lines,
+ * extended lines or grids, or without a positive value.  In a stack, the x
+ * axis is log when the top panel's is (set it on every panel). */
+int ss_panel_set_log(ss_panel *p, int axis, ss_error *err);
+
 /* Grid lines at the major ticks (default on). */
 void ss_panel_set_grid(ss_panel *p, int on);
 /* One unit of x drawn as long as one of y (a circle stays round: the complex

@@ -343,7 +343,7 @@ static int parse_tail(cmd_session *s, const plot_kind *k, int argc, char **argv,
       opt_list(&sb, allowed);
       cmd_fail(s, i, "unknown option '%s' after the file name: accepted %s%s", argv[i],
                allowed ? ss_sb_str(&sb) : "none",
-               k->opts ? ", xrange, yrange, grid, xlabel, ylabel, legend" : "");
+               k->opts ? ", xrange, yrange, log, grid, xlabel, ylabel, legend" : "");
       ss_sb_free(&sb);
       return CMD_ERR;
     }

@@ -28,11 +28,15 @@ enum { OPT_SIZE = 1, OPT_DPI = 2, OPT_FROM = 4, OPT_UNTIL = 8, OPT_TITLE = 16,
  * option table (parsing, completion, help and the reference read it). */
 extern const char *const plot_onoff[];
 extern const char *const plot_legend_pos[];
+extern const char *const plot_log_axes[];
 #define PLOT_AXES_OPTS                                                                        \
   {"xrange", "num num", NULL, "LO HI",                                                        \
    "the x axis from LO to HI (LO < HI, in the axis' unit; every panel's)", NULL, 0, 0, 0},    \
   {"yrange", "num num", NULL, "LO HI",                                                        \
    "the y axis of the top panel from LO to HI; given again, of the next panel down", NULL,    \
+   0, 0, 0},                                                                                  \
+  {"log", "choice", plot_log_axes, NULL,                                                      \
+   "a log10 axis, x or y (every panel's; given twice, both): values <= 0 are left out", NULL, \
    0, 0, 0},                                                                                  \
   {"grid", "choice", plot_onoff, NULL, "grid lines at the major ticks (default on)", NULL,    \
    0, 0, 0},                                                                                  \
@@ -53,6 +57,7 @@ typedef struct plot_axes {
   int ny;                           /* yrange given for the top ny panels */
   double y0[PLOT_MAX_PANELS], y1[PLOT_MAX_PANELS];
   int grid;                         /* -1: as composed, 0 off, 1 on */
+  int logx, logy;
   int have_xlabel;
   const char *xlabel;
   int nyl;                          /* ylabel given for the top nyl panels */

@@ -1,5 +1,5 @@
 /* The axes options of every figure (cmd_plot.h, PLOT_AXES_OPTS): xrange,
- * yrange per panel, grid, xlabel, ylabel per panel, legend.  They are read
+ * yrange per panel, log x|y, grid, xlabel, ylabel per panel, legend.  They are read
  * after `to FILE` with the figure's own options and applied to the composed
  * figure before it is drawn; without them the figure is as composed, byte
  * for byte. */
@@ -9,6 +9,7 @@
 #include "cmd_plot.h"
 
 const char *const plot_onoff[] = {"off", "on", NULL};
+const char *const plot_log_axes[] = {"x", "y", NULL};
 const char *const plot_legend_pos[] = {"auto", "none", "outside", "ne", "nw", "se", "sw", NULL};
 /* ss_legend_pos in the order of plot_legend_pos */
 static const ss_legend_pos legend_of[] = {SS_LEGEND_AUTO, SS_LEGEND_NONE, SS_LEGEND_OUTSIDE,
@@ -38,6 +39,13 @@ int plot_axes_option(cmd_session *s, int argc, char **argv, int i, plot_axes *a,
     if (range(s, argc, argv, i, &a->y0[a->ny], &a->y1[a->ny])) return -1;
     a->ny++;
     *used = 2;
+  } else if (strcmp(w, "log") == 0) {
+    int v;
+    if (opt_choice(s, argc, argv, i, "the axis, x or y", plot_log_axes, ", ", " or ", &v))
+      return -1;
+    if (v) a->logy = 1;
+    else a->logx = 1;
+    *used = 1;
   } else if (strcmp(w, "grid") == 0 || strcmp(w, "legend") == 0) {
     int g = strcmp(w, "grid") == 0, v;
     if (opt_choice(s, argc, argv, i, g ? "on or off" : "a place", g ? plot_onoff : plot_legend_pos,
@@ -69,6 +77,14 @@ int plot_axes_apply(cmd_session *s, ss_figure *fig, const plot_axes *a) {
     return cmd_fail(s, -1, "%s given %d times: this figure has %d panel%s",
                     a->ny > np ? "yrange" : "ylabel", a->ny > np ? a->ny : a->nyl, np,
                     np == 1 ? "" : "s");
+  for (int p = 0; p < np; p++) { /* log axes first: the ranges are then in the data's units */
+    ss_panel *pa = ss_figure_panel(fig, p);
+    for (int ax = 0; ax < 2; ax++) {
+      ss_error e;
+      if (!(ax ? a->logy : a->logx) || ss_panel_set_log(pa, ax, &e) == SS_OK) continue;
+      return cmd_fail(s, -1, "log %s: %s", ax ? "y" : "x", e.msg);
+    }
+  }
   for (int p = 0; p < np; p++) {
     ss_panel *pa = ss_figure_panel(fig, p);
     if (a->have_x) ss_panel_set_xrange(pa, a->x0, a->x1);

@@ -161,9 +161,13 @@ int plot_draw(cmd_session *s, const plot_kind *k, const plot_opts *o, int argc, 
     free(j.cap);
     return CMD_ERR;
   }
-  if (j.cap && (o->ax.have_x || o->ax.ny)) { /* the caption says what the axes show */
+  if (j.cap && (o->ax.have_x || o->ax.ny || o->ax.logx || o->ax.logy)) { /* what the axes show */
     ss_sbuf cb = SS_SBUF_INIT;
-    ss_sb_printf(&cb, "%s; shown", j.cap);
+    ss_sb_printf(&cb, "%s", j.cap);
+    if (o->ax.logx || o->ax.logy)
+      ss_sb_printf(&cb, "; log %s (values <= 0 left out)",
+                   o->ax.logx && o->ax.logy ? "x and y axes" : o->ax.logx ? "x axis" : "y axis");
+    if (o->ax.have_x || o->ax.ny) ss_sb_printf(&cb, "; shown");
     if (o->ax.have_x) ss_sb_printf(&cb, " x from %g to %g", o->ax.x0, o->ax.x1);
     for (int p = 0; p < o->ax.ny; p++)
       ss_sb_printf(&cb, "%s y%s from %g to %g", o->ax.have_x || p ? "," : "",

@@ -198,12 +198,148 @@ static int set_range(ss_panel *p, const char *axis, double lo, double hi, int *f
   return SS_OK;
 }
 
+/* A range on a log axis: its logs (lo > 0). */
+static int log_range(ss_panel *p, const char *axis, double *lo, double *hi) {
+  if (*lo > 0 && *hi > *lo) {
+    *lo = log10(*lo), *hi = log10(*hi);
+    return SS_OK;
+  }
+  ss_error e;
+  ss_error_set(&e, SS_EINVAL, "%s range [%g, %g] on a log axis: need 0 < lo < hi", axis, *lo, *hi);
+  return ssi_fig_fail(p->fig, &e);
+}
+
 int ss_panel_set_xrange(ss_panel *p, double lo, double hi) {
+  if (p->logx && log_range(p, "x", &lo, &hi)) return SS_EINVAL;
   return set_range(p, "x", lo, hi, &p->fixed_x, &p->xlo, &p->xhi);
 }
 
 int ss_panel_set_yrange(ss_panel *p, double lo, double hi) {
+  if (p->logy && log_range(p, "y", &lo, &hi)) return SS_EINVAL;
   return set_range(p, "y", lo, hi, &p->fixed_y, &p->ylo, &p->yhi);
+}
+
+/* ---- Log axes ------------------------------------------------------------------------ */
+
+static double lg(double v) { return v > 0 ? log10(v) : NAN; }
+
+static void lg_all(double *v, size_t n) {
+  for (size_t i = 0; v && i < n; i++) v[i] = lg(v[i]);
+}
+
+int ss_panel_set_log(ss_panel *p, int axis, ss_error *err) {
+  ss_error e;
+  int *flag = axis ? &p->logy : &p->logx;
+  if (*flag) return SS_OK;
+  for (size_t k = 0; k < p->nitems; k++) {
+    item_kind kd = p->items[k].kind;
+    if (kd == IT_SLOPE || kd == IT_HEATMAP || kd == IT_CATEGORIES ||
+        (kd == IT_LINE && p->items[k].extend)) {
+      ss_error_set(&e, SS_EINVAL, "a log %s axis would bend this figure's straight lines or "
+                   "grid cells: not available for it", axis ? "y" : "x");
+      if (err) *err = e;
+      return ssi_fig_fail(p->fig, &e);
+    }
+  }
+  size_t m = 0, positive = 0;
+  for (size_t k = 0; k < p->nitems; k++) {
+    item *it = &p->items[k];
+    int keep = 1;
+    switch (it->kind) {
+    case IT_SERIES:
+      if (axis) lg_all(it->y, it->n);
+      else lg_all(it->x, it->n);
+      for (size_t i = 0; i < it->n; i++) positive += isfinite(axis ? it->y[i] : it->x[i]);
+      break;
+    case IT_BAND:
+      if (axis) lg_all(it->y, it->n), lg_all(it->z, it->n);
+      else lg_all(it->x, it->n);
+      break;
+    case IT_XSPAN:
+      if (!axis) {
+        keep = it->x1 > 0;
+        /* a span from 0 or below: from far below the axis (clipped) */
+        it->x0 = it->x0 > 0 ? log10(it->x0) : lg(it->x1) - 30;
+        it->x1 = lg(it->x1);
+      }
+      break;
+    case IT_VLINE:
+      if (!axis) it->x0 = lg(it->x0), keep = isfinite(it->x0);
+      break;
+    case IT_HLINE:
+      if (axis) it->y0 = lg(it->y0), keep = isfinite(it->y0);
+      break;
+    default: /* points and segments: both ends on the axis */
+      if (axis) it->y0 = lg(it->y0), it->y1 = lg(it->y1);
+      else it->x0 = lg(it->x0), it->x1 = lg(it->x1);
+      keep = axis ? isfinite(it->y0) && (it->kind == IT_POINT || isfinite(it->y1))
+                  : isfinite(it->x0) && (it->kind == IT_POINT || isfinite(it->x1));
+      positive += keep && it->kind == IT_POINT;
+      break;
+    }
+    if (keep) p->items[m++] = *it;
+    else free_item(it);
+  }
+  p->nitems = m;
+  if (axis ? p->fixed_y : p->fixed_x) { /* a range fixed before: its logs, or the data's */
+    double *lo = axis ? &p->ylo : &p->xlo, *hi = axis ? &p->yhi : &p->xhi;
+    if (*lo > 0) *lo = log10(*lo), *hi = log10(*hi);
+    else if (axis) p->fixed_y = 0;
+    else p->fixed_x = 0;
+  }
+  *flag = 1;
+  if (!positive) {
+    ss_error_set(&e, SS_EINVAL, "a log %s axis needs positive values: the figure has none",
+                 axis ? "y" : "x");
+    if (err) *err = e;
+    return ssi_fig_fail(p->fig, &e);
+  }
+  return SS_OK;
+}
+
+/* "10" and the exponent in superscript digits, or the value for |k| <= 3. */
+static void decade_label(int k, char *buf, size_t size) {
+  static const char *const sup[] = {"\u2070", "\u00b9", "\u00b2", "\u00b3", "\u2074",
+                                    "\u2075", "\u2076", "\u2077", "\u2078", "\u2079"};
+  if (k >= -3 && k <= 3) {
+    snprintf(buf, size, "%.*f", k < 0 ? -k : 0, pow(10, k));
+    return;
+  }
+  char d[16];
+  snprintf(d, sizeof d, "%d", k < 0 ? -k : k);
+  snprintf(buf, size, "10%s", k < 0 ? "\u207b" : "");
+  for (char *c = d; *c; c++) strncat(buf, sup[*c - '0'], size - strlen(buf) - 1);
+}
+
+void ssi_log_ticks(double lo, double hi, int maxt, ss_ticks *t) {
+  if (maxt < 2) maxt = 2;
+  if (maxt > SS_MAX_TICKS) maxt = SS_MAX_TICKS;
+  if (hi - lo >= 1) {
+    static const int steps[] = {1, 2, 5, 10, 20, 50, 100};
+    int step = 100;
+    for (size_t i = 0; i < sizeof steps / sizeof steps[0]; i++)
+      if (floor(hi / steps[i]) - ceil(lo / steps[i]) + 1 <= maxt) {
+        step = steps[i];
+        break;
+      }
+    memset(t, 0, sizeof *t);
+    t->step = step;
+    for (double v = ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 && t->n < SS_MAX_TICKS;
+         v += step) {
+      t->value[t->n] = v;
+      decade_label((int)lround(v), t->label[t->n], sizeof t->label[t->n]);
+      t->n++;
+    }
+    return;
+  }
+  /* less than a decade: the linear ticks of the values, at their logs */
+  ss_ticks_compute(pow(10, lo), pow(10, hi), maxt, t);
+  double step = INFINITY;
+  for (int i = 0; i < t->n; i++) {
+    t->value[i] = lg(t->value[i]);
+    if (i && t->value[i] - t->value[i - 1] < step) step = t->value[i] - t->value[i - 1];
+  }
+  t->step = isfinite(step) ? step : hi - lo;
 }
 
 void ss_panel_set_grid(ss_panel *p, int on) { p->grid = on != 0; }

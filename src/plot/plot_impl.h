@@ -53,6 +53,7 @@ struct ss_panel {
   char *xlabel, *ylabel;
   int fixed_x, fixed_y;
   double xlo, xhi, ylo, yhi;
+  int logx, logy;     /* ss_panel_set_log: the items' coordinates are log10 */
   int grid;
   int equal;            /* one x unit as long as one y unit (ss_panel_set_equal_aspect) */
   ss_legend_pos legend;
@@ -76,6 +77,11 @@ static inline int ssi_stopped(const ss_figure *fig) { return fig->stop && *fig->
 
 /* Records err into fig's first error (if none yet) and returns err->code. */
 int ssi_fig_fail(ss_figure *fig, ss_error *err);
+
+/* The ticks of a log10 axis from lo to hi (exponents): whole decades when
+ * it spans one or more, labelled 0.01 .. 1000 or 10^k; else the values
+ * 10^v of linear ticks of the exponent (plot_figure.c). */
+void ssi_log_ticks(double lo, double hi, int maxt, ss_ticks *t);
 
 /* Renders fig on cr whose user space is in points, w_pt x h_pt, with
  * px_per_pt device pixels per point (for decimation and crisp lines). */

@@ -451,7 +451,8 @@ static double y_axes(rctx *rc, layout *L) {
     } else {
       maxt = ssi_auto_yrange(p, maxt, &b->ylo, &b->yhi);
     }
-    axis_ticks(b->ylo, b->yhi, maxt, &b->yt);
+    if (p->logy) ssi_log_ticks(b->ylo, b->yhi, maxt, &b->yt);
+    else axis_ticks(b->ylo, b->yhi, maxt, &b->yt);
     ytw = fmax(ytw, max_label_width(rc, &b->yt, f));
     if (p->ylabel) {
       double hh;
@@ -533,7 +534,8 @@ static int x_axis(rctx *rc, layout *L, double sxlo, double sxhi, int sfixed, dou
       for (int i = 0; i < np; i++) has_grid |= panel_grid(&fig->panel[i]) != NULL;
       int tn = maxt;
       if (!sfixed && (!has_grid || !(xlo < xhi))) tn = auto_range(&xlo, &xhi, maxt);
-      axis_ticks(xlo, xhi, tn, &xt);
+      if (fig->panel[0].logx) ssi_log_ticks(xlo, xhi, tn, &xt);
+      else axis_ticks(xlo, xhi, tn, &xt);
       double spacing = xt.step / (xhi - xlo) * pw;
       double mw = max_label_width(rc, &xt, f);
       if (mw + 1.2 * f <= spacing || maxt <= 2) break;

@@ -366,7 +366,7 @@ CASES = [
      "-e:1: plot: size 'big': expected WIDTHxHEIGHT in pixels, e.g. 1200x800"),
     ("run 0.05; plot time w1 to a.png dpi 0", "-e:1: plot: dpi = 0 is out of range: use 10 to 2400"),
     ("run 0.05; plot time w1 to a.png colour red", "-e:1: plot: unknown option 'colour' after the "
-     "file name: accepted size, dpi, from, until, title, xrange, yrange, grid, xlabel, ylabel, legend"),
+     "file name: accepted size, dpi, from, until, title, xrange, yrange, log, grid, xlabel, ylabel, legend"),
     ("run 0.05; plot time w1 to a.png from 5", "-e:1: plot: from 5 s: outside the last run (0 to 0.05 s)"),
     ("plot friction to a.png range 1 0", "-e:1: plot: range 1 0: LO must be below HI"),
     ("plot sweep to a.png", "-e:1: plot: no sweep yet: use sweep first (help sweep)"),

@@ -122,6 +122,14 @@ check(rc == 1 and "LO must be below HI" in err, f"xrange 2 1 refused ({err})")
 rc, out, err = ev("run 0.2; plot time w1 to a.png legend middle")
 check(rc == 1 and "legend 'middle': accepted auto, none, outside, ne, nw, se or sw" in err, f"({err})")
 
+rc, out, err = ev("run 1; plot time Mshaft to l.png size 600x400 log y; plot list")
+check(rc == 0 and "log y axis (values <= 0 left out)" in out, f"log y ({err} {out[-300:]})")
+rc, out, err = ev("plot characteristic to l.png log x")
+check(rc == 1 and "log x: a log x axis would bend this figure's straight lines" in err,
+      f"log x refused where it would mislead ({err})")
+rc, out, err = ev("run 1; plot time w1 to l.png log y yrange 0 5")
+check(rc == 1 and "need 0 < lo < hi" in err, f"a log axis' range from 0 refused ({err})")
+
 # ---- plot data ---------------------------------------------------------------------
 with open("m.csv", "w") as f:
     f.write("# measured\nt [s],w1 [rad/s]\n0.1,3.3\n0.2,3.6\n0.3,3.9\n")

@@ -162,7 +162,7 @@ int plot_branch_args(cmd_session *s, int argc, char **argv, plot_opts *o);
 ss_figure *plot_of_branches(cmd_session *s, const plot_opts *o, plot_job *j);
 /* plot time / plot phase (phase 1) of the named results o->of (cmd_plot_of.c). */
 ss_figure *plot_of(cmd_session *s, const plot_opts *o, plot_job *j, int phase);
-/* The journal's slots of the results o->of ("run base"), for save: n of them
+/* The journal's slots of the results o->of ("run:base"), for save: n of them
  * into slot[] (cmd_plot_of.c). */
 int plot_of_slots(cmd_session *s, const plot_opts *o, char slot[][96], int max);
 

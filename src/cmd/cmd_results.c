@@ -134,7 +134,10 @@ const cmd_result *cmd_result_named(const cmd_session *s, const cmd_result_kind *
 }
 
 void cmd_result_slot(const cmd_result *r, char *buf, size_t size) {
-  if (r->kind->max > 1 || r->named) snprintf(buf, size, "%s %s", r->kind->name, r->name);
+  /* a named result's slot is "cycle:NAME": outside the journal's bounded
+   * families ("cycle "), so that every named one is replayed until dropped */
+  if (r->named) snprintf(buf, size, "%s:%s", r->kind->name, r->name);
+  else if (r->kind->max > 1) snprintf(buf, size, "%s %s", r->kind->name, r->name);
   else snprintf(buf, size, "%s", r->kind->name);
 }
 

@@ -252,7 +252,7 @@ const cmd_result *cmd_result_next(const struct cmd_session *s, const cmd_result_
                                   const cmd_result *prev);
 /* The table of kinds: i = 0, 1, ... until NULL. */
 const cmd_result_kind *cmd_result_kind_at(size_t i);
-/* The journal slot of a result: "sweep", "cycle M0=15300". */
+/* The journal slot of a result: "sweep", "cycle M0=15300", "run:base" (named). */
 void cmd_result_slot(const cmd_result *r, char *buf, size_t size);
 /* Records the command argv as the maker of result r for save (cmd_journal.h),
  * made from the slots `from` (NULL: none), with the words of the kind's save

@@ -56,7 +56,7 @@ void cmd_print_run_summary(cmd_session *s) {
 static long remember_run(cmd_session *s, int argc, char **argv, const ss_run *run, int rc,
                          const char *name) {
   char slot[96];
-  snprintf(slot, sizeof slot, name ? "run %s" : "run", name);
+  snprintf(slot, sizeof slot, name ? "run:%s" : "run", name); /* cmd_result_slot's */
   long id;
   if (rc != SS_EINTR) {
     id = cmd_journal_record(s, slot, NULL, argc, argv, NULL);

@@ -73,6 +73,15 @@ rc, out, err = ev("set maxresults 0")
 check(rc == 1 and "maxresults = 0: expected a whole number from 1 to 1000" in err,
       f"maxresults 0 refused ({err})")
 
+# every named cycle is replayed, more than the 8 labelled ones the session keeps
+cmds = "; ".join(f"set M0 {15300 + 100 * k}; limitcycle from start as c{k}" for k in range(10))
+rc, out, err = ev(cmds + "; save many.ss; show results")
+with open("many.ss") as f:
+    saved = f.read()
+eq([k for k in range(10) if f"limitcycle from start as c{k}\n" in saved], list(range(10)),
+   f"save replays all 10 named cycles ({err})")
+check("10 named results" in out, f"show results counts 10 ({out[:200]})")
+
 # ---- plot ... of A B: each run in its colour -------------------------------------
 BLUE, VERM = (0, 114, 178), (213, 94, 0)
 

@@ -244,8 +244,8 @@ void cmd_params_text(const ss_params *p, const ss_param_info *const *d, int nd, 
 
 static char *fmt_bytes(size_t b, char *buf, size_t size) {
   if (b < 10000) snprintf(buf, size, "%zu B", b);
-  else if (b < 10000000) snprintf(buf, size, "%.1f kB", b / 1e3);
-  else snprintf(buf, size, "%.1f MB", b / 1e6);
+  else if (b < 1000000) snprintf(buf, size, "%.1f kB", b / 1e3);
+  else snprintf(buf, size, "%.2f MB", b / 1e6);
   return buf;
 }
 

@@ -40,6 +40,13 @@ if m:
 check("base: Km = -10000 Nms/rad" in out and "soft: Km = -8000 Nms/rad" in out,
       f"compare names the parameters in which they differ ({out[:300]})")
 
+rc, out, err = ev("run 10 as base; run 10 as b2; compare base b2")
+m = re.search(r"^period \(wheel 1 sticks\)\s+s\s+(\S+)", out, re.M)
+check(m and abs(float(m.group(1)) - 0.165823) < 2e-6,
+      f"a 10 s run's period from its stick entries is the limit cycle's 0.165823 s ({m and m.group(1)})")
+check(re.search(r"^w1 max\s+rad/s\s+4\.11913\s+4\.11913\s+0\s+0$", out, re.M),
+      f"the same run twice: no difference ({out[:400]})")
+
 # ---- export ... of NAME is the run, bit for bit -----------------------------------
 rc, a, err = ev("run 2; export - t w1 w2")
 rc2, b, err2 = ev("run 2 as base; set Km -8000; run 2; export - t w1 w2 of base")

@@ -72,20 +72,22 @@ static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, PLOT_AXES_OPTS, CM
  * lines).  LAST is the last row (K, but for the command's usage line). */
 #define PLOT_KINDS(K, LAST)                                                                   \
   K("time", plot_time_args, NULL, plot_time,                                                  \
-    "plot time SERIES... [| SERIES...] to FILE [size WxH] [dpi D] [from T0] [until T1] "      \
-    "[title TEXT]",                                                                            \
+    "plot time SERIES... [| SERIES...] [of NAME...] to FILE [size WxH] [dpi D] [from T0] "   \
+    "[until T1] [title TEXT]",                                                                 \
     "series... =to file", time_opts,                                                          \
     "  plot time SERIES... [| SERIES...] to FILE   time histories of the last run;\n"          \
     "      `|` starts a new panel below, on the same time axis.  The stick phases of\n"       \
     "      each wheel are shaded (wheel 1 blue, wheel 2 vermillion); a quantity has\n"        \
-    "      the same colour in every figure.  Paper Figs 6, 7, 8, 11.\n")                      \
+    "      the same colour in every figure.  Paper Figs 6, 7, 8, 11.  With `of NAME...`\n"    \
+    "      the named runs (run T as NAME) or cycles instead, each in its colour.\n")        \
   K("phase", plot_phase_args, NULL, plot_phase,                                               \
-    "plot phase X Y to FILE [size WxH] [dpi D] [from T0] [until T1] [title TEXT]",            \
+    "plot phase X Y [of NAME...] to FILE [size WxH] [dpi D] [from T0] [until T1] "           \
+    "[title TEXT]",                                                                            \
     "series series =to file", time_opts,                                                      \
     "  plot phase X Y to FILE    phase portrait of two series of the last run, the\n"         \
     "      start marked; the limit cycle (limitcycle) emphasised, or, when none was\n"        \
     "      analysed for this run, the last fifth of it (the legend says which).\n"            \
-    "      Figs 9, 10.\n")                                                                    \
+    "      Figs 9, 10.  With `of NAME...` the named runs or cycles, each in its colour.\n")  \
   K("characteristic", NULL,                                                                   \
     "plot characteristic takes no series: `plot characteristic to FILE`",                     \
     plot_characteristic,                                                                      \

@@ -350,7 +350,7 @@ CASES = [
     ("run 0.05; plot time w1 to fig",
      "-e:1: plot: 'fig' has no extension: the file name must end in .png, .svg or .pdf"),
     ("run 0.05; plot time w1 w2",
-     "-e:1: plot: missing `to FILE` (a .png, .svg or .pdf); usage: plot time SERIES... [| SERIES...] "
+     "-e:1: plot: missing `to FILE` (a .png, .svg or .pdf); usage: plot time SERIES... [| SERIES...] [of NAME...] "
      "to FILE [size WxH] [dpi D] [from T0] [until T1] [title TEXT]"),
     ("plot characteristic", "-e:1: plot: missing `to FILE` (a .png, .svg or .pdf); usage: plot "
      "characteristic to FILE [size WxH] [dpi D] [range W0 W1] [title TEXT]"),

@@ -157,6 +157,15 @@ int ss_panel_set_ylabel(ss_panel *p, const char *markup);
 int ss_panel_set_xrange(ss_panel *p, double lo, double hi);
 int ss_panel_set_yrange(ss_panel *p, double lo, double hi);
 
+/* A log10 axis (axis 0: x, 1: y), called after the items are added: their
+ * coordinates on it become their logs (a value <= 0 breaks a line; a point,
+ * reference line or span wholly <= 0 goes), a range fixed before or after
+ * is given in the data's units (0 < lo < hi), ticks at whole decades.
+ * SS_EINVAL (in err when not NULL, and remembered by the figure) for a panel with slope lines,
+ * extended lines or grids, or without a positive value.  In a stack, the x
+ * axis is log when the top panel's is (set it on every panel). */
+int ss_panel_set_log(ss_panel *p, int axis, ss_error *err);
+
 /* Grid lines at the major ticks (default on). */
 void ss_panel_set_grid(ss_panel *p, int on);
 /* One unit of x drawn as long as one of y (a circle stays round: the complex
@@ -344,6 +353,46 @@ ss_figure *ss_compose_characteristic(const ss_params *p, const ss_characteristic
  * and, for a set-valued law, the stuck interval at s = 0 (plot friction). */
 ss_figure *ss_compose_friction(const ss_params *p, const ss_compose_opts *o, char **caption,
                                ss_error *err);
+/* Several runs in one figure (plot time|phase ... of A B): each run, its
+ * window k0..k1 (k1 = 0: to its end) with its times shifted by t_offset, its
+ * name (the title), its legend entry (markup) and the same in plain text for
+ * the caption (NULL: the label). */
+#define SS_COMPOSE_MAX_RUNS 8
+typedef struct ss_compose_run {
+  const ss_run *run;
+  size_t k0, k1;
+  double t_offset;
+  const char *name;
+  const char *label;
+  const char *caption;
+} ss_compose_run;
+/* The colour of the i-th of several runs (blue, vermillion, green, orange,
+ * purple, sky blue, black, grey): the same run the same colour in every
+ * figure that draws the same list. */
+int ss_compose_run_color(int i);
+/* Time histories of 1..SS_COMPOSE_MAX_RUNS runs: the series and panels of o
+ * (its window fields unused), each run in its colour, the series of a panel
+ * in the dashes solid, dashed, dotted, dash-dot; no stick phases shaded. */
+ss_figure *ss_compose_time_runs(const ss_compose_run *runs, int nruns, const ss_compose_opts *o,
+                                char **caption, ss_error *err);
+/* Phase portraits of the runs: o->series[0] against o->series[1], each run's
+ * window thin, its last fifth thick, in its colour, its start marked. */
+ss_figure *ss_compose_phase_runs(const ss_compose_run *runs, int nruns, const ss_compose_opts *o,
+                                 char **caption, ss_error *err);
+/* Several one-parameter sweeps over the same parameter (plot sweep of A B):
+ * each its spec, result, boundaries, name, legend label (plain text, valid
+ * markup) and the index kept of the series drawn above among the series it
+ * kept (-1: none, no attractor drawn for it). */
+typedef struct ss_compose_sweep_in {
+  const ss_sweep_spec *sp;
+  const ss_sweep_result *r;
+  const ss_boundary *bound;
+  int nbound;
+  const char *name, *label;
+  int kept;
+} ss_compose_sweep_in;
+ss_figure *ss_compose_sweeps(const ss_compose_sweep_in *in, int n, const ss_compose_opts *o,
+                             char **caption, ss_error *err);
 /* A one-parameter sweep sp/sw (plot sweep): above, series si (NULL: w1) at
  * the tracked equilibrium, solid where stable, dashed where not, split where
  * the stability changes (at a boundary of bound[0..nbound-1] over sp->p1
@@ -386,6 +435,14 @@ ss_figure *ss_compose_branch(const ss_cycle_branch *b, const char *cycle_label,
 ss_figure *ss_compose_multipliers(const ss_orbit *orb, const ss_cycle_branch *b, const char *label,
                                   const ss_params *p, const ss_compose_opts *o, char **caption,
                                   ss_error *err);
+/* Several branches of cycles in the same parameter (plot branch of A B): the
+ * max and min of w1 on each cycle, solid stable, dashed not, and below the
+ * largest free multiplier's modulus; branch i in ss_compose_run_color(i),
+ * named name[i] in the title and label[i] (plain text, valid markup) in the
+ * legend. */
+ss_figure *ss_compose_branches(const ss_cycle_branch *const *b, const char *const *name,
+                               const char *const *label, int n, const ss_compose_opts *o,
+                               char **caption, ss_error *err);
 /* The onset of stick-slip O (plot onset; parameters p): the Hopf point (as
  * the continued curve hopf when not NULL), the lowest stable cycle, the
  * lowest sticking one, the fold of cycles, the hysteresis band and, when

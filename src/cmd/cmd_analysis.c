@@ -66,7 +66,7 @@ static const cmd_def cmds[] = {
      cmd_equilibria, NULL, CMD_ARG_FILE, eq_syntax},
     {"limitcycle",
      "limitcycle [LABEL] [until TMAX] [from run|start] [section stick|level] [wheel N] "
-     "[level Z] [tol TOL] [to FILE.csv|FILE.json]",
+     "[level Z] [tol TOL] [as NAME] [to FILE.csv|FILE.json]",
      "the periodic orbit by shooting: period, multipliers, stability, amplitudes",
      "Finds the periodic orbit the drive settles on by Newton shooting on a Poincare\n"
      "section: a short transient from the start state (the last run's end when the\n"
@@ -80,7 +80,10 @@ static const cmd_def cmds[] = {
      "period, peak |Mshaft| and the min, max and mean of every series on the period\n"
      "(extremes on the integrator's dense output).\n"
      "  LABEL   name the cycle is kept under for plot, fatigue and report (default\n"
-     "          M0=VALUE); the same label replaces the earlier one\n"
+     "          M0=VALUE); the same label replaces the earlier one; the last 8\n"
+     "          labels are kept\n"
+     "  as NAME keeps it under NAME until drop NAME (show results; compare it with\n"
+     "          another cycle: compare NAME1 NAME2)\n"
      "Without a cycle the command fails and says what it found: an oscillation that\n"
      "decays (by how much per return), a motion that does not move on the transient\n"
      "(or a transient too short to tell), a level the motion never crosses, or\n"
@@ -93,7 +96,7 @@ static const cmd_def cmds[] = {
     {"sweep",
      "sweep PARAM FROM TO N [PARAM2 FROM2 TO2 N2 | follow [up|down|both]] [transient T [settle "
      "TS]] [series S...] [peaks S [returns K]] [threads K] [shard K/N] [points LIST] "
-     "[boundary TOL] [track largest|least|most] [to FILE]",
+     "[boundary TOL] [track largest|least|most] [as NAME] [to FILE]",
      "equilibria and stability over a parameter range or a 2-D map",
      "Computes the equilibria and their stability at N points from FROM to TO (the\n"
      "parameter's unit, evenly spaced, both ends included; N = 1 computes FROM only).\n"
@@ -138,7 +141,7 @@ static const cmd_def cmds[] = {
      cmd_sweep, NULL, CMD_ARG_PARAM, sweep_syntax},
     {"fatigue",
      "fatigue [SERIES] [cycle|run|from T0 to T1] [k K] [Sref MPA] [Nref N] [d METRES] "
-     "[bins N] [to FILE.csv|FILE.json]",
+     "[bins N] [as NAME] [to FILE.csv|FILE.json]",
      "rainflow count and Miner damage of the axle torque",
      "Counts the cycles of a torque series (default Mshaft, Nm) by rainflow (ASTM\n"
      "E1049) and sums Miner's damage on an S-N curve N = Nref (Sref/S)^k of the shear\n"

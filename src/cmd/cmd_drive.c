@@ -279,8 +279,8 @@ static void show_steady(cmd_session *s, const ss_drive *d) {
       if (ss_characteristic_compute(&sys->contact[c].p, SS_CHAR_EXACT, NULL, &ch, &ce) != SS_OK)
         fprintf(s->out, "  %s: %s\n", d->contact[c].name, ce.msg);
       else
-        fprintf(s->out, "  %s: m_R = %.1f Nm, k0 = %.1f Nms/rad (maximum %.1f Nm at slip %.6g "
-                "m/s)\n", d->contact[c].name, ch.m_R, ch.k0, ch.m_M, ch.s_M);
+        fprintf(s->out, "  %s: m_R = %.1f Nm, k0 = %.1f Nms/rad\n    (maximum %.1f Nm at slip "
+                "%.6g m/s)\n", d->contact[c].name, ch.m_R, ch.k0, ch.m_M, ch.s_M);
     }
   }
   free(sys);

@@ -325,8 +325,8 @@ static void fit_free(void *v) {
   free(f->yhat0);
 }
 static const char *const fit_plots[] = {"fit", NULL};
-const cmd_result_kind cmd_kind_fit = {"fit", sizeof(cmd_res_fit), 1, fit_free, fit_plots, NULL,
-                                      NULL};
+const cmd_result_kind cmd_kind_fit = {
+    .name = "fit", .size = sizeof(cmd_res_fit), .max = 1, .free = fit_free, .plots = fit_plots};
 
 /* plot fit (the figure table's row is in cmd_plot.c) */
 ss_figure *plot_fit(cmd_session *s, const plot_opts *o, plot_job *j) {

@@ -4,6 +4,8 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "cmd_args.h"
+#include "cmd_results.h"
 
 /* 1 when x differs from the entry's default (NaN equals NaN: "rolling"). */
 static int changed(const ss_param_info *pi, double x) {
@@ -35,6 +37,7 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
   /* Everything is checked on a copy: a bad pair leaves the session as it was. */
   ss_params p = s->p;
   cmd_settings set = s->set;
+  int maxresults_at = -1; /* a setting of the session's, not a parameter (cmd_named.c) */
   for (int i = 1; i < argc; i += 2) {
     if (cmd_setting_find(argv[i])) { /* display, pager: the session's, not the model's */
       if (i + 1 >= argc)
@@ -43,6 +46,11 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
       continue;
     }
     const ss_param_info *pi;
+    if (strcmp(argv[i], "maxresults") == 0) {
+      if (cmd_need_value(s, argc, argv, i, "a number of results N")) return CMD_ERR;
+      maxresults_at = i;
+      continue;
+    }
     if (cmd_arg_param(s, argv, i, &pi)) return CMD_ERR;
     if (i + 1 >= argc)
       return cmd_fail(s, i, "missing value for %s; usage: %s", pi->name, s->cur_cmd->usage);
@@ -69,6 +77,7 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
   }
   ss_error e;
   if (ss_params_check(&p, &e)) return cmd_fail(s, -1, "%s (nothing was changed)", e.msg);
+  if (maxresults_at >= 0 && cmd_set_maxresults(s, argc, argv, maxresults_at)) return CMD_ERR;
   ss_params before = s->p;
   s->p = p;
   s->set = set;
@@ -156,7 +165,7 @@ static void group_list(char *buf, size_t size) {
   }
 }
 
-static const char *const show_subs[] = {"params", "series", "run", "settings", NULL};
+static const char *const show_subs[] = {"params", "series", "run", "settings", "results", NULL};
 
 static int cmd_show(cmd_session *s, int argc, char **argv) {
   if (argc < 2) { /* show alone: every parameter */
@@ -187,6 +196,7 @@ static int cmd_show(cmd_session *s, int argc, char **argv) {
     cmd_settings_show(s);
     return CMD_OK;
   }
+  if (strcmp(argv[1], "results") == 0) return cmd_show_results(s, argc, argv);
   if (strcmp(argv[1], "run") == 0) {
     if (cmd_check_argc(s, argc, argv, 1, 1, NULL) || cmd_need_run(s)) return CMD_ERR;
     cmd_print_run_summary(s);
@@ -254,13 +264,15 @@ static const cmd_def cmds[] = {
      "      figure: auto asks the terminal (a graphics query, its device attributes,\n"
      "      its environment), none never shows one\n"
      "  set pager on|off   long output at the prompt through $PAGER (less -FRX)\n"
+     "set maxresults N bounds the results kept under names (run T as NAME ...; 1 to\n"
+     "1000, default 16): a new name beyond it is refused (drop NAME frees one).\n"
      "Example:\n"
      "  set M0 17000 Km -9000     # Nm, Nms/rad\n"
      "  set friction regularised eps 1e-4\n"
      "  set dt 1e-4 rtol 1e-10\n"
      "  set display sixel pager off\n",
      cmd_set, NULL, CMD_ARG_PARAM_VALUE, NULL},
-    {"show", "show [params [GROUP] | series [NAME...] | run | settings | NAME...]",
+    {"show", "show [params [GROUP] | series [NAME...] | run | settings | results | NAME...]",
      "show parameters, series, the last run",
      "show                the same as show params\n"
      "show params         every parameter: value, unit, default and accepted range,\n"
@@ -271,6 +283,9 @@ static const cmd_def cmds[] = {
      "show series         the series that export (and plot) accept, with units\n"
      "show run            the summary of the last run again\n"
      "show settings       the settings of the session (display, pager)\n"
+     "show results        the results kept (named ones: run T as NAME ...), what each\n"
+     "                    is, the memory it holds and the parameters in which they\n"
+     "                    differ; how many may be named (set maxresults N)\n"
      "show NAME...        one parameter (value, description, default, range) or series\n"
      "Example:\n"
      "  show M0 Km\n",

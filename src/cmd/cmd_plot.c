@@ -46,21 +46,28 @@ static const cmd_opt time_opts[] = {
     O_SIZE, O_DPI,
     {"from", "num", NULL, "T0", "the window's start (s; default the run's start)", "s", 0, 0, 0},
     {"until", "num", NULL, "T1", "the window's end (s; default the run's end)", "s", 0, 0, 0},
-    O_TITLE, O_DISPLAY, CMD_OPT_END};
+    O_TITLE, O_DISPLAY, PLOT_AXES_OPTS, CMD_OPT_END};
 static const cmd_opt curve_opts[] = {
     O_SIZE, O_DPI,
     {"range", "num num", NULL, "LO HI",
      "the abscissa's range, LO < HI (rad/s for characteristic, m/s for friction)", NULL, 0, 0, 0},
-    O_TITLE, O_DISPLAY, CMD_OPT_END};
+    O_TITLE, O_DISPLAY, PLOT_AXES_OPTS, CMD_OPT_END};
 static const cmd_opt sweep_fig_opts[] = {
     {"series", "series", NULL, "NAME",
      "the series drawn (default the first series the sweep kept, else w1)", NULL, 0, 0, 0},
-    O_SIZE, O_DPI, O_TITLE, O_DISPLAY, CMD_OPT_END};
+    O_SIZE, O_DPI, O_TITLE, O_DISPLAY, PLOT_AXES_OPTS, CMD_OPT_END};
 static const cmd_opt map_opts[] = {
     {"sigma", "", NULL, NULL, "the growth rate sigma as a heatmap, with sigma = 0 marked", NULL,
      0, 0, 0},
-    O_SIZE, O_DPI, O_TITLE, O_DISPLAY, CMD_OPT_END};
-static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, O_DISPLAY, CMD_OPT_END};
+    O_SIZE, O_DPI, O_TITLE, O_DISPLAY, PLOT_AXES_OPTS, CMD_OPT_END};
+static const cmd_opt data_opts[] = {
+    O_SIZE, O_DPI,
+    {"from", "num", NULL, "T0", "over time or phase: the run's window start (s)", "s", 0, 0, 0},
+    {"until", "num", NULL, "T1", "over time or phase: the run's window end (s)", "s", 0, 0, 0},
+    {"range", "num num", NULL, "LO HI",
+     "over characteristic or friction: the abscissa's range, LO < HI", NULL, 0, 0, 0},
+    O_TITLE, O_DISPLAY, PLOT_AXES_OPTS, CMD_OPT_END};
+static const cmd_opt branch_opts[] = {O_SIZE, O_DPI, O_TITLE, O_DISPLAY, PLOT_AXES_OPTS, CMD_OPT_END};
 static const cmd_opt save_opts[] = {
     {"size", "text", NULL, "WxH", "the size in pixels (default the figure's as drawn)", NULL, 0,
      0, 0},
@@ -74,20 +81,24 @@ static const cmd_opt save_opts[] = {
  * lines).  LAST is the last row (K, but for the command's usage line). */
 #define PLOT_KINDS(K, LAST)                                                                   \
   K("time", plot_time_args, NULL, plot_time,                                                  \
-    "plot time SERIES... [| SERIES...] [to FILE] [size WxH] [dpi D] [from T0] [until T1] "      \
-    "[title TEXT]",                                                                            \
+    "plot time SERIES... [| SERIES...] [of NAME...] [to FILE] [size WxH] [dpi D] "   \
+    "[from T0] [until T1] [title TEXT]",                                                                 \
     "series... =to file", time_opts,                                                          \
     "  plot time SERIES... [| SERIES...] to FILE   time histories of the last run;\n"          \
     "      `|` starts a new panel below, on the same time axis.  The stick phases of\n"       \
     "      each wheel are shaded (wheel 1 blue, wheel 2 vermillion); a quantity has\n"        \
-    "      the same colour in every figure.  Paper Figs 6, 7, 8, 11.\n")                      \
+    "      the same colour in every figure.  Paper Figs 6, 7, 8, 11.  With\n"               \
+    "      `of NAME...` the named runs (run T as NAME) or cycles instead, each in its\n"    \
+    "      colour.\n")                                                                       \
   K("phase", plot_phase_args, NULL, plot_phase,                                               \
-    "plot phase X Y [to FILE] [size WxH] [dpi D] [from T0] [until T1] [title TEXT]",            \
+    "plot phase X Y [of NAME...] [to FILE] [size WxH] [dpi D] [from T0] [until T1] "           \
+    "[title TEXT]",                                                                            \
     "series series =to file", time_opts,                                                      \
     "  plot phase X Y to FILE    phase portrait of two series of the last run, the\n"         \
     "      start marked; the limit cycle (limitcycle) emphasised, or, when none was\n"        \
     "      analysed for this run, the last fifth of it (the legend says which).\n"            \
-    "      Figs 9, 10.\n")                                                                    \
+    "      Figs 9, 10.  With `of NAME...` the named runs or cycles, each in its\n"          \
+    "      colour.\n")                                                                       \
   K("characteristic", NULL,                                                                   \
     "plot characteristic takes no series: `plot characteristic to FILE`",                     \
     plot_characteristic,                                                                      \
@@ -103,27 +114,32 @@ static const cmd_opt save_opts[] = {
     "  plot friction to FILE     the law tau(s), s in m/s, with its odd extension and\n"      \
     "      the jump at s = 0 (default -0.5 to 2 m/s; `range -0.01 0.1` to see the\n"         \
     "      rise).  Fig 4.\n")                                                                 \
-  K("sweep", NULL, "usage: plot sweep to FILE [series NAME]", plot_sweep,                     \
-    "plot sweep [to FILE] [series NAME] [size WxH] [dpi D] [title TEXT]", "=to file",           \
-    sweep_fig_opts,                                                                           \
+  K("sweep", plot_sweep_args, NULL, plot_sweep,                                               \
+    "plot sweep [of NAME...] [to FILE] [series NAME] [size WxH] [dpi D] [title TEXT]",          \
+    "=to file", sweep_fig_opts,                                                               \
     "  plot sweep to FILE [series NAME]   the last 1-D sweep: NAME (default an orbit\n"      \
     "      diagram's S, else the first series the sweep kept, else w1) at the tracked\n"     \
     "      equilibrium, solid where stable and dashed where not, with the attractor's\n"     \
     "      min/max when the sweep ran transients, or an orbit diagram's maxima as\n"         \
     "      points (sweep ... peaks S); below it sigma, the largest real part;\n"             \
-    "      boundaries as lines.\n")                                                          \
+    "      boundaries as lines.\n"                                                           \
+    "      plot sweep of A B ... draws the named sweeps (sweep ... as NAME) of one\n"         \
+    "      parameter side by side, each in its colour: sigma, and above it the\n"            \
+    "      attractor's max and min when they ran transients.\n")                             \
   K("map", NULL, "usage: plot map to FILE [sigma]", plot_map,                                 \
     "plot map [to FILE] [sigma] [size WxH] [dpi D] [title TEXT]", "=to file", map_opts,         \
     "  plot map to FILE [sigma]  the last two-parameter sweep as a stability map, or\n"       \
     "      with `sigma` the growth rate as a heatmap with sigma = 0 marked.\n")               \
-  K("branch", NULL, "usage: plot branch to FILE", plot_branch,                                \
-    "plot branch [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,           \
+  K("branch", plot_branch_args, NULL, plot_branch,                                            \
+    "plot branch [of NAME...] [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file",           \
+    branch_opts,                                                                              \
     "  plot branch to FILE       the bifurcation diagram: the last branch of cycles\n"        \
     "      (branch cycle; max and min of w1 on each cycle) with the last steady\n"           \
     "      branch in the same parameter (branch steady; the wheel rate), solid\n"            \
     "      stable, dashed unstable, switching at the located points; H, LP, NS, LPC,\n"      \
     "      PD, BP and the event changes marked; below, the largest free Floquet\n"          \
-    "      multiplier.\n")                                                                    \
+    "      multiplier.  plot branch of A B ... draws named branches of cycles (branch\n"     \
+    "      cycle ... as NAME) in one parameter side by side, each in its colour.\n")         \
   K("multipliers", NULL, "usage: plot multipliers to FILE", plot_multipliers,                 \
     "plot multipliers [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,      \
     "  plot multipliers to FILE  the Floquet multipliers in the complex plane with\n"       \
@@ -146,6 +162,16 @@ static const cmd_opt save_opts[] = {
     "  plot fit to FILE          the last fit: a law's points, the fitted law and the\n"      \
     "      starting one over log10 s, the residuals below; a time history's series\n"      \
     "      measured, fitted and at the start, each series' residual below.\n")              \
+  K("data", plot_data_args, NULL, plot_data_draw,                                             \
+    "plot data FILE.csv X Y... [| Y...] [over time|phase|characteristic|friction] [to FILE] "    \
+    "[size WxH] [dpi D] [title TEXT]",                                                        \
+    "file text... =to file", data_opts,                                                       \
+    "  plot data FILE.csv X Y... [| Y...] [over KIND] to FILE\n"                          \
+    "      columns of a CSV (a header of NAME [UNIT], then rows of numbers;\n"              \
+    "      # comments) against its column X, `|` a new panel; alone, or with\n"             \
+    "      `over time|phase|characteristic|friction` as black circles over the\n"          \
+    "      model's figure of that kind (time, phase: the columns named as series;\n"       \
+    "      the options of that figure apply: from, until, range).\n")                       \
   K("save", NULL, NULL, NULL, "plot save FILE [size WxH] [dpi D]", "file", save_opts,        \
     "  plot save FILE            the last figure (shown in the terminal or written)\n"       \
     "      written to FILE (.png, .svg, .pdf) as it was drawn: its size and dpi\n"          \
@@ -370,6 +396,13 @@ static int parse_save(cmd_session *s, const plot_kind *k, int argc, char **argv,
   return parse_options(s, k, argc, argv, o);
 }
 
+/* Whether the kind takes the axes options (its table holds them). */
+static int has_axes(const plot_kind *k) {
+  for (const cmd_opt *p = k->opts; p && p->name; p++)
+    if (strcmp(p->name, "xrange") == 0) return 1;
+  return 0;
+}
+
 /* The options after the file (or the terminal figure's words). */
 static int parse_options(cmd_session *s, const plot_kind *k, int argc, char **argv,
                          plot_opts *o) {
@@ -379,11 +412,18 @@ static int parse_options(cmd_session *s, const plot_kind *k, int argc, char **ar
     for (int j = 0; opt_names[j]; j++)
       if (strcmp(opt_names[j], argv[i]) == 0) idx = j;
     if (idx < 0 || !(allowed & (1u << idx))) {
+      int nval, ax = has_axes(k) ? plot_axes_option(s, argc, argv, i, &o->ax, &nval) : 0;
+      if (ax < 0) return CMD_ERR;
+      if (ax > 0) {
+        i += nval;
+        continue;
+      }
       ss_sbuf sb = SS_SBUF_INIT;
       opt_list(&sb, allowed);
-      cmd_fail(s, i, "unknown option '%s' %s: accepted %s", argv[i],
+      cmd_fail(s, i, "unknown option '%s' %s: accepted %s%s", argv[i],
                o->to_term ? "(the figure's own words come first)" : "after the file name",
-               allowed ? ss_sb_str(&sb) : "none");
+               allowed ? ss_sb_str(&sb) : "none",
+               has_axes(k) ? ", xrange, yrange, log, grid, xlabel, ylabel, legend" : "");
       ss_sb_free(&sb);
       return CMD_ERR;
     }
@@ -472,6 +512,7 @@ static int cmd_plot(cmd_session *s, int argc, char **argv) {
   memset(&o, 0, sizeof o);
   if (!k->draw) /* plot save FILE [options] */
     return parse_save(s, k, argc, argv, &o) ? CMD_ERR : plot_save(s, &o, argc, argv);
+  o.ax.grid = o.ax.legend = -1;
   int first = 2, end = words_end(k, argc, argv);
   if (k->args) {
     first = k->args(s, end, argv, &o);

@@ -24,6 +24,59 @@
 enum { OPT_SIZE = 1, OPT_DPI = 2, OPT_FROM = 4, OPT_UNTIL = 8, OPT_TITLE = 16,
        OPT_SERIES = 32, OPT_RANGE = 64, OPT_SIGMA = 128, OPT_DISPLAY = 256 };
 
+/* The axes options every figure takes (cmd_plot_axes.c): in each kind's
+ * option table (parsing, completion, help and the reference read it). */
+extern const char *const plot_onoff[];
+extern const char *const plot_legend_pos[];
+extern const char *const plot_log_axes[];
+#define PLOT_AXES_OPTS                                                                        \
+  {"xrange", "num num", NULL, "LO HI",                                                        \
+   "the x axis from LO to HI (LO < HI, in the axis' unit; every panel's)", NULL, 0, 0, 0},    \
+  {"yrange", "num num", NULL, "LO HI",                                                        \
+   "the y axis of the top panel from LO to HI; given again, of the next panel down", NULL,    \
+   0, 0, 0},                                                                                  \
+  {"log", "choice", plot_log_axes, NULL,                                                      \
+   "a log10 axis, x or y (every panel's; given twice, both): values <= 0 are left out", NULL, \
+   0, 0, 0},                                                                                  \
+  {"grid", "choice", plot_onoff, NULL, "grid lines at the major ticks (default on)", NULL,    \
+   0, 0, 0},                                                                                  \
+  {"xlabel", "text", NULL, "TEXT", "the x axis label (pango markup; '' for none)", NULL, 0,   \
+   0, 0},                                                                                     \
+  {"ylabel", "text", NULL, "TEXT",                                                            \
+   "the top panel's y label (pango markup; '' for none); given again, the next panel's",      \
+   NULL, 0, 0, 0},                                                                            \
+  {"legend", "choice", plot_legend_pos, NULL,                                                 \
+   "where each panel's legend goes: auto (a free inside corner), outside (right), ne, nw, "   \
+   "se, sw, or none (default: the figure's own)", NULL, 0, 0, 0}
+
+#define PLOT_MAX_PANELS 8
+/* What the axes options said (nothing given: the figure as composed). */
+typedef struct plot_axes {
+  int have_x;
+  double x0, x1;
+  int ny;                           /* yrange given for the top ny panels */
+  double y0[PLOT_MAX_PANELS], y1[PLOT_MAX_PANELS];
+  int grid;                         /* -1: as composed, 0 off, 1 on */
+  int logx, logy;
+  int have_xlabel;
+  const char *xlabel;
+  int nyl;                          /* ylabel given for the top nyl panels */
+  const char *ylabel[PLOT_MAX_PANELS];
+  int legend;                       /* -1: as composed, else an ss_legend_pos */
+} plot_axes;
+
+/* plot data FILE.csv X Y... [| Y...] [over KIND] (cmd_plot_data.c) */
+typedef struct plot_data {
+  const char *file;
+  int file_arg;
+  const char *x;
+  int x_arg;
+  const char *y[PLOT_MAX_SERIES];
+  int y_arg[PLOT_MAX_SERIES], panel_of[PLOT_MAX_SERIES], ny, np;
+  int over;                         /* -1 alone, else the index in plot_data_over */
+} plot_data;
+extern const char *const plot_data_over[];
+
 /* What the words of a figure command said: its own words before `to`
  * (series of plot time and plot phase), the file and the options. */
 typedef struct plot_opts {
@@ -45,6 +98,12 @@ typedef struct plot_opts {
   int have_range;
   double r0, r1;
   int sigma;
+  plot_axes ax;
+  plot_data data;
+  /* `of NAME...`: the named results drawn instead of the last run (plot
+   * time, plot phase; cmd_plot_of.c), the word index of the first name */
+  const char *of[8];
+  int nof, of_arg;
   /* plot time: the series and the panel of each; plot phase: si[0], si[1] */
   const ss_series_info *si[PLOT_MAX_SERIES];
   int panel_of[PLOT_MAX_SERIES], ns, np;
@@ -95,6 +154,32 @@ ss_figure *plot_branch(cmd_session *s, const plot_opts *o, plot_job *j);
 ss_figure *plot_onset(cmd_session *s, const plot_opts *o, plot_job *j);
 ss_figure *plot_multipliers(cmd_session *s, const plot_opts *o, plot_job *j);
 ss_figure *plot_fit(cmd_session *s, const plot_opts *o, plot_job *j); /* cmd_fit.c */
+
+/* `of NAME...` at word i (argv[i] is "of") up to `to`: o->of, o->nof; returns
+ * the index of `to` (or argc), or -1 after cmd_fail (cmd_plot_of.c). */
+int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o);
+/* plot sweep's words: [of NAME...] (named sweeps); and its figure of them. */
+int plot_sweep_args(cmd_session *s, int argc, char **argv, plot_opts *o);
+ss_figure *plot_of_sweeps(cmd_session *s, const plot_opts *o, plot_job *j);
+/* plot branch's words: [of NAME...] (named branches of cycles); their figure. */
+int plot_branch_args(cmd_session *s, int argc, char **argv, plot_opts *o);
+ss_figure *plot_of_branches(cmd_session *s, const plot_opts *o, plot_job *j);
+/* plot time / plot phase (phase 1) of the named results o->of (cmd_plot_of.c). */
+ss_figure *plot_of(cmd_session *s, const plot_opts *o, plot_job *j, int phase);
+/* The journal's slots of the results o->of ("run:base"), for save: n of them
+ * into slot[] (cmd_plot_of.c). */
+int plot_of_slots(cmd_session *s, const plot_opts *o, char slot[][96], int max);
+
+/* plot data: its words before `to`, and the figure (cmd_plot_data.c). */
+int plot_data_args(cmd_session *s, int argc, char **argv, plot_opts *o);
+ss_figure *plot_data_draw(cmd_session *s, const plot_opts *o, plot_job *j);
+
+/* An axes option at word i: 1 with *used its values' count, 0 when argv[i]
+ * is none, -1 after cmd_fail (cmd_plot_axes.c). */
+int plot_axes_option(cmd_session *s, int argc, char **argv, int i, plot_axes *a, int *used);
+/* Applies them to the figure fig (before it is drawn): CMD_OK, or CMD_ERR
+ * after cmd_fail (a yrange or ylabel for a panel the figure has not). */
+int plot_axes_apply(cmd_session *s, ss_figure *fig, const plot_axes *a);
 
 /* Fails unless the last sweep is there and of one (two_d 0) or two
  * parameters (cmd_plot_sweep.c). */

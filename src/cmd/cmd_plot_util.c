@@ -54,16 +54,24 @@ int plot_run_window(cmd_session *s, const plot_opts *o, double off, size_t *k0, 
  * from the results whose kind lists the figure among its plots (every
  * result of a kind kept side by side: "cycle *"). */
 static void remember_figure(cmd_session *s, const char *kind, int argc, char **argv,
-                            const char *path) {
+                            const plot_opts *o) {
+  const char *path = o->path;
   const char *from[32];
-  char names[32][40];
+  char names[32][96], of[8][96];
   int n = 0;
-  if (strcmp(kind, "time") == 0 || strcmp(kind, "phase") == 0) from[n++] = "run";
+  if (o->nof) { /* plot ... of A B: made from those */
+    int m = plot_of_slots(s, o, of, 8);
+    for (int i = 0; i < m; i++) from[n++] = of[i];
+  } else if (strcmp(kind, "time") == 0 || strcmp(kind, "phase") == 0) {
+    from[n++] = "run";
+  }
   for (size_t i = 0; cmd_result_kind_at(i) && n < 31; i++) {
     const cmd_result_kind *k = cmd_result_kind_at(i);
     for (const char *const *p = k->plots; p && *p; p++)
       if (strcmp(*p, kind) == 0) {
-        snprintf(names[n], sizeof names[n], "%s%s", k->name, k->max > 1 ? " *" : "");
+        const cmd_result *last = k->max > 1 ? NULL : cmd_result_last(s, k);
+        if (last) cmd_result_slot(last, names[n], sizeof names[n]); /* the one it drew */
+        else snprintf(names[n], sizeof names[n], "%s%s", k->name, k->max > 1 ? " *" : "");
         from[n] = names[n];
         n++;
         break;
@@ -117,7 +125,7 @@ int plot_write_file(cmd_session *s, ss_figure *fig, const plot_opts *o, const ch
   }
   if (rc != SS_OK) return cmd_fail(s, o->path_arg, "%s", e.msg);
   cmd_results_add_figure_preview(s, o->path, kind, caption, png, png_len);
-  remember_figure(s, kind, argc, argv, o->path);
+  remember_figure(s, kind, argc, argv, o);
   if (!s->quiet) {
     if (ext && (strcasecmp(ext, ".pdf") == 0 || strcasecmp(ext, ".svg") == 0)) {
       /* a page: its size in points (1/72 inch), as a viewer or LaTeX sees it */
@@ -161,6 +169,27 @@ int plot_draw(cmd_session *s, const plot_kind *k, const plot_opts *o, int argc, 
   if (!fig) {
     free(j.cap);
     return j.e.code != SS_OK ? cmd_fail(s, -1, "%s", j.e.msg) : CMD_ERR;
+  }
+  if (plot_axes_apply(s, fig, &o->ax)) {
+    ss_figure_free(fig);
+    free(j.cap);
+    return CMD_ERR;
+  }
+  if (j.cap && (o->ax.have_x || o->ax.ny || o->ax.logx || o->ax.logy)) { /* what the axes show */
+    ss_sbuf cb = SS_SBUF_INIT;
+    ss_sb_printf(&cb, "%s", j.cap);
+    if (o->ax.logx || o->ax.logy)
+      ss_sb_printf(&cb, "; log %s (values <= 0 left out)",
+                   o->ax.logx && o->ax.logy ? "x and y axes" : o->ax.logx ? "x axis" : "y axis");
+    if (o->ax.have_x || o->ax.ny) ss_sb_printf(&cb, "; shown");
+    if (o->ax.have_x) ss_sb_printf(&cb, " x from %g to %g", o->ax.x0, o->ax.x1);
+    for (int p = 0; p < o->ax.ny; p++)
+      ss_sb_printf(&cb, "%s y%s from %g to %g", o->ax.have_x || p ? "," : "",
+                   o->ax.ny > 1 ? (char[]){' ', (char)('1' + p), ':', 0} : "", o->ax.y0[p],
+                   o->ax.y1[p]);
+    char *c = strdup(ss_sb_str(&cb));
+    ss_sb_free(&cb);
+    if (c) free(j.cap), j.cap = c;
   }
   int rc = plot_finish(s, fig, o, k->name, j.cap, argc, argv);
   free(j.cap);

@@ -27,6 +27,8 @@ PREFIX = {
     "plot time": ["w1", "to", "a.png"],
     "plot phase": ["w1", "w2", "to", "a.png"],
     "plot save": ["a.png"],
+    "plot data": ["m.csv", "t", "w1", "to", "a.png"],
+    "export": ["a.csv"],
 }
 # where a command that takes every option word (plot ... to a.png display)
 # writes its file: not the source tree
@@ -111,7 +113,7 @@ for want in ["limitcycle", "characteristic", "equilibria", "sweep", "fatigue", "
 
 # ---- limitcycle (issue 25 item 11) ------------------------------------------------
 rc, cands, err = run("--complete", "limitcycle")
-eq(sorted(cands.split()), sorted(["until", "from", "section", "wheel", "level", "tol", "to"]),
+eq(sorted(cands.split()), sorted(["until", "from", "section", "wheel", "level", "tol", "as", "to"]),
    "limitcycle <Tab>: the options it takes, not settle")
 rc, helptext, err = ev("help limitcycle")
 check(not re.search(r"\bsettle\b", helptext), "help limitcycle: no settle option")

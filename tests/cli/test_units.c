@@ -231,22 +231,22 @@ static void test_complete(void) {
   c = cands("sweep M0 1 2 3 series w1", &g);
   CHECK(has(c, "w2") && has(c, "threads") && !has(c, "series"), "series list (%s)", c);
   /* plot */
-  expect("plot", "time phase characteristic friction sweep map branch multipliers onset basin fit save list");
+  expect("plot", "time phase characteristic friction sweep map branch multipliers onset basin fit data save list");
   expect("fit", "law history cycle");
   expect("branch", "steady hopf cycle onset");
   expect("branch onset M0 Km -2 -1 2", "in to");
   expect("branch onset M0 Km -2 -1 2 to", "<files>");
-  expect("branch cycle M0 1", "from points to");
+  expect("branch cycle M0 1", "from points as to");
   expect("plot onset", "to");
-  expect("plot onset to a.png", "size dpi title display");
-  expect("plot time w1 to x.png", "size dpi from until title display");
-  expect("plot ti w1 to x.png", "size dpi from until title display");
+  expect("plot onset to a.png", "size dpi title display xrange yrange log grid xlabel ylabel legend");
+  expect("plot time w1 to x.png", "size dpi from until title display xrange yrange log grid xlabel ylabel legend");
+  expect("plot ti w1 to x.png", "size dpi from until title display xrange yrange log grid xlabel ylabel legend");
   expect("plot time w1 to", "<files>");
   c = cands("plot time w1", &g);
   CHECK(has(c, "w2") && has(c, "to") && !has(c, "size"), "plot time w1: series or to (%s)", c);
   expect("plot characteristic", "to");
-  expect("plot characteristic to a.png", "size dpi range title display");
-  expect("plot map to a.png", "sigma size dpi title display");
+  expect("plot characteristic to a.png", "size dpi range title display xrange yrange log grid xlabel ylabel legend");
+  expect("plot map to a.png", "sigma size dpi title display xrange yrange log grid xlabel ylabel legend");
   expect("set display", "auto kitty iterm sixel none");
   expect("plot save a.png", "size dpi");
   c = cands("plot phase w1", &g);
@@ -265,7 +265,7 @@ static void test_complete(void) {
   expect("equilibria to", "<files>");
   expect("characteristic", "paper exact setmotor to");
   expect("characteristic paper", "exact setmotor to");
-  expect("limitcycle", "until from section wheel level tol to");
+  expect("limitcycle", "until from section wheel level tol as to");
   /* branch steady offers only the parameters it continues in (issue 25 item 12) */
   c = cands("branch steady", &g);
   CHECK(has(c, "M0") && has(c, "Km") && !has(c, "dt") && !has(c, "w1_0") && !has(c, "friction"),

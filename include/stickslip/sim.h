@@ -1,13 +1,23 @@
 /* stickslip simulation layer: transients with CVODE (BDF, Newton, analytic
- * Jacobian, linear systems reduced to the three rates), exact stick/slip switching per wheel,
- * output on a uniform grid from CVODE's dense output, an event log, and the
- * registry of derived series.  Nothing here prints. */
+ * Jacobian, linear systems reduced to the rates) or Radau IIA, exact
+ * stick/slip switching per contact, output on a uniform grid from the dense
+ * output, an event log, and the registry of derived series.  Nothing here
+ * prints.
+ *
+ * One simulator for every drive: the integrator integrates an ss_system
+ * (system.h), sizes as data (the coordinates n, the states ny, the contacts
+ * nc).  The paper's drive is the ss_system of its parameter table
+ * (ss_system_from_params, built once per integrator and run), in the layout
+ * of model.h; the functions below that take an ss_params run that system and
+ * keep the paper's types (ss_sim_state with two wheels, SS_NX = 6, runs of
+ * SS_NY states per point); the ss_sys_* ones take any system. */
 #ifndef STICKSLIP_SIM_H
 #define STICKSLIP_SIM_H
 
 #include <signal.h>
 
 #include "stickslip/model.h"
+#include "stickslip/system.h"
 
 /* Kinds of logged events. */
 enum {
@@ -46,6 +56,15 @@ typedef struct ss_sim_state {
   int armed[2];
 } ss_sim_state;
 
+/* The simulator's state on any drive: as ss_sim_state, with the system's
+ * ny states (the entries from ny on are 0) and its nc contacts' modes. */
+typedef struct ss_sys_state {
+  double t;
+  double y[SS_SYS_NY_MAX];
+  int mode[SS_SYS_NC_MAX];
+  int armed[SS_SYS_NC_MAX];
+} ss_sys_state;
+
 /* The reversals of one series of a run (ss_run.turns): times and values of
  * the points where it turns, in time order, the series monotone between two
  * of them; taken from the integrator's dense output (stationary points
@@ -67,7 +86,9 @@ typedef struct ss_turns {
 
 /* The result of a transient.  Owned by the caller; free with ss_run_free.
  * Output point k is at time t[k] = t0 + k*dt (the last one is the end time);
- * its state is y[k*SS_NY ...] and its wheel modes mode[2k], mode[2k+1]. */
+ * its state is y[k*S ...] and its contacts' modes mode[C k ...], S and C
+ * ss_run_stride and ss_run_contacts: for the paper's drive (sys NULL) SS_NY
+ * and its two wheels, for a description its system's dim and nc. */
 typedef struct ss_run {
   ss_params p;       /* the parameters the run used */
   double y0[SS_NY];  /* initial state, relative coordinates (model.h) */
@@ -90,7 +111,16 @@ typedef struct ss_run {
                        * twists and shaft torques (w1 w2 wr s1 s2 twist Mshaft
                        * rtwist Mcoupling: 15% of a run's time); the others are
                        * empty, their extremes read off the output points */
+  ss_system *sys;     /* a description's run: its system (owned); NULL: the paper's
+                       * drive of p, in model.h's layout (y0, start, end, y_final,
+                       * mode_final and turns are then set; on a description they
+                       * are not, and sys_* hold the same) */
+  double sys_y0[SS_SYS_NY_MAX];
+  ss_sys_state sys_start, sys_end;
 } ss_run;
+
+size_t ss_run_stride(const ss_run *run);
+size_t ss_run_contacts(const ss_run *run);
 
 /* Integrates from the parameters' initial state (t = 0) to tend.
  * stop (may be NULL) is polled between steps; when it becomes non-zero the
@@ -127,6 +157,10 @@ void ss_sim_state_initial(const ss_params *p, ss_sim_state *st);
 /* The same mode rules for a given time and state (y is copied; a slip within
  * roundoff of zero is set to exactly zero). */
 void ss_sim_state_from_y(const ss_params *p, double t, const double y[SS_NY], ss_sim_state *st);
+/* The same for any system (y: sys->dim entries). */
+void ss_sys_state_from_y(const ss_system *sys, double t, const double *y, ss_sys_state *st);
+/* The system's rolling state at t = 0 (the paper's: its eq 19). */
+void ss_sys_initial_state(const ss_system *sys, ss_sys_state *st);
 
 /* Poincare sections at which an integration can stop. */
 enum {
@@ -173,6 +207,12 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
  * sliding in that torque's direction, not armed. */
 int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
                                 ss_integrator **out, ss_error *err);
+/* The same on any system (copied): sections and modes by contact index. */
+int ss_sys_integrator_new(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
+                          int variational, ss_integrator **out, ss_error *err);
+int ss_sys_integrator_new_transient(const ss_system *sys, const ss_params *p,
+                                    const ss_sys_state *start, ss_integrator **out,
+                                    ss_error *err);
 void ss_integrator_free(ss_integrator *it);
 void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud);
 
@@ -188,10 +228,17 @@ enum { SS_ADV_END = 0, SS_ADV_SECTION = 1 };
 int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec,
                           const volatile sig_atomic_t *stop, int *why, ss_error *err);
 
+/* The state in the paper's layout (its drive only) and on any system; the
+ * system integrated; the contacts' current modes (from a step observer:
+ * those of the step). */
 const ss_sim_state *ss_integrator_state(const ss_integrator *it);
+const ss_sys_state *ss_integrator_sys_state(const ss_integrator *it);
+const ss_system *ss_integrator_system(const ss_integrator *it);
+const int *ss_integrator_modes(const ss_integrator *it);
 /* Dense output (k = 0 the state, 1 its derivative) at t inside the last step;
- * only valid from a step observer or right after advance returned. */
-int ss_integrator_dky(const ss_integrator *it, double t, int k, double y[SS_NY]);
+ * only valid from a step observer or right after advance returned.  y has
+ * the system's dim entries (SS_NY for the paper's drive). */
+int ss_integrator_dky(const ss_integrator *it, double t, int k, double *y);
 /* The event log since creation. */
 const ss_event *ss_integrator_events(const ss_integrator *it, size_t *n);
 const ss_stats *ss_integrator_stats(const ss_integrator *it);
@@ -207,15 +254,15 @@ typedef struct ss_step_info {
 } ss_step_info;
 void ss_integrator_step_info(const ss_integrator *it, ss_step_info *out);
 
-/* Fundamental matrix (SS_NX x SS_NX, row-major) of the fixed-time flow since
+/* Fundamental matrix (nx x nx, row-major; nx = 2 n, SS_NX for the paper's
+ * drive) of the fixed-time flow since
  * creation, saltation matrices included.  When the last
  * advance stopped on a section, *poincare (may be NULL) receives the
  * derivative of the section-to-section map instead: the last segment is
  * projected along the field onto the section, G (I - f- grad(h)^T /
  * (grad(h)^T f-)) Phi, so that it has no trivial multiplier 1.  Returns
  * SS_EINVAL when the integrator is not variational. */
-int ss_integrator_fundamental(const ss_integrator *it, double Phi[SS_NX * SS_NX],
-                              double poincare[SS_NX * SS_NX]);
+int ss_integrator_fundamental(const ss_integrator *it, double *Phi, double *poincare);
 
 /* Transients take the integrator of parameter method: radau (src/sim/sim_radau.c,
  * Radau IIA of order 5, the default since issue 15: 0.41x BDF's steps of the
@@ -286,6 +333,14 @@ typedef void (*ss_progress_fn)(void *user, size_t done, size_t total);
 int ss_simulate_progress(const ss_params *p, const ss_sim_state *start, double duration,
                          const volatile sig_atomic_t *stop, ss_progress_fn progress,
                          void *user, ss_run **out, ss_error *err);
+/* A transient of any system from start (NULL: its initial state, the
+ * rolling drive with its contacts' modes by the rules of
+ * ss_sim_state_initial) over duration, with p's solver settings (method,
+ * tolerances, dt, limits); progress as ss_simulate_progress (may be NULL).
+ * The run keeps a copy of sys.  Results as ss_simulate. */
+int ss_sys_simulate(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
+                    double duration, const volatile sig_atomic_t *stop, ss_progress_fn progress,
+                    void *user, ss_run **out, ss_error *err);
 
 /* ---- Derived series registry ---------------------------------------------- */
 

@@ -27,7 +27,9 @@
 #include "stickslip/model.h"
 
 #define SS_SYS_MAX SS_DRIVE_INERTIAS_MAX
-#define SS_SYS_NY_MAX (2 * SS_SYS_MAX + 4)
+/* states: 2 n, the energies WM WF DS WD, the paper's controller MA XI */
+#define SS_SYS_NY_MAX (2 * SS_SYS_MAX + 6)
+#define SS_SYS_NC_MAX SS_DRIVE_CONTACTS_MAX
 
 typedef struct ss_sys_contact {
   int dof;      /* its coordinate */
@@ -58,6 +60,20 @@ typedef struct ss_system {
   int part[SS_SYS_MAX];       /* the part of each coordinate */
   int framed[SS_SYS_MAX];     /* part p is held by a spring to the frame (rho = 0) */
   int n_in_converter[SS_DRIVE_CONVERTERS_MAX];
+  /* The elastic links (shafts and gear stages not rigid): twist
+   * e = ga q_a - gb q_b (b -1: the frame, gb 0), torque k e + c e'. */
+  int nl;
+  struct ss_sys_link { int a, b; double ga, gb, k, c; } link[SS_DRIVE_LINKS_MAX];
+  /* The paper's drive of a parameter table (ss_system_from_params): the
+   * evaluation is model_eom.c's (ss_rhs, ss_jac, ss_needed_torque: the same
+   * numbers, bit for bit, as every run before descriptions), the layout
+   * model.h's, the controller (control slip) its states MA XI, and every
+   * contact's parameters the table itself (its law, table included). */
+  int paper;
+  /* The length of the state arrays the evaluation reads and writes and the
+   * row stride of its Jacobians: ny, or SS_NY for the paper's drive (whose
+   * functions write the controller's entries too). */
+  int dim;
 } ss_system;
 
 /* Builds the equations of d with the friction treatment `friction`
@@ -67,7 +83,12 @@ typedef struct ss_system {
  * around a loop of links that disagree on the rolling rates). */
 int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *sys, ss_error *err);
 
-/* Right-hand side and analytic Jacobian (row-major ny x ny) with contact c
+/* The paper's drive of the parameter table p (ss_drive_from_params and
+ * ss_system_build), evaluated by model_eom.c (paper = 1 above); its friction
+ * treatment p's.  SS_EINVAL as ss_params_check. */
+int ss_system_from_params(const ss_params *p, ss_system *sys, ss_error *err);
+
+/* Right-hand side and analytic Jacobian (row-major, row stride dim) with contact c
  * in mode[c] (SS_BACKWARD, SS_STUCK, SS_FORWARD). */
 void ss_system_rhs(const ss_system *s, const int *mode, const double *y, double *ydot);
 void ss_system_jac(const ss_system *s, const int *mode, const double *y, double *J);
@@ -77,6 +98,20 @@ void ss_system_jac(const ss_system *s, const int *mode, const double *y, double 
 double ss_system_friction(const ss_system *s, int c, int m, const double *y, double *grad);
 /* The slip of contact c (m/s). */
 double ss_system_slip(const ss_system *s, int c, const double *y);
+/* The friction torque that holds contact c at zero slip (its coordinate's
+ * balance with zero acceleration), whatever its mode; grad (may be NULL)
+ * receives its gradient in the mechanical state (the first 2 n entries;
+ * the others are left alone). */
+double ss_system_needed(const ss_system *s, int c, const double *y, double *grad);
+/* The static bound r Q tau(0+) of contact c, and the width b of its law's
+ * flat zone [0, b). */
+double ss_system_bound(const ss_system *s, int c);
+double ss_system_flat(const ss_system *s, int c);
+/* Whether the contacts have stick/slip modes (the exact treatment of a law
+ * set-valued at zero slip). */
+int ss_system_exact(const ss_system *s);
+/* The rate z at which contact c has zero slip (0 where it rolls with its part). */
+double ss_system_zero_slip_rate(const ss_system *s, int c);
 /* Kinetic and elastic energy (J) and the power of the motors, of the
  * friction torques and of the dampers (W) at y. */
 double ss_system_kinetic(const ss_system *s, const double *y);

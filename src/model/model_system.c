@@ -131,11 +131,41 @@ int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *s, s
   }
   int damped = 0;
   for (int k = 0; k < d->n_links; k++) damped |= !d->link[k].rigid && d->link[k].c > 0;
+  for (int k = 0; k < d->n_links; k++) {
+    const ss_drive_link *l = &d->link[k];
+    if (l->rigid) continue;
+    int fr = l->b == SS_DRIVE_FRAME;
+    s->link[s->nl++] = (struct ss_sys_link){net.dof[l->a], fr ? -1 : net.dof[l->b], net.g[l->a],
+                                            fr ? 0 : l->ratio * net.g[l->b], l->k, l->c};
+  }
   s->i_wm = 2 * s->n;
   s->i_wf = s->i_wm + 1;
   s->i_ds = s->i_wm + 2;
   s->i_wd = damped ? s->i_wm + 3 : -1;
   s->ny = s->i_wm + 3 + damped;
+  s->dim = s->ny;
+  return SS_OK;
+}
+
+int ss_system_from_params(const ss_params *p, ss_system *s, ss_error *err) {
+  int rc = ss_params_check(p, err);
+  if (rc) return rc;
+  ss_drive d;
+  ss_drive_from_params(p, &d);
+  /* the contacts take the table's own parameters below (the table law's
+   * curve too, which a description's contact cannot carry yet): built with
+   * the paper's law of the table, valid whatever law is chosen */
+  const double law[] = {p->tau0, p->a, p->b, p->c, p->alpha, p->beta, p->delta};
+  for (int c = 0; c < d.n_contacts; c++) {
+    d.contact[c].law = SS_DLAW_PAPER;
+    memcpy(d.contact[c].par, law, sizeof law);
+  }
+  if ((rc = ss_system_build(&d, (int)p->friction, p->eps, s, err))) return rc;
+  for (int c = 0; c < s->nc; c++) s->contact[c].p = *p;
+  s->paper = 1;
+  s->ny = ss_state_size(p);
+  s->dim = SS_NY;
+  s->i_wd = -1;
   return SS_OK;
 }
 
@@ -147,7 +177,24 @@ static int is_stuck(const ss_system *s, int c, int m) {
 
 double ss_system_slip(const ss_system *s, int c, const double *y) {
   const ss_sys_contact *sc = &s->contact[c];
+  if (s->paper) return sc->p.r * y[SS_Z1 + c];
   return sc->p.r * sc->g * y[s->n + sc->dof] + sc->s0;
+}
+
+double ss_system_zero_slip_rate(const ss_system *s, int c) {
+  const ss_sys_contact *sc = &s->contact[c];
+  return sc->s0 == 0 ? 0 : -sc->s0 / (sc->p.r * sc->g);
+}
+
+double ss_system_bound(const ss_system *s, int c) {
+  const ss_params *p = &s->contact[c].p;
+  return p->r * p->Q * ss_tau_static(p);
+}
+
+double ss_system_flat(const ss_system *s, int c) { return ss_law_flat(&s->contact[c].p); }
+
+int ss_system_exact(const ss_system *s) {
+  return s->nc > 0 && ss_friction_modes(&s->contact[0].p);
 }
 
 /* The motor's torque and its gradient in the rates (ny entries, may be NULL). */
@@ -169,6 +216,7 @@ static double motor(const ss_system *s, int m, const double *y, double *grad) {
 }
 
 double ss_system_motor_torque(const ss_system *s, int m, const double *y) {
+  if (s->paper) return ss_motor_torque_state(&s->contact[0].p, y);
   return motor(s, m, y, NULL);
 }
 
@@ -191,8 +239,26 @@ static double free_force(const ss_system *s, int j, const double *y, double *gra
   return F;
 }
 
+double ss_system_needed(const ss_system *s, int c, const double *y, double *grad) {
+  if (s->paper) {
+    if (grad) {
+      for (int i = 0; i < 2 * s->n; i++) grad[i] = 0;
+      ss_needed_torque_grad(&s->contact[0].p, c, grad);
+    }
+    return ss_needed_torque(&s->contact[0].p, c, y);
+  }
+  const ss_sys_contact *sc = &s->contact[c];
+  double g[SS_SYS_NY_MAX];
+  if (grad) memset(g, 0, sizeof(double) * (size_t)s->ny);
+  double F = free_force(s, sc->dof, y, grad ? g : NULL);
+  if (grad)
+    for (int i = 0; i < 2 * s->n; i++) grad[i] = g[i] / sc->g;
+  return F / sc->g;
+}
+
 double ss_system_friction(const ss_system *s, int c, int m, const double *y, double *grad) {
   const ss_sys_contact *sc = &s->contact[c];
+  if (s->paper && !grad) return ss_friction_torque(&sc->p, c, m, y);
   if (grad) memset(grad, 0, sizeof(double) * (size_t)s->ny);
   if (is_stuck(s, c, m)) { /* the balance F_j - g Mt = 0 */
     double F = free_force(s, sc->dof, y, grad);
@@ -207,6 +273,10 @@ double ss_system_friction(const ss_system *s, int c, int m, const double *y, dou
 }
 
 void ss_system_rhs(const ss_system *s, const int *mode, const double *y, double *ydot) {
+  if (s->paper) {
+    ss_rhs(&s->contact[0].p, mode, y, ydot);
+    return;
+  }
   int n = s->n;
   const double *z = y + n;
   double wm = 0, wf = 0, ds = 0, wd = 0;
@@ -238,6 +308,10 @@ void ss_system_rhs(const ss_system *s, const int *mode, const double *y, double 
 }
 
 void ss_system_jac(const ss_system *s, const int *mode, const double *y, double *J) {
+  if (s->paper) {
+    ss_jac(&s->contact[0].p, mode, y, J);
+    return;
+  }
   int n = s->n, ny = s->ny;
   const double *z = y + n;
   memset(J, 0, sizeof(double) * (size_t)(ny * ny));
@@ -276,6 +350,7 @@ void ss_system_jac(const ss_system *s, const int *mode, const double *y, double 
 }
 
 double ss_system_kinetic(const ss_system *s, const double *y) {
+  if (s->paper) return ss_kinetic_energy(&s->contact[0].p, y);
   double e = 0;
   for (int j = 0; j < s->n; j++) {
     double w = s->rho[j] + y[s->n + j];
@@ -285,6 +360,7 @@ double ss_system_kinetic(const ss_system *s, const double *y) {
 }
 
 double ss_system_elastic(const ss_system *s, const double *y) {
+  if (s->paper) return ss_elastic_energy(&s->contact[0].p, y);
   double e = 0;
   for (int j = 0; j < s->n; j++)
     for (int k = 0; k < s->n; k++) e += 0.5 * y[j] * s->K[j * N + k] * y[k];

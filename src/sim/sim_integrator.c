@@ -45,6 +45,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "stickslip/sim.h"
+#include "stickslip/system.h"
 #include "sim_lu.h"
 #include "sim_radau.h"
 #include "sim_nvfast.h"
@@ -72,8 +73,10 @@
 #define CREEP_DECADES 10
 
 enum { R_BREAK_FWD, R_BREAK_BWD, R_ARM, R_RESTICK, R_STICK, R_FLAT, R_SECTION };
-#define MAX_ROOTS 5
-#define NPHI (SS_NX * SS_NX)
+/* two per contact and the section */
+#define MAX_ROOTS (2 * SS_SYS_NC_MAX + 1)
+#define NCMAX SS_SYS_NC_MAX
+#define NXMAX (2 * SS_SYS_MAX)
 
 void ss_sim_policy_legacy(ss_sim_policy *pol) {
   *pol = (ss_sim_policy){.arm_restart = 1, .init_step = 0, .max_order = 5,
@@ -136,29 +139,36 @@ static void integrator_policy(ss_sim_policy *pol) {
 }
 
 /* The Newton matrix M = I - gamma J of the drive has a structure that a dense
- * LU of all SS_NY unknowns does not see: the angles' rows are th' = z, and
- * the energies feed back into nothing.  Eliminating both leaves the three
+ * LU of all ny unknowns does not see: the angles' rows are th' = z, and
+ * the energies feed back into nothing.  Eliminating both leaves the nz
  * rates: (I - gamma D - gamma^2 A) x_z = b_z + gamma A b_th with A = dz'/dth,
  * D = dz'/dz; then x_th = b_th + gamma x_z and the energies by substitution.
  * A Jacobian without that structure is factored whole (policy lin_struct). */
-#define NZ 3
 typedef struct lsdata {
-  double J[SS_NY * SS_NY];  /* the last Jacobian evaluated (row stride SS_NY) */
-  double lu[SS_NY * SS_NY]; /* LU of the reduced (n = NZ) or the whole (n = ny) matrix */
-  int piv[SS_NY];
+  double *J;  /* the last Jacobian evaluated (dim x dim, row stride dim) */
+  double *lu; /* LU of the reduced (n = nz) or the whole (n = ny) matrix */
+  int *piv;
   int n;
-  int ny;                   /* states integrated (ss_state_size) */
+  int ny;     /* states integrated */
+  int nz;     /* the rates (coordinates) */
+  int dim;    /* row stride of J */
   double gamma;
 } lsdata;
 
 typedef struct ctx {
-  const ss_params *p;
+  const ss_params *p;    /* the solver's settings (the paper's drive: its model too) */
+  const ss_system *sys;  /* the equations integrated */
   ss_sim_policy pol;
   lsdata ls;
-  int mode[2];
-  int armed[2];
-  double bound; /* r Q tau(0+) */
-  double flat;  /* width b of the law's flat zone [0, b) */
+  int nc;       /* contacts */
+  int n;        /* coordinates: the angles y[0 .. n), the rates y[n .. 2 n) */
+  int nx;       /* the mechanical state, 2 n: what the variational equations carry */
+  int dim;      /* length of the state arrays the model reads (sys->dim) */
+  int exact;    /* stick/slip modes */
+  int mode[NCMAX];
+  int armed[NCMAX];
+  double bound[NCMAX]; /* r Q tau(0+) */
+  double flat[NCMAX];  /* width b of the law's flat zone [0, b) */
   int ny;       /* states integrated: ss_state_size (the controller's come last) */
   int var;      /* the fundamental matrix follows the state */
   int flat_roots; /* an armed wheel's slip entering the flat zone is a root (no event): the
@@ -171,12 +181,13 @@ typedef struct ctx {
   int runaway;     /* the RHS refused a state beyond RUNAWAY */
 } ctx;
 
-static double slip(const ss_params *p, const double *y, int wheel) {
-  return p->r * y[SS_Z1 + wheel];
+static double slip(const ctx *c, const double *y, int wheel) {
+  return ss_system_slip(c->sys, wheel, y);
 }
 
-/* Stick/slip modes: the exact treatment of a law set-valued at zero slip. */
-static int exact(const ss_params *p) { return ss_friction_modes(p); }
+/* The rate of contact w's coordinate (a stuck contact holds it at zero slip). */
+static int zi(const ctx *c, int w) { return c->n + c->sys->contact[w].dof; }
+
 
 /* Whether a wheel at zero slip that needs the torque Mn holds (is, or stays,
  * stuck) under the static bound B = r Q tau(0+): strictly inside it.  A law
@@ -202,7 +213,7 @@ static int slide_mode(double Mn) { return Mn < 0 ? SS_BACKWARD : SS_FORWARD; }
  * history). */
 static int refuse(ctx *c, const double *y, const double *f) {
   for (int i = 0; i < c->ny; i++)
-    if (!isfinite(f[i]) || (i < SS_WM && !(fabs(y[i]) < RUNAWAY))) {
+    if (!isfinite(f[i]) || (i < c->nx && !(fabs(y[i]) < RUNAWAY))) {
       c->runaway = 1;
       return -1;
     }
@@ -213,8 +224,8 @@ static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
   (void)t;
   ctx *c = ud;
   const double *yy = N_VGetArrayPointer(y);
-  double f[SS_NY], *out = N_VGetArrayPointer(ydot), *fd = c->ny == SS_NY ? out : f;
-  ss_rhs(c->p, c->mode, yy, fd);
+  double f[SS_SYS_NY_MAX], *out = N_VGetArrayPointer(ydot), *fd = c->ny == c->dim ? out : f;
+  ss_system_rhs(c->sys, c->mode, yy, fd);
   if (fd != out) memcpy(out, fd, sizeof(double) * (size_t)c->ny);
   return refuse(c, yy, fd);
 }
@@ -223,20 +234,20 @@ static int jac_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
                   N_Vector t2, N_Vector t3) {
   (void)t, (void)fy, (void)t1, (void)t2, (void)t3;
   ctx *c = ud;
-  double a[SS_NY * SS_NY];
-  ss_jac(c->p, c->mode, N_VGetArrayPointer(y), a);
+  double *a = c->ls.J; /* scratch here: the dense solver keeps its own matrix */
+  ss_system_jac(c->sys, c->mode, N_VGetArrayPointer(y), a);
   for (int i = 0; i < c->ny; i++)
-    for (int j = 0; j < c->ny; j++) SM_ELEMENT_D(J, i, j) = a[i * SS_NY + j];
+    for (int j = 0; j < c->ny; j++) SM_ELEMENT_D(J, i, j) = a[i * c->dim + j];
   return 0;
 }
 
 /* Does J have the structure the reduced solve relies on? */
-static int structured(const double *J, int ny) {
+static int structured(const double *J, int ny, int nz, int dim) {
   for (int i = 0; i < ny; i++)
     for (int j = 0; j < ny; j++) {
-      double want = i < NZ && j == i + NZ ? 1 : 0;
-      int any = i >= NZ && j < 2 * NZ; /* rates' and energies' rows on the mechanical state */
-      if (!any && J[i * SS_NY + j] != want) return 0;
+      double want = i < nz && j == i + nz ? 1 : 0;
+      int any = i >= nz && j < 2 * nz; /* rates' and energies' rows on the mechanical state */
+      if (!any && J[i * dim + j] != want) return 0;
     }
   return 1;
 }
@@ -250,21 +261,21 @@ static int linsys_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, sunboo
   ctx *c = ud;
   lsdata *L = &c->ls;
   *jcur = !jok;
-  const int ny = c->ny;
-  if (!jok) ss_jac(c->p, c->mode, N_VGetArrayPointer(y), L->J);
+  const int ny = c->ny, NZ = L->nz, D = L->dim;
+  if (!jok) ss_system_jac(c->sys, c->mode, N_VGetArrayPointer(y), L->J);
   L->gamma = gamma;
   L->ny = ny;
   const double *J = L->J;
-  if (structured(J, ny)) {
+  if (structured(J, ny, NZ, D)) {
     L->n = NZ;
     for (int i = 0; i < NZ; i++)
       for (int j = 0; j < NZ; j++)
-        L->lu[i * NZ + j] = (i == j ? 1 : 0) - gamma * J[(NZ + i) * SS_NY + NZ + j] -
-                            gamma * gamma * J[(NZ + i) * SS_NY + j];
+        L->lu[i * NZ + j] = (i == j ? 1 : 0) - gamma * J[(NZ + i) * D + NZ + j] -
+                            gamma * gamma * J[(NZ + i) * D + j];
   } else {
     L->n = ny;
     for (int i = 0; i < ny; i++)
-      for (int j = 0; j < ny; j++) L->lu[i * ny + j] = (i == j ? 1 : 0) - gamma * J[i * SS_NY + j];
+      for (int j = 0; j < ny; j++) L->lu[i * ny + j] = (i == j ? 1 : 0) - gamma * J[i * D + j];
   }
   return ss_lu_factor(L->lu, L->n, L->piv); /* singular: recoverable, CVODE cuts the step */
 }
@@ -289,16 +300,17 @@ static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, su
   (void)A, (void)tol;
   const lsdata *L = S->content;
   const double *b = N_VGetArrayPointer(bv), *J = L->J, g = L->gamma;
+  const int NZ = L->nz, D = L->dim;
   double *x = N_VGetArrayPointer(xv);
   if (L->n != NZ) {
     memcpy(x, b, sizeof(double) * (size_t)L->n);
     ss_lu_solve(L->lu, L->n, L->piv, x);
     return 0;
   }
-  double xz[NZ];
+  double xz[SS_SYS_MAX];
   for (int i = 0; i < NZ; i++) {
     double acc = b[NZ + i];
-    for (int j = 0; j < NZ; j++) acc += g * J[(NZ + i) * SS_NY + j] * b[j];
+    for (int j = 0; j < NZ; j++) acc += g * J[(NZ + i) * D + j] * b[j];
     xz[i] = acc;
   }
   ss_lu_solve(L->lu, NZ, L->piv, xz);
@@ -308,7 +320,7 @@ static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, su
   }
   for (int i = 2 * NZ; i < L->ny; i++) {
     double acc = 0;
-    for (int j = 0; j < 2 * NZ; j++) acc += J[i * SS_NY + j] * x[j];
+    for (int j = 0; j < 2 * NZ; j++) acc += J[i * D + j] * x[j];
     x[i] = b[i] + g * acc;
   }
   return 0;
@@ -335,15 +347,14 @@ static SUNLinearSolver ls_new(SUNContext sun, lsdata *L) {
 
 /* Value of root function kind for wheel w at state y. */
 static double root_value(const ctx *c, int w, int kind, const double *y) {
-  const ss_params *p = c->p;
-  double q = c->mode[w] * slip(p, y, w);
+  double q = c->mode[w] * slip(c, y, w);
   switch (kind) {
-  case R_BREAK_FWD: return ss_needed_torque(p, w, y) - c->bound;
-  case R_BREAK_BWD: return ss_needed_torque(p, w, y) + c->bound;
+  case R_BREAK_FWD: return ss_system_needed(c->sys, w, y, NULL) - c->bound[w];
+  case R_BREAK_BWD: return ss_system_needed(c->sys, w, y, NULL) + c->bound[w];
   case R_ARM:
-  case R_FLAT: return q - c->flat;
-  case R_RESTICK: return q + RESTICK_FRACTION * c->flat;
-  case R_SECTION: return y[SS_Z1 + w] - c->sec->level;
+  case R_FLAT: return q - c->flat[w];
+  case R_RESTICK: return q + RESTICK_FRACTION * c->flat[w];
+  case R_SECTION: return y[zi(c, w)] - c->sec->level;
   default: return q;
   }
 }
@@ -366,8 +377,8 @@ static void add_root(ctx *c, int wheel, int kind, int dir) {
 /* Builds the root set of the current modes and section. */
 static void build_roots(ctx *c) {
   c->nroot = 0;
-  if (exact(c->p))
-    for (int w = 0; w < 2; w++) {
+  if (c->exact)
+    for (int w = 0; w < c->nc; w++) {
       if (c->mode[w] == SS_STUCK) {
         add_root(c, w, R_BREAK_FWD, 1);
         add_root(c, w, R_BREAK_BWD, -1);
@@ -376,7 +387,7 @@ static void build_roots(ctx *c) {
         add_root(c, w, R_RESTICK, -1);
       } else {
         add_root(c, w, R_STICK, -1);
-        if (c->flat_roots && c->flat > 0) add_root(c, w, R_FLAT, -1);
+        if (c->flat_roots && c->flat[w] > 0) add_root(c, w, R_FLAT, -1);
       }
     }
   if (c->sec && c->sec->kind == SS_SEC_LEVEL) add_root(c, c->sec->wheel, R_SECTION, 1);
@@ -398,26 +409,68 @@ void ss_sim_error_scale(const ss_params *p, const double *y, int ny, double *sca
   for (int i = 0; i < ny; i++) scale[i] = i < SS_NY_PLAIN ? sc[i] : fabs(y[i]); /* the controller's */
 }
 
+/* The same for any drive: an angle's error is held to its links' twists
+ * (each in that angle's own measure: the twist over its coefficient), a
+ * rate's to the smaller of itself and the largest twist rate (a link's
+ * twist rate over its larger coefficient, times the rate's own measure);
+ * a coordinate without links, the energies and the rest their own
+ * magnitude.  For the paper's drive these are ss_sim_error_scale's numbers;
+ * its runs take that function itself. */
+static void error_scale(const ctx *c, const double *y, double *scale) {
+  const ss_system *S = c->sys;
+  if (S->paper) {
+    ss_sim_error_scale(c->p, y, c->ny, scale);
+    return;
+  }
+  const int n = c->n;
+  double R = 0, ang[SS_SYS_MAX] = {0}, unit[SS_SYS_MAX] = {0};
+  for (int l = 0; l < S->nl; l++) {
+    const struct ss_sys_link *L = &S->link[l];
+    double gb = L->b >= 0 ? L->gb : 0, big = fmax(fabs(L->ga), fabs(gb));
+    double e = fabs(L->ga * y[L->a] - (L->b >= 0 ? gb * y[L->b] : 0));
+    double er = fabs(L->ga * y[n + L->a] - (L->b >= 0 ? gb * y[n + L->b] : 0));
+    R = fmax(R, er / big);
+    ang[L->a] = fmax(ang[L->a], e / fabs(L->ga));
+    unit[L->a] = fmax(unit[L->a], big / fabs(L->ga));
+    if (L->b >= 0) {
+      ang[L->b] = fmax(ang[L->b], e / fabs(gb));
+      unit[L->b] = fmax(unit[L->b], big / fabs(gb));
+    }
+  }
+  for (int j = 0; j < n; j++) {
+    int linked = unit[j] > 0;
+    scale[j] = linked ? ang[j] : fabs(y[j]);
+    scale[n + j] = linked ? fmin(fabs(y[n + j]), unit[j] * R) : fabs(y[n + j]);
+  }
+  for (int i = 2 * n; i < c->ny; i++) scale[i] = fabs(y[i]);
+}
+
+/* Which states take 1e3 atol: the energies (J) and the actuator's torque (Nm). */
+static int big_atol(const ctx *c, int i) {
+  if (c->sys->paper) return i >= SS_WM && i < SS_XI;
+  return i >= c->nx;
+}
+
 static int ewt_cb(N_Vector yv, N_Vector wv, void *ud) {
   const ctx *c = ud;
   const ss_params *p = c->p;
   const double *y = N_VGetArrayPointer(yv);
-  double *w = N_VGetArrayPointer(wv), scale[SS_NY];
-  ss_sim_error_scale(p, y, c->ny, scale);
+  double *w = N_VGetArrayPointer(wv), scale[SS_SYS_NY_MAX];
+  error_scale(c, y, scale);
   for (int i = 0; i < c->ny; i++)
-    w[i] = 1 / (p->rtol * scale[i] + ((i >= SS_WM && i < SS_XI) ? p->atol * 1e3 : p->atol));
+    w[i] = 1 / (p->rtol * scale[i] + (big_atol(c, i) ? p->atol * 1e3 : p->atol));
   return 0;
 }
 
 /* The Radau method's view of the drive (parameter method = radau). */
 static int radau_f(void *ud, const double *y, double *ydot) {
   ctx *c = ud;
-  ss_rhs(c->p, c->mode, y, ydot);
+  ss_system_rhs(c->sys, c->mode, y, ydot);
   return refuse(c, y, ydot);
 }
 static void radau_jac(void *ud, const double *y, double *J) {
   ctx *c = ud;
-  ss_jac(c->p, c->mode, y, J);
+  ss_system_jac(c->sys, c->mode, y, J);
 }
 static void radau_g(void *ud, const double *y, double *g) {
   ctx *c = ud;
@@ -425,30 +478,34 @@ static void radau_g(void *ud, const double *y, double *g) {
 }
 static int radau_creeps(void *ud, const double *y) {
   const ctx *c = ud;
-  for (int w = 0; w < 2; w++) {
-    double s = fabs(slip(c->p, y, w));
-    if (c->mode[w] != SS_STUCK && s < CREEP_DECADES * c->flat && s >= c->flat) return 1;
+  for (int w = 0; w < c->nc; w++) {
+    double s = fabs(slip(c, y, w));
+    if (c->mode[w] != SS_STUCK && s < CREEP_DECADES * c->flat[w] && s >= c->flat[w]) return 1;
   }
   return 0;
 }
 static void radau_scale(void *ud, const double *y, double *sc) {
   ctx *c = ud;
   if (c->pol.tol_twist)
-    ss_sim_error_scale(c->p, y, c->ny, sc);
+    error_scale(c, y, sc);
   else
     for (int i = 0; i < c->ny; i++) sc[i] = fabs(y[i]);
 }
-/* The drive's shape: Newton solves the rates (and the controller's
- * states); the angles follow by th' = z, the energies by quadrature. */
-static const int drive_rates[] = {SS_Z1, SS_Z2, SS_ZR, SS_MA, SS_XI};
-static const int drive_angles[] = {SS_TH1, SS_TH2, SS_THR};
-static const int drive_energies[] = {SS_WM, SS_WF, SS_DS};
-_Static_assert(SS_MA == SS_NY_PLAIN && SS_XI == SS_NY_PLAIN + 1 && SS_NY == SS_NY_PLAIN + 2,
-               "drive_rates: the controller's states follow the plain drive's");
-static radau_shape drive_shape(int ny) {
-  return (radau_shape){.ny = ny, .dim = SS_NY, .nu = 3 + ny - SS_NY_PLAIN, .u = drive_rates,
-                       .np = 3, .p = drive_angles, .nq = 3, .q = drive_energies,
-                       .maxroot = MAX_ROOTS};
+/* The drive's shape: Newton solves the rates (and the paper's controller's
+ * states, which follow its energies); the angles follow by th' = z, the
+ * energies by quadrature.  idx holds the maps (3 x SS_SYS_NY_MAX). */
+static radau_shape drive_shape(const ctx *c, int *idx) {
+  const ss_system *S = c->sys;
+  int n = c->n, *u = idx, *pp = idx + SS_SYS_NY_MAX, *q = idx + 2 * SS_SYS_NY_MAX;
+  int nu = 0, nq = 0;
+  for (int j = 0; j < n; j++) u[nu++] = n + j, pp[j] = j;
+  for (int i = 2 * n; i < c->ny; i++) {
+    int energy = i == S->i_wm || i == S->i_wf || i == S->i_ds || i == S->i_wd;
+    if (energy) q[nq++] = i;
+    else u[nu++] = i;
+  }
+  return (radau_shape){.ny = c->ny, .dim = c->dim, .nu = nu, .u = u, .np = n, .p = pp,
+                       .nq = nq, .q = q, .maxroot = MAX_ROOTS};
 }
 
 SS_SUN_ERR_HANDLER(err_cb, function, msg, ud) {
@@ -489,9 +546,8 @@ static void add_stats(void *mem, ss_stats *st) {
 
 /* The absolute tolerances: atol on angles and rates, 1e3 atol on the
  * energies (J) and the actuator's torque (Nm). */
-static void abs_tol(const ss_params *p, int ny, double *at) {
-  for (int i = 0; i < ny; i++) at[i] = i >= SS_WM && i < SS_MA ? p->atol * 1e3 : p->atol;
-  if (ny > SS_MA) at[SS_MA] = p->atol * 1e3;
+static void abs_tol(const ctx *c, double *at) {
+  for (int i = 0; i < c->ny; i++) at[i] = big_atol(c, i) ? c->p->atol * 1e3 : c->p->atol;
 }
 
 static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error *err) {
@@ -506,7 +562,7 @@ static int solver_init(solver *s, ctx *c, double t0, const double *y0, ss_error 
   ss_nv_fast(s->y); /* before CVodeInit: CVODE's vectors are clones of it */
   ss_nv_fast(s->tmp); /* CVodeGetDky's output */
   memcpy(N_VGetArrayPointer(s->y), y0, sizeof(double) * (size_t)ny);
-  abs_tol(p, ny, N_VGetArrayPointer(s->atol));
+  abs_tol(c, N_VGetArrayPointer(s->atol));
   s->mem = CVodeCreate(CV_BDF, s->sun);
   if (!s->mem) goto nomem;
   if (ss_sun_set_err_handler(s->sun, s->mem, err_cb, c)) {
@@ -551,10 +607,10 @@ fail:
   return ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", c->cvmsg);
 }
 
-/* Chattering guard: the times of each wheel's last chat_n events. */
+/* Chattering guard: the times of each contact's last chat_n events. */
 typedef struct guard {
-  double *t[2];
-  size_t n, head[2], count[2];
+  double *t[NCMAX];
+  size_t n, head[NCMAX], count[NCMAX];
 } guard;
 
 static int guard_hit(guard *g, int wheel, double t, double window) {
@@ -569,9 +625,11 @@ static int guard_hit(guard *g, int wheel, double t, double window) {
 
 struct ss_integrator {
   ss_params p;
+  ss_system *sys; /* the equations (owned) */
   ctx c;
   solver s;
-  ss_sim_state st;
+  ss_sys_state gs; /* the state, any drive */
+  ss_sim_state st; /* the same in the paper's layout (its drive only) */
   double t_stop;   /* the stop time CVODE was given (NaN: none yet) */
   double halt_at;  /* advance stops as when interrupted after the first step
                       reaching it (INFINITY: never; ss_simulate_until) */
@@ -588,8 +646,10 @@ struct ss_integrator {
   int radau; /* method radau (transients): the Radau method R integrates, not CVODE */
   radau R;
   long radau_restart_steps; /* R's steps at its last restart */
-  double poincare[NPHI];
-  double phi[NPHI]; /* fundamental matrix of the mechanical state (variational) */
+  double *poincare;  /* nx x nx (variational) */
+  double *phi;       /* fundamental matrix of the mechanical state (variational) */
+  double *work;      /* the variational step's scratch */
+  void *ls_mem;      /* the linear solver's arrays */
 };
 
 static int set_roots(ss_integrator *it, ss_error *err) {
@@ -633,24 +693,55 @@ static void add_method_stats(const ss_integrator *it, ss_stats *st) {
 /* Initial modes: a wheel at zero slip is stuck when the torque it needs is
  * strictly inside the bound (holds), else it starts to slide (waiting) in that torque's
  * direction; a sliding wheel is armed once it is outside the flat zone. */
-void ss_sim_state_from_y(const ss_params *p, double t, const double y[SS_NY], ss_sim_state *st) {
-  double bound = p->r * p->Q * ss_tau_static(p);
+void ss_sys_state_from_y(const ss_system *S, double t, const double *y, ss_sys_state *st) {
+  memset(st, 0, sizeof *st);
   st->t = t;
-  memcpy(st->y, y, sizeof st->y);
-  for (int w = 0; w < 2; w++) {
-    double s = slip(p, st->y, w);
+  memcpy(st->y, y, sizeof(double) * (size_t)S->dim);
+  int ex = ss_system_exact(S);
+  for (int w = 0; w < S->nc; w++) {
+    const ss_params *p = &S->contact[w].p;
+    double s = ss_system_slip(S, w, st->y);
     st->armed[w] = 0;
-    if (!exact(p)) {
+    if (!ex) {
       st->mode[w] = s >= 0 ? SS_FORWARD : SS_BACKWARD;
     } else if (fabs(s) <= ZERO_SLIP_ULPS * DBL_EPSILON * p->v) { /* roundoff of w - v/r */
-      double Mn = ss_needed_torque(p, w, st->y);
-      st->mode[w] = holds(Mn, bound) ? SS_STUCK : slide_mode(Mn);
-      st->y[SS_Z1 + w] = 0;
+      double Mn = ss_system_needed(S, w, st->y, NULL);
+      st->mode[w] = holds(Mn, ss_system_bound(S, w)) ? SS_STUCK : slide_mode(Mn);
+      st->y[S->paper ? SS_Z1 + w : S->n + S->contact[w].dof] = ss_system_zero_slip_rate(S, w);
     } else {
       st->mode[w] = s > 0 ? SS_FORWARD : SS_BACKWARD;
-      st->armed[w] = fabs(s) >= ss_law_flat(p);
+      st->armed[w] = fabs(s) >= ss_system_flat(S, w);
     }
   }
+}
+
+static void to_paper_state(const ss_sys_state *g, ss_sim_state *st) {
+  st->t = g->t;
+  memcpy(st->y, g->y, sizeof st->y);
+  for (int w = 0; w < 2; w++) st->mode[w] = g->mode[w], st->armed[w] = g->armed[w];
+}
+
+static void from_paper_state(const ss_sim_state *st, ss_sys_state *g) {
+  memset(g, 0, sizeof *g);
+  g->t = st->t;
+  memcpy(g->y, st->y, sizeof st->y);
+  for (int w = 0; w < 2; w++) g->mode[w] = st->mode[w], g->armed[w] = st->armed[w];
+}
+
+void ss_sim_state_from_y(const ss_params *p, double t, const double y[SS_NY], ss_sim_state *st) {
+  /* the paper's system without building it: its contacts are the table's */
+  ss_system *S = malloc(sizeof *S);
+  ss_sys_state g;
+  if (!S || ss_system_from_params(p, S, NULL)) { /* valid parameters cannot fail: memory */
+    free(S);
+    memset(st, 0, sizeof *st);
+    st->t = t;
+    memcpy(st->y, y, sizeof st->y);
+    return;
+  }
+  ss_sys_state_from_y(S, t, y, &g);
+  free(S);
+  to_paper_state(&g, st);
 }
 
 void ss_sim_state_initial(const ss_params *p, ss_sim_state *st) {
@@ -659,87 +750,143 @@ void ss_sim_state_initial(const ss_params *p, ss_sim_state *st) {
   ss_sim_state_from_y(p, 0.0, y, st);
 }
 
+void ss_sys_initial_state(const ss_system *S, ss_sys_state *st) {
+  double y[SS_SYS_NY_MAX] = {0};
+  if (S->paper) ss_initial_state(&S->contact[0].p, y);
+  ss_sys_state_from_y(S, 0.0, y, st);
+}
+
 void ss_integrator_free(ss_integrator *it) {
   if (!it) return;
   solver_free(&it->s);
   radau_free(&it->R);
   free(it->ev);
-  free(it->g.t[0]);
-  free(it->g.t[1]);
+  for (int w = 0; w < NCMAX; w++) free(it->g.t[w]);
+  free(it->ls_mem);
+  free(it->phi);
+  free(it->sys);
   free(it);
 }
 
-
-static void identity(double *m) {
-  memset(m, 0, sizeof(double) * NPHI);
-  for (int i = 0; i < SS_NX; i++) m[i * SS_NX + i] = 1;
+static void identity(double *m, int nx) {
+  memset(m, 0, sizeof(double) * (size_t)(nx * nx));
+  for (int i = 0; i < nx; i++) m[i * nx + i] = 1;
 }
 
+static size_t phi_work_size(int nx, int dim);
+
 /* radau: the Radau method integrates (transients of method radau), else
- * CVODE's BDF under pol (the Radau method takes only pol's tol_twist). */
-static int integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
-                          int radau, int transient, const ss_sim_policy *pol,
+ * CVODE's BDF under pol (the Radau method takes only pol's tol_twist).
+ * sys is taken over (freed on failure too). */
+static int integrator_new(const ss_params *p, ss_system *sys, const ss_sys_state *start,
+                          int variational, int radau, int transient, const ss_sim_policy *pol,
                           ss_integrator **out, ss_error *err) {
   *out = NULL;
   int rc = ss_params_check(p, err);
-  if (rc) return rc;
-  for (int i = 0; i < SS_NY; i++)
-    if (!isfinite(start->y[i]) || !isfinite(start->t))
+  if (rc) {
+    free(sys);
+    return rc;
+  }
+  const int ny = sys->ny, nc = sys->nc, ex = ss_system_exact(sys);
+  for (int i = 0; i < ny; i++)
+    if (!isfinite(start->y[i]) || !isfinite(start->t)) {
+      free(sys);
       return ss_error_set(err, SS_EINVAL, "start state: entry %d is not finite", i);
-  for (int w = 0; w < 2; w++) {
+    }
+  if (variational && sys->paper &&
+      (rc = ss_params_need_plain(p, "the variational equations (cycles, multipliers, branches)",
+                                 err))) {
+    free(sys);
+    return rc;
+  }
+  const char *what = sys->paper ? "wheel" : "contact";
+  for (int w = 0; w < nc; w++) {
     int m = start->mode[w];
-    if (m != SS_BACKWARD && m != SS_STUCK && m != SS_FORWARD)
-      return ss_error_set(err, SS_EINVAL, "start state: wheel %d mode %d, expected -1, 0 or 1",
-                          w + 1, m);
-    if (variational && (rc = ss_params_need_plain(
-                            p, "the variational equations (cycles, multipliers, branches)", err)))
-      return rc;
-    if (m == SS_STUCK && (!exact(p) || start->y[SS_Z1 + w] != 0))
-      return ss_error_set(err, SS_EINVAL,
-                          "start state: wheel %d is stuck but %s", w + 1,
-                          exact(p) ? "its slip is not zero" : "the friction is regularised");
+    if (m != SS_BACKWARD && m != SS_STUCK && m != SS_FORWARD) {
+      free(sys);
+      return ss_error_set(err, SS_EINVAL, "start state: %s %d mode %d, expected -1, 0 or 1",
+                          what, w + 1, m);
+    }
+    double sl = ss_system_slip(sys, w, start->y), v = sys->contact[w].p.v;
+    /* a framed part's contact is at zero slip to rounding (z = v / (r g)) */
+    int slips = sys->paper ? sl != 0 : fabs(sl) > ZERO_SLIP_ULPS * DBL_EPSILON * v;
+    if (m == SS_STUCK && (!ex || slips)) {
+      free(sys);
+      return ss_error_set(err, SS_EINVAL, "start state: %s %d is stuck but %s", what, w + 1,
+                          ex ? "its slip is not zero" : "the friction is regularised");
+    }
   }
   ss_integrator *it = calloc(1, sizeof *it);
-  if (!it) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  if (!it) {
+    free(sys);
+    return ss_error_set(err, SS_ENOMEM, "out of memory");
+  }
   it->p = *p;
-  it->st = *start;
+  it->sys = sys;
+  it->gs = *start;
   it->t_stop = NAN;
   it->halt_at = INFINITY;
-  it->c = (ctx){.p = &it->p, .bound = p->r * p->Q * ss_tau_static(p),
-           .flat = ss_law_flat(p), .ny = ss_state_size(p), .var = variational};
+  const int n = sys->n, nx = 2 * n, dim = sys->dim;
+  it->c = (ctx){.p = &it->p, .sys = sys, .nc = nc, .n = n, .nx = nx, .dim = dim, .exact = ex,
+                .ny = ny, .var = variational};
   it->c.pol = *pol;
+  for (int w = 0; w < nc; w++) {
+    it->c.bound[w] = ss_system_bound(sys, w);
+    it->c.flat[w] = ss_system_flat(sys, w);
+  }
   /* a transient's start stuck beyond its bound (a state from elsewhere: a
    * law or bound changed since) slides from the start.  Not the passes of
    * shooting and continuation (ss_integrator_new): their Newton iterates
    * leave the section's slab |Mn| < B on the way, and the section map they
    * converge with extends beyond it as a stuck wheel (sliding from the start
    * there stalled limitcycle at M0 16000 from eq 19) */
-  for (int w = 0; w < 2; w++) {
-    double Mn = ss_needed_torque(p, w, it->st.y);
-    if (transient && it->st.mode[w] == SS_STUCK && !holds(Mn, it->c.bound)) {
-      it->st.mode[w] = slide_mode(Mn);
-      it->st.armed[w] = 0;
+  for (int w = 0; w < nc; w++) {
+    if (transient && it->gs.mode[w] == SS_STUCK) {
+      double Mn = ss_system_needed(sys, w, it->gs.y, NULL);
+      if (!holds(Mn, it->c.bound[w])) {
+        it->gs.mode[w] = slide_mode(Mn);
+        it->gs.armed[w] = 0;
+      }
     }
-    it->c.mode[w] = it->st.mode[w];
-    it->c.armed[w] = it->st.armed[w];
+    it->c.mode[w] = it->gs.mode[w];
+    it->c.armed[w] = it->gs.armed[w];
   }
+  if (sys->paper) to_paper_state(&it->gs, &it->st);
   it->g.n = (size_t)p->chat_n;
-  it->g.t[0] = calloc(it->g.n, sizeof(double));
-  it->g.t[1] = calloc(it->g.n, sizeof(double));
-  double y0[SS_NY];
-  memcpy(y0, start->y, sizeof start->y);
-  identity(it->phi);
-  if (!it->g.t[0] || !it->g.t[1]) {
+  int nomem = 0;
+  for (int w = 0; w < nc; w++) nomem |= !(it->g.t[w] = calloc(it->g.n, sizeof(double)));
+  it->ls_mem = malloc(sizeof(double) * (size_t)(2 * dim * dim) + sizeof(int) * (size_t)dim);
+  nomem |= !it->ls_mem;
+  if (!nomem) {
+    it->c.ls.J = it->ls_mem;
+    it->c.ls.lu = it->c.ls.J + dim * dim;
+    it->c.ls.piv = (int *)(it->c.ls.lu + dim * dim);
+    it->c.ls.nz = n;
+    it->c.ls.dim = dim;
+  }
+  if (!nomem && variational) {
+    it->phi = malloc(sizeof(double) * (2 * (size_t)(nx * nx) + phi_work_size(nx, dim)));
+    nomem |= !it->phi;
+    if (it->phi) {
+      it->poincare = it->phi + nx * nx;
+      it->work = it->poincare + nx * nx;
+      identity(it->phi, nx);
+    }
+  }
+  if (nomem) {
     ss_integrator_free(it);
     return ss_error_set(err, SS_ENOMEM, "out of memory");
   }
+  double y0[SS_SYS_NY_MAX];
+  memcpy(y0, start->y, sizeof(double) * (size_t)dim);
   it->radau = radau && !variational;
   it->c.flat_roots = it->radau;
   if (it->radau) {
-    radau_sys sys = {.ud = &it->c, .f = radau_f, .jac = radau_jac, .g = radau_g,
-                     .scale = radau_scale, .creeps = radau_creeps};
-    double at[SS_NY];
-    abs_tol(p, it->c.ny, at);
+    radau_sys rs = {.ud = &it->c, .f = radau_f, .jac = radau_jac, .g = radau_g,
+                    .scale = radau_scale, .creeps = radau_creeps};
+    double at[SS_SYS_NY_MAX];
+    int idx[3 * SS_SYS_NY_MAX];
+    abs_tol(&it->c, at);
     /* RADAU5's relative tolerance: its estimate is of the embedded order-3
      * solution, so that the order-5 result is far more accurate than the
      * tolerance; 0.1 rtol^(2/3) makes rtol mean about what it means to BDF
@@ -747,8 +894,8 @@ static int integrator_new(const ss_params *p, const ss_sim_state *start, int var
      * wheel's rate, whose error moves the stick times (doc/benchmarks.md
      * section 6) */
     double rt = 0.1 * pow(p->rtol, 2.0 / 3.0);
-    radau_shape shape = drive_shape(it->c.ny);
-    int rr = radau_init(&it->R, &sys, &shape, rt, at, p->hmax, start->t, y0);
+    radau_shape shape = drive_shape(&it->c, idx);
+    int rr = radau_init(&it->R, &rs, &shape, rt, at, p->hmax, start->t, y0);
     if (rr == RADAU_ENOMEM) rc = ss_error_set(err, SS_ENOMEM, "out of memory");
     else if (rr) rc = ss_error_set(err, SS_ESOLVER, "the Radau method refused the drive's shape");
   } else {
@@ -763,22 +910,80 @@ static int integrator_new(const ss_params *p, const ss_sim_state *start, int var
   return SS_OK;
 }
 
+/* The paper's system of p (owned by the caller of integrator_new). */
+static int paper_system(const ss_params *p, ss_system **out, ss_error *err) {
+  *out = malloc(sizeof **out);
+  if (!*out) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  int rc = ss_system_from_params(p, *out, err);
+  if (rc) {
+    free(*out);
+    *out = NULL;
+  }
+  return rc;
+}
+
+static int copy_system(const ss_system *sys, ss_system **out, ss_error *err) {
+  *out = malloc(sizeof **out);
+  if (!*out) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  **out = *sys;
+  return SS_OK;
+}
+
 int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variational,
                       ss_integrator **out, ss_error *err) {
   ss_sim_policy pol;
+  ss_system *sys;
+  ss_sys_state g;
+  *out = NULL;
+  int rc = paper_system(p, &sys, err);
+  if (rc) return rc;
   integrator_policy(&pol);
-  return integrator_new(p, start, variational, 0, 0, &pol, out, err);
+  from_paper_state(start, &g);
+  return integrator_new(p, sys, &g, variational, 0, 0, &pol, out, err);
+}
+
+int ss_sys_integrator_new(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
+                          int variational, ss_integrator **out, ss_error *err) {
+  ss_sim_policy pol;
+  ss_system *own;
+  *out = NULL;
+  int rc = copy_system(sys, &own, err);
+  if (rc) return rc;
+  integrator_policy(&pol);
+  return integrator_new(p, own, start, variational, 0, 0, &pol, out, err);
+}
+
+/* The transients' integrator of sys (taken over). */
+static int transient_new(const ss_params *p, ss_system *sys, const ss_sys_state *start,
+                         ss_integrator **out, ss_error *err) {
+  ss_sim_policy pol;
+  ss_sim_get_policy(&pol);
+  if (!policy_set && !ss_system_exact(sys)) ss_sim_policy_legacy(&pol); /* see sim.h */
+  /* the regularised treatment stays on BDF: at a tiny eps CVODE fails at
+   * once (what the command tests expect), the Radau method crawls on */
+  int radau = (int)p->method == SS_METHOD_RADAU && (int)p->friction != SS_FRICTION_REGULARISED;
+  return integrator_new(p, sys, start, 0, radau, 1, &pol, out, err);
 }
 
 int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
                                 ss_integrator **out, ss_error *err) {
-  ss_sim_policy pol;
-  ss_sim_get_policy(&pol);
-  if (!policy_set && !exact(p)) ss_sim_policy_legacy(&pol); /* see sim.h */
-  /* the regularised treatment stays on BDF: at a tiny eps CVODE fails at
-   * once (what the command tests expect), the Radau method crawls on */
-  int radau = (int)p->method == SS_METHOD_RADAU && (int)p->friction != SS_FRICTION_REGULARISED;
-  return integrator_new(p, start, 0, radau, 1, &pol, out, err);
+  ss_system *sys;
+  ss_sys_state g;
+  *out = NULL;
+  int rc = paper_system(p, &sys, err);
+  if (rc) return rc;
+  from_paper_state(start, &g);
+  return transient_new(p, sys, &g, out, err);
+}
+
+int ss_sys_integrator_new_transient(const ss_system *sys, const ss_params *p,
+                                    const ss_sys_state *start, ss_integrator **out,
+                                    ss_error *err) {
+  ss_system *own;
+  *out = NULL;
+  int rc = copy_system(sys, &own, err);
+  if (rc) return rc;
+  return transient_new(p, own, start, out, err);
 }
 
 void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud) {
@@ -788,9 +993,12 @@ void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn 
 }
 
 const ss_sim_state *ss_integrator_state(const ss_integrator *it) { return &it->st; }
+const ss_sys_state *ss_integrator_sys_state(const ss_integrator *it) { return &it->gs; }
+const ss_system *ss_integrator_system(const ss_integrator *it) { return it->sys; }
+const int *ss_integrator_modes(const ss_integrator *it) { return it->c.mode; }
 
-int ss_integrator_dky(const ss_integrator *it, double t, int k, double y[SS_NY]) {
-  memset(y, 0, sizeof(double) * SS_NY);
+int ss_integrator_dky(const ss_integrator *it, double t, int k, double *y) {
+  memset(y, 0, sizeof(double) * (size_t)it->c.dim);
   if (it->radau) {
     radau_dky(&it->R, t, k, y);
     return SS_OK;
@@ -827,15 +1035,11 @@ void ss_integrator_step_info(const ss_integrator *it, ss_step_info *out) {
   out->h = h;
 }
 
-int ss_integrator_fundamental(const ss_integrator *it, double Phi[NPHI], double poincare[NPHI]) {
+int ss_integrator_fundamental(const ss_integrator *it, double *Phi, double *poincare) {
   if (!it->c.var) return SS_EINVAL;
-  if (Phi) memcpy(Phi, it->phi, sizeof(double) * NPHI);
-  if (poincare) {
-    if (it->have_poincare)
-      memcpy(poincare, it->poincare, sizeof it->poincare);
-    else
-      memcpy(poincare, it->phi, sizeof(double) * NPHI);
-  }
+  size_t nn = sizeof(double) * (size_t)(it->c.nx * it->c.nx);
+  if (Phi) memcpy(Phi, it->phi, nn);
+  if (poincare) memcpy(poincare, it->have_poincare ? it->poincare : it->phi, nn);
   return SS_OK;
 }
 
@@ -855,15 +1059,15 @@ static int log_event(ss_integrator *it, double t, int wheel, int kind, int from,
 }
 
 /* Gradient of root function kind of wheel w (mechanical state). */
-static void root_grad(const ctx *c, int w, int kind, int mode, double g[SS_NX]) {
-  const ss_params *p = c->p;
-  memset(g, 0, sizeof(double) * SS_NX);
+static void root_grad(const ctx *c, int w, int kind, int mode, const double *y, double *g) {
+  const ss_sys_contact *sc = &c->sys->contact[w];
+  memset(g, 0, sizeof(double) * (size_t)c->nx);
   if (kind == R_BREAK_FWD || kind == R_BREAK_BWD) {
-    ss_needed_torque_grad(p, w, g);
+    ss_system_needed(c->sys, w, y, g);
   } else if (kind == R_SECTION) {
-    g[SS_Z1 + w] = 1;
+    g[zi(c, w)] = 1;
   } else {
-    g[SS_Z1 + w] = mode * p->r;
+    g[zi(c, w)] = c->sys->paper ? mode * sc->p.r : mode * sc->p.r * sc->g;
   }
 }
 
@@ -872,42 +1076,42 @@ static void root_grad(const ctx *c, int w, int kind, int mode, double g[SS_NX]) 
  * and, for a section, the projection P = G (I - f- grad(h)^T / (grad(h)^T f-)).
  * reset = 1 when the event set the wheel's rate to zero (G zeroes that row).
  * Returns 1 for a grazing event (S = G then). */
-static int saltation(const ctx *c, int w, int kind, const int mode_before[2],
-                     const int mode_after[2], const double *yb, const double *ya, int reset,
-                     double S[NPHI], double P[NPHI]) {
-  double fm[SS_NY], fp[SS_NY], g[SS_NX], Gfm[SS_NX];
-  ss_rhs(c->p, mode_before, yb, fm);
-  ss_rhs(c->p, mode_after, ya, fp);
-  root_grad(c, w, kind, mode_before[w], g);
+static int saltation(const ctx *c, int w, int kind, const int *mode_before,
+                     const int *mode_after, const double *yb, const double *ya, int reset,
+                     double *S, double *P) {
+  const int NX = c->nx, zw = zi(c, w);
+  double fm[SS_SYS_NY_MAX], fp[SS_SYS_NY_MAX], g[NXMAX], Gfm[NXMAX];
+  ss_system_rhs(c->sys, mode_before, yb, fm);
+  ss_system_rhs(c->sys, mode_after, ya, fp);
+  root_grad(c, w, kind, mode_before[w], yb, g);
   double den = 0, gn = 0, fn = 0;
-  for (int i = 0; i < SS_NX; i++) {
+  for (int i = 0; i < NX; i++) {
     den += g[i] * fm[i];
     gn += g[i] * g[i];
     fn += fm[i] * fm[i];
-    Gfm[i] = reset && i == SS_Z1 + w ? 0 : fm[i];
+    Gfm[i] = reset && i == zw ? 0 : fm[i];
   }
   int grazing = !(fabs(den) > GRAZING_REL * sqrt(gn * fn));
-  for (int i = 0; i < SS_NX; i++) {
-    int keep = !(reset && i == SS_Z1 + w); /* row i of G */
-    for (int j = 0; j < SS_NX; j++) {
+  for (int i = 0; i < NX; i++) {
+    int keep = !(reset && i == zw); /* row i of G */
+    for (int j = 0; j < NX; j++) {
       double I = i == j ? 1 : 0, q = grazing ? 0 : g[j] / den;
-      S[i * SS_NX + j] = (keep ? I : 0) + (fp[i] - Gfm[i]) * q;
-      if (P) P[i * SS_NX + j] = keep ? I - fm[i] * q : 0;
+      S[i * NX + j] = (keep ? I : 0) + (fp[i] - Gfm[i]) * q;
+      if (P) P[i * NX + j] = keep ? I - fm[i] * q : 0;
     }
   }
   return grazing;
 }
 
-/* m := a m (SS_NX x SS_NX) */
-static void left_multiply(const double *a, double *m) {
-  double r[NPHI];
-  for (int i = 0; i < SS_NX; i++)
-    for (int j = 0; j < SS_NX; j++) {
+/* m := a m (nx x nx; r scratch of nx x nx) */
+static void left_multiply(const double *a, double *m, double *r, int NX) {
+  for (int i = 0; i < NX; i++)
+    for (int j = 0; j < NX; j++) {
       double acc = 0;
-      for (int k = 0; k < SS_NX; k++) acc += a[i * SS_NX + k] * m[k * SS_NX + j];
-      r[i * SS_NX + j] = acc;
+      for (int k = 0; k < NX; k++) acc += a[i * NX + k] * m[k * NX + j];
+      r[i * NX + j] = acc;
     }
-  memcpy(m, r, sizeof r);
+  memcpy(m, r, sizeof(double) * (size_t)(NX * NX));
 }
 
 /* A Radau step of the variational equation is split in halves (down to
@@ -927,25 +1131,26 @@ static void left_multiply(const double *a, double *m) {
 
 /* h |J(t0) - Q(t0)| |Phi| / |Phi|, Q the quadratic through the stage
  * Jacobians J[i] at the nodes c[i] (fractions of the step). */
-static double jac_roughness(const double J0[SS_NY * SS_NY], double J[3][SS_NY * SS_NY],
-                            const double c[3], const double *phi, double h) {
-  double L[3], colmax[SS_NX], pm = 0, e = 0;
+static double jac_roughness(const ctx *cx, const double *J0, const double *J, const double c[3],
+                            const double *phi, double h) {
+  const int NX = cx->nx, D = cx->dim, dd = D * D;
+  double L[3], colmax[NXMAX], pm = 0, e = 0;
   for (int i = 0; i < 3; i++) {
     L[i] = 1;
     for (int j = 0; j < 3; j++)
       if (j != i) L[i] *= -c[j] / (c[i] - c[j]);
   }
-  for (int k = 0; k < SS_NX; k++) {
+  for (int k = 0; k < NX; k++) {
     colmax[k] = 0;
-    for (int col = 0; col < SS_NX; col++) colmax[k] = fmax(colmax[k], fabs(phi[k * SS_NX + col]));
+    for (int col = 0; col < NX; col++) colmax[k] = fmax(colmax[k], fabs(phi[k * NX + col]));
     pm = fmax(pm, colmax[k]);
   }
-  for (int r = 0; r < SS_NX; r++) {
+  for (int r = 0; r < NX; r++) {
     double acc = 0;
-    for (int k = 0; k < SS_NX; k++) {
+    for (int k = 0; k < NX; k++) {
       double q = 0;
-      for (int i = 0; i < 3; i++) q += L[i] * J[i][r * SS_NY + k];
-      acc += fabs(J0[r * SS_NY + k] - q) * colmax[k];
+      for (int i = 0; i < 3; i++) q += L[i] * J[i * dd + r * D + k];
+      acc += fabs(J0[r * D + k] - q) * colmax[k];
     }
     e = fmax(e, acc);
   }
@@ -953,12 +1158,32 @@ static double jac_roughness(const double J0[SS_NY * SS_NY], double J[3][SS_NY * 
 }
 
 /* The Jacobian on CVODE's dense output at t. */
-static int jac_at(ss_integrator *it, double t, double J[SS_NY * SS_NY]) {
+static int jac_at(ss_integrator *it, double t, double *J) {
   if (CVodeGetDky(it->s.mem, t, 0, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
-  double y[SS_NY];
-  memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * SS_NY_PLAIN);
-  ss_jac(&it->p, it->c.mode, y, J);
+  double y[SS_SYS_NY_MAX];
+  memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * (size_t)it->c.ny);
+  ss_system_jac(it->sys, it->c.mode, y, J);
   return SS_OK;
+}
+
+/* The variational scratch (phi_work_size): the stage Jacobians, one
+ * Jacobian per halving depth, the stage system and its right-hand sides,
+ * and three nx x nx matrices for the events. */
+enum { PHI_LEVELS = PHI_SPLIT_DEPTH + 2 };
+static size_t phi_work_size(int nx, int dim) {
+  return (size_t)((3 + PHI_LEVELS) * dim * dim + 9 * nx * nx + 3 * nx * nx + 3 * nx * nx);
+}
+static double *work_stage_jac(const ss_integrator *it) { return it->work; }
+static double *work_level_jac(const ss_integrator *it, int depth) {
+  int dd = it->c.dim * it->c.dim;
+  return it->work + (3 + depth) * dd;
+}
+static double *work_system(const ss_integrator *it) {
+  return it->work + (3 + PHI_LEVELS) * it->c.dim * it->c.dim;
+}
+static double *work_event(const ss_integrator *it, int k) { /* k < 3: nx x nx each */
+  int nx = it->c.nx;
+  return work_system(it) + 9 * nx * nx + 3 * nx * nx + k * nx * nx;
 }
 
 /* Radau IIA, 3 stages (order 5, L-stable): the variational equation
@@ -969,34 +1194,34 @@ static int jac_at(ss_integrator *it, double t, double J[SS_NY * SS_NY]) {
  * Jacobian is too rough for one step (*split set, phi unchanged).  J0 holds
  * the Jacobian at t0 when *have_j0 (else it is computed there when needed). */
 static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *split,
-                     double J0[SS_NY * SS_NY], int *have_j0) {
+                     double *J0, int *have_j0) {
   static const double s6 = 2.449489742783178098; /* sqrt(6) */
   const double c[3] = {(4 - s6) / 10, (4 + s6) / 10, 1};
   const double A[3][3] = {{(88 - 7 * s6) / 360, (296 - 169 * s6) / 1800, (-2 + 3 * s6) / 225},
                           {(296 + 169 * s6) / 1800, (88 + 7 * s6) / 360, (-2 - 3 * s6) / 225},
                           {(16 - s6) / 36, (16 + s6) / 36, 1.0 / 9}};
-  enum { N = 3 * SS_NX };
+  const int NX = it->c.nx, N = 3 * NX, D = it->c.dim, dd = D * D;
   double h = t1 - t0;
-  double J[3][SS_NY * SS_NY];
+  double *J = work_stage_jac(it);
   for (int i = 0; i < 3; i++)
-    if (jac_at(it, t0 + c[i] * h, J[i])) return SS_ESOLVER;
+    if (jac_at(it, t0 + c[i] * h, J + i * dd)) return SS_ESOLVER;
   if (split) {
     if (!*have_j0 && jac_at(it, t0, J0)) return SS_ESOLVER;
     *have_j0 = 1;
-    *split = jac_roughness(J0, J, c, phi, h) > PHI_ROUGH * it->p.rtol;
+    *split = jac_roughness(&it->c, J0, J, c, phi, h) > PHI_ROUGH * it->p.rtol;
     if (*split) return SS_OK;
   }
   /* stage values Z_i = Phi + h sum_j A_ij J_j Z_j:  (I - h (A (x) I) diag(J)) Z = 1 (x) Phi */
-  double M[N * N], B[N * SS_NX];
+  double *M = work_system(it), *B = M + N * N;
   for (int i = 0; i < 3; i++)
-    for (int r = 0; r < SS_NX; r++) {
+    for (int r = 0; r < NX; r++) {
       for (int j = 0; j < 3; j++)
-        for (int k = 0; k < SS_NX; k++)
-          M[(i * SS_NX + r) * N + j * SS_NX + k] =
-              (i == j && r == k ? 1 : 0) - h * A[i][j] * J[j][r * SS_NY + k];
-      for (int col = 0; col < SS_NX; col++) B[(i * SS_NX + r) * SS_NX + col] = phi[r * SS_NX + col];
+        for (int k = 0; k < NX; k++)
+          M[(i * NX + r) * N + j * NX + k] =
+              (i == j && r == k ? 1 : 0) - h * A[i][j] * J[j * dd + r * D + k];
+      for (int col = 0; col < NX; col++) B[(i * NX + r) * NX + col] = phi[r * NX + col];
     }
-  /* Gaussian elimination with partial pivoting, six right-hand sides */
+  /* Gaussian elimination with partial pivoting, nx right-hand sides */
   for (int k = 0; k < N; k++) {
     int piv = k;
     for (int i = k + 1; i < N; i++)
@@ -1008,46 +1233,45 @@ static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *
         M[k * N + j] = M[piv * N + j];
         M[piv * N + j] = t;
       }
-      for (int j = 0; j < SS_NX; j++) {
-        double t = B[k * SS_NX + j];
-        B[k * SS_NX + j] = B[piv * SS_NX + j];
-        B[piv * SS_NX + j] = t;
+      for (int j = 0; j < NX; j++) {
+        double t = B[k * NX + j];
+        B[k * NX + j] = B[piv * NX + j];
+        B[piv * NX + j] = t;
       }
     }
     for (int i = k + 1; i < N; i++) {
       double f = M[i * N + k] / M[k * N + k];
       if (f == 0) continue;
       for (int j = k; j < N; j++) M[i * N + j] -= f * M[k * N + j];
-      for (int j = 0; j < SS_NX; j++) B[i * SS_NX + j] -= f * B[k * SS_NX + j];
+      for (int j = 0; j < NX; j++) B[i * NX + j] -= f * B[k * NX + j];
     }
   }
   for (int k = N - 1; k >= 0; k--)
-    for (int j = 0; j < SS_NX; j++) {
-      double acc = B[k * SS_NX + j];
-      for (int i = k + 1; i < N; i++) acc -= M[k * N + i] * B[i * SS_NX + j];
-      B[k * SS_NX + j] = acc / M[k * N + k];
+    for (int j = 0; j < NX; j++) {
+      double acc = B[k * NX + j];
+      for (int i = k + 1; i < N; i++) acc -= M[k * N + i] * B[i * NX + j];
+      B[k * NX + j] = acc / M[k * N + k];
     }
   /* stiffly accurate: Phi(t1) = Z_3 */
-  for (int r = 0; r < SS_NX; r++)
-    for (int col = 0; col < SS_NX; col++) phi[r * SS_NX + col] = B[(2 * SS_NX + r) * SS_NX + col];
+  for (int r = 0; r < NX; r++)
+    for (int col = 0; col < NX; col++) phi[r * NX + col] = B[(2 * NX + r) * NX + col];
   return SS_OK;
 }
 
 /* The variational equation over [t0, t1], halved while rough (above); a
  * left half reuses the Jacobian at t0 that its parent computed. */
-static int phi_piece(ss_integrator *it, double t0, double t1, int depth,
-                     double J0[SS_NY * SS_NY], int have_j0) {
+static int phi_piece(ss_integrator *it, double t0, double t1, int depth, double *J0,
+                     int have_j0) {
   int split = 0;
   int rc = radau_phi(it, t0, t1, it->phi, depth < PHI_SPLIT_DEPTH ? &split : NULL, J0, &have_j0);
   if (rc || !split) return rc;
-  double mid = 0.5 * (t0 + t1), Jm[SS_NY * SS_NY];
+  double mid = 0.5 * (t0 + t1), *Jm = work_level_jac(it, depth + 1);
   if ((rc = phi_piece(it, t0, mid, depth + 1, J0, 1))) return rc;
   return phi_piece(it, mid, t1, depth + 1, Jm, 0);
 }
 
 static int phi_step(ss_integrator *it, double t0, double t1) {
-  double J0[SS_NY * SS_NY];
-  return t1 > t0 ? phi_piece(it, t0, t1, 0, J0, 0) : SS_OK;
+  return t1 > t0 ? phi_piece(it, t0, t1, 0, work_level_jac(it, 0), 0) : SS_OK;
 }
 
 /* Handles the roots found at t for wheel w.  Adjusts y (a wheel that sticks
@@ -1055,9 +1279,11 @@ static int phi_step(ss_integrator *it, double t0, double t1) {
  * saltation matrix.  *hit is set when the event is the section. */
 static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, int *hit) {
   ctx *c = &it->c;
-  const ss_params *p = c->p;
-  int mode_before[2] = {c->mode[0], c->mode[1]};
-  double yb[SS_NY] = {0}, ya[SS_NY] = {0}; /* full-length copies for the model */
+  int mode_before[NCMAX];
+  memcpy(mode_before, c->mode, sizeof(int) * (size_t)c->nc);
+  double yb[SS_SYS_NY_MAX], ya[SS_SYS_NY_MAX]; /* full-length copies for the model */
+  memset(yb, 0, sizeof(double) * (size_t)c->dim);
+  memset(ya, 0, sizeof(double) * (size_t)c->dim);
   memcpy(yb, y, sizeof(double) * (size_t)c->ny);
   int from = c->mode[w], ev, reset = 0;
   if (kind == R_BREAK_FWD || kind == R_BREAK_BWD) {
@@ -1068,8 +1294,8 @@ static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, 
     c->armed[w] = 1;
     ev = SS_EV_ARM;
   } else {
-    double Mn = ss_needed_torque(p, w, y);
-    if (holds(Mn, c->bound)) {
+    double Mn = ss_system_needed(c->sys, w, y, NULL);
+    if (holds(Mn, c->bound[w])) {
       c->mode[w] = SS_STUCK;
       ev = SS_EV_STICK;
     } else if (from * Mn > 0) {
@@ -1079,21 +1305,22 @@ static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, 
       ev = SS_EV_THROUGH;
     }
     c->armed[w] = 0;
-    y[SS_Z1 + w] = 0;
+    y[zi(c, w)] = ss_system_zero_slip_rate(c->sys, w);
     reset = 1;
   }
   const ss_section *sec = c->sec;
   int is_sec = sec && sec->kind == SS_SEC_STICK && sec->wheel == w && ev == SS_EV_STICK;
   if (c->var) {
-    double S[NPHI], Pm[NPHI];
+    double *S = work_event(it, 0), *Pm = work_event(it, 1), *r = work_event(it, 2);
     double *phi = it->phi;
-    saltation(c, w, kind, mode_before, c->mode, yb, y, reset, S, is_sec ? Pm : NULL);
+    memcpy(ya, y, sizeof(double) * (size_t)c->ny);
+    saltation(c, w, kind, mode_before, c->mode, yb, ya, reset, S, is_sec ? Pm : NULL);
     if (is_sec) { /* the section map's derivative: P Phi_pre */
-      memcpy(it->poincare, phi, sizeof it->poincare);
-      left_multiply(Pm, it->poincare);
+      memcpy(it->poincare, phi, sizeof(double) * (size_t)(c->nx * c->nx));
+      left_multiply(Pm, it->poincare, r, c->nx);
       it->have_poincare = 1;
     }
-    left_multiply(S, phi);
+    left_multiply(S, phi, r, c->nx);
   }
   if (is_sec) *hit = 1;
   int rc = log_event(it, t, w, ev, from, c->mode[w]);
@@ -1110,10 +1337,12 @@ static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, 
 static void level_section(ss_integrator *it, const double *y) {
   ctx *c = &it->c;
   if (!c->var) return;
-  double S[NPHI], Pm[NPHI];
-  saltation(c, c->sec->wheel, R_SECTION, c->mode, c->mode, y, y, 0, S, Pm);
-  memcpy(it->poincare, it->phi, sizeof it->poincare);
-  left_multiply(Pm, it->poincare);
+  double *S = work_event(it, 0), *Pm = work_event(it, 1), *r = work_event(it, 2);
+  double yy[SS_SYS_NY_MAX] = {0};
+  memcpy(yy, y, sizeof(double) * (size_t)c->ny);
+  saltation(c, c->sec->wheel, R_SECTION, c->mode, c->mode, yy, yy, 0, S, Pm);
+  memcpy(it->poincare, it->phi, sizeof(double) * (size_t)(c->nx * c->nx));
+  left_multiply(Pm, it->poincare, r, c->nx);
   it->have_poincare = 1;
 }
 
@@ -1141,11 +1370,19 @@ static int reinit(ss_integrator *it, double t, ss_error *err) {
 }
 
 static void sync_state(ss_integrator *it, double t) {
-  it->st.t = t;
-  memcpy(it->st.y, state_of(it), sizeof(double) * (size_t)it->c.ny);
-  for (int w = 0; w < 2; w++) {
-    it->st.mode[w] = it->c.mode[w];
-    it->st.armed[w] = it->c.armed[w];
+  it->gs.t = t;
+  memcpy(it->gs.y, state_of(it), sizeof(double) * (size_t)it->c.ny);
+  for (int w = 0; w < it->c.nc; w++) {
+    it->gs.mode[w] = it->c.mode[w];
+    it->gs.armed[w] = it->c.armed[w];
+  }
+  if (it->sys->paper) {
+    it->st.t = t;
+    memcpy(it->st.y, it->gs.y, sizeof(double) * (size_t)it->c.ny);
+    for (int w = 0; w < 2; w++) {
+      it->st.mode[w] = it->c.mode[w];
+      it->st.armed[w] = it->c.armed[w];
+    }
   }
 }
 
@@ -1157,8 +1394,8 @@ static void sync_state(ss_integrator *it, double t) {
 static int creep_policy(ss_integrator *it, ss_error *err) {
   const ctx *c = &it->c;
   int creep = 0;
-  for (int w = 0; w < 2; w++)
-    creep |= c->mode[w] != SS_STUCK && fabs(slip(c->p, it->st.y, w)) < CREEP_DECADES * c->flat;
+  for (int w = 0; w < c->nc; w++)
+    creep |= c->mode[w] != SS_STUCK && fabs(slip(c, it->gs.y, w)) < CREEP_DECADES * c->flat[w];
   if (creep == it->creep) return SS_OK;
   it->creep = creep;
   long every = creep ? c->pol.creep_every : c->pol.lsetup_every;
@@ -1182,7 +1419,7 @@ static int on_roots(ss_integrator *it, double t, int *hit, ss_error *err) {
     return ss_error_set(err, SS_ESOLVER, "CVODE root information failed at t = %.9g s: %s", t,
                         it->c.cvmsg);
   double *yv = state_of(it);
-  int seen[2] = {0, 0}, nroot = it->c.nroot, kinds[MAX_ROOTS], wheels[MAX_ROOTS];
+  int seen[NCMAX] = {0}, nroot = it->c.nroot, kinds[MAX_ROOTS], wheels[MAX_ROOTS];
   /* arming alone keeps CVODE's history; the Radau method starts again at
    * either end of the flat zone */
   int restart = it->c.pol.arm_restart || it->radau;
@@ -1203,9 +1440,9 @@ static int on_roots(ss_integrator *it, double t, int *hit, ss_error *err) {
       ss_error_set(err, rc, "stopped by the event observer at t = %.9g s", t);
     } else if (guard_hit(&it->g, w, t, p->chat_window)) {
       rc = ss_error_set(err, SS_ECHATTER,
-                        "chattering: wheel %d had %zu mode events within %s s up to t = "
+                        "chattering: %s %d had %zu mode events within %s s up to t = "
                         "%.9g s; stopped (limits: chat_n, chat_window)",
-                        w + 1, it->g.n, ss_format_double(p->chat_window, b1, sizeof b1), t);
+                        it->sys->paper ? "wheel" : "contact", w + 1, it->g.n, ss_format_double(p->chat_window, b1, sizeof b1), t);
     }
   }
   for (int k = 0; k < nroot && !rc; k++)
@@ -1261,13 +1498,13 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
   *why = SS_ADV_END;
   if (sec && sec->kind != SS_SEC_NONE &&
       ((sec->kind != SS_SEC_STICK && sec->kind != SS_SEC_LEVEL) || sec->wheel < 0 ||
-       sec->wheel > 1 || (sec->kind == SS_SEC_LEVEL && !isfinite(sec->level))))
+       sec->wheel >= it->c.nc || (sec->kind == SS_SEC_LEVEL && !isfinite(sec->level))))
     return ss_error_set(err, SS_EINVAL, "section: kind %d, wheel %d: not a section", sec->kind,
                         sec->wheel + 1);
   if (sec && sec->kind == SS_SEC_NONE) sec = NULL;
-  if (!(t_end > it->st.t) || !isfinite(t_end))
+  if (!(t_end > it->gs.t) || !isfinite(t_end))
     return ss_error_set(err, SS_EINVAL, "end time %s s: expected a time after %.9g s",
-                        ss_format_double(t_end, b1, sizeof b1), it->st.t);
+                        ss_format_double(t_end, b1, sizeof b1), it->gs.t);
   const ss_section *old = it->c.sec;
   it->c.sec = sec;
   it->have_poincare = 0;
@@ -1280,7 +1517,7 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
       rc = ss_error_set(err, SS_ESOLVER, "CVODE set-up failed: %s", it->c.cvmsg);
     it->t_stop = t_end;
   }
-  double t = it->st.t;
+  double t = it->gs.t;
   while (!rc) {
     double t0 = t;
     int flag;
@@ -1331,6 +1568,7 @@ void ss_run_free(ss_run *run) {
   free(run->mode);
   free(run->ev);
   ss_turns_free_all(run->turns, ss_series_count());
+  free(run->sys);
   free(run);
 }
 
@@ -1348,12 +1586,14 @@ size_t ss_run_index(const ss_run *run, double t) {
 }
 
 static void store_point(ss_run *run, double t, const double *y, const int *mode) {
-  size_t k = run->n++;
+  size_t k = run->n++, ny = ss_run_stride(run), nc = ss_run_contacts(run);
   run->t[k] = t;
-  memcpy(run->y + k * SS_NY, y, sizeof(double) * SS_NY);
-  run->mode[2 * k] = (signed char)mode[0];
-  run->mode[2 * k + 1] = (signed char)mode[1];
+  memcpy(run->y + k * ny, y, sizeof(double) * ny);
+  for (size_t w = 0; w < nc; w++) run->mode[nc * k + w] = (signed char)mode[w];
 }
+
+size_t ss_run_stride(const ss_run *run) { return run->sys ? (size_t)run->sys->dim : SS_NY; }
+size_t ss_run_contacts(const ss_run *run) { return run->sys ? (size_t)run->sys->nc : 2; }
 
 /* The output grid of a run of `duration` from t0: points k dt, the last one
  * the end itself (a grid point within 1e-9 dt of the end is the end).  Grid
@@ -1411,13 +1651,14 @@ static size_t run_parts(const emit_ctx *e, double t) {
 static int emit_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
                       const int *mb, const int *ma) {
   emit_ctx *e = ud;
+  if (e->run->sys) return SS_OK; /* no turning points on a description yet */
   return ssi_turns_event(&e->turns, ev->t, yb, ya, mb, ma);
 }
 
 static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
   emit_ctx *e = ud;
-  double y[SS_NY];
-  int rc = ssi_turns_step(&e->turns, it, t0, t1, it->c.mode);
+  double y[SS_SYS_NY_MAX];
+  int rc = e->run->sys ? SS_OK : ssi_turns_step(&e->turns, it, t0, t1, it->c.mode);
   if (rc) return rc;
   while (e->g.next < e->g.npts) {
     double tk = grid_time(&e->g, e->g.next);
@@ -1434,9 +1675,22 @@ static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
   return SS_OK;
 }
 
+static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state *start,
+                         double duration, double halt_at, const volatile sig_atomic_t *stop,
+                         ss_progress_fn progress, void *user, ss_run **out, ss_error *err);
+
+/* A paper's transient: its system built once for the run. */
 static int simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
                          double halt_at, const volatile sig_atomic_t *stop,
-                         ss_progress_fn progress, void *user, ss_run **out, ss_error *err);
+                         ss_progress_fn progress, void *user, ss_run **out, ss_error *err) {
+  *out = NULL;
+  ss_system *sys;
+  ss_sys_state g;
+  int rc = paper_system(p, &sys, err);
+  if (rc) return rc;
+  from_paper_state(start, &g);
+  return simulate_core(p, sys, &g, duration, halt_at, stop, progress, user, out, err);
+}
 
 int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
                      const volatile sig_atomic_t *stop, ss_run **out, ss_error *err) {
@@ -1449,68 +1703,97 @@ int ss_simulate_progress(const ss_params *p, const ss_sim_state *start, double d
   return simulate_from(p, start, duration, INFINITY, stop, progress, user, out, err);
 }
 
-static int simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
-                         double halt_at, const volatile sig_atomic_t *stop,
+/* The transient of sys (taken over: a paper's run keeps the layout of
+ * model.h and frees it, a description's run keeps it as run->sys). */
+static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state *start,
+                         double duration, double halt_at, const volatile sig_atomic_t *stop,
                          ss_progress_fn progress, void *user, ss_run **out, ss_error *err) {
   *out = NULL;
   int rc = ss_params_check(p, err);
-  if (rc) return rc;
+  if (rc) {
+    free(sys);
+    return rc;
+  }
   char b1[32], b2[32];
-  if (!(duration > 0) || !isfinite(duration))
+  if (!(duration > 0) || !isfinite(duration)) {
+    free(sys);
     return ss_error_set(err, SS_EINVAL, "end time %s s: expected a positive number of seconds",
                         ss_format_double(duration, b1, sizeof b1));
+  }
   emit_ctx e = {0};
   e.progress = progress, e.user = user;
   e.t_start = start->t, e.span = duration, e.t_next = start->t;
   grid_init(&e.g, start->t, p->dt, duration);
-  if ((double)e.g.npts > p->maxpoints)
+  if ((double)e.g.npts > p->maxpoints) {
+    free(sys);
     return ss_error_set(err, SS_ELIMIT,
                         "a run to %s s with dt = %s s needs %zu output points; the limit is "
                         "maxpoints = %.0f (raise it with set maxpoints, or a larger dt)",
                         ss_format_double(duration, b1, sizeof b1),
                         ss_format_double(p->dt, b2, sizeof b2), e.g.npts, p->maxpoints);
+  }
   ss_run *run = calloc(1, sizeof *run);
-  if (!run) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  ss_system *rsys = NULL;
+  if (run && !sys->paper && !(rsys = malloc(sizeof *rsys))) {
+    free(run);
+    run = NULL;
+  }
+  if (!run) {
+    free(sys);
+    return ss_error_set(err, SS_ENOMEM, "out of memory");
+  }
+  if (rsys) *rsys = *sys;
+  run->sys = rsys;
   run->p = *p;
   run->t_req = start->t + duration;
+  size_t stride = ss_run_stride(run), nc = ss_run_contacts(run);
   run->t = malloc(sizeof(double) * e.g.npts);
-  run->y = malloc(sizeof(double) * SS_NY * e.g.npts);
-  run->mode = malloc(2 * e.g.npts);
+  run->y = malloc(sizeof(double) * stride * e.g.npts);
+  run->mode = malloc(nc * e.g.npts);
   if (!run->t || !run->y || !run->mode) {
     ss_run_free(run);
+    free(sys);
     return ss_error_set(err, SS_ENOMEM, "out of memory for %zu output points", e.g.npts);
   }
-  memcpy(run->y0, start->y, sizeof run->y0);
-  if ((rc = ssi_turns_init(&e.turns, &run->p, run->y0, err))) {
-    ss_run_free(run);
-    return rc;
+  if (!rsys) {
+    memcpy(run->y0, start->y, sizeof run->y0);
+    if ((rc = ssi_turns_init(&e.turns, &run->p, run->y0, err))) {
+      ss_run_free(run);
+      free(sys);
+      return rc;
+    }
   }
+  memcpy(run->sys_y0, start->y, sizeof run->sys_y0);
   ss_integrator *it = NULL;
-  rc = ss_integrator_new_transient(p, start, &it, err);
+  rc = transient_new(p, sys, start, &it, err);
   if (rc) {
-    ssi_turns_free(&e.turns);
+    if (!rsys) ssi_turns_free(&e.turns);
     ss_run_free(run);
     return rc;
   }
-  run->start = *start;
+  if (!rsys) to_paper_state(start, &run->start);
+  run->sys_start = *start;
   store_point(run, start->t, start->y, start->mode);
   e.run = run;
   ss_integrator_set_observer(it, emit_step, emit_event, &e);
   it->halt_at = halt_at;
   int why;
   rc = ss_integrator_advance(it, run->t_req, NULL, stop, &why, err);
-  if (progress) progress(user, run_parts(&e, ss_integrator_state(it)->t), SS_RUN_PARTS);
-  run->turns = ssi_turns_take(&e.turns);
+  if (progress) progress(user, run_parts(&e, it->gs.t), SS_RUN_PARTS);
+  if (!rsys) run->turns = ssi_turns_take(&e.turns);
   run->st = it->total;
   run->ev = it->ev;
   run->nev = it->nev;
   it->ev = NULL;
-  const ss_sim_state *st = ss_integrator_state(it);
-  run->end = *st;
-  run->t_reached = st->t;
-  memcpy(run->y_final, st->y, sizeof run->y_final);
-  run->mode_final[0] = st->mode[0];
-  run->mode_final[1] = st->mode[1];
+  const ss_sys_state *gs = &it->gs;
+  run->sys_end = *gs;
+  run->t_reached = gs->t;
+  if (!rsys) {
+    run->end = it->st;
+    memcpy(run->y_final, it->st.y, sizeof run->y_final);
+    run->mode_final[0] = it->st.mode[0];
+    run->mode_final[1] = it->st.mode[1];
+  }
   ss_integrator_free(it);
   if (rc == SS_EINTR) run->partial = 1;
   if (rc != SS_OK && rc != SS_ENOMEM && run->n > 0) run->partial = 1;
@@ -1520,6 +1803,21 @@ static int simulate_from(const ss_params *p, const ss_sim_state *start, double d
     ss_run_free(run);
   }
   return rc;
+}
+
+int ss_sys_simulate(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
+                    double duration, const volatile sig_atomic_t *stop, ss_progress_fn progress,
+                    void *user, ss_run **out, ss_error *err) {
+  *out = NULL;
+  ss_system *own;
+  ss_sys_state st;
+  int rc = copy_system(sys, &own, err);
+  if (rc) return rc;
+  if (!start) {
+    ss_sys_initial_state(sys, &st);
+    start = &st;
+  }
+  return simulate_core(p, own, start, duration, INFINITY, stop, progress, user, out, err);
 }
 
 int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *stop,

@@ -20,3 +20,10 @@ endforeach
 bench_sim = executable('bench_sim', 'bench_sim.c', dependencies : sim_dep)
 # Issue 15's experiment with an exponential integrator (not a test; doc/benchmarks.md section 6).
 bench_exprb = executable('bench_exprb', 'bench_exprb.c', dependencies : [sim_dep, gsl_dep])
+
+# The simulator on the shipped drive descriptions against a fixed-step
+# reference written out in the test (issue 24).
+test('drives', executable('test_drives', 'test_drives.c', dependencies : sim_dep,
+                          include_directories : test_inc),
+     args : [meson.project_source_root() / 'share' / 'drives'], suite : 'sim', env : test_env,
+     timeout : 300)

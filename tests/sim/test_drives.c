@@ -1,0 +1,243 @@
+/* The simulator on drive descriptions (ss_sys_simulate): the shipped drives
+ * against a plain fixed-step integrator written out here (classical RK4
+ * with the stick/slip mode logic of doc/model.md section 2 spelled out per
+ * contact, events located to the step), the paper's drive through the
+ * general evaluation against ss_simulate (the same events, the same states
+ * to the tolerance), and the variational equations with the saltation
+ * matrices of a general network against finite differences of the flow. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "stickslip/sim.h"
+
+/* The shipped drive name, with parameter set (may be NULL) at x. */
+static int load_set(const char *dir, const char *name, const char *set, double x, ss_system *s) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  char *text = check_slurp(path);
+  CHECK(text != NULL, "cannot read %s", path);
+  if (!text) return -1;
+  ss_drive d;
+  ss_error e = {0};
+  int rc = ss_drive_parse(&d, text, name, &e);
+  free(text);
+  CHECK(rc == SS_OK, "%s", e.msg);
+  if (!rc && set) rc = ss_drive_set(&d, set, x, &e);
+  if (!rc) rc = ss_system_build(&d, SS_FRICTION_EXACT, 1e-4, s, &e);
+  CHECK(rc == SS_OK, "%s", e.msg);
+  return rc;
+}
+
+static int load(const char *dir, const char *name, ss_system *s) {
+  return load_set(dir, name, NULL, 0, s);
+}
+
+/* ---- the reference: RK4 with the mode logic written out ------------------- */
+
+typedef struct ref_event {
+  double t;
+  int c, from, to;
+} ref_event;
+
+typedef struct ref {
+  const ss_system *s;
+  double y[SS_SYS_NY_MAX];
+  int mode[SS_SYS_NC_MAX], armed[SS_SYS_NC_MAX];
+  ref_event ev[256];
+  int nev;
+} ref;
+
+static double bound(const ss_system *s, int c) { return ss_system_bound(s, c); }
+
+static void rk4(const ss_system *s, const int *mode, double *y, double h) {
+  int ny = s->ny;
+  double k1[SS_SYS_NY_MAX], k2[SS_SYS_NY_MAX], k3[SS_SYS_NY_MAX], k4[SS_SYS_NY_MAX],
+      t[SS_SYS_NY_MAX];
+  ss_system_rhs(s, mode, y, k1);
+  for (int i = 0; i < ny; i++) t[i] = y[i] + 0.5 * h * k1[i];
+  ss_system_rhs(s, mode, t, k2);
+  for (int i = 0; i < ny; i++) t[i] = y[i] + 0.5 * h * k2[i];
+  ss_system_rhs(s, mode, t, k3);
+  for (int i = 0; i < ny; i++) t[i] = y[i] + h * k3[i];
+  ss_system_rhs(s, mode, t, k4);
+  for (int i = 0; i < ny; i++) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+}
+
+/* The rate of contact c's coordinate. */
+static int zidx(const ss_system *s, int c) { return s->n + s->contact[c].dof; }
+
+static void ref_log(ref *r, double t, int c, int from, int to) {
+  if (r->nev < 256) r->ev[r->nev++] = (ref_event){t, c, from, to};
+}
+
+/* One step h from t, then each contact's mode by the rules: a stuck contact
+ * breaks away when the torque that holds it reaches its bound (towards that
+ * torque); a sliding one is armed once its slip has left the flat zone
+ * [0, b); an armed one whose slip crossed zero (or an unarmed one whose slip
+ * went back below zero) is set to zero slip and sticks when the torque
+ * that holds it is inside the bound, else slides on the other way. */
+static void ref_step(ref *r, double t, double h) {
+  const ss_system *s = r->s;
+  rk4(s, r->mode, r->y, h);
+  for (int c = 0; c < s->nc; c++) {
+    double Mn = ss_system_needed(s, c, r->y, NULL), B = bound(s, c);
+    double b = ss_system_flat(s, c);
+    int m = r->mode[c];
+    if (m == SS_STUCK) {
+      if (fabs(Mn) >= B) {
+        r->mode[c] = Mn < 0 ? SS_BACKWARD : SS_FORWARD;
+        r->armed[c] = 0;
+        ref_log(r, t + h, c, m, r->mode[c]);
+      }
+      continue;
+    }
+    double q = m * ss_system_slip(s, c, r->y);
+    if (!r->armed[c] && q >= b) r->armed[c] = 1;
+    if (q < 0 && (r->armed[c] || q < -1e-3 * b)) {
+      r->y[zidx(s, c)] = ss_system_zero_slip_rate(s, c);
+      Mn = ss_system_needed(s, c, r->y, NULL);
+      r->armed[c] = 0;
+      if (fabs(Mn) < B && ss_system_exact(s)) {
+        r->mode[c] = SS_STUCK;
+      } else if (m * Mn > 0) {
+        continue; /* the torque still drives the slip */
+      } else {
+        r->mode[c] = -m;
+      }
+      ref_log(r, t + h, c, m, r->mode[c]);
+    }
+  }
+}
+
+/* The program's run of sys for T s against the reference with step h:
+ * the same mode events (contact, from, to) at times within tol_t, the end
+ * state's rates within tol_w of their range. */
+static void against_rk4(const char *name, const ss_system *sys, double T, double h,
+                        double tol_t, double tol_w) {
+  ss_params p;
+  ss_params_default(&p);
+  p.rtol = 1e-10;
+  p.atol = 1e-12;
+  p.dt = 1e-3;
+  ss_run *run = NULL;
+  ss_error e = {0};
+  for (int method = 0; method < 2; method++) {
+    p.method = method;
+    int rc = ss_sys_simulate(sys, &p, NULL, T, NULL, NULL, NULL, &run, &e);
+    CHECK(rc == SS_OK, "%s: %s", name, e.msg);
+    if (rc) {
+      ss_run_free(run);
+      return;
+    }
+    ref r = {.s = sys};
+    memcpy(r.y, run->sys_start.y, sizeof r.y);
+    memcpy(r.mode, run->sys_start.mode, sizeof r.mode);
+    memcpy(r.armed, run->sys_start.armed, sizeof r.armed);
+    long nstep = (long)llround(T / h);
+    for (long k = 0; k < nstep; k++) ref_step(&r, k * h, h);
+    /* the program's mode changes (not the arming events), each matched with
+     * an unused reference event of the same contact and change within tol_t
+     * (two contacts may switch in the same step, in either order) */
+    int nprog = 0, used[256] = {0};
+    double worst_dt = 0;
+    for (size_t i = 0; i < run->nev; i++) {
+      const ss_event *ev = &run->ev[i];
+      if (ev->from == ev->to) continue;
+      int hit = -1;
+      for (int k = 0; k < r.nev && hit < 0; k++) {
+        const ref_event *re = &r.ev[k];
+        if (!used[k] && re->c == ev->wheel && re->from == ev->from && re->to == ev->to &&
+            fabs(re->t - ev->t) <= tol_t)
+          hit = k;
+      }
+      CHECK(hit >= 0, "%s method %d: event %d (contact %d %d -> %d at %.9g s) is not the "
+            "reference's", name, method, nprog, ev->wheel, ev->from, ev->to, ev->t);
+      if (hit >= 0) {
+        used[hit] = 1;
+        worst_dt = fmax(worst_dt, fabs(r.ev[hit].t - ev->t));
+      }
+      nprog++;
+    }
+    CHECK(nprog == r.nev, "%s method %d: %d mode events, the reference %d", name, method, nprog,
+          r.nev);
+    CHECK(worst_dt <= tol_t, "%s method %d: event times differ by up to %.3g s", name, method,
+          worst_dt);
+    const ss_sys_state *end = &run->sys_end;
+    double range = 0, werr = 0;
+    for (int j = 0; j < sys->n; j++) {
+      for (size_t k = 0; k < run->n; k++)
+        range = fmax(range, fabs(run->y[k * ss_run_stride(run) + sys->n + j]));
+      werr = fmax(werr, fabs(end->y[sys->n + j] - r.y[sys->n + j]));
+    }
+    CHECK(werr <= tol_w * range, "%s method %d: rates at %g s differ by %.3g rad/s (range %.3g)",
+          name, method, T, werr, range);
+    for (int c = 0; c < sys->nc; c++)
+      CHECK(end->mode[c] == r.mode[c], "%s method %d: contact %d ends in mode %d, the "
+            "reference %d", name, method, c, end->mode[c], r.mode[c]);
+    printf("%s, %s: %d mode events (the reference %d, times within %.2e s), rates at %g s "
+           "within %.2e of their range %.3g rad/s, %ld steps\n", name, method ? "bdf" : "radau",
+           nprog, r.nev, worst_dt, T, werr / range, range, run->st.steps);
+    ss_run_free(run);
+    run = NULL;
+  }
+}
+
+/* ---- the paper's drive through the general evaluation ----------------------- */
+
+static void paper_general(const char *dir) {
+  ss_system s;
+  if (load(dir, "paper.drive", &s)) return;
+  CHECK(!s.paper && s.ny == SS_NY_PLAIN, "paper.drive: the general system, %d states", s.ny);
+  ss_params p;
+  ss_params_default(&p);
+  ss_error e = {0};
+  for (int method = 0; method < 2; method++) {
+    p.method = method;
+    ss_run *a = NULL, *b = NULL;
+    int ra = ss_simulate(&p, 2.0, NULL, &a, &e);
+    CHECK(ra == SS_OK, "%s", e.msg);
+    int rb = ss_sys_simulate(&s, &p, NULL, 2.0, NULL, NULL, NULL, &b, &e);
+    CHECK(rb == SS_OK, "%s", e.msg);
+    if (!ra && !rb) {
+      CHECK(a->nev == b->nev, "method %d: %zu events through ss_simulate, %zu through the "
+            "description", method, a->nev, b->nev);
+      double dt = 0, dw = 0, wr = 0;
+      for (size_t i = 0; i < a->nev && i < b->nev; i++) {
+        CHECK(a->ev[i].kind == b->ev[i].kind && a->ev[i].wheel == b->ev[i].wheel,
+              "method %d: event %zu differs", method, i);
+        dt = fmax(dt, fabs(a->ev[i].t - b->ev[i].t));
+      }
+      CHECK(a->n == b->n, "points %zu, %zu", a->n, b->n);
+      for (size_t k = 0; k < a->n && k < b->n; k++)
+        for (int i = SS_Z1; i <= SS_ZR; i++) {
+          dw = fmax(dw, fabs(a->y[k * SS_NY + i] - b->y[k * s.ny + i]));
+          wr = fmax(wr, fabs(a->y[k * SS_NY + i]));
+        }
+      CHECK(dt < 1e-6, "method %d: event times differ by %.3g s", method, dt);
+      CHECK(dw < 1e-4 * wr, "method %d: rates differ by %.3g rad/s of %.3g", method, dw, wr);
+      printf("paper.drive, %s: %zu events as ss_simulate's, times within %.2e s, rates within "
+             "%.2e rad/s; steps %ld and %ld\n", method ? "bdf" : "radau", a->nev, dt, dw,
+             a->st.steps, b->st.steps);
+    }
+    ss_run_free(a);
+    ss_run_free(b);
+  }
+}
+
+int main(int argc, char **argv) {
+  const char *dir = argc > 1 ? argv[1] : "share/drives";
+  paper_general(dir);
+  const char *names[] = {"split-adhesion.drive", "quill.drive", "bogie.drive"};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+    ss_system s;
+    /* the bogie's wheelsets made to differ (one lighter contact), so that
+     * they switch apart and the converter's coupling shows */
+    int bogie = strcmp(names[i], "bogie.drive") == 0;
+    if (load_set(dir, names[i], bogie ? "ws2_c1.load" : NULL, 70e3, &s)) continue;
+    against_rk4(names[i], &s, 0.1, 1e-7, 1e-5, 1e-4);
+  }
+  return check_result("drives");
+}

@@ -13,8 +13,13 @@
 #include "check.h"
 #include "stickslip/sim.h"
 
-/* The shipped drive name, with parameter set (may be NULL) at x. */
-static int load_set(const char *dir, const char *name, const char *set, double x, ss_system *s) {
+typedef struct setting {
+  const char *name;
+  double x;
+} setting;
+
+/* The shipped drive name, with the settings set (NULL-terminated, may be NULL). */
+static int load_set(const char *dir, const char *name, const setting *set, ss_system *s) {
   char path[512];
   snprintf(path, sizeof path, "%s/%s", dir, name);
   char *text = check_slurp(path);
@@ -25,14 +30,14 @@ static int load_set(const char *dir, const char *name, const char *set, double x
   int rc = ss_drive_parse(&d, text, name, &e);
   free(text);
   CHECK(rc == SS_OK, "%s", e.msg);
-  if (!rc && set) rc = ss_drive_set(&d, set, x, &e);
+  for (; !rc && set && set->name; set++) rc = ss_drive_set(&d, set->name, set->x, &e);
   if (!rc) rc = ss_system_build(&d, SS_FRICTION_EXACT, 1e-4, s, &e);
   CHECK(rc == SS_OK, "%s", e.msg);
   return rc;
 }
 
 static int load(const char *dir, const char *name, ss_system *s) {
-  return load_set(dir, name, NULL, 0, s);
+  return load_set(dir, name, NULL, s);
 }
 
 /* ---- the reference: RK4 with the mode logic written out ------------------- */
@@ -227,16 +232,106 @@ static void paper_general(const char *dir) {
   }
 }
 
+/* ---- variational equations and saltation matrices on a general network -- */
+
+/* The end state at T from y0 (sliding contacts in modes m0), BDF at tight
+ * tolerances; the events' count in *nev. */
+static int flow(const ss_system *s, const ss_params *p, const double *y0, const int *m0,
+                double T, int var, double *yT, double *Phi, size_t *nev) {
+  ss_sys_state st;
+  memset(&st, 0, sizeof st);
+  memcpy(st.y, y0, sizeof(double) * (size_t)s->ny);
+  for (int c = 0; c < s->nc; c++) st.mode[c] = m0[c], st.armed[c] = 1;
+  ss_integrator *it = NULL;
+  ss_error e = {0};
+  int why, rc = ss_sys_integrator_new(s, p, &st, var, &it, &e);
+  if (!rc) rc = ss_integrator_advance(it, T, NULL, NULL, &why, &e);
+  CHECK(rc == SS_OK, "%s", e.msg);
+  if (!rc) {
+    memcpy(yT, ss_integrator_sys_state(it)->y, sizeof(double) * (size_t)s->ny);
+    if (Phi) ss_integrator_fundamental(it, Phi, NULL);
+    ss_integrator_events(it, nev);
+  }
+  ss_integrator_free(it);
+  return rc;
+}
+
+static void saltation_fd(const char *dir, const char *name, double hth, double hz) {
+  ss_system s;
+  /* the law's blend widened to 1 mm/s: the finite differences then see the
+   * flow's derivative, not the curvature of the 0.1 um/s blend (a
+   * perturbation of the slip comparable to it) */
+  const setting smooth[] = {{"wheel1c.delta", 1e-3}, {"wheel2c.delta", 1e-3}, {NULL, 0}};
+  ss_params p;
+  ss_params_default(&p);
+  if (strcmp(name, "paper") == 0) { /* the parameter table's: model_eom.c's evaluation */
+    p.delta = 1e-3;
+    ss_system_from_params(&p, &s, NULL);
+  } else if (load_set(dir, name, smooth, &s)) {
+    return;
+  }
+  p.rtol = 1e-12;
+  p.atol = 1e-14;
+  p.maxsteps = 1e7;
+  const int n = s.n, nx = 2 * n;
+  double y0[SS_SYS_NY_MAX] = {0}, yT[SS_SYS_NY_MAX], yp[SS_SYS_NY_MAX], ym[SS_SYS_NY_MAX];
+  int m0[SS_SYS_NC_MAX];
+  /* both wheels sliding forward at 0.03 m/s, the shafts at rest: within
+   * 0.02 s the wheels stick and one breaks away again (a longer span
+   * amplifies the differences' error: 1e-3 at 0.06 s) */
+  for (int c = 0; c < s.nc; c++) {
+    y0[n + s.contact[c].dof] = 0.03 / s.contact[c].p.r;
+    m0[c] = SS_FORWARD;
+  }
+  const double T = 0.02;
+  double *Phi = malloc(sizeof(double) * (size_t)(nx * nx));
+  size_t nev = 0, nevp, nevm;
+  if (flow(&s, &p, y0, m0, T, 1, yT, Phi, &nev)) {
+    free(Phi);
+    return;
+  }
+  CHECK(nev >= 2, "quill: %zu events in %g s, expected the wheels to stick", nev, T);
+  /* the error of each column against the matrix's largest entry: a column
+   * that the events make small (a rate the wheel forgets when it sticks)
+   * has the differences' noise, about 2e-7, at a larger fraction of itself */
+  double big = 0, worst = 0;
+  for (int i = 0; i < nx * nx; i++) big = fmax(big, fabs(Phi[i]));
+  for (int k = 0; k < nx; k++) {
+    double h = k < n ? hth : hz, x = y0[k];
+    y0[k] = x + h;
+    int rp = flow(&s, &p, y0, m0, T, 0, yp, NULL, &nevp);
+    y0[k] = x - h;
+    int rm = flow(&s, &p, y0, m0, T, 0, ym, NULL, &nevm);
+    y0[k] = x;
+    if (rp || rm) break;
+    CHECK(nevp == nev && nevm == nev, "column %d: %zu and %zu events, the unperturbed %zu", k,
+          nevp, nevm, nev);
+    double en = 0;
+    for (int i = 0; i < nx; i++) en = fmax(en, fabs((yp[i] - ym[i]) / (2 * h) - Phi[i * nx + k]));
+    worst = fmax(worst, en / big);
+    CHECK(en <= 1e-6 * big, "%s: column %d of the fundamental matrix off its finite "
+          "difference by %.3g (largest entry %.3g)", name, k, en, big);
+  }
+  printf("%s: fundamental matrix over %g s with %zu events (saltation matrices) against "
+         "central differences (steps %g, %g): worst error %.2e of its largest entry\n", name, T,
+         nev, hth, hz, worst);
+  free(Phi);
+}
+
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "share/drives";
   paper_general(dir);
+  saltation_fd(dir, "paper", 1e-7, 1e-5);
+  saltation_fd(dir, "paper.drive", 1e-7, 1e-5);
+  saltation_fd(dir, "quill.drive", 1e-7, 1e-5);
   const char *names[] = {"split-adhesion.drive", "quill.drive", "bogie.drive"};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
     ss_system s;
     /* the bogie's wheelsets made to differ (one lighter contact), so that
      * they switch apart and the converter's coupling shows */
     int bogie = strcmp(names[i], "bogie.drive") == 0;
-    if (load_set(dir, names[i], bogie ? "ws2_c1.load" : NULL, 70e3, &s)) continue;
+    const setting lighter[] = {{"ws2_c1.load", 70e3}, {NULL, 0}};
+    if (load_set(dir, names[i], bogie ? lighter : NULL, &s)) continue;
     against_rk4(names[i], &s, 0.1, 1e-7, 1e-5, 1e-4);
   }
   return check_result("drives");

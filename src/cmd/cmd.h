@@ -261,7 +261,24 @@ struct cmd_session {
   const cmd_term *term; /* NULL unless the output is a terminal (src/cli) */
   cmd_settings set;     /* display, pager */
   struct cmd_shown *shown; /* the last figure (plot save), owned; may be NULL */
+
+  /* The session's drive when a description is loaded (drive load; cmd_drive.c),
+   * owned; NULL: the paper's drive of the parameter table. */
+  struct cmd_drive *drv;
 };
+
+/* The description commands behind run, events, export, set and show
+ * (cmd_drive.c) when a description is the session's drive. */
+int cmd_drive_run(cmd_session *s, double T);
+int cmd_drive_events(cmd_session *s, long nmax);
+int cmd_drive_export(cmd_session *s, int argc, char **argv);
+/* set: *handled 1 when NAME is the drive's (an element's ELEMENT.KEY or an
+ * alias), 0 for a solver setting of the parameter table. */
+int cmd_drive_set(cmd_session *s, int argc, char **argv, int *handled);
+void cmd_drive_show(cmd_session *s);
+/* The commands that work on a description; the others refuse by name. */
+int cmd_drive_allows(const cmd_session *s, const char *command);
+void cmd_drive_free(cmd_session *s);
 
 /* Initialises s with default parameters, stdout/stderr and no run. */
 void cmd_session_init(cmd_session *s);

@@ -16,6 +16,7 @@
 #include "cmd_paths.h"
 #include "stickslip/drive.h"
 #include "stickslip/io.h"
+#include "stickslip/sim.h"
 #include "stickslip/steady.h"
 
 /* Where the shipped descriptions are: $STICKSLIP_DRIVES, the installed
@@ -305,13 +306,442 @@ static int run_drive_show(cmd_session *s, int argc, char **argv) {
   return rc;
 }
 
-static const char *const drive_subs[] = {"list", "show", NULL};
+/* ---- The session's drive: a description loaded (drive load) ------------------ */
+
+/* A series of a description's run, named from the description. */
+enum { DS_T, DS_W, DS_TWIST, DS_TORQUE, DS_SLIP, DS_TAU, DS_MT, DS_MODE, DS_MOTOR, DS_WM, DS_WF,
+       DS_DS, DS_EKIN, DS_EPOT };
+typedef struct dseries {
+  char name[80];
+  const char *unit;
+  int kind, idx; /* idx: inertia, elastic link, contact or motor */
+} dseries;
+
+#define DS_MAX (SS_DRIVE_INERTIAS_MAX + 2 * SS_DRIVE_LINKS_MAX + 4 * SS_DRIVE_CONTACTS_MAX + \
+                SS_DRIVE_MOTORS_MAX + 6)
+
+struct cmd_drive {
+  ss_drive d;
+  ss_drive_net net;
+  ss_system sys;       /* the equations of d (rebuilt by run and set) */
+  char source[1024];   /* what was loaded: NAME or FILE */
+  ss_run *run;         /* the last run on it, owned; NULL before */
+  double run_wall;
+  int link_of[SS_DRIVE_LINKS_MAX]; /* the description's link of each elastic link */
+  dseries ser[DS_MAX];
+  int nser;
+};
+
+void cmd_drive_free(cmd_session *s) {
+  if (!s->drv) return;
+  ss_run_free(s->drv->run);
+  free(s->drv);
+  s->drv = NULL;
+}
+
+static void add_series(struct cmd_drive *dv, int kind, int idx, const char *unit, const char *fmt,
+                       const char *name) {
+  if (dv->nser >= DS_MAX) return;
+  dseries *x = &dv->ser[dv->nser++];
+  snprintf(x->name, sizeof x->name, fmt, name);
+  x->unit = unit;
+  x->kind = kind;
+  x->idx = idx;
+}
+
+/* The series of a description: the rate of each inertia, the twist and
+ * torque of each elastic shaft or gear, each contact's slip, adhesion,
+ * torque and mode, each motor's torque, the energies. */
+static void make_series(struct cmd_drive *dv) {
+  const ss_drive *d = &dv->d;
+  dv->nser = 0;
+  add_series(dv, DS_T, 0, "s", "%s", "t");
+  for (int i = 0; i < d->n_inertias; i++) add_series(dv, DS_W, i, "rad/s", "w.%s", d->inertia[i].name);
+  for (int l = 0, k = 0; k < d->n_links; k++) {
+    if (d->link[k].rigid) continue;
+    dv->link_of[l] = k;
+    add_series(dv, DS_TWIST, l, "rad", "%s.twist", d->link[k].name);
+    add_series(dv, DS_TORQUE, l, "Nm", "%s.M", d->link[k].name);
+    l++;
+  }
+  for (int c = 0; c < d->n_contacts; c++) {
+    add_series(dv, DS_SLIP, c, "m/s", "%s.s", d->contact[c].name);
+    add_series(dv, DS_TAU, c, "", "%s.tau", d->contact[c].name);
+    add_series(dv, DS_MT, c, "Nm", "%s.Mt", d->contact[c].name);
+    add_series(dv, DS_MODE, c, "", "%s.mode", d->contact[c].name);
+  }
+  for (int m = 0; m < d->n_motors; m++) add_series(dv, DS_MOTOR, m, "Nm", "%s.M", d->motor[m].name);
+  add_series(dv, DS_WM, 0, "J", "%s", "Wm");
+  add_series(dv, DS_WF, 0, "J", "%s", "Wf");
+  add_series(dv, DS_DS, 0, "J", "%s", "Dslip");
+  add_series(dv, DS_EKIN, 0, "J", "%s", "Ekin");
+  add_series(dv, DS_EPOT, 0, "J", "%s", "Epot");
+}
+
+static double series_value(const struct cmd_drive *dv, const ss_run *r, const dseries *x,
+                           size_t k) {
+  const ss_system *S = r->sys;
+  const double *y = r->y + k * ss_run_stride(r);
+  const signed char *md = r->mode + k * ss_run_contacts(r);
+  int n = S->n;
+  switch (x->kind) {
+  case DS_T: return r->t[k];
+  case DS_W: {
+    int j = dv->net.dof[x->idx];
+    return dv->net.g[x->idx] * (S->rho[j] + y[n + j]);
+  }
+  case DS_TWIST:
+  case DS_TORQUE: {
+    const struct ss_sys_link *L = &S->link[x->idx];
+    double e = L->ga * y[L->a] - (L->b >= 0 ? L->gb * y[L->b] : 0);
+    double er = L->ga * y[n + L->a] - (L->b >= 0 ? L->gb * y[n + L->b] : 0);
+    return x->kind == DS_TWIST ? e : L->k * e + L->c * er;
+  }
+  case DS_SLIP: return ss_system_slip(S, x->idx, y);
+  case DS_MT:
+  case DS_TAU: {
+    double Mt = ss_system_friction(S, x->idx, md[x->idx], y, NULL);
+    const ss_params *p = &S->contact[x->idx].p;
+    return x->kind == DS_MT ? Mt : Mt / (p->r * p->Q);
+  }
+  case DS_MODE: return md[x->idx];
+  case DS_MOTOR: return ss_system_motor_torque(S, x->idx, y);
+  case DS_WM: return y[S->i_wm];
+  case DS_WF: return y[S->i_wf];
+  case DS_DS: return y[S->i_ds];
+  case DS_EKIN: return ss_system_kinetic(S, y);
+  default: return ss_system_elastic(S, y);
+  }
+}
+
+static const dseries *find_series(const struct cmd_drive *dv, const char *name) {
+  for (int i = 0; i < dv->nser; i++)
+    if (strcmp(dv->ser[i].name, name) == 0) return &dv->ser[i];
+  return NULL;
+}
+
+/* The equations of dv->d with the session's friction treatment. */
+static int rebuild(cmd_session *s, struct cmd_drive *dv, ss_error *e) {
+  int rc = ss_drive_network(&dv->d, &dv->net, e);
+  if (!rc) rc = ss_system_build(&dv->d, (int)s->p.friction, s->p.eps, &dv->sys, e);
+  if (!rc) make_series(dv);
+  return rc;
+}
+
+static int run_drive_load(cmd_session *s, int argc, char **argv) {
+  if (cmd_check_argc(s, argc, argv, 1, 1, "drive load NAME|FILE")) return CMD_ERR;
+  if (strcmp(argv[1], "paper") == 0) {
+    cmd_drive_free(s);
+    if (!s->quiet)
+      fprintf(s->out, "the session's drive: the paper's, from the parameter table\n");
+    return CMD_OK;
+  }
+  struct cmd_drive *dv = calloc(1, sizeof *dv);
+  if (!dv) return cmd_fail(s, -1, "out of memory");
+  if (load_drive(s, 1, argv[1], &dv->d) != CMD_OK) {
+    free(dv);
+    return CMD_ERR;
+  }
+  ss_error e = {0};
+  if (rebuild(s, dv, &e)) {
+    free(dv);
+    return cmd_fail(s, 1, "%s (the session's drive is unchanged)", e.msg);
+  }
+  snprintf(dv->source, sizeof dv->source, "%s", argv[1]);
+  cmd_drive_free(s);
+  s->drv = dv;
+  if (!s->quiet)
+    fprintf(s->out, "the session's drive: %s%s%s, %d coordinates, %d states, %d contact%s "
+            "(show lists its parameters and series; drive load paper returns to the "
+            "parameter table)\n", dv->d.name, dv->d.title[0] ? ": " : "", dv->d.title,
+            dv->sys.n, dv->sys.ny, dv->sys.nc, plural(dv->sys.nc));
+  return CMD_OK;
+}
+
+/* The commands that work on a description (the others refuse by name). */
+int cmd_drive_allows(const cmd_session *s, const char *command) {
+  static const char *const ok[] = {"help", "load", "history", "echo", "version", "quit", "exit",
+                                   "set", "show", "drive", "run", "events", "export", NULL};
+  if (!s->drv) return 1;
+  for (int i = 0; ok[i]; i++)
+    if (strcmp(ok[i], command) == 0) return 1;
+  return 0;
+}
+
+/* The table's settings that apply to a description too: the solver's and
+ * the friction treatment. */
+static int solver_setting(const ss_param_info *pi) {
+  return strcmp(pi->group, "solver") == 0 || strcmp(pi->name, "friction") == 0 ||
+         strcmp(pi->name, "eps") == 0;
+}
+
+int cmd_drive_set(cmd_session *s, int argc, char **argv, int *handled) {
+  *handled = 0;
+  struct cmd_drive *dv = s->drv;
+  if (!dv) return CMD_OK;
+  ss_drive *d = malloc(sizeof *d);
+  if (!d) return cmd_fail(s, -1, "out of memory");
+  *d = dv->d;
+  int ndrive = 0, ntable = 0;
+  for (int i = 1; i < argc; i += 2) {
+    ss_drive_ref r;
+    ss_error e = {0};
+    if (ss_drive_find(d, argv[i], &r, &e) == SS_OK) {
+      ndrive++;
+      if (i + 1 >= argc) {
+        free(d);
+        return cmd_fail(s, i, "missing value for %s; usage: %s", argv[i], s->cur_cmd->usage);
+      }
+      double x;
+      char *end;
+      x = strtod(argv[i + 1], &end);
+      if (end == argv[i + 1] || *end) {
+        const ss_drive_key *k = ss_drive_ref_key(d, &r);
+        int u = k && k->unit[0];
+        cmd_fail(s, i + 1, "%s: '%s' is not a number (%s%s)", argv[i], argv[i + 1],
+                 u ? "in " : "a pure number", u ? k->unit : "");
+        free(d);
+        return CMD_ERR;
+      }
+      if (ss_drive_set(d, argv[i], x, &e)) {
+        free(d);
+        return cmd_fail(s, i + 1, "%s (nothing was changed)", e.msg);
+      }
+      continue;
+    }
+    const ss_param_info *pi = ss_param_find(argv[i]);
+    if (pi && solver_setting(pi)) {
+      ntable++;
+      continue;
+    }
+    free(d);
+    return cmd_fail(s, i, "%s is not a parameter of drive %s: %s; show lists its parameters, "
+                    "drive load paper returns to the parameter table", argv[i], dv->d.name,
+                    e.msg);
+  }
+  if (ndrive && ntable) {
+    free(d);
+    return cmd_fail(s, -1, "set the drive's parameters and the solver's settings in two set "
+                    "commands (nothing was changed)");
+  }
+  if (!ndrive) { /* the solver's settings: the table's set */
+    free(d);
+    return CMD_OK;
+  }
+  struct cmd_drive *trial = malloc(sizeof *trial);
+  ss_error e = {0};
+  if (!trial) {
+    free(d);
+    return cmd_fail(s, -1, "out of memory");
+  }
+  memcpy(trial, dv, sizeof *trial);
+  trial->d = *d;
+  trial->run = NULL;
+  free(d);
+  if (rebuild(s, trial, &e)) {
+    free(trial);
+    return cmd_fail(s, -1, "%s (nothing was changed)", e.msg);
+  }
+  trial->run = dv->run;
+  memcpy(dv, trial, sizeof *dv);
+  free(trial);
+  *handled = 1;
+  return CMD_OK;
+}
+
+void cmd_drive_show(cmd_session *s) {
+  const struct cmd_drive *dv = s->drv;
+  const ss_drive *d = &dv->d;
+  fprintf(s->out, "drive %s (drive load %s): its parameters (set ELEMENT.KEY VALUE, SI units)\n",
+          d->name, dv->source);
+  const char *head[] = {"name", "value", "unit", "accepted", "meaning"};
+  cmd_table t;
+  cmd_table_init(&t, 5, head, NULL, "lrlll");
+  static const int kinds[] = {SS_DE_INERTIA, SS_DE_SHAFT, SS_DE_GEAR, SS_DE_CONTACT, SS_DE_MOTOR};
+  for (int ki = 0; ki < 5; ki++) {
+    int kind = kinds[ki], count = kind == SS_DE_INERTIA ? d->n_inertias
+                                 : kind == SS_DE_CONTACT ? d->n_contacts
+                                 : kind == SS_DE_MOTOR   ? d->n_motors
+                                                         : d->n_links;
+    for (int i = 0; i < count; i++) {
+      if ((kind == SS_DE_SHAFT || kind == SS_DE_GEAR) && d->link[i].kind != kind) continue;
+      int nk;
+      const ss_drive_key *keys = kind == SS_DE_CONTACT ? NULL : ss_drive_keys(kind, &nk);
+      const ss_drive_key *lk = NULL;
+      int nl = 0;
+      if (kind == SS_DE_CONTACT) {
+        keys = ss_drive_keys(kind, &nk);
+        if (d->contact[i].law != SS_DLAW_TABLE) lk = ss_drive_law_keys(d->contact[i].law, &nl);
+      }
+      for (int k = 0; k < nk + nl; k++) {
+        const ss_drive_key *key = k < nk ? &keys[k] : &lk[k - nk];
+        char name[96], v[32], lo[32], hi[32], acc[80];
+        snprintf(name, sizeof name, "%s.%s", ss_drive_ref_element(d, &(ss_drive_ref){kind, i, 0}),
+                 key->key);
+        ss_error e = {0};
+        double x = ss_drive_get(d, name, &e);
+        if (e.code) continue; /* a key without a value here (a rigid gear's k) */
+        snprintf(acc, sizeof acc, "%c%s, %s]", key->min_open ? '(' : '[',
+                 ss_format_double(key->min, lo, sizeof lo), ss_format_double(key->max, hi, sizeof hi));
+        const char *row[] = {name, ss_format_double(x, v, sizeof v), key->unit, acc, key->desc};
+        cmd_table_row(&t, row);
+      }
+    }
+  }
+  cmd_table_show(s, &t, 2);
+  cmd_table_free(&t);
+  if (d->n_aliases) {
+    fprintf(s->out, "  aliases:");
+    for (int i = 0; i < d->n_aliases; i++) fprintf(s->out, " %s", d->alias[i].name);
+    fputc('\n', s->out);
+  }
+  fprintf(s->out, "  vehicle.v = %.10g m/s\n  series of a run (export FILE.csv SERIES...):",
+          d->vehicle.v);
+  for (int i = 0, col = 80; i < dv->nser; i++) {
+    int w = (int)strlen(dv->ser[i].name) + 1;
+    if (col + w > 78) fprintf(s->out, "\n   "), col = 3;
+    fprintf(s->out, " %s", dv->ser[i].name);
+    col += w;
+  }
+  fputc('\n', s->out);
+}
+
+static const char *mode_word(int m) {
+  return m == SS_STUCK ? "stuck" : m == SS_FORWARD ? "forward" : "backward";
+}
+
+int cmd_drive_run(cmd_session *s, double T) {
+  struct cmd_drive *dv = s->drv;
+  ss_error e = {0};
+  if (rebuild(s, dv, &e)) return cmd_fail(s, -1, "%s", e.msg);
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, "run", "s simulated", T / SS_RUN_PARTS);
+  double t0 = cmd_now_s();
+  ss_run *run = NULL;
+  int rc = ss_sys_simulate(&dv->sys, &s->p, NULL, T, s->stop,
+                           cmd_progress_on(s) ? cmd_progress_show : NULL, &pc, &run, &e);
+  double wall = cmd_now_s() - t0;
+  cmd_progress_end(&pc);
+  if (!run) return cmd_fail(s, -1, "%s", e.msg);
+  ss_run_free(dv->run);
+  dv->run = run;
+  dv->run_wall = wall;
+  char a[32];
+  if (!s->quiet) {
+    fprintf(s->out, "run %s s on drive %s: %zu output points%s in %.3g s wall\n",
+            ss_format_double(T, a, sizeof a), dv->d.name, run->n,
+            run->partial ? ", PARTIAL" : "", wall);
+    for (int c = 0; c < dv->sys.nc; c++) {
+      long n[6] = {0};
+      for (size_t i = 0; i < run->nev; i++)
+        if (run->ev[i].wheel == c && run->ev[i].kind >= 1 && run->ev[i].kind <= 5) n[run->ev[i].kind]++;
+      fprintf(s->out, "  contact %s: %ld stick, %ld break-away, %ld through zero; final mode %s\n",
+              dv->d.contact[c].name, n[SS_EV_STICK], n[SS_EV_BREAK], n[SS_EV_THROUGH],
+              mode_word(run->sys_end.mode[c]));
+    }
+    fprintf(s->out, "  integrator: %ld steps, %ld rhs, %ld Jacobians, %ld restarts\n",
+            run->st.steps, run->st.rhs_evals, run->st.jac_evals, run->st.restarts);
+  }
+  if (rc == SS_EINTR) {
+    cmd_fail(s, -1, "%s", e.msg);
+    return CMD_INTR;
+  }
+  if (rc != SS_OK) return cmd_fail(s, -1, "%s", e.msg);
+  return CMD_OK;
+}
+
+int cmd_drive_events(cmd_session *s, long nmax) {
+  const struct cmd_drive *dv = s->drv;
+  if (!dv->run) return cmd_fail(s, -1, "no run on drive %s yet: run T first", dv->d.name);
+  static const char *const kinds[] = {"?", "stick", "break-away", "through-zero", "arm", "overshoot"};
+  const ss_run *r = dv->run;
+  const char *head[] = {"t", "contact", "event", "from", "to"};
+  const char *unit[] = {"s", "", "", "", ""};
+  cmd_table t;
+  cmd_table_init(&t, 5, head, unit, "rllll");
+  for (size_t i = 0; i < r->nev && (nmax < 0 || (long)i < nmax); i++) {
+    char tt[40];
+    const ss_event *ev = &r->ev[i];
+    const char *row[] = {cmd_fmt(ev->t, tt, sizeof tt), dv->d.contact[ev->wheel].name,
+                         kinds[ev->kind >= 1 && ev->kind <= 5 ? ev->kind : 0],
+                         mode_word(ev->from), mode_word(ev->to)};
+    cmd_table_row(&t, row);
+  }
+  fprintf(s->out, "%zu events on drive %s\n", r->nev, dv->d.name);
+  cmd_table_show(s, &t, 2);
+  cmd_table_free(&t);
+  return CMD_OK;
+}
+
+typedef struct dexport {
+  const struct cmd_drive *dv;
+  const dseries *ser[DS_MAX];
+  int n;
+} dexport;
+
+static int write_dcsv(FILE *f, void *ud) {
+  const dexport *x = ud;
+  const ss_run *r = x->dv->run;
+  for (int j = 0; j < x->n; j++)
+    fprintf(f, "%s%s%s%s%s", j ? "," : "", x->ser[j]->name, *x->ser[j]->unit ? " [" : "",
+            x->ser[j]->unit, *x->ser[j]->unit ? "]" : "");
+  fputc('\n', f);
+  char buf[40];
+  for (size_t k = 0; k < r->n; k++) {
+    for (int j = 0; j < x->n; j++) {
+      if (j) fputc(',', f);
+      fputs(cmd_fmt(series_value(x->dv, r, x->ser[j], k), buf, sizeof buf), f);
+    }
+    if (fputc('\n', f) == EOF) return -1;
+  }
+  return ferror(f) ? -1 : 0;
+}
+
+int cmd_drive_export(cmd_session *s, int argc, char **argv) {
+  const struct cmd_drive *dv = s->drv;
+  dexport *x = calloc(1, sizeof *x);
+  if (!x) return cmd_fail(s, -1, "out of memory");
+  x->dv = dv;
+  if (argc == 2) {
+    for (int i = 0; i < dv->nser; i++) x->ser[x->n++] = &dv->ser[i];
+  } else {
+    int has_t = 0;
+    for (int i = 2; i < argc; i++) has_t |= strcmp(argv[i], "t") == 0;
+    if (!has_t) x->ser[x->n++] = &dv->ser[0];
+    for (int i = 2; i < argc && x->n < DS_MAX; i++) {
+      const dseries *d = find_series(dv, argv[i]);
+      if (!d) {
+        free(x);
+        return cmd_fail(s, i, "'%s' is not a series of drive %s: show lists them", argv[i],
+                        dv->d.name);
+      }
+      x->ser[x->n++] = d;
+    }
+  }
+  if (!dv->run) {
+    free(x);
+    return cmd_fail(s, -1, "no run on drive %s yet: run T first", dv->d.name);
+  }
+  int to_stdout = cmd_is_stdout(argv[1]);
+  if (to_stdout) cmd_data_to_stdout(s);
+  int rc = cmd_write_atomic(s, 1, argv[1], write_dcsv, x);
+  if (!rc && !to_stdout && !s->quiet)
+    fprintf(s->out, "wrote %s: %zu rows of %d columns (drive %s)\n", argv[1], dv->run->n, x->n,
+            dv->d.name);
+  free(x);
+  return rc ? CMD_ERR : CMD_OK;
+}
+
+static const char *const drive_subs[] = {"list", "show", "load", NULL};
 
 static int run_drive(cmd_session *s, int argc, char **argv) {
-  if (argc < 2) return cmd_fail(s, -1, "drive needs list or show: drive list, drive show [NAME|FILE]");
+  if (argc < 2)
+    return cmd_fail(s, -1, "drive needs list, show or load: drive list, drive show [NAME|FILE], "
+                    "drive load NAME|FILE|paper");
   if (strcmp(argv[1], "list") == 0) return run_drive_list(s, argc - 1, argv + 1);
   if (strcmp(argv[1], "show") == 0) return run_drive_show(s, argc - 1, argv + 1);
-  return cmd_fail(s, 1, "'%s' is not a drive command: accepted list, show", argv[1]);
+  if (strcmp(argv[1], "load") == 0) return run_drive_load(s, argc - 1, argv + 1);
+  return cmd_fail(s, 1, "'%s' is not a drive command: accepted list, show, load", argv[1]);
 }
 
 static const cmd_def cmds[] = {

@@ -32,6 +32,8 @@ static char *range_text(const ss_param_info *pi, char *buf, size_t size) {
 
 static int cmd_set(cmd_session *s, int argc, char **argv) {
   if (argc < 2) return cmd_check_argc(s, argc, argv, 2, -1, "NAME VALUE");
+  int handled, rc = cmd_drive_set(s, argc, argv, &handled); /* a description's parameters */
+  if (rc != CMD_OK || handled) return rc;
   /* Everything is checked on a copy: a bad pair leaves the session as it was. */
   ss_params p = s->p;
   cmd_settings set = s->set;
@@ -159,10 +161,18 @@ static void group_list(char *buf, size_t size) {
 static const char *const show_subs[] = {"params", "series", "run", "settings", NULL};
 
 static int cmd_show(cmd_session *s, int argc, char **argv) {
+  if (argc < 2 && s->drv) { /* a description: its parameters, the solver's settings */
+    cmd_drive_show(s);
+    show_params(s, "solver");
+    return CMD_OK;
+  }
   if (argc < 2) { /* show alone: every parameter */
     show_params(s, NULL);
     return CMD_OK;
   }
+  if (s->drv)
+    return cmd_fail(s, 1, "show %s is for the paper's drive; on drive %s: show (its parameters "
+                    "and series), or drive load paper", argv[1], "loaded");
   if (strcmp(argv[1], "params") == 0) {
     if (cmd_check_argc(s, argc, argv, 1, 2, NULL)) return CMD_ERR;
     if (argc == 3 && !is_group(argv[2])) {

@@ -98,6 +98,11 @@ static int cmd_run(cmd_session *s, int argc, char **argv) {
       return cmd_fail(s, 3, "stop T1 = %s s: expected a time after 0 and before T = %s s", argv[3],
                       argv[1]);
   }
+  if (s->drv) {
+    if (!isnan(halt))
+      return cmd_fail(s, 2, "run T stop T1 is not for a description yet: run T (Ctrl-C stops it)");
+    return cmd_drive_run(s, T);
+  }
   ss_run *run = NULL;
   ss_error e = {0, ""};
   cmd_warn_slow(s, NULL, T);
@@ -210,6 +215,7 @@ static int cmd_events(cmd_session *s, int argc, char **argv) {
   long n = -1;
   if (cmd_check_argc(s, argc, argv, 0, 1, NULL)) return CMD_ERR;
   if (argc == 2 && arg_count(s, argv, 1, "N", &n)) return CMD_ERR;
+  if (s->drv) return cmd_drive_events(s, n);
   if (cmd_need_run(s)) return CMD_ERR;
   const ss_run *r = s->run;
   if (r->nev == 0) {
@@ -269,6 +275,9 @@ static int is_csv(const char *path) {
 static int cmd_export(cmd_session *s, int argc, char **argv) {
   if (cmd_check_argc(s, argc, argv, 1, CMD_ARGS_MAX - 1, "file name FILE.csv")) return CMD_ERR;
   int to_stdout = cmd_is_stdout(argv[1]); /* export - SERIES...: the CSV down a pipe */
+  if (!to_stdout && !is_csv(argv[1]) && s->drv)
+    return cmd_fail(s, 1, "'%s' does not end in .csv; usage: %s", argv[1], s->cur_cmd->usage);
+  if (s->drv) return cmd_drive_export(s, argc, argv);
   if (!to_stdout && !is_csv(argv[1])) {
     if (ss_series_find(argv[1]))
       return cmd_fail(s, 1, "'%s' is a series, not a file name: the file comes first; usage: %s",

@@ -22,6 +22,7 @@ void cmd_session_init(cmd_session *s) {
 void cmd_session_free(cmd_session *s) {
   ss_run_free(s->run);
   s->run = NULL;
+  cmd_drive_free(s);
   cmd_results_free(s->res);
   s->res = NULL;
   for (int i = 0; i < CMD_HISTORY_MAX; i++) {

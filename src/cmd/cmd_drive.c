@@ -1,9 +1,10 @@
-/* The drive commands: `drive list` (the shipped descriptions) and `drive
+/* The drive commands: `drive list` (the shipped descriptions), `drive
  * show [NAME|FILE]` (a description's elements, its size and the modes of its
- * linear network with the contacts sliding and stuck).  The descriptions and
- * the network are the model layer's (stickslip/drive.h); until the
- * simulation runs on descriptions, the session's drive is the paper's, built
- * from the parameter table. */
+ * linear network with the contacts sliding and stuck) and `drive load`
+ * (a description as the session's drive: its parameters, runs, events and
+ * series; run, events, export, set and show call in here).  The descriptions
+ * and the network are the model layer's (stickslip/drive.h), the simulation
+ * the sim layer's ss_sys_simulate. */
 #include <dirent.h>
 #include <math.h>
 #include <stdio.h>
@@ -745,8 +746,8 @@ static int run_drive(cmd_session *s, int argc, char **argv) {
 }
 
 static const cmd_def cmds[] = {
-    {"drive", "drive list | drive show [NAME|FILE]",
-     "drive descriptions: the shipped ones, and a description's network and modes",
+    {"drive", "drive list | drive show [NAME|FILE] | drive load NAME|FILE|paper",
+     "drive descriptions: list them, show one's network and modes, load one",
      "A drive is described as a torsional network in a text file, *.drive\n"
      "(share/drives/paper.drive shows the format): inertias, shafts and gear\n"
      "stages between them, wheel-rail contacts with their own friction law,\n"
@@ -761,12 +762,27 @@ static const cmd_def cmds[] = {
      "                        (each contact's wheel held at rolling speed), and\n"
      "                        its sliding steady states at constant speed with\n"
      "                        their stability (one-part drives)\n"
+     "  drive load NAME|FILE  makes the description the session's drive: set\n"
+     "                        ELEMENT.KEY VALUE (or one of its aliases) sets its\n"
+     "                        parameters in SI units, show lists them with their\n"
+     "                        ranges and the series of a run, and run, events\n"
+     "                        and export work on it, the series named from the\n"
+     "                        description (w.INERTIA, LINK.twist, LINK.M,\n"
+     "                        CONTACT.s .tau .Mt .mode, MOTOR.M, Wm Wf Dslip Ekin\n"
+     "                        Epot); the other commands (plot, analyses, save,\n"
+     "                        report) work on the paper's drive only so far and\n"
+     "                        say so.  A file that does not load leaves the\n"
+     "                        session's drive as it was.\n"
+     "  drive load paper      the paper's drive of the parameter table again\n"
      "A file is checked as it is read: units, ranges, names, and the structure\n"
      "(a rigid gear loop, an inertia with no path to a contact or motor, a\n"
-     "network in pieces); errors name FILE:LINE:COL.  The transients and\n"
-     "analyses still run on the paper's drive of the parameter table.\n"
+     "network in pieces); errors name FILE:LINE:COL.\n"
      "Example:\n"
-     "  drive show quill\n",
+     "  drive show quill\n"
+     "  drive load quill\n"
+     "  set coupling.c 5000\n"
+     "  run 2\n"
+     "  export quill.csv w.wheel1 w.wheel2 coupling.M wheel1c.s\n",
      run_drive, drive_subs, CMD_ARG_FILE, NULL},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

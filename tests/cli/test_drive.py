@@ -8,7 +8,7 @@ import os
 import re
 import tempfile
 
-from sslib import check, done, eq, ev
+from sslib import check, done, eq, ev, run
 
 st, out, err = ev("drive list")
 eq(st, 0, "drive list status")
@@ -74,5 +74,35 @@ check(st != 0 and f"{bad}:2:26: k in 'kNm': accepted Nm/rad, kNm/rad, MNm/rad" i
 st, out, err = ev("drive show nosuch")
 check(st != 0 and "no shipped drive 'nosuch'" in err, f"unknown name: {err}")
 st, out, err = ev("drive frob")
-check(st != 0 and "'frob' is not a drive command: accepted list, show" in err, err)
+check(st != 0 and "'frob' is not a drive command: accepted list, show, load" in err, err)
+
+# drive load: a description becomes the session's drive; run, events, export
+# and set work on it with its own names, the rest refuses by name
+st, out, err = run("-e", "drive load quill; set coupling.c 5000; run 0.2; events 3")
+eq(st, 0, f"drive load quill, run, events: {err}")
+check("the session's drive: quill" in out and "contact wheel1c:" in out, f"drive load, run: {out}")
+check(re.search(r"^\s+[0-9.e-]+\s+wheel2c\s+break-away\s+stuck\s+forward$", out, re.M),
+      f"events name the contacts:\n{out}")
+st, out, err = ev("drive load quill; set coupling.c 5000; run 0.2; "
+                  "export - w.wheel1 coupling.M wheel2c.mode motor.M")
+eq(st, 0, f"drive load quill, run, export: {err}")
+rows = [l for l in out.splitlines() if l and l[0].isdigit()]
+check(out.splitlines()[0] == "t [s],w.wheel1 [rad/s],coupling.M [Nm],wheel2c.mode,motor.M [Nm]",
+      f"the description's series by name: {out.splitlines()[:1]}")
+first = rows[0].split(",")
+check(abs(float(first[1]) - 2 / 0.625) < 1e-12 and float(first[4]) == 15300,
+      f"rolling at v / r with the motor's M0 at t = 0: {first}")
+check(len(rows) == 201, f"201 points at dt 1 ms: {len(rows)}")
+st, out, err = ev("drive load quill; set coupling.c 5000; show")
+check(re.search(r"^  coupling\.c\s+5000\s+Nms/rad", out, re.M), f"show has coupling.c 5000:\n{out}")
+check("rtol" in out and "k1 " not in out, "show: the solver's settings, not the paper's table")
+st, out, err = ev("drive load quill; limitcycle")
+check(st != 0 and "limitcycle works on the paper's drive only so far; drive load paper" in err,
+      f"limitcycle refuses on a description: {err}")
+st, out, err = ev("drive load quill; set k1 5")
+check(st != 0 and "k1 is not a parameter of drive quill" in err, f"set k1 on quill: {err}")
+st, out, err = ev(f"drive load quill; drive load {bad}; show", "-k")
+check(st != 0 and "drive quill (drive load quill)" in out, f"a bad file leaves quill: {err}")
+st, out, err = run("-e", "drive load quill; drive load paper; run 0.1")
+check(st == 0 and "wheel 1:" in out, f"drive load paper: the table's drive again: {out} {err}")
 done("drive")

@@ -36,6 +36,7 @@ typedef struct ss_sys_contact {
   double g;     /* its inertia's gear factor: the wheel turns g q' */
   double s0;    /* m/s, its slip at steady rolling */
   ss_params p;  /* its law, load, radius and the speed, as the law functions read them */
+  int modes;    /* ss_friction_modes(&p): it has stick/slip modes */
 } ss_sys_contact;
 
 typedef struct ss_sys_motor {
@@ -64,6 +65,11 @@ typedef struct ss_system {
    * e = ga q_a - gb q_b (b -1: the frame, gb 0), torque k e + c e'. */
   int nl;
   struct ss_sys_link { int a, b; double ga, gb, k, c; } link[SS_DRIVE_LINKS_MAX];
+  /* 1 / M, and K and C by their nonzero entries: row j's from nzr[j] to
+   * nzr[j + 1], columns nzc, values nzk and nzd (the evaluation's loops) */
+  double Minv[SS_SYS_MAX];
+  int nzr[SS_SYS_MAX + 1], nzc[SS_SYS_MAX * SS_SYS_MAX];
+  double nzk[SS_SYS_MAX * SS_SYS_MAX], nzd[SS_SYS_MAX * SS_SYS_MAX];
   /* The paper's drive of a parameter table (ss_system_from_params): the
    * evaluation is model_eom.c's (ss_rhs, ss_jac, ss_needed_torque: the same
    * numbers, bit for bit, as every run before descriptions), the layout
@@ -107,8 +113,8 @@ double ss_system_needed(const ss_system *s, int c, const double *y, double *grad
  * flat zone [0, b). */
 double ss_system_bound(const ss_system *s, int c);
 double ss_system_flat(const ss_system *s, int c);
-/* Whether the contacts have stick/slip modes (the exact treatment of a law
- * set-valued at zero slip). */
+/* Whether any contact has stick/slip modes (the exact treatment of a law
+ * set-valued at zero slip; contact c's own: contact[c].modes). */
 int ss_system_exact(const ss_system *s);
 /* The rate z at which contact c has zero slip (0 where it rolls with its part). */
 double ss_system_zero_slip_rate(const ss_system *s, int c);

@@ -117,6 +117,7 @@ int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *s, s
                           d->contact[s->contact_of[sc->dof]].name, ct->name);
     s->contact_of[sc->dof] = c;
     if ((rc = contact_params(d, c, friction, eps, &sc->p, err))) return rc;
+    sc->modes = ss_friction_modes(&sc->p);
     sc->s0 = ct->r * sc->g * s->rho[sc->dof] - d->vehicle.v;
     /* a contact that rolls with its part has no slip at rolling, not the
      * rounding of r g v / (r g) - v */
@@ -144,6 +145,19 @@ int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *s, s
   s->i_wd = damped ? s->i_wm + 3 : -1;
   s->ny = s->i_wm + 3 + damped;
   s->dim = s->ny;
+  int q = 0;
+  for (int j = 0; j < s->n; j++) {
+    s->Minv[j] = 1 / s->M[j];
+    s->nzr[j] = q;
+    for (int k = 0; k < s->n; k++)
+      if (s->K[j * N + k] != 0 || s->C[j * N + k] != 0) {
+        s->nzc[q] = k;
+        s->nzk[q] = s->K[j * N + k];
+        s->nzd[q] = s->C[j * N + k];
+        q++;
+      }
+  }
+  s->nzr[s->n] = q;
   return SS_OK;
 }
 
@@ -161,7 +175,10 @@ int ss_system_from_params(const ss_params *p, ss_system *s, ss_error *err) {
     memcpy(d.contact[c].par, law, sizeof law);
   }
   if ((rc = ss_system_build(&d, (int)p->friction, p->eps, s, err))) return rc;
-  for (int c = 0; c < s->nc; c++) s->contact[c].p = *p;
+  for (int c = 0; c < s->nc; c++) {
+    s->contact[c].p = *p;
+    s->contact[c].modes = ss_friction_modes(p);
+  }
   s->paper = 1;
   s->ny = ss_state_size(p);
   s->dim = SS_NY;
@@ -172,7 +189,7 @@ int ss_system_from_params(const ss_params *p, ss_system *s, ss_error *err) {
 /* ---- Evaluation ----------------------------------------------------------------- */
 
 static int is_stuck(const ss_system *s, int c, int m) {
-  return m == SS_STUCK && ss_friction_modes(&s->contact[c].p);
+  return m == SS_STUCK && s->contact[c].modes;
 }
 
 double ss_system_slip(const ss_system *s, int c, const double *y) {
@@ -194,7 +211,9 @@ double ss_system_bound(const ss_system *s, int c) {
 double ss_system_flat(const ss_system *s, int c) { return ss_law_flat(&s->contact[c].p); }
 
 int ss_system_exact(const ss_system *s) {
-  return s->nc > 0 && ss_friction_modes(&s->contact[0].p);
+  for (int c = 0; c < s->nc; c++)
+    if (s->contact[c].modes) return 1;
+  return 0;
 }
 
 /* The motor's torque and its gradient in the rates (ny entries, may be NULL). */
@@ -272,6 +291,38 @@ double ss_system_friction(const ss_system *s, int c, int m, const double *y, dou
   return Mt;
 }
 
+/* The evaluation below goes through the network's nonzero couplings only
+ * (s->nzr: row j's entries from nzr[j] to nzr[j + 1]), each contact's law
+ * and each motor's line once per call, and multiplies by 1 / M. */
+
+/* Every motor's torque. */
+static void motor_torques(const ss_system *s, const double *y, double *T) {
+  double conv[SS_DRIVE_CONVERTERS_MAX] = {0};
+  for (int m = 0; m < s->nm; m++) {
+    const ss_sys_motor *mo = &s->motor[m];
+    T[m] = mo->M0 + mo->Km * mo->g * y[s->n + mo->dof];
+    if (mo->converter >= 0) conv[mo->converter] += T[m];
+  }
+  for (int m = 0; m < s->nm; m++) {
+    int cv = s->motor[m].converter;
+    if (cv >= 0) T[m] = conv[cv] / s->n_in_converter[cv];
+  }
+}
+
+/* The generalised forces without friction: -K th - C z + the motors'. */
+static void free_forces(const ss_system *s, const double *y, const double *Tm, double *F) {
+  const double *z = y + s->n;
+  for (int j = 0; j < s->n; j++) {
+    double f = 0;
+    for (int q = s->nzr[j]; q < s->nzr[j + 1]; q++) {
+      int k = s->nzc[q];
+      f -= s->nzk[q] * y[k] + s->nzd[q] * z[k];
+    }
+    F[j] = f;
+  }
+  for (int m = 0; m < s->nm; m++) F[s->motor[m].dof] += s->motor[m].g * Tm[m];
+}
+
 void ss_system_rhs(const ss_system *s, const int *mode, const double *y, double *ydot) {
   if (s->paper) {
     ss_rhs(&s->contact[0].p, mode, y, ydot);
@@ -279,7 +330,14 @@ void ss_system_rhs(const ss_system *s, const int *mode, const double *y, double 
   }
   int n = s->n;
   const double *z = y + n;
-  double wm = 0, wf = 0, ds = 0, wd = 0;
+  double Tm[SS_DRIVE_MOTORS_MAX], F[SS_SYS_MAX], Mt[SS_DRIVE_CONTACTS_MAX];
+  motor_torques(s, y, Tm);
+  free_forces(s, y, Tm, F);
+  for (int c = 0; c < s->nc; c++) {
+    const ss_sys_contact *sc = &s->contact[c];
+    if (is_stuck(s, c, mode[c])) Mt[c] = F[sc->dof] / sc->g;
+    else Mt[c] = ss_friction_sliding(&sc->p, mode[c], ss_system_slip(s, c, y) / sc->p.r, NULL);
+  }
   for (int j = 0; j < n; j++) {
     ydot[j] = z[j];
     int c = s->contact_of[j];
@@ -287,24 +345,52 @@ void ss_system_rhs(const ss_system *s, const int *mode, const double *y, double 
       ydot[n + j] = 0;
       continue;
     }
-    double F = free_force(s, j, y, NULL);
-    if (c >= 0) F -= s->contact[c].g * ss_system_friction(s, c, mode[c], y, NULL);
-    ydot[n + j] = F / s->M[j];
+    double f = F[j];
+    if (c >= 0) f -= s->contact[c].g * Mt[c];
+    ydot[n + j] = f * s->Minv[j];
   }
-  for (int m = 0; m < s->nm; m++)
-    wm += motor(s, m, y, NULL) * s->motor[m].g * (s->rho[s->motor[m].dof] + z[s->motor[m].dof]);
+  double wm = 0, wf = 0, ds = 0, wd = 0;
+  for (int m = 0; m < s->nm; m++) {
+    const ss_sys_motor *mo = &s->motor[m];
+    wm += Tm[m] * mo->g * (s->rho[mo->dof] + z[mo->dof]);
+  }
   for (int c = 0; c < s->nc; c++) {
     const ss_sys_contact *sc = &s->contact[c];
-    double Mt = ss_system_friction(s, c, mode[c], y, NULL);
-    wf += Mt * sc->g * (s->rho[sc->dof] + z[sc->dof]);
-    ds += Mt * ss_system_slip(s, c, y) / sc->p.r;
+    wf += Mt[c] * sc->g * (s->rho[sc->dof] + z[sc->dof]);
+    ds += Mt[c] * ss_system_slip(s, c, y) / sc->p.r;
   }
-  for (int j = 0; j < n; j++)
-    for (int k = 0; k < n; k++) wd += z[j] * s->C[j * N + k] * z[k];
   ydot[s->i_wm] = wm;
   ydot[s->i_wf] = wf;
   ydot[s->i_ds] = ds;
-  if (s->i_wd >= 0) ydot[s->i_wd] = wd;
+  if (s->i_wd >= 0) {
+    for (int j = 0; j < n; j++)
+      for (int q = s->nzr[j]; q < s->nzr[j + 1]; q++) wd += z[j] * s->nzd[q] * z[s->nzc[q]];
+    ydot[s->i_wd] = wd;
+  }
+}
+
+/* The gradient of motor m's torque (the rates' entries of g, 2 n long, added). */
+static void motor_grad(const ss_system *s, int m, double scale, double *g) {
+  const ss_sys_motor *mo = &s->motor[m];
+  if (mo->converter < 0) {
+    g[s->n + mo->dof] += scale * mo->Km * mo->g;
+    return;
+  }
+  double share = scale / s->n_in_converter[mo->converter];
+  for (int k = 0; k < s->nm; k++) {
+    const ss_sys_motor *o = &s->motor[k];
+    if (o->converter == mo->converter) g[s->n + o->dof] += share * o->Km * o->g;
+  }
+}
+
+/* The gradient of the free force on coordinate j, times scale, added to g. */
+static void free_grad(const ss_system *s, int j, double scale, double *g) {
+  for (int q = s->nzr[j]; q < s->nzr[j + 1]; q++) {
+    g[s->nzc[q]] -= scale * s->nzk[q];
+    g[s->n + s->nzc[q]] -= scale * s->nzd[q];
+  }
+  for (int m = 0; m < s->nm; m++)
+    if (s->motor[m].dof == j) motor_grad(s, m, scale * s->motor[m].g, g);
 }
 
 void ss_system_jac(const ss_system *s, const int *mode, const double *y, double *J) {
@@ -312,41 +398,54 @@ void ss_system_jac(const ss_system *s, const int *mode, const double *y, double 
     ss_jac(&s->contact[0].p, mode, y, J);
     return;
   }
-  int n = s->n, ny = s->ny;
+  int n = s->n, ny = s->ny, nx = 2 * n;
   const double *z = y + n;
   memset(J, 0, sizeof(double) * (size_t)(ny * ny));
-  double g[SS_SYS_NY_MAX];
+  double Tm[SS_DRIVE_MOTORS_MAX], F[SS_SYS_MAX], Mt[SS_DRIVE_CONTACTS_MAX],
+      dM[SS_DRIVE_CONTACTS_MAX];
+  motor_torques(s, y, Tm);
+  free_forces(s, y, Tm, F);
+  for (int c = 0; c < s->nc; c++) {
+    const ss_sys_contact *sc = &s->contact[c];
+    dM[c] = 0;
+    if (is_stuck(s, c, mode[c])) Mt[c] = F[sc->dof] / sc->g;
+    else Mt[c] = ss_friction_sliding(&sc->p, mode[c], ss_system_slip(s, c, y) / sc->p.r, &dM[c]);
+  }
   for (int j = 0; j < n; j++) {
     J[j * ny + n + j] = 1;
     int c = s->contact_of[j];
     if (c >= 0 && is_stuck(s, c, mode[c])) continue;
     double *row = &J[(n + j) * ny];
-    free_force(s, j, y, row);
-    if (c >= 0) {
-      ss_system_friction(s, c, mode[c], y, g);
-      for (int i = 0; i < ny; i++) row[i] -= s->contact[c].g * g[i];
+    free_grad(s, j, s->Minv[j], row);
+    if (c >= 0) { /* d(g Mt)/dz_j = g dM/dzeff g */
+      double gc = s->contact[c].g;
+      row[n + j] -= gc * dM[c] * gc * s->Minv[j];
     }
-    for (int i = 0; i < ny; i++) row[i] /= s->M[j];
   }
   double *rwm = &J[s->i_wm * ny], *rwf = &J[s->i_wf * ny], *rds = &J[s->i_ds * ny];
   for (int m = 0; m < s->nm; m++) {
     const ss_sys_motor *mo = &s->motor[m];
-    memset(g, 0, sizeof g);
-    double T = motor(s, m, y, g), w = mo->g * (s->rho[mo->dof] + z[mo->dof]);
-    for (int i = 0; i < ny; i++) rwm[i] += g[i] * w;
-    rwm[n + mo->dof] += T * mo->g;
+    motor_grad(s, m, mo->g * (s->rho[mo->dof] + z[mo->dof]), rwm);
+    rwm[n + mo->dof] += Tm[m] * mo->g;
   }
+  double g[2 * SS_SYS_MAX];
   for (int c = 0; c < s->nc; c++) {
     const ss_sys_contact *sc = &s->contact[c];
-    double Mt = ss_system_friction(s, c, mode[c], y, g);
+    memset(g, 0, sizeof(double) * (size_t)nx);
+    if (is_stuck(s, c, mode[c])) free_grad(s, sc->dof, 1 / sc->g, g);
+    else g[n + sc->dof] = dM[c] * sc->g;
     double w = sc->g * (s->rho[sc->dof] + z[sc->dof]), sr = ss_system_slip(s, c, y) / sc->p.r;
-    for (int i = 0; i < ny; i++) rwf[i] += g[i] * w, rds[i] += g[i] * sr;
-    rwf[n + sc->dof] += Mt * sc->g;
-    rds[n + sc->dof] += Mt * sc->g;
+    for (int i = 0; i < nx; i++) rwf[i] += g[i] * w, rds[i] += g[i] * sr;
+    rwf[n + sc->dof] += Mt[c] * sc->g;
+    rds[n + sc->dof] += Mt[c] * sc->g;
   }
   if (s->i_wd >= 0)
     for (int j = 0; j < n; j++)
-      for (int k = 0; k < n; k++) J[s->i_wd * ny + n + j] += 2 * s->C[j * N + k] * z[k];
+      for (int q = s->nzr[j]; q < s->nzr[j + 1]; q++) {
+        int k = s->nzc[q];
+        J[s->i_wd * ny + n + j] += s->nzd[q] * z[k];
+        J[s->i_wd * ny + n + k] += z[j] * s->nzd[q];
+      }
 }
 
 double ss_system_kinetic(const ss_system *s, const double *y) {

@@ -379,6 +379,7 @@ static void build_roots(ctx *c) {
   c->nroot = 0;
   if (c->exact)
     for (int w = 0; w < c->nc; w++) {
+      if (!c->sys->contact[w].modes) continue; /* smooth at zero slip: no modes */
       if (c->mode[w] == SS_STUCK) {
         add_root(c, w, R_BREAK_FWD, 1);
         add_root(c, w, R_BREAK_BWD, -1);
@@ -697,12 +698,11 @@ void ss_sys_state_from_y(const ss_system *S, double t, const double *y, ss_sys_s
   memset(st, 0, sizeof *st);
   st->t = t;
   memcpy(st->y, y, sizeof(double) * (size_t)S->dim);
-  int ex = ss_system_exact(S);
   for (int w = 0; w < S->nc; w++) {
     const ss_params *p = &S->contact[w].p;
     double s = ss_system_slip(S, w, st->y);
     st->armed[w] = 0;
-    if (!ex) {
+    if (!S->contact[w].modes) {
       st->mode[w] = s >= 0 ? SS_FORWARD : SS_BACKWARD;
     } else if (fabs(s) <= ZERO_SLIP_ULPS * DBL_EPSILON * p->v) { /* roundoff of w - v/r */
       double Mn = ss_system_needed(S, w, st->y, NULL);
@@ -810,10 +810,12 @@ static int integrator_new(const ss_params *p, ss_system *sys, const ss_sys_state
     double sl = ss_system_slip(sys, w, start->y), v = sys->contact[w].p.v;
     /* a framed part's contact is at zero slip to rounding (z = v / (r g)) */
     int slips = sys->paper ? sl != 0 : fabs(sl) > ZERO_SLIP_ULPS * DBL_EPSILON * v;
-    if (m == SS_STUCK && (!ex || slips)) {
+    int modes = sys->contact[w].modes;
+    if (m == SS_STUCK && (!modes || slips)) {
       free(sys);
       return ss_error_set(err, SS_EINVAL, "start state: %s %d is stuck but %s", what, w + 1,
-                          ex ? "its slip is not zero" : "the friction is regularised");
+                          modes ? "its slip is not zero"
+                          : ex ? "its law has no stuck mode" : "the friction is regularised");
     }
   }
   ss_integrator *it = calloc(1, sizeof *it);

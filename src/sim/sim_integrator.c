@@ -1195,26 +1195,21 @@ static double *work_event(const ss_integrator *it, int k) { /* k < 3: nx x nx ea
  * the stiff creep directions decaying.  phi is advanced in place unless the
  * Jacobian is too rough for one step (*split set, phi unchanged).  J0 holds
  * the Jacobian at t0 when *have_j0 (else it is computed there when needed). */
-static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *split,
-                     double *J0, int *have_j0) {
-  static const double s6 = 2.449489742783178098; /* sqrt(6) */
-  const double c[3] = {(4 - s6) / 10, (4 + s6) / 10, 1};
+static const double PHI_S6 = 2.449489742783178098; /* sqrt(6) */
+#define PHI_C {(4 - PHI_S6) / 10, (4 + PHI_S6) / 10, 1}
+
+/* The stage system of radau_phi and its solution for nx and dim given:
+ * inlined with the paper's constants (nx 6, dim 11) the loops are the
+ * compiler's to unroll, as they were before the sizes were data. */
+static inline __attribute__((always_inline)) int phi_stages(const double *J, double h,
+                                                           double *phi, double *M, double *B,
+                                                           const int NX, const int D) {
+  static const double s6 = PHI_S6;
   const double A[3][3] = {{(88 - 7 * s6) / 360, (296 - 169 * s6) / 1800, (-2 + 3 * s6) / 225},
                           {(296 + 169 * s6) / 1800, (88 + 7 * s6) / 360, (-2 - 3 * s6) / 225},
                           {(16 - s6) / 36, (16 + s6) / 36, 1.0 / 9}};
-  const int NX = it->c.nx, N = 3 * NX, D = it->c.dim, dd = D * D;
-  double h = t1 - t0;
-  double *J = work_stage_jac(it);
-  for (int i = 0; i < 3; i++)
-    if (jac_at(it, t0 + c[i] * h, J + i * dd)) return SS_ESOLVER;
-  if (split) {
-    if (!*have_j0 && jac_at(it, t0, J0)) return SS_ESOLVER;
-    *have_j0 = 1;
-    *split = jac_roughness(&it->c, J0, J, c, phi, h) > PHI_ROUGH * it->p.rtol;
-    if (*split) return SS_OK;
-  }
+  const int N = 3 * NX, dd = D * D;
   /* stage values Z_i = Phi + h sum_j A_ij J_j Z_j:  (I - h (A (x) I) diag(J)) Z = 1 (x) Phi */
-  double *M = work_system(it), *B = M + N * N;
   for (int i = 0; i < 3; i++)
     for (int r = 0; r < NX; r++) {
       for (int j = 0; j < 3; j++)
@@ -1258,6 +1253,25 @@ static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *
   for (int r = 0; r < NX; r++)
     for (int col = 0; col < NX; col++) phi[r * NX + col] = B[(2 * NX + r) * NX + col];
   return SS_OK;
+}
+
+static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *split,
+                     double *J0, int *have_j0) {
+  const double c[3] = PHI_C;
+  const int NX = it->c.nx, N = 3 * NX, D = it->c.dim, dd = D * D;
+  double h = t1 - t0;
+  double *J = work_stage_jac(it);
+  for (int i = 0; i < 3; i++)
+    if (jac_at(it, t0 + c[i] * h, J + i * dd)) return SS_ESOLVER;
+  if (split) {
+    if (!*have_j0 && jac_at(it, t0, J0)) return SS_ESOLVER;
+    *have_j0 = 1;
+    *split = jac_roughness(&it->c, J0, J, c, phi, h) > PHI_ROUGH * it->p.rtol;
+    if (*split) return SS_OK;
+  }
+  double *M = work_system(it), *B = M + N * N;
+  if (NX == SS_NX && D == SS_NY) return phi_stages(J, h, phi, M, B, SS_NX, SS_NY);
+  return phi_stages(J, h, phi, M, B, NX, D);
 }
 
 /* The variational equation over [t0, t1], halved while rough (above); a

@@ -318,9 +318,80 @@ static void saltation_fd(const char *dir, const char *name, double hth, double h
   free(Phi);
 }
 
+/* ---- a part held by a spring to the frame -------------------------------- */
+
+/* One inertia on a torsional spring to the frame, on the rail: it does not
+ * roll (its contact slips at s0 = -v while it stands), so from rest it
+ * slides backward, is dragged along until its slip reaches zero and sticks,
+ * then turns with the rail (z = v / r exactly) while the spring winds up,
+ * and breaks away when the spring's torque k th reaches the static bound
+ * r Q tau0: at t_stick + (r Q tau0 / k - th_stick) r / v.  The stuck phase
+ * is this closed form; the program's break-away time against it. */
+typedef struct framed_log {
+  double t_stick, th_stick, z_stick, t_break;
+  int nstick, nbreak;
+} framed_log;
+
+static int framed_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
+                        const int *mb, const int *ma) {
+  (void)yb, (void)mb, (void)ma;
+  framed_log *L = ud;
+  if (ev->kind == SS_EV_STICK && L->nstick++ == 0) {
+    L->t_stick = ev->t, L->th_stick = ya[0], L->z_stick = ya[1];
+  } else if (ev->kind == SS_EV_BREAK && L->nstick == 1 && L->nbreak++ == 0) {
+    L->t_break = ev->t;
+  }
+  return SS_OK;
+}
+
+static void framed(void) {
+  const char *text = "inertia osc J = 40 kg m^2\n"
+                     "shaft spring osc -- frame k = 2e4 Nm/rad\n"
+                     "contact c on osc r = 0.4 m load = 20 kN law = paper\n"
+                     "vehicle v = 0.5 m/s\n";
+  ss_drive d;
+  ss_system s;
+  ss_error e = {0};
+  int rc = ss_drive_parse(&d, text, "framed", &e);
+  if (!rc) rc = ss_system_build(&d, SS_FRICTION_EXACT, 1e-4, &s, &e);
+  CHECK(rc == SS_OK, "%s", e.msg);
+  if (rc) return;
+  CHECK(s.rho[0] == 0 && s.contact[0].s0 == -0.5, "framed: rho %g, s0 %g", s.rho[0],
+        s.contact[0].s0);
+  for (int method = 0; method < 2; method++) {
+    ss_params p;
+    ss_params_default(&p);
+    p.method = method;
+    ss_sys_state st;
+    ss_sys_initial_state(&s, &st);
+    CHECK(st.mode[0] == SS_BACKWARD, "framed: from rest it slides backward (mode %d)", st.mode[0]);
+    ss_integrator *it = NULL;
+    framed_log L = {0};
+    int why;
+    rc = ss_sys_integrator_new_transient(&s, &p, &st, &it, &e);
+    if (!rc) {
+      ss_integrator_set_observer(it, NULL, framed_event, &L);
+      rc = ss_integrator_advance(it, 2.0, NULL, NULL, &why, &e);
+    }
+    CHECK(rc == SS_OK, "%s", e.msg);
+    ss_integrator_free(it);
+    double r = 0.4, Q = 20e3, tau0 = p.tau0, k = 2e4, v = 0.5;
+    double want = L.t_stick + (r * Q * tau0 / k - L.th_stick) * r / v;
+    CHECK(L.nstick >= 1 && L.nbreak >= 1, "framed: %d sticks, %d break-aways", L.nstick, L.nbreak);
+    CHECK(fabs(L.z_stick - v / r) <= 1e-15 * v / r, "framed: stuck at z = %.17g, v / r = %.17g",
+          L.z_stick, v / r);
+    CHECK(fabs(L.t_break - want) <= 1e-9 * want, "framed %s: break-away at %.12g s, the closed "
+          "form %.12g s", method ? "bdf" : "radau", L.t_break, want);
+    printf("framed oscillator, %s: stuck at %.9f s (th %.6g rad), break-away at %.12f s, the "
+           "closed form %.12f s (%.1e relative)\n", method ? "bdf" : "radau", L.t_stick,
+           L.th_stick, L.t_break, want, fabs(L.t_break - want) / want);
+  }
+}
+
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "share/drives";
   paper_general(dir);
+  framed();
   saltation_fd(dir, "paper", 1e-7, 1e-5);
   saltation_fd(dir, "paper.drive", 1e-7, 1e-5);
   saltation_fd(dir, "quill.drive", 1e-7, 1e-5);

@@ -779,10 +779,7 @@ static const cmd_def cmds[] = {
      "network in pieces); errors name FILE:LINE:COL.\n"
      "Example:\n"
      "  drive show quill\n"
-     "  drive load quill\n"
-     "  set coupling.c 5000\n"
-     "  run 2\n"
-     "  export quill.csv w.wheel1 w.wheel2 coupling.M wheel1c.s\n",
+     "  drive load quill; set coupling.c 5000; run 1; export quill.csv w.wheel1 coupling.M\n",
      run_drive, drive_subs, CMD_ARG_FILE, NULL},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

@@ -22,6 +22,7 @@ void cmd_session_init(cmd_session *s) {
 void cmd_session_free(cmd_session *s) {
   if (!cmd_results_hold_run(s, s->run)) ss_run_free(s->run); /* else the result frees it */
   s->run = NULL;
+  cmd_drive_free(s);
   cmd_results_free(s->res);
   s->res = NULL;
   for (int i = 0; i < CMD_HISTORY_MAX; i++) {

@@ -806,7 +806,7 @@ static const cmd_def cmds[] = {
      "network in pieces); errors name FILE:LINE:COL.\n"
      "Example:\n"
      "  drive show quill\n"
-     "  drive load quill; set coupling.c 5000; run 1; export quill.csv w.wheel1 coupling.M\n",
+     "  drive load quill; set coupling.c 5000; run 1; export q.csv w.wheel1 coupling.M\n",
      run_drive, drive_subs, CMD_ARG_FILE, NULL},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ana_internal.h"
 #include "stickslip/fit.h"
 
 /* The solver's stopping tests (GSL's xtol, gtol): relative steps and
@@ -260,7 +261,6 @@ int ss_fit_law(const ss_params *p, const ss_fit_points *d, const ss_fit_law_opts
   c->p = *p;
   c->law = ss_law_get(p);
   int rc = SS_OK;
-  gsl_multifit_nlinear_workspace *w = NULL;
   gsl_vector *u0 = NULL;
   double *cov = NULL;
   if (!c->law->tau_par) {
@@ -282,9 +282,7 @@ int ss_fit_law(const ss_params *p, const ss_fit_points *d, const ss_fit_law_opts
   r->n = c->n;
   u0 = gsl_vector_alloc((size_t)c->np);
   cov = malloc(sizeof *cov * (size_t)(c->np * c->np));
-  gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
-  w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, c->n, (size_t)c->np);
-  if (!u0 || !cov || !w) {
+  if (!u0 || !cov) {
     rc = ss_error_set(err, SS_ENOMEM, "out of memory");
     goto done;
   }
@@ -293,21 +291,12 @@ int ss_fit_law(const ss_params *p, const ss_fit_points *d, const ss_fit_law_opts
     r->start[k] = ss_param_get(p, c->par[k].pi);
     gsl_vector_set(u0, (size_t)k, to_u(&c->par[k], r->start[k]));
   }
-  gsl_multifit_nlinear_fdf fdf = {.f = f_res, .df = df_res, .fvv = NULL, .n = c->n,
-                                  .p = (size_t)c->np, .params = c};
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
-  int info = 0, st = gsl_multifit_nlinear_init(u0, &fdf, w);
-  if (st == GSL_SUCCESS)
-    st = gsl_multifit_nlinear_driver((size_t)(o->max_iter > 0 ? o->max_iter : 200), FIT_XTOL,
-                                     FIT_GTOL, 0.0, NULL, NULL, &info, w);
-  gsl_set_error_handler(old);
-  r->iterations = (int)gsl_multifit_nlinear_niter(w);
-  if (st == GSL_EMAXITER) r->flags |= SS_FIT_NOT_CONVERGED;
-  else if (st != GSL_SUCCESS && st != GSL_ENOPROG) {
-    rc = ss_error_set(err, SS_ESOLVER, "the fit failed: %s", gsl_strerror(st));
-    goto done;
-  }
-  gsl_vector *u = gsl_multifit_nlinear_position(w);
+  ssi_fit_solve_spec sp = {.fdf = {.f = f_res, .df = df_res, .n = c->n, .p = (size_t)c->np,
+                                   .params = c},
+                           .max_iter = o->max_iter > 0 ? o->max_iter : 200, .xtol = FIT_XTOL,
+                           .gtol = FIT_GTOL};
+  if ((rc = ssi_fit_solve(&sp, u0, r, err))) goto done;
+  gsl_vector *u = u0;
   set_u(c, u);
   for (int k = 0; k < c->np; k++) {
     r->value[k] = ss_param_get(&c->p, c->par[k].pi);
@@ -318,7 +307,6 @@ int ss_fit_law(const ss_params *p, const ss_fit_points *d, const ss_fit_law_opts
   downstream(c, p, r, cov);
   *fitted = c->p;
 done:
-  if (w) gsl_multifit_nlinear_free(w);
   gsl_vector_free(u0);
   free(cov);
   free(c->s);

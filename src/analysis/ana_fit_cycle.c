@@ -434,7 +434,6 @@ int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hi
   r->h_rel = c->h_rel;
   ss_orbit_opts_default(&c->oo);
   int rc = SS_OK;
-  gsl_multifit_nlinear_workspace *w = NULL;
   gsl_vector *u0 = NULL;
   for (int k = 0; k < SS_FIT_CYC_N; k++)
     if (d->have[k]) {
@@ -471,33 +470,17 @@ int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hi
     goto done;
   }
   u0 = gsl_vector_calloc((size_t)c->np);
-  gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
-  w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, (size_t)c->nf, (size_t)c->np);
-  if (!u0 || !w) {
+  if (!u0) {
     rc = ss_error_set(err, SS_ENOMEM, "out of memory");
     goto done;
   }
-  gsl_multifit_nlinear_fdf fdf = {.f = cyc_f, .df = cyc_df, .fvv = NULL, .n = (size_t)c->nf,
-                                  .p = (size_t)c->np, .params = c};
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
-  int info = 0, st = gsl_multifit_nlinear_init(u0, &fdf, w);
-  if (st == GSL_SUCCESS)
-    st = gsl_multifit_nlinear_driver((size_t)(o->max_iter > 0 ? o->max_iter : 50), CYC_XTOL,
-                                     CYC_GTOL, 0.0, NULL, NULL, &info, w);
-  gsl_set_error_handler(old);
-  r->fit.iterations = (int)gsl_multifit_nlinear_niter(w);
-  if (c->stopped) {
-    rc = ss_error_set(err, SS_EINTR, "the fit was interrupted after %d iterations",
-                      r->fit.iterations);
-    goto done;
-  }
-  if (st == GSL_EMAXITER) r->fit.flags |= SS_FIT_NOT_CONVERGED;
-  else if (st != GSL_SUCCESS && st != GSL_ENOPROG) {
-    rc = ss_error_set(err, SS_ESOLVER, "the fit failed: %s%s%s", gsl_strerror(st),
-                      c->failed ? "; the last trial: " : "", c->failed ? c->ferr.msg : "");
-    goto done;
-  }
-  set_u(c, gsl_multifit_nlinear_position(w));
+  ssi_fit_solve_spec sp = {.fdf = {.f = cyc_f, .df = cyc_df, .n = (size_t)c->nf,
+                                   .p = (size_t)c->np, .params = c},
+                           .max_iter = o->max_iter > 0 ? o->max_iter : 50, .xtol = CYC_XTOL,
+                           .gtol = CYC_GTOL, .stopped = &c->stopped, .failed = &c->failed,
+                           .last = "; the last trial: ", .ferr = &c->ferr};
+  if ((rc = ssi_fit_solve(&sp, u0, &r->fit, err))) goto done;
+  set_u(c, u0);
   for (int k = 0; k < c->np; k++) {
     double x = ss_param_get(&c->p, c->par[k]);
     r->fit.value[k] = x;
@@ -528,7 +511,6 @@ int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hi
 done:
   r->orbits = c->orbits;
   r->wall = now_s() - wall0;
-  if (w) gsl_multifit_nlinear_free(w);
   gsl_vector_free(u0);
   free(c);
   return rc;

@@ -431,6 +431,32 @@ out:
   free(res);
 }
 
+/* The fits' least squares (ana_internal.h). */
+int ssi_fit_solve(ssi_fit_solve_spec *s, gsl_vector *u, ss_fit_result *r, ss_error *err) {
+  gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
+  gsl_multifit_nlinear_workspace *w =
+      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, s->fdf.n, s->fdf.p);
+  if (!w) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  gsl_error_handler_t *old = gsl_set_error_handler_off();
+  int info = 0, rc = SS_OK, st = gsl_multifit_nlinear_init(u, &s->fdf, w);
+  if (st == GSL_SUCCESS)
+    st = gsl_multifit_nlinear_driver((size_t)s->max_iter, s->xtol, s->gtol, 0.0, NULL, NULL,
+                                     &info, w);
+  gsl_set_error_handler(old);
+  r->iterations = (int)gsl_multifit_nlinear_niter(w);
+  int failed = s->failed && *s->failed;
+  if (s->stopped && *s->stopped)
+    rc = ss_error_set(err, SS_EINTR, "the fit was interrupted after %d iterations",
+                      r->iterations);
+  else if (st == GSL_EMAXITER) r->flags |= SS_FIT_NOT_CONVERGED;
+  else if (st != GSL_SUCCESS && st != GSL_ENOPROG)
+    rc = ss_error_set(err, SS_ESOLVER, "the fit failed: %s%s%s", gsl_strerror(st),
+                      failed ? s->last : "", failed ? s->ferr->msg : "");
+  if (!rc) gsl_vector_memcpy(u, gsl_multifit_nlinear_position(w));
+  gsl_multifit_nlinear_free(w);
+  return rc;
+}
+
 static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -451,7 +477,6 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
   c->sens = o->sens ? o->sens : ss_fit_sens_fd;
   c->h_rel = o->h_rel;
   int rc = SS_OK;
-  gsl_multifit_nlinear_workspace *w = NULL;
   gsl_vector *u0 = NULL;
   double *S2 = NULL;
   for (int k = 0; k < c->np; k++) {
@@ -490,34 +515,13 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
     if (rc != SS_ENOMEM && rc != SS_EINVAL) rc = SS_ESOLVER;
     goto done;
   }
-  gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
-  w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, c->m, (size_t)c->np);
-  if (!w) {
-    rc = ss_error_set(err, SS_ENOMEM, "out of memory");
-    goto done;
-  }
-  gsl_multifit_nlinear_fdf fdf = {.f = hist_f, .df = hist_df, .fvv = NULL, .n = c->m,
-                                  .p = (size_t)c->np, .params = c};
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
-  int info = 0, st = gsl_multifit_nlinear_init(u0, &fdf, w);
-  if (st == GSL_SUCCESS)
-    st = gsl_multifit_nlinear_driver((size_t)(o->max_iter > 0 ? o->max_iter : 50), HIST_XTOL,
-                                     HIST_GTOL, 0.0, NULL, NULL, &info, w);
-  gsl_set_error_handler(old);
-  r->fit.iterations = (int)gsl_multifit_nlinear_niter(w);
-  if (c->stopped) {
-    rc = ss_error_set(err, SS_EINTR, "the fit was interrupted after %d iterations",
-                      r->fit.iterations);
-    goto done;
-  }
-  if (st == GSL_EMAXITER) r->fit.flags |= SS_FIT_NOT_CONVERGED;
-  else if (st != GSL_SUCCESS && st != GSL_ENOPROG) {
-    rc = ss_error_set(err, SS_ESOLVER, "the fit failed: %s%s%s", gsl_strerror(st),
-                      c->failed ? "; the last failed run: " : "", c->failed ? c->ferr.msg : "");
-    goto done;
-  }
-  gsl_vector *u = gsl_multifit_nlinear_position(w);
-  set_u(c, u);
+  ssi_fit_solve_spec sp = {.fdf = {.f = hist_f, .df = hist_df, .n = c->m, .p = (size_t)c->np,
+                                   .params = c},
+                           .max_iter = o->max_iter > 0 ? o->max_iter : 50, .xtol = HIST_XTOL,
+                           .gtol = HIST_GTOL, .stopped = &c->stopped, .failed = &c->failed,
+                           .last = "; the last failed run: ", .ferr = &c->ferr};
+  if ((rc = ssi_fit_solve(&sp, u0, &r->fit, err))) goto done;
+  set_u(c, u0);
   for (int k = 0; k < c->np; k++) {
     double x = ss_param_get(&c->p, c->par[k]);
     r->fit.value[k] = x;
@@ -550,7 +554,6 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
 done:
   r->cost = c->cost;
   r->wall = now_s() - wall0;
-  if (w) gsl_multifit_nlinear_free(w);
   gsl_vector_free(u0);
   free(S2);
   free(c->yhat);

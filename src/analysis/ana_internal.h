@@ -4,6 +4,7 @@
 #ifndef STICKSLIP_ANALYSIS_INTERNAL_H
 #define STICKSLIP_ANALYSIS_INTERNAL_H
 
+#include <gsl/gsl_multifit_nlinear.h>
 #include <signal.h>
 #include <stddef.h>
 
@@ -62,5 +63,23 @@ size_t ssi_parallel_for(const ssi_pool_spec *s);
  * dof), corr, the worst pair and the identifiability flags. */
 struct ss_fit_result;
 void ssi_fit_covariance(const double *J, const double *res, size_t m, struct ss_fit_result *r);
+
+/* The fits' least squares (ana_fit_history.c): GSL's trust-region
+ * Levenberg-Marquardt on fdf from u (fdf.p entries; on SS_OK the solution),
+ * at most max_iter iterations, done at xtol / gtol.  Sets r->iterations and
+ * flags SS_FIT_NOT_CONVERGED at the iteration limit.  When fdf set *stopped
+ * (NULL: the fit cannot be stopped) SS_EINTR; when GSL fails SS_ESOLVER
+ * naming it and, if *failed (NULL: no evaluation can fail) counts failed
+ * evaluations, `last` and ferr's message. */
+typedef struct ssi_fit_solve_spec {
+  gsl_multifit_nlinear_fdf fdf;
+  int max_iter;
+  double xtol, gtol;
+  const int *stopped, *failed;
+  const char *last;       /* "; the last trial: " */
+  const ss_error *ferr;   /* the last failed evaluation's error */
+} ssi_fit_solve_spec;
+
+int ssi_fit_solve(ssi_fit_solve_spec *s, gsl_vector *u, struct ss_fit_result *r, ss_error *err);
 
 #endif

@@ -29,11 +29,6 @@
  * (Polach's dry kA = 1 is the end of its range): the map has no finite
  * unknown there. */
 #define FIT_START_INSIDE 1e-9
-/* Identifiability: the scaled Jacobian's condition number above which the
- * parameters are not all determined, and the correlation above which two of
- * them are not told apart. */
-#define FIT_COND_MAX 1e7
-#define FIT_CORR_MAX 0.99
 /* Relative step of the central differences of the construction in the
  * fitted parameters (the construction is smooth in them). */
 #define FIT_DOWN_STEP 1e-5
@@ -163,60 +158,23 @@ static int take_points(fit_ctx *c, const ss_fit_points *d, const ss_fit_law_opts
   return SS_OK;
 }
 
-/* Covariance, correlations and condition from one SVD of the scaled
- * Jacobian at the solution. */
+/* Covariance, correlations and condition at the solution (ana_internal.h);
+ * without dof the errors are unknown (NaN); rms of the unweighted residuals. */
 static void uncertainty(fit_ctx *c, ss_fit_result *r, double cov[]) {
-  int np = c->np;
   size_t n = c->n;
-  gsl_matrix *J = gsl_matrix_alloc(n, (size_t)np), *V = gsl_matrix_alloc((size_t)np, (size_t)np);
-  gsl_vector *S = gsl_vector_alloc((size_t)np), *wk = gsl_vector_alloc((size_t)np);
-  double scale[SS_FIT_PARAMS_MAX];
-  jac_x(c, J, NULL);
-  for (int k = 0; k < np; k++) {
-    scale[k] = fabs(r->value[k]) > 0 ? fabs(r->value[k]) : 1;
-    gsl_vector_view col = gsl_matrix_column(J, (size_t)k);
-    gsl_vector_scale(&col.vector, scale[k]);
-  }
-  double chi2 = 0, sq = 0;
-  for (size_t i = 0; i < n; i++) {
-    double e = c->law->tau(&c->p, c->s[i], NULL, NULL) - c->tau[i];
-    sq += e * e;
-    chi2 += c->sw[i] * c->sw[i] * e * e;
-  }
-  r->rms = sqrt(sq / (double)n);
-  r->dof = (int)n - np;
-  r->s_resid = r->dof > 0 ? sqrt(chi2 / r->dof) : NAN;
-  if (r->dof <= 0) r->flags |= SS_FIT_NO_DOF;
-  gsl_linalg_SV_decomp(J, V, S, wk); /* J := U */
-  double smax = gsl_vector_get(S, 0), smin = gsl_vector_get(S, (size_t)np - 1);
-  r->cond = smin > 0 ? smax / smin : INFINITY;
-  if (!(r->cond <= FIT_COND_MAX)) r->flags |= SS_FIT_NEAR_SINGULAR;
-  double s2 = r->s_resid * r->s_resid;
-  for (int a = 0; a < np; a++)
-    for (int b = 0; b < np; b++) {
-      double sum = 0;
-      for (int k = 0; k < np; k++) {
-        double sk = gsl_vector_get(S, (size_t)k);
-        sum += gsl_matrix_get(V, (size_t)a, (size_t)k) * gsl_matrix_get(V, (size_t)b, (size_t)k) /
-               (sk > 0 ? sk * sk : 0.0);
-      }
-      cov[a * np + b] = s2 * sum * scale[a] * scale[b];
+  gsl_matrix *J = gsl_matrix_alloc(n, (size_t)c->np);
+  double *res = malloc(n * sizeof *res), sq = 0;
+  if (J && res) {
+    jac_x(c, J, NULL);
+    for (size_t i = 0; i < n; i++) {
+      double e = c->law->tau(&c->p, c->s[i], NULL, NULL) - c->tau[i];
+      sq += e * e;
+      res[i] = c->sw[i] * e;
     }
-  r->worst_i = r->worst_j = -1;
-  r->worst_corr = 0;
-  for (int a = 0; a < np; a++) {
-    r->se[a] = sqrt(cov[a * np + a]);
-    for (int b = 0; b < np; b++) {
-      double cr = cov[a * np + b] / sqrt(cov[a * np + a] * cov[b * np + b]);
-      r->corr[a * SS_FIT_PARAMS_MAX + b] = a == b ? 1 : cr;
-      if (a < b && fabs(cr) > fabs(r->worst_corr)) r->worst_corr = cr, r->worst_i = a, r->worst_j = b;
-    }
+    ssi_fit_covariance(J->data, res, n, NAN, cov, r);
+    r->rms = sqrt(sq / (double)n);
   }
-  if (fabs(r->worst_corr) > FIT_CORR_MAX || (np > 1 && isnan(r->worst_corr)))
-    r->flags |= SS_FIT_CORRELATED;
-  gsl_vector_free(wk);
-  gsl_vector_free(S);
-  gsl_matrix_free(V);
+  free(res);
   gsl_matrix_free(J);
 }
 

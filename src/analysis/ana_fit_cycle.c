@@ -506,7 +506,7 @@ int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hi
     res[i] = (r->model[q] - d->value[q]) / d->sigma[q];
     for (int k = 0; k < c->np; k++) J[i * c->np + k] = S[i * c->np + k] / d->sigma[q];
   }
-  ssi_fit_covariance(J, res, (size_t)c->nf, &r->fit);
+  ssi_fit_covariance(J, res, (size_t)c->nf, 1, NULL, &r->fit);
   *fitted = c->p;
 done:
   r->orbits = c->orbits;

@@ -27,7 +27,9 @@
  * tolerance limits the residuals' smoothness to about rtol). */
 #define HIST_XTOL 1e-6
 #define HIST_GTOL 1e-10
-/* Identifiability, as the law's fit. */
+/* Identifiability of every fit (ssi_fit_covariance): the scaled Jacobian's
+ * condition number above which the parameters are not all determined, and
+ * the correlation above which two of them are not told apart. */
 #define HIST_COND_MAX 1e7
 #define HIST_CORR_MAX 0.99
 /* A weighted residual where a trial run failed: large enough that the trust
@@ -256,37 +258,35 @@ static void set_u(hist_ctx *c, const gsl_vector *u) {
   for (int k = 0; k < c->np; k++) *slot(&c->p, c->par[k]) = to_x(c, k, gsl_vector_get(u, (size_t)k));
 }
 
-static int hist_f(const gsl_vector *u, void *ctx, gsl_vector *f) {
-  hist_ctx *c = ctx;
+/* The model at u (stopped: GSL_EBADFUNC) and, with S, its sensitivities;
+ * *rc the run's code, a failure counted and kept. */
+static int hist_at(hist_ctx *c, const gsl_vector *u, double *S, int *rc) {
   if (c->stop && *c->stop) {
     c->stopped = 1;
     return GSL_EBADFUNC;
   }
   set_u(c, u);
   ss_error e = {0};
-  int rc = c->sens(&c->p, c->start, c->rec, c->i0, c->i1, c->np, c->par, c->h_rel, c->yhat, NULL,
-                   &c->cost, &e);
+  *rc = c->sens(&c->p, c->start, c->rec, c->i0, c->i1, c->np, c->par, c->h_rel, c->yhat, S,
+                &c->cost, &e);
+  if (*rc) c->failed++, c->ferr = e;
+  return GSL_SUCCESS;
+}
+
+static int hist_f(const gsl_vector *u, void *ctx, gsl_vector *f) {
+  hist_ctx *c = ctx;
+  int rc, st = hist_at(c, u, NULL, &rc);
+  if (st != GSL_SUCCESS) return st;
   const double *y = c->rec->y + c->i0 * (size_t)c->rec->nser;
   for (size_t i = 0; i < c->m; i++)
     gsl_vector_set(f, i, rc ? HIST_FAILED_RES : c->w[i] * (c->yhat[i] - y[i]));
-  if (rc) c->failed++, c->ferr = e;
   return GSL_SUCCESS;
 }
 
 static int hist_df(const gsl_vector *u, void *ctx, gsl_matrix *J) {
   hist_ctx *c = ctx;
-  if (c->stop && *c->stop) {
-    c->stopped = 1;
-    return GSL_EBADFUNC;
-  }
-  set_u(c, u);
-  ss_error e = {0};
-  int rc = c->sens(&c->p, c->start, c->rec, c->i0, c->i1, c->np, c->par, c->h_rel, c->yhat, c->S,
-                   &c->cost, &e);
-  if (rc) {
-    c->failed++, c->ferr = e;
-    return GSL_EBADFUNC;
-  }
+  int rc, st = hist_at(c, u, c->S, &rc);
+  if (st != GSL_SUCCESS || rc) return GSL_EBADFUNC;
   for (size_t i = 0; i < c->m; i++)
     for (int k = 0; k < c->np; k++)
       gsl_matrix_set(J, i, (size_t)k,
@@ -355,7 +355,8 @@ static int take_record(hist_ctx *c, const ss_fit_record *rec, const ss_fit_hist_
 }
 
 /* Covariance, correlations and condition at the solution (ana_internal.h). */
-void ssi_fit_covariance(const double *J, const double *res, size_t m, ss_fit_result *r) {
+void ssi_fit_covariance(const double *J, const double *res, size_t m, double s2_no_dof,
+                        double *cov_out, ss_fit_result *r) {
   int np = r->np;
   gsl_matrix *A = gsl_matrix_alloc(m, (size_t)np), *V = gsl_matrix_alloc((size_t)np, (size_t)np);
   gsl_vector *Sv = gsl_vector_alloc((size_t)np), *wk = gsl_vector_alloc((size_t)np);
@@ -377,8 +378,7 @@ void ssi_fit_covariance(const double *J, const double *res, size_t m, ss_fit_res
   double smax = gsl_vector_get(Sv, 0), smin = gsl_vector_get(Sv, (size_t)np - 1);
   r->cond = smin > 0 ? smax / smin : INFINITY;
   if (!(r->cond <= HIST_COND_MAX)) r->flags |= SS_FIT_NEAR_SINGULAR;
-  /* without scatter left (dof 0) the errors are those of unit weights */
-  double s2 = r->dof > 0 ? r->s_resid * r->s_resid : 1;
+  double s2 = r->dof > 0 ? r->s_resid * r->s_resid : s2_no_dof;
   double cov[SS_FIT_PARAMS_MAX * SS_FIT_PARAMS_MAX];
   for (int a = 0; a < np; a++)
     for (int b = 0; b < np; b++) {
@@ -402,6 +402,7 @@ void ssi_fit_covariance(const double *J, const double *res, size_t m, ss_fit_res
   }
   if (fabs(r->worst_corr) > HIST_CORR_MAX || (np > 1 && isnan(r->worst_corr)))
     r->flags |= SS_FIT_CORRELATED;
+  if (cov_out) memcpy(cov_out, cov, sizeof *cov * (size_t)(np * np));
 out:
   gsl_vector_free(wk);
   gsl_vector_free(Sv);
@@ -425,7 +426,8 @@ static void uncertainty(hist_ctx *c, ss_fit_hist_result *hr) {
     for (int k = 0; k < np; k++) J[i * (size_t)np + (size_t)k] = c->w[i] * c->S[i * (size_t)np + (size_t)k];
   }
   for (int j = 0; j < ns; j++) hr->rms_series[j] = sqrt(sq[j] / (double)(c->i1 - c->i0));
-  ssi_fit_covariance(J, res, m, &hr->fit);
+  /* without scatter left (dof 0) the errors are those of unit weights */
+  ssi_fit_covariance(J, res, m, 1, NULL, &hr->fit);
 out:
   free(J);
   free(res);

@@ -59,10 +59,12 @@ size_t ssi_parallel_for(const ssi_pool_spec *s);
 /* The fits' uncertainty (ana_fit_history.c): from the weighted Jacobian J
  * (m x r->np, row-major, in the physical parameters r->value) and the
  * weighted residuals res at the solution, r's n, dof, rms (of res),
- * s_resid, cond, se (covariance s^2 (J^T J)^-1, s^2 = chi^2/dof, 1 without
- * dof), corr, the worst pair and the identifiability flags. */
+ * s_resid, cond, se (covariance s^2 (J^T J)^-1, s^2 = chi^2/dof, s2_no_dof
+ * without dof), corr, the worst pair and the identifiability flags; the
+ * covariance (np x np) also in cov_out unless NULL. */
 struct ss_fit_result;
-void ssi_fit_covariance(const double *J, const double *res, size_t m, struct ss_fit_result *r);
+void ssi_fit_covariance(const double *J, const double *res, size_t m, double s2_no_dof,
+                        double *cov_out, struct ss_fit_result *r);
 
 /* The fits' least squares (ana_fit_history.c): GSL's trust-region
  * Levenberg-Marquardt on fdf from u (fdf.p entries; on SS_OK the solution),

@@ -248,9 +248,7 @@ typedef struct cyc_ctx {
   ss_params p;
   const ss_fit_cycle_data *d;
   int np, nf, idx[SS_FIT_CYC_N];
-  const ss_param_info *par[SS_FIT_PARAMS_MAX];
-  double x0[SS_FIT_PARAMS_MAX], sc[SS_FIT_PARAMS_MAX];
-  int logmap[SS_FIT_PARAMS_MAX];
+  ssi_fit_map map;
   ss_orbit_opts oo;
   ss_sim_state guess;   /* the last converged cycle's section state */
   ss_section sec;
@@ -349,21 +347,10 @@ static int cycle_at(cyc_ctx *c, const ss_params *p, int keep, double out[SS_FIT_
   return SS_OK;
 }
 
-static double to_x(const cyc_ctx *c, int k, double u) {
-  double x = c->logmap[k] ? c->x0[k] * exp(u) : c->x0[k] + c->sc[k] * u;
-  return fmin(fmax(x, c->par[k]->min), c->par[k]->max);
-}
-static double dx_du(const cyc_ctx *c, int k, double u) {
-  return c->logmap[k] ? c->x0[k] * exp(u) : c->sc[k];
-}
-static void set_u(cyc_ctx *c, const gsl_vector *u) {
-  for (int k = 0; k < c->np; k++) *slot(&c->p, c->par[k]) = to_x(c, k, gsl_vector_get(u, (size_t)k));
-}
-
 static int cyc_f(const gsl_vector *u, void *ctx, gsl_vector *f) {
   cyc_ctx *c = ctx;
   if (c->stop && *c->stop) return c->stopped = 1, GSL_EBADFUNC;
-  set_u(c, u);
+  ssi_fit_map_set(&c->map, &c->p, u);
   double m[SS_FIT_CYC_N];
   ss_error e = {0};
   int rc = cycle_at(c, &c->p, 0, m, &e);
@@ -383,7 +370,7 @@ static int cyc_sens(cyc_ctx *c, const ss_params *p, double h, double *S, ss_erro
   if (rc) return rc;
   for (int k = 0; k < c->np; k++) {
     ss_params q = *p;
-    double *x = slot(&q, c->par[k]), x0 = *x, dh = h * scale_of(x0), up[SS_FIT_CYC_N],
+    double *x = slot(&q, c->map.par[k]), x0 = *x, dh = h * scale_of(x0), up[SS_FIT_CYC_N],
            dn[SS_FIT_CYC_N];
     *x = x0 + dh;
     if ((rc = cycle_at(c, &q, 0, up, err))) return rc;
@@ -400,7 +387,7 @@ static int cyc_sens(cyc_ctx *c, const ss_params *p, double h, double *S, ss_erro
 static int cyc_df(const gsl_vector *u, void *ctx, gsl_matrix *J) {
   cyc_ctx *c = ctx;
   if (c->stop && *c->stop) return c->stopped = 1, GSL_EBADFUNC;
-  set_u(c, u);
+  ssi_fit_map_set(&c->map, &c->p, u);
   double S[SS_FIT_CYC_N * SS_FIT_PARAMS_MAX];
   ss_error e = {0};
   int rc = cyc_sens(c, &c->p, c->h_rel, S, &e);
@@ -413,7 +400,7 @@ static int cyc_df(const gsl_vector *u, void *ctx, gsl_matrix *J) {
     for (int k = 0; k < c->np; k++)
       gsl_matrix_set(J, (size_t)i, (size_t)k,
                      S[i * c->np + k] / c->d->sigma[c->idx[i]] *
-                         dx_du(c, k, gsl_vector_get(u, (size_t)k)));
+                         ssi_fit_map_dx(&c->map, k, gsl_vector_get(u, (size_t)k)));
   return GSL_SUCCESS;
 }
 
@@ -450,21 +437,7 @@ int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hi
                       c->nf == 1 ? "" : "s", c->nf < SS_FIT_PARAMS_MAX ? c->nf : SS_FIT_PARAMS_MAX);
     goto done;
   }
-  for (int k = 0; k < c->np; k++) {
-    const ss_param_info *pi = o->par[k];
-    if (!pi || (pi->flags & (SS_PF_ENUM | SS_PF_INT))) {
-      rc = ss_error_set(err, SS_EINVAL, "'%s' cannot be fitted: accepted parameters that are "
-                        "numbers (not a choice or a count)", pi ? pi->name : "?");
-      goto done;
-    }
-    c->par[k] = pi;
-    c->x0[k] = ss_param_get(p, pi);
-    c->sc[k] = scale_of(c->x0[k]);
-    c->logmap[k] = pi->min >= 0 && c->x0[k] > 0;
-    r->fit.par[k] = pi;
-    r->fit.start[k] = c->x0[k];
-  }
-  r->fit.np = c->np;
+  if ((rc = ssi_fit_map_init(&c->map, p, o, &r->fit, err))) goto done;
   if ((rc = cycle_at(c, p, 1, r->model0, err))) {
     if (rc == SS_OK) rc = SS_ENOTFOUND;
     goto done;
@@ -480,13 +453,8 @@ int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hi
                            .gtol = CYC_GTOL, .stopped = &c->stopped, .failed = &c->failed,
                            .last = "; the last trial: ", .ferr = &c->ferr};
   if ((rc = ssi_fit_solve(&sp, u0, &r->fit, err))) goto done;
-  set_u(c, u0);
-  for (int k = 0; k < c->np; k++) {
-    double x = ss_param_get(&c->p, c->par[k]);
-    r->fit.value[k] = x;
-    r->fit.at_bound[k] = x <= c->par[k]->min || x >= c->par[k]->max;
-    if (r->fit.at_bound[k]) r->fit.flags |= SS_FIT_AT_BOUND;
-  }
+  ssi_fit_map_set(&c->map, &c->p, u0);
+  ssi_fit_map_values(&c->map, &c->p, 0, &r->fit);
   double S[SS_FIT_CYC_N * SS_FIT_PARAMS_MAX], S2[SS_FIT_CYC_N * SS_FIT_PARAMS_MAX];
   if ((rc = cyc_sens(c, &c->p, 2 * c->h_rel, S2, err)) ||
       (rc = cyc_sens(c, &c->p, c->h_rel, S, err)) ||

@@ -233,9 +233,7 @@ typedef struct hist_ctx {
   const ss_fit_record *rec;
   size_t i0, i1, m;
   int np;
-  const ss_param_info *par[SS_FIT_PARAMS_MAX];
-  double x0[SS_FIT_PARAMS_MAX], sc[SS_FIT_PARAMS_MAX];
-  int logmap[SS_FIT_PARAMS_MAX];
+  ssi_fit_map map;
   double *w;       /* 1 / sigma of each residual */
   double *yhat, *S;
   ss_fit_sens_fn sens;
@@ -246,18 +244,6 @@ typedef struct hist_ctx {
   ss_error ferr;   /* the last trial's failure */
 } hist_ctx;
 
-static double to_x(const hist_ctx *c, int k, double u) {
-  double x = c->logmap[k] ? c->x0[k] * exp(u) : c->x0[k] + c->sc[k] * u;
-  return fmin(fmax(x, c->par[k]->min), c->par[k]->max);
-}
-static double dx_du(const hist_ctx *c, int k, double u) {
-  return c->logmap[k] ? c->x0[k] * exp(u) : c->sc[k];
-}
-
-static void set_u(hist_ctx *c, const gsl_vector *u) {
-  for (int k = 0; k < c->np; k++) *slot(&c->p, c->par[k]) = to_x(c, k, gsl_vector_get(u, (size_t)k));
-}
-
 /* The model at u (stopped: GSL_EBADFUNC) and, with S, its sensitivities;
  * *rc the run's code, a failure counted and kept. */
 static int hist_at(hist_ctx *c, const gsl_vector *u, double *S, int *rc) {
@@ -265,9 +251,9 @@ static int hist_at(hist_ctx *c, const gsl_vector *u, double *S, int *rc) {
     c->stopped = 1;
     return GSL_EBADFUNC;
   }
-  set_u(c, u);
+  ssi_fit_map_set(&c->map, &c->p, u);
   ss_error e = {0};
-  *rc = c->sens(&c->p, c->start, c->rec, c->i0, c->i1, c->np, c->par, c->h_rel, c->yhat, S,
+  *rc = c->sens(&c->p, c->start, c->rec, c->i0, c->i1, c->np, c->map.par, c->h_rel, c->yhat, S,
                 &c->cost, &e);
   if (*rc) c->failed++, c->ferr = e;
   return GSL_SUCCESS;
@@ -291,7 +277,7 @@ static int hist_df(const gsl_vector *u, void *ctx, gsl_matrix *J) {
     for (int k = 0; k < c->np; k++)
       gsl_matrix_set(J, i, (size_t)k,
                      c->w[i] * c->S[i * (size_t)c->np + (size_t)k] *
-                         dx_du(c, k, gsl_vector_get(u, (size_t)k)));
+                         ssi_fit_map_dx(&c->map, k, gsl_vector_get(u, (size_t)k)));
   return GSL_SUCCESS;
 }
 
@@ -433,6 +419,49 @@ out:
   free(res);
 }
 
+/* The fitted parameters (ana_internal.h). */
+int ssi_fit_map_init(ssi_fit_map *m, const ss_params *p, const ss_fit_hist_opts *o,
+                     ss_fit_result *r, ss_error *err) {
+  m->np = o->np;
+  for (int k = 0; k < m->np; k++) {
+    const ss_param_info *pi = o->par[k];
+    if (!pi || (pi->flags & (SS_PF_ENUM | SS_PF_INT)))
+      return ss_error_set(err, SS_EINVAL, "'%s' cannot be fitted: accepted parameters that are "
+                          "numbers (not a choice or a count)", pi ? pi->name : "?");
+    for (int j = 0; j < k; j++)
+      if (o->par[j] == pi) return ss_error_set(err, SS_EINVAL, "%s is named twice", pi->name);
+    m->par[k] = pi;
+    m->x0[k] = ss_param_get(p, pi);
+    m->sc[k] = fd_scale(m->x0[k]);
+    m->logmap[k] = pi->min >= 0 && m->x0[k] > 0;
+    r->par[k] = pi;
+    r->start[k] = m->x0[k];
+  }
+  r->np = m->np;
+  return SS_OK;
+}
+
+double ssi_fit_map_dx(const ssi_fit_map *m, int k, double u) {
+  return m->logmap[k] ? m->x0[k] * exp(u) : m->sc[k];
+}
+
+void ssi_fit_map_set(const ssi_fit_map *m, ss_params *p, const gsl_vector *u) {
+  for (int k = 0; k < m->np; k++) {
+    double uk = gsl_vector_get(u, (size_t)k);
+    double x = m->logmap[k] ? m->x0[k] * exp(uk) : m->x0[k] + m->sc[k] * uk;
+    *slot(p, m->par[k]) = fmin(fmax(x, m->par[k]->min), m->par[k]->max);
+  }
+}
+
+void ssi_fit_map_values(const ssi_fit_map *m, const ss_params *p, double tol, ss_fit_result *r) {
+  for (int k = 0; k < m->np; k++) {
+    double x = ss_param_get(p, m->par[k]), d = tol > 0 ? tol * fmax(fabs(x), 1e-300) : 0;
+    r->value[k] = x;
+    r->at_bound[k] = x <= m->par[k]->min + d || x >= m->par[k]->max - d;
+    if (r->at_bound[k]) r->flags |= SS_FIT_AT_BOUND;
+  }
+}
+
 /* The fits' least squares (ana_internal.h). */
 int ssi_fit_solve(ssi_fit_solve_spec *s, gsl_vector *u, ss_fit_result *r, ss_error *err) {
   gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
@@ -481,26 +510,7 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
   int rc = SS_OK;
   gsl_vector *u0 = NULL;
   double *S2 = NULL;
-  for (int k = 0; k < c->np; k++) {
-    const ss_param_info *pi = o->par[k];
-    if (!pi || (pi->flags & (SS_PF_ENUM | SS_PF_INT))) {
-      rc = ss_error_set(err, SS_EINVAL, "'%s' cannot be fitted: accepted parameters that are "
-                        "numbers (not a choice or a count)", pi ? pi->name : "?");
-      goto done;
-    }
-    for (int j = 0; j < k; j++)
-      if (o->par[j] == pi) {
-        rc = ss_error_set(err, SS_EINVAL, "%s is named twice", pi->name);
-        goto done;
-      }
-    c->par[k] = pi;
-    c->x0[k] = ss_param_get(p, pi);
-    c->sc[k] = fd_scale(c->x0[k]);
-    c->logmap[k] = pi->min >= 0 && c->x0[k] > 0;
-    r->fit.par[k] = pi;
-    r->fit.start[k] = c->x0[k];
-  }
-  r->fit.np = c->np;
+  if ((rc = ssi_fit_map_init(&c->map, p, o, &r->fit, err))) goto done;
   if ((rc = take_record(c, rec, o, r, err))) goto done;
   c->yhat = malloc(c->m * sizeof *c->yhat);
   c->S = malloc(c->m * (size_t)c->np * sizeof *c->S);
@@ -513,7 +523,7 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
     goto done;
   }
   /* the start must simulate: its failure is the user's to see */
-  if ((rc = c->sens(p, start, rec, c->i0, c->i1, 0, c->par, 0, r->yhat0, NULL, &c->cost, err))) {
+  if ((rc = c->sens(p, start, rec, c->i0, c->i1, 0, c->map.par, 0, r->yhat0, NULL, &c->cost, err))) {
     if (rc != SS_ENOMEM && rc != SS_EINVAL) rc = SS_ESOLVER;
     goto done;
   }
@@ -523,20 +533,13 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
                            .gtol = HIST_GTOL, .stopped = &c->stopped, .failed = &c->failed,
                            .last = "; the last failed run: ", .ferr = &c->ferr};
   if ((rc = ssi_fit_solve(&sp, u0, &r->fit, err))) goto done;
-  set_u(c, u0);
-  for (int k = 0; k < c->np; k++) {
-    double x = ss_param_get(&c->p, c->par[k]);
-    r->fit.value[k] = x;
-    double span = fmax(fabs(x), 1e-300);
-    r->fit.at_bound[k] = fabs(x - c->par[k]->min) <= HIST_AT_BOUND * span ||
-                         fabs(x - c->par[k]->max) <= HIST_AT_BOUND * span;
-    if (r->fit.at_bound[k]) r->fit.flags |= SS_FIT_AT_BOUND;
-  }
+  ssi_fit_map_set(&c->map, &c->p, u0);
+  ssi_fit_map_values(&c->map, &c->p, HIST_AT_BOUND, &r->fit);
   /* the sensitivities at the solution, and again with twice the step */
   double h = c->h_rel > 0 ? c->h_rel : SS_FIT_FD_STEP;
-  if ((rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->par, 2 * h, r->yhat, S2, &c->cost,
+  if ((rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->map.par, 2 * h, r->yhat, S2, &c->cost,
                     err)) ||
-      (rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->par, h, r->yhat, c->S, &c->cost,
+      (rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->map.par, h, r->yhat, c->S, &c->cost,
                     err))) {
     rc = SS_ESOLVER;
     goto done;

@@ -84,4 +84,25 @@ typedef struct ssi_fit_solve_spec {
 
 int ssi_fit_solve(ssi_fit_solve_spec *s, gsl_vector *u, struct ss_fit_result *r, ss_error *err);
 
+/* The history and cycle fits' parameters and GSL's unknowns u
+ * (ana_fit_history.c): x = x0 e^u for a parameter >= 0 started above 0,
+ * else x0 + sc u (sc = |x0|, 1 for 0), clamped to the parameter's range;
+ * u = 0 is the start. */
+typedef struct ssi_fit_map {
+  int np;
+  const ss_param_info *par[SS_FIT_PARAMS_MAX];
+  double x0[SS_FIT_PARAMS_MAX], sc[SS_FIT_PARAMS_MAX];
+  int logmap[SS_FIT_PARAMS_MAX];
+} ssi_fit_map;
+
+/* o->par's np (1 to SS_FIT_PARAMS_MAX, checked by the caller) parameters
+ * at p's values, checked (numbers, each named once); r's par, start, np. */
+int ssi_fit_map_init(ssi_fit_map *m, const ss_params *p, const ss_fit_hist_opts *o,
+                     struct ss_fit_result *r, ss_error *err);
+double ssi_fit_map_dx(const ssi_fit_map *m, int k, double u);
+void ssi_fit_map_set(const ssi_fit_map *m, ss_params *p, const gsl_vector *u);
+/* r's values at p, at a bound (flagged) within tol * |x| of an end. */
+void ssi_fit_map_values(const ssi_fit_map *m, const ss_params *p, double tol,
+                        struct ss_fit_result *r);
+
 #endif

@@ -64,6 +64,28 @@ static const cmd_opt fit_opts[] = {
      NULL, 0, 0, 0},
     CMD_OPT_END};
 
+/* `from LO to HI` at word i: the words of its messages, and whether LO >= 0. */
+typedef struct range_words {
+  const char *what, *lo, *hi, *lo_name, *hi_name, *unit;
+  int nonneg;
+} range_words;
+static const range_words slip_range = {"the slip range", "S0", "S1", "slip S0", "slip S1", "m/s", 1};
+static const range_words time_window = {"the window", "T0", "T1", "start T0", "end T1", "s", 0};
+
+/* The range at word i (argv[i] is "from") into *lo < *hi; CMD_ERR told. */
+static int range_at(cmd_session *s, int argc, char **argv, int i, const range_words *rw,
+                    double *lo, double *hi) {
+  if (i + 3 >= argc || strcmp(argv[i + 2], "to") != 0)
+    return cmd_fail(s, i, "%s is from %s to %s (%s)", rw->what, rw->lo, rw->hi, rw->unit);
+  if (cmd_arg_double(s, argv, i + 1, rw->lo_name, lo) ||
+      cmd_arg_double(s, argv, i + 3, rw->hi_name, hi))
+    return CMD_ERR;
+  if (!((!rw->nonneg || *lo >= 0) && *hi > *lo))
+    return cmd_fail(s, i + 1, "%s %g .. %g %s: accepted %s%s < %s", rw->what + 4, *lo, *hi,
+                    rw->unit, rw->nonneg ? "0 <= " : "", rw->lo, rw->hi);
+  return 0;
+}
+
 static int parse(cmd_session *s, int argc, char **argv, fit_args *a) {
   memset(a, 0, sizeof *a);
   a->s_to = INFINITY;
@@ -115,14 +137,7 @@ static int parse(cmd_session *s, int argc, char **argv, fit_args *a) {
       }
       i = j - 1;
     } else if (strcmp(w, "from") == 0) {
-      if (i + 3 >= argc || strcmp(argv[i + 2], "to") != 0)
-        return cmd_fail(s, i, "the slip range is from S0 to S1 (m/s)");
-      if (cmd_arg_double(s, argv, i + 1, "slip S0", &a->s_from) ||
-          cmd_arg_double(s, argv, i + 3, "slip S1", &a->s_to))
-        return CMD_ERR;
-      if (!(a->s_from >= 0 && a->s_to > a->s_from))
-        return cmd_fail(s, i + 1, "slip range %g .. %g m/s: accepted 0 <= S0 < S1", a->s_from,
-                        a->s_to);
+      if (range_at(s, argc, argv, i, &slip_range, &a->s_from, &a->s_to)) return CMD_ERR;
       i += 3;
     } else {
       return opt_unknown(s, argv, i, fit_opts, "to");
@@ -502,13 +517,7 @@ static int parse_hist(cmd_session *s, int argc, char **argv, int i, hist_args *a
                         a->nser, a->nsig, a->nsig == 1 ? "" : "s");
       i = j - 1;
     } else if (strcmp(w, "from") == 0) {
-      if (i + 3 >= argc || strcmp(argv[i + 2], "to") != 0)
-        return cmd_fail(s, i, "the window is from T0 to T1 (s)");
-      if (cmd_arg_double(s, argv, i + 1, "start T0", &a->t_from) ||
-          cmd_arg_double(s, argv, i + 3, "end T1", &a->t_to))
-        return CMD_ERR;
-      if (!(a->t_to > a->t_from))
-        return cmd_fail(s, i + 1, "window %g .. %g s: accepted T0 < T1", a->t_from, a->t_to);
+      if (range_at(s, argc, argv, i, &time_window, &a->t_from, &a->t_to)) return CMD_ERR;
       i += 3;
     } else if (strcmp(w, "stages") == 0) {
       double x;
@@ -784,13 +793,7 @@ static int run_cycle(cmd_session *s, int argc, char **argv) {
       }
       i--;
     } else if (strcmp(w, "from") == 0) {
-      if (i + 3 >= argc || strcmp(argv[i + 2], "to") != 0)
-        return cmd_fail(s, i, "the window is from T0 to T1 (s)");
-      if (cmd_arg_double(s, argv, i + 1, "start T0", &t_from) ||
-          cmd_arg_double(s, argv, i + 3, "end T1", &t_to))
-        return CMD_ERR;
-      if (!(t_to > t_from)) return cmd_fail(s, i + 1, "window %g .. %g s: accepted T0 < T1",
-                                           t_from, t_to);
+      if (range_at(s, argc, argv, i, &time_window, &t_from, &t_to)) return CMD_ERR;
       i += 3;
     } else {
       double x;

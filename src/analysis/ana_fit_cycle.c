@@ -248,9 +248,7 @@ typedef struct cyc_ctx {
   ss_params p;
   const ss_fit_cycle_data *d;
   int np, nf, idx[SS_FIT_CYC_N];
-  const ss_param_info *par[SS_FIT_PARAMS_MAX];
-  double x0[SS_FIT_PARAMS_MAX], sc[SS_FIT_PARAMS_MAX];
-  int logmap[SS_FIT_PARAMS_MAX];
+  ssi_fit_map map;
   ss_orbit_opts oo;
   ss_sim_state guess;   /* the last converged cycle's section state */
   ss_section sec;
@@ -349,21 +347,10 @@ static int cycle_at(cyc_ctx *c, const ss_params *p, int keep, double out[SS_FIT_
   return SS_OK;
 }
 
-static double to_x(const cyc_ctx *c, int k, double u) {
-  double x = c->logmap[k] ? c->x0[k] * exp(u) : c->x0[k] + c->sc[k] * u;
-  return fmin(fmax(x, c->par[k]->min), c->par[k]->max);
-}
-static double dx_du(const cyc_ctx *c, int k, double u) {
-  return c->logmap[k] ? c->x0[k] * exp(u) : c->sc[k];
-}
-static void set_u(cyc_ctx *c, const gsl_vector *u) {
-  for (int k = 0; k < c->np; k++) *slot(&c->p, c->par[k]) = to_x(c, k, gsl_vector_get(u, (size_t)k));
-}
-
 static int cyc_f(const gsl_vector *u, void *ctx, gsl_vector *f) {
   cyc_ctx *c = ctx;
   if (c->stop && *c->stop) return c->stopped = 1, GSL_EBADFUNC;
-  set_u(c, u);
+  ssi_fit_map_set(&c->map, &c->p, u);
   double m[SS_FIT_CYC_N];
   ss_error e = {0};
   int rc = cycle_at(c, &c->p, 0, m, &e);
@@ -383,7 +370,7 @@ static int cyc_sens(cyc_ctx *c, const ss_params *p, double h, double *S, ss_erro
   if (rc) return rc;
   for (int k = 0; k < c->np; k++) {
     ss_params q = *p;
-    double *x = slot(&q, c->par[k]), x0 = *x, dh = h * scale_of(x0), up[SS_FIT_CYC_N],
+    double *x = slot(&q, c->map.par[k]), x0 = *x, dh = h * scale_of(x0), up[SS_FIT_CYC_N],
            dn[SS_FIT_CYC_N];
     *x = x0 + dh;
     if ((rc = cycle_at(c, &q, 0, up, err))) return rc;
@@ -400,7 +387,7 @@ static int cyc_sens(cyc_ctx *c, const ss_params *p, double h, double *S, ss_erro
 static int cyc_df(const gsl_vector *u, void *ctx, gsl_matrix *J) {
   cyc_ctx *c = ctx;
   if (c->stop && *c->stop) return c->stopped = 1, GSL_EBADFUNC;
-  set_u(c, u);
+  ssi_fit_map_set(&c->map, &c->p, u);
   double S[SS_FIT_CYC_N * SS_FIT_PARAMS_MAX];
   ss_error e = {0};
   int rc = cyc_sens(c, &c->p, c->h_rel, S, &e);
@@ -413,7 +400,7 @@ static int cyc_df(const gsl_vector *u, void *ctx, gsl_matrix *J) {
     for (int k = 0; k < c->np; k++)
       gsl_matrix_set(J, (size_t)i, (size_t)k,
                      S[i * c->np + k] / c->d->sigma[c->idx[i]] *
-                         dx_du(c, k, gsl_vector_get(u, (size_t)k)));
+                         ssi_fit_map_dx(&c->map, k, gsl_vector_get(u, (size_t)k)));
   return GSL_SUCCESS;
 }
 
@@ -434,7 +421,6 @@ int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hi
   r->h_rel = c->h_rel;
   ss_orbit_opts_default(&c->oo);
   int rc = SS_OK;
-  gsl_multifit_nlinear_workspace *w = NULL;
   gsl_vector *u0 = NULL;
   for (int k = 0; k < SS_FIT_CYC_N; k++)
     if (d->have[k]) {
@@ -451,59 +437,24 @@ int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hi
                       c->nf == 1 ? "" : "s", c->nf < SS_FIT_PARAMS_MAX ? c->nf : SS_FIT_PARAMS_MAX);
     goto done;
   }
-  for (int k = 0; k < c->np; k++) {
-    const ss_param_info *pi = o->par[k];
-    if (!pi || (pi->flags & (SS_PF_ENUM | SS_PF_INT))) {
-      rc = ss_error_set(err, SS_EINVAL, "'%s' cannot be fitted: accepted parameters that are "
-                        "numbers (not a choice or a count)", pi ? pi->name : "?");
-      goto done;
-    }
-    c->par[k] = pi;
-    c->x0[k] = ss_param_get(p, pi);
-    c->sc[k] = scale_of(c->x0[k]);
-    c->logmap[k] = pi->min >= 0 && c->x0[k] > 0;
-    r->fit.par[k] = pi;
-    r->fit.start[k] = c->x0[k];
-  }
-  r->fit.np = c->np;
+  if ((rc = ssi_fit_map_init(&c->map, p, o, &r->fit, err))) goto done;
   if ((rc = cycle_at(c, p, 1, r->model0, err))) {
     if (rc == SS_OK) rc = SS_ENOTFOUND;
     goto done;
   }
   u0 = gsl_vector_calloc((size_t)c->np);
-  gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
-  w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, (size_t)c->nf, (size_t)c->np);
-  if (!u0 || !w) {
+  if (!u0) {
     rc = ss_error_set(err, SS_ENOMEM, "out of memory");
     goto done;
   }
-  gsl_multifit_nlinear_fdf fdf = {.f = cyc_f, .df = cyc_df, .fvv = NULL, .n = (size_t)c->nf,
-                                  .p = (size_t)c->np, .params = c};
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
-  int info = 0, st = gsl_multifit_nlinear_init(u0, &fdf, w);
-  if (st == GSL_SUCCESS)
-    st = gsl_multifit_nlinear_driver((size_t)(o->max_iter > 0 ? o->max_iter : 50), CYC_XTOL,
-                                     CYC_GTOL, 0.0, NULL, NULL, &info, w);
-  gsl_set_error_handler(old);
-  r->fit.iterations = (int)gsl_multifit_nlinear_niter(w);
-  if (c->stopped) {
-    rc = ss_error_set(err, SS_EINTR, "the fit was interrupted after %d iterations",
-                      r->fit.iterations);
-    goto done;
-  }
-  if (st == GSL_EMAXITER) r->fit.flags |= SS_FIT_NOT_CONVERGED;
-  else if (st != GSL_SUCCESS && st != GSL_ENOPROG) {
-    rc = ss_error_set(err, SS_ESOLVER, "the fit failed: %s%s%s", gsl_strerror(st),
-                      c->failed ? "; the last trial: " : "", c->failed ? c->ferr.msg : "");
-    goto done;
-  }
-  set_u(c, gsl_multifit_nlinear_position(w));
-  for (int k = 0; k < c->np; k++) {
-    double x = ss_param_get(&c->p, c->par[k]);
-    r->fit.value[k] = x;
-    r->fit.at_bound[k] = x <= c->par[k]->min || x >= c->par[k]->max;
-    if (r->fit.at_bound[k]) r->fit.flags |= SS_FIT_AT_BOUND;
-  }
+  ssi_fit_solve_spec sp = {.fdf = {.f = cyc_f, .df = cyc_df, .n = (size_t)c->nf,
+                                   .p = (size_t)c->np, .params = c},
+                           .max_iter = o->max_iter > 0 ? o->max_iter : 50, .xtol = CYC_XTOL,
+                           .gtol = CYC_GTOL, .stopped = &c->stopped, .failed = &c->failed,
+                           .last = "; the last trial: ", .ferr = &c->ferr};
+  if ((rc = ssi_fit_solve(&sp, u0, &r->fit, err))) goto done;
+  ssi_fit_map_set(&c->map, &c->p, u0);
+  ssi_fit_map_values(&c->map, &c->p, 0, &r->fit);
   double S[SS_FIT_CYC_N * SS_FIT_PARAMS_MAX], S2[SS_FIT_CYC_N * SS_FIT_PARAMS_MAX];
   if ((rc = cyc_sens(c, &c->p, 2 * c->h_rel, S2, err)) ||
       (rc = cyc_sens(c, &c->p, c->h_rel, S, err)) ||
@@ -523,12 +474,11 @@ int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hi
     res[i] = (r->model[q] - d->value[q]) / d->sigma[q];
     for (int k = 0; k < c->np; k++) J[i * c->np + k] = S[i * c->np + k] / d->sigma[q];
   }
-  ssi_fit_covariance(J, res, (size_t)c->nf, &r->fit);
+  ssi_fit_covariance(J, res, (size_t)c->nf, 1, NULL, &r->fit);
   *fitted = c->p;
 done:
   r->orbits = c->orbits;
   r->wall = now_s() - wall0;
-  if (w) gsl_multifit_nlinear_free(w);
   gsl_vector_free(u0);
   free(c);
   return rc;

@@ -27,7 +27,9 @@
  * tolerance limits the residuals' smoothness to about rtol). */
 #define HIST_XTOL 1e-6
 #define HIST_GTOL 1e-10
-/* Identifiability, as the law's fit. */
+/* Identifiability of every fit (ssi_fit_covariance): the scaled Jacobian's
+ * condition number above which the parameters are not all determined, and
+ * the correlation above which two of them are not told apart. */
 #define HIST_COND_MAX 1e7
 #define HIST_CORR_MAX 0.99
 /* A weighted residual where a trial run failed: large enough that the trust
@@ -231,9 +233,7 @@ typedef struct hist_ctx {
   const ss_fit_record *rec;
   size_t i0, i1, m;
   int np;
-  const ss_param_info *par[SS_FIT_PARAMS_MAX];
-  double x0[SS_FIT_PARAMS_MAX], sc[SS_FIT_PARAMS_MAX];
-  int logmap[SS_FIT_PARAMS_MAX];
+  ssi_fit_map map;
   double *w;       /* 1 / sigma of each residual */
   double *yhat, *S;
   ss_fit_sens_fn sens;
@@ -244,54 +244,40 @@ typedef struct hist_ctx {
   ss_error ferr;   /* the last trial's failure */
 } hist_ctx;
 
-static double to_x(const hist_ctx *c, int k, double u) {
-  double x = c->logmap[k] ? c->x0[k] * exp(u) : c->x0[k] + c->sc[k] * u;
-  return fmin(fmax(x, c->par[k]->min), c->par[k]->max);
-}
-static double dx_du(const hist_ctx *c, int k, double u) {
-  return c->logmap[k] ? c->x0[k] * exp(u) : c->sc[k];
-}
-
-static void set_u(hist_ctx *c, const gsl_vector *u) {
-  for (int k = 0; k < c->np; k++) *slot(&c->p, c->par[k]) = to_x(c, k, gsl_vector_get(u, (size_t)k));
-}
-
-static int hist_f(const gsl_vector *u, void *ctx, gsl_vector *f) {
-  hist_ctx *c = ctx;
+/* The model at u (stopped: GSL_EBADFUNC) and, with S, its sensitivities;
+ * *rc the run's code, a failure counted and kept. */
+static int hist_at(hist_ctx *c, const gsl_vector *u, double *S, int *rc) {
   if (c->stop && *c->stop) {
     c->stopped = 1;
     return GSL_EBADFUNC;
   }
-  set_u(c, u);
+  ssi_fit_map_set(&c->map, &c->p, u);
   ss_error e = {0};
-  int rc = c->sens(&c->p, c->start, c->rec, c->i0, c->i1, c->np, c->par, c->h_rel, c->yhat, NULL,
-                   &c->cost, &e);
+  *rc = c->sens(&c->p, c->start, c->rec, c->i0, c->i1, c->np, c->map.par, c->h_rel, c->yhat, S,
+                &c->cost, &e);
+  if (*rc) c->failed++, c->ferr = e;
+  return GSL_SUCCESS;
+}
+
+static int hist_f(const gsl_vector *u, void *ctx, gsl_vector *f) {
+  hist_ctx *c = ctx;
+  int rc, st = hist_at(c, u, NULL, &rc);
+  if (st != GSL_SUCCESS) return st;
   const double *y = c->rec->y + c->i0 * (size_t)c->rec->nser;
   for (size_t i = 0; i < c->m; i++)
     gsl_vector_set(f, i, rc ? HIST_FAILED_RES : c->w[i] * (c->yhat[i] - y[i]));
-  if (rc) c->failed++, c->ferr = e;
   return GSL_SUCCESS;
 }
 
 static int hist_df(const gsl_vector *u, void *ctx, gsl_matrix *J) {
   hist_ctx *c = ctx;
-  if (c->stop && *c->stop) {
-    c->stopped = 1;
-    return GSL_EBADFUNC;
-  }
-  set_u(c, u);
-  ss_error e = {0};
-  int rc = c->sens(&c->p, c->start, c->rec, c->i0, c->i1, c->np, c->par, c->h_rel, c->yhat, c->S,
-                   &c->cost, &e);
-  if (rc) {
-    c->failed++, c->ferr = e;
-    return GSL_EBADFUNC;
-  }
+  int rc, st = hist_at(c, u, c->S, &rc);
+  if (st != GSL_SUCCESS || rc) return GSL_EBADFUNC;
   for (size_t i = 0; i < c->m; i++)
     for (int k = 0; k < c->np; k++)
       gsl_matrix_set(J, i, (size_t)k,
                      c->w[i] * c->S[i * (size_t)c->np + (size_t)k] *
-                         dx_du(c, k, gsl_vector_get(u, (size_t)k)));
+                         ssi_fit_map_dx(&c->map, k, gsl_vector_get(u, (size_t)k)));
   return GSL_SUCCESS;
 }
 
@@ -355,7 +341,8 @@ static int take_record(hist_ctx *c, const ss_fit_record *rec, const ss_fit_hist_
 }
 
 /* Covariance, correlations and condition at the solution (ana_internal.h). */
-void ssi_fit_covariance(const double *J, const double *res, size_t m, ss_fit_result *r) {
+void ssi_fit_covariance(const double *J, const double *res, size_t m, double s2_no_dof,
+                        double *cov_out, ss_fit_result *r) {
   int np = r->np;
   gsl_matrix *A = gsl_matrix_alloc(m, (size_t)np), *V = gsl_matrix_alloc((size_t)np, (size_t)np);
   gsl_vector *Sv = gsl_vector_alloc((size_t)np), *wk = gsl_vector_alloc((size_t)np);
@@ -377,8 +364,7 @@ void ssi_fit_covariance(const double *J, const double *res, size_t m, ss_fit_res
   double smax = gsl_vector_get(Sv, 0), smin = gsl_vector_get(Sv, (size_t)np - 1);
   r->cond = smin > 0 ? smax / smin : INFINITY;
   if (!(r->cond <= HIST_COND_MAX)) r->flags |= SS_FIT_NEAR_SINGULAR;
-  /* without scatter left (dof 0) the errors are those of unit weights */
-  double s2 = r->dof > 0 ? r->s_resid * r->s_resid : 1;
+  double s2 = r->dof > 0 ? r->s_resid * r->s_resid : s2_no_dof;
   double cov[SS_FIT_PARAMS_MAX * SS_FIT_PARAMS_MAX];
   for (int a = 0; a < np; a++)
     for (int b = 0; b < np; b++) {
@@ -402,6 +388,7 @@ void ssi_fit_covariance(const double *J, const double *res, size_t m, ss_fit_res
   }
   if (fabs(r->worst_corr) > HIST_CORR_MAX || (np > 1 && isnan(r->worst_corr)))
     r->flags |= SS_FIT_CORRELATED;
+  if (cov_out) memcpy(cov_out, cov, sizeof *cov * (size_t)(np * np));
 out:
   gsl_vector_free(wk);
   gsl_vector_free(Sv);
@@ -425,10 +412,80 @@ static void uncertainty(hist_ctx *c, ss_fit_hist_result *hr) {
     for (int k = 0; k < np; k++) J[i * (size_t)np + (size_t)k] = c->w[i] * c->S[i * (size_t)np + (size_t)k];
   }
   for (int j = 0; j < ns; j++) hr->rms_series[j] = sqrt(sq[j] / (double)(c->i1 - c->i0));
-  ssi_fit_covariance(J, res, m, &hr->fit);
+  /* without scatter left (dof 0) the errors are those of unit weights */
+  ssi_fit_covariance(J, res, m, 1, NULL, &hr->fit);
 out:
   free(J);
   free(res);
+}
+
+/* The fitted parameters (ana_internal.h). */
+int ssi_fit_map_init(ssi_fit_map *m, const ss_params *p, const ss_fit_hist_opts *o,
+                     ss_fit_result *r, ss_error *err) {
+  m->np = o->np;
+  for (int k = 0; k < m->np; k++) {
+    const ss_param_info *pi = o->par[k];
+    if (!pi || (pi->flags & (SS_PF_ENUM | SS_PF_INT)))
+      return ss_error_set(err, SS_EINVAL, "'%s' cannot be fitted: accepted parameters that are "
+                          "numbers (not a choice or a count)", pi ? pi->name : "?");
+    for (int j = 0; j < k; j++)
+      if (o->par[j] == pi) return ss_error_set(err, SS_EINVAL, "%s is named twice", pi->name);
+    m->par[k] = pi;
+    m->x0[k] = ss_param_get(p, pi);
+    m->sc[k] = fd_scale(m->x0[k]);
+    m->logmap[k] = pi->min >= 0 && m->x0[k] > 0;
+    r->par[k] = pi;
+    r->start[k] = m->x0[k];
+  }
+  r->np = m->np;
+  return SS_OK;
+}
+
+double ssi_fit_map_dx(const ssi_fit_map *m, int k, double u) {
+  return m->logmap[k] ? m->x0[k] * exp(u) : m->sc[k];
+}
+
+void ssi_fit_map_set(const ssi_fit_map *m, ss_params *p, const gsl_vector *u) {
+  for (int k = 0; k < m->np; k++) {
+    double uk = gsl_vector_get(u, (size_t)k);
+    double x = m->logmap[k] ? m->x0[k] * exp(uk) : m->x0[k] + m->sc[k] * uk;
+    *slot(p, m->par[k]) = fmin(fmax(x, m->par[k]->min), m->par[k]->max);
+  }
+}
+
+void ssi_fit_map_values(const ssi_fit_map *m, const ss_params *p, double tol, ss_fit_result *r) {
+  for (int k = 0; k < m->np; k++) {
+    double x = ss_param_get(p, m->par[k]), d = tol > 0 ? tol * fmax(fabs(x), 1e-300) : 0;
+    r->value[k] = x;
+    r->at_bound[k] = x <= m->par[k]->min + d || x >= m->par[k]->max - d;
+    if (r->at_bound[k]) r->flags |= SS_FIT_AT_BOUND;
+  }
+}
+
+/* The fits' least squares (ana_internal.h). */
+int ssi_fit_solve(ssi_fit_solve_spec *s, gsl_vector *u, ss_fit_result *r, ss_error *err) {
+  gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
+  gsl_multifit_nlinear_workspace *w =
+      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, s->fdf.n, s->fdf.p);
+  if (!w) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  gsl_error_handler_t *old = gsl_set_error_handler_off();
+  int info = 0, rc = SS_OK, st = gsl_multifit_nlinear_init(u, &s->fdf, w);
+  if (st == GSL_SUCCESS)
+    st = gsl_multifit_nlinear_driver((size_t)s->max_iter, s->xtol, s->gtol, 0.0, NULL, NULL,
+                                     &info, w);
+  gsl_set_error_handler(old);
+  r->iterations = (int)gsl_multifit_nlinear_niter(w);
+  int failed = s->failed && *s->failed;
+  if (s->stopped && *s->stopped)
+    rc = ss_error_set(err, SS_EINTR, "the fit was interrupted after %d iterations",
+                      r->iterations);
+  else if (st == GSL_EMAXITER) r->flags |= SS_FIT_NOT_CONVERGED;
+  else if (st != GSL_SUCCESS && st != GSL_ENOPROG)
+    rc = ss_error_set(err, SS_ESOLVER, "the fit failed: %s%s%s", gsl_strerror(st),
+                      failed ? s->last : "", failed ? s->ferr->msg : "");
+  if (!rc) gsl_vector_memcpy(u, gsl_multifit_nlinear_position(w));
+  gsl_multifit_nlinear_free(w);
+  return rc;
 }
 
 static double now_s(void) {
@@ -451,29 +508,9 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
   c->sens = o->sens ? o->sens : ss_fit_sens_fd;
   c->h_rel = o->h_rel;
   int rc = SS_OK;
-  gsl_multifit_nlinear_workspace *w = NULL;
   gsl_vector *u0 = NULL;
   double *S2 = NULL;
-  for (int k = 0; k < c->np; k++) {
-    const ss_param_info *pi = o->par[k];
-    if (!pi || (pi->flags & (SS_PF_ENUM | SS_PF_INT))) {
-      rc = ss_error_set(err, SS_EINVAL, "'%s' cannot be fitted: accepted parameters that are "
-                        "numbers (not a choice or a count)", pi ? pi->name : "?");
-      goto done;
-    }
-    for (int j = 0; j < k; j++)
-      if (o->par[j] == pi) {
-        rc = ss_error_set(err, SS_EINVAL, "%s is named twice", pi->name);
-        goto done;
-      }
-    c->par[k] = pi;
-    c->x0[k] = ss_param_get(p, pi);
-    c->sc[k] = fd_scale(c->x0[k]);
-    c->logmap[k] = pi->min >= 0 && c->x0[k] > 0;
-    r->fit.par[k] = pi;
-    r->fit.start[k] = c->x0[k];
-  }
-  r->fit.np = c->np;
+  if ((rc = ssi_fit_map_init(&c->map, p, o, &r->fit, err))) goto done;
   if ((rc = take_record(c, rec, o, r, err))) goto done;
   c->yhat = malloc(c->m * sizeof *c->yhat);
   c->S = malloc(c->m * (size_t)c->np * sizeof *c->S);
@@ -486,51 +523,23 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
     goto done;
   }
   /* the start must simulate: its failure is the user's to see */
-  if ((rc = c->sens(p, start, rec, c->i0, c->i1, 0, c->par, 0, r->yhat0, NULL, &c->cost, err))) {
+  if ((rc = c->sens(p, start, rec, c->i0, c->i1, 0, c->map.par, 0, r->yhat0, NULL, &c->cost, err))) {
     if (rc != SS_ENOMEM && rc != SS_EINVAL) rc = SS_ESOLVER;
     goto done;
   }
-  gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
-  w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, c->m, (size_t)c->np);
-  if (!w) {
-    rc = ss_error_set(err, SS_ENOMEM, "out of memory");
-    goto done;
-  }
-  gsl_multifit_nlinear_fdf fdf = {.f = hist_f, .df = hist_df, .fvv = NULL, .n = c->m,
-                                  .p = (size_t)c->np, .params = c};
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
-  int info = 0, st = gsl_multifit_nlinear_init(u0, &fdf, w);
-  if (st == GSL_SUCCESS)
-    st = gsl_multifit_nlinear_driver((size_t)(o->max_iter > 0 ? o->max_iter : 50), HIST_XTOL,
-                                     HIST_GTOL, 0.0, NULL, NULL, &info, w);
-  gsl_set_error_handler(old);
-  r->fit.iterations = (int)gsl_multifit_nlinear_niter(w);
-  if (c->stopped) {
-    rc = ss_error_set(err, SS_EINTR, "the fit was interrupted after %d iterations",
-                      r->fit.iterations);
-    goto done;
-  }
-  if (st == GSL_EMAXITER) r->fit.flags |= SS_FIT_NOT_CONVERGED;
-  else if (st != GSL_SUCCESS && st != GSL_ENOPROG) {
-    rc = ss_error_set(err, SS_ESOLVER, "the fit failed: %s%s%s", gsl_strerror(st),
-                      c->failed ? "; the last failed run: " : "", c->failed ? c->ferr.msg : "");
-    goto done;
-  }
-  gsl_vector *u = gsl_multifit_nlinear_position(w);
-  set_u(c, u);
-  for (int k = 0; k < c->np; k++) {
-    double x = ss_param_get(&c->p, c->par[k]);
-    r->fit.value[k] = x;
-    double span = fmax(fabs(x), 1e-300);
-    r->fit.at_bound[k] = fabs(x - c->par[k]->min) <= HIST_AT_BOUND * span ||
-                         fabs(x - c->par[k]->max) <= HIST_AT_BOUND * span;
-    if (r->fit.at_bound[k]) r->fit.flags |= SS_FIT_AT_BOUND;
-  }
+  ssi_fit_solve_spec sp = {.fdf = {.f = hist_f, .df = hist_df, .n = c->m, .p = (size_t)c->np,
+                                   .params = c},
+                           .max_iter = o->max_iter > 0 ? o->max_iter : 50, .xtol = HIST_XTOL,
+                           .gtol = HIST_GTOL, .stopped = &c->stopped, .failed = &c->failed,
+                           .last = "; the last failed run: ", .ferr = &c->ferr};
+  if ((rc = ssi_fit_solve(&sp, u0, &r->fit, err))) goto done;
+  ssi_fit_map_set(&c->map, &c->p, u0);
+  ssi_fit_map_values(&c->map, &c->p, HIST_AT_BOUND, &r->fit);
   /* the sensitivities at the solution, and again with twice the step */
   double h = c->h_rel > 0 ? c->h_rel : SS_FIT_FD_STEP;
-  if ((rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->par, 2 * h, r->yhat, S2, &c->cost,
+  if ((rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->map.par, 2 * h, r->yhat, S2, &c->cost,
                     err)) ||
-      (rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->par, h, r->yhat, c->S, &c->cost,
+      (rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->map.par, h, r->yhat, c->S, &c->cost,
                     err))) {
     rc = SS_ESOLVER;
     goto done;
@@ -550,7 +559,6 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
 done:
   r->cost = c->cost;
   r->wall = now_s() - wall0;
-  if (w) gsl_multifit_nlinear_free(w);
   gsl_vector_free(u0);
   free(S2);
   free(c->yhat);

@@ -4,6 +4,7 @@
 #ifndef STICKSLIP_ANALYSIS_INTERNAL_H
 #define STICKSLIP_ANALYSIS_INTERNAL_H
 
+#include <gsl/gsl_multifit_nlinear.h>
 #include <signal.h>
 #include <stddef.h>
 
@@ -58,9 +59,50 @@ size_t ssi_parallel_for(const ssi_pool_spec *s);
 /* The fits' uncertainty (ana_fit_history.c): from the weighted Jacobian J
  * (m x r->np, row-major, in the physical parameters r->value) and the
  * weighted residuals res at the solution, r's n, dof, rms (of res),
- * s_resid, cond, se (covariance s^2 (J^T J)^-1, s^2 = chi^2/dof, 1 without
- * dof), corr, the worst pair and the identifiability flags. */
+ * s_resid, cond, se (covariance s^2 (J^T J)^-1, s^2 = chi^2/dof, s2_no_dof
+ * without dof), corr, the worst pair and the identifiability flags; the
+ * covariance (np x np) also in cov_out unless NULL. */
 struct ss_fit_result;
-void ssi_fit_covariance(const double *J, const double *res, size_t m, struct ss_fit_result *r);
+void ssi_fit_covariance(const double *J, const double *res, size_t m, double s2_no_dof,
+                        double *cov_out, struct ss_fit_result *r);
+
+/* The fits' least squares (ana_fit_history.c): GSL's trust-region
+ * Levenberg-Marquardt on fdf from u (fdf.p entries; on SS_OK the solution),
+ * at most max_iter iterations, done at xtol / gtol.  Sets r->iterations and
+ * flags SS_FIT_NOT_CONVERGED at the iteration limit.  When fdf set *stopped
+ * (NULL: the fit cannot be stopped) SS_EINTR; when GSL fails SS_ESOLVER
+ * naming it and, if *failed (NULL: no evaluation can fail) counts failed
+ * evaluations, `last` and ferr's message. */
+typedef struct ssi_fit_solve_spec {
+  gsl_multifit_nlinear_fdf fdf;
+  int max_iter;
+  double xtol, gtol;
+  const int *stopped, *failed;
+  const char *last;       /* "; the last trial: " */
+  const ss_error *ferr;   /* the last failed evaluation's error */
+} ssi_fit_solve_spec;
+
+int ssi_fit_solve(ssi_fit_solve_spec *s, gsl_vector *u, struct ss_fit_result *r, ss_error *err);
+
+/* The history and cycle fits' parameters and GSL's unknowns u
+ * (ana_fit_history.c): x = x0 e^u for a parameter >= 0 started above 0,
+ * else x0 + sc u (sc = |x0|, 1 for 0), clamped to the parameter's range;
+ * u = 0 is the start. */
+typedef struct ssi_fit_map {
+  int np;
+  const ss_param_info *par[SS_FIT_PARAMS_MAX];
+  double x0[SS_FIT_PARAMS_MAX], sc[SS_FIT_PARAMS_MAX];
+  int logmap[SS_FIT_PARAMS_MAX];
+} ssi_fit_map;
+
+/* o->par's np (1 to SS_FIT_PARAMS_MAX, checked by the caller) parameters
+ * at p's values, checked (numbers, each named once); r's par, start, np. */
+int ssi_fit_map_init(ssi_fit_map *m, const ss_params *p, const ss_fit_hist_opts *o,
+                     struct ss_fit_result *r, ss_error *err);
+double ssi_fit_map_dx(const ssi_fit_map *m, int k, double u);
+void ssi_fit_map_set(const ssi_fit_map *m, ss_params *p, const gsl_vector *u);
+/* r's values at p, at a bound (flagged) within tol * |x| of an end. */
+void ssi_fit_map_values(const ssi_fit_map *m, const ss_params *p, double tol,
+                        struct ss_fit_result *r);
 
 #endif

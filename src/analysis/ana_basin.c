@@ -278,15 +278,5 @@ int ss_basin_run(const ss_basin_spec *sp, ss_basin_result *out, ss_error *err) {
                       .progress = sp->progress, .user = sp->user, .stop = sp->stop};
   out->done = ssi_parallel_for(&ps);
   categorise(sp, out);
-  size_t asked = out->count;
-  if (sp->only) {
-    asked = 0;
-    for (size_t i = 0; i < out->count; i++) asked += sp->only[i] != 0;
-  }
-  if (out->done < out->count) out->partial = 1;
-  if (out->done < asked) {
-    return ss_error_set(err, SS_EINTR, "basin stopped: %zu of %zu points done", out->done,
-                        out->count);
-  }
-  return SS_OK;
+  return ssi_pool_finish(sp->only, out->count, out->done, &out->partial, "basin", err);
 }

@@ -55,6 +55,12 @@ typedef struct ssi_pool_spec {
 } ssi_pool_spec;
 
 size_t ssi_parallel_for(const ssi_pool_spec *s);
+/* The end of a pooled computation of count points of which `only` (may be
+ * NULL: all) marks those asked for: *partial = 1 when fewer than count were
+ * done; SS_EINTR ("WHAT stopped: D of N points done") when fewer than those
+ * asked for were, else SS_OK. */
+int ssi_pool_finish(const unsigned char *only, size_t count, size_t done, int *partial,
+                    const char *what, ss_error *err);
 
 /* The fits' uncertainty (ana_fit_history.c): from the weighted Jacobian J
  * (m x r->np, row-major, in the physical parameters r->value) and the

@@ -102,3 +102,16 @@ size_t ssi_parallel_for(const ssi_pool_spec *s) {
   pthread_mutex_destroy(&P.mu);
   return P.done;
 }
+
+int ssi_pool_finish(const unsigned char *only, size_t count, size_t done, int *partial,
+                    const char *what, ss_error *err) {
+  size_t asked = count;
+  if (only) {
+    asked = 0;
+    for (size_t i = 0; i < count; i++) asked += only[i] != 0;
+  }
+  if (done < count) *partial = 1;
+  if (done < asked)
+    return ss_error_set(err, SS_EINTR, "%s stopped: %zu of %zu points done", what, done, count);
+  return SS_OK;
+}

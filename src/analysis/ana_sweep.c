@@ -322,17 +322,7 @@ int ss_sweep_run(const ss_sweep_spec *sp, ss_sweep_result *out, ss_error *err) {
   ssi_pool_spec ps = {.n = out->count, .threads = sp->threads, .task = sweep_task, .ctx = &job,
                       .progress = sp->progress, .user = sp->user, .stop = sp->stop};
   out->done = ssi_parallel_for(&ps);
-  size_t asked = out->count;
-  if (sp->only) {
-    asked = 0;
-    for (size_t i = 0; i < out->count; i++) asked += sp->only[i] != 0;
-  }
-  if (out->done < out->count) out->partial = 1;
-  if (out->done < asked) {
-    return ss_error_set(err, SS_EINTR, "sweep stopped: %zu of %zu points done", out->done,
-                        out->count);
-  }
-  return SS_OK;
+  return ssi_pool_finish(sp->only, out->count, out->done, &out->partial, "sweep", err);
 }
 
 /* ---- stability boundaries and folds ------------------------------------------

@@ -342,13 +342,7 @@ ss_figure *ss_compose_phase(const ss_run *r, const ss_orbit *orb, const ss_run *
     ss_figure_free(fig);
     return ssi_no_memory(err);
   }
-  ss_sbuf xb = SS_SBUF_INIT, yb = SS_SBUF_INIT;
-  ssi_axis_label(&xb, sx);
-  ssi_axis_label(&yb, sy);
-  ss_panel_set_xlabel(pa, ss_sb_str(&xb));
-  ss_panel_set_ylabel(pa, ss_sb_str(&yb));
-  ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
-  ss_sb_free(&xb), ss_sb_free(&yb);
+  ssi_phase_axes(pa, sx, sy);
 
   ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
   ssi_title_params(&tb, &r->p);

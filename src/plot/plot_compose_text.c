@@ -164,3 +164,13 @@ ss_figure *ssi_compose_done(ss_figure *fig, ss_sbuf *tb, ss_sbuf *cb, char **cap
   }
   return fig;
 }
+
+void ssi_phase_axes(ss_panel *pa, const ss_series_info *sx, const ss_series_info *sy) {
+  ss_sbuf xb = SS_SBUF_INIT, yb = SS_SBUF_INIT;
+  ssi_axis_label(&xb, sx);
+  ssi_axis_label(&yb, sy);
+  ss_panel_set_xlabel(pa, ss_sb_str(&xb));
+  ss_panel_set_ylabel(pa, ss_sb_str(&yb));
+  ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
+  ss_sb_free(&xb), ss_sb_free(&yb);
+}

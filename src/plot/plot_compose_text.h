@@ -21,6 +21,9 @@ int ssi_series_color(const ss_series_info *si);
 int ssi_wheel_color(int w);
 /* "label (unit)" of a series, markup. */
 void ssi_axis_label(ss_sbuf *sb, const ss_series_info *si);
+/* A phase portrait's axes: x and y labelled by their series, the legend
+ * outside. */
+void ssi_phase_axes(ss_panel *pa, const ss_series_info *sx, const ss_series_info *sy);
 /* "symbol (unit)" of a parameter, markup. */
 void ssi_param_axis(ss_sbuf *sb, const ss_param_info *pi);
 /* For captions: M0, Km and every other physical parameter that differs from

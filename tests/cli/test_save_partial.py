@@ -191,14 +191,14 @@ def interrupted_replays(setup, line, until_or_after, files, saved_re, what, frac
     return d
 
 
-d = interrupted_replays([], "sweep M0 14000 17000 24 transient 1 to sw.csv",
-                        r"sweep M0: ([3-9]|1\d) of 24", ["sw.csv"],
-                        r"sweep M0 14000 17000 24 transient 1 to sw.csv points [0-9,-]+$",
+d = interrupted_replays([], "sweep M0 14000 17000 96 transient 1 to sw.csv",
+                        r"sweep M0: ([3-9]|[1-7]\d) of 96", ["sw.csv"],
+                        r"sweep M0 14000 17000 96 transient 1 to sw.csv points [0-9,-]+$",
                         "the sweep")
 with open(os.path.join(d, "sw.csv")) as f:
     rows = [l.split(",") for l in f.read().splitlines()[1:]]
 done_rows = sum(1 for r in rows if r[2] == "1")
-check(0 < done_rows < 24, f"the sweep was partial: {done_rows} of 24 points")
+check(0 < done_rows < 96, f"the sweep was partial: {done_rows} of 96 points")
 rc, out, err = ev("sweep M0 1 2 3 points 5")
 eq((rc, err.splitlines()[0] if err else ""),
    (1, "-e:1: sweep: points 5-5: outside the grid (grid indices 0 .. 2)"), "sweep points outside")

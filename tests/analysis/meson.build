@@ -47,4 +47,5 @@ test('analysis_measure',
      suite : 'analysis', env : test_env, timeout : 60)
 
 # Benchmark (not a test): a three-parameter fit to a 2 s record at 1 ms (issue 29).
-bench_fit = executable('bench_fit', 'bench_fit.c', dependencies : analysis_dep)
+bench_fit = executable('bench_fit', 'bench_fit.c', dependencies : analysis_dep,
+                       include_directories : test_inc)

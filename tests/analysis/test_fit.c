@@ -13,17 +13,8 @@
 
 #include "check.h"
 #include "stickslip/fit.h"
+#include "noise.h"
 
-static uint64_t rng = 88172645463325252ull;
-static double uniform(void) {
-  rng ^= rng << 13;
-  rng ^= rng >> 7;
-  rng ^= rng << 17;
-  return ((double)(rng >> 11) + 0.5) / 9007199254740992.0;
-}
-static double gauss(void) {
-  return sqrt(-2 * log(uniform())) * cos(2 * M_PI * uniform());
-}
 
 #define NPT 60
 static double S[NPT], T[NPT];

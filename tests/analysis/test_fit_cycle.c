@@ -19,16 +19,9 @@
 
 #include "check.h"
 #include "stickslip/fit.h"
+#include "noise.h"
 #include "stickslip/orbit.h"
 
-static uint64_t rng = 88172645463325252ull;
-static double uniform(void) {
-  rng ^= rng << 13;
-  rng ^= rng >> 7;
-  rng ^= rng << 17;
-  return ((double)(rng >> 11) + 0.5) / 9007199254740992.0;
-}
-static double gauss(void) { return sqrt(-2 * log(uniform())) * cos(2 * M_PI * uniform()); }
 
 /* w1, w2 of a run at p from t0 to t1 at 1 ms, with noise. */
 static size_t record(const ss_params *p, double t0, double t1, double noise, double **t,

@@ -26,20 +26,13 @@
 
 #include "check.h"
 #include "stickslip/fit.h"
+#include "noise.h"
 
 static const struct {
   const char *name;
   ss_fit_sens_fn fn;
 } methods[] = {{"central finite differences of runs", ss_fit_sens_fd}};
 
-static uint64_t rng = 88172645463325252ull;
-static double uniform(void) {
-  rng ^= rng << 13;
-  rng ^= rng >> 7;
-  rng ^= rng << 17;
-  return ((double)(rng >> 11) + 0.5) / 9007199254740992.0;
-}
-static double gauss(void) { return sqrt(-2 * log(uniform())) * cos(2 * M_PI * uniform()); }
 
 static const ss_param_info *P(const char *n) { return ss_param_find(n); }
 static void put(ss_params *p, const char *name, double x) {

@@ -275,6 +275,13 @@ int cmd_drive_export(cmd_session *s, int argc, char **argv);
  * alias), 0 for a solver setting of the parameter table. */
 int cmd_drive_set(cmd_session *s, int argc, char **argv, int *handled);
 void cmd_drive_show(cmd_session *s);
+/* show NAME on a description: one line for its parameter NAME (ELEMENT.KEY
+ * or an alias) with unit, range and meaning; 0 when NAME is none of them. */
+int cmd_drive_show_param(cmd_session *s, const char *name);
+/* Whether NAME is a parameter of the loaded description; its name ("paper"
+ * when none is loaded). */
+int cmd_drive_knows(const cmd_session *s, const char *name);
+const char *cmd_drive_name(const cmd_session *s);
 /* The commands that work on a description; the others refuse by name. */
 int cmd_drive_allows(const cmd_session *s, const char *command);
 void cmd_drive_free(cmd_session *s);

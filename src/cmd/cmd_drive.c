@@ -289,6 +289,8 @@ static void show_steady(cmd_session *s, const ss_drive *d) {
   free(st);
 }
 
+static const ss_drive *session_drive(const cmd_session *s);
+
 static int run_drive_show(cmd_session *s, int argc, char **argv) {
   if (cmd_check_argc(s, argc, argv, 0, 1, "drive show [NAME|FILE]")) return CMD_ERR;
   ss_drive *d = malloc(sizeof *d);
@@ -298,6 +300,8 @@ static int run_drive_show(cmd_session *s, int argc, char **argv) {
       free(d);
       return CMD_ERR;
     }
+  } else if (session_drive(s)) {
+    *d = *session_drive(s);
   } else {
     ss_drive_from_params(&s->p, d);
   }
@@ -316,7 +320,8 @@ static int run_drive_show(cmd_session *s, int argc, char **argv) {
   }
   char v[32];
   cmd_say(s, 0, "drive %s%s%s%s", d->name, d->title[0] ? ": " : "", d->title,
-          argc == 2 ? "" : " (the session's drive: the parameter table)");
+          argc == 2 ? "" : session_drive(s) ? " (the session's drive)"
+                                             : " (the session's drive: the parameter table)");
   fprintf(s->out, "  %d inertia%s, %d shaft%s, %d gear stage%s (%d rigid), %d contact%s,\n"
           "  %d motor%s, %d converter%s; vehicle %s %s m/s\n", d->n_inertias,
           plural(d->n_inertias), shafts, plural(shafts), gears, plural(gears), rigid,
@@ -359,6 +364,10 @@ struct cmd_drive {
   dseries ser[DS_MAX];
   int nser;
 };
+
+static const ss_drive *session_drive(const cmd_session *s) {
+  return s->drv ? &s->drv->d : NULL;
+}
 
 void cmd_drive_free(cmd_session *s) {
   if (!s->drv) return;
@@ -479,9 +488,9 @@ static int run_drive_load(cmd_session *s, int argc, char **argv) {
   cmd_drive_free(s);
   s->drv = dv;
   if (!s->quiet)
-    fprintf(s->out, "the session's drive: %s%s%s, %d coordinates, %d states, %d contact%s "
+    cmd_say(s, 0, "the session's drive: %s%s%s, %d coordinates, %d states, %d contact%s "
             "(show lists its parameters and series; drive load paper returns to the "
-            "parameter table)\n", dv->d.name, dv->d.title[0] ? ": " : "", dv->d.title,
+            "parameter table)", dv->d.name, dv->d.title[0] ? ": " : "", dv->d.title,
             dv->sys.n, dv->sys.ny, dv->sys.nc, plural(dv->sys.nc));
   return CMD_OK;
 }
@@ -575,6 +584,36 @@ int cmd_drive_set(cmd_session *s, int argc, char **argv, int *handled) {
   free(trial);
   *handled = 1;
   return CMD_OK;
+}
+
+int cmd_drive_knows(const cmd_session *s, const char *name) {
+  ss_drive_ref r;
+  ss_error e = {0};
+  return session_drive(s) && ss_drive_find(session_drive(s), name, &r, &e) == SS_OK;
+}
+
+const char *cmd_drive_name(const cmd_session *s) {
+  return session_drive(s) ? session_drive(s)->name : "paper";
+}
+
+int cmd_drive_show_param(cmd_session *s, const char *name) {
+  const ss_drive *d = session_drive(s);
+  ss_drive_ref r;
+  ss_error e = {0};
+  if (!d || ss_drive_find(d, name, &r, &e) != SS_OK) return 0;
+  const ss_drive_key *key = ss_drive_ref_key(d, &r);
+  double x = ss_drive_get(d, name, &e);
+  char v[32], lo[32], hi[32];
+  if (e.code) {
+    fprintf(s->out, "%s: %s\n", name, e.msg);
+    return 1;
+  }
+  fprintf(s->out, "%s = %s%s%s\n", name, ss_format_double(x, v, sizeof v),
+          key && key->unit[0] ? " " : "", key ? key->unit : "");
+  if (key)
+    fprintf(s->out, "  %s; accepted %c%s, %s]\n", key->desc, key->min_open ? '(' : '[',
+            ss_format_double(key->min, lo, sizeof lo), ss_format_double(key->max, hi, sizeof hi));
+  return 1;
 }
 
 void cmd_drive_show(cmd_session *s) {
@@ -760,28 +799,60 @@ int cmd_drive_export(cmd_session *s, int argc, char **argv) {
   return rc ? CMD_ERR : CMD_OK;
 }
 
-static const char *const drive_subs[] = {"list", "show", "load", NULL};
+/* drive save FILE: the session's drive as a description (the paper's from
+ * the parameter table when none is loaded), with the values set since. */
+static int write_drive(FILE *f, void *ctx) {
+  ss_sbuf sb = SS_SBUF_INIT;
+  ss_drive_write(ctx, &sb);
+  const char *text = ss_sb_str(&sb);
+  size_t n = strlen(text);
+  int rc = fputs(text, f) < 0 || (n && text[n - 1] != '\n' && fputc('\n', f) == EOF) ? -1 : 0;
+  ss_sb_free(&sb);
+  return rc;
+}
+
+static int run_drive_save(cmd_session *s, int argc, char **argv) {
+  if (cmd_check_argc(s, argc, argv, 1, 1, "drive save FILE")) return CMD_ERR;
+  ss_drive *d = malloc(sizeof *d);
+  if (!d) return cmd_fail(s, -1, "out of memory");
+  if (session_drive(s))
+    *d = *session_drive(s);
+  else
+    ss_drive_from_params(&s->p, d);
+  int rc = cmd_write_atomic(s, 1, argv[1], write_drive, d);
+  if (!rc && !s->quiet)
+    fprintf(s->out, "wrote %s: drive %s (drive load %s reads it back)\n", argv[1], d->name,
+            argv[1]);
+  free(d);
+  return rc ? CMD_ERR : CMD_OK;
+}
+
+static const char *const drive_subs[] = {"list", "show", "load", "save", NULL};
 
 static int run_drive(cmd_session *s, int argc, char **argv) {
   if (argc < 2)
-    return cmd_fail(s, -1, "drive needs list, show or load: drive list, drive show [NAME|FILE], "
-                    "drive load NAME|FILE|paper");
+    return cmd_fail(s, -1, "drive needs list, show, load or save: drive list, drive show "
+                    "[NAME|FILE], drive load NAME|FILE|paper, drive save FILE");
   if (strcmp(argv[1], "list") == 0) return run_drive_list(s, argc - 1, argv + 1);
   if (strcmp(argv[1], "show") == 0) return run_drive_show(s, argc - 1, argv + 1);
   if (strcmp(argv[1], "load") == 0) return run_drive_load(s, argc - 1, argv + 1);
-  return cmd_fail(s, 1, "'%s' is not a drive command: accepted list, show, load", argv[1]);
+  if (strcmp(argv[1], "save") == 0) return run_drive_save(s, argc - 1, argv + 1);
+  return cmd_fail(s, 1, "'%s' is not a drive command: accepted list, show, load, save", argv[1]);
 }
 
 static const cmd_def cmds[] = {
-    {"drive", "drive list | drive show [NAME|FILE] | drive load NAME|FILE|paper",
-     "drive descriptions: list them, show one's network and modes, load one",
+    {"drive", "drive list | show [NAME|FILE] | load NAME|FILE|paper | save FILE",
+     "drive descriptions: list them, show one's network and modes, load, save",
      "A drive is described as a torsional network in a text file, *.drive\n"
      "(share/drives/paper.drive shows the format): inertias, shafts and gear\n"
      "stages between them, wheel-rail contacts with their own friction law,\n"
      "motors, converters and the vehicle, every value with its unit.\n"
      "  drive list            the shipped descriptions, one line each\n"
-     "  drive show            the session's drive (the paper's, from the\n"
-     "                        parameters k1, kr, u, I, Ip, Ir, Q, r, v, M0, Km)\n"
+     "  drive show            the session's drive: the loaded one with the values\n"
+     "                        set since, or the paper's from the parameters\n"
+     "                        k1, kr, u, I, Ip, Ir, Q, r, v, M0, Km, c1, cr\n"
+     "  drive save FILE       writes the session's drive as a description that\n"
+     "                        drive load FILE reads back (values set included)\n"
      "  drive show NAME|FILE  a shipped description or a file: its elements,\n"
      "                        its size, and the natural frequencies and\n"
      "                        damping ratios of its linear network with the\n"

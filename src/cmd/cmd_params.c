@@ -179,9 +179,24 @@ static int cmd_show(cmd_session *s, int argc, char **argv) {
     show_params(s, NULL);
     return CMD_OK;
   }
-  if (s->drv)
-    return cmd_fail(s, 1, "show %s is for the paper's drive; on drive %s: show (its parameters "
-                    "and series), or drive load paper", argv[1], "loaded");
+  if (s->drv && strcmp(argv[1], "settings") != 0 && strcmp(argv[1], "results") != 0) {
+    /* a description: its parameters by name, the solver's and the settings */
+    for (int i = 1; i < argc; i++) {
+      const ss_param_info *pi = ss_param_find(argv[i]);
+      if (cmd_drive_knows(s, argv[i]) || cmd_setting_find(argv[i]) ||
+          (pi && strcmp(pi->group, "solver") == 0))
+        continue;
+      return cmd_fail(s, i, "'%s' is not a parameter of drive %s: show lists them (ELEMENT.KEY, "
+                      "its aliases, the solver's settings)", argv[i], cmd_drive_name(s));
+    }
+    for (int i = 1; i < argc; i++) {
+      const cmd_setting *st = cmd_setting_find(argv[i]);
+      if (cmd_drive_show_param(s, argv[i])) continue;
+      if (st) fprintf(s->out, "%s = %s\n  %s\n", st->name, cmd_setting_value(st, &s->set), st->help);
+      else show_param(s, ss_param_find(argv[i]));
+    }
+    return CMD_OK;
+  }
   if (strcmp(argv[1], "params") == 0) {
     if (cmd_check_argc(s, argc, argv, 1, 2, NULL)) return CMD_ERR;
     if (argc == 3 && !is_group(argv[2])) {

@@ -124,4 +124,35 @@ st, out, err = ev(f"drive load quill; drive load {bad}; show", "-k")
 check(st != 0 and "drive quill (drive load quill)" in out, f"a bad file leaves quill: {err}")
 st, out, err = run("-e", "drive load quill; drive load paper; run 0.1")
 check(st == 0 and "wheel 1:" in out, f"drive load paper: the table's drive again: {out} {err}")
+# drive show without a name is the loaded description with the values set
+# since; show NAME prints one of its parameters; drive save writes it so that
+# drive load reads the same drive back
+st, out, err = ev("drive load quill; set coupling.c 5000; drive show")
+check(st == 0 and out.startswith("drive quill: ") and "(the session's drive)" in out.split("\n")[0],
+      f"drive show is the loaded drive:\n{out[:300]}")
+check(re.search(r"^  coupling\s+shaft\s+hollow\s+wheel2\s+1\s+1\.2e\+06\s+5000$", out, re.M),
+      f"drive show has the value set:\n{out}")
+st, out, err = ev("drive load quill; set coupling.c 5000; show coupling.c M0 rtol")
+check(st == 0 and out.startswith("coupling.c = 5000 Nms/rad\n") and "\nM0 = 15300 Nm\n" in out
+      and "\nrtol = 1e-08\n" in out, f"show NAME on a description:\n{out}")
+st, out, err = ev("drive load quill; show k1")
+check(st != 0 and "'k1' is not a parameter of drive quill" in err, f"show k1 on quill: {err}")
+with tempfile.TemporaryDirectory() as d:
+    f = os.path.join(d, "q2.drive")
+    st, out, err = ev(f"drive load quill; set coupling.c 5000; set M0 14000; drive save {f}")
+    eq(st, 0, f"drive save: {err}")
+    text = open(f).read()
+    check(text.endswith("\n") and "coupling hollow -- wheel2" in text and "c = 5000 Nms/rad" in text,
+          f"the saved description:\n{text}")
+    st, out, err = ev(f"drive load quill; set coupling.c 5000; set M0 14000; run 0.3; "
+                      f"export - w.wheel1 coupling.M")
+    st2, out2, err2 = ev(f"drive load {f}; run 0.3; export - w.wheel1 coupling.M")
+    check(st == 0 and st2 == 0 and out == out2 and len(out.splitlines()) == 302,
+          f"the saved drive runs as the session's did: {err} {err2}")
+    st, out, err = ev(f"drive save {f}; drive load {f}; drive show")
+    check(st == 0 and "k = 340000 Nm/rad" in open(f).read() and "19.6152" in out,
+          f"drive save of the paper's drive reads back: {err}")
+    st, out, err = ev(f"drive save {d}/none/x.drive")
+    check(st != 0 and "cannot write" in err and "No such file or directory" in err,
+          f"drive save to a missing folder: {err}")
 done("drive")

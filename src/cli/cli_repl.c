@@ -267,6 +267,7 @@ static void readline_setup(void) {
 }
 
 int cli_repl(cmd_session *s) {
+  cmd_complete_session(s);
   char ver[64];
   snprintf(ver, sizeof ver, "(readline %s)", rl_library_version ? rl_library_version : "?");
   s->version_extra = ver;

@@ -282,6 +282,17 @@ int cmd_drive_show_param(cmd_session *s, const char *name);
  * when none is loaded). */
 int cmd_drive_knows(const cmd_session *s, const char *name);
 const char *cmd_drive_name(const cmd_session *s);
+/* add(ctx, NAME) for every parameter of the loaded description and its
+ * aliases; 0 (and nothing added) when none is loaded. */
+int cmd_drive_param_names(const cmd_session *s, void (*add)(void *ctx, const char *word),
+                          void *ctx);
+/* add(ctx, NAME) for every series of a run on the loaded description (only
+ * the torques: torque_only); 0 when none is loaded. */
+int cmd_drive_series_names(const cmd_session *s, int torque_only,
+                           void (*add)(void *ctx, const char *word), void *ctx);
+/* The session completion works for (cli_repl sets it): the loaded
+ * description's parameters are completed instead of the paper's table. */
+void cmd_complete_session(const cmd_session *s);
 /* The commands that work on a description; the others refuse by name. */
 int cmd_drive_allows(const cmd_session *s, const char *command);
 void cmd_drive_free(cmd_session *s);

@@ -8,8 +8,18 @@
 
 typedef void (*add_fn)(void *ctx, const char *word);
 
+static const cmd_session *cur;
+
+void cmd_complete_session(const cmd_session *s) { cur = s; }
+
+/* The parameters: the loaded description's and the solver's, or the
+ * paper's table. */
 static void add_params(add_fn add, void *ctx) {
-  for (size_t i = 0; i < ss_param_count(); i++) add(ctx, ss_param_at(i)->name);
+  int drive = cur && cmd_drive_param_names(cur, add, ctx);
+  for (size_t i = 0; i < ss_param_count(); i++)
+    if (!drive || strcmp(ss_param_at(i)->group, "solver") == 0 ||
+        strcmp(ss_param_at(i)->name, "friction") == 0 || strcmp(ss_param_at(i)->name, "eps") == 0)
+      add(ctx, ss_param_at(i)->name);
 }
 /* The parameters steady states can be continued in (branch). */
 static void add_branch_params(add_fn add, void *ctx) {
@@ -17,6 +27,7 @@ static void add_branch_params(add_fn add, void *ctx) {
     if (ss_branch_param_ok(ss_param_at(i), NULL) == SS_OK) add(ctx, ss_param_at(i)->name);
 }
 static void add_series(add_fn add, void *ctx, int torque_only) {
+  if (cur && cmd_drive_series_names(cur, torque_only, add, ctx)) return;
   for (size_t i = 0; i < ss_series_count(); i++) {
     const ss_series_info *si = ss_series_at(i);
     if (!torque_only || strcmp(si->unit, "Nm") == 0) add(ctx, si->name);

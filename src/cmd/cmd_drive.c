@@ -616,14 +616,11 @@ int cmd_drive_show_param(cmd_session *s, const char *name) {
   return 1;
 }
 
-void cmd_drive_show(cmd_session *s) {
-  const struct cmd_drive *dv = s->drv;
-  const ss_drive *d = &dv->d;
-  fprintf(s->out, "drive %s (drive load %s): its parameters (set ELEMENT.KEY VALUE, SI units)\n",
-          d->name, dv->source);
-  const char *head[] = {"name", "value", "unit", "accepted", "meaning"};
-  cmd_table t;
-  cmd_table_init(&t, 5, head, NULL, "lrlll");
+/* Every parameter of d with its key, in the order of the file: f(ctx, name,
+ * key, value) for each that has a value (a rigid gear's k has none). */
+static void each_param(const ss_drive *d,
+                       void (*f)(void *ctx, const char *name, const ss_drive_key *key, double x),
+                       void *ctx) {
   static const int kinds[] = {SS_DE_INERTIA, SS_DE_SHAFT, SS_DE_GEAR, SS_DE_CONTACT, SS_DE_MOTOR};
   for (int ki = 0; ki < 5; ki++) {
     int kind = kinds[ki], count = kind == SS_DE_INERTIA ? d->n_inertias
@@ -632,29 +629,71 @@ void cmd_drive_show(cmd_session *s) {
                                                          : d->n_links;
     for (int i = 0; i < count; i++) {
       if ((kind == SS_DE_SHAFT || kind == SS_DE_GEAR) && d->link[i].kind != kind) continue;
-      int nk;
-      const ss_drive_key *keys = kind == SS_DE_CONTACT ? NULL : ss_drive_keys(kind, &nk);
-      const ss_drive_key *lk = NULL;
-      int nl = 0;
-      if (kind == SS_DE_CONTACT) {
-        keys = ss_drive_keys(kind, &nk);
-        if (d->contact[i].law != SS_DLAW_TABLE) lk = ss_drive_law_keys(d->contact[i].law, &nl);
-      }
+      int nk, nl = 0;
+      const ss_drive_key *keys = ss_drive_keys(kind, &nk), *lk = NULL;
+      if (kind == SS_DE_CONTACT && d->contact[i].law != SS_DLAW_TABLE)
+        lk = ss_drive_law_keys(d->contact[i].law, &nl);
       for (int k = 0; k < nk + nl; k++) {
         const ss_drive_key *key = k < nk ? &keys[k] : &lk[k - nk];
-        char name[96], v[32], lo[32], hi[32], acc[80];
+        char name[96];
         snprintf(name, sizeof name, "%s.%s", ss_drive_ref_element(d, &(ss_drive_ref){kind, i, 0}),
                  key->key);
         ss_error e = {0};
         double x = ss_drive_get(d, name, &e);
-        if (e.code) continue; /* a key without a value here (a rigid gear's k) */
-        snprintf(acc, sizeof acc, "%c%s, %s]", key->min_open ? '(' : '[',
-                 ss_format_double(key->min, lo, sizeof lo), ss_format_double(key->max, hi, sizeof hi));
-        const char *row[] = {name, ss_format_double(x, v, sizeof v), key->unit, acc, key->desc};
-        cmd_table_row(&t, row);
+        if (!e.code) f(ctx, name, key, x);
       }
     }
   }
+}
+
+static void param_row(void *ctx, const char *name, const ss_drive_key *key, double x) {
+  char v[32], lo[32], hi[32], acc[80];
+  snprintf(acc, sizeof acc, "%c%s, %s]", key->min_open ? '(' : '[',
+           ss_format_double(key->min, lo, sizeof lo), ss_format_double(key->max, hi, sizeof hi));
+  const char *row[] = {name, ss_format_double(x, v, sizeof v), key->unit, acc, key->desc};
+  cmd_table_row(ctx, row);
+}
+
+struct name_sink {
+  void (*add)(void *ctx, const char *word);
+  void *ctx;
+};
+
+static void param_name(void *ctx, const char *name, const ss_drive_key *key, double x) {
+  (void)key, (void)x;
+  struct name_sink *k = ctx;
+  k->add(k->ctx, name);
+}
+
+int cmd_drive_series_names(const cmd_session *s, int torque_only,
+                           void (*add)(void *ctx, const char *word), void *ctx) {
+  const struct cmd_drive *dv = s->drv;
+  if (!dv) return 0;
+  for (int i = 0; i < dv->nser; i++)
+    if (dv->ser[i].kind != DS_T && (!torque_only || strcmp(dv->ser[i].unit, "Nm") == 0))
+      add(ctx, dv->ser[i].name);
+  return 1;
+}
+
+int cmd_drive_param_names(const cmd_session *s, void (*add)(void *ctx, const char *word),
+                          void *ctx) {
+  const ss_drive *d = session_drive(s);
+  if (!d) return 0;
+  struct name_sink k = {add, ctx};
+  each_param(d, param_name, &k);
+  for (int i = 0; i < d->n_aliases; i++) add(ctx, d->alias[i].name);
+  return 1;
+}
+
+void cmd_drive_show(cmd_session *s) {
+  const struct cmd_drive *dv = s->drv;
+  const ss_drive *d = &dv->d;
+  fprintf(s->out, "drive %s (drive load %s): its parameters (set ELEMENT.KEY VALUE, SI units)\n",
+          d->name, dv->source);
+  const char *head[] = {"name", "value", "unit", "accepted", "meaning"};
+  cmd_table t;
+  cmd_table_init(&t, 5, head, NULL, "lrlll");
+  each_param(d, param_row, &t);
   cmd_table_show(s, &t, 2);
   cmd_table_free(&t);
   if (d->n_aliases) {

@@ -278,6 +278,9 @@ void cmd_drive_show(cmd_session *s);
 /* show NAME on a description: one line for its parameter NAME (ELEMENT.KEY
  * or an alias) with unit, range and meaning; 0 when NAME is none of them. */
 int cmd_drive_show_param(cmd_session *s, const char *name);
+/* help NAME for a parameter or series of the loaded description: 1 when it
+ * printed, 0 when NAME is none of them (or no description is loaded). */
+int cmd_drive_help(cmd_session *s, const char *topic);
 /* Whether NAME is a parameter of the loaded description; its name ("paper"
  * when none is loaded). */
 int cmd_drive_knows(const cmd_session *s, const char *name);

@@ -548,19 +548,21 @@ void cmd_help_text(const cmd_def *c, int width, ss_sbuf *out) {
 /* (cmd_args.h) characteristic's reasons and onset's rows in words. */
 void cmd_print_wrapped(FILE *f, const char *text, int col, int indent, int width) {
   const char *p = text;
+  int line_start = col <= indent; /* no word on this line yet (col > indent: after a label) */
   while (*p) {
     while (*p == ' ') p++;
     const char *e = p;
     while (*e && *e != ' ') e++;
     int len = (int)(e - p);
     if (!len) break;
-    if (col > indent && col + 1 + len > width) {
+    if (!line_start && col + 1 + len > width) {
       fprintf(f, "\n%*s", indent, "");
       col = indent;
-    } else if (col > indent) {
+    } else if (!line_start) {
       fputc(' ', f);
       col++;
     }
+    line_start = 0;
     fprintf(f, "%.*s", len, p);
     col += len;
     p = e;

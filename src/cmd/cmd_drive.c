@@ -586,6 +586,51 @@ int cmd_drive_set(cmd_session *s, int argc, char **argv, int *handled) {
   return CMD_OK;
 }
 
+static const char *const kind_word[] = {
+    [SS_DE_INERTIA] = "inertia", [SS_DE_SHAFT] = "shaft", [SS_DE_GEAR] = "gear stage",
+    [SS_DE_CONTACT] = "contact", [SS_DE_MOTOR] = "motor"};
+
+int cmd_drive_help(cmd_session *s, const char *topic) {
+  const struct cmd_drive *dv = s->drv;
+  if (!dv) return 0;
+  const ss_drive *d = &dv->d;
+  for (int i = 0; i < dv->nser; i++)
+    if (dv->ser[i].kind != DS_T && strcmp(dv->ser[i].name, topic) == 0) {
+      fprintf(s->out, "%s [%s]: a series of a run on drive %s (export and plot take it)\n",
+              topic, dv->ser[i].unit[0] ? dv->ser[i].unit : "-", d->name);
+      return 1;
+    }
+  ss_drive_ref r;
+  ss_error e = {0};
+  if (ss_drive_find(d, topic, &r, &e) != SS_OK) return 0;
+  const ss_drive_key *key = ss_drive_ref_key(d, &r);
+  const ss_drive_alias *al = NULL;
+  for (int i = 0; i < d->n_aliases; i++)
+    if (strcmp(d->alias[i].name, topic) == 0) al = &d->alias[i];
+  char v[32], lo[32], hi[32];
+  double x = ss_drive_get(d, topic, &e);
+  ss_sbuf sb = SS_SBUF_INIT;
+  ss_sb_printf(&sb, "%s [%s]: %s", topic, key && key->unit[0] ? key->unit : "-",
+               key ? key->desc : "");
+  if (al) {
+    ss_sb_printf(&sb, "; an alias of drive %s for", d->name);
+    for (int k = 0; k < al->n; k++)
+      ss_sb_printf(&sb, " %s.%s", ss_drive_ref_element(d, &al->ref[k]),
+                   ss_drive_ref_key(d, &al->ref[k])->key);
+  } else if (r.kind >= 0 && r.kind <= SS_DE_MOTOR && kind_word[r.kind]) {
+    ss_sb_printf(&sb, " of %s %s of drive %s", kind_word[r.kind], ss_drive_ref_element(d, &r),
+                 d->name);
+  }
+  if (!e.code) ss_sb_printf(&sb, " (now %s", ss_format_double(x, v, sizeof v));
+  if (key)
+    ss_sb_printf(&sb, "%saccepted %c%s, %s]", e.code ? " (" : "; ", key->min_open ? '(' : '[',
+                 ss_format_double(key->min, lo, sizeof lo), ss_format_double(key->max, hi, sizeof hi));
+  ss_sb_printf(&sb, "%s; set %s VALUE changes it", !e.code || key ? ")" : "", topic);
+  cmd_say(s, 0, "%s", ss_sb_str(&sb));
+  ss_sb_free(&sb);
+  return 1;
+}
+
 int cmd_drive_knows(const cmd_session *s, const char *name) {
   ss_drive_ref r;
   ss_error e = {0};

@@ -207,6 +207,7 @@ static int cmd_help(cmd_session *s, int argc, char **argv) {
   int amb = 0;
   char list[512];
   const cmd_def *c = cmd_find_exact(topic);
+  if (!c && cmd_drive_help(s, topic)) return CMD_OK; /* a description's parameter or series */
   const cmd_setting *st = cmd_setting_find(topic);
   if (!c && !st && !ss_param_find(topic) && !ss_series_find(topic))
     c = cmd_lookup(topic, &amb, list, sizeof list);

@@ -155,4 +155,12 @@ with tempfile.TemporaryDirectory() as d:
     st, out, err = ev(f"drive save {d}/none/x.drive")
     check(st != 0 and "cannot write" in err and "No such file or directory" in err,
           f"drive save to a missing folder: {err}")
+# help NAME on a description: its parameters, aliases and series
+st, out, err = ev("drive load quill; help coupling.c; help M0; help w.wheel1")
+txt = " ".join(out.split())
+check(st == 0 and "coupling.c [Nms/rad]: viscous damping parallel to the spring of shaft coupling "
+      "of drive quill (now 3000; accepted [0, 1e+09])" in txt, f"help coupling.c:\n{out}")
+check("M0 [Nm]: motor torque at the rolling rate; an alias of drive quill for motor.M0 (now 15300"
+      in txt, f"help M0 on quill names the alias:\n{out}")
+check("w.wheel1 [rad/s]: a series of a run on drive quill" in txt, f"help w.wheel1:\n{out}")
 done("drive")

@@ -241,4 +241,31 @@ void ss_jac(const ss_params *p, const int mode[2], const double y[SS_NY],
 double ss_kinetic_energy(const ss_params *p, const double y[SS_NY]);
 double ss_elastic_energy(const ss_params *p, const double y[SS_NY]);
 
+
+/* ---- Derivatives in the parameters (the forward sensitivities of sim.h) ----
+ * For the parameters the equations hold explicitly: M0 Km k1 kr c1 cr I Ip
+ * Ir Q and the law's own (ss_law.params of the law in use, when it has
+ * tau_par); the drive without a controller.  The derivatives others need
+ * (v, r, u move the coordinates themselves) are not given. */
+/* Whether pi is one of them. */
+int ss_rhs_par_known(const ss_params *p, const ss_param_info *pi);
+/* d ydot / d pi of the mechanical states th1 th2 thr z1 z2 zr into df[0..5]
+ * (a stuck wheel's rate row stays 0); SS_EINVAL (df zero) for a parameter
+ * without an analytic derivative. */
+int ss_rhs_par(const ss_params *p, const int mode[2], const double y[SS_NY],
+               const ss_param_info *pi, double df[6]);
+/* d / d pi of the torque that keeps wheel i stuck (ss_needed_torque), of
+ * the static bound r Q tau(0+) and of the law's flat zone width. */
+double ss_needed_torque_par(const ss_params *p, int wheel, const double y[SS_NY],
+                            const ss_param_info *pi);
+double ss_static_bound_par(const ss_params *p, const ss_param_info *pi);
+double ss_law_flat_par(const ss_params *p, const ss_param_info *pi);
+/* The same by the law's parameter index (which >= 0, ss_law.params order;
+ * -1: the load Q): the sliding friction torque r Q tau(r z) in mode, the
+ * bound, the flat zone width. */
+int ss_law_par_index(const ss_params *p, const char *name);
+double ss_friction_sliding_par(const ss_params *p, int mode, double z, int which);
+double ss_bound_par(const ss_params *p, int which);
+double ss_flat_par(const ss_params *p, int which);
+
 #endif

@@ -264,6 +264,46 @@ void ss_integrator_step_info(const ss_integrator *it, ss_step_info *out);
  * SS_EINVAL when the integrator is not variational. */
 int ss_integrator_fundamental(const ss_integrator *it, double *Phi, double *poincare);
 
+/* ---- Forward parameter sensitivities ----------------------------------------
+ *
+ * On a variational integrator, np columns s_k = d x / d p_k of the
+ * mechanical state (nx = 2 n entries each) beside the fundamental matrix:
+ *   Phi' = J Phi,   S' = J S + d f / d p   (f the mode's field),
+ * integrated with the state on the same Radau IIA stages as Phi (so on
+ * CVODE's dense output, with Phi's step splitting), and through every event
+ * h(x, p) = 0 (stick, break-away, arming, reversal) by
+ *   s+ = S s- + (f+ - G f-) (d h / d p) / (grad(h)^T f-)
+ * with S the event's saltation matrix (above), G its reset's Jacobian; the
+ * reset itself does not depend on the parameters (doc/numerics.md, "Forward
+ * parameter sensitivities", derives it and says which terms vanish).  The
+ * parameters: ss_sys_par (system.h), on the paper's drive its table's M0 Km
+ * k1 kr c1 cr I Ip Ir Q and the law's own (tau0 a b c alpha beta delta, or
+ * Polach's); on a description its links' k and c, its motors' M0 and Km,
+ * its contacts' loads and law parameters.  Checked against central
+ * differences of whole runs in tests/sim/test_param_sens.c. */
+#define SS_SENS_MAX 16
+
+/* Starts the np columns for the parameters par at the integrator's current
+ * time with the values S0 (nx x np, row-major; NULL: zero, a start state
+ * that does not depend on p); np = 0 removes them.  SS_EINVAL (nothing
+ * changed) when the integrator is not variational or a parameter has no
+ * analytic derivative (ss_system_par_check names it). */
+int ss_integrator_set_param_sens(ss_integrator *it, int np, const ss_sys_par *par,
+                                 const double *S0, ss_error *err);
+/* The columns now (nx x np, row-major: S[i np + k] = d x_i / d p_k), just
+ * after the last event's jump; when the last advance stopped on a section,
+ * *poincare (may be NULL) receives the derivative of the section state in
+ * the parameters instead, P s - G f- (d h / d p) / (grad(h)^T f-) (the
+ * section's time moves with p): with ss_integrator_fundamental's poincare
+ * the derivatives of the Poincare map in the state and in p.  SS_EINVAL
+ * without sensitivities. */
+int ss_integrator_param_sens(const ss_integrator *it, double *S, double *poincare);
+/* The columns at t inside the last step (from a step observer, as
+ * ss_integrator_dky; an event at the step's end is not yet applied there):
+ * integrated from the step's start to t on the same dense output, so of the
+ * same order as at the steps' ends. */
+int ss_integrator_param_sens_at(const ss_integrator *it, double t, double *S);
+
 /* Transients take the integrator of parameter method: radau (src/sim/sim_radau.c,
  * Radau IIA of order 5, the default since issue 15: 0.41x BDF's steps of the
  * paper case at rtol 1e-8, and more accurate) or bdf (CVODE's BDF under the

@@ -125,4 +125,34 @@ double ss_system_elastic(const ss_system *s, const double *y);
 /* The torque of motor m at y (its converter's share). */
 double ss_system_motor_torque(const ss_system *s, int m, const double *y);
 
+
+/* ---- Derivatives in the parameters (the forward sensitivities of sim.h) ----
+ * A parameter of the equations: on the paper's drive (paper = 1) an entry of
+ * its parameter table (kind SS_SP_TABLE, pi; those ss_rhs_par_known takes);
+ * on a description an element's value by its index in the system: an
+ * elastic link's stiffness or damping (index into link[]), a motor's M0 or
+ * Km (index into motor[]), a contact's load or its law's parameter `sub`
+ * (ss_law.params order) (index into contact[], or -1: every contact's, as an
+ * alias over all of them sets them). */
+enum { SS_SP_TABLE = 0, SS_SP_LINK_K, SS_SP_LINK_C, SS_SP_MOTOR_M0, SS_SP_MOTOR_KM,
+       SS_SP_LOAD, SS_SP_LAW };
+typedef struct ss_sys_par {
+  int kind;  /* SS_SP_* */
+  int index; /* the link, motor or contact (-1: every contact) */
+  int sub;   /* SS_SP_LAW: the law's parameter */
+  const ss_param_info *pi; /* SS_SP_TABLE */
+} ss_sys_par;
+
+/* SS_EINVAL naming the parameter when s gives no analytic derivative in it. */
+int ss_system_par_check(const ss_system *s, const ss_sys_par *q, ss_error *err);
+/* d ydot / d q of the mechanical states (the first 2 n entries of df) in the
+ * contacts' modes; a stuck contact's rate row is 0. */
+void ss_system_rhs_par(const ss_system *s, const int *mode, const double *y,
+                       const ss_sys_par *q, double *df);
+/* d / d q of contact c's needed torque (ss_system_needed), of its static
+ * bound and of its law's flat zone width. */
+double ss_system_needed_par(const ss_system *s, int c, const double *y, const ss_sys_par *q);
+double ss_system_bound_par(const ss_system *s, int c, const ss_sys_par *q);
+double ss_system_flat_par(const ss_system *s, int c, const ss_sys_par *q);
+
 #endif

@@ -2,6 +2,8 @@
  * term kr*u*(u*phi2 - phir), derived from the elastic energy), written in the
  * relative coordinates of model.h, per wheel mode, with the analytic
  * Jacobian. */
+#include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "stickslip/model.h"
@@ -232,4 +234,154 @@ double ss_kinetic_energy(const ss_params *p, const double y[SS_NY]) {
 double ss_elastic_energy(const ss_params *p, const double y[SS_NY]) {
   double d = y[SS_TH1] - y[SS_TH2], e = y[SS_THR] - p->u * y[SS_TH2];
   return 0.5 * (p->k1 * d * d + p->kr * e * e);
+}
+
+/* ---- Derivatives in the parameters (forward sensitivities, sim.h) -------------
+ * d f / d p of the mechanical states (th1 th2 thr z1 z2 zr) for the
+ * parameters the equations hold explicitly; the functions above are not
+ * touched (their numbers stay the paper's, bit for bit). */
+
+enum { PD_M0, PD_KM, PD_K1, PD_KR, PD_C1, PD_CR, PD_I, PD_IP, PD_IR, PD_Q, PD_LAW };
+
+static const char *const pd_names[] = {"M0", "Km", "k1", "kr", "c1", "cr", "I", "Ip", "Ir", "Q"};
+
+/* The index of name in the law's parameter list (ss_law.params), -1 if none. */
+int ss_law_par_index(const ss_params *p, const char *name) {
+  const ss_law *law = ss_law_get(p);
+  if (!law->tau_par || !name || !*name) return -1;
+  const char *s = law->params;
+  size_t len = strlen(name);
+  for (int i = 0; *s; i++) {
+    while (*s == ' ') s++;
+    size_t w = strcspn(s, " ");
+    if (w == len && strncmp(s, name, len) == 0) return i;
+    s += w;
+  }
+  return -1;
+}
+
+/* PD_* or PD_LAW + the law's index of pi; -1: no analytic derivative. */
+static int pd_id(const ss_params *p, const ss_param_info *pi) {
+  if (!pi) return -1;
+  for (int i = 0; i < PD_LAW; i++)
+    if (strcmp(pi->name, pd_names[i]) == 0) return i;
+  int j = ss_law_par_index(p, pi->name);
+  return j >= 0 ? PD_LAW + j : -1;
+}
+
+int ss_rhs_par_known(const ss_params *p, const ss_param_info *pi) { return pd_id(p, pi) >= 0; }
+
+/* The law's derivative in its parameter j at s >= 0 (ss_law.tau_par). */
+static double tau_par_at(const ss_params *p, double s, int j) {
+  double g[16] = {0};
+  ss_law_get(p)->tau_par(p, s, g);
+  return g[j];
+}
+
+static int set_valued_law(const ss_params *p) {
+  return ss_law_flat(p) > 0 || ss_tau_static(p) > 0;
+}
+
+double ss_friction_sliding_par(const ss_params *p, int mode, double z, int which) {
+  double s = p->r * z, rQ = p->r * p->Q;
+  if (which < 0) return ss_friction_sliding(p, mode, z, NULL) / p->Q;
+  if (!ss_law_get(p)->tau_par) return 0;
+  double d;
+  if ((int)p->friction == SS_FRICTION_REGULARISED)
+    d = s == 0 ? 0 : tanh(s / p->eps) * tau_par_at(p, fabs(s), which);
+  else if (!set_valued_law(p))
+    d = s >= 0 ? tau_par_at(p, s, which) : -tau_par_at(p, -s, which);
+  else if (mode == SS_BACKWARD)
+    d = -tau_par_at(p, -s, which);
+  else
+    d = tau_par_at(p, s, which);
+  return rQ * d;
+}
+
+double ss_bound_par(const ss_params *p, int which) {
+  if (which < 0) return p->r * ss_tau_static(p);
+  if (!ss_law_get(p)->tau_par) return 0;
+  return p->r * p->Q * tau_par_at(p, 0, which);
+}
+
+double ss_flat_par(const ss_params *p, int which) {
+  if (which < 0 || !ss_law_get(p)->tau_par) return 0;
+  /* the flat zone's width is a plain function of the law's parameters (the
+   * paper's: b itself): a central difference is exact to rounding */
+  char names[256];
+  snprintf(names, sizeof names, "%s", ss_law_get(p)->params);
+  int i = 0;
+  for (char *save = NULL, *w = strtok_r(names, " ", &save); w; w = strtok_r(NULL, " ", &save), i++) {
+    if (i != which) continue;
+    const ss_param_info *pi = ss_param_find(w);
+    if (!pi) return 0;
+    ss_params q = *p;
+    double *x = (double *)((char *)&q + pi->offset), x0 = *x, h = 1e-6 * (fabs(x0) > 0 ? fabs(x0) : 1);
+    *x = x0 + h;
+    double up = ss_law_flat(&q);
+    *x = x0 - h;
+    double dn = ss_law_flat(&q);
+    return (up - dn) / (2 * h);
+  }
+  return 0;
+}
+
+double ss_needed_torque_par(const ss_params *p, int wheel, const double y[SS_NY],
+                            const ss_param_info *pi) {
+  double d = y[SS_TH1] - y[SS_TH2], dz = y[SS_Z1] - y[SS_Z2];
+  double e = p->u * y[SS_TH2] - y[SS_THR], ez = p->u * y[SS_Z2] - y[SS_ZR];
+  switch (pd_id(p, pi)) {
+  case PD_K1: return wheel == 0 ? -d : d;
+  case PD_C1: return wheel == 0 ? -dz : dz;
+  case PD_KR: return wheel == 0 ? 0 : -p->u * e;
+  case PD_CR: return wheel == 0 ? 0 : -p->u * ez;
+  default: return 0;
+  }
+}
+
+double ss_static_bound_par(const ss_params *p, const ss_param_info *pi) {
+  int id = pd_id(p, pi);
+  if (id == PD_Q) return ss_bound_par(p, -1);
+  return id >= PD_LAW ? ss_bound_par(p, id - PD_LAW) : 0;
+}
+
+double ss_law_flat_par(const ss_params *p, const ss_param_info *pi) {
+  int id = pd_id(p, pi);
+  return id >= PD_LAW ? ss_flat_par(p, id - PD_LAW) : 0;
+}
+
+int ss_rhs_par(const ss_params *p, const int mode[2], const double y[SS_NY],
+               const ss_param_info *pi, double df[6]) {
+  int id = pd_id(p, pi);
+  for (int i = 0; i < 6; i++) df[i] = 0;
+  if (id < 0) return SS_EINVAL;
+  double d = y[SS_TH1] - y[SS_TH2], dz = y[SS_Z1] - y[SS_Z2];
+  double e = p->u * y[SS_TH2] - y[SS_THR], ez = p->u * y[SS_Z2] - y[SS_ZR];
+  /* the generalised forces' derivatives on wheel 1, wheel 2 and the rotor */
+  double F[3] = {0, 0, 0};
+  switch (id) {
+  case PD_M0: F[2] = 1; break;
+  case PD_KM: F[2] = y[SS_ZR]; break;
+  case PD_K1: F[0] = -d, F[1] = d; break;
+  case PD_C1: F[0] = -dz, F[1] = dz; break;
+  case PD_KR: F[1] = -p->u * e, F[2] = e; break;
+  case PD_CR: F[1] = -p->u * ez, F[2] = ez; break;
+  case PD_I: case PD_IP: case PD_IR: { /* z' = F / J: d/dJ = -z' / J */
+    double f[SS_NY];
+    ss_rhs(p, mode, y, f);
+    int b = id - PD_I;
+    const double J[3] = {p->I, p->Ip, p->Ir};
+    df[SS_Z1 + b] = -f[SS_Z1 + b] / J[b];
+    return SS_OK;
+  }
+  default: /* Q and the law's: the sliding wheels' friction */
+    for (int w = 0; w < 2; w++)
+      if (!stuck(p, mode[w]))
+        F[w] = -ss_friction_sliding_par(p, mode[w], y[SS_Z1 + w], id == PD_Q ? -1 : id - PD_LAW);
+    break;
+  }
+  if (!stuck(p, mode[0])) df[SS_Z1] = F[0] / p->I;
+  if (!stuck(p, mode[1])) df[SS_Z2] = F[1] / p->Ip;
+  df[SS_ZR] = F[2] / p->Ir;
+  return SS_OK;
 }

@@ -465,3 +465,129 @@ double ss_system_elastic(const ss_system *s, const double *y) {
     for (int k = 0; k < s->n; k++) e += 0.5 * y[j] * s->K[j * N + k] * y[k];
   return e;
 }
+
+/* ---- Derivatives in the parameters ------------------------------------------- */
+
+static int par_contact(const ss_sys_par *q, int c) {
+  return (q->kind == SS_SP_LOAD || q->kind == SS_SP_LAW) && (q->index < 0 || q->index == c);
+}
+
+int ss_system_par_check(const ss_system *s, const ss_sys_par *q, ss_error *err) {
+  if (s->paper) {
+    if (q->kind != SS_SP_TABLE || !q->pi || !ss_rhs_par_known(&s->contact[0].p, q->pi))
+      return ss_error_set(err, SS_EINVAL, "%s: the equations give no derivative in it "
+                          "(accepted: M0 Km k1 kr c1 cr I Ip Ir Q and the law's %s)",
+                          q->kind == SS_SP_TABLE && q->pi ? q->pi->name : "a description's element",
+                          ss_law_get(&s->contact[0].p)->params);
+    return SS_OK;
+  }
+  switch (q->kind) {
+  case SS_SP_LINK_K:
+  case SS_SP_LINK_C:
+    if (q->index >= 0 && q->index < s->nl) return SS_OK;
+    return ss_error_set(err, SS_EINVAL, "link %d: the system has %d elastic links", q->index,
+                        s->nl);
+  case SS_SP_MOTOR_M0:
+  case SS_SP_MOTOR_KM:
+    if (q->index >= 0 && q->index < s->nm) return SS_OK;
+    return ss_error_set(err, SS_EINVAL, "motor %d: the system has %d motors", q->index, s->nm);
+  case SS_SP_LOAD:
+  case SS_SP_LAW:
+    if (q->index < -1 || q->index >= s->nc)
+      return ss_error_set(err, SS_EINVAL, "contact %d: the system has %d contacts", q->index,
+                          s->nc);
+    for (int c = 0; c < s->nc; c++) {
+      if (!par_contact(q, c) || q->kind == SS_SP_LOAD) continue;
+      const ss_law *law = ss_law_get(&s->contact[c].p);
+      int np = 0;
+      for (const char *w = law->params; *w; w++) np += *w != ' ' && (w == law->params || w[-1] == ' ');
+      if (!law->tau_par || q->sub < 0 || q->sub >= np)
+        return ss_error_set(err, SS_EINVAL, "contact %d: law %s has no parameter %d", c + 1,
+                            law->name, q->sub);
+    }
+    return SS_OK;
+  default:
+    return ss_error_set(err, SS_EINVAL, "parameter kind %d: not a parameter of a description",
+                        q->kind);
+  }
+}
+
+/* The derivative of every generalised force (before 1 / M) in q, into F. */
+static void force_par(const ss_system *s, const int *mode, const double *y, const ss_sys_par *q,
+                      double *F) {
+  int n = s->n;
+  const double *z = y + n;
+  for (int j = 0; j < n; j++) F[j] = 0;
+  switch (q->kind) {
+  case SS_SP_LINK_K:
+  case SS_SP_LINK_C: {
+    const struct ss_sys_link *l = &s->link[q->index];
+    const double *x = q->kind == SS_SP_LINK_K ? y : z;
+    double e = l->ga * x[l->a] - (l->b >= 0 ? l->gb * x[l->b] : 0);
+    F[l->a] -= l->ga * e;
+    if (l->b >= 0) F[l->b] += l->gb * e;
+    break;
+  }
+  case SS_SP_MOTOR_M0:
+  case SS_SP_MOTOR_KM: {
+    const ss_sys_motor *mo = &s->motor[q->index];
+    double dT = q->kind == SS_SP_MOTOR_M0 ? 1 : mo->g * z[mo->dof];
+    if (mo->converter < 0) {
+      F[mo->dof] += mo->g * dT;
+      break;
+    }
+    double share = 1.0 / s->n_in_converter[mo->converter];
+    for (int m = 0; m < s->nm; m++)
+      if (s->motor[m].converter == mo->converter) F[s->motor[m].dof] += s->motor[m].g * share * dT;
+    break;
+  }
+  default:
+    for (int c = 0; c < s->nc; c++) {
+      const ss_sys_contact *sc = &s->contact[c];
+      if (!par_contact(q, c) || is_stuck(s, c, mode[c])) continue;
+      double zeff = ss_system_slip(s, c, y) / sc->p.r;
+      F[sc->dof] -= sc->g * ss_friction_sliding_par(&sc->p, mode[c], zeff,
+                                                    q->kind == SS_SP_LOAD ? -1 : q->sub);
+    }
+  }
+}
+
+void ss_system_rhs_par(const ss_system *s, const int *mode, const double *y,
+                       const ss_sys_par *q, double *df) {
+  if (s->paper) {
+    ss_rhs_par(&s->contact[0].p, mode, y, q->pi, df);
+    return;
+  }
+  int n = s->n;
+  double F[SS_SYS_MAX];
+  force_par(s, mode, y, q, F);
+  for (int j = 0; j < n; j++) {
+    df[j] = 0;
+    int c = s->contact_of[j];
+    df[n + j] = c >= 0 && is_stuck(s, c, mode[c]) ? 0 : F[j] * s->Minv[j];
+  }
+}
+
+double ss_system_needed_par(const ss_system *s, int c, const double *y, const ss_sys_par *q) {
+  if (s->paper) return ss_needed_torque_par(&s->contact[0].p, c, y, q->pi);
+  if (q->kind == SS_SP_LOAD || q->kind == SS_SP_LAW) return 0; /* the friction is not in it */
+  const ss_sys_contact *sc = &s->contact[c];
+  int mode[SS_SYS_NC_MAX] = {0};
+  double F[SS_SYS_MAX];
+  force_par(s, mode, y, q, F);
+  return F[sc->dof] / sc->g;
+}
+
+double ss_system_bound_par(const ss_system *s, int c, const ss_sys_par *q) {
+  const ss_params *p = &s->contact[c].p;
+  if (s->paper) return ss_static_bound_par(p, q->pi);
+  if (!par_contact(q, c)) return 0;
+  return ss_bound_par(p, q->kind == SS_SP_LOAD ? -1 : q->sub);
+}
+
+double ss_system_flat_par(const ss_system *s, int c, const ss_sys_par *q) {
+  const ss_params *p = &s->contact[c].p;
+  if (s->paper) return ss_law_flat_par(p, q->pi);
+  if (!par_contact(q, c) || q->kind != SS_SP_LAW) return 0;
+  return ss_flat_par(p, q->sub);
+}

@@ -651,6 +651,17 @@ struct ss_integrator {
   double *phi;       /* fundamental matrix of the mechanical state (variational) */
   double *work;      /* the variational step's scratch */
   void *ls_mem;      /* the linear solver's arrays */
+  /* Forward parameter sensitivities (ss_integrator_set_param_sens): np
+   * columns d x / d p_k beside Phi, one allocation from sens on. */
+  int np;
+  ss_sys_par spar[SS_SENS_MAX];
+  double *sens;          /* nx x np, row-major */
+  double *sens_poincare; /* projected on the section (have_poincare) */
+  double *sens_prev, *phi_prev; /* at the last variational step's start */
+  double *sens_tmp, *phi_tmp;   /* interpolation inside that step */
+  double *sens_fp;       /* the stages' d f / d p: 3 x nx x np */
+  double *sens_B;        /* the stage system's right-hand sides: 3 nx x (nx + np) */
+  double sens_t0, sens_t1; /* the last variational step */
 };
 
 static int set_roots(ss_integrator *it, ss_error *err) {
@@ -764,6 +775,7 @@ void ss_integrator_free(ss_integrator *it) {
   for (int w = 0; w < NCMAX; w++) free(it->g.t[w]);
   free(it->ls_mem);
   free(it->phi);
+  free(it->sens);
   free(it->sys);
   free(it);
 }
@@ -1080,7 +1092,7 @@ static void root_grad(const ctx *c, int w, int kind, int mode, const double *y, 
  * Returns 1 for a grazing event (S = G then). */
 static int saltation(const ctx *c, int w, int kind, const int *mode_before,
                      const int *mode_after, const double *yb, const double *ya, int reset,
-                     double *S, double *P) {
+                     double *S, double *P, double *jump, double *gfd) {
   const int NX = c->nx, zw = zi(c, w);
   double fm[SS_SYS_NY_MAX], fp[SS_SYS_NY_MAX], g[NXMAX], Gfm[NXMAX];
   ss_system_rhs(c->sys, mode_before, yb, fm);
@@ -1101,6 +1113,10 @@ static int saltation(const ctx *c, int w, int kind, const int *mode_before,
       S[i * NX + j] = (keep ? I : 0) + (fp[i] - Gfm[i]) * q;
       if (P) P[i * NX + j] = keep ? I - fm[i] * q : 0;
     }
+    /* the parameter columns' terms (doc/numerics.md): (f+ - G f-) / den and
+     * G f- / den, which multiply the root's own derivative in p */
+    if (jump) jump[i] = grazing ? 0 : (fp[i] - Gfm[i]) / den;
+    if (gfd) gfd[i] = grazing ? 0 : Gfm[i] / den;
   }
   return grazing;
 }
@@ -1159,12 +1175,21 @@ static double jac_roughness(const ctx *cx, const double *J0, const double *J, co
   return pm > 0 ? h * e / pm : 0;
 }
 
-/* The Jacobian on CVODE's dense output at t. */
-static int jac_at(ss_integrator *it, double t, double *J) {
+/* The Jacobian on CVODE's dense output at t and, when fp is not NULL, the
+ * field's derivatives in the sensitivities' parameters there (nx x np). */
+static int jac_at(ss_integrator *it, double t, double *J, double *fp) {
   if (CVodeGetDky(it->s.mem, t, 0, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
-  double y[SS_SYS_NY_MAX];
+  double y[SS_SYS_NY_MAX] = {0};
   memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * (size_t)it->c.ny);
   ss_system_jac(it->sys, it->c.mode, y, J);
+  if (fp) {
+    const int NX = it->c.nx, NP = it->np;
+    double df[NXMAX];
+    for (int k = 0; k < NP; k++) {
+      ss_system_rhs_par(it->sys, it->c.mode, y, &it->spar[k], df);
+      for (int r = 0; r < NX; r++) fp[r * NP + k] = df[r];
+    }
+  }
   return SS_OK;
 }
 
@@ -1203,20 +1228,28 @@ static const double PHI_S6 = 2.449489742783178098; /* sqrt(6) */
  * compiler's to unroll, as they were before the sizes were data. */
 static inline __attribute__((always_inline)) int phi_stages(const double *J, double h,
                                                            double *phi, double *M, double *B,
-                                                           const int NX, const int D) {
+                                                           const int NX, const int D,
+                                                           double *sens, const double *fp,
+                                                           const int NP) {
   static const double s6 = PHI_S6;
   const double A[3][3] = {{(88 - 7 * s6) / 360, (296 - 169 * s6) / 1800, (-2 + 3 * s6) / 225},
                           {(296 + 169 * s6) / 1800, (88 + 7 * s6) / 360, (-2 - 3 * s6) / 225},
                           {(16 - s6) / 36, (16 + s6) / 36, 1.0 / 9}};
-  const int N = 3 * NX, dd = D * D;
-  /* stage values Z_i = Phi + h sum_j A_ij J_j Z_j:  (I - h (A (x) I) diag(J)) Z = 1 (x) Phi */
+  const int N = 3 * NX, dd = D * D, NC = NX + NP;
+  /* stage values Z_i = Phi + h sum_j A_ij J_j Z_j:  (I - h (A (x) I) diag(J)) Z = 1 (x) Phi;
+   * the parameter columns S' = J S + f_p the same with 1 (x) S + h (A (x) I) f_p */
   for (int i = 0; i < 3; i++)
     for (int r = 0; r < NX; r++) {
       for (int j = 0; j < 3; j++)
         for (int k = 0; k < NX; k++)
           M[(i * NX + r) * N + j * NX + k] =
               (i == j && r == k ? 1 : 0) - h * A[i][j] * J[j * dd + r * D + k];
-      for (int col = 0; col < NX; col++) B[(i * NX + r) * NX + col] = phi[r * NX + col];
+      for (int col = 0; col < NX; col++) B[(i * NX + r) * NC + col] = phi[r * NX + col];
+      for (int k = 0; k < NP; k++) {
+        double acc = 0;
+        for (int j = 0; j < 3; j++) acc += A[i][j] * fp[(j * NX + r) * NP + k];
+        B[(i * NX + r) * NC + NX + k] = sens[r * NP + k] + h * acc;
+      }
     }
   /* Gaussian elimination with partial pivoting, nx right-hand sides */
   for (int k = 0; k < N; k++) {
@@ -1230,64 +1263,191 @@ static inline __attribute__((always_inline)) int phi_stages(const double *J, dou
         M[k * N + j] = M[piv * N + j];
         M[piv * N + j] = t;
       }
-      for (int j = 0; j < NX; j++) {
-        double t = B[k * NX + j];
-        B[k * NX + j] = B[piv * NX + j];
-        B[piv * NX + j] = t;
+      for (int j = 0; j < NC; j++) {
+        double t = B[k * NC + j];
+        B[k * NC + j] = B[piv * NC + j];
+        B[piv * NC + j] = t;
       }
     }
     for (int i = k + 1; i < N; i++) {
       double f = M[i * N + k] / M[k * N + k];
       if (f == 0) continue;
       for (int j = k; j < N; j++) M[i * N + j] -= f * M[k * N + j];
-      for (int j = 0; j < NX; j++) B[i * NX + j] -= f * B[k * NX + j];
+      for (int j = 0; j < NC; j++) B[i * NC + j] -= f * B[k * NC + j];
     }
   }
   for (int k = N - 1; k >= 0; k--)
-    for (int j = 0; j < NX; j++) {
-      double acc = B[k * NX + j];
-      for (int i = k + 1; i < N; i++) acc -= M[k * N + i] * B[i * NX + j];
-      B[k * NX + j] = acc / M[k * N + k];
+    for (int j = 0; j < NC; j++) {
+      double acc = B[k * NC + j];
+      for (int i = k + 1; i < N; i++) acc -= M[k * N + i] * B[i * NC + j];
+      B[k * NC + j] = acc / M[k * N + k];
     }
   /* stiffly accurate: Phi(t1) = Z_3 */
-  for (int r = 0; r < NX; r++)
-    for (int col = 0; col < NX; col++) phi[r * NX + col] = B[(2 * NX + r) * NX + col];
+  for (int r = 0; r < NX; r++) {
+    for (int col = 0; col < NX; col++) phi[r * NX + col] = B[(2 * NX + r) * NC + col];
+    for (int k = 0; k < NP; k++) sens[r * NP + k] = B[(2 * NX + r) * NC + NX + k];
+  }
   return SS_OK;
 }
 
-static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, int *split,
-                     double *J0, int *have_j0) {
+static int radau_phi(ss_integrator *it, double t0, double t1, double *phi, double *sens,
+                     int *split, double *J0, int *have_j0) {
   const double c[3] = PHI_C;
-  const int NX = it->c.nx, N = 3 * NX, D = it->c.dim, dd = D * D;
+  const int NX = it->c.nx, N = 3 * NX, D = it->c.dim, dd = D * D, NP = it->np;
   double h = t1 - t0;
   double *J = work_stage_jac(it);
   for (int i = 0; i < 3; i++)
-    if (jac_at(it, t0 + c[i] * h, J + i * dd)) return SS_ESOLVER;
+    if (jac_at(it, t0 + c[i] * h, J + i * dd, NP ? it->sens_fp + i * NX * NP : NULL))
+      return SS_ESOLVER;
   if (split) {
-    if (!*have_j0 && jac_at(it, t0, J0)) return SS_ESOLVER;
+    if (!*have_j0 && jac_at(it, t0, J0, NULL)) return SS_ESOLVER;
     *have_j0 = 1;
     *split = jac_roughness(&it->c, J0, J, c, phi, h) > PHI_ROUGH * it->p.rtol;
     if (*split) return SS_OK;
   }
   double *M = work_system(it), *B = M + N * N;
-  if (NX == SS_NX && D == SS_NY) return phi_stages(J, h, phi, M, B, SS_NX, SS_NY);
-  return phi_stages(J, h, phi, M, B, NX, D);
+  if (NP) return phi_stages(J, h, phi, M, it->sens_B, NX, D, sens, it->sens_fp, NP);
+  if (NX == SS_NX && D == SS_NY) return phi_stages(J, h, phi, M, B, SS_NX, SS_NY, NULL, NULL, 0);
+  return phi_stages(J, h, phi, M, B, NX, D, NULL, NULL, 0);
 }
 
-/* The variational equation over [t0, t1], halved while rough (above); a
- * left half reuses the Jacobian at t0 that its parent computed. */
+/* The variational equation over [t0, t1] for phi and the parameter columns
+ * sens, halved while rough (above); a left half reuses the Jacobian at t0
+ * that its parent computed. */
 static int phi_piece(ss_integrator *it, double t0, double t1, int depth, double *J0,
-                     int have_j0) {
+                     int have_j0, double *phi, double *sens) {
   int split = 0;
-  int rc = radau_phi(it, t0, t1, it->phi, depth < PHI_SPLIT_DEPTH ? &split : NULL, J0, &have_j0);
+  int rc = radau_phi(it, t0, t1, phi, sens, depth < PHI_SPLIT_DEPTH ? &split : NULL, J0,
+                     &have_j0);
   if (rc || !split) return rc;
   double mid = 0.5 * (t0 + t1), *Jm = work_level_jac(it, depth + 1);
-  if ((rc = phi_piece(it, t0, mid, depth + 1, J0, 1))) return rc;
-  return phi_piece(it, mid, t1, depth + 1, Jm, 0);
+  if ((rc = phi_piece(it, t0, mid, depth + 1, J0, 1, phi, sens))) return rc;
+  return phi_piece(it, mid, t1, depth + 1, Jm, 0, phi, sens);
 }
 
 static int phi_step(ss_integrator *it, double t0, double t1) {
-  return t1 > t0 ? phi_piece(it, t0, t1, 0, work_level_jac(it, 0), 0) : SS_OK;
+  if (!(t1 > t0)) return SS_OK;
+  if (it->np) { /* the step's start, for the sensitivities inside it */
+    const int NX = it->c.nx;
+    memcpy(it->phi_prev, it->phi, sizeof(double) * (size_t)(NX * NX));
+    memcpy(it->sens_prev, it->sens, sizeof(double) * (size_t)(NX * it->np));
+    it->sens_t0 = t0, it->sens_t1 = t1;
+  }
+  return phi_piece(it, t0, t1, 0, work_level_jac(it, 0), 0, it->phi, it->sens);
+}
+
+int ss_integrator_set_param_sens(ss_integrator *it, int np, const ss_sys_par *par,
+                                 const double *S0, ss_error *err) {
+  if (!it->c.var)
+    return ss_error_set(err, SS_EINVAL, "parameter sensitivities need the variational "
+                        "equations (an integrator made with variational = 1)");
+  if (np < 0 || np > SS_SENS_MAX)
+    return ss_error_set(err, SS_EINVAL, "%d sensitivity parameters: accepted 0 to %d", np,
+                        SS_SENS_MAX);
+  for (int k = 0; k < np; k++) {
+    int rc = ss_system_par_check(it->sys, &par[k], err);
+    if (rc) return rc;
+  }
+  const int NX = it->c.nx;
+  free(it->sens);
+  it->sens = NULL;
+  it->np = 0;
+  if (!np) return SS_OK;
+  size_t cols = (size_t)(NX * np), size = 4 * cols + 2 * (size_t)(NX * NX) + 3 * cols +
+                                          3 * (size_t)(NX * (NX + np));
+  double *m = calloc(size, sizeof *m);
+  if (!m) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  it->sens = m;
+  it->sens_poincare = m + cols;
+  it->sens_prev = m + 2 * cols;
+  it->sens_tmp = m + 3 * cols;
+  it->phi_prev = m + 4 * cols;
+  it->phi_tmp = it->phi_prev + NX * NX;
+  it->sens_fp = it->phi_tmp + NX * NX;
+  it->sens_B = it->sens_fp + 3 * cols;
+  it->np = np;
+  memcpy(it->spar, par, sizeof *par * (size_t)np);
+  if (S0) memcpy(it->sens, S0, sizeof(double) * cols);
+  memcpy(it->sens_prev, it->sens, sizeof(double) * cols);
+  memcpy(it->phi_prev, it->phi, sizeof(double) * (size_t)(NX * NX));
+  it->sens_t0 = it->sens_t1 = it->gs.t;
+  return SS_OK;
+}
+
+int ss_integrator_param_sens(const ss_integrator *it, double *S, double *poincare) {
+  if (!it->np) return SS_EINVAL;
+  size_t nn = sizeof(double) * (size_t)(it->c.nx * it->np);
+  if (S) memcpy(S, it->sens, nn);
+  if (poincare) memcpy(poincare, it->have_poincare ? it->sens_poincare : it->sens, nn);
+  return SS_OK;
+}
+
+int ss_integrator_param_sens_at(const ss_integrator *cit, double t, double *S) {
+  ss_integrator *it = (ss_integrator *)cit; /* the interpolation's scratch only */
+  if (!it->np) return SS_EINVAL;
+  const int NX = it->c.nx;
+  size_t nn = sizeof(double) * (size_t)(NX * it->np);
+  if (!(t < it->sens_t1)) {
+    memcpy(S, it->sens, nn);
+    return SS_OK;
+  }
+  if (!(t > it->sens_t0)) {
+    memcpy(S, it->sens_prev, nn);
+    return SS_OK;
+  }
+  /* the step's start integrated to t on the same dense output */
+  memcpy(it->phi_tmp, it->phi_prev, sizeof(double) * (size_t)(NX * NX));
+  memcpy(S, it->sens_prev, nn);
+  return phi_piece(it, it->sens_t0, t, 0, work_level_jac(it, 0), 0, it->phi_tmp, S);
+}
+
+/* The derivative in parameter q of root function kind of wheel w at y. */
+static double root_par(const ctx *c, int w, int kind, const double *y, const ss_sys_par *q) {
+  switch (kind) {
+  case R_BREAK_FWD:
+    return ss_system_needed_par(c->sys, w, y, q) - ss_system_bound_par(c->sys, w, q);
+  case R_BREAK_BWD:
+    return ss_system_needed_par(c->sys, w, y, q) + ss_system_bound_par(c->sys, w, q);
+  case R_ARM:
+  case R_FLAT: return -ss_system_flat_par(c->sys, w, q);
+  case R_RESTICK: return RESTICK_FRACTION * ss_system_flat_par(c->sys, w, q);
+  default: return 0; /* the slip itself, the section's level: no parameter */
+  }
+}
+
+/* m := a m + u v^T, a nx x nx, m nx x np (r scratch nx x np) */
+static void cols_update(const double *a, double *m, double *r, int NX, int NP, const double *u,
+                        const double *v) {
+  for (int i = 0; i < NX; i++)
+    for (int k = 0; k < NP; k++) {
+      double acc = 0;
+      for (int j = 0; j < NX; j++) acc += a[i * NX + j] * m[j * NP + k];
+      r[i * NP + k] = acc + u[i] * v[k];
+    }
+  memcpy(m, r, sizeof(double) * (size_t)(NX * NP));
+}
+
+/* The section's projection of the parameter columns just before the event:
+ * d x_section / d p = P s- - G f- h_p / den (the section time moves with p). */
+static void sens_project(ss_integrator *it, int w, int kind, const double *yb, const double *Pm,
+                         const double *gfd) {
+  const ctx *c = &it->c;
+  double hp[SS_SENS_MAX], mg[NXMAX];
+  for (int k = 0; k < it->np; k++) hp[k] = root_par(c, w, kind, yb, &it->spar[k]);
+  for (int i = 0; i < c->nx; i++) mg[i] = -gfd[i];
+  memcpy(it->sens_poincare, it->sens, sizeof(double) * (size_t)(c->nx * it->np));
+  cols_update(Pm, it->sens_poincare, it->sens_tmp, c->nx, it->np, mg, hp);
+}
+
+/* The parameter columns through an event (doc/numerics.md):
+ *   s+ = S s- + (f+ - G f-) h_p / den   (the reset does not depend on p). */
+static void sens_event(ss_integrator *it, int w, int kind, const double *yb, const double *S,
+                       const double *Pm, const double *jump, const double *gfd) {
+  const ctx *c = &it->c;
+  double hp[SS_SENS_MAX];
+  if (Pm) sens_project(it, w, kind, yb, Pm, gfd);
+  for (int k = 0; k < it->np; k++) hp[k] = root_par(c, w, kind, yb, &it->spar[k]);
+  cols_update(S, it->sens, it->sens_tmp, c->nx, it->np, jump, hp);
 }
 
 /* Handles the roots found at t for wheel w.  Adjusts y (a wheel that sticks
@@ -1330,12 +1490,14 @@ static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, 
     double *S = work_event(it, 0), *Pm = work_event(it, 1), *r = work_event(it, 2);
     double *phi = it->phi;
     memcpy(ya, y, sizeof(double) * (size_t)c->ny);
-    saltation(c, w, kind, mode_before, c->mode, yb, ya, reset, S, is_sec ? Pm : NULL);
+    double jump[NXMAX], gfd[NXMAX];
+    saltation(c, w, kind, mode_before, c->mode, yb, ya, reset, S, is_sec ? Pm : NULL, jump, gfd);
     if (is_sec) { /* the section map's derivative: P Phi_pre */
       memcpy(it->poincare, phi, sizeof(double) * (size_t)(c->nx * c->nx));
       left_multiply(Pm, it->poincare, r, c->nx);
       it->have_poincare = 1;
     }
+    if (it->np) sens_event(it, w, kind, yb, S, is_sec ? Pm : NULL, jump, gfd);
     left_multiply(S, phi, r, c->nx);
   }
   if (is_sec) *hit = 1;
@@ -1356,10 +1518,12 @@ static void level_section(ss_integrator *it, const double *y) {
   double *S = work_event(it, 0), *Pm = work_event(it, 1), *r = work_event(it, 2);
   double yy[SS_SYS_NY_MAX] = {0};
   memcpy(yy, y, sizeof(double) * (size_t)c->ny);
-  saltation(c, c->sec->wheel, R_SECTION, c->mode, c->mode, yy, yy, 0, S, Pm);
+  double jump[NXMAX], gfd[NXMAX];
+  saltation(c, c->sec->wheel, R_SECTION, c->mode, c->mode, yy, yy, 0, S, Pm, jump, gfd);
   memcpy(it->poincare, it->phi, sizeof(double) * (size_t)(c->nx * c->nx));
   left_multiply(Pm, it->poincare, r, c->nx);
   it->have_poincare = 1;
+  if (it->np) sens_project(it, c->sec->wheel, R_SECTION, yy, Pm, gfd);
 }
 
 static void refresh_stats(ss_integrator *it) {

@@ -27,3 +27,10 @@ test('drives', executable('test_drives', 'test_drives.c', dependencies : sim_dep
                           include_directories : test_inc),
      args : [meson.project_source_root() / 'share' / 'drives'], suite : 'sim', env : test_env,
      timeout : 300)
+
+# Forward parameter sensitivities through the stick/slip events against
+# central differences of whole runs (issue 29).
+test('param_sens', executable('test_param_sens', 'test_param_sens.c', dependencies : sim_dep,
+                              include_directories : test_inc),
+     args : [meson.project_source_root() / 'share' / 'drives'], suite : 'sim', env : test_env,
+     timeout : 300)

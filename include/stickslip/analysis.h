@@ -3,7 +3,7 @@
  * their linear stability, limit cycles of transients, parameter sweeps and
  * stability maps (threaded), and a rainflow / Miner fatigue estimate of the
  * axle torque.  This umbrella includes the layer's headers by topic:
- * steady.h, orbit.h, branch.h, sweep.h, fatigue.h, claims.h, fit.h (and
+ * steady.h, orbit.h, branch.h, sweep.h, fatigue.h, claims.h, fit.h, bif2.h (and
  * attractor.h, basins and attractors, is included on its own).
  *
  * Units are SI throughout (N, m, s, rad, Nm, Hz).  Nothing here prints: every
@@ -21,5 +21,6 @@
 #include "stickslip/fatigue.h"
 #include "stickslip/claims.h"
 #include "stickslip/fit.h"
+#include "stickslip/bif2.h"
 
 #endif

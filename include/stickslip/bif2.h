@@ -1,0 +1,174 @@
+/* stickslip analysis layer, bifurcations of the stick-slip cycles continued in two parameters:
+ * folds of cycles (LPC), Neimark-Sacker points (NS) and period doublings (PD) as curves, on
+ * the section map of the shooting (orbit.h) with its saltation multipliers.
+ *
+ * Units are SI throughout.  Nothing here prints: every function returns an SS_* status and
+ * fills an ss_error; results are plain data.  stickslip/analysis.h includes this header. */
+#ifndef STICKSLIP_BIF2_H
+#define STICKSLIP_BIF2_H
+
+#include <signal.h>
+#include <stddef.h>
+
+#include "stickslip/branch.h"
+
+/* ---- 3e. The section map and its derivatives ----------------------------------------------
+ * P(x; p1, p2): from a state x on the section (the free reduced coordinates of orbit.h: the
+ * twists and rates but for the section wheel's rate and the rates of wheels stuck there) k
+ * returns later.  A = dP/dx from the variational equations with a saltation matrix at every
+ * event (the projected section map, no trivial multiplier); dP/dp by central differences of
+ * the shooting (the parameter seam: one internal function, ana_bif2.c's map_dparam, so that
+ * parameter sensitivities of the sim layer can replace it); dA/dp and dA/dx (second
+ * derivatives) by differences of A. */
+typedef struct ss_cmap {
+  int n;                        /* free coordinates */
+  int idx[SS_ORBIT_NRED];       /* which reduced coordinates they are */
+  double x1[SS_ORBIT_NRED];     /* P(x): the free coordinates after k returns */
+  double A[SS_ORBIT_NRED * SS_ORBIT_NRED]; /* dP/dx, n x n row-major */
+  double dP[2][SS_ORBIT_NRED];  /* dP/dp1, dP/dp2 (when asked) */
+  double period;                /* s */
+  int nstick[2], nevents;       /* the event sequence of the pass (arming left out) */
+  double z1_lo, z1_hi;          /* rad/s, z1's range over the pass (at the steps' ends) */
+  int same_modes;               /* the return arrives in the section state's modes */
+} ss_cmap;
+
+/* Evaluates the map of the k-return orbit through s0 (a state on sec) for the parameters p
+ * with p1, p2 (NULL: not varied) at x (n free coordinates in the order of out->idx; NULL:
+ * s0's own); dparam: also dP/dp1 and dP/dp2 (central differences, relative step 1e-6 of
+ * max(|p|, 1)).  SS_ENOTFOUND when no return within the orbit options' t_return_max. */
+int ss_cmap_eval(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
+                 const ss_sim_state *s0, const ss_section *sec, int k, const double *x,
+                 int dparam, ss_cmap *out, ss_error *err);
+
+/* ---- 3f. Curves of cycle bifurcations ---------------------------------------------------------
+ * Defining systems on the section map, in the unknowns (x, p1, p2), by Newton with a
+ * pseudo-arclength condition (scaled coordinates: x by the coordinates' ranges on the start
+ * cycle, p1 and p2 by the curve's ranges):
+ *   LPC:  P(x) - x = 0,  g = 0 for the bordered system [[A - I, b], [c^T, 0]] [v; g] = [0; 1]
+ *         (b, c the left and right null vectors of A - I at the last point);
+ *   PD:   the same with A + I;
+ *   NS:   P(x) - x = 0,  |mu|^2 - 1 = 0 for the complex pair mu = e^(+-i theta) of A followed
+ *         from point to point (theta, the angle, reported).
+ * The Jacobian's x columns of the multiplier condition are differences of A (second
+ * derivatives of P by differences of the monodromy), its parameter columns differences of A
+ * at p +- h; computed at a point's first corrector iteration and reused (a chord) for the
+ * others.  The event sequence may change along a curve (a stick phase appearing: the map is
+ * continuous there and the curve goes on); the wheels' modes on the section may not (the
+ * curve ends, saying so). */
+enum { SS_C2C_LPC = 1, SS_C2C_NS = 2, SS_C2C_PD = 3 };
+
+/* Codimension-two points (and other points) named along a curve. */
+enum {
+  SS_C2S_R1 = 1,      /* 1:1 resonance: the NS pair meets at +1 (the NS curve ends on an LPC
+                         curve) */
+  SS_C2S_R2 = 2,      /* 1:2 resonance: the NS pair meets at -1 (ends on a PD curve) */
+  SS_C2S_R3 = 3,      /* 1:3 resonance: theta = 2 pi / 3 */
+  SS_C2S_R4 = 4,      /* 1:4 resonance: theta = pi / 2 */
+  SS_C2S_LPNS = 5,    /* fold-Neimark-Sacker: a complex pair of the other multipliers on the
+                         unit circle (an LPC curve meets an NS curve) */
+  SS_C2S_LPPD = 6,    /* fold-flip: another multiplier at -1 */
+  SS_C2S_CUSP = 7,    /* another real multiplier at +1 (cusp of cycles, or R1 on LPC) */
+  SS_C2S_NSNS = 8,    /* double NS, or NS with another complex pair */
+  SS_C2S_HOPF = 9,    /* the cycle shrinks to the steady state: the curve meets the Hopf
+                         curve (a generalised Hopf point for LPC) */
+  SS_C2S_EVENTS = 10  /* the event sequence changes (a stick phase appears or vanishes) */
+};
+
+enum {
+  SS_C2E_LIMIT2 = 0,  /* p2 reached the end of its range (the point solved there) */
+  SS_C2E_LIMIT1 = 1,  /* p1 left its range */
+  SS_C2E_STEP = 2,    /* the corrector failed at the smallest step */
+  SS_C2E_POINTS = 3,  /* the point limit */
+  SS_C2E_MODES = 4,   /* the wheels' modes on the section change */
+  SS_C2E_REAL = 5,    /* NS: the pair turned real (a 1:1 or 1:2 point, named) */
+  SS_C2E_SMALL = 6,   /* the cycle shrank to the steady state (meets the Hopf curve) */
+  SS_C2E_STOP = 7     /* stopped (Ctrl-C) */
+};
+
+typedef struct ss_c2c_point {
+  double x1, x2;          /* p1, p2 */
+  double period;          /* s */
+  double mu_re, mu_im;    /* the critical multiplier (LPC +1, PD -1, NS e^(i theta), Im > 0) */
+  double theta;           /* rad, NS: the pair's angle; LPC 0, PD pi */
+  double g;               /* the multiplier condition's residual there */
+  double z1_lo, z1_hi;    /* rad/s, range of z1 = w1 - v/r on the cycle */
+  int nstick[2], nevents; /* the event sequence of one period */
+  int nmult;              /* the free coordinates' multipliers (of A), by modulus */
+  double mult_re[SS_ORBIT_NRED], mult_im[SS_ORBIT_NRED];
+  int n_out;              /* multipliers outside the unit circle, the critical ones left out */
+  ss_sim_state x0;        /* the state on the section */
+} ss_c2c_point;
+
+typedef struct ss_c2c_special {
+  int kind;               /* SS_C2S_* */
+  size_t point;           /* between points point-1 and point (of the curve as stored) */
+  double x1, x2;          /* located (by the secant rule on the two points' test values) */
+  char what[200];
+} ss_c2c_special;
+
+#define SS_C2C_MAX_SPECIAL 32
+
+typedef struct ss_c2c_curve {
+  int kind;               /* SS_C2C_* */
+  const ss_param_info *p1, *p2;
+  ss_section section;
+  int k;
+  size_t n;
+  ss_c2c_point *pt;       /* owned; ordered by increasing p2 at the ends */
+  int start;              /* index of the start point */
+  int nspecial;
+  ss_c2c_special special[SS_C2C_MAX_SPECIAL];
+  int end[2];             /* SS_C2E_* at pt[0] and pt[n-1] */
+  char end_what[2][200];
+  int newton_iters, passes; /* corrector iterations and section-map passes in all */
+  ss_stats st;
+} ss_c2c_curve;
+
+typedef struct ss_c2c_opts {
+  double from1, to1;      /* p1's range (NaN: its table range) */
+  double from2, to2;      /* p2's range (both needed) */
+  double ds, ds_min, ds_max; /* arclength steps in the scaled coordinates (0.02, 1e-4, 0.04) */
+  int max_points;         /* both directions together (200) */
+  double tol;             /* the fixed point: every scaled residual below (1e-6) */
+  double gtol;            /* the multiplier condition (1e-6) */
+  int max_iter;           /* corrector iterations a point (6) */
+  double start_shift;     /* the start's p1 may move at most this (relative to |p1|) from the
+                             located point given (1e-3): else it is refused */
+  double amp_min;         /* rad/s: a z1 range below ends the curve (SS_C2E_SMALL) (1e-4) */
+  int threads;            /* the Jacobian's passes on this many threads (2; 1: none) */
+  const volatile sig_atomic_t *stop;
+  ss_progress_fn progress; /* points done of max_points, calling thread (NULL) */
+  void *user;
+} ss_c2c_opts;
+
+void ss_c2c_opts_default(ss_c2c_opts *o);
+
+/* The curve of kind through the located special point of a one-parameter branch: s0 a cycle
+ * state on sec (a branch point next to it) at the parameters p, p1's value x1 the located
+ * value (the branch's special point), p2 p's value.  First the defining system at fixed p2
+ * from there (Newton in x and p1): refused with SS_ENOTFOUND ("not a ...") when it does not
+ * converge, when p1 moves by more than start_shift, or when the multiplier condition is met
+ * by no multiplier of that kind (a start that is not such a bifurcation).  Then continued
+ * both ways.  Free with ss_c2c_free always. */
+int ss_c2c_continue(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
+                    int kind, const ss_sim_state *s0, const ss_section *sec, int k, double x1,
+                    const ss_c2c_opts *o, ss_c2c_curve *out, ss_error *err);
+void ss_c2c_free(ss_c2c_curve *c);
+
+/* The p1 of curve c at p2 = x2 (the point solved on the curve at that p2 from the
+ * bracketing points, Newton in x and p1; the one nearest near1 when several); SS_ENOTFOUND
+ * when the curve does not reach x2.  *at (may be NULL) receives the point. */
+int ss_c2c_at(const ss_params *p, const ss_c2c_curve *c, double x2, double near1,
+              const ss_c2c_opts *o, double *x1, ss_c2c_point *at, ss_error *err);
+
+/* "LPC", "NS", "PD"; the special point's short name ("R1", "R2", "R3", "R4", "LPNS", "LPPD",
+ * "CP", "NSNS", "GH", "EV"); the end's words. */
+const char *ss_c2c_kind_name(int kind);
+const char *ss_c2c_special_name(int kind);
+const char *ss_c2c_end_name(int end);
+
+/* The cycle branch's special point that starts a curve of kind: SS_CP_FOLD for LPC, SS_CP_NS
+ * for NS, SS_CP_PD for PD. */
+int ss_c2c_branch_kind(int kind);
+
+#endif

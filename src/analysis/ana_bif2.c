@@ -1044,6 +1044,7 @@ int ss_c2c_at(const ss_params *p, const ss_c2c_curve *cv, double x2, double near
   o.from2 = o.to2 = NAN;
   int found = 0;
   double best = NAN;
+  ss_error last = {0, "no segment brackets it"};
   for (size_t i = 0; i + 1 < cv->n; i++) {
     const ss_c2c_point *a = &cv->pt[i], *b = &cv->pt[i + 1];
     if ((a->x2 - x2) * (b->x2 - x2) > 0 || a->x2 == b->x2) continue;
@@ -1056,11 +1057,13 @@ int ss_c2c_at(const ss_params *p, const ss_c2c_curve *cv, double x2, double near
     c2c c;
     ss_error e;
     if (c2c_init(&c, &q, cv->p1, cv->p2, cv->kind, &s, &cv->section, cv->k, &o, &e)) continue;
-    c.p = p;
     double v[NM], A[NR * NR], J[(NR + 1) * NM];
     pass_out ps;
     o.start_shift = fmax(1e-2, fabs(b->x1 - a->x1) / fmax(fabs(g1), 1));
-    if (c2c_start(&c, g1, v, A, &ps, J, &e)) continue;
+    if (c2c_start(&c, g1, v, A, &ps, J, &e)) {
+      last = e;
+      continue;
+    }
     double xv = v[c.n] * c.sp[0];
     if (!found || fabs(xv - near1) < fabs(best - near1)) {
       best = xv, found = 1;
@@ -1068,8 +1071,8 @@ int ss_c2c_at(const ss_params *p, const ss_c2c_curve *cv, double x2, double near
     }
   }
   if (!found)
-    return ss_error_set(err, SS_ENOTFOUND, "the %s curve has no point at %s = %g",
-                        ss_c2c_kind_name(cv->kind), cv->p2->name, x2);
+    return ss_error_set(err, SS_ENOTFOUND, "the %s curve has no point at %s = %g (%s)",
+                        ss_c2c_kind_name(cv->kind), cv->p2->name, x2, last.msg);
   *x1 = best;
   return SS_OK;
 }

@@ -24,6 +24,12 @@ test('analysis_onset',
                 include_directories : test_inc),
      suite : 'analysis', env : test_env, timeout : 240)
 
+# Curves of cycle bifurcations in (M0, Km) against branches at fixed Km (continuations: longer)
+test('analysis_bif2',
+     executable('test_analysis_bif2', 'test_bif2.c', dependencies : analysis_dep,
+                include_directories : test_inc),
+     suite : 'analysis', env : test_env, timeout : 300)
+
 # Benchmark (not a test): times sweeps on 1 and 2 threads.
 bench_sweep = executable('bench_sweep', 'bench_sweep.c', dependencies : analysis_dep)
 

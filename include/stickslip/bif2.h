@@ -34,8 +34,8 @@ typedef struct ss_cmap {
 
 /* Evaluates the map of the k-return orbit through s0 (a state on sec) for the parameters p
  * with p1, p2 (NULL: not varied) at x (n free coordinates in the order of out->idx; NULL:
- * s0's own); dparam: also dP/dp1 and dP/dp2 (central differences, relative step 1e-6 of
- * max(|p|, 1)).  SS_ENOTFOUND when no return within the orbit options' t_return_max. */
+ * s0's own); dparam: also dP/dp1 and dP/dp2 (central differences, relative step 1e-4 of
+ * max(|p|, 1e-3 of its scale)).  SS_ENOTFOUND when no return within the orbit options' t_return_max. */
 int ss_cmap_eval(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
                  const ss_sim_state *s0, const ss_section *sec, int k, const double *x,
                  int dparam, ss_cmap *out, ss_error *err);
@@ -60,14 +60,14 @@ enum { SS_C2C_LPC = 1, SS_C2C_NS = 2, SS_C2C_PD = 3 };
 /* Codimension-two points (and other points) named along a curve. */
 enum {
   SS_C2S_R1 = 1,      /* 1:1 resonance: the NS pair meets at +1 (the NS curve ends on an LPC
-                         curve) */
+                         curve); on an LPC curve, a second multiplier at +1 there */
   SS_C2S_R2 = 2,      /* 1:2 resonance: the NS pair meets at -1 (ends on a PD curve) */
   SS_C2S_R3 = 3,      /* 1:3 resonance: theta = 2 pi / 3 */
   SS_C2S_R4 = 4,      /* 1:4 resonance: theta = pi / 2 */
   SS_C2S_LPNS = 5,    /* fold-Neimark-Sacker: a complex pair of the other multipliers on the
                          unit circle (an LPC curve meets an NS curve) */
   SS_C2S_LPPD = 6,    /* fold-flip: another multiplier at -1 */
-  SS_C2S_CUSP = 7,    /* another real multiplier at +1 (cusp of cycles, or R1 on LPC) */
+  SS_C2S_CUSP = 7,    /* PD curve: another multiplier at -1 */
   SS_C2S_NSNS = 8,    /* double NS, or NS with another complex pair */
   SS_C2S_HOPF = 9,    /* the cycle shrinks to the steady state: the curve meets the Hopf
                          curve (a generalised Hopf point for LPC) */

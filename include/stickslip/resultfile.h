@@ -180,6 +180,15 @@ typedef struct ss_fmt_onset {
 } ss_fmt_onset;
 int ss_fmt_write_onset(FILE *f, int fmt, const ss_fmt_onset *x);
 
+/* ---- branch lpc|ns|pd (io_fmt_c2c.c) --------------------------------------------------
+ * CSV: one row per point of the curve: PARAM2 [u2], PARAM1 [u1], period [s], mu_re, mu_im (the
+ * critical multiplier), theta [rad] (its angle), condition (the multiplier condition's residual),
+ * z1_min, z1_max [rad/s], sticks1, sticks2 (stick entries a period), events, unstable
+ * (multipliers outside the unit circle besides the critical ones), start (1 on the start).
+ * JSON: kind, p1, unit1, p2, unit2, start, ends, ends_why, points (with their multipliers
+ * [re, im]), special (kind, point, x1, x2, what). */
+int ss_fmt_write_c2c(FILE *f, int fmt, const ss_c2c_curve *c);
+
 /* ---- attractors: basin and sweep ... follow (io_fmt_basin.c) --------------------------
  * An attractor's CSV columns: attractor, period [s], freq [Hz],
  * w1_min [rad/s], w1_max [rad/s], Mshaft_min [Nm], Mshaft_max [Nm], mu_max,

@@ -6,6 +6,7 @@
 #include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -758,7 +759,6 @@ static int walk(c2c *c, const double *v0, const double *t0, const double *A0, in
 static void add_sp(ss_c2c_curve *cv, int kind, size_t i, double f, const char *fmt, ...)
     __attribute__((format(printf, 5, 6)));
 
-#include <stdarg.h>
 static void add_sp(ss_c2c_curve *cv, int kind, size_t i, double f, const char *fmt, ...) {
   if (cv->nspecial >= SS_C2C_MAX_SPECIAL) return;
   ss_c2c_special *s = &cv->special[cv->nspecial++];
@@ -797,7 +797,9 @@ static void specials(ss_c2c_curve *cv) {
       double rb = j >= 0 ? hypot(b->mult_re[j], b->mult_im[j]) - 1 : NAN;
       double f = ra / (ra - rb);
       int cplx = j >= 0 && fabs(b->mult_im[j]) > 1e-9, neg = j >= 0 && b->mult_re[j] < 0;
-      int kind = cv->kind == SS_C2C_LPC  ? (cplx ? SS_C2S_LPNS : neg ? SS_C2S_LPPD : SS_C2S_CUSP)
+      /* on an LPC curve a second multiplier at +1 is a 1:1 resonance (a Jordan block at +1:
+       * where an NS curve ends on it) */
+      int kind = cv->kind == SS_C2C_LPC  ? (cplx ? SS_C2S_LPNS : neg ? SS_C2S_LPPD : SS_C2S_R1)
                  : cv->kind == SS_C2C_NS ? (cplx ? SS_C2S_NSNS : neg ? SS_C2S_R2 : SS_C2S_LPNS)
                                          : (cplx ? SS_C2S_NSNS : neg ? SS_C2S_CUSP : SS_C2S_LPPD);
       const char *w = cplx ? "a complex pair" : neg ? "a real multiplier at -1" : "a real multiplier at +1";

@@ -513,6 +513,9 @@ const char *cmd_build_id(void);
 void cmd_version_print(FILE *f, const char *extra);
 /* branch cycle PARAM TO ...: argv[first] is PARAM (src/cmd/cmd_branch_cycle.c). */
 int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first);
+/* branch lpc|ns|pd PARAM1 PARAM2 FROM2 TO2 ...: argv[first] is PARAM1, kind SS_C2C_*
+ * (src/cmd/cmd_branch_bif2.c). */
+int cmd_branch_c2c(cmd_session *s, int argc, char **argv, int first, int kind);
 /* branch onset PARAM1 PARAM2 FROM2 TO2 N2 ... (src/cmd/cmd_branch_onset.c). */
 int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first);
 /* sweep PARAM FROM TO N follow ... (src/cmd/cmd_basin.c). */

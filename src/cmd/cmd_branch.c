@@ -164,7 +164,8 @@ static int run_steady(cmd_session *s, int argc, char **argv) {
 
 static int cmd_branch(cmd_session *s, int argc, char **argv) {
   if (argc < 2)
-    return cmd_fail(s, -1, "missing sub-command; accepted steady, hopf, cycle, onset; usage: %s",
+    return cmd_fail(s, -1, "missing sub-command; accepted steady, hopf, cycle, lpc, ns, pd, onset; "
+                           "usage: %s",
                     s->cur_cmd->usage);
   ss_error e;
   if (ss_params_need_plain(&s->p, "branches", &e)) return cmd_fail(s, -1, "%s", e.msg);
@@ -172,10 +173,14 @@ static int cmd_branch(cmd_session *s, int argc, char **argv) {
   if (strcmp(argv[1], "hopf") == 0) return cmd_branch_hopf(s, argc, argv);
   if (strcmp(argv[1], "cycle") == 0) return cmd_branch_cycle(s, argc, argv, 2);
   if (strcmp(argv[1], "onset") == 0) return cmd_branch_onset(s, argc, argv, 2);
-  return cmd_fail(s, 1, "unknown sub-command '%s'; accepted steady, hopf, cycle, onset", argv[1]);
+  if (strcmp(argv[1], "lpc") == 0) return cmd_branch_c2c(s, argc, argv, 2, SS_C2C_LPC);
+  if (strcmp(argv[1], "ns") == 0) return cmd_branch_c2c(s, argc, argv, 2, SS_C2C_NS);
+  if (strcmp(argv[1], "pd") == 0) return cmd_branch_c2c(s, argc, argv, 2, SS_C2C_PD);
+  return cmd_fail(s, 1, "unknown sub-command '%s'; accepted steady, hopf, cycle, lpc, ns, pd, onset",
+                  argv[1]);
 }
 
-static const char *const branch_subs[] = {"steady", "hopf", "cycle", "onset", NULL};
+static const char *const branch_subs[] = {"steady", "hopf", "cycle", "lpc", "ns", "pd", "onset", NULL};
 /* The sub-commands' options: their parsers (cmd_branch_*.c), completion,
  * help and the reference. */
 static const cmd_opt steady_opts[] = {
@@ -204,9 +209,29 @@ static const cmd_opt onset_opts[] = {
                "value)"),
     CMD_OPT_TO(".csv: every row; .json: everything, with the points of the continued curves"),
     CMD_OPT_END};
+static const cmd_opt c2c_opts[] = {
+    {"from", "text", NULL, "NAME",
+     "the branch of cycles to start on: the one kept under NAME (branch cycle ... as NAME; "
+     "default: the last one)", NULL, 0, 0, 0},
+    {"at", "whole", NULL, "K", "start at the branch's special point K, as branch cycle lists them "
+     "(default: its first of the curve's kind)", NULL, CMD_IN(1, SS_BRANCH_MAX_SPECIAL)},
+    {"point", "whole", NULL, "N", "start at point N of the branch (1 the first): refused unless "
+     "it is next to such a bifurcation", NULL, CMD_IN(1, 100000)},
+    CMD_OPT_IN("PARAM1's range (default: its table's range)"),
+    {"points", "whole", NULL, "N", "the most points of the curve, both ways together (default "
+     "200)", NULL, CMD_IN(3, 10000)},
+    {"step", "number", NULL, "DS", "the largest step, in the scaled arclength (PARAM2 by TO2 - "
+     "FROM2; default 0.04)", NULL, 0, 0, 0},
+    {"as", "text", NULL, "NAME", "keeps the curve under NAME until drop NAME", NULL, 0, 0, 0},
+    CMD_OPT_TO(".csv: every point of the curve; .json: everything, with the multipliers and the "
+               "points named along it"),
+    CMD_OPT_END};
 static const cmd_syntax branch_syntax[] = {{"steady", "bparam num num", NULL, steady_opts},
                                            {"hopf", "bparam bparam num num num", NULL, hopf_opts},
                                            {"cycle", "param num", NULL, cycle_opts},
+                                           {"lpc", "bparam bparam num num", NULL, c2c_opts},
+                                           {"ns", "bparam bparam num num", NULL, c2c_opts},
+                                           {"pd", "bparam bparam num num", NULL, c2c_opts},
                                            {"onset", "bparam bparam num num num", NULL, onset_opts},
                                            {NULL, NULL, NULL, NULL}};
 
@@ -215,6 +240,9 @@ static const cmd_def cmds[] = {
      "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
      "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [points N] [as NAME] "
      "[to FILE] | "
+     "branch lpc PARAM1 PARAM2 FROM2 TO2 [from NAME] [at K | point N] [in FROM1 TO1] "
+     "[points N] [step DS] [as NAME] [to FILE] | branch ns PARAM1 PARAM2 FROM2 TO2 [the same] | "
+     "branch pd PARAM1 PARAM2 FROM2 TO2 [the same] | "
      "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]  (FILE: .csv or .json)",
      "continuation: steady states (folds, Hopf points) in one or two parameters, cycles, "
      "the onset of stick-slip",
@@ -254,6 +282,19 @@ static const cmd_def cmds[] = {
      "last steady branch in the same parameter.  Ctrl-C stops it, keeping what is\n"
      "done.\n"
      "\n"
+     "branch lpc|ns|pd PARAM1 PARAM2 FROM2 TO2 continues a fold of cycles (lpc), a\n"
+     "Neimark-Sacker point (ns) or a period doubling (pd) of the last branch of cycles\n"
+     "(in PARAM1) in the two parameters, over PARAM2 from FROM2 to TO2, as a curve:\n"
+     "Newton with pseudo-arclength on the section map, the fixed point and the\n"
+     "multiplier condition (+1 or -1 of a bordered system, a complex pair on the unit\n"
+     "circle with its angle).  Each point: PARAM2, PARAM1, the period, the critical\n"
+     "multiplier, the stick entries.  Named along it: a 1:1 resonance where a\n"
+     "Neimark-Sacker curve ends on a fold curve (R1), 1:2 (R2), 1:3, 1:4, a fold with\n"
+     "another multiplier on the unit circle (LPNS, LPPD), where the cycle shrinks onto\n"
+     "the steady state's Hopf curve (GH), and where the event sequence changes (EV: the\n"
+     "curve goes on).  A start that is no such bifurcation is refused.  plot map draws\n"
+     "the curves.\n"
+     "\n"
      "branch onset PARAM1 PARAM2 FROM2 TO2 N2 gives the onset of stick-slip in PARAM1\n"
      "(M0) as curves over N2 values of PARAM2 (Km): on each, the Hopf point of the\n"
      "steady state and its criticality, and the branch of cycles born there,\n"
@@ -270,6 +311,7 @@ static const cmd_def cmds[] = {
      "  branch hopf M0 Km -20000 -5000 4\n"
      "  set Km -5000; branch steady M0 13000 15000 to branch.csv\n"
      "  set M0 17000; limitcycle; branch cycle M0 14500\n"
+     "  set M0 15100; branch cycle M0 16000 from hopf; branch ns M0 Km -14000 -4000\n"
      "  branch onset M0 Km -10000 -9500 2 to onset.csv\n",
      cmd_branch, branch_subs, CMD_ARG_NONE, branch_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};

@@ -104,7 +104,7 @@ typedef struct cmd_result {
   X(cmd_kind_run) X(cmd_kind_char) X(cmd_kind_eq) X(cmd_kind_cycle) X(cmd_kind_sweep)                  \
   X(cmd_kind_follow) X(cmd_kind_basin) X(cmd_kind_fatigue) X(cmd_kind_control)         \
   X(cmd_kind_branch_cycle) X(cmd_kind_branch_steady) X(cmd_kind_branch_hopf)           \
-  X(cmd_kind_branch_onset) X(cmd_kind_fit)
+  X(cmd_kind_branch_onset) X(cmd_kind_branch_c2c) X(cmd_kind_fit)
 #define CMD_RESULT_DECLARE(k) extern const cmd_result_kind k;
 CMD_RESULT_KINDS(CMD_RESULT_DECLARE)
 #undef CMD_RESULT_DECLARE
@@ -198,6 +198,14 @@ typedef struct cmd_res_branch_hopf {
   ss_params p;
   ss_bif2 b;                     /* owned */
 } cmd_res_branch_hopf;
+
+/* branch lpc|ns|pd (cmd_branch_bif2.c): a curve of cycle bifurcations in two
+ * parameters, kept side by side under its kind's name (LPC, NS, PD) */
+typedef struct cmd_res_branch_c2c {
+  ss_params p;                   /* the parameters of the branch it started on */
+  char from[96];                 /* the branch and its point: "NS at M0 = 14918.97" */
+  ss_c2c_curve c;                /* owned */
+} cmd_res_branch_c2c;
 
 typedef struct cmd_res_branch_onset {
   ss_params p;

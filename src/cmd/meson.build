@@ -5,7 +5,7 @@ cmd_src += files('cmd_session.c', 'cmd_lex.c', 'cmd_exec.c', 'cmd_registry.c', '
                  'cmd_outfile.c', 'cmd_friction.c', 'cmd_control.c',
                  'cmd_analysis.c', 'cmd_char.c', 'cmd_cycle.c', 'cmd_sweep.c', 'cmd_sweep_out.c',
                  'cmd_fatigue.c', 'cmd_emit.c', 'cmd_reference.c',
-                 'cmd_branch.c', 'cmd_branch_hopf.c', 'cmd_args.c', 'cmd_branch_cycle.c', 'cmd_branch_onset.c',
+                 'cmd_branch.c', 'cmd_branch_hopf.c', 'cmd_args.c', 'cmd_branch_cycle.c', 'cmd_branch_onset.c', 'cmd_branch_bif2.c',
                  'cmd_plot.c', 'cmd_plot_util.c', 'cmd_plot_run.c', 'cmd_plot_law.c', 'cmd_plot_sweep.c',
                  'cmd_plot_map.c', 'cmd_plot_branch.c', 'cmd_plot_of.c', 'cmd_plot_axes.c', 'cmd_plot_data.c',
                  'cmd_report.c',

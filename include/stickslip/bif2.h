@@ -171,4 +171,34 @@ const char *ss_c2c_end_name(int end);
  * for NS, SS_CP_PD for PD. */
 int ss_c2c_branch_kind(int kind);
 
+/* ---- 3g. The onset of stick-slip from the curves ----------------------------------------------
+ * branch onset rebuilt on the curves: a row is a point of each curve at the row's p2, not a
+ * branch per row.  One branch of cycles is continued (ss_onset_at) at p's own p2 (clamped into
+ * the range); from its located points the fold of cycles (the lowest fold) and the
+ * Neimark-Sacker point that bounds its stable stick-slip cycles are continued over [from2, to2]
+ * (ss_c2c_continue, the two curves side by side on two threads).  Each row: the Hopf point of
+ * the steady state at its p2 and its criticality (ss_orbit_from_hopf, as ss_onset_at), the
+ * fold and the NS point solved on their curves at that p2 (ss_c2c_at); the stable stick-slip
+ * cycles begin at the NS point where the NS curve is, and, beyond the 1:1 point where the NS
+ * curve ends on the fold curve, at the fold (the upper branch from the fold is stable there);
+ * band = Hopf - that; where stick-slip begins above the Hopf point the probes of ss_onset_at
+ * (o->probes) say what the drive does.  Not from the curves: the oscillation without stick of a
+ * supercritical Hopf point (slide_lo, slide_hi stay NaN). */
+typedef struct ss_onset_chart {
+  ss_onset rows;          /* the table (p1, p2, n, pt) */
+  double start2;          /* p2 of the branch the curves start from */
+  int have_lpc, have_ns;
+  ss_c2c_curve lpc, ns;   /* owned (when have_*) */
+  double r1_x2;           /* p2 where the NS curve ends on the fold curve (NaN: it does not) */
+  int r1_side;            /* +1: beyond r1_x2 upwards in p2 the fold bounds; -1 downwards */
+  char why_lpc[200], why_ns[200]; /* why a curve is missing */
+  double wall_curves, wall_rows; /* s */
+  ss_stats st;
+} ss_onset_chart;
+
+int ss_onset_chart_compute(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
+                           double from2, double to2, int n2, const ss_onset_opts *o,
+                           const ss_c2c_opts *co, ss_onset_chart *out, ss_error *err);
+void ss_onset_chart_free(ss_onset_chart *c);
+
 #endif

@@ -437,7 +437,8 @@ static int evaluate(c2c *c, const double *v, double *E, double *A, pass_out *bas
   double x[NR], pv[2];
   unscale(c, v, x, pv);
   for (int j = 0; j < 2; j++)
-    if (pv[j] < c->lim[j][0] || pv[j] > c->lim[j][1])
+    if (pv[j] < c->lim[j][0] - 1e-12 * fabs(c->lim[j][0]) ||
+        pv[j] > c->lim[j][1] + 1e-12 * fabs(c->lim[j][1]))
       return c->range_fail = 1, ss_error_set(err, SS_ENOTFOUND, "%s = %g leaves its range", c->pi[j]->name, pv[j]);
   pass_in in[1 + NR + 4];
   pass_out *out = malloc(sizeof(pass_out) * (1 + NR + 4));
@@ -698,8 +699,6 @@ static int walk(c2c *c, const double *v0, const double *t0, const double *A0, in
       double hl = (lv / c->sp[fix - n] - v[fix]) / t[fix];
       for (int j = 0; j < m; j++) vp[j] = v[j] + hl * t[j];
       vp[fix] = lv / c->sp[fix - n];
-      /* evaluated just inside the range */
-      vp[fix] -= 1e-12 * (t[fix] > 0 ? 1 : -1);
     }
     pass_out ps;
     int iters = 0;
@@ -1049,8 +1048,11 @@ int ss_c2c_at(const ss_params *p, const ss_c2c_curve *cv, double x2, double near
   ss_error last = {0, "no segment brackets it"};
   for (size_t i = 0; i + 1 < cv->n; i++) {
     const ss_c2c_point *a = &cv->pt[i], *b = &cv->pt[i + 1];
-    if ((a->x2 - x2) * (b->x2 - x2) > 0 || a->x2 == b->x2) continue;
-    double f = (x2 - a->x2) / (b->x2 - a->x2);
+    double tol = 1e-9 * fmax(fabs(x2), 1);
+    if (((a->x2 - x2) * (b->x2 - x2) > 0 && fabs(a->x2 - x2) > tol && fabs(b->x2 - x2) > tol) ||
+        a->x2 == b->x2)
+      continue;
+    double f = fmin(fmax((x2 - a->x2) / (b->x2 - a->x2), 0), 1);
     ss_sim_state s = a->x0;
     for (int j = 0; j < SS_NY; j++) s.y[j] = a->x0.y[j] + f * (b->x0.y[j] - a->x0.y[j]);
     ss_params q = *p;

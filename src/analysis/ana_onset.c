@@ -5,9 +5,11 @@
  * lowest fold of cycles and the hysteresis band (stickslip/analysis.h,
  * section 3d). */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "ana_internal.h"
 #include "stickslip/attractor.h"
@@ -581,4 +583,223 @@ void ss_onset_describe(const ss_onset_point *r, const ss_param_info *p1, char *b
   }
   snprintf(buf, size, "%s", ss_sb_str(&b) ? ss_sb_str(&b) : "");
   ss_sb_free(&b);
+}
+
+/* ---- the onset from the curves (bif2.h, section 3g) ------------------------------------ */
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void ss_onset_chart_free(ss_onset_chart *c) {
+  if (!c) return;
+  ss_onset_free(&c->rows);
+  if (c->have_lpc) ss_c2c_free(&c->lpc);
+  if (c->have_ns) ss_c2c_free(&c->ns);
+  c->have_lpc = c->have_ns = 0;
+}
+
+typedef struct chart_curve_job {
+  const ss_params *p;
+  const ss_param_info *p1, *p2;
+  int kind;
+  const ss_cycle_branch *b;
+  const ss_cycle_special *sp;
+  ss_c2c_opts co;
+  ss_c2c_curve *out;
+  int rc;
+  ss_error err;
+} chart_curve_job;
+
+static void *chart_curve(void *arg) {
+  chart_curve_job *j = arg;
+  const ss_cycle_point *A = &j->b->pt[j->sp->point - 1], *B = &j->b->pt[j->sp->point];
+  const ss_cycle_point *c = fabs(A->lambda - j->sp->lambda) < fabs(B->lambda - j->sp->lambda) ? A : B;
+  ss_params q = *j->p;
+  ss_param_set(&q, j->p1, c->lambda, NULL);
+  j->rc = ss_c2c_continue(&q, j->p1, j->p2, j->kind, &c->x0, &j->b->section, 1, j->sp->lambda,
+                          &j->co, j->out, &j->err);
+  return NULL;
+}
+
+typedef struct chart_row_job {
+  const ss_params *p;
+  const ss_param_info *p1, *p2;
+  const ss_onset_opts *o;
+  const ss_c2c_opts *co;
+  ss_onset_chart *out;
+  double from2, to2;
+  int n2;
+} chart_row_job;
+
+/* The Hopf point of row q and its criticality (as onset_at: the small cycle beside it). */
+static int chart_hopf(const ss_params *q, const ss_param_info *p1, const ss_onset_opts *o,
+                      ss_onset_point *r, ss_error *err) {
+  double x1 = ss_param_get(q, p1);
+  double from1 = isnan(o->from1) ? (x1 > 0 ? 0.5 * x1 : 2 * x1) : o->from1;
+  double to1 = isnan(o->to1) ? (x1 > 0 ? 2 * x1 : 0.5 * x1) : o->to1;
+  from1 = fmax(from1, p1->min), to1 = fmin(to1, p1->max);
+  int rc = find_hopf(q, p1, from1, to1, o->stop, &r->hopf, &r->hopf_freq, err);
+  if (rc) return rc;
+  double off = -1.3e-4 * fmax(fabs(r->hopf), 1), lam;
+  ss_orbit small;
+  int sub = -1;
+  for (int k = 0; k < 3; k++, off *= 5) {
+    ss_error e;
+    rc = ss_orbit_from_hopf(q, p1, r->hopf, off, o->stop, &small, &lam, &sub, &e);
+    ss_orbit_free(&small);
+    if (rc != SS_ENOTFOUND) break;
+  }
+  r->subcritical = rc == SS_OK ? sub : -1;
+  return rc == SS_EINTR ? ss_error_set(err, SS_EINTR, "stopped") : SS_OK;
+}
+
+static int chart_row(void *ctx, size_t i) {
+  const chart_row_job *J = ctx;
+  ss_onset_chart *C = J->out;
+  ss_onset_point *r = &C->rows.pt[i];
+  double x2 = J->n2 == 1 ? J->from2 : J->from2 + (J->to2 - J->from2) * (int)i / (J->n2 - 1);
+  row_clear(r, x2);
+  ss_params q = *J->p;
+  ss_error e = {0, ""};
+  int rc = ss_param_set(&q, J->p2, x2, &e);
+  if (!rc) rc = chart_hopf(&q, J->p1, J->o, r, &e);
+  if (rc) {
+    r->status = rc;
+    snprintf(r->msg, sizeof r->msg, "%s", e.msg);
+    return rc != SS_EINTR;
+  }
+  ss_c2c_opts co = *J->co;
+  co.threads = 1;
+  co.stop = J->o->stop;
+  ss_c2c_point at;
+  double v;
+  if (C->have_lpc && ss_c2c_at(J->p, &C->lpc, x2, r->hopf, &co, &v, &at, &e) == SS_OK)
+    r->fold = v, r->fold_period = at.period, r->npoints += C->lpc.n;
+  int ns_here = 0;
+  if (C->have_ns && ss_c2c_at(J->p, &C->ns, x2, r->hopf, &co, &v, &at, &e) == SS_OK) {
+    r->stick_min = v, r->stick_kind = SS_CP_NS, r->stick_period = at.period;
+    r->stable_sticks[0] = at.nstick[0], r->stable_sticks[1] = at.nstick[1];
+    r->npoints += C->ns.n;
+    ns_here = 1;
+  }
+  if (!ns_here && !isnan(C->r1_x2) && (x2 - C->r1_x2) * C->r1_side > 0 && isfinite(r->fold)) {
+    r->stick_min = r->fold, r->stick_kind = SS_CP_FOLD, r->stick_period = r->fold_period;
+    r->stable_sticks[0] = r->stable_sticks[1] = 1;
+  }
+  if (r->subcritical == 0) {
+    r->stable_min = r->hopf, r->stable_kind = 0;
+  } else if (isfinite(r->stick_min)) {
+    r->stable_min = r->stick_min, r->stable_kind = r->stick_kind;
+    r->stable_period = r->stick_period;
+  }
+  if (isfinite(r->stick_min)) r->band = r->hopf - r->stick_min;
+  r->reached = 1;
+  snprintf(r->end, sizeof r->end, "the values solved on the continued curves at %s = %g",
+           J->p2->name, x2);
+  r->onset_at = r->hopf;
+  probe_onset(&q, J->p1, NULL, J->o->probes, J->o->stop, r);
+  r->status = SS_OK;
+  return 1;
+}
+
+int ss_onset_chart_compute(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
+                           double from2, double to2, int n2, const ss_onset_opts *opt,
+                           const ss_c2c_opts *copt, ss_onset_chart *out, ss_error *err) {
+  ss_onset_opts o;
+  if (opt) o = *opt; else ss_onset_opts_default(&o);
+  ss_c2c_opts co;
+  if (copt) co = *copt; else ss_c2c_opts_default(&co);
+  memset(out, 0, sizeof *out);
+  out->r1_x2 = NAN;
+  int rc = ss_params_need_plain(p, "the onset of stick-slip", err);
+  if (rc) return rc;
+  if (!p1 || !p2 || p1 == p2 || (p1->flags & (SS_PF_INT | SS_PF_ENUM)) ||
+      (p2->flags & (SS_PF_INT | SS_PF_ENUM)))
+    return ss_error_set(err, SS_EINVAL, "onset: two different real-valued parameters needed");
+  if (n2 < 1 || n2 > 10000 || !isfinite(from2) || !isfinite(to2) || !(from2 < to2))
+    return ss_error_set(err, SS_EINVAL, "onset: %s from %g to %g in %d values: expected FROM < TO "
+                        "and 1 .. 10000 values", p2->name, from2, to2, n2);
+  ss_params t = *p;
+  if (ss_param_set(&t, p2, from2, err) || ss_param_set(&t, p2, to2, err)) return SS_EINVAL;
+  /* the start branch at p's p2, clamped into the range */
+  double x2 = fmin(fmax(ss_param_get(p, p2), from2), to2);
+  ss_param_set(&t, p2, x2, NULL);
+  out->start2 = x2;
+  double t0 = now_s();
+  ss_onset_opts ob = o;
+  ob.probes = 0;
+  ss_onset_point r0;
+  ss_cycle_branch b;
+  rc = ss_onset_at(&t, p1, &ob, &r0, &b, err);
+  if (rc) {
+    ss_cycle_branch_free(&b);
+    return rc;
+  }
+  const ss_cycle_special *fold = NULL, *ns = NULL;
+  for (int i = 0; i < b.nspecial; i++) {
+    const ss_cycle_special *sp = &b.special[i];
+    if (sp->kind == SS_CP_FOLD && sp->point >= 1 && sp->point < b.n &&
+        (!fold || sp->lambda < fold->lambda))
+      fold = sp;
+    if (sp->kind == SS_CP_NS && r0.stick_kind == SS_CP_NS && sp->lambda == r0.stick_min &&
+        sp->point >= 1 && sp->point < b.n)
+      ns = sp;
+  }
+  co.from2 = from2, co.to2 = to2;
+  co.stop = o.stop;
+  chart_curve_job jobs[2] = {{p, p1, p2, SS_C2C_LPC, &b, fold, co, &out->lpc, 0, {0, ""}},
+                             {p, p1, p2, SS_C2C_NS, &b, ns, co, &out->ns, 0, {0, ""}}};
+  pthread_t th;
+  int threaded = 0;
+  if (fold && ns) {
+    for (int j = 0; j < 2; j++) jobs[j].co.threads = 1;
+    threaded = pthread_create(&th, NULL, chart_curve, &jobs[1]) == 0;
+  }
+  if (fold) chart_curve(&jobs[0]);
+  if (ns && threaded) pthread_join(th, NULL);
+  else if (ns) chart_curve(&jobs[1]);
+  out->have_lpc = fold && jobs[0].rc == SS_OK;
+  out->have_ns = ns && jobs[1].rc == SS_OK;
+  if (fold && !out->have_lpc) ss_c2c_free(&out->lpc);
+  if (ns && !out->have_ns) ss_c2c_free(&out->ns);
+  snprintf(out->why_lpc, sizeof out->why_lpc, "%s", !fold ? "the branch has no fold of cycles"
+                                                    : jobs[0].rc ? jobs[0].err.msg : "");
+  snprintf(out->why_ns, sizeof out->why_ns, "%s",
+           !ns ? "no Neimark-Sacker point bounds the branch's stable stick-slip cycles"
+               : jobs[1].rc ? jobs[1].err.msg : "");
+  ss_cycle_branch_free(&b);
+  if (out->have_ns)
+    for (int e = 0; e < 2; e++)
+      for (int k = 0; k < out->ns.nspecial; k++)
+        if (out->ns.special[k].kind == SS_C2S_R1 &&
+            out->ns.special[k].point == (e ? out->ns.n - 1 : 0))
+          out->r1_x2 = out->ns.special[k].x2, out->r1_side = e ? 1 : -1;
+  out->wall_curves = now_s() - t0;
+  if (o.stop && *o.stop) return ss_error_set(err, SS_EINTR, "onset: stopped");
+  /* the rows */
+  t0 = now_s();
+  out->rows.p1 = p1, out->rows.p2 = p2;
+  out->rows.pt = calloc((size_t)n2, sizeof *out->rows.pt);
+  if (!out->rows.pt) return ss_error_set(err, SS_ENOMEM, "onset: out of memory");
+  out->rows.n = n2;
+  for (int i = 0; i < n2; i++) {
+    row_clear(&out->rows.pt[i], n2 == 1 ? from2 : from2 + (to2 - from2) * i / (n2 - 1));
+    out->rows.pt[i].status = SS_EINTR;
+    snprintf(out->rows.pt[i].msg, sizeof out->rows.pt[i].msg, "not computed (stopped)");
+  }
+  chart_row_job rj = {p, p1, p2, &o, &co, out, from2, to2, n2};
+  ssi_pool_spec ps = {.n = (size_t)n2, .threads = o.threads, .task = chart_row, .ctx = &rj,
+                      .stop = o.stop, .progress = o.progress, .user = o.user};
+  ssi_parallel_for(&ps);
+  out->wall_rows = now_s() - t0;
+  if (out->have_lpc) out->st = out->lpc.st;
+  if (out->have_ns) {
+    out->st.steps += out->ns.st.steps, out->st.rhs_evals += out->ns.st.rhs_evals;
+  }
+  out->rows.st = out->st;
+  if (o.stop && *o.stop) return ss_error_set(err, SS_EINTR, "onset: stopped; the rows done are kept");
+  return SS_OK;
 }

@@ -25,6 +25,7 @@ typedef struct onset_args {
   const ss_param_info *p1, *p2;
   double from2, to2;
   int n2;
+  int curves;         /* `curves`: the rows from the continued curves (ss_onset_chart_compute) */
   ss_onset_opts oo;
   out_file of;
 } onset_args;
@@ -60,8 +61,14 @@ static int parse_onset(cmd_session *s, int argc, char **argv, int first, onset_a
   A->n2 = (int)n2;
   ss_onset_opts_default(&A->oo);
   A->oo.stop = s->stop;
-  if (cmd_opt_in_to(s, argc, argv, first + 5, usage, &A->oo.from1, &A->oo.to1, &A->of))
-    return CMD_ERR;
+  /* `curves` anywhere among the options; the others as before */
+  char *rest[64];
+  int nr = 0;
+  for (int i = first + 5; i < argc && nr < 64; i++) {
+    if (strcmp(argv[i], "curves") == 0) A->curves = 1;
+    else rest[nr++] = argv[i];
+  }
+  if (cmd_opt_in_to(s, nr, rest, 0, usage, &A->oo.from1, &A->oo.to1, &A->of)) return CMD_ERR;
   ss_params tp = s->p;
   ss_error e = {0, ""};
   if (ss_param_set(&tp, A->p2, A->from2, &e) || ss_param_set(&tp, A->p2, A->to2, &e))
@@ -153,6 +160,34 @@ static void print_notes(cmd_session *s, const onset_args *A, const ss_onset *O, 
             H->curves[hc].n);
 }
 
+/* The curves the rows were solved on (branch onset ... curves). */
+static void print_chart(cmd_session *s, const onset_args *A, const ss_onset_chart *C) {
+  const ss_param_info *p1 = A->p1, *p2 = A->p2;
+  fprintf(s->out, "The rows are points of curves continued in (%s, %s) from the branch of cycles at "
+                  "%s = %g:\n", p1->name, p2->name, p2->name, C->start2);
+  for (int k = 0; k < 2; k++) {
+    const ss_c2c_curve *c = k ? &C->ns : &C->lpc;
+    if (!(k ? C->have_ns : C->have_lpc)) {
+      fprintf(s->out, "  %s: none (%s)\n", k ? "Neimark-Sacker curve" : "fold curve",
+              k ? C->why_ns : C->why_lpc);
+      continue;
+    }
+    fprintf(s->out, "  %s: %zu points, %s %.2f .. %.2f (ends: %s / %s)\n",
+            k ? "Neimark-Sacker curve" : "fold curve", c->n, p2->name, c->pt[0].x2,
+            c->pt[c->n - 1].x2, ss_c2c_end_name(c->end[0]), ss_c2c_end_name(c->end[1]));
+    for (int i = 0; i < c->nspecial; i++)
+      if (c->special[i].kind != SS_C2S_EVENTS) {
+        fputs("    ", s->out);
+        cmd_print_wrapped(s->out, c->special[i].what, 4, 6, 80);
+      }
+  }
+  if (!isnan(C->r1_x2))
+    fprintf(s->out, "  Beyond %s = %.2f (where the Neimark-Sacker curve ends on the fold curve) the\n"
+                    "  stable stick-slip cycles begin at the fold.\n", p2->name, C->r1_x2);
+  if (!s->quiet)
+    fprintf(s->out, "  (curves %.1f s, rows %.1f s)\n", C->wall_curves, C->wall_rows);
+}
+
 int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first) {
   onset_args A = {0};
   if (parse_onset(s, argc, argv, first, &A)) return CMD_ERR;
@@ -162,7 +197,25 @@ int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first) {
   cmd_progress pc;
   cmd_progress_start(&pc, s, "branch onset", "rows", 0);
   if (cmd_progress_on(s)) A.oo.progress = cmd_progress_show, A.oo.user = &pc;
-  int rc = ss_onset_curve(&s->p, A.p1, A.p2, A.from2, A.to2, A.n2, &A.oo, &O, &e);
+  ss_onset_chart *chart = NULL;
+  int rc;
+  if (A.curves) {
+    chart = calloc(1, sizeof *chart);
+    if (!chart) return cmd_fail(s, -1, "out of memory");
+    ss_c2c_opts co;
+    ss_c2c_opts_default(&co);
+    co.threads = A.oo.threads ? A.oo.threads : 2;
+    rc = ss_onset_chart_compute(&s->p, A.p1, A.p2, A.from2, A.to2, A.n2, &A.oo, &co, chart, &e);
+    O = chart->rows;
+    memset(&chart->rows, 0, sizeof chart->rows);
+    if (rc && rc != SS_EINTR) {
+      ss_onset_chart_free(chart);
+      free(chart);
+      chart = NULL;
+    }
+  } else {
+    rc = ss_onset_curve(&s->p, A.p1, A.p2, A.from2, A.to2, A.n2, &A.oo, &O, &e);
+  }
   cmd_progress_end(&pc);
   A.oo.progress = NULL, A.oo.user = NULL;
   if (rc && rc != SS_EINTR) {
@@ -179,11 +232,12 @@ int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first) {
   double wall = cmd_now_s() - t0;
   print_rows(s, &A, &O);
   print_notes(s, &A, &O, &H, hc, tM0);
+  if (chart) print_chart(s, &A, chart);
   if (!s->quiet) fprintf(s->out, "(%.1f s; %ld integrator steps)\n", wall, O.st.steps);
   int out_rc = rc == SS_EINTR ? CMD_INTR : CMD_OK;
   ss_fmt_onset x = {&O, &H, hc, tM0};
   if (cmd_write_out(s, &A.of, write_onset_csv, write_onset_json, &x)) out_rc = CMD_ERR;
-  cmd_res_branch_onset v = {s->p, O, H, tM0};
+  cmd_res_branch_onset v = {s->p, O, H, tM0, chart};
   const cmd_result *kept = cmd_result_keep(s, &cmd_kind_branch_onset, NULL, &v);
   if (!kept) return cmd_fail(s, -1, "out of memory");
   if (rc == SS_OK) cmd_result_remember(s, kept, argc, argv, NULL);
@@ -198,6 +252,8 @@ static void onset_free(void *value) {
   cmd_res_branch_onset *v = value;
   ss_onset_free(&v->o);
   ss_bif2_free(&v->hopf);
+  if (v->chart) ss_onset_chart_free(v->chart);
+  free(v->chart);
 }
 
 static void onset_report(const cmd_result *r, cmd_report_parts *rp) {

@@ -212,6 +212,8 @@ typedef struct cmd_res_branch_onset {
   ss_onset o;                    /* owned */
   ss_bif2 hopf;                  /* the Hopf curve over the same range (owned) */
   double tangent_M0;             /* Nm, 2 m_R/u of the exact construction (NaN none) */
+  ss_onset_chart *chart;         /* branch onset ... curves: the curves the rows were
+                                    solved on (owned, its rows moved to o); NULL: the scan */
 } cmd_res_branch_onset;
 
 

@@ -30,6 +30,9 @@ test('analysis_bif2',
                 include_directories : test_inc),
      suite : 'analysis', env : test_env, timeout : 300)
 
+# Benchmark (not a test): the onset chart from the curves against the scan of branches.
+bench_onset = executable('bench_onset', 'bench_onset.c', dependencies : analysis_dep)
+
 # Benchmark (not a test): times sweeps on 1 and 2 threads.
 bench_sweep = executable('bench_sweep', 'bench_sweep.c', dependencies : analysis_dep)
 

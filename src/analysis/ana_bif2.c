@@ -28,6 +28,8 @@
 #define DS_GROW 1.5
 #define FAST_ITERS 2
 #define MAX_TURN 0.35
+/* the corrector's chord Jacobian is kept for up to REUSE points in a row */
+#define REUSE 2
 /* the start: the critical multiplier must lie within START_MU of +1, -1 or the unit circle */
 #define START_MU 1e-3
 /* NS: the pair counts as real (the curve ends at R1 / R2) when its angle is within REAL_ANGLE
@@ -514,14 +516,15 @@ static int evaluate(c2c *c, const double *v, double *E, double *A, pass_out *bas
 }
 
 /* Newton on E = 0 with the last row: t . (v - vp) = 0 (fix < 0) or v[fix] held.  From vp;
- * on success v, its A and pass, and J (the chord Jacobian, at the first iterate). */
+ * on success v, its A and pass, and J (the chord Jacobian, at the first iterate; reuse: J
+ * holds one from before, kept). */
 static int correct(c2c *c, const double *vp, const double *t, int fix, double *v, double *A,
-                   pass_out *ps, double *J, int *iters, ss_error *err) {
+                   pass_out *ps, double *J, int reuse, int *iters, ss_error *err) {
   int n = c->n, m = n + 2;
   memcpy(v, vp, sizeof(double) * m);
   double E[NR + 1];
   for (int it = 0; it < c->o->max_iter; it++) {
-    int rc = evaluate(c, v, E, A, ps, it == 0 ? J : NULL, err);
+    int rc = evaluate(c, v, E, A, ps, it == 0 && !reuse ? J : NULL, err);
     if (rc) return rc;
     c->iters++;
     double worst = 0;
@@ -676,7 +679,8 @@ static int walk(c2c *c, const double *v0, const double *t0, const double *A0, in
   double ds = o->ds;
   we->end = SS_C2E_POINTS;
   snprintf(we->what, sizeof we->what, "the point limit (%d)", o->max_points);
-  int lost_mode = 0, lost_range = 0;
+  int lost_mode = 0, lost_range = 0, have_J = 0, nreuse = 0;
+  double J[(NR + 1) * NM];
   ss_error ce = {0, ""};
   while (budget-- > 0) {
     if (o->stop && *o->stop) {
@@ -684,7 +688,7 @@ static int walk(c2c *c, const double *v0, const double *t0, const double *A0, in
       snprintf(we->what, sizeof we->what, "stopped");
       return SS_OK;
     }
-    double vp[NM], vn[NM], An[NR * NR], J[(NR + 1) * NM], tn[NM];
+    double vp[NM], vn[NM], An[NR * NR], tn[NM];
     for (int j = 0; j < m; j++) vp[j] = v[j] + ds * t[j];
     /* crossing the end of p2's range: the point on the end itself */
     int fix = -1;
@@ -703,9 +707,24 @@ static int walk(c2c *c, const double *v0, const double *t0, const double *A0, in
     pass_out ps;
     int iters = 0;
     c->mode_fail = c->range_fail = 0;
-    int rc = correct(c, vp, t, fix >= 0 ? fix : -1, vn, An, &ps, J, &iters, &ce);
+    /* the chord Jacobian of the point before for up to REUSE points (the tangent then the
+     * secant), a fresh one when that fails */
+    int reuse = have_J && nreuse < REUSE && fix < 0;
+    int rc = correct(c, vp, t, fix >= 0 ? fix : -1, vn, An, &ps, J, reuse, &iters, &ce);
+    if (rc && rc != SS_ENOMEM && reuse) {
+      reuse = 0;
+      rc = correct(c, vp, t, fix >= 0 ? fix : -1, vn, An, &ps, J, 0, &iters, &ce);
+    }
     if (rc == SS_ENOMEM) return ss_error_set(err, rc, "%s", ce.msg);
-    if (rc == SS_OK && tangent(c, J, t, tn)) rc = SS_ENOTFOUND;
+    if (rc == SS_OK && !reuse && tangent(c, J, t, tn)) rc = SS_ENOTFOUND;
+    if (rc == SS_OK && reuse) {
+      double nn = 0;
+      for (int j = 0; j < m; j++) tn[j] = vn[j] - v[j], nn += tn[j] * tn[j];
+      nn = sqrt(nn);
+      if (!(nn > 0)) rc = SS_ENOTFOUND;
+      for (int j = 0; j < m && rc == SS_OK; j++) tn[j] /= nn;
+    }
+    if (rc == SS_OK) have_J = 1, nreuse = reuse ? nreuse + 1 : 0;
     if (rc == SS_OK && fix < 0) {
       double dot = 0;
       for (int j = 0; j < m; j++) dot += tn[j] * t[j];
@@ -911,7 +930,7 @@ static int c2c_start(c2c *c, double x1, double *v, double *A, pass_out *ps, doub
     borders_init(c, A0);
   }
   int iters;
-  rc = correct(c, v0, NULL, n + 1, v, A, ps, J, &iters, &e);
+  rc = correct(c, v0, NULL, n + 1, v, A, ps, J, 0, &iters, &e);
   if (rc == SS_ENOMEM || rc == SS_EINTR) return ss_error_set(err, rc, "%s", e.msg);
   if (rc)
     return ss_error_set(err, SS_ENOTFOUND, "not %s: the defining system at %s = %g from %s = %g "

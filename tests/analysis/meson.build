@@ -30,6 +30,12 @@ test('analysis_bif2',
                 include_directories : test_inc),
      suite : 'analysis', env : test_env, timeout : 300)
 
+# The onset from the curves against the scan of branches at Km -14000, -10000, -6000
+test('analysis_onset_chart',
+     executable('test_analysis_onset_chart', 'test_onset_chart.c', dependencies : analysis_dep,
+                include_directories : test_inc),
+     suite : 'analysis', env : test_env, timeout : 600)
+
 # Benchmark (not a test): the onset chart from the curves against the scan of branches.
 bench_onset = executable('bench_onset', 'bench_onset.c', dependencies : analysis_dep)
 

@@ -414,6 +414,18 @@ ss_figure *ss_compose_follow(const ss_follow_spec *sp, const ss_follow_result *r
 ss_figure *ss_compose_map(const ss_sweep_spec *sp, const ss_sweep_result *sw, const ss_bif2 *bif2,
                           const ss_onset *onset, const ss_compose_opts *o, char **caption,
                           ss_error *err);
+/* The same with the ncc curves of cycle bifurcations cc (branch lpc|ns|pd) over it. */
+ss_figure *ss_compose_map_curves(const ss_sweep_spec *sp, const ss_sweep_result *sw,
+                                 const ss_bif2 *bif2, const ss_onset *onset,
+                                 const ss_c2c_curve *const *cc, int ncc,
+                                 const ss_compose_opts *o, char **caption, ss_error *err);
+/* The onset chart (plot onset after branch onset ... curves; rows O, the chart's curves C):
+ * the Hopf curve, the Neimark-Sacker and fold curves of the cycles with their named points,
+ * the coexistence region between the stable stick-slip onset and the Hopf curve shaded, the
+ * rows marked, the tangent construction's M0. */
+ss_figure *ss_compose_chart(const ss_onset_chart *C, const ss_onset *O, const ss_params *p,
+                            const ss_curve2 *hopf, double tangent_M0, const ss_compose_opts *o,
+                            char **caption, ss_error *err);
 /* The whole grid of a basin of attraction (plot basin), at most 16
  * categories: the attractor each start state reaches, the base state marked. */
 ss_figure *ss_compose_basin(const ss_basin_spec *sp, const ss_basin_result *r,

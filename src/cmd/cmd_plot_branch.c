@@ -53,6 +53,9 @@ ss_figure *plot_onset(cmd_session *s, const plot_opts *o, plot_job *j) {
   if (!on || on->o.n < 1)
     return PLOT_FAIL(s, -1, "no onset curve yet: use branch onset first (help branch)");
   int hc = ss_onset_hopf_curve(&on->o, &on->hopf);
+  if (on->chart) /* branch onset ... curves: the chart of the continued curves */
+    return ss_compose_chart(on->chart, &on->o, &on->p, hc >= 0 ? &on->hopf.curves[hc] : NULL,
+                            on->tangent_M0, &j->co, &j->cap, &j->e);
   return ss_compose_onset(&on->o, &on->p, hc >= 0 ? &on->hopf.curves[hc] : NULL, on->tangent_M0,
                           &j->co, &j->cap, &j->e);
 }

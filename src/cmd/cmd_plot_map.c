@@ -39,7 +39,23 @@ ss_figure *plot_map(cmd_session *s, const plot_opts *o, plot_job *j) {
   const ss_bif2 *H;
   const ss_onset *O;
   map_results(s, sp, &H, &O);
-  return ss_compose_map(sp, sw, H, O, &j->co, &j->cap, &j->e);
+  /* the curves of cycle bifurcations in the map's two parameters for the same other
+   * parameters (branch lpc|ns|pd), and those of branch onset ... curves */
+  const ss_c2c_curve *cc[8];
+  int ncc = 0;
+  for (const cmd_result *r = NULL; ncc < 6 && (r = cmd_result_next(s, &cmd_kind_branch_c2c, r));) {
+    const cmd_res_branch_c2c *v = r->value;
+    const ss_param_info *a = v->c.p1, *b = v->c.p2;
+    if (((a == sp->p1 && b == sp->p2) || (a == sp->p2 && b == sp->p1)) &&
+        same_case2(&v->p, &sp->base, sp->p1, sp->p2))
+      cc[ncc++] = &v->c;
+  }
+  const cmd_res_branch_onset *bo = cmd_result_value(s, &cmd_kind_branch_onset);
+  if (O && bo && bo->chart) {
+    if (bo->chart->have_ns) cc[ncc++] = &bo->chart->ns;
+    if (bo->chart->have_lpc) cc[ncc++] = &bo->chart->lpc;
+  }
+  return ss_compose_map_curves(sp, sw, H, O, cc, ncc, &j->co, &j->cap, &j->e);
 }
 
 /* ---- plot basin ------------------------------------------------------------------ */

@@ -26,9 +26,14 @@ static void grid_extent(int n1, int n2, double from1, double to1, double from2, 
 /* Adds to the map's panel the curves continued in the map's two parameters:
  * the Hopf and fold curves of H, the onset curves of O (each may be NULL).
  * Returns how many. */
-static int map_curves(ss_panel *pa, const ss_bif2 *H, const ss_onset *O, const ss_sweep_spec *sp) {
+static int c2c_series(ss_panel *pa, const ss_c2c_curve *c, int swap, const char *label);
+
+static int map_curves(ss_panel *pa, const ss_bif2 *H, const ss_onset *O, const ss_sweep_spec *sp,
+                      const ss_c2c_curve *const *cc, int ncc) {
   int nc = 0;
   const ss_param_info *mx = sp->p1;
+  for (int k = 0; k < ncc; k++)
+    nc += c2c_series(pa, cc[k], cc[k]->p1 != mx, NULL);
   if (H) {
     int swap = H->p1 != mx, shown[2] = {0, 0};
     for (int k = 0; k < H->ncurves; k++) {
@@ -139,7 +144,8 @@ static void map_caption(ss_sbuf *cb, const ss_compose_opts *o, const ss_sweep_sp
               has_none ? ", no equilibrium" : "");
   if (has_none && o->sigma) ss_sb_printf(cb, "; blank where no equilibrium was found");
   if (ncurves)
-    ss_sb_printf(cb, "; over it %d continued curve%s (branch hopf, branch onset)", ncurves,
+    ss_sb_printf(cb, "; over it %d continued curve%s (branch hopf, branch onset, branch "
+                  "lpc|ns|pd)", ncurves,
               ncurves == 1 ? "" : "s");
   ss_sb_printf(cb, "; other parameters: ");
   ssi_caption_params_x(cb, &sp->base, sp->p1, sp->p2);
@@ -148,6 +154,13 @@ static void map_caption(ss_sbuf *cb, const ss_compose_opts *o, const ss_sweep_sp
 ss_figure *ss_compose_map(const ss_sweep_spec *sp, const ss_sweep_result *sw, const ss_bif2 *bif2,
                           const ss_onset *onset, const ss_compose_opts *o, char **caption,
                           ss_error *err) {
+  return ss_compose_map_curves(sp, sw, bif2, onset, NULL, 0, o, caption, err);
+}
+
+ss_figure *ss_compose_map_curves(const ss_sweep_spec *sp, const ss_sweep_result *sw,
+                                 const ss_bif2 *bif2, const ss_onset *onset,
+                                 const ss_c2c_curve *const *cc, int ncc,
+                                 const ss_compose_opts *o, char **caption, ss_error *err) {
   if (!sp->p2 || sw->first != 0 || sw->count != sw->total) {
     ss_error_set(err, SS_EINVAL, "a map needs the whole grid of a sweep of two parameters");
     return NULL;
@@ -180,7 +193,7 @@ ss_figure *ss_compose_map(const ss_sweep_spec *sp, const ss_sweep_result *sw, co
                             has_none ? 3 : 2, colors, names);
   }
   free(z), free(cat);
-  int ncurves = map_curves(pa, bif2, onset, sp);
+  int ncurves = map_curves(pa, bif2, onset, sp, cc, ncc);
   if (ncurves) { /* the curves are clipped to the grid */
     ss_panel_set_xrange(pa, e[0], e[1]);
     ss_panel_set_yrange(pa, e[2], e[3]);
@@ -286,3 +299,145 @@ ss_figure *ss_compose_basin(const ss_basin_spec *sp, const ss_basin_result *r,
   return ssi_compose_done(fig, &tb, &cb, caption, err);
 }
 
+
+/* ---- curves of cycle bifurcations and the onset chart --------------------------------- */
+
+/* A curve of cycle bifurcations as a series (x = p1, y = p2; swapped with swap); its R1 and GH
+ * ends marked.  label NULL: its kind's.  Returns 1 when drawn. */
+static int c2c_series(ss_panel *pa, const ss_c2c_curve *c, int swap, const char *label) {
+  if (c->n < 1) return 0;
+  double *x = malloc(sizeof(double) * c->n), *y = malloc(sizeof(double) * c->n);
+  if (!x || !y) {
+    free(x), free(y);
+    return 0;
+  }
+  for (size_t j = 0; j < c->n; j++)
+    x[j] = swap ? c->pt[j].x2 : c->pt[j].x1, y[j] = swap ? c->pt[j].x1 : c->pt[j].x2;
+  int ns = c->kind == SS_C2C_NS, lpc = c->kind == SS_C2C_LPC;
+  ss_style st = {.color = ns ? SS_COLOR_BLUE : lpc ? SS_COLOR_VERMILLION : SS_COLOR_GREEN,
+                 .width = 1.8, .dash = ns ? SS_DASH_SOLID : SS_DASH_DASHED};
+  ss_panel_add_series(pa, x, y, c->n, &st,
+                      label ? label
+                      : ns  ? "Neimark-Sacker curve of the cycles (continued)"
+                      : lpc ? "fold of cycles (continued)"
+                            : "period doubling of the cycles (continued)");
+  free(x), free(y);
+  for (int i = 0; i < c->nspecial; i++) {
+    const ss_c2c_special *sp = &c->special[i];
+    if (sp->kind == SS_C2S_EVENTS) continue;
+    ss_style ms = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_SQUARE, .marker_size = 7,
+                   .no_line = 1};
+    ss_panel_add_point(pa, swap ? sp->x2 : sp->x1, swap ? sp->x1 : sp->x2, &ms,
+                       ss_c2c_special_name(sp->kind), SS_ANCHOR_NE, NULL);
+  }
+  return 1;
+}
+
+/* y of the polyline (xs, ys) at x (xs in any order: the nearest bracketing segment); NaN
+ * when none brackets it. */
+static double poly_at(const double *xs, const double *ys, size_t n, double x) {
+  for (size_t i = 0; i + 1 < n; i++)
+    if ((xs[i] - x) * (xs[i + 1] - x) <= 0 && xs[i] != xs[i + 1])
+      return ys[i] + (x - xs[i]) / (xs[i + 1] - xs[i]) * (ys[i + 1] - ys[i]);
+  return NAN;
+}
+
+ss_figure *ss_compose_chart(const ss_onset_chart *C, const ss_onset *O, const ss_params *p,
+                            const ss_curve2 *hopf, double tangent_M0, const ss_compose_opts *o,
+                            char **caption, ss_error *err) {
+  if (O->n < 1) {
+    ss_error_set(err, SS_EINVAL, "an onset chart needs one row or more");
+    return NULL;
+  }
+  ss_figure *fig = ssi_new_figure(1, o->stop, err);
+  if (!fig) return NULL;
+  ss_panel *pa = ss_figure_panel(fig, 0);
+  /* the band: between the stable stick-slip onset (the NS curve, beyond R1 the fold curve)
+   * and the Hopf curve, where the first lies below, sampled on the curves' own points */
+  size_t nb = (C->have_ns ? C->ns.n : 0) + (C->have_lpc ? C->lpc.n : 0);
+  double *bx = nb ? malloc(sizeof(double) * nb) : NULL, *blo = nb ? malloc(sizeof(double) * nb) : NULL,
+         *bhi = nb ? malloc(sizeof(double) * nb) : NULL;
+  double *hx = hopf ? malloc(sizeof(double) * hopf->n) : NULL,
+         *hy = hopf ? malloc(sizeof(double) * hopf->n) : NULL;
+  size_t m = 0;
+  int nband = 0;
+  if (bx && blo && bhi && (!hopf || (hx && hy))) {
+    for (size_t j = 0; hopf && j < hopf->n; j++) hx[j] = hopf->pt[j].x2, hy[j] = hopf->pt[j].x1;
+    for (int k = 0; k < 2; k++) {
+      const ss_c2c_curve *c = k ? &C->lpc : &C->ns;
+      if (!(k ? C->have_lpc : C->have_ns)) continue;
+      for (size_t j = 0; j < c->n; j++) {
+        double x2 = c->pt[j].x2;
+        if (k && !(!isnan(C->r1_x2) && (x2 - C->r1_x2) * C->r1_side >= 0)) continue;
+        double h = hopf ? poly_at(hx, hy, hopf->n, x2) : NAN;
+        bx[m] = x2, blo[m] = c->pt[j].x1 < h ? c->pt[j].x1 : NAN, bhi[m] = h;
+        nband += !isnan(blo[m]);
+        m++;
+      }
+    }
+    /* in order of p2 */
+    for (size_t i = 1; i < m; i++)
+      for (size_t j = i; j > 0 && bx[j - 1] > bx[j]; j--) {
+        double t;
+        t = bx[j], bx[j] = bx[j - 1], bx[j - 1] = t;
+        t = blo[j], blo[j] = blo[j - 1], blo[j - 1] = t;
+        t = bhi[j], bhi[j] = bhi[j - 1], bhi[j - 1] = t;
+      }
+    if (nband)
+      ss_panel_add_band(pa, bx, blo, bhi, m, SS_COLOR_ORANGE, 0.3,
+                        "coexistence: stable rolling and stable stick-slip");
+  }
+  free(bx), free(blo), free(bhi);
+  if (hopf && hx && hy) {
+    ss_style hs = {.color = SS_COLOR_BLACK, .width = 1.8};
+    ss_panel_add_series(pa, hx, hy, hopf->n, &hs, "Hopf curve of the steady state (continued)");
+  }
+  free(hx), free(hy);
+  if (C->have_ns) c2c_series(pa, &C->ns, 1, "stable stick-slip from: Neimark-Sacker curve");
+  if (C->have_lpc) c2c_series(pa, &C->lpc, 1, "fold of cycles (continued)");
+  /* the rows: points of the curves */
+  int n = O->n;
+  double *x = malloc(sizeof(double) * n), *ys = malloc(sizeof(double) * n),
+         *yh = malloc(sizeof(double) * n);
+  if (x && ys && yh) {
+    for (int i = 0; i < n; i++)
+      x[i] = O->pt[i].x2, ys[i] = O->pt[i].stick_min, yh[i] = O->pt[i].hopf;
+    ss_style rs = {.color = SS_COLOR_BLUE, .marker = SS_MARKER_DIAMOND, .marker_size = 7,
+                   .no_line = 1};
+    ss_panel_add_series(pa, x, ys, (size_t)n, &rs, "rows: lowest stable stick-slip cycle");
+    ss_style hm = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_CIRCLE, .marker_size = 5,
+                   .no_line = 1};
+    ss_panel_add_series(pa, x, yh, (size_t)n, &hm, NULL);
+  }
+  free(x), free(ys), free(yh);
+  if (isfinite(tangent_M0) && strcmp(O->p1->name, "M0") == 0) {
+    ss_style ts = {.color = SS_COLOR_GREY, .width = 1.2, .dash = SS_DASH_DASHDOT};
+    char ann[64], nb2[32];
+    snprintf(ann, sizeof ann, "2 m<sub>R</sub>/u = %s Nm", ssi_plot_num(tangent_M0, 6, nb2, sizeof nb2));
+    ss_panel_add_hline(pa, tangent_M0, &ts, ann, "tangent construction's M<sub>0</sub>");
+  }
+  ss_sbuf xb = SS_SBUF_INIT, yb = SS_SBUF_INIT;
+  ssi_param_axis(&xb, O->p2);
+  ssi_param_axis(&yb, O->p1);
+  ss_panel_set_xlabel(pa, ss_sb_str(&xb));
+  ss_panel_set_ylabel(pa, ss_sb_str(&yb));
+  ss_panel_set_legend(pa, SS_LEGEND_AUTO);
+  ss_sb_free(&xb), ss_sb_free(&yb);
+  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  ss_sb_printf(&tb, "Onset of stick-slip: %s over %s (continued curves)", O->p1->symbol,
+               O->p2->symbol);
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
+  ss_sb_printf(&cb, "Onset of stick-slip in %s over %s as continued curves: the Hopf curve of "
+                    "the steady state, the Neimark-Sacker curve of the stick-slip cycles (%zu "
+                    "points) where they become stable, the fold of cycles (%zu points)",
+               O->p1->name, O->p2->name, C->have_ns ? C->ns.n : 0, C->have_lpc ? C->lpc.n : 0);
+  if (!isnan(C->r1_x2))
+    ss_sb_printf(&cb, "; the Neimark-Sacker curve ends on the fold curve at %s = %.0f (R1), "
+                      "beyond it the stable stick-slip cycles begin at the fold",
+                 O->p2->name, C->r1_x2);
+  ss_sb_printf(&cb, "; shaded where stable rolling and stable stick-slip coexist; %d rows of "
+                    "branch onset marked%s; other parameters: ",
+               n, isfinite(tangent_M0) ? "; the tangent construction's M0" : "");
+  ssi_caption_params_x(&cb, p, O->p1, O->p2);
+  return ssi_compose_done(fig, &tb, &cb, caption, err);
+}

@@ -177,6 +177,8 @@ typedef struct ss_report_input {
   const ss_onset *onset;                /* the onset over Km (branch onset) ... */
   const ss_params *onset_p;             /* ... and its parameters (shown when they are p's
                                            but for M0 and Km) */
+  const ss_onset_chart *onset_chart;    /* the curves its rows were solved on (branch onset
+                                           ... curves), or NULL (a scan of branches) */
   const ss_report_ctl *control;
   const ss_follow_spec *follow_spec;    /* the following sweep up and down in M0 ... */
   const ss_follow_result *follow;       /* ... and its result (both or neither) */

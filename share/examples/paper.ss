@@ -56,6 +56,10 @@ reset M0
 # stick-slip cycle, the fold of cycles and the hysteresis band as curves.
 branch onset M0 Km -12000 -8000 3 to onset_Km.csv
 plot onset to fig16_onset_Km.png
+# The same as curves: the fold and Neimark-Sacker points of the stick-slip cycles continued
+# in (M0, Km), the rows points of the curves (the report's onset section shows this chart).
+branch onset M0 Km -12000 -8000 3 curves to onset_chart_Km.csv
+plot onset to fig16b_onset_chart_Km.png
 
 echo "== 7. Coexisting attractors: the attractor followed up and down in M0, and basins at 15200 Nm"
 # Up from rolling, down from the 40 Hz cycle, each point from the previous one's attractor

@@ -258,7 +258,7 @@ static void onset_free(void *value) {
 
 static void onset_report(const cmd_result *r, cmd_report_parts *rp) {
   const cmd_res_branch_onset *v = r->value;
-  rp->in->onset = &v->o, rp->in->onset_p = &v->p;
+  rp->in->onset = &v->o, rp->in->onset_p = &v->p, rp->in->onset_chart = v->chart;
 }
 
 static const char *const onset_plots[] = {"onset", "map", NULL};

@@ -11,6 +11,46 @@
 /* The onset as curves over Km: the session's branch onset when it was run for
  * these parameters, with the row of the branch above (lamH, ns, fold at the
  * session's Km) in its place when the onset has none there. */
+/* The curves of branch onset ... curves: their extents, ends and named points, and the chart
+ * (the figure plot onset drew from them, when the session wrote one). */
+static void onset_chart_text(ss_doc *d, const ss_report_input *in, const ss_onset_chart *C) {
+  for (int k = 0; k < 2; k++) {
+    const ss_c2c_curve *c = k ? &C->ns : &C->lpc;
+    const char *nm = k ? "The Neimark-Sacker curve (where the stick-slip cycles become stable)"
+                       : "The fold curve of the cycles (where the unstable cycles end)";
+    if (!(k ? C->have_ns : C->have_lpc)) {
+      ss_doc_p(d, "%s was not computed: %s.", nm, k ? C->why_ns : C->why_lpc);
+      continue;
+    }
+    ss_sbuf b = SS_SBUF_INIT;
+    ss_sb_printf(&b, "%s: %zu points from Km = %.0f (M0 = %.1f Nm) to Km = %.0f (M0 = %.1f Nm), "
+                 "ends: %s, %s", nm, c->n, c->pt[0].x2, c->pt[0].x1, c->pt[c->n - 1].x2,
+                 c->pt[c->n - 1].x1, ss_c2c_end_name(c->end[0]), ss_c2c_end_name(c->end[1]));
+    int nev = 0;
+    for (int i = 0; i < c->nspecial; i++) {
+      if (c->special[i].kind == SS_C2S_EVENTS) nev++;
+      else ss_sb_printf(&b, "; %s", c->special[i].what);
+    }
+    if (nev)
+      ss_sb_printf(&b, "; the event sequence of its cycles changes %d time%s along it (a stick "
+                   "phase or an event appears or vanishes; the curve goes on through)", nev,
+                   nev == 1 ? "" : "s");
+    ss_doc_p(d, "%s.", ss_sb_str(&b) ? ss_sb_str(&b) : "");
+    ss_sb_free(&b);
+  }
+  if (!isnan(C->r1_x2))
+    ss_doc_p(d, "Beyond Km = %.0f Nms/rad, where the Neimark-Sacker curve ends on the fold curve "
+             "(a 1:1 resonance), the stable stick-slip cycles begin at the fold itself.", C->r1_x2);
+  static const char pre[] = "Onset of stick-slip in M0 over Km as continued curves";
+  for (int i = 0; i < in->nfig; i++)
+    if (in->figs[i].caption && strncmp(in->figs[i].caption, pre, sizeof pre - 1) == 0) {
+      ss_doc_figure(d, i + 1, in->figs[i].path, in->figs[i].caption, in->figs[i].preview,
+                    in->figs[i].preview_len, in->base);
+      return;
+    }
+  ss_doc_p(d, "(plot onset draws these curves with the band and the tangent construction's M0.)");
+}
+
 static void onset_over_km(ss_doc *d, const ss_report_input *in, double lamH, int sub, double ns,
                           double fold) {
   const ss_param_info *pm = ss_param_find("M0"), *pk = ss_param_find("Km");
@@ -30,9 +70,18 @@ static void onset_over_km(ss_doc *d, const ss_report_input *in, double lamH, int
   ss_characteristic ch;
   ss_error e;
   double tM0 = ss_characteristic_compute(sp, SS_CHAR_EXACT, NULL, &ch, &e) == SS_OK ? ch.M0 : NAN;
-  ss_doc_p(d, "The same over the motor line's slope Km (for each Km, the Hopf point and the branch of "
-           "cycles born there, continued until it is back above the Hopf point; each value is "
-           "located on its own branch; branch onset of this session):");
+  const ss_onset_chart *C = in->onset_chart;
+  if (C)
+    ss_doc_p(d, "The same over the motor line's slope Km, as curves (branch onset ... curves of "
+             "this session): the Hopf curve of the steady state, and the fold and Neimark-Sacker "
+             "points of the stick-slip cycles continued in (M0, Km) from the branch at Km = %.0f "
+             "Nms/rad, each by Newton with pseudo-arclength on the section map (the fixed point "
+             "and the multiplier at +1 or the complex pair on the unit circle); each row is the "
+             "point of each curve at its Km, not a branch of its own:", C->start2);
+  else
+    ss_doc_p(d, "The same over the motor line's slope Km (for each Km, the Hopf point and the branch of "
+             "cycles born there, continued until it is back above the Hopf point; each value is "
+             "located on its own branch; branch onset of this session):");
   ss_doc_rowv(d, 1, 9, "Km [Nms/rad]", "Hopf point [Nm]", "Hopf", "stable stick-slip from [Nm]",
            "fold of cycles [Nm]", "band [Nm]", "tangent construction [Nm]",
            "stable without stick [Nm]", "stick-slip begins");
@@ -76,6 +125,7 @@ static void onset_over_km(ss_doc *d, const ss_report_input *in, double lamH, int
     ss_onset_describe(r, O->p1, text, sizeof text);
     ss_doc_p(d, "At Km = %.0f Nms/rad: %s.", r->x2, text);
   }
+  if (C) onset_chart_text(d, in, C);
   ss_doc_p(d, "For a design this means: the tangent construction's M0 = 2 m_R/u does not depend on Km "
            "and the Hopf point moves only slowly with it, but the lowest torque at which a stable "
            "stick-slip cycle exists moves fast: a weaker motor line (Km closer to zero) widens the "

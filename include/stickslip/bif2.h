@@ -16,16 +16,21 @@
  * P(x; p1, p2): from a state x on the section (the free reduced coordinates of orbit.h: the
  * twists and rates but for the section wheel's rate and the rates of wheels stuck there) k
  * returns later.  A = dP/dx from the variational equations with a saltation matrix at every
- * event (the projected section map, no trivial multiplier); dP/dp by central differences of
- * the shooting (the parameter seam: one internal function, ana_bif2.c's map_dparam, so that
- * parameter sensitivities of the sim layer can replace it); dA/dp and dA/dx (second
- * derivatives) by differences of A. */
+ * event (the projected section map, no trivial multiplier); dP/dp from the sim layer's
+ * forward parameter sensitivities (ss_integrator_set_param_sens: S' = J S + df/dp, through
+ * every event), with the seam's central differences of the shooting (dparam_jobs and
+ * dparam_finish in ana_bif2.c) for a parameter without an analytic derivative; dA/dp and
+ * dA/dx (second derivatives) by differences of A, the monodromy at shifted x and p. */
 typedef struct ss_cmap {
   int n;                        /* free coordinates */
   int idx[SS_ORBIT_NRED];       /* which reduced coordinates they are */
   double x1[SS_ORBIT_NRED];     /* P(x): the free coordinates after k returns */
   double A[SS_ORBIT_NRED * SS_ORBIT_NRED]; /* dP/dx, n x n row-major */
-  double dP[2][SS_ORBIT_NRED];  /* dP/dp1, dP/dp2 (when asked) */
+  double dP[2][SS_ORBIT_NRED];  /* dP/dp1, dP/dp2 (when asked): the sim layer's forward
+                                   parameter sensitivities through the events (sens = 1), or
+                                   the seam's differences for a parameter without them */
+  double dP_fd[2][SS_ORBIT_NRED]; /* the seam's central differences, for checks */
+  int sens;
   double period;                /* s */
   int nstick[2], nevents;       /* the event sequence of the pass (arming left out) */
   double z1_lo, z1_hi;          /* rad/s, z1's range over the pass (at the steps' ends) */
@@ -34,8 +39,9 @@ typedef struct ss_cmap {
 
 /* Evaluates the map of the k-return orbit through s0 (a state on sec) for the parameters p
  * with p1, p2 (NULL: not varied) at x (n free coordinates in the order of out->idx; NULL:
- * s0's own); dparam: also dP/dp1 and dP/dp2 (central differences, relative step 1e-4 of
- * max(|p|, 1e-3 of its scale)).  SS_ENOTFOUND when no return within the orbit options' t_return_max. */
+ * s0's own); dparam: also dP/dp1 and dP/dp2 (the sensitivities, and the central
+ * differences of relative step 1e-4 in dP_fd).  SS_ENOTFOUND when no return within the
+ * orbit options' t_return_max. */
 int ss_cmap_eval(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
                  const ss_sim_state *s0, const ss_section *sec, int k, const double *x,
                  int dparam, ss_cmap *out, ss_error *err);
@@ -49,9 +55,9 @@ int ss_cmap_eval(const ss_params *p, const ss_param_info *p1, const ss_param_inf
  *   PD:   the same with A + I;
  *   NS:   P(x) - x = 0,  |mu|^2 - 1 = 0 for the complex pair mu = e^(+-i theta) of A followed
  *         from point to point (theta, the angle, reported).
- * The Jacobian's x columns of the multiplier condition are differences of A (second
- * derivatives of P by differences of the monodromy), its parameter columns differences of A
- * at p +- h; computed at a point's first corrector iteration and reused (a chord) for the
+ * The fixed point's parameter columns are the sensitivities' dP/dp (3e); the multiplier
+ * condition's x columns are differences of A (second derivatives of P by differences of the
+ * monodromy), its parameter columns differences of A at p +- h; computed at a point's first corrector iteration and reused (a chord) for the
  * others.  The event sequence may change along a curve (a stick phase appearing: the map is
  * continuous there and the curve goes on); the wheels' modes on the section may not (the
  * curve ends, saying so). */

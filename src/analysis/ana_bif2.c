@@ -150,6 +150,8 @@ typedef struct pass_in {
   int k;
   double x[NR];              /* the full reduced state */
   int variational;
+  int sens;                  /* with variational: the forward parameter sensitivities of
+                                pi[0], pi[1] (the sim layer's), dP/dp of the section map */
 } pass_in;
 
 typedef struct pass_out {
@@ -160,6 +162,8 @@ typedef struct pass_out {
   double period;
   double lo[NR], hi[NR];     /* the reduced coordinates' ranges (at the steps' ends) */
   int nstick[2], nevents, same_modes;
+  int have_sens;             /* dPs holds the sensitivities' dP/dp (reduced) */
+  double dPs[2][NR];
   ss_sim_state end;
   ss_stats st;
 } pass_out;
@@ -189,6 +193,14 @@ static void run_pass(const pass_in *in, pass_out *out) {
   lift(in->x, s.y);
   ss_integrator *it = NULL;
   if ((out->rc = ss_integrator_new(&q, &s, in->variational, &it, &out->err))) return;
+  int sens = 0;
+  if (in->sens && in->variational && in->pi[0] && in->pi[1]) {
+    ss_sys_par par[2] = {{.kind = SS_SP_TABLE, .index = -1, .pi = in->pi[0]},
+                         {.kind = SS_SP_TABLE, .index = -1, .pi = in->pi[1]}};
+    ss_error e2;
+    /* a parameter without an analytic derivative: the differences of the seam instead */
+    sens = ss_integrator_set_param_sens(it, 2, par, NULL, &e2) == SS_OK;
+  }
   for (int i = 0; i < NR; i++) out->lo[i] = INFINITY, out->hi[i] = -INFINITY;
   range_ud ru = {&q, out->lo, out->hi};
   ss_integrator_set_observer(it, range_step, NULL, &ru);
@@ -218,6 +230,15 @@ static void run_pass(const pass_in *in, pass_out *out) {
       double Phi[SS_NX * SS_NX], Pc[SS_NX * SS_NX];
       ss_integrator_fundamental(it, Phi, Pc);
       reduce_map(&q, Pc, out->D);
+      double Sx[SS_NX * 2], Sp[SS_NX * 2];
+      if (sens && ss_integrator_param_sens(it, Sx, Sp) == SS_OK) {
+        for (int j = 0; j < 2; j++) {
+          double col[SS_NY] = {0};
+          for (int i = 0; i < SS_NX; i++) col[i] = Sp[i * 2 + j];
+          reduce(&q, col, out->dPs[j]);
+        }
+        out->have_sens = 1;
+      }
     }
   }
   out->st = *ss_integrator_stats(it);
@@ -447,6 +468,7 @@ static int evaluate(c2c *c, const double *v, double *E, double *A, pass_out *bas
   if (!out) return ss_error_set(err, SS_ENOMEM, "out of memory");
   int nj = 1;
   pin(c, x, pv, 1, &in[0]);
+  in[0].sens = J != NULL;
   double hx[NR], hp[2];
   if (J) {
     for (int b = 0; b < n; b++) {
@@ -497,6 +519,7 @@ static int evaluate(c2c *c, const double *v, double *E, double *A, pass_out *bas
     }
     double dP[2][NR], dA[2][NR * NR];
     dparam_finish(c, &out[1 + n], hp, dP, dA);
+    if (out[0].have_sens) memcpy(dP, out[0].dPs, sizeof dP);
     for (int j = 0; j < 2; j++) {
       for (int a = 0; a < n; a++) J[a * m + n + j] = dP[j][c->idx[a]] * c->sp[j] / c->sx[a];
       /* dg/dp_j = g(A + h dA) - g(A - h dA) over 2h: g of the matrices at p +- h */
@@ -1126,6 +1149,7 @@ int ss_cmap_eval(const ss_params *p, const ss_param_info *p1, const ss_param_inf
   pass_out *po = malloc(5 * sizeof *po);
   if (!po) return ss_error_set(err, SS_ENOMEM, "out of memory");
   pin(&c, xf, pv, 1, &in[0]);
+  in[0].sens = dparam;
   double h[2] = {0, 0};
   int nj = 1;
   if (dparam) {
@@ -1147,8 +1171,12 @@ int ss_cmap_eval(const ss_params *p, const ss_param_info *p1, const ss_param_inf
     if (dparam) {
       double dP[2][NR], dA[2][NR * NR];
       dparam_finish(&c, &po[1], h, dP, dA);
+      out->sens = po[0].have_sens;
       for (int j = 0; j < 2; j++)
-        for (int a = 0; a < c.n; a++) out->dP[j][a] = dP[j][c.idx[a]];
+        for (int a = 0; a < c.n; a++) {
+          out->dP_fd[j][a] = dP[j][c.idx[a]];
+          out->dP[j][a] = po[0].have_sens ? po[0].dPs[j][c.idx[a]] : dP[j][c.idx[a]];
+        }
     }
   }
   free(po);

@@ -1,7 +1,7 @@
 /* Curves of cycle bifurcations in two parameters (stickslip/bif2.h):
  *   the section map's derivatives: A = dP/dx from the variational equations against central
- *   differences of the map, dP/dM0 and dP/dKm of the parameter seam against differences with a
- *   ten times larger step;
+ *   differences of the map, dP/dM0 and dP/dKm from the sim layer's parameter sensitivities and
+ *   from the seam's differences against differences with a ten times larger step;
  *   the Neimark-Sacker and fold curves in (M0, Km) started at Km = -10000 on the branch of
  *   cycles born at the Hopf point, at Km = -9000 against the NS and fold points of a branch
  *   computed independently there (ss_onset_at, its own continuation from its own Hopf point);
@@ -81,14 +81,20 @@ static void test_derivatives(const ss_params *p0, const ss_cycle_branch *b) {
       CHECK(0, "map at %s +- h: %s", pi->name, e.msg);
       return;
     }
-    double w = 0, mag = 0;
+    double w = 0, wf = 0, mag = 0;
     for (int a = 0; a < m0.n; a++) {
       double fd = (mp.x1[a] - mm.x1[a]) / (2 * h);
       w = fmax(w, fabs(fd - m0.dP[j][a]) / scale[a]);
+      wf = fmax(wf, fabs(fd - m0.dP_fd[j][a]) / scale[a]);
       mag = fmax(mag, fabs(fd) / scale[a]);
     }
-    CHECK(mag > 0 && w < 1e-2 * mag, "dP/d%s: seam against differences, worst %.3g of %.3g",
-          pi->name, w, mag);
+    printf("dP/d%s: sensitivities against differences %.3g, the seam's differences %.3g, of %.3g\n",
+           pi->name, w, wf, mag);
+    CHECK(m0.sens == 1, "dP/d%s from the sim layer's sensitivities", pi->name);
+    CHECK(mag > 0 && w < 1e-2 * mag, "dP/d%s: sensitivities against differences, worst %.3g of "
+          "%.3g", pi->name, w, mag);
+    CHECK(wf < 1e-2 * mag, "dP/d%s: the seam's differences against differences, worst %.3g of "
+          "%.3g", pi->name, wf, mag);
   }
 }
 

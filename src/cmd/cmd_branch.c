@@ -240,7 +240,7 @@ static const cmd_def cmds[] = {
      "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
      "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [points N] [as NAME] "
      "[to FILE] | "
-     "branch lpc PARAM1 PARAM2 FROM2 TO2 [from NAME] [at K | point N] [in FROM1 TO1] "
+     "branch lpc PARAM1 PARAM2 FROM2 TO2 [from NAME] [at K|point N] [in FROM1 TO1] "
      "[points N] [step DS] [as NAME] [to FILE] | branch ns PARAM1 PARAM2 FROM2 TO2 [the same] | "
      "branch pd PARAM1 PARAM2 FROM2 TO2 [the same] | "
      "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]  (FILE: .csv or .json)",

@@ -263,7 +263,7 @@ check(all((pt["stability"] == "stable") == (pt["value"] > 14919) for pt in J["po
       "json: stable above the Neimark-Sacker point, unstable below")
 for cmds, want in [
     ("branch cycle M0 14000", "-e:1: branch: no limit cycle for the current parameters: use limitcycle first, or start at the Hopf point with from hopf"),
-    ("branch steep M0 1", "-e:1: branch: unknown sub-command 'steep'; accepted steady, hopf, cycle, onset"),
+    ("branch steep M0 1", "-e:1: branch: unknown sub-command 'steep'; accepted steady, hopf, cycle, lpc, ns, pd, onset"),
     ("set M0 17000; limitcycle; branch cycle friction 1", "-e:1: branch: friction is not a real-valued parameter: it cannot be continued"),
     ("set M0 17000; limitcycle; branch cycle M0 17000", "-e:1: branch: continuation to M0 = 17000: expected a value other than the start's 17000"),
 ]:

@@ -156,7 +156,7 @@ rc, ref, err = run("--print-reference", "json")
 eq(rc, 0, "--print-reference json: status")
 table = next(c for c in json.loads(ref)["commands"] if c["name"] == "branch")["usage"]
 forms = {f.split()[1]: f.split("  (")[0] for f in table.split(" | ")}
-eq(sorted(forms), ["cycle", "hopf", "onset", "steady"], "the table's branch forms")
+eq(sorted(forms), ["cycle", "hopf", "lpc", "ns", "onset", "pd", "steady"], "the table's branch forms")
 for cmd, sub in [("branch steady M0 1 2 x", "steady"), ("branch steady M0", "steady"),
                  ("branch hopf M0 Km 1 2 3 x", "hopf"), ("branch hopf M0", "hopf"),
                  ("branch onset M0 Km -2 -1 2 x", "onset"), ("branch cycle M0 1 x", "cycle")]:

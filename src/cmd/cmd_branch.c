@@ -241,8 +241,10 @@ static const cmd_def cmds[] = {
      "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [points N] [as NAME] "
      "[to FILE] | "
      "branch lpc PARAM1 PARAM2 FROM2 TO2 [from NAME] [at K|point N] [in FROM1 TO1] "
-     "[points N] [step DS] [as NAME] [to FILE] | branch ns PARAM1 PARAM2 FROM2 TO2 [the same] | "
-     "branch pd PARAM1 PARAM2 FROM2 TO2 [the same] | "
+     "[points N] [step DS] [as NAME] [to FILE] | branch ns PARAM1 PARAM2 FROM2 TO2 [from NAME] "
+     "[at K|point N] [in FROM1 TO1] [points N] [step DS] [as NAME] [to FILE] | branch pd PARAM1 "
+     "PARAM2 FROM2 TO2 [from NAME] [at K|point N] [in FROM1 TO1] [points N] [step DS] [as NAME] "
+     "[to FILE] | "
      "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]  (FILE: .csv or .json)",
      "continuation: steady states (folds, Hopf points) in one or two parameters, cycles, "
      "the onset of stick-slip",

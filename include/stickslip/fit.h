@@ -143,11 +143,10 @@ typedef struct ss_fit_cost {
  * simulator's error (SS_ESOLVER, SS_ECHATTER, ...) when a run fails.
  *
  * This is the seam a sensitivity method plugs into: the fit and its tests
- * take any function of this type.  ss_fit_sens_fd, the one there is, takes
- * central finite differences of whole runs; a method from the variational
- * equations through the stick events (their saltation matrices) is to pass
- * the same tests (tests/analysis/test_fit_history.c runs every method in its
- * table). */
+ * take any function of this type: ss_fit_sens_var from the variational
+ * equations through the stick events (their saltation matrices), the
+ * default, and ss_fit_sens_fd, central finite differences of whole runs;
+ * tests/analysis/test_fit_history.c runs every method in its table. */
 typedef int (*ss_fit_sens_fn)(const ss_params *p, const ss_fit_start *start,
                               const ss_fit_record *rec, size_t i0, size_t i1, int np,
                               const ss_param_info *const *par, double h_rel, double *yhat,
@@ -165,12 +164,27 @@ int ss_fit_sens_fd(const ss_params *p, const ss_fit_start *start, const ss_fit_r
                    size_t i0, size_t i1, int np, const ss_param_info *const *par, double h_rel,
                    double *yhat, double *S, ss_fit_cost *cost, ss_error *err);
 
+/* The forward sensitivities of the variational equations (sim.h,
+ * ss_integrator_set_param_sens): one run per response and sensitivities,
+ * on CVODE's BDF (the integrator the variational equations ride on, the
+ * response too, so that residuals and Jacobian are of one run), the
+ * columns carried through every stick event by the saltation matrices; a
+ * series' sensitivity from the state's and its own derivatives (its own by
+ * central differences at fixed state, the start's d y0 / d p likewise).
+ * Parameters the equations give no derivative in (ss_rhs_par_known: v, r,
+ * u, the initial rates ...) and series that read the energy integrals take
+ * ss_fit_sens_fd's differences of runs (h_rel then their step).  The drive
+ * without a controller (SS_EINVAL otherwise). */
+int ss_fit_sens_var(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
+                    size_t i0, size_t i1, int np, const ss_param_info *const *par, double h_rel,
+                    double *yhat, double *S, ss_fit_cost *cost, ss_error *err);
+
 typedef struct ss_fit_hist_opts {
   int np;                                    /* parameters fitted, 1 .. SS_FIT_PARAMS_MAX */
   const ss_param_info *par[SS_FIT_PARAMS_MAX];
   double t_from, t_to;  /* the window of measurement times (-INFINITY, INFINITY: all) */
   int max_iter;         /* trust-region iterations (50) */
-  ss_fit_sens_fn sens;  /* NULL: ss_fit_sens_fd */
+  ss_fit_sens_fn sens;  /* NULL: ss_fit_sens_var */
   double h_rel;         /* the sensitivities' step (0: the method's default) */
   const volatile sig_atomic_t *stop; /* polled between simulations (may be NULL) */
   int grow_stages;      /* > 0: the window grows in this many stages before the whole
@@ -194,8 +208,9 @@ typedef struct ss_fit_hist_result {
   double *yhat;         /* the fitted series at the rows fitted, as yhat above; owned */
   double *yhat0;        /* the same at the start values; owned */
   double sens_check;    /* the sensitivities at the solution against those of twice
-                           the step: the largest over the parameters of the weighted
-                           column's RMS difference relative to its RMS */
+                           the step (ss_fit_sens_var's: against ss_fit_sens_fd's at
+                           the default step): the largest over the parameters of the
+                           weighted column's RMS difference relative to its RMS */
   ss_fit_cost cost;     /* the whole fit's simulations (every stage's) */
   int stages;           /* windows fitted (1 without grow_stages) */
   double wall;          /* s */

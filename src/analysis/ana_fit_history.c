@@ -7,10 +7,10 @@
  * covariance s^2 (J^T J)^-1 of the physical parameters from one SVD of the
  * Jacobian at the solution, as the law's fit (ana_fit.c) has it.
  *
- * The sensitivities come through a seam (ss_fit_sens_fn).  The method there
- * is today, ss_fit_sens_fd, takes central differences of whole runs; the
- * forward sensitivities from the variational equations through the stick
- * events (saltation matrices) are to replace it behind the same seam. */
+ * The sensitivities come through a seam (ss_fit_sens_fn): ss_fit_sens_var
+ * (the default) from the forward sensitivities of the variational equations
+ * through the stick events (sim.h), ss_fit_sens_fd from central differences
+ * of whole runs (kept for the benchmark and the check at the solution). */
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_multifit_nlinear.h>
@@ -38,6 +38,13 @@
 /* A log-mapped parameter within this relative distance of an end of its
  * range is reported at the bound. */
 #define HIST_AT_BOUND 1e-6
+/* The step of the central differences the variational sensitivities are
+ * checked against at the solution: at the differences' default (1e-5) their
+ * own error over 0.5 s of stick-slip is several percent (the events move
+ * with the parameter; twice the step differs by 4.7%), at 3e-6 the two
+ * methods agree to 1e-6 .. 1e-3 of each column over 0.3 s
+ * (test_fit_history's response). */
+#define HIST_VAR_CHECK 1e-6
 /* A growing window's stage of fewer rows than this is skipped. */
 #define HIST_STAGE_MIN 20
 
@@ -205,6 +212,225 @@ int ss_fit_sens_fd(const ss_params *p, const ss_fit_start *start, const ss_fit_r
     for (size_t i = 0; i < m; i++) S[i * (size_t)np + (size_t)k] = (up[i] - dn[i]) / (xp - xm);
   }
   free(up);
+  return rc;
+}
+
+/* ---- Sensitivities from the variational equations ------------------------------
+ *
+ * One variational run (ss_integrator_set_param_sens: the forward
+ * sensitivities through every stick event) gives d x / d p at each
+ * measurement time; a series' sensitivity is then
+ *   d yhat / d p = (d eval / d y) (d x / d p) + d eval / d p + (d eval / d y0) (d y0 / d p),
+ * the series' own derivatives (they are plain functions of the state and
+ * the parameters) by central differences at fixed state, the start's
+ * d y0 / d p (the start may depend on p: data converted by k1, a steady
+ * state) by central differences of the start itself.  Parameters the
+ * equations give no derivative in (v, r, u, the initial rates) take the
+ * differences of runs, as do series that read the energy integrals. */
+
+/* Relative step of the series' and the start's own differences (no
+ * integration in them: they are smooth to rounding). */
+#define VAR_LOCAL_STEP 1e-6
+
+typedef struct var_resample {
+  resample r;
+  int np;              /* the analytic columns */
+  const ss_param_info *par[SS_FIT_PARAMS_MAX];
+  int col[SS_FIT_PARAMS_MAX]; /* their columns in S */
+  int npall;
+  double *S;           /* ((i - i0) nser + j) npall + col */
+  double dy0[SS_NX * SS_FIT_PARAMS_MAX]; /* d y0 / d p, the analytic columns */
+  int y0_moves;        /* some d y0 / d p is not zero */
+} var_resample;
+
+static double eval_at(const ss_fit_record *rec, int j, const ss_params *p, double t,
+                      const double *y, const signed char *mode, const double *y0) {
+  const ss_series_info *si = rec->si[j];
+  return si->eval ? si->eval(p, t, y, mode, y0) : t;
+}
+
+static double local_step(double x, double floor) {
+  return VAR_LOCAL_STEP * fmax(fabs(x), floor);
+}
+
+/* The state entries' scales for the series' differences: rad and rad/s. */
+#define VAR_ANGLE_FLOOR 1e-3
+#define VAR_RATE_FLOOR 1e-2
+
+static void var_row(var_resample *v, size_t i, double t, const double *y, const double *Sx) {
+  resample *r = &v->r;
+  const ss_fit_record *rec = r->rec;
+  double yy[SS_NY], y0[SS_NY];
+  memcpy(yy, y, sizeof yy);
+  memcpy(y0, r->y0, sizeof y0);
+  for (int j = 0; j < rec->nser; j++) {
+    double *out = v->S + ((i - r->i0) * (size_t)rec->nser + (size_t)j) * (size_t)v->npall;
+    double dy[SS_NX], dy0[SS_NX];
+    for (int q = 0; q < SS_NX; q++) {
+      double h = local_step(yy[q], q < 3 ? VAR_ANGLE_FLOOR : VAR_RATE_FLOOR), keep = yy[q];
+      yy[q] = keep + h;
+      double up = eval_at(rec, j, r->p, t, yy, r->mode, r->y0);
+      yy[q] = keep - h;
+      double dn = eval_at(rec, j, r->p, t, yy, r->mode, r->y0);
+      yy[q] = keep;
+      dy[q] = (up - dn) / (2 * h);
+      dy0[q] = 0;
+      if (v->y0_moves) {
+        double k0 = y0[q], h0 = local_step(k0, q < 3 ? VAR_ANGLE_FLOOR : VAR_RATE_FLOOR);
+        y0[q] = k0 + h0;
+        up = eval_at(rec, j, r->p, t, yy, r->mode, y0);
+        y0[q] = k0 - h0;
+        dn = eval_at(rec, j, r->p, t, yy, r->mode, y0);
+        y0[q] = k0;
+        dy0[q] = (up - dn) / (2 * h0);
+      }
+    }
+    for (int k = 0; k < v->np; k++) {
+      ss_params q = *r->p;
+      double *x = slot(&q, v->par[k]), x0 = *x, h = local_step(x0, 1);
+      *x = x0 + h;
+      double up = eval_at(rec, j, &q, t, yy, r->mode, r->y0);
+      *x = x0 - h;
+      double dn = eval_at(rec, j, &q, t, yy, r->mode, r->y0);
+      double d = (up - dn) / (2 * h);
+      for (int n = 0; n < SS_NX; n++)
+        d += dy[n] * Sx[n * v->np + k] + dy0[n] * v->dy0[n * v->np + k];
+      out[v->col[k]] = d;
+    }
+  }
+}
+
+static int var_step(void *ud, const ss_integrator *it, double t0, double t1) {
+  var_resample *v = ud;
+  resample *r = &v->r;
+  (void)t0;
+  double y[SS_NY], Sx[SS_NX * SS_FIT_PARAMS_MAX];
+  while (r->next < r->i1 && r->rec->t[r->next] <= t1) {
+    double t = r->rec->t[r->next];
+    if (ss_integrator_dky(it, t, 0, y) || ss_integrator_param_sens_at(it, t, Sx))
+      return SS_ESOLVER;
+    eval_row(r, r->next, t, y);
+    var_row(v, r->next, t, y, Sx);
+    r->next++;
+  }
+  return SS_OK;
+}
+
+static int var_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
+                     const int *mb, const int *ma) {
+  var_resample *v = ud;
+  return on_event(&v->r, ev, yb, ya, mb, ma);
+}
+
+/* Whether series j reads the energy integrals (whose sensitivities the
+ * variational equations do not carry). */
+static int reads_energies(const ss_fit_record *rec, int j, const ss_params *p, const double *y0,
+                          const signed char *mode) {
+  double y[SS_NY];
+  memcpy(y, y0, sizeof y);
+  double base = eval_at(rec, j, p, 0, y, mode, y0);
+  for (int q = SS_NX; q < SS_NY; q++) {
+    double keep = y[q];
+    y[q] = keep + 1;
+    double moved = eval_at(rec, j, p, 0, y, mode, y0);
+    y[q] = keep;
+    if (moved != base) return 1;
+  }
+  return 0;
+}
+
+int ss_fit_sens_var(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
+                    size_t i0, size_t i1, int np, const ss_param_info *const *par, double h_rel,
+                    double *yhat, double *S, ss_fit_cost *cost, ss_error *err) {
+  int rc = ss_params_check(p, err);
+  if (rc) return rc;
+  if ((rc = ss_params_need_plain(p, "the variational sensitivities (sens fd does)", err)))
+    return rc;
+  ss_sim_state st;
+  if ((rc = start_state(p, start, rec->t[i0], &st, err))) return rc;
+  static var_resample zero;
+  var_resample *v = malloc(sizeof *v);
+  if (!v) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  *v = zero;
+  v->r = (resample){p, rec, i0 + 1, i0, i1, {(signed char)st.mode[0], (signed char)st.mode[1]},
+                    {0}, yhat};
+  memcpy(v->r.y0, st.y, sizeof v->r.y0);
+  v->npall = S ? np : 0;
+  v->S = S;
+  /* the analytic columns; the others by differences of runs */
+  int nfd = 0, fdcol[SS_FIT_PARAMS_MAX];
+  const ss_param_info *fdpar[SS_FIT_PARAMS_MAX];
+  for (int k = 0; S && k < np; k++) {
+    if (ss_rhs_par_known(p, par[k])) v->col[v->np] = k, v->par[v->np++] = par[k];
+    else fdcol[nfd] = k, fdpar[nfd++] = par[k];
+  }
+  for (int j = 0; S && j < rec->nser; j++)
+    if (reads_energies(rec, j, p, st.y, v->r.mode)) { /* every column by differences */
+      free(v);
+      return ss_fit_sens_fd(p, start, rec, i0, i1, np, par, h_rel, yhat, S, cost, err);
+    }
+  /* the start's d y0 / d p */
+  for (int k = 0; k < v->np; k++) {
+    if (!start || start->kind == SS_FIT_START_PARAMS) break; /* eq 19: no parameter of these */
+    ss_params q = *p;
+    double *x = slot(&q, v->par[k]), x0 = *x, h = local_step(x0, 1);
+    ss_sim_state su, sd;
+    *x = x0 + h;
+    if ((rc = start_state(&q, start, rec->t[i0], &su, err))) break;
+    *x = x0 - h;
+    if ((rc = start_state(&q, start, rec->t[i0], &sd, err))) break;
+    for (int n = 0; n < SS_NX; n++) {
+      double d = (su.y[n] - sd.y[n]) / (2 * h);
+      v->dy0[n * v->np + k] = d;
+      v->y0_moves |= d != 0;
+    }
+  }
+  ss_integrator *it = NULL;
+  ss_sys_par sp[SS_FIT_PARAMS_MAX];
+  for (int k = 0; k < v->np; k++) sp[k] = (ss_sys_par){.kind = SS_SP_TABLE, .pi = v->par[k]};
+  double S0[SS_NX * SS_FIT_PARAMS_MAX];
+  memcpy(S0, v->dy0, sizeof S0);
+  /* the transients' integrator: the run ss_fit_sens_fd (and a record made
+   * by the program) computes, step for step */
+  if (!rc) rc = v->np ? ss_integrator_new_transient_var(p, &st, &it, err)
+                      : ss_integrator_new_transient(p, &st, &it, err);
+  if (!rc && v->np) rc = ss_integrator_set_param_sens(it, v->np, sp, S0, err);
+  eval_row(&v->r, i0, st.t, st.y);
+  if (!rc && v->np) var_row(v, i0, st.t, st.y, S0);
+  if (!rc && i1 - i0 >= 2) {
+    v->r.mode[0] = (signed char)ss_integrator_state(it)->mode[0];
+    v->r.mode[1] = (signed char)ss_integrator_state(it)->mode[1];
+    if (v->np) ss_integrator_set_observer(it, var_step, var_event, v);
+    else ss_integrator_set_observer(it, on_step, on_event, &v->r);
+    int why;
+    rc = ss_integrator_advance(it, rec->t[i1 - 1], NULL, NULL, &why, err);
+    if (!rc && v->r.next < i1) { /* the last time, at the end of the last step */
+      const ss_sim_state *e = ss_integrator_state(it);
+      double Sx[SS_NX * SS_FIT_PARAMS_MAX];
+      if (v->np) ss_integrator_param_sens(it, Sx, NULL);
+      while (v->r.next < i1) {
+        eval_row(&v->r, v->r.next, rec->t[v->r.next], e->y);
+        if (v->np) var_row(v, v->r.next, rec->t[v->r.next], e->y, Sx);
+        v->r.next++;
+      }
+    }
+  }
+  if (it && cost) {
+    cost->sims++;
+    cost->steps += ss_integrator_stats(it)->steps;
+  }
+  ss_integrator_free(it);
+  if (!rc && nfd) { /* the columns without an analytic derivative */
+    size_t m = (i1 - i0) * (size_t)rec->nser;
+    double *Sf = malloc(m * (size_t)nfd * sizeof *Sf), *yf = malloc(m * sizeof *yf);
+    if (!Sf || !yf) rc = ss_error_set(err, SS_ENOMEM, "out of memory");
+    else rc = ss_fit_sens_fd(p, start, rec, i0, i1, nfd, fdpar, h_rel, yf, Sf, cost, err);
+    for (size_t i = 0; !rc && i < m; i++)
+      for (int k = 0; k < nfd; k++) S[i * (size_t)np + (size_t)fdcol[k]] = Sf[i * (size_t)nfd + (size_t)k];
+    free(Sf);
+    free(yf);
+  }
+  free(v);
   return rc;
 }
 
@@ -505,7 +731,7 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
   hist_ctx *c = calloc(1, sizeof *c);
   if (!c) return ss_error_set(err, SS_ENOMEM, "out of memory");
   c->p = *p, c->start = start, c->rec = rec, c->np = o->np, c->stop = o->stop;
-  c->sens = o->sens ? o->sens : ss_fit_sens_fd;
+  c->sens = o->sens ? o->sens : ss_fit_sens_var;
   c->h_rel = o->h_rel;
   int rc = SS_OK;
   gsl_vector *u0 = NULL;
@@ -535,10 +761,14 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
   if ((rc = ssi_fit_solve(&sp, u0, &r->fit, err))) goto done;
   ssi_fit_map_set(&c->map, &c->p, u0);
   ssi_fit_map_values(&c->map, &c->p, HIST_AT_BOUND, &r->fit);
-  /* the sensitivities at the solution, and again with twice the step */
+  /* the sensitivities at the solution, and again with twice the step (the
+   * variational ones: against central differences of runs, HIST_VAR_CHECK) */
   double h = c->h_rel > 0 ? c->h_rel : SS_FIT_FD_STEP;
-  if ((rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->map.par, 2 * h, r->yhat, S2, &c->cost,
-                    err)) ||
+  int var = c->sens == ss_fit_sens_var;
+  if ((rc = var ? ss_fit_sens_fd(&c->p, start, rec, c->i0, c->i1, c->np, c->map.par,
+                                 HIST_VAR_CHECK, r->yhat, S2, &c->cost, err)
+                : c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->map.par, 2 * h, r->yhat, S2,
+                          &c->cost, err)) ||
       (rc = c->sens(&c->p, start, rec, c->i0, c->i1, c->np, c->map.par, h, r->yhat, c->S, &c->cost,
                     err))) {
     rc = SS_ESOLVER;
@@ -605,7 +835,8 @@ int ss_fit_history(const ss_params *p, const ss_fit_start *start, const ss_fit_r
   if (!rc && r->yhat0) {
     ss_fit_cost c0 = {0};
     ss_error e0;
-    if (simulate(p, start, rec, r->i0, r->i1, r->yhat0, &c0, &e0)) {
+    ss_fit_sens_fn fn = o->sens ? o->sens : ss_fit_sens_var;
+    if (fn(p, start, rec, r->i0, r->i1, 0, o->par, 0, r->yhat0, NULL, &c0, &e0)) {
       free(r->yhat0);
       r->yhat0 = NULL;
     }

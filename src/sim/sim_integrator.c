@@ -893,7 +893,7 @@ static int integrator_new(const ss_params *p, ss_system *sys, const ss_sys_state
   }
   double y0[SS_SYS_NY_MAX];
   memcpy(y0, start->y, sizeof(double) * (size_t)dim);
-  it->radau = radau && !variational;
+  it->radau = radau; /* variational too: Phi rides on either method's dense output */
   it->c.flat_roots = it->radau;
   if (it->radau) {
     radau_sys rs = {.ud = &it->c, .f = radau_f, .jac = radau_jac, .g = radau_g,
@@ -969,14 +969,14 @@ int ss_sys_integrator_new(const ss_system *sys, const ss_params *p, const ss_sys
 
 /* The transients' integrator of sys (taken over). */
 static int transient_new(const ss_params *p, ss_system *sys, const ss_sys_state *start,
-                         ss_integrator **out, ss_error *err) {
+                         int variational, ss_integrator **out, ss_error *err) {
   ss_sim_policy pol;
   ss_sim_get_policy(&pol);
   if (!policy_set && !ss_system_exact(sys)) ss_sim_policy_legacy(&pol); /* see sim.h */
   /* the regularised treatment stays on BDF: at a tiny eps CVODE fails at
    * once (what the command tests expect), the Radau method crawls on */
   int radau = (int)p->method == SS_METHOD_RADAU && (int)p->friction != SS_FRICTION_REGULARISED;
-  return integrator_new(p, sys, start, 0, radau, 1, &pol, out, err);
+  return integrator_new(p, sys, start, variational, radau, 1, &pol, out, err);
 }
 
 int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
@@ -987,7 +987,18 @@ int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
   int rc = paper_system(p, &sys, err);
   if (rc) return rc;
   from_paper_state(start, &g);
-  return transient_new(p, sys, &g, out, err);
+  return transient_new(p, sys, &g, 0, out, err);
+}
+
+int ss_integrator_new_transient_var(const ss_params *p, const ss_sim_state *start,
+                                    ss_integrator **out, ss_error *err) {
+  ss_system *sys;
+  ss_sys_state g;
+  *out = NULL;
+  int rc = paper_system(p, &sys, err);
+  if (rc) return rc;
+  from_paper_state(start, &g);
+  return transient_new(p, sys, &g, 1, out, err);
 }
 
 int ss_sys_integrator_new_transient(const ss_system *sys, const ss_params *p,
@@ -997,7 +1008,7 @@ int ss_sys_integrator_new_transient(const ss_system *sys, const ss_params *p,
   *out = NULL;
   int rc = copy_system(sys, &own, err);
   if (rc) return rc;
-  return transient_new(p, own, start, out, err);
+  return transient_new(p, own, start, 0, out, err);
 }
 
 void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud) {
@@ -1175,12 +1186,13 @@ static double jac_roughness(const ctx *cx, const double *J0, const double *J, co
   return pm > 0 ? h * e / pm : 0;
 }
 
-/* The Jacobian on CVODE's dense output at t and, when fp is not NULL, the
+/* The Jacobian on the method's dense output at t and, when fp is not NULL, the
  * field's derivatives in the sensitivities' parameters there (nx x np). */
 static int jac_at(ss_integrator *it, double t, double *J, double *fp) {
-  if (CVodeGetDky(it->s.mem, t, 0, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
   double y[SS_SYS_NY_MAX] = {0};
-  memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * (size_t)it->c.ny);
+  if (it->radau) radau_dky(&it->R, t, 0, y);
+  else if (CVodeGetDky(it->s.mem, t, 0, it->s.tmp) != CV_SUCCESS) return SS_ESOLVER;
+  else memcpy(y, N_VGetArrayPointer(it->s.tmp), sizeof(double) * (size_t)it->c.ny);
   ss_system_jac(it->sys, it->c.mode, y, J);
   if (fp) {
     const int NX = it->c.nx, NP = it->np;
@@ -1945,7 +1957,7 @@ static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state 
   }
   memcpy(run->sys_y0, start->y, sizeof run->sys_y0);
   ss_integrator *it = NULL;
-  rc = transient_new(p, sys, start, &it, err);
+  rc = transient_new(p, sys, start, 0, &it, err);
   if (rc) {
     if (!rsys) ssi_turns_free(&e.turns);
     ss_run_free(run);

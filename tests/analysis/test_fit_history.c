@@ -1,7 +1,7 @@
 /* The drive fitted to a time history (stickslip/fit.h, ana_fit_history.c),
- * run for every sensitivity method in `methods` below (today the central
- * finite differences of whole runs; the variational one, when it comes, is
- * added to the table and must pass the same checks):
+ * run for every sensitivity method in `methods` below (the variational
+ * sensitivities through the stick events and the central finite
+ * differences of whole runs pass the same checks):
  *  - the sensitivities at a stick-slip point agree with central differences
  *    of an independent step (3e-6 instead of the method's own), column by
  *    column, and the resampled response reproduces ss_simulate's output grid;
@@ -14,9 +14,10 @@
  *    sticks, recorded in the three rates, cannot tell tau0 (the static and
  *    sliding offset of the law) from M0: flagged as not identifiable;
  *  - a linear ring-down about the stable steady state at M0 = 15100 Nm fitted
- *    for Km (the damping the drive has until its dampers c1, cr come): the
- *    fitted value's closed-form logarithmic decrement 2 pi |Re| / Im of the
- *    47.7 Hz mode is the one measured from the record's peaks;
+ *    for Km (the motor line's slope) and, with the dampers c1, cr of
+ *    paper-damped.drive, for cr: the fitted value's closed-form logarithmic
+ *    decrement 2 pi |Re| / Im of the 47.7 Hz mode is the one measured from
+ *    the record's peaks;
  *  - bad input is refused with the row named. */
 #include <math.h>
 #include <stdint.h>
@@ -31,7 +32,8 @@
 static const struct {
   const char *name;
   ss_fit_sens_fn fn;
-} methods[] = {{"central finite differences of runs", ss_fit_sens_fd}};
+} methods[] = {{"variational sensitivities", ss_fit_sens_var},
+               {"central finite differences of runs", ss_fit_sens_fd}};
 
 
 static const ss_param_info *P(const char *n) { return ss_param_find(n); }
@@ -161,8 +163,9 @@ static void test_recover(ss_fit_sens_fn fn, const char *name) {
     CHECK(fabs(r.rms_series[0] - noise[0]) < 0.1 * noise[0], "%s: w1's residual RMS %.4g, "
           "noise %.4g", name, r.rms_series[0], noise[0]);
     printf("%s: kr %.6g +- %.3g, Km %.6g +- %.3g, M0 %.6g +- %.3g; %d iterations, %ld runs, "
-           "%.2f s\n", name, r.fit.value[0], r.fit.se[0], r.fit.value[1], r.fit.se[1],
-           r.fit.value[2], r.fit.se[2], r.fit.iterations, r.cost.sims, r.wall);
+           "%.2f s; the sensitivities' check %.3g\n", name, r.fit.value[0], r.fit.se[0],
+           r.fit.value[1], r.fit.se[1], r.fit.value[2], r.fit.se[2], r.fit.iterations,
+           r.cost.sims, r.wall, r.sens_check);
   }
   ss_fit_hist_free(&r);
   free_record(&b);
@@ -251,20 +254,22 @@ static double decrement_of(const ss_params *p) {
 /* A linear ring-down (a kick of 1e-5 rad/s on wheel 1 about the stable steady
  * state at M0 = 15100 Nm, just below the Hopf point; at 1e-4 the record's
  * decrement is already 10% above the linear one, the slip being that near
- * the characteristic's maximum) fitted for the damping
- * the drive has today, the motor line's slope Km (viscous dampers c1, cr are
- * not in the model yet): the fitted value's closed-form decrement of the
- * 47.7 Hz mode equals the one measured in the record, ln of the ratio of
- * successive half peak-to-peak amplitudes of w1 after 0.3 s (the 17 Hz
- * mode gone by then). */
-static void test_ringdown(ss_fit_sens_fn fn, const char *name) {
+ * the characteristic's maximum) fitted for a damping, par (from `from`): the
+ * motor line's slope Km, or with viscous dampers c1, cr one of them.  The
+ * fitted value's closed-form decrement of the 47.7 Hz mode equals the one
+ * measured in the record, ln of the ratio of successive half peak-to-peak
+ * amplitudes of w1 after 0.3 s (the 17 Hz mode gone by then). */
+static void test_ringdown(ss_fit_sens_fn fn, const char *name, const char *par, double c1,
+                          double cr, double from, double sigma) {
   ss_params truth, start, fit;
   ss_params_default(&truth);
   put(&truth, "M0", 15100);
+  put(&truth, "c1", c1), put(&truth, "cr", cr);
+  double want = ss_param_get(&truth, P(par));
   ss_fit_start gen = {SS_FIT_START_STATE, {0}, {0}, 0, 0, 0, 0};
   kicked_equilibrium(&truth, 1e-5, gen.y);
   const char *names[] = {"w1", "w2", "wr", NULL};
-  double noise[] = {1e-9, 1e-9, 3e-9};
+  double noise[] = {sigma, sigma, 3 * sigma};
   rec_buf b;
   make_record(&truth, &gen, 0.6, 1e-3, names, noise, &b);
   /* the measured decrement: successive extremes of w1 after 0.3 s */
@@ -291,10 +296,10 @@ static void test_ringdown(ss_fit_sens_fn fn, const char *name) {
   ss_fit_start st;
   ss_fit_start_from_record(&b.r, 0, &st);
   start = truth;
-  put(&start, "Km", -9000);
+  put(&start, par, from);
   ss_fit_hist_opts o;
   ss_fit_hist_opts_default(&o);
-  o.np = 1, o.par[0] = P("Km");
+  o.np = 1, o.par[0] = P(par);
   o.sens = fn;
   o.grow_stages = 3;
   ss_fit_hist_result r;
@@ -303,14 +308,17 @@ static void test_ringdown(ss_fit_sens_fn fn, const char *name) {
   CHECK(rc == SS_OK, "%s: %s", name, e.msg);
   if (rc == SS_OK) {
     double fitted_dec = decrement_of(&fit);
-    CHECK(fabs(r.fit.value[0] + 10000) < 3 * r.fit.se[0] + 1e-6 * 10000,
-          "%s: Km %.7g +- %.3g", name, r.fit.value[0], r.fit.se[0]);
+    CHECK(fabs(r.fit.value[0] - want) < 3 * r.fit.se[0] + 1e-6 * fabs(want),
+          "%s: %s %.7g +- %.3g, truth %.7g", name, par, r.fit.value[0], r.fit.se[0], want);
     CHECK(fabs(fitted_dec - measured) < 0.02 * measured,
-          "%s: the fitted Km's decrement %.5g against the record's %.5g", name, fitted_dec,
+          "%s: the fitted %s's decrement %.5g against the record's %.5g", name, par, fitted_dec,
           measured);
-    printf("%s: ring-down: Km %.7g +- %.3g; decrement fitted %.5g, measured %.5g, closed form "
-           "at the truth %.5g (%d cycles)\n", name, r.fit.value[0], r.fit.se[0], fitted_dec,
-           measured, truth_dec, na);
+    CHECK(!(r.fit.flags & (SS_FIT_NEAR_SINGULAR | SS_FIT_NOT_CONVERGED | SS_FIT_AT_BOUND)),
+          "%s: %s: flags %#x", name, par, r.fit.flags);
+    printf("%s: ring-down (c1 %g, cr %g): %s %.7g +- %.3g from %g; decrement fitted %.5g, "
+           "measured %.5g, closed form at the truth %.5g (%d cycles); %d iterations, %ld runs\n",
+           name, c1, cr, par, r.fit.value[0], r.fit.se[0], from, fitted_dec, measured, truth_dec,
+           na, r.fit.iterations, r.cost.sims);
   }
   ss_fit_hist_free(&r);
   free_record(&b);
@@ -350,7 +358,12 @@ int main(void) {
     test_response(methods[k].fn, methods[k].name);
     test_recover(methods[k].fn, methods[k].name);
     test_not_identifiable(methods[k].fn, methods[k].name);
-    test_ringdown(methods[k].fn, methods[k].name);
+    test_ringdown(methods[k].fn, methods[k].name, "Km", 0, 0, -9000, 1e-9);
+    /* the dampers of share/drives/paper-damped.drive (1% of critical in both
+     * modes of the free drive), the motor shaft's fitted from 40; the
+     * ring-down decays 20 times faster by 0.6 s, so the noise is 100 times
+     * smaller for the record's peaks to stay far above it */
+    test_ringdown(methods[k].fn, methods[k].name, "cr", 325, 63, 40, 1e-11);
   }
   test_bad_input();
   return check_result("fit_history");

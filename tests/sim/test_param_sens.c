@@ -58,6 +58,11 @@ static int on_step(void *ud, const ss_integrator *it, double t0, double t1) {
   return SS_OK;
 }
 
+/* 1: the paper's drive on the transients' integrator (Radau IIA by
+ * default), its variational equations on the Radau method's dense output
+ * (ss_integrator_new_transient_var); 0: ss_sys_integrator_new's BDF. */
+static int transient;
+
 /* A run of sys from start to T, the mechanical state at the output times
  * (and the sensitivities when np > 0). */
 static int run(const ss_system *sys, const ss_params *p, const ss_sys_state *start, double T,
@@ -67,7 +72,16 @@ static int run(const ss_system *sys, const ss_params *p, const ss_sys_state *sta
   o->next = 0, o->np = np, o->nx = 2 * sys->n;
   for (int k = 0; k < NOUT; k++) o->tq[k] = start->t + T * (k + 1) / NOUT;
   o->tq[NOUT - 1] = start->t + T * 0.999; /* inside a step, not at the end */
-  int rc = ss_sys_integrator_new(sys, p, start, np > 0, &it, &e);
+  int rc;
+  if (transient) {
+    ss_sim_state st = {start->t, {0}, {start->mode[0], start->mode[1]},
+                       {start->armed[0], start->armed[1]}};
+    memcpy(st.y, start->y, sizeof st.y);
+    rc = np ? ss_integrator_new_transient_var(p, &st, &it, &e)
+            : ss_integrator_new_transient(p, &st, &it, &e);
+  } else {
+    rc = ss_sys_integrator_new(sys, p, start, np > 0, &it, &e);
+  }
   if (!rc && np) rc = ss_integrator_set_param_sens(it, np, par, NULL, &e);
   ss_integrator_set_observer(it, on_step, NULL, o);
   int why;
@@ -291,6 +305,10 @@ int main(int argc, char **argv) {
     CHECK(ss_system_from_params(&p, &sys, &e) == SS_OK, "%s", e.msg);
     ss_sys_initial_state(&sys, &g);
     paper_case("paper stick-slip", &p, &g, 0.3, names, 8, 1);
+    /* the same on the transients' Radau method, over 0.5 s */
+    transient = 1;
+    paper_case("paper stick-slip, Radau", &p, &g, 0.5, names, 8, 1);
+    transient = 0;
   }
   /* 2: the paper's drive with dampers at M0 = 14000 Nm (below the Hopf
    * point: its steady sliding state is stable), started 0.002 rad/s off it:

@@ -40,10 +40,11 @@
 #define HIST_AT_BOUND 1e-6
 /* The step of the central differences the variational sensitivities are
  * checked against at the solution: at the differences' default (1e-5) their
- * own error over 0.5 s of stick-slip is several percent (the events move
- * with the parameter; twice the step differs by 4.7%), at 3e-6 the two
- * methods agree to 1e-6 .. 1e-3 of each column over 0.3 s
- * (test_fit_history's response). */
+ * own error over 0.5 s of stick-slip is several percent (a measurement time
+ * that an event's time crosses within the step sees the mean of the slopes
+ * either side: twice the step differs by 4.7%); at 3e-6 the comparison of
+ * test_fit_history's record gave 3.4%, at 1e-6 1.4%, the variational
+ * columns agreeing with the smaller step where the two steps disagree. */
 #define HIST_VAR_CHECK 1e-6
 /* A growing window's stage of fewer rows than this is skipped. */
 #define HIST_STAGE_MIN 20

@@ -427,6 +427,7 @@ static int run_law(cmd_session *s, int argc, char **argv) {
 /* ---- fit PARAM... to FILE.csv T SERIES...: the drive to a time history ------------- */
 
 static const char *const start_choices[] = {"state", "data", NULL};
+static const char *const sens_choices[] = {"var", "fd", NULL};
 static const cmd_opt hist_opts[] = {
     {"sigma", "text...", NULL, "COL...",
      "columns of the series' standard deviations, one per series in their order (default: "
@@ -437,6 +438,10 @@ static const cmd_opt hist_opts[] = {
      "the simulation's start at the window's first time: state (default) the parameters' "
      "initial state (phi1_0 .. wr_0), data the measured rates and twists of the first row, the "
      "rest from the drive's steady sliding state", NULL, 0, 0, 0},
+    {"sens", "choice", sens_choices, NULL,
+     "the sensitivities: var (default) from the variational equations through the stick "
+     "events, one run per iteration; fd central differences of whole runs, 2 per parameter "
+     "and iteration", NULL, 0, 0, 0},
     {"stages", "whole", NULL, "K",
      "the window grows in K stages (its first 2^-K, then twice as much, ...) before the whole "
      "one, each from the last one's values (default 3; 0: the whole window at once)", NULL,
@@ -456,7 +461,7 @@ typedef struct hist_args {
   int nsig;
   int sig_argi[SS_FIT_SERIES_MAX];
   double t_from, t_to;
-  int start_data, apply;
+  int start_data, apply, sens_fd;
   long stages;
 } hist_args;
 
@@ -528,6 +533,11 @@ static int parse_hist(cmd_session *s, int argc, char **argv, int i, hist_args *a
       int k;
       if (opt_choice(s, argc, argv, i, "state or data", start_choices, ", ", " or ", &k)) return CMD_ERR;
       a->start_data = k == 1;
+      i++;
+    } else if (strcmp(w, "sens") == 0) {
+      int k;
+      if (opt_choice(s, argc, argv, i, "var or fd", sens_choices, ", ", " or ", &k)) return CMD_ERR;
+      a->sens_fd = k == 1;
       i++;
     } else {
       return opt_unknown(s, argv, i, hist_opts, NULL);
@@ -661,9 +671,14 @@ static void print_history(cmd_session *s, const hist_args *a, const hist_data *d
   fprintf(s->out, "  residuals weighted by %s: sqrt(chi^2/dof) = %.4g (%d dof)\n",
           a->nsig ? "the given sigma" : "each series' scale", r->s_resid, r->dof);
   fprintf(s->out, "  condition of the Jacobian (columns scaled by the values): %.3g\n", r->cond);
-  fprintf(s->out, "  sensitivities: central differences of whole runs (step %g of each value);\n"
-          "    at twice the step they differ by %.2g%% (RMS)\n", SS_FIT_FD_STEP,
-          100 * h->sens_check);
+  if (a->sens_fd)
+    fprintf(s->out, "  sensitivities: central differences of whole runs (step %g of each value);\n"
+            "    at twice the step they differ by %.2g%% (RMS)\n", SS_FIT_FD_STEP,
+            100 * h->sens_check);
+  else
+    fprintf(s->out, "  sensitivities: variational equations through the stick events;\n"
+            "    central differences of runs (step 1e-6) differ by %.2g%% (RMS)\n",
+            100 * h->sens_check);
   print_correlations(s, r);
   print_warnings(s, r);
   if (!a->nsig)
@@ -689,6 +704,7 @@ static int run_history(cmd_session *s, int argc, char **argv, int argi) {
   o.t_from = a.t_from, o.t_to = a.t_to;
   o.stop = s->stop;
   o.grow_stages = (int)a.stages;
+  o.sens = a.sens_fd ? ss_fit_sens_fd : ss_fit_sens_var;
   ss_fit_start st = {SS_FIT_START_PARAMS, {0}, {0}, 0, 0, 0, 0};
   if (a.start_data) {
     size_t i0 = 0;
@@ -904,8 +920,8 @@ static const cmd_def cmds[] = {
     {"fit",
      "fit law paper|polach [PRESET] to FILE.csv [weights COL|sigma COL] [fix NAME...] "
      "[free NAME...] [from S0 to S1] [apply] | fit [history] PARAM... to FILE.csv T SERIES... "
-     "[sigma COL...] [from T0 to T1] [start state|data] [stages K] [apply] | fit cycle PARAM... "
-     "[to FILE.csv T SERIES...] [from T0 to T1] [period T] [w1max W] [w1min W] [stick1 F] "
+     "[sigma COL...] [from T0 to T1] [start state|data] [sens var|fd] [stages K] [apply] | "
+     "fit cycle PARAM... [to FILE.csv T SERIES...] [from T0 to T1] [period T] [w1max W] [w1min W] [stick1 F] "
      "[stick2 F] [apply]",
      "fit a friction law to a characteristic, or the drive to a time history",
      "fit law: fits the law's adhesion tau(s) to measured points by least\n"
@@ -937,17 +953,29 @@ static const cmd_def cmds[] = {
      "dense output; the residuals are weighted by each series' standard\n"
      "deviation over the window (or by sigma COL...).  Least squares as for the\n"
      "law (positive parameters through their logarithm), the output likewise,\n"
-     "with each series' residual RMS.  The sensitivities are central\n"
-     "differences of whole runs (step 1e-5 of each value, checked against twice\n"
-     "it), not yet the variational equations: 2 runs per parameter and\n"
-     "iteration.\n"
-     "A stick-slip model is nonsmooth: where a trial value makes a stick phase\n"
-     "appear or vanish, the residuals jump, and the trust region can stop on\n"
-     "the near side of it; over a long record the phase of the oscillation\n"
-     "drifts with the parameters and the residuals have many minima.  So the\n"
-     "window grows in stages (stages K, default 3: its first eighth, quarter,\n"
-     "half, then the whole); start close (plot fit draws the start's series\n"
-     "too).  A record that never sticks says nothing of the static friction.\n"
+     "with each series' residual RMS.  The sensitivities (sens var, the\n"
+     "default) come from the variational equations: one run per iteration\n"
+     "carries d(state)/d(parameter) through every stick event by its saltation\n"
+     "matrix, for M0 Km k1 kr c1 cr I Ip Ir Q and the law's parameters (the\n"
+     "others, v r u and the initial rates, by differences of runs); sens fd\n"
+     "takes central differences of whole runs instead (step 1e-5, 2 runs per\n"
+     "parameter and iteration).  Either is checked at the solution against\n"
+     "central differences.\n"
+     "A stick-slip model is nonsmooth, and a fit of it behaves differently from\n"
+     "a smooth one where a trial value makes a stick phase appear or vanish (or\n"
+     "a wheel graze zero slip): the residuals have a kink or a jump there, and\n"
+     "the sensitivities jump with the parameter.  The variational ones are\n"
+     "those of the trial run's own events (they do not see a stick that a\n"
+     "neighbouring value would have), differences straddle it and average; so\n"
+     "near such a value the step the trust region takes can be wrong, it may\n"
+     "stop on the near side, and the standard errors there hold only for\n"
+     "changes too small to move an event across a measurement time.  Over a\n"
+     "long record the phase of the oscillation drifts with the parameters and\n"
+     "the residuals have many minima.  So the window grows in stages (stages K,\n"
+     "default 3: its first eighth, quarter, half, then the whole); start close\n"
+     "(plot fit draws the start's series too).  A record that never sticks\n"
+     "says nothing of the static friction: fitted for tau0 with M0 it is\n"
+     "reported as not identifiable (correlated, near-singular).\n"
      "\n"
      "fit cycle PARAM...: for a stick-slip record, fits to the measured limit\n"
      "cycle instead of the transient (no unknown start state): its period, w1's\n"

@@ -36,8 +36,22 @@ for name, noise in NOISE.items():
           f"{name}'s residual RMS {res.get(name)} is its noise {noise}")
 check("301 times (t 0 .. 0.3 s) x 4 series, 2 parameters" in out, out)
 check("warning" not in out and "NOT converged" not in out, f"a clean fit warns of nothing:\n{out}")
-check(re.search(r"sensitivities: central differences of whole runs", out), out)
+check(re.search(r"sensitivities: variational equations through the stick events;\n"
+                r"    central differences of runs \(step 1e-6\) differ by [0-9.]+% \(RMS\)", out), out)
 check(all(len(l) <= 80 for l in out.splitlines()[1:]), "fits 80 columns (but the file's name)")
+var_rows = rows
+
+# sens fd: the same fit by differences of whole runs, the same values to well
+# inside their errors (one integrator for both: the transients')
+rc, out, err = ev(f"fit kr Km to {CSV} t w1 w2 wr Mshaft from 0 to 0.3 sens fd")
+eq((rc, err), (0, ""), "fit sens fd runs")
+rows, res = table(out)
+check(re.search(r"sensitivities: central differences of whole runs", out), out)
+for name, (start, fitted, se) in rows.items():
+    check(abs(fitted - var_rows[name][1]) <= 0.1 * se,
+          f"{name}: fd {fitted}, var {var_rows[name][1]} +- {se}")
+rc, out, err = ev(f"fit kr Km to {CSV} t w1 w2 wr Mshaft sens exact")
+check(rc != 0 and "sens 'exact': accepted var or fd" in err, f"sens exact: {err}")
 
 # the whole record from the paper's values: the window grows in stages (default 3);
 # all at once (stages 0) the phase drift over 0.6 s takes the fit elsewhere
@@ -117,7 +131,7 @@ refused(f"fit kr to {CSV} t w1 w2 sigma w1", "sigma needs one column per series:
 refused(f"fit law2 to {CSV} t w1", "neither law nor a parameter", "not a parameter")
 refused(f"fit method to {CSV} t w1", "'method' cannot be fitted", "a choice")
 refused(f"fit kr to {CSV} t w1 from 0 to 0.1 speed 3",
-        "unexpected 'speed': accepted sigma, from, start, stages, apply", "unknown option")
+        "unexpected 'speed': accepted sigma, from, start, sens, stages, apply", "unknown option")
 # the session is unchanged after a failure at the prompt-like keep-going
 rc, out, err = ev(f"set kr 300000; fit kr to {uns} t w1; show kr", "--keep-going")
 check(re.search(r"^kr = 300000 ", out, re.M), f"kr kept after a refused fit:\n{out}")

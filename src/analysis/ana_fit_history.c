@@ -721,9 +721,12 @@ static double now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* One window's fit; final 0 (a growing window's stage before the last):
+ * the values only, without the check of the sensitivities and the errors
+ * at the solution (the next stage starts from them). */
 static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
-                      const ss_fit_hist_opts *o, ss_params *fitted, ss_fit_hist_result *r,
-                      ss_error *err) {
+                      const ss_fit_hist_opts *o, int final, ss_params *fitted,
+                      ss_fit_hist_result *r, ss_error *err) {
   memset(r, 0, sizeof *r);
   double wall0 = now_s();
   if (o->np < 1 || o->np > SS_FIT_PARAMS_MAX)
@@ -762,6 +765,10 @@ static int fit_window(const ss_params *p, const ss_fit_start *start, const ss_fi
   if ((rc = ssi_fit_solve(&sp, u0, &r->fit, err))) goto done;
   ssi_fit_map_set(&c->map, &c->p, u0);
   ssi_fit_map_values(&c->map, &c->p, HIST_AT_BOUND, &r->fit);
+  if (!final) {
+    *fitted = c->p;
+    goto done;
+  }
   /* the sensitivities at the solution, and again with twice the step (the
    * variational ones: against central differences of runs, HIST_VAR_CHECK) */
   double h = c->h_rel > 0 ? c->h_rel : SS_FIT_FD_STEP;
@@ -803,13 +810,13 @@ done:
 int ss_fit_history(const ss_params *p, const ss_fit_start *start, const ss_fit_record *rec,
                    const ss_fit_hist_opts *o, ss_params *fitted, ss_fit_hist_result *r,
                    ss_error *err) {
-  if (o->grow_stages <= 0) return fit_window(p, start, rec, o, fitted, r, err);
+  if (o->grow_stages <= 0) return fit_window(p, start, rec, o, 1, fitted, r, err);
   /* the window grows: its first 2^-k, then twice as much, ... each from the
    * last stage's values (a stage of fewer than HIST_STAGE_MIN rows is skipped) */
   size_t i0 = 0, i1 = rec->n;
   while (i0 < rec->n && rec->t[i0] < o->t_from) i0++;
   while (i1 > i0 && rec->t[i1 - 1] > o->t_to) i1--;
-  if (i1 <= i0 + 1) return fit_window(p, start, rec, o, fitted, r, err);
+  if (i1 <= i0 + 1) return fit_window(p, start, rec, o, 1, fitted, r, err);
   double t0 = rec->t[i0], len = rec->t[i1 - 1] - t0, wall0 = now_s();
   ss_params cur = *p;
   ss_fit_cost cost = {0};
@@ -822,7 +829,7 @@ int ss_fit_history(const ss_params *p, const ss_fit_start *start, const ss_fit_r
     for (size_t i = i0; i < i1 && rec->t[i] <= so.t_to; i++) rows++;
     if (rows < HIST_STAGE_MIN) continue;
     ss_params next;
-    int rc = fit_window(&cur, start, rec, &so, &next, r, err);
+    int rc = fit_window(&cur, start, rec, &so, 0, &next, r, err);
     cost.sims += r->cost.sims, cost.steps += r->cost.steps;
     iters += r->fit.iterations;
     ss_fit_hist_free(r);
@@ -830,7 +837,7 @@ int ss_fit_history(const ss_params *p, const ss_fit_start *start, const ss_fit_r
     cur = next;
   }
   so.t_to = o->t_to;
-  int rc = fit_window(&cur, start, rec, &so, fitted, r, err);
+  int rc = fit_window(&cur, start, rec, &so, 1, fitted, r, err);
   /* the start the user gave, the cost and iterations of every stage */
   for (int k = 0; k < r->fit.np; k++) r->fit.start[k] = ss_param_get(p, o->par[k]);
   if (!rc && r->yhat0) {

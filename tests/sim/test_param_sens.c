@@ -235,19 +235,22 @@ static void damped_case(const char *dir, const ss_params *p) {
 /* From a stuck state of the paper's cycle to the next stick entry of wheel 1:
  * d x_section / d p against differences of the section state (the section's
  * time moves with p; the projection takes that out). */
-static void section_case(const ss_params *p0) {
+static void section_case(const ss_params *p0, ss_section sec, const char *what) {
   ss_params p = *p0;
   ss_sim_state st;
   ss_sim_state_initial(&p, &st);
   ss_integrator *it = NULL;
   ss_error e = {0};
   int why;
-  ss_section sec = {SS_SEC_STICK, 0, 0};
-  /* the first stick entry after 0.5 s: a state on the cycle's section */
+  ss_section stick = {SS_SEC_STICK, 0, 0};
+  /* the first stick entry after 0.5 s, then the section: a state on it */
   CHECK(ss_integrator_new(&p, &st, 0, &it, &e) == SS_OK, "%s", e.msg);
   CHECK(ss_integrator_advance(it, 0.5, NULL, NULL, &why, &e) == SS_OK, "%s", e.msg);
-  CHECK(ss_integrator_advance(it, 5, &sec, NULL, &why, &e) == SS_OK && why == SS_ADV_SECTION,
+  CHECK(ss_integrator_advance(it, 5, &stick, NULL, &why, &e) == SS_OK && why == SS_ADV_SECTION,
         "%s", e.msg);
+  if (sec.kind != SS_SEC_STICK)
+    CHECK(ss_integrator_advance(it, 5, &sec, NULL, &why, &e) == SS_OK && why == SS_ADV_SECTION,
+          "%s", e.msg);
   ss_sim_state x0 = *ss_integrator_state(it);
   ss_integrator_free(it);
   const char *const names[] = {"M0", "k1", "tau0"};
@@ -278,12 +281,12 @@ static void section_case(const ss_params *p0) {
       bigS = fmax(bigS, fabs(S[i * 3 + k] - fd));
       diff = fmax(diff, fabs(P[i * 3 + k] - fd));
     }
-    printf("  section at %.6f s d/d%-5s max %.4g  rel. error %.2e (unprojected %.2e)\n", tsec,
+    printf("  %s at %.6f s d/d%-5s max %.4g  rel. error %.2e (unprojected %.2e)\n", what, tsec,
            names[k], big, diff / big, bigS / big);
-    CHECK(diff <= SENS_TOL * big, "section: d x / d %s off by %.3g of its size", names[k],
+    CHECK(diff <= SENS_TOL * big, "%s: d x / d %s off by %.3g of its size", what, names[k],
           diff / big);
     /* the unprojected columns differ: the section's time moves with p */
-    CHECK(bigS > 10 * diff, "section: the projection changed nothing for %s", names[k]);
+    CHECK(bigS > 10 * diff, "%s: the projection changed nothing for %s", what, names[k]);
   }
 }
 
@@ -346,6 +349,8 @@ int main(int argc, char **argv) {
   /* 3: a description with dampers, by its elements */
   damped_case(dir, &p);
   /* 4: the Poincare section's derivative in p */
-  section_case(&p);
+  section_case(&p, (ss_section){SS_SEC_STICK, 0, 0}, "stick section");
+  /* and a level section: wheel 1's rate rising through 0.5 rad/s above rolling */
+  section_case(&p, (ss_section){SS_SEC_LEVEL, 0, 0.5}, "level section");
   return check_result("test_param_sens");
 }

@@ -237,8 +237,9 @@ void ss_fit_hist_free(ss_fit_hist_result *r);
  * computed limit cycle (ss_orbit_find, then Newton shooting from the last
  * cycle for every parameter vector tried), which do not depend on the
  * unknown start state.  The features' sensitivities are central differences
- * of converged cycles (the orbit code's variational equations give the
- * monodromy, not yet d(cycle)/d(parameter)). */
+ * of converged cycles (the sim layer's parameter sensitivities give the
+ * section map's d/d(parameter) beside the monodromy, ss_integrator_param_sens;
+ * the cycle fit does not use them yet). */
 enum { SS_FIT_CYC_PERIOD = 0, SS_FIT_CYC_W1MAX, SS_FIT_CYC_W1MIN, SS_FIT_CYC_STICK1,
        SS_FIT_CYC_STICK2, SS_FIT_CYC_N };
 

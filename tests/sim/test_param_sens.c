@@ -58,6 +58,11 @@ static int on_step(void *ud, const ss_integrator *it, double t0, double t1) {
   return SS_OK;
 }
 
+/* 1: the paper's drive on the transients' integrator (Radau IIA by
+ * default), its variational equations on the Radau method's dense output
+ * (ss_integrator_new_transient_var); 0: ss_sys_integrator_new's BDF. */
+static int transient;
+
 /* A run of sys from start to T, the mechanical state at the output times
  * (and the sensitivities when np > 0). */
 static int run(const ss_system *sys, const ss_params *p, const ss_sys_state *start, double T,
@@ -67,7 +72,16 @@ static int run(const ss_system *sys, const ss_params *p, const ss_sys_state *sta
   o->next = 0, o->np = np, o->nx = 2 * sys->n;
   for (int k = 0; k < NOUT; k++) o->tq[k] = start->t + T * (k + 1) / NOUT;
   o->tq[NOUT - 1] = start->t + T * 0.999; /* inside a step, not at the end */
-  int rc = ss_sys_integrator_new(sys, p, start, np > 0, &it, &e);
+  int rc;
+  if (transient) {
+    ss_sim_state st = {start->t, {0}, {start->mode[0], start->mode[1]},
+                       {start->armed[0], start->armed[1]}};
+    memcpy(st.y, start->y, sizeof st.y);
+    rc = np ? ss_integrator_new_transient_var(p, &st, &it, &e)
+            : ss_integrator_new_transient(p, &st, &it, &e);
+  } else {
+    rc = ss_sys_integrator_new(sys, p, start, np > 0, &it, &e);
+  }
   if (!rc && np) rc = ss_integrator_set_param_sens(it, np, par, NULL, &e);
   ss_integrator_set_observer(it, on_step, NULL, o);
   int why;
@@ -221,19 +235,22 @@ static void damped_case(const char *dir, const ss_params *p) {
 /* From a stuck state of the paper's cycle to the next stick entry of wheel 1:
  * d x_section / d p against differences of the section state (the section's
  * time moves with p; the projection takes that out). */
-static void section_case(const ss_params *p0) {
+static void section_case(const ss_params *p0, ss_section sec, const char *what) {
   ss_params p = *p0;
   ss_sim_state st;
   ss_sim_state_initial(&p, &st);
   ss_integrator *it = NULL;
   ss_error e = {0};
   int why;
-  ss_section sec = {SS_SEC_STICK, 0, 0};
-  /* the first stick entry after 0.5 s: a state on the cycle's section */
+  ss_section stick = {SS_SEC_STICK, 0, 0};
+  /* the first stick entry after 0.5 s, then the section: a state on it */
   CHECK(ss_integrator_new(&p, &st, 0, &it, &e) == SS_OK, "%s", e.msg);
   CHECK(ss_integrator_advance(it, 0.5, NULL, NULL, &why, &e) == SS_OK, "%s", e.msg);
-  CHECK(ss_integrator_advance(it, 5, &sec, NULL, &why, &e) == SS_OK && why == SS_ADV_SECTION,
+  CHECK(ss_integrator_advance(it, 5, &stick, NULL, &why, &e) == SS_OK && why == SS_ADV_SECTION,
         "%s", e.msg);
+  if (sec.kind != SS_SEC_STICK)
+    CHECK(ss_integrator_advance(it, 5, &sec, NULL, &why, &e) == SS_OK && why == SS_ADV_SECTION,
+          "%s", e.msg);
   ss_sim_state x0 = *ss_integrator_state(it);
   ss_integrator_free(it);
   const char *const names[] = {"M0", "k1", "tau0"};
@@ -264,12 +281,12 @@ static void section_case(const ss_params *p0) {
       bigS = fmax(bigS, fabs(S[i * 3 + k] - fd));
       diff = fmax(diff, fabs(P[i * 3 + k] - fd));
     }
-    printf("  section at %.6f s d/d%-5s max %.4g  rel. error %.2e (unprojected %.2e)\n", tsec,
+    printf("  %s at %.6f s d/d%-5s max %.4g  rel. error %.2e (unprojected %.2e)\n", what, tsec,
            names[k], big, diff / big, bigS / big);
-    CHECK(diff <= SENS_TOL * big, "section: d x / d %s off by %.3g of its size", names[k],
+    CHECK(diff <= SENS_TOL * big, "%s: d x / d %s off by %.3g of its size", what, names[k],
           diff / big);
     /* the unprojected columns differ: the section's time moves with p */
-    CHECK(bigS > 10 * diff, "section: the projection changed nothing for %s", names[k]);
+    CHECK(bigS > 10 * diff, "%s: the projection changed nothing for %s", what, names[k]);
   }
 }
 
@@ -291,6 +308,10 @@ int main(int argc, char **argv) {
     CHECK(ss_system_from_params(&p, &sys, &e) == SS_OK, "%s", e.msg);
     ss_sys_initial_state(&sys, &g);
     paper_case("paper stick-slip", &p, &g, 0.3, names, 8, 1);
+    /* the same on the transients' Radau method, over 0.5 s */
+    transient = 1;
+    paper_case("paper stick-slip, Radau", &p, &g, 0.5, names, 8, 1);
+    transient = 0;
   }
   /* 2: the paper's drive with dampers at M0 = 14000 Nm (below the Hopf
    * point: its steady sliding state is stable), started 0.002 rad/s off it:
@@ -328,6 +349,8 @@ int main(int argc, char **argv) {
   /* 3: a description with dampers, by its elements */
   damped_case(dir, &p);
   /* 4: the Poincare section's derivative in p */
-  section_case(&p);
+  section_case(&p, (ss_section){SS_SEC_STICK, 0, 0}, "stick section");
+  /* and a level section: wheel 1's rate rising through 0.5 rad/s above rolling */
+  section_case(&p, (ss_section){SS_SEC_LEVEL, 0, 0.5}, "level section");
   return check_result("test_param_sens");
 }

@@ -106,11 +106,19 @@ typedef struct ss_run {
   double y_final[SS_NY];
   ss_sim_state start; /* the state the run started from (modes, arming) */
   ss_sim_state end;   /* the state it ended in: ss_simulate_from resumes from it */
-  ss_turns *turns;    /* per registry series (ss_series_at order), or NULL for a
-                       * run built by hand.  Recorded for the rates and the
-                       * twists and shaft torques (w1 w2 wr s1 s2 twist Mshaft
-                       * rtwist Mcoupling: 15% of a run's time); the others are
+  ss_turns *turns;    /* per registry series (ss_series_at order), or NULL: not
+                       * recorded (yet), or a run built by hand.  Read it through
+                       * ss_run_turns, which records it on demand.  Recorded for
+                       * the rates and the twists and shaft torques (w1 w2 wr s1
+                       * s2 twist Mshaft rtwist Mcoupling); the others are
                        * empty, their extremes read off the output points */
+  /* How ss_run_turns integrates the run again: its duration, where it halted
+   * (INFINITY when it ran to its end; the t_halt of ss_simulate_until; the
+   * t_reached of a run the stop flag ended), replay 1 for a run of the
+   * paper's drive that ss_simulate* made, turns_tried 1 once ss_run_turns
+   * has recorded (or failed to) */
+  double span, halt;
+  int replay, turns_tried;
   ss_system *sys;     /* a description's run: its system (owned); NULL: the paper's
                        * drive of p, in model.h's layout (y0, start, end, y_final,
                        * mode_final and turns are then set; on a description they
@@ -141,6 +149,18 @@ int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *st
 int ss_simulate_until(const ss_params *p, double tend, double t_halt,
                       const volatile sig_atomic_t *stop, ss_run **out, ss_error *err);
 void ss_run_free(ss_run *run);
+
+/* The run's turning points and integrals (ss_run.turns): recorded on the
+ * integrator's dense output, during the run (ss_simulate_recorded) or, for
+ * a run of the other ss_simulate* functions, here on the first call, by
+ * integrating the run again from its start with the same parameters, step
+ * for step the same (the steps, events and end are checked; the record is
+ * the one the run would have made).  Recording costs a fifth to two fifths
+ * of a run's time, so a run that nobody asks about does not pay it.  NULL
+ * for a run built by hand or of a description, or when the record cannot be
+ * made (out of memory): the readers then use the output points.  A run
+ * shared between threads is to be asked here first, by one of them. */
+const ss_turns *ss_run_turns(const ss_run *run);
 
 /* Index of the output point nearest to time t (clamped to the run). */
 size_t ss_run_index(const ss_run *run, double t);
@@ -371,6 +391,15 @@ typedef void (*ss_progress_fn)(void *user, size_t done, size_t total);
  * steps that advance it by a thousandth of the span and at least every 256
  * steps (so that a run that crawls is seen crawling), and once at the end. */
 int ss_simulate_progress(const ss_params *p, const ss_sim_state *start, double duration,
+                         const volatile sig_atomic_t *stop, ss_progress_fn progress,
+                         void *user, ss_run **out, ss_error *err);
+/* As ss_simulate_progress (start NULL: the parameters' initial state, as
+ * ss_simulate), and the run records its turning points and integrals
+ * (ss_run.turns) while it integrates: for callers that read its extremes,
+ * reversals or means (ss_run_extremes, ss_run_reversals, ss_run_mean,
+ * ss_cycle_analyse) in any case, which a run of the other functions records
+ * only when first asked, by integrating it again. */
+int ss_simulate_recorded(const ss_params *p, const ss_sim_state *start, double duration,
                          const volatile sig_atomic_t *stop, ss_progress_fn progress,
                          void *user, ss_run **out, ss_error *err);
 /* A transient of any system from start (NULL: its initial state, the

@@ -103,7 +103,7 @@ static int on_cycle(const ss_params *p, const ss_sim_state *s, const ss_orbit *o
                     int *on, ss_error *err) {
   *on = 0;
   ss_run *run = NULL;
-  int rc = ss_simulate_from(p, s, fmax(3 * orb->period, 0.3), stop, &run, err);
+  int rc = ss_simulate_recorded(p, s, fmax(3 * orb->period, 0.3), stop, NULL, NULL, &run, err);
   if (rc == SS_OK && run && run->n > 1) {
     double lo, hi;
     ss_run_extremes(run, ss_series_find("w1"), run->t[0], run->t[run->n - 1], &lo, &hi);
@@ -218,7 +218,7 @@ int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_at
   int nfail = 0;
   for (int attempt = 0; attempt <= o.retries; attempt++) {
     ss_run *run = NULL;
-    int rc = ss_simulate_from(p, &s, o.t_transient, stop, &run, &e);
+    int rc = ss_simulate_recorded(p, &s, o.t_transient, stop, NULL, NULL, &run, &e);
     if (rc == SS_EINTR) {
       ss_run_free(run);
       return att_stopped(out, err);

@@ -164,7 +164,7 @@ static void last_cycle(const ss_run *run, const ss_cycle_opts *o, const double *
     double Ap = w1_range(run, c[nc - 1 - 2 * m], c[nc - 1 - m]);
     /* Ranges read off the output grid are uncertain by up to one grid step
      * at each extreme: a coarse dt must not make one cycle look like two. */
-    double grid = run->turns ? 0 : 2 * w1_grid_step(run, c[nc - 1 - 2 * m], c[nc - 1]);
+    double grid = ss_run_turns(run) ? 0 : 2 * w1_grid_step(run, c[nc - 1 - 2 * m], c[nc - 1]);
     if (fabs(T - Tp) <= o->tol_period * T && fabs(A - Ap) <= o->tol_amp * A + grid) {
       mult = m;
       conv = 1;

@@ -176,7 +176,7 @@ static int point_peaks(const ss_sweep_spec *sp, const ss_params *q, const ss_run
   const ss_sim_state *from = &run->end;
   for (int piece = 0; piece < SS_SWEEP_PEAKS_SPAN && maxima_of(v, n, NULL, K) < K; piece++) {
     ss_run *nx = NULL;
-    rc = ss_simulate_from(q, from, sp->t_end, sp->stop, &nx, err);
+    rc = ss_simulate_recorded(q, from, sp->t_end, sp->stop, NULL, NULL, &nx, err);
     if (rc == SS_OK && append_reversals(nx, sp->peaks, &v, &n, &cap))
       rc = ss_error_set(err, SS_ENOMEM, "out of memory for the peaks");
     ss_run_free(prev);
@@ -234,7 +234,7 @@ static void compute_point(const ss_sweep_spec *sp, size_t gi, ss_sweep_point *pt
   }
   if (sp->transient) {
     ss_run *run = NULL;
-    pt->sim_status = ss_simulate(&q, sp->t_end, sp->stop, &run, &err);
+    pt->sim_status = ss_simulate_recorded(&q, NULL, sp->t_end, sp->stop, NULL, NULL, &run, &err);
     if (pt->sim_status && !pt->msg[0] && pt->sim_status != SS_EINTR) set_msg(pt, "transient: ", err.msg);
     for (int j = 0; j < sp->nseries; j++) pt->smin[j] = pt->smax[j] = NAN;
     pt->stick_frac[0] = pt->stick_frac[1] = NAN;

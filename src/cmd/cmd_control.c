@@ -230,7 +230,7 @@ static int cmd_control(cmd_session *s, int argc, char **argv) {
       ss_sim_state st;
       ss_sim_state_initial(&q, &st);
       rp.base = (size_t)(2 * c + k) * SS_RUN_PARTS;
-      int r = ss_simulate_progress(&q, &st, o.T, s->stop, cmd_progress_on(s) ? one_run : NULL,
+      int r = ss_simulate_recorded(&q, &st, o.T, s->stop, cmd_progress_on(s) ? one_run : NULL,
                                    &rp, &runs[2 * c + k], &e);
       if (r) cmd_progress_end(&rp.pc);
       if (r == SS_EINTR) {

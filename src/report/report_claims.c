@@ -63,7 +63,7 @@ static int claim_run(const ss_params *p0, const volatile sig_atomic_t *stop, dou
   c->w_M = ss_characteristic_compute(&p, SS_CHAR_EXACT, NULL, &ch, e) == SS_OK ? ch.w_M : NAN;
   ss_sim_state st;
   ss_sim_state_initial(&p, &st);
-  int rc = ss_simulate_progress(&p, &st, 10, stop, cp->fn ? claim_progress_cb : NULL, cp,
+  int rc = ss_simulate_recorded(&p, &st, 10, stop, cp->fn ? claim_progress_cb : NULL, cp,
                                 &c->run, e);
   if (rc) {
     ss_run_free(c->run);

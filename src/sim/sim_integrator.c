@@ -1820,6 +1820,7 @@ typedef struct emit_ctx {
   void *user;
   double t_start, span, t_next; /* progress: the run's start and span, the next report's time */
   unsigned steps;               /* steps since the last report */
+  int record;      /* the turning points recorded (turns) */
   ssi_turns turns; /* the series' turning points on the dense output */
 } emit_ctx;
 
@@ -1831,14 +1832,14 @@ static size_t run_parts(const emit_ctx *e, double t) {
 static int emit_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
                       const int *mb, const int *ma) {
   emit_ctx *e = ud;
-  if (e->run->sys) return SS_OK; /* no turning points on a description yet */
+  if (!e->record) return SS_OK; /* none asked, or a description's run */
   return ssi_turns_event(&e->turns, ev->t, yb, ya, mb, ma);
 }
 
 static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
   emit_ctx *e = ud;
   double y[SS_SYS_NY_MAX];
-  int rc = e->run->sys ? SS_OK : ssi_turns_step(&e->turns, it, t0, t1, it->c.mode);
+  int rc = e->record ? ssi_turns_step(&e->turns, it, t0, t1, it->c.mode) : SS_OK;
   if (rc) return rc;
   while (e->g.next < e->g.npts) {
     double tk = grid_time(&e->g, e->g.next);
@@ -1857,37 +1858,81 @@ static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
 
 static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state *start,
                          double duration, double halt_at, const volatile sig_atomic_t *stop,
-                         ss_progress_fn progress, void *user, ss_run **out, ss_error *err);
+                         ss_progress_fn progress, void *user, int record, ss_run **out,
+                         ss_error *err);
 
-/* A paper's transient: its system built once for the run. */
+/* A paper's transient: its system built once for the run (the turning
+ * points recorded while it runs when record is 1). */
 static int simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
                          double halt_at, const volatile sig_atomic_t *stop,
-                         ss_progress_fn progress, void *user, ss_run **out, ss_error *err) {
+                         ss_progress_fn progress, void *user, int record, ss_run **out,
+                         ss_error *err) {
   *out = NULL;
   ss_system *sys;
   ss_sys_state g;
   int rc = paper_system(p, &sys, err);
   if (rc) return rc;
   from_paper_state(start, &g);
-  return simulate_core(p, sys, &g, duration, halt_at, stop, progress, user, out, err);
+  return simulate_core(p, sys, &g, duration, halt_at, stop, progress, user, record, out, err);
 }
 
 int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
                      const volatile sig_atomic_t *stop, ss_run **out, ss_error *err) {
-  return simulate_from(p, start, duration, INFINITY, stop, NULL, NULL, out, err);
+  return simulate_from(p, start, duration, INFINITY, stop, NULL, NULL, 0, out, err);
 }
 
 int ss_simulate_progress(const ss_params *p, const ss_sim_state *start, double duration,
                          const volatile sig_atomic_t *stop, ss_progress_fn progress,
                          void *user, ss_run **out, ss_error *err) {
-  return simulate_from(p, start, duration, INFINITY, stop, progress, user, out, err);
+  return simulate_from(p, start, duration, INFINITY, stop, progress, user, 0, out, err);
+}
+
+int ss_simulate_recorded(const ss_params *p, const ss_sim_state *start, double duration,
+                         const volatile sig_atomic_t *stop, ss_progress_fn progress,
+                         void *user, ss_run **out, ss_error *err) {
+  *out = NULL;
+  ss_sim_state st;
+  if (!start) {
+    int rc = ss_params_check(p, err);
+    if (rc) return rc;
+    ss_sim_state_initial(p, &st);
+    start = &st;
+  }
+  return simulate_from(p, start, duration, INFINITY, stop, progress, user, 1, out, err);
+}
+
+/* The record of a run made without one: the same run again from its start
+ * (parameters, start state, duration and halt as it ran, no stop flag),
+ * with the recorder on.  The integration does not depend on the recorder,
+ * so the second run takes the same steps; checked by its counters, events
+ * and end. */
+const ss_turns *ss_run_turns(const ss_run *run) {
+  if (!run) return NULL;
+  if (run->turns || run->turns_tried || !run->replay || run->sys) return run->turns;
+  ss_run *mut = (ss_run *)run; /* the record is a cache: the run's results do not change */
+  mut->turns_tried = 1;
+  ss_system *sys;
+  ss_run *again = NULL;
+  ss_error e;
+  if (paper_system(&run->p, &sys, &e)) return NULL;
+  simulate_core(&run->p, sys, &run->sys_start, run->span, run->halt, NULL, NULL, NULL, 1, &again,
+                &e);
+  if (again && again->st.steps == run->st.steps && again->nev == run->nev &&
+      again->t_reached == run->t_reached && again->n == run->n &&
+      memcmp(again->y_final, run->y_final, sizeof run->y_final) == 0) {
+    mut->turns = again->turns;
+    again->turns = NULL;
+  }
+  ss_run_free(again);
+  return run->turns;
 }
 
 /* The transient of sys (taken over: a paper's run keeps the layout of
  * model.h and frees it, a description's run keeps it as run->sys). */
 static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state *start,
                          double duration, double halt_at, const volatile sig_atomic_t *stop,
-                         ss_progress_fn progress, void *user, ss_run **out, ss_error *err) {
+                         ss_progress_fn progress, void *user, int record, ss_run **out,
+                         ss_error *err) {
   *out = NULL;
   int rc = ss_params_check(p, err);
   if (rc) {
@@ -1935,8 +1980,11 @@ static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state 
     free(sys);
     return ss_error_set(err, SS_ENOMEM, "out of memory for %zu output points", e.g.npts);
   }
-  if (!rsys) {
-    memcpy(run->y0, start->y, sizeof run->y0);
+  e.record = record && !rsys; /* no turning points on a description yet */
+  run->span = duration;
+  run->replay = !rsys;
+  if (!rsys) memcpy(run->y0, start->y, sizeof run->y0);
+  if (e.record) {
     if ((rc = ssi_turns_init(&e.turns, &run->p, run->y0, err))) {
       ss_run_free(run);
       free(sys);
@@ -1947,7 +1995,7 @@ static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state 
   ss_integrator *it = NULL;
   rc = transient_new(p, sys, start, &it, err);
   if (rc) {
-    if (!rsys) ssi_turns_free(&e.turns);
+    if (e.record) ssi_turns_free(&e.turns);
     ss_run_free(run);
     return rc;
   }
@@ -1960,7 +2008,7 @@ static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state 
   int why;
   rc = ss_integrator_advance(it, run->t_req, NULL, stop, &why, err);
   if (progress) progress(user, run_parts(&e, it->gs.t), SS_RUN_PARTS);
-  if (!rsys) run->turns = ssi_turns_take(&e.turns);
+  if (e.record) run->turns = ssi_turns_take(&e.turns), run->turns_tried = 1;
   run->st = it->total;
   run->ev = it->ev;
   run->nev = it->nev;
@@ -1975,6 +2023,8 @@ static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state 
     run->mode_final[1] = it->st.mode[1];
   }
   ss_integrator_free(it);
+  /* where a replay halts: the step the stop flag ended it after */
+  run->halt = rc == SS_EINTR && run->t_reached < halt_at ? run->t_reached : halt_at;
   if (rc == SS_EINTR) run->partial = 1;
   if (rc != SS_OK && rc != SS_ENOMEM && run->n > 0) run->partial = 1;
   if (rc == SS_OK || run->partial) {
@@ -1997,7 +2047,7 @@ int ss_sys_simulate(const ss_system *sys, const ss_params *p, const ss_sys_state
     ss_sys_initial_state(sys, &st);
     start = &st;
   }
-  return simulate_core(p, own, start, duration, INFINITY, stop, progress, user, out, err);
+  return simulate_core(p, own, start, duration, INFINITY, stop, progress, user, 0, out, err);
 }
 
 int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *stop,
@@ -2022,7 +2072,7 @@ int ss_simulate_until(const ss_params *p, double tend, double t_halt,
                         ss_format_double(tend, b2, sizeof b2));
   ss_sim_state st;
   ss_sim_state_initial(p, &st);
-  rc = simulate_from(p, &st, tend, t_halt, stop, NULL, NULL, out, err);
+  rc = simulate_from(p, &st, tend, t_halt, stop, NULL, NULL, 0, out, err);
   if (rc == SS_EINTR && !(stop && *stop) && *out && (*out)->t_reached >= t_halt) rc = SS_OK;
   return rc;
 }

@@ -308,7 +308,7 @@ int ss_run_reversals(const ss_run *run, const ss_series_info *si, double ta, dou
   if (!run || !si) return ss_error_set(err, SS_EINVAL, "reversals: no run or series");
   if (!window(run, ta, tb, &ka, &kb)) return SS_OK;
   int bad = 0;
-  const ss_turns *tu = run->turns ? &run->turns[si - ss_series_at(0)] : NULL;
+  const ss_turns *all = ss_run_turns(run), *tu = all ? &all[si - ss_series_at(0)] : NULL;
   if (!tu || (tu->n == 0 && !tracked(si))) { /* no record: the output points */
     for (size_t k = ka; k <= kb && !bad; k++)
       bad = push(t, v, n, &cap, run->t[k], ss_series_value(run, si, k));
@@ -365,7 +365,7 @@ double ss_run_mean(const ss_run *run, const ss_series_info *si, double ta, doubl
   if (kb < ka) { size_t k = ka; ka = kb; kb = k; }
   if (kb == ka) return ss_series_value(run, si, ka); /* the limit of a short window */
   double span = run->t[kb] - run->t[ka];
-  const ss_turns *u = run->turns ? &run->turns[si - ss_series_at(0)] : NULL;
+  const ss_turns *all = ss_run_turns(run), *u = all ? &all[si - ss_series_at(0)] : NULL;
   double ia = integral_at(u, run->t[ka]), ib = integral_at(u, run->t[kb]);
   if (isfinite(ia) && isfinite(ib)) return (ib - ia) / span;
   double sum = 0; /* no record: the trapezoidal rule on the output points */

@@ -1,6 +1,6 @@
 # tests of src/sim (issue 2, tests 3 to 7)
 foreach t : ['energy', 'convergence', 'stuck', 'paper', 'rolling', 'faults', 'control', 'spinup',
-             'policy', 'stuck_bound']
+             'policy', 'stuck_bound', 'turns_lazy']
   # control compares the controlled run with the steady states (analysis)
   test(t, executable('test_' + t, 'test_' + t + '.c',
                      dependencies : t == 'control' ? analysis_dep : sim_dep,

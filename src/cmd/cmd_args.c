@@ -195,8 +195,21 @@ static void span_text(double t, char *b, size_t n) {
   else snprintf(b, n, "%.0f h %02.0f min", floor(t / 3600), fmod(floor(t / 60), 60));
 }
 
+size_t cmd_test_interrupt_after(const char *what) {
+  const char *v = getenv("STICKSLIP_TEST_INTERRUPT_AFTER"), *colon = v ? strrchr(v, ':') : NULL;
+  if (!v || !*v) return 0;
+  if (colon && (!what || strncmp(what, v, (size_t)(colon - v)) != 0)) return 0;
+  const char *num = colon ? colon + 1 : v;
+  char *end;
+  unsigned long long n = strtoull(num, &end, 10);
+  return *end || !*num || *num == '-' ? 0 : (size_t)n;
+}
+
 void cmd_progress_show(void *user, size_t done, size_t total) {
   cmd_progress *pc = user;
+  size_t after = cmd_test_interrupt_after(pc->what);
+  if (after && done >= after && done < total && pc->s->stop)
+    *(volatile sig_atomic_t *)pc->s->stop = 1; /* the SIGINT flag, as Ctrl-C raises it */
   if (!cmd_progress_on(pc->s)) return;
   double now = cmd_now_s();
   if (pc->t0 == 0) pc->t0 = now;

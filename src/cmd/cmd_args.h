@@ -85,6 +85,18 @@ int cmd_progress_on(const cmd_session *s);
 void cmd_progress_start(cmd_progress *pc, cmd_session *s, const char *what, const char *unit,
                         double scale);
 void cmd_progress_show(void *user, size_t done, size_t total);
+/* The test hook STICKSLIP_TEST_INTERRUPT_AFTER=N or =WHAT:N, for the test
+ * suite (not a user setting): once a progress line (cmd_progress_show; with
+ * WHAT, only one whose name begins with WHAT, as "branch cycle") counts N or
+ * more of its units and is not done, the command is stopped as Ctrl-C stops
+ * it (the session's SIGINT flag raised), so that a test of an interrupted
+ * sweep, basin, run or branch does not race the machine's speed.  N counts
+ * what the line counts: points of a sweep, basin or follow, rows of branch
+ * onset, millionths (SS_RUN_PARTS) of a run's span or of a branch's way.
+ * Progress lines are drawn only on a terminal, so the hook acts at the
+ * prompt on a (pseudo-)terminal.  Returns N for the line named what; 0 when
+ * unset, for another line, or not a whole number. */
+size_t cmd_test_interrupt_after(const char *what);
 void cmd_progress_end(cmd_progress *pc);
 
 /* A library computation with a progress line: sets *progress, *user (when

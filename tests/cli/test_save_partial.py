@@ -6,7 +6,12 @@ same part: `run T stop T_REACHED`, `basin ... points LIST`, `sweep ... points LI
 `sweep ... follow ... first KUP,KDOWN`, `branch cycle ... points N`.  A friction table is saved by
 its absolute path with a hash of its points.  An interrupted branch onset keeps what its
 rows computed (shown and written), and save says it cannot replay it instead of replaying
-something else."""
+something else.
+
+The run, basin, sweep, follow and branch cycle are stopped by the program's test hook
+STICKSLIP_TEST_INTERRUPT_AFTER=[WHAT:]N (cmd_args.h: the SIGINT flag raised once the progress
+line, or the one named WHAT, counts N), so that they are partial on any machine, however fast or loaded; the onset by
+Ctrl-C itself, at 60% of the time the whole took."""
 import fcntl
 import os
 import pty
@@ -26,9 +31,12 @@ ANSI = re.compile(rb"\x1b\[[0-9;?]*[A-Za-z]|\x1b[=>]|\r")
 class Prompt:
     """stickslip at its prompt on a pseudo-terminal, in directory cwd."""
 
-    def __init__(self, cwd):
+    def __init__(self, cwd, interrupt_after=None):
         env = dict(os.environ, XDG_STATE_HOME=tempfile.mkdtemp(), TERM="dumb",
                    INPUTRC="/dev/null")
+        env.pop("STICKSLIP_TEST_INTERRUPT_AFTER", None)
+        if interrupt_after is not None:  # the test hook: stopped once the progress counts N
+            env["STICKSLIP_TEST_INTERRUPT_AFTER"] = str(interrupt_after)
         self.pid, self.fd = pty.fork()
         if self.pid == 0:
             os.chdir(cwd)
@@ -107,10 +115,10 @@ def commands(path):
 # ---- an interrupted run: saved as the run computed, replayed bit for bit ------------------
 for method in ["radau", "bdf"]:
     d = tempfile.mkdtemp()
-    p = Prompt(d)
+    p = Prompt(d, interrupt_after=1000)  # a thousandth of the span: at t = 1 s
     p.do(f"set method {method}")
-    out = p.interrupt("run 1000", 1.5)
-    check("PARTIAL, stopped at t = " in out, f"{method}: run 1000 was interrupted: {out!r}")
+    out = p.do("run 1000", timeout=300)
+    check("PARTIAL, stopped at t = 1.0" in out, f"{method}: run 1000 was interrupted at 1 s: {out!r}")
     p.do("export r.csv t w1 w2 Mshaft mode1 mode2")
     p.do("save s.ss")
     p.quit()
@@ -137,10 +145,8 @@ check(rc == 0 and "PARTIAL" in out, f"run 0.5 stop 0.2 is a partial run: {out!r}
 
 # ---- an interrupted basin and its figure ------------------------------------------------------
 d = tempfile.mkdtemp()
-p = Prompt(d)
-# Ctrl-C once the progress line counts 5 points (or after 8 s, of about 20 s in all)
-out = p.interrupt("basin w1 3 4 10 w2 3 4 10 transient 0.2 to b.csv", 8,
-                  until=r"basin: ([5-9]|\d\d) of 100 points")
+p = Prompt(d, interrupt_after=5)  # stopped once 5 of the 100 points are done
+out = p.do("basin w1 3 4 10 w2 3 4 10 transient 0.2 to b.csv", timeout=300)
 check("basin stopped:" in out, f"the basin was interrupted: {out!r}")
 out = p.do("plot basin to p.png")
 check("wrote p.png" in out, f"plot basin of the partial basin: {out!r}")
@@ -167,17 +173,15 @@ rc, out, err = ev("basin w1 3 4 2 w2 3 4 2 points 1,x")
 check(rc == 1 and "points '1,x': expected grid indices and ranges" in err, f"bad points: {err!r}")
 
 # ---- an interrupted sweep, sweep follow and branch cycle: saved as what they computed -------
-def interrupted_replays(setup, line, until_or_after, files, saved_re, what, fraction=None):
-    """Runs setup, interrupts line, saves; the saved script (its command matching saved_re)
-    replays in another directory to the same files, byte for byte."""
+def interrupted_replays(setup, line, after, files, saved_re, what):
+    """Runs setup, then line stopped by the test hook once its progress counts `after`,
+    saves; the saved script (its command matching saved_re) replays in another directory to
+    the same files, byte for byte."""
     d = tempfile.mkdtemp()
-    p = Prompt(d)
+    p = Prompt(d, interrupt_after=after)
     for l in setup:
-        p.do(l)
-    if isinstance(until_or_after, str):
-        out = p.interrupt(line, 60, until=until_or_after, timeout=300)
-    else:
-        out = p.interrupt(line, until_or_after, timeout=300)
+        p.do(l, timeout=300)
+    out = p.do(line, timeout=300)
     check("interrupted" in out or "stopped" in out, f"{what} was interrupted: {out[-600:]!r}")
     p.do("save s.ss")
     p.quit()
@@ -191,20 +195,20 @@ def interrupted_replays(setup, line, until_or_after, files, saved_re, what, frac
     return d
 
 
-d = interrupted_replays([], "sweep M0 14000 17000 96 transient 1 to sw.csv",
-                        r"sweep M0: ([3-9]|[1-7]\d) of 96", ["sw.csv"],
-                        r"sweep M0 14000 17000 96 transient 1 to sw.csv points [0-9,-]+$",
+d = interrupted_replays([], "sweep M0 14000 17000 24 transient 1 to sw.csv", 3, ["sw.csv"],
+                        r"sweep M0 14000 17000 24 transient 1 to sw.csv points [0-9,-]+$",
                         "the sweep")
 with open(os.path.join(d, "sw.csv")) as f:
     rows = [l.split(",") for l in f.read().splitlines()[1:]]
 done_rows = sum(1 for r in rows if r[2] == "1")
-check(0 < done_rows < 96, f"the sweep was partial: {done_rows} of 96 points")
+check(3 <= done_rows < 24, f"the sweep was partial: {done_rows} of 24 points")
 rc, out, err = ev("sweep M0 1 2 3 points 5")
 eq((rc, err.splitlines()[0] if err else ""),
    (1, "-e:1: sweep: points 5-5: outside the grid (grid indices 0 .. 2)"), "sweep points outside")
 
-d = interrupted_replays([], "sweep M0 14800 15400 16 follow both transient 1 to fo.csv",
-                        r"sweep follow: ([4-9]|1\d|2\d) of 32", ["fo.csv"],
+# 20 of 32: both directions (on two threads) have begun, whichever ran ahead
+d = interrupted_replays([], "sweep M0 14800 15400 16 follow both transient 1 to fo.csv", 20,
+                        ["fo.csv"],
                         r"sweep M0 14800 15400 16 follow both transient 1 to fo.csv first \d+,\d+$",
                         "the follow")
 rc, out, err = ev("sweep M0 1 2 3 follow up first 4")
@@ -214,11 +218,10 @@ rows = [l for l in out.splitlines() if re.match(r"  (up|down) ", l)]
 check(rc == 0 and err == "" and [r.split()[:2] for r in rows] == [["up", "15000"], ["down", "15100"]],
       f"follow first 1,1 computes the first point of each direction: {rows} {err!r}")
 
-t0 = time.time()
-rc, out, err = ev("run 3; limitcycle; branch cycle M0 14500")
-t_branch = time.time() - t0
-d = interrupted_replays(["run 3", "limitcycle"], "branch cycle M0 14500 to bc.csv", 0.5 * t_branch,
-                        ["bc.csv"], r"branch cycle M0 14500 to bc.csv points \d+$", "the branch cycle")
+d = interrupted_replays(["run 3", "limitcycle"], "branch cycle M0 14500 to bc.csv",
+                        "branch cycle:20000",
+                        ["bc.csv"], r"branch cycle M0 14500 to bc.csv points \d+$",
+                        "the branch cycle")  # 2% of its way to 14500 (it turns at 15245)
 
 # ---- a friction table replayed from another directory -----------------------------------------
 d = tempfile.mkdtemp()

@@ -201,8 +201,9 @@ typedef struct cmd_term {
 enum { CMD_DISPLAY_AUTO, CMD_DISPLAY_KITTY, CMD_DISPLAY_ITERM, CMD_DISPLAY_SIXEL,
        CMD_DISPLAY_NONE };
 typedef struct cmd_settings {
-  int display; /* CMD_DISPLAY_*: how figures without `to FILE` are shown */
-  int pager;   /* 1: long output at the prompt through $PAGER */
+  int display;    /* CMD_DISPLAY_*: how figures without `to FILE` are shown */
+  int pager;      /* 1: long output at the prompt through $PAGER */
+  int maxresults; /* results kept under names at most (cmd_named.c) */
 } cmd_settings;
 
 /* ---- The session ------------------------------------------------------------- */
@@ -352,16 +353,23 @@ int cmd_complete(int argc, char **argv, void (*add)(void *ctx, const char *word)
  * name and choices of the i-th (NULL past the last). */
 typedef struct cmd_setting {
   const char *name;
-  const char *const *choices; /* NULL-terminated; the value is the index */
+  const char *const *choices; /* NULL-terminated; the value is the index; NULL: a whole number */
   const char *help;
+  int lo, hi, def; /* a whole number's range and default (choices NULL) */
+  /* refuses the whole number n (word i) for the session as it is: CMD_OK, or
+   * CMD_ERR after cmd_fail; NULL: every n in range */
+  int (*check)(cmd_session *s, int i, long n);
 } cmd_setting;
 const cmd_setting *cmd_setting_find(const char *name);
 const cmd_setting *cmd_setting_at(size_t i);
 /* Sets word argv[i+1] as the value of setting argv[i] into *set (a copy:
  * `set` applies it with the parameters); CMD_OK or CMD_ERR after cmd_fail. */
 int cmd_setting_parse(cmd_session *s, char **argv, int i, cmd_settings *set);
-/* The value of setting st in set, as its choice's name. */
-const char *cmd_setting_value(const cmd_setting *st, const cmd_settings *set);
+/* The value of setting st in set, as its choice's name or its number
+ * (written into buf of n bytes). */
+const char *cmd_setting_value(const cmd_setting *st, const cmd_settings *set, char *buf, size_t n);
+/* The settings of a new session (and show settings' defaults). */
+void cmd_settings_default(cmd_settings *set);
 /* `show settings`: the table of settings with their values. */
 void cmd_settings_show(cmd_session *s);
 /* 1 when the command's output can be long (help, show, ...): at the prompt

@@ -11,7 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmd_args.h"
 #include "cmd_plot.h"
+#include "cmd_results.h"
 #include "stickslip/termimg.h"
 
 /* ---- Settings -------------------------------------------------------------------- */
@@ -22,15 +24,21 @@ static const char *const pager_choices[] = {"off", "on", NULL};
 static const cmd_setting settings[] = {
     {"display", display_choices,
      "how plot without `to FILE` shows a figure: auto (what the terminal answers and its "
-     "environment say), kitty, iterm or sixel (that protocol), none (never: a note only)"},
+     "environment say), kitty, iterm or sixel (that protocol), none (never: a note only)",
+     0, 0, 0, NULL},
     {"pager", pager_choices,
      "long output at the prompt (help, show, history, events, equilibria, drive, branch, "
-     "plot list) through $PAGER (default less -FRX): on or off"},
+     "plot list) through $PAGER (default less -FRX): on or off",
+     0, 0, 0, NULL},
+    {"maxresults", NULL,
+     "how many results may be kept under names (run T as NAME, limitcycle as NAME ..., until "
+     "drop NAME): a new name beyond it is refused before anything is computed",
+     1, CMD_RES_NAMED_LIMIT, CMD_RES_NAMED_DEFAULT, cmd_maxresults_check},
 };
 #define NSETTINGS (sizeof settings / sizeof settings[0])
 
 static int *slot(cmd_settings *set, const cmd_setting *st) {
-  return st == &settings[0] ? &set->display : &set->pager;
+  return st == &settings[0] ? &set->display : st == &settings[1] ? &set->pager : &set->maxresults;
 }
 
 const cmd_setting *cmd_setting_at(size_t i) { return i < NSETTINGS ? &settings[i] : NULL; }
@@ -41,13 +49,41 @@ const cmd_setting *cmd_setting_find(const char *name) {
   return NULL;
 }
 
-const char *cmd_setting_value(const cmd_setting *st, const cmd_settings *set) {
-  return st->choices[*slot((cmd_settings *)set, st)];
+void cmd_settings_default(cmd_settings *set) {
+  *set = (cmd_settings){.display = CMD_DISPLAY_AUTO, .pager = 1,
+                        .maxresults = CMD_RES_NAMED_DEFAULT};
+}
+
+const char *cmd_setting_value(const cmd_setting *st, const cmd_settings *set, char *buf, size_t n) {
+  int v = *slot((cmd_settings *)set, st);
+  if (st->choices) return st->choices[v];
+  snprintf(buf, n, "%d", v);
+  return buf;
+}
+
+/* What a setting accepts: "auto | kitty | ...", "1 .. 1000". */
+static void accepted(const cmd_setting *st, char *acc, size_t n) {
+  acc[0] = 0;
+  if (!st->choices) {
+    snprintf(acc, n, "%d .. %d", st->lo, st->hi);
+    return;
+  }
+  for (int k = 0; st->choices[k]; k++) {
+    if (k) strncat(acc, " | ", n - strlen(acc) - 1);
+    strncat(acc, st->choices[k], n - strlen(acc) - 1);
+  }
 }
 
 int cmd_setting_parse(cmd_session *s, char **argv, int i, cmd_settings *set) {
   const cmd_setting *st = cmd_setting_find(argv[i]);
   const char *w = argv[i + 1];
+  if (!st->choices) { /* a whole number in its range, which the session may narrow */
+    long n;
+    if (cmd_arg_whole(s, argv, i + 1, st->name, st->lo, st->hi, &n)) return CMD_ERR;
+    if (st->check && st->check(s, i + 1, n)) return CMD_ERR;
+    *slot(set, st) = (int)n;
+    return CMD_OK;
+  }
   int hit = -1, nhit = 0;
   size_t l = strlen(w);
   for (int k = 0; st->choices[k]; k++) {
@@ -74,15 +110,13 @@ void cmd_settings_show(cmd_session *s) {
   const char *head[] = {"name", "value", "default", "accepted"};
   cmd_table t;
   cmd_table_init(&t, 4, head, NULL, "llll");
-  cmd_settings def = {CMD_DISPLAY_AUTO, 1};
+  cmd_settings def;
+  cmd_settings_default(&def);
   for (size_t i = 0; i < NSETTINGS; i++) {
-    char acc[128] = "";
-    for (int k = 0; settings[i].choices[k]; k++) {
-      if (k) strncat(acc, " | ", sizeof acc - strlen(acc) - 1);
-      strncat(acc, settings[i].choices[k], sizeof acc - strlen(acc) - 1);
-    }
-    const char *row[] = {settings[i].name, cmd_setting_value(&settings[i], &s->set),
-                         cmd_setting_value(&settings[i], &def), acc};
+    char acc[128], v[24], d[24];
+    accepted(&settings[i], acc, sizeof acc);
+    const char *row[] = {settings[i].name, cmd_setting_value(&settings[i], &s->set, v, sizeof v),
+                         cmd_setting_value(&settings[i], &def, d, sizeof d), acc};
     cmd_table_row(&t, row);
   }
   cmd_table_show(s, &t, 2);

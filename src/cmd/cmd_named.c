@@ -116,7 +116,7 @@ int cmd_results_hold_run(const cmd_session *s, const ss_run *r) {
 /* ---- Names -------------------------------------------------------------------------- */
 
 int cmd_results_max(const cmd_session *s) {
-  return s->res && s->res->maxresults > 0 ? s->res->maxresults : CMD_RES_NAMED_DEFAULT;
+  return s->set.maxresults > 0 ? s->set.maxresults : CMD_RES_NAMED_DEFAULT;
 }
 
 static int count_named(const cmd_session *s) {
@@ -196,16 +196,10 @@ int cmd_take_as(cmd_session *s, int argc, char **argv, int i, const cmd_result_k
   return 2;
 }
 
-int cmd_set_maxresults(cmd_session *s, int argc, char **argv, int i) {
-  long n;
-  if (cmd_need_value(s, argc, argv, i, "a number of results N")) return CMD_ERR;
-  if (cmd_arg_whole(s, argv, i + 1, "maxresults", 1, CMD_RES_NAMED_LIMIT, &n)) return CMD_ERR;
+int cmd_maxresults_check(cmd_session *s, int i, long n) {
   if (n < count_named(s))
-    return cmd_fail(s, i + 1, "maxresults %ld: %d named results are kept; drop some first", n,
+    return cmd_fail(s, i, "maxresults %ld: %d named results are kept; drop some first", n,
                     count_named(s));
-  cmd_results *res = cmd_results_get(s);
-  if (!res) return cmd_fail(s, -1, "out of memory");
-  res->maxresults = (int)n;
   return CMD_OK;
 }
 

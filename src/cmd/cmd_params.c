@@ -39,20 +39,14 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
   /* Everything is checked on a copy: a bad pair leaves the session as it was. */
   ss_params p = s->p;
   cmd_settings set = s->set;
-  int maxresults_at = -1; /* a setting of the session's, not a parameter (cmd_named.c) */
   for (int i = 1; i < argc; i += 2) {
-    if (cmd_setting_find(argv[i])) { /* display, pager: the session's, not the model's */
+    if (cmd_setting_find(argv[i])) { /* display, pager, maxresults: the session's, not the model's */
       if (i + 1 >= argc)
         return cmd_fail(s, i, "missing value for %s; usage: %s", argv[i], s->cur_cmd->usage);
       if (cmd_setting_parse(s, argv, i, &set)) return CMD_ERR;
       continue;
     }
     const ss_param_info *pi;
-    if (strcmp(argv[i], "maxresults") == 0) {
-      if (cmd_need_value(s, argc, argv, i, "a number of results N")) return CMD_ERR;
-      maxresults_at = i;
-      continue;
-    }
     if (cmd_arg_param(s, argv, i, &pi)) return CMD_ERR;
     if (i + 1 >= argc)
       return cmd_fail(s, i, "missing value for %s; usage: %s", pi->name, s->cur_cmd->usage);
@@ -79,7 +73,6 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
   }
   ss_error e;
   if (ss_params_check(&p, &e)) return cmd_fail(s, -1, "%s (nothing was changed)", e.msg);
-  if (maxresults_at >= 0 && cmd_set_maxresults(s, argc, argv, maxresults_at)) return CMD_ERR;
   ss_params before = s->p;
   s->p = p;
   s->set = set;
@@ -236,7 +229,10 @@ static int cmd_show(cmd_session *s, int argc, char **argv) {
   for (int i = 1; i < argc; i++) {
     const ss_param_info *pi = ss_param_find(argv[i]);
     const cmd_setting *st = cmd_setting_find(argv[i]);
-    if (st) fprintf(s->out, "%s = %s\n  %s\n", st->name, cmd_setting_value(st, &s->set), st->help);
+    char v[24];
+    if (st)
+      fprintf(s->out, "%s = %s\n  %s\n", st->name, cmd_setting_value(st, &s->set, v, sizeof v),
+              st->help);
     else if (pi) show_param(s, pi);
     else show_series_one(s, ss_series_find(argv[i]));
   }

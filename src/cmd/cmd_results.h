@@ -232,7 +232,6 @@ typedef struct cmd_results {
   cmd_result *r;                 /* in the order first kept */
   int n, cap;
   long serial;                   /* of the last kept */
-  int maxresults;                /* named results kept at most (0: the default) */
 
   /* figures written, in order, for the report */
   int nfig;
@@ -324,8 +323,9 @@ int cmd_results_max(const struct cmd_session *s);
 int cmd_results_hold_run(const struct cmd_session *s, const ss_run *r);
 /* show results: the named results with the parameters in which they differ. */
 int cmd_show_results(struct cmd_session *s, int argc, char **argv);
-/* set maxresults N at word i (N at i + 1). */
-int cmd_set_maxresults(struct cmd_session *s, int argc, char **argv, int i);
+/* The settings' check of set maxresults N (cmd_display.c's row): refuses
+ * fewer than the results named now (word i). */
+int cmd_maxresults_check(struct cmd_session *s, int i, long n);
 
 /* Records a figure for the report (the oldest is dropped beyond CMD_RES_FIGS;
  * a figure written again to the same path replaces its entry). */

@@ -15,8 +15,7 @@ void cmd_session_init(cmd_session *s) {
   s->out = stdout;
   s->err = stderr;
   s->fail_arg = -1;
-  s->set.display = CMD_DISPLAY_AUTO;
-  s->set.pager = 1;
+  cmd_settings_default(&s->set);
 }
 
 void cmd_session_free(cmd_session *s) {
@@ -221,8 +220,9 @@ static int cmd_help(cmd_session *s, int argc, char **argv) {
     return CMD_OK;
   }
   if (st) {
+    char v[24];
     fprintf(s->out, "%s: %s (a setting of the session, now %s); set %s VALUE changes it\n",
-            st->name, st->help, cmd_setting_value(st, &s->set), st->name);
+            st->name, st->help, cmd_setting_value(st, &s->set, v, sizeof v), st->name);
     return CMD_OK;
   }
   const ss_param_info *pi = ss_param_find(topic);

@@ -79,6 +79,18 @@ check(rc == 0 and "run 0.5 s" in out, f"drop keeps the session's last run ({err}
 rc, out, err = ev("set maxresults 0")
 check(rc == 1 and "maxresults = 0: expected a whole number from 1 to 1000" in err,
       f"maxresults 0 refused ({err})")
+# a row of the settings' table, as display and pager: show settings, show and help name it
+rc, out, err = ev("set maxresults 3; show settings; show maxresults; help maxresults")
+check(rc == 0 and re.search(r"^  maxresults\s+3\s+16\s+1 \.\. 1000$", out, re.M)
+      and "maxresults = 3\n  how many results may be kept under names" in out
+      and "(a setting of the session, now 3); set maxresults VALUE changes it" in out,
+      f"maxresults in show settings, show and help ({err} {out})")
+rc, out, err = ev("run 0.2 as a; run 0.2 as b; set maxresults 1")
+check(rc == 1 and "maxresults 1: 2 named results are kept; drop some first" in err,
+      f"maxresults below the names kept refused ({err})")
+rc, out, err = ev("set maxresults 2 M0 1e99; show maxresults", "-k")
+check(rc == 1 and "M0" in err and "maxresults = 16\n" in out,
+      f"a bad pair after it: nothing is set, maxresults neither ({err} {out})")
 
 # every named cycle is replayed, more than the 8 labelled ones the session keeps
 cmds = "; ".join(f"set M0 {15300 + 100 * k}; limitcycle from start as c{k}" for k in range(10))

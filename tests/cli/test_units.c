@@ -248,6 +248,10 @@ static void test_complete(void) {
   expect("plot characteristic to a.png", "size dpi range title display xrange yrange log grid xlabel ylabel legend");
   expect("plot map to a.png", "sigma size dpi title display xrange yrange log grid xlabel ylabel legend");
   expect("set display", "auto kitty iterm sixel none");
+  /* maxresults is a row of the settings' table: offered after set, a number after it */
+  c = cands("set", &g);
+  CHECK(has(c, "maxresults") && has(c, "pager") && has(c, "display"), "set offers the settings (%s)", c);
+  expect("set maxresults", "");
   expect("plot save a.png", "size dpi");
   c = cands("plot phase w1", &g);
   CHECK(has(c, "w2") && !has(c, "to"), "plot phase X: Y next (%s)", c);

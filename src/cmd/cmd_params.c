@@ -80,6 +80,12 @@ static int cmd_set(cmd_session *s, int argc, char **argv) {
   return CMD_OK;
 }
 
+static void show_setting(cmd_session *s, const cmd_setting *st) {
+  char v[24];
+  fprintf(s->out, "%s = %s\n  %s\n", st->name, cmd_setting_value(st, &s->set, v, sizeof v),
+          st->help);
+}
+
 static void show_param(cmd_session *s, const ss_param_info *pi) {
   char v[64], d[64], r[128];
   double x = ss_param_get(&s->p, pi);
@@ -185,7 +191,7 @@ static int cmd_show(cmd_session *s, int argc, char **argv) {
     for (int i = 1; i < argc; i++) {
       const cmd_setting *st = cmd_setting_find(argv[i]);
       if (cmd_drive_show_param(s, argv[i])) continue;
-      if (st) fprintf(s->out, "%s = %s\n  %s\n", st->name, cmd_setting_value(st, &s->set), st->help);
+      if (st) show_setting(s, st);
       else show_param(s, ss_param_find(argv[i]));
     }
     return CMD_OK;
@@ -229,10 +235,7 @@ static int cmd_show(cmd_session *s, int argc, char **argv) {
   for (int i = 1; i < argc; i++) {
     const ss_param_info *pi = ss_param_find(argv[i]);
     const cmd_setting *st = cmd_setting_find(argv[i]);
-    char v[24];
-    if (st)
-      fprintf(s->out, "%s = %s\n  %s\n", st->name, cmd_setting_value(st, &s->set, v, sizeof v),
-              st->help);
+    if (st) show_setting(s, st);
     else if (pi) show_param(s, pi);
     else show_series_one(s, ss_series_find(argv[i]));
   }

@@ -547,7 +547,7 @@ int cmd_drive_set(cmd_session *s, int argc, char **argv, int *handled) {
       continue;
     }
     const ss_param_info *pi = ss_param_find(argv[i]);
-    if (pi && solver_setting(pi)) {
+    if ((pi && solver_setting(pi)) || cmd_setting_find(argv[i])) { /* or display, pager, ... */
       ntable++;
       continue;
     }

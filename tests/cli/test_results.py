@@ -88,6 +88,8 @@ check(rc == 0 and re.search(r"^  maxresults\s+3\s+16\s+1 \.\. 1000$", out, re.M)
 rc, out, err = ev("run 0.2 as a; run 0.2 as b; set maxresults 1")
 check(rc == 1 and "maxresults 1: 2 named results are kept; drop some first" in err,
       f"maxresults below the names kept refused ({err})")
+rc, out, err = ev("drive load paper-damped; set maxresults 3 pager off; show maxresults")
+check(rc == 0 and "maxresults = 3\n" in out, f"the settings with a description loaded ({err})")
 rc, out, err = ev("set maxresults 2 M0 1e99; show maxresults", "-k")
 check(rc == 1 and "M0" in err and "maxresults = 16\n" in out,
       f"a bad pair after it: nothing is set, maxresults neither ({err} {out})")

@@ -418,22 +418,21 @@ static void stage_matrix(const radau *r, double h, const double *J, double *M) {
     }
 }
 
+/* sum_b A_ab F_b of entry i, the fields F_b of the three stages dim apart
+ * (the residual's and the quadratures' sum, in this order). */
+static inline double stage_sum(const double *F, int dim, int a, int i) {
+  double acc = 0;
+  acc += A[a][0] * F[i];
+  acc += A[a][1] * F[dim + i];
+  acc += A[a][2] * F[2 * dim + i];
+  return acc;
+}
+
 /* The stage equations' residual in the unknowns, h sum_b A_ab F_b - Z_a. */
 static void residual(const radau *r, double h, const double *Z, const double *F, double *R) {
   const int nu = r->nu, dim = r->dim, *u = r->u;
-  const double *F0 = F, *F1 = F + dim, *F2 = F + 2 * dim;
-  for (int a = 0; a < 3; a++) {
-    const double a0 = A[a][0], a1 = A[a][1], a2 = A[a][2], *Za = Z + a * dim;
-    double *Ra = R + a * nu;
-    for (int k = 0; k < nu; k++) {
-      int i = u[k];
-      double acc = 0;
-      acc += a0 * F0[i];
-      acc += a1 * F1[i];
-      acc += a2 * F2[i];
-      Ra[k] = h * acc - Za[i];
-    }
-  }
+  for (int a = 0; a < 3; a++)
+    for (int k = 0; k < nu; k++) R[a * nu + k] = h * stage_sum(F, dim, a, u[k]) - Z[a * dim + u[k]];
 }
 
 static int newton_setup(const radau *r, double h, const double *J, newton_lu *N) {
@@ -537,19 +536,8 @@ static int newton(radau *r, const double *y, double h, const double *w, double *
 /* The quadratures' increments: the method's quadrature of the last field. */
 static void quadratures(const radau *r, double h, double *Z, const double *F) {
   const int dim = r->dim, nq = r->nq, *q = r->q;
-  const double *F0 = F, *F1 = F + dim, *F2 = F + 2 * dim;
-  for (int a = 0; a < 3; a++) {
-    const double a0 = A[a][0], a1 = A[a][1], a2 = A[a][2];
-    double *Za = Z + a * dim;
-    for (int k = 0; k < nq; k++) {
-      int i = q[k];
-      double acc = 0;
-      acc += a0 * F0[i];
-      acc += a1 * F1[i];
-      acc += a2 * F2[i];
-      Za[i] = h * acc;
-    }
-  }
+  for (int a = 0; a < 3; a++)
+    for (int k = 0; k < nq; k++) Z[a * dim + q[k]] = h * stage_sum(F, dim, a, q[k]);
 }
 
 /* The predictor: the last step's collocation polynomial, extrapolated. */

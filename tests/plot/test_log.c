@@ -9,15 +9,13 @@
 
 #include "check.h"
 #include "plot_impl.h" /* ssi_log_ticks and the panel's items: not the public API */
+#include "ticktest.h"
 
 static void labels(double lo, double hi, int maxt, const char *want) {
   ss_ticks t;
   ssi_log_ticks(lo, hi, maxt, &t);
-  char got[512] = "";
-  for (int i = 0; i < t.n; i++) {
-    if (i) strcat(got, " ");
-    strcat(got, t.label[i]);
-  }
+  char got[512];
+  tick_labels(&t, got, sizeof got);
   CHECK(strcmp(got, want) == 0, "log ticks [%g, %g] max %d: '%s', want '%s'", lo, hi, maxt, got,
         want);
 }

@@ -5,16 +5,14 @@
 
 #include "check.h"
 #include "plot_internal.h" /* ss_ticks_widen: not the public API */
+#include "ticktest.h"
 
 static void expect(double lo, double hi, int max, const char *labels, const char *factor,
                    double step) {
   ss_ticks t;
   ss_ticks_compute(lo, hi, max, &t);
-  char got[512] = "";
-  for (int i = 0; i < t.n; i++) {
-    if (i) strcat(got, " ");
-    strcat(got, t.label[i]);
-  }
+  char got[512];
+  tick_labels(&t, got, sizeof got);
   CHECK(strcmp(got, labels) == 0, "[%g, %g] max %d: labels '%s', want '%s'", lo, hi, max, got,
         labels);
   CHECK(strcmp(t.factor, factor) == 0, "[%g, %g]: factor '%s', want '%s'", lo, hi, t.factor,

@@ -13,11 +13,7 @@
 
 static void labels(double lo, double hi, int maxt, const char *want) {
   ss_ticks t;
-  ssi_log_ticks(lo, hi, maxt, &t);
-  char got[512];
-  tick_labels(&t, got, sizeof got);
-  CHECK(strcmp(got, want) == 0, "log ticks [%g, %g] max %d: '%s', want '%s'", lo, hi, maxt, got,
-        want);
+  tick_labels(ssi_log_ticks, "log ticks ", lo, hi, maxt, want, &t);
 }
 
 int main(void) {

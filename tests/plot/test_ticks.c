@@ -10,11 +10,7 @@
 static void expect(double lo, double hi, int max, const char *labels, const char *factor,
                    double step) {
   ss_ticks t;
-  ss_ticks_compute(lo, hi, max, &t);
-  char got[512];
-  tick_labels(&t, got, sizeof got);
-  CHECK(strcmp(got, labels) == 0, "[%g, %g] max %d: labels '%s', want '%s'", lo, hi, max, got,
-        labels);
+  tick_labels(ss_ticks_compute, "", lo, hi, max, labels, &t);
   CHECK(strcmp(t.factor, factor) == 0, "[%g, %g]: factor '%s', want '%s'", lo, hi, t.factor,
         factor);
   CHECK_REL(t.step, step, 1e-12);

@@ -1,4 +1,5 @@
-/* The tick tests' view of a tick set (test_ticks.c, test_log.c). */
+/* The tick tests' check of a tick set's labels (test_ticks.c, test_log.c);
+ * after check.h. */
 #ifndef STICKSLIP_TEST_TICKTEST_H
 #define STICKSLIP_TEST_TICKTEST_H
 
@@ -6,13 +7,19 @@
 
 #include "stickslip/plot.h"
 
-/* The labels of t, one blank apart, into got (n bytes). */
-static inline void tick_labels(const ss_ticks *t, char *got, size_t n) {
-  got[0] = 0;
+/* The ticks fn makes for [lo, hi] with at most max of them, into *t; checks
+ * that their labels, one blank apart, read want (what: the message's
+ * prefix). */
+static inline void tick_labels(void (*fn)(double, double, int, ss_ticks *), const char *what,
+                               double lo, double hi, int max, const char *want, ss_ticks *t) {
+  fn(lo, hi, max, t);
+  char got[512] = "";
   for (int i = 0; i < t->n; i++) {
-    if (i) strncat(got, " ", n - strlen(got) - 1);
-    strncat(got, t->label[i], n - strlen(got) - 1);
+    if (i) strncat(got, " ", sizeof got - strlen(got) - 1);
+    strncat(got, t->label[i], sizeof got - strlen(got) - 1);
   }
+  CHECK(strcmp(got, want) == 0, "%s[%g, %g] max %d: labels '%s', want '%s'", what, lo, hi, max,
+        got, want);
 }
 
 #endif

@@ -40,6 +40,27 @@ def run(*args, stdin=None, cwd=None, env=None, timeout=60):
     return p.returncode, p.stdout.decode("utf-8", "replace"), p.stderr.decode("utf-8", "replace")
 
 
+def pty_read_until(fd, buf, found, timeout):
+    """Reads the pseudo-terminal fd into buf (bytes) until found(buf) or timeout seconds;
+    returns buf and found(buf)."""
+    import select
+    import time
+    end = time.time() + timeout
+    while time.time() < end:
+        if found(buf):
+            return buf, True
+        r, _, _ = select.select([fd], [], [], 0.05)
+        if r:
+            try:
+                data = os.read(fd, 65536)
+            except OSError:
+                break
+            if not data:
+                break
+            buf += data
+    return buf, found(buf)
+
+
 def ev(cmds, *extra, **kw):
     """Runs `stickslip -q -e CMDS`."""
     return run("-q", *extra, "-e", cmds, **kw)

@@ -12,7 +12,7 @@ import sys
 import tempfile
 import time
 
-from sslib import EXE, eq, check, done
+from sslib import EXE, eq, check, done, pty_read_until
 
 STATE = tempfile.mkdtemp()
 ANSI = re.compile(rb"\x1b\[[0-9;?]*[A-Za-z]|\x1b[=>]|\r")
@@ -34,20 +34,9 @@ class Repl:
 
     def read_until(self, pattern, timeout=10.0):
         """Reads until the cleaned output (since the last mark) contains pattern."""
-        end = time.time() + timeout
-        while time.time() < end:
-            if pattern.encode() in ANSI.sub(b"", self.buf):
-                return True
-            r, _, _ = select.select([self.fd], [], [], 0.05)
-            if r:
-                try:
-                    data = os.read(self.fd, 65536)
-                except OSError:
-                    break
-                if not data:
-                    break
-                self.buf += data
-        return pattern.encode() in ANSI.sub(b"", self.buf)
+        self.buf, ok = pty_read_until(self.fd, self.buf,
+                                      lambda b: pattern.encode() in ANSI.sub(b"", b), timeout)
+        return ok
 
     def text(self):
         return ANSI.sub(b"", self.buf).decode("utf-8", "replace")

@@ -16,14 +16,13 @@ import fcntl
 import os
 import pty
 import re
-import select
 import shutil
 import struct
 import termios
 import tempfile
 import time
 
-from sslib import EXE, SRC, run, ev, eq, check, done
+from sslib import EXE, SRC, run, ev, eq, check, done, pty_read_until
 
 ANSI = re.compile(rb"\x1b\[[0-9;?]*[A-Za-z]|\x1b[=>]|\r")
 
@@ -49,20 +48,10 @@ class Prompt:
         return ANSI.sub(b"", self.buf).decode("utf-8", "replace")
 
     def wait_for(self, pattern, timeout=120.0):
-        end = time.time() + timeout
-        while time.time() < end:
-            if pattern in self.text():
-                return True
-            r, _, _ = select.select([self.fd], [], [], 0.05)
-            if r:
-                try:
-                    data = os.read(self.fd, 65536)
-                except OSError:
-                    break
-                if not data:
-                    break
-                self.buf += data
-        return pattern in self.text()
+        self.buf, ok = pty_read_until(
+            self.fd, self.buf,
+            lambda b: pattern in ANSI.sub(b"", b).decode("utf-8", "replace"), timeout)
+        return ok
 
     def do(self, line, timeout=120.0):
         """Sends a line, waits for the next prompt, returns what it printed."""

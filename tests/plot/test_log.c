@@ -9,17 +9,11 @@
 
 #include "check.h"
 #include "plot_impl.h" /* ssi_log_ticks and the panel's items: not the public API */
+#include "ticktest.h"
 
 static void labels(double lo, double hi, int maxt, const char *want) {
   ss_ticks t;
-  ssi_log_ticks(lo, hi, maxt, &t);
-  char got[512] = "";
-  for (int i = 0; i < t.n; i++) {
-    if (i) strcat(got, " ");
-    strcat(got, t.label[i]);
-  }
-  CHECK(strcmp(got, want) == 0, "log ticks [%g, %g] max %d: '%s', want '%s'", lo, hi, maxt, got,
-        want);
+  tick_labels(ssi_log_ticks, "log ticks ", lo, hi, maxt, want, &t);
 }
 
 int main(void) {

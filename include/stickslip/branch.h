@@ -48,7 +48,39 @@ typedef struct ss_cycle_special {
   double mu_re, mu_im;        /* the multiplier that crosses (FOLD, STAB_*, PD, NS) */
   size_t point;               /* it lies between the branch's points point-1 and point */
   char what[160];             /* one line: what changes */
+  /* SS_CP_EVENTS, once ss_cycle_branch_classify has named it (nsb 0: not
+   * classified): the nonsmooth bifurcation, from cycles shot directly at lo
+   * and hi, the two sides of the change */
+  int nsb;                    /* SS_NSB_* */
+  int nsb_wheel;              /* the wheel whose events change (0, 1; -1: both or none) */
+  double lo, hi;              /* the parameter's values shot on both sides */
+  double mu_lo, mu_hi;        /* the largest free multiplier's modulus there */
+  int stab_lo, stab_hi;       /* SS_STAB_* there */
+  int locked_lo, locked_hi;   /* exact zero multipliers (stuck phases) there */
+  int mu_jump;                /* 1: the multipliers jump across the change (more than 10
+                                 times what their slopes on both sides give over the
+                                 bracket, or the count of zeros changes) */
+  char nsb_what[360];         /* one line: what it is and what the multipliers do */
 } ss_cycle_special;
+
+/* Nonsmooth bifurcations of a cycle, where its event sequence changes (after
+ * di Bernardo et al., Piecewise-smooth Dynamical Systems, 2008, ch. 8, and
+ * Leine and Nijmeijer 2004, ch. 7: "sliding" on the surface s = 0 is a
+ * stuck wheel here). */
+enum {
+  SS_NSB_NONE = 0,      /* not classified */
+  SS_NSB_GRAZING = 1,   /* grazing of the zero-slip surface outside the stick band: a
+                           wheel starts (or stops) passing through zero slip */
+  SS_NSB_CROSSING = 2,  /* crossing-sliding: a passage through zero slip becomes a
+                           short stick phase */
+  SS_NSB_GRAZING_SLIDING = 3, /* grazing-sliding: the slip touches zero inside the stick
+                                 band and a short stick phase appears where it had none */
+  SS_NSB_SWITCHING = 4, /* switching-sliding: a stick phase ends into slip of the
+                           other sign (the exit from sticking switches side) */
+  SS_NSB_ADDING = 5,    /* adding-sliding: just after a break-away the slip returns to
+                           zero and a second stick phase is added (a stick phase splits) */
+  SS_NSB_OTHER = 6      /* several changes at once, or one not named above */
+};
 
 #define SS_BRANCH_MAX_SPECIAL 32
 
@@ -59,6 +91,7 @@ typedef struct ss_cycle_branch {
   ss_cycle_point *pt;         /* owned; in the order of the branch */
   int nspecial;
   ss_cycle_special special[SS_BRANCH_MAX_SPECIAL];
+  int k;                      /* section returns a period (2 on a period-doubled branch) */
   int reached;                /* 1 when the branch reached the end value */
   int stopped;                /* 1 when it was stopped (SS_EINTR): the points so far */
   char end[640];              /* why it ended */
@@ -98,6 +131,61 @@ int ss_cycle_continue(const ss_params *p, const ss_param_info *param, double to,
                       const ss_orbit *start, const ss_cycle_branch_opts *o,
                       const volatile sig_atomic_t *stop, ss_cycle_branch *out, ss_error *err);
 void ss_cycle_branch_free(ss_cycle_branch *b);
+
+/* ---- 3c'. Labels, branch switching, nonsmooth points (ana_switch.c,
+ * ana_nonsmooth.c) ---------------------------------------------------------- */
+
+/* The label of special point i of b, as AUTO and MatCont number them: its
+ * kind's short name (LPC, BP, PD, NS; for a change of the event sequence the
+ * classified kind: GR grazing, CS crossing-, GS grazing-, SW switching-, AS
+ * adding-sliding, EV not classified or other) and its count along the branch
+ * among the points of that name: PD1, GS2.  "" when i is out of range. */
+void ss_cycle_special_label(const ss_cycle_branch *b, int i, char *buf, size_t size);
+/* The index of the special point labelled label (case-insensitive), -1 when
+ * there is none. */
+int ss_cycle_special_find(const ss_cycle_branch *b, const char *label);
+/* "grazing", "crossing-sliding", ... for SS_NSB_*. */
+const char *ss_nsb_name(int k);
+
+/* Branch switching at special point i of b (p: the parameters b was
+ * continued with, its parameter at any value):
+ *   SS_CP_PD: the period-doubled cycle (b->k * 2 returns a period), shot at
+ *     lambda_PD +- offset from the cycle there plus or minus a small multiple
+ *     of the eigenvector of its multiplier nearest -1 (the section map's);
+ *   SS_CP_STAB_REAL (a multiplier +1 that is not a fold: a branch point):
+ *     the cycle of the other branch, shot at lambda_BP +- offset from the
+ *     cycle there along the eigenvector of that multiplier.
+ * A cycle that converges back onto b's own (its section state within the
+ * orbit's scale times 10 tol of b's cycle there) does not count.  On SS_OK
+ * *q are the parameters at the start, *out the start cycle (free it with
+ * ss_orbit_free), *dir the side (+1, -1) it lies on, the way the new branch
+ * first runs, and *primary the period of b's cycle at lambda (s).
+ * SS_EINVAL for a special point of another kind (the message names the kinds
+ * accepted), SS_ENOTFOUND when no cycle other than b's was found. */
+typedef struct ss_switch_opts {
+  double offset;   /* the parameter's step off the point, as a fraction of the
+                      branch's step there (0.25; tried x1, x4, x0.25, both sides) */
+  double amp;      /* the perturbation's size, as a fraction of the cycle's range of
+                      each coordinate (1e-2; tried x1, x3, x0.3) */
+  double tol;      /* shooting tolerance (1e-6) */
+} ss_switch_opts;
+void ss_switch_opts_default(ss_switch_opts *o);
+int ss_cycle_switch_start(const ss_params *p, const ss_cycle_branch *b, int i,
+                          const ss_switch_opts *o, const volatile sig_atomic_t *stop,
+                          ss_params *q, ss_orbit *out, int *dir, double *primary,
+                          ss_error *err);
+
+/* Names each change of the event sequence (SS_CP_EVENTS) of b: the cycles on
+ * both sides of it are shot directly (from the branch's points before and
+ * after, bisecting in the parameter until the two sides are within rel_width
+ * of |lambda| apart, 1e-7 when 0), their event sequences compared wheel by
+ * wheel (SS_NSB_*), their multipliers and stability recorded, the special
+ * point's nsb fields filled.  p: the parameters b was continued with.  A
+ * change that is a new mode on the section (the branch re-shot there) or
+ * whose sides do not converge stays SS_NSB_NONE with nsb_what saying why.
+ * Returns SS_OK, SS_EINTR when stopped (the points done are kept). */
+int ss_cycle_branch_classify(const ss_params *p, ss_cycle_branch *b, double rel_width,
+                             const volatile sig_atomic_t *stop, ss_error *err);
 
 /* ---- 3d. The onset of stick-slip over a second parameter ------------------- */
 

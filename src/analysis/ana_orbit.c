@@ -1683,6 +1683,7 @@ static int cycle_continue_start(cont *c, const ss_params *p, const ss_param_info
   c->sl = fabs(to - lam0);
   out->param = param;
   out->section = c->sec;
+  out->k = c->k;
   /* scales: the coordinates' ranges on the start cycle */
   double x1[NR], range[NR];
   int rc = cont_pass(c, c->xfix, lam0, 0, x1, NULL, range, NULL, &c->st, NULL, err);

@@ -192,6 +192,12 @@ static const cmd_opt cycle_opts[] = {
      "the cycle to continue: the one kept under LABEL (limitcycle LABEL), or hopf, the small "
      "cycle born at the Hopf point of the steady state in PARAM (default: the last limit cycle "
      "computed for the current parameters)", NULL, 0, 0, 0},
+    {"switch", "text", NULL, "LABEL",
+     "branch switching: start at the special point LABEL of the last branch of cycles (PD1: "
+     "the period-doubled cycle; BP1: the other branch at a branch point), as its table labels "
+     "them", NULL, 0, 0, 0},
+    {"of", "text", NULL, "NAME", "with switch: the branch kept as NAME instead of the last", NULL,
+     0, 0, 0},
     {"points", "whole", NULL, "N", "the most points of the branch (default 400)", NULL,
      CMD_IN(2, 10000)},
     {"as", "text", NULL, "NAME",
@@ -213,7 +219,8 @@ static const cmd_syntax branch_syntax[] = {{"steady", "bparam num num", NULL, st
 static const cmd_def cmds[] = {
     {"branch",
      "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
-     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [points N] [as NAME] "
+     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf | switch LABEL [of NAME]] "
+     "[points N] [as NAME] "
      "[to FILE] | "
      "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]  (FILE: .csv or .json)",
      "continuation: steady states (folds, Hopf points) in one or two parameters, cycles, "
@@ -252,7 +259,14 @@ static const cmd_def cmds[] = {
      "shot with the new modes and the branch goes on).  The branch ends at TO, after\n"
      "`points`, or where it is lost (said why); plot branch draws it with the\n"
      "last steady branch in the same parameter.  Ctrl-C stops it, keeping what is\n"
-     "done.\n"
+     "done.  The special points are labelled as AUTO and MatCont do (LPC1, PD1, NS1,\n"
+     "BP1); each change of the event sequence is named from cycles shot directly\n"
+     "on both sides of it: GR grazing of zero slip, CS crossing-, GS grazing-, SW\n"
+     "switching-, AS adding-sliding (sliding: a stuck wheel), EV other, with the\n"
+     "largest multiplier on both sides, whether it jumps and the stability.\n"
+     "switch LABEL starts at a special point of the last branch of cycles instead:\n"
+     "at PD1 the period-doubled cycle (twice the returns, shot off the point along\n"
+     "the eigenvector of the multiplier -1), at BP1 the other branch's cycle.\n"
      "\n"
      "branch onset PARAM1 PARAM2 FROM2 TO2 N2 gives the onset of stick-slip in PARAM1\n"
      "(M0) as curves over N2 values of PARAM2 (Km): on each, the Hopf point of the\n"

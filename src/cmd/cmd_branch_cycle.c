@@ -73,10 +73,10 @@ static int hopf_start(cmd_session *s, const ss_param_info *pi, ss_params *q, ss_
   return SS_OK;
 }
 
-/* PARAM TO [from LABEL|hopf] [points N] [to FILE] from word first. */
+/* PARAM TO [from LABEL|hopf | switch LABEL [of NAME]] [points N] [to FILE] from word first. */
 static int parse_cycle(cmd_session *s, int argc, char **argv, int first, const ss_param_info **pi,
                        double *to, const char **label, ss_cycle_branch_opts *o, out_file *of,
-                       const char **name) {
+                       const char **name, const char **sw, const char **of_name) {
   if (argc < first + 2)
     return cmd_fail(s, -1, "missing PARAM TO: e.g. branch cycle M0 14500 (from the last limit "
                            "cycle)");
@@ -89,6 +89,12 @@ static int parse_cycle(cmd_session *s, int argc, char **argv, int first, const s
     if (strcmp(argv[i], "from") == 0) {
       if (cmd_need_value(s, argc, argv, i, "a cycle's LABEL or hopf")) return CMD_ERR;
       *label = argv[++i];
+    } else if (strcmp(argv[i], "switch") == 0) {
+      if (cmd_need_value(s, argc, argv, i, "a special point's LABEL (PD1, BP1)")) return CMD_ERR;
+      *sw = argv[++i];
+    } else if (strcmp(argv[i], "of") == 0) {
+      if (cmd_need_value(s, argc, argv, i, "the NAME of a branch kept with as NAME")) return CMD_ERR;
+      *of_name = argv[++i];
     } else if (strcmp(argv[i], "points") == 0) {
       long n;
       if (cmd_need_value(s, argc, argv, i, "a number of points N") ||
@@ -135,21 +141,81 @@ static void print_cycle_branch(cmd_session *s, const ss_cycle_branch *b) {
                     "  largest free Floquet multiplier; sticks: stick entries of wheels 1/2 a "
                     "period)\n");
   if (b->nspecial) fprintf(s->out, "Special points:\n");
-  for (int i = 0; i < b->nspecial; i++) fprintf(s->out, "  %s\n", b->special[i].what);
+  for (int i = 0; i < b->nspecial; i++) {
+    char lab[16];
+    ss_cycle_special_label(b, i, lab, sizeof lab);
+    fprintf(s->out, "  %-5s %s\n", lab, b->special[i].what);
+    if (b->special[i].kind == SS_CP_EVENTS && b->special[i].nsb_what[0])
+      fprintf(s->out, "        %s\n", b->special[i].nsb_what);
+  }
+}
+
+/* switch LABEL [of NAME]: the start of the branch that bifurcates at the
+ * special point LABEL of the kept branch of cycles (the last, or NAME's):
+ * its parameters *q, cycle *orb, first direction *dir; *src the branch. */
+static int switch_start(cmd_session *s, const ss_param_info *pi, const char *sw,
+                        const char *of_name, ss_params *q, ss_orbit *orb, int *dir,
+                        const cmd_result **src, char *label, size_t size) {
+  const cmd_result *r = of_name ? cmd_result_named(s, &cmd_kind_branch_cycle, of_name)
+                                : cmd_result_last(s, &cmd_kind_branch_cycle);
+  if (!r)
+    return of_name ? cmd_fail(s, -1, "switch: no branch of cycles named '%s' (branch cycle ... "
+                                     "as NAME keeps one)", of_name)
+                   : cmd_fail(s, -1, "switch %s: no branch of cycles yet: use branch cycle "
+                                     "first", sw);
+  const cmd_res_branch_cycle *cb = r->value;
+  if (cb->b.param != pi)
+    return cmd_fail(s, -1, "switch %s: the branch is in %s, not %s: branch cycle %s TO switch %s",
+                    sw, cb->b.param->name, pi->name, cb->b.param->name, sw);
+  int i = ss_cycle_special_find(&cb->b, sw);
+  if (i < 0) {
+    ss_sbuf sb = {0};
+    for (int j = 0; j < cb->b.nspecial; j++) {
+      char l[16];
+      ss_cycle_special_label(&cb->b, j, l, sizeof l);
+      ss_sb_printf(&sb, "%s%s", j ? ", " : "", l);
+    }
+    cmd_fail(s, -1, "switch: the branch has no special point '%s' (it has %s)", sw,
+             cb->b.nspecial ? ss_sb_str(&sb) : "none");
+    ss_sb_free(&sb);
+    return CMD_ERR;
+  }
+  ss_error e = {0, ""};
+  double primary = NAN;
+  int rc = ss_cycle_switch_start(&cb->p, &cb->b, i, NULL, s->stop, q, orb, dir, &primary, &e);
+  if (rc) return cmd_fail(s, -1, "switch %s: %s", sw, e.msg);
+  const ss_cycle_special *sp = &cb->b.special[i];
+  char l[16];
+  ss_cycle_special_label(&cb->b, i, l, sizeof l);
+  snprintf(label, size, "%s (%s = %.2f)", l, pi->name, sp->lambda);
+  fprintf(s->out, "Switching at %s, %s = %.8g %s: %s (the branch's cycle there: period %.7g s, "
+                  "%d return%s a period); started at %s = %.8g: %d returns a period, period "
+                  "%.7g s, largest free |mu| %.4g\n",
+          l, pi->name, sp->lambda, pi->unit,
+          sp->kind == SS_CP_PD ? "the period-doubled cycle" : "the other branch's cycle",
+          primary, cb->b.k, cb->b.k == 1 ? "" : "s", pi->name, ss_param_get(q, pi), orb->k,
+          orb->period, orb->mu_max);
+  *src = r;
+  return CMD_OK;
 }
 
 int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
   const ss_param_info *pi = NULL;
   double to = NAN;
-  const char *label = NULL, *name = NULL;
+  const char *label = NULL, *name = NULL, *sw = NULL, *of_name = NULL;
   out_file of = {0};
   ss_cycle_branch_opts o;
   ss_cycle_branch_opts_default(&o);
-  if (parse_cycle(s, argc, argv, first, &pi, &to, &label, &o, &of, &name)) return CMD_ERR;
-  const cmd_result *k = find_cycle(s, label);
+  if (parse_cycle(s, argc, argv, first, &pi, &to, &label, &o, &of, &name, &sw, &of_name))
+    return CMD_ERR;
+  if (sw && label)
+    return cmd_fail(s, -1, "from %s and switch %s: give one start (a cycle, or a special point "
+                           "of a branch)", label, sw);
+  if (of_name && !sw) return cmd_fail(s, -1, "of %s: names the branch of switch LABEL", of_name);
+  const cmd_result *k = sw ? NULL : find_cycle(s, label);
   const cmd_res_cycle *kc = k ? k->value : NULL;
   int hopf = !k && label && strcmp(label, "hopf") == 0;
-  if (!k && !hopf)
+  if (!k && !hopf && !sw)
     return cmd_fail(s, -1, label ? "no limit cycle labelled '%s' (limitcycle LABEL makes one; "
                                    "from hopf starts at the Hopf point)"
                                  : "no limit cycle for the current parameters: use limitcycle "
@@ -166,6 +232,16 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
     ss_orbit_free(&hs);
     return cmd_fail(s, -1, "from hopf: %s", e.msg);
   }
+  const cmd_result *src = NULL;
+  char src_slot[96] = "";
+  if (sw) {
+    if (switch_start(s, pi, sw, of_name, &hp, &hs, &o.dir, &src, hlabel, sizeof hlabel)) {
+      ss_orbit_free(&hs);
+      return CMD_ERR;
+    }
+    cmd_result_slot(src, src_slot, sizeof src_slot);
+    hopf = 1; /* the start is hp, hs as from hopf's */
+  }
   const ss_params *p = hopf ? &hp : &kc->p;
   const ss_orbit *start = hopf ? &hs : &kc->orb;
   const char *slabel = hopf ? hlabel : k->name;
@@ -177,6 +253,12 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
   cmd_progress_start(&pc, s, what, "", 0);
   if (cmd_progress_on(s)) o.progress = cmd_progress_show, o.user = &pc;
   int rc = ss_cycle_continue(p, pi, to, start, &o, s->stop, &b, &e);
+  if (rc == SS_OK || rc == SS_EINTR) {
+    /* the changes of the event sequence named (cycles shot on both sides) */
+    ss_error e2;
+    if (ss_cycle_branch_classify(p, &b, 0, s->stop, &e2) == SS_EINTR && rc == SS_OK)
+      rc = SS_EINTR, e = e2, b.stopped = 1;
+  }
   cmd_progress_end(&pc);
   o.progress = NULL, o.user = NULL;
   double wall = cmd_now_s() - t0;
@@ -188,10 +270,11 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
     return cmd_fail(s, -1, "%s", e.msg);
   }
   char a[40], c[40];
-  fprintf(s->out, "Branch of cycles in %s from %s to %s %s\n  from the limit cycle %s: %zu "
+  fprintf(s->out, "Branch of cycles in %s from %s to %s %s\n  from the %s %s: %zu "
                   "points; %s\n",
           pi->name, hopf ? (snprintf(a, sizeof a, "%.7g", from), a) : cmd_fmt(from, a, sizeof a),
-          cmd_fmt(to, c, sizeof c), pi->unit, slabel, b.n, b.end);
+          cmd_fmt(to, c, sizeof c), pi->unit, sw ? "special point" : "limit cycle", slabel, b.n,
+          b.end);
   print_cycle_branch(s, &b);
   if (!s->quiet) fprintf(s->out, "(%.2f s; %ld integrator steps)\n", wall, b.st.steps);
   int out_rc = rc == SS_EINTR ? CMD_INTR : CMD_OK;
@@ -202,7 +285,11 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
   const cmd_result *kept = name ? cmd_result_keep_named(s, &cmd_kind_branch_cycle, name, &v)
                                 : cmd_result_keep(s, &cmd_kind_branch_cycle, NULL, &v);
   if (!kept) return cmd_fail(s, -1, "out of memory");
-  if (hopf && rc == SS_OK) cmd_result_remember(s, kept, argc, argv, NULL);
+  if (sw) {
+    const char *const from[] = {src_slot, NULL};
+    if (rc == SS_OK) cmd_result_remember(s, kept, argc, argv, from);
+    else cmd_result_remember_stopped(s, kept, argc, argv, from);
+  } else if (hopf && rc == SS_OK) cmd_result_remember(s, kept, argc, argv, NULL);
   else if (hopf) cmd_result_remember_stopped(s, kept, argc, argv, NULL);
   else remember_branch(s, argc, argv, kept, k, rc == SS_EINTR);
   if (rc == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);

@@ -151,18 +151,28 @@ int ss_fmt_write_cycle_branch(FILE *f, int fmt, const ss_cycle_branch *b) {
   const char *pn = b->param->name, *pu = b->param->unit;
   if (fmt == SS_FMT_CSV) {
     fprintf(f, "%s [%s],period [s],w1_min [rad/s],w1_max [rad/s],Mshaft_min [Nm],Mshaft_max "
-               "[Nm],mu_max,stability,sticks1,sticks2\n", pn, pu);
+               "[Nm],mu_max,stability,sticks1,sticks2,special\n", pn, pu);
     for (size_t i = 0; i < b->n; i++) {
       const ss_cycle_point *q = &b->pt[i];
       const double v[] = {q->lambda, q->period, q->w1_min, q->w1_max, q->Mshaft_min,
                           q->Mshaft_max, q->mu_max};
       ssi_csv_nums(f, v, sizeof v / sizeof v[0]);
-      fprintf(f, "%s,%d,%d\n", ss_fmt_stab_name(q->stability), q->nstick[0], q->nstick[1]);
+      fprintf(f, "%s,%d,%d,", ss_fmt_stab_name(q->stability), q->nstick[0], q->nstick[1]);
+      /* the labels of the special points located between this point and the one before */
+      int first = 1;
+      for (int k = 0; k < b->nspecial; k++)
+        if (b->special[k].point == i && i > 0) {
+          char l[16];
+          ss_cycle_special_label(b, k, l, sizeof l);
+          fprintf(f, "%s%s", first ? "" : " ", l);
+          first = 0;
+        }
+      fputc('\n', f);
     }
     return ssi_done(f);
   }
-  fprintf(f, "{\n  \"parameter\": \"%s\", \"unit\": \"%s\", \"reached\": %s,\n  \"end\": ", pn,
-          pu, b->reached ? "true" : "false");
+  fprintf(f, "{\n  \"parameter\": \"%s\", \"unit\": \"%s\", \"returns\": %d, \"reached\": %s,"
+             "\n  \"end\": ", pn, pu, b->k, b->reached ? "true" : "false");
   ss_json_write_str(f, b->end);
   fputs(",\n  \"points\": [", f);
   for (size_t i = 0; i < b->n; i++) {
@@ -178,10 +188,29 @@ int ss_fmt_write_cycle_branch(FILE *f, int fmt, const ss_cycle_branch *b) {
   fputs("\n  ],\n  \"special\": [", f);
   for (int i = 0; i < b->nspecial; i++) {
     const ss_cycle_special *sp = &b->special[i];
-    fprintf(f, "%s\n    {\"kind\": \"%s\", \"value\": ", i ? "," : "", special_name(sp->kind));
+    char l[16];
+    ss_cycle_special_label(b, i, l, sizeof l);
+    fprintf(f, "%s\n    {\"kind\": \"%s\", \"label\": \"%s\", \"point\": %zu, \"value\": ",
+            i ? "," : "", special_name(sp->kind), l, sp->point);
     ss_json_write_num(f, sp->lambda);
     static const char *const names[] = {"period", "mu_re", "mu_im"};
     ss_fmt_json_members(f, names, (const double[]){sp->period, sp->mu_re, sp->mu_im}, 3);
+    fputs(", \"what\": ", f);
+    ss_json_write_str(f, sp->what);
+    if (sp->kind == SS_CP_EVENTS && sp->nsb) {
+      static const char *const st[] = {"stable", "unstable", "non-hyperbolic"};
+      fprintf(f, ",\n     \"nonsmooth\": \"%s\", \"wheel\": %d, \"lo\": ", ss_nsb_name(sp->nsb),
+              sp->nsb_wheel + 1);
+      ss_json_write_num(f, sp->lo);
+      static const char *const nn[] = {"hi", "mu_lo", "mu_hi"};
+      ss_fmt_json_members(f, nn, (const double[]){sp->hi, sp->mu_lo, sp->mu_hi}, 3);
+      fprintf(f, ", \"locked_lo\": %d, \"locked_hi\": %d, \"stability_lo\": \"%s\", "
+                 "\"stability_hi\": \"%s\", \"mu_jump\": %s, \"nonsmooth_what\": ",
+              sp->locked_lo, sp->locked_hi, st[sp->stab_lo >= 0 && sp->stab_lo <= 2 ? sp->stab_lo : 2],
+              st[sp->stab_hi >= 0 && sp->stab_hi <= 2 ? sp->stab_hi : 2],
+              sp->mu_jump ? "true" : "false");
+      ss_json_write_str(f, sp->nsb_what);
+    }
     fputc('}', f);
   }
   fputs("\n  ]\n}\n", f);

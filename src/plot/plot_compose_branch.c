@@ -111,7 +111,8 @@ static int branch_cycles(ss_panel *pa, ss_panel *pb, const ss_cycle_branch *b,
                          int shown_leg[8], int *mu_cut) {
   static const char *const kname[] = {"", "fold of cycles (LPC)", "branch point (BP)",
                                       "period doubling (PD)", "Neimark-Sacker (NS)",
-                                      "event sequence changes"};
+                                      "event sequence changes (GR grazing; CS, GS, SW, AS: "
+                                      "crossing-, grazing-, switching-, adding-sliding)"};
   static const char *const kshort[] = {"", "LPC", "BP", "PD", "NS", ""};
   static const int kcol[] = {0, SS_COLOR_VERMILLION, SS_COLOR_ORANGE, SS_COLOR_PURPLE,
                              SS_COLOR_BLUE, SS_COLOR_GREEN};
@@ -177,9 +178,15 @@ static int branch_cycles(ss_panel *pa, ss_panel *pb, const ss_cycle_branch *b,
     int k = sp->kind >= 1 && sp->kind <= 5 ? sp->kind : 5;
     ss_style pst = {.color = kcol[k], .marker = k == 5 ? SS_MARKER_SQUARE : SS_MARKER_DIAMOND,
                     .marker_size = k == 5 ? 5 : 8};
-    char ann[64], nb[32];
-    snprintf(ann, sizeof ann, "%s %s", kshort[k], ssi_plot_num(sp->lambda, 6, nb, sizeof nb));
-    ss_panel_add_point(pa, sp->lambda, yv, &pst, k == 5 ? NULL : ann, SS_ANCHOR_NE,
+    char ann[64], nb[32], lab[16];
+    /* the label the table and the files give it (PD1, GS2), with its value;
+     * a change of the event sequence by its label alone when it was named,
+     * unnamed ones (a new mode on the section) unlabelled */
+    ss_cycle_special_label(b, i, lab, sizeof lab);
+    (void)kshort;
+    if (k == 5) snprintf(ann, sizeof ann, "%s", lab);
+    else snprintf(ann, sizeof ann, "%s %s", lab, ssi_plot_num(sp->lambda, 6, nb, sizeof nb));
+    ss_panel_add_point(pa, sp->lambda, yv, &pst, k == 5 && !sp->nsb ? NULL : ann, SS_ANCHOR_NE,
                        shown_leg[k]++ ? NULL : kname[k]);
     ss_style vl = {.color = kcol[k], .width = 0.8, .dash = SS_DASH_DOTTED};
     if (k != 5) ss_panel_add_vline(pb, sp->lambda, &vl, NULL, NULL);

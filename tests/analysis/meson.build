@@ -18,6 +18,13 @@ test('analysis_netsteady',
      args : [meson.project_source_root() / 'share' / 'drives'], suite : 'analysis',
      env : test_env, timeout : 240)
 
+# Branch switching at a period doubling and the nonsmooth points named (several
+# continuations and shootings: longer)
+test('analysis_switch',
+     executable('test_analysis_switch', 'test_switch.c', dependencies : analysis_dep,
+                include_directories : test_inc),
+     suite : 'analysis', env : test_env, timeout : 240)
+
 # The onset of stick-slip over Km (several continuations of cycles: longer)
 test('analysis_onset',
      executable('test_analysis_onset', 'test_onset.c', dependencies : analysis_dep,

@@ -219,7 +219,7 @@ static const cmd_syntax branch_syntax[] = {{"steady", "bparam num num", NULL, st
 static const cmd_def cmds[] = {
     {"branch",
      "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
-     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf | switch LABEL [of NAME]] "
+     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [switch LABEL [of NAME]] "
      "[points N] [as NAME] "
      "[to FILE] | "
      "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]  (FILE: .csv or .json)",

@@ -73,7 +73,7 @@ static int hopf_start(cmd_session *s, const ss_param_info *pi, ss_params *q, ss_
   return SS_OK;
 }
 
-/* PARAM TO [from LABEL|hopf | switch LABEL [of NAME]] [points N] [to FILE] from word first. */
+/* PARAM TO [from LABEL|hopf] [switch LABEL [of NAME]] [points N] [to FILE] from word first. */
 static int parse_cycle(cmd_session *s, int argc, char **argv, int first, const ss_param_info **pi,
                        double *to, const char **label, ss_cycle_branch_opts *o, out_file *of,
                        const char **name, const char **sw, const char **of_name) {

@@ -94,6 +94,8 @@ typedef struct ss_cycle_branch {
   int k;                      /* section returns a period (2 on a period-doubled branch) */
   int reached;                /* 1 when the branch reached the end value */
   int stopped;                /* 1 when it was stopped (SS_EINTR): the points so far */
+  int named;                  /* 1: ss_cycle_branch_classify named its event changes;
+                                 -1: it was stopped (the names cleared); 0: not asked */
   char end[640];              /* why it ended */
   ss_stats st;
 } ss_cycle_branch;
@@ -183,7 +185,8 @@ int ss_cycle_switch_start(const ss_params *p, const ss_cycle_branch *b, int i,
  * point's nsb fields filled.  p: the parameters b was continued with.  A
  * change that is a new mode on the section (the branch re-shot there) or
  * whose sides do not converge stays SS_NSB_NONE with nsb_what saying why.
- * Returns SS_OK, SS_EINTR when stopped (the points done are kept). */
+ * Returns SS_OK (b->named = 1), SS_EINTR when stopped (then no point is
+ * named, b->named = -1). */
 int ss_cycle_branch_classify(const ss_params *p, ss_cycle_branch *b, double rel_width,
                              const volatile sig_atomic_t *stop, ss_error *err);
 

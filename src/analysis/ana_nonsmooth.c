@@ -350,8 +350,14 @@ int ss_cycle_branch_classify(const ss_params *p, ss_cycle_branch *b, double rel_
     sp->nsb_wheel = -1;
     sp->lo = sp->hi = sp->mu_lo = sp->mu_hi = NAN;
     sp->nsb_what[0] = 0;
-    if (classify_one(p, b, sp, rel_width, stop) == SS_EINTR)
-      return ss_error_set(err, SS_EINTR, "interrupted while naming the event changes");
+    if (classify_one(p, b, sp, rel_width, stop) == SS_EINTR) {
+      /* none named rather than some: a replay of the points gives the same */
+      for (int j = 0; j < b->nspecial; j++) b->special[j].nsb = SS_NSB_NONE, b->special[j].nsb_what[0] = 0;
+      b->named = -1;
+      return ss_error_set(err, SS_EINTR, "interrupted while naming the changes of the event "
+                          "sequence (none is named)");
+    }
   }
+  b->named = 1;
   return SS_OK;
 }

@@ -187,6 +187,7 @@ static const cmd_opt hopf_opts[] = {
     CMD_OPT_TO(".csv: every special point of the rows; .json: everything, with the points of "
                "the continued curves"),
     CMD_OPT_END};
+static const char *const onoff_choices[] = {"on", "off", NULL};
 static const cmd_opt cycle_opts[] = {
     {"from", "text", NULL, "LABEL|hopf",
      "the cycle to continue: the one kept under LABEL (limitcycle LABEL), or hopf, the small "
@@ -198,6 +199,9 @@ static const cmd_opt cycle_opts[] = {
      "them", NULL, 0, 0, 0},
     {"of", "text", NULL, "NAME", "with switch: the branch kept as NAME instead of the last", NULL,
      0, 0, 0},
+    {"nonsmooth", "choice", onoff_choices, NULL,
+     "name each change of the event sequence from cycles shot on both sides of it (default on; "
+     "off saves that shooting, a few seconds a change)", NULL, 0, 0, 0},
     {"points", "whole", NULL, "N", "the most points of the branch (default 400)", NULL,
      CMD_IN(2, 10000)},
     {"as", "text", NULL, "NAME",
@@ -220,7 +224,7 @@ static const cmd_def cmds[] = {
     {"branch",
      "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
      "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [switch LABEL [of NAME]] "
-     "[points N] [as NAME] "
+     "[points N] [nonsmooth on|off] [as NAME] "
      "[to FILE] | "
      "branch onset PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [to FILE]  (FILE: .csv or .json)",
      "continuation: steady states (folds, Hopf points) in one or two parameters, cycles, "

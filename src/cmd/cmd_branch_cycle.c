@@ -76,7 +76,7 @@ static int hopf_start(cmd_session *s, const ss_param_info *pi, ss_params *q, ss_
 /* PARAM TO [from LABEL|hopf] [switch LABEL [of NAME]] [points N] [to FILE] from word first. */
 static int parse_cycle(cmd_session *s, int argc, char **argv, int first, const ss_param_info **pi,
                        double *to, const char **label, ss_cycle_branch_opts *o, out_file *of,
-                       const char **name, const char **sw, const char **of_name) {
+                       const char **name, const char **sw, const char **of_name, int *names) {
   if (argc < first + 2)
     return cmd_fail(s, -1, "missing PARAM TO: e.g. branch cycle M0 14500 (from the last limit "
                            "cycle)");
@@ -92,6 +92,11 @@ static int parse_cycle(cmd_session *s, int argc, char **argv, int first, const s
     } else if (strcmp(argv[i], "switch") == 0) {
       if (cmd_need_value(s, argc, argv, i, "a special point's LABEL (PD1, BP1)")) return CMD_ERR;
       *sw = argv[++i];
+    } else if (strcmp(argv[i], "nonsmooth") == 0) {
+      if (cmd_need_value(s, argc, argv, i, "on or off")) return CMD_ERR;
+      if (strcmp(argv[i + 1], "on") && strcmp(argv[i + 1], "off"))
+        return cmd_fail(s, i + 1, "nonsmooth '%s': expected on or off", argv[i + 1]);
+      *names = strcmp(argv[++i], "on") == 0;
     } else if (strcmp(argv[i], "of") == 0) {
       if (cmd_need_value(s, argc, argv, i, "the NAME of a branch kept with as NAME")) return CMD_ERR;
       *of_name = argv[++i];
@@ -206,7 +211,8 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
   out_file of = {0};
   ss_cycle_branch_opts o;
   ss_cycle_branch_opts_default(&o);
-  if (parse_cycle(s, argc, argv, first, &pi, &to, &label, &o, &of, &name, &sw, &of_name))
+  int names = 1;
+  if (parse_cycle(s, argc, argv, first, &pi, &to, &label, &o, &of, &name, &sw, &of_name, &names))
     return CMD_ERR;
   if (sw && label)
     return cmd_fail(s, -1, "from %s and switch %s: give one start (a cycle, or a special point "
@@ -253,11 +259,11 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first) {
   cmd_progress_start(&pc, s, what, "", 0);
   if (cmd_progress_on(s)) o.progress = cmd_progress_show, o.user = &pc;
   int rc = ss_cycle_continue(p, pi, to, start, &o, s->stop, &b, &e);
-  if (rc == SS_OK || rc == SS_EINTR) {
-    /* the changes of the event sequence named (cycles shot on both sides) */
+  if (rc == SS_OK && names) {
+    /* the changes of the event sequence named (cycles shot on both sides);
+     * not on a stopped branch */
     ss_error e2;
-    if (ss_cycle_branch_classify(p, &b, 0, s->stop, &e2) == SS_EINTR && rc == SS_OK)
-      rc = SS_EINTR, e = e2, b.stopped = 1;
+    if (ss_cycle_branch_classify(p, &b, 0, s->stop, &e2) == SS_EINTR) rc = SS_EINTR, e = e2;
   }
   cmd_progress_end(&pc);
   o.progress = NULL, o.user = NULL;
@@ -306,9 +312,10 @@ static void cbranch_free(void *value) {
  * continuation ends after them as it ended at Ctrl-C) */
 static int cbranch_save(const void *value, char *words, size_t size) {
   const ss_cycle_branch *b = &((const cmd_res_branch_cycle *)value)->b;
-  if (!b->stopped) return 0;
+  if (!b->stopped && b->named >= 0) return 0;
   if (b->n < 2) return -1; /* the start cycle alone: points takes 2 or more */
-  snprintf(words, size, "points %zu", b->n);
+  /* stopped, or while its changes were being named: none is named */
+  snprintf(words, size, "points %zu nonsmooth off", b->n);
   return 1;
 }
 

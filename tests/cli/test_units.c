@@ -236,7 +236,7 @@ static void test_complete(void) {
   expect("branch", "steady hopf cycle onset");
   expect("branch onset M0 Km -2 -1 2", "in to");
   expect("branch onset M0 Km -2 -1 2 to", "<files>");
-  expect("branch cycle M0 1", "from switch of points as to");
+  expect("branch cycle M0 1", "from switch of nonsmooth points as to");
   expect("plot onset", "to");
   expect("plot onset to a.png", "size dpi title display xrange yrange log grid xlabel ylabel legend");
   expect("plot time w1 to x.png", "size dpi from until title display xrange yrange log grid xlabel ylabel legend");

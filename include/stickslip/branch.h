@@ -57,9 +57,10 @@ typedef struct ss_cycle_special {
   double mu_lo, mu_hi;        /* the largest free multiplier's modulus there */
   int stab_lo, stab_hi;       /* SS_STAB_* there */
   int locked_lo, locked_hi;   /* exact zero multipliers (stuck phases) there */
-  int mu_jump;                /* 1: the multipliers jump across the change (more than 10
-                                 times what their slopes on both sides give over the
-                                 bracket, or the count of zeros changes) */
+  int mu_jump;                /* 1: the multipliers jump across the change: the count of
+                                 zeros changes, or |mu| by more than 5e-4 max(1, |mu|)
+                                 (the shooting's reproducibility) plus 10 times what its
+                                 slopes on both sides give over the bracket */
   char nsb_what[360];         /* one line: what it is and what the multipliers do */
 } ss_cycle_special;
 

@@ -209,7 +209,9 @@ static int shoot_at(const ss_params *p, const ss_cycle_branch *b, double lam,
   return rc;
 }
 
-#define MU_JUMP 1e-5 /* and by more than this: below it the shooting's own noise */
+/* and by more than this times max(1, |mu|): the shooting reproduces |mu| to
+ * about 1e-4 (at tol 1e-5), so smaller differences are not told from noise */
+#define MU_JUMP 5e-4
 
 static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special *sp,
                         double rel_width, const volatile sig_atomic_t *stop) {
@@ -322,12 +324,13 @@ static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special
     slope = fmax(slope, sl);
   }
   sp->mu_jump = Olo.n_locked != Ohi.n_locked ||
-                fabs(Olo.mu_max - Ohi.mu_max) > MU_JUMP + 10 * slope * fabs(wd);
+                fabs(Olo.mu_max - Ohi.mu_max) >
+                    MU_JUMP * fmax(1, fmax(Olo.mu_max, Ohi.mu_max)) + 10 * slope * fabs(wd);
   static const char *const stab[] = {"stable", "unstable", "non-hyperbolic"};
   const char *sl = stab[Olo.stability < 0 || Olo.stability > 2 ? 2 : Olo.stability];
   const char *sh = stab[Ohi.stability < 0 || Ohi.stability > 2 ? 2 : Ohi.stability];
   snprintf(sp->nsb_what, sizeof sp->nsb_what,
-           "%s at %s = %.8g .. %.8g: %.200s; |mu| %.4g -> %.4g, zeros %d -> %d (%s), %s%s%s",
+           "%s at %s = %.8g .. %.8g: %.200s; |mu| %.5g -> %.5g, zeros %d -> %d (%s), %s%s%s",
            ss_nsb_name(sp->nsb), pn, lo, hi, what, Olo.mu_max, Ohi.mu_max, Olo.n_locked,
            Ohi.n_locked, sp->mu_jump ? "the multipliers jump" : "no jump", sl,
            Olo.stability == Ohi.stability ? " on both sides" : " -> ",

@@ -315,7 +315,7 @@ static int cbranch_save(const void *value, char *words, size_t size) {
   if (!b->stopped && b->named >= 0) return 0;
   if (b->n < 2) return -1; /* the start cycle alone: points takes 2 or more */
   /* stopped, or while its changes were being named: none is named */
-  snprintf(words, size, "points %zu nonsmooth off", b->n);
+  snprintf(words, size, "nonsmooth off points %zu", b->n);
   return 1;
 }
 

@@ -111,8 +111,7 @@ static int branch_cycles(ss_panel *pa, ss_panel *pb, const ss_cycle_branch *b,
                          int shown_leg[8], int *mu_cut) {
   static const char *const kname[] = {"", "fold of cycles (LPC)", "branch point (BP)",
                                       "period doubling (PD)", "Neimark-Sacker (NS)",
-                                      "event sequence changes (GR grazing; CS, GS, SW, AS: "
-                                      "crossing-, grazing-, switching-, adding-sliding)"};
+                                      "event sequence changes (GS, CS...: named in the table)"};
   static const char *const kshort[] = {"", "LPC", "BP", "PD", "NS", ""};
   static const int kcol[] = {0, SS_COLOR_VERMILLION, SS_COLOR_ORANGE, SS_COLOR_PURPLE,
                              SS_COLOR_BLUE, SS_COLOR_GREEN};

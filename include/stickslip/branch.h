@@ -58,8 +58,8 @@ typedef struct ss_cycle_special {
   int stab_lo, stab_hi;       /* SS_STAB_* there */
   int locked_lo, locked_hi;   /* exact zero multipliers (stuck phases) there */
   int mu_jump;                /* 1: the multipliers jump across the change: the count of
-                                 zeros changes, or |mu| by more than 5e-4 max(1, |mu|)
-                                 (the shooting's reproducibility) plus 10 times what its
+                                 zeros changes, or |mu| by more than 3e-4 max(1, |mu|)
+                                 (the shooting's reproducibility) plus 3 times what its
                                  slopes on both sides give over the bracket */
   char nsb_what[360];         /* one line: what it is and what the multipliers do */
 } ss_cycle_special;

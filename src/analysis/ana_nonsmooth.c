@@ -210,8 +210,10 @@ static int shoot_at(const ss_params *p, const ss_cycle_branch *b, double lam,
 }
 
 /* and by more than this times max(1, |mu|): the shooting reproduces |mu| to
- * about 1e-4 (at tol 1e-5), so smaller differences are not told from noise */
-#define MU_JUMP 5e-4
+ * about 1e-4 (at tol 1e-5), so smaller differences are not told from noise;
+ * the smooth change over the bracket is its slope times its width, 3 times
+ * that is allowed for */
+#define MU_JUMP 3e-4
 
 static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special *sp,
                         double rel_width, const volatile sig_atomic_t *stop) {
@@ -325,7 +327,7 @@ static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special
   }
   sp->mu_jump = Olo.n_locked != Ohi.n_locked ||
                 fabs(Olo.mu_max - Ohi.mu_max) >
-                    MU_JUMP * fmax(1, fmax(Olo.mu_max, Ohi.mu_max)) + 10 * slope * fabs(wd);
+                    MU_JUMP * fmax(1, fmax(Olo.mu_max, Ohi.mu_max)) + 3 * slope * fabs(wd);
   static const char *const stab[] = {"stable", "unstable", "non-hyperbolic"};
   const char *sl = stab[Olo.stability < 0 || Olo.stability > 2 ? 2 : Olo.stability];
   const char *sh = stab[Ohi.stability < 0 || Ohi.stability > 2 ? 2 : Ohi.stability];

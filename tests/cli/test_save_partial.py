@@ -218,7 +218,8 @@ t0 = time.time()
 rc, out, err = ev("run 3; limitcycle; branch cycle M0 14500")
 t_branch = time.time() - t0
 d = interrupted_replays(["run 3", "limitcycle"], "branch cycle M0 14500 to bc.csv", 0.5 * t_branch,
-                        ["bc.csv"], r"branch cycle M0 14500 to bc.csv points \d+$", "the branch cycle")
+                        ["bc.csv"], r"branch cycle M0 14500 to bc.csv nonsmooth off points \d+$",
+                        "the branch cycle")
 
 # ---- a friction table replayed from another directory -----------------------------------------
 d = tempfile.mkdtemp()

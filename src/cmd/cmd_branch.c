@@ -192,11 +192,21 @@ static const cmd_opt hopf_opts[] = {
     CMD_OPT_TO(".csv: every special point of the rows; .json: everything, with the points of "
                "the continued curves"),
     CMD_OPT_END};
+static const char *const onoff_choices[] = {"on", "off", NULL};
 static const cmd_opt cycle_opts[] = {
     {"from", "text", NULL, "LABEL|hopf",
      "the cycle to continue: the one kept under LABEL (limitcycle LABEL), or hopf, the small "
      "cycle born at the Hopf point of the steady state in PARAM (default: the last limit cycle "
      "computed for the current parameters)", NULL, 0, 0, 0},
+    {"switch", "text", NULL, "LABEL",
+     "branch switching: start at the special point LABEL of the last branch of cycles (PD1: "
+     "the period-doubled cycle; BP1: the other branch at a branch point), as its table labels "
+     "them", NULL, 0, 0, 0},
+    {"of", "text", NULL, "NAME", "with switch: the branch kept as NAME instead of the last", NULL,
+     0, 0, 0},
+    {"nonsmooth", "choice", onoff_choices, NULL,
+     "name each change of the event sequence from cycles shot on both sides of it (default on; "
+     "off saves that shooting, a few seconds a change)", NULL, 0, 0, 0},
     {"points", "whole", NULL, "N", "the most points of the branch (default 400)", NULL,
      CMD_IN(2, 10000)},
     {"as", "text", NULL, "NAME",
@@ -238,7 +248,8 @@ static const cmd_syntax branch_syntax[] = {{"steady", "bparam num num", NULL, st
 static const cmd_def cmds[] = {
     {"branch",
      "branch steady PARAM FROM TO [to FILE] | branch hopf PARAM1 PARAM2 FROM2 TO2 N2 "
-     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [points N] [as NAME] "
+     "[in FROM1 TO1] [to FILE] | branch cycle PARAM TO [from LABEL|hopf] [switch LABEL [of NAME]] "
+     "[points N] [nonsmooth on|off] [as NAME] "
      "[to FILE] | "
      "branch lpc PARAM1 PARAM2 FROM2 TO2 [from NAME] [at K|point N] [in FROM1 TO1] "
      "[points N] [step DS] [as NAME] [to FILE] | branch ns PARAM1 PARAM2 FROM2 TO2 [from NAME] "
@@ -282,7 +293,14 @@ static const cmd_def cmds[] = {
      "shot with the new modes and the branch goes on).  The branch ends at TO, after\n"
      "`points`, or where it is lost (said why); plot branch draws it with the\n"
      "last steady branch in the same parameter.  Ctrl-C stops it, keeping what is\n"
-     "done.\n"
+     "done.  The special points are labelled as AUTO and MatCont do (LPC1, PD1, NS1,\n"
+     "BP1); each change of the event sequence is named from cycles shot directly\n"
+     "on both sides of it: GR grazing of zero slip, CS crossing-, GS grazing-, SW\n"
+     "switching-, AS adding-sliding (sliding: a stuck wheel), EV other, with the\n"
+     "largest multiplier on both sides, whether it jumps and the stability.\n"
+     "switch LABEL starts at a special point of the last branch of cycles instead:\n"
+     "at PD1 the period-doubled cycle (twice the returns, shot off the point along\n"
+     "the eigenvector of the multiplier -1), at BP1 the other branch's cycle.\n"
      "\n"
      "branch lpc|ns|pd PARAM1 PARAM2 FROM2 TO2 continues a fold of cycles (lpc), a\n"
      "Neimark-Sacker point (ns) or a period doubling (pd) of the last branch of cycles\n"

@@ -209,7 +209,7 @@ check(rc == 0 and err == "" and [r.split()[:2] for r in rows] == [["up", "15000"
 
 d = interrupted_replays(["run 3", "limitcycle"], "branch cycle M0 14500 to bc.csv",
                         "branch cycle:20000",
-                        ["bc.csv"], r"branch cycle M0 14500 to bc.csv points \d+$",
+                        ["bc.csv"], r"branch cycle M0 14500 to bc.csv nonsmooth off points \d+$",
                         "the branch cycle")  # 2% of its way to 14500 (it turns at 15245)
 
 # ---- a friction table replayed from another directory -----------------------------------------

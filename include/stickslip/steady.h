@@ -214,6 +214,14 @@ typedef struct ss_sys_steady {
   double eig[2 * SS_SYS_MAX][2];        /* re, im (1/s), by re then im descending */
   double max_re;
   int stable;
+  /* Stuck contacts (ss_system_steady_all): nstuck of them, mode SS_STUCK,
+   * slip 0, each carrying the same fraction of its static bound r Q tau(0+)
+   * (the twists between held wheels are free in a stuck state: this is the
+   * one with the widest margin); margin (Nm) the least bound - |torque| of
+   * them (NaN without stuck contacts).  Its eigenvalues are those of the
+   * coordinates not held, no rigid-body zero for a part that is held. */
+  int nstuck;
+  double margin;
 } ss_sys_steady;
 
 typedef struct ss_sys_steadies {
@@ -232,6 +240,22 @@ typedef struct ss_sys_steadies {
  * the paper's drive the same states and eigenvalues as ss_equilibria_find;
  * every shipped drive against a dense scan (tests/analysis/test_netsteady.c). */
 int ss_system_steady(const ss_system *s, ss_sys_steadies *out, ss_error *err);
+
+/* Every steady state at constant speed: ss_system_steady's sliding ones and
+ * the states with stuck contacts.  In a steady state every contact of a
+ * part that rolls with it slips at the part's common slip, so a part's
+ * contacts are all stuck or all sliding: a part's stuck state (sigma 0)
+ * exists when its motors' torque, sum g rho T over its motors, is within
+ * the sum of its contacts' bounds sum g rho r Q tau(0+) (stable when
+ * strictly within and the coordinates not held are stable); the torque
+ * of each contact is the same fraction of its bound.  Two parts on one
+ * converter: both stuck (the converter's torque at rolling), and one stuck
+ * while the other slides (the sliding one's roots with the stuck one at
+ * rolling, scanned as ss_system_steady scans a part alone, the stuck one's
+ * bound checked at the converter's torque there).  Listed by part, then
+ * slip (the stuck state at 0 between backward and forward), then the other
+ * part's slip. */
+int ss_system_steady_all(const ss_system *s, ss_sys_steadies *out, ss_error *err);
 
 /* Where a described drive's sliding steady states change stability in one
  * numeric parameter (any name ss_drive_set takes: "M0" of an alias,
@@ -259,6 +283,30 @@ typedef struct ss_sys_hopfs {
 } ss_sys_hopfs;
 int ss_system_hopf(const ss_drive *d, const char *param, double from, double to, int n,
                    ss_sys_hopfs *out, ss_error *err);
+
+/* Where the number of a described drive's steady states (ss_system_steady_all:
+ * sliding and stuck) changes along `param` over n >= 2 equally spaced values
+ * of [from, to]: a fold (a pair of sliding states born or gone), or a stuck
+ * state appearing where the bounds start to hold the torque; bisected on
+ * that number to 1e-10 relative.  x the value, n_lo and n_hi the numbers
+ * either side. */
+#define SS_SYS_FOLD_MAX 16
+typedef struct ss_sys_fold {
+  double x;
+  int n_lo, n_hi;
+  int stuck;  /* 1: the number of stuck states changes there (else the sliding) */
+} ss_sys_fold;
+typedef struct ss_sys_folds {
+  int n;
+  ss_sys_fold f[SS_SYS_FOLD_MAX];
+} ss_sys_folds;
+int ss_system_folds(const ss_drive *d, const char *param, double from, double to, int n,
+                    ss_sys_folds *out, ss_error *err);
+
+/* The steady states (ss_system_steady_all) of d with `param` set to x, built
+ * with the friction treatment `friction` (eps for the regularised). */
+int ss_system_steady_at(const ss_drive *d, const char *param, double x, int friction, double eps,
+                        ss_sys_steadies *out, ss_error *err);
 
 /* The friction law sampled for a figure on the slip range [slo, shi] (m/s):
  * 3000 uniform samples plus 400 on each side refined geometrically towards

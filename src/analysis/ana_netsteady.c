@@ -42,6 +42,7 @@
 #include <string.h>
 
 #include "stickslip/steady.h"
+#include "stickslip/sweep.h"
 
 #define N SS_SYS_MAX
 /* The slip grid: decades from NET_S_MIN to NET_S_MAX m/s each side of zero,
@@ -160,11 +161,35 @@ static int cmp_eig(const void *a, const void *b) {
 /* Eigenvalues of the angles-and-rates block at y of the coordinates of the
  * parts in mask, less one zero per rolling part; sorted by real part
  * descending, then imaginary part descending. */
+static int held_dof(const ss_system *s, const int *mode, int j) {
+  return s->contact_of[j] >= 0 && mode[s->contact_of[j]] == SS_STUCK;
+}
+
+static int stability_held(const ss_system *s, unsigned mask, const int *mode, const double *y,
+                          ss_sys_steady *st, int held);
+
 static int stability(const ss_system *s, unsigned mask, const int *mode, const double *y,
                      ss_sys_steady *st) {
-  int ny = s->ny, idx[2 * N], n2 = 0;
+  return stability_held(s, mask, mode, y, st, 0);
+}
+
+/* held: the coordinates of stuck contacts are held (left out), and a part
+ * with one has no rigid-body zero. */
+static int stability_held(const ss_system *s, unsigned mask, const int *mode, const double *y,
+                          ss_sys_steady *st, int held) {
+  int ny = s->dim, idx[2 * N], n2 = 0;
+  unsigned heldparts = 0;
   for (int j = 0; j < s->n; j++)
-    if (mask >> s->part[j] & 1u) idx[n2++] = j;
+    if (mask >> s->part[j] & 1u) {
+      if (held && held_dof(s, mode, j)) heldparts |= 1u << s->part[j];
+      else idx[n2++] = j;
+    }
+  if (n2 == 0) { /* every coordinate held: nothing moves */
+    st->neig = 0;
+    st->max_re = -INFINITY;
+    st->stable = 1;
+    return 0;
+  }
   int nc = n2;
   for (int a = 0; a < nc; a++) idx[n2++] = s->n + idx[a];
   double *J = malloc(sizeof *J * (size_t)(ny * ny));
@@ -189,7 +214,8 @@ static int stability(const ss_system *s, unsigned mask, const int *mode, const d
       big = fmax(big, gsl_complex_abs(z));
     }
     int drop = 0;
-    for (int p = 0; p < s->nparts; p++) drop += (mask >> p & 1u) && !s->framed[p];
+    for (int p = 0; p < s->nparts; p++)
+      drop += (mask >> p & 1u) && !s->framed[p] && !(heldparts >> p & 1u);
     /* drop the `drop` smallest in size, when they are zeros */
     for (int d = 0; d < drop; d++) {
       int best = -1;
@@ -227,6 +253,7 @@ static int add_state(const ss_system *s, ss_sys_steadies *out, const double *y, 
   st->sigma = sigma;
   st->other = other;
   st->sigma_other = other >= 0 ? sigma_q : NAN;
+  st->margin = NAN;
   memcpy(st->y, y, sizeof(double) * (size_t)s->ny);
   memcpy(st->mode, mode, sizeof(int) * (size_t)s->nc);
   if (part_twists(s, part, mode, st->y) != 0) return SS_ESOLVER;
@@ -595,5 +622,241 @@ int ss_system_hopf(const ss_drive *d, const char *param, double from, double to,
     A = B, B = t;
   }
   free(base);
+  return rc;
+}
+
+/* ---- States with stuck contacts (ss_system_steady_all) ------------------------ */
+
+/* Twists of part P (its first coordinate's angle held at 0, unless it is
+ * held by a spring to the frame) for the generalised forces f: K th = f. */
+static int twists_for(const ss_system *s, int P, const double *f, double *y) {
+  int idx[N], m = 0, held = -1;
+  for (int j = 0; j < s->n; j++)
+    if (s->part[j] == P) {
+      if (held < 0 && !s->framed[P]) held = j, y[j] = 0;
+      else idx[m++] = j;
+    }
+  if (m == 0) return 0;
+  gsl_matrix *A = gsl_matrix_alloc((size_t)m, (size_t)m);
+  gsl_vector *b = gsl_vector_alloc((size_t)m), *x = gsl_vector_alloc((size_t)m);
+  gsl_permutation *pm = gsl_permutation_alloc((size_t)m);
+  int rc = A && b && x && pm ? 0 : -1;
+  if (rc == 0) {
+    for (int a = 0; a < m; a++) {
+      gsl_vector_set(b, (size_t)a, f[idx[a]]);
+      for (int q = 0; q < m; q++) gsl_matrix_set(A, (size_t)a, (size_t)q, s->K[idx[a] * N + idx[q]]);
+    }
+    int sign;
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    rc = gsl_linalg_LU_decomp(A, pm, &sign);
+    if (rc == 0) rc = gsl_linalg_LU_solve(A, pm, b, x);
+    gsl_set_error_handler(old);
+    for (int a = 0; rc == 0 && a < m; a++) y[idx[a]] = gsl_vector_get(x, (size_t)a);
+  }
+  if (pm) gsl_permutation_free(pm);
+  if (x) gsl_vector_free(x);
+  if (b) gsl_vector_free(b);
+  if (A) gsl_matrix_free(A);
+  return rc;
+}
+
+/* Part P stuck in st (its rates at rolling in st->y, the other parts'
+ * rates as they are): each contact at the same fraction of its bound, the
+ * twists that balance it, modes SS_STUCK.  1 when the bounds hold the
+ * motors' torque (|fraction| <= 1), 0 when not (or a contact does not
+ * roll with its part, or none has a bound). */
+static int stick_part(const ss_system *s, int P, ss_sys_steady *st) {
+  if (s->framed[P]) return 0;
+  double *y = st->y, total = 0, W = 0, f[N] = {0};
+  for (int j = 0; j < s->n; j++)
+    if (s->part[j] == P) y[s->n + j] = 0;
+  for (int m = 0; m < s->nm; m++) {
+    const ss_sys_motor *mo = &s->motor[m];
+    if (s->part[mo->dof] != P) continue;
+    double T = ss_system_motor_torque(s, m, y);
+    total += mo->g * s->rho[mo->dof] * T;
+    f[mo->dof] += mo->g * T;
+  }
+  int nc = 0;
+  for (int c = 0; c < s->nc; c++) {
+    const ss_sys_contact *ct = &s->contact[c];
+    if (s->part[ct->dof] != P) continue;
+    if (ct->s0 != 0 || !ct->modes) return 0;
+    W += ct->g * s->rho[ct->dof] * ss_system_bound(s, c);
+    nc++;
+  }
+  if (nc == 0 || !(W > 0)) return 0;
+  double frac = total / W;
+  if (!(fabs(frac) <= 1)) return 0;
+  double margin = INFINITY;
+  for (int c = 0; c < s->nc; c++) {
+    const ss_sys_contact *ct = &s->contact[c];
+    if (s->part[ct->dof] != P) continue;
+    double B = ss_system_bound(s, c), Mt = frac * B;
+    f[ct->dof] -= ct->g * Mt;
+    st->mode[c] = SS_STUCK;
+    st->slip[c] = 0;
+    st->torque[c] = Mt;
+    margin = fmin(margin, B - fabs(Mt));
+  }
+  if (twists_for(s, P, f, y) != 0) return 0;
+  st->nstuck += nc;
+  st->margin = isnan(st->margin) ? margin : fmin(st->margin, margin);
+  return 1;
+}
+
+/* The slips and torques of the sliding contacts of the parts in mask and
+ * the eigenvalues with the stuck ones held. */
+static int finish_state(const ss_system *s, ss_sys_steady *st, unsigned mask) {
+  for (int k = 0; k < s->nc; k++) {
+    if (!(mask >> s->part[s->contact[k].dof] & 1u)) {
+      st->slip[k] = st->torque[k] = NAN;
+      continue;
+    }
+    if (st->mode[k] == SS_STUCK) continue; /* stick_part's */
+    st->slip[k] = ss_system_slip(s, k, st->y);
+    st->torque[k] = ss_system_friction(s, k, st->mode[k], st->y, NULL);
+  }
+  if (stability_held(s, mask, st->mode, st->y, st, 1) != 0) return SS_ESOLVER;
+  if (st->nstuck && !(st->margin > 0)) st->stable = 0;
+  /* a pair of rotors on one converter, held: their motion against each other
+   * sees no slope of the converter's mean, an undamped pair on Re = 0 that
+   * roundoff must not call stable */
+  double big = 0;
+  for (int k = 0; k < st->neig; k++) big = fmax(big, hypot(st->eig[k][0], st->eig[k][1]));
+  if (st->neig && fabs(st->max_re) <= 1e-9 * big) st->stable = 0;
+  return SS_OK;
+}
+
+static int push(ss_sys_steadies *out, const ss_sys_steady *st) {
+  if (out->n >= SS_SYS_STEADY_MAX) return SS_ELIMIT;
+  out->st[out->n++] = *st;
+  return SS_OK;
+}
+
+int ss_system_steady_all(const ss_system *s, ss_sys_steadies *out, ss_error *err) {
+  int rc = ss_system_steady(s, out, err);
+  if (rc) return rc;
+  double v = s->contact[0].p.v;
+  ss_sys_steadies *tmp = malloc(sizeof *tmp);
+  ss_sys_steady *st = malloc(sizeof *st);
+  if (!tmp || !st) {
+    free(tmp), free(st);
+    return ss_error_set(err, SS_ENOMEM, "out of memory");
+  }
+  unsigned done = 0;
+  for (int P = 0; P < s->nparts && rc == SS_OK; P++) {
+    if (done >> P & 1u) continue;
+    done |= 1u << P;
+    unsigned reach;
+    int nconv, conv = shared_converter(s, P, &reach, &nconv), q = -1;
+    if (conv >= 0)
+      for (int k = 0; k < s->nparts; k++)
+        if ((reach >> k & 1u) && k != P) q = k;
+    if (q >= 0) done |= 1u << q;
+    /* every part of the group stuck */
+    memset(st, 0, sizeof *st);
+    st->part = P, st->other = q, st->sigma = 0, st->sigma_other = q >= 0 ? 0 : NAN;
+    st->margin = NAN;
+    if (stick_part(s, P, st) && (q < 0 || stick_part(s, q, st))) {
+      rc = finish_state(s, st, 1u << P | (q >= 0 ? 1u << q : 0));
+      if (rc == SS_OK) rc = push(out, st);
+    }
+    if (q < 0 || rc) continue;
+    /* one stuck, the other sliding: the sliding one's roots with the stuck
+     * one at rolling */
+    for (int pass = 0; pass < 2 && rc == SS_OK; pass++) {
+      int held = pass ? q : P, slid = pass ? P : q;
+      part_ctx c = {s, slid, v, 0, -1, -1, 0, 0, 0, 0, 0, NAN};
+      memset(tmp, 0, sizeof *tmp);
+      rc = scan(&c, tmp);
+      for (int i = 0; i < tmp->n && rc == SS_OK; i++) {
+        *st = tmp->st[i];
+        st->nstuck = 0;
+        st->margin = NAN;
+        if (!stick_part(s, held, st)) continue;
+        int lo = held < slid ? held : slid;
+        st->part = lo, st->other = lo == held ? slid : held;
+        st->sigma = lo == held ? 0 : tmp->st[i].sigma;
+        st->sigma_other = lo == held ? tmp->st[i].sigma : 0;
+        rc = finish_state(s, st, 1u << P | 1u << q);
+        if (rc == SS_OK) rc = push(out, st);
+      }
+    }
+  }
+  free(tmp);
+  free(st);
+  if (rc == SS_ENOMEM) return ss_error_set(err, rc, "out of memory");
+  if (rc) return ss_error_set(err, rc, "a steady state could not be solved (or more than %d)",
+                              SS_SYS_STEADY_MAX);
+  sort_pair_states(out);
+  return SS_OK;
+}
+
+/* ---- Along a parameter: the states at a value, the folds ------------------------ */
+
+int ss_system_steady_at(const ss_drive *d0, const char *param, double x, int friction, double eps,
+                        ss_sys_steadies *out, ss_error *err) {
+  ss_drive *d = malloc(sizeof *d);
+  ss_system *s = malloc(sizeof *s);
+  int rc = d && s ? SS_OK : SS_ENOMEM;
+  if (rc == SS_OK) {
+    *d = *d0;
+    if (param) rc = ss_drive_set(d, param, x, err);
+  }
+  if (rc == SS_OK) rc = ss_system_build(d, friction, eps, s, err);
+  if (rc == SS_OK) rc = ss_system_steady_all(s, out, err);
+  if (rc == SS_ENOMEM) ss_error_set(err, rc, "out of memory");
+  free(d);
+  free(s);
+  return rc;
+}
+
+static void count_states(const ss_sys_steadies *st, int *sliding, int *stuck) {
+  *sliding = *stuck = 0;
+  for (int i = 0; i < st->n; i++) {
+    if (st->st[i].nstuck) (*stuck)++;
+    else (*sliding)++;
+  }
+}
+
+int ss_system_folds(const ss_drive *d, const char *param, double from, double to, int n,
+                    ss_sys_folds *out, ss_error *err) {
+  memset(out, 0, sizeof *out);
+  if (n < 2 || !(from < to))
+    return ss_error_set(err, SS_EINVAL, "folds: %d values over %g .. %g: expected at least 2 "
+                        "and FROM < TO", n, from, to);
+  ss_sys_steadies *st = malloc(sizeof *st);
+  if (!st) return ss_error_set(err, SS_ENOMEM, "out of memory");
+  int a_sl, a_st, rc = ss_system_steady_at(d, param, from, SS_FRICTION_EXACT, 1e-4, st, err);
+  if (rc == SS_OK) count_states(st, &a_sl, &a_st);
+  for (int k = 1; k < n && rc == SS_OK; k++) {
+    double x0 = ss_sweep_grid_value(from, to, n, k - 1), x1 = ss_sweep_grid_value(from, to, n, k);
+    int b_sl, b_st;
+    if ((rc = ss_system_steady_at(d, param, x1, SS_FRICTION_EXACT, 1e-4, st, err))) break;
+    count_states(st, &b_sl, &b_st);
+    for (int which = 0; which < 2 && rc == SS_OK; which++) {
+      int na = which ? a_st : a_sl, nb = which ? b_st : b_sl;
+      if (na == nb) continue;
+      double lo = x0, hi = x1;
+      for (int it = 0; it < 200 && hi - lo > 1e-10 * fmax(fabs(lo), fabs(hi)); it++) {
+        double mid = 0.5 * (lo + hi);
+        int m_sl, m_st;
+        if ((rc = ss_system_steady_at(d, param, mid, SS_FRICTION_EXACT, 1e-4, st, err))) break;
+        count_states(st, &m_sl, &m_st);
+        if ((which ? m_st : m_sl) == na) lo = mid;
+        else hi = mid;
+      }
+      if (rc) break;
+      if (out->n >= SS_SYS_FOLD_MAX) {
+        rc = ss_error_set(err, SS_ELIMIT, "more than %d changes of the number of states",
+                          SS_SYS_FOLD_MAX);
+        break;
+      }
+      out->f[out->n++] = (ss_sys_fold){0.5 * (lo + hi), na, nb, which};
+    }
+    a_sl = b_sl, a_st = b_st;
+  }
+  free(st);
   return rc;
 }

@@ -298,6 +298,16 @@ int cmd_drive_series_names(const cmd_session *s, int torque_only,
 void cmd_complete_session(const cmd_session *s);
 /* The commands that work on a description; the others refuse by name. */
 int cmd_drive_allows(const cmd_session *s, const char *command);
+/* The session's description (NULL: the paper's drive of the table) and
+ * where it was loaded from (its NAME or FILE). */
+const ss_drive *cmd_drive_desc(const cmd_session *s);
+const char *cmd_drive_source(const cmd_session *s);
+/* The analyses on a description (src/cmd/cmd_drive_ana.c): equilibria,
+ * branch steady, branch hopf and sweep when a description is loaded. */
+int cmd_drive_equilibria(cmd_session *s, int argc, char **argv);
+int cmd_drive_branch_steady(cmd_session *s, int argc, char **argv);
+int cmd_drive_branch_hopf(cmd_session *s, int argc, char **argv);
+int cmd_drive_sweep(cmd_session *s, int argc, char **argv);
 void cmd_drive_free(cmd_session *s);
 
 /* Initialises s with default parameters, stdout/stderr and no run. */

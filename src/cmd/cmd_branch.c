@@ -166,6 +166,13 @@ static int cmd_branch(cmd_session *s, int argc, char **argv) {
   if (argc < 2)
     return cmd_fail(s, -1, "missing sub-command; accepted steady, hopf, cycle, onset; usage: %s",
                     s->cur_cmd->usage);
+  if (cmd_drive_desc(s)) { /* a description: steady states and Hopf points so far */
+    if (strcmp(argv[1], "steady") == 0) return cmd_drive_branch_steady(s, argc, argv);
+    if (strcmp(argv[1], "hopf") == 0) return cmd_drive_branch_hopf(s, argc, argv);
+    if (strcmp(argv[1], "cycle") == 0 || strcmp(argv[1], "onset") == 0)
+      return cmd_fail(s, 1, "branch %s works on the paper's drive only so far; drive load paper",
+                      argv[1]);
+  }
   ss_error e;
   if (ss_params_need_plain(&s->p, "branches", &e)) return cmd_fail(s, -1, "%s", e.msg);
   if (strcmp(argv[1], "steady") == 0) return run_steady(s, argc, argv);

@@ -240,6 +240,7 @@ static void print_equilibria(cmd_session *s, const ss_equilibria *E, const ss_pa
 
 
 int cmd_equilibria(cmd_session *s, int argc, char **argv) {
+  if (cmd_drive_desc(s)) return cmd_drive_equilibria(s, argc, argv);
   out_file of = {0};
   if (cmd_opt_to(s, argc, argv, 1, s->cur_cmd->usage, &of)) return CMD_ERR;
   ss_equilibria E;

@@ -42,6 +42,22 @@ typedef struct ss_sweep_spec {
    * them or t_end * SS_SWEEP_PEAKS_SPAN s more (a state at rest has none) */
   const ss_series_info *peaks; /* NULL: none */
   int peaks_returns;          /* K >= 1 (SS_SWEEP_MAX_PEAKS at most; default 64) */
+  /* A drive description (NULL: the paper's drive of base; borrowed, for the
+   * run).  Then p1 and p2 are the description's parameters by name
+   * (ss_sweep_drive_param: "axle.c", an alias "M0"), each point's states are
+   * ss_system_steady_all's (kind by the contacts' modes, branch NONE, s the
+   * first part's slip; tracked and sigma as for the paper's drive), its
+   * transient ss_sys_simulate's from the description's rolling state, the
+   * series (ss_sweep_drive_series: the description's names, "w.wheel1",
+   * "axle.M") evaluated by drive_series on the run's output points, stick
+   * fractions of its first two contacts, no cycle analysis or peaks, no
+   * boundary search.  The text is what the files record (ss_drive_write),
+   * name what the tables say. */
+  const ss_drive *drive;
+  const char *drive_text;     /* borrowed; NULL for the paper's drive */
+  char drive_name[64];
+  double (*drive_series)(const void *ctx, int j, const ss_run *run, size_t k);
+  const void *drive_ctx;
   /* execution */
   int threads;                /* 0: all online cores */
   int shard_k, shard_n;       /* compute part k (0-based) of n (1 part: 0, 1) */
@@ -58,6 +74,18 @@ typedef struct ss_sweep_spec {
  * n1 = n2 = 1, track LARGEST_SLIP, no transient (t_end 10, t_settle 5,
  * series w1 and Mshaft), threads 0, shard 0 of 1, no callbacks. */
 void ss_sweep_spec_default(ss_sweep_spec *spec);
+
+/* The table entry of a description's parameter or series by name, for
+ * ss_sweep_spec.p1, p2 and series: interned (the same name and unit give
+ * the same pointer for the program's life; static storage, at most 256
+ * of each), NULL when full.  Only name, symbol (the name) and unit are
+ * filled; the range is the description's (ss_drive_set checks it). */
+const ss_param_info *ss_sweep_drive_param(const char *name, const char *unit);
+const ss_series_info *ss_sweep_drive_series(const char *name, const char *unit);
+/* The unit of a description's series by its name's form (w.X rad/s, X.twist
+ * rad, X.M and X.Mt Nm, X.s m/s, X.tau and X.mode none, Wm Wf Dslip Ekin
+ * Epot J, t s). */
+const char *ss_sweep_drive_series_unit(const char *name);
 
 /* Grid value i (0 .. n-1) of n from `from` to `to`: from + i (to-from)/(n-1),
  * exactly `to` at i = n-1, `from` when n <= 1.  The values every sweep

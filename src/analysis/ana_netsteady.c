@@ -333,6 +333,40 @@ static int add_found(const part_ctx *c, ss_sys_steadies *out, double root, doubl
   return add_root(c, out, root, y, mode);
 }
 
+/* A pair's cell [a, b] of p's slip over which q's slip passes zero or
+ * changes by more than a factor NET_JUMP: where p's friction is steep (the
+ * law's rise just above its flat zone) a step of p's grid carries q's slip
+ * a thousand times as far, over the root and q's zero slip together.  The
+ * cell is split into NET_SUB log steps, each such sub-cell again, down to
+ * NET_DEPTH levels; the sub-cells over which q's slip keeps its sign and
+ * its size have their sign changes bisected. */
+#define NET_JUMP 4.0
+#define NET_SUB 16
+#define NET_DEPTH 6
+static int refine_cell(const part_ctx *c, ss_sys_steadies *out, double a, double b, int depth,
+                       double *found, int *nf) {
+  double y[SS_SYS_NY_MAX] = {0}, T;
+  int mode[SS_DRIVE_CONTACTS_MAX] = {0}, rc = SS_OK;
+  double xs[NET_SUB + 1], hs[NET_SUB + 1], qs[NET_SUB + 1];
+  for (int k = 0; k <= NET_SUB; k++) {
+    xs[k] = a * pow(b / a, (double)k / NET_SUB); /* a, b of one sign */
+    hs[k] = h_of(c, xs[k], y, mode);
+    qs[k] = pair_q(c, xs[k], &T, y, mode);
+  }
+  for (int k = 1; k <= NET_SUB && rc == SS_OK; k++) {
+    int jump = !isfinite(qs[k]) || !isfinite(qs[k - 1]) || (qs[k] > 0) != (qs[k - 1] > 0) ||
+               fabs(qs[k]) > NET_JUMP * fabs(qs[k - 1]) || fabs(qs[k - 1]) > NET_JUMP * fabs(qs[k]);
+    if (jump) {
+      if (depth < NET_DEPTH) rc = refine_cell(c, out, xs[k - 1], xs[k], depth + 1, found, nf);
+      continue;
+    }
+    if (!isfinite(hs[k]) || !isfinite(hs[k - 1])) continue;
+    if (hs[k] == 0 || (hs[k] > 0) != (hs[k - 1] > 0))
+      rc = add_found(c, out, bisect(c, xs[k - 1], xs[k], hs[k - 1]), y, mode, found, nf);
+  }
+  return rc;
+}
+
 /* The roots of c's residual on the log grid both sides of zero slip, each
  * refined, with the dips searched (see ss_system_steady). */
 /* The scan over |slip| in [smin, smax] each side (side 0: both; -1, 1:
@@ -349,8 +383,10 @@ static int scan_grid(const part_ctx *cc, ss_sys_steadies *out, double smin, doub
   int ng = (int)ceil(per * dec) + 1;
   double *gs = malloc(sizeof *gs * (size_t)ng), *gh = malloc(sizeof *gh * (size_t)ng);
   signed char *gq = malloc((size_t)ng); /* a pair: the sign of q's slip */
-  if (!gs || !gh || !gq) {
-    free(gs), free(gh), free(gq);
+  signed char *gqj = calloc((size_t)ng, 1); /* q's slip jumps from the point before */
+  double *gv = malloc(sizeof *gv * (size_t)ng);
+  if (!gs || !gh || !gq || !gqj || !gv) {
+    free(gs), free(gh), free(gq), free(gqj), free(gv);
     return SS_ENOMEM;
   }
   int rc = SS_OK;
@@ -361,13 +397,22 @@ static int scan_grid(const part_ctx *cc, ss_sys_steadies *out, double smin, doub
       gs[i] = side * smin * pow(10, dec * ii / (ng - 1));
       gh[i] = h_of(&c, gs[i], y, mode);
       double T;
-      gq[i] = c.pair ? (signed char)(pair_q(&c, gs[i], &T, y, mode) > 0 ? 1 : -1) : 1;
+      gv[i] = c.pair ? pair_q(&c, gs[i], &T, y, mode) : 1;
+      gq[i] = (signed char)(gv[i] > 0 ? 1 : -1);
     }
+    for (int i = 1; i < ng; i++) /* q's slip jumps over the cell */
+      gqj[i] = c.pair && (!isfinite(gv[i]) || !isfinite(gv[i - 1]) ||
+                          fabs(gv[i]) > NET_JUMP * fabs(gv[i - 1]) ||
+                          fabs(gv[i - 1]) > NET_JUMP * fabs(gv[i]));
     for (int i = 1; i < ng && rc == SS_OK; i++) {
       if (!isfinite(gh[i - 1]) || !isfinite(gh[i])) continue;
       /* q's slip through zero: its law's jump there (the stuck state, not
        * listed), not a root */
-      if (gq[i] != gq[i - 1] || (i + 1 < ng && gq[i + 1] != gq[i])) continue;
+      if (c.pair && (gq[i] != gq[i - 1] || gqj[i] || (i + 1 < ng && gq[i + 1] != gq[i]))) {
+        if (gq[i] != gq[i - 1] || gqj[i])
+          rc = refine_cell(&c, out, gs[i - 1], gs[i], 1, found, nf);
+        continue;
+      }
       if (gh[i] == 0 || (gh[i] > 0) != (gh[i - 1] > 0)) {
         rc = add_found(&c, out, bisect(&c, gs[i - 1], gs[i], gh[i - 1]), y, mode, found, nf);
       } else if (i + 1 < ng && fabs(gh[i]) < fabs(gh[i - 1]) && fabs(gh[i]) < fabs(gh[i + 1]) &&
@@ -384,6 +429,8 @@ static int scan_grid(const part_ctx *cc, ss_sys_steadies *out, double smin, doub
   free(gs);
   free(gh);
   free(gq);
+  free(gqj);
+  free(gv);
   return rc;
 }
 

@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <pthread.h>
+
 #include "ana_internal.h"
 
 void ss_sweep_spec_default(ss_sweep_spec *s) {
@@ -25,6 +27,86 @@ void ss_sweep_spec_default(ss_sweep_spec *s) {
   s->peaks_returns = 64;
   s->shard_k = 0;
   s->shard_n = 1;
+}
+
+/* ---- A description's parameters and series as table entries ---------------------
+ * Interned in static storage, append-only under a lock: the pointers the
+ * sweep's spec, its kept copies and its files' readers hold stay valid for
+ * the program's life, and the same name gives the same pointer (the spec
+ * compares p1 and p2 so). */
+#define DRV_INTERN_MAX 256
+static pthread_mutex_t intern_mu = PTHREAD_MUTEX_INITIALIZER;
+static struct { char name[80], unit[24]; ss_param_info pi; } drv_params[DRV_INTERN_MAX];
+static struct { char name[80], unit[24]; ss_series_info si; } drv_series[DRV_INTERN_MAX];
+static int n_drv_params, n_drv_series;
+
+const ss_param_info *ss_sweep_drive_param(const char *name, const char *unit) {
+  if (!unit) unit = "";
+  if (strlen(name) >= sizeof drv_params[0].name || strlen(unit) >= sizeof drv_params[0].unit)
+    return NULL;
+  const ss_param_info *r = NULL;
+  pthread_mutex_lock(&intern_mu);
+  for (int i = 0; i < n_drv_params && !r; i++)
+    if (strcmp(drv_params[i].name, name) == 0 && strcmp(drv_params[i].unit, unit) == 0)
+      r = &drv_params[i].pi;
+  if (!r && n_drv_params < DRV_INTERN_MAX) {
+    int i = n_drv_params++;
+    snprintf(drv_params[i].name, sizeof drv_params[i].name, "%s", name);
+    snprintf(drv_params[i].unit, sizeof drv_params[i].unit, "%s", unit);
+    ss_param_info *pi = &drv_params[i].pi;
+    memset(pi, 0, sizeof *pi);
+    pi->name = pi->symbol = drv_params[i].name;
+    pi->unit = drv_params[i].unit;
+    pi->group = "drive";
+    pi->def = NAN;
+    pi->min = -INFINITY, pi->max = INFINITY;
+    pi->desc = "a parameter of the drive description";
+    r = pi;
+  }
+  pthread_mutex_unlock(&intern_mu);
+  return r;
+}
+
+const ss_series_info *ss_sweep_drive_series(const char *name, const char *unit) {
+  if (!unit) unit = ss_sweep_drive_series_unit(name);
+  if (strlen(name) >= sizeof drv_series[0].name || strlen(unit) >= sizeof drv_series[0].unit)
+    return NULL;
+  const ss_series_info *r = NULL;
+  pthread_mutex_lock(&intern_mu);
+  for (int i = 0; i < n_drv_series && !r; i++)
+    if (strcmp(drv_series[i].name, name) == 0 && strcmp(drv_series[i].unit, unit) == 0)
+      r = &drv_series[i].si;
+  if (!r && n_drv_series < DRV_INTERN_MAX) {
+    int i = n_drv_series++;
+    snprintf(drv_series[i].name, sizeof drv_series[i].name, "%s", name);
+    snprintf(drv_series[i].unit, sizeof drv_series[i].unit, "%s", unit);
+    ss_series_info *si = &drv_series[i].si;
+    memset(si, 0, sizeof *si);
+    si->name = si->label = drv_series[i].name;
+    si->unit = drv_series[i].unit;
+    si->desc = "a series of the drive description";
+    r = si;
+  }
+  pthread_mutex_unlock(&intern_mu);
+  return r;
+}
+
+static int ends_with(const char *s, const char *tail) {
+  size_t a = strlen(s), b = strlen(tail);
+  return a > b && strcmp(s + a - b, tail) == 0;
+}
+
+const char *ss_sweep_drive_series_unit(const char *name) {
+  if (strcmp(name, "t") == 0) return "s";
+  if (strncmp(name, "w.", 2) == 0) return "rad/s";
+  if (ends_with(name, ".twist")) return "rad";
+  if (ends_with(name, ".M") || ends_with(name, ".Mt")) return "Nm";
+  if (ends_with(name, ".s")) return "m/s";
+  if (ends_with(name, ".tau") || ends_with(name, ".mode")) return "";
+  if (!strcmp(name, "Wm") || !strcmp(name, "Wf") || !strcmp(name, "Dslip") ||
+      !strcmp(name, "Ekin") || !strcmp(name, "Epot"))
+    return "J";
+  return "";
 }
 
 double ss_sweep_grid_value(double from, double to, int n, int i) {
@@ -50,6 +132,39 @@ void ss_sweep_fill_pending(const ss_sweep_spec *sp, ss_sweep_result *r) {
     pt->tracked = -1;
     pt->sigma = pt->sigma_freq = pt->period = NAN;
   }
+}
+
+/* A description's sweep: every corner of the grid a valid drive whose
+ * equations build (and, with the transient, whose run can start). */
+static int check_drive_corners(const ss_sweep_spec *s, ss_error *err) {
+  if (s->peaks) return ss_error_set(err, SS_EINVAL, "sweep: peaks on a description are not "
+                                    "computed yet");
+  if (s->transient && !s->drive_series && s->nseries)
+    return ss_error_set(err, SS_EINVAL, "sweep: a description's series need drive_series");
+  ss_drive *d = malloc(sizeof *d);
+  ss_system *sys = malloc(sizeof *sys);
+  int rc = d && sys ? SS_OK : ss_error_set(err, SS_ENOMEM, "out of memory");
+  double c1[2] = {s->from1, s->to1}, c2[2] = {s->from2, s->to2};
+  for (int i = 0; i < 2 && rc == SS_OK; i++)
+    for (int j = 0; j < (s->p2 ? 2 : 1) && rc == SS_OK; j++) {
+      *d = *s->drive;
+      rc = ss_drive_set(d, s->p1->name, c1[i], err);
+      if (!rc && s->p2) rc = ss_drive_set(d, s->p2->name, c2[j], err);
+      if (!rc) rc = ss_system_build(d, (int)s->base.friction, s->base.eps, sys, err);
+      if (!rc && s->transient) {
+        static const volatile sig_atomic_t raised = 1;
+        ss_run *run = NULL;
+        ss_error e2 = {0, ""};
+        rc = ss_sys_simulate(sys, &s->base, NULL, s->t_end, &raised, NULL, NULL, &run, &e2);
+        ss_run_free(run);
+        if (rc == SS_EINTR) rc = SS_OK;
+        else if (rc) ss_error_set(err, rc, "the transient of %g s cannot run at %s = %g: %s",
+                                  s->t_end, s->p1->name, c1[i], e2.msg);
+      }
+    }
+  free(d);
+  free(sys);
+  return rc;
 }
 
 static int check_spec(const ss_sweep_spec *s, ss_error *err) {
@@ -88,6 +203,7 @@ static int check_spec(const ss_sweep_spec *s, ss_error *err) {
    * must be able to start there (the simulator's own up-front checks: the
    * parameters together, the output points against maxpoints), found by
    * starting it with the stop flag already raised */
+  if (s->drive) return check_drive_corners(s, err);
   ss_params q = s->base;
   double c1[2] = {s->from1, s->to1}, c2[2] = {s->from2, s->to2};
   for (int i = 0; i < 2; i++)
@@ -195,6 +311,98 @@ static int point_peaks(const ss_sweep_spec *sp, const ss_params *q, const ss_run
   return rc;
 }
 
+static void set_msg(ss_sweep_point *pt, const char *prefix, const char *text);
+
+/* A point of a description's sweep (ss_sweep_spec.drive). */
+static void compute_drive_point(const ss_sweep_spec *sp, ss_sweep_point *pt) {
+  ss_drive *d = malloc(sizeof *d);
+  ss_system *sys = malloc(sizeof *sys);
+  ss_sys_steadies *st = malloc(sizeof *st);
+  ss_error err = {0, ""};
+  int rc = d && sys && st ? SS_OK : ss_error_set(&err, SS_ENOMEM, "out of memory");
+  if (rc == SS_OK) {
+    *d = *sp->drive;
+    rc = ss_drive_set(d, sp->p1->name, pt->x1, &err);
+    if (!rc && sp->p2) rc = ss_drive_set(d, sp->p2->name, pt->x2, &err);
+    if (!rc) rc = ss_system_build(d, (int)sp->base.friction, sp->base.eps, sys, &err);
+  }
+  if (rc) {
+    pt->eq_status = rc;
+    set_msg(pt, "", err.msg);
+    pt->done = 1;
+    goto done;
+  }
+  pt->eq_status = ss_system_steady_all(sys, st, &err);
+  if (pt->eq_status) set_msg(pt, "equilibria: ", err.msg);
+  if (pt->eq_status == SS_OK) {
+    int n = st->n < SS_EQ_MAX ? st->n : SS_EQ_MAX, best = -1;
+    double best_a = -1;
+    pt->n_eq = n;
+    for (int i = 0; i < n; i++) {
+      const ss_sys_steady *q = &st->st[i];
+      int kind = q->nstuck ? SS_EQ_STUCK : q->sigma < 0 ? SS_EQ_BACKWARD : SS_EQ_FORWARD;
+      double f = q->neig ? fabs(q->eig[0][1]) / (2 * M_PI) : NAN;
+      /* the branch of the law the state's first sliding contact is on */
+      int branch = SS_BRANCH_NONE;
+      for (int c = 0; c < sys->nc && !q->nstuck; c++) {
+        if (isnan(q->slip[c])) continue;
+        const ss_params *cp = &sys->contact[c].p;
+        double as = fabs(q->slip[c]), d1 = 0;
+        ss_tau_pos(cp, as, &d1, NULL);
+        branch = as < ss_law_flat(cp) ? SS_BRANCH_FLAT
+                 : d1 > 0             ? SS_BRANCH_ASCENDING
+                                      : SS_BRANCH_DESCENDING;
+        break;
+      }
+      pt->eq[i] = (ss_sweep_eq){kind, branch, q->stable,
+                                q->sigma, q->neig ? q->max_re : NAN, f};
+      double a = fabs(q->sigma) + (q->other >= 0 ? fabs(q->sigma_other) : 0);
+      int pick = sp->track == SS_TRACK_LARGEST_SLIP
+                     ? !q->nstuck && a > best_a
+                     : sp->track == SS_TRACK_LEAST_STABLE
+                           ? best < 0 || pt->eq[i].max_re > pt->eq[best].max_re
+                           : best < 0 || pt->eq[i].max_re < pt->eq[best].max_re;
+      if (pick && q->neig) best = i, best_a = a;
+    }
+    pt->tracked = best;
+    if (best >= 0) pt->sigma = pt->eq[best].max_re, pt->sigma_freq = pt->eq[best].freq;
+  }
+  if (sp->transient) {
+    ss_run *run = NULL;
+    for (int j = 0; j < sp->nseries; j++) pt->smin[j] = pt->smax[j] = NAN;
+    pt->stick_frac[0] = pt->stick_frac[1] = NAN;
+    pt->sim_status = ss_sys_simulate(sys, &sp->base, NULL, sp->t_end, sp->stop, NULL, NULL, &run,
+                                     &err);
+    if (pt->sim_status && !pt->msg[0] && pt->sim_status != SS_EINTR)
+      set_msg(pt, "transient: ", err.msg);
+    if (pt->sim_status == SS_EINTR) {
+      ss_run_free(run);
+      goto done; /* not done */
+    }
+    if (run && run->n > 0) {
+      size_t nc = ss_run_contacts(run), cnt = 0, stuck[2] = {0, 0};
+      for (size_t k = 0; k < run->n; k++) {
+        if (run->t[k] < sp->t_settle) continue;
+        cnt++;
+        for (int j = 0; j < sp->nseries; j++) {
+          double x = sp->drive_series(sp->drive_ctx, j, run, k);
+          if (isnan(pt->smin[j]) || x < pt->smin[j]) pt->smin[j] = x;
+          if (isnan(pt->smax[j]) || x > pt->smax[j]) pt->smax[j] = x;
+        }
+        for (size_t c = 0; c < 2 && c < nc; c++) stuck[c] += run->mode[k * nc + c] == SS_STUCK;
+      }
+      for (size_t c = 0; c < 2 && c < nc; c++)
+        if (cnt) pt->stick_frac[c] = (double)stuck[c] / (double)cnt;
+    }
+    ss_run_free(run);
+  }
+  pt->done = 1;
+done:
+  free(d);
+  free(sys);
+  free(st);
+}
+
 static void compute_point(const ss_sweep_spec *sp, size_t gi, ss_sweep_point *pt) {
   memset(pt, 0, sizeof *pt);
   int n2 = sp->p2 ? sp->n2 : 1;
@@ -206,6 +414,10 @@ static void compute_point(const ss_sweep_spec *sp, size_t gi, ss_sweep_point *pt
   pt->x2 = sp->p2 ? ss_sweep_grid_value(sp->from2, sp->to2, sp->n2, pt->i2) : 0;
   pt->tracked = -1;
   pt->sigma = pt->sigma_freq = pt->period = NAN;
+  if (sp->drive) {
+    compute_drive_point(sp, pt);
+    return;
+  }
   ss_params q = sp->base;
   ss_error err;
   int rc = ss_param_set(&q, sp->p1, pt->x1, &err);

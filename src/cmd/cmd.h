@@ -302,6 +302,12 @@ int cmd_drive_allows(const cmd_session *s, const char *command);
  * where it was loaded from (its NAME or FILE). */
 const ss_drive *cmd_drive_desc(const cmd_session *s);
 const char *cmd_drive_source(const cmd_session *s);
+/* A series of the description by name (its unit in *unit), NULL when it has
+ * none so named; its value at output point k of a run on the description
+ * (pure: a sweep's threads call it). */
+const void *cmd_drive_series_find(const cmd_session *s, const char *name, const char **unit);
+double cmd_drive_series_value(const cmd_session *s, const void *series, const ss_run *r,
+                              size_t k);
 /* The analyses on a description (src/cmd/cmd_drive_ana.c): equilibria,
  * branch steady, branch hopf and sweep when a description is loaded. */
 int cmd_drive_equilibria(cmd_session *s, int argc, char **argv);

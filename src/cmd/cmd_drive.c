@@ -496,6 +496,17 @@ static int run_drive_load(cmd_session *s, int argc, char **argv) {
 }
 
 const ss_drive *cmd_drive_desc(const cmd_session *s) { return s->drv ? &s->drv->d : NULL; }
+
+const void *cmd_drive_series_find(const cmd_session *s, const char *name, const char **unit) {
+  const dseries *x = s->drv ? find_series(s->drv, name) : NULL;
+  if (x && unit) *unit = x->unit;
+  return x;
+}
+
+double cmd_drive_series_value(const cmd_session *s, const void *series, const ss_run *r,
+                              size_t k) {
+  return series_value(s->drv, r, series, k);
+}
 const char *cmd_drive_source(const cmd_session *s) { return s->drv ? s->drv->source : NULL; }
 
 /* The commands that work on a description (the others refuse by name). */

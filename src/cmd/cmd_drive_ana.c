@@ -285,25 +285,26 @@ int cmd_drive_branch_steady(cmd_session *s, int argc, char **argv) {
           "a complex pair crosses, else a real eigenvalue); where the number of states "
           "changes (a fold, or the stuck state appearing), likewise.");
   if (H->n == 0 && F->n == 0) fprintf(s->out, "  no special point in the range\n");
-  for (int i = 0; i < H->n; i++) {
-    const ss_sys_hopf *h = &H->h[i];
-    char sl[96], a[32], b[32];
-    if (h->other >= 0)
-      snprintf(sl, sizeof sl, "slips %s, %s m/s", cmd_cell_g(h->sigma, 9, a, 32),
-               cmd_cell_g(h->sigma_other, 9, b, 32));
-    else snprintf(sl, sizeof sl, "slip %s m/s", cmd_cell_g(h->sigma, 9, a, 32));
-    if (h->real)
-      cmd_say(s, 2, "%s = %.10g %s: a real eigenvalue crosses zero (%s), %s", P, h->x, u, sl,
-              h->gains > 0 ? "stable below, unstable above" : "unstable below, stable above");
-    else
-      cmd_say(s, 2, "%s = %.10g %s: Hopf point, %.4f Hz (%s), %s", P, h->x, u, h->freq, sl,
-              h->gains > 0 ? "stable below, unstable above" : "unstable below, stable above");
-  }
-  for (int i = 0; i < F->n; i++) {
-    const ss_sys_fold *f = &F->f[i];
-    cmd_say(s, 2, "%s = %.10g %s: %s, %d %s state%s below, %d above", P, f->x, u,
-            f->stuck ? "the stuck state's bound" : "fold", f->n_lo, f->stuck ? "stuck" : "sliding",
-            f->n_lo == 1 ? "" : "s", f->n_hi);
+  /* the special points in the order of the parameter */
+  for (int i = 0, j = 0; i < H->n || j < F->n;) {
+    if (j >= F->n || (i < H->n && H->h[i].x <= F->f[j].x)) {
+      const ss_sys_hopf *h = &H->h[i++];
+      char sl[96], a[32], b[32];
+      if (h->other >= 0)
+        snprintf(sl, sizeof sl, "slips %s, %s m/s", cmd_cell_g(h->sigma, 9, a, 32),
+                 cmd_cell_g(h->sigma_other, 9, b, 32));
+      else snprintf(sl, sizeof sl, "slip %s m/s", cmd_cell_g(h->sigma, 9, a, 32));
+      const char *dir = h->gains > 0 ? "stable below, unstable above" : "unstable below, stable above";
+      if (h->real)
+        cmd_say(s, 2, "crossing of a real eigenvalue at %s = %.10g %s (%s), %s", P, h->x, u, sl, dir);
+      else
+        cmd_say(s, 2, "Hopf point at %s = %.10g %s, %.4f Hz (%s), %s", P, h->x, u, h->freq, sl, dir);
+    } else {
+      const ss_sys_fold *f = &F->f[j++];
+      cmd_say(s, 2, "%s at %s = %.10g %s: %d %s state%s below, %d above",
+              f->stuck ? "bound of the stuck state" : "change of the number of sliding states", P,
+              f->x, u, f->n_lo, f->stuck ? "stuck" : "sliding", f->n_lo == 1 ? "" : "s", f->n_hi);
+    }
   }
   {
     const char *head[] = {P, "#", "parts", "slip", "contacts", "max Re", "f", "verdict"};

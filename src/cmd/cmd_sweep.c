@@ -166,10 +166,35 @@ typedef struct sweep_args {
   const char *name; /* as NAME */
 } sweep_args;
 
+/* A description's parameter at word i as a table entry (its unit from its
+ * key); x1, x2 checked on a copy of the drive. */
+static int drive_range_param(cmd_session *s, char **argv, int i, const ss_param_info **pi) {
+  const ss_drive *d = cmd_drive_desc(s);
+  ss_drive_ref r;
+  ss_error e = {0};
+  if (ss_drive_find(d, argv[i], &r, &e) != SS_OK)
+    return cmd_fail(s, i, "%s is not a parameter of drive %s: %s; show lists them", argv[i],
+                    d->name, e.msg);
+  const ss_drive_key *k = ss_drive_ref_key(d, &r);
+  *pi = ss_sweep_drive_param(argv[i], k ? k->unit : "");
+  return *pi ? CMD_OK : cmd_fail(s, i, "too many parameter names swept in this session");
+}
+
+static int drive_value_check(cmd_session *s, const char *name, double x, int argi) {
+  ss_drive *c = malloc(sizeof *c);
+  if (!c) return cmd_fail(s, -1, "out of memory");
+  *c = *cmd_drive_desc(s);
+  ss_error e = {0};
+  int rc = ss_drive_set(c, name, x, &e);
+  free(c);
+  return rc ? cmd_fail(s, argi, "%s", e.msg) : CMD_OK;
+}
+
 /* PARAM FROM TO N at word i into the spec (pass 0 the first, 1 the second). */
 static int sweep_range(cmd_session *s, int argc, char **argv, int pass, int i, ss_sweep_spec *sp) {
   const ss_param_info *pi;
-  if (cmd_arg_param(s, argv, i, &pi)) return CMD_ERR;
+  if (cmd_drive_desc(s) ? drive_range_param(s, argv, i, &pi) : cmd_arg_param(s, argv, i, &pi))
+    return CMD_ERR;
   if (pi->flags & SS_PF_ENUM)
     return cmd_fail(s, i, "%s is a choice, not a number: it cannot be swept", pi->name);
   if (pass == 1 && pi == sp->p1) return cmd_fail(s, i, "%s is already the first parameter", pi->name);
@@ -190,8 +215,13 @@ static int sweep_range(cmd_session *s, int argc, char **argv, int pass, int i, s
                     argv[i + 1], n, n);
   ss_params q = s->p;
   ss_error e;
-  if (ss_param_set(&q, pi, from, &e)) return cmd_fail(s, i + 1, "%s", e.msg);
-  if (ss_param_set(&q, pi, to, &e)) return cmd_fail(s, i + 2, "%s", e.msg);
+  if (cmd_drive_desc(s)) {
+    if (drive_value_check(s, pi->name, from, i + 1) || drive_value_check(s, pi->name, to, i + 2))
+      return CMD_ERR;
+  } else {
+    if (ss_param_set(&q, pi, from, &e)) return cmd_fail(s, i + 1, "%s", e.msg);
+    if (ss_param_set(&q, pi, to, &e)) return cmd_fail(s, i + 2, "%s", e.msg);
+  }
   if (pass == 0) sp->p1 = pi, sp->from1 = from, sp->to1 = to, sp->n1 = (int)n;
   else sp->p2 = pi, sp->from2 = from, sp->to2 = to, sp->n2 = (int)n;
   return CMD_OK;
@@ -210,7 +240,16 @@ static int sweep_series(cmd_session *s, int argc, char **argv, int i, ss_sweep_s
   int n = 0;
   while (i + 1 < argc && !is_sweep_kw(argv[i + 1])) {
     const ss_series_info *si;
-    if (cmd_arg_series(s, argv, i + 1, &si)) return -1;
+    if (cmd_drive_desc(s)) {
+      const char *unit;
+      if (!cmd_drive_series_find(s, argv[i + 1], &unit))
+        return cmd_fail(s, i + 1, "%s is not a series of drive %s (show lists them)", argv[i + 1],
+                        cmd_drive_desc(s)->name), -1;
+      if (strcmp(argv[i + 1], "t") == 0)
+        return cmd_fail(s, i + 1, "t is the time: give a series of the state"), -1;
+      si = ss_sweep_drive_series(argv[i + 1], unit);
+      if (!si) return cmd_fail(s, i + 1, "too many series names swept in this session"), -1;
+    } else if (cmd_arg_series(s, argv, i + 1, &si)) return -1;
     if (n == SS_SWEEP_MAX_SERIES) return cmd_fail(s, i + 1, "at most %d series", SS_SWEEP_MAX_SERIES), -1;
     sp->series[n++] = si;
     i++;
@@ -245,6 +284,9 @@ static int sweep_option(cmd_session *s, int argc, char **argv, int i, int opt, s
     return i + 1;
   }
   if (opt == SO_PEAKS) {
+    if (cmd_drive_desc(s))
+      return cmd_fail(s, i, "peaks: an orbit diagram works on the paper's drive only so far; "
+                      "drive load paper"), -1;
     if (cmd_need_value(s, argc, argv, i, "S") || cmd_arg_series(s, argv, i + 1, &sp->peaks))
       return -1;
     if (!sp->peaks->eval)
@@ -393,6 +435,10 @@ const cmd_result *ana_keep_sweep(cmd_session *s, const ss_sweep_spec *sp,
   v.spec.progress = NULL;
   v.spec.user = NULL;
   v.spec.stop = NULL;
+  v.spec.drive = NULL; /* the session's drive may change: the copy keeps its name */
+  v.spec.drive_text = NULL;
+  v.spec.drive_series = NULL;
+  v.spec.drive_ctx = NULL;
   v.r = *r;
   v.nbound = T->nb < CMD_RES_BOUNDS ? T->nb : CMD_RES_BOUNDS;
   if (v.nbound) memcpy(v.bound, T->b, sizeof T->b[0] * (size_t)v.nbound);
@@ -403,7 +449,8 @@ const cmd_result *ana_keep_sweep(cmd_session *s, const ss_sweep_spec *sp,
 
 static void print_sweep_title(cmd_session *s, const ss_sweep_spec *sp, const ss_sweep_result *r) {
   char a[48], b[48], t[640];
-  int n = snprintf(t, sizeof t, "Sweep of %s from %s to %s %s (%d points)", sp->p1->name,
+  int n = sp->drive_name[0] ? snprintf(t, sizeof t, "Drive %s: ", sp->drive_name) : 0;
+  n += snprintf(t + n, sizeof t - (size_t)n, "Sweep of %s from %s to %s %s (%d points)", sp->p1->name,
                    ss_emit_unit(sp->from1, sp->p1->unit, a, sizeof a),
                    ss_emit_unit(sp->to1, sp->p1->unit, b, sizeof b), sp->p1->unit, sp->n1);
   if (sp->p2)
@@ -479,8 +526,62 @@ static int sweep_report(cmd_session *s, int argc, char **argv, const ss_sweep_sp
   return CMD_OK;
 }
 
+static int cmd_sweep_run_spec(cmd_session *s, int argc, char **argv, ss_sweep_spec *spp,
+                              sweep_args *ap, unsigned char *mask);
+
+/* A description's series for the library's threads: the j-th of the sweep's. */
+typedef struct drive_series_ctx {
+  const cmd_session *s;
+  const void *ser[SS_SWEEP_MAX_SERIES];
+} drive_series_ctx;
+
+static double drive_series_at(const void *ctx, int j, const ss_run *run, size_t k) {
+  const drive_series_ctx *c = ctx;
+  return cmd_drive_series_value(c->s, c->ser[j], run, k);
+}
+
+/* The spec's description: the drive, its text for the files, the default
+ * series (the first inertia's rate and the first elastic link's torque)
+ * and the series' evaluation. */
+static int drive_spec(cmd_session *s, ss_sweep_spec *sp, drive_series_ctx *dc, ss_sbuf *text) {
+  const ss_drive *d = cmd_drive_desc(s);
+  sp->drive = d;
+  snprintf(sp->drive_name, sizeof sp->drive_name, "%s", d->name);
+  ss_drive_write(d, text);
+  if (!text->b) return cmd_fail(s, -1, "out of memory");
+  sp->drive_text = text->b;
+  sp->nseries = 0;
+  char nm[96];
+  const char *unit;
+  snprintf(nm, sizeof nm, "w.%s", d->inertia[0].name);
+  if (cmd_drive_series_find(s, nm, &unit)) sp->series[sp->nseries++] = ss_sweep_drive_series(nm, unit);
+  for (int k = 0; k < d->n_links; k++)
+    if (!d->link[k].rigid) {
+      snprintf(nm, sizeof nm, "%s.M", d->link[k].name);
+      if (cmd_drive_series_find(s, nm, &unit))
+        sp->series[sp->nseries++] = ss_sweep_drive_series(nm, unit);
+      break;
+    }
+  for (int j = 0; j < sp->nseries; j++)
+    if (!sp->series[j]) return cmd_fail(s, -1, "too many series names swept in this session");
+  dc->s = s;
+  sp->drive_series = drive_series_at;
+  sp->drive_ctx = dc;
+  return CMD_OK;
+}
+
+/* After parsing: the series' evaluation for the names the spec holds. */
+static void drive_series_bind(cmd_session *s, const ss_sweep_spec *sp, drive_series_ctx *dc) {
+  for (int j = 0; j < sp->nseries; j++) dc->ser[j] = cmd_drive_series_find(s, sp->series[j]->name, NULL);
+}
+
 int cmd_sweep(cmd_session *s, int argc, char **argv) {
-  if (argc > 5 && strcmp(argv[5], "follow") == 0) return cmd_sweep_follow(s, argc, argv);
+  if (argc > 5 && strcmp(argv[5], "follow") == 0) {
+    if (cmd_drive_desc(s))
+      return cmd_fail(s, 5, "sweep ... follow works on the paper's drive only so far (it needs "
+                      "the periodic orbits of a description); drive load paper");
+    return cmd_sweep_follow(s, argc, argv);
+  }
   if (argc < 5)
     return cmd_check_argc(s, argc, argv, 4, -1, "PARAM FROM TO N");
   ss_sweep_spec sp;
@@ -488,11 +589,34 @@ int cmd_sweep(cmd_session *s, int argc, char **argv) {
   sp.base = s->p;
   sweep_args a = {{1, -1}, {0}, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0, 0, NULL};
   unsigned char *mask = NULL;
-  if (sweep_parse(s, argc, argv, &sp, &a) || sweep_check(s, argv, &sp, &a, &mask)) {
-    free(mask);
+  drive_series_ctx dc = {0};
+  ss_sbuf dtext = {0};
+  if (cmd_drive_desc(s) && drive_spec(s, &sp, &dc, &dtext)) {
+    ss_sb_free(&dtext);
     return CMD_ERR;
   }
-  int do_bound = a.have_boundary || !sp.p2;
+  if (sweep_parse(s, argc, argv, &sp, &a) || sweep_check(s, argv, &sp, &a, &mask)) {
+    free(mask);
+    ss_sb_free(&dtext);
+    return CMD_ERR;
+  }
+  if (sp.drive && a.have_boundary) {
+    ss_sb_free(&dtext);
+    free(mask);
+    return cmd_fail(s, -1, "boundary: on a description the stability boundaries are branch "
+                    "steady's (bisected); a sweep does not search them");
+  }
+  if (sp.drive) drive_series_bind(s, &sp, &dc);
+  int rcd = cmd_sweep_run_spec(s, argc, argv, &sp, &a, mask);
+  ss_sb_free(&dtext);
+  return rcd;
+}
+
+static int cmd_sweep_run_spec(cmd_session *s, int argc, char **argv, ss_sweep_spec *spp,
+                              sweep_args *ap, unsigned char *mask) {
+  ss_sweep_spec sp = *spp;
+  sweep_args a = *ap;
+  int do_bound = !sp.drive && (a.have_boundary || !sp.p2);
   double bound_tol = a.bound_tol;
   if (!a.have_boundary) bound_tol = fabs(sp.to1 - sp.from1) * 1e-7;
   if (!(bound_tol > 0)) do_bound = 0;

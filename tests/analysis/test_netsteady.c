@@ -318,7 +318,10 @@ static void shipped(const char *dir) {
                          "quill.drive", "bogie.drive"};
   /* the default motor line, above the Hopf point, near the fold, Km 0 */
   const double lines[][2] = {{15300, -10000}, {17000, -10000}, {13460, -5000}, {9000, 0},
-                             {15134.3, -10000}}; /* and where the bogie's wheelsets part */
+                             {15134.3, -10000},  /* and where the bogie's wheelsets part */
+                             /* on the law's steep rise: a step of one wheelset's slip
+                              * carries the other's a thousand times as far */
+                             {8000, -10000}, {3000, -10000}};
   for (size_t f = 0; f < sizeof files / sizeof files[0]; f++)
     for (size_t l = 0; l < sizeof lines / sizeof lines[0]; l++) {
       ss_drive d;

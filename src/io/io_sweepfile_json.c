@@ -124,6 +124,13 @@ static void json_head(FILE *f, const ss_sweep_file *x) {
   ss_json_write_str(f, x->command ? x->command : "");
   fputs(", \"build\": ", f);
   ss_json_write_str(f, x->build ? x->build : "");
+  if (sp->drive_text) { /* a description's sweep: which drive (the paper's files stay as they were) */
+    fputs(",\n  \"drive\": {\"name\": ", f);
+    ss_json_write_str(f, sp->drive_name);
+    fputs(", \"text\": ", f);
+    ss_json_write_str(f, sp->drive_text);
+    fputc('}', f);
+  }
   json_params(f, &sp->base);
   fprintf(f, ",\n  \"track\": \"%s\", \"boundary_tol\": ",
           sp->track >= 0 && sp->track < 3 ? ss_sweep_track_names[sp->track] : "?");

@@ -113,6 +113,20 @@ int ss_sweep_shard_same(const ss_sweep_shard *a, const ss_sweep_shard *b, ss_err
   if (strcmp(a->build, b->build) != 0)
     return ss_error_set(err, SS_EINVAL, "%s was computed by another build: '%s' against '%s' in %s",
                         b->path, b->build, a->build, a->path);
+  const ss_json *da = ss_json_get(&a->doc, "drive"), *db = ss_json_get(&b->doc, "drive");
+  if (da || db) { /* a description's sweep: the same drive, element for element */
+    const ss_json *na = da ? ss_json_get(da, "name") : NULL, *nb = db ? ss_json_get(db, "name") : NULL;
+    char wa[96], wb[96];
+    snprintf(wa, sizeof wa, "drive %s", na && na->t == SS_JSON_STR ? na->str : "?");
+    snprintf(wb, sizeof wb, "drive %s", nb && nb->t == SS_JSON_STR ? nb->str : "?");
+    const char *sa = da ? wa : "the paper's drive (the parameter table)";
+    const char *sb = db ? wb : "the paper's drive (the parameter table)";
+    if (!da || !db || !ss_json_equal(ss_json_get(da, "text"), ss_json_get(db, "text")))
+      return ss_error_set(err, SS_EINVAL, "%s is a sweep of %s, %s of %s%s: shards of "
+                          "different drives are not merged", b->path, sb, a->path, sa,
+                          da && db && strcmp(sa, sb) == 0 ? " (its elements or parameters differ)"
+                                                          : "");
+  }
   const ss_json *pa = ss_json_get(&a->doc, "params"), *pb = ss_json_get(&b->doc, "params");
   if (!ss_json_equal(pa, pb)) {
     char why[200];
@@ -153,8 +167,10 @@ static int spec_grid(const ss_sweep_shard *sh, ss_sweep_spec *sp, ss_error *err)
   for (int pass = 0; pass < 2; pass++) {
     const ss_json *p = ss_json_get(&sh->doc, pass ? "param2" : "param1");
     if (pass && (!p || p->t == SS_JSON_NULL)) break;
-    const ss_json *name = ss_json_get(p, "name");
-    const ss_param_info *pi = name && name->t == SS_JSON_STR ? ss_param_find(name->str) : NULL;
+    const ss_json *name = ss_json_get(p, "name"), *unit = ss_json_get(p, "unit");
+    const ss_param_info *pi = !name || name->t != SS_JSON_STR ? NULL
+                              : sp->drive_text ? ss_sweep_drive_param(name->str, unit && unit->t == SS_JSON_STR ? unit->str : "")
+                                               : ss_param_find(name->str);
     double from = ss_json_num(p, "from"), to = ss_json_num(p, "to"), n = ss_json_num(p, "n");
     if (!pi || !isfinite(from) || !isfinite(to) || !(n >= 1))
       return ss_error_set(err, SS_EINVAL, "%s: the grid of %s is not readable", sh->path,
@@ -182,7 +198,9 @@ static int spec_track(const ss_sweep_shard *sh, ss_sweep_spec *sp, ss_error *err
     return ss_error_set(err, SS_EINVAL, "%s: the transient's series are not readable", sh->path);
   sp->nseries = (int)ser->n;
   for (size_t j = 0; j < ser->n; j++) {
-    sp->series[j] = ser->items[j].t == SS_JSON_STR ? ss_series_find(ser->items[j].str) : NULL;
+    sp->series[j] = ser->items[j].t != SS_JSON_STR ? NULL
+                    : sp->drive_text ? ss_sweep_drive_series(ser->items[j].str, NULL)
+                                     : ss_series_find(ser->items[j].str);
     if (!sp->series[j])
       return ss_error_set(err, SS_EINVAL, "%s: unknown series in the transient", sh->path);
   }
@@ -200,6 +218,14 @@ static int spec_track(const ss_sweep_shard *sh, ss_sweep_spec *sp, ss_error *err
 
 int ss_sweep_shard_spec(const ss_sweep_shard *sh, ss_sweep_spec *sp, ss_error *err) {
   ss_sweep_spec_default(sp);
+  const ss_json *dv = ss_json_get(&sh->doc, "drive");
+  if (dv) { /* a description's sweep: its text and name (borrowed from sh->doc) */
+    const ss_json *t = ss_json_get(dv, "text"), *nm = ss_json_get(dv, "name");
+    if (!t || t->t != SS_JSON_STR || !nm || nm->t != SS_JSON_STR)
+      return ss_error_set(err, SS_EINVAL, "%s: the drive is not readable", sh->path);
+    sp->drive_text = t->str;
+    snprintf(sp->drive_name, sizeof sp->drive_name, "%s", nm->str);
+  }
   int rc;
   if ((rc = spec_params(sh, sp, err)) || (rc = spec_grid(sh, sp, err)) ||
       (rc = spec_track(sh, sp, err)))

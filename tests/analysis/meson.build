@@ -18,6 +18,13 @@ test('analysis_netsteady',
      args : [meson.project_source_root() / 'share' / 'drives'], suite : 'analysis',
      env : test_env, timeout : 240)
 
+# States with stuck contacts of descriptions against written-out references.
+test('analysis_netstuck',
+     executable('test_analysis_netstuck', 'test_netstuck.c', dependencies : analysis_dep,
+                include_directories : [test_inc, analysis_inc]),
+     args : [meson.project_source_root() / 'share' / 'drives'], suite : 'analysis',
+     env : test_env, timeout : 60)
+
 # The onset of stick-slip over Km (several continuations of cycles: longer)
 test('analysis_onset',
      executable('test_analysis_onset', 'test_onset.c', dependencies : analysis_dep,

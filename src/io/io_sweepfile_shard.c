@@ -107,12 +107,6 @@ static void params_diff(const ss_json *a, const ss_json *b, char *buf, size_t si
 }
 
 int ss_sweep_shard_same(const ss_sweep_shard *a, const ss_sweep_shard *b, ss_error *err) {
-  if (strcmp(a->command, b->command) != 0)
-    return ss_error_set(err, SS_EINVAL, "%s is a shard of another command: '%s' against '%s' in %s",
-                        b->path, b->command, a->command, a->path);
-  if (strcmp(a->build, b->build) != 0)
-    return ss_error_set(err, SS_EINVAL, "%s was computed by another build: '%s' against '%s' in %s",
-                        b->path, b->build, a->build, a->path);
   const ss_json *da = ss_json_get(&a->doc, "drive"), *db = ss_json_get(&b->doc, "drive");
   if (da || db) { /* a description's sweep: the same drive, element for element */
     const ss_json *na = da ? ss_json_get(da, "name") : NULL, *nb = db ? ss_json_get(db, "name") : NULL;
@@ -127,6 +121,12 @@ int ss_sweep_shard_same(const ss_sweep_shard *a, const ss_sweep_shard *b, ss_err
                           da && db && strcmp(sa, sb) == 0 ? " (its elements or parameters differ)"
                                                           : "");
   }
+  if (strcmp(a->command, b->command) != 0)
+    return ss_error_set(err, SS_EINVAL, "%s is a shard of another command: '%s' against '%s' in %s",
+                        b->path, b->command, a->command, a->path);
+  if (strcmp(a->build, b->build) != 0)
+    return ss_error_set(err, SS_EINVAL, "%s was computed by another build: '%s' against '%s' in %s",
+                        b->path, b->build, a->build, a->path);
   const ss_json *pa = ss_json_get(&a->doc, "params"), *pb = ss_json_get(&b->doc, "params");
   if (!ss_json_equal(pa, pb)) {
     char why[200];

@@ -1,0 +1,237 @@
+"""Steady states, branches and sweeps on a drive description through the
+program: equilibria of share/drives/paper.drive (a description, not the
+table) prints the paper's solver's states and eigenvalues; paper-damped's
+Hopf point in M0 is the table's with c1 and cr set and the one of a 5 x 5
+linearisation written out here (its eigenvalues by the characteristic
+polynomial's roots); branch steady finds it and the stuck state's bound
+2 r Q tau0 / u; sweep on a description gives the table's numbers for the
+same drive; its shards merge into the unsharded sweep's files, byte for
+byte, and shards of different drives are refused by name."""
+import cmath
+import math
+import os
+import re
+import tempfile
+
+from sslib import check, done, eq, ev
+
+PAPER_DRIVE = os.path.join("..", "..", "share", "drives", "paper.drive")
+
+
+def eig_tables(out):
+    """The numbers of every eigenvalue row (Re Im f zeta), in order."""
+    rows = []
+    for line in out.splitlines():
+        m = re.match(r"^\s+\d+\s+(-?\d+\.\d+)\s+(-?\d+\.\d+)\s+(\d+\.\d+)\s+(-?\d+\.\d+|-)$", line)
+        if m:
+            rows.append(m.groups())
+    return rows
+
+
+# ---- equilibria: the description of the paper's drive is the paper's ----------
+for setting in ["", "set M0 8000 Km -1000; ", "set M0 1000 Km -1000; "]:
+    st, table, err = ev(setting + "equilibria")
+    eq(st, 0, f"{setting}equilibria (table) status: {err}")
+    st, desc, err = ev(f"drive load {PAPER_DRIVE}; " + setting + "equilibria")
+    eq(st, 0, f"{setting}equilibria (description) status: {err}")
+    a, b = eig_tables(table), eig_tables(desc)
+    check(a and a == b, f"{setting}: the description's eigenvalues are the table's:\n{a}\n{b}")
+    n_table = len(re.findall(r"^State \d+ ", table, re.M))
+    n_desc = len(re.findall(r"^State \d+ ", desc, re.M))
+    check(n_table == n_desc and n_desc >= 1, f"{setting}: {n_desc} states against {n_table}")
+    if setting.startswith("set M0 1000"):
+        check(re.search(r"State 1 \(part 1, stuck\): stable; 2 contacts held, static margin "
+                        r"3300\.0 Nm", " ".join(desc.split())),
+              f"the stuck state with the paper's margin r Q tau0 - (u/2) M0 = 3300 Nm:\n{desc}")
+        check(re.search(r"wheel1c\s+stuck\s+0\s+1825\.0", desc), f"each wheel (u/2) M0:\n{desc}")
+
+# the bogie: its states with the modes of the contacts (M0 2000: both stuck,
+# the rotors against each other undamped: marginal, not stable)
+st, out, err = ev("drive load bogie; set M0 2000; equilibria")
+eq(st, 0, f"bogie equilibria: {err}")
+check(re.search(r"^\s+1\s+1, 2\s+0, 0\s+stuck\s+0\.0000\s+0\.0000\s+12\.513\s+marginal$", out, re.M),
+      f"bogie stuck, marginal at 12.513 Hz (sqrt(kr/Ir)/2pi = "
+      f"{math.sqrt(3.4e5 / 55) / 2 / math.pi:.3f}):\n{out}")
+st, out, err = ev("drive load bogie; equilibria")
+slips = re.findall(r"^\s+\d+\s+1, 2\s+(\S+), (\S+)\s+forward", out, re.M)
+check(len(slips) == 3 and ("0.0255394012", "0.0255394012") in slips,
+      f"bogie: the wheelsets alike at the paper's slip and the mirrored pair:\n{out}")
+# moving vehicle: refused by name
+st, out, err = ev("drive load bogie; set vehicle.moving 1; equilibria")
+check(st != 0 and ("constant speed" in err or "moving" in err), f"moving vehicle refused: {err}")
+
+
+# ---- the Hopf point of paper-damped --------------------------------------------
+def tau(s, d1=False):
+    a, b, c, alpha, beta, tau0 = 1.14, 1e-5, 5.69, 0.212, 0.811, 0.1
+    x, e = s - b, math.exp(-c * s ** beta)
+    t = a * x ** alpha * e
+    if d1:
+        return t * (alpha / x - c * beta * s ** (beta - 1))
+    return tau0 + t
+
+
+def charpoly(A):
+    """Coefficients of det(l I - A), highest first (Faddeev-LeVerrier)."""
+    n = len(A)
+    M = [[0.0] * n for _ in range(n)]
+    c = [1.0]
+    for k in range(1, n + 1):
+        AM = [[sum(A[i][j] * M[j][l] for j in range(n)) for l in range(n)] for i in range(n)]
+        M = [[AM[i][j] + (c[-1] if i == j else 0.0) for j in range(n)] for i in range(n)]
+        AM = [[sum(A[i][j] * M[j][l] for j in range(n)) for l in range(n)] for i in range(n)]
+        c.append(-sum(AM[i][i] for i in range(n)) / k)
+    return c
+
+
+def roots(c):
+    """Durand-Kerner on the monic polynomial c."""
+    n = len(c) - 1
+    z = [(0.4 + 0.9j) ** k * 300 for k in range(n)]
+    for _ in range(2000):
+        nz = []
+        for i in range(n):
+            p = sum(c[k] * z[i] ** (n - k) for k in range(n + 1))
+            q = 1
+            for j in range(n):
+                if j != i:
+                    q *= z[i] - z[j]
+            nz.append(z[i] - p / q)
+        z = nz
+    return z
+
+
+def max_re(s, c1=325.0, cr=63.0):
+    """The largest real part of the damped drive linearised at slip s:
+    coordinates th2 - th1, thr - u th2, z1, z2, zr; friction slope d."""
+    I, Ip, Ir, k1, kr, u, Km = 185.0, 210.0, 55.0, 7.63e6, 3.4e5, 3.65, -10000.0
+    r, Q = 0.625, 82000.0
+    d = r * r * Q * tau(s, True)
+    A = [[0, 0, -1, 1, 0],
+         [0, 0, 0, -u, 1],
+         [k1 / I, 0, (-d - c1) / I, c1 / I, 0],
+         [-k1 / Ip, u * kr / Ip, c1 / Ip, (-d - c1 - u * u * cr) / Ip, u * cr / Ip],
+         [0, -kr / Ir, 0, u * cr / Ir, (Km - cr) / Ir]]
+    return max(z.real for z in roots(charpoly(A)))
+
+
+lo, hi = 0.0224, 0.03  # from just past the law's maximum, where the slope turns negative
+for _ in range(60):
+    m = 0.5 * (lo + hi)
+    if max_re(m) < 0:
+        lo = m
+    else:
+        hi = m
+s_h = 0.5 * (lo + hi)
+M0_ref = 2 * 0.625 * 82000 * tau(s_h) / 3.65 + 10000 * 3.65 * s_h / 0.625
+
+st, out, err = ev("drive load paper-damped; branch hopf M0 c1 325 325 1 in 14000 16500")
+eq(st, 0, f"branch hopf on paper-damped: {err}")
+m = re.search(r"^\s+325\s+(\d+\.\d+)\s+Hopf\s+(\d+\.\d+)\s+1\s+(\S+)\s+loses stability$", out, re.M)
+check(m, f"one Hopf point:\n{out}")
+if m:
+    x = float(m.group(1))
+    check(abs(x - 15154.79) < 0.01, f"paper-damped's Hopf point {x} (doc/studies.md: 15154.79)")
+    check(abs(x - M0_ref) < 1e-3, f"Hopf {x} against the written-out linearisation {M0_ref:.6f}")
+    check(abs(float(m.group(3)) - s_h) < 1e-8, f"its slip {m.group(3)} against {s_h:.10f}")
+# the table with c1 and cr set: branch steady's Hopf point
+st, out2, err = ev("set c1 325 cr 63; branch steady M0 14000 16500")
+mh = re.search(r"Hopf\D+?(\d{5}\.\d+)", " ".join(out2.split()))
+check(mh and m and abs(float(mh.group(1)) - float(m.group(1))) < 1e-3,
+      f"the table's Hopf point {mh and mh.group(1)} against the description's {m and m.group(1)}")
+# several values of a second parameter: the Hopf point rises with the axle's damping
+st, out, err = ev("drive load paper-damped; branch hopf M0 c1 0 2000 3 in 14000 16500 points 51")
+xs = [float(v) for v in re.findall(r"^\s+\d+\s+(\d{5}\.\d+)\s+Hopf", out, re.M)]
+check(len(xs) == 3 and xs[0] < xs[1] < xs[2], f"Hopf M0 rises with c1: {xs}\n{out}")
+check(len(xs) == 3 and abs(xs[0] - 15145.95) < 0.01 and abs(xs[2] - 15208.4) < 30,
+      f"c1 0 (cr 63): doc/studies.md's 15145.95: {xs}")
+
+# branch steady: the Hopf point, the stuck state's bound 2 r Q tau0 / u
+st, out, err = ev("drive load paper-damped; branch steady M0 1000 16500 points 32")
+eq(st, 0, f"branch steady: {err}")
+flat = " ".join(out.split())
+mb = re.search(r"bound of the stuck state at M0 = (\S+) Nm: 1 stuck state below, 0 above", flat)
+check(mb and abs(float(mb.group(1)) - 2 * 0.625 * 82000 * 0.1 / 3.65) < 1e-4,
+      f"the stuck state's bound at 2 r Q tau0 / u = {2 * 0.625 * 82000 * 0.1 / 3.65:.6f}:\n{out}")
+mh = re.search(r"Hopf point at M0 = (\S+) Nm, (\S+) Hz", flat)
+check(mh and abs(float(mh.group(1)) - M0_ref) < 1e-3, f"branch steady's Hopf point:\n{out}")
+# bad input: a parameter the drive does not have, named with the drive
+st, out, err = ev("drive load paper-damped; branch steady k9 1 2")
+check(st != 0 and "k9 is not a parameter of drive paper-damped" in err, f"unknown parameter: {err}")
+st, out, err = ev("drive load paper-damped; branch cycle M0 16000")
+check(st != 0 and "paper's drive only" in err, f"branch cycle refused by name: {err}")
+
+# ---- sweeps on a description -----------------------------------------------------
+def rows(out):
+    return re.findall(r"^\s+(\d+\.\d)\s+(\d+)\s+(\d+)\s+(\w+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\w+)", out, re.M)
+
+
+st, t_out, err = ev("set c1 325 cr 63; sweep M0 14000 16500 6")
+st2, d_out, err2 = ev("drive load paper-damped; sweep M0 14000 16500 6")
+eq(st2, 0, f"sweep on paper-damped: {err2}")
+check(rows(t_out) and rows(t_out) == rows(d_out),
+      f"the description's sweep is the table's:\n{t_out}\n{d_out}")
+check(d_out.startswith("Drive paper-damped: Sweep of M0"), f"the title names the drive:\n{d_out}")
+# a map over an element parameter: stable at 15150 Nm only with the axle damped
+st, out, err = ev("drive load paper-damped; sweep axle.c 0 2000 3 M0 15000 15300 3")
+check(re.search(r"15150\.0 Nm\s+USS$", out, re.M), f"the map over axle.c and M0:\n{out}")
+# the transient's columns: the description's series
+with tempfile.TemporaryDirectory() as tmp:
+    p = os.path.join(tmp, "t.csv")
+    st, out, err = ev(f"drive load paper-damped; sweep M0 15000 15500 2 transient 1 series "
+                      f"w.wheel1 axle.M to {p}")
+    eq(st, 0, f"transient sweep: {err}")
+    lines = open(p).read().splitlines()
+    check(lines and "w.wheel1_min [rad/s],w.wheel1_max [rad/s],axle.M_min [Nm]" in lines[0],
+          f"CSV columns of the description's series: {lines[:1]}")
+    f0 = lines[1].split(",")
+    w = 2 / 0.625 + float(f0[7]) / 0.625  # the steady state's wheel rate, v/r + s/r
+    check(abs(float(f0[11]) - w) < 1e-6 and abs(float(f0[12]) - w) < 1e-6,
+          f"at 15000 Nm the run rests at the stable state's w = {w}: {f0[11:13]}")
+    f1 = lines[2].split(",")
+    check(float(f1[11]) == 2 / 0.625 and float(f1[12]) > 4 and float(f1[15]) > 0.1,
+          f"at 15500 Nm stick-slip: w.wheel1 from v/r up, wheel 1 stuck part of the time: {f1}")
+
+    # shards and merge: the whole grid's files byte for byte; other drives refused
+    cmd = "sweep M0 14000 16500 5 axle.c 0 1000 2"
+    st, out, err = ev(f"drive load bogie; {cmd.replace('axle.c', 'ws1_axle.c')} to {tmp}/whole.json; "
+                      f"{cmd.replace('axle.c', 'ws1_axle.c')} to {tmp}/whole.csv; "
+                      + "; ".join(f"{cmd.replace('axle.c', 'ws1_axle.c')} shard {k}/3 to {tmp}/b-{k}.json"
+                                  for k in (1, 2, 3)))
+    eq(st, 0, f"bogie shards: {err}")
+    st, out, err = ev(f"merge {tmp}/b-1.json {tmp}/b-2.json {tmp}/b-3.json to {tmp}/m.json; "
+                      f"merge {tmp}/b-1.json {tmp}/b-2.json {tmp}/b-3.json to {tmp}/m.csv")
+    eq(st, 0, f"merge: {err}")
+    check(open(f"{tmp}/m.json").read() == open(f"{tmp}/whole.json").read(),
+          "merged JSON is the unsharded sweep's")
+    check(open(f"{tmp}/m.csv").read() == open(f"{tmp}/whole.csv").read(),
+          "merged CSV is the unsharded sweep's")
+    check('"drive": {"name": "bogie", "text": "drive bogie' in open(f"{tmp}/whole.json").read(),
+          "the sweep's JSON records its drive")
+    # the same command on another drive, or on the table, is refused by name
+    cmd = "sweep M0 14000 16500 6"
+    st, out, err = ev(f"drive load bogie; {cmd} shard 1/2 to {tmp}/o-1.json; drive load "
+                      f"paper-damped; {cmd} shard 2/2 to {tmp}/d-2.json; drive load paper; {cmd} "
+                      f"shard 2/2 to {tmp}/p-2.json")
+    eq(st, 0, f"other shards: {err}")
+    st, out, err = ev(f"merge {tmp}/o-1.json {tmp}/d-2.json")
+    check(st != 0 and "is a sweep of drive paper-damped" in err and "of drive bogie" in err and
+          "shards of different drives are not merged" in err, f"different drives refused: {err}")
+    st, out, err = ev(f"merge {tmp}/o-1.json {tmp}/p-2.json")
+    check(st != 0 and "the paper's drive (the parameter table)" in err, f"table shard refused: {err}")
+    # the same drive with one element changed: refused too
+    st, out, err = ev(f"drive load bogie; set ws2_axle.c 100; {cmd} shard 2/2 to {tmp}/c-2.json")
+    st, out, err = ev(f"merge {tmp}/o-1.json {tmp}/c-2.json")
+    check(st != 0 and "its elements or parameters differ" in err, f"changed drive refused: {err}")
+
+# what does not work on a description yet says so by name
+st, out, err = ev("drive load paper-damped; sweep M0 15000 15100 2 follow up")
+check(st != 0 and "follow works on the paper's drive only" in err, f"follow refused: {err}")
+st, out, err = ev("drive load paper-damped; sweep M0 15000 15100 2 peaks w.wheel1")
+check(st != 0 and "paper's drive only" in err, f"peaks refused: {err}")
+st, out, err = ev("drive load paper-damped; sweep k9 1 2 2")
+check(st != 0 and "k9 is not a parameter of drive paper-damped" in err, f"unknown parameter: {err}")
+st, out, err = ev("drive load paper-damped; sweep M0 1 2 2 transient 1 series w1")
+check(st != 0 and "w1 is not a series of drive paper-damped" in err, f"paper series refused: {err}")
+
+done("drive_analysis")

@@ -60,9 +60,18 @@ static const cmd_def cmds[] = {
      "linearised drive (relative coordinates, rigid-body mode removed: Re, Im in 1/s,\n"
      "frequency in Hz, damping ratio) and the verdict: stable when every Re < 0.\n"
      "Says so plainly when there is no steady state.\n"
+     "On a drive description (drive load): every steady state at constant speed, found\n"
+     "part by part of the network (each part's contacts at one common slip, the root\n"
+     "of its rigid motion's balance on a log grid 1e-9 .. 50 m/s each side, refined;\n"
+     "two parts on one converter scanned together), the stuck states where the\n"
+     "contacts' static bounds hold the motors' torque (each contact at the same\n"
+     "fraction of its bound), and on a bogie one wheelset stuck while the other\n"
+     "slides; each with its contacts' modes, slips and torques and its eigenvalues\n"
+     "(a held coordinate's left out); marginal: an undamped pair on Re = 0.\n"
      "Example:\n"
      "  equilibria\n"
-     "  set M0 8000 Km -1000; equilibria     # three states on the rise and the tail\n",
+     "  set M0 8000 Km -1000; equilibria     # three states on the rise and the tail\n"
+     "  drive load bogie; set M0 2000; equilibria\n",
      cmd_equilibria, NULL, CMD_ARG_FILE, eq_syntax},
     {"limitcycle",
      "limitcycle [LABEL] [until TMAX] [from run|start] [section stick|level] [wheel N] "
@@ -132,12 +141,21 @@ static const cmd_def cmds[] = {
      "gives distinct/all of them (1: a cycle with one maximum, a few: a periodic\n"
      "window, many: irregular motion), the CSV has them in K columns S_peak1.., the\n"
      "JSON in each point's peaks; plot sweep draws them as points.\n"
+     "On a drive description PARAM is one of its parameters (ELEMENT.KEY or an alias:\n"
+     "axle.c, M0) and series are its own (show lists them; default the first\n"
+     "inertia's rate and the first shaft's torque); each point's states are\n"
+     "equilibria's on the description, slip the first part's; stuck 1 and 2 are its\n"
+     "first two contacts' (on the output points); the file records the drive, and\n"
+     "merge refuses shards of another drive.  follow, peaks, the cycle's period and\n"
+     "the boundary search are the paper's drive's only so far (branch steady bisects\n"
+     "a description's changes of stability).\n"
      "Example:\n"
      "  sweep M0 15000 16000 5\n"
      "  sweep M0 14000 17000 4 Km -12000 -8000 3 threads 2\n"
      "  sweep M0 15000 17000 3 transient 2 settle 1 series w1 Mshaft to sweep.csv\n"
      "  sweep M0 15000 15100 2 follow up transient 1\n"
-     "  sweep M0 15140 15240 5 peaks w1 returns 16 transient 2; plot sweep to o.png\n",
+     "  sweep M0 15140 15240 5 peaks w1 returns 16 transient 2; plot sweep to o.png\n"
+     "  drive load paper-damped; sweep axle.c 0 2000 3 M0 15000 15300 3\n",
      cmd_sweep, NULL, CMD_ARG_PARAM, sweep_syntax},
     {"fatigue",
      "fatigue [SERIES] [cycle|run|from T0 to T1] [k K] [Sref MPA] [Nref N] [d METRES] "

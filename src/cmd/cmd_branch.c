@@ -272,12 +272,23 @@ static const cmd_def cmds[] = {
      "its own branch, not read off a grid; the rows run on both cores; the Hopf curve\n"
      "is continued in (PARAM1, PARAM2) besides.  plot onset draws the\n"
      "curves with the tangent construction's M0; plot map draws them over a map.\n"
+     "\n"
+     "On a drive description (drive load) PARAM is one of its parameters (axle.c, M0)\n"
+     "and the steady states are equilibria's at N values (points N, default 101):\n"
+     "branch steady PARAM FROM TO [points N] prints the states at each value, the\n"
+     "changes of stability (a state followed by its parts and nearest slips, the\n"
+     "crossing bisected to 1e-10 relative: a Hopf point with its frequency, or a real\n"
+     "eigenvalue) and where the number of states changes (a fold, the stuck state's\n"
+     "bound); branch hopf PARAM1 PARAM2 FROM2 TO2 N2 [in FROM1 TO1] [points N] those\n"
+     "changes in PARAM1 on each value of PARAM2 (FROM2 = TO2 with N2 = 1: one value).\n"
+     "branch cycle and branch onset are the paper's drive's only so far.\n"
      "Example:\n"
      "  branch steady M0 10000 20000\n"
      "  branch hopf M0 Km -20000 -5000 4\n"
      "  set Km -5000; branch steady M0 13000 15000 to branch.csv\n"
      "  set M0 17000; limitcycle; branch cycle M0 14500\n"
-     "  branch onset M0 Km -10000 -9500 2 to onset.csv\n",
+     "  branch onset M0 Km -10000 -9500 2 to onset.csv\n"
+     "  drive load paper-damped; branch hopf M0 c1 325 325 1 in 14000 16500\n",
      cmd_branch, branch_subs, CMD_ARG_NONE, branch_syntax},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

@@ -73,10 +73,93 @@ static const char *verdict(const ss_sys_steady *q) {
   return "unstable";
 }
 
+/* The states for `to FILE`. */
+typedef struct eq_file {
+  const ss_drive *d;
+  const ss_system *sys;
+  const ss_sys_steadies *st;
+} eq_file;
+
+static void csv_num(FILE *f, double x) {
+  if (isnan(x)) fputs(",NaN", f);
+  else fprintf(f, ",%.17g", x);
+}
+
+/* CSV: a row per state; per contact its mode, slip and torque. */
+static int write_eq_csv(FILE *f, void *ctx) {
+  const eq_file *x = ctx;
+  fputs("state,part,other,slip [m/s],slip_other [m/s],stuck_contacts,margin [Nm],max_re [1/s],"
+        "zeta,freq [Hz],verdict", f);
+  for (int c = 0; c < x->sys->nc; c++) {
+    const char *n = x->d->contact[c].name;
+    fprintf(f, ",%s.mode,%s.s [m/s],%s.Mt [Nm]", n, n, n);
+  }
+  fputc('\n', f);
+  for (int i = 0; i < x->st->n; i++) {
+    const ss_sys_steady *q = &x->st->st[i];
+    double z, fr;
+    least_damped(q, &z, &fr);
+    fprintf(f, "%d,%d,%d", i + 1, q->part + 1, q->other >= 0 ? q->other + 1 : 0);
+    csv_num(f, q->sigma), csv_num(f, q->sigma_other);
+    fprintf(f, ",%d", q->nstuck);
+    csv_num(f, q->margin), csv_num(f, q->neig ? q->max_re : NAN), csv_num(f, z), csv_num(f, fr);
+    fprintf(f, ",%s", verdict(q));
+    for (int c = 0; c < x->sys->nc; c++) {
+      fprintf(f, ",%s", isnan(q->slip[c]) ? "" : mode_name(q->mode[c]));
+      csv_num(f, q->slip[c]), csv_num(f, q->torque[c]);
+    }
+    fputc('\n', f);
+  }
+  return ferror(f) ? SS_EIO : SS_OK;
+}
+
+/* JSON: the drive's name and every state with its contacts and eigenvalues. */
+static int write_eq_json(FILE *f, void *ctx) {
+  const eq_file *x = ctx;
+  fputs("{\"drive\": ", f);
+  ss_json_write_str(f, x->d->name);
+  fputs(", \"states\": [", f);
+  for (int i = 0; i < x->st->n; i++) {
+    const ss_sys_steady *q = &x->st->st[i];
+    fprintf(f, "%s\n  {\"part\": %d, \"other\": %d, \"slip\": ", i ? "," : "", q->part + 1,
+            q->other >= 0 ? q->other + 1 : 0);
+    ss_json_write_num(f, q->sigma);
+    fputs(", \"slip_other\": ", f);
+    ss_json_write_num(f, q->sigma_other);
+    fprintf(f, ", \"stuck_contacts\": %d, \"margin\": ", q->nstuck);
+    ss_json_write_num(f, q->margin);
+    fputs(", \"max_re\": ", f);
+    ss_json_write_num(f, q->neig ? q->max_re : NAN);
+    fprintf(f, ", \"verdict\": \"%s\", \"contacts\": [", verdict(q));
+    int first = 1;
+    for (int c = 0; c < x->sys->nc; c++) {
+      if (isnan(q->slip[c])) continue;
+      fprintf(f, "%s{\"name\": ", first ? "" : ", ");
+      ss_json_write_str(f, x->d->contact[c].name);
+      fprintf(f, ", \"mode\": \"%s\", \"slip\": ", mode_name(q->mode[c]));
+      ss_json_write_num(f, q->slip[c]);
+      fputs(", \"torque\": ", f);
+      ss_json_write_num(f, q->torque[c]);
+      fputc('}', f);
+      first = 0;
+    }
+    fputs("], \"eigenvalues\": [", f);
+    for (int k = 0; k < q->neig; k++) {
+      fputs(k ? ", [" : "[", f);
+      ss_json_write_num(f, q->eig[k][0]);
+      fputs(", ", f);
+      ss_json_write_num(f, q->eig[k][1]);
+      fputc(']', f);
+    }
+    fputs("]}", f);
+  }
+  fputs("\n]}\n", f);
+  return ferror(f) ? SS_EIO : SS_OK;
+}
+
 int cmd_drive_equilibria(cmd_session *s, int argc, char **argv) {
-  if (argc > 1)
-    return cmd_fail(s, 1, "'%s': on a description equilibria takes no options yet (to FILE "
-                    "is the paper's drive's only so far)", argv[1]);
+  out_file of = {0};
+  if (cmd_opt_to(s, argc, argv, 1, s->cur_cmd->usage, &of)) return CMD_ERR;
   const ss_drive *d = cmd_drive_desc(s);
   if (d->vehicle.moving)
     return cmd_fail(s, -1, "drive %s: the vehicle moves (vehicle motion = moving): steady states "
@@ -194,6 +277,10 @@ int cmd_drive_equilibria(cmd_session *s, int argc, char **argv) {
           sys->nparts > 1 && st->st[0].other < 0
               ? "  Parts alone are listed alone: the drive's states are their combinations."
               : "");
+  {
+    eq_file ef = {d, sys, st};
+    rc = cmd_write_out(s, &of, write_eq_csv, write_eq_json, &ef);
+  }
 done:
   free(sys);
   free(st);

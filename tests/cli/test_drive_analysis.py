@@ -56,6 +56,16 @@ st, out, err = ev("drive load bogie; equilibria")
 slips = re.findall(r"^\s+\d+\s+1, 2\s+(\S+), (\S+)\s+forward", out, re.M)
 check(len(slips) == 3 and ("0.0255394012", "0.0255394012") in slips,
       f"bogie: the wheelsets alike at the paper's slip and the mirrored pair:\n{out}")
+# to FILE: a row per state, each contact's mode, slip and torque
+with tempfile.TemporaryDirectory() as tmp:
+    st, out, err = ev(f"drive load bogie; set M0 14000; equilibria to {tmp}/e.csv")
+    rows_ = open(f"{tmp}/e.csv").read().splitlines()
+    check(rows_ and rows_[0].startswith("state,part,other,slip [m/s],slip_other [m/s]") and
+          "ws2_c2.mode,ws2_c2.s [m/s],ws2_c2.Mt [Nm]" in rows_[0], f"CSV header: {rows_[:1]}")
+    alike = [r.split(",") for r in rows_[1:] if r.split(",")[10] == "stable"]
+    check(len(rows_) == 6 and len(alike) == 1 and abs(float(alike[0][3]) - 0.0105116376) < 1e-9
+          and abs(float(alike[0][4]) - float(alike[0][3])) < 1e-12 and alike[0][11] == "forward",
+          f"bogie M0 14000: 5 states, the stable one with both wheelsets at the paper's slip: {rows_}")
 # moving vehicle: refused by name
 st, out, err = ev("drive load bogie; set vehicle.moving 1; equilibria")
 check(st != 0 and ("constant speed" in err or "moving" in err), f"moving vehicle refused: {err}")

@@ -50,8 +50,10 @@ typedef struct ss_sweep_spec {
    * transient ss_sys_simulate's from the description's rolling state, the
    * series (ss_sweep_drive_series: the description's names, "w.wheel1",
    * "axle.M") evaluated by drive_series on the run's output points, stick
-   * fractions of its first two contacts, no cycle analysis or peaks, no
-   * boundary search.  The text is what the files record (ss_drive_write),
+   * fractions of its first two contacts (on the output points), the period
+   * the mean time between the first contact's stick entries after t_settle
+   * (three at least; converged when every interval is within 1e-3 of it),
+   * no peaks, no boundary search.  The text is what the files record (ss_drive_write),
    * name what the tables say. */
   const ss_drive *drive;
   const char *drive_text;     /* borrowed; NULL for the paper's drive */

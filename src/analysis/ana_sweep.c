@@ -393,6 +393,30 @@ static void compute_drive_point(const ss_sweep_spec *sp, ss_sweep_point *pt) {
       }
       for (size_t c = 0; c < 2 && c < nc; c++)
         if (cnt) pt->stick_frac[c] = (double)stuck[c] / (double)cnt;
+      /* a stick-slip cycle's period: the time between the first contact's
+       * stick entries after t_settle (at least three of them), converged
+       * when every interval is within 1e-3 of their mean */
+      double t0 = NAN, tl = NAN;
+      int ne = 0;
+      for (size_t k = 0; k < run->nev; k++) {
+        const ss_event *ev = &run->ev[k];
+        if (ev->kind != SS_EV_STICK || ev->wheel != 0 || ev->t < sp->t_settle) continue;
+        if (ne == 0) t0 = ev->t;
+        tl = ev->t;
+        ne++;
+      }
+      if (ne >= 3) {
+        double mean = (tl - t0) / (ne - 1), prev = NAN, dev = 0;
+        for (size_t k = 0; k < run->nev; k++) {
+          const ss_event *ev = &run->ev[k];
+          if (ev->kind != SS_EV_STICK || ev->wheel != 0 || ev->t < sp->t_settle) continue;
+          if (!isnan(prev)) dev = fmax(dev, fabs(ev->t - prev - mean));
+          prev = ev->t;
+        }
+        pt->cycle_found = 1;
+        pt->cycle_converged = dev <= 1e-3 * mean;
+        pt->period = mean;
+      }
     }
     ss_run_free(run);
   }

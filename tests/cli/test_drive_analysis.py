@@ -202,6 +202,15 @@ with tempfile.TemporaryDirectory() as tmp:
     check(float(f1[11]) == 2 / 0.625 and float(f1[12]) > 4 and float(f1[15]) > 0.1,
           f"at 15500 Nm stick-slip: w.wheel1 from v/r up, wheel 1 stuck part of the time: {f1}")
 
+    # the stick-slip cycle's period: the table's cycle analysis of the same drive
+    per = []
+    for pre in ("drive load paper-damped; ", "set c1 325 cr 63; "):
+        st, out, err = ev(pre + "sweep M0 15500 15500 1 transient 4 settle 2")
+        m = re.search(r"^\s+15500\.0\s.*\s(0\.\d+)$", out, re.M)
+        per.append(float(m.group(1)) if m else None)
+    check(per[0] and per[1] and abs(per[0] - per[1]) <= 2e-5 * per[1],
+          f"the description's period (stick entries) is the table's (cycle analysis): {per}")
+
     # shards and merge: the whole grid's files byte for byte; other drives refused
     cmd = "sweep M0 14000 16500 5 axle.c 0 1000 2"
     st, out, err = ev(f"drive load bogie; {cmd.replace('axle.c', 'ws1_axle.c')} to {tmp}/whole.json; "

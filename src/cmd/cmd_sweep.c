@@ -668,6 +668,7 @@ static void sweep_describe(const void *value, ss_sbuf *sb) {
   const ss_sweep_spec *sp = &v->spec;
   ss_sb_printf(sb, "sweep of %s %g..%g (%d)", sp->p1->name, sp->from1, sp->to1, sp->n1);
   if (sp->p2) ss_sb_printf(sb, " x %s %g..%g (%d)", sp->p2->name, sp->from2, sp->to2, sp->n2);
+  if (sp->drive_name[0]) ss_sb_printf(sb, " on drive %s", sp->drive_name);
   if (v->r.partial) ss_sb_printf(sb, ", partial");
 }
 

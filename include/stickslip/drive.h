@@ -95,9 +95,12 @@ typedef struct ss_drive_converter {
 } ss_drive_converter;
 
 /* The vehicle: a constant speed v (the paper), or its longitudinal motion,
- * m v' = sum of the contact forces - (A + B v + C v^2) - m g grade / 1000. */
+ * m v' = sum of the contact forces - (A + B v + C v^2) - m g grade / 1000.
+ * moving is a parameter too (vehicle.moving, 0 or 1): `set vehicle.moving 0`
+ * is the same drive at the constant speed v (mass, resistance and grade are
+ * kept, unused). */
 typedef struct ss_drive_vehicle {
-  int moving;
+  double moving;       /* 0: constant speed, 1: moving */
   double v;            /* m/s: constant, or the start speed when moving */
   double mass;         /* kg */
   double A, B, C;      /* N, Ns/m, Ns^2/m^2 */

@@ -16,10 +16,31 @@
  *
  * For share/drives/paper.drive this is the paper's system: the same state
  * layout as model.h (th1 th2 thr z1 z2 zr WM WF DS) and the same numbers as
- * ss_rhs and ss_jac (tests/model/test_system.c).  Here: constant speed, the
- * motors' lines without a controller, at most one contact per coordinate;
- * the vehicle's motion and the controllers come with the simulation on
- * descriptions.  Nothing here prints. */
+ * ss_rhs and ss_jac (tests/model/test_system.c).  At most one contact per
+ * coordinate.
+ *
+ * The vehicle's motion (vehicle motion = moving): its speed v is a state,
+ *   m v' = sum_c Mt_c / r_c - (A + B v + C v^2) - m g grade / 1000,
+ * and the coordinates move with it: th_j = q_j - rhat_j x, z_j = q_j' -
+ * rhat_j v (x the distance run, rhat_j = rho_j / v0 the coordinate's rolling
+ * rate per unit speed), so that th' = z stays, a rolling contact's slip is
+ * r g z_j as before and a stuck one still holds z_j' = 0; every rate then
+ * has -rhat_j v' in its equation, and a stuck wheel's inertia moves with the
+ * vehicle (its torque and the acceleration are solved together, one scalar
+ * equation: ss_system_torques).  The work against the resistance and the
+ * gradient is the energy WR.
+ *
+ * The slip controllers (control slip on a converter, or the table's
+ * control = slip for every converter and every motor of its own): per
+ * controller the actuator's torque MA (each of its motors gives MA) and the
+ * integral XI, as the paper's (model_eom.c) with the measured slip the
+ * largest of its motors' rotor slips z_j / rhat_j (the slip a speed sensor
+ * on the rotor indicates, m/s; the paper's r z_r / u) and the demand the
+ * mean of its motors' lines:
+ *   Ta MA' = Md - max(0, kp e + ki XI) - MA,  XI' = e (when active),
+ *   e = max_m z_m / rhat_m - sref.
+ * The gains are the table's ctl_kp, ctl_ki, ctl_T, ctl_sref.  Nothing here
+ * prints. */
 #ifndef STICKSLIP_SYSTEM_H
 #define STICKSLIP_SYSTEM_H
 
@@ -27,8 +48,10 @@
 #include "stickslip/model.h"
 
 #define SS_SYS_MAX SS_DRIVE_INERTIAS_MAX
-/* states: 2 n, the energies WM WF DS WD, the paper's controller MA XI */
-#define SS_SYS_NY_MAX (2 * SS_SYS_MAX + 6)
+/* controllers: one per converter or motor of its own */
+#define SS_SYS_CTL_MAX SS_DRIVE_MOTORS_MAX
+/* states: 2 n, the energies WM WF DS WD WR, the speed v, MA XI per controller */
+#define SS_SYS_NY_MAX (2 * SS_SYS_MAX + 6 + 2 * SS_SYS_CTL_MAX)
 #define SS_SYS_NC_MAX SS_DRIVE_CONTACTS_MAX
 
 typedef struct ss_sys_contact {
@@ -37,6 +60,7 @@ typedef struct ss_sys_contact {
   double s0;    /* m/s, its slip at steady rolling */
   ss_params p;  /* its law, load, radius and the speed, as the law functions read them */
   int modes;    /* ss_friction_modes(&p): it has stick/slip modes */
+  int vdep;     /* its law reads the speed (Polach's creepage s / v) */
 } ss_sys_contact;
 
 typedef struct ss_sys_motor {
@@ -70,6 +94,23 @@ typedef struct ss_system {
   double Minv[SS_SYS_MAX];
   int nzr[SS_SYS_MAX + 1], nzc[SS_SYS_MAX * SS_SYS_MAX];
   double nzk[SS_SYS_MAX * SS_SYS_MAX], nzd[SS_SYS_MAX * SS_SYS_MAX];
+  /* The vehicle's motion (moving: the header's comment): the speed's
+   * index i_v and the work WR against resistance and gradient i_wr (both -1
+   * at constant speed); v0 the constant speed or the start speed; rhat_j =
+   * rho_j / v0 (rad/m). */
+  int moving, i_v, i_wr;
+  double v0, mass, resA, resB, resC, fgrade; /* kg, N, Ns/m, Ns^2/m^2, N */
+  double rhat[SS_SYS_MAX];
+  /* The slip controllers: each over its motors, its states i_ma, i_xi;
+   * ctl_of[m] motor m's controller (-1 none); the gains (table's ctl_*). */
+  int nctl;
+  struct ss_sys_ctl {
+    int conv; /* its converter, -1: a motor of its own */
+    int nm, motor[SS_DRIVE_MOTORS_MAX];
+    int i_ma, i_xi;
+  } ctl[SS_SYS_CTL_MAX];
+  int ctl_of[SS_DRIVE_MOTORS_MAX];
+  double kp, ki, Ta, sref;
   /* The paper's drive of a parameter table (ss_system_from_params): the
    * evaluation is model_eom.c's (ss_rhs, ss_jac, ss_needed_torque: the same
    * numbers, bit for bit, as every run before descriptions), the layout
@@ -88,6 +129,23 @@ typedef struct ss_system {
  * controller, two contacts on one coordinate) or inconsistent (the ratios
  * around a loop of links that disagree on the rolling rates). */
 int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *sys, ss_error *err);
+/* As ss_system_build, the controllers' gains from ctl (ctl_kp, ctl_ki,
+ * ctl_T, ctl_sref) and, when ctl->control is slip, a controller on every
+ * converter and every motor of its own (the session's `set control slip`);
+ * ctl NULL: the table's defaults, controllers where the description says. */
+int ss_system_build_ctl(const ss_drive *d, int friction, double eps, const ss_params *ctl,
+                        ss_system *sys, ss_error *err);
+/* SS_OK when the vehicle's speed is constant and no controller acts, else
+ * SS_EINVAL saying that `what` (an analysis: "equilibria", "cycles") needs
+ * that, and how to get the drive that has it (set vehicle.moving 0, set
+ * control none). */
+int ss_system_need_constant(const ss_system *s, const char *what, ss_error *err);
+/* The start state of the extra states: v = v0, each controller's MA at its
+ * demand at y's rates, XI = 0 (the mechanical state and energies are left). */
+void ss_system_start_extras(const ss_system *s, double *y);
+/* What state i is (the solver's tolerances and the Radau method's shape). */
+enum { SS_SK_ANGLE, SS_SK_RATE, SS_SK_ENERGY, SS_SK_SPEED, SS_SK_TORQUE, SS_SK_INTEGRAL };
+int ss_system_state_kind(const ss_system *s, int i);
 
 /* The paper's drive of the parameter table p (ss_drive_from_params and
  * ss_system_build), evaluated by model_eom.c (paper = 1 above); its friction
@@ -109,6 +167,19 @@ double ss_system_slip(const ss_system *s, int c, const double *y);
  * receives its gradient in the mechanical state (the first 2 n entries;
  * the others are left alone). */
 double ss_system_needed(const ss_system *s, int c, const double *y, double *grad);
+/* The same with the other contacts in mode (mode[c] is taken as stuck):
+ * with the vehicle moving, what holds a wheel depends on the acceleration,
+ * which the other contacts' forces make.  At constant speed it is
+ * ss_system_needed.  grad only at constant speed (else NULL). */
+double ss_system_needed_in(const ss_system *s, int c, const int *mode, const double *y,
+                           double *grad);
+/* Every contact's friction torque in mode (Nm, Mt may be NULL) and the
+ * vehicle's acceleration (m/s^2; 0 at constant speed); returns the traction
+ * force sum_c Mt_c / r_c (N). */
+double ss_system_torques(const ss_system *s, const int *mode, const double *y, double *Mt,
+                         double *accel);
+/* The vehicle's speed at y (v0 at constant speed). */
+double ss_system_speed(const ss_system *s, const double *y);
 /* The static bound r Q tau(0+) of contact c, and the width b of its law's
  * flat zone [0, b). */
 double ss_system_bound(const ss_system *s, int c);
@@ -118,8 +189,8 @@ double ss_system_flat(const ss_system *s, int c);
 int ss_system_exact(const ss_system *s);
 /* The rate z at which contact c has zero slip (0 where it rolls with its part). */
 double ss_system_zero_slip_rate(const ss_system *s, int c);
-/* Kinetic and elastic energy (J) and the power of the motors, of the
- * friction torques and of the dampers (W) at y. */
+/* Kinetic and elastic energy (J) at y; the kinetic energy includes the
+ * vehicle's m v^2 / 2 when it moves. */
 double ss_system_kinetic(const ss_system *s, const double *y);
 double ss_system_elastic(const ss_system *s, const double *y);
 /* The torque of motor m at y (its converter's share). */

@@ -343,7 +343,7 @@ static int run_drive_show(cmd_session *s, int argc, char **argv) {
 
 /* A series of a description's run, named from the description. */
 enum { DS_T, DS_W, DS_TWIST, DS_TORQUE, DS_SLIP, DS_TAU, DS_MT, DS_MODE, DS_MOTOR, DS_WM, DS_WF,
-       DS_DS, DS_EKIN, DS_EPOT };
+       DS_DS, DS_EKIN, DS_EPOT, DS_V, DS_A, DS_F, DS_WR, DS_MA, DS_XI };
 typedef struct dseries {
   char name[80];
   const char *unit;
@@ -351,7 +351,7 @@ typedef struct dseries {
 } dseries;
 
 #define DS_MAX (SS_DRIVE_INERTIAS_MAX + 2 * SS_DRIVE_LINKS_MAX + 4 * SS_DRIVE_CONTACTS_MAX + \
-                SS_DRIVE_MOTORS_MAX + 6)
+                SS_DRIVE_MOTORS_MAX + 2 * SS_SYS_CTL_MAX + 10)
 
 struct cmd_drive {
   ss_drive d;
@@ -413,6 +413,20 @@ static void make_series(struct cmd_drive *dv) {
   add_series(dv, DS_DS, 0, "J", "%s", "Dslip");
   add_series(dv, DS_EKIN, 0, "J", "%s", "Ekin");
   add_series(dv, DS_EPOT, 0, "J", "%s", "Epot");
+  /* the vehicle's motion: its speed, acceleration, traction force and the
+   * work against resistance and gradient; each slip controller's states */
+  if (dv->sys.moving) {
+    add_series(dv, DS_V, 0, "m/s", "%s", "v");
+    add_series(dv, DS_A, 0, "m/s^2", "%s", "a");
+    add_series(dv, DS_F, 0, "N", "%s", "F");
+    add_series(dv, DS_WR, 0, "J", "%s", "Wres");
+  }
+  for (int k = 0; k < dv->sys.nctl; k++) {
+    const struct ss_sys_ctl *K = &dv->sys.ctl[k];
+    const char *nm = K->conv >= 0 ? d->converter[K->conv].name : d->motor[K->motor[0]].name;
+    add_series(dv, DS_MA, k, "Nm", "%s.Ma", nm);
+    add_series(dv, DS_XI, k, "m", "%s.xi", nm);
+  }
 }
 
 static double series_value(const struct cmd_drive *dv, const ss_run *r, const dseries *x,
@@ -437,7 +451,11 @@ static double series_value(const struct cmd_drive *dv, const ss_run *r, const ds
   case DS_SLIP: return ss_system_slip(S, x->idx, y);
   case DS_MT:
   case DS_TAU: {
-    double Mt = ss_system_friction(S, x->idx, md[x->idx], y, NULL);
+    int mode[SS_DRIVE_CONTACTS_MAX];
+    double Mts[SS_DRIVE_CONTACTS_MAX];
+    for (int c = 0; c < S->nc; c++) mode[c] = md[c];
+    ss_system_torques(S, mode, y, Mts, NULL);
+    double Mt = Mts[x->idx];
     const ss_params *p = &S->contact[x->idx].p;
     return x->kind == DS_MT ? Mt : Mt / (p->r * p->Q);
   }
@@ -447,6 +465,17 @@ static double series_value(const struct cmd_drive *dv, const ss_run *r, const ds
   case DS_WF: return y[S->i_wf];
   case DS_DS: return y[S->i_ds];
   case DS_EKIN: return ss_system_kinetic(S, y);
+  case DS_V: return y[S->i_v];
+  case DS_WR: return y[S->i_wr];
+  case DS_MA: return y[S->ctl[x->idx].i_ma];
+  case DS_XI: return y[S->ctl[x->idx].i_xi];
+  case DS_A:
+  case DS_F: {
+    int mode[SS_DRIVE_CONTACTS_MAX];
+    for (int c = 0; c < S->nc; c++) mode[c] = md[c];
+    double a, F = ss_system_torques(S, mode, y, NULL, &a);
+    return x->kind == DS_A ? a : F;
+  }
   default: return ss_system_elastic(S, y);
   }
 }
@@ -460,7 +489,7 @@ static const dseries *find_series(const struct cmd_drive *dv, const char *name) 
 /* The equations of dv->d with the session's friction treatment. */
 static int rebuild(cmd_session *s, struct cmd_drive *dv, ss_error *e) {
   int rc = ss_drive_network(&dv->d, &dv->net, e);
-  if (!rc) rc = ss_system_build(&dv->d, (int)s->p.friction, s->p.eps, &dv->sys, e);
+  if (!rc) rc = ss_system_build_ctl(&dv->d, (int)s->p.friction, s->p.eps, &s->p, &dv->sys, e);
   if (!rc) make_series(dv);
   return rc;
 }
@@ -509,7 +538,7 @@ int cmd_drive_allows(const cmd_session *s, const char *command) {
  * the friction treatment. */
 static int solver_setting(const ss_param_info *pi) {
   return strcmp(pi->group, "solver") == 0 || strcmp(pi->name, "friction") == 0 ||
-         strcmp(pi->name, "eps") == 0;
+         strcmp(pi->name, "eps") == 0 || strcmp(pi->group, "control") == 0;
 }
 
 int cmd_drive_set(cmd_session *s, int argc, char **argv, int *handled) {

@@ -43,6 +43,7 @@ static const ss_drive_key vehicle_keys[] = {
     {"B", "Ns/m", 0, 1e6, 0, "running resistance: linear term"},
     {"C", "Ns^2/m^2", 0, 1e5, 0, "running resistance: quadratic term"},
     {"grade", "permille", -100, 100, 0, "gradient, + uphill"},
+    {"moving", "", 0, 1, 0, "1: the speed follows the traction force (motion = moving), 0: constant"},
 };
 /* A contact law's keys are its parameters of the table (the law's params
  * list, ss_law.params), named without the law's prefix (pol_mu0: mu0), with
@@ -79,7 +80,7 @@ static void law_keys_init(void) {
 #define N(a) ((int)(sizeof a / sizeof a[0]))
 /* Key indices used below. */
 enum { LK_K = 0, LK_C, LK_RATIO };
-enum { VK_V = 0, VK_MASS, VK_A, VK_B, VK_C, VK_GRADE };
+enum { VK_V = 0, VK_MASS, VK_A, VK_B, VK_C, VK_GRADE, VK_MOVING };
 
 const ss_drive_key *ss_drive_keys(int kind, int *n) {
   switch (kind) {
@@ -638,13 +639,19 @@ static int parse_vehicle(const pctx *c, ss_drive *d, const line_toks *lt, int *s
   }
   double vals[N(vehicle_keys)] = {0};
   unsigned seen = 0;
+  /* the file says motion = constant|moving; moving = 0|1 is the parameter's
+   * name (set vehicle.moving), not a key of the line */
+  if (kv_get(p, np, "moving"))
+    return perr(c, kv_get(p, np, "moving")->key->col, "write motion = moving or motion = "
+                "constant (vehicle.moving is the parameter's name in set)");
   if ((rc = apply_numbers(c, p, np, vehicle_keys, N(vehicle_keys), motion_words, vals, &seen)))
     return rc;
   if (!(seen & (1u << VK_V))) return perr(c, 1, "the vehicle needs v = .. m/s");
   if (v.moving && !(seen & (1u << VK_MASS)))
     return perr(c, 1, "a moving vehicle needs mass = .. kg");
-  if (!v.moving && (seen & ~(1u << VK_V)))
-    return perr(c, 1, "mass, resistance and grade are for motion = moving");
+  if (!mo && (seen & ~(1u << VK_V)))
+    return perr(c, 1, "mass, resistance and grade are for motion = moving (or kept with "
+                "motion = constant)");
   v.v = vals[VK_V];
   v.mass = vals[VK_MASS];
   v.A = vals[VK_A];
@@ -697,7 +704,7 @@ static double *ref_slot(ss_drive *d, const ss_drive_ref *r) {
   case SS_DE_MOTOR: return r->key == 0 ? &d->motor[r->index].M0 : &d->motor[r->index].Km;
   case SS_DE_VEHICLE: {
     ss_drive_vehicle *v = &d->vehicle;
-    double *s[] = {&v->v, &v->mass, &v->A, &v->B, &v->C, &v->grade};
+    double *s[] = {&v->v, &v->mass, &v->A, &v->B, &v->C, &v->grade, &v->moving};
     return s[r->key];
   }
   default: return NULL;
@@ -798,6 +805,9 @@ int ss_drive_set(ss_drive *d, const char *name, double x, ss_error *err) {
   for (int i = 0; i < n; i++) {
     int rc = check_key_value(ss_drive_ref_key(d, &refs[i]), name, x, err);
     if (rc) return rc;
+    if (refs[i].kind == SS_DE_VEHICLE && refs[i].key == VK_MOVING && x != 0 && x != 1)
+      return ss_error_set(err, SS_EINVAL, "%s = %g: accepted 0 (constant speed) or 1 (the "
+                          "vehicle moves)", name, x);
   }
   ss_drive *t = malloc(sizeof *t);
   if (!t) return ss_error_set(err, SS_ENOMEM, "out of memory");
@@ -974,7 +984,7 @@ void ss_drive_write(const ss_drive *d, ss_sbuf *o) {
   const ss_drive_vehicle *v = &d->vehicle;
   ss_sb_printf(o, "vehicle  motion = %s", v->moving ? "moving" : "constant");
   put_num(o, "v", v->v, "m/s");
-  if (v->moving) {
+  if (v->moving || v->mass > 0) {
     put_num(o, "mass", v->mass, "kg");
     put_num(o, "A", v->A, "N");
     put_num(o, "B", v->B, "Ns/m");

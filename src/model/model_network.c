@@ -151,6 +151,11 @@ int ss_drive_check(const ss_drive *d, ss_error *err) {
                       "stand on the rail (contact NAME on WHEEL ...)", d->name);
     goto done;
   }
+  if (d->vehicle.moving && !(d->vehicle.mass > 0)) {
+    rc = ss_error_set(err, SS_EINVAL, "drive %s: a moving vehicle needs its mass (set "
+                      "vehicle.mass, in kg)", d->name);
+    goto done;
+  }
   int has_contact[NI] = {0}, has_motor[NI] = {0}, has_frame[NI] = {0};
   for (int i = 0; i < d->n_contacts; i++) has_contact[net->comp[net->dof[d->contact[i].node]]] = 1;
   for (int i = 0; i < d->n_motors; i++) has_motor[net->comp[net->dof[d->motor[i].node]]] = 1;

@@ -12,6 +12,12 @@
 /* The rolling rates of a part agree around its links to this fraction of
  * the largest rate (they are products of ratios: exact to rounding). */
 #define ROLL_TOL 1e-12
+/* m/s^2, the standard gravity (the gradient's force m g grade / 1000) */
+#define GRAVITY 9.80665
+#define SS_GRAVITY GRAVITY
+/* The relative step of the central difference of a law in the speed
+ * (Polach's creepage s / v: its derivative in v, for the Jacobian). */
+#define DV_REL 1e-6
 
 static int contact_params(const ss_drive *d, int c, int friction, double eps, ss_params *p,
                           ss_error *err) {
@@ -80,15 +86,51 @@ static int rolling(const ss_drive *d, const ss_drive_net *net, ss_system *s, ss_
   return SS_OK;
 }
 
+/* The slip controllers: one per converter with control slip (every
+ * converter, and every motor of its own, when the table says control =
+ * slip), over the converter's motors; their states after the others. */
+static int controllers(const ss_drive *d, const ss_params *ctl, ss_system *s, ss_error *err) {
+  int all = ctl && (int)ctl->control == SS_CONTROL_SLIP;
+  for (int m = 0; m < s->nm; m++) s->ctl_of[m] = -1;
+  for (int cv = -1; cv < d->n_converters; cv++) {
+    for (int m0 = 0; m0 < s->nm; m0++) {
+      /* a converter's controller (cv >= 0, once), or motor m0's own (cv -1) */
+      if (s->motor[m0].converter != cv) continue;
+      if (cv >= 0 ? !(all || d->converter[cv].control) : !all) break;
+      struct ss_sys_ctl *k = &s->ctl[s->nctl];
+      k->conv = cv;
+      k->nm = 0;
+      for (int m = m0; m < s->nm; m++)
+        if (s->motor[m].converter == cv && (cv >= 0 || m == m0)) {
+          if (s->rhat[s->motor[m].dof] == 0)
+            return ss_error_set(err, SS_EINVAL, "motor %s: the slip controller of %s measures "
+                                "the rotor's slip, but %s's part does not roll (a spring to "
+                                "the frame holds it)", d->motor[m].name,
+                                cv >= 0 ? d->converter[cv].name : "the motor",
+                                d->motor[m].name);
+          k->motor[k->nm++] = m;
+          s->ctl_of[m] = s->nctl;
+        }
+      s->nctl++;
+      if (cv >= 0) break;
+    }
+  }
+  ss_params def;
+  if (!ctl) ss_params_default(&def), ctl = &def;
+  s->kp = ctl->ctl_kp;
+  s->ki = ctl->ctl_ki;
+  s->Ta = ctl->ctl_T;
+  s->sref = ctl->ctl_sref;
+  return SS_OK;
+}
+
 int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *s, ss_error *err) {
+  return ss_system_build_ctl(d, friction, eps, NULL, s, err);
+}
+
+int ss_system_build_ctl(const ss_drive *d, int friction, double eps, const ss_params *ctl,
+                        ss_system *s, ss_error *err) {
   memset(s, 0, sizeof *s);
-  if (d->vehicle.moving)
-    return ss_error_set(err, SS_EINVAL, "drive %s: the vehicle's motion is not supported yet "
-                        "(vehicle motion = constant)", d->name);
-  for (int i = 0; i < d->n_converters; i++)
-    if (d->converter[i].control)
-      return ss_error_set(err, SS_EINVAL, "converter %s: its slip controller is not supported "
-                          "on a described drive yet", d->converter[i].name);
   ss_drive_net net;
   int rc = ss_drive_network(d, &net, err);
   if (rc) return rc;
@@ -118,11 +160,21 @@ int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *s, s
     s->contact_of[sc->dof] = c;
     if ((rc = contact_params(d, c, friction, eps, &sc->p, err))) return rc;
     sc->modes = ss_friction_modes(&sc->p);
+    sc->vdep = ct->law == SS_DLAW_POLACH;
     sc->s0 = ct->r * sc->g * s->rho[sc->dof] - d->vehicle.v;
     /* a contact that rolls with its part has no slip at rolling, not the
      * rounding of r g v / (r g) - v */
     if (fabs(sc->s0) <= ROLL_TOL * d->vehicle.v) sc->s0 = 0;
+    if (d->vehicle.moving && sc->s0 != 0)
+      return ss_error_set(err, SS_EINVAL, "contact %s does not roll with the vehicle (%s): with "
+                          "the vehicle's motion every contact must roll with its part (set "
+                          "vehicle.moving 0 for the constant speed)", ct->name,
+                          s->framed[s->part[sc->dof]] ? "its part is held by a spring to the "
+                          "frame" : "its radius and ratios disagree with its part's first "
+                          "contact");
   }
+  s->v0 = d->vehicle.v;
+  for (int j = 0; j < s->n; j++) s->rhat[j] = s->rho[j] / s->v0;
   s->nm = d->n_motors;
   for (int m = 0; m < s->nm; m++) {
     const ss_drive_motor *dm = &d->motor[m];
@@ -144,6 +196,23 @@ int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *s, s
   s->i_ds = s->i_wm + 2;
   s->i_wd = damped ? s->i_wm + 3 : -1;
   s->ny = s->i_wm + 3 + damped;
+  s->i_wr = s->i_v = -1;
+  if (d->vehicle.moving) {
+    const ss_drive_vehicle *v = &d->vehicle;
+    s->moving = 1;
+    s->mass = v->mass;
+    s->resA = v->A;
+    s->resB = v->B;
+    s->resC = v->C;
+    s->fgrade = v->mass * SS_GRAVITY * v->grade / 1000;
+    s->i_wr = s->ny++;
+    s->i_v = s->ny++;
+  }
+  if ((rc = controllers(d, ctl, s, err))) return rc;
+  for (int k = 0; k < s->nctl; k++) {
+    s->ctl[k].i_ma = s->ny++;
+    s->ctl[k].i_xi = s->ny++;
+  }
   s->dim = s->ny;
   int q = 0;
   for (int j = 0; j < s->n; j++) {
@@ -186,11 +255,58 @@ int ss_system_from_params(const ss_params *p, ss_system *s, ss_error *err) {
   return SS_OK;
 }
 
+int ss_system_need_constant(const ss_system *s, const char *what, ss_error *err) {
+  if (s->paper || (!s->moving && !s->nctl)) return SS_OK;
+  if (s->moving)
+    return ss_error_set(err, SS_EINVAL, "%s need a constant vehicle speed, and this drive's "
+                        "vehicle moves (vehicle motion = moving: its speed is a state); set "
+                        "vehicle.moving 0 for the same drive at the constant speed v = %g m/s",
+                        what, s->v0);
+  return ss_error_set(err, SS_EINVAL, "%s: not with the slip controller on (its states, the "
+                      "actuator's torque and the slip integral, are in no steady state, cycle "
+                      "or variational equation of these analyses); set control none and no "
+                      "converter with control = slip, or study the controlled drive with run",
+                      what);
+}
+
+int ss_system_state_kind(const ss_system *s, int i) {
+  if (s->paper) {
+    if (i < SS_Z1) return SS_SK_ANGLE;
+    if (i < SS_WM) return SS_SK_RATE;
+    return i == SS_MA ? SS_SK_TORQUE : i == SS_XI ? SS_SK_INTEGRAL : SS_SK_ENERGY;
+  }
+  if (i < s->n) return SS_SK_ANGLE;
+  if (i < 2 * s->n) return SS_SK_RATE;
+  if (i == s->i_v) return SS_SK_SPEED;
+  for (int k = 0; k < s->nctl; k++) {
+    if (i == s->ctl[k].i_ma) return SS_SK_TORQUE;
+    if (i == s->ctl[k].i_xi) return SS_SK_INTEGRAL;
+  }
+  return SS_SK_ENERGY;
+}
+
+double ss_system_speed(const ss_system *s, const double *y) {
+  return s->moving ? y[s->i_v] : s->paper ? s->contact[0].p.v : s->v0;
+}
+
 /* ---- Evaluation ----------------------------------------------------------------- */
 
 static int is_stuck(const ss_system *s, int c, int m) {
   return m == SS_STUCK && s->contact[c].modes;
 }
+
+/* The contacts' modes as their slips say (stuck at zero slip where the law
+ * has modes): for the functions that are not given the modes. */
+static void guess_modes(const ss_system *s, const double *y, int *md) {
+  for (int k = 0; k < s->nc; k++) {
+    double sl = ss_system_slip(s, k, y);
+    md[k] = sl > 0 ? SS_FORWARD : sl < 0 ? SS_BACKWARD : s->contact[k].modes ? SS_STUCK
+                                                                              : SS_FORWARD;
+  }
+}
+
+static double slide_torque(const ss_system *s, int c, int mode, const double *y, double *dz,
+                           double *dv);
 
 double ss_system_slip(const ss_system *s, int c, const double *y) {
   const ss_sys_contact *sc = &s->contact[c];
@@ -219,6 +335,11 @@ int ss_system_exact(const ss_system *s) {
 /* The motor's torque and its gradient in the rates (ny entries, may be NULL). */
 static double motor(const ss_system *s, int m, const double *y, double *grad) {
   const ss_sys_motor *mo = &s->motor[m];
+  if (s->nctl && s->ctl_of[m] >= 0) { /* the actuator's torque of its controller */
+    int i = s->ctl[s->ctl_of[m]].i_ma;
+    if (grad) grad[i] += 1;
+    return y[i];
+  }
   if (mo->converter < 0) {
     if (grad) grad[s->n + mo->dof] += mo->Km * mo->g;
     return mo->M0 + mo->Km * mo->g * y[s->n + mo->dof];
@@ -267,6 +388,13 @@ double ss_system_needed(const ss_system *s, int c, const double *y, double *grad
     return ss_needed_torque(&s->contact[0].p, c, y);
   }
   const ss_sys_contact *sc = &s->contact[c];
+  if (s->moving) { /* with the others' modes as their slips say */
+    int md[SS_DRIVE_CONTACTS_MAX];
+    guess_modes(s, y, md);
+    if (grad)
+      for (int i = 0; i < 2 * s->n; i++) grad[i] = NAN; /* not at a moving speed: system.h */
+    return ss_system_needed_in(s, c, md, y, NULL);
+  }
   double g[SS_SYS_NY_MAX];
   if (grad) memset(g, 0, sizeof(double) * (size_t)s->ny);
   double F = free_force(s, sc->dof, y, grad ? g : NULL);
@@ -278,6 +406,16 @@ double ss_system_needed(const ss_system *s, int c, const double *y, double *grad
 double ss_system_friction(const ss_system *s, int c, int m, const double *y, double *grad) {
   const ss_sys_contact *sc = &s->contact[c];
   if (s->paper && !grad) return ss_friction_torque(&sc->p, c, m, y);
+  if (s->moving) { /* the others' modes as their slips say (ss_system_torques has them) */
+    int md[SS_DRIVE_CONTACTS_MAX];
+    guess_modes(s, y, md);
+    md[c] = m;
+    if (grad) memset(grad, 0, sizeof(double) * (size_t)s->ny);
+    if (is_stuck(s, c, m)) return ss_system_needed_in(s, c, md, y, NULL);
+    double dz, dv, Mt = slide_torque(s, c, m, y, grad ? &dz : NULL, grad ? &dv : NULL);
+    if (grad) grad[s->n + sc->dof] = dz, grad[s->i_v] = dv;
+    return Mt;
+  }
   if (grad) memset(grad, 0, sizeof(double) * (size_t)s->ny);
   if (is_stuck(s, c, m)) { /* the balance F_j - g Mt = 0 */
     double F = free_force(s, sc->dof, y, grad);
@@ -307,6 +445,9 @@ static void motor_torques(const ss_system *s, const double *y, double *T) {
     int cv = s->motor[m].converter;
     if (cv >= 0) T[m] = conv[cv] / s->n_in_converter[cv];
   }
+  if (s->nctl)
+    for (int m = 0; m < s->nm; m++)
+      if (s->ctl_of[m] >= 0) T[m] = y[s->ctl[s->ctl_of[m]].i_ma];
 }
 
 /* The generalised forces without friction: -K th - C z + the motors'. */
@@ -323,9 +464,304 @@ static void free_forces(const ss_system *s, const double *y, const double *Tm, d
   for (int m = 0; m < s->nm; m++) F[s->motor[m].dof] += s->motor[m].g * Tm[m];
 }
 
+
+/* ---- The vehicle's motion and the controllers (system.h) ----------------------- */
+
+static void motor_grad(const ss_system *s, int m, double scale, double *g);
+static void free_grad(const ss_system *s, int j, double scale, double *g);
+
+
+static int extended(const ss_system *s) { return s->moving || s->nctl; }
+
+/* The running resistance with the gradient's force (N), dR its slope. */
+static double resistance(const ss_system *s, double v, double *dR) {
+  if (dR) *dR = s->resB + 2 * s->resC * v;
+  return s->resA + s->resB * v + s->resC * v * v + s->fgrade;
+}
+
+/* The absolute rate of coordinate j (rad/s). */
+static double abs_rate(const ss_system *s, int j, const double *y) {
+  return s->moving ? s->rhat[j] * y[s->i_v] + y[s->n + j] : s->rho[j] + y[s->n + j];
+}
+
+/* Contact c sliding in mode: its torque, its derivative in its coordinate's
+ * rate (dz) and in the speed (dv, 0 unless its law reads the speed: then a
+ * central difference of the law in v, DV_REL). */
+static double slide_torque(const ss_system *s, int c, int mode, const double *y, double *dz,
+                           double *dv) {
+  const ss_sys_contact *sc = &s->contact[c];
+  double zeff = ss_system_slip(s, c, y) / sc->p.r, dM = 0, Mt;
+  if (dv) *dv = 0;
+  if (!(s->moving && sc->vdep)) {
+    Mt = ss_friction_sliding(&sc->p, mode, zeff, dz ? &dM : NULL);
+  } else {
+    ss_params q = sc->p;
+    double v = y[s->i_v];
+    q.v = v;
+    Mt = ss_friction_sliding(&q, mode, zeff, dz ? &dM : NULL);
+    if (dv) {
+      double h = DV_REL * v;
+      q.v = v + h;
+      double Mp = ss_friction_sliding(&q, mode, zeff, NULL);
+      q.v = v - h;
+      *dv = (Mp - ss_friction_sliding(&q, mode, zeff, NULL)) / (2 * h);
+    }
+  }
+  if (dz) *dz = dM * sc->g;
+  return Mt;
+}
+
+/* One evaluation: the motors' torques, the free forces, every contact's
+ * torque and the vehicle's acceleration.  With the vehicle moving, a stuck
+ * contact's wheel accelerates with the vehicle, z' = 0 with q'' = rhat a:
+ * its torque Mt = (F - M rhat a) / g, and a = (sum Mt / r - R(v)) / m; the
+ * two solved together, a = (sum_stuck F / (g r) + sum_sliding Mt / r - R) /
+ * (m + sum_stuck M rhat / (g r)) (the stuck wheels' inertia moves with the
+ * vehicle).  derivs: the sliding torques' derivatives too. */
+typedef struct ext {
+  double Tm[SS_DRIVE_MOTORS_MAX], F[SS_SYS_MAX], Mt[SS_DRIVE_CONTACTS_MAX];
+  double dMz[SS_DRIVE_CONTACTS_MAX], dMv[SS_DRIVE_CONTACTS_MAX];
+  int stuck[SS_DRIVE_CONTACTS_MAX];
+  double a, den, v;
+} ext;
+
+static void ext_eval(const ss_system *s, const int *mode, const double *y, ext *e, int derivs) {
+  motor_torques(s, y, e->Tm);
+  free_forces(s, y, e->Tm, e->F);
+  double num = 0, den = s->mass;
+  for (int c = 0; c < s->nc; c++) {
+    const ss_sys_contact *sc = &s->contact[c];
+    int j = sc->dof;
+    e->dMz[c] = e->dMv[c] = 0;
+    e->stuck[c] = is_stuck(s, c, mode[c]);
+    if (e->stuck[c]) {
+      if (s->moving) {
+        num += e->F[j] / (sc->g * sc->p.r);
+        den += s->M[j] * s->rhat[j] / (sc->g * sc->p.r);
+      }
+    } else {
+      e->Mt[c] = slide_torque(s, c, mode[c], y, derivs ? &e->dMz[c] : NULL,
+                              derivs ? &e->dMv[c] : NULL);
+      if (s->moving) num += e->Mt[c] / sc->p.r;
+    }
+  }
+  e->a = 0;
+  e->den = den;
+  e->v = s->moving ? y[s->i_v] : s->v0;
+  if (s->moving) e->a = (num - resistance(s, e->v, NULL)) / den;
+  for (int c = 0; c < s->nc; c++) {
+    if (!e->stuck[c]) continue;
+    const ss_sys_contact *sc = &s->contact[c];
+    int j = sc->dof;
+    e->Mt[c] = s->moving ? (e->F[j] - s->M[j] * s->rhat[j] * e->a) / sc->g : e->F[j] / sc->g;
+  }
+}
+
+/* Controller k's measured slip (the largest of its motors' z / rhat) less
+ * the set point, *jarg the coordinate it is measured on. */
+static double ctl_error(const ss_system *s, const struct ss_sys_ctl *k, const double *y,
+                        int *jarg) {
+  double best = -INFINITY;
+  for (int i = 0; i < k->nm; i++) {
+    int j = s->motor[k->motor[i]].dof;
+    double sm = y[s->n + j] / s->rhat[j];
+    if (sm > best) best = sm, *jarg = j;
+  }
+  return best - s->sref;
+}
+
+/* Its demand: the mean of its motors' lines M0 + Km g z. */
+static double ctl_demand(const ss_system *s, const struct ss_sys_ctl *k, const double *y) {
+  double T = 0;
+  for (int i = 0; i < k->nm; i++) {
+    const ss_sys_motor *mo = &s->motor[k->motor[i]];
+    T += mo->M0 + mo->Km * mo->g * y[s->n + mo->dof];
+  }
+  return T / k->nm;
+}
+
+static void ext_rhs(const ss_system *s, const int *mode, const double *y, double *ydot) {
+  int n = s->n;
+  const double *z = y + n;
+  ext e;
+  ext_eval(s, mode, y, &e, 0);
+  for (int j = 0; j < n; j++) {
+    ydot[j] = z[j];
+    int c = s->contact_of[j];
+    if (c >= 0 && e.stuck[c]) {
+      ydot[n + j] = 0;
+      continue;
+    }
+    double f = e.F[j];
+    if (c >= 0) f -= s->contact[c].g * e.Mt[c];
+    ydot[n + j] = f * s->Minv[j] - (s->moving ? s->rhat[j] * e.a : 0);
+  }
+  double wm = 0, wf = 0, ds = 0, wd = 0;
+  for (int m = 0; m < s->nm; m++) {
+    const ss_sys_motor *mo = &s->motor[m];
+    wm += e.Tm[m] * mo->g * abs_rate(s, mo->dof, y);
+  }
+  for (int c = 0; c < s->nc; c++) {
+    const ss_sys_contact *sc = &s->contact[c];
+    wf += e.Mt[c] * sc->g * abs_rate(s, sc->dof, y);
+    ds += e.Mt[c] * ss_system_slip(s, c, y) / sc->p.r;
+  }
+  ydot[s->i_wm] = wm;
+  ydot[s->i_wf] = wf;
+  ydot[s->i_ds] = ds;
+  if (s->i_wd >= 0) {
+    for (int j = 0; j < n; j++)
+      for (int q = s->nzr[j]; q < s->nzr[j + 1]; q++) wd += z[j] * s->nzd[q] * z[s->nzc[q]];
+    ydot[s->i_wd] = wd;
+  }
+  if (s->moving) {
+    ydot[s->i_wr] = resistance(s, e.v, NULL) * e.v;
+    ydot[s->i_v] = e.a;
+  }
+  for (int k = 0; k < s->nctl; k++) {
+    const struct ss_sys_ctl *K = &s->ctl[k];
+    int j = s->motor[K->motor[0]].dof;
+    double er = ctl_error(s, K, y, &j), R = s->kp * er + s->ki * y[K->i_xi];
+    ydot[K->i_ma] = (ctl_demand(s, K, y) - (R > 0 ? R : 0) - y[K->i_ma]) / s->Ta;
+    ydot[K->i_xi] = R > 0 || er > 0 ? er : 0;
+  }
+}
+
+static void ext_jac(const ss_system *s, const int *mode, const double *y, double *J) {
+  int n = s->n, ny = s->ny;
+  const double *z = y + n;
+  memset(J, 0, sizeof(double) * (size_t)(ny * ny));
+  ext e;
+  ext_eval(s, mode, y, &e, 1);
+  double ga[SS_SYS_NY_MAX] = {0}, dR = 0, R = 0; /* the acceleration's gradient */
+  if (s->moving) {
+    for (int c = 0; c < s->nc; c++) {
+      const ss_sys_contact *sc = &s->contact[c];
+      double w = 1 / (sc->p.r * e.den);
+      if (e.stuck[c]) free_grad(s, sc->dof, w / sc->g, ga);
+      else ga[n + sc->dof] += e.dMz[c] * w, ga[s->i_v] += e.dMv[c] * w;
+    }
+    R = resistance(s, e.v, &dR);
+    ga[s->i_v] -= dR / e.den;
+  }
+  for (int j = 0; j < n; j++) {
+    J[j * ny + n + j] = 1;
+    int c = s->contact_of[j];
+    if (c >= 0 && e.stuck[c]) continue;
+    double *row = &J[(n + j) * ny];
+    free_grad(s, j, s->Minv[j], row);
+    if (c >= 0) {
+      double gc = s->contact[c].g;
+      row[n + j] -= gc * e.dMz[c] * s->Minv[j];
+      if (s->moving) row[s->i_v] -= gc * e.dMv[c] * s->Minv[j];
+    }
+    if (s->moving)
+      for (int i = 0; i < ny; i++) row[i] -= s->rhat[j] * ga[i];
+  }
+  double *rwm = &J[s->i_wm * ny], *rwf = &J[s->i_wf * ny], *rds = &J[s->i_ds * ny];
+  for (int m = 0; m < s->nm; m++) {
+    const ss_sys_motor *mo = &s->motor[m];
+    motor_grad(s, m, mo->g * abs_rate(s, mo->dof, y), rwm);
+    rwm[n + mo->dof] += e.Tm[m] * mo->g;
+    if (s->moving) rwm[s->i_v] += e.Tm[m] * mo->g * s->rhat[mo->dof];
+  }
+  double g[SS_SYS_NY_MAX];
+  for (int c = 0; c < s->nc; c++) {
+    const ss_sys_contact *sc = &s->contact[c];
+    int j = sc->dof;
+    memset(g, 0, sizeof(double) * (size_t)ny);
+    if (e.stuck[c]) {
+      free_grad(s, j, 1 / sc->g, g);
+      if (s->moving)
+        for (int i = 0; i < ny; i++) g[i] -= s->M[j] * s->rhat[j] / sc->g * ga[i];
+    } else {
+      g[n + j] = e.dMz[c];
+      if (s->moving) g[s->i_v] = e.dMv[c];
+    }
+    double w = sc->g * abs_rate(s, j, y), sr = ss_system_slip(s, c, y) / sc->p.r;
+    for (int i = 0; i < ny; i++) rwf[i] += g[i] * w, rds[i] += g[i] * sr;
+    rwf[n + j] += e.Mt[c] * sc->g;
+    if (s->moving) rwf[s->i_v] += e.Mt[c] * sc->g * s->rhat[j];
+    rds[n + j] += e.Mt[c] * sc->g;
+  }
+  if (s->i_wd >= 0)
+    for (int j = 0; j < n; j++)
+      for (int q = s->nzr[j]; q < s->nzr[j + 1]; q++) {
+        int k = s->nzc[q];
+        J[s->i_wd * ny + n + j] += s->nzd[q] * z[k];
+        J[s->i_wd * ny + n + k] += z[j] * s->nzd[q];
+      }
+  if (s->moving) {
+    J[s->i_wr * ny + s->i_v] = dR * e.v + R;
+    memcpy(&J[s->i_v * ny], ga, sizeof(double) * (size_t)ny);
+  }
+  for (int k = 0; k < s->nctl; k++) {
+    const struct ss_sys_ctl *K = &s->ctl[k];
+    int jm = s->motor[K->motor[0]].dof;
+    double er = ctl_error(s, K, y, &jm), Rc = s->kp * er + s->ki * y[K->i_xi];
+    int cut = Rc > 0, active = cut || er > 0;
+    double *rma = &J[K->i_ma * ny], *rxi = &J[K->i_xi * ny];
+    for (int i = 0; i < K->nm; i++) {
+      const ss_sys_motor *mo = &s->motor[K->motor[i]];
+      rma[n + mo->dof] += mo->Km * mo->g / (K->nm * s->Ta);
+    }
+    if (cut) {
+      rma[n + jm] -= s->kp / s->rhat[jm] / s->Ta;
+      rma[K->i_xi] -= s->ki / s->Ta;
+    }
+    rma[K->i_ma] -= 1 / s->Ta;
+    if (active) rxi[n + jm] = 1 / s->rhat[jm];
+  }
+}
+
+void ss_system_start_extras(const ss_system *s, double *y) {
+  if (s->paper) return;
+  if (s->moving) y[s->i_v] = s->v0, y[s->i_wr] = 0;
+  for (int k = 0; k < s->nctl; k++) {
+    y[s->ctl[k].i_ma] = ctl_demand(s, &s->ctl[k], y);
+    y[s->ctl[k].i_xi] = 0;
+  }
+}
+
+double ss_system_needed_in(const ss_system *s, int c, const int *mode, const double *y,
+                           double *grad) {
+  if (!s->moving) return ss_system_needed(s, c, y, grad);
+  if (grad)
+    for (int i = 0; i < 2 * s->n; i++) grad[i] = NAN; /* not at a moving speed: system.h */
+  int md[SS_DRIVE_CONTACTS_MAX];
+  memcpy(md, mode, sizeof(int) * (size_t)s->nc);
+  md[c] = SS_STUCK;
+  ext e;
+  ext_eval(s, md, y, &e, 0);
+  return e.Mt[c];
+}
+
+double ss_system_torques(const ss_system *s, const int *mode, const double *y, double *Mt,
+                         double *accel) {
+  double F = 0, t[SS_DRIVE_CONTACTS_MAX], a = 0;
+  if (s->paper) {
+    for (int c = 0; c < s->nc; c++) t[c] = ss_friction_torque(&s->contact[0].p, c, mode[c], y);
+  } else {
+    ext e;
+    ext_eval(s, mode, y, &e, 0);
+    memcpy(t, e.Mt, sizeof(double) * (size_t)s->nc);
+    a = e.a;
+  }
+  for (int c = 0; c < s->nc; c++) {
+    F += t[c] / s->contact[c].p.r;
+    if (Mt) Mt[c] = t[c];
+  }
+  if (accel) *accel = a;
+  return F;
+}
+
 void ss_system_rhs(const ss_system *s, const int *mode, const double *y, double *ydot) {
   if (s->paper) {
     ss_rhs(&s->contact[0].p, mode, y, ydot);
+    return;
+  }
+  if (extended(s)) {
+    ext_rhs(s, mode, y, ydot);
     return;
   }
   int n = s->n;
@@ -372,6 +808,10 @@ void ss_system_rhs(const ss_system *s, const int *mode, const double *y, double 
 /* The gradient of motor m's torque (the rates' entries of g, 2 n long, added). */
 static void motor_grad(const ss_system *s, int m, double scale, double *g) {
   const ss_sys_motor *mo = &s->motor[m];
+  if (s->nctl && s->ctl_of[m] >= 0) {
+    g[s->ctl[s->ctl_of[m]].i_ma] += scale;
+    return;
+  }
   if (mo->converter < 0) {
     g[s->n + mo->dof] += scale * mo->Km * mo->g;
     return;
@@ -396,6 +836,10 @@ static void free_grad(const ss_system *s, int j, double scale, double *g) {
 void ss_system_jac(const ss_system *s, const int *mode, const double *y, double *J) {
   if (s->paper) {
     ss_jac(&s->contact[0].p, mode, y, J);
+    return;
+  }
+  if (extended(s)) {
+    ext_jac(s, mode, y, J);
     return;
   }
   int n = s->n, ny = s->ny, nx = 2 * n;
@@ -452,9 +896,10 @@ double ss_system_kinetic(const ss_system *s, const double *y) {
   if (s->paper) return ss_kinetic_energy(&s->contact[0].p, y);
   double e = 0;
   for (int j = 0; j < s->n; j++) {
-    double w = s->rho[j] + y[s->n + j];
+    double w = abs_rate(s, j, y);
     e += 0.5 * s->M[j] * w * w;
   }
+  if (s->moving) e += 0.5 * s->mass * y[s->i_v] * y[s->i_v];
   return e;
 }
 

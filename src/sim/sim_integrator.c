@@ -349,8 +349,8 @@ static SUNLinearSolver ls_new(SUNContext sun, lsdata *L) {
 static double root_value(const ctx *c, int w, int kind, const double *y) {
   double q = c->mode[w] * slip(c, y, w);
   switch (kind) {
-  case R_BREAK_FWD: return ss_system_needed(c->sys, w, y, NULL) - c->bound[w];
-  case R_BREAK_BWD: return ss_system_needed(c->sys, w, y, NULL) + c->bound[w];
+  case R_BREAK_FWD: return ss_system_needed_in(c->sys, w, c->mode, y, NULL) - c->bound[w];
+  case R_BREAK_BWD: return ss_system_needed_in(c->sys, w, c->mode, y, NULL) + c->bound[w];
   case R_ARM:
   case R_FLAT: return q - c->flat[w];
   case R_RESTICK: return q + RESTICK_FRACTION * c->flat[w];
@@ -449,7 +449,8 @@ static void error_scale(const ctx *c, const double *y, double *scale) {
 /* Which states take 1e3 atol: the energies (J) and the actuator's torque (Nm). */
 static int big_atol(const ctx *c, int i) {
   if (c->sys->paper) return i >= SS_WM && i < SS_XI;
-  return i >= c->nx;
+  int k = ss_system_state_kind(c->sys, i);
+  return k == SS_SK_ENERGY || k == SS_SK_TORQUE;
 }
 
 static int ewt_cb(N_Vector yv, N_Vector wv, void *ud) {
@@ -501,8 +502,7 @@ static radau_shape drive_shape(const ctx *c, int *idx) {
   int nu = 0, nq = 0;
   for (int j = 0; j < n; j++) u[nu++] = n + j, pp[j] = j;
   for (int i = 2 * n; i < c->ny; i++) {
-    int energy = i == S->i_wm || i == S->i_wf || i == S->i_ds || i == S->i_wd;
-    if (energy) q[nq++] = i;
+    if (ss_system_state_kind(S, i) == SS_SK_ENERGY) q[nq++] = i;
     else u[nu++] = i;
   }
   return (radau_shape){.ny = c->ny, .dim = c->dim, .nu = nu, .u = u, .np = n, .p = pp,
@@ -716,7 +716,7 @@ void ss_sys_state_from_y(const ss_system *S, double t, const double *y, ss_sys_s
     if (!S->contact[w].modes) {
       st->mode[w] = s >= 0 ? SS_FORWARD : SS_BACKWARD;
     } else if (fabs(s) <= ZERO_SLIP_ULPS * DBL_EPSILON * p->v) { /* roundoff of w - v/r */
-      double Mn = ss_system_needed(S, w, st->y, NULL);
+      double Mn = ss_system_needed_in(S, w, st->mode, st->y, NULL);
       st->mode[w] = holds(Mn, ss_system_bound(S, w)) ? SS_STUCK : slide_mode(Mn);
       st->y[S->paper ? SS_Z1 + w : S->n + S->contact[w].dof] = ss_system_zero_slip_rate(S, w);
     } else {
@@ -764,6 +764,7 @@ void ss_sim_state_initial(const ss_params *p, ss_sim_state *st) {
 void ss_sys_initial_state(const ss_system *S, ss_sys_state *st) {
   double y[SS_SYS_NY_MAX] = {0};
   if (S->paper) ss_initial_state(&S->contact[0].p, y);
+  else ss_system_start_extras(S, y);
   ss_sys_state_from_y(S, 0.0, y, st);
 }
 
@@ -808,6 +809,12 @@ static int integrator_new(const ss_params *p, ss_system *sys, const ss_sys_state
   if (variational && sys->paper &&
       (rc = ss_params_need_plain(p, "the variational equations (cycles, multipliers, branches)",
                                  err))) {
+    free(sys);
+    return rc;
+  }
+  if (variational &&
+      (rc = ss_system_need_constant(sys, "the variational equations (cycles, multipliers, "
+                                    "branches)", err))) {
     free(sys);
     return rc;
   }
@@ -856,7 +863,7 @@ static int integrator_new(const ss_params *p, ss_system *sys, const ss_sys_state
    * there stalled limitcycle at M0 16000 from eq 19) */
   for (int w = 0; w < nc; w++) {
     if (transient && it->gs.mode[w] == SS_STUCK) {
-      double Mn = ss_system_needed(sys, w, it->gs.y, NULL);
+      double Mn = ss_system_needed_in(sys, w, it->gs.mode, it->gs.y, NULL);
       if (!holds(Mn, it->c.bound[w])) {
         it->gs.mode[w] = slide_mode(Mn);
         it->gs.armed[w] = 0;
@@ -1470,7 +1477,7 @@ static int handle_root(ss_integrator *it, int w, int kind, double t, double *y, 
     c->armed[w] = 1;
     ev = SS_EV_ARM;
   } else {
-    double Mn = ss_system_needed(c->sys, w, y, NULL);
+    double Mn = ss_system_needed_in(c->sys, w, c->mode, y, NULL);
     if (holds(Mn, c->bound[w])) {
       c->mode[w] = SS_STUCK;
       ev = SS_EV_STICK;

@@ -13,3 +13,8 @@ test('drive', executable('test_drive', 'test_drive.c', dependencies : model_dep,
 test('system', executable('test_system', 'test_system.c', dependencies : model_dep,
                           include_directories : test_inc),
      args : [meson.project_source_root() / 'share' / 'drives'], suite : 'model', env : test_env)
+# The vehicle's motion, shared converters and the slip controller per
+# converter (issue 24): Jacobians, power balance, the paper's controller.
+test('motion', executable('test_motion', 'test_motion.c', dependencies : model_dep,
+                          include_directories : test_inc),
+     args : [meson.project_source_root() / 'share' / 'drives'], suite : 'model', env : test_env)

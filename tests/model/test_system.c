@@ -185,13 +185,15 @@ int main(int argc, char **argv) {
   char framed[2048];
   snprintf(framed, sizeof framed, "%s%s", geared, framed_extra);
   test_text("framed", framed);
-  /* what is not supported yet is refused by name */
+  /* the vehicle's motion builds (tests/model/test_motion.c checks it): the
+   * speed and the resistance's work after the energies */
   ss_drive d;
   ss_error e = {0};
   const char *moving = "inertia w J = 100 kg m^2\ncontact c on w r = 0.5 m load = 1 kN law = "
                        "paper\nvehicle motion = moving v = 1 m/s mass = 10 t\n";
   ss_system s;
   CHECK(ss_drive_parse(&d, moving, "m", &e) == SS_OK, "%s", e.msg);
-  CHECK(ss_system_build(&d, 0, 1e-4, &s, &e) == SS_EINVAL && strstr(e.msg, "motion"), "%s", e.msg);
+  CHECK(ss_system_build(&d, 0, 1e-4, &s, &e) == SS_OK && s.moving && s.ny == 7 && s.i_v == 6,
+        "%s: %d states", e.msg, s.ny);
   return check_result("system");
 }

@@ -178,6 +178,9 @@ double ss_system_needed_in(const ss_system *s, int c, const int *mode, const dou
  * force sum_c Mt_c / r_c (N). */
 double ss_system_torques(const ss_system *s, const int *mode, const double *y, double *Mt,
                          double *accel);
+/* The absolute rate (rad/s) of coordinate j at y: its rolling rate at the
+ * vehicle's speed plus its relative rate z_j. */
+double ss_system_rate(const ss_system *s, int j, const double *y);
 /* The vehicle's speed at y (v0 at constant speed). */
 double ss_system_speed(const ss_system *s, const double *y);
 /* The static bound r Q tau(0+) of contact c, and the width b of its law's

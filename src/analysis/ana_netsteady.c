@@ -427,6 +427,8 @@ static void converter_line(const ss_system *s, int conv, int P, double v, double
 
 int ss_system_steady(const ss_system *s, ss_sys_steadies *out, ss_error *err) {
   memset(out, 0, sizeof *out);
+  int rc0 = ss_system_need_constant(s, "equilibria (steady states)", err);
+  if (rc0) return rc0;
   double v = s->contact[0].p.v;
   unsigned done = 0;
   for (int P = 0; P < s->nparts; P++) {

@@ -298,6 +298,8 @@ int cmd_drive_series_names(const cmd_session *s, int torque_only,
 void cmd_complete_session(const cmd_session *s);
 /* The commands that work on a description; the others refuse by name. */
 int cmd_drive_allows(const cmd_session *s, const char *command);
+/* 1 when command needs a constant vehicle speed and the drive moves (said so). */
+int cmd_drive_refuses(cmd_session *s, const char *command);
 void cmd_drive_free(cmd_session *s);
 
 /* Initialises s with default parameters, stdout/stderr and no run. */

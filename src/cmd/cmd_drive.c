@@ -438,8 +438,7 @@ static double series_value(const struct cmd_drive *dv, const ss_run *r, const ds
   switch (x->kind) {
   case DS_T: return r->t[k];
   case DS_W: {
-    int j = dv->net.dof[x->idx];
-    return dv->net.g[x->idx] * (S->rho[j] + y[n + j]);
+    return dv->net.g[x->idx] * ss_system_rate(S, dv->net.dof[x->idx], y);
   }
   case DS_TWIST:
   case DS_TORQUE: {
@@ -522,6 +521,26 @@ static int run_drive_load(cmd_session *s, int argc, char **argv) {
             "parameter table)", dv->d.name, dv->d.title[0] ? ": " : "", dv->d.title,
             dv->sys.n, dv->sys.ny, dv->sys.nc, plural(dv->sys.nc));
   return CMD_OK;
+}
+
+/* The analyses that need a constant vehicle speed (steady states, cycles,
+ * their branches and sweeps, basins of those attractors): on a drive whose
+ * vehicle moves they refuse by name and offer the constant-speed drive
+ * (1: refused, the message given). */
+int cmd_drive_refuses(cmd_session *s, const char *command) {
+  static const char *const constant[] = {"equilibria", "limitcycle", "sweep", "branch", "basin",
+                                         "control", NULL};
+  if (!s->drv || !s->drv->d.vehicle.moving) return 0;
+  for (int i = 0; constant[i]; i++)
+    if (strcmp(constant[i], command) == 0) {
+      char v[32];
+      cmd_fail(s, 0, "%s needs a constant vehicle speed: drive %s's vehicle moves (vehicle "
+               "motion = moving); set vehicle.moving 0 for the same drive at the constant "
+               "speed v = %s m/s", command, s->drv->d.name,
+               ss_format_double(s->drv->d.vehicle.v, v, sizeof v));
+      return 1;
+    }
+  return 0;
 }
 
 /* The commands that work on a description (the others refuse by name). */
@@ -775,8 +794,20 @@ void cmd_drive_show(cmd_session *s) {
     for (int i = 0; i < d->n_aliases; i++) fprintf(s->out, " %s", d->alias[i].name);
     fputc('\n', s->out);
   }
-  fprintf(s->out, "  vehicle.v = %.10g m/s\n  series of a run (export FILE.csv SERIES...):",
-          d->vehicle.v);
+  fprintf(s->out, "  vehicle.v = %.10g m/s", d->vehicle.v);
+  if (d->vehicle.moving || d->vehicle.mass > 0) {
+    const ss_drive_vehicle *v = &d->vehicle;
+    fprintf(s->out, "%s, vehicle.moving = %g, .mass = %.10g kg,\n  .A = %.10g N, .B = %.10g "
+            "Ns/m, .C = %.10g Ns^2/m^2, .grade = %.10g permille", v->moving ? " (the start)" : "",
+            v->moving, v->mass, v->A, v->B, v->C, v->grade);
+  }
+  for (int k = 0; k < dv->sys.nctl; k++) {
+    const struct ss_sys_ctl *K = &dv->sys.ctl[k];
+    fprintf(s->out, "%s slip controller on %s", k ? "," : "\n ",
+            K->conv >= 0 ? d->converter[K->conv].name : d->motor[K->motor[0]].name);
+  }
+  if (dv->sys.nctl) fprintf(s->out, " (gains: the table's ctl_*)");
+  fprintf(s->out, "\n  series of a run (export FILE.csv SERIES...):");
   for (int i = 0, col = 80; i < dv->nser; i++) {
     int w = (int)strlen(dv->ser[i].name) + 1;
     if (col + w > 78) fprintf(s->out, "\n   "), col = 3;

@@ -141,7 +141,8 @@ static int exec_one(cmd_session *s, cmd_words *w, const char *line) {
   FILE *dest = s->out;
   if (page) s->out = page;
   FILE *out0 = s->out; /* a command writing data to stdout prints the rest to s->err */
-  int rc = !cmd_drive_allows(s, c->name)
+  int rc = cmd_drive_refuses(s, c->name) ? CMD_ERR
+           : !cmd_drive_allows(s, c->name)
                ? cmd_fail(s, 0, "%s works on the paper's drive only so far; drive load paper",
                           c->name)
                : c->run(s, w->argc, w->argv);

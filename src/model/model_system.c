@@ -285,6 +285,11 @@ int ss_system_state_kind(const ss_system *s, int i) {
   return SS_SK_ENERGY;
 }
 
+double ss_system_rate(const ss_system *s, int j, const double *y) {
+  if (s->paper) return ss_abs_rate(&s->contact[0].p, j, y);
+  return s->moving ? s->rhat[j] * y[s->i_v] + y[s->n + j] : s->rho[j] + y[s->n + j];
+}
+
 double ss_system_speed(const ss_system *s, const double *y) {
   return s->moving ? y[s->i_v] : s->paper ? s->contact[0].p.v : s->v0;
 }

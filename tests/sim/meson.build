@@ -34,3 +34,11 @@ test('param_sens', executable('test_param_sens', 'test_param_sens.c', dependenci
                               include_directories : test_inc),
      args : [meson.project_source_root() / 'share' / 'drives'], suite : 'sim', env : test_env,
      timeout : 300)
+
+# The vehicle's motion and the slip controllers per converter on drive
+# descriptions: closed forms, a fixed-step reference, the energy balance
+# (issue 24).
+test('vehicle', executable('test_vehicle', 'test_vehicle.c', dependencies : sim_dep,
+                           include_directories : test_inc),
+     args : [meson.project_source_root() / 'share' / 'drives'], suite : 'sim', env : test_env,
+     timeout : 300)

@@ -533,11 +533,28 @@ int cmd_drive_refuses(cmd_session *s, const char *command) {
   if (!s->drv || !s->drv->d.vehicle.moving) return 0;
   for (int i = 0; constant[i]; i++)
     if (strcmp(constant[i], command) == 0) {
+      /* the constant-speed drive, when there is one (parts that only the
+       * vehicle's motion couples are separate drives at constant speed) */
+      ss_drive *c = malloc(sizeof *c);
+      ss_error e = {0};
+      int ok = c != NULL;
+      if (ok) {
+        *c = s->drv->d;
+        c->vehicle.moving = 0;
+        ok = ss_drive_check(c, &e) == SS_OK;
+      }
+      free(c);
       char v[32];
-      cmd_fail(s, 0, "%s needs a constant vehicle speed: drive %s's vehicle moves (vehicle "
-               "motion = moving); set vehicle.moving 0 for the same drive at the constant "
-               "speed v = %s m/s", command, s->drv->d.name,
-               ss_format_double(s->drv->d.vehicle.v, v, sizeof v));
+      ss_format_double(s->drv->d.vehicle.v, v, sizeof v);
+      if (ok)
+        cmd_fail(s, 0, "%s needs a constant vehicle speed: drive %s's vehicle moves (vehicle "
+                 "motion = moving); set vehicle.moving 0 for the same drive at the constant "
+                 "speed v = %s m/s", command, s->drv->d.name, v);
+      else
+        cmd_fail(s, 0, "%s needs a constant vehicle speed: drive %s's vehicle moves (vehicle "
+                 "motion = moving), and at a constant speed it is no one drive (%s): describe "
+                 "one of its parts as a drive of its own to study it at constant speed",
+                 command, s->drv->d.name, e.msg);
       return 1;
     }
   return 0;

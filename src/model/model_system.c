@@ -115,6 +115,7 @@ static int controllers(const ss_drive *d, const ss_params *ctl, ss_system *s, ss
       if (cv >= 0) break;
     }
   }
+  if (!s->nctl) return SS_OK; /* no gains to read (the paper's system is built per run) */
   ss_params def;
   if (!ctl) ss_params_default(&def), ctl = &def;
   s->kp = ctl->ctl_kp;

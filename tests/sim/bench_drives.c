@@ -76,7 +76,7 @@ int main(int argc, char **argv) {
       {"bogie run-up", "bogie-runup.drive", NULL, NULL, 0, 0},
       {"bogie run-up, 15300 Nm", "bogie-runup.drive", "M0", NULL, 15300, 0},
       {"loco4, control slip", "loco4.drive", NULL, NULL, 0, 0},
-      {"loco4, 2 m/s, no control", "loco4.drive", "vehicle.moving", NULL, 0, 0},
+      {"loco4, no control", "loco4.drive", "control", NULL, 0, 0},
       {"8 wheelsets, moving", NULL, NULL, NULL, 0, 0},
   };
   printf("10 s transients on drive descriptions: median CPU time of %d runs; rtol 1e-8\n", reps);
@@ -101,10 +101,11 @@ int main(int argc, char **argv) {
     ss_error e = {0};
     int rc = ss_drive_parse(d, text, B->label, &e);
     free(text);
-    if (!rc && B->set) rc = ss_drive_set(d, B->set, B->x, &e);
-    if (!rc && B->set2) rc = ss_drive_set(d, B->set2, B->x2, &e);
-    if (!rc && B->set && strcmp(B->set, "vehicle.moving") == 0)
+    if (B->set && strcmp(B->set, "control") == 0) /* the converters' controllers off */
       for (int c = 0; c < d->n_converters; c++) d->converter[c].control = 0;
+    else if (!rc && B->set)
+      rc = ss_drive_set(d, B->set, B->x, &e);
+    if (!rc && B->set2) rc = ss_drive_set(d, B->set2, B->x2, &e);
     if (!rc) rc = ss_system_build(d, SS_FRICTION_EXACT, 1e-4, s, &e);
     if (rc) {
       printf("%-26s %s\n", B->label, e.msg);

@@ -125,9 +125,11 @@ typedef struct ss_system {
 
 /* Builds the equations of d with the friction treatment `friction`
  * (SS_FRICTION_EXACT or _REGULARISED) and, for the regularised law, eps.
- * SS_EINVAL naming what is not supported yet (a moving vehicle, a
- * controller, two contacts on one coordinate) or inconsistent (the ratios
- * around a loop of links that disagree on the rolling rates). */
+ * SS_EINVAL naming what is not supported yet (two contacts on one
+ * coordinate, a table law on a contact, a contact that does not roll with
+ * its part under a moving vehicle, a controller whose motor does not roll)
+ * or inconsistent (the ratios around a loop of links that disagree on the
+ * rolling rates). */
 int ss_system_build(const ss_drive *d, int friction, double eps, ss_system *sys, ss_error *err);
 /* As ss_system_build, the controllers' gains from ctl (ctl_kp, ctl_ki,
  * ctl_T, ctl_sref) and, when ctl->control is slip, a controller on every

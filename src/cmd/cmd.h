@@ -315,6 +315,8 @@ int cmd_drive_equilibria(cmd_session *s, int argc, char **argv);
 int cmd_drive_branch_steady(cmd_session *s, int argc, char **argv);
 int cmd_drive_branch_hopf(cmd_session *s, int argc, char **argv);
 int cmd_drive_sweep(cmd_session *s, int argc, char **argv);
+/* 1 when command needs a constant vehicle speed and the drive moves (said so). */
+int cmd_drive_refuses(cmd_session *s, const char *command);
 void cmd_drive_free(cmd_session *s);
 
 /* Initialises s with default parameters, stdout/stderr and no run. */

@@ -343,7 +343,7 @@ static int run_drive_show(cmd_session *s, int argc, char **argv) {
 
 /* A series of a description's run, named from the description. */
 enum { DS_T, DS_W, DS_TWIST, DS_TORQUE, DS_SLIP, DS_TAU, DS_MT, DS_MODE, DS_MOTOR, DS_WM, DS_WF,
-       DS_DS, DS_EKIN, DS_EPOT };
+       DS_DS, DS_EKIN, DS_EPOT, DS_V, DS_A, DS_F, DS_WR, DS_MA, DS_XI };
 typedef struct dseries {
   char name[80];
   const char *unit;
@@ -351,7 +351,7 @@ typedef struct dseries {
 } dseries;
 
 #define DS_MAX (SS_DRIVE_INERTIAS_MAX + 2 * SS_DRIVE_LINKS_MAX + 4 * SS_DRIVE_CONTACTS_MAX + \
-                SS_DRIVE_MOTORS_MAX + 6)
+                SS_DRIVE_MOTORS_MAX + 2 * SS_SYS_CTL_MAX + 10)
 
 struct cmd_drive {
   ss_drive d;
@@ -413,6 +413,20 @@ static void make_series(struct cmd_drive *dv) {
   add_series(dv, DS_DS, 0, "J", "%s", "Dslip");
   add_series(dv, DS_EKIN, 0, "J", "%s", "Ekin");
   add_series(dv, DS_EPOT, 0, "J", "%s", "Epot");
+  /* the vehicle's motion: its speed, acceleration, traction force and the
+   * work against resistance and gradient; each slip controller's states */
+  if (dv->sys.moving) {
+    add_series(dv, DS_V, 0, "m/s", "%s", "v");
+    add_series(dv, DS_A, 0, "m/s^2", "%s", "a");
+    add_series(dv, DS_F, 0, "N", "%s", "F");
+    add_series(dv, DS_WR, 0, "J", "%s", "Wres");
+  }
+  for (int k = 0; k < dv->sys.nctl; k++) {
+    const struct ss_sys_ctl *K = &dv->sys.ctl[k];
+    const char *nm = K->conv >= 0 ? d->converter[K->conv].name : d->motor[K->motor[0]].name;
+    add_series(dv, DS_MA, k, "Nm", "%s.Ma", nm);
+    add_series(dv, DS_XI, k, "m", "%s.xi", nm);
+  }
 }
 
 static double series_value(const struct cmd_drive *dv, const ss_run *r, const dseries *x,
@@ -424,8 +438,7 @@ static double series_value(const struct cmd_drive *dv, const ss_run *r, const ds
   switch (x->kind) {
   case DS_T: return r->t[k];
   case DS_W: {
-    int j = dv->net.dof[x->idx];
-    return dv->net.g[x->idx] * (S->rho[j] + y[n + j]);
+    return dv->net.g[x->idx] * ss_system_rate(S, dv->net.dof[x->idx], y);
   }
   case DS_TWIST:
   case DS_TORQUE: {
@@ -437,7 +450,11 @@ static double series_value(const struct cmd_drive *dv, const ss_run *r, const ds
   case DS_SLIP: return ss_system_slip(S, x->idx, y);
   case DS_MT:
   case DS_TAU: {
-    double Mt = ss_system_friction(S, x->idx, md[x->idx], y, NULL);
+    int mode[SS_DRIVE_CONTACTS_MAX];
+    double Mts[SS_DRIVE_CONTACTS_MAX];
+    for (int c = 0; c < S->nc; c++) mode[c] = md[c];
+    ss_system_torques(S, mode, y, Mts, NULL);
+    double Mt = Mts[x->idx];
     const ss_params *p = &S->contact[x->idx].p;
     return x->kind == DS_MT ? Mt : Mt / (p->r * p->Q);
   }
@@ -447,6 +464,17 @@ static double series_value(const struct cmd_drive *dv, const ss_run *r, const ds
   case DS_WF: return y[S->i_wf];
   case DS_DS: return y[S->i_ds];
   case DS_EKIN: return ss_system_kinetic(S, y);
+  case DS_V: return y[S->i_v];
+  case DS_WR: return y[S->i_wr];
+  case DS_MA: return y[S->ctl[x->idx].i_ma];
+  case DS_XI: return y[S->ctl[x->idx].i_xi];
+  case DS_A:
+  case DS_F: {
+    int mode[SS_DRIVE_CONTACTS_MAX];
+    for (int c = 0; c < S->nc; c++) mode[c] = md[c];
+    double a, F = ss_system_torques(S, mode, y, NULL, &a);
+    return x->kind == DS_A ? a : F;
+  }
   default: return ss_system_elastic(S, y);
   }
 }
@@ -460,7 +488,7 @@ static const dseries *find_series(const struct cmd_drive *dv, const char *name) 
 /* The equations of dv->d with the session's friction treatment. */
 static int rebuild(cmd_session *s, struct cmd_drive *dv, ss_error *e) {
   int rc = ss_drive_network(&dv->d, &dv->net, e);
-  if (!rc) rc = ss_system_build(&dv->d, (int)s->p.friction, s->p.eps, &dv->sys, e);
+  if (!rc) rc = ss_system_build_ctl(&dv->d, (int)s->p.friction, s->p.eps, &s->p, &dv->sys, e);
   if (!rc) make_series(dv);
   return rc;
 }
@@ -509,6 +537,43 @@ double cmd_drive_series_value(const cmd_session *s, const void *series, const ss
 }
 const char *cmd_drive_source(const cmd_session *s) { return s->drv ? s->drv->source : NULL; }
 
+/* The analyses that need a constant vehicle speed (steady states, cycles,
+ * their branches and sweeps, basins of those attractors): on a drive whose
+ * vehicle moves they refuse by name and offer the constant-speed drive
+ * (1: refused, the message given). */
+int cmd_drive_refuses(cmd_session *s, const char *command) {
+  static const char *const constant[] = {"equilibria", "limitcycle", "sweep", "branch", "basin",
+                                         "control", NULL};
+  if (!s->drv || !s->drv->d.vehicle.moving) return 0;
+  for (int i = 0; constant[i]; i++)
+    if (strcmp(constant[i], command) == 0) {
+      /* the constant-speed drive, when there is one (parts that only the
+       * vehicle's motion couples are separate drives at constant speed) */
+      ss_drive *c = malloc(sizeof *c);
+      ss_error e = {0};
+      int ok = c != NULL;
+      if (ok) {
+        *c = s->drv->d;
+        c->vehicle.moving = 0;
+        ok = ss_drive_check(c, &e) == SS_OK;
+      }
+      free(c);
+      char v[32];
+      ss_format_double(s->drv->d.vehicle.v, v, sizeof v);
+      if (ok)
+        cmd_fail(s, 0, "%s needs a constant vehicle speed: drive %s's vehicle moves (vehicle "
+                 "motion = moving); set vehicle.moving 0 for the same drive at the constant "
+                 "speed v = %s m/s", command, s->drv->d.name, v);
+      else
+        cmd_fail(s, 0, "%s needs a constant vehicle speed: drive %s's vehicle moves (vehicle "
+                 "motion = moving), and at a constant speed it is no one drive (%s): describe "
+                 "one of its parts as a drive of its own to study it at constant speed",
+                 command, s->drv->d.name, e.msg);
+      return 1;
+    }
+  return 0;
+}
+
 /* The commands that work on a description (the others refuse by name). */
 int cmd_drive_allows(const cmd_session *s, const char *command) {
   static const char *const ok[] = {"help", "load", "history", "echo", "version", "quit", "exit",
@@ -524,7 +589,7 @@ int cmd_drive_allows(const cmd_session *s, const char *command) {
  * the friction treatment. */
 static int solver_setting(const ss_param_info *pi) {
   return strcmp(pi->group, "solver") == 0 || strcmp(pi->name, "friction") == 0 ||
-         strcmp(pi->name, "eps") == 0;
+         strcmp(pi->name, "eps") == 0 || strcmp(pi->group, "control") == 0;
 }
 
 int cmd_drive_set(cmd_session *s, int argc, char **argv, int *handled) {
@@ -761,8 +826,20 @@ void cmd_drive_show(cmd_session *s) {
     for (int i = 0; i < d->n_aliases; i++) fprintf(s->out, " %s", d->alias[i].name);
     fputc('\n', s->out);
   }
-  fprintf(s->out, "  vehicle.v = %.10g m/s\n  series of a run (export FILE.csv SERIES...):",
-          d->vehicle.v);
+  fprintf(s->out, "  vehicle.v = %.10g m/s", d->vehicle.v);
+  if (d->vehicle.moving || d->vehicle.mass > 0) {
+    const ss_drive_vehicle *v = &d->vehicle;
+    fprintf(s->out, "%s, vehicle.moving = %g, .mass = %.10g kg,\n  .A = %.10g N, .B = %.10g "
+            "Ns/m, .C = %.10g Ns^2/m^2, .grade = %.10g permille", v->moving ? " (the start)" : "",
+            v->moving, v->mass, v->A, v->B, v->C, v->grade);
+  }
+  for (int k = 0; k < dv->sys.nctl; k++) {
+    const struct ss_sys_ctl *K = &dv->sys.ctl[k];
+    fprintf(s->out, "%s slip controller on %s", k ? "," : "\n ",
+            K->conv >= 0 ? d->converter[K->conv].name : d->motor[K->motor[0]].name);
+  }
+  if (dv->sys.nctl) fprintf(s->out, " (gains: the table's ctl_*)");
+  fprintf(s->out, "\n  series of a run (export FILE.csv SERIES...):");
   for (int i = 0, col = 80; i < dv->nser; i++) {
     int w = (int)strlen(dv->ser[i].name) + 1;
     if (col + w > 78) fprintf(s->out, "\n   "), col = 3;

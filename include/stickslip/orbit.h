@@ -104,7 +104,35 @@ enum {
   SS_MULT_FREE = 2    /* decides stability */
 };
 
-#define SS_ORBIT_NRED 5 /* reduced coordinates: th2-th1, thr-u th2, z1, z2, zr */
+#define SS_ORBIT_NRED 5 /* the paper's reduced coordinates: th2-th1, thr-u th2, z1, z2, zr */
+/* Any drive (system.h): the mechanical state's 2 n entries, and the reduced
+ * coordinates (one angle less for each part that rolls: its rigid-body
+ * rotation) at most as many. */
+#define SS_ORBIT_NX_MAX (2 * SS_SYS_MAX)
+#define SS_ORBIT_NRED_MAX (2 * SS_SYS_MAX)
+
+/* A quantity of a description's state whose extremes, mean and turning
+ * points an orbit on it reports (the description's series: the caller names
+ * them, ss_sys_orbit_find evaluates them). */
+enum {
+  SS_QTY_RATE = 0,   /* g (rho + z) of coordinate idx: an inertia's rate (rad/s) */
+  SS_QTY_TWIST = 1,  /* elastic link idx's twist (rad) */
+  SS_QTY_TORQUE = 2, /* its torque k e + c e' (Nm) */
+  SS_QTY_SLIP = 3,   /* contact idx's slip (m/s) */
+  SS_QTY_TAU = 4,    /* its adhesion coefficient Mt / (r Q) */
+  SS_QTY_MT = 5,     /* its friction torque (Nm) */
+  SS_QTY_MOTOR = 6   /* motor idx's torque (Nm) */
+};
+typedef struct ss_quantity {
+  const char *name, *unit; /* copied into the orbit */
+  int kind;                /* SS_QTY_* */
+  int idx;
+  double g;                /* SS_QTY_RATE: the inertia's gear factor on its coordinate */
+} ss_quantity;
+#define SS_ORBIT_QTY_MAX 256
+/* The value of q at the state y with the contacts' modes mode. */
+double ss_quantity_value(const ss_system *sys, const ss_quantity *q, const double *y,
+                         const int *mode);
 
 typedef struct ss_orbit_opts {
   int section;        /* SS_SEC_NONE: automatic (stick entry of the wheel that
@@ -132,6 +160,16 @@ typedef struct ss_orbit_opts {
   double amp_min;     /* rad/s: w1 varying less than this is a steady state (1e-6) */
   double unit_tol;    /* |mu| within 1 +- unit_tol is on the unit circle (1e-6) */
   int lyap_returns;   /* returns used to judge an orbit that did not converge (20) */
+  /* A description's orbit (ss_sys_orbit_find, not the paper's drive): the
+   * series whose statistics it keeps (NULL: none), and which coordinate a
+   * level section crosses.  section SS_SEC_RATE with wheel = a coordinate
+   * (any inertia's), SS_SEC_STICK / SS_SEC_LEVEL with wheel = a contact. */
+  const ss_quantity *qty;
+  int nqty;
+  /* (NULL) called with the start of every pass the shooting integrates (the
+   * guess and each Newton iterate), on the calling thread: what tests see of
+   * the iteration (a stuck contact never starts beyond its static bound) */
+  void (*on_pass)(void *user, const ss_system *sys, const ss_sys_state *start);
   ss_progress_fn progress; /* (NULL) ss_orbit_find's progress in SS_RUN_PARTS-ths:
                               the first guess's transient to 80%, then each period
                               tried; calling thread */
@@ -160,33 +198,38 @@ typedef struct ss_orbit {
   double tol;             /* the tolerance it was held to */
   ss_section section;
   int k;                  /* section returns per period */
-  ss_sim_state x0;        /* the state on the section (t = 0) */
+  ss_sim_state x0;        /* the state on the section (t = 0), the paper's drive */
+  ss_sys_state sys_x0;    /* the same on any drive (the paper's: its layout) */
+  int nx, nred, nc;       /* the sizes: 2 n, the reduced coordinates, the contacts */
   double period, freq;    /* s, Hz */
-  /* monodromy: fixed-time (6 x 6, saltation matrices included) and the
-   * derivative of the section map, both row-major in th1 th2 thr z1 z2 zr */
-  double monodromy[SS_NX * SS_NX];
-  double poincare[SS_NX * SS_NX];
+  /* monodromy: fixed-time (nx x nx, saltation matrices included) and the
+   * derivative of the section map, both row-major (row stride nx) in the
+   * mechanical state (the paper's: th1 th2 thr z1 z2 zr) */
+  double monodromy[SS_ORBIT_NX_MAX * SS_ORBIT_NX_MAX];
+  double poincare[SS_ORBIT_NX_MAX * SS_ORBIT_NX_MAX];
   double rigid;           /* multiplier of the rigid-body direction (1) */
-  int nmult;              /* SS_ORBIT_NRED */
-  double mult_re[SS_ORBIT_NRED], mult_im[SS_ORBIT_NRED], mult_abs[SS_ORBIT_NRED];
-  int mult_kind[SS_ORBIT_NRED]; /* SS_MULT_*; sorted by modulus, descending */
+  int nmult;              /* nred (SS_ORBIT_NRED for the paper's drive) */
+  double mult_re[SS_ORBIT_NRED_MAX], mult_im[SS_ORBIT_NRED_MAX], mult_abs[SS_ORBIT_NRED_MAX];
+  int mult_kind[SS_ORBIT_NRED_MAX]; /* SS_MULT_*; sorted by modulus, descending */
   int n_locked;
   double mu_max;          /* largest modulus of the free multipliers */
   int stability;          /* SS_STAB_* */
   int grazing;            /* events with a vanishing transversal speed */
   size_t nev;
   ss_event *ev;           /* events of one period, times after the section; owned */
-  double stick_frac[2];
-  int nstick[2];          /* stick entries per period */
+  double stick_frac[SS_SYS_NC_MAX]; /* per contact (the paper's: per wheel) */
+  int nstick[SS_SYS_NC_MAX];        /* stick entries per period */
   size_t nseries;
-  ss_orbit_series *series; /* registry order; owned */
+  ss_orbit_series *series; /* registry order (a description's: opts' qty); owned */
+  ss_series_info *qinfo;   /* a description's series' names and units; owned */
   /* SS_ORBIT_IRREGULAR / STEADY from the returns of the transient */
   int nreturns;
   double spread;          /* largest scaled distance between successive returns */
   double lyapunov;        /* 1/s, largest Lyapunov exponent estimate (NaN if none) */
   double decay;           /* amplitude ratio per return of a decaying motion */
   double t_searched;      /* s, transient time spent on the search */
-  double z_lo, z_hi;      /* rad/s, range of z1 = w1 - v/r over the second half of
+  double z_lo, z_hi;      /* rad/s, range of z1 = w1 - v/r (a description's: of the
+                             section's coordinate) over the second half of
                              the scouting transient (NaN when it was not seen) */
   int level_missed;       /* 1: the motion ranged but never crossed the level
                              section upward within t_return_max (verdict STEADY) */
@@ -213,6 +256,19 @@ int ss_orbit_shoot(const ss_params *p, const ss_sim_state *guess, const ss_secti
  * every verdict; errors only for invalid input, the solver or SS_EINTR. */
 int ss_orbit_find(const ss_params *p, const ss_sim_state *start, const ss_orbit_opts *o,
                   const volatile sig_atomic_t *stop, ss_orbit *out, ss_error *err);
+
+/* The same on any system (a description's: ss_system_build; the paper's
+ * drive as ss_system_from_params gives the numbers above, bit for bit), with
+ * p's solver settings.  start NULL: the system's rolling state.  The
+ * section and the guess by contact (stick, level) or coordinate (SS_SEC_RATE);
+ * the series those of o->qty (a description) or the registry's (the
+ * paper's drive).  A moving vehicle or a controller is refused by name. */
+int ss_sys_orbit_find(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
+                      const ss_orbit_opts *o, const volatile sig_atomic_t *stop, ss_orbit *out,
+                      ss_error *err);
+int ss_sys_orbit_shoot(const ss_system *sys, const ss_params *p, const ss_sys_state *guess,
+                       const ss_section *sec, int k, const ss_orbit_opts *o,
+                       const volatile sig_atomic_t *stop, ss_orbit *out, ss_error *err);
 
 void ss_orbit_free(ss_orbit *orb);
 

@@ -166,13 +166,15 @@ void ss_sys_initial_state(const ss_system *sys, ss_sys_state *st);
 enum {
   SS_SEC_NONE = 0,
   SS_SEC_STICK = 1, /* stick entry of `wheel` (the state is exactly known there: z = 0) */
-  SS_SEC_LEVEL = 2  /* upward crossing of the wheel's relative rate z through `level` */
+  SS_SEC_LEVEL = 2, /* upward crossing of the wheel's relative rate z through `level` */
+  SS_SEC_RATE = 3   /* upward crossing of coordinate `wheel`'s rate z through `level`
+                       (any coordinate of a system: an inertia without a contact too) */
 };
 
 typedef struct ss_section {
   int kind;     /* SS_SEC_* */
-  int wheel;    /* 0 or 1 */
-  double level; /* rad/s, relative rate z = phi' - v/r (SS_SEC_LEVEL) */
+  int wheel;    /* the contact (0 or 1 on the paper's drive); SS_SEC_RATE: the coordinate */
+  double level; /* rad/s, relative rate z = phi' - v/r (SS_SEC_LEVEL, SS_SEC_RATE) */
 } ss_section;
 
 /* The mechanical part of the state (th1 th2 thr z1 z2 zr) that the

@@ -4,7 +4,14 @@
  * Floquet multipliers of the reduced monodromy matrix; exact extremes and
  * turning points of every series on CVODE's dense output; and, for an orbit
  * that does not close, the spread of the returns and the largest Lyapunov
- * exponent from the same matrices (Benettin). */
+ * exponent from the same matrices (Benettin).
+ *
+ * Everything here works on a system (stickslip/system.h): the paper's drive
+ * is the system of its parameter table, whose reduction (th2-th1, thr-u th2,
+ * z1, z2, zr) and series (the registry's) are the paper's own; any other
+ * description's reduction removes one angle for each part that rolls, and
+ * its series are the caller's quantities. */
+#include <gsl/gsl_eigen.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <pthread.h>
@@ -14,7 +21,10 @@
 
 #include "ana_internal.h"
 
-#define NPHI (SS_NX * SS_NX)
+#define NXM SS_ORBIT_NX_MAX
+#define NRM SS_ORBIT_NRED_MAX
+#define NCM SS_SYS_NC_MAX
+#define NPHI (NXM * NXM)
 #define NR SS_ORBIT_NRED
 /* bisection steps for a stationary point inside a step */
 #define BISECT 48
@@ -27,6 +37,9 @@
 #define STALL 5
 /* a multiplier this small relative to 1 is an exact zero (a locked rate) */
 #define LOCKED_ABS 1e-9
+/* a Newton step that puts a stuck contact beyond its static bound is
+ * projected back to this fraction of the bound */
+#define BOUND_KEEP 0.99
 
 void ss_orbit_opts_default(ss_orbit_opts *o) {
   o->section = SS_SEC_NONE;
@@ -40,6 +53,9 @@ void ss_orbit_opts_default(ss_orbit_opts *o) {
   o->amp_min = 1e-6;
   o->unit_tol = 1e-6;
   o->lyap_returns = 20;
+  o->qty = NULL;
+  o->nqty = 0;
+  o->on_pass = NULL;
   o->progress = NULL;
   o->user = NULL;
 }
@@ -60,6 +76,8 @@ void ss_orbit_free(ss_orbit *orb) {
   free(orb->ev);
   orb->ev = NULL;
   orb->nev = 0;
+  free(orb->qinfo);
+  orb->qinfo = NULL;
 }
 
 static void orbit_clear(ss_orbit *orb) {
@@ -75,87 +93,276 @@ const ss_orbit_series *ss_orbit_series_find(const ss_orbit *orb, const char *nam
   return NULL;
 }
 
-/* ---- reduced coordinates ----------------------------------------------------- */
+/* ---- the system and its reduced coordinates ------------------------------------ */
 
-/* x = (th1 - th2 ... ) : d = th2 - th1, e = thr - u th2, z1, z2, zr, the
- * coordinates of ss_linearise (the rigid-body rotation removed). */
-static void reduce(const ss_params *p, const double *y, double x[NR]) {
-  x[0] = y[SS_TH2] - y[SS_TH1];
-  x[1] = y[SS_THR] - p->u * y[SS_TH2];
-  x[2] = y[SS_Z1];
-  x[3] = y[SS_Z2];
-  x[4] = y[SS_ZR];
-}
+/* The system an orbit is computed on, with the reduction of its state:
+ * reduced coordinate i is y[ra[i]] - rc[i] y[rb[i]] (rb[i] < 0: y[ra[i]]),
+ * the lift y[k] = ls[k] x[li[k]] (li[k] < 0: 0), the angles first (nang of
+ * them), then the n rates (rate of coordinate j at nang + j). */
+typedef struct osys {
+  const ss_params *p; /* the solver's settings (the paper's drive: its parameters) */
+  const ss_system *sys;
+  ss_system *own;     /* sys when built here */
+  int n, nx, nr, nang, dim, nc, paper;
+  int ra[NRM], rb[NRM];
+  double rc[NRM];
+  int li[NXM];
+  double ls[NXM];
+  double rigid[NXM];  /* the rigid-body direction (the first rolling part's) */
+  const ss_quantity *qty; /* a description's series (NULL: the registry's, paper) */
+  int nq;
+} osys;
 
-/* The state with th2 = 0 and zero energies that reduces to x. */
-static void lift(const ss_params *p, const double x[NR], double y[SS_NY]) {
-  (void)p;
-  memset(y, 0, sizeof(double) * SS_NY);
-  y[SS_TH1] = -x[0];
-  y[SS_TH2] = 0;
-  y[SS_THR] = x[1];
-  y[SS_Z1] = x[2];
-  y[SS_Z2] = x[3];
-  y[SS_ZR] = x[4];
-}
-
-/* R (NR x SS_NX) with x = R y, and L (SS_NX x NR) with y = L x. */
-static void reduce_matrix(const ss_params *p, double R[NR * SS_NX]) {
-  memset(R, 0, sizeof(double) * NR * SS_NX);
-  R[0 * SS_NX + SS_TH2] = 1, R[0 * SS_NX + SS_TH1] = -1;
-  R[1 * SS_NX + SS_THR] = 1, R[1 * SS_NX + SS_TH2] = -p->u;
-  R[2 * SS_NX + SS_Z1] = 1;
-  R[3 * SS_NX + SS_Z2] = 1;
-  R[4 * SS_NX + SS_ZR] = 1;
-}
-
-static void lift_matrix(double L[SS_NX * NR]) {
-  memset(L, 0, sizeof(double) * SS_NX * NR);
-  L[SS_TH1 * NR + 0] = -1;
-  L[SS_THR * NR + 1] = 1;
-  L[SS_Z1 * NR + 2] = 1;
-  L[SS_Z2 * NR + 3] = 1;
-  L[SS_ZR * NR + 4] = 1;
-}
-
-/* Mr = R M L (NR x NR) of a SS_NX x SS_NX matrix M. */
-static void reduce_map(const ss_params *p, const double *M, double *Mr) {
-  double R[NR * SS_NX], L[SS_NX * NR], ML[SS_NX * NR];
-  reduce_matrix(p, R);
-  lift_matrix(L);
-  for (int i = 0; i < SS_NX; i++)
-    for (int j = 0; j < NR; j++) {
-      double a = 0;
-      for (int k = 0; k < SS_NX; k++) a += M[i * SS_NX + k] * L[k * NR + j];
-      ML[i * NR + j] = a;
+/* The reduction of a description: per part that rolls, the angles relative
+ * to its first coordinate along the null vector of its links (the rigid
+ * rotation); a part held to the frame keeps all its angles. */
+static void reduction_general(osys *os) {
+  const ss_system *S = os->sys;
+  int n = S->n, ref[SS_SYS_MAX];
+  double v[SS_SYS_MAX];
+  for (int p = 0; p < SS_SYS_MAX; p++) ref[p] = -1;
+  for (int j = 0; j < n; j++) v[j] = NAN;
+  for (int j = 0; j < n; j++) {
+    int p = S->part[j];
+    if (S->framed[p] || ref[p] >= 0) continue;
+    ref[p] = j;
+    v[j] = 1;
+    /* the links' ratios propagate the rigid rotation through the part */
+    for (int changed = 1; changed;) {
+      changed = 0;
+      for (int l = 0; l < S->nl; l++) {
+        const struct ss_sys_link *L = &S->link[l];
+        if (L->b < 0) continue;
+        if (!isnan(v[L->a]) && isnan(v[L->b]) && L->gb != 0)
+          v[L->b] = L->ga * v[L->a] / L->gb, changed = 1;
+        else if (!isnan(v[L->b]) && isnan(v[L->a]) && L->ga != 0)
+          v[L->a] = L->gb * v[L->b] / L->ga, changed = 1;
+      }
     }
-  for (int i = 0; i < NR; i++)
-    for (int j = 0; j < NR; j++) {
-      double a = 0;
-      for (int k = 0; k < SS_NX; k++) a += R[i * SS_NX + k] * ML[k * NR + j];
-      Mr[i * NR + j] = a;
-    }
+  }
+  int i = 0, first = -1;
+  for (int k = 0; k < os->nx; k++) os->li[k] = -1, os->ls[k] = 1, os->rigid[k] = 0;
+  for (int j = 0; j < n; j++) {
+    int p = S->part[j];
+    if (!S->framed[p] && first < 0) first = p;
+    if (!S->framed[p] && p == first) os->rigid[j] = isnan(v[j]) ? 0 : v[j];
+    if (!S->framed[p] && ref[p] == j) continue; /* th_ref = 0 on the lift */
+    os->ra[i] = j;
+    os->rb[i] = S->framed[p] || isnan(v[j]) ? -1 : ref[p];
+    os->rc[i] = os->rb[i] < 0 ? 0 : v[j];
+    os->li[j] = i;
+    i++;
+  }
+  os->nang = i;
+  for (int j = 0; j < n; j++) {
+    os->ra[i] = n + j, os->rb[i] = -1, os->rc[i] = 0;
+    os->li[n + j] = i;
+    i++;
+  }
+  os->nr = i;
 }
 
-/* The free coordinates of a section state: all but the section wheel's
- * rate (zero at a stick entry, the level at a crossing) and the rates of
- * wheels stuck at the section.  Returns their number. */
-static int free_coords(const ss_section *sec, const ss_sim_state *s, int idx[NR]) {
-  int n = 0;
-  for (int i = 0; i < NR; i++) {
-    if (i == 2 || i == 3) {
-      int w = i - 2;
-      if (w == sec->wheel || s->mode[w] == SS_STUCK) continue;
+/* The paper's reduction: d = th2 - th1, e = thr - u th2, z1, z2, zr (the
+ * coordinates of ss_linearise); the lift th1 = -d, th2 = 0, thr = e. */
+static void reduction_paper(osys *os) {
+  const ss_params *p = os->p;
+  int ra[NR] = {SS_TH2, SS_THR, SS_Z1, SS_Z2, SS_ZR}, rb[NR] = {SS_TH1, SS_TH2, -1, -1, -1};
+  double rc[NR] = {1, p->u, 0, 0, 0};
+  for (int i = 0; i < NR; i++) os->ra[i] = ra[i], os->rb[i] = rb[i], os->rc[i] = rc[i];
+  for (int k = 0; k < SS_NX; k++) os->li[k] = -1, os->ls[k] = 1, os->rigid[k] = 0;
+  os->li[SS_TH1] = 0, os->ls[SS_TH1] = -1;
+  os->li[SS_THR] = 1;
+  os->li[SS_Z1] = 2, os->li[SS_Z2] = 3, os->li[SS_ZR] = 4;
+  os->rigid[SS_TH1] = 1, os->rigid[SS_TH2] = 1, os->rigid[SS_THR] = p->u;
+  os->nang = 2;
+  os->nr = NR;
+}
+
+static void osys_setup(osys *os, const ss_system *sys, const ss_params *p) {
+  os->sys = sys;
+  os->p = p;
+  os->n = sys->n;
+  os->nx = 2 * sys->n;
+  os->dim = sys->dim;
+  os->nc = sys->nc;
+  os->paper = sys->paper;
+  if (os->paper) reduction_paper(os);
+  else reduction_general(os);
+}
+
+/* The paper's drive of p. */
+static int osys_paper(osys *os, const ss_params *p, ss_error *err) {
+  memset(os, 0, sizeof *os);
+  os->own = malloc(sizeof *os->own);
+  if (!os->own) return ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
+  int rc = ss_system_from_params(p, os->own, err);
+  if (rc) {
+    free(os->own);
+    os->own = NULL;
+    return rc;
+  }
+  osys_setup(os, os->own, p);
+  return SS_OK;
+}
+
+/* The paper's reduction and lift of p alone (no system: not for passes). */
+static void osys_paper_reduction(osys *os, const ss_params *p) {
+  memset(os, 0, sizeof *os);
+  os->p = p, os->n = 3, os->nx = SS_NX, os->dim = SS_NY, os->nc = 2, os->paper = 1;
+  reduction_paper(os);
+}
+
+static void osys_free(osys *os) {
+  free(os->own);
+  os->own = NULL;
+}
+
+/* The paper's layout of a state of its drive. */
+static void to_paper(const ss_sys_state *g, ss_sim_state *st) {
+  memset(st, 0, sizeof *st);
+  st->t = g->t;
+  memcpy(st->y, g->y, sizeof st->y);
+  for (int w = 0; w < 2; w++) st->mode[w] = g->mode[w], st->armed[w] = g->armed[w];
+}
+
+static void from_paper(const ss_sim_state *st, ss_sys_state *g) {
+  memset(g, 0, sizeof *g);
+  g->t = st->t;
+  memcpy(g->y, st->y, sizeof st->y);
+  for (int w = 0; w < 2; w++) g->mode[w] = st->mode[w], g->armed[w] = st->armed[w];
+}
+
+static void reduce(const osys *os, const double *y, double *x) {
+  for (int i = 0; i < os->nr; i++)
+    x[i] = os->rb[i] < 0 ? y[os->ra[i]] : y[os->ra[i]] - os->rc[i] * y[os->rb[i]];
+}
+
+/* The state with the reference angles 0 and zero energies that reduces to x. */
+static void lift(const osys *os, const double *x, double *y) {
+  memset(y, 0, sizeof(double) * (size_t)os->dim);
+  for (int k = 0; k < os->nx; k++)
+    if (os->li[k] >= 0) y[k] = os->ls[k] < 0 ? -x[os->li[k]] : x[os->li[k]];
+}
+
+/* R (nr x nx) with x = R y, and L (nx x nr) with y = L x. */
+static void reduce_matrix(const osys *os, double *R) {
+  int nx = os->nx;
+  memset(R, 0, sizeof(double) * (size_t)(os->nr * nx));
+  for (int i = 0; i < os->nr; i++) {
+    R[i * nx + os->ra[i]] = 1;
+    if (os->rb[i] >= 0) R[i * nx + os->rb[i]] = -os->rc[i];
+  }
+}
+
+static void lift_matrix(const osys *os, double *L) {
+  int nr = os->nr;
+  memset(L, 0, sizeof(double) * (size_t)(os->nx * nr));
+  for (int k = 0; k < os->nx; k++)
+    if (os->li[k] >= 0) L[k * nr + os->li[k]] = os->ls[k];
+}
+
+/* Mr = R M L (nr x nr) of an nx x nx matrix M. */
+static void reduce_map(const osys *os, const double *M, double *Mr) {
+  const int nx = os->nx, nr = os->nr;
+  double *R = malloc(sizeof(double) * (size_t)(3 * nx * nr));
+  if (!R) {
+    for (int i = 0; i < nr * nr; i++) Mr[i] = NAN;
+    return;
+  }
+  double *L = R + nx * nr, *ML = L + nx * nr;
+  reduce_matrix(os, R);
+  lift_matrix(os, L);
+  for (int i = 0; i < nx; i++)
+    for (int j = 0; j < nr; j++) {
+      double a = 0;
+      for (int k = 0; k < nx; k++) a += M[i * nx + k] * L[k * nr + j];
+      ML[i * nr + j] = a;
+    }
+  for (int i = 0; i < nr; i++)
+    for (int j = 0; j < nr; j++) {
+      double a = 0;
+      for (int k = 0; k < nx; k++) a += R[i * nx + k] * ML[k * nr + j];
+      Mr[i * nr + j] = a;
+    }
+  free(R);
+}
+
+/* The coordinate of contact c, and the contact on coordinate j (-1: none);
+ * the paper's reduction alone (no system) its wheels on th1, th2. */
+static int dof_of(const osys *os, int c) { return os->sys ? os->sys->contact[c].dof : c; }
+static int contact_on(const osys *os, int j) {
+  return os->sys ? os->sys->contact_of[j] : j < 2 ? j : -1;
+}
+
+/* The coordinate whose rate the section fixes. */
+static int section_dof(const osys *os, const ss_section *sec) {
+  return sec->kind == SS_SEC_RATE ? sec->wheel : dof_of(os, sec->wheel);
+}
+
+/* The rate at which contact c has zero slip (the paper's: 0). */
+static double stuck_rate(const osys *os, int c) {
+  return os->paper ? 0 : ss_system_zero_slip_rate(os->sys, c);
+}
+
+/* The free coordinates of a section state: all but the section's rate
+ * (zero slip at a stick entry, the level at a crossing) and the rates of
+ * contacts stuck at the section.  Returns their number. */
+static int free_coords(const osys *os, const ss_section *sec, const ss_sys_state *s, int *idx) {
+  int n = 0, sd = section_dof(os, sec);
+  for (int i = 0; i < os->nr; i++) {
+    if (i >= os->nang) {
+      int j = i - os->nang, c = contact_on(os, j);
+      if (j == sd || (c >= 0 && s->mode[c] == SS_STUCK)) continue;
     }
     idx[n++] = i;
   }
   return n;
 }
 
+/* The torque stuck contact c needs beyond its static bound (> 0: it does
+ * not hold; the integrator's rule: strictly inside the bound holds). */
+static double bound_excess(const osys *os, int c, const double *y) {
+  return fabs(ss_system_needed(os->sys, c, y, NULL)) - ss_system_bound(os->sys, c);
+}
+
+/* The first stuck contact of s that does not hold (-1: every one holds). */
+static int beyond_bound(const osys *os, const ss_sys_state *s) {
+  for (int c = 0; c < os->nc; c++)
+    if (s->mode[c] == SS_STUCK && !(bound_excess(os, c, s->y) < 0)) return c;
+  return -1;
+}
+
+/* ---- the series an orbit follows ------------------------------------------------- */
+
+double ss_quantity_value(const ss_system *S, const ss_quantity *q, const double *y,
+                         const int *mode) {
+  int n = S->n;
+  switch (q->kind) {
+  case SS_QTY_RATE: return q->g * (S->rho[q->idx] + y[n + q->idx]);
+  case SS_QTY_TWIST:
+  case SS_QTY_TORQUE: {
+    const struct ss_sys_link *L = &S->link[q->idx];
+    double e = L->ga * y[L->a] - (L->b >= 0 ? L->gb * y[L->b] : 0);
+    if (q->kind == SS_QTY_TWIST) return e;
+    double er = L->ga * y[n + L->a] - (L->b >= 0 ? L->gb * y[n + L->b] : 0);
+    return L->k * e + L->c * er;
+  }
+  case SS_QTY_SLIP: return ss_system_slip(S, q->idx, y);
+  case SS_QTY_TAU:
+  case SS_QTY_MT: {
+    double Mt = ss_system_friction(S, q->idx, mode[q->idx], y, NULL);
+    const ss_params *p = &S->contact[q->idx].p;
+    return q->kind == SS_QTY_MT ? Mt : Mt / (p->r * p->Q);
+  }
+  case SS_QTY_MOTOR: return ss_system_motor_torque(S, q->idx, y);
+  default: return NAN;
+  }
+}
+
 /* ---- one pass over k returns: end state, matrices, series ---------------------- */
 
 typedef struct tracker {
-  const ss_params *p;
+  const osys *os;
   int on;            /* collect series statistics */
   size_t ns;
   ss_orbit_series *s;
@@ -164,32 +371,34 @@ typedef struct tracker {
   double *last_v;    /* last value per series */
   int have_last;     /* last_v, last_d belong to the current step's start */
   double t_start;
-  double range_lo[NR], range_hi[NR];
+  double range_lo[NRM], range_hi[NRM];
   int nomem;
   /* the events of the pass */
   ss_event *ev;       /* the pass's events (owned), times from its start */
   size_t nev;
-  int nstick[2];
+  int nstick[NCM];
 } tracker;
 
-static double series_at(const ss_params *p, const ss_series_info *si, double t, const double *y,
-                        const int *mode, const double *y0) {
+static double series_at(const osys *os, size_t i, const ss_series_info *si, double t,
+                        const double *y, const int *mode, const double *y0) {
+  if (!os->paper) return ss_quantity_value(os->sys, &os->qty[i], y, mode);
   if (!si->eval) return t;
   signed char m[2] = {(signed char)mode[0], (signed char)mode[1]};
-  return si->eval(p, t, y, m, y0);
+  return si->eval(os->p, t, y, m, y0);
 }
 
 /* d/dt of a series along the motion: a central difference along y' (the
  * series are smooth functions of the state within a mode). */
-static double series_rate(const ss_params *p, const ss_series_info *si, double t, const double *y,
-                          const double *yd, const int *mode, const double *y0) {
-  if (!si->eval) return 1;
+static double series_rate(const osys *os, size_t i, const ss_series_info *si, double t,
+                          const double *y, const double *yd, const int *mode, const double *y0) {
+  if (os->paper && !si->eval) return 1;
   double n = 0, nd = 0;
-  for (int i = 0; i < SS_NX; i++) n += y[i] * y[i], nd += yd[i] * yd[i];
+  for (int k = 0; k < os->nx; k++) n += y[k] * y[k], nd += yd[k] * yd[k];
   double h = 1e-6 * (sqrt(n) + 1e-3) / (sqrt(nd) + 1e-300);
-  double ya[SS_NY], yb[SS_NY];
-  for (int i = 0; i < SS_NY; i++) ya[i] = y[i] + h * yd[i], yb[i] = y[i] - h * yd[i];
-  return (series_at(p, si, t + h, ya, mode, y0) - series_at(p, si, t - h, yb, mode, y0)) / (2 * h);
+  double ya[SS_SYS_NY_MAX], yb[SS_SYS_NY_MAX];
+  for (int k = 0; k < os->dim; k++) ya[k] = y[k] + h * yd[k], yb[k] = y[k] - h * yd[k];
+  return (series_at(os, i, si, t + h, ya, mode, y0) - series_at(os, i, si, t - h, yb, mode, y0)) /
+         (2 * h);
 }
 
 static void add_turn(tracker *tr, size_t i, double t, double v) {
@@ -220,19 +429,19 @@ static void see_value(tracker *tr, size_t i, double t, double v) {
  * turning point. */
 static void stationary(tracker *tr, const ss_integrator *it, size_t i, double ta, double da,
                        double tb, const int *mode, const double *y0) {
-  const ss_params *p = tr->p;
+  const osys *os = tr->os;
   const ss_series_info *si = tr->s[i].si;
-  double y[SS_NY], yd[SS_NY];
+  double y[SS_SYS_NY_MAX], yd[SS_SYS_NY_MAX];
   for (int k = 0; k < BISECT && tb - ta > 1e-15 * fabs(tb); k++) {
     double tm = 0.5 * (ta + tb);
     if (ss_integrator_dky(it, tm, 0, y) || ss_integrator_dky(it, tm, 1, yd)) break;
-    double dm = series_rate(p, si, tm, y, yd, mode, y0);
+    double dm = series_rate(os, i, si, tm, y, yd, mode, y0);
     if ((dm > 0) == (da > 0)) ta = tm, da = dm;
     else tb = tm;
   }
   double tm = 0.5 * (ta + tb);
   if (ss_integrator_dky(it, tm, 0, y)) return;
-  double v = series_at(p, si, tm, y, mode, y0);
+  double v = series_at(os, i, si, tm, y, mode, y0);
   see_value(tr, i, tm, v);
   add_turn(tr, i, tm, v);
 }
@@ -242,17 +451,21 @@ typedef struct pass_ud {
   const double *y0;
 } pass_ud;
 
+/* The modes of the step an observer sees. */
+static const int *step_modes(const osys *os, const ss_integrator *it) {
+  return os->paper ? ss_integrator_state(it)->mode : ss_integrator_modes(it);
+}
+
 static int on_step(void *ud, const ss_integrator *it, double t0, double t1) {
   pass_ud *pu = ud;
   tracker *tr = pu->tr;
-  const ss_params *p = tr->p;
-  const ss_sim_state *st = ss_integrator_state(it);
-  const int *mode = st->mode; /* the step's modes (events come after it) */
-  double y[SS_NY], yd[SS_NY];
+  const osys *os = tr->os;
+  const int *mode = step_modes(os, it); /* the step's modes (events come after it) */
+  double y[SS_SYS_NY_MAX], yd[SS_SYS_NY_MAX];
   if (ss_integrator_dky(it, t1, 0, y)) return SS_ESOLVER;
-  double x[NR];
-  reduce(p, y, x);
-  for (int i = 0; i < NR; i++) {
+  double x[NRM];
+  reduce(os, y, x);
+  for (int i = 0; i < os->nr; i++) {
     tr->range_lo[i] = fmin(tr->range_lo[i], x[i]);
     tr->range_hi[i] = fmax(tr->range_hi[i], x[i]);
   }
@@ -262,11 +475,11 @@ static int on_step(void *ud, const ss_integrator *it, double t0, double t1) {
    * stationary point inside the step */
   size_t ns = tr->ns;
   if (!tr->have_last) {
-    double ya[SS_NY];
+    double ya[SS_SYS_NY_MAX];
     if (ss_integrator_dky(it, t0, 0, ya) || ss_integrator_dky(it, t0, 1, yd)) return SS_ESOLVER;
     for (size_t i = 0; i < ns; i++) {
-      double v = series_at(p, tr->s[i].si, t0, ya, mode, pu->y0);
-      double d = series_rate(p, tr->s[i].si, t0, ya, yd, mode, pu->y0);
+      double v = series_at(os, i, tr->s[i].si, t0, ya, mode, pu->y0);
+      double d = series_rate(os, i, tr->s[i].si, t0, ya, yd, mode, pu->y0);
       /* a kink at an event: a turning point when the rate changes sign */
       if (!isnan(tr->last_d[i]) && (tr->last_d[i] > 0) != (d > 0) && d != 0)
         add_turn(tr, i, t0, v);
@@ -280,8 +493,8 @@ static int on_step(void *ud, const ss_integrator *it, double t0, double t1) {
   double h = t1 - t0;
   for (size_t i = 0; i < ns; i++) {
     ss_orbit_series *s = &tr->s[i];
-    double v = series_at(p, s->si, t1, y, mode, pu->y0);
-    double d = series_rate(p, s->si, t1, y, yd, mode, pu->y0);
+    double v = series_at(os, i, s->si, t1, y, mode, pu->y0);
+    double d = series_rate(os, i, s->si, t1, y, yd, mode, pu->y0);
     see_value(tr, i, t1, v);
     if ((tr->last_d[i] > 0) != (d > 0) && d != 0 && tr->last_d[i] != 0)
       stationary(tr, it, i, t0, tr->last_d[i], t1, mode, pu->y0);
@@ -299,15 +512,15 @@ static int on_event(void *ud, const ss_event *ev, const double *yb, const double
   tracker *tr = pu->tr;
   if (!tr->on) return SS_OK;
   for (size_t i = 0; i < tr->ns; i++) {
-    see_value(tr, i, ev->t, series_at(tr->p, tr->s[i].si, ev->t, yb, mb, pu->y0));
-    see_value(tr, i, ev->t, series_at(tr->p, tr->s[i].si, ev->t, ya, ma, pu->y0));
+    see_value(tr, i, ev->t, series_at(tr->os, i, tr->s[i].si, ev->t, yb, mb, pu->y0));
+    see_value(tr, i, ev->t, series_at(tr->os, i, tr->s[i].si, ev->t, ya, ma, pu->y0));
   }
   tr->have_last = 0;
   return SS_OK;
 }
 
 typedef struct pass {
-  ss_sim_state end;
+  ss_sys_state end;
   double poincare[NPHI], monodromy[NPHI];
   double period;
   int returned; /* all k returns happened */
@@ -315,17 +528,20 @@ typedef struct pass {
   int grazing;
 } pass;
 
-/* Integrates k returns from s0 on sec; variational when M is wanted. */
-static int one_pass(const ss_params *p, const ss_sim_state *s0, const ss_section *sec, int k,
+/* Integrates k returns from s0 on sec; variational when M is wanted.  The
+ * matrices are left alone without the variational equations. */
+static int one_pass(const osys *os, const ss_sys_state *s0, const ss_section *sec, int k,
                     int variational, tracker *tr, const ss_orbit_opts *o,
                     const volatile sig_atomic_t *stop, pass *out, ss_error *err) {
   ss_integrator *it = NULL;
-  memset(out, 0, sizeof *out);
-  int rc = ss_integrator_new(p, s0, variational, &it, err);
+  out->returned = 0, out->period = 0, out->grazing = 0;
+  memset(&out->st, 0, sizeof out->st);
+  if (o->on_pass) o->on_pass(o->user, os->sys, s0);
+  int rc = ss_sys_integrator_new(os->sys, os->p, s0, variational, &it, err);
   if (rc) return rc;
   pass_ud pu = {tr, s0->y};
   tr->t_start = s0->t;
-  for (int i = 0; i < NR; i++) tr->range_lo[i] = INFINITY, tr->range_hi[i] = -INFINITY;
+  for (int i = 0; i < os->nr; i++) tr->range_lo[i] = INFINITY, tr->range_hi[i] = -INFINITY;
   ss_integrator_set_observer(it, on_step, on_event, &pu);
   int why = SS_ADV_END, n = 0;
   double t_lim = s0->t + o->t_return_max * k;
@@ -346,7 +562,7 @@ static int one_pass(const ss_params *p, const ss_sim_state *s0, const ss_section
   }
   if (nev && !tr->ev && !rc) rc = ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
   out->returned = n == k;
-  out->end = *ss_integrator_state(it);
+  out->end = *ss_integrator_sys_state(it);
   out->period = out->end.t - s0->t;
   out->st = *ss_integrator_stats(it);
   if (variational && !rc) ss_integrator_fundamental(it, out->monodromy, out->poincare);
@@ -354,98 +570,191 @@ static int one_pass(const ss_params *p, const ss_sim_state *s0, const ss_section
   return rc;
 }
 
-static void tracker_init(tracker *tr, const ss_params *p, int on, size_t *cap, double *last_d,
-                         ss_orbit_series *s) {
+static void tracker_init(tracker *tr, const osys *os, int on, size_t *cap, double *last_d,
+                         ss_orbit_series *s, const ss_series_info *qinfo) {
   memset(tr, 0, sizeof *tr);
-  tr->p = p;
+  tr->os = os;
   tr->on = on;
   if (!on) return;
-  tr->ns = ss_series_count();
+  tr->ns = os->paper ? ss_series_count() : (size_t)os->nq;
   tr->s = s;
   tr->cap = cap;
   tr->last_d = last_d;
   tr->last_v = last_d + tr->ns;
   for (size_t i = 0; i < tr->ns; i++) {
     memset(&s[i], 0, sizeof s[i]);
-    s[i].si = ss_series_at(i);
+    s[i].si = os->paper ? ss_series_at(i) : &qinfo[i];
     s[i].min = INFINITY, s[i].max = -INFINITY;
     cap[i] = 0;
     last_d[i] = NAN;
   }
 }
 
+/* The series count an orbit on os follows. */
+static size_t series_count(const osys *os) {
+  return os->paper ? ss_series_count() : (size_t)os->nq;
+}
+
+/* A description's series' names and units, owned by the orbit. */
+static ss_series_info *quantity_infos(const osys *os) {
+  if (os->paper || os->nq <= 0) return NULL;
+  size_t names = 0;
+  for (int i = 0; i < os->nq; i++)
+    names += strlen(os->qty[i].name) + 1 + strlen(os->qty[i].unit ? os->qty[i].unit : "") + 1;
+  ss_series_info *si = calloc(1, sizeof *si * (size_t)os->nq + names);
+  if (!si) return NULL;
+  char *w = (char *)(si + os->nq);
+  for (int i = 0; i < os->nq; i++) {
+    size_t a = strlen(os->qty[i].name) + 1;
+    const char *u = os->qty[i].unit ? os->qty[i].unit : "";
+    memcpy(w, os->qty[i].name, a);
+    si[i].name = si[i].label = w;
+    w += a;
+    memcpy(w, u, strlen(u) + 1);
+    si[i].unit = w;
+    w += strlen(u) + 1;
+    si[i].desc = "";
+  }
+  return si;
+}
+
 /* ---- multipliers ------------------------------------------------------------------ */
 
-static void multipliers(const ss_params *p, ss_orbit *orb, const ss_orbit_opts *o,
-                        ss_error *err) {
-  double Mr[NR * NR];
-  reduce_map(p, orb->monodromy, Mr);
-  /* the rigid-body direction (1, 1, u, 0, 0, 0) */
-  double v[SS_NX] = {1, 1, p->u, 0, 0, 0}, Mv = 0, vv = 0;
-  for (int i = 0; i < SS_NX; i++) {
-    double a = 0;
-    for (int j = 0; j < SS_NX; j++) a += orb->monodromy[i * SS_NX + j] * v[j];
-    Mv += a * v[i];
-    vv += v[i] * v[i];
+/* Eigenvalues (re, im) and the real parts of the eigenvectors of the n x n
+ * matrix A (vr[k * n + i]: component i of vector k): the paper's size by the
+ * equilibria's solver, larger ones by GSL's as it does. */
+static int eigen(const double *A, int n, double *re, double *im, double *vr, ss_error *err) {
+  if (n <= SS_EQ_NDOF) {
+    ss_eigen e[SS_EQ_NDOF];
+    int rc = ss_eigen_solve(A, n, e, err);
+    if (rc) return rc;
+    for (int k = 0; k < n; k++) {
+      re[k] = e[k].re, im[k] = e[k].im;
+      for (int i = 0; i < n; i++) vr[k * n + i] = e[k].vec_re[i];
+    }
+    return SS_OK;
   }
-  orb->rigid = Mv / vv;
-  ss_eigen e[NR];
+  for (int i = 0; i < n * n; i++)
+    if (!isfinite(A[i])) return ss_error_set(err, SS_EINVAL, "monodromy entry %d is not finite", i);
+  gsl_matrix *M = gsl_matrix_alloc((size_t)n, (size_t)n);
+  gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)n);
+  gsl_matrix_complex *V = gsl_matrix_complex_alloc((size_t)n, (size_t)n);
+  gsl_eigen_nonsymmv_workspace *w = gsl_eigen_nonsymmv_alloc((size_t)n);
+  int rc = SS_OK;
+  if (!M || !ev || !V || !w) {
+    rc = ss_error_set(err, SS_ENOMEM, "out of memory for a %d x %d eigenproblem", n, n);
+  } else {
+    for (int i = 0; i < n; i++)
+      for (int j = 0; j < n; j++) gsl_matrix_set(M, (size_t)i, (size_t)j, A[i * n + j]);
+    if (gsl_eigen_nonsymmv(M, ev, V, w)) {
+      rc = ss_error_set(err, SS_ESOLVER, "gsl_eigen_nonsymmv did not converge");
+    } else {
+      for (int k = 0; k < n; k++) {
+        gsl_complex l = gsl_vector_complex_get(ev, (size_t)k);
+        re[k] = GSL_REAL(l), im[k] = GSL_IMAG(l);
+        /* a real eigenvalue's vector is real up to a complex factor */
+        int big = 0;
+        double bigm = -1;
+        for (int i = 0; i < n; i++) {
+          gsl_complex c = gsl_matrix_complex_get(V, (size_t)i, (size_t)k);
+          double m = hypot(GSL_REAL(c), GSL_IMAG(c));
+          if (m > bigm) bigm = m, big = i;
+        }
+        gsl_complex cb = gsl_matrix_complex_get(V, (size_t)big, (size_t)k);
+        double pr = GSL_REAL(cb) / bigm, pi = -GSL_IMAG(cb) / bigm;
+        for (int i = 0; i < n; i++) {
+          gsl_complex c = gsl_matrix_complex_get(V, (size_t)i, (size_t)k);
+          vr[k * n + i] = GSL_REAL(c) * pr - GSL_IMAG(c) * pi;
+        }
+      }
+    }
+  }
+  gsl_eigen_nonsymmv_free(w);
+  gsl_matrix_complex_free(V);
+  gsl_vector_complex_free(ev);
+  gsl_matrix_free(M);
+  return rc;
+}
+
+static void multipliers(const osys *os, ss_orbit *orb, const ss_orbit_opts *o, ss_error *err) {
+  const int nx = os->nx, nr = os->nr;
+  double Mr[NRM * NRM];
+  reduce_map(os, orb->monodromy, Mr);
+  /* the rigid-body direction (the paper's (1, 1, u, 0, 0, 0)) */
+  double Mv = 0, vv = 0;
+  for (int i = 0; i < nx; i++) {
+    double a = 0;
+    for (int j = 0; j < nx; j++) a += orb->monodromy[i * nx + j] * os->rigid[j];
+    Mv += a * os->rigid[i];
+    vv += os->rigid[i] * os->rigid[i];
+  }
+  orb->rigid = vv > 0 ? Mv / vv : NAN; /* NaN: every part held to the frame */
   orb->nmult = 0;
-  if (ss_eigen_solve(Mr, NR, e, err)) return;
+  double ere[NRM], eim[NRM], *evr = malloc(sizeof(double) * (size_t)(nr * nr));
+  if (!evr || eigen(Mr, nr, ere, eim, evr, err)) {
+    free(evr);
+    return;
+  }
   /* the field at the section state, reduced: the flow multiplier's vector */
-  double f[SS_NY], fr[NR];
-  ss_rhs(p, orb->x0.mode, orb->x0.y, f);
-  double rr[NR * SS_NX];
-  reduce_matrix(p, rr);
+  double f[SS_SYS_NY_MAX], fr[NRM];
+  ss_system_rhs(os->sys, orb->sys_x0.mode, orb->sys_x0.y, f);
+  double *rr = malloc(sizeof(double) * (size_t)(nr * nx));
+  if (!rr) {
+    free(evr);
+    return;
+  }
+  reduce_matrix(os, rr);
   double fn = 0;
-  for (int i = 0; i < NR; i++) {
+  for (int i = 0; i < nr; i++) {
     fr[i] = 0;
-    for (int j = 0; j < SS_NX; j++) fr[i] += rr[i * SS_NX + j] * f[j];
+    for (int j = 0; j < nx; j++) fr[i] += rr[i * nx + j] * f[j];
     fn += fr[i] * fr[i];
   }
+  free(rr);
   fn = sqrt(fn);
   int flow = -1;
   double best = -1;
-  for (int i = 0; i < NR; i++) {
-    if (fabs(e[i].im) > 1e-9) continue;
+  for (int i = 0; i < nr; i++) {
+    if (fabs(eim[i]) > 1e-9) continue;
     double dot = 0, n2 = 0;
-    for (int j = 0; j < NR; j++) dot += e[i].vec_re[j] * fr[j], n2 += e[i].vec_re[j] * e[i].vec_re[j];
-    double c = fabs(dot) / (sqrt(n2) * fn + 1e-300) - fabs(e[i].re - 1);
+    for (int j = 0; j < nr; j++) dot += evr[i * nr + j] * fr[j], n2 += evr[i * nr + j] * evr[i * nr + j];
+    double c = fabs(dot) / (sqrt(n2) * fn + 1e-300) - fabs(ere[i] - 1);
     if (c > best) best = c, flow = i;
   }
+  free(evr);
   /* sort by modulus, descending */
-  int ord[NR];
-  for (int i = 0; i < NR; i++) ord[i] = i;
-  for (int i = 0; i < NR; i++)
-    for (int j = i + 1; j < NR; j++)
-      if (hypot(e[ord[j]].re, e[ord[j]].im) > hypot(e[ord[i]].re, e[ord[i]].im)) {
+  int ord[NRM];
+  for (int i = 0; i < nr; i++) ord[i] = i;
+  for (int i = 0; i < nr; i++)
+    for (int j = i + 1; j < nr; j++)
+      if (hypot(ere[ord[j]], eim[ord[j]]) > hypot(ere[ord[i]], eim[ord[i]])) {
         int t = ord[i];
         ord[i] = ord[j];
         ord[j] = t;
       }
   /* Exact zeros come from stuck phases alone (a stuck phase erases its
    * wheel's rate, doc/model.md section 6): the smallest multipliers below
-   * LOCKED_ABS are locked, at most one for each wheel that is stuck on the
+   * LOCKED_ABS are locked, at most one for each contact that is stuck on the
    * cycle; any other small multiplier (a regularised or creeping wheel's
    * strong damping) is a free one with its value. */
   int can_lock = 0;
-  for (int w = 0; w < 2; w++) can_lock += orb->nstick[w] > 0 || orb->x0.mode[w] == SS_STUCK;
-  orb->nmult = NR;
+  for (int w = 0; w < os->nc; w++) can_lock += orb->nstick[w] > 0 || orb->sys_x0.mode[w] == SS_STUCK;
+  orb->nmult = nr;
   orb->n_locked = 0;
   orb->mu_max = 0;
-  for (int r = 0; r < NR; r++) {
+  for (int r = 0; r < nr; r++) {
     int i = ord[r];
-    orb->mult_re[r] = e[i].re;
-    orb->mult_im[r] = e[i].im;
-    orb->mult_abs[r] = hypot(e[i].re, e[i].im);
+    orb->mult_re[r] = ere[i];
+    orb->mult_im[r] = eim[i];
+    orb->mult_abs[r] = hypot(ere[i], eim[i]);
     orb->mult_kind[r] = i == flow ? SS_MULT_FLOW : SS_MULT_FREE;
   }
-  for (int r = NR - 1; r >= 0 && orb->n_locked < can_lock; r--)
+  for (int r = nr - 1; r >= 0 && orb->n_locked < can_lock; r--)
     if (orb->mult_kind[r] == SS_MULT_FREE && orb->mult_abs[r] < LOCKED_ABS) {
       orb->mult_kind[r] = SS_MULT_LOCKED;
       orb->n_locked++;
     }
-  for (int r = 0; r < NR; r++)
+  for (int r = 0; r < nr; r++)
     if (orb->mult_kind[r] == SS_MULT_FREE) orb->mu_max = fmax(orb->mu_max, orb->mult_abs[r]);
   orb->stability = orb->mu_max < 1 - o->unit_tol   ? SS_STAB_STABLE
                    : orb->mu_max > 1 + o->unit_tol ? SS_STAB_UNSTABLE
@@ -465,15 +774,21 @@ static int check_opts(const ss_orbit_opts *o, ss_error *err) {
   return SS_OK;
 }
 
-static int check_section(const ss_section *sec, const ss_sim_state *g, ss_error *err) {
-  if (!sec || (sec->kind != SS_SEC_STICK && sec->kind != SS_SEC_LEVEL) || sec->wheel < 0 ||
-      sec->wheel > 1)
-    return ss_error_set(err, SS_EINVAL, "shooting needs a stick or level section of wheel 1 or 2");
+static int check_section(const osys *os, const ss_section *sec, const ss_sys_state *g,
+                         ss_error *err) {
+  const char *what = os->paper ? "wheel" : "contact";
+  if (!sec || (sec->kind != SS_SEC_STICK && sec->kind != SS_SEC_LEVEL &&
+               !(sec->kind == SS_SEC_RATE && !os->paper)))
+    return ss_error_set(err, SS_EINVAL, "shooting needs a stick or level section");
+  int lim = sec->kind == SS_SEC_RATE ? os->n : os->nc;
+  if (sec->wheel < 0 || sec->wheel >= lim)
+    return ss_error_set(err, SS_EINVAL, "shooting: section on %s %d: accepted 1 .. %d",
+                        sec->kind == SS_SEC_RATE ? "coordinate" : what, sec->wheel + 1, lim);
   if (sec->kind == SS_SEC_STICK && g->mode[sec->wheel] != SS_STUCK)
     return ss_error_set(err, SS_EINVAL,
-                        "shooting on the stick entries of wheel %d needs a start with that wheel "
-                        "stuck", sec->wheel + 1);
-  if (sec->kind == SS_SEC_LEVEL && !isfinite(sec->level))
+                        "shooting on the stick entries of %s %d needs a start with that %s "
+                        "stuck", what, sec->wheel + 1, what);
+  if (sec->kind != SS_SEC_STICK && !isfinite(sec->level))
     return ss_error_set(err, SS_EINVAL, "level section: the level is not a number");
   return SS_OK;
 }
@@ -504,7 +819,7 @@ static int solve_n(const double *A, const double *b, int n, double *d) {
 
 /* Solves (A - I) d = -r for the n free coordinates (A n x n); 0 on success. */
 static int newton_step(const double *A, const double *r, int n, double *d) {
-  double M[NR * NR], b[NR];
+  double M[NRM * NRM], b[NRM];
   for (int i = 0; i < n; i++) {
     for (int j = 0; j < n; j++) M[i * n + j] = A[i * n + j] - (i == j);
     b[i] = -r[i];
@@ -521,12 +836,12 @@ static void add_stats(ss_stats *a, const ss_stats *b) {
 }
 
 /* The scaled residual of the free coordinates and the scales used. */
-static double scaled_residual(const double *x0, const double *x1, const tracker *tr,
-                              const int *idx, int n, double tol, double *r) {
+static double scaled_residual(const osys *os, const double *x0, const double *x1,
+                              const tracker *tr, const int *idx, int n, double tol, double *r) {
   double worst = 0;
   for (int a = 0; a < n; a++) {
     int i = idx[a];
-    double floor = i < 2 ? SCALE_ANGLE : SCALE_RATE;
+    double floor = i < os->nang ? SCALE_ANGLE : SCALE_RATE;
     double range = tr->range_hi[i] - tr->range_lo[i];
     /* relative to the oscillation of the coordinate, not to its offset: a
      * decaying spiral around a steady state must not pass for a cycle */
@@ -544,29 +859,45 @@ static void finish_series(ss_orbit *orb, tracker *tr, double period) {
   for (size_t i = 0; i < tr->ns; i++) orb->series[i].mean /= period;
 }
 
+/* The orbit's amplitude: w1's range (the paper's drive), else the largest
+ * range of a coordinate's rate on the pass. */
+static double orbit_amplitude(const osys *os, const ss_orbit *out, const tracker *tr) {
+  if (os->paper) {
+    const ss_orbit_series *w1 = ss_orbit_series_find(out, "w1");
+    return w1 ? w1->max - w1->min : INFINITY;
+  }
+  double a = 0;
+  for (int i = os->nang; i < os->nr; i++) a = fmax(a, tr->range_hi[i] - tr->range_lo[i]);
+  return a;
+}
+
 /* The orbit of a converged pass from s0 (ps, and tr with its series, which
  * out takes over): events, stick fractions, series, multipliers, verdict. */
-static int orbit_finish(const ss_params *p, const ss_sim_state *s0p, pass *psp, tracker *trp,
+static int orbit_finish(const osys *os, const ss_sys_state *s0p, pass *psp, tracker *trp,
                         const ss_orbit_opts *op, ss_orbit *out, ss_error *err) {
-  const ss_sim_state s0 = *s0p;
-  const pass ps = *psp;
+  const ss_sys_state s0 = *s0p;
+  const pass *ps = psp;
   tracker tr = *trp;
   const ss_orbit_opts o = *op;
+  const int nx = os->nx;
   out->converged = 1;
   out->verdict = SS_ORBIT_CYCLE;
-  out->x0 = s0;
-  out->period = ps.period;
-  out->freq = 1 / ps.period;
-  memcpy(out->monodromy, ps.monodromy, sizeof ps.monodromy);
-  memcpy(out->poincare, ps.poincare, sizeof ps.poincare);
+  out->sys_x0 = s0;
+  if (os->paper) to_paper(&s0, &out->x0);
+  else memset(&out->x0, 0, sizeof out->x0);
+  out->nx = nx, out->nred = os->nr, out->nc = os->nc;
+  out->period = ps->period;
+  out->freq = 1 / ps->period;
+  memcpy(out->monodromy, ps->monodromy, sizeof(double) * (size_t)(nx * nx));
+  memcpy(out->poincare, ps->poincare, sizeof(double) * (size_t)(nx * nx));
   out->ev = tr.ev;
   out->nev = tr.nev;
-  for (int w = 0; w < 2; w++) {
+  for (int w = 0; w < os->nc; w++) {
     out->nstick[w] = tr.nstick[w];
     double acc = 0, t = 0;
     int mode = s0.mode[w];
     for (size_t i = 0; i <= out->nev; i++) {
-      double tn = ps.period;
+      double tn = ps->period;
       int next = mode;
       if (i < out->nev) {
         if (out->ev[i].wheel != w || out->ev[i].from == out->ev[i].to) continue;
@@ -577,12 +908,11 @@ static int orbit_finish(const ss_params *p, const ss_sim_state *s0p, pass *psp, 
       t = tn;
       mode = next;
     }
-    out->stick_frac[w] = acc / ps.period;
+    out->stick_frac[w] = acc / ps->period;
   }
-  finish_series(out, &tr, ps.period);
-  multipliers(p, out, &o, err);
-  const ss_orbit_series *w1 = ss_orbit_series_find(out, "w1");
-  if (w1 && !(w1->max - w1->min >= o.amp_min)) {
+  finish_series(out, &tr, ps->period);
+  multipliers(os, out, &o, err);
+  if (!(orbit_amplitude(os, out, &tr) >= o.amp_min)) {
     out->verdict = SS_ORBIT_STEADY;
     return SS_OK;
   }
@@ -599,22 +929,58 @@ static int orbit_finish(const ss_params *p, const ss_sim_state *s0p, pass *psp, 
   return SS_OK;
 }
 
-static int shoot(const ss_params *p, const ss_sim_state *guess, const ss_section *sec, int k,
+static int shoot(const osys *os, const ss_sys_state *guess, const ss_section *sec, int k,
                  const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
                  ss_error *err, int track_first);
 
 int ss_orbit_shoot(const ss_params *p, const ss_sim_state *guess, const ss_section *sec, int k,
                    const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
                    ss_error *err) {
-  return shoot(p, guess, sec, k, opt, stop, out, err, 0);
+  osys os;
+  orbit_clear(out);
+  int rc = osys_paper(&os, p, err);
+  if (rc) return rc;
+  ss_sys_state g;
+  from_paper(guess, &g);
+  rc = shoot(&os, &g, sec, k, opt, stop, out, err, 0);
+  osys_free(&os);
+  return rc;
+}
+
+/* A description's system as an orbit's (the quantities of o). */
+static int osys_desc(osys *os, const ss_system *sys, const ss_params *p, const ss_orbit_opts *o,
+                     ss_error *err) {
+  memset(os, 0, sizeof *os);
+  if (sys->paper) { /* the paper's drive of p: its own reduction and series */
+    osys_setup(os, sys, p);
+    return SS_OK;
+  }
+  if (sys->n < 1 || sys->n > SS_SYS_MAX || sys->nc < 1)
+    return ss_error_set(err, SS_EINVAL, "periodic orbits need a drive with a contact");
+  if (o && (o->nqty < 0 || o->nqty > SS_ORBIT_QTY_MAX || (o->nqty && !o->qty)))
+    return ss_error_set(err, SS_EINVAL, "orbit: %d series: accepted 0 .. %d", o ? o->nqty : 0,
+                        SS_ORBIT_QTY_MAX);
+  osys_setup(os, sys, p);
+  if (o) os->qty = o->qty, os->nq = o->nqty;
+  return SS_OK;
+}
+
+int ss_sys_orbit_shoot(const ss_system *sys, const ss_params *p, const ss_sys_state *guess,
+                       const ss_section *sec, int k, const ss_orbit_opts *opt,
+                       const volatile sig_atomic_t *stop, ss_orbit *out, ss_error *err) {
+  osys os;
+  orbit_clear(out);
+  int rc = osys_desc(&os, sys, p, opt, err);
+  if (rc) return rc;
+  return shoot(&os, guess, sec, k, opt, stop, out, err, 0);
 }
 
 /* The shooting iteration's state from one pass to the next. */
 typedef struct shooter {
-  ss_sim_state s0;          /* the start on the section */
-  double x0[NR];            /* its reduced coordinates */
-  double x_prev[NR];        /* the start before the last Newton step */
-  double last_d_step[NR];   /* the last Newton step (full length) */
+  ss_sys_state s0;          /* the start on the section */
+  double x0[NRM];           /* its reduced coordinates */
+  double x_prev[NRM];       /* the start before the last Newton step */
+  double last_d_step[NRM];  /* the last Newton step (full length) */
   double lambda, prev_res;  /* the step's damping; the residual before it */
   double best_res;          /* the smallest residual, at iteration best_it */
   int best_it, force_track; /* force_track: follow the series on the next pass */
@@ -633,59 +999,95 @@ static void free_turns(ss_orbit_series *ser, size_t ns) {
 }
 
 /* Moves the start back along the last Newton step to the fraction lambda of it. */
-static void back_off(const ss_params *p, shooter *sh) {
-  for (int i = 0; i < NR; i++) sh->x0[i] = sh->x_prev[i] + sh->lambda * sh->last_d_step[i];
-  lift(p, sh->x0, sh->s0.y);
+static void back_off(const osys *os, shooter *sh) {
+  for (int i = 0; i < os->nr; i++) sh->x0[i] = sh->x_prev[i] + sh->lambda * sh->last_d_step[i];
+  lift(os, sh->x0, sh->s0.y);
 }
 
 /* Restarts the iteration from the return end (reduced x1) in the modes it arrives in. */
-static void adopt_modes(const ss_params *p, shooter *sh, const ss_sim_state *end,
-                        const double *x1) {
-  for (int w = 0; w < 2; w++) {
+static void adopt_modes(const osys *os, shooter *sh, const ss_sys_state *end, const double *x1) {
+  for (int w = 0; w < os->nc; w++) {
     sh->s0.mode[w] = end->mode[w];
     sh->s0.armed[w] = end->armed[w];
   }
-  memcpy(sh->x0, x1, sizeof sh->x0);
-  for (int w = 0; w < 2; w++)
-    if (sh->s0.mode[w] == SS_STUCK) sh->x0[2 + w] = 0;
-  lift(p, sh->x0, sh->s0.y);
+  memcpy(sh->x0, x1, sizeof(double) * (size_t)os->nr);
+  for (int w = 0; w < os->nc; w++)
+    if (sh->s0.mode[w] == SS_STUCK)
+      sh->x0[os->nang + os->sys->contact[w].dof] = stuck_rate(os, w);
+  lift(os, sh->x0, sh->s0.y);
   sh->lambda = 1;
   sh->prev_res = INFINITY;
 }
 
+/* A Newton iterate must not hold a contact stuck beyond its static bound
+ * r Q tau(0+) (issue 25: with tau0 = 0 a wheel stuck so carried any torque
+ * for the whole pass, the integrator's break-away root starting beyond its
+ * zero).  The torque a stuck contact needs is affine in the state, so the
+ * step is projected, along that torque's gradient in the free coordinates,
+ * back to BOUND_KEEP of the bound (the rest of the step stays as Newton
+ * made it); a contact whose torque the free coordinates do not move (or a
+ * start that did not hold: a given guess) slides instead in the direction
+ * of the torque it needs, as a transient's would, unless it is the
+ * section's own: then 1 (no admissible start on this section). */
+static int keep_bounds(const osys *os, const ss_section *sec, shooter *sh) {
+  int c, tries = 0;
+  while ((c = beyond_bound(os, &sh->s0)) >= 0 && tries++ < 2 * os->nc) {
+    int idx[NRM];
+    int n = free_coords(os, sec, &sh->s0, idx);
+    double grad[SS_SYS_NY_MAX] = {0}, gx[NRM] = {0}, gg = 0;
+    double Mn = ss_system_needed(os->sys, c, sh->s0.y, grad);
+    for (int k = 0; k < os->nx; k++)
+      if (os->li[k] >= 0) gx[os->li[k]] += os->ls[k] * grad[k];
+    for (int a = 0; a < n; a++) gg += gx[idx[a]] * gx[idx[a]];
+    double B = ss_system_bound(os->sys, c), target = (Mn < 0 ? -1 : 1) * BOUND_KEEP * B;
+    if (!(gg > 0) || !(B > 0)) break;
+    double al = (target - Mn) / gg;
+    for (int a = 0; a < n; a++) sh->x0[idx[a]] += al * gx[idx[a]];
+    lift(os, sh->x0, sh->s0.y);
+  }
+  while ((c = beyond_bound(os, &sh->s0)) >= 0) {
+    if (sec->kind == SS_SEC_STICK && c == sec->wheel) return 1;
+    double Mn = ss_system_needed(os->sys, c, sh->s0.y, NULL);
+    sh->s0.mode[c] = Mn < 0 ? SS_BACKWARD : SS_FORWARD;
+    sh->s0.armed[c] = 0;
+  }
+  return 0;
+}
+
 /* Takes the full Newton step on the n free coordinates idx for the residual r
  * (residual res); nonzero when the Newton matrix is singular. */
-static int newton_update(const ss_params *p, shooter *sh, const pass *ps, const int *idx, int n,
+static int newton_update(const osys *os, shooter *sh, const pass *ps, const int *idx, int n,
                          const double *r, double res) {
-  double DPr[NR * NR], A[NR * NR], d[NR];
-  reduce_map(p, ps->poincare, DPr);
+  double DPr[NRM * NRM], A[NRM * NRM], d[NRM];
+  const int nr = os->nr;
+  reduce_map(os, ps->poincare, DPr);
   for (int a = 0; a < n; a++)
-    for (int b = 0; b < n; b++) A[a * n + b] = DPr[idx[a] * NR + idx[b]];
+    for (int b = 0; b < n; b++) A[a * n + b] = DPr[idx[a] * nr + idx[b]];
   if (newton_step(A, r, n, d)) return 1;
   sh->prev_res = res;
   sh->lambda = 1;
   memcpy(sh->x_prev, sh->x0, sizeof sh->x0);
   memset(sh->last_d_step, 0, sizeof sh->last_d_step);
   for (int a = 0; a < n; a++) sh->last_d_step[idx[a]] = d[a];
-  for (int i = 0; i < NR; i++) sh->x0[i] += sh->last_d_step[i];
-  lift(p, sh->x0, sh->s0.y);
+  for (int i = 0; i < nr; i++) sh->x0[i] += sh->last_d_step[i];
+  lift(os, sh->x0, sh->s0.y);
   return 0;
 }
 
 /* After pass it_n returned to the section: the residual, the tests for
  * convergence and stalling, and the next start; an SH_* value (SH_FAIL with
  * *rc the error). */
-static int shoot_update(const ss_params *p, const ss_section *sec, shooter *sh, const tracker *tr,
+static int shoot_update(const osys *os, const ss_section *sec, shooter *sh, const tracker *tr,
                         const pass *ps, const ss_orbit_opts *op, int track, int it_n,
                         ss_orbit *out, int *rc, ss_error *err) {
   const ss_orbit_opts o = *op;
-  int idx[NR];
-  int n = free_coords(sec, &sh->s0, idx);
-  double x1[NR], r[NR];
-  reduce(p, ps->end.y, x1);
-  double res = scaled_residual(sh->x0, x1, tr, idx, n, o.tol, r);
+  int idx[NRM];
+  int n = free_coords(os, sec, &sh->s0, idx);
+  double x1[NRM], r[NRM];
+  reduce(os, ps->end.y, x1);
+  double res = scaled_residual(os, sh->x0, x1, tr, idx, n, o.tol, r);
   int same = 1;
-  for (int w = 0; w < 2; w++)
+  for (int w = 0; w < os->nc; w++)
     if (ps->end.mode[w] != sh->s0.mode[w]) same = 0;
   out->residual = res;
   out->iterations = it_n;
@@ -703,15 +1105,15 @@ static int shoot_update(const ss_params *p, const ss_section *sec, shooter *sh, 
     return SH_AGAIN;
   }
   if (!same) { /* adopt the modes the return arrives in */
-    adopt_modes(p, sh, &ps->end, x1);
+    adopt_modes(os, sh, &ps->end, x1);
     return SH_NEXT;
   }
   if (res > sh->prev_res && sh->lambda > 1.0 / 64) { /* damped: back off along the last step */
     sh->lambda /= 2;
-    back_off(p, sh);
+    back_off(os, sh);
     return SH_NEXT;
   }
-  if (newton_update(p, sh, ps, idx, n, r, res)) {
+  if (newton_update(os, sh, ps, idx, n, r, res)) {
     *rc = ss_error_set(err, SS_ENOTFOUND, "shooting: singular Newton matrix at iteration %d "
                        "(a multiplier at 1: a fold of cycles?)", it_n);
     return SH_FAIL;
@@ -721,37 +1123,40 @@ static int shoot_update(const ss_params *p, const ss_section *sec, shooter *sh, 
 
 /* track_first: follow the series from the first pass (the guess is known to
  * be converged already) */
-static int shoot(const ss_params *p, const ss_sim_state *guess, const ss_section *sec, int k,
+static int shoot(const osys *os, const ss_sys_state *guess, const ss_section *sec, int k,
                  const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
                  ss_error *err, int track_first) {
   ss_orbit_opts o;
   if (opt) o = *opt; else ss_orbit_opts_default(&o);
   orbit_clear(out);
   int rc = check_opts(&o, err);
-  if (!rc) rc = check_section(sec, guess, err);
+  if (!rc) rc = check_section(os, sec, guess, err);
   if (!rc && (k < 1 || k > 8)) rc = ss_error_set(err, SS_EINVAL, "returns per period %d: 1 .. 8", k);
   if (rc) return rc;
   out->section = *sec;
   out->k = k;
   out->tol = o.tol;
-  size_t ns = ss_series_count();
-  ss_orbit_series *ser = calloc(ns, sizeof *ser);
-  size_t *cap = calloc(ns, sizeof *cap);
-  double *last_d = calloc(2 * ns, sizeof *last_d);
-  if (!ser || !cap || !last_d) {
-    free(ser), free(cap), free(last_d);
+  out->nx = os->nx, out->nred = os->nr, out->nc = os->nc;
+  size_t ns = series_count(os);
+  ss_orbit_series *ser = calloc(ns + 1, sizeof *ser);
+  size_t *cap = calloc(ns + 1, sizeof *cap);
+  double *last_d = calloc(2 * ns + 1, sizeof *last_d);
+  ss_series_info *qinfo = quantity_infos(os);
+  pass *psa = malloc(sizeof *psa);
+  if (!ser || !cap || !last_d || !psa || (!os->paper && os->nq > 0 && !qinfo)) {
+    free(ser), free(cap), free(last_d), free(qinfo), free(psa);
     return ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
   }
+  pass *ps = psa;
   shooter sh = {.s0 = *guess, .lambda = 1, .prev_res = INFINITY, .best_res = INFINITY,
                 .force_track = track_first};
   sh.s0.t = 0;
-  for (int i = SS_WM; i < SS_NY; i++) sh.s0.y[i] = 0;
-  reduce(p, sh.s0.y, sh.x0);
-  lift(p, sh.x0, sh.s0.y);
+  for (int i = os->nx; i < os->dim; i++) sh.s0.y[i] = 0;
+  reduce(os, sh.s0.y, sh.x0);
+  lift(os, sh.x0, sh.s0.y);
   memcpy(sh.x_prev, sh.x0, sizeof sh.x0);
   int it_n = 0, converged = 0;
   tracker tr;
-  pass ps;
   for (it_n = 1; it_n <= o.max_iter; it_n++) {
     if (o.progress) /* after the first guess (80%), period k's share of the rest */
       o.progress(o.user,
@@ -759,17 +1164,25 @@ static int shoot(const ss_params *p, const ss_sim_state *guess, const ss_section
                           SS_RUN_PARTS),
                  SS_RUN_PARTS);
     free_turns(ser, ns);
+    if (keep_bounds(os, sec, &sh)) {
+      rc = ss_error_set(err, SS_ENOTFOUND,
+                        "shooting: the section's %s %d cannot stick there (the torque it needs "
+                        "exceeds its static bound r Q tau(0+) = %.6g Nm; iteration %d)",
+                        os->paper ? "wheel" : "contact", sec->wheel + 1,
+                        ss_system_bound(os->sys, sec->wheel), it_n);
+      break;
+    }
     /* the series are followed only where this pass may be the last one */
     int track = sh.force_track || sh.prev_res <= sqrt(o.tol) || it_n == o.max_iter;
-    tracker_init(&tr, p, track, cap, last_d, ser);
-    rc = one_pass(p, &sh.s0, sec, k, 1, &tr, &o, stop, &ps, err);
-    add_stats(&out->st, &ps.st);
+    tracker_init(&tr, os, track, cap, last_d, ser, qinfo);
+    rc = one_pass(os, &sh.s0, sec, k, 1, &tr, &o, stop, ps, err);
+    add_stats(&out->st, &ps->st);
     if (rc) break;
-    if (!ps.returned) {
+    if (!ps->returned) {
       free(tr.ev);
       if (sh.lambda > 1.0 / 64 && it_n > 1) { /* the step went too far: shorten it */
         sh.lambda /= 4;
-        back_off(p, &sh);
+        back_off(os, &sh);
         continue;
       }
       rc = ss_error_set(err, SS_ENOTFOUND,
@@ -778,7 +1191,7 @@ static int shoot(const ss_params *p, const ss_sim_state *guess, const ss_section
                         o.t_return_max * k, it_n, k, k == 1 ? "" : "s");
       break;
     }
-    int next = shoot_update(p, sec, &sh, &tr, &ps, &o, track, it_n, out, &rc, err);
+    int next = shoot_update(os, sec, &sh, &tr, ps, &o, track, it_n, out, &rc, err);
     if (next == SH_DONE) {
       converged = 1;
       break;
@@ -792,19 +1205,25 @@ static int shoot(const ss_params *p, const ss_sim_state *guess, const ss_section
   if (!converged) {
     free_turns(ser, ns);
     free(ser);
+    free(qinfo);
+    free(psa);
     if (rc) return rc;
     return ss_error_set(err, SS_ENOTFOUND,
                         "shooting did not converge in %d iterations (residual %.3g, tolerance %g)",
                         o.max_iter, out->residual, o.tol);
   }
-  return orbit_finish(p, &sh.s0, &ps, &tr, &o, out, err);
+  out->qinfo = qinfo;
+  rc = orbit_finish(os, &sh.s0, ps, &tr, &o, out, err);
+  free(psa);
+  return rc;
 }
 
 /* ---- the orbit a transient reaches ------------------------------------------------- */
 
 typedef struct sticks {
-  ss_sim_state last[2]; /* the state after the last stick entry of each wheel */
-  int n[2];
+  ss_sys_state last[NCM]; /* the state after the last stick entry of each contact */
+  int n[NCM];
+  int dim, nc;
 } sticks;
 
 static int stick_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
@@ -814,9 +1233,10 @@ static int stick_event(void *ud, const ss_event *ev, const double *yb, const dou
   if (ev->kind != SS_EV_STICK) return SS_OK;
   int w = ev->wheel;
   s->n[w]++;
+  memset(&s->last[w], 0, sizeof s->last[w]);
   s->last[w].t = ev->t;
-  memcpy(s->last[w].y, ya, sizeof s->last[w].y);
-  for (int i = 0; i < 2; i++) {
+  memcpy(s->last[w].y, ya, sizeof(double) * (size_t)s->dim);
+  for (int i = 0; i < s->nc; i++) {
     s->last[w].mode[i] = ma[i];
     s->last[w].armed[i] = 0;
   }
@@ -824,62 +1244,77 @@ static int stick_event(void *ud, const ss_event *ev, const double *yb, const dou
 }
 
 typedef struct zrange {
-  double lo, hi, t_from; /* rad/s, the range of z1 (= of w1) from t_from on */
+  double lo, hi, t_from; /* rad/s, the range of z of coordinate zi (z1) from t_from on */
+  int zi;                /* its index in the state */
 } zrange;
 
 static int zrange_step(void *ud, const ss_integrator *it, double t0, double t1) {
   (void)t0;
   zrange *z = ud;
   if (t1 < z->t_from) return SS_OK;
-  const ss_sim_state *st = ss_integrator_state(it);
-  z->lo = fmin(z->lo, st->y[SS_Z1]);
-  z->hi = fmax(z->hi, st->y[SS_Z1]);
+  const double *y = ss_integrator_sys_state(it)->y;
+  z->lo = fmin(z->lo, y[z->zi]);
+  z->hi = fmax(z->hi, y[z->zi]);
   return SS_OK;
 }
 
 /* Returns of the transient to the section from s: the spread of successive
  * return points, the amplitude trend, the largest Lyapunov exponent from the
  * section maps' derivatives renormalised at each return. */
-static int judge_returns(const ss_params *p, const ss_sim_state *s, const ss_section *sec,
+static int judge_returns(const osys *os, const ss_sys_state *s, const ss_section *sec,
                          const ss_orbit_opts *o, const volatile sig_atomic_t *stop, ss_orbit *out,
                          ss_error *err) {
-  ss_sim_state cur = *s;
-  double v[NR] = {1, 1, 1, 1, 1}, lsum = 0, tsum = 0;
-  double xprev[NR], amp_first = NAN, amp_last = NAN, spread = 0;
-  int idx[NR];
-  reduce(p, cur.y, xprev);
+  const int nr = os->nr;
+  ss_sys_state cur = *s;
+  double v[NRM], lsum = 0, tsum = 0;
+  for (int i = 0; i < nr; i++) v[i] = 1;
+  double xprev[NRM], amp_first = NAN, amp_last = NAN, spread = 0;
+  int idx[NRM];
+  reduce(os, cur.y, xprev);
   int falling = 0, n = 0;
   double amp_prev = NAN;
+  pass *ps = malloc(sizeof *ps);
+  double *DPr = malloc(sizeof(double) * NRM * NRM);
+  if (!ps || !DPr) {
+    free(ps), free(DPr);
+    return ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
+  }
   for (n = 0; n < o->lyap_returns; n++) {
     tracker tr;
-    tracker_init(&tr, p, 0, NULL, NULL, NULL);
-    pass ps;
-    int rc = one_pass(p, &cur, sec, 1, 1, &tr, o, stop, &ps, err);
-    add_stats(&out->st, &ps.st);
+    tracker_init(&tr, os, 0, NULL, NULL, NULL, NULL);
+    int rc = one_pass(os, &cur, sec, 1, 1, &tr, o, stop, ps, err);
+    add_stats(&out->st, &ps->st);
     free(tr.ev);
-    if (rc) return rc;
-    if (!ps.returned) break;
-    double x1[NR], DPr[NR * NR], w[NR], nw = 0;
-    reduce(p, ps.end.y, x1);
-    int nf = free_coords(sec, &cur, idx);
+    if (rc) {
+      free(ps), free(DPr);
+      return rc;
+    }
+    if (!ps->returned) break;
+    double x1[NRM], w[NRM], nw = 0;
+    reduce(os, ps->end.y, x1);
+    int nf = free_coords(os, sec, &cur, idx);
     double d = 0;
     for (int a = 0; a < nf; a++) {
       int i = idx[a];
       double range = tr.range_hi[i] - tr.range_lo[i];
-      double scale = fmax(range, idx[a] < 2 ? SCALE_ANGLE : SCALE_RATE);
+      double scale = fmax(range, idx[a] < os->nang ? SCALE_ANGLE : SCALE_RATE);
       d = fmax(d, fabs(x1[i] - xprev[i]) / scale);
     }
     if (n >= o->lyap_returns / 2) spread = fmax(spread, d);
-    double amp = tr.range_hi[2] - tr.range_lo[2] + tr.range_hi[3] - tr.range_lo[3];
+    double amp = 0;
+    for (int c = 0; c < os->nc; c++) {
+      int i = os->nang + os->sys->contact[c].dof;
+      amp += tr.range_hi[i] - tr.range_lo[i];
+    }
     if (n == 0) amp_first = amp;
     if (!isnan(amp_prev)) {
       if (amp < amp_prev) falling++;
     }
     amp_prev = amp_last = amp;
-    reduce_map(p, ps.poincare, DPr);
-    for (int i = 0; i < NR; i++) {
+    reduce_map(os, ps->poincare, DPr);
+    for (int i = 0; i < nr; i++) {
       w[i] = 0;
-      for (int j = 0; j < NR; j++) w[i] += DPr[i * NR + j] * v[j];
+      for (int j = 0; j < nr; j++) w[i] += DPr[i * nr + j] * v[j];
       nw += w[i] * w[i];
     }
     nw = sqrt(nw);
@@ -887,14 +1322,15 @@ static int judge_returns(const ss_params *p, const ss_sim_state *s, const ss_sec
     int count = n >= o->lyap_returns / 2;
     if (nw > 0) {
       if (count) lsum += log(nw);
-      for (int i = 0; i < NR; i++) v[i] = w[i] / nw;
+      for (int i = 0; i < nr; i++) v[i] = w[i] / nw;
     }
-    if (count) tsum += ps.period;
-    out->t_searched += ps.period;
+    if (count) tsum += ps->period;
+    out->t_searched += ps->period;
     memcpy(xprev, x1, sizeof x1);
-    cur = ps.end;
+    cur = ps->end;
     cur.t = 0;
   }
+  free(ps), free(DPr);
   out->nreturns = n;
   out->spread = spread;
   out->lyapunov = tsum > 0 && n >= 4 ? lsum / tsum : NAN;
@@ -930,74 +1366,159 @@ static int scout_step(void *ud, const ss_integrator *it, double t0, double t1) {
   return zrange_step(&sc->zr, it, t0, t1);
 }
 
-/* The scout stops once wheel 1 has stuck twice (or wheel 2 six times): the
- * last stick entry is then a good enough first guess for Newton. */
+/* The scout stops once the first contact (wheel 1) has stuck twice (or
+ * another six times): the last stick entry is then a good enough first
+ * guess for Newton. */
 #define SCOUT_DONE 100
 
 static int scout_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
                        const int *mb, const int *ma) {
   scout *sc = ud;
   stick_event(&sc->sk, ev, yb, ya, mb, ma);
-  if (sc->early && ev->kind == SS_EV_STICK && (sc->sk.n[0] >= 2 || sc->sk.n[1] >= 6))
+  if (sc->early && ev->kind == SS_EV_STICK &&
+      (sc->sk.n[0] >= 2 || (ev->wheel > 0 && sc->sk.n[ev->wheel] >= 6)))
     return SCOUT_DONE;
   return SS_OK;
 }
 
+/* The coordinate whose range the scout follows: a rate section's own, a
+ * description's section contact's, else the first contact's (the paper's z1). */
+static int scout_dof(const osys *os, const ss_orbit_opts *o) {
+  if (o->section == SS_SEC_RATE && o->wheel >= 0 && o->wheel < os->n) return o->wheel;
+  if (!os->paper && o->wheel >= 0 && o->wheel < os->nc) return os->sys->contact[o->wheel].dof;
+  return os->sys->contact[0].dof;
+}
+
 /* The transient from s0: where it sticks, how far z1 ranges in its second
  * half; then the section and a first guess on it. */
-static int scout_transient(const ss_params *p, const ss_sim_state *s0, const ss_orbit_opts *o,
+static int scout_transient(const osys *os, const ss_sys_state *s0, const ss_orbit_opts *o,
                            const volatile sig_atomic_t *stop, ss_section *sec,
-                           ss_sim_state *guess, double *amp, ss_orbit *out, ss_error *err) {
+                           ss_sys_state *guess, double *amp, ss_orbit *out, ss_error *err) {
   ss_integrator *it = NULL;
-  int rc = ss_integrator_new(p, s0, 0, &it, err);
+  int rc = ss_sys_integrator_new(os->sys, os->p, s0, 0, &it, err);
   if (rc) return rc;
-  scout sc;
-  memset(&sc, 0, sizeof sc);
+  scout *scp = calloc(1, sizeof *scp);
+  if (!scp) {
+    ss_integrator_free(it);
+    return ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
+  }
+  scout *sc = scp;
+  sc->sk.dim = os->dim, sc->sk.nc = os->nc;
   double T = o->t_transient > 0 ? o->t_transient : 1e-3;
-  sc.zr = (zrange){INFINITY, -INFINITY, s0->t + 0.5 * T};
-  sc.early = o->section != SS_SEC_LEVEL;
-  sc.o = o, sc.t_start = s0->t, sc.span = T, sc.t_next = s0->t;
-  ss_integrator_set_observer(it, scout_step, scout_event, &sc);
+  sc->zr = (zrange){INFINITY, -INFINITY, s0->t + 0.5 * T, os->n + scout_dof(os, o)};
+  sc->early = o->section != SS_SEC_LEVEL && o->section != SS_SEC_RATE;
+  sc->o = o, sc->t_start = s0->t, sc->span = T, sc->t_next = s0->t;
+  ss_integrator_set_observer(it, scout_step, scout_event, sc);
   int why;
   rc = ss_integrator_advance(it, s0->t + T, NULL, stop, &why, err);
   if (rc == SCOUT_DONE) rc = SS_OK;
-  out->t_searched = ss_integrator_state(it)->t - s0->t;
-  *amp = sc.zr.hi - sc.zr.lo; /* rad/s of w1 */
+  out->t_searched = ss_integrator_sys_state(it)->t - s0->t;
+  *amp = sc->zr.hi - sc->zr.lo; /* rad/s of w1 */
   memset(sec, 0, sizeof *sec);
+  const char *what = os->paper ? "wheel" : "contact";
   if (!rc) {
     int given = o->wheel >= 0 ? o->wheel : 0; /* the wheel of a given section */
-    int w = o->section == SS_SEC_STICK ? given
-            : o->wheel >= 0             ? o->wheel
-            : sc.sk.n[0] >= 2           ? 0
-            : sc.sk.n[1] >= 2           ? 1
-                                        : -1;
-    if (o->section == SS_SEC_LEVEL) w = -1;
-    if (sc.zr.lo <= sc.zr.hi) out->z_lo = sc.zr.lo, out->z_hi = sc.zr.hi;
-    if (w >= 0 && sc.sk.n[w] >= 1) {
+    int w = -1;
+    if (o->section == SS_SEC_STICK) w = given;
+    else if (o->wheel >= 0) w = o->wheel;
+    else
+      for (int c = 0; c < os->nc && w < 0; c++)
+        if (sc->sk.n[c] >= 2) w = c;
+    if (o->section == SS_SEC_LEVEL || o->section == SS_SEC_RATE) w = -1;
+    if (sc->zr.lo <= sc->zr.hi) out->z_lo = sc->zr.lo, out->z_hi = sc->zr.hi;
+    if (w >= 0 && w < os->nc && sc->sk.n[w] >= 1) {
       sec->kind = SS_SEC_STICK;
       sec->wheel = w;
-      *guess = sc.sk.last[w];
+      *guess = sc->sk.last[w];
     } else if (o->section == SS_SEC_STICK) {
-      rc = ss_error_set(err, SS_ENOTFOUND, "wheel %d does not stick on the first %g s: no stick "
-                        "section (try the level section)", given + 1, T);
+      rc = ss_error_set(err, SS_ENOTFOUND, "%s %d does not stick on the first %g s: no stick "
+                        "section (try the level section)", what, given + 1, T);
     } else {
-      sec->kind = SS_SEC_LEVEL;
+      int rate = o->section == SS_SEC_RATE;
+      sec->kind = rate ? SS_SEC_RATE : SS_SEC_LEVEL;
       sec->wheel = o->wheel >= 0 ? o->wheel : 0;
-      sec->level = isnan(o->level) ? 0.5 * (sc.zr.lo + sc.zr.hi) : o->level;
+      if (!rate && !os->paper && sec->wheel >= os->nc) sec->wheel = 0;
+      sec->level = isnan(o->level) ? 0.5 * (sc->zr.lo + sc->zr.hi) : o->level;
       if (*amp >= o->amp_min || !isnan(o->level)) {
-        double t_lim = ss_integrator_state(it)->t + o->t_return_max;
+        double t_lim = ss_integrator_sys_state(it)->t + o->t_return_max;
         rc = ss_integrator_advance(it, t_lim, sec, stop, &why, err);
         if (!rc && why != SS_ADV_SECTION) { /* never came back to the level */
           if (*amp >= o->amp_min && !isnan(o->level)) out->level_missed = 1;
           *amp = 0;
         }
-        out->t_searched = ss_integrator_state(it)->t - s0->t;
+        out->t_searched = ss_integrator_sys_state(it)->t - s0->t;
       }
-      *guess = *ss_integrator_state(it);
+      *guess = *ss_integrator_sys_state(it);
     }
   }
   add_stats(&out->st, ss_integrator_stats(it));
   ss_integrator_free(it);
+  free(scp);
+  return rc;
+}
+
+static int orbit_find(const osys *os, const ss_sys_state *s0, const ss_orbit_opts *op,
+                      const volatile sig_atomic_t *stop, ss_orbit *out, ss_error *err) {
+  const ss_orbit_opts o = *op;
+  ss_section sec;
+  ss_sys_state *gp = malloc(sizeof *gp);
+  if (!gp) return ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
+  ss_sys_state *guess = gp;
+  double amp = 0;
+  ss_stats st = {0};
+  int rc = scout_transient(os, s0, &o, stop, &sec, guess, &amp, out, err);
+  if (rc) {
+    free(gp);
+    return rc;
+  }
+  st = out->st;
+  double t_searched = out->t_searched, z_lo = out->z_lo, z_hi = out->z_hi;
+  if (sec.kind != SS_SEC_STICK && !(amp >= o.amp_min)) {
+    out->verdict = SS_ORBIT_STEADY;
+    out->section = sec;
+    out->sys_x0 = *guess;
+    if (os->paper) to_paper(guess, &out->x0);
+    out->nreturns = 0;
+    free(gp);
+    return SS_OK;
+  }
+  ss_error e2;
+  for (int k = 1; k <= o.max_k; k++) {
+    if (o.progress)
+      o.progress(o.user, (size_t)((0.8 + 0.2 * (k - 1) / o.max_k) * SS_RUN_PARTS), SS_RUN_PARTS);
+    ss_orbit_free(out);
+    rc = shoot(os, guess, &sec, k, &o, stop, out, &e2, 0);
+    add_stats(&st, &out->st);
+    out->st = st;
+    out->t_searched = t_searched;
+    out->z_lo = z_lo, out->z_hi = z_hi;
+    if (rc == SS_OK) {
+      free(gp);
+      return SS_OK;
+    }
+    if (rc != SS_ENOTFOUND) {
+      if (err) *err = e2;
+      free(gp);
+      return rc;
+    }
+  }
+  /* no periodic orbit near the transient: judge its returns */
+  int iters = out->iterations;
+  double res = out->residual;
+  ss_orbit_free(out);
+  orbit_clear(out);
+  out->z_lo = z_lo, out->z_hi = z_hi;
+  out->section = sec;
+  out->sys_x0 = *guess;
+  if (os->paper) to_paper(guess, &out->x0);
+  out->nx = os->nx, out->nred = os->nr, out->nc = os->nc;
+  out->st = st;
+  out->t_searched = t_searched;
+  out->iterations = iters;
+  out->residual = res;
+  out->tol = o.tol;
+  rc = judge_returns(os, guess, &sec, &o, stop, out, err);
+  free(gp);
   return rc;
 }
 
@@ -1009,54 +1530,33 @@ int ss_orbit_find(const ss_params *p, const ss_sim_state *start, const ss_orbit_
   int rc = check_opts(&o, err);
   if (!rc) rc = ss_params_need_plain(p, "limit cycles", err);
   if (rc) return rc;
+  osys os;
+  rc = osys_paper(&os, p, err);
+  if (rc) return rc;
   ss_sim_state s0;
   if (start) s0 = *start; else ss_sim_state_initial(p, &s0);
-  ss_section sec;
-  ss_sim_state guess;
-  double amp = 0;
-  ss_stats st = {0};
-  rc = scout_transient(p, &s0, &o, stop, &sec, &guess, &amp, out, err);
-  if (rc) return rc;
-  st = out->st;
-  double t_searched = out->t_searched, z_lo = out->z_lo, z_hi = out->z_hi;
-  if (sec.kind == SS_SEC_LEVEL && !(amp >= o.amp_min)) {
-    out->verdict = SS_ORBIT_STEADY;
-    out->section = sec;
-    out->x0 = guess;
-    out->nreturns = 0;
-    return SS_OK;
-  }
-  ss_error e2;
-  for (int k = 1; k <= o.max_k; k++) {
-    if (o.progress)
-      o.progress(o.user, (size_t)((0.8 + 0.2 * (k - 1) / o.max_k) * SS_RUN_PARTS), SS_RUN_PARTS);
-    ss_orbit_free(out);
-    rc = ss_orbit_shoot(p, &guess, &sec, k, &o, stop, out, &e2);
-    add_stats(&st, &out->st);
-    out->st = st;
-    out->t_searched = t_searched;
-    out->z_lo = z_lo, out->z_hi = z_hi;
-    if (rc == SS_OK) return SS_OK;
-    if (rc != SS_ENOTFOUND) {
-      if (err) *err = e2;
-      return rc;
-    }
-  }
-  /* no periodic orbit near the transient: judge its returns */
-  int iters = out->iterations;
-  double res = out->residual;
-  ss_orbit_free(out);
-  orbit_clear(out);
-  out->z_lo = z_lo, out->z_hi = z_hi;
-  out->section = sec;
-  out->x0 = guess;
-  out->st = st;
-  out->t_searched = t_searched;
-  out->iterations = iters;
-  out->residual = res;
-  out->tol = o.tol;
-  rc = judge_returns(p, &guess, &sec, &o, stop, out, err);
+  ss_sys_state g;
+  from_paper(&s0, &g);
+  rc = orbit_find(&os, &g, &o, stop, out, err);
+  osys_free(&os);
   return rc;
+}
+
+int ss_sys_orbit_find(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
+                      const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
+                      ss_error *err) {
+  ss_orbit_opts o;
+  if (opt) o = *opt; else ss_orbit_opts_default(&o);
+  orbit_clear(out);
+  int rc = check_opts(&o, err);
+  if (rc) return rc;
+  if (sys->paper && (rc = ss_params_need_plain(p, "limit cycles", err))) return rc;
+  osys os;
+  rc = osys_desc(&os, sys, p, &o, err);
+  if (rc) return rc;
+  ss_sys_state g;
+  if (start) g = *start; else ss_sys_initial_state(sys, &g);
+  return orbit_find(&os, &g, &o, stop, out, err);
 }
 
 /* ---- fatigue on the exact turning points ---------------------------------------------- */
@@ -1090,6 +1590,16 @@ int ss_orbit_fatigue(const ss_orbit *orb, const char *series, const ss_sn_curve 
   else
     ss_rainflow_free(&r);
   return rc;
+}
+
+/* The free coordinates of the paper's section state s. */
+static int paper_free_coords(const ss_params *p, const ss_section *sec, const ss_sim_state *s,
+                             int *idx) {
+  osys os;
+  osys_paper_reduction(&os, p);
+  ss_sys_state g;
+  from_paper(s, &g);
+  return free_coords(&os, sec, &g, idx);
 }
 
 /* ---- branches of cycles: pseudo-arclength continuation --------------------------- */
@@ -1162,9 +1672,12 @@ static int cont_pass(const cont *c, const double *x, double lam, int variational
   ss_params q;
   int rc = params_at(c, lam, &q, err);
   if (rc) return rc;
-  ss_sim_state s = c->s0;
+  osys os;
+  if ((rc = osys_paper(&os, &q, err))) return rc;
+  ss_sys_state s;
+  from_paper(&c->s0, &s);
   s.t = 0;
-  lift(&q, x, s.y);
+  lift(&os, x, s.y);
   size_t ns = orb ? ss_series_count() : 0;
   ss_orbit_series *ser = NULL;
   size_t *cap = NULL;
@@ -1175,29 +1688,36 @@ static int cont_pass(const cont *c, const double *x, double lam, int variational
     last_d = calloc(2 * ns, sizeof *last_d);
     if (!ser || !cap || !last_d) {
       free(ser), free(cap), free(last_d);
+      osys_free(&os);
       return ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
     }
   }
+  pass *psa = malloc(sizeof *psa);
+  if (!psa) {
+    free(ser), free(cap), free(last_d);
+    osys_free(&os);
+    return ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
+  }
+  pass *ps = psa;
   tracker tr;
-  tracker_init(&tr, &q, orb != NULL, cap, last_d, ser);
-  pass ps;
-  rc = one_pass(&q, &s, &c->sec, c->k, variational, &tr, &c->oo, c->stop, &ps, err);
-  add_stats(st, &ps.st);
-  if (!rc && !ps.returned)
+  tracker_init(&tr, &os, orb != NULL, cap, last_d, ser, NULL);
+  rc = one_pass(&os, &s, &c->sec, c->k, variational, &tr, &c->oo, c->stop, ps, err);
+  add_stats(st, &ps->st);
+  if (!rc && !ps->returned)
     rc = ss_error_set(err, SS_ENOTFOUND, "no return to the section at %s = %g", c->pi->name, lam);
   for (int w = 0; w < 2 && !rc; w++)
-    if (ps.end.mode[w] != s.mode[w]) {
+    if (ps->end.mode[w] != s.mode[w]) {
       rc = ss_error_set(err, SS_ENOTFOUND, "the wheels' modes on the section change at %s = %g",
                         c->pi->name, lam);
       if (mc) {
         mc->mode_changed = 1;
-        mc->mc_end = ps.end;
+        to_paper(&ps->end, &mc->mc_end);
         mc->mc_lam = lam;
       }
     }
   if (!rc) {
-    reduce(&q, ps.end.y, x1);
-    if (DPr) reduce_map(&q, ps.poincare, DPr);
+    reduce(&os, ps->end.y, x1);
+    if (DPr) reduce_map(&os, ps->poincare, DPr);
     if (range)
       for (int i = 0; i < NR; i++) range[i] = tr.range_hi[i] - tr.range_lo[i];
   }
@@ -1207,8 +1727,8 @@ static int cont_pass(const cont *c, const double *x, double lam, int variational
     orb->k = c->k;
     orb->tol = c->oo.tol;
     orb->iterations = 1;
-    orb->st = ps.st;
-    rc = orbit_finish(&q, &s, &ps, &tr, &c->oo, orb, err); /* takes ser and tr.ev */
+    orb->st = ps->st;
+    rc = orbit_finish(&os, &s, ps, &tr, &c->oo, orb, err); /* takes ser and tr.ev */
     if (rc) ss_orbit_free(orb);
   } else {
     for (size_t i = 0; i < ns; i++) free(ser[i].turn_t), free(ser[i].turn_v);
@@ -1217,6 +1737,8 @@ static int cont_pass(const cont *c, const double *x, double lam, int variational
   }
   free(cap);
   free(last_d);
+  free(psa);
+  osys_free(&os);
   return rc;
 }
 
@@ -1351,20 +1873,33 @@ static int point_data(cont *c, const double *v, ss_cycle_point *pt, ss_error *er
   point_state(c, v, x, &lam);
   ss_params q;
   if (params_at(c, lam, &q, err)) return SS_EINVAL;
-  ss_sim_state s = c->s0;
+  osys os;
+  int rc = osys_paper(&os, &q, err);
+  if (rc) return rc;
+  ss_sys_state s;
+  from_paper(&c->s0, &s);
   s.t = 0;
-  lift(&q, x, s.y);
-  ss_orbit o;
+  lift(&os, x, s.y);
+  ss_orbit *o = malloc(sizeof *o);
+  if (!o) {
+    osys_free(&os);
+    return ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
+  }
   ss_orbit_opts oo = c->oo;
   oo.tol = fmax(oo.tol, 1e-5);
-  int rc = shoot(&q, &s, &c->sec, c->k, &oo, c->stop, &o, err, 1);
-  add_stats(&c->st, &o.st);
+  rc = shoot(&os, &s, &c->sec, c->k, &oo, c->stop, o, err, 1);
+  add_stats(&c->st, &o->st);
+  osys_free(&os);
   if (rc) {
-    ss_orbit_free(&o);
+    ss_orbit_free(o);
+    free(o);
     return rc;
   }
-  point_from_orbit(c, lam, &q, &s, &o, pt);
-  ss_orbit_free(&o);
+  ss_sim_state sp;
+  to_paper(&s, &sp);
+  point_from_orbit(c, lam, &q, &sp, o, pt);
+  ss_orbit_free(o);
+  free(o);
   return SS_OK;
 }
 
@@ -1372,7 +1907,8 @@ static int point_data(cont *c, const double *v, ss_cycle_point *pt, ss_error *er
  * coordinates' ranges on it become the continuation's next scales. */
 static void point_from_orbit(cont *c, double lam, const ss_params *qp, const ss_sim_state *s,
                              const ss_orbit *op, ss_cycle_point *pt) {
-  const ss_orbit o = *op;
+  const ss_orbit *const o_ = op;
+#define o (*o_)
   const ss_params q = *qp;
   memset(pt, 0, sizeof *pt);
   pt->lambda = lam;
@@ -1396,6 +1932,7 @@ static void point_from_orbit(cont *c, double lam, const ss_params *qp, const ss_
     const ss_orbit_series *r = ss_orbit_series_find(&o, nm[i]);
     c->range[i] = r ? (r->max - r->min) / per[i] : NAN;
   }
+#undef o
 }
 
 /* The point of a corrected orbit (from correct) at v; frees orb. */
@@ -1405,9 +1942,11 @@ static void point_of(cont *c, const double *v, ss_orbit *orb, ss_cycle_point *pt
   ss_params q = *c->p;
   ss_error e;
   ss_param_set(&q, c->pi, lam, &e);
+  osys os;
+  osys_paper_reduction(&os, &q);
   ss_sim_state s = c->s0;
   s.t = 0;
-  lift(&q, x, s.y);
+  lift(&os, x, s.y);
   point_from_orbit(c, lam, &q, &s, orb, pt);
   ss_orbit_free(orb);
 }
@@ -1588,7 +2127,7 @@ static int switch_modes(cont *c, ss_cycle_branch *b, size_t *cap, double *v, dou
   for (int w = 0; w < 2; w++)
     if (g.mode[w] == SS_STUCK) g.y[SS_Z1 + w] = 0;
   ss_orbit on;
-  int rc = shoot(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e, 0);
+  int rc = ss_orbit_shoot(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e);
   add_stats(&c->st, &on.st);
   /* the last point (push_point below may move the points) */
   const ss_cycle_point L = b->pt[b->n - 1];
@@ -1601,8 +2140,10 @@ static int switch_modes(cont *c, ss_cycle_branch *b, size_t *cap, double *v, dou
   int om[2] = {c->s0.mode[0], c->s0.mode[1]};
   double tl_old = t[c->n];
   c->s0 = on.x0;
-  c->n = free_coords(&c->sec, &c->s0, c->idx);
-  reduce(&q, on.x0.y, c->xfix);
+  c->n = paper_free_coords(&q, &c->sec, &c->s0, c->idx);
+  osys os;
+  osys_paper_reduction(&os, &q);
+  reduce(&os, on.x0.y, c->xfix);
   ss_cycle_point pt;
   point_from_orbit(c, lam, &q, &on.x0, &on, &pt);
   ss_orbit_free(&on);
@@ -1678,8 +2219,12 @@ static int cycle_continue_start(cont *c, const ss_params *p, const ss_param_info
   c->stop = stop;
   ss_orbit_opts_default(&c->oo);
   c->oo.tol = o->tol;
-  c->n = free_coords(&c->sec, &c->s0, c->idx);
-  reduce(p, start->x0.y, c->xfix);
+  c->n = paper_free_coords(p, &c->sec, &c->s0, c->idx);
+  {
+    osys os;
+    osys_paper_reduction(&os, p);
+    reduce(&os, start->x0.y, c->xfix);
+  }
   c->sl = fabs(to - lam0);
   out->param = param;
   out->section = c->sec;
@@ -1771,7 +2316,7 @@ static int end_on_target(cont *c, ss_cycle_branch *b, double to) {
   ss_sim_state g = last->x0;
   g.t = 0;
   ss_orbit on;
-  int rc = shoot(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e, 0);
+  int rc = ss_orbit_shoot(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e);
   add_stats(&c->st, &on.st);
   if (rc || on.verdict != SS_ORBIT_CYCLE || fabs(on.period - last->period) > TARGET_PERIOD * last->period) {
     ss_orbit_free(&on);
@@ -1950,7 +2495,9 @@ int ss_orbit_from_hopf(const ss_params *p, const ss_param_info *param, double la
         x[i] = xe[i] + eps[j] / vz * (ev->vec_re[i] * c - ev->vec_im[i] * sn);
       ss_sim_state st;
       memset(&st, 0, sizeof st);
-      lift(&q, x, st.y);
+      osys os;
+      osys_paper_reduction(&os, &q);
+      lift(&os, x, st.y);
       for (int w = 0; w < 2; w++) {
         st.mode[w] = eq->s >= 0 ? SS_FORWARD : SS_BACKWARD;
         st.armed[w] = fabs(eq->s) >= q.b;

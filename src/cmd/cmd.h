@@ -298,6 +298,15 @@ int cmd_drive_series_names(const cmd_session *s, int torque_only,
 void cmd_complete_session(const cmd_session *s);
 /* The commands that work on a description; the others refuse by name. */
 int cmd_drive_allows(const cmd_session *s, const char *command);
+/* The loaded description for the analyses: its system rebuilt with the
+ * session's friction treatment and the description (SS_EINVAL without one);
+ * its series as quantities of the state (up to max; returns how many); the
+ * coordinate and gear factor of inertia NAME (returns its index, -1 for no
+ * such inertia); the last run on it (NULL before one). */
+int cmd_drive_system(cmd_session *s, const ss_system **sys, const ss_drive **d, ss_error *e);
+int cmd_drive_quantities(const cmd_session *s, ss_quantity *q, int max);
+int cmd_drive_inertia(const cmd_session *s, const char *name, int *dof, double *g);
+const ss_run *cmd_drive_last_run(const cmd_session *s);
 void cmd_drive_free(cmd_session *s);
 
 /* Initialises s with default parameters, stdout/stderr and no run. */

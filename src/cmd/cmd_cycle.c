@@ -121,13 +121,17 @@ const cmd_opt ana_cycle_opts[LO_N + 1] = {
                     "its rate through the level (default: the stick entries of the wheel that "
                     "sticks on the transient, else the level)",
                     NULL, 0, 0, 0},
-    [LO_WHEEL] = {"wheel", "whole", NULL, "N",
+    [LO_WHEEL] = {"wheel", "whole", NULL, "N|NAME",
                   "the wheel of the section, with or without `section` (default: wheel 1, or "
-                  "wheel 2 when only it sticks)",
+                  "wheel 2 when only it sticks); on a description (drive load) a contact's "
+                  "name (or number) for the stick entries, a contact's or any inertia's name "
+                  "for the level crossings of its rate (default: the first contact that "
+                  "sticks on the transient, else the first contact's level)",
                   NULL, CMD_IN(1, 2)},
     [LO_LEVEL] = {"level", "num", NULL, "Z",
                   "the level of a level section, the wheel's rate relative to v/r in rad/s "
-                  "(default: the middle of w1's range on the transient)",
+                  "(default: the middle of w1's range on the transient; on a description the "
+                  "inertia's rate relative to its rolling rate)",
                   "rad/s", 0, 0, 0},
     [LO_TOL] = {"tol", "num", NULL, "TOL",
                 "Newton's tolerance, relative to each coordinate's scale on the orbit "
@@ -258,7 +262,10 @@ static int no_cycle(cmd_session *s, ss_orbit *orbp, const ss_orbit_opts *op, int
   return CMD_OK;
 }
 
+static int limitcycle_drive(cmd_session *s, int argc, char **argv);
+
 int cmd_limitcycle(cmd_session *s, int argc, char **argv) {
+  if (s->drv) return limitcycle_drive(s, argc, argv);
   cycle_args a = {0};
   ss_orbit_opts_default(&a.o);
   if (cycle_parse(s, argc, argv, &a)) return CMD_ERR;
@@ -405,3 +412,251 @@ const cmd_result_kind cmd_kind_cycle = {
     .name = "cycle", .size = sizeof(cmd_res_cycle), .max = CMD_RES_CYCLES, .free = cycle_free,
     .plots = cycle_plots, .report = cycle_report, .params = cycle_params, .bytes = cycle_bytes,
     .describe = cycle_describe, .write = cycle_write, .headline = cycle_headline};
+
+/* ---- limitcycle on a description (drive load) ------------------------------------ */
+
+/* What `wheel NAME` named on a description: a contact (its index) or,
+ * for a level section, an inertia's coordinate with its gear factor. */
+typedef struct drive_section {
+  const char *word; /* NULL: not given */
+  int argi;
+} drive_section;
+
+static const char *contact_name(const ss_drive *d, int c) { return d->contact[c].name; }
+
+/* The section of `section KIND` and `wheel WORD` on the description d: the
+ * orbit options' section and wheel (and level, in the coordinate's rate). */
+static int drive_section_opts(cmd_session *s, const ss_drive *d, const ss_system *sys,
+                              const drive_section *ws, int level_given, ss_orbit_opts *o) {
+  if (!ws->word) return CMD_OK; /* the wheel the transient finds */
+  const char *w = ws->word;
+  int c = -1;
+  char *end;
+  long k = strtol(w, &end, 10);
+  if (end != w && !*end) {
+    if (k < 1 || k > sys->nc)
+      return cmd_fail(s, ws->argi, "wheel %s: drive %s has %d contact%s (1 .. %d, or a "
+                      "contact's or inertia's name)", w, d->name, sys->nc, sys->nc == 1 ? "" : "s",
+                      sys->nc);
+    c = (int)k - 1;
+  }
+  for (int i = 0; i < d->n_contacts && c < 0; i++)
+    if (strcmp(contact_name(d, i), w) == 0) c = i;
+  int dof = -1;
+  double g = 1;
+  int in = c < 0 ? cmd_drive_inertia(s, w, &dof, &g) : -1;
+  if (c < 0 && in >= 0) /* an inertia with a contact is that contact's wheel */
+    for (int i = 0; i < d->n_contacts && c < 0; i++)
+      if (d->contact[i].node == in) c = i;
+  if (c >= 0) {
+    o->wheel = c;
+    return CMD_OK;
+  }
+  if (in < 0) {
+    char list[512] = "";
+    size_t used = 0;
+    for (int i = 0; i < d->n_contacts; i++)
+      used += (size_t)snprintf(list + used, used < sizeof list ? sizeof list - used : 0, "%s%s",
+                               used ? ", " : "", contact_name(d, i));
+    return cmd_fail(s, ws->argi, "wheel '%s' is neither a contact nor an inertia of drive %s "
+                    "(contacts: %s; drive show lists the inertias)", w, d->name, list);
+  }
+  if (o->section == SS_SEC_STICK)
+    return cmd_fail(s, ws->argi, "inertia %s carries no contact: it cannot stick (a level "
+                    "section crosses its rate: section level wheel %s)", w, w);
+  if (!(g > 0))
+    return cmd_fail(s, ws->argi, "inertia %s turns against its coordinate (gear factor %g): "
+                    "name an inertia of the same part that turns with it", w, g);
+  o->section = SS_SEC_RATE;
+  o->wheel = dof;
+  if (level_given) o->level /= g; /* the inertia's rate to its coordinate's */
+  return CMD_OK;
+}
+
+static void drive_section_text(const ss_drive *d, const ss_system *sys, const ss_section *sec,
+                               const char *inertia, char *buf, size_t size) {
+  (void)sys;
+  if (sec->kind == SS_SEC_STICK)
+    snprintf(buf, size, "stick entries of contact %s", contact_name(d, sec->wheel));
+  else if (sec->kind == SS_SEC_LEVEL)
+    snprintf(buf, size, "upward crossings of contact %s's wheel rate = rolling %+.6g rad/s",
+             contact_name(d, sec->wheel), sec->level);
+  else
+    snprintf(buf, size, "upward crossings of w.%s = rolling %+.6g rad/s", inertia ? inertia : "?",
+             sec->level);
+}
+
+static void print_drive_cycle(cmd_session *s, const ss_drive *d, const ss_system *sys,
+                              const char *label, const ss_orbit *o, const char *sec,
+                              const char *from) {
+  fprintf(s->out, "Limit cycle %s on drive %s: %s%s\n", label, d->name, ss_fmt_orbit_verdict(o),
+          o->stability == SS_STAB_UNSTABLE ? ": a transient does not stay on it" : "");
+  fprintf(s->out, "  period      %.7g s   (frequency %.5g Hz), %d return%s to the section\n",
+          o->period, o->freq, o->k, o->k == 1 ? "" : "s");
+  fprintf(s->out, "  shooting    Newton on the %s,\n              %s:\n"
+                  "              %d iteration%s, residual %.2g (tolerance %g); %d coordinates, "
+                  "%d reduced\n",
+          sec, from, o->iterations, o->iterations == 1 ? "" : "s", o->residual, o->tol, sys->n,
+          o->nred);
+  print_multipliers(s, o);
+  fprintf(s->out, "  largest     free |mu| = %.6g: %s\n", o->mu_max,
+          o->stability == SS_STAB_STABLE     ? "inside the unit circle, stable"
+          : o->stability == SS_STAB_UNSTABLE ? "outside the unit circle, UNSTABLE"
+                                             : "on the unit circle (not hyperbolic)");
+  for (int c = 0; c < sys->nc; c++)
+    fprintf(s->out, "  %-11s %s %.1f %% of the period stuck (%d entr%s)\n", c ? "" : "stuck",
+            contact_name(d, c), 100 * o->stick_frac[c], o->nstick[c],
+            o->nstick[c] == 1 ? "y" : "ies");
+  fprintf(s->out, "  events      ");
+  int col = 14;
+  for (size_t i = 0; i < o->nev; i++) {
+    if (o->ev[i].kind == SS_EV_ARM) continue;
+    char e[96];
+    snprintf(e, sizeof e, "%s %s %.5f", ss_fmt_event_name(o->ev[i].kind),
+             contact_name(d, o->ev[i].wheel), o->ev[i].t);
+    int w = (int)strlen(e);
+    if (col > 14 && col + 2 + w > 78) fprintf(s->out, "\n              "), col = 14;
+    else if (col > 14) fprintf(s->out, "  "), col += 2;
+    fputs(e, s->out);
+    col += w;
+  }
+  if (col == 14)
+    fprintf(s->out, "none: no contact sticks or passes through zero slip on the cycle\n");
+  else
+    fprintf(s->out, "\n              (s after the section; the arming restarts are left out)\n");
+  fprintf(s->out, "Every series on one period (extremes located on the integrator's dense "
+                  "output):\n");
+  const char *head[] = {"series", "unit", "min", "max", "mean"};
+  cmd_table t;
+  cmd_table_init(&t, 5, head, NULL, "llrrr");
+  for (size_t i = 0; i < o->nseries; i++) {
+    const ss_orbit_series *r = &o->series[i];
+    char c1[48], c2[48], c3[48];
+    const char *row[] = {r->si->name, *r->si->unit ? r->si->unit : "-",
+                         ss_emit_unit(r->min, r->si->unit, c1, sizeof c1),
+                         ss_emit_unit(r->max, r->si->unit, c2, sizeof c2),
+                         ss_emit_unit(r->mean, r->si->unit, c3, sizeof c3)};
+    cmd_table_row(&t, row);
+  }
+  cmd_table_show(s, &t, 2);
+  cmd_table_free(&t);
+}
+
+static int limitcycle_drive(cmd_session *s, int argc, char **argv) {
+  ss_orbit_opts o;
+  ss_orbit_opts_default(&o);
+  const char *label = NULL;
+  int from = 0, level_given = 0;
+  drive_section ws = {NULL, 0};
+  for (int i = 1; i < argc; i++) {
+    int opt = opt_lookup(ana_cycle_opts, argv[i]);
+    if (opt == LO_AS || opt == LO_TO)
+      return cmd_fail(s, i, "%s: on a description limitcycle prints the cycle; keeping it (as) "
+                      "and writing it (to) work on the paper's drive only so far (drive load "
+                      "paper)", argv[i]);
+    if (opt == LO_WHEEL) {
+      if (i + 1 >= argc)
+        return cmd_fail(s, i, "wheel needs a contact's or inertia's name; usage: %s",
+                        s->cur_cmd->usage);
+      ws.word = argv[i + 1], ws.argi = i + 1;
+      i++;
+      continue;
+    }
+    if (opt >= 0) {
+      double x;
+      if (opt_value(s, argc, argv, i, &ana_cycle_opts[opt], &x)) return CMD_ERR;
+      switch (opt) {
+      case LO_FROM: from = (int)x + 1; break;
+      case LO_SECTION: o.section = x == 0 ? SS_SEC_STICK : SS_SEC_LEVEL; break;
+      case LO_UNTIL: o.t_transient = x; break;
+      case LO_LEVEL: o.level = x, level_given = 1; break;
+      default: o.tol = x; break; /* LO_TOL */
+      }
+      i++;
+    } else if (!label) {
+      if (strlen(argv[i]) >= 64 || !argv[i][0])
+        return cmd_fail(s, i, "label '%s': expected 1 to 63 characters", argv[i]);
+      label = argv[i];
+    } else {
+      return cmd_fail(s, i, "unexpected '%s' (the label is already '%s'); usage: %s", argv[i],
+                      label, s->cur_cmd->usage);
+    }
+  }
+  const ss_system *sys;
+  const ss_drive *d;
+  ss_error e = {0, ""};
+  if (cmd_drive_system(s, &sys, &d, &e)) return cmd_fail(s, -1, "%s", e.msg);
+  if (drive_section_opts(s, d, sys, &ws, level_given, &o)) return CMD_ERR;
+  const ss_run *run = cmd_drive_last_run(s);
+  if (from == 1 && !run) return cmd_fail(s, -1, "no run on drive %s yet: run T first, or "
+                                         "limitcycle from start", d->name);
+  if (from == 1 && run->partial)
+    return cmd_fail(s, -1, "the last run on drive %s is partial: run it again, or use "
+                    "limitcycle from start", d->name);
+  ss_quantity *q = calloc(SS_ORBIT_QTY_MAX, sizeof *q);
+  ss_orbit *orb = calloc(1, sizeof *orb);
+  if (!q || !orb) {
+    free(q), free(orb);
+    return cmd_fail(s, -1, "out of memory");
+  }
+  o.qty = q;
+  o.nqty = cmd_drive_quantities(s, q, SS_ORBIT_QTY_MAX);
+  double t0 = cmd_now_s();
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, "limitcycle", "", 0);
+  if (cmd_progress_on(s)) o.progress = cmd_progress_show, o.user = &pc;
+  int rc = ss_sys_orbit_find(sys, &s->p, from == 1 ? &run->sys_end : NULL, &o, s->stop, orb, &e);
+  cmd_progress_end(&pc);
+  o.progress = NULL, o.user = NULL;
+  double wall = cmd_now_s() - t0;
+  char fromtxt[96], sec[160];
+  if (from == 1)
+    snprintf(fromtxt, sizeof fromtxt, "from the last run's end (t = %.6g s)", run->sys_end.t);
+  else
+    snprintf(fromtxt, sizeof fromtxt, "after a %.4g s transient from the rolling state",
+             orb->t_searched);
+  const char *inertia = NULL;
+  if (ws.word && orb->section.kind == SS_SEC_RATE) inertia = ws.word;
+  drive_section_text(d, sys, &orb->section, inertia, sec, sizeof sec);
+  if (rc == SS_EINTR) {
+    cmd_fail(s, -1, "interrupted; no cycle");
+    rc = CMD_INTR;
+  } else if (rc) {
+    rc = cmd_fail(s, -1, "no limit cycle on drive %s: %s", d->name, e.msg);
+  } else if (orb->verdict == SS_ORBIT_STEADY) {
+    if (orb->level_missed)
+      rc = cmd_fail(s, -1, "no limit cycle found on drive %s: the motion oscillates (%.6g to "
+                    "%.6g rad/s on the transient) but never crosses the %s within %g s: "
+                    "choose a level inside that range, or leave level out", d->name, orb->z_lo,
+                    orb->z_hi, sec, o.t_return_max);
+    else if (isfinite(orb->decay))
+      rc = cmd_fail(s, -1, "no limit cycle on drive %s: the oscillation decays by a factor "
+                    "%.4g per return to the %s (%d returns): the drive settles to a steady "
+                    "state", d->name, orb->decay, sec, orb->nreturns);
+    else
+      rc = cmd_fail(s, -1, "no limit cycle on drive %s: the motion %s is at or settles to a "
+                    "steady state (its rate varies by %.3g rad/s over the second half of the "
+                    "%g s transient)", d->name, from == 1 ? "at the end of the last run" :
+                    "from the rolling state", orb->z_hi - orb->z_lo, o.t_transient);
+  } else if (orb->verdict == SS_ORBIT_IRREGULAR) {
+    rc = cmd_fail(s, -1, "not periodic on drive %s: shooting found no orbit of 1 to %d returns "
+                  "to the %s (%s; last residual %.2g, tolerance %g); %d returns of the "
+                  "transient stay up to %.3g apart; largest Lyapunov exponent %+.3g 1/s",
+                  d->name, o.max_k, sec, fromtxt, orb->residual, o.tol, orb->nreturns,
+                  orb->spread, orb->lyapunov);
+  } else {
+    char deflabel[64];
+    if (!label) {
+      snprintf(deflabel, sizeof deflabel, "%s", d->name);
+      label = deflabel;
+    }
+    print_drive_cycle(s, d, sys, label, orb, sec, fromtxt);
+    if (!s->quiet)
+      fprintf(s->out, "(%.0f ms; %ld integrator steps)\n", 1e3 * wall, orb->st.steps);
+    rc = CMD_OK;
+  }
+  ss_orbit_free(orb);
+  free(orb);
+  free(q);
+  return rc;
+}

@@ -966,3 +966,52 @@ static const cmd_def cmds[] = {
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 
 const cmd_family cmd_family_drive = {"drive", "Drive descriptions", cmds};
+
+/* ---- The loaded description for the analyses (limitcycle) -------------------- */
+
+int cmd_drive_system(cmd_session *s, const ss_system **sys, const ss_drive **d, ss_error *e) {
+  struct cmd_drive *dv = s->drv;
+  if (!dv) return ss_error_set(e, SS_EINVAL, "no description is loaded");
+  int rc = rebuild(s, dv, e);
+  if (rc) return rc;
+  *sys = &dv->sys;
+  *d = &dv->d;
+  return SS_OK;
+}
+
+int cmd_drive_quantities(const cmd_session *s, ss_quantity *q, int max) {
+  const struct cmd_drive *dv = s->drv;
+  int n = 0;
+  for (int i = 0; dv && i < dv->nser && n < max; i++) {
+    const dseries *x = &dv->ser[i];
+    ss_quantity *o = &q[n];
+    o->name = x->name, o->unit = x->unit, o->idx = x->idx, o->g = 1;
+    switch (x->kind) {
+    case DS_W:
+      o->kind = SS_QTY_RATE, o->idx = dv->net.dof[x->idx], o->g = dv->net.g[x->idx];
+      break;
+    case DS_TWIST: o->kind = SS_QTY_TWIST; break;
+    case DS_TORQUE: o->kind = SS_QTY_TORQUE; break;
+    case DS_SLIP: o->kind = SS_QTY_SLIP; break;
+    case DS_TAU: o->kind = SS_QTY_TAU; break;
+    case DS_MT: o->kind = SS_QTY_MT; break;
+    case DS_MOTOR: o->kind = SS_QTY_MOTOR; break;
+    default: continue; /* t, the modes and the energies: not a cycle's series */
+    }
+    n++;
+  }
+  return n;
+}
+
+int cmd_drive_inertia(const cmd_session *s, const char *name, int *dof, double *g) {
+  const struct cmd_drive *dv = s->drv;
+  for (int i = 0; dv && i < dv->d.n_inertias; i++)
+    if (strcmp(dv->d.inertia[i].name, name) == 0) {
+      *dof = dv->net.dof[i];
+      *g = dv->net.g[i];
+      return i;
+    }
+  return -1;
+}
+
+const ss_run *cmd_drive_last_run(const cmd_session *s) { return s->drv ? s->drv->run : NULL; }

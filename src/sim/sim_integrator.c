@@ -187,6 +187,10 @@ static double slip(const ctx *c, const double *y, int wheel) {
 
 /* The rate of contact w's coordinate (a stuck contact holds it at zero slip). */
 static int zi(const ctx *c, int w) { return c->n + c->sys->contact[w].dof; }
+/* The rate a level section crosses: its contact's coordinate, or (SS_SEC_RATE) its own. */
+static int sec_zi(const ctx *c) {
+  return c->sec->kind == SS_SEC_RATE ? c->n + c->sec->wheel : zi(c, c->sec->wheel);
+}
 
 
 /* Whether a wheel at zero slip that needs the torque Mn holds (is, or stays,
@@ -347,6 +351,7 @@ static SUNLinearSolver ls_new(SUNContext sun, lsdata *L) {
 
 /* Value of root function kind for wheel w at state y. */
 static double root_value(const ctx *c, int w, int kind, const double *y) {
+  if (kind == R_SECTION) return y[sec_zi(c)] - c->sec->level;
   double q = c->mode[w] * slip(c, y, w);
   switch (kind) {
   case R_BREAK_FWD: return ss_system_needed(c->sys, w, y, NULL) - c->bound[w];
@@ -354,7 +359,6 @@ static double root_value(const ctx *c, int w, int kind, const double *y) {
   case R_ARM:
   case R_FLAT: return q - c->flat[w];
   case R_RESTICK: return q + RESTICK_FRACTION * c->flat[w];
-  case R_SECTION: return y[zi(c, w)] - c->sec->level;
   default: return q;
   }
 }
@@ -391,7 +395,8 @@ static void build_roots(ctx *c) {
         if (c->flat_roots && c->flat[w] > 0) add_root(c, w, R_FLAT, -1);
       }
     }
-  if (c->sec && c->sec->kind == SS_SEC_LEVEL) add_root(c, c->sec->wheel, R_SECTION, 1);
+  if (c->sec && (c->sec->kind == SS_SEC_LEVEL || c->sec->kind == SS_SEC_RATE))
+    add_root(c, c->sec->kind == SS_SEC_RATE ? 0 : c->sec->wheel, R_SECTION, 1);
 }
 
 /* Error weights on the relative motion (policy tol_twist): the absolute
@@ -1079,7 +1084,7 @@ static void root_grad(const ctx *c, int w, int kind, int mode, const double *y, 
   if (kind == R_BREAK_FWD || kind == R_BREAK_BWD) {
     ss_system_needed(c->sys, w, y, g);
   } else if (kind == R_SECTION) {
-    g[zi(c, w)] = 1;
+    g[sec_zi(c)] = 1;
   } else {
     g[zi(c, w)] = c->sys->paper ? mode * sc->p.r : mode * sc->p.r * sc->g;
   }
@@ -1519,11 +1524,13 @@ static void level_section(ss_integrator *it, const double *y) {
   double yy[SS_SYS_NY_MAX] = {0};
   memcpy(yy, y, sizeof(double) * (size_t)c->ny);
   double jump[NXMAX], gfd[NXMAX];
-  saltation(c, c->sec->wheel, R_SECTION, c->mode, c->mode, yy, yy, 0, S, Pm, jump, gfd);
+  saltation(c, c->sec->kind == SS_SEC_RATE ? 0 : c->sec->wheel, R_SECTION, c->mode, c->mode, yy,
+            yy, 0, S, Pm, jump, gfd);
   memcpy(it->poincare, it->phi, sizeof(double) * (size_t)(c->nx * c->nx));
   left_multiply(Pm, it->poincare, r, c->nx);
   it->have_poincare = 1;
-  if (it->np) sens_project(it, c->sec->wheel, R_SECTION, yy, Pm, gfd);
+  if (it->np)
+    sens_project(it, c->sec->kind == SS_SEC_RATE ? 0 : c->sec->wheel, R_SECTION, yy, Pm, gfd);
 }
 
 static void refresh_stats(ss_integrator *it) {
@@ -1677,8 +1684,9 @@ int ss_integrator_advance(ss_integrator *it, double t_end, const ss_section *sec
   char b1[32];
   *why = SS_ADV_END;
   if (sec && sec->kind != SS_SEC_NONE &&
-      ((sec->kind != SS_SEC_STICK && sec->kind != SS_SEC_LEVEL) || sec->wheel < 0 ||
-       sec->wheel >= it->c.nc || (sec->kind == SS_SEC_LEVEL && !isfinite(sec->level))))
+      ((sec->kind != SS_SEC_STICK && sec->kind != SS_SEC_LEVEL && sec->kind != SS_SEC_RATE) ||
+       sec->wheel < 0 || sec->wheel >= (sec->kind == SS_SEC_RATE ? it->c.n : it->c.nc) ||
+       (sec->kind != SS_SEC_STICK && !isfinite(sec->level))))
     return ss_error_set(err, SS_EINVAL, "section: kind %d, wheel %d: not a section", sec->kind,
                         sec->wheel + 1);
   if (sec && sec->kind == SS_SEC_NONE) sec = NULL;

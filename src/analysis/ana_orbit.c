@@ -1031,6 +1031,7 @@ static void adopt_modes(const osys *os, shooter *sh, const ss_sys_state *end, co
  * section's own: then 1 (no admissible start on this section). */
 static int keep_bounds(const osys *os, const ss_section *sec, shooter *sh) {
   int c, tries = 0;
+  int moved = 0;
   while ((c = beyond_bound(os, &sh->s0)) >= 0 && tries++ < 2 * os->nc) {
     int idx[NRM];
     int n = free_coords(os, sec, &sh->s0, idx);
@@ -1044,7 +1045,11 @@ static int keep_bounds(const osys *os, const ss_section *sec, shooter *sh) {
     double al = (target - Mn) / gg;
     for (int a = 0; a < n; a++) sh->x0[idx[a]] += al * gx[idx[a]];
     lift(os, sh->x0, sh->s0.y);
+    moved = 1;
   }
+  /* the projected start is taken as it is (Newton goes on from it: the
+   * residual there is not held against the last one) */
+  if (moved) sh->prev_res = INFINITY;
   while ((c = beyond_bound(os, &sh->s0)) >= 0) {
     if (sec->kind == SS_SEC_STICK && c == sec->wheel) return 1;
     double Mn = ss_system_needed(os->sys, c, sh->s0.y, NULL);

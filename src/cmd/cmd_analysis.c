@@ -65,7 +65,7 @@ static const cmd_def cmds[] = {
      "  set M0 8000 Km -1000; equilibria     # three states on the rise and the tail\n",
      cmd_equilibria, NULL, CMD_ARG_FILE, eq_syntax},
     {"limitcycle",
-     "limitcycle [LABEL] [until TMAX] [from run|start] [section stick|level] [wheel N] "
+     "limitcycle [LABEL] [until TMAX] [from run|start] [section stick|level] [wheel N|NAME] "
      "[level Z] [tol TOL] [as NAME] [to FILE.csv|FILE.json]",
      "the periodic orbit by shooting: period, multipliers, stability, amplitudes",
      "Finds the periodic orbit the drive settles on by Newton shooting on a Poincare\n"
@@ -84,6 +84,17 @@ static const cmd_def cmds[] = {
      "          labels are kept\n"
      "  as NAME keeps it under NAME until drop NAME (show results; compare it with\n"
      "          another cycle: compare NAME1 NAME2)\n"
+     "On a description (drive load NAME) the same shooting works on its network,\n"
+     "any number of contacts and inertias: `wheel NAME` names the section by the\n"
+     "description's names, a contact (or its number) for its stick entries, or with\n"
+     "`section level` a contact's wheel or any inertia (a rotor, a gear wheel) whose\n"
+     "rate crosses `level Z` (rad/s above its rolling rate) upward; without them the\n"
+     "first contact that sticks twice on the transient, else the first contact's\n"
+     "level.  It starts from the rolling state (`from run`: the last run's end) and\n"
+     "prints the multipliers of the reduced monodromy (one angle less per rolling\n"
+     "part), each contact's stuck share and entries, the events by contact name and\n"
+     "the range of every series of the description (w.INERTIA, LINK.twist, LINK.M,\n"
+     "CONTACT.s .tau .Mt, MOTOR.M); `as` and `to` work on the paper's drive only.\n"
      "Without a cycle the command fails and says what it found: an oscillation that\n"
      "decays (by how much per return), a motion that does not move on the transient\n"
      "(or a transient too short to tell), a level the motion never crosses, or\n"
@@ -91,7 +102,8 @@ static const cmd_def cmds[] = {
      "Example:\n"
      "  run 3; limitcycle\n"
      "  set M0 17000; limitcycle M0=17000 from start to cycle17000.json\n"
-     "  limitcycle wheel 2 section level\n",
+     "  limitcycle wheel 2 section level\n"
+     "  drive load quill; limitcycle section level wheel rotor\n",
      cmd_limitcycle, NULL, CMD_ARG_NONE, cycle_syntax},
     {"sweep",
      "sweep PARAM FROM TO N [PARAM2 FROM2 TO2 N2 | follow [up|down|both]] [transient T [settle "

@@ -49,3 +49,12 @@ test('analysis_measure',
 # Benchmark (not a test): a three-parameter fit to a 2 s record at 1 ms (issue 29).
 bench_fit = executable('bench_fit', 'bench_fit.c', dependencies : analysis_dep,
                        include_directories : test_inc)
+
+# Periodic orbits on drive descriptions against finite differences, a
+# fixed-step RK4 written out in the test and the paper's own path; the
+# static bound in the shooting over random parameter sets (issues 24, 25).
+test('analysis_orbit_drive',
+     executable('test_analysis_orbit_drive', 'test_orbit_drive.c', dependencies : analysis_dep,
+                include_directories : test_inc),
+     args : [meson.project_source_root() / 'share' / 'drives'], suite : 'analysis',
+     env : test_env, timeout : 240)

@@ -494,8 +494,8 @@ static void print_drive_cycle(cmd_session *s, const ss_drive *d, const ss_system
   fprintf(s->out, "  period      %.7g s   (frequency %.5g Hz), %d return%s to the section\n",
           o->period, o->freq, o->k, o->k == 1 ? "" : "s");
   fprintf(s->out, "  shooting    Newton on the %s,\n              %s:\n"
-                  "              %d iteration%s, residual %.2g (tolerance %g); %d coordinates, "
-                  "%d reduced\n",
+                  "              %d iteration%s, residual %.2g (tolerance %g);\n"
+                  "              %d coordinates, %d reduced (the rigid rotations removed)\n",
           sec, from, o->iterations, o->iterations == 1 ? "" : "s", o->residual, o->tol, sys->n,
           o->nred);
   print_multipliers(s, o);

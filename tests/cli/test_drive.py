@@ -115,9 +115,9 @@ check(len(rows) == 201, f"201 points at dt 1 ms: {len(rows)}")
 st, out, err = ev("drive load quill; set coupling.c 5000; show")
 check(re.search(r"^  coupling\.c\s+5000\s+Nms/rad", out, re.M), f"show has coupling.c 5000:\n{out}")
 check("rtol" in out and "k1 " not in out, "show: the solver's settings, not the paper's table")
-st, out, err = ev("drive load quill; limitcycle")
-check(st != 0 and "limitcycle works on the paper's drive only so far; drive load paper" in err,
-      f"limitcycle refuses on a description: {err}")
+st, out, err = ev("drive load quill; characteristic")
+check(st != 0 and "characteristic works on the paper's drive only so far; drive load paper" in err,
+      f"characteristic refuses on a description: {err}")
 st, out, err = ev("drive load quill; set k1 5")
 check(st != 0 and "k1 is not a parameter of drive quill" in err, f"set k1 on quill: {err}")
 st, out, err = ev(f"drive load quill; drive load {bad}; show", "-k")

@@ -325,10 +325,27 @@ static double bound_excess(const osys *os, int c, const double *y) {
   return fabs(ss_system_needed(os->sys, c, y, NULL)) - ss_system_bound(os->sys, c);
 }
 
-/* The first stuck contact of s that does not hold (-1: every one holds). */
-static int beyond_bound(const osys *os, const ss_sys_state *s) {
+/* Whether stuck contact c's needed torque moves back towards its bound
+ * along the field at s (d|Mn|/dt < 0): a start beyond the bound whose
+ * torque returns continues a stuck phase that held up to the start (the
+ * section map's smooth continuation, doc/model.md section 6), one whose
+ * torque grows further has no such continuation (the wheel would break away
+ * at once). */
+static int returning(const osys *os, int c, const ss_sys_state *s) {
+  double g[SS_SYS_NY_MAX] = {0}, f[SS_SYS_NY_MAX];
+  double Mn = ss_system_needed(os->sys, c, s->y, g), d = 0;
+  ss_system_rhs(os->sys, s->mode, s->y, f);
+  for (int i = 0; i < os->nx; i++) d += g[i] * f[i];
+  return (Mn < 0 ? -d : d) < 0;
+}
+
+/* The first stuck contact of s that does not hold (-1: every one holds);
+ * strict 0: only those whose torque does not return (returning). */
+static int beyond_bound(const osys *os, const ss_sys_state *s, int strict) {
   for (int c = 0; c < os->nc; c++)
-    if (s->mode[c] == SS_STUCK && !(bound_excess(os, c, s->y) < 0)) return c;
+    if (s->mode[c] == SS_STUCK && !(bound_excess(os, c, s->y) < 0) &&
+        (strict || !returning(os, c, s)))
+      return c;
   return -1;
 }
 
@@ -984,6 +1001,7 @@ typedef struct shooter {
   double lambda, prev_res;  /* the step's damping; the residual before it */
   double best_res;          /* the smallest residual, at iteration best_it */
   int best_it, force_track; /* force_track: follow the series on the next pass */
+  int newton;               /* s0 is a Newton iterate (not a given start or a return) */
 } shooter;
 
 /* what shoot_update leaves to the iteration */
@@ -1017,22 +1035,29 @@ static void adopt_modes(const osys *os, shooter *sh, const ss_sys_state *end, co
   lift(os, sh->x0, sh->s0.y);
   sh->lambda = 1;
   sh->prev_res = INFINITY;
+  sh->newton = 0;
 }
 
-/* A Newton iterate must not hold a contact stuck beyond its static bound
- * r Q tau(0+) (issue 25: with tau0 = 0 a wheel stuck so carried any torque
- * for the whole pass, the integrator's break-away root starting beyond its
- * zero).  The torque a stuck contact needs is affine in the state, so the
- * step is projected, along that torque's gradient in the free coordinates,
+/* No pass starts with a contact stuck beyond its static bound r Q tau(0+)
+ * that the torque does not return to (issue 25: with tau0 = 0 a wheel stuck
+ * so carried any torque for a whole pass, the integrator's break-away root
+ * starting beyond its zero).  A given start or a return holds every stuck
+ * contact inside its bound (strict); a Newton iterate may continue a stuck
+ * phase beyond it while the torque returns (the smooth continuation of the
+ * section map that Newton needs: at the paper's M0 16000 its first step
+ * goes there and comes back to the orbit, which holds), not otherwise.
+ * The torque a stuck contact needs is affine in the state, so such a step
+ * is projected, along that torque's gradient in the free coordinates,
  * back to BOUND_KEEP of the bound (the rest of the step stays as Newton
- * made it); a contact whose torque the free coordinates do not move (or a
- * start that did not hold: a given guess) slides instead in the direction
- * of the torque it needs, as a transient's would, unless it is the
- * section's own: then 1 (no admissible start on this section). */
+ * made it, and Newton goes on from there); a contact whose torque the free
+ * coordinates do not move (or a start that did not hold) slides instead in
+ * the direction of the torque it needs, as a transient's would, unless it
+ * is the section's own: then 1 (no admissible start on this section). */
 static int keep_bounds(const osys *os, const ss_section *sec, shooter *sh) {
   int c, tries = 0;
   int moved = 0;
-  while ((c = beyond_bound(os, &sh->s0)) >= 0 && tries++ < 2 * os->nc) {
+  int strict = !sh->newton;
+  while ((c = beyond_bound(os, &sh->s0, strict)) >= 0 && tries++ < 2 * os->nc) {
     int idx[NRM];
     int n = free_coords(os, sec, &sh->s0, idx);
     double grad[SS_SYS_NY_MAX] = {0}, gx[NRM] = {0}, gg = 0;
@@ -1050,7 +1075,7 @@ static int keep_bounds(const osys *os, const ss_section *sec, shooter *sh) {
   /* the projected start is taken as it is (Newton goes on from it: the
    * residual there is not held against the last one) */
   if (moved) sh->prev_res = INFINITY;
-  while ((c = beyond_bound(os, &sh->s0)) >= 0) {
+  while ((c = beyond_bound(os, &sh->s0, strict)) >= 0) {
     if (sec->kind == SS_SEC_STICK && c == sec->wheel) return 1;
     double Mn = ss_system_needed(os->sys, c, sh->s0.y, NULL);
     sh->s0.mode[c] = Mn < 0 ? SS_BACKWARD : SS_FORWARD;
@@ -1076,6 +1101,7 @@ static int newton_update(const osys *os, shooter *sh, const pass *ps, const int 
   for (int a = 0; a < n; a++) sh->last_d_step[idx[a]] = d[a];
   for (int i = 0; i < nr; i++) sh->x0[i] += sh->last_d_step[i];
   lift(os, sh->x0, sh->s0.y);
+  sh->newton = 1;
   return 0;
 }
 
@@ -1218,6 +1244,20 @@ static int shoot(const osys *os, const ss_sys_state *guess, const ss_section *se
                         o.max_iter, out->residual, o.tol);
   }
   out->qinfo = qinfo;
+  int c = beyond_bound(os, &sh.s0, 1);
+  if (c >= 0) { /* not an orbit of the drive: it would break away at once */
+    free_turns(ser, ns);
+    free(ser);
+    free(tr.ev);
+    free(psa);
+    out->qinfo = NULL;
+    free(qinfo);
+    return ss_error_set(err, SS_ENOTFOUND, "shooting converged on a state with %s %d stuck "
+                        "beyond its static bound (%.6g Nm needed, bound %.6g Nm): not an orbit",
+                        os->paper ? "wheel" : "contact", c + 1,
+                        ss_system_needed(os->sys, c, sh.s0.y, NULL),
+                        ss_system_bound(os->sys, c));
+  }
   rc = orbit_finish(os, &sh.s0, ps, &tr, &o, out, err);
   free(psa);
   return rc;

@@ -166,10 +166,12 @@ typedef struct ss_orbit_opts {
    * (any inertia's), SS_SEC_STICK / SS_SEC_LEVEL with wheel = a contact. */
   const ss_quantity *qty;
   int nqty;
-  /* (NULL) called with the start of every pass the shooting integrates (the
-   * guess and each Newton iterate), on the calling thread: what tests see of
-   * the iteration (a stuck contact never starts beyond its static bound) */
-  void (*on_pass)(void *user, const ss_system *sys, const ss_sys_state *start);
+  /* (NULL) called with the start of every pass the shooting integrates, on
+   * the calling thread, newton 1 for a Newton iterate (which may continue a
+   * stuck phase beyond the static bound: the section map's extension), 0
+   * for a given start or an adopted return (every stuck contact strictly
+   * inside its bound r Q tau(0+)): what tests see of the iteration */
+  void (*on_pass)(void *user, const ss_system *sys, const ss_sys_state *start, int newton);
   ss_progress_fn progress; /* (NULL) ss_orbit_find's progress in SS_RUN_PARTS-ths:
                               the first guess's transient to 80%, then each period
                               tried; calling thread */

@@ -37,9 +37,6 @@
 #define STALL 5
 /* a multiplier this small relative to 1 is an exact zero (a locked rate) */
 #define LOCKED_ABS 1e-9
-/* a Newton step that puts a stuck contact beyond its static bound is
- * projected back to this fraction of the bound */
-#define BOUND_KEEP 0.99
 
 void ss_orbit_opts_default(ss_orbit_opts *o) {
   o->section = SS_SEC_NONE;
@@ -325,27 +322,10 @@ static double bound_excess(const osys *os, int c, const double *y) {
   return fabs(ss_system_needed(os->sys, c, y, NULL)) - ss_system_bound(os->sys, c);
 }
 
-/* Whether stuck contact c's needed torque moves back towards its bound
- * along the field at s (d|Mn|/dt < 0): a start beyond the bound whose
- * torque returns continues a stuck phase that held up to the start (the
- * section map's smooth continuation, doc/model.md section 6), one whose
- * torque grows further has no such continuation (the wheel would break away
- * at once). */
-static int returning(const osys *os, int c, const ss_sys_state *s) {
-  double g[SS_SYS_NY_MAX] = {0}, f[SS_SYS_NY_MAX];
-  double Mn = ss_system_needed(os->sys, c, s->y, g), d = 0;
-  ss_system_rhs(os->sys, s->mode, s->y, f);
-  for (int i = 0; i < os->nx; i++) d += g[i] * f[i];
-  return (Mn < 0 ? -d : d) < 0;
-}
-
-/* The first stuck contact of s that does not hold (-1: every one holds);
- * strict 0: only those whose torque does not return (returning). */
-static int beyond_bound(const osys *os, const ss_sys_state *s, int strict) {
+/* The first stuck contact of s that does not hold (-1: every one holds). */
+static int beyond_bound(const osys *os, const ss_sys_state *s) {
   for (int c = 0; c < os->nc; c++)
-    if (s->mode[c] == SS_STUCK && !(bound_excess(os, c, s->y) < 0) &&
-        (strict || !returning(os, c, s)))
-      return c;
+    if (s->mode[c] == SS_STUCK && !(bound_excess(os, c, s->y) < 0)) return c;
   return -1;
 }
 
@@ -546,14 +526,15 @@ typedef struct pass {
 } pass;
 
 /* Integrates k returns from s0 on sec; variational when M is wanted.  The
- * matrices are left alone without the variational equations. */
+ * matrices are left alone without the variational equations.  newton: s0
+ * is a Newton iterate (for o->on_pass). */
 static int one_pass(const osys *os, const ss_sys_state *s0, const ss_section *sec, int k,
-                    int variational, tracker *tr, const ss_orbit_opts *o,
+                    int variational, int newton, tracker *tr, const ss_orbit_opts *o,
                     const volatile sig_atomic_t *stop, pass *out, ss_error *err) {
   ss_integrator *it = NULL;
   out->returned = 0, out->period = 0, out->grazing = 0;
   memset(&out->st, 0, sizeof out->st);
-  if (o->on_pass) o->on_pass(o->user, os->sys, s0);
+  if (o->on_pass) o->on_pass(o->user, os->sys, s0, newton);
   int rc = ss_sys_integrator_new(os->sys, os->p, s0, variational, &it, err);
   if (rc) return rc;
   pass_ud pu = {tr, s0->y};
@@ -949,6 +930,12 @@ static int orbit_finish(const osys *os, const ss_sys_state *s0p, pass *psp, trac
 static int shoot(const osys *os, const ss_sys_state *guess, const ss_section *sec, int k,
                  const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
                  ss_error *err, int track_first);
+enum { SHOOT_TRACK = 1, SHOOT_PREDICTED = 2 };
+
+/* ss_orbit_shoot for a guess a continuation predicts (SHOOT_PREDICTED). */
+static int shoot_predicted(const ss_params *p, const ss_sim_state *guess, const ss_section *sec,
+                           int k, const ss_orbit_opts *opt, const volatile sig_atomic_t *stop,
+                           ss_orbit *out, ss_error *err);
 
 int ss_orbit_shoot(const ss_params *p, const ss_sim_state *guess, const ss_section *sec, int k,
                    const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
@@ -960,6 +947,20 @@ int ss_orbit_shoot(const ss_params *p, const ss_sim_state *guess, const ss_secti
   ss_sys_state g;
   from_paper(guess, &g);
   rc = shoot(&os, &g, sec, k, opt, stop, out, err, 0);
+  osys_free(&os);
+  return rc;
+}
+
+static int shoot_predicted(const ss_params *p, const ss_sim_state *guess, const ss_section *sec,
+                           int k, const ss_orbit_opts *opt, const volatile sig_atomic_t *stop,
+                           ss_orbit *out, ss_error *err) {
+  osys os;
+  orbit_clear(out);
+  int rc = osys_paper(&os, p, err);
+  if (rc) return rc;
+  ss_sys_state g;
+  from_paper(guess, &g);
+  rc = shoot(&os, &g, sec, k, opt, stop, out, err, SHOOT_PREDICTED);
   osys_free(&os);
   return rc;
 }
@@ -1038,44 +1039,22 @@ static void adopt_modes(const osys *os, shooter *sh, const ss_sys_state *end, co
   sh->newton = 0;
 }
 
-/* No pass starts with a contact stuck beyond its static bound r Q tau(0+)
- * that the torque does not return to (issue 25: with tau0 = 0 a wheel stuck
- * so carried any torque for a whole pass, the integrator's break-away root
- * starting beyond its zero).  A given start or a return holds every stuck
- * contact inside its bound (strict); a Newton iterate may continue a stuck
- * phase beyond it while the torque returns (the smooth continuation of the
- * section map that Newton needs: at the paper's M0 16000 its first step
- * goes there and comes back to the orbit, which holds), not otherwise.
- * The torque a stuck contact needs is affine in the state, so such a step
- * is projected, along that torque's gradient in the free coordinates,
- * back to BOUND_KEEP of the bound (the rest of the step stays as Newton
- * made it, and Newton goes on from there); a contact whose torque the free
- * coordinates do not move (or a start that did not hold) slides instead in
- * the direction of the torque it needs, as a transient's would, unless it
- * is the section's own: then 1 (no admissible start on this section). */
+/* Issue 25: a start that is given (the guess, a transient's end) or a
+ * return the iteration adopts never holds a contact stuck beyond its static
+ * bound r Q tau(0+) (with tau0 = 0 a wheel stuck so carried any torque for a
+ * whole pass, the integrator's break-away root starting beyond its zero):
+ * such a contact slides in the direction of the torque it needs, as a
+ * transient's would, unless it is the section's own: then 1 (no admissible
+ * start on this section).  A Newton iterate may lie beyond the bound: the
+ * pass from it continues the stuck phase (the section map's smooth
+ * extension), which Newton needs (the paper's M0 16000 goes there in its
+ * first step and comes back to the orbit; shortened or projected back into
+ * the bound, Newton failed there and found other orbits in the paper's
+ * attractor analyses); the orbit it converges on must hold (shoot). */
 static int keep_bounds(const osys *os, const ss_section *sec, shooter *sh) {
-  int c, tries = 0;
-  int moved = 0;
-  int strict = !sh->newton;
-  while ((c = beyond_bound(os, &sh->s0, strict)) >= 0 && tries++ < 2 * os->nc) {
-    int idx[NRM];
-    int n = free_coords(os, sec, &sh->s0, idx);
-    double grad[SS_SYS_NY_MAX] = {0}, gx[NRM] = {0}, gg = 0;
-    double Mn = ss_system_needed(os->sys, c, sh->s0.y, grad);
-    for (int k = 0; k < os->nx; k++)
-      if (os->li[k] >= 0) gx[os->li[k]] += os->ls[k] * grad[k];
-    for (int a = 0; a < n; a++) gg += gx[idx[a]] * gx[idx[a]];
-    double B = ss_system_bound(os->sys, c), target = (Mn < 0 ? -1 : 1) * BOUND_KEEP * B;
-    if (!(gg > 0) || !(B > 0)) break;
-    double al = (target - Mn) / gg;
-    for (int a = 0; a < n; a++) sh->x0[idx[a]] += al * gx[idx[a]];
-    lift(os, sh->x0, sh->s0.y);
-    moved = 1;
-  }
-  /* the projected start is taken as it is (Newton goes on from it: the
-   * residual there is not held against the last one) */
-  if (moved) sh->prev_res = INFINITY;
-  while ((c = beyond_bound(os, &sh->s0, strict)) >= 0) {
+  int c;
+  if (sh->newton) return 0;
+  while ((c = beyond_bound(os, &sh->s0)) >= 0) {
     if (sec->kind == SS_SEC_STICK && c == sec->wheel) return 1;
     double Mn = ss_system_needed(os->sys, c, sh->s0.y, NULL);
     sh->s0.mode[c] = Mn < 0 ? SS_BACKWARD : SS_FORWARD;
@@ -1152,8 +1131,9 @@ static int shoot_update(const osys *os, const ss_section *sec, shooter *sh, cons
   return SH_NEXT;
 }
 
-/* track_first: follow the series from the first pass (the guess is known to
- * be converged already) */
+/* track_first: SHOOT_TRACK to follow the series from the first pass (the
+ * guess is known to be converged already), SHOOT_PREDICTED for a guess that
+ * a continuation predicts (treated as a Newton iterate: keep_bounds) */
 static int shoot(const osys *os, const ss_sys_state *guess, const ss_section *sec, int k,
                  const ss_orbit_opts *opt, const volatile sig_atomic_t *stop, ss_orbit *out,
                  ss_error *err, int track_first) {
@@ -1180,7 +1160,7 @@ static int shoot(const osys *os, const ss_sys_state *guess, const ss_section *se
   }
   pass *ps = psa;
   shooter sh = {.s0 = *guess, .lambda = 1, .prev_res = INFINITY, .best_res = INFINITY,
-                .force_track = track_first};
+                .force_track = track_first & SHOOT_TRACK, .newton = !!(track_first & SHOOT_PREDICTED)};
   sh.s0.t = 0;
   for (int i = os->nx; i < os->dim; i++) sh.s0.y[i] = 0;
   reduce(os, sh.s0.y, sh.x0);
@@ -1206,7 +1186,7 @@ static int shoot(const osys *os, const ss_sys_state *guess, const ss_section *se
     /* the series are followed only where this pass may be the last one */
     int track = sh.force_track || sh.prev_res <= sqrt(o.tol) || it_n == o.max_iter;
     tracker_init(&tr, os, track, cap, last_d, ser, qinfo);
-    rc = one_pass(os, &sh.s0, sec, k, 1, &tr, &o, stop, ps, err);
+    rc = one_pass(os, &sh.s0, sec, k, 1, sh.newton, &tr, &o, stop, ps, err);
     add_stats(&out->st, &ps->st);
     if (rc) break;
     if (!ps->returned) {
@@ -1244,7 +1224,7 @@ static int shoot(const osys *os, const ss_sys_state *guess, const ss_section *se
                         o.max_iter, out->residual, o.tol);
   }
   out->qinfo = qinfo;
-  int c = beyond_bound(os, &sh.s0, 1);
+  int c = beyond_bound(os, &sh.s0);
   if (c >= 0) { /* not an orbit of the drive: it would break away at once */
     free_turns(ser, ns);
     free(ser);
@@ -1327,7 +1307,7 @@ static int judge_returns(const osys *os, const ss_sys_state *s, const ss_section
   for (n = 0; n < o->lyap_returns; n++) {
     tracker tr;
     tracker_init(&tr, os, 0, NULL, NULL, NULL, NULL);
-    int rc = one_pass(os, &cur, sec, 1, 1, &tr, o, stop, ps, err);
+    int rc = one_pass(os, &cur, sec, 1, 1, 0, &tr, o, stop, ps, err);
     add_stats(&out->st, &ps->st);
     free(tr.ev);
     if (rc) {
@@ -1502,9 +1482,17 @@ static int scout_transient(const osys *os, const ss_sys_state *s0, const ss_orbi
   return rc;
 }
 
-static int orbit_find(const osys *os, const ss_sys_state *s0, const ss_orbit_opts *op,
+static int orbit_find(const osys *os, const ss_sys_state *s0p, const ss_orbit_opts *op,
                       const volatile sig_atomic_t *stop, ss_orbit *out, ss_error *err) {
   const ss_orbit_opts o = *op;
+  /* a start with a contact stuck beyond its bound (a state from elsewhere)
+   * slides from the start, as a transient's would (issue 25) */
+  ss_sys_state s0v = *s0p;
+  const ss_sys_state *s0 = &s0v;
+  for (int c; (c = beyond_bound(os, &s0v)) >= 0;) {
+    s0v.mode[c] = ss_system_needed(os->sys, c, s0v.y, NULL) < 0 ? SS_BACKWARD : SS_FORWARD;
+    s0v.armed[c] = 0;
+  }
   ss_section sec;
   ss_sys_state *gp = malloc(sizeof *gp);
   if (!gp) return ss_error_set(err, SS_ENOMEM, "orbit: out of memory");
@@ -1746,7 +1734,7 @@ static int cont_pass(const cont *c, const double *x, double lam, int variational
   pass *ps = psa;
   tracker tr;
   tracker_init(&tr, &os, orb != NULL, cap, last_d, ser, NULL);
-  rc = one_pass(&os, &s, &c->sec, c->k, variational, &tr, &c->oo, c->stop, ps, err);
+  rc = one_pass(&os, &s, &c->sec, c->k, variational, 1, &tr, &c->oo, c->stop, ps, err);
   add_stats(st, &ps->st);
   if (!rc && !ps->returned)
     rc = ss_error_set(err, SS_ENOTFOUND, "no return to the section at %s = %g", c->pi->name, lam);
@@ -1932,7 +1920,7 @@ static int point_data(cont *c, const double *v, ss_cycle_point *pt, ss_error *er
   }
   ss_orbit_opts oo = c->oo;
   oo.tol = fmax(oo.tol, 1e-5);
-  rc = shoot(&os, &s, &c->sec, c->k, &oo, c->stop, o, err, 1);
+  rc = shoot(&os, &s, &c->sec, c->k, &oo, c->stop, o, err, SHOOT_TRACK | SHOOT_PREDICTED);
   add_stats(&c->st, &o->st);
   osys_free(&os);
   if (rc) {
@@ -2172,7 +2160,7 @@ static int switch_modes(cont *c, ss_cycle_branch *b, size_t *cap, double *v, dou
   for (int w = 0; w < 2; w++)
     if (g.mode[w] == SS_STUCK) g.y[SS_Z1 + w] = 0;
   ss_orbit on;
-  int rc = ss_orbit_shoot(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e);
+  int rc = shoot_predicted(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e);
   add_stats(&c->st, &on.st);
   /* the last point (push_point below may move the points) */
   const ss_cycle_point L = b->pt[b->n - 1];
@@ -2361,7 +2349,7 @@ static int end_on_target(cont *c, ss_cycle_branch *b, double to) {
   ss_sim_state g = last->x0;
   g.t = 0;
   ss_orbit on;
-  int rc = ss_orbit_shoot(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e);
+  int rc = shoot_predicted(&q, &g, &c->sec, c->k, &c->oo, c->stop, &on, &e);
   add_stats(&c->st, &on.st);
   if (rc || on.verdict != SS_ORBIT_CYCLE || fabs(on.period - last->period) > TARGET_PERIOD * last->period) {
     ss_orbit_free(&on);

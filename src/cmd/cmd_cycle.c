@@ -121,7 +121,7 @@ const cmd_opt ana_cycle_opts[LO_N + 1] = {
                     "its rate through the level (default: the stick entries of the wheel that "
                     "sticks on the transient, else the level)",
                     NULL, 0, 0, 0},
-    [LO_WHEEL] = {"wheel", "whole", NULL, "N|NAME",
+    [LO_WHEEL] = {"wheel", "whole", NULL, "N",
                   "the wheel of the section, with or without `section` (default: wheel 1, or "
                   "wheel 2 when only it sticks); on a description (drive load) a contact's "
                   "name (or number) for the stick entries, a contact's or any inertia's name "

@@ -337,24 +337,20 @@ static void paper_described(double M0) {
 /* ---- issue 25 item 1: no stuck contact beyond its bound in the shooting --- */
 
 typedef struct watch {
-  long passes, beyond, stuck, returning;
+  long passes, stuck, beyond, newton_beyond;
 } watch;
 
-/* Every pass start: a stuck contact beyond its bound counts unless its
- * needed torque returns towards the bound (a Newton iterate continuing a
- * stuck phase: |Mn| falling along the field, by a forward difference). */
-static void on_pass(void *user, const ss_system *s, const ss_sys_state *st) {
+/* Every pass start: a stuck contact beyond its bound counts against a given
+ * start or an adopted return (beyond), never allowed; a Newton iterate may
+ * continue a stuck phase beyond it (newton_beyond, counted). */
+static void on_pass(void *user, const ss_system *s, const ss_sys_state *st, int newton) {
   watch *w = user;
   w->passes++;
   for (int c = 0; c < s->nc; c++)
     if (st->mode[c] == SS_STUCK) {
       w->stuck++;
-      double Mn = ss_system_needed(s, c, st->y, NULL);
-      if (fabs(Mn) < ss_system_bound(s, c)) continue;
-      double f[SS_SYS_NY_MAX], y2[SS_SYS_NY_MAX], h = 1e-7;
-      ss_system_rhs(s, st->mode, st->y, f);
-      for (int i = 0; i < s->dim; i++) y2[i] = st->y[i] + h * f[i];
-      if (fabs(ss_system_needed(s, c, y2, NULL)) < fabs(Mn)) w->returning++;
+      if (fabs(ss_system_needed(s, c, st->y, NULL)) < ss_system_bound(s, c)) continue;
+      if (newton) w->newton_beyond++;
       else w->beyond++;
     }
 }
@@ -406,12 +402,13 @@ static void random_bounds(int sets) {
     free(orb);
   }
   printf("%d random parameter sets: %d cycles, %ld shooting passes, %ld stuck contacts at "
-         "their starts, %ld beyond the static bound with the torque growing, %ld with it "
-         "returning (Newton iterates continuing a stuck phase)\n", sets, cycles, w.passes,
-         w.stuck, w.beyond, w.returning);
+         "their starts; beyond the static bound: %ld given starts or returns, %ld Newton "
+         "iterates (the section map's extension)\n", sets, cycles, w.passes, w.stuck, w.beyond,
+         w.newton_beyond);
   CHECK(w.passes >= 2 * sets && w.stuck > w.passes / 2, "the test saw the shooting: %ld passes, "
         "%ld stuck", w.passes, w.stuck);
-  CHECK(w.beyond == 0, "%ld pass starts with a stuck contact beyond its static bound", w.beyond);
+  CHECK(w.beyond == 0, "%ld given starts or returns with a stuck contact beyond its static "
+        "bound", w.beyond);
 }
 
 /* A guess with the non-section wheel stuck beyond its bound: that wheel
@@ -454,6 +451,22 @@ static void guess_beyond(void) {
   CHECK(w.passes >= 1 && w.beyond == 0, "%ld passes started beyond the bound", w.beyond);
   ss_orbit_free(o2);
   ss_orbit_free(orb);
+  /* issue 25's case: tau0 = 0 and a start with both wheels stuck (no static
+   * friction to hold them): the search starts them sliding, finds no stuck
+   * phase and no "stuck but its slip is not zero" */
+  p.tau0 = 0;
+  ss_sim_state st;
+  ss_sim_state_initial(&p, &st);
+  st.mode[0] = st.mode[1] = SS_STUCK;
+  st.y[SS_Z1] = st.y[SS_Z2] = 0;
+  rc = ss_orbit_find(&p, &st, NULL, NULL, o2, &e);
+  CHECK(rc == SS_OK, "tau0 = 0 from a stuck start: %s", e.msg);
+  CHECK(rc || (o2->x0.mode[0] != SS_STUCK && o2->x0.mode[1] != SS_STUCK && o2->nstick[0] == 0 &&
+               o2->nstick[1] == 0), "tau0 = 0: stuck at the section (%d, %d) or %d, %d entries",
+        o2->x0.mode[0], o2->x0.mode[1], o2->nstick[0], o2->nstick[1]);
+  printf("tau0 = 0 from both wheels stuck: verdict %d, modes %d %d, %d and %d stick entries\n",
+         o2->verdict, o2->x0.mode[0], o2->x0.mode[1], o2->nstick[0], o2->nstick[1]);
+  ss_orbit_free(o2);
   free(o2), free(orb);
 }
 

@@ -393,7 +393,7 @@ CASES = [
     ("characteristic paper exact", "-e:1: characteristic: give paper or exact once, not both"),
     ("equilibria to", "-e:1: equilibria: missing file name after 'to' (FILE.csv or FILE.json)"),
     ("limitcycle from run", "-e:1: limitcycle: no run yet: use run T first (e.g. run 10)"),
-    ("limitcycle settle 5", "-e:1: limitcycle: settle is no longer an option: limitcycle computes the orbit by shooting, from the last run's end state (or `from start`); usage: limitcycle [LABEL] [until TMAX] [from run|start] [section stick|level] [wheel N] [level Z] [tol TOL] [as NAME] [to FILE.csv|FILE.json]"),
+    ("limitcycle settle 5", "-e:1: limitcycle: settle is no longer an option: limitcycle computes the orbit by shooting, from the last run's end state (or `from start`); usage: limitcycle [LABEL] [until TMAX] [from run|start] [section stick|level] [wheel N|NAME] [level Z] [tol TOL] [as NAME] [to FILE.csv|FILE.json]"),
     ("limitcycle section edge", "-e:1: limitcycle: section 'edge': accepted stick or level"),
     ("limitcycle tol 0.5", "-e:1: limitcycle: tol TOL = 0.5: expected 0 < TOL < 0.1"),
     ("limitcycle until 0", "-e:1: limitcycle: until TMAX = 0 s: expected TMAX > 0 s"),

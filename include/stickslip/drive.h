@@ -42,7 +42,9 @@ enum {
 };
 
 /* Contact laws, as the parameter table's `law` choice (model.h). */
-enum { SS_DLAW_PAPER = 0, SS_DLAW_POLACH = 1, SS_DLAW_TABLE = 2 };
+/* SS_DLAW_COULOMB: a description's own, Coulomb's law (static mu_s, kinetic
+ * mu_k), not a choice of the parameter table. */
+enum { SS_DLAW_PAPER = 0, SS_DLAW_POLACH = 1, SS_DLAW_TABLE = 2, SS_DLAW_COULOMB = 3 };
 
 typedef struct ss_drive_inertia {
   char name[SS_DRIVE_NAME_MAX];

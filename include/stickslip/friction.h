@@ -57,6 +57,11 @@ typedef struct ss_law {
    * order of `params`, into g; NULL for a law without parameters (a table).
    * The calibration (fit law) solves with them. */
   void (*tau_par)(const struct ss_params *p, double s, double *g);
+  /* The static bound, where it is not tau(0): a law with a jump at zero
+   * slip (Coulomb's mu_s above the kinetic mu_k that tau gives at every
+   * slip, 0 included, so that a contact that has broken away slides on mu_k
+   * at once).  NULL: tau(0). */
+  double (*static_bound)(const struct ss_params *p);
 } ss_law;
 
 /* The law of the parameters (the `law` choice), never NULL. */
@@ -71,8 +76,8 @@ const ss_law_preset *ss_law_preset_find(const ss_law *law, const char *name);
 
 /* The positive branch of the law (see ss_law.tau). */
 double ss_tau_pos(const struct ss_params *p, double s, double *d1, double *d2);
-/* The static bound tau(0+): a stuck wheel's friction torque stays within
- * [-1, 1] * r Q ss_tau_static(p). */
+/* The static bound tau(0+) (the law's static_bound where it has one): a
+ * stuck wheel's friction torque stays within [-1, 1] * r Q ss_tau_static(p). */
 double ss_tau_static(const struct ss_params *p);
 /* The law's flat zone width (see ss_law.flat). */
 double ss_law_flat(const struct ss_params *p);

@@ -39,6 +39,10 @@ typedef struct ss_law_table {
   double tau[SS_TABLE_MAX];
   double m[SS_TABLE_MAX];  /* d2tau/ds2 at the points (0 at both ends) */
   char file[256];          /* the file it was read from (save, captions) */
+  /* 1: not a table but Coulomb's law (a drive description's law = coulomb,
+   * ss_law_table_coulomb): tau[0] = mu_s at zero slip (the stuck bound),
+   * tau[1] = mu_k at every slip > 0; n = 2, no spline */
+  double jump;
 } ss_law_table;
 
 /* Every parameter of the model and of the solver, as plain doubles so that one
@@ -190,6 +194,13 @@ void ss_initial_state(const ss_params *p, double y[SS_NY]);
  * it is unchanged and err names the line or the value.  name labels the
  * messages and is kept as t->file. */
 int ss_law_table_parse(ss_law_table *t, const char *text, const char *name, ss_error *err);
+/* Coulomb's law as the table law's data (t->jump = 1): the static
+ * coefficient mu_s at zero slip, the kinetic mu_k at any slip, 0 <= mu_k <=
+ * mu_s, 0 < mu_s <= 10.  SS_EINVAL naming the values otherwise (t unchanged). */
+int ss_law_table_coulomb(ss_law_table *t, double mu_s, double mu_k, ss_error *err);
+/* The slip (m/s) at which a Coulomb contact's stick check is armed after a
+ * break-away (its law's `flat`; the value of tau does not change there). */
+#define SS_COULOMB_ARM 1e-6
 /* The table law's tau(s) and derivatives for any s (see model_law_table.c). */
 double ss_law_table_eval(const ss_law_table *t, double s, double *d1, double *d2);
 

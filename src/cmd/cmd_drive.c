@@ -162,7 +162,7 @@ static void show_elements(cmd_session *s, const ss_drive *d) {
     cmd_table_free(&t);
   }
   {
-    static const char *const laws[] = {"paper", "polach", "table"};
+    static const char *const laws[] = {"paper", "polach", "table", "coulomb"};
     const char *head[] = {"contact", "on", "r", "load", "law"};
     const char *unit[] = {"", "", "m", "N", ""};
     cmd_table t;

@@ -93,14 +93,22 @@ const ss_drive_key *ss_drive_keys(int kind, int *n) {
   }
 }
 
+/* Coulomb's law (a description's own: stored as the table law's jump,
+ * model.h): its two coefficients. */
+static const ss_drive_key coulomb_keys[] = {
+    {"mu_s", "", 0, 10, 1, "Coulomb: static friction coefficient, the stuck contact's bound"},
+    {"mu_k", "", 0, 10, 0, "Coulomb: kinetic friction coefficient at any slip (<= mu_s)"},
+};
+
 const ss_drive_key *ss_drive_law_keys(int law, int *n) {
+  if (law == SS_DLAW_COULOMB) return *n = N(coulomb_keys), coulomb_keys;
   if (law != SS_DLAW_PAPER && law != SS_DLAW_POLACH) return *n = 0, NULL;
   pthread_once(&law_keys_once, law_keys_init);
   *n = law_nkeys[law];
   return law_keys[law];
 }
 
-static const char *const law_names[] = {"paper", "polach", "table", NULL};
+static const char *const law_names[] = {"paper", "polach", "table", "coulomb", NULL};
 static const char *const kind_words[] = {"inertia", "shaft", "gear", "contact",
                                          "motor", "converter", "vehicle", NULL};
 
@@ -508,6 +516,10 @@ static const char *const motor_words[] = {"converter", NULL};
 /* A law's parameters in the order of its params list: the parameter table's
  * defaults (the paper's law; Polach's dry rail) with the law's preset. */
 static void law_defaults(int law, const char *preset, double *par) {
+  if (law == SS_DLAW_COULOMB) { /* no defaults: both given */
+    par[0] = NAN, par[1] = NAN;
+    return;
+  }
   ss_params p;
   ss_params_default(&p);
   p.law = law;
@@ -530,11 +542,12 @@ static int parse_contact(const pctx *c, ss_drive *d, const line_toks *lt) {
   if (rc) return rc;
   /* the law first: its parameters are keys of the same line */
   const kv *law = kv_get(p, np, "law");
-  if (!law) return perr(c, lt->t[1].col, "contact %s needs law = paper|polach|table "
+  if (!law) return perr(c, lt->t[1].col, "contact %s needs law = paper|polach|table|coulomb "
                         "(polach takes dry or wet after it)", ct.name);
   ct.law = choice(law_names, law->val->text);
   if (ct.law < 0)
-    return perr(c, law->val->col, "law = '%s': accepted paper, polach, table", law->val->text);
+    return perr(c, law->val->col, "law = '%s': accepted paper, polach, table, coulomb",
+                law->val->text);
   if (ct.law == SS_DLAW_POLACH) {
     if (law->unit[0] && strcmp(law->unit, "wet") != 0 && strcmp(law->unit, "dry") != 0)
       return perr(c, law->unit_col, "law = polach '%s': accepted dry or wet", law->unit);
@@ -564,6 +577,9 @@ static int parse_contact(const pctx *c, ss_drive *d, const line_toks *lt) {
   if ((rc = apply_numbers(c, p, np, all, na, contact_words, vals, &seen))) return rc;
   if ((seen & 3u) != 3u)
     return perr(c, lt->t[1].col, "contact %s needs r = .. m and load = .. N", ct.name);
+  if (ct.law == SS_DLAW_COULOMB && (seen & 12u) != 12u)
+    return perr(c, law->val->col, "law = coulomb needs mu_s = .. (static) and mu_k = .. "
+                "(kinetic), 0 <= mu_k <= mu_s");
   ct.r = vals[0];
   ct.load = vals[1];
   for (int i = 0; i < nl; i++) ct.par[i] = vals[N(contact_keys) + i];

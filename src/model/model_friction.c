@@ -36,7 +36,10 @@ double ss_tau_pos(const ss_params *p, double s, double *d1, double *d2) {
   return ss_law_get(p)->tau(p, s, d1, d2);
 }
 
-double ss_tau_static(const ss_params *p) { return ss_tau_pos(p, 0, NULL, NULL); }
+double ss_tau_static(const ss_params *p) {
+  const ss_law *l = ss_law_get(p);
+  return l->static_bound ? l->static_bound(p) : l->tau(p, 0, NULL, NULL);
+}
 
 double ss_law_flat(const ss_params *p) { return ss_law_get(p)->flat(p); }
 

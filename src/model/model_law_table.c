@@ -16,7 +16,17 @@
  * starting at s0 = 0 must start at tau = 0 and is then smooth at zero slip
  * (no stuck mode).  Beyond the last point the law continues along its end
  * tangent (the natural spline's second derivative is 0 there, so this stays
- * C2); the analyses search no further than the last point. */
+ * C2); the analyses search no further than the last point.
+ *
+ * The same law also carries Coulomb's law (t->jump, a drive description's
+ * `law = coulomb mu_s = .. mu_k = ..`, doc/model.md section 7): the static
+ * coefficient mu_s, the bound of a stuck contact (ss_law.static_bound), and
+ * the constant kinetic mu_k that tau gives at every slip, zero included, so
+ * that a contact that breaks away slides on mu_k from its first instant --
+ * the textbook stick-slip oscillator's law.  It is set-valued at zero slip
+ * with a jump and no flat zone; its `flat` is only the tiny slip
+ * SS_COULOMB_ARM at which the stick check of a contact that broke away is
+ * armed. */
 #include <ctype.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
@@ -55,7 +65,9 @@ static double piece(const ss_law_table *t, size_t k, double s, double *d1, doubl
 double ss_law_table_eval(const ss_law_table *t, double s, double *d1, double *d2) {
   size_t n = count(t);
   double v, a1 = 0, a2 = 0;
-  if (n < 2) {
+  if (t->jump) {
+    v = t->tau[1]; /* sliding: mu_k at any slip, 0 included; mu_s is the static bound */
+  } else if (n < 2) {
     v = NAN;
   } else if (s <= t->s[0]) {
     v = t->tau[0];
@@ -76,7 +88,31 @@ static double tau(const ss_params *p, double s, double *d1, double *d2) {
   return ss_law_table_eval(&p->table, s, d1, d2);
 }
 
-static double flat(const ss_params *p) { return p->table.n >= 2 ? p->table.s[0] : 0; }
+/* Coulomb's mu_s; a table's first value (tau there is flat down to 0). */
+static double static_bound(const ss_params *p) {
+  return p->table.jump ? p->table.tau[0] : ss_law_table_eval(&p->table, 0, NULL, NULL);
+}
+
+static double flat(const ss_params *p) {
+  if (p->table.jump) return SS_COULOMB_ARM;
+  return p->table.n >= 2 ? p->table.s[0] : 0;
+}
+
+int ss_law_table_coulomb(ss_law_table *t, double mu_s, double mu_k, ss_error *err) {
+  if (!(mu_s > 0 && mu_s <= 10))
+    return ss_error_set(err, SS_EINVAL, "mu_s = %g: the static coefficient must be above 0 "
+                        "and at most 10", mu_s);
+  if (!(mu_k >= 0 && mu_k <= mu_s))
+    return ss_error_set(err, SS_EINVAL, "mu_k = %g: the kinetic coefficient must be from 0 "
+                        "to mu_s = %g (a stick-slip law: static >= kinetic)", mu_k, mu_s);
+  memset(t, 0, sizeof *t);
+  t->n = 2;
+  t->tau[0] = mu_s;
+  t->tau[1] = mu_k;
+  t->jump = 1;
+  snprintf(t->file, sizeof t->file, "coulomb");
+  return SS_OK;
+}
 
 static double zero(const ss_params *p) {
   (void)p;
@@ -84,12 +120,17 @@ static double zero(const ss_params *p) {
 }
 
 static double range(const ss_params *p) {
+  if (p->table.jump) return INFINITY;
   return p->table.n >= 2 ? p->table.s[count(&p->table) - 1] : INFINITY;
 }
 
 /* The extrema of the spline's pieces: at the points and where tau'' = 0. */
 static void bounds(const ss_params *p, double *lo, double *hi) {
   const ss_law_table *t = &p->table;
+  if (t->jump) { /* mu_k at every slip > 0 */
+    *lo = *hi = t->tau[1];
+    return;
+  }
   double a = INFINITY, b = -INFINITY, d1, d2;
   for (size_t k = 0; k + 1 < count(t); k++)
     for (int j = 0; j <= 16; j++) {
@@ -104,12 +145,17 @@ static void bounds(const ss_params *p, double *lo, double *hi) {
 
 static double reach(const ss_params *p, double level) {
   (void)level;
+  if (p->table.jump) return SS_COULOMB_ARM; /* level > mu_s > mu_k everywhere */
   return range(p);
 }
 
 static void describe(const ss_params *p, char *buf, unsigned long size) {
   const ss_law_table *t = &p->table;
   size_t n = count(t);
+  if (t->jump) {
+    snprintf(buf, size, "Coulomb: static mu_s = %g, kinetic mu_k = %g", t->tau[0], t->tau[1]);
+    return;
+  }
   if (n < 2) {
     snprintf(buf, size, "table: none loaded");
     return;
@@ -131,6 +177,7 @@ const ss_law ssm_law_table = {
     .describe = describe,
     .params = "",
     .presets = NULL,
+    .static_bound = static_bound,
 };
 
 /* ---- reading and checking a table ------------------------------------------ */

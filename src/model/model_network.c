@@ -151,6 +151,15 @@ int ss_drive_check(const ss_drive *d, ss_error *err) {
                       "stand on the rail (contact NAME on WHEEL ...)", d->name);
     goto done;
   }
+  for (int i = 0; i < d->n_contacts; i++) {
+    const ss_drive_contact *ct = &d->contact[i];
+    if (ct->law == SS_DLAW_COULOMB && !(ct->par[1] <= ct->par[0])) {
+      rc = ss_error_set(err, SS_EINVAL, "contact %s: mu_k = %g is above mu_s = %g: Coulomb's "
+                        "kinetic coefficient is at most the static one", ct->name, ct->par[1],
+                        ct->par[0]);
+      goto done;
+    }
+  }
   int has_contact[NI] = {0}, has_motor[NI] = {0}, has_frame[NI] = {0};
   for (int i = 0; i < d->n_contacts; i++) has_contact[net->comp[net->dof[d->contact[i].node]]] = 1;
   for (int i = 0; i < d->n_motors; i++) has_motor[net->comp[net->dof[d->motor[i].node]]] = 1;

@@ -225,7 +225,7 @@ int ss_params_check(const ss_params *p, ss_error *err) {
     int rc = check_value(&table[i], ss_param_get(p, &table[i]), err);
     if (rc) return rc;
   }
-  if ((int)p->law == SS_LAW_TABLE && !(p->table.n >= SS_TABLE_MIN))
+  if ((int)p->law == SS_LAW_TABLE && !(p->table.n >= SS_TABLE_MIN) && !p->table.jump)
     return ss_error_set(err, SS_EINVAL,
                         "law = table but no characteristic is loaded: use set friction table "
                         "FILE.csv");

@@ -20,6 +20,18 @@ static int contact_params(const ss_drive *d, int c, int friction, double eps, ss
   if (ct->law == SS_DLAW_TABLE)
     return ss_error_set(err, SS_EINVAL, "contact %s: the table law on a described contact is "
                         "not supported yet", ct->name);
+  if (ct->law == SS_DLAW_COULOMB) { /* the table law's data (model.h) */
+    p->law = SS_LAW_TABLE;
+    ss_error e = {0};
+    int rc = ss_law_table_coulomb(&p->table, ct->par[0], ct->par[1], &e);
+    if (rc) return ss_error_set(err, rc, "contact %s: %s", ct->name, e.msg);
+    p->r = ct->r;
+    p->Q = ct->load;
+    p->v = d->vehicle.v;
+    p->friction = friction;
+    p->eps = eps;
+    return ss_params_check(p, err);
+  }
   p->law = ct->law;
   /* the contact's values in the order of the law's parameters (ss_law.params) */
   char names[256];

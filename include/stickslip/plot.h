@@ -353,6 +353,42 @@ ss_figure *ss_compose_characteristic(const ss_params *p, const ss_characteristic
  * and, for a set-valued law, the stuck interval at s = 0 (plot friction). */
 ss_figure *ss_compose_friction(const ss_params *p, const ss_compose_opts *o, char **caption,
                                ss_error *err);
+/* Figures of a run on a drive description (plot time and plot phase after
+ * drive load; src/plot/plot_compose_rundrive.c).  The description's series
+ * are not the registry's: the command computes them (values at the run's
+ * output points) and names them; the composer draws them, shades each
+ * contact's stick phases from the run's event log (one contact: the full
+ * height; two: each alone in its colour, both together grey; three or more:
+ * each contact in its own strip of the panel, top to bottom in the
+ * description's order, so that none hides another), the legend naming each
+ * contact, and says in the title and caption which drive it is. */
+typedef struct ss_compose_dseries {
+  const char *name;  /* "w.wheel1": the legend and the axis label */
+  const char *unit;  /* "rad/s", "" for a pure number */
+  const char *desc;  /* one line for the caption: "rate of inertia wheel1" */
+  const double *v;   /* its value at each of the run's points */
+  int color;         /* palette index */
+  int panel;         /* time histories: the panel it is drawn in */
+} ss_compose_dseries;
+typedef struct ss_compose_drive {
+  const ss_run *run;       /* a description's run (run->sys set) */
+  const char *drive;       /* the description's name */
+  const char *title;       /* its title, may be "" */
+  const char *changed;     /* the parameters set since it was loaded ("" none): captions */
+  int ncontacts;
+  const char *contact[SS_DRIVE_CONTACTS_MAX]; /* names, in the run's contact order */
+  int contact_color[SS_DRIVE_CONTACTS_MAX];   /* palette index of each */
+} ss_compose_drive;
+/* Time histories: n series in npanels panels (o: the window k0..k1, title,
+ * stop; its series fields unused). */
+ss_figure *ss_compose_drive_time(const ss_compose_drive *d, const ss_compose_dseries *ser, int n,
+                                 int npanels, const ss_compose_opts *o, char **caption,
+                                 ss_error *err);
+/* A phase portrait of ser[1] against ser[0] over the window, the start
+ * marked, its last fifth emphasised. */
+ss_figure *ss_compose_drive_phase(const ss_compose_drive *d, const ss_compose_dseries ser[2],
+                                  const ss_compose_opts *o, char **caption, ss_error *err);
+
 /* Several runs in one figure (plot time|phase ... of A B): each run, its
  * window k0..k1 (k1 = 0: to its end) with its times shifted by t_offset, its
  * name (the title), its legend entry (markup) and the same in plain text for

@@ -14,6 +14,7 @@
 
 #include "cmd.h"
 #include "cmd_args.h"
+#include "cmd_drive.h"
 #include "cmd_paths.h"
 #include "stickslip/drive.h"
 #include "stickslip/io.h"
@@ -358,6 +359,7 @@ struct cmd_drive {
   ss_drive_net net;
   ss_system sys;       /* the equations of d (rebuilt by run and set) */
   char source[1024];   /* what was loaded: NAME or FILE */
+  ss_drive loaded;     /* the description as loaded (what save and captions compare with) */
   ss_run *run;         /* the last run on it, owned; NULL before */
   double run_wall;
   int link_of[SS_DRIVE_LINKS_MAX]; /* the description's link of each elastic link */
@@ -485,6 +487,7 @@ static int run_drive_load(cmd_session *s, int argc, char **argv) {
     return cmd_fail(s, 1, "%s (the session's drive is unchanged)", e.msg);
   }
   snprintf(dv->source, sizeof dv->source, "%s", argv[1]);
+  dv->loaded = dv->d;
   cmd_drive_free(s);
   s->drv = dv;
   if (!s->quiet)
@@ -498,7 +501,7 @@ static int run_drive_load(cmd_session *s, int argc, char **argv) {
 /* The commands that work on a description (the others refuse by name). */
 int cmd_drive_allows(const cmd_session *s, const char *command) {
   static const char *const ok[] = {"help", "load", "history", "echo", "version", "quit", "exit",
-                                   "set", "show", "drive", "run", "events", "export", NULL};
+                                   "set", "show", "drive", "run", "events", "export", "plot", NULL};
   if (!s->drv) return 1;
   for (int i = 0; ok[i]; i++)
     if (strcmp(ok[i], command) == 0) return 1;
@@ -882,6 +885,132 @@ int cmd_drive_export(cmd_session *s, int argc, char **argv) {
   free(x);
   return rc ? CMD_ERR : CMD_OK;
 }
+
+/* ---- What the other commands read (cmd_drive.h) ------------------------------ */
+
+const ss_drive *cmd_drive_desc(const cmd_session *s) { return s->drv ? &s->drv->d : NULL; }
+const ss_drive *cmd_drive_loaded(const cmd_session *s) { return s->drv ? &s->drv->loaded : NULL; }
+const char *cmd_drive_source(const cmd_session *s) { return s->drv ? s->drv->source : NULL; }
+const ss_run *cmd_drive_last_run(const cmd_session *s) { return s->drv ? s->drv->run : NULL; }
+
+int cmd_drive_contact_color(int c) {
+  static const int pal[] = {SS_COLOR_BLUE,   SS_COLOR_VERMILLION, SS_COLOR_SKYBLUE,
+                            SS_COLOR_ORANGE, SS_COLOR_PURPLE,     SS_COLOR_GREEN,
+                            SS_COLOR_BLACK,  SS_COLOR_GREY};
+  return pal[c % 8];
+}
+
+static void dser_of(const struct cmd_drive *dv, const dseries *x, cmd_dser *out) {
+  const ss_drive *d = &dv->d;
+  out->name = x->name;
+  out->unit = x->unit;
+  out->link = -1;
+  out->torque = 0;
+  out->color = SS_COLOR_BLACK;
+  const char *what = "";
+  switch (x->kind) {
+  case DS_T: what = "time"; break;
+  case DS_W:
+    snprintf(out->desc, sizeof out->desc, "rate of inertia %s", d->inertia[x->idx].name);
+    for (int m = 0; m < d->n_motors; m++)
+      if (d->motor[m].node == x->idx) out->color = SS_COLOR_GREEN;
+    for (int c = d->n_contacts - 1; c >= 0; c--)
+      if (d->contact[c].node == x->idx) out->color = cmd_drive_contact_color(c);
+    return;
+  case DS_TWIST:
+  case DS_TORQUE: {
+    const ss_drive_link *l = &d->link[dv->link_of[x->idx]];
+    out->link = dv->link_of[x->idx];
+    out->torque = x->kind == DS_TORQUE;
+    out->color = l->kind == SS_DE_GEAR ? SS_COLOR_GREEN : SS_COLOR_PURPLE;
+    snprintf(out->desc, sizeof out->desc, "%s of %s %s", x->kind == DS_TWIST ? "twist" : "torque",
+             l->kind == SS_DE_GEAR ? "gear stage" : "shaft", l->name);
+    return;
+  }
+  case DS_SLIP: what = "slip velocity"; break;
+  case DS_TAU: what = "adhesion coefficient"; break;
+  case DS_MT: what = "friction torque"; break;
+  case DS_MODE: what = "mode (-1 backward, 0 stuck, 1 forward)"; break;
+  case DS_MOTOR:
+    out->color = SS_COLOR_ORANGE;
+    snprintf(out->desc, sizeof out->desc, "torque of motor %s", d->motor[x->idx].name);
+    return;
+  case DS_WM: out->color = SS_COLOR_ORANGE; what = "work of the motors"; break;
+  case DS_WF: out->color = SS_COLOR_SKYBLUE; what = "work of the friction torques"; break;
+  case DS_DS: out->color = SS_COLOR_VERMILLION; what = "energy dissipated in slip"; break;
+  case DS_EKIN: out->color = SS_COLOR_BLUE; what = "kinetic energy"; break;
+  default: out->color = SS_COLOR_PURPLE; what = "elastic energy"; break;
+  }
+  if (x->kind >= DS_SLIP && x->kind <= DS_MODE) {
+    out->color = cmd_drive_contact_color(x->idx);
+    snprintf(out->desc, sizeof out->desc, "%s of contact %s", what, d->contact[x->idx].name);
+  } else {
+    snprintf(out->desc, sizeof out->desc, "%s", what);
+  }
+}
+
+int cmd_drive_series_find(const cmd_session *s, const char *name, cmd_dser *out) {
+  const dseries *x = s->drv ? find_series(s->drv, name) : NULL;
+  if (x && out) dser_of(s->drv, x, out);
+  return x != NULL;
+}
+
+int cmd_drive_series_at(const cmd_session *s, int i, cmd_dser *out) {
+  if (!s->drv || i < 0 || i >= s->drv->nser) return 0;
+  dser_of(s->drv, &s->drv->ser[i], out);
+  return 1;
+}
+
+void cmd_drive_series_fill(const cmd_session *s, const ss_run *r, const char *name, double *out) {
+  const dseries *x = find_series(s->drv, name);
+  for (size_t k = 0; k < r->n; k++) out[k] = x ? series_value(s->drv, r, x, k) : NAN;
+}
+
+void cmd_drive_changed(const cmd_session *s, ss_sbuf *sb) {
+  const struct cmd_drive *dv = s->drv;
+  if (!dv) return;
+  static const int kinds[] = {SS_DE_INERTIA, SS_DE_SHAFT, SS_DE_GEAR, SS_DE_CONTACT,
+                              SS_DE_MOTOR, SS_DE_VEHICLE};
+  int first = 1;
+  for (int ki = 0; ki < 6; ki++) {
+    int kind = kinds[ki];
+    int count = kind == SS_DE_INERTIA ? dv->d.n_inertias : kind == SS_DE_CONTACT ? dv->d.n_contacts
+                : kind == SS_DE_MOTOR ? dv->d.n_motors : kind == SS_DE_VEHICLE ? 1 : dv->d.n_links;
+    for (int i = 0; i < count; i++) {
+      if ((kind == SS_DE_SHAFT || kind == SS_DE_GEAR) && dv->d.link[i].kind != kind) continue;
+      int nk, nl = 0;
+      const ss_drive_key *keys = ss_drive_keys(kind, &nk), *lk = NULL;
+      if (kind == SS_DE_CONTACT) lk = ss_drive_law_keys(dv->d.contact[i].law, &nl);
+      for (int k = 0; k < nk + nl; k++) {
+        const ss_drive_key *key = k < nk ? &keys[k] : &lk[k - nk];
+        char name[96], v[32];
+        snprintf(name, sizeof name, "%s.%s",
+                 ss_drive_ref_element(&dv->d, &(ss_drive_ref){kind, i, 0}), key->key);
+        ss_error e1 = {0}, e2 = {0};
+        double now = ss_drive_get(&dv->d, name, &e1), was = ss_drive_get(&dv->loaded, name, &e2);
+        if (e1.code || e2.code || now == was) continue;
+        ss_sb_printf(sb, "%s%s = %s", first ? "" : ", ", name, ss_format_double(now, v, sizeof v));
+        first = 0;
+      }
+    }
+  }
+}
+
+void cmd_drive_compose(const cmd_session *s, const ss_run *r, const char *changed,
+                       ss_compose_drive *cd) {
+  const ss_drive *d = &s->drv->d;
+  memset(cd, 0, sizeof *cd);
+  cd->run = r;
+  cd->drive = d->name;
+  cd->title = d->title;
+  cd->changed = changed;
+  cd->ncontacts = d->n_contacts;
+  for (int c = 0; c < d->n_contacts; c++) {
+    cd->contact[c] = d->contact[c].name;
+    cd->contact_color[c] = cmd_drive_contact_color(c);
+  }
+}
+
 
 /* drive save FILE: the session's drive as a description (the paper's from
  * the parameter table when none is loaded), with the values set since. */

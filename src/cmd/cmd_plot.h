@@ -107,6 +107,8 @@ typedef struct plot_opts {
   /* plot time: the series and the panel of each; plot phase: si[0], si[1] */
   const ss_series_info *si[PLOT_MAX_SERIES];
   int panel_of[PLOT_MAX_SERIES], ns, np;
+  /* the same on a drive description (s->drv): the series' names (si NULL) */
+  const char *dname[PLOT_MAX_SERIES];
 } plot_opts;
 
 /* ---- The table of figure kinds (cmd_plot.c) ------------------------------------- */

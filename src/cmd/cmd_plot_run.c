@@ -1,7 +1,78 @@
-/* plot time and plot phase: figures of the last run (cmd_plot.h). */
+/* plot time and plot phase: figures of the last run (cmd_plot.h), on the
+ * paper's drive or on a drive description (drive load: its series, named
+ * from the description, and each contact's stick phases). */
+#include <stdlib.h>
 #include <string.h>
 
+#include "cmd_drive.h"
 #include "cmd_plot.h"
+
+/* ---- On a description -------------------------------------------------------- */
+
+/* A series of the description at word i into o->dname[k]. */
+static int drive_series_arg(cmd_session *s, char **argv, int i, plot_opts *o, int k) {
+  if (strcmp(argv[i], "t") == 0)
+    return cmd_fail(s, i, "t is the time axis of every time history; name other series");
+  if (!cmd_drive_series_find(s, argv[i], NULL))
+    return cmd_fail(s, i, "'%s' is not a series of drive %s: show lists them (w.INERTIA, "
+                    "LINK.twist, LINK.M, CONTACT.s .tau .Mt .mode, MOTOR.M)", argv[i],
+                    cmd_drive_desc(s)->name);
+  o->dname[k] = argv[i];
+  return CMD_OK;
+}
+
+/* The description's last run's window from the options. */
+static int drive_window(cmd_session *s, const plot_opts *o, const ss_run *r, size_t *k0,
+                        size_t *k1) {
+  double t_end = r->t[r->n - 1];
+  double a = o->have_from ? o->t0 : 0, b = o->have_until ? o->t1 : t_end;
+  if (o->have_from && (a >= t_end || a < 0))
+    return cmd_fail(s, -1, "from %g s: outside the last run (0 to %g s)", o->t0, t_end);
+  if (o->have_until && (b <= 0 || b <= a))
+    return cmd_fail(s, -1, "until %g s: outside the last run (0 to %g s)", o->t1, t_end);
+  if (b > t_end) b = t_end;
+  *k0 = ss_run_index(r, a);
+  if (r->t[*k0] < a && *k0 + 1 < r->n) ++*k0;
+  *k1 = ss_run_index(r, b);
+  if (r->t[*k1] > b && *k1 > 0) --*k1;
+  if (*k1 <= *k0) return cmd_fail(s, -1, "the window %g to %g s holds fewer than 2 points", a, b);
+  return CMD_OK;
+}
+
+/* plot time (phase 0) or plot phase (1) of the description's last run. */
+static ss_figure *drive_figure(cmd_session *s, const plot_opts *o, plot_job *j, int phase) {
+  const ss_run *r = cmd_drive_last_run(s);
+  if (!r) return PLOT_FAIL(s, -1, "no run on drive %s yet: run T first", cmd_drive_desc(s)->name);
+  if (r->n < 2) return PLOT_FAIL(s, -1, "the last run has fewer than 2 output points");
+  if (drive_window(s, o, r, &j->co.k0, &j->co.k1)) return NULL;
+  int n = phase ? 2 : o->ns;
+  ss_compose_dseries ser[PLOT_MAX_SERIES];
+  cmd_dser info[PLOT_MAX_SERIES];
+  double *buf = malloc(sizeof(double) * r->n * (size_t)n);
+  if (!buf) return PLOT_FAIL(s, -1, "out of memory");
+  for (int k = 0; k < n; k++) {
+    cmd_drive_series_find(s, o->dname[k], &info[k]);
+    cmd_drive_series_fill(s, r, o->dname[k], buf + r->n * (size_t)k);
+    ser[k] = (ss_compose_dseries){info[k].name, info[k].unit, info[k].desc,
+                                  buf + r->n * (size_t)k, info[k].color, o->panel_of[k]};
+  }
+  ss_sbuf ch = SS_SBUF_INIT;
+  cmd_drive_changed(s, &ch);
+  ss_compose_drive cd;
+  cmd_drive_compose(s, r, ss_sb_str(&ch), &cd);
+  j->co.partial = r->partial;
+  ss_figure *fig = phase ? ss_compose_drive_phase(&cd, ser, &j->co, &j->cap, &j->e)
+                         : ss_compose_drive_time(&cd, ser, n, o->np, &j->co, &j->cap, &j->e);
+  ss_sb_free(&ch);
+  free(buf);
+  return fig;
+}
+
+static int drive_of_refused(cmd_session *s, int i) {
+  return -cmd_fail(s, i, "plot ... of NAME draws named runs of the paper's drive; on drive %s "
+                   "plot the last run (named runs of a description are not kept yet)",
+                   cmd_drive_desc(s)->name);
+}
 
 /* The last run's window [k0, k1] from the options, and the simulated time
  * at which the run starts (off); fails without a run of 2 points or more. */
@@ -23,6 +94,7 @@ int plot_time_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
     if (strcmp(argv[i], "of") == 0) {
       if (ns == 0) break; /* the message below */
       if (last_sep) return -cmd_fail(s, i - 1, "`%s` must stand between series: an empty panel", SEP);
+      if (s->drv) return drive_of_refused(s, i);
       o->ns = ns;
       o->np = np;
       return plot_of_args(s, argc, argv, i, o);
@@ -36,6 +108,12 @@ int plot_time_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
       continue;
     }
     if (ns == PLOT_MAX_SERIES) return -cmd_fail(s, i, "at most %d series", PLOT_MAX_SERIES);
+    if (s->drv) {
+      if (drive_series_arg(s, argv, i, o, ns)) return -1;
+      o->panel_of[ns++] = np - 1;
+      last_sep = 0;
+      continue;
+    }
     if (cmd_arg_series(s, argv, i, &o->si[ns])) return -1;
     if (!o->si[ns]->eval)
       return -cmd_fail(s, i, "t is the time axis of every time history; name other series");
@@ -44,7 +122,8 @@ int plot_time_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
   }
   if (ns == 0)
     return -cmd_fail(s, i < argc ? i : -1, "missing SERIES: name at least one (show series "
-                                           "lists them), e.g. plot time w1 w2 to fig6.png");
+                                           "lists them), e.g. plot time %s to fig6.png",
+                     s->drv ? "w.INERTIA" : "w1 w2");
   if (last_sep) return -cmd_fail(s, i - 1, "`%s` must stand between series: an empty panel", SEP);
   o->ns = ns;
   o->np = np;
@@ -52,6 +131,7 @@ int plot_time_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
 }
 
 ss_figure *plot_time(cmd_session *s, const plot_opts *o, plot_job *j) {
+  if (s->drv) return drive_figure(s, o, j, 0);
   if (o->nof) return plot_of(s, o, j, 0);
   if (last_run_window(s, o, &j->co.t_offset, &j->co.k0, &j->co.k1)) return NULL;
   j->co.partial = s->run_partial;
@@ -64,7 +144,16 @@ ss_figure *plot_time(cmd_session *s, const plot_opts *o, plot_job *j) {
 int plot_phase_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
   if (argc < 4 || strcmp(argv[2], "to") == 0 || strcmp(argv[3], "to") == 0 ||
       strcmp(argv[2], "of") == 0 || strcmp(argv[3], "of") == 0)
-    return -cmd_fail(s, -1, "missing X Y: two series, e.g. plot phase w1 twist to fig9.png");
+    return -cmd_fail(s, -1, "missing X Y: two series, e.g. plot phase %s to fig9.png",
+                     s->drv ? "w.INERTIA LINK.twist" : "w1 twist");
+  if (s->drv) {
+    if (drive_series_arg(s, argv, 2, o, 0) || drive_series_arg(s, argv, 3, o, 1)) return -1;
+    o->ns = 2;
+    if (argc > 4 && strcmp(argv[4], "of") == 0) return drive_of_refused(s, 4);
+    if (argc > 4 && strcmp(argv[4], "to") != 0)
+      return -cmd_fail(s, 4, "a phase portrait takes two series X Y, then `to FILE`");
+    return 4;
+  }
   if (cmd_arg_series(s, argv, 2, &o->si[0]) || cmd_arg_series(s, argv, 3, &o->si[1])) return -1;
   o->ns = 2;
   if (argc > 4 && strcmp(argv[4], "of") == 0) return plot_of_args(s, argc, argv, 4, o);
@@ -74,6 +163,7 @@ int plot_phase_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
 }
 
 ss_figure *plot_phase(cmd_session *s, const plot_opts *o, plot_job *j) {
+  if (s->drv) return drive_figure(s, o, j, 1);
   if (o->nof) return plot_of(s, o, j, 1);
   if (last_run_window(s, o, &j->co.t_offset, &j->co.k0, &j->co.k1)) return NULL;
   const ss_run *r = s->run;

@@ -1,0 +1,45 @@
+/* Private to the command layer: what the commands other than drive's own
+ * (plot, save, fatigue, report) read of the session's drive description
+ * (cmd_drive.c; s->drv, NULL for the paper's drive of the parameter table). */
+#ifndef STICKSLIP_CMD_DRIVE_H
+#define STICKSLIP_CMD_DRIVE_H
+
+#include "cmd.h"
+#include "stickslip/drive.h"
+#include "stickslip/plot.h"
+#include "stickslip/system.h"
+
+/* A series of a description's run: its name, unit, a line for captions,
+ * its colour (a contact's, and its wheel's; the motor side green, shafts
+ * purple, motors orange) and, for a shaft or gear's torque, the link. */
+typedef struct cmd_dser {
+  const char *name, *unit;
+  char desc[128];
+  int color;
+  int link;     /* the description's link index of LINK.M and LINK.twist, else -1 */
+  int torque;   /* 1: LINK.M (a shaft torque, for fatigue) */
+} cmd_dser;
+
+/* The description, as it is now and as it was loaded (drive load NAME|FILE:
+ * source), and its last run (NULL before one). */
+const ss_drive *cmd_drive_desc(const cmd_session *s);
+const ss_drive *cmd_drive_loaded(const cmd_session *s);
+const char *cmd_drive_source(const cmd_session *s);
+const ss_run *cmd_drive_last_run(const cmd_session *s);
+/* The series of that name (1), or 0. */
+int cmd_drive_series_find(const cmd_session *s, const char *name, cmd_dser *out);
+/* The i-th series (registry order; 0 is t), 0 past the end. */
+int cmd_drive_series_at(const cmd_session *s, int i, cmd_dser *out);
+/* Its values at the run's output points (r: the last run). */
+void cmd_drive_series_fill(const cmd_session *s, const ss_run *r, const char *name, double *out);
+/* The parameters set since the description was loaded, "axle.c = 550, v = 3"
+ * (the elements' names; "" when none). */
+void cmd_drive_changed(const cmd_session *s, ss_sbuf *sb);
+/* What a figure of its run says of the drive (changed: cmd_drive_changed's
+ * text, kept by the caller). */
+void cmd_drive_compose(const cmd_session *s, const ss_run *r, const char *changed,
+                       ss_compose_drive *cd);
+/* A contact's palette colour (and its wheel's rate's). */
+int cmd_drive_contact_color(int c);
+
+#endif

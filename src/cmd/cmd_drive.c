@@ -360,6 +360,8 @@ struct cmd_drive {
   ss_system sys;       /* the equations of d (rebuilt by run and set) */
   char source[1024];   /* what was loaded: NAME or FILE */
   ss_drive loaded;     /* the description as loaded (what save and captions compare with) */
+  char replay[4096];   /* what save loads: NAME, or FILE's absolute path */
+  ss_drive run_d;      /* the description the last run ran on */
   ss_run *run;         /* the last run on it, owned; NULL before */
   double run_wall;
   int link_of[SS_DRIVE_LINKS_MAX]; /* the description's link of each elastic link */
@@ -488,6 +490,11 @@ static int run_drive_load(cmd_session *s, int argc, char **argv) {
   }
   snprintf(dv->source, sizeof dv->source, "%s", argv[1]);
   dv->loaded = dv->d;
+  {
+    char *abs = strchr(argv[1], '/') || strstr(argv[1], ".drive") ? realpath(argv[1], NULL) : NULL;
+    snprintf(dv->replay, sizeof dv->replay, "%s", abs ? abs : argv[1]);
+    free(abs);
+  }
   cmd_drive_free(s);
   s->drv = dv;
   if (!s->quiet)
@@ -501,7 +508,8 @@ static int run_drive_load(cmd_session *s, int argc, char **argv) {
 /* The commands that work on a description (the others refuse by name). */
 int cmd_drive_allows(const cmd_session *s, const char *command) {
   static const char *const ok[] = {"help", "load", "history", "echo", "version", "quit", "exit",
-                                   "set", "show", "drive", "run", "events", "export", "plot", NULL};
+                                   "set", "show", "drive", "run", "events", "export", "plot",
+                                   "save", NULL};
   if (!s->drv) return 1;
   for (int i = 0; ok[i]; i++)
     if (strcmp(ok[i], command) == 0) return 1;
@@ -780,6 +788,7 @@ int cmd_drive_run(cmd_session *s, double T) {
   ss_run_free(dv->run);
   dv->run = run;
   dv->run_wall = wall;
+  dv->run_d = dv->d;
   char a[32];
   if (!s->quiet) {
     fprintf(s->out, "run %s s on drive %s: %zu output points%s in %.3g s wall\n",
@@ -967,29 +976,37 @@ void cmd_drive_series_fill(const cmd_session *s, const ss_run *r, const char *na
 }
 
 void cmd_drive_changed(const cmd_session *s, ss_sbuf *sb) {
-  const struct cmd_drive *dv = s->drv;
-  if (!dv) return;
+  if (s->drv) cmd_drive_diff(&s->drv->loaded, &s->drv->d, sb, ", ", " = ");
+}
+
+const ss_drive *cmd_drive_run_desc(const cmd_session *s) {
+  return s->drv && s->drv->run ? &s->drv->run_d : NULL;
+}
+const char *cmd_drive_replay(const cmd_session *s) { return s->drv ? s->drv->replay : NULL; }
+
+void cmd_drive_diff(const ss_drive *from, const ss_drive *to, ss_sbuf *sb, const char *sep,
+                    const char *eq) {
   static const int kinds[] = {SS_DE_INERTIA, SS_DE_SHAFT, SS_DE_GEAR, SS_DE_CONTACT,
                               SS_DE_MOTOR, SS_DE_VEHICLE};
   int first = 1;
   for (int ki = 0; ki < 6; ki++) {
     int kind = kinds[ki];
-    int count = kind == SS_DE_INERTIA ? dv->d.n_inertias : kind == SS_DE_CONTACT ? dv->d.n_contacts
-                : kind == SS_DE_MOTOR ? dv->d.n_motors : kind == SS_DE_VEHICLE ? 1 : dv->d.n_links;
+    int count = kind == SS_DE_INERTIA ? to->n_inertias : kind == SS_DE_CONTACT ? to->n_contacts
+                : kind == SS_DE_MOTOR ? to->n_motors : kind == SS_DE_VEHICLE ? 1 : to->n_links;
     for (int i = 0; i < count; i++) {
-      if ((kind == SS_DE_SHAFT || kind == SS_DE_GEAR) && dv->d.link[i].kind != kind) continue;
+      if ((kind == SS_DE_SHAFT || kind == SS_DE_GEAR) && to->link[i].kind != kind) continue;
       int nk, nl = 0;
       const ss_drive_key *keys = ss_drive_keys(kind, &nk), *lk = NULL;
-      if (kind == SS_DE_CONTACT) lk = ss_drive_law_keys(dv->d.contact[i].law, &nl);
+      if (kind == SS_DE_CONTACT) lk = ss_drive_law_keys(to->contact[i].law, &nl);
       for (int k = 0; k < nk + nl; k++) {
         const ss_drive_key *key = k < nk ? &keys[k] : &lk[k - nk];
         char name[96], v[32];
         snprintf(name, sizeof name, "%s.%s",
-                 ss_drive_ref_element(&dv->d, &(ss_drive_ref){kind, i, 0}), key->key);
+                 ss_drive_ref_element(to, &(ss_drive_ref){kind, i, 0}), key->key);
         ss_error e1 = {0}, e2 = {0};
-        double now = ss_drive_get(&dv->d, name, &e1), was = ss_drive_get(&dv->loaded, name, &e2);
+        double now = ss_drive_get(to, name, &e1), was = ss_drive_get(from, name, &e2);
         if (e1.code || e2.code || now == was) continue;
-        ss_sb_printf(sb, "%s%s = %s", first ? "" : ", ", name, ss_format_double(now, v, sizeof v));
+        ss_sb_printf(sb, "%s%s%s%s", first ? "" : sep, name, eq, ss_format_double(now, v, sizeof v));
         first = 0;
       }
     }

@@ -35,6 +35,14 @@ void cmd_drive_series_fill(const cmd_session *s, const ss_run *r, const char *na
 /* The parameters set since the description was loaded, "axle.c = 550, v = 3"
  * (the elements' names; "" when none). */
 void cmd_drive_changed(const cmd_session *s, ss_sbuf *sb);
+/* The parameters of `to` that differ from `from` (the same description),
+ * NAME EQ VALUE separated by sep, values round-trip. */
+void cmd_drive_diff(const ss_drive *from, const ss_drive *to, ss_sbuf *sb, const char *sep,
+                    const char *eq);
+/* The description the last run ran on (NULL before a run), and what save
+ * loads (the shipped NAME, or the file's absolute path). */
+const ss_drive *cmd_drive_run_desc(const cmd_session *s);
+const char *cmd_drive_replay(const cmd_session *s);
 /* What a figure of its run says of the drive (changed: cmd_drive_changed's
  * text, kept by the caller). */
 void cmd_drive_compose(const cmd_session *s, const ss_run *r, const char *changed,

@@ -7,6 +7,7 @@
 
 #include "cmd.h"
 #include "cmd_journal.h"
+#include "cmd_drive.h"
 #include "cmd_results.h"
 
 typedef struct jentry {
@@ -378,5 +379,54 @@ int cmd_journal_write(FILE *f, void *session) {
     fprintf(f, "%s\n", e->line);
   }
   free(need), free(why), free(buf);
+  return ferror(f) ? -1 : 0;
+}
+
+/* ---- save on a drive description ------------------------------------------------ */
+
+/* `set A X B Y ...` lines (at most four pairs each) of the parameters of `to`
+ * that differ from `from`. */
+static void write_drive_sets(FILE *f, const ss_drive *from, const ss_drive *to) {
+  ss_sbuf sb = SS_SBUF_INIT;
+  cmd_drive_diff(from, to, &sb, "\n", " ");
+  const char *t = ss_sb_str(&sb);
+  int n = 0;
+  while (*t) {
+    const char *e = strchr(t, '\n');
+    size_t len = e ? (size_t)(e - t) : strlen(t);
+    fprintf(f, "%s%.*s", n == 0 ? "set " : " ", (int)len, t);
+    if (++n == 4) fputc('\n', f), n = 0;
+    t += len + (e != NULL);
+  }
+  if (n) fputc('\n', f);
+  ss_sb_free(&sb);
+}
+
+int cmd_journal_write_drive(FILE *f, void *session) {
+  cmd_session *s = session;
+  const ss_run *r = cmd_drive_last_run(s);
+  const ss_drive *d = cmd_drive_desc(s), *loaded = cmd_drive_loaded(s);
+  fprintf(f, "# stickslip %s session written by save; replay: stickslip FILE, or load FILE\n",
+          SS_VERSION);
+  fprintf(f, "# the session's drive is the description %s: its parameters and its last run "
+          "are\n# replayed (the figures and the results on the paper's drive are not)\n",
+          d->name);
+  fprintf(f, "reset\n");
+  ss_params cur;
+  write_params(f, r ? &r->p : &s->p, &cur, 1, 0);
+  char q[CMD_LINE_MAX] = "drive load ";
+  cmd_quote(cmd_drive_replay(s), q, sizeof q);
+  fprintf(f, "%s\n", q);
+  if (r) {
+    write_drive_sets(f, loaded, cmd_drive_run_desc(s));
+    char a[32];
+    fprintf(f, "run %s\n", ss_format_double(r->t_req, a, sizeof a));
+    if (memcmp(cmd_drive_run_desc(s), d, sizeof *d) != 0 || memcmp(&s->p, &cur, sizeof cur) != 0)
+      fprintf(f, "# parameters changed after that\n");
+    write_drive_sets(f, cmd_drive_run_desc(s), d);
+  } else {
+    write_drive_sets(f, loaded, d);
+  }
+  write_sets(f, &s->p, &cur, SEL_ALL);
   return ferror(f) ? -1 : 0;
 }

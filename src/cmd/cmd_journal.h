@@ -54,6 +54,10 @@ void cmd_journal_note(cmd_session *s, long id, const char *fmt, ...)
  * the friction treatment and solver settings, the parameters, and the
  * entries as above.  Returns 0, or -1 on a write error. */
 int cmd_journal_write(FILE *f, void *session);
+/* The same when the session's drive is a description (s->drv): the
+ * parameter table and the solver settings, drive load NAME|FILE, its
+ * parameters set since, its last run and what was set after it. */
+int cmd_journal_write_drive(FILE *f, void *session);
 /* Frees the journal (s->journal). */
 void cmd_journal_free(struct cmd_journal *j);
 

@@ -55,6 +55,10 @@ int plot_run_window(cmd_session *s, const plot_opts *o, double off, size_t *k0, 
  * result of a kind kept side by side: "cycle *"). */
 static void remember_figure(cmd_session *s, const char *kind, int argc, char **argv,
                             const plot_opts *o) {
+  /* a figure of a description's run is not the paper's journal's to replay
+   * (its series are the description's): save on a description replays the
+   * description and its run (cmd_journal_write_drive) */
+  if (s->drv) return;
   const char *path = o->path;
   const char *from[32];
   char names[32][96], of[8][96];

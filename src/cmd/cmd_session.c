@@ -261,7 +261,8 @@ static int cmd_load(cmd_session *s, int argc, char **argv) {
 static int cmd_save(cmd_session *s, int argc, char **argv) {
   if (cmd_check_argc(s, argc, argv, 1, 1, "file name FILE")) return CMD_ERR;
   if (cmd_is_stdout(argv[1])) cmd_data_to_stdout(s); /* save -: the script down a pipe */
-  if (cmd_write_atomic(s, 1, argv[1], cmd_journal_write, s)) return CMD_ERR;
+  if (cmd_write_atomic(s, 1, argv[1], s->drv ? cmd_journal_write_drive : cmd_journal_write, s))
+    return CMD_ERR;
   if (!s->quiet && !cmd_is_stdout(argv[1])) fprintf(s->out, "wrote %s\n", argv[1]);
   return CMD_OK;
 }

@@ -111,6 +111,13 @@ int ss_run_fatigue(const ss_run *run, const ss_series_info *si, double t0, doubl
                    double gate, int periodic, const ss_sn_curve *sn, ss_rainflow *rf,
                    ss_damage *out, ss_error *err);
 
+/* The same for a series given by its values v at the run's output points
+ * (a drive description's LINK.M): reversals read off the output points, so
+ * resolved to the output step dt. */
+int ss_values_fatigue(const ss_run *run, const double *v, double t0, double t1, double gate,
+                      int periodic, const ss_sn_curve *sn, ss_rainflow *rf, ss_damage *out,
+                      ss_error *err);
+
 /* The measures of a drive's run from t0 to its end (control compares them
  * with and without the adhesion controller): the stick entries of either
  * wheel after t0, the mean over the output points of the adhesion used

@@ -182,20 +182,12 @@ int ss_miner_damage(const ss_rainflow *r, const ss_sn_curve *sn, double duration
   return SS_OK;
 }
 
-int ss_run_fatigue(const ss_run *run, const ss_series_info *si, double t0, double t1, double gate,
-                   int periodic, const ss_sn_curve *sn, ss_rainflow *rf, ss_damage *out,
-                   ss_error *err) {
-  if (!run || run->n < 2 || !si)
-    return ss_error_set(err, SS_EINVAL, "fatigue: need a run with at least 2 points and a series");
-  size_t i0 = ss_run_index(run, t0), i1 = ss_run_index(run, t1);
-  if (i1 <= i0 + (periodic ? 1 : 0))
-    return ss_error_set(err, SS_EINVAL, "fatigue window [%g, %g] s holds too few points", t0, t1);
-  /* the turning points on the dense output between the window's output
-   * points (the output points themselves for a series without a record) */
-  double *tt, *y;
-  size_t n;
-  int rc = ss_run_reversals(run, si, run->t[i0], run->t[i1], &tt, &y, &n, err);
-  if (rc) return rc;
+/* Rainflow and damage of the reversals tt, y (n of them, malloc'ed: freed
+ * here) of a series of run between its output points i0 and i1. */
+static int count_reversals(const ss_run *run, size_t i0, size_t i1, double *tt, double *y,
+                           size_t n, double gate, int periodic, const ss_sn_curve *sn,
+                           ss_rainflow *rf, ss_damage *out, ss_error *err) {
+  int rc;
   double *x = malloc(sizeof(double) * (n + 1));
   size_t *map = malloc(sizeof(size_t) * (n + 1));
   if (!x || !map) {
@@ -233,6 +225,48 @@ int ss_run_fatigue(const ss_run *run, const ss_series_info *si, double t0, doubl
   else
     ss_rainflow_free(&r);
   return rc;
+}
+
+int ss_run_fatigue(const ss_run *run, const ss_series_info *si, double t0, double t1, double gate,
+                   int periodic, const ss_sn_curve *sn, ss_rainflow *rf, ss_damage *out,
+                   ss_error *err) {
+  if (!run || run->n < 2 || !si)
+    return ss_error_set(err, SS_EINVAL, "fatigue: need a run with at least 2 points and a series");
+  size_t i0 = ss_run_index(run, t0), i1 = ss_run_index(run, t1);
+  if (i1 <= i0 + (periodic ? 1 : 0))
+    return ss_error_set(err, SS_EINVAL, "fatigue window [%g, %g] s holds too few points", t0, t1);
+  /* the turning points on the dense output between the window's output
+   * points (the output points themselves for a series without a record) */
+  double *tt, *y;
+  size_t n;
+  int rc = ss_run_reversals(run, si, run->t[i0], run->t[i1], &tt, &y, &n, err);
+  if (rc) return rc;
+  return count_reversals(run, i0, i1, tt, y, n, gate, periodic, sn, rf, out, err);
+}
+
+int ss_values_fatigue(const ss_run *run, const double *v, double t0, double t1, double gate,
+                      int periodic, const ss_sn_curve *sn, ss_rainflow *rf, ss_damage *out,
+                      ss_error *err) {
+  if (!run || run->n < 2 || !v)
+    return ss_error_set(err, SS_EINVAL, "fatigue: need a run with at least 2 points and a series");
+  size_t i0 = ss_run_index(run, t0), i1 = ss_run_index(run, t1);
+  if (i1 <= i0 + (periodic ? 1 : 0))
+    return ss_error_set(err, SS_EINVAL, "fatigue window [%g, %g] s holds too few points", t0, t1);
+  double *tt = malloc(sizeof(double) * (i1 - i0 + 1)), *y = malloc(sizeof(double) * (i1 - i0 + 1));
+  if (!tt || !y) {
+    free(tt), free(y);
+    return ss_error_set(err, SS_ENOMEM, "fatigue: out of memory");
+  }
+  /* the output points where the series turns (a run of equal values once),
+   * and the window's ends */
+  size_t n = 0;
+  for (size_t k = i0; k <= i1; k++) {
+    if (n >= 2 && ((y[n - 1] - y[n - 2]) * (v[k] - y[n - 1]) > 0 || v[k] == y[n - 1]))
+      n--; /* the last kept point is no reversal: replaced */
+    if (n == 1 && v[k] == y[0]) continue;
+    tt[n] = run->t[k], y[n++] = v[k];
+  }
+  return count_reversals(run, i0, i1, tt, y, n, gate, periodic, sn, rf, out, err);
 }
 
 /* The measures of a drive's run from t0 to its end (analysis.h). */

@@ -9,6 +9,7 @@
 #include "cmd_args.h"
 #include "cmd_analysis.h"
 #include "cmd_journal.h"
+#include "cmd_drive.h"
 
 FMT_WRITERS(write_fat, ss_fmt_write_fatigue, ss_fmt_fatigue)
 
@@ -101,6 +102,8 @@ static int fat_parse(cmd_session *s, int argc, char **argv, fat_args *a) {
       n = win ? fat_window(s, argc, argv, i, opt, a) : fat_option(s, argc, argv, i, opt, a);
       if (n < 0) return CMD_ERR;
       i += n - 1;
+    } else if (s->drv && i == 1 && a->series_i == 1) {
+      continue; /* a description's series: cmd_fatigue took it */
     } else if (a->series_i < 0 && i == 1) {
       if (cmd_arg_series(s, argv, i, &a->si)) return CMD_ERR;
       if (strcmp(a->si->unit, "Nm") != 0)
@@ -240,7 +243,83 @@ static void print_fatigue(cmd_session *s, const fat_args *a, const ss_fmt_fatigu
     fprintf(s->out, "  life:   unlimited (no damaging cycle)\n");
 }
 
+/* fatigue on a drive description: a shaft's or gear's torque LINK.M (the
+ * first elastic link's by default) over its last run or a window of it,
+ * reversals read off the output points (dt).  Not kept as a result. */
+static int drive_fatigue(cmd_session *s, int argc, char **argv) {
+  fat_args a;
+  memset(&a, 0, sizeof a);
+  a.window_i = a.series_i = -1;
+  a.nbins = 10;
+  ss_sn_curve_default(&a.sn);
+  cmd_dser ds = {0};
+  int found = 0;
+  if (argc > 1 && opt_lookup(ana_fatigue_opts, argv[1]) < 0) {
+    if (!cmd_drive_series_find(s, argv[1], &ds))
+      return cmd_fail(s, 1, "'%s' is not a series of drive %s: show lists them (LINK.M, the "
+                      "torque of a shaft or gear stage)", argv[1], cmd_drive_desc(s)->name);
+    if (strcmp(ds.unit, "Nm") != 0)
+      return cmd_fail(s, 1, "%s is in %s, not a torque: fatigue counts a torque in Nm (LINK.M, "
+                      "CONTACT.Mt, MOTOR.M)", argv[1], *ds.unit ? ds.unit : "no unit");
+    a.series_i = 1, found = 1;
+  }
+  for (int i = 1; !found && cmd_drive_series_at(s, i, &ds); i++) found = ds.torque;
+  if (!found)
+    return cmd_fail(s, -1, "drive %s has no elastic shaft or gear: name a torque (CONTACT.Mt, "
+                    "MOTOR.M)", cmd_drive_desc(s)->name);
+  ss_series_info si = {ds.name, ds.unit, ds.name, ds.desc, NULL, NULL};
+  a.si = &si;
+  if (fat_parse(s, argc, argv, &a)) return CMD_ERR;
+  if (a.window == 1)
+    return cmd_fail(s, a.window_i, "fatigue cycle needs a limit cycle, which is not computed on "
+                    "a description yet: fatigue run, or from T0 to T1");
+  if (a.name) return cmd_fail(s, -1, "fatigue ... as NAME is not kept on a description yet");
+  const ss_run *run = cmd_drive_last_run(s);
+  if (!run) return cmd_fail(s, -1, "no run on drive %s yet: run T first", cmd_drive_desc(s)->name);
+  if (run->n < 3) return cmd_fail(s, -1, "the last run has %zu output points: too short", run->n);
+  char wdesc[200];
+  if (a.window != 3) {
+    a.t0 = run->t[0], a.t1 = run->t[run->n - 1];
+    snprintf(wdesc, sizeof wdesc, "the whole last run on drive %s: t = %.4f .. %.4f s, residue "
+             "as half cycles, reversals at the output points (dt = %g s)", cmd_drive_desc(s)->name,
+             a.t0, a.t1, run->p.dt);
+  } else {
+    if (a.t1 > run->t[run->n - 1] * (1 + 1e-12))
+      return cmd_fail(s, a.window_i + 3, "T1 = %s s is beyond the end of the last run (%g s)",
+                      argv[a.window_i + 3], run->t[run->n - 1]);
+    snprintf(wdesc, sizeof wdesc, "t = %.4f .. %.4f s of the last run on drive %s, residue as "
+             "half cycles, reversals at the output points (dt = %g s)", a.t0, a.t1,
+             cmd_drive_desc(s)->name, run->p.dt);
+  }
+  double *v = malloc(sizeof *v * run->n);
+  if (!v) return cmd_fail(s, -1, "out of memory");
+  cmd_drive_series_fill(s, run, ds.name, v);
+  fat_out o = {0};
+  ss_error e = {0, ""};
+  int rc = ss_values_fatigue(run, v, a.t0, a.t1, 0, 0, &a.sn, &o.rf, &o.d, &e);
+  free(v);
+  if (rc) return cmd_fail(s, -1, "%s", e.msg);
+  o.edges = calloc((size_t)a.nbins + 1, sizeof *o.edges);
+  o.counts = calloc((size_t)a.nbins, sizeof *o.counts);
+  o.bdam = calloc((size_t)a.nbins, sizeof *o.bdam);
+  rc = CMD_OK;
+  if (!o.edges || !o.counts || !o.bdam) rc = cmd_fail(s, -1, "out of memory");
+  else if (o.rf.n > 0 && ss_rainflow_histogram(&o.rf, (int)a.nbins, 0, o.edges, o.counts, &e))
+    rc = cmd_fail(s, -1, "%s", e.msg);
+  if (rc == CMD_OK) {
+    ss_miner_bins(&o.rf, &a.sn, (int)a.nbins, o.edges, o.bdam);
+    ss_fmt_fatigue x = {ds.name, ds.unit, a.window == 3 ? "window" : "run", a.t0, a.t1, 0, &a.sn,
+                        &o.d, &o.rf, (int)a.nbins, o.edges, o.counts, o.bdam};
+    print_fatigue(s, &a, &x, wdesc);
+    rc = cmd_write_out(s, &a.of, write_fat_csv, write_fat_json, &x);
+  }
+  ss_rainflow_free(&o.rf);
+  free(o.edges), free(o.counts), free(o.bdam);
+  return rc;
+}
+
 int cmd_fatigue(cmd_session *s, int argc, char **argv) {
+  if (s->drv) return drive_fatigue(s, argc, argv);
   fat_args a;
   memset(&a, 0, sizeof a);
   a.si = ss_series_find("Mshaft");

@@ -3,7 +3,7 @@
 py = find_program('python3')
 foreach t : ['errors', 'scripts', 'golden', 'pty', 'plot', 'analysis', 'usability', 'branch', 'laws',
            'merge', 'basin', 'save', 'drive', 'fit', 'fit_history', 'options', 'reference', 'files',
-           'width', 'termimg', 'results', 'drive_oscillator']
+           'width', 'termimg', 'results', 'drive_oscillator', 'drive_run']
   test('cli_' + t, py, args : [files('test_' + t + '.py')],
        suite : 'cli', env : test_env, timeout : t == 'basin' ? 180 : 60,
        workdir : meson.current_source_dir())

@@ -211,4 +211,25 @@ void ss_report_control(ss_doc *d, const ss_report_input *in);      /* nothing wi
 void ss_report_figures(ss_doc *d, const ss_report_input *in);      /* 6 */
 void ss_report_model(ss_doc *d, const ss_report_input *in);        /* 7 */
 
+/* ---- The report on a drive description (src/report/report_drive.c) ------------------ */
+
+/* What the report on a description (drive load) reads; borrowed. */
+typedef struct ss_report_drive_input {
+  const ss_drive *d;           /* the description as it is now (required) */
+  const char *source;          /* what drive load read: NAME or FILE */
+  const char *changed;         /* its parameters set since, "NAME = VALUE, ..." or "" */
+  const ss_params *p;          /* the friction treatment and the solver's settings */
+  const ss_run *run;           /* its last run, or NULL */
+  const ss_report_figure *figs; /* the figures written in the session */
+  int nfig;
+  const char *base;            /* as ss_report_input's */
+} ss_report_drive_input;
+
+/* The whole report on a description: which drive it is (its elements and
+ * parameters), the modes of its linear network, its sliding steady states
+ * at constant speed and the tangent construction per contact, its last run
+ * (each contact's stick phases, the events), the figures, and what the
+ * report does not cover (the paper's comparison, about the paper's drive). */
+void ss_report_drive_write(ss_doc *d, const ss_report_drive_input *in);
+
 #endif

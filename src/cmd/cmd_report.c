@@ -4,12 +4,14 @@
  * the library what the session computed (cmd_results.h) and its figures, runs
  * the claims' fresh transients through it, and writes both files
  * atomically. */
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "cmd.h"
 #include "cmd_args.h"
 #include "cmd_results.h"
+#include "cmd_drive.h"
 #include "stickslip/report.h"
 
 /* Storage for what the input points to: the figures in the library's type,
@@ -35,6 +37,51 @@ static void report_input(cmd_session *s, const cmd_results *res, const ss_claim_
   in->figs = st->figs, in->nfig = res->nfig;
 }
 
+/* The report on a drive description (ss_report_drive_write): no claim runs. */
+static int drive_report(cmd_session *s, int argc, char **argv, const char *base, const char *md,
+                        const char *html) {
+  cmd_atomic am, ah;
+  int rc = cmd_atomic_open(s, 1, md, &am);
+  if (!rc && (rc = cmd_atomic_open(s, 1, html, &ah))) cmd_atomic_abort(&am);
+  if (rc) return CMD_ERR;
+  const cmd_results *res = cmd_results_get(s);
+  ss_report_figure *figs = calloc(CMD_RES_FIGS, sizeof *figs);
+  if (!figs) {
+    cmd_atomic_abort(&am);
+    cmd_atomic_abort(&ah);
+    return cmd_fail(s, -1, "out of memory");
+  }
+  int nfig = res ? res->nfig : 0;
+  for (int i = 0; i < nfig; i++)
+    figs[i] = (ss_report_figure){res->figs[i].path, res->figs[i].caption, res->figs[i].preview,
+                                 res->figs[i].preview_len};
+  ss_sbuf ch = SS_SBUF_INIT;
+  cmd_drive_changed(s, &ch);
+  ss_report_drive_input in = {cmd_drive_desc(s), cmd_drive_source(s), ss_sb_str(&ch), &s->p,
+                              cmd_drive_last_run(s), figs, nfig, base};
+  ss_doc d;
+  ss_doc_init(&d, am.f, ah.f, md);
+  ss_report_drive_write(&d, &in);
+  ss_sb_free(&ch);
+  free(figs);
+  if (d.err.code) {
+    cmd_atomic_abort(&am);
+    cmd_atomic_abort(&ah);
+    return cmd_fail(s, 1, "%s", d.err.msg);
+  }
+  if (cmd_atomic_commit(s, 1, &am)) {
+    cmd_atomic_abort(&ah);
+    return CMD_ERR;
+  }
+  if (cmd_atomic_commit(s, 1, &ah)) {
+    unlink(md);
+    return CMD_ERR;
+  }
+  (void)argc, (void)argv;
+  if (!s->quiet) fprintf(s->out, "wrote %s and %s (drive %s)\n", md, html, cmd_drive_desc(s)->name);
+  return CMD_OK;
+}
+
 static int report_cmd(cmd_session *s, int argc, char **argv) {
   if (cmd_check_argc(s, argc, argv, 1, 1, "report file name")) return CMD_ERR;
   char base[4000], md[4096], html[4096];
@@ -46,6 +93,7 @@ static int report_cmd(cmd_session *s, int argc, char **argv) {
     return cmd_fail(s, 1, "'%s' is not a file name: expected e.g. report.md", argv[1]);
   snprintf(md, sizeof md, "%s.md", base);
   snprintf(html, sizeof html, "%s.html", base);
+  if (s->drv) return drive_report(s, argc, argv, base, md, html);
 
   ss_claim_runs c; /* M0 = 15300, 17000, 15300 regularised */
   ss_error e;

@@ -20,7 +20,7 @@ const char *ssi_report_num(double x, int decimals, char *buf, size_t size) {
   return buf;
 }
 
-void ss_report_begin(ss_doc *d) {
+void ssi_report_head(ss_doc *d) {
   fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
         "<title>stickslip report</title>\n<style>\n"
         "body{font-family:'DejaVu Sans',sans-serif;max-width:60em;margin:2em auto;padding:0 1em;"
@@ -30,6 +30,10 @@ void ss_report_begin(ss_doc *d) {
         "th{background:#eee}\nfigure{margin:1.5em 0}\nfigure img{width:100%;"
         "height:auto}\nfigcaption{font-size:90%;color:#444}\n</style></head><body>\n",
         d->html);
+}
+
+void ss_report_begin(ss_doc *d) {
+  ssi_report_head(d);
   ss_doc_h(d, 1, "Stick-slip of a traction wheelset drive: report");
   ss_doc_p(d, "Written by stickslip %s from the session that ran the commands. It reproduces the "
            "paper \"On the stick-slip phenomena in traction railway vehicles\": the "

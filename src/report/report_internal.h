@@ -14,6 +14,9 @@
  * round-trip text (ss_format_double) for decimals < 0. */
 const char *ssi_report_num(double x, int decimals, char *buf, size_t size);
 
+/* The HTML head of every report (its style), before the title. */
+void ssi_report_head(ss_doc *d);
+
 /* A wheel stuck for less than this fraction of the time does not stick-slip. */
 #define SSI_STICK_NEGLIGIBLE 1e-3
 

@@ -122,4 +122,41 @@ st, out, err = ev("drive load oscillator; run 0.3; fatigue w.wheel")
 check(st != 0 and "not a torque" in err, f"fatigue of a rate refused: {err}")
 st, out, err = ev("drive load oscillator; run 0.3; fatigue cycle")
 check(st != 0 and "not computed on a description" in err, f"fatigue cycle refused: {err}")
+
+# ---- report -------------------------------------------------------------------------
+st, out, err = ev(f"drive load oscillator; set mu_k 0.25; run 1; events; plot time w.wheel to "
+                  f"{path('r.png')}; report {path('rep')}")
+eq(st, 0, f"report on the oscillator: {err}")
+md = open(path("rep.md")).read()
+html = open(path("rep.html")).read()
+check(md.startswith("\n# Stick-slip of drive oscillator: report") or
+      "# Stick-slip of drive oscillator: report" in md.splitlines()[:3], f"its title:\n{md[:300]}")
+check("rail.mu_k = 0.25" in md, "the parameters set since drive load")
+check("| rail | wheel | 0.5 | 10000 | Coulomb: mu_s = 0.3, mu_k = 0.25 |" in md, "the contact's law")
+fn = re.search(r"\| sliding \| 1 \| (\S+) \|", md)
+check(fn and abs(float(fn.group(1)) - math.sqrt(5e4 / 20) / (2 * math.pi)) < 1e-4,
+      f"the mode sqrt(k/J)/2pi:\n{md}")
+sticks = len(re.findall(r"^\s+\S+\s+rail\s+stick\s", out, re.M))
+m = re.search(r"\| rail \| (\d+) \| (\d+) \| 0 \| (\S+) % \| (\w+) \|", md)
+check(m and int(m.group(1)) == sticks, f"the run's {sticks} stick phases:\n{md}")
+# the time stuck from the closed form (tests/cli/test_drive_oscillator.py): the
+# first arc from rest about th_k reaches the rail's rate W at t1 and sticks at
+# th1, breaks away at th_s; then slip and stick phases of the cycle in turn
+w, W = math.sqrt(5e4 / 20), 0.2 / 0.5
+th_k, th_s = 0.5 * 1e4 * 0.25 / 5e4, 0.5 * 1e4 * 0.3 / 5e4
+D = th_s - th_k
+t1 = math.asin(W / (th_k * w)) / w
+t = t1 + (th_s - th_k * (1 - math.cos(w * t1))) / W
+stuck = t - t1
+t_slip, t_stick = (math.pi + 2 * math.atan(W / (w * D))) / w, 2 * D / W
+while t < 1:
+    t += t_slip
+    stuck += max(0.0, min(t + t_stick, 1) - t)
+    t += t_stick
+check(m and abs(float(m.group(3)) - 100 * stuck) < 0.06,
+      f"{100 * stuck:.2f} % of the time stuck: {m and m.group(3)} %")
+check("Figure 1." in md and "drive oscillator" in md, "the figure with its caption")
+check("claims" in md and "Tangent construction (paper eqs" not in md and
+      "paper prints" not in md, "no comparison with the paper on a description")
+check("<img" in html and "</html>" in html, "the HTML embeds the figure")
 done("cli_drive_run")

@@ -1097,17 +1097,21 @@ static const cmd_def cmds[] = {
      "                        and export work on it, the series named from the\n"
      "                        description (w.INERTIA, LINK.twist, LINK.M,\n"
      "                        CONTACT.s .tau .Mt .mode, MOTOR.M, Wm Wf Dslip Ekin\n"
-     "                        Epot); the other commands (plot, analyses, save,\n"
-     "                        report) work on the paper's drive only so far and\n"
-     "                        say so.  A file that does not load leaves the\n"
-     "                        session's drive as it was.\n"
+     "                        Epot); plot time and plot phase draw them, each\n"
+     "                        contact's stick phases shaded; save replays the\n"
+     "                        drive, its parameters and its last run; fatigue\n"
+     "                        counts LINK.M; report is about the description.\n"
+     "                        The analyses work on the paper's drive only so\n"
+     "                        far and say so.  A file that does not load leaves\n"
+     "                        the session's drive as it was.\n"
      "  drive load paper      the paper's drive of the parameter table again\n"
      "A file is checked as it is read: units, ranges, names, and the structure\n"
      "(a rigid gear loop, an inertia with no path to a contact or motor, a\n"
      "network in pieces); errors name FILE:LINE:COL.\n"
      "Example:\n"
      "  drive show quill\n"
-     "  drive load quill; set coupling.c 5000; run 1; export q.csv w.wheel1 coupling.M\n",
+     "  drive load quill; set coupling.c 5000; run 1; export q.csv w.wheel1 coupling.M\n"
+     "  plot time w.wheel1 w.wheel2 | coupling.M to quill.png; fatigue coupling.M\n",
      run_drive, drive_subs, CMD_ARG_FILE, NULL},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

@@ -132,6 +132,9 @@ static int cmd_run(cmd_session *s, int argc, char **argv) {
   if (s->drv) {
     if (!isnan(halt))
       return cmd_fail(s, 2, "run T stop T1 is not for a description yet: run T (Ctrl-C stops it)");
+    if (name)
+      return cmd_fail(s, -1, "run T as NAME does not keep a description's run yet: run T (plot, "
+                      "export, fatigue and save use the last run)");
     return cmd_drive_run(s, T);
   }
   ss_run *run = NULL;

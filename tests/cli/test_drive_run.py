@@ -122,6 +122,9 @@ st, out, err = ev("drive load oscillator; run 0.3; fatigue w.wheel")
 check(st != 0 and "not a torque" in err, f"fatigue of a rate refused: {err}")
 st, out, err = ev("drive load oscillator; run 0.3; fatigue cycle")
 check(st != 0 and "not computed on a description" in err, f"fatigue cycle refused: {err}")
+st, out, err = ev("drive load oscillator; run 0.2 as a")
+check(st != 0 and "does not keep a description's run yet" in err,
+      f"run T as NAME on a description says it is not kept (it dropped the name): {err}")
 
 # ---- report -------------------------------------------------------------------------
 st, out, err = ev(f"drive load oscillator; set mu_k 0.25; run 1; events; plot time w.wheel to "

@@ -1111,7 +1111,7 @@ static const cmd_def cmds[] = {
      "Example:\n"
      "  drive show quill\n"
      "  drive load quill; set coupling.c 5000; run 1; export q.csv w.wheel1 coupling.M\n"
-     "  plot time w.wheel1 w.wheel2 | coupling.M to quill.png; fatigue coupling.M\n",
+     "  drive load quill; run 1; plot time w.wheel1 | coupling.M to quill.png\n",
      run_drive, drive_subs, CMD_ARG_FILE, NULL},
     {NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL}};
 

@@ -80,7 +80,7 @@ check(st != 0 and "work on the paper's drive only so far (drive load paper)" in 
       f"to FILE on a description: {err}")
 for cmd in ["branch cycle M0 15000", "characteristic", "fit M0 data.csv"]:
     st, out, err = ev("drive load quill; " + cmd)
-    word = cmd.split()[0]
+    word = " ".join(cmd.split()[:2]) if cmd.startswith("branch") else cmd.split()[0]
     check(st != 0 and f"{word} works on the paper's drive only so far; drive load paper" in err,
           f"{cmd} refuses by name on a description: {err}")
 done("drive_cycle")

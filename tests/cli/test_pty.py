@@ -299,7 +299,7 @@ check(r.read_until("stickslip> "), "the prompt appears (progress)")
 t = r.do("set hmax 2e-6")
 check("warning: runs will be very slow: hmax = 2e-06 s" in t, f"set hmax warns: {t!r}")
 r.mark()
-t = r.do("run 0.05", timeout=30)
+t = r.do("run 0.005", timeout=30)  # 2500 steps: well under the second the line waits for
 check(b"s simulated" not in r.buf, f"a short run shows no progress: {r.buf!r}")
 r.mark()
 t = r.do("run 1", timeout=60)

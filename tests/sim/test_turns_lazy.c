@@ -45,7 +45,7 @@ static void compare(const char *what, ss_run *run, ss_run *rec) {
   const ss_series_info *w1 = ss_series_find("w1"), *ms = ss_series_find("Mshaft");
   const ss_series_info *tau1 = ss_series_find("tau1");
   double ta = run->t[0], tb = run->t[run->n - 1];
-  double a0, a1, b0, b1;
+  double a0 = NAN, a1 = NAN, b0 = NAN, b1 = NAN;
   CHECK(ss_run_extremes(run, w1, ta, tb, &a0, &a1) && ss_run_extremes(rec, w1, ta, tb, &b0, &b1),
         "%s: extremes of w1", what);
   CHECK(a0 == b0 && a1 == b1, "%s: w1 %.17g .. %.17g against %.17g .. %.17g", what, a0, a1, b0, b1);

@@ -43,6 +43,33 @@ static void print_multipliers(cmd_session *s, const ss_orbit *o) {
                   "ones\n", o->rigid);
 }
 
+/* The events of one period, wrapped at 78 columns: "stick2 0.01234" on the
+ * paper's drive (d NULL), "stick wheel2c 0.01234" on a description. */
+static void print_events(cmd_session *s, const ss_orbit *o, const ss_drive *d) {
+  fprintf(s->out, "  events      ");
+  int col = 14;
+  for (size_t i = 0; i < o->nev; i++) {
+    if (o->ev[i].kind == SS_EV_ARM) continue;
+    char e[96];
+    if (d)
+      snprintf(e, sizeof e, "%s %s %.5f", ss_fmt_event_name(o->ev[i].kind),
+               d->contact[o->ev[i].wheel].name, o->ev[i].t);
+    else
+      snprintf(e, sizeof e, "%s%d %.5f", ss_fmt_event_name(o->ev[i].kind), o->ev[i].wheel + 1,
+               o->ev[i].t);
+    int w = (int)strlen(e);
+    if (col > 14 && col + 2 + w > 78) fprintf(s->out, "\n              "), col = 14;
+    else if (col > 14) fprintf(s->out, "  "), col += 2;
+    fputs(e, s->out);
+    col += w;
+  }
+  if (col == 14)
+    fprintf(s->out, "none: no %s sticks or passes through zero slip on the cycle\n",
+            d ? "contact" : "wheel");
+  else
+    fprintf(s->out, "\n              (s after the section; the arming restarts are left out)\n");
+}
+
 static void print_cycle(cmd_session *s, const char *label, const ss_orbit *o, const char *from) {
   char sec[96], a[48], b[48];
   ss_fmt_section_text(&o->section, sec, sizeof sec);
@@ -62,22 +89,7 @@ static void print_cycle(cmd_session *s, const char *label, const ss_orbit *o, co
   fprintf(s->out, "  stuck       wheel 1 %.1f %%, wheel 2 %.1f %% of the period (%d and %d "
                   "entries)\n",
           100 * o->stick_frac[0], 100 * o->stick_frac[1], o->nstick[0], o->nstick[1]);
-  fprintf(s->out, "  events      ");
-  int col = 14;
-  for (size_t i = 0; i < o->nev; i++) {
-    if (o->ev[i].kind == SS_EV_ARM) continue;
-    char e[64];
-    snprintf(e, sizeof e, "%s%d %.5f", ss_fmt_event_name(o->ev[i].kind), o->ev[i].wheel + 1, o->ev[i].t);
-    int w = (int)strlen(e);
-    if (col > 14 && col + 2 + w > 78) fprintf(s->out, "\n              "), col = 14;
-    else if (col > 14) fprintf(s->out, "  "), col += 2;
-    fputs(e, s->out);
-    col += w;
-  }
-  if (col == 14)
-    fprintf(s->out, "none: no wheel sticks or passes through zero slip on the cycle\n");
-  else
-    fprintf(s->out, "\n              (s after the section; the arming restarts are left out)\n");
+  print_events(s, o, NULL);
   const ss_orbit_series *m = ss_orbit_series_find(o, "Mshaft");
   if (m)
     fprintf(s->out, "  Mshaft      peak |Mshaft| %.1f Nm; min %s, max %s,\n"
@@ -507,23 +519,7 @@ static void print_drive_cycle(cmd_session *s, const ss_drive *d, const ss_system
     fprintf(s->out, "  %-11s %s %.1f %% of the period stuck (%d entr%s)\n", c ? "" : "stuck",
             contact_name(d, c), 100 * o->stick_frac[c], o->nstick[c],
             o->nstick[c] == 1 ? "y" : "ies");
-  fprintf(s->out, "  events      ");
-  int col = 14;
-  for (size_t i = 0; i < o->nev; i++) {
-    if (o->ev[i].kind == SS_EV_ARM) continue;
-    char e[96];
-    snprintf(e, sizeof e, "%s %s %.5f", ss_fmt_event_name(o->ev[i].kind),
-             contact_name(d, o->ev[i].wheel), o->ev[i].t);
-    int w = (int)strlen(e);
-    if (col > 14 && col + 2 + w > 78) fprintf(s->out, "\n              "), col = 14;
-    else if (col > 14) fprintf(s->out, "  "), col += 2;
-    fputs(e, s->out);
-    col += w;
-  }
-  if (col == 14)
-    fprintf(s->out, "none: no contact sticks or passes through zero slip on the cycle\n");
-  else
-    fprintf(s->out, "\n              (s after the section; the arming restarts are left out)\n");
+  print_events(s, o, d);
   fprintf(s->out, "Every series on one period (extremes located on the integrator's dense "
                   "output):\n");
   const char *head[] = {"series", "unit", "min", "max", "mean"};

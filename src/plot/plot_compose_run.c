@@ -97,15 +97,8 @@ static void count_span(double a, double b, void *v) {
   ++*(size_t *)v;
 }
 
-/* A wheel's stick phases in time order (grown). */
-typedef struct span_list {
-  size_t n, cap;
-  double *a, *b;
-  int failed;
-} span_list;
-
-static void list_span(double a, double b, void *v) {
-  span_list *L = v;
+void ssi_span_add(double a, double b, void *v) {
+  ssi_spans *L = v;
   if (L->failed) return;
   if (L->n == L->cap) {
     size_t c = L->cap ? 2 * L->cap : 64;
@@ -122,26 +115,20 @@ static void list_span(double a, double b, void *v) {
   L->a[L->n] = a, L->b[L->n++] = b;
 }
 
-/* Where both wheels stick at once the two translucent shadings would blend
- * into a brown the legend does not have (a whole run stuck at M0 = 0: all
- * of it): each wheel is shaded where it sticks alone, and both together in
- * grey, named so.  Returns the number of overlaps, -1 when out of memory. */
-static long shade_apart(ss_panel *pa, const span_list S[2], double off, int legend) {
+long ssi_shade_apart(ss_panel *pa, const ssi_spans S[2], double off, const char *const label[2],
+                     const int color[2], const char *both) {
   long nboth = 0;
   for (int w = 0; w < 2; w++) { /* w's phases minus the other's */
-    const span_list *A = &S[w], *B = &S[1 - w];
-    char lab[32];
-    snprintf(lab, sizeof lab, "wheel %d stuck", w + 1);
+    const ssi_spans *A = &S[w], *B = &S[1 - w];
     size_t j = 0;
     for (size_t i = 0; i < A->n; i++) {
       double a = A->a[i], b = A->b[i];
       while (j < B->n && B->b[j] <= a) j++;
       for (size_t k = j; k < B->n && B->a[k] < b && a < b; k++) {
-        if (B->a[k] > a)
-          ss_panel_add_xspan(pa, a + off, B->a[k] + off, ssi_wheel_color(w), 0.22, legend ? lab : NULL);
+        if (B->a[k] > a) ss_panel_add_xspan(pa, a + off, B->a[k] + off, color[w], 0.22, label[w]);
         a = fmax(a, B->b[k]);
       }
-      if (a < b) ss_panel_add_xspan(pa, a + off, b + off, ssi_wheel_color(w), 0.22, legend ? lab : NULL);
+      if (a < b) ss_panel_add_xspan(pa, a + off, b + off, color[w], 0.22, label[w]);
     }
   }
   size_t j = 0;
@@ -150,8 +137,7 @@ static long shade_apart(ss_panel *pa, const span_list S[2], double off, int lege
     for (size_t k = j; k < S[1].n && S[1].a[k] < S[0].b[i]; k++) {
       double a = fmax(S[0].a[i], S[1].a[k]), b = fmin(S[0].b[i], S[1].b[k]);
       if (a < b) {
-        ss_panel_add_xspan(pa, a + off, b + off, SS_COLOR_GREY, 0.35,
-                           legend ? "both wheels stuck" : NULL);
+        ss_panel_add_xspan(pa, a + off, b + off, SS_COLOR_GREY, 0.35, both);
         nboth++;
       }
     }
@@ -204,10 +190,13 @@ static void time_panel(ss_panel *pa, const ss_compose_opts *o, int p, const ss_r
   for (int w = 0; w < 2; w++) ss_run_stick_spans(r, w, t0, t1, count_span, &all);
   int halves = all > DENSE_SPANS;
   if (!halves) {
-    span_list S[2] = {{0}, {0}};
-    for (int w = 0; w < 2; w++) nspan[w] = ss_run_stick_spans(r, w, t0, t1, list_span, &S[w]);
+    ssi_spans S[2] = {{0}, {0}};
+    for (int w = 0; w < 2; w++) nspan[w] = ss_run_stick_spans(r, w, t0, t1, ssi_span_add, &S[w]);
     if (!S[0].failed && !S[1].failed) {
-      long nb = shade_apart(pa, S, off, p == 0);
+      /* the legend once, on the first panel */
+      const char *lab[2] = {p == 0 ? "wheel 1 stuck" : NULL, p == 0 ? "wheel 2 stuck" : NULL};
+      const int col[2] = {ssi_wheel_color(0), ssi_wheel_color(1)};
+      long nb = ssi_shade_apart(pa, S, off, lab, col, p == 0 ? "both wheels stuck" : NULL);
       if (p == 0) *nboth = nb;
     }
     for (int w = 0; w < 2; w++) free(S[w].a), free(S[w].b);

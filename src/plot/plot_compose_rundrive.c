@@ -14,31 +14,6 @@ static size_t window_end(const ss_run *r, const ss_compose_opts *o) {
   return o->k1 ? o->k1 : r->n - 1;
 }
 
-/* A contact's stick phases, listed (grown). */
-typedef struct spans {
-  size_t n, cap;
-  double *a, *b;
-  int failed;
-} spans;
-
-static void list_span(double a, double b, void *v) {
-  spans *L = v;
-  if (L->failed) return;
-  if (L->n == L->cap) {
-    size_t c = L->cap ? 2 * L->cap : 64;
-    double *na = realloc(L->a, sizeof *na * c);
-    if (na) L->a = na;
-    double *nb = na ? realloc(L->b, sizeof *nb * c) : NULL;
-    if (nb) L->b = nb;
-    if (!na || !nb) {
-      L->failed = 1;
-      return;
-    }
-    L->cap = c;
-  }
-  L->a[L->n] = a, L->b[L->n++] = b;
-}
-
 /* The stick phases of panel pa over [t0, t1] (legend entries on the top
  * panel only); nspan[c]: each contact's count.  Two contacts: each alone in
  * its colour, both at once grey (the translucent colours would blend into
@@ -47,41 +22,15 @@ static void list_span(double a, double b, void *v) {
 static void shade(ss_panel *pa, const ss_compose_drive *d, double t0, double t1, double off,
                   int legend, size_t *nspan, long *nboth) {
   int nc = d->ncontacts;
-  spans S[SS_DRIVE_CONTACTS_MAX];
+  ssi_spans S[SS_DRIVE_CONTACTS_MAX];
   memset(S, 0, sizeof S);
-  for (int c = 0; c < nc; c++) nspan[c] = ss_run_stick_spans(d->run, c, t0, t1, list_span, &S[c]);
+  for (int c = 0; c < nc; c++) nspan[c] = ss_run_stick_spans(d->run, c, t0, t1, ssi_span_add, &S[c]);
   char lab[SS_DRIVE_NAME_MAX + 64];
   if (nc == 2) {
-    *nboth = 0;
-    for (int w = 0; w < 2; w++) {
-      const spans *A = &S[w], *B = &S[1 - w];
-      snprintf(lab, sizeof lab, "%s stuck", d->contact[w]);
-      size_t j = 0;
-      for (size_t i = 0; i < A->n; i++) {
-        double a = A->a[i], b = A->b[i];
-        while (j < B->n && B->b[j] <= a) j++;
-        for (size_t k = j; k < B->n && B->a[k] < b && a < b; k++) {
-          if (B->a[k] > a)
-            ss_panel_add_xspan(pa, a + off, B->a[k] + off, d->contact_color[w], 0.22,
-                               legend ? lab : NULL);
-          a = fmax(a, B->b[k]);
-        }
-        if (a < b)
-          ss_panel_add_xspan(pa, a + off, b + off, d->contact_color[w], 0.22, legend ? lab : NULL);
-      }
-    }
-    size_t j = 0;
-    for (size_t i = 0; i < S[0].n; i++) {
-      while (j < S[1].n && S[1].b[j] <= S[0].a[i]) j++;
-      for (size_t k = j; k < S[1].n && S[1].a[k] < S[0].b[i]; k++) {
-        double a = fmax(S[0].a[i], S[1].a[k]), b = fmin(S[0].b[i], S[1].b[k]);
-        if (a < b) {
-          ss_panel_add_xspan(pa, a + off, b + off, SS_COLOR_GREY, 0.35,
-                             legend ? "both stuck" : NULL);
-          ++*nboth;
-        }
-      }
-    }
+    char lab2[2][SS_DRIVE_NAME_MAX + 64];
+    for (int w = 0; w < 2; w++) snprintf(lab2[w], sizeof lab2[w], "%s stuck", d->contact[w]);
+    const char *labels[2] = {legend ? lab2[0] : NULL, legend ? lab2[1] : NULL};
+    *nboth = ssi_shade_apart(pa, S, off, labels, d->contact_color, legend ? "both stuck" : NULL);
   } else {
     for (int c = 0; c < nc; c++) {
       if (nc == 1) snprintf(lab, sizeof lab, "%s stuck", d->contact[c]);

@@ -24,6 +24,21 @@ void ssi_axis_label(ss_sbuf *sb, const ss_series_info *si);
 /* A phase portrait's axes: x and y labelled by their series, the legend
  * outside. */
 void ssi_phase_axes(ss_panel *pa, const ss_series_info *sx, const ss_series_info *sy);
+/* Stick phases in time order, grown by ssi_span_add (the callback of
+ * ss_run_stick_spans; failed set when out of memory); the caller frees a
+ * and b. */
+typedef struct ssi_spans {
+  size_t n, cap;
+  double *a, *b;
+  int failed;
+} ssi_spans;
+void ssi_span_add(double a, double b, void *spans);
+/* Two contacts' stick phases shaded so that their translucent colours never
+ * blend into one the legend has not: each where it sticks alone (color[w],
+ * legend label[w]), both at once in grey (legend both; NULL labels: no
+ * legend entry).  Returns the number of overlaps. */
+long ssi_shade_apart(ss_panel *pa, const ssi_spans S[2], double off, const char *const label[2],
+                     const int color[2], const char *both);
 /* "symbol (unit)" of a parameter, markup. */
 void ssi_param_axis(ss_sbuf *sb, const ss_param_info *pi);
 /* For captions: M0, Km and every other physical parameter that differs from

@@ -117,6 +117,12 @@ int ss_run_fatigue(const ss_run *run, const ss_series_info *si, double t0, doubl
 int ss_values_fatigue(const ss_run *run, const double *v, double t0, double t1, double gate,
                       int periodic, const ss_sn_curve *sn, ss_rainflow *rf, ss_damage *out,
                       ss_error *err);
+/* The same for a description's series affine in its state (a shaft's or
+ * gear's torque, a twist, a rate): reversals on the integrator's dense
+ * output (ss_run_linear_reversals), independent of the output step. */
+int ss_lin_fatigue(const ss_run *run, const ss_lin_series *ls, double t0, double t1, double gate,
+                   int periodic, const ss_sn_curve *sn, ss_rainflow *rf, ss_damage *out,
+                   ss_error *err);
 
 /* The measures of a drive's run from t0 to its end (control compares them
  * with and without the adhesion controller): the stick entries of either

@@ -164,6 +164,31 @@ void ss_run_free(ss_run *run);
  * shared between threads is to be asked here first, by one of them. */
 const ss_turns *ss_run_turns(const ss_run *run);
 
+/* A series of a description's run that is affine in its state,
+ * v = c0 + sum_j c[j] y[idx[j]] (the rate of an inertia, the twist of a
+ * shaft, a shaft's or gear's torque with its damper): its turning points
+ * follow from the rate sum_j c[j] y'[idx[j]] on the integrator's dense
+ * output, no difference quotient needed. */
+enum { SS_LIN_TERMS = 6 };
+typedef struct ss_lin_series {
+  double c0;
+  int n;
+  int idx[SS_LIN_TERMS];
+  double c[SS_LIN_TERMS];
+} ss_lin_series;
+
+/* The reversals of ls over [ta, tb] of a description's run (run->sys set),
+ * as ss_run_reversals gives them for the paper's drive: the window's end
+ * values at its first and last output point, between them the turning
+ * points on the dense output and the values on both sides of every event,
+ * independent of the output step.  The run is integrated again from its
+ * start for it, step for step the same (checked: steps, events, end); *t
+ * and *v are the caller's to free.  SS_EINVAL for a run of the paper's
+ * drive or an index outside the state, SS_ESOLVER when the run cannot be
+ * repeated, SS_ENOMEM. */
+int ss_run_linear_reversals(const ss_run *run, const ss_lin_series *ls, double ta, double tb,
+                            double **t, double **v, size_t *n, ss_error *err);
+
 /* Index of the output point nearest to time t (clamped to the run). */
 size_t ss_run_index(const ss_run *run, double t);
 

@@ -249,20 +249,22 @@ static int value_reversals(const ss_run *run, const double *v, size_t i0, size_t
 
 /* The count over run's window [t0, t1] of the series si (its turning points
  * on the dense output between the window's output points, the output
- * points themselves for a series without a record) or, si NULL, of the
- * values v at the output points. */
-static int fatigue_of(const ss_run *run, const ss_series_info *si, const double *v, double t0,
-                      double t1, double gate, int periodic, const ss_sn_curve *sn,
-                      ss_rainflow *rf, ss_damage *out, ss_error *err) {
-  if (!run || run->n < 2 || !(si || v))
+ * points themselves for a series without a record), of a description's
+ * affine series ls (its turning points on the dense output) or, both NULL,
+ * of the values v at the output points. */
+static int fatigue_of(const ss_run *run, const ss_series_info *si, const ss_lin_series *ls,
+                      const double *v, double t0, double t1, double gate, int periodic,
+                      const ss_sn_curve *sn, ss_rainflow *rf, ss_damage *out, ss_error *err) {
+  if (!run || run->n < 2 || !(si || ls || v))
     return ss_error_set(err, SS_EINVAL, "fatigue: need a run with at least 2 points and a series");
   size_t i0 = ss_run_index(run, t0), i1 = ss_run_index(run, t1);
   if (i1 <= i0 + (periodic ? 1 : 0))
     return ss_error_set(err, SS_EINVAL, "fatigue window [%g, %g] s holds too few points", t0, t1);
   double *tt, *y;
   size_t n;
-  int rc = si ? ss_run_reversals(run, si, run->t[i0], run->t[i1], &tt, &y, &n, err)
-              : value_reversals(run, v, i0, i1, &tt, &y, &n, err);
+  int rc = si   ? ss_run_reversals(run, si, run->t[i0], run->t[i1], &tt, &y, &n, err)
+           : ls ? ss_run_linear_reversals(run, ls, run->t[i0], run->t[i1], &tt, &y, &n, err)
+                : value_reversals(run, v, i0, i1, &tt, &y, &n, err);
   if (rc) return rc;
   return count_reversals(run, i0, i1, tt, y, n, gate, periodic, sn, rf, out, err);
 }
@@ -270,13 +272,19 @@ static int fatigue_of(const ss_run *run, const ss_series_info *si, const double 
 int ss_run_fatigue(const ss_run *run, const ss_series_info *si, double t0, double t1, double gate,
                    int periodic, const ss_sn_curve *sn, ss_rainflow *rf, ss_damage *out,
                    ss_error *err) {
-  return fatigue_of(run, si, NULL, t0, t1, gate, periodic, sn, rf, out, err);
+  return fatigue_of(run, si, NULL, NULL, t0, t1, gate, periodic, sn, rf, out, err);
 }
 
 int ss_values_fatigue(const ss_run *run, const double *v, double t0, double t1, double gate,
                       int periodic, const ss_sn_curve *sn, ss_rainflow *rf, ss_damage *out,
                       ss_error *err) {
-  return fatigue_of(run, NULL, v, t0, t1, gate, periodic, sn, rf, out, err);
+  return fatigue_of(run, NULL, NULL, v, t0, t1, gate, periodic, sn, rf, out, err);
+}
+
+int ss_lin_fatigue(const ss_run *run, const ss_lin_series *ls, double t0, double t1, double gate,
+                   int periodic, const ss_sn_curve *sn, ss_rainflow *rf, ss_damage *out,
+                   ss_error *err) {
+  return fatigue_of(run, NULL, ls, NULL, t0, t1, gate, periodic, sn, rf, out, err);
 }
 
 /* The measures of a drive's run from t0 to its end (analysis.h). */

@@ -490,6 +490,40 @@ static const dseries *find_series(const struct cmd_drive *dv, const char *name) 
   return NULL;
 }
 
+/* Series x of run r as an affine function of the run's state (the rates,
+ * twists and elastic torques; what fatigue counts on the dense output);
+ * 0 for the others. */
+static int series_linear(const struct cmd_drive *dv, const ss_run *r, const dseries *x,
+                         ss_lin_series *ls) {
+  const ss_system *S = r->sys;
+  int n = S->n;
+  memset(ls, 0, sizeof *ls);
+  if (x->kind == DS_W) {
+    double g = dv->net.g[x->idx];
+    int j = dv->net.dof[x->idx];
+    ls->idx[ls->n] = n + j, ls->c[ls->n++] = g;
+    if (S->moving) ls->idx[ls->n] = S->i_v, ls->c[ls->n++] = g * S->rhat[j];
+    else ls->c0 = g * S->rho[j];
+    return 1;
+  }
+  if (x->kind != DS_TWIST && x->kind != DS_TORQUE) return 0;
+  const struct ss_sys_link *L = &S->link[x->idx];
+  double fk = x->kind == DS_TWIST ? 1 : L->k;
+  ls->idx[ls->n] = L->a, ls->c[ls->n++] = fk * L->ga;
+  if (L->b >= 0) ls->idx[ls->n] = L->b, ls->c[ls->n++] = -fk * L->gb;
+  if (x->kind == DS_TORQUE && L->c != 0) {
+    ls->idx[ls->n] = n + L->a, ls->c[ls->n++] = L->c * L->ga;
+    if (L->b >= 0) ls->idx[ls->n] = n + L->b, ls->c[ls->n++] = -L->c * L->gb;
+  }
+  return 1;
+}
+
+int cmd_drive_series_linear(const cmd_session *s, const ss_run *r, const char *name,
+                            ss_lin_series *out) {
+  const dseries *x = s->drv && r && r->sys ? find_series(s->drv, name) : NULL;
+  return x && series_linear(s->drv, r, x, out);
+}
+
 /* The equations of dv->d with the session's friction treatment. */
 static int rebuild(cmd_session *s, struct cmd_drive *dv, ss_error *e) {
   int rc = ss_drive_network(&dv->d, &dv->net, e);

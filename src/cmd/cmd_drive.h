@@ -32,6 +32,11 @@ const ss_drive *cmd_drive_loaded(const cmd_session *s);
 const char *cmd_drive_source(const cmd_session *s);
 const ss_run *cmd_drive_last_run(const cmd_session *s);
 /* The series of that name (1), or 0. */
+/* Series NAME of the description's run r as an affine function of its
+ * state (rates, twists, elastic torques: their turning points come from the
+ * dense output); 0 for a series that is not one. */
+int cmd_drive_series_linear(const cmd_session *s, const ss_run *r, const char *name,
+                            ss_lin_series *out);
 int cmd_drive_dser_find(const cmd_session *s, const char *name, cmd_dser *out);
 /* The i-th series (registry order; 0 is t), 0 past the end. */
 int cmd_drive_series_at(const cmd_session *s, int i, cmd_dser *out);

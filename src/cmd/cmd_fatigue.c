@@ -175,15 +175,13 @@ typedef struct fat_out {
   double *edges, *counts, *bdam;
 } fat_out;
 
-static int fat_compute(cmd_session *s, const fat_args *a, const cmd_result *ci, int periodic,
-                       fat_out *o) {
+/* The histogram of o's count and its damage per bin (rc: the count's
+ * status; the count is freed on failure). */
+static int fat_bins(cmd_session *s, const fat_args *a, int rc, const ss_error *ce, fat_out *o) {
   ss_error e = {0, ""};
-  memset(&o->rf, 0, sizeof o->rf);
-  if (a->window == 1 ? ss_orbit_fatigue(&((const cmd_res_cycle *)ci->value)->orb, a->si->name, &a->sn, &o->rf, &o->d, &e)
-                     : ss_run_fatigue(s->run, a->si, a->t0, a->t1, 0, periodic, &a->sn, &o->rf,
-                                      &o->d, &e)) {
+  if (rc) {
     ss_rainflow_free(&o->rf);
-    return cmd_fail(s, -1, "%s", e.msg);
+    return cmd_fail(s, -1, "%s", ce->msg);
   }
   o->edges = calloc((size_t)a->nbins + 1, sizeof *o->edges);
   o->counts = calloc((size_t)a->nbins, sizeof *o->counts);
@@ -198,6 +196,18 @@ static int fat_compute(cmd_session *s, const fat_args *a, const cmd_result *ci, 
   }
   ss_miner_bins(&o->rf, &a->sn, (int)a->nbins, o->edges, o->bdam);
   return CMD_OK;
+}
+
+static int fat_compute(cmd_session *s, const fat_args *a, const cmd_result *ci, int periodic,
+                       fat_out *o) {
+  ss_error e = {0, ""};
+  memset(&o->rf, 0, sizeof o->rf);
+  int rc = a->window == 1
+               ? ss_orbit_fatigue(&((const cmd_res_cycle *)ci->value)->orb, a->si->name, &a->sn,
+                                  &o->rf, &o->d, &e)
+               : ss_run_fatigue(s->run, a->si, a->t0, a->t1, 0, periodic, &a->sn, &o->rf, &o->d,
+                                &e);
+  return fat_bins(s, a, rc, &e, o);
 }
 
 static void print_fatigue(cmd_session *s, const fat_args *a, const ss_fmt_fatigue *x, const char *wdesc) {
@@ -245,7 +255,9 @@ static void print_fatigue(cmd_session *s, const fat_args *a, const ss_fmt_fatigu
 
 /* fatigue on a drive description: a shaft's or gear's torque LINK.M (the
  * first elastic link's by default) over its last run or a window of it,
- * reversals read off the output points (dt).  Not kept as a result. */
+ * reversals from the dense output for a series affine in the state (the
+ * link torques; ss_lin_fatigue), else off the output points.  Not kept as
+ * a result. */
 static int drive_fatigue(cmd_session *s, int argc, char **argv) {
   fat_args a;
   memset(&a, 0, sizeof a);
@@ -277,37 +289,38 @@ static int drive_fatigue(cmd_session *s, int argc, char **argv) {
   const ss_run *run = cmd_drive_last_run(s);
   if (!run) return cmd_fail(s, -1, "no run on drive %s yet: run T first", cmd_drive_desc(s)->name);
   if (run->n < 3) return cmd_fail(s, -1, "the last run has %zu output points: too short", run->n);
-  char wdesc[200];
+  ss_lin_series ls;
+  int lin = cmd_drive_series_linear(s, run, ds.name, &ls);
+  char how[96], wdesc[240];
+  if (lin)
+    snprintf(how, sizeof how, "turning points on the integrator's dense output (independent of dt)");
+  else
+    snprintf(how, sizeof how, "reversals at the output points (dt = %g s)", run->p.dt);
   if (a.window != 3) {
     a.t0 = run->t[0], a.t1 = run->t[run->n - 1];
     snprintf(wdesc, sizeof wdesc, "the whole last run on drive %s: t = %.4f .. %.4f s, residue "
-             "as half cycles, reversals at the output points (dt = %g s)", cmd_drive_desc(s)->name,
-             a.t0, a.t1, run->p.dt);
+             "as half cycles, %s", cmd_drive_desc(s)->name, a.t0, a.t1, how);
   } else {
     if (a.t1 > run->t[run->n - 1] * (1 + 1e-12))
       return cmd_fail(s, a.window_i + 3, "T1 = %s s is beyond the end of the last run (%g s)",
                       argv[a.window_i + 3], run->t[run->n - 1]);
     snprintf(wdesc, sizeof wdesc, "t = %.4f .. %.4f s of the last run on drive %s, residue as "
-             "half cycles, reversals at the output points (dt = %g s)", a.t0, a.t1,
-             cmd_drive_desc(s)->name, run->p.dt);
+             "half cycles, %s", a.t0, a.t1, cmd_drive_desc(s)->name, how);
   }
-  double *v = malloc(sizeof *v * run->n);
-  if (!v) return cmd_fail(s, -1, "out of memory");
-  cmd_drive_series_fill(s, run, ds.name, v);
   fat_out o = {0};
   ss_error e = {0, ""};
-  int rc = ss_values_fatigue(run, v, a.t0, a.t1, 0, 0, &a.sn, &o.rf, &o.d, &e);
-  free(v);
-  if (rc) return cmd_fail(s, -1, "%s", e.msg);
-  o.edges = calloc((size_t)a.nbins + 1, sizeof *o.edges);
-  o.counts = calloc((size_t)a.nbins, sizeof *o.counts);
-  o.bdam = calloc((size_t)a.nbins, sizeof *o.bdam);
-  rc = CMD_OK;
-  if (!o.edges || !o.counts || !o.bdam) rc = cmd_fail(s, -1, "out of memory");
-  else if (o.rf.n > 0 && ss_rainflow_histogram(&o.rf, (int)a.nbins, 0, o.edges, o.counts, &e))
-    rc = cmd_fail(s, -1, "%s", e.msg);
+  int rc;
+  if (lin) {
+    rc = ss_lin_fatigue(run, &ls, a.t0, a.t1, 0, 0, &a.sn, &o.rf, &o.d, &e);
+  } else {
+    double *v = malloc(sizeof *v * run->n);
+    if (!v) return cmd_fail(s, -1, "out of memory");
+    cmd_drive_series_fill(s, run, ds.name, v);
+    rc = ss_values_fatigue(run, v, a.t0, a.t1, 0, 0, &a.sn, &o.rf, &o.d, &e);
+    free(v);
+  }
+  rc = fat_bins(s, &a, rc, &e, &o);
   if (rc == CMD_OK) {
-    ss_miner_bins(&o.rf, &a.sn, (int)a.nbins, o.edges, o.bdam);
     ss_fmt_fatigue x = {ds.name, ds.unit, a.window == 3 ? "window" : "run", a.t0, a.t1, 0, &a.sn,
                         &o.d, &o.rf, (int)a.nbins, o.edges, o.counts, o.bdam};
     print_fatigue(s, &a, &x, wdesc);

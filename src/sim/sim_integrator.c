@@ -1913,6 +1913,7 @@ typedef struct emit_ctx {
   unsigned steps;               /* steps since the last report */
   int record;      /* the turning points recorded (turns) */
   ssi_turns turns; /* the series' turning points on the dense output */
+  ssi_lin *lin;    /* or one affine series of a description's run (may be NULL) */
 } emit_ctx;
 
 static size_t run_parts(const emit_ctx *e, double t) {
@@ -1923,6 +1924,7 @@ static size_t run_parts(const emit_ctx *e, double t) {
 static int emit_event(void *ud, const ss_event *ev, const double *yb, const double *ya,
                       const int *mb, const int *ma) {
   emit_ctx *e = ud;
+  if (e->lin) return ssi_lin_event(e->lin, ev->t, yb, ya);
   if (!e->record) return SS_OK; /* none asked, or a description's run */
   return ssi_turns_event(&e->turns, ev->t, yb, ya, mb, ma);
 }
@@ -1930,7 +1932,9 @@ static int emit_event(void *ud, const ss_event *ev, const double *yb, const doub
 static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
   emit_ctx *e = ud;
   double y[SS_SYS_NY_MAX];
-  int rc = e->record ? ssi_turns_step(&e->turns, it, t0, t1, it->c.mode) : SS_OK;
+  int rc = e->record ? ssi_turns_step(&e->turns, it, t0, t1, it->c.mode)
+           : e->lin  ? ssi_lin_step(e->lin, it, t0, t1)
+                     : SS_OK;
   if (rc) return rc;
   while (e->g.next < e->g.npts) {
     double tk = grid_time(&e->g, e->g.next);
@@ -1949,8 +1953,8 @@ static int emit_step(void *ud, const ss_integrator *it, double t0, double t1) {
 
 static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state *start,
                          double duration, double halt_at, const volatile sig_atomic_t *stop,
-                         ss_progress_fn progress, void *user, int record, ss_run **out,
-                         ss_error *err);
+                         ss_progress_fn progress, void *user, int record, ssi_lin *lin,
+                         ss_run **out, ss_error *err);
 
 /* A paper's transient: its system built once for the run (the turning
  * points recorded while it runs when record is 1). */
@@ -1964,7 +1968,8 @@ static int simulate_from(const ss_params *p, const ss_sim_state *start, double d
   int rc = paper_system(p, &sys, err);
   if (rc) return rc;
   from_paper_state(start, &g);
-  return simulate_core(p, sys, &g, duration, halt_at, stop, progress, user, record, out, err);
+  return simulate_core(p, sys, &g, duration, halt_at, stop, progress, user, record, NULL, out,
+                       err);
 }
 
 int ss_simulate_from(const ss_params *p, const ss_sim_state *start, double duration,
@@ -2006,8 +2011,8 @@ const ss_turns *ss_run_turns(const ss_run *run) {
   ss_run *again = NULL;
   ss_error e;
   if (paper_system(&run->p, &sys, &e)) return NULL;
-  simulate_core(&run->p, sys, &run->sys_start, run->span, run->halt, NULL, NULL, NULL, 1, &again,
-                &e);
+  simulate_core(&run->p, sys, &run->sys_start, run->span, run->halt, NULL, NULL, NULL, 1, NULL,
+                &again, &e);
   if (again && again->st.steps == run->st.steps && again->nev == run->nev &&
       again->t_reached == run->t_reached && again->n == run->n &&
       memcmp(again->y_final, run->y_final, sizeof run->y_final) == 0) {
@@ -2018,12 +2023,32 @@ const ss_turns *ss_run_turns(const ss_run *run) {
   return run->turns;
 }
 
+/* A description's run again from its start, with lr recording (sim_turns.h). */
+int ssi_run_again_lin(const ss_run *run, ssi_lin *lr, ss_error *err) {
+  ss_system *own;
+  int rc = copy_system(run->sys, &own, err);
+  if (rc) return rc;
+  ss_run *again = NULL;
+  ss_error e = {0, ""};
+  rc = simulate_core(&run->p, own, &run->sys_start, run->span, run->halt, NULL, NULL, NULL, 0, lr,
+                     &again, &e);
+  int same = again && again->st.steps == run->st.steps && again->nev == run->nev &&
+             again->t_reached == run->t_reached && again->n == run->n &&
+             memcmp(again->sys_end.y, run->sys_end.y, sizeof run->sys_end.y) == 0;
+  ss_run_free(again);
+  if (rc == SS_ENOMEM || lr->nomem) return ss_error_set(err, SS_ENOMEM, "out of memory for the turning points");
+  if (!same)
+    return ss_error_set(err, SS_ESOLVER, "the run could not be repeated step for step for its "
+                        "turning points%s%s", *e.msg ? ": " : "", e.msg);
+  return SS_OK;
+}
+
 /* The transient of sys (taken over: a paper's run keeps the layout of
  * model.h and frees it, a description's run keeps it as run->sys). */
 static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state *start,
                          double duration, double halt_at, const volatile sig_atomic_t *stop,
-                         ss_progress_fn progress, void *user, int record, ss_run **out,
-                         ss_error *err) {
+                         ss_progress_fn progress, void *user, int record, ssi_lin *lin,
+                         ss_run **out, ss_error *err) {
   *out = NULL;
   int rc = ss_params_check(p, err);
   if (rc) {
@@ -2037,7 +2062,7 @@ static int simulate_core(const ss_params *p, ss_system *sys, const ss_sys_state 
                         ss_format_double(duration, b1, sizeof b1));
   }
   emit_ctx e = {0};
-  e.progress = progress, e.user = user;
+  e.progress = progress, e.user = user, e.lin = lin;
   e.t_start = start->t, e.span = duration, e.t_next = start->t;
   grid_init(&e.g, start->t, p->dt, duration);
   if ((double)e.g.npts > p->maxpoints) {
@@ -2138,7 +2163,8 @@ int ss_sys_simulate(const ss_system *sys, const ss_params *p, const ss_sys_state
     ss_sys_initial_state(sys, &st);
     start = &st;
   }
-  return simulate_core(p, own, start, duration, INFINITY, stop, progress, user, 0, out, err);
+  return simulate_core(p, own, start, duration, INFINITY, stop, progress, user, 0, NULL, out,
+                       err);
 }
 
 int ss_simulate(const ss_params *p, double tend, const volatile sig_atomic_t *stop,

@@ -77,7 +77,7 @@ ss_turns *ssi_turns_take(ssi_turns *tr) {
  * only reversals: a value equal to the last one, or one that goes on in the
  * last point's direction, replaces nothing or the last point.  -1: out of
  * memory. */
-static int push(double **t, double **v, size_t *n, size_t *cap, double tt, double vv) {
+int ssi_push_reversal(double **t, double **v, size_t *n, size_t *cap, double tt, double vv) {
   if (*n > 0 && vv == (*v)[*n - 1]) return 0;
   if (*n >= 2 && ((*v)[*n - 1] - (*v)[*n - 2]) * (vv - (*v)[*n - 1]) > 0) {
     (*t)[*n - 1] = tt, (*v)[*n - 1] = vv;
@@ -101,7 +101,7 @@ static int push(double **t, double **v, size_t *n, size_t *cap, double tt, doubl
 /* The same for series i's record (a non-finite value is not kept). */
 static void add_point(ssi_turns *tr, size_t i, double t, double v) {
   ss_turns *s = &tr->turns[i];
-  if (isfinite(v) && push(&s->t, &s->v, &s->n, &s->cap, t, v)) tr->nomem = 1;
+  if (isfinite(v) && ssi_push_reversal(&s->t, &s->v, &s->n, &s->cap, t, v)) tr->nomem = 1;
 }
 
 static double value(const ssi_turns *tr, const ss_series_info *si, double t, const double *y,
@@ -134,28 +134,51 @@ static double rate(const ssi_turns *tr, const ss_series_info *si, double t, cons
          (2 * pr->h);
 }
 
-/* The stationary point between ta (rate da) and tb on the current step. */
-static int stationary(ssi_turns *tr, const ss_integrator *it, size_t i, double ta, double da,
-                      double tb, const int *mode) {
-  const ss_series_info *si = ss_series_at(i);
-  double y[SS_NY];
+/* Where a rate that is da at ta and of the other sign at tb vanishes:
+ * bisected on rate(ctx, t, &d) (SS_ESOLVER when it cannot be evaluated). */
+typedef int (*rate_fn)(void *ctx, double t, double *d);
+static int bisect_rate(rate_fn rate, void *ctx, double ta, double da, double tb, double *tm) {
   for (int k = 0; k < BISECT && tb - ta > 1e-15 * fabs(tb) + 1e-300; k++) {
-    double tm = 0.5 * (ta + tb);
-    probe pr;
-    if (probe_at(&pr, it, tm, y)) return SS_ESOLVER;
-    double dm = rate(tr, si, tm, &pr, mode);
+    double m = 0.5 * (ta + tb), dm;
+    if (rate(ctx, m, &dm)) return SS_ESOLVER;
     if (dm == 0) {
-      ta = tb = tm;
+      ta = tb = m;
       break;
     }
     if ((dm > 0) == (da > 0))
-      ta = tm, da = dm;
+      ta = m, da = dm;
     else
-      tb = tm;
+      tb = m;
   }
-  double tm = 0.5 * (ta + tb);
+  *tm = 0.5 * (ta + tb);
+  return SS_OK;
+}
+
+/* A registry series' rate on the current step (bisect_rate's ctx). */
+typedef struct series_rate {
+  const ssi_turns *tr;
+  const ss_integrator *it;
+  const ss_series_info *si;
+  const int *mode;
+} series_rate;
+
+static int series_rate_at(void *ctx, double t, double *d) {
+  const series_rate *c = ctx;
+  double y[SS_NY];
+  probe pr;
+  if (probe_at(&pr, c->it, t, y)) return SS_ESOLVER;
+  *d = rate(c->tr, c->si, t, &pr, c->mode);
+  return SS_OK;
+}
+
+/* The stationary point between ta (rate da) and tb on the current step. */
+static int stationary(ssi_turns *tr, const ss_integrator *it, size_t i, double ta, double da,
+                      double tb, const int *mode) {
+  series_rate c = {tr, it, ss_series_at(i), mode};
+  double y[SS_NY], tm;
+  if (bisect_rate(series_rate_at, &c, ta, da, tb, &tm)) return SS_ESOLVER;
   if (ss_integrator_dky(it, tm, 0, y)) return SS_ESOLVER;
-  add_point(tr, i, tm, value(tr, si, tm, y, mode));
+  add_point(tr, i, tm, value(tr, c.si, tm, y, mode));
   return SS_OK;
 }
 
@@ -287,6 +310,69 @@ int ssi_turns_event(ssi_turns *tr, double t, const double *yb, const double *ya,
   return tr->nomem ? SS_ENOMEM : SS_OK;
 }
 
+/* ---- one affine series of a description's run ----------------------------------- */
+
+double ssi_lin_value(const ss_lin_series *ls, const double *y) {
+  double v = ls->c0;
+  for (int j = 0; j < ls->n; j++) v += ls->c[j] * y[ls->idx[j]];
+  return v;
+}
+
+/* Its rate at t on the current step lr->it: the dense output's derivative. */
+static int lin_rate_at(void *ctx, double t, double *d) {
+  const ssi_lin *lr = ctx;
+  double yd[SS_SYS_NY_MAX];
+  if (ss_integrator_dky(lr->it, t, 1, yd)) return SS_ESOLVER;
+  *d = ssi_lin_value(lr->ls, yd) - lr->ls->c0;
+  return SS_OK;
+}
+
+/* Keeps (t, v).  The state is continuous across an event but for the stuck
+ * wheel's projection onto zero slip (a change in the last digits): a value
+ * at the time of the last point and within SAME_REL of it is that point, not
+ * a reversal of 1e-11 Nm that would count as a cycle. */
+#define SAME_REL 1e-9
+static void lin_add(ssi_lin *lr, double t, double v) {
+  if (!isfinite(v)) return;
+  if (lr->n > 0 && lr->t[lr->n - 1] == t &&
+      fabs(v - lr->v[lr->n - 1]) <= SAME_REL * (fabs(v) + fabs(lr->v[lr->n - 1])))
+    return;
+  if (ssi_push_reversal(&lr->t, &lr->v, &lr->n, &lr->cap, t, v)) lr->nomem = 1;
+}
+
+/* The value at t of the current step. */
+static int lin_at(ssi_lin *lr, const ss_integrator *it, double t) {
+  double y[SS_SYS_NY_MAX];
+  if (ss_integrator_dky(it, t, 0, y)) return SS_ESOLVER;
+  lin_add(lr, t, ssi_lin_value(lr->ls, y));
+  return SS_OK;
+}
+
+int ssi_lin_step(ssi_lin *lr, const ss_integrator *it, double t0, double t1) {
+  int rc;
+  lr->it = it;
+  if (!lr->have_last) {
+    if ((rc = lin_at(lr, it, t0)) || (rc = lin_rate_at(lr, t0, &lr->last_d))) return rc;
+    lr->have_last = 1;
+  }
+  double d, da = lr->last_d, tm;
+  if ((rc = lin_rate_at(lr, t1, &d))) return rc;
+  if (d != 0 && da != 0 && (d > 0) != (da > 0)) { /* a stationary point inside */
+    if ((rc = bisect_rate(lin_rate_at, lr, t0, da, t1, &tm)) || (rc = lin_at(lr, it, tm)))
+      return rc;
+  }
+  lr->last_d = d;
+  if ((rc = lin_at(lr, it, t1))) return rc; /* kept until a later point shows it is no reversal */
+  return lr->nomem ? SS_ENOMEM : SS_OK;
+}
+
+int ssi_lin_event(ssi_lin *lr, double t, const double *yb, const double *ya) {
+  lin_add(lr, t, ssi_lin_value(lr->ls, yb));
+  lin_add(lr, t, ssi_lin_value(lr->ls, ya));
+  lr->have_last = 0;
+  return lr->nomem ? SS_ENOMEM : SS_OK;
+}
+
 /* ---- queries ------------------------------------------------------------------ */
 
 /* The output points inside [ta, tb] (clamped to the run): the first and last. */
@@ -311,10 +397,10 @@ int ss_run_reversals(const ss_run *run, const ss_series_info *si, double ta, dou
   const ss_turns *all = ss_run_turns(run), *tu = all ? &all[si - ss_series_at(0)] : NULL;
   if (!tu || (tu->n == 0 && !tracked(si))) { /* no record: the output points */
     for (size_t k = ka; k <= kb && !bad; k++)
-      bad = push(t, v, n, &cap, run->t[k], ss_series_value(run, si, k));
+      bad = ssi_push_reversal(t, v, n, &cap, run->t[k], ss_series_value(run, si, k));
   } else {
     double t0 = run->t[ka], t1 = run->t[kb];
-    bad = push(t, v, n, &cap, t0, ss_series_value(run, si, ka));
+    bad = ssi_push_reversal(t, v, n, &cap, t0, ss_series_value(run, si, ka));
     /* the first recorded point after t0 (binary search) */
     size_t lo = 0, hi = tu->n;
     while (lo < hi) {
@@ -323,8 +409,8 @@ int ss_run_reversals(const ss_run *run, const ss_series_info *si, double ta, dou
       else hi = mid;
     }
     for (size_t j = lo; j < tu->n && tu->t[j] < t1 && !bad; j++)
-      bad = push(t, v, n, &cap, tu->t[j], tu->v[j]);
-    if (!bad && kb > ka) bad = push(t, v, n, &cap, t1, ss_series_value(run, si, kb));
+      bad = ssi_push_reversal(t, v, n, &cap, tu->t[j], tu->v[j]);
+    if (!bad && kb > ka) bad = ssi_push_reversal(t, v, n, &cap, t1, ss_series_value(run, si, kb));
   }
   if (bad) {
     free(*t), free(*v);
@@ -373,4 +459,40 @@ double ss_run_mean(const ss_run *run, const ss_series_info *si, double ta, doubl
     sum += 0.5 * (run->t[k + 1] - run->t[k]) *
            (ss_series_value(run, si, k) + ss_series_value(run, si, k + 1));
   return sum / span;
+}
+
+int ss_run_linear_reversals(const ss_run *run, const ss_lin_series *ls, double ta, double tb,
+                            double **t, double **v, size_t *n, ss_error *err) {
+  *t = *v = NULL;
+  *n = 0;
+  if (!run || !run->sys || !ls || ls->n < 0 || ls->n > SS_LIN_TERMS)
+    return ss_error_set(err, SS_EINVAL, "reversals: not a description's run or no series");
+  size_t stride = ss_run_stride(run);
+  for (int j = 0; j < ls->n; j++)
+    if (ls->idx[j] < 0 || (size_t)ls->idx[j] >= stride)
+      return ss_error_set(err, SS_EINVAL, "reversals: state index %d outside the run's %zu",
+                          ls->idx[j], stride);
+  size_t ka, kb, cap = 0;
+  if (!window(run, ta, tb, &ka, &kb)) return SS_OK;
+  ssi_lin lr = {.ls = ls};
+  int rc = ssi_run_again_lin(run, &lr, err);
+  int bad = 0;
+  if (!rc) {
+    double t0 = run->t[ka], t1 = run->t[kb];
+    bad = ssi_push_reversal(t, v, n, &cap, t0, ssi_lin_value(ls, run->y + ka * stride));
+    size_t j = 0;
+    while (j < lr.n && lr.t[j] <= t0) j++;
+    for (; j < lr.n && lr.t[j] < t1 && !bad; j++)
+      bad = ssi_push_reversal(t, v, n, &cap, lr.t[j], lr.v[j]);
+    if (!bad && kb > ka)
+      bad = ssi_push_reversal(t, v, n, &cap, t1, ssi_lin_value(ls, run->y + kb * stride));
+    if (bad) rc = ss_error_set(err, SS_ENOMEM, "out of memory for the turning points");
+  }
+  free(lr.t), free(lr.v);
+  if (rc) {
+    free(*t), free(*v);
+    *t = *v = NULL;
+    *n = 0;
+  }
+  return rc;
 }

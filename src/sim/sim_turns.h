@@ -38,4 +38,28 @@ int ssi_turns_step(ssi_turns *tr, const ss_integrator *it, double t0, double t1,
 int ssi_turns_event(ssi_turns *tr, double t, const double *yb, const double *ya, const int *mb,
                     const int *ma);
 
+/* The turning points of one affine series of a description's run
+ * (ss_lin_series), recorded as ssi_turns records the paper's series. */
+typedef struct ssi_lin {
+  const ss_lin_series *ls;
+  const ss_integrator *it; /* the step being recorded */
+  double *t, *v;
+  size_t n, cap;
+  double last_d; /* the rate at the last step's end */
+  int have_last; /* last_d belongs to the current step's start */
+  int nomem;
+} ssi_lin;
+
+/* The state's values of ls at y. */
+double ssi_lin_value(const ss_lin_series *ls, const double *y);
+/* From the step observer, on [t0, t1]; from the event observer. */
+int ssi_lin_step(ssi_lin *lr, const ss_integrator *it, double t0, double t1);
+int ssi_lin_event(ssi_lin *lr, double t, const double *yb, const double *ya);
+/* Integrates the description's run again from its start, step for step
+ * the same (checked), with lr recording; sim_integrator.c. */
+int ssi_run_again_lin(const ss_run *run, ssi_lin *lr, ss_error *err);
+/* Appends (tt, vv) to t, v keeping only reversals (as the records do); -1:
+ * out of memory. */
+int ssi_push_reversal(double **t, double **v, size_t *n, size_t *cap, double tt, double vv);
+
 #endif

@@ -11,7 +11,7 @@ import re
 import tempfile
 
 import pngimg
-from sslib import check, done, eq, ev, run
+from sslib import SRC, check, done, eq, ev, run
 
 d = tempfile.mkdtemp()
 
@@ -82,8 +82,16 @@ st, out, err = run("-q", "-e", "drive load my.drive; save -", cwd=d)
 check(f"drive load {path('my.drive')}" in out, f"a file by its absolute path:\n{out}")
 
 # ---- fatigue ------------------------------------------------------------------------
-st, out, err = ev(f"drive load paper-damped; run 3; fatigue; export {path('f.csv')} t axle.M")
+# The count comes from the turning points on the integrator's dense output,
+# not from the output points (issue 25's class of defect: it used to change
+# by a third between dt = 0.01 and 0.0001).  The reference: a plain count of
+# the torque exported at dt = 1e-4, where the sampled peaks are within about
+# 1e-4 of the true ones; the program's count is asked at dt = 0.01.
+st, out, err = ev(f"drive load paper-damped; set dt 1e-4; run 3; export {path('f.csv')} t axle.M; "
+                  "set dt 0.01; run 3; fatigue")
 eq(st, 0, f"fatigue on paper-damped: {err}")
+check("turning points on the integrator's dense output (independent of dt)" in re.sub(r"\s+", " ", out),
+      f"fatigue says where its reversals come from:\n{out}")
 check("Rainflow count (ASTM E1049) of axle.M [Nm]" in out, f"the first shaft's torque:\n{out}")
 rows = list(csv.reader(open(path("f.csv"))))[1:]
 x = [float(r[1]) for r in rows]
@@ -118,7 +126,15 @@ import math
 spu = 16 / (math.pi * 0.16 ** 3)
 D = sum(n * (r * spu / 100e6) ** 5 / 2e6 for r, n in ranges)
 m = re.search(r"damage: (\S+) over", out)
-check(m and abs(float(m.group(1)) - D) < 1e-3 * D, f"damage {D:.4g}:\n{out}")
+check(m and abs(float(m.group(1)) - D) < 2e-3 * D, f"damage {D:.4g}:\n{out}")
+# paper.drive through the description's count, against the paper's own
+# recorder (sim_turns.c), at a coarse dt: the same life to its digits
+st, out, err = ev("drive load share/drives/paper.drive; set dt 0.01; run 5; fatigue axle.M",
+                  cwd=SRC)
+st2, out2, err2 = ev("set dt 0.01; run 5; fatigue run")
+life = [re.search(r"life: +(\S+) h", o) for o in (out, out2)]
+check(all(life) and life[0].group(1) == life[1].group(1) == "8727",
+      f"paper.drive's axle and the paper's Mshaft: 8727 h at dt = 0.01:\n{out}\n{out2}")
 st, out, err = ev("drive load oscillator; run 0.3; fatigue w.wheel")
 check(st != 0 and "not a torque" in err, f"fatigue of a rate refused: {err}")
 st, out, err = ev("drive load oscillator; run 0.3; fatigue cycle")

@@ -104,7 +104,8 @@ typedef struct ss_c2c_point {
   int nmult;              /* the free coordinates' multipliers (of A), by modulus */
   double mult_re[SS_ORBIT_NRED], mult_im[SS_ORBIT_NRED];
   int n_out;              /* multipliers outside the unit circle, the critical ones left out */
-  ss_sim_state x0;        /* the state on the section */
+  ss_sim_state x0;        /* the state on the section (the paper's drive) */
+  ss_sys_state sys_x0;    /* the same on a description (ss_sys_c2c_continue; x0 is then 0) */
 } ss_c2c_point;
 
 typedef struct ss_c2c_special {
@@ -168,6 +169,20 @@ int ss_c2c_continue(const ss_params *p, const ss_param_info *p1, const ss_param_
                     int kind, const ss_sim_state *s0, const ss_section *sec, int k, double x1,
                     const ss_c2c_opts *o, ss_c2c_curve *out, ss_error *err);
 void ss_c2c_free(ss_c2c_curve *c);
+
+/* The same on a drive description d (stickslip/drive.h; constant speed, no controller): p1
+ * and p2 its parameters by name (ss_drive_find's: axle.c, an alias M0), s0 a cycle state of
+ * d on sec (a description's layout, as ss_cycle_point.sys_x0 of ss_sys_cycle_continue's
+ * branch) at d's values with p1 = x1; p the solver's settings, friction treatment and
+ * gains (ss_system_build_ctl).  Each pass builds the equations at its (p1, p2); the reduced
+ * coordinates are the shooting's of the description (at most SS_ORBIT_NRED: a drive of
+ * three inertias with two rolling parts' angles, as the paper's; else SS_EINVAL naming
+ * the count); dP/dp by the seam's central differences (no sensitivities); the curve's p1
+ * and p2 are ss_sweep_drive_param's entries (name and unit), its points' states in sys_x0,
+ * nstick the first two contacts'. */
+int ss_sys_c2c_continue(const ss_drive *d, const char *p1, const char *p2, const ss_params *p,
+                        int kind, const ss_sys_state *s0, const ss_section *sec, int k,
+                        double x1, const ss_c2c_opts *o, ss_c2c_curve *out, ss_error *err);
 
 /* The p1 of curve c at p2 = x2 (the point solved on the curve at that p2 from the
  * bracketing points, Newton in x and p1; the one nearest near1 when several); SS_ENOTFOUND

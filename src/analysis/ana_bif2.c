@@ -13,6 +13,9 @@
 
 #include "ana_internal.h"
 #include "stickslip/bif2.h"
+#include "stickslip/drive.h"
+#include "stickslip/sweep.h"
+#include "stickslip/system.h"
 
 #define NR SS_ORBIT_NRED
 #define NM (NR + 2)  /* unknowns at most: the free coordinates, p1, p2 */
@@ -125,8 +128,50 @@ static int free_coords(const ss_section *sec, const ss_sim_state *s, int idx[NR]
 
 /* ---- one pass of the section map ------------------------------------------------------------ */
 
+/* A drive description's curve (ss_sys_c2c_continue; NULL: the paper's drive of a table): the
+ * drive at the start, its two parameters by name, its equations there (their reduction: the
+ * parameters continued do not change it) and the reduced coordinates' sizes. */
+typedef struct c2sys {
+  ss_drive d;
+  const char *name[2];
+  ss_system sys;
+  int nr, nang, iz1;
+  int npar;             /* 2: both parameters have the sim layer's sensitivities (par) */
+  ss_sys_par par[2];
+} c2sys;
+
+/* The equations' parameter (system.h) that the description's parameter `name` is: an elastic
+ * link's k or c, a motor's M0 or Km, a contact's load (an alias over several elements, a
+ * rigid link, a ratio, an inertia, a law's own parameter: none, 0). */
+static int sys_par_of(const ss_drive *d, const char *name, ss_sys_par *q) {
+  ss_drive_ref r;
+  ss_error e;
+  if (ss_drive_find(d, name, &r, &e)) return 0;
+  for (int i = 0; i < d->n_aliases; i++)
+    if (strcmp(d->alias[i].name, name) == 0 && d->alias[i].n != 1) return 0;
+  memset(q, 0, sizeof *q);
+  if (r.kind == SS_DE_SHAFT || r.kind == SS_DE_GEAR) {
+    if (d->link[r.index].rigid || r.key > 1) return 0;
+    int li = 0;
+    for (int k = 0; k < r.index; k++) li += !d->link[k].rigid;
+    q->kind = r.key == 0 ? SS_SP_LINK_K : SS_SP_LINK_C, q->index = li;
+    return 1;
+  }
+  if (r.kind == SS_DE_MOTOR) {
+    q->kind = r.key == 0 ? SS_SP_MOTOR_M0 : SS_SP_MOTOR_KM, q->index = r.index;
+    return 1;
+  }
+  if (r.kind == SS_DE_CONTACT && r.key == 1) {
+    q->kind = SS_SP_LOAD, q->index = r.index;
+    return 1;
+  }
+  return 0;
+}
+
 typedef struct pass_in {
   const ss_params *base;
+  const c2sys *ds;           /* a description's (NULL: the paper's drive of base) */
+  const ss_sys_state *g0;    /* its section state's discrete part */
   const ss_param_info *pi[2];
   double pv[2];              /* the two parameters' values (pi NULL: not set) */
   const ss_sim_state *s0;    /* the section state's discrete part */
@@ -148,26 +193,49 @@ typedef struct pass_out {
   int nstick[2], nevents, same_modes;
   int have_sens;             /* dPs holds the sensitivities' dP/dp (reduced) */
   double dPs[2][NR];
-  ss_sim_state end;
   ss_stats st;
 } pass_out;
 
 typedef struct range_ud {
   const ss_params *p;
+  const ss_system *sys; /* a description's (NULL: the paper's drive of p) */
   double *lo, *hi;
 } range_ud;
 
 static int range_step(void *ud, const ss_integrator *it, double t0, double t1) {
   (void)t0;
   range_ud *r = ud;
-  double y[SS_NY], x[NR];
+  double y[SS_SYS_NY_MAX], x[NR] = {0};
   if (ss_integrator_dky(it, t1, 0, y)) return SS_OK;
-  reduce(r->p, y, x);
+  if (r->sys) ssi_sys_reduce(r->sys, y, x);
+  else reduce(r->p, y, x);
   for (int i = 0; i < NR; i++) r->lo[i] = fmin(r->lo[i], x[i]), r->hi[i] = fmax(r->hi[i], x[i]);
   return SS_OK;
 }
 
+static void run_pass_sys(const pass_in *in, pass_out *out);
+
+/* The pass's k returns to the section, the coordinates' ranges observed on the way. */
+static void advance_returns(ss_integrator *it, const pass_in *in, range_ud *ru, pass_out *out) {
+  ss_integrator_set_observer(it, range_step, NULL, ru);
+  ss_orbit_opts oo;
+  ss_orbit_opts_default(&oo);
+  int why = SS_ADV_END, n = 0;
+  while (n < in->k) {
+    out->rc = ss_integrator_advance(it, oo.t_return_max * in->k, in->sec, NULL, &why, &out->err);
+    if (out->rc || why != SS_ADV_SECTION) break;
+    n++;
+  }
+  if (!out->rc && n < in->k)
+    out->rc = ss_error_set(&out->err, SS_ENOTFOUND, "no return to the section within %g s",
+                           oo.t_return_max * in->k);
+}
+
 static void run_pass(const pass_in *in, pass_out *out) {
+  if (in->ds) {
+    run_pass_sys(in, out);
+    return;
+  }
   memset(out, 0, sizeof *out);
   ss_params q = *in->base;
   for (int j = 0; j < 2; j++)
@@ -186,24 +254,13 @@ static void run_pass(const pass_in *in, pass_out *out) {
     sens = ss_integrator_set_param_sens(it, 2, par, NULL, &e2) == SS_OK;
   }
   for (int i = 0; i < NR; i++) out->lo[i] = INFINITY, out->hi[i] = -INFINITY;
-  range_ud ru = {&q, out->lo, out->hi};
-  ss_integrator_set_observer(it, range_step, NULL, &ru);
-  ss_orbit_opts oo;
-  ss_orbit_opts_default(&oo);
-  int why = SS_ADV_END, n = 0;
-  while (n < in->k) {
-    out->rc = ss_integrator_advance(it, oo.t_return_max * in->k, in->sec, NULL, &why, &out->err);
-    if (out->rc || why != SS_ADV_SECTION) break;
-    n++;
-  }
-  if (!out->rc && n < in->k)
-    out->rc = ss_error_set(&out->err, SS_ENOTFOUND, "no return to the section within %g s",
-                           oo.t_return_max * in->k);
+  range_ud ru = {&q, NULL, out->lo, out->hi};
+  advance_returns(it, in, &ru, out);
   if (!out->rc) {
-    out->end = *ss_integrator_state(it);
-    out->period = out->end.t;
-    reduce(&q, out->end.y, out->x1);
-    out->same_modes = out->end.mode[0] == s.mode[0] && out->end.mode[1] == s.mode[1];
+    const ss_sim_state *end = ss_integrator_state(it);
+    out->period = end->t;
+    reduce(&q, end->y, out->x1);
+    out->same_modes = end->mode[0] == s.mode[0] && end->mode[1] == s.mode[1];
     size_t nev;
     const ss_event *ev = ss_integrator_events(it, &nev);
     for (size_t i = 0; i < nev; i++) {
@@ -227,6 +284,79 @@ static void run_pass(const pass_in *in, pass_out *out) {
   }
   out->st = *ss_integrator_stats(it);
   ss_integrator_free(it);
+}
+
+/* One pass on a description: its equations at the pass's values, the reduction the
+ * shooting's; dP/dp by the seam's differences (no sensitivities). */
+static void run_pass_sys(const pass_in *in, pass_out *out) {
+  memset(out, 0, sizeof *out);
+  const c2sys *ds = in->ds;
+  ss_drive *d = malloc(sizeof *d);
+  ss_system *sys = malloc(sizeof *sys);
+  int nx = 2 * ds->sys.n, nr = ds->nr;
+  double *Phi = malloc(sizeof(double) * (size_t)(2 * nx * nx + nr * nr));
+  ss_integrator *it = NULL;
+  if (!d || !sys || !Phi) {
+    out->rc = ss_error_set(&out->err, SS_ENOMEM, "out of memory");
+    goto done;
+  }
+  *d = ds->d;
+  for (int j = 0; j < 2; j++)
+    if (in->pi[j] && (out->rc = ss_drive_set(d, ds->name[j], in->pv[j], &out->err))) goto done;
+  if ((out->rc = ss_system_build_ctl(d, (int)in->base->friction, in->base->eps, in->base, sys,
+                                     &out->err)))
+    goto done;
+  if (ssi_sys_reduction(sys, NULL, NULL) != nr) {
+    out->rc = ss_error_set(&out->err, SS_EINVAL, "the reduced coordinates change with %s",
+                           ds->name[0]);
+    goto done;
+  }
+  ss_sys_state s = *in->g0;
+  s.t = 0;
+  ssi_sys_lift(sys, in->x, s.y);
+  if ((out->rc = ss_sys_integrator_new(sys, in->base, &s, in->variational, &it, &out->err)))
+    goto done;
+  ss_error e2;
+  int sens = in->sens && in->variational && in->pi[0] && in->pi[1] && ds->npar == 2 &&
+             ss_integrator_set_param_sens(it, 2, ds->par, NULL, &e2) == SS_OK;
+  for (int i = 0; i < NR; i++) out->lo[i] = i < nr ? INFINITY : 0, out->hi[i] = i < nr ? -INFINITY : 0;
+  range_ud ru = {in->base, sys, out->lo, out->hi};
+  advance_returns(it, in, &ru, out);
+  if (!out->rc) {
+    const ss_sys_state *end = ss_integrator_sys_state(it);
+    out->period = end->t;
+    ssi_sys_reduce(sys, end->y, out->x1);
+    out->same_modes = 1;
+    for (int c = 0; c < sys->nc; c++) out->same_modes &= end->mode[c] == s.mode[c];
+    size_t nev;
+    const ss_event *ev = ss_integrator_events(it, &nev);
+    for (size_t i = 0; i < nev; i++) {
+      if (ev[i].kind == SS_EV_STICK && ev[i].wheel < 2) out->nstick[ev[i].wheel]++;
+      out->nevents += ev[i].kind != SS_EV_ARM;
+    }
+    if (in->variational) {
+      double *Pc = Phi + nx * nx, *Dr = Pc + nx * nx;
+      ss_integrator_fundamental(it, Phi, Pc);
+      ssi_sys_reduce_map(sys, Pc, Dr);
+      for (int i = 0; i < nr; i++)
+        for (int j = 0; j < nr; j++) out->D[i * NR + j] = Dr[i * nr + j];
+      /* the sensitivities' dP/dp: Phi's storage, nx x 2 */
+      if (sens && ss_integrator_param_sens(it, Phi, Pc) == SS_OK) {
+        for (int j = 0; j < 2; j++) {
+          double col[SS_SYS_NY_MAX] = {0};
+          for (int i = 0; i < nx; i++) col[i] = Pc[i * 2 + j];
+          ssi_sys_reduce(sys, col, out->dPs[j]);
+        }
+        out->have_sens = 1;
+      }
+    }
+  }
+done:
+  if (it) {
+    out->st = *ss_integrator_stats(it);
+    ss_integrator_free(it);
+  }
+  free(d), free(sys), free(Phi);
 }
 
 /* Runs n passes on up to `threads` threads. */
@@ -266,6 +396,9 @@ typedef struct c2c {
   const ss_param_info *pi[2];
   int kind;
   ss_sim_state s0;      /* the section state's modes and arming */
+  const c2sys *ds;      /* a description's curve (NULL: the paper's drive) */
+  ss_sys_state g0;      /* its section state */
+  int nang, iz1;        /* the reduced angles, the index of wheel 1's rate */
   ss_section sec;
   int k;
   int n, idx[NR];
@@ -405,6 +538,8 @@ static void pin(const c2c *c, const double x[NR], const double pv[2], int var, p
   in->pi[0] = c->pi[0], in->pi[1] = c->pi[1];
   in->pv[0] = pv[0], in->pv[1] = pv[1];
   in->s0 = &c->s0;
+  in->ds = c->ds;
+  in->g0 = &c->g0;
   in->sec = &c->sec;
   in->k = c->k;
   memcpy(in->x, x, sizeof in->x);
@@ -621,11 +756,17 @@ static void fill_point(const c2c *c, const double *v, const double *A, const pas
   unscale(c, v, x, pv);
   q->x1 = pv[0], q->x2 = pv[1];
   q->period = ps->period;
-  q->z1_lo = ps->lo[2], q->z1_hi = ps->hi[2];
+  q->z1_lo = ps->lo[c->iz1], q->z1_hi = ps->hi[c->iz1];
   q->nstick[0] = ps->nstick[0], q->nstick[1] = ps->nstick[1], q->nevents = ps->nevents;
-  q->x0 = c->s0;
-  q->x0.t = 0;
-  lift(x, q->x0.y);
+  if (c->ds) {
+    q->sys_x0 = c->g0;
+    q->sys_x0.t = 0;
+    ssi_sys_lift(&c->ds->sys, x, q->sys_x0.y);
+  } else {
+    q->x0 = c->s0;
+    q->x0.t = 0;
+    lift(x, q->x0.y);
+  }
   q->nmult = c->n;
   q->g = gfun(c, A);
   if (mults(c->n, A, q->mult_re, q->mult_im)) q->nmult = 0;
@@ -863,20 +1004,46 @@ static void specials(ss_c2c_curve *cv) {
 
 /* ---- the start and the curve -------------------------------------------------------------- */
 
+/* The section state's reduction (c->ds, s0 or g0 set): the free coordinates, the fixed ones'
+ * values, the sizes. */
+static void c2c_coords(c2c *c) {
+  if (c->ds) {
+    c->n = ssi_sys_free_coords(&c->ds->sys, &c->sec, &c->g0, c->idx);
+    ssi_sys_reduce(&c->ds->sys, c->g0.y, c->xfix);
+    c->nang = c->ds->nang, c->iz1 = c->ds->iz1;
+  } else {
+    c->n = free_coords(&c->sec, &c->s0, c->idx);
+    reduce(c->p, c->s0.y, c->xfix);
+    c->nang = 2, c->iz1 = 2;
+  }
+}
+
+/* Parameter j's value at the start (the table's, or the description's). */
+static double pval(const c2c *c, int j) {
+  if (!c->ds) return ss_param_get(c->p, c->pi[j]);
+  ss_error e;
+  return ss_drive_get(&c->ds->d, c->ds->name[j], &e);
+}
+
 static int c2c_init(c2c *c, const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
-                    int kind, const ss_sim_state *s0, const ss_section *sec, int k,
-                    const ss_c2c_opts *o, ss_error *err) {
+                    int kind, const ss_sim_state *s0, const c2sys *ds, const ss_sys_state *g0,
+                    const ss_section *sec, int k, const ss_c2c_opts *o, ss_error *err) {
   memset(c, 0, sizeof *c);
   c->p = p, c->pi[0] = p1, c->pi[1] = p2, c->kind = kind;
-  c->s0 = *s0, c->sec = *sec, c->k = k, c->o = o;
+  if (s0) c->s0 = *s0;
+  c->ds = ds;
+  if (g0) c->g0 = *g0;
+  c->sec = *sec, c->k = k, c->o = o;
   c->threads = o->threads < 1 ? 1 : o->threads > 8 ? 8 : o->threads;
-  c->n = free_coords(sec, s0, c->idx);
-  reduce(p, s0->y, c->xfix);
-  double x1 = ss_param_get(p, p1), x2 = ss_param_get(p, p2);
-  c->lim[0][0] = isnan(o->from1) ? p1->min : o->from1;
-  c->lim[0][1] = isnan(o->to1) ? p1->max : o->to1;
-  c->lim[1][0] = isnan(o->from2) ? p2->min : o->from2;
-  c->lim[1][1] = isnan(o->to2) ? p2->max : o->to2;
+  c2c_coords(c);
+  double x1 = pval(c, 0), x2 = pval(c, 1);
+  /* a description's parameters: their ranges are checked as each pass sets them */
+  double lo1 = ds ? -INFINITY : p1->min, hi1 = ds ? INFINITY : p1->max;
+  double lo2 = ds ? -INFINITY : p2->min, hi2 = ds ? INFINITY : p2->max;
+  c->lim[0][0] = isnan(o->from1) ? lo1 : o->from1;
+  c->lim[0][1] = isnan(o->to1) ? hi1 : o->to1;
+  c->lim[1][0] = isnan(o->from2) ? lo2 : o->from2;
+  c->lim[1][1] = isnan(o->to2) ? hi2 : o->to2;
   c->sp[0] = fmax(fabs(x1), 1);
   c->sp[1] = isfinite(o->from2) && isfinite(o->to2) && o->to2 > o->from2 ? o->to2 - o->from2
                                                                          : fmax(fabs(x2), 1);
@@ -894,7 +1061,7 @@ static int c2c_init(c2c *c, const ss_params *p, const ss_param_info *p1, const s
   c->pfd = P_FD;
   for (int a = 0; a < c->n; a++) {
     double r = out.hi[c->idx[a]] - out.lo[c->idx[a]];
-    c->sx[a] = fmax(isfinite(r) ? r : 0, c->idx[a] < 2 ? SCALE_ANGLE : SCALE_RATE);
+    c->sx[a] = fmax(isfinite(r) ? r : 0, c->idx[a] < c->nang ? SCALE_ANGLE : SCALE_RATE);
   }
   return SS_OK;
 }
@@ -903,7 +1070,7 @@ static int c2c_init(c2c *c, const ss_params *p, const ss_param_info *p1, const s
 static int c2c_start(c2c *c, double x1, double *v, double *A, pass_out *ps, double *J,
                      ss_error *err) {
   int n = c->n;
-  double x2 = ss_param_get(c->p, c->pi[1]);
+  double x2 = pval(c, 1);
   double v0[NM];
   for (int a = 0; a < n; a++) v0[a] = c->xfix[c->idx[a]] / c->sx[a];
   v0[n] = x1 / c->sp[0], v0[n + 1] = x2 / c->sp[1];
@@ -986,6 +1153,9 @@ static int c2c_start2(c2c *c, double x1, double *v, double *A, pass_out *ps, dou
   return rc;
 }
 
+static int c2c_curve(c2c *c, double x1, const ss_c2c_opts *o, ss_c2c_curve *out,
+                     ss_error *err);
+
 int ss_c2c_continue(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
                     int kind, const ss_sim_state *s0, const ss_section *sec, int k, double x1,
                     const ss_c2c_opts *opt, ss_c2c_curve *out, ss_error *err) {
@@ -1009,8 +1179,18 @@ int ss_c2c_continue(const ss_params *p, const ss_param_info *p1, const ss_param_
   ss_params q = *p;
   if ((rc = ss_param_set(&q, p1, x1, err))) return rc;
   c2c c;
-  if ((rc = c2c_init(&c, &q, p1, p2, kind, s0, sec, k, &o, err))) return rc;
+  if ((rc = c2c_init(&c, &q, p1, p2, kind, s0, NULL, NULL, sec, k, &o, err))) return rc;
   c.p = p; /* the base parameters: p1 and p2 are set for every pass */
+  return c2c_curve(&c, x1, &o, out, err);
+}
+
+/* The curve from the initialised context c: the start at x1, both walks, the points named. */
+static int c2c_curve(c2c *cp, double x1, const ss_c2c_opts *op, ss_c2c_curve *out,
+                     ss_error *err) {
+#define c (*cp)
+#define o (*op)
+  const ss_param_info *p1 = c.pi[0], *p2 = c.pi[1];
+  int rc;
   double v[NM], A[NR * NR], J[(NR + 1) * NM], t[NM];
   pass_out ps;
   rc = c2c_start2(&c, x1, v, A, &ps, J, err);
@@ -1085,6 +1265,59 @@ int ss_c2c_continue(const ss_params *p, const ss_param_info *p1, const ss_param_
   out->st = c.st;
   if (o.stop && *o.stop) return ss_error_set(err, SS_EINTR, "stopped; the curve so far is kept");
   return SS_OK;
+#undef c
+#undef o
+}
+
+int ss_sys_c2c_continue(const ss_drive *d, const char *p1, const char *p2, const ss_params *p,
+                        int kind, const ss_sys_state *s0, const ss_section *sec, int k,
+                        double x1, const ss_c2c_opts *opt, ss_c2c_curve *out, ss_error *err) {
+  ss_c2c_opts o;
+  if (opt) o = *opt; else ss_c2c_opts_default(&o);
+  memset(out, 0, sizeof *out);
+  out->kind = kind, out->k = k;
+  if (!d || !p1 || !p2 || !p || !s0)
+    return ss_error_set(err, SS_EINVAL, "curves on a description: no drive, parameter or state");
+  if (strcmp(p1, p2) == 0) return ss_error_set(err, SS_EINVAL, "two different parameters needed");
+  if (kind < SS_C2C_LPC || kind > SS_C2C_PD)
+    return ss_error_set(err, SS_EINVAL, "curve kind %d: expected LPC, NS or PD", kind);
+  if (!sec || (sec->kind != SS_SEC_STICK && sec->kind != SS_SEC_LEVEL) || k < 1 || k > 8)
+    return ss_error_set(err, SS_EINVAL, "a stick or level section and 1 .. 8 returns needed");
+  if (!(o.ds > 0 && o.ds_min > 0 && o.ds_max >= o.ds && o.ds >= o.ds_min) || o.max_points < 2 ||
+      o.max_iter < 2 || !(o.tol > 0) || !(o.gtol > 0))
+    return ss_error_set(err, SS_EINVAL, "curve options out of range");
+  ss_drive_ref r1, r2;
+  int rc = ss_drive_find(d, p1, &r1, err);
+  if (!rc) rc = ss_drive_find(d, p2, &r2, err);
+  if (rc) return rc;
+  const ss_drive_key *k1 = ss_drive_ref_key(d, &r1), *k2 = ss_drive_ref_key(d, &r2);
+  out->p1 = ss_sweep_drive_param(p1, k1 && k1->unit ? k1->unit : "");
+  out->p2 = ss_sweep_drive_param(p2, k2 && k2->unit ? k2->unit : "");
+  if (!out->p1 || !out->p2) return ss_error_set(err, SS_ENOMEM, "too many parameters named");
+  out->section = *sec;
+  c2sys *ds = malloc(sizeof *ds);
+  c2c *c = malloc(sizeof *c);
+  if (!ds || !c) {
+    free(ds), free(c);
+    return ss_error_set(err, SS_ENOMEM, "out of memory");
+  }
+  ds->d = *d;
+  ds->name[0] = p1, ds->name[1] = p2;
+  ds->npar = sys_par_of(d, p1, &ds->par[0]) + sys_par_of(d, p2, &ds->par[1]);
+  rc = ss_drive_set(&ds->d, p1, x1, err);
+  if (!rc) rc = ss_system_build_ctl(&ds->d, (int)p->friction, p->eps, p, &ds->sys, err);
+  if (!rc) rc = ss_system_need_constant(&ds->sys, "curves of cycle bifurcations", err);
+  if (!rc) {
+    ds->nr = ssi_sys_reduction(&ds->sys, &ds->nang, &ds->iz1);
+    if (ds->nr > NR)
+      rc = ss_error_set(err, SS_EINVAL, "curves of cycle bifurcations on drive %s: its cycles "
+                        "have %d reduced coordinates, the curves at most %d so far (a drive of "
+                        "three inertias, as the paper's)", d->name, ds->nr, NR);
+  }
+  if (!rc) rc = c2c_init(c, p, out->p1, out->p2, kind, NULL, ds, s0, sec, k, &o, err);
+  if (!rc) rc = c2c_curve(c, x1, &o, out, err);
+  free(ds), free(c);
+  return rc;
 }
 
 /* ---- a curve's point at a given p2 ----------------------------------------------------------- */
@@ -1111,7 +1344,8 @@ int ss_c2c_at(const ss_params *p, const ss_c2c_curve *cv, double x2, double near
     if (ss_param_set(&q, cv->p1, g1, NULL) || ss_param_set(&q, cv->p2, x2, NULL)) continue;
     c2c c;
     ss_error e;
-    if (c2c_init(&c, &q, cv->p1, cv->p2, cv->kind, &s, &cv->section, cv->k, &o, &e)) continue;
+    if (c2c_init(&c, &q, cv->p1, cv->p2, cv->kind, &s, NULL, NULL, &cv->section, cv->k, &o, &e))
+      continue;
     double v[NM], A[NR * NR], J[(NR + 1) * NM];
     pass_out ps;
     o.start_shift = fmax(1e-2, fabs(b->x1 - a->x1) / fmax(fabs(g1), 1));

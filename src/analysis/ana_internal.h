@@ -95,6 +95,20 @@ void ssi_paper_reduce(const ss_params *p, const double *y, double *x);
 void ssi_paper_lift(const ss_params *p, const double *x, double *y);
 void ssi_paper_reduce_map(const ss_params *p, const double *M, double *Mr);
 
+/* A description's reduced coordinates (ana_orbit.c, the shooting's: per part
+ * that rolls its angles relative to its first coordinate, then every rate):
+ * their number (*nang the angles, *iz1 the index of contact 1's rate), x = R
+ * y, the lift y = L x (dim entries, the reference angles and the energies 0),
+ * Mr = R M L of a 2 n x 2 n matrix, and the free coordinates of a section
+ * state (all but the section's rate and the stuck contacts' rates).  Not for
+ * the paper's drive of a table (ssi_paper_* above). */
+int ssi_sys_reduction(const ss_system *sys, int *nang, int *iz1);
+void ssi_sys_reduce(const ss_system *sys, const double *y, double *x);
+void ssi_sys_lift(const ss_system *sys, const double *x, double *y);
+void ssi_sys_reduce_map(const ss_system *sys, const double *M, double *Mr);
+int ssi_sys_free_coords(const ss_system *sys, const ss_section *sec, const ss_sys_state *s,
+                        int *idx);
+
 /* The features d has of p's limit cycle (model, SS_FIT_CYC_N) and their
  * sensitivities to o's parameters, S[i np + k] for the i-th feature d has
  * (o->sens ss_fit_sens_fd: differences of cycles at o->h_rel, else the

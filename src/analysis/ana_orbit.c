@@ -335,6 +335,45 @@ static int free_coords(const osys *os, const ss_section *sec, const ss_sys_state
   return n;
 }
 
+/* A description's reduction (ana_internal.h): the shooting's, of sys. */
+int ssi_sys_reduction(const ss_system *sys, int *nang, int *iz1) {
+  osys os;
+  memset(&os, 0, sizeof os);
+  osys_setup(&os, sys, NULL);
+  if (nang) *nang = os.nang;
+  if (iz1) *iz1 = os.nang + dof_of(&os, 0);
+  return os.nr;
+}
+
+void ssi_sys_reduce(const ss_system *sys, const double *y, double *x) {
+  osys os;
+  memset(&os, 0, sizeof os);
+  osys_setup(&os, sys, NULL);
+  reduce(&os, y, x);
+}
+
+void ssi_sys_lift(const ss_system *sys, const double *x, double *y) {
+  osys os;
+  memset(&os, 0, sizeof os);
+  osys_setup(&os, sys, NULL);
+  lift(&os, x, y);
+}
+
+void ssi_sys_reduce_map(const ss_system *sys, const double *M, double *Mr) {
+  osys os;
+  memset(&os, 0, sizeof os);
+  osys_setup(&os, sys, NULL);
+  reduce_map(&os, M, Mr);
+}
+
+int ssi_sys_free_coords(const ss_system *sys, const ss_section *sec, const ss_sys_state *s,
+                        int *idx) {
+  osys os;
+  memset(&os, 0, sizeof os);
+  osys_setup(&os, sys, NULL);
+  return free_coords(&os, sec, s, idx);
+}
+
 /* The torque stuck contact c needs beyond its static bound (> 0: it does
  * not hold; the integrator's rule: strictly inside the bound holds). */
 static double bound_excess(const osys *os, int c, const double *y) {

@@ -559,6 +559,27 @@ int cmd_branch_cycle(cmd_session *s, int argc, char **argv, int first);
 /* branch lpc|ns|pd PARAM1 PARAM2 FROM2 TO2 ...: argv[first] is PARAM1, kind SS_C2C_*
  * (src/cmd/cmd_branch_bif2.c). */
 int cmd_branch_c2c(cmd_session *s, int argc, char **argv, int first, int kind);
+/* What branch lpc|ns|pd takes after PARAM1 PARAM2 FROM2 TO2, on the paper's drive and on a
+ * description (cmd_drive_cycle.c): the options from word i0 on (cmd_c2c_options; kind the
+ * result kind `as NAME` keeps, NULL: the paper's curve), the start point on the branch b
+ * (cmd_c2c_pick_point: at K, point N, else its first special point of the kind; *from says
+ * which), and the curve's table with its ends and named points (cmd_c2c_print). */
+typedef struct cmd_c2c_opts {
+  double from2, to2, from1, to1;
+  const char *from;   /* the branch kept under this name (NULL: the last) */
+  long at, point;     /* special point / branch point, 1-based (0: not given) */
+  ss_c2c_opts o;
+  const struct cmd_result_kind *kind;
+  const char *name;
+  out_file of;
+} cmd_c2c_opts;
+int cmd_c2c_options(cmd_session *s, int argc, char **argv, int i0, const char *usage,
+                    cmd_c2c_opts *A);
+int cmd_c2c_pick_point(cmd_session *s, const ss_cycle_branch *b, const cmd_c2c_opts *A, int kind,
+                       const char *p1, const ss_cycle_point **cp, double *x1, char *from,
+                       size_t size);
+void cmd_c2c_print(cmd_session *s, const ss_c2c_curve *c);
+int cmd_drive_branch_c2c(cmd_session *s, int argc, char **argv, int kind);
 /* branch onset PARAM1 PARAM2 FROM2 TO2 N2 ... (src/cmd/cmd_branch_onset.c). */
 int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first);
 /* sweep PARAM FROM TO N follow ... (src/cmd/cmd_basin.c). */

@@ -176,6 +176,9 @@ static int cmd_branch(cmd_session *s, int argc, char **argv) {
     if (strcmp(argv[1], "hopf") == 0) return cmd_drive_branch_hopf(s, argc, argv);
     if (strcmp(argv[1], "cycle") == 0) return cmd_drive_branch_cycle(s, argc, argv);
     if (strcmp(argv[1], "onset") == 0) return cmd_drive_branch_onset(s, argc, argv);
+    if (strcmp(argv[1], "lpc") == 0) return cmd_drive_branch_c2c(s, argc, argv, SS_C2C_LPC);
+    if (strcmp(argv[1], "ns") == 0) return cmd_drive_branch_c2c(s, argc, argv, SS_C2C_NS);
+    if (strcmp(argv[1], "pd") == 0) return cmd_drive_branch_c2c(s, argc, argv, SS_C2C_PD);
   }
   ss_error e;
   if (ss_params_need_plain(&s->p, "branches", &e)) return cmd_fail(s, -1, "%s", e.msg);

@@ -24,30 +24,15 @@ static const char *long_name(int kind) {
 
 typedef struct c2c_args {
   const ss_param_info *p1, *p2;
-  double from2, to2, from1, to1;
-  const char *from;   /* the branch kept under this name (NULL: the last) */
-  long at, point;     /* special point / branch point, 1-based (0: not given) */
-  ss_c2c_opts o;
-  const char *name;
-  out_file of;
+  cmd_c2c_opts w;
 } c2c_args;
 
-static int parse(cmd_session *s, int argc, char **argv, int first, int kind, c2c_args *A) {
-  char usage[200];
-  cmd_sub_usage(s, sub_of(kind), usage, sizeof usage);
-  static const char *const words[] = {"PARAM1", "PARAM2", "FROM2", "TO2"};
-  if (argc < first + 4)
-    return cmd_missing_word(s, argc, first, words, 4, usage, " (e.g. branch ns M0 Km -14000 -4000)");
-  if (cmd_arg_param(s, argv, first, &A->p1) || cmd_branch_param_ok(s, first, A->p1)) return CMD_ERR;
-  if (cmd_arg_range(s, argv, first + 1, &A->p2, &A->from2, &A->to2) ||
-      cmd_branch_param_ok(s, first + 1, A->p2))
-    return CMD_ERR;
-  if (A->p1 == A->p2)
-    return cmd_fail(s, first + 1, "%s twice: PARAM2 must differ from PARAM1", A->p2->name);
+int cmd_c2c_options(cmd_session *s, int argc, char **argv, int i0, const char *usage,
+                    cmd_c2c_opts *A) {
   ss_c2c_opts_default(&A->o);
   A->o.stop = s->stop;
   A->from1 = A->to1 = NAN;
-  for (int i = first + 4; i < argc; i++) {
+  for (int i = i0; i < argc; i++) {
     if (strcmp(argv[i], "from") == 0) {
       if (cmd_need_value(s, argc, argv, i, "the NAME of a kept branch of cycles")) return CMD_ERR;
       A->from = argv[++i];
@@ -101,7 +86,8 @@ static int parse(cmd_session *s, int argc, char **argv, int first, int kind, c2c
       A->o.stop_after[0] = (int)f, A->o.stop_after[1] = (int)b;
       i++;
     } else if (strcmp(argv[i], "as") == 0) {
-      if (cmd_take_as(s, argc, argv, i, &cmd_kind_branch_c2c, &A->name) < 0) return CMD_ERR;
+      if (cmd_take_as(s, argc, argv, i, A->kind ? A->kind : &cmd_kind_branch_c2c, &A->name) < 0)
+        return CMD_ERR;
       i++;
     } else if (strcmp(argv[i], "to") == 0) {
       int n = cmd_take_to(s, argc, argv, i, &A->of);
@@ -114,13 +100,30 @@ static int parse(cmd_session *s, int argc, char **argv, int first, int kind, c2c
   if (A->at && A->point)
     return cmd_fail(s, -1, "at and point both given: the start is one special point (at K) or "
                            "one point of the branch (point N)");
+  A->o.from2 = A->from2, A->o.to2 = A->to2, A->o.from1 = A->from1, A->o.to1 = A->to1;
+  return CMD_OK;
+}
+
+static int parse(cmd_session *s, int argc, char **argv, int first, int kind, c2c_args *A) {
+  char usage[200];
+  cmd_sub_usage(s, sub_of(kind), usage, sizeof usage);
+  static const char *const words[] = {"PARAM1", "PARAM2", "FROM2", "TO2"};
+  if (argc < first + 4)
+    return cmd_missing_word(s, argc, first, words, 4, usage, " (e.g. branch ns M0 Km -14000 -4000)");
+  cmd_c2c_opts *W = &A->w;
+  if (cmd_arg_param(s, argv, first, &A->p1) || cmd_branch_param_ok(s, first, A->p1)) return CMD_ERR;
+  if (cmd_arg_range(s, argv, first + 1, &A->p2, &W->from2, &W->to2) ||
+      cmd_branch_param_ok(s, first + 1, A->p2))
+    return CMD_ERR;
+  if (A->p1 == A->p2)
+    return cmd_fail(s, first + 1, "%s twice: PARAM2 must differ from PARAM1", A->p2->name);
+  if (cmd_c2c_options(s, argc, argv, first + 4, usage, W)) return CMD_ERR;
   ss_params tp = s->p;
   ss_error e = {0, ""};
-  if (ss_param_set(&tp, A->p2, A->from2, &e) || ss_param_set(&tp, A->p2, A->to2, &e) ||
-      (!isnan(A->from1) && (ss_param_set(&tp, A->p1, A->from1, &e) ||
-                            ss_param_set(&tp, A->p1, A->to1, &e))))
+  if (ss_param_set(&tp, A->p2, W->from2, &e) || ss_param_set(&tp, A->p2, W->to2, &e) ||
+      (!isnan(W->from1) && (ss_param_set(&tp, A->p1, W->from1, &e) ||
+                            ss_param_set(&tp, A->p1, W->to1, &e))))
     return cmd_fail(s, -1, "%s", e.msg);
-  A->o.from2 = A->from2, A->o.to2 = A->to2, A->o.from1 = A->from1, A->o.to1 = A->to1;
   return CMD_OK;
 }
 
@@ -128,11 +131,11 @@ static int parse(cmd_session *s, int argc, char **argv, int first, int kind, c2c
 static int pick_start(cmd_session *s, const c2c_args *A, int kind, const cmd_result **rp,
                       const cmd_res_branch_cycle **bp, const ss_cycle_point **cp, double *x1,
                       char *from, size_t size) {
-  const cmd_result *r = A->from ? cmd_result_named(s, &cmd_kind_branch_cycle, A->from)
+  const cmd_result *r = A->w.from ? cmd_result_named(s, &cmd_kind_branch_cycle, A->w.from)
                                 : cmd_result_last(s, &cmd_kind_branch_cycle);
   if (!r)
-    return A->from ? cmd_fail(s, -1, "no branch of cycles named '%s' (branch cycle ... as NAME "
-                                     "keeps one)", A->from)
+    return A->w.from ? cmd_fail(s, -1, "no branch of cycles named '%s' (branch cycle ... as NAME "
+                                       "keeps one)", A->w.from)
                    : cmd_fail(s, -1, "no branch of cycles: branch cycle %s ... first (its special "
                                      "points start the curves)", A->p1->name);
   const cmd_res_branch_cycle *v = r->value;
@@ -140,6 +143,15 @@ static int pick_start(cmd_session *s, const c2c_args *A, int kind, const cmd_res
   if (b->param != A->p1)
     return cmd_fail(s, -1, "the branch of cycles is in %s, not %s: continue it in %s first",
                     b->param->name, A->p1->name, A->p1->name);
+  if (cmd_c2c_pick_point(s, b, &A->w, kind, A->p1->name, cp, x1, from, size)) return CMD_ERR;
+  *bp = v;
+  *rp = r;
+  return CMD_OK;
+}
+
+int cmd_c2c_pick_point(cmd_session *s, const ss_cycle_branch *b, const cmd_c2c_opts *A, int kind,
+                       const char *p1, const ss_cycle_point **cp, double *x1, char *from,
+                       size_t size) {
   if (b->n < 2) return cmd_fail(s, -1, "the branch of cycles has fewer than 2 points");
   int want = ss_c2c_branch_kind(kind);
   if (A->point) {
@@ -147,7 +159,7 @@ static int pick_start(cmd_session *s, const c2c_args *A, int kind, const cmd_res
       return cmd_fail(s, -1, "point %ld: the branch has %zu points", A->point, b->n);
     *cp = &b->pt[A->point - 1];
     *x1 = (*cp)->lambda;
-    snprintf(from, size, "point %ld of the branch (%s = %.2f)", A->point, A->p1->name, *x1);
+    snprintf(from, size, "point %ld of the branch (%s = %.2f)", A->point, p1, *x1);
   } else {
     const ss_cycle_special *sp = NULL;
     if (A->at) {
@@ -170,14 +182,12 @@ static int pick_start(cmd_session *s, const c2c_args *A, int kind, const cmd_res
     const ss_cycle_point *P = &b->pt[sp->point - 1], *Q = &b->pt[sp->point];
     *cp = fabs(P->lambda - sp->lambda) < fabs(Q->lambda - sp->lambda) ? P : Q;
     *x1 = sp->lambda;
-    snprintf(from, size, "%s at %s = %.2f", ss_c2c_kind_name(kind), A->p1->name, *x1);
+    snprintf(from, size, "%s at %s = %.2f", ss_c2c_kind_name(kind), p1, *x1);
   }
-  *bp = v;
-  *rp = r;
   return CMD_OK;
 }
 
-static void print_curve(cmd_session *s, const ss_c2c_curve *c) {
+void cmd_c2c_print(cmd_session *s, const ss_c2c_curve *c) {
   const ss_param_info *p1 = c->p1, *p2 = c->p2;
   const char *head[] = {p2->name, p1->name, "period", "multiplier", "angle", "sticks", "events",
                         "unstable"};
@@ -225,28 +235,28 @@ int cmd_branch_c2c(cmd_session *s, int argc, char **argv, int first, int kind) {
   ss_error e = {0, ""};
   if (ss_param_set(&q, A.p1, cp->lambda, &e)) return cmd_fail(s, -1, "%s", e.msg);
   double x2 = ss_param_get(&q, A.p2);
-  if (x2 < A.from2 || x2 > A.to2)
+  if (x2 < A.w.from2 || x2 > A.w.to2)
     return cmd_fail(s, -1, "the branch's %s = %g lies outside %g .. %g: the curve starts there",
-                    A.p2->name, x2, A.from2, A.to2);
+                    A.p2->name, x2, A.w.from2, A.w.to2);
   double t0 = cmd_now_s();
   char what[96];
   snprintf(what, sizeof what, "branch %s", sub_of(kind));
   cmd_progress pc;
   cmd_progress_start(&pc, s, what, "points", 0);
-  if (cmd_progress_on(s)) A.o.progress = cmd_progress_show, A.o.user = &pc;
+  if (cmd_progress_on(s)) A.w.o.progress = cmd_progress_show, A.w.o.user = &pc;
   ss_c2c_curve c;
-  int rc = ss_c2c_continue(&bv->p, A.p1, A.p2, kind, &cp->x0, &bv->b.section, 1, x1, &A.o, &c, &e);
+  int rc = ss_c2c_continue(&bv->p, A.p1, A.p2, kind, &cp->x0, &bv->b.section, 1, x1, &A.w.o, &c, &e);
   cmd_progress_end(&pc);
-  A.o.progress = NULL, A.o.user = NULL;
+  A.w.o.progress = NULL, A.w.o.user = NULL;
   if (rc && !(rc == SS_EINTR && c.n > 0)) {
     ss_c2c_free(&c);
     return cmd_fail(s, -1, "%s", e.msg);
   }
   double wall = cmd_now_s() - t0;
   fprintf(s->out, "The %s continued in (%s, %s) from the branch's %s, %s from %g to %g %s: %zu "
-                  "points\n", long_name(kind), A.p1->name, A.p2->name, from, A.p2->name, A.from2,
-          A.to2, A.p2->unit, c.n);
-  print_curve(s, &c);
+                  "points\n", long_name(kind), A.p1->name, A.p2->name, from, A.p2->name, A.w.from2,
+          A.w.to2, A.p2->unit, c.n);
+  cmd_c2c_print(s, &c);
   if (!s->quiet)
     fprintf(s->out, "(%.1f s; %d corrector iterations, %d section-map passes, %ld integrator "
                     "steps)\n", wall, c.newton_iters, c.passes, c.st.steps);
@@ -254,10 +264,10 @@ int cmd_branch_c2c(cmd_session *s, int argc, char **argv, int first, int kind) {
     fprintf(s->out, "(the curve as far as the interrupted one came: stop %zu,%zu)\n", c.walked[0],
             c.walked[1]);
   int out_rc = rc == SS_EINTR ? CMD_INTR : CMD_OK;
-  if (cmd_write_out(s, &A.of, write_c2c_csv, write_c2c_json, &c)) out_rc = CMD_ERR;
+  if (cmd_write_out(s, &A.w.of, write_c2c_csv, write_c2c_json, &c)) out_rc = CMD_ERR;
   cmd_res_branch_c2c v = {.p = bv->p, .c = c};
   snprintf(v.from, sizeof v.from, "%s", from);
-  const cmd_result *kept = A.name ? cmd_result_keep_named(s, &cmd_kind_branch_c2c, A.name, &v)
+  const cmd_result *kept = A.w.name ? cmd_result_keep_named(s, &cmd_kind_branch_c2c, A.w.name, &v)
                                   : cmd_result_keep(s, &cmd_kind_branch_c2c, ss_c2c_kind_name(kind), &v);
   if (!kept) return cmd_fail(s, -1, "out of memory");
   /* save: the curve is made from its branch, which the replay makes again before it */

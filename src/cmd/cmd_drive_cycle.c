@@ -15,6 +15,7 @@
 #include "cmd.h"
 #include "cmd_args.h"
 #include "cmd_attcells.h"
+#include "cmd_results.h"
 #include "stickslip/analysis.h"
 #include "stickslip/attractor.h"
 #include "stickslip/resultfile.h"
@@ -23,6 +24,54 @@
 #include "stickslip/sweep.h"
 
 FMT_WRITERS(write_db, ss_fmt_write_cycle_branch, ss_cycle_branch)
+FMT_WRITERS(write_dc, ss_fmt_write_c2c, ss_c2c_curve)
+
+/* ---- The branches and curves of a description kept (show results; branch lpc|ns|pd starts
+ * from the last branch, or from one kept `as NAME`) --------------------------------------- */
+
+/* A branch (dbranch) or a curve (dcurve): the solver's settings it was computed with, the
+ * drive (a branch's at its start: its parameter at the start cycle's value; a curve's name),
+ * where it started, and it (owned). */
+typedef struct dbranch {
+  ss_params p;
+  ss_drive d;
+  char label[96];
+  ss_cycle_branch b;
+} dbranch;
+
+typedef struct dcurve {
+  ss_params p;
+  char drive[64], from[96];
+  ss_c2c_curve c;
+} dcurve;
+
+static void dbranch_free(void *v) { ss_cycle_branch_free(&((dbranch *)v)->b); }
+static void dcurve_free(void *v) { ss_c2c_free(&((dcurve *)v)->c); }
+/* p first in both */
+static const ss_params *dres_params(const void *v) { return (const ss_params *)v; }
+static size_t dbranch_bytes(const void *v) {
+  return sizeof(dbranch) + ((const dbranch *)v)->b.n * sizeof(ss_cycle_point);
+}
+static size_t dcurve_bytes(const void *v) {
+  return sizeof(dcurve) + ((const dcurve *)v)->c.n * sizeof(ss_c2c_point);
+}
+static void dbranch_describe(const void *v, ss_sbuf *sb) {
+  const dbranch *x = v;
+  ss_sb_printf(sb, "branch of cycles of drive %s in %s from the %s, %zu points", x->d.name,
+               x->b.pname, x->label, x->b.n);
+}
+static void dcurve_describe(const void *v, ss_sbuf *sb) {
+  const dcurve *x = v;
+  ss_sb_printf(sb, "%s curve of drive %s in (%s, %s) from %s, %zu points",
+               ss_c2c_kind_name(x->c.kind), x->drive, x->c.p1->name, x->c.p2->name, x->from,
+               x->c.n);
+}
+static const cmd_result_kind kind_dbranch = {
+    .name = "drive branch", .size = sizeof(dbranch), .max = 1, .free = dbranch_free,
+    .params = dres_params, .bytes = dbranch_bytes, .describe = dbranch_describe};
+static const cmd_result_kind kind_dcurve = {
+    .name = "drive curve", .size = sizeof(dcurve), .max = 3, .free = dcurve_free,
+    .params = dres_params, .bytes = dcurve_bytes, .describe = dcurve_describe};
 
 static const char *unit_of(const ss_drive *d, const char *name) {
   ss_drive_ref r;
@@ -139,8 +188,12 @@ int cmd_drive_branch_cycle(cmd_session *s, int argc, char **argv) {
   ss_cycle_branch_opts_default(&bo);
   int hopf = 0;
   out_file of = {0};
+  const char *name = NULL;
   for (; i < argc; i++) {
-    if (strcmp(argv[i], "from") == 0) {
+    if (strcmp(argv[i], "as") == 0) {
+      if (cmd_take_as(s, argc, argv, i, &kind_dbranch, &name) < 0) return CMD_ERR;
+      i++;
+    } else if (strcmp(argv[i], "from") == 0) {
       if (i + 1 >= argc || strcmp(argv[i + 1], "hopf"))
         return cmd_fail(s, i, "from: on a description accepted from hopf (the start is else "
                         "the cycle limitcycle finds); usage: %s", usage);
@@ -158,7 +211,7 @@ int cmd_drive_branch_cycle(cmd_session *s, int argc, char **argv) {
       i += n - 1;
     } else {
       return cmd_fail(s, i, "unexpected '%s': on a description accepted from hopf, points N, "
-                      "to FILE; usage: %s", argv[i], usage);
+                      "to FILE, as NAME; usage: %s", argv[i], usage);
     }
   }
   if (hopf && from_given)
@@ -243,12 +296,118 @@ int cmd_drive_branch_cycle(cmd_session *s, int argc, char **argv) {
   rc = r == SS_EINTR ? CMD_INTR : CMD_OK;
   if (cmd_write_out(s, &of, write_db_csv, write_db_json, &b)) rc = CMD_ERR;
   if (r == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);
-  ss_cycle_branch_free(&b);
+  /* kept (the value takes the branch over): branch lpc|ns|pd starts from it */
+  dbranch *kb = malloc(sizeof *kb);
+  if (!kb) {
+    ss_cycle_branch_free(&b);
+    rc = cmd_fail(s, -1, "out of memory: the branch was not kept");
+    goto done;
+  }
+  kb->p = s->p, kb->d = *d, kb->b = b;
+  snprintf(kb->label, sizeof kb->label, "%s", slabel);
+  if (!(name ? cmd_result_keep_named(s, &kind_dbranch, name, kb)
+             : cmd_result_keep(s, &kind_dbranch, NULL, kb)))
+    rc = cmd_fail(s, -1, "out of memory: the branch was not kept");
+  free(kb);
 done:
   if (orb) ss_orbit_free(orb);
   free(orb);
   free(q);
   free(sys);
+  free(d);
+  return rc;
+}
+
+/* branch lpc|ns|pd P1 P2 FROM2 TO2 on a description: from the last branch of cycles (or the
+ * one kept as NAME, from NAME), as on the paper's drive (cmd_branch_bif2.c's options, start
+ * point and table); the curve by ss_sys_c2c_continue. */
+int cmd_drive_branch_c2c(cmd_session *s, int argc, char **argv, int kind) {
+  const char *sub = kind == SS_C2C_LPC ? "lpc" : kind == SS_C2C_NS ? "ns" : "pd";
+  char usage[200];
+  cmd_sub_usage(s, sub, usage, sizeof usage);
+  const ss_drive *d0 = cmd_drive_desc(s);
+  static const char *const words[] = {"PARAM1", "PARAM2", "FROM2", "TO2"};
+  if (argc < 6)
+    return cmd_missing_word(s, argc, 2, words, 4, usage, " (e.g. branch ns M0 axle.c 0 900)");
+  if (param_ok(s, d0, argv, 2) || param_ok(s, d0, argv, 3)) return CMD_ERR;
+  const char *P1 = argv[2], *P2 = argv[3];
+  if (strcmp(P1, P2) == 0) return cmd_fail(s, 3, "%s twice: PARAM2 must differ from PARAM1", P2);
+  cmd_c2c_opts A = {0};
+  A.kind = &kind_dcurve;
+  if (cmd_arg_double(s, argv, 4, "FROM2", &A.from2) || cmd_arg_double(s, argv, 5, "TO2", &A.to2) ||
+      cmd_c2c_options(s, argc, argv, 6, usage, &A))
+    return CMD_ERR;
+  if (!(A.from2 < A.to2)) return cmd_fail(s, 5, "%s from %g to %g: expected FROM2 < TO2", P2, A.from2, A.to2);
+  if (value_ok(s, d0, P2, A.from2, 4) || value_ok(s, d0, P2, A.to2, 5) ||
+      (!isnan(A.from1) && (value_ok(s, d0, P1, A.from1, -1) || value_ok(s, d0, P1, A.to1, -1))))
+    return CMD_ERR;
+  if (A.o.stop_after[0] >= 0)
+    return cmd_fail(s, -1, "stop F,B: on a description an interrupted curve is not replayed");
+  const cmd_result *r = A.from ? cmd_result_named(s, &kind_dbranch, A.from)
+                               : cmd_result_last(s, &kind_dbranch);
+  if (!r)
+    return A.from ? cmd_fail(s, -1, "no branch of cycles of a description named '%s' (branch "
+                                    "cycle ... as NAME keeps one)", A.from)
+                  : cmd_fail(s, -1, "no branch of cycles: branch cycle %s ... on drive %s first "
+                                    "(its special points start the curves)", P1, d0->name);
+  const dbranch *v = r->value;
+  if (strcmp(v->b.pname, P1) || strcmp(v->d.name, d0->name))
+    return cmd_fail(s, -1, "the branch of cycles is drive %s's in %s, not drive %s's in %s: "
+                    "continue it in %s first", v->d.name, v->b.pname, d0->name, P1, P1);
+  const ss_cycle_point *cp = NULL;
+  double x1 = NAN;
+  char from[96];
+  if (cmd_c2c_pick_point(s, &v->b, &A, kind, P1, &cp, &x1, from, sizeof from)) return CMD_ERR;
+  ss_error e = {0, ""};
+  /* the drive at the branch's point: the branch's start drive with P1 there */
+  ss_drive *d = malloc(sizeof *d);
+  if (!d) return cmd_fail(s, -1, "out of memory");
+  *d = v->d;
+  int rc = CMD_OK;
+  if (ss_drive_set(d, P1, cp->lambda, &e)) {
+    rc = cmd_fail(s, -1, "%s", e.msg);
+    goto done;
+  }
+  double x2 = ss_drive_get(d, P2, &e);
+  if (x2 < A.from2 || x2 > A.to2) {
+    rc = cmd_fail(s, -1, "the branch's %s = %g lies outside %g .. %g: the curve starts there", P2,
+                  x2, A.from2, A.to2);
+    goto done;
+  }
+  double t0 = cmd_now_s();
+  char what[96];
+  snprintf(what, sizeof what, "branch %s", sub);
+  cmd_progress pc;
+  cmd_progress_start(&pc, s, what, "points", 0);
+  if (cmd_progress_on(s)) A.o.progress = cmd_progress_show, A.o.user = &pc;
+  ss_c2c_curve c;
+  int r2 = ss_sys_c2c_continue(d, P1, P2, &v->p, kind, &cp->sys_x0, &v->b.section, v->b.k,
+                               x1, &A.o, &c, &e);
+  cmd_progress_end(&pc);
+  if (r2 && !(r2 == SS_EINTR && c.n > 0)) {
+    ss_c2c_free(&c);
+    rc = cmd_fail(s, -1, "%s", e.msg);
+    goto done;
+  }
+  const char *u2 = unit_of(d0, P2);
+  fprintf(s->out, "The %s of drive %s continued in (%s, %s) from the branch's %s, %s from %g to "
+          "%g%s%s: %zu points\n", kind == SS_C2C_LPC ? "fold of cycles" : kind == SS_C2C_NS ?
+          "Neimark-Sacker point" : "period doubling", d0->name, P1, P2, from, P2, A.from2, A.to2,
+          *u2 ? " " : "", u2, c.n);
+  cmd_c2c_print(s, &c);
+  if (!s->quiet)
+    fprintf(s->out, "(%.1f s; %d corrector iterations, %d section-map passes, %ld integrator "
+                    "steps)\n", cmd_now_s() - t0, c.newton_iters, c.passes, c.st.steps);
+  rc = r2 == SS_EINTR ? CMD_INTR : CMD_OK;
+  if (cmd_write_out(s, &A.of, write_dc_csv, write_dc_json, &c)) rc = CMD_ERR;
+  dcurve kc = {.p = v->p, .c = c};
+  snprintf(kc.drive, sizeof kc.drive, "%s", d0->name);
+  snprintf(kc.from, sizeof kc.from, "%s", from);
+  if (!(A.name ? cmd_result_keep_named(s, &kind_dcurve, A.name, &kc)
+               : cmd_result_keep(s, &kind_dcurve, ss_c2c_kind_name(kind), &kc)))
+    rc = cmd_fail(s, -1, "out of memory: the curve was not kept");
+  if (r2 == SS_EINTR) cmd_fail(s, -1, "%s", e.msg);
+done:
   free(d);
   return rc;
 }

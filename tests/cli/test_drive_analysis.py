@@ -170,8 +170,11 @@ st, out, err = ev("drive load paper-damped; branch steady k9 1 2")
 check(st != 0 and "k9 is not a parameter of drive paper-damped" in err, f"unknown parameter: {err}")
 # branch cycle on a description: from the limit cycle at 15300 up through the
 # period doubling (stable below, unstable above), ending on its target
-st, out, err = ev("drive load paper-damped; set M0 15300; branch cycle M0 15650")
+st, out, err = ev("drive load paper-damped; set M0 15300; branch cycle M0 15650; "
+                  "branch pd M0 axle.c 0 900 points 5; show results")
 eq(st, 0, f"branch cycle on paper-damped: {err}")
+pd_out = out[out.index("The period doubling of drive"):]
+out = out[:out.index("The period doubling of drive")]
 check("Branch of cycles of drive paper-damped in M0 towards 15650 Nm" in out and
       "reached M0 = 15650" in out, f"branch cycle's head:\n{out}")
 brows = re.findall(r"^\s+(1\d{4}(?:\.\d+)?)\s+(0\.\d{6})\s+\S+\s+\d+\s+(\S+)\s+(stable|unstable)\s+\d/\d$",
@@ -184,6 +187,36 @@ mpd = re.search(r"PD1\s+period doubling \(a multiplier at -1\) at M0 = (\S+): th
                 r"stability", out)
 check(mpd and 15550 < float(mpd.group(1)) < 15590, f"the period doubling located:\n{out}")
 check("w.wheel1 [rad/s]" in out and "daxle.M [Nm]" in out, f"the description's columns:\n{out}")
+# the period doubling continued in (M0, axle.c) from that branch (issue 28 on a description):
+# a point of the curve is where a branch in M0 at its axle.c finds its PD (to the branch's
+# printed digits), and the curve is the built-in drive's in (M0, c1) (the paper's table with
+# the same dampers) to 0.01 Nm
+check("The period doubling of drive paper-damped continued in (M0, axle.c) from the branch's "
+      "PD at M0 = 15570.3" in pd_out, f"the curve's head:\n{pd_out}")
+crv = [(float(c), float(m), float(mu)) for c, m, mu in re.findall(
+    r"^\s+(\d+\.\d\d)\*?\s+(\d+\.\d{3})\s+0\.\d{6}\s+(-\S+)\+0\.00000i\s+3\.1416\s", pd_out, re.M)]
+check(len(crv) == 5 and all(abs(mu + 1) < 1e-3 for _, _, mu in crv) and
+      all(b[0] > a[0] and b[1] > a[1] for a, b in zip(crv, crv[1:])) and
+      any(c == 325.0 and abs(m - float(mpd.group(1))) < 0.05 for c, m, _ in crv),
+      f"5 points with a multiplier at -1, M0 rising with axle.c, through the branch's PD:\n{pd_out}")
+check(re.search(r"NAME\s+drive curve\s+PD curve of drive paper-damped in \(M0, axle.c\)"
+                .replace("NAME", "PD"), out + pd_out) and
+      re.search(r"drive branch\s+branch of cycles of drive paper-damped in M0", pd_out),
+      f"the branch and the curve kept (show results):\n{pd_out}")
+c_hi, m_hi, _ = crv[-2]
+st, out2, err = ev(f"drive load paper-damped; set axle.c {c_hi}; set M0 15560; branch cycle M0 15600")
+m2 = re.search(r"PD1\s+period doubling \(a multiplier at -1\) at M0 = (\S+):", out2)
+check(st == 0 and m2 and abs(float(m2.group(1)) - m_hi) <= 0.05,
+      f"at axle.c = {c_hi} the branch in M0 has its PD at the curve's M0 = {m_hi}:\n{out2}{err}")
+st, out3, err = ev("set c1 325; set cr 63; set M0 15560; limitcycle; branch cycle M0 15600; "
+                   "branch pd M0 c1 0 900 points 3")
+ref = [(float(c), float(m)) for c, m in re.findall(r"^\s+(\d+\.\d\d)\*?\s+(\d+\.\d{3})\s+0\.\d{6}\s",
+                                                   out3, re.M)]
+def ref_at(c):
+    a, b = min(zip(ref, ref[1:]), key=lambda ab: abs(ab[0][0] + ab[1][0] - 2 * c))
+    return a[1] + (c - a[0]) * (b[1] - a[1]) / (b[0] - a[0])
+check(st == 0 and len(ref) == 3 and all(abs(m - ref_at(c)) < 0.01 for c, m, _ in crv[1:4]),
+      f"the built-in drive's PD curve in (M0, c1): {ref} vs the description's {crv}:\n{err}")
 # bad input on a description
 for cmd, want in [
         ("branch cycle k9 1", "k9 is not a parameter of drive paper-damped"),

@@ -46,6 +46,15 @@ int ss_cmap_eval(const ss_params *p, const ss_param_info *p1, const ss_param_inf
                  const ss_sim_state *s0, const ss_section *sec, int k, const double *x,
                  int dparam, ss_cmap *out, ss_error *err);
 
+/* The same on a drive description d (constant speed, no controller), p1 and p2 its
+ * parameters by name (both needed), s0 a state of d on sec in its layout, x the free
+ * coordinates (NULL: s0's own), p the solver's settings; the reduction and the
+ * sensitivities as ss_sys_c2c_continue (below) has them: sens = 1 when both parameters have
+ * them (links' k and c, motors' M0 and Km, a contact's load), else dP is dP_fd. */
+int ss_sys_cmap_eval(const ss_drive *d, const char *p1, const char *p2, const ss_params *p,
+                     const ss_sys_state *s0, const ss_section *sec, int k, const double *x,
+                     int dparam, ss_cmap *out, ss_error *err);
+
 /* ---- 3f. Curves of cycle bifurcations ---------------------------------------------------------
  * Defining systems on the section map, in the unknowns (x, p1, p2), by Newton with a
  * pseudo-arclength condition (scaled coordinates: x by the coordinates' ranges on the start

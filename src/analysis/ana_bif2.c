@@ -1269,6 +1269,23 @@ static int c2c_curve(c2c *cp, double x1, const ss_c2c_opts *op, ss_c2c_curve *ou
 #undef o
 }
 
+/* The description's context: d, the two parameters, the equations at d's values. */
+static int c2sys_init(c2sys *ds, const ss_drive *d, const char *p1, const char *p2,
+                      const ss_params *p, ss_error *err) {
+  ds->d = *d;
+  ds->name[0] = p1, ds->name[1] = p2;
+  ds->npar = sys_par_of(d, p1, &ds->par[0]) + sys_par_of(d, p2, &ds->par[1]);
+  int rc = ss_system_build_ctl(&ds->d, (int)p->friction, p->eps, p, &ds->sys, err);
+  if (!rc) rc = ss_system_need_constant(&ds->sys, "curves of cycle bifurcations", err);
+  if (rc) return rc;
+  ds->nr = ssi_sys_reduction(&ds->sys, &ds->nang, &ds->iz1);
+  if (ds->nr > NR)
+    return ss_error_set(err, SS_EINVAL, "curves of cycle bifurcations on drive %s: its cycles "
+                        "have %d reduced coordinates, the curves at most %d so far (a drive of "
+                        "three inertias, as the paper's)", d->name, ds->nr, NR);
+  return SS_OK;
+}
+
 int ss_sys_c2c_continue(const ss_drive *d, const char *p1, const char *p2, const ss_params *p,
                         int kind, const ss_sys_state *s0, const ss_section *sec, int k,
                         double x1, const ss_c2c_opts *opt, ss_c2c_curve *out, ss_error *err) {
@@ -1301,19 +1318,8 @@ int ss_sys_c2c_continue(const ss_drive *d, const char *p1, const char *p2, const
     free(ds), free(c);
     return ss_error_set(err, SS_ENOMEM, "out of memory");
   }
-  ds->d = *d;
-  ds->name[0] = p1, ds->name[1] = p2;
-  ds->npar = sys_par_of(d, p1, &ds->par[0]) + sys_par_of(d, p2, &ds->par[1]);
-  rc = ss_drive_set(&ds->d, p1, x1, err);
-  if (!rc) rc = ss_system_build_ctl(&ds->d, (int)p->friction, p->eps, p, &ds->sys, err);
-  if (!rc) rc = ss_system_need_constant(&ds->sys, "curves of cycle bifurcations", err);
-  if (!rc) {
-    ds->nr = ssi_sys_reduction(&ds->sys, &ds->nang, &ds->iz1);
-    if (ds->nr > NR)
-      rc = ss_error_set(err, SS_EINVAL, "curves of cycle bifurcations on drive %s: its cycles "
-                        "have %d reduced coordinates, the curves at most %d so far (a drive of "
-                        "three inertias, as the paper's)", d->name, ds->nr, NR);
-  }
+  rc = c2sys_init(ds, d, p1, p2, p, err);
+  if (!rc) rc = ss_drive_set(&ds->d, p1, x1, err);
   if (!rc) rc = c2c_init(c, p, out->p1, out->p2, kind, NULL, ds, s0, sec, k, &o, err);
   if (!rc) rc = c2c_curve(c, x1, &o, out, err);
   free(ds), free(c);
@@ -1368,6 +1374,9 @@ int ss_c2c_at(const ss_params *p, const ss_c2c_curve *cv, double x2, double near
 
 /* ---- the section map, public (for checks) --------------------------------------------------- */
 
+static int cmap_run(c2c *c, const double pv[2], const double *x, int dparam, ss_cmap *out,
+                    ss_error *err);
+
 int ss_cmap_eval(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
                  const ss_sim_state *s0, const ss_section *sec, int k, const double *x,
                  int dparam, ss_cmap *out, ss_error *err) {
@@ -1379,13 +1388,20 @@ int ss_cmap_eval(const ss_params *p, const ss_param_info *p1, const ss_param_inf
   c2c c;
   memset(&c, 0, sizeof c);
   c.p = p, c.pi[0] = p1, c.pi[1] = p2, c.s0 = *s0, c.sec = *sec, c.k = k;
-  c.n = free_coords(sec, s0, c.idx);
-  reduce(p, s0->y, c.xfix);
+  c2c_coords(&c);
+  double pv[2] = {p1 ? ss_param_get(p, p1) : 0, p2 ? ss_param_get(p, p2) : 0};
+  return cmap_run(&c, pv, x, dparam, out, err);
+}
+
+/* The map of the context c (its section state, sizes and parameters set) at x. */
+static int cmap_run(c2c *cp, const double pv[2], const double *x, int dparam, ss_cmap *out,
+                    ss_error *err) {
+#define c (*cp)
   c.sp[0] = c.sp[1] = 1;
   c.pfd = P_FD;
   out->n = c.n;
   memcpy(out->idx, c.idx, sizeof out->idx);
-  double xf[NR], pv[2] = {p1 ? ss_param_get(p, p1) : 0, p2 ? ss_param_get(p, p2) : 0};
+  double xf[NR];
   memcpy(xf, c.xfix, sizeof xf);
   if (x)
     for (int a = 0; a < c.n; a++) xf[c.idx[a]] = x[a];
@@ -1410,7 +1426,7 @@ int ss_cmap_eval(const ss_params *p, const ss_param_info *p1, const ss_param_inf
     out->period = po[0].period;
     out->nstick[0] = po[0].nstick[0], out->nstick[1] = po[0].nstick[1];
     out->nevents = po[0].nevents;
-    out->z1_lo = po[0].lo[2], out->z1_hi = po[0].hi[2];
+    out->z1_lo = po[0].lo[c.iz1], out->z1_hi = po[0].hi[c.iz1];
     out->same_modes = po[0].same_modes;
     if (dparam) {
       double dP[2][NR], dA[2][NR * NR];
@@ -1425,4 +1441,29 @@ int ss_cmap_eval(const ss_params *p, const ss_param_info *p1, const ss_param_inf
   }
   free(po);
   return rc;
+#undef c
 }
+
+int ss_sys_cmap_eval(const ss_drive *d, const char *p1, const char *p2, const ss_params *p,
+                     const ss_sys_state *s0, const ss_section *sec, int k, const double *x,
+                     int dparam, ss_cmap *out, ss_error *err) {
+  memset(out, 0, sizeof *out);
+  if (!d || !p1 || !p2 || !p || !s0 || !sec || (sec->kind != SS_SEC_STICK && sec->kind != SS_SEC_LEVEL) ||
+      k < 1 || k > 8)
+    return ss_error_set(err, SS_EINVAL, "a drive, two parameters, a state on a stick or level "
+                        "section and 1 .. 8 returns needed");
+  c2sys *ds = malloc(sizeof *ds);
+  c2c *c = calloc(1, sizeof *c);
+  int rc = !ds || !c ? ss_error_set(err, SS_ENOMEM, "out of memory")
+                     : c2sys_init(ds, d, p1, p2, p, err);
+  if (!rc) {
+    c->p = p, c->ds = ds, c->g0 = *s0, c->sec = *sec, c->k = k;
+    c->pi[0] = ss_sweep_drive_param(p1, ""), c->pi[1] = ss_sweep_drive_param(p2, "");
+    c2c_coords(c);
+    double pv[2] = {pval(c, 0), pval(c, 1)};
+    rc = cmap_run(c, pv, x, dparam, out, err);
+  }
+  free(ds), free(c);
+  return rc;
+}
+

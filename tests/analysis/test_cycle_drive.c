@@ -242,6 +242,31 @@ static void damped(void) {
   int rc = ss_sys_orbit_find(&D->sys, &q, NULL, &D->oo, NULL, o, &e);
   CHECK(rc == SS_OK && o->verdict == SS_ORBIT_CYCLE, "paper-damped at 15300: %s", e.msg);
   if (rc) goto done;
+  /* the section map's derivatives in (M0, axle.c) from the sensitivities (issue 28 on a
+   * description) against the central differences of whole passes; the cycle is its fixed
+   * point and the free block of the map's derivative has the orbit's multipliers */
+  ss_cmap *cm = calloc(1, sizeof *cm);
+  rc = ss_sys_cmap_eval(&D->d, "M0", "axle.c", &q, &o->sys_x0, &o->section, 1, NULL, 1, cm, &e);
+  CHECK(rc == SS_OK && cm->sens == 1 && cm->n == 4, "the map on paper-damped: %s (sens %d, "
+        "%d free)", e.msg, cm->sens, cm->n);
+  if (rc == SS_OK) {
+    CHECK_REL(cm->period, o->period, 1e-6);
+    for (int j = 0; j < 2; j++) {
+      double big = 0, worst = 0;
+      for (int a = 0; a < cm->n; a++) big = fmax(big, fabs(cm->dP_fd[j][a]));
+      for (int a = 0; a < cm->n; a++) worst = fmax(worst, fabs(cm->dP[j][a] - cm->dP_fd[j][a]));
+      printf("paper-damped dP/d%s: largest %.6g, sensitivities - differences %.3g\n",
+             j ? "axle.c" : "M0", big, worst);
+      CHECK(big > 0 && worst < 1e-2 * big, "dP/d%s: the sensitivities within 1e-2 of the "
+            "differences (%g of %g)", j ? "axle.c" : "M0", worst, big);
+    }
+    ss_eigen ev[SS_ORBIT_NRED];
+    CHECK(ss_eigen_solve(cm->A, cm->n, ev, NULL) == SS_OK, "the map's eigenvalues");
+    double mu = 0;
+    for (int a = 0; a < cm->n; a++) mu = fmax(mu, hypot(ev[a].re, ev[a].im));
+    CHECK_NEAR(mu, o->mu_max, 1e-3);
+  }
+  free(cm);
   static const double to[2] = {15400, 15700};
   for (int k = 0; k < 2; k++) {
     ss_cycle_branch b;

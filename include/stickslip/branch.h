@@ -156,8 +156,8 @@ void ss_cycle_branch_free(ss_cycle_branch *b);
  * points' w1 columns are the first rate of contact 1's inertia among them,
  * Mshaft the first shaft torque; col_w and col_m name them).  The same
  * continuation, step control and special points as ss_cycle_continue (a
- * change of the event sequence is located, not classified: the nonsmooth
- * names are the paper's drive's so far); nstick and stick_frac are the first
+ * change of the event sequence is located here and named by
+ * ss_sys_cycle_branch_classify); nstick and stick_frac are the first
  * two contacts', the multipliers the five largest. */
 int ss_sys_cycle_continue(const ss_drive *d, const char *param, const ss_params *p, double to,
                           const ss_orbit *start, const ss_orbit_opts *oo,
@@ -232,6 +232,12 @@ int ss_cycle_switch_start(const ss_params *p, const ss_cycle_branch *b, int i,
  * named, b->named = -1). */
 int ss_cycle_branch_classify(const ss_params *p, ss_cycle_branch *b, double rel_width,
                              const volatile sig_atomic_t *stop, ss_error *err);
+/* The same for a branch of a description's cycles (ss_sys_cycle_continue): d the drive it
+ * was continued on (its parameter b->pname set at each value shot), p the settings it was
+ * continued with; the wheels are its first two contacts. */
+int ss_sys_cycle_branch_classify(const ss_drive *d, const ss_params *p, ss_cycle_branch *b,
+                                 double rel_width, const volatile sig_atomic_t *stop,
+                                 ss_error *err);
 
 /* ---- 3d. The onset of stick-slip over a second parameter ------------------- */
 

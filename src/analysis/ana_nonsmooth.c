@@ -27,6 +27,7 @@
  * check by `limitcycle` there, not from the continuation's points. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "stickslip/analysis.h"
@@ -191,19 +192,43 @@ static int classify(const ss_orbit *lo, const ss_orbit *hi, const char *pn, int 
   return SS_NSB_OTHER;
 }
 
-/* The cycle at lam shot from guess g (k returns on b's section). */
-static int shoot_at(const ss_params *p, const ss_cycle_branch *b, double lam,
-                    const ss_sim_state *g, const volatile sig_atomic_t *stop, ss_orbit *out) {
-  ss_params q = *p;
+/* Where the branch's cycles are shot: the paper's drive of p (d NULL), or the description d
+ * (its parameter b->pname, the equations built at each value with p's settings). */
+typedef struct nsctx {
+  const ss_params *p;
+  const ss_drive *d;
+} nsctx;
+
+/* The cycle at lam shot from guess g (the paper's layout) or gs (a description's), k returns
+ * on b's section. */
+static int shoot_at(const nsctx *c, const ss_cycle_branch *b, double lam, const ss_sim_state *g,
+                    const ss_sys_state *gs, const volatile sig_atomic_t *stop, ss_orbit *out) {
+  ss_params q = *c->p;
   ss_error e;
   memset(out, 0, sizeof *out);
-  if (ss_param_set(&q, b->param, lam, &e)) return SS_EINVAL;
   ss_orbit_opts oo;
   ss_orbit_opts_default(&oo);
   oo.max_iter = 25;
+  int rc;
+  if (c->d) {
+    ss_drive *d = malloc(sizeof *d);
+    ss_system *sys = malloc(sizeof *sys);
+    rc = !d || !sys ? SS_ENOMEM : SS_OK;
+    if (!rc) *d = *c->d;
+    if (!rc) rc = ss_drive_set(d, b->pname, lam, &e);
+    if (!rc) rc = ss_system_build_ctl(d, (int)q.friction, q.eps, &q, sys, &e);
+    ss_sys_state s = *gs;
+    s.t = 0;
+    if (!rc) rc = ss_sys_orbit_shoot(sys, &q, &s, &b->section, b->k, &oo, stop, out, &e);
+    free(d), free(sys);
+    if (!rc && out->verdict != SS_ORBIT_CYCLE) rc = SS_ENOTFOUND;
+    if (rc) ss_orbit_free(out);
+    return rc;
+  }
+  if (ss_param_set(&q, b->param, lam, &e)) return SS_EINVAL;
   ss_sim_state s = *g;
   s.t = 0;
-  int rc = ss_orbit_shoot(&q, &s, &b->section, b->k, &oo, stop, out, &e);
+  rc = ss_orbit_shoot(&q, &s, &b->section, b->k, &oo, stop, out, &e);
   if (!rc && out->verdict != SS_ORBIT_CYCLE) rc = SS_ENOTFOUND;
   if (rc) ss_orbit_free(out);
   return rc;
@@ -215,9 +240,9 @@ static int shoot_at(const ss_params *p, const ss_cycle_branch *b, double lam,
  * that is allowed for */
 #define MU_JUMP 3e-4
 
-static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special *sp,
+static int classify_one(const nsctx *p, ss_cycle_branch *b, ss_cycle_special *sp,
                         double rel_width, const volatile sig_atomic_t *stop) {
-  const char *pn = b->param->name;
+  const char *pn = b->param ? b->param->name : b->pname;
   if (strstr(sp->what, "modes on the section")) {
     snprintf(sp->nsb_what, sizeof sp->nsb_what, "a new mode on the section (the branch was "
              "re-shot there); named at the change of the event sequence beside it, if any");
@@ -230,13 +255,13 @@ static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special
   const ss_cycle_point *A = &b->pt[sp->point - 1], *B = &b->pt[sp->point];
   double lo = A->lambda, hi = B->lambda;
   ss_orbit Olo, Ohi;
-  int rc = shoot_at(p, b, lo, &A->x0, stop, &Olo);
+  int rc = shoot_at(p, b, lo, &A->x0, &A->sys_x0, stop, &Olo);
   if (rc == SS_EINTR) return rc;
   if (rc) {
     snprintf(sp->nsb_what, sizeof sp->nsb_what, "the cycle at %s = %.8g did not converge", pn, lo);
     return SS_OK;
   }
-  rc = shoot_at(p, b, hi, &B->x0, stop, &Ohi);
+  rc = shoot_at(p, b, hi, &B->x0, &B->sys_x0, stop, &Ohi);
   if (rc) {
     ss_orbit_free(&Olo);
     if (rc == SS_EINTR) return rc;
@@ -257,11 +282,11 @@ static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special
     }
     double mid = 0.5 * (lo + hi);
     ss_orbit M;
-    rc = shoot_at(p, b, mid, &Olo.x0, stop, &M);
+    rc = shoot_at(p, b, mid, &Olo.x0, &Olo.sys_x0, stop, &M);
     if (rc == SS_OK && !same_sequence(&M, &Olo) && !same_sequence(&M, &Ohi)) {
       /* from the upper side's state: it may be the cycle of that side */
       ss_orbit M2;
-      if (shoot_at(p, b, mid, &Ohi.x0, stop, &M2) == SS_OK) {
+      if (shoot_at(p, b, mid, &Ohi.x0, &Ohi.sys_x0, stop, &M2) == SS_OK) {
         if (same_sequence(&M2, &Ohi)) {
           ss_orbit_free(&M);
           M = M2;
@@ -270,7 +295,7 @@ static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special
         }
       }
     } else if (rc && rc != SS_EINTR) {
-      rc = shoot_at(p, b, mid, &Ohi.x0, stop, &M);
+      rc = shoot_at(p, b, mid, &Ohi.x0, &Ohi.sys_x0, stop, &M);
     }
     if (rc == SS_EINTR) {
       ss_orbit_free(&Olo), ss_orbit_free(&Ohi);
@@ -281,8 +306,8 @@ static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special
        * may jump between the two sequences): a point off the middle */
       for (int f = 0; f < 2 && rc && rc != SS_EINTR; f++) {
         mid = lo + (f ? 0.7 : 0.3) * (hi - lo);
-        rc = shoot_at(p, b, mid, &Olo.x0, stop, &M);
-        if (rc && rc != SS_EINTR) rc = shoot_at(p, b, mid, &Ohi.x0, stop, &M);
+        rc = shoot_at(p, b, mid, &Olo.x0, &Olo.sys_x0, stop, &M);
+        if (rc && rc != SS_EINTR) rc = shoot_at(p, b, mid, &Ohi.x0, &Ohi.sys_x0, stop, &M);
       }
     }
     if (rc == SS_EINTR) {
@@ -315,7 +340,7 @@ static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special
     for (int f = 100; f >= 10 && !isfinite(sl); f /= 10) {
       double at = side ? hi + f * wd : lo - f * wd;
       ss_orbit F;
-      int r = shoot_at(p, b, at, &O->x0, stop, &F);
+      int r = shoot_at(p, b, at, &O->x0, &O->sys_x0, stop, &F);
       if (r == SS_EINTR) {
         ss_orbit_free(&Olo), ss_orbit_free(&Ohi);
         return r;
@@ -332,7 +357,7 @@ static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special
   const char *sl = stab[Olo.stability < 0 || Olo.stability > 2 ? 2 : Olo.stability];
   const char *sh = stab[Ohi.stability < 0 || Ohi.stability > 2 ? 2 : Ohi.stability];
   snprintf(sp->nsb_what, sizeof sp->nsb_what,
-           "%s at %s = %.8g .. %.8g: %.200s; |mu| %.5g -> %.5g, zeros %d -> %d (%s), %s%s%s",
+           "%s at %.40s = %.8g .. %.8g: %.200s; |mu| %.5g -> %.5g, zeros %d -> %d (%s), %s%s%s",
            ss_nsb_name(sp->nsb), pn, lo, hi, what, Olo.mu_max, Ohi.mu_max, Olo.n_locked,
            Ohi.n_locked, sp->mu_jump ? "the multipliers jump" : "no jump", sl,
            Olo.stability == Ohi.stability ? " on both sides" : " -> ",
@@ -341,10 +366,28 @@ static int classify_one(const ss_params *p, ss_cycle_branch *b, ss_cycle_special
   return SS_OK;
 }
 
+static int classify_all(const nsctx *p, ss_cycle_branch *b, double rel_width,
+                        const volatile sig_atomic_t *stop, ss_error *err);
+
 int ss_cycle_branch_classify(const ss_params *p, ss_cycle_branch *b, double rel_width,
                              const volatile sig_atomic_t *stop, ss_error *err) {
   if (!p || !b || !b->param)
     return ss_error_set(err, SS_EINVAL, "classifying needs a branch of cycles");
+  nsctx c = {p, NULL};
+  return classify_all(&c, b, rel_width, stop, err);
+}
+
+int ss_sys_cycle_branch_classify(const ss_drive *d, const ss_params *p, ss_cycle_branch *b,
+                                 double rel_width, const volatile sig_atomic_t *stop,
+                                 ss_error *err) {
+  if (!d || !p || !b || !b->pname[0])
+    return ss_error_set(err, SS_EINVAL, "classifying needs a drive and a branch of its cycles");
+  nsctx c = {p, d};
+  return classify_all(&c, b, rel_width, stop, err);
+}
+
+static int classify_all(const nsctx *p, ss_cycle_branch *b, double rel_width,
+                        const volatile sig_atomic_t *stop, ss_error *err) {
   if (!(rel_width >= 0 && rel_width < 1))
     return ss_error_set(err, SS_EINVAL, "bracket width %g: expected 0 (the default) .. 1",
                         rel_width);

@@ -162,6 +162,8 @@ static void print_branch(cmd_session *s, const ss_cycle_branch *b, const char *u
     char lab[16];
     ss_cycle_special_label(b, i, lab, sizeof lab);
     fprintf(s->out, "  %-5s %s\n", lab, b->special[i].what);
+    if (b->special[i].kind == SS_CP_EVENTS && b->special[i].nsb_what[0])
+      fprintf(s->out, "        %s\n", b->special[i].nsb_what);
   }
 }
 
@@ -282,6 +284,11 @@ int cmd_drive_branch_cycle(cmd_session *s, int argc, char **argv) {
   cmd_progress_start(&pc, s, what, "", 0);
   if (cmd_progress_on(s)) bo.progress = cmd_progress_show, bo.user = &pc;
   int r = ss_sys_cycle_continue(d, P, &s->p, to, orb, &oo, &bo, s->stop, &b, &e);
+  if (r == SS_OK) { /* the changes of the event sequence named, as on the paper's drive */
+    ss_error e2;
+    if (ss_sys_cycle_branch_classify(d, &s->p, &b, 0, s->stop, &e2) == SS_EINTR)
+      r = SS_EINTR, e = e2;
+  }
   cmd_progress_end(&pc);
   double wall = cmd_now_s() - t0;
   if (r && r != SS_EINTR) {

@@ -217,6 +217,20 @@ def ref_at(c):
     return a[1] + (c - a[0]) * (b[1] - a[1]) / (b[0] - a[0])
 check(st == 0 and len(ref) == 3 and all(abs(m - ref_at(c)) < 0.01 for c, m, _ in crv[1:4]),
       f"the built-in drive's PD curve in (M0, c1): {ref} vs the description's {crv}:\n{err}")
+# the changes of the event sequence named on the description's branch as on the built-in
+# drive's: GS1 (stable on both sides) and GS2 (unstable) grazing-sliding, each from cycles shot
+# on both sides; GS2 where the built-in drive's branch (15560 .. 15600) brackets it
+gs = {m.group(1): (float(m.group(2)), float(m.group(3)), m.group(4)) for m in re.finditer(
+    r"^  (GS\d)\s+the event sequence changes near M0 = \S+: .*\n\s+grazing-sliding at M0 = "
+    r"(\S+) \.\. (\S+): wheel 2's slip touches zero inside the stick band: .*?, "
+    r"(stable|unstable) on both sides$", out, re.M)}
+check(set(gs) == {"GS1", "GS2"} and gs["GS1"][2] == "stable" and gs["GS2"][2] == "unstable" and
+      all(0 <= hi - lo < 1e-2 for lo, hi, _ in gs.values()) and 15480 < gs["GS1"][0] < 15495 and
+      15580 < gs["GS2"][0] < 15590, f"GS1 and GS2 named on the description:\n{out}")
+mref = re.search(r"^  GS1\s+.*\n\s+grazing-sliding at M0 = (\S+) \.\. (\S+): wheel 2's", out3, re.M)
+check(mref and "GS2" in gs and abs(float(mref.group(1)) - gs["GS2"][0]) < 0.05,
+      f"the built-in drive's grazing-sliding at {mref and mref.group(1)}, the description's at "
+      f"{gs.get('GS2')}:\n{out3}")
 # bad input on a description
 for cmd, want in [
         ("branch cycle k9 1", "k9 is not a parameter of drive paper-damped"),

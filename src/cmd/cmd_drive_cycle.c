@@ -195,6 +195,11 @@ int cmd_drive_branch_cycle(cmd_session *s, int argc, char **argv) {
     if (strcmp(argv[i], "as") == 0) {
       if (cmd_take_as(s, argc, argv, i, &kind_dbranch, &name) < 0) return CMD_ERR;
       i++;
+    } else if (strcmp(argv[i], "switch") == 0 || strcmp(argv[i], "names") == 0) {
+      return cmd_fail(s, i, "%s: on a description %s is the paper's drive's so far (drive load "
+                      "paper); a description's branch names its changes of the event sequence "
+                      "always; usage: %s", argv[i], strcmp(argv[i], "switch") == 0 ?
+                      "branch switching at PD or BP" : "names on|off", usage);
     } else if (strcmp(argv[i], "from") == 0) {
       if (i + 1 >= argc || strcmp(argv[i + 1], "hopf"))
         return cmd_fail(s, i, "from: on a description accepted from hopf (the start is else "
@@ -464,6 +469,11 @@ int cmd_drive_branch_onset(cmd_session *s, int argc, char **argv) {
       if (!(oo.margin > 0 && oo.margin <= 1))
         return cmd_fail(s, i + 1, "margin %g: expected 0 < F <= 1", oo.margin);
       i++;
+    } else if (strcmp(argv[i], "curves") == 0) {
+      return cmd_fail(s, i, "curves: on a description the onset table is the scan of branches (a "
+                      "branch per row) so far; the chart from the curves and the transients' "
+                      "probes are the paper's drive's (branch ns and branch lpc continue a "
+                      "description's curves one by one); usage: %s", usage);
     } else {
       return cmd_fail(s, i, "unexpected '%s': on a description accepted in FROM1 TO1, margin F; "
                       "usage: %s", argv[i], usage);

@@ -241,7 +241,12 @@ for cmd, want in [
         ("set M0 15300; branch cycle M0 15300", "expected a value other than the start's 15300"),
         ("set M0 14000; branch cycle M0 15000", "no start cycle on drive paper-damped at M0 = 14000"),
         ("branch onset M0 M0 0 1 2", "M0 twice: PARAM2 must differ from PARAM1"),
-        ("branch onset M0 axle.c 0 1 2 margin 3", "margin 3: expected 0 < F <= 1")]:
+        ("branch onset M0 axle.c 0 1 2 margin 3", "margin 3: expected 0 < F <= 1"),
+        ("branch onset M0 axle.c 0 1 2 curves", "curves: on a description the onset table is the scan"),
+        ("branch cycle M0 16000 switch PD1", "switch: on a description branch switching at PD or BP is the paper's drive's so far"),
+        ("branch ns M0 axle.c 0 900", "no branch of cycles: branch cycle M0 ... on drive paper-damped first"),
+        ("branch ns M0 M0 0 900", "M0 twice: PARAM2 must differ from PARAM1"),
+        ("branch pd M0 k9 0 900", "k9 is not a parameter of drive paper-damped")]:
     st, out, err = ev("drive load paper-damped; " + cmd)
     check(st != 0 and want in err, f"{cmd}: {err}")
 

@@ -111,28 +111,35 @@ typedef struct ss_attractor {
  * SS_EINVAL for bad options, SS_EINTR when stopped. */
 int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_attractor_opts *o,
                       const volatile sig_atomic_t *stop, ss_attractor *out, ss_error *err);
-/* The same on any system at constant speed (a description's: o->orbit.qty
- * its series; start NULL: the rolling state), p the solver's settings.  A
- * steady verdict is matched to the nearest of ss_system_steady_all's states
- * by contact 1's slip; a cycle of k returns is not reduced to a shorter one
- * it repeats; out->sys_end where the next point starts. */
-int ss_sys_attractor_track(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
-                           const ss_attractor_opts *o, const volatile sig_atomic_t *stop,
-                           ss_attractor *out, ss_error *err);
+/* What tells apart the two uses of a description's finder (a basin's and a
+ * following sweep's): which quantities stand for w1 and Mshaft, how a steady
+ * verdict finds its state, whether a cycle is reduced. */
+enum {
+  SS_ATT_MATCH_PARTS = 0, /* each part's nearest state in its contacts' slips
+                             (the largest difference): eq_set says which */
+  SS_ATT_MATCH_SLIP1 = 1  /* the one state nearest by contact 1's slip */
+};
+typedef struct ss_sys_attractor_way {
+  int q_w, q_m;              /* the quantities of o->orbit.qty whose ranges stand for
+                                w1 and Mshaft (names set; q_m < 0: none) */
+  int match;                 /* SS_ATT_MATCH_* */
+  const ss_sys_steadies *eq; /* the states matched (ss_system_steady_all of sys);
+                                NULL: computed when a steady verdict first needs them */
+  int reduce;                /* 1: a cycle of k returns that repeats a shorter one is
+                                given as that one (a basin's); 0: as shooting found it */
+} ss_sys_attractor_way;
 
 /* The same on a drive description's system (ss_system_build; constant
  * speed and no controller, else SS_EINVAL by name, ss_system_need_constant),
  * with p's solver settings: transients by ss_sys_simulate, the search by
- * ss_sys_orbit_find, a steady verdict matched to the nearest of eq's states
- * (ss_system_steady_all of sys; each part's nearest in its contacts' slips),
- * q[0] and q[1] the quantities whose ranges stand for w1 and Mshaft (their
- * names must be set; q[1].kind < 0: none).  end (may be NULL) receives where
- * a following point starts (t = 0), as ss_attractor.end on the paper's
- * drive.  start NULL: the system's rolling state. */
+ * ss_sys_orbit_find with o->orbit (its qty the series), a steady verdict
+ * matched to eq's states as way says, the quantities way names reported as
+ * w1 and Mshaft.  out->sys_end receives where a following point starts
+ * (t = 0), as ss_attractor.end on the paper's drive.  start NULL: the
+ * system's rolling state. */
 int ss_sys_attractor_find(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
-                          const ss_attractor_opts *o, const ss_quantity q[2],
-                          const ss_sys_steadies *eq, const volatile sig_atomic_t *stop,
-                          ss_attractor *out, ss_sys_state *end, ss_error *err);
+                          const ss_attractor_opts *o, const ss_sys_attractor_way *way,
+                          const volatile sig_atomic_t *stop, ss_attractor *out, ss_error *err);
 
 /* 1 when a and b are the same attractor within o's tolerances (o may be NULL). */
 int ss_attractor_same(const ss_attractor *a, const ss_attractor *b, const ss_attractor_opts *o);

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "ana_internal.h"
 #include "stickslip/attractor.h"
 
 void ss_attractor_opts_default(ss_attractor_opts *o) {
@@ -21,11 +22,92 @@ void ss_attractor_opts_default(ss_attractor_opts *o) {
   o->tol_s = 1e-5;
 }
 
-static void att_clear(ss_attractor *a) {
-  memset(a, 0, sizeof *a);
-  a->period = a->freq = a->mu_max = NAN;
-  a->w1_min = a->w1_max = a->Mshaft_min = a->Mshaft_max = NAN;
-  a->slip = a->lyapunov = a->unstable_period = a->unstable_mu = NAN;
+int ssi_att_begin(const ss_attractor_opts *opt, ss_attractor_opts *o, ss_attractor *out,
+                  ss_error *err) {
+  if (opt) *o = *opt;
+  else ss_attractor_opts_default(o);
+  memset(out, 0, sizeof *out);
+  out->period = out->freq = out->mu_max = NAN;
+  out->w1_min = out->w1_max = out->Mshaft_min = out->Mshaft_max = NAN;
+  out->slip = out->lyapunov = out->unstable_period = out->unstable_mu = NAN;
+  if (!(o->t_transient > 0) || o->retries < 0 || o->retries > 100 || !(o->tol_on > 0) ||
+      !(o->irregular_amp >= 0))
+    return ss_error_set(err, SS_EINVAL,
+                        "attractor: transient %g s (need > 0), retries %d (0 .. 100), tol_on %g "
+                        "rad/s (> 0), irregular_amp %g rad/s (>= 0)",
+                        o->t_transient, o->retries, o->tol_on, o->irregular_amp);
+  return SS_OK;
+}
+
+int ssi_att_stopped(ss_attractor *out, ss_error *err) {
+  out->status = SS_EINTR;
+  return ss_error_set(err, SS_EINTR, "attractor: stopped");
+}
+
+int ssi_att_transient_failed(int rc, ss_run *run, const ss_error *e, double t, ss_attractor *out,
+                             ss_error *err, int *ret) {
+  if (rc == SS_EINTR) {
+    ss_run_free(run);
+    *ret = ssi_att_stopped(out, err);
+    return 1;
+  }
+  if (rc != SS_OK || !run || run->n < 2) {
+    ss_run_free(run);
+    out->kind = SS_ATT_FAILED;
+    out->status = rc ? rc : SS_ESOLVER;
+    snprintf(out->msg, sizeof out->msg, "transient: %.148s", e->msg);
+    *ret = SS_OK;
+    return 1;
+  }
+  out->t_sim += t;
+  return 0;
+}
+
+int ssi_att_search_failed(int rc, ss_orbit *orb, const ss_error *e, ss_attractor *out,
+                          ss_error *err, int *nfail) {
+  if (rc == SS_EINTR) {
+    ss_orbit_free(orb);
+    ssi_att_stopped(out, err);
+    return 1;
+  }
+  if (rc != SS_OK) {
+    /* the search failed here (e.g. the variational equations at a grazing
+     * event): the transient goes on and the search is tried again */
+    ss_orbit_free(orb);
+    (*nfail)++;
+    out->status = rc;
+    snprintf(out->msg, sizeof out->msg, "orbit search: %.140s", e->msg);
+    return 1;
+  }
+  out->status = SS_OK;
+  out->msg[0] = 0;
+  return 0;
+}
+
+int ssi_att_judge_other(const ss_orbit *orb, const ss_attractor_opts *o, ss_attractor *out) {
+  if (orb->verdict == SS_ORBIT_IRREGULAR) {
+    out->lyapunov = orb->lyapunov;
+    if (orb->lyapunov > 0 && out->w1_max - out->w1_min >= o->irregular_amp) {
+      out->kind = SS_ATT_IRREGULAR;
+      return 1;
+    }
+    return 0;
+  }
+  /* an unstable (or non-hyperbolic) cycle: the motion was near it */
+  out->unstable_period = orb->period;
+  out->unstable_mu = orb->mu_max;
+  return 0;
+}
+
+int ssi_att_give_up(int nfail, const ss_attractor_opts *o, ss_attractor *out) {
+  if (nfail > o->retries) {
+    out->kind = SS_ATT_FAILED; /* every search failed: status and msg say why */
+    return SS_OK;
+  }
+  out->status = SS_OK;
+  out->msg[0] = 0;
+  out->kind = out->w1_max - out->w1_min >= o->irregular_amp ? SS_ATT_IRREGULAR : SS_ATT_UNSETTLED;
+  return SS_OK;
 }
 
 /* w1 and Mshaft over the second half of a run (its turning points on the
@@ -113,12 +195,6 @@ static int on_cycle(const ss_params *p, const ss_sim_state *s, const ss_orbit *o
   return rc == SS_EINTR ? SS_EINTR : SS_OK;
 }
 
-/* Marks out as stopped by the caller; the error to return. */
-static int att_stopped(ss_attractor *out, ss_error *err) {
-  out->status = SS_EINTR;
-  return ss_error_set(err, SS_EINTR, "attractor: stopped");
-}
-
 /* The answer from the stable cycle orb (w1 and Mshaft its series; ms may be
  * NULL) the motion is on, as the cycle it repeats when it is one. */
 static void take_cycle(const ss_params *p, const ss_orbit *orb, const ss_orbit_series *w1,
@@ -146,9 +222,6 @@ static int judge_orbit(const ss_params *p, const ss_sim_state *s, ss_orbit *orb,
                        const ss_attractor_opts *o, const volatile sig_atomic_t *stop,
                        ss_attractor *out, ss_error *e, ss_error *err, int *rc) {
   *rc = SS_OK;
-  out->status = SS_OK;
-  out->msg[0] = 0;
-  out->end = *s;
   if (orb->verdict == SS_ORBIT_STEADY) {
     ss_attractor keep = *out;
     ss_orbit_free(orb);
@@ -170,7 +243,7 @@ static int judge_orbit(const ss_params *p, const ss_sim_state *s, ss_orbit *orb,
       out->t_sim += fmax(3 * orb->period, 0.3);
       if (rs == SS_EINTR) {
         ss_orbit_free(orb);
-        *rc = att_stopped(out, err);
+        *rc = ssi_att_stopped(out, err);
         return 1;
       }
     }
@@ -180,17 +253,9 @@ static int judge_orbit(const ss_params *p, const ss_sim_state *s, ss_orbit *orb,
       return 1;
     }
     /* Newton landed on a stable cycle the motion is not on: go on */
-  } else if (orb->verdict == SS_ORBIT_IRREGULAR) {
-    out->lyapunov = orb->lyapunov;
-    if (orb->lyapunov > 0 && out->w1_max - out->w1_min >= o->irregular_amp) {
-      out->kind = SS_ATT_IRREGULAR;
-      ss_orbit_free(orb);
-      return 1;
-    }
-  } else {
-    /* an unstable (or non-hyperbolic) cycle: the motion was near it */
-    out->unstable_period = orb->period;
-    out->unstable_mu = orb->mu_max;
+  } else if (ssi_att_judge_other(orb, o, out)) {
+    ss_orbit_free(orb);
+    return 1;
   }
   ss_orbit_free(orb);
   return 0;
@@ -199,17 +264,8 @@ static int judge_orbit(const ss_params *p, const ss_sim_state *s, ss_orbit *orb,
 int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_attractor_opts *opt,
                       const volatile sig_atomic_t *stop, ss_attractor *out, ss_error *err) {
   ss_attractor_opts o;
-  if (opt) o = *opt;
-  else ss_attractor_opts_default(&o);
-  att_clear(out);
-  int rc0 = ss_params_need_plain(p, "attractors", err);
-  if (rc0) return rc0;
-  if (!(o.t_transient > 0) || o.retries < 0 || o.retries > 100 || !(o.tol_on > 0) ||
-      !(o.irregular_amp >= 0))
-    return ss_error_set(err, SS_EINVAL,
-                        "attractor: transient %g s (need > 0), retries %d (0 .. 100), tol_on %g "
-                        "rad/s (> 0), irregular_amp %g rad/s (>= 0)",
-                        o.t_transient, o.retries, o.tol_on, o.irregular_amp);
+  int rc = ssi_att_begin(opt, &o, out, err);
+  if (rc || (rc = ss_params_need_plain(p, "attractors", err))) return rc;
   ss_sim_state s;
   if (start) s = *start;
   else ss_sim_state_initial(p, &s);
@@ -218,231 +274,22 @@ int ss_attractor_find(const ss_params *p, const ss_sim_state *start, const ss_at
   int nfail = 0;
   for (int attempt = 0; attempt <= o.retries; attempt++) {
     ss_run *run = NULL;
-    int rc = ss_simulate_recorded(p, &s, o.t_transient, stop, NULL, NULL, &run, &e);
-    if (rc == SS_EINTR) {
-      ss_run_free(run);
-      return att_stopped(out, err);
-    }
-    if (rc != SS_OK || !run || run->n < 2) {
-      ss_run_free(run);
-      out->kind = SS_ATT_FAILED;
-      out->status = rc ? rc : SS_ESOLVER;
-      snprintf(out->msg, sizeof out->msg, "transient: %s", e.msg);
-      return SS_OK;
-    }
-    out->t_sim += o.t_transient;
+    rc = ss_simulate_recorded(p, &s, o.t_transient, stop, NULL, NULL, &run, &e);
+    if (ssi_att_transient_failed(rc, run, &e, o.t_transient, out, err, &rc)) return rc;
     run_range(run, out);
     s = run->end;
     s.t = 0;
     ss_run_free(run);
+    out->end = s;
     ss_orbit orb;
     rc = ss_orbit_find(p, &s, &o.orbit, stop, &orb, &e);
-    if (rc == SS_EINTR) {
-      ss_orbit_free(&orb);
-      return att_stopped(out, err);
-    }
-    if (rc != SS_OK) {
-      /* the search failed here (e.g. the variational equations at a grazing
-       * event): the transient goes on and the search is tried again */
-      ss_orbit_free(&orb);
-      nfail++;
-      out->status = rc;
-      snprintf(out->msg, sizeof out->msg, "orbit search: %.140s", e.msg);
-      out->end = s;
+    if (ssi_att_search_failed(rc, &orb, &e, out, err, &nfail)) {
+      if (rc == SS_EINTR) return SS_EINTR;
       continue;
     }
     if (judge_orbit(p, &s, &orb, &o, stop, out, &e, err, &rc)) return rc;
   }
-  if (nfail > o.retries) {
-    out->kind = SS_ATT_FAILED; /* every search failed: status and msg say why */
-    return SS_OK;
-  }
-  out->status = SS_OK;
-  out->msg[0] = 0;
-  out->kind = out->w1_max - out->w1_min >= o.irregular_amp ? SS_ATT_IRREGULAR : SS_ATT_UNSETTLED;
-  return SS_OK;
-}
-
-/* ---- the attractor of any system -------------------------------------------------- */
-
-/* The quantities of o that give a description's w1 and Mshaft columns. */
-static void sys_cols(const ss_system *sys, const ss_orbit_opts *o, int *qw, int *qm) {
-  *qw = *qm = -1;
-  for (int i = 0; i < o->nqty; i++) {
-    const ss_quantity *q = &o->qty[i];
-    if (*qw < 0 && q->kind == SS_QTY_RATE && q->idx == sys->contact[0].dof) *qw = i;
-    if (*qm < 0 && q->kind == SS_QTY_TORQUE) *qm = i;
-  }
-}
-
-/* The range of quantity q over the output points of r from t0 on. */
-static void sys_range(const ss_system *sys, const ss_run *r, const ss_quantity *q, double t0,
-                      double *lo, double *hi) {
-  *lo = INFINITY, *hi = -INFINITY;
-  size_t stride = ss_run_stride(r), nc = ss_run_contacts(r);
-  int mode[SS_SYS_NC_MAX] = {0};
-  for (size_t k = 0; k < r->n; k++) {
-    if (r->t[k] < t0) continue;
-    for (size_t c = 0; c < nc && c < SS_SYS_NC_MAX; c++) mode[c] = r->mode[k * nc + c];
-    double v = ss_quantity_value(sys, q, r->y + k * stride, mode);
-    *lo = fmin(*lo, v), *hi = fmax(*hi, v);
-  }
-  if (!(*lo <= *hi)) *lo = *hi = NAN;
-}
-
-int ss_sys_attractor_track(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
-                          const ss_attractor_opts *opt, const volatile sig_atomic_t *stop,
-                          ss_attractor *out, ss_error *err) {
-  ss_attractor_opts o;
-  if (opt) o = *opt;
-  else ss_attractor_opts_default(&o);
-  att_clear(out);
-  if (!(o.t_transient > 0) || o.retries < 0 || o.retries > 100 || !(o.tol_on > 0) ||
-      !(o.irregular_amp >= 0))
-    return ss_error_set(err, SS_EINVAL,
-                        "attractor: transient %g s (need > 0), retries %d (0 .. 100), tol_on %g "
-                        "rad/s (> 0), irregular_amp %g rad/s (>= 0)",
-                        o.t_transient, o.retries, o.tol_on, o.irregular_amp);
-  int rc0 = ss_system_need_constant(sys, "attractors", err);
-  if (rc0) return rc0;
-  int qw, qm;
-  sys_cols(sys, &o.orbit, &qw, &qm);
-  if (qw < 0)
-    return ss_error_set(err, SS_EINVAL, "attractor: the series have no rate of contact 1's "
-                        "inertia");
-  ss_sys_state s;
-  if (start) s = *start;
-  else ss_sys_initial_state(sys, &s);
-  s.t = 0;
-  ss_error e = {0, ""};
-  int nfail = 0;
-  ss_sys_steadies *E = NULL;
-  for (int attempt = 0; attempt <= o.retries; attempt++) {
-    ss_run *run = NULL;
-    int rc = ss_sys_simulate(sys, p, &s, o.t_transient, stop, NULL, NULL, &run, &e);
-    if (rc == SS_EINTR) {
-      ss_run_free(run);
-      free(E);
-      return att_stopped(out, err);
-    }
-    if (rc != SS_OK || !run || run->n < 2) {
-      ss_run_free(run);
-      free(E);
-      out->kind = SS_ATT_FAILED;
-      out->status = rc ? rc : SS_ESOLVER;
-      snprintf(out->msg, sizeof out->msg, "transient: %s", e.msg);
-      return SS_OK;
-    }
-    out->t_sim += o.t_transient;
-    double th = 0.5 * (run->t[0] + run->t[run->n - 1]);
-    sys_range(sys, run, &o.orbit.qty[qw], th, &out->w1_min, &out->w1_max);
-    if (qm >= 0) sys_range(sys, run, &o.orbit.qty[qm], th, &out->Mshaft_min, &out->Mshaft_max);
-    s = run->sys_end;
-    s.t = 0;
-    ss_run_free(run);
-    out->sys_end = s;
-    ss_orbit orb;
-    rc = ss_sys_orbit_find(sys, p, &s, &o.orbit, stop, &orb, &e);
-    if (rc == SS_EINTR) {
-      ss_orbit_free(&orb);
-      free(E);
-      return att_stopped(out, err);
-    }
-    if (rc != SS_OK) {
-      ss_orbit_free(&orb);
-      nfail++;
-      out->status = rc;
-      snprintf(out->msg, sizeof out->msg, "orbit search: %.140s", e.msg);
-      continue;
-    }
-    out->status = SS_OK;
-    out->msg[0] = 0;
-    if (orb.verdict == SS_ORBIT_STEADY) {
-      ss_orbit_free(&orb);
-      /* the nearest steady state by contact 1's slip; a stable one is the
-       * attractor, an unstable one is passed slowly (the transient goes on) */
-      double s_end = ss_system_slip(sys, 0, s.y);
-      if (!E && !(E = malloc(sizeof *E))) return ss_error_set(err, SS_ENOMEM, "out of memory");
-      int best = -1;
-      if (ss_system_steady_all(sys, E, &e) == SS_OK)
-        for (int i = 0; i < E->n; i++)
-          if (best < 0 || fabs(E->st[i].slip[0] - s_end) < fabs(E->st[best].slip[0] - s_end))
-            best = i;
-      out->slip = best >= 0 ? E->st[best].slip[0] : s_end;
-      out->eq_kind = best >= 0 ? (E->st[best].nstuck ? SS_EQ_STUCK : SS_EQ_FORWARD) : 0;
-      if (best < 0 || E->st[best].stable) {
-        out->kind = SS_ATT_STEADY;
-        if (best >= 0) {
-          int mode[SS_SYS_NC_MAX];
-          for (int c = 0; c < sys->nc; c++) mode[c] = E->st[best].mode[c];
-          out->w1_min = out->w1_max = ss_quantity_value(sys, &o.orbit.qty[qw], E->st[best].y, mode);
-          if (qm >= 0)
-            out->Mshaft_min = out->Mshaft_max =
-                ss_quantity_value(sys, &o.orbit.qty[qm], E->st[best].y, mode);
-        }
-        free(E);
-        return SS_OK;
-      }
-      continue;
-    }
-    if (orb.verdict == SS_ORBIT_CYCLE && orb.stability == SS_STAB_STABLE) {
-      /* the motion is on it when its w range over max(3 periods, 0.3 s) from
-       * the transient's end matches the cycle's */
-      const ss_orbit_series *w = &orb.series[qw];
-      ss_run *r2 = NULL;
-      int on = 0;
-      double span = fmax(3 * orb.period, 0.3);
-      int r = ss_sys_simulate(sys, p, &s, span, stop, NULL, NULL, &r2, &e);
-      out->t_sim += span;
-      if (r == SS_OK && r2 && r2->n > 1) {
-        double lo, hi;
-        sys_range(sys, r2, &o.orbit.qty[qw], r2->t[0], &lo, &hi);
-        on = fabs(hi - w->max) <= o.tol_on && fabs(lo - w->min) <= o.tol_on;
-      }
-      ss_run_free(r2);
-      if (r == SS_EINTR) {
-        ss_orbit_free(&orb);
-        free(E);
-        return att_stopped(out, err);
-      }
-      if (on) {
-        out->kind = SS_ATT_CYCLE;
-        out->unstable_period = out->unstable_mu = out->lyapunov = NAN;
-        out->period = orb.period, out->freq = orb.freq, out->k = orb.k;
-        out->mu_max = orb.mu_max;
-        out->nstick[0] = orb.nstick[0];
-        out->nstick[1] = sys->nc > 1 ? orb.nstick[1] : 0;
-        out->w1_min = w->min, out->w1_max = w->max;
-        if (qm >= 0) out->Mshaft_min = orb.series[qm].min, out->Mshaft_max = orb.series[qm].max;
-        out->sys_end = orb.sys_x0;
-        out->sys_end.t = 0;
-        ss_orbit_free(&orb);
-        free(E);
-        return SS_OK;
-      }
-    } else if (orb.verdict == SS_ORBIT_IRREGULAR) {
-      out->lyapunov = orb.lyapunov;
-      if (orb.lyapunov > 0 && out->w1_max - out->w1_min >= o.irregular_amp) {
-        out->kind = SS_ATT_IRREGULAR;
-        ss_orbit_free(&orb);
-        free(E);
-        return SS_OK;
-      }
-    } else {
-      out->unstable_period = orb.period;
-      out->unstable_mu = orb.mu_max;
-    }
-    ss_orbit_free(&orb);
-  }
-  free(E);
-  if (nfail > o.retries) {
-    out->kind = SS_ATT_FAILED;
-    return SS_OK;
-  }
-  out->status = SS_OK;
-  out->msg[0] = 0;
-  out->kind = out->w1_max - out->w1_min >= o.irregular_amp ? SS_ATT_IRREGULAR : SS_ATT_UNSETTLED;
-  return SS_OK;
+  return ssi_att_give_up(nfail, &o, out);
 }
 
 int ss_attractor_same(const ss_attractor *a, const ss_attractor *b, const ss_attractor_opts *opt) {
@@ -529,10 +376,20 @@ static void *run_lane(void *arg) {
       L->status = rc;
       break;
     }
-    if (sp->drive)
-      rc = ss_sys_attractor_track(sys, &p, have_prev ? &sprev : NULL, &sp->att, sp->stop, &q->a,
-                                 &L->err);
-    else
+    if (sp->drive) {
+      /* as the table shows them: contact 1's rate and the first torque;
+       * a cycle as shooting finds it; a steady state by contact 1's slip */
+      ss_sys_attractor_way way = {.q_w = -1, .q_m = -1, .match = SS_ATT_MATCH_SLIP1};
+      for (int i = 0; i < sp->att.orbit.nqty; i++) {
+        const ss_quantity *qq = &sp->att.orbit.qty[i];
+        if (way.q_w < 0 && qq->kind == SS_QTY_RATE && qq->idx == sys->contact[0].dof) way.q_w = i;
+        if (way.q_m < 0 && qq->kind == SS_QTY_TORQUE) way.q_m = i;
+      }
+      rc = way.q_w < 0 ? ss_error_set(&L->err, SS_EINVAL, "attractor: the series have no rate of "
+                                      "contact 1's inertia")
+                       : ss_sys_attractor_find(sys, &p, have_prev ? &sprev : NULL, &sp->att,
+                                               &way, sp->stop, &q->a, &L->err);
+    } else
       rc = ss_attractor_find(&p, have_prev ? &prev : NULL, &sp->att, sp->stop, &q->a, &L->err);
     if (rc == SS_EINTR) break;
     if (rc) {

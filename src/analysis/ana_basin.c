@@ -149,8 +149,13 @@ static int basin_task(void *ctx, size_t i) {
       snprintf(r->pt[i].msg, sizeof r->pt[i].msg, "%.150s", e.msg);
       return 1;
     }
-    ss_sys_attractor_find(sp->sys, &sp->base, &st, &sp->att, sp->qty, r->eq, sp->stop, &r->pt[i],
-                          NULL, &e);
+    /* the spec's two quantities; each part's steady state; a cycle reduced */
+    ss_attractor_opts o = sp->att;
+    o.orbit.qty = sp->qty;
+    o.orbit.nqty = sp->qty[1].kind >= 0 ? 2 : 1;
+    ss_sys_attractor_way way = {.q_w = 0, .q_m = o.orbit.nqty - 1 ? 1 : -1,
+                                .match = SS_ATT_MATCH_PARTS, .eq = r->eq, .reduce = 1};
+    ss_sys_attractor_find(sp->sys, &sp->base, &st, &o, &way, sp->stop, &r->pt[i], &e);
   } else {
     ss_sim_state st;
     ss_basin_start(sp, r->x0, i1, i2, &st);

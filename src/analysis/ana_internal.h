@@ -136,4 +136,33 @@ void ssi_fit_map_set(const ssi_fit_map *m, ss_params *p, const gsl_vector *u);
 void ssi_fit_map_values(const ssi_fit_map *m, const ss_params *p, double tol,
                         struct ss_fit_result *r);
 
+/* The parts of the attractor finders (ana_attractor.c for the paper's drive,
+ * ana_sysattractor.c for a description's) that do not depend on the drive. */
+struct ss_attractor;
+struct ss_attractor_opts;
+/* o: opt or the defaults; out cleared (NaN where nothing is known); SS_EINVAL
+ * naming the options out of range. */
+int ssi_att_begin(const struct ss_attractor_opts *opt, struct ss_attractor_opts *o,
+                  struct ss_attractor *out, ss_error *err);
+/* Marks out as stopped by the caller; the error to return (SS_EINTR). */
+int ssi_att_stopped(struct ss_attractor *out, ss_error *err);
+/* After a transient of t s (rc, run, e its result; run freed here when it
+ * failed): 1 when the finder returns *ret (stopped, or FAILED with the
+ * transient's message), else 0 with t counted in out->t_sim. */
+int ssi_att_transient_failed(int rc, ss_run *run, const ss_error *e, double t,
+                             struct ss_attractor *out, ss_error *err, int *ret);
+/* After an orbit search (rc, e): 1 when it failed (orb freed; SS_EINTR: out
+ * and err say stopped, else *nfail counted and out's status and msg say why,
+ * the transient goes on), else 0 with out's status cleared. */
+int ssi_att_search_failed(int rc, ss_orbit *orb, const ss_error *e, struct ss_attractor *out,
+                          ss_error *err, int *nfail);
+/* A verdict other than steady or a stable cycle: 1 when out is the answer (an
+ * irregular motion with a positive Lyapunov exponent), else 0 with what the
+ * motion was near noted. */
+int ssi_att_judge_other(const ss_orbit *orb, const struct ss_attractor_opts *o,
+                        struct ss_attractor *out);
+/* The verdict when the retries are used up (returns SS_OK): FAILED when
+ * every search failed, else IRREGULAR or UNSETTLED by w1's range. */
+int ssi_att_give_up(int nfail, const struct ss_attractor_opts *o, struct ss_attractor *out);
+
 #endif

@@ -8,16 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ana_internal.h"
 #include "stickslip/attractor.h"
-
-static void att_clear(ss_attractor *a) {
-  memset(a, 0, sizeof *a);
-  a->period = a->freq = a->mu_max = NAN;
-  a->w1_min = a->w1_max = a->Mshaft_min = a->Mshaft_max = NAN;
-  a->slip = a->lyapunov = a->unstable_period = a->unstable_mu = NAN;
-}
-
-static int has_q1(const ss_quantity q[2]) { return q[1].kind >= 0; }
 
 /* The range of q over the run's output points from time ta on. */
 static void grid_range(const ss_system *S, const ss_run *r, const ss_quantity *q, double ta,
@@ -27,7 +19,7 @@ static void grid_range(const ss_system *S, const ss_run *r, const ss_quantity *q
   int mode[SS_SYS_NC_MAX] = {0};
   for (size_t k = 0; k < r->n; k++) {
     if (r->t[k] < ta) continue;
-    for (size_t c = 0; c < nc; c++) mode[c] = r->mode[k * nc + c];
+    for (size_t c = 0; c < nc && c < SS_SYS_NC_MAX; c++) mode[c] = r->mode[k * nc + c];
     double v = ss_quantity_value(S, q, r->y + k * st, mode);
     if (v < *lo) *lo = v;
     if (v > *hi) *hi = v;
@@ -35,26 +27,30 @@ static void grid_range(const ss_system *S, const ss_run *r, const ss_quantity *q
   if (*lo > *hi) *lo = *hi = NAN;
 }
 
-/* q[0] and q[1] over the second half of a run. */
-static void run_range(const ss_system *S, const ss_run *r, const ss_quantity q[2],
-                      ss_attractor *a) {
-  double t_half = 0.5 * (r->t[0] + r->t[r->n - 1]);
-  grid_range(S, r, &q[0], t_half, &a->w1_min, &a->w1_max);
-  if (has_q1(q)) grid_range(S, r, &q[1], t_half, &a->Mshaft_min, &a->Mshaft_max);
+/* The quantities standing for w1 and Mshaft (qm NULL: none). */
+typedef struct att_q {
+  const ss_quantity *w, *m;
+} att_q;
+
+/* A steady state's kind and its values of the quantities (y, mode its
+ * state), from its slip a->slip. */
+static void take_steady(const ss_system *S, const ss_sys_steady *t, const double *y,
+                        const int *mode, att_q q, ss_attractor *a) {
+  a->eq_kind = t->nstuck ? SS_EQ_STUCK : a->slip < 0 ? SS_EQ_BACKWARD : SS_EQ_FORWARD;
+  a->w1_min = a->w1_max = ss_quantity_value(S, q.w, y, mode);
+  if (q.m) a->Mshaft_min = a->Mshaft_max = ss_quantity_value(S, q.m, y, mode);
 }
 
 /* The steady states nearest to where the motion settled: for each part of
  * the network not yet covered, the state of eq covering it whose contacts'
  * slips are nearest to end's (the largest difference).  Returns 0 when one
  * of them is unstable (the motion only passes slowly near it). */
-static int match_steady(const ss_system *S, const ss_sys_steadies *eq, const ss_sys_state *end,
-                        const ss_quantity q[2], ss_attractor *a) {
+static int match_parts(const ss_system *S, const ss_sys_steadies *eq, const ss_sys_state *end,
+                       att_q q, ss_attractor *a) {
   double s_end[SS_SYS_NC_MAX];
   for (int c = 0; c < S->nc; c++) s_end[c] = ss_system_slip(S, c, end->y);
   a->slip = S->nc ? s_end[0] : NAN;
-  a->eq_kind = 0;
-  a->eq_set = 0;
-  if (!eq || eq->n == 0) return 1;
+  if (eq->n == 0) return 1;
   int covered[SS_SYS_MAX] = {0}, stable = 1, first = -1;
   double y[SS_SYS_NY_MAX] = {0};
   int mode[SS_SYS_NC_MAX] = {0};
@@ -89,10 +85,26 @@ static int match_steady(const ss_system *S, const ss_sys_steadies *eq, const ss_
       a->slip = t0->slip[c];
       break;
     }
-  a->eq_kind = t0->nstuck ? SS_EQ_STUCK : a->slip < 0 ? SS_EQ_BACKWARD : SS_EQ_FORWARD;
-  a->w1_min = a->w1_max = ss_quantity_value(S, &q[0], y, mode);
-  if (has_q1(q)) a->Mshaft_min = a->Mshaft_max = ss_quantity_value(S, &q[1], y, mode);
+  take_steady(S, t0, y, mode, q, a);
   return stable;
+}
+
+/* The steady state of eq nearest to where the motion settled by contact 1's
+ * slip; returns 0 when it is unstable. */
+static int match_slip1(const ss_system *S, const ss_sys_steadies *eq, const ss_sys_state *end,
+                       att_q q, ss_attractor *a) {
+  double s_end = ss_system_slip(S, 0, end->y);
+  int best = -1;
+  for (int i = 0; i < eq->n; i++)
+    if (best < 0 || fabs(eq->st[i].slip[0] - s_end) < fabs(eq->st[best].slip[0] - s_end))
+      best = i;
+  a->slip = best >= 0 ? eq->st[best].slip[0] : s_end;
+  if (best < 0) return 1;
+  const ss_sys_steady *t = &eq->st[best];
+  int mode[SS_SYS_NC_MAX];
+  for (int c = 0; c < S->nc; c++) mode[c] = t->mode[c];
+  take_steady(S, t, t->y, mode, q, a);
+  return t->stable;
 }
 
 /* The reduced coordinates of a state (every link's twist, every rate). */
@@ -109,14 +121,14 @@ static int reduced(const ss_system *S, const double *y, double *r) {
 /* How many times the cycle orb of k returns repeats a shorter one (as
  * ana_attractor.c's repeats: the largest n dividing k whose k/n returns come
  * back to the section state, every reduced coordinate within 1e-4 of its
- * scale: a twist's the largest twist, a rate's q[0]'s range). */
+ * scale: a twist's the largest twist, a rate's the range of w, orb's
+ * series). */
 static int repeats(const ss_system *S, const ss_params *p, const ss_orbit *orb,
-                   const volatile sig_atomic_t *stop) {
+                   const ss_orbit_series *w, const volatile sig_atomic_t *stop) {
   double r0[SS_DRIVE_LINKS_MAX + SS_SYS_MAX], r1[SS_DRIVE_LINKS_MAX + SS_SYS_MAX];
   int m = reduced(S, orb->sys_x0.y, r0);
-  double emax = 1e-6, zrange = 1e-4;
+  double emax = 1e-6, zrange = fmax(1e-4, w->max - w->min);
   for (int l = 0; l < S->nl; l++) emax = fmax(emax, fabs(r0[l]));
-  if (orb->nseries > 0) zrange = fmax(zrange, orb->series[0].max - orb->series[0].min);
   for (int n = orb->k; n > 1; n--) {
     if (orb->k % n) continue;
     int mm = orb->k / n;
@@ -138,10 +150,10 @@ static int repeats(const ss_system *S, const ss_params *p, const ss_orbit *orb,
   return 1;
 }
 
-/* Whether the motion from s stays on the cycle: q[0]'s extremes over
+/* Whether the motion from s stays on the cycle: q's extremes over
  * max(3 periods, 0.3 s) within tol of the cycle's (lo, hi). */
 static int on_cycle(const ss_system *S, const ss_params *p, const ss_sys_state *s,
-                    const ss_quantity q[2], double period, double lo, double hi, double tol,
+                    const ss_quantity *q, double period, double lo, double hi, double tol,
                     const volatile sig_atomic_t *stop, int *on) {
   *on = 0;
   ss_run *run = NULL;
@@ -149,106 +161,75 @@ static int on_cycle(const ss_system *S, const ss_params *p, const ss_sys_state *
   int rc = ss_sys_simulate(S, p, s, fmax(3 * period, 0.3), stop, NULL, NULL, &run, &e);
   if (rc == SS_OK && run && run->n > 1) {
     double a, b;
-    grid_range(S, run, &q[0], run->t[0], &a, &b);
+    grid_range(S, run, q, run->t[0], &a, &b);
     *on = fabs(b - hi) <= tol && fabs(a - lo) <= tol;
   }
   ss_run_free(run);
   return rc == SS_EINTR ? SS_EINTR : SS_OK;
 }
 
-static int att_stopped(ss_attractor *out, ss_error *err) {
-  out->status = SS_EINTR;
-  return ss_error_set(err, SS_EINTR, "attractor: stopped");
-}
-
+/* The answer from the stable cycle orb the motion is on (w, ms its series of
+ * the two quantities; ms may be NULL), reduced to the cycle it repeats when
+ * reduce is set. */
 static void take_cycle(const ss_system *S, const ss_params *p, const ss_orbit *orb,
-                       const ss_quantity q[2], const volatile sig_atomic_t *stop,
-                       ss_attractor *out) {
+                       const ss_orbit_series *w, const ss_orbit_series *ms, int reduce,
+                       const volatile sig_atomic_t *stop, ss_attractor *out) {
   out->kind = SS_ATT_CYCLE;
   out->unstable_period = out->unstable_mu = out->lyapunov = NAN;
-  int n = orb->k > 1 ? repeats(S, p, orb, stop) : 1;
+  int n = reduce && orb->k > 1 ? repeats(S, p, orb, w, stop) : 1;
   out->period = orb->period / n;
   out->freq = orb->freq * n;
   out->k = orb->k / n;
   out->mu_max = pow(orb->mu_max, 1.0 / n);
-  out->nc = S->nc;
   for (int c = 0; c < S->nc; c++) out->nstick_c[c] = orb->nstick[c] / n;
   out->nstick[0] = S->nc > 0 ? out->nstick_c[0] : 0;
   out->nstick[1] = S->nc > 1 ? out->nstick_c[1] : 0;
-  out->w1_min = orb->series[0].min, out->w1_max = orb->series[0].max;
-  if (has_q1(q) && orb->nseries > 1)
-    out->Mshaft_min = orb->series[1].min, out->Mshaft_max = orb->series[1].max;
+  out->w1_min = w->min, out->w1_max = w->max;
+  if (ms) out->Mshaft_min = ms->min, out->Mshaft_max = ms->max;
+  out->sys_end = orb->sys_x0;
+  out->sys_end.t = 0;
 }
 
-int ss_sys_attractor_find(const ss_system *S, const ss_params *p, const ss_sys_state *start,
-                          const ss_attractor_opts *opt, const ss_quantity q[2],
-                          const ss_sys_steadies *eq, const volatile sig_atomic_t *stop,
-                          ss_attractor *out, ss_sys_state *end, ss_error *err) {
-  ss_attractor_opts o;
-  if (opt) o = *opt;
-  else ss_attractor_opts_default(&o);
-  att_clear(out);
-  out->nc = S->nc;
-  int rc0 = ss_system_need_constant(S, "attractors (basins)", err);
-  if (rc0) return rc0;
-  if (!q || !q[0].name || (has_q1(q) && !q[1].name))
-    return ss_error_set(err, SS_EINVAL, "attractor: the quantities need names");
-  if (!(o.t_transient > 0) || o.retries < 0 || o.retries > 100 || !(o.tol_on > 0) ||
-      !(o.irregular_amp >= 0))
-    return ss_error_set(err, SS_EINVAL,
-                        "attractor: transient %g s (need > 0), retries %d (0 .. 100), tol_on %g "
-                        "rad/s (> 0), irregular_amp %g rad/s (>= 0)",
-                        o.t_transient, o.retries, o.tol_on, o.irregular_amp);
-  ss_sys_state s;
-  if (start) s = *start;
-  else ss_sys_initial_state(S, &s);
-  s.t = 0;
-  ss_orbit_opts oo = o.orbit;
-  oo.qty = q;
-  oo.nqty = has_q1(q) ? 2 : 1;
+/* The transients and searches from s (ss_sys_attractor_find's loop); *E
+ * receives the steady states computed when way gives none. */
+static int settle(const ss_system *S, const ss_params *p, ss_sys_state s,
+                  const ss_attractor_opts *o, const ss_sys_attractor_way *way, att_q q,
+                  ss_sys_steadies **E, const volatile sig_atomic_t *stop, ss_attractor *out,
+                  ss_error *err) {
+  ss_orbit_opts oo = o->orbit;
   oo.progress = NULL, oo.user = NULL, oo.on_pass = NULL;
   ss_error e = {0, ""};
   int nfail = 0;
-  if (end) *end = s;
-  for (int attempt = 0; attempt <= o.retries; attempt++) {
+  out->sys_end = s;
+  for (int attempt = 0; attempt <= o->retries; attempt++) {
     ss_run *run = NULL;
-    int rc = ss_sys_simulate(S, p, &s, o.t_transient, stop, NULL, NULL, &run, &e);
-    if (rc == SS_EINTR) {
-      ss_run_free(run);
-      return att_stopped(out, err);
-    }
-    if (rc != SS_OK || !run || run->n < 2) {
-      ss_run_free(run);
-      out->kind = SS_ATT_FAILED;
-      out->status = rc ? rc : SS_ESOLVER;
-      snprintf(out->msg, sizeof out->msg, "transient: %s", e.msg);
-      return SS_OK;
-    }
-    out->t_sim += o.t_transient;
-    run_range(S, run, q, out);
+    int rc = ss_sys_simulate(S, p, &s, o->t_transient, stop, NULL, NULL, &run, &e);
+    if (ssi_att_transient_failed(rc, run, &e, o->t_transient, out, err, &rc)) return rc;
+    double t_half = 0.5 * (run->t[0] + run->t[run->n - 1]);
+    grid_range(S, run, q.w, t_half, &out->w1_min, &out->w1_max);
+    if (q.m) grid_range(S, run, q.m, t_half, &out->Mshaft_min, &out->Mshaft_max);
     s = run->sys_end;
     s.t = 0;
     ss_run_free(run);
-    if (end) *end = s;
+    out->sys_end = s;
     ss_orbit orb;
     rc = ss_sys_orbit_find(S, p, &s, &oo, stop, &orb, &e);
-    if (rc == SS_EINTR) {
-      ss_orbit_free(&orb);
-      return att_stopped(out, err);
-    }
-    if (rc != SS_OK) {
-      ss_orbit_free(&orb);
-      nfail++;
-      out->status = rc;
-      snprintf(out->msg, sizeof out->msg, "orbit search: %.140s", e.msg);
+    if (ssi_att_search_failed(rc, &orb, &e, out, err, &nfail)) {
+      if (rc == SS_EINTR) return SS_EINTR;
       continue;
     }
-    out->status = SS_OK;
-    out->msg[0] = 0;
     if (orb.verdict == SS_ORBIT_STEADY) {
       ss_attractor keep = *out;
       ss_orbit_free(&orb);
-      if (match_steady(S, eq, &s, q, out)) {
+      const ss_sys_steadies *eq = way->eq ? way->eq : *E;
+      if (!eq) {
+        if (!(*E = malloc(sizeof **E))) return ss_error_set(err, SS_ENOMEM, "out of memory");
+        if (ss_system_steady_all(S, *E, &e) != SS_OK) (*E)->n = 0;
+        eq = *E;
+      }
+      int stable = way->match == SS_ATT_MATCH_SLIP1 ? match_slip1(S, eq, &s, q, out)
+                                                    : match_parts(S, eq, &s, q, out);
+      if (stable) {
         out->kind = SS_ATT_STEADY;
         out->unstable_period = out->unstable_mu = out->lyapunov = NAN;
         return SS_OK;
@@ -256,42 +237,54 @@ int ss_sys_attractor_find(const ss_system *S, const ss_params *p, const ss_sys_s
       *out = keep; /* near an unstable steady state: it grows away slowly */
       continue;
     }
-    if (orb.verdict == SS_ORBIT_CYCLE && orb.stability == SS_STAB_STABLE && orb.nseries > 0) {
+    const ss_orbit_series *w = (size_t)way->q_w < orb.nseries ? &orb.series[way->q_w] : NULL;
+    if (orb.verdict == SS_ORBIT_CYCLE && orb.stability == SS_STAB_STABLE && w) {
       int on = 0;
-      int rs = on_cycle(S, p, &s, q, orb.period, orb.series[0].min, orb.series[0].max, o.tol_on,
-                        stop, &on);
+      int rs = on_cycle(S, p, &s, q.w, orb.period, w->min, w->max, o->tol_on, stop, &on);
       out->t_sim += fmax(3 * orb.period, 0.3);
       if (rs == SS_EINTR) {
         ss_orbit_free(&orb);
-        return att_stopped(out, err);
+        return ssi_att_stopped(out, err);
       }
       if (on) {
-        take_cycle(S, p, &orb, q, stop, out);
-        if (end) *end = orb.sys_x0, end->t = 0;
+        const ss_orbit_series *ms =
+            q.m && (size_t)way->q_m < orb.nseries ? &orb.series[way->q_m] : NULL;
+        take_cycle(S, p, &orb, w, ms, way->reduce, stop, out);
         ss_orbit_free(&orb);
         return SS_OK;
       }
-    } else if (orb.verdict == SS_ORBIT_IRREGULAR) {
-      out->lyapunov = orb.lyapunov;
-      if (orb.lyapunov > 0 && out->w1_max - out->w1_min >= o.irregular_amp) {
-        out->kind = SS_ATT_IRREGULAR;
-        ss_orbit_free(&orb);
-        return SS_OK;
-      }
-    } else if (orb.verdict == SS_ORBIT_CYCLE) {
-      out->unstable_period = orb.period;
-      out->unstable_mu = orb.mu_max;
+    } else if (ssi_att_judge_other(&orb, o, out)) {
+      ss_orbit_free(&orb);
+      return SS_OK;
     }
     ss_orbit_free(&orb);
   }
-  if (nfail > o.retries) {
-    out->kind = SS_ATT_FAILED;
-    return SS_OK;
-  }
-  out->status = SS_OK;
-  out->msg[0] = 0;
-  out->kind = out->w1_max - out->w1_min >= o.irregular_amp ? SS_ATT_IRREGULAR : SS_ATT_UNSETTLED;
-  return SS_OK;
+  return ssi_att_give_up(nfail, o, out);
+}
+
+int ss_sys_attractor_find(const ss_system *S, const ss_params *p, const ss_sys_state *start,
+                          const ss_attractor_opts *opt, const ss_sys_attractor_way *way,
+                          const volatile sig_atomic_t *stop, ss_attractor *out, ss_error *err) {
+  ss_attractor_opts o;
+  int rc = ssi_att_begin(opt, &o, out, err);
+  if (rc) return rc;
+  out->nc = S->nc;
+  if ((rc = ss_system_need_constant(S, "attractors", err))) return rc;
+  const ss_quantity *qty = o.orbit.qty;
+  if (way->q_w < 0 || way->q_w >= o.orbit.nqty || way->q_m >= o.orbit.nqty)
+    return ss_error_set(err, SS_EINVAL, "attractor: quantities %d and %d of %d", way->q_w,
+                        way->q_m, o.orbit.nqty);
+  att_q q = {&qty[way->q_w], way->q_m >= 0 ? &qty[way->q_m] : NULL};
+  if (!q.w->name || (q.m && !q.m->name))
+    return ss_error_set(err, SS_EINVAL, "attractor: the quantities need names");
+  ss_sys_state s;
+  if (start) s = *start;
+  else ss_sys_initial_state(S, &s);
+  s.t = 0;
+  ss_sys_steadies *E = NULL;
+  rc = settle(S, p, s, &o, way, q, &E, stop, out, err);
+  free(E);
+  return rc;
 }
 
 /* ---- a description's start states ------------------------------------------------ */

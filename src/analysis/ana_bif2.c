@@ -293,37 +293,6 @@ static void add_stats(ss_stats *a, const ss_stats *b) {
   a->restarts += b->restarts;
 }
 
-/* Dense solve (n <= NM + 1) by LU with partial pivoting; 0 on success. */
-static int solve(double *A, double *b, int n, double *x) {
-  for (int c = 0; c < n; c++) {
-    int pv = c;
-    for (int i = c + 1; i < n; i++)
-      if (fabs(A[i * n + c]) > fabs(A[pv * n + c])) pv = i;
-    if (!(fabs(A[pv * n + c]) > 0)) return -1;
-    if (pv != c) {
-      for (int j = 0; j < n; j++) {
-        double t = A[c * n + j];
-        A[c * n + j] = A[pv * n + j], A[pv * n + j] = t;
-      }
-      double t = b[c];
-      b[c] = b[pv], b[pv] = t;
-    }
-    for (int i = c + 1; i < n; i++) {
-      double f = A[i * n + c] / A[c * n + c];
-      for (int j = c; j < n; j++) A[i * n + j] -= f * A[c * n + j];
-      b[i] -= f * b[c];
-    }
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    double a = b[i];
-    for (int j = i + 1; j < n; j++) a -= A[i * n + j] * x[j];
-    x[i] = a / A[i * n + i];
-  }
-  for (int i = 0; i < n; i++)
-    if (!isfinite(x[i])) return -1;
-  return 0;
-}
-
 /* The free block of a reduced map derivative. */
 static void free_block(const c2c *c, const double *D, double *A) {
   for (int a = 0; a < c->n; a++)
@@ -345,7 +314,7 @@ static double bordered(const c2c *c, const double *A, double *v, double *w) {
     }
     M[n * m + n] = 0;
     r[n] = 1;
-    if (solve(M, r, m, z)) return NAN;
+    if (ssi_solve(M, r, m, 0, z)) return NAN;
     if (!tr) g = z[n];
     double *out = tr ? w : v;
     if (out) memcpy(out, z, sizeof(double) * n);
@@ -552,7 +521,7 @@ static int correct(c2c *c, const double *vp, const double *t, int fix, double *v
     if (fix < 0)
       for (int j = 0; j < m; j++) arc += t[j] * (v[j] - vp[j]);
     r[n + 1] = -arc;
-    if (solve(M, r, m, d)) return ss_error_set(err, SS_ENOTFOUND, "singular corrector matrix");
+    if (ssi_solve(M, r, m, 0, d)) return ss_error_set(err, SS_ENOTFOUND, "singular corrector matrix");
     double big = 0;
     for (int j = 0; j < m; j++) v[j] += d[j], big = fmax(big, fabs(d[j]));
     if (!(big < 1)) return ss_error_set(err, SS_ENOTFOUND, "the corrector diverges");
@@ -568,7 +537,7 @@ static int tangent(const c2c *c, const double *J, const double *prev, double *t)
   memcpy(M, J, sizeof(double) * (n + 1) * m);
   for (int j = 0; j < m; j++) M[(n + 1) * m + j] = prev ? prev[j] : (j == n + 1);
   r[n + 1] = 1;
-  if (solve(M, r, m, t)) return -1;
+  if (ssi_solve(M, r, m, 0, t)) return -1;
   double nn = 0, dot = 0;
   for (int j = 0; j < m; j++) nn += t[j] * t[j];
   nn = sqrt(nn);

@@ -25,6 +25,12 @@ int ssi_brent_root(ssi_fn f, void *ctx, double lo, double hi, double xtol, int m
 int ssi_brent_min(ssi_fn f, void *ctx, double lo, double guess, double hi, double xtol,
                   int max_iter, double *xmin, double *fmin);
 
+/* Solves A x = b (n x n, row-major; A and b overwritten, x may be b) by
+ * Gaussian elimination with partial pivoting.  Returns 0, or -1 when a pivot
+ * is not above rel times the largest entry of its row (rel 0: only an exact
+ * zero is singular) or the solution is not finite. */
+int ssi_solve(double *A, double *b, int n, double rel, double *x);
+
 /* The log grid of x = s - b: x[0] = 0, x[1..n-1] log-spaced from x_min to
  * s_max - b.  x must hold n entries (n >= 3). */
 void ssi_log_grid(const ss_params *p, const ss_analysis_opts *o, double *x, int n);

@@ -101,3 +101,35 @@ int ssi_opts(const ss_analysis_opts *opt, ss_analysis_opts *o, ss_error *err) {
   if (!(o->ftol >= 0)) return ss_error_set(err, SS_EINVAL, "ftol = %g: need >= 0", o->ftol);
   return SS_OK;
 }
+
+int ssi_solve(double *A, double *b, int n, double rel, double *x) {
+  for (int c = 0; c < n; c++) {
+    int pv = c;
+    for (int i = c + 1; i < n; i++)
+      if (fabs(A[i * n + c]) > fabs(A[pv * n + c])) pv = i;
+    double big = 0;
+    for (int j = 0; j < n && rel > 0; j++) big = fmax(big, fabs(A[c * n + j]));
+    if (!(fabs(A[pv * n + c]) > rel * fmax(big, 1e-300))) return -1;
+    if (pv != c) {
+      for (int j = 0; j < n; j++) {
+        double t = A[c * n + j];
+        A[c * n + j] = A[pv * n + j], A[pv * n + j] = t;
+      }
+      double t = b[c];
+      b[c] = b[pv], b[pv] = t;
+    }
+    for (int i = c + 1; i < n; i++) {
+      double f = A[i * n + c] / A[c * n + c];
+      for (int j = c; j < n; j++) A[i * n + j] -= f * A[c * n + j];
+      b[i] -= f * b[c];
+    }
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double a = b[i];
+    for (int j = i + 1; j < n; j++) a -= A[i * n + j] * x[j];
+    x[i] = a / A[i * n + i];
+  }
+  for (int i = 0; i < n; i++)
+    if (!isfinite(x[i])) return -1;
+  return 0;
+}

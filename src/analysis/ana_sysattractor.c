@@ -289,38 +289,6 @@ int ss_sys_attractor_find(const ss_system *S, const ss_params *p, const ss_sys_s
 
 /* ---- a description's start states ------------------------------------------------ */
 
-/* Solves A x = b (m x m, row-major, overwritten) by elimination with partial
- * pivoting; 0 when singular. */
-static int solve(double *A, double *b, int m) {
-  for (int k = 0; k < m; k++) {
-    int piv = k;
-    for (int i = k + 1; i < m; i++)
-      if (fabs(A[i * m + k]) > fabs(A[piv * m + k])) piv = i;
-    double big = 0;
-    for (int j = 0; j < m; j++) big = fmax(big, fabs(A[k * m + j]));
-    if (!(fabs(A[piv * m + k]) > 1e-12 * fmax(big, 1e-300))) return 0;
-    if (piv != k) {
-      for (int j = 0; j < m; j++) {
-        double t = A[k * m + j];
-        A[k * m + j] = A[piv * m + j], A[piv * m + j] = t;
-      }
-      double t = b[k];
-      b[k] = b[piv], b[piv] = t;
-    }
-    for (int i = k + 1; i < m; i++) {
-      double f = A[i * m + k] / A[k * m + k];
-      for (int j = k; j < m; j++) A[i * m + j] -= f * A[k * m + j];
-      b[i] -= f * b[k];
-    }
-  }
-  for (int k = m - 1; k >= 0; k--) {
-    double s = b[k];
-    for (int j = k + 1; j < m; j++) s -= A[k * m + j] * b[j];
-    b[k] = s / A[k * m + k];
-  }
-  return 1;
-}
-
 int ss_basin_start_sys(const ss_basin_spec *sp, const double *x0, int i1, int i2,
                        ss_sys_state *st, ss_error *err) {
   const ss_system *S = sp->sys;
@@ -359,7 +327,7 @@ int ss_basin_start_sys(const ss_basin_spec *sp, const double *x0, int i1, int i2
         A[a * nl + b] = s;
       }
     }
-    int ok = solve(A, rhs, nl);
+    int ok = ssi_solve(A, rhs, nl, 1e-12, rhs) == 0;
     free(A);
     if (!ok)
       return ss_error_set(err, SS_EINVAL, "basin: the twists of drive %s's links are not "

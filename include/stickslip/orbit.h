@@ -79,11 +79,12 @@ int ss_cycle_analyse(const ss_run *run, const ss_cycle_opts *opt, ss_cycle *out,
                      ss_error *err);
 void ss_cycle_free(ss_cycle *c);
 
-/* The stick phases of wheel w (0 or 1) of a run inside [t0, t1], in time
- * order, from the wheel's mode at the start and the event log (exact times):
- * calls fn(a, b, ctx) for each phase [a, b] clipped to the window and of
- * positive length (a phase still open at the end ends where the run does).
- * Returns how many; 0 for a friction law without a stuck mode. */
+/* The stick phases of wheel w (0 or 1; a description's run: contact w) of a
+ * run inside [t0, t1], in time order, from the wheel's mode at the start and
+ * the event log (exact times): calls fn(a, b, ctx) for each phase [a, b]
+ * clipped to the window and of positive length (a phase still open at the
+ * end ends where the run does).  Returns how many; 0 for a friction law
+ * without a stuck mode (the run's drive's: the contact's, else the table's). */
 typedef void (*ss_span_fn)(double a, double b, void *ctx);
 size_t ss_run_stick_spans(const ss_run *run, int w, double t0, double t1, ss_span_fn fn,
                           void *ctx);

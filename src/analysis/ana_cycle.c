@@ -32,7 +32,10 @@ void ss_cycle_free(ss_cycle *c) {
 
 size_t ss_run_stick_spans(const ss_run *run, int w, double t0, double t1, ss_span_fn fn,
                           void *ctx) {
-  if (!ss_friction_modes(&run->p) || run->n == 0) return 0;
+  /* the law of the run's own drive: a description's contact, else the table's */
+  int modes = run->sys ? w < run->sys->nc && run->sys->contact[w].modes
+                       : ss_friction_modes(&run->p);
+  if (!modes || run->n == 0) return 0;
   size_t n = 0;
   double start = run->mode[w] == SS_STUCK ? run->t[0] : NAN;
   double t_end = fmax(run->t_reached, run->t[run->n - 1]);

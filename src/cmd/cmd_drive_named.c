@@ -29,30 +29,8 @@ static size_t run_mem(const ss_run *u) {
          u->nev * sizeof(ss_event);
 }
 
-/* The stick phases of contact c within [t0, t1]: their total time and count. */
-static void stick_spans(const ss_run *r, int c, double t0, double t1, double *time, int *count) {
-  double start = r->n && r->mode[c] == SS_STUCK ? r->t[0] : NAN;
-  double t_end = fmax(r->t_reached, r->t[r->n - 1]);
-  *time = 0, *count = 0;
-  for (size_t i = 0; i <= r->nev; i++) {
-    double end = t_end;
-    if (i < r->nev) {
-      const ss_event *ev = &r->ev[i];
-      if (ev->wheel != c || ev->from == ev->to) continue;
-      if (ev->to == SS_STUCK) {
-        if (isnan(start)) start = ev->t;
-        continue;
-      }
-      if (ev->from != SS_STUCK) continue;
-      end = ev->t;
-    }
-    if (!isnan(start)) {
-      double a = fmax(start, t0), b = fmin(end, t1);
-      if (b > a) *time += b - a, ++*count;
-    }
-    start = NAN;
-  }
-}
+/* Adds a stick phase [a, b] to the total time *ctx. */
+static void add_span(double a, double b, void *ctx) { *(double *)ctx += b - a; }
 
 /* The series compare shows of a description: each inertia's rate, each
  * elastic link's twist and torque, each motor's torque. */
@@ -124,9 +102,8 @@ static void drun_headline(const void *v, cmd_headline *h) {
   }
   free(buf);
   for (int c = 0; c < d->n_contacts; c++) {
-    double time;
-    int count;
-    stick_spans(r, c, t0, t1, &time, &count);
+    double time = 0;
+    size_t count = ss_run_stick_spans(r, c, t0, t1, add_span, &time);
     char nm[48];
     snprintf(nm, sizeof nm, "stick fraction %s", d->contact[c].name);
     cmd_headline_add(h, nm, "", t1 > t0 ? time / (t1 - t0) : NAN);

@@ -253,16 +253,12 @@ int ss_integrator_new(const ss_params *p, const ss_sim_state *start, int variati
 /* The integrator a transient (ss_simulate_from) runs on: the method of
  * p->method, under the transients' policy (for step profiles).  A wheel given
  * stuck whose needed torque is not strictly inside its static bound starts
- * sliding in that torque's direction, not armed. */
-int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
+ * sliding in that torque's direction, not armed.  variational 1: with the
+ * variational equations (the fundamental matrix, and the parameter
+ * sensitivities once set): the sensitivities of exactly the run a transient
+ * computes, step for step (a fit's residuals and Jacobian of one run). */
+int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start, int variational,
                                 ss_integrator **out, ss_error *err);
-/* A transient's integrator (as ss_integrator_new_transient: the method of
- * p->method, Radau by default, the transients' policy) with the variational
- * equations (the fundamental matrix, and the parameter sensitivities once
- * set): the sensitivities of exactly the run a transient computes, step for
- * step (a fit's residuals and Jacobian of one run). */
-int ss_integrator_new_transient_var(const ss_params *p, const ss_sim_state *start,
-                                    ss_integrator **out, ss_error *err);
 /* The same on any system (copied): sections and modes by contact index. */
 int ss_sys_integrator_new(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
                           int variational, ss_integrator **out, ss_error *err);

@@ -166,7 +166,7 @@ static int simulate(const ss_params *p, const ss_fit_start *start, const ss_fit_
   eval_row(&r, i0, st.t, st.y);
   if (i1 - i0 < 2) return SS_OK;
   ss_integrator *it = NULL;
-  if ((rc = ss_integrator_new_transient(p, &st, &it, err))) return rc;
+  if ((rc = ss_integrator_new_transient(p, &st, 0, &it, err))) return rc;
   r.mode[0] = (signed char)ss_integrator_state(it)->mode[0];
   r.mode[1] = (signed char)ss_integrator_state(it)->mode[1];
   ss_integrator_set_observer(it, on_step, on_event, &r);
@@ -393,8 +393,7 @@ int ss_fit_sens_var(const ss_params *p, const ss_fit_start *start, const ss_fit_
   memcpy(S0, v->dy0, sizeof S0);
   /* the transients' integrator: the run ss_fit_sens_fd (and a record made
    * by the program) computes, step for step */
-  if (!rc) rc = v->np ? ss_integrator_new_transient_var(p, &st, &it, err)
-                      : ss_integrator_new_transient(p, &st, &it, err);
+  if (!rc) rc = ss_integrator_new_transient(p, &st, v->np != 0, &it, err);
   if (!rc && v->np) rc = ss_integrator_set_param_sens(it, v->np, sp, S0, err);
   eval_row(&v->r, i0, st.t, st.y);
   if (!rc && v->np) var_row(v, i0, st.t, st.y, S0);

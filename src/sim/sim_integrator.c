@@ -1036,7 +1036,7 @@ static int transient_new(const ss_params *p, ss_system *sys, const ss_sys_state 
   return integrator_new(p, sys, start, variational, radau, 1, &pol, out, err);
 }
 
-int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
+int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start, int variational,
                                 ss_integrator **out, ss_error *err) {
   ss_system *sys;
   ss_sys_state g;
@@ -1044,18 +1044,7 @@ int ss_integrator_new_transient(const ss_params *p, const ss_sim_state *start,
   int rc = paper_system(p, &sys, err);
   if (rc) return rc;
   from_paper_state(start, &g);
-  return transient_new(p, sys, &g, 0, out, err);
-}
-
-int ss_integrator_new_transient_var(const ss_params *p, const ss_sim_state *start,
-                                    ss_integrator **out, ss_error *err) {
-  ss_system *sys;
-  ss_sys_state g;
-  *out = NULL;
-  int rc = paper_system(p, &sys, err);
-  if (rc) return rc;
-  from_paper_state(start, &g);
-  return transient_new(p, sys, &g, 1, out, err);
+  return transient_new(p, sys, &g, variational, out, err);
 }
 
 int ss_sys_integrator_new_transient(const ss_system *sys, const ss_params *p,

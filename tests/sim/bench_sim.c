@@ -331,7 +331,7 @@ static int run_profile(double M0, double rtol) {
   ss_sim_state_initial(&p, &s0);
   ss_integrator *it;
   ss_error e;
-  int why, rc = ss_integrator_new_transient(&p, &s0, &it, &e);
+  int why, rc = ss_integrator_new_transient(&p, &s0, 0, &it, &e);
   if (rc) {
     fprintf(stderr, "%s\n", e.msg);
     return 1;

@@ -60,7 +60,7 @@ static int on_step(void *ud, const ss_integrator *it, double t0, double t1) {
 
 /* 1: the paper's drive on the transients' integrator (Radau IIA by
  * default), its variational equations on the Radau method's dense output
- * (ss_integrator_new_transient_var); 0: ss_sys_integrator_new's BDF. */
+ * (ss_integrator_new_transient, variational); 0: ss_sys_integrator_new's BDF. */
 static int transient;
 
 /* A run of sys from start to T, the mechanical state at the output times
@@ -77,8 +77,7 @@ static int run(const ss_system *sys, const ss_params *p, const ss_sys_state *sta
     ss_sim_state st = {start->t, {0}, {start->mode[0], start->mode[1]},
                        {start->armed[0], start->armed[1]}};
     memcpy(st.y, start->y, sizeof st.y);
-    rc = np ? ss_integrator_new_transient_var(p, &st, &it, &e)
-            : ss_integrator_new_transient(p, &st, &it, &e);
+    rc = ss_integrator_new_transient(p, &st, np != 0, &it, &e);
   } else {
     rc = ss_sys_integrator_new(sys, p, start, np > 0, &it, &e);
   }

@@ -143,7 +143,7 @@ static int run_watched(const ss_params *p0, int m, watch *w, long *stuck_out) {
   ss_sim_state_initial(&p, &s);
   ss_integrator *it = NULL;
   ss_error e;
-  int rc = ss_integrator_new_transient(&p, &s, &it, &e);
+  int rc = ss_integrator_new_transient(&p, &s, 0, &it, &e);
   if (rc) {
     fprintf(stderr, "  integrator: %s\n", e.msg);
     return rc;

@@ -153,6 +153,11 @@ int ss_sweep_shard_point(const ss_sweep_shard *sh, const ss_sweep_spec *sp, cons
                          size_t gi, ss_sweep_point *pt, ss_error *err);
 /* 1 when the shard was interrupted (partial, or fewer points done than it has). */
 int ss_sweep_shard_incomplete(const ss_sweep_shard *sh);
+/* Every parameter of sh's "params" set into p (the others left as they
+ * are); SS_EINVAL naming the file and an unknown parameter (note follows
+ * its name) or a value out of range. */
+int ss_sweep_shard_params(const ss_sweep_shard *sh, ss_params *p, const char *note,
+                          ss_error *err);
 /* A parameter's value in a shard's "params" (a number, or an enum's choice
  * name); NaN when it is neither. */
 double ss_sweep_param_value(const ss_param_info *pi, const ss_json *v);

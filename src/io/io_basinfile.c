@@ -141,28 +141,14 @@ static int basin_same(const ss_sweep_shard *a, const ss_sweep_shard *b, ss_error
   return SS_OK;
 }
 
-/* Every parameter of "params" into p. */
-static int params_of(const ss_sweep_shard *sh, ss_params *p, ss_error *err) {
-  const ss_json *params = ss_json_get(&sh->doc, "params");
-  ss_params_default(p);
-  for (size_t i = 0; params->t == SS_JSON_OBJ && i < params->n; i++) {
-    const ss_param_info *pi = ss_param_find(params->keys[i]);
-    if (!pi)
-      return ss_error_set(err, SS_EINVAL, "%s: unknown parameter '%s'", sh->path, params->keys[i]);
-    double x = ss_sweep_param_value(pi, &params->items[i]);
-    ss_error e;
-    if (ss_param_set(p, pi, x, &e)) return ss_error_set(err, SS_EINVAL, "%s: %s", sh->path, e.msg);
-  }
-  return SS_OK;
-}
-
 /* The whole grid's spec and result from the first shard. */
 static int grid_from_first(ss_basin_merge *m, ss_error *err) {
   const ss_sweep_shard *s0 = &m->sh[0];
   const ss_json *d = &s0->doc;
   ss_basin_spec *sp = &m->sp;
   ss_basin_spec_default(sp);
-  int rc = params_of(s0, &sp->base, err);
+  ss_params_default(&sp->base);
+  int rc = ss_sweep_shard_params(s0, &sp->base, "", err);
   if (rc) return rc;
   const ss_json *c = ss_json_get(d, "coordinates");
   sp->c1 = c && c->t == SS_JSON_ARR && c->n == 2 && c->items[0].t == SS_JSON_STR

@@ -152,18 +152,17 @@ int ss_sweep_shard_same(const ss_sweep_shard *a, const ss_sweep_shard *b, ss_err
   return SS_OK;
 }
 
-/* Every parameter of "params" into the base. */
-static int spec_params(const ss_sweep_shard *sh, ss_sweep_spec *sp, ss_error *err) {
+int ss_sweep_shard_params(const ss_sweep_shard *sh, ss_params *p, const char *note,
+                          ss_error *err) {
   const ss_json *params = ss_json_get(&sh->doc, "params");
   for (size_t i = 0; params->t == SS_JSON_OBJ && i < params->n; i++) {
     const ss_param_info *pi = ss_param_find(params->keys[i]);
     if (!pi)
-      return ss_error_set(err, SS_EINVAL, "%s: unknown parameter '%s' (a shard of another version)",
-                          sh->path, params->keys[i]);
+      return ss_error_set(err, SS_EINVAL, "%s: unknown parameter '%s'%s", sh->path,
+                          params->keys[i], note);
     double x = ss_sweep_param_value(pi, &params->items[i]);
     ss_error e;
-    if (ss_param_set(&sp->base, pi, x, &e))
-      return ss_error_set(err, SS_EINVAL, "%s: %s", sh->path, e.msg);
+    if (ss_param_set(p, pi, x, &e)) return ss_error_set(err, SS_EINVAL, "%s: %s", sh->path, e.msg);
   }
   return SS_OK;
 }
@@ -233,8 +232,8 @@ int ss_sweep_shard_spec(const ss_sweep_shard *sh, ss_sweep_spec *sp, ss_error *e
     snprintf(sp->drive_name, sizeof sp->drive_name, "%s", nm->str);
   }
   int rc;
-  if ((rc = spec_params(sh, sp, err)) || (rc = spec_grid(sh, sp, err)) ||
-      (rc = spec_track(sh, sp, err)))
+  if ((rc = ss_sweep_shard_params(sh, &sp->base, " (a shard of another version)", err)) ||
+      (rc = spec_grid(sh, sp, err)) || (rc = spec_track(sh, sp, err)))
     return rc;
   if ((size_t)sp->n1 * (size_t)(sp->p2 ? sp->n2 : 1) != sh->total)
     return ss_error_set(err, SS_EINVAL, "%s: %zu points, but the grid has %d x %d", sh->path,

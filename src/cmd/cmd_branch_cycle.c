@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cmd_args.h"
+#include "cmd_attcells.h"
 #include "cmd.h"
 #include "cmd_journal.h"
 #include "cmd_results.h"
@@ -122,6 +123,16 @@ static int parse_cycle(cmd_session *s, int argc, char **argv, int first, const s
   return CMD_OK;
 }
 
+void cmd_cycle_cells(const ss_cycle_point *q, const char *lambda_fmt, char v[7][48]) {
+  snprintf(v[0], 48, lambda_fmt, q->lambda);
+  snprintf(v[1], 48, "%.6f", q->period);
+  snprintf(v[2], 48, "%.4f..%.4f", q->w1_min, q->w1_max);
+  snprintf(v[3], 48, "%.0f", q->Mshaft_max - q->Mshaft_min);
+  snprintf(v[4], 48, "%.4f", q->mu_max);
+  snprintf(v[5], 48, "%s", ss_fmt_stab_name(q->stability));
+  snprintf(v[6], 48, "%d/%d", q->nstick[0], q->nstick[1]);
+}
+
 /* The branch's points, notes and special points. */
 static void print_cycle_branch(cmd_session *s, const ss_cycle_branch *b) {
   const ss_param_info *pi = b->param;
@@ -131,14 +142,8 @@ static void print_cycle_branch(cmd_session *s, const ss_cycle_branch *b) {
   cmd_table_init(&t, 7, head, unit, "rrrrrll");
   for (size_t i = 0; i < b->n; i++) {
     const ss_cycle_point *q = &b->pt[i];
-    char v[8][40];
-    snprintf(v[0], 40, "%.2f", q->lambda);
-    snprintf(v[1], 40, "%.6f", q->period);
-    snprintf(v[2], 40, "%.4f..%.4f", q->w1_min, q->w1_max);
-    snprintf(v[3], 40, "%.0f", q->Mshaft_max - q->Mshaft_min);
-    snprintf(v[4], 40, "%.4f", q->mu_max);
-    snprintf(v[5], 40, "%s", ss_fmt_stab_name(q->stability));
-    snprintf(v[6], 40, "%d/%d", q->nstick[0], q->nstick[1]);
+    char v[7][48];
+    cmd_cycle_cells(q, "%.2f", v);
     const char *row[] = {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
     cmd_table_row(&t, row);
   }

@@ -92,13 +92,7 @@ static void print_branch(cmd_session *s, const ss_cycle_branch *b, const char *u
   for (size_t i = 0; i < b->n; i++) {
     const ss_cycle_point *q = &b->pt[i];
     char v[7][48];
-    snprintf(v[0], 48, "%.6g", q->lambda);
-    snprintf(v[1], 48, "%.6f", q->period);
-    snprintf(v[2], 48, "%.4f..%.4f", q->w1_min, q->w1_max);
-    snprintf(v[3], 48, "%.0f", q->Mshaft_max - q->Mshaft_min);
-    snprintf(v[4], 48, "%.4f", q->mu_max);
-    snprintf(v[5], 48, "%s", ss_fmt_stab_name(q->stability));
-    snprintf(v[6], 48, "%d/%d", q->nstick[0], q->nstick[1]);
+    cmd_cycle_cells(q, "%.6g", v);
     const char *row[] = {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
     cmd_table_row(&t, row);
   }
@@ -466,33 +460,7 @@ int cmd_drive_sweep_follow(cmd_session *s, int argc, char **argv) {
           sp.att.t_transient);
   char hm[80];
   snprintf(hm, sizeof hm, "d%s", cm);
-  const char *head[] = {"dir", P, "attractor", "period", cw, hm, "|mu|", "note"};
-  const char *unit[] = {"", u, "", "s", "rad/s", "Nm", "", ""};
-  cmd_table t;
-  cmd_table_init(&t, 8, head, unit, "lrlrrrrl");
-  for (size_t k = 0; k < r.n; k++) {
-    const ss_follow_point *p = &r.pt[k];
-    if (!p->done) continue;
-    char v[6][64], x[40];
-    cmd_att_cells(&p->a, v);
-    snprintf(x, sizeof x, "%.6g", p->x);
-    const char *row[] = {ss_fmt_follow_dir_name(p->dir), x, v[0], v[1], v[2], v[3], v[4], v[5]};
-    cmd_table_row(&t, row);
-  }
-  cmd_table_show(s, &t, 2);
-  cmd_table_free(&t);
-  for (size_t k = 1; k < r.n; k++) {
-    const ss_follow_point *p0 = &r.pt[k - 1], *p1 = &r.pt[k];
-    if (p0->dir != p1->dir || !p0->done || !p1->done || !ss_follow_jump(&p0->a, &p1->a)) continue;
-    char c0[6][64], c1[6][64];
-    cmd_att_cells(&p0->a, c0);
-    cmd_att_cells(&p1->a, c1);
-    fprintf(s->out, "  %s: %s%s%s at %s = %.6g, %s%s%s at %.6g %s\n",
-            ss_fmt_follow_dir_name(p1->dir), c0[0], p0->a.kind == SS_ATT_CYCLE ? " " : "",
-            p0->a.kind == SS_ATT_CYCLE ? c0[1] : "", P, p0->x, c1[0],
-            p1->a.kind == SS_ATT_CYCLE ? " " : "", p1->a.kind == SS_ATT_CYCLE ? c1[1] : "",
-            p1->x, u);
-  }
+  cmd_follow_rows(s, &r, P, u, cw, hm);
   cmd_say(s, 2, "(period of a stable cycle found by shooting from the transient's end; %s: its "
           "range; %s: that torque's range; |mu|: the largest free Floquet multiplier)", cw, hm);
   if (!s->quiet) fprintf(s->out, "(%.2f s)\n", cmd_now_s() - t0);

@@ -87,17 +87,10 @@ static int parse_follow(cmd_session *s, int argc, char **argv, ss_follow_spec *s
   return CMD_OK;
 }
 
-/* The table of the points done and where each direction leaves its attractor. */
-static void print_follow(cmd_session *s, const ss_follow_spec *sp, const ss_follow_result *r) {
-  const ss_param_info *pi = sp->param;
-  char a[40], b[40];
-  cmd_say(s, 0, "Sweep of %s from %s to %s %s following the attractor (%s; each point starts "
-                "where the previous one's attractor is; a %g s transient, then shooting)",
-          pi->name, cmd_fmt(sp->from, a, sizeof a), cmd_fmt(sp->to, b, sizeof b), pi->unit,
-          sp->dirs == SS_FOLLOW_BOTH ? "up, then down" : sp->dirs == SS_FOLLOW_UP ? "up" : "down",
-          sp->att.t_transient);
-  const char *head[] = {"dir", pi->name, "attractor", "period", "w1", "dMshaft", "|mu|", "note"};
-  const char *unit[] = {"", pi->unit, "", "s", "rad/s", "Nm", "", ""};
+void cmd_follow_rows(cmd_session *s, const ss_follow_result *r, const char *pname,
+                     const char *punit, const char *hw, const char *hm) {
+  const char *head[] = {"dir", pname, "attractor", "period", hw, hm, "|mu|", "note"};
+  const char *unit[] = {"", punit, "", "s", "rad/s", "Nm", "", ""};
   cmd_table t;
   cmd_table_init(&t, 8, head, unit, "lrlrrrrl");
   for (size_t k = 0; k < r->n; k++) {
@@ -118,11 +111,24 @@ static void print_follow(cmd_session *s, const ss_follow_spec *sp, const ss_foll
     char c0[6][64], c1[6][64];
     cmd_att_cells(&p0->a, c0);
     cmd_att_cells(&p1->a, c1);
-    fprintf(s->out, "  %s: %s%s%s at %s = %.6g, %s%s%s at %.6g %s\n", ss_fmt_follow_dir_name(p1->dir), c0[0],
-            p0->a.kind == SS_ATT_CYCLE ? " " : "", p0->a.kind == SS_ATT_CYCLE ? c0[1] : "",
-            pi->name, p0->x, c1[0], p1->a.kind == SS_ATT_CYCLE ? " " : "",
-            p1->a.kind == SS_ATT_CYCLE ? c1[1] : "", p1->x, pi->unit);
+    fprintf(s->out, "  %s: %s%s%s at %s = %.6g, %s%s%s at %.6g %s\n",
+            ss_fmt_follow_dir_name(p1->dir), c0[0], p0->a.kind == SS_ATT_CYCLE ? " " : "",
+            p0->a.kind == SS_ATT_CYCLE ? c0[1] : "", pname, p0->x, c1[0],
+            p1->a.kind == SS_ATT_CYCLE ? " " : "", p1->a.kind == SS_ATT_CYCLE ? c1[1] : "",
+            p1->x, punit);
   }
+}
+
+/* The table of the points done and where each direction leaves its attractor. */
+static void print_follow(cmd_session *s, const ss_follow_spec *sp, const ss_follow_result *r) {
+  const ss_param_info *pi = sp->param;
+  char a[40], b[40];
+  cmd_say(s, 0, "Sweep of %s from %s to %s %s following the attractor (%s; each point starts "
+                "where the previous one's attractor is; a %g s transient, then shooting)",
+          pi->name, cmd_fmt(sp->from, a, sizeof a), cmd_fmt(sp->to, b, sizeof b), pi->unit,
+          sp->dirs == SS_FOLLOW_BOTH ? "up, then down" : sp->dirs == SS_FOLLOW_UP ? "up" : "down",
+          sp->att.t_transient);
+  cmd_follow_rows(s, r, pi->name, pi->unit, "w1", "dMshaft");
   cmd_say(s, 2, "(period of a stable cycle found by shooting from the transient's end; w1: "
                 "its range; dMshaft: the axle torque's range; |mu|: the largest free Floquet "
                 "multiplier)");

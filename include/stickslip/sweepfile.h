@@ -125,6 +125,12 @@ typedef struct ss_sweep_shard {
   size_t total, first, count;
 } ss_sweep_shard;
 
+/* Reads the JSON of a shard (sh cleared, sh->path = path, sh->doc parsed;
+ * nothing else filled in): SS_EINVAL for a CSV file (csv_note follows the
+ * advice) or text that is not JSON (expected the JSON of a `what`), the
+ * read's error for a file that cannot be read. */
+int ss_sweep_shard_read(const char *path, const char *what, const char *csv_note,
+                        ss_sweep_shard *sh, ss_error *err);
 /* Reads path as the JSON of a sweep (sweep ... to FILE.json) and checks that
  * its shard K/N fits its grid.  SS_OK; SS_EIO when it cannot be read;
  * SS_EINVAL for a CSV file, a file that is no JSON, or not a sweep's, or of

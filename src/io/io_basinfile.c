@@ -59,22 +59,8 @@ static const char *str_of(const ss_json *d, const char *key) {
 
 /* The shard's metadata: SS_OK, or SS_EINVAL naming what is missing. */
 static int basin_load(const char *path, ss_sweep_shard *sh, int *partial, ss_error *err) {
-  memset(sh, 0, sizeof *sh);
-  sh->path = path;
-  const char *dot = strrchr(path, '.');
-  if (dot && strcasecmp(dot, ".csv") == 0)
-    return ss_error_set(err, SS_EINVAL, "%s: a CSV shard does not carry the command, the "
-                        "parameters and the build that merge checks; write the shards with "
-                        "to FILE.json", path);
-  size_t len;
-  ss_error e;
-  char *text = ss_read_file(path, &len, &e);
-  if (!text) return ss_error_set(err, e.code, "cannot read '%s': %s", path, e.msg);
-  int rc = ss_json_parse(text, len, &sh->doc, &e);
-  free(text);
-  if (rc)
-    return ss_error_set(err, SS_EINVAL, "%s is not valid JSON (%s): expected the JSON of a basin "
-                        "... to FILE.json", path, e.msg);
+  int rc = ss_sweep_shard_read(path, "basin", "", sh, err);
+  if (rc) return rc;
   const ss_json *d = &sh->doc;
   const char *kind = d->t == SS_JSON_OBJ ? str_of(d, "kind") : NULL;
   if (!kind || strcmp(kind, "basin") != 0) {

@@ -54,15 +54,16 @@ static int shard_members(ss_sweep_shard *sh, ss_error *err) {
   return SS_OK;
 }
 
-int ss_sweep_shard_load(const char *path, ss_sweep_shard *sh, ss_error *err) {
+int ss_sweep_shard_read(const char *path, const char *what, const char *csv_note,
+                        ss_sweep_shard *sh, ss_error *err) {
   memset(sh, 0, sizeof *sh);
   sh->path = path;
   const char *dot = strrchr(path, '.');
   if (dot && strcasecmp(dot, ".csv") == 0)
     return ss_error_set(err, SS_EINVAL, "%s: a CSV shard does not carry the command, the "
                                         "parameters and the build that merge checks; write the "
-                                        "shards with to FILE.json (their CSV parts join with cat)",
-                        path);
+                                        "shards with to FILE.json%s",
+                        path, csv_note);
   size_t len;
   ss_error e;
   char *text = ss_read_file(path, &len, &e);
@@ -70,9 +71,15 @@ int ss_sweep_shard_load(const char *path, ss_sweep_shard *sh, ss_error *err) {
   int rc = ss_json_parse(text, len, &sh->doc, &e);
   free(text);
   if (rc)
-    return ss_error_set(err, SS_EINVAL, "%s is not valid JSON (%s): expected the JSON of a sweep "
+    return ss_error_set(err, SS_EINVAL, "%s is not valid JSON (%s): expected the JSON of a %s "
                                         "... to FILE.json",
-                        path, e.msg);
+                        path, e.msg, what);
+  return SS_OK;
+}
+
+int ss_sweep_shard_load(const char *path, ss_sweep_shard *sh, ss_error *err) {
+  int rc = ss_sweep_shard_read(path, "sweep", " (their CSV parts join with cat)", sh, err);
+  if (rc) return rc;
   if ((rc = shard_members(sh, err))) return rc;
   size_t first = 0, count = 0;
   if (sh->n >= 1 && sh->k >= 1 && sh->k <= sh->n)

@@ -24,4 +24,8 @@ struct cmd_session;
 void cmd_follow_rows(struct cmd_session *s, const ss_follow_result *r, const char *pname,
                      const char *punit, const char *hw, const char *hm);
 
+/* A following sweep's FROM TO N (argv[2..4]; N 2 .. 10000, FROM < TO), or
+ * CMD_ERR with the message. */
+int cmd_follow_range(struct cmd_session *s, char **argv, double *from, double *to, long *n);
+
 #endif

@@ -392,12 +392,7 @@ int cmd_drive_sweep_follow(cmd_session *s, int argc, char **argv) {
   sp.base = s->p;
   double from, to;
   long n = 0, threads = 0;
-  if (cmd_arg_double(s, argv, 2, "FROM", &from) || cmd_arg_double(s, argv, 3, "TO", &to) ||
-      cmd_arg_whole(s, argv, 4, "N (points)", 2, 10000, &n))
-    return CMD_ERR;
-  if (!(from < to))
-    return cmd_fail(s, 3, "FROM = %s, TO = %s: a following sweep needs FROM < TO (follow up, "
-                    "down or both says where it starts)", argv[2], argv[3]);
+  if (cmd_follow_range(s, argv, &from, &to, &n)) return CMD_ERR;
   if (value_ok(s, d, argv[1], from, 2) || value_ok(s, d, argv[1], to, 3)) return CMD_ERR;
   if (d->vehicle.moving)
     return cmd_fail(s, -1, "drive %s: the vehicle moves: attractors need a constant speed (set "

@@ -36,6 +36,16 @@ static int opt_first(cmd_session *s, int argc, char **argv, int i, ss_follow_spe
   return CMD_OK;
 }
 
+int cmd_follow_range(cmd_session *s, char **argv, double *from, double *to, long *n) {
+  if (cmd_arg_double(s, argv, 2, "FROM", from) || cmd_arg_double(s, argv, 3, "TO", to) ||
+      cmd_arg_whole(s, argv, 4, "N (points)", 2, 10000, n))
+    return CMD_ERR;
+  if (!(*from < *to))
+    return cmd_fail(s, 3, "FROM = %s, TO = %s: a following sweep needs FROM < TO (follow up, "
+                          "down or both says where it starts)", argv[2], argv[3]);
+  return CMD_OK;
+}
+
 /* PARAM FROM TO N follow [up|down|both] [transient T] [threads K] [first K] [to FILE]. */
 static int parse_follow(cmd_session *s, int argc, char **argv, ss_follow_spec *sp, out_file *of) {
   const ss_param_info *pi;
@@ -44,12 +54,7 @@ static int parse_follow(cmd_session *s, int argc, char **argv, ss_follow_spec *s
     return cmd_fail(s, 1, "%s is not a real-valued parameter: it cannot be followed", pi->name);
   double from, to;
   long n = 0, threads = 0;
-  if (cmd_arg_double(s, argv, 2, "FROM", &from) || cmd_arg_double(s, argv, 3, "TO", &to) ||
-      cmd_arg_whole(s, argv, 4, "N (points)", 2, 10000, &n))
-    return CMD_ERR;
-  if (!(from < to))
-    return cmd_fail(s, 3, "FROM = %s, TO = %s: a following sweep needs FROM < TO (follow up, "
-                          "down or both says where it starts)", argv[2], argv[3]);
+  if (cmd_follow_range(s, argv, &from, &to, &n)) return CMD_ERR;
   ss_error e = {0, ""};
   ss_params q = s->p;
   if (ss_param_set(&q, pi, from, &e)) return cmd_fail(s, 2, "%s", e.msg);

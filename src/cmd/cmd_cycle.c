@@ -405,21 +405,10 @@ static void cycle_headline(const void *value, cmd_headline *h) {
   static const char *const names[] = {"w1", "w2", "twist", "Mshaft"};
   for (size_t j = 0; j < sizeof names / sizeof names[0]; j++)
     for (size_t i = 0; i < o->nseries; i++)
-      if (strcmp(o->series[i].si->name, names[j]) == 0) {
-        char nm[48];
-        snprintf(nm, sizeof nm, "%s max", names[j]);
-        cmd_headline_add(h, nm, o->series[i].si->unit, o->series[i].max);
-        snprintf(nm, sizeof nm, "%s min", names[j]);
-        cmd_headline_add(h, nm, o->series[i].si->unit, o->series[i].min);
-      }
-  cmd_headline_add(h, "largest free |multiplier|", "", o->mu_max);
-  int k = 0;
-  for (int i = 0; i < o->nmult && k < 4; i++)
-    if (o->mult_kind[i] != SS_MULT_LOCKED && o->mult_kind[i] != SS_MULT_FLOW) {
-      char nm[48];
-      snprintf(nm, sizeof nm, "|multiplier %d|", ++k);
-      cmd_headline_add(h, nm, "", o->mult_abs[i]);
-    }
+      if (strcmp(o->series[i].si->name, names[j]) == 0)
+        cmd_headline_range(h, names[j], o->series[i].si->unit, o->series[i].min,
+                           o->series[i].max);
+  cmd_headline_multipliers(h, o);
   for (int w = 0; w < 2; w++) {
     char nm[48];
     snprintf(nm, sizeof nm, "stick fraction wheel %d", w + 1);

@@ -94,11 +94,7 @@ static void drun_headline(const void *v, cmd_headline *h) {
       if (buf[k] < lo) lo = buf[k];
       if (buf[k] > hi) hi = buf[k];
     }
-    char nm[48];
-    snprintf(nm, sizeof nm, "%s max", ds.name);
-    cmd_headline_add(h, nm, ds.unit, hi);
-    snprintf(nm, sizeof nm, "%s min", ds.name);
-    cmd_headline_add(h, nm, ds.unit, lo);
+    cmd_headline_range(h, ds.name, ds.unit, lo, hi);
   }
   free(buf);
   for (int c = 0; c < d->n_contacts; c++) {
@@ -173,20 +169,9 @@ static void dcycle_headline(const void *v, cmd_headline *h) {
   for (size_t i = 0; i < o->nseries; i++) {
     cmd_dser ds;
     if (!cmd_dv_dser_find(c->drv, o->series[i].si->name, &ds) || !headline_series(&ds)) continue;
-    char nm[48];
-    snprintf(nm, sizeof nm, "%s max", ds.name);
-    cmd_headline_add(h, nm, ds.unit, o->series[i].max);
-    snprintf(nm, sizeof nm, "%s min", ds.name);
-    cmd_headline_add(h, nm, ds.unit, o->series[i].min);
+    cmd_headline_range(h, ds.name, ds.unit, o->series[i].min, o->series[i].max);
   }
-  cmd_headline_add(h, "largest free |multiplier|", "", o->mu_max);
-  int k = 0;
-  for (int i = 0; i < o->nmult && k < 4; i++)
-    if (o->mult_kind[i] != SS_MULT_LOCKED && o->mult_kind[i] != SS_MULT_FLOW) {
-      char nm[48];
-      snprintf(nm, sizeof nm, "|multiplier %d|", ++k);
-      cmd_headline_add(h, nm, "", o->mult_abs[i]);
-    }
+  cmd_headline_multipliers(h, o);
   for (int ci = 0; ci < d->n_contacts && ci < SS_SYS_NC_MAX; ci++) {
     char nm[48];
     snprintf(nm, sizeof nm, "stick fraction %s", d->contact[ci].name);

@@ -77,11 +77,7 @@ static void run_headline(const void *v, cmd_headline *h) {
       if (x < lo) lo = x;
       if (x > hi) hi = x;
     }
-    char nm[48];
-    snprintf(nm, sizeof nm, "%s max", names[j]);
-    cmd_headline_add(h, nm, si->unit, hi);
-    snprintf(nm, sizeof nm, "%s min", names[j]);
-    cmd_headline_add(h, nm, si->unit, lo);
+    cmd_headline_range(h, names[j], si->unit, lo, hi);
   }
   for (int w = 0; w < 2; w++) {
     double acc[2] = {0, 0};

@@ -105,6 +105,26 @@ void cmd_headline_add(cmd_headline *h, const char *name, const char *unit, doubl
   h->n++;
 }
 
+void cmd_headline_range(cmd_headline *h, const char *name, const char *unit, double lo,
+                        double hi) {
+  char nm[48];
+  snprintf(nm, sizeof nm, "%s max", name);
+  cmd_headline_add(h, nm, unit, hi);
+  snprintf(nm, sizeof nm, "%s min", name);
+  cmd_headline_add(h, nm, unit, lo);
+}
+
+void cmd_headline_multipliers(cmd_headline *h, const ss_orbit *o) {
+  cmd_headline_add(h, "largest free |multiplier|", "", o->mu_max);
+  int k = 0;
+  for (int i = 0; i < o->nmult && k < 4; i++)
+    if (o->mult_kind[i] != SS_MULT_LOCKED && o->mult_kind[i] != SS_MULT_FLOW) {
+      char nm[48];
+      snprintf(nm, sizeof nm, "|multiplier %d|", ++k);
+      cmd_headline_add(h, nm, "", o->mult_abs[i]);
+    }
+}
+
 const cmd_result *cmd_result_next(const cmd_session *s, const cmd_result_kind *k,
                                   const cmd_result *prev) {
   const cmd_results *res = s->res;

@@ -58,6 +58,12 @@ typedef struct cmd_headline {
 } cmd_headline;
 /* Appends a row (nothing beyond CMD_HEADLINE_MAX). */
 void cmd_headline_add(cmd_headline *h, const char *name, const char *unit, double v);
+/* Appends "NAME max" (hi) and "NAME min" (lo). */
+void cmd_headline_range(cmd_headline *h, const char *name, const char *unit, double lo,
+                        double hi);
+/* Appends a cycle's largest free multiplier's modulus and those of its first
+ * four free multipliers (neither locked nor the flow's). */
+void cmd_headline_multipliers(cmd_headline *h, const ss_orbit *o);
 
 /* One kind of result: everything the session does with a value of it.  A
  * NULL entry means the kind does not do that (no figure, no report part...). */

@@ -125,6 +125,12 @@ typedef struct ss_sweep_shard {
   size_t total, first, count;
 } ss_sweep_shard;
 
+/* Reads the JSON of a shard (sh cleared, sh->path = path, sh->doc parsed;
+ * nothing else filled in): SS_EINVAL for a CSV file (csv_note follows the
+ * advice) or text that is not JSON (expected the JSON of a `what`), the
+ * read's error for a file that cannot be read. */
+int ss_sweep_shard_read(const char *path, const char *what, const char *csv_note,
+                        ss_sweep_shard *sh, ss_error *err);
 /* Reads path as the JSON of a sweep (sweep ... to FILE.json) and checks that
  * its shard K/N fits its grid.  SS_OK; SS_EIO when it cannot be read;
  * SS_EINVAL for a CSV file, a file that is no JSON, or not a sweep's, or of
@@ -153,6 +159,11 @@ int ss_sweep_shard_point(const ss_sweep_shard *sh, const ss_sweep_spec *sp, cons
                          size_t gi, ss_sweep_point *pt, ss_error *err);
 /* 1 when the shard was interrupted (partial, or fewer points done than it has). */
 int ss_sweep_shard_incomplete(const ss_sweep_shard *sh);
+/* Every parameter of sh's "params" set into p (the others left as they
+ * are); SS_EINVAL naming the file and an unknown parameter (note follows
+ * its name) or a value out of range. */
+int ss_sweep_shard_params(const ss_sweep_shard *sh, ss_params *p, const char *note,
+                          ss_error *err);
 /* A parameter's value in a shard's "params" (a number, or an enum's choice
  * name); NaN when it is neither. */
 double ss_sweep_param_value(const ss_param_info *pi, const ss_json *v);

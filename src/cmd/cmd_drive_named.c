@@ -29,30 +29,8 @@ static size_t run_mem(const ss_run *u) {
          u->nev * sizeof(ss_event);
 }
 
-/* The stick phases of contact c within [t0, t1]: their total time and count. */
-static void stick_spans(const ss_run *r, int c, double t0, double t1, double *time, int *count) {
-  double start = r->n && r->mode[c] == SS_STUCK ? r->t[0] : NAN;
-  double t_end = fmax(r->t_reached, r->t[r->n - 1]);
-  *time = 0, *count = 0;
-  for (size_t i = 0; i <= r->nev; i++) {
-    double end = t_end;
-    if (i < r->nev) {
-      const ss_event *ev = &r->ev[i];
-      if (ev->wheel != c || ev->from == ev->to) continue;
-      if (ev->to == SS_STUCK) {
-        if (isnan(start)) start = ev->t;
-        continue;
-      }
-      if (ev->from != SS_STUCK) continue;
-      end = ev->t;
-    }
-    if (!isnan(start)) {
-      double a = fmax(start, t0), b = fmin(end, t1);
-      if (b > a) *time += b - a, ++*count;
-    }
-    start = NAN;
-  }
-}
+/* Adds a stick phase [a, b] to the total time *ctx. */
+static void add_span(double a, double b, void *ctx) { *(double *)ctx += b - a; }
 
 /* The series compare shows of a description: each inertia's rate, each
  * elastic link's twist and torque, each motor's torque. */
@@ -116,17 +94,12 @@ static void drun_headline(const void *v, cmd_headline *h) {
       if (buf[k] < lo) lo = buf[k];
       if (buf[k] > hi) hi = buf[k];
     }
-    char nm[48];
-    snprintf(nm, sizeof nm, "%s max", ds.name);
-    cmd_headline_add(h, nm, ds.unit, hi);
-    snprintf(nm, sizeof nm, "%s min", ds.name);
-    cmd_headline_add(h, nm, ds.unit, lo);
+    cmd_headline_range(h, ds.name, ds.unit, lo, hi);
   }
   free(buf);
   for (int c = 0; c < d->n_contacts; c++) {
-    double time;
-    int count;
-    stick_spans(r, c, t0, t1, &time, &count);
+    double time = 0;
+    size_t count = ss_run_stick_spans(r, c, t0, t1, add_span, &time);
     char nm[48];
     snprintf(nm, sizeof nm, "stick fraction %s", d->contact[c].name);
     cmd_headline_add(h, nm, "", t1 > t0 ? time / (t1 - t0) : NAN);
@@ -196,20 +169,9 @@ static void dcycle_headline(const void *v, cmd_headline *h) {
   for (size_t i = 0; i < o->nseries; i++) {
     cmd_dser ds;
     if (!cmd_dv_dser_find(c->drv, o->series[i].si->name, &ds) || !headline_series(&ds)) continue;
-    char nm[48];
-    snprintf(nm, sizeof nm, "%s max", ds.name);
-    cmd_headline_add(h, nm, ds.unit, o->series[i].max);
-    snprintf(nm, sizeof nm, "%s min", ds.name);
-    cmd_headline_add(h, nm, ds.unit, o->series[i].min);
+    cmd_headline_range(h, ds.name, ds.unit, o->series[i].min, o->series[i].max);
   }
-  cmd_headline_add(h, "largest free |multiplier|", "", o->mu_max);
-  int k = 0;
-  for (int i = 0; i < o->nmult && k < 4; i++)
-    if (o->mult_kind[i] != SS_MULT_LOCKED && o->mult_kind[i] != SS_MULT_FLOW) {
-      char nm[48];
-      snprintf(nm, sizeof nm, "|multiplier %d|", ++k);
-      cmd_headline_add(h, nm, "", o->mult_abs[i]);
-    }
+  cmd_headline_multipliers(h, o);
   for (int ci = 0; ci < d->n_contacts && ci < SS_SYS_NC_MAX; ci++) {
     char nm[48];
     snprintf(nm, sizeof nm, "stick fraction %s", d->contact[ci].name);

@@ -59,22 +59,8 @@ static const char *str_of(const ss_json *d, const char *key) {
 
 /* The shard's metadata: SS_OK, or SS_EINVAL naming what is missing. */
 static int basin_load(const char *path, ss_sweep_shard *sh, int *partial, ss_error *err) {
-  memset(sh, 0, sizeof *sh);
-  sh->path = path;
-  const char *dot = strrchr(path, '.');
-  if (dot && strcasecmp(dot, ".csv") == 0)
-    return ss_error_set(err, SS_EINVAL, "%s: a CSV shard does not carry the command, the "
-                        "parameters and the build that merge checks; write the shards with "
-                        "to FILE.json", path);
-  size_t len;
-  ss_error e;
-  char *text = ss_read_file(path, &len, &e);
-  if (!text) return ss_error_set(err, e.code, "cannot read '%s': %s", path, e.msg);
-  int rc = ss_json_parse(text, len, &sh->doc, &e);
-  free(text);
-  if (rc)
-    return ss_error_set(err, SS_EINVAL, "%s is not valid JSON (%s): expected the JSON of a basin "
-                        "... to FILE.json", path, e.msg);
+  int rc = ss_sweep_shard_read(path, "basin", "", sh, err);
+  if (rc) return rc;
   const ss_json *d = &sh->doc;
   const char *kind = d->t == SS_JSON_OBJ ? str_of(d, "kind") : NULL;
   if (!kind || strcmp(kind, "basin") != 0) {
@@ -141,28 +127,14 @@ static int basin_same(const ss_sweep_shard *a, const ss_sweep_shard *b, ss_error
   return SS_OK;
 }
 
-/* Every parameter of "params" into p. */
-static int params_of(const ss_sweep_shard *sh, ss_params *p, ss_error *err) {
-  const ss_json *params = ss_json_get(&sh->doc, "params");
-  ss_params_default(p);
-  for (size_t i = 0; params->t == SS_JSON_OBJ && i < params->n; i++) {
-    const ss_param_info *pi = ss_param_find(params->keys[i]);
-    if (!pi)
-      return ss_error_set(err, SS_EINVAL, "%s: unknown parameter '%s'", sh->path, params->keys[i]);
-    double x = ss_sweep_param_value(pi, &params->items[i]);
-    ss_error e;
-    if (ss_param_set(p, pi, x, &e)) return ss_error_set(err, SS_EINVAL, "%s: %s", sh->path, e.msg);
-  }
-  return SS_OK;
-}
-
 /* The whole grid's spec and result from the first shard. */
 static int grid_from_first(ss_basin_merge *m, ss_error *err) {
   const ss_sweep_shard *s0 = &m->sh[0];
   const ss_json *d = &s0->doc;
   ss_basin_spec *sp = &m->sp;
   ss_basin_spec_default(sp);
-  int rc = params_of(s0, &sp->base, err);
+  ss_params_default(&sp->base);
+  int rc = ss_sweep_shard_params(s0, &sp->base, "", err);
   if (rc) return rc;
   const ss_json *c = ss_json_get(d, "coordinates");
   sp->c1 = c && c->t == SS_JSON_ARR && c->n == 2 && c->items[0].t == SS_JSON_STR

@@ -210,6 +210,12 @@ typedef struct ss_onset_chart {
   ss_stats st;
 } ss_onset_chart;
 
+/* The Hopf curve drawn with the chart (ss_branch_bif2 over the chart's p2 range, n2 = 2) is
+ * continued with ss_branch_opts.min_points2 = SS_ONSET_CHART_HOPF_POINTS: at least that many
+ * of its own points across the range, as the fold and NS curves have over a range of 10000
+ * Nms/rad (the default steps give 39 over Km -14000 .. -4000). */
+#define SS_ONSET_CHART_HOPF_POINTS 50
+
 int ss_onset_chart_compute(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,
                            double from2, double to2, int n2, const ss_onset_opts *o,
                            const ss_c2c_opts *co, ss_onset_chart *out, ss_error *err);

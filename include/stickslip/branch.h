@@ -444,7 +444,10 @@ void ss_onset_describe(const ss_onset_point *r, const ss_param_info *p1, char *b
 typedef struct ss_branch_opts {
   double h0, h_min, h_max; /* arclength steps in the scaled coordinates (0.01, 1e-9, 0.05) */
   double max_dxi;          /* largest step in xi = ln(|s| - b) (0.1) */
-  double max_dx;           /* largest step in x / X (0.01) */
+  double max_dx;           /* largest step in x / X (0.01; a two-parameter curve's 2 max_dx) */
+  int min_points2;         /* a two-parameter curve across p2's whole range [from2, to2] has at
+                              least this many points: its step in p2 / X2 is at most that
+                              range's 1 / (min_points2 - 1) (0: no such bound) */
   int max_points;          /* per branch (20000) */
   double ftol;             /* Newton: |F| below ftol r Q (1e-12) */
   double loc_tol;          /* special points: bracket in arclength below this (1e-13) */

@@ -95,6 +95,7 @@ void ss_branch_opts_default(ss_branch_opts *o) {
   o->max_dxi = 0.1;
   o->max_dx = 0.01;
   o->max_points = 20000;
+  o->min_points2 = 0;
   o->ftol = 1e-12;
   o->loc_tol = 1e-13;
   o->n_seeds = 8;
@@ -680,7 +681,7 @@ static int check_steady(const ss_params *p, const ss_param_info *param, double f
     return rc;
   if (!(o->h_min > 0 && o->h0 >= o->h_min && o->h_max >= o->h0 && o->max_points >= 2 &&
         o->ftol > 0 && o->loc_tol > 0 && o->n_seeds >= 0 && o->sigma_min > 0 && o->max_dxi > 0 &&
-        o->max_dx > 0))
+        o->max_dx > 0 && o->min_points2 >= 0))
     return ss_error_set(err, SS_EINVAL, "invalid continuation settings");
   return SS_OK;
 }
@@ -952,8 +953,12 @@ static int c2_walk(c2ctx *c, const double zs[3], const double ts[3], c2vec *out,
     if ((int)out->n >= o->max_points) return *end = SS_CEND_POINTS, 0;
     double he = h;
     if (fabs(d[0]) * he > o->max_dxi) he = o->max_dxi / fabs(d[0]);
-    for (int k = 1; k < 3; k++)
-      if (fabs(d[k]) * he > 2 * o->max_dx) he = 2 * o->max_dx / fabs(d[k]);
+    for (int k = 1; k < 3; k++) {
+      double cap = 2 * o->max_dx;
+      if (k == 2 && o->min_points2 > 1)
+        cap = fmin(cap, (c->lim[2][1] - c->lim[2][0]) / (o->min_points2 - 1));
+      if (fabs(d[k]) * he > cap) he = cap / fabs(d[k]);
+    }
     double z[3], t[3];
     for (int k = 0; k < 3; k++) z[k] = z0[k] + he * d[k];
     /* crossing a limit: land on it (that coordinate held there) */

@@ -110,7 +110,7 @@ static int parse_onset(cmd_session *s, int argc, char **argv, int first, onset_a
 }
 
 /* The Hopf curve continued in (p1, p2) over the rows' range (H zeroed when
- * it fails). */
+ * it fails); on the chart (`curves`) with at least SS_ONSET_CHART_HOPF_POINTS points. */
 static void hopf_curve(cmd_session *s, const onset_args *A, ss_bif2 *H) {
   double x1 = ss_param_get(&s->p, A->p1);
   double from1 = isnan(A->oo.from1) ? (x1 > 0 ? 0.5 * x1 : 2 * x1) : A->oo.from1;
@@ -120,6 +120,7 @@ static void hopf_curve(cmd_session *s, const onset_args *A, ss_bif2 *H) {
   ss_branch_opts bo;
   ss_branch_opts_default(&bo);
   bo.stop = s->stop;
+  if (A->curves) bo.min_points2 = SS_ONSET_CHART_HOPF_POINTS;
   ss_error e = {0, ""};
   if (ss_branch_bif2(&s->p, A->p1, from1, to1, A->p2, A->from2, A->to2, 2, &bo, H, &e) != SS_OK)
     memset(H, 0, sizeof *H);

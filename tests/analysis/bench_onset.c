@@ -38,6 +38,7 @@ int main(int argc, char **argv) {
   ss_bif2 H;
   ss_branch_opts bo;
   ss_branch_opts_default(&bo);
+  bo.min_points2 = SS_ONSET_CHART_HOPF_POINTS; /* as branch onset ... curves */
   int rh = ss_branch_bif2(&p, M0, 7500, 30000, Km, -14000, -4000, 2, &bo, &H, &e);
   double w1 = now(CLOCK_MONOTONIC), c1 = now(CLOCK_PROCESS_CPUTIME_ID);
   if (rc) {

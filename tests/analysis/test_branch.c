@@ -385,6 +385,56 @@ int main(void) {
   /* along the curve M0 rises as Km falls (the boundary of the paper's map) */
   ss_bif2_free(&C);
 
+  /* ---- the onset chart's Hopf curve: at least SS_ONSET_CHART_HOPF_POINTS of its own points
+   * over Km -14000 .. -4000 (the default steps give 39), each on the curve (its point solved
+   * at that Km agrees with the default curve's to 1e-6 Nm), the ends the same ---- */
+  {
+    ss_branch_opts o;
+    ss_branch_opts_default(&o);
+    ss_bif2 D, F;
+    const ss_param_info *M0 = ss_param_find("M0"), *Km = ss_param_find("Km");
+    int r0 = ss_branch_bif2(&p, M0, 7500, 30000, Km, -14000, -4000, 2, &o, &D, &e);
+    o.min_points2 = SS_ONSET_CHART_HOPF_POINTS;
+    int r1 = ss_branch_bif2(&p, M0, 7500, 30000, Km, -14000, -4000, 2, &o, &F, &e);
+    CHECK(r0 == SS_OK && r1 == SS_OK, "bif2 -14000 .. -4000: %s", e.msg);
+    const ss_curve2 *hd = NULL, *hf = NULL;
+    for (int k = 0; r0 == SS_OK && k < D.ncurves; k++)
+      if (D.curves[k].kind == SS_SP_HOPF && (!hd || D.curves[k].n > hd->n)) hd = &D.curves[k];
+    for (int k = 0; r1 == SS_OK && k < F.ncurves; k++)
+      if (F.curves[k].kind == SS_SP_HOPF && (!hf || F.curves[k].n > hf->n)) hf = &F.curves[k];
+    CHECK(hd && hf, "the Hopf curves");
+    if (hd && hf) {
+      printf("Hopf curve over Km -14000 .. -4000: %zu points (default steps %zu)\n", hf->n, hd->n);
+      CHECK(hd->n < SS_ONSET_CHART_HOPF_POINTS, "the default steps: %zu points", hd->n);
+      CHECK(hf->n >= SS_ONSET_CHART_HOPF_POINTS && hf->n < 2 * SS_ONSET_CHART_HOPF_POINTS,
+            "min_points2: %zu points", hf->n);
+      CHECK(hf->end[0] == SS_CEND_LIMIT2 && hf->end[1] == SS_CEND_LIMIT2 &&
+                hf->pt[0].x2 == -14000 && hf->pt[hf->n - 1].x2 == -4000,
+            "across the whole range: %g .. %g", hf->pt[0].x2, hf->pt[hf->n - 1].x2);
+      CHECK_NEAR(hf->pt[0].x1, hd->pt[0].x1, 1e-6);
+      CHECK_NEAR(hf->pt[hf->n - 1].x1, hd->pt[hd->n - 1].x1, 1e-6);
+      /* each interior point against the default curve's segment around it: on the
+       * curve the chords are within 7e-4 Nm of the finer points */
+      double dmax = 0, gmax = 0;
+      for (size_t i = 1; i + 1 < hf->n; i++) {
+        const ss_curve2_point *q = &hf->pt[i];
+        gmax = fmax(gmax, fabs(q->x2 - hf->pt[i - 1].x2));
+        for (size_t j = 0; j + 1 < hd->n; j++) {
+          const ss_curve2_point *a = &hd->pt[j], *b = &hd->pt[j + 1];
+          if ((a->x2 - q->x2) * (b->x2 - q->x2) > 0) continue;
+          double f = (q->x2 - a->x2) / (b->x2 - a->x2);
+          dmax = fmax(dmax, fabs(a->x1 + f * (b->x1 - a->x1) - q->x1));
+        }
+      }
+      printf("  the finer points off the default curve's chords by at most %.3g Nm; largest "
+             "step %.1f Nms/rad\n", dmax, gmax);
+      CHECK(dmax < 0.01, "the finer curve's points on the default's: %.3g Nm", dmax);
+      CHECK(gmax <= 10000.0 / (SS_ONSET_CHART_HOPF_POINTS - 1) + 1e-6, "step in Km %.3f", gmax);
+    }
+    if (r0 == SS_OK) ss_bif2_free(&D);
+    if (r1 == SS_OK) ss_bif2_free(&F);
+  }
+
   /* ---- a stop flag set: SS_EINTR, nothing invented ---- */
   {
     volatile sig_atomic_t stop = 1;

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cmd_args.h"
 #include "cmd.h"
@@ -180,8 +181,16 @@ static int switch_start(cmd_session *s, const ss_param_info *pi, const char *sw,
       ss_cycle_special_label(&cb->b, j, l, sizeof l);
       ss_sb_printf(&sb, "%s%s", j ? ", " : "", l);
     }
-    cmd_fail(s, -1, "switch: the branch has no special point '%s' (it has %s)", sw,
-             cb->b.nspecial ? ss_sb_str(&sb) : "none");
+    int bp = strncasecmp(sw, "BP", 2) == 0 && sw[2] >= '1' && sw[2] <= '9', nbp = 0;
+    for (int j = 0; j < cb->b.nspecial; j++) nbp += cb->b.special[j].kind == SS_CP_STAB_REAL;
+    if (bp && !nbp)
+      cmd_fail(s, -1, "switch %s: the branch has no branch point (BP: a real multiplier passing "
+               "+1 that is not a fold of cycles) among its %zu cycles, so no other branch "
+               "crosses it there (its special points: %s)", sw, cb->b.n,
+               cb->b.nspecial ? ss_sb_str(&sb) : "none");
+    else
+      cmd_fail(s, -1, "switch: the branch has no special point '%s' (it has %s)", sw,
+               cb->b.nspecial ? ss_sb_str(&sb) : "none");
     ss_sb_free(&sb);
     return CMD_ERR;
   }

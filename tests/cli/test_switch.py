@@ -2,8 +2,9 @@
 `branch cycle M0 TO switch PD1` starts the period-doubled branch at the
 period doubling of the 0.329 s cycle of the irregular region (M0 = 15220 Nm
 followed down: PD1 near 15218.97 Nm), twice the returns and twice the period;
-a label that is no PD or BP, one that does not exist, another parameter are
-refused naming what is accepted; the changes of the event sequence of the
+a label that is no PD or BP, one that does not exist, BP1 on a branch
+without a branch point, another parameter are refused naming what is
+accepted; the changes of the event sequence of the
 paper's 6 Hz branch are named (GS1, CS1, CS2) in the table, the JSON and the
 CSV; plot branch draws the labelled branch; save replays the switch."""
 import csv
@@ -78,6 +79,11 @@ check(rc != 0 and "no special point 'PD7' (it has CS1, PD1)" in err,
 rc, out, err = ev("set M0 15300; limitcycle; branch cycle M0 15290 points 3; "
                   "branch cycle Km -9000 switch PD1")
 check(rc != 0 and "the branch is in M0, not Km" in err, f"another parameter is refused: {err}")
+rc, out, err = ev("set M0 15300; limitcycle; branch cycle M0 15290 points 3; "
+                  "branch cycle M0 15280 switch BP1")
+check(rc != 0 and "switch BP1: the branch has no branch point (BP: a real multiplier passing +1 "
+      "that is not a fold of cycles) among its 3 cycles" in err and "(its special points: none)" in err,
+      f"switch BP1 on a branch without a branch point is refused, saying why: {err}")
 rc, out, err = ev("branch cycle M0 15205 switch PD1")
 check(rc != 0 and "no branch of cycles yet" in err, f"no branch yet: {err}")
 rc, out, err = ev("set M0 15300; limitcycle; branch cycle M0 15290 points 3 from x switch PD1")

@@ -2,10 +2,14 @@
  * -14000 to -4000 Nms/rad:
  *   1. the chart from the curves (ss_onset_chart_compute): the fold and Neimark-Sacker curves
  *      continued from the branch at Km = -10000 (each with at least 50 points), the Hopf
- *      curve (ss_branch_bif2), and the rows solved on them; wall and CPU time (the goal:
- *      under 20 s on 2 cores);
+ *      curve (ss_branch_bif2 with min_points2 = SS_ONSET_CHART_HOPF_POINTS, as branch onset
+ *      ... curves), and the rows solved on them; wall and CPU time (the goal: under 20 s on
+ *      2 cores);
  *   2. today's scan (ss_onset_curve: one branch of cycles per row) over the same rows, side by
- *      side, row by row.
+ *      side, row by row;
+ *   3. both again without the probes (ss_onset_opts.probes = 0): the transients that say what
+ *      the drive does where stick-slip begins above the Hopf point are the same in both
+ *      methods, so this pair compares what the curves replace (a branch per row).
  * Usage: bench_onset [ROWS] (default 6: Km = -14000, -12000, ..., -4000). */
 #include <math.h>
 #include <stdio.h>
@@ -20,9 +24,19 @@ static double now(clockid_t id) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static int pair(int rows, int probes);
+
 int main(int argc, char **argv) {
   int rows = argc > 1 ? atoi(argv[1]) : 6;
   if (rows < 2 || rows > 200) rows = 6;
+  printf("== with the probes (as branch onset computes it) ==\n");
+  if (pair(rows, -1)) return 1;
+  printf("== without the probes (probes 0: the curves against a branch per row) ==\n");
+  return pair(rows, 0);
+}
+
+/* The chart and the scan side by side; probes >= 0 sets ss_onset_opts.probes. */
+static int pair(int rows, int probes) {
   ss_params p;
   ss_params_default(&p);
   const ss_param_info *M0 = ss_param_find("M0"), *Km = ss_param_find("Km");
@@ -30,6 +44,7 @@ int main(int argc, char **argv) {
   ss_onset_opts o;
   ss_onset_opts_default(&o);
   o.threads = 2;
+  if (probes >= 0) o.probes = probes;
   ss_c2c_opts co;
   ss_c2c_opts_default(&co);
   double w0 = now(CLOCK_MONOTONIC), c0 = now(CLOCK_PROCESS_CPUTIME_ID);

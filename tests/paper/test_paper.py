@@ -119,6 +119,11 @@ if " -8000 " in rows:
     near(float(rows[" -8000 "][3]), 12627.4, 1, "onset over Km: stable from, at -8000")
     near(float(rows[" -8000 "][5]), 2248, 5, "onset over Km: the band at -8000")
 check(os.path.exists(os.path.join(work, "onset_Km.csv")), "onset_Km.csv written")
+# the Hopf curve of the scan (the default steps: 20 points over Km -12000 .. -8000) and of the
+# chart (branch onset ... curves: at least 50 of its own points, issue 28)
+hn = [int(x) for x in re.findall(r"^The Hopf curve continued in \(M0, Km\): ([0-9]+) points\.$", out, re.M)]
+check(len(hn) == 2 and hn[0] == 20 and 50 <= hn[1] < 100,
+      f"the Hopf curves of the onset scan and of the onset chart: {hn} points")
 
 # The main job's branch of cycles: the Neimark-Sacker point and the fold.
 with open(os.path.join(work, "branch_cycles_M0.json")) as f:

@@ -148,6 +148,9 @@ typedef struct ss_report_ctl {
   double T, settle;                /* s */
   int n;
   const ss_report_ctl_case *cases;
+  /* on a description (ss_report_drive_write): the link torque measured
+   * (LINK.M; NULL when it has none) and where the controller acted */
+  const char *torque, *with;
 } ss_report_ctl;
 
 /* Everything the report reads.  Pointers are borrowed (the caller keeps them
@@ -225,6 +228,7 @@ typedef struct ss_report_drive_input {
   const ss_report_figure *figs; /* the figures written in the session */
   int nfig;
   const char *base;            /* as ss_report_input's */
+  const ss_report_ctl *control; /* the session's control comparison on it, or NULL */
 } ss_report_drive_input;
 
 /* The whole report on a description: which drive it is (its elements and

@@ -106,17 +106,33 @@ static ss_fmt_control control_rows(const cmd_res_control *r, ss_fmt_control_row 
 }
 FMT_WRITERS(write_ctl, ss_fmt_write_control, ss_fmt_control)
 
-/* w1 and the axle torque of both runs of each M0, over the window. */
-static int figure(cmd_session *s, const ctl_opts *o, ss_run *const *runs, const char *path,
-                  int argi) {
+/* What the figure draws: the paper's w1 and Mshaft, or a description's
+ * first contact's wheel rate and the link torque measured (nq 1 without). */
+typedef struct ctl_fig {
+  cmd_session *s;
+  const void *ser[2];  /* a description's series (cmd_drive_series_find) */
+  const char *ylabel[2];
+  int nq;
+  const ss_drive *d;   /* NULL on the paper's drive */
+  const char *with;
+} ctl_fig;
+
+static double fig_value(const ctl_fig *f, const ss_run *r, int q, size_t j) {
+  if (f->d) return cmd_drive_series_value(f->s, f->ser[q], r, j);
+  return ss_series_value(r, ss_series_find(q ? "Mshaft" : "w1"), j);
+}
+
+/* The rate and the torque of both runs of each M0, over the window. */
+static int figure(cmd_session *s, const ctl_opts *o, ss_run *const *runs, const ctl_fig *f,
+                  const ss_params *p) {
   ss_error e = {0, ""};
-  ss_figure *fig = ss_figure_new(2 * o->n, &e);
+  const char *path = o->fig;
+  int argi = o->fig_arg, nq = f->nq;
+  ss_figure *fig = ss_figure_new(nq * o->n, &e);
   if (!fig) return cmd_fail(s, argi, "%s", e.msg);
-  const ss_series_info *w1 = ss_series_find("w1"), *ms = ss_series_find("Mshaft");
   for (int c = 0; c < o->n; c++)
-    for (int q = 0; q < 2; q++) {
-      ss_panel *pa = ss_figure_panel(fig, 2 * c + q);
-      const ss_series_info *si = q ? ms : w1;
+    for (int q = 0; q < nq; q++) {
+      ss_panel *pa = ss_figure_panel(fig, nq * c + q);
       for (int k = 0; k < 2; k++) {
         const ss_run *r = runs[2 * c + k];
         size_t a = ss_run_index(r, o->w0), b = ss_run_index(r, o->w1), n = b - a + 1;
@@ -126,37 +142,52 @@ static int figure(cmd_session *s, const ctl_opts *o, ss_run *const *runs, const 
           ss_figure_free(fig);
           return cmd_fail(s, argi, "out of memory for the figure");
         }
-        for (size_t j = 0; j < n; j++) x[j] = r->t[a + j], y[j] = ss_series_value(r, si, a + j);
+        for (size_t j = 0; j < n; j++) x[j] = r->t[a + j], y[j] = fig_value(f, r, q, a + j);
         ss_style st = {.color = k ? SS_COLOR_VERMILLION : SS_COLOR_BLUE, .width = k ? 1.6 : 1.0};
         char lab[96];
-        snprintf(lab, sizeof lab, "%s, M<sub>0</sub> = %g Nm", k ? "controlled" : "no control",
-                 r->p.M0);
+        if (isfinite(o->M0[c]))
+          snprintf(lab, sizeof lab, "%s, M<sub>0</sub> = %g Nm", k ? "controlled" : "no control",
+                   o->M0[c]);
+        else
+          snprintf(lab, sizeof lab, "%s, M<sub>0</sub> as set", k ? "controlled" : "no control");
         ss_panel_add_series(pa, x, y, n, &st, lab);
         free(x), free(y);
       }
-      ss_panel_set_ylabel(pa, q ? "M<sub>shaft</sub> (Nm)" : "\u03c6\u0307<sub>1</sub> (rad/s)");
+      ss_panel_set_ylabel(pa, f->ylabel[q]);
       ss_panel_set_xrange(pa, o->w0, o->w1);
       ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
-      if (c == o->n - 1 && q) ss_panel_set_xlabel(pa, "t (s)");
+      if (c == o->n - 1 && q == nq - 1) ss_panel_set_xlabel(pa, "t (s)");
     }
-  ss_figure_set_title(fig, "Stick-slip with and without the adhesion controller");
-  int h = 300 * 2 * o->n;
+  char title[128];
+  if (f->d) snprintf(title, sizeof title, "Drive %s with and without the slip controller",
+                     f->d->name);
+  else snprintf(title, sizeof title, "Stick-slip with and without the adhesion controller");
+  ss_figure_set_title(fig, title);
+  int h = 300 * nq * o->n;
   int rc = ss_figure_save(fig, path, 1200, h > 4000 ? 4000 : h, 96, &e);
   ss_figure_free(fig);
   if (rc) return cmd_fail(s, argi, "%s", e.msg);
-  const ss_params *p = &runs[1]->p;
-  char cap[512], m0s[160] = "";
+  char cap[768], m0s[160] = "";
   for (int c = 0; c < o->n; c++) {
     char one[40];
     snprintf(one, sizeof one, "%s%g", c ? (c + 1 == o->n ? " and " : ", ") : "", o->M0[c]);
     strncat(m0s, one, sizeof m0s - strlen(m0s) - 1);
   }
-  snprintf(cap, sizeof cap,
-           "Wheel 1 speed and axle torque from %g to %g s without the controller (blue) and with "
-           "the slip controller (vermillion; sref = %g m/s, kp = %g Ns, ki = %g N, actuator lag "
-           "%g s), M0 = %s Nm from the top, Km = %g Nms/rad, %s friction law",
-           o->w0, o->w1, p->ctl_sref, p->ctl_kp, p->ctl_ki, p->ctl_T, m0s, p->Km,
-           ss_law_get(p)->name);
+  if (f->d)
+    snprintf(cap, sizeof cap,
+             "%s%s%s from %g to %g s of drive %s without the controller (blue) and with the slip "
+             "controller on %s (vermillion; sref = %g m/s, kp = %g Ns, ki = %g N, actuator lag "
+             "%g s), M0 = %s%s from the top", f->ylabel[0], nq > 1 ? " and " : "",
+             nq > 1 ? f->ylabel[1] : "", o->w0, o->w1, f->d->name, f->with, p->ctl_sref,
+             p->ctl_kp, p->ctl_ki, p->ctl_T, isfinite(o->M0[0]) ? m0s : "as set",
+             isfinite(o->M0[0]) ? " Nm" : "");
+  else
+    snprintf(cap, sizeof cap,
+             "Wheel 1 speed and axle torque from %g to %g s without the controller (blue) and "
+             "with the slip controller (vermillion; sref = %g m/s, kp = %g Ns, ki = %g N, "
+             "actuator lag %g s), M0 = %s Nm from the top, Km = %g Nms/rad, %s friction law",
+             o->w0, o->w1, p->ctl_sref, p->ctl_kp, p->ctl_ki, p->ctl_T, m0s, p->Km,
+             ss_law_get(p)->name);
   cmd_results_add_figure(s, path, "control", cap);
   if (!s->quiet) fprintf(s->out, "wrote %s (1200 x %d px)\n", path, h > 4000 ? 4000 : h);
   return CMD_OK;
@@ -274,11 +305,8 @@ static int control_drive(cmd_session *s, int argc, char **argv, const ctl_opts *
   ctl_opts o = *o0;
   const ss_drive *d0 = cmd_drive_desc(s);
   int given = o.given;
-  (void)argc, (void)argv;
-  if (o.fig)
-    return cmd_fail(s, o.fig_arg - 1, "plot: on drive %s control draws no figure yet; run and "
-                    "plot time show either run (set control slip or none)", d0->name);
   ss_error e = {0, ""};
+  ss_run *runs[2 * CMD_RES_CTL] = {0};
   ss_drive *d = malloc(sizeof *d);
   ss_system *sys = malloc(sizeof *sys);
   int rc = CMD_OK;
@@ -313,6 +341,9 @@ static int control_drive(cmd_session *s, int argc, char **argv, const ctl_opts *
   memset(&v, 0, sizeof v);
   v.p = with, v.T = o.T, v.settle = o.settle, v.n = o.n;
   int link = drive_link(d0, torque, sizeof torque);
+  snprintf(v.drive, sizeof v.drive, "%s", d0->name);
+  snprintf(v.torque, sizeof v.torque, "%s", link >= 0 ? torque : "");
+  snprintf(v.with, sizeof v.with, "%s", where);
   cmd_warn_slow(s, NULL, 2 * o.n * o.T);
   cmd_progress pc;
   cmd_progress_start(&pc, s, "control", "runs", 1);
@@ -339,6 +370,10 @@ static int control_drive(cmd_session *s, int argc, char **argv, const ctl_opts *
       int r = ss_sys_run_measure(sys, &s->p, NULL, o.T, o.settle, link, s->stop, &v.c[c].m[k],
                                  &e);
       if (cmd_progress_on(s)) cmd_progress_show(&pc, (size_t)(2 * c + k + 1), (size_t)(2 * o.n));
+      /* the figure's window recorded at the output step (the measures
+       * above are the dense output's) */
+      if (!r && o.fig)
+        r = ss_sys_simulate(sys, &s->p, NULL, o.w1, s->stop, NULL, NULL, &runs[2 * c + k], &e);
       if (r == SS_EINTR) {
         cmd_fail(s, -1, "interrupted: no comparison was kept");
         rc = CMD_INTR;
@@ -348,15 +383,38 @@ static int control_drive(cmd_session *s, int argc, char **argv, const ctl_opts *
     }
   }
   cmd_progress_end(&pc);
-  if (rc == CMD_OK) {
+  const cmd_result *kept = NULL;
+  if (rc == CMD_OK && !(kept = cmd_result_keep(s, &cmd_kind_control, NULL, &v)))
+    rc = cmd_fail(s, -1, "out of memory");
+  if (kept) {
     print_drive(s, d0, torque, &v, where);
     ss_fmt_control_row rows[2 * CMD_RES_CTL];
     ss_fmt_control x = control_rows(&v, rows);
     x.drive = d0->name;
     x.torque = link >= 0 ? torque : NULL;
     rc = cmd_write_out(s, &o.of, write_ctl_csv, write_ctl_json, &x);
+    if (rc == CMD_OK && o.fig) {
+      ctl_fig f = {.s = s, .nq = link >= 0 ? 2 : 1, .d = d0, .with = where};
+      char lab[2][112];
+      const char *names[2] = {NULL, torque}, *unit = NULL;
+      char wname[80];
+      snprintf(wname, sizeof wname, "w.%s",
+               d0->n_contacts ? d0->inertia[d0->contact[0].node].name : d0->inertia[0].name);
+      names[0] = wname;
+      for (int q = 0; q < f.nq; q++) {
+        f.ser[q] = cmd_drive_series_find(s, names[q], &unit);
+        snprintf(lab[q], sizeof lab[q], "%s (%s)", names[q], unit ? unit : "");
+        f.ylabel[q] = lab[q];
+      }
+      rc = f.ser[0] && (f.nq < 2 || f.ser[1])
+               ? figure(s, &o, runs, &f, &with)
+               : cmd_fail(s, o.fig_arg, "drive %s has no series %s for the figure", d0->name,
+                          f.ser[0] ? torque : wname);
+    }
+    if (rc == CMD_OK) cmd_result_remember(s, kept, argc, argv, NULL);
   }
 done:
+  for (int i = 0; i < 2 * o.n; i++) ss_run_free(runs[i]);
   free(d);
   free(sys);
   return rc;
@@ -412,7 +470,9 @@ static int cmd_control(cmd_session *s, int argc, char **argv) {
     ss_fmt_control_row rows[2 * CMD_RES_CTL];
     ss_fmt_control x = control_rows(cv, rows);
     rc = cmd_write_out(s, &o.of, write_ctl_csv, write_ctl_json, &x);
-    if (rc == CMD_OK && o.fig) rc = figure(s, &o, runs, o.fig, o.fig_arg);
+    ctl_fig f = {.s = s, .nq = 2,
+                 .ylabel = {"\u03c6\u0307<sub>1</sub> (rad/s)", "M<sub>shaft</sub> (Nm)"}};
+    if (rc == CMD_OK && o.fig) rc = figure(s, &o, runs, &f, &runs[1]->p);
     if (rc == CMD_OK) cmd_result_remember(s, kept, argc, argv, NULL);
   }
   for (int i = 0; i < 2 * o.n; i++) ss_run_free(runs[i]);
@@ -444,8 +504,9 @@ static const cmd_def cmds[] = {
      "gives control = slip, or on every converter and motor of its own when none\n"
      "does or control slip is set.  The table's sticks count every contact, the\n"
      "means average all contacts, and the torque is the first shaft's (LINK.M), its\n"
-     "extremes, turning points and life from the integrator's dense output.  No\n"
-     "figure (plot) and no report section there yet.\n"
+     "extremes, turning points and life from the integrator's dense output; plot\n"
+     "draws the first contact's wheel rate (w.WHEEL) and that torque, and report\n"
+     "adds a section on the description too.\n"
      "Example:\n"
      "  control 15300 17000 plot control.png to control.json\n"
      "  drive load paper-damped; control 15300 17000 T 4 settle 2 to ctl.csv\n",
@@ -458,8 +519,22 @@ const cmd_family cmd_family_control = {"control", "Adhesion control", cmds};
 
 static void control_report(const cmd_result *r, cmd_report_parts *rp) {
   const cmd_res_control *v = r->value;
-  rp->control = (ss_report_ctl){&v->p, v->T, v->settle, v->n, v->c};
+  if (v->drive[0]) return; /* a description's: its report's (cmd_control_drive_report) */
+  rp->control = (ss_report_ctl){&v->p, v->T, v->settle, v->n, v->c, NULL, NULL};
   rp->in->control = &rp->control;
+}
+
+int cmd_control_drive_report(const cmd_session *s, const char *drive, ss_report_ctl *out) {
+  const cmd_results *res = s->res;
+  const cmd_res_control *v = NULL;
+  for (int i = 0; res && i < res->n; i++)
+    if (res->r[i].kind == &cmd_kind_control &&
+        strcmp(((const cmd_res_control *)res->r[i].value)->drive, drive) == 0)
+      v = res->r[i].value;
+  if (!v) return 0;
+  *out = (ss_report_ctl){&v->p, v->T, v->settle, v->n, v->c, v->torque[0] ? v->torque : NULL,
+                         v->with};
+  return 1;
 }
 
 const cmd_result_kind cmd_kind_control = {

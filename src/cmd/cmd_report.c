@@ -78,7 +78,9 @@ static int drive_report(cmd_session *s, int argc, char **argv, const char *base,
   ss_sbuf ch = SS_SBUF_INIT;
   cmd_drive_changed(s, &ch);
   ss_report_drive_input in = {cmd_drive_desc(s), cmd_drive_source(s), ss_sb_str(&ch), &s->p,
-                              cmd_drive_last_run(s), figs, nfig, base};
+                              cmd_drive_last_run(s), figs, nfig, base, NULL};
+  ss_report_ctl ctl;
+  if (cmd_control_drive_report(s, cmd_drive_desc(s)->name, &ctl)) in.control = &ctl;
   ss_doc d;
   ss_doc_init(&d, am.f, ah.f, md);
   ss_report_drive_write(&d, &in);

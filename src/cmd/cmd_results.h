@@ -206,6 +206,9 @@ typedef struct cmd_res_control {
   double T, settle;              /* s */
   int n;
   ss_report_ctl_case c[CMD_RES_CTL];
+  /* on a description: its name, the link torque measured (LINK.M, "" when
+   * it has no elastic link) and where the controller acted; "" on the paper's */
+  char drive[SS_DRIVE_NAME_MAX], torque[80], with[160];
 } cmd_res_control;
 
 /* branch steady, branch cycle, branch hopf, branch onset */
@@ -283,6 +286,9 @@ typedef struct cmd_results {
   } figs[CMD_RES_FIGS];
 } cmd_results;
 
+/* The session's last control comparison on description `drive` as the
+ * report's part (borrowed from the result): 1, or 0 when there is none. */
+int cmd_control_drive_report(const struct cmd_session *s, const char *drive, ss_report_ctl *out);
 /* The session's results, created (zeroed) on first use; NULL when out of memory. */
 cmd_results *cmd_results_get(struct cmd_session *s);
 /* Frees every result and the struct. */

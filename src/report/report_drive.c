@@ -205,6 +205,32 @@ static void last_run(ss_doc *doc, const ss_report_drive_input *in) {
   }
 }
 
+/* The comparison of `control` on this description (cmd_control.c). */
+static void control(ss_doc *doc, const ss_report_drive_input *in) {
+  const ss_report_ctl *ctl = in->control;
+  char torque[160] = "(no elastic link: no torque measured)";
+  if (ctl->torque)
+    snprintf(torque, sizeof torque, "the range of the torque %s and its Miner life (fatigue's "
+             "S-N curve)", ctl->torque);
+  ss_doc_h(doc, 2, "5. The slip controller");
+  ss_doc_p(doc, "control ran the drive from its rolling state for %g s at each M0 without and "
+           "with the slip controller on %s (s_ref = %g m/s, kp = %g Ns, ki = %g N, actuator lag "
+           "%g s: each controlled converter cuts its motors' torque by max(0, kp (s - s_ref) + "
+           "ki integral), s the largest rotor slip of its motors; a converter's own gains in the "
+           "description replace these), and measured after %g s: the stick entries of every "
+           "contact, the adhesion used and the slip, averaged over all contacts, %s.",
+           ctl->T, ctl->with, ctl->p->ctl_sref, ctl->p->ctl_kp, ctl->p->ctl_ki, ctl->p->ctl_T,
+           ctl->settle, torque);
+  ssi_report_ctl_table(doc, ctl);
+  int gone = 1;
+  for (int c = 0; c < ctl->n; c++) gone = gone && ctl->cases[c].m[1].sticks == 0;
+  ss_doc_p(doc, "%s", gone ? "With the controller no contact sticks after the settling time at "
+                             "any M0 tried."
+                           : "With the controller some contacts still stick after the settling "
+                             "time (see the table): the set point or the gains do not hold "
+                             "the slip there.");
+}
+
 void ss_report_drive_write(ss_doc *doc, const ss_report_drive_input *in) {
   const ss_drive *d = in->d;
   ssi_report_head(doc);
@@ -231,18 +257,22 @@ void ss_report_drive_write(ss_doc *doc, const ss_report_drive_input *in) {
   modes(doc, d);
   steady(doc, d, in->p);
   last_run(doc, in);
-  ss_doc_h(doc, 2, "5. Figures");
+  int sec = 5;
+  if (in->control) control(doc, in), sec++;
+  char hd[64];
+  snprintf(hd, sizeof hd, "%d. Figures", sec++);
+  ss_doc_h(doc, 2, hd);
   if (in->nfig <= 0) ss_doc_p(doc, "No figure was written in this session (command plot).");
   for (int i = 0; i < in->nfig; i++)
     ss_doc_figure(doc, i + 1, in->figs[i].path, in->figs[i].caption, in->figs[i].preview,
                   in->figs[i].preview_len, in->base);
-  ss_doc_h(doc, 2, "6. What this report does not cover");
-  ss_doc_p(doc, "On a description the workbench computes so far the transients (exact stick and "
-           "slip per contact), their figures and fatigue counts, the modes, the sliding steady "
-           "states and the tangent construction above. Limit cycles, continuation, sweeps and maps "
-           "run on the paper's drive of the parameter table, so none of them appears here; "
-           "basins, the comparison with and without the slip controller (control) and fits "
-           "run on a description at the prompt, but their results do not enter this report yet; "
-           "nor does the comparison with the paper, which is about its drive alone.");
+  snprintf(hd, sizeof hd, "%d. What this report does not cover", sec);
+  ss_doc_h(doc, 2, hd);
+  ss_doc_p(doc, "On a description the report shows so far the drive, its modes, its sliding "
+           "steady states and the tangent construction, its last run%s and the figures written. "
+           "Limit cycles, branches, sweeps, basins and fits run on a description at the prompt "
+           "(their figures appear above when plotted), but their tables do not enter this "
+           "report yet; nor does the comparison with the paper, which is about its drive "
+           "alone.", in->control ? ", the slip controller's comparison" : "");
   ss_report_end(doc);
 }

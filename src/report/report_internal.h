@@ -13,6 +13,8 @@
 /* x with the given decimals ("-" for NaN, no "-0"), or the shortest
  * round-trip text (ss_format_double) for decimals < 0. */
 const char *ssi_report_num(double x, int decimals, char *buf, size_t size);
+/* The table of a control comparison (report_onset.c), the paper's or a description's. */
+void ssi_report_ctl_table(ss_doc *d, const ss_report_ctl *ctl);
 
 /* The HTML head of every report (its style), before the title. */
 void ssi_report_head(ss_doc *d);

@@ -229,6 +229,42 @@ void ss_report_onset(ss_doc *d, const ss_report_input *in) {
   onset_over_km(d, in, lamH, sub, ns, fold);
 }
 
+/* The table of a control comparison: a row per M0 and with/without; the
+ * torque's columns Mshaft's on the paper's drive, ctl->torque's on a
+ * description (none there when it has no elastic link). */
+void ssi_report_ctl_table(ss_doc *d, const ss_report_ctl *ctl) {
+  char h4[96] = "Mshaft min .. max [Nm]", h6[96] = "axle life [h]";
+  if (ctl->with) {
+    snprintf(h4, sizeof h4, "%s min .. max [Nm]", ctl->torque ? ctl->torque : "torque");
+    snprintf(h6, sizeof h6, "%s life [h]", ctl->torque ? ctl->torque : "torque");
+  }
+  ss_doc_rowv(d, 1, 8, "M0 [Nm]", "control", "stick entries", "mean tau used", "mean slip [m/s]",
+           h4, "range [Nm]", h6);
+  for (int c = 0; c < ctl->n; c++)
+    for (int k = 0; k < 2; k++) {
+      char b[7][64];
+      const ss_drive_measure *m = &ctl->cases[c].m[k];
+      if (isfinite(ctl->cases[c].M0))
+        snprintf(b[0], 64, "%.0f", ctl->cases[c].M0);
+      else
+        snprintf(b[0], 64, "as set");
+      snprintf(b[1], 64, "%d", m->sticks);
+      snprintf(b[2], 64, "%.4f", m->tau);
+      snprintf(b[3], 64, "%.4f", m->slip);
+      snprintf(b[4], 64, "%.0f .. %.0f", m->msh_min, m->msh_max);
+      snprintf(b[5], 64, "%.0f", m->msh_max - m->msh_min);
+      if (ctl->with && !ctl->torque) snprintf(b[4], 64, "-"), snprintf(b[5], 64, "-");
+      if (ctl->with && isnan(m->life_h))
+        snprintf(b[6], 64, "-");
+      else if (isfinite(m->life_h))
+        snprintf(b[6], 64, "%.4g", m->life_h);
+      else
+        snprintf(b[6], 64, "unlimited (no load cycles)");
+      ss_doc_rowv(d, 0, 8, b[0], k ? "slip" : "none", b[1], b[2], b[3], b[4], b[5], b[6]);
+    }
+  ss_doc_table_end(d);
+}
+
 /* The comparison of the `control` command (cmd_control.c), when the session ran it. */
 void ss_report_control(ss_doc *d, const ss_report_input *in) {
   const ss_report_ctl *ctl = in->control;
@@ -243,25 +279,7 @@ void ss_report_control(ss_doc *d, const ss_report_input *in) {
            "measured after %g s.",
         p->ctl_sref, ss_law_get(p)->name, p->ctl_kp, p->ctl_ki, p->ctl_T, ctl->T,
         ctl->settle);
-  ss_doc_rowv(d, 1, 8, "M0 [Nm]", "control", "stick entries", "mean tau used", "mean slip [m/s]",
-           "Mshaft min .. max [Nm]", "range [Nm]", "axle life [h]");
-  for (int c = 0; c < ctl->n; c++)
-    for (int k = 0; k < 2; k++) {
-      char b[7][64];
-      const ss_drive_measure *m = &ctl->cases[c].m[k];
-      snprintf(b[0], 64, "%.0f", ctl->cases[c].M0);
-      snprintf(b[1], 64, "%d", m->sticks);
-      snprintf(b[2], 64, "%.4f", m->tau);
-      snprintf(b[3], 64, "%.4f", m->slip);
-      snprintf(b[4], 64, "%.0f .. %.0f", m->msh_min, m->msh_max);
-      snprintf(b[5], 64, "%.0f", m->msh_max - m->msh_min);
-      if (isfinite(m->life_h))
-        snprintf(b[6], 64, "%.4g", m->life_h);
-      else
-        snprintf(b[6], 64, "unlimited (no load cycles)");
-      ss_doc_rowv(d, 0, 8, b[0], k ? "slip" : "none", b[1], b[2], b[3], b[4], b[5], b[6]);
-    }
-  ss_doc_table_end(d);
+  ssi_report_ctl_table(d, ctl);
   int gone = 1;
   for (int c = 0; c < ctl->n; c++) gone = gone && ctl->cases[c].m[1].sticks == 0;
   ss_doc_p(d, "%s The controlled drive uses a steady adhesion of tau(s_ref) (the friction law at the "

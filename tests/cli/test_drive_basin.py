@@ -66,7 +66,9 @@ st, out, err = ev("drive load paper-damped; basin w.wheel1 3 4 2 w.wheel2 3 4 2 
 check(st != 0 and "around cycle" in err, f"around cycle refused on a description: {err}")
 
 # control: the same table as the paper's drive of the table with the dampers
-st, out, err = ev("drive load paper-damped; control 17000 T 1 settle 0.5")
+cpng, crep = os.path.join(tmp, "c.png"), os.path.join(tmp, "c")
+st, out, err = ev(f"drive load paper-damped; control 17000 T 1 settle 0.5 window 0 0.5 plot "
+                  f"{cpng}; report {crep}")
 eq(st, 0, err)
 st, out2, err = ev("set c1 325 cr 63; control 17000 T 1 settle 0.5")
 eq(st, 0, err)
@@ -82,6 +84,21 @@ if len(rd) == 2 and len(rp) == 2:
               f"axle.M's extremes the paper's Mshaft's with the other sign: {a} {b}")
     check(int(rd[0][1]) > 20 and rd[1][1] == "0", f"the controller stops the stick-slip: {rd}")
 check("axle.M min" in out, "the torque named by the description")
+# its figure and the report's section: the same numbers as the paper's drive's
+check(os.path.getsize(cpng) > 10000, "control plot FILE writes the description's figure")
+with open(crep + ".md") as f:
+    md = f.read()
+rr = re.findall(r"^\| 17000 \| (none|slip) \| (\d+) \| (\S+) \| (\S+) \| (\S+) \.\. (\S+) \| "
+                r"(\d+) \| (.+) \|$", md, re.M)
+check("## 5. The slip controller" in md and "axle.M min .. max [Nm]" in md and len(rr) == 2,
+      f"the report's control section:\n{md}")
+if len(rr) == 2 and len(rp) == 2:
+    for a, b in zip(rr, rp):
+        eq((a[1], a[2], a[3]), (b[1], f"{float(b[2]):.4f}", f"{float(b[3]):.4f}"),
+           "the report's sticks, tau and slip: the paper's drive's")
+        check(abs(float(a[5]) + float(b[4])) <= 1, f"the report's axle.M max {a} {b}")
+check(re.search(r"w\.wheel1 \(rad/s\) and axle\.M \(Nm\) from 0 to 0\.5 s of drive "
+                r"paper-damped", md), f"the figure's caption in the report:\n{md}")
 
 # fit: a ring-down the program computes, noise added, fitted from a wrong start
 rec = os.path.join(tmp, "rd.csv")

@@ -111,7 +111,9 @@ typedef struct cmd_session cmd_session;
  * manual page (cmd_reference_write) all read, so that they cannot drift.
  * Kinds of words, space separated in `pos` and in an option's `args`:
  *   param, num, whole (a whole number), series, torque (a series in Nm),
- *   file, text, choice (one of the entry's or option's `choices`), =WORD
+ *   file, text, choice (one of the entry's or option's `choices`), coord (a
+ *   basin's start coordinate: a description's rates and twists, else the
+ *   `choices`), =WORD
  *   (that literal word);
  *   a kind ending in "..." repeats (one or more, until an option word);
  *   "[" in pos: the positionals after it are optional and the options may

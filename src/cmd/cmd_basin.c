@@ -374,7 +374,7 @@ static int cmd_basin(cmd_session *s, int argc, char **argv) {
 }
 
 static const cmd_syntax basin_syntax[] = {
-    {NULL, "choice num num num choice num num num", coord_choices, basin_opts},
+    {NULL, "coord num num num coord num num num", coord_choices, basin_opts},
     {NULL, NULL, NULL, NULL}};
 
 static const cmd_def cmds[] = {

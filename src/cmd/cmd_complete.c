@@ -1,10 +1,12 @@
 /* Completion candidates from each command's own table (cmd_def.syntax, see
  * cmd.h), or from its argument kind for the commands without one.  The
  * readline prompt (src/cli/cli_repl.c) filters them by what is typed. */
+#include <stdlib.h>
 #include <string.h>
 
 #include "cmd.h"
 #include "stickslip/branch.h"
+#include "stickslip/orbit.h"
 
 typedef void (*add_fn)(void *ctx, const char *word);
 
@@ -32,6 +34,19 @@ static void add_series(add_fn add, void *ctx, int torque_only) {
     const ss_series_info *si = ss_series_at(i);
     if (!torque_only || strcmp(si->unit, "Nm") == 0) add(ctx, si->name);
   }
+}
+/* A basin's start coordinates: a description's inertias' rates and its
+ * elastic links' twists (the names basin takes there), else the paper's. */
+static void add_coords(add_fn add, void *ctx, const char *const *choices) {
+  ss_quantity *q = cur && cur->drv ? calloc(SS_ORBIT_QTY_MAX, sizeof *q) : NULL;
+  if (!q) {
+    for (const char *const *c = choices; c && *c; c++) add(ctx, *c);
+    return;
+  }
+  int n = cmd_drive_quantities(cur, q, SS_ORBIT_QTY_MAX);
+  for (int k = 0; k < n; k++)
+    if (q[k].kind == SS_QTY_RATE || q[k].kind == SS_QTY_TWIST) add(ctx, q[k].name);
+  free(q);
 }
 static void add_commands(add_fn add, void *ctx) {
   const cmd_def *d;
@@ -70,6 +85,7 @@ static int add_kind(const char *kind, const char *const *choices, add_fn add, vo
   else if (!strcmp(k, "bparam")) add_branch_params(add, ctx);
   else if (!strcmp(k, "series")) add_series(add, ctx, 0);
   else if (!strcmp(k, "torque")) add_series(add, ctx, 1);
+  else if (!strcmp(k, "coord")) add_coords(add, ctx, choices);
   else if (!strcmp(k, "choice") && choices)
     for (const char *const *c = choices; *c; c++) add(ctx, *c);
   else if (!strcmp(k, "file")) return 1;

@@ -116,6 +116,12 @@ check(r.read_until("w.wheel2", timeout=3) and "w.wheel1" in r.text(),
       f"export x.csv w.wheel<Tab><Tab> lists the wheels' rates: {r.text()!r}")
 r.send("\x15")
 r.mark()
+r.send("basin w.wheel1 0 1 2 \t\t")
+check(r.read_until("w.wheel2", timeout=3) and all(w in r.text() for w in (
+      "axle.twist", "coupling.twist", "mesh.twist", "quill.twist", "w.rotor", "w.hollow")), f"basin's second coordinate offers quill's rates "
+      f"and twists: {r.text()!r}")
+r.send("\x15")
+r.mark()
 r.send("set k\t\t")
 r.read_until("\x00", timeout=1)
 check("k1" not in r.text(), f"set k<Tab> offers no k1 on quill: {r.text()!r}")

@@ -42,6 +42,7 @@ typedef struct ss_sweep_spec {
    * them or t_end * SS_SWEEP_PEAKS_SPAN s more (a state at rest has none) */
   const ss_series_info *peaks; /* NULL: none */
   int peaks_returns;          /* K >= 1 (SS_SWEEP_MAX_PEAKS at most; default 64) */
+  ss_quantity peaks_qty;      /* on a description: peaks' quantity (ss_sys_run_peaks) */
   /* A drive description (NULL: the paper's drive of base; borrowed, for the
    * run).  Then p1 and p2 are the description's parameters by name
    * (ss_sweep_drive_param: "axle.c", an alias "M0"), each point's states are
@@ -53,7 +54,8 @@ typedef struct ss_sweep_spec {
    * fractions of its first two contacts (on the output points), the period
    * the mean time between the first contact's stick entries after t_settle
    * (three at least; converged when every interval is within 1e-3 of it),
-   * no peaks, no boundary search.  The text is what the files record (ss_drive_write),
+   * the peaks those of peaks_qty (ss_sys_run_peaks, continuing the
+   * transient), no boundary search.  The text is what the files record (ss_drive_write),
    * name what the tables say. */
   const ss_drive *drive;
   const char *drive_text;     /* borrowed; NULL for the paper's drive */
@@ -88,6 +90,17 @@ const ss_series_info *ss_sweep_drive_series(const char *name, const char *unit);
  * rad, X.M and X.Mt Nm, X.s m/s, X.tau and X.mode none, Wm Wf Dslip Ekin
  * Epot J, t s). */
 const char *ss_sweep_drive_series_unit(const char *name);
+
+/* The orbit diagram of a description's point: the maxima of q (in time
+ * order, at most K of them, into *peaks, malloc'd, *n of them) on the
+ * integrator's dense output of sys from start, found by sampling each step
+ * and refining each bracketed maximum by golden sections (so independent of
+ * any output step; the run's first and last points are no maxima), run in
+ * pieces of `piece` s until K maxima or `pieces` pieces.  SS_EINTR when
+ * stopped (nothing kept); another status keeps the maxima found. */
+int ss_sys_run_peaks(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
+                     const ss_quantity *q, double piece, int pieces, int K,
+                     const volatile sig_atomic_t *stop, double **peaks, int *n, ss_error *err);
 
 /* Grid value i (0 .. n-1) of n from `from` to `to`: from + i (to-from)/(n-1),
  * exactly `to` at i = n-1, `from` when n <= 1.  The values every sweep

@@ -146,8 +146,6 @@ void ss_sweep_fill_pending(const ss_sweep_spec *sp, ss_sweep_result *r) {
 /* A description's sweep: every corner of the grid a valid drive whose
  * equations build (and, with the transient, whose run can start). */
 static int check_drive_corners(const ss_sweep_spec *s, ss_error *err) {
-  if (s->peaks) return ss_error_set(err, SS_EINVAL, "sweep: peaks on a description are not "
-                                    "computed yet");
   if (s->transient && !s->drive_series && s->nseries)
     return ss_error_set(err, SS_EINVAL, "sweep: a description's series need drive_series");
   ss_drive *d = malloc(sizeof *d);
@@ -426,6 +424,16 @@ static void compute_drive_point(const ss_sweep_spec *sp, ss_sweep_point *pt) {
         pt->cycle_converged = dev <= 1e-3 * mean;
         pt->period = mean;
       }
+    }
+    if (sp->peaks && run && pt->sim_status == SS_OK) {
+      int prc = ss_sys_run_peaks(sys, &sp->base, &run->sys_end, &sp->peaks_qty, sp->t_end,
+                                 SS_SWEEP_PEAKS_SPAN, sp->peaks_returns, sp->stop, &pt->peaks,
+                                 &pt->npeaks, &err);
+      if (prc == SS_EINTR) {
+        ss_run_free(run);
+        goto done; /* not done */
+      }
+      if (prc && !pt->msg[0]) set_msg(pt, "peaks: ", err.msg);
     }
     ss_run_free(run);
   }

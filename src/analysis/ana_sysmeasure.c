@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "stickslip/fatigue.h"
+#include "stickslip/sweep.h"
 
 typedef struct meas {
   const ss_system *S;
@@ -123,6 +124,14 @@ static int on_step(void *ud, const ss_integrator *it, double ta, double tb) {
   return 0;
 }
 
+/* The integrator of a transient from start (NULL: the rolling state, *st). */
+static int begin(const ss_system *S, const ss_params *p, const ss_sys_state *start,
+                 ss_sys_state *st, ss_integrator **it, ss_error *err) {
+  if (start) *st = *start;
+  else ss_sys_initial_state(S, st);
+  return ss_sys_integrator_new_transient(S, p, st, it, err);
+}
+
 int ss_sys_run_measure(const ss_system *S, const ss_params *p, const ss_sys_state *start,
                        double T, double t0, int link, const volatile sig_atomic_t *stop,
                        ss_drive_measure *out, ss_error *err) {
@@ -134,10 +143,8 @@ int ss_sys_run_measure(const ss_system *S, const ss_params *p, const ss_sys_stat
   if (link >= S->nl)
     return ss_error_set(err, SS_EINVAL, "measure: link %d of %d", link, S->nl);
   ss_sys_state st;
-  if (start) st = *start;
-  else ss_sys_initial_state(S, &st);
   ss_integrator *it = NULL;
-  int rc = ss_sys_integrator_new_transient(S, p, &st, &it, err);
+  int rc = begin(S, p, start, &st, &it, err);
   if (rc) return rc;
   meas m = {.S = S, .link = link, .t0 = st.t + t0, .lo = INFINITY, .hi = -INFINITY};
   m.y = calloc((size_t)S->dim + 8, sizeof(double));
@@ -174,6 +181,99 @@ int ss_sys_run_measure(const ss_system *S, const ss_params *p, const ss_sys_stat
     if (m.nomem) rc = ss_error_set(err, SS_ENOMEM, "measure: out of memory");
   }
   free(m.tv), free(m.y), free(m.yd);
+  ss_integrator_free(it);
+  return rc;
+}
+
+/* ---- The maxima of a quantity on the dense output (ss_sys_run_peaks) ---- */
+
+typedef struct pk {
+  const ss_system *S;
+  const ss_quantity *q;
+  double *y;
+  double *v; /* the maxima */
+  int n, cap, nomem;
+  int have;       /* samples of earlier steps */
+  double prev;    /* the sample before the last step's end */
+  double end_max; /* the largest value in the last step's final interval (rising to its end) */
+} pk;
+
+static double q_at(pk *m, const ss_integrator *it, double t) {
+  ss_integrator_dky(it, t, 0, m->y);
+  return ss_quantity_value(m->S, m->q, m->y, ss_integrator_modes(it));
+}
+
+/* The largest value of q on [a, b] inside the step, by golden sections
+ * (unimodal there: bracketed by the samples). */
+static double golden_max(pk *m, const ss_integrator *it, double a, double b) {
+  const double g = 0.6180339887498949;
+  double c = b - g * (b - a), d = a + g * (b - a), fc = q_at(m, it, c), fd = q_at(m, it, d);
+  for (int k = 0; k < 80 && b - a > 1e-12 * fmax(1, fabs(b)); k++) {
+    if (fc >= fd) b = d, d = c, fd = fc, c = b - g * (b - a), fc = q_at(m, it, c);
+    else a = c, c = d, fc = fd, d = a + g * (b - a), fd = q_at(m, it, d);
+  }
+  return fmax(fmax(fc, fd), fmax(q_at(m, it, a), q_at(m, it, b)));
+}
+
+static void pk_push(pk *m, double x) {
+  if (m->n == m->cap) {
+    int c = m->cap ? 2 * m->cap : 64;
+    double *t = realloc(m->v, sizeof(double) * (size_t)c);
+    if (!t) {
+      m->nomem = 1;
+      return;
+    }
+    m->v = t, m->cap = c;
+  }
+  m->v[m->n++] = x;
+}
+
+/* Each step sampled at NS + 1 points; a sample above the one before and
+ * not below the one after brackets a maximum, refined by golden sections in
+ * the step (across a step boundary: in both steps' intervals, the earlier
+ * one's refined before its step is left). */
+static int pk_step(void *ud, const ss_integrator *it, double ta, double tb) {
+  pk *m = ud;
+  enum { NS = 8 };
+  double v[NS + 1], t[NS + 1];
+  if (!(tb > ta)) return 0;
+  for (int j = 0; j <= NS; j++) t[j] = ta + (tb - ta) * j / NS, v[j] = q_at(m, it, t[j]);
+  if (m->have && v[0] > m->prev && v[0] >= v[1])
+    pk_push(m, fmax(m->end_max, golden_max(m, it, t[0], t[1])));
+  for (int j = 1; j < NS; j++)
+    if (v[j] > v[j - 1] && v[j] >= v[j + 1]) pk_push(m, golden_max(m, it, t[j - 1], t[j + 1]));
+  m->prev = v[NS - 1];
+  m->end_max = v[NS] > v[NS - 1] ? golden_max(m, it, t[NS - 1], t[NS]) : v[NS];
+  m->have = 1;
+  return 0;
+}
+
+int ss_sys_run_peaks(const ss_system *S, const ss_params *p, const ss_sys_state *start,
+                     const ss_quantity *q, double piece, int pieces, int K,
+                     const volatile sig_atomic_t *stop, double **peaks, int *n, ss_error *err) {
+  *peaks = NULL, *n = 0;
+  if (!(piece > 0) || pieces < 1 || K < 1)
+    return ss_error_set(err, SS_EINVAL, "peaks: %d pieces of %g s, %d maxima: need more than 0",
+                        pieces, piece, K);
+  ss_sys_state st;
+  ss_integrator *it = NULL;
+  int rc = begin(S, p, start, &st, &it, err);
+  if (rc) return rc;
+  pk m = {.S = S, .q = q};
+  m.y = calloc((size_t)S->dim + 8, sizeof(double));
+  if (!m.y) rc = ss_error_set(err, SS_ENOMEM, "peaks: out of memory");
+  else ss_integrator_set_observer(it, pk_step, NULL, &m);
+  for (int k = 0; rc == SS_OK && k < pieces && m.n < K && !m.nomem; k++) {
+    int why = SS_ADV_END;
+    rc = ss_integrator_advance(it, st.t + piece * (k + 1), NULL, stop, &why, err);
+  }
+  if (rc == SS_OK && m.nomem) rc = ss_error_set(err, SS_ENOMEM, "peaks: out of memory");
+  if (rc == SS_EINTR || m.nomem) {
+    free(m.v);
+  } else {
+    *peaks = m.v, *n = m.n < K ? m.n : K;
+  }
+  free(m.y);
   ss_integrator_free(it);
   return rc;
 }

@@ -11,6 +11,22 @@ static const ss_series_info *sweep_series(cmd_session *s, const plot_opts *o,
   *kept = -1;
   if (o->series) {
     const ss_series_info *si = ss_series_find(o->series);
+    if (sp->drive_name[0]) { /* a description's sweep: the series it kept by name */
+      si = sp->peaks && strcmp(sp->peaks->name, o->series) == 0 ? sp->peaks : NULL;
+      for (int k = 0; k < sp->nseries && !si; k++)
+        if (strcmp(sp->series[k]->name, o->series) == 0) si = sp->series[k];
+      if (!si) {
+        ss_sbuf lb = SS_SBUF_INIT;
+        for (int k = 0; k < sp->nseries; k++)
+          ss_sb_printf(&lb, "%s%s", k ? ", " : "", sp->series[k]->name);
+        if (sp->peaks) ss_sb_printf(&lb, "%s%s (peaks)", lb.len ? ", " : "", sp->peaks->name);
+        cmd_fail(s, o->series_arg, "the sweep of drive %s kept %s, not %s (sweep ... series %s "
+                 "keeps it)", sp->drive_name, lb.len ? ss_sb_str(&lb) : "no series",
+                 o->series, o->series);
+        ss_sb_free(&lb);
+        return NULL;
+      }
+    }
     if (si == sp->peaks) { /* an orbit diagram's series: its maxima are drawn */
       for (int k = 0; k < sp->nseries; k++)
         if (sp->series[k] == si) *kept = k;
@@ -65,7 +81,8 @@ ss_figure *plot_sweep(cmd_session *s, const plot_opts *o, plot_job *j) {
   if (o->nof) return plot_of_sweeps(s, o, j);
   const cmd_result *fr = cmd_result_last(s, &cmd_kind_follow);
   const cmd_result *sr = cmd_result_last(s, &cmd_kind_sweep);
-  if (fr && (!sr || fr->serial > sr->serial)) {
+  /* a description's following sweep keeps no result: its plain sweep */
+  if (fr && !s->drv && (!sr || fr->serial > sr->serial)) {
     if (o->series) return PLOT_FAIL(s, o->series_arg, "a following sweep keeps w1 only: no series");
     /* the last following sweep: w1's max and min on the attractor, up and down */
     const cmd_res_follow *fv = fr->value;

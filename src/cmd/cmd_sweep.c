@@ -250,6 +250,31 @@ static int sweep_series(cmd_session *s, int argc, char **argv, int i, ss_sweep_s
   return i;
 }
 
+/* peaks S on a description: S one of its series of the state (an inertia's
+ * rate, a link's twist or torque, a contact's slip, adhesion or torque, a
+ * motor's torque), its maxima taken on the dense output (ss_sys_run_peaks). */
+static int drive_peaks(cmd_session *s, char **argv, int i, ss_sweep_spec *sp) {
+  ss_quantity *q = calloc(SS_ORBIT_QTY_MAX, sizeof *q);
+  if (!q) return cmd_fail(s, -1, "out of memory");
+  int n = cmd_drive_quantities(s, q, SS_ORBIT_QTY_MAX), k = 0;
+  while (k < n && strcmp(q[k].name, argv[i]) != 0) k++;
+  int rc = CMD_OK;
+  if (k == n) {
+    ss_sbuf names = SS_SBUF_INIT;
+    for (int j = 0; j < n; j++) ss_sb_printf(&names, "%s%s", j ? ", " : "", q[j].name);
+    rc = cmd_fail(s, i, "peaks %s: not a series of the state of drive %s; accepted %s", argv[i],
+                  cmd_drive_desc(s)->name, ss_sb_str(&names));
+    ss_sb_free(&names);
+  } else {
+    sp->peaks_qty = q[k];
+    sp->peaks = ss_sweep_drive_series(q[k].name, q[k].unit);
+    if (!sp->peaks) rc = cmd_fail(s, i, "too many series names swept in this session");
+    else sp->peaks_qty.name = sp->peaks->name, sp->peaks_qty.unit = sp->peaks->unit;
+  }
+  free(q);
+  return rc;
+}
+
 /* The option at word i (SO_*); returns the index of its last word, or -1. */
 static int sweep_option(cmd_session *s, int argc, char **argv, int i, int opt, ss_sweep_spec *sp,
                         sweep_args *a) {
@@ -274,10 +299,12 @@ static int sweep_option(cmd_session *s, int argc, char **argv, int i, int opt, s
     if (cmd_need_value(s, argc, argv, i, "K/N") || sweep_shard(s, argv, i + 1, a)) return -1;
     return i + 1;
   }
+  if (opt == SO_PEAKS && cmd_drive_desc(s)) {
+    if (cmd_need_value(s, argc, argv, i, "S") || drive_peaks(s, argv, i + 1, sp)) return -1;
+    a->have_peaks = i;
+    return i + 1;
+  }
   if (opt == SO_PEAKS) {
-    if (cmd_drive_desc(s))
-      return cmd_fail(s, i, "peaks: an orbit diagram works on the paper's drive only so far; "
-                      "drive load paper"), -1;
     if (cmd_need_value(s, argc, argv, i, "S") || cmd_arg_series(s, argv, i + 1, &sp->peaks))
       return -1;
     if (!sp->peaks->eval)

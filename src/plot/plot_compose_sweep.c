@@ -95,11 +95,12 @@ static void sweep_values(sweep_data *d, const ss_sweep_spec *sp, const ss_sweep_
   for (size_t i = 0; i < d->n; i++) {
     const ss_sweep_point *pt = &sw->pts[i];
     ss_params p;
-    point_params(sp, pt, &p);
     d->x[i] = pt->x1;
     d->ys[i] = d->yu[i] = d->amin[i] = d->amax[i] = NAN;
     d->sg[i] = pt->done ? pt->sigma : NAN;
-    if (pt->done && pt->tracked >= 0) {
+    /* a description's steady states keep no state to evaluate a series at */
+    if (pt->done && pt->tracked >= 0 && !sp->drive_name[0]) {
+      point_params(sp, pt, &p);
       const ss_sweep_eq *q = &pt->eq[pt->tracked];
       double v = eq_series_value(&p, q->kind, q->s, si);
       /* Plain if/else, not (st ? ys : yu)[i]: gcc 14's -fsanitize=object-size
@@ -278,19 +279,29 @@ static void sweep_lower(ss_panel *pa, ss_panel *pb, const sweep_data *d, const s
 
 static void sweep_caption(ss_sbuf *cb, int nbound, const ss_sweep_spec *sp,
                           const ss_series_info *si, int nattr, size_t npeaks) {
-  ss_sb_printf(cb, "Sweep of %s from %g to %g %s (%d points): %s of the tracked equilibrium "
-                "(solid stable, dashed unstable)",
-            sp->p1->name, sp->from1, sp->to1, sp->p1->unit, sp->n1, si->name);
+  if (sp->drive_name[0])
+    ss_sb_printf(cb, "Sweep of drive %s's %s from %g to %g %s (%d points)", sp->drive_name,
+                 sp->p1->name, sp->from1, sp->to1, sp->p1->unit, sp->n1);
+  else
+    ss_sb_printf(cb, "Sweep of %s from %g to %g %s (%d points): %s of the tracked equilibrium "
+                     "(solid stable, dashed unstable)",
+                 sp->p1->name, sp->from1, sp->to1, sp->p1->unit, sp->n1, si->name);
+  int dv = sp->drive_name[0] != 0;
   if (npeaks)
-    ss_sb_printf(cb, " and, as points, the maxima of %s on the attractor (%zu in all): at each "
+    ss_sb_printf(cb, "%s as points, the maxima of %s on the attractor (%zu in all): at each "
                      "point up to %d of them after a %g s transient (one value: a cycle with "
                      "one maximum; a few: a periodic window; a cloud: irregular motion)",
-                 si->name, npeaks, sp->peaks_returns, sp->t_end);
+                 dv ? ":" : " and,", si->name, npeaks, sp->peaks_returns, sp->t_end);
   else if (nattr)
-    ss_sb_printf(cb, " and min/max of %s on the attractor of a %g s transient after t = %g s",
-              si->name, sp->t_end, sp->t_settle);
+    ss_sb_printf(cb, "%s min/max of %s on the attractor of a %g s transient after t = %g s",
+                 dv ? ":" : " and", si->name, sp->t_end, sp->t_settle);
   else
     ss_sb_printf(cb, "; no attractor: %s", sp->transient ? "no transient of the sweep ended" : "the sweep ran no transient");
+  if (sp->drive_name[0]) { /* its parameters are the description's, not the table's */
+    ss_sb_printf(cb, "; below: the largest real part sigma of the tracked steady state's "
+                     "eigenvalues (the description's states are not drawn above)");
+    return;
+  }
   ss_sb_printf(cb, "; below: the largest real part sigma of its eigenvalues");
   if (nbound) ss_sb_printf(cb, "; %d stability boundaries marked", nbound);
   ss_sb_printf(cb, "; other parameters: ");
@@ -328,6 +339,9 @@ ss_figure *ss_compose_sweep(const ss_sweep_spec *sp, const ss_sweep_result *sw,
   ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
   if (npeaks)
     ss_sb_printf(&tb, "Orbit diagram in %s: the maxima of %s", sp->p1->symbol, si->label);
+  else if (sp->drive_name[0])
+    ss_sb_printf(&tb, "Drive %s, sweep of %s: %s", sp->drive_name, sp->p1->symbol,
+                 nattr ? "attractor and stability" : "stability");
   else
     ss_sb_printf(&tb, "Sweep of %s: equilibrium%s", sp->p1->symbol, nattr ? " and attractor" : "");
   ssi_set_title(fig, o->title, ss_sb_str(&tb));

@@ -8,6 +8,7 @@ polynomial's roots); branch steady finds it and the stuck state's bound
 same drive; its shards merge into the unsharded sweep's files, byte for
 byte, and shards of different drives are refused by name."""
 import cmath
+import csv
 import math
 import os
 import re
@@ -289,8 +290,34 @@ check("w.wheel1 [rad/s]" in out and "up: steady at M0 = 15100, cycle" in out,
       f"the description's column and the jump:\n{out}")
 st, out, err = ev("drive load paper-damped; sweep M0 15000 15100 2 follow up to f.csv")
 check(st != 0 and "first and to FILE are the paper's drive's so far" in err, f"to FILE: {err}")
-st, out, err = ev("drive load paper-damped; sweep M0 15000 15100 2 peaks w.wheel1")
-check(st != 0 and "paper's drive only" in err, f"peaks refused: {err}")
+# an orbit diagram on the description: the maxima of w.wheel1 on the dense
+# output are the paper's drive's with the same dampers (the stick-slip cycle
+# at 15300 has two maxima, 3.23287 and 4.09276) to 1e-7; plot sweep draws it
+OD = "sweep M0 15300 15400 2 transient 2 peaks {} returns 6 to {}"
+tmp = tempfile.mkdtemp()
+st, out, err = ev(f"drive load paper-damped; {OD.format('w.wheel1', tmp + '/pd.csv')}; plot "
+                  f"sweep to {tmp}/pd.png; sweep M0 15300 15400 2 transient 1 series w.wheel2; "
+                  f"plot sweep to {tmp}/pd2.png series w.wheel2")
+eq(st, 0, f"peaks on paper-damped: {err}")
+check("w.wheel1 peaks" in out and re.search(r"^\s+15300\.0 .* 2/6\s*$", out, re.M),
+      f"the peaks' column: two distinct maxima of six at 15300:\n{out}")
+st, out2, err = ev(f"set c1 325 cr 63; {OD.format('w1', tmp + '/pp.csv')}")
+eq(st, 0, err)
+def peaks_of(f):
+    rows = [r for r in csv.reader(open(f)) if r and not r[0].startswith("#")]
+    h = rows[0]
+    return [[float(r[j]) for j in range(len(h)) if "_peak" in h[j]] for r in rows[1:]]
+pd, pp = peaks_of(f"{tmp}/pd.csv"), peaks_of(f"{tmp}/pp.csv")
+check(len(pd) == 2 and len(pd[0]) == 6 and all(abs(a - b) < 1e-7 * b for x, y in zip(pd, pp)
+                                               for a, b in zip(x, y)),
+      f"the description's maxima are the paper's drive's:\n{pd}\n{pp}")
+check(abs(max(pd[0]) - 4.0927551) < 2e-7 and abs(min(pd[0]) - 3.2328740) < 2e-7,
+      f"the cycle's two maxima at 15300: {pd[0]}")
+check(os.path.getsize(f"{tmp}/pd.png") > 10000 and os.path.getsize(f"{tmp}/pd2.png") > 10000,
+      "plot sweep draws a description's sweeps")
+st, out, err = ev("drive load paper-damped; sweep M0 15000 15100 2 peaks w1")
+check(st != 0 and "peaks w1: not a series of the state of drive paper-damped" in err and
+      "axle.twist" in err, f"a paper series refused with the drive's: {err}")
 st, out, err = ev("drive load paper-damped; sweep k9 1 2 2")
 check(st != 0 and "k9 is not a parameter of drive paper-damped" in err, f"unknown parameter: {err}")
 st, out, err = ev("drive load paper-damped; sweep M0 1 2 2 transient 1 series w1")

@@ -512,13 +512,13 @@ static int cmd_plot(cmd_session *s, int argc, char **argv) {
   const plot_kind *k = find_kind(s, argv);
   if (!k) return CMD_ERR;
   static const char *const on_drive[] = {"time", "phase", "friction", "characteristic",
-                                         "multipliers", "basin", "sweep", NULL};
+                                         "multipliers", "basin", "sweep", "map", NULL};
   int drive_ok = !s->drv || !k->draw;
   for (int i = 0; on_drive[i] && !drive_ok; i++) drive_ok = strcmp(k->name, on_drive[i]) == 0;
   if (!drive_ok)
     return cmd_fail(s, 1, "plot %s works on the paper's drive only so far (drive load paper); "
                     "on a description: plot time, phase, friction, characteristic, "
-                    "multipliers, basin, sweep, save, list", k->name);
+                    "multipliers, basin, sweep, map, save, list", k->name);
   if (!k->draw && strcmp(k->name, "save") != 0) return plot_list(s, argc, argv);
   /* The prologue every figure shares: its own words, `to FILE` (or none: the
    * terminal), the options. */

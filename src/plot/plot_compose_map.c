@@ -147,8 +147,7 @@ static void map_caption(ss_sbuf *cb, const ss_compose_opts *o, const ss_sweep_sp
     ss_sb_printf(cb, "; over it %d continued curve%s (branch hopf, branch onset, branch "
                   "lpc|ns|pd)", ncurves,
               ncurves == 1 ? "" : "s");
-  ss_sb_printf(cb, "; other parameters: ");
-  ssi_caption_params_x(cb, &sp->base, sp->p1, sp->p2);
+  ssi_caption_spec_params(cb, sp);
 }
 
 ss_figure *ss_compose_map(const ss_sweep_spec *sp, const ss_sweep_result *sw, const ss_bif2 *bif2,

@@ -297,15 +297,13 @@ static void sweep_caption(ss_sbuf *cb, int nbound, const ss_sweep_spec *sp,
                  dv ? ":" : " and", si->name, sp->t_end, sp->t_settle);
   else
     ss_sb_printf(cb, "; no attractor: %s", sp->transient ? "no transient of the sweep ended" : "the sweep ran no transient");
-  if (sp->drive_name[0]) { /* its parameters are the description's, not the table's */
+  if (sp->drive_name[0]) /* the description's states are not drawn above */
     ss_sb_printf(cb, "; below: the largest real part sigma of the tracked steady state's "
-                     "eigenvalues (the description's states are not drawn above)");
-    return;
-  }
-  ss_sb_printf(cb, "; below: the largest real part sigma of its eigenvalues");
+                     "eigenvalues");
+  else
+    ss_sb_printf(cb, "; below: the largest real part sigma of its eigenvalues");
   if (nbound) ss_sb_printf(cb, "; %d stability boundaries marked", nbound);
-  ss_sb_printf(cb, "; other parameters: ");
-  ssi_caption_params_x(cb, &sp->base, sp->p1, NULL);
+  ssi_caption_spec_params(cb, sp);
 }
 
 ss_figure *ss_compose_sweep(const ss_sweep_spec *sp, const ss_sweep_result *sw,

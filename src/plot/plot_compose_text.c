@@ -70,6 +70,15 @@ void ssi_caption_params_x(ss_sbuf *sb, const ss_params *p, const ss_param_info *
   if (sb->len == len0) ss_sb_printf(sb, "as in the paper");
 }
 
+void ssi_caption_spec_params(ss_sbuf *sb, const ss_sweep_spec *sp) {
+  if (sp->drive_name[0]) {
+    ss_sb_printf(sb, "; drive %s (its other parameters as set)", sp->drive_name);
+    return;
+  }
+  ss_sb_printf(sb, "; other parameters: ");
+  ssi_caption_params_x(sb, &sp->base, sp->p1, sp->p2);
+}
+
 void ssi_caption_params(ss_sbuf *sb, const ss_params *p) { ssi_caption_params_x(sb, p, NULL, NULL); }
 
 /* The same as markup for a figure title: M<sub>0</sub> = 15300 Nm, ... */

@@ -49,6 +49,9 @@ void ssi_onset_frame(ss_panel *pa, const ss_param_info *p1, const ss_param_info 
  * the paper's but x1 and x2 (may be NULL). */
 void ssi_caption_params_x(ss_sbuf *sb, const ss_params *p, const ss_param_info *x1,
                           const ss_param_info *x2);
+/* "; other parameters: ..." of a sweep's spec, or on a description
+ * "; drive NAME (its other parameters as set)": the table's are not its. */
+void ssi_caption_spec_params(ss_sbuf *sb, const ss_sweep_spec *sp);
 void ssi_caption_params(ss_sbuf *sb, const ss_params *p);
 /* The same as markup for a figure title. */
 void ssi_title_params(ss_sbuf *sb, const ss_params *p);

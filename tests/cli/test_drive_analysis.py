@@ -297,8 +297,17 @@ OD = "sweep M0 15300 15400 2 transient 2 peaks {} returns 6 to {}"
 tmp = tempfile.mkdtemp()
 st, out, err = ev(f"drive load paper-damped; {OD.format('w.wheel1', tmp + '/pd.csv')}; plot "
                   f"sweep to {tmp}/pd.png; sweep M0 15300 15400 2 transient 1 series w.wheel2; "
-                  f"plot sweep to {tmp}/pd2.png series w.wheel2")
+                  f"plot sweep to {tmp}/pd2.png series w.wheel2; sweep M0 15100 15200 2 axle.c 0 "
+                  f"500 2; plot map to {tmp}/map.png; report {tmp}/r")
 eq(st, 0, f"peaks on paper-damped: {err}")
+md = open(f"{tmp}/r.md").read()
+caps = re.findall(r"^\*Figure \d\.\* (.*)$", md, re.M)
+check(len(caps) == 3 and caps[0].startswith("Sweep of drive paper-damped's M0 from 15300 to 15400 "
+      "Nm (2 points): as points, the maxima of w.wheel1") and caps[2].startswith(
+      "Stability map over M0 = 15100..15200 Nm (2 points) and axle.c = 0..500 Nms/rad") and
+      all("drive paper-damped (its other parameters as set)" in c and "M0 = 15300" not in c
+          for c in caps), f"the figures' captions name the drive, not the table's values:\n{caps}")
+check(os.path.getsize(f"{tmp}/map.png") > 10000, "plot map draws a description's map")
 check("w.wheel1 peaks" in out and re.search(r"^\s+15300\.0 .* 2/6\s*$", out, re.M),
       f"the peaks' column: two distinct maxima of six at 15300:\n{out}")
 st, out2, err = ev(f"set c1 325 cr 63; {OD.format('w1', tmp + '/pp.csv')}")

@@ -411,8 +411,8 @@ static int control_drive(cmd_session *s, int argc, char **argv, const ctl_opts *
                : cmd_fail(s, o.fig_arg, "drive %s has no series %s for the figure", d0->name,
                           f.ser[0] ? torque : wname);
     }
-    if (rc == CMD_OK) cmd_result_remember(s, kept, argc, argv, NULL);
   }
+  (void)argc, (void)argv; /* save on a description replays its parameters and run only */
 done:
   for (int i = 0; i < 2 * o.n; i++) ss_run_free(runs[i]);
   free(d);

@@ -68,8 +68,10 @@ check(st != 0 and "around cycle" in err, f"around cycle refused on a description
 # control: the same table as the paper's drive of the table with the dampers
 cpng, crep = os.path.join(tmp, "c.png"), os.path.join(tmp, "c")
 st, out, err = ev(f"drive load paper-damped; control 17000 T 1 settle 0.5 window 0 0.5 plot "
-                  f"{cpng}; report {crep}")
+                  f"{cpng}; report {crep}; drive load paper; save {crep}.ss")
 eq(st, 0, err)
+check("control" not in open(crep + ".ss").read(),
+      "save on the paper's drive replays no comparison made on a description")
 st, out2, err = ev("set c1 325 cr 63; control 17000 T 1 settle 0.5")
 eq(st, 0, err)
 rd = re.findall(r"^\s+17000\s+(none|slip)\s+(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)$",

@@ -143,6 +143,10 @@ void cmd_result_slot(const cmd_result *r, char *buf, size_t size) {
 
 long cmd_result_remember(cmd_session *s, const cmd_result *r, int argc, char **argv,
                          const char *const *from) {
+  /* on a description save replays its parameters and last run (its named
+   * results by cmd_drive_named.c): an entry would replay the command on
+   * whatever drive is loaded when save runs */
+  if (s->drv) return 0;
   char slot[96], words[CMD_LINE_MAX];
   cmd_result_slot(r, slot, sizeof slot);
   int partial = r->kind->save ? r->kind->save(r->value, words, sizeof words) : 0;

@@ -298,7 +298,8 @@ tmp = tempfile.mkdtemp()
 st, out, err = ev(f"drive load paper-damped; {OD.format('w.wheel1', tmp + '/pd.csv')}; plot "
                   f"sweep to {tmp}/pd.png; sweep M0 15300 15400 2 transient 1 series w.wheel2; "
                   f"plot sweep to {tmp}/pd2.png series w.wheel2; sweep M0 15100 15200 2 axle.c 0 "
-                  f"500 2; plot map to {tmp}/map.png; report {tmp}/r")
+                  f"500 2; plot map to {tmp}/map.png; report {tmp}/r; drive load paper; save "
+                  f"{tmp}/s.ss")
 eq(st, 0, f"peaks on paper-damped: {err}")
 md = open(f"{tmp}/r.md").read()
 caps = re.findall(r"^\*Figure \d\.\* (.*)$", md, re.M)
@@ -308,6 +309,9 @@ check(len(caps) == 3 and caps[0].startswith("Sweep of drive paper-damped's M0 fr
       all("drive paper-damped (its other parameters as set)" in c and "M0 = 15300" not in c
           for c in caps), f"the figures' captions name the drive, not the table's values:\n{caps}")
 check(os.path.getsize(f"{tmp}/map.png") > 10000, "plot map draws a description's map")
+sv = open(f"{tmp}/s.ss").read()
+check("sweep" not in sv and "plot" not in sv,
+      f"save on the paper's drive replays no sweep or figure of a description:\n{sv}")
 check("w.wheel1 peaks" in out and re.search(r"^\s+15300\.0 .* 2/6\s*$", out, re.M),
       f"the peaks' column: two distinct maxima of six at 15300:\n{out}")
 st, out2, err = ev(f"set c1 325 cr 63; {OD.format('w1', tmp + '/pp.csv')}")

@@ -179,18 +179,38 @@ static int cmd_show(cmd_session *s, int argc, char **argv) {
     show_params(s, NULL);
     return CMD_OK;
   }
+  if (s->drv && strcmp(argv[1], "series") == 0 && argc == 2) { /* the description's */
+    cmd_dser ds;
+    fprintf(s->out, "The series of a run on drive %s (export, plot, fatigue and sweep take "
+            "them):\n", cmd_drive_name(s));
+    for (int i = 0; cmd_drive_series_at(s, i, &ds); i++)
+      fprintf(s->out, "  %-20s %-7s %s\n", ds.name, ds.unit, ds.desc);
+    return CMD_OK;
+  }
   if (s->drv && strcmp(argv[1], "settings") != 0 && strcmp(argv[1], "results") != 0) {
-    /* a description: its parameters by name, the solver's and the settings */
-    for (int i = 1; i < argc; i++) {
+    /* a description: its parameters by name, the solver's and the settings
+     * (show series NAME...: its series by name) */
+    int first = strcmp(argv[1], "series") == 0 ? 2 : 1;
+    for (int i = first; i < argc; i++) {
       const ss_param_info *pi = ss_param_find(argv[i]);
-      if (cmd_drive_knows(s, argv[i]) || cmd_setting_find(argv[i]) ||
-          (pi && strcmp(pi->group, "solver") == 0))
+      cmd_dser ds;
+      if (first == 2 ? cmd_drive_dser_find(s, argv[i], &ds)
+                     : cmd_drive_knows(s, argv[i]) || cmd_setting_find(argv[i]) ||
+                           (pi && strcmp(pi->group, "solver") == 0))
         continue;
+      if (first == 2)
+        return cmd_fail(s, i, "'%s' is not a series of drive %s: show series lists them",
+                        argv[i], cmd_drive_name(s));
       return cmd_fail(s, i, "'%s' is not a parameter of drive %s: show lists them (ELEMENT.KEY, "
                       "its aliases, the solver's settings)", argv[i], cmd_drive_name(s));
     }
-    for (int i = 1; i < argc; i++) {
+    for (int i = first; i < argc; i++) {
       const cmd_setting *st = cmd_setting_find(argv[i]);
+      cmd_dser ds;
+      if (first == 2 && cmd_drive_dser_find(s, argv[i], &ds)) {
+        fprintf(s->out, "%s [%s]: %s\n", ds.name, ds.unit[0] ? ds.unit : "-", ds.desc);
+        continue;
+      }
       if (cmd_drive_show_param(s, argv[i])) continue;
       if (st) show_setting(s, st);
       else show_param(s, ss_param_find(argv[i]));

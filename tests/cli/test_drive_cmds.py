@@ -252,4 +252,13 @@ check(mu and f"the largest |mu| = {float(mu.group(1)):.6g}" in cap and
       "drive paper-damped, motor.M0 = 15600" in cap,
       f"the multipliers of the description's cycle, its drive named: {mu and mu.group(1)} {cap}")
 
+# show series on a description: its own series, all or by name
+st, out, err = ev("drive load quill; show series; show series quill.M w.rotor")
+eq(st, 0, err)
+check(re.search(r"^  quill\.M\s+Nm\s+torque of shaft quill$", out, re.M) and
+      "\nquill.M [Nm]: torque of shaft quill\nw.rotor [rad/s]: rate of inertia rotor\n" in out
+      and "Mshaft" not in out, f"show series lists quill's, not the paper's:\n{out}")
+st, out, err = ev("drive load quill; show series w1")
+check(st != 0 and "'w1' is not a series of drive quill" in err, f"a paper series refused: {err}")
+
 done("cli_drive_cmds")

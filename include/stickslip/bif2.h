@@ -142,6 +142,8 @@ typedef struct ss_c2c_curve {
   int stopped;            /* 1 when a walk was stopped (Ctrl-C, or stop_after) */
   size_t walked[2];       /* points after the start the first walk (along the start's
                              tangent) and the second took: what stop_after replays */
+  int walk_end[2];        /* SS_C2E_* of the first and the second walk (SS_C2E_STOP: that
+                             walk was stopped; the others it ran to its end) */
   ss_stats st;
 } ss_c2c_curve;
 
@@ -222,6 +224,21 @@ int ss_c2c_branch_kind(int kind);
  * band = Hopf - that; where stick-slip begins above the Hopf point the probes of ss_onset_at
  * (o->probes) say what the drive does.  Not from the curves: the oscillation without stick of a
  * supercritical Hopf point (slide_lo, slide_hi stay NaN). */
+/* Where an interrupted chart stopped, so that a replay (save: branch onset ... curves stop
+ * ...) stops it there again (ss_onset_opts.chart_halt) and keeps the same curves and rows; the
+ * rows' own halts are ss_onset_point.halt (SS_OH_ALL, SS_OH_NONE: not computed, SS_OH_PROBES
+ * with cycles 0: stopped after that many probes), replayed by ss_onset_opts.halt. */
+enum {
+  SS_OCH_ALL = 0,         /* the curves ran to their ends */
+  SS_OCH_NONE = 1,        /* stopped before the curves (in the start branch): nothing kept */
+  SS_OCH_CURVES = 2       /* stopped within the curves (walked): the rows not computed */
+};
+typedef struct ss_onset_chart_halt {
+  int stage;              /* SS_OCH_* */
+  int walked[2][2];       /* CURVES: the fold curve's [0] and the NS curve's [1] first and second
+                             walk, the points each had when it stopped (-1: ran to its end) */
+} ss_onset_chart_halt;
+
 typedef struct ss_onset_chart {
   ss_onset rows;          /* the table (p1, p2, n, pt) */
   double start2;          /* p2 of the branch the curves start from */
@@ -232,6 +249,7 @@ typedef struct ss_onset_chart {
   char why_lpc[200], why_ns[200]; /* why a curve is missing */
   double wall_curves, wall_rows; /* s */
   ss_stats st;
+  ss_onset_chart_halt halt; /* where the curves stopped (SS_OCH_ALL: they did not) */
 } ss_onset_chart;
 
 int ss_onset_chart_compute(const ss_params *p, const ss_param_info *p1, const ss_param_info *p2,

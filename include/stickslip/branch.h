@@ -283,6 +283,8 @@ typedef struct ss_onset_opts {
   const struct ss_onset_halt *halt; /* (NULL) the replay of an interrupted curve (save):
                                        ss_onset_curve's n2 rows, ss_onset_at's one row,
                                        each stopped where it stopped then */
+  const struct ss_onset_chart_halt *chart_halt; /* (NULL) the same for the curves of
+                                       ss_onset_chart_compute (bif2.h) */
 } ss_onset_opts;
 
 void ss_onset_opts_default(ss_onset_opts *o);

@@ -1214,6 +1214,7 @@ static int c2c_curve(c2c *cp, double x1, const ss_c2c_opts *op, ss_c2c_curve *ou
   if (!rc) rc = walk(&c, v, tb, A, o.max_points - 1 - (int)fw.n, o.stop_after[1], &bw, &eb, err);
   out->n = fw.n + bw.n + 1;
   out->walked[0] = fw.n, out->walked[1] = bw.n;
+  out->walk_end[0] = ef.end, out->walk_end[1] = rc ? SS_C2E_STOP : eb.end;
   out->stopped = !rc && (ef.end == SS_C2E_STOP || eb.end == SS_C2E_STOP);
   out->pt = rc ? NULL : malloc(out->n * sizeof *out->pt);
   if (!out->pt) {

@@ -744,6 +744,14 @@ typedef struct chart_row_job {
   int n2;
 } chart_row_job;
 
+/* A row of the chart not computed (not started, or stopped in its Hopf search). */
+static void row_not_computed(ss_onset_point *r, double x2) {
+  row_clear(r, x2);
+  r->status = SS_EINTR;
+  r->halt.stage = SS_OH_NONE;
+  snprintf(r->msg, sizeof r->msg, "not computed (stopped)");
+}
+
 /* The Hopf point of row q and its criticality (as onset_at: the small cycle beside it). */
 static int chart_hopf(const ss_params *q, const ss_param_info *p1, const ss_onset_opts *o,
                       ss_onset_point *r, ss_error *err) {
@@ -771,15 +779,21 @@ static int chart_row(void *ctx, size_t i) {
   ss_onset_chart *C = J->out;
   ss_onset_point *r = &C->rows.pt[i];
   double x2 = J->n2 == 1 ? J->from2 : J->from2 + (J->to2 - J->from2) * (int)i / (J->n2 - 1);
+  const ss_onset_halt *h = J->o->halt ? &J->o->halt[i] : NULL;
+  if (h && h->stage == SS_OH_NONE) return 0; /* a replay: not computed then */
   row_clear(r, x2);
   ss_params q = *J->p;
   ss_error e = {0, ""};
   int rc = ss_param_set(&q, J->p2, x2, &e);
   if (!rc) rc = chart_hopf(&q, J->p1, J->o, r, &e);
+  if (rc == SS_EINTR) { /* stopped in its Hopf search: nothing of it kept */
+    row_not_computed(r, x2);
+    return 0;
+  }
   if (rc) {
     r->status = rc;
     snprintf(r->msg, sizeof r->msg, "%s", e.msg);
-    return rc != SS_EINTR;
+    return 1;
   }
   ss_c2c_opts co = *J->co;
   co.threads = 1;
@@ -810,7 +824,16 @@ static int chart_row(void *ctx, size_t i) {
   snprintf(r->end, sizeof r->end, "the values solved on the continued curves at %s = %g",
            J->p2->name, x2);
   r->onset_at = r->hopf;
-  probe_onset(&q, J->p1, NULL, J->o->probes, -1, J->o->stop, r);
+  int probed = probe_onset(&q, J->p1, NULL, J->o->probes,
+                           h && h->stage == SS_OH_PROBES ? h->probes : -1, J->o->stop, r);
+  if (r->onset != SS_ONSET_CYCLE &&
+      ((J->o->stop && *J->o->stop) || (h && h->stage == SS_OH_PROBES))) {
+    r->status = SS_EINTR;
+    r->halt = (ss_onset_halt){SS_OH_PROBES, 0, 0, probed};
+    snprintf(r->msg, sizeof r->msg, "stopped while probing above %s = %.6g, after %d of %d probes",
+             J->p1->name, r->onset_at, probed, J->o->probes);
+    return 1;
+  }
   r->status = SS_OK;
   return 1;
 }
@@ -834,16 +857,33 @@ int ss_onset_chart_compute(const ss_params *p, const ss_param_info *p1, const ss
                         "and 1 .. 10000 values", p2->name, from2, to2, n2);
   ss_params t = *p;
   if (ss_param_set(&t, p2, from2, err) || ss_param_set(&t, p2, to2, err)) return SS_EINVAL;
+  /* the rows, each not computed until it is (a stop keeps them so) */
+  out->rows.p1 = p1, out->rows.p2 = p2;
+  out->rows.pt = calloc((size_t)n2, sizeof *out->rows.pt);
+  if (!out->rows.pt) return ss_error_set(err, SS_ENOMEM, "onset: out of memory");
+  out->rows.n = n2;
+  for (int i = 0; i < n2; i++)
+    row_not_computed(&out->rows.pt[i], n2 == 1 ? from2 : from2 + (to2 - from2) * i / (n2 - 1));
   /* the start branch at p's p2, clamped into the range */
   double x2 = fmin(fmax(ss_param_get(p, p2), from2), to2);
   ss_param_set(&t, p2, x2, NULL);
   out->start2 = x2;
   double t0 = now_s();
+  const ss_onset_chart_halt *ch = o.chart_halt;
   ss_onset_opts ob = o;
   ob.probes = 0;
+  ob.halt = NULL; /* the rows' */
   ss_onset_point r0;
   ss_cycle_branch b;
-  rc = ss_onset_at(&t, p1, &ob, &r0, &b, err);
+  rc = ch && ch->stage == SS_OCH_NONE ? SS_EINTR : ss_onset_at(&t, p1, &ob, &r0, &b, err);
+  if (rc == SS_EINTR) { /* stopped before the curves (or its replay): nothing kept */
+    if (!(ch && ch->stage == SS_OCH_NONE)) ss_cycle_branch_free(&b);
+    out->halt.stage = SS_OCH_NONE;
+    snprintf(out->why_lpc, sizeof out->why_lpc, "not computed (stopped)");
+    snprintf(out->why_ns, sizeof out->why_ns, "not computed (stopped)");
+    out->wall_curves = now_s() - t0;
+    return o.stop && *o.stop ? ss_error_set(err, SS_EINTR, "onset: stopped") : SS_OK;
+  }
   if (rc) {
     ss_cycle_branch_free(&b);
     return rc;
@@ -860,8 +900,12 @@ int ss_onset_chart_compute(const ss_params *p, const ss_param_info *p1, const ss
   }
   co.from2 = from2, co.to2 = to2;
   co.stop = o.stop;
-  chart_curve_job jobs[2] = {{p, p1, p2, SS_C2C_LPC, &b, fold, co, &out->lpc, 0, {0, ""}},
-                             {p, p1, p2, SS_C2C_NS, &b, ns, co, &out->ns, 0, {0, ""}}};
+  /* from the start branch's parameters (p2 = start2, not p's own when that is outside) */
+  chart_curve_job jobs[2] = {{&t, p1, p2, SS_C2C_LPC, &b, fold, co, &out->lpc, 0, {0, ""}},
+                             {&t, p1, p2, SS_C2C_NS, &b, ns, co, &out->ns, 0, {0, ""}}};
+  jobs[1].co.progress = NULL; /* the calling thread's curve counts */
+  for (int j = 0; j < 2 && ch && ch->stage == SS_OCH_CURVES; j++)
+    for (int w = 0; w < 2; w++) jobs[j].co.stop_after[w] = ch->walked[j][w];
   pthread_t th;
   int threaded = 0;
   if (fold && ns) {
@@ -871,8 +915,17 @@ int ss_onset_chart_compute(const ss_params *p, const ss_param_info *p1, const ss
   if (fold) chart_curve(&jobs[0]);
   if (ns && threaded) pthread_join(th, NULL);
   else if (ns) chart_curve(&jobs[1]);
-  out->have_lpc = fold && jobs[0].rc == SS_OK;
-  out->have_ns = ns && jobs[1].rc == SS_OK;
+  /* a curve stopped (Ctrl-C) is kept as far as it came */
+  out->have_lpc = fold && (jobs[0].rc == SS_OK || (jobs[0].rc == SS_EINTR && out->lpc.n > 0));
+  out->have_ns = ns && (jobs[1].rc == SS_OK || (jobs[1].rc == SS_EINTR && out->ns.n > 0));
+  for (int j = 0; j < 2; j++) {
+    const ss_c2c_curve *c = j ? &out->ns : &out->lpc;
+    int have = j ? out->have_ns : out->have_lpc;
+    for (int w = 0; w < 2; w++) {
+      out->halt.walked[j][w] = have && c->walk_end[w] == SS_C2E_STOP ? (int)c->walked[w] : -1;
+      if (out->halt.walked[j][w] >= 0) out->halt.stage = SS_OCH_CURVES;
+    }
+  }
   if (fold && !out->have_lpc) ss_c2c_free(&out->lpc);
   if (ns && !out->have_ns) ss_c2c_free(&out->ns);
   snprintf(out->why_lpc, sizeof out->why_lpc, "%s", !fold ? "the branch has no fold of cycles"
@@ -888,28 +941,20 @@ int ss_onset_chart_compute(const ss_params *p, const ss_param_info *p1, const ss
             out->ns.special[k].point == (e ? out->ns.n - 1 : 0))
           out->r1_x2 = out->ns.special[k].x2, out->r1_side = e ? 1 : -1;
   out->wall_curves = now_s() - t0;
-  if (o.stop && *o.stop) return ss_error_set(err, SS_EINTR, "onset: stopped");
-  /* the rows */
-  t0 = now_s();
-  out->rows.p1 = p1, out->rows.p2 = p2;
-  out->rows.pt = calloc((size_t)n2, sizeof *out->rows.pt);
-  if (!out->rows.pt) return ss_error_set(err, SS_ENOMEM, "onset: out of memory");
-  out->rows.n = n2;
-  for (int i = 0; i < n2; i++) {
-    row_clear(&out->rows.pt[i], n2 == 1 ? from2 : from2 + (to2 - from2) * i / (n2 - 1));
-    out->rows.pt[i].status = SS_EINTR;
-    snprintf(out->rows.pt[i].msg, sizeof out->rows.pt[i].msg, "not computed (stopped)");
-  }
-  chart_row_job rj = {p, p1, p2, &o, &co, out, from2, to2, n2};
-  ssi_pool_spec ps = {.n = (size_t)n2, .threads = o.threads, .task = chart_row, .ctx = &rj,
-                      .stop = o.stop, .progress = o.progress, .user = o.user};
-  ssi_parallel_for(&ps);
-  out->wall_rows = now_s() - t0;
   if (out->have_lpc) out->st = out->lpc.st;
   if (out->have_ns) {
     out->st.steps += out->ns.st.steps, out->st.rhs_evals += out->ns.st.rhs_evals;
   }
   out->rows.st = out->st;
+  if (o.stop && *o.stop) return ss_error_set(err, SS_EINTR, "onset: stopped");
+  if (out->halt.stage == SS_OCH_CURVES) return SS_OK; /* a replay: the rows not computed then */
+  /* the rows */
+  t0 = now_s();
+  chart_row_job rj = {p, p1, p2, &o, &co, out, from2, to2, n2};
+  ssi_pool_spec ps = {.n = (size_t)n2, .threads = o.threads, .task = chart_row, .ctx = &rj,
+                      .stop = o.stop, .progress = o.progress, .user = o.user};
+  ssi_parallel_for(&ps);
+  out->wall_rows = now_s() - t0;
   if (o.stop && *o.stop) return ss_error_set(err, SS_EINTR, "onset: stopped; the rows done are kept");
   return SS_OK;
 }

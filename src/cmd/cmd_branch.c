@@ -239,8 +239,10 @@ static const cmd_opt onset_opts[] = {
     {"stop", "text", NULL, "R1,R2,...",
      "each row stopped where an interrupted onset stopped it, one word a row: all (to its "
      "end), none, N (its Hopf point and N cycles of its branch), N+M (and M of the branch "
-     "followed on), NpK or N+MpK (and K probes); save writes an interrupted onset so, to "
-     "replay the rows it computed", NULL, 0, 0, 0},
+     "followed on), NpK or N+MpK (and K probes); with curves first the fold curve's and the "
+     "Neimark-Sacker curve's word (all, none, or F/B: the points of its two walks, - for one "
+     "that ran to its end), then a row's (all, none, 0pK); save writes an interrupted onset so, "
+     "to replay the rows it computed", NULL, 0, 0, 0},
     CMD_OPT_TO(".csv: every row; .json: everything, with the points of the continued curves"),
     CMD_OPT_END};
 static const cmd_opt c2c_opts[] = {

@@ -27,25 +27,75 @@ typedef struct onset_args {
   int n2;
   int curves;         /* `curves`: the rows from the continued curves (ss_onset_chart_compute) */
   ss_onset_halt *halt; /* `stop R1,R2,...`: each row stopped where it stopped (owned) */
+  ss_onset_chart_halt chalt; /* with curves, `stop C1,C2,R1,...`: where the curves stopped */
   ss_onset_opts oo;
   out_file of;
   const char *name;   /* as NAME */
 } onset_args;
 
+/* A curve of the chart where it stopped: "all" (it ran to its end), "none" (stopped before
+ * the curves), "F/B" (the points its first and second walk had, "-" for a walk that ran to its
+ * end).  0, or -1 when the word is none of these. */
+static int chart_curve_parse(const char *t, ss_onset_chart_halt *h, int j) {
+  if (strcmp(t, "all") == 0) return h->walked[j][0] = h->walked[j][1] = -1, 0;
+  if (strcmp(t, "none") == 0) return h->stage = SS_OCH_NONE, 0;
+  for (int w = 0; w < 2; w++) {
+    char *e = (char *)t;
+    if (*t == '-') e++, h->walked[j][w] = -1;
+    else if (*t >= '0' && *t <= '9') {
+      unsigned long v = strtoul(t, &e, 10);
+      if (v > 10000) return -1;
+      h->walked[j][w] = (int)v;
+      if (h->stage != SS_OCH_NONE) h->stage = SS_OCH_CURVES;
+    } else return -1;
+    if (w == 0 && *e != '/') return -1;
+    if (w == 1 && *e) return -1;
+    t = e + 1;
+  }
+  return 0;
+}
+
+static void chart_curve_format(const ss_onset_chart_halt *h, int j, char *buf, size_t size) {
+  if (h->stage == SS_OCH_NONE) snprintf(buf, size, "none");
+  else if (h->walked[j][0] < 0 && h->walked[j][1] < 0) snprintf(buf, size, "all");
+  else {
+    char a[16] = "-", b[16] = "-";
+    if (h->walked[j][0] >= 0) snprintf(a, sizeof a, "%d", h->walked[j][0]);
+    if (h->walked[j][1] >= 0) snprintf(b, sizeof b, "%d", h->walked[j][1]);
+    snprintf(buf, size, "%s/%s", a, b);
+  }
+}
+
 /* stop R1,R2,...: one word a row (ss_onset_halt_format), as save writes them
- * for an interrupted onset. */
+ * for an interrupted onset; with curves first the fold curve's and the
+ * Neimark-Sacker curve's (chart_curve_format). */
 static int parse_halts(cmd_session *s, int i, const char *text, onset_args *A) {
   A->halt = calloc((size_t)A->n2, sizeof *A->halt);
   if (!A->halt) return cmd_fail(s, -1, "out of memory");
   char buf[CMD_LINE_MAX];
   snprintf(buf, sizeof buf, "%s", text);
-  int n = 0, bad = strchr(",", text[0]) || text[strlen(text) - 1] == ',' || strstr(text, ",,");
+  int nc = A->curves ? 2 : 0, nw = nc + A->n2;
+  int n = 0, nnone = 0, bad = strchr(",", text[0]) || text[strlen(text) - 1] == ',' ||
+                              strstr(text, ",,");
   char *save = NULL;
-  for (char *t = strtok_r(buf, ",", &save); t && !bad; t = strtok_r(NULL, ",", &save), n++)
-    bad = n >= A->n2 || ss_onset_halt_parse(t, &A->halt[n]);
-  if (bad || n != A->n2)
+  memset(&A->chalt, 0, sizeof A->chalt);
+  for (char *t = strtok_r(buf, ",", &save); t && !bad; t = strtok_r(NULL, ",", &save), n++) {
+    if (n < nc) nnone += strcmp(t, "none") == 0;
+    bad = n >= nw || (n < nc ? chart_curve_parse(t, &A->chalt, n)
+                             : ss_onset_halt_parse(t, &A->halt[n - nc]));
+  }
+  bad |= nnone == 1; /* stopped before the curves: both none */
+  for (int r = 0; nc && !bad && r < A->n2 && r < n - nc; r++) /* a chart's row has no branch */
+    bad = A->halt[r].stage == SS_OH_BRANCH || A->halt[r].stage == SS_OH_MORE ||
+          (A->halt[r].stage == SS_OH_PROBES && (A->halt[r].cycles || A->halt[r].more));
+  if (bad || n != nw) {
+    if (nc)
+      return cmd_fail(s, i, "stop '%s': expected %d words, the fold curve's and the "
+                      "Neimark-Sacker curve's (all, none or F/B) and one a row (all, none or 0pK): "
+                      "where each stopped, as save writes them", text, nw);
     return cmd_fail(s, i, "stop '%s': expected %d words, one a row (all, none, N, N+M, NpK or "
                     "N+MpK: where each row stopped, as save writes them)", text, A->n2);
+  }
   return CMD_OK;
 }
 
@@ -82,22 +132,20 @@ static int parse_onset(cmd_session *s, int argc, char **argv, int first, onset_a
   A->oo.stop = s->stop;
   /* `curves` and `stop R1,...` anywhere among the options; the others as before */
   char *rest[64];
-  int nr = 0;
+  int nr = 0, stop_at = -1;
   for (int i = first + 5; i < argc && nr < 64; i++) {
     if (strcmp(argv[i], "curves") == 0) A->curves = 1;
     else if (strcmp(argv[i], "stop") == 0) {
       if (i + 1 >= argc)
         return cmd_fail(s, i, "missing R1,R2,... after 'stop'; usage: %s", usage);
-      if (parse_halts(s, i + 1, argv[i + 1], A)) return CMD_ERR;
-      i++;
+      stop_at = ++i; /* read once curves is known */
     } else if (strcmp(argv[i], "as") == 0) {
       if (A->name) return cmd_fail(s, i, "the result is already named '%s'", A->name);
       if (cmd_take_as(s, argc, argv, i, &cmd_kind_branch_onset, &A->name) < 0) return CMD_ERR;
       i++;
     } else rest[nr++] = argv[i];
   }
-  if (A->halt && A->curves)
-    return cmd_fail(s, -1, "stop and curves: an interrupted onset on its curves is not replayed");
+  if (stop_at >= 0 && parse_halts(s, stop_at, argv[stop_at], A)) return CMD_ERR;
   if (cmd_opt_in_to(s, nr, rest, 0, usage, &A->oo.from1, &A->oo.to1, &A->of)) return CMD_ERR;
   ss_params tp = s->p;
   ss_error e = {0, ""};
@@ -221,7 +269,8 @@ static void print_chart(cmd_session *s, const onset_args *A, const ss_onset_char
 }
 
 /* 1 when a row stopped before its end (Ctrl-C, or stop R1,... of a replay). */
-static int onset_partial(const ss_onset *O) {
+static int onset_partial(const ss_onset *O, const ss_onset_chart *C) {
+  if (C && C->halt.stage != SS_OCH_ALL) return 1;
   for (int i = 0; i < O->n; i++)
     if (O->pt[i].halt.stage != SS_OH_ALL) return 1;
   return 0;
@@ -231,6 +280,7 @@ int cmd_branch_onset(cmd_session *s, int argc, char **argv, int first) {
   onset_args A = {0};
   int prc = parse_onset(s, argc, argv, first, &A);
   A.oo.halt = A.halt;
+  if (A.halt && A.curves) A.oo.chart_halt = &A.chalt;
   if (prc) {
     free(A.halt);
     return CMD_ERR;
@@ -256,7 +306,13 @@ static int onset_run(cmd_session *s, int argc, char **argv, onset_args *Ap) {
     ss_c2c_opts co;
     ss_c2c_opts_default(&co);
     co.threads = A.oo.threads ? A.oo.threads : 2;
+    /* the fold curve's points first (the Neimark-Sacker curve beside it), then the rows */
+    cmd_progress pcc;
+    cmd_progress_start(&pcc, s, "onset curves", NULL, 0);
+    if (cmd_progress_on(s))
+      co.progress = cmd_progress_show, co.user = &pcc;
     rc = ss_onset_chart_compute(&s->p, A.p1, A.p2, A.from2, A.to2, A.n2, &A.oo, &co, chart, &e);
+    cmd_progress_end(&pcc);
     O = chart->rows;
     memset(&chart->rows, 0, sizeof chart->rows);
     if (rc && rc != SS_EINTR) {
@@ -275,7 +331,7 @@ static int onset_run(cmd_session *s, int argc, char **argv, onset_args *Ap) {
   }
   /* stopped, or the replay of a stopped onset: as far as the rows came, and
    * no Hopf curve (it is continued after the rows) */
-  int partial = rc == SS_EINTR || onset_partial(&O);
+  int partial = rc == SS_EINTR || onset_partial(&O, chart);
   ss_bif2 H;
   memset(&H, 0, sizeof H);
   if (!partial) hopf_curve(s, &A, &H);
@@ -322,9 +378,13 @@ static void onset_report(const cmd_result *r, cmd_report_parts *rp) {
  * stops where it stopped, so that the replay computes the same rows) */
 static int onset_save(const void *value, char *words, size_t size) {
   const cmd_res_branch_onset *v = value;
-  if (!onset_partial(&v->o)) return 0;
-  if (v->chart) return -1; /* on its curves: not replayed */
+  if (!onset_partial(&v->o, v->chart)) return 0;
   size_t n = (size_t)snprintf(words, size, "stop ");
+  for (int j = 0; v->chart && j < 2 && n < size; j++) { /* the curves first */
+    char t[48];
+    chart_curve_format(&v->chart->halt, j, t, sizeof t);
+    n += (size_t)snprintf(words + n, size - n, "%s,", t);
+  }
   for (int i = 0; i < v->o.n && n < size; i++) {
     char t[64];
     ss_onset_halt_format(&v->o.pt[i].halt, t, sizeof t);

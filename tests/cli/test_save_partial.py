@@ -4,7 +4,7 @@ types), Ctrl-C stops a run, a basin, a branch onset; the session keeps the part 
 and save writes it so that the replay in a fresh process and another directory computes the
 same part: `run T stop T_REACHED`, `basin ... points LIST`, `sweep ... points LIST`,
 `sweep ... follow ... first KUP,KDOWN`, `branch cycle ... points N`, `branch onset ... stop
-R1,R2,...`.  A friction table is saved by its absolute path with a hash of its points.  An
+R1,R2,...`, `branch onset ... curves stop C1,C2,R1,...`.  A friction table is saved by its absolute path with a hash of its points.  An
 interrupted branch onset keeps what its rows computed (shown and written).
 
 The run, basin, sweep, follow and branch cycle are stopped by the program's test hook
@@ -301,6 +301,46 @@ for arg, what in [("stop 1", "expected 2 words, one a row"), ("stop 1,x", "expec
                   ("stop 1,2,3", "expected 2 words"), ("stop", "missing R1,R2,... after 'stop'")]:
     rc, out, err = ev(f"branch onset M0 Km -14000 -12000 2 {arg}")
     check(rc == 1 and what in err, f"{arg}: {err!r}")
+
+# ---- an interrupted onset chart (branch onset ... curves): saved as where each curve and row
+# stopped (stop C1,C2,R1,...: the fold and Neimark-Sacker curves' walks F/B, "-" for a walk that
+# ran to its end, then the rows), replayed to the same curves and rows.  The test hook stops it
+# once the fold curve's walk has 2 points; the Neimark-Sacker curve beside it (on the other
+# thread) stops wherever it is, and the rows are not computed.
+d = tempfile.mkdtemp()
+p = Prompt(d, interrupt_after="onset curves:2")
+out = p.do("branch onset M0 Km -10400 -10000 2 curves to ch.csv", timeout=300)
+check("onset: stopped" in out, f"the chart was interrupted: {out[-600:]!r}")
+p.do("plot onset to oc.png")
+p.do("save s.ss")
+p.quit()
+
+
+def chart_lines(text):
+    return [l for l in text.splitlines() if re.match(r"\s+-10[04]00\s", l) or " curve: " in l]
+
+
+shown = chart_lines(out)
+check(len(shown) == 4 and any(re.match(r"  fold curve: \d+ points, .*stopped", l) for l in shown),
+      f"the rows and the stopped curves shown: {shown}")
+cmds = commands(os.path.join(d, "s.ss"))
+m = [re.match(r"branch onset M0 Km -10400 -10000 2 curves to ch.csv stop (\S+)$", c) for c in cmds]
+m = [x for x in m if x]
+words = m[0].group(1).split(",") if m else []
+check(len(m) == 1 and len(words) == 4 and all(re.match(r"^(\d+|-)/(\d+|-)$", w) for w in words[:2])
+      and "2" in words[0].split("/") and words[2:] == ["none", "none"],
+      f"the chart saved with where its curves stopped (the fold curve's walk at 2) and its rows: {cmds}")
+rc, out, err, d2 = replay(d, "s.ss")
+eq((rc, err), (0, ""), "replay of the interrupted chart")
+eq(chart_lines(out), shown, "the replay prints the same rows and curves")
+check(same_bytes(os.path.join(d, "ch.csv"), os.path.join(d2, "ch.csv")), "the same CSV")
+check(same_bytes(os.path.join(d, "oc.png"), os.path.join(d2, "oc.png")), "the same chart figure")
+for arg, what in [("stop all,all,all", "expected 4 words, the fold curve's and the Neimark-Sacker"),
+                  ("stop none,all,none,none", "expected 4 words"),
+                  ("stop all,3/x,none,none", "expected 4 words"),
+                  ("stop all,all,3,none", "expected 4 words")]:  # a chart's row has no branch
+    rc, out, err = ev(f"branch onset M0 Km -10400 -10000 2 curves {arg}")
+    check(rc == 1 and what in err, f"curves {arg}: {err!r}")
 
 # ---- an interrupted branch hopf or branch steady keeps nothing, and save replays nothing of it ----
 # (each takes well under a second at its usual sizes; 3000 rows of hopf take long enough to stop)

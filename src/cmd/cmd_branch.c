@@ -258,9 +258,9 @@ static const cmd_opt c2c_opts[] = {
      "200)", NULL, CMD_IN(3, 10000)},
     {"step", "number", NULL, "DS", "the largest step, in the scaled arclength (PARAM2 by TO2 - "
      "FROM2; default 0.04)", NULL, 0, 0, 0},
-    {"stop", "text", NULL, "F,B", "each walk from the start stopped after F and B points, where "
-     "an interrupted curve stopped: save writes an interrupted curve so, to replay the points it "
-     "computed", NULL, 0, 0, 0},
+    {"stop", "text", NULL, "F,B", "each walk from the start stopped after F and B points (-: "
+     "run to its end), where an interrupted curve stopped: save writes an interrupted curve so, "
+     "to replay the points it computed", NULL, 0, 0, 0},
     {"as", "text", NULL, "NAME", "keeps the curve under NAME until drop NAME", NULL, 0, 0, 0},
     CMD_OPT_TO(".csv: every point of the curve; .json: everything, with the multipliers and the "
                "points named along it"),

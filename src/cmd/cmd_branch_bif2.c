@@ -76,14 +76,23 @@ int cmd_c2c_options(cmd_session *s, int argc, char **argv, int i0, const char *u
     } else if (strcmp(argv[i], "stop") == 0) { /* save's words for an interrupted curve */
       if (cmd_need_value(s, argc, argv, i, "F,B: the points each walk had when it stopped"))
         return CMD_ERR;
-      char *e1 = NULL, *e2 = NULL;
-      long f = strtol(argv[i + 1], &e1, 10), b = *e1 == ',' ? strtol(e1 + 1, &e2, 10) : -1;
-      if (!(argv[i + 1][0] >= '0' && argv[i + 1][0] <= '9') || *e1 != ',' || !e2 ||
-          e2 == e1 + 1 || *e2 || f < 0 || b < 0 || f > 10000 || b > 10000)
+      /* F and B each a count, or - for a walk that ran to its end */
+      const char *t = argv[i + 1];
+      long fb[2] = {-1, -1};
+      int bad = 0;
+      for (int w = 0; w < 2 && !bad; w++) {
+        char *e = (char *)t;
+        if (*t == '-') e++;
+        else if (*t >= '0' && *t <= '9') fb[w] = strtol(t, &e, 10);
+        else bad = 1;
+        bad = bad || fb[w] > 10000 || *e != (w ? '\0' : ',');
+        t = e + 1;
+      }
+      if (bad)
         return cmd_fail(s, i + 1, "stop '%s': expected F,B, the points of the first and the "
-                        "second walk where an interrupted curve stopped (as save writes them)",
-                        argv[i + 1]);
-      A->o.stop_after[0] = (int)f, A->o.stop_after[1] = (int)b;
+                        "second walk where an interrupted curve stopped, - for one that ran to "
+                        "its end (as save writes them)", argv[i + 1]);
+      A->o.stop_after[0] = (int)fb[0], A->o.stop_after[1] = (int)fb[1];
       i++;
     } else if (strcmp(argv[i], "as") == 0) {
       if (cmd_take_as(s, argc, argv, i, A->kind ? A->kind : &cmd_kind_branch_c2c, &A->name) < 0)
@@ -187,6 +196,15 @@ int cmd_c2c_pick_point(cmd_session *s, const ss_cycle_branch *b, const cmd_c2c_o
   return CMD_OK;
 }
 
+/* "stop F,B": the points of each walk of a stopped curve, - for a walk that ran to its end. */
+static void stop_words(const ss_c2c_curve *c, char *buf, size_t size) {
+  char w[2][24];
+  for (int k = 0; k < 2; k++)
+    if (c->walk_end[k] == SS_C2E_STOP) snprintf(w[k], sizeof w[k], "%zu", c->walked[k]);
+    else snprintf(w[k], sizeof w[k], "-");
+  snprintf(buf, size, "stop %s,%s", w[0], w[1]);
+}
+
 void cmd_c2c_print(cmd_session *s, const ss_c2c_curve *c) {
   const ss_param_info *p1 = c->p1, *p2 = c->p2;
   const char *head[] = {p2->name, p1->name, "period", "multiplier", "angle", "sticks", "events",
@@ -260,9 +278,11 @@ int cmd_branch_c2c(cmd_session *s, int argc, char **argv, int first, int kind) {
   if (!s->quiet)
     fprintf(s->out, "(%.1f s; %d corrector iterations, %d section-map passes, %ld integrator "
                     "steps)\n", wall, c.newton_iters, c.passes, c.st.steps);
-  if (rc == SS_OK && c.stopped)
-    fprintf(s->out, "(the curve as far as the interrupted one came: stop %zu,%zu)\n", c.walked[0],
-            c.walked[1]);
+  if (rc == SS_OK && c.stopped) {
+    char w[64];
+    stop_words(&c, w, sizeof w);
+    fprintf(s->out, "(the curve as far as the interrupted one came: %s)\n", w);
+  }
   int out_rc = rc == SS_EINTR ? CMD_INTR : CMD_OK;
   if (cmd_write_out(s, &A.w.of, write_c2c_csv, write_c2c_json, &c)) out_rc = CMD_ERR;
   cmd_res_branch_c2c v = {.p = bv->p, .c = c};
@@ -303,7 +323,7 @@ static void c2c_describe(const void *value, ss_sbuf *sb) {
 static int c2c_save(const void *value, char *words, size_t size) {
   const ss_c2c_curve *c = &((const cmd_res_branch_c2c *)value)->c;
   if (!c->stopped) return 0;
-  snprintf(words, size, "stop %zu,%zu", c->walked[0], c->walked[1]);
+  stop_words(c, words, size);
   return 1;
 }
 

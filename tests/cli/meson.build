@@ -21,6 +21,11 @@ test('cli_onset', py, args : [files('test_onset.py')],
      suite : 'cli', env : test_env, timeout : 600,
      workdir : meson.current_source_dir())
 
+# branch pd through the command line: its table, CSV, JSON, stop F,B replayed, bad input
+test('cli_branch_pd', py, args : [files('test_branch_pd.py')],
+     suite : 'cli', env : test_env, timeout : 300,
+     workdir : meson.current_source_dir())
+
 # save after Ctrl-C at the prompt: an interrupted run, basin and onset replayed (longer)
 test('cli_save_partial', py, args : [files('test_save_partial.py')],
      suite : 'cli', env : test_env, timeout : 300,

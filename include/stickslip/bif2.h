@@ -115,6 +115,9 @@ typedef struct ss_c2c_point {
   int n_out;              /* multipliers outside the unit circle, the critical ones left out */
   ss_sim_state x0;        /* the state on the section (the paper's drive) */
   ss_sys_state sys_x0;    /* the same on a description (ss_sys_c2c_continue; x0 is then 0) */
+  ss_section section;     /* the section it lies on, and its returns a period (the curve's
+                             start's, until the wheels' modes there change: then a new level) */
+  int k;
 } ss_c2c_point;
 
 typedef struct ss_c2c_special {

@@ -43,6 +43,8 @@
 /* NS: the pair counts as real (the curve ends at R1 / R2) when its angle is within REAL_ANGLE
  * of 0 or pi */
 #define REAL_ANGLE 0.02
+/* a walk moves onto a new level section at most this often (where the modes on it change) */
+#define MAX_RESECT 8
 
 void ss_c2c_opts_default(ss_c2c_opts *o) {
   memset(o, 0, sizeof *o);
@@ -583,7 +585,7 @@ static int evaluate(c2c *c, const double *v, double *E, double *A, pass_out *bas
   for (int j = 0; j < 2; j++)
     if (pv[j] < c->lim[j][0] - 1e-12 * fabs(c->lim[j][0]) ||
         pv[j] > c->lim[j][1] + 1e-12 * fabs(c->lim[j][1]))
-      return c->range_fail = 1, ss_error_set(err, SS_ENOTFOUND, "%s = %g leaves its range", c->pi[j]->name, pv[j]);
+      return c->range_fail = 1 << j, ss_error_set(err, SS_ENOTFOUND, "%s = %g leaves its range", c->pi[j]->name, pv[j]);
   pass_in in[1 + NR + 4];
   pass_out *out = malloc(sizeof(pass_out) * (1 + NR + 4));
   if (!out) return ss_error_set(err, SS_ENOMEM, "out of memory");
@@ -767,6 +769,7 @@ static void fill_point(const c2c *c, const double *v, const double *A, const pas
     q->x0.t = 0;
     lift(x, q->x0.y);
   }
+  q->section = c->sec, q->k = c->k;
   q->nmult = c->n;
   q->g = gfun(c, A);
   if (mults(c->n, A, q->mult_re, q->mult_im)) q->nmult = 0;
@@ -793,6 +796,121 @@ static void fill_point(const c2c *c, const double *v, const double *A, const pas
   }
   for (int i = 0; i < q->nmult; i++)
     if (i != crit && i != crit2 && hypot(q->mult_re[i], q->mult_im[i]) > 1) q->n_out++;
+}
+
+/* A start on a stick section moved onto a level section of wheel 1's rate z1 through the middle
+ * of its range on the cycle: the same cycle, shot again from its upward crossing of that level.
+ * A stick section exists only where its wheel sticks, and its own event takes part in the
+ * crossing-slidings along the curve: on the paper's drive the fold curve from the cycle of M0 =
+ * 17000 was lost at Km -10177 where wheel 1 stops sticking (no return to the section) and at
+ * -4999, the Neimark-Sacker curve at -8717 (the crossing-sliding of wheel 1's stick entry: the
+ * multiplier condition jumps there and the corrector did not converge); on the level section
+ * both cross those changes of the event sequence as the curves from the Hopf point's branch do.
+ * k1 returns of the level section make the cycle's period (k returns of the stick section, to
+ * PERIOD_NEAR: p is the located point's, s0 the cycle's of the branch point beside it, 0.4% apart
+ * in period on the paper's branch of 80 points); the first of the levels tried (the middle first)
+ * where both wheels slip forward, not within 15% of z1's range of `avoid` (NaN: none; the level
+ * where the modes changed); -1 (the stick section kept) when none does. */
+#define PERIOD_NEAR 0.05
+static int level_start(const ss_params *p, const ss_sim_state *s0, const ss_section *sec, int k,
+                       double avoid, ss_sim_state *s1, ss_section *sec1, int *k1) {
+  pass_in in;
+  pass_out out;
+  memset(&in, 0, sizeof in);
+  in.base = p, in.s0 = s0, in.sec = sec, in.k = k;
+  reduce(p, s0->y, in.x);
+  run_pass(&in, &out);
+  if (out.rc || !(out.hi[2] > out.lo[2])) return -1;
+  double T = out.period, lo = out.lo[2], hi = out.hi[2];
+  static const double frac[] = {0.5, 0.3, 0.7, 0.2, 0.8, 0.1, 0.9};
+  for (size_t f = 0; f < sizeof frac / sizeof frac[0]; f++) {
+    ss_section L = {SS_SEC_LEVEL, 0, lo + frac[f] * (hi - lo)};
+    if (fabs(L.level - avoid) < 0.15 * (hi - lo)) continue; /* where the modes changed */
+    ss_sim_state g = *s0;
+    g.t = 0;
+    ss_integrator *it = NULL;
+    ss_error e;
+    if (ss_integrator_new(p, &g, 0, &it, &e)) return -1;
+    int why = SS_ADV_END;
+    int rc = ss_integrator_advance(it, 2 * T, &L, NULL, &why, &e);
+    ss_sim_state c = *ss_integrator_state(it);
+    ss_integrator_free(it);
+    /* both wheels slipping forward on the section: no mode there to change along the curve */
+    if (rc || why != SS_ADV_SECTION || c.mode[0] != SS_FORWARD || c.mode[1] != SS_FORWARD) continue;
+    c.t = 0;
+    double xc[NR];
+    reduce(p, c.y, xc);
+    for (int n = 1; n <= 8; n++) {
+      memset(&in, 0, sizeof in);
+      in.base = p, in.s0 = &c, in.sec = &L, in.k = n;
+      memcpy(in.x, xc, sizeof xc);
+      run_pass(&in, &out);
+      if (out.rc || out.period > T * (1 + PERIOD_NEAR)) break;
+      if (fabs(out.period - T) <= PERIOD_NEAR * T && out.same_modes) {
+        *s1 = c, *sec1 = L, *k1 = n;
+        return 0;
+      }
+    }
+  }
+  return -1;
+}
+
+/* Where the wheels' modes on the section change along the curve (a wheel sticks or turns at
+ * the moment the cycle crosses it), as a branch of cycles does: the cycle of the last point v
+ * moved onto a new level section (level_start: both wheels slipping forward there) and solved
+ * again on it at fixed p2; v, t (oriented as before) and A renewed, 0; -1 (c unchanged) when
+ * there is no such level or it does not converge. */
+static int correct(c2c *c, const double *vp, const double *t, int fix, double *v, double *A,
+                   pass_out *ps, double *J, int reuse, int *iters, ss_error *err);
+static int evaluate(c2c *c, const double *v, double *E, double *A, pass_out *base, double *J,
+                    ss_error *err);
+static void borders_init(c2c *c, const double *A);
+static void renew(c2c *c, const double *A);
+static int tangent(const c2c *c, const double *J, const double *prev, double *t);
+
+static int resection(c2c *c, double *v, double *t, double *A) {
+  int n = c->n;
+  double x[NR], pv[2];
+  unscale(c, v, x, pv);
+  ss_params q = *c->p;
+  if (ss_param_set(&q, c->pi[0], pv[0], NULL) || ss_param_set(&q, c->pi[1], pv[1], NULL))
+    return -1;
+  ss_sim_state g = c->s0, s1;
+  g.t = 0;
+  lift(x, g.y);
+  ss_section sec1;
+  int k1, idx[NR];
+  if (level_start(&q, &g, &c->sec, c->k, c->sec.level, &s1, &sec1, &k1) ||
+      free_coords(&sec1, &s1, idx) != n || memcmp(idx, c->idx, sizeof(int) * (size_t)n))
+    return -1;
+  c2c keep = *c;
+  c->s0 = s1, c->sec = sec1, c->k = k1;
+  reduce(&q, s1.y, c->xfix);
+  double v1[NM], vn[NM], An[NR * NR], E[NR + 1], J[(NR + 1) * NM], tn[NM], prev[NM] = {0};
+  for (int a = 0; a < n; a++) v1[a] = c->xfix[c->idx[a]] / c->sx[a];
+  v1[n] = v[n], v1[n + 1] = v[n + 1];
+  pass_out ps;
+  ss_error e;
+  int iters, rc = SS_OK;
+  if (c->kind != SS_C2C_NS) { /* the borders of the map on the new section */
+    c->bb[0] = 1, c->cc[0] = 1;
+    evaluate(c, v1, E, An, &ps, NULL, &e); /* A alone (g may be singular with old borders) */
+    borders_init(c, An);
+  }
+  rc = correct(c, v1, NULL, n + 1, vn, An, &ps, J, 0, &iters, &e);
+  prev[n] = t[n], prev[n + 1] = t[n + 1];
+  if (rc || tangent(c, J, prev, tn)) {
+    int it = c->iters, pa = c->passes;
+    ss_stats st = c->st;
+    *c = keep;
+    c->iters = it, c->passes = pa, c->st = st;
+    return -1;
+  }
+  memcpy(v, vn, sizeof(double) * (size_t)(n + 2));
+  memcpy(t, tn, sizeof(double) * (size_t)(n + 2));
+  memcpy(A, An, sizeof(double) * (size_t)(n * n));
+  renew(c, A);
+  return 0;
 }
 
 /* ---- walking a curve ---------------------------------------------------------------------- */
@@ -829,7 +947,7 @@ static int walk(c2c *c, const double *v0, const double *t0, const double *A0, in
   double ds = o->ds;
   we->end = SS_C2E_POINTS;
   snprintf(we->what, sizeof we->what, "the point limit (%d)", o->max_points);
-  int lost_mode = 0, lost_range = 0, have_J = 0, nreuse = 0;
+  int lost_mode = 0, lost_range = 0, have_J = 0, nreuse = 0, nresect = 0;
   double J[(NR + 1) * NM];
   ss_error ce = {0, ""};
   while (budget-- > 0) {
@@ -884,12 +1002,20 @@ static int walk(c2c *c, const double *v0, const double *t0, const double *A0, in
       budget++;
       continue;
     }
+    if (rc && c->mode_fail && !c->ds && nresect < MAX_RESECT && resection(c, v, t, A) == 0) {
+      nresect++; /* the same cycle on a new level: go on from there */
+      have_J = 0, nreuse = 0;
+      continue;
+    }
     if (rc) {
       lost_mode |= c->mode_fail;
       lost_range |= c->range_fail;
       ds *= 0.5;
       if (ds < o->ds_min) {
-        we->end = lost_mode ? SS_C2E_MODES : lost_range ? SS_C2E_LIMIT1 : SS_C2E_STEP;
+        /* lost_range: bit 0 p1's range, bit 1 p2's (the corrector beyond its end) */
+        we->end = lost_mode    ? SS_C2E_MODES
+                  : lost_range ? (lost_range & 2 ? SS_C2E_LIMIT2 : SS_C2E_LIMIT1)
+                               : SS_C2E_STEP;
         if (c->kind == SS_C2C_NS && out->n) {
           double th = out->v[out->n - 1].theta;
           if (th < 10 * REAL_ANGLE || th > M_PI - 10 * REAL_ANGLE) we->end = SS_C2E_REAL;
@@ -1175,9 +1301,14 @@ int ss_c2c_continue(const ss_params *p, const ss_param_info *p1, const ss_param_
   if (!(o.ds > 0 && o.ds_min > 0 && o.ds_max >= o.ds && o.ds >= o.ds_min) || o.max_points < 2 ||
       o.max_iter < 2 || !(o.tol > 0) || !(o.gtol > 0))
     return ss_error_set(err, SS_EINVAL, "curve options out of range");
-  out->section = *sec;
   ss_params q = *p;
   if ((rc = ss_param_set(&q, p1, x1, err))) return rc;
+  ss_sim_state sl;
+  ss_section secl;
+  int kl;
+  if (sec->kind == SS_SEC_STICK && level_start(&q, s0, sec, k, NAN, &sl, &secl, &kl) == 0)
+    s0 = &sl, sec = &secl, k = kl, out->k = kl;
+  out->section = *sec;
   c2c c;
   if ((rc = c2c_init(&c, &q, p1, p2, kind, s0, NULL, NULL, sec, k, &o, err))) return rc;
   c.p = p; /* the base parameters: p1 and p2 are set for every pass */
@@ -1201,16 +1332,19 @@ static int c2c_curve(c2c *cp, double x1, const ss_c2c_opts *op, ss_c2c_curve *ou
   }
   ss_c2c_point q0;
   fill_point(&c, v, A, &ps, &q0);
-  double bb0[NR], cc0[NR], mr0 = c.mu_re, mi0 = c.mu_im;
-  memcpy(bb0, c.bb, sizeof bb0), memcpy(cc0, c.cc, sizeof cc0);
+  c2c c0 = c; /* the start's section, borders and pair, for the second walk */
   pvec fw = {0}, bw = {0};
   walk_end ef, eb;
   int budget = (o.max_points - 1) / 2;
   rc = walk(&c, v, t, A, budget, o.stop_after[0], &fw, &ef, err);
   double tb[NM];
   for (int j = 0; j < c.n + 2; j++) tb[j] = -t[j];
-  memcpy(c.bb, bb0, sizeof bb0), memcpy(c.cc, cc0, sizeof cc0);
-  c.mu_re = mr0, c.mu_im = mi0;
+  {
+    int it = c.iters, pa = c.passes;
+    ss_stats st = c.st;
+    c = c0;
+    c.iters = it, c.passes = pa, c.st = st;
+  }
   if (!rc) rc = walk(&c, v, tb, A, o.max_points - 1 - (int)fw.n, o.stop_after[1], &bw, &eb, err);
   out->n = fw.n + bw.n + 1;
   out->walked[0] = fw.n, out->walked[1] = bw.n;
@@ -1345,13 +1479,17 @@ int ss_c2c_at(const ss_params *p, const ss_c2c_curve *cv, double x2, double near
       continue;
     double f = fmin(fmax((x2 - a->x2) / (b->x2 - a->x2), 0), 1);
     ss_sim_state s = a->x0;
-    for (int j = 0; j < SS_NY; j++) s.y[j] = a->x0.y[j] + f * (b->x0.y[j] - a->x0.y[j]);
+    /* the two points on one section: between their states; else (the curve moved onto a new
+     * level between them) from the first's */
+    int same = a->k == b->k && a->section.kind == b->section.kind &&
+               a->section.wheel == b->section.wheel && a->section.level == b->section.level;
+    for (int j = 0; j < SS_NY && same; j++) s.y[j] = a->x0.y[j] + f * (b->x0.y[j] - a->x0.y[j]);
     ss_params q = *p;
     double g1 = a->x1 + f * (b->x1 - a->x1);
     if (ss_param_set(&q, cv->p1, g1, NULL) || ss_param_set(&q, cv->p2, x2, NULL)) continue;
     c2c c;
     ss_error e;
-    if (c2c_init(&c, &q, cv->p1, cv->p2, cv->kind, &s, NULL, NULL, &cv->section, cv->k, &o, &e))
+    if (c2c_init(&c, &q, cv->p1, cv->p2, cv->kind, &s, NULL, NULL, &a->section, a->k, &o, &e))
       continue;
     double v[NM], A[NR * NR], J[(NR + 1) * NM];
     pass_out ps;

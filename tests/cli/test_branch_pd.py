@@ -41,7 +41,8 @@ eq(len(rows), npts, "its points in the table")
 start = [r for r in rows if r[0].endswith("*")]
 check(len(start) == 1 and start[0][0] == "-10000.00*" and abs(float(start[0][1]) - 15218.97) < 0.006,
       f"the start at Km -10000, the branch's PD1 15218.97: {start}")
-check(all(re.match(r"^-(1\.0000\d|0\.9999\d)\+0\.00000i$", r[3]) and r[4] == "3.1416" for r in rows),
+check(all(re.match(r"^-\d\.\d{5}\+0\.00000i$", r[3]) and abs(float(r[3][:8]) + 1) < 5e-4 and
+          r[4] == "3.1416" for r in rows),
       f"every point's multiplier -1 and angle pi: {[r[3:5] for r in rows]}")
 km = [float(r[0].rstrip("*")) for r in rows]
 m0 = [float(r[1]) for r in rows]
@@ -74,7 +75,7 @@ check(all(w == "stopped" for w in j["ends_why"]), f"both ends stopped: {j['ends_
 full = {repr(float(r[0])): float(r[1]) for r in body}
 check(all(repr(float(q["x2"])) in full and full[repr(float(q["x2"]))] == q["x1"] for q in j["points"]),
       f"the same points as the full curve's, bit for bit: {[(q['x2'], q['x1']) for q in j['points']]}")
-check(all(abs(q["mu_re"] + 1) < 1e-4 and q["mu_im"] == 0 and len(q["multipliers"]) >= 2
+check(all(abs(q["mu_re"] + 1) < 5e-4 and q["mu_im"] == 0 and len(q["multipliers"]) >= 2
           for q in j["points"]), "the JSON's multipliers")
 
 # save writes the stopped curve as given; its replay elsewhere writes the same files

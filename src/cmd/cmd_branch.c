@@ -239,8 +239,10 @@ static const cmd_opt onset_opts[] = {
     {"stop", "text", NULL, "R1,R2,...",
      "each row stopped where an interrupted onset stopped it, one word a row: all (to its "
      "end), none, N (its Hopf point and N cycles of its branch), N+M (and M of the branch "
-     "followed on), NpK or N+MpK (and K probes); save writes an interrupted onset so, to "
-     "replay the rows it computed", NULL, 0, 0, 0},
+     "followed on), NpK or N+MpK (and K probes); with curves first the fold curve's and the "
+     "Neimark-Sacker curve's word (all, none, or F/B: the points of its two walks, - for one "
+     "that ran to its end), then a row's (all, none, 0pK); save writes an interrupted onset so, "
+     "to replay the rows it computed", NULL, 0, 0, 0},
     CMD_OPT_TO(".csv: every row; .json: everything, with the points of the continued curves"),
     CMD_OPT_END};
 static const cmd_opt c2c_opts[] = {
@@ -256,9 +258,9 @@ static const cmd_opt c2c_opts[] = {
      "200)", NULL, CMD_IN(3, 10000)},
     {"step", "number", NULL, "DS", "the largest step, in the scaled arclength (PARAM2 by TO2 - "
      "FROM2; default 0.04)", NULL, 0, 0, 0},
-    {"stop", "text", NULL, "F,B", "each walk from the start stopped after F and B points, where "
-     "an interrupted curve stopped: save writes an interrupted curve so, to replay the points it "
-     "computed", NULL, 0, 0, 0},
+    {"stop", "text", NULL, "F,B", "each walk from the start stopped after F and B points (-: "
+     "run to its end), where an interrupted curve stopped: save writes an interrupted curve so, "
+     "to replay the points it computed", NULL, 0, 0, 0},
     {"as", "text", NULL, "NAME", "keeps the curve under NAME until drop NAME", NULL, 0, 0, 0},
     CMD_OPT_TO(".csv: every point of the curve; .json: everything, with the multipliers and the "
                "points named along it"),

@@ -320,6 +320,10 @@ typedef struct ss_fit_cycle_data {
                                  cycle's stick fractions are then taken the same way
                                  (a creep after break-away within the band counts);
                                  0: the cycle's own stuck phases */
+  double t_cross, level;      /* s, rad/s: the record's first upward crossing of w1
+                                 through the middle of its range, and that middle
+                                 (where plot fit lays the computed cycle over the
+                                 record; 0 when given directly) */
 } ss_fit_cycle_data;
 
 /* The features of a measured oscillation: w1 (and w2, may be NULL) at the
@@ -348,6 +352,7 @@ typedef struct ss_fit_cycle_result {
                          step, differences against twice it */
   double h_rel;       /* the step used */
   double wall;        /* s */
+  ss_sim_state x0_start, x0; /* the cycles' section states at the start and fitted */
 } ss_fit_cycle_result;
 
 /* Default relative step of the cycle's central differences: the paper
@@ -361,5 +366,15 @@ typedef struct ss_fit_cycle_result {
  * SS_ENOTFOUND when the start has no limit cycle. */
 int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hist_opts *o,
                  ss_params *fitted, ss_fit_cycle_result *r, ss_error *err);
+
+/* The limit cycle of p through the section state x0 (period T) at the
+ * times t[0..n-1], w1 (and w2, may be NULL) into w1[], w2[]: one period
+ * simulated (as the stick fractions are, 4000 samples) and repeated, its
+ * phase such that w1 crosses `level` upward at t_align (the record's
+ * t_cross: the measured cycle and the computed one laid over each other).
+ * SS_ENOTFOUND when w1 does not cross the level on the cycle. */
+int ss_fit_cycle_trace(const ss_params *p, const ss_sim_state *x0, double T, double level,
+                       double t_align, const double *t, size_t n, double *w1, double *w2,
+                       ss_error *err);
 
 #endif

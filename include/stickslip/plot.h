@@ -547,5 +547,17 @@ ss_figure *ss_compose_fit_history(const double *t, const double *y, const double
                                   const ss_series_info *const *si, const ss_fit_result *r,
                                   const char *file, const ss_compose_opts *o, char **caption,
                                   ss_error *err);
+/* The drive fitted to a measured limit cycle (plot fit after fit cycle): a
+ * panel per wheel rate measured (nser 1 or 2: w1, w2) with the record y
+ * (rows x nser; NULL when the features were given directly) as points, the
+ * fitted cycle yhat and the start's yhat0 (dashed; may be NULL) laid over it
+ * (ss_fit_cycle_trace), w1's measured extremes as lines; below, each
+ * feature's residual (measured - fitted) over its standard error, with the
+ * measurement's own +-1.  d the features measured, model the fitted cycle's. */
+ss_figure *ss_compose_fit_cycle(const double *t, const double *y, const double *yhat,
+                                const double *yhat0, size_t rows, int nser,
+                                const ss_fit_cycle_data *d, const double *model,
+                                const ss_fit_result *r, const char *file,
+                                const ss_compose_opts *o, char **caption, ss_error *err);
 
 #endif

@@ -245,6 +245,7 @@ int ss_fit_cycle_measure(const double *t, const double *w1, const double *w2, si
     d->have[k] = 1;
   }
   d->ncycles = ncyc;
+  d->t_cross = tc[0], d->level = mid;
   free(buf);
   free(tc);
   return SS_OK;
@@ -292,24 +293,33 @@ static void features(const ss_orbit *orb, double out[SS_FIT_CYC_N]) {
  * wheel spends within the record's stuck band of the rolling rate (stuck,
  * or creeping too slowly for the tachometer to tell), on one period
  * simulated from the cycle's section state. */
+/* One period T of the cycle through x0, CYC_PERIOD_SAMPLES samples, and
+ * room for a series of it in *w (both freed by the caller, also on failure). */
+static int period_run(const ss_params *p, const ss_sim_state *x0, double T, ss_run **run,
+                      double **w, ss_error *err) {
+  ss_params q = *p;
+  q.dt = T / CYC_PERIOD_SAMPLES;
+  *run = NULL, *w = NULL;
+  int rc = ss_simulate_from(&q, x0, T, NULL, run, err);
+  if (rc) return rc;
+  *w = malloc(2 * (*run)->n * sizeof **w);
+  return *w ? SS_OK : ss_error_set(err, SS_ENOMEM, "out of memory");
+}
+
+static const char *const wheel_rate[2] = {"w1", "w2"};
+
 static int band_fractions(const ss_params *p, const ss_orbit *orb, const ss_fit_cycle_data *d,
                           double out[SS_FIT_CYC_N], ss_error *err) {
-  ss_params q = *p;
-  q.dt = orb->period / CYC_PERIOD_SAMPLES;
-  ss_run *run = NULL;
-  int rc = ss_simulate_from(&q, &orb->x0, orb->period, NULL, &run, err);
+  ss_run *run;
+  double *w;
+  int rc = period_run(p, &orb->x0, orb->period, &run, &w, err);
   if (rc) {
+    free(w);
     ss_run_free(run);
     return rc;
   }
-  double *w = malloc(run->n * sizeof *w);
-  if (!w) {
-    ss_run_free(run);
-    return ss_error_set(err, SS_ENOMEM, "out of memory");
-  }
-  static const char *const names[2] = {"w1", "w2"};
   for (int k = 0; k < 2; k++) {
-    ss_series_fill(run, ss_series_find(names[k]), w);
+    ss_series_fill(run, ss_series_find(wheel_rate[k]), w);
     out[SS_FIT_CYC_STICK1 + k] =
         band_time(run->t, w, run->n, run->t[0], run->t[run->n - 1], p->v / p->r,
                   d->stuck_band[k] > 0 ? d->stuck_band[k] : d->stuck_band[0]) /
@@ -318,6 +328,45 @@ static int band_fractions(const ss_params *p, const ss_orbit *orb, const ss_fit_
   free(w);
   ss_run_free(run);
   return SS_OK;
+}
+
+int ss_fit_cycle_trace(const ss_params *p, const ss_sim_state *x0, double T, double level,
+                       double t_align, const double *t, size_t n, double *w1, double *w2,
+                       ss_error *err) {
+  ss_run *run;
+  double *w;
+  int rc = period_run(p, x0, T, &run, &w, err);
+  size_t m = run ? run->n : 0;
+  if (!rc) {
+    ss_series_fill(run, ss_series_find(wheel_rate[0]), w);
+    ss_series_fill(run, ss_series_find(wheel_rate[1]), w + m);
+  }
+  /* the cycle's own upward crossing of the level */
+  double tc = NAN;
+  for (size_t i = 1; !rc && i < m && isnan(tc); i++)
+    if (w[i - 1] < level && w[i] >= level)
+      tc = run->t[i - 1] + (level - w[i - 1]) / (w[i] - w[i - 1]) * (run->t[i] - run->t[i - 1]);
+  if (!rc && isnan(tc))
+    rc = ss_error_set(err, SS_ENOTFOUND, "w1 does not cross %g rad/s on the computed cycle",
+                      level);
+  for (size_t i = 0; !rc && i < n; i++) {
+    double ph = fmod(t[i] - t_align, T);
+    if (ph < 0) ph += T;
+    double tau = run->t[0] + fmod(tc - run->t[0] + ph, T);
+    size_t lo = 0, hi = m - 1; /* the samples about tau */
+    while (hi - lo > 1) {
+      size_t mid = (lo + hi) / 2;
+      if (run->t[mid] <= tau) lo = mid;
+      else hi = mid;
+    }
+    double f = run->t[hi] > run->t[lo] ? (tau - run->t[lo]) / (run->t[hi] - run->t[lo]) : 0;
+    f = fmin(fmax(f, 0), 1);
+    w1[i] = w[lo] + f * (w[hi] - w[lo]);
+    if (w2) w2[i] = w[m + lo] + f * (w[m + hi] - w[m + lo]);
+  }
+  free(w);
+  ss_run_free(run);
+  return rc;
 }
 
 /* The cycle at p: shooting from the last one, else a search from the
@@ -701,6 +750,7 @@ int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hi
   r->sens_fd = c->sens_fd, r->h_rel = c->h_rel;
   if (rc) goto done;
   if ((rc = cycle_at(c, p, 1, r->model0, err))) goto done;
+  r->x0_start = c->guess;
   u0 = gsl_vector_calloc((size_t)c->np);
   if (!u0) {
     rc = ss_error_set(err, SS_ENOMEM, "out of memory");
@@ -736,6 +786,7 @@ int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hi
     for (int k = 0; k < c->np; k++) J[i * c->np + k] = S[i * c->np + k] / d->sigma[q];
   }
   ssi_fit_covariance(J, res, (size_t)c->nf, 1, NULL, &r->fit);
+  r->x0 = c->guess;
   *fitted = c->p;
 done:
   r->orbits = c->orbits, r->passes = c->passes;

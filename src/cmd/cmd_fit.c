@@ -352,6 +352,9 @@ ss_figure *plot_fit(cmd_session *s, const plot_opts *o, plot_job *j) {
   (void)o;
   const cmd_res_fit *f = cmd_result_value(s, &cmd_kind_fit);
   if (!f) return PLOT_FAIL(s, -1, "no fit yet: fit law ... or fit PARAM... to FILE.csv first");
+  if (f->cycle)
+    return ss_compose_fit_cycle(f->t, f->y, f->yhat, f->yhat0, f->rows, f->nser, &f->cyc,
+                                f->model, &f->r, f->file, &j->co, &j->cap, &j->e);
   if (f->history)
     return ss_compose_fit_history(f->t, f->y, f->yhat, f->yhat0, f->rows, f->nser, f->si, &f->r,
                                   f->file, &j->co, &j->cap, &j->e);
@@ -837,6 +840,55 @@ static const cmd_opt cycle_opts[] = {
     {"apply", "", NULL, NULL, "sets the fitted values", NULL, 0, 0, 0},
     CMD_OPT_END};
 
+/* Keeps a cycle's fit for plot fit (takes tw and yw over: the record's
+ * first cycles, nrows x nw; NULL when the features were given, then three
+ * periods of the computed cycles) and records it for save. */
+static void keep_cycle(cmd_session *s, const ss_fit_cycle_data *d, const ss_fit_cycle_result *r,
+                       const ss_params *fitted, const char *file, double *tw, double *yw,
+                       size_t nrows, int nw, int argc, char **argv) {
+  cmd_res_fit v;
+  memset(&v, 0, sizeof v);
+  v.cycle = 1;
+  v.start = s->p, v.fitted = *fitted, v.r = r->fit, v.cyc = *d;
+  memcpy(v.model, r->model, sizeof v.model);
+  snprintf(v.file, sizeof v.file, "%s", file);
+  double level = d->level, t_align = d->t_cross;
+  if (!yw) { /* given directly: three periods of both wheels from w1's middle */
+    free(tw);
+    nrows = 601, nw = 2, t_align = 0;
+    level = 0.5 * (r->model[SS_FIT_CYC_W1MAX] + r->model[SS_FIT_CYC_W1MIN]);
+    tw = malloc(nrows * sizeof *tw);
+    for (size_t i = 0; tw && i < nrows; i++)
+      tw[i] = 3 * r->model[SS_FIT_CYC_PERIOD] * (double)i / (double)(nrows - 1);
+  }
+  v.rows = nrows, v.nser = nw, v.t = tw, v.y = yw;
+  v.yhat = malloc((nrows * (size_t)nw + 1) * sizeof *v.yhat);
+  v.yhat0 = malloc((nrows * (size_t)nw + 1) * sizeof *v.yhat0);
+  double *w[2][2] = {{NULL, NULL}, {NULL, NULL}};
+  ss_error e = {0};
+  int ok = tw && v.yhat && v.yhat0;
+  for (int q = 0; ok && q < 2; q++) {
+    double *out = q ? v.yhat0 : v.yhat;
+    for (int j = 0; j < 2; j++) w[q][j] = malloc((nrows + 1) * sizeof(double));
+    ok = w[q][0] && w[q][1] &&
+         ss_fit_cycle_trace(q ? &s->p : fitted, q ? &r->x0_start : &r->x0,
+                            q ? r->model0[SS_FIT_CYC_PERIOD] : r->model[SS_FIT_CYC_PERIOD], level,
+                            t_align, tw, nrows, w[q][0], w[q][1], &e) == SS_OK;
+    for (size_t i = 0; ok && i < nrows; i++)
+      for (int j = 0; j < nw; j++) out[i * (size_t)nw + (size_t)j] = w[q][j][i];
+  }
+  for (int q = 0; q < 2; q++) free(w[q][0]), free(w[q][1]);
+  if (!ok) { /* the start's cycle may not cross the fitted one's middle: not drawn */
+    free(v.yhat0), v.yhat0 = NULL;
+    if (!tw || !v.yhat) {
+      free(tw), free(yw), free(v.yhat);
+      return;
+    }
+  }
+  const cmd_result *kept = cmd_result_keep(s, &cmd_kind_fit, NULL, &v);
+  if (kept) cmd_result_remember(s, kept, argc, argv, NULL);
+}
+
 static int run_cycle(cmd_session *s, int argc, char **argv) {
   ss_fit_hist_opts o;
   ss_fit_hist_opts_default(&o);
@@ -900,6 +952,8 @@ static int run_cycle(cmd_session *s, int argc, char **argv) {
     return cmd_fail(s, -1, "fit cycle takes the cycle from a record (to FILE.csv T w1) or "
                     "given directly (period T ...): one of them");
   char b1[32];
+  double *tw = NULL, *yw = NULL; /* the record's first cycles, for plot fit */
+  size_t nrows = 0;
   if (file_argi >= 0) {
     hist_args a;
     memset(&a, 0, sizeof a);
@@ -924,6 +978,19 @@ static int run_cycle(cmd_session *s, int argc, char **argv) {
     if (!rc && ss_fit_cycle_measure(hd.tv + i0, w1, nw == 2 ? w2 : NULL, i1 - i0, s->p.v / s->p.r,
                                     &d, &e) != SS_OK)
       rc = cmd_fail(s, file_argi, "%s: %s", a.file, e.msg);
+    if (!rc) { /* a quarter period before the first crossing to three periods after it */
+      double T = d.value[SS_FIT_CYC_PERIOD];
+      size_t a0 = i0, a1;
+      while (a0 < i1 && hd.tv[a0] < d.t_cross - 0.25 * T) a0++;
+      for (a1 = a0; a1 < i1 && hd.tv[a1] <= d.t_cross + 3 * T; a1++) {}
+      nrows = a1 - a0;
+      tw = malloc((nrows + 1) * sizeof *tw);
+      yw = malloc((nrows * (size_t)nw + 1) * sizeof *yw);
+      if (tw && yw) {
+        memcpy(tw, hd.tv + a0, nrows * sizeof *tw);
+        memcpy(yw, hd.yv + a0 * (size_t)nw, nrows * (size_t)nw * sizeof *yw);
+      }
+    }
     free(w1);
     free(w2);
     free_history(&hd);
@@ -933,8 +1000,11 @@ static int run_cycle(cmd_session *s, int argc, char **argv) {
   ss_fit_cycle_result r;
   ss_error e = {0};
   int rc = ss_fit_cycle(&s->p, &d, &o, &fitted, &r, &e);
-  if (rc == SS_EINTR) return cmd_fail(s, -1, "%s: nothing changed", e.msg), CMD_INTR;
-  if (rc) return cmd_fail(s, -1, "%s", e.msg);
+  if (rc) {
+    free(tw), free(yw);
+    if (rc == SS_EINTR) return cmd_fail(s, -1, "%s: nothing changed", e.msg), CMD_INTR;
+    return cmd_fail(s, -1, "%s", e.msg);
+  }
   char names[256] = "";
   for (int k = 0; k < o.np; k++) {
     size_t l = strlen(names);
@@ -976,6 +1046,8 @@ static int run_cycle(cmd_session *s, int argc, char **argv) {
             r.h_rel, 100 * r.sens_check);
   print_correlations(s, &r.fit);
   print_warnings(s, &r.fit);
+  keep_cycle(s, &d, &r, &fitted, file_argi >= 0 ? argv[file_argi] : "", tw, yw, nrows, nw, argc,
+             argv);
   return apply_fit(s, apply, &fitted, "the fitted values are the session's");
 }
 

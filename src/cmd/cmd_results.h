@@ -260,6 +260,11 @@ typedef struct cmd_res_fit {
   const ss_series_info *si[SS_FIT_SERIES_MAX];
   double *t, *y, *yhat, *yhat0;  /* owned; y, yhat, yhat0 rows x nser */
   double rms_series[SS_FIT_SERIES_MAX];
+  /* a cycle's (t, y, yhat, yhat0 as a history's: the record's window and the
+   * cycles laid over it; y NULL when the features were given directly):
+   * the features measured and the fitted cycle's */
+  ss_fit_cycle_data cyc;
+  double model[SS_FIT_CYC_N];
 } cmd_res_fit;
 
 /* ---- The session's results ------------------------------------------------------ */

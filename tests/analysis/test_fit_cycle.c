@@ -19,6 +19,8 @@
  *    cost one shooting and two passes instead of 1 + 2 per parameter
  *    (features measured with stuck bands; the period and extremes given
  *    directly, w1's minimum where it rolls moving with none of them);
+ *  - plot fit's overlay of the fitted cycle on the record (ss_fit_cycle_trace)
+ *    matches three measured periods, the start's cycle does not;
  *  - too few cycles, and more parameters than features, are refused. */
 #include <math.h>
 #include <stdint.h>
@@ -137,12 +139,33 @@ static void test_fit(void) {
           r.sens_fd ? "fd" : "var", r.passes, r.sens_check);
     CHECK(!(r.fit.flags & (SS_FIT_NOT_CONVERGED | SS_FIT_NEAR_SINGULAR)), "flags %#x",
           r.fit.flags);
+    /* plot fit's overlay (ss_fit_cycle_trace): the fitted cycle laid over the
+     * record by its upward crossing of w1's middle matches three measured
+     * periods from there to 0.012 rad/s RMS (measured 0.0072: the noise's
+     * 0.002 and the crossing's and the period's errors on the steep slip
+     * phases), the start's cycle (5% longer) 30 times worse */
+    size_t i0 = 0, m = 0;
+    while (t[i0] < d.t_cross) i0++;
+    while (t[i0 + m] < d.t_cross + 3 * d.value[SS_FIT_CYC_PERIOD]) m++;
+    double *a = malloc(m * sizeof *a), *b = malloc(m * sizeof *b), rms[2] = {0, 0};
+    for (int q = 0; q < 2; q++) {
+      CHECK(ss_fit_cycle_trace(q ? &start : &fit, q ? &r.x0_start : &r.x0,
+                               q ? r.model0[SS_FIT_CYC_PERIOD] : r.model[SS_FIT_CYC_PERIOD],
+                               d.level, d.t_cross, t + i0, m, a, b, &e) == SS_OK, "%s", e.msg);
+      for (size_t i = 0; i < m; i++) rms[q] += (a[i] - w1[i0 + i]) * (a[i] - w1[i0 + i]) / (double)m;
+      rms[q] = sqrt(rms[q]);
+    }
+    printf("  the cycle laid over 3 periods of the record: w1's RMS difference %.3g rad/s "
+           "fitted, %.3g at the start\n", rms[0], rms[1]);
+    CHECK(rms[0] < 0.012 && rms[1] > 10 * rms[0], "overlay RMS %g fitted, %g start", rms[0],
+          rms[1]);
+    free(a), free(b);
     printf("cycle fit: kr %.6g +- %.3g, Km %.6g +- %.3g; %d iterations, %ld cycles, %.2f s, "
            "sensitivities against differences differ by %.2g\n", r.fit.value[0], r.fit.se[0],
            r.fit.value[1], r.fit.se[1], r.fit.iterations, r.orbits, r.wall, r.sens_check);
   }
   /* more parameters than features */
-  ss_fit_cycle_data one = {{1, 0, 0, 0, 0}, {0.17, 0, 0, 0, 0}, {1e-3, 0, 0, 0, 0}, 0, {0, 0}, {0, 0}};
+  ss_fit_cycle_data one = {{1, 0, 0, 0, 0}, {0.17, 0, 0, 0, 0}, {1e-3, 0, 0, 0, 0}, 0, {0, 0}, {0, 0}, 0, 0};
   CHECK(ss_fit_cycle(&start, &one, &o, &fit, &r, &e) == SS_EINVAL &&
             strstr(e.msg, "2 parameters to fit from 1 feature of the cycle"), "%s", e.msg);
   free(t), free(w1), free(w2);
@@ -202,7 +225,7 @@ static void test_sens(void) {
   measured(&p, 2, 3, &d, &t, &w1, &w2);
   sens_agree(&p, &d, "bands", 3e-3);
   ss_fit_cycle_data dd = {{1, 1, 1, 0, 0}, {0.17, 3.3, 3.2, 0, 0}, {1e-3, 1e-3, 1e-3, 0, 0}, 0,
-                          {0, 0}, {0, 0}};
+                          {0, 0}, {0, 0}, 0, 0};
   sens_agree(&p, &dd, "direct", 3e-3);
   free(t), free(w1), free(w2);
 }

@@ -141,8 +141,17 @@ check(re.search(r"^kr = 300000 ", out, re.M), f"kr kept after a refused fit:\n{o
 cyc = os.path.join(d, "cycle.csv")
 rc, out, err = ev(f"run 5; export {cyc} w1 w2")
 eq(rc, 0, f"the cycle's record: {err}")
-rc, out, err = ev(f"set kr 330000 Km -10200; fit cycle kr Km to {cyc} t w1 w2 from 2 to 5")
+cpng, css = os.path.join(d, "cycle.png"), os.path.join(d, "cycle.ss")
+rc, out, err = ev(f"set kr 330000 Km -10200; fit cycle kr Km to {cyc} t w1 w2 from 2 to 5 apply; "
+                  f"plot fit to {cpng}; save {css}")
 eq((rc, err), (0, ""), "fit cycle runs")
+# plot fit draws it (the record, the cycles laid over it, the features' residuals) and
+# save replays the fit cycle itself, not only the set lines of its apply
+check(os.path.getsize(cpng) > 10000, "plot fit after fit cycle wrote a figure")
+text = open(css).read()
+check(f"fit cycle kr Km to {cyc} t w1 w2 from 2 to 5 apply\n" in text and
+      text.index("fit cycle") < text.index(f"plot fit to {cpng}"),
+      f"save writes the cycle's fit and its figure:\n{text}")
 rows, _ = table(out)
 for name, want in (("kr", 340000.0), ("Km", -10000.0)):
     check(name in rows and abs(rows[name][1] - want) <= 3 * rows[name][2],

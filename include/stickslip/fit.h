@@ -241,9 +241,9 @@ void ss_fit_hist_free(ss_fit_hist_result *r);
  * resamples onto the times through the dense output; residuals weighted by
  * each series' standard deviation over the record; least squares as
  * ss_fit_history's (a positive parameter through its logarithm); the
- * Jacobian by central differences of whole runs (step h_rel in the
- * unknowns, 1e-4 by default: the variational sensitivities of
- * ss_integrator_set_param_sens are not wired to a description's series yet). */
+ * Jacobian from the variational sensitivities (ss_sys_fit_sens below) or,
+ * with sens_fd, by central differences of whole runs (step h_rel in the
+ * unknowns, 1e-4 by default). */
 #include "stickslip/drive.h"
 #include "stickslip/orbit.h"
 typedef struct ss_sys_fit_spec {
@@ -259,7 +259,9 @@ typedef struct ss_sys_fit_spec {
   int nser;
   ss_quantity q[SS_FIT_SERIES_MAX];
   const double *y;
-  double h_rel;                 /* 0: 1e-4 */
+  double h_rel;                 /* the differences' step (0: 1e-4) */
+  int sens_fd;                  /* 1: every column by central differences of whole runs;
+                                   0: the variational sensitivities (below) */
   int max_iter;                 /* 0: 50 */
   const volatile sig_atomic_t *stop;
 } ss_sys_fit_spec;
@@ -285,6 +287,18 @@ typedef struct ss_sys_fit_result {
 int ss_sys_fit_history(const ss_sys_fit_spec *sp, ss_drive *fitted, ss_sys_fit_result *r,
                        ss_error *err);
 void ss_sys_fit_result_free(ss_sys_fit_result *r);
+/* The response (yhat, n nser) at the description's own values and its
+ * sensitivities S (n nser x np, d yhat / d par_k in the parameters' units):
+ * sens var the variational ones (ss_integrator_set_param_sens through every
+ * stick event with its saltation matrix, on the transients' integrator: the
+ * run the response is) for the parameters the equations have a derivative
+ * in (ss_system_par_of: links' k and c, motors' M0 and Km, contacts' loads
+ * and law parameters; an alias's targets summed), each series' own
+ * derivative at fixed state by central differences; the other parameters,
+ * and every one with sens fd, by central differences of whole runs
+ * (relative step h_rel, 1e-4 by default).  What the fit's Jacobian is. */
+int ss_sys_fit_sens(const ss_sys_fit_spec *sp, double *yhat, double *S, ss_fit_cost *cost,
+                    ss_error *err);
 
 /* ---- The drive fitted to a measured limit cycle -------------------------------------
  *

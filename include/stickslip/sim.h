@@ -269,6 +269,11 @@ int ss_sys_integrator_new(const ss_system *sys, const ss_params *p, const ss_sys
 int ss_sys_integrator_new_transient(const ss_system *sys, const ss_params *p,
                                     const ss_sys_state *start, ss_integrator **out,
                                     ss_error *err);
+/* The same with the variational equations (ss_integrator_new_transient_var's
+ * on any system): the sensitivities of exactly the transient's run. */
+int ss_sys_integrator_new_transient_var(const ss_system *sys, const ss_params *p,
+                                        const ss_sys_state *start, ss_integrator **out,
+                                        ss_error *err);
 void ss_integrator_free(ss_integrator *it);
 void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud);
 

@@ -221,6 +221,14 @@ typedef struct ss_sys_par {
   const ss_param_info *pi; /* SS_SP_TABLE */
 } ss_sys_par;
 
+/* The parameters of the equations s (built from d) that d's parameter
+ * `name` sets (ss_drive_set: an element's key, or every target of an
+ * alias), at most max into q, their count into *n.  SS_EINVAL naming it
+ * when one of them has no analytic derivative (an inertia, a radius, a
+ * ratio, a rigid stage, the vehicle, a converter's gain), SS_ENOTFOUND when
+ * d has no such name. */
+int ss_system_par_of(const ss_system *s, const ss_drive *d, const char *name, ss_sys_par *q,
+                     int max, int *n, ss_error *err);
 /* SS_EINVAL naming the parameter when s gives no analytic derivative in it. */
 int ss_system_par_check(const ss_system *s, const ss_sys_par *q, ss_error *err);
 /* d ydot / d q of the mechanical states (the first 2 n entries of df) in the

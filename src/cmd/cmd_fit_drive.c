@@ -22,7 +22,7 @@ typedef struct dfit_args {
   int nser;
   int ser_argi[SS_FIT_SERIES_MAX];
   ss_quantity q[SS_FIT_SERIES_MAX];
-  int apply;
+  int apply, sens_fd;
 } dfit_args;
 
 /* The quantity of that series name (1), or 0. */
@@ -90,18 +90,15 @@ static int parse(cmd_session *s, int argc, char **argv, int i, dfit_args *a) {
     if (strcmp(argv[i], "apply") == 0) {
       a->apply = 1;
     } else if (strcmp(argv[i], "sens") == 0) {
-      if (i + 1 >= argc) return cmd_fail(s, i, "sens needs fd (or var)");
-      if (strcmp(argv[i + 1], "var") == 0)
-        return cmd_fail(s, i + 1, "sens var: on a description the variational sensitivities "
-                        "are not wired to its series yet; accepted sens fd (central "
-                        "differences of whole runs, the default there)");
-      if (strcmp(argv[i + 1], "fd") != 0)
-        return cmd_fail(s, i + 1, "sens '%s': accepted fd", argv[i + 1]);
+      if (i + 1 >= argc) return cmd_fail(s, i, "sens needs var or fd");
+      if (strcmp(argv[i + 1], "var") != 0 && strcmp(argv[i + 1], "fd") != 0)
+        return cmd_fail(s, i + 1, "sens '%s': accepted var or fd", argv[i + 1]);
+      a->sens_fd = strcmp(argv[i + 1], "fd") == 0;
       i++;
     } else {
-      return cmd_fail(s, i, "'%s': on a description fit takes sens fd and apply after the "
-                      "series (from, start, stages and sigma are the paper's drive's so far)",
-                      argv[i]);
+      return cmd_fail(s, i, "'%s': on a description fit takes sens var|fd and apply after "
+                      "the series (from, start, stages and sigma are the paper's drive's so "
+                      "far)", argv[i]);
     }
   }
   return CMD_OK;
@@ -163,10 +160,14 @@ static void print_fit(cmd_session *s, const ss_drive *d, const dfit_args *a, con
           r->iterations,
           r->flags & SS_FIT_NOT_CONVERGED ? " (NOT converged: the iteration limit came first)" : "");
   cmd_say(s, 2, "each trial runs from the drive's rolling state at t = %.6g s (the record "
-          "starts where the drive rolled); sens fd: the Jacobian by central differences of "
-          "whole runs, step 1e-4 in the unknowns (a positive parameter's logarithm), 2 runs "
-          "per parameter and iteration; %ld simulations (%ld steps), %.2f s",
-          x->tv[0], r->cost.sims, r->cost.steps, wall);
+          "starts where the drive rolled); %s; %ld simulations (%ld steps), %.2f s", x->tv[0],
+          a->sens_fd ? "sens fd: the Jacobian by central differences of whole runs, step 1e-4 "
+                       "in the unknowns (a positive parameter's logarithm), 2 runs per "
+                       "parameter and iteration"
+                     : "sens var: the Jacobian from the variational equations through every "
+                       "stick event (one run per iteration; inertias, radii, ratios and the "
+                       "vehicle's parameters by central differences of runs)",
+          r->cost.sims, r->cost.steps, wall);
   const char *head[] = {"parameter", "start", "fitted", "std error", "unit"};
   cmd_table t;
   cmd_table_init(&t, 5, head, NULL, "lrrrl");
@@ -220,7 +221,7 @@ int cmd_fit_drive(cmd_session *s, int argc, char **argv) {
   if (rc == CMD_OK) {
     ss_sys_fit_spec sp = {.d = d, .friction = (int)s->p.friction, .eps = s->p.eps, .ctl = &s->p,
                           .p = &s->p, .np = a.np, .n = x.n, .t = x.tv, .nser = a.nser,
-                          .y = x.yv, .stop = s->stop};
+                          .y = x.yv, .sens_fd = a.sens_fd, .stop = s->stop};
     for (int k = 0; k < a.np; k++) sp.par[k] = a.par[k];
     for (int j = 0; j < a.nser; j++) sp.q[j] = a.q[j];
     ss_error e = {0, ""};

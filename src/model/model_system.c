@@ -930,6 +930,58 @@ static int par_contact(const ss_sys_par *q, int c) {
   return (q->kind == SS_SP_LOAD || q->kind == SS_SP_LAW) && (q->index < 0 || q->index == c);
 }
 
+/* The system's parameter of one reference of d (SS_EINVAL: none). */
+static int par_of_ref(const ss_system *s, const ss_drive *d, const ss_drive_ref *r,
+                      const char *name, ss_sys_par *q, ss_error *err) {
+  const ss_drive_key *k = ss_drive_ref_key(d, r);
+  const char *key = k ? k->key : "";
+  *q = (ss_sys_par){.kind = -1, .index = r->index};
+  if (r->kind == SS_DE_SHAFT || r->kind == SS_DE_GEAR) {
+    int nl = 0;
+    for (int i = 0; i < r->index; i++) nl += !d->link[i].rigid;
+    if (!d->link[r->index].rigid && (strcmp(key, "k") == 0 || strcmp(key, "c") == 0))
+      *q = (ss_sys_par){key[0] == 'k' ? SS_SP_LINK_K : SS_SP_LINK_C, nl, 0, NULL};
+  } else if (r->kind == SS_DE_MOTOR) {
+    q->kind = strcmp(key, "M0") == 0 ? SS_SP_MOTOR_M0 : SS_SP_MOTOR_KM;
+  } else if (r->kind == SS_DE_CONTACT && strcmp(key, "load") == 0) {
+    q->kind = SS_SP_LOAD;
+  } else if (r->kind == SS_DE_CONTACT && strcmp(key, "r") != 0) {
+    int nlaw;
+    const ss_drive_key *lk = ss_drive_law_keys(d->contact[r->index].law, &nlaw);
+    if (lk && k >= lk && k < lk + nlaw) *q = (ss_sys_par){SS_SP_LAW, r->index, (int)(k - lk), NULL};
+  }
+  if (q->kind < 0)
+    return ss_error_set(err, SS_EINVAL, "%s (%s.%s): the equations give no derivative in it "
+                        "(accepted: links' k and c, motors' M0 and Km, contacts' loads and law "
+                        "parameters)", name, ss_drive_ref_element(d, r), key);
+  return ss_system_par_check(s, q, err);
+}
+
+int ss_system_par_of(const ss_system *s, const ss_drive *d, const char *name, ss_sys_par *q,
+                     int max, int *n, ss_error *err) {
+  ss_drive_ref refs[SS_DRIVE_ALIAS_TARGETS];
+  int nr = 1, a = -1;
+  for (int i = 0; i < d->n_aliases && a < 0; i++)
+    if (strcmp(d->alias[i].name, name) == 0) a = i;
+  if (a >= 0) {
+    nr = d->alias[a].n;
+    memcpy(refs, d->alias[a].ref, sizeof refs[0] * (size_t)nr);
+  } else {
+    int rc = ss_drive_find(d, name, &refs[0], err);
+    if (rc) return rc;
+  }
+  *n = 0;
+  if (nr > max)
+    return ss_error_set(err, SS_EINVAL, "%s sets %d elements: at most %d derivatives", name, nr,
+                        max);
+  for (int i = 0; i < nr; i++) {
+    int rc = par_of_ref(s, d, &refs[i], name, &q[i], err);
+    if (rc) return rc;
+  }
+  *n = nr;
+  return SS_OK;
+}
+
 int ss_system_par_check(const ss_system *s, const ss_sys_par *q, ss_error *err) {
   if (s->paper) {
     if (q->kind != SS_SP_TABLE || !q->pi || !ss_rhs_par_known(&s->contact[0].p, q->pi))

@@ -1058,14 +1058,25 @@ int ss_integrator_new_transient_var(const ss_params *p, const ss_sim_state *star
   return transient_new(p, sys, &g, 1, out, err);
 }
 
-int ss_sys_integrator_new_transient(const ss_system *sys, const ss_params *p,
-                                    const ss_sys_state *start, ss_integrator **out,
-                                    ss_error *err) {
+static int sys_transient(const ss_system *sys, const ss_params *p, const ss_sys_state *start,
+                         int variational, ss_integrator **out, ss_error *err) {
   ss_system *own;
   *out = NULL;
   int rc = copy_system(sys, &own, err);
   if (rc) return rc;
-  return transient_new(p, own, start, 0, out, err);
+  return transient_new(p, own, start, variational, out, err);
+}
+
+int ss_sys_integrator_new_transient(const ss_system *sys, const ss_params *p,
+                                    const ss_sys_state *start, ss_integrator **out,
+                                    ss_error *err) {
+  return sys_transient(sys, p, start, 0, out, err);
+}
+
+int ss_sys_integrator_new_transient_var(const ss_system *sys, const ss_params *p,
+                                        const ss_sys_state *start, ss_integrator **out,
+                                        ss_error *err) {
+  return sys_transient(sys, p, start, 1, out, err);
 }
 
 void ss_integrator_set_observer(ss_integrator *it, ss_step_fn step, ss_event_fn event, void *ud) {

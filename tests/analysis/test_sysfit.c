@@ -76,6 +76,49 @@ int main(int argc, char **argv) {
   unsigned long long seed = 20261225;
   for (int i = 0; i < N; i++)
     for (int j = 0; j < NS; j++) y[i * NS + j] = truth[i * NS + j] + 0.005 * spread[j] * gauss(&seed);
+  /* the variational sensitivities (sens var, the default) against central
+   * differences of whole runs, at the truth over the ring-down: a link's
+   * damping and stiffness, the motors' M0 (an alias), both contacts' loads
+   * (the alias Q) and their law's a; and the inertia I, which the equations
+   * have no derivative in, by differences either way.  The differences at
+   * the step 1e-3 (a ring-down moves little with a damping: at 1e-4 the
+   * integrator's error is 2e-3 of d / d axle.c, at 1e-5 8%); measured
+   * agreement 1.1e-3 at worst (axle.c), 3e-5 for axle.k; I's two
+   * differences (steps 1e-4 and 1e-3) within 4e-3 */
+  {
+    const char *names[] = {"axle.c", "axle.k", "M0", "Q", "a", "I"};
+    enum { NP = 6 };
+    ss_sys_fit_spec sv = sp;
+    sv.np = NP;
+    for (int k = 0; k < NP; k++) sv.par[k] = names[k];
+    double *yv = malloc(sizeof(double) * N * NS), *Sv = malloc(sizeof(double) * N * NS * NP),
+           *yf = malloc(sizeof(double) * N * NS), *Sf = malloc(sizeof(double) * N * NS * NP);
+    ss_fit_cost cv = {0}, cf = {0};
+    CHECK(ss_sys_fit_sens(&sv, yv, Sv, &cv, &e) == SS_OK, "%s", e.msg);
+    sv.sens_fd = 1, sv.h_rel = 1e-3;
+    CHECK(ss_sys_fit_sens(&sv, yf, Sf, &cf, &e) == SS_OK, "%s", e.msg);
+    double worst = 0;
+    for (int k = 0; k < NP; k++)
+      for (int j = 0; j < NS; j++) {
+        double big = 0, diff = 0;
+        for (int i = 0; i < N; i++) {
+          size_t q = ((size_t)i * NS + (size_t)j) * NP + (size_t)k;
+          big += Sf[q] * Sf[q], diff += (Sv[q] - Sf[q]) * (Sv[q] - Sf[q]);
+        }
+        double rel = big > 0 ? sqrt(diff / big) : 0;
+        if (k < NP - 1) worst = fmax(worst, rel);
+        fprintf(stderr, "  d %s / d %s: var against fd %.2g\n", sp.q[j].name, names[k], rel);
+        CHECK(big > 0 && rel < (k < NP - 1 ? 2e-3 : 1e-2), "d %s / d %s: var against fd "
+              "differ by %.3g of its RMS", sp.q[j].name, names[k], rel);
+      }
+    /* one run for the five analytic columns, two per difference */
+    fprintf(stderr, "sens var against fd: %.3g at worst; %ld runs against %ld\n", worst,
+            cv.sims, cf.sims);
+    CHECK(cv.sims == 3 && cf.sims == 1 + 2 * NP, "runs: var %ld (1 + I's 2), fd %ld", cv.sims,
+          cf.sims);
+    for (int i = 0; i < N * NS; i++) CHECK_NEAR(yv[i], truth[i], 1e-12 * (1 + fabs(truth[i])));
+    free(yv), free(Sv), free(yf), free(Sf);
+  }
   /* from a wrong start */
   CHECK(ss_drive_set(&d, "axle.c", 200, &e) == SS_OK, "%s", e.msg);
   ss_drive fitted;

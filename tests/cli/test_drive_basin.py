@@ -103,11 +103,12 @@ m = re.search(r"^\s+axle\.c\s+200\s+(\S+)\s+(\S+)\s+Nms/rad$", out, re.M)
 # over seeds 0 .. 7 (fit - 325) / se had mean -0.03 and deviation 0.96: within 2 se
 check(m and abs(float(m.group(1)) - 325) <= 2 * float(m.group(2)) and float(m.group(2)) < 40,
       f"axle.c back to 325 within twice its standard error:\n{out}")
-check("sens fd" in out, f"the output says the sensitivities are differences:\n{out}")
+check("sens var: the Jacobian from the variational" in out,
+      f"the output says the sensitivities are the variational ones:\n{out}")
 check(m and re.search(r"^axle\.c = %s" % re.escape(m.group(1))[:6], out, re.M),
       f"apply sets it:\n{out}")
-st, out, err = ev(f"drive load paper-damped; fit axle.c to {rec} t w.wheel1 sens var")
-check(st != 0 and "sens var" in err, f"sens var refused with the reason: {err}")
+st, out, err = ev(f"drive load paper-damped; fit axle.c to {rec} t w.wheel1 sens exact")
+check(st != 0 and "sens 'exact': accepted var or fd" in err, f"sens exact refused: {err}")
 st, out, err = ev(f"drive load paper-damped; fit axle.q to {rec} t w.wheel1")
 check(st != 0 and "axle.q" in err, f"an unknown parameter: {err}")
 

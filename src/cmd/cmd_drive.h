@@ -59,6 +59,9 @@ void cmd_drive_compose(const cmd_session *s, const ss_run *r, const char *change
                        ss_compose_drive *cd);
 /* fit PARAM... to FILE.csv T SERIES... on the description (cmd_fit_drive.c). */
 int cmd_fit_drive(cmd_session *s, int argc, char **argv);
+/* fit's `from T0 to T1` at word i (argv[i] "from") into *t0 < *t1 (cmd_fit.c);
+ * CMD_ERR told. */
+int cmd_fit_window(cmd_session *s, int argc, char **argv, int i, double *t0, double *t1);
 /* A contact's palette colour (and its wheel's rate's). */
 int cmd_drive_contact_color(int c);
 

@@ -92,6 +92,10 @@ static int range_at(cmd_session *s, int argc, char **argv, int i, const range_wo
   return 0;
 }
 
+int cmd_fit_window(cmd_session *s, int argc, char **argv, int i, double *t0, double *t1) {
+  return range_at(s, argc, argv, i, &time_window, t0, t1);
+}
+
 static int parse(cmd_session *s, int argc, char **argv, fit_args *a) {
   memset(a, 0, sizeof *a);
   a->s_to = INFINITY;
@@ -1158,8 +1162,9 @@ static const cmd_def cmds[] = {
      "the variational equations through every stick event (sens var, the default:\n"
      "links' k and c, motors' M0 and Km, contacts' loads and law parameters; the\n"
      "others, and every one with sens fd, by central differences of whole runs,\n"
-     "step 1e-4 in the unknowns); from, start, stages and sigma are the paper's\n"
-     "drive's so far.  fit law ... contact NAME fits that contact's law (its own law,\n"
+     "step 1e-4 in the unknowns); from T0 to T1 fits that window (the run from its\n"
+     "first time); start, stages and sigma are the paper's drive's so far.  fit law\n"
+     "... contact NAME fits that contact's law (its own law,\n"
      "paper or polach) and apply sets NAME.KEY; the tangent construction is the\n"
      "paper's drive's and is not printed there.\n"
      "Example:\n"

@@ -23,6 +23,7 @@ typedef struct dfit_args {
   int ser_argi[SS_FIT_SERIES_MAX];
   ss_quantity q[SS_FIT_SERIES_MAX];
   int apply, sens_fd;
+  double t_from, t_to; /* the window (-INFINITY, INFINITY: the whole record) */
 } dfit_args;
 
 /* The quantity of that series name (1), or 0. */
@@ -39,6 +40,7 @@ static int find_quantity(cmd_session *s, const char *name, ss_quantity *out) {
 static int parse(cmd_session *s, int argc, char **argv, int i, dfit_args *a) {
   const ss_drive *d = cmd_drive_desc(s);
   memset(a, 0, sizeof *a);
+  a->t_from = -INFINITY, a->t_to = INFINITY;
   int has_to = 0;
   for (int k = i; k < argc; k++) has_to |= strcmp(argv[k], "to") == 0;
   if (!has_to)
@@ -70,7 +72,9 @@ static int parse(cmd_session *s, int argc, char **argv, int i, dfit_args *a) {
     return cmd_fail(s, -1, "after the file: the time column's name and the series measured "
                     "(t w.wheel1 axle.M ...)");
   a->tcol_argi = i++;
-  for (; i < argc && strcmp(argv[i], "sens") && strcmp(argv[i], "apply"); i++) {
+  for (; i < argc && strcmp(argv[i], "sens") && strcmp(argv[i], "apply") &&
+         strcmp(argv[i], "from");
+       i++) {
     if (a->nser == SS_FIT_SERIES_MAX)
       return cmd_fail(s, i, "at most %d series are fitted at once", SS_FIT_SERIES_MAX);
     if (!find_quantity(s, argv[i], &a->q[a->nser]))
@@ -89,6 +93,9 @@ static int parse(cmd_session *s, int argc, char **argv, int i, dfit_args *a) {
   for (; i < argc; i++) {
     if (strcmp(argv[i], "apply") == 0) {
       a->apply = 1;
+    } else if (strcmp(argv[i], "from") == 0) {
+      if (cmd_fit_window(s, argc, argv, i, &a->t_from, &a->t_to)) return CMD_ERR;
+      i += 3;
     } else if (strcmp(argv[i], "sens") == 0) {
       if (i + 1 >= argc) return cmd_fail(s, i, "sens needs var or fd");
       if (strcmp(argv[i + 1], "var") != 0 && strcmp(argv[i + 1], "fd") != 0)
@@ -96,9 +103,9 @@ static int parse(cmd_session *s, int argc, char **argv, int i, dfit_args *a) {
       a->sens_fd = strcmp(argv[i + 1], "fd") == 0;
       i++;
     } else {
-      return cmd_fail(s, i, "'%s': on a description fit takes sens var|fd and apply after "
-                      "the series (from, start, stages and sigma are the paper's drive's so "
-                      "far)", argv[i]);
+      return cmd_fail(s, i, "'%s': on a description fit takes from T0 to T1, sens var|fd "
+                      "and apply after the series (start, stages and sigma are the paper's "
+                      "drive's so far)", argv[i]);
     }
   }
   return CMD_OK;
@@ -125,23 +132,34 @@ static int read_data(cmd_session *s, const dfit_args *a, char **argv, dfit_data 
       return cmd_fail(s, argi, "%s: the column %s is in [%s]; the series is in [%s]: convert "
                       "it, or leave the unit out", a->file, argv[argi], u, want);
   }
-  size_t n = t->nrows, ns = (size_t)a->nser;
+  size_t n = 0, ns = (size_t)a->nser;
+  for (size_t i = 0; i < t->nrows; i++) {
+    double ti = t->v[i * (size_t)t->ncols + (size_t)col[0]];
+    n += ti >= a->t_from && ti <= a->t_to;
+  }
+  if (n < 2)
+    return cmd_fail(s, a->file_argi, "%s: %zu measurement time%s within the window %g .. %g s",
+                    a->file, n, n == 1 ? "" : "s", a->t_from, a->t_to);
   x->tv = malloc((n + 1) * sizeof *x->tv);
   x->yv = malloc((n * ns + 1) * sizeof *x->yv);
   if (!x->tv || !x->yv) return cmd_fail(s, -1, "out of memory");
-  for (size_t i = 0; i < n; i++) {
+  size_t k = 0;
+  for (size_t i = 0; i < t->nrows; i++) {
     const double *row = &t->v[i * (size_t)t->ncols];
-    x->tv[i] = row[col[0]];
-    if (!isfinite(x->tv[i]) || (i && !(x->tv[i] > x->tv[i - 1])))
+    double ti = row[col[0]];
+    if (!isfinite(ti) || (i && !(ti > t->v[(i - 1) * (size_t)t->ncols + (size_t)col[0]])))
       return cmd_fail(s, a->file_argi, "%s:%d: time %.9g s: the times must be finite and "
-                      "increase", a->file, t->line[i], x->tv[i]);
+                      "increase", a->file, t->line[i], ti);
+    if (!(ti >= a->t_from && ti <= a->t_to)) continue;
+    x->tv[k] = ti;
     for (size_t j = 0; j < ns; j++) {
       double y = row[col[j + 1]];
       if (!isfinite(y))
         return cmd_fail(s, a->file_argi, "%s:%d: %s %g is not finite", a->file, t->line[i],
                         argv[a->ser_argi[j]], y);
-      x->yv[i * ns + j] = y;
+      x->yv[k * ns + j] = y;
     }
+    k++;
   }
   x->n = n;
   return CMD_OK;

@@ -107,6 +107,12 @@ check("sens var: the Jacobian from the variational" in out,
       f"the output says the sensitivities are the variational ones:\n{out}")
 check(m and re.search(r"^axle\.c = %s" % re.escape(m.group(1))[:6], out, re.M),
       f"apply sets it:\n{out}")
+# from T0 to T1: the record's rows in that window only, the run from its first time
+st, out, err = ev(f"drive load paper-damped; set M0 15000; fit axle.c to {rec} t w.wheel1 "
+                  f"from 0 to 0.15 sens fd")
+check(st == 0 and "151 times (t 0 .. 0.15 s) x 1 series" in out, f"the window:\n{out}{err}")
+st, out, err = ev(f"drive load paper-damped; fit axle.c to {rec} t w.wheel1 from 0.2 to 0.1")
+check(st != 0 and "accepted T0 < T1" in err, f"an empty window refused: {err}")
 st, out, err = ev(f"drive load paper-damped; fit axle.c to {rec} t w.wheel1 sens exact")
 check(st != 0 and "sens 'exact': accepted var or fd" in err, f"sens exact refused: {err}")
 st, out, err = ev(f"drive load paper-damped; fit axle.q to {rec} t w.wheel1")

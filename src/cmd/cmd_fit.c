@@ -1018,7 +1018,7 @@ static int run_cycle(cmd_session *s, int argc, char **argv) {
           file_argi >= 0 ? "of " : "given", file_argi >= 0 ? argv[file_argi] : "");
   if (d.ncycles)
     fprintf(s->out, "  %d cycles measured; noise on w1 %s rad/s, stuck within %s rad/s of v/r\n",
-            d.ncycles, cmd_fmt(d.noise[0], b1, sizeof b1),
+            d.ncycles, cmd_cell_g(d.noise[0], 3, b1, sizeof b1),
             cmd_cell_g(d.stuck_band[0], 3, (char[32]){0}, 32));
   fprintf(s->out, "  %d iterations%s, %ld limit cycles computed, %.2f s\n", r.fit.iterations,
           r.fit.flags & SS_FIT_NOT_CONVERGED ? " (NOT converged)" : "", r.orbits, r.wall);

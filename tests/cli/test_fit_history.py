@@ -148,6 +148,8 @@ eq((rc, err), (0, ""), "fit cycle runs")
 # plot fit draws it (the record, the cycles laid over it, the features' residuals) and
 # save replays the fit cycle itself, not only the set lines of its apply
 check(os.path.getsize(cpng) > 10000, "plot fit after fit cycle wrote a figure")
+check(re.search(r"cycles measured; noise on w1 [0-9.e+-]{1,9} rad/s,", out),
+      f"the noise in three digits, not seventeen:\n{out}")
 text = open(css).read()
 check(f"fit cycle kr Km to {cyc} t w1 w2 from 2 to 5 apply\n" in text and
       text.index("fit cycle") < text.index(f"plot fit to {cpng}"),

@@ -168,8 +168,8 @@ static const cmd_opt save_opts[] = {
     "  plot fit to FILE          the last fit: a law's points, the fitted law and the\n"      \
     "      starting one over log10 s, the residuals below; a time history's series\n"      \
     "      measured, fitted and at the start, each series' residual below; a cycle's\n"    \
-    "      record (its first three periods) with the fitted cycle and the start's laid\n"  \
-    "      over it, each feature's residual over its standard error below.\n")              \
+    "      record (its first three periods) with the fitted cycle and the start's\n"       \
+    "      laid over it, each feature's residual over its standard error below.\n")        \
   K("data", plot_data_args, NULL, plot_data_draw,                                             \
     "plot data FILE.csv X Y... [| Y...] [over time|phase|characteristic|friction] [to FILE] "    \
     "[size WxH] [dpi D] [title TEXT]",                                                        \

@@ -241,9 +241,9 @@ void ss_fit_hist_free(ss_fit_hist_result *r);
  * resamples onto the times through the dense output; residuals weighted by
  * each series' standard deviation over the record; least squares as
  * ss_fit_history's (a positive parameter through its logarithm); the
- * Jacobian by central differences of whole runs (step h_rel in the
- * unknowns, 1e-4 by default: the variational sensitivities of
- * ss_integrator_set_param_sens are not wired to a description's series yet). */
+ * Jacobian from the variational sensitivities (ss_sys_fit_sens below) or,
+ * with sens_fd, by central differences of whole runs (step h_rel in the
+ * unknowns, 1e-4 by default). */
 #include "stickslip/drive.h"
 #include "stickslip/orbit.h"
 typedef struct ss_sys_fit_spec {
@@ -259,7 +259,9 @@ typedef struct ss_sys_fit_spec {
   int nser;
   ss_quantity q[SS_FIT_SERIES_MAX];
   const double *y;
-  double h_rel;                 /* 0: 1e-4 */
+  double h_rel;                 /* the differences' step (0: 1e-4) */
+  int sens_fd;                  /* 1: every column by central differences of whole runs;
+                                   0: the variational sensitivities (below) */
   int max_iter;                 /* 0: 50 */
   const volatile sig_atomic_t *stop;
 } ss_sys_fit_spec;
@@ -285,6 +287,18 @@ typedef struct ss_sys_fit_result {
 int ss_sys_fit_history(const ss_sys_fit_spec *sp, ss_drive *fitted, ss_sys_fit_result *r,
                        ss_error *err);
 void ss_sys_fit_result_free(ss_sys_fit_result *r);
+/* The response (yhat, n nser) at the description's own values and its
+ * sensitivities S (n nser x np, d yhat / d par_k in the parameters' units):
+ * sens var the variational ones (ss_integrator_set_param_sens through every
+ * stick event with its saltation matrix, on the transients' integrator: the
+ * run the response is) for the parameters the equations have a derivative
+ * in (ss_system_par_of: links' k and c, motors' M0 and Km, contacts' loads
+ * and law parameters; an alias's targets summed), each series' own
+ * derivative at fixed state by central differences; the other parameters,
+ * and every one with sens fd, by central differences of whole runs
+ * (relative step h_rel, 1e-4 by default).  What the fit's Jacobian is. */
+int ss_sys_fit_sens(const ss_sys_fit_spec *sp, double *yhat, double *S, ss_fit_cost *cost,
+                    ss_error *err);
 
 /* ---- The drive fitted to a measured limit cycle -------------------------------------
  *
@@ -320,6 +334,10 @@ typedef struct ss_fit_cycle_data {
                                  cycle's stick fractions are then taken the same way
                                  (a creep after break-away within the band counts);
                                  0: the cycle's own stuck phases */
+  double t_cross, level;      /* s, rad/s: the record's first upward crossing of w1
+                                 through the middle of its range, and that middle
+                                 (where plot fit lays the computed cycle over the
+                                 record; 0 when given directly) */
 } ss_fit_cycle_data;
 
 /* The features of a measured oscillation: w1 (and w2, may be NULL) at the
@@ -348,6 +366,7 @@ typedef struct ss_fit_cycle_result {
                          step, differences against twice it */
   double h_rel;       /* the step used */
   double wall;        /* s */
+  ss_sim_state x0_start, x0; /* the cycles' section states at the start and fitted */
 } ss_fit_cycle_result;
 
 /* Default relative step of the cycle's central differences: the paper
@@ -361,5 +380,15 @@ typedef struct ss_fit_cycle_result {
  * SS_ENOTFOUND when the start has no limit cycle. */
 int ss_fit_cycle(const ss_params *p, const ss_fit_cycle_data *d, const ss_fit_hist_opts *o,
                  ss_params *fitted, ss_fit_cycle_result *r, ss_error *err);
+
+/* The limit cycle of p through the section state x0 (period T) at the
+ * times t[0..n-1], w1 (and w2, may be NULL) into w1[], w2[]: one period
+ * simulated (as the stick fractions are, 4000 samples) and repeated, its
+ * phase such that w1 crosses `level` upward at t_align (the record's
+ * t_cross: the measured cycle and the computed one laid over each other).
+ * SS_ENOTFOUND when w1 does not cross the level on the cycle. */
+int ss_fit_cycle_trace(const ss_params *p, const ss_sim_state *x0, double T, double level,
+                       double t_align, const double *t, size_t n, double *w1, double *w2,
+                       ss_error *err);
 
 #endif

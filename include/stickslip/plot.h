@@ -509,6 +509,21 @@ ss_figure *ss_compose_branch(const ss_cycle_branch *b, const char *cycle_label,
 ss_figure *ss_compose_multipliers(const ss_orbit *orb, const ss_cycle_branch *b, const char *label,
                                   const ss_params *p, const ss_compose_opts *o, char **caption,
                                   ss_error *err);
+/* Several cycles' or branches' multipliers on one plane (plot multipliers of
+ * A B): each a cycle orb or a branch b (the other NULL), its parameters p,
+ * name (the title) and legend label (plain text, valid markup); each in its
+ * colour (ss_compose_run_color) and marker (circle, square, triangle,
+ * diamond), a branch's filled where its cycle is stable and open where not;
+ * the locked zeros and the trivial 1 once in black; the plane cut at
+ * |mu| = 3 when a branch is drawn. */
+typedef struct ss_compose_mult_in {
+  const ss_orbit *orb;
+  const ss_cycle_branch *b;
+  const ss_params *p;
+  const char *name, *label;
+} ss_compose_mult_in;
+ss_figure *ss_compose_multipliers_of(const ss_compose_mult_in *in, int n, const ss_compose_opts *o,
+                                     char **caption, ss_error *err);
 /* The multipliers of a cycle on a description (about: "drive NAME" and what
  * was set, in the caption instead of the paper's parameters). */
 ss_figure *ss_compose_multipliers_drive(const ss_orbit *orb, const char *label, const char *about,
@@ -528,6 +543,23 @@ ss_figure *ss_compose_branches(const ss_cycle_branch *const *b, const char *cons
 ss_figure *ss_compose_onset(const ss_onset *O, const ss_params *p, const ss_curve2 *hopf,
                             double tangent_M0, const ss_compose_opts *o, char **caption,
                             ss_error *err);
+/* Several onsets in the same two parameters in one figure (plot onset of A
+ * B): each its rows O, chart (NULL: the scan's rows only), parameters p,
+ * continued Hopf curve (may be NULL), tangent construction's M0, name (the
+ * title) and legend label (plain text, valid markup); each in its colour
+ * (ss_compose_run_color), the curves told apart by a black key: the Hopf
+ * point solid, the lowest stable stick-slip cycle dashed, the fold of cycles
+ * dotted, each one's hysteresis band shaded in its colour. */
+typedef struct ss_compose_onset_in {
+  const ss_onset *O;
+  const ss_onset_chart *chart;
+  const ss_params *p;
+  const ss_curve2 *hopf;
+  double tangent_M0;
+  const char *name, *label;
+} ss_compose_onset_in;
+ss_figure *ss_compose_onsets(const ss_compose_onset_in *in, int n, const ss_compose_opts *o,
+                             char **caption, ss_error *err);
 
 
 /* A law fitted to a characteristic (plot fit after fit law): the points

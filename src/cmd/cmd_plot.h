@@ -163,13 +163,20 @@ ss_figure *plot_fit(cmd_session *s, const plot_opts *o, plot_job *j); /* cmd_fit
 /* plot time|phase ... of A B on a drive description: the named results of
  * descriptions (runs, cycles), each series looked up in each one's drive. */
 ss_figure *plot_of_drive(cmd_session *s, const plot_opts *o, plot_job *j, int phase);
-/* `of NAME` of the figures that draw one result (plot map, basin, onset,
- * multipliers): o->of[0]. */
+/* `[of NAME...]` of plot map, basin, onset, multipliers: the named results
+ * (o->of) drawn in one figure instead of the last one. */
 int plot_map_args(cmd_session *s, int argc, char **argv, plot_opts *o);
 int plot_basin_args(cmd_session *s, int argc, char **argv, plot_opts *o);
 int plot_onset_args(cmd_session *s, int argc, char **argv, plot_opts *o);
 int plot_multipliers_args(cmd_session *s, int argc, char **argv, plot_opts *o);
 int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o);
+/* The legend labels of the named results o->of, ps their parameters:
+ * "NAME[suffix[i]]: the parameters in which they differ" (at most 6, those
+ * in skip[0..nskip-1] left out: the axes'), into lab[0..nof-1], which the
+ * caller frees (cmd_plot_of.c; the one legend of every plot ... of A B). */
+void plot_of_labels(const plot_opts *o, const ss_params *const *ps,
+                    const ss_param_info *const *skip, int nskip, const char *const *suffix,
+                    ss_sbuf *lab);
 /* plot sweep's words: [of NAME...] (named sweeps); and its figure of them. */
 int plot_sweep_args(cmd_session *s, int argc, char **argv, plot_opts *o);
 ss_figure *plot_of_sweeps(cmd_session *s, const plot_opts *o, plot_job *j);

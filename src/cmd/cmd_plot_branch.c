@@ -32,7 +32,37 @@ ss_figure *plot_branch(cmd_session *s, const plot_opts *o, plot_job *j) {
 
 /* The last limit cycle's multipliers, or the last branch of cycles' when it
  * was kept after that cycle. */
+/* plot multipliers of A B: the named cycles and branches of cycles on one plane. */
+static ss_figure *plot_multipliers_of(cmd_session *s, const plot_opts *o, plot_job *j) {
+  ss_compose_mult_in in[SS_COMPOSE_MAX_RUNS] = {{0}};
+  const ss_params *ps[SS_COMPOSE_MAX_RUNS] = {0};
+  ss_sbuf lab[SS_COMPOSE_MAX_RUNS];
+  const char *suffix[SS_COMPOSE_MAX_RUNS] = {0};
+  int n = o->nof;
+  const ss_param_info *along = NULL; /* the branches' parameter (differs along them) */
+  for (int i = 0; i < n; i++) {
+    const cmd_result *r = cmd_result_find(s, o->of[i]);
+    if (r->kind == &cmd_kind_cycle) {
+      const cmd_res_cycle *c = r->value;
+      in[i] = (ss_compose_mult_in){&c->orb, NULL, &c->p, o->of[i], NULL};
+    } else {
+      const cmd_res_branch_cycle *cb = r->value;
+      if (cb->b.n < 1) return PLOT_FAIL(s, o->of_arg + i, "'%s' has no cycle to draw", o->of[i]);
+      in[i] = (ss_compose_mult_in){NULL, &cb->b, &cb->p, o->of[i], NULL};
+      suffix[i] = " (branch)";
+      along = cb->b.param;
+    }
+    ps[i] = in[i].p;
+  }
+  plot_of_labels(o, ps, &along, along != NULL, suffix, lab);
+  for (int i = 0; i < n; i++) in[i].label = ss_sb_str(&lab[i]);
+  ss_figure *fig = ss_compose_multipliers_of(in, n, &j->co, &j->cap, &j->e);
+  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  return fig;
+}
+
 ss_figure *plot_multipliers(cmd_session *s, const plot_opts *o, plot_job *j) {
+  if (o->nof > 1) return plot_multipliers_of(s, o, j);
   if (cmd_drive_desc(s) && !o->nof) return cmd_drive_plot_multipliers(s, o, j); /* its last cycle */
   const cmd_result *named = o->nof ? cmd_result_find(s, o->of[0]) : NULL;
   const cmd_result *cr = named ? (named->kind == &cmd_kind_cycle ? named : NULL)
@@ -51,7 +81,35 @@ ss_figure *plot_multipliers(cmd_session *s, const plot_opts *o, plot_job *j) {
 
 /* ---- plot onset: the onset of stick-slip over a second parameter ------------------- */
 
+/* plot onset of A B: the named onsets in the same two parameters, each in its colour. */
+static ss_figure *plot_onsets(cmd_session *s, const plot_opts *o, plot_job *j) {
+  ss_compose_onset_in in[SS_COMPOSE_MAX_RUNS] = {{0}};
+  const ss_params *ps[SS_COMPOSE_MAX_RUNS] = {0};
+  ss_sbuf lab[SS_COMPOSE_MAX_RUNS];
+  int n = o->nof;
+  for (int i = 0; i < n; i++) {
+    const cmd_res_branch_onset *on = cmd_result_find(s, o->of[i])->value;
+    if (on->o.n < 1)
+      return PLOT_FAIL(s, o->of_arg + i, "'%s' has no row to draw", o->of[i]);
+    if (i && (on->o.p1 != in[0].O->p1 || on->o.p2 != in[0].O->p2))
+      return PLOT_FAIL(s, o->of_arg + i, "'%s' is an onset in %s over %s, '%s' in %s over %s: "
+                       "one figure has one pair of axes", o->of[i], on->o.p1->name,
+                       on->o.p2->name, o->of[0], in[0].O->p1->name, in[0].O->p2->name);
+    int hc = ss_onset_hopf_curve(&on->o, &on->hopf);
+    in[i] = (ss_compose_onset_in){&on->o, on->chart, &on->p, hc >= 0 ? &on->hopf.curves[hc] : NULL,
+                                  on->tangent_M0, o->of[i], NULL};
+    ps[i] = &on->p;
+  }
+  const ss_param_info *axes[2] = {in[0].O->p1, in[0].O->p2};
+  plot_of_labels(o, ps, axes, 2, NULL, lab);
+  for (int i = 0; i < n; i++) in[i].label = ss_sb_str(&lab[i]);
+  ss_figure *fig = ss_compose_onsets(in, n, &j->co, &j->cap, &j->e);
+  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  return fig;
+}
+
 ss_figure *plot_onset(cmd_session *s, const plot_opts *o, plot_job *j) {
+  if (o->nof > 1) return plot_onsets(s, o, j);
   const cmd_res_branch_onset *on = o->nof ? cmd_result_find(s, o->of[0])->value
                                           : cmd_result_value(s, &cmd_kind_branch_onset);
   if (!on || on->o.n < 1)

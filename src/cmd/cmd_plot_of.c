@@ -19,17 +19,22 @@ static const ss_run *result_run(const cmd_result *r) {
   return NULL;
 }
 
-/* `of NAME...` of results of kind k (NULL: runs and limit cycles). */
+/* `of NAME...` of results of kind k1 or k2 (k1 NULL: runs and limit cycles). */
 static int of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o,
-                   const cmd_result_kind *k) {
+                   const cmd_result_kind *k1, const cmd_result_kind *k2) {
   int first = i + 1;
   o->of_arg = first;
   o->nof = 0;
   for (i = first; i < argc && strcmp(argv[i], "to") != 0; i++) {
     if (o->nof == SS_COMPOSE_MAX_RUNS)
       return -cmd_fail(s, i, "at most %d results in one figure", SS_COMPOSE_MAX_RUNS);
-    const cmd_result *r = cmd_arg_result(s, argv, i, k);
+    const cmd_result *r = cmd_result_find(s, argv[i]);
+    if (k2 && r && r->kind != k1 && r->kind != k2)
+      return -cmd_fail(s, i, "'%s' is a %s: plot %s draws a %s or a %s", argv[i], r->kind->name,
+                       argv[1], k1->name, k2->name);
+    if (!k2 || !r) r = cmd_arg_result(s, argv, i, k1);
     if (!r) return -1;
+    const cmd_result_kind *k = k1;
     if (!k && !result_run(r) && !(r->kind == &cmd_kind_dcycle || r->kind == &cmd_kind_cycle))
       return -cmd_fail(s, i, "'%s' is a %s: plot %s draws runs (run T as NAME) and limit cycles "
                              "(limitcycle as NAME)", argv[i], r->kind->name, argv[1]);
@@ -52,12 +57,29 @@ static int of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o,
   return i;
 }
 
+void plot_of_labels(const plot_opts *o, const ss_params *const *ps,
+                    const ss_param_info *const *skip, int nskip, const char *const *suffix,
+                    ss_sbuf *lab) {
+  const ss_param_info *d[8], *dd[6];
+  int nd = cmd_params_differ(ps, o->nof, d, 8), m = 0;
+  for (int k = 0; k < nd && m < 6; k++) {
+    int skipped = 0;
+    for (int q = 0; q < nskip; q++) skipped |= d[k] == skip[q];
+    if (!skipped) dd[m++] = d[k];
+  }
+  for (int i = 0; i < o->nof; i++) {
+    lab[i] = (ss_sbuf)SS_SBUF_INIT;
+    ss_sb_printf(&lab[i], "%s%s", o->of[i], suffix && suffix[i] ? suffix[i] : "");
+    if (m) ss_sb_printf(&lab[i], ": "), cmd_params_text(ps[i], dd, m, &lab[i]);
+  }
+}
+
 int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o) {
-  return of_args(s, argc, argv, i, o, NULL);
+  return of_args(s, argc, argv, i, o, NULL, NULL);
 }
 
 int plot_sweep_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
-  if (argc > 2 && strcmp(argv[2], "of") == 0) return of_args(s, argc, argv, 2, o, &cmd_kind_sweep);
+  if (argc > 2 && strcmp(argv[2], "of") == 0) return of_args(s, argc, argv, 2, o, &cmd_kind_sweep, NULL);
   if (argc > 2 && strcmp(argv[2], "to") != 0)
     return -cmd_fail(s, 2, "usage: plot sweep [of NAME...] to FILE [series NAME]");
   return 2;
@@ -91,66 +113,46 @@ ss_figure *plot_of_sweeps(cmd_session *s, const plot_opts *o, plot_job *j) {
     in[i] = (ss_compose_sweep_in){&v->spec, &v->r, v->bound, v->nbound, o->of[i], NULL, kept};
     ps[i] = &v->spec.base;
   }
-  const ss_param_info *d[6];
-  int nd = cmd_params_differ(ps, n, d, 6);
-  for (int i = 0; i < n; i++) {
-    lab[i] = (ss_sbuf)SS_SBUF_INIT;
-    ss_sb_printf(&lab[i], "%s", o->of[i]);
-    if (nd) ss_sb_printf(&lab[i], ": "), cmd_params_text(ps[i], d, nd, &lab[i]);
-    in[i].label = ss_sb_str(&lab[i]);
-  }
+  plot_of_labels(o, ps, NULL, 0, NULL, lab);
+  for (int i = 0; i < n; i++) in[i].label = ss_sb_str(&lab[i]);
   ss_figure *fig = ss_compose_sweeps(in, n, &j->co, &j->cap, &j->e);
   for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
   return fig;
 }
 
-/* `of NAME` of a figure that draws one result: a result of kind k1 or k2. */
-static int one_of(cmd_session *s, int argc, char **argv, plot_opts *o, const cmd_result_kind *k1,
-                  const cmd_result_kind *k2) {
-  if (argc > 2 && strcmp(argv[2], "of") == 0) {
-    if (argc < 4 || strcmp(argv[3], "to") == 0)
-      return -cmd_fail(s, argc < 4 ? -1 : 3, "missing the NAME of a result after 'of' (show "
-                       "results lists them)");
-    const cmd_result *r = cmd_result_find(s, argv[3]);
-    if (!r || (r->kind != k1 && r->kind != k2)) {
-      if (!r || !k2) return cmd_arg_result(s, argv, 3, k1) ? -1 : -1;
-      return -cmd_fail(s, 3, "'%s' is a %s: plot %s draws a %s or a %s", argv[3], r->kind->name,
-                       argv[1], k1->name, k2->name);
-    }
-    if (argc > 4 && strcmp(argv[4], "to") != 0)
-      return -cmd_fail(s, 4, "plot %s draws one result: plot %s of %s, then plot %s of %s", argv[1],
-                       argv[1], argv[3], argv[1], argv[4]);
-    o->of[0] = argv[3], o->nof = 1, o->of_arg = 3;
-    return 4;
-  }
+/* `[of NAME...]` of a figure that draws the last result of kind k1 (or k2)
+ * or several named ones. */
+static int some_of(cmd_session *s, int argc, char **argv, plot_opts *o, const cmd_result_kind *k1,
+                   const cmd_result_kind *k2) {
+  if (argc > 2 && strcmp(argv[2], "of") == 0) return of_args(s, argc, argv, 2, o, k1, k2);
   if (argc > 2 && strcmp(argv[2], "to") != 0)
-    return -cmd_fail(s, 2, "usage: plot %s [of NAME] to FILE", argv[1]);
+    return -cmd_fail(s, 2, "usage: plot %s [of NAME...] to FILE", argv[1]);
   return 2;
 }
 
 int plot_map_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
-  return one_of(s, argc, argv, o, &cmd_kind_sweep, NULL);
+  return some_of(s, argc, argv, o, &cmd_kind_sweep, NULL);
 }
 int plot_basin_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
-  return one_of(s, argc, argv, o, &cmd_kind_basin, NULL);
+  return some_of(s, argc, argv, o, &cmd_kind_basin, NULL);
 }
 int plot_onset_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
-  return one_of(s, argc, argv, o, &cmd_kind_branch_onset, NULL);
+  return some_of(s, argc, argv, o, &cmd_kind_branch_onset, NULL);
 }
 int plot_multipliers_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
-  return one_of(s, argc, argv, o, &cmd_kind_cycle, &cmd_kind_branch_cycle);
+  return some_of(s, argc, argv, o, &cmd_kind_cycle, &cmd_kind_branch_cycle);
 }
 
 int plot_branch_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
   if (argc > 2 && strcmp(argv[2], "of") == 0)
-    return of_args(s, argc, argv, 2, o, &cmd_kind_branch_cycle);
+    return of_args(s, argc, argv, 2, o, &cmd_kind_branch_cycle, NULL);
   if (argc > 2 && strcmp(argv[2], "to") != 0)
     return -cmd_fail(s, 2, "usage: plot branch [of NAME...] to FILE");
   return 2;
 }
 
 ss_figure *plot_of_branches(cmd_session *s, const plot_opts *o, plot_job *j) {
-  const ss_cycle_branch *b[SS_COMPOSE_MAX_RUNS];
+  const ss_cycle_branch *b[SS_COMPOSE_MAX_RUNS] = {0};
   const ss_params *ps[SS_COMPOSE_MAX_RUNS] = {0};
   const char *name[SS_COMPOSE_MAX_RUNS], *label[SS_COMPOSE_MAX_RUNS];
   ss_sbuf lab[SS_COMPOSE_MAX_RUNS];
@@ -166,16 +168,8 @@ ss_figure *plot_of_branches(cmd_session *s, const plot_opts *o, plot_job *j) {
     b[i] = &v->b, ps[i] = &v->p, name[i] = o->of[i];
   }
   /* the differing parameters, the continued one left out (its start differs) */
-  const ss_param_info *d[7], *dd[6];
-  int nd = cmd_params_differ(ps, n, d, 7), m = 0;
-  for (int k = 0; k < nd && m < 6; k++)
-    if (d[k] != b[0]->param) dd[m++] = d[k];
-  for (int i = 0; i < n; i++) {
-    lab[i] = (ss_sbuf)SS_SBUF_INIT;
-    ss_sb_printf(&lab[i], "%s", o->of[i]);
-    if (m) ss_sb_printf(&lab[i], ": "), cmd_params_text(ps[i], dd, m, &lab[i]);
-    label[i] = ss_sb_str(&lab[i]);
-  }
+  plot_of_labels(o, ps, &b[0]->param, 1, NULL, lab);
+  for (int i = 0; i < n; i++) label[i] = ss_sb_str(&lab[i]);
   ss_figure *fig = ss_compose_branches(b, name, label, n, &j->co, &j->cap, &j->e);
   for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
   return fig;
@@ -222,16 +216,11 @@ ss_figure *plot_of(cmd_session *s, const plot_opts *o, plot_job *j, int phase) {
     ps[i] = &run->p;
   }
   /* the legend: NAME (the parameters in which they differ) */
-  const ss_param_info *d[6];
-  int nd = cmd_params_differ(ps, n, d, 6);
+  const char *suffix[SS_COMPOSE_MAX_RUNS] = {0};
+  for (int i = 0; i < n; i++)
+    suffix[i] = cmd_result_find(s, o->of[i])->kind == &cmd_kind_cycle ? " (cycle)" : "";
+  plot_of_labels(o, ps, NULL, 0, suffix, lab);
   for (int i = 0; i < n; i++) {
-    lab[i] = (ss_sbuf)SS_SBUF_INIT;
-    const cmd_result *r = cmd_result_find(s, o->of[i]);
-    ss_sb_printf(&lab[i], "%s%s", o->of[i], r->kind == &cmd_kind_cycle ? " (cycle)" : "");
-    if (nd) {
-      ss_sb_printf(&lab[i], ": ");
-      cmd_params_text(ps[i], d, nd, &lab[i]);
-    }
     runs[i].label = ss_sb_str(&lab[i]);
     runs[i].caption = runs[i].label;
   }

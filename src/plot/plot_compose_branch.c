@@ -335,3 +335,132 @@ ss_figure *ss_compose_onset(const ss_onset *O, const ss_params *p, const ss_curv
   ssi_caption_params_x(&cb, p, O->p1, O->p2);
   return ssi_compose_done(fig, &tb, &cb, caption, err);
 }
+
+/* ---- Several onsets in one figure (plot onset of A B) ------------------------------ */
+
+/* A legend entry of a curve's style alone (a series of no points: drawn
+ * nowhere, no range). */
+static void key_entry(ss_panel *pa, const ss_style *st, const char *label) {
+  ss_panel_add_series(pa, NULL, NULL, 0, st, label);
+}
+
+/* The curves of one onset result in colour c: the band, the Hopf curve (its
+ * legend entry the result's label), the stable stick-slip onset dashed, the
+ * fold of cycles dotted; from the chart's continued curves where it has them.
+ * Returns 0, or SS_ENOMEM. */
+static int onset_curves(ss_panel *pa, const ss_compose_onset_in *in, int c) {
+  const ss_onset *O = in->O;
+  int n = O->n;
+  double *col = malloc(sizeof(double) * (size_t)n * 5);
+  if (!col) return SS_ENOMEM;
+  double *x = col, *yh = col + n, *ys = col + 2 * n, *yf = col + 3 * n, *lo = col + 4 * n;
+  int nband = 0;
+  for (int i = 0; i < n; i++) {
+    const ss_onset_point *r = &O->pt[i];
+    x[i] = r->x2, yh[i] = r->hopf, ys[i] = r->stick_min, yf[i] = r->fold;
+    lo[i] = r->band > 0 ? r->stick_min : NAN;
+    nband += !isnan(lo[i]);
+  }
+  if (nband) ss_panel_add_band(pa, x, lo, yh, (size_t)n, c, 0.18, NULL);
+  ss_style hs = {.color = c, .width = 1.8, .marker = in->hopf ? SS_MARKER_NONE : SS_MARKER_CIRCLE,
+                 .marker_size = 5};
+  ss_style ss = {.color = c, .width = 1.5, .dash = SS_DASH_DASHED, .marker = SS_MARKER_DIAMOND,
+                 .marker_size = 7};
+  ss_style fs = {.color = c, .width = 1.3, .dash = SS_DASH_DOTTED, .marker = SS_MARKER_TRIANGLE,
+                 .marker_size = 6};
+  if (in->hopf) {
+    const ss_curve2 *h = in->hopf;
+    double *hx = malloc(sizeof(double) * (h->n ? h->n : 1) * 2);
+    if (!hx) {
+      free(col);
+      return SS_ENOMEM;
+    }
+    for (size_t j = 0; j < h->n; j++) hx[j] = h->pt[j].x2, hx[h->n + j] = h->pt[j].x1;
+    ss_panel_add_series(pa, hx, hx + h->n, h->n, &hs, in->label);
+    free(hx);
+  } else {
+    ss_panel_add_series(pa, x, yh, (size_t)n, &hs, in->label);
+  }
+  const ss_onset_chart *C = in->chart;
+  for (int k = 0; C && k < 2; k++) { /* the continued curves, p2 on x */
+    const ss_c2c_curve *cv = k ? &C->lpc : &C->ns;
+    if (!(k ? C->have_lpc : C->have_ns) || cv->n < 1) continue;
+    double *cx = malloc(sizeof(double) * cv->n * 2);
+    if (!cx) continue;
+    for (size_t j = 0; j < cv->n; j++) cx[j] = cv->pt[j].x2, cx[cv->n + j] = cv->pt[j].x1;
+    ss_style st = k ? fs : ss;
+    st.marker = SS_MARKER_NONE;
+    ss_panel_add_series(pa, cx, cx + cv->n, cv->n, &st, NULL);
+    free(cx);
+  }
+  if (C) ss.no_line = 1, fs.no_line = 1; /* the rows on the continued curves */
+  ss_panel_add_series(pa, x, ys, (size_t)n, &ss, NULL);
+  if (!C || !C->have_lpc) ss_panel_add_series(pa, x, yf, (size_t)n, &fs, NULL);
+  free(col);
+  return 0;
+}
+
+ss_figure *ss_compose_onsets(const ss_compose_onset_in *in, int n, const ss_compose_opts *o,
+                             char **caption, ss_error *err) {
+  int ok = in && n >= 1 && n <= SS_COMPOSE_MAX_RUNS;
+  for (int i = 0; ok && i < n; i++)
+    ok = in[i].O && in[i].O->n >= 1 && in[i].label && in[i].O->p1 == in[0].O->p1 &&
+         in[i].O->p2 == in[0].O->p2;
+  if (!ok) {
+    ss_error_set(err, SS_EINVAL, "onsets side by side need 1 to %d onsets of one row or more "
+                 "in the same two parameters, each with a label", SS_COMPOSE_MAX_RUNS);
+    return NULL;
+  }
+  ss_figure *fig = ssi_new_figure(1, o->stop, err);
+  if (!fig) return NULL;
+  ss_panel *pa = ss_figure_panel(fig, 0);
+  const ss_param_info *p1 = in[0].O->p1, *p2 = in[0].O->p2;
+  /* the key of the curves' styles (black), then each result in its colour */
+  ss_style kh = {.color = SS_COLOR_BLACK, .width = 1.8};
+  ss_style ks = {.color = SS_COLOR_BLACK, .width = 1.5, .dash = SS_DASH_DASHED,
+                 .marker = SS_MARKER_DIAMOND, .marker_size = 7};
+  ss_style kf = {.color = SS_COLOR_BLACK, .width = 1.3, .dash = SS_DASH_DOTTED,
+                 .marker = SS_MARKER_TRIANGLE, .marker_size = 6};
+  key_entry(pa, &kh, "solid: Hopf point");
+  key_entry(pa, &ks, "dashed: lowest stable stick-slip cycle");
+  key_entry(pa, &kf, "dotted: fold of cycles");
+  int nband = 0;
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < in[i].O->n; k++) nband += in[i].O->pt[k].band > 0;
+  if (nband)
+    ss_panel_add_band(pa, NULL, NULL, NULL, 0, SS_COLOR_GREY, 0.3,
+                      "shaded: hysteresis band (stable rolling and stick-slip)");
+  for (int i = 0; i < n; i++)
+    if (onset_curves(pa, &in[i], ss_compose_run_color(i))) {
+      ss_figure_free(fig);
+      return ssi_no_memory(err);
+    }
+  /* the tangent construction's M0: one line when all share it, else each in its colour */
+  int same = 1;
+  for (int i = 1; i < n; i++)
+    same &= in[i].tangent_M0 == in[0].tangent_M0 ||
+            (isnan(in[i].tangent_M0) && isnan(in[0].tangent_M0));
+  ssi_onset_frame(pa, p1, p2, same ? in[0].tangent_M0 : NAN);
+  for (int i = 0; !same && i < n && strcmp(p1->name, "M0") == 0; i++)
+    if (isfinite(in[i].tangent_M0)) {
+      ss_style ts = {.color = ss_compose_run_color(i), .width = 1.2, .dash = SS_DASH_DASHDOT};
+      ss_panel_add_hline(pa, in[i].tangent_M0, &ts, NULL, "dash-dot: tangent construction's M<sub>0</sub>");
+    }
+  ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
+  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  ss_sb_printf(&tb, "Onset of stick-slip: %s over %s, ", p1->symbol, p2->symbol);
+  for (int i = 0; i < n; i++) ss_sb_printf(&tb, "%s", i ? ", " : ""), ss_sb_escape(&tb, in[i].name);
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
+  static const char *const color_names[] = {"blue", "vermillion", "green", "orange", "purple",
+                                            "sky blue", "black", "grey"};
+  ss_sb_printf(&cb, "%d onsets of stick-slip in %s over %s: the Hopf point of the steady state "
+                    "(solid), the lowest %s of a stable stick-slip cycle (dashed, diamonds), the "
+                    "lowest fold of cycles (dotted, triangles), the hysteresis band between the "
+                    "first two shaded; each in its colour:", n, p1->name, p2->name, p1->name);
+  for (int i = 0; i < n; i++)
+    ss_sb_printf(&cb, "%s %s %s (%d rows%s)", i ? ";" : "", color_names[i], in[i].label,
+                 in[i].O->n, in[i].chart ? ", continued curves" : "");
+  ss_sb_printf(&cb, "; other parameters of %s: ", in[0].name);
+  ssi_caption_params_x(&cb, in[0].p, p1, p2);
+  return ssi_compose_done(fig, &tb, &cb, caption, err);
+}

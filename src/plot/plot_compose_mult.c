@@ -119,6 +119,17 @@ static ss_figure *orbit_plane(const ss_orbit *orb, const char *label, const ss_p
   return ssi_compose_done(fig, &tb, &cb, caption, err);
 }
 
+/* A plane of one panel with the unit circle, and 4 scratch columns of cap
+ * doubles each (*cols, freed by the caller); NULL with err set. */
+static ss_figure *plane_new(const ss_compose_opts *o, size_t cap, double **cols, ss_panel **pa,
+                            ss_error *err) {
+  ss_figure *fig = ssi_new_figure_cols(1, o->stop, 4, cap, cols, err);
+  if (!fig) return NULL;
+  *pa = ss_figure_panel(fig, 0);
+  unit_circle(*pa);
+  return fig;
+}
+
 /* A branch: the free multipliers of every cycle, blue where the cycle is
  * stable, vermillion where not; the multipliers where the special points
  * cross the circle as black diamonds; the locked ones once at 0. */
@@ -126,11 +137,10 @@ static ss_figure *branch_plane(const ss_cycle_branch *b, const char *label, cons
                                const ss_compose_opts *o, char **caption, ss_error *err) {
   size_t n = b->n, cap = n * SS_ORBIT_NRED + 1;
   double *sx;
-  ss_figure *fig = ssi_new_figure_cols(1, o->stop, 4, cap, &sx, err);
+  ss_panel *pa;
+  ss_figure *fig = plane_new(o, cap, &sx, &pa, err);
   if (!fig) return NULL;
   double *sy = sx + cap, *ux = sy + cap, *uy = ux + cap;
-  ss_panel *pa = ss_figure_panel(fig, 0);
-  unit_circle(pa);
   size_t ns = 0, nu = 0, beyond = 0, nlock = 0;
   double maxabs = 1;
   for (size_t i = 0; i < n; i++) {
@@ -203,4 +213,108 @@ ss_figure *ss_compose_multipliers(const ss_orbit *orb, const ss_cycle_branch *b,
 ss_figure *ss_compose_multipliers_drive(const ss_orbit *orb, const char *label, const char *about,
                                         const ss_compose_opts *o, char **caption, ss_error *err) {
   return orbit_plane(orb, label, NULL, about ? about : "a drive description", o, caption, err);
+}
+
+/* ---- Several cycles or branches on one plane (plot multipliers of A B) --------------- */
+
+ss_figure *ss_compose_multipliers_of(const ss_compose_mult_in *in, int n, const ss_compose_opts *o,
+                                     char **caption, ss_error *err) {
+  int ok = in && n >= 1 && n <= SS_COMPOSE_MAX_RUNS, nb = 0;
+  for (int i = 0; ok && i < n; i++) ok = (in[i].orb || in[i].b) && in[i].label && in[i].p, nb += in[i].b != NULL;
+  if (!ok) {
+    ss_error_set(err, SS_EINVAL, "multipliers side by side need 1 to %d cycles or branches, "
+                 "each with a label", SS_COMPOSE_MAX_RUNS);
+    return NULL;
+  }
+  size_t cap = SS_ORBIT_NRED_MAX + 1;
+  for (int i = 0; i < n; i++)
+    if (in[i].b && in[i].b->n * SS_ORBIT_NRED + 1 > cap) cap = in[i].b->n * SS_ORBIT_NRED + 1;
+  double *sx;
+  ss_panel *pa;
+  ss_figure *fig = plane_new(o, cap, &sx, &pa, err);
+  if (!fig) return NULL;
+  double *sy = sx + cap, *ux = sy + cap, *uy = ux + cap;
+  int nlock = 0, nflow = 0;
+  size_t beyond = 0;
+  double maxabs = 1;
+  for (int i = 0; i < n; i++) { /* the marks every result shares, under the free ones */
+    const ss_orbit *orb = in[i].orb;
+    for (int k = 0; !in[i].b && k < orb->nmult && k < SS_ORBIT_NRED_MAX; k++)
+      nlock += orb->mult_kind[k] == SS_MULT_LOCKED, nflow += orb->mult_kind[k] == SS_MULT_FLOW;
+    for (size_t q = 0; in[i].b && q < in[i].b->n; q++)
+      for (int k = 0; k < SS_ORBIT_NRED; k++) nlock += in[i].b->pt[q].mult_kind[k] == SS_MULT_LOCKED;
+  }
+  if (nlock) {
+    ss_style ls = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_SQUARE, .marker_size = 11,
+                   .marker_open = 1, .no_line = 1};
+    double z = 0;
+    ss_panel_add_series(pa, &z, &z, 1, &ls, "locked (exact zeros: a stuck phase erases a wheel's rate)");
+  }
+  if (nflow) {
+    ss_style fs = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_PLUS, .marker_size = 11, .no_line = 1};
+    double one = 1, zero = 0;
+    ss_panel_add_series(pa, &one, &zero, 1, &fs, "trivial 1 (along the orbit)");
+  }
+  static const ss_marker marks[] = {SS_MARKER_CIRCLE, SS_MARKER_SQUARE, SS_MARKER_TRIANGLE,
+                                    SS_MARKER_DIAMOND};
+  ss_sbuf cb = SS_SBUF_INIT, lb = SS_SBUF_INIT;
+  static const char *const color_names[] = {"blue", "vermillion", "green", "orange", "purple",
+                                            "sky blue", "black", "grey"};
+  ss_sb_printf(&cb, "Floquet multipliers of %d %s in the complex plane with the unit circle, "
+                    "each in its colour and marker%s:", n,
+               nb == n ? "branches of cycles" : nb ? "cycles and branches" : "cycles",
+               nb ? " (a branch's filled where its cycle is stable, open where not)" : "");
+  for (int i = 0; i < n; i++) {
+    size_t ns = 0, nu = 0, nfree = 0;
+    const ss_cycle_branch *b = in[i].b;
+    for (size_t q = 0; q < (b ? b->n : 1); q++)
+      for (int k = 0; k < (b ? SS_ORBIT_NRED : in[i].orb->nmult) && k < SS_ORBIT_NRED_MAX; k++) {
+        double re = b ? b->pt[q].mult_re[k] : in[i].orb->mult_re[k];
+        double im = b ? b->pt[q].mult_im[k] : in[i].orb->mult_im[k], a = hypot(re, im);
+        if ((b ? b->pt[q].mult_kind[k] : in[i].orb->mult_kind[k]) != SS_MULT_FREE || !isfinite(a))
+          continue;
+        maxabs = fmax(maxabs, a), nfree++;
+        if (nb && a > MULT_CUT) beyond++;
+        if (!b || b->pt[q].stability == SS_STAB_STABLE) sx[ns] = re, sy[ns++] = im;
+        else ux[nu] = re, uy[nu++] = im;
+      }
+    int c = ss_compose_run_color(i);
+    ss_style st = {.color = c, .marker = marks[i % 4], .marker_size = b ? (b->n > 60 ? 3.5 : 5) : 9 - i % 4,
+                   .no_line = 1, .width = 1.2};
+    ss_style un = st;
+    un.marker_open = 1;
+    char a1[48];
+    ss_sb_clear(&lb);
+    ss_sb_printf(&lb, "%s", in[i].label);
+    if (!b)
+      ss_sb_printf(&lb, " (|\u03bc|<sub>max</sub> = %s, %s)",
+                   ssi_plot_num(in[i].orb->mu_max, 4, a1, sizeof a1),
+                   in[i].orb->stability == SS_STAB_STABLE ? "stable" : "unstable");
+    /* the legend entry on a series of no points when the result has none */
+    ss_panel_add_series(pa, sx, sy, ns, &st, ss_sb_str(&lb));
+    if (nu) ss_panel_add_series(pa, ux, uy, nu, &un, NULL);
+    if (b)
+      ss_sb_printf(&cb, "%s %s %s (a branch in %s of %zu cycles, %zu free multipliers)", i ? ";" : "",
+                   color_names[i], in[i].label, b->param->name, b->n, nfree);
+    else
+      ss_sb_printf(&cb, "%s %s %s (period %.6g s, %zu free, the largest |mu| = %.6g, %s)",
+                   i ? ";" : "", color_names[i], in[i].label, in[i].orb->period, nfree,
+                   in[i].orb->mu_max, in[i].orb->stability == SS_STAB_STABLE ? "stable" : "unstable");
+  }
+  free(sx);
+  ss_sb_free(&lb);
+  if (nlock) ss_sb_printf(&cb, "; the locked multipliers (exact zeros) at 0");
+  if (nflow) ss_sb_printf(&cb, "; the trivial 1 along the orbit");
+  if (beyond)
+    ss_sb_printf(&cb, "; the plane is cut at |mu| = %g: %zu multipliers beyond it (up to %.4g) "
+                      "are not shown", MULT_CUT, beyond, maxabs);
+  ss_sb_printf(&cb, "; parameters of %s: ", in[0].name);
+  ssi_caption_params(&cb, in[0].p);
+  double R = plane_radius(maxabs, nb ? MULT_CUT : 0);
+  plane_axes(fig, pa, R);
+  ss_sbuf tb = SS_SBUF_INIT;
+  ss_sb_printf(&tb, "Floquet multipliers of ");
+  for (int i = 0; i < n; i++) ss_sb_printf(&tb, "%s", i ? ", " : ""), ss_sb_escape(&tb, in[i].name);
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
+  return ssi_compose_done(fig, &tb, &cb, caption, err);
 }

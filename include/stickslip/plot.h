@@ -481,6 +481,24 @@ ss_figure *ss_compose_map_curves(const ss_sweep_spec *sp, const ss_sweep_result 
                                  const ss_bif2 *bif2, const ss_onset *onset,
                                  const ss_c2c_curve *const *cc, int ncc,
                                  const ss_compose_opts *o, char **caption, ss_error *err);
+/* Several maps over the same two parameters (plot map of A B), stacked
+ * panels on one shared axis of the first parameter (at most
+ * SS_COMPOSE_MAX_GRIDS): each its spec, whole grid, the curves over it (as
+ * ss_compose_map_curves; may be NULL, 0), name (the title) and label (plain
+ * text, valid markup: the panel's name, the first line of its y label);
+ * o->sigma: one colour scale for all, else one set of categories. */
+#define SS_COMPOSE_MAX_GRIDS 4
+typedef struct ss_compose_map_in {
+  const ss_sweep_spec *sp;
+  const ss_sweep_result *sw;
+  const ss_bif2 *bif2;
+  const ss_onset *onset;
+  const ss_c2c_curve *const *cc;
+  int ncc;
+  const char *name, *label;
+} ss_compose_map_in;
+ss_figure *ss_compose_maps(const ss_compose_map_in *in, int n, const ss_compose_opts *o,
+                           char **caption, ss_error *err);
 /* The onset chart (plot onset after branch onset ... curves; rows O, the chart's curves C):
  * the Hopf curve, the Neimark-Sacker and fold curves of the cycles with their named points,
  * the coexistence region between the stable stick-slip onset and the Hopf curve shaded, the
@@ -492,6 +510,20 @@ ss_figure *ss_compose_chart(const ss_onset_chart *C, const ss_onset *O, const ss
  * categories: the attractor each start state reaches, the base state marked. */
 ss_figure *ss_compose_basin(const ss_basin_spec *sp, const ss_basin_result *r,
                             const ss_compose_opts *o, char **caption, ss_error *err);
+/* Several basins over the same two coordinates (plot basin of A B), stacked
+ * panels on one shared axis of the first coordinate (at most
+ * SS_COMPOSE_MAX_GRIDS): each its spec, whole result, name (the title) and
+ * label (plain text, valid markup: the panel's name atop its legend); the
+ * categories coloured by kind as in one basin (steady states light blue then
+ * green, cycles vermillion, orange, purple, blue, ...), each panel's legend
+ * naming its own. */
+typedef struct ss_compose_basin_in {
+  const ss_basin_spec *sp;
+  const ss_basin_result *r;
+  const char *name, *label;
+} ss_compose_basin_in;
+ss_figure *ss_compose_basins(const ss_compose_basin_in *in, int n, const ss_compose_opts *o,
+                             char **caption, ss_error *err);
 /* A bifurcation diagram (plot branch) in the parameter of b (or B): the
  * steady branches B (may be NULL) in grey with their Hopf points and folds,
  * the branch of cycles b (may be NULL; started from the cycle named

@@ -128,11 +128,14 @@ static const cmd_opt save_opts[] = {
     "      parameter side by side, each in its colour: sigma, and above it the\n"            \
     "      attractor's max and min when they ran transients.\n")                             \
   K("map", plot_map_args, NULL, plot_map,                                                     \
-    "plot map [of NAME] [to FILE] [sigma] [size WxH] [dpi D] [title TEXT]", "=to file",         \
+    "plot map [of NAME...] [to FILE] [sigma] [size WxH] [dpi D] [title TEXT]", "=to file",      \
     map_opts,                                                                                 \
     "  plot map to FILE [sigma]  the last two-parameter sweep as a stability map, or\n"       \
     "      with `sigma` the growth rate as a heatmap with sigma = 0 marked; of NAME:\n"       \
-    "      the map kept as NAME (sweep ... as NAME).\n")                                     \
+    "      the map kept as NAME (sweep ... as NAME).  of A B (up to 4): the maps over\n"     \
+    "      the same two parameters in panels one above the other on one axis of the\n"     \
+    "      first, one set of colours (with sigma: one colour scale), each panel's\n"       \
+    "      legend headed by its name and the parameters in which the maps differ.\n")      \
   K("branch", plot_branch_args, NULL, plot_branch,                                            \
     "plot branch [of NAME...] [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file",           \
     branch_opts,                                                                              \
@@ -144,25 +147,34 @@ static const cmd_opt save_opts[] = {
     "      multiplier.  plot branch of A B ... draws named branches of cycles (branch\n"     \
     "      cycle ... as NAME) in one parameter side by side, each in its colour.\n")         \
   K("multipliers", plot_multipliers_args, NULL, plot_multipliers,                             \
-    "plot multipliers [of NAME] [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file",         \
+    "plot multipliers [of NAME...] [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file",      \
     branch_opts,                                                                              \
     "  plot multipliers to FILE  the Floquet multipliers in the complex plane with\n"       \
     "      the unit circle: of the last limit cycle (limitcycle; the free ones\n"           \
     "      filled, the locked zeros and the trivial 1 marked), or of every cycle of\n"       \
     "      the last branch (branch cycle) when that came later (filled: a stable\n"          \
-    "      cycle's).  of NAME: the cycle or branch kept as NAME.  On a description:\n"        \
-    "      of the last limitcycle on it.\n")                                                   \
+    "      cycle's).  of NAME: the cycle or branch kept as NAME; of A B ...: the named\n"     \
+    "      cycles and branches on one plane, each in its colour and marker (a\n"            \
+    "      branch's open where its cycle is unstable).  On a description: of the\n"         \
+    "      last limitcycle on it.\n")                                                       \
   K("onset", plot_onset_args, NULL, plot_onset,                                               \
-    "plot onset [of NAME] [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,  \
+    "plot onset [of NAME...] [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file",            \
+    branch_opts,                                                                              \
     "  plot onset to FILE        the last onset curves (branch onset): the Hopf\n"           \
     "      curve, the lowest stable cycle, the fold of cycles, the hysteresis band\n"        \
-    "      shaded and the tangent construction's M0; of NAME: the one kept as NAME.\n")        \
+    "      shaded and the tangent construction's M0; of NAME: the one kept as NAME.\n"        \
+    "      of A B ...: the named onsets in the same two parameters, each in its\n"          \
+    "      colour, a black key telling the curves apart (Hopf solid, stable\n"             \
+    "      stick-slip dashed, fold dotted, the band shaded).\n")                             \
   K("basin", plot_basin_args, NULL, plot_basin,                                               \
-    "plot basin [of NAME] [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,  \
+    "plot basin [of NAME...] [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file",            \
+    branch_opts,                                                                              \
     "  plot basin to FILE        the last basin: which attractor each start state\n"          \
     "      reaches, one colour per category, named in the legend (of NAME: the basin\n"        \
-    "      kept as NAME).  plot sweep after\n"                                                 \
-    "      sweep ... follow draws the attractor up (blue) and down (vermillion).\n")          \
+    "      kept as NAME; of A B, up to 4: the basins over the same two coordinates\n"        \
+    "      in panels one above the other, the categories coloured alike).\n"                 \
+    "      plot sweep after sweep ... follow draws the attractor up (blue) and down\n"       \
+    "      (vermillion).\n")                                                                  \
   K("fit", NULL, "usage: plot fit to FILE [size WxH] [dpi D] [title TEXT]", plot_fit,        \
     "plot fit [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file", branch_opts,              \
     "  plot fit to FILE          the last fit: a law's points, the fitted law and the\n"      \

@@ -78,16 +78,19 @@ static int map_curves(ss_panel *pa, const ss_bif2 *H, const ss_onset *O, const s
 }
 
 /* The growth rate sigma of each point as a diverging heatmap (white at 0,
- * stable blue, unstable red, symmetric about 0), and where sigma changes
+ * stable blue, unstable red, symmetric about 0: -zmax..zmax, NaN the
+ * largest |sigma| of the map), and where sigma changes
  * sign along each row (linear interpolation) as markers. */
 static void map_sigma(ss_panel *pa, const ss_sweep_result *sw, const double *z,
-                      const double ext[4]) {
+                      const double ext[4], double zmax) {
   int nx = sw->n1, ny = sw->n2;
   size_t n = (size_t)nx * (size_t)ny;
-  double zmax = 0;
-  for (size_t i = 0; i < n; i++)
-    if (isfinite(z[i]) && fabs(z[i]) > zmax) zmax = fabs(z[i]);
-  if (!(zmax > 0)) zmax = 1;
+  if (isnan(zmax)) { /* the map's own scale */
+    zmax = 0;
+    for (size_t i = 0; i < n; i++)
+      if (isfinite(z[i]) && fabs(z[i]) > zmax) zmax = fabs(z[i]);
+    if (!(zmax > 0)) zmax = 1;
+  }
   ss_panel_add_heatmap(pa, (size_t)nx, (size_t)ny, ext[0], ext[1], ext[2], ext[3], z, -zmax,
                        zmax, SS_CMAP_DIVERGING, "\u03c3 = max Re \u03bb (1/s)");
   double *bx = malloc(sizeof(double) * n), *by = malloc(sizeof(double) * n);
@@ -157,77 +160,148 @@ ss_figure *ss_compose_map(const ss_sweep_spec *sp, const ss_sweep_result *sw, co
   return ss_compose_map_curves(sp, sw, bif2, onset, NULL, 0, o, caption, err);
 }
 
-ss_figure *ss_compose_map_curves(const ss_sweep_spec *sp, const ss_sweep_result *sw,
-                                 const ss_bif2 *bif2, const ss_onset *onset,
-                                 const ss_c2c_curve *const *cc, int ncc,
-                                 const ss_compose_opts *o, char **caption, ss_error *err) {
-  if (!sp->p2 || sw->first != 0 || sw->count != sw->total) {
-    ss_error_set(err, SS_EINVAL, "a map needs the whole grid of a sweep of two parameters");
-    return NULL;
-  }
+/* Draws map in (its grid, the curves over it) into pa, its axes labelled, the
+ * panel's name (heading: markup, NULL none) atop its legend, sigma as a heatmap scaled to +-zmax (NaN: its own
+ * largest |sigma|) or the categories (3 of them, no equilibrium among them,
+ * when all3 or the map has such points); its caption into cb.  Returns 0 or
+ * SS_ENOMEM. */
+static int map_panel(ss_panel *pa, const ss_compose_map_in *in, const ss_compose_opts *o,
+                     double zmax, int all3, const char *heading, ss_sbuf *cb) {
+  const ss_sweep_spec *sp = in->sp;
+  const ss_sweep_result *sw = in->sw;
   int nx = sw->n1, ny = sw->n2;
   size_t n = (size_t)nx * (size_t)ny;
   double *z = malloc(sizeof(double) * n);
   int *cat = malloc(sizeof(int) * n);
   if (!z || !cat) {
     free(z), free(cat);
-    return ssi_no_memory(err);
+    return SS_ENOMEM;
   }
   int has_none = 0, counts[3] = {0, 0, 0};
   map_cells(sw, n, z, cat, counts, &has_none);
   double e[4];
   grid_extent(nx, ny, sp->from1, sp->to1, sp->from2, sp->to2, &e[0], &e[1], &e[2], &e[3]);
-  ss_figure *fig = ssi_new_figure(1, o->stop, err);
-  if (!fig) {
-    free(z), free(cat);
-    return NULL;
-  }
-  ss_panel *pa = ss_figure_panel(fig, 0);
+  if (heading) ssi_legend_heading(pa, heading);
   if (o->sigma) {
-    map_sigma(pa, sw, z, e);
+    map_sigma(pa, sw, z, e, zmax);
   } else {
     const char *names[3] = {"stable equilibrium", "unstable equilibrium (self-excited)",
                             "no equilibrium found"};
     int colors[3] = {SS_COLOR_SKYBLUE, SS_COLOR_VERMILLION, SS_COLOR_GREY};
     ss_panel_add_categories(pa, (size_t)nx, (size_t)ny, e[0], e[1], e[2], e[3], cat,
-                            has_none ? 3 : 2, colors, names);
+                            has_none || all3 ? 3 : 2, colors, names);
   }
   free(z), free(cat);
-  int ncurves = map_curves(pa, bif2, onset, sp, cc, ncc);
+  int ncurves = map_curves(pa, in->bif2, in->onset, sp, in->cc, in->ncc);
   if (ncurves) { /* the curves are clipped to the grid */
     ss_panel_set_xrange(pa, e[0], e[1]);
     ss_panel_set_yrange(pa, e[2], e[3]);
   }
-  ss_sbuf xb = SS_SBUF_INIT, yb = SS_SBUF_INIT, tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  ss_sbuf xb = SS_SBUF_INIT, yb = SS_SBUF_INIT;
   ssi_param_axis(&xb, sp->p1);
   ssi_param_axis(&yb, sp->p2);
   ss_panel_set_xlabel(pa, ss_sb_str(&xb));
   ss_panel_set_ylabel(pa, ss_sb_str(&yb));
   ss_panel_set_grid(pa, 0);
-  ss_sb_printf(&tb, "%s over %s and %s%s",
+  map_caption(cb, o, sp, sw, counts, has_none, ncurves);
+  ss_sb_free(&xb), ss_sb_free(&yb);
+  return 0;
+}
+
+/* The title of a map (tb): what it shows over the parameters. */
+static void map_title(ss_sbuf *tb, const ss_sweep_spec *sp, const ss_compose_opts *o) {
+  ss_sb_printf(tb, "%s over %s and %s%s",
             o->sigma ? "Growth rate \u03c3 of the tracked equilibrium"
                      : "Stability of the steady states (stable where any is)",
             sp->p1->symbol, sp->p2->symbol,
             o->sigma ? "; <span foreground=\"#000000\">\u25c6</span> \u03c3 = 0" : "");
+}
+
+static int whole_map(const ss_sweep_spec *sp, const ss_sweep_result *sw, ss_error *err) {
+  if (sp->p2 && sw->first == 0 && sw->count == sw->total) return 1;
+  ss_error_set(err, SS_EINVAL, "a map needs the whole grid of a sweep of two parameters");
+  return 0;
+}
+
+ss_figure *ss_compose_map_curves(const ss_sweep_spec *sp, const ss_sweep_result *sw,
+                                 const ss_bif2 *bif2, const ss_onset *onset,
+                                 const ss_c2c_curve *const *cc, int ncc,
+                                 const ss_compose_opts *o, char **caption, ss_error *err) {
+  if (!whole_map(sp, sw, err)) return NULL;
+  ss_figure *fig = ssi_new_figure(1, o->stop, err);
+  if (!fig) return NULL;
+  ss_compose_map_in in = {sp, sw, bif2, onset, cc, ncc, NULL, NULL};
+  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  if (map_panel(ss_figure_panel(fig, 0), &in, o, NAN, 0, NULL, &cb)) {
+    ss_figure_free(fig), ss_sb_free(&cb);
+    return ssi_no_memory(err);
+  }
+  map_title(&tb, sp, o);
   ssi_set_title(fig, o->title, ss_sb_str(&tb));
-  map_caption(&cb, o, sp, sw, counts, has_none, ncurves);
-  ss_sb_free(&xb), ss_sb_free(&yb);
+  return ssi_compose_done(fig, &tb, &cb, caption, err);
+}
+
+/* The union of the x extents of n grids (ext[i][0..1]) on every panel. */
+static void shared_x(ss_figure *fig, int n, double ext[][4]) {
+  double lo = ext[0][0], hi = ext[0][1];
+  for (int i = 1; i < n; i++) lo = fmin(lo, ext[i][0]), hi = fmax(hi, ext[i][1]);
+  for (int i = 0; i < n; i++) ss_panel_set_xrange(ss_figure_panel(fig, i), lo, hi);
+}
+
+ss_figure *ss_compose_maps(const ss_compose_map_in *in, int n, const ss_compose_opts *o,
+                           char **caption, ss_error *err) {
+  int ok = in && n >= 1 && n <= SS_COMPOSE_MAX_GRIDS;
+  for (int i = 0; ok && i < n; i++)
+    ok = in[i].label && whole_map(in[i].sp, in[i].sw, err) && in[i].sp->p1 == in[0].sp->p1 &&
+         in[i].sp->p2 == in[0].sp->p2;
+  if (!ok) {
+    ss_error_set(err, SS_EINVAL, "maps side by side need 1 to %d whole maps over the same two "
+                 "parameters, each with a label", SS_COMPOSE_MAX_GRIDS);
+    return NULL;
+  }
+  /* one colour scale, one set of categories */
+  double zmax = 0, ext[SS_COMPOSE_MAX_GRIDS][4];
+  int all3 = 0;
+  for (int i = 0; i < n; i++) {
+    const ss_sweep_result *sw = in[i].sw;
+    for (size_t k = 0; k < sw->count; k++) {
+      const ss_sweep_point *pt = &sw->pts[k];
+      if (pt->done && isfinite(pt->sigma)) zmax = fmax(zmax, fabs(pt->sigma));
+      all3 |= pt->done && pt->tracked < 0;
+    }
+    const ss_sweep_spec *sp = in[i].sp;
+    grid_extent(sw->n1, sw->n2, sp->from1, sp->to1, sp->from2, sp->to2, &ext[i][0], &ext[i][1],
+                &ext[i][2], &ext[i][3]);
+  }
+  ss_figure *fig = ssi_new_figure(n, o->stop, err);
+  if (!fig) return NULL;
+  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  for (int i = 0; i < n; i++) {
+    ss_sb_printf(&cb, "%s%s %s: ", i ? "; " : "", ssi_panel_place(i, n), in[i].label);
+    if (map_panel(ss_figure_panel(fig, i), &in[i], o, zmax > 0 ? zmax : 1, all3, in[i].label,
+                  &cb)) {
+      ss_figure_free(fig), ss_sb_free(&cb);
+      return ssi_no_memory(err);
+    }
+  }
+  shared_x(fig, n, ext);
+  map_title(&tb, in[0].sp, o);
+  for (int i = 0; i < n; i++) ss_sb_printf(&tb, "%s", i ? ", " : ": "), ss_sb_escape(&tb, in[i].name);
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
   return ssi_compose_done(fig, &tb, &cb, caption, err);
 }
 
 /* ---- Basins ------------------------------------------------------------------------ */
 
-/* The category of each start state, one colour each, and the base state
- * marked when it lies on the grid. */
-ss_figure *ss_compose_basin(const ss_basin_spec *sp, const ss_basin_result *r,
-                            const ss_compose_opts *o, char **caption, ss_error *err) {
-  if (r->first != 0 || r->count != r->total || r->ncat > 16) {
-    ss_error_set(err, SS_EINVAL, "a basin figure needs the whole grid and at most 16 categories");
-    return NULL;
-  }
+/* The basin r of sp into pa: the category of each start state, one colour
+ * each, and the base state marked when it lies on the grid; the panel's name
+ * (heading: markup, NULL none) atop its legend; its extent into ext. */
+static void basin_panel(ss_panel *pa, const ss_basin_spec *sp, const ss_basin_result *r,
+                        const char *heading, double ext[4]) {
   int nx = sp->n1, ny = sp->n2;
   double x0, x1, y0, y1;
   grid_extent(nx, ny, sp->from1, sp->to1, sp->from2, sp->to2, &x0, &x1, &y0, &y1);
+  ext[0] = x0, ext[1] = x1, ext[2] = y0, ext[3] = y1;
   /* colours: steady states light blue (then green), cycles vermillion, orange,
    * purple, blue; irregular black; unsettled grey; failed yellow */
   static const int steady_col[] = {SS_COLOR_SKYBLUE, SS_COLOR_GREEN};
@@ -249,15 +323,10 @@ ss_figure *ss_compose_basin(const ss_basin_spec *sp, const ss_basin_result *r,
     ss_sb_printf(&names[k], " (%zu)", c->count);
     np[k] = ss_sb_str(&names[k]);
   }
-  ss_figure *fig = ssi_new_figure(1, o->stop, err);
-  ss_panel *pa = fig ? ss_figure_panel(fig, 0) : NULL;
-  if (pa)
-    ss_panel_add_categories(pa, (size_t)nx, (size_t)ny, x0, x1, y0, y1, r->cat, r->ncat,
-                            colors, np);
+  if (heading) ssi_legend_heading(pa, heading);
+  ss_panel_add_categories(pa, (size_t)nx, (size_t)ny, x0, x1, y0, y1, r->cat, r->ncat, colors, np);
   for (int k = 0; k < r->ncat; k++) ss_sb_free(&names[k]);
-  if (!fig) return NULL;
   /* the base state's own coordinates */
-  const ss_params *p = &sp->base;
   double bx = ss_basin_base_value(sp, r, 1), by = ss_basin_base_value(sp, r, 2);
   if (bx >= x0 && bx <= x1 && by >= y0 && by <= y1) {
     ss_style ms = {.color = SS_COLOR_BLACK, .marker = SS_MARKER_PLUS, .marker_size = 9,
@@ -274,37 +343,89 @@ ss_figure *ss_compose_basin(const ss_basin_spec *sp, const ss_basin_result *r,
   ss_panel_set_xlabel(pa, xl);
   ss_panel_set_ylabel(pa, yl);
   ss_panel_set_grid(pa, 0);
+}
+
+/* The title of a basin figure (the first basin's drive or M0). */
+static void basin_title(ss_sbuf *tb, const ss_basin_spec *sp) {
   char a1[48];
-  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
   if (sp->sys) {
-    ss_sb_printf(&tb, "Basins of attraction on drive ");
-    ss_sb_escape(&tb, sp->drive);
+    ss_sb_printf(tb, "Basins of attraction on drive ");
+    ss_sb_escape(tb, sp->drive);
   } else {
-    ss_sb_printf(&tb, "Basins of attraction at M<sub>0</sub> = %s Nm",
-                 ssi_plot_num(p->M0, 6, a1, sizeof a1));
+    ss_sb_printf(tb, "Basins of attraction at M<sub>0</sub> = %s Nm",
+                 ssi_plot_num(sp->base.M0, 6, a1, sizeof a1));
   }
-  ssi_set_title(fig, o->title, ss_sb_str(&tb));
-  ss_sb_printf(&cb, "Basins over %s = %g..%g %s and %s = %g..%g %s (%d x %d start states, the "
+}
+
+static void basin_caption(ss_sbuf *cb, const ss_basin_spec *sp, const ss_basin_result *r) {
+  ss_sb_printf(cb, "Basins over %s = %g..%g %s and %s = %g..%g %s (%d x %d start states, the "
                  "other coordinates from %s): the attractor each reaches after a %g s transient "
                  "and shooting:",
             ss_basin_spec_name(sp, 1), sp->from1, sp->to1, ss_basin_spec_unit(sp, 1),
-            ss_basin_spec_name(sp, 2), sp->from2, sp->to2, ss_basin_spec_unit(sp, 2), nx, ny,
+            ss_basin_spec_name(sp, 2), sp->from2, sp->to2, ss_basin_spec_unit(sp, 2), sp->n1,
+            sp->n2,
             sp->base_state == SS_BASE_STEADY  ? "the steady state"
             : sp->base_state == SS_BASE_GIVEN ? "a cycle's section state"
             : sp->sys                         ? "the rolling state"
                                               : "the initial state",
             sp->att.t_transient);
   for (int k = 0; k < r->ncat; k++)
-    ss_sb_printf(&cb, "%s %s (%zu)", k ? ";" : "", r->cats[k].label, r->cats[k].count);
+    ss_sb_printf(cb, "%s %s (%zu)", k ? ";" : "", r->cats[k].label, r->cats[k].count);
   if (sp->sys) {
-    ss_sb_printf(&cb, "; drive %s, steady states numbered as equilibria lists them", sp->drive);
+    ss_sb_printf(cb, "; drive %s, steady states numbered as equilibria lists them", sp->drive);
   } else {
-    ss_sb_printf(&cb, "; parameters: ");
-    ssi_caption_params(&cb, p);
+    ss_sb_printf(cb, "; parameters: ");
+    ssi_caption_params(cb, &sp->base);
   }
+}
+
+static int whole_basin(const ss_basin_result *r, ss_error *err) {
+  if (r->first == 0 && r->count == r->total && r->ncat <= 16) return 1;
+  ss_error_set(err, SS_EINVAL, "a basin figure needs the whole grid and at most 16 categories");
+  return 0;
+}
+
+ss_figure *ss_compose_basin(const ss_basin_spec *sp, const ss_basin_result *r,
+                            const ss_compose_opts *o, char **caption, ss_error *err) {
+  if (!whole_basin(r, err)) return NULL;
+  ss_figure *fig = ssi_new_figure(1, o->stop, err);
+  if (!fig) return NULL;
+  double ext[4];
+  basin_panel(ss_figure_panel(fig, 0), sp, r, NULL, ext);
+  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  basin_title(&tb, sp);
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
+  basin_caption(&cb, sp, r);
   return ssi_compose_done(fig, &tb, &cb, caption, err);
 }
 
+ss_figure *ss_compose_basins(const ss_compose_basin_in *in, int n, const ss_compose_opts *o,
+                             char **caption, ss_error *err) {
+  int ok = in && n >= 1 && n <= SS_COMPOSE_MAX_GRIDS;
+  for (int i = 0; ok && i < n; i++)
+    ok = in[i].label && whole_basin(in[i].r, err) &&
+         strcmp(ss_basin_spec_name(in[i].sp, 1), ss_basin_spec_name(in[0].sp, 1)) == 0 &&
+         strcmp(ss_basin_spec_name(in[i].sp, 2), ss_basin_spec_name(in[0].sp, 2)) == 0;
+  if (!ok) {
+    ss_error_set(err, SS_EINVAL, "basins side by side need 1 to %d whole basins over the same "
+                 "two coordinates, each with a label", SS_COMPOSE_MAX_GRIDS);
+    return NULL;
+  }
+  ss_figure *fig = ssi_new_figure(n, o->stop, err);
+  if (!fig) return NULL;
+  double ext[SS_COMPOSE_MAX_GRIDS][4];
+  ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;
+  for (int i = 0; i < n; i++) {
+    basin_panel(ss_figure_panel(fig, i), in[i].sp, in[i].r, in[i].label, ext[i]);
+    ss_sb_printf(&cb, "%s%s %s: ", i ? ". " : "", ssi_panel_place(i, n), in[i].label);
+    basin_caption(&cb, in[i].sp, in[i].r);
+  }
+  shared_x(fig, n, ext);
+  ss_sb_printf(&tb, "Basins of attraction: ");
+  for (int i = 0; i < n; i++) ss_sb_printf(&tb, "%s", i ? ", " : ""), ss_sb_escape(&tb, in[i].name);
+  ssi_set_title(fig, o->title, ss_sb_str(&tb));
+  return ssi_compose_done(fig, &tb, &cb, caption, err);
+}
 
 /* ---- curves of cycle bifurcations and the onset chart --------------------------------- */
 

@@ -202,3 +202,13 @@ void ssi_phase_axes(ss_panel *pa, const ss_series_info *sx, const ss_series_info
   ssi_axis_label(&yb, sy);
   axes_labels(pa, &xb, &yb, SS_LEGEND_OUTSIDE);
 }
+
+void ssi_legend_heading(ss_panel *pa, const char *markup) {
+  ss_style st = {.color = SS_COLOR_BLACK, .no_line = 1, .marker = SS_MARKER_NONE};
+  ss_panel_add_series(pa, NULL, NULL, 0, &st, markup);
+}
+
+const char *ssi_panel_place(int i, int n) {
+  static const char *const mid[] = {"second", "third"};
+  return i == 0 ? "top" : i + 1 == n ? "bottom" : mid[(i - 1) % 2];
+}

@@ -45,6 +45,12 @@ void ssi_param_axis(ss_sbuf *sb, const ss_param_info *pi);
  * and where p1 is M0 the tangent construction's M0 (if finite) as a line. */
 void ssi_onset_frame(ss_panel *pa, const ss_param_info *p1, const ss_param_info *p2,
                      double tangent_M0);
+/* A legend entry of text alone (markup), no sample: the name of a panel of
+ * several stacked ones, added before its other items (it heads the legend). */
+void ssi_legend_heading(ss_panel *pa, const char *markup);
+/* Where panel i of n stacked ones is, for a caption: "top", "bottom",
+ * "second", "third". */
+const char *ssi_panel_place(int i, int n);
 /* For captions: M0, Km and every other physical parameter that differs from
  * the paper's but x1 and x2 (may be NULL). */
 void ssi_caption_params_x(ss_sbuf *sb, const ss_params *p, const ss_param_info *x1,

@@ -1,9 +1,10 @@
 """as NAME for branch steady, branch hopf, basin and sweep ... follow, and the
-figures that draw one result by name: plot map|basin|multipliers of NAME
-(issue 26, "Results side by side"); save replays them."""
+figures that draw one result by name or several: plot map|basin|multipliers
+of NAME and of A B (issue 26, "Results side by side"); save replays them."""
 import os
 import tempfile
 
+import pngimg
 from sslib import check, done, eq, ev
 
 d = tempfile.mkdtemp()
@@ -49,16 +50,85 @@ rc, out, err = ev(MAP + "; sweep M0 14000 16000 3 as line; plot map of line to x
 check(rc == 1 and "'line' is a sweep of one parameter (M0): plot sweep of line draws it" in err,
       f"plot map of a 1-D sweep: refused by name ({err})")
 rc, out, err = ev(MAP + "; plot map of mp mp to x.png")
-check(rc == 1 and "plot map draws one result" in err, f"({err})")
+check(rc == 1 and "'mp' is named twice" in err, f"({err})")
+
+SKY, VER, BLUE = b"\x56\xb4\xe9", b"\xd5\x5e\x00", b"\x00\x72\xb2"
+
+
+def has_colour(img, c, y0, y1, x1):
+    """Whether colour c (RGB bytes) is a pixel in rows y0..y1, columns 0..x1."""
+    _, _, rows = img
+    return any(c in [r[3 * x:3 * x + 3] for x in range(0, x1)] for r in rows[y0:y1])
+
+
+# ---- plot map|basin|multipliers of A B: several in one figure ----------------------
+# mp has stable and self-excited points; with c = 300 the same grid is stable
+# everywhere (mq): the top panel holds both colours, the bottom one sky blue only
+rc, out, err = ev(MAP + "; set c 300; sweep M0 14000 16000 3 Km -12000 -8000 3 as mq; "
+                  "sweep M0 14000 16000 2 c 5 6 2 as mc; plot map of mp mq to mm.png size 600x400 dpi 75; "
+                  "plot map of mp mq to ms.png sigma size 600x400 dpi 75; plot list; save m.ss")
+eq(rc, 0, f"plot map of mp mq ({err})")
+img = pngimg.read("mm.png")
+w, h, _ = img
+check(has_colour(img, SKY, 40, h // 2 - 20, w // 2) and has_colour(img, VER, 40, h // 2 - 20, w // 2),
+      "plot map of mp mq: the top panel (mp) has stable and self-excited cells")
+check(has_colour(img, SKY, h // 2 + 20, h - 60, w // 2) and
+      not has_colour(img, VER, h // 2 + 20, h - 60, w // 2),
+      "plot map of mp mq: the bottom panel (mq, c = 300) is stable everywhere")
+check("top mp: c = 5.69" in out and "bottom mq: c = 300" in out,
+      f"the caption names each panel by name and differing parameter ({out})")
+with open("m.ss") as f:
+    saved = f.read()
+check("plot map of mp mq to mm.png" in saved, f"save keeps plot map of mp mq ({saved})")
+os.rename("mm.png", "mm-was.png")
+rc, out, err = ev("load m.ss")
+check(rc == 0 and read("mm.png") == read("mm-was.png"), f"save replays plot map of mp mq ({err})")
+for cmd, want in [
+        ("plot map of mp mc to x.png", "'mc' is a map over M0 and c, 'mp' over M0 and Km: maps "
+                                       "side by side share their two parameters"),
+        ("sweep M0 14000 16000 3 as line; plot map of mp line to x.png",
+         "'line' is a sweep of one parameter (M0): plot sweep of line draws it"),
+        ("set c 5.69; limitcycle from start as c1; plot map of mp c1 to x.png", "'c1' is a cycle"),
+        ("plot map of mp mq mq to x.png", "'mq' is named twice")]:
+    rc, out, err = ev(MAP + "; set c 300; sweep M0 14000 16000 3 Km -12000 -8000 3 as mq; "
+                      "sweep M0 14000 16000 2 c 5 6 2 as mc; " + cmd)
+    check(rc == 1 and want in err and not os.path.exists("x.png"), f"{cmd}: refused ({err})")
+
+rc, out, err = ev("limitcycle from start as c1; set M0 17000; limitcycle from start as c2; "
+                  "plot multipliers of c1 c2 to uu.png size 600x400 dpi 75; plot list; "
+                  "sweep M0 14000 16000 2 as sw; plot multipliers of c1 sw to x.png")
+check(rc == 1 and "'sw' is a sweep: plot multipliers draws a cycle or a branch-cycle" in err,
+      f"plot multipliers of a cycle and a sweep: refused ({err})")
+img = pngimg.read("uu.png")
+check(has_colour(img, BLUE, 0, img[1], img[0] // 2) and has_colour(img, VER, 0, img[1], img[0] // 2),
+      "plot multipliers of c1 c2: c1's multipliers blue, c2's vermillion on the plane")
+check("blue c1: M0 = 15300 Nm" in out and "vermillion c2: M0 = 17000 Nm" in out,
+      f"plot multipliers of c1 c2: the caption names each by colour, name and M0 ({out})")
+rc, out, err = ev("sweep M0 14000 16000 2 as sw; plot onset of sw to x.png")
+check(rc == 1 and "'sw' is a sweep, not a" in err, f"plot onset of a sweep: refused ({err})")
 rc, out, err = ev(MAP + "; plot basin of mp to x.png")
 check(rc == 1 and "'mp' is a sweep, not a basin" in err, f"({err})")
 
 BAS = ("set M0 15000; basin twist -3e-3 5e-3 3 w1 2.8 3.4 2 around steady transient 0.5 as ba; "
        "plot basin to b1.png; set M0 15300; basin twist -3e-3 5e-3 2 w1 2.8 3.4 2 transient 0.5")
-rc, out, err = ev(BAS + "; plot basin of ba to b2.png; plot basin to b3.png; save s.ss")
+rc, out, err = ev(BAS + " as bb; plot basin of ba to b2.png; plot basin to b3.png; "
+                  "plot basin of ba bb to bb.png size 600x400 dpi 75; plot list; save s.ss")
 eq(rc, 0, f"basin as NAME ({err})")
 check(read("b1.png") == read("b2.png") and read("b2.png") != read("b3.png"),
       "plot basin of ba after another basin: ba's map")
+img = pngimg.read("bb.png")
+w, h, _ = img
+check(has_colour(img, SKY, 40, h // 2 - 20, w // 2) and not has_colour(img, VER, 40, h // 2 - 20, w // 2),
+      "plot basin of ba bb: the top panel (ba, M0 = 15000) all steady rolling (sky blue)")
+check(has_colour(img, VER, h // 2 + 20, h - 60, w // 2) and
+      not has_colour(img, SKY, h // 2 + 20, h - 60, w // 2),
+      "plot basin of ba bb: the bottom panel (bb, M0 = 15300) all the cycle (vermillion)")
+check("top ba: M0 = 15000 Nm: Basins" in out and "bottom bb: M0 = 15300 Nm: Basins" in out,
+      f"plot basin of ba bb: the caption names each panel ({out})")
+rc, out, err = ev(BAS + " as bb; basin w1 2.8 3.4 2 twist -3e-3 5e-3 2 transient 0.5 as bw; "
+                  "plot basin of ba bw to x.png")
+check(rc == 1 and "'bw' is a basin over w1 and twist, 'ba' over twist and w1" in err,
+      f"plot basin of basins over other coordinates: refused ({err})")
 
 # ---- save replays them: the same figures -----------------------------------------
 with open("s.ss") as f:

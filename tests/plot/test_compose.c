@@ -713,6 +713,115 @@ static void test_follow_dirs(void) {
   }
 }
 
+
+/* plot map of A B (issue 26): a panel per map on one axis of M0, one colour
+ * scale for sigma (the larger |sigma| of both), one set of categories; each
+ * panel's legend headed by its label; maps over other parameters refused. */
+static void test_maps(void) {
+  ss_sweep_spec sp[2];
+  ss_sweep_result sw[2];
+  ss_error e;
+  for (int k = 0; k < 2; k++) {
+    ss_sweep_spec_default(&sp[k]);
+    sp[k].p1 = ss_param_find("M0"), sp[k].p2 = ss_param_find("Km");
+    sp[k].from1 = 14000, sp[k].to1 = k ? 15000 : 17000, sp[k].n1 = 3;
+    sp[k].from2 = -12000, sp[k].to2 = -8000, sp[k].n2 = 2, sp[k].threads = 1;
+    CHECK(ss_sweep_run(&sp[k], &sw[k], &e) == SS_OK, "%s", e.msg);
+  }
+  ss_compose_map_in in[2] = {{&sp[0], &sw[0], NULL, NULL, NULL, 0, "A", "A: one"},
+                             {&sp[1], &sw[1], NULL, NULL, NULL, 0, "B", "B: two"}};
+  ss_compose_opts o = {.sigma = 1};
+  char *cap = NULL;
+  ss_figure *fig = ss_compose_maps(in, 2, &o, &cap, &e);
+  CHECK(fig && ss_figure_npanels(fig) == 2, "two panels: %s", fig ? "" : e.msg);
+  double zmax = 0;
+  for (int k = 0; k < 2; k++)
+    for (size_t i = 0; i < sw[k].count; i++)
+      if (isfinite(sw[k].pts[i].sigma)) zmax = fmax(zmax, fabs(sw[k].pts[i].sigma));
+  for (int k = 0; fig && k < 2; k++) {
+    const ss_panel *pa = ss_figure_panel(fig, k);
+    CHECK(pa->nitems && pa->items[0].label && strcmp(pa->items[0].label, k ? "B: two" : "A: one") == 0 &&
+              pa->items[0].n == 0 && pa->items[0].style.no_line && !pa->items[0].style.marker,
+          "panel %d: its legend headed by its label alone", k);
+    for (size_t i = 0; i < pa->nitems; i++)
+      if (pa->items[i].kind == IT_HEATMAP)
+        CHECK(pa->items[i].zmax == zmax && pa->items[i].zmin == -zmax,
+              "panel %d: the shared scale +-%g (has %g..%g)", k, zmax, pa->items[i].zmin,
+              pa->items[i].zmax);
+    /* one axis of M0: the union of both grids' cells (A's: 13250 .. 17750) */
+    CHECK(pa->fixed_x && pa->xlo == 13250 && pa->xhi == 17750, "panel %d: x %g..%g", k, pa->xlo,
+          pa->xhi);
+  }
+  CHECK(has(cap, "top A: one: Stability map over M0 = 14000..17000") &&
+            has(cap, "; bottom B: two: Stability map over M0 = 14000..15000"),
+        "caption: %s", cap);
+  free(cap);
+  ss_figure_free(fig);
+  sp[1].p2 = ss_param_find("c");
+  fig = ss_compose_maps(in, 2, &o, NULL, &e);
+  CHECK(!fig && e.code == SS_EINVAL && has(e.msg, "same two parameters"), "other parameters: %s",
+        e.msg);
+  for (int k = 0; k < 2; k++) ss_sweep_result_free(&sw[k]);
+}
+
+/* plot onset of A B (issue 26): each onset's curves in its colour, a black
+ * key of the curves' styles, the bands in each one's colour; onsets in other
+ * parameters refused. */
+static void test_onsets(const ss_params *p) {
+  ss_onset_point pt[2][3];
+  memset(pt, 0, sizeof pt);
+  ss_onset O[2];
+  memset(O, 0, sizeof O);
+  for (int k = 0; k < 2; k++) {
+    for (int i = 0; i < 3; i++) {
+      ss_onset_point *r = &pt[k][i];
+      r->x2 = -12000 + 1000 * i, r->hopf = 15000 + 100 * i + 500 * k;
+      r->stick_min = r->hopf - 400, r->band = 400, r->fold = r->hopf - 900;
+      r->slide_lo = r->slide_hi = NAN;
+    }
+    O[k].p1 = ss_param_find("M0"), O[k].p2 = ss_param_find("Km"), O[k].n = 3, O[k].pt = pt[k];
+  }
+  ss_compose_onset_in in[2] = {{&O[0], NULL, p, NULL, NAN, "A", "A: Kv = 1"},
+                               {&O[1], NULL, p, NULL, NAN, "B", "B: Kv = 2"}};
+  ss_compose_opts o = {0};
+  ss_error e;
+  char *cap = NULL;
+  ss_figure *fig = ss_compose_onsets(in, 2, &o, &cap, &e);
+  CHECK(fig != NULL, "%s", e.msg);
+  if (!fig) return;
+  const ss_panel *pa = ss_figure_panel(fig, 0);
+  const item *ka = labelled(pa, "solid: Hopf"), *ks = labelled(pa, "dashed: lowest stable"),
+             *kf = labelled(pa, "dotted: fold"), *kb = labelled(pa, "shaded: hysteresis");
+  CHECK(ka && ks && kf && kb && ka->n == 0 && ks->n == 0 && kf->n == 0 &&
+            ka->style.color == SS_COLOR_BLACK && ks->style.dash == SS_DASH_DASHED &&
+            kf->style.dash == SS_DASH_DOTTED,
+        "the key: the curves' styles in black, no data");
+  for (int k = 0; k < 2; k++) {
+    const item *h = labelled(pa, k ? "B: Kv = 2" : "A: Kv = 1");
+    int c = ss_compose_run_color(k), nser = 0, nband = 0;
+    CHECK(h && h->n == 3 && h->style.color == c && h->y[2] == pt[k][2].hopf,
+          "onset %d: its Hopf points in its colour, named by its label", k);
+    for (size_t i = 0; i < pa->nitems; i++) {
+      const item *it = &pa->items[i];
+      if (it->style.color != c || it->n != 3) continue;
+      nser += it->kind == IT_SERIES, nband += it->kind == IT_BAND;
+      if (it->kind == IT_SERIES && it->style.dash == SS_DASH_DASHED)
+        CHECK(it->y[0] == pt[k][0].stick_min, "onset %d: the stable stick-slip dashed", k);
+      if (it->kind == IT_SERIES && it->style.dash == SS_DASH_DOTTED)
+        CHECK(it->y[1] == pt[k][1].fold, "onset %d: the fold dotted", k);
+    }
+    CHECK(nser == 3 && nband == 1, "onset %d: 3 curves and its band in its colour (%d, %d)", k,
+          nser, nband);
+  }
+  CHECK(has(cap, "blue A: Kv = 1 (3 rows)") && has(cap, "vermillion B: Kv = 2 (3 rows)"),
+        "caption: %s", cap);
+  free(cap);
+  ss_figure_free(fig);
+  O[1].p2 = ss_param_find("c");
+  fig = ss_compose_onsets(in, 2, &o, NULL, &e);
+  CHECK(!fig && e.code == SS_EINVAL, "onsets over other parameters refused");
+}
+
 int main(void) {
   ss_params p;
   ss_params_default(&p);
@@ -739,5 +848,7 @@ int main(void) {
   test_branch_mu_axis(&p);
   test_multipliers_orbit(&p);
   test_multipliers_branch(&p);
+  test_maps();
+  test_onsets(&p);
   return check_result("plot_compose");
 }

@@ -234,8 +234,10 @@ static int show(cmd_session *s, ss_figure *fig, const plot_opts *o, int *shown, 
   else
     s->term->images(s->term->ctx, s->set.display, &c);
   if (c.proto == SS_TERMIMG_NONE) {
-    if (!s->quiet && (o->to_term || s->term))
+    if (!s->quiet && o->to_term)
       fprintf(s->out, "(figure not shown: %s; plot save FILE writes it)\n", c.why);
+    else if (!s->quiet && s->term) /* to FILE display: the file is written */
+      fprintf(s->out, "(written, not shown: %s)\n", c.why);
     return CMD_OK;
   }
   int cols, rows;

@@ -140,6 +140,9 @@ t.do("set display none")
 out = t.do("plot time w1")
 check(not any(s in out for s in IMAGE_ESC) and b"not shown: set display none" in out,
       f"display none: a note only: {out!r}")
+out = t.do("plot time w1 to e.png display")
+check(b"wrote e.png" in out and b"(written, not shown: set display none)" in out and
+      b"plot save" not in out, f"to FILE display where none is shown: written, not shown: {out!r}")
 # a written file shown too (display) and not otherwise
 t.do("set display sixel")
 out = t.do("plot time w1 to f.png display")

@@ -26,12 +26,22 @@ typedef struct jslot {
                  figure), not replayed for itself */
 } jslot;
 
+/* A named result dropped while the entry that made it is still needed (by
+ * the entries made from it): save replays it, then `drop NAME` after the
+ * last of them, so that the replayed session holds what this one does. */
+typedef struct jdrop {
+  long id;       /* the entry that made it */
+  char name[64];
+} jdrop;
+
 struct cmd_journal {
   jentry *e; /* in id order */
   int n, cap;
   jslot *slot;
   int nslot, slotcap;
   long last_id;
+  jdrop *drop;
+  int ndrop, dropcap;
 };
 
 /* Families of slots with a bound on their number: beyond `max` the least
@@ -59,6 +69,7 @@ void cmd_journal_free(struct cmd_journal *j) {
   for (int i = 0; i < j->nslot; i++) free(j->slot[i].name);
   free(j->e);
   free(j->slot);
+  free(j->drop);
   free(j);
 }
 
@@ -155,6 +166,10 @@ static void collect(struct cmd_journal *j) {
   }
   j->n = m;
   free(need);
+  m = 0; /* the drops of entries forgotten go with them */
+  for (int k = 0; k < j->ndrop; k++)
+    if (entry_index(j, j->drop[k].id) >= 0) j->drop[m++] = j->drop[k];
+  j->ndrop = m;
 }
 
 /* Appends to deps (without repeats) the holders of the slots in `from`. */
@@ -237,6 +252,17 @@ void cmd_journal_release(cmd_session *s, const char *slot) {
   struct cmd_journal *j = s->journal;
   for (int k = 0; j && k < j->nslot; k++)
     if (strcmp(j->slot[k].name, slot) == 0) {
+      const char *colon = strchr(slot, ':'); /* a named result's slot, "run:soft" */
+      if (colon && j->ndrop == j->dropcap) {
+        int cap = j->dropcap ? 2 * j->dropcap : 8;
+        jdrop *nd = realloc(j->drop, sizeof *nd * (size_t)cap);
+        if (nd) j->drop = nd, j->dropcap = cap;
+      }
+      if (colon && j->ndrop < j->dropcap) {
+        j->drop[j->ndrop].id = j->slot[k].id;
+        snprintf(j->drop[j->ndrop].name, sizeof j->drop[j->ndrop].name, "%s", colon + 1);
+        j->ndrop++;
+      }
       drop_slot(j, k);
       collect(j);
       return;
@@ -347,6 +373,20 @@ static const char *why_not(const struct cmd_journal *j, int i, const char **why,
   return "";
 }
 
+/* After entry i: `drop NAME` for each named result dropped whose maker was
+ * replayed and of which entry i is the last replayed use (or the maker). */
+static void write_drops(FILE *f, const struct cmd_journal *j, const char *need, const char **why,
+                        int i) {
+  for (int k = 0; k < j->ndrop; k++) {
+    int h = entry_index(j, j->drop[k].id), last = h;
+    if (h < 0 || h > i || !need[h] || why[h][0]) continue;
+    for (int m = h + 1; m < j->n; m++)
+      for (int d = 0; need[m] && d < j->e[m].ndeps; d++)
+        if (j->e[m].deps[d] == j->drop[k].id) last = m;
+    if (last == i) fprintf(f, "drop %s\n", j->drop[k].name);
+  }
+}
+
 int cmd_journal_write(FILE *f, void *session) {
   cmd_session *s = session;
   struct cmd_journal *j = s->journal;
@@ -383,6 +423,7 @@ int cmd_journal_write(FILE *f, void *session) {
       continue;
     }
     fprintf(f, "%s\n", e->line);
+    write_drops(f, j, need, why, i);
   }
   free(need), free(why), free(buf);
   return ferror(f) ? -1 : 0;

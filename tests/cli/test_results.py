@@ -121,7 +121,16 @@ check("blue base: Km = -10000 Nms/rad; vermillion soft: Km = -8000 Nms/rad" in o
       f"the caption names each run's colour and parameters ({out})")
 ph = pngimg.read("ph.png")
 check(has(ph, BLUE) and has(ph, VERM), "plot phase of base soft: both colours")
-rc, out, err = ev(TWO + "; plot time w1 of base soft to two.png; save s.ss")
+rc, out, err = ev(TWO + "; plot time w1 of base soft to two.png; save s.ss; drop soft; save s2.ss")
+with open("s2.ss") as f:
+    saved = f.read()
+# soft, dropped, is replayed for the figure made from it, then dropped again
+check("drop soft\n" in saved and
+      saved.index("plot time w1 of base soft to two.png") < saved.index("drop soft\n"),
+      f"save: a dropped result replayed for its figure, then dropped ({saved})")
+rc, out, err = ev("load s2.ss; show results")
+check(rc == 0 and "1 named result" in out and " soft " not in out,
+      f"the saved session holds what this one did: base, not soft ({out} {err})")
 with open("s.ss") as f:
     saved = f.read()
 check(saved.index("run 2 as base") < saved.index("run 2 as soft") <

@@ -8,7 +8,7 @@
 #include "cmd_args.h"
 #include "cmd_results.h"
 
-const cmd_syntax cmd_compare_syntax[] = {{NULL, "text text", NULL, NULL},
+const cmd_syntax cmd_compare_syntax[] = {{NULL, "result result", NULL, NULL},
                                          {NULL, NULL, NULL, NULL}};
 
 int cmd_compare(cmd_session *s, int argc, char **argv) {

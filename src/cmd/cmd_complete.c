@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "cmd_results.h"
 #include "stickslip/branch.h"
 
 typedef void (*add_fn)(void *ctx, const char *word);
@@ -32,6 +33,12 @@ static void add_series(add_fn add, void *ctx, int torque_only) {
     const ss_series_info *si = ss_series_at(i);
     if (!torque_only || strcmp(si->unit, "Nm") == 0) add(ctx, si->name);
   }
+}
+/* The names of the results kept with `as NAME` (show results lists them). */
+static void add_results(add_fn add, void *ctx) {
+  const cmd_results *res = cur ? cur->res : NULL;
+  for (int i = 0; res && i < res->n; i++)
+    if (res->r[i].named) add(ctx, res->r[i].name);
 }
 static void add_commands(add_fn add, void *ctx) {
   const cmd_def *d;
@@ -70,6 +77,7 @@ static int add_kind(const char *kind, const char *const *choices, add_fn add, vo
   else if (!strcmp(k, "bparam")) add_branch_params(add, ctx);
   else if (!strcmp(k, "series")) add_series(add, ctx, 0);
   else if (!strcmp(k, "torque")) add_series(add, ctx, 1);
+  else if (!strcmp(k, "result")) add_results(add, ctx);
   else if (!strcmp(k, "choice") && choices)
     for (const char *const *c = choices; *c; c++) add(ctx, *c);
   else if (!strcmp(k, "file")) return 1;
@@ -172,6 +180,13 @@ int cmd_complete(int argc, char **argv, add_fn add, void *ctx) {
   int amb;
   const cmd_def *d = cmd_lookup(argv[0], &amb, NULL, 0);
   if (!d) return 0;
+  /* `... of NAME...` (plot, export): the named results, then `to` */
+  for (int i = argc - 1; i >= 1 && strcmp(argv[i], "to") != 0; i--)
+    if (strcmp(argv[i], "of") == 0) {
+      add_results(add, ctx);
+      if (i < argc - 1) add(ctx, "to");
+      return 0;
+    }
   if (d->syntax) {
     const cmd_syntax *sy = d->syntax;
     if (sy->sub) {

@@ -503,7 +503,7 @@ static int cmd_drop(cmd_session *s, int argc, char **argv) {
   return CMD_OK;
 }
 
-static const cmd_syntax drop_syntax[] = {{NULL, "text...", NULL, NULL}, {NULL, NULL, NULL, NULL}};
+static const cmd_syntax drop_syntax[] = {{NULL, "result...", NULL, NULL}, {NULL, NULL, NULL, NULL}};
 
 int cmd_compare(cmd_session *s, int argc, char **argv); /* cmd_compare.c */
 extern const cmd_syntax cmd_compare_syntax[];

@@ -125,6 +125,14 @@ r.mark()
 r.send("set k1\t")
 check(r.read_until("set k1 "), f"set k1<Tab> on the paper's drive again: {r.text()!r}")
 r.send("\x15")
+# The names of results after `of` (plot, export), and for drop and compare
+t = r.do("run 0.05 as alpha; run 0.05 as alps")
+for line in ["plot time w1 of alp", "plot phase w1 twist of alpha alp", "drop alp", "compare alp"]:
+    r.mark()
+    r.send(line + "\t\t")
+    check(r.read_until("alps", timeout=3) and "alpha" in r.text().split(line, 1)[-1],
+          f"{line!r}<Tab><Tab> lists the named results alpha alps: {r.text()!r}")
+    r.send("\x15")
 os.makedirs(os.path.join(STATE, "dir with space"), exist_ok=True)
 open(os.path.join(STATE, "dir with space", "script1.ss"), "w").write("echo loaded\n")
 r.mark()

@@ -126,7 +126,8 @@ static const cmd_opt save_opts[] = {
     "      boundaries as lines.\n"                                                           \
     "      plot sweep of A B ... draws the named sweeps (sweep ... as NAME) of one\n"         \
     "      parameter side by side, each in its colour: sigma, and above it the\n"            \
-    "      attractor's max and min when they ran transients.\n")                             \
+    "      attractor's max and min when they ran transients; of NAME a following\n"          \
+    "      sweep (sweep ... follow as NAME) alone.\n")                                       \
   K("map", plot_map_args, NULL, plot_map,                                                     \
     "plot map [of NAME...] [to FILE] [sigma] [size WxH] [dpi D] [title TEXT]", "=to file",      \
     map_opts,                                                                                 \
@@ -145,7 +146,9 @@ static const cmd_opt save_opts[] = {
     "      stable, dashed unstable, switching at the located points; H, LP, NS, LPC,\n"      \
     "      PD, BP and the event changes marked; below, the largest free Floquet\n"          \
     "      multiplier.  plot branch of A B ... draws named branches of cycles (branch\n"     \
-    "      cycle ... as NAME) in one parameter side by side, each in its colour.\n")         \
+    "      cycle ... as NAME) in one parameter side by side, each in its colour; of a\n"     \
+    "      steady branch (branch steady ... as NAME), alone or with one branch of\n"         \
+    "      cycles: the diagram of those two.\n")                                              \
   K("multipliers", plot_multipliers_args, NULL, plot_multipliers,                             \
     "plot multipliers [of NAME...] [to FILE] [size WxH] [dpi D] [title TEXT]", "=to file",      \
     branch_opts,                                                                              \

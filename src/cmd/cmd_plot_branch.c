@@ -15,9 +15,26 @@ static int same_case(const ss_params *a, const ss_params *b, const ss_param_info
 
 
 ss_figure *plot_branch(cmd_session *s, const plot_opts *o, plot_job *j) {
-  if (o->nof) return plot_of_branches(s, o, j);
   const cmd_res_branch_cycle *cb = cmd_result_value(s, &cmd_kind_branch_cycle);
   const cmd_res_branch_steady *sb = cmd_result_value(s, &cmd_kind_branch_steady);
+  int nsteady = 0, ncycle = 0;
+  for (int i = 0; i < o->nof; i++) {
+    const cmd_result *r = cmd_result_find(s, o->of[i]);
+    if (r->kind == &cmd_kind_branch_steady) sb = r->value, nsteady++;
+    else cb = r->value, ncycle++;
+  }
+  /* of named branches: cycles side by side, or one steady branch with at most one of
+   * cycles (the diagram as without names) */
+  if (o->nof && !nsteady) return plot_of_branches(s, o, j);
+  if (nsteady > 1 || (nsteady && ncycle > 1))
+    return PLOT_FAIL(s, o->of_arg, "plot branch of NAMEs draws branches of cycles side by side, "
+                     "or one steady branch (branch steady ... as NAME) with at most one branch "
+                     "of cycles: %d steady and %d of cycles named", nsteady, ncycle);
+  if (nsteady && !ncycle) cb = NULL;
+  if (nsteady && ncycle && sb->b.nb > 0 &&
+      (sb->b.param != cb->b.param || !same_case(&sb->p, &cb->p, cb->b.param)))
+    return PLOT_FAIL(s, o->of_arg, "the steady branch and the branch of cycles named are of "
+                     "different parameters or cases: one diagram holds one case");
   int hc = cb && cb->b.n >= 2;
   int hs = sb && sb->b.nb > 0 &&
            (!hc || (sb->b.param == cb->b.param && same_case(&sb->p, &cb->p, cb->b.param)));

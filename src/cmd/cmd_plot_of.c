@@ -79,7 +79,8 @@ int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o) {
 }
 
 int plot_sweep_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
-  if (argc > 2 && strcmp(argv[2], "of") == 0) return of_args(s, argc, argv, 2, o, &cmd_kind_sweep, NULL);
+  if (argc > 2 && strcmp(argv[2], "of") == 0)
+    return of_args(s, argc, argv, 2, o, &cmd_kind_sweep, &cmd_kind_follow);
   if (argc > 2 && strcmp(argv[2], "to") != 0)
     return -cmd_fail(s, 2, "usage: plot sweep [of NAME...] to FILE [series NAME]");
   return 2;
@@ -145,7 +146,7 @@ int plot_multipliers_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
 
 int plot_branch_args(cmd_session *s, int argc, char **argv, plot_opts *o) {
   if (argc > 2 && strcmp(argv[2], "of") == 0)
-    return of_args(s, argc, argv, 2, o, &cmd_kind_branch_cycle, NULL);
+    return of_args(s, argc, argv, 2, o, &cmd_kind_branch_cycle, &cmd_kind_branch_steady);
   if (argc > 2 && strcmp(argv[2], "to") != 0)
     return -cmd_fail(s, 2, "usage: plot branch [of NAME...] to FILE");
   return 2;

@@ -62,9 +62,17 @@ int plot_need_sweep(cmd_session *s, int two_d) {
 }
 
 ss_figure *plot_sweep(cmd_session *s, const plot_opts *o, plot_job *j) {
-  if (o->nof) return plot_of_sweeps(s, o, j);
   const cmd_result *fr = cmd_result_last(s, &cmd_kind_follow);
   const cmd_result *sr = cmd_result_last(s, &cmd_kind_sweep);
+  for (int i = 0; i < o->nof; i++) { /* a following sweep by name: alone */
+    const cmd_result *r = cmd_result_find(s, o->of[i]);
+    if (r->kind != &cmd_kind_follow) continue;
+    if (o->nof > 1)
+      return PLOT_FAIL(s, o->of_arg + i, "'%s' is a following sweep: plot sweep of %s draws it "
+                       "alone (side by side: sweeps, sweep ... as NAME)", o->of[i], o->of[i]);
+    fr = r, sr = NULL;
+  }
+  if (o->nof && sr) return plot_of_sweeps(s, o, j);
   if (fr && (!sr || fr->serial > sr->serial)) {
     if (o->series) return PLOT_FAIL(s, o->series_arg, "a following sweep keeps w1 only: no series");
     /* the last following sweep: w1's max and min on the attractor, up and down */

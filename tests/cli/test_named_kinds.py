@@ -18,9 +18,12 @@ def read(path):
 
 # ---- as NAME keeps each beside the others, with the parameters they differ in --------
 rc, out, err = ev("branch steady M0 10000 20000 as bs1; set Km -8000; "
-                  "branch steady M0 10000 20000 as bs2 to bs2.csv; branch hopf M0 Km -30000 -2000 2 as bh; "
-                  "sweep M0 15200 15400 2 follow transient 0.5 as fo to fo.csv; show results; "
-                  "export bs2e.csv of bs2; export foe.csv of fo")
+                  "branch steady M0 10000 20000 as bs2 to bs2.csv; plot branch to pb0.png; "
+                  "branch hopf M0 Km -30000 -2000 2 as bh; "
+                  "sweep M0 15200 15400 2 follow transient 0.5 as fo to fo.csv; plot sweep to ps0.png; "
+                  "show results; export bs2e.csv of bs2; export foe.csv of fo; "
+                  "sweep M0 15000 16000 2 as sw; branch steady M0 10000 12000 as bs3; "
+                  "plot sweep of fo to ps1.png; plot branch of bs2 to pb1.png")
 eq(rc, 0, f"as NAME for branch steady, hopf, follow ({err})")
 rows = {l.split()[0]: l for l in out.splitlines() if l.startswith("  b") or l.startswith("  fo")}
 check(set(rows) >= {"bs1", "bs2", "bh", "fo"}, f"show results lists the four ({out})")
@@ -31,6 +34,18 @@ check("branch-steady  steady states in M0, 1 branch" in out and "Hopf points in 
 check(os.path.exists("bs2.csv"), "as NAME with to FILE after it: the file is written")
 check(read("bs2.csv") == read("bs2e.csv") and read("fo.csv") == read("foe.csv"),
       "export FILE.csv of NAME: what the command's to FILE.csv wrote")
+check(read("ps0.png") == read("ps1.png") and read("pb0.png") == read("pb1.png"),
+      "plot sweep of FOLLOW and plot branch of STEADY after others: the named one's figure")
+for cmd, want in [("plot sweep of fo sw to x.png", "'fo' is a following sweep: plot sweep of fo "
+                                                   "draws it alone"),
+                  ("plot branch of bs1 bs2 to x.png", "2 steady and 0 of cycles named"),
+                  ("plot branch of bh to x.png", "'bh' is a branch-hopf: plot branch draws a "
+                                                 "branch-cycle or a branch-steady")]:
+    rc, out, err = ev("branch steady M0 10000 12000 as bs1; set Km -8000; branch steady M0 "
+                      "10000 12000 as bs2; branch hopf M0 Km -30000 -2000 2 as bh; "
+                      "sweep M0 15200 15400 2 follow transient 0.5 as fo; "
+                      "sweep M0 15000 16000 2 as sw; " + cmd)
+    check(rc == 1 and want in err and not os.path.exists("x.png"), f"{cmd}: refused ({err})")
 rc, out, err = ev("branch steady M0 10000 20000 as 1bad")
 check(rc == 1 and "name '1bad'" in err, f"a bad name is refused ({err})")
 

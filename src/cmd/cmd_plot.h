@@ -173,10 +173,13 @@ int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o);
 /* The legend labels of the named results o->of, ps their parameters:
  * "NAME[suffix[i]]: the parameters in which they differ" (at most 6, those
  * in skip[0..nskip-1] left out: the axes'), into lab[0..nof-1], which the
- * caller frees (cmd_plot_of.c; the one legend of every plot ... of A B). */
+ * caller frees with plot_of_labels_free (cmd_plot_of.c; the one legend of
+ * every plot ... of A B); when out is not NULL, label i's text also into the
+ * const char * at out + i * stride bytes (a field of an array of structs). */
 void plot_of_labels(const plot_opts *o, const ss_params *const *ps,
                     const ss_param_info *const *skip, int nskip, const char *const *suffix,
-                    ss_sbuf *lab);
+                    ss_sbuf *lab, const char **out, size_t stride);
+void plot_of_labels_free(const plot_opts *o, ss_sbuf *lab);
 /* plot sweep's words: [of NAME...] (named sweeps); and its figure of them. */
 int plot_sweep_args(cmd_session *s, int argc, char **argv, plot_opts *o);
 ss_figure *plot_of_sweeps(cmd_session *s, const plot_opts *o, plot_job *j);

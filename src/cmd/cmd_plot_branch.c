@@ -71,10 +71,9 @@ static ss_figure *plot_multipliers_of(cmd_session *s, const plot_opts *o, plot_j
     }
     ps[i] = in[i].p;
   }
-  plot_of_labels(o, ps, &along, along != NULL, suffix, lab);
-  for (int i = 0; i < n; i++) in[i].label = ss_sb_str(&lab[i]);
+  plot_of_labels(o, ps, &along, along != NULL, suffix, lab, &in[0].label, sizeof in[0]);
   ss_figure *fig = ss_compose_multipliers_of(in, n, &j->co, &j->cap, &j->e);
-  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  plot_of_labels_free(o, lab);
   return fig;
 }
 
@@ -118,10 +117,9 @@ static ss_figure *plot_onsets(cmd_session *s, const plot_opts *o, plot_job *j) {
     ps[i] = &on->p;
   }
   const ss_param_info *axes[2] = {in[0].O->p1, in[0].O->p2};
-  plot_of_labels(o, ps, axes, 2, NULL, lab);
-  for (int i = 0; i < n; i++) in[i].label = ss_sb_str(&lab[i]);
+  plot_of_labels(o, ps, axes, 2, NULL, lab, &in[0].label, sizeof in[0]);
   ss_figure *fig = ss_compose_onsets(in, n, &j->co, &j->cap, &j->e);
-  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  plot_of_labels_free(o, lab);
   return fig;
 }
 

@@ -87,10 +87,9 @@ static ss_figure *plot_maps(cmd_session *s, const plot_opts *o, plot_job *j) {
     ps[i] = &sp->base;
   }
   const ss_param_info *axes[2] = {in[0].sp->p1, in[0].sp->p2};
-  plot_of_labels(o, ps, axes, 2, NULL, lab);
-  for (int i = 0; i < n; i++) in[i].label = ss_sb_str(&lab[i]);
+  plot_of_labels(o, ps, axes, 2, NULL, lab, &in[0].label, sizeof in[0]);
   ss_figure *fig = ss_compose_maps(in, n, &j->co, &j->cap, &j->e);
-  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  plot_of_labels_free(o, lab);
   return fig;
 }
 
@@ -137,10 +136,9 @@ static ss_figure *plot_basins(cmd_session *s, const plot_opts *o, plot_job *j) {
     in[i] = (ss_compose_basin_in){sp, r, o->of[i], NULL};
     ps[i] = &sp->base;
   }
-  plot_of_labels(o, ps, NULL, 0, NULL, lab);
-  for (int i = 0; i < n; i++) in[i].label = ss_sb_str(&lab[i]);
+  plot_of_labels(o, ps, NULL, 0, NULL, lab, &in[0].label, sizeof in[0]);
   ss_figure *fig = ss_compose_basins(in, n, &j->co, &j->cap, &j->e);
-  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  plot_of_labels_free(o, lab);
   return fig;
 }
 

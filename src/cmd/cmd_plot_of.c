@@ -59,7 +59,7 @@ static int of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o,
 
 void plot_of_labels(const plot_opts *o, const ss_params *const *ps,
                     const ss_param_info *const *skip, int nskip, const char *const *suffix,
-                    ss_sbuf *lab) {
+                    ss_sbuf *lab, const char **out, size_t stride) {
   const ss_param_info *d[8], *dd[6];
   int nd = cmd_params_differ(ps, o->nof, d, 8), m = 0;
   for (int k = 0; k < nd && m < 6; k++) {
@@ -71,7 +71,12 @@ void plot_of_labels(const plot_opts *o, const ss_params *const *ps,
     lab[i] = (ss_sbuf)SS_SBUF_INIT;
     ss_sb_printf(&lab[i], "%s%s", o->of[i], suffix && suffix[i] ? suffix[i] : "");
     if (m) ss_sb_printf(&lab[i], ": "), cmd_params_text(ps[i], dd, m, &lab[i]);
+    if (out) *(const char **)(void *)((char *)out + (size_t)i * stride) = ss_sb_str(&lab[i]);
   }
+}
+
+void plot_of_labels_free(const plot_opts *o, ss_sbuf *lab) {
+  for (int i = 0; i < o->nof; i++) ss_sb_free(&lab[i]);
 }
 
 int plot_of_args(cmd_session *s, int argc, char **argv, int i, plot_opts *o) {
@@ -114,10 +119,9 @@ ss_figure *plot_of_sweeps(cmd_session *s, const plot_opts *o, plot_job *j) {
     in[i] = (ss_compose_sweep_in){&v->spec, &v->r, v->bound, v->nbound, o->of[i], NULL, kept};
     ps[i] = &v->spec.base;
   }
-  plot_of_labels(o, ps, NULL, 0, NULL, lab);
-  for (int i = 0; i < n; i++) in[i].label = ss_sb_str(&lab[i]);
+  plot_of_labels(o, ps, NULL, 0, NULL, lab, &in[0].label, sizeof in[0]);
   ss_figure *fig = ss_compose_sweeps(in, n, &j->co, &j->cap, &j->e);
-  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  plot_of_labels_free(o, lab);
   return fig;
 }
 
@@ -169,10 +173,9 @@ ss_figure *plot_of_branches(cmd_session *s, const plot_opts *o, plot_job *j) {
     b[i] = &v->b, ps[i] = &v->p, name[i] = o->of[i];
   }
   /* the differing parameters, the continued one left out (its start differs) */
-  plot_of_labels(o, ps, &b[0]->param, 1, NULL, lab);
-  for (int i = 0; i < n; i++) label[i] = ss_sb_str(&lab[i]);
+  plot_of_labels(o, ps, &b[0]->param, 1, NULL, lab, &label[0], sizeof label[0]);
   ss_figure *fig = ss_compose_branches(b, name, label, n, &j->co, &j->cap, &j->e);
-  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  plot_of_labels_free(o, lab);
   return fig;
 }
 
@@ -220,14 +223,11 @@ ss_figure *plot_of(cmd_session *s, const plot_opts *o, plot_job *j, int phase) {
   const char *suffix[SS_COMPOSE_MAX_RUNS] = {0};
   for (int i = 0; i < n; i++)
     suffix[i] = cmd_result_find(s, o->of[i])->kind == &cmd_kind_cycle ? " (cycle)" : "";
-  plot_of_labels(o, ps, NULL, 0, suffix, lab);
-  for (int i = 0; i < n; i++) {
-    runs[i].label = ss_sb_str(&lab[i]);
-    runs[i].caption = runs[i].label;
-  }
+  plot_of_labels(o, ps, NULL, 0, suffix, lab, &runs[0].label, sizeof runs[0]);
+  for (int i = 0; i < n; i++) runs[i].caption = runs[i].label;
   ss_figure *fig = phase ? ss_compose_phase_runs(runs, n, &j->co, &j->cap, &j->e)
                          : ss_compose_time_runs(runs, n, &j->co, &j->cap, &j->e);
-  for (int i = 0; i < n; i++) ss_sb_free(&lab[i]);
+  plot_of_labels_free(o, lab);
   return fig;
 }
 

@@ -435,7 +435,7 @@ ss_figure *ss_compose_onsets(const ss_compose_onset_in *in, int n, const ss_comp
       ss_figure_free(fig);
       return ssi_no_memory(err);
     }
-  /* the tangent construction's M0: one line when all share it, else each in its colour */
+  /* the tangent construction's M0: one line when all share it, else each named */
   int same = 1;
   for (int i = 1; i < n; i++)
     same &= in[i].tangent_M0 == in[0].tangent_M0 ||
@@ -443,8 +443,14 @@ ss_figure *ss_compose_onsets(const ss_compose_onset_in *in, int n, const ss_comp
   ssi_onset_frame(pa, p1, p2, same ? in[0].tangent_M0 : NAN);
   for (int i = 0; !same && i < n && strcmp(p1->name, "M0") == 0; i++)
     if (isfinite(in[i].tangent_M0)) {
-      ss_style ts = {.color = ss_compose_run_color(i), .width = 1.2, .dash = SS_DASH_DASHDOT};
-      ss_panel_add_hline(pa, in[i].tangent_M0, &ts, NULL, "dash-dot: tangent construction's M<sub>0</sub>");
+      ss_style ts = {.color = SS_COLOR_GREY, .width = 1.2, .dash = SS_DASH_DASHDOT};
+      char ann[160], nb[32];
+      ss_sbuf nm = SS_SBUF_INIT;
+      ss_sb_escape(&nm, in[i].name);
+      snprintf(ann, sizeof ann, "%s: 2 m<sub>R</sub>/u = %s Nm", ss_sb_str(&nm),
+               ssi_plot_num(in[i].tangent_M0, 6, nb, sizeof nb));
+      ss_sb_free(&nm);
+      ss_panel_add_hline(pa, in[i].tangent_M0, &ts, ann, "tangent construction's M<sub>0</sub>");
     }
   ss_panel_set_legend(pa, SS_LEGEND_OUTSIDE);
   ss_sbuf tb = SS_SBUF_INIT, cb = SS_SBUF_INIT;

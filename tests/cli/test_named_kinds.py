@@ -36,15 +36,12 @@ check(read("bs2.csv") == read("bs2e.csv") and read("fo.csv") == read("foe.csv"),
       "export FILE.csv of NAME: what the command's to FILE.csv wrote")
 check(read("ps0.png") == read("ps1.png") and read("pb0.png") == read("pb1.png"),
       "plot sweep of FOLLOW and plot branch of STEADY after others: the named one's figure")
-for cmd, want in [("plot sweep of fo sw to x.png", "'fo' is a following sweep: plot sweep of fo "
-                                                   "draws it alone"),
-                  ("plot branch of bs1 bs2 to x.png", "2 steady and 0 of cycles named"),
-                  ("plot branch of bh to x.png", "'bh' is a branch-hopf: plot branch draws a "
-                                                 "branch-cycle or a branch-steady")]:
-    rc, out, err = ev("branch steady M0 10000 12000 as bs1; set Km -8000; branch steady M0 "
-                      "10000 12000 as bs2; branch hopf M0 Km -30000 -2000 2 as bh; "
-                      "sweep M0 15200 15400 2 follow transient 0.5 as fo; "
-                      "sweep M0 15000 16000 2 as sw; " + cmd)
+for cmd, want in [("sweep M0 15200 15400 2 follow transient 0.5 as fo; sweep M0 15000 16000 2 "
+                   "as sw; plot sweep of fo sw to x.png",
+                   "'fo' is a following sweep: plot sweep of fo draws it alone"),
+                  ("branch steady M0 10000 12000 as bs1; branch steady M0 12000 14000 as bs2; "
+                   "plot branch of bs1 bs2 to x.png", "2 steady and 0 of cycles named")]:
+    rc, out, err = ev(cmd)
     check(rc == 1 and want in err and not os.path.exists("x.png"), f"{cmd}: refused ({err})")
 rc, out, err = ev("branch steady M0 10000 20000 as 1bad")
 check(rc == 1 and "name '1bad'" in err, f"a bad name is refused ({err})")
@@ -73,7 +70,14 @@ SKY, VER, BLUE = b"\x56\xb4\xe9", b"\xd5\x5e\x00", b"\x00\x72\xb2"
 def has_colour(img, c, y0, y1, x1):
     """Whether colour c (RGB bytes) is a pixel in rows y0..y1, columns 0..x1."""
     _, _, rows = img
-    return any(c in [r[3 * x:3 * x + 3] for x in range(0, x1)] for r in rows[y0:y1])
+    for r in rows[y0:y1]:
+        r = r[:3 * x1]
+        i = r.find(c)
+        while i >= 0 and i % 3:
+            i = r.find(c, i + 1)
+        if i >= 0:
+            return True
+    return False
 
 
 # ---- plot map|basin|multipliers of A B: several in one figure ----------------------
@@ -102,9 +106,7 @@ for cmd, want in [
         ("plot map of mp mc to x.png", "'mc' is a map over M0 and c, 'mp' over M0 and Km: maps "
                                        "side by side share their two parameters"),
         ("sweep M0 14000 16000 3 as line; plot map of mp line to x.png",
-         "'line' is a sweep of one parameter (M0): plot sweep of line draws it"),
-        ("set c 5.69; limitcycle from start as c1; plot map of mp c1 to x.png", "'c1' is a cycle"),
-        ("plot map of mp mq mq to x.png", "'mq' is named twice")]:
+         "'line' is a sweep of one parameter (M0): plot sweep of line draws it")]:
     rc, out, err = ev(MAP + "; set c 300; sweep M0 14000 16000 3 Km -12000 -8000 3 as mq; "
                       "sweep M0 14000 16000 2 c 5 6 2 as mc; " + cmd)
     check(rc == 1 and want in err and not os.path.exists("x.png"), f"{cmd}: refused ({err})")

@@ -156,8 +156,8 @@ static const cmd_opt save_opts[] = {
     "      the unit circle: of the last limit cycle (limitcycle; the free ones\n"           \
     "      filled, the locked zeros and the trivial 1 marked), or of every cycle of\n"       \
     "      the last branch (branch cycle) when that came later (filled: a stable\n"          \
-    "      cycle's).  of NAME: the cycle or branch kept as NAME; of A B ...: the named\n"     \
-    "      cycles and branches on one plane, each in its colour and marker (a\n"            \
+    "      cycle's).  of NAME: the cycle or branch kept as NAME; of A B ...: the\n"         \
+    "      named cycles and branches on one plane, each in its colour and marker (a\n"      \
     "      branch's open where its cycle is unstable).  On a description: of the\n"         \
     "      last limitcycle on it.\n")                                                       \
   K("onset", plot_onset_args, NULL, plot_onset,                                               \

@@ -11,32 +11,75 @@ check(len(names) >= 15, f"help lists {len(names)} commands: {names}")
 for want in ["set", "show", "reset", "run", "stats", "events", "export", "help", "quit",
              "exit", "load", "save", "history", "echo", "version"]:
     check(want in names, f"help lists {want}")
+
+
+def helps(topics):
+    """help TOPIC for each topic, all in one process (a process each cost 0.03 s, 0.3 s under
+    ASAN, three times over the commands); {topic: (status, text)}.  Where the batch fails, each
+    topic is asked alone, so that the failing one is named."""
+    marks = "; ".join(f"echo @@@@ {i}; help {t}" for i, t in enumerate(topics))
+    rc, out, err = ev(marks)
+    if rc == 0 and err == "":
+        parts = out.split("@@@@ ")[1:]
+        if len(parts) == len(topics):
+            return {t: (0, parts[i].split("\n", 1)[1]) for i, t in enumerate(topics)}
+    return {t: ev("help " + t)[:2] for t in topics}
+
+
+texts = helps(names)
+examples = {}
 for n in names:
-    rc, text, err = ev("help " + n)
-    eq(rc, 0, f"help {n}: status ({err})")
+    rc, text = texts[n]
+    eq(rc, 0, f"help {n}: status")
     lines = text.splitlines()
     check(len(lines) >= 4, f"help {n}: at least usage, summary, text and example")
     check(lines and lines[0].startswith("usage: " + n), f"help {n}: starts with its usage: {lines[:1]}")
     check("Example:" in text, f"help {n}: has an example")
     # The example is a valid command line (its first word is a command).
     ex = text.split("Example:\n", 1)[-1].splitlines()[0].strip().split("#")[0]
-    rc, o, e = ev("help " + ex.split()[0])
-    eq(rc, 0, f"help {n}: example {ex!r} names a command")
+    examples[n] = ex
+firsts = helps(sorted({ex.split()[0] for ex in examples.values() if ex.split()}))
+for n, ex in examples.items():
+    check(ex.split() and firsts[ex.split()[0]][0] == 0, f"help {n}: example {ex!r} names a command")
 # Every example in the help texts runs without an error (after a short run,
 # in a scratch directory where share/ points at the examples).
 import os, tempfile
 from sslib import run, SRC
 scratch = tempfile.mkdtemp()
 os.symlink(os.path.join(os.path.abspath(SRC), "share"), os.path.join(scratch, "share"))
+# A few examples take seconds (10 s under ASAN): CI time is short.  Each of them runs
+# here as the same command line on a cheaper case (the same words, fewer points or a
+# shorter range), which checks that it parses and runs; each key is the example's exact
+# text, so an example that is changed runs as written.  What the full ones compute is
+# asserted elsewhere, as the comment says.
+CHEAPER = {
+    # the branch from the Hopf point and its NS curve to R1: test_save_partial.py (the same
+    # lines, the curve interrupted), test_onset.py (the branch from hopf), tests/analysis
+    "set M0 15100; branch cycle M0 16000 from hopf; branch ns M0 Km -14000 -4000":
+        "set M0 15100; branch cycle M0 16000 from hopf nonsmooth off; "
+        "branch ns M0 Km -14000 -4000 points 6",
+    # the onset rows at Km -10000 and -9500: test_onset.py; here a second row without a
+    # Hopf point (Km 0), which costs nothing
+    "branch onset M0 Km -10000 -9500 2 to onset.csv": "branch onset M0 Km -10000 0 2 to onset.csv",
+    # a 5 by 3 grid around the cycle: 2 by 2
+    "limitcycle; basin twist -3e-3 5e-3 5 w1 2.6 3.8 3 around cycle to basin.csv":
+        "limitcycle; basin twist -3e-3 5e-3 2 w1 2.6 3.8 2 around cycle to basin.csv",
+}
+# report NAME, the same words, is run by test_report_browser.py (report r, in both builds)
+# and by the paper suite (tests/paper/): its three 10 s transients are not run again here.
+ELSEWHERE = {"report paper"}
 for n in names:
-    rc, text, err = ev("help " + n)
+    text = texts[n][1]
     for ex in text.split("Example:\n", 1)[-1].splitlines():
         ex = ex.strip()
-        if not ex:
+        if not ex or ex in ELSEWHERE:
             continue
-        ex = ex.replace("run 10", "run 0.1")  # keep the suite fast
+        ex = CHEAPER.get(ex, ex.replace("run 10", "run 0.1"))  # keep the suite fast
         rc, o, e = run("-q", "-e", "run 0.05", "-e", ex, cwd=scratch)
         eq((rc, e), (0, ""), f"help {n}: the example {ex!r} runs")
+used = {ex.strip() for n in names for ex in texts[n][1].split("Example:\n", 1)[-1].splitlines()}
+for ex in list(CHEAPER) + list(ELSEWHERE):
+    check(ex in used, f"the example {ex!r} that is run cheaper or elsewhere is still in a help text")
 
 # Help on a parameter, a series, the syntax, and the families listed.
 rc, out, err = ev("help M0")

@@ -24,12 +24,16 @@ def path(n):
 
 
 # ---- the table and the files -----------------------------------------------------------
-cmd = (f"branch onset M0 Km -10000 -9000 2 to {path('on.csv')}; "
-       f"branch onset M0 Km -10000 -9000 2 to {path('on.json')}; plot onset to {path('on.png')}")
+# The second row, Km = 0, has no Hopf point (a row of seconds less): its row says so, in the
+# table and in the file, and the Hopf curve is still continued over the whole range.
+cmd = (f"branch onset M0 Km -10000 0 2 to {path('on.csv')}; "
+       f"branch onset M0 Km -10000 0 2 to {path('on.json')}; plot onset to {path('on.png')}")
 rc, out, err = ev(cmd, timeout=300)
 eq((rc, err), (0, ""), "branch onset: status")
-rows = [l.split() for l in out.splitlines() if l.split() and l.split()[0] in ("-10000", "-9000")]
+rows = [l.split() for l in out.splitlines() if l.split() and l.split()[0] in ("-10000", "0")]
 check(len(rows) == 4, f"two rows twice:\n{out}")
+check("Km = 0: no result: no Hopf point of the steady state for M0 in 7650 .. 30600" in out,
+      f"the row without a Hopf point says so:\n{out}")
 if rows:
     r = rows[0]
     near(float(r[1]), 15138.61, 0.01, "Hopf M0")
@@ -47,6 +51,8 @@ if c:
     near(float(c[0]["stable_from [Nm]"]), 14918.9, 7, "csv stable from")
     eq(c[0]["stable_bound"], "Neimark-Sacker", "csv bound")
     eq(c[0]["status"], "ok", "csv status")
+    eq((c[1]["Km [Nms/rad]"], c[1]["hopf [Nm]"], c[1]["status"]),
+       ("0", "NaN", "no Hopf point of the steady state for M0 in 7650 .. 30600"), "csv: the row without")
 with open(path("on.json")) as f:
     d = json.load(f)
 eq((d["p1"], d["p2"]), ("M0", "Km"), "json parameters")
@@ -60,8 +66,9 @@ check(os.path.getsize(path("on.png")) > 10000, "plot onset wrote a figure")
 # At Km -14000 the supercritical Hopf point's small cycle never sticks: the row
 # names it an oscillation of the sliding drive with the interval where it is
 # stable, has no stick-slip bound or band from it, and says that stick-slip
-# begins irregularly above its Neimark-Sacker point.
-rc, out, err = ev(f"branch onset M0 Km -14000 -13990 2 to {path('on14.csv')}", timeout=300)
+# begins irregularly above its Neimark-Sacker point.  (The second row, Km 0, has no Hopf
+# point and costs nothing; at -13990 it cost as much as the first.)
+rc, out, err = ev(f"branch onset M0 Km -14000 0 2 to {path('on14.csv')}", timeout=300)
 eq((rc, err), (0, ""), "branch onset at Km -14000: status")
 rows = [l.split() for l in out.splitlines() if l.split() and l.split()[0] == "-14000"]
 check(len(rows) == 1, f"the row of Km -14000:\n{out}")
@@ -135,14 +142,14 @@ with open(path("h.ss")) as f:
 # ---- save replays every form -----------------------------------------------------------
 session = ("set Km -5000; branch steady M0 13000 15000; branch hopf M0 Km -12000 -8000 3 in 10000 20000; "
            "set Km -10000; set M0 17000; run 0.5; limitcycle; branch cycle M0 16000 points 6; "
-           "set M0 15300; branch onset M0 Km -10000 -9500 2")
+           "set M0 15300; branch onset M0 Km -10000 0 2")  # Km 0: no Hopf point, a cheap row
 rc, out, err = ev(session + f"; save {path('s.ss')}", timeout=300)
 eq((rc, err), (0, ""), "save: status")
 with open(path("s.ss")) as f:
     saved = f.read()
 for want in ["branch steady M0 13000 15000", "branch hopf M0 Km -12000 -8000 3 in 10000 20000",
              "\nrun 0.5\nlimitcycle\nbranch cycle M0 16000 points 6\n",
-             "branch onset M0 Km -10000 -9500 2"]:
+             "branch onset M0 Km -10000 0 2"]:
     check(want in saved, f"save keeps {want!r}:\n{saved}")
 check("# branch" not in saved, f"nothing commented out:\n{saved}")
 rc2, out2, err2 = run("-q", path("s.ss"), timeout=300)
@@ -160,9 +167,20 @@ for want in ["Steady states continued in M0 from 13000 to 15000 Nm",
     a = [l for l in tables(out) if want in l]
     b = [l for l in tables(out2) if want in l]
     check(a and a == b[:len(a)], f"replay prints {want!r}: {a} / {b}")
-orig = [l for l in tables(out) if l.strip().startswith(("-10000", "-9500"))]
-rep = [l for l in tables(out2) if l.strip().startswith(("-10000", "-9500"))]
-eq(rep[-len(orig):] if orig else rep, orig, "the onset rows replayed identically")
+def onset_rows(text):
+    """The onset table's rows and its sentences of each row (the first line of each)."""
+    t = tables(text)
+    start = max((i for i, l in enumerate(t) if l.startswith("Onset of stick-slip in M0 over Km")),
+                default=len(t))
+    return [l for l in t[start:] if l.split()[:1] in (["-10000"], ["0"]) or l.startswith("  Km = ")]
+
+
+check(len(onset_rows(out)) == 4 and "15138.61" in onset_rows(out)[0], f"the onset rows: {onset_rows(out)}")
+eq(onset_rows(out2), onset_rows(out), "the onset rows replayed identically")
+# and the rows of branch hopf at Km -10000 before them
+orig = [l for l in tables(out) if l.split()[:1] in (["-10000"], ["0"])]
+rep = [l for l in tables(out2) if l.split()[:1] in (["-10000"], ["0"])]
+eq(rep[-len(orig):] if orig else rep, orig, "the rows at Km -10000 and 0 replayed identically")
 
 # a branch from a limit cycle that is not the session's last: replayed after both cycles
 # (the memo kept one limit cycle and wrote this branch commented out)

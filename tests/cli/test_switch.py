@@ -37,10 +37,21 @@ def rows_of(text):
 
 
 # ---- period doubling in the irregular region above the Hopf point --------------------
+# One process (-k: on after an error) for the refusals at the primary branch, the switch
+# and save; the primary branch takes 2 s, and an error keeps the session.
 START = "set M0 15220; run 10; limitcycle; branch cycle M0 15205 points 14"
-js = os.path.join(TMP, "pd2.json")
-rc, out, err = ev(f"{START}; branch cycle M0 15205 switch PD1 points 5 to {js}", timeout=120)
-eq((rc, err), (0, ""), "switch PD1: status")
+js = pd2 = os.path.join(TMP, "pd2.json")
+ss = os.path.join(TMP, "s.ss")
+rc, out, err = ev(f"{START}; branch cycle M0 15205 switch CS1; branch cycle M0 15205 switch PD7; "
+                  f"branch cycle M0 15205 switch PD1 points 5 to {js}; save {ss}", "-k", timeout=120)
+errs = err.splitlines()
+eq((rc, len(errs)), (1, 2), f"the two refusals, and no other error: {err}")
+# ---- refusals -------------------------------------------------------------------------
+check(errs[:1] and "CS1 is a change of the event sequence, not a point to switch branches at: "
+      "accepted a period doubling (PD) or a branch point (BP)" in errs[0],
+      f"a start at a change of the event sequence is refused: {rc} {err}")
+check(errs[1:] and "no special point 'PD7' (it has CS1, PD1)" in errs[1],
+      f"a label that is not there is refused, naming those there are: {err}")
 check("PD1   period doubling (a multiplier at -1) at M0 = 15219" in out,
       f"the primary branch's period doubling is labelled PD1:\n{out}")
 line = [l for l in out.splitlines() if l.startswith("Switching at PD1")]
@@ -67,14 +78,6 @@ if os.path.exists(js):
 else:
     check(False, "the JSON was written")
 
-# ---- refusals -------------------------------------------------------------------------
-rc, out, err = ev(f"{START}; branch cycle M0 15205 switch CS1", timeout=120)
-check(rc != 0 and "CS1 is a change of the event sequence, not a point to switch branches at: "
-      "accepted a period doubling (PD) or a branch point (BP)" in err,
-      f"a start at a change of the event sequence is refused: {rc} {err}")
-rc, out, err = ev(f"{START}; branch cycle M0 15205 switch PD7", timeout=120)
-check(rc != 0 and "no special point 'PD7' (it has CS1, PD1)" in err,
-      f"a label that is not there is refused, naming those there are: {err}")
 rc, out, err = ev("set M0 15300; limitcycle; branch cycle M0 15290 points 3; "
                   "branch cycle Km -9000 switch PD1")
 check(rc != 0 and "the branch is in M0, not Km" in err, f"another parameter is refused: {err}")
@@ -121,14 +124,18 @@ else:
     check(False, "the CSV was written")
 check(os.path.exists(png) and os.path.getsize(png) > 1000, "plot branch draws it")
 
-# ---- save replays the switch ----------------------------------------------------------
-ss = os.path.join(TMP, "s.ss")
-rc, out, err = ev(f"{START}; branch cycle M0 15205 switch PD1 points 3; save {ss}", timeout=120)
-eq((rc, err), (0, ""), "save after a switch")
+# ---- save replays the switch (saved by the first session) -----------------------------
 saved = open(ss).read() if os.path.exists(ss) else ""
-check("branch cycle M0 15205 switch PD1 points 3" in saved, f"the switch is saved:\n{saved}")
+check(f"\nbranch cycle M0 15205 points 14\nbranch cycle M0 15205 switch PD1 points 5 to {pd2}\n" in saved
+      and "switch CS1" not in saved and "PD7" not in saved,
+      f"the switch is saved after its primary branch, the refused lines not:\n{saved}")
+with open(pd2) as f:
+    first = f.read()
+os.remove(pd2)
 rc, out, err = run("-q", ss, timeout=120)
 eq((rc, err), (0, ""), "the saved script replays")
 check("Switching at PD1" in out, f"and switches again:\n{out}")
+with open(pd2) as f:
+    eq(f.read(), first, "the replay writes the same JSON of the doubled branch")
 
 done("test_switch")

@@ -67,7 +67,8 @@ if user_ok:
                ("save", "set M0 15000; save ro.ss", "ro.ss"),
                ("plot", "run 0.05; plot time w1 to ro.png", "ro.png"),
                ("plot svg", "run 0.05; plot time w1 to ro.svg", "ro.svg"),
-               ("report", "report ro", "ro.md"),
+               # Polach's law: a report without stick-slip, 0.2 s instead of 2.6 s; it is written as any
+               ("report", "set friction polach; report ro", "ro.md"),
                ("characteristic to", "characteristic to ro.json", "ro.json"),
                ("equilibria to", "equilibria to eq.csv", "eq.csv"),
                ("merge to", "merge s1.json s2.json to m.csv", "m.csv")]

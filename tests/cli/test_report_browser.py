@@ -90,22 +90,34 @@ with browser.Browser() as br:
             f.write(br.screenshot(x, y, W, H))
         shots.append(p)
 
+_quarters = {}
+
+
+def quarter(name):
+    """A reference PNG and its quarter-size box filter, each read once."""
+    if name not in _quarters:
+        img = pngimg.read(os.path.join(d, name))
+        _quarters[name] = img, pngimg.scale(img, *QUARTER)
+    return _quarters[name]
+
+
 for i, p in enumerate(shots):
     name = figs[i] if i < len(figs) else "?"
     shot = pngimg.read(p)
     inked, colours = pngimg.ink(shot), pngimg.distinct_colours(shot)
     check(inked > 0.02 and colours > 100,
           f"figure {i + 1} ({name}) is not blank: {inked:.1%} inked, {colours} colours ({p})")
-    ref = pngimg.read(os.path.join(d, reference[name]))
+    ref, ref4 = quarter(reference[name])
     if (ref[0], ref[1]) != (shot[0], shot[1]):
         check(False, f"reference {reference[name]} is {ref[0]}x{ref[1]}")
         continue
-    f = pngimg.differ(pngimg.scale(shot, *QUARTER), pngimg.scale(ref, *QUARTER), TOL)
+    shot4 = pngimg.scale(shot, *QUARTER)
+    f = pngimg.differ(shot4, ref4, TOL)
     check(f <= FRACTION, f"figure {i + 1} ({name}) in the page looks like {reference[name]}: "
           f"{f:.3%} of the pixels differ (at most {FRACTION:.1%}; screenshot {p})")
     # And unlike a different drawing (the comparison can tell them apart).
-    other = pngimg.read(os.path.join(d, "b.png" if reference[name] != "b.png" else "a.png"))
-    g = pngimg.differ(pngimg.scale(shot, *QUARTER), pngimg.scale(other, *QUARTER), TOL)
+    other, other4 = quarter("b.png" if reference[name] != "b.png" else "a.png")
+    g = pngimg.differ(shot4, other4, TOL)
     check(g > 0.05, f"figure {i + 1} ({name}) differs from another drawing ({g:.3%})")
 
 print("screenshots in", out_dir)

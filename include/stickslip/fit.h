@@ -324,6 +324,12 @@ enum { SS_FIT_CYC_PERIOD = 0, SS_FIT_CYC_W1MAX, SS_FIT_CYC_W1MIN, SS_FIT_CYC_STI
  * stick2; their units s, rad/s, rad/s, -, -. */
 const char *ss_fit_cycle_feature(int k, const char **unit);
 
+/* How many standard deviations of a settled cycle the record's first
+ * cycle may differ from its later ones before the fit warns (a false alarm
+ * once in about 16000 records of a periodic oscillation with Gaussian
+ * noise). */
+#define SS_FIT_CYC_UNSETTLED 4.0
+
 typedef struct ss_fit_cycle_data {
   int have[SS_FIT_CYC_N];     /* 1 where the feature is fitted */
   double value[SS_FIT_CYC_N];
@@ -338,6 +344,15 @@ typedef struct ss_fit_cycle_data {
                                  through the middle of its range, and that middle
                                  (where plot fit lays the computed cycle over the
                                  record; 0 when given directly) */
+  /* Whether the record settles: the first cycle's period and w1 maximum
+   * against the mean of the later half of the cycles, in standard
+   * deviations of one of those later cycles (floored at the sampling's
+   * resolution and the noise).  unsettled_z above SS_FIT_CYC_UNSETTLED means
+   * the record holds a transient or is not periodic: feature
+   * unsettled_k's first value unsettled_first against unsettled_late.
+   * Measured from 6 cycles; 0 below. */
+  double unsettled_z, unsettled_first, unsettled_late;
+  int unsettled_k;
 } ss_fit_cycle_data;
 
 /* The features of a measured oscillation: w1 (and w2, may be NULL) at the

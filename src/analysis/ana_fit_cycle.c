@@ -244,6 +244,18 @@ int ss_fit_cycle_measure(const double *t, const double *w1, const double *w2, si
     }
     d->have[k] = 1;
   }
+  /* the first cycle against the later half: does the record settle? */
+  for (int k = SS_FIT_CYC_PERIOD; ncyc >= 6 && k <= SS_FIT_CYC_W1MAX; k++) {
+    int h = ncyc / 2, m = ncyc - h;
+    double late, se;
+    mean_se(f[k] + h, m, &late, &se);
+    double floor = k == SS_FIT_CYC_PERIOD ? (t[n - 1] - t[0]) / (double)(n - 1) / sqrt(12.0)
+                                          : fmax(isfinite(d->noise[0]) ? d->noise[0] : 0, 1e-9);
+    double z = fabs(f[k][0] - late) / fmax(se * sqrt((double)m), floor);
+    if (z > d->unsettled_z)
+      d->unsettled_z = z, d->unsettled_k = k, d->unsettled_first = f[k][0],
+      d->unsettled_late = late;
+  }
   d->ncycles = ncyc;
   d->t_cross = tc[0], d->level = mid;
   free(buf);

@@ -1020,6 +1020,16 @@ static int run_cycle(cmd_session *s, int argc, char **argv) {
     fprintf(s->out, "  %d cycles measured; noise on w1 %s rad/s, stuck within %s rad/s of v/r\n",
             d.ncycles, cmd_cell_g(d.noise[0], 3, b1, sizeof b1),
             cmd_cell_g(d.stuck_band[0], 3, (char[32]){0}, 32));
+  if (d.ncycles && d.unsettled_z > SS_FIT_CYC_UNSETTLED) {
+    const char *unit, *nm = ss_fit_cycle_feature(d.unsettled_k, &unit);
+    char c[2][48];
+    cmd_say(s, 2, "warning: the record's first cycle differs from its later ones by %.3g "
+                  "standard deviations of a cycle (%s %s against %s %s): it holds a transient, "
+                  "or the motion is not periodic; a limit cycle is fitted to a settled record "
+                  "(fit a later window: from T0 to T1)",
+            d.unsettled_z, nm, cmd_cell_g(d.unsettled_first, 6, c[0], 48),
+            cmd_cell_g(d.unsettled_late, 6, c[1], 48), unit);
+  }
   fprintf(s->out, "  %d iterations%s, %ld limit cycles computed, %.2f s\n", r.fit.iterations,
           r.fit.flags & SS_FIT_NOT_CONVERGED ? " (NOT converged)" : "", r.orbits, r.wall);
   const char *head[] = {"feature", "measured", "std error", "start", "fitted", "unit"};

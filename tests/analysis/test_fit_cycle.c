@@ -103,6 +103,18 @@ static void test_measure(void) {
   CHECK(d.ncycles >= 15 && fabs(d.noise[0] - 0.002) < 4e-4, "%d cycles, noise %.4g",
         d.ncycles, d.noise[0]);
   ss_orbit_free(&orb);
+  /* a settled record passes; one from t = 0, with the drive's first
+   * cycles still growing out of the start, is flagged (its first cycle is
+   * far outside the later ones' scatter) */
+  CHECK(d.unsettled_z < SS_FIT_CYC_UNSETTLED, "the settled record flagged: %.3g sd",
+        d.unsettled_z);
+  free(t), free(w1), free(w2);
+  ss_fit_cycle_data d0;
+  measured(&p, 0, 3, &d0, &t, &w1, &w2);
+  CHECK(d0.unsettled_z > SS_FIT_CYC_UNSETTLED, "the record from t = 0: %.3g sd (%s %.6g "
+        "against %.6g)", d0.unsettled_z, ss_fit_cycle_feature(d0.unsettled_k, NULL),
+        d0.unsettled_first, d0.unsettled_late);
+  printf("unsettled: settled record %.3g sd, from t = 0 %.3g sd\n", d.unsettled_z, d0.unsettled_z);
   /* too few cycles */
   CHECK(ss_fit_cycle_measure(t, w1, w2, 400, p.v / p.r, &d, &e) == SS_ENOTFOUND &&
             strstr(e.msg, "at least 3 are needed"), "%s", e.msg);
@@ -165,7 +177,7 @@ static void test_fit(void) {
            r.fit.value[1], r.fit.se[1], r.fit.iterations, r.orbits, r.wall, r.sens_check);
   }
   /* more parameters than features */
-  ss_fit_cycle_data one = {{1, 0, 0, 0, 0}, {0.17, 0, 0, 0, 0}, {1e-3, 0, 0, 0, 0}, 0, {0, 0}, {0, 0}, 0, 0};
+  ss_fit_cycle_data one = {{1, 0, 0, 0, 0}, {0.17, 0, 0, 0, 0}, {1e-3, 0, 0, 0, 0}, 0, {0, 0}, {0, 0}, 0, 0, 0, 0, 0, 0};
   CHECK(ss_fit_cycle(&start, &one, &o, &fit, &r, &e) == SS_EINVAL &&
             strstr(e.msg, "2 parameters to fit from 1 feature of the cycle"), "%s", e.msg);
   free(t), free(w1), free(w2);
@@ -225,7 +237,7 @@ static void test_sens(void) {
   measured(&p, 2, 3, &d, &t, &w1, &w2);
   sens_agree(&p, &d, "bands", 3e-3);
   ss_fit_cycle_data dd = {{1, 1, 1, 0, 0}, {0.17, 3.3, 3.2, 0, 0}, {1e-3, 1e-3, 1e-3, 0, 0}, 0,
-                          {0, 0}, {0, 0}, 0, 0};
+                          {0, 0}, {0, 0}, 0, 0, 0, 0, 0, 0};
   sens_agree(&p, &dd, "direct", 3e-3);
   free(t), free(w1), free(w2);
 }

@@ -356,12 +356,15 @@ static int classify_one(const nsctx *p, ss_cycle_branch *b, ss_cycle_special *sp
   static const char *const stab[] = {"stable", "unstable", "non-hyperbolic"};
   const char *sl = stab[Olo.stability < 0 || Olo.stability > 2 ? 2 : Olo.stability];
   const char *sh = stab[Ohi.stability < 0 || Ohi.stability > 2 ? 2 : Ohi.stability];
-  snprintf(sp->nsb_what, sizeof sp->nsb_what,
+  /* cut at the buffer's end where a long event list fills it (the return
+   * value taken: a cut line is no error) */
+  int len = snprintf(sp->nsb_what, sizeof sp->nsb_what,
            "%s at %.40s = %.8g .. %.8g: %.200s; |mu| %.5g -> %.5g, zeros %d -> %d (%s), %s%s%s",
            ss_nsb_name(sp->nsb), pn, lo, hi, what, Olo.mu_max, Ohi.mu_max, Olo.n_locked,
            Ohi.n_locked, sp->mu_jump ? "the multipliers jump" : "no jump", sl,
            Olo.stability == Ohi.stability ? " on both sides" : " -> ",
            Olo.stability == Ohi.stability ? "" : sh);
+  if (len < 0) sp->nsb_what[0] = '\0';
   ss_orbit_free(&Olo), ss_orbit_free(&Ohi);
   return SS_OK;
 }

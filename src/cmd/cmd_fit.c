@@ -893,6 +893,28 @@ static void keep_cycle(cmd_session *s, const ss_fit_cycle_data *d, const ss_fit_
   if (kept) cmd_result_remember(s, kept, argc, argv, NULL);
 }
 
+/* A computed cycle whose period is about a whole multiple (or fraction) of
+ * the measured one is another cycle than the record's: a period-doubled one
+ * (or the record's is); its features cannot be matched by a small change,
+ * and a fit from it does not find the record's cycle.  Said, for the start
+ * and the fitted parameters. */
+static void cycle_multiple(cmd_session *s, const ss_fit_cycle_data *d, const double *model,
+                           const char *which) {
+  if (!d->have[SS_FIT_CYC_PERIOD]) return;
+  double T = d->value[SS_FIT_CYC_PERIOD], q = model[SS_FIT_CYC_PERIOD] / T;
+  if (!(T > 0) || !isfinite(q)) return;
+  double k = q >= 1 ? round(q) : round(1 / q);
+  if (k < 2 || fabs((q >= 1 ? q : 1 / q) - k) > 0.15 * k) return;
+  cmd_say(s, 2, "warning: the %s limit cycle's period %.6g s is about %s the measured %.6g s: "
+                "it is another cycle than the record's (%s), which a small change of the "
+                "parameters does not turn into it; start from values whose limit cycle has the "
+                "record's period (limitcycle shows it)",
+          which, model[SS_FIT_CYC_PERIOD], q >= 1 ? (k == 2 ? "twice" : "a multiple of")
+                                                  : (k == 2 ? "half" : "a fraction of"),
+          T, q >= 1 ? "a period-doubled cycle, or one of several returns" : "the record's is a "
+                                                                           "period-doubled one");
+}
+
 static int run_cycle(cmd_session *s, int argc, char **argv) {
   ss_fit_hist_opts o;
   ss_fit_hist_opts_default(&o);
@@ -1060,6 +1082,8 @@ static int run_cycle(cmd_session *s, int argc, char **argv) {
             r.h_rel, 100 * r.sens_check);
   print_correlations(s, &r.fit);
   print_warnings(s, &r.fit);
+  cycle_multiple(s, &d, r.model0, "start");
+  cycle_multiple(s, &d, r.model, "fitted");
   keep_cycle(s, &d, &r, &fitted, file_argi >= 0 ? argv[file_argi] : "", tw, yw, nrows, nw, argc,
              argv);
   return apply_fit(s, apply, &fitted, "the fitted values are the session's");

@@ -160,6 +160,12 @@ for name, want in (("kr", 340000.0), ("Km", -10000.0)):
           f"cycle: {name} {rows.get(name)}, truth {want}:\n{out}")
 check(re.search(r"^  period\s+0\.16582\d", out, re.M), f"the measured period:\n{out}")
 check("sensitivities: the periodic orbit's own (variational equations" in out, out)
+check("first cycle differs" not in out and "limit cycle's period" not in out,
+      f"a settled record and a start on the record's cycle: no warning\n{out}")
+# a record whose period is twice the start's cycle: another cycle, said
+rc, out2, err = ev("fit cycle kr period 0.3316")
+check("warning: the start limit cycle's period 0.165823 s is about half the measured 0.3316 s"
+      in re.sub(r"\s+", " ", out2), f"the start's cycle is not the record's:\n{out2}")
 # sens fd: differences of converged cycles
 rc, out2, err = ev("set Km -10200; fit cycle Km period 0.1658229 sens fd")
 eq((rc, err), (0, ""), "fit cycle sens fd runs")

@@ -283,8 +283,9 @@ static int drive_fatigue(cmd_session *s, int argc, char **argv) {
   a.si = &si;
   if (fat_parse(s, argc, argv, &a)) return CMD_ERR;
   if (a.window == 1)
-    return cmd_fail(s, a.window_i, "fatigue cycle needs a limit cycle, which is not computed on "
-                    "a description yet: fatigue run, or from T0 to T1");
+    return cmd_fail(s, a.window_i, "fatigue cycle is not counted on a description yet (its "
+                    "limit cycle keeps no turning points): fatigue run, or from T0 to T1, counts "
+                    "a run on the dense output");
   if (a.name) return cmd_fail(s, -1, "fatigue ... as NAME is not kept on a description yet");
   const ss_run *run = cmd_drive_last_run(s);
   if (!run) return cmd_fail(s, -1, "no run on drive %s yet: run T first", cmd_drive_desc(s)->name);

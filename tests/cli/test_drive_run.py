@@ -138,7 +138,7 @@ check(all(life) and life[0].group(1) == life[1].group(1) == "8727",
 st, out, err = ev("drive load oscillator; run 0.3; fatigue w.wheel")
 check(st != 0 and "not a torque" in err, f"fatigue of a rate refused: {err}")
 st, out, err = ev("drive load oscillator; run 0.3; fatigue cycle")
-check(st != 0 and "not computed on a description" in err, f"fatigue cycle refused: {err}")
+check(st != 0 and "fatigue cycle is not counted on a description yet" in err, f"fatigue cycle refused: {err}")
 st, out, err = ev("drive load oscillator; run 0.2 as a; show results")
 check(st == 0 and "run 0.2 s on drive oscillator, 201 points" in out,
       f"run T as NAME on a description keeps the run under its name (test_drive_named): {err}")

@@ -1197,7 +1197,10 @@ static int shoot(const osys *os, const ss_sys_state *guess, const ss_section *se
     tracker_init(&tr, os, track, cap, last_d, ser, qinfo);
     rc = one_pass(os, &sh.s0, sec, k, 1, sh.newton, &tr, &o, stop, ps, err);
     add_stats(&out->st, &ps->st);
-    if (rc) break;
+    if (rc) { /* interrupted or failed: the pass's events are nobody's */
+      free(tr.ev);
+      break;
+    }
     if (!ps->returned) {
       free(tr.ev);
       if (sh.lambda > 1.0 / 64 && it_n > 1) { /* the step went too far: shorten it */
